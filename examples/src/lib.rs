@@ -1,0 +1,1 @@
+//! Runnable examples of the dexhand family live in `examples/`.

@@ -1,0 +1,53 @@
+//! Per-call buffers of the kinematic algorithms, sized once from a [`Model`].
+
+use nalgebra::{Isometry3, Matrix6xX, Vector3};
+
+use crate::model::Model;
+
+/// Working memory for one [`Model`]. Algorithms take `(&Model, &mut Data, …)`
+/// and allocate nothing; results stay here until the next call.
+#[derive(Debug, Clone)]
+pub struct Data {
+    /// Physical joint positions θ (length nj), from the last FK call.
+    pub joint_positions: Vec<f64>,
+    /// Physical joint velocities θ̇ (length nj), from the last velocity call.
+    pub joint_velocities: Vec<f64>,
+    /// World pose of every body ⁰T_j (length nj).
+    pub body_poses: Vec<Isometry3<f64>>,
+    /// World pose of every named frame (same order as `Model::frames`).
+    pub frame_poses: Vec<Isometry3<f64>>,
+    /// World motion axis of every joint, ⁰R_j · axis_j.
+    pub joint_axes: Vec<Vector3<f64>>,
+    /// Angular velocity of every body, world frame.
+    pub body_angular_velocities: Vec<Vector3<f64>>,
+    /// Linear velocity of every body origin, world frame.
+    pub body_linear_velocities: Vec<Vector3<f64>>,
+    /// A 6 × nq Jacobian buffer for algorithms that need one (IK, dexterity).
+    pub jacobian: Matrix6xX<f64>,
+}
+
+impl Data {
+    /// Buffers sized for `model`.
+    pub fn new(model: &Model) -> Self {
+        let nj = model.nj();
+        Self {
+            joint_positions: vec![0.0; nj],
+            joint_velocities: vec![0.0; nj],
+            body_poses: vec![Isometry3::identity(); nj],
+            frame_poses: vec![Isometry3::identity(); model.frames().len()],
+            joint_axes: vec![Vector3::zeros(); nj],
+            body_angular_velocities: vec![Vector3::zeros(); nj],
+            body_linear_velocities: vec![Vector3::zeros(); nj],
+            jacobian: Matrix6xX::zeros(model.nq()),
+        }
+    }
+
+    /// World pose of body `parent` (`None`: the base, at the identity).
+    #[inline]
+    pub fn body_pose(&self, parent: Option<usize>) -> Isometry3<f64> {
+        match parent {
+            Some(j) => self.body_poses[j],
+            None => Isometry3::identity(),
+        }
+    }
+}

@@ -1,0 +1,60 @@
+//! Collision geometry attached to the bodies of a model (description only;
+//! the `collision` module turns it into parry shapes).
+
+use nalgebra::{Isometry3, Point3, Vector3};
+use serde::{Deserialize, Serialize};
+
+/// A collision primitive in its own local frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Shape {
+    /// Capsule: the points within `radius` of the segment from
+    /// (0, 0, −half_length) to (0, 0, +half_length).
+    Capsule { half_length: f64, radius: f64 },
+    /// Box with half edge lengths `half_extents`, centred at the origin.
+    Cuboid { half_extents: Vector3<f64> },
+    /// Sphere centred at the origin.
+    Sphere { radius: f64 },
+    /// Cylinder along local z from −half_length to +half_length.
+    Cylinder { half_length: f64, radius: f64 },
+    /// Convex hull of the given vertices (meshes are loaded as their hull).
+    ConvexHull { vertices: Vec<Point3<f64>> },
+}
+
+/// One collision shape rigidly attached to a body.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Geometry {
+    /// Unique name, such as `index_link2` or `link_3.0_tip/collision0`.
+    pub name: String,
+    /// Joint whose body carries the shape; `None` for the palm / base.
+    pub parent: Option<usize>,
+    /// Shape frame in the body frame.
+    pub placement: Isometry3<f64>,
+    /// The primitive.
+    pub shape: Shape,
+}
+
+/// A capsule of `radius` around the segment from body point `a` to `b`, as a
+/// shape and its placement. A zero-length segment gives a sphere.
+pub fn capsule_between(a: Vector3<f64>, b: Vector3<f64>, radius: f64) -> (Isometry3<f64>, Shape) {
+    let seg = b - a;
+    let length = seg.norm();
+    let center = (a + b) * 0.5;
+    if length < 1e-12 {
+        return (
+            Isometry3::translation(center.x, center.y, center.z),
+            Shape::Sphere { radius },
+        );
+    }
+    let rotation =
+        nalgebra::UnitQuaternion::rotation_between(&Vector3::z(), &seg).unwrap_or_else(|| {
+            // seg is anti-parallel to z: a half turn about x.
+            nalgebra::UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
+        });
+    (
+        Isometry3::from_parts(center.into(), rotation),
+        Shape::Capsule {
+            half_length: 0.5 * length,
+            radius,
+        },
+    )
+}

@@ -1,0 +1,137 @@
+//! Joints: how a body moves relative to its parent.
+
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::inertia::LinkInertia;
+
+/// The motion a joint allows. Fixed joints are merged into their parent body
+/// when a model is built, so they never appear here.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum JointKind {
+    /// Rotation by θ about `axis` (continuous joints are revolute joints
+    /// with infinite limits).
+    Revolute,
+    /// Translation by θ along `axis`.
+    Prismatic,
+}
+
+/// Limits of one joint position, speed and effort (SI units).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct JointLimits {
+    /// Lowest position (rad or m); `-inf` for a continuous joint.
+    pub lower: f64,
+    /// Highest position (rad or m); `+inf` for a continuous joint.
+    pub upper: f64,
+    /// Largest speed (rad/s or m/s); `+inf` when unknown.
+    pub velocity: f64,
+    /// Largest effort (N·m or N); `+inf` when unknown.
+    pub effort: f64,
+}
+
+impl JointLimits {
+    /// Limits `[lower, upper]` with unknown speed and effort bounds.
+    pub fn position(lower: f64, upper: f64) -> Self {
+        Self {
+            lower,
+            upper,
+            velocity: f64::INFINITY,
+            effort: f64::INFINITY,
+        }
+    }
+
+    /// No limits at all (a continuous joint).
+    pub fn unbounded() -> Self {
+        Self::position(f64::NEG_INFINITY, f64::INFINITY)
+    }
+
+    /// `value` clamped into `[lower, upper]`.
+    pub fn clamp(&self, value: f64) -> f64 {
+        value.max(self.lower).min(self.upper)
+    }
+}
+
+/// Passive joint dynamics read from URDF `<dynamics>` or a hand file:
+/// τ_passive = −damping·θ̇ − friction·sgn(θ̇), and the rotor armature that adds
+/// to the diagonal of the mass matrix.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct JointDynamics {
+    /// Viscous damping (N·m·s/rad or N·s/m).
+    pub damping: f64,
+    /// Coulomb friction (N·m or N).
+    pub friction: f64,
+    /// Reflected rotor inertia (kg·m² or kg).
+    pub armature: f64,
+}
+
+/// How a physical joint position θ follows the independent coordinates q:
+/// θ = ratio · q\[coordinate\] + offset. Independent joints have ratio 1 and
+/// offset 0; mimic joints share their leader's coordinate.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Coupling {
+    /// Index of the independent coordinate that drives this joint.
+    pub coordinate: usize,
+    /// dθ/dq.
+    pub ratio: f64,
+    /// θ at q = 0.
+    pub offset: f64,
+}
+
+impl Coupling {
+    /// θ = ratio · q + offset.
+    #[inline]
+    pub fn position(&self, q: f64) -> f64 {
+        self.ratio * q + self.offset
+    }
+}
+
+/// One physical joint and the body it moves.
+///
+/// The body frame is the joint frame after the joint motion:
+/// `⁰T_body = ⁰T_parent · placement · motion(θ)`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Joint {
+    /// Joint name, unique in the model.
+    pub name: String,
+    /// Name of the body (link) this joint moves.
+    pub body_name: String,
+    /// Parent joint (whose body carries this joint), `None` for the base.
+    pub parent: Option<usize>,
+    /// Joint frame in the parent body frame.
+    pub placement: Isometry3<f64>,
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// Motion axis in the joint frame.
+    pub axis: Unit<Vector3<f64>>,
+    /// Physical limits of θ.
+    pub limits: JointLimits,
+    /// θ = ratio · q\[coordinate\] + offset.
+    pub coupling: Coupling,
+    /// Inertia of the body, in the body frame.
+    pub inertia: LinkInertia,
+    /// Damping, friction and armature.
+    pub dynamics: JointDynamics,
+}
+
+impl Joint {
+    /// The joint motion `motion(θ)` as a rigid transform of the joint frame.
+    #[inline]
+    pub fn motion(&self, theta: f64) -> Isometry3<f64> {
+        match self.kind {
+            JointKind::Revolute => Isometry3::from_parts(
+                Translation3::identity(),
+                UnitQuaternion::from_axis_angle(&self.axis, theta),
+            ),
+            JointKind::Prismatic => Isometry3::from_parts(
+                Translation3::from(self.axis.into_inner() * theta),
+                UnitQuaternion::identity(),
+            ),
+        }
+    }
+
+    /// `placement · motion(θ)`: the body frame in the parent body frame.
+    #[inline]
+    pub fn local_pose(&self, theta: f64) -> Isometry3<f64> {
+        self.placement * self.motion(theta)
+    }
+}

@@ -1,0 +1,671 @@
+//! The immutable description of a hand: a kinematic tree in topological order.
+
+use std::collections::HashMap;
+
+use nalgebra::{DMatrix, DVector, Isometry3, Unit, Vector3};
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{check_finite, check_len, KinematicsError, Result};
+use crate::frame::{Finger, Frame, FrameKind};
+use crate::geometry::Geometry;
+use crate::inertia::LinkInertia;
+use crate::joint::{Coupling, Joint, JointDynamics, JointKind, JointLimits};
+
+/// An independent coordinate qᵢ: the position of a leader joint, which its
+/// mimic (follower) joints follow through their [`Coupling`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Coordinate {
+    /// The leader joint's name.
+    pub name: String,
+    /// The leader joint's index.
+    pub joint: usize,
+    /// Limits of qᵢ (the leader joint's limits).
+    pub limits: JointLimits,
+}
+
+/// A hand: `nj` physical joints in topological order (every parent index is
+/// smaller than its child's), `nq ≤ nj` independent coordinates, named frames,
+/// fingers and collision geometry.
+///
+/// Build one with [`ModelBuilder`], from a D-H hand file
+/// ([`crate::HandFile`]), from a URDF ([`Model::from_urdf_file`]) or take a
+/// built-in one ([`crate::builtin`]). A model is immutable and cheap to share
+/// (`Clone + Send + Sync`); per-call buffers live in [`crate::Data`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Model {
+    /// Model name.
+    pub name: String,
+    pub(crate) base_name: String,
+    pub(crate) base_inertia: LinkInertia,
+    pub(crate) joints: Vec<Joint>,
+    pub(crate) coordinates: Vec<Coordinate>,
+    pub(crate) frames: Vec<Frame>,
+    pub(crate) fingers: Vec<Finger>,
+    pub(crate) geometries: Vec<Geometry>,
+    pub(crate) gravity: Vector3<f64>,
+}
+
+impl Model {
+    /// Number of physical joints nj.
+    pub fn nj(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// Number of independent coordinates nq (the length of `q`).
+    pub fn nq(&self) -> usize {
+        self.coordinates.len()
+    }
+
+    /// Name of the fixed base (palm) link.
+    pub fn base_name(&self) -> &str {
+        &self.base_name
+    }
+
+    /// Inertia of the base link (not moved by any joint).
+    pub fn base_inertia(&self) -> &LinkInertia {
+        &self.base_inertia
+    }
+
+    /// Physical joints in topological order.
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+
+    /// Independent coordinates, in the order of `q`.
+    pub fn coordinates(&self) -> &[Coordinate] {
+        &self.coordinates
+    }
+
+    /// Named frames (bodies, fingertips, operational frames).
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames
+    }
+
+    /// Fingers, each a chain from the palm to a fingertip frame.
+    pub fn fingers(&self) -> &[Finger] {
+        &self.fingers
+    }
+
+    /// Collision geometry.
+    pub fn geometries(&self) -> &[Geometry] {
+        &self.geometries
+    }
+
+    /// Gravity in the base frame (m/s²), default (0, 0, −9.81).
+    pub fn gravity(&self) -> Vector3<f64> {
+        self.gravity
+    }
+
+    /// Index of the joint called `name`.
+    pub fn joint_index(&self, name: &str) -> Result<usize> {
+        self.joints
+            .iter()
+            .position(|j| j.name == name)
+            .ok_or_else(|| KinematicsError::UnknownJoint(name.to_string()))
+    }
+
+    /// Index of the frame called `name`.
+    pub fn frame_index(&self, name: &str) -> Result<usize> {
+        self.frames
+            .iter()
+            .position(|f| f.name == name)
+            .ok_or_else(|| KinematicsError::UnknownFrame(name.to_string()))
+    }
+
+    /// Indices of the fingertip frames, one per finger, in finger order.
+    pub fn fingertip_frames(&self) -> impl Iterator<Item = usize> + '_ {
+        self.fingers.iter().map(|f| f.tip_frame)
+    }
+
+    /// Checks that `q` has length nq and is finite.
+    pub fn check_configuration(&self, what: &str, q: &[f64]) -> Result<()> {
+        check_len(what, self.nq(), q.len())?;
+        check_finite(what, q)
+    }
+
+    /// Checks that a frame index exists.
+    pub fn check_frame(&self, frame: usize) -> Result<()> {
+        if frame < self.frames.len() {
+            Ok(())
+        } else {
+            Err(KinematicsError::FrameIndexOutOfRange {
+                index: frame,
+                count: self.frames.len(),
+            })
+        }
+    }
+
+    /// Physical joint positions θ = S q + offset, written into `theta` (len nj).
+    #[inline]
+    pub fn joint_positions_into(&self, q: &[f64], theta: &mut [f64]) {
+        for (t, joint) in theta.iter_mut().zip(&self.joints) {
+            *t = joint.coupling.position(q[joint.coupling.coordinate]);
+        }
+    }
+
+    /// The coupling matrix S (nj × nq), θ̇ = S q̇: S\[j, coord(j)\] = ratio(j).
+    pub fn coupling_matrix(&self) -> DMatrix<f64> {
+        let mut s = DMatrix::zeros(self.nj(), self.nq());
+        for (j, joint) in self.joints.iter().enumerate() {
+            s[(j, joint.coupling.coordinate)] = joint.coupling.ratio;
+        }
+        s
+    }
+
+    /// True when some joint follows another (nj > nq or a ratio ≠ 1).
+    pub fn has_couplings(&self) -> bool {
+        self.joints
+            .iter()
+            .enumerate()
+            .any(|(j, joint)| self.coordinates[joint.coupling.coordinate].joint != j)
+    }
+
+    /// Lower limits of q (length nq).
+    pub fn lower_limits(&self) -> DVector<f64> {
+        DVector::from_iterator(self.nq(), self.coordinates.iter().map(|c| c.limits.lower))
+    }
+
+    /// Upper limits of q (length nq).
+    pub fn upper_limits(&self) -> DVector<f64> {
+        DVector::from_iterator(self.nq(), self.coordinates.iter().map(|c| c.limits.upper))
+    }
+
+    /// The neutral posture: q = 0 clamped into the limits.
+    pub fn neutral(&self) -> DVector<f64> {
+        DVector::from_iterator(
+            self.nq(),
+            self.coordinates.iter().map(|c| c.limits.clamp(0.0)),
+        )
+    }
+
+    /// A posture drawn uniformly within the limits (continuous coordinates
+    /// within ±π).
+    pub fn random_configuration<R: Rng + ?Sized>(&self, rng: &mut R) -> DVector<f64> {
+        DVector::from_iterator(
+            self.nq(),
+            self.coordinates.iter().map(|c| {
+                let lo = if c.limits.lower.is_finite() {
+                    c.limits.lower
+                } else {
+                    -std::f64::consts::PI
+                };
+                let hi = if c.limits.upper.is_finite() {
+                    c.limits.upper
+                } else {
+                    std::f64::consts::PI
+                };
+                if hi > lo {
+                    rng.random_range(lo..=hi)
+                } else {
+                    lo
+                }
+            }),
+        )
+    }
+
+    /// True when joint `ancestor` is `joint` or lies on its path to the base.
+    pub fn is_ancestor(&self, ancestor: usize, joint: usize) -> bool {
+        let mut cursor = Some(joint);
+        while let Some(j) = cursor {
+            if j == ancestor {
+                return true;
+            }
+            cursor = self.joints[j].parent;
+        }
+        false
+    }
+
+    /// Joints from the base to `body`, in order (empty for the base).
+    pub fn chain_to(&self, body: Option<usize>) -> Vec<usize> {
+        let mut chain = Vec::new();
+        let mut cursor = body;
+        while let Some(j) = cursor {
+            chain.push(j);
+            cursor = self.joints[j].parent;
+        }
+        chain.reverse();
+        chain
+    }
+}
+
+/// Everything needed to add one joint with [`ModelBuilder::add_joint`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointSpec {
+    /// Joint name, unique.
+    pub name: String,
+    /// Name of the body it moves, unique.
+    pub body_name: String,
+    /// Parent joint index, `None` for the base.
+    pub parent: Option<usize>,
+    /// Joint frame in the parent body frame.
+    pub placement: Isometry3<f64>,
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// Motion axis in the joint frame (normalised by the builder).
+    pub axis: Vector3<f64>,
+    /// Physical limits.
+    pub limits: JointLimits,
+    /// Body inertia in the body frame.
+    pub inertia: LinkInertia,
+    /// Damping, friction, armature.
+    pub dynamics: JointDynamics,
+}
+
+impl JointSpec {
+    /// A revolute joint about `axis` with limits `[lower, upper]` and no mass.
+    pub fn revolute(
+        name: impl Into<String>,
+        parent: Option<usize>,
+        placement: Isometry3<f64>,
+        axis: Vector3<f64>,
+        lower: f64,
+        upper: f64,
+    ) -> Self {
+        let name = name.into();
+        Self {
+            body_name: format!("{name}_link"),
+            name,
+            parent,
+            placement,
+            kind: JointKind::Revolute,
+            axis,
+            limits: JointLimits::position(lower, upper),
+            inertia: LinkInertia::zero(),
+            dynamics: JointDynamics::default(),
+        }
+    }
+}
+
+#[derive(Debug, Clone)]
+struct MimicSpec {
+    follower: String,
+    leader: String,
+    ratio: f64,
+    offset: f64,
+}
+
+/// Builds a [`Model`] joint by joint; [`ModelBuilder::build`] validates it.
+///
+/// ```
+/// use hand_kinematics::{ModelBuilder, JointSpec, FrameKind};
+/// use nalgebra::{Isometry3, Vector3};
+/// let mut b = ModelBuilder::new("pendulum");
+/// let j = b.add_joint(JointSpec::revolute("hinge", None, Isometry3::identity(), Vector3::z(), -1.0, 1.0)).unwrap();
+/// let tip = b.add_frame("tip", Some(j), Isometry3::translation(0.1, 0.0, 0.0), FrameKind::Fingertip).unwrap();
+/// b.add_finger("only", tip).unwrap();
+/// let model = b.build().unwrap();
+/// assert_eq!((model.nj(), model.nq()), (1, 1));
+/// ```
+#[derive(Debug, Clone)]
+pub struct ModelBuilder {
+    name: String,
+    base_name: String,
+    base_inertia: LinkInertia,
+    joints: Vec<JointSpec>,
+    frames: Vec<Frame>,
+    fingers: Vec<(String, usize)>,
+    geometries: Vec<Geometry>,
+    mimics: Vec<MimicSpec>,
+    gravity: Vector3<f64>,
+}
+
+impl ModelBuilder {
+    /// An empty model whose base link is called `palm`.
+    pub fn new(name: impl Into<String>) -> Self {
+        Self {
+            name: name.into(),
+            base_name: "palm".to_string(),
+            base_inertia: LinkInertia::zero(),
+            joints: Vec::new(),
+            frames: Vec::new(),
+            fingers: Vec::new(),
+            geometries: Vec::new(),
+            mimics: Vec::new(),
+            gravity: Vector3::new(0.0, 0.0, -9.81),
+        }
+    }
+
+    /// Names the base link and sets its inertia.
+    pub fn set_base(&mut self, name: impl Into<String>, inertia: LinkInertia) -> &mut Self {
+        self.base_name = name.into();
+        self.base_inertia = inertia;
+        self
+    }
+
+    /// Sets gravity in the base frame.
+    pub fn set_gravity(&mut self, gravity: Vector3<f64>) -> &mut Self {
+        self.gravity = gravity;
+        self
+    }
+
+    /// Number of joints added so far.
+    pub fn joint_count(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// Index of a joint added so far.
+    pub fn joint_index(&self, name: &str) -> Option<usize> {
+        self.joints.iter().position(|j| j.name == name)
+    }
+
+    /// Adds the inertia of a rigidly attached part (a merged fixed link,
+    /// expressed in the body frame) to body `parent` (`None`: the base).
+    pub fn add_inertia(&mut self, parent: Option<usize>, inertia: &LinkInertia) -> Result<()> {
+        match parent {
+            None => self.base_inertia = self.base_inertia.merged(inertia),
+            Some(j) => {
+                let spec =
+                    self.joints
+                        .get_mut(j)
+                        .ok_or_else(|| KinematicsError::InvalidParameter {
+                            what: "inertia parent".into(),
+                            reason: format!("joint index {j} does not exist"),
+                        })?;
+                spec.inertia = spec.inertia.merged(inertia);
+            }
+        }
+        Ok(())
+    }
+
+    /// Adds a joint; its parent must already exist. Returns its index.
+    pub fn add_joint(&mut self, spec: JointSpec) -> Result<usize> {
+        if let Some(p) = spec.parent {
+            if p >= self.joints.len() {
+                return Err(KinematicsError::InvalidParameter {
+                    what: format!("parent of joint `{}`", spec.name),
+                    reason: format!("joint index {p} does not exist yet"),
+                });
+            }
+        }
+        if self.joints.iter().any(|j| j.name == spec.name) {
+            return Err(KinematicsError::DuplicateName {
+                kind: "joint",
+                name: spec.name,
+            });
+        }
+        self.joints.push(spec);
+        Ok(self.joints.len() - 1)
+    }
+
+    /// Adds a named frame on body `parent`. Returns its index.
+    pub fn add_frame(
+        &mut self,
+        name: impl Into<String>,
+        parent: Option<usize>,
+        placement: Isometry3<f64>,
+        kind: FrameKind,
+    ) -> Result<usize> {
+        let name = name.into();
+        if self.frames.iter().any(|f| f.name == name) {
+            return Err(KinematicsError::DuplicateName {
+                kind: "frame",
+                name,
+            });
+        }
+        self.frames.push(Frame {
+            name,
+            parent,
+            placement,
+            kind,
+        });
+        Ok(self.frames.len() - 1)
+    }
+
+    /// Declares a finger ending at frame `tip_frame`.
+    pub fn add_finger(&mut self, name: impl Into<String>, tip_frame: usize) -> Result<()> {
+        let name = name.into();
+        if tip_frame >= self.frames.len() {
+            return Err(KinematicsError::FrameIndexOutOfRange {
+                index: tip_frame,
+                count: self.frames.len(),
+            });
+        }
+        if self.fingers.iter().any(|(n, _)| *n == name) {
+            return Err(KinematicsError::DuplicateName {
+                kind: "finger",
+                name,
+            });
+        }
+        self.fingers.push((name, tip_frame));
+        Ok(())
+    }
+
+    /// Attaches collision geometry to a body.
+    pub fn add_geometry(&mut self, geometry: Geometry) -> Result<()> {
+        if self.geometries.iter().any(|g| g.name == geometry.name) {
+            return Err(KinematicsError::DuplicateName {
+                kind: "geometry",
+                name: geometry.name,
+            });
+        }
+        self.geometries.push(geometry);
+        Ok(())
+    }
+
+    /// Couples joint `follower` to `leader`: θ_f = ratio · θ_l + offset
+    /// (URDF `<mimic>`). Chains of mimics are resolved at build time.
+    pub fn add_coupling(
+        &mut self,
+        follower: impl Into<String>,
+        leader: impl Into<String>,
+        ratio: f64,
+        offset: f64,
+    ) -> &mut Self {
+        self.mimics.push(MimicSpec {
+            follower: follower.into(),
+            leader: leader.into(),
+            ratio,
+            offset,
+        });
+        self
+    }
+
+    /// Validates and freezes the model: finite numbers, unit axes, positive
+    /// masses, resolved couplings (each follower maps to a root leader's
+    /// coordinate), fingers with their joint chains.
+    pub fn build(self) -> Result<Model> {
+        let names: HashMap<&str, usize> = self
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| (j.name.as_str(), i))
+            .collect();
+        let mut body_names: HashMap<&str, usize> = HashMap::new();
+        body_names.insert(self.base_name.as_str(), usize::MAX);
+        for (i, j) in self.joints.iter().enumerate() {
+            if body_names.insert(j.body_name.as_str(), i).is_some() {
+                return Err(KinematicsError::DuplicateName {
+                    kind: "body",
+                    name: j.body_name.clone(),
+                });
+            }
+        }
+        // Direct leader of each joint.
+        let mut direct: Vec<Option<(usize, f64, f64)>> = vec![None; self.joints.len()];
+        for m in &self.mimics {
+            let f = *names
+                .get(m.follower.as_str())
+                .ok_or_else(|| KinematicsError::UnknownJoint(m.follower.clone()))?;
+            let l = *names.get(m.leader.as_str()).ok_or_else(|| {
+                KinematicsError::MimicOfMissingJoint {
+                    joint: m.follower.clone(),
+                    leader: m.leader.clone(),
+                }
+            })?;
+            check_finite(
+                &format!("coupling of joint `{}`", m.follower),
+                &[m.ratio, m.offset],
+            )?;
+            if f == l {
+                return Err(KinematicsError::CircularMimic(m.follower.clone()));
+            }
+            if self.joints[f].kind != self.joints[l].kind {
+                return Err(KinematicsError::InvalidParameter {
+                    what: format!("coupling of joint `{}`", m.follower),
+                    reason: format!("leader `{}` is of a different joint type", m.leader),
+                });
+            }
+            direct[f] = Some((l, m.ratio, m.offset));
+        }
+        // Resolve chains to a root leader: θ_f = r θ_root + o.
+        let mut resolved: Vec<(usize, f64, f64)> = Vec::with_capacity(self.joints.len());
+        for j in 0..self.joints.len() {
+            let (mut root, mut ratio, mut offset) = (j, 1.0, 0.0);
+            let mut steps = 0;
+            while let Some((l, r, o)) = direct[root] {
+                // θ_root = r θ_l + o  ⇒ θ_j = ratio (r θ_l + o) + offset
+                offset += ratio * o;
+                ratio *= r;
+                root = l;
+                steps += 1;
+                if steps > self.joints.len() {
+                    return Err(KinematicsError::CircularMimic(self.joints[j].name.clone()));
+                }
+            }
+            resolved.push((root, ratio, offset));
+        }
+        let mut coordinate_of_leader = vec![usize::MAX; self.joints.len()];
+        let mut coordinates = Vec::new();
+        for (j, spec) in self.joints.iter().enumerate() {
+            if resolved[j].0 == j {
+                coordinate_of_leader[j] = coordinates.len();
+                coordinates.push(Coordinate {
+                    name: spec.name.clone(),
+                    joint: j,
+                    limits: spec.limits,
+                });
+            }
+        }
+        let mut joints = Vec::with_capacity(self.joints.len());
+        for (j, spec) in self.joints.into_iter().enumerate() {
+            let what = format!("joint `{}`", spec.name);
+            validate_pose(&format!("placement of {what}"), &spec.placement)?;
+            check_finite(&format!("axis of {what}"), spec.axis.as_slice())?;
+            let axis_norm = spec.axis.norm();
+            if axis_norm < 1e-9 {
+                return Err(KinematicsError::InvalidParameter {
+                    what: format!("axis of {what}"),
+                    reason: "zero vector".into(),
+                });
+            }
+            validate_limits(&what, &spec.limits)?;
+            validate_inertia(
+                &format!("inertia of body `{}`", spec.body_name),
+                &spec.inertia,
+            )?;
+            let d = spec.dynamics;
+            check_finite(
+                &format!("dynamics of {what}"),
+                &[d.damping, d.friction, d.armature],
+            )?;
+            let (root, ratio, offset) = resolved[j];
+            joints.push(Joint {
+                name: spec.name,
+                body_name: spec.body_name,
+                parent: spec.parent,
+                placement: spec.placement,
+                kind: spec.kind,
+                axis: Unit::new_normalize(spec.axis),
+                limits: spec.limits,
+                coupling: Coupling {
+                    coordinate: coordinate_of_leader[root],
+                    ratio,
+                    offset,
+                },
+                inertia: spec.inertia,
+                dynamics: spec.dynamics,
+            });
+        }
+        validate_inertia("inertia of the base", &self.base_inertia)?;
+        for f in &self.frames {
+            validate_pose(&format!("placement of frame `{}`", f.name), &f.placement)?;
+            if let Some(p) = f.parent {
+                if p >= joints.len() {
+                    return Err(KinematicsError::InvalidParameter {
+                        what: format!("frame `{}`", f.name),
+                        reason: format!("parent joint index {p} does not exist"),
+                    });
+                }
+            }
+        }
+        for g in &self.geometries {
+            validate_pose(&format!("placement of geometry `{}`", g.name), &g.placement)?;
+            if matches!(g.parent, Some(p) if p >= joints.len()) {
+                return Err(KinematicsError::InvalidParameter {
+                    what: format!("geometry `{}`", g.name),
+                    reason: "parent joint does not exist".into(),
+                });
+            }
+        }
+        check_finite("gravity", self.gravity.as_slice())?;
+        let mut model = Model {
+            name: self.name,
+            base_name: self.base_name,
+            base_inertia: self.base_inertia,
+            joints,
+            coordinates,
+            frames: self.frames,
+            fingers: Vec::new(),
+            geometries: self.geometries,
+            gravity: self.gravity,
+        };
+        for (name, tip_frame) in self.fingers {
+            let joints = model.chain_to(model.frames[tip_frame].parent);
+            let mut coordinates: Vec<usize> = joints
+                .iter()
+                .map(|&j| model.joints[j].coupling.coordinate)
+                .collect();
+            coordinates.sort_unstable();
+            coordinates.dedup();
+            model.fingers.push(Finger {
+                name,
+                tip_frame,
+                joints,
+                coordinates,
+            });
+        }
+        Ok(model)
+    }
+}
+
+fn validate_pose(what: &str, pose: &Isometry3<f64>) -> Result<()> {
+    check_finite(what, pose.translation.vector.as_slice())?;
+    check_finite(what, pose.rotation.coords.as_slice())
+}
+
+fn validate_limits(what: &str, limits: &JointLimits) -> Result<()> {
+    if limits.lower.is_nan() || limits.upper.is_nan() || limits.lower > limits.upper {
+        return Err(KinematicsError::InvalidParameter {
+            what: format!("limits of {what}"),
+            reason: format!(
+                "lower {} must not exceed upper {}",
+                limits.lower, limits.upper
+            ),
+        });
+    }
+    if limits.velocity.is_nan()
+        || limits.velocity < 0.0
+        || limits.effort.is_nan()
+        || limits.effort < 0.0
+    {
+        return Err(KinematicsError::InvalidParameter {
+            what: format!("limits of {what}"),
+            reason: "velocity and effort limits must be ≥ 0".into(),
+        });
+    }
+    Ok(())
+}
+
+fn validate_inertia(what: &str, inertia: &LinkInertia) -> Result<()> {
+    check_finite(what, &[inertia.mass])?;
+    check_finite(what, inertia.com.as_slice())?;
+    check_finite(what, inertia.inertia.as_slice())?;
+    if inertia.mass < 0.0 {
+        return Err(KinematicsError::InvalidParameter {
+            what: what.to_string(),
+            reason: format!("negative mass {}", inertia.mass),
+        });
+    }
+    Ok(())
+}
