@@ -17,7 +17,9 @@
 //! ```
 
 pub mod builtin;
+pub mod collision;
 pub mod data;
+pub mod dexterity;
 pub mod dh;
 pub mod error;
 pub mod forward_kinematics;
@@ -27,9 +29,11 @@ pub mod frame_jacobian_time_variation;
 pub mod geometry;
 pub mod hand_file;
 pub mod inertia;
+pub mod inverse_kinematics;
 pub mod joint;
 pub mod model;
 pub mod urdf;
+pub mod workspace;
 
 pub use data::Data;
 pub use dh::{DhConvention, DhRow};
@@ -43,3 +47,12 @@ pub use hand_file::HandFile;
 pub use inertia::LinkInertia;
 pub use joint::{Coupling, Joint, JointDynamics, JointKind, JointLimits};
 pub use model::{Coordinate, JointSpec, Model, ModelBuilder};
+
+// Re-exports of the URDF loader.
+// (urdf)
+
+// Re-exports of inverse kinematics, dexterity and workspace sampling.
+// (ik)
+
+// Re-exports of the collision queries.
+// (collision)

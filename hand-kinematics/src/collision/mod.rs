@@ -1,0 +1,1 @@
+//! Collision checks with parry3d-f64: self-collision, objects, trajectories.

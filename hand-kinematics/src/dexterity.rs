@@ -1,0 +1,1 @@
+//! Dexterity measures of a finger: η = 1/κ(J) and Yoshikawa manipulability.

@@ -1,0 +1,1 @@
+//! Inverse kinematics: damped least squares with joint limits and several targets.

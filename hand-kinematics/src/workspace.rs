@@ -1,0 +1,1 @@
+//! Workspace sampling of each fingertip.
