@@ -222,6 +222,17 @@ enum Dimension {
     Mass,
 }
 
+impl Dimension {
+    /// SI factor of `unit` for this dimension.
+    fn factor(self, unit: &str) -> Option<f64> {
+        match self {
+            Dimension::Length => length_factor(unit),
+            Dimension::Angle => angle_factor(unit),
+            Dimension::Mass => mass_factor(unit),
+        }
+    }
+}
+
 struct Units {
     length: f64,
     angle: f64,
@@ -230,15 +241,10 @@ struct Units {
 
 impl Units {
     fn convert(&self, item: &str, dim: Dimension, value: &Quantity) -> Result<f64> {
-        let (quantity, expected, factor_of, default): (
-            &'static str,
-            &'static str,
-            fn(&str) -> Option<f64>,
-            f64,
-        ) = match dim {
-            Dimension::Length => ("length", LENGTH_UNITS, length_factor, self.length),
-            Dimension::Angle => ("angle", ANGLE_UNITS, angle_factor, self.angle),
-            Dimension::Mass => ("mass", MASS_UNITS, mass_factor, self.mass),
+        let (quantity, expected, default) = match dim {
+            Dimension::Length => ("length", LENGTH_UNITS, self.length),
+            Dimension::Angle => ("angle", ANGLE_UNITS, self.angle),
+            Dimension::Mass => ("mass", MASS_UNITS, self.mass),
         };
         let si = match value {
             Quantity::Number(v) => v * default,
@@ -252,7 +258,7 @@ impl Units {
                         message: format!("`{text}` is not `<number> <unit>`"),
                     });
                 };
-                let factor = factor_of(unit).ok_or_else(|| KinematicsError::BadUnit {
+                let factor = dim.factor(unit).ok_or_else(|| KinematicsError::BadUnit {
                     item: item.to_string(),
                     quantity,
                     unit: unit.to_string(),

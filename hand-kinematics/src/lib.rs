@@ -11,7 +11,7 @@
 //! use nalgebra::Matrix6xX;
 //! let model = builtin::seed_hand().unwrap();
 //! let mut data = Data::new(&model);
-//! forward_kinematics(&model, &mut data, &model.neutral().as_slice()).unwrap();
+//! forward_kinematics(&model, &mut data, model.neutral().as_slice()).unwrap();
 //! let mut j = Matrix6xX::zeros(model.nq());
 //! frame_jacobian(&model, &data, model.fingers()[1].tip_frame, &mut j).unwrap();
 //! ```

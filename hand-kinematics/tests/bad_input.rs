@@ -1,0 +1,208 @@
+//! Bad input gives a clear error naming the offending item, never a panic.
+
+use hand_kinematics::{
+    builtin, forward_kinematics, frame_jacobian, Data, HandFile, KinematicsError,
+};
+use nalgebra::Matrix6xX;
+
+fn seed_file() -> String {
+    hand_kinematics::builtin::BUILTIN_MODELS
+        .iter()
+        .find(|(n, _)| *n == "seed_finger")
+        .unwrap()
+        .1
+        .to_string()
+}
+
+#[test]
+fn wrong_q_length_is_named() {
+    let model = builtin::seed_hand().unwrap();
+    let mut data = Data::new(&model);
+    let err = forward_kinematics(&model, &mut data, &[0.0; 3]).unwrap_err();
+    assert_eq!(
+        err,
+        KinematicsError::DimensionMismatch {
+            what: "q".into(),
+            expected: 20,
+            got: 3
+        }
+    );
+    assert_eq!(err.to_string(), "q has length 3, expected 20");
+}
+
+#[test]
+fn nan_and_infinite_q_are_named() {
+    let model = builtin::seed_finger().unwrap();
+    let mut data = Data::new(&model);
+    let err = forward_kinematics(&model, &mut data, &[0.0, f64::NAN, 0.0, 0.0]).unwrap_err();
+    assert!(
+        matches!(err, KinematicsError::NonFinite { index: 1, .. }),
+        "{err}"
+    );
+    let err = forward_kinematics(&model, &mut data, &[0.0, 0.0, f64::INFINITY, 0.0]).unwrap_err();
+    assert!(
+        matches!(err, KinematicsError::NonFinite { index: 2, .. }),
+        "{err}"
+    );
+}
+
+#[test]
+fn bad_frame_index_and_jacobian_size_are_errors() {
+    let model = builtin::seed_finger().unwrap();
+    let mut data = Data::new(&model);
+    forward_kinematics(&model, &mut data, &[0.0; 4]).unwrap();
+    let mut jac = Matrix6xX::zeros(4);
+    assert!(matches!(
+        frame_jacobian(&model, &data, 99, &mut jac),
+        Err(KinematicsError::FrameIndexOutOfRange { index: 99, .. })
+    ));
+    let mut small = Matrix6xX::zeros(2);
+    assert!(matches!(
+        frame_jacobian(&model, &data, 0, &mut small),
+        Err(KinematicsError::DimensionMismatch { .. })
+    ));
+}
+
+#[test]
+fn dh_row_with_a_bad_unit_names_the_row() {
+    let text = seed_file().replacen("  a = 30", "  a = \"30 furlong\"", 1);
+    let err = HandFile::from_toml_str(&text, "test")
+        .unwrap()
+        .to_model()
+        .unwrap_err();
+    match &err {
+        KinematicsError::BadUnit { item, unit, .. } => {
+            assert!(item.contains("row 2") && item.contains("j2"), "{item}");
+            assert_eq!(unit, "furlong");
+        }
+        other => panic!("expected BadUnit, got {other}"),
+    }
+    let text = seed_file().replacen("length_unit = \"mm\"", "length_unit = \"inch\"", 1);
+    assert!(matches!(
+        HandFile::from_toml_str(&text, "test").unwrap().to_model(),
+        Err(KinematicsError::BadUnit {
+            quantity: "length",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn explicit_units_override_the_file_units() {
+    let text = seed_file()
+        .replacen("  a = 30", "  a = \"3 cm\"", 1)
+        .replacen("alpha = 90", "alpha = \"1.5707963267948966 rad\"", 1);
+    let a = HandFile::from_toml_str(&text, "test")
+        .unwrap()
+        .to_model()
+        .unwrap();
+    let b = builtin::seed_finger().unwrap();
+    let (mut da, mut db) = (Data::new(&a), Data::new(&b));
+    let q = [0.1, 0.2, 0.3, 0.4];
+    forward_kinematics(&a, &mut da, &q).unwrap();
+    forward_kinematics(&b, &mut db, &q).unwrap();
+    assert!(
+        (da.frame_poses[a.fingers()[0].tip_frame].to_homogeneous()
+            - db.frame_poses[b.fingers()[0].tip_frame].to_homogeneous())
+        .abs()
+        .max()
+            < 1e-15
+    );
+}
+
+#[test]
+fn malformed_files_are_parse_errors() {
+    assert!(matches!(
+        HandFile::from_toml_str("name = [", "broken.toml"),
+        Err(KinematicsError::Parse { .. })
+    ));
+    let err = HandFile::from_toml_str(
+        &seed_file().replacen("  d = 10", "  dd = 10", 1),
+        "typo.toml",
+    )
+    .unwrap_err();
+    assert!(
+        err.to_string().contains("typo.toml") && err.to_string().contains("dd"),
+        "{err}"
+    );
+    assert!(matches!(
+        HandFile::from_json_str("{\"name\": 3}", "x.json"),
+        Err(KinematicsError::Parse { .. })
+    ));
+}
+
+#[test]
+fn non_finite_numbers_in_files_are_named() {
+    let text = seed_file().replacen("  a = 30", "  a = nan", 1);
+    let err = HandFile::from_toml_str(&text, "test")
+        .unwrap()
+        .to_model()
+        .unwrap_err();
+    assert!(
+        matches!(&err, KinematicsError::NonFinite { what, .. } if what.contains("row 2")),
+        "{err}"
+    );
+}
+
+#[test]
+fn couplings_to_missing_joints_and_circular_couplings_are_named() {
+    let text = seed_file().replacen(
+        "mass = 5\n",
+        "mass = 5\n  coupling = { leader = \"ghost\", ratio = 1.0 }\n",
+        1,
+    );
+    let err = HandFile::from_toml_str(&text, "test")
+        .unwrap()
+        .to_model()
+        .unwrap_err();
+    assert_eq!(
+        err,
+        KinematicsError::MimicOfMissingJoint {
+            joint: "j1".into(),
+            leader: "ghost".into()
+        }
+    );
+    let text = seed_file()
+        .replacen(
+            "mass = 20\n",
+            "mass = 20\n  coupling = { leader = \"j3\", ratio = 1.0 }\n",
+            1,
+        )
+        .replacen(
+            "mass = 15\n",
+            "mass = 15\n  coupling = { leader = \"j2\", ratio = 1.0 }\n",
+            1,
+        );
+    let err = HandFile::from_toml_str(&text, "test")
+        .unwrap()
+        .to_model()
+        .unwrap_err();
+    assert!(matches!(err, KinematicsError::CircularMimic(_)), "{err}");
+}
+
+#[test]
+fn inverted_limits_and_negative_masses_are_named() {
+    let text = seed_file().replacen("lower = -20\n  upper = 20", "lower = 20\n  upper = -20", 1);
+    let err = HandFile::from_toml_str(&text, "test")
+        .unwrap()
+        .to_model()
+        .unwrap_err();
+    assert!(err.to_string().contains("j1"), "{err}");
+    let text = seed_file().replacen("mass = 20", "mass = -20", 1);
+    let err = HandFile::from_toml_str(&text, "test")
+        .unwrap()
+        .to_model()
+        .unwrap_err();
+    assert!(
+        err.to_string().contains("negative mass") && err.to_string().contains("j2"),
+        "{err}"
+    );
+}
+
+#[test]
+fn unknown_models_list_the_builtins() {
+    let err = builtin::load("no_such_hand").unwrap_err();
+    assert!(err.to_string().contains("seed_hand"), "{err}");
+    let err = builtin::load("/nonexistent/hand.toml").unwrap_err();
+    assert!(matches!(err, KinematicsError::Io { .. }), "{err}");
+}

@@ -1,0 +1,70 @@
+//! Forward kinematics, frame Jacobians and J̇ allocate nothing once `Data`
+//! exists (a counting global allocator proves it).
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use hand_kinematics::{
+    builtin, forward_kinematics, forward_kinematics_velocity, frame_jacobian,
+    frame_jacobian_time_variation, Data,
+};
+use nalgebra::Matrix6xX;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn hot_kinematic_calls_do_not_allocate() {
+    for name in ["seed_hand", "biomimetic_hand", "seed_finger_coupled"] {
+        let model = builtin::by_name(name).unwrap();
+        let mut data = Data::new(&model);
+        let mut jac = Matrix6xX::zeros(model.nq());
+        let mut jdot = Matrix6xX::zeros(model.nq());
+        let q: Vec<f64> = (0..model.nq()).map(|i| 0.1 * i as f64).collect();
+        let qd: Vec<f64> = (0..model.nq()).map(|i| 0.3 - 0.05 * i as f64).collect();
+        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        for _ in 0..10 {
+            forward_kinematics(&model, &mut data, &q).unwrap();
+            for frame in model.fingertip_frames() {
+                frame_jacobian(&model, &data, frame, &mut jac).unwrap();
+            }
+            forward_kinematics_velocity(&model, &mut data, &q, &qd).unwrap();
+            for frame in model.fingertip_frames() {
+                frame_jacobian_time_variation(&model, &data, frame, &mut jdot).unwrap();
+            }
+        }
+        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        assert_eq!(
+            after - before,
+            0,
+            "{name}: {} allocations in hot calls",
+            after - before
+        );
+    }
+}
+
+#[test]
+fn the_counter_sees_allocations() {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let v = std::hint::black_box(vec![1u8; 64]);
+    assert!(ALLOCATIONS.load(Ordering::SeqCst) > before);
+    drop(v);
+}
