@@ -1,5 +1,7 @@
 //! Forward kinematics of the whole tree.
 
+use nalgebra::Isometry3;
+
 use crate::data::Data;
 use crate::error::{check_finite, check_len, Result};
 use crate::joint::JointKind;
@@ -24,7 +26,7 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
     for (j, joint) in model.joints.iter().enumerate() {
         let local = joint.local_pose(data.joint_positions[j]);
         let world = match joint.parent {
-            Some(p) => data.body_poses[p] * local,
+            Some(p) => compose(&data.body_poses[p], &local),
             None => local,
         };
         data.joint_axes[j] = world.rotation * joint.axis.into_inner();
@@ -36,12 +38,23 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
 
 /// Recomputes the world pose of every named frame from the body poses.
 pub fn update_frame_poses(model: &Model, data: &mut Data) {
+    let identity = Isometry3::identity();
     for (pose, frame) in data.frame_poses.iter_mut().zip(&model.frames) {
         *pose = match frame.parent {
-            Some(p) => data.body_poses[p] * frame.placement,
+            Some(p) if frame.placement == identity => data.body_poses[p],
+            Some(p) => compose(&data.body_poses[p], &frame.placement),
             None => frame.placement,
         };
     }
+}
+
+/// a · b for rigid transforms: (R_a R_b, R_a t_b + t_a).
+#[inline(always)]
+fn compose(a: &Isometry3<f64>, b: &Isometry3<f64>) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        (a.translation.vector + a.rotation * b.translation.vector).into(),
+        a.rotation * b.rotation,
+    )
 }
 
 /// Forward kinematics plus body velocities at (q, q̇):

@@ -130,8 +130,21 @@ impl Joint {
     }
 
     /// `placement · motion(θ)`: the body frame in the parent body frame.
+    /// A revolute joint keeps the placement's origin and turns its rotation:
+    /// (t_p, R_p · R(axis, θ)); a prismatic joint keeps the rotation and moves
+    /// the origin: (t_p + R_p · axis · θ, R_p).
     #[inline]
     pub fn local_pose(&self, theta: f64) -> Isometry3<f64> {
-        self.placement * self.motion(theta)
+        let p = &self.placement;
+        match self.kind {
+            JointKind::Revolute => Isometry3::from_parts(
+                p.translation,
+                p.rotation * UnitQuaternion::from_axis_angle(&self.axis, theta),
+            ),
+            JointKind::Prismatic => Isometry3::from_parts(
+                (p.translation.vector + p.rotation * (self.axis.into_inner() * theta)).into(),
+                p.rotation,
+            ),
+        }
     }
 }
