@@ -1,6 +1,44 @@
-//! Rigid-body dynamics of dexterous hands (RNEA, CRBA, ABA, actuators).
+//! Rigid-body dynamics of dexterous hands: M(q) q̈ + C(q, q̇) q̇ + G(q) = τ.
 //!
-//! This crate is filled by the dynamics issue; today it only re-exports the
-//! kinematic model it will build on.
+//! Free functions on `(&Model, &mut DynamicsData, …)` in the manner of
+//! Pinocchio, one algorithm per file: [`rnea`], [`crba`], [`coriolis_matrix`],
+//! [`gravity`], [`nonlinear_effects`], [`aba`], [`forward_dynamics`],
+//! [`kinetic_energy`], [`potential_energy`]. They work in world coordinates
+//! at the world origin (the base of a hand is fixed), take the independent
+//! coordinates q of the model and reduce through its couplings
+//! (M_r = Sᵀ M S, and so on).
+//!
+//! ```
+//! use hand_dynamics::{crba, rnea, DynamicsData};
+//! let model = hand_kinematics::builtin::seed_finger().unwrap();
+//! let mut data = DynamicsData::new(&model);
+//! let q = [0.1, 0.5, 0.4, 0.2];
+//! let tau = rnea(&model, &mut data, &q, &[0.0; 4], &[1.0, 0.0, 0.0, 0.0]).unwrap().to_vec();
+//! let g = hand_dynamics::gravity(&model, &mut data, &q).unwrap().to_vec();
+//! let m = crba(&model, &mut data, &q).unwrap();
+//! assert!((tau[0] - g[0] - m[(0, 0)]).abs() < 1e-12);
+//! ```
 
-pub use hand_kinematics::{Data, Model};
+pub mod aba;
+pub mod coriolis_matrix;
+pub mod crba;
+pub mod data;
+pub mod energy;
+pub mod error;
+pub mod forward_dynamics;
+pub mod gravity;
+mod kinematic_terms;
+pub mod rnea;
+pub mod spatial;
+
+pub use aba::aba;
+pub use coriolis_matrix::coriolis_matrix;
+pub use crba::crba;
+pub use data::DynamicsData;
+pub use energy::{kinetic_energy, mechanical_power, potential_energy, trajectory_energy};
+pub use error::{DynamicsError, Result};
+pub use forward_dynamics::{
+    add_passive_torques, cholesky_factor, forward_dynamics, solve_with_factor,
+};
+pub use gravity::{gravity, nonlinear_effects};
+pub use rnea::{rnea, rnea_with_wrenches, ExternalWrench};

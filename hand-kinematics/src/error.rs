@@ -84,7 +84,7 @@ pub enum KinematicsError {
 pub type Result<T> = std::result::Result<T, KinematicsError>;
 
 /// Checks that every entry of `values` is finite.
-pub(crate) fn check_finite(what: &str, values: &[f64]) -> Result<()> {
+pub fn check_finite(what: &str, values: &[f64]) -> Result<()> {
     match values.iter().position(|v| !v.is_finite()) {
         Some(index) => Err(KinematicsError::NonFinite {
             what: what.to_string(),
@@ -96,7 +96,7 @@ pub(crate) fn check_finite(what: &str, values: &[f64]) -> Result<()> {
 }
 
 /// Checks that `got == expected` for an argument called `what`.
-pub(crate) fn check_len(what: &str, expected: usize, got: usize) -> Result<()> {
+pub fn check_len(what: &str, expected: usize, got: usize) -> Result<()> {
     if expected == got {
         Ok(())
     } else {

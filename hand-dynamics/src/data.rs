@@ -1,0 +1,94 @@
+//! Buffers of the dynamics algorithms, sized once from a model.
+
+use hand_kinematics::Model;
+use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
+
+use crate::spatial::{Force, Motion, SpatialInertia};
+
+/// Working memory of the dynamics algorithms for one [`Model`], the
+/// kinematic [`hand_kinematics::Data`] included. Algorithms take
+/// `(&Model, &mut DynamicsData, …)`, allocate nothing, and leave their
+/// results here (`tau`, `mass_matrix`, `coriolis_matrix`, `gravity`, `qdd`).
+#[derive(Debug, Clone)]
+pub struct DynamicsData {
+    /// Poses, axes and Jacobian buffer of the kinematics.
+    pub kinematics: hand_kinematics::Data,
+    /// θ̇ = S q̇ per joint.
+    pub joint_velocities: Vec<f64>,
+    /// θ̈ = S q̈ per joint.
+    pub joint_accelerations: Vec<f64>,
+    /// World motion subspace of every joint, at the world origin.
+    pub(crate) subspaces: Vec<Motion>,
+    /// World spatial inertia of every body.
+    pub(crate) inertias: Vec<SpatialInertia>,
+    /// Composite (subtree) inertias of the CRBA.
+    pub(crate) composites: Vec<SpatialInertia>,
+    /// Spatial velocity of every body.
+    pub(crate) velocities: Vec<Motion>,
+    /// Spatial acceleration of every body.
+    pub(crate) accelerations: Vec<Motion>,
+    /// Spatial force transmitted by every joint.
+    pub(crate) forces: Vec<Force>,
+    /// Joint torques τ_θ before the reduction to coordinates.
+    pub(crate) joint_torques: Vec<f64>,
+    /// Articulated inertias of the ABA ([angular; linear]).
+    pub(crate) articulated: Vec<Matrix6<f64>>,
+    /// Articulated bias forces of the ABA.
+    pub(crate) bias: Vec<Vector6<f64>>,
+    /// U = I^A S of the ABA.
+    pub(crate) aba_u: Vec<Vector6<f64>>,
+    /// D = Sᵀ I^A S (+ armature) and u = τ − Sᵀ p^A of the ABA.
+    pub(crate) aba_d: Vec<f64>,
+    pub(crate) aba_small_u: Vec<f64>,
+    /// Velocity-product accelerations c = v × S θ̇ of the ABA.
+    pub(crate) aba_c: Vec<Motion>,
+    /// Joint torques τ = RNEA(q, q̇, q̈) (length nq).
+    pub tau: DVector<f64>,
+    /// Joint-space mass matrix M(q) (nq × nq, both triangles).
+    pub mass_matrix: DMatrix<f64>,
+    /// Cholesky factor L of M = L Lᵀ (lower triangle), after [`crate::cholesky_factor`].
+    pub mass_matrix_factor: DMatrix<f64>,
+    /// Coriolis matrix C(q, q̇) (nq × nq).
+    pub coriolis_matrix: DMatrix<f64>,
+    /// Coriolis matrix per physical joint before the coupling reduction.
+    pub(crate) joint_coriolis: DMatrix<f64>,
+    /// Generalised gravity G(q) (length nq).
+    pub gravity: DVector<f64>,
+    /// Accelerations q̈ of the forward dynamics (length nq).
+    pub qdd: DVector<f64>,
+    /// τ + passive torques inside [`crate::forward_dynamics`].
+    pub(crate) torque_buffer: DVector<f64>,
+}
+
+impl DynamicsData {
+    /// Buffers sized for `model`.
+    pub fn new(model: &Model) -> Self {
+        let (nj, nq) = (model.nj(), model.nq());
+        Self {
+            kinematics: hand_kinematics::Data::new(model),
+            joint_velocities: vec![0.0; nj],
+            joint_accelerations: vec![0.0; nj],
+            subspaces: vec![Motion::zero(); nj],
+            inertias: vec![SpatialInertia::default(); nj],
+            composites: vec![SpatialInertia::default(); nj],
+            velocities: vec![Motion::zero(); nj],
+            accelerations: vec![Motion::zero(); nj],
+            forces: vec![Force::zero(); nj],
+            joint_torques: vec![0.0; nj],
+            articulated: vec![Matrix6::zeros(); nj],
+            bias: vec![Vector6::zeros(); nj],
+            aba_u: vec![Vector6::zeros(); nj],
+            aba_d: vec![0.0; nj],
+            aba_small_u: vec![0.0; nj],
+            aba_c: vec![Motion::zero(); nj],
+            tau: DVector::zeros(nq),
+            mass_matrix: DMatrix::zeros(nq, nq),
+            mass_matrix_factor: DMatrix::zeros(nq, nq),
+            coriolis_matrix: DMatrix::zeros(nq, nq),
+            joint_coriolis: DMatrix::zeros(nj, nj),
+            gravity: DVector::zeros(nq),
+            qdd: DVector::zeros(nq),
+            torque_buffer: DVector::zeros(nq),
+        }
+    }
+}

@@ -1,0 +1,129 @@
+//! Forward dynamics for any model (couplings included), passive joint
+//! torques, and the Cholesky factorisation of M.
+
+use hand_kinematics::Model;
+
+use crate::aba::aba;
+use crate::crba::crba;
+use crate::data::DynamicsData;
+use crate::error::{check_vector, DynamicsError, Result};
+use crate::gravity::nonlinear_effects;
+
+/// Factorises `data.mass_matrix` = L Lᵀ in place into
+/// `data.mass_matrix_factor` (lower triangle; call [`crba`] first). Errors
+/// when M is not positive definite (a massless chain, say).
+pub fn cholesky_factor(model: &Model, data: &mut DynamicsData) -> Result<()> {
+    let n = model.nq();
+    let l = &mut data.mass_matrix_factor;
+    l.copy_from(&data.mass_matrix);
+    for j in 0..n {
+        let mut d = l[(j, j)];
+        for k in 0..j {
+            d -= l[(j, k)] * l[(j, k)];
+        }
+        if !(d.is_finite() && d > 0.0) {
+            return Err(DynamicsError::Singular(format!(
+                "mass matrix of `{}` (pivot {j}, coordinate `{}` = {d:e})",
+                model.name,
+                model.coordinates()[j].name
+            )));
+        }
+        let d = d.sqrt();
+        l[(j, j)] = d;
+        for i in (j + 1)..n {
+            let mut s = l[(i, j)];
+            for k in 0..j {
+                s -= l[(i, k)] * l[(j, k)];
+            }
+            l[(i, j)] = s / d;
+        }
+        for i in 0..j {
+            l[(i, j)] = 0.0;
+        }
+    }
+    Ok(())
+}
+
+/// Solves M x = b in place with the factor of [`cholesky_factor`]:
+/// L y = b, then Lᵀ x = y. No inverse is formed.
+pub fn solve_with_factor(data: &DynamicsData, b: &mut [f64]) {
+    let l = &data.mass_matrix_factor;
+    let n = l.nrows();
+    for i in 0..n {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= l[(i, k)] * b[k];
+        }
+        b[i] = s / l[(i, i)];
+    }
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for k in (i + 1)..n {
+            s -= l[(k, i)] * b[k];
+        }
+        b[i] = s / l[(i, i)];
+    }
+}
+
+/// Passive joint torques from URDF `<dynamics>`: τ_p = −Sᵀ (b θ̇ + τ_f sgn θ̇)
+/// with θ̇ = S q̇, accumulated into `out` (length nq).
+pub fn add_passive_torques(model: &Model, qd: &[f64], out: &mut [f64]) {
+    for joint in model.joints() {
+        let rate = joint.coupling.ratio * qd[joint.coupling.coordinate];
+        let friction = if rate > 0.0 {
+            joint.dynamics.friction
+        } else if rate < 0.0 {
+            -joint.dynamics.friction
+        } else {
+            0.0
+        };
+        out[joint.coupling.coordinate] -=
+            joint.coupling.ratio * (joint.dynamics.damping * rate + friction);
+    }
+}
+
+/// q̈ for actuation τ plus the passive joint torques, for any model: by
+/// [`aba`] when the model has no couplings, otherwise from the reduced
+/// mass matrix M_r = Sᵀ M S, q̈ = M_r⁻¹ (τ + τ_p − C q̇ − G) by Cholesky.
+/// The result is in `data.qdd`.
+pub fn forward_dynamics<'a>(
+    model: &Model,
+    data: &'a mut DynamicsData,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+) -> Result<&'a [f64]> {
+    check_vector(model, "tau", tau)?;
+    check_vector(model, "qd", qd)?;
+    // τ + τ_p, in a buffer taken out of `data` while the algorithms borrow it.
+    let mut total = std::mem::take(&mut data.torque_buffer);
+    total.as_mut_slice().copy_from_slice(tau);
+    add_passive_torques(model, qd, total.as_mut_slice());
+    let result = if model.has_couplings() {
+        reduced_forward_dynamics(model, data, q, qd, total.as_mut_slice())
+    } else {
+        aba(model, data, q, qd, total.as_slice()).map(|_| ())
+    };
+    data.torque_buffer = total;
+    result?;
+    Ok(data.qdd.as_slice())
+}
+
+/// q̈ = M_r⁻¹ (τ − C q̇ − G) by CRBA + Cholesky; `tau` is overwritten.
+fn reduced_forward_dynamics(
+    model: &Model,
+    data: &mut DynamicsData,
+    q: &[f64],
+    qd: &[f64],
+    tau: &mut [f64],
+) -> Result<()> {
+    nonlinear_effects(model, data, q, qd)?;
+    for (t, b) in tau.iter_mut().zip(data.tau.iter()) {
+        *t -= b;
+    }
+    crba(model, data, q)?;
+    cholesky_factor(model, data)?;
+    solve_with_factor(data, tau);
+    data.qdd.as_mut_slice().copy_from_slice(tau);
+    Ok(())
+}

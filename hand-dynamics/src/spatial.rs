@@ -1,0 +1,244 @@
+//! Spatial (6-D) algebra in world coordinates at the world origin, in
+//! Featherstone's [angular; linear] order. Internal to the dynamics; the
+//! public Jacobians of `hand-kinematics` use [linear; angular].
+
+use std::ops::{Add, AddAssign, Mul, Sub};
+
+use nalgebra::{Matrix3, Vector3};
+
+/// A spatial motion (twist or acceleration): angular part ω and the linear
+/// velocity v_O of the body point at the world origin.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Motion {
+    /// Angular part.
+    pub angular: Vector3<f64>,
+    /// Linear part at the world origin.
+    pub linear: Vector3<f64>,
+}
+
+/// A spatial force (wrench): moment n_O about the world origin and force f.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Force {
+    /// Moment about the world origin.
+    pub angular: Vector3<f64>,
+    /// Force.
+    pub linear: Vector3<f64>,
+}
+
+impl Motion {
+    /// The zero motion.
+    pub fn zero() -> Self {
+        Self::default()
+    }
+
+    /// Motion cross product a × b = (ω_a × ω_b, ω_a × v_b + v_a × ω_b).
+    #[inline]
+    pub fn cross(&self, b: &Motion) -> Motion {
+        Motion {
+            angular: self.angular.cross(&b.angular),
+            linear: self.angular.cross(&b.linear) + self.linear.cross(&b.angular),
+        }
+    }
+
+    /// Force cross product v ×* f = (ω × n + v × f, ω × f).
+    #[inline]
+    pub fn cross_force(&self, f: &Force) -> Force {
+        Force {
+            angular: self.angular.cross(&f.angular) + self.linear.cross(&f.linear),
+            linear: self.angular.cross(&f.linear),
+        }
+    }
+
+    /// Power pairing m · f = ω·n + v·f.
+    #[inline]
+    pub fn dot(&self, f: &Force) -> f64 {
+        self.angular.dot(&f.angular) + self.linear.dot(&f.linear)
+    }
+}
+
+impl Add for Motion {
+    type Output = Motion;
+    #[inline]
+    fn add(self, b: Motion) -> Motion {
+        Motion {
+            angular: self.angular + b.angular,
+            linear: self.linear + b.linear,
+        }
+    }
+}
+
+impl Sub for Motion {
+    type Output = Motion;
+    #[inline]
+    fn sub(self, b: Motion) -> Motion {
+        Motion {
+            angular: self.angular - b.angular,
+            linear: self.linear - b.linear,
+        }
+    }
+}
+
+impl Mul<f64> for Motion {
+    type Output = Motion;
+    #[inline]
+    fn mul(self, s: f64) -> Motion {
+        Motion {
+            angular: self.angular * s,
+            linear: self.linear * s,
+        }
+    }
+}
+
+impl Force {
+    /// The zero force.
+    pub fn zero() -> Self {
+        Self::default()
+    }
+
+    /// A pure force `f` applied at world point `p`: (p × f, f).
+    #[inline]
+    pub fn at_point(p: &Vector3<f64>, force: &Vector3<f64>, torque: &Vector3<f64>) -> Force {
+        Force {
+            angular: torque + p.cross(force),
+            linear: *force,
+        }
+    }
+}
+
+impl Add for Force {
+    type Output = Force;
+    #[inline]
+    fn add(self, b: Force) -> Force {
+        Force {
+            angular: self.angular + b.angular,
+            linear: self.linear + b.linear,
+        }
+    }
+}
+
+impl AddAssign for Force {
+    #[inline]
+    fn add_assign(&mut self, b: Force) {
+        self.angular += b.angular;
+        self.linear += b.linear;
+    }
+}
+
+impl Sub for Force {
+    type Output = Force;
+    #[inline]
+    fn sub(self, b: Force) -> Force {
+        Force {
+            angular: self.angular - b.angular,
+            linear: self.linear - b.linear,
+        }
+    }
+}
+
+impl Mul<f64> for Force {
+    type Output = Force;
+    #[inline]
+    fn mul(self, s: f64) -> Force {
+        Force {
+            angular: self.angular * s,
+            linear: self.linear * s,
+        }
+    }
+}
+
+/// A rigid-body spatial inertia about the world origin in the linear form
+/// (m, h = m c, I_O = I_c + m(‖c‖² 1 − c cᵀ)), so that inertias of rigidly
+/// joined bodies simply add. Applied to a motion (ω, v_O):
+/// I·(ω, v_O) = (I_O ω + h × v_O, m v_O − h × ω).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SpatialInertia {
+    /// Mass m.
+    pub mass: f64,
+    /// First moment h = m c (c the centre of mass, world).
+    pub first_moment: Vector3<f64>,
+    /// Rotational inertia about the world origin, world axes.
+    pub rotational: Matrix3<f64>,
+}
+
+impl SpatialInertia {
+    /// Body of mass m, world centre of mass c and world inertia I_c about c.
+    #[inline]
+    pub fn from_com(mass: f64, com: &Vector3<f64>, inertia_com: &Matrix3<f64>) -> Self {
+        let parallel = (Matrix3::identity() * com.norm_squared() - com * com.transpose()) * mass;
+        Self {
+            mass,
+            first_moment: com * mass,
+            rotational: inertia_com + parallel,
+        }
+    }
+
+    /// I·m: the momentum of a motion.
+    #[inline]
+    pub fn apply(&self, m: &Motion) -> Force {
+        Force {
+            angular: self.rotational * m.angular + self.first_moment.cross(&m.linear),
+            linear: m.linear * self.mass - self.first_moment.cross(&m.angular),
+        }
+    }
+}
+
+impl Add for SpatialInertia {
+    type Output = SpatialInertia;
+    #[inline]
+    fn add(self, b: SpatialInertia) -> SpatialInertia {
+        SpatialInertia {
+            mass: self.mass + b.mass,
+            first_moment: self.first_moment + b.first_moment,
+            rotational: self.rotational + b.rotational,
+        }
+    }
+}
+
+impl AddAssign for SpatialInertia {
+    #[inline]
+    fn add_assign(&mut self, b: SpatialInertia) {
+        self.mass += b.mass;
+        self.first_moment += b.first_moment;
+        self.rotational += b.rotational;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inertia_applied_to_a_twist_is_the_momentum() {
+        // A point mass m at c moving with the twist (ω, v_O): its velocity is
+        // v_O + ω × c, momentum m(v_O + ω × c), angular momentum c × that.
+        let m = 2.0;
+        let c = Vector3::new(0.1, -0.2, 0.3);
+        let twist = Motion {
+            angular: Vector3::new(0.4, 0.5, -0.6),
+            linear: Vector3::new(1.0, 2.0, 3.0),
+        };
+        let inertia = SpatialInertia::from_com(m, &c, &Matrix3::zeros());
+        let h = inertia.apply(&twist);
+        let p = (twist.linear + twist.angular.cross(&c)) * m;
+        assert!((h.linear - p).norm() < 1e-14);
+        assert!((h.angular - c.cross(&p)).norm() < 1e-14);
+    }
+
+    #[test]
+    fn force_cross_is_minus_the_transpose_of_motion_cross() {
+        let v = Motion {
+            angular: Vector3::new(0.3, -0.1, 0.2),
+            linear: Vector3::new(-0.5, 0.7, 0.1),
+        };
+        let m = Motion {
+            angular: Vector3::new(1.0, 0.2, -0.3),
+            linear: Vector3::new(0.4, 0.0, 0.9),
+        };
+        let f = Force {
+            angular: Vector3::new(0.2, 0.6, -0.4),
+            linear: Vector3::new(-1.0, 0.5, 0.3),
+        };
+        // (v × m) · f = −m · (v ×* f)
+        assert!((v.cross(&m).dot(&f) + m.dot(&v.cross_force(&f))).abs() < 1e-14);
+    }
+}
