@@ -50,6 +50,8 @@ pub use model::{Coordinate, JointSpec, Model, ModelBuilder};
 
 // Re-exports of the URDF loader.
 // (urdf)
+pub mod mesh;
+pub mod urdf_writer;
 
 // Re-exports of inverse kinematics, dexterity and workspace sampling.
 // (ik)

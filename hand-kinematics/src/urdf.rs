@@ -1,16 +1,591 @@
-//! URDF loading (filled in by the URDF work).
+//! URDF loading: a `<robot>` description (parsed by `urdf-rs`) as a [`Model`].
+//!
+//! The mapping:
+//!
+//! - The root link (the one link that is nobody's child) is the base.
+//! - `revolute`, `continuous` (a revolute joint with infinite limits) and
+//!   `prismatic` joints become [`Joint`](crate::Joint)s, added in depth-first
+//!   order from the root (children in file order), moving a body named after
+//!   their child link. Joint placement = ᵇT_p · T(origin), where ᵇT_p is the
+//!   pose of the parent link in its body frame (the identity unless the parent
+//!   link hangs on fixed joints), T(origin) = Trans(xyz) · Rz(yaw) Ry(pitch) Rx(roll).
+//! - `fixed` joints are merged: the child link sits in its parent's body at
+//!   the composed placement ᵇT_c = ᵇT_p · T(origin); its inertia is
+//!   re-expressed there (c' = R c + p, I' = R I Rᵀ) and merged into the body,
+//!   its collision shapes are attached to the body.
+//! - `floating`, `planar` and `spherical` joints are rejected.
+//! - `<inertial>`: com = origin xyz, I = R(rpy) I_urdf R(rpy)ᵀ in the link frame.
+//! - `<collision>`: box, cylinder (along local z), sphere, capsule, and
+//!   meshes as the (scaled) vertices of their Wavefront OBJ file, as a
+//!   [`Shape::ConvexHull`]. Named `<collision name=…>` when the name is given
+//!   and unused, else `<link>/collision<k>`.
+//! - `<mimic joint multiplier offset>`: θ = multiplier · θ_leader + offset.
+//! - Frames: every link gets a frame named after it, at its (composed)
+//!   placement in its body. A leaf link (no child joint) moved by at least
+//!   one joint is a fingertip ([`FrameKind::Fingertip`]) and ends a finger;
+//!   every other link frame is a [`FrameKind::Body`] frame. The finger is
+//!   named after its tip link, without a trailing `_tip_head` or `_tip`
+//!   (LEAP's `index_tip_head` gives finger `index`, Allegro's `link_3.0_tip`
+//!   gives `link_3.0`); if that name is taken, the full link name.
+//! - URDF 1.0 cannot state an unknown bound: a bound written as ±`f64::MAX`
+//!   (what [`Model::to_urdf_string`] writes for ±∞) reads as ±∞.
 
-use std::path::Path;
+use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
 
-use crate::error::{KinematicsError, Result};
-use crate::model::Model;
+use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+
+use crate::error::{check_finite, KinematicsError, Result};
+use crate::frame::FrameKind;
+use crate::geometry::{Geometry, Shape};
+use crate::inertia::LinkInertia;
+use crate::joint::{JointDynamics, JointKind, JointLimits};
+use crate::mesh::read_obj_vertices;
+use crate::model::{JointSpec, Model, ModelBuilder};
 
 impl Model {
-    /// Loads a model from a URDF file.
+    /// Loads a model from a URDF file; relative mesh file names are resolved
+    /// against the file's directory. See [`Model::from_urdf_str`].
+    ///
+    /// ```no_run
+    /// use hand_kinematics::Model;
+    /// let hand = Model::from_urdf_file("allegro_hand_right.urdf".as_ref()).unwrap();
+    /// println!("{} joints, {} fingers", hand.nj(), hand.fingers().len());
+    /// ```
     pub fn from_urdf_file(path: &Path) -> Result<Model> {
-        Err(KinematicsError::Unsupported(format!(
-            "URDF loading of {} is not available yet",
-            path.display()
-        )))
+        let xml = std::fs::read_to_string(path).map_err(|e| KinematicsError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        let dir = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        Model::from_urdf_str(&xml, Some(&dir), &path.display().to_string())
+    }
+
+    /// Builds a model from URDF text (see the module documentation for the
+    /// mapping). `mesh_dir` is the directory that relative mesh file names
+    /// (and the path part of `package://<pkg>/<path>`) are resolved against;
+    /// `source_name` names the text in parse errors.
+    ///
+    /// Errors name the offending item: malformed XML
+    /// ([`KinematicsError::Parse`]), unknown parent or child link, a link with
+    /// two parents, several or no root links, a cycle, a non-finite number,
+    /// an unsupported joint type, a mimic of a missing joint, a missing or
+    /// unreadable mesh file.
+    ///
+    /// ```
+    /// use hand_kinematics::Model;
+    /// let xml = r#"<robot name="r">
+    ///   <link name="palm"/> <link name="tip"/>
+    ///   <joint name="j" type="revolute"><parent link="palm"/><child link="tip"/>
+    ///     <origin xyz="0 0 0.05"/><axis xyz="0 1 0"/>
+    ///     <limit lower="-1" upper="1" effort="2" velocity="3"/></joint>
+    /// </robot>"#;
+    /// let model = Model::from_urdf_str(xml, None, "inline").unwrap();
+    /// assert_eq!((model.nj(), model.fingers()[0].name.as_str()), (1, "tip"));
+    /// ```
+    pub fn from_urdf_str(xml: &str, mesh_dir: Option<&Path>, source_name: &str) -> Result<Model> {
+        let robot = urdf_rs::read_from_string(xml).map_err(|e| KinematicsError::Parse {
+            source_name: source_name.to_string(),
+            message: e.to_string(),
+        })?;
+        let name = if robot.name.is_empty() {
+            source_name.to_string()
+        } else {
+            robot.name.clone()
+        };
+        Loader {
+            robot: &robot,
+            mesh_dir,
+        }
+        .build(name)
+    }
+}
+
+/// Where a link sits: the body that carries it (`None`: the base) and its
+/// pose in that body's frame.
+#[derive(Clone, Copy)]
+struct Placed {
+    body: Option<usize>,
+    pose: Isometry3<f64>,
+}
+
+struct Loader<'a> {
+    robot: &'a urdf_rs::Robot,
+    mesh_dir: Option<&'a Path>,
+}
+
+/// The kinematic tree of a URDF: the root link and the joints in depth-first
+/// order, with each link's parent joint and child joints.
+struct Tree {
+    root: usize,
+    order: Vec<usize>,
+    child_link: Vec<usize>,
+    parent_link: Vec<usize>,
+    children: Vec<Vec<usize>>,
+}
+
+impl Loader<'_> {
+    fn build(&self, name: String) -> Result<Model> {
+        let tree = self.tree()?;
+        let links = &self.robot.links;
+        let joints = &self.robot.joints;
+        let mut builder = ModelBuilder::new(name);
+        let mut placed: Vec<Option<Placed>> = vec![None; links.len()];
+        let root = &links[tree.root];
+        builder.set_base(root.name.clone(), link_inertia(root)?);
+        placed[tree.root] = Some(Placed {
+            body: None,
+            pose: Isometry3::identity(),
+        });
+        let mut link_order = vec![tree.root];
+        for &j in &tree.order {
+            let joint = &joints[j];
+            let parent = placed[tree.parent_link[j]].ok_or_else(|| {
+                KinematicsError::NotATree(format!(
+                    "joint `{}` is reached before its parent",
+                    joint.name
+                ))
+            })?;
+            let child = &links[tree.child_link[j]];
+            let origin = pose(&format!("origin of joint `{}`", joint.name), &joint.origin)?;
+            let placement = parent.pose * origin;
+            let kind = match joint.joint_type {
+                urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
+                    Some(JointKind::Revolute)
+                }
+                urdf_rs::JointType::Prismatic => Some(JointKind::Prismatic),
+                urdf_rs::JointType::Fixed => None,
+                ref other => {
+                    return Err(KinematicsError::Unsupported(format!(
+                        "joint `{}` is of type {other:?}; only revolute, continuous, prismatic \
+                         and fixed joints are supported",
+                        joint.name
+                    )))
+                }
+            };
+            let inertia = link_inertia(child)?;
+            let here = match kind {
+                Some(kind) => {
+                    let index = builder.add_joint(JointSpec {
+                        name: joint.name.clone(),
+                        body_name: child.name.clone(),
+                        parent: parent.body,
+                        placement,
+                        kind,
+                        axis: axis(joint)?,
+                        limits: limits(joint)?,
+                        inertia,
+                        dynamics: dynamics(joint)?,
+                    })?;
+                    Placed {
+                        body: Some(index),
+                        pose: Isometry3::identity(),
+                    }
+                }
+                None => {
+                    if inertia.mass > 0.0 {
+                        builder.add_inertia(parent.body, &inertia.transformed(&placement))?;
+                    }
+                    Placed {
+                        body: parent.body,
+                        pose: placement,
+                    }
+                }
+            };
+            placed[tree.child_link[j]] = Some(here);
+            link_order.push(tree.child_link[j]);
+        }
+        let mut geometry_names: HashSet<String> = HashSet::new();
+        let mut finger_names: HashSet<String> = HashSet::new();
+        for &l in &link_order {
+            let link = &links[l];
+            let Some(at) = placed[l] else { continue };
+            let is_tip = tree.children[l].is_empty() && at.body.is_some();
+            let kind = if is_tip {
+                FrameKind::Fingertip
+            } else {
+                FrameKind::Body
+            };
+            let frame = builder.add_frame(link.name.clone(), at.body, at.pose, kind)?;
+            if is_tip {
+                let short = finger_name(&link.name);
+                let name = if finger_names.contains(&short) {
+                    link.name.clone()
+                } else {
+                    short
+                };
+                finger_names.insert(name.clone());
+                builder.add_finger(name, frame)?;
+            }
+            for (k, collision) in link.collision.iter().enumerate() {
+                let name = match &collision.name {
+                    Some(n) if !n.is_empty() && !geometry_names.contains(n) => n.clone(),
+                    _ => format!("{}/collision{k}", link.name),
+                };
+                geometry_names.insert(name.clone());
+                let what = format!("collision {k} of link `{}`", link.name);
+                let origin = pose(&format!("origin of {what}"), &collision.origin)?;
+                builder.add_geometry(Geometry {
+                    name,
+                    parent: at.body,
+                    placement: at.pose * origin,
+                    shape: self.shape(&what, &link.name, &collision.geometry)?,
+                })?;
+            }
+        }
+        for joint in joints {
+            let Some(mimic) = &joint.mimic else { continue };
+            if joint.joint_type == urdf_rs::JointType::Fixed {
+                return Err(KinematicsError::InvalidParameter {
+                    what: format!("mimic of joint `{}`", joint.name),
+                    reason: "a fixed joint cannot follow another joint".into(),
+                });
+            }
+            let ratio = mimic.multiplier.unwrap_or(1.0);
+            let offset = mimic.offset.unwrap_or(0.0);
+            check_finite(
+                &format!("mimic of joint `{}`", joint.name),
+                &[ratio, offset],
+            )?;
+            builder.add_coupling(joint.name.clone(), mimic.joint.clone(), ratio, offset);
+        }
+        builder.build()
+    }
+
+    /// Checks that links and joints form one tree and orders the joints.
+    fn tree(&self) -> Result<Tree> {
+        let links = &self.robot.links;
+        let joints = &self.robot.joints;
+        let mut link_index: HashMap<&str, usize> = HashMap::new();
+        for (i, link) in links.iter().enumerate() {
+            if link_index.insert(link.name.as_str(), i).is_some() {
+                return Err(KinematicsError::DuplicateName {
+                    kind: "link",
+                    name: link.name.clone(),
+                });
+            }
+        }
+        let mut joint_names: HashSet<&str> = HashSet::new();
+        let mut parent_joint: Vec<Option<usize>> = vec![None; links.len()];
+        let mut children = vec![Vec::new(); links.len()];
+        let mut child_link = Vec::with_capacity(joints.len());
+        let mut parent_link = Vec::with_capacity(joints.len());
+        for (j, joint) in joints.iter().enumerate() {
+            if !joint_names.insert(joint.name.as_str()) {
+                return Err(KinematicsError::DuplicateName {
+                    kind: "joint",
+                    name: joint.name.clone(),
+                });
+            }
+            let parent = *link_index.get(joint.parent.link.as_str()).ok_or_else(|| {
+                KinematicsError::UnknownParentLink {
+                    joint: joint.name.clone(),
+                    link: joint.parent.link.clone(),
+                }
+            })?;
+            let child = *link_index.get(joint.child.link.as_str()).ok_or_else(|| {
+                KinematicsError::UnknownChildLink {
+                    joint: joint.name.clone(),
+                    link: joint.child.link.clone(),
+                }
+            })?;
+            if let Some(other) = parent_joint[child] {
+                return Err(KinematicsError::NotATree(format!(
+                    "link `{}` is the child of two joints, `{}` and `{}`",
+                    links[child].name, joints[other].name, joint.name
+                )));
+            }
+            parent_joint[child] = Some(j);
+            children[parent].push(j);
+            child_link.push(child);
+            parent_link.push(parent);
+        }
+        let roots: Vec<usize> = (0..links.len())
+            .filter(|&l| parent_joint[l].is_none())
+            .collect();
+        let root = match roots.as_slice() {
+            [root] => *root,
+            [] if links.is_empty() => {
+                return Err(KinematicsError::NotATree("the robot has no links".into()))
+            }
+            [] => return Err(cycle_through(0, &parent_joint, &parent_link, links)),
+            several => {
+                let names: Vec<String> = several
+                    .iter()
+                    .map(|&l| format!("`{}`", links[l].name))
+                    .collect();
+                return Err(KinematicsError::NotATree(format!(
+                    "several root links (links that are nobody's child): {}",
+                    names.join(", ")
+                )));
+            }
+        };
+        let mut order = Vec::with_capacity(joints.len());
+        let mut reached = vec![false; links.len()];
+        reached[root] = true;
+        let mut stack: Vec<usize> = children[root].iter().rev().copied().collect();
+        while let Some(j) = stack.pop() {
+            order.push(j);
+            reached[child_link[j]] = true;
+            stack.extend(children[child_link[j]].iter().rev());
+        }
+        if let Some(l) = reached.iter().position(|r| !r) {
+            return Err(cycle_through(l, &parent_joint, &parent_link, links));
+        }
+        Ok(Tree {
+            root,
+            order,
+            child_link,
+            parent_link,
+            children,
+        })
+    }
+
+    fn shape(&self, what: &str, link: &str, geometry: &urdf_rs::Geometry) -> Result<Shape> {
+        let positive = |name: &str, values: &[f64]| -> Result<()> {
+            check_finite(&format!("{name} of {what}"), values)?;
+            if values.iter().any(|&v| v <= 0.0) {
+                return Err(KinematicsError::InvalidParameter {
+                    what: format!("{name} of {what}"),
+                    reason: "must be positive".into(),
+                });
+            }
+            Ok(())
+        };
+        Ok(match geometry {
+            urdf_rs::Geometry::Box { size } => {
+                positive("box size", &size.0)?;
+                Shape::Cuboid {
+                    half_extents: Vector3::from(size.0) * 0.5,
+                }
+            }
+            urdf_rs::Geometry::Cylinder { radius, length } => {
+                positive("cylinder size", &[*radius, *length])?;
+                Shape::Cylinder {
+                    half_length: 0.5 * length,
+                    radius: *radius,
+                }
+            }
+            urdf_rs::Geometry::Capsule { radius, length } => {
+                positive("capsule radius", &[*radius])?;
+                check_finite(&format!("capsule length of {what}"), &[*length])?;
+                if *length < 0.0 {
+                    return Err(KinematicsError::InvalidParameter {
+                        what: format!("capsule length of {what}"),
+                        reason: "must not be negative".into(),
+                    });
+                }
+                Shape::Capsule {
+                    half_length: 0.5 * length,
+                    radius: *radius,
+                }
+            }
+            urdf_rs::Geometry::Sphere { radius } => {
+                positive("sphere radius", &[*radius])?;
+                Shape::Sphere { radius: *radius }
+            }
+            urdf_rs::Geometry::Mesh { filename, scale } => {
+                let scale = scale.map_or(Vector3::repeat(1.0), |s| Vector3::from(s.0));
+                check_finite(&format!("mesh scale of {what}"), scale.as_slice())?;
+                let path = self.resolve_mesh(link, filename)?;
+                let is_obj = path
+                    .extension()
+                    .and_then(|e| e.to_str())
+                    .is_some_and(|e| e.eq_ignore_ascii_case("obj"));
+                if !is_obj {
+                    return Err(KinematicsError::Unsupported(format!(
+                        "collision mesh `{filename}` of link `{link}`: only Wavefront OBJ meshes \
+                         are read"
+                    )));
+                }
+                let text = std::fs::read_to_string(&path).map_err(|e| KinematicsError::Io {
+                    path: path.display().to_string(),
+                    message: format!("collision mesh `{filename}` of link `{link}`: {e}"),
+                })?;
+                Shape::ConvexHull {
+                    vertices: read_obj_vertices(&text, scale, &path.display().to_string())?,
+                }
+            }
+        })
+    }
+
+    /// The file a mesh name refers to: `file://` and absolute paths as they
+    /// are; relative paths under `mesh_dir`; `package://<pkg>/<rest>` as the
+    /// first existing of `mesh_dir/<rest>`, `mesh_dir/<pkg>/<rest>` and
+    /// `A/<rest>` for the ancestors `A` of `mesh_dir` named `<pkg>`.
+    fn resolve_mesh(&self, link: &str, filename: &str) -> Result<PathBuf> {
+        let missing = |message: String| KinematicsError::Io {
+            path: filename.to_string(),
+            message: format!("collision mesh of link `{link}`: {message}"),
+        };
+        if let Some(path) = filename.strip_prefix("file://") {
+            return Ok(PathBuf::from(path));
+        }
+        if Path::new(filename).is_absolute() {
+            return Ok(PathBuf::from(filename));
+        }
+        let dir = self.mesh_dir.ok_or_else(|| {
+            missing("a relative mesh path needs a mesh directory, and none was given".into())
+        })?;
+        let Some(package_path) = filename.strip_prefix("package://") else {
+            return Ok(dir.join(filename));
+        };
+        let (package, rest) = package_path.split_once('/').unwrap_or(("", package_path));
+        let mut candidates = vec![dir.join(rest), dir.join(package).join(rest)];
+        candidates.extend(
+            dir.ancestors()
+                .filter(|a| !package.is_empty() && a.file_name().is_some_and(|n| n == package))
+                .map(|a| a.join(rest)),
+        );
+        candidates
+            .iter()
+            .find(|c| c.is_file())
+            .cloned()
+            .ok_or_else(|| {
+                let tried: Vec<String> =
+                    candidates.iter().map(|c| c.display().to_string()).collect();
+                missing(format!("not found (tried {})", tried.join(", ")))
+            })
+    }
+}
+
+/// The error for a link that is not reached from the root: walking up its
+/// parents must revisit a link, which lies on a cycle.
+fn cycle_through(
+    start: usize,
+    parent_joint: &[Option<usize>],
+    parent_link: &[usize],
+    links: &[urdf_rs::Link],
+) -> KinematicsError {
+    let mut seen = vec![false; links.len()];
+    let mut l = start;
+    while !seen[l] {
+        seen[l] = true;
+        match parent_joint[l] {
+            Some(j) => l = parent_link[j],
+            None => break,
+        }
+    }
+    KinematicsError::Cycle(links[l].name.clone())
+}
+
+/// The finger name of a tip link: its name without a trailing `_tip_head`
+/// or `_tip` (when something is left).
+fn finger_name(tip_link: &str) -> String {
+    ["_tip_head", "_tip"]
+        .iter()
+        .find_map(|suffix| tip_link.strip_suffix(suffix).filter(|s| !s.is_empty()))
+        .unwrap_or(tip_link)
+        .to_string()
+}
+
+/// T(origin) = Trans(xyz) · Rz(yaw) Ry(pitch) Rx(roll).
+fn pose(what: &str, origin: &urdf_rs::Pose) -> Result<Isometry3<f64>> {
+    let (xyz, rpy) = (origin.xyz.0, origin.rpy.0);
+    check_finite(what, &[xyz[0], xyz[1], xyz[2], rpy[0], rpy[1], rpy[2]])?;
+    Ok(Isometry3::from_parts(
+        Translation3::new(xyz[0], xyz[1], xyz[2]),
+        UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]),
+    ))
+}
+
+/// The `<inertial>` of a link in the link frame: com = origin xyz,
+/// I = R I_urdf Rᵀ with R = R(rpy).
+fn link_inertia(link: &urdf_rs::Link) -> Result<LinkInertia> {
+    let what = format!("inertial of link `{}`", link.name);
+    let inertial = &link.inertial;
+    let frame = pose(&what, &inertial.origin)?;
+    let i = &inertial.inertia;
+    check_finite(
+        &what,
+        &[
+            inertial.mass.value,
+            i.ixx,
+            i.ixy,
+            i.ixz,
+            i.iyy,
+            i.iyz,
+            i.izz,
+        ],
+    )?;
+    let tensor = Matrix3::new(
+        i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
+    );
+    Ok(LinkInertia {
+        mass: inertial.mass.value,
+        com: Vector3::zeros(),
+        inertia: tensor,
+    }
+    .transformed(&frame))
+}
+
+fn axis(joint: &urdf_rs::Joint) -> Result<Vector3<f64>> {
+    let axis = Vector3::from(joint.axis.xyz.0);
+    check_finite(&format!("axis of joint `{}`", joint.name), axis.as_slice())?;
+    Ok(axis)
+}
+
+/// ±`f64::MAX` (URDF 1.0's stand-in for an unknown bound) as ±∞.
+fn unbounded_if_max(v: f64) -> f64 {
+    if v == f64::MAX {
+        f64::INFINITY
+    } else if v == -f64::MAX {
+        f64::NEG_INFINITY
+    } else {
+        v
+    }
+}
+
+fn limits(joint: &urdf_rs::Joint) -> Result<JointLimits> {
+    let l = &joint.limit;
+    let values = [l.lower, l.upper, l.velocity, l.effort];
+    if let Some(index) = values.iter().position(|v| v.is_nan()) {
+        return Err(KinematicsError::NonFinite {
+            what: format!("limit of joint `{}`", joint.name),
+            index,
+            value: values[index],
+        });
+    }
+    let (lower, upper) = if joint.joint_type == urdf_rs::JointType::Continuous {
+        (f64::NEG_INFINITY, f64::INFINITY)
+    } else {
+        (unbounded_if_max(l.lower), unbounded_if_max(l.upper))
+    };
+    Ok(JointLimits {
+        lower,
+        upper,
+        velocity: unbounded_if_max(l.velocity),
+        effort: unbounded_if_max(l.effort),
+    })
+}
+
+fn dynamics(joint: &urdf_rs::Joint) -> Result<JointDynamics> {
+    let Some(d) = &joint.dynamics else {
+        return Ok(JointDynamics::default());
+    };
+    check_finite(
+        &format!("dynamics of joint `{}`", joint.name),
+        &[d.damping, d.friction],
+    )?;
+    Ok(JointDynamics {
+        damping: d.damping,
+        friction: d.friction,
+        armature: 0.0,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::finger_name;
+
+    #[test]
+    fn finger_names_drop_tip_suffixes() {
+        assert_eq!(finger_name("index_tip_head"), "index");
+        assert_eq!(finger_name("link_3.0_tip"), "link_3.0");
+        assert_eq!(finger_name("_tip"), "_tip");
+        assert_eq!(finger_name("fingertip"), "fingertip");
     }
 }
