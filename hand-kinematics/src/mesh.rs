@@ -83,7 +83,10 @@ mod tests {
         let v = read_obj_vertices(text, Vector3::new(1.0, 2.0, 3.0), "m.obj").unwrap();
         assert_eq!(
             v,
-            vec![Point3::new(0.1, 0.4, 0.9), Point3::new(-1.0, 0.0, 6.0)]
+            vec![
+                Point3::new(0.1, 0.2 * 2.0, 0.3 * 3.0),
+                Point3::new(-1.0, 0.0, 6.0)
+            ]
         );
     }
 

@@ -71,3 +71,12 @@ fn seed_finger_coupled_keeps_its_mimic_through_urdf() {
     assert_eq!(model.fingers().len(), 1);
     assert_eq!(model.fingers()[0].name, "finger");
 }
+
+#[test]
+fn builtin_load_reads_urdf_paths() {
+    let path = model_file("seed_hand");
+    let model = builtin::load(path.to_str().unwrap()).unwrap();
+    assert_eq!((model.nj(), model.nq(), model.fingers().len()), (20, 20, 5));
+    let names: Vec<&str> = model.fingers().iter().map(|f| f.name.as_str()).collect();
+    assert_eq!(names, ["thumb", "index", "middle", "ring", "little"]);
+}
