@@ -181,3 +181,60 @@ fn every_builtin_model_survives_urdf_round_trip() {
         }
     }
 }
+
+/// The real hands, with their OBJ fingertip hulls and merged fixed links,
+/// written by `write_urdf` (URDF + hull meshes) and read back.
+#[test]
+fn real_hands_survive_write_urdf_with_their_meshes() {
+    let shared = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .ancestors()
+        .map(|a| a.join("shared/models"))
+        .find(|p| p.is_dir())
+        .expect("shared/models beside the repository");
+    for (k, file) in [
+        "allegro_hand/allegro_hand_right.urdf",
+        "leap_hand/leap_hand_right.urdf",
+    ]
+    .iter()
+    .enumerate()
+    {
+        let model = Model::from_urdf_file(&shared.join(file)).unwrap();
+        let dir =
+            std::env::temp_dir().join(format!("dexhand_write_urdf_{}_{k}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("hand.urdf");
+        model.write_urdf(&path).unwrap();
+        let back = Model::from_urdf_file(&path).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert_eq!((back.nj(), back.nq()), (16, 16), "{file}");
+        assert_eq!(back.geometries().len(), model.geometries().len(), "{file}");
+        for (a, b) in model.geometries().iter().zip(back.geometries()) {
+            assert_eq!(a.shape, b.shape, "{file}: {}", a.name);
+        }
+        for (a, b) in model.joints().iter().zip(back.joints()) {
+            assert_eq!((&a.name, a.limits), (&b.name, b.limits), "{file}");
+            assert!(
+                (a.inertia.inertia - b.inertia.inertia).amax() <= 1e-20,
+                "{file}"
+            );
+        }
+        let tips = |m: &Model| -> Vec<String> {
+            m.fingers()
+                .iter()
+                .map(|f| m.frames()[f.tip_frame].name.clone())
+                .collect()
+        };
+        assert_eq!(tips(&model), tips(&back), "{file}");
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let (mut da, mut db) = (Data::new(&model), Data::new(&back));
+        for _ in 0..4 {
+            let q = model.random_configuration(&mut rng);
+            forward_kinematics(&model, &mut da, q.as_slice()).unwrap();
+            forward_kinematics(&back, &mut db, q.as_slice()).unwrap();
+            for (frame, pose) in model.frames().iter().zip(&da.frame_poses) {
+                let other = db.frame_poses[back.frame_index(&frame.name).unwrap()];
+                assert!((pose.to_homogeneous() - other.to_homogeneous()).amax() <= 1e-12);
+            }
+        }
+    }
+}
