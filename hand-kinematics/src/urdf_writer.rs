@@ -18,7 +18,10 @@
 //!   as meshes `meshes/<k>_<name>.obj` whose files
 //!   [`Model::urdf_mesh_files`] gives and [`Model::write_urdf`] writes.
 //! - Frames other than a body's own frame (fingertips, operational frames,
-//!   merged links) as massless links on fixed joints `<frame>_joint`.
+//!   merged links) as massless links on fixed joints `<frame>_joint`. The
+//!   loader gives them back as fingertip frames when they are leaves of a
+//!   moving body and as body frames otherwise (an operational frame's kind
+//!   is not kept).
 //!
 //! Numbers are written in the shortest decimal form that reads back to the
 //! same `f64`, so a model survives the round trip up to the rounding of the
@@ -191,11 +194,10 @@ impl Model {
         }
     }
 
-    /// A body frame that the body's link itself stands for.
+    /// A frame that the body's link itself stands for: named after the body,
+    /// at its origin (a body frame, or the fingertip frame of a leaf link).
     fn is_own_body_frame(&self, frame: &crate::frame::Frame) -> bool {
-        frame.kind == crate::frame::FrameKind::Body
-            && frame.name == self.body_link(frame.parent)
-            && frame.placement == Isometry3::identity()
+        frame.name == self.body_link(frame.parent) && frame.placement == Isometry3::identity()
     }
 
     fn check_urdf_names(&self) -> Result<()> {

@@ -238,3 +238,19 @@ fn real_hands_survive_write_urdf_with_their_meshes() {
         }
     }
 }
+
+/// A leaf link moved directly by its joint is both the body and the
+/// fingertip frame; it is written once and read back as the same finger.
+#[test]
+fn a_tip_link_without_fixed_joint_round_trips() {
+    let xml = r#"<robot name="r"><link name="palm"/><link name="tip"/>
+        <joint name="j" type="prismatic"><parent link="palm"/><child link="tip"/>
+        <origin xyz="0 0 0.05" rpy="0.1 0.2 0.3"/><axis xyz="1 0 0"/>
+        <limit lower="-0.01" upper="0.02" effort="2" velocity="3"/></joint></robot>"#;
+    let model = Model::from_urdf_str(xml, None, "inline").unwrap();
+    let back = Model::from_urdf_str(&model.to_urdf_string().unwrap(), None, "again").unwrap();
+    assert_eq!(back.frames(), model.frames());
+    assert_eq!(back.fingers(), model.fingers());
+    assert_eq!(back.joints()[0].limits, model.joints()[0].limits);
+    assert_eq!(back.joints()[0].kind, JointKind::Prismatic);
+}
