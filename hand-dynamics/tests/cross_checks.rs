@@ -16,7 +16,28 @@ const MODELS: &[&str] = &[
     "seed_hand",
     "biomimetic_hand",
     "modular_hand",
+    "allegro_hand/allegro_hand_right.urdf",
+    "leap_hand/leap_hand_right.urdf",
 ];
+
+/// A built-in model, or a real hand from `shared/models` beside the checkout.
+fn load(name: &str) -> Model {
+    if !name.ends_with(".urdf") {
+        return builtin::by_name(name).unwrap();
+    }
+    let here = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let path = here
+        .ancestors()
+        .map(|a| a.join("shared").join("models").join(name))
+        .find(|p| p.is_file())
+        .unwrap_or_else(|| {
+            panic!(
+                "{name} not found in shared/models beside {}",
+                here.display()
+            )
+        });
+    Model::from_urdf_file(&path).unwrap()
+}
 
 struct State {
     q: Vec<f64>,
@@ -50,7 +71,7 @@ proptest! {
 
     #[test]
     fn rnea_equals_m_qdd_plus_c_qd_plus_g(model_index in 0..MODELS.len(), seed in any::<u64>()) {
-        let model = builtin::by_name(MODELS[model_index]).unwrap();
+        let model = load(MODELS[model_index]);
         let mut data = DynamicsData::new(&model);
         let s = random_state(&model, seed);
         let tau = DVector::from_column_slice(rnea(&model, &mut data, &s.q, &s.v, &s.a).unwrap());
@@ -67,7 +88,7 @@ proptest! {
 
     #[test]
     fn mass_matrix_is_symmetric_positive_definite(model_index in 0..MODELS.len(), seed in any::<u64>()) {
-        let model = builtin::by_name(MODELS[model_index]).unwrap();
+        let model = load(MODELS[model_index]);
         let mut data = DynamicsData::new(&model);
         let s = random_state(&model, seed);
         let m = mass_matrix(&model, &mut data, &s.q);
@@ -82,7 +103,7 @@ proptest! {
 
     #[test]
     fn forward_dynamics_inverts_inverse_dynamics(model_index in 0..MODELS.len(), seed in any::<u64>()) {
-        let model = builtin::by_name(MODELS[model_index]).unwrap();
+        let model = load(MODELS[model_index]);
         let mut data = DynamicsData::new(&model);
         let s = random_state(&model, seed);
         let tau = rnea(&model, &mut data, &s.q, &s.v, &s.a).unwrap().to_vec();
@@ -102,7 +123,7 @@ proptest! {
 
     #[test]
     fn m_dot_minus_two_c_is_skew_symmetric(model_index in 0..MODELS.len(), seed in any::<u64>()) {
-        let model = builtin::by_name(MODELS[model_index]).unwrap();
+        let model = load(MODELS[model_index]);
         let mut data = DynamicsData::new(&model);
         let s = random_state(&model, seed);
         let h = 1e-6;
@@ -116,7 +137,7 @@ proptest! {
 
     #[test]
     fn gravity_is_the_gradient_of_the_potential(model_index in 0..MODELS.len(), seed in any::<u64>()) {
-        let model = builtin::by_name(MODELS[model_index]).unwrap();
+        let model = load(MODELS[model_index]);
         let mut data = DynamicsData::new(&model);
         let s = random_state(&model, seed);
         let g = gravity(&model, &mut data, &s.q).unwrap().to_vec();
@@ -133,7 +154,7 @@ proptest! {
 
     #[test]
     fn external_wrenches_enter_as_minus_j_transpose_f(model_index in 0..MODELS.len(), seed in any::<u64>()) {
-        let model = builtin::by_name(MODELS[model_index]).unwrap();
+        let model = load(MODELS[model_index]);
         let mut data = DynamicsData::new(&model);
         let s = random_state(&model, seed);
         let tip = model.fingers()[0].tip_frame;

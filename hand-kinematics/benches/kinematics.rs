@@ -41,10 +41,23 @@ fn bench_model(c: &mut Criterion, label: &str, model: &Model) {
     });
 }
 
+/// The Allegro hand from `shared/models` beside the checkout, if present.
+fn allegro() -> Option<Model> {
+    let here = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let path = here
+        .ancestors()
+        .map(|a| a.join("shared/models/allegro_hand/allegro_hand_right.urdf"))
+        .find(|p| p.is_file())?;
+    Model::from_urdf_file(&path).ok()
+}
+
 fn kinematics(c: &mut Criterion) {
     for name in ["seed_finger", "seed_hand"] {
         let model = builtin::by_name(name).unwrap();
         bench_model(c, name, &model);
+    }
+    if let Some(model) = allegro() {
+        bench_model(c, "allegro", &model);
     }
 }
 

@@ -16,7 +16,28 @@ const MODELS: &[&str] = &[
     "seed_hand",
     "biomimetic_hand",
     "modular_hand",
+    "allegro_hand/allegro_hand_right.urdf",
+    "leap_hand/leap_hand_right.urdf",
 ];
+
+/// A built-in model, or a real hand from `shared/models` beside the checkout.
+fn load(name: &str) -> Model {
+    if !name.ends_with(".urdf") {
+        return builtin::by_name(name).unwrap();
+    }
+    let here = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let path = here
+        .ancestors()
+        .map(|a| a.join("shared").join("models").join(name))
+        .find(|p| p.is_file())
+        .unwrap_or_else(|| {
+            panic!(
+                "{name} not found in shared/models beside {}",
+                here.display()
+            )
+        });
+    Model::from_urdf_file(&path).unwrap()
+}
 
 /// Rotation vector of R_b R_aᵀ (world frame), small-angle exact via log.
 fn world_rotation_delta(
@@ -66,7 +87,7 @@ proptest! {
 
     #[test]
     fn jacobian_matches_finite_differences(model_index in 0..MODELS.len(), seed in any::<u64>()) {
-        let model = builtin::by_name(MODELS[model_index]).unwrap();
+        let model = load(MODELS[model_index]);
         let q = random_posture(&model, seed);
         for frame in 0..model.frames().len() {
             let analytic = analytic_jacobian(&model, &q, frame);
@@ -78,7 +99,7 @@ proptest! {
 
     #[test]
     fn jacobian_time_variation_matches_finite_differences(model_index in 0..MODELS.len(), seed in any::<u64>()) {
-        let model = builtin::by_name(MODELS[model_index]).unwrap();
+        let model = load(MODELS[model_index]);
         let q = random_posture(&model, seed);
         let qd = random_posture(&model, seed.wrapping_add(1));
         let h = 1e-6;
