@@ -29,7 +29,7 @@
       <inertia ixx="4.900000000000002e-7" ixy="0.0" ixz="0.0" iyy="1.745e-6" iyz="0.0" izz="1.745e-6"/>
     </inertial>
     <collision name="j2_link">
-      <origin xyz="0.015 0.0 0.0" rpy="0.0 1.5707963267948963 0.0"/>
+      <origin xyz="0.015 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
       <geometry>
         <capsule radius="0.007" length="0.03"/>
       </geometry>
@@ -38,7 +38,7 @@
   <joint name="j2" type="revolute">
     <parent link="j1_link"/>
     <child link="j2_link"/>
-    <origin xyz="0.0 0.0 0.01" rpy="1.5707963267948963 0.0 0.0"/>
+    <origin xyz="0.0 0.0 0.01" rpy="1.5707963267948966 0.0 0.0"/>
     <axis xyz="0.0 0.0 1.0"/>
     <limit lower="0.0" upper="1.5707963267948966" effort="1.7976931348623157e308" velocity="1.7976931348623157e308"/>
   </joint>
@@ -49,7 +49,7 @@
       <inertia ixx="3.675000000000001e-7" ixy="0.0" ixz="0.0" iyy="9.65e-7" iyz="0.0" izz="9.65e-7"/>
     </inertial>
     <collision name="j3_link">
-      <origin xyz="0.0125 0.0 0.0" rpy="0.0 1.5707963267948963 0.0"/>
+      <origin xyz="0.0125 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
       <geometry>
         <capsule radius="0.007" length="0.025"/>
       </geometry>
@@ -87,6 +87,6 @@
   <joint name="finger_tip_joint" type="fixed">
     <parent link="j4_link"/>
     <child link="finger_tip"/>
-    <origin xyz="0.0 0.0 0.005" rpy="-1.5707963267948963 0.0 0.0"/>
+    <origin xyz="0.0 0.0 0.005" rpy="-1.5707963267948966 0.0 0.0"/>
   </joint>
 </robot>

@@ -30,7 +30,7 @@
   <joint name="thumb_j1" type="revolute">
     <parent link="palm"/>
     <child link="thumb_j1_link"/>
-    <origin xyz="-0.02 0.048 0.0" rpy="1.0471975511965976 0.0 0.8726646259971649"/>
+    <origin xyz="-0.02 0.048 0.0" rpy="1.0471975511965976 0.0 0.8726646259971648"/>
     <axis xyz="0.0 0.0 1.0"/>
     <limit lower="-0.5235987755982988" upper="0.5235987755982988" effort="1.7976931348623157e308" velocity="1.7976931348623157e308"/>
   </joint>
@@ -41,7 +41,7 @@
       <inertia ixx="4.900000000000002e-7" ixy="0.0" ixz="0.0" iyy="1.745e-6" iyz="0.0" izz="1.745e-6"/>
     </inertial>
     <collision name="thumb_j2_link">
-      <origin xyz="0.015 0.0 0.0" rpy="0.0 1.5707963267948963 0.0"/>
+      <origin xyz="0.015 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
       <geometry>
         <capsule radius="0.007" length="0.03"/>
       </geometry>
@@ -50,7 +50,7 @@
   <joint name="thumb_j2" type="revolute">
     <parent link="thumb_j1_link"/>
     <child link="thumb_j2_link"/>
-    <origin xyz="0.0 0.0 0.01" rpy="1.5707963267948963 0.0 0.0"/>
+    <origin xyz="0.0 0.0 0.01" rpy="1.5707963267948966 0.0 0.0"/>
     <axis xyz="0.0 0.0 1.0"/>
     <limit lower="0.0" upper="1.5707963267948966" effort="1.7976931348623157e308" velocity="1.7976931348623157e308"/>
   </joint>
@@ -61,7 +61,7 @@
       <inertia ixx="3.675000000000001e-7" ixy="0.0" ixz="0.0" iyy="9.65e-7" iyz="0.0" izz="9.65e-7"/>
     </inertial>
     <collision name="thumb_j3_link">
-      <origin xyz="0.0125 0.0 0.0" rpy="0.0 1.5707963267948963 0.0"/>
+      <origin xyz="0.0125 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
       <geometry>
         <capsule radius="0.007" length="0.025"/>
       </geometry>
@@ -121,7 +121,7 @@
       <inertia ixx="4.900000000000002e-7" ixy="0.0" ixz="0.0" iyy="1.745e-6" iyz="0.0" izz="1.745e-6"/>
     </inertial>
     <collision name="index_j2_link">
-      <origin xyz="0.015 0.0 0.0" rpy="0.0 1.5707963267948963 0.0"/>
+      <origin xyz="0.015 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
       <geometry>
         <capsule radius="0.007" length="0.03"/>
       </geometry>
@@ -130,7 +130,7 @@
   <joint name="index_j2" type="revolute">
     <parent link="index_j1_link"/>
     <child link="index_j2_link"/>
-    <origin xyz="0.0 0.0 0.01" rpy="1.5707963267948963 0.0 0.0"/>
+    <origin xyz="0.0 0.0 0.01" rpy="1.5707963267948966 0.0 0.0"/>
     <axis xyz="0.0 0.0 1.0"/>
     <limit lower="0.0" upper="1.5707963267948966" effort="1.7976931348623157e308" velocity="1.7976931348623157e308"/>
   </joint>
@@ -141,7 +141,7 @@
       <inertia ixx="3.675000000000001e-7" ixy="0.0" ixz="0.0" iyy="9.65e-7" iyz="0.0" izz="9.65e-7"/>
     </inertial>
     <collision name="index_j3_link">
-      <origin xyz="0.0125 0.0 0.0" rpy="0.0 1.5707963267948963 0.0"/>
+      <origin xyz="0.0125 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
       <geometry>
         <capsule radius="0.007" length="0.025"/>
       </geometry>
@@ -201,7 +201,7 @@
       <inertia ixx="4.900000000000002e-7" ixy="0.0" ixz="0.0" iyy="1.745e-6" iyz="0.0" izz="1.745e-6"/>
     </inertial>
     <collision name="middle_j2_link">
-      <origin xyz="0.015 0.0 0.0" rpy="0.0 1.5707963267948963 0.0"/>
+      <origin xyz="0.015 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
       <geometry>
         <capsule radius="0.007" length="0.03"/>
       </geometry>
@@ -210,7 +210,7 @@
   <joint name="middle_j2" type="revolute">
     <parent link="middle_j1_link"/>
     <child link="middle_j2_link"/>
-    <origin xyz="0.0 0.0 0.01" rpy="1.5707963267948963 0.0 0.0"/>
+    <origin xyz="0.0 0.0 0.01" rpy="1.5707963267948966 0.0 0.0"/>
     <axis xyz="0.0 0.0 1.0"/>
     <limit lower="0.0" upper="1.5707963267948966" effort="1.7976931348623157e308" velocity="1.7976931348623157e308"/>
   </joint>
@@ -221,7 +221,7 @@
       <inertia ixx="3.675000000000001e-7" ixy="0.0" ixz="0.0" iyy="9.65e-7" iyz="0.0" izz="9.65e-7"/>
     </inertial>
     <collision name="middle_j3_link">
-      <origin xyz="0.0125 0.0 0.0" rpy="0.0 1.5707963267948963 0.0"/>
+      <origin xyz="0.0125 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
       <geometry>
         <capsule radius="0.007" length="0.025"/>
       </geometry>
@@ -281,7 +281,7 @@
       <inertia ixx="4.900000000000002e-7" ixy="0.0" ixz="0.0" iyy="1.745e-6" iyz="0.0" izz="1.745e-6"/>
     </inertial>
     <collision name="ring_j2_link">
-      <origin xyz="0.015 0.0 0.0" rpy="0.0 1.5707963267948963 0.0"/>
+      <origin xyz="0.015 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
       <geometry>
         <capsule radius="0.007" length="0.03"/>
       </geometry>
@@ -290,7 +290,7 @@
   <joint name="ring_j2" type="revolute">
     <parent link="ring_j1_link"/>
     <child link="ring_j2_link"/>
-    <origin xyz="0.0 0.0 0.01" rpy="1.5707963267948963 0.0 0.0"/>
+    <origin xyz="0.0 0.0 0.01" rpy="1.5707963267948966 0.0 0.0"/>
     <axis xyz="0.0 0.0 1.0"/>
     <limit lower="0.0" upper="1.5707963267948966" effort="1.7976931348623157e308" velocity="1.7976931348623157e308"/>
   </joint>
@@ -301,7 +301,7 @@
       <inertia ixx="3.675000000000001e-7" ixy="0.0" ixz="0.0" iyy="9.65e-7" iyz="0.0" izz="9.65e-7"/>
     </inertial>
     <collision name="ring_j3_link">
-      <origin xyz="0.0125 0.0 0.0" rpy="0.0 1.5707963267948963 0.0"/>
+      <origin xyz="0.0125 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
       <geometry>
         <capsule radius="0.007" length="0.025"/>
       </geometry>
@@ -361,7 +361,7 @@
       <inertia ixx="4.900000000000002e-7" ixy="0.0" ixz="0.0" iyy="1.745e-6" iyz="0.0" izz="1.745e-6"/>
     </inertial>
     <collision name="little_j2_link">
-      <origin xyz="0.015 0.0 0.0" rpy="0.0 1.5707963267948963 0.0"/>
+      <origin xyz="0.015 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
       <geometry>
         <capsule radius="0.007" length="0.03"/>
       </geometry>
@@ -370,7 +370,7 @@
   <joint name="little_j2" type="revolute">
     <parent link="little_j1_link"/>
     <child link="little_j2_link"/>
-    <origin xyz="0.0 0.0 0.01" rpy="1.5707963267948963 0.0 0.0"/>
+    <origin xyz="0.0 0.0 0.01" rpy="1.5707963267948966 0.0 0.0"/>
     <axis xyz="0.0 0.0 1.0"/>
     <limit lower="0.0" upper="1.5707963267948966" effort="1.7976931348623157e308" velocity="1.7976931348623157e308"/>
   </joint>
@@ -381,7 +381,7 @@
       <inertia ixx="3.675000000000001e-7" ixy="0.0" ixz="0.0" iyy="9.65e-7" iyz="0.0" izz="9.65e-7"/>
     </inertial>
     <collision name="little_j3_link">
-      <origin xyz="0.0125 0.0 0.0" rpy="0.0 1.5707963267948963 0.0"/>
+      <origin xyz="0.0125 0.0 0.0" rpy="0.0 1.5707963267948966 0.0"/>
       <geometry>
         <capsule radius="0.007" length="0.025"/>
       </geometry>
@@ -418,30 +418,30 @@
   <joint name="thumb_tip_joint" type="fixed">
     <parent link="thumb_j4_link"/>
     <child link="thumb_tip"/>
-    <origin xyz="0.0 0.0 0.005" rpy="-1.5707963267948963 0.0 0.0"/>
+    <origin xyz="0.0 0.0 0.005" rpy="-1.5707963267948966 0.0 0.0"/>
   </joint>
   <link name="index_tip"/>
   <joint name="index_tip_joint" type="fixed">
     <parent link="index_j4_link"/>
     <child link="index_tip"/>
-    <origin xyz="0.0 0.0 0.005" rpy="-1.5707963267948963 0.0 0.0"/>
+    <origin xyz="0.0 0.0 0.005" rpy="-1.5707963267948966 0.0 0.0"/>
   </joint>
   <link name="middle_tip"/>
   <joint name="middle_tip_joint" type="fixed">
     <parent link="middle_j4_link"/>
     <child link="middle_tip"/>
-    <origin xyz="0.0 0.0 0.005" rpy="-1.5707963267948963 0.0 0.0"/>
+    <origin xyz="0.0 0.0 0.005" rpy="-1.5707963267948966 0.0 0.0"/>
   </joint>
   <link name="ring_tip"/>
   <joint name="ring_tip_joint" type="fixed">
     <parent link="ring_j4_link"/>
     <child link="ring_tip"/>
-    <origin xyz="0.0 0.0 0.005" rpy="-1.5707963267948963 0.0 0.0"/>
+    <origin xyz="0.0 0.0 0.005" rpy="-1.5707963267948966 0.0 0.0"/>
   </joint>
   <link name="little_tip"/>
   <joint name="little_tip_joint" type="fixed">
     <parent link="little_j4_link"/>
     <child link="little_tip"/>
-    <origin xyz="0.0 0.0 0.005" rpy="-1.5707963267948963 0.0 0.0"/>
+    <origin xyz="0.0 0.0 0.005" rpy="-1.5707963267948966 0.0 0.0"/>
   </joint>
 </robot>

@@ -30,7 +30,7 @@ pub(crate) fn update_position_terms(
             },
         };
         let body = &joint.inertia;
-        let rotation = pose.rotation.to_rotation_matrix();
+        let rotation = pose.rotation;
         let r = rotation.matrix();
         let com = pose.translation.vector + r * body.com;
         data.inertias[j] =

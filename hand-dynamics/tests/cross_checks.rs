@@ -5,8 +5,9 @@ use hand_dynamics::{
     aba, coriolis_matrix, crba, forward_dynamics, gravity, kinetic_energy, nonlinear_effects,
     potential_energy, rnea, rnea_with_wrenches, DynamicsData, ExternalWrench,
 };
+use hand_kinematics::Pose;
 use hand_kinematics::{builtin, frame_jacobian, JointSpec, LinkInertia, Model, ModelBuilder};
-use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Matrix6xX, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix6xX, Vector3};
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 
@@ -194,14 +195,7 @@ fn coupled_dynamics_are_the_reduced_dynamics_of_the_free_finger() {
 /// at distance l along x (with a tiny inertia so that M > 0).
 fn pendulum(m: f64, l: f64, armature: f64, damping: f64) -> Model {
     let mut b = ModelBuilder::new("pendulum");
-    let mut spec = JointSpec::revolute(
-        "hinge",
-        None,
-        Isometry3::identity(),
-        Vector3::y(),
-        -10.0,
-        10.0,
-    );
+    let mut spec = JointSpec::revolute("hinge", None, Pose::identity(), Vector3::y(), -10.0, 10.0);
     spec.inertia = LinkInertia {
         mass: m,
         com: Vector3::new(l, 0.0, 0.0),
@@ -338,7 +332,7 @@ fn bad_input_is_an_error_not_a_panic() {
     b.add_joint(JointSpec::revolute(
         "j",
         None,
-        Isometry3::identity(),
+        Pose::identity(),
         Vector3::z(),
         -1.0,
         1.0,

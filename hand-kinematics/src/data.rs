@@ -1,6 +1,7 @@
 //! Per-call buffers of the kinematic algorithms, sized once from a [`Model`].
 
-use nalgebra::{Isometry3, Matrix6xX, Vector3};
+use crate::Pose;
+use nalgebra::{Matrix6xX, Vector3};
 
 use crate::model::Model;
 
@@ -13,9 +14,9 @@ pub struct Data {
     /// Physical joint velocities θ̇ (length nj), from the last velocity call.
     pub joint_velocities: Vec<f64>,
     /// World pose of every body ⁰T_j (length nj).
-    pub body_poses: Vec<Isometry3<f64>>,
+    pub body_poses: Vec<Pose>,
     /// World pose of every named frame (same order as `Model::frames`).
-    pub frame_poses: Vec<Isometry3<f64>>,
+    pub frame_poses: Vec<Pose>,
     /// World motion axis of every joint, ⁰R_j · axis_j.
     pub joint_axes: Vec<Vector3<f64>>,
     /// Angular velocity of every body, world frame.
@@ -33,8 +34,8 @@ impl Data {
         Self {
             joint_positions: vec![0.0; nj],
             joint_velocities: vec![0.0; nj],
-            body_poses: vec![Isometry3::identity(); nj],
-            frame_poses: vec![Isometry3::identity(); model.frames().len()],
+            body_poses: vec![Pose::identity(); nj],
+            frame_poses: vec![Pose::identity(); model.frames().len()],
             joint_axes: vec![Vector3::zeros(); nj],
             body_angular_velocities: vec![Vector3::zeros(); nj],
             body_linear_velocities: vec![Vector3::zeros(); nj],
@@ -44,10 +45,10 @@ impl Data {
 
     /// World pose of body `parent` (`None`: the base, at the identity).
     #[inline]
-    pub fn body_pose(&self, parent: Option<usize>) -> Isometry3<f64> {
+    pub fn body_pose(&self, parent: Option<usize>) -> Pose {
         match parent {
             Some(j) => self.body_poses[j],
-            None => Isometry3::identity(),
+            None => Pose::identity(),
         }
     }
 }

@@ -1,6 +1,7 @@
 //! Denavit–Hartenberg rows, standard and modified (Craig) conventions.
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use crate::Pose;
+use nalgebra::{Rotation3, Translation3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::joint::JointKind;
@@ -33,24 +34,24 @@ pub struct DhRow {
     pub kind: JointKind,
 }
 
-fn rot_z(angle: f64) -> Isometry3<f64> {
-    Isometry3::from_parts(
+fn rot_z(angle: f64) -> Pose {
+    Pose::from_parts(
         Translation3::identity(),
-        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), angle),
+        Rotation3::from_axis_angle(&Vector3::z_axis(), angle),
     )
 }
 
-fn rot_x(angle: f64) -> Isometry3<f64> {
-    Isometry3::from_parts(
+fn rot_x(angle: f64) -> Pose {
+    Pose::from_parts(
         Translation3::identity(),
-        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), angle),
+        Rotation3::from_axis_angle(&Vector3::x_axis(), angle),
     )
 }
 
 impl DhRow {
     /// The homogeneous transform A_i(q) of this row, by the textbook formula
     /// (used as the reference in tests).
-    pub fn transform(&self, convention: DhConvention, q: f64) -> Isometry3<f64> {
+    pub fn transform(&self, convention: DhConvention, q: f64) -> Pose {
         let (theta, d) = match self.kind {
             JointKind::Revolute => (q + self.theta_offset, self.d),
             JointKind::Prismatic => (self.theta_offset, self.d + q),
@@ -58,43 +59,43 @@ impl DhRow {
         match convention {
             DhConvention::Standard => {
                 rot_z(theta)
-                    * Isometry3::translation(0.0, 0.0, d)
-                    * Isometry3::translation(self.a, 0.0, 0.0)
+                    * Pose::translation(0.0, 0.0, d)
+                    * Pose::translation(self.a, 0.0, 0.0)
                     * rot_x(self.alpha)
             }
             DhConvention::Modified => {
                 rot_x(self.alpha)
-                    * Isometry3::translation(self.a, 0.0, 0.0)
+                    * Pose::translation(self.a, 0.0, 0.0)
                     * rot_z(theta)
-                    * Isometry3::translation(0.0, 0.0, d)
+                    * Pose::translation(0.0, 0.0, d)
             }
         }
     }
 
     /// Splits A_i(q) = before · motion_z(q) · after into the constant parts
     /// around the joint motion about (or along) z.
-    pub fn split(&self, convention: DhConvention) -> (Isometry3<f64>, Isometry3<f64>) {
+    pub fn split(&self, convention: DhConvention) -> (Pose, Pose) {
         match (convention, self.kind) {
             (DhConvention::Standard, JointKind::Revolute) => (
                 rot_z(self.theta_offset),
-                Isometry3::translation(self.a, 0.0, self.d) * rot_x(self.alpha),
+                Pose::translation(self.a, 0.0, self.d) * rot_x(self.alpha),
             ),
             (DhConvention::Standard, JointKind::Prismatic) => (
-                rot_z(self.theta_offset) * Isometry3::translation(0.0, 0.0, self.d),
-                Isometry3::translation(self.a, 0.0, 0.0) * rot_x(self.alpha),
+                rot_z(self.theta_offset) * Pose::translation(0.0, 0.0, self.d),
+                Pose::translation(self.a, 0.0, 0.0) * rot_x(self.alpha),
             ),
             (DhConvention::Modified, JointKind::Revolute) => (
                 rot_x(self.alpha)
-                    * Isometry3::translation(self.a, 0.0, self.d)
+                    * Pose::translation(self.a, 0.0, self.d)
                     * rot_z(self.theta_offset),
-                Isometry3::identity(),
+                Pose::identity(),
             ),
             (DhConvention::Modified, JointKind::Prismatic) => (
                 rot_x(self.alpha)
-                    * Isometry3::translation(self.a, 0.0, 0.0)
+                    * Pose::translation(self.a, 0.0, 0.0)
                     * rot_z(self.theta_offset)
-                    * Isometry3::translation(0.0, 0.0, self.d),
-                Isometry3::identity(),
+                    * Pose::translation(0.0, 0.0, self.d),
+                Pose::identity(),
             ),
         }
     }
@@ -102,10 +103,10 @@ impl DhRow {
 
 /// Product A_1(q_1) ⋯ A_n(q_n) of a chain: the textbook forward kinematics of
 /// one D-H table, an independent reference for the tree algorithm.
-pub fn dh_chain_transform(convention: DhConvention, rows: &[DhRow], q: &[f64]) -> Isometry3<f64> {
+pub fn dh_chain_transform(convention: DhConvention, rows: &[DhRow], q: &[f64]) -> Pose {
     rows.iter()
         .zip(q)
-        .fold(Isometry3::identity(), |acc, (row, &qi)| {
+        .fold(Pose::identity(), |acc, (row, &qi)| {
             acc * row.transform(convention, qi)
         })
 }

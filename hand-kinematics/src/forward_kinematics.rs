@@ -1,11 +1,10 @@
 //! Forward kinematics of the whole tree.
 
-use nalgebra::Isometry3;
-
 use crate::data::Data;
 use crate::error::{check_finite, check_len, Result};
 use crate::joint::JointKind;
 use crate::model::Model;
+use crate::Pose;
 
 /// World pose of every body and frame at posture `q` (length nq):
 /// ⁰T_j = ⁰T_parent(j) · placement_j · motion_j(θ_j), θ_j = ratio_j q_c(j) + offset_j,
@@ -38,7 +37,7 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
 
 /// Recomputes the world pose of every named frame from the body poses.
 pub fn update_frame_poses(model: &Model, data: &mut Data) {
-    let identity = Isometry3::identity();
+    let identity = Pose::identity();
     for (pose, frame) in data.frame_poses.iter_mut().zip(&model.frames) {
         *pose = match frame.parent {
             Some(p) if frame.placement == identity => data.body_poses[p],
@@ -50,8 +49,8 @@ pub fn update_frame_poses(model: &Model, data: &mut Data) {
 
 /// a · b for rigid transforms: (R_a R_b, R_a t_b + t_a).
 #[inline(always)]
-fn compose(a: &Isometry3<f64>, b: &Isometry3<f64>) -> Isometry3<f64> {
-    Isometry3::from_parts(
+fn compose(a: &Pose, b: &Pose) -> Pose {
+    Pose::from_parts(
         (a.translation.vector + a.rotation * b.translation.vector).into(),
         a.rotation * b.rotation,
     )

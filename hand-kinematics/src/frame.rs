@@ -1,6 +1,6 @@
 //! Named frames attached to bodies, and fingers.
 
-use nalgebra::Isometry3;
+use crate::Pose;
 use serde::{Deserialize, Serialize};
 
 /// What a frame stands for.
@@ -22,7 +22,7 @@ pub struct Frame {
     /// Joint whose body carries the frame; `None` for the base.
     pub parent: Option<usize>,
     /// Frame pose in the body frame.
-    pub placement: Isometry3<f64>,
+    pub placement: Pose,
     /// What it stands for.
     pub kind: FrameKind,
 }

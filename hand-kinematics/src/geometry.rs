@@ -1,7 +1,8 @@
 //! Collision geometry attached to the bodies of a model (description only;
 //! the `collision` module turns it into parry shapes).
 
-use nalgebra::{Isometry3, Point3, Vector3};
+use crate::Pose;
+use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
 /// A collision primitive in its own local frame.
@@ -28,30 +29,30 @@ pub struct Geometry {
     /// Joint whose body carries the shape; `None` for the palm / base.
     pub parent: Option<usize>,
     /// Shape frame in the body frame.
-    pub placement: Isometry3<f64>,
+    pub placement: Pose,
     /// The primitive.
     pub shape: Shape,
 }
 
 /// A capsule of `radius` around the segment from body point `a` to `b`, as a
 /// shape and its placement. A zero-length segment gives a sphere.
-pub fn capsule_between(a: Vector3<f64>, b: Vector3<f64>, radius: f64) -> (Isometry3<f64>, Shape) {
+pub fn capsule_between(a: Vector3<f64>, b: Vector3<f64>, radius: f64) -> (Pose, Shape) {
     let seg = b - a;
     let length = seg.norm();
     let center = (a + b) * 0.5;
     if length < 1e-12 {
         return (
-            Isometry3::translation(center.x, center.y, center.z),
+            Pose::translation(center.x, center.y, center.z),
             Shape::Sphere { radius },
         );
     }
     let rotation =
-        nalgebra::UnitQuaternion::rotation_between(&Vector3::z(), &seg).unwrap_or_else(|| {
+        nalgebra::Rotation3::rotation_between(&Vector3::z(), &seg).unwrap_or_else(|| {
             // seg is anti-parallel to z: a half turn about x.
-            nalgebra::UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
+            nalgebra::Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
         });
     (
-        Isometry3::from_parts(center.into(), rotation),
+        Pose::from_parts(center.into(), rotation),
         Shape::Capsule {
             half_length: 0.5 * length,
             radius,

@@ -33,9 +33,10 @@
 //! `coupling = { leader = "...", ratio = k, offset = 0 }` meaning
 //! θ = k·θ_leader + offset.
 
+use crate::Pose;
 use std::path::Path;
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Rotation3, Translation3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::dh::{DhConvention, DhRow};
@@ -278,16 +279,16 @@ impl Units {
         }
     }
 
-    fn pose(&self, item: &str, pose: &PoseSpec) -> Result<Isometry3<f64>> {
+    fn pose(&self, item: &str, pose: &PoseSpec) -> Result<Pose> {
         let mut xyz = [0.0; 3];
         let mut rpy = [0.0; 3];
         for k in 0..3 {
             xyz[k] = self.convert(&format!("{item} xyz[{k}]"), Dimension::Length, &pose.xyz[k])?;
             rpy[k] = self.convert(&format!("{item} rpy[{k}]"), Dimension::Angle, &pose.rpy[k])?;
         }
-        Ok(Isometry3::from_parts(
+        Ok(Pose::from_parts(
             Translation3::new(xyz[0], xyz[1], xyz[2]),
-            UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]),
+            Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]),
         ))
     }
 }
@@ -370,14 +371,14 @@ impl HandFile {
     }
 
     /// Base pose of finger `finger` in the palm frame (SI).
-    pub fn finger_origin(&self, finger: usize) -> Result<Isometry3<f64>> {
+    pub fn finger_origin(&self, finger: usize) -> Result<Pose> {
         let units = self.units()?;
         let spec = &self.fingers[finger];
         units.pose(&format!("finger `{}` origin", spec.name), &spec.origin)
     }
 
     /// Tool transform of finger `finger` (SI).
-    pub fn finger_tip(&self, finger: usize) -> Result<Isometry3<f64>> {
+    pub fn finger_tip(&self, finger: usize) -> Result<Pose> {
         let units = self.units()?;
         let spec = &self.fingers[finger];
         units.pose(&format!("finger `{}` tip", spec.name), &spec.tip)
@@ -429,7 +430,7 @@ impl HandFile {
             builder.add_geometry(Geometry {
                 name: palm_name.clone(),
                 parent: None,
-                placement: Isometry3::translation(center.x, center.y, center.z),
+                placement: Pose::translation(center.x, center.y, center.z),
                 shape: Shape::Cuboid {
                     half_extents: s * 0.5,
                 },
@@ -527,7 +528,7 @@ impl HandFile {
                 builder.add_frame(
                     format!("{name}_link"),
                     Some(*joint),
-                    Isometry3::identity(),
+                    Pose::identity(),
                     FrameKind::Body,
                 )?;
                 if *mass > 0.0 {

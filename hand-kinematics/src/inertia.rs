@@ -1,6 +1,7 @@
 //! Rigid-body inertia of a link.
 
-use nalgebra::{Isometry3, Matrix3, Vector3};
+use crate::Pose;
+use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 /// Mass, centre of mass and rotational inertia of one link, in its body frame.
@@ -65,8 +66,8 @@ impl LinkInertia {
 
     /// The same body seen from a frame in which its current frame sits at
     /// `pose`: c' = R c + p, I' = R I Rᵀ.
-    pub fn transformed(&self, pose: &Isometry3<f64>) -> Self {
-        let r = pose.rotation.to_rotation_matrix();
+    pub fn transformed(&self, pose: &Pose) -> Self {
+        let r = pose.rotation;
         Self {
             mass: self.mass,
             com: pose

@@ -1,6 +1,7 @@
 //! Joints: how a body moves relative to its parent.
 
-use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+use crate::Pose;
+use nalgebra::{Rotation3, Translation3, Unit, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::inertia::LinkInertia;
@@ -98,7 +99,7 @@ pub struct Joint {
     /// Parent joint (whose body carries this joint), `None` for the base.
     pub parent: Option<usize>,
     /// Joint frame in the parent body frame.
-    pub placement: Isometry3<f64>,
+    pub placement: Pose,
     /// Revolute or prismatic.
     pub kind: JointKind,
     /// Motion axis in the joint frame.
@@ -116,15 +117,15 @@ pub struct Joint {
 impl Joint {
     /// The joint motion `motion(θ)` as a rigid transform of the joint frame.
     #[inline]
-    pub fn motion(&self, theta: f64) -> Isometry3<f64> {
+    pub fn motion(&self, theta: f64) -> Pose {
         match self.kind {
-            JointKind::Revolute => Isometry3::from_parts(
+            JointKind::Revolute => Pose::from_parts(
                 Translation3::identity(),
-                UnitQuaternion::from_axis_angle(&self.axis, theta),
+                Rotation3::from_axis_angle(&self.axis, theta),
             ),
-            JointKind::Prismatic => Isometry3::from_parts(
+            JointKind::Prismatic => Pose::from_parts(
                 Translation3::from(self.axis.into_inner() * theta),
-                UnitQuaternion::identity(),
+                Rotation3::identity(),
             ),
         }
     }
@@ -132,19 +133,45 @@ impl Joint {
     /// `placement · motion(θ)`: the body frame in the parent body frame.
     /// A revolute joint keeps the placement's origin and turns its rotation:
     /// (t_p, R_p · R(axis, θ)); a prismatic joint keeps the rotation and moves
-    /// the origin: (t_p + R_p · axis · θ, R_p).
+    /// the origin: (t_p + R_p · axis · θ, R_p). Axes along ±x, ±y, ±z (every
+    /// D-H joint, most URDF joints) combine two columns of R_p instead of
+    /// forming R(axis, θ).
     #[inline]
-    pub fn local_pose(&self, theta: f64) -> Isometry3<f64> {
+    pub fn local_pose(&self, theta: f64) -> Pose {
         let p = &self.placement;
         match self.kind {
-            JointKind::Revolute => Isometry3::from_parts(
-                p.translation,
-                p.rotation * UnitQuaternion::from_axis_angle(&self.axis, theta),
-            ),
-            JointKind::Prismatic => Isometry3::from_parts(
+            JointKind::Revolute => {
+                Pose::from_parts(p.translation, turned(&p.rotation, &self.axis, theta))
+            }
+            JointKind::Prismatic => Pose::from_parts(
                 (p.translation.vector + p.rotation * (self.axis.into_inner() * theta)).into(),
                 p.rotation,
             ),
         }
     }
+}
+
+/// R · R(axis, θ). For a coordinate axis e_k (k = x, y, z, sign σ), with
+/// (i, j) the other two axes in cyclic order, R(e_k, σθ) mixes columns i and
+/// j of R: c_i' = c_i cos θ + σ c_j sin θ, c_j' = c_j cos θ − σ c_i sin θ.
+#[inline(always)]
+fn turned(r: &Rotation3<f64>, axis: &Unit<Vector3<f64>>, theta: f64) -> Rotation3<f64> {
+    let a = axis.as_ref();
+    let (k, sign) = if a.x == 0.0 && a.y == 0.0 {
+        (2, a.z)
+    } else if a.y == 0.0 && a.z == 0.0 {
+        (0, a.x)
+    } else if a.x == 0.0 && a.z == 0.0 {
+        (1, a.y)
+    } else {
+        return r * Rotation3::from_axis_angle(axis, theta);
+    };
+    let (s, c) = (sign * theta).sin_cos();
+    let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+    let m = r.matrix();
+    let (ci, cj) = (m.column(i), m.column(j));
+    let mut out = *m;
+    out.set_column(i, &(ci * c + cj * s));
+    out.set_column(j, &(cj * c - ci * s));
+    Rotation3::from_matrix_unchecked(out)
 }

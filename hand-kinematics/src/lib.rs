@@ -16,6 +16,10 @@
 //! frame_jacobian(&model, &data, model.fingers()[1].tip_frame, &mut j).unwrap();
 //! ```
 
+/// A rigid transform: rotation matrix and translation (nalgebra's
+/// `IsometryMatrix3`), the pose type of every placement and world pose.
+pub type Pose = nalgebra::IsometryMatrix3<f64>;
+
 pub mod builtin;
 pub mod collision;
 pub mod data;

@@ -1,8 +1,9 @@
 //! The immutable description of a hand: a kinematic tree in topological order.
 
+use crate::Pose;
 use std::collections::HashMap;
 
-use nalgebra::{DMatrix, DVector, Isometry3, Unit, Vector3};
+use nalgebra::{DMatrix, DVector, Unit, Vector3};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
@@ -239,7 +240,7 @@ pub struct JointSpec {
     /// Parent joint index, `None` for the base.
     pub parent: Option<usize>,
     /// Joint frame in the parent body frame.
-    pub placement: Isometry3<f64>,
+    pub placement: Pose,
     /// Revolute or prismatic.
     pub kind: JointKind,
     /// Motion axis in the joint frame (normalised by the builder).
@@ -257,7 +258,7 @@ impl JointSpec {
     pub fn revolute(
         name: impl Into<String>,
         parent: Option<usize>,
-        placement: Isometry3<f64>,
+        placement: Pose,
         axis: Vector3<f64>,
         lower: f64,
         upper: f64,
@@ -288,11 +289,11 @@ struct MimicSpec {
 /// Builds a [`Model`] joint by joint; [`ModelBuilder::build`] validates it.
 ///
 /// ```
-/// use hand_kinematics::{ModelBuilder, JointSpec, FrameKind};
-/// use nalgebra::{Isometry3, Vector3};
+/// use hand_kinematics::{ModelBuilder, JointSpec, FrameKind, Pose};
+/// use nalgebra::Vector3;
 /// let mut b = ModelBuilder::new("pendulum");
-/// let j = b.add_joint(JointSpec::revolute("hinge", None, Isometry3::identity(), Vector3::z(), -1.0, 1.0)).unwrap();
-/// let tip = b.add_frame("tip", Some(j), Isometry3::translation(0.1, 0.0, 0.0), FrameKind::Fingertip).unwrap();
+/// let j = b.add_joint(JointSpec::revolute("hinge", None, Pose::identity(), Vector3::z(), -1.0, 1.0)).unwrap();
+/// let tip = b.add_frame("tip", Some(j), Pose::translation(0.1, 0.0, 0.0), FrameKind::Fingertip).unwrap();
 /// b.add_finger("only", tip).unwrap();
 /// let model = b.build().unwrap();
 /// assert_eq!((model.nj(), model.nq()), (1, 1));
@@ -393,7 +394,7 @@ impl ModelBuilder {
         &mut self,
         name: impl Into<String>,
         parent: Option<usize>,
-        placement: Isometry3<f64>,
+        placement: Pose,
         kind: FrameKind,
     ) -> Result<usize> {
         let name = name.into();
@@ -629,9 +630,20 @@ impl ModelBuilder {
     }
 }
 
-fn validate_pose(what: &str, pose: &Isometry3<f64>) -> Result<()> {
+fn validate_pose(what: &str, pose: &Pose) -> Result<()> {
     check_finite(what, pose.translation.vector.as_slice())?;
-    check_finite(what, pose.rotation.coords.as_slice())
+    let r = pose.rotation.matrix();
+    check_finite(what, r.as_slice())?;
+    let error = (r * r.transpose() - nalgebra::Matrix3::identity()).amax();
+    if error > 1e-9 || r.determinant() < 0.0 {
+        return Err(KinematicsError::InvalidParameter {
+            what: what.to_string(),
+            reason: format!(
+                "rotation is not orthonormal (‖R Rᵀ − 1‖ = {error:e}) or is a reflection"
+            ),
+        });
+    }
+    Ok(())
 }
 
 fn validate_limits(what: &str, limits: &JointLimits) -> Result<()> {

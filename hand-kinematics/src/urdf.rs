@@ -30,10 +30,11 @@
 //! - URDF 1.0 cannot state an unknown bound: a bound written as ±`f64::MAX`
 //!   (what [`Model::to_urdf_string`] writes for ±∞) reads as ±∞.
 
+use crate::Pose;
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
-use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Rotation3, Translation3, Vector3};
 
 use crate::error::{check_finite, KinematicsError, Result};
 use crate::frame::FrameKind;
@@ -109,7 +110,7 @@ impl Model {
 #[derive(Clone, Copy)]
 struct Placed {
     body: Option<usize>,
-    pose: Isometry3<f64>,
+    pose: Pose,
 }
 
 struct Loader<'a> {
@@ -138,7 +139,7 @@ impl Loader<'_> {
         builder.set_base(root.name.clone(), link_inertia(root)?);
         placed[tree.root] = Some(Placed {
             body: None,
-            pose: Isometry3::identity(),
+            pose: Pose::identity(),
         });
         let mut link_order = vec![tree.root];
         for &j in &tree.order {
@@ -182,7 +183,7 @@ impl Loader<'_> {
                     })?;
                     Placed {
                         body: Some(index),
-                        pose: Isometry3::identity(),
+                        pose: Pose::identity(),
                     }
                 }
                 None => {
@@ -483,12 +484,12 @@ fn finger_name(tip_link: &str) -> String {
 }
 
 /// T(origin) = Trans(xyz) · Rz(yaw) Ry(pitch) Rx(roll).
-fn pose(what: &str, origin: &urdf_rs::Pose) -> Result<Isometry3<f64>> {
+fn pose(what: &str, origin: &urdf_rs::Pose) -> Result<Pose> {
     let (xyz, rpy) = (origin.xyz.0, origin.rpy.0);
     check_finite(what, &[xyz[0], xyz[1], xyz[2], rpy[0], rpy[1], rpy[2]])?;
-    Ok(Isometry3::from_parts(
+    Ok(Pose::from_parts(
         Translation3::new(xyz[0], xyz[1], xyz[2]),
-        UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]),
+        Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]),
     ))
 }
 

@@ -27,11 +27,12 @@
 //! same `f64`, so a model survives the round trip up to the rounding of the
 //! rotation ↔ rpy conversion (≈ 1e-16).
 
+use crate::Pose;
 use std::collections::HashSet;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use nalgebra::{Isometry3, Rotation3, Vector3};
+use nalgebra::{Rotation3, Vector3};
 
 use crate::error::{KinematicsError, Result};
 use crate::geometry::{Geometry, Shape};
@@ -197,7 +198,7 @@ impl Model {
     /// A frame that the body's link itself stands for: named after the body,
     /// at its origin (a body frame, or the fingertip frame of a leaf link).
     fn is_own_body_frame(&self, frame: &crate::frame::Frame) -> bool {
-        frame.name == self.body_link(frame.parent) && frame.placement == Isometry3::identity()
+        frame.name == self.body_link(frame.parent) && frame.placement == Pose::identity()
     }
 
     fn check_urdf_names(&self) -> Result<()> {
@@ -328,8 +329,8 @@ fn write_collision(out: &mut String, g: &Geometry, mesh: Option<&str>) {
 }
 
 /// `<origin xyz rpy/>` of a pose.
-fn origin(pose: &Isometry3<f64>) -> String {
-    let rpy = rpy(&pose.rotation.to_rotation_matrix());
+fn origin(pose: &Pose) -> String {
+    let rpy = rpy(&pose.rotation);
     format!(
         "<origin xyz=\"{}\" rpy=\"{}\"/>",
         vec3(&pose.translation.vector),
@@ -393,7 +394,6 @@ fn escape(text: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::UnitQuaternion;
 
     #[test]
     fn rpy_reproduces_rotations_also_at_gimbal_lock() {
@@ -408,9 +408,9 @@ mod tests {
         ];
         for &p in &pitches {
             for (roll, yaw) in [(0.4, -1.2), (3.0, 0.1), (-2.5, 2.8)] {
-                let r = UnitQuaternion::from_euler_angles(roll, p, yaw).to_rotation_matrix();
+                let r = Rotation3::from_euler_angles(roll, p, yaw);
                 let a = rpy(&r);
-                let back = UnitQuaternion::from_euler_angles(a.x, a.y, a.z).to_rotation_matrix();
+                let back = Rotation3::from_euler_angles(a.x, a.y, a.z);
                 let err = (back.matrix() - r.matrix()).amax();
                 assert!(err < 1e-15, "pitch {p}: {a} error {err:e}");
             }

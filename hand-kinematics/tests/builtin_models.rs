@@ -5,7 +5,7 @@ use hand_kinematics::dh::dh_chain_transform;
 use hand_kinematics::{builtin, forward_kinematics, Data, Model};
 use nalgebra::Vector3;
 
-fn tip_at(model: &Model, finger: usize, q: &[f64]) -> nalgebra::Isometry3<f64> {
+fn tip_at(model: &Model, finger: usize, q: &[f64]) -> hand_kinematics::Pose {
     let mut data = Data::new(model);
     forward_kinematics(model, &mut data, q).unwrap();
     data.frame_poses[model.fingers()[finger].tip_frame]

@@ -39,12 +39,15 @@ fn load(name: &str) -> Model {
     Model::from_urdf_file(&path).unwrap()
 }
 
-/// Rotation vector of R_b R_aᵀ (world frame), small-angle exact via log.
-fn world_rotation_delta(
-    a: &nalgebra::Isometry3<f64>,
-    b: &nalgebra::Isometry3<f64>,
-) -> Vector3<f64> {
-    (b.rotation * a.rotation.inverse()).scaled_axis()
+/// Rotation vector of the small rotation R_b R_aᵀ (world frame), as the
+/// axial vector of its skew part: exact to O(θ³), unlike an acos.
+fn world_rotation_delta(a: &hand_kinematics::Pose, b: &hand_kinematics::Pose) -> Vector3<f64> {
+    let r = (b.rotation * a.rotation.inverse()).into_inner();
+    Vector3::new(
+        r[(2, 1)] - r[(1, 2)],
+        r[(0, 2)] - r[(2, 0)],
+        r[(1, 0)] - r[(0, 1)],
+    ) * 0.5
 }
 
 /// Central finite difference of every frame's pose along coordinate `c`,

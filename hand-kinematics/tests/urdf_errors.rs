@@ -3,7 +3,7 @@
 
 use approx::assert_relative_eq;
 use hand_kinematics::{forward_kinematics, Data, FrameKind, KinematicsError, Model, Shape};
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Rotation3, Vector3};
 
 fn load(body: &str) -> Result<Model, KinematicsError> {
     Model::from_urdf_str(
@@ -229,7 +229,7 @@ fn fixed_links_merge_into_their_body() {
         (0.3, 0.02)
     );
     // Pad frame in the body: Trans(0, 0, 0.04) · Rx(π/2).
-    let rx = UnitQuaternion::from_euler_angles(std::f64::consts::FRAC_PI_2, 0.0, 0.0);
+    let rx = Rotation3::from_euler_angles(std::f64::consts::FRAC_PI_2, 0.0, 0.0);
     let pad = model.frame_index("pad").unwrap();
     assert_eq!(model.frames()[pad].kind, FrameKind::Fingertip);
     assert_eq!(model.frames()[pad].parent, Some(0));
@@ -263,7 +263,7 @@ fn fixed_links_merge_into_their_body() {
         Vector3::new(0.0, -0.005, 0.04),
         epsilon = 1e-15
     );
-    assert!(boxed.placement.rotation.angle_to(&rx) < 1e-15);
+    assert!((boxed.placement.rotation.matrix() - rx.matrix()).amax() < 1e-15);
     let Shape::ConvexHull { vertices } = &model.geometries()[1].shape else {
         panic!("mesh is not a hull");
     };

@@ -5,11 +5,12 @@
 //! of the hand file's rows) against Pinocchio reading `models/seed_hand.urdf`;
 //! the coupled seed finger against Pinocchio applying the `<mimic>` itself.
 
+use hand_kinematics::Pose;
 use std::path::{Path, PathBuf};
 
 use hand_kinematics::dh::dh_chain_transform;
 use hand_kinematics::{builtin, forward_kinematics, Data, FrameKind, Model};
-use nalgebra::{Isometry3, Matrix3, Vector3};
+use nalgebra::{Matrix3, Vector3};
 use serde_json::Value;
 
 /// Pose tolerance against the fixtures (m and rotation-matrix entries); the
@@ -56,9 +57,9 @@ fn posture(model: &Model, sample: &Value) -> Vec<f64> {
 }
 
 /// Largest deviation of position and rotation of a pose from a fixture frame.
-fn pose_error(pose: &Isometry3<f64>, reference: &Value) -> f64 {
+fn pose_error(pose: &Pose, reference: &Value) -> f64 {
     let dp = (pose.translation.vector - vec3(&reference["p"])).amax();
-    let dr = (pose.rotation.to_rotation_matrix().matrix() - mat3(&reference["R"])).amax();
+    let dr = (pose.rotation.matrix() - mat3(&reference["R"])).amax();
     dp.max(dr)
 }
 

@@ -137,7 +137,9 @@ fn round_trip(seed: u64) -> Result<(), TestCaseError> {
         prop_assert_eq!(&a.name, &b.name);
         prop_assert_eq!(a.parent, b.parent);
         prop_assert!(a.placement.translation.vector == b.placement.translation.vector);
-        prop_assert!((a.placement.rotation.angle_to(&b.placement.rotation)) <= 1e-14);
+        prop_assert!(
+            (a.placement.rotation.matrix() - b.placement.rotation.matrix()).amax() <= 1e-14
+        );
     }
     let names: Vec<&str> = model.fingers().iter().map(|f| f.name.as_str()).collect();
     let back_names: Vec<&str> = back.fingers().iter().map(|f| f.name.as_str()).collect();
