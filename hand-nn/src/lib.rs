@@ -14,3 +14,13 @@ pub use scaling::MinMaxScaler;
 
 // Modules and re-exports of the RBF / RPCL / ROLS and EMG work.
 // (rbf)
+pub mod least_squares;
+pub mod rbf;
+pub mod rls;
+pub mod rols;
+pub mod rpcl;
+pub use least_squares::{least_squares, weighted_least_squares};
+pub use rbf::RbfNetwork;
+pub use rls::Rls;
+pub use rols::Rols;
+pub use rpcl::{rpcl, RpclConfig, RpclResult};
