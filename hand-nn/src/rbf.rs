@@ -222,8 +222,8 @@ mod tests {
         net.set_weights(&DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 3.0, -1.0]))
             .unwrap();
         let y = [0.3, -0.4];
-        let h1 = (-(0.09 + 0.16) / (2.0 * 0.25)).exp();
-        let h2 = (-(0.49 + 5.76) / (2.0 * 4.0)).exp();
+        let h1 = (-(0.09f64 + 0.16) / (2.0 * 0.25)).exp();
+        let h2 = (-(0.49f64 + 5.76) / (2.0 * 4.0)).exp();
         let out = net.forward(&y).unwrap().to_vec();
         assert!((out[0] - (h1 + 3.0 * h2)).abs() < 1e-15);
         assert!((out[1] - (2.0 * h1 - h2)).abs() < 1e-15);

@@ -114,12 +114,15 @@ impl Rls {
                 self.n_samples
             )));
         }
-        for o in 0..m {
-            let mut pred = 0.0;
-            for (i, pi) in phi.iter().enumerate() {
-                pred += self.weights[(i, o)] * pi;
-            }
-            self.error[o] = y[o] - pred;
+        for (o, yo) in y.iter().enumerate() {
+            let pred: f64 = self
+                .weights
+                .column(o)
+                .iter()
+                .zip(phi)
+                .map(|(w, p)| w * p)
+                .sum();
+            self.error[o] = yo - pred;
         }
         for i in 0..k {
             let gi = self.p_phi[i] / denom;

@@ -139,7 +139,7 @@ impl Rols {
     /// independent samples than regressors).
     pub fn solve(&mut self) -> Result<&DMatrix<f64>> {
         let (k, m) = (self.n_regressors(), self.n_outputs());
-        let scale = self.r.diagonal().abs().max();
+        let scale = (0..k).map(|j| self.r[(j, j)].abs()).fold(0.0, f64::max);
         if let Some(j) = (0..k).find(|&j| self.r[(j, j)].abs() <= RANK_TOLERANCE * scale) {
             return Err(NnError::Singular(format!(
                 "ROLS R factor after {} samples (regressor {j} not yet excited)",

@@ -158,9 +158,19 @@ impl RpclResult {
         self.centres.ncols()
     }
 
-    /// An RBF network with these centres and widths and zero output weights.
-    pub fn to_network(&self, n_outputs: usize) -> Result<RbfNetwork> {
-        RbfNetwork::new(self.centres.clone(), self.widths.clone(), n_outputs)
+    /// An RBF network with these centres, widths κ·b_i and zero output
+    /// weights. RPCL widths converge to the RMS radius of each unit's region
+    /// (b² = E‖y − c‖²): right for well-separated clusters (κ = 1), but about a
+    /// third of the centre spacing on space-filling data, where a smooth
+    /// interpolant needs overlapping units (κ ≈ 3–4).
+    pub fn to_network(&self, n_outputs: usize, overlap: f64) -> Result<RbfNetwork> {
+        if !(overlap > 0.0 && overlap.is_finite()) {
+            return Err(NnError::InvalidParameter {
+                what: "RBF width overlap factor κ".into(),
+                reason: format!("must be finite and > 0, got {overlap}"),
+            });
+        }
+        RbfNetwork::new(self.centres.clone(), &self.widths * overlap, n_outputs)
     }
 }
 

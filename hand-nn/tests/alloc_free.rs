@@ -1,0 +1,78 @@
+//! The online hot calls allocate nothing: a counting global allocator in its
+//! own test binary (one test, so no other test thread allocates meanwhile).
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use hand_nn::{RbfNetwork, Rls, Rols};
+use nalgebra::{DMatrix, DVector};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if COUNTING.with(|c| c.get()) {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        if COUNTING.with(|c| c.get()) {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Number of allocations made by `f` on this thread.
+fn allocations(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    COUNTING.with(|c| c.set(true));
+    f();
+    COUNTING.with(|c| c.set(false));
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+#[test]
+fn online_updates_and_forward_passes_do_not_allocate() {
+    // The counter works: a Vec allocation is seen.
+    assert_eq!(allocations(|| drop(std::hint::black_box(vec![1u8; 16]))), 1);
+
+    let (n, k, m) = (3, 12, 2);
+    let centres = DMatrix::from_fn(n, k, |j, i| ((i * n + j) as f64 * 0.7).sin());
+    let mut net = RbfNetwork::new(centres, DVector::from_element(k, 0.7), m).unwrap();
+    let mut rls = Rls::new(k, m, 0.99, 1e4).unwrap();
+    let mut rols = Rols::new(k, m, 0.99).unwrap();
+    let mut phi = vec![0.0; k];
+    let inputs: Vec<[f64; 3]> = (0..200)
+        .map(|t| {
+            let s = t as f64 * 0.05;
+            [s.sin(), s.cos(), (2.0 * s).sin()]
+        })
+        .collect();
+    let count = allocations(|| {
+        for x in &inputs {
+            let target = [x[0] * x[1], x[2] - x[0]];
+            net.update_rls(&mut rls, x, &target).unwrap();
+            let out = net.forward(x).unwrap();
+            std::hint::black_box(out);
+            net.hidden_into(x, &mut phi).unwrap();
+            rls.update(&phi, &target).unwrap();
+            rols.update(&phi, &target).unwrap();
+        }
+        std::hint::black_box(rols.solve().unwrap());
+    });
+    assert_eq!(count, 0, "hot calls allocated {count} times");
+}
