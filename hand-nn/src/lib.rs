@@ -14,6 +14,7 @@ pub use scaling::MinMaxScaler;
 
 // Modules and re-exports of the RBF / RPCL / ROLS and EMG work.
 // (rbf)
+pub mod emg;
 pub mod least_squares;
 pub mod rbf;
 pub mod rls;
