@@ -18,6 +18,12 @@ use crate::error::{check_finite, check_len, NnError, Result};
 ///
 /// which tends to the least-squares solution as δ → ∞ (the prior term λᴺ/δ
 /// vanishes). [`Rls::update`] costs O(k² + k m) and allocates nothing.
+///
+/// With λ < 1 and regressors that stop exciting some direction (e.g. a
+/// constant input), P grows like λ^(−t) in that direction (covariance
+/// wind-up) until rounding makes λ + φᵀPφ non-positive; `update` then returns
+/// [`NnError::Singular`] instead of producing NaNs. Keep the input exciting,
+/// use λ = 1, or re-initialise.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rls {
     weights: DMatrix<f64>,

@@ -5,7 +5,8 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use hand_nn::{RbfNetwork, Rls, Rols};
+use hand_nn::emg::{EmgConfig, EmgStream};
+use hand_nn::{MinMaxScaler, RbfNetwork, Rls, Rols};
 use nalgebra::{DMatrix, DVector};
 
 struct Counting;
@@ -46,7 +47,7 @@ fn allocations(f: impl FnOnce()) -> usize {
 }
 
 #[test]
-fn online_updates_and_forward_passes_do_not_allocate() {
+fn online_updates_forward_passes_and_emg_stream_do_not_allocate() {
     // The counter works: a Vec allocation is seen.
     assert_eq!(allocations(|| drop(std::hint::black_box(vec![1u8; 16]))), 1);
 
@@ -75,4 +76,25 @@ fn online_updates_and_forward_passes_do_not_allocate() {
         std::hint::black_box(rols.solve().unwrap());
     });
     assert_eq!(count, 0, "hot calls allocated {count} times");
+
+    // The streaming EMG chain, with min–max scaling of the features.
+    let scaler = MinMaxScaler::fit(&DMatrix::from_fn(4, 32, |r, c| (r * c) as f64)).unwrap();
+    let mut stream = EmgStream::new(&EmgConfig::myo_200hz(), 8)
+        .unwrap()
+        .with_scaler(scaler)
+        .unwrap();
+    let samples: Vec<[f64; 8]> = (0..500)
+        .map(|t| std::array::from_fn(|c| ((t * (c + 3)) as f64 * 0.37).sin() * 20.0))
+        .collect();
+    let mut windows = 0;
+    let count = allocations(|| {
+        for s in &samples {
+            if stream.push(s).unwrap() {
+                windows += 1;
+            }
+            std::hint::black_box(stream.envelope());
+        }
+    });
+    assert!(windows > 40);
+    assert_eq!(count, 0, "EMG stream allocated {count} times");
 }

@@ -157,7 +157,7 @@ impl FeatureWindow {
         self.ring[self.next] = x;
         self.next = (self.next + 1) % w;
         self.seen += 1;
-        if self.seen < w || (self.seen - w) % self.hop != 0 {
+        if self.seen < w || !(self.seen - w).is_multiple_of(self.hop) {
             return None;
         }
         let (newer, older) = self.ring.split_at(self.next);
