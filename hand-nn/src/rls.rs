@@ -24,6 +24,18 @@ use crate::error::{check_finite, check_len, NnError, Result};
 /// wind-up) until rounding makes λ + φᵀPφ non-positive; `update` then returns
 /// [`NnError::Singular`] instead of producing NaNs. Keep the input exciting,
 /// use λ = 1, or re-initialise.
+///
+/// ```
+/// use hand_nn::Rls;
+/// // identify y = 2x − 1 online
+/// let mut rls = Rls::new(2, 1, 1.0, 1e8).unwrap();
+/// for t in 0..50 {
+///     let x = (t as f64 * 0.3).sin();
+///     rls.update(&[x, 1.0], &[2.0 * x - 1.0]).unwrap();
+/// }
+/// assert!((rls.weights()[(0, 0)] - 2.0).abs() < 1e-6);
+/// assert!((rls.weights()[(1, 0)] + 1.0).abs() < 1e-6);
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rls {
     weights: DMatrix<f64>,

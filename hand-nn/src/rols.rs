@@ -21,6 +21,17 @@ use crate::least_squares::RANK_TOLERANCE;
 /// squared, so the numerics are those of QR, not of the normal equations.
 /// Without forgetting (λ = 1) the weights equal batch least squares on all
 /// samples seen.
+///
+/// ```
+/// use hand_nn::Rols;
+/// let mut rols = Rols::new(2, 1, 1.0).unwrap();
+/// for (x, y) in [(0.0, 1.0), (1.0, 3.0), (2.0, 5.0), (3.0, 7.5)] {
+///     rols.update(&[1.0, x], &[y]).unwrap();
+/// }
+/// let w = rols.solve().unwrap();
+/// // least-squares line through the four points: y = 0.9 + 2.15 x
+/// assert!((w[(0, 0)] - 0.9).abs() < 1e-12 && (w[(1, 0)] - 2.15).abs() < 1e-12);
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rols {
     r: DMatrix<f64>,

@@ -190,3 +190,38 @@ fn bad_inputs_are_named() {
     .unwrap_err();
     assert!(err.to_string().contains("weight 1"), "{err}");
 }
+
+mod laws {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// ROLS (with any λ) equals weighted batch least squares for random
+        /// sizes and data.
+        #[test]
+        fn rols_is_weighted_least_squares(
+            k in 1usize..7,
+            m in 1usize..4,
+            extra in 0usize..40,
+            lambda in 0.8f64..=1.0,
+            seed in any::<u64>(),
+        ) {
+            let n = k + 5 + extra;
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let phi = DMatrix::from_fn(n, k, |_, _| rng.random_range(-1.0..1.0));
+            let y = DMatrix::from_fn(n, m, |_, _| rng.random_range(-3.0..3.0));
+            let weights = DVector::from_fn(n, |t, _| lambda.powi((n - 1 - t) as i32));
+            let closed = weighted_least_squares(&phi, &y, &weights).unwrap();
+            let mut rols = Rols::new(k, m, lambda).unwrap();
+            for t in 0..n {
+                let row: Vec<f64> = phi.row(t).iter().copied().collect();
+                let target: Vec<f64> = y.row(t).iter().copied().collect();
+                rols.update(&row, &target).unwrap();
+            }
+            let w = rols.solve().unwrap();
+            prop_assert!(rel_diff(w, &closed) < 1e-9, "{}", rel_diff(w, &closed));
+        }
+    }
+}

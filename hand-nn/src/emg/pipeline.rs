@@ -103,6 +103,19 @@ struct Channel {
 /// samples are in) the feature vector [MAV, RMS, WL, ZC] of the last `window`
 /// values of e for each channel, channel-major (4n entries), min–max scaled
 /// if a scaler is set. [`EmgStream::push`] allocates nothing.
+///
+/// ```
+/// use hand_nn::emg::{EmgConfig, EmgStream};
+/// let mut stream = EmgStream::new(&EmgConfig::myo_200hz(), 8).unwrap();
+/// let mut windows = 0;
+/// for t in 0..400 {
+///     let x = [((t * 37) % 17) as f64 - 8.0; 8];
+///     if stream.push(&x).unwrap() {
+///         windows += 1; // stream.features() holds 32 new values
+///     }
+/// }
+/// assert_eq!(windows, (400 - 40) / 10 + 1);
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct EmgStream {
     channels: Vec<Channel>,
