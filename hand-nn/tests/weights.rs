@@ -193,7 +193,7 @@ fn bad_inputs_are_named() {
 
 mod laws {
     use super::*;
-    use proptest::prelude::*;
+    use proptest::prelude::{any, prop_assert, proptest, ProptestConfig};
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
