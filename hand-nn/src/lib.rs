@@ -11,6 +11,30 @@ pub use scaling::MinMaxScaler;
 
 // Modules and re-exports of the MLP / BFGS work.
 // (mlp)
+pub mod activation;
+pub mod bfgs;
+pub mod initialisation;
+pub mod lbfgs;
+pub mod line_search;
+pub mod metrics;
+pub mod mlp;
+pub mod model_io;
+pub mod optimiser;
+pub mod trained_mlp;
+pub mod training;
+pub use activation::Activation;
+pub use bfgs::bfgs;
+pub use initialisation::nguyen_widrow;
+pub use lbfgs::lbfgs;
+pub use line_search::{backtracking, LineSearchOptions, LineSearchOutcome};
+pub use metrics::{mae, mse, prediction_accuracy_percent, r_squared, rmse};
+pub use mlp::{Architecture, LayerSpec, Mlp, MlpWorkspace, MseObjective};
+pub use model_io::{from_json, load_json, save_json, to_json, MODEL_FORMAT, MODEL_FORMAT_VERSION};
+pub use optimiser::{
+    EpochRecord, Objective, OptimOptions, OptimResult, StopCriteria, StopReason, Validation,
+};
+pub use trained_mlp::{ModelMetadata, PredictionWorkspace, TrainedMlp};
+pub use training::{train, Optimiser, TrainerConfig, TrainingRecord, ValidationSplit};
 
 // Modules and re-exports of the RBF / RPCL / ROLS and EMG work.
 // (rbf)

@@ -1,0 +1,76 @@
+//! MLP benchmarks: one prediction (8-10-1), one BFGS epoch and a full
+//! training run on a synthetic 8-channel, 2000-sample regression problem.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use hand_nn::{
+    bfgs, nguyen_widrow, train, Architecture, MseObjective, OptimOptions, StopCriteria,
+    TrainerConfig,
+};
+use nalgebra::DMatrix;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::hint::black_box;
+
+/// 2000 samples of 8 "EMG channels" uniform in [0, 1] and a smooth
+/// nonlinear target with 1 % noise.
+fn synthetic(n: usize) -> (DMatrix<f64>, DMatrix<f64>) {
+    let mut rng = ChaCha8Rng::seed_from_u64(42);
+    let x = DMatrix::from_fn(n, 8, |_, _| rng.random_range(0.0..1.0f64));
+    let t = DMatrix::from_fn(n, 1, |i, _| {
+        let r = |k: usize| -> f64 { x[(i, k)] };
+        (r(0) + 2.0 * r(1)).sin() + 0.5 * r(2) * r(3) + (r(4) - r(5)).tanh() + 0.3 * r(6) * r(6)
+            - 0.2 * r(7)
+    });
+    let t = t.map(|v| v + 0.01 * rng.random_range(-1.0..1.0));
+    (x, t)
+}
+
+fn benches(c: &mut Criterion) {
+    let (x, t) = synthetic(2000);
+    let quick = TrainerConfig {
+        options: OptimOptions {
+            stop: StopCriteria {
+                max_epochs: 50,
+                ..Default::default()
+            },
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let (model, _) = train(&quick, &x, &t).expect("training the benchmark model");
+    let mut ws = model.workspace();
+    let sample: Vec<f64> = (0..8).map(|k| x[(7, k)]).collect();
+    let mut out = [0.0];
+    c.bench_function("mlp_predict_8_10_1", |b| {
+        b.iter(|| {
+            model
+                .predict_into(black_box(&sample), &mut ws, &mut out)
+                .expect("prediction");
+            black_box(out[0])
+        })
+    });
+
+    let arch = Architecture::paper_default(8, 1).expect("architecture");
+    let mut objective = MseObjective::new(arch.clone(), &x, &t).expect("objective");
+    let w0 = nguyen_widrow(&arch, (0.0, 1.0), 1).expect("initial weights");
+    let one_epoch = OptimOptions {
+        stop: StopCriteria {
+            max_epochs: 1,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    c.bench_function("bfgs_one_epoch_2000x8_10_1", |b| {
+        b.iter(|| bfgs(&mut objective, black_box(&w0), &one_epoch, None).expect("bfgs"))
+    });
+
+    let mut group = c.benchmark_group("training");
+    group.sample_size(10);
+    group.bench_function("train_default_2000x8", |b| {
+        b.iter(|| train(&TrainerConfig::default(), black_box(&x), black_box(&t)).expect("train"))
+    });
+    group.finish();
+}
+
+criterion_group!(mlp, benches);
+criterion_main!(mlp);

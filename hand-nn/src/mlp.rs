@@ -1,0 +1,563 @@
+//! Feed-forward multilayer perceptron: architecture, forward pass and the
+//! analytic (back-propagation) gradient of the mean squared error.
+//!
+//! # Parameter layout
+//!
+//! All weights and biases live in one flat vector w ∈ ℝᴾ so that the
+//! optimisers only see a function `w ↦ (C(w), ∇C(w))`. Layer l (l = 1 … L,
+//! the last one being the output layer) maps a⁽ˡ⁻¹⁾ ∈ ℝ^{n_{l−1}} to
+//! a⁽ˡ⁾ = f_l(W⁽ˡ⁾ a⁽ˡ⁻¹⁾ + b⁽ˡ⁾) ∈ ℝ^{n_l}, with a⁽⁰⁾ = x. Its block in w is
+//! `W⁽ˡ⁾` row by row (the n_{l−1} incoming weights of neuron 1, then of
+//! neuron 2, …) followed by `b⁽ˡ⁾`, so P = Σ_l n_l (n_{l−1} + 1).
+//!
+//! # Cost
+//!
+//! C(w) = 1/(N·m) · Σ_{s=1}^{N} Σ_{k=1}^{m} (y_k(x_s; w) − t_{sk})², the plain
+//! mean of the squared errors over all N samples and m outputs, **without**
+//! a factor ½ (MATLAB's `mse` performance). Its gradient is
+//! ∇C = 2/(N·m) · Σ_s Σ_k (y_k − t_{sk}) ∂y_k/∂w, computed by
+//! back-propagation: δ⁽ᴸ⁾ = 2/(N·m) (y − t) ⊙ f_L′, δ⁽ˡ⁻¹⁾ = (W⁽ˡ⁾ᵀ δ⁽ˡ⁾) ⊙
+//! f_{l−1}′, ∂C/∂W⁽ˡ⁾ = Σ_s δ⁽ˡ⁾ a⁽ˡ⁻¹⁾ᵀ, ∂C/∂b⁽ˡ⁾ = Σ_s δ⁽ˡ⁾.
+
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+use crate::activation::Activation;
+use crate::error::{check_finite, check_len, NnError, Result};
+use crate::optimiser::Objective;
+
+/// One layer: its number of neurons and their transfer function.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct LayerSpec {
+    /// Number of neurons n_l (≥ 1).
+    pub neurons: usize,
+    /// Transfer function f_l.
+    pub activation: Activation,
+}
+
+impl LayerSpec {
+    /// A layer of `neurons` neurons with transfer function `activation`.
+    pub fn new(neurons: usize, activation: Activation) -> Self {
+        Self {
+            neurons,
+            activation,
+        }
+    }
+}
+
+/// The shape of a network: number of inputs and the layers after the input,
+/// the last of which is the output layer.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Architecture {
+    inputs: usize,
+    layers: Vec<LayerSpec>,
+}
+
+impl Architecture {
+    /// A network with `inputs` inputs, the given hidden layers (any number,
+    /// possibly none) and an output layer `output`.
+    ///
+    /// Errors name the offending item: zero inputs, a hidden layer with zero
+    /// neurons, zero outputs.
+    pub fn new(inputs: usize, hidden: &[LayerSpec], output: LayerSpec) -> Result<Self> {
+        let mut layers = hidden.to_vec();
+        layers.push(output);
+        let arch = Self { inputs, layers };
+        arch.validate()?;
+        Ok(arch)
+    }
+
+    /// The network of the source study: one hidden layer of 10 sigmoid
+    /// neurons, f(x) = 1/(1 + e^(−x)), and a linear output layer of
+    /// `outputs` neurons.
+    pub fn paper_default(inputs: usize, outputs: usize) -> Result<Self> {
+        Self::new(
+            inputs,
+            &[LayerSpec::new(10, Activation::Sigmoid)],
+            LayerSpec::new(outputs, Activation::Linear),
+        )
+    }
+
+    /// Checks that every size is at least 1 (used after deserialisation too).
+    pub fn validate(&self) -> Result<()> {
+        if self.inputs == 0 {
+            return Err(NnError::InvalidParameter {
+                what: "number of network inputs".into(),
+                reason: "must be at least 1".into(),
+            });
+        }
+        let Some((output, hidden)) = self.layers.split_last() else {
+            return Err(NnError::InvalidParameter {
+                what: "network layers".into(),
+                reason: "an output layer is required".into(),
+            });
+        };
+        if let Some(i) = hidden.iter().position(|l| l.neurons == 0) {
+            return Err(NnError::InvalidParameter {
+                what: format!("hidden layer {}", i + 1),
+                reason: "has zero neurons".into(),
+            });
+        }
+        if output.neurons == 0 {
+            return Err(NnError::InvalidParameter {
+                what: "number of network outputs".into(),
+                reason: "must be at least 1".into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Number of inputs n_0.
+    pub fn inputs(&self) -> usize {
+        self.inputs
+    }
+
+    /// Number of outputs n_L.
+    pub fn outputs(&self) -> usize {
+        self.layers.last().map_or(0, |l| l.neurons)
+    }
+
+    /// The layers after the input (hidden layers, then the output layer).
+    pub fn layers(&self) -> &[LayerSpec] {
+        &self.layers
+    }
+
+    /// Number of inputs of layer `l` (0-based): n_{l−1}.
+    pub fn layer_inputs(&self, l: usize) -> usize {
+        if l == 0 {
+            self.inputs
+        } else {
+            self.layers[l - 1].neurons
+        }
+    }
+
+    /// Offset of layer `l`'s block (W⁽ˡ⁾ row-major, then b⁽ˡ⁾) in the flat
+    /// parameter vector.
+    pub fn layer_offset(&self, l: usize) -> usize {
+        (0..l)
+            .map(|k| self.layers[k].neurons * (self.layer_inputs(k) + 1))
+            .sum()
+    }
+
+    /// Total number of parameters P = Σ_l n_l (n_{l−1} + 1).
+    pub fn n_params(&self) -> usize {
+        self.layer_offset(self.layers.len())
+    }
+
+    /// Total number of neurons Σ_l n_l (the size of the activation buffers).
+    fn n_neurons(&self) -> usize {
+        self.layers.iter().map(|l| l.neurons).sum()
+    }
+}
+
+/// Buffers for one forward/backward pass through a network of a given
+/// [`Architecture`]: the outputs a⁽ˡ⁾ and the back-propagated δ⁽ˡ⁾ of every
+/// layer, stored flat. Allocated once by [`MlpWorkspace::new`]; the passes
+/// allocate nothing.
+#[derive(Debug, Clone)]
+pub struct MlpWorkspace {
+    /// a⁽¹⁾ … a⁽ᴸ⁾ concatenated.
+    activations: Vec<f64>,
+    /// δ⁽¹⁾ … δ⁽ᴸ⁾ concatenated.
+    deltas: Vec<f64>,
+    /// Start of layer l in `activations`/`deltas`; one entry per layer plus the end.
+    starts: Vec<usize>,
+}
+
+impl MlpWorkspace {
+    /// Buffers sized for `arch`.
+    pub fn new(arch: &Architecture) -> Self {
+        let n = arch.n_neurons();
+        let mut starts = Vec::with_capacity(arch.layers.len() + 1);
+        let mut acc = 0;
+        starts.push(0);
+        for l in &arch.layers {
+            acc += l.neurons;
+            starts.push(acc);
+        }
+        Self {
+            activations: vec![0.0; n],
+            deltas: vec![0.0; n],
+            starts,
+        }
+    }
+
+    fn fits(&self, arch: &Architecture) -> bool {
+        self.starts.len() == arch.layers.len() + 1
+            && arch
+                .layers
+                .iter()
+                .enumerate()
+                .all(|(l, s)| self.starts[l + 1] - self.starts[l] == s.neurons)
+    }
+
+    fn check(&self, arch: &Architecture) -> Result<()> {
+        if self.fits(arch) {
+            Ok(())
+        } else {
+            Err(NnError::InvalidParameter {
+                what: "MLP workspace".into(),
+                reason: "was sized for a different architecture".into(),
+            })
+        }
+    }
+}
+
+/// Forward pass without checks: fills the activations of `ws` and returns
+/// the range of the output layer in `ws.activations`.
+fn forward_unchecked(
+    arch: &Architecture,
+    params: &[f64],
+    x: &[f64],
+    ws: &mut MlpWorkspace,
+) -> std::ops::Range<usize> {
+    let mut offset = 0;
+    for (l, spec) in arch.layers.iter().enumerate() {
+        let n_in = arch.layer_inputs(l);
+        let n_out = spec.neurons;
+        let (prev, rest) = ws.activations.split_at_mut(ws.starts[l]);
+        let input: &[f64] = if l == 0 { x } else { &prev[ws.starts[l - 1]..] };
+        let out = &mut rest[..n_out];
+        let weights = &params[offset..offset + n_out * n_in];
+        let biases = &params[offset + n_out * n_in..offset + n_out * (n_in + 1)];
+        for (j, o) in out.iter_mut().enumerate() {
+            let row = &weights[j * n_in..(j + 1) * n_in];
+            let net = row
+                .iter()
+                .zip(input)
+                .fold(biases[j], |acc, (w, a)| acc + w * a);
+            *o = spec.activation.apply(net);
+        }
+        offset += n_out * (n_in + 1);
+    }
+    let last = arch.layers.len();
+    ws.starts[last - 1]..ws.starts[last]
+}
+
+/// Adds the gradient contribution of one sample to `grad`, given the forward
+/// pass already in `ws` and the output-layer error signal e = ∂C_s/∂y
+/// (written into the output deltas by the caller before the f′ factor).
+fn backward_unchecked(
+    arch: &Architecture,
+    params: &[f64],
+    x: &[f64],
+    ws: &mut MlpWorkspace,
+    grad: &mut [f64],
+) {
+    let n_layers = arch.layers.len();
+    for l in (0..n_layers).rev() {
+        let spec = arch.layers[l];
+        let n_in = arch.layer_inputs(l);
+        let n_out = spec.neurons;
+        let offset = arch.layer_offset(l);
+        let (s0, s1) = (ws.starts[l], ws.starts[l + 1]);
+        // δ⁽ˡ⁾ ← δ⁽ˡ⁾ ⊙ f_l′(a⁽ˡ⁾)
+        for k in s0..s1 {
+            ws.deltas[k] *= spec.activation.derivative_from_output(ws.activations[k]);
+        }
+        let input: &[f64] = if l == 0 {
+            x
+        } else {
+            &ws.activations[ws.starts[l - 1]..s0]
+        };
+        let (gw, gb) = grad[offset..offset + n_out * (n_in + 1)].split_at_mut(n_out * n_in);
+        for j in 0..n_out {
+            let d = ws.deltas[s0 + j];
+            gb[j] += d;
+            for (g, a) in gw[j * n_in..(j + 1) * n_in].iter_mut().zip(input) {
+                *g += d * a;
+            }
+        }
+        if l > 0 {
+            // δ⁽ˡ⁻¹⁾ = W⁽ˡ⁾ᵀ δ⁽ˡ⁾ (the f′ factor is applied at the next step)
+            let p0 = ws.starts[l - 1];
+            let (lower, upper) = ws.deltas.split_at_mut(s0);
+            let prev = &mut lower[p0..];
+            prev.iter_mut().for_each(|v| *v = 0.0);
+            let weights = &params[offset..offset + n_out * n_in];
+            for (j, d) in upper[..n_out].iter().enumerate() {
+                for (p, w) in prev.iter_mut().zip(&weights[j * n_in..(j + 1) * n_in]) {
+                    *p += w * d;
+                }
+            }
+        }
+    }
+}
+
+/// A multilayer perceptron: an [`Architecture`] and its flat parameter vector
+/// (layout in the [module docs](self)). It works in whatever units its inputs
+/// and targets have; [`crate::TrainedMlp`] wraps it with the min–max scalers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Mlp {
+    architecture: Architecture,
+    params: DVector<f64>,
+}
+
+impl Mlp {
+    /// A network with the given parameters; `params` must have
+    /// [`Architecture::n_params`] finite entries.
+    pub fn new(architecture: Architecture, params: DVector<f64>) -> Result<Self> {
+        architecture.validate()?;
+        check_len(
+            "MLP parameter vector",
+            "entries",
+            architecture.n_params(),
+            params.len(),
+        )?;
+        check_finite("MLP parameter vector", params.as_slice())?;
+        Ok(Self {
+            architecture,
+            params,
+        })
+    }
+
+    /// The architecture.
+    pub fn architecture(&self) -> &Architecture {
+        &self.architecture
+    }
+
+    /// The flat parameter vector w.
+    pub fn params(&self) -> &DVector<f64> {
+        &self.params
+    }
+
+    /// Replaces the parameters (same length, finite).
+    pub fn set_params(&mut self, params: &DVector<f64>) -> Result<()> {
+        check_len(
+            "MLP parameter vector",
+            "entries",
+            self.params.len(),
+            params.len(),
+        )?;
+        check_finite("MLP parameter vector", params.as_slice())?;
+        self.params.copy_from(params);
+        Ok(())
+    }
+
+    /// A workspace sized for this network.
+    pub fn workspace(&self) -> MlpWorkspace {
+        MlpWorkspace::new(&self.architecture)
+    }
+
+    /// Forward pass y = f_L(W⁽ᴸ⁾ … f_1(W⁽¹⁾ x + b⁽¹⁾) … + b⁽ᴸ⁾) for one
+    /// sample; the returned slice (the m outputs) lives in `ws`. Allocates
+    /// nothing.
+    pub fn forward<'w>(&self, x: &[f64], ws: &'w mut MlpWorkspace) -> Result<&'w [f64]> {
+        check_len("MLP input", "entries", self.architecture.inputs, x.len())?;
+        check_finite("MLP input", x)?;
+        ws.check(&self.architecture)?;
+        let range = forward_unchecked(&self.architecture, self.params.as_slice(), x, ws);
+        Ok(&ws.activations[range])
+    }
+
+    /// Outputs for every row of `inputs` (samples × n_0), as samples × m.
+    pub fn forward_batch(&self, inputs: &DMatrix<f64>) -> Result<DMatrix<f64>> {
+        check_len(
+            "MLP input matrix",
+            "columns",
+            self.architecture.inputs,
+            inputs.ncols(),
+        )?;
+        check_finite("MLP input matrix", inputs.as_slice())?;
+        let mut ws = self.workspace();
+        let mut x = vec![0.0; inputs.ncols()];
+        let mut out = DMatrix::zeros(inputs.nrows(), self.architecture.outputs());
+        for s in 0..inputs.nrows() {
+            for (k, v) in x.iter_mut().enumerate() {
+                *v = inputs[(s, k)];
+            }
+            let range = forward_unchecked(&self.architecture, self.params.as_slice(), &x, &mut ws);
+            for (k, y) in ws.activations[range].iter().enumerate() {
+                out[(s, k)] = *y;
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// The mean-squared-error objective of an MLP on a fixed data set, as a
+/// function of the flat parameter vector: C(w) and ∇C(w) as defined in the
+/// [module docs](self) (mean over samples and outputs, no ½).
+///
+/// Holds the data transposed (one column per sample) and a workspace, so
+/// evaluations allocate nothing. Cost of one evaluation: O(N·P).
+#[derive(Debug, Clone)]
+pub struct MseObjective {
+    architecture: Architecture,
+    /// n_0 × N, column s = sample s.
+    inputs: DMatrix<f64>,
+    /// m × N, column s = target of sample s.
+    targets: DMatrix<f64>,
+    ws: MlpWorkspace,
+}
+
+impl MseObjective {
+    /// The objective of `architecture` on `inputs` (N × n_0) and `targets`
+    /// (N × m). Errors name empty data, mismatched rows or columns and
+    /// non-finite entries.
+    pub fn new(
+        architecture: Architecture,
+        inputs: &DMatrix<f64>,
+        targets: &DMatrix<f64>,
+    ) -> Result<Self> {
+        architecture.validate()?;
+        if inputs.nrows() == 0 {
+            return Err(NnError::InsufficientData {
+                what: "MSE objective".into(),
+                reason: "the input matrix has no rows".into(),
+            });
+        }
+        check_len(
+            "input matrix",
+            "columns",
+            architecture.inputs(),
+            inputs.ncols(),
+        )?;
+        check_len(
+            "target matrix",
+            "columns",
+            architecture.outputs(),
+            targets.ncols(),
+        )?;
+        check_len("target matrix", "rows", inputs.nrows(), targets.nrows())?;
+        check_finite("input matrix", inputs.as_slice())?;
+        check_finite("target matrix", targets.as_slice())?;
+        let ws = MlpWorkspace::new(&architecture);
+        Ok(Self {
+            architecture,
+            inputs: inputs.transpose(),
+            targets: targets.transpose(),
+            ws,
+        })
+    }
+
+    /// The architecture.
+    pub fn architecture(&self) -> &Architecture {
+        &self.architecture
+    }
+
+    /// Number of samples N.
+    pub fn samples(&self) -> usize {
+        self.inputs.ncols()
+    }
+
+    /// C(w) only (forward passes, no back-propagation).
+    pub fn cost(&mut self, params: &DVector<f64>) -> f64 {
+        debug_assert_eq!(params.len(), self.architecture.n_params());
+        let scale = 1.0 / (self.samples() * self.architecture.outputs()) as f64;
+        let mut sum = 0.0;
+        let n_in = self.architecture.inputs();
+        for s in 0..self.samples() {
+            let x = &self.inputs.as_slice()[s * n_in..(s + 1) * n_in];
+            let range = forward_unchecked(&self.architecture, params.as_slice(), x, &mut self.ws);
+            for (y, t) in self.ws.activations[range]
+                .iter()
+                .zip(self.targets.column(s).iter())
+            {
+                sum += (y - t) * (y - t);
+            }
+        }
+        sum * scale
+    }
+
+    /// C(w), writing ∇C(w) into `grad` (length P).
+    pub fn cost_gradient(&mut self, params: &DVector<f64>, grad: &mut DVector<f64>) -> f64 {
+        debug_assert_eq!(params.len(), self.architecture.n_params());
+        debug_assert_eq!(grad.len(), self.architecture.n_params());
+        let scale = 1.0 / (self.samples() * self.architecture.outputs()) as f64;
+        grad.fill(0.0);
+        let mut sum = 0.0;
+        let p = params.as_slice();
+        let n_in = self.architecture.inputs();
+        for s in 0..self.samples() {
+            let x = &self.inputs.as_slice()[s * n_in..(s + 1) * n_in];
+            let range = forward_unchecked(&self.architecture, p, x, &mut self.ws);
+            let t = self.targets.column(s);
+            for (k, idx) in range.enumerate() {
+                let e = self.ws.activations[idx] - t[k];
+                sum += e * e;
+                self.ws.deltas[idx] = 2.0 * scale * e;
+            }
+            backward_unchecked(&self.architecture, p, x, &mut self.ws, grad.as_mut_slice());
+        }
+        sum * scale
+    }
+}
+
+impl Objective for MseObjective {
+    fn evaluate(&mut self, x: &DVector<f64>, grad: &mut DVector<f64>) -> f64 {
+        self.cost_gradient(x, grad)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tiny() -> Mlp {
+        let arch = Architecture::new(
+            2,
+            &[LayerSpec::new(2, Activation::Sigmoid)],
+            LayerSpec::new(1, Activation::Linear),
+        )
+        .unwrap();
+        // W1 = [[1, -1], [0.5, 2]], b1 = [0, -1], W2 = [[2, -3]], b2 = [0.5]
+        let p = DVector::from_vec(vec![1.0, -1.0, 0.5, 2.0, 0.0, -1.0, 2.0, -3.0, 0.5]);
+        Mlp::new(arch, p).unwrap()
+    }
+
+    #[test]
+    fn forward_matches_hand_computation() {
+        let net = tiny();
+        let mut ws = net.workspace();
+        let x = [0.3, -0.7];
+        let s = |v: f64| 1.0 / (1.0 + (-v).exp());
+        let h1 = s(0.3 + 0.7);
+        let h2 = s(0.15 - 1.4 - 1.0);
+        let expected = 2.0 * h1 - 3.0 * h2 + 0.5;
+        let y = net.forward(&x, &mut ws).unwrap();
+        assert!((y[0] - expected).abs() < 1e-15);
+        assert_eq!(net.architecture().n_params(), 9);
+    }
+
+    #[test]
+    fn cost_is_plain_mean_of_squared_errors() {
+        let net = tiny();
+        let inputs = DMatrix::from_row_slice(2, 2, &[0.3, -0.7, 1.0, 0.2]);
+        let outs = net.forward_batch(&inputs).unwrap();
+        let targets = DMatrix::from_row_slice(2, 1, &[0.1, -0.4]);
+        let mut obj = MseObjective::new(net.architecture().clone(), &inputs, &targets).unwrap();
+        let expected = ((outs[0] - 0.1).powi(2) + (outs[1] + 0.4).powi(2)) / 2.0;
+        assert!((obj.cost(net.params()) - expected).abs() < 1e-15);
+        let mut g = DVector::zeros(9);
+        assert!((obj.cost_gradient(net.params(), &mut g) - expected).abs() < 1e-15);
+    }
+
+    #[test]
+    fn bad_shapes_are_named() {
+        let e = Architecture::new(
+            3,
+            &[LayerSpec::new(0, Activation::Sigmoid)],
+            LayerSpec::new(1, Activation::Linear),
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("hidden layer 1"), "{e}");
+        let e = Architecture::paper_default(0, 1).unwrap_err();
+        assert!(e.to_string().contains("inputs"), "{e}");
+        let net = tiny();
+        let mut ws = net.workspace();
+        let e = net.forward(&[1.0], &mut ws).unwrap_err();
+        assert!(e.to_string().contains("MLP input"), "{e}");
+        let e = net.forward(&[1.0, f64::NAN], &mut ws).unwrap_err();
+        assert!(e.to_string().contains("not finite"), "{e}");
+        let other = Mlp::new(
+            Architecture::paper_default(2, 1).unwrap(),
+            DVector::zeros(41),
+        )
+        .unwrap();
+        let e = net
+            .forward(&[1.0, 2.0], &mut other.workspace())
+            .unwrap_err();
+        assert!(e.to_string().contains("workspace"), "{e}");
+    }
+}
