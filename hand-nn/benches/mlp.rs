@@ -1,5 +1,10 @@
-//! MLP benchmarks: one prediction (8-10-1), one BFGS epoch and a full
-//! training run on a synthetic 8-channel, 2000-sample regression problem.
+//! MLP benchmarks: one prediction (8-10-1), one BFGS epoch and full
+//! training runs on a synthetic 8-channel, 2000-sample regression problem.
+//!
+//! `bfgs_one_epoch` includes the cost/gradient evaluation at the starting
+//! point (one `bfgs` call with `max_epochs = 1`). `train_default` uses the
+//! default configuration (15 % validation, early stopping); `train_500_epochs`
+//! disables the validation split so exactly 500 BFGS epochs run.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use hand_nn::{
@@ -68,6 +73,21 @@ fn benches(c: &mut Criterion) {
     group.sample_size(10);
     group.bench_function("train_default_2000x8", |b| {
         b.iter(|| train(&TrainerConfig::default(), black_box(&x), black_box(&t)).expect("train"))
+    });
+    let no_validation = TrainerConfig {
+        split: hand_nn::ValidationSplit::None,
+        options: OptimOptions {
+            stop: StopCriteria {
+                max_epochs: 500,
+                min_grad: 0.0,
+                ..Default::default()
+            },
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    group.bench_function("train_500_epochs_no_validation_2000x8", |b| {
+        b.iter(|| train(&no_validation, black_box(&x), black_box(&t)).expect("train"))
     });
     group.finish();
 }

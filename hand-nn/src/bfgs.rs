@@ -79,7 +79,7 @@ impl QuasiNewton for InverseHessian {
 /// `max_fail` epochs without improvement of V and returns the iterate of
 /// lowest V (early stopping); without it, the last iterate.
 ///
-/// Memory O(n²): use [`crate::lbfgs`] for large n.
+/// Memory O(n²): use [`crate::lbfgs()`] for large n.
 ///
 /// ```
 /// use hand_nn::{bfgs, OptimOptions, StopReason};

@@ -95,7 +95,7 @@ impl QuasiNewton for LbfgsMemory {
 /// evaluated by the two-loop recursion in O(m n) work and memory (Nocedal &
 /// Wright, *Numerical Optimization*, 2nd ed., algorithm 7.4). Pairs with
 /// sᵀy ≤ 1e-10 ‖s‖‖y‖ are not stored. Line search, stopping, early stopping
-/// and the returned point are exactly as for [`crate::bfgs`].
+/// and the returned point are exactly as for [`crate::bfgs()`].
 pub fn lbfgs<O: Objective + ?Sized>(
     objective: &mut O,
     x0: &DVector<f64>,

@@ -87,7 +87,7 @@ impl StopCriteria {
     }
 }
 
-/// Options shared by [`crate::bfgs`] and [`crate::lbfgs`].
+/// Options shared by [`crate::bfgs()`] and [`crate::lbfgs()`].
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct OptimOptions {
     /// Stopping criteria.
@@ -138,7 +138,7 @@ pub struct EpochRecord {
     pub evaluations: usize,
 }
 
-/// Result of [`crate::bfgs`] / [`crate::lbfgs`].
+/// Result of [`crate::bfgs()`] / [`crate::lbfgs()`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OptimResult {
     /// The returned point: with a validation cost, the iterate of lowest

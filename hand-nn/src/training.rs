@@ -21,10 +21,10 @@ use crate::trained_mlp::{ModelMetadata, TrainedMlp};
 /// Which quasi-Newton method trains the network.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Optimiser {
-    /// Dense BFGS ([`crate::bfgs`]), O(P²) memory: the study's method, fine up
+    /// Dense BFGS ([`crate::bfgs()`]), O(P²) memory: the study's method, fine up
     /// to a few thousand parameters.
     Bfgs,
-    /// L-BFGS with `memory` pairs ([`crate::lbfgs`]), O(m·P) memory.
+    /// L-BFGS with `memory` pairs ([`crate::lbfgs()`]), O(m·P) memory.
     Lbfgs {
         /// Number of stored (s, y) pairs.
         memory: usize,
