@@ -173,19 +173,8 @@ pub fn backtracking<O: Objective + ?Sized>(
         }
         let candidate = match prev {
             _ if !f.is_finite() => f64::NAN,
-            None => -slope * lambda * lambda / (2.0 * (f - f0 - slope * lambda)),
-            Some((lp, fp)) => {
-                let r1 = f - f0 - slope * lambda;
-                let r2 = fp - f0 - slope * lp;
-                let inv = 1.0 / (lambda - lp);
-                let a = inv * (r1 / (lambda * lambda) - r2 / (lp * lp));
-                let b = inv * (-lp * r1 / (lambda * lambda) + lambda * r2 / (lp * lp));
-                if a == 0.0 {
-                    -slope / (2.0 * b)
-                } else {
-                    (-b + (b * b - 3.0 * a * slope).sqrt()) / (3.0 * a)
-                }
-            }
+            None => quadratic_step(f0, slope, lambda, f),
+            Some((lp, fp)) => cubic_step(f0, slope, lambda, f, lp, fp),
         };
         let next = if candidate.is_finite() {
             candidate.clamp(options.low_lim * lambda, options.up_lim * lambda)
@@ -209,9 +198,45 @@ pub fn backtracking<O: Objective + ?Sized>(
     }
 }
 
+/// Minimiser of the quadratic q with q(0) = φ(0), q′(0) = φ′(0), q(λ) = φ(λ):
+/// λ_q = −φ′(0) λ² / (2 (φ(λ) − φ(0) − φ′(0) λ)).
+fn quadratic_step(f0: f64, slope: f64, lambda: f64, f: f64) -> f64 {
+    -slope * lambda * lambda / (2.0 * (f - f0 - slope * lambda))
+}
+
+/// Minimiser of the cubic c(t) = φ(0) + φ′(0) t + b t² + a t³ through φ(λ)
+/// and φ(λ_p) (Dennis & Schnabel A6.3.1): λ_c = (−b + √(b² − 3aφ′(0)))/(3a),
+/// or −φ′(0)/(2b) when a = 0.
+fn cubic_step(f0: f64, slope: f64, lambda: f64, f: f64, lp: f64, fp: f64) -> f64 {
+    let r1 = f - f0 - slope * lambda;
+    let r2 = fp - f0 - slope * lp;
+    let inv = 1.0 / (lambda - lp);
+    let a = inv * (r1 / (lambda * lambda) - r2 / (lp * lp));
+    let b = inv * (-lp * r1 / (lambda * lambda) + lambda * r2 / (lp * lp));
+    if a == 0.0 {
+        -slope / (2.0 * b)
+    } else {
+        (-b + (b * b - 3.0 * a * slope).sqrt()) / (3.0 * a)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn interpolants_are_exact_for_their_polynomials() {
+        // φ(t) = 2 − 3t + 4t² + 5t³: φ′(t*) = −3 + 8t* + 15t*² = 0.
+        let phi = |t: f64| 2.0 - 3.0 * t + 4.0 * t * t + 5.0 * t * t * t;
+        let t_star = (-8.0 + (64.0f64 + 180.0).sqrt()) / 30.0;
+        let c = cubic_step(2.0, -3.0, 0.7, phi(0.7), 1.3, phi(1.3));
+        assert!((c - t_star).abs() < 1e-14, "{c} vs {t_star}");
+        // ψ(t) = 2 − 3t + 4t²: minimum at 3/8, exact for the quadratic and
+        // for the cubic (a = 0).
+        let psi = |t: f64| 2.0 - 3.0 * t + 4.0 * t * t;
+        assert!((quadratic_step(2.0, -3.0, 1.0, psi(1.0)) - 0.375).abs() < 1e-15);
+        assert!((cubic_step(2.0, -3.0, 0.5, psi(0.5), 1.0, psi(1.0)) - 0.375).abs() < 1e-14);
+    }
 
     #[test]
     fn exact_on_a_quadratic_after_one_interpolation() {

@@ -77,13 +77,15 @@ pub fn r_squared(truth: &[f64], predicted: &[f64]) -> Result<f64> {
 /// values, in percent.
 ///
 /// **Caveat.** The study reports "prediction accuracy (%)" next to the MAE
-/// (e.g. 88.9 % with MAE 0.12 N for the power grasp) without defining it;
-/// this range-normalised form is our reading of it, chosen because it
-/// reproduces the study's pairs to within a few percent when the force is
-/// normalised to [0, 1] (MAE 0.12 → 88 %). It is not a classification
-/// accuracy: it depends on the range of the test data (one outlier in t
-/// inflates it; a narrow test range deflates it), it is not comparable
-/// across data sets with different ranges, and it goes negative when the
+/// (88.9 % with MAE 0.12 for the power grasp, 87.8 %/0.15, 89.8 %/0.11,
+/// 88.2 %/0.14) without defining either the accuracy or the MAE's units.
+/// This range-normalised form is our reading: if its MAEs are taken as
+/// fractions of the force range, it gives 88.0, 85.0, 89.0 and 86.0 %,
+/// close to but not the reported values, so the study's own definition
+/// differed in some detail. It is not a classification accuracy: it
+/// depends on the range of the test data (one outlier in t inflates it; a
+/// narrow test range deflates it), it is not comparable across data sets
+/// with different ranges, and it goes negative when the
 /// MAE exceeds the range. Report MAE/RMSE/R² alongside it. Errors when the
 /// true values are constant (zero range).
 pub fn prediction_accuracy_percent(truth: &[f64], predicted: &[f64]) -> Result<f64> {

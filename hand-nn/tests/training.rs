@@ -190,10 +190,17 @@ fn save_load_round_trip_predicts_identically() {
     save_json(&model, &path).unwrap();
     let loaded = load_json(&path).unwrap();
     assert_eq!(loaded, model);
+    let batch = loaded.predict_batch(&x).unwrap();
     for i in 0..20 {
         let xi: Vec<f64> = (0..3).map(|k| x[(i, k)] * 1.7 - 0.3).collect();
         let (a, b) = (model.predict(&xi).unwrap(), loaded.predict(&xi).unwrap());
         assert_eq!(a[0].to_bits(), b[0].to_bits());
+        // The batch path agrees with the single-sample path.
+        let row: Vec<f64> = (0..3).map(|k| x[(i, k)]).collect();
+        assert_eq!(
+            loaded.predict(&row).unwrap()[0].to_bits(),
+            batch[(i, 0)].to_bits()
+        );
     }
     // A tampered file is rejected with a message naming the problem.
     let text = std::fs::read_to_string(&path).unwrap();
