@@ -8,7 +8,7 @@ use argmin::core::{CostFunction, Error, Executor, Gradient, State};
 use argmin::solver::linesearch::MoreThuenteLineSearch;
 use argmin::solver::quasinewton::BFGS;
 use hand_nn::{
-    bfgs, nguyen_widrow, Activation, Architecture, LayerSpec, MseObjective, Objective,
+    bfgs, lbfgs, nguyen_widrow, Activation, Architecture, LayerSpec, MseObjective, Objective,
     OptimOptions, StopCriteria, StopReason,
 };
 use nalgebra::{DMatrix, DVector};
@@ -139,4 +139,16 @@ fn mlp_cost_same_minimum_as_argmin() {
     assert_eq!(ours.stop_reason, StopReason::MinGradient);
     assert!(rel < 1e-10, "relative cost difference {rel:e}");
     assert!((&ours.x - &w).norm() < 1e-6);
+
+    // Our L-BFGS reaches the same minimum.
+    let limited = lbfgs(&mut obj, &w0, 10, &tight(20_000), None).unwrap();
+    let rel_l = (limited.cost - cost).abs() / cost;
+    println!(
+        "MLP 2-2-1: our L-BFGS C = {:e} in {} epochs ({:?}); relative difference to argmin {rel_l:e}; ‖Δw‖ = {:e}",
+        limited.cost,
+        limited.epochs,
+        limited.stop_reason,
+        (&limited.x - &w).norm()
+    );
+    assert!(rel_l < 1e-10, "L-BFGS relative cost difference {rel_l:e}");
 }
