@@ -19,7 +19,7 @@
 //! back-propagation: δ⁽ᴸ⁾ = 2/(N·m) (y − t) ⊙ f_L′, δ⁽ˡ⁻¹⁾ = (W⁽ˡ⁾ᵀ δ⁽ˡ⁾) ⊙
 //! f_{l−1}′, ∂C/∂W⁽ˡ⁾ = Σ_s δ⁽ˡ⁾ a⁽ˡ⁻¹⁾ᵀ, ∂C/∂b⁽ˡ⁾ = Σ_s δ⁽ˡ⁾.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DMatrixView, DMatrixViewMut, DVector};
 use serde::{Deserialize, Serialize};
 
 use crate::activation::Activation;
@@ -150,17 +150,15 @@ impl Architecture {
     }
 }
 
-/// Buffers for one forward/backward pass through a network of a given
-/// [`Architecture`]: the outputs a⁽ˡ⁾ and the back-propagated δ⁽ˡ⁾ of every
-/// layer, stored flat. Allocated once by [`MlpWorkspace::new`]; the passes
-/// allocate nothing.
+/// Buffers for one forward pass of one sample through a network of a given
+/// [`Architecture`]: the outputs a⁽ˡ⁾ of every layer, stored flat.
+/// Allocated once by [`MlpWorkspace::new`]; [`Mlp::forward`] allocates
+/// nothing.
 #[derive(Debug, Clone)]
 pub struct MlpWorkspace {
     /// a⁽¹⁾ … a⁽ᴸ⁾ concatenated.
     activations: Vec<f64>,
-    /// δ⁽¹⁾ … δ⁽ᴸ⁾ concatenated.
-    deltas: Vec<f64>,
-    /// Start of layer l in `activations`/`deltas`; one entry per layer plus the end.
+    /// Start of layer l in `activations`; one entry per layer plus the end.
     starts: Vec<usize>,
 }
 
@@ -177,7 +175,6 @@ impl MlpWorkspace {
         }
         Self {
             activations: vec![0.0; n],
-            deltas: vec![0.0; n],
             starts,
         }
     }
@@ -232,56 +229,6 @@ fn forward_unchecked(
     }
     let last = arch.layers.len();
     ws.starts[last - 1]..ws.starts[last]
-}
-
-/// Adds the gradient contribution of one sample to `grad`, given the forward
-/// pass already in `ws` and the output-layer error signal e = ∂C_s/∂y
-/// (written into the output deltas by the caller before the f′ factor).
-fn backward_unchecked(
-    arch: &Architecture,
-    params: &[f64],
-    x: &[f64],
-    ws: &mut MlpWorkspace,
-    grad: &mut [f64],
-) {
-    let n_layers = arch.layers.len();
-    for l in (0..n_layers).rev() {
-        let spec = arch.layers[l];
-        let n_in = arch.layer_inputs(l);
-        let n_out = spec.neurons;
-        let offset = arch.layer_offset(l);
-        let (s0, s1) = (ws.starts[l], ws.starts[l + 1]);
-        // δ⁽ˡ⁾ ← δ⁽ˡ⁾ ⊙ f_l′(a⁽ˡ⁾)
-        for k in s0..s1 {
-            ws.deltas[k] *= spec.activation.derivative_from_output(ws.activations[k]);
-        }
-        let input: &[f64] = if l == 0 {
-            x
-        } else {
-            &ws.activations[ws.starts[l - 1]..s0]
-        };
-        let (gw, gb) = grad[offset..offset + n_out * (n_in + 1)].split_at_mut(n_out * n_in);
-        for j in 0..n_out {
-            let d = ws.deltas[s0 + j];
-            gb[j] += d;
-            for (g, a) in gw[j * n_in..(j + 1) * n_in].iter_mut().zip(input) {
-                *g += d * a;
-            }
-        }
-        if l > 0 {
-            // δ⁽ˡ⁻¹⁾ = W⁽ˡ⁾ᵀ δ⁽ˡ⁾ (the f′ factor is applied at the next step)
-            let p0 = ws.starts[l - 1];
-            let (lower, upper) = ws.deltas.split_at_mut(s0);
-            let prev = &mut lower[p0..];
-            prev.iter_mut().for_each(|v| *v = 0.0);
-            let weights = &params[offset..offset + n_out * n_in];
-            for (j, d) in upper[..n_out].iter().enumerate() {
-                for (p, w) in prev.iter_mut().zip(&weights[j * n_in..(j + 1) * n_in]) {
-                    *p += w * d;
-                }
-            }
-        }
-    }
 }
 
 /// A multilayer perceptron: an [`Architecture`] and its flat parameter vector
@@ -379,16 +326,26 @@ impl Mlp {
 /// function of the flat parameter vector: C(w) and ∇C(w) as defined in the
 /// [module docs](self) (mean over samples and outputs, no ½).
 ///
-/// Holds the data transposed (one column per sample) and a workspace, so
-/// evaluations allocate nothing. Cost of one evaluation: O(N·P).
+/// Evaluates all N samples at once with matrix products: the layer outputs
+/// are kept as N × n_l matrices A⁽ˡ⁾ = f_l(A⁽ˡ⁻¹⁾ W⁽ˡ⁾ᵀ + 1 b⁽ˡ⁾ᵀ), and
+/// back-propagation computes Δ⁽ᴸ⁾ = 2/(N·m) (A⁽ᴸ⁾ − T) ⊙ f_L′,
+/// ∂C/∂W⁽ˡ⁾ = Δ⁽ˡ⁾ᵀ A⁽ˡ⁻¹⁾, ∂C/∂b⁽ˡ⁾ = Δ⁽ˡ⁾ᵀ 1,
+/// Δ⁽ˡ⁻¹⁾ = (Δ⁽ˡ⁾ W⁽ˡ⁾) ⊙ f_{l−1}′. All buffers are allocated by
+/// [`MseObjective::new`]; evaluations allocate nothing. Cost of one
+/// evaluation O(N·P) time, O(N·Σ n_l) memory.
 #[derive(Debug, Clone)]
 pub struct MseObjective {
     architecture: Architecture,
-    /// n_0 × N, column s = sample s.
+    /// N × n_0.
     inputs: DMatrix<f64>,
-    /// m × N, column s = target of sample s.
+    /// N × m.
     targets: DMatrix<f64>,
-    ws: MlpWorkspace,
+    /// A⁽ˡ⁾, N × n_l, per layer.
+    activations: Vec<DMatrix<f64>>,
+    /// Δ⁽ˡ⁾, N × n_l, per layer.
+    deltas: Vec<DMatrix<f64>>,
+    /// W⁽ˡ⁾ (n_l × n_{l−1}, column-major copy of the row-major block), per layer.
+    weights: Vec<DMatrix<f64>>,
 }
 
 impl MseObjective {
@@ -422,12 +379,26 @@ impl MseObjective {
         check_len("target matrix", "rows", inputs.nrows(), targets.nrows())?;
         check_finite("input matrix", inputs.as_slice())?;
         check_finite("target matrix", targets.as_slice())?;
-        let ws = MlpWorkspace::new(&architecture);
+        let n = inputs.nrows();
+        let layers = architecture.layers();
+        let activations = layers
+            .iter()
+            .map(|l| DMatrix::zeros(n, l.neurons))
+            .collect();
+        let deltas = layers
+            .iter()
+            .map(|l| DMatrix::zeros(n, l.neurons))
+            .collect();
+        let weights = (0..layers.len())
+            .map(|l| DMatrix::zeros(layers[l].neurons, architecture.layer_inputs(l)))
+            .collect();
         Ok(Self {
             architecture,
-            inputs: inputs.transpose(),
-            targets: targets.transpose(),
-            ws,
+            inputs: inputs.clone(),
+            targets: targets.clone(),
+            activations,
+            deltas,
+            weights,
         })
     }
 
@@ -438,49 +409,94 @@ impl MseObjective {
 
     /// Number of samples N.
     pub fn samples(&self) -> usize {
-        self.inputs.ncols()
+        self.inputs.nrows()
     }
 
-    /// C(w) only (forward passes, no back-propagation).
-    pub fn cost(&mut self, params: &DVector<f64>) -> f64 {
-        debug_assert_eq!(params.len(), self.architecture.n_params());
-        let scale = 1.0 / (self.samples() * self.architecture.outputs()) as f64;
-        let mut sum = 0.0;
-        let n_in = self.architecture.inputs();
-        for s in 0..self.samples() {
-            let x = &self.inputs.as_slice()[s * n_in..(s + 1) * n_in];
-            let range = forward_unchecked(&self.architecture, params.as_slice(), x, &mut self.ws);
-            for (y, t) in self.ws.activations[range]
-                .iter()
-                .zip(self.targets.column(s).iter())
-            {
-                sum += (y - t) * (y - t);
+    /// Forward pass of all samples: fills `activations` and `weights`.
+    fn forward_all(&mut self, params: &[f64]) {
+        for l in 0..self.architecture.layers.len() {
+            let spec = self.architecture.layers[l];
+            let (n_in, n_out) = (self.architecture.layer_inputs(l), spec.neurons);
+            let offset = self.architecture.layer_offset(l);
+            // The row-major block of W⁽ˡ⁾ is the column-major W⁽ˡ⁾ᵀ (n_in × n_out).
+            let wt = DMatrixView::from_slice(&params[offset..offset + n_in * n_out], n_in, n_out);
+            let biases = &params[offset + n_in * n_out..offset + n_out * (n_in + 1)];
+            self.weights[l].tr_copy_from(&wt);
+            let (before, rest) = self.activations.split_at_mut(l);
+            let a = &mut rest[0];
+            let input = if l == 0 { &self.inputs } else { &before[l - 1] };
+            // Column j of A⁽ˡ⁾ is f(A⁽ˡ⁻¹⁾ w_j + b_j) (gemv: no packing buffers).
+            for (j, mut col) in a.column_iter_mut().enumerate() {
+                let b = biases[j];
+                col.fill(b);
+                col.gemv(1.0, input, &wt.column(j), 1.0);
+                col.apply(|z| *z = spec.activation.apply(*z));
             }
         }
-        sum * scale
+    }
+
+    /// C(w) only (forward pass, no back-propagation).
+    pub fn cost(&mut self, params: &DVector<f64>) -> f64 {
+        debug_assert_eq!(params.len(), self.architecture.n_params());
+        self.forward_all(params.as_slice());
+        let out = &self.activations[self.activations.len() - 1];
+        let sum: f64 = out
+            .iter()
+            .zip(self.targets.iter())
+            .map(|(y, t)| (y - t) * (y - t))
+            .sum();
+        sum / out.len() as f64
     }
 
     /// C(w), writing ∇C(w) into `grad` (length P).
     pub fn cost_gradient(&mut self, params: &DVector<f64>, grad: &mut DVector<f64>) -> f64 {
         debug_assert_eq!(params.len(), self.architecture.n_params());
         debug_assert_eq!(grad.len(), self.architecture.n_params());
-        let scale = 1.0 / (self.samples() * self.architecture.outputs()) as f64;
-        grad.fill(0.0);
+        self.forward_all(params.as_slice());
+        let last = self.architecture.layers.len() - 1;
+        let scale = 2.0 / self.activations[last].len() as f64;
         let mut sum = 0.0;
-        let p = params.as_slice();
-        let n_in = self.architecture.inputs();
-        for s in 0..self.samples() {
-            let x = &self.inputs.as_slice()[s * n_in..(s + 1) * n_in];
-            let range = forward_unchecked(&self.architecture, p, x, &mut self.ws);
-            let t = self.targets.column(s);
-            for (k, idx) in range.enumerate() {
-                let e = self.ws.activations[idx] - t[k];
-                sum += e * e;
-                self.ws.deltas[idx] = 2.0 * scale * e;
-            }
-            backward_unchecked(&self.architecture, p, x, &mut self.ws, grad.as_mut_slice());
+        for ((d, y), t) in self.deltas[last]
+            .iter_mut()
+            .zip(self.activations[last].iter())
+            .zip(self.targets.iter())
+        {
+            let e = y - t;
+            sum += e * e;
+            *d = scale * e;
         }
-        sum * scale
+        let g = grad.as_mut_slice();
+        for l in (0..=last).rev() {
+            let spec = self.architecture.layers[l];
+            let (n_in, n_out) = (self.architecture.layer_inputs(l), spec.neurons);
+            let offset = self.architecture.layer_offset(l);
+            // Δ⁽ˡ⁾ ← Δ⁽ˡ⁾ ⊙ f_l′(A⁽ˡ⁾)
+            let delta = &mut self.deltas[l];
+            for (d, a) in delta.iter_mut().zip(self.activations[l].iter()) {
+                *d *= spec.activation.derivative_from_output(*a);
+            }
+            let delta = &self.deltas[l];
+            let input = if l == 0 {
+                &self.inputs
+            } else {
+                &self.activations[l - 1]
+            };
+            let (gw, gb) = g[offset..offset + n_out * (n_in + 1)].split_at_mut(n_out * n_in);
+            // (∂C/∂W⁽ˡ⁾)ᵀ = A⁽ˡ⁻¹⁾ᵀ Δ⁽ˡ⁾, stored row-major = column-major transpose.
+            let mut gwt = DMatrixViewMut::from_slice(gw, n_in, n_out);
+            gwt.gemm_tr(1.0, input, delta, 0.0);
+            for (b, col) in gb.iter_mut().zip(delta.column_iter()) {
+                *b = col.sum();
+            }
+            if l > 0 {
+                // Column i of Δ⁽ˡ⁻¹⁾ (before f′) is Δ⁽ˡ⁾ W⁽ˡ⁾[:, i].
+                let (lower, upper) = self.deltas.split_at_mut(l);
+                for (i, mut col) in lower[l - 1].column_iter_mut().enumerate() {
+                    col.gemv(1.0, &upper[0], &self.weights[l].column(i), 0.0);
+                }
+            }
+        }
+        sum / self.activations[last].len() as f64
     }
 }
 
