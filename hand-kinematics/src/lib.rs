@@ -56,3 +56,7 @@ pub use model::{Coordinate, JointSpec, Model, ModelBuilder};
 
 // Re-exports of the collision queries.
 // (collision)
+pub use collision::{
+    default_pairs, shape_distance, ColliderId, ColliderLabel, CollisionModel, CollisionOptions,
+    CollisionReport, PairDistance, Separation, TrajectoryContact, TrajectoryReport,
+};
