@@ -1,7 +1,7 @@
 //! [`CollisionModel`]: the parry shapes of a model's geometry, the pairs to
 //! check, the objects in the scene and the preallocated query buffers.
 
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, Point3, Vector3};
 
 use super::convex_shape::PreparedShape;
 use super::motion_bound::MotionBounds;
@@ -86,7 +86,7 @@ impl CollisionModel {
                 body,
                 finger,
                 placement: g.placement * shape.correction,
-                bounding_center: g.placement * shape.bounding_center,
+                bounding_center: (g.placement * Point3::from(shape.bounding_center)).coords,
                 shape,
             });
         }
