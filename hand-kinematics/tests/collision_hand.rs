@@ -105,7 +105,7 @@ fn seed_hand_neutral_overlaps_are_exactly_the_model_s_own() {
                 &format!("{a}_j4_link"),
                 &format!("{b}_j3_link")
             ),
-            -1.0 * MM,
+            -MM,
             epsilon = 1e-12
         );
     }
@@ -116,7 +116,7 @@ fn seed_hand_neutral_overlaps_are_exactly_the_model_s_own() {
         0.0,
         epsilon = 1e-12
     );
-    assert_relative_eq!(report.min_distance(), -1.0 * MM, epsilon = 1e-12);
+    assert_relative_eq!(report.min_distance(), -MM, epsilon = 1e-12);
 }
 
 #[test]
