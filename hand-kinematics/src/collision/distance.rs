@@ -20,7 +20,7 @@ use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::query::epa::EPA;
 use parry3d_f64::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
-use parry3d_f64::shape::SupportMap;
+use parry3d_f64::shape::{Ball, Cylinder, SupportMap};
 
 use super::convex_shape::{ConvexShape, PreparedShape};
 use super::parry_conversion::{point_from_parry, pose_to_parry, vector_from_parry};
@@ -76,20 +76,19 @@ impl Clone for EpaWorkspace {
 }
 
 impl EpaWorkspace {
-    /// A workspace whose buffers have already grown once (on two
-    /// overlapping boxes), so that typical penetrations do not allocate.
+    /// A workspace whose buffers have already grown on deep penetrations of
+    /// curved shapes (which run EPA to its iteration limit), so that later
+    /// penetrations do not allocate.
     pub(crate) fn new() -> Self {
         let mut workspace = EpaWorkspace(EPA::new());
-        let cube = PreparedShape::new(
-            "warm-up",
-            &Shape::Cuboid {
-                half_extents: Vector3::repeat(1.0),
-            },
-        );
-        if let Ok(cube) = cube {
-            let a = Pose::IDENTITY;
-            let b = Pose::from_translation(Vector::new(0.3, 0.2, 0.1));
-            let _ = signed_distance(&a, &cube.shape, &b, &cube.shape, &mut workspace);
+        let ball = Ball::new(1.0);
+        let cylinder = Cylinder::new(1.0, 1.0);
+        let mut simplex = VoronoiSimplex::new();
+        for offset in [0.1, 0.5, 1.0] {
+            let pos12 = Pose::from_translation(Vector::new(offset, 0.3 * offset, 0.1));
+            penetration(&pos12, &ball, &ball, &mut simplex, &mut workspace);
+            penetration(&pos12, &cylinder, &ball, &mut simplex, &mut workspace);
+            penetration(&pos12, &cylinder, &cylinder, &mut simplex, &mut workspace);
         }
         workspace
     }
@@ -227,8 +226,8 @@ pub fn shape_distance(
     b: &Shape,
     pose_b: &Isometry3<f64>,
 ) -> Result<Separation> {
-    check_pose("pose of the first shape", pose_a)?;
-    check_pose("pose of the second shape", pose_b)?;
+    check_pose(|| "pose of the first shape".into(), pose_a)?;
+    check_pose(|| "pose of the second shape".into(), pose_b)?;
     let pa = PreparedShape::new("first shape", a)?;
     let pb = PreparedShape::new("second shape", b)?;
     let mut epa = EpaWorkspace(EPA::new());
@@ -242,8 +241,15 @@ pub fn shape_distance(
     Ok(raw.to_separation())
 }
 
-/// Checks that a pose is finite (NaN would stall GJK).
-pub(crate) fn check_pose(what: &str, pose: &Isometry3<f64>) -> Result<()> {
-    check_finite(what, pose.translation.vector.as_slice())?;
-    check_finite(what, pose.rotation.coords.as_slice())
+/// Checks that a pose is finite (NaN would stall GJK); `what` names it in
+/// the error and is only evaluated on failure (no allocation when finite).
+pub(crate) fn check_pose(what: impl FnOnce() -> String, pose: &Isometry3<f64>) -> Result<()> {
+    let t = pose.translation.vector;
+    let r = pose.rotation.coords;
+    if t.iter().chain(r.iter()).all(|v| v.is_finite()) {
+        return Ok(());
+    }
+    let what = what();
+    check_finite(&what, t.as_slice())?;
+    check_finite(&what, r.as_slice())
 }

@@ -43,7 +43,7 @@ impl CollisionModel {
                 name,
             });
         }
-        check_pose(&format!("pose of object `{name}`"), &pose)?;
+        check_pose(|| format!("pose of object `{name}`"), &pose)?;
         let shape = PreparedShape::new(&name, &shape)?;
         self.objects.push(CollisionObject { name, pose, shape });
         self.resize_report();
@@ -53,7 +53,7 @@ impl CollisionModel {
     /// Moves object `name` to world pose `pose`. O(1), no allocation.
     pub fn set_object_pose(&mut self, name: &str, pose: Isometry3<f64>) -> Result<()> {
         let k = self.object_index(name)?;
-        check_pose(&format!("pose of object `{name}`"), &pose)?;
+        check_pose(|| format!("pose of object `{name}`"), &pose)?;
         self.objects[k].pose = pose;
         Ok(())
     }
