@@ -128,7 +128,6 @@ impl CollisionModel {
         check_path(model, waypoints, times)?;
         let mut report = std::mem::take(&mut self.report);
         self.prepare_report(&mut report);
-        report.tolerance = options.tolerance;
         let result = self.advance(model, data, waypoints, times, options, &mut report);
         self.report = report;
         result
@@ -213,7 +212,6 @@ impl CollisionModel {
                             parameter: s,
                             posture: DVector::from_column_slice(&scratch.q),
                         });
-                        report.entries[k] = pair;
                         return Ok(out);
                     }
                     out.min_distance = out.min_distance.min(raw.distance);
