@@ -35,6 +35,27 @@ fn bench_self_collision(c: &mut Criterion, label: &str, model: &Model) {
         collision.geometry_count(),
         collision.pairs().len()
     );
+    let penetrating: usize = datas
+        .iter()
+        .map(|d| {
+            let report = collision.self_collision(model, d, &options).unwrap();
+            report.pairs().iter().filter(|p| p.distance() < 0.0).count()
+        })
+        .sum();
+    eprintln!(
+        "{label}: {:.1} penetrating pairs per random posture",
+        penetrating as f64 / datas.len() as f64
+    );
+    let mut neutral = Data::new(model);
+    forward_kinematics(model, &mut neutral, model.neutral().as_slice()).unwrap();
+    c.bench_function(&format!("{label}/self_collision_neutral"), |b| {
+        b.iter(|| {
+            collision
+                .self_collision(model, &neutral, &options)
+                .unwrap()
+                .min_distance()
+        })
+    });
     let mut k = 0;
     c.bench_function(&format!("{label}/self_collision_random_posture"), |b| {
         b.iter(|| {

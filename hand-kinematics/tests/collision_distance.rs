@@ -323,3 +323,34 @@ fn degenerate_shapes_are_errors() {
     let err = shape_distance(&ball, &nan_pose, &ball, &id).unwrap_err();
     assert!(err.to_string().contains("first shape"), "{err}");
 }
+
+#[test]
+fn crossing_capsule_axes_get_the_epa_depth_r1_plus_r2() {
+    // Perpendicular capsules whose axes intersect: the cores touch, so the
+    // depth comes from EPA; pushing one off along the common normal by
+    // r1 + r2 separates them, so d = −(r1 + r2).
+    let (r1, r2) = (0.007, 0.005);
+    let along_x = Isometry3::from_parts(
+        Translation3::identity(),
+        UnitQuaternion::from_axis_angle(&Vector3::y_axis(), std::f64::consts::FRAC_PI_2),
+    );
+    let along_y = Isometry3::from_parts(
+        Translation3::identity(),
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
+    );
+    let s = shape_distance(
+        &Shape::Capsule {
+            half_length: 0.03,
+            radius: r1,
+        },
+        &along_x,
+        &Shape::Capsule {
+            half_length: 0.02,
+            radius: r2,
+        },
+        &along_y,
+    )
+    .unwrap();
+    assert_relative_eq!(s.distance, -(r1 + r2), epsilon = 1e-6);
+    assert_relative_eq!(s.normal.z.abs(), 1.0, epsilon = 1e-3);
+}

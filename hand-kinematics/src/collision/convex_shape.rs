@@ -215,6 +215,18 @@ impl ConvexShape {
         }
     }
 
+    /// For a sphere or capsule, its core as a segment (a point for a sphere:
+    /// a = b) in the shape frame and its radius.
+    pub(crate) fn rounded_segment(&self) -> Option<(Segment, f64)> {
+        match self {
+            ConvexShape::Sphere { full, .. } => {
+                Some((Segment::new(Vector::ZERO, Vector::ZERO), full.radius))
+            }
+            ConvexShape::Capsule { full } => Some((full.segment, full.radius)),
+            _ => None,
+        }
+    }
+
     /// The core as a parry support map and the margin r such that the full
     /// shape is the core inflated by r.
     pub(crate) fn core(&self) -> (&dyn SupportMap, f64) {

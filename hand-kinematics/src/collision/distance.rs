@@ -2,8 +2,10 @@
 //! d = min ‖p_A − p_B‖ over p_A ∈ A, p_B ∈ B when they are apart (papers/001),
 //! and minus the penetration depth when they overlap.
 //!
-//! Method: GJK (parry's `gjk::closest_points`) between the shapes' *cores*
-//! (sphere → centre, capsule → axis segment, other shapes → themselves), then
+//! Method: closest points between the shapes' *cores* (sphere → centre,
+//! capsule → axis segment, other shapes → themselves) — in closed form
+//! (Ericson's segment–segment) when both are spheres or capsules, by GJK
+//! (parry's `gjk::closest_points`) otherwise — then
 //! d = d_core − r_A − r_B with the witnesses moved out by the radii along the
 //! core normal. This is exact for spheres and capsules, penetrating or not.
 //! Only when the cores themselves touch or overlap (a capsule axis inside a
@@ -18,6 +20,7 @@
 
 use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d_f64::math::{Pose, Vector};
+use parry3d_f64::query::details::closest_points_segment_segment_with_locations_nD;
 use parry3d_f64::query::epa::EPA;
 use parry3d_f64::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
 use parry3d_f64::shape::{Ball, Cylinder, SupportMap};
@@ -107,7 +110,23 @@ pub(crate) fn signed_distance(
     let (core1, r1) = s1.core();
     let (core2, r2) = s2.core();
     let mut simplex = VoronoiSimplex::new();
-    if let GJKResult::ClosestPoints(p1, p2, n) = run_gjk(&pos12, core1, core2, &mut simplex) {
+    let closest = match (s1.rounded_segment(), s2.rounded_segment()) {
+        // Sphere/capsule pairs: closed-form segment–segment closest points (Ericson).
+        (Some((seg1, _)), Some((seg2, _))) => {
+            let seg2 = seg2.transformed(&pos12);
+            let (l1, l2) = closest_points_segment_segment_with_locations_nD(
+                (&seg1.a, &seg1.b),
+                (&seg2.a, &seg2.b),
+            );
+            let (p1, p2) = (seg1.point_at(&l1), seg2.point_at(&l2));
+            Some((p1, p2, (p2 - p1).try_normalize().unwrap_or(Vector::X)))
+        }
+        _ => match run_gjk(&pos12, core1, core2, &mut simplex) {
+            GJKResult::ClosestPoints(p1, p2, n) => Some((p1, p2, n)),
+            _ => None,
+        },
+    };
+    if let Some((p1, p2, n)) = closest {
         let delta = p2 - p1;
         let d_core = delta.length();
         if d_core > CORE_CONTACT || (r1 == 0.0 && r2 == 0.0) {
