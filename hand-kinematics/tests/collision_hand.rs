@@ -720,3 +720,57 @@ fn bad_input_is_an_error() {
     let err = CollisionModel::new(&b.build().unwrap()).unwrap_err();
     assert!(err.to_string().contains("flat_link"), "{err}");
 }
+
+#[test]
+fn the_collision_model_can_be_shared_across_threads() {
+    fn send_sync<T: Send + Sync>() {}
+    send_sync::<CollisionModel>();
+    send_sync::<CollisionReport>();
+}
+
+#[test]
+fn flexing_the_index_beside_a_flexed_middle_first_touches_at_the_closed_form_angle() {
+    // Middle flexed 90° (vertical at x = 45 mm, y = 9 mm, from z = 10 up to
+    // 65 mm). The index flexes at j2 from 0 to 90°: its tip capsule axis starts
+    // 55 mm from the j2 axis and points 5 mm towards −y, so its end is at
+    // x = 45 + 55 cos φ, y = 22, z = 10 + 55 sin φ, and the distance to the
+    // middle j3 link is d(φ) = √((55 cos φ)² + 13²) − 14 mm (mm units): both
+    // geometries of the pair are on moving bodies here, one of them still.
+    let (model, mut collision, q0) = clear_setup();
+    let q1 = posture(
+        &model,
+        &[("middle_j2", 90.0), ("little_j2", 90.0), ("index_j2", 90.0)],
+    );
+    let options = CollisionOptions::default();
+    let mut data = Data::new(&model);
+    let report = collision
+        .check_trajectory(&model, &mut data, &[q0, q1], &[0.0, 2.0], &options)
+        .unwrap();
+    let contact = report
+        .contact
+        .expect("the index tip reaches the middle finger");
+    assert_eq!(
+        (contact.first_name.as_str(), contact.second_name.as_str()),
+        ("index_j4_link", "middle_j3_link")
+    );
+    let phi_at =
+        |d: f64| (((14.0 * MM + d).powi(2) - (13.0 * MM).powi(2)).sqrt() / (55.0 * MM)).acos();
+    let k = model
+        .coordinates()
+        .iter()
+        .position(|c| c.name == "index_j2")
+        .unwrap();
+    let phi = contact.posture[k];
+    assert!(phi > phi_at(options.tolerance) - 1e-9, "{phi}");
+    assert!(phi <= phi_at(options.tolerance - options.trajectory_resolution) + 1e-9);
+    assert_relative_eq!(contact.time, 2.0 * phi / deg(90.0), epsilon = 1e-12);
+    // Witnesses: from the tip axis end towards the middle axis point at the same
+    // height, 7 mm out from each axis.
+    let tip = Point3::new(45.0 + 55.0 * phi.cos(), 22.0, 10.0 + 55.0 * phi.sin()) * MM;
+    let axis = Point3::new(45.0, 9.0, 10.0 + 55.0 * phi.sin()) * MM;
+    let n = (axis - tip).normalize();
+    let s = contact.pair.separation;
+    assert_relative_eq!(s.point_first, tip + n * 7.0 * MM, epsilon = 1e-9);
+    assert_relative_eq!(s.point_second, axis - n * 7.0 * MM, epsilon = 1e-9);
+    assert_relative_eq!(s.distance, (axis - tip).norm() - 14.0 * MM, epsilon = 1e-12);
+}

@@ -115,6 +115,25 @@ impl CollisionModel {
     /// pair; the number of postures grows with the motion bound over the
     /// distance to the nearest obstacles (≥ 1 step per δ / m near contact).
     /// Allocates its O(P + nj) scratch buffers once per call.
+    ///
+    /// ```
+    /// use hand_kinematics::collision::{CollisionModel, CollisionOptions};
+    /// use hand_kinematics::{builtin, Data, Shape};
+    /// use nalgebra::{DVector, Isometry3, Vector3};
+    /// let model = builtin::seed_finger().unwrap();
+    /// let mut collision = CollisionModel::new(&model).unwrap();
+    /// // A 1 mm plate standing across the path of the flexing finger.
+    /// let plate = Shape::Cuboid { half_extents: Vector3::new(0.0005, 0.02, 0.02) };
+    /// collision.add_object("plate", plate, Isometry3::translation(0.02, 0.0, 0.045)).unwrap();
+    /// let q0 = DVector::zeros(4);
+    /// let q1 = DVector::from_vec(vec![0.0, 1.5, 0.0, 0.0]);
+    /// let mut data = Data::new(&model);
+    /// let report = collision
+    ///     .check_trajectory(&model, &mut data, &[q0, q1], &[0.0, 0.05], &CollisionOptions::default())
+    ///     .unwrap();
+    /// let contact = report.contact.expect("the plate is in the way");
+    /// assert_eq!(contact.second_name, "plate");
+    /// ```
     pub fn check_trajectory(
         &mut self,
         model: &Model,
