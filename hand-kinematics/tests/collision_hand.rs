@@ -688,6 +688,12 @@ fn bad_input_is_an_error() {
     assert!(collision.self_collision(&finger, &data, &options).is_err());
     let other = Data::new(&finger);
     assert!(collision.self_collision(&model, &other, &options).is_err());
+    let mut broken = data.clone();
+    broken.body_poses[5].translation.vector.x = f64::NAN;
+    let err = collision
+        .self_collision(&model, &broken, &options)
+        .unwrap_err();
+    assert!(err.to_string().contains("index_j2_link"), "{err}");
     // A degenerate hull in a model is an error naming the geometry.
     let mut b = ModelBuilder::new("flat");
     let j = b

@@ -1,7 +1,7 @@
 //! The distance query over all checked pairs at the posture held in `Data`.
 
 use super::collision_model::CollisionModel;
-use super::distance::{signed_distance, EpaWorkspace, RawSeparation};
+use super::distance::{check_pose, signed_distance, EpaWorkspace, RawSeparation};
 use super::parry_conversion::pose_to_parry;
 use super::report::{ColliderId, CollisionOptions, CollisionReport, PairDistance, QueryWorkspace};
 use crate::data::Data;
@@ -77,7 +77,7 @@ impl CollisionModel {
         options.validate()?;
         self.check_model(model, data)?;
         self.prepare_report(report);
-        self.update_poses(data, &mut report.workspace);
+        self.update_poses(data, &mut report.workspace)?;
         report.tolerance = options.tolerance;
         let mut closest: Option<(usize, f64)> = None;
         for k in 0..report.entries.len() {
@@ -97,11 +97,18 @@ impl CollisionModel {
         Ok(())
     }
 
-    /// World parry poses of all geometries from the body poses in `data`.
-    pub(crate) fn update_poses(&self, data: &Data, workspace: &mut QueryWorkspace) {
+    /// World parry poses of all geometries from the body poses in `data`
+    /// (which must be finite: `Data`'s fields are public).
+    pub(crate) fn update_poses(&self, data: &Data, workspace: &mut QueryWorkspace) -> Result<()> {
         for (pose, g) in workspace.poses.iter_mut().zip(&self.geometries) {
-            *pose = pose_to_parry(&(data.body_pose(g.parent) * g.placement));
+            let world = data.body_pose(g.parent) * g.placement;
+            check_pose(
+                || format!("world pose of geometry `{}` in data", g.name),
+                &world,
+            )?;
+            *pose = pose_to_parry(&world);
         }
+        Ok(())
     }
 
     /// Signed distance of report entry `k` with the poses in `workspace`.

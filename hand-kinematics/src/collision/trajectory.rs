@@ -197,7 +197,7 @@ impl CollisionModel {
                     *q = a + s * (b - a);
                 }
                 forward_kinematics(model, data, &scratch.q)?;
-                self.update_poses(data, &mut report.workspace);
+                self.update_poses(data, &mut report.workspace)?;
                 out.postures += 1;
                 // At the final waypoint every pair is evaluated, not only the due ones.
                 let end = last && (s >= 1.0 || segments == 0);
