@@ -4,7 +4,7 @@
 //! d = min_{p_A ∈ A, p_B ∈ B} ‖p_A − p_B‖, falls below a tolerance ε = 0.5 mm.
 //! A [`CollisionModel`] built once from a [`crate::Model`] turns each
 //! geometry into a parry shape and picks the pairs to check
-//! ([`default_pairs`]); after [`crate::forward_kinematics`],
+//! ([`default_pairs`]); after [`crate::forward_kinematics()`],
 //! [`CollisionModel::self_collision`] gives every pair's signed distance,
 //! witness points and colliding flag without allocating.
 //! [`CollisionModel::add_object`] adds static obstacles, and

@@ -40,7 +40,7 @@ impl CollisionModel {
 
     /// Signed distance d, world witness points and the colliding flag
     /// (d < ε) of every checked pair at the posture whose world poses are in
-    /// `data` (call [`crate::forward_kinematics`] first), plus every
+    /// `data` (call [`crate::forward_kinematics()`] first), plus every
     /// geometry–object pair. Returns the internal report.
     ///
     /// d is the minimum distance ‖p_A − p_B‖ when apart and minus the

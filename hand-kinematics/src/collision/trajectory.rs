@@ -82,8 +82,12 @@ struct Scratch {
 
 impl CollisionModel {
     /// Bound on how far any point of geometry `geometry` moves along the
-    /// straight joint-space path from `q0` to `q1`: Σ_j |Δθ_j| r_j (see
-    /// [`super::motion_bound`]). O(chain length²).
+    /// straight joint-space path from `q0` to `q1`: Σ_j |Δθ_j| r_j over the
+    /// joints j of its chain, r_j = 1 for a prismatic joint and, for a
+    /// revolute one, r_j = Σ_{k after j} (‖t_k‖ + [k prismatic] max|θ_k|) + ‖c‖ + ρ
+    /// (t_k joint placement offsets, (c, ρ) the geometry's bounding sphere in its
+    /// body frame), a bound on the distance from joint j's axis to the geometry.
+    /// O(chain length²).
     pub fn motion_bound(
         &self,
         model: &Model,
