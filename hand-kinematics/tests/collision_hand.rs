@@ -780,3 +780,43 @@ fn flexing_the_index_beside_a_flexed_middle_first_touches_at_the_closed_form_ang
     assert_relative_eq!(s.point_second, axis - n * 7.0 * MM, epsilon = 1e-9);
     assert_relative_eq!(s.distance, (axis - tip).norm() - 14.0 * MM, epsilon = 1e-12);
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn no_sampled_posture_before_the_reported_contact_is_closer_than_eps_minus_delta(
+        seed in 0u64..1_000_000,
+        plate_at in [0.05..0.12f64, -0.04..0.05f64, 0.025..0.08f64],
+    ) {
+        // From the clear posture to a random one, with a thin plate somewhere:
+        // every posture before the reported contact (or on the whole path when
+        // clear) must keep every pair at ≥ ε − δ, checked on 50 samples.
+        let (model, mut collision, q0) = clear_setup();
+        collision
+            .add_object("plate", plate(), Isometry3::new(Vector3::from(plate_at), Vector3::new(0.3, 0.5, 0.0)))
+            .unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let q1 = model.random_configuration(&mut rng);
+        let options = CollisionOptions::default();
+        let mut data = Data::new(&model);
+        let report = collision
+            .check_trajectory(&model, &mut data, &[q0.clone(), q1.clone()], &[0.0, 1.0], &options)
+            .unwrap();
+        let until = report.contact.as_ref().map_or(1.0, |c| c.parameter);
+        prop_assume!(until > 0.0, "the plate overlaps the start posture");
+        if let Some(c) = &report.contact {
+            prop_assert!(c.pair.distance() < options.tolerance);
+        }
+        for k in 0..50 {
+            let s = until * k as f64 / 50.0;
+            if report.contact.is_some() && s >= until {
+                continue;
+            }
+            let q = &q0 + (&q1 - &q0) * s;
+            let d = query(&mut collision, &model, &q, &options).min_distance();
+            prop_assert!(d >= options.tolerance - options.trajectory_resolution - 1e-12,
+                "at s = {s} (< {until}) d = {d}");
+        }
+    }
+}
