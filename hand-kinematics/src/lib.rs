@@ -62,3 +62,7 @@ pub mod urdf_writer;
 
 // Re-exports of the collision queries.
 // (collision)
+pub use collision::{
+    default_pairs, shape_distance, ColliderId, ColliderLabel, CollisionModel, CollisionOptions,
+    CollisionReport, PairDistance, Separation, TrajectoryContact, TrajectoryReport,
+};
