@@ -122,8 +122,8 @@ impl CollisionModel {
     ///
     /// ```
     /// use hand_kinematics::collision::{CollisionModel, CollisionOptions};
-    /// use hand_kinematics::{builtin, Data, Shape};
-    /// use nalgebra::{DVector, Isometry3, Vector3};
+    /// use hand_kinematics::{builtin, Data, Pose, Shape};
+    /// use nalgebra::{DVector, Vector3};
     /// let model = builtin::seed_finger().unwrap();
     /// let mut collision = CollisionModel::new(&model).unwrap();
     /// // A 1 mm plate standing across the path of the flexing finger.
