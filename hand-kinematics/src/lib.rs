@@ -53,6 +53,7 @@ pub use model::{Coordinate, JointSpec, Model, ModelBuilder};
 
 // Re-exports of inverse kinematics, dexterity and workspace sampling.
 // (ik)
+pub use dexterity::{finger_dexterity, finger_jacobian, Dexterity, JacobianPart};
 pub use inverse_kinematics::{IkOptions, IkReport, IkSolver, IkTarget};
 
 // Re-exports of the collision queries.
