@@ -55,6 +55,7 @@ pub use model::{Coordinate, JointSpec, Model, ModelBuilder};
 // (ik)
 pub use dexterity::{finger_dexterity, finger_jacobian, Dexterity, JacobianPart};
 pub use inverse_kinematics::{IkOptions, IkReport, IkSolver, IkTarget};
+pub use workspace::{sample_workspace, FingerWorkspace, WorkspaceOptions};
 
 // Re-exports of the collision queries.
 // (collision)
