@@ -23,7 +23,7 @@ mod cholesky;
 mod options;
 mod target;
 
-use nalgebra::{DMatrix, DVector, Matrix6xX, Vector3};
+use nalgebra::{DVector, Matrix6xX, Vector3};
 
 pub use options::{IkOptions, IkReport};
 pub use target::IkTarget;
@@ -37,7 +37,7 @@ use crate::model::Model;
 /// A reusable IK solver for one model, with every buffer preallocated so
 /// that [`IkSolver::solve`] allocates nothing.
 ///
-/// Memory: two nq × nq matrices, one 6 × nq Jacobian and a few nq vectors.
+/// Memory: two nq × nq buffers, one 6 × nq Jacobian and a few nq vectors.
 /// Cost of one iteration: one forward kinematics pass, one Jacobian per
 /// target, O(k²) per target for its k chain coordinates, and nq³/6 for
 /// the Cholesky factorisation.
@@ -62,8 +62,10 @@ pub struct IkSolver {
     max_targets: usize,
     jacobian: Matrix6xX<f64>,
     columns: Vec<usize>,
-    normal: DMatrix<f64>,
-    factor: DMatrix<f64>,
+    /// A, n × n row by row.
+    normal: Vec<f64>,
+    /// The Cholesky factor of the damped free block, n × n row by row.
+    factor: Vec<f64>,
     gradient: DVector<f64>,
     step: DVector<f64>,
     trial: DVector<f64>,
@@ -88,8 +90,8 @@ impl IkSolver {
             max_targets,
             jacobian: Matrix6xX::zeros(nq),
             columns: Vec::with_capacity(nq),
-            normal: DMatrix::zeros(nq, nq),
-            factor: DMatrix::zeros(nq, nq),
+            normal: vec![0.0; nq * nq],
+            factor: vec![0.0; nq * nq],
             gradient: DVector::zeros(nq),
             step: DVector::zeros(nq),
             trial: DVector::zeros(nq),
@@ -204,7 +206,7 @@ impl IkSolver {
             }
             if mu.is_nan() {
                 let max_diag = (0..self.nq)
-                    .map(|i| self.normal[(i, i)])
+                    .map(|i| self.normal[i * self.nq + i])
                     .fold(0.0, f64::max);
                 mu = options.initial_damping * if max_diag > 0.0 { max_diag } else { 1.0 };
             }
@@ -262,7 +264,7 @@ impl IkSolver {
     fn leave_limits(&self, model: &Model, q: &mut [f64], max_step: f64) -> bool {
         let mut moved = false;
         for (i, c) in model.coordinates().iter().enumerate() {
-            if self.normal[(i, i)] <= 0.0 {
+            if self.normal[i * self.nq + i] <= 0.0 {
                 continue;
             }
             let half_range = 0.5 * (c.limits.upper - c.limits.lower);
@@ -341,14 +343,14 @@ impl IkSolver {
                     let jk = self.jacobian.column(k);
                     let v = w * lin_i.dot(&jk.fixed_rows::<3>(0))
                         + w_o * ang_i.dot(&jk.fixed_rows::<3>(3));
-                    self.normal[(i, k)] += v;
+                    self.normal[i * self.nq + k] += v;
                     if k != i {
-                        self.normal[(k, i)] += v;
+                        self.normal[k * self.nq + i] += v;
                     }
                 }
             }
         }
-        Ok((0..self.nq).map(|i| self.normal[(i, i)]).sum())
+        Ok((0..self.nq).map(|i| self.normal[i * self.nq + i]).sum())
     }
 
     /// Marks as frozen every coordinate on a limit whose descent direction g
@@ -370,25 +372,28 @@ impl IkSolver {
     /// Solves (A + μ I) Δq = g over the free coordinates into `step`
     /// (frozen ones get Δq = 0). `false` when the factorisation fails.
     fn damped_step(&mut self, mu: f64) -> bool {
-        for i in 0..self.nq {
-            for k in 0..=i {
-                self.factor[(i, k)] = if self.free[i] && self.free[k] {
-                    self.normal[(i, k)]
-                } else {
-                    0.0
-                };
-            }
-            self.factor[(i, i)] = if self.free[i] {
-                self.normal[(i, i)] + mu
+        let n = self.nq;
+        for i in 0..n {
+            let row = &mut self.factor[i * n..i * n + i + 1];
+            if self.free[i] {
+                row.copy_from_slice(&self.normal[i * n..i * n + i + 1]);
+                for (entry, free) in row.iter_mut().zip(&self.free) {
+                    if !free {
+                        *entry = 0.0;
+                    }
+                }
+                row[i] += mu;
+                self.step[i] = self.gradient[i];
             } else {
-                1.0
-            };
-            self.step[i] = if self.free[i] { self.gradient[i] } else { 0.0 };
+                row.fill(0.0);
+                row[i] = 1.0;
+                self.step[i] = 0.0;
+            }
         }
-        if !cholesky::factor_in_place(&mut self.factor) {
+        if !cholesky::factor_in_place(&mut self.factor, n) {
             return false;
         }
-        cholesky::solve_in_place(&self.factor, &mut self.step);
+        cholesky::solve_in_place(&self.factor, n, self.step.as_mut_slice());
         self.step.iter().all(|v| v.is_finite())
     }
 
@@ -412,11 +417,9 @@ impl IkSolver {
                 continue;
             }
             linear += d * self.gradient[i];
-            let mut row = 0.0;
-            for k in 0..self.nq {
-                row += self.normal[(i, k)] * self.step[k];
-            }
-            quadratic += d * row;
+            let row = &self.normal[i * self.nq..(i + 1) * self.nq];
+            let a_step: f64 = row.iter().zip(self.step.iter()).map(|(a, s)| a * s).sum();
+            quadratic += d * a_step;
         }
         (linear - 0.5 * quadratic, self.step.norm())
     }
