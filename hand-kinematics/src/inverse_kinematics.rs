@@ -108,8 +108,9 @@ impl IkSolver {
     /// Moves `q` (warm start in, result out, length nq) to minimise the
     /// weighted target cost inside the joint limits; see the module docs for
     /// the iteration. The start is first clamped into the limits, and the
-    /// result never leaves them; `q` is only overwritten by steps that lower
-    /// the cost, so the result is the best posture met and is always finite.
+    /// result never leaves them. Descent steps are only taken when they lower
+    /// the cost and restarts are kept only when they end lower, so the result
+    /// is the best posture met (never worse than the start) and always finite.
     /// On return `data` holds the forward kinematics of the result.
     ///
     /// Unreachable targets, singular postures and zero weights are not
@@ -117,10 +118,10 @@ impl IkSolver {
     /// neither pulls nor counts). The solve stops when converged, when the
     /// gradient is stationary ([`IkOptions::gradient_tolerance`]), when a
     /// rejected step is below the resolution of q, or after
-    /// [`IkOptions::max_iterations`] trial steps. A stationary stop short of
-    /// the targets with coordinates resting on their limits restarts from
-    /// those coordinates moved into the box (at most
-    /// [`IkOptions::limit_escapes`] times), keeping the better result.
+    /// [`IkOptions::max_iterations`] trial steps. A stop short of the targets
+    /// with coordinates resting on their limits restarts from those
+    /// coordinates moved k · max_step / 10 into the box at the k-th restart
+    /// (at most [`IkOptions::limit_escapes`] times), keeping the better result.
     ///
     /// Errors: `q` of the wrong length or not finite, more targets than
     /// [`IkSolver::max_targets`], a bad frame index, a non-finite target, a
@@ -148,7 +149,7 @@ impl IkSolver {
         while !converged && escapes < options.limit_escapes && iterations < options.max_iterations {
             escapes += 1;
             self.best.copy_from_slice(q);
-            if !self.leave_limits(model, q, options.max_step) {
+            if !self.leave_limits(model, q, escapes as f64 * 0.1 * options.max_step) {
                 break;
             }
             forward_kinematics(model, data, q)?;
@@ -256,19 +257,19 @@ impl IkSolver {
 
     /// Moves every coordinate that rests on a limit and moves a weighted
     /// target (Aᵢᵢ > 0 at the posture of the last descent) into the box by
-    /// min(max_step / 10, half its range): the escape from the saddle points
+    /// min(distance, half its range): the escape from the saddle points
     /// a straight finger on its limits creates (aligned joints give parallel
     /// Jacobian columns, and a residual along the finger is orthogonal to
     /// them, so g = 0 although bending one joint and unbending the other
     /// would reach the target). Returns whether any coordinate moved.
-    fn leave_limits(&self, model: &Model, q: &mut [f64], max_step: f64) -> bool {
+    fn leave_limits(&self, model: &Model, q: &mut [f64], distance: f64) -> bool {
         let mut moved = false;
         for (i, c) in model.coordinates().iter().enumerate() {
             if self.normal[i * self.nq + i] <= 0.0 {
                 continue;
             }
             let half_range = 0.5 * (c.limits.upper - c.limits.lower);
-            let nudge = (0.1 * max_step).min(half_range);
+            let nudge = distance.min(half_range);
             if nudge <= 0.0 {
                 continue;
             }

@@ -411,3 +411,49 @@ fn bad_input_is_an_error_naming_it() {
         "{err}"
     );
 }
+
+#[test]
+fn continuous_coordinates_are_not_bounded() {
+    // A planar 2R arm with continuous joints: the target behind the base
+    // needs θ1 past π from a start near 3; nothing clamps it back.
+    use hand_kinematics::{FrameKind, JointLimits, JointSpec, ModelBuilder};
+    use nalgebra::Isometry3;
+    let mut b = ModelBuilder::new("continuous_2r");
+    let mut spec = JointSpec::revolute("j1", None, Isometry3::identity(), Vector3::z(), 0.0, 0.0);
+    spec.limits = JointLimits::unbounded();
+    let j1 = b.add_joint(spec).unwrap();
+    let mut spec = JointSpec::revolute(
+        "j2",
+        Some(j1),
+        Isometry3::translation(0.04, 0.0, 0.0),
+        Vector3::z(),
+        0.0,
+        0.0,
+    );
+    spec.limits = JointLimits::unbounded();
+    let j2 = b.add_joint(spec).unwrap();
+    let tip = b
+        .add_frame(
+            "tip",
+            Some(j2),
+            Isometry3::translation(0.03, 0.0, 0.0),
+            FrameKind::Fingertip,
+        )
+        .unwrap();
+    b.add_finger("arm", tip).unwrap();
+    let model = b.build().unwrap();
+    let goal = [3.6, 0.8];
+    let targets = fingertip_targets(&model, &goal, false);
+    let mut solver = IkSolver::new(&model, 1);
+    let mut data = Data::new(&model);
+    let mut q = [3.0, 0.5];
+    let report = solver
+        .solve(&model, &mut data, &targets, &mut q, &IkOptions::default())
+        .unwrap();
+    assert!(report.converged, "{report:?}");
+    // The elbow-up branch of the start: θ1 = 3.6, θ2 = 0.8 again.
+    assert!(
+        (q[0] - 3.6).abs() < 1e-6 && (q[1] - 0.8).abs() < 1e-6,
+        "{q:?}"
+    );
+}

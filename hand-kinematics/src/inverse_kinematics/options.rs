@@ -34,8 +34,9 @@ pub struct IkOptions {
     pub gradient_tolerance: f64,
     /// How many times a solve that stops short of the targets with
     /// coordinates on their limits restarts with those coordinates moved
-    /// min(max_step / 10, half their range) into the box. The better of the
-    /// results is kept, so an escape never makes a solve worse.
+    /// min(k · max_step / 10, half their range) into the box at the k-th
+    /// restart. The better result is kept, so an escape never makes a solve
+    /// worse; the restarts share the [`IkOptions::max_iterations`] budget.
     pub limit_escapes: usize,
 }
 
