@@ -93,7 +93,9 @@ pub fn sample_workspace(
     check_len("data frames", model.frames().len(), data.frame_poses.len())?;
     let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
     let fingers = model.fingers();
-    let mut points = vec![Vec::with_capacity(options.samples); fingers.len()];
+    let mut points: Vec<Vec<Point3<f64>>> = (0..fingers.len())
+        .map(|_| Vec::with_capacity(options.samples))
+        .collect();
     let mut eta_sum = vec![0.0; fingers.len()];
     let mut eta_min = vec![f64::INFINITY; fingers.len()];
     let mut w_sum = vec![0.0; fingers.len()];
