@@ -74,7 +74,7 @@ impl Dexterity {
 /// The Jacobian of finger `finger`'s tip frame (world-aligned at the tip,
 /// couplings included) restricted to `part`'s rows and to the finger's
 /// coordinates ([`crate::Finger::coordinates`], in that order), at the
-/// posture of the last [`crate::forward_kinematics`] call on `data`.
+/// posture of the last [`crate::forward_kinematics()`] call on `data`.
 pub fn finger_jacobian(
     model: &Model,
     data: &Data,
@@ -103,7 +103,7 @@ pub fn finger_jacobian(
 }
 
 /// η, w and the singular values of finger `finger` at the posture of the
-/// last [`crate::forward_kinematics`] call, from [`finger_jacobian`].
+/// last [`crate::forward_kinematics()`] call, from [`finger_jacobian`].
 ///
 /// ```
 /// use hand_kinematics::{builtin, finger_dexterity, forward_kinematics, Data, JacobianPart};
