@@ -59,6 +59,9 @@ pub mod urdf_writer;
 
 // Re-exports of inverse kinematics, dexterity and workspace sampling.
 // (ik)
+pub use dexterity::{finger_dexterity, finger_jacobian, Dexterity, JacobianPart};
+pub use inverse_kinematics::{IkOptions, IkReport, IkSolver, IkTarget};
+pub use workspace::{sample_workspace, FingerWorkspace, WorkspaceOptions};
 
 // Re-exports of the collision queries.
 // (collision)

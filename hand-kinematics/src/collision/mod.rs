@@ -20,7 +20,7 @@ mod distance;
 mod motion_bound;
 mod objects;
 mod pairs;
-mod parry_conversion;
+pub(crate) mod parry_conversion;
 mod report;
 mod self_collision;
 mod trajectory;
