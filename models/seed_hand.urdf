@@ -30,7 +30,7 @@
   <joint name="thumb_j1" type="revolute">
     <parent link="palm"/>
     <child link="thumb_j1_link"/>
-    <origin xyz="-0.02 0.048 0.0" rpy="1.0471975511965976 0.0 0.8726646259971648"/>
+    <origin xyz="-0.02 0.048 0.005" rpy="1.0471975511965976 0.0 0.8726646259971648"/>
     <axis xyz="0.0 0.0 1.0"/>
     <limit lower="-0.5235987755982988" upper="0.5235987755982988" effort="1.7976931348623157e308" velocity="1.7976931348623157e308"/>
   </joint>
@@ -78,12 +78,12 @@
     <inertial>
       <origin xyz="0.0 0.0 0.0025" rpy="0 0 0"/>
       <mass value="0.005"/>
-      <inertia ixx="7.166666666666669e-8" ixy="0.0" ixz="0.0" iyy="7.166666666666669e-8" iyz="0.0" izz="1.2250000000000002e-7"/>
+      <inertia ixx="3.0416666666666664e-8" ixy="0.0" ixz="0.0" iyy="3.0416666666666664e-8" iyz="0.0" izz="4e-8"/>
     </inertial>
     <collision name="thumb_j4_link">
       <origin xyz="0.0 0.0 0.0025" rpy="0.0 0.0 0.0"/>
       <geometry>
-        <capsule radius="0.007" length="0.005"/>
+        <capsule radius="0.004" length="0.005"/>
       </geometry>
     </collision>
   </link>
@@ -158,12 +158,12 @@
     <inertial>
       <origin xyz="0.0 0.0 0.0025" rpy="0 0 0"/>
       <mass value="0.005"/>
-      <inertia ixx="7.166666666666669e-8" ixy="0.0" ixz="0.0" iyy="7.166666666666669e-8" iyz="0.0" izz="1.2250000000000002e-7"/>
+      <inertia ixx="3.0416666666666664e-8" ixy="0.0" ixz="0.0" iyy="3.0416666666666664e-8" iyz="0.0" izz="4e-8"/>
     </inertial>
     <collision name="index_j4_link">
       <origin xyz="0.0 0.0 0.0025" rpy="0.0 0.0 0.0"/>
       <geometry>
-        <capsule radius="0.007" length="0.005"/>
+        <capsule radius="0.004" length="0.005"/>
       </geometry>
     </collision>
   </link>
@@ -238,12 +238,12 @@
     <inertial>
       <origin xyz="0.0 0.0 0.0025" rpy="0 0 0"/>
       <mass value="0.005"/>
-      <inertia ixx="7.166666666666669e-8" ixy="0.0" ixz="0.0" iyy="7.166666666666669e-8" iyz="0.0" izz="1.2250000000000002e-7"/>
+      <inertia ixx="3.0416666666666664e-8" ixy="0.0" ixz="0.0" iyy="3.0416666666666664e-8" iyz="0.0" izz="4e-8"/>
     </inertial>
     <collision name="middle_j4_link">
       <origin xyz="0.0 0.0 0.0025" rpy="0.0 0.0 0.0"/>
       <geometry>
-        <capsule radius="0.007" length="0.005"/>
+        <capsule radius="0.004" length="0.005"/>
       </geometry>
     </collision>
   </link>
@@ -318,12 +318,12 @@
     <inertial>
       <origin xyz="0.0 0.0 0.0025" rpy="0 0 0"/>
       <mass value="0.005"/>
-      <inertia ixx="7.166666666666669e-8" ixy="0.0" ixz="0.0" iyy="7.166666666666669e-8" iyz="0.0" izz="1.2250000000000002e-7"/>
+      <inertia ixx="3.0416666666666664e-8" ixy="0.0" ixz="0.0" iyy="3.0416666666666664e-8" iyz="0.0" izz="4e-8"/>
     </inertial>
     <collision name="ring_j4_link">
       <origin xyz="0.0 0.0 0.0025" rpy="0.0 0.0 0.0"/>
       <geometry>
-        <capsule radius="0.007" length="0.005"/>
+        <capsule radius="0.004" length="0.005"/>
       </geometry>
     </collision>
   </link>
@@ -398,12 +398,12 @@
     <inertial>
       <origin xyz="0.0 0.0 0.0025" rpy="0 0 0"/>
       <mass value="0.005"/>
-      <inertia ixx="7.166666666666669e-8" ixy="0.0" ixz="0.0" iyy="7.166666666666669e-8" iyz="0.0" izz="1.2250000000000002e-7"/>
+      <inertia ixx="3.0416666666666664e-8" ixy="0.0" ixz="0.0" iyy="3.0416666666666664e-8" iyz="0.0" izz="4e-8"/>
     </inertial>
     <collision name="little_j4_link">
       <origin xyz="0.0 0.0 0.0025" rpy="0.0 0.0 0.0"/>
       <geometry>
-        <capsule radius="0.007" length="0.005"/>
+        <capsule radius="0.004" length="0.005"/>
       </geometry>
     </collision>
   </link>

@@ -77,14 +77,13 @@ fn pair_distance(collision: &CollisionModel, report: &CollisionReport, a: &str, 
 }
 
 #[test]
-fn seed_hand_neutral_overlaps_are_exactly_the_model_s_own() {
+fn seed_hand_is_clear_at_neutral_with_closed_form_gaps() {
     // models/seed_hand.toml at q = 0: straight parallel fingers 18 mm apart
-    // with 7 mm capsules leave 18 − 2·7 = 4 mm between neighbouring links, but
-    // the tip row of papers/001 (d₄ = 5 mm along the last joint axis, which is
-    // the palm's −y) points each tip capsule 5 mm sideways towards the next
-    // finger: 18 − 5 − 2·7 = −1 mm against its distal link and tip. The thumb's
-    // second link starts 5 mm above the palm plane (10 mm first link rolled 60°)
-    // with radius 7 mm, and the palm top is at z = −2 mm: 5 − 7 + 2 = 0 (touching).
+    // with 7 mm capsules. The tip row of papers/001 (d₄ = 5 mm along the last
+    // joint axis, the palm's −y) points each 4 mm tip capsule 5 mm sideways
+    // towards the next finger: 18 − 5 − 4 − 7 = 2 mm to the neighbour's distal
+    // link. The thumb's second link runs 5 + 10·cos 60° = 10 mm above the
+    // finger bases, 12 mm above the palm top (z = −2 mm): 12 − 7 = 5 mm.
     let model = builtin::seed_hand().unwrap();
     let mut collision = CollisionModel::new(&model).unwrap();
     let report = query(
@@ -94,11 +93,12 @@ fn seed_hand_neutral_overlaps_are_exactly_the_model_s_own() {
         &CollisionOptions::default(),
     )
     .clone();
-    let got: HashSet<(String, String)> = colliding_names(&collision, &report).into_iter().collect();
-    let mut expected = HashSet::new();
+    assert!(
+        !report.has_collision(),
+        "{:?}",
+        colliding_names(&collision, &report)
+    );
     for (a, b) in [("index", "middle"), ("middle", "ring"), ("ring", "little")] {
-        expected.insert((format!("{a}_j4_link"), format!("{b}_j3_link")));
-        expected.insert((format!("{a}_j4_link"), format!("{b}_j4_link")));
         assert_relative_eq!(
             pair_distance(
                 &collision,
@@ -106,18 +106,16 @@ fn seed_hand_neutral_overlaps_are_exactly_the_model_s_own() {
                 &format!("{a}_j4_link"),
                 &format!("{b}_j3_link")
             ),
-            -MM,
+            2.0 * MM,
             epsilon = 1e-12
         );
     }
-    expected.insert(("palm".to_string(), "thumb_j2_link".to_string()));
-    assert_eq!(got, expected);
     assert_relative_eq!(
         pair_distance(&collision, &report, "palm", "thumb_j2_link"),
-        0.0,
+        5.0 * MM,
         epsilon = 1e-12
     );
-    assert_relative_eq!(report.min_distance(), -MM, epsilon = 1e-12);
+    assert_relative_eq!(report.min_distance(), 2.0 * MM, epsilon = 1e-12);
 }
 
 #[test]
@@ -152,12 +150,10 @@ fn neighbouring_straight_links_are_4_mm_apart() {
 }
 
 /// Index straight, middle and little flexed 90° at j2 (so no tip points at a
-/// parallel neighbour), and the palm–thumb_j2_link pair removed (it touches
-/// at every posture by construction, see above).
+/// parallel neighbour).
 fn clear_setup() -> (Model, CollisionModel, DVector<f64>) {
     let model = builtin::seed_hand().unwrap();
-    let mut collision = CollisionModel::new(&model).unwrap();
-    assert!(collision.remove_pair("palm", "thumb_j2_link").unwrap());
+    let collision = CollisionModel::new(&model).unwrap();
     let q = posture(&model, &[("middle_j2", 90.0), ("little_j2", 90.0)]);
     (model, collision, q)
 }
@@ -740,15 +736,17 @@ fn flexing_the_index_beside_a_flexed_middle_first_touches_at_the_closed_form_ang
     // Middle flexed 90° (vertical at x = 45 mm, y = 9 mm, from z = 10 up to
     // 65 mm). The index flexes at j2 from 0 to 90°: its tip capsule axis starts
     // 55 mm from the j2 axis and points 5 mm towards −y, so its end is at
-    // x = 45 + 55 cos φ, y = 22, z = 10 + 55 sin φ, and the distance to the
-    // middle j3 link is d(φ) = √((55 cos φ)² + 13²) − 14 mm (mm units): both
+    // x = 45 + 55 cos φ, y = 22, z = 10 + 55 sin φ, and the distance from the
+    // 4 mm tip capsule to the 7 mm middle j3 link is
+    // d(φ) = √((55 cos φ)² + 13²) − 11 mm: it never drops below 2 mm, so the
+    // check runs with a 3 mm tolerance (contact near φ = 84.6°). Both
     // geometries of the pair are on moving bodies here, one of them still.
     let (model, mut collision, q0) = clear_setup();
     let q1 = posture(
         &model,
         &[("middle_j2", 90.0), ("little_j2", 90.0), ("index_j2", 90.0)],
     );
-    let options = CollisionOptions::default();
+    let options = CollisionOptions::with_tolerance(3.0 * MM);
     let mut data = Data::new(&model);
     let report = collision
         .check_trajectory(&model, &mut data, &[q0, q1], &[0.0, 2.0], &options)
@@ -761,7 +759,7 @@ fn flexing_the_index_beside_a_flexed_middle_first_touches_at_the_closed_form_ang
         ("index_j4_link", "middle_j3_link")
     );
     let phi_at =
-        |d: f64| (((14.0 * MM + d).powi(2) - (13.0 * MM).powi(2)).sqrt() / (55.0 * MM)).acos();
+        |d: f64| (((11.0 * MM + d).powi(2) - (13.0 * MM).powi(2)).sqrt() / (55.0 * MM)).acos();
     let k = model
         .coordinates()
         .iter()
@@ -772,14 +770,14 @@ fn flexing_the_index_beside_a_flexed_middle_first_touches_at_the_closed_form_ang
     assert!(phi <= phi_at(options.tolerance - options.trajectory_resolution) + 1e-9);
     assert_relative_eq!(contact.time, 2.0 * phi / deg(90.0), epsilon = 1e-12);
     // Witnesses: from the tip axis end towards the middle axis point at the same
-    // height, 7 mm out from each axis.
+    // height, 4 and 7 mm out from the two axes.
     let tip = Point3::new(45.0 + 55.0 * phi.cos(), 22.0, 10.0 + 55.0 * phi.sin()) * MM;
     let axis = Point3::new(45.0, 9.0, 10.0 + 55.0 * phi.sin()) * MM;
     let n = (axis - tip).normalize();
     let s = contact.pair.separation;
-    assert_relative_eq!(s.point_first, tip + n * 7.0 * MM, epsilon = 1e-9);
+    assert_relative_eq!(s.point_first, tip + n * 4.0 * MM, epsilon = 1e-9);
     assert_relative_eq!(s.point_second, axis - n * 7.0 * MM, epsilon = 1e-9);
-    assert_relative_eq!(s.distance, (axis - tip).norm() - 14.0 * MM, epsilon = 1e-12);
+    assert_relative_eq!(s.distance, (axis - tip).norm() - 11.0 * MM, epsilon = 1e-12);
 }
 
 proptest! {
