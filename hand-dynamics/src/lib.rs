@@ -30,6 +30,7 @@ pub mod gravity;
 mod kinematic_terms;
 pub mod rnea;
 pub mod spatial;
+pub mod validation;
 
 pub use aba::aba;
 pub use coriolis_matrix::coriolis_matrix;
@@ -42,3 +43,4 @@ pub use forward_dynamics::{
 };
 pub use gravity::{gravity, nonlinear_effects};
 pub use rnea::{rnea, rnea_with_wrenches, ExternalWrench};
+pub use validation::check_mass_matrix;
