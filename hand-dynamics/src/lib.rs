@@ -20,6 +20,7 @@
 //! ```
 
 pub mod aba;
+pub mod actuator;
 pub mod coriolis_matrix;
 pub mod crba;
 pub mod data;
@@ -27,8 +28,12 @@ pub mod energy;
 pub mod error;
 pub mod forward_dynamics;
 pub mod gravity;
+pub mod integrator;
+pub mod joint_limits;
 mod kinematic_terms;
+mod parameter_checks;
 pub mod rnea;
+pub mod simulator;
 pub mod spatial;
 
 pub use aba::aba;
@@ -41,4 +46,7 @@ pub use forward_dynamics::{
     add_passive_torques, cholesky_factor, forward_dynamics, solve_with_factor,
 };
 pub use gravity::{gravity, nonlinear_effects};
+pub use integrator::{Integrator, IntegratorKind};
+pub use joint_limits::JointLimitStop;
 pub use rnea::{rnea, rnea_with_wrenches, ExternalWrench};
+pub use simulator::{Simulator, Trajectory};

@@ -1,0 +1,187 @@
+//! The simulator: what it records, its CSV and JSON export, the grasp energy
+//! of a run against a hand computation, and its errors.
+
+use hand_dynamics::{IntegratorKind, Simulator, Trajectory};
+use hand_kinematics::{builtin, JointSpec, LinkInertia, Model, ModelBuilder};
+use nalgebra::{Isometry3, Matrix3, Vector3};
+
+/// One hinge about the vertical z axis (gravity does no work), a body of
+/// mass m with its centre r off the axis and I_zz about its centre:
+/// I = I_zz + m r².
+fn turntable() -> (Model, f64) {
+    let (mass, r, izz) = (0.3, 0.04, 2e-4);
+    let mut b = ModelBuilder::new("turntable");
+    let mut spec = JointSpec::revolute(
+        "spin",
+        None,
+        Isometry3::identity(),
+        Vector3::z(),
+        -100.0,
+        100.0,
+    );
+    spec.inertia = LinkInertia {
+        mass,
+        com: Vector3::new(r, 0.0, 0.0),
+        inertia: Matrix3::from_diagonal(&Vector3::new(1e-4, 1e-4, izz)),
+    };
+    b.add_joint(spec).unwrap();
+    (b.build().unwrap(), izz + mass * r * r)
+}
+
+#[test]
+fn constant_torque_grasp_energy_matches_the_hand_computation() {
+    // q̈ = τ / I, q̇ = τ t / I, so E = ∫₀ᵀ τ q̇ dt = τ² T² / (2 I), which is
+    // also the kinetic energy at T (work–energy theorem).
+    let (model, inertia) = turntable();
+    let (tau, duration) = (0.02, 0.5);
+    for kind in [IntegratorKind::Rk4, IntegratorKind::SemiImplicitEuler] {
+        let mut sim = Simulator::new(model.clone(), kind, 1e-3).unwrap();
+        let traj = sim.run(duration, |_, _, _, t| t[0] = tau).unwrap();
+        let by_hand = tau * tau * duration * duration / (2.0 * inertia);
+        let energy = traj.grasp_energy(&model).unwrap();
+        assert!(
+            (energy - by_hand).abs() < 1e-10 * by_hand,
+            "{kind:?}: {energy} vs {by_hand}"
+        );
+        let kinetic = *traj.kinetic.last().unwrap();
+        assert!(
+            (kinetic - by_hand).abs() < 1e-10 * by_hand,
+            "{kind:?}: T = {kinetic}"
+        );
+        assert!(traj.potential.iter().all(|v| v.abs() < 1e-15));
+        // The velocity is exact for both schemes under a constant q̈.
+        assert!((sim.qd()[0] - tau * duration / inertia).abs() < 1e-10);
+    }
+}
+
+#[test]
+fn recorded_trajectory_has_one_sample_per_step_plus_the_start() {
+    let model = builtin::seed_finger().unwrap();
+    let nq = model.nq();
+    let mut sim = Simulator::new(model, IntegratorKind::Rk4, 2e-3).unwrap();
+    let mut calls = Vec::new();
+    let traj = sim
+        .run(0.1, |t, q, qd, tau| {
+            calls.push((t, q.len(), qd.len()));
+            tau[1] = 0.05;
+        })
+        .unwrap();
+    assert_eq!(traj.len(), 51);
+    assert_eq!(calls.len(), 51);
+    for (k, t) in traj.time.iter().enumerate() {
+        assert!((t - k as f64 * 2e-3).abs() < 1e-12);
+        assert!((calls[k].0 - t).abs() < 1e-15 && calls[k].1 == nq && calls[k].2 == nq);
+    }
+    for series in [&traj.q, &traj.qd, &traj.tau] {
+        assert_eq!(series.len(), 51);
+        assert!(series.iter().all(|row| row.len() == nq));
+    }
+    assert_eq!(traj.kinetic.len(), 51);
+    assert_eq!(traj.potential.len(), 51);
+    assert_eq!(traj.tau[7], vec![0.0, 0.05, 0.0, 0.0]);
+    assert_eq!(traj.q[50], sim.q());
+    assert!((sim.time() - 0.1).abs() < 1e-12);
+    // The run started from rest: T = 0 at sample 0, then it moves.
+    assert_eq!(traj.kinetic[0], 0.0);
+    assert!(traj.kinetic[50] > 0.0);
+    // A second run continues from where the first stopped.
+    let more = sim.run(0.01, |_, _, _, _| {}).unwrap();
+    assert!((more.time[0] - 0.1).abs() < 1e-12);
+    assert_eq!(more.q[0], traj.q[50]);
+}
+
+#[test]
+fn csv_has_the_header_and_one_row_per_sample() {
+    let model = builtin::seed_finger().unwrap();
+    let mut sim = Simulator::new(model.clone(), IntegratorKind::SemiImplicitEuler, 1e-3).unwrap();
+    let traj = sim.run(0.02, |_, q, _, tau| tau[2] = -0.5 * q[2]).unwrap();
+    let mut out = Vec::new();
+    traj.to_csv(&mut out).unwrap();
+    let text = String::from_utf8(out).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 1 + traj.len());
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let names: Vec<&str> = model
+        .coordinates()
+        .iter()
+        .map(|c| c.name.as_str())
+        .collect();
+    let mut expected = vec!["time".to_string()];
+    for prefix in ["q", "qd", "tau"] {
+        expected.extend(names.iter().map(|n| format!("{prefix}_{n}")));
+    }
+    expected.push("kinetic".into());
+    expected.push("potential".into());
+    assert_eq!(header, expected);
+    for (k, line) in lines[1..].iter().enumerate() {
+        let values: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();
+        assert_eq!(values.len(), header.len());
+        assert_eq!(values[0], traj.time[k]);
+        assert_eq!(values[1..5], traj.q[k][..]);
+        assert_eq!(values[5..9], traj.qd[k][..]);
+        assert_eq!(values[9..13], traj.tau[k][..]);
+        assert_eq!(values[13], traj.kinetic[k]);
+        assert_eq!(values[14], traj.potential[k]);
+    }
+}
+
+#[test]
+fn json_round_trip() {
+    let model = builtin::seed_finger_coupled().unwrap();
+    let mut sim = Simulator::new(model, IntegratorKind::Rk4, 1e-3).unwrap();
+    let traj = sim.run(0.03, |t, _, _, tau| tau[0] = 0.1 * t).unwrap();
+    let back = Trajectory::from_json(&traj.to_json().unwrap()).unwrap();
+    assert_eq!(back.coordinates, traj.coordinates);
+    assert_eq!(back.len(), traj.len());
+    let close = |a: &[f64], b: &[f64]| {
+        a.len() == b.len()
+            && a.iter()
+                .zip(b)
+                .all(|(x, y)| (x - y).abs() <= 1e-15 * x.abs().max(1e-300))
+    };
+    assert!(close(&back.time, &traj.time));
+    assert!(close(&back.kinetic, &traj.kinetic));
+    assert!(close(&back.potential, &traj.potential));
+    for k in 0..traj.len() {
+        assert!(close(&back.q[k], &traj.q[k]));
+        assert!(close(&back.qd[k], &traj.qd[k]));
+        assert!(close(&back.tau[k], &traj.tau[k]));
+    }
+    // A JSON whose rows do not match its coordinates is refused.
+    let mut broken = traj.clone();
+    broken.q[3].pop();
+    let err = Trajectory::from_json(&broken.to_json().unwrap())
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("trajectory q[3]"), "{err}");
+    assert!(Trajectory::from_json("{")
+        .unwrap_err()
+        .to_string()
+        .contains("trajectory JSON"));
+}
+
+#[test]
+fn bad_simulator_input_is_named() {
+    let model = builtin::seed_finger().unwrap();
+    let msg = |e: hand_dynamics::DynamicsError| e.to_string();
+    assert!(
+        msg(Simulator::new(model.clone(), IntegratorKind::Rk4, 0.0).unwrap_err()).contains("dt")
+    );
+    assert!(
+        msg(Simulator::new(model.clone(), IntegratorKind::Rk4, f64::NAN).unwrap_err())
+            .contains("dt")
+    );
+    let mut sim = Simulator::new(model, IntegratorKind::Rk4, 1e-3).unwrap();
+    assert!(msg(sim.step(&[0.0; 3]).unwrap_err()).contains("tau"));
+    assert!(msg(sim.step(&[f64::NAN, 0.0, 0.0, 0.0]).unwrap_err()).contains("tau"));
+    assert_eq!(sim.time(), 0.0);
+    let err = msg(sim.run(0.01, |_, _, _, tau| tau[1] = f64::NAN).unwrap_err());
+    assert!(err.contains("controller torque tau"), "{err}");
+    assert!(msg(sim.run(0.0, |_, _, _, _| {}).unwrap_err()).contains("duration"));
+    assert!(msg(sim.run(1e-4, |_, _, _, _| {}).unwrap_err()).contains("duration"));
+    let err = msg(sim
+        .set_state(&[0.0, -0.5, 0.0, 0.0], &[0.0; 4])
+        .unwrap_err());
+    assert!(err.contains("coordinate `j2`"), "{err}");
+    assert!(msg(sim.set_state(&[0.0; 4], &[0.0; 2]).unwrap_err()).contains("qd"));
+}
