@@ -226,6 +226,24 @@ impl DcMotor {
         (demand + friction) / p.torque_constant
     }
 
+    /// Joint acceleration of the motor-driven joint alone, the inverse of
+    /// [`DcMotor::current_for_motion`]: α = (K_t I − B ω_m − τ_f sgn ω_m −
+    /// τ_L / (η N)) / (J_m N); errors when J_m = 0 (the shaft has no
+    /// dynamics of its own).
+    pub fn joint_acceleration(
+        &self,
+        current: f64,
+        joint_speed: f64,
+        load_torque: f64,
+    ) -> Result<f64> {
+        check_positive("motor rotor inertia", self.p.rotor_inertia)?;
+        let p = &self.p;
+        let omega = self.motor_speed(joint_speed);
+        let net = self.motor_torque(current) - load_torque / (p.gear_efficiency * p.gear_ratio);
+        let friction = p.viscous_friction * omega + p.static_friction * friction_sign(omega, net);
+        Ok((net - friction) / (p.rotor_inertia * p.gear_ratio))
+    }
+
     /// The paper's finger relation I = (J_s α + B ω + τ_f + R F_s) / K_t:
     /// [`DcMotor::current_for_motion`] with the load τ_L = R F_s of the
     /// fingertip force F_s at lever arm R (m) from the joint axis to the
@@ -460,6 +478,16 @@ mod tests {
         let i = g.current_for_torque(0.3, 0.4);
         assert!((g.joint_torque(i, 0.4) - 0.3).abs() < 1e-12);
         assert!(g.fingertip_force(i, 0.0, 0.0, 0.0).is_err());
+        // Acceleration ↔ current round trip, moving and from rest.
+        for (alpha, omega) in [(40.0, 0.5), (-25.0, -0.2), (15.0, 0.0)] {
+            let i = g.current_for_motion(alpha, omega, 0.02);
+            let back = g.joint_acceleration(i, omega, 0.02).unwrap();
+            assert!(
+                (back - alpha).abs() < 1e-9 * alpha.abs(),
+                "{alpha} → {back}"
+            );
+        }
+        assert!(ideal().joint_acceleration(0.1, 0.0, 0.0).is_err());
     }
 
     #[test]
