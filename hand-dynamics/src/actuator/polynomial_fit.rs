@@ -130,6 +130,12 @@ pub struct PolynomialFit {
 /// and are expanded back to powers of x by the binomial theorem:
 /// a_j = Σ_{k ≥ j} c_k s^(−k) C(k, j) (−x̄)^(k−j).
 ///
+/// The result is stored in raw powers of x. For data in a narrow band far
+/// from the origin (s ≪ |x̄|) at a high degree, evaluating that raw form
+/// loses about (|x̄|/s)^d ulps; fit in shifted units then (for drive
+/// currents of 0.1–0.6 A or 100–600 mA at degree ≤ 3 the loss is below
+/// 1e-9 relative, see the tests).
+///
 /// Errors name the offending argument: lengths that differ, NaN/∞, fewer than
 /// d + 1 points, or fewer than d + 1 distinct abscissae (a rank-deficient V).
 ///
