@@ -315,9 +315,31 @@ impl Trajectory {
     }
 
     /// Grasp energy E = Σᵢ ∫ τᵢ q̇ᵢ dt over the samples by the trapezoidal
-    /// rule ([`trajectory_energy`]).
+    /// rule ([`trajectory_energy`]), as for measured samples. On a run of
+    /// [`Simulator::run`] with a torque that changes between steps it is
+    /// first order in dt (the held τₖ is paired with τₖ₊₁ at the interval's
+    /// end); [`Trajectory::applied_work`] is the exact work of the held
+    /// torques.
     pub fn grasp_energy(&self, model: &Model) -> Result<f64> {
         self.check()?;
         trajectory_energy(model, &self.time, &self.qd, &self.tau)
+    }
+
+    /// Work of the torques as [`Simulator::run`] applies them, held over
+    /// each step: W = Σₖ τₖ · (qₖ₊₁ − qₖ). Without joint stops and passive
+    /// torques it equals the change of T + V up to the integrator's error.
+    pub fn applied_work(&self) -> Result<f64> {
+        self.check()?;
+        Ok(self
+            .q
+            .windows(2)
+            .zip(&self.tau)
+            .map(|(q, tau)| {
+                tau.iter()
+                    .zip(q[1].iter().zip(&q[0]))
+                    .map(|(t, (b, a))| t * (b - a))
+                    .sum::<f64>()
+            })
+            .sum())
     }
 }

@@ -185,3 +185,68 @@ fn bad_simulator_input_is_named() {
     assert!(err.contains("coordinate `j2`"), "{err}");
     assert!(msg(sim.set_state(&[0.0; 4], &[0.0; 2]).unwrap_err()).contains("qd"));
 }
+
+/// Work–energy balance of a recorded run on the seed finger (no passive
+/// damping, stops not reached): T + V changes by the work of the held
+/// torques Σ τₖ·(qₖ₊₁ − qₖ) up to RK4's O(dt⁴) error, and by the trapezoidal
+/// grasp energy ∫ τ q̇ dt up to an O(dt) error (the held torque changes at
+/// every step).
+#[test]
+fn applied_work_and_grasp_energy_match_the_change_of_mechanical_energy() {
+    let model = builtin::seed_finger().unwrap();
+    let lo = model.lower_limits();
+    let up = model.upper_limits();
+    let mid: Vec<f64> = (0..4).map(|i| 0.5 * (lo[i] + up[i])).collect();
+    let (mut exact_gaps, mut trapezoid_gaps) = (Vec::new(), Vec::new());
+    for dt in [2e-3, 1e-3, 5e-4] {
+        let mut sim = Simulator::new(model.clone(), IntegratorKind::Rk4, dt).unwrap();
+        sim.set_state(&mid, &[0.0; 4]).unwrap();
+        // Gravity compensation, a soft PD about the middle and a small
+        // excitation, scaled per joint by the diagonal of M (the distal link
+        // weighs 5 g): q̈ᵢ ≈ −25 (qᵢ − midᵢ) − 2 q̇ᵢ + 3 sin(10 t + i).
+        let mut gdata = hand_dynamics::DynamicsData::new(&model);
+        let traj = sim
+            .run(0.2, |t, q, qd, tau| {
+                let inertia: Vec<f64> = {
+                    let m = hand_dynamics::crba(&model, &mut gdata, q).unwrap();
+                    (0..4).map(|i| m[(i, i)]).collect()
+                };
+                let g = hand_dynamics::gravity(&model, &mut gdata, q).unwrap();
+                for i in 0..4 {
+                    let wanted =
+                        -25.0 * (q[i] - mid[i]) - 2.0 * qd[i] + 3.0 * (10.0 * t + i as f64).sin();
+                    tau[i] = g[i] + inertia[i] * wanted;
+                }
+            })
+            .unwrap();
+        for (k, q) in traj.q.iter().enumerate() {
+            for i in 0..4 {
+                assert!(q[i] > lo[i] && q[i] < up[i], "stop reached at sample {k}");
+            }
+        }
+        let n = traj.len() - 1;
+        let mechanical = traj.kinetic[n] + traj.potential[n] - traj.kinetic[0] - traj.potential[0];
+        let work = traj.applied_work().unwrap();
+        let trapezoid = traj.grasp_energy(&model).unwrap();
+        assert!(work.abs() > 1e-5, "the torques did work: {work}");
+        assert!(
+            (work - mechanical).abs() < 1e-6 * work.abs(),
+            "dt {dt}: {work} vs {mechanical}"
+        );
+        assert!((trapezoid - mechanical).abs() < 1e-2 * work.abs());
+        exact_gaps.push((work - mechanical).abs());
+        trapezoid_gaps.push((trapezoid - mechanical).abs());
+    }
+    for w in exact_gaps.windows(2) {
+        assert!(
+            w[0] / w[1] > 10.0,
+            "held-torque work gaps {exact_gaps:?} {trapezoid_gaps:?}"
+        );
+    }
+    for w in trapezoid_gaps.windows(2) {
+        assert!(
+            (1.6..2.4).contains(&(w[0] / w[1])),
+            "trapezoid gaps {trapezoid_gaps:?}"
+        );
+    }
+}
