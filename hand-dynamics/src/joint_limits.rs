@@ -76,6 +76,8 @@ impl JointLimitStop {
 
     /// q̈ with the stops (see the module documentation) into `out`. Equal
     /// to [`forward_dynamics`] when no coordinate is pushed against a stop.
+    /// Errors name a model other than the one the stops were built for, an
+    /// `out` of the wrong length, or bad q, q̇, τ.
     pub fn acceleration(
         &mut self,
         model: &Model,
@@ -85,8 +87,10 @@ impl JointLimitStop {
         tau: &[f64],
         out: &mut [f64],
     ) -> Result<()> {
-        out.copy_from_slice(forward_dynamics(model, data, q, qd, tau)?);
         let n = self.len();
+        hand_kinematics::error::check_len("model coordinates of the joint stops", n, model.nq())?;
+        hand_kinematics::error::check_len("joint-stop accelerations out", n, out.len())?;
+        out.copy_from_slice(forward_dynamics(model, data, q, qd, tau)?);
         let mut any = false;
         for i in 0..n {
             let s = self.side(i, q[i]);

@@ -237,6 +237,13 @@ fn bad_integrator_input_is_named() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("model coordinates"), "{e}");
+    let mut stops = JointLimitStop::new(&model);
+    let mut out = vec![0.0; 3];
+    let e = stops
+        .acceleration(&model, &mut data, &q, &[0.0; 4], &[0.0; 4], &mut out)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("joint-stop accelerations out"), "{e}");
 }
 
 /// The held-set accelerations satisfy the stop conditions, checked with
