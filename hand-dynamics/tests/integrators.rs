@@ -6,8 +6,9 @@ use hand_dynamics::{
     crba, forward_dynamics, kinetic_energy, nonlinear_effects, potential_energy, DynamicsData,
     Integrator, IntegratorKind, JointLimitStop, Simulator,
 };
+use hand_kinematics::Pose;
 use hand_kinematics::{builtin, JointSpec, LinkInertia, Model, ModelBuilder};
-use nalgebra::{Isometry3, Matrix3, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 const LENGTH: f64 = 0.25;
 const MASS: f64 = 0.2;
@@ -17,14 +18,7 @@ const G: f64 = 9.81;
 /// axis): M = m l², G(θ) = m g l sin θ, ω₀ = √(g / l).
 fn pendulum() -> Model {
     let mut b = ModelBuilder::new("pendulum");
-    let mut spec = JointSpec::revolute(
-        "hinge",
-        None,
-        Isometry3::identity(),
-        Vector3::x(),
-        -10.0,
-        10.0,
-    );
+    let mut spec = JointSpec::revolute("hinge", None, Pose::identity(), Vector3::x(), -10.0, 10.0);
     spec.inertia = LinkInertia {
         mass: MASS,
         com: Vector3::new(0.0, 0.0, -LENGTH),

@@ -4,20 +4,14 @@
 
 use hand_dynamics::actuator::{DcMotor, DcMotorParameters};
 use hand_dynamics::{IntegratorKind, Simulator};
+use hand_kinematics::Pose;
 use hand_kinematics::{JointSpec, LinkInertia, Model, ModelBuilder};
-use nalgebra::{Isometry3, Matrix3, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 /// A hinge about the vertical axis (gravity does no work).
 fn turntable() -> Model {
     let mut b = ModelBuilder::new("turntable");
-    let mut spec = JointSpec::revolute(
-        "spin",
-        None,
-        Isometry3::identity(),
-        Vector3::z(),
-        -100.0,
-        100.0,
-    );
+    let mut spec = JointSpec::revolute("spin", None, Pose::identity(), Vector3::z(), -100.0, 100.0);
     spec.inertia = LinkInertia {
         mass: 0.3,
         com: Vector3::new(0.04, 0.0, 0.0),

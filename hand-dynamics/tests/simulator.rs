@@ -2,8 +2,9 @@
 //! of a run against a hand computation, and its errors.
 
 use hand_dynamics::{IntegratorKind, Simulator, Trajectory};
+use hand_kinematics::Pose;
 use hand_kinematics::{builtin, JointSpec, LinkInertia, Model, ModelBuilder};
-use nalgebra::{Isometry3, Matrix3, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 /// One hinge about the vertical z axis (gravity does no work), a body of
 /// mass m with its centre r off the axis and I_zz about its centre:
@@ -11,14 +12,7 @@ use nalgebra::{Isometry3, Matrix3, Vector3};
 fn turntable() -> (Model, f64) {
     let (mass, r, izz) = (0.3, 0.04, 2e-4);
     let mut b = ModelBuilder::new("turntable");
-    let mut spec = JointSpec::revolute(
-        "spin",
-        None,
-        Isometry3::identity(),
-        Vector3::z(),
-        -100.0,
-        100.0,
-    );
+    let mut spec = JointSpec::revolute("spin", None, Pose::identity(), Vector3::z(), -100.0, 100.0);
     spec.inertia = LinkInertia {
         mass,
         com: Vector3::new(r, 0.0, 0.0),
