@@ -75,9 +75,10 @@ fn recorded_trajectory_has_one_sample_per_step_plus_the_start() {
     assert_eq!(traj.tau[7], vec![0.0, 0.05, 0.0, 0.0]);
     assert_eq!(traj.q[50], sim.q());
     assert!((sim.time() - 0.1).abs() < 1e-12);
-    // The run started from rest: T = 0 at sample 0, then it moves.
+    // The run started from rest: T = 0 at sample 0, then it moves (by 0.1 s
+    // the finger has reached its stops and rests there again).
     assert_eq!(traj.kinetic[0], 0.0);
-    assert!(traj.kinetic[50] > 0.0);
+    assert!(traj.kinetic[10] > 1e-6, "T = {}", traj.kinetic[10]);
     // A second run continues from where the first stopped.
     let more = sim.run(0.01, |_, _, _, _| {}).unwrap();
     assert!((more.time[0] - 0.1).abs() < 1e-12);
