@@ -21,7 +21,7 @@ fn model_file(name: &str) -> PathBuf {
 #[test]
 fn committed_seed_urdfs_equal_the_writer_output() {
     let regenerate = std::env::var_os("DEXHAND_WRITE_URDF").is_some();
-    for name in ["seed_finger_coupled", "seed_hand"] {
+    for name in ["seed_finger", "seed_finger_coupled", "seed_hand"] {
         let text = builtin::by_name(name).unwrap().to_urdf_string().unwrap();
         let path = model_file(name);
         if regenerate {
