@@ -26,7 +26,7 @@ use std::process::Command;
 use std::time::Instant;
 
 use hand_dynamics::{aba, coriolis_matrix, crba, gravity, rnea, DynamicsData};
-use hand_kinematics::{forward_kinematics, frame_jacobian, Model};
+use hand_kinematics::{compute_frame_jacobian, forward_kinematics, frame_jacobian, Model};
 use nalgebra::Matrix6xX;
 use rand::{Rng, SeedableRng};
 
@@ -151,16 +151,17 @@ fn time_dexhand(
         forward_kinematics(model, &mut d.kinematics, &s.q[k]).expect(OK);
         d.kinematics.frame_poses[tip].translation.x
     });
+    // Jacobians straight from q, as Pinocchio's computeFrameJacobian: each
+    // call computes the poses of its own chain only (for a hand's disjoint
+    // fingers, all tips together touch every joint once).
     times[1] = best_ns(repeats, |k| {
-        forward_kinematics(model, &mut d.kinematics, &s.q[k]).expect(OK);
-        frame_jacobian(model, &d.kinematics, tip, &mut jac).expect(OK);
+        compute_frame_jacobian(model, &mut d.kinematics, &s.q[k], tip, &mut jac).expect(OK);
         jac[(0, 0)]
     });
     times[2] = best_ns(repeats, |k| {
-        forward_kinematics(model, &mut d.kinematics, &s.q[k]).expect(OK);
         let mut x = 0.0;
         for &t in tips {
-            frame_jacobian(model, &d.kinematics, t, &mut jac).expect(OK);
+            compute_frame_jacobian(model, &mut d.kinematics, &s.q[k], t, &mut jac).expect(OK);
             x += jac[(0, 0)];
         }
         x

@@ -28,7 +28,7 @@ pub fn coriolis_matrix<'a>(
         data.velocities[j] = vp + data.subspaces[j] * data.joint_velocities[j];
     }
     let c = &mut data.joint_coriolis;
-    c.fill(0.0);
+    c.as_mut_slice().fill(0.0);
     for k in 0..joints.len() {
         let inertia = data.inertias[k];
         let v = data.velocities[k];
@@ -51,7 +51,7 @@ pub fn coriolis_matrix<'a>(
         }
     }
     let reduced = &mut data.coriolis_matrix;
-    reduced.fill(0.0);
+    reduced.as_mut_slice().fill(0.0);
     for (i, ji) in joints.iter().enumerate() {
         for (j, jj) in joints.iter().enumerate() {
             let value = data.joint_coriolis[(i, j)];

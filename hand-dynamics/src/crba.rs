@@ -20,7 +20,7 @@ pub fn crba<'a>(
     update_position_terms(model, data, q)?;
     data.composites.copy_from_slice(&data.inertias);
     let m = &mut data.mass_matrix;
-    m.fill(0.0);
+    m.as_mut_slice().fill(0.0);
     let joints = model.joints();
     for j in (0..joints.len()).rev() {
         let joint = &joints[j];

@@ -11,7 +11,9 @@ use crate::spatial::{Force, Motion, SpatialInertia};
 /// results here (`tau`, `mass_matrix`, `coriolis_matrix`, `gravity`, `qdd`).
 #[derive(Debug, Clone)]
 pub struct DynamicsData {
-    /// Poses, axes and Jacobian buffer of the kinematics.
+    /// Body poses, axes and Jacobian buffer of the kinematics. The dynamics
+    /// algorithms update the bodies only, not the named frames: call
+    /// `hand_kinematics::forward_kinematics` on it for frame poses.
     pub kinematics: hand_kinematics::Data,
     /// θ̇ = S q̇ per joint.
     pub joint_velocities: Vec<f64>,

@@ -21,7 +21,7 @@ pub fn gravity<'a>(model: &Model, data: &'a mut DynamicsData, q: &[f64]) -> Resu
     for (f, inertia) in data.forces.iter_mut().zip(&data.inertias) {
         *f = inertia.apply(&lift);
     }
-    data.gravity.fill(0.0);
+    data.gravity.as_mut_slice().fill(0.0);
     for (j, joint) in model.joints().iter().enumerate().rev() {
         let f = data.forces[j];
         data.gravity[joint.coupling.coordinate] += joint.coupling.ratio * data.subspaces[j].dot(&f);

@@ -1,12 +1,12 @@
 //! The position-level quantities every dynamics algorithm starts from.
 
-use hand_kinematics::{forward_kinematics, JointKind, Model};
+use hand_kinematics::{forward_kinematics_bodies, JointKind, Model};
 
 use crate::data::DynamicsData;
 use crate::error::Result;
 use crate::spatial::{Motion, SpatialInertia};
 
-/// Forward kinematics, then per joint the world motion subspace at the world
+/// Forward kinematics of the bodies (named frames are not updated), then per joint the world motion subspace at the world
 /// origin S_j = (ẑ_j, p_j × ẑ_j) for a revolute joint through p_j, or (0, ẑ_j)
 /// for a prismatic one, and per body its world spatial inertia from
 /// (m, c = ⁰T_j c_body, I_c = R I_body Rᵀ).
@@ -15,7 +15,7 @@ pub(crate) fn update_position_terms(
     data: &mut DynamicsData,
     q: &[f64],
 ) -> Result<()> {
-    forward_kinematics(model, &mut data.kinematics, q)?;
+    forward_kinematics_bodies(model, &mut data.kinematics, q)?;
     for (j, joint) in model.joints().iter().enumerate() {
         let pose = &data.kinematics.body_poses[j];
         let z = data.kinematics.joint_axes[j];

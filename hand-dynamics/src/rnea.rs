@@ -90,12 +90,16 @@ pub(crate) fn rnea_core<'a>(
         data.accelerations[j] = a;
     }
     for w in wrenches {
-        if let Some(body) = model.frames()[w.frame].parent {
-            let p = data.kinematics.frame_poses[w.frame].translation.vector;
+        let frame = &model.frames()[w.frame];
+        if let Some(body) = frame.parent {
+            // The dynamics update body poses only: place the frame here.
+            let p = data.kinematics.body_poses[body]
+                * nalgebra::Point3::from(frame.placement.translation.vector);
+            let p = p.coords;
             data.forces[body] = data.forces[body] - Force::at_point(&p, &w.force, &w.torque);
         }
     }
-    data.tau.fill(0.0);
+    data.tau.as_mut_slice().fill(0.0);
     for (j, joint) in model.joints().iter().enumerate().rev() {
         let f = data.forces[j];
         let torque =

@@ -163,6 +163,7 @@ proptest! {
         let free = DVector::from_column_slice(rnea(&model, &mut data, &s.q, &s.v, &s.a).unwrap());
         let loaded = DVector::from_column_slice(rnea_with_wrenches(&model, &mut data, &s.q, &s.v, &s.a, &[wrench]).unwrap());
         let mut jac = Matrix6xX::zeros(model.nq());
+        hand_kinematics::forward_kinematics(&model, &mut data.kinematics, &s.q).unwrap();
         frame_jacobian(&model, &data.kinematics, tip, &mut jac).unwrap();
         let f = nalgebra::Vector6::new(0.3, -1.2, 2.0, 0.01, 0.02, -0.03);
         let expected = &free - jac.transpose() * f;

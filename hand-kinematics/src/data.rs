@@ -25,6 +25,8 @@ pub struct Data {
     pub body_linear_velocities: Vec<Vector3<f64>>,
     /// A 6 × nq Jacobian buffer for algorithms that need one (IK, dexterity).
     pub jacobian: Matrix6xX<f64>,
+    /// Joint indices of one chain (capacity nj), for chain-only algorithms.
+    pub(crate) chain: Vec<usize>,
 }
 
 impl Data {
@@ -40,6 +42,7 @@ impl Data {
             body_angular_velocities: vec![Vector3::zeros(); nj],
             body_linear_velocities: vec![Vector3::zeros(); nj],
             jacobian: Matrix6xX::zeros(model.nq()),
+            chain: Vec::with_capacity(nj),
         }
     }
 

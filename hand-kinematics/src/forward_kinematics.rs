@@ -20,6 +20,14 @@ use crate::Pose;
 /// assert!((tip.x - 0.055).abs() < 1e-12);
 /// ```
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
+    forward_kinematics_bodies(model, data, q)?;
+    update_frame_poses(model, data);
+    Ok(())
+}
+
+/// The body pass of [`forward_kinematics`] alone: world poses and world axes
+/// of every body, not the named frames (what the dynamics algorithms need).
+pub fn forward_kinematics_bodies(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
     model.check_configuration("q", q)?;
     model.joint_positions_into(q, &mut data.joint_positions);
     for (j, joint) in model.joints.iter().enumerate() {
@@ -31,7 +39,6 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
         data.joint_axes[j] = world.rotation * joint.axis.into_inner();
         data.body_poses[j] = world;
     }
-    update_frame_poses(model, data);
     Ok(())
 }
 

@@ -21,7 +21,7 @@ pub fn frame_jacobian(
 ) -> Result<()> {
     model.check_frame(frame)?;
     check_len("jacobian columns", model.nq(), jacobian.ncols())?;
-    jacobian.fill(0.0);
+    jacobian.as_mut_slice().fill(0.0);
     let p_f = data.frame_poses[frame].translation.vector;
     let mut cursor = model.frames[frame].parent;
     while let Some(j) = cursor {

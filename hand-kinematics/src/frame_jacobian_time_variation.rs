@@ -21,7 +21,7 @@ pub fn frame_jacobian_time_variation(
 ) -> Result<()> {
     model.check_frame(frame)?;
     check_len("jacobian_dot columns", model.nq(), jacobian_dot.ncols())?;
-    jacobian_dot.fill(0.0);
+    jacobian_dot.as_mut_slice().fill(0.0);
     let Some(body) = model.frames[frame].parent else {
         return Ok(());
     };

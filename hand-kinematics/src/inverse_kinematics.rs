@@ -322,8 +322,8 @@ impl IkSolver {
         targets: &[IkTarget],
         s2: f64,
     ) -> Result<f64> {
-        self.normal.fill(0.0);
-        self.gradient.fill(0.0);
+        self.normal.as_mut_slice().fill(0.0);
+        self.gradient.as_mut_slice().fill(0.0);
         for t in targets.iter().filter(|t| t.weight > 0.0) {
             frame_jacobian(model, data, t.frame, &mut self.jacobian)?;
             let (e_p, e_o) = errors(data, t);

@@ -22,6 +22,7 @@ pub type Pose = nalgebra::IsometryMatrix3<f64>;
 
 pub mod builtin;
 pub mod collision;
+pub mod compute_frame_jacobian;
 pub mod data;
 pub mod dexterity;
 pub mod dh;
@@ -39,10 +40,13 @@ pub mod model;
 pub mod urdf;
 pub mod workspace;
 
+pub use compute_frame_jacobian::compute_frame_jacobian;
 pub use data::Data;
 pub use dh::{DhConvention, DhRow};
 pub use error::{KinematicsError, Result};
-pub use forward_kinematics::{forward_kinematics, forward_kinematics_velocity, update_frame_poses};
+pub use forward_kinematics::{
+    forward_kinematics, forward_kinematics_bodies, forward_kinematics_velocity, update_frame_poses,
+};
 pub use frame::{Finger, Frame, FrameKind};
 pub use frame_jacobian::frame_jacobian;
 pub use frame_jacobian_time_variation::frame_jacobian_time_variation;

@@ -49,6 +49,8 @@ fn hot_kinematic_calls_do_not_allocate() {
             forward_kinematics_velocity(&model, &mut data, &q, &qd).unwrap();
             for frame in model.fingertip_frames() {
                 frame_jacobian_time_variation(&model, &data, frame, &mut jdot).unwrap();
+                hand_kinematics::compute_frame_jacobian(&model, &mut data, &q, frame, &mut jac)
+                    .unwrap();
             }
         }
         let after = ALLOCATIONS.load(Ordering::SeqCst);

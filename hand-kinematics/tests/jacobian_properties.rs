@@ -247,3 +247,19 @@ proptest! {
         prop_assert!(err < 1e-14, "tip differs from the D-H product by {err:e}");
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    #[test]
+    fn chain_only_jacobian_equals_the_full_one(model_index in 0..MODELS.len(), seed in any::<u64>()) {
+        let model = load(MODELS[model_index]);
+        let q = random_posture(&model, seed);
+        let mut data = Data::new(&model);
+        let mut jac = Matrix6xX::zeros(model.nq());
+        for frame in 0..model.frames().len() {
+            hand_kinematics::compute_frame_jacobian(&model, &mut data, &q, frame, &mut jac).unwrap();
+            prop_assert_eq!(&jac, &analytic_jacobian(&model, &q, frame));
+        }
+    }
+}
