@@ -6,6 +6,7 @@ pub mod features;
 pub mod filters;
 pub mod pipeline;
 pub mod recording;
+pub mod synthetic;
 
 pub use features::{
     mav, rms, waveform_length, windowed_features, zero_crossings, FeatureWindow, Features,
