@@ -44,6 +44,10 @@ pub mod rbf;
 pub mod rls;
 pub mod rols;
 pub mod rpcl;
+pub use emg::synthetic::{
+    generate as generate_synthetic_emg, generate_open_loop as generate_synthetic_emg_open_loop,
+    Grasp, SyntheticConfig, SyntheticRecording,
+};
 pub use least_squares::{least_squares, weighted_least_squares};
 pub use rbf::RbfNetwork;
 pub use rls::Rls;

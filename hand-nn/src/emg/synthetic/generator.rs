@@ -26,9 +26,11 @@
 //! channel c (RMS_c of that channel's clean output), and white noise of
 //! σ_F to the force.
 //!
-//! Random streams: ChaCha8 seeded with `seed`, stream 0 for the unit
-//! geometry and the spike trains, stream 1 for the measurement noise (so the
-//! noise level does not change the spikes). Same seed, same bits.
+//! Random streams: ChaCha8 seeded with `seed`; stream 0 for the unit
+//! geometry, stream 1 for the measurement noise, stream 2 + m for the spike
+//! trains of muscle m. So the noise level does not change the spikes, and
+//! the FPL spikes (hence the force) for a given excitation do not depend on
+//! the grasp's synergy. Same seed, same bits.
 
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
@@ -346,7 +348,13 @@ fn simulate(
     let e_max = pool.max_excitation();
     let cv = config.pool.isi_cv;
     let synergy = grasp.synergy();
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let stream = |k: u64| {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(k);
+        rng
+    };
+    let mut rng = stream(0);
+    let mut spike_rngs: Vec<ChaCha8Rng> = (0..N_MUSCLES as u64).map(|m| stream(2 + m)).collect();
 
     // Unit geometry and MUAP templates [unit][channel][k], k < len.
     let mp = &config.muap;
@@ -452,7 +460,7 @@ fn simulate(
         };
 
         // Spikes of step n.
-        for (m, w) in synergy.iter().enumerate() {
+        for (m, (w, rng)) in synergy.iter().zip(spike_rngs.iter_mut()).enumerate() {
             let drive_m = (w * e).min(1.0) * e_max;
             // `twitches` holds the FPL units; other muscles only make EMG
             for (i, twitch) in twitches.iter_mut().enumerate() {
@@ -488,7 +496,7 @@ fn simulate(
                         *o += v;
                     }
                 }
-                let z = standard_normal(&mut rng).clamp(-3.0, 3.0);
+                let z = standard_normal(rng).clamp(-3.0, 3.0);
                 last_spike[u] = t;
                 next_spike[u] = t + (1.0 + cv * z) / rate;
             }
@@ -510,8 +518,7 @@ fn simulate(
     drop(emg);
 
     // Measurement noise (stream 1).
-    let mut noise_rng = ChaCha8Rng::seed_from_u64(seed);
-    noise_rng.set_stream(1);
+    let mut noise_rng = stream(1);
     let mut noise_std = vec![0.0; n_ch];
     if let Some(snr) = config.snr_db {
         for (c, sigma) in noise_std.iter_mut().enumerate() {
