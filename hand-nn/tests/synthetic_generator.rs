@@ -139,8 +139,9 @@ fn electromechanical_delay_is_the_lag_of_the_emg_force_cross_correlation() {
         assert!((shift - d).abs() <= 0.010, "EMD {d}: lag moved {shift}");
     }
     // Closed loop (the controller sees the delayed force, so the EMG also
-    // changes), with noise, at the default 40 ms, over three seeds; six
-    // whole cycles.
+    // changes and the shift is not exact: 33–38 ms measured for 40 ms over
+    // seeds 1–12), with noise, at the default 40 ms, mean of three seeds;
+    // six whole cycles.
     let closed = SyntheticConfig {
         duration_s: 37.0,
         ..SyntheticConfig::default()

@@ -11,7 +11,7 @@
 use crate::emg::filters::{check_frequency, Biquad};
 use crate::error::{NnError, Result};
 
-/// Order of the anti-alias filter of [`decimate_columns`].
+/// Order of the anti-alias filter of [`decimate`].
 pub const ANTI_ALIAS_ORDER: usize = 8;
 
 /// Fraction of the output Nyquist frequency where the anti-alias filter

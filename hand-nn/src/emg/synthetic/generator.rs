@@ -202,6 +202,11 @@ impl SyntheticConfig {
 }
 
 /// A generated recording: EMG and thumb fingertip force on one clock.
+///
+/// The force trails the EMG by the electromechanical delay plus the twitch
+/// rise (contraction times 30–90 ms): with the pipeline's 5 Hz envelope the
+/// envelope–force cross-correlation peaks 0.08–0.1 s + EMD later (0.12–0.14 s
+/// at the default 40 ms).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SyntheticRecording {
     /// Surface EMG, N samples × C channels, V.
@@ -356,7 +361,8 @@ fn simulate(
     let mut rng = stream(0);
     let mut spike_rngs: Vec<ChaCha8Rng> = (0..N_MUSCLES as u64).map(|m| stream(2 + m)).collect();
 
-    // Unit geometry and MUAP templates [unit][channel][k], k < len.
+    // Unit geometry and MUAP templates [unit][channel][k], k < len (stride),
+    // of which the first spans[unit·C + channel] = ⌈6w·fs⌉ + 1 are used.
     let mp = &config.muap;
     let electrode = |c: usize| 2.0 * std::f64::consts::PI * c as f64 / n_ch as f64;
     let mut placement = Vec::with_capacity(n_total);
@@ -384,6 +390,7 @@ fn simulate(
         .fold(0.0, f64::max);
     let len = (6.0 * max_width * fs).ceil() as usize + 1;
     let mut templates = vec![0.0; n_total * n_ch * len];
+    let mut spans = vec![0usize; n_total * n_ch];
     for (u, &(depth, angle)) in placement.iter().enumerate() {
         let p = pool.peak_forces()[u % n_units];
         for c in 0..n_ch {
@@ -392,8 +399,10 @@ fn simulate(
                 mp.width(d),
                 mp.amplitude(p, config.pool.twitch_force_range, d),
             );
-            let row = &mut templates[(u * n_ch + c) * len..(u * n_ch + c + 1) * len];
-            for (k, v) in row.iter_mut().enumerate() {
+            let span = ((6.0 * w * fs).ceil() as usize + 1).min(len);
+            spans[u * n_ch + c] = span;
+            let start = (u * n_ch + c) * len;
+            for (k, v) in templates[start..start + span].iter_mut().enumerate() {
                 *v = amp * hermite_rodriguez(k as f64 * dt, w);
             }
         }
@@ -488,8 +497,10 @@ fn simulate(
                     twitch.spike(force_frequency_gain(x));
                 }
                 for c in 0..n_ch {
-                    let tmpl = &templates[(u * n_ch + c) * len..(u * n_ch + c + 1) * len];
-                    let end = (n + len).min(n_steps);
+                    let start = (u * n_ch + c) * len;
+                    let span = spans[u * n_ch + c];
+                    let tmpl = &templates[start..start + span];
+                    let end = (n + span).min(n_steps);
                     let column = &mut emg.column_mut(c);
                     let out = &mut column.as_mut_slice()[n..end];
                     for (o, v) in out.iter_mut().zip(tmpl) {

@@ -46,8 +46,8 @@ pub struct Hold {
 
 impl TaskProfile {
     /// Checks the durations (finite, rest ≥ 0, ramp > 0, hold > 0) and the
-    /// levels (at least one, each in [0, 1/plateau fraction] is left to the
-    /// generator; here finite and ≥ 0).
+    /// levels (at least one, each finite and ≥ 0; a level whose force
+    /// exceeds the MVC saturates the excitation at E_max).
     pub fn validate(&self) -> Result<()> {
         let checks = [
             ("profile rest duration", self.rest_s, true),

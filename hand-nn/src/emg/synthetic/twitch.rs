@@ -1,11 +1,11 @@
 //! The motor-unit twitch f(t) = P·(t/T)·exp(1 − t/T) as an exact
 //! two-pole recursion on the sample grid.
 //!
-//! Sampled at t = k·dt the twitch is h[k] = P·(k·dt/T)·e·a^k = K·k·a^k,
+//! Sampled at t = k·dt the twitch is h_k = P·(k·dt/T)·e·a^k = K·k·a^k,
 //! a = exp(−dt/T), K = e·P·dt/T. Since
 //! Z{k·a^k} = a z⁻¹/(1 − a z⁻¹)², the response to impulses u is
 //!
-//! y[n] = 2a·y[n−1] − a²·y[n−2] + K·a·u[n−1],
+//! y_n = 2a·y_{n−1} − a²·y_{n−2} + K·a·u_{n−1},
 //!
 //! which reproduces Σ_j u_j·f(t_n − t_j) exactly (up to rounding), at two
 //! multiply-adds per unit and step, however many twitches overlap.
@@ -39,7 +39,7 @@ impl TwitchFilter {
         self.pending += gain;
     }
 
-    /// Advances one step and returns the force y[n].
+    /// Advances one step and returns the force y_n.
     #[inline]
     pub fn step(&mut self) -> f64 {
         let a = self.decay;
@@ -57,8 +57,8 @@ mod tests {
 
     #[test]
     fn response_is_the_sum_of_sampled_twitches() {
-        // per step n: y[n] = step(), then the spikes of step n; so
-        // y[n] = Σ_{k<n} g_k·f((n − k)·dt)
+        // per step n: y_n = step(), then the spikes of step n; so
+        // y_n = Σ_{k<n} g_k·f((n − k)·dt)
         let (p, t, dt) = (37.0, 0.055, 0.001);
         let twitch = |s: f64| p * s / t * (1.0 - s / t).exp();
         let spikes = [(0usize, 1.0), (20, 0.7), (33, 0.5)];
