@@ -57,7 +57,9 @@ pub struct SyntheticConfig {
     /// Number of electrodes C, evenly spaced around the forearm (electrode c
     /// at angle 2πc/C). Default 8 (Myo armband).
     pub n_channels: usize,
-    /// Simulation rate fs_sim, Hz. Default 1000 (the study's EMG rate).
+    /// Simulation rate fs_sim, Hz, at least 200. Default 1000 (the study's
+    /// EMG rate; MUAPs of 1.2–10 ms width need ≳ 1 kHz to be resolved, so
+    /// lower output rates should come from decimation).
     pub simulation_rate_hz: f64,
     /// Output rate fs_out, Hz: fs_sim divided by a whole factor. Default
     /// 1000; 200 gives the Myo's rate through the anti-alias filter.
