@@ -1,6 +1,40 @@
 //! `dexhand`: the command-line front end of the dexhand crates.
+//!
+//! Subcommands (MODEL is a built-in name such as `seed_hand`, a D-H hand file
+//! `.toml`/`.json`, or a `.urdf`):
+//!
+//! - `dexhand info MODEL`: joints, couplings, coordinates, frames, fingers,
+//!   geometry and mass.
+//! - `dexhand fk MODEL --q …`: world pose of every fingertip (or every frame).
+//! - `dexhand eval MODEL --states states.json`: frame poses, fingertip
+//!   Jacobians and dexterity of a list of states, as JSON.
+//! - `dexhand workspace MODEL --out ws.png`: sampled fingertip workspaces,
+//!   their extent and volume, and a PNG of three orthogonal projections.
+//! - `dexhand collide MODEL --q …`: self-collision and object report.
+//! - `dexhand demo`: a tour of the built-in `seed_hand`.
+//!
+//! Every bad input prints `error: <message naming the item>` to standard
+//! error and exits with status 1.
+//!
+//! # Fonts
+//!
+//! Plot text is rasterised by plotters' `ab_glyph` backend from DejaVu Sans,
+//! embedded in the binary by the `dejavu` crate (font under the free
+//! Bitstream Vera / DejaVu licence), so the command needs no fontconfig and no
+//! system fonts (see [`plot::register_fonts`]).
+
+mod commands;
+mod error;
+mod output;
+mod plot;
+
+use std::io::Write;
+use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+
+use crate::commands::{fk, info, workspace};
+use crate::error::CliResult;
 
 #[derive(Parser)]
 #[command(
@@ -15,42 +49,32 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Joints, limits, couplings and frames of a model (built-in name or file).
-    Info { model: String },
+    /// Joints, limits, couplings, frames, fingers, geometry and mass of a model.
+    Info(info::InfoArgs),
+    /// Forward kinematics: world pose of every fingertip at a posture.
+    Fk(fk::FkArgs),
+    /// Sample the fingertip workspaces and plot them to a PNG.
+    Workspace(workspace::WorkspaceArgs),
 }
 
-fn main() -> std::process::ExitCode {
+fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
+    match command {
+        Command::Info(args) => info::run(&args, out),
+        Command::Fk(args) => fk::run(&args, out),
+        Command::Workspace(args) => workspace::run(&args, out),
+    }
+}
+
+fn main() -> ExitCode {
     let cli = Cli::parse();
-    let result = match cli.command {
-        Command::Info { model } => info(&model),
-    };
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    let result = run(cli.command, &mut out).and_then(|()| Ok(out.flush()?));
     match result {
-        Ok(()) => std::process::ExitCode::SUCCESS,
+        Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
-            std::process::ExitCode::FAILURE
+            ExitCode::FAILURE
         }
     }
-}
-
-fn info(name: &str) -> Result<(), hand_kinematics::KinematicsError> {
-    let model = hand_kinematics::builtin::load(name)?;
-    println!(
-        "model {}: {} joints, {} coordinates",
-        model.name,
-        model.nj(),
-        model.nq()
-    );
-    for joint in model.joints() {
-        println!(
-            "  {:<20} {:?} limits [{:.4}, {:.4}] coordinate {} ratio {}",
-            joint.name,
-            joint.kind,
-            joint.limits.lower,
-            joint.limits.upper,
-            joint.coupling.coordinate,
-            joint.coupling.ratio
-        );
-    }
-    Ok(())
 }

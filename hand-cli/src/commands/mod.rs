@@ -1,0 +1,74 @@
+//! One file per `dexhand` subcommand, plus the argument parsing they share.
+
+pub mod fk;
+pub mod info;
+pub mod workspace;
+
+use std::path::Path;
+
+use hand_kinematics::{builtin, JointKind, Model};
+
+use crate::error::{CliError, CliResult};
+
+/// Loads MODEL: a built-in name, a D-H hand file (`.toml`/`.json`) or a `.urdf`.
+pub fn load_model(name: &str) -> CliResult<Model> {
+    Ok(builtin::load(name)?)
+}
+
+/// Parses a comma-separated list of numbers given to `argument`
+/// (`"0.1, -0.2,0"` → `[0.1, −0.2, 0]`); `nan`/`inf` parse and are rejected
+/// later by the model's finiteness check.
+pub fn parse_list(argument: &str, text: &str) -> CliResult<Vec<f64>> {
+    let text = text.trim();
+    if text.is_empty() {
+        return Ok(Vec::new());
+    }
+    text.split(',')
+        .enumerate()
+        .map(|(i, entry)| {
+            entry.trim().parse::<f64>().map_err(|_| {
+                CliError::argument(
+                    argument,
+                    format!("entry {i} `{}` is not a number", entry.trim()),
+                )
+            })
+        })
+        .collect()
+}
+
+/// The posture q from `--q` (neutral posture when absent). With `degrees`,
+/// revolute coordinates are given in degrees, q = π/180 · value; prismatic
+/// ones stay in metres. The result has length nq and is finite.
+pub fn parse_configuration(model: &Model, q: Option<&str>, degrees: bool) -> CliResult<Vec<f64>> {
+    let Some(text) = q else {
+        return Ok(model.neutral().as_slice().to_vec());
+    };
+    let mut q = parse_list("--q", text)?;
+    model.check_configuration("--q", &q)?;
+    if degrees {
+        for (value, coordinate) in q.iter_mut().zip(model.coordinates()) {
+            if model.joints()[coordinate.joint].kind == JointKind::Revolute {
+                *value = value.to_radians();
+            }
+        }
+    }
+    Ok(q)
+}
+
+/// Reads a whole text file, naming it in the error.
+pub fn read_text(what: &str, path: &Path) -> CliResult<String> {
+    std::fs::read_to_string(path).map_err(|e| CliError::Read {
+        what: what.to_string(),
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })
+}
+
+/// Writes a whole text file, naming it in the error.
+pub fn write_text(what: &str, path: &Path, text: &str) -> CliResult<()> {
+    std::fs::write(path, text).map_err(|e| CliError::Write {
+        what: what.to_string(),
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })
+}

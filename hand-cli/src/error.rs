@@ -1,0 +1,85 @@
+//! The error type of the `dexhand` command.
+//!
+//! Every variant names the offending item (file, argument, state index), so
+//! that `main` can print `error: <message>` and exit non-zero without a panic.
+
+use hand_kinematics::KinematicsError;
+use thiserror::Error;
+
+/// Everything a `dexhand` subcommand can fail with.
+#[derive(Debug, Error)]
+pub enum CliError {
+    /// A model or algorithm error from `hand-kinematics` (already names its item).
+    #[error(transparent)]
+    Kinematics(#[from] KinematicsError),
+    /// A kinematics error about one entry of a list (a state, a posture).
+    #[error("{item}: {source}")]
+    Item {
+        /// The entry, such as `state 3`.
+        item: String,
+        /// What went wrong with it.
+        source: KinematicsError,
+    },
+    /// A command-line argument that cannot be used.
+    #[error("argument {argument}: {reason}")]
+    Argument {
+        /// The argument, such as `--q`.
+        argument: String,
+        /// Why it is rejected.
+        reason: String,
+    },
+    /// A file could not be read.
+    #[error("cannot read {what} `{path}`: {message}")]
+    Read {
+        /// What the file is for (`states file`).
+        what: String,
+        /// Its path.
+        path: String,
+        /// The operating system's message.
+        message: String,
+    },
+    /// A file could not be written.
+    #[error("cannot write {what} `{path}`: {message}")]
+    Write {
+        /// What the file is for (`workspace plot`).
+        what: String,
+        /// Its path.
+        path: String,
+        /// The operating system's or encoder's message.
+        message: String,
+    },
+    /// A file was read but its content is malformed.
+    #[error("cannot parse {what} `{path}`: {message}")]
+    Parse {
+        /// What the file is for.
+        what: String,
+        /// Its path.
+        path: String,
+        /// The parser's message (with line and column).
+        message: String,
+    },
+    /// Standard output went away (a closed pipe) or failed.
+    #[error("cannot write to standard output: {0}")]
+    Stdout(#[from] std::io::Error),
+}
+
+impl CliError {
+    /// An invalid command-line argument.
+    pub fn argument(argument: &str, reason: impl Into<String>) -> Self {
+        Self::Argument {
+            argument: argument.to_string(),
+            reason: reason.into(),
+        }
+    }
+
+    /// A kinematics error about list entry `item`.
+    pub fn item(item: impl Into<String>, source: KinematicsError) -> Self {
+        Self::Item {
+            item: item.into(),
+            source,
+        }
+    }
+}
+
+/// Shorthand for results of the command.
+pub type CliResult<T> = std::result::Result<T, CliError>;

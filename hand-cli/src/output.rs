@@ -1,0 +1,127 @@
+//! The JSON documents `dexhand` reads and writes, and the pose conversions
+//! they use. All JSON structs live here so that later work (dynamics output
+//! of `eval`) extends them in one place.
+//!
+//! Conventions: a pose matrix is the 4×4 homogeneous transform ⁰T_f =
+//! [R p; 0 1] written row-major as four rows of four numbers, p in metres;
+//! a Jacobian is 6 × nq row-major (rows [vx vy vz ωx ωy ωz], world-aligned at
+//! the frame origin, SI units); roll-pitch-yaw angles are (r, p, y) with
+//! R = Rz(y)·Ry(p)·Rx(r) (the URDF convention).
+
+use std::collections::BTreeMap;
+
+use nalgebra::{Isometry3, Matrix6xX};
+use serde::{Deserialize, Serialize};
+
+/// The 4×4 homogeneous matrix of `pose`, row-major: `m[i][j]` = T(i, j).
+pub fn pose_matrix(pose: &Isometry3<f64>) -> [[f64; 4]; 4] {
+    let h = pose.to_homogeneous();
+    std::array::from_fn(|i| std::array::from_fn(|j| h[(i, j)]))
+}
+
+/// Roll, pitch, yaw (rad) of the rotation of `pose`, R = Rz(y)·Ry(p)·Rx(r).
+pub fn rpy(pose: &Isometry3<f64>) -> [f64; 3] {
+    let (r, p, y) = pose.rotation.euler_angles();
+    [r, p, y]
+}
+
+/// A 6 × n matrix as six rows of n numbers.
+pub fn matrix_rows(m: &Matrix6xX<f64>) -> Vec<Vec<f64>> {
+    m.row_iter()
+        .map(|row| row.iter().copied().collect())
+        .collect()
+}
+
+/// World pose of one frame, as printed by `dexhand fk --json`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct PoseRecord {
+    /// Finger whose tip this frame is (fingertips only).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub finger: Option<String>,
+    /// Frame name.
+    pub frame: String,
+    /// Frame origin in the world (palm) frame, millimetres.
+    pub position_mm: [f64; 3],
+    /// Roll, pitch, yaw in radians.
+    pub rpy_rad: [f64; 3],
+    /// Roll, pitch, yaw in degrees.
+    pub rpy_deg: [f64; 3],
+}
+
+impl PoseRecord {
+    /// The record of frame `frame` at world pose `pose`.
+    pub fn new(finger: Option<&str>, frame: &str, pose: &Isometry3<f64>) -> Self {
+        let p = pose.translation.vector * 1000.0;
+        let angles = rpy(pose);
+        Self {
+            finger: finger.map(str::to_string),
+            frame: frame.to_string(),
+            position_mm: [p.x, p.y, p.z],
+            rpy_rad: angles,
+            rpy_deg: angles.map(f64::to_degrees),
+        }
+    }
+}
+
+/// The output of `dexhand fk --json`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct FkReport {
+    /// Model name.
+    pub model: String,
+    /// The posture q (rad or m, independent coordinates).
+    pub q: Vec<f64>,
+    /// One record per finger, in finger order.
+    pub fingertips: Vec<PoseRecord>,
+    /// Every named frame, in model order (with `--all-frames` only).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub frames: Option<Vec<PoseRecord>>,
+}
+
+/// One input state of `dexhand eval`: q is required; q̇, q̈ and τ are
+/// optional (checked for length nq and finiteness when given).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct StateInput {
+    /// Posture q (length nq).
+    pub q: Vec<f64>,
+    /// Velocity q̇ (length nq).
+    #[serde(default)]
+    pub qd: Option<Vec<f64>>,
+    /// Acceleration q̈ (length nq).
+    #[serde(default)]
+    pub qdd: Option<Vec<f64>>,
+    /// Generalised force τ (length nq).
+    #[serde(default)]
+    pub tau: Option<Vec<f64>>,
+}
+
+impl StateInput {
+    /// The optional vectors that are present, with their names.
+    pub fn optional_vectors(&self) -> impl Iterator<Item = (&'static str, &[f64])> {
+        [("qd", &self.qd), ("qdd", &self.qdd), ("tau", &self.tau)]
+            .into_iter()
+            .filter_map(|(name, v)| v.as_deref().map(|v| (name, v)))
+    }
+}
+
+/// Dexterity of one finger: η = 1/κ(J) = σ_min/σ_max and Yoshikawa's
+/// manipulability w = √det(J Jᵀ) of its fingertip Jacobian.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+pub struct DexterityRecord {
+    /// η = σ_min / σ_max ∈ [0, 1].
+    pub inverse_condition: f64,
+    /// w = √det(J Jᵀ) = Π σᵢ.
+    pub manipulability: f64,
+}
+
+/// One output state of `dexhand eval`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct StateOutput {
+    /// The posture q the state was evaluated at.
+    pub q: Vec<f64>,
+    /// Frame name → 4×4 row-major world pose matrix (metres).
+    pub frames: BTreeMap<String, [[f64; 4]; 4]>,
+    /// Finger name → 6 × nq row-major fingertip Jacobian.
+    pub fingertip_jacobians: BTreeMap<String, Vec<Vec<f64>>>,
+    /// Finger name → dexterity of its fingertip.
+    pub dexterity: BTreeMap<String, DexterityRecord>,
+}
