@@ -33,7 +33,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use crate::commands::{fk, info, workspace};
+use crate::commands::{collide, fk, info, workspace};
 use crate::error::CliResult;
 
 #[derive(Parser)]
@@ -55,6 +55,8 @@ enum Command {
     Fk(fk::FkArgs),
     /// Sample the fingertip workspaces and plot them to a PNG.
     Workspace(workspace::WorkspaceArgs),
+    /// Self-collision (and object) report at a posture.
+    Collide(collide::CollideArgs),
 }
 
 fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
@@ -62,6 +64,7 @@ fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
         Command::Info(args) => info::run(&args, out),
         Command::Fk(args) => fk::run(&args, out),
         Command::Workspace(args) => workspace::run(&args, out),
+        Command::Collide(args) => collide::run(&args, out),
     }
 }
 

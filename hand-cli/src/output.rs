@@ -125,3 +125,47 @@ pub struct StateOutput {
     /// Finger name → dexterity of its fingertip.
     pub dexterity: BTreeMap<String, DexterityRecord>,
 }
+
+/// One checked pair in the output of `dexhand collide --json`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct PairRecord {
+    /// First collider (a model geometry).
+    pub first: String,
+    /// Second collider (a geometry or an object).
+    pub second: String,
+    /// Finger of the first collider's body, if any.
+    pub first_finger: Option<String>,
+    /// Finger of the second collider's body, if any.
+    pub second_finger: Option<String>,
+    /// Signed distance (mm): negative when overlapping.
+    pub distance_mm: f64,
+    /// Witness point on the first collider, world frame (mm).
+    pub witness_first_mm: [f64; 3],
+    /// Witness point on the second collider, world frame (mm).
+    pub witness_second_mm: [f64; 3],
+    /// distance < tolerance.
+    pub colliding: bool,
+}
+
+/// The output of `dexhand collide --json`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct CollisionSummary {
+    /// Model name.
+    pub model: String,
+    /// The posture q.
+    pub q: Vec<f64>,
+    /// Tolerance ε (mm): a pair collides when d < ε.
+    pub tolerance_mm: f64,
+    /// Number of geometry–geometry pairs checked.
+    pub self_pairs_checked: usize,
+    /// Number of geometry–object pairs checked.
+    pub object_pairs_checked: usize,
+    /// Smallest signed distance over all pairs (mm), `null` if none.
+    pub min_distance_mm: Option<f64>,
+    /// True when some pair collides.
+    pub collision: bool,
+    /// Every colliding pair, closest first.
+    pub colliding: Vec<PairRecord>,
+    /// The N closest pairs (colliding or not), closest first.
+    pub closest: Vec<PairRecord>,
+}

@@ -1,5 +1,6 @@
 //! One file per `dexhand` subcommand, plus the argument parsing they share.
 
+pub mod collide;
 pub mod fk;
 pub mod info;
 pub mod workspace;

@@ -1,0 +1,290 @@
+//! `dexhand collide MODEL --q …`: self-collision and object report.
+
+use std::io::Write;
+
+use clap::Args;
+use hand_kinematics::collision::{CollisionModel, CollisionOptions, CollisionReport, PairDistance};
+use hand_kinematics::{forward_kinematics, Data, Model, Shape};
+use nalgebra::{Isometry3, Point3, Vector3};
+
+use crate::commands::{load_model, parse_configuration, parse_list};
+use crate::error::{CliError, CliResult};
+use crate::output::{CollisionSummary, PairRecord};
+
+/// Arguments of `dexhand collide`.
+#[derive(Debug, Args)]
+pub struct CollideArgs {
+    /// Built-in model name, D-H hand file (.toml/.json) or .urdf.
+    pub model: String,
+    /// Posture: nq comma-separated values (rad / m), neutral posture if absent.
+    #[arg(long, allow_hyphen_values = true)]
+    pub q: Option<String>,
+    /// Read revolute coordinates of --q in degrees.
+    #[arg(long)]
+    pub deg: bool,
+    /// Collision tolerance ε in mm: a pair collides when its distance d < ε.
+    #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
+    pub tolerance_mm: f64,
+    /// An obstacle, in mm: `sphere:x,y,z,r` or `box:x,y,z,hx,hy,hz`
+    /// (centre and half extents); may be repeated.
+    #[arg(long = "object", allow_hyphen_values = true)]
+    pub objects: Vec<String>,
+    /// A geometry pair not to check, `NAME_A,NAME_B` (e.g. two shapes in
+    /// permanent contact at a joint); may be repeated.
+    #[arg(long = "ignore-pair")]
+    pub ignore_pairs: Vec<String>,
+    /// How many of the closest pairs to list.
+    #[arg(long, default_value_t = 10)]
+    pub top: usize,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// An obstacle parsed from `--object`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObjectSpec {
+    /// Name used in the report (`sphere1`, `box2`, …: kind and 1-based position).
+    pub name: String,
+    /// The shape, SI units.
+    pub shape: Shape,
+    /// World pose of its centre.
+    pub pose: Isometry3<f64>,
+}
+
+/// Parses the `index`-th (0-based) `--object` value: `sphere:x,y,z,r` or
+/// `box:x,y,z,hx,hy,hz`, all in millimetres.
+pub fn parse_object(index: usize, spec: &str) -> CliResult<ObjectSpec> {
+    let argument = format!("--object `{spec}`");
+    let (kind, numbers) = spec.split_once(':').ok_or_else(|| {
+        CliError::argument(
+            &argument,
+            "expected `sphere:x,y,z,r` or `box:x,y,z,hx,hy,hz`",
+        )
+    })?;
+    let v = parse_list(&argument, numbers)?;
+    if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+        return Err(CliError::argument(
+            &argument,
+            format!("entry {i} is not finite"),
+        ));
+    }
+    let expected = match kind {
+        "sphere" => 4,
+        "box" => 6,
+        _ => {
+            return Err(CliError::argument(
+                &argument,
+                format!("unknown object kind `{kind}` (expected sphere or box)"),
+            ))
+        }
+    };
+    if v.len() != expected {
+        return Err(CliError::argument(
+            &argument,
+            format!("a {kind} takes {expected} numbers, got {}", v.len()),
+        ));
+    }
+    let mm = |x: f64| x * 1e-3;
+    if v[3..].iter().any(|&x| x <= 0.0) {
+        return Err(CliError::argument(&argument, "sizes must be positive"));
+    }
+    let shape = match kind {
+        "sphere" => Shape::Sphere { radius: mm(v[3]) },
+        _ => Shape::Cuboid {
+            half_extents: Vector3::new(mm(v[3]), mm(v[4]), mm(v[5])),
+        },
+    };
+    Ok(ObjectSpec {
+        name: format!("{kind}{}", index + 1),
+        shape,
+        pose: Isometry3::translation(mm(v[0]), mm(v[1]), mm(v[2])),
+    })
+}
+
+/// Parses `--ignore-pair NAME_A,NAME_B`.
+pub fn parse_pair(spec: &str) -> CliResult<(String, String)> {
+    match spec.split_once(',') {
+        Some((a, b)) if !a.trim().is_empty() && !b.trim().is_empty() => {
+            Ok((a.trim().to_string(), b.trim().to_string()))
+        }
+        _ => Err(CliError::argument(
+            &format!("--ignore-pair `{spec}`"),
+            "expected two geometry names separated by a comma",
+        )),
+    }
+}
+
+/// What to check besides the model: tolerance, obstacles, pairs to skip.
+#[derive(Debug, Clone, Default)]
+pub struct Scene {
+    /// Collision tolerance ε (mm).
+    pub tolerance_mm: f64,
+    /// Obstacles.
+    pub objects: Vec<ObjectSpec>,
+    /// Geometry pairs (by name) removed from the default pairs.
+    pub ignored: Vec<(String, String)>,
+}
+
+/// Runs the check and prints the report.
+pub fn run(args: &CollideArgs, out: &mut dyn Write) -> CliResult<()> {
+    let model = load_model(&args.model)?;
+    let q = parse_configuration(&model, args.q.as_deref(), args.deg)?;
+    if !(args.tolerance_mm.is_finite() && args.tolerance_mm >= 0.0) {
+        return Err(CliError::argument(
+            "--tolerance-mm",
+            format!("must be finite and ≥ 0, got {}", args.tolerance_mm),
+        ));
+    }
+    let objects = args
+        .objects
+        .iter()
+        .enumerate()
+        .map(|(i, s)| parse_object(i, s))
+        .collect::<CliResult<Vec<_>>>()?;
+    let ignored = args
+        .ignore_pairs
+        .iter()
+        .map(|s| parse_pair(s))
+        .collect::<CliResult<Vec<_>>>()?;
+    let scene = Scene {
+        tolerance_mm: args.tolerance_mm,
+        objects,
+        ignored,
+    };
+    let summary = check_collisions(&model, &q, &scene, args.top)?;
+    if args.json {
+        let text = serde_json::to_string_pretty(&summary).map_err(std::io::Error::other)?;
+        writeln!(out, "{text}")?;
+    } else {
+        write_summary(&summary, out)?;
+    }
+    Ok(())
+}
+
+fn record(collision: &CollisionModel, pair: &PairDistance) -> CliResult<PairRecord> {
+    let a = collision.label(pair.first)?;
+    let b = collision.label(pair.second)?;
+    let s = &pair.separation;
+    let mm = |p: &Point3<f64>| [1e3 * p.x, 1e3 * p.y, 1e3 * p.z];
+    Ok(PairRecord {
+        first: a.name.to_string(),
+        second: b.name.to_string(),
+        first_finger: a.finger.map(str::to_string),
+        second_finger: b.finger.map(str::to_string),
+        distance_mm: 1e3 * s.distance,
+        witness_first_mm: mm(&s.point_first),
+        witness_second_mm: mm(&s.point_second),
+        colliding: pair.colliding,
+    })
+}
+
+/// Self-collision (and object) check of `model` at posture `q` with
+/// tolerance ε = `scene.tolerance_mm`: the signed distance of every default
+/// pair (less the ignored ones) and every geometry–object pair, the
+/// colliding ones (d < ε) and the `top` closest, closest first.
+pub fn check_collisions(
+    model: &Model,
+    q: &[f64],
+    scene: &Scene,
+    top: usize,
+) -> CliResult<CollisionSummary> {
+    let tolerance_mm = scene.tolerance_mm;
+    let mut data = Data::new(model);
+    forward_kinematics(model, &mut data, q)?;
+    let mut collision = CollisionModel::new(model)?;
+    for (a, b) in &scene.ignored {
+        if !collision.remove_pair(a, b)? {
+            return Err(CliError::argument(
+                &format!("--ignore-pair `{a},{b}`"),
+                "this pair is not among the checked pairs",
+            ));
+        }
+    }
+    for o in &scene.objects {
+        collision.add_object(o.name.clone(), o.shape.clone(), o.pose)?;
+    }
+    let options = CollisionOptions::with_tolerance(tolerance_mm * 1e-3);
+    let report: CollisionReport = collision.self_collision(model, &data, &options)?.clone();
+    let mut sorted: Vec<&PairDistance> = report.pairs().iter().collect();
+    sorted.sort_by(|a, b| a.distance().total_cmp(&b.distance()));
+    let colliding = sorted
+        .iter()
+        .filter(|p| p.colliding)
+        .map(|p| record(&collision, p))
+        .collect::<CliResult<Vec<_>>>()?;
+    let closest = sorted
+        .iter()
+        .take(top)
+        .map(|p| record(&collision, p))
+        .collect::<CliResult<Vec<_>>>()?;
+    Ok(CollisionSummary {
+        model: model.name.clone(),
+        q: q.to_vec(),
+        tolerance_mm,
+        self_pairs_checked: report.self_pairs().len(),
+        object_pairs_checked: report.object_pairs().len(),
+        min_distance_mm: report.closest().map(|p| 1e3 * p.distance()),
+        collision: report.has_collision(),
+        colliding,
+        closest,
+    })
+}
+
+fn side(name: &str, finger: &Option<String>) -> String {
+    match finger {
+        Some(f) => format!("{name} ({f})"),
+        None => name.to_string(),
+    }
+}
+
+fn point(p: &[f64; 3]) -> String {
+    format!("({:.2}, {:.2}, {:.2})", p[0], p[1], p[2])
+}
+
+/// The text report: pair counts, closest pairs, colliding pairs with witness
+/// points, and a verdict line.
+pub fn write_summary(s: &CollisionSummary, out: &mut dyn Write) -> CliResult<()> {
+    writeln!(
+        out,
+        "{}: {} self pairs and {} object pairs checked, tolerance {:.2} mm",
+        s.model, s.self_pairs_checked, s.object_pairs_checked, s.tolerance_mm
+    )?;
+    writeln!(out, "closest pairs:")?;
+    for p in &s.closest {
+        writeln!(
+            out,
+            "  {:>9.3} mm  {} – {}{}",
+            p.distance_mm,
+            side(&p.first, &p.first_finger),
+            side(&p.second, &p.second_finger),
+            if p.colliding { "  COLLIDING" } else { "" }
+        )?;
+    }
+    if s.collision {
+        writeln!(out, "colliding pairs ({}):", s.colliding.len())?;
+        for p in &s.colliding {
+            writeln!(
+                out,
+                "  {} – {}: d = {:.3} mm, witness points {} and {} mm",
+                side(&p.first, &p.first_finger),
+                side(&p.second, &p.second_finger),
+                p.distance_mm,
+                point(&p.witness_first_mm),
+                point(&p.witness_second_mm)
+            )?;
+        }
+        writeln!(
+            out,
+            "result: COLLISION ({} pairs closer than {:.2} mm)",
+            s.colliding.len(),
+            s.tolerance_mm
+        )?;
+    } else {
+        match s.min_distance_mm {
+            Some(d) => writeln!(out, "result: no collision (minimum distance {d:.3} mm)")?,
+            None => writeln!(out, "result: no collision (no pair to check)")?,
+        }
+    }
+    Ok(())
+}
