@@ -33,7 +33,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use crate::commands::{collide, fk, info, workspace};
+use crate::commands::{collide, demo, fk, info, workspace};
 use crate::error::CliResult;
 
 #[derive(Parser)]
@@ -57,6 +57,8 @@ enum Command {
     Workspace(workspace::WorkspaceArgs),
     /// Self-collision (and object) report at a posture.
     Collide(collide::CollideArgs),
+    /// A tour of the built-in seed hand: joints, poses, dexterity, workspace, collisions.
+    Demo(demo::DemoArgs),
 }
 
 fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
@@ -65,6 +67,7 @@ fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
         Command::Fk(args) => fk::run(&args, out),
         Command::Workspace(args) => workspace::run(&args, out),
         Command::Collide(args) => collide::run(&args, out),
+        Command::Demo(args) => demo::run(&args, out),
     }
 }
 

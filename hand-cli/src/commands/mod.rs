@@ -1,6 +1,7 @@
 //! One file per `dexhand` subcommand, plus the argument parsing they share.
 
 pub mod collide;
+pub mod demo;
 pub mod fk;
 pub mod info;
 pub mod workspace;

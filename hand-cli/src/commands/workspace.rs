@@ -36,9 +36,7 @@ pub fn run(args: &WorkspaceArgs, out: &mut dyn Write) -> CliResult<()> {
         return Err(CliError::argument("--samples", "must be at least 1"));
     }
     let clouds = sample_clouds(&model, args.samples, args.seed)?;
-    for c in &clouds {
-        writeln!(out, "{} {}", c.name, c.points.len())?;
-    }
+    write_workspace_summary(&clouds, out)?;
     plot_workspace(
         &args.out,
         &format!("{}: fingertip workspaces", model.name),
@@ -88,7 +86,37 @@ fn shape_box_corners(shape: &Shape) -> Vec<Point3<f64>> {
         .collect()
 }
 
-fn sample_clouds(model: &Model, samples: usize, seed: u64) -> CliResult<Vec<FingerCloud>> {
+/// Per finger: sample count and the extent (bounding box) of its fingertip
+/// positions in mm.
+pub fn write_workspace_summary(clouds: &[FingerCloud], out: &mut dyn Write) -> CliResult<()> {
+    writeln!(
+        out,
+        "  {:<10} {:>7}   {:>17} {:>17} {:>17}",
+        "finger", "samples", "x range mm", "y range mm", "z range mm"
+    )?;
+    for c in clouds {
+        let mut lo = Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
+        let mut hi = -lo;
+        for p in &c.points {
+            lo = lo.inf(p);
+            hi = hi.sup(p);
+        }
+        let range = |k: usize| format!("[{:6.1}, {:6.1}]", 1e3 * lo[k], 1e3 * hi[k]);
+        writeln!(
+            out,
+            "  {:<10} {:>7}   {:>17} {:>17} {:>17}",
+            c.name,
+            c.points.len(),
+            range(0),
+            range(1),
+            range(2)
+        )?;
+    }
+    Ok(())
+}
+
+/// Fingertip positions of every finger at `samples` uniform random postures.
+pub fn sample_clouds(model: &Model, samples: usize, seed: u64) -> CliResult<Vec<FingerCloud>> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut data = Data::new(model);
     let mut clouds: Vec<FingerCloud> = model
