@@ -33,7 +33,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use crate::commands::{collide, demo, fk, info, workspace};
+use crate::commands::{collide, demo, eval, fk, info, workspace};
 use crate::error::CliResult;
 
 #[derive(Parser)]
@@ -53,6 +53,8 @@ enum Command {
     Info(info::InfoArgs),
     /// Forward kinematics: world pose of every fingertip at a posture.
     Fk(fk::FkArgs),
+    /// Frame poses, fingertip Jacobians and dexterity of a list of states (JSON).
+    Eval(eval::EvalArgs),
     /// Sample the fingertip workspaces and plot them to a PNG.
     Workspace(workspace::WorkspaceArgs),
     /// Self-collision (and object) report at a posture.
@@ -65,6 +67,7 @@ fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
     match command {
         Command::Info(args) => info::run(&args, out),
         Command::Fk(args) => fk::run(&args, out),
+        Command::Eval(args) => eval::run(&args, out),
         Command::Workspace(args) => workspace::run(&args, out),
         Command::Collide(args) => collide::run(&args, out),
         Command::Demo(args) => demo::run(&args, out),

@@ -104,12 +104,15 @@ impl StateInput {
 }
 
 /// Dexterity of one finger: η = 1/κ(J) = σ_min/σ_max and Yoshikawa's
-/// manipulability w = √det(J Jᵀ) of its fingertip Jacobian.
+/// manipulability w = Π σᵢ (= √det(J Jᵀ) when J has no more rows than
+/// columns) of the translational rows of its fingertip Jacobian restricted
+/// to the finger's own coordinates (`hand_kinematics::finger_dexterity` with
+/// `JacobianPart::Translational`, units m/rad).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 pub struct DexterityRecord {
     /// η = σ_min / σ_max ∈ [0, 1].
     pub inverse_condition: f64,
-    /// w = √det(J Jᵀ) = Π σᵢ.
+    /// w = Π σᵢ (m³/rad³ for three or more coordinates).
     pub manipulability: f64,
 }
 

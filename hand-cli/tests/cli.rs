@@ -5,7 +5,9 @@ use std::path::PathBuf;
 use std::process::{Command, Output};
 
 use approx::assert_relative_eq;
-use hand_kinematics::{builtin, forward_kinematics, frame_jacobian, Data, Model};
+use hand_kinematics::{
+    builtin, finger_dexterity, forward_kinematics, frame_jacobian, Data, JacobianPart, Model,
+};
 use nalgebra::{Matrix6xX, Rotation3, Vector3};
 use serde_json::Value;
 
@@ -237,4 +239,343 @@ fn bad_model_and_posture_inputs_fail_with_a_message_naming_the_item() {
         &["fk", "seed_finger", "--q", "0,abc,0,0"],
         &["--q", "`abc`"],
     );
+}
+
+/// Parses a JSON matrix given as a list of rows.
+fn rows(v: &Value) -> Vec<Vec<f64>> {
+    serde_json::from_value(v.clone()).expect("list of rows")
+}
+
+#[test]
+fn eval_writes_frames_jacobians_and_dexterity_per_state_equal_to_the_library() {
+    let dir = scratch("eval");
+    let model = builtin::biomimetic_hand().unwrap();
+    let nq = model.nq();
+    let q0 = model.neutral().as_slice().to_vec();
+    let q1 = inner_posture(&model);
+    let states = serde_json::json!([
+        {"q": q0},
+        {"q": q1, "qd": vec![0.1; nq], "qdd": vec![0.0; nq], "tau": vec![0.0; nq]},
+    ]);
+    let states_path = dir.join("states.json");
+    std::fs::write(&states_path, states.to_string()).unwrap();
+    let out_path = dir.join("out.json");
+    ok(&[
+        "eval",
+        "biomimetic_hand",
+        "--states",
+        states_path.to_str().unwrap(),
+        "-o",
+        out_path.to_str().unwrap(),
+    ]);
+    let out: Value = serde_json::from_str(&std::fs::read_to_string(&out_path).unwrap()).unwrap();
+    let out = out.as_array().unwrap();
+    assert_eq!(out.len(), 2);
+    let mut data = Data::new(&model);
+    let mut jacobian = Matrix6xX::zeros(nq);
+    for (state, q) in out.iter().zip([&q0, &q1]) {
+        forward_kinematics(&model, &mut data, q).unwrap();
+        let frames = state["frames"].as_object().unwrap();
+        assert_eq!(frames.len(), model.frames().len());
+        for (frame, pose) in model.frames().iter().zip(&data.frame_poses) {
+            let m = rows(&frames[&frame.name]);
+            assert_eq!((m.len(), m[0].len()), (4, 4), "{}", frame.name);
+            let h = pose.to_homogeneous();
+            for (i, row) in m.iter().enumerate() {
+                for (j, value) in row.iter().enumerate() {
+                    assert_relative_eq!(*value, h[(i, j)], epsilon = 1e-12);
+                }
+            }
+        }
+        let jacobians = state["fingertip_jacobians"].as_object().unwrap();
+        assert_eq!(jacobians.len(), model.fingers().len());
+        for finger in model.fingers() {
+            frame_jacobian(&model, &data, finger.tip_frame, &mut jacobian).unwrap();
+            let m = rows(&jacobians[&finger.name]);
+            assert_eq!(m.len(), 6);
+            for (i, row) in m.iter().enumerate() {
+                assert_eq!(row.len(), nq);
+                for (j, value) in row.iter().enumerate() {
+                    assert_relative_eq!(*value, jacobian[(i, j)], epsilon = 1e-12);
+                }
+            }
+        }
+        assert_eq!(
+            state["dexterity"].as_object().unwrap().len(),
+            model.fingers().len()
+        );
+    }
+    // Without -o the same document goes to standard output.
+    let printed: Value = serde_json::from_str(&ok(&[
+        "eval",
+        "biomimetic_hand",
+        "--states",
+        states_path.to_str().unwrap(),
+    ]))
+    .unwrap();
+    assert_eq!(printed.as_array().unwrap().len(), 2);
+}
+
+#[test]
+fn bad_states_files_fail_with_a_message_naming_the_file_or_state() {
+    let dir = scratch("eval_bad");
+    let write = |name: &str, text: &str| {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        path.to_str().unwrap().to_string()
+    };
+    let missing = dir.join("missing.json");
+    fails(
+        &["eval", "seed_finger", "--states", missing.to_str().unwrap()],
+        &["states file", "missing.json"],
+    );
+    let malformed = write("malformed.json", "[{\"q\": [0, 0, 0, 0]");
+    fails(
+        &["eval", "seed_finger", "--states", &malformed],
+        &["cannot parse states file", "malformed.json", "line 1"],
+    );
+    let not_a_number = write("nan.json", "[{\"q\": [0, NaN, 0, 0]}]");
+    fails(
+        &["eval", "seed_finger", "--states", &not_a_number],
+        &["nan.json"],
+    );
+    let short = write("short.json", "[{\"q\": [0, 0, 0, 0]}, {\"q\": [0, 0]}]");
+    fails(
+        &["eval", "seed_finger", "--states", &short],
+        &["state 1", "q has length 2, expected 4"],
+    );
+    let bad_qd = write("qd.json", "[{\"q\": [0, 0, 0, 0], \"qd\": [1]}]");
+    fails(
+        &["eval", "seed_finger", "--states", &bad_qd],
+        &["state 0", "qd has length 1"],
+    );
+    fails(
+        &["eval", "nowhere_hand", "--states", &short],
+        &["nowhere_hand"],
+    );
+}
+
+fn collide_json(args: &[&str]) -> Value {
+    let mut all = vec!["collide"];
+    all.extend_from_slice(args);
+    all.push("--json");
+    serde_json::from_str(&ok(&all)).unwrap()
+}
+
+#[test]
+fn collide_finds_crossed_fingers_with_consistent_witness_points() {
+    // Index abducted −20° towards the middle finger, middle +20° towards the
+    // index: their proximal phalanges cross.
+    let mut q = vec![0.0; 20];
+    q[4] = -20.0;
+    q[8] = 20.0;
+    let report = collide_json(&["seed_hand", "--deg", "--q", &csv(&q), "--top", "400"]);
+    assert_eq!(report["collision"], true);
+    assert_eq!(report["tolerance_mm"], 0.5);
+    let colliding = report["colliding"].as_array().unwrap();
+    let crossed = colliding
+        .iter()
+        .find(|p| p["first_finger"] == "index" && p["second_finger"] == "middle")
+        .expect("an index–middle pair collides");
+    let d = crossed["distance_mm"].as_f64().unwrap();
+    assert!(d < 0.0, "the phalanges overlap: d = {d}");
+    for p in colliding {
+        let d = p["distance_mm"].as_f64().unwrap();
+        assert!(d < 0.5);
+        let gap = (vec3(&p["witness_second_mm"]) - vec3(&p["witness_first_mm"])).norm();
+        assert_relative_eq!(gap, d.abs(), epsilon = 1e-6);
+    }
+    // The closest list is sorted and starts with the minimum distance.
+    let closest: Vec<f64> = report["closest"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["distance_mm"].as_f64().unwrap())
+        .collect();
+    assert!(closest.windows(2).all(|w| w[0] <= w[1]));
+    assert_eq!(closest[0], report["min_distance_mm"].as_f64().unwrap());
+    assert_eq!(
+        closest.len(),
+        report["self_pairs_checked"].as_u64().unwrap() as usize
+    );
+    // The text report says so and names the pair.
+    let text = ok(&["collide", "seed_hand", "--deg", "--q", &csv(&q)]);
+    assert!(text.contains("result: COLLISION"), "{text}");
+    assert!(text.contains("witness points"), "{text}");
+}
+
+#[test]
+fn collide_reports_no_collision_at_neutral_and_honours_tolerance_and_objects() {
+    for name in ["modular_hand", "seed_finger", "seed_finger_coupled"] {
+        let report = collide_json(&[name]);
+        assert_eq!(report["collision"], false, "{name}");
+        assert!(report["colliding"].as_array().unwrap().is_empty());
+        assert!(report["min_distance_mm"].as_f64().unwrap() >= 0.5, "{name}");
+        assert!(ok(&["collide", name]).contains("result: no collision"));
+    }
+    // modular_hand's closest pair at neutral is 5.5 mm apart: a 6 mm
+    // tolerance turns it into a collision.
+    let min = collide_json(&["modular_hand"])["min_distance_mm"]
+        .as_f64()
+        .unwrap();
+    assert!(min < 6.0);
+    assert_eq!(
+        collide_json(&["modular_hand", "--tolerance-mm", "6"])["collision"],
+        true
+    );
+    // A 5 mm ball on the index fingertip touches the index finger only.
+    let model = builtin::modular_hand().unwrap();
+    let mut data = Data::new(&model);
+    forward_kinematics(&model, &mut data, model.neutral().as_slice()).unwrap();
+    let index = model.fingers().iter().find(|f| f.name == "index").unwrap();
+    let tip = data.frame_poses[index.tip_frame].translation.vector * 1e3;
+    let ball = format!("sphere:{},{},{},5", tip.x, tip.y, tip.z);
+    let report = collide_json(&[
+        "modular_hand",
+        "--object",
+        &ball,
+        "--object",
+        "box:500,0,0,10,10,10",
+    ]);
+    assert_eq!(report["object_pairs_checked"], 2 * model.geometries().len());
+    let colliding = report["colliding"].as_array().unwrap();
+    assert!(!colliding.is_empty());
+    for p in colliding {
+        assert_eq!(p["second"], "sphere1");
+        assert_eq!(p["first_finger"], "index");
+    }
+}
+
+#[test]
+fn bad_collide_arguments_fail_with_a_message_naming_the_item() {
+    fails(
+        &["collide", "seed_hand", "--object", "cube:1,2,3,4"],
+        &["--object", "cube"],
+    );
+    fails(
+        &["collide", "seed_hand", "--object", "sphere:1,2,3"],
+        &["--object", "4 numbers"],
+    );
+    fails(
+        &["collide", "seed_hand", "--object", "sphere:1,2,3,-4"],
+        &["--object", "positive"],
+    );
+    fails(
+        &["collide", "seed_hand", "--tolerance-mm", "-1"],
+        &["--tolerance-mm"],
+    );
+    fails(
+        &["collide", "seed_hand", "--ignore-pair", "palm,ghost"],
+        &["ghost"],
+    );
+    fails(
+        &["collide", "seed_hand", "--q", "0,0"],
+        &["--q", "expected 20"],
+    );
+}
+
+/// Checks the PNG signature and returns the IHDR width and height.
+fn png_size(path: &std::path::Path) -> (u32, u32) {
+    let bytes = std::fs::read(path).expect("the PNG exists");
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "PNG signature");
+    assert_eq!(&bytes[12..16], b"IHDR");
+    let be = |k: usize| u32::from_be_bytes([bytes[k], bytes[k + 1], bytes[k + 2], bytes[k + 3]]);
+    // A plot with text and thousands of points is far from a blank image.
+    assert!(bytes.len() > 50_000, "PNG of {} bytes", bytes.len());
+    (be(16), be(20))
+}
+
+#[test]
+fn workspace_writes_a_png_and_summarises_every_finger() {
+    let dir = scratch("workspace");
+    let png = dir.join("ws.png");
+    let text = ok(&[
+        "workspace",
+        "biomimetic_hand",
+        "--out",
+        png.to_str().unwrap(),
+        "--samples",
+        "500",
+        "--seed",
+        "7",
+    ]);
+    assert_eq!(png_size(&png), (1800, 720));
+    let model = builtin::biomimetic_hand().unwrap();
+    for finger in model.fingers() {
+        let line = text
+            .lines()
+            .find(|l| l.trim_start().starts_with(&format!("{} ", finger.name)))
+            .unwrap_or_else(|| panic!("no line for {}: {text}", finger.name));
+        assert!(line.contains(" 500 "), "{line}");
+    }
+    // Same seed, same summary; another seed, another sample.
+    let again = ok(&[
+        "workspace",
+        "biomimetic_hand",
+        "--out",
+        png.to_str().unwrap(),
+        "--samples",
+        "500",
+        "--seed",
+        "7",
+    ]);
+    assert_eq!(text, again);
+    let other = ok(&[
+        "workspace",
+        "biomimetic_hand",
+        "--out",
+        png.to_str().unwrap(),
+        "--samples",
+        "500",
+        "--seed",
+        "8",
+    ]);
+    assert_ne!(text, other);
+    fails(
+        &[
+            "workspace",
+            "seed_hand",
+            "--out",
+            png.to_str().unwrap(),
+            "--samples",
+            "0",
+        ],
+        &["--samples"],
+    );
+    let nowhere = dir.join("no_such_dir").join("ws.png");
+    fails(
+        &[
+            "workspace",
+            "seed_hand",
+            "--out",
+            nowhere.to_str().unwrap(),
+            "--samples",
+            "10",
+        ],
+        &["no_such_dir"],
+    );
+}
+
+#[test]
+fn demo_runs_and_writes_its_workspace_png() {
+    let dir = scratch("demo").join("out");
+    let text = ok(&[
+        "demo",
+        "--out-dir",
+        dir.to_str().unwrap(),
+        "--samples",
+        "400",
+    ]);
+    assert_eq!(png_size(&dir.join("seed_hand_workspace.png")), (1800, 720));
+    for needle in [
+        "dexhand demo: seed_hand",
+        "thumb_j1",
+        "fingertip poses, open posture",
+        "fingertip poses, half-closed posture",
+        "== workspace",
+        "result: no collision",
+        "result: COLLISION",
+    ] {
+        assert!(text.contains(needle), "demo output lacks `{needle}`");
+    }
 }

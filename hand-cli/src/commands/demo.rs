@@ -6,7 +6,8 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use clap::Args;
-use hand_kinematics::{builtin, Model};
+use hand_kinematics::{builtin, forward_kinematics, Data, IkOptions, IkSolver, IkTarget, Model};
+use nalgebra::Vector3;
 
 use crate::commands::collide::{check_collisions, write_summary, Scene};
 use crate::commands::fk::{fk_report, write_pose_table};
@@ -42,6 +43,70 @@ fn posture(model: &Model, angles: impl Fn(&str, usize) -> f64) -> Vec<f64> {
     q
 }
 
+/// Rounds of the pinch search.
+const PINCH_ROUNDS: usize = 20;
+
+/// The result of [`pinch`].
+struct Pinch {
+    q: Vec<f64>,
+    rounds: usize,
+    iterations: usize,
+    gap: f64,
+}
+
+/// A pinch: starting from the half-closed posture `start`, repeatedly
+/// moves the thumb and index fingertips by damped-least-squares IK onto the
+/// midpoint m = (p_thumb + p_index)/2 of their current positions, keeping
+/// the best posture, until the tip gap ‖p_thumb − p_index‖ stops shrinking
+/// (the other fingers keep their posture). On seed_hand the tips cannot
+/// meet, so the pinch is the closest the hand gets from there.
+fn pinch(model: &Model, start: &[f64]) -> CliResult<Pinch> {
+    let tip = |name: &str| {
+        model
+            .fingers()
+            .iter()
+            .find(|f| f.name == name)
+            .map(|f| f.tip_frame)
+            .ok_or_else(|| CliError::argument("demo", format!("model has no `{name}` finger")))
+    };
+    let (thumb, index) = (tip("thumb")?, tip("index")?);
+    let mut solver = IkSolver::new(model, 2);
+    let mut data = Data::new(model);
+    let gap_at = |data: &mut Data, q: &[f64]| -> CliResult<(f64, Vector3<f64>)> {
+        forward_kinematics(model, data, q)?;
+        let a = data.frame_poses[thumb].translation.vector;
+        let b = data.frame_poses[index].translation.vector;
+        Ok(((a - b).norm(), 0.5 * (a + b)))
+    };
+    let mut best = Pinch {
+        q: start.to_vec(),
+        rounds: 0,
+        iterations: 0,
+        gap: gap_at(&mut data, start)?.0,
+    };
+    let mut q = start.to_vec();
+    for round in 1..=PINCH_ROUNDS {
+        let (_, middle) = gap_at(&mut data, &q)?;
+        let targets = [
+            IkTarget::position(thumb, middle),
+            IkTarget::position(index, middle),
+        ];
+        let report = solver.solve(model, &mut data, &targets, &mut q, &IkOptions::default())?;
+        best.iterations += report.iterations;
+        let (gap, _) = gap_at(&mut data, &q)?;
+        if gap >= best.gap - 1e-6 {
+            break;
+        }
+        best = Pinch {
+            q: q.clone(),
+            rounds: round,
+            iterations: best.iterations,
+            gap,
+        };
+    }
+    Ok(best)
+}
+
 /// The pair of seed_hand in contact at every posture: the thumb's second
 /// joint sits exactly one link radius (7 mm) above the palm's face.
 const PERMANENT_CONTACT: (&str, &str) = ("palm", "thumb_j2_link");
@@ -70,15 +135,25 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
     section(out, "joints")?;
     write_joints(&model, out)?;
 
+    let open = posture(&model, |_, _| 0.0);
+    let half = posture(&model, |_, k| if k == 0 { 0.0 } else { 45.0 });
+    let pinch = pinch(&model, &half)?;
     let postures = [
-        ("open", posture(&model, |_, _| 0.0)),
-        (
-            "half-closed",
-            posture(&model, |_, k| if k == 0 { 0.0 } else { 45.0 }),
-        ),
+        ("open", open),
+        ("half-closed", half),
+        ("pinch", pinch.q.clone()),
     ];
     for (name, q) in &postures {
         section(out, &format!("fingertip poses, {name} posture"))?;
+        if *name == "pinch" {
+            writeln!(
+                out,
+                "  thumb and index tips driven together by IK ({} rounds, {} iterations): tip gap {:.2} mm",
+                pinch.rounds,
+                pinch.iterations,
+                1e3 * pinch.gap
+            )?;
+        }
         write_pose_table(&fk_report(&model, q, false)?.fingertips, out)?;
     }
 

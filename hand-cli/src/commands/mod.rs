@@ -2,6 +2,7 @@
 
 pub mod collide;
 pub mod demo;
+pub mod eval;
 pub mod fk;
 pub mod info;
 pub mod workspace;

@@ -1,0 +1,129 @@
+//! `dexhand eval MODEL --states states.json [-o out.json]`: per-state frame
+//! poses, fingertip Jacobians and finger dexterity, as JSON.
+
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::PathBuf;
+
+use clap::Args;
+use hand_kinematics::{
+    finger_dexterity, forward_kinematics, frame_jacobian, Data, JacobianPart, KinematicsError,
+    Model,
+};
+use nalgebra::Matrix6xX;
+
+use crate::commands::{load_model, read_text, write_text};
+use crate::error::{CliError, CliResult};
+use crate::output::{matrix_rows, pose_matrix, DexterityRecord, StateInput, StateOutput};
+
+/// Arguments of `dexhand eval`.
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    /// Built-in model name, D-H hand file (.toml/.json) or .urdf.
+    pub model: String,
+    /// JSON file with a list of states `[{"q": [...], "qd": [...], ...}, ...]`.
+    #[arg(long)]
+    pub states: PathBuf,
+    /// Output file (standard output if absent).
+    #[arg(short = 'o', long = "out")]
+    pub out: Option<PathBuf>,
+}
+
+/// Reads the states, evaluates each, writes the JSON list of results.
+pub fn run(args: &EvalArgs, out: &mut dyn Write) -> CliResult<()> {
+    let model = load_model(&args.model)?;
+    let text = read_text("states file", &args.states)?;
+    let states: Vec<StateInput> = serde_json::from_str(&text).map_err(|e| CliError::Parse {
+        what: "states file".into(),
+        path: args.states.display().to_string(),
+        message: e.to_string(),
+    })?;
+    let results = evaluate_states(&model, &states)?;
+    let json = one_state_per_line(&results)?;
+    match &args.out {
+        Some(path) => write_text("output file", path, &json),
+        None => Ok(write!(out, "{json}")?),
+    }
+}
+
+/// A JSON list with one compact state object per line.
+fn one_state_per_line(results: &[StateOutput]) -> CliResult<String> {
+    let lines = results
+        .iter()
+        .map(|r| serde_json::to_string(r).map_err(std::io::Error::other))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(format!("[\n{}\n]\n", lines.join(",\n")))
+}
+
+/// Checks an optional state vector: length nq, finite entries.
+fn check_vector(model: &Model, what: &str, v: &[f64]) -> Result<(), KinematicsError> {
+    if v.len() != model.nq() {
+        return Err(KinematicsError::DimensionMismatch {
+            what: what.to_string(),
+            expected: model.nq(),
+            got: v.len(),
+        });
+    }
+    match v.iter().position(|x| !x.is_finite()) {
+        Some(index) => Err(KinematicsError::NonFinite {
+            what: what.to_string(),
+            index,
+            value: v[index],
+        }),
+        None => Ok(()),
+    }
+}
+
+/// Evaluates every state; an error names the state index (`state 2: …`).
+pub fn evaluate_states(model: &Model, states: &[StateInput]) -> CliResult<Vec<StateOutput>> {
+    let mut data = Data::new(model);
+    let mut jacobian = Matrix6xX::zeros(model.nq());
+    states
+        .iter()
+        .enumerate()
+        .map(|(i, state)| {
+            let item = format!("state {i}");
+            for (name, v) in state.optional_vectors() {
+                check_vector(model, name, v).map_err(|e| CliError::item(&item, e))?;
+            }
+            evaluate_state(model, &mut data, &mut jacobian, &state.q)
+                .map_err(|e| CliError::item(&item, e))
+        })
+        .collect()
+}
+
+/// Frames, fingertip Jacobians and dexterity at posture `q`.
+pub fn evaluate_state(
+    model: &Model,
+    data: &mut Data,
+    jacobian: &mut Matrix6xX<f64>,
+    q: &[f64],
+) -> Result<StateOutput, KinematicsError> {
+    forward_kinematics(model, data, q)?;
+    let frames = model
+        .frames()
+        .iter()
+        .zip(&data.frame_poses)
+        .map(|(f, pose)| (f.name.clone(), pose_matrix(pose)))
+        .collect();
+    let mut fingertip_jacobians = BTreeMap::new();
+    let mut dexterity = BTreeMap::new();
+    for (f, finger) in model.fingers().iter().enumerate() {
+        frame_jacobian(model, data, finger.tip_frame, jacobian)?;
+        fingertip_jacobians.insert(finger.name.clone(), matrix_rows(jacobian));
+        let d = finger_dexterity(model, data, f, JacobianPart::Translational)?;
+        dexterity.insert(
+            finger.name.clone(),
+            DexterityRecord {
+                inverse_condition: d.inverse_condition,
+                manipulability: d.manipulability,
+            },
+        );
+    }
+    Ok(StateOutput {
+        q: q.to_vec(),
+        frames,
+        fingertip_jacobians,
+        dexterity,
+    })
+}
