@@ -6,7 +6,10 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use clap::Args;
-use hand_kinematics::{builtin, forward_kinematics, Data, IkOptions, IkSolver, IkTarget, Model};
+use hand_kinematics::{
+    builtin, finger_dexterity, forward_kinematics, Data, IkOptions, IkSolver, IkTarget,
+    JacobianPart, Model, Shape,
+};
 use nalgebra::Vector3;
 
 use crate::commands::collide::{check_collisions, write_summary, Scene};
@@ -44,22 +47,44 @@ fn posture(model: &Model, angles: impl Fn(&str, usize) -> f64) -> Vec<f64> {
 }
 
 /// Rounds of the pinch search.
-const PINCH_ROUNDS: usize = 20;
+const PINCH_ROUNDS: usize = 30;
+
+/// Clearance between the thumb and index tip surfaces in the pinch (m).
+const PINCH_CLEARANCE: f64 = 1e-3;
 
 /// The result of [`pinch`].
 struct Pinch {
     q: Vec<f64>,
     rounds: usize,
     iterations: usize,
+    /// Reached tip-to-tip distance ‖p_thumb − p_index‖ (m).
     gap: f64,
+    /// Wanted tip-to-tip distance g (m).
+    wanted: f64,
 }
 
-/// A pinch: starting from the half-closed posture `start`, repeatedly
-/// moves the thumb and index fingertips by damped-least-squares IK onto the
-/// midpoint m = (p_thumb + p_index)/2 of their current positions, keeping
-/// the best posture, until the tip gap ‖p_thumb − p_index‖ stops shrinking
-/// (the other fingers keep their posture). On seed_hand the tips cannot
-/// meet, so the pinch is the closest the hand gets from there.
+/// Radius of the capsule or sphere on the body that carries frame `frame`
+/// (0 when that body has none).
+fn tip_radius(model: &Model, frame: usize) -> f64 {
+    let body = model.frames()[frame].parent;
+    model
+        .geometries()
+        .iter()
+        .filter(|g| g.parent == body)
+        .filter_map(|g| match g.shape {
+            Shape::Capsule { radius, .. } | Shape::Sphere { radius } => Some(radius),
+            _ => None,
+        })
+        .fold(0.0, f64::max)
+}
+
+/// A pinch: starting from the half-closed posture `start`, the thumb and
+/// index fingertips are brought to a distance g = r_thumb + r_index +
+/// 1 mm (their link surfaces 1 mm apart). Each round takes the midpoint
+/// m = (p_t + p_i)/2 and direction u = (p_t − p_i)/‖p_t − p_i‖ of the current
+/// tips and solves damped-least-squares IK for p_t → m + (g/2)u and
+/// p_i → m − (g/2)u (the other fingers keep their posture), keeping the
+/// best posture by |‖p_t − p_i‖ − g| until that stops improving.
 fn pinch(model: &Model, start: &[f64]) -> CliResult<Pinch> {
     let tip = |name: &str| {
         model
@@ -70,46 +95,102 @@ fn pinch(model: &Model, start: &[f64]) -> CliResult<Pinch> {
             .ok_or_else(|| CliError::argument("demo", format!("model has no `{name}` finger")))
     };
     let (thumb, index) = (tip("thumb")?, tip("index")?);
+    let wanted = tip_radius(model, thumb) + tip_radius(model, index) + PINCH_CLEARANCE;
     let mut solver = IkSolver::new(model, 2);
     let mut data = Data::new(model);
-    let gap_at = |data: &mut Data, q: &[f64]| -> CliResult<(f64, Vector3<f64>)> {
+    let tips_at = |data: &mut Data, q: &[f64]| -> CliResult<(Vector3<f64>, Vector3<f64>)> {
         forward_kinematics(model, data, q)?;
-        let a = data.frame_poses[thumb].translation.vector;
-        let b = data.frame_poses[index].translation.vector;
-        Ok(((a - b).norm(), 0.5 * (a + b)))
+        Ok((
+            data.frame_poses[thumb].translation.vector,
+            data.frame_poses[index].translation.vector,
+        ))
     };
+    let (a, b) = tips_at(&mut data, start)?;
     let mut best = Pinch {
         q: start.to_vec(),
         rounds: 0,
         iterations: 0,
-        gap: gap_at(&mut data, start)?.0,
+        gap: (a - b).norm(),
+        wanted,
     };
     let mut q = start.to_vec();
     for round in 1..=PINCH_ROUNDS {
-        let (_, middle) = gap_at(&mut data, &q)?;
+        let (a, b) = tips_at(&mut data, &q)?;
+        let middle = 0.5 * (a + b);
+        let u = (a - b).try_normalize(1e-12).unwrap_or_else(Vector3::x);
         let targets = [
-            IkTarget::position(thumb, middle),
-            IkTarget::position(index, middle),
+            IkTarget::position(thumb, middle + 0.5 * wanted * u),
+            IkTarget::position(index, middle - 0.5 * wanted * u),
         ];
         let report = solver.solve(model, &mut data, &targets, &mut q, &IkOptions::default())?;
+        let (a, b) = tips_at(&mut data, &q)?;
+        let gap = (a - b).norm();
         best.iterations += report.iterations;
-        let (gap, _) = gap_at(&mut data, &q)?;
-        if gap >= best.gap - 1e-6 {
+        if (gap - wanted).abs() >= (best.gap - wanted).abs() - 1e-7 {
             break;
         }
-        best = Pinch {
-            q: q.clone(),
-            rounds: round,
-            iterations: best.iterations,
-            gap,
-        };
+        best.q.copy_from_slice(&q);
+        best.rounds = round;
+        best.gap = gap;
     }
     Ok(best)
+}
+
+/// Abduction (deg) of each finger in the demo postures: the fingers fan out
+/// so that neighbouring distal links, offset 5 mm sideways by the D-H d4,
+/// stay apart.
+fn spread(finger: &str) -> f64 {
+    match finger {
+        "index" => 15.0,
+        "ring" => -15.0,
+        "little" => -20.0,
+        _ => 0.0,
+    }
 }
 
 /// The pair of seed_hand in contact at every posture: the thumb's second
 /// joint sits exactly one link radius (7 mm) above the palm's face.
 const PERMANENT_CONTACT: (&str, &str) = ("palm", "thumb_j2_link");
+
+/// Per finger and posture: η = σ_min/σ_max and w = Π σᵢ (in mm³/rad³ so
+/// that the numbers read well) of the finger's translational Jacobian.
+fn write_dexterity_table(
+    model: &Model,
+    postures: &[(&str, Vec<f64>)],
+    out: &mut dyn Write,
+) -> CliResult<()> {
+    let mut data = Data::new(model);
+    write!(out, "  {:<10}", "finger")?;
+    for (name, _) in postures {
+        write!(out, " {:>26}", format!("{name}: η / w mm³"))?;
+    }
+    writeln!(out)?;
+    let mut table = vec![Vec::new(); model.fingers().len()];
+    for (_, q) in postures {
+        forward_kinematics(model, &mut data, q)?;
+        for (f, row) in table.iter_mut().enumerate() {
+            row.push(finger_dexterity(
+                model,
+                &data,
+                f,
+                JacobianPart::Translational,
+            )?);
+        }
+    }
+    for (finger, row) in model.fingers().iter().zip(&table) {
+        write!(out, "  {:<10}", finger.name)?;
+        for d in row {
+            let w_mm = d.manipulability * 1e3f64.powi(d.singular_values.len() as i32);
+            write!(
+                out,
+                " {:>26}",
+                format!("{:.3} / {:.0}", d.inverse_condition, w_mm)
+            )?;
+        }
+        writeln!(out)?;
+    }
+    Ok(())
+}
 
 fn section(out: &mut dyn Write, title: &str) -> CliResult<()> {
     writeln!(out)?;
@@ -135,8 +216,14 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
     section(out, "joints")?;
     write_joints(&model, out)?;
 
-    let open = posture(&model, |_, _| 0.0);
-    let half = posture(&model, |_, k| if k == 0 { 0.0 } else { 45.0 });
+    let open = posture(
+        &model,
+        |finger, k| if k == 0 { spread(finger) } else { 0.0 },
+    );
+    let half = posture(
+        &model,
+        |finger, k| if k == 0 { spread(finger) } else { 45.0 },
+    );
     let pinch = pinch(&model, &half)?;
     let postures = [
         ("open", open),
@@ -148,14 +235,42 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
         if *name == "pinch" {
             writeln!(
                 out,
-                "  thumb and index tips driven together by IK ({} rounds, {} iterations): tip gap {:.2} mm",
+                "  thumb and index tips driven by IK to {:.1} mm apart ({} rounds, {} iterations): tip gap {:.2} mm",
+                1e3 * pinch.wanted,
                 pinch.rounds,
                 pinch.iterations,
                 1e3 * pinch.gap
             )?;
+            for finger in model
+                .fingers()
+                .iter()
+                .filter(|f| f.name == "thumb" || f.name == "index")
+            {
+                let angles: Vec<String> = finger
+                    .coordinates
+                    .iter()
+                    .map(|&c| format!("{:.1}", q[c].to_degrees()))
+                    .collect();
+                writeln!(
+                    out,
+                    "  {} coordinates: [{}] deg",
+                    finger.name,
+                    angles.join(", ")
+                )?;
+            }
         }
         write_pose_table(&fk_report(&model, q, false)?.fingertips, out)?;
     }
+
+    section(
+        out,
+        "dexterity (translational fingertip Jacobian on the finger's coordinates)",
+    )?;
+    write_dexterity_table(&model, &postures, out)?;
+    writeln!(
+        out,
+        "  (η = σ_min/σ_max, w = Π σᵢ; η = 0 where a finger's j3 = 0: its proximal and middle links are in line and the tip cannot move along them)"
+    )?;
 
     section(out, "workspace")?;
     let clouds = sample_clouds(&model, args.samples, args.seed)?;
@@ -177,31 +292,43 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
     )?;
 
     section(out, "collisions")?;
-    writeln!(
-        out,
-        "(pair {} – {} is in contact at every posture: the thumb's second joint sits one link radius above the palm face; it is not checked)",
-        PERMANENT_CONTACT.0, PERMANENT_CONTACT.1
-    )?;
     let scene = Scene {
         tolerance_mm: 0.5,
         objects: Vec::new(),
         ignored: vec![(PERMANENT_CONTACT.0.into(), PERMANENT_CONTACT.1.into())],
     };
-    let spread = posture(&model, |finger, k| match (finger, k) {
-        ("index", 0) => 15.0,
-        ("ring", 0) => -15.0,
-        ("little", 0) => -20.0,
-        _ => 0.0,
-    });
     let crossed = posture(&model, |finger, k| match (finger, k) {
         ("index", 0) => -20.0,
         ("middle", 0) => 20.0,
         _ => 0.0,
     });
-    for (name, q) in [
-        ("fingers spread", &spread),
+    let checks = [
+        ("open", &postures[0].1),
+        ("half-closed", &postures[1].1),
+        ("pinch", &postures[2].1),
         ("index and middle crossed", &crossed),
-    ] {
+    ];
+    let (a, b) = PERMANENT_CONTACT;
+    let mut contact = Vec::new();
+    for (name, q) in &checks {
+        let all = Scene {
+            tolerance_mm: scene.tolerance_mm,
+            ..Scene::default()
+        };
+        let summary = check_collisions(&model, q, &all, usize::MAX)?;
+        let d = summary
+            .closest
+            .iter()
+            .find(|p| p.first == a && p.second == b)
+            .map_or(f64::NAN, |p| p.distance_mm);
+        contact.push(format!("{d:.3} mm ({name})"));
+    }
+    writeln!(
+        out,
+        "pair {a} – {b} is in permanent contact (the thumb's second joint sits one link radius above the palm face): d = {}; it is left out below",
+        contact.join(", ")
+    )?;
+    for (name, q) in checks {
         writeln!(out, "-- {name}:")?;
         write_summary(&check_collisions(&model, q, &scene, 3)?, out)?;
     }
