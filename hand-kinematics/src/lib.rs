@@ -57,6 +57,7 @@ pub mod urdf_writer;
 // (ik)
 pub use dexterity::{finger_dexterity, finger_jacobian, Dexterity, JacobianPart};
 pub use inverse_kinematics::{IkOptions, IkReport, IkSolver, IkTarget};
+pub use workspace::{sample_workspace, FingerWorkspace, WorkspaceOptions};
 
 // Re-exports of the collision queries.
 // (collision)
