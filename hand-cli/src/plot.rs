@@ -8,6 +8,7 @@
 use std::path::Path;
 use std::sync::OnceLock;
 
+use hand_kinematics::FingerWorkspace;
 use nalgebra::Point3;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -31,15 +32,6 @@ const COLOURS: [RGBColor; 10] = [
     RGBColor(188, 189, 34),
     RGBColor(23, 190, 207),
 ];
-
-/// The sampled fingertip positions of one finger (world frame, metres).
-#[derive(Debug, Clone)]
-pub struct FingerCloud {
-    /// Finger name, shown in the legend.
-    pub name: String,
-    /// Sampled fingertip origins.
-    pub points: Vec<Point3<f64>>,
-}
 
 /// An axis-aligned box drawn under the clouds (the palm), world frame, metres.
 #[derive(Debug, Clone, Copy)]
@@ -96,7 +88,7 @@ const VIEWS: [View; 3] = [
 /// Common axis ranges (mm) of the two axes of a view: both spans equal to
 /// the larger one plus 5 % margin, so that millimetres are square.
 fn view_ranges(
-    clouds: &[FingerCloud],
+    clouds: &[FingerWorkspace],
     palm: Option<&Outline>,
     (a, b): (usize, usize),
 ) -> (std::ops::Range<f64>, std::ops::Range<f64>) {
@@ -134,7 +126,7 @@ fn draw_error(path: &Path, e: impl std::fmt::Display) -> CliError {
 pub fn plot_workspace(
     path: &Path,
     title: &str,
-    clouds: &[FingerCloud],
+    clouds: &[FingerWorkspace],
     palm: Option<&Outline>,
 ) -> CliResult<()> {
     register_fonts()?;
@@ -159,7 +151,7 @@ const PALM_EDGE: RGBColor = RGBColor(120, 120, 120);
 fn draw_header(
     area: &Area<'_>,
     title: &str,
-    clouds: &[FingerCloud],
+    clouds: &[FingerWorkspace],
     with_palm: bool,
 ) -> DrawResult {
     let title_style = TextStyle::from((FONT, 30).into_font().style(FontStyle::Bold)).color(&BLACK);
@@ -184,7 +176,7 @@ fn draw_header(
 fn draw_view(
     area: &Area<'_>,
     view: &View,
-    clouds: &[FingerCloud],
+    clouds: &[FingerWorkspace],
     palm: Option<&Outline>,
 ) -> DrawResult {
     let (xr, yr) = view_ranges(clouds, palm, view.axes);

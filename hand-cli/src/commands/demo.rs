@@ -26,10 +26,10 @@ pub struct DemoArgs {
     #[arg(long, default_value = "out")]
     pub out_dir: PathBuf,
     /// Workspace samples per finger.
-    #[arg(long, default_value_t = 3000)]
+    #[arg(long, default_value_t = 2000)]
     pub samples: usize,
     /// Seed of the workspace samples.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 0)]
     pub seed: u64,
 }
 
@@ -200,9 +200,6 @@ fn section(out: &mut dyn Write, title: &str) -> CliResult<()> {
 
 /// Runs the tour and writes `<out-dir>/seed_hand_workspace.png`.
 pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
-    if args.samples == 0 {
-        return Err(CliError::argument("--samples", "must be at least 1"));
-    }
     let model = builtin::seed_hand()?;
     writeln!(
         out,

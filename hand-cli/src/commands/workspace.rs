@@ -4,14 +4,12 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use clap::Args;
-use hand_kinematics::{forward_kinematics, Data, Model, Shape};
+use hand_kinematics::{sample_workspace, Data, FingerWorkspace, Model, Shape, WorkspaceOptions};
 use nalgebra::{Point3, Vector3};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 
 use crate::commands::load_model;
 use crate::error::{CliError, CliResult};
-use crate::plot::{plot_workspace, FingerCloud, Outline};
+use crate::plot::{plot_workspace, Outline};
 
 /// Arguments of `dexhand workspace`.
 #[derive(Debug, Args)]
@@ -22,19 +20,16 @@ pub struct WorkspaceArgs {
     #[arg(long)]
     pub out: PathBuf,
     /// Samples per finger.
-    #[arg(long, default_value_t = 3000)]
+    #[arg(long, default_value_t = 2000)]
     pub samples: usize,
     /// Seed of the random postures.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 0)]
     pub seed: u64,
 }
 
 /// Samples, prints the summary, writes the PNG.
 pub fn run(args: &WorkspaceArgs, out: &mut dyn Write) -> CliResult<()> {
     let model = load_model(&args.model)?;
-    if args.samples == 0 {
-        return Err(CliError::argument("--samples", "must be at least 1"));
-    }
     let clouds = sample_clouds(&model, args.samples, args.seed)?;
     write_workspace_summary(&clouds, out)?;
     plot_workspace(
@@ -86,54 +81,50 @@ fn shape_box_corners(shape: &Shape) -> Vec<Point3<f64>> {
         .collect()
 }
 
-/// Per finger: sample count and the extent (bounding box) of its fingertip
-/// positions in mm.
-pub fn write_workspace_summary(clouds: &[FingerCloud], out: &mut dyn Write) -> CliResult<()> {
+/// Per finger: sample count, extent (bounding box) of the fingertip
+/// positions in mm, convex-hull volume in cm³, and the mean and smallest
+/// translational dexterity η = σ_min/σ_max over the samples.
+pub fn write_workspace_summary(clouds: &[FingerWorkspace], out: &mut dyn Write) -> CliResult<()> {
     writeln!(
         out,
-        "  {:<10} {:>7}   {:>17} {:>17} {:>17}",
-        "finger", "samples", "x range mm", "y range mm", "z range mm"
+        "  {:<10} {:>7}   {:>16} {:>16} {:>16}   {:>9}   {:>6} {:>6}",
+        "finger",
+        "samples",
+        "x range mm",
+        "y range mm",
+        "z range mm",
+        "hull cm³",
+        "mean η",
+        "min η"
     )?;
     for c in clouds {
-        let mut lo = Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
-        let mut hi = -lo;
-        for p in &c.points {
-            lo = lo.inf(p);
-            hi = hi.sup(p);
-        }
-        let range = |k: usize| format!("[{:6.1}, {:6.1}]", 1e3 * lo[k], 1e3 * hi[k]);
+        let range = |k: usize| format!("[{:.1}, {:.1}]", 1e3 * c.min[k], 1e3 * c.max[k]);
         writeln!(
             out,
-            "  {:<10} {:>7}   {:>17} {:>17} {:>17}",
+            "  {:<10} {:>7}   {:>16} {:>16} {:>16}   {:>9.2}   {:>6.3} {:>6.3}",
             c.name,
             c.points.len(),
             range(0),
             range(1),
-            range(2)
+            range(2),
+            1e6 * c.hull_volume,
+            c.mean_inverse_condition,
+            c.min_inverse_condition
         )?;
     }
     Ok(())
 }
 
-/// Fingertip positions of every finger at `samples` uniform random postures.
-pub fn sample_clouds(model: &Model, samples: usize, seed: u64) -> CliResult<Vec<FingerCloud>> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut data = Data::new(model);
-    let mut clouds: Vec<FingerCloud> = model
-        .fingers()
-        .iter()
-        .map(|f| FingerCloud {
-            name: f.name.clone(),
-            points: Vec::new(),
-        })
-        .collect();
-    for _ in 0..samples {
-        let q = model.random_configuration(&mut rng);
-        forward_kinematics(model, &mut data, q.as_slice())?;
-        for (c, f) in clouds.iter_mut().zip(model.fingers()) {
-            c.points
-                .push(data.frame_poses[f.tip_frame].translation.vector.into());
-        }
+/// The fingertip workspaces of every finger from `samples` uniform random
+/// postures drawn with `seed` ([`sample_workspace`]).
+pub fn sample_clouds(model: &Model, samples: usize, seed: u64) -> CliResult<Vec<FingerWorkspace>> {
+    if samples == 0 {
+        return Err(CliError::argument("--samples", "must be at least 1"));
     }
-    Ok(clouds)
+    let mut data = Data::new(model);
+    Ok(sample_workspace(
+        model,
+        &mut data,
+        &WorkspaceOptions { samples, seed },
+    )?)
 }
