@@ -8,7 +8,7 @@ use approx::assert_relative_eq;
 use hand_kinematics::{
     builtin, finger_dexterity, forward_kinematics, frame_jacobian, Data, JacobianPart, Model,
 };
-use nalgebra::{Matrix6xX, Rotation3, Vector3};
+use nalgebra::{DMatrix, Matrix6xX, Rotation3, Vector3};
 use serde_json::Value;
 
 fn dexhand(args: &[&str]) -> Output {
@@ -300,10 +300,26 @@ fn eval_writes_frames_jacobians_and_dexterity_per_state_equal_to_the_library() {
                 }
             }
         }
-        assert_eq!(
-            state["dexterity"].as_object().unwrap().len(),
-            model.fingers().len()
-        );
+        let dexterity = state["dexterity"].as_object().unwrap();
+        assert_eq!(dexterity.len(), model.fingers().len());
+        for (f, finger) in model.fingers().iter().enumerate() {
+            let got = &dexterity[&finger.name];
+            let eta = got["inverse_condition"].as_f64().unwrap();
+            let w = got["manipulability"].as_f64().unwrap();
+            // The library's measure...
+            let expected = finger_dexterity(&model, &data, f, JacobianPart::Translational).unwrap();
+            assert_relative_eq!(eta, expected.inverse_condition, epsilon = 1e-12);
+            assert_relative_eq!(w, expected.manipulability, epsilon = 1e-15);
+            // ...and the singular values of the printed Jacobian's linear
+            // rows on the finger's own columns.
+            let m = rows(&jacobians[&finger.name]);
+            let j = DMatrix::from_fn(3, finger.coordinates.len(), |r, c| {
+                m[r][finger.coordinates[c]]
+            });
+            let sv = j.singular_values();
+            assert_relative_eq!(eta, sv.min() / sv.max(), epsilon = 1e-9);
+            assert_relative_eq!(w, sv.iter().product::<f64>(), epsilon = 1e-15);
+        }
     }
     // Without -o the same document goes to standard output.
     let printed: Value = serde_json::from_str(&ok(&[
@@ -578,4 +594,66 @@ fn demo_runs_and_writes_its_workspace_png() {
     ] {
         assert!(text.contains(needle), "demo output lacks `{needle}`");
     }
+}
+
+/// `shared/models` beside the repository (the first ancestor that has it).
+fn shared_models() -> PathBuf {
+    let here = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    here.ancestors()
+        .map(|a| a.join("shared").join("models"))
+        .find(|p| p.is_dir())
+        .unwrap_or_else(|| panic!("no shared/models beside {}", here.display()))
+}
+
+#[test]
+fn urdf_models_load_from_a_path_and_match_the_library() {
+    // The repository's URDF of the seed hand puts the tips where the D-H
+    // hand file does.
+    let urdf = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models/seed_hand.urdf");
+    let urdf = urdf.to_str().unwrap();
+    assert!(ok(&["info", urdf]).contains("20 joints"));
+    let model = builtin::seed_hand().unwrap();
+    let q = csv(&inner_posture(&model));
+    let from_urdf: Value = serde_json::from_str(&ok(&["fk", urdf, "--json", "--q", &q])).unwrap();
+    let from_toml: Value =
+        serde_json::from_str(&ok(&["fk", "seed_hand", "--json", "--q", &q])).unwrap();
+    for (a, b) in from_urdf["fingertips"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(from_toml["fingertips"].as_array().unwrap())
+    {
+        assert_eq!(a["finger"], b["finger"]);
+        assert_relative_eq!(
+            vec3(&a["position_mm"]),
+            vec3(&b["position_mm"]),
+            epsilon = 1e-9
+        );
+    }
+    // A real hand: Allegro (mesh collision hulls), fk equals the library's.
+    let allegro = shared_models().join("allegro_hand/allegro_hand_right.urdf");
+    let model = Model::from_urdf_file(&allegro).unwrap();
+    let allegro = allegro.to_str().unwrap();
+    let q = inner_posture(&model);
+    let json: Value =
+        serde_json::from_str(&ok(&["fk", allegro, "--json", "--q", &csv(&q)])).unwrap();
+    let mut data = Data::new(&model);
+    forward_kinematics(&model, &mut data, &q).unwrap();
+    for (tip, finger) in json["fingertips"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(model.fingers())
+    {
+        assert_relative_eq!(
+            vec3(&tip["position_mm"]),
+            data.frame_poses[finger.tip_frame].translation.vector * 1e3,
+            epsilon = 1e-9
+        );
+    }
+    assert!(ok(&["collide", allegro]).contains("result:"));
+    fails(
+        &["info", "no_such_dir/hand.urdf"],
+        &["no_such_dir/hand.urdf"],
+    );
 }

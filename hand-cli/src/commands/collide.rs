@@ -288,3 +288,39 @@ pub fn write_summary(s: &CollisionSummary, out: &mut dyn Write) -> CliResult<()>
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn objects_are_given_in_millimetres_and_named_by_kind_and_position() {
+        let sphere = parse_object(0, "sphere:10, 20,-30,5").unwrap();
+        assert_eq!(sphere.name, "sphere1");
+        assert_eq!(sphere.shape, Shape::Sphere { radius: 0.005 });
+        assert_eq!(
+            sphere.pose.translation.vector,
+            Vector3::new(0.01, 0.02, -0.03)
+        );
+        let cuboid = parse_object(1, "box:0,0,0,1,2,3").unwrap();
+        assert_eq!(cuboid.name, "box2");
+        assert_eq!(
+            cuboid.shape,
+            Shape::Cuboid {
+                half_extents: Vector3::new(0.001, 0.002, 0.003)
+            }
+        );
+        assert!(parse_object(0, "sphere:0,0,0,inf").is_err());
+        assert!(parse_object(0, "sphere 0,0,0,1").is_err());
+    }
+
+    #[test]
+    fn ignored_pairs_need_two_names() {
+        assert_eq!(
+            parse_pair("palm, thumb_j2_link").unwrap(),
+            ("palm".to_string(), "thumb_j2_link".to_string())
+        );
+        assert!(parse_pair("palm").is_err());
+        assert!(parse_pair("palm,").is_err());
+    }
+}

@@ -75,3 +75,39 @@ pub fn write_text(what: &str, path: &Path, text: &str) -> CliResult<()> {
         message: e.to_string(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lists_parse_with_spaces_and_name_the_bad_entry() {
+        assert_eq!(
+            parse_list("--q", " 1, -2.5,3e-1 ").unwrap(),
+            vec![1.0, -2.5, 0.3]
+        );
+        assert!(parse_list("--q", "").unwrap().is_empty());
+        let e = parse_list("--q", "1,,2").unwrap_err().to_string();
+        assert!(e.contains("--q") && e.contains("entry 1"), "{e}");
+    }
+
+    #[test]
+    fn degrees_convert_revolute_coordinates_only_after_the_checks() {
+        let model = builtin::seed_finger().unwrap();
+        let q = parse_configuration(&model, Some("0,90,45,180"), true).unwrap();
+        let expected = [
+            0.0,
+            90f64.to_radians(),
+            45f64.to_radians(),
+            180f64.to_radians(),
+        ];
+        for (a, b) in q.iter().zip(expected) {
+            assert!((a - b).abs() < 1e-15);
+        }
+        assert_eq!(
+            parse_configuration(&model, None, false).unwrap(),
+            model.neutral().as_slice()
+        );
+        assert!(parse_configuration(&model, Some("0,0,0"), true).is_err());
+    }
+}
