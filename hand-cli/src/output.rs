@@ -10,19 +10,21 @@
 
 use std::collections::BTreeMap;
 
-use nalgebra::{Isometry3, Matrix6xX};
+use nalgebra::{Matrix3, Matrix4, Matrix6xX, Rotation3};
 use serde::{Deserialize, Serialize};
 
-/// The 4×4 homogeneous matrix of `pose`, row-major: `m[i][j]` = T(i, j).
-pub fn pose_matrix(pose: &Isometry3<f64>) -> [[f64; 4]; 4] {
-    let h = pose.to_homogeneous();
+/// The 4×4 homogeneous matrix `h` (`pose.to_homogeneous()`) as rows:
+/// `m[i][j]` = T(i, j).
+pub fn pose_matrix(h: &Matrix4<f64>) -> [[f64; 4]; 4] {
     std::array::from_fn(|i| std::array::from_fn(|j| h[(i, j)]))
 }
 
-/// Roll, pitch, yaw (rad) of the rotation of `pose`, R = Rz(y)·Ry(p)·Rx(r).
-pub fn rpy(pose: &Isometry3<f64>) -> [f64; 3] {
-    let (r, p, y) = pose.rotation.euler_angles();
-    [r, p, y]
+/// Roll, pitch, yaw (rad) of the rotation block R of the homogeneous
+/// matrix `h`, R = Rz(y)·Ry(p)·Rx(r).
+pub fn rpy(h: &Matrix4<f64>) -> [f64; 3] {
+    let r: Matrix3<f64> = h.fixed_view::<3, 3>(0, 0).into_owned();
+    let (roll, pitch, yaw) = Rotation3::from_matrix_unchecked(r).euler_angles();
+    [roll, pitch, yaw]
 }
 
 /// A 6 × n matrix as six rows of n numbers.
@@ -49,14 +51,14 @@ pub struct PoseRecord {
 }
 
 impl PoseRecord {
-    /// The record of frame `frame` at world pose `pose`.
-    pub fn new(finger: Option<&str>, frame: &str, pose: &Isometry3<f64>) -> Self {
-        let p = pose.translation.vector * 1000.0;
-        let angles = rpy(pose);
+    /// The record of frame `frame` at the world pose whose homogeneous
+    /// matrix is `h`.
+    pub fn new(finger: Option<&str>, frame: &str, h: &Matrix4<f64>) -> Self {
+        let angles = rpy(h);
         Self {
             finger: finger.map(str::to_string),
             frame: frame.to_string(),
-            position_mm: [p.x, p.y, p.z],
+            position_mm: [1e3 * h[(0, 3)], 1e3 * h[(1, 3)], 1e3 * h[(2, 3)]],
             rpy_rad: angles,
             rpy_deg: angles.map(f64::to_degrees),
         }

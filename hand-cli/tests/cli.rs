@@ -166,7 +166,7 @@ fn fk_json_matches_the_library_forward_kinematics() {
             let rotation = Rotation3::from_euler_angles(r.x, r.y, r.z);
             assert_relative_eq!(
                 rotation.matrix(),
-                pose.rotation.to_rotation_matrix().matrix(),
+                &pose.to_homogeneous().fixed_view::<3, 3>(0, 0).into_owned(),
                 epsilon = 1e-9
             );
             assert_relative_eq!(

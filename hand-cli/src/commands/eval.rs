@@ -104,7 +104,7 @@ pub fn evaluate_state(
         .frames()
         .iter()
         .zip(&data.frame_poses)
-        .map(|(f, pose)| (f.name.clone(), pose_matrix(pose)))
+        .map(|(f, pose)| (f.name.clone(), pose_matrix(&pose.to_homogeneous())))
         .collect();
     let mut fingertip_jacobians = BTreeMap::new();
     let mut dexterity = BTreeMap::new();

@@ -60,7 +60,7 @@ pub fn fk_report(model: &Model, q: &[f64], all_frames: bool) -> CliResult<FkRepo
             PoseRecord::new(
                 Some(&f.name),
                 &model.frames()[f.tip_frame].name,
-                &data.frame_poses[f.tip_frame],
+                &data.frame_poses[f.tip_frame].to_homogeneous(),
             )
         })
         .collect();
@@ -69,7 +69,7 @@ pub fn fk_report(model: &Model, q: &[f64], all_frames: bool) -> CliResult<FkRepo
             .frames()
             .iter()
             .zip(&data.frame_poses)
-            .map(|(f, pose)| PoseRecord::new(None, &f.name, pose))
+            .map(|(f, pose)| PoseRecord::new(None, &f.name, &pose.to_homogeneous()))
             .collect()
     });
     Ok(FkReport {
