@@ -26,7 +26,7 @@ pub struct DemoArgs {
     #[arg(long, default_value = "out")]
     pub out_dir: PathBuf,
     /// Workspace samples per finger.
-    #[arg(long, default_value_t = 2000)]
+    #[arg(long, default_value_t = 5000)]
     pub samples: usize,
     /// Seed of the workspace samples.
     #[arg(long, default_value_t = 0)]
@@ -280,10 +280,7 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
     let png = args.out_dir.join("seed_hand_workspace.png");
     plot_workspace(
         &png,
-        &format!(
-            "{}: fingertip workspaces ({} samples per finger)",
-            model.name, args.samples
-        ),
+        &format!("{}: fingertip workspaces in the palm frame", model.name),
         &clouds,
         palm_outline(&model).as_ref(),
     )?;

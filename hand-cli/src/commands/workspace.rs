@@ -34,7 +34,7 @@ pub fn run(args: &WorkspaceArgs, out: &mut dyn Write) -> CliResult<()> {
     write_workspace_summary(&clouds, out)?;
     plot_workspace(
         &args.out,
-        &format!("{}: fingertip workspaces", model.name),
+        &format!("{}: fingertip workspaces in the palm frame", model.name),
         &clouds,
         palm_outline(&model).as_ref(),
     )?;
