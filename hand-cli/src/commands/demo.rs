@@ -1,6 +1,9 @@
 //! `dexhand demo [--out-dir out]`: a tour of the built-in `seed_hand`:
-//! its joints, fingertip poses and dexterity at three postures, a workspace
-//! summary and plot, and a collision report at a clear and a colliding posture.
+//! its joints; fingertip poses and dexterity at three postures (open,
+//! half-closed, and an IK pinch of thumb and index); a sampled workspace
+//! summary and `<out-dir>/seed_hand_workspace.png`; a collision report at
+//! those postures (clear ones and one with the tips in contact) and at a
+//! colliding one (index and middle crossed).
 
 use std::io::Write;
 use std::path::PathBuf;
