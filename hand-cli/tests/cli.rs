@@ -350,6 +350,24 @@ fn bad_states_files_fail_with_a_message_naming_the_file_or_state() {
         &["eval", "seed_finger", "--states", &malformed],
         &["cannot parse states file", "malformed.json", "line 1"],
     );
+    let object = write("object.json", "{\"q\": [0, 0, 0, 0]}");
+    fails(
+        &["eval", "seed_finger", "--states", &object],
+        &["object.json", "expected a sequence"],
+    );
+    let good = write("good.json", "[{\"q\": [0, 0, 0, 0]}]");
+    let unwritable = dir.join("no_such_dir").join("out.json");
+    fails(
+        &[
+            "eval",
+            "seed_finger",
+            "--states",
+            &good,
+            "-o",
+            unwritable.to_str().unwrap(),
+        ],
+        &["output file", "no_such_dir"],
+    );
     let not_a_number = write("nan.json", "[{\"q\": [0, NaN, 0, 0]}]");
     fails(
         &["eval", "seed_finger", "--states", &not_a_number],
