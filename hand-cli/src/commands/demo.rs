@@ -151,10 +151,6 @@ fn spread(finger: &str) -> f64 {
     }
 }
 
-/// The pair of seed_hand in contact at every posture: the thumb's second
-/// joint sits exactly one link radius (7 mm) above the palm's face.
-const PERMANENT_CONTACT: (&str, &str) = ("palm", "thumb_j2_link");
-
 /// Per finger and posture: η = σ_min/σ_max and w = Π σᵢ (in mm³/rad³ so
 /// that the numbers read well) of the finger's translational Jacobian.
 fn write_dexterity_table(
@@ -292,7 +288,7 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
     let scene = Scene {
         tolerance_mm: 0.5,
         objects: Vec::new(),
-        ignored: vec![(PERMANENT_CONTACT.0.into(), PERMANENT_CONTACT.1.into())],
+        ignored: Vec::new(),
     };
     let crossed = posture(&model, |finger, k| match (finger, k) {
         ("index", 0) => -20.0,
@@ -305,26 +301,6 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
         ("pinch", &postures[2].1),
         ("index and middle crossed", &crossed),
     ];
-    let (a, b) = PERMANENT_CONTACT;
-    let mut contact = Vec::new();
-    for (name, q) in &checks {
-        let all = Scene {
-            tolerance_mm: scene.tolerance_mm,
-            ..Scene::default()
-        };
-        let summary = check_collisions(&model, q, &all, usize::MAX)?;
-        let d = summary
-            .closest
-            .iter()
-            .find(|p| p.first == a && p.second == b)
-            .map_or(f64::NAN, |p| p.distance_mm);
-        contact.push(format!("{d:.3} mm ({name})"));
-    }
-    writeln!(
-        out,
-        "pair {a} – {b} is in permanent contact (the thumb's second joint sits one link radius above the palm face): d = {}; it is left out below",
-        contact.join(", ")
-    )?;
     for (name, q) in checks {
         writeln!(out, "-- {name}:")?;
         write_summary(&check_collisions(&model, q, &scene, 3)?, out)?;
