@@ -1,34 +1,13 @@
 //! The dynamics algorithms allocate nothing once `DynamicsData` exists.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use hand_dynamics::{
     aba, coriolis_matrix, crba, forward_dynamics, gravity, kinetic_energy, nonlinear_effects,
     potential_energy, rnea, DynamicsData,
 };
 use hand_kinematics::builtin;
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: dexhand_tests::CountingAllocator = dexhand_tests::CountingAllocator;
 
 #[test]
 fn dynamics_hot_calls_do_not_allocate() {
@@ -38,7 +17,7 @@ fn dynamics_hot_calls_do_not_allocate() {
         let q: Vec<f64> = (0..model.nq()).map(|i| 0.1 * i as f64).collect();
         let v: Vec<f64> = (0..model.nq()).map(|i| 0.5 - 0.1 * i as f64).collect();
         let a: Vec<f64> = (0..model.nq()).map(|i| 0.2 * i as f64 - 1.0).collect();
-        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        let before = dexhand_tests::allocation_count();
         for _ in 0..5 {
             rnea(&model, &mut data, &q, &v, &a).unwrap();
             nonlinear_effects(&model, &mut data, &q, &v).unwrap();
@@ -52,7 +31,7 @@ fn dynamics_hot_calls_do_not_allocate() {
             kinetic_energy(&model, &mut data, &q, &v).unwrap();
             potential_energy(&model, &mut data, &q).unwrap();
         }
-        let count = ALLOCATIONS.load(Ordering::SeqCst) - before;
+        let count = dexhand_tests::allocation_count() - before;
         assert_eq!(count, 0, "{name}: {count} allocations");
     }
 }

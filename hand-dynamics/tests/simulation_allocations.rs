@@ -1,31 +1,10 @@
 //! `Integrator::step` and `Simulator::step` allocate nothing once built.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use hand_dynamics::{DynamicsData, Integrator, IntegratorKind, Simulator};
 use hand_kinematics::builtin;
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: dexhand_tests::CountingAllocator = dexhand_tests::CountingAllocator;
 
 #[test]
 fn steps_do_not_allocate() {
@@ -41,7 +20,7 @@ fn steps_do_not_allocate() {
             let mut sim = Simulator::new(model.clone(), kind, 1e-3).unwrap();
             let upper = model.upper_limits().as_slice().to_vec();
             let (mut q_up, mut v_up, push) = (upper.clone(), vec![0.0; nq], vec![1.0; nq]);
-            let before = ALLOCATIONS.load(Ordering::SeqCst);
+            let before = dexhand_tests::allocation_count();
             for _ in 0..50 {
                 integrator
                     .step(&model, &mut data, &mut q, &mut v, &tau, 1e-3)
@@ -54,7 +33,7 @@ fn steps_do_not_allocate() {
                     .step(&model, &mut data, &mut q_up, &mut v_up, &push, 1e-3)
                     .unwrap();
             }
-            let count = ALLOCATIONS.load(Ordering::SeqCst) - before;
+            let count = dexhand_tests::allocation_count() - before;
             assert_eq!(q_up, upper);
             assert_eq!(count, 0, "{name} {kind:?}: {count} allocations");
             assert!(sim.time() > 0.049);

@@ -1,35 +1,14 @@
 //! Forward kinematics, frame Jacobians and J̇ allocate nothing once `Data`
 //! exists (a counting global allocator proves it).
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use hand_kinematics::{
     builtin, forward_kinematics, forward_kinematics_velocity, frame_jacobian,
     frame_jacobian_time_variation, Data,
 };
 use nalgebra::Matrix6xX;
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: dexhand_tests::CountingAllocator = dexhand_tests::CountingAllocator;
 
 #[test]
 fn hot_kinematic_calls_do_not_allocate() {
@@ -40,7 +19,7 @@ fn hot_kinematic_calls_do_not_allocate() {
         let mut jdot = Matrix6xX::zeros(model.nq());
         let q: Vec<f64> = (0..model.nq()).map(|i| 0.1 * i as f64).collect();
         let qd: Vec<f64> = (0..model.nq()).map(|i| 0.3 - 0.05 * i as f64).collect();
-        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        let before = dexhand_tests::allocation_count();
         for _ in 0..10 {
             forward_kinematics(&model, &mut data, &q).unwrap();
             for frame in model.fingertip_frames() {
@@ -53,7 +32,7 @@ fn hot_kinematic_calls_do_not_allocate() {
                     .unwrap();
             }
         }
-        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        let after = dexhand_tests::allocation_count();
         assert_eq!(
             after - before,
             0,
@@ -65,8 +44,8 @@ fn hot_kinematic_calls_do_not_allocate() {
 
 #[test]
 fn the_counter_sees_allocations() {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = dexhand_tests::allocation_count();
     let v = std::hint::black_box(vec![1u8; 64]);
-    assert!(ALLOCATIONS.load(Ordering::SeqCst) > before);
+    assert!(dexhand_tests::allocation_count() > before);
     drop(v);
 }

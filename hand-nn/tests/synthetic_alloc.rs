@@ -2,36 +2,15 @@
 //! not grow with the number of samples (no per-sample or per-spike
 //! allocation), at 1 kHz and through the 200 Hz decimation.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use hand_nn::emg::synthetic::{generate, Grasp, SyntheticConfig};
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: dexhand_tests::CountingAllocator = dexhand_tests::CountingAllocator;
 
 fn allocations(config: &SyntheticConfig) -> usize {
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = dexhand_tests::allocation_count();
     let rec = generate(config, Grasp::PowerGrasp, 5).unwrap();
-    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    let after = dexhand_tests::allocation_count();
     assert!(rec.force.iter().any(|f| *f > 1.0));
     after - before
 }
