@@ -39,6 +39,7 @@ pub use training::{train, Optimiser, TrainerConfig, TrainingRecord, ValidationSp
 // Modules and re-exports of the RBF / RPCL / ROLS and EMG work.
 // (rbf)
 pub mod emg;
+pub mod experiments;
 pub mod least_squares;
 pub mod rbf;
 pub mod rls;

@@ -1,0 +1,169 @@
+//! EMG → grip-force experiments on a folder of recordings in the layout of
+//! `shared/data/emg_grip_force/raw/NN.csv`, printing markdown tables.
+//!
+//! ```text
+//! cargo run --release -p hand-nn --example emg_force -- report [DATA_DIR]
+//! cargo run --release -p hand-nn --example emg_force -- export OUT_DIR [DATA_DIR]
+//! ```
+//!
+//! `report` runs protocol (a) (per-session calibration, with and without a
+//! lag search), protocol (b) (leave-one-subject-out, 3 consecutive files per
+//! subject, with and without the remedies) and the hidden-size sweep 5/10/15/20.
+//! `export` writes the exact matrices of protocol (a) (every recording) and
+//! protocol (b) (every fold, per-session normalisation + channel alignment)
+//! with our test MAE and training time, for `scripts/emg/sklearn_compare.py`.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use hand_nn::emg::{load_recordings, LoadOptions, Recording};
+use hand_nn::experiments::{
+    cross_session, cross_session_split, cross_session_table, export_splits, fit_and_score,
+    hidden_size_sweep, leave_one_subject_out, per_session, per_session_split, per_session_table,
+    remedies_summary_table, sweep_table, ProtocolConfig, RecordingResult, Remedies, Split,
+};
+
+/// Candidate EMG → force delays, rows (0–400 ms at 200 Hz).
+const LAGS: [usize; 6] = [0, 10, 20, 40, 60, 80];
+
+fn default_data_dir() -> PathBuf {
+    std::env::var_os("DEXHAND_SHARED")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared")))
+        .join("data/emg_grip_force/raw")
+}
+
+fn load(dir: Option<&String>) -> hand_nn::Result<Vec<Recording>> {
+    let dir = dir.map(PathBuf::from).unwrap_or_else(default_data_dir);
+    eprintln!("loading recordings from {}", dir.display());
+    load_recordings(dir, &LoadOptions::default())
+}
+
+fn remedy_sets() -> Vec<Remedies> {
+    vec![
+        Remedies::default(),
+        Remedies {
+            per_session_normalisation: true,
+            ..Remedies::default()
+        },
+        Remedies {
+            per_session_normalisation: true,
+            channel_alignment: true,
+            ..Remedies::default()
+        },
+        Remedies {
+            per_session_normalisation: true,
+            channel_alignment: true,
+            lag_candidates: Some(LAGS.to_vec()),
+        },
+    ]
+}
+
+fn report(data: Option<&String>) -> hand_nn::Result<()> {
+    let recordings = load(data)?;
+    let config = ProtocolConfig::default();
+    println!("# EMG → grip force on {} recordings\n", recordings.len());
+    println!(
+        "Features: {} rows window, {} rows hop, ≥ {:.0} % measured force per window. \
+         Network: 10 sigmoid hidden, BFGS ≤ 500 epochs, early stop on the last 15 % of the \
+         training rows. Errors on force normalised per recording.\n",
+        config.features.emg.window,
+        config.features.emg.hop,
+        100.0 * config.features.min_measured_fraction
+    );
+    let a = per_session(&recordings, &config, None)?;
+    println!("## (a) per-session calibration (first 70 % → last 30 %), lag 0\n");
+    println!("{}", per_session_table(&a));
+    let a_lag = per_session(&recordings, &config, Some(&LAGS))?;
+    println!("## (a) per-session calibration, lag searched on the training part\n");
+    println!("{}", per_session_table(&a_lag));
+
+    let folds = leave_one_subject_out(&recordings, 3)?;
+    let mut b_reports = Vec::new();
+    for remedies in remedy_sets() {
+        let b = cross_session(&recordings, &folds, &remedies, &config)?;
+        println!(
+            "## (b) leave-one-subject-out, remedies: {}\n",
+            remedies.label()
+        );
+        println!("{}", cross_session_table(&b));
+        b_reports.push(b);
+    }
+    println!("## Summary (mean ± sd over recordings)\n");
+    let mut rows: Vec<(String, Vec<&RecordingResult>)> = vec![
+        ("(a) per-session, lag 0".into(), a.results.iter().collect()),
+        (
+            "(a) per-session, lag searched".into(),
+            a_lag.results.iter().collect(),
+        ),
+    ];
+    for b in &b_reports {
+        rows.push((format!("(b) LOSO, {}", b.remedies), b.results().collect()));
+    }
+    println!("{}", remedies_summary_table(rows));
+
+    println!("## Hidden-size sweep, protocol (a), lag 0\n");
+    let sweep = hidden_size_sweep(&recordings, &[5, 10, 15, 20], &config)?;
+    println!("{}", sweep_table(&sweep));
+    Ok(())
+}
+
+fn export(out: &String, data: Option<&String>) -> hand_nn::Result<()> {
+    let recordings = load(data)?;
+    let config = ProtocolConfig::default();
+    let mut splits: Vec<(String, String, Split, Vec<RecordingResult>)> = Vec::new();
+    for r in &recordings {
+        let split = per_session_split(r, &config, None)?;
+        let results = fit_and_score(&split, &config.trainer)?;
+        splits.push((format!("a_{}", r.name), "a".into(), split, results));
+    }
+    let remedies = Remedies {
+        per_session_normalisation: true,
+        channel_alignment: true,
+        lag_candidates: None,
+    };
+    for (k, fold) in leave_one_subject_out(&recordings, 3)?.iter().enumerate() {
+        let split = cross_session_split(&recordings, fold, &remedies, &config)?;
+        let results = fit_and_score(&split, &config.trainer)?;
+        splits.push((
+            format!("b_fold{}", k + 1),
+            format!("b ({})", remedies.label()),
+            split,
+            results,
+        ));
+    }
+    let entries: Vec<_> = splits
+        .iter()
+        .map(|(t, p, s, r)| (t.clone(), p.clone(), s, r.as_slice()))
+        .collect();
+    let manifest = export_splits(out, &entries)?;
+    println!("wrote {} splits and splits.json to {out}", manifest.len());
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        None | Some("report") => report(args.get(1)),
+        Some("export") => match args.get(1) {
+            Some(out) => export(out, args.get(2)),
+            None => {
+                eprintln!("usage: emg_force export OUT_DIR [DATA_DIR]");
+                return ExitCode::FAILURE;
+            }
+        },
+        Some(other) => {
+            eprintln!(
+                "unknown command {other:?}; use `report [DATA_DIR]` or `export OUT_DIR [DATA_DIR]`"
+            );
+            return ExitCode::FAILURE;
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,131 @@
+//! Channel-rotation alignment of the armband.
+//!
+//! The Myo's 8 electrodes sit on a ring; put on again, the ring is turned by
+//! some number k of electrode pitches, which permutes the channels
+//! circularly. The alignment undoes it: the activation pattern p of a
+//! recording (mean MAV per channel) is shifted by the k that maximises its
+//! Pearson correlation with a reference pattern r,
+//!
+//! k* = argmax_{k ∈ 0..8} corr(rot_k(p), r),  rot_k(p)_c = p_{(c + k) mod 8},
+//!
+//! and the same rotation is applied to every feature block of the recording.
+
+use nalgebra::DMatrix;
+
+use crate::emg::{Features, EMG_CHANNELS};
+use crate::error::{check_len, NnError, Result};
+
+/// Mean MAV of each channel over the windows of `features` (W × 32,
+/// channel-major [MAV, RMS, WL, ZC]): p_c = (1/W) Σ_j MAV_{j,c}.
+pub fn activation_pattern(features: &DMatrix<f64>) -> Result<[f64; EMG_CHANNELS]> {
+    check_len(
+        "EMG feature matrix",
+        "columns",
+        Features::COUNT * EMG_CHANNELS,
+        features.ncols(),
+    )?;
+    if features.nrows() == 0 {
+        return Err(NnError::InsufficientData {
+            what: "activation pattern".into(),
+            reason: "no feature rows".into(),
+        });
+    }
+    let mut p = [0.0; EMG_CHANNELS];
+    for (c, v) in p.iter_mut().enumerate() {
+        *v = features.column(Features::COUNT * c).mean();
+    }
+    Ok(p)
+}
+
+/// Pearson correlation of two patterns (0 if either is constant).
+fn correlation(a: &[f64; EMG_CHANNELS], b: &[f64; EMG_CHANNELS]) -> f64 {
+    let n = EMG_CHANNELS as f64;
+    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
+    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+    for (x, y) in a.iter().zip(b) {
+        sab += (x - ma) * (y - mb);
+        saa += (x - ma).powi(2);
+        sbb += (y - mb).powi(2);
+    }
+    if saa > 0.0 && sbb > 0.0 {
+        sab / (saa * sbb).sqrt()
+    } else {
+        0.0
+    }
+}
+
+/// rot_k(p)_c = p_{(c + k) mod 8}.
+fn rotate_pattern(p: &[f64; EMG_CHANNELS], k: usize) -> [f64; EMG_CHANNELS] {
+    std::array::from_fn(|c| p[(c + k) % EMG_CHANNELS])
+}
+
+/// k* = argmax_k corr(rot_k(pattern), reference) (the smallest k on ties).
+pub fn best_rotation(pattern: &[f64; EMG_CHANNELS], reference: &[f64; EMG_CHANNELS]) -> usize {
+    let mut best = (0, f64::NEG_INFINITY);
+    for k in 0..EMG_CHANNELS {
+        let r = correlation(&rotate_pattern(pattern, k), reference);
+        if r > best.1 {
+            best = (k, r);
+        }
+    }
+    best.0
+}
+
+/// The features with channel c taken from channel (c + k) mod 8: every
+/// 4-column block moves as a whole.
+pub fn rotate_channels(features: &DMatrix<f64>, k: usize) -> Result<DMatrix<f64>> {
+    let f = Features::COUNT;
+    check_len(
+        "EMG feature matrix",
+        "columns",
+        f * EMG_CHANNELS,
+        features.ncols(),
+    )?;
+    Ok(DMatrix::from_fn(
+        features.nrows(),
+        features.ncols(),
+        |i, j| {
+            let (c, q) = (j / f, j % f);
+            features[(i, f * ((c + k) % EMG_CHANNELS) + q)]
+        },
+    ))
+}
+
+/// Aligns a set of recordings among themselves and returns (rotations,
+/// reference): the first pattern is the initial reference, each other
+/// pattern is rotated onto it, and the reference is the mean of the
+/// aligned patterns. Recordings seen later (test sessions) are aligned to
+/// the returned reference with [`best_rotation`].
+pub fn align_to_reference(
+    patterns: &[[f64; EMG_CHANNELS]],
+) -> Result<(Vec<usize>, [f64; EMG_CHANNELS])> {
+    let Some(first) = patterns.first() else {
+        return Err(NnError::InsufficientData {
+            what: "channel alignment".into(),
+            reason: "no activation patterns".into(),
+        });
+    };
+    let rotations: Vec<usize> = patterns.iter().map(|p| best_rotation(p, first)).collect();
+    let mut reference = [0.0; EMG_CHANNELS];
+    for (p, &k) in patterns.iter().zip(&rotations) {
+        for (r, v) in reference.iter_mut().zip(rotate_pattern(p, k)) {
+            *r += v / patterns.len() as f64;
+        }
+    }
+    Ok((rotations, reference))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rotation_of_features_moves_whole_blocks() {
+        let f = DMatrix::from_fn(2, 32, |i, j| (100 * i + j) as f64);
+        let r = rotate_channels(&f, 3).unwrap();
+        assert_eq!(r[(1, 0)], 100.0 + 12.0);
+        assert_eq!(r[(0, 4 * 5 + 2)], 2.0);
+        assert_eq!(rotate_channels(&r, 5).unwrap(), f);
+        assert!(rotate_channels(&DMatrix::zeros(1, 31), 1).is_err());
+    }
+}

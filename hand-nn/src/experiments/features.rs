@@ -1,0 +1,186 @@
+//! From a [`Recording`] to a feature matrix and aligned force targets.
+//!
+//! The EMG runs through the Myo chain of [`crate::emg::process_batch`]
+//! (notch, band-pass, windowed MAV/RMS/WL/ZC per channel, channel-major,
+//! 4·8 = 32 columns). For the EMG window of rows [s, s + w) the force
+//! target is the mean of the **measured** force samples (those with
+//! [`Recording::force_valid`]) in the rows [s + L, s + L + w), L being the
+//! EMG → force delay (`lag`, in rows; EMG leads force):
+//!
+//! F_j = (1/|M_j|) Σ_{t ∈ M_j} F(t),  M_j = {t ∈ [s + L, s + L + w) : valid(t)}.
+//!
+//! A window is dropped when |M_j| < ⌈ρ·w⌉ (ρ = `min_measured_fraction`) or
+//! when its force window runs past the end of the recording. The
+//! interpolated force values of the loader are never used.
+//!
+//! # Window choice
+//!
+//! The rows come at ≈200–240 Hz, but the EMG is a sample-and-hold of the Myo
+//! stream (≈3 650 distinct EMG vectors in ≈12 150 rows, one new vector
+//! every ≈3.3 rows). A 200 ms window of 40 rows holds only ≈12 distinct EMG
+//! samples, so the default is 80 rows (≈400 ms, ≈24 distinct samples) every
+//! 20 rows (≈100 ms). The grip force varies below ≈1 Hz (the data set's own
+//! low-pass), so a 400 ms window does not blur it.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::emg::{process_batch, EmgConfig, Recording, EMG_CHANNELS};
+use crate::error::{NnError, Result};
+
+/// Settings of [`windowed_dataset`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct FeatureConfig {
+    /// The EMG chain (its `window` and `hop` are the feature window w and hop).
+    pub emg: EmgConfig,
+    /// ρ: least share of measured force samples in a force window (0 < ρ ≤ 1).
+    pub min_measured_fraction: f64,
+    /// L: delay of the force window after the EMG window, in rows.
+    pub lag: usize,
+}
+
+impl Default for FeatureConfig {
+    /// [`EmgConfig::myo_200hz`] with w = 80 rows and hop = 20 rows, ρ = 0.5
+    /// (every file has 15–35 % corrupted force polls), L = 0.
+    fn default() -> Self {
+        Self {
+            emg: EmgConfig {
+                window: 80,
+                hop: 20,
+                ..EmgConfig::myo_200hz()
+            },
+            min_measured_fraction: 0.5,
+            lag: 0,
+        }
+    }
+}
+
+impl FeatureConfig {
+    /// The same settings with delay `lag` rows.
+    pub fn with_lag(&self, lag: usize) -> Self {
+        Self {
+            lag,
+            ..self.clone()
+        }
+    }
+
+    /// Checks ρ ∈ (0, 1] and the EMG chain.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.min_measured_fraction > 0.0 && self.min_measured_fraction <= 1.0) {
+            return Err(NnError::InvalidParameter {
+                what: "min_measured_fraction".into(),
+                reason: format!("{} is not in (0, 1]", self.min_measured_fraction),
+            });
+        }
+        self.emg.validate()
+    }
+}
+
+/// The windows of one recording that survived, with their targets.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WindowedData {
+    /// Recording name (file stem).
+    pub name: String,
+    /// Features, one row per kept window (W × 32), channel-major
+    /// [MAV, RMS, WL, ZC] per channel.
+    pub features: DMatrix<f64>,
+    /// Mean measured force of each kept window, sensor counts (length W).
+    pub force: DVector<f64>,
+    /// First EMG row of each kept window.
+    pub window_starts: Vec<usize>,
+    /// Windows the EMG chain produced before dropping.
+    pub windows_total: usize,
+}
+
+impl WindowedData {
+    /// Number of kept windows W.
+    pub fn len(&self) -> usize {
+        self.force.len()
+    }
+
+    /// Whether no window was kept.
+    pub fn is_empty(&self) -> bool {
+        self.force.is_empty()
+    }
+
+    /// Windows dropped for too few measured force samples or a force
+    /// window past the end.
+    pub fn dropped(&self) -> usize {
+        self.windows_total - self.len()
+    }
+
+    /// The kept windows `rows` (indices into this data set).
+    pub fn select(&self, rows: &[usize]) -> Self {
+        Self {
+            name: self.name.clone(),
+            features: self.features.select_rows(rows),
+            force: self.force.select_rows(rows),
+            window_starts: rows.iter().map(|&r| self.window_starts[r]).collect(),
+            windows_total: rows.len(),
+        }
+    }
+}
+
+/// Windowed features and mean measured force of `recording` (see the module
+/// documentation for the formula and the drop rule). Errors name the
+/// recording when its sample rate differs from the chain's or no window
+/// survives.
+pub fn windowed_dataset(recording: &Recording, config: &FeatureConfig) -> Result<WindowedData> {
+    config.validate()?;
+    if recording.emg.ncols() != EMG_CHANNELS {
+        return Err(NnError::DimensionMismatch {
+            what: format!("EMG of recording {}", recording.name),
+            unit: "channels",
+            expected: EMG_CHANNELS,
+            got: recording.emg.ncols(),
+        });
+    }
+    if (recording.sample_rate_hz - config.emg.sample_rate_hz).abs() > 1e-9 {
+        return Err(NnError::InvalidParameter {
+            what: format!("sample rate of recording {}", recording.name),
+            reason: format!(
+                "{} Hz, the EMG chain is set for {} Hz",
+                recording.sample_rate_hz, config.emg.sample_rate_hz
+            ),
+        });
+    }
+    let batch = process_batch(&config.emg, &recording.emg, None)?;
+    let w = config.emg.window;
+    let n = recording.n_samples();
+    let needed = ((config.min_measured_fraction * w as f64).ceil() as usize).max(1);
+    let mut rows = Vec::new();
+    let mut force = Vec::new();
+    let mut starts = Vec::new();
+    for (j, &end) in batch.window_ends.iter().enumerate() {
+        let s = end + 1 - w;
+        let (a, b) = (s + config.lag, s + config.lag + w);
+        if b > n {
+            continue;
+        }
+        let (sum, count) = (a..b)
+            .filter(|&t| recording.force_valid[t])
+            .fold((0.0, 0usize), |(sum, c), t| {
+                (sum + recording.force[t], c + 1)
+            });
+        if count >= needed {
+            rows.push(j);
+            force.push(sum / count as f64);
+            starts.push(s);
+        }
+    }
+    if rows.is_empty() {
+        return Err(NnError::InsufficientData {
+            what: format!("windowed data of recording {}", recording.name),
+            reason: format!(
+                "none of {} windows has {needed} measured force samples",
+                batch.window_ends.len()
+            ),
+        });
+    }
+    Ok(WindowedData {
+        name: recording.name.clone(),
+        features: batch.features.select_rows(&rows),
+        force: DVector::from_vec(force),
+        window_starts: starts,
+        windows_total: batch.window_ends.len(),
+    })
+}

@@ -1,0 +1,29 @@
+//! EMG → grip-force experiments on recordings in the layout of
+//! `shared/data/emg_grip_force/raw/NN.csv`: windowed features with aligned
+//! force targets, the per-session calibration protocol (a), the
+//! cross-session generalisation protocol (b) with the literature's remedies
+//! (per-session normalisation, channel-rotation alignment of the armband,
+//! an EMG → force delay), hidden-size sweeps, plain-text reports and the
+//! CSV export for the scikit-learn comparison script
+//! (`scripts/emg/sklearn_compare.py`).
+
+pub mod alignment;
+pub mod export;
+pub mod features;
+pub mod lag;
+pub mod protocols;
+pub mod report;
+
+pub use alignment::{activation_pattern, align_to_reference, best_rotation, rotate_channels};
+pub use export::{export_splits, ExportedSplit};
+pub use features::{windowed_dataset, FeatureConfig, WindowedData};
+pub use lag::{search_lag, LagSearch};
+pub use protocols::{
+    cross_session, cross_session_split, fit_and_score, hidden_size_sweep, leave_one_subject_out,
+    normalise_force, per_session, per_session_split, scale_per_session, CrossSessionReport, Fold,
+    FoldResult, Metrics, PerSessionReport, ProtocolConfig, RecordingResult, Remedies, Split,
+    SweepRow,
+};
+pub use report::{
+    cross_session_table, per_session_table, remedies_summary_table, sweep_table, MeanSd,
+};

@@ -1,0 +1,538 @@
+//! The two evaluation protocols on real (or synthetic) recordings.
+//!
+//! * **(a) per-session calibration** ([`per_session`]), the way a prosthesis
+//!   is calibrated: for each recording the first 70 % of its windows train,
+//!   the last 30 % test. The windows that overlap the boundary
+//!   (⌈w/hop⌉ − 1 of them) are left out, so no EMG row is in both parts.
+//!   Features are min–max scaled per recording with the range of its
+//!   training part; the force is normalised per recording,
+//!   F* = (F − min F)/(max F − min F) over all its kept windows (the unit of
+//!   the reported MAE and RMSE; a maximum-contraction calibration would
+//!   give the same unit).
+//! * **(b) generalisation** ([`cross_session`]): train on some recordings,
+//!   test on recordings never seen, by [`Fold`]s such as
+//!   [`leave_one_subject_out`]. Targets are per-recording normalised force
+//!   as in (a). Without remedies the features are the raw windowed features
+//!   (the trainer's min–max scaler is fitted on the pooled training rows).
+//!   The [`Remedies`]: per-session min–max normalisation of the features
+//!   (each recording over its own windows, EMG only, no force needed),
+//!   channel-rotation alignment ([`super::alignment`]) and an EMG → force
+//!   delay chosen on the training recordings ([`super::lag`]).
+//!
+//! Metrics per test recording: accuracy % ([`prediction_accuracy_percent`]),
+//! MAE, RMSE, R² (all on normalised force). Training is deterministic
+//! (seeded by [`TrainerConfig::seed`]); only the measured training times
+//! vary between runs.
+
+use std::ops::Range;
+use std::time::Instant;
+
+use nalgebra::{DMatrix, DVector};
+
+use super::alignment::{activation_pattern, align_to_reference, best_rotation, rotate_channels};
+use super::features::{windowed_dataset, FeatureConfig, WindowedData};
+use super::lag::search_lag;
+use super::report::MeanSd;
+use crate::activation::Activation;
+use crate::emg::Recording;
+use crate::error::{NnError, Result};
+use crate::metrics::{mae, prediction_accuracy_percent, r_squared, rmse};
+use crate::mlp::LayerSpec;
+use crate::scaling::MinMaxScaler;
+use crate::training::{train, TrainerConfig};
+
+/// Settings shared by both protocols.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProtocolConfig {
+    /// Features and targets.
+    pub features: FeatureConfig,
+    /// The MLP and its training.
+    pub trainer: TrainerConfig,
+    /// Share of each recording's windows that trains in protocol (a).
+    pub train_fraction: f64,
+}
+
+impl Default for ProtocolConfig {
+    /// [`FeatureConfig::default`]; the study's network and MATLAB's
+    /// defaults as [`TrainerConfig::default`] (10 sigmoid hidden neurons,
+    /// linear output, BFGS, at most 500 epochs, early stopping on 15 % of
+    /// the training windows drawn at random) except max_fail = 20 instead of
+    /// 6: with a few hundred windows per session the first BFGS epochs make
+    /// the validation cost volatile and 6 failures stop training long before
+    /// the fit is good (see [`train`]); 70 % training share.
+    fn default() -> Self {
+        let mut trainer = TrainerConfig::default();
+        trainer.options.stop.max_fail = 20;
+        Self {
+            features: FeatureConfig::default(),
+            trainer,
+            train_fraction: 0.7,
+        }
+    }
+}
+
+impl ProtocolConfig {
+    /// The same settings with one hidden layer of `neurons` sigmoid neurons.
+    pub fn with_hidden(&self, neurons: usize) -> Self {
+        let mut c = self.clone();
+        c.trainer.hidden = vec![LayerSpec::new(neurons, Activation::Sigmoid)];
+        c
+    }
+}
+
+/// The literature's remedies for cross-session (b) evaluation.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Remedies {
+    /// Min–max scale each recording's features over its own windows.
+    pub per_session_normalisation: bool,
+    /// Rotate each recording's channels onto the training reference.
+    pub channel_alignment: bool,
+    /// Search the EMG → force delay (rows) among these on the training data;
+    /// `None` uses [`FeatureConfig::lag`].
+    pub lag_candidates: Option<Vec<usize>>,
+}
+
+impl Remedies {
+    /// A short label such as `norm+align+lag`, or `none`.
+    pub fn label(&self) -> String {
+        let mut parts = Vec::new();
+        if self.per_session_normalisation {
+            parts.push("norm");
+        }
+        if self.channel_alignment {
+            parts.push("align");
+        }
+        if self.lag_candidates.is_some() {
+            parts.push("lag");
+        }
+        if parts.is_empty() {
+            "none".into()
+        } else {
+            parts.join("+")
+        }
+    }
+}
+
+/// Test metrics of one recording (force normalised per recording).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Metrics {
+    /// 100 (1 − MAE / range of the true test force).
+    pub accuracy_percent: f64,
+    /// Mean absolute error.
+    pub mae: f64,
+    /// Root mean squared error.
+    pub rmse: f64,
+    /// Coefficient of determination.
+    pub r_squared: f64,
+    /// Test windows.
+    pub n_test: usize,
+}
+
+impl Metrics {
+    /// All four metrics of `predicted` against `truth`.
+    pub fn compute(truth: &[f64], predicted: &[f64]) -> Result<Self> {
+        Ok(Self {
+            accuracy_percent: prediction_accuracy_percent(truth, predicted)?,
+            mae: mae(truth, predicted)?,
+            rmse: rmse(truth, predicted)?,
+            r_squared: r_squared(truth, predicted)?,
+            n_test: truth.len(),
+        })
+    }
+}
+
+/// The result of one test recording.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RecordingResult {
+    /// Recording name.
+    pub name: String,
+    /// Test metrics.
+    pub metrics: Metrics,
+    /// MAE on the training rows of the model that was tested.
+    pub train_mae: f64,
+    /// Wall-clock seconds of the `train` call (not reproducible).
+    pub train_seconds: f64,
+    /// EMG → force delay used, rows.
+    pub lag: usize,
+    /// Channel rotation applied (0 without alignment).
+    pub rotation: usize,
+    /// Windows dropped for too few measured force samples.
+    pub dropped_windows: usize,
+}
+
+/// A training set and one or more test recordings, as matrices.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Split {
+    /// Split label.
+    pub name: String,
+    /// Training features (rows = windows).
+    pub x_train: DMatrix<f64>,
+    /// Training targets (normalised force).
+    pub y_train: DVector<f64>,
+    /// Test features.
+    pub x_test: DMatrix<f64>,
+    /// Test targets.
+    pub y_test: DVector<f64>,
+    /// (recording name, its rows in the test matrices, rotation, dropped windows).
+    pub tests: Vec<(String, Range<usize>, usize, usize)>,
+    /// EMG → force delay used, rows.
+    pub lag: usize,
+}
+
+/// F* = (F − min F)/(max F − min F); errors on a constant force.
+pub fn normalise_force(force: &DVector<f64>) -> Result<DVector<f64>> {
+    let (lo, hi) = (force.min(), force.max());
+    if hi <= lo {
+        return Err(NnError::InsufficientData {
+            what: "force normalisation".into(),
+            reason: "the force is constant".into(),
+        });
+    }
+    Ok(force.map(|f| (f - lo) / (hi - lo)))
+}
+
+/// Min–max scales every row of `features` with the range of the rows `fit`.
+pub fn scale_per_session(features: &DMatrix<f64>, fit: Range<usize>) -> Result<DMatrix<f64>> {
+    let rows: Vec<usize> = fit.collect();
+    MinMaxScaler::fit(&features.select_rows(&rows))?.transform(features)
+}
+
+/// The first `rows` rows of a recording (its dropped list cut to match).
+fn head(recording: &Recording, rows: usize) -> Recording {
+    Recording {
+        name: recording.name.clone(),
+        sample_rate_hz: recording.sample_rate_hz,
+        emg: recording.emg.rows(0, rows).into_owned(),
+        force: recording.force.rows(0, rows).into_owned(),
+        force_valid: recording.force_valid[..rows].to_vec(),
+        dropped: recording
+            .dropped
+            .iter()
+            .filter(|d| d.row < rows)
+            .cloned()
+            .collect(),
+        emg_updates: recording.emg_updates,
+    }
+}
+
+/// The protocol (a) split of one recording. With `lag_candidates` the delay
+/// is searched on the training part of the recording only.
+pub fn per_session_split(
+    recording: &Recording,
+    config: &ProtocolConfig,
+    lag_candidates: Option<&[usize]>,
+) -> Result<Split> {
+    let f = config.train_fraction;
+    if !(f > 0.0 && f < 1.0) {
+        return Err(NnError::InvalidParameter {
+            what: "train_fraction".into(),
+            reason: format!("{f} is not in (0, 1)"),
+        });
+    }
+    let lag = match lag_candidates {
+        Some(c) => {
+            let cut = (f * recording.n_samples() as f64).round() as usize;
+            search_lag(&[&head(recording, cut)], c, &config.features)?.lag
+        }
+        None => config.features.lag,
+    };
+    let data = windowed_dataset(recording, &config.features.with_lag(lag))?;
+    let n = data.len();
+    let n_train = (f * n as f64).round() as usize;
+    let gap = config.features.emg.window.div_ceil(config.features.emg.hop) - 1;
+    if n_train < 2 || n_train + gap + 2 > n {
+        return Err(NnError::InsufficientData {
+            what: format!("per-session split of recording {}", recording.name),
+            reason: format!("{n} windows"),
+        });
+    }
+    let x = scale_per_session(&data.features, 0..n_train)?;
+    let y = normalise_force(&data.force)?;
+    let test = n_train + gap..n;
+    Ok(Split {
+        name: recording.name.clone(),
+        x_train: x.rows(0, n_train).into_owned(),
+        y_train: y.rows(0, n_train).into_owned(),
+        x_test: x.rows(test.start, test.len()).into_owned(),
+        y_test: y.rows(test.start, test.len()).into_owned(),
+        tests: vec![(recording.name.clone(), 0..test.len(), 0, data.dropped())],
+        lag,
+    })
+}
+
+/// A set of test recordings (indices into the recordings); all others train.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Fold {
+    /// Label, e.g. `subject 3 (07, 08, 09)`.
+    pub name: String,
+    /// Indices of the test recordings.
+    pub test: Vec<usize>,
+}
+
+/// Leave-one-subject-out folds for recordings stored in subject order,
+/// `per_subject` consecutive recordings per subject (the shared data set:
+/// 24 files, 3 per subject, assumed to be subjects 1–8 in file order).
+pub fn leave_one_subject_out(recordings: &[Recording], per_subject: usize) -> Result<Vec<Fold>> {
+    let n = recordings.len();
+    if per_subject == 0 || n < 2 * per_subject || !n.is_multiple_of(per_subject) {
+        return Err(NnError::InvalidParameter {
+            what: "recordings per subject".into(),
+            reason: format!("{per_subject} does not split {n} recordings into ≥ 2 subjects"),
+        });
+    }
+    Ok((0..n / per_subject)
+        .map(|s| {
+            let test: Vec<usize> = (s * per_subject..(s + 1) * per_subject).collect();
+            let names: Vec<&str> = test.iter().map(|&i| recordings[i].name.as_str()).collect();
+            Fold {
+                name: format!("subject {} ({})", s + 1, names.join(", ")),
+                test,
+            }
+        })
+        .collect())
+}
+
+fn stack(parts: &[(DMatrix<f64>, DVector<f64>)]) -> (DMatrix<f64>, DVector<f64>) {
+    let n: usize = parts.iter().map(|p| p.0.nrows()).sum();
+    let k = parts.first().map_or(0, |p| p.0.ncols());
+    let mut x = DMatrix::zeros(n, k);
+    let mut y = DVector::zeros(n);
+    let mut at = 0;
+    for (px, py) in parts {
+        x.rows_mut(at, px.nrows()).copy_from(px);
+        y.rows_mut(at, py.len()).copy_from(py);
+        at += px.nrows();
+    }
+    (x, y)
+}
+
+/// The protocol (b) split of `fold`: training on every recording not in
+/// `fold.test`, with the requested remedies.
+pub fn cross_session_split(
+    recordings: &[Recording],
+    fold: &Fold,
+    remedies: &Remedies,
+    config: &ProtocolConfig,
+) -> Result<Split> {
+    if let Some(&i) = fold.test.iter().find(|&&i| i >= recordings.len()) {
+        return Err(NnError::InvalidParameter {
+            what: format!("fold {}", fold.name),
+            reason: format!("test index {i} but {} recordings", recordings.len()),
+        });
+    }
+    let train_idx: Vec<usize> = (0..recordings.len())
+        .filter(|i| !fold.test.contains(i))
+        .collect();
+    if train_idx.is_empty() || fold.test.is_empty() {
+        return Err(NnError::InsufficientData {
+            what: format!("fold {}", fold.name),
+            reason: format!(
+                "{} training and {} test recordings",
+                train_idx.len(),
+                fold.test.len()
+            ),
+        });
+    }
+    let lag = match &remedies.lag_candidates {
+        Some(c) => {
+            let train: Vec<&Recording> = train_idx.iter().map(|&i| &recordings[i]).collect();
+            search_lag(&train, c, &config.features)?.lag
+        }
+        None => config.features.lag,
+    };
+    let cfg = config.features.with_lag(lag);
+    let data: Vec<WindowedData> = train_idx
+        .iter()
+        .chain(&fold.test)
+        .map(|&i| windowed_dataset(&recordings[i], &cfg))
+        .collect::<Result<_>>()?;
+    let rotations = if remedies.channel_alignment {
+        let patterns: Vec<_> = data
+            .iter()
+            .map(|d| activation_pattern(&d.features))
+            .collect::<Result<_>>()?;
+        let n_train = train_idx.len();
+        let (mut rot, reference) = align_to_reference(&patterns[..n_train])?;
+        rot.extend(
+            patterns[n_train..]
+                .iter()
+                .map(|p| best_rotation(p, &reference)),
+        );
+        rot
+    } else {
+        vec![0; data.len()]
+    };
+    let prepared: Vec<(DMatrix<f64>, DVector<f64>)> = data
+        .iter()
+        .zip(&rotations)
+        .map(|(d, &k)| {
+            let mut x = rotate_channels(&d.features, k)?;
+            if remedies.per_session_normalisation {
+                x = scale_per_session(&x, 0..d.len())?;
+            }
+            Ok((x, normalise_force(&d.force)?))
+        })
+        .collect::<Result<_>>()?;
+    let n_train = train_idx.len();
+    let (x_train, y_train) = stack(&prepared[..n_train]);
+    let (x_test, y_test) = stack(&prepared[n_train..]);
+    let mut tests = Vec::new();
+    let mut at = 0;
+    for (j, d) in data[n_train..].iter().enumerate() {
+        tests.push((
+            d.name.clone(),
+            at..at + d.len(),
+            rotations[n_train + j],
+            d.dropped(),
+        ));
+        at += d.len();
+    }
+    Ok(Split {
+        name: fold.name.clone(),
+        x_train,
+        y_train,
+        x_test,
+        y_test,
+        tests,
+        lag,
+    })
+}
+
+/// Trains on `split` and scores each of its test recordings.
+pub fn fit_and_score(split: &Split, trainer: &TrainerConfig) -> Result<Vec<RecordingResult>> {
+    let t_train = DMatrix::from_column_slice(split.y_train.len(), 1, split.y_train.as_slice());
+    let start = Instant::now();
+    let (model, _) = train(trainer, &split.x_train, &t_train)?;
+    let train_seconds = start.elapsed().as_secs_f64();
+    let fit = model.predict_batch(&split.x_train)?;
+    let train_mae = mae(split.y_train.as_slice(), fit.as_slice())?;
+    let pred = model.predict_batch(&split.x_test)?;
+    split
+        .tests
+        .iter()
+        .map(|(name, rows, rotation, dropped)| {
+            let truth = &split.y_test.as_slice()[rows.clone()];
+            let p = &pred.as_slice()[rows.clone()];
+            Ok(RecordingResult {
+                name: name.clone(),
+                metrics: Metrics::compute(truth, p).map_err(|e| NnError::InvalidParameter {
+                    what: format!("metrics of recording {name} in split {}", split.name),
+                    reason: e.to_string(),
+                })?,
+                train_mae,
+                train_seconds,
+                lag: split.lag,
+                rotation: *rotation,
+                dropped_windows: *dropped,
+            })
+        })
+        .collect()
+}
+
+/// The results of protocol (a).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct PerSessionReport {
+    /// Whether the delay was searched.
+    pub lag_search: bool,
+    /// One result per recording.
+    pub results: Vec<RecordingResult>,
+}
+
+/// Protocol (a) on every recording (see the module documentation).
+pub fn per_session(
+    recordings: &[Recording],
+    config: &ProtocolConfig,
+    lag_candidates: Option<&[usize]>,
+) -> Result<PerSessionReport> {
+    let mut results = Vec::with_capacity(recordings.len());
+    for r in recordings {
+        let split = per_session_split(r, config, lag_candidates)?;
+        results.extend(fit_and_score(&split, &config.trainer)?);
+    }
+    Ok(PerSessionReport {
+        lag_search: lag_candidates.is_some(),
+        results,
+    })
+}
+
+/// The results of one protocol (b) fold.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct FoldResult {
+    /// The fold.
+    pub fold: Fold,
+    /// One result per test recording.
+    pub results: Vec<RecordingResult>,
+}
+
+/// The results of protocol (b) with one set of remedies.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CrossSessionReport {
+    /// [`Remedies::label`].
+    pub remedies: String,
+    /// One entry per fold.
+    pub folds: Vec<FoldResult>,
+}
+
+impl CrossSessionReport {
+    /// Every test recording's result, fold by fold.
+    pub fn results(&self) -> impl Iterator<Item = &RecordingResult> {
+        self.folds.iter().flat_map(|f| &f.results)
+    }
+}
+
+/// Protocol (b) over `folds` with `remedies`.
+pub fn cross_session(
+    recordings: &[Recording],
+    folds: &[Fold],
+    remedies: &Remedies,
+    config: &ProtocolConfig,
+) -> Result<CrossSessionReport> {
+    let folds = folds
+        .iter()
+        .map(|fold| {
+            let split = cross_session_split(recordings, fold, remedies, config)?;
+            Ok(FoldResult {
+                fold: fold.clone(),
+                results: fit_and_score(&split, &config.trainer)?,
+            })
+        })
+        .collect::<Result<_>>()?;
+    Ok(CrossSessionReport {
+        remedies: remedies.label(),
+        folds,
+    })
+}
+
+/// One row of [`hidden_size_sweep`].
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SweepRow {
+    /// Hidden neurons.
+    pub hidden: usize,
+    /// Training MAE over the recordings.
+    pub train_mae: MeanSd,
+    /// Test MAE over the recordings.
+    pub test_mae: MeanSd,
+    /// Test accuracy % over the recordings.
+    pub accuracy_percent: MeanSd,
+}
+
+/// Protocol (a) for each hidden-layer size in `sizes`.
+pub fn hidden_size_sweep(
+    recordings: &[Recording],
+    sizes: &[usize],
+    config: &ProtocolConfig,
+) -> Result<Vec<SweepRow>> {
+    sizes
+        .iter()
+        .map(|&h| {
+            let report = per_session(recordings, &config.with_hidden(h), None)?;
+            let r = &report.results;
+            Ok(SweepRow {
+                hidden: h,
+                train_mae: MeanSd::of(r.iter().map(|x| x.train_mae)),
+                test_mae: MeanSd::of(r.iter().map(|x| x.metrics.mae)),
+                accuracy_percent: MeanSd::of(r.iter().map(|x| x.metrics.accuracy_percent)),
+            })
+        })
+        .collect()
+}

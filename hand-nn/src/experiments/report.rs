@@ -1,0 +1,158 @@
+//! Plain-text (markdown) tables of the experiment results.
+
+use std::fmt::Write;
+
+use serde::Serialize;
+
+use super::protocols::{CrossSessionReport, PerSessionReport, RecordingResult, SweepRow};
+
+/// Mean and sample standard deviation s = √(Σ (xᵢ − x̄)² / (n − 1)) of n
+/// values (s = 0 for n ≤ 1; both NaN for n = 0).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MeanSd {
+    /// x̄.
+    pub mean: f64,
+    /// s.
+    pub sd: f64,
+    /// n.
+    pub n: usize,
+}
+
+impl MeanSd {
+    /// Mean and standard deviation of `values`.
+    pub fn of(values: impl IntoIterator<Item = f64>) -> Self {
+        let v: Vec<f64> = values.into_iter().collect();
+        let n = v.len();
+        if n == 0 {
+            return Self {
+                mean: f64::NAN,
+                sd: f64::NAN,
+                n,
+            };
+        }
+        let mean = v.iter().sum::<f64>() / n as f64;
+        let sd = if n > 1 {
+            (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
+        } else {
+            0.0
+        };
+        Self { mean, sd, n }
+    }
+
+    /// `mean ± sd` with `digits` decimals.
+    pub fn show(&self, digits: usize) -> String {
+        format!("{:.digits$} ± {:.digits$}", self.mean, self.sd)
+    }
+}
+
+const HEADER: &str = "| recording | test windows | dropped windows | lag (rows) | rotation | accuracy % | MAE | RMSE | R² | train MAE |\n|---|---|---|---|---|---|---|---|---|---|\n";
+
+fn row(out: &mut String, label: &str, r: &RecordingResult) {
+    let m = &r.metrics;
+    let _ = writeln!(
+        out,
+        "| {label} | {} | {} | {} | {} | {:.1} | {:.3} | {:.3} | {:.3} | {:.3} |",
+        m.n_test,
+        r.dropped_windows,
+        r.lag,
+        r.rotation,
+        m.accuracy_percent,
+        m.mae,
+        m.rmse,
+        m.r_squared,
+        r.train_mae
+    );
+}
+
+fn overall(out: &mut String, results: &[&RecordingResult]) {
+    let s = |f: fn(&RecordingResult) -> f64| MeanSd::of(results.iter().map(|r| f(r)));
+    let _ = writeln!(
+        out,
+        "| **mean ± sd** | | | | | {} | {} | {} | {} | {} |",
+        s(|r| r.metrics.accuracy_percent).show(1),
+        s(|r| r.metrics.mae).show(3),
+        s(|r| r.metrics.rmse).show(3),
+        s(|r| r.metrics.r_squared).show(3),
+        s(|r| r.train_mae).show(3),
+    );
+}
+
+/// Protocol (a): one row per recording and the mean ± sd over recordings.
+pub fn per_session_table(report: &PerSessionReport) -> String {
+    let mut out = String::from(HEADER);
+    for r in &report.results {
+        row(&mut out, &r.name, r);
+    }
+    overall(&mut out, &report.results.iter().collect::<Vec<_>>());
+    out
+}
+
+/// Protocol (b): one row per test recording (labelled with its fold) and
+/// the mean ± sd over test recordings.
+pub fn cross_session_table(report: &CrossSessionReport) -> String {
+    let mut out = String::from(HEADER);
+    for f in &report.folds {
+        for r in &f.results {
+            row(&mut out, &format!("{} [{}]", r.name, f.fold.name), r);
+        }
+    }
+    overall(&mut out, &report.results().collect::<Vec<_>>());
+    out
+}
+
+/// One row per labelled set of results: mean ± sd over recordings of
+/// accuracy, MAE, RMSE, R² and the training MAE.
+pub fn remedies_summary_table<'a>(
+    rows: impl IntoIterator<Item = (String, Vec<&'a RecordingResult>)>,
+) -> String {
+    let mut out = String::from(
+        "| protocol / remedies | recordings | accuracy % | MAE | RMSE | R² | train MAE |\n|---|---|---|---|---|---|---|\n",
+    );
+    for (label, results) in rows {
+        let s = |f: fn(&RecordingResult) -> f64| MeanSd::of(results.iter().map(|r| f(r)));
+        let _ = writeln!(
+            out,
+            "| {label} | {} | {} | {} | {} | {} | {} |",
+            results.len(),
+            s(|r| r.metrics.accuracy_percent).show(1),
+            s(|r| r.metrics.mae).show(3),
+            s(|r| r.metrics.rmse).show(3),
+            s(|r| r.metrics.r_squared).show(3),
+            s(|r| r.train_mae).show(3),
+        );
+    }
+    out
+}
+
+/// The hidden-size sweep: train and test MAE (mean ± sd over recordings).
+pub fn sweep_table(rows: &[SweepRow]) -> String {
+    let mut out = String::from(
+        "| hidden neurons | train MAE | test MAE | test accuracy % |\n|---|---|---|---|\n",
+    );
+    for r in rows {
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} |",
+            r.hidden,
+            r.train_mae.show(3),
+            r.test_mae.show(3),
+            r.accuracy_percent.show(1)
+        );
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mean_and_sample_sd() {
+        let s = MeanSd::of([1.0, 2.0, 3.0, 4.0]);
+        assert_eq!(s.mean, 2.5);
+        assert!((s.sd - (5.0f64 / 3.0).sqrt()).abs() < 1e-15);
+        assert_eq!(MeanSd::of([7.0]).sd, 0.0);
+        assert!(MeanSd::of([]).mean.is_nan());
+        assert_eq!(MeanSd::of([1.0, 3.0]).show(2), "2.00 ± 1.41");
+    }
+}
