@@ -10,8 +10,8 @@
 //! lag search), protocol (b) (leave-one-subject-out, 3 consecutive files per
 //! subject, with and without the remedies) and the hidden-size sweep 5/10/15/20.
 //! `export` writes the exact matrices of protocol (a) (every recording) and
-//! protocol (b) (every fold, per-session normalisation + channel alignment)
-//! with our test MAE and training time, for `scripts/emg/sklearn_compare.py`.
+//! protocol (b) (every fold, per-session normalisation) with our test MAE,
+//! training time, epochs and evaluations for three trainer variants, for `scripts/emg/sklearn_compare.py`.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -20,8 +20,10 @@ use hand_nn::emg::{load_recordings, LoadOptions, Recording};
 use hand_nn::experiments::{
     cross_session, cross_session_split, cross_session_table, export_splits, fit_and_score,
     hidden_size_sweep, leave_one_subject_out, per_session, per_session_split, per_session_table,
-    remedies_summary_table, sweep_table, ProtocolConfig, RecordingResult, Remedies, Split,
+    remedies_summary_table, sweep_table, ExportEntry, OursResult, ProtocolConfig, RecordingResult,
+    Remedies, Split,
 };
+use hand_nn::{Optimiser, TrainerConfig, ValidationSplit};
 
 /// Candidate EMG → force delays, rows (0–400 ms at 200 Hz).
 const LAGS: [usize; 6] = [0, 10, 20, 40, 60, 80];
@@ -49,6 +51,11 @@ fn remedy_sets() -> Vec<Remedies> {
         Remedies {
             per_session_normalisation: true,
             channel_alignment: true,
+            ..Remedies::default()
+        },
+        Remedies {
+            per_session_normalisation: true,
+            lag_candidates: Some(LAGS.to_vec()),
             ..Remedies::default()
         },
         Remedies {
@@ -108,34 +115,65 @@ fn report(data: Option<&String>) -> hand_nn::Result<()> {
     Ok(())
 }
 
+/// The trainer variants compared with scikit-learn: our default (early
+/// stopping), and the budget of scikit-learn's lbfgs (no validation split,
+/// at most 200 iterations) with dense BFGS and with L-BFGS(10).
+fn trainer_variants(config: &ProtocolConfig) -> Vec<(String, TrainerConfig)> {
+    let mut parity = config.trainer.clone();
+    parity.split = ValidationSplit::None;
+    parity.options.stop.max_epochs = 200;
+    let lbfgs = TrainerConfig {
+        optimiser: Optimiser::Lbfgs { memory: 10 },
+        ..parity.clone()
+    };
+    vec![
+        (
+            "bfgs, early stop, ≤ 500 epochs".into(),
+            config.trainer.clone(),
+        ),
+        ("bfgs, all rows, ≤ 200 epochs".into(), parity),
+        ("lbfgs(10), all rows, ≤ 200 epochs".into(), lbfgs),
+    ]
+}
+
 fn export(out: &String, data: Option<&String>) -> hand_nn::Result<()> {
     let recordings = load(data)?;
     let config = ProtocolConfig::default();
-    let mut splits: Vec<(String, String, Split, Vec<RecordingResult>)> = Vec::new();
+    let variants = trainer_variants(&config);
+    let mut splits: Vec<(String, String, Split)> = Vec::new();
     for r in &recordings {
         let split = per_session_split(r, &config, None)?;
-        let results = fit_and_score(&split, &config.trainer)?;
-        splits.push((format!("a_{}", r.name), "a".into(), split, results));
+        splits.push((format!("a_{}", r.name), "a".into(), split));
     }
     let remedies = Remedies {
         per_session_normalisation: true,
-        channel_alignment: true,
-        lag_candidates: None,
+        ..Remedies::default()
     };
     for (k, fold) in leave_one_subject_out(&recordings, 3)?.iter().enumerate() {
         let split = cross_session_split(&recordings, fold, &remedies, &config)?;
-        let results = fit_and_score(&split, &config.trainer)?;
         splits.push((
             format!("b_fold{}", k + 1),
             format!("b ({})", remedies.label()),
             split,
-            results,
         ));
     }
-    let entries: Vec<_> = splits
-        .iter()
-        .map(|(t, p, s, r)| (t.clone(), p.clone(), s, r.as_slice()))
-        .collect();
+    let mut entries = Vec::new();
+    for (tag, protocol, split) in &splits {
+        let ours = variants
+            .iter()
+            .map(|(label, trainer)| Ok(OursResult::new(label, &fit_and_score(split, trainer)?)))
+            .collect::<hand_nn::Result<Vec<_>>>()?;
+        eprintln!(
+            "{tag}: {:?}",
+            ours.iter().map(|o| o.test_mae).collect::<Vec<_>>()
+        );
+        entries.push(ExportEntry {
+            tag: tag.clone(),
+            protocol: protocol.clone(),
+            split,
+            ours,
+        });
+    }
     let manifest = export_splits(out, &entries)?;
     println!("wrote {} splits and splits.json to {out}", manifest.len());
     Ok(())

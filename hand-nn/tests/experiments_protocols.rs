@@ -8,8 +8,8 @@ use std::path::PathBuf;
 use hand_nn::emg::{load_recording, LoadOptions, Recording, EMG_CHANNELS};
 use hand_nn::experiments::{
     activation_pattern, best_rotation, cross_session, cross_session_split, export_splits,
-    fit_and_score, per_session, per_session_split, search_lag, windowed_dataset, FeatureConfig,
-    Fold, ProtocolConfig, Remedies,
+    fit_and_score, per_session, per_session_split, search_lag, windowed_dataset, ExportEntry,
+    FeatureConfig, Fold, OursResult, ProtocolConfig, Remedies,
 };
 use hand_nn::ValidationSplit;
 use nalgebra::{DMatrix, DVector};

@@ -4,7 +4,8 @@
 //! For each split two files `<tag>_train.csv` and `<tag>_test.csv`, header
 //! `f0,…,f31,target`, one row per window, floats in shortest round-trip
 //! form; and `splits.json`, a list of [`ExportedSplit`] with our own test
-//! MAE and training time on that split.
+//! MAE, training time, epochs and evaluations on that split for one or
+//! more trainer variants.
 
 use std::fmt::Write;
 use std::path::Path;
@@ -15,7 +16,46 @@ use serde::Serialize;
 use super::protocols::{RecordingResult, Split};
 use crate::error::{NnError, Result};
 
-/// One exported split and our result on it.
+/// Our result on one exported split with one trainer variant.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OursResult {
+    /// Variant label (e.g. `bfgs, early stop, ≤ 500 epochs`).
+    pub label: String,
+    /// Pooled test MAE over the split's test rows:
+    /// Σᵢ MAEᵢ nᵢ / Σᵢ nᵢ over its test recordings.
+    pub test_mae: f64,
+    /// Training MAE.
+    pub train_mae: f64,
+    /// Training wall-clock time, seconds.
+    pub train_seconds: f64,
+    /// Optimiser epochs.
+    pub epochs: usize,
+    /// Cost/gradient evaluations.
+    pub evaluations: usize,
+}
+
+impl OursResult {
+    /// Summarises `results` (the test recordings of one split).
+    pub fn new(label: &str, results: &[RecordingResult]) -> Self {
+        let n: usize = results.iter().map(|r| r.metrics.n_test).sum();
+        let pooled = results
+            .iter()
+            .map(|r| r.metrics.mae * r.metrics.n_test as f64)
+            .sum::<f64>()
+            / n.max(1) as f64;
+        let first = results.first();
+        Self {
+            label: label.to_string(),
+            test_mae: pooled,
+            train_mae: first.map_or(f64::NAN, |r| r.train_mae),
+            train_seconds: first.map_or(f64::NAN, |r| r.train_seconds),
+            epochs: first.map_or(0, |r| r.epochs),
+            evaluations: first.map_or(0, |r| r.evaluations),
+        }
+    }
+}
+
+/// One exported split and our results on it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ExportedSplit {
     /// File tag (`a_01`, `b_fold1`, …).
@@ -32,13 +72,21 @@ pub struct ExportedSplit {
     pub n_train: usize,
     /// Test rows.
     pub n_test: usize,
-    /// Our pooled test MAE over the split's test rows:
-    /// Σᵢ MAEᵢ nᵢ / Σᵢ nᵢ over its test recordings.
-    pub ours_test_mae: f64,
-    /// Our training MAE.
-    pub ours_train_mae: f64,
-    /// Our training wall-clock time, seconds.
-    pub ours_train_seconds: f64,
+    /// Our results, one per trainer variant.
+    pub ours: Vec<OursResult>,
+}
+
+/// What [`export_splits`] writes for one split.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExportEntry<'a> {
+    /// File tag.
+    pub tag: String,
+    /// Protocol label.
+    pub protocol: String,
+    /// The matrices.
+    pub split: &'a Split,
+    /// Our results on it.
+    pub ours: Vec<OursResult>,
 }
 
 fn csv(x: &DMatrix<f64>, y: &DVector<f64>) -> String {
@@ -61,39 +109,34 @@ fn write(path: &Path, text: &str) -> Result<()> {
     })
 }
 
-/// Writes each (tag, protocol, split, our results on it) to `dir` (created
-/// if missing) and the manifest `dir/splits.json`; returns the manifest.
-pub fn export_splits(
-    dir: impl AsRef<Path>,
-    entries: &[(String, String, &Split, &[RecordingResult])],
-) -> Result<Vec<ExportedSplit>> {
+/// Writes each entry's matrices to `dir` (created if missing) and the
+/// manifest `dir/splits.json`; returns the manifest.
+pub fn export_splits(dir: impl AsRef<Path>, entries: &[ExportEntry]) -> Result<Vec<ExportedSplit>> {
     let dir = dir.as_ref();
     std::fs::create_dir_all(dir).map_err(|e| NnError::Io {
         path: dir.display().to_string(),
         message: e.to_string(),
     })?;
     let mut manifest = Vec::with_capacity(entries.len());
-    for (tag, protocol, split, results) in entries {
-        let (train_csv, test_csv) = (format!("{tag}_train.csv"), format!("{tag}_test.csv"));
-        write(&dir.join(&train_csv), &csv(&split.x_train, &split.y_train))?;
-        write(&dir.join(&test_csv), &csv(&split.x_test, &split.y_test))?;
-        let n: usize = results.iter().map(|r| r.metrics.n_test).sum();
-        let pooled = results
-            .iter()
-            .map(|r| r.metrics.mae * r.metrics.n_test as f64)
-            .sum::<f64>()
-            / n.max(1) as f64;
+    for e in entries {
+        let (train_csv, test_csv) = (
+            format!("{}_train.csv", e.tag),
+            format!("{}_test.csv", e.tag),
+        );
+        write(
+            &dir.join(&train_csv),
+            &csv(&e.split.x_train, &e.split.y_train),
+        )?;
+        write(&dir.join(&test_csv), &csv(&e.split.x_test, &e.split.y_test))?;
         manifest.push(ExportedSplit {
-            tag: tag.clone(),
-            protocol: protocol.clone(),
-            name: split.name.clone(),
+            tag: e.tag.clone(),
+            protocol: e.protocol.clone(),
+            name: e.split.name.clone(),
             train_csv,
             test_csv,
-            n_train: split.y_train.len(),
-            n_test: split.y_test.len(),
-            ours_test_mae: pooled,
-            ours_train_mae: results.first().map_or(f64::NAN, |r| r.train_mae),
-            ours_train_seconds: results.first().map_or(f64::NAN, |r| r.train_seconds),
+            n_train: e.split.y_train.len(),
+            n_test: e.split.y_test.len(),
+            ours: e.ours.clone(),
         });
     }
     let json = serde_json::to_string_pretty(&manifest).map_err(|e| NnError::Parse {

@@ -15,7 +15,7 @@ pub mod protocols;
 pub mod report;
 
 pub use alignment::{activation_pattern, align_to_reference, best_rotation, rotate_channels};
-pub use export::{export_splits, ExportedSplit};
+pub use export::{export_splits, ExportEntry, ExportedSplit, OursResult};
 pub use features::{windowed_dataset, FeatureConfig, WindowedData};
 pub use lag::{search_lag, LagSearch};
 pub use protocols::{

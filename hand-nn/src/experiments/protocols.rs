@@ -152,6 +152,10 @@ pub struct RecordingResult {
     pub train_mae: f64,
     /// Wall-clock seconds of the `train` call (not reproducible).
     pub train_seconds: f64,
+    /// Optimiser epochs run.
+    pub epochs: usize,
+    /// Cost/gradient evaluations of the optimiser.
+    pub evaluations: usize,
     /// EMG → force delay used, rows.
     pub lag: usize,
     /// Channel rotation applied (0 without alignment).
@@ -402,7 +406,7 @@ pub fn cross_session_split(
 pub fn fit_and_score(split: &Split, trainer: &TrainerConfig) -> Result<Vec<RecordingResult>> {
     let t_train = DMatrix::from_column_slice(split.y_train.len(), 1, split.y_train.as_slice());
     let start = Instant::now();
-    let (model, _) = train(trainer, &split.x_train, &t_train)?;
+    let (model, record) = train(trainer, &split.x_train, &t_train)?;
     let train_seconds = start.elapsed().as_secs_f64();
     let fit = model.predict_batch(&split.x_train)?;
     let train_mae = mae(split.y_train.as_slice(), fit.as_slice())?;
@@ -421,6 +425,8 @@ pub fn fit_and_score(split: &Split, trainer: &TrainerConfig) -> Result<Vec<Recor
                 })?,
                 train_mae,
                 train_seconds,
+                epochs: record.epochs,
+                evaluations: record.evaluations,
                 lag: split.lag,
                 rotation: *rotation,
                 dropped_windows: *dropped,
