@@ -256,13 +256,16 @@ fn export_writes_the_exact_matrices() {
     let split = per_session_split(&r, &config, None).unwrap();
     let results = fit_and_score(&split, &config.trainer).unwrap();
     let dir = std::env::temp_dir().join(format!("dexhand_export_{}", std::process::id()));
-    let manifest = export_splits(
-        &dir,
-        &[("a_syn".into(), "a".into(), &split, results.as_slice())],
-    )
-    .unwrap();
+    let entry = ExportEntry {
+        tag: "a_syn".into(),
+        protocol: "a".into(),
+        split: &split,
+        ours: vec![OursResult::new("bfgs", &results)],
+    };
+    let manifest = export_splits(&dir, &[entry]).unwrap();
     assert_eq!(manifest[0].n_train, split.y_train.len());
-    assert_eq!(manifest[0].ours_test_mae, results[0].metrics.mae);
+    assert_eq!(manifest[0].ours[0].test_mae, results[0].metrics.mae);
+    assert_eq!(manifest[0].ours[0].epochs, 20);
     let text = std::fs::read_to_string(dir.join("a_syn_train.csv")).unwrap();
     let mut lines = text.lines();
     assert_eq!(lines.next().unwrap().split(',').count(), 33);
