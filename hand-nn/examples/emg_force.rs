@@ -19,9 +19,9 @@ use std::process::ExitCode;
 use hand_nn::emg::{load_recordings, LoadOptions, Recording};
 use hand_nn::experiments::{
     cross_session, cross_session_split, cross_session_table, export_splits, fit_and_score,
-    hidden_size_sweep, leave_one_subject_out, per_session, per_session_split, per_session_table,
-    remedies_summary_table, sweep_table, ExportEntry, OursResult, ProtocolConfig, RecordingResult,
-    Remedies, Split,
+    hidden_size_sweep, leave_one_subject_out, per_fold_table, per_session, per_session_split,
+    per_session_table, remedies_summary_table, sweep_table, ExportEntry, OursResult,
+    ProtocolConfig, RecordingResult, Remedies, Split,
 };
 use hand_nn::{Optimiser, TrainerConfig, ValidationSplit};
 
@@ -94,6 +94,8 @@ fn report(data: Option<&String>) -> hand_nn::Result<()> {
             remedies.label()
         );
         println!("{}", cross_session_table(&b));
+        println!("By subject (mean ± sd over its recordings):\n");
+        println!("{}", per_fold_table(&b));
         b_reports.push(b);
     }
     println!("## Summary (mean ± sd over recordings)\n");

@@ -3,7 +3,8 @@
 //! The Myo's 8 electrodes sit on a ring; put on again, the ring is turned by
 //! some number k of electrode pitches, which permutes the channels
 //! circularly. The alignment undoes it: the activation pattern p of a
-//! recording (mean MAV per channel) is shifted by the k that maximises its
+//! recording ([`activation_pattern`]: mean MAV per channel over its active
+//! windows) is shifted by the k that maximises its
 //! Pearson correlation with a reference pattern r,
 //!
 //! k* = argmax_{k ∈ 0..8} corr(rot_k(p), r),  rot_k(p)_c = p_{(c + k) mod 8},
@@ -15,8 +16,15 @@ use nalgebra::DMatrix;
 use crate::emg::{Features, EMG_CHANNELS};
 use crate::error::{check_len, NnError, Result};
 
-/// Mean MAV of each channel over the windows of `features` (W × 32,
-/// channel-major [MAV, RMS, WL, ZC]): p_c = (1/W) Σ_j MAV_{j,c}.
+/// The activation pattern of a recording: the mean MAV of each channel over
+/// its *active* windows, those whose total MAV Σ_c MAV_{j,c} is at or above
+/// its upper quartile (EMG only, no force needed):
+///
+/// p_c = (1/|A|) Σ_{j ∈ A} MAV_{j,c},  A = {j : Σ_c MAV_{j,c} ≥ Q₀.₇₅}.
+///
+/// Resting windows carry the electrodes' noise floor, not the muscles'
+/// spatial pattern, so they are left out. `features` is W × 32,
+/// channel-major [MAV, RMS, WL, ZC].
 pub fn activation_pattern(features: &DMatrix<f64>) -> Result<[f64; EMG_CHANNELS]> {
     check_len(
         "EMG feature matrix",
@@ -30,9 +38,17 @@ pub fn activation_pattern(features: &DMatrix<f64>) -> Result<[f64; EMG_CHANNELS]
             reason: "no feature rows".into(),
         });
     }
+    let mav = |j: usize, c: usize| features[(j, Features::COUNT * c)];
+    let total: Vec<f64> = (0..features.nrows())
+        .map(|j| (0..EMG_CHANNELS).map(|c| mav(j, c)).sum())
+        .collect();
+    let mut sorted = total.clone();
+    sorted.sort_by(f64::total_cmp);
+    let q75 = sorted[(3 * (sorted.len() - 1)) / 4];
+    let active: Vec<usize> = (0..total.len()).filter(|&j| total[j] >= q75).collect();
     let mut p = [0.0; EMG_CHANNELS];
     for (c, v) in p.iter_mut().enumerate() {
-        *v = features.column(Features::COUNT * c).mean();
+        *v = active.iter().map(|&j| mav(j, c)).sum::<f64>() / active.len() as f64;
     }
     Ok(p)
 }
@@ -118,6 +134,21 @@ pub fn align_to_reference(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn pattern_averages_the_active_quarter() {
+        // 8 windows; window j has MAV j + 1 on channel 0 and 1 on channel 1.
+        let f = DMatrix::from_fn(8, 32, |j, k| match k {
+            0 => (j + 1) as f64,
+            4 => 1.0,
+            _ => 0.0,
+        });
+        // Totals 2..9; Q(0.75) by the lower index (3·7)/4 = 5 is 7: windows 5, 6, 7.
+        let p = activation_pattern(&f).unwrap();
+        assert_eq!(p[0], 7.0);
+        assert_eq!(p[1], 1.0);
+        assert_eq!(p[2], 0.0);
+    }
 
     #[test]
     fn rotation_of_features_moves_whole_blocks() {

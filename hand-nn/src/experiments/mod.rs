@@ -25,5 +25,6 @@ pub use protocols::{
     SweepRow,
 };
 pub use report::{
-    cross_session_table, per_session_table, remedies_summary_table, sweep_table, MeanSd,
+    cross_session_table, per_fold_table, per_session_table, remedies_summary_table, sweep_table,
+    MeanSd,
 };

@@ -100,6 +100,17 @@ pub fn cross_session_table(report: &CrossSessionReport) -> String {
     out
 }
 
+/// Protocol (b) by fold (e.g. by subject): mean ± sd over the fold's test
+/// recordings, one row per fold.
+pub fn per_fold_table(report: &CrossSessionReport) -> String {
+    remedies_summary_table(
+        report
+            .folds
+            .iter()
+            .map(|f| (f.fold.name.clone(), f.results.iter().collect())),
+    )
+}
+
 /// One row per labelled set of results: mean ± sd over recordings of
 /// accuracy, MAE, RMSE, R² and the training MAE.
 pub fn remedies_summary_table<'a>(
