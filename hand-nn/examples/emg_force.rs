@@ -20,8 +20,8 @@ use hand_nn::emg::{load_recordings, LoadOptions, Recording};
 use hand_nn::experiments::{
     cross_session, cross_session_split, cross_session_table, export_splits, fit_and_score,
     hidden_size_sweep, leave_one_subject_out, per_fold_table, per_session, per_session_split,
-    per_session_table, remedies_summary_table, sweep_table, ExportEntry, OursResult,
-    ProtocolConfig, RecordingResult, Remedies, Split,
+    per_session_table, summary_table, sweep_table, ExportEntry, OursResult, ProtocolConfig,
+    RecordingResult, Remedies, Split,
 };
 use hand_nn::{Optimiser, TrainerConfig, ValidationSplit};
 
@@ -109,7 +109,7 @@ fn report(data: Option<&String>) -> hand_nn::Result<()> {
     for b in &b_reports {
         rows.push((format!("(b) LOSO, {}", b.remedies), b.results().collect()));
     }
-    println!("{}", remedies_summary_table(rows));
+    println!("{}", summary_table("protocol / remedies", rows));
 
     println!("## Hidden-size sweep, protocol (a), lag 0\n");
     let sweep = hidden_size_sweep(&recordings, &[5, 10, 15, 20], &config)?;

@@ -25,6 +25,5 @@ pub use protocols::{
     SweepRow,
 };
 pub use report::{
-    cross_session_table, per_fold_table, per_session_table, remedies_summary_table, sweep_table,
-    MeanSd,
+    cross_session_table, per_fold_table, per_session_table, summary_table, sweep_table, MeanSd,
 };

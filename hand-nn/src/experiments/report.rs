@@ -103,7 +103,8 @@ pub fn cross_session_table(report: &CrossSessionReport) -> String {
 /// Protocol (b) by fold (e.g. by subject): mean ± sd over the fold's test
 /// recordings, one row per fold.
 pub fn per_fold_table(report: &CrossSessionReport) -> String {
-    remedies_summary_table(
+    summary_table(
+        "fold",
         report
             .folds
             .iter()
@@ -111,13 +112,14 @@ pub fn per_fold_table(report: &CrossSessionReport) -> String {
     )
 }
 
-/// One row per labelled set of results: mean ± sd over recordings of
-/// accuracy, MAE, RMSE, R² and the training MAE.
-pub fn remedies_summary_table<'a>(
+/// One row per labelled set of results (`first_column` heads the labels):
+/// mean ± sd over recordings of accuracy, MAE, RMSE, R² and the training MAE.
+pub fn summary_table<'a>(
+    first_column: &str,
     rows: impl IntoIterator<Item = (String, Vec<&'a RecordingResult>)>,
 ) -> String {
-    let mut out = String::from(
-        "| protocol / remedies | recordings | accuracy % | MAE | RMSE | R² | train MAE |\n|---|---|---|---|---|---|---|\n",
+    let mut out = format!(
+        "| {first_column} | recordings | accuracy % | MAE | RMSE | R² | train MAE |\n|---|---|---|---|---|---|---|\n",
     );
     for (label, results) in rows {
         let s = |f: fn(&RecordingResult) -> f64| MeanSd::of(results.iter().map(|r| f(r)));
