@@ -72,11 +72,14 @@ fn report(data: Option<&String>) -> hand_nn::Result<()> {
     println!("# EMG → grip force on {} recordings\n", recordings.len());
     println!(
         "Features: {} rows window, {} rows hop, ≥ {:.0} % measured force per window. \
-         Network: 10 sigmoid hidden, BFGS ≤ 500 epochs, early stop on the last 15 % of the \
-         training rows. Errors on force normalised per recording.\n",
+         Network: 10 sigmoid hidden, BFGS ≤ {} epochs, validation split {:?}, max_fail {}. \
+         Errors on force normalised per recording.\n",
         config.features.emg.window,
         config.features.emg.hop,
-        100.0 * config.features.min_measured_fraction
+        100.0 * config.features.min_measured_fraction,
+        config.trainer.options.stop.max_epochs,
+        config.trainer.split,
+        config.trainer.options.stop.max_fail,
     );
     let a = per_session(&recordings, &config, None)?;
     println!("## (a) per-session calibration (first 70 % → last 30 %), lag 0\n");
