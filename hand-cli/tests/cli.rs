@@ -619,11 +619,7 @@ fn demo_runs_and_writes_its_workspace_png() {
 
 /// `shared/models` beside the repository (the first ancestor that has it).
 fn shared_models() -> PathBuf {
-    let here = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    here.ancestors()
-        .map(|a| a.join("shared").join("models"))
-        .find(|p| p.is_dir())
-        .unwrap_or_else(|| panic!("no shared/models beside {}", here.display()))
+    dexhand_tests::shared_path("models").unwrap_or_else(|e| panic!("{e}"))
 }
 
 #[test]

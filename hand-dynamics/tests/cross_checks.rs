@@ -26,17 +26,8 @@ fn load(name: &str) -> Model {
     if !name.ends_with(".urdf") {
         return builtin::by_name(name).unwrap();
     }
-    let here = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let path = here
-        .ancestors()
-        .map(|a| a.join("shared").join("models").join(name))
-        .find(|p| p.is_file())
-        .unwrap_or_else(|| {
-            panic!(
-                "{name} not found in shared/models beside {}",
-                here.display()
-            )
-        });
+    let path =
+        dexhand_tests::shared_path(&format!("models/{name}")).unwrap_or_else(|e| panic!("{e}"));
     Model::from_urdf_file(&path).unwrap()
 }
 

@@ -43,11 +43,7 @@ fn bench_model(c: &mut Criterion, label: &str, model: &Model) {
 
 /// The Allegro hand from `shared/models` beside the checkout, if present.
 fn allegro() -> Option<Model> {
-    let here = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let path = here
-        .ancestors()
-        .map(|a| a.join("shared/models/allegro_hand/allegro_hand_right.urdf"))
-        .find(|p| p.is_file())?;
+    let path = dexhand_tests::shared_path("models/allegro_hand/allegro_hand_right.urdf").ok()?;
     Model::from_urdf_file(&path).ok()
 }
 

@@ -20,11 +20,7 @@ const POSE_TOL: f64 = 1e-12;
 /// `shared/models` beside the repository: the first ancestor of this crate
 /// that holds `shared/models` (both /work/<checkout>/.. and CI have it).
 fn shared_models() -> PathBuf {
-    let here = Path::new(env!("CARGO_MANIFEST_DIR"));
-    here.ancestors()
-        .map(|a| a.join("shared").join("models"))
-        .find(|p| p.is_dir())
-        .unwrap_or_else(|| panic!("no shared/models beside {}", here.display()))
+    dexhand_tests::shared_path("models").unwrap_or_else(|e| panic!("{e}"))
 }
 
 fn fixture(name: &str) -> Value {

@@ -188,11 +188,7 @@ fn every_builtin_model_survives_urdf_round_trip() {
 /// written by `write_urdf` (URDF + hull meshes) and read back.
 #[test]
 fn real_hands_survive_write_urdf_with_their_meshes() {
-    let shared = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .ancestors()
-        .map(|a| a.join("shared/models"))
-        .find(|p| p.is_dir())
-        .expect("shared/models beside the repository");
+    let shared = dexhand_tests::shared_path("models").unwrap_or_else(|e| panic!("{e}"));
     for (k, file) in [
         "allegro_hand/allegro_hand_right.urdf",
         "leap_hand/leap_hand_right.urdf",

@@ -280,10 +280,7 @@ fn export_writes_the_exact_matrices() {
 }
 
 fn raw_dir() -> PathBuf {
-    std::env::var_os("DEXHAND_SHARED")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared")))
-        .join("data/emg_grip_force/raw")
+    dexhand_tests::shared_path("data/emg_grip_force/raw").unwrap_or_else(|e| panic!("{e}"))
 }
 
 #[test]

@@ -8,13 +8,10 @@ use hand_nn::emg::{
     EMG_CHANNELS,
 };
 
-/// `shared/` sits next to the repository (/work/main and /work/shared, the
-/// same in CI); `DEXHAND_SHARED` overrides its location.
+/// The recordings in `shared/` beside the checkout.
 fn raw_dir() -> PathBuf {
-    let shared = std::env::var_os("DEXHAND_SHARED")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared")));
-    let dir = shared.join("data/emg_grip_force/raw");
+    let dir =
+        dexhand_tests::shared_path("data/emg_grip_force/raw").unwrap_or_else(|e| panic!("{e}"));
     assert!(
         dir.is_dir(),
         "{} is missing: the shared data must sit next to the repository",
