@@ -1,0 +1,529 @@
+//! One FMU instance: the version-neutral engine behind the FMI 2 and 3
+//! ABI layers (variable access with checks, the state machine, fixed-step
+//! integration, FMU state save/restore and reset).
+
+use hand_dynamics::{kinetic_energy, DynamicsData, Integrator, IntegratorKind};
+use hand_kinematics::Model;
+
+use crate::engine::{Causality, FmuState, Mode, Quantity, Variability, VariableTable};
+use crate::error::{invalid, FmuError, Result};
+use crate::settings::{Controller, Package};
+
+/// Relative tolerance on communication points: |t − t_FMU| ≤ 1e-9 · max(1, |t_FMU|).
+const TIME_TOLERANCE: f64 = 1e-9;
+
+/// An FMU instance of one packaged model.
+///
+/// The plant is M(q) q̈ + C q̇ + G = τ + τ_p (passive joint damping
+/// included) integrated by RK4 ([`Integrator`]) with joint stops; a
+/// communication step h is split into n = ⌈h / step⌉ sub-steps of h / n,
+/// the torque held over each sub-step: τ = input (no controller) or
+/// τ = k_p (q_ref − q) − k_d q̇ at the sub-step's start (PD).
+/// [`Instance::do_step`] allocates nothing.
+///
+/// ```
+/// use hand_fmu::{Instance, Package, Settings};
+/// let model = hand_kinematics::builtin::seed_finger().unwrap();
+/// let mut fmu = Instance::new(Package::new(model, Settings::default()).unwrap()).unwrap();
+/// fmu.enter_initialization_mode().unwrap();
+/// fmu.exit_initialization_mode().unwrap();
+/// fmu.do_step(0.0, 0.01).unwrap();
+/// let q = fmu.table().by_name("j2.q").unwrap().value_reference;
+/// let mut value = [0.0];
+/// fmu.get_real(&[q], &mut value).unwrap();
+/// assert!(value[0] != 0.0); // gravity moved the finger
+/// ```
+#[derive(Debug, Clone)]
+pub struct Instance {
+    package: Package,
+    table: VariableTable,
+    /// The model the integrator runs: the packaged one with the gravity
+    /// and damping parameters applied at ExitInitializationMode.
+    model: Model,
+    data: DynamicsData,
+    integrator: Integrator,
+    state: FmuState,
+    /// Torque applied over the current sub-step (and output `tau_applied`).
+    tau: Vec<f64>,
+    /// Fingertip positions, recomputed with the outputs.
+    tips: Vec<[f64; 3]>,
+    kinetic: f64,
+    outputs_current: bool,
+}
+
+impl Instance {
+    /// A new instance in mode [`Mode::Instantiated`] with the start values
+    /// of the table.
+    pub fn new(package: Package) -> Result<Self> {
+        package.settings.check()?;
+        let table = VariableTable::new(&package.model, &package.settings);
+        let model = package.model.clone();
+        let n = model.nq();
+        let state = Self::start_state(&package);
+        Ok(Self {
+            table,
+            data: DynamicsData::new(&model),
+            integrator: Integrator::new(&model, IntegratorKind::Rk4),
+            tau: vec![0.0; n],
+            tips: vec![[0.0; 3]; model.fingers().len()],
+            kinetic: 0.0,
+            outputs_current: false,
+            state,
+            model,
+            package,
+        })
+    }
+
+    /// The state right after instantiation: t = 0, q = q₀ = neutral, q̇ = 0,
+    /// inputs and parameters at their start values.
+    fn start_state(package: &Package) -> FmuState {
+        let model = &package.model;
+        let neutral = model.neutral().as_slice().to_vec();
+        let inputs = match package.settings.controller {
+            Controller::None => vec![0.0; model.nq()],
+            Controller::Pd => neutral.clone(),
+        };
+        FmuState {
+            mode: Mode::Instantiated,
+            time: 0.0,
+            stop_time: None,
+            q: neutral.clone(),
+            qd: vec![0.0; model.nq()],
+            inputs,
+            gravity_z: model.gravity().z,
+            damping: model
+                .coordinates()
+                .iter()
+                .map(|c| model.joints()[c.joint].dynamics.damping)
+                .collect(),
+            q0: neutral,
+            kp: package.settings.kp,
+            kd: package.settings.kd,
+            step: package.settings.step,
+        }
+    }
+
+    /// The variable table (value reference k = entry k).
+    pub fn table(&self) -> &VariableTable {
+        &self.table
+    }
+
+    /// The packaged model and settings.
+    pub fn package(&self) -> &Package {
+        &self.package
+    }
+
+    /// The model being integrated (parameters applied).
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The state-machine mode.
+    pub fn mode(&self) -> Mode {
+        self.state.mode
+    }
+
+    /// The current time (s).
+    pub fn time(&self) -> f64 {
+        self.state.time
+    }
+
+    /// Moves to [`Mode::Error`] when `result` failed.
+    fn guard<T>(&mut self, result: Result<T>) -> Result<T> {
+        if result.is_err() {
+            self.state.mode = Mode::Error;
+        }
+        result
+    }
+
+    /// Errors unless the mode is one of `allowed`.
+    fn require(&self, function: &'static str, allowed: &[Mode]) -> Result<()> {
+        if allowed.contains(&self.state.mode) {
+            Ok(())
+        } else {
+            Err(FmuError::CallOrder {
+                function,
+                mode: self.state.mode,
+            })
+        }
+    }
+
+    /// FMI SetupExperiment (Instantiated only): start time t₀ (finite) and
+    /// an optional stop time ≥ t₀; the tolerance is ignored (fixed step).
+    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Result<()> {
+        let result = self
+            .require("SetupExperiment", &[Mode::Instantiated])
+            .and_then(|_| {
+                if !start_time.is_finite() {
+                    return Err(invalid("startTime", format!("{start_time} is not finite")));
+                }
+                if let Some(stop) = stop_time {
+                    if !(stop.is_finite() && stop >= start_time) {
+                        return Err(invalid(
+                            "stopTime",
+                            format!("{stop} is not a finite time ≥ startTime {start_time}"),
+                        ));
+                    }
+                }
+                self.state.time = start_time;
+                self.state.stop_time = stop_time;
+                Ok(())
+            });
+        self.guard(result)
+    }
+
+    /// FMI EnterInitializationMode (Instantiated only).
+    pub fn enter_initialization_mode(&mut self) -> Result<()> {
+        let result = self.require("EnterInitializationMode", &[Mode::Instantiated]);
+        let result = self.guard(result);
+        if result.is_ok() {
+            self.state.mode = Mode::InitializationMode;
+        }
+        result
+    }
+
+    /// FMI ExitInitializationMode (InitializationMode only): applies the
+    /// gravity and damping parameters to the model, sets q = q₀, q̇ = 0 and
+    /// enters [`Mode::StepMode`].
+    pub fn exit_initialization_mode(&mut self) -> Result<()> {
+        let result = self
+            .require("ExitInitializationMode", &[Mode::InitializationMode])
+            .and_then(|_| self.apply_parameters());
+        let result = self.guard(result);
+        if result.is_ok() {
+            self.state.q.copy_from_slice(&self.state.q0);
+            self.state.qd.iter_mut().for_each(|v| *v = 0.0);
+            self.state.mode = Mode::StepMode;
+            self.outputs_current = false;
+        }
+        result
+    }
+
+    /// Rebuilds `self.model` from the package with gravity (0, 0, g_z)
+    /// replaced in z and the leader joints' damping set, when they differ
+    /// from the model's.
+    fn apply_parameters(&mut self) -> Result<()> {
+        let s = &self.state;
+        let unchanged = self.model.gravity().z == s.gravity_z
+            && self
+                .model
+                .coordinates()
+                .iter()
+                .zip(&s.damping)
+                .all(|(c, &d)| self.model.joints()[c.joint].dynamics.damping == d);
+        if unchanged {
+            return Ok(());
+        }
+        let encode = |e: serde_json::Error| FmuError::Resource {
+            path: "model (applying parameters)".into(),
+            message: e.to_string(),
+        };
+        let mut value = crate::settings::model_to_json_value(&self.package.model)?;
+        let missing = |what: &str| FmuError::Resource {
+            path: "model (applying parameters)".into(),
+            message: format!("the serialized model has no `{what}`"),
+        };
+        *value
+            .pointer_mut("/gravity/2")
+            .ok_or_else(|| missing("gravity"))? = s.gravity_z.into();
+        for (c, &d) in self.package.model.coordinates().iter().zip(&s.damping) {
+            let pointer = format!("/joints/{}/dynamics/damping", c.joint);
+            *value
+                .pointer_mut(&pointer)
+                .ok_or_else(|| missing(&pointer))? = d.into();
+        }
+        self.model = serde_json::from_value(value).map_err(encode)?;
+        Ok(())
+    }
+
+    /// FMI Terminate (StepMode or InitializationMode).
+    pub fn terminate(&mut self) -> Result<()> {
+        let result = self.require("Terminate", &[Mode::StepMode, Mode::InitializationMode]);
+        let result = self.guard(result);
+        if result.is_ok() {
+            self.state.mode = Mode::Terminated;
+        }
+        result
+    }
+
+    /// FMI Reset (any mode): back to [`Mode::Instantiated`] with the start
+    /// values, the packaged model restored.
+    pub fn reset(&mut self) {
+        self.state = Self::start_state(&self.package);
+        if self.model != self.package.model {
+            self.model = self.package.model.clone();
+        }
+        self.tau.iter_mut().for_each(|v| *v = 0.0);
+        self.outputs_current = false;
+    }
+
+    /// FMI GetReal: `out[k]` = value of `vrs[k]`. Allowed in every mode but
+    /// Instantiated; outputs are recomputed from the state when stale.
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<()> {
+        let result = self.get_real_checked(vrs, out);
+        self.guard(result)
+    }
+
+    fn get_real_checked(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<()> {
+        if !self.state.mode.can_get() {
+            return Err(FmuError::CallOrder {
+                function: "GetReal",
+                mode: self.state.mode,
+            });
+        }
+        if vrs.len() != out.len() {
+            return Err(invalid(
+                "GetReal",
+                format!("{} value references, {} values", vrs.len(), out.len()),
+            ));
+        }
+        for &vr in vrs {
+            self.table
+                .get(vr)
+                .ok_or(FmuError::UnknownValueReference(vr))?;
+        }
+        if !self.outputs_current {
+            self.update_outputs()?;
+        }
+        for (&vr, value) in vrs.iter().zip(out.iter_mut()) {
+            let quantity = self.table.variables()[vr as usize].quantity;
+            *value = self.value(quantity);
+        }
+        Ok(())
+    }
+
+    /// The current value of `quantity` (outputs as last computed).
+    fn value(&self, quantity: Quantity) -> f64 {
+        let s = &self.state;
+        match quantity {
+            Quantity::Torque(i) | Quantity::Setpoint(i) => s.inputs[i],
+            Quantity::Position(i) => s.q[i],
+            Quantity::Velocity(i) => s.qd[i],
+            Quantity::AppliedTorque(i) => self.tau[i],
+            Quantity::Tip { finger, axis } => self.tips[finger][axis],
+            Quantity::KineticEnergy => self.kinetic,
+            Quantity::GravityZ => s.gravity_z,
+            Quantity::Damping(i) => s.damping[i],
+            Quantity::Kp => s.kp,
+            Quantity::Kd => s.kd,
+            Quantity::InitialPosition(i) => s.q0[i],
+            Quantity::Step => s.step,
+        }
+    }
+
+    /// τ from the inputs and the state (the controller law).
+    fn compute_torque(&mut self) {
+        let s = &self.state;
+        match self.package.settings.controller {
+            Controller::None => self.tau.copy_from_slice(&s.inputs),
+            Controller::Pd => {
+                for i in 0..self.tau.len() {
+                    self.tau[i] = s.kp * (s.inputs[i] - s.q[i]) - s.kd * s.qd[i];
+                }
+            }
+        }
+    }
+
+    /// Applied torque, fingertip positions (forward kinematics) and kinetic
+    /// energy at the current state.
+    fn update_outputs(&mut self) -> Result<()> {
+        self.compute_torque();
+        self.kinetic = kinetic_energy(&self.model, &mut self.data, &self.state.q, &self.state.qd)?;
+        // kinetic_energy ran the forward kinematics at q.
+        let frames = &self.data.kinematics.frame_poses;
+        for (tip, finger) in self.tips.iter_mut().zip(self.model.fingers()) {
+            let p = frames[finger.tip_frame].translation.vector;
+            *tip = [p.x, p.y, p.z];
+        }
+        self.outputs_current = true;
+        Ok(())
+    }
+
+    /// FMI SetReal: sets every `vrs[k]` to `values[k]`, or none of them.
+    /// Instantiated / InitializationMode: inputs and parameters; StepMode:
+    /// inputs and tunable parameters. Values must be finite; damping and
+    /// gains ≥ 0, the step > 0, q₀ inside the joint limits.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
+        let result = self.set_real_checked(vrs, values);
+        self.guard(result)
+    }
+
+    fn set_real_checked(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
+        let mode = self.state.mode;
+        let before_step = matches!(mode, Mode::Instantiated | Mode::InitializationMode);
+        if !before_step && mode != Mode::StepMode {
+            return Err(FmuError::CallOrder {
+                function: "SetReal",
+                mode,
+            });
+        }
+        if vrs.len() != values.len() {
+            return Err(invalid(
+                "SetReal",
+                format!("{} value references, {} values", vrs.len(), values.len()),
+            ));
+        }
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let v = self
+                .table
+                .get(vr)
+                .ok_or(FmuError::UnknownValueReference(vr))?;
+            let settable = match v.causality {
+                Causality::Input => true,
+                Causality::Parameter => before_step || v.variability == Variability::Tunable,
+                Causality::Output => false,
+            };
+            if !settable {
+                return Err(invalid(
+                    &v.name,
+                    format!(
+                        "a {:?} {:?} variable cannot be set in mode {mode:?}",
+                        v.variability, v.causality
+                    ),
+                ));
+            }
+            if !value.is_finite() {
+                return Err(invalid(&v.name, format!("{value} is not finite")));
+            }
+            let bad = |reason: String| invalid(&v.name, format!("{value}: {reason}"));
+            match v.quantity {
+                Quantity::Damping(_) | Quantity::Kp | Quantity::Kd if value < 0.0 => {
+                    return Err(bad("must be ≥ 0".into()))
+                }
+                Quantity::Step if value <= 0.0 => return Err(bad("must be > 0".into())),
+                Quantity::InitialPosition(i) => {
+                    let limits = self.model.coordinates()[i].limits;
+                    if value < limits.lower || value > limits.upper {
+                        return Err(bad(format!(
+                            "outside the joint limits [{}, {}]",
+                            limits.lower, limits.upper
+                        )));
+                    }
+                }
+                _ => {}
+            }
+        }
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let s = &mut self.state;
+            match self.table.variables()[vr as usize].quantity {
+                Quantity::Torque(i) | Quantity::Setpoint(i) => s.inputs[i] = value,
+                Quantity::GravityZ => s.gravity_z = value,
+                Quantity::Damping(i) => s.damping[i] = value,
+                Quantity::Kp => s.kp = value,
+                Quantity::Kd => s.kd = value,
+                Quantity::InitialPosition(i) => {
+                    s.q0[i] = value;
+                    s.q[i] = value;
+                }
+                Quantity::Step => s.step = value,
+                Quantity::Position(_)
+                | Quantity::Velocity(_)
+                | Quantity::AppliedTorque(_)
+                | Quantity::Tip { .. }
+                | Quantity::KineticEnergy => {}
+            }
+        }
+        self.outputs_current = false;
+        Ok(())
+    }
+
+    /// FMI DoStep (StepMode only): integrates from `current_time` (must
+    /// equal the FMU time within 1e-9·max(1, |t|)) over `h` (finite, > 0,
+    /// not past a defined stop time) in ⌈h / step⌉ RK4 sub-steps, then
+    /// t ← current_time + h. On error the instance is in [`Mode::Error`].
+    pub fn do_step(&mut self, current_time: f64, h: f64) -> Result<()> {
+        let result = self.do_step_checked(current_time, h);
+        self.guard(result)
+    }
+
+    fn do_step_checked(&mut self, current_time: f64, h: f64) -> Result<()> {
+        self.require("DoStep", &[Mode::StepMode])?;
+        let t = self.state.time;
+        let tolerance = TIME_TOLERANCE * t.abs().max(1.0);
+        if !(current_time.is_finite() && (current_time - t).abs() <= tolerance) {
+            return Err(invalid(
+                "currentCommunicationPoint",
+                format!("{current_time} differs from the FMU time {t}"),
+            ));
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return Err(invalid(
+                "communicationStepSize",
+                format!("{h} is not a finite value > 0"),
+            ));
+        }
+        if let Some(stop) = self.state.stop_time {
+            if current_time + h > stop + TIME_TOLERANCE * stop.abs().max(1.0) {
+                return Err(invalid(
+                    "communicationStepSize",
+                    format!("a step of {h} from {current_time} passes the stop time {stop}"),
+                ));
+            }
+        }
+        for (i, value) in self.state.inputs.iter().enumerate() {
+            if !value.is_finite() {
+                let name = &self.table.variables()[i].name;
+                return Err(invalid(name, format!("input {value} is not finite")));
+            }
+        }
+        let substeps = (h / self.state.step - 1e-9).ceil().max(1.0);
+        let dt = h / substeps;
+        for _ in 0..substeps as u64 {
+            self.compute_torque();
+            self.integrator.step(
+                &self.model,
+                &mut self.data,
+                &mut self.state.q,
+                &mut self.state.qd,
+                &self.tau,
+                dt,
+            )?;
+        }
+        if let Some(i) = (0..self.state.q.len())
+            .find(|&i| !(self.state.q[i].is_finite() && self.state.qd[i].is_finite()))
+        {
+            return Err(invalid(
+                &self.model.coordinates()[i].name,
+                "the state diverged (not finite)",
+            ));
+        }
+        self.state.time = current_time + h;
+        self.outputs_current = false;
+        Ok(())
+    }
+
+    /// A copy of the evolving state (FMI GetFMUstate); any mode.
+    pub fn save_state(&self) -> FmuState {
+        self.state.clone()
+    }
+
+    /// Restores a saved state, mode included (FMI SetFMUstate); allowed in
+    /// every mode but Terminated. Errors for a state of another model size.
+    pub fn restore_state(&mut self, saved: &FmuState) -> Result<()> {
+        let result = self.restore_checked(saved);
+        self.guard(result)
+    }
+
+    fn restore_checked(&mut self, saved: &FmuState) -> Result<()> {
+        let n = self.model.nq();
+        let lengths = [
+            saved.q.len(),
+            saved.qd.len(),
+            saved.inputs.len(),
+            saved.damping.len(),
+            saved.q0.len(),
+        ];
+        if lengths.iter().any(|&l| l != n) {
+            return Err(invalid(
+                "FMU state",
+                format!("saved for another model (lengths {lengths:?}, nq = {n})"),
+            ));
+        }
+        self.state = saved.clone();
+        if matches!(saved.mode, Mode::StepMode | Mode::Terminated) {
+            self.apply_parameters()?;
+        }
+        self.outputs_current = false;
+        Ok(())
+    }
+}

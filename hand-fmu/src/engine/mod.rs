@@ -1,0 +1,16 @@
+//! The version-neutral FMU engine: variable table, state machine, stepping
+//! and FMU state, without any FMI type. The ABI layers ([`crate::fmi2`])
+//! translate C calls into these.
+
+pub mod instance;
+pub mod mode;
+pub mod state;
+pub mod variables;
+
+pub use instance::Instance;
+pub use mode::Mode;
+pub use state::FmuState;
+pub use variables::{Causality, Quantity, Variability, Variable, VariableTable, UNITS};
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,337 @@
+//! Unit tests of the engine: table, state machine, checks, stepping
+//! against the Rust `Simulator`, FMU state and reset.
+
+use hand_dynamics::{IntegratorKind, Simulator};
+use hand_kinematics::builtin;
+
+use crate::engine::{Causality, FmuState, Instance, Mode, Quantity, Variability};
+use crate::error::FmuError;
+use crate::settings::{Controller, Package, Settings};
+
+fn instance(controller: Controller) -> Instance {
+    let model = builtin::seed_finger().unwrap();
+    let settings = Settings {
+        controller,
+        ..Settings::default()
+    };
+    Instance::new(Package::new(model, settings).unwrap()).unwrap()
+}
+
+fn vr(fmu: &Instance, name: &str) -> u32 {
+    fmu.table().by_name(name).unwrap().value_reference
+}
+
+fn get(fmu: &mut Instance, name: &str) -> f64 {
+    let r = vr(fmu, name);
+    let mut out = [0.0];
+    fmu.get_real(&[r], &mut out).unwrap();
+    out[0]
+}
+
+fn started(controller: Controller) -> Instance {
+    let mut fmu = instance(controller);
+    fmu.enter_initialization_mode().unwrap();
+    fmu.exit_initialization_mode().unwrap();
+    fmu
+}
+
+#[test]
+fn table_lists_every_quantity_with_units_and_sequential_references() {
+    let fmu = instance(Controller::None);
+    let t = fmu.table();
+    // 4 coordinates × (tau, q, qd, tau_applied, damping, q0) + 3 tip + T + g + step.
+    assert_eq!(t.len(), 4 * 6 + 3 + 3);
+    for (k, v) in t.variables().iter().enumerate() {
+        assert_eq!(v.value_reference as usize, k);
+        assert_eq!(
+            v.start.is_none(),
+            v.causality == Causality::Output,
+            "{}",
+            v.name
+        );
+    }
+    let mut names: Vec<_> = t.variables().iter().map(|v| v.name.clone()).collect();
+    names.sort();
+    names.dedup();
+    assert_eq!(names.len(), t.len());
+    let tau = t.by_name("j1.tau").unwrap();
+    assert_eq!((tau.causality, tau.unit), (Causality::Input, "N.m"));
+    assert_eq!(t.by_name("j3.qd").unwrap().unit, "rad/s");
+    assert_eq!(t.by_name("finger.tip_z").unwrap().unit, "m");
+    assert_eq!(t.by_name("kinetic_energy").unwrap().unit, "J");
+    assert_eq!(t.by_name("gravity_z").unwrap().start, Some(-9.81));
+    assert!(t.by_name("kp").is_none());
+    let pd = instance(Controller::Pd);
+    let q_ref = pd.table().by_name("j2.q_ref").unwrap();
+    assert_eq!((q_ref.causality, q_ref.unit), (Causality::Input, "rad"));
+    let kp = pd.table().by_name("kp").unwrap();
+    assert_eq!(kp.variability, Variability::Tunable);
+    assert!(pd.table().by_name("j1.tau").is_none());
+}
+
+#[test]
+fn wrong_call_order_is_an_error_and_enters_error_mode() {
+    let mut fmu = instance(Controller::None);
+    let err = fmu.do_step(0.0, 1e-3).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            FmuError::CallOrder {
+                function: "DoStep",
+                ..
+            }
+        ),
+        "{err}"
+    );
+    assert_eq!(fmu.mode(), Mode::Error);
+    fmu.reset();
+    assert_eq!(fmu.mode(), Mode::Instantiated);
+    assert!(
+        fmu.get_real(&[0], &mut [0.0]).is_err(),
+        "GetReal before initialization"
+    );
+    fmu.reset();
+    assert!(fmu.exit_initialization_mode().is_err());
+    fmu.reset();
+    let mut fmu = started(Controller::None);
+    assert!(fmu.enter_initialization_mode().is_err());
+    let mut fmu = started(Controller::None);
+    fmu.terminate().unwrap();
+    assert_eq!(fmu.mode(), Mode::Terminated);
+    assert!(
+        get(&mut fmu, "j1.q").is_finite(),
+        "getters work after Terminate"
+    );
+    assert!(fmu.do_step(0.0, 1e-3).is_err());
+}
+
+#[test]
+fn bad_values_are_rejected_with_the_variable_named() {
+    let mut fmu = started(Controller::None);
+    let tau = vr(&fmu, "j2.tau");
+    let err = fmu.set_real(&[tau], &[f64::NAN]).unwrap_err();
+    assert!(
+        err.to_string().contains("j2.tau") && err.to_string().contains("NaN"),
+        "{err}"
+    );
+    assert_eq!(fmu.mode(), Mode::Error);
+
+    let mut fmu = started(Controller::None);
+    let q = vr(&fmu, "j2.q");
+    assert!(fmu
+        .set_real(&[q], &[0.1])
+        .unwrap_err()
+        .to_string()
+        .contains("j2.q"));
+    let mut fmu = started(Controller::None);
+    let g = vr(&fmu, "gravity_z");
+    assert!(
+        fmu.set_real(&[g], &[0.0]).is_err(),
+        "fixed parameter in step mode"
+    );
+    let mut fmu = instance(Controller::None);
+    assert!(matches!(
+        fmu.set_real(&[999], &[0.0]),
+        Err(FmuError::UnknownValueReference(999))
+    ));
+    let mut fmu = instance(Controller::None);
+    let q0 = vr(&fmu, "j2.q0");
+    assert!(fmu
+        .set_real(&[q0], &[100.0])
+        .unwrap_err()
+        .to_string()
+        .contains("limits"));
+    let mut fmu = instance(Controller::Pd);
+    let kp = vr(&fmu, "kp");
+    assert!(fmu.set_real(&[kp], &[-1.0]).is_err());
+    // Atomic: a bad value anywhere sets nothing.
+    let mut fmu = started(Controller::None);
+    let (t1, t2) = (vr(&fmu, "j1.tau"), vr(&fmu, "j2.tau"));
+    assert!(fmu.set_real(&[t1, t2], &[1.0, f64::INFINITY]).is_err());
+    assert_eq!(fmu.save_state().inputs[0], 0.0);
+}
+
+#[test]
+fn do_step_rejects_wrong_time_bad_step_and_passing_the_stop_time() {
+    let mut fmu = started(Controller::None);
+    fmu.do_step(0.0, 1e-3).unwrap();
+    let err = fmu.do_step(0.5, 1e-3).unwrap_err();
+    assert!(
+        err.to_string().contains("differs from the FMU time"),
+        "{err}"
+    );
+    assert_eq!(fmu.mode(), Mode::Error);
+    for h in [0.0, -1e-3, f64::NAN] {
+        let mut fmu = started(Controller::None);
+        assert!(fmu.do_step(0.0, h).is_err(), "h = {h}");
+    }
+    let mut fmu = instance(Controller::None);
+    fmu.setup_experiment(0.0, Some(0.01)).unwrap();
+    fmu.enter_initialization_mode().unwrap();
+    fmu.exit_initialization_mode().unwrap();
+    fmu.do_step(0.0, 0.01).unwrap();
+    let err = fmu.do_step(0.01, 1e-3).unwrap_err();
+    assert!(err.to_string().contains("stop time"), "{err}");
+}
+
+#[test]
+fn pd_steps_equal_the_rust_simulator_bit_for_bit() {
+    let mut fmu = started(Controller::Pd);
+    let model = fmu.model().clone();
+    let refs = [0.2, 0.5, 0.4, 0.3];
+    let vrs: Vec<u32> = model
+        .coordinates()
+        .iter()
+        .map(|c| vr(&fmu, &format!("{}.q_ref", c.name)))
+        .collect();
+    fmu.set_real(&vrs, &refs).unwrap();
+    let (kp, kd) = (Settings::default().kp, Settings::default().kd);
+    let mut sim = Simulator::new(model.clone(), IntegratorKind::Rk4, 1e-4).unwrap();
+    let traj = sim
+        .run(0.005, |_t, q, qd, tau| {
+            for i in 0..q.len() {
+                tau[i] = kp * (refs[i] - q[i]) - kd * qd[i];
+            }
+        })
+        .unwrap();
+    for k in 1..traj.len() {
+        fmu.do_step((k - 1) as f64 * 1e-4, 1e-4).unwrap();
+        let state = fmu.save_state();
+        assert_eq!(state.q, traj.q[k], "sample {k}");
+        assert_eq!(state.qd, traj.qd[k], "sample {k}");
+    }
+    // Outputs at the final state.
+    let kinetic = get(&mut fmu, "kinetic_energy");
+    assert_eq!(kinetic, *traj.kinetic.last().unwrap());
+    let applied = get(&mut fmu, "j3.tau_applied");
+    assert_eq!(applied, traj.tau.last().unwrap()[2]);
+}
+
+#[test]
+fn a_long_step_equals_its_sub_steps() {
+    let mut one = started(Controller::None);
+    let mut many = started(Controller::None);
+    let tau = vr(&one, "j1.tau");
+    one.set_real(&[tau], &[0.01]).unwrap();
+    many.set_real(&[tau], &[0.01]).unwrap();
+    one.do_step(0.0, 1e-3).unwrap();
+    for k in 0..10 {
+        many.do_step(k as f64 * 1e-4, 1e-4).unwrap();
+    }
+    let (a, b) = (one.save_state(), many.save_state());
+    for i in 0..4 {
+        assert!(
+            (a.q[i] - b.q[i]).abs() < 1e-12,
+            "{i}: {} vs {}",
+            a.q[i],
+            b.q[i]
+        );
+        assert!((a.qd[i] - b.qd[i]).abs() < 1e-10);
+    }
+    assert!((one.time() - 1e-3).abs() < 1e-15);
+    assert!(a.q != Instance::new(one.package().clone()).unwrap().save_state().q);
+}
+
+#[test]
+fn outputs_are_the_forward_kinematics_and_energy_of_the_state() {
+    let mut fmu = started(Controller::None);
+    let tau = vr(&fmu, "j2.tau");
+    fmu.set_real(&[tau], &[0.05]).unwrap();
+    for k in 0..20 {
+        fmu.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+    }
+    let s = fmu.save_state();
+    let model = fmu.model().clone();
+    let mut data = hand_kinematics::Data::new(&model);
+    hand_kinematics::forward_kinematics(&model, &mut data, &s.q).unwrap();
+    let tip = data.frame_poses[model.fingers()[0].tip_frame]
+        .translation
+        .vector;
+    assert_eq!(get(&mut fmu, "finger.tip_x"), tip.x);
+    assert_eq!(get(&mut fmu, "finger.tip_y"), tip.y);
+    assert_eq!(get(&mut fmu, "finger.tip_z"), tip.z);
+    let mut dd = hand_dynamics::DynamicsData::new(&model);
+    let t = hand_dynamics::kinetic_energy(&model, &mut dd, &s.q, &s.qd).unwrap();
+    assert!(t > 0.0);
+    assert_eq!(get(&mut fmu, "kinetic_energy"), t);
+    assert_eq!(get(&mut fmu, "j2.qd"), s.qd[1]);
+}
+
+#[test]
+fn zero_gravity_and_damping_parameters_reach_the_dynamics() {
+    let mut fmu = instance(Controller::None);
+    let g = vr(&fmu, "gravity_z");
+    fmu.set_real(&[g], &[0.0]).unwrap();
+    fmu.enter_initialization_mode().unwrap();
+    fmu.exit_initialization_mode().unwrap();
+    assert_eq!(fmu.model().gravity().z, 0.0);
+    let q0 = fmu.save_state().q;
+    fmu.do_step(0.0, 0.05).unwrap();
+    assert_eq!(fmu.save_state().q, q0, "no gravity, no torque: at rest");
+    // Damping slows a torque-driven joint.
+    let run = |damping: f64| {
+        let mut fmu = instance(Controller::None);
+        let (d, tau) = (vr(&fmu, "j1.damping"), vr(&fmu, "j1.tau"));
+        fmu.set_real(&[d, g], &[damping, 0.0]).unwrap();
+        fmu.enter_initialization_mode().unwrap();
+        fmu.exit_initialization_mode().unwrap();
+        fmu.set_real(&[tau], &[1e-3]).unwrap();
+        fmu.do_step(0.0, 0.01).unwrap();
+        fmu.save_state().qd[0]
+    };
+    let (free, damped) = (run(0.0), run(0.01));
+    assert!(
+        free > 0.0 && damped > 0.0 && damped < free,
+        "{free} {damped}"
+    );
+}
+
+#[test]
+fn saved_states_restore_bit_for_bit_and_serialize_round_trip() {
+    let mut fmu = started(Controller::Pd);
+    let r = vr(&fmu, "j2.q_ref");
+    fmu.set_real(&[r], &[0.9]).unwrap();
+    for k in 0..5 {
+        fmu.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+    }
+    let saved = fmu.save_state();
+    let bytes = saved.serialize();
+    assert_eq!(bytes.len(), FmuState::serialized_len(4));
+    assert_eq!(FmuState::deserialize(&bytes, 4).unwrap(), saved);
+    assert!(FmuState::deserialize(&bytes, 3).is_err());
+    assert!(FmuState::deserialize(&bytes[1..], 4).is_err());
+    let run = |fmu: &mut Instance| {
+        for k in 5..15 {
+            fmu.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+        }
+        fmu.save_state()
+    };
+    let first = run(&mut fmu);
+    fmu.terminate().unwrap();
+    let restored = FmuState::deserialize(&bytes, 4).unwrap();
+    fmu.restore_state(&restored).unwrap();
+    assert_eq!(fmu.mode(), Mode::StepMode);
+    assert_eq!(fmu.time(), saved.time);
+    let second = run(&mut fmu);
+    assert_eq!(first.serialize(), second.serialize());
+    // A state of another model is refused.
+    let mut hand =
+        Instance::new(Package::new(builtin::seed_hand().unwrap(), Settings::default()).unwrap())
+            .unwrap();
+    assert!(hand.restore_state(&saved).is_err());
+}
+
+#[test]
+fn reset_returns_to_the_start_values() {
+    let mut fmu = instance(Controller::None);
+    let fresh = fmu.save_state();
+    let g = vr(&fmu, "gravity_z");
+    fmu.set_real(&[g], &[-1.0]).unwrap();
+    fmu.enter_initialization_mode().unwrap();
+    fmu.exit_initialization_mode().unwrap();
+    fmu.do_step(0.0, 0.01).unwrap();
+    fmu.reset();
+    assert_eq!(fmu.save_state(), fresh);
+    assert_eq!(fmu.model(), &fmu.package().model);
+    assert_eq!(fmu.table().variables()[0].quantity, Quantity::Torque(0));
+}

@@ -1,0 +1,302 @@
+//! The variable table of an FMU instance: every exposed scalar with its
+//! value reference, causality, variability, unit and start value. The
+//! engine reads and writes through it and `modelDescription.xml` is
+//! generated from it, so the two cannot disagree.
+
+use hand_kinematics::Model;
+
+use crate::settings::{Controller, Settings};
+
+/// FMI causality of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    /// Fixed or tunable parameter.
+    Parameter,
+    /// Input set by the importer.
+    Input,
+    /// Output computed by the FMU.
+    Output,
+}
+
+/// FMI variability of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    /// Set before the simulation only (instantiated / initialization mode).
+    Fixed,
+    /// Parameter that may also change between communication steps.
+    Tunable,
+    /// Changes continuously with time.
+    Continuous,
+}
+
+/// What a variable stands for, with the index it addresses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quantity {
+    /// Input joint torque τᵢ (no controller).
+    Torque(usize),
+    /// Input set-point q_ref,ᵢ (PD controller).
+    Setpoint(usize),
+    /// Output coordinate qᵢ.
+    Position(usize),
+    /// Output velocity q̇ᵢ.
+    Velocity(usize),
+    /// Output torque applied to coordinate i over the next sub-step.
+    AppliedTorque(usize),
+    /// Output world position of fingertip `finger` along `axis` (0 = x, 1 = y, 2 = z).
+    Tip {
+        /// Finger index.
+        finger: usize,
+        /// Axis 0, 1, 2.
+        axis: usize,
+    },
+    /// Output kinetic energy T = ½ q̇ᵀ M q̇.
+    KineticEnergy,
+    /// Parameter: gravity along the base z axis (m/s²).
+    GravityZ,
+    /// Parameter: viscous damping of the leader joint of coordinate i.
+    Damping(usize),
+    /// Parameter: PD proportional gain.
+    Kp,
+    /// Parameter: PD derivative gain.
+    Kd,
+    /// Parameter: initial coordinate q₀,ᵢ.
+    InitialPosition(usize),
+    /// Parameter: internal integration step (s).
+    Step,
+}
+
+/// One scalar (Real) variable.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variable {
+    /// Unique name.
+    pub name: String,
+    /// Value reference (its index in the table).
+    pub value_reference: u32,
+    /// FMI causality.
+    pub causality: Causality,
+    /// FMI variability.
+    pub variability: Variability,
+    /// Unit name (declared in `UnitDefinitions`).
+    pub unit: &'static str,
+    /// Human-readable description.
+    pub description: String,
+    /// Start value (inputs and parameters; outputs are calculated).
+    pub start: Option<f64>,
+    /// What it addresses.
+    pub quantity: Quantity,
+}
+
+/// Every unit the table uses, with its SI base-unit exponents
+/// (kg, m, s, rad) for `UnitDefinitions`.
+pub const UNITS: &[(&str, [i32; 4])] = &[
+    ("rad", [0, 0, 0, 1]),
+    ("rad/s", [0, 0, -1, 1]),
+    ("N.m", [1, 2, -2, 0]),
+    ("m", [0, 1, 0, 0]),
+    ("J", [1, 2, -2, 0]),
+    ("m/s2", [0, 1, -2, 0]),
+    ("N.m/rad", [1, 2, -2, -1]),
+    ("N.m.s/rad", [1, 2, -1, -1]),
+    ("s", [0, 0, 1, 0]),
+];
+
+/// The ordered variables of one model + settings; value reference k is
+/// entry k.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VariableTable {
+    variables: Vec<Variable>,
+}
+
+impl VariableTable {
+    /// The table of `model` under `settings`, per coordinate c (named after
+    /// its leader joint): input `c.tau` [N.m] (or `c.q_ref` [rad] with the
+    /// PD controller), outputs `c.q` [rad], `c.qd` [rad/s], `c.tau_applied`
+    /// [N.m]; per finger f outputs `f.tip_x|y|z` [m]; output
+    /// `kinetic_energy` [J]; parameters `gravity_z` [m/s2], `c.damping`
+    /// [N.m.s/rad], `c.q0` [rad], `step` [s] (fixed) and, with PD, `kp`
+    /// [N.m/rad], `kd` [N.m.s/rad] (tunable).
+    pub fn new(model: &Model, settings: &Settings) -> Self {
+        let mut table = Self {
+            variables: Vec::new(),
+        };
+        let coordinates = model.coordinates();
+        let neutral = model.neutral();
+        for (i, c) in coordinates.iter().enumerate() {
+            match settings.controller {
+                Controller::None => table.push(
+                    format!("{}.tau", c.name),
+                    Causality::Input,
+                    Variability::Continuous,
+                    "N.m",
+                    format!("input torque on coordinate {}", c.name),
+                    Some(0.0),
+                    Quantity::Torque(i),
+                ),
+                Controller::Pd => table.push(
+                    format!("{}.q_ref", c.name),
+                    Causality::Input,
+                    Variability::Continuous,
+                    "rad",
+                    format!("PD set-point of coordinate {}", c.name),
+                    Some(neutral[i]),
+                    Quantity::Setpoint(i),
+                ),
+            }
+        }
+        for (i, c) in coordinates.iter().enumerate() {
+            let n = &c.name;
+            let out = |t: &mut Self, suffix: &str, unit, what: &str, q| {
+                t.push(
+                    format!("{n}.{suffix}"),
+                    Causality::Output,
+                    Variability::Continuous,
+                    unit,
+                    format!("{what} of coordinate {n}"),
+                    None,
+                    q,
+                )
+            };
+            out(&mut table, "q", "rad", "position", Quantity::Position(i));
+            out(&mut table, "qd", "rad/s", "velocity", Quantity::Velocity(i));
+            out(
+                &mut table,
+                "tau_applied",
+                "N.m",
+                "applied torque",
+                Quantity::AppliedTorque(i),
+            );
+        }
+        for (f, finger) in model.fingers().iter().enumerate() {
+            for (axis, letter) in ["x", "y", "z"].iter().enumerate() {
+                table.push(
+                    format!("{}.tip_{letter}", finger.name),
+                    Causality::Output,
+                    Variability::Continuous,
+                    "m",
+                    format!("world {letter} of the {} fingertip", finger.name),
+                    None,
+                    Quantity::Tip { finger: f, axis },
+                );
+            }
+        }
+        table.push(
+            "kinetic_energy".into(),
+            Causality::Output,
+            Variability::Continuous,
+            "J",
+            "kinetic energy of the hand".into(),
+            None,
+            Quantity::KineticEnergy,
+        );
+        table.push(
+            "gravity_z".into(),
+            Causality::Parameter,
+            Variability::Fixed,
+            "m/s2",
+            "gravity along the base z axis".into(),
+            Some(model.gravity().z),
+            Quantity::GravityZ,
+        );
+        for (i, c) in coordinates.iter().enumerate() {
+            table.push(
+                format!("{}.damping", c.name),
+                Causality::Parameter,
+                Variability::Fixed,
+                "N.m.s/rad",
+                format!("viscous damping of joint {}", c.name),
+                Some(model.joints()[c.joint].dynamics.damping),
+                Quantity::Damping(i),
+            );
+        }
+        for (i, c) in coordinates.iter().enumerate() {
+            table.push(
+                format!("{}.q0", c.name),
+                Causality::Parameter,
+                Variability::Fixed,
+                "rad",
+                format!("initial position of coordinate {}", c.name),
+                Some(neutral[i]),
+                Quantity::InitialPosition(i),
+            );
+        }
+        if settings.controller == Controller::Pd {
+            table.push(
+                "kp".into(),
+                Causality::Parameter,
+                Variability::Tunable,
+                "N.m/rad",
+                "PD proportional gain".into(),
+                Some(settings.kp),
+                Quantity::Kp,
+            );
+            table.push(
+                "kd".into(),
+                Causality::Parameter,
+                Variability::Tunable,
+                "N.m.s/rad",
+                "PD derivative gain".into(),
+                Some(settings.kd),
+                Quantity::Kd,
+            );
+        }
+        table.push(
+            "step".into(),
+            Causality::Parameter,
+            Variability::Fixed,
+            "s",
+            "internal fixed step of the RK4 integrator".into(),
+            Some(settings.step),
+            Quantity::Step,
+        );
+        table
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn push(
+        &mut self,
+        name: String,
+        causality: Causality,
+        variability: Variability,
+        unit: &'static str,
+        description: String,
+        start: Option<f64>,
+        quantity: Quantity,
+    ) {
+        let value_reference = self.variables.len() as u32;
+        self.variables.push(Variable {
+            name,
+            value_reference,
+            causality,
+            variability,
+            unit,
+            description,
+            start,
+            quantity,
+        });
+    }
+
+    /// All variables, in value-reference order.
+    pub fn variables(&self) -> &[Variable] {
+        &self.variables
+    }
+
+    /// The variable with value reference `vr`.
+    pub fn get(&self, vr: u32) -> Option<&Variable> {
+        self.variables.get(vr as usize)
+    }
+
+    /// The variable called `name`.
+    pub fn by_name(&self, name: &str) -> Option<&Variable> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// Number of variables.
+    pub fn len(&self) -> usize {
+        self.variables.len()
+    }
+
+    /// True without variables (never for a built model).
+    pub fn is_empty(&self) -> bool {
+        self.variables.is_empty()
+    }
+}

@@ -1,0 +1,196 @@
+//! What an FMU packages besides its binary: the model and the simulation
+//! settings, serialized together into `resources/model.json`.
+
+use hand_kinematics::Model;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{invalid, FmuError, Result};
+
+/// The controller the FMU runs around the plant.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Controller {
+    /// Inputs are the joint torques τ (N·m), applied as they are.
+    None,
+    /// Inputs are joint set-points q_ref (rad); the applied torque is
+    /// τ = k_p (q_ref − q) − k_d q̇, re-evaluated every internal sub-step.
+    Pd,
+}
+
+/// Simulation settings of an FMU: controller, internal step, default gains
+/// and the default experiment written into `modelDescription.xml`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Settings {
+    /// Controller around the plant.
+    pub controller: Controller,
+    /// Internal fixed step of the RK4 integrator (s); a communication step
+    /// h is split into ⌈h / step⌉ equal sub-steps.
+    pub step: f64,
+    /// Default proportional gain k_p (N·m/rad) of the PD controller.
+    pub kp: f64,
+    /// Default derivative gain k_d (N·m·s/rad) of the PD controller.
+    pub kd: f64,
+    /// Default communication step of the experiment (s).
+    pub communication_step: f64,
+    /// Default stop time of the experiment (s).
+    pub stop_time: f64,
+}
+
+impl Default for Settings {
+    /// No controller, 0.1 ms internal steps, k_p = 1 N·m/rad,
+    /// k_d = 5·10⁻⁴ N·m·s/rad, 1 ms communication steps, 1 s. The gains
+    /// suit the seed fingers: with a 4 mm tip link of inertia I ≈ 4·10⁻⁸
+    /// kg·m², √(k_p/I)·step ≈ 0.5 and (k_d/I)·step ≈ 1.25 stay inside
+    /// RK4's stability region (|λ h| < 2.8).
+    fn default() -> Self {
+        Self {
+            controller: Controller::None,
+            step: 1e-4,
+            kp: 1.0,
+            kd: 5e-4,
+            communication_step: 1e-3,
+            stop_time: 1.0,
+        }
+    }
+}
+
+impl Settings {
+    /// Checks that the step and stop time are finite and > 0 and the gains
+    /// finite and ≥ 0; errors name the setting.
+    pub fn check(&self) -> Result<()> {
+        for (what, value) in [
+            ("settings.step", self.step),
+            ("settings.communication_step", self.communication_step),
+            ("settings.stop_time", self.stop_time),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(invalid(what, format!("{value} is not a finite value > 0")));
+            }
+        }
+        for (what, value) in [("settings.kp", self.kp), ("settings.kd", self.kd)] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(invalid(what, format!("{value} is not a finite value ≥ 0")));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The packaged model: `resources/model.json` of an FMU.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Package {
+    /// The hand.
+    pub model: Model,
+    /// Its simulation settings.
+    pub settings: Settings,
+}
+
+impl Package {
+    /// A package after [`Settings::check`], its model normalised to what
+    /// `model.json` holds ([`model_to_json_value`]: infinite joint limits
+    /// become ±f64::MAX), so the model an FMU integrates equals this one.
+    pub fn new(model: Model, settings: Settings) -> Result<Self> {
+        settings.check()?;
+        let model = serde_json::from_value(model_to_json_value(&model)?).map_err(json_error)?;
+        Ok(Self { model, settings })
+    }
+
+    /// The JSON text of `resources/model.json`:
+    /// `{"model": …, "settings": …}`.
+    pub fn to_json(&self) -> Result<String> {
+        let value = serde_json::json!({
+            "model": model_to_json_value(&self.model)?,
+            "settings": serde_json::to_value(&self.settings).map_err(json_error)?,
+        });
+        serde_json::to_string(&value).map_err(json_error)
+    }
+
+    /// A package read back from [`Package::to_json`]'s text, settings
+    /// checked; `source` names the file in errors.
+    pub fn from_json(text: &str, source: &str) -> Result<Self> {
+        let package: Self = serde_json::from_str(text).map_err(|e| FmuError::Resource {
+            path: source.into(),
+            message: e.to_string(),
+        })?;
+        package.settings.check()?;
+        Ok(package)
+    }
+}
+
+fn json_error(e: serde_json::Error) -> FmuError {
+    FmuError::Resource {
+        path: "model.json".into(),
+        message: e.to_string(),
+    }
+}
+
+/// The model as a JSON value that reads back into the same model. JSON has
+/// no infinity (serde_json writes `null`), so an infinite joint limit
+/// (lower, upper, velocity, effort of a joint or coordinate) is written as
+/// ±f64::MAX, which the clamps q ∈ [lower, upper] treat alike. Errors for a
+/// NaN limit.
+pub fn model_to_json_value(model: &Model) -> Result<serde_json::Value> {
+    let mut value = serde_json::to_value(model).map_err(json_error)?;
+    let joints = model.joints().iter().map(|j| j.limits);
+    let coordinates = model.coordinates().iter().map(|c| c.limits);
+    let lists = joints
+        .enumerate()
+        .map(|(k, l)| ("joints", k, l))
+        .chain(coordinates.enumerate().map(|(k, l)| ("coordinates", k, l)));
+    for (list, k, limits) in lists {
+        let fields = [
+            ("lower", limits.lower),
+            ("upper", limits.upper),
+            ("velocity", limits.velocity),
+            ("effort", limits.effort),
+        ];
+        for (field, v) in fields {
+            if v.is_finite() {
+                continue;
+            }
+            let pointer = format!("/{list}/{k}/limits/{field}");
+            if v.is_nan() {
+                return Err(invalid(format!("model {pointer}"), "NaN joint limit"));
+            }
+            let slot = value
+                .pointer_mut(&pointer)
+                .ok_or_else(|| FmuError::Resource {
+                    path: "model.json".into(),
+                    message: format!("the serialized model has no `{pointer}`"),
+                })?;
+            *slot = if v > 0.0 { f64::MAX } else { -f64::MAX }.into();
+        }
+    }
+    Ok(value)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn package_json_round_trips_models_with_infinite_limits() {
+        for name in ["seed_finger", "seed_hand", "seed_finger_coupled"] {
+            let model = hand_kinematics::builtin::by_name(name).unwrap();
+            assert!(model.joints()[0].limits.effort.is_infinite());
+            let package = Package::new(model, Settings::default()).unwrap();
+            assert_eq!(package.model.joints()[0].limits.effort, f64::MAX);
+            let text = package.to_json().unwrap();
+            assert_eq!(
+                Package::from_json(&text, "test").unwrap(),
+                package,
+                "{name}"
+            );
+        }
+        let bad = Settings {
+            step: 0.0,
+            ..Settings::default()
+        };
+        let err = Package::new(hand_kinematics::builtin::seed_finger().unwrap(), bad).unwrap_err();
+        assert!(err.to_string().contains("settings.step"), "{err}");
+        assert!(Package::from_json("{}", "x.json")
+            .unwrap_err()
+            .to_string()
+            .contains("x.json"));
+    }
+}
