@@ -10,6 +10,10 @@
 
 pub mod engine;
 pub mod error;
+pub mod fmi2;
+pub mod model_description;
+pub mod package;
+pub mod resources;
 pub mod settings;
 
 pub use engine::{FmuState, Instance, Mode, VariableTable};

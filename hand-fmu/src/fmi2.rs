@@ -1,0 +1,785 @@
+//! The FMI 2.0 co-simulation C ABI over the [`crate::engine`].
+//!
+//! Every function of `fmi2Functions.h` that co-simulation needs is
+//! exported `#[no_mangle] extern "C"` with the exact signature of the
+//! official header (fmpy's `c-code/fmi2FunctionTypes.h`). Each body runs
+//! inside [`std::panic::catch_unwind`]: nothing unwinds across the ABI, a
+//! caught panic is logged and returns `fmi2Fatal`. Errors are logged
+//! through the importer's logger with the format `"%s"` and the
+//! pre-formatted message, a non-NULL category and the importer's
+//! `componentEnvironment`. Model-exchange-only and unsupported functions
+//! return `fmi2Error` with a logged reason. An instance is guarded by a
+//! mutex (thread-safe per instance); instances are independent.
+
+use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
+
+use crate::engine::{FmuState, Instance};
+use crate::error::{FmuError, Result};
+use crate::model_description::fmi2_guid;
+use crate::resources::load_package;
+
+/// `fmi2Status`.
+pub type Fmi2Status = c_int;
+/// `fmi2OK`.
+pub const FMI2_OK: Fmi2Status = 0;
+/// `fmi2Warning`.
+pub const FMI2_WARNING: Fmi2Status = 1;
+/// `fmi2Discard`.
+pub const FMI2_DISCARD: Fmi2Status = 2;
+/// `fmi2Error`.
+pub const FMI2_ERROR: Fmi2Status = 3;
+/// `fmi2Fatal`.
+pub const FMI2_FATAL: Fmi2Status = 4;
+/// `fmi2CoSimulation` of `fmi2Type`.
+pub const FMI2_COSIMULATION: c_int = 1;
+/// `fmi2StatusKind` values.
+pub const FMI2_DO_STEP_STATUS: c_int = 0;
+/// `fmi2PendingStatus`.
+pub const FMI2_PENDING_STATUS: c_int = 1;
+/// `fmi2LastSuccessfulTime`.
+pub const FMI2_LAST_SUCCESSFUL_TIME: c_int = 2;
+/// `fmi2Terminated`.
+pub const FMI2_TERMINATED: c_int = 3;
+
+/// Log categories declared in `modelDescription.xml`.
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    ("logStatusError", "rejected calls and failed steps"),
+    ("logStatusFatal", "caught panics"),
+    ("logAll", "calls (with debug logging on)"),
+];
+
+/// `fmi2CallbackLogger`: variadic, called here with `"%s"` and one string.
+pub type Fmi2Logger = unsafe extern "C" fn(
+    component_environment: *mut c_void,
+    instance_name: *const c_char,
+    status: Fmi2Status,
+    category: *const c_char,
+    message: *const c_char,
+    ...
+);
+
+/// `fmi2CallbackFunctions`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct Fmi2CallbackFunctions {
+    /// Logger (may be NULL: nothing is logged).
+    pub logger: Option<Fmi2Logger>,
+    /// Unused (canNotUseMemoryManagementFunctions="true").
+    pub allocate_memory: Option<unsafe extern "C" fn(nobj: usize, size: usize) -> *mut c_void>,
+    /// Unused.
+    pub free_memory: Option<unsafe extern "C" fn(obj: *mut c_void)>,
+    /// Unused (no asynchronous steps).
+    pub step_finished: Option<unsafe extern "C" fn(env: *mut c_void, status: Fmi2Status)>,
+    /// Passed back to the logger.
+    pub component_environment: *mut c_void,
+}
+
+/// The logger half of a component: what it needs to report.
+struct Log {
+    logger: Option<Fmi2Logger>,
+    environment: *mut c_void,
+    name: CString,
+    debug: AtomicBool,
+}
+
+impl Log {
+    /// Sends `message` with `"%s"` (never as a format string).
+    fn send(&self, status: Fmi2Status, category: &str, message: &str) {
+        let Some(logger) = self.logger else { return };
+        let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
+        let category = CString::new(category).unwrap_or_default();
+        // SAFETY: the importer's logger, called as fmi2CallbackLogger with
+        // valid NUL-terminated strings that outlive the call.
+        unsafe {
+            logger(
+                self.environment,
+                self.name.as_ptr(),
+                status,
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                text.as_ptr(),
+            )
+        }
+    }
+
+    fn error(&self, message: &str) {
+        self.send(FMI2_ERROR, "logStatusError", message);
+    }
+}
+
+/// An `fmi2Component`: the engine instance behind a mutex, and its logger.
+struct Component {
+    log: Log,
+    engine: Mutex<Instance>,
+    /// Set after a caught panic: every later call returns fmi2Fatal.
+    fatal: AtomicBool,
+}
+
+/// Runs `body` on the component `c`, catching panics; maps errors to
+/// fmi2Error (logged) and panics to fmi2Fatal (logged).
+fn call(
+    c: *mut c_void,
+    function: &'static str,
+    body: impl FnOnce(&Log, &mut Instance) -> Result<()>,
+) -> Fmi2Status {
+    if c.is_null() {
+        return FMI2_ERROR;
+    }
+    // SAFETY: non-NULL components are the Box<Component> of fmi2Instantiate,
+    // alive until fmi2FreeInstance.
+    let component = unsafe { &*(c as *const Component) };
+    if component.fatal.load(Ordering::SeqCst) {
+        component.log.send(
+            FMI2_FATAL,
+            "logStatusFatal",
+            &format!("fmi2{function}: the instance is unusable after an earlier fatal error"),
+        );
+        return FMI2_FATAL;
+    }
+    let outcome = catch_unwind(AssertUnwindSafe(|| {
+        let mut engine = component
+            .engine
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        if component.log.debug.load(Ordering::Relaxed) {
+            component
+                .log
+                .send(FMI2_OK, "logAll", &format!("fmi2{function}"));
+        }
+        body(&component.log, &mut engine)
+    }));
+    match outcome {
+        Ok(Ok(())) => FMI2_OK,
+        Ok(Err(e)) => {
+            component.log.error(&format!("fmi2{function}: {e}"));
+            FMI2_ERROR
+        }
+        Err(panic) => {
+            component.fatal.store(true, Ordering::SeqCst);
+            component.log.send(
+                FMI2_FATAL,
+                "logStatusFatal",
+                &format!("fmi2{function}: internal panic: {}", panic_text(&panic)),
+            );
+            FMI2_FATAL
+        }
+    }
+}
+
+fn panic_text(panic: &Box<dyn std::any::Any + Send>) -> String {
+    if let Some(s) = panic.downcast_ref::<&str>() {
+        (*s).to_string()
+    } else if let Some(s) = panic.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "unknown panic payload".into()
+    }
+}
+
+/// A C array as a slice; NULL is accepted only for n = 0.
+///
+/// # Safety
+/// `ptr` must point to `n` valid elements when non-NULL.
+unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T]> {
+    if n == 0 {
+        Ok(&[])
+    } else if ptr.is_null() {
+        Err(crate::error::invalid(
+            what,
+            format!("NULL array of {n} elements"),
+        ))
+    } else {
+        Ok(std::slice::from_raw_parts(ptr, n))
+    }
+}
+
+/// A mutable C array as a slice; NULL is accepted only for n = 0.
+///
+/// # Safety
+/// `ptr` must point to `n` valid, writable elements when non-NULL.
+unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T]> {
+    if n == 0 {
+        Ok(&mut [])
+    } else if ptr.is_null() {
+        Err(crate::error::invalid(
+            what,
+            format!("NULL array of {n} elements"),
+        ))
+    } else {
+        Ok(std::slice::from_raw_parts_mut(ptr, n))
+    }
+}
+
+/// A C string (NULL → empty).
+///
+/// # Safety
+/// `ptr` must be NULL or a NUL-terminated string.
+unsafe fn text(ptr: *const c_char) -> String {
+    if ptr.is_null() {
+        String::new()
+    } else {
+        CStr::from_ptr(ptr).to_string_lossy().into_owned()
+    }
+}
+
+/// Errors for a non-empty request of a type this FMU has no variables of.
+fn no_variables_of_type(vr: &[c_uint]) -> Result<()> {
+    match vr.first() {
+        Some(&first) => Err(FmuError::UnknownValueReference(first)),
+        None => Ok(()),
+    }
+}
+
+/// `fmi2GetTypesPlatform`: `"default"`.
+#[no_mangle]
+pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+/// `fmi2GetVersion`: `"2.0"`.
+#[no_mangle]
+pub extern "C" fn fmi2GetVersion() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+/// `fmi2SetDebugLogging`: turns the `logAll` call trace on or off
+/// (categories are not filtered).
+#[no_mangle]
+pub extern "C" fn fmi2SetDebugLogging(
+    c: *mut c_void,
+    logging_on: c_int,
+    _n_categories: usize,
+    _categories: *const *const c_char,
+) -> Fmi2Status {
+    call(c, "SetDebugLogging", |log, _| {
+        log.debug.store(logging_on != 0, Ordering::Relaxed);
+        Ok(())
+    })
+}
+
+/// `fmi2Instantiate`: co-simulation only; reads `resources/model.json`
+/// under `fmuResourceLocation`, checks `fmuGUID` against the hash of the
+/// model description of that package, and returns the instance (NULL, with
+/// the reason logged, on failure).
+///
+/// # Safety
+/// Pointers as the FMI 2.0 standard requires (strings NUL-terminated,
+/// `functions` NULL or valid).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Instantiate(
+    instance_name: *const c_char,
+    fmu_type: c_int,
+    fmu_guid: *const c_char,
+    fmu_resource_location: *const c_char,
+    functions: *const Fmi2CallbackFunctions,
+    _visible: c_int,
+    logging_on: c_int,
+) -> *mut c_void {
+    let outcome = catch_unwind(AssertUnwindSafe(|| {
+        let callbacks = if functions.is_null() {
+            None
+        } else {
+            Some(*functions)
+        };
+        let log = Log {
+            logger: callbacks.and_then(|f| f.logger),
+            environment: callbacks.map_or(std::ptr::null_mut(), |f| f.component_environment),
+            name: CString::new(text(instance_name)).unwrap_or_default(),
+            debug: AtomicBool::new(logging_on != 0),
+        };
+        let built = (|| {
+            if fmu_type != FMI2_COSIMULATION {
+                return Err(crate::error::invalid(
+                    "fmuType",
+                    format!("{fmu_type}: this FMU implements co-simulation (1) only"),
+                ));
+            }
+            let package = load_package(&text(fmu_resource_location))?;
+            let expected = fmi2_guid(&package);
+            let given = text(fmu_guid);
+            if given != expected {
+                return Err(crate::error::invalid(
+                    "fmuGUID",
+                    format!("{given} does not match the packaged model ({expected})"),
+                ));
+            }
+            Instance::new(package)
+        })();
+        match built {
+            Ok(instance) => Box::into_raw(Box::new(Component {
+                log,
+                engine: Mutex::new(instance),
+                fatal: AtomicBool::new(false),
+            })) as *mut c_void,
+            Err(e) => {
+                log.error(&format!("fmi2Instantiate: {e}"));
+                std::ptr::null_mut()
+            }
+        }
+    }));
+    outcome.unwrap_or(std::ptr::null_mut())
+}
+
+/// `fmi2FreeInstance`: frees the instance (NULL is ignored).
+///
+/// # Safety
+/// `c` must be NULL or an instance of [`fmi2Instantiate`] not yet freed.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeInstance(c: *mut c_void) {
+    if c.is_null() {
+        return;
+    }
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        drop(Box::from_raw(c as *mut Component));
+    }));
+}
+
+/// `fmi2SetupExperiment`: start time and optional stop time (the tolerance
+/// is ignored: fixed-step integration).
+#[no_mangle]
+pub extern "C" fn fmi2SetupExperiment(
+    c: *mut c_void,
+    _tolerance_defined: c_int,
+    _tolerance: f64,
+    start_time: f64,
+    stop_time_defined: c_int,
+    stop_time: f64,
+) -> Fmi2Status {
+    call(c, "SetupExperiment", |_, fmu| {
+        fmu.setup_experiment(start_time, (stop_time_defined != 0).then_some(stop_time))
+    })
+}
+
+/// `fmi2EnterInitializationMode`.
+#[no_mangle]
+pub extern "C" fn fmi2EnterInitializationMode(c: *mut c_void) -> Fmi2Status {
+    call(c, "EnterInitializationMode", |_, fmu| {
+        fmu.enter_initialization_mode()
+    })
+}
+
+/// `fmi2ExitInitializationMode`.
+#[no_mangle]
+pub extern "C" fn fmi2ExitInitializationMode(c: *mut c_void) -> Fmi2Status {
+    call(c, "ExitInitializationMode", |_, fmu| {
+        fmu.exit_initialization_mode()
+    })
+}
+
+/// `fmi2Terminate`.
+#[no_mangle]
+pub extern "C" fn fmi2Terminate(c: *mut c_void) -> Fmi2Status {
+    call(c, "Terminate", |_, fmu| fmu.terminate())
+}
+
+/// `fmi2Reset`: back to the instantiated state with start values.
+#[no_mangle]
+pub extern "C" fn fmi2Reset(c: *mut c_void) -> Fmi2Status {
+    call(c, "Reset", |_, fmu| {
+        fmu.reset();
+        Ok(())
+    })
+}
+
+/// `fmi2GetReal`.
+///
+/// # Safety
+/// `vr` and `value` must hold `nvr` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetReal(
+    c: *mut c_void,
+    vr: *const c_uint,
+    nvr: usize,
+    value: *mut f64,
+) -> Fmi2Status {
+    call(c, "GetReal", |_, fmu| {
+        let vr = slice(vr, nvr, "vr")?;
+        let value = slice_mut(value, nvr, "value")?;
+        fmu.get_real(vr, value)
+    })
+}
+
+/// `fmi2SetReal`: NaN/∞ and out-of-range values are rejected.
+///
+/// # Safety
+/// `vr` and `value` must hold `nvr` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetReal(
+    c: *mut c_void,
+    vr: *const c_uint,
+    nvr: usize,
+    value: *const f64,
+) -> Fmi2Status {
+    call(c, "SetReal", |_, fmu| {
+        let vr = slice(vr, nvr, "vr")?;
+        let value = slice(value, nvr, "value")?;
+        fmu.set_real(vr, value)
+    })
+}
+
+macro_rules! no_variables {
+    ($get:ident, $set:ident, $ty:ty, $label_get:literal, $label_set:literal) => {
+        /// This FMU has no variables of this type: OK for nvr = 0, otherwise
+        /// an unknown value reference.
+        ///
+        /// # Safety
+        /// `vr` must hold `nvr` elements.
+        #[no_mangle]
+        pub unsafe extern "C" fn $get(
+            c: *mut c_void,
+            vr: *const c_uint,
+            nvr: usize,
+            _value: *mut $ty,
+        ) -> Fmi2Status {
+            call(c, $label_get, |_, _| {
+                no_variables_of_type(slice(vr, nvr, "vr")?)
+            })
+        }
+
+        /// This FMU has no variables of this type: OK for nvr = 0, otherwise
+        /// an unknown value reference.
+        ///
+        /// # Safety
+        /// `vr` must hold `nvr` elements.
+        #[no_mangle]
+        pub unsafe extern "C" fn $set(
+            c: *mut c_void,
+            vr: *const c_uint,
+            nvr: usize,
+            _value: *const $ty,
+        ) -> Fmi2Status {
+            call(c, $label_set, |_, _| {
+                no_variables_of_type(slice(vr, nvr, "vr")?)
+            })
+        }
+    };
+}
+
+no_variables!(
+    fmi2GetInteger,
+    fmi2SetInteger,
+    c_int,
+    "GetInteger",
+    "SetInteger"
+);
+no_variables!(
+    fmi2GetBoolean,
+    fmi2SetBoolean,
+    c_int,
+    "GetBoolean",
+    "SetBoolean"
+);
+no_variables!(
+    fmi2GetString,
+    fmi2SetString,
+    *const c_char,
+    "GetString",
+    "SetString"
+);
+
+/// `fmi2GetFMUstate`: saves the state into `*state` (reusing a state this
+/// FMU allocated, or allocating one when `*state` is NULL).
+///
+/// # Safety
+/// `state` must be valid; `*state` NULL or a state of this library.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetFMUstate(c: *mut c_void, state: *mut *mut c_void) -> Fmi2Status {
+    call(c, "GetFMUstate", |_, fmu| {
+        if state.is_null() {
+            return Err(crate::error::invalid("FMUstate", "NULL pointer"));
+        }
+        let saved = fmu.save_state();
+        if (*state).is_null() {
+            *state = Box::into_raw(Box::new(saved)) as *mut c_void;
+        } else {
+            *(*state as *mut FmuState) = saved;
+        }
+        Ok(())
+    })
+}
+
+/// `fmi2SetFMUstate`: restores a saved state, mode and time included.
+///
+/// # Safety
+/// `state` must be a state of [`fmi2GetFMUstate`] or
+/// [`fmi2DeSerializeFMUstate`].
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetFMUstate(c: *mut c_void, state: *mut c_void) -> Fmi2Status {
+    call(c, "SetFMUstate", |_, fmu| {
+        if state.is_null() {
+            return Err(crate::error::invalid("FMUstate", "NULL state"));
+        }
+        fmu.restore_state(&*(state as *const FmuState))
+    })
+}
+
+/// `fmi2FreeFMUstate`: frees `*state` and sets it to NULL.
+///
+/// # Safety
+/// `state` must be valid; `*state` NULL or a state of this library.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeFMUstate(c: *mut c_void, state: *mut *mut c_void) -> Fmi2Status {
+    call(c, "FreeFMUstate", |_, _| {
+        if !state.is_null() && !(*state).is_null() {
+            drop(Box::from_raw(*state as *mut FmuState));
+            *state = std::ptr::null_mut();
+        }
+        Ok(())
+    })
+}
+
+/// `fmi2SerializedFMUstateSize`.
+///
+/// # Safety
+/// `state` a state of this library, `size` valid.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: *mut c_void,
+    state: *mut c_void,
+    size: *mut usize,
+) -> Fmi2Status {
+    call(c, "SerializedFMUstateSize", |_, _| {
+        if state.is_null() || size.is_null() {
+            return Err(crate::error::invalid("FMUstate / size", "NULL pointer"));
+        }
+        *size = FmuState::serialized_len((*(state as *const FmuState)).q.len());
+        Ok(())
+    })
+}
+
+/// `fmi2SerializeFMUstate`: writes the bytes of [`FmuState::serialize`].
+///
+/// # Safety
+/// `state` a state of this library, `bytes` `size` writable bytes.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: *mut c_void,
+    state: *mut c_void,
+    bytes: *mut c_char,
+    size: usize,
+) -> Fmi2Status {
+    call(c, "SerializeFMUstate", |_, _| {
+        if state.is_null() {
+            return Err(crate::error::invalid("FMUstate", "NULL state"));
+        }
+        let data = (*(state as *const FmuState)).serialize();
+        if size < data.len() {
+            return Err(crate::error::invalid(
+                "size",
+                format!("{size} bytes, the state needs {}", data.len()),
+            ));
+        }
+        let out = slice_mut(bytes as *mut u8, data.len(), "serializedState")?;
+        out.copy_from_slice(&data);
+        Ok(())
+    })
+}
+
+/// `fmi2DeSerializeFMUstate`: a new state from serialized bytes.
+///
+/// # Safety
+/// `bytes` must hold `size` bytes, `state` valid.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: *mut c_void,
+    bytes: *const c_char,
+    size: usize,
+    state: *mut *mut c_void,
+) -> Fmi2Status {
+    call(c, "DeSerializeFMUstate", |_, fmu| {
+        if state.is_null() {
+            return Err(crate::error::invalid("FMUstate", "NULL pointer"));
+        }
+        let data = slice(bytes as *const u8, size, "serializedState")?;
+        let restored = FmuState::deserialize(data, fmu.model().nq())?;
+        if !(*state).is_null() {
+            drop(Box::from_raw(*state as *mut FmuState));
+        }
+        *state = Box::into_raw(Box::new(restored)) as *mut c_void;
+        Ok(())
+    })
+}
+
+/// `fmi2GetDirectionalDerivative`: not provided
+/// (providesDirectionalDerivative is false).
+#[no_mangle]
+pub extern "C" fn fmi2GetDirectionalDerivative(
+    c: *mut c_void,
+    _unknown: *const c_uint,
+    _n_unknown: usize,
+    _known: *const c_uint,
+    _n_known: usize,
+    _dv_known: *const f64,
+    _dv_unknown: *mut f64,
+) -> Fmi2Status {
+    call(c, "GetDirectionalDerivative", |_, _| {
+        Err(FmuError::Unsupported("fmi2GetDirectionalDerivative"))
+    })
+}
+
+/// `fmi2SetRealInputDerivatives`: not provided (canInterpolateInputs is false).
+#[no_mangle]
+pub extern "C" fn fmi2SetRealInputDerivatives(
+    c: *mut c_void,
+    _vr: *const c_uint,
+    _nvr: usize,
+    _order: *const c_int,
+    _value: *const f64,
+) -> Fmi2Status {
+    call(c, "SetRealInputDerivatives", |_, _| {
+        Err(FmuError::Unsupported("fmi2SetRealInputDerivatives"))
+    })
+}
+
+/// `fmi2GetRealOutputDerivatives`: not provided (maxOutputDerivativeOrder = 0).
+#[no_mangle]
+pub extern "C" fn fmi2GetRealOutputDerivatives(
+    c: *mut c_void,
+    _vr: *const c_uint,
+    _nvr: usize,
+    _order: *const c_int,
+    _value: *mut f64,
+) -> Fmi2Status {
+    call(c, "GetRealOutputDerivatives", |_, _| {
+        Err(FmuError::Unsupported("fmi2GetRealOutputDerivatives"))
+    })
+}
+
+/// `fmi2DoStep`: one communication step (synchronous; see
+/// [`Instance::do_step`]). A rejected step returns fmi2Error, logs why and
+/// leaves the instance in error (fmi2GetBooleanStatus(fmi2Terminated) is
+/// then true).
+#[no_mangle]
+pub extern "C" fn fmi2DoStep(
+    c: *mut c_void,
+    current_communication_point: f64,
+    communication_step_size: f64,
+    _no_set_fmu_state_prior_to_current_point: c_int,
+) -> Fmi2Status {
+    call(c, "DoStep", |_, fmu| {
+        fmu.do_step(current_communication_point, communication_step_size)
+    })
+}
+
+/// `fmi2CancelStep`: steps are synchronous, nothing to cancel: fmi2Error.
+#[no_mangle]
+pub extern "C" fn fmi2CancelStep(c: *mut c_void) -> Fmi2Status {
+    call(c, "CancelStep", |_, _| {
+        Err(FmuError::Unsupported(
+            "fmi2CancelStep (steps are synchronous)",
+        ))
+    })
+}
+
+/// `fmi2GetStatus`: fmi2DoStepStatus → fmi2OK, or fmi2Error after a failed
+/// call; other kinds are errors (no asynchronous steps).
+///
+/// # Safety
+/// `value` must be valid.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStatus(
+    c: *mut c_void,
+    kind: c_int,
+    value: *mut Fmi2Status,
+) -> Fmi2Status {
+    call(c, "GetStatus", |_, fmu| match kind {
+        FMI2_DO_STEP_STATUS if !value.is_null() => {
+            *value = if fmu.mode() == crate::engine::Mode::Error {
+                FMI2_ERROR
+            } else {
+                FMI2_OK
+            };
+            Ok(())
+        }
+        _ => Err(crate::error::invalid(
+            "fmi2GetStatus",
+            format!("status kind {kind} not provided"),
+        )),
+    })
+}
+
+/// `fmi2GetRealStatus`: fmi2LastSuccessfulTime → the FMU time.
+///
+/// # Safety
+/// `value` must be valid.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetRealStatus(
+    c: *mut c_void,
+    kind: c_int,
+    value: *mut f64,
+) -> Fmi2Status {
+    call(c, "GetRealStatus", |_, fmu| match kind {
+        FMI2_LAST_SUCCESSFUL_TIME if !value.is_null() => {
+            *value = fmu.time();
+            Ok(())
+        }
+        _ => Err(crate::error::invalid(
+            "fmi2GetRealStatus",
+            format!("status kind {kind} not provided"),
+        )),
+    })
+}
+
+/// `fmi2GetIntegerStatus`: no integer status exists: fmi2Error.
+#[no_mangle]
+pub extern "C" fn fmi2GetIntegerStatus(
+    c: *mut c_void,
+    kind: c_int,
+    _value: *mut c_int,
+) -> Fmi2Status {
+    call(c, "GetIntegerStatus", |_, _| {
+        Err(crate::error::invalid(
+            "fmi2GetIntegerStatus",
+            format!("status kind {kind} not provided"),
+        ))
+    })
+}
+
+/// `fmi2GetBooleanStatus`: fmi2Terminated → true after Terminate or a
+/// failed call (so importers stop instead of retrying).
+///
+/// # Safety
+/// `value` must be valid.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: *mut c_void,
+    kind: c_int,
+    value: *mut c_int,
+) -> Fmi2Status {
+    call(c, "GetBooleanStatus", |_, fmu| match kind {
+        FMI2_TERMINATED if !value.is_null() => {
+            use crate::engine::Mode;
+            *value = c_int::from(matches!(fmu.mode(), Mode::Error | Mode::Terminated));
+            Ok(())
+        }
+        _ => Err(crate::error::invalid(
+            "fmi2GetBooleanStatus",
+            format!("status kind {kind} not provided"),
+        )),
+    })
+}
+
+/// `fmi2GetStringStatus`: fmi2PendingStatus → `""` (never pending).
+///
+/// # Safety
+/// `value` must be valid.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: *mut c_void,
+    kind: c_int,
+    value: *mut *const c_char,
+) -> Fmi2Status {
+    call(c, "GetStringStatus", |_, _| match kind {
+        FMI2_PENDING_STATUS if !value.is_null() => {
+            *value = c"".as_ptr();
+            Ok(())
+        }
+        _ => Err(crate::error::invalid(
+            "fmi2GetStringStatus",
+            format!("status kind {kind} not provided"),
+        )),
+    })
+}

@@ -1,0 +1,209 @@
+//! `modelDescription.xml` (FMI 2.0 co-simulation) generated from the
+//! engine's [`VariableTable`], and the GUID: a hash of that XML.
+
+use std::fmt::Write;
+
+use crate::engine::{Causality, Variability, VariableTable, UNITS};
+use crate::settings::{Controller, Package};
+
+/// The model identifier: the shared library is
+/// `binaries/<platform>/hand_fmu.so` in every dexhand FMU.
+pub const MODEL_IDENTIFIER: &str = "hand_fmu";
+
+/// The GUID placeholder hashed in place of the real one.
+const GUID_PLACEHOLDER: &str = "{00000000-0000-0000-0000-000000000000}";
+
+/// The `modelDescription.xml` of `package` for FMI 2.0 co-simulation, its
+/// `guid` = [`guid`] of the same text with the GUID left as zeros. The
+/// text is deterministic (no date): the same package gives the same bytes.
+pub fn fmi2_model_description(package: &Package) -> String {
+    let with_placeholder = fmi2_text(package, GUID_PLACEHOLDER);
+    fmi2_text(package, &guid(&with_placeholder))
+}
+
+/// The GUID of `package`'s FMI 2.0 model description (what
+/// `fmi2Instantiate` must be given).
+pub fn fmi2_guid(package: &Package) -> String {
+    guid(&fmi2_text(package, GUID_PLACEHOLDER))
+}
+
+/// A 128-bit hash of `text` formatted as a GUID `{8-4-4-4-12}`: two 64-bit
+/// FNV-1a hashes (offset bases 0xcbf29ce484222325 and its bitwise
+/// complement, prime 0x100000001b3). It identifies the text; it is not
+/// cryptographic.
+pub fn guid(text: &str) -> String {
+    let fnv = |basis: u64| {
+        text.bytes().fold(basis, |h, b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+        })
+    };
+    let (a, b) = (fnv(0xcbf2_9ce4_8422_2325), fnv(!0xcbf2_9ce4_8422_2325));
+    format!(
+        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+        a >> 32,
+        (a >> 16) & 0xffff,
+        a & 0xffff,
+        b >> 48,
+        b & 0xffff_ffff_ffff
+    )
+}
+
+/// XML-escapes `&`, `<`, `>`, `"` and `'`.
+pub fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+fn fmi2_text(package: &Package, guid: &str) -> String {
+    let table = VariableTable::new(&package.model, &package.settings);
+    let s = &package.settings;
+    let controller = match s.controller {
+        Controller::None => "joint torques in",
+        Controller::Pd => "PD controller, joint set-points in",
+    };
+    let mut x = String::new();
+    // Writing into a String cannot fail: the results are ignored.
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{guid}" description="{}" generationTool="dexhand hand-fmu {}" variableNamingConvention="flat" numberOfEventIndicators="0">"#,
+        escape(&package.model.name),
+        escape(&format!(
+            "dexhand model {} ({} coordinates, {controller}), RK4 at {} s",
+            package.model.name,
+            package.model.nq(),
+            s.step
+        )),
+        env!("CARGO_PKG_VERSION"),
+    );
+    let _ = writeln!(
+        x,
+        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>"#
+    );
+    let _ = writeln!(x, "  <UnitDefinitions>");
+    for (name, [kg, m, sec, rad]) in UNITS {
+        let mut base = String::new();
+        for (symbol, exponent) in [("kg", kg), ("m", m), ("s", sec), ("rad", rad)] {
+            if *exponent != 0 {
+                let _ = write!(base, r#" {symbol}="{exponent}""#);
+            }
+        }
+        let _ = writeln!(x, r#"    <Unit name="{name}"><BaseUnit{base}/></Unit>"#);
+    }
+    let _ = writeln!(x, "  </UnitDefinitions>");
+    let _ = writeln!(x, "  <LogCategories>");
+    for (name, what) in crate::fmi2::LOG_CATEGORIES {
+        let _ = writeln!(x, r#"    <Category name="{name}" description="{what}"/>"#);
+    }
+    let _ = writeln!(x, "  </LogCategories>");
+    let _ = writeln!(
+        x,
+        r#"  <DefaultExperiment startTime="0.0" stopTime="{:?}" stepSize="{:?}"/>"#,
+        s.stop_time, s.communication_step
+    );
+    let _ = writeln!(x, "  <ModelVariables>");
+    for v in table.variables() {
+        let causality = match v.causality {
+            Causality::Parameter => "parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+        };
+        let variability = match v.variability {
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Continuous => "continuous",
+        };
+        let start = v
+            .start
+            .map(|s| format!(r#" start="{s:?}""#))
+            .unwrap_or_default();
+        let _ = writeln!(
+            x,
+            r#"    <ScalarVariable name="{}" valueReference="{}" causality="{causality}" variability="{variability}" description="{}"><Real unit="{}"{start}/></ScalarVariable>"#,
+            escape(&v.name),
+            v.value_reference,
+            escape(&v.description),
+            v.unit,
+        );
+    }
+    let _ = writeln!(x, "  </ModelVariables>");
+    let _ = writeln!(x, "  <ModelStructure>");
+    let outputs: Vec<usize> = table
+        .variables()
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(k, _)| k + 1)
+        .collect();
+    for section in ["Outputs", "InitialUnknowns"] {
+        let _ = writeln!(x, "    <{section}>");
+        for index in &outputs {
+            let _ = writeln!(x, r#"      <Unknown index="{index}"/>"#);
+        }
+        let _ = writeln!(x, "    </{section}>");
+    }
+    let _ = writeln!(x, "  </ModelStructure>");
+    let _ = writeln!(x, "</fmiModelDescription>");
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::settings::Settings;
+
+    fn package(controller: Controller) -> Package {
+        let settings = Settings {
+            controller,
+            ..Settings::default()
+        };
+        Package::new(hand_kinematics::builtin::seed_finger().unwrap(), settings).unwrap()
+    }
+
+    #[test]
+    fn description_lists_every_table_variable_and_hashes_to_its_guid() {
+        let p = package(Controller::Pd);
+        let xml = fmi2_model_description(&p);
+        let table = VariableTable::new(&p.model, &p.settings);
+        assert_eq!(xml.matches("<ScalarVariable ").count(), table.len());
+        assert!(xml.contains(
+            r#"name="j2.q_ref" valueReference="1" causality="input" variability="continuous""#
+        ));
+        assert!(xml.contains(r#"<Real unit="rad/s"/>"#));
+        assert!(xml.contains(r#"name="kp""#) && xml.contains(r#"variability="tunable""#));
+        let n_outputs = table
+            .variables()
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .count();
+        assert_eq!(xml.matches("<Unknown ").count(), 2 * n_outputs);
+        let g = fmi2_guid(&p);
+        assert!(xml.contains(&format!(r#"guid="{g}""#)));
+        assert_eq!(guid(&xml.replace(&g, GUID_PLACEHOLDER)), g);
+        // Deterministic, and different packages differ.
+        assert_eq!(fmi2_model_description(&p), xml);
+        assert_ne!(fmi2_guid(&package(Controller::None)), g);
+        let mut other = p.clone();
+        other.settings.step = 2e-4;
+        assert_ne!(fmi2_guid(&other), g);
+    }
+
+    #[test]
+    fn guid_has_the_guid_shape_and_escape_covers_xml_specials() {
+        let g = guid("abc");
+        assert_eq!(g.len(), 38);
+        assert_eq!(g.matches('-').count(), 4);
+        assert_ne!(guid("abd"), g);
+        assert_eq!(escape(r#"a<b>&"c'"#), "a&lt;b&gt;&amp;&quot;c&apos;");
+    }
+}
