@@ -1,0 +1,522 @@
+//! Drives the built `libhand_fmu.so` through its FMI 2.0 C ABI with
+//! libloading, as an importer would: normal runs against the Rust
+//! Simulator, wrong call order, NaN input, bad GUID, a wrong communication
+//! point, FMU state round trips and two interleaved instances.
+
+use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use hand_dynamics::{IntegratorKind, Simulator};
+use hand_fmu::fmi2::Fmi2CallbackFunctions;
+use hand_fmu::model_description::fmi2_guid;
+use hand_fmu::{Controller, Package, Settings};
+use libloading::Library;
+
+const OK: c_int = 0;
+const ERROR: c_int = 3;
+
+/// The cdylib beside this test's `deps/` directory, built on demand.
+fn library_path() -> PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    let profile_dir = exe.parent().unwrap().parent().unwrap().to_path_buf();
+    let lib = profile_dir.join("libhand_fmu.so");
+    if !lib.is_file() {
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let mut cmd = std::process::Command::new(cargo);
+        cmd.args(["build", "-p", "hand-fmu", "--lib"]);
+        if profile_dir.ends_with("release") {
+            cmd.arg("--release");
+        }
+        assert!(
+            cmd.status().unwrap().success(),
+            "building the cdylib failed"
+        );
+    }
+    assert!(lib.is_file(), "{} missing", lib.display());
+    lib
+}
+
+type Component = *mut c_void;
+
+struct Api {
+    _lib: Library,
+    instantiate: unsafe extern "C" fn(
+        *const c_char,
+        c_int,
+        *const c_char,
+        *const c_char,
+        *const Fmi2CallbackFunctions,
+        c_int,
+        c_int,
+    ) -> Component,
+    free: unsafe extern "C" fn(Component),
+    setup: unsafe extern "C" fn(Component, c_int, f64, f64, c_int, f64) -> c_int,
+    enter: unsafe extern "C" fn(Component) -> c_int,
+    exit: unsafe extern "C" fn(Component) -> c_int,
+    terminate: unsafe extern "C" fn(Component) -> c_int,
+    reset: unsafe extern "C" fn(Component) -> c_int,
+    get_real: unsafe extern "C" fn(Component, *const c_uint, usize, *mut f64) -> c_int,
+    set_real: unsafe extern "C" fn(Component, *const c_uint, usize, *const f64) -> c_int,
+    get_integer: unsafe extern "C" fn(Component, *const c_uint, usize, *mut c_int) -> c_int,
+    do_step: unsafe extern "C" fn(Component, f64, f64, c_int) -> c_int,
+    get_state: unsafe extern "C" fn(Component, *mut *mut c_void) -> c_int,
+    set_state: unsafe extern "C" fn(Component, *mut c_void) -> c_int,
+    free_state: unsafe extern "C" fn(Component, *mut *mut c_void) -> c_int,
+    state_size: unsafe extern "C" fn(Component, *mut c_void, *mut usize) -> c_int,
+    serialize: unsafe extern "C" fn(Component, *mut c_void, *mut c_char, usize) -> c_int,
+    deserialize: unsafe extern "C" fn(Component, *const c_char, usize, *mut *mut c_void) -> c_int,
+    boolean_status: unsafe extern "C" fn(Component, c_int, *mut c_int) -> c_int,
+    real_status: unsafe extern "C" fn(Component, c_int, *mut f64) -> c_int,
+    directional: unsafe extern "C" fn(
+        Component,
+        *const c_uint,
+        usize,
+        *const c_uint,
+        usize,
+        *const f64,
+        *mut f64,
+    ) -> c_int,
+    version: unsafe extern "C" fn() -> *const c_char,
+}
+
+impl Api {
+    fn load() -> Self {
+        unsafe {
+            let lib = Library::new(library_path()).unwrap();
+            macro_rules! sym {
+                ($name:literal) => {
+                    *lib.get(concat!($name, "\0").as_bytes()).unwrap()
+                };
+            }
+            Self {
+                instantiate: sym!("fmi2Instantiate"),
+                free: sym!("fmi2FreeInstance"),
+                setup: sym!("fmi2SetupExperiment"),
+                enter: sym!("fmi2EnterInitializationMode"),
+                exit: sym!("fmi2ExitInitializationMode"),
+                terminate: sym!("fmi2Terminate"),
+                reset: sym!("fmi2Reset"),
+                get_real: sym!("fmi2GetReal"),
+                set_real: sym!("fmi2SetReal"),
+                get_integer: sym!("fmi2GetInteger"),
+                do_step: sym!("fmi2DoStep"),
+                get_state: sym!("fmi2GetFMUstate"),
+                set_state: sym!("fmi2SetFMUstate"),
+                free_state: sym!("fmi2FreeFMUstate"),
+                state_size: sym!("fmi2SerializedFMUstateSize"),
+                serialize: sym!("fmi2SerializeFMUstate"),
+                deserialize: sym!("fmi2DeSerializeFMUstate"),
+                boolean_status: sym!("fmi2GetBooleanStatus"),
+                real_status: sym!("fmi2GetRealStatus"),
+                directional: sym!("fmi2GetDirectionalDerivative"),
+                version: sym!("fmi2GetVersion"),
+                _lib: lib,
+            }
+        }
+    }
+}
+
+/// Messages the logger received: (status, category, format, message).
+type Messages = Mutex<Vec<(c_int, String, String, String)>>;
+
+/// A non-variadic stand-in for the variadic fmi2CallbackLogger: on x86-64
+/// System V the FMU's `"%s", message` call lands in these six arguments.
+unsafe extern "C" fn record(
+    env: *mut c_void,
+    _name: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    format: *const c_char,
+    message: *const c_char,
+) {
+    let messages = &*(env as *const Messages);
+    let s = |p: *const c_char| CStr::from_ptr(p).to_string_lossy().into_owned();
+    messages
+        .lock()
+        .unwrap()
+        .push((status, s(category), s(format), s(message)));
+}
+
+/// An unpacked FMU directory (a space in its name, so the URI is
+/// percent-encoded) with `resources/model.json`.
+struct Unpacked {
+    dir: PathBuf,
+    package: Package,
+}
+
+impl Unpacked {
+    fn new(tag: &str, model: &str, controller: Controller) -> Self {
+        let package = Package::new(
+            hand_kinematics::builtin::by_name(model).unwrap(),
+            Settings {
+                controller,
+                ..Settings::default()
+            },
+        )
+        .unwrap();
+        let dir = std::env::temp_dir().join(format!("dexhand fmu {tag} {}", std::process::id()));
+        std::fs::create_dir_all(dir.join("resources")).unwrap();
+        std::fs::write(dir.join("resources/model.json"), package.to_json().unwrap()).unwrap();
+        Self { dir, package }
+    }
+
+    fn uri(&self) -> CString {
+        let path = self.dir.join("resources");
+        CString::new(format!(
+            "file://{}",
+            path.display().to_string().replace(' ', "%20")
+        ))
+        .unwrap()
+    }
+
+    fn vr(&self, name: &str) -> c_uint {
+        hand_fmu::VariableTable::new(&self.package.model, &self.package.settings)
+            .by_name(name)
+            .unwrap()
+            .value_reference
+    }
+}
+
+impl Drop for Unpacked {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+struct Session<'a> {
+    api: &'a Api,
+    c: Component,
+    messages: Box<Messages>,
+    _callbacks: Box<Fmi2CallbackFunctions>,
+}
+
+impl<'a> Session<'a> {
+    fn try_new(api: &'a Api, fmu: &Unpacked, guid: &str, fmu_type: c_int) -> Self {
+        let messages: Box<Messages> = Box::new(Mutex::new(Vec::new()));
+        let callbacks = Box::new(Fmi2CallbackFunctions {
+            logger: Some(unsafe {
+                std::mem::transmute::<*const (), hand_fmu::fmi2::Fmi2Logger>(record as *const ())
+            }),
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: &*messages as *const Messages as *mut c_void,
+        });
+        let name = CString::new("test").unwrap();
+        let guid = CString::new(guid).unwrap();
+        let c = unsafe {
+            (api.instantiate)(
+                name.as_ptr(),
+                fmu_type,
+                guid.as_ptr(),
+                fmu.uri().as_ptr(),
+                &*callbacks,
+                0,
+                0,
+            )
+        };
+        Self {
+            api,
+            c,
+            messages,
+            _callbacks: callbacks,
+        }
+    }
+
+    fn new(api: &'a Api, fmu: &Unpacked) -> Self {
+        let s = Self::try_new(api, fmu, &fmi2_guid(&fmu.package), 1);
+        assert!(!s.c.is_null(), "{:?}", s.log());
+        s
+    }
+
+    fn start(&self, stop: Option<f64>) {
+        unsafe {
+            assert_eq!(
+                (self.api.setup)(
+                    self.c,
+                    0,
+                    0.0,
+                    0.0,
+                    c_int::from(stop.is_some()),
+                    stop.unwrap_or(0.0)
+                ),
+                OK
+            );
+            assert_eq!((self.api.enter)(self.c), OK);
+            assert_eq!((self.api.exit)(self.c), OK);
+        }
+    }
+
+    fn set(&self, vr: &[c_uint], v: &[f64]) -> c_int {
+        unsafe { (self.api.set_real)(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) }
+    }
+
+    fn get(&self, vr: &[c_uint]) -> Vec<f64> {
+        let mut out = vec![0.0; vr.len()];
+        let status =
+            unsafe { (self.api.get_real)(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) };
+        assert_eq!(status, OK, "{:?}", self.log());
+        out
+    }
+
+    fn step(&self, t: f64, h: f64) -> c_int {
+        unsafe { (self.api.do_step)(self.c, t, h, 1) }
+    }
+
+    fn log(&self) -> Vec<(c_int, String, String, String)> {
+        self.messages.lock().unwrap().clone()
+    }
+
+    fn last_error(&self) -> String {
+        let log = self.log();
+        let (status, category, format, message) = log.last().cloned().expect("a logged message");
+        assert_eq!(
+            (status, category.as_str(), format.as_str()),
+            (ERROR, "logStatusError", "%s")
+        );
+        message
+    }
+
+    fn terminated(&self) -> bool {
+        let mut v = 0;
+        assert_eq!(unsafe { (self.api.boolean_status)(self.c, 3, &mut v) }, OK);
+        v != 0
+    }
+}
+
+impl Drop for Session<'_> {
+    fn drop(&mut self) {
+        unsafe { (self.api.free)(self.c) }
+    }
+}
+
+fn coordinate_vrs(fmu: &Unpacked, suffix: &str) -> Vec<c_uint> {
+    fmu.package
+        .model
+        .coordinates()
+        .iter()
+        .map(|c| fmu.vr(&format!("{}.{suffix}", c.name)))
+        .collect()
+}
+
+#[test]
+fn a_pd_run_through_the_c_api_equals_the_rust_simulator() {
+    let api = Api::load();
+    assert_eq!(
+        unsafe { CStr::from_ptr((api.version)()) }.to_str().unwrap(),
+        "2.0"
+    );
+    let fmu = Unpacked::new("normal", "seed_finger", Controller::Pd);
+    let s = Session::new(&api, &fmu);
+    s.start(Some(0.1));
+    let refs = [0.1, 0.6, 0.4, 0.2];
+    assert_eq!(s.set(&coordinate_vrs(&fmu, "q_ref"), &refs), OK);
+    let settings = &fmu.package.settings;
+    let (kp, kd) = (settings.kp, settings.kd);
+    let mut sim = Simulator::new(
+        fmu.package.model.clone(),
+        IntegratorKind::Rk4,
+        settings.step,
+    )
+    .unwrap();
+    let traj = sim
+        .run(0.1, |_t, q, qd, tau| {
+            for i in 0..q.len() {
+                tau[i] = kp * (refs[i] - q[i]) - kd * qd[i];
+            }
+        })
+        .unwrap();
+    let q_vrs = coordinate_vrs(&fmu, "q");
+    let h = 1e-3;
+    for k in 0..100 {
+        assert_eq!(s.step(k as f64 * h, h), OK, "{:?}", s.log());
+        let q = s.get(&q_vrs);
+        let expected = &traj.q[(k + 1) * 10];
+        for i in 0..4 {
+            assert!(
+                (q[i] - expected[i]).abs() < 1e-12,
+                "step {k} q{i}: {} vs {}",
+                q[i],
+                expected[i]
+            );
+        }
+    }
+    let mut t = 0.0;
+    assert_eq!(unsafe { (api.real_status)(s.c, 2, &mut t) }, OK);
+    assert!((t - 0.1).abs() < 1e-12);
+    let q2 = traj.q.last().unwrap()[1];
+    assert!(
+        q2 > 0.3 && q2 < 0.9,
+        "the PD drives j2 towards q_ref = 0.6: {q2}"
+    );
+    assert_eq!(unsafe { (api.terminate)(s.c) }, OK);
+    assert!(s.terminated());
+    assert!(s.log().is_empty(), "{:?}", s.log());
+}
+
+#[test]
+fn wrong_call_order_nan_input_and_a_wrong_time_are_errors_with_reasons() {
+    let api = Api::load();
+    let fmu = Unpacked::new("errors", "seed_finger", Controller::None);
+    let s = Session::new(&api, &fmu);
+    assert_eq!(s.step(0.0, 1e-3), ERROR);
+    assert!(s
+        .last_error()
+        .contains("fmi2DoStep: DoStep is not allowed in mode Instantiated"));
+    assert!(s.terminated(), "an error reports terminated");
+    assert_eq!(unsafe { (api.reset)(s.c) }, OK);
+    assert!(!s.terminated());
+    s.start(None);
+    let tau = fmu.vr("j2.tau");
+    assert_eq!(s.set(&[tau], &[f64::NAN]), ERROR);
+    let message = s.last_error();
+    assert!(
+        message.contains("j2.tau") && message.contains("NaN"),
+        "{message}"
+    );
+    assert_eq!(unsafe { (api.reset)(s.c) }, OK);
+    s.start(None);
+    assert_eq!(s.step(0.0, 1e-3), OK);
+    assert_eq!(s.step(0.5, 1e-3), ERROR);
+    assert!(s.last_error().contains("differs from the FMU time"));
+    assert_eq!(unsafe { (api.reset)(s.c) }, OK);
+    s.start(Some(0.002));
+    assert_eq!(s.step(0.0, 0.002), OK);
+    assert_eq!(s.step(0.002, 1e-3), ERROR);
+    assert!(s.last_error().contains("stop time"));
+    assert_eq!(unsafe { (api.reset)(s.c) }, OK);
+    s.start(None);
+    assert_eq!(s.step(0.0, -1.0), ERROR);
+    // Types without variables, unsupported functions, NULL component.
+    unsafe {
+        let mut v = 0;
+        assert_eq!((api.get_integer)(s.c, std::ptr::null(), 0, &mut v), OK);
+        assert_eq!((api.get_integer)(s.c, [7u32].as_ptr(), 1, &mut v), ERROR);
+        assert_eq!(
+            (api.directional)(
+                s.c,
+                std::ptr::null(),
+                0,
+                std::ptr::null(),
+                0,
+                std::ptr::null(),
+                std::ptr::null_mut()
+            ),
+            ERROR
+        );
+        assert!(s.last_error().contains("not supported"));
+        assert_eq!((api.enter)(std::ptr::null_mut()), ERROR);
+    }
+}
+
+#[test]
+fn a_bad_guid_type_or_resource_location_gives_null_and_a_logged_reason() {
+    let api = Api::load();
+    let fmu = Unpacked::new("guid", "seed_finger", Controller::None);
+    let s = Session::try_new(&api, &fmu, "{not-the-guid}", 1);
+    assert!(s.c.is_null());
+    assert!(s.last_error().contains("fmuGUID"));
+    let s = Session::try_new(&api, &fmu, &fmi2_guid(&fmu.package), 0);
+    assert!(s.c.is_null());
+    assert!(s.last_error().contains("co-simulation"));
+    let other = Unpacked::new("guid other", "seed_finger", Controller::Pd);
+    let s = Session::try_new(&api, &fmu, &fmi2_guid(&other.package), 1);
+    assert!(s.c.is_null(), "a GUID of another package is refused");
+    std::fs::remove_file(fmu.dir.join("resources/model.json")).unwrap();
+    let s = Session::try_new(&api, &fmu, &fmi2_guid(&fmu.package), 1);
+    assert!(s.c.is_null());
+    assert!(s.last_error().contains("model.json"));
+}
+
+#[test]
+fn fmu_states_restore_and_deserialize_bit_for_bit() {
+    let api = Api::load();
+    let fmu = Unpacked::new("state", "seed_hand", Controller::Pd);
+    let s = Session::new(&api, &fmu);
+    s.start(None);
+    let refs: Vec<f64> = (0..20).map(|i| 0.02 * i as f64).collect();
+    assert_eq!(s.set(&coordinate_vrs(&fmu, "q_ref"), &refs), OK);
+    let h = 1e-3;
+    for k in 0..5 {
+        assert_eq!(s.step(k as f64 * h, h), OK);
+    }
+    let all: Vec<c_uint> =
+        (0..hand_fmu::VariableTable::new(&fmu.package.model, &fmu.package.settings).len()
+            as c_uint)
+            .collect();
+    unsafe {
+        let mut state: *mut c_void = std::ptr::null_mut();
+        assert_eq!((api.get_state)(s.c, &mut state), OK);
+        let mut size = 0;
+        assert_eq!((api.state_size)(s.c, state, &mut size), OK);
+        let mut bytes = vec![0 as c_char; size];
+        assert_eq!((api.serialize)(s.c, state, bytes.as_mut_ptr(), size), OK);
+        let run = |s: &Session| {
+            for k in 5..15 {
+                assert_eq!(s.step(k as f64 * h, h), OK);
+            }
+            s.get(&all)
+                .iter()
+                .map(|v| v.to_bits())
+                .collect::<Vec<u64>>()
+        };
+        let first = run(&s);
+        assert_eq!((api.terminate)(s.c), OK);
+        assert_eq!((api.set_state)(s.c, state), OK);
+        assert_eq!(run(&s), first, "restored state");
+        // Deserialized into a second instance.
+        let t = Session::new(&api, &fmu);
+        let mut copy: *mut c_void = std::ptr::null_mut();
+        assert_eq!((api.deserialize)(t.c, bytes.as_ptr(), size, &mut copy), OK);
+        assert_eq!((api.set_state)(t.c, copy), OK);
+        assert_eq!(run(&t), first, "deserialized state");
+        assert_eq!(
+            (api.deserialize)(t.c, bytes.as_ptr(), size - 1, &mut copy),
+            ERROR
+        );
+        assert_eq!((api.free_state)(s.c, &mut state), OK);
+        assert!(state.is_null());
+        assert_eq!((api.free_state)(t.c, &mut copy), OK);
+    }
+}
+
+#[test]
+fn two_interleaved_instances_match_separate_runs() {
+    let api = Api::load();
+    let fmu = Unpacked::new("two", "seed_finger", Controller::None);
+    let tau = fmu.vr("j2.tau");
+    let q = coordinate_vrs(&fmu, "q");
+    let alone = |torque: f64| {
+        let s = Session::new(&api, &fmu);
+        s.start(None);
+        assert_eq!(s.set(&[tau], &[torque]), OK);
+        for k in 0..50 {
+            assert_eq!(s.step(k as f64 * 1e-3, 1e-3), OK);
+        }
+        s.get(&q)
+    };
+    let (qa, qb) = (alone(0.02), alone(0.05));
+    let a = Session::new(&api, &fmu);
+    let b = Session::new(&api, &fmu);
+    a.start(None);
+    b.start(None);
+    assert_eq!(a.set(&[tau], &[0.02]), OK);
+    assert_eq!(b.set(&[tau], &[0.05]), OK);
+    for k in 0..50 {
+        assert_eq!(b.step(k as f64 * 1e-3, 1e-3), OK);
+        assert_eq!(a.step(k as f64 * 1e-3, 1e-3), OK);
+    }
+    assert_eq!(a.get(&q), qa);
+    assert_eq!(b.get(&q), qb);
+    assert_ne!(qa, qb);
+}
+
+#[test]
+fn library_path_is_the_one_packaging_uses() {
+    let found = library_path();
+    assert_eq!(
+        found.file_name().unwrap(),
+        Path::new(hand_fmu::package::LIBRARY_FILE)
+    );
+}
