@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Builds the seed_finger and seed_hand FMUs (controller none and pd), runs the
+# shared FMU checker (../shared/tools/check_fmu.py: layout, fmpy validate,
+# exported symbols, isolated fmpy simulation) on each, and compares fmpy's
+# trajectory of each FMU with the Rust Simulator to 1e-9.
+# fmpy is installed into a virtualenv under target/ on first use.
+# Exit 0 only when every check printed SUMMARY: PASS and every comparison PASS.
+set -euo pipefail
+
+repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+target=${CARGO_TARGET_DIR:-$repo/target}
+
+# shared/ lives beside (or above) the repository: walk up from the repo root.
+dir=$repo
+checker=
+while [ "$dir" != "/" ]; do
+    if [ -f "$dir/shared/tools/check_fmu.py" ]; then
+        checker=$dir/shared/tools/check_fmu.py
+        break
+    fi
+    dir=$(dirname "$dir")
+done
+if [ -z "$checker" ]; then
+    echo "check_fmus.sh: shared/tools/check_fmu.py not found above $repo" >&2
+    exit 1
+fi
+
+venv=$target/fmu-venv
+if [ ! -x "$venv/bin/python" ]; then
+    python3 -m venv "$venv"
+fi
+if ! "$venv/bin/python" -c "import fmpy" 2>/dev/null; then
+    "$venv/bin/pip" install --quiet fmpy
+fi
+py=$venv/bin/python
+
+(cd "$repo" && cargo build -p hand-fmu --release --quiet)
+bin=$target/release
+out=$target/fmu
+mkdir -p "$out"
+
+failed=0
+for model in seed_finger seed_hand; do
+    for controller in none pd; do
+        fmu=$out/${model}_${controller}.fmu
+        "$bin/dexhand-fmu-build" "$model" "$controller" "$fmu"
+        if ! "$py" "$checker" "$fmu" | tee "$out/${model}_${controller}.check.txt" | tail -n 1; then
+            failed=1
+        fi
+        grep -q '^SUMMARY: PASS' "$out/${model}_${controller}.check.txt" || failed=1
+        "$bin/dexhand-fmu-reference" "$model" "$controller" 0.2 \
+            "$out/${model}_${controller}.reference.csv" "$out/${model}_${controller}.inputs.json" >/dev/null
+        if ! "$py" "$repo/scripts/fmu/compare_trajectory.py" "$fmu" \
+            "$out/${model}_${controller}.reference.csv" "$out/${model}_${controller}.inputs.json" 0.2 0.001 1e-9; then
+            failed=1
+        fi
+    done
+done
+
+if [ "$failed" -ne 0 ]; then
+    echo "check_fmus.sh: FAIL" >&2
+    exit 1
+fi
+echo "check_fmus.sh: all FMUs PASS"
