@@ -117,6 +117,7 @@ fn fmi2_text(package: &Package, guid: &str) -> String {
             Causality::Parameter => "parameter",
             Causality::Input => "input",
             Causality::Output => "output",
+            Causality::Independent => "independent",
         };
         let variability = match v.variability {
             Variability::Fixed => "fixed",

@@ -95,6 +95,7 @@ pub fn documentation(package: &Package) -> String {
             Causality::Parameter => "parameter",
             Causality::Input => "input",
             Causality::Output => "output",
+            Causality::Independent => "independent",
         };
         let start = v.start.map(|x| format!("{x:?}")).unwrap_or_default();
         rows.push_str(&format!(

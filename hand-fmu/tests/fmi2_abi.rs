@@ -16,23 +16,28 @@ use libloading::Library;
 const OK: c_int = 0;
 const ERROR: c_int = 3;
 
-/// The cdylib beside this test's `deps/` directory, built on demand.
+/// The cdylib this `cargo test` built: `deps/libhand_fmu.so` beside the
+/// test executable (`target/<profile>/libhand_fmu.so` is only refreshed by
+/// `cargo build`), else built here with `cargo build -p hand-fmu --lib`.
 fn library_path() -> PathBuf {
     let exe = std::env::current_exe().unwrap();
-    let profile_dir = exe.parent().unwrap().parent().unwrap().to_path_buf();
-    let lib = profile_dir.join("libhand_fmu.so");
-    if !lib.is_file() {
-        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-        let mut cmd = std::process::Command::new(cargo);
-        cmd.args(["build", "-p", "hand-fmu", "--lib"]);
-        if profile_dir.ends_with("release") {
-            cmd.arg("--release");
-        }
-        assert!(
-            cmd.status().unwrap().success(),
-            "building the cdylib failed"
-        );
+    let deps = exe.parent().unwrap().to_path_buf();
+    let fresh = deps.join("libhand_fmu.so");
+    if fresh.is_file() {
+        return fresh;
     }
+    let profile_dir = deps.parent().unwrap().to_path_buf();
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut cmd = std::process::Command::new(cargo);
+    cmd.args(["build", "-p", "hand-fmu", "--lib"]);
+    if profile_dir.ends_with("release") {
+        cmd.arg("--release");
+    }
+    assert!(
+        cmd.status().unwrap().success(),
+        "building the cdylib failed"
+    );
+    let lib = profile_dir.join("libhand_fmu.so");
     assert!(lib.is_file(), "{} missing", lib.display());
     lib
 }

@@ -308,6 +308,7 @@ impl Instance {
             Quantity::Kd => s.kd,
             Quantity::InitialPosition(i) => s.q0[i],
             Quantity::Step => s.step,
+            Quantity::Time => s.time,
         }
     }
 
@@ -371,7 +372,7 @@ impl Instance {
             let settable = match v.causality {
                 Causality::Input => true,
                 Causality::Parameter => before_step || v.variability == Variability::Tunable,
-                Causality::Output => false,
+                Causality::Output | Causality::Independent => false,
             };
             if !settable {
                 return Err(invalid(
@@ -417,6 +418,7 @@ impl Instance {
                 }
                 Quantity::Step => s.step = value,
                 Quantity::Position(_)
+                | Quantity::Time
                 | Quantity::Velocity(_)
                 | Quantity::AppliedTorque(_)
                 | Quantity::Tip { .. }

@@ -40,12 +40,13 @@ fn table_lists_every_quantity_with_units_and_sequential_references() {
     let fmu = instance(Controller::None);
     let t = fmu.table();
     // 4 coordinates × (tau, q, qd, tau_applied, damping, q0) + 3 tip + T + g + step.
-    assert_eq!(t.len(), 4 * 6 + 3 + 3);
+    // … + time.
+    assert_eq!(t.len(), 4 * 6 + 3 + 3 + 1);
     for (k, v) in t.variables().iter().enumerate() {
         assert_eq!(v.value_reference as usize, k);
         assert_eq!(
             v.start.is_none(),
-            v.causality == Causality::Output,
+            matches!(v.causality, Causality::Output | Causality::Independent),
             "{}",
             v.name
         );

@@ -16,6 +16,8 @@ pub enum Causality {
     Input,
     /// Output computed by the FMU.
     Output,
+    /// The independent variable (time).
+    Independent,
 }
 
 /// FMI variability of a variable.
@@ -63,6 +65,8 @@ pub enum Quantity {
     InitialPosition(usize),
     /// Parameter: internal integration step (s).
     Step,
+    /// The independent variable: time (s).
+    Time,
 }
 
 /// One scalar (Real) variable.
@@ -114,7 +118,7 @@ impl VariableTable {
     /// [N.m]; per finger f outputs `f.tip_x|y|z` [m]; output
     /// `kinetic_energy` [J]; parameters `gravity_z` [m/s2], `c.damping`
     /// [N.m.s/rad], `c.q0` [rad], `step` [s] (fixed) and, with PD, `kp`
-    /// [N.m/rad], `kd` [N.m.s/rad] (tunable).
+    /// [N.m/rad], `kd` [N.m.s/rad] (tunable); last the independent `time` [s].
     pub fn new(model: &Model, settings: &Settings) -> Self {
         let mut table = Self {
             variables: Vec::new(),
@@ -247,6 +251,15 @@ impl VariableTable {
             "internal fixed step of the RK4 integrator".into(),
             Some(settings.step),
             Quantity::Step,
+        );
+        table.push(
+            "time".into(),
+            Causality::Independent,
+            Variability::Continuous,
+            "s",
+            "simulation time".into(),
+            None,
+            Quantity::Time,
         );
         table
     }
