@@ -11,6 +11,7 @@
 pub mod engine;
 pub mod error;
 pub mod fmi2;
+pub mod fmi3;
 pub mod model_description;
 pub mod package;
 pub mod resources;

@@ -1,5 +1,6 @@
-//! `modelDescription.xml` (FMI 2.0 co-simulation) generated from the
-//! engine's [`VariableTable`], and the GUID: a hash of that XML.
+//! `modelDescription.xml` (FMI 2.0 and 3.0 co-simulation) generated from
+//! the engine's [`VariableTable`], and the GUID / instantiation token: a
+//! hash of that XML.
 
 use std::fmt::Write;
 
@@ -9,6 +10,33 @@ use crate::settings::{Controller, Package};
 /// The model identifier: the shared library is
 /// `binaries/<platform>/hand_fmu.so` in every dexhand FMU.
 pub const MODEL_IDENTIFIER: &str = "hand_fmu";
+
+/// The FMI version of an FMU.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FmiVersion {
+    /// FMI 2.0 co-simulation (`binaries/linux64/`).
+    Fmi2,
+    /// FMI 3.0 co-simulation (`binaries/x86_64-linux/`).
+    Fmi3,
+}
+
+impl FmiVersion {
+    /// The `modelDescription.xml` of `package` in this version.
+    pub fn model_description(self, package: &Package) -> String {
+        match self {
+            FmiVersion::Fmi2 => fmi2_model_description(package),
+            FmiVersion::Fmi3 => fmi3_model_description(package),
+        }
+    }
+
+    /// The binaries folder of x86-64 Linux in this version.
+    pub fn binary_dir(self) -> &'static str {
+        match self {
+            FmiVersion::Fmi2 => "binaries/linux64",
+            FmiVersion::Fmi3 => "binaries/x86_64-linux",
+        }
+    }
+}
 
 /// The GUID placeholder hashed in place of the real one.
 const GUID_PLACEHOLDER: &str = "{00000000-0000-0000-0000-000000000000}";
@@ -25,6 +53,18 @@ pub fn fmi2_model_description(package: &Package) -> String {
 /// `fmi2Instantiate` must be given).
 pub fn fmi2_guid(package: &Package) -> String {
     guid(&fmi2_text(package, GUID_PLACEHOLDER))
+}
+
+/// The `modelDescription.xml` of `package` for FMI 3.0 co-simulation,
+/// its `instantiationToken` = [`guid`] of the text with the token zeroed.
+pub fn fmi3_model_description(package: &Package) -> String {
+    let with_placeholder = fmi3_text(package, GUID_PLACEHOLDER);
+    fmi3_text(package, &guid(&with_placeholder))
+}
+
+/// The instantiation token of `package`'s FMI 3.0 model description.
+pub fn fmi3_token(package: &Package) -> String {
+    guid(&fmi3_text(package, GUID_PLACEHOLDER))
 }
 
 /// A 128-bit hash of `text` formatted as a GUID `{8-4-4-4-12}`: two 64-bit
@@ -64,32 +104,24 @@ pub fn escape(text: &str) -> String {
     out
 }
 
-fn fmi2_text(package: &Package, guid: &str) -> String {
-    let table = VariableTable::new(&package.model, &package.settings);
-    let s = &package.settings;
-    let controller = match s.controller {
+/// The text of the `description` attribute.
+fn model_summary(package: &Package) -> String {
+    let controller = match package.settings.controller {
         Controller::None => "joint torques in",
         Controller::Pd => "PD controller, joint set-points in",
     };
-    let mut x = String::new();
-    // Writing into a String cannot fail: the results are ignored.
-    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
-    let _ = writeln!(
-        x,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{guid}" description="{}" generationTool="dexhand hand-fmu {}" variableNamingConvention="flat" numberOfEventIndicators="0">"#,
-        escape(&package.model.name),
-        escape(&format!(
-            "dexhand model {} ({} coordinates, {controller}), RK4 at {} s",
-            package.model.name,
-            package.model.nq(),
-            s.step
-        )),
-        env!("CARGO_PKG_VERSION"),
-    );
-    let _ = writeln!(
-        x,
-        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>"#
-    );
+    format!(
+        "dexhand model {} ({} coordinates, {controller}), RK4 at {} s",
+        package.model.name,
+        package.model.nq(),
+        package.settings.step
+    )
+}
+
+/// `<UnitDefinitions>`, `<LogCategories>` and `<DefaultExperiment>` (the
+/// same in FMI 2.0 and 3.0).
+fn units_categories_experiment(x: &mut String, package: &Package) {
+    let s = &package.settings;
     let _ = writeln!(x, "  <UnitDefinitions>");
     for (name, [kg, m, sec, rad]) in UNITS {
         let mut base = String::new();
@@ -111,28 +143,106 @@ fn fmi2_text(package: &Package, guid: &str) -> String {
         r#"  <DefaultExperiment startTime="0.0" stopTime="{:?}" stepSize="{:?}"/>"#,
         s.stop_time, s.communication_step
     );
+}
+
+fn causality_name(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Independent => "independent",
+    }
+}
+
+fn variability_name(v: Variability) -> &'static str {
+    match v {
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Continuous => "continuous",
+    }
+}
+
+fn fmi3_text(package: &Package, token: &str) -> String {
+    let table = VariableTable::new(&package.model, &package.settings);
+    let mut x = String::new();
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        r#"<fmiModelDescription fmiVersion="3.0" modelName="{}" instantiationToken="{token}" description="{}" generationTool="dexhand hand-fmu {}" variableNamingConvention="flat">"#,
+        escape(&package.model.name),
+        escape(&model_summary(package)),
+        env!("CARGO_PKG_VERSION"),
+    );
+    let _ = writeln!(
+        x,
+        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>"#
+    );
+    units_categories_experiment(&mut x, package);
     let _ = writeln!(x, "  <ModelVariables>");
     for v in table.variables() {
-        let causality = match v.causality {
-            Causality::Parameter => "parameter",
-            Causality::Input => "input",
-            Causality::Output => "output",
-            Causality::Independent => "independent",
-        };
-        let variability = match v.variability {
-            Variability::Fixed => "fixed",
-            Variability::Tunable => "tunable",
-            Variability::Continuous => "continuous",
-        };
         let start = v
             .start
             .map(|s| format!(r#" start="{s:?}""#))
             .unwrap_or_default();
         let _ = writeln!(
             x,
-            r#"    <ScalarVariable name="{}" valueReference="{}" causality="{causality}" variability="{variability}" description="{}"><Real unit="{}"{start}/></ScalarVariable>"#,
+            r#"    <Float64 name="{}" valueReference="{}" causality="{}" variability="{}" description="{}" unit="{}"{start}/>"#,
             escape(&v.name),
             v.value_reference,
+            causality_name(v.causality),
+            variability_name(v.variability),
+            escape(&v.description),
+            v.unit,
+        );
+    }
+    let _ = writeln!(x, "  </ModelVariables>");
+    let _ = writeln!(x, "  <ModelStructure>");
+    for element in ["Output", "InitialUnknown"] {
+        for v in table.variables() {
+            if v.causality == Causality::Output {
+                let _ = writeln!(
+                    x,
+                    r#"    <{element} valueReference="{}"/>"#,
+                    v.value_reference
+                );
+            }
+        }
+    }
+    let _ = writeln!(x, "  </ModelStructure>");
+    let _ = writeln!(x, "</fmiModelDescription>");
+    x
+}
+
+fn fmi2_text(package: &Package, guid: &str) -> String {
+    let table = VariableTable::new(&package.model, &package.settings);
+    let mut x = String::new();
+    // Writing into a String cannot fail: the results are ignored.
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{guid}" description="{}" generationTool="dexhand hand-fmu {}" variableNamingConvention="flat" numberOfEventIndicators="0">"#,
+        escape(&package.model.name),
+        escape(&model_summary(package)),
+        env!("CARGO_PKG_VERSION"),
+    );
+    let _ = writeln!(
+        x,
+        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>"#
+    );
+    units_categories_experiment(&mut x, package);
+    let _ = writeln!(x, "  <ModelVariables>");
+    for v in table.variables() {
+        let start = v
+            .start
+            .map(|s| format!(r#" start="{s:?}""#))
+            .unwrap_or_default();
+        let _ = writeln!(
+            x,
+            r#"    <ScalarVariable name="{}" valueReference="{}" causality="{}" variability="{}" description="{}"><Real unit="{}"{start}/></ScalarVariable>"#,
+            escape(&v.name),
+            v.value_reference,
+            causality_name(v.causality),
+            variability_name(v.variability),
             escape(&v.description),
             v.unit,
         );
@@ -197,6 +307,13 @@ mod tests {
         let mut other = p.clone();
         other.settings.step = 2e-4;
         assert_ne!(fmi2_guid(&other), g);
+        // FMI 3: one Float64 per table variable, outputs by value reference.
+        let xml3 = fmi3_model_description(&p);
+        assert_eq!(xml3.matches("<Float64 ").count(), table.len());
+        assert_eq!(xml3.matches("<Output ").count(), n_outputs);
+        assert!(xml3.contains(r#"name="time" valueReference=""#));
+        assert!(xml3.contains(&format!(r#"instantiationToken="{}""#, fmi3_token(&p))));
+        assert_ne!(fmi3_token(&p), g);
     }
 
     #[test]

@@ -1,5 +1,6 @@
 //! Writing a `.fmu` archive: `modelDescription.xml` at the root, the shared
-//! library as `binaries/linux64/hand_fmu.so`, `resources/model.json`,
+//! library as `binaries/linux64/hand_fmu.so` (FMI 2.0) or
+//! `binaries/x86_64-linux/hand_fmu.so` (FMI 3.0), `resources/model.json`,
 //! `documentation/index.html`; reproducible (fixed 1980-01-01 timestamps,
 //! fixed order and permissions).
 
@@ -12,7 +13,7 @@ use zip::{CompressionMethod, DateTime, ZipWriter};
 
 use crate::engine::{Causality, VariableTable};
 use crate::error::{FmuError, Result};
-use crate::model_description::{escape, fmi2_model_description, MODEL_IDENTIFIER};
+use crate::model_description::{escape, FmiVersion, MODEL_IDENTIFIER};
 use crate::resources::MODEL_FILE;
 use crate::settings::{Package, Settings};
 
@@ -26,32 +27,35 @@ pub const LIBRARY_ENV: &str = "DEXHAND_FMU_LIBRARY";
 /// Writes the FMI 2.0 co-simulation FMU of `model` under `settings` to
 /// `out`, packaging the shared library found by [`locate_library`].
 pub fn build_fmu(model: &Model, settings: Settings, out: &Path) -> Result<()> {
-    build_fmu_with_library(model, settings, &locate_library()?, out)
+    build_fmu_with(model, settings, FmiVersion::Fmi2, &locate_library()?, out)
 }
 
-/// As [`build_fmu`] with an explicit shared library (`libhand_fmu.so`).
-pub fn build_fmu_with_library(
+/// As [`build_fmu`] for FMI `version` with an explicit shared library
+/// (`libhand_fmu.so`).
+pub fn build_fmu_with(
     model: &Model,
     settings: Settings,
+    version: FmiVersion,
     library: &Path,
     out: &Path,
 ) -> Result<()> {
     let package = Package::new(model.clone(), settings)?;
     let binary = std::fs::read(library).map_err(|e| io(library, e))?;
-    let bytes = fmu_bytes(&package, &binary)?;
+    let bytes = fmu_bytes(&package, &binary, version)?;
     std::fs::write(out, bytes).map_err(|e| io(out, e))
 }
 
-/// The `.fmu` archive of `package` with `binary` as the shared library.
-pub fn fmu_bytes(package: &Package, binary: &[u8]) -> Result<Vec<u8>> {
+/// The `.fmu` archive of `package` for FMI `version` with `binary` as the
+/// shared library.
+pub fn fmu_bytes(package: &Package, binary: &[u8], version: FmiVersion) -> Result<Vec<u8>> {
     let entries: [(String, Vec<u8>, u32); 4] = [
         (
             "modelDescription.xml".into(),
-            fmi2_model_description(package).into_bytes(),
+            version.model_description(package).into_bytes(),
             0o644,
         ),
         (
-            format!("binaries/linux64/{MODEL_IDENTIFIER}.so"),
+            format!("{}/{MODEL_IDENTIFIER}.so", version.binary_dir()),
             binary.to_vec(),
             0o755,
         ),
@@ -110,7 +114,7 @@ pub fn documentation(package: &Package) -> String {
     format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{name}</title></head><body>\n\
 <h1>{name}: dexhand FMU</h1>\n\
-<p>FMI 2.0 co-simulation of the rigid-body dynamics M(q) q&#776; + C(q, q&#775;) q&#775; + G(q) = &tau; + &tau;<sub>passive</sub> \
+<p>FMI co-simulation of the rigid-body dynamics M(q) q&#776; + C(q, q&#775;) q&#775; + G(q) = &tau; + &tau;<sub>passive</sub> \
 of {nq} coordinates, integrated by RK4 with joint stops at an internal step of {step:?} s \
 (a communication step h runs &lceil;h / step&rceil; sub-steps). Controller: {controller:?} \
 (pd: &tau; = kp (q_ref &minus; q) &minus; kd q&#775;, evaluated each sub-step).</p>\n\
@@ -176,8 +180,16 @@ mod tests {
             Settings::default(),
         )
         .unwrap();
-        let a = fmu_bytes(&package, b"not really a library").unwrap();
-        assert_eq!(a, fmu_bytes(&package, b"not really a library").unwrap());
+        let a = fmu_bytes(&package, b"not really a library", FmiVersion::Fmi2).unwrap();
+        assert_eq!(
+            a,
+            fmu_bytes(&package, b"not really a library", FmiVersion::Fmi2).unwrap()
+        );
+        let b = fmu_bytes(&package, b"lib", FmiVersion::Fmi3).unwrap();
+        let b = zip::ZipArchive::new(std::io::Cursor::new(b)).unwrap();
+        assert!(b
+            .file_names()
+            .any(|n| n == "binaries/x86_64-linux/hand_fmu.so"));
         let mut zip = zip::ZipArchive::new(std::io::Cursor::new(a)).unwrap();
         let names: Vec<String> = zip.file_names().map(String::from).collect();
         assert_eq!(

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds the seed_finger and seed_hand FMUs (controller none and pd), runs the
+# Builds the seed_finger and seed_hand FMUs (controller none and pd, FMI 2.0
+# and 3.0), runs the
 # shared FMU checker (../shared/tools/check_fmu.py: layout, fmpy validate,
 # exported symbols, isolated fmpy simulation) on each, and compares fmpy's
 # trajectory of each FMU with the Rust Simulator to 1e-9.
@@ -40,21 +41,23 @@ out=$target/fmu
 mkdir -p "$out"
 
 failed=0
+for fmi in 2 3; do
 for model in seed_finger seed_hand; do
     for controller in none pd; do
-        fmu=$out/${model}_${controller}.fmu
-        "$bin/dexhand-fmu-build" "$model" "$controller" "$fmu"
-        if ! "$py" "$checker" "$fmu" | tee "$out/${model}_${controller}.check.txt" | tail -n 1; then
-            failed=1
-        fi
-        grep -q '^SUMMARY: PASS' "$out/${model}_${controller}.check.txt" || failed=1
+        name=${model}_${controller}_fmi${fmi}
+        fmu=$out/$name.fmu
+        "$bin/dexhand-fmu-build" "$model" "$controller" "$fmu" "$fmi" >/dev/null
+        "$py" "$checker" "$fmu" >"$out/$name.check.txt" || failed=1
+        tail -n 1 "$out/$name.check.txt"
+        grep -q '^SUMMARY: PASS' "$out/$name.check.txt" || failed=1
         "$bin/dexhand-fmu-reference" "$model" "$controller" 0.2 \
-            "$out/${model}_${controller}.reference.csv" "$out/${model}_${controller}.inputs.json" >/dev/null
+            "$out/$name.reference.csv" "$out/$name.inputs.json" >/dev/null
         if ! "$py" "$repo/scripts/fmu/compare_trajectory.py" "$fmu" \
-            "$out/${model}_${controller}.reference.csv" "$out/${model}_${controller}.inputs.json" 0.2 0.001 1e-9; then
+            "$out/$name.reference.csv" "$out/$name.inputs.json" 0.2 0.001 1e-9; then
             failed=1
         fi
     done
+done
 done
 
 if [ "$failed" -ne 0 ]; then

@@ -1,0 +1,705 @@
+//! The FMI 3.0 co-simulation C ABI over the [`crate::engine`]: every
+//! function of `fmi3Functions.h` is exported (fmpy and FMI 3.0.1 require
+//! them all) with the exact signature of the official header (fmpy's
+//! `c-code/fmi3FunctionTypes.h`). Co-simulation runs; model exchange,
+//! scheduled execution, clocks, events, configuration mode and derivatives
+//! return `fmi3Error` (or NULL for the other instantiations) with a logged
+//! reason. As in [`crate::fmi2`], every body runs inside
+//! [`std::panic::catch_unwind`] and an instance is guarded by a mutex.
+
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
+
+use crate::engine::{FmuState, Instance, Mode};
+use crate::error::{invalid, FmuError, Result};
+use crate::model_description::fmi3_token;
+use crate::resources::load_package;
+
+/// `fmi3Status` (`fmi3OK` = 0 … `fmi3Fatal` = 4).
+pub type Fmi3Status = c_int;
+const OK: Fmi3Status = 0;
+const ERROR: Fmi3Status = 3;
+const FATAL: Fmi3Status = 4;
+
+/// `fmi3LogMessageCallback`.
+pub type Fmi3LogMessage = unsafe extern "C" fn(
+    instance_environment: *mut c_void,
+    status: Fmi3Status,
+    category: *const c_char,
+    message: *const c_char,
+);
+
+struct Log {
+    logger: Option<Fmi3LogMessage>,
+    environment: *mut c_void,
+    debug: AtomicBool,
+}
+
+impl Log {
+    fn send(&self, status: Fmi3Status, category: &str, message: &str) {
+        let Some(logger) = self.logger else { return };
+        let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
+        let category = CString::new(category).unwrap_or_default();
+        // SAFETY: the importer's callback with valid NUL-terminated strings.
+        unsafe { logger(self.environment, status, category.as_ptr(), text.as_ptr()) }
+    }
+}
+
+struct Component {
+    log: Log,
+    engine: Mutex<Instance>,
+    fatal: AtomicBool,
+}
+
+/// Runs `body` on instance `c`, catching panics (fmi3Fatal) and logging
+/// errors (fmi3Error).
+fn call(
+    c: *mut c_void,
+    function: &'static str,
+    body: impl FnOnce(&Log, &mut Instance) -> Result<()>,
+) -> Fmi3Status {
+    if c.is_null() {
+        return ERROR;
+    }
+    // SAFETY: non-NULL instances are the Box<Component> of
+    // fmi3InstantiateCoSimulation, alive until fmi3FreeInstance.
+    let component = unsafe { &*(c as *const Component) };
+    if component.fatal.load(Ordering::SeqCst) {
+        component.log.send(
+            FATAL,
+            "logStatusFatal",
+            &format!("{function}: the instance is unusable after an earlier fatal error"),
+        );
+        return FATAL;
+    }
+    let outcome = catch_unwind(AssertUnwindSafe(|| {
+        let mut engine = component
+            .engine
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        if component.log.debug.load(Ordering::Relaxed) {
+            component.log.send(OK, "logAll", function);
+        }
+        body(&component.log, &mut engine)
+    }));
+    match outcome {
+        Ok(Ok(())) => OK,
+        Ok(Err(e)) => {
+            component
+                .log
+                .send(ERROR, "logStatusError", &format!("{function}: {e}"));
+            ERROR
+        }
+        Err(_) => {
+            component.fatal.store(true, Ordering::SeqCst);
+            component.log.send(
+                FATAL,
+                "logStatusFatal",
+                &format!("{function}: internal panic"),
+            );
+            FATAL
+        }
+    }
+}
+
+/// # Safety
+/// `ptr` must point to `n` elements when non-NULL.
+unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T]> {
+    if n == 0 {
+        Ok(&[])
+    } else if ptr.is_null() {
+        Err(invalid(what, format!("NULL array of {n} elements")))
+    } else {
+        Ok(std::slice::from_raw_parts(ptr, n))
+    }
+}
+
+/// # Safety
+/// `ptr` must point to `n` writable elements when non-NULL.
+unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T]> {
+    if n == 0 {
+        Ok(&mut [])
+    } else if ptr.is_null() {
+        Err(invalid(what, format!("NULL array of {n} elements")))
+    } else {
+        Ok(std::slice::from_raw_parts_mut(ptr, n))
+    }
+}
+
+/// # Safety
+/// `ptr` NULL or NUL-terminated.
+unsafe fn text(ptr: *const c_char) -> String {
+    if ptr.is_null() {
+        String::new()
+    } else {
+        CStr::from_ptr(ptr).to_string_lossy().into_owned()
+    }
+}
+
+fn check_counts(n_refs: usize, n_values: usize) -> Result<()> {
+    if n_refs == n_values {
+        Ok(())
+    } else {
+        Err(invalid(
+            "nValues",
+            format!("{n_values} values for {n_refs} scalar value references"),
+        ))
+    }
+}
+
+/// `fmi3GetVersion`: `"3.0"`.
+#[no_mangle]
+pub extern "C" fn fmi3GetVersion() -> *const c_char {
+    c"3.0".as_ptr()
+}
+
+/// `fmi3SetDebugLogging`: turns the `logAll` call trace on or off.
+#[no_mangle]
+pub extern "C" fn fmi3SetDebugLogging(
+    instance: *mut c_void,
+    logging_on: bool,
+    _n_categories: usize,
+    _categories: *const *const c_char,
+) -> Fmi3Status {
+    call(instance, "fmi3SetDebugLogging", |log, _| {
+        log.debug.store(logging_on, Ordering::Relaxed);
+        Ok(())
+    })
+}
+
+/// `fmi3InstantiateCoSimulation`: reads `model.json` under `resourcePath`
+/// (a directory path or `file:` URI), checks `instantiationToken`; NULL
+/// with a logged reason on failure. Event mode, early return and
+/// intermediate updates are not used.
+///
+/// # Safety
+/// Pointers as the FMI 3.0 standard requires.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
+    _instance_name: *const c_char,
+    instantiation_token: *const c_char,
+    resource_path: *const c_char,
+    _visible: bool,
+    logging_on: bool,
+    event_mode_used: bool,
+    _early_return_allowed: bool,
+    _required_intermediate_variables: *const u32,
+    _n_required_intermediate_variables: usize,
+    instance_environment: *mut c_void,
+    log_message: Option<Fmi3LogMessage>,
+    _intermediate_update: *mut c_void,
+) -> *mut c_void {
+    let outcome = catch_unwind(AssertUnwindSafe(|| {
+        let log = Log {
+            logger: log_message,
+            environment: instance_environment,
+            debug: AtomicBool::new(logging_on),
+        };
+        let built = (|| {
+            if event_mode_used {
+                return Err(invalid("eventModeUsed", "this FMU has no event mode"));
+            }
+            let package = load_package(&text(resource_path))?;
+            let expected = fmi3_token(&package);
+            let given = text(instantiation_token);
+            if given != expected {
+                return Err(invalid(
+                    "instantiationToken",
+                    format!("{given} does not match the packaged model ({expected})"),
+                ));
+            }
+            Instance::new(package)
+        })();
+        match built {
+            Ok(instance) => Box::into_raw(Box::new(Component {
+                log,
+                engine: Mutex::new(instance),
+                fatal: AtomicBool::new(false),
+            })) as *mut c_void,
+            Err(e) => {
+                log.send(
+                    ERROR,
+                    "logStatusError",
+                    &format!("fmi3InstantiateCoSimulation: {e}"),
+                );
+                std::ptr::null_mut()
+            }
+        }
+    }));
+    outcome.unwrap_or(std::ptr::null_mut())
+}
+
+/// Logs that an interface is not provided and returns NULL.
+fn refuse_instantiation(
+    env: *mut c_void,
+    log_message: Option<Fmi3LogMessage>,
+    what: &str,
+) -> *mut c_void {
+    let log = Log {
+        logger: log_message,
+        environment: env,
+        debug: AtomicBool::new(false),
+    };
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        log.send(
+            ERROR,
+            "logStatusError",
+            &format!("{what}: this FMU provides co-simulation only"),
+        )
+    }));
+    std::ptr::null_mut()
+}
+
+/// `fmi3InstantiateModelExchange`: not provided, NULL.
+#[no_mangle]
+pub extern "C" fn fmi3InstantiateModelExchange(
+    _instance_name: *const c_char,
+    _instantiation_token: *const c_char,
+    _resource_path: *const c_char,
+    _visible: bool,
+    _logging_on: bool,
+    instance_environment: *mut c_void,
+    log_message: Option<Fmi3LogMessage>,
+) -> *mut c_void {
+    refuse_instantiation(
+        instance_environment,
+        log_message,
+        "fmi3InstantiateModelExchange",
+    )
+}
+
+/// `fmi3InstantiateScheduledExecution`: not provided, NULL.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub extern "C" fn fmi3InstantiateScheduledExecution(
+    _instance_name: *const c_char,
+    _instantiation_token: *const c_char,
+    _resource_path: *const c_char,
+    _visible: bool,
+    _logging_on: bool,
+    instance_environment: *mut c_void,
+    log_message: Option<Fmi3LogMessage>,
+    _clock_update: *mut c_void,
+    _lock_preemption: *mut c_void,
+    _unlock_preemption: *mut c_void,
+) -> *mut c_void {
+    refuse_instantiation(
+        instance_environment,
+        log_message,
+        "fmi3InstantiateScheduledExecution",
+    )
+}
+
+/// `fmi3FreeInstance` (NULL ignored).
+///
+/// # Safety
+/// `instance` NULL or a live instance of this library.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3FreeInstance(instance: *mut c_void) {
+    if !instance.is_null() {
+        let _ = catch_unwind(AssertUnwindSafe(|| {
+            drop(Box::from_raw(instance as *mut Component));
+        }));
+    }
+}
+
+/// `fmi3EnterInitializationMode`: start/stop time, then initialization mode.
+#[no_mangle]
+pub extern "C" fn fmi3EnterInitializationMode(
+    instance: *mut c_void,
+    _tolerance_defined: bool,
+    _tolerance: f64,
+    start_time: f64,
+    stop_time_defined: bool,
+    stop_time: f64,
+) -> Fmi3Status {
+    call(instance, "fmi3EnterInitializationMode", |_, fmu| {
+        fmu.setup_experiment(start_time, stop_time_defined.then_some(stop_time))?;
+        fmu.enter_initialization_mode()
+    })
+}
+
+/// `fmi3ExitInitializationMode`: enters step mode (no event mode).
+#[no_mangle]
+pub extern "C" fn fmi3ExitInitializationMode(instance: *mut c_void) -> Fmi3Status {
+    call(instance, "fmi3ExitInitializationMode", |_, fmu| {
+        fmu.exit_initialization_mode()
+    })
+}
+
+/// `fmi3EnterStepMode`: OK in step mode (the FMU never leaves it for
+/// event mode), an error elsewhere.
+#[no_mangle]
+pub extern "C" fn fmi3EnterStepMode(instance: *mut c_void) -> Fmi3Status {
+    call(instance, "fmi3EnterStepMode", |_, fmu| {
+        if fmu.mode() == Mode::StepMode {
+            Ok(())
+        } else {
+            Err(FmuError::CallOrder {
+                function: "EnterStepMode",
+                mode: fmu.mode(),
+            })
+        }
+    })
+}
+
+/// `fmi3Terminate`.
+#[no_mangle]
+pub extern "C" fn fmi3Terminate(instance: *mut c_void) -> Fmi3Status {
+    call(instance, "fmi3Terminate", |_, fmu| fmu.terminate())
+}
+
+/// `fmi3Reset`.
+#[no_mangle]
+pub extern "C" fn fmi3Reset(instance: *mut c_void) -> Fmi3Status {
+    call(instance, "fmi3Reset", |_, fmu| {
+        fmu.reset();
+        Ok(())
+    })
+}
+
+/// `fmi3GetFloat64` (scalars only: nValues = nValueReferences).
+///
+/// # Safety
+/// Arrays of the given lengths.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetFloat64(
+    instance: *mut c_void,
+    value_references: *const u32,
+    n_value_references: usize,
+    values: *mut f64,
+    n_values: usize,
+) -> Fmi3Status {
+    call(instance, "fmi3GetFloat64", |_, fmu| {
+        check_counts(n_value_references, n_values)?;
+        fmu.get_real(
+            slice(value_references, n_value_references, "valueReferences")?,
+            slice_mut(values, n_values, "values")?,
+        )
+    })
+}
+
+/// `fmi3SetFloat64` (NaN/∞ and out-of-range values rejected).
+///
+/// # Safety
+/// Arrays of the given lengths.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetFloat64(
+    instance: *mut c_void,
+    value_references: *const u32,
+    n_value_references: usize,
+    values: *const f64,
+    n_values: usize,
+) -> Fmi3Status {
+    call(instance, "fmi3SetFloat64", |_, fmu| {
+        check_counts(n_value_references, n_values)?;
+        fmu.set_real(
+            slice(value_references, n_value_references, "valueReferences")?,
+            slice(values, n_values, "values")?,
+        )
+    })
+}
+
+macro_rules! no_variables_of_type {
+    ($($name:ident($value:ty);)*) => {$(
+        /// This FMU has no variables of this type: OK for no value
+        /// references, otherwise an unknown value reference.
+        ///
+        /// # Safety
+        /// `value_references` holds `n_value_references` elements.
+        #[no_mangle]
+        pub unsafe extern "C" fn $name(
+            instance: *mut c_void,
+            value_references: *const u32,
+            n_value_references: usize,
+            _values: $value,
+            _n_values: usize,
+        ) -> Fmi3Status {
+            call(instance, stringify!($name), |_, _| {
+                match slice(value_references, n_value_references, "valueReferences")?.first() {
+                    Some(&vr) => Err(FmuError::UnknownValueReference(vr)),
+                    None => Ok(()),
+                }
+            })
+        }
+    )*};
+}
+
+no_variables_of_type! {
+    fmi3GetFloat32(*mut f32);
+    fmi3GetInt8(*mut i8);
+    fmi3GetUInt8(*mut u8);
+    fmi3GetInt16(*mut i16);
+    fmi3GetUInt16(*mut u16);
+    fmi3GetInt32(*mut i32);
+    fmi3GetUInt32(*mut u32);
+    fmi3GetInt64(*mut i64);
+    fmi3GetUInt64(*mut u64);
+    fmi3GetBoolean(*mut bool);
+    fmi3GetString(*mut *const c_char);
+    fmi3SetFloat32(*const f32);
+    fmi3SetInt8(*const i8);
+    fmi3SetUInt8(*const u8);
+    fmi3SetInt16(*const i16);
+    fmi3SetUInt16(*const u16);
+    fmi3SetInt32(*const i32);
+    fmi3SetUInt32(*const u32);
+    fmi3SetInt64(*const i64);
+    fmi3SetUInt64(*const u64);
+    fmi3SetBoolean(*const bool);
+    fmi3SetString(*const *const c_char);
+}
+
+/// `fmi3GetBinary`: no binary variables.
+///
+/// # Safety
+/// `value_references` holds `n_value_references` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetBinary(
+    instance: *mut c_void,
+    value_references: *const u32,
+    n_value_references: usize,
+    _value_sizes: *mut usize,
+    _values: *mut *const u8,
+    _n_values: usize,
+) -> Fmi3Status {
+    call(instance, "fmi3GetBinary", |_, _| {
+        match slice(value_references, n_value_references, "valueReferences")?.first() {
+            Some(&vr) => Err(FmuError::UnknownValueReference(vr)),
+            None => Ok(()),
+        }
+    })
+}
+
+/// `fmi3SetBinary`: no binary variables.
+///
+/// # Safety
+/// `value_references` holds `n_value_references` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetBinary(
+    instance: *mut c_void,
+    value_references: *const u32,
+    n_value_references: usize,
+    _value_sizes: *const usize,
+    _values: *const *const u8,
+    _n_values: usize,
+) -> Fmi3Status {
+    call(instance, "fmi3SetBinary", |_, _| {
+        match slice(value_references, n_value_references, "valueReferences")?.first() {
+            Some(&vr) => Err(FmuError::UnknownValueReference(vr)),
+            None => Ok(()),
+        }
+    })
+}
+
+/// `fmi3GetFMUState`: saves into `*state` (reused when non-NULL).
+///
+/// # Safety
+/// `state` valid; `*state` NULL or a state of this library.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetFMUState(
+    instance: *mut c_void,
+    state: *mut *mut c_void,
+) -> Fmi3Status {
+    call(instance, "fmi3GetFMUState", |_, fmu| {
+        if state.is_null() {
+            return Err(invalid("FMUState", "NULL pointer"));
+        }
+        let saved = fmu.save_state();
+        if (*state).is_null() {
+            *state = Box::into_raw(Box::new(saved)) as *mut c_void;
+        } else {
+            *(*state as *mut FmuState) = saved;
+        }
+        Ok(())
+    })
+}
+
+/// `fmi3SetFMUState`: restores mode, time, state, inputs and parameters.
+///
+/// # Safety
+/// `state` a state of this library.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetFMUState(instance: *mut c_void, state: *mut c_void) -> Fmi3Status {
+    call(instance, "fmi3SetFMUState", |_, fmu| {
+        if state.is_null() {
+            return Err(invalid("FMUState", "NULL state"));
+        }
+        fmu.restore_state(&*(state as *const FmuState))
+    })
+}
+
+/// `fmi3FreeFMUState`: frees `*state`, sets it NULL.
+///
+/// # Safety
+/// `state` valid; `*state` NULL or a state of this library.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3FreeFMUState(
+    instance: *mut c_void,
+    state: *mut *mut c_void,
+) -> Fmi3Status {
+    call(instance, "fmi3FreeFMUState", |_, _| {
+        if !state.is_null() && !(*state).is_null() {
+            drop(Box::from_raw(*state as *mut FmuState));
+            *state = std::ptr::null_mut();
+        }
+        Ok(())
+    })
+}
+
+/// `fmi3SerializedFMUStateSize`.
+///
+/// # Safety
+/// `state` a state of this library, `size` valid.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
+    instance: *mut c_void,
+    state: *mut c_void,
+    size: *mut usize,
+) -> Fmi3Status {
+    call(instance, "fmi3SerializedFMUStateSize", |_, _| {
+        if state.is_null() || size.is_null() {
+            return Err(invalid("FMUState / size", "NULL pointer"));
+        }
+        *size = FmuState::serialized_len((*(state as *const FmuState)).q.len());
+        Ok(())
+    })
+}
+
+/// `fmi3SerializeFMUState`.
+///
+/// # Safety
+/// `state` a state of this library, `bytes` `size` writable bytes.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SerializeFMUState(
+    instance: *mut c_void,
+    state: *mut c_void,
+    bytes: *mut u8,
+    size: usize,
+) -> Fmi3Status {
+    call(instance, "fmi3SerializeFMUState", |_, _| {
+        if state.is_null() {
+            return Err(invalid("FMUState", "NULL state"));
+        }
+        let data = (*(state as *const FmuState)).serialize();
+        if size < data.len() {
+            return Err(invalid(
+                "size",
+                format!("{size} bytes, the state needs {}", data.len()),
+            ));
+        }
+        slice_mut(bytes, data.len(), "serializedState")?.copy_from_slice(&data);
+        Ok(())
+    })
+}
+
+/// `fmi3DeserializeFMUState`.
+///
+/// # Safety
+/// `bytes` holds `size` bytes, `state` valid.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3DeserializeFMUState(
+    instance: *mut c_void,
+    bytes: *const u8,
+    size: usize,
+    state: *mut *mut c_void,
+) -> Fmi3Status {
+    call(instance, "fmi3DeserializeFMUState", |_, fmu| {
+        if state.is_null() {
+            return Err(invalid("FMUState", "NULL pointer"));
+        }
+        let restored =
+            FmuState::deserialize(slice(bytes, size, "serializedState")?, fmu.model().nq())?;
+        if !(*state).is_null() {
+            drop(Box::from_raw(*state as *mut FmuState));
+        }
+        *state = Box::into_raw(Box::new(restored)) as *mut c_void;
+        Ok(())
+    })
+}
+
+/// `fmi3DoStep`: one communication step ([`Instance::do_step`]); never
+/// needs event handling or returns early; `terminateSimulation` is true
+/// after a failed step, `lastSuccessfulTime` the FMU time.
+///
+/// # Safety
+/// Output pointers NULL or valid.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn fmi3DoStep(
+    instance: *mut c_void,
+    current_communication_point: f64,
+    communication_step_size: f64,
+    _no_set_fmu_state_prior_to_current_point: bool,
+    event_handling_needed: *mut bool,
+    terminate_simulation: *mut bool,
+    early_return: *mut bool,
+    last_successful_time: *mut f64,
+) -> Fmi3Status {
+    call(instance, "fmi3DoStep", |_, fmu| {
+        let result = fmu.do_step(current_communication_point, communication_step_size);
+        let flags = [
+            (event_handling_needed, false),
+            (terminate_simulation, result.is_err()),
+            (early_return, false),
+        ];
+        for (ptr, value) in flags {
+            if !ptr.is_null() {
+                *ptr = value;
+            }
+        }
+        if !last_successful_time.is_null() {
+            *last_successful_time = fmu.time();
+        }
+        result
+    })
+}
+
+macro_rules! unsupported {
+    ($($name:ident($($arg:ident: $ty:ty),*);)*) => {$(
+        /// Not provided by this co-simulation FMU: fmi3Error with a
+        /// logged reason.
+        #[no_mangle]
+        pub extern "C" fn $name(instance: *mut c_void, $($arg: $ty),*) -> Fmi3Status {
+            call(instance, stringify!($name), |_, _| {
+                Err(FmuError::Unsupported(stringify!($name)))
+            })
+        }
+    )*};
+}
+
+unsupported! {
+    fmi3EnterEventMode();
+    fmi3GetClock(_vr: *const u32, _n: usize, _values: *mut bool);
+    fmi3SetClock(_vr: *const u32, _n: usize, _values: *const bool);
+    fmi3GetNumberOfVariableDependencies(_vr: u32, _n: *mut usize);
+    fmi3GetVariableDependencies(_dependent: u32, _element_indices_of_dependent: *mut usize, _independents: *mut u32, _element_indices_of_independents: *mut usize, _kinds: *mut c_int, _n: usize);
+    fmi3GetDirectionalDerivative(_unknowns: *const u32, _n_unknowns: usize, _knowns: *const u32, _n_knowns: usize, _seed: *const f64, _n_seed: usize, _sensitivity: *mut f64, _n_sensitivity: usize);
+    fmi3GetAdjointDerivative(_unknowns: *const u32, _n_unknowns: usize, _knowns: *const u32, _n_knowns: usize, _seed: *const f64, _n_seed: usize, _sensitivity: *mut f64, _n_sensitivity: usize);
+    fmi3EnterConfigurationMode();
+    fmi3ExitConfigurationMode();
+    fmi3GetIntervalDecimal(_vr: *const u32, _n: usize, _intervals: *mut f64, _qualifiers: *mut c_int);
+    fmi3GetIntervalFraction(_vr: *const u32, _n: usize, _counters: *mut u64, _resolutions: *mut u64, _qualifiers: *mut c_int);
+    fmi3GetShiftDecimal(_vr: *const u32, _n: usize, _shifts: *mut f64);
+    fmi3GetShiftFraction(_vr: *const u32, _n: usize, _counters: *mut u64, _resolutions: *mut u64);
+    fmi3SetIntervalDecimal(_vr: *const u32, _n: usize, _intervals: *const f64);
+    fmi3SetIntervalFraction(_vr: *const u32, _n: usize, _counters: *const u64, _resolutions: *const u64);
+    fmi3SetShiftDecimal(_vr: *const u32, _n: usize, _shifts: *const f64);
+    fmi3SetShiftFraction(_vr: *const u32, _n: usize, _counters: *const u64, _resolutions: *const u64);
+    fmi3EvaluateDiscreteStates();
+    fmi3UpdateDiscreteStates(_discrete_states_need_update: *mut bool, _terminate_simulation: *mut bool, _nominals_changed: *mut bool, _values_changed: *mut bool, _next_event_time_defined: *mut bool, _next_event_time: *mut f64);
+    fmi3EnterContinuousTimeMode();
+    fmi3CompletedIntegratorStep(_no_set_fmu_state_prior: bool, _enter_event_mode: *mut bool, _terminate_simulation: *mut bool);
+    fmi3SetTime(_time: f64);
+    fmi3SetContinuousStates(_states: *const f64, _n: usize);
+    fmi3GetContinuousStateDerivatives(_derivatives: *mut f64, _n: usize);
+    fmi3GetEventIndicators(_indicators: *mut f64, _n: usize);
+    fmi3GetContinuousStates(_states: *mut f64, _n: usize);
+    fmi3GetNominalsOfContinuousStates(_nominals: *mut f64, _n: usize);
+    fmi3GetNumberOfEventIndicators(_n: *mut usize);
+    fmi3GetNumberOfContinuousStates(_n: *mut usize);
+    fmi3GetOutputDerivatives(_vr: *const u32, _n: usize, _orders: *const i32, _values: *mut f64, _n_values: usize);
+    fmi3ActivateModelPartition(_clock_reference: u32, _activation_time: f64);
+}
