@@ -4,43 +4,20 @@
 //! point, FMU state round trips and two interleaved instances.
 
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Mutex;
 
 use hand_dynamics::{IntegratorKind, Simulator};
 use hand_fmu::fmi2::Fmi2CallbackFunctions;
 use hand_fmu::model_description::fmi2_guid;
-use hand_fmu::{Controller, Package, Settings};
+use hand_fmu::Controller;
 use libloading::Library;
+
+mod common;
+use common::{library_path, Unpacked};
 
 const OK: c_int = 0;
 const ERROR: c_int = 3;
-
-/// The cdylib this `cargo test` built: `deps/libhand_fmu.so` beside the
-/// test executable (`target/<profile>/libhand_fmu.so` is only refreshed by
-/// `cargo build`), else built here with `cargo build -p hand-fmu --lib`.
-fn library_path() -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    let deps = exe.parent().unwrap().to_path_buf();
-    let fresh = deps.join("libhand_fmu.so");
-    if fresh.is_file() {
-        return fresh;
-    }
-    let profile_dir = deps.parent().unwrap().to_path_buf();
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let mut cmd = std::process::Command::new(cargo);
-    cmd.args(["build", "-p", "hand-fmu", "--lib"]);
-    if profile_dir.ends_with("release") {
-        cmd.arg("--release");
-    }
-    assert!(
-        cmd.status().unwrap().success(),
-        "building the cdylib failed"
-    );
-    let lib = profile_dir.join("libhand_fmu.so");
-    assert!(lib.is_file(), "{} missing", lib.display());
-    lib
-}
 
 type Component = *mut c_void;
 
@@ -141,52 +118,6 @@ unsafe extern "C" fn record(
         .lock()
         .unwrap()
         .push((status, s(category), s(format), s(message)));
-}
-
-/// An unpacked FMU directory (a space in its name, so the URI is
-/// percent-encoded) with `resources/model.json`.
-struct Unpacked {
-    dir: PathBuf,
-    package: Package,
-}
-
-impl Unpacked {
-    fn new(tag: &str, model: &str, controller: Controller) -> Self {
-        let package = Package::new(
-            hand_kinematics::builtin::by_name(model).unwrap(),
-            Settings {
-                controller,
-                ..Settings::default()
-            },
-        )
-        .unwrap();
-        let dir = std::env::temp_dir().join(format!("dexhand fmu {tag} {}", std::process::id()));
-        std::fs::create_dir_all(dir.join("resources")).unwrap();
-        std::fs::write(dir.join("resources/model.json"), package.to_json().unwrap()).unwrap();
-        Self { dir, package }
-    }
-
-    fn uri(&self) -> CString {
-        let path = self.dir.join("resources");
-        CString::new(format!(
-            "file://{}",
-            path.display().to_string().replace(' ', "%20")
-        ))
-        .unwrap()
-    }
-
-    fn vr(&self, name: &str) -> c_uint {
-        hand_fmu::VariableTable::new(&self.package.model, &self.package.settings)
-            .by_name(name)
-            .unwrap()
-            .value_reference
-    }
-}
-
-impl Drop for Unpacked {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.dir);
-    }
 }
 
 struct Session<'a> {

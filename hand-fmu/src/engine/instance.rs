@@ -23,15 +23,20 @@ const TIME_TOLERANCE: f64 = 1e-9;
 ///
 /// ```
 /// use hand_fmu::{Instance, Package, Settings};
-/// let model = hand_kinematics::builtin::seed_finger().unwrap();
-/// let mut fmu = Instance::new(Package::new(model, Settings::default()).unwrap()).unwrap();
-/// fmu.enter_initialization_mode().unwrap();
-/// fmu.exit_initialization_mode().unwrap();
-/// fmu.do_step(0.0, 0.01).unwrap();
-/// let q = fmu.table().by_name("j2.q").unwrap().value_reference;
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let model = hand_kinematics::builtin::seed_finger()?;
+/// let mut fmu = Instance::new(Package::new(model, Settings::default())?)?;
+/// fmu.enter_initialization_mode()?;
+/// fmu.exit_initialization_mode()?;
+/// let tau = fmu.table().by_name("j2.tau").ok_or("no j2.tau")?.value_reference;
+/// fmu.set_real(&[tau], &[0.05])?;
+/// fmu.do_step(0.0, 0.01)?; // 100 RK4 sub-steps of 0.1 ms
+/// let q = fmu.table().by_name("j2.q").ok_or("no j2.q")?.value_reference;
 /// let mut value = [0.0];
-/// fmu.get_real(&[q], &mut value).unwrap();
-/// assert!(value[0] != 0.0); // gravity moved the finger
+/// fmu.get_real(&[q], &mut value)?;
+/// assert!(value[0] > 0.0); // the torque lifted the finger
+/// # Ok(())
+/// # }
 /// ```
 #[derive(Debug, Clone)]
 pub struct Instance {

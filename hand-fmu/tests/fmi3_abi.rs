@@ -1,0 +1,258 @@
+//! Drives the built `libhand_fmu.so` through its FMI 3.0 C ABI with
+//! libloading: a run against the Rust Simulator, a bad instantiation
+//! token, a rejected step reporting terminateSimulation, an FMU state round
+//! trip, and refused model-exchange instantiation / functions.
+
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::sync::Mutex;
+
+use hand_dynamics::{IntegratorKind, Simulator};
+use hand_fmu::model_description::fmi3_token;
+use hand_fmu::Controller;
+use libloading::Library;
+
+mod common;
+use common::{library_path, Unpacked};
+
+const OK: c_int = 0;
+const ERROR: c_int = 3;
+
+type Log = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
+type Messages = Mutex<Vec<(c_int, String, String)>>;
+
+unsafe extern "C" fn record(
+    env: *mut c_void,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    let messages = &*(env as *const Messages);
+    let s = |p: *const c_char| CStr::from_ptr(p).to_string_lossy().into_owned();
+    messages
+        .lock()
+        .unwrap()
+        .push((status, s(category), s(message)));
+}
+
+type InstantiateCs = unsafe extern "C" fn(
+    *const c_char,
+    *const c_char,
+    *const c_char,
+    bool,
+    bool,
+    bool,
+    bool,
+    *const u32,
+    usize,
+    *mut c_void,
+    Option<Log>,
+    *mut c_void,
+) -> *mut c_void;
+type InstantiateMe = unsafe extern "C" fn(
+    *const c_char,
+    *const c_char,
+    *const c_char,
+    bool,
+    bool,
+    *mut c_void,
+    Option<Log>,
+) -> *mut c_void;
+type DoStep = unsafe extern "C" fn(
+    *mut c_void,
+    f64,
+    f64,
+    bool,
+    *mut bool,
+    *mut bool,
+    *mut bool,
+    *mut f64,
+) -> c_int;
+type Float64 = unsafe extern "C" fn(*mut c_void, *const u32, usize, *mut f64, usize) -> c_int;
+type SetFloat64 = unsafe extern "C" fn(*mut c_void, *const u32, usize, *const f64, usize) -> c_int;
+type Plain = unsafe extern "C" fn(*mut c_void) -> c_int;
+type Enter = unsafe extern "C" fn(*mut c_void, bool, f64, f64, bool, f64) -> c_int;
+type StatePtr = unsafe extern "C" fn(*mut c_void, *mut *mut c_void) -> c_int;
+type SetState = unsafe extern "C" fn(*mut c_void, *mut c_void) -> c_int;
+type States = unsafe extern "C" fn(*mut c_void, *mut f64, usize) -> c_int;
+
+#[test]
+fn fmi3_co_simulation_through_the_c_api() {
+    let lib = unsafe { Library::new(library_path()).unwrap() };
+    macro_rules! sym {
+        ($t:ty, $name:literal) => {
+            unsafe { *lib.get::<$t>(concat!($name, "\0").as_bytes()).unwrap() }
+        };
+    }
+    let instantiate = sym!(InstantiateCs, "fmi3InstantiateCoSimulation");
+    let instantiate_me = sym!(InstantiateMe, "fmi3InstantiateModelExchange");
+    let free = sym!(unsafe extern "C" fn(*mut c_void), "fmi3FreeInstance");
+    let enter = sym!(Enter, "fmi3EnterInitializationMode");
+    let exit = sym!(Plain, "fmi3ExitInitializationMode");
+    let enter_step = sym!(Plain, "fmi3EnterStepMode");
+    let terminate = sym!(Plain, "fmi3Terminate");
+    let do_step = sym!(DoStep, "fmi3DoStep");
+    let get = sym!(Float64, "fmi3GetFloat64");
+    let set = sym!(SetFloat64, "fmi3SetFloat64");
+    let get_state = sym!(StatePtr, "fmi3GetFMUState");
+    let set_state = sym!(SetState, "fmi3SetFMUState");
+    let free_state = sym!(StatePtr, "fmi3FreeFMUState");
+    let continuous = sym!(States, "fmi3GetContinuousStates");
+    let version = sym!(unsafe extern "C" fn() -> *const c_char, "fmi3GetVersion");
+    assert_eq!(
+        unsafe { CStr::from_ptr(version()) }.to_str().unwrap(),
+        "3.0"
+    );
+
+    let fmu = Unpacked::new("fmi3", "seed_finger", Controller::None);
+    let messages: Box<Messages> = Box::new(Mutex::new(Vec::new()));
+    let env = &*messages as *const Messages as *mut c_void;
+    let name = CString::new("fmi3 test").unwrap();
+    let new = |token: &str| {
+        let token = CString::new(token).unwrap();
+        unsafe {
+            instantiate(
+                name.as_ptr(),
+                token.as_ptr(),
+                fmu.path().as_ptr(),
+                false,
+                false,
+                false,
+                false,
+                std::ptr::null(),
+                0,
+                env,
+                Some(record as Log),
+                std::ptr::null_mut(),
+            )
+        }
+    };
+    // A wrong token and model exchange are refused with a reason.
+    assert!(new("{wrong}").is_null());
+    assert!(messages
+        .lock()
+        .unwrap()
+        .last()
+        .unwrap()
+        .2
+        .contains("instantiationToken"));
+    let token = CString::new(fmi3_token(&fmu.package)).unwrap();
+    let me = unsafe {
+        instantiate_me(
+            name.as_ptr(),
+            token.as_ptr(),
+            fmu.path().as_ptr(),
+            false,
+            false,
+            env,
+            Some(record as Log),
+        )
+    };
+    assert!(me.is_null());
+    assert!(messages
+        .lock()
+        .unwrap()
+        .last()
+        .unwrap()
+        .2
+        .contains("co-simulation only"));
+
+    let c = new(&fmi3_token(&fmu.package));
+    assert!(!c.is_null(), "{:?}", messages.lock().unwrap());
+    let tau = [0.01, 0.02, 0.0, 0.001];
+    let tau_vr: Vec<u32> = ["j1.tau", "j2.tau", "j3.tau", "j4.tau"]
+        .iter()
+        .map(|n| fmu.vr(n))
+        .collect();
+    let q_vr: Vec<u32> = ["j1.q", "j2.q", "j3.q", "j4.q"]
+        .iter()
+        .map(|n| fmu.vr(n))
+        .collect();
+    let time_vr = fmu.vr("time");
+    unsafe {
+        assert_eq!(enter(c, false, 0.0, 0.0, true, 0.05), OK);
+        assert_eq!(set(c, tau_vr.as_ptr(), 4, tau.as_ptr(), 4), OK);
+        assert_eq!(exit(c), OK);
+        assert_eq!(enter_step(c), OK);
+    }
+    let s = &fmu.package.settings;
+    let mut sim = Simulator::new(fmu.package.model.clone(), IntegratorKind::Rk4, s.step).unwrap();
+    let traj = sim
+        .run(0.02, |_t, _q, _qd, t| t.copy_from_slice(&tau))
+        .unwrap();
+    let (mut event, mut stop, mut early, mut last) = (true, true, true, 0.0);
+    let mut saved: *mut c_void = std::ptr::null_mut();
+    let mut q = [0.0; 4];
+    for k in 0..20 {
+        if k == 10 {
+            assert_eq!(unsafe { get_state(c, &mut saved) }, OK);
+        }
+        let status = unsafe {
+            do_step(
+                c,
+                k as f64 * 1e-3,
+                1e-3,
+                false,
+                &mut event,
+                &mut stop,
+                &mut early,
+                &mut last,
+            )
+        };
+        assert_eq!(status, OK, "{:?}", messages.lock().unwrap());
+        assert!(!event && !stop && !early);
+        assert!((last - (k + 1) as f64 * 1e-3).abs() < 1e-15);
+        assert_eq!(unsafe { get(c, q_vr.as_ptr(), 4, q.as_mut_ptr(), 4) }, OK);
+        for (i, (a, b)) in q.iter().zip(&traj.q[(k + 1) * 10]).enumerate() {
+            assert!((a - b).abs() < 1e-12, "step {k} q{i}: {a} vs {b}");
+        }
+    }
+    let end = q;
+    let mut t = [0.0];
+    unsafe {
+        assert_eq!(get(c, &time_vr, 1, t.as_mut_ptr(), 1), OK);
+        assert!((t[0] - 0.02).abs() < 1e-15);
+        // Restore t = 0.01 and replay: the same end, bit for bit.
+        assert_eq!(set_state(c, saved), OK);
+        for k in 10..20 {
+            assert_eq!(
+                do_step(
+                    c,
+                    k as f64 * 1e-3,
+                    1e-3,
+                    false,
+                    &mut event,
+                    &mut stop,
+                    &mut early,
+                    &mut last
+                ),
+                OK
+            );
+        }
+        assert_eq!(get(c, q_vr.as_ptr(), 4, q.as_mut_ptr(), 4), OK);
+        assert_eq!(q.map(f64::to_bits), end.map(f64::to_bits));
+        assert_eq!(free_state(c, &mut saved), OK);
+        // A wrong communication point: error, terminateSimulation, a reason.
+        assert_eq!(
+            do_step(c, 0.5, 1e-3, false, &mut event, &mut stop, &mut early, &mut last),
+            ERROR
+        );
+        assert!(stop);
+        let (status, category, message) = messages.lock().unwrap().last().cloned().unwrap();
+        assert_eq!((status, category.as_str()), (ERROR, "logStatusError"));
+        assert!(message.contains("differs from the FMU time"), "{message}");
+        assert_eq!(continuous(c, q.as_mut_ptr(), 4), ERROR);
+        assert!(messages
+            .lock()
+            .unwrap()
+            .last()
+            .unwrap()
+            .2
+            .contains("not supported"));
+        assert_eq!(
+            terminate(c),
+            ERROR,
+            "terminate from the error state is refused"
+        );
+        free(c);
+    }
+}
