@@ -491,11 +491,10 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: *mut c_void, state: *mut *mut c_void
         if state.is_null() {
             return Err(crate::error::invalid("FMUstate", "NULL pointer"));
         }
-        let saved = fmu.save_state();
         if (*state).is_null() {
-            *state = Box::into_raw(Box::new(saved)) as *mut c_void;
+            *state = Box::into_raw(Box::new(fmu.save_state())) as *mut c_void;
         } else {
-            *(*state as *mut FmuState) = saved;
+            fmu.save_state_into(&mut *(*state as *mut FmuState));
         }
         Ok(())
     })

@@ -507,11 +507,10 @@ pub unsafe extern "C" fn fmi3GetFMUState(
         if state.is_null() {
             return Err(invalid("FMUState", "NULL pointer"));
         }
-        let saved = fmu.save_state();
         if (*state).is_null() {
-            *state = Box::into_raw(Box::new(saved)) as *mut c_void;
+            *state = Box::into_raw(Box::new(fmu.save_state())) as *mut c_void;
         } else {
-            *(*state as *mut FmuState) = saved;
+            fmu.save_state_into(&mut *(*state as *mut FmuState));
         }
         Ok(())
     })

@@ -504,6 +504,26 @@ impl Instance {
         self.state.clone()
     }
 
+    /// Writes the evolving state into `target` (FMI GetFMUstate into an
+    /// existing state); reuses its buffers, so no allocation for a state
+    /// of this model.
+    pub fn save_state_into(&self, target: &mut FmuState) {
+        let s = &self.state;
+        // Field by field: a derived clone_from would reallocate the vectors.
+        target.mode = s.mode;
+        target.time = s.time;
+        target.stop_time = s.stop_time;
+        target.q.clone_from(&s.q);
+        target.qd.clone_from(&s.qd);
+        target.inputs.clone_from(&s.inputs);
+        target.gravity_z = s.gravity_z;
+        target.damping.clone_from(&s.damping);
+        target.q0.clone_from(&s.q0);
+        target.kp = s.kp;
+        target.kd = s.kd;
+        target.step = s.step;
+    }
+
     /// Restores a saved state, mode included (FMI SetFMUstate); allowed in
     /// every mode but Terminated. Errors for a state of another model size.
     pub fn restore_state(&mut self, saved: &FmuState) -> Result<()> {

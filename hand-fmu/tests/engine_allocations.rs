@@ -1,0 +1,80 @@
+//! The engine's per-step calls (SetReal of inputs, DoStep, GetReal of every
+//! variable, GetFMUstate into an existing state) allocate nothing once the
+//! instance is initialised.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use hand_fmu::{Controller, Instance, Package, Settings};
+
+struct Counting;
+
+thread_local! {
+    /// Allocations made by this thread (the test harness's own threads
+    /// allocate concurrently, so a global count would be flaky).
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        count();
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count();
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn stepping_and_reading_allocate_nothing() {
+    for (name, controller) in [
+        ("seed_hand", Controller::Pd),
+        ("seed_finger_coupled", Controller::None),
+    ] {
+        let model = hand_kinematics::builtin::by_name(name).unwrap();
+        let settings = Settings {
+            controller,
+            ..Settings::default()
+        };
+        let mut fmu = Instance::new(Package::new(model, settings).unwrap()).unwrap();
+        let nq = fmu.model().nq();
+        fmu.enter_initialization_mode().unwrap();
+        fmu.exit_initialization_mode().unwrap();
+        let inputs: Vec<u32> = (0..nq as u32).collect();
+        let values: Vec<f64> = (0..nq).map(|i| 0.01 * (1 + i % 3) as f64).collect();
+        let all: Vec<u32> = (0..fmu.table().len() as u32).collect();
+        let mut out = vec![0.0; all.len()];
+        let mut saved = fmu.save_state();
+        let before = allocations();
+        for k in 0..20 {
+            fmu.set_real(&inputs, &values).unwrap();
+            fmu.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+            fmu.get_real(&all, &mut out).unwrap();
+            fmu.save_state_into(&mut saved);
+        }
+        let count = allocations() - before;
+        assert_eq!(count, 0, "{name}: {count} allocations");
+        assert!(out.iter().all(|v| v.is_finite()));
+        assert!((fmu.time() - 0.02).abs() < 1e-12);
+        // The counter sees allocations: a fresh state copy allocates.
+        let before = allocations();
+        let copy = fmu.save_state();
+        assert!(allocations() > before);
+        assert_eq!(saved, copy);
+    }
+}
