@@ -1,12 +1,18 @@
-//! FMI 2.0 co-simulation export of dexhand models.
+//! FMI 2.0 and 3.0 co-simulation export of dexhand models.
 //!
-//! One shared library serves every hand: at instantiation it reads the
-//! packaged [`Package`] (a [`Model`] and its [`Settings`]) from the FMU's
-//! `resources/model.json`. A version-neutral [`engine`] (variable table,
-//! state machine, fixed-step RK4 integration, FMU state) sits under the C
-//! ABI layer [`fmi2`]; [`model_description`] generates
-//! `modelDescription.xml` from the same variable table and
-//! [`package::build_fmu`] writes the `.fmu` archive.
+//! One shared library (`libhand_fmu.so`, packaged as `hand_fmu.so`) serves
+//! every hand: at instantiation it reads the packaged [`Package`] (a
+//! [`Model`] and its [`Settings`]) from the FMU's `resources/model.json`.
+//! A version-neutral [`engine`] (variable table, state machine, fixed-step
+//! RK4 integration of M q̈ + C q̇ + G = τ + τ_p, FMU state) sits under two
+//! thin C ABI layers, [`fmi2`] and [`fmi3`];
+//! [`model_description`] generates `modelDescription.xml` from the same
+//! variable table (GUID / instantiation token = a hash of the XML) and
+//! [`package::build_fmu`] writes the reproducible `.fmu` archive.
+//!
+//! Binaries: `dexhand-fmu-build MODEL none|pd OUT.fmu [2|3] [STOP]` builds
+//! an FMU; `dexhand-fmu-reference` writes the Rust `Simulator` trajectory
+//! an FMU must reproduce (`scripts/fmu/check_fmus.sh` compares them).
 
 pub mod engine;
 pub mod error;
@@ -20,4 +26,5 @@ pub mod settings;
 pub use engine::{FmuState, Instance, Mode, VariableTable};
 pub use error::{FmuError, Result};
 pub use hand_kinematics::Model;
+pub use model_description::FmiVersion;
 pub use settings::{Controller, Package, Settings};
