@@ -3,7 +3,8 @@
 # and 3.0), runs the
 # shared FMU checker (../shared/tools/check_fmu.py: layout, fmpy validate,
 # exported symbols, isolated fmpy simulation) on each, and compares fmpy's
-# trajectory of each FMU with the Rust Simulator to 1e-9.
+# trajectory of each FMU with the Rust Simulator to 1e-9, and co-simulates two
+# FMUs (a Python PD around the torque-input finger vs the finger with PD inside).
 # fmpy is installed into a virtualenv under target/ on first use.
 # Exit 0 only when every check printed SUMMARY: PASS and every comparison PASS.
 set -euo pipefail
@@ -58,6 +59,13 @@ for model in seed_finger seed_hand; do
         fi
     done
 done
+done
+
+# Co-simulation across two FMUs: a Python PD around the torque-input finger
+# equals the finger FMU with the PD inside.
+for fmi in 2; do
+    "$py" "$repo/scripts/fmu/cosim_two_fmus.py" "$out/seed_finger_none_fmi$fmi.fmu" \
+        "$out/seed_finger_pd_fmi$fmi.fmu" 1e-12 || failed=1
 done
 
 if [ "$failed" -ne 0 ]; then
