@@ -525,7 +525,9 @@ impl Instance {
     }
 
     /// Restores a saved state, mode included (FMI SetFMUstate); allowed in
-    /// every mode but Terminated. Errors for a state of another model size.
+    /// every mode. Errors for a state of another model size or with values
+    /// no `SetReal` could have produced (non-finite time or state, step ≤ 0,
+    /// negative gains or damping).
     pub fn restore_state(&mut self, saved: &FmuState) -> Result<()> {
         let result = self.restore_checked(saved);
         self.guard(result)
@@ -544,6 +546,27 @@ impl Instance {
             return Err(invalid(
                 "FMU state",
                 format!("saved for another model (lengths {lengths:?}, nq = {n})"),
+            ));
+        }
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        let scalars_ok = saved.time.is_finite()
+            && saved.stop_time.is_none_or(f64::is_finite)
+            && saved.gravity_z.is_finite()
+            && saved.step.is_finite()
+            && saved.step > 0.0
+            && saved.kp.is_finite()
+            && saved.kp >= 0.0
+            && saved.kd.is_finite()
+            && saved.kd >= 0.0;
+        let vectors_ok = finite(&saved.q)
+            && finite(&saved.qd)
+            && finite(&saved.inputs)
+            && finite(&saved.q0)
+            && saved.damping.iter().all(|d| d.is_finite() && *d >= 0.0);
+        if !(scalars_ok && vectors_ok) {
+            return Err(invalid(
+                "FMU state",
+                "holds a non-finite value, a step ≤ 0 or a negative gain or damping",
             ));
         }
         self.state = saved.clone();

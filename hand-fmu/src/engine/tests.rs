@@ -315,6 +315,18 @@ fn saved_states_restore_bit_for_bit_and_serialize_round_trip() {
     assert_eq!(fmu.time(), saved.time);
     let second = run(&mut fmu);
     assert_eq!(first.serialize(), second.serialize());
+    // Corrupt values are refused, and the instance keeps its state.
+    let mut corrupt = saved.clone();
+    corrupt.step = 0.0;
+    assert!(fmu.restore_state(&corrupt).is_err());
+    corrupt = saved.clone();
+    corrupt.qd[2] = f64::NAN;
+    let corrupt_bytes = corrupt.serialize();
+    let mut fresh = started(Controller::Pd);
+    let before = fresh.save_state();
+    let decoded = FmuState::deserialize(&corrupt_bytes, 4).unwrap();
+    assert!(fresh.restore_state(&decoded).is_err());
+    assert_eq!(fresh.save_state().q, before.q);
     // A state of another model is refused.
     let mut hand =
         Instance::new(Package::new(builtin::seed_hand().unwrap(), Settings::default()).unwrap())
