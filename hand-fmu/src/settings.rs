@@ -86,12 +86,9 @@ pub struct Package {
 }
 
 impl Package {
-    /// A package after [`Settings::check`], its model normalised to what
-    /// `model.json` holds ([`model_to_json_value`]: infinite joint limits
-    /// become ±f64::MAX), so the model an FMU integrates equals this one.
+    /// A package after [`Settings::check`].
     pub fn new(model: Model, settings: Settings) -> Result<Self> {
         settings.check()?;
-        let model = serde_json::from_value(model_to_json_value(&model)?).map_err(json_error)?;
         Ok(Self { model, settings })
     }
 
@@ -124,44 +121,10 @@ fn json_error(e: serde_json::Error) -> FmuError {
     }
 }
 
-/// The model as a JSON value that reads back into the same model. JSON has
-/// no infinity (serde_json writes `null`), so an infinite joint limit
-/// (lower, upper, velocity, effort of a joint or coordinate) is written as
-/// ±f64::MAX, which the clamps q ∈ [lower, upper] treat alike. Errors for a
-/// NaN limit.
+/// The model as a JSON value that reads back into the same model (infinite
+/// joint bounds are `null`, see `hand_kinematics::JointLimits`).
 pub fn model_to_json_value(model: &Model) -> Result<serde_json::Value> {
-    let mut value = serde_json::to_value(model).map_err(json_error)?;
-    let joints = model.joints().iter().map(|j| j.limits);
-    let coordinates = model.coordinates().iter().map(|c| c.limits);
-    let lists = joints
-        .enumerate()
-        .map(|(k, l)| ("joints", k, l))
-        .chain(coordinates.enumerate().map(|(k, l)| ("coordinates", k, l)));
-    for (list, k, limits) in lists {
-        let fields = [
-            ("lower", limits.lower),
-            ("upper", limits.upper),
-            ("velocity", limits.velocity),
-            ("effort", limits.effort),
-        ];
-        for (field, v) in fields {
-            if v.is_finite() {
-                continue;
-            }
-            let pointer = format!("/{list}/{k}/limits/{field}");
-            if v.is_nan() {
-                return Err(invalid(format!("model {pointer}"), "NaN joint limit"));
-            }
-            let slot = value
-                .pointer_mut(&pointer)
-                .ok_or_else(|| FmuError::Resource {
-                    path: "model.json".into(),
-                    message: format!("the serialized model has no `{pointer}`"),
-                })?;
-            *slot = if v > 0.0 { f64::MAX } else { -f64::MAX }.into();
-        }
-    }
-    Ok(value)
+    serde_json::to_value(model).map_err(json_error)
 }
 
 #[cfg(test)]
@@ -174,7 +137,7 @@ mod tests {
             let model = hand_kinematics::builtin::by_name(name).unwrap();
             assert!(model.joints()[0].limits.effort.is_infinite());
             let package = Package::new(model, Settings::default()).unwrap();
-            assert_eq!(package.model.joints()[0].limits.effort, f64::MAX);
+            assert_eq!(package.model.joints()[0].limits.effort, f64::INFINITY);
             let text = package.to_json().unwrap();
             assert_eq!(
                 Package::from_json(&text, "test").unwrap(),

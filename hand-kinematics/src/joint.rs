@@ -17,17 +17,48 @@ pub enum JointKind {
     Prismatic,
 }
 
-/// Limits of one joint position, speed and effort (SI units).
+/// Limits of one joint position, speed and effort (SI units). Serialized
+/// with `null` for an absent (infinite) bound, since JSON has no infinity.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct JointLimits {
     /// Lowest position (rad or m); `-inf` for a continuous joint.
+    #[serde(with = "unbounded_below")]
     pub lower: f64,
     /// Highest position (rad or m); `+inf` for a continuous joint.
+    #[serde(with = "unbounded_above")]
     pub upper: f64,
     /// Largest speed (rad/s or m/s); `+inf` when unknown.
+    #[serde(with = "unbounded_above")]
     pub velocity: f64,
     /// Largest effort (N·m or N); `+inf` when unknown.
+    #[serde(with = "unbounded_above")]
     pub effort: f64,
+}
+
+/// A bound that may be +∞, serialized as `null` when infinite.
+mod unbounded_above {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        v.is_finite().then_some(*v).serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::INFINITY))
+    }
+}
+
+/// A bound that may be −∞, serialized as `null` when infinite.
+mod unbounded_below {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        v.is_finite().then_some(*v).serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NEG_INFINITY))
+    }
 }
 
 impl JointLimits {

@@ -233,3 +233,28 @@ fn modular_hand_follows_table_1_of_papers_003() {
         "up {up}, down {down}"
     );
 }
+
+#[test]
+fn models_survive_a_json_round_trip_with_infinite_bounds() {
+    // JSON has no infinity: unbounded limits are written as null and read back.
+    for (name, _) in builtin::BUILTIN_MODELS {
+        let model = builtin::by_name(name).unwrap();
+        assert!(model.joints()[0].limits.effort.is_infinite());
+        let text = serde_json::to_string(&model).unwrap();
+        assert!(text.contains("\"effort\":null"), "{name}");
+        let back: Model = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, model, "{name}");
+    }
+    let mut limits = hand_kinematics::JointLimits::unbounded();
+    limits.velocity = 2.0;
+    let text = serde_json::to_string(&limits).unwrap();
+    assert_eq!(
+        text,
+        r#"{"lower":null,"upper":null,"velocity":2.0,"effort":null}"#
+    );
+    let back: hand_kinematics::JointLimits = serde_json::from_str(&text).unwrap();
+    assert_eq!(
+        (back.lower, back.upper, back.velocity),
+        (f64::NEG_INFINITY, f64::INFINITY, 2.0)
+    );
+}
