@@ -3,6 +3,7 @@
 //! Every variant names the offending item (file, argument, state index), so
 //! that `main` can print `error: <message>` and exit non-zero without a panic.
 
+use hand_dynamics::DynamicsError;
 use hand_kinematics::KinematicsError;
 use thiserror::Error;
 
@@ -19,6 +20,14 @@ pub enum CliError {
         item: String,
         /// What went wrong with it.
         source: KinematicsError,
+    },
+    /// A dynamics error about one item (a state, a simulation).
+    #[error("{item}: {source}")]
+    Dynamics {
+        /// The item, such as `state 3` or `simulation`.
+        item: String,
+        /// What went wrong with it.
+        source: DynamicsError,
     },
     /// A command-line argument that cannot be used.
     #[error("argument {argument}: {reason}")]
@@ -75,6 +84,16 @@ impl CliError {
     /// A kinematics error about list entry `item`.
     pub fn item(item: impl Into<String>, source: KinematicsError) -> Self {
         Self::Item {
+            item: item.into(),
+            source,
+        }
+    }
+}
+
+impl CliError {
+    /// A dynamics error about `item`.
+    pub fn dynamics(item: impl Into<String>, source: DynamicsError) -> Self {
+        Self::Dynamics {
             item: item.into(),
             source,
         }

@@ -11,6 +11,8 @@
 //! - `dexhand workspace MODEL --out ws.png`: sampled fingertip workspaces,
 //!   their extent and volume, and a PNG of three orthogonal projections.
 //! - `dexhand collide MODEL --q …`: self-collision and object report.
+//! - `dexhand simulate MODEL`: dynamics under constant torques or a PD law,
+//!   as CSV, JSON and a PNG plot.
 //! - `dexhand demo`: a tour of the built-in `seed_hand`.
 //!
 //! Every bad input prints `error: <message naming the item>` to standard
@@ -33,7 +35,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use crate::commands::{collide, demo, eval, fk, info, workspace};
+use crate::commands::{collide, demo, eval, fk, info, simulate, workspace};
 use crate::error::CliResult;
 
 #[derive(Parser)]
@@ -59,6 +61,8 @@ enum Command {
     Workspace(workspace::WorkspaceArgs),
     /// Self-collision (and object) report at a posture.
     Collide(collide::CollideArgs),
+    /// Simulate the dynamics under constant torques or a PD law (CSV, JSON, PNG).
+    Simulate(simulate::SimulateArgs),
     /// A tour of the built-in seed hand: joints, poses, dexterity, workspace, collisions.
     Demo(demo::DemoArgs),
 }
@@ -71,6 +75,7 @@ fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
         Command::Workspace(args) => workspace::run(&args, out),
         Command::Collide(args) => collide::run(&args, out),
         Command::Demo(args) => demo::run(&args, out),
+        Command::Simulate(args) => simulate::run(&args, out),
     }
 }
 

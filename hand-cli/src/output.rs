@@ -129,6 +129,34 @@ pub struct StateOutput {
     pub fingertip_jacobians: BTreeMap<String, Vec<Vec<f64>>>,
     /// Finger name → dexterity of its fingertip.
     pub dexterity: BTreeMap<String, DexterityRecord>,
+    /// Rigid-body dynamics at the state (fields inline in the state object).
+    #[serde(flatten, default)]
+    pub dynamics: Option<DynamicsRecord>,
+}
+
+/// The dynamics of one `dexhand eval` state, from `hand-dynamics`, SI units
+/// (N·m or N for τ, kg·m² or kg for M, J for energies); matrices nq × nq as
+/// rows (`m[i][j]` = M(i, j)); q̇ and q̈ are zero when the state omits them.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct DynamicsRecord {
+    /// Joint-space mass matrix M(q) (CRBA, couplings reduced: Sᵀ M S).
+    pub mass_matrix: Vec<Vec<f64>>,
+    /// Coriolis matrix C(q, q̇) with Ṁ − 2C skew-symmetric.
+    pub coriolis_matrix: Vec<Vec<f64>>,
+    /// Generalised gravity G(q) = RNEA(q, 0, 0).
+    pub gravity: Vec<f64>,
+    /// Nonlinear effects C(q, q̇) q̇ + G(q) = RNEA(q, q̇, 0).
+    pub nonlinear_effects: Vec<f64>,
+    /// Inverse dynamics τ = RNEA(q, q̇, q̈) = M q̈ + C q̇ + G.
+    pub tau_rnea: Vec<f64>,
+    /// Forward dynamics q̈ = M⁻¹ (τ + τ_passive − C q̇ − G) of the state's τ
+    /// (`hand_dynamics::forward_dynamics`); absent without `tau`.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub qdd_forward_dynamics: Option<Vec<f64>>,
+    /// Kinetic energy T = ½ q̇ᵀ M q̇.
+    pub kinetic_energy: f64,
+    /// Potential energy of gravity V = −Σ m_k gᵀ c_k.
+    pub potential_energy: f64,
 }
 
 /// One checked pair in the output of `dexhand collide --json`.

@@ -17,10 +17,10 @@ use plotters::style::{register_font, FontStyle};
 use crate::error::{CliError, CliResult};
 
 /// The font family name under which the embedded DejaVu Sans is registered.
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 
 /// Finger colours (Tableau 10), cycled when a hand has more fingers.
-const COLOURS: [RGBColor; 10] = [
+pub(crate) const COLOURS: [RGBColor; 10] = [
     RGBColor(214, 39, 40),
     RGBColor(31, 119, 180),
     RGBColor(44, 160, 44),

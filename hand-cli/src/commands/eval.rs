@@ -1,5 +1,6 @@
 //! `dexhand eval MODEL --states states.json [-o out.json]`: per-state frame
-//! poses, fingertip Jacobians and finger dexterity, as JSON.
+//! poses, fingertip Jacobians and finger dexterity, as JSON, plus the
+//! dynamics of each state (see [`crate::output::DynamicsRecord`]).
 
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -12,6 +13,7 @@ use hand_kinematics::{
 };
 use nalgebra::Matrix6xX;
 
+use crate::commands::dynamics_output::evaluate_dynamics;
 use crate::commands::{load_model, read_text, write_text};
 use crate::error::{CliError, CliResult};
 use crate::output::{matrix_rows, pose_matrix, DexterityRecord, StateInput, StateOutput};
@@ -78,6 +80,7 @@ fn check_vector(model: &Model, what: &str, v: &[f64]) -> Result<(), KinematicsEr
 pub fn evaluate_states(model: &Model, states: &[StateInput]) -> CliResult<Vec<StateOutput>> {
     let mut data = Data::new(model);
     let mut jacobian = Matrix6xX::zeros(model.nq());
+    let mut dynamics = hand_dynamics::DynamicsData::new(model);
     states
         .iter()
         .enumerate()
@@ -86,8 +89,13 @@ pub fn evaluate_states(model: &Model, states: &[StateInput]) -> CliResult<Vec<St
             for (name, v) in state.optional_vectors() {
                 check_vector(model, name, v).map_err(|e| CliError::item(&item, e))?;
             }
-            evaluate_state(model, &mut data, &mut jacobian, &state.q)
-                .map_err(|e| CliError::item(&item, e))
+            let mut output = evaluate_state(model, &mut data, &mut jacobian, &state.q)
+                .map_err(|e| CliError::item(&item, e))?;
+            output.dynamics = Some(
+                evaluate_dynamics(model, &mut dynamics, state)
+                    .map_err(|e| CliError::dynamics(&item, e))?,
+            );
+            Ok(output)
         })
         .collect()
 }
@@ -125,5 +133,6 @@ pub fn evaluate_state(
         frames,
         fingertip_jacobians,
         dexterity,
+        dynamics: None,
     })
 }

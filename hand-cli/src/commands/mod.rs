@@ -2,9 +2,12 @@
 
 pub mod collide;
 pub mod demo;
+pub mod dynamics_output;
 pub mod eval;
 pub mod fk;
 pub mod info;
+pub mod simulate;
+pub mod simulate_plot;
 pub mod workspace;
 
 use std::path::Path;

@@ -1,0 +1,295 @@
+//! `dexhand simulate MODEL`: a fixed-step simulation of the hand under
+//! constant joint torques and/or a joint-space PD law, written as CSV, JSON
+//! and a PNG plot, with a short summary on standard output.
+//!
+//! The torque at time t is τ = τ_const + K_p (q_ref − q) − K_d q̇ (+ G(q)
+//! with `--gravity-compensation`), held over each step of
+//! [`hand_dynamics::Simulator`].
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+use hand_dynamics::{gravity, DynamicsData, IntegratorKind, Simulator, Trajectory};
+use hand_kinematics::{JointKind, Model};
+
+use crate::commands::simulate_plot::plot_trajectory;
+use crate::commands::{load_model, parse_list, write_text};
+use crate::error::{CliError, CliResult};
+
+/// The integrator chosen on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum IntegratorChoice {
+    /// Classical fourth-order Runge–Kutta.
+    Rk4,
+    /// Semi-implicit (symplectic) Euler.
+    Euler,
+}
+
+impl From<IntegratorChoice> for IntegratorKind {
+    fn from(choice: IntegratorChoice) -> Self {
+        match choice {
+            IntegratorChoice::Rk4 => IntegratorKind::Rk4,
+            IntegratorChoice::Euler => IntegratorKind::SemiImplicitEuler,
+        }
+    }
+}
+
+/// Arguments of `dexhand simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Built-in model name, D-H hand file (.toml/.json) or .urdf.
+    pub model: String,
+    /// Simulated time (s).
+    #[arg(long, default_value_t = 1.0)]
+    pub duration: f64,
+    /// Time step (s).
+    #[arg(long, default_value_t = 0.001)]
+    pub dt: f64,
+    /// Integration scheme.
+    #[arg(long, value_enum, default_value_t = IntegratorChoice::Rk4)]
+    pub integrator: IntegratorChoice,
+    /// Initial posture, comma-separated (rad or m, nq values; neutral if absent).
+    #[arg(long, allow_hyphen_values = true)]
+    pub q0: Option<String>,
+    /// Constant torques per coordinate: `name=value,…` (N·m or N; others 0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub torque: Option<String>,
+    /// PD target posture q_ref, comma-separated (rad or m, nq values).
+    #[arg(long, allow_hyphen_values = true)]
+    pub target: Option<String>,
+    /// Proportional gain K_p of the PD law (N·m/rad). The built-in models
+    /// have gram-scale links: with the default gains use `--dt 1e-4`, since
+    /// an explicit step is stable only for K_d·dt / M_ii of order one or less.
+    #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
+    pub kp: f64,
+    /// Derivative gain K_d of the PD law (N·m·s/rad).
+    #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
+    pub kd: f64,
+    /// Add the gravity torque G(q) to the PD law (exact set-point regulation).
+    #[arg(long)]
+    pub gravity_compensation: bool,
+    /// Write the trajectory as CSV here.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Write the trajectory as JSON here.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    /// Write a PNG plot of q(t) and the energies here.
+    #[arg(long)]
+    pub png: Option<PathBuf>,
+}
+
+/// The checked control law τ = τ_const + K_p (q_ref − q) − K_d q̇ (+ G(q)).
+struct Controller {
+    constant: Vec<f64>,
+    pd: Option<(Vec<f64>, f64, f64)>,
+    gravity: Option<DynamicsData>,
+}
+
+impl Controller {
+    fn torque(&mut self, model: &Model, q: &[f64], qd: &[f64], tau: &mut [f64]) {
+        tau.copy_from_slice(&self.constant);
+        if let Some((target, kp, kd)) = &self.pd {
+            for i in 0..tau.len() {
+                tau[i] += kp * (target[i] - q[i]) - kd * qd[i];
+            }
+        }
+        if let Some(data) = &mut self.gravity {
+            // q comes from the simulator and has the right length and finite
+            // values, so G(q) cannot fail; a failure would leave τ unchanged.
+            if let Ok(g) = gravity(model, data, q) {
+                for (t, g) in tau.iter_mut().zip(g) {
+                    *t += g;
+                }
+            }
+        }
+    }
+}
+
+/// Parses `name=value,…` into a torque per coordinate (zero elsewhere),
+/// naming an unknown coordinate, a repeated one or a bad value.
+pub fn parse_torques(model: &Model, text: &str) -> CliResult<Vec<f64>> {
+    let mut tau = vec![0.0; model.nq()];
+    let mut seen = vec![false; model.nq()];
+    for entry in text.split(',').map(str::trim).filter(|e| !e.is_empty()) {
+        let Some((name, value)) = entry.split_once('=') else {
+            return Err(CliError::argument(
+                "--torque",
+                format!("entry `{entry}` is not `coordinate=value`"),
+            ));
+        };
+        let name = name.trim();
+        let Some(index) = model.coordinates().iter().position(|c| c.name == name) else {
+            let names: Vec<&str> = model
+                .coordinates()
+                .iter()
+                .map(|c| c.name.as_str())
+                .collect();
+            return Err(CliError::argument(
+                "--torque",
+                format!("unknown coordinate `{name}` (known: {})", names.join(", ")),
+            ));
+        };
+        let value: f64 = value.trim().parse().map_err(|_| {
+            CliError::argument(
+                "--torque",
+                format!("value `{}` of `{name}` is not a number", value.trim()),
+            )
+        })?;
+        if !value.is_finite() {
+            return Err(CliError::argument(
+                "--torque",
+                format!("value of `{name}` is {value}, not finite"),
+            ));
+        }
+        if seen[index] {
+            return Err(CliError::argument(
+                "--torque",
+                format!("coordinate `{name}` given twice"),
+            ));
+        }
+        seen[index] = true;
+        tau[index] = value;
+    }
+    Ok(tau)
+}
+
+/// A posture argument: nq finite values.
+fn parse_posture(model: &Model, argument: &str, text: &str) -> CliResult<Vec<f64>> {
+    let q = parse_list(argument, text)?;
+    model.check_configuration(argument, &q)?;
+    Ok(q)
+}
+
+/// A finite number argument, positive when `positive`, else ≥ 0.
+fn check_number(argument: &str, value: f64, positive: bool) -> CliResult<()> {
+    let ok = value.is_finite() && if positive { value > 0.0 } else { value >= 0.0 };
+    if ok {
+        Ok(())
+    } else {
+        let need = if positive { "> 0" } else { "≥ 0" };
+        Err(CliError::argument(
+            argument,
+            format!("{value} must be finite and {need}"),
+        ))
+    }
+}
+
+/// Runs the simulation, writes the requested files and prints the summary.
+pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> CliResult<()> {
+    check_number("--dt", args.dt, true)?;
+    check_number("--duration", args.duration, true)?;
+    check_number("--kp", args.kp, false)?;
+    check_number("--kd", args.kd, false)?;
+    let model = load_model(&args.model)?;
+    let constant = match &args.torque {
+        Some(text) => parse_torques(&model, text)?,
+        None => vec![0.0; model.nq()],
+    };
+    let pd = match &args.target {
+        Some(text) => Some((parse_posture(&model, "--target", text)?, args.kp, args.kd)),
+        None => None,
+    };
+    let mut controller = Controller {
+        constant,
+        pd,
+        gravity: args.gravity_compensation.then(|| DynamicsData::new(&model)),
+    };
+    let mut sim = Simulator::new(model.clone(), args.integrator.into(), args.dt)
+        .map_err(|e| CliError::dynamics("--dt", e))?;
+    if let Some(text) = &args.q0 {
+        let q0 = parse_posture(&model, "--q0", text)?;
+        sim.set_state(&q0, &vec![0.0; model.nq()])
+            .map_err(|e| CliError::dynamics("--q0", e))?;
+    }
+    let trajectory = sim
+        .run(args.duration, |_t, q, qd, tau| {
+            controller.torque(&model, q, qd, tau)
+        })
+        .map_err(|e| CliError::dynamics("simulation", e))?;
+    if let Some(path) = &args.csv {
+        let mut bytes = Vec::new();
+        trajectory
+            .to_csv(&mut bytes)
+            .map_err(|e| CliError::dynamics("trajectory CSV", e))?;
+        write_text("trajectory CSV", path, &String::from_utf8_lossy(&bytes))?;
+    }
+    if let Some(path) = &args.json {
+        let json = trajectory
+            .to_json()
+            .map_err(|e| CliError::dynamics("trajectory JSON", e))?;
+        write_text("trajectory JSON", path, &json)?;
+    }
+    if let Some(path) = &args.png {
+        let title = format!(
+            "{}: {:.3} s, dt = {} s, {:?}",
+            model.name,
+            args.duration,
+            args.dt,
+            sim.integrator_kind()
+        );
+        plot_trajectory(path, &title, &model, &trajectory)?;
+    }
+    print_summary(&model, &sim, &trajectory, out)
+}
+
+/// Final posture, energies, grasp energy and applied work.
+fn print_summary(
+    model: &Model,
+    sim: &Simulator,
+    trajectory: &Trajectory,
+    out: &mut dyn Write,
+) -> CliResult<()> {
+    let grasp = trajectory
+        .grasp_energy(model)
+        .map_err(|e| CliError::dynamics("grasp energy", e))?;
+    let work = trajectory
+        .applied_work()
+        .map_err(|e| CliError::dynamics("applied work", e))?;
+    let last = trajectory.len() - 1;
+    writeln!(
+        out,
+        "model {}: {} steps of {} s ({:?}), t = {:.6} s",
+        model.name,
+        last,
+        sim.dt(),
+        sim.integrator_kind(),
+        sim.time()
+    )?;
+    writeln!(out, "final posture:")?;
+    for (i, c) in model.coordinates().iter().enumerate() {
+        let (q, qd) = (sim.q()[i], sim.qd()[i]);
+        if model.joints()[c.joint].kind == JointKind::Revolute {
+            writeln!(
+                out,
+                "  {:<16} q = {:>10.4} deg ({:>9.5} rad)  qd = {:>10.5} rad/s",
+                c.name,
+                q.to_degrees(),
+                q,
+                qd
+            )?;
+        } else {
+            writeln!(
+                out,
+                "  {:<16} q = {:>10.4} mm  qd = {:>10.5} m/s",
+                c.name,
+                1e3 * q,
+                qd
+            )?;
+        }
+    }
+    let (t0, v0) = (trajectory.kinetic[0], trajectory.potential[0]);
+    let (t1, v1) = (trajectory.kinetic[last], trajectory.potential[last]);
+    writeln!(
+        out,
+        "energy: kinetic {t1:.6e} J, potential {v1:.6e} J, total {:.6e} J (start {:.6e} J)",
+        t1 + v1,
+        t0 + v0
+    )?;
+    writeln!(
+        out,
+        "grasp energy (trapezoidal Σ∫τ·qd dt) {grasp:.6e} J, applied work {work:.6e} J"
+    )?;
+    Ok(())
+}
