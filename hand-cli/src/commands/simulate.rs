@@ -41,10 +41,10 @@ pub struct SimulateArgs {
     /// Built-in model name, D-H hand file (.toml/.json) or .urdf.
     pub model: String,
     /// Simulated time (s).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub duration: f64,
     /// Time step (s).
-    #[arg(long, default_value_t = 0.001)]
+    #[arg(long, default_value_t = 0.001, allow_hyphen_values = true)]
     pub dt: f64,
     /// Integration scheme.
     #[arg(long, value_enum, default_value_t = IntegratorChoice::Rk4)]

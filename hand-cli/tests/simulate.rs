@@ -1,0 +1,255 @@
+//! `dexhand simulate`: the CSV, JSON and PNG it writes, PD convergence on
+//! seed_finger, and clean failures on bad input.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use hand_dynamics::Trajectory;
+use hand_kinematics::builtin;
+
+fn dexhand(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dexhand"))
+        .args(args)
+        .output()
+        .expect("the dexhand binary runs")
+}
+
+fn ok(args: &[&str]) -> String {
+    let output = dexhand(args);
+    assert!(
+        output.status.success(),
+        "dexhand {args:?} failed: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
+/// The command must fail with an `error:` line naming every one of `names`.
+fn fails(args: &[&str], names: &[&str]) {
+    let output = dexhand(args);
+    let err = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success(), "dexhand {args:?} succeeded");
+    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    assert!(err.starts_with("error:"), "no error line: {err}");
+    for name in names {
+        assert!(
+            err.contains(name),
+            "error of {args:?} lacks `{name}`: {err}"
+        );
+    }
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("simulate")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    dir
+}
+
+fn rows(csv: &str) -> Vec<Vec<f64>> {
+    csv.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect()
+}
+
+#[test]
+fn csv_and_json_have_one_row_per_sample_and_the_constant_torque() {
+    let dir = scratch("csv");
+    let (csv, json) = (dir.join("t.csv"), dir.join("t.json"));
+    let out = ok(&[
+        "simulate",
+        "seed_finger",
+        "--duration",
+        "0.01",
+        "--dt",
+        "0.001",
+        "--integrator",
+        "euler",
+        "--torque",
+        "j2=0.1, j3=-0.001",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert!(
+        out.contains("10 steps") && out.contains("grasp energy"),
+        "{out}"
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let names = ["j1", "j2", "j3", "j4"];
+    let mut header = vec!["time".to_string()];
+    for prefix in ["q", "qd", "tau"] {
+        header.extend(names.iter().map(|n| format!("{prefix}_{n}")));
+    }
+    header.extend(["kinetic".into(), "potential".into()]);
+    assert_eq!(text.lines().next().unwrap(), header.join(","));
+    let rows = rows(&text);
+    assert_eq!(rows.len(), 11);
+    for (k, row) in rows.iter().enumerate() {
+        assert_eq!(row.len(), header.len());
+        assert!((row[0] - 0.001 * k as f64).abs() < 1e-12, "time of row {k}");
+        assert_eq!(&row[9..13], &[0.0, 0.1, -0.001, 0.0], "tau of row {k}");
+    }
+    // The JSON is the same trajectory.
+    let trajectory = Trajectory::from_json(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(trajectory.len(), 11);
+    assert_eq!(trajectory.coordinates, names);
+    // (serde_json's default float parser may be one ulp off.)
+    let same = |a: f64, b: f64| (a - b).abs() <= 1e-15 * a.abs().max(b.abs());
+    for (k, row) in rows.iter().enumerate() {
+        for i in 0..4 {
+            assert!(same(trajectory.q[k][i], row[1 + i]), "q[{k}][{i}]");
+        }
+        assert!(same(trajectory.potential[k], row[14]), "V[{k}]");
+    }
+    // The torque on j2 moves it (gravity alone would too, so compare with
+    // an unforced run).
+    let free = dir.join("free.csv");
+    ok(&[
+        "simulate",
+        "seed_finger",
+        "--duration",
+        "0.01",
+        "--dt",
+        "0.001",
+        "--integrator",
+        "euler",
+        "--csv",
+        free.to_str().unwrap(),
+    ]);
+    let free = self::rows(&std::fs::read_to_string(&free).unwrap());
+    assert!(
+        (rows[10][2] - free[10][2]).abs() > 1e-6,
+        "the torque had no effect"
+    );
+}
+
+#[test]
+fn pd_with_gravity_compensation_converges_to_the_target_on_seed_finger() {
+    let dir = scratch("pd");
+    let csv = dir.join("pd.csv");
+    let target = [0.05, 0.5, 0.4, 0.2];
+    let target_text = "0.05,0.5,0.4,0.2";
+    let out = ok(&[
+        "simulate",
+        "seed_finger",
+        "--duration",
+        "1.5",
+        "--dt",
+        "1e-4",
+        "--target",
+        target_text,
+        "--kp",
+        "0.05",
+        "--kd",
+        "0.001",
+        "--gravity-compensation",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    let rows = rows(&std::fs::read_to_string(&csv).unwrap());
+    let last = rows.last().unwrap();
+    for i in 0..4 {
+        assert!(
+            (last[1 + i] - target[i]).abs() < 2e-3,
+            "q[{i}] = {} not near {}",
+            last[1 + i],
+            target[i]
+        );
+        assert!(last[5 + i].abs() < 2e-2, "qd[{i}] = {}", last[5 + i]);
+    }
+    // It started at the neutral posture, far from the target.
+    assert!((rows[0][2] - target[1]).abs() > 0.4);
+    assert!(out.contains("final posture"), "{out}");
+    // Without gravity compensation the PD law settles with the offset G/K_p.
+    let csv2 = dir.join("pd_nogc.csv");
+    ok(&[
+        "simulate",
+        "seed_finger",
+        "--duration",
+        "1.5",
+        "--dt",
+        "1e-4",
+        "--target",
+        target_text,
+        "--csv",
+        csv2.to_str().unwrap(),
+    ]);
+    let rows2 = self::rows(&std::fs::read_to_string(&csv2).unwrap());
+    let model = builtin::load("seed_finger").unwrap();
+    let mut data = hand_dynamics::DynamicsData::new(&model);
+    let last2 = rows2.last().unwrap();
+    let g = hand_dynamics::gravity(&model, &mut data, &last2[1..5])
+        .unwrap()
+        .to_vec();
+    for i in 0..4 {
+        // Equilibrium K_p (q_ref − q) = G(q).
+        assert!(
+            (0.05 * (target[i] - last2[1 + i]) - g[i]).abs() < 1e-4,
+            "coordinate {i}"
+        );
+    }
+}
+
+#[test]
+fn png_is_a_valid_image_of_the_documented_size() {
+    let dir = scratch("png");
+    let png = dir.join("sim.png");
+    ok(&[
+        "simulate",
+        "seed_hand",
+        "--duration",
+        "0.05",
+        "--dt",
+        "1e-4",
+        "--png",
+        png.to_str().unwrap(),
+    ]);
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    assert_eq!(&bytes[12..16], b"IHDR");
+    let width = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
+    let height = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
+    assert_eq!((width, height), (1400, 1000));
+    assert_eq!(&bytes[bytes.len() - 8..bytes.len() - 4], b"IEND");
+    assert!(
+        bytes.len() > 20_000,
+        "suspiciously small plot: {} bytes",
+        bytes.len()
+    );
+}
+
+#[test]
+fn bad_input_fails_naming_the_item() {
+    fn sim<'a>(extra: &[&'a str]) -> Vec<&'a str> {
+        let mut args = vec!["simulate", "seed_finger", "--duration", "0.01"];
+        args.extend_from_slice(extra);
+        args
+    }
+    fails(&sim(&["--dt", "0"]), &["--dt"]);
+    fails(&sim(&["--dt", "-0.001"]), &["--dt"]);
+    fails(&sim(&["--dt", "nan"]), &["--dt", "NaN"]);
+    fails(
+        &["simulate", "seed_finger", "--duration", "nan"],
+        &["--duration"],
+    );
+    fails(&sim(&["--torque", "bogus=1"]), &["--torque", "bogus"]);
+    fails(&sim(&["--torque", "j2=abc"]), &["--torque", "abc"]);
+    fails(&sim(&["--torque", "j2=nan"]), &["--torque", "j2"]);
+    fails(&sim(&["--torque", "j2=1,j2=2"]), &["j2", "twice"]);
+    fails(&sim(&["--q0", "0,0.1"]), &["--q0"]);
+    fails(&sim(&["--q0", "0,0.1,nan,0"]), &["--q0"]);
+    fails(&sim(&["--q0", "0,3,0,0"]), &["--q0", "j2", "limits"]);
+    fails(&sim(&["--target", "0,0.5"]), &["--target"]);
+    fails(&sim(&["--kp", "-1", "--target", "0,0,0,0"]), &["--kp"]);
+    fails(&sim(&["--integrator", "leapfrog"]), &["leapfrog"]);
+    fails(&["simulate", "no_such_hand"], &["no_such_hand"]);
+    fails(
+        &sim(&["--csv", "/nonexistent-dir/x.csv"]),
+        &["trajectory CSV", "/nonexistent-dir/x.csv"],
+    );
+}
