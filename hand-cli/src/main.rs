@@ -7,7 +7,8 @@
 //!   geometry and mass.
 //! - `dexhand fk MODEL --q …`: world pose of every fingertip (or every frame).
 //! - `dexhand eval MODEL --states states.json`: frame poses, fingertip
-//!   Jacobians and dexterity of a list of states, as JSON.
+//!   Jacobians, dexterity and dynamics (M, C, G, RNEA, forward dynamics,
+//!   energies) of a list of states, as JSON.
 //! - `dexhand workspace MODEL --out ws.png`: sampled fingertip workspaces,
 //!   their extent and volume, and a PNG of three orthogonal projections.
 //! - `dexhand collide MODEL --q …`: self-collision and object report.
@@ -55,7 +56,7 @@ enum Command {
     Info(info::InfoArgs),
     /// Forward kinematics: world pose of every fingertip at a posture.
     Fk(fk::FkArgs),
-    /// Frame poses, fingertip Jacobians and dexterity of a list of states (JSON).
+    /// Frame poses, Jacobians, dexterity and dynamics of a list of states (JSON).
     Eval(eval::EvalArgs),
     /// Sample the fingertip workspaces and plot them to a PNG.
     Workspace(workspace::WorkspaceArgs),

@@ -104,23 +104,15 @@ fn check_model(name: &str) {
         let m = crba(&model, &mut data, q).unwrap().clone();
         let m_out = matrix(&out["mass_matrix"]);
         assert_eq!(m_out.len(), n);
-        for i in 0..n {
-            assert_close(
-                &m_out[i],
-                m.row(i).iter().copied().collect::<Vec<_>>().as_slice(),
-                1e-14,
-                "M",
-            );
+        for (i, row) in m_out.iter().enumerate() {
+            let expected: Vec<f64> = m.row(i).iter().copied().collect();
+            assert_close(row, &expected, 1e-14, "M");
         }
         let c = coriolis_matrix(&model, &mut data, q, qd).unwrap().clone();
         let c_out = matrix(&out["coriolis_matrix"]);
-        for i in 0..n {
-            assert_close(
-                &c_out[i],
-                c.row(i).iter().copied().collect::<Vec<_>>().as_slice(),
-                1e-14,
-                "C",
-            );
+        for (i, row) in c_out.iter().enumerate() {
+            let expected: Vec<f64> = c.row(i).iter().copied().collect();
+            assert_close(row, &expected, 1e-14, "C");
         }
         let g = gravity(&model, &mut data, q).unwrap().to_vec();
         assert_close(&vector(&out["gravity"]), &g, 1e-14, "G");
