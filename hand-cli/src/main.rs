@@ -7,10 +7,13 @@
 //!   geometry and mass.
 //! - `dexhand fk MODEL --q …`: world pose of every fingertip (or every frame).
 //! - `dexhand eval MODEL --states states.json`: frame poses, fingertip
-//!   Jacobians and dexterity of a list of states, as JSON.
+//!   Jacobians, dexterity and dynamics (M, C, G, RNEA, forward dynamics,
+//!   energies) of a list of states, as JSON.
 //! - `dexhand workspace MODEL --out ws.png`: sampled fingertip workspaces,
 //!   their extent and volume, and a PNG of three orthogonal projections.
 //! - `dexhand collide MODEL --q …`: self-collision and object report.
+//! - `dexhand simulate MODEL`: dynamics under constant torques or a PD law,
+//!   as CSV, JSON and a PNG plot.
 //! - `dexhand demo`: a tour of the built-in `seed_hand`.
 //!
 //! Every bad input prints `error: <message naming the item>` to standard
@@ -33,7 +36,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use crate::commands::{collide, demo, eval, fk, info, workspace};
+use crate::commands::{collide, demo, eval, fk, info, simulate, workspace};
 use crate::error::CliResult;
 
 #[derive(Parser)]
@@ -53,12 +56,14 @@ enum Command {
     Info(info::InfoArgs),
     /// Forward kinematics: world pose of every fingertip at a posture.
     Fk(fk::FkArgs),
-    /// Frame poses, fingertip Jacobians and dexterity of a list of states (JSON).
+    /// Frame poses, Jacobians, dexterity and dynamics of a list of states (JSON).
     Eval(eval::EvalArgs),
     /// Sample the fingertip workspaces and plot them to a PNG.
     Workspace(workspace::WorkspaceArgs),
     /// Self-collision (and object) report at a posture.
     Collide(collide::CollideArgs),
+    /// Simulate the dynamics under constant torques or a PD law (CSV, JSON, PNG).
+    Simulate(simulate::SimulateArgs),
     /// A tour of the built-in seed hand: joints, poses, dexterity, workspace, collisions.
     Demo(demo::DemoArgs),
 }
@@ -71,6 +76,7 @@ fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
         Command::Workspace(args) => workspace::run(&args, out),
         Command::Collide(args) => collide::run(&args, out),
         Command::Demo(args) => demo::run(&args, out),
+        Command::Simulate(args) => simulate::run(&args, out),
     }
 }
 
