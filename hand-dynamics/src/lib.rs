@@ -3,7 +3,8 @@
 //! Free functions on `(&Model, &mut DynamicsData, …)` in the manner of
 //! Pinocchio, one algorithm per file: [`rnea`], [`crba`], [`coriolis_matrix`],
 //! [`gravity`], [`nonlinear_effects`], [`aba`], [`forward_dynamics`],
-//! [`kinetic_energy`], [`potential_energy`]. They work in world coordinates
+//! [`kinetic_energy`], [`potential_energy`], and the
+//! fingertip terms of [`operational_space`]. They work in world coordinates
 //! at the world origin (the base of a hand is fixed), take the independent
 //! coordinates q of the model and reduce through its couplings
 //! (M_r = Sᵀ M S, and so on).
@@ -31,6 +32,7 @@ pub mod gravity;
 pub mod integrator;
 pub mod joint_limits;
 mod kinematic_terms;
+pub mod operational_space;
 mod parameter_checks;
 pub mod rnea;
 pub mod simulator;
@@ -49,6 +51,9 @@ pub use forward_dynamics::{
 pub use gravity::{gravity, nonlinear_effects};
 pub use integrator::{Integrator, IntegratorKind};
 pub use joint_limits::JointLimitStop;
+pub use operational_space::{
+    operational_space, Inversion, OperationalSpace, OperationalTask, TaskSpace,
+};
 pub use rnea::{rnea, rnea_with_wrenches, ExternalWrench};
 pub use simulator::{Simulator, Trajectory};
 pub use validation::check_mass_matrix;
