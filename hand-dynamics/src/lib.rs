@@ -4,7 +4,7 @@
 //! Pinocchio, one algorithm per file: [`rnea`], [`crba`], [`coriolis_matrix`],
 //! [`gravity`], [`nonlinear_effects`], [`aba`], [`forward_dynamics`],
 //! [`kinetic_energy`], [`potential_energy`], and the
-//! fingertip terms of [`operational_space`]. They work in world coordinates
+//! fingertip terms of [`operational_space()`]. They work in world coordinates
 //! at the world origin (the base of a hand is fixed), take the independent
 //! coordinates q of the model and reduce through its couplings
 //! (M_r = Sᵀ M S, and so on).

@@ -11,7 +11,7 @@
 //! D_x = J⁻ᵀ D J⁻¹, C_x = J⁻ᵀ (C − D J⁻¹ J̇) J⁻¹, G_x = J⁻ᵀ G, F_x = J⁻ᵀ τ_f.
 //!
 //! D, C and G are the rows and columns of the finger's coordinates in M
-//! ([`crate::crba`]), C ([`crate::coriolis_matrix`]) and G ([`crate::gravity`]).
+//! ([`crate::crba()`]), C ([`crate::coriolis_matrix()`]) and G ([`crate::gravity()`]).
 //! They are the finger's whole dynamics when the finger is its own branch of
 //! a fixed palm (M and C have no entries between the finger's coordinates and
 //! the others), as on every built-in hand; otherwise they describe the finger
