@@ -59,8 +59,8 @@ fn inertia_matrix(i: &SpatialInertia) -> Matrix6<f64> {
 /// u = τ − Sᵀ p^A, I^A_λ += I^A − U Uᵀ/D, p^A_λ += p^A + I^a c + U u/D;
 /// pass 3, a' = a_λ + c, q̈ = (u − Uᵀ a')/D, a = a' + S q̈ with a_0 = (0, −g).
 /// The torques are the actuation only (no passive damping; see
-/// [`crate::forward_dynamics`]). Models with couplings get
-/// [`DynamicsError::Unsupported`]: use [`crate::forward_dynamics`].
+/// [`crate::forward_dynamics()`]). Models with couplings get
+/// [`DynamicsError::Unsupported`]: use [`crate::forward_dynamics()`].
 /// The result is in `data.qdd`.
 pub fn aba<'a>(
     model: &Model,

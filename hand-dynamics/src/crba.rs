@@ -8,9 +8,9 @@ use crate::kinematic_terms::update_position_terms;
 
 /// The mass matrix M(q) (nq × nq, symmetric, both triangles filled) by the
 /// composite rigid-body algorithm in world coordinates: I^c_j = I_j + Σ I^c
-/// of its children; F = I^c_j S_j; M_θ[i][j] = S_iᵀ F for j and every
+/// of its children; F = I^c_j S_j; M_θ(i, j) = S_iᵀ F for j and every
 /// ancestor i of j; rotor armature on the diagonal; then M = Sᵀ M_θ S through
-/// the couplings, accumulated directly (M[c_i][c_j] += r_i r_j M_θ[i][j]).
+/// the couplings, accumulated directly (M(c_i, c_j) += r_i r_j M_θ(i, j)).
 /// The result is in `data.mass_matrix`.
 pub fn crba<'a>(
     model: &Model,

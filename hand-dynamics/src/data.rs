@@ -58,7 +58,7 @@ pub struct DynamicsData {
     pub gravity: DVector<f64>,
     /// Accelerations q̈ of the forward dynamics (length nq).
     pub qdd: DVector<f64>,
-    /// τ + passive torques inside [`crate::forward_dynamics`].
+    /// τ + passive torques inside [`crate::forward_dynamics()`].
     pub(crate) torque_buffer: DVector<f64>,
 }
 

@@ -10,7 +10,7 @@ use crate::error::{check_vector, DynamicsError, Result};
 use crate::gravity::nonlinear_effects;
 
 /// Factorises `data.mass_matrix` = L Lᵀ in place into
-/// `data.mass_matrix_factor` (lower triangle; call [`crba`] first). Errors
+/// `data.mass_matrix_factor` (lower triangle; call [`crba()`] first). Errors
 /// when M is not positive definite (a massless chain, say).
 pub fn cholesky_factor(model: &Model, data: &mut DynamicsData) -> Result<()> {
     let n = model.nq();
@@ -83,7 +83,7 @@ pub fn add_passive_torques(model: &Model, qd: &[f64], out: &mut [f64]) {
 }
 
 /// q̈ for actuation τ plus the passive joint torques, for any model: by
-/// [`aba`] when the model has no couplings, otherwise from the reduced
+/// [`aba()`] when the model has no couplings, otherwise from the reduced
 /// mass matrix M_r = Sᵀ M S, q̈ = M_r⁻¹ (τ + τ_p − C q̇ − G) by Cholesky.
 /// The result is in `data.qdd`.
 pub fn forward_dynamics<'a>(

@@ -10,7 +10,7 @@ use crate::rnea::rnea_core;
 use crate::spatial::Motion;
 
 /// Generalised gravity G(q) = ∂V/∂q = RNEA(q, 0, 0): every body carries the
-/// force I_j (0, −g); G_θ[j] = S_jᵀ Σ_{k ∈ subtree(j)} I_k (0, −g), reduced
+/// force I_j (0, −g); G_θ(j) = S_jᵀ Σ_{k ∈ subtree(j)} I_k (0, −g), reduced
 /// through the couplings. The result is in `data.gravity`.
 pub fn gravity<'a>(model: &Model, data: &'a mut DynamicsData, q: &[f64]) -> Result<&'a [f64]> {
     update_position_terms(model, data, q)?;

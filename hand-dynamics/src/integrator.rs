@@ -1,7 +1,7 @@
 //! Fixed-step integrators of M(q) q̈ + C(q, q̇) q̇ + G(q) = τ + τ_p over the
 //! state (q, q̇), with the joint limits enforced after every step.
 //!
-//! The accelerations come from [`crate::forward_dynamics`] (ABA, or CRBA +
+//! The accelerations come from [`crate::forward_dynamics()`] (ABA, or CRBA +
 //! Cholesky for coupled models, passive damping and friction included),
 //! with the coordinates pushed against a joint stop held
 //! ([`JointLimitStop::acceleration`]). The torque τ is held constant over

@@ -75,7 +75,7 @@ impl JointLimitStop {
     }
 
     /// q̈ with the stops (see the module documentation) into `out`. Equal
-    /// to [`forward_dynamics`] when no coordinate is pushed against a stop.
+    /// to [`forward_dynamics()`] when no coordinate is pushed against a stop.
     /// Errors name a model other than the one the stops were built for, an
     /// `out` of the wrong length, or bad q, q̇, τ.
     pub fn acceleration(

@@ -1,9 +1,9 @@
 //! Rigid-body dynamics of dexterous hands: M(q) q̈ + C(q, q̇) q̇ + G(q) = τ.
 //!
 //! Free functions on `(&Model, &mut DynamicsData, …)` in the manner of
-//! Pinocchio, one algorithm per file: [`rnea`], [`crba`], [`coriolis_matrix`],
-//! [`gravity`], [`nonlinear_effects`], [`aba`], [`forward_dynamics`],
-//! [`kinetic_energy`], [`potential_energy`], and the
+//! Pinocchio, one algorithm per file: [`rnea()`], [`crba()`], [`coriolis_matrix()`],
+//! [`gravity()`], [`nonlinear_effects`], [`aba()`], [`forward_dynamics()`],
+//! [`kinetic_energy()`], [`potential_energy()`], and the
 //! fingertip terms of [`operational_space()`]. They work in world coordinates
 //! at the world origin (the base of a hand is fixed), take the independent
 //! coordinates q of the model and reduce through its couplings

@@ -37,7 +37,7 @@ pub fn rnea<'a>(
     rnea_with_wrenches(model, data, q, qd, qdd, &[])
 }
 
-/// [`rnea`] with external wrenches on the bodies (see [`ExternalWrench`]).
+/// [`rnea()`] with external wrenches on the bodies (see [`ExternalWrench`]).
 pub fn rnea_with_wrenches<'a>(
     model: &Model,
     data: &'a mut DynamicsData,

@@ -7,8 +7,8 @@ use crate::error::Result;
 use crate::frame_jacobian::frame_jacobian;
 use crate::model::Model;
 
-/// The Jacobian of frame `frame` at posture `q` (as [`frame_jacobian`] after
-/// [`crate::forward_kinematics`]) computing the poses of the joints on the
+/// The Jacobian of frame `frame` at posture `q` (as [`frame_jacobian()`] after
+/// [`crate::forward_kinematics()`]) computing the poses of the joints on the
 /// frame's chain only: ⁰T_j = ⁰T_parent(j) · placement_j · motion_j(θ_j) for
 /// the d joints from the base to the frame, then the frame pose. Costs O(d)
 /// instead of O(nj); the other bodies and frames in `data` are left as they

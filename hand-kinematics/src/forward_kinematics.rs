@@ -25,7 +25,7 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
     Ok(())
 }
 
-/// The body pass of [`forward_kinematics`] alone: world poses and world axes
+/// The body pass of [`forward_kinematics()`] alone: world poses and world axes
 /// of every body, not the named frames (what the dynamics algorithms need).
 pub fn forward_kinematics_bodies(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
     model.check_configuration("q", q)?;
@@ -65,7 +65,7 @@ fn compose(a: &Pose, b: &Pose) -> Pose {
 
 /// Forward kinematics plus body velocities at (q, q̇):
 /// ω_j = ω_p + ẑ_j θ̇_j (revolute), v_j = v_p + ω_p × (p_j − p_p) + ẑ_j θ̇_j (prismatic),
-/// with θ̇_j = ratio_j q̇_c(j). Needed by [`crate::frame_jacobian_time_variation`].
+/// with θ̇_j = ratio_j q̇_c(j). Needed by [`crate::frame_jacobian_time_variation()`].
 pub fn forward_kinematics_velocity(
     model: &Model,
     data: &mut Data,

@@ -8,7 +8,7 @@ use crate::joint::JointKind;
 use crate::model::Model;
 
 /// The 6 × nq Jacobian of frame `frame` at the posture of the last
-/// [`crate::forward_kinematics`] call, rows `[linear; angular]`, expressed in
+/// [`crate::forward_kinematics()`] call, rows `[linear; angular]`, expressed in
 /// the world frame at the frame origin (Pinocchio's LOCAL_WORLD_ALIGNED):
 /// column c sums, over the joints j on the frame's chain driven by qc,
 /// ratio_j · [ẑ_j × (p_f − p_j); ẑ_j] (revolute) or ratio_j · [ẑ_j; 0] (prismatic).

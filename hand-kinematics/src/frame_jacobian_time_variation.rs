@@ -7,7 +7,7 @@ use crate::error::{check_len, Result};
 use crate::joint::JointKind;
 use crate::model::Model;
 
-/// J̇ of frame `frame` (6 × nq, same convention as [`crate::frame_jacobian`])
+/// J̇ of frame `frame` (6 × nq, same convention as [`crate::frame_jacobian()`])
 /// at the (q, q̇) of the last [`crate::forward_kinematics_velocity`] call.
 /// For a revolute joint j, with ż_j = ω_j × ẑ_j and v_f = v_b + ω_b × (p_f − p_b)
 /// the velocity of the frame origin on body b:

@@ -4,7 +4,7 @@
 //! topological order, couplings θ = ratio·q + offset, frames, fingers,
 //! inertias, collision geometry); a [`Data`] holds the buffers of the
 //! algorithms, which are free functions taking `(&Model, &mut Data, …)`:
-//! [`forward_kinematics`], [`frame_jacobian`], [`frame_jacobian_time_variation`].
+//! [`forward_kinematics()`], [`frame_jacobian()`], [`frame_jacobian_time_variation()`].
 //!
 //! ```
 //! use hand_kinematics::{builtin, forward_kinematics, frame_jacobian, Data};

@@ -113,12 +113,12 @@ pub struct VariableTable {
 
 impl VariableTable {
     /// The table of `model` under `settings`, per coordinate c (named after
-    /// its leader joint): input `c.tau` [N.m] (or `c.q_ref` [rad] with the
-    /// PD controller), outputs `c.q` [rad], `c.qd` [rad/s], `c.tau_applied`
-    /// [N.m]; per finger f outputs `f.tip_x|y|z` [m]; output
-    /// `kinetic_energy` [J]; parameters `gravity_z` [m/s2], `c.damping`
-    /// [N.m.s/rad], `c.q0` [rad], `step` [s] (fixed) and, with PD, `kp`
-    /// [N.m/rad], `kd` [N.m.s/rad] (tunable); last the independent `time` [s].
+    /// its leader joint): input `c.tau` (N.m) (or `c.q_ref` (rad) with the
+    /// PD controller), outputs `c.q` (rad), `c.qd` (rad/s), `c.tau_applied`
+    /// (N.m); per finger f outputs `f.tip_x|y|z` (m); output
+    /// `kinetic_energy` (J); parameters `gravity_z` (m/s2), `c.damping`
+    /// (N.m.s/rad), `c.q0` (rad), `step` (s) (fixed) and, with PD, `kp`
+    /// (N.m/rad), `kd` (N.m.s/rad) (tunable); last the independent `time` (s).
     pub fn new(model: &Model, settings: &Settings) -> Self {
         let mut table = Self {
             variables: Vec::new(),
