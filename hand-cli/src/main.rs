@@ -12,6 +12,8 @@
 //!   their extent and volume, and a PNG of three orthogonal projections.
 //! - `dexhand collide MODEL --q …`: self-collision and object report.
 //! - `dexhand demo`: a tour of the built-in `seed_hand`.
+//! - `dexhand fmu build MODEL --fmi 2|3 -o X.fmu`: a co-simulation FMU.
+//! - `dexhand emg-force train|evaluate`: EMG → grip-force networks.
 //!
 //! Every bad input prints `error: <message naming the item>` to standard
 //! error and exits with status 1.
@@ -34,6 +36,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 use crate::commands::{collide, demo, eval, fk, info, workspace};
+use crate::commands::{emg_force, fmu};
 use crate::error::CliResult;
 
 #[derive(Parser)]
@@ -61,6 +64,10 @@ enum Command {
     Collide(collide::CollideArgs),
     /// A tour of the built-in seed hand: joints, poses, dexterity, workspace, collisions.
     Demo(demo::DemoArgs),
+    /// Build FMI 2.0 / 3.0 co-simulation FMUs of a model.
+    Fmu(fmu::FmuArgs),
+    /// EMG → grip-force networks: train one, or print the evaluation reports.
+    EmgForce(emg_force::EmgForceArgs),
 }
 
 fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
@@ -71,6 +78,8 @@ fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
         Command::Workspace(args) => workspace::run(&args, out),
         Command::Collide(args) => collide::run(&args, out),
         Command::Demo(args) => demo::run(&args, out),
+        Command::Fmu(args) => fmu::run(&args, out),
+        Command::EmgForce(args) => emg_force::run(&args, out),
     }
 }
 

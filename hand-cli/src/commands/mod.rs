@@ -2,8 +2,10 @@
 
 pub mod collide;
 pub mod demo;
+pub mod emg_force;
 pub mod eval;
 pub mod fk;
+pub mod fmu;
 pub mod info;
 pub mod workspace;
 

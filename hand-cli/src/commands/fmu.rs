@@ -1,0 +1,174 @@
+//! `dexhand fmu build MODEL --fmi 2|3 -o X.fmu`: writes the FMI
+//! co-simulation FMU of a model (see `hand_fmu::package`).
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use clap::{Args, Subcommand, ValueEnum};
+use hand_fmu::model_description::{fmi2_guid, fmi3_token};
+use hand_fmu::package::{build_fmu_with, locate_library, LIBRARY_ENV, LIBRARY_FILE};
+use hand_fmu::{Controller, FmiVersion, Package, Settings, VariableTable};
+
+use crate::commands::load_model;
+use crate::error::{CliError, CliResult};
+
+/// Arguments of `dexhand fmu`.
+#[derive(Debug, Args)]
+pub struct FmuArgs {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: FmuCommand,
+}
+
+/// Subcommands of `dexhand fmu`.
+#[derive(Debug, Subcommand)]
+pub enum FmuCommand {
+    /// Write the co-simulation FMU of a model.
+    Build(FmuBuildArgs),
+}
+
+/// The controller the FMU runs around the plant (`hand_fmu::Controller`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ControllerArg {
+    /// Inputs are joint torques τ (N·m).
+    None,
+    /// Inputs are set-points q_ref: τ = kp (q_ref − q) − kd q̇.
+    Pd,
+}
+
+/// Arguments of `dexhand fmu build`.
+#[derive(Debug, Args)]
+pub struct FmuBuildArgs {
+    /// Built-in model name, D-H hand file (.toml/.json) or .urdf.
+    pub model: String,
+    /// FMI version: 2 (FMI 2.0) or 3 (FMI 3.0).
+    #[arg(long, default_value_t = 2)]
+    pub fmi: u32,
+    /// Controller around the plant.
+    #[arg(long, value_enum, default_value_t = ControllerArg::None)]
+    pub controller: ControllerArg,
+    /// Internal RK4 step (s); default 1e-4.
+    #[arg(long, allow_hyphen_values = true)]
+    pub step: Option<f64>,
+    /// Default proportional gain kp (N·m/rad) of the PD controller; default 1.
+    #[arg(long, allow_hyphen_values = true)]
+    pub kp: Option<f64>,
+    /// Default derivative gain kd (N·m·s/rad) of the PD controller; default 5e-4.
+    #[arg(long, allow_hyphen_values = true)]
+    pub kd: Option<f64>,
+    /// Output .fmu file.
+    #[arg(short, long)]
+    pub out: PathBuf,
+}
+
+/// Runs `dexhand fmu …`.
+pub fn run(args: &FmuArgs, out: &mut dyn Write) -> CliResult<()> {
+    match &args.command {
+        FmuCommand::Build(build) => run_build(build, out),
+    }
+}
+
+/// The FMI version of `--fmi`.
+pub fn fmi_version(fmi: u32) -> CliResult<FmiVersion> {
+    match fmi {
+        2 => Ok(FmiVersion::Fmi2),
+        3 => Ok(FmiVersion::Fmi3),
+        other => Err(CliError::argument(
+            "--fmi",
+            format!("FMI version {other} is not supported (use 2 or 3)"),
+        )),
+    }
+}
+
+/// `Settings::default()` with the controller and any given step and gains,
+/// checked (step > 0, gains ≥ 0, all finite).
+pub fn settings(args: &FmuBuildArgs) -> CliResult<Settings> {
+    let mut s = Settings {
+        controller: match args.controller {
+            ControllerArg::None => Controller::None,
+            ControllerArg::Pd => Controller::Pd,
+        },
+        ..Settings::default()
+    };
+    for (given, field) in [
+        (args.step, &mut s.step),
+        (args.kp, &mut s.kp),
+        (args.kd, &mut s.kd),
+    ] {
+        if let Some(value) = given {
+            *field = value;
+        }
+    }
+    s.check()
+        .map_err(|e| CliError::argument("--step/--kp/--kd", e.to_string()))?;
+    Ok(s)
+}
+
+/// The shared library to package: `deps/libhand_fmu.so` beside the
+/// executable when `$DEXHAND_FMU_LIBRARY` is unset and that file exists
+/// (cargo builds it together with `dexhand`, so it matches this binary's
+/// hand-fmu; `target/<profile>/libhand_fmu.so` is only refreshed by `cargo
+/// build -p hand-fmu`), else [`locate_library`], whose error names the
+/// paths searched and says to run `cargo build --release -p hand-fmu`.
+pub fn library() -> CliResult<PathBuf> {
+    if std::env::var_os(LIBRARY_ENV).is_none() {
+        let fresh = std::env::current_exe()
+            .ok()
+            .and_then(|exe| exe.parent().map(|d| d.join("deps").join(LIBRARY_FILE)));
+        if let Some(fresh) = fresh.filter(|p| p.is_file()) {
+            return Ok(fresh);
+        }
+    }
+    locate_library().map_err(|e| CliError::Read {
+        what: "FMU shared library".into(),
+        path: LIBRARY_FILE.into(),
+        message: e.to_string(),
+    })
+}
+
+/// Builds the FMU and prints its file, FMI version, variable count and GUID.
+pub fn run_build(args: &FmuBuildArgs, out: &mut dyn Write) -> CliResult<()> {
+    let version = fmi_version(args.fmi)?;
+    let settings = settings(args)?;
+    let model = load_model(&args.model)?;
+    let library = library()?;
+    let package =
+        Package::new(model, settings).map_err(|e| CliError::argument("MODEL", e.to_string()))?;
+    build_fmu_with(
+        &package.model,
+        package.settings.clone(),
+        version,
+        &library,
+        &args.out,
+    )
+    .map_err(|e| write_error(&args.out, e))?;
+    let variables = VariableTable::new(&package.model, &package.settings).len();
+    let (label, guid) = match version {
+        FmiVersion::Fmi2 => ("FMI 2.0", fmi2_guid(&package)),
+        FmiVersion::Fmi3 => ("FMI 3.0", fmi3_token(&package)),
+    };
+    writeln!(out, "wrote {}", args.out.display())?;
+    writeln!(
+        out,
+        "  model {} ({} coordinates), {label} co-simulation, controller {:?}",
+        package.model.name,
+        package.model.nq(),
+        package.settings.controller
+    )?;
+    writeln!(
+        out,
+        "  step {:?} s, kp {:?}, kd {:?}",
+        package.settings.step, package.settings.kp, package.settings.kd
+    )?;
+    writeln!(out, "  {variables} variables, guid {guid}")?;
+    writeln!(out, "  library {}", library.display())?;
+    Ok(())
+}
+
+fn write_error(path: &Path, e: hand_fmu::FmuError) -> CliError {
+    CliError::Write {
+        what: "FMU".into(),
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
+}

@@ -1,0 +1,251 @@
+//! `dexhand fmu build`: the archive it writes holds the layout of its FMI
+//! version, the library it names, and the packaged model and settings;
+//! bad arguments and a missing library fail with errors naming them.
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use hand_fmu::model_description::{fmi2_guid, fmi3_token};
+use hand_fmu::{Controller, Package, Settings, VariableTable};
+
+/// The `libhand_fmu.so` cargo built together with this `dexhand`
+/// (`deps/` beside it), else built here by `cargo build -p hand-fmu`.
+fn library() -> PathBuf {
+    let exe = Path::new(env!("CARGO_BIN_EXE_dexhand"));
+    let profile = exe.parent().expect("profile dir");
+    let fresh = profile.join("deps").join("libhand_fmu.so");
+    if fresh.is_file() {
+        return fresh;
+    }
+    let mut cmd = Command::new(env!("CARGO"));
+    cmd.args(["build", "-p", "hand-fmu", "--lib"]);
+    if profile.ends_with("release") {
+        cmd.arg("--release");
+    }
+    assert!(
+        cmd.status().expect("cargo runs").success(),
+        "cargo build -p hand-fmu failed"
+    );
+    let lib = profile.join("libhand_fmu.so");
+    assert!(lib.is_file(), "{} missing", lib.display());
+    lib
+}
+
+fn dexhand(args: &[&str], library: Option<&Path>) -> Output {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_dexhand"));
+    cmd.args(args);
+    match library {
+        Some(lib) => cmd.env("DEXHAND_FMU_LIBRARY", lib),
+        None => cmd.env_remove("DEXHAND_FMU_LIBRARY"),
+    };
+    cmd.output().expect("the dexhand binary runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("cli-fmu")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    dir
+}
+
+fn entry(zip: &mut zip::ZipArchive<std::fs::File>, name: &str) -> Vec<u8> {
+    let mut bytes = Vec::new();
+    zip.by_name(name)
+        .unwrap_or_else(|_| panic!("{name} missing from the FMU"))
+        .read_to_end(&mut bytes)
+        .expect("entry reads");
+    bytes
+}
+
+/// Fails cleanly: non-zero exit, no panic, stderr names every one of `names`.
+fn fails(output: &Output, names: &[&str]) {
+    let err = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success(), "succeeded: {err}");
+    assert!(!err.contains("panicked"), "panicked: {err}");
+    assert!(err.starts_with("error"), "no error line: {err}");
+    for name in names {
+        assert!(err.contains(name), "error does not name `{name}`: {err}");
+    }
+}
+
+#[test]
+fn builds_seed_finger_fmus_of_both_versions() {
+    let lib = library();
+    let binary = std::fs::read(&lib).expect("library reads");
+    let dir = scratch("both");
+    for (fmi, controller, binaries, version_attr) in [
+        (
+            "2",
+            Controller::None,
+            "binaries/linux64/hand_fmu.so",
+            r#"fmiVersion="2.0""#,
+        ),
+        (
+            "3",
+            Controller::Pd,
+            "binaries/x86_64-linux/hand_fmu.so",
+            r#"fmiVersion="3.0""#,
+        ),
+    ] {
+        let out = dir.join(format!("seed_finger_{fmi}.fmu"));
+        let controller_arg = match controller {
+            Controller::None => "none",
+            Controller::Pd => "pd",
+        };
+        let output = dexhand(
+            &[
+                "fmu",
+                "build",
+                "seed_finger",
+                "--fmi",
+                fmi,
+                "--controller",
+                controller_arg,
+                "--step",
+                "2e-4",
+                "--kp",
+                "2.5",
+                "--kd",
+                "1e-3",
+                "-o",
+                out.to_str().unwrap(),
+            ],
+            Some(&lib),
+        );
+        let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+
+        // What the archive must hold: this model and these settings.
+        let expected = Package::new(
+            hand_kinematics::builtin::seed_finger().unwrap(),
+            Settings {
+                controller,
+                step: 2e-4,
+                kp: 2.5,
+                kd: 1e-3,
+                ..Settings::default()
+            },
+        )
+        .unwrap();
+        let guid = if fmi == "2" {
+            fmi2_guid(&expected)
+        } else {
+            fmi3_token(&expected)
+        };
+        let variables = VariableTable::new(&expected.model, &expected.settings).len();
+        assert!(
+            stdout.contains(&format!("wrote {}", out.display())),
+            "{stdout}"
+        );
+        assert!(
+            stdout.contains(&format!("{variables} variables, guid {guid}")),
+            "{stdout}"
+        );
+
+        let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).unwrap()).unwrap();
+        let xml = String::from_utf8(entry(&mut zip, "modelDescription.xml")).unwrap();
+        assert!(xml.contains(version_attr), "{xml}");
+        assert!(xml.contains(&guid), "the printed GUID is not the archive's");
+        assert_eq!(
+            entry(&mut zip, binaries),
+            binary,
+            "{binaries} is not the library"
+        );
+        let json = String::from_utf8(entry(&mut zip, "resources/model.json")).unwrap();
+        assert_eq!(Package::from_json(&json, "model.json").unwrap(), expected);
+    }
+}
+
+#[test]
+fn finds_the_library_built_beside_the_executable() {
+    library();
+    let out = scratch("default").join("f.fmu");
+    let output = dexhand(
+        &["fmu", "build", "seed_finger", "-o", out.to_str().unwrap()],
+        None,
+    );
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).unwrap()).unwrap();
+    assert!(!entry(&mut zip, "binaries/linux64/hand_fmu.so").is_empty());
+}
+
+#[test]
+fn bad_arguments_and_missing_library_fail_naming_them() {
+    let lib = library();
+    let dir = scratch("bad");
+    let out = dir.join("x.fmu");
+    let out = out.to_str().unwrap();
+    let run = |args: &[&str]| dexhand(args, Some(&lib));
+    fails(
+        &run(&["fmu", "build", "seed_finger", "--fmi", "4", "-o", out]),
+        &["--fmi", "4"],
+    );
+    fails(
+        &run(&[
+            "fmu",
+            "build",
+            "seed_finger",
+            "--controller",
+            "lqr",
+            "-o",
+            out,
+        ]),
+        &["lqr", "--controller"],
+    );
+    fails(
+        &run(&["fmu", "build", "seed_finger", "--step", "-1", "-o", out]),
+        &["step", "-1"],
+    );
+    fails(
+        &run(&["fmu", "build", "seed_finger", "--kd", "nan", "-o", out]),
+        &["kd", "NaN"],
+    );
+    fails(
+        &run(&["fmu", "build", "no_such_hand", "-o", out]),
+        &["no_such_hand"],
+    );
+    let missing = dir.join("nowhere/x.fmu");
+    fails(
+        &run(&[
+            "fmu",
+            "build",
+            "seed_finger",
+            "-o",
+            missing.to_str().unwrap(),
+        ]),
+        &["nowhere/x.fmu"],
+    );
+    assert!(!Path::new(out).exists(), "a failed build left a file");
+
+    // A named library that does not exist.
+    let bogus = dir.join("no_lib.so");
+    fails(
+        &dexhand(&["fmu", "build", "seed_finger", "-o", out], Some(&bogus)),
+        &["no_lib.so", "DEXHAND_FMU_LIBRARY"],
+    );
+    // A copy of the executable with no library beside it.
+    let alone = dir.join("bin").join("dexhand");
+    std::fs::create_dir_all(alone.parent().unwrap()).unwrap();
+    std::fs::copy(env!("CARGO_BIN_EXE_dexhand"), &alone).unwrap();
+    let output = Command::new(&alone)
+        .args(["fmu", "build", "seed_finger", "-o", out])
+        .env_remove("DEXHAND_FMU_LIBRARY")
+        .output()
+        .unwrap();
+    let looked = dir.join("bin").join("libhand_fmu.so");
+    fails(
+        &output,
+        &["cargo build", "hand-fmu", looked.to_str().unwrap()],
+    );
+}
