@@ -1,0 +1,170 @@
+//! `dexhand emg-force`: `evaluate --quick` prints every report table with
+//! finite metrics; `train` writes a model that hand-nn loads back and that
+//! reproduces the printed test metrics; a missing folder is named.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use hand_nn::emg::{load_recordings, LoadOptions};
+use hand_nn::experiments::{per_session_split, Metrics, ProtocolConfig};
+
+fn data_dir() -> PathBuf {
+    dexhand_tests::shared_path("data/emg_grip_force/raw").expect("shared EMG recordings")
+}
+
+fn dexhand(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dexhand"))
+        .args(args)
+        .output()
+        .expect("the dexhand binary runs")
+}
+
+fn ok(args: &[&str]) -> String {
+    let output = dexhand(args);
+    assert!(
+        output.status.success(),
+        "dexhand {args:?} failed: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
+/// The numbers in the cells of the markdown rows of `text` that start with
+/// `label` (e.g. `| 01 |`), `±` parts included.
+fn row_numbers(text: &str, label: &str) -> Vec<Vec<f64>> {
+    text.lines()
+        .filter(|l| l.starts_with(label))
+        .map(|l| {
+            l.split(['|', '±'])
+                .skip(2)
+                .filter_map(|c| c.trim().parse::<f64>().ok())
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn quick_evaluation_prints_every_report_with_finite_metrics() {
+    let dir = data_dir();
+    let text = ok(&[
+        "emg-force",
+        "evaluate",
+        "--quick",
+        "--data",
+        dir.to_str().unwrap(),
+    ]);
+    for heading in [
+        "# EMG → grip force on 3 recordings",
+        "## (a) per-session calibration (first 70 % → last 30 %), lag 0",
+        "## (a) per-session calibration, lag searched on the training part",
+        "## (b) leave-one-subject-out, remedies: none",
+        "## (b) leave-one-subject-out, remedies: norm+align+lag",
+        "## Summary (mean ± sd over recordings)",
+        "## Hidden-size sweep, protocol (a), lag 0",
+        "| recording | test windows | dropped windows | lag (rows) | rotation | accuracy % | MAE | RMSE | R² | train MAE |",
+        "| protocol / remedies | recordings | accuracy % | MAE | RMSE | R² | train MAE |",
+        "| hidden neurons | train MAE | test MAE | test accuracy % |",
+    ] {
+        assert!(text.contains(heading), "missing `{heading}` in\n{text}");
+    }
+    assert_eq!(text.matches("## (b) leave-one-subject-out").count(), 5);
+    // (a) tables: recordings 01–03, each with 9 finite numbers; the MAE (7th)
+    // and RMSE on normalised force lie in [0, 1] with MAE ≤ RMSE.
+    let rows = row_numbers(&text, "| 01 |");
+    assert_eq!(rows.len(), 2, "two (a) tables");
+    for r in rows.iter().chain(&row_numbers(&text, "| 03 |")) {
+        assert_eq!(r.len(), 9, "{r:?}");
+        assert!(r.iter().all(|v| v.is_finite()));
+        let (accuracy, mae, rmse) = (r[4], r[5], r[6]);
+        assert!((0.0..=100.0).contains(&accuracy) && (0.0..=1.0).contains(&mae));
+        assert!(mae <= rmse + 1e-12 && rmse <= 1.0, "{r:?}");
+    }
+    // The sweep has the four sizes, each with finite mean ± sd cells.
+    for h in [5, 10, 15, 20] {
+        let r = row_numbers(&text, &format!("| {h} |"));
+        assert_eq!(r.len(), 1, "sweep row {h}");
+        assert_eq!(r[0].len(), 6, "{:?}", r[0]);
+        assert!(r[0].iter().all(|v| v.is_finite()));
+    }
+    assert!(!text.contains("NaN") && !text.contains("inf"));
+}
+
+#[test]
+fn trained_model_loads_back_and_reproduces_the_printed_metrics() {
+    let dir = data_dir();
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli-emg-model.json");
+    let _ = std::fs::remove_file(&out);
+    let text = ok(&[
+        "emg-force",
+        "train",
+        "--quick",
+        "--hidden",
+        "6",
+        "--data",
+        dir.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(text.contains("32 → 6 sigmoid → 1"), "{text}");
+    assert!(text.contains(&format!("saved model to {}", out.display())));
+    let model = hand_nn::load_json(&out).expect("the saved model loads");
+    assert_eq!((model.inputs(), model.outputs()), (32, 1));
+
+    // Recompute the test part of recording 02 independently and check the
+    // loaded model predicts finite values with the MAE the command printed.
+    let recordings = load_recordings(&dir, &LoadOptions::default()).unwrap();
+    let split = per_session_split(&recordings[1], &ProtocolConfig::default(), None).unwrap();
+    let predicted = model.predict_batch(&split.x_test).unwrap();
+    assert!(predicted.iter().all(|v| v.is_finite()));
+    let m = Metrics::compute(split.y_test.as_slice(), predicted.as_slice()).unwrap();
+    let printed = row_numbers(&text, "| 02 |");
+    assert_eq!(printed.len(), 1, "{text}");
+    assert_eq!(printed[0][0] as usize, m.n_test);
+    assert!(
+        (printed[0][2] - m.mae).abs() <= 5e-4,
+        "{} vs {}",
+        printed[0][2],
+        m.mae
+    );
+    assert!((printed[0][4] - m.r_squared).abs() <= 5e-4);
+}
+
+#[test]
+fn cross_session_training_holds_out_the_last_subject() {
+    // No --data: the shared folder is found above the current directory.
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli-emg-model-b.json");
+    let text = ok(&[
+        "emg-force",
+        "train",
+        "--quick",
+        "--protocol",
+        "cross-session",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    // --quick: 3 recordings, one per subject; the last (03) is held out.
+    assert_eq!(row_numbers(&text, "| 03 |").len(), 1, "{text}");
+    assert!(row_numbers(&text, "| 01 |").is_empty(), "{text}");
+    assert!(hand_nn::load_json(&out).is_ok());
+}
+
+#[test]
+fn missing_data_folder_and_bad_hidden_size_are_named() {
+    let missing = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("no_emg_here");
+    for command in ["train", "evaluate"] {
+        let output = dexhand(&["emg-force", command, "--data", missing.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&output.stderr);
+        assert!(!output.status.success());
+        assert!(
+            err.starts_with("error:") && !err.contains("panicked"),
+            "{err}"
+        );
+        assert!(err.contains(missing.to_str().unwrap()), "{err}");
+    }
+    let output = dexhand(&["emg-force", "evaluate", "--hidden", "0", "--quick"]);
+    let err = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        !output.status.success() && err.contains("--hidden"),
+        "{err}"
+    );
+}
