@@ -110,6 +110,8 @@ fn builds_seed_finger_fmus_of_both_versions() {
                 "2.5",
                 "--kd",
                 "1e-3",
+                "--stop-time",
+                "0.25",
                 "-o",
                 out.to_str().unwrap(),
             ],
@@ -130,6 +132,7 @@ fn builds_seed_finger_fmus_of_both_versions() {
                 step: 2e-4,
                 kp: 2.5,
                 kd: 1e-3,
+                stop_time: 0.25,
                 ..Settings::default()
             },
         )
@@ -152,6 +155,7 @@ fn builds_seed_finger_fmus_of_both_versions() {
         let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).unwrap()).unwrap();
         let xml = String::from_utf8(entry(&mut zip, "modelDescription.xml")).unwrap();
         assert!(xml.contains(version_attr), "{xml}");
+        assert!(xml.contains(r#"stopTime="0.25""#), "{xml}");
         assert!(xml.contains(&guid), "the printed GUID is not the archive's");
         assert_eq!(
             entry(&mut zip, binaries),

@@ -56,6 +56,9 @@ pub struct FmuBuildArgs {
     /// Default derivative gain kd (N·m·s/rad) of the PD controller; default 5e-4.
     #[arg(long, allow_hyphen_values = true)]
     pub kd: Option<f64>,
+    /// Stop time (s) of the default experiment in modelDescription.xml; default 1.
+    #[arg(long, allow_hyphen_values = true)]
+    pub stop_time: Option<f64>,
     /// Output .fmu file.
     #[arg(short, long)]
     pub out: PathBuf,
@@ -80,8 +83,8 @@ pub fn fmi_version(fmi: u32) -> CliResult<FmiVersion> {
     }
 }
 
-/// `Settings::default()` with the controller and any given step and gains,
-/// checked (step > 0, gains ≥ 0, all finite).
+/// `Settings::default()` with the controller and any given step, gains and
+/// stop time, checked (step and stop time > 0, gains ≥ 0, all finite).
 pub fn settings(args: &FmuBuildArgs) -> CliResult<Settings> {
     let mut s = Settings {
         controller: match args.controller {
@@ -94,13 +97,14 @@ pub fn settings(args: &FmuBuildArgs) -> CliResult<Settings> {
         (args.step, &mut s.step),
         (args.kp, &mut s.kp),
         (args.kd, &mut s.kd),
+        (args.stop_time, &mut s.stop_time),
     ] {
         if let Some(value) = given {
             *field = value;
         }
     }
     s.check()
-        .map_err(|e| CliError::argument("--step/--kp/--kd", e.to_string()))?;
+        .map_err(|e| CliError::argument("--step/--kp/--kd/--stop-time", e.to_string()))?;
     Ok(s)
 }
 
@@ -157,8 +161,8 @@ pub fn run_build(args: &FmuBuildArgs, out: &mut dyn Write) -> CliResult<()> {
     )?;
     writeln!(
         out,
-        "  step {:?} s, kp {:?}, kd {:?}",
-        package.settings.step, package.settings.kp, package.settings.kd
+        "  step {:?} s, kp {:?}, kd {:?}, stop time {:?} s",
+        package.settings.step, package.settings.kp, package.settings.kd, package.settings.stop_time
     )?;
     writeln!(out, "  {variables} variables, guid {guid}")?;
     writeln!(out, "  library {}", library.display())?;
