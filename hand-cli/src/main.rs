@@ -15,6 +15,8 @@
 //! - `dexhand simulate MODEL`: dynamics under constant torques or a PD law,
 //!   as CSV, JSON and a PNG plot.
 //! - `dexhand demo`: a tour of the built-in `seed_hand`.
+//! - `dexhand fmu build MODEL --fmi 2|3 -o X.fmu`: a co-simulation FMU.
+//! - `dexhand emg-force train|evaluate`: EMG → grip-force networks.
 //!
 //! Every bad input prints `error: <message naming the item>` to standard
 //! error and exits with status 1.
@@ -36,7 +38,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use crate::commands::{collide, demo, eval, fk, info, simulate, workspace};
+use crate::commands::{collide, demo, emg_force, eval, fk, fmu, info, simulate, workspace};
 use crate::error::CliResult;
 
 #[derive(Parser)]
@@ -66,6 +68,10 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// A tour of the built-in seed hand: joints, poses, dexterity, workspace, collisions.
     Demo(demo::DemoArgs),
+    /// Build FMI 2.0 / 3.0 co-simulation FMUs of a model.
+    Fmu(fmu::FmuArgs),
+    /// EMG → grip-force networks: train one, or print the evaluation reports.
+    EmgForce(emg_force::EmgForceArgs),
 }
 
 fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
@@ -77,6 +83,8 @@ fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
         Command::Collide(args) => collide::run(&args, out),
         Command::Demo(args) => demo::run(&args, out),
         Command::Simulate(args) => simulate::run(&args, out),
+        Command::Fmu(args) => fmu::run(&args, out),
+        Command::EmgForce(args) => emg_force::run(&args, out),
     }
 }
 

@@ -3,8 +3,10 @@
 pub mod collide;
 pub mod demo;
 pub mod dynamics_output;
+pub mod emg_force;
 pub mod eval;
 pub mod fk;
+pub mod fmu;
 pub mod info;
 pub mod simulate;
 pub mod simulate_plot;
