@@ -10,9 +10,10 @@
 //! variable table (GUID / instantiation token = a hash of the XML) and
 //! [`package::build_fmu`] writes the reproducible `.fmu` archive.
 //!
-//! Binaries: `dexhand-fmu-build MODEL none|pd OUT.fmu [2|3] [STOP]` builds
-//! an FMU; `dexhand-fmu-reference` writes the Rust `Simulator` trajectory
-//! an FMU must reproduce (`scripts/fmu/check_fmus.sh` compares them).
+//! `dexhand fmu build MODEL --fmi 2|3 --controller none|pd -o X.fmu` (the CLI)
+//! builds an FMU; the binary `dexhand-fmu-reference` writes the Rust
+//! `Simulator` trajectory an FMU must reproduce (`scripts/fmu/check_fmus.sh`
+//! compares them).
 
 pub mod engine;
 pub mod error;

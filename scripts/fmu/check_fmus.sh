@@ -36,7 +36,7 @@ if ! "$venv/bin/python" -c "import fmpy" 2>/dev/null; then
 fi
 py=$venv/bin/python
 
-(cd "$repo" && cargo build -p hand-fmu --release --quiet)
+(cd "$repo" && cargo build -p hand-fmu -p hand-cli --release --quiet)
 bin=$target/release
 out=$target/fmu
 mkdir -p "$out"
@@ -47,7 +47,7 @@ for model in seed_finger seed_hand; do
     for controller in none pd; do
         name=${model}_${controller}_fmi${fmi}
         fmu=$out/$name.fmu
-        "$bin/dexhand-fmu-build" "$model" "$controller" "$fmu" "$fmi" >/dev/null
+        "$bin/dexhand" fmu build "$model" --fmi "$fmi" --controller "$controller" -o "$fmu" >/dev/null
         "$py" "$checker" "$fmu" >"$out/$name.check.txt" || failed=1
         tail -n 1 "$out/$name.check.txt"
         grep -q '^SUMMARY: PASS' "$out/$name.check.txt" || failed=1
