@@ -22,6 +22,7 @@ pub fn compute_frame_jacobian(
 ) -> Result<()> {
     model.check_configuration("q", q)?;
     model.check_frame(frame)?;
+    data.check_model(model)?;
     let joints = model.joints();
     data.chain.clear();
     let mut cursor = model.frames()[frame].parent;

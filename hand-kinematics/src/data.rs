@@ -46,6 +46,28 @@ impl Data {
         }
     }
 
+    /// Checks that this `Data` was sized for `model` (same joint, frame and
+    /// coordinate counts), so that algorithms never index out of bounds.
+    pub fn check_model(&self, model: &Model) -> crate::Result<()> {
+        let sizes = (
+            self.body_poses.len(),
+            self.frame_poses.len(),
+            self.jacobian.ncols(),
+        );
+        let expected = (model.nj(), model.frames().len(), model.nq());
+        if sizes == expected {
+            Ok(())
+        } else {
+            Err(crate::KinematicsError::InvalidParameter {
+                what: "data".into(),
+                reason: format!(
+                    "sized for another model ({} joints, {} frames, {} coordinates; model `{}` has {}, {}, {})",
+                    sizes.0, sizes.1, sizes.2, model.name, expected.0, expected.1, expected.2
+                ),
+            })
+        }
+    }
+
     /// World pose of body `parent` (`None`: the base, at the identity).
     #[inline]
     pub fn body_pose(&self, parent: Option<usize>) -> Pose {

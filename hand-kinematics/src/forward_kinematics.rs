@@ -28,6 +28,7 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
 /// The body pass of [`forward_kinematics()`] alone: world poses and world axes
 /// of every body, not the named frames (what the dynamics algorithms need).
 pub fn forward_kinematics_bodies(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
+    data.check_model(model)?;
     model.check_configuration("q", q)?;
     model.joint_positions_into(q, &mut data.joint_positions);
     for (j, joint) in model.joints.iter().enumerate() {

@@ -20,6 +20,7 @@ pub fn frame_jacobian(
     jacobian: &mut Matrix6xX<f64>,
 ) -> Result<()> {
     model.check_frame(frame)?;
+    data.check_model(model)?;
     check_len("jacobian columns", model.nq(), jacobian.ncols())?;
     jacobian.as_mut_slice().fill(0.0);
     let p_f = data.frame_poses[frame].translation.vector;

@@ -20,6 +20,7 @@ pub fn frame_jacobian_time_variation(
     jacobian_dot: &mut Matrix6xX<f64>,
 ) -> Result<()> {
     model.check_frame(frame)?;
+    data.check_model(model)?;
     check_len("jacobian_dot columns", model.nq(), jacobian_dot.ncols())?;
     jacobian_dot.as_mut_slice().fill(0.0);
     let Some(body) = model.frames[frame].parent else {

@@ -206,3 +206,20 @@ fn unknown_models_list_the_builtins() {
     let err = builtin::load("/nonexistent/hand.toml").unwrap_err();
     assert!(matches!(err, KinematicsError::Io { .. }), "{err}");
 }
+
+#[test]
+fn data_of_another_model_is_an_error_not_an_index_panic() {
+    let hand = builtin::seed_hand().unwrap();
+    let finger = builtin::seed_finger().unwrap();
+    let mut data = Data::new(&finger);
+    let err = forward_kinematics(&hand, &mut data, &[0.0; 20]).unwrap_err();
+    assert!(
+        err.to_string().contains("another model") && err.to_string().contains("seed_hand"),
+        "{err}"
+    );
+    let mut jac = Matrix6xX::zeros(20);
+    assert!(frame_jacobian(&hand, &data, 0, &mut jac).is_err());
+    assert!(
+        hand_kinematics::compute_frame_jacobian(&hand, &mut data, &[0.0; 20], 0, &mut jac).is_err()
+    );
+}
