@@ -1,8 +1,10 @@
 //! End-to-end tests of the `dexhand` binary: each runs the built command and
 //! checks its output against the `hand-kinematics` library.
 
+mod common;
+
+use common::{fails, ok, scratch};
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
 use approx::assert_relative_eq;
 use hand_kinematics::{
@@ -10,61 +12,6 @@ use hand_kinematics::{
 };
 use nalgebra::{DMatrix, Matrix6xX, Rotation3, Vector3};
 use serde_json::Value;
-
-fn dexhand(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dexhand"))
-        .args(args)
-        .output()
-        .expect("the dexhand binary runs")
-}
-
-fn stdout(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stdout).into_owned()
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
-}
-
-/// Runs a command that must succeed and returns its standard output.
-fn ok(args: &[&str]) -> String {
-    let output = dexhand(args);
-    assert!(
-        output.status.success(),
-        "dexhand {args:?} failed: {}",
-        stderr(&output)
-    );
-    stdout(&output)
-}
-
-/// Runs a command that must fail cleanly: non-zero exit, no panic, and an
-/// `error:` line on stderr that mentions every one of `names`.
-fn fails(args: &[&str], names: &[&str]) {
-    let output = dexhand(args);
-    let err = stderr(&output);
-    assert!(!output.status.success(), "dexhand {args:?} succeeded");
-    assert!(
-        !err.contains("panicked"),
-        "dexhand {args:?} panicked: {err}"
-    );
-    assert!(err.starts_with("error:"), "no error line: {err}");
-    for name in names {
-        assert!(
-            err.contains(name),
-            "error of {args:?} does not name `{name}`: {err}"
-        );
-    }
-}
-
-/// A fresh scratch directory under `target/tmp`.
-fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join("cli")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("scratch dir");
-    dir
-}
 
 fn csv(q: &[f64]) -> String {
     q.iter()

@@ -2,31 +2,16 @@
 //! finite metrics; `train` writes a model that hand-nn loads back and that
 //! reproduces the printed test metrics; a missing folder is named.
 
+mod common;
+
+use common::{dexhand, ok};
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
 use hand_nn::emg::{load_recordings, LoadOptions};
 use hand_nn::experiments::{per_session_split, Metrics, ProtocolConfig};
 
 fn data_dir() -> PathBuf {
     dexhand_tests::shared_path("data/emg_grip_force/raw").expect("shared EMG recordings")
-}
-
-fn dexhand(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dexhand"))
-        .args(args)
-        .output()
-        .expect("the dexhand binary runs")
-}
-
-fn ok(args: &[&str]) -> String {
-    let output = dexhand(args);
-    assert!(
-        output.status.success(),
-        "dexhand {args:?} failed: {}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    String::from_utf8_lossy(&output.stdout).into_owned()
 }
 
 /// The numbers in the cells of the markdown rows of `text` that start with

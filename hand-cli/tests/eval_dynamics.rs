@@ -2,8 +2,9 @@
 //! `hand-dynamics` library's, obey M q̈ + C q̇ + G = τ, and the forward
 //! dynamics of τ = RNEA(q, q̇, q̈) gives q̈ back (coupled models included).
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
+
+use common::{dexhand, scratch};
 
 use approx::assert_relative_eq;
 use hand_dynamics::{
@@ -12,22 +13,6 @@ use hand_dynamics::{
 };
 use hand_kinematics::{builtin, Model};
 use serde_json::{json, Value};
-
-fn dexhand(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dexhand"))
-        .args(args)
-        .output()
-        .expect("the dexhand binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join("eval_dynamics")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("scratch dir");
-    dir
-}
 
 /// Runs `dexhand eval MODEL --states <states>` and returns the parsed list.
 fn eval(model: &str, states: &Value, dir: &str) -> Vec<Value> {

@@ -1,52 +1,12 @@
 //! `dexhand simulate`: the CSV, JSON and PNG it writes, PD convergence on
 //! seed_finger, and clean failures on bad input.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
+
+use common::{fails, ok, scratch};
 
 use hand_dynamics::Trajectory;
 use hand_kinematics::builtin;
-
-fn dexhand(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dexhand"))
-        .args(args)
-        .output()
-        .expect("the dexhand binary runs")
-}
-
-fn ok(args: &[&str]) -> String {
-    let output = dexhand(args);
-    assert!(
-        output.status.success(),
-        "dexhand {args:?} failed: {}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    String::from_utf8_lossy(&output.stdout).into_owned()
-}
-
-/// The command must fail with an `error:` line naming every one of `names`.
-fn fails(args: &[&str], names: &[&str]) {
-    let output = dexhand(args);
-    let err = String::from_utf8_lossy(&output.stderr);
-    assert!(!output.status.success(), "dexhand {args:?} succeeded");
-    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
-    assert!(err.starts_with("error:"), "no error line: {err}");
-    for name in names {
-        assert!(
-            err.contains(name),
-            "error of {args:?} lacks `{name}`: {err}"
-        );
-    }
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join("simulate")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("scratch dir");
-    dir
-}
 
 fn rows(csv: &str) -> Vec<Vec<f64>> {
     csv.lines()
