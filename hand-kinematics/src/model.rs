@@ -98,6 +98,37 @@ impl Model {
         self.gravity
     }
 
+    /// Sets gravity in the base frame (m/s²).
+    pub fn set_gravity(&mut self, gravity: Vector3<f64>) -> Result<()> {
+        check_finite("gravity", gravity.as_slice())?;
+        self.gravity = gravity;
+        Ok(())
+    }
+
+    /// Sets the damping, friction and armature of joint `joint`; each must be
+    /// finite and ≥ 0.
+    pub fn set_joint_dynamics(&mut self, joint: usize, dynamics: JointDynamics) -> Result<()> {
+        let name = match self.joints.get(joint) {
+            Some(j) => j.name.clone(),
+            None => {
+                return Err(KinematicsError::InvalidParameter {
+                    what: "joint index".into(),
+                    reason: format!("{joint} ≥ {} joints", self.joints.len()),
+                })
+            }
+        };
+        let values = [dynamics.damping, dynamics.friction, dynamics.armature];
+        check_finite(&format!("dynamics of joint `{name}`"), &values)?;
+        if values.iter().any(|v| *v < 0.0) {
+            return Err(KinematicsError::InvalidParameter {
+                what: format!("dynamics of joint `{name}`"),
+                reason: "damping, friction and armature must be ≥ 0".into(),
+            });
+        }
+        self.joints[joint].dynamics = dynamics;
+        Ok(())
+    }
+
     /// Index of the joint called `name`.
     pub fn joint_index(&self, name: &str) -> Result<usize> {
         self.joints

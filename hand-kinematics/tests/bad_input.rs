@@ -223,3 +223,23 @@ fn data_of_another_model_is_an_error_not_an_index_panic() {
         hand_kinematics::compute_frame_jacobian(&hand, &mut data, &[0.0; 20], 0, &mut jac).is_err()
     );
 }
+
+#[test]
+fn model_setters_check_their_values() {
+    let mut model = builtin::seed_finger().unwrap();
+    assert!(model
+        .set_gravity(nalgebra::Vector3::new(0.0, f64::NAN, 0.0))
+        .is_err());
+    model
+        .set_gravity(nalgebra::Vector3::new(0.0, 0.0, -1.62))
+        .unwrap();
+    assert_eq!(model.gravity().z, -1.62);
+    let mut dynamics = model.joints()[1].dynamics;
+    dynamics.damping = -1.0;
+    let err = model.set_joint_dynamics(1, dynamics).unwrap_err();
+    assert!(err.to_string().contains("j2"), "{err}");
+    assert!(model.set_joint_dynamics(9, dynamics).is_err());
+    dynamics.damping = 0.02;
+    model.set_joint_dynamics(1, dynamics).unwrap();
+    assert_eq!(model.joints()[1].dynamics.damping, 0.02);
+}

@@ -219,25 +219,15 @@ impl Instance {
         if unchanged {
             return Ok(());
         }
-        let encode = |e: serde_json::Error| FmuError::Resource {
-            path: "model (applying parameters)".into(),
-            message: e.to_string(),
-        };
-        let mut value = crate::settings::model_to_json_value(&self.package.model)?;
-        let missing = |what: &str| FmuError::Resource {
-            path: "model (applying parameters)".into(),
-            message: format!("the serialized model has no `{what}`"),
-        };
-        *value
-            .pointer_mut("/gravity/2")
-            .ok_or_else(|| missing("gravity"))? = s.gravity_z.into();
-        for (c, &d) in self.package.model.coordinates().iter().zip(&s.damping) {
-            let pointer = format!("/joints/{}/dynamics/damping", c.joint);
-            *value
-                .pointer_mut(&pointer)
-                .ok_or_else(|| missing(&pointer))? = d.into();
+        let mut model = self.package.model.clone();
+        let g = model.gravity();
+        model.set_gravity(nalgebra::Vector3::new(g.x, g.y, s.gravity_z))?;
+        for (c, &damping) in self.package.model.coordinates().iter().zip(&s.damping) {
+            let mut dynamics = model.joints()[c.joint].dynamics;
+            dynamics.damping = damping;
+            model.set_joint_dynamics(c.joint, dynamics)?;
         }
-        self.model = serde_json::from_value(value).map_err(encode)?;
+        self.model = model;
         Ok(())
     }
 
