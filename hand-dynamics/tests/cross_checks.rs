@@ -11,24 +11,12 @@ use nalgebra::{DMatrix, DVector, Matrix3, Matrix6xX, Vector3};
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 
-const MODELS: &[&str] = &[
-    "seed_finger",
-    "seed_finger_coupled",
-    "seed_hand",
-    "biomimetic_hand",
-    "modular_hand",
-    "allegro_hand/allegro_hand_right.urdf",
-    "leap_hand/leap_hand_right.urdf",
-];
+use dexhand_tests::TEST_MODELS as MODELS;
 
 /// A built-in model, or a real hand from `shared/models` beside the checkout.
 fn load(name: &str) -> Model {
-    if !name.ends_with(".urdf") {
-        return builtin::by_name(name).unwrap();
-    }
-    let path =
-        dexhand_tests::shared_path(&format!("models/{name}")).unwrap_or_else(|e| panic!("{e}"));
-    Model::from_urdf_file(&path).unwrap()
+    let source = dexhand_tests::model_source(name).unwrap_or_else(|e| panic!("{e}"));
+    builtin::load(&source).unwrap()
 }
 
 struct State {

@@ -65,3 +65,27 @@ pub fn shared_path(relative: &str) -> Result<PathBuf, String> {
         .find(|p| p.exists())
         .ok_or_else(|| format!("shared/{relative} not found beside {}", here.display()))
 }
+
+/// The models the algorithm property tests run on: every built-in model and
+/// the real Allegro and LEAP hands of `shared/models` (as paths relative to
+/// `shared/models/`); [`model_source`] turns an entry into what
+/// `hand_kinematics::builtin::load` takes.
+pub const TEST_MODELS: &[&str] = &[
+    "seed_finger",
+    "seed_finger_coupled",
+    "seed_hand",
+    "biomimetic_hand",
+    "modular_hand",
+    "allegro_hand/allegro_hand_right.urdf",
+    "leap_hand/leap_hand_right.urdf",
+];
+
+/// A [`TEST_MODELS`] entry as a built-in name or, for a `.urdf`, the full
+/// path of `shared/models/<entry>`.
+pub fn model_source(entry: &str) -> Result<String, String> {
+    if !entry.ends_with(".urdf") {
+        return Ok(entry.to_string());
+    }
+    let path = shared_path(&format!("models/{entry}"))?;
+    Ok(path.display().to_string())
+}
