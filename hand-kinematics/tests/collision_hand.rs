@@ -76,14 +76,8 @@ fn pair_distance(collision: &CollisionModel, report: &CollisionReport, a: &str, 
         .distance()
 }
 
-#[test]
-fn seed_hand_is_clear_at_neutral_with_closed_form_gaps() {
-    // models/seed_hand.toml at q = 0: straight parallel fingers 18 mm apart
-    // with 7 mm capsules. The tip row of papers/001 (d₄ = 5 mm along the last
-    // joint axis, the palm's −y) points each 4 mm tip capsule 5 mm sideways
-    // towards the next finger: 18 − 5 − 4 − 7 = 2 mm to the neighbour's distal
-    // link. The thumb's second link runs 5 + 10·cos 60° = 10 mm above the
-    // finger bases, 12 mm above the palm top (z = −2 mm): 12 − 7 = 5 mm.
+/// The seed hand's collision model and its default report at q = 0.
+fn seed_hand_at_neutral() -> (CollisionModel, CollisionReport) {
     let model = builtin::seed_hand().unwrap();
     let mut collision = CollisionModel::new(&model).unwrap();
     let report = query(
@@ -93,6 +87,18 @@ fn seed_hand_is_clear_at_neutral_with_closed_form_gaps() {
         &CollisionOptions::default(),
     )
     .clone();
+    (collision, report)
+}
+
+#[test]
+fn seed_hand_is_clear_at_neutral_with_closed_form_gaps() {
+    // models/seed_hand.toml at q = 0: straight parallel fingers 18 mm apart
+    // with 7 mm capsules. The tip row of papers/001 (d₄ = 5 mm along the last
+    // joint axis, the palm's −y) points each 4 mm tip capsule 5 mm sideways
+    // towards the next finger: 18 − 5 − 4 − 7 = 2 mm to the neighbour's distal
+    // link. The thumb's second link runs 5 + 10·cos 60° = 10 mm above the
+    // finger bases, 12 mm above the palm top (z = −2 mm): 12 − 7 = 5 mm.
+    let (collision, report) = seed_hand_at_neutral();
     assert!(
         !report.has_collision(),
         "{:?}",
@@ -121,15 +127,7 @@ fn seed_hand_is_clear_at_neutral_with_closed_form_gaps() {
 #[test]
 fn neighbouring_straight_links_are_4_mm_apart() {
     // 18 mm spacing − 2 × 7 mm radius.
-    let model = builtin::seed_hand().unwrap();
-    let mut collision = CollisionModel::new(&model).unwrap();
-    let report = query(
-        &mut collision,
-        &model,
-        &model.neutral(),
-        &CollisionOptions::default(),
-    )
-    .clone();
+    let (collision, report) = seed_hand_at_neutral();
     for (a, b) in [("index", "middle"), ("middle", "ring"), ("ring", "little")] {
         for (la, lb) in [
             ("j1", "j1"),
