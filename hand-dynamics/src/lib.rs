@@ -37,6 +37,7 @@ mod parameter_checks;
 pub mod rnea;
 pub mod simulator;
 pub mod spatial;
+pub mod task_dynamics;
 pub mod validation;
 
 pub use aba::aba;
@@ -56,4 +57,5 @@ pub use operational_space::{
 };
 pub use rnea::{rnea, rnea_with_wrenches, ExternalWrench};
 pub use simulator::{Simulator, Trajectory};
+pub use task_dynamics::TaskDynamics;
 pub use validation::check_mass_matrix;

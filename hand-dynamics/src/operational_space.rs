@@ -19,6 +19,10 @@
 //!
 //! Not a hot path: every call allocates a few small k × k matrices and one
 //! 6 × nq Jacobian pair.
+//!
+//! Tasks of fewer rows than the finger has coordinates (a 3-D position task
+//! on a 4-joint finger) are handled by [`crate::TaskDynamics`], Khatib's
+//! dynamically consistent form, which equals this one when J is square.
 
 use hand_kinematics::{
     forward_kinematics_velocity, frame_jacobian, frame_jacobian_time_variation, Finger,
@@ -51,7 +55,7 @@ impl TaskSpace {
         }
     }
 
-    fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             TaskSpace::Translation => "translational",
             TaskSpace::Full => "full",
@@ -152,7 +156,8 @@ pub fn operational_space(
     if rows != k {
         return Err(DynamicsError::Unsupported(format!(
             "operational space of finger `{}`: the {} Jacobian is {rows} × {k} \
-             ({rows} task rows, {k} coordinates); it must be square",
+             ({rows} task rows, {k} coordinates); it must be square \
+             (TaskDynamics takes fewer task rows than coordinates)",
             finger.name,
             task.space.name()
         )));
@@ -203,7 +208,7 @@ pub fn operational_space(
     })
 }
 
-fn find_finger<'m>(model: &'m Model, name: &str) -> Result<&'m Finger> {
+pub(crate) fn find_finger<'m>(model: &'m Model, name: &str) -> Result<&'m Finger> {
     model
         .fingers()
         .iter()
