@@ -1,6 +1,8 @@
 //! The dynamics against Pinocchio 4.1 (fixtures written by
 //! `scripts/reference/dynamics_references.py`): on the real Allegro and LEAP
-//! URDFs and our `models/seed_hand.urdf`, at 8 seeded states each, the mass
+//! URDFs and our `models/seed_hand.urdf` (also with the rotor armature of
+//! `models/seed_hand.toml` set in Pinocchio's `model.armature`, against the
+//! built-in seed_hand), at 8 seeded states each, the mass
 //! matrix, RNEA, nonlinear effects, gravity, Coriolis matrix, ABA and the
 //! kinetic and potential energies, each to 1e-9 relative
 //! (‖ours − pin‖∞ / max(‖pin‖∞, 1e-12)). Pinocchio reads the URDF with its
@@ -132,16 +134,16 @@ fn compare(model: &Model, name: &str) -> Worst {
         Vector3::new(g[0], g[1], g[2]),
         "{name}: gravity"
     );
-    assert!(
-        reference["armature"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .all(|a| f(a) == 0.0)
-            && model.joints().iter().all(|j| j.dynamics.armature == 0.0),
-        "{name}: both sides without rotor armature"
-    );
     let perm = permutation(model, &reference);
+    // Both sides have the same rotor armature, joint by joint.
+    let names = reference["coordinates"].as_array().unwrap();
+    for (joint, armature) in names.iter().zip(reference["armature"].as_array().unwrap()) {
+        let joint = joint.as_str().unwrap();
+        let ours = model.joints()[model.joint_index(joint).unwrap()]
+            .dynamics
+            .armature;
+        assert_eq!(ours, f(armature), "{name}: armature of `{joint}`");
+    }
     let mut data = DynamicsData::new(model);
     let mut worst = Worst::default();
     let states = reference["states"].as_array().unwrap();
@@ -218,8 +220,21 @@ fn leap_matches_pinocchio() {
 fn seed_hand_urdf_and_dh_model_match_pinocchio() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/seed_hand.urdf");
     check(&Model::from_urdf_file(&path).unwrap(), "seed_hand");
-    // The built-in D-H hand that the URDF was written from has the same dynamics.
-    check(&builtin::seed_hand().unwrap(), "seed_hand");
+    // The built-in D-H hand that the URDF was written from has the same
+    // rigid-body dynamics, and with its rotor armature matches Pinocchio
+    // given the same armature.
+    let hand = builtin::seed_hand().unwrap();
+    assert!(hand.joints().iter().any(|j| j.dynamics.armature > 0.0));
+    check(&hand, "seed_hand_armature");
+    let mut bare = hand.clone();
+    for j in 0..bare.nj() {
+        let dynamics = hand_kinematics::JointDynamics {
+            armature: 0.0,
+            ..bare.joints()[j].dynamics
+        };
+        bare.set_joint_dynamics(j, dynamics).unwrap();
+    }
+    check(&bare, "seed_hand");
 }
 
 #[test]

@@ -31,7 +31,10 @@
 //! Optional per joint: `name`, `kind` (`revolute` | `prismatic`), `velocity`,
 //! `effort`, `damping`, `friction`, `armature`, `radius` (collision radius),
 //! `coupling = { leader = "...", ratio = k, offset = 0 }` meaning
-//! θ = k·θ_leader + offset.
+//! θ = k·θ_leader + offset. Damping, friction and armature are bare SI
+//! numbers (armature: kg·m² for a revolute joint, kg for a prismatic one, the
+//! rotor inertia J_rotor·N² of the joint's motor reflected through a gear
+//! ratio N; it must be ≥ 0).
 
 use crate::Pose;
 use std::path::Path;
@@ -123,7 +126,8 @@ pub struct JointRowSpec {
     pub damping: Option<f64>,
     /// Coulomb friction (SI).
     pub friction: Option<f64>,
-    /// Rotor armature (SI).
+    /// Rotor armature, SI (kg·m² revolute, kg prismatic), ≥ 0: the
+    /// reflected rotor inertia J_rotor·N² added to M's diagonal; default 0.
     pub armature: Option<f64>,
     /// Coupling to a leader joint.
     pub coupling: Option<CouplingSpec>,
@@ -485,6 +489,13 @@ impl HandFile {
                     )?,
                     None => 0.0,
                 };
+                let armature = spec.armature.unwrap_or(0.0);
+                if !(armature.is_finite() && armature >= 0.0) {
+                    return Err(KinematicsError::InvalidParameter {
+                        what: format!("{item} armature"),
+                        reason: format!("{armature} is not a finite value ≥ 0 (kg·m² or kg)"),
+                    });
+                }
                 let mut limits = JointLimits::position(lower, upper);
                 limits.velocity = spec.velocity.unwrap_or(f64::INFINITY);
                 limits.effort = spec.effort.unwrap_or(f64::INFINITY);
@@ -500,7 +511,7 @@ impl HandFile {
                     dynamics: JointDynamics {
                         damping: spec.damping.unwrap_or(0.0),
                         friction: spec.friction.unwrap_or(0.0),
-                        armature: spec.armature.unwrap_or(0.0),
+                        armature,
                     },
                 })?;
                 if let Some(c) = &spec.coupling {
