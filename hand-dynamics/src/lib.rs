@@ -37,6 +37,7 @@ mod parameter_checks;
 pub mod rnea;
 pub mod simulator;
 pub mod spatial;
+pub mod step_stability;
 pub mod task_dynamics;
 pub mod validation;
 
@@ -57,5 +58,6 @@ pub use operational_space::{
 };
 pub use rnea::{rnea, rnea_with_wrenches, ExternalWrench};
 pub use simulator::{Simulator, Trajectory};
+pub use step_stability::{stable_step, PdStepStability};
 pub use task_dynamics::TaskDynamics;
 pub use validation::check_mass_matrix;

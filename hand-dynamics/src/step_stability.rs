@@ -1,0 +1,344 @@
+//! The largest fixed step at which a PD-controlled hand stays stable, from
+//! the linearised one-step map of the integrator.
+//!
+//! The controller is the one of [`crate::Simulator::run`] and the FMUs:
+//! τₙ = k_p (q_ref − qₙ) − k_d q̇ₙ (+ a constant), evaluated once per step
+//! and held over it (zero-order hold), with [`crate::Integrator::step`]
+//! integrating the plant. (A gravity compensation G(qₙ), held as well, moves
+//! K_g below from the plant into the held input; for gains well above
+//! ‖K_g‖ the bound barely changes.) About a rest posture q (q̇ = 0) the plant is
+//!
+//! M δq̈ = −K_g δq − B δq̇ + δτ,
+//!
+//! M = M(q) the reduced mass matrix (armature included), K_g = ∂G/∂q the
+//! gravity stiffness (central differences of [`crate::gravity()`], step
+//! 10⁻⁶), B = Sᵀ diag(b) S the passive viscous damping; Coriolis terms vanish
+//! at rest and Coulomb friction and the joint stops are left out (the
+//! analysis holds away from the limits). With x = (δq, δq̇),
+//! A = [[0, 1], [−M⁻¹K_g, −M⁻¹B]], E = [0; M⁻¹] and the held input
+//! δτ = −K xₙ, K = [k_p 1, k_d 1], one step of size h is xₙ₊₁ = Φ(h) xₙ:
+//!
+//! - RK4 with τ held: Φ = R(hA) − h S(hA) E K, R(Z) = 1 + Z + Z²/2 + Z³/6 + Z⁴/24,
+//!   S(Z) = 1 + Z/2 + Z²/6 + Z³/24 (RK4 on ẋ = A x + E u with u constant);
+//! - semi-implicit Euler, with P = M⁻¹(K_g + k_p 1), Q = M⁻¹(B + k_d 1):
+//!   Φ = [[1 − h² P, h (1 − h Q)], [−h P, 1 − h Q]].
+//!
+//! The step is stable when the spectral radius ρ(Φ(h)) ≤ exp(ε r h), a
+//! growth rate ln ρ / h of at most ε = 10⁻⁶ ([`GROWTH_TOLERANCE`]) times the
+//! closed loop's fastest rate r (see [`PdStepStability::rate`]); the
+//! slack absorbs the eigensolver's rounding on eigenvalues of modulus 1
+//! (k_p = 0 leaves one per coordinate). The eigenvalues are those of
+//! T Φ T⁻¹ with T = diag(1, h 1), which has the same spectrum and entries of
+//! order one.
+//!
+//! Closed form without gravity and damping: M⁻¹ k_p and M⁻¹ k_d share
+//! eigenvectors, and a mode of μ = 1/λ(M) has a = k_p μ, b = k_d μ. RK4
+//! integrates the double integrator exactly, so the Jury conditions of the
+//! sampled PD give h < 2 / (k_d μ_max) and h < 2 k_d / k_p: RK4 with the torque
+//! held is stable for h < min(2 λ_min(M) / k_d, 2 k_d / k_p): the derivative
+//! action must not over-correct the lightest mode within one step (rotor
+//! armature raises λ_min(M)), and the step must stay below twice the PD's own
+//! time constant k_d / k_p whatever the inertia. For semi-implicit Euler,
+//! h b < 2 and a h² + 2 b h < 4 at μ_max. Both bounds
+//! concern the held torque; the familiar |λ h| < 2.8 of RK4 applies to a
+//! controller evaluated at every stage, which the library does not do.
+
+use hand_kinematics::Model;
+use nalgebra::{DMatrix, Schur};
+
+use crate::error::{check_vector, DynamicsError, Result};
+use crate::parameter_checks::{check_non_negative, check_positive};
+use crate::{crba, gravity, DynamicsData, IntegratorKind};
+
+/// Slack of the stability test: a step h is stable when
+/// ρ(Φ(h)) ≤ exp(`GROWTH_TOLERANCE` · r h), r the fastest closed-loop rate.
+pub const GROWTH_TOLERANCE: f64 = 1e-6;
+
+/// Finite-difference step (rad or m) of K_g = ∂G/∂q.
+const GRAVITY_STEP: f64 = 1e-6;
+
+/// The linearised PD-controlled plant at one rest posture, and its one-step
+/// map Φ(h) for an integrator; see the [module documentation](self).
+///
+/// Not a hot path: [`PdStepStability::new`] and every
+/// [`PdStepStability::spectral_radius`] allocate 2nq × 2nq matrices and
+/// run a real Schur decomposition.
+///
+/// ```
+/// use hand_dynamics::{DynamicsData, IntegratorKind, PdStepStability};
+/// let model = hand_kinematics::builtin::seed_finger().unwrap();
+/// let mut data = DynamicsData::new(&model);
+/// let q = [0.0, 0.5, 0.5, 0.5];
+/// let pd = PdStepStability::new(&model, &mut data, &q, 1.0, 0.01, IntegratorKind::Rk4).unwrap();
+/// let h = pd.stable_step().unwrap();
+/// assert!(pd.spectral_radius(0.9 * h).unwrap() < 1.0);
+/// assert!(pd.spectral_radius(1.1 * h).unwrap() > 1.0);
+/// ```
+#[derive(Debug, Clone)]
+pub struct PdStepStability {
+    kind: IntegratorKind,
+    kp: f64,
+    kd: f64,
+    /// A = [[0, 1], [−M⁻¹K_g, −M⁻¹B]] (2n × 2n).
+    a: DMatrix<f64>,
+    /// M⁻¹ (n × n).
+    m_inv: DMatrix<f64>,
+    /// M⁻¹ K_g and M⁻¹ B (n × n).
+    m_inv_kg: DMatrix<f64>,
+    m_inv_b: DMatrix<f64>,
+}
+
+impl PdStepStability {
+    /// Linearises `model` at the rest posture `q` under the PD gains `kp`
+    /// (N·m/rad, same for every coordinate) and `kd` (N·m·s/rad) for the
+    /// integrator `kind`.
+    ///
+    /// Errors: q of wrong length or not finite; k_p or k_d negative or not
+    /// finite; M not positive definite (`Singular`).
+    pub fn new(
+        model: &Model,
+        data: &mut DynamicsData,
+        q: &[f64],
+        kp: f64,
+        kd: f64,
+        kind: IntegratorKind,
+    ) -> Result<Self> {
+        check_vector(model, "q", q)?;
+        check_non_negative("proportional gain k_p", kp)?;
+        check_non_negative("derivative gain k_d", kd)?;
+        let n = model.nq();
+        let m = crba(model, data, q)?.clone();
+        let m_inv = m
+            .cholesky()
+            .ok_or_else(|| {
+                DynamicsError::Singular(format!("the mass matrix of `{}` at q", model.name))
+            })?
+            .inverse();
+        let mut kg = DMatrix::zeros(n, n);
+        let mut shifted = q.to_vec();
+        for i in 0..n {
+            shifted[i] = q[i] + GRAVITY_STEP;
+            let plus = gravity(model, data, &shifted)?.to_vec();
+            shifted[i] = q[i] - GRAVITY_STEP;
+            let minus = gravity(model, data, &shifted)?;
+            for r in 0..n {
+                kg[(r, i)] = (plus[r] - minus[r]) / (2.0 * GRAVITY_STEP);
+            }
+            shifted[i] = q[i];
+        }
+        let mut b = DMatrix::zeros(n, n);
+        for joint in model.joints() {
+            let c = joint.coupling.coordinate;
+            b[(c, c)] += joint.coupling.ratio * joint.coupling.ratio * joint.dynamics.damping;
+        }
+        let m_inv_kg = &m_inv * kg;
+        let m_inv_b = &m_inv * b;
+        let mut a = DMatrix::zeros(2 * n, 2 * n);
+        for i in 0..n {
+            a[(i, n + i)] = 1.0;
+        }
+        a.view_mut((n, 0), (n, n)).copy_from(&(-&m_inv_kg));
+        a.view_mut((n, n), (n, n)).copy_from(&(-&m_inv_b));
+        Ok(Self {
+            kind,
+            kp,
+            kd,
+            a,
+            m_inv,
+            m_inv_kg,
+            m_inv_b,
+        })
+    }
+
+    /// The one-step map Φ(h) (2nq × 2nq) of the module documentation.
+    pub fn step_map(&self, h: f64) -> DMatrix<f64> {
+        let n = self.m_inv.nrows();
+        let eye = DMatrix::<f64>::identity(n, n);
+        let p = &self.m_inv_kg + &self.m_inv * self.kp;
+        let q = &self.m_inv_b + &self.m_inv * self.kd;
+        match self.kind {
+            IntegratorKind::SemiImplicitEuler => {
+                let mut phi = DMatrix::zeros(2 * n, 2 * n);
+                let damped = &eye - &q * h;
+                phi.view_mut((0, 0), (n, n))
+                    .copy_from(&(&eye - &p * (h * h)));
+                phi.view_mut((0, n), (n, n)).copy_from(&(&damped * h));
+                phi.view_mut((n, 0), (n, n)).copy_from(&(&p * -h));
+                phi.view_mut((n, n), (n, n)).copy_from(&damped);
+                phi
+            }
+            IntegratorKind::Rk4 => {
+                let z = &self.a * h;
+                let eye2 = DMatrix::<f64>::identity(2 * n, 2 * n);
+                // Horner: R = 1 + Z (1 + Z/2 (1 + Z/3 (1 + Z/4))),
+                // S = 1 + Z/2 (1 + Z/3 (1 + Z/4)).
+                let s3 = &eye2 + &z * 0.25;
+                let s2 = &eye2 + &z * &s3 * (1.0 / 3.0);
+                let s = &eye2 + &z * &s2 * 0.5;
+                let r = &eye2 + &z * &s;
+                // E K = [0, 0; M⁻¹ k_p, M⁻¹ k_d].
+                let mut ek = DMatrix::zeros(2 * n, 2 * n);
+                ek.view_mut((n, 0), (n, n))
+                    .copy_from(&(&self.m_inv * self.kp));
+                ek.view_mut((n, n), (n, n))
+                    .copy_from(&(&self.m_inv * self.kd));
+                r - s * ek * h
+            }
+        }
+    }
+
+    /// ρ(Φ(h)), the largest modulus of the eigenvalues of the one-step map.
+    /// Errors: h not finite and > 0; the Schur iteration not converging.
+    pub fn spectral_radius(&self, h: f64) -> Result<f64> {
+        check_positive("step h", h)?;
+        let n = self.m_inv.nrows();
+        let mut phi = self.step_map(h);
+        // T Φ T⁻¹, T = diag(1, h 1): same eigenvalues, entries of order one.
+        phi.view_mut((0, n), (n, n)).scale_mut(1.0 / h);
+        phi.view_mut((n, 0), (n, n)).scale_mut(h);
+        spectral_radius(phi, "the one-step map Φ(h)")
+    }
+
+    /// The fastest rate r = max(√ρ(M⁻¹(k_p + K_g)), ρ(M⁻¹(k_d + B))) of the
+    /// linearised closed loop (1/s), the scale of [`PdStepStability::stable_step`].
+    pub fn rate(&self) -> Result<f64> {
+        let stiffness = spectral_radius(&self.m_inv_kg + &self.m_inv * self.kp, "M⁻¹ (K_g + k_p)")?;
+        let damping = spectral_radius(&self.m_inv_b + &self.m_inv * self.kd, "M⁻¹ (B + k_d)")?;
+        Ok(stiffness.sqrt().max(damping))
+    }
+
+    /// The largest step h* such that every h ∈ (0, h*] is stable
+    /// (ρ(Φ(h)) ≤ exp([`GROWTH_TOLERANCE`] · r h)), to a relative 10⁻⁶.
+    ///
+    /// Search: with the rate r of [`PdStepStability::rate`], h grows by 2 % from 10⁻³/r until the first unstable step (an
+    /// unstable window narrower than 2 % could be missed), then bisection.
+    /// `f64::INFINITY` when r = 0 (free double integrator, which RK4 and
+    /// Euler keep marginally stable at any step) or no step up to 10⁴/r is
+    /// unstable.
+    ///
+    /// Errors (`Unsupported`, naming the gains) when even h = 10⁻³/r is
+    /// unstable: the continuous closed loop is unstable (gravity stiffer
+    /// than k_p), or k_d = 0 < k_p (a held P controller on a double
+    /// integrator is unstable at every step).
+    pub fn stable_step(&self) -> Result<f64> {
+        let rate = self.rate()?;
+        if rate == 0.0 {
+            return Ok(f64::INFINITY);
+        }
+        let stable = |h: f64| -> Result<bool> {
+            Ok(self.spectral_radius(h)? <= (GROWTH_TOLERANCE * rate * h).exp())
+        };
+        let mut low = 1e-3 / rate;
+        if !stable(low)? {
+            return Err(DynamicsError::Unsupported(format!(
+                "PD with k_p = {} and k_d = {} under {:?}: unstable at every step \
+                 (ρ(Φ) > 1 already at h = {low:e} s)",
+                self.kp, self.kd, self.kind
+            )));
+        }
+        let mut high = low * 1.02;
+        while stable(high)? {
+            if high > 1e4 / rate {
+                return Ok(f64::INFINITY);
+            }
+            low = high;
+            high *= 1.02;
+        }
+        while high - low > 1e-6 * low {
+            let mid = 0.5 * (low + high);
+            if stable(mid)? {
+                low = mid;
+            } else {
+                high = mid;
+            }
+        }
+        Ok(low)
+    }
+}
+
+/// The largest stable step of the PD-controlled `model` at the rest posture
+/// `q` for the gains `kp`, `kd` and the integrator `kind`:
+/// [`PdStepStability::new`] then [`PdStepStability::stable_step`].
+pub fn stable_step(
+    model: &Model,
+    data: &mut DynamicsData,
+    q: &[f64],
+    kp: f64,
+    kd: f64,
+    kind: IntegratorKind,
+) -> Result<f64> {
+    PdStepStability::new(model, data, q, kp, kd, kind)?.stable_step()
+}
+
+/// Largest eigenvalue modulus of `m`, by a real Schur decomposition after
+/// Parlett–Reinsch balancing (a diagonal similarity by powers of 2 that
+/// evens out row and column norms; the spectrum is unchanged). nalgebra's
+/// double-shift QR has no exceptional shifts and can stall on very regular
+/// matrices (a PD loop on five identical fingers, with repeated
+/// eigenvalues); it is then retried on Qᵀ m Q, Q orthogonal from fixed
+/// pseudo-random numbers (same spectrum), with a deflation tolerance growing
+/// from 10⁻¹³ to 10⁻¹⁰ (relative to the neighbouring diagonal entries).
+fn spectral_radius(mut m: DMatrix<f64>, what: &str) -> Result<f64> {
+    balance(&mut m);
+    let n = m.nrows();
+    let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
+    for eps in [1e-13, 1e-12, 1e-11, 1e-10] {
+        if let Some(schur) = Schur::try_new(m.clone(), eps, 20_000) {
+            return Ok(schur
+                .complex_eigenvalues()
+                .iter()
+                .map(|z| z.norm())
+                .fold(0.0, f64::max));
+        }
+        let random = DMatrix::from_fn(n, n, |_, _| {
+            // SplitMix64, mapped to [-1, 1).
+            seed = seed.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = seed;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            z ^= z >> 31;
+            (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        });
+        let q = random.qr().q();
+        m = q.transpose() * m * &q;
+    }
+    Err(DynamicsError::Unsupported(format!(
+        "the eigenvalues of {what} did not converge"
+    )))
+}
+
+/// Parlett–Reinsch balancing in place: D m D⁻¹ with D diagonal, powers of 2.
+fn balance(m: &mut DMatrix<f64>) {
+    let n = m.nrows();
+    let mut converged = false;
+    while !converged {
+        converged = true;
+        for i in 0..n {
+            let (mut c, mut r) = (0.0, 0.0);
+            for j in (0..n).filter(|&j| j != i) {
+                c += m[(j, i)].abs();
+                r += m[(i, j)].abs();
+            }
+            if c == 0.0 || r == 0.0 {
+                continue;
+            }
+            let total = c + r;
+            let mut f = 1.0;
+            while c < r / 2.0 {
+                c *= 2.0;
+                r /= 2.0;
+                f *= 2.0;
+            }
+            while c >= r * 2.0 {
+                c /= 2.0;
+                r *= 2.0;
+                f /= 2.0;
+            }
+            if (c + r) < 0.95 * total {
+                converged = false;
+                m.column_mut(i).scale_mut(f);
+                m.row_mut(i).scale_mut(1.0 / f);
+            }
+        }
+    }
+}
