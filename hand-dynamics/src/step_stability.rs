@@ -44,7 +44,7 @@
 //! controller evaluated at every stage, which the library does not do.
 
 use hand_kinematics::Model;
-use nalgebra::{DMatrix, Schur};
+use nalgebra::{Complex, DMatrix, Schur};
 
 use crate::error::{check_vector, DynamicsError, Result};
 use crate::parameter_checks::{check_non_negative, check_positive};
@@ -150,6 +150,21 @@ impl PdStepStability {
         })
     }
 
+    /// The largest real part of the eigenvalues of the continuous closed
+    /// loop A − E K (1/s): > 0 when no step can be stable.
+    fn continuous_growth(&self) -> Result<f64> {
+        let n = self.m_inv.nrows();
+        let mut closed = self.a.clone();
+        let mut lower_left = closed.view_mut((n, 0), (n, n));
+        lower_left -= &self.m_inv * self.kp;
+        let mut lower_right = closed.view_mut((n, n), (n, n));
+        lower_right -= &self.m_inv * self.kd;
+        Ok(eigenvalues(closed, "the closed loop A − E K")?
+            .iter()
+            .map(|z| z.re)
+            .fold(f64::NEG_INFINITY, f64::max))
+    }
+
     /// The one-step map Φ(h) (2nq × 2nq) of the module documentation.
     pub fn step_map(&self, h: f64) -> DMatrix<f64> {
         let n = self.m_inv.nrows();
@@ -216,9 +231,10 @@ impl PdStepStability {
     /// Euler keep marginally stable at any step) or no step up to 10⁴/r is
     /// unstable.
     ///
-    /// Errors (`Unsupported`, naming the gains) when even h = 10⁻³/r is
-    /// unstable: the continuous closed loop is unstable (gravity stiffer
-    /// than k_p), or k_d = 0 < k_p (a held P controller on a double
+    /// Errors (`Unsupported`, naming the gains and the reason) when even
+    /// h = 10⁻³/r is unstable: the continuous closed loop A − E K has an
+    /// eigenvalue of positive real part (gravity stiffer than k_p), or the
+    /// held torque is (k_d = 0 < k_p: a held P controller on a double
     /// integrator is unstable at every step).
     pub fn stable_step(&self) -> Result<f64> {
         let rate = self.rate()?;
@@ -230,9 +246,15 @@ impl PdStepStability {
         };
         let mut low = 1e-3 / rate;
         if !stable(low)? {
+            let why = if self.continuous_growth()? > GROWTH_TOLERANCE * rate {
+                "the continuous closed loop itself is unstable at q (the gravity \
+                 stiffness ∂G/∂q overcomes k_p)"
+            } else {
+                "the torque held over each step destabilises the loop (k_d too small)"
+            };
             return Err(DynamicsError::Unsupported(format!(
                 "PD with k_p = {} and k_d = {} under {:?}: unstable at every step \
-                 (ρ(Φ) > 1 already at h = {low:e} s)",
+                 (ρ(Φ) > 1 already at h = {low:e} s): {why}",
                 self.kp, self.kd, self.kind
             )));
         }
@@ -278,17 +300,21 @@ pub fn stable_step(
 /// eigenvalues); it is then retried on Qᵀ m Q, Q orthogonal from fixed
 /// pseudo-random numbers (same spectrum), with a deflation tolerance growing
 /// from 10⁻¹³ to 10⁻¹⁰ (relative to the neighbouring diagonal entries).
-fn spectral_radius(mut m: DMatrix<f64>, what: &str) -> Result<f64> {
+fn spectral_radius(m: DMatrix<f64>, what: &str) -> Result<f64> {
+    Ok(eigenvalues(m, what)?
+        .iter()
+        .map(|z| z.norm())
+        .fold(0.0, f64::max))
+}
+
+/// The eigenvalues of `m`, as for [`spectral_radius`].
+fn eigenvalues(mut m: DMatrix<f64>, what: &str) -> Result<Vec<Complex<f64>>> {
     balance(&mut m);
     let n = m.nrows();
     let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
     for eps in [1e-13, 1e-12, 1e-11, 1e-10] {
         if let Some(schur) = Schur::try_new(m.clone(), eps, 20_000) {
-            return Ok(schur
-                .complex_eigenvalues()
-                .iter()
-                .map(|z| z.norm())
-                .fold(0.0, f64::max));
+            return Ok(schur.complex_eigenvalues().iter().copied().collect());
         }
         let random = DMatrix::from_fn(n, n, |_, _| {
             // SplitMix64, mapped to [-1, 1).

@@ -262,7 +262,24 @@ fn degenerate_gains_and_bad_input() {
     let msg = stable_step(&model, &mut data, &q, 1.0, 0.0, IntegratorKind::Rk4)
         .unwrap_err()
         .to_string();
-    assert!(msg.contains("unstable at every step"), "{msg}");
+    assert!(
+        msg.contains("unstable at every step") && msg.contains("held over each step"),
+        "{msg}"
+    );
+    // k_p far below the gravity stiffness: the continuous loop is unstable
+    // (about an upright posture, with gravity one way or the other).
+    let toppling = [1.0, -1.0].iter().any(|sign| {
+        let mut flipped = model.clone();
+        flipped.set_gravity(model.gravity() * *sign).unwrap();
+        let mut data = DynamicsData::new(&flipped);
+        match stable_step(&flipped, &mut data, &q, 1e-6, 1e-3, IntegratorKind::Rk4) {
+            Err(e) => e
+                .to_string()
+                .contains("continuous closed loop itself is unstable"),
+            Ok(_) => false,
+        }
+    });
+    assert!(toppling);
     // No gains, no gravity, no damping: no stability limit.
     let mut free = model.clone();
     free.set_gravity(Vector3::zeros()).unwrap();
