@@ -8,7 +8,9 @@
 //!
 //! Fingers: the seed finger, the five seed_hand fingers and the four Allegro
 //! fingers (4 coordinates each, 3-D position task: one redundant coordinate),
-//! and modular_hand's 3-coordinate thumb (square).
+//! and modular_hand's 3-coordinate thumb (square); for the full 6-D task
+//! (angular rows), a 7-joint spatial chain (redundant) and a 6-joint one
+//! (square).
 
 use hand_dynamics::{
     add_passive_torques, crba, forward_dynamics, operational_space, DynamicsData, DynamicsError,
@@ -379,4 +381,103 @@ fn bad_input_is_an_error() {
         .unwrap_err()
         .to_string();
     assert!(msg.contains("`finger`") && msg.contains("20"), "{msg}");
+}
+
+/// A spatial chain of `joints` revolute joints (axes z, y, x, z, y, x, …,
+/// 30 mm links of 10 g along x) ending at a fingertip 20 mm beyond the last
+/// joint: with 7 joints a full 6-D task is redundant by one, with 6 square.
+fn spatial_chain(joints: usize) -> Model {
+    use hand_kinematics::{FrameKind, JointSpec, LinkInertia, ModelBuilder, Pose};
+    use nalgebra::Vector3;
+    let mut b = ModelBuilder::new(format!("chain{joints}"));
+    let axes = [Vector3::z(), Vector3::y(), Vector3::x()];
+    let mut parent = None;
+    for j in 0..joints {
+        let placement = if j == 0 {
+            Pose::identity()
+        } else {
+            Pose::translation(0.03, 0.0, 0.0)
+        };
+        let mut spec =
+            JointSpec::revolute(format!("j{j}"), parent, placement, axes[j % 3], -3.0, 3.0);
+        spec.inertia = LinkInertia::solid_cylinder(
+            0.01,
+            0.005,
+            Vector3::zeros(),
+            Vector3::new(0.03, 0.0, 0.0),
+        );
+        parent = Some(b.add_joint(spec).unwrap());
+    }
+    let tip = b
+        .add_frame(
+            "tip",
+            parent,
+            Pose::translation(0.02, 0.0, 0.0),
+            FrameKind::Fingertip,
+        )
+        .unwrap();
+    b.add_finger("chain", tip).unwrap();
+    b.build().unwrap()
+}
+
+/// The full 6-D task (angular rows included) on a 7-joint chain: the
+/// definitions and the operational equation; on a 6-joint chain it is
+/// `operational_space`'s full square form.
+#[test]
+fn full_task_on_a_redundant_spatial_chain() {
+    let mut rng = ChaCha8Rng::seed_from_u64(16);
+    let model = spatial_chain(7);
+    let mut data = DynamicsData::new(&model);
+    let mut task = TaskDynamics::new(&model, "chain", TaskSpace::Full).unwrap();
+    let coords: Vec<usize> = (0..7).collect();
+    let mut checked = 0;
+    while checked < 16 {
+        let q: Vec<f64> = (0..7).map(|_| rng.random_range(-1.5..1.5)).collect();
+        let qd: Vec<f64> = (0..7).map(|_| rng.random_range(-2.0..2.0)).collect();
+        let tau: Vec<f64> = (0..7).map(|_| rng.random_range(-0.05..0.05)).collect();
+        task.compute(&model, &mut data, &q, &qd, &tau).unwrap();
+        let j = task.jacobian().clone();
+        let sv = j.singular_values();
+        if sv.max() / sv.min() > 100.0 {
+            continue;
+        }
+        let d = block(crba(&model, &mut data, &q).unwrap(), &coords);
+        let d_inv = d.try_inverse().unwrap();
+        let lambda_ref = (&j * &d_inv * j.transpose()).try_inverse().unwrap();
+        assert!(rel(task.mass(), &lambda_ref) < 1e-9);
+        assert!(task.mass().clone().cholesky().is_some());
+        let n = task.null_space_projector();
+        assert!((&j * n).amax() < 1e-12 * j.amax());
+        assert!((n * task.dynamically_consistent_inverse()).amax() < 1e-9);
+        assert!((n.trace() - 1.0).abs() < 1e-9, "rank N = 7 − 6");
+        let qdd = forward_dynamics(&model, &mut data, &q, &qd, &tau)
+            .unwrap()
+            .to_vec();
+        let (qd_v, qdd_v) = (DVector::from_vec(qd.clone()), DVector::from_vec(qdd));
+        let xdd = &j * qdd_v + task.jacobian_dot() * &qd_v;
+        let terms = [
+            task.mass() * &xdd,
+            task.bias().clone(),
+            task.gravity().clone(),
+            task.force().clone(),
+        ];
+        let residual = &terms[0] + &terms[1] + &terms[2] - &terms[3];
+        let scale = terms.iter().map(|t| t.amax()).fold(0.0, f64::max);
+        assert!(residual.amax() <= 1e-9 * scale, "{}", residual.amax());
+        checked += 1;
+    }
+
+    let square = spatial_chain(6);
+    let mut data = DynamicsData::new(&square);
+    let mut task = TaskDynamics::new(&square, "chain", TaskSpace::Full).unwrap();
+    let q = [0.3, -0.7, 0.9, 0.4, -0.5, 0.6];
+    let (qd, tau) = ([0.5, -0.2, 0.1, 0.3, -0.4, 0.2], [0.01; 6]);
+    let exact = OperationalTask::exact("chain", TaskSpace::Full);
+    let os = operational_space(&square, &mut data, &exact, &q, &qd, &tau).unwrap();
+    task.compute(&square, &mut data, &q, &qd, &tau).unwrap();
+    assert!(rel(task.mass(), &os.mass) < 1e-9);
+    assert!(rel(task.coriolis(), &os.coriolis) < 1e-8);
+    assert!(rel(&col(task.gravity()), &col(&os.gravity)) < 1e-9);
+    assert!(rel(&col(task.force()), &col(&os.force)) < 1e-9);
+    assert!(task.null_space_projector().amax() < 1e-9);
 }
