@@ -102,13 +102,22 @@ impl Package {
         serde_json::to_string(&value).map_err(json_error)
     }
 
-    /// A package read back from [`Package::to_json`]'s text, settings
-    /// checked; `source` names the file in errors.
+    /// A package read back from [`Package::to_json`]'s text, the model
+    /// re-validated ([`Model::validate`]: deserializing does not run the
+    /// `ModelBuilder` checks, so a tampered file could otherwise give NaN
+    /// or out-of-range indices) and the settings checked; `source` names
+    /// the file in errors.
     pub fn from_json(text: &str, source: &str) -> Result<Self> {
-        let package: Self = serde_json::from_str(text).map_err(|e| FmuError::Resource {
+        let resource_error = |message: String| FmuError::Resource {
             path: source.into(),
-            message: e.to_string(),
-        })?;
+            message,
+        };
+        let package: Self =
+            serde_json::from_str(text).map_err(|e| resource_error(e.to_string()))?;
+        package
+            .model
+            .validate()
+            .map_err(|e| resource_error(format!("invalid model: {e}")))?;
         package.settings.check()?;
         Ok(package)
     }

@@ -456,3 +456,49 @@ fn library_path_is_the_one_packaging_uses() {
         Path::new(hand_fmu::package::LIBRARY_FILE)
     );
 }
+
+#[test]
+fn a_tampered_model_json_gives_null_and_a_logged_reason_naming_the_problem() {
+    let api = Api::load();
+    type Tamper = (&'static str, fn(&mut serde_json::Value));
+    let cases: [Tamper; 4] = [
+        ("parent of joint `j3`", |m| {
+            m["joints"][2]["parent"] = 9.into()
+        }),
+        ("inertia of body `j2_link`", |m| {
+            m["joints"][1]["inertia"]["mass"] = (-0.5).into()
+        }),
+        ("coupling of joint `j4`", |m| {
+            m["joints"][3]["coupling"]["coordinate"] = 7.into()
+        }),
+        ("finger `finger`", |m| {
+            m["fingers"][0]["tip_frame"] = 50.into()
+        }),
+    ];
+    for (what, tamper) in cases {
+        let fmu = Unpacked::new("tampered", "seed_finger", Controller::None);
+        let file = fmu.dir.join("resources/model.json");
+        let mut json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+        tamper(&mut json["model"]);
+        std::fs::write(&file, json.to_string()).unwrap();
+        let s = Session::try_new(&api, &fmu, &fmi2_guid(&fmu.package), 1);
+        assert!(s.c.is_null(), "{what}: instantiated a tampered model");
+        let message = s.last_error();
+        assert!(
+            message.contains("model.json")
+                && message.contains("invalid model")
+                && message.contains(what),
+            "{what}: {message}"
+        );
+    }
+    // A mass no JSON number can hold (1e999) fails at parsing, also named.
+    let fmu = Unpacked::new("tampered", "seed_finger", Controller::None);
+    let file = fmu.dir.join("resources/model.json");
+    let text = std::fs::read_to_string(&file).unwrap();
+    std::fs::write(&file, text.replacen("\"mass\":0.02", "\"mass\":1e999", 1)).unwrap();
+    assert_ne!(std::fs::read_to_string(&file).unwrap(), text);
+    let s = Session::try_new(&api, &fmu, &fmi2_guid(&fmu.package), 1);
+    assert!(s.c.is_null());
+    assert!(s.last_error().contains("model.json"), "{:?}", s.log());
+}

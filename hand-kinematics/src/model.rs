@@ -129,6 +129,156 @@ impl Model {
         Ok(())
     }
 
+    /// Re-checks what [`ModelBuilder::build`] guarantees, for a model that
+    /// did not come out of it (deserialized from JSON, say): joints in
+    /// topological order (parent index < own index), unique joint and body
+    /// names, finite placements with orthonormal rotations, finite unit
+    /// axes, ordered limits, finite inertias with mass ≥ 0, finite dynamics,
+    /// couplings θ_j = ratio·q\[coordinate\] + offset with a coordinate < nq
+    /// and finite ratio and offset, coordinates whose leader joint exists and
+    /// maps onto them with ratio 1 and offset 0, frames and geometries on
+    /// existing bodies, fingers whose tip frame exists and whose joint and
+    /// coordinate lists are the tip's chain, and finite gravity. The error
+    /// names the offending item.
+    pub fn validate(&self) -> Result<()> {
+        let invalid =
+            |what: String, reason: String| KinematicsError::InvalidParameter { what, reason };
+        let nj = self.joints.len();
+        let nq = self.coordinates.len();
+        let mut names: HashMap<&str, usize> = HashMap::new();
+        let mut bodies: HashMap<&str, usize> = HashMap::new();
+        bodies.insert(self.base_name.as_str(), usize::MAX);
+        for (j, joint) in self.joints.iter().enumerate() {
+            let what = format!("joint `{}`", joint.name);
+            if names.insert(joint.name.as_str(), j).is_some() {
+                return Err(KinematicsError::DuplicateName {
+                    kind: "joint",
+                    name: joint.name.clone(),
+                });
+            }
+            if bodies.insert(joint.body_name.as_str(), j).is_some() {
+                return Err(KinematicsError::DuplicateName {
+                    kind: "body",
+                    name: joint.body_name.clone(),
+                });
+            }
+            if let Some(p) = joint.parent {
+                if p >= j {
+                    return Err(invalid(
+                        format!("parent of {what}"),
+                        format!("joint index {p} is not before joint {j} (topological order)"),
+                    ));
+                }
+            }
+            validate_pose(&format!("placement of {what}"), &joint.placement)?;
+            check_finite(&format!("axis of {what}"), joint.axis.as_slice())?;
+            if (joint.axis.norm() - 1.0).abs() > 1e-9 {
+                return Err(invalid(
+                    format!("axis of {what}"),
+                    format!("norm {} is not 1", joint.axis.norm()),
+                ));
+            }
+            validate_limits(&what, &joint.limits)?;
+            validate_inertia(
+                &format!("inertia of body `{}`", joint.body_name),
+                &joint.inertia,
+            )?;
+            let d = joint.dynamics;
+            check_finite(
+                &format!("dynamics of {what}"),
+                &[d.damping, d.friction, d.armature],
+            )?;
+            let c = joint.coupling;
+            if c.coordinate >= nq {
+                return Err(invalid(
+                    format!("coupling of {what}"),
+                    format!("coordinate {} ≥ {nq} coordinates", c.coordinate),
+                ));
+            }
+            check_finite(&format!("coupling of {what}"), &[c.ratio, c.offset])?;
+        }
+        for (i, coordinate) in self.coordinates.iter().enumerate() {
+            let what = format!("coordinate `{}`", coordinate.name);
+            let leader = self.joints.get(coordinate.joint).ok_or_else(|| {
+                invalid(
+                    what.clone(),
+                    format!("leader joint index {} ≥ {nj} joints", coordinate.joint),
+                )
+            })?;
+            let c = leader.coupling;
+            if leader.name != coordinate.name
+                || c.coordinate != i
+                || c.ratio != 1.0
+                || c.offset != 0.0
+            {
+                return Err(invalid(
+                    what,
+                    format!(
+                        "its leader joint `{}` does not map onto it (coupling {c:?})",
+                        leader.name
+                    ),
+                ));
+            }
+            validate_limits(&what, &coordinate.limits)?;
+        }
+        validate_inertia("inertia of the base", &self.base_inertia)?;
+        let mut frame_names: HashMap<&str, usize> = HashMap::new();
+        for (k, f) in self.frames.iter().enumerate() {
+            if frame_names.insert(f.name.as_str(), k).is_some() {
+                return Err(KinematicsError::DuplicateName {
+                    kind: "frame",
+                    name: f.name.clone(),
+                });
+            }
+            validate_pose(&format!("placement of frame `{}`", f.name), &f.placement)?;
+            if matches!(f.parent, Some(p) if p >= nj) {
+                return Err(invalid(
+                    format!("frame `{}`", f.name),
+                    format!("parent joint index {:?} ≥ {nj} joints", f.parent),
+                ));
+            }
+        }
+        for g in &self.geometries {
+            validate_pose(&format!("placement of geometry `{}`", g.name), &g.placement)?;
+            if matches!(g.parent, Some(p) if p >= nj) {
+                return Err(invalid(
+                    format!("geometry `{}`", g.name),
+                    format!("parent joint index {:?} ≥ {nj} joints", g.parent),
+                ));
+            }
+        }
+        for finger in &self.fingers {
+            let what = format!("finger `{}`", finger.name);
+            let tip = self.frames.get(finger.tip_frame).ok_or_else(|| {
+                invalid(
+                    what.clone(),
+                    format!(
+                        "tip frame {} ≥ {} frames",
+                        finger.tip_frame,
+                        self.frames.len()
+                    ),
+                )
+            })?;
+            let chain = self.chain_to(tip.parent);
+            let mut coordinates: Vec<usize> = chain
+                .iter()
+                .map(|&j| self.joints[j].coupling.coordinate)
+                .collect();
+            coordinates.sort_unstable();
+            coordinates.dedup();
+            if finger.joints != chain || finger.coordinates != coordinates {
+                return Err(invalid(
+                    what,
+                    format!(
+                        "joints {:?} / coordinates {:?} are not the chain {chain:?} / {coordinates:?} of its tip frame",
+                        finger.joints, finger.coordinates
+                    ),
+                ));
+            }
+        }
+        check_finite("gravity", self.gravity.as_slice())
+    }
+
     /// Index of the joint called `name`.
     pub fn joint_index(&self, name: &str) -> Result<usize> {
         self.joints
@@ -711,4 +861,85 @@ fn validate_inertia(what: &str, inertia: &LinkInertia) -> Result<()> {
         });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod validate_tests {
+    use super::*;
+
+    /// `validate` accepts every built-in model and refuses one corruption
+    /// of each kind, naming the item.
+    #[test]
+    fn validate_accepts_built_models_and_names_each_corruption() {
+        for (name, _) in crate::builtin::BUILTIN_MODELS {
+            let model = crate::builtin::by_name(name).unwrap();
+            model.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
+        }
+        let shared = dexhand_tests::shared_path("models").unwrap_or_else(|e| panic!("{e}"));
+        for urdf in [
+            "allegro_hand/allegro_hand_right.urdf",
+            "leap_hand/leap_hand_right.urdf",
+        ] {
+            let model = Model::from_urdf_file(&shared.join(urdf)).unwrap();
+            model.validate().unwrap_or_else(|e| panic!("{urdf}: {e}"));
+        }
+        let good = crate::builtin::by_name("seed_finger_coupled").unwrap();
+        assert!(good.has_couplings());
+        type Corruption = (&'static str, fn(&mut Model));
+        let corruptions: [Corruption; 12] = [
+            ("parent of joint `j2`", |m| m.joints[1].parent = Some(1)),
+            ("parent of joint `j2`", |m| m.joints[1].parent = Some(7)),
+            ("inertia of body `j2_link`", |m| {
+                m.joints[1].inertia.mass = f64::NAN
+            }),
+            ("inertia of body `j2_link`", |m| {
+                m.joints[1].inertia.mass = -1.0
+            }),
+            ("coupling of joint `j4`", |m| {
+                m.joints[3].coupling.coordinate = 9
+            }),
+            ("coupling of joint `j4`", |m| {
+                m.joints[3].coupling.ratio = f64::INFINITY
+            }),
+            ("coordinate `j2`", |m| m.coordinates[1].joint = 2),
+            ("placement of joint `j3`", |m| {
+                m.joints[2].placement.translation.vector.x = f64::NAN
+            }),
+            ("placement of frame `finger_tip`", |m| {
+                let f = m
+                    .frames
+                    .iter_mut()
+                    .find(|f| f.name == "finger_tip")
+                    .unwrap();
+                f.placement.rotation =
+                    nalgebra::Rotation3::from_matrix_unchecked(nalgebra::Matrix3::identity() * 2.0);
+            }),
+            ("limits of joint `j1`", |m| {
+                m.joints[0].limits.lower = 1.0;
+                m.joints[0].limits.upper = -1.0;
+            }),
+            ("finger `finger`", |m| m.fingers[0].tip_frame = 99),
+            ("finger `finger`", |m| m.fingers[0].joints = vec![0, 2]),
+        ];
+        for (k, (what, corrupt)) in corruptions.iter().enumerate() {
+            let mut model = good.clone();
+            corrupt(&mut model);
+            let err = model.validate().expect_err(what).to_string();
+            assert!(
+                err.contains(what),
+                "corruption {k}: `{err}` should name {what}"
+            );
+        }
+        let mut model = good.clone();
+        model.joints[0].axis = Unit::new_unchecked(Vector3::new(0.0, 0.0, 2.0));
+        assert!(model
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("axis of joint `j1`"));
+        let mut model = good;
+        model.frames[0].parent = Some(40);
+        let err = model.validate().unwrap_err().to_string();
+        assert!(err.contains("parent joint index"), "{err}");
+    }
 }
