@@ -544,7 +544,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
         if state.is_null() || size.is_null() {
             return Err(crate::error::invalid("FMUstate / size", "NULL pointer"));
         }
-        *size = FmuState::serialized_len((*(state as *const FmuState)).q.len());
+        *size = (*(state as *const FmuState)).byte_len();
         Ok(())
     })
 }
@@ -593,7 +593,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
             return Err(crate::error::invalid("FMUstate", "NULL pointer"));
         }
         let data = slice(bytes as *const u8, size, "serializedState")?;
-        let restored = FmuState::deserialize(data, fmu.model().nq())?;
+        let restored = FmuState::deserialize(data, fmu.model().nq(), fmu.model().fingers().len())?;
         if !(*state).is_null() {
             drop(Box::from_raw(*state as *mut FmuState));
         }

@@ -562,7 +562,7 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
         if state.is_null() || size.is_null() {
             return Err(invalid("FMUState / size", "NULL pointer"));
         }
-        *size = FmuState::serialized_len((*(state as *const FmuState)).q.len());
+        *size = (*(state as *const FmuState)).byte_len();
         Ok(())
     })
 }
@@ -609,8 +609,11 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
         if state.is_null() {
             return Err(invalid("FMUState", "NULL pointer"));
         }
-        let restored =
-            FmuState::deserialize(slice(bytes, size, "serializedState")?, fmu.model().nq())?;
+        let restored = FmuState::deserialize(
+            slice(bytes, size, "serializedState")?,
+            fmu.model().nq(),
+            fmu.model().fingers().len(),
+        )?;
         if !(*state).is_null() {
             drop(Box::from_raw(*state as *mut FmuState));
         }

@@ -109,6 +109,7 @@ fn model_summary(package: &Package) -> String {
     let controller = match package.settings.controller {
         Controller::None => "joint torques in",
         Controller::Pd => "PD controller, joint set-points in",
+        Controller::ComputedTorque => "computed-torque controller, joint set-points in",
     };
     format!(
         "dexhand model {} ({} coordinates, {controller}), RK4 at {} s",

@@ -12,9 +12,24 @@ use crate::error::{invalid, FmuError, Result};
 pub enum Controller {
     /// Inputs are the joint torques τ (N·m), applied as they are.
     None,
-    /// Inputs are joint set-points q_ref (rad); the applied torque is
-    /// τ = k_p (q_ref − q) − k_d q̇, re-evaluated every internal sub-step.
+    /// Inputs are joint set-points q_ref (rad) and fingertip force
+    /// set-points F_d,f (N); the applied torque is the hybrid
+    /// posture/force law τ = k_p (q_ref − q) − k_d q̇ + Σ_f J_fᵀ F_d,f
+    /// (k_p in N·m/rad, k_d in N·m·s/rad), re-evaluated every internal
+    /// sub-step.
     Pd,
+    /// Computed torque (feedback linearisation through the model's inverse
+    /// dynamics): inputs are the reference q_ref (rad), q̇_ref (rad/s, start
+    /// 0), q̈_ref (rad/s², start 0) and the fingertip force set-points
+    /// F_d,f (N); the applied torque is
+    /// τ = M(q) (q̈_ref + k_p (q_ref − q) + k_d (q̇_ref − q̇)) + C(q, q̇) q̇ + G(q)
+    ///     + Σ_f J_fᵀ F_d,f,
+    /// evaluated by RNEA at q̈_des = q̈_ref + k_p e + k_d ė every internal
+    /// sub-step (k_p in 1/s², k_d in 1/s). Without passive joint torques,
+    /// external forces and joint stops the error e = q_ref − q then obeys
+    /// ë + k_d ė + k_p e = 0 (up to the sub-step's zero-order hold).
+    /// Passive damping and friction are not compensated.
+    ComputedTorque,
 }
 
 /// Simulation settings of an FMU: controller, internal step, default gains
@@ -26,9 +41,10 @@ pub struct Settings {
     /// Internal fixed step of the RK4 integrator (s); a communication step
     /// h is split into ⌈h / step⌉ equal sub-steps.
     pub step: f64,
-    /// Default proportional gain k_p (N·m/rad) of the PD controller.
+    /// Default proportional gain k_p: N·m/rad (PD) or 1/s² (computed
+    /// torque).
     pub kp: f64,
-    /// Default derivative gain k_d (N·m·s/rad) of the PD controller.
+    /// Default derivative gain k_d: N·m·s/rad (PD) or 1/s (computed torque).
     pub kd: f64,
     /// Default communication step of the experiment (s).
     pub communication_step: f64,
@@ -55,6 +71,29 @@ impl Default for Settings {
 }
 
 impl Settings {
+    /// [`Settings::default`] with `controller` and its default gains: those
+    /// of the default for [`Controller::None`] and [`Controller::Pd`];
+    /// k_p = 400 s⁻², k_d = 40 s⁻¹ for [`Controller::ComputedTorque`]
+    /// (error dynamics critically damped at ω = 20 rad/s, ω·step = 2·10⁻³).
+    pub fn for_controller(controller: Controller) -> Self {
+        let defaults = Self::default();
+        let (kp, kd) = match controller {
+            Controller::None | Controller::Pd => (defaults.kp, defaults.kd),
+            Controller::ComputedTorque => (400.0, 40.0),
+        };
+        Self {
+            controller,
+            kp,
+            kd,
+            ..defaults
+        }
+    }
+
+    /// True for the controllers that take set-points (PD, computed torque).
+    pub fn has_controller(&self) -> bool {
+        self.controller != Controller::None
+    }
+
     /// Checks that the step and stop time are finite and > 0 and the gains
     /// finite and ≥ 0; errors name the setting.
     pub fn check(&self) -> Result<()> {

@@ -5,6 +5,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
+use hand_fmu::engine::Causality;
 use hand_fmu::{Controller, Instance, Package, Settings};
 
 struct Counting;
@@ -45,18 +46,24 @@ fn stepping_and_reading_allocate_nothing() {
     for (name, controller) in [
         ("seed_hand", Controller::Pd),
         ("seed_finger_coupled", Controller::None),
+        ("seed_hand", Controller::ComputedTorque),
     ] {
         let model = hand_kinematics::builtin::by_name(name).unwrap();
-        let settings = Settings {
-            controller,
-            ..Settings::default()
-        };
+        let settings = Settings::for_controller(controller);
         let mut fmu = Instance::new(Package::new(model, settings).unwrap()).unwrap();
-        let nq = fmu.model().nq();
         fmu.enter_initialization_mode().unwrap();
         fmu.exit_initialization_mode().unwrap();
-        let inputs: Vec<u32> = (0..nq as u32).collect();
-        let values: Vec<f64> = (0..nq).map(|i| 0.01 * (1 + i % 3) as f64).collect();
+        // Every input, fingertip forces included (the Jacobian path runs).
+        let inputs: Vec<u32> = fmu
+            .table()
+            .variables()
+            .iter()
+            .filter(|v| v.causality == Causality::Input)
+            .map(|v| v.value_reference)
+            .collect();
+        let values: Vec<f64> = (0..inputs.len())
+            .map(|i| 0.01 * (1 + i % 3) as f64)
+            .collect();
         let all: Vec<u32> = (0..fmu.table().len() as u32).collect();
         let mut out = vec![0.0; all.len()];
         let mut saved = fmu.save_state();

@@ -1,39 +1,61 @@
-//! `dexhand-fmu-reference MODEL none|pd DURATION OUT.csv OUT_INPUTS.json`:
-//! the Rust [`Simulator`] run an FMU of the same model and settings must
-//! reproduce. Constant inputs: with `pd`, q_ref,ᵢ = lowerᵢ + (0.3 + 0.1·(i
-//! mod 4))·(upperᵢ − lowerᵢ); with `none`, τᵢ = 0.002·(1 + i mod 3) N·m.
-//! Writes the trajectory CSV ([`hand_dynamics::Trajectory::to_csv`], one
-//! row per internal step) and the inputs as `{"<fmu variable>": value}`.
+//! `dexhand-fmu-reference MODEL none|pd|computed-torque DURATION OUT.csv
+//! OUT_INPUTS.json`: the Rust [`Simulator`] run an FMU of the same model and
+//! settings must reproduce. Constant inputs: with a controller, q_ref,ᵢ =
+//! lowerᵢ + (0.3 + 0.1·(i mod 4))·(upperᵢ − lowerᵢ) and per finger k the
+//! force set-point F_d = (0, 0.02, −0.01) N; with `none`, τᵢ = 0.002·(1 + i
+//! mod 3) N·m; always the external fingertip force F_ext = (0.03, −0.02,
+//! 0.01)·(1 + k mod 2) N. The fingertip forces enter as Jᵀ F computed here
+//! independently of the FMU's Jacobian path, by RNEA with external wrenches:
+//! Jᵀ F = G(q) − RNEA(q, 0, 0; F). Writes the trajectory CSV
+//! ([`hand_dynamics::Trajectory::to_csv`], one row per internal step) and
+//! the inputs as `{"<fmu variable>": value}`.
 
 use std::process::ExitCode;
 
-use hand_dynamics::{IntegratorKind, Simulator};
+use hand_dynamics::{
+    gravity, rnea, rnea_with_wrenches, DynamicsData, ExternalWrench, IntegratorKind, Simulator,
+};
 use hand_fmu::{Controller, Package, Settings};
+use nalgebra::Vector3;
+
+/// External force on the fingertip of finger `k` (N).
+fn external_force(k: usize) -> [f64; 3] {
+    let scale = (1 + k % 2) as f64;
+    [0.03 * scale, -0.02 * scale, 0.01 * scale]
+}
+
+/// Force set-point of every fingertip (N).
+const FORCE_SETPOINT: [f64; 3] = [0.0, 0.02, -0.01];
 
 fn run(args: &[String]) -> Result<String, String> {
     let [model, controller, duration, csv, inputs] = args else {
         return Err(
-            "usage: dexhand-fmu-reference MODEL none|pd DURATION OUT.csv OUT_INPUTS.json".into(),
+            "usage: dexhand-fmu-reference MODEL none|pd|computed-torque DURATION \
+             OUT.csv OUT_INPUTS.json"
+                .into(),
         );
     };
     let controller = match controller.as_str() {
         "none" => Controller::None,
         "pd" => Controller::Pd,
-        other => return Err(format!("controller `{other}`: expected none or pd")),
+        "computed-torque" => Controller::ComputedTorque,
+        other => {
+            return Err(format!(
+                "controller `{other}`: expected none, pd or computed-torque"
+            ))
+        }
     };
     let duration: f64 = duration
         .parse()
         .map_err(|e| format!("duration `{duration}`: {e}"))?;
     let model = hand_kinematics::builtin::load(model).map_err(|e| e.to_string())?;
-    let settings = Settings {
-        controller,
-        ..Settings::default()
-    };
     // The model exactly as the FMU reads it from model.json.
-    let package = Package::new(model, settings).map_err(|e| e.to_string())?;
-    let coordinates = package.model.coordinates();
+    let package =
+        Package::new(model, Settings::for_controller(controller)).map_err(|e| e.to_string())?;
+    let model = &package.model;
+    let coordinates = model.coordinates();
     let (name, values): (&str, Vec<f64>) = match controller {
-        Controller::Pd => (
+        Controller::Pd | Controller::ComputedTorque => (
             "q_ref",
             coordinates
                 .iter()
@@ -51,25 +73,73 @@ fn run(args: &[String]) -> Result<String, String> {
                 .collect(),
         ),
     };
-    let map: serde_json::Map<String, serde_json::Value> = coordinates
+    let mut map: serde_json::Map<String, serde_json::Value> = coordinates
         .iter()
         .zip(&values)
         .map(|(c, v)| (format!("{}.{name}", c.name), (*v).into()))
         .collect();
+    let mut wrenches = Vec::new();
+    for (k, finger) in model.fingers().iter().enumerate() {
+        let mut force = external_force(k);
+        let mut groups = vec![("f_ext", external_force(k))];
+        if controller != Controller::None {
+            groups.push(("f_ref", FORCE_SETPOINT));
+            for (f, d) in force.iter_mut().zip(FORCE_SETPOINT) {
+                *f += d;
+            }
+        }
+        for (group, value) in groups {
+            for (axis, v) in ["x", "y", "z"].iter().zip(value) {
+                map.insert(format!("{}.{group}_{axis}", finger.name), v.into());
+            }
+        }
+        wrenches.push(ExternalWrench {
+            frame: finger.tip_frame,
+            force: Vector3::from(force),
+            torque: Vector3::zeros(),
+        });
+    }
     let s = &package.settings;
     let (kp, kd) = (s.kp, s.kd);
-    let mut sim = Simulator::new(package.model.clone(), IntegratorKind::Rk4, s.step)
-        .map_err(|e| e.to_string())?;
+    let n = model.nq();
+    let mut data = DynamicsData::new(model);
+    let (zero, mut qdd_des, mut forces) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut sim =
+        Simulator::new(model.clone(), IntegratorKind::Rk4, s.step).map_err(|e| e.to_string())?;
+    let mut failure = None;
     let trajectory = sim
-        .run(duration, |_t, q, qd, tau| match controller {
-            Controller::Pd => {
-                for i in 0..q.len() {
-                    tau[i] = kp * (values[i] - q[i]) - kd * qd[i];
+        .run(duration, |_t, q, qd, tau| {
+            let result = (|| -> hand_dynamics::Result<()> {
+                match controller {
+                    Controller::Pd => {
+                        for i in 0..n {
+                            tau[i] = kp * (values[i] - q[i]) - kd * qd[i];
+                        }
+                    }
+                    Controller::ComputedTorque => {
+                        for i in 0..n {
+                            qdd_des[i] = kp * (values[i] - q[i]) - kd * qd[i];
+                        }
+                        tau.copy_from_slice(rnea(model, &mut data, q, qd, &qdd_des)?);
+                    }
+                    Controller::None => tau.copy_from_slice(&values),
                 }
+                // Jᵀ F = G − RNEA(q, 0, 0; F).
+                forces.copy_from_slice(gravity(model, &mut data, q)?);
+                let with = rnea_with_wrenches(model, &mut data, q, &zero, &zero, &wrenches)?;
+                for i in 0..n {
+                    tau[i] += forces[i] - with[i];
+                }
+                Ok(())
+            })();
+            if let Err(e) = result {
+                failure.get_or_insert(e.to_string());
             }
-            Controller::None => tau.copy_from_slice(&values),
         })
         .map_err(|e| e.to_string())?;
+    if let Some(e) = failure {
+        return Err(e);
+    }
     let file = std::fs::File::create(csv).map_err(|e| format!("{csv}: {e}"))?;
     trajectory
         .to_csv(std::io::BufWriter::new(file))

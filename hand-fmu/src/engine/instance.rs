@@ -2,8 +2,9 @@
 //! ABI layers (variable access with checks, the state machine, fixed-step
 //! integration, FMU state save/restore and reset).
 
-use hand_dynamics::{kinetic_energy, DynamicsData, Integrator, IntegratorKind};
-use hand_kinematics::Model;
+use hand_dynamics::{kinetic_energy, rnea, DynamicsData, Integrator, IntegratorKind};
+use hand_kinematics::{forward_kinematics, frame_jacobian, Model};
+use nalgebra::Matrix6xX;
 
 use crate::engine::{Causality, FmuState, Mode, Quantity, Variability, VariableTable};
 use crate::error::{invalid, FmuError, Result};
@@ -14,11 +15,18 @@ const TIME_TOLERANCE: f64 = 1e-9;
 
 /// An FMU instance of one packaged model.
 ///
-/// The plant is M(q) q̈ + C q̇ + G = τ + τ_p (passive joint damping
-/// included) integrated by RK4 ([`Integrator`]) with joint stops; a
-/// communication step h is split into n = ⌈h / step⌉ sub-steps of h / n,
-/// the torque held over each sub-step: τ = input (no controller) or
-/// τ = k_p (q_ref − q) − k_d q̇ at the sub-step's start (PD).
+/// The plant is M(q) q̈ + C q̇ + G = τ + τ_ext + τ_p (passive joint
+/// damping included) integrated by RK4 ([`Integrator`]) with joint stops;
+/// a communication step h is split into n = ⌈h / step⌉ sub-steps of h / n,
+/// the torques held over each sub-step and evaluated at its start:
+/// - τ_ext = Σ_f J_f(q)ᵀ F_ext,f, the external fingertip forces through the
+///   linear rows of the fingertip Jacobians (world axes, force at the
+///   fingertip frame origin: the `−Jᵀ F` term of an RNEA external wrench);
+/// - the actuator torque τ (output `tau_applied`) of the controller
+///   ([`Controller`]): the input (none), k_p (q_ref − q) − k_d q̇ + Σ_f J_fᵀ
+///   F_d,f (PD), or RNEA(q, q̇, q̈_ref + k_p (q_ref − q) + k_d (q̇_ref − q̇))
+///   + Σ_f J_fᵀ F_d,f = M q̈_des + C q̇ + G + Σ_f J_fᵀ F_d,f (computed torque).
+///
 /// [`Instance::do_step`] allocates nothing.
 ///
 /// ```
@@ -48,8 +56,17 @@ pub struct Instance {
     data: DynamicsData,
     integrator: Integrator,
     state: FmuState,
-    /// Torque applied over the current sub-step (and output `tau_applied`).
+    /// Actuator torque applied over the current sub-step (output
+    /// `tau_applied`).
     tau: Vec<f64>,
+    /// Σ_f J_fᵀ F_ext,f over the current sub-step (output `tau_ext`).
+    tau_ext: Vec<f64>,
+    /// τ + τ_ext, what the integrator holds over the sub-step.
+    total: Vec<f64>,
+    /// q̈_des of the computed-torque law.
+    qdd_des: Vec<f64>,
+    /// Fingertip Jacobian buffer (6 × nq).
+    jacobian: Matrix6xX<f64>,
     /// Fingertip positions, recomputed with the outputs.
     tips: Vec<[f64; 3]>,
     kinetic: f64,
@@ -70,6 +87,10 @@ impl Instance {
             data: DynamicsData::new(&model),
             integrator: Integrator::new(&model, IntegratorKind::Rk4),
             tau: vec![0.0; n],
+            tau_ext: vec![0.0; n],
+            total: vec![0.0; n],
+            qdd_des: vec![0.0; n],
+            jacobian: Matrix6xX::zeros(n),
             tips: vec![[0.0; 3]; model.fingers().len()],
             kinetic: 0.0,
             outputs_current: false,
@@ -86,8 +107,9 @@ impl Instance {
         let neutral = model.neutral().as_slice().to_vec();
         let inputs = match package.settings.controller {
             Controller::None => vec![0.0; model.nq()],
-            Controller::Pd => neutral.clone(),
+            Controller::Pd | Controller::ComputedTorque => neutral.clone(),
         };
+        let forces = vec![0.0; 3 * model.fingers().len()];
         FmuState {
             mode: Mode::Instantiated,
             time: 0.0,
@@ -95,6 +117,10 @@ impl Instance {
             q: neutral.clone(),
             qd: vec![0.0; model.nq()],
             inputs,
+            qd_ref: vec![0.0; model.nq()],
+            qdd_ref: vec![0.0; model.nq()],
+            f_ext: forces.clone(),
+            f_ref: forces,
             gravity_z: model.gravity().z,
             damping: model
                 .coordinates()
@@ -249,6 +275,7 @@ impl Instance {
             self.model = self.package.model.clone();
         }
         self.tau.iter_mut().for_each(|v| *v = 0.0);
+        self.tau_ext.iter_mut().for_each(|v| *v = 0.0);
         self.outputs_current = false;
     }
 
@@ -292,9 +319,14 @@ impl Instance {
         let s = &self.state;
         match quantity {
             Quantity::Torque(i) | Quantity::Setpoint(i) => s.inputs[i],
+            Quantity::SetpointVelocity(i) => s.qd_ref[i],
+            Quantity::SetpointAcceleration(i) => s.qdd_ref[i],
+            Quantity::ExternalForce { finger, axis } => s.f_ext[3 * finger + axis],
+            Quantity::ForceSetpoint { finger, axis } => s.f_ref[3 * finger + axis],
             Quantity::Position(i) => s.q[i],
             Quantity::Velocity(i) => s.qd[i],
             Quantity::AppliedTorque(i) => self.tau[i],
+            Quantity::ExternalTorque(i) => self.tau_ext[i],
             Quantity::Tip { finger, axis } => self.tips[finger][axis],
             Quantity::KineticEnergy => self.kinetic,
             Quantity::GravityZ => s.gravity_z,
@@ -307,8 +339,9 @@ impl Instance {
         }
     }
 
-    /// τ from the inputs and the state (the controller law).
-    fn compute_torque(&mut self) {
+    /// The actuator torque τ (the controller law), the external-force
+    /// torque τ_ext and their sum at the current state; see [`Instance`].
+    fn compute_torque(&mut self) -> Result<()> {
         let s = &self.state;
         match self.package.settings.controller {
             Controller::None => self.tau.copy_from_slice(&s.inputs),
@@ -317,13 +350,52 @@ impl Instance {
                     self.tau[i] = s.kp * (s.inputs[i] - s.q[i]) - s.kd * s.qd[i];
                 }
             }
+            Controller::ComputedTorque => {
+                for i in 0..self.qdd_des.len() {
+                    self.qdd_des[i] = s.qdd_ref[i]
+                        + s.kp * (s.inputs[i] - s.q[i])
+                        + s.kd * (s.qd_ref[i] - s.qd[i]);
+                }
+                let tau = rnea(&self.model, &mut self.data, &s.q, &s.qd, &self.qdd_des)?;
+                self.tau.copy_from_slice(tau);
+            }
         }
+        self.tau_ext.iter_mut().for_each(|v| *v = 0.0);
+        if s.f_ext.iter().chain(&s.f_ref).any(|f| *f != 0.0) {
+            forward_kinematics(&self.model, &mut self.data.kinematics, &s.q)?;
+            for (k, finger) in self.model.fingers().iter().enumerate() {
+                let external = &s.f_ext[3 * k..3 * k + 3];
+                let setpoint = &s.f_ref[3 * k..3 * k + 3];
+                if external.iter().chain(setpoint).all(|f| *f == 0.0) {
+                    continue;
+                }
+                frame_jacobian(
+                    &self.model,
+                    &self.data.kinematics,
+                    finger.tip_frame,
+                    &mut self.jacobian,
+                )?;
+                // (Jᵀ F)ᵢ over the linear rows of column i.
+                let j = &self.jacobian;
+                let jt = |force: &[f64], i: usize| {
+                    j[(0, i)] * force[0] + j[(1, i)] * force[1] + j[(2, i)] * force[2]
+                };
+                for i in 0..self.tau.len() {
+                    self.tau_ext[i] += jt(external, i);
+                    self.tau[i] += jt(setpoint, i);
+                }
+            }
+        }
+        for ((total, tau), ext) in self.total.iter_mut().zip(&self.tau).zip(&self.tau_ext) {
+            *total = tau + ext;
+        }
+        Ok(())
     }
 
     /// Applied torque, fingertip positions (forward kinematics) and kinetic
     /// energy at the current state.
     fn update_outputs(&mut self) -> Result<()> {
-        self.compute_torque();
+        self.compute_torque()?;
         self.kinetic = kinetic_energy(&self.model, &mut self.data, &self.state.q, &self.state.qd)?;
         // kinetic_energy placed the bodies at q; place the named frames too.
         hand_kinematics::update_frame_poses(&self.model, &mut self.data.kinematics);
@@ -404,6 +476,10 @@ impl Instance {
             let s = &mut self.state;
             match self.table.variables()[vr as usize].quantity {
                 Quantity::Torque(i) | Quantity::Setpoint(i) => s.inputs[i] = value,
+                Quantity::SetpointVelocity(i) => s.qd_ref[i] = value,
+                Quantity::SetpointAcceleration(i) => s.qdd_ref[i] = value,
+                Quantity::ExternalForce { finger, axis } => s.f_ext[3 * finger + axis] = value,
+                Quantity::ForceSetpoint { finger, axis } => s.f_ref[3 * finger + axis] = value,
                 Quantity::GravityZ => s.gravity_z = value,
                 Quantity::Damping(i) => s.damping[i] = value,
                 Quantity::Kp => s.kp = value,
@@ -417,6 +493,7 @@ impl Instance {
                 | Quantity::Time
                 | Quantity::Velocity(_)
                 | Quantity::AppliedTorque(_)
+                | Quantity::ExternalTorque(_)
                 | Quantity::Tip { .. }
                 | Quantity::KineticEnergy => {}
             }
@@ -458,22 +535,24 @@ impl Instance {
                 ));
             }
         }
-        for (i, value) in self.state.inputs.iter().enumerate() {
-            if !value.is_finite() {
-                let name = &self.table.variables()[i].name;
-                return Err(invalid(name, format!("input {value} is not finite")));
+        for v in self.table.variables() {
+            if v.causality == Causality::Input {
+                let value = self.value(v.quantity);
+                if !value.is_finite() {
+                    return Err(invalid(&v.name, format!("input {value} is not finite")));
+                }
             }
         }
         let substeps = (h / self.state.step - 1e-9).ceil().max(1.0);
         let dt = h / substeps;
         for _ in 0..substeps as u64 {
-            self.compute_torque();
+            self.compute_torque()?;
             self.integrator.step(
                 &self.model,
                 &mut self.data,
                 &mut self.state.q,
                 &mut self.state.qd,
-                &self.tau,
+                &self.total,
                 dt,
             )?;
         }
@@ -507,6 +586,10 @@ impl Instance {
         target.q.clone_from(&s.q);
         target.qd.clone_from(&s.qd);
         target.inputs.clone_from(&s.inputs);
+        target.qd_ref.clone_from(&s.qd_ref);
+        target.qdd_ref.clone_from(&s.qdd_ref);
+        target.f_ext.clone_from(&s.f_ext);
+        target.f_ref.clone_from(&s.f_ref);
         target.gravity_z = s.gravity_z;
         target.damping.clone_from(&s.damping);
         target.q0.clone_from(&s.q0);
@@ -526,17 +609,23 @@ impl Instance {
 
     fn restore_checked(&mut self, saved: &FmuState) -> Result<()> {
         let n = self.model.nq();
+        let nf = self.model.fingers().len();
         let lengths = [
             saved.q.len(),
             saved.qd.len(),
             saved.inputs.len(),
+            saved.qd_ref.len(),
+            saved.qdd_ref.len(),
             saved.damping.len(),
             saved.q0.len(),
         ];
-        if lengths.iter().any(|&l| l != n) {
+        let force_lengths = [saved.f_ext.len(), saved.f_ref.len()];
+        if lengths.iter().any(|&l| l != n) || force_lengths.iter().any(|&l| l != 3 * nf) {
             return Err(invalid(
                 "FMU state",
-                format!("saved for another model (lengths {lengths:?}, nq = {n})"),
+                format!(
+                    "saved for another model (lengths {lengths:?}, {force_lengths:?}; nq = {n}, {nf} fingers)"
+                ),
             ));
         }
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
@@ -552,6 +641,10 @@ impl Instance {
         let vectors_ok = finite(&saved.q)
             && finite(&saved.qd)
             && finite(&saved.inputs)
+            && finite(&saved.qd_ref)
+            && finite(&saved.qdd_ref)
+            && finite(&saved.f_ext)
+            && finite(&saved.f_ref)
             && finite(&saved.q0)
             && saved.damping.iter().all(|d| d.is_finite() && *d >= 0.0);
         if !(scalars_ok && vectors_ok) {

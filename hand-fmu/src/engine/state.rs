@@ -17,8 +17,17 @@ pub struct FmuState {
     pub q: Vec<f64>,
     /// Velocities q̇.
     pub qd: Vec<f64>,
-    /// Inputs (τ or q_ref).
+    /// Per-coordinate inputs (τ or q_ref).
     pub inputs: Vec<f64>,
+    /// Reference velocities q̇_ref (computed torque; zeros otherwise).
+    pub qd_ref: Vec<f64>,
+    /// Reference accelerations q̈_ref (computed torque; zeros otherwise).
+    pub qdd_ref: Vec<f64>,
+    /// External fingertip forces, x, y, z per finger (N).
+    pub f_ext: Vec<f64>,
+    /// Fingertip force set-points, x, y, z per finger (N; zeros without a
+    /// controller).
+    pub f_ref: Vec<f64>,
     /// Parameter: gravity along z.
     pub gravity_z: f64,
     /// Parameter: damping per coordinate.
@@ -34,17 +43,20 @@ pub struct FmuState {
 }
 
 /// Leading bytes of a serialized state.
-const MAGIC: &[u8; 8] = b"DXHFMUS1";
+const MAGIC: &[u8; 8] = b"DXHFMUS2";
 
 impl FmuState {
-    /// Bytes: magic, nq (u32 LE), mode (u8), stop-time flag (u8), then the
-    /// f64 LE values time, stop, gravity_z, kp, kd, step, q, q̇, inputs,
-    /// damping, q0.
+    /// Bytes: magic, nq and the finger count nf (u32 LE each), mode (u8),
+    /// stop-time flag (u8), then the f64 LE values time, stop, gravity_z,
+    /// kp, kd, step, q, q̇, inputs, q̇_ref, q̈_ref, damping, q0 (nq each),
+    /// F_ext, F_d (3 nf each).
     pub fn serialize(&self) -> Vec<u8> {
         let n = self.q.len();
-        let mut out = Vec::with_capacity(Self::serialized_len(n));
+        let fingers = self.f_ext.len() / 3;
+        let mut out = Vec::with_capacity(Self::serialized_len(n, fingers));
         out.extend_from_slice(MAGIC);
         out.extend_from_slice(&(n as u32).to_le_bytes());
+        out.extend_from_slice(&(fingers as u32).to_le_bytes());
         out.push(self.mode.to_byte());
         out.push(u8::from(self.stop_time.is_some()));
         let scalars = [
@@ -60,49 +72,66 @@ impl FmuState {
             .chain(&self.q)
             .chain(&self.qd)
             .chain(&self.inputs)
+            .chain(&self.qd_ref)
+            .chain(&self.qdd_ref)
             .chain(&self.damping)
             .chain(&self.q0)
+            .chain(&self.f_ext)
+            .chain(&self.f_ref)
         {
             out.extend_from_slice(&v.to_le_bytes());
         }
         out
     }
 
-    /// Length of [`FmuState::serialize`]'s output for nq coordinates.
-    pub fn serialized_len(nq: usize) -> usize {
-        MAGIC.len() + 4 + 2 + 8 * (6 + 5 * nq)
+    /// Length of [`FmuState::serialize`]'s output for nq coordinates and
+    /// nf fingers.
+    pub fn serialized_len(nq: usize, fingers: usize) -> usize {
+        MAGIC.len() + 8 + 2 + 8 * (6 + 7 * nq + 6 * fingers)
+    }
+
+    /// The serialized length of this state.
+    pub fn byte_len(&self) -> usize {
+        Self::serialized_len(self.q.len(), self.f_ext.len() / 3)
     }
 
     /// The state of [`FmuState::serialize`]'s bytes; errors for a wrong
-    /// magic, length, coordinate count (`nq` expected) or mode byte.
-    pub fn deserialize(bytes: &[u8], nq: usize) -> Result<Self> {
+    /// magic, length, coordinate count (`nq` expected), finger count
+    /// (`fingers` expected) or mode byte.
+    pub fn deserialize(bytes: &[u8], nq: usize, fingers: usize) -> Result<Self> {
         let what = "serialized FMU state";
-        if bytes.len() < MAGIC.len() + 6 || &bytes[..MAGIC.len()] != MAGIC {
+        let header = MAGIC.len() + 10;
+        if bytes.len() < header || &bytes[..MAGIC.len()] != MAGIC {
             return Err(invalid(what, "not a dexhand FMU state (bad magic)"));
         }
-        let mut n_bytes = [0u8; 4];
-        n_bytes.copy_from_slice(&bytes[8..12]);
-        let n = u32::from_le_bytes(n_bytes) as usize;
-        if n != nq {
+        let count = |at: usize| {
+            let mut b = [0u8; 4];
+            b.copy_from_slice(&bytes[at..at + 4]);
+            u32::from_le_bytes(b) as usize
+        };
+        let (n, nf) = (count(8), count(12));
+        if n != nq || nf != fingers {
             return Err(invalid(
                 what,
-                format!("saved for {n} coordinates, this model has {nq}"),
+                format!(
+                    "saved for {n} coordinates and {nf} fingers, this model has {nq} and {fingers}"
+                ),
             ));
         }
-        if bytes.len() != Self::serialized_len(n) {
+        if bytes.len() != Self::serialized_len(n, nf) {
             return Err(invalid(
                 what,
                 format!(
                     "{} bytes, expected {}",
                     bytes.len(),
-                    Self::serialized_len(n)
+                    Self::serialized_len(n, nf)
                 ),
             ));
         }
-        let mode = Mode::from_byte(bytes[12])
-            .ok_or_else(|| invalid(what, format!("unknown mode byte {}", bytes[12])))?;
-        let has_stop = bytes[13] != 0;
-        let mut values = bytes[14..].chunks_exact(8).map(|c| {
+        let mode = Mode::from_byte(bytes[16])
+            .ok_or_else(|| invalid(what, format!("unknown mode byte {}", bytes[16])))?;
+        let has_stop = bytes[17] != 0;
+        let mut values = bytes[header..].chunks_exact(8).map(|c| {
             let mut b = [0u8; 8];
             b.copy_from_slice(c);
             f64::from_le_bytes(b)
@@ -114,12 +143,16 @@ impl FmuState {
         let kp = next();
         let kd = next();
         let step = next();
-        let mut vector = || (0..n).map(|_| next()).collect::<Vec<f64>>();
-        let q = vector();
-        let qd = vector();
-        let inputs = vector();
-        let damping = vector();
-        let q0 = vector();
+        let mut vector = |len: usize| (0..len).map(|_| next()).collect::<Vec<f64>>();
+        let q = vector(n);
+        let qd = vector(n);
+        let inputs = vector(n);
+        let qd_ref = vector(n);
+        let qdd_ref = vector(n);
+        let damping = vector(n);
+        let q0 = vector(n);
+        let f_ext = vector(3 * nf);
+        let f_ref = vector(3 * nf);
         Ok(Self {
             mode,
             time,
@@ -127,6 +160,10 @@ impl FmuState {
             q,
             qd,
             inputs,
+            qd_ref,
+            qdd_ref,
+            f_ext,
+            f_ref,
             gravity_z,
             damping,
             q0,

@@ -10,11 +10,7 @@ use crate::settings::{Controller, Package, Settings};
 
 fn instance(controller: Controller) -> Instance {
     let model = builtin::seed_finger().unwrap();
-    let settings = Settings {
-        controller,
-        ..Settings::default()
-    };
-    Instance::new(Package::new(model, settings).unwrap()).unwrap()
+    Instance::new(Package::new(model, Settings::for_controller(controller)).unwrap()).unwrap()
 }
 
 fn vr(fmu: &Instance, name: &str) -> u32 {
@@ -39,9 +35,9 @@ fn started(controller: Controller) -> Instance {
 fn table_lists_every_quantity_with_units_and_sequential_references() {
     let fmu = instance(Controller::None);
     let t = fmu.table();
-    // 4 coordinates × (tau, q, qd, tau_applied, damping, q0) + 3 tip + T + g + step.
-    // … + time.
-    assert_eq!(t.len(), 4 * 6 + 3 + 3 + 1);
+    // 4 coordinates × (tau, q, qd, tau_applied, tau_ext, damping, q0)
+    // + 3 f_ext + 3 tip + T + g + step + time.
+    assert_eq!(t.len(), 4 * 7 + 3 + 3 + 4);
     for (k, v) in t.variables().iter().enumerate() {
         assert_eq!(v.value_reference as usize, k);
         assert_eq!(
@@ -68,6 +64,60 @@ fn table_lists_every_quantity_with_units_and_sequential_references() {
     let kp = pd.table().by_name("kp").unwrap();
     assert_eq!(kp.variability, Variability::Tunable);
     assert!(pd.table().by_name("j1.tau").is_none());
+    let f_ext = t.by_name("finger.f_ext_y").unwrap();
+    assert_eq!(
+        (f_ext.causality, f_ext.unit, f_ext.start),
+        (Causality::Input, "N", Some(0.0))
+    );
+    assert!(
+        t.by_name("finger.f_ref_x").is_none(),
+        "no force set-point without a controller"
+    );
+    assert_eq!(pd.table().by_name("finger.f_ref_x").unwrap().unit, "N");
+    assert_eq!(pd.table().len(), t.len() + 3 + 2, "f_ref and the gains");
+    assert_eq!(
+        t.by_name("j4.tau_ext").unwrap().causality,
+        Causality::Output
+    );
+    // Computed torque: q_ref, qd_ref, qdd_ref, gains in 1/s2 and 1/s.
+    let ct = instance(Controller::ComputedTorque);
+    let ct = ct.table();
+    assert_eq!(ct.len(), pd.table().len() + 2 * 4);
+    for (name, unit) in [
+        ("j1.q_ref", "rad"),
+        ("j1.qd_ref", "rad/s"),
+        ("j4.qdd_ref", "rad/s2"),
+        ("finger.f_ref_z", "N"),
+    ] {
+        let v = ct.by_name(name).unwrap();
+        assert_eq!(
+            (v.causality, v.variability, v.unit),
+            (Causality::Input, Variability::Continuous, unit),
+            "{name}"
+        );
+    }
+    assert_eq!(ct.by_name("j1.qd_ref").unwrap().start, Some(0.0));
+    assert_eq!(
+        (
+            ct.by_name("kp").unwrap().unit,
+            ct.by_name("kp").unwrap().start
+        ),
+        ("1/s2", Some(400.0))
+    );
+    assert_eq!(ct.by_name("kd").unwrap().unit, "1/s");
+    // Inputs come first (value references 0 …).
+    let inputs = ct
+        .variables()
+        .iter()
+        .take_while(|v| v.causality == Causality::Input)
+        .count();
+    assert_eq!(
+        inputs,
+        ct.variables()
+            .iter()
+            .filter(|v| v.causality == Causality::Input)
+            .count()
+    );
 }
 
 #[test]
@@ -292,15 +342,19 @@ fn saved_states_restore_bit_for_bit_and_serialize_round_trip() {
     let mut fmu = started(Controller::Pd);
     let r = vr(&fmu, "j2.q_ref");
     fmu.set_real(&[r], &[0.9]).unwrap();
+    let forces = [vr(&fmu, "finger.f_ext_x"), vr(&fmu, "finger.f_ref_z")];
+    fmu.set_real(&forces, &[0.05, -0.02]).unwrap();
     for k in 0..5 {
         fmu.do_step(k as f64 * 1e-3, 1e-3).unwrap();
     }
     let saved = fmu.save_state();
     let bytes = saved.serialize();
-    assert_eq!(bytes.len(), FmuState::serialized_len(4));
-    assert_eq!(FmuState::deserialize(&bytes, 4).unwrap(), saved);
-    assert!(FmuState::deserialize(&bytes, 3).is_err());
-    assert!(FmuState::deserialize(&bytes[1..], 4).is_err());
+    assert_eq!(bytes.len(), FmuState::serialized_len(4, 1));
+    assert_eq!(FmuState::deserialize(&bytes, 4, 1).unwrap(), saved);
+    assert!(FmuState::deserialize(&bytes, 3, 1).is_err());
+    assert!(FmuState::deserialize(&bytes, 4, 2).is_err());
+    assert_eq!((saved.f_ext[0], saved.f_ref[2]), (0.05, -0.02));
+    assert!(FmuState::deserialize(&bytes[1..], 4, 1).is_err());
     let run = |fmu: &mut Instance| {
         for k in 5..15 {
             fmu.do_step(k as f64 * 1e-3, 1e-3).unwrap();
@@ -309,7 +363,7 @@ fn saved_states_restore_bit_for_bit_and_serialize_round_trip() {
     };
     let first = run(&mut fmu);
     fmu.terminate().unwrap();
-    let restored = FmuState::deserialize(&bytes, 4).unwrap();
+    let restored = FmuState::deserialize(&bytes, 4, 1).unwrap();
     fmu.restore_state(&restored).unwrap();
     assert_eq!(fmu.mode(), Mode::StepMode);
     assert_eq!(fmu.time(), saved.time);
@@ -324,7 +378,7 @@ fn saved_states_restore_bit_for_bit_and_serialize_round_trip() {
     let corrupt_bytes = corrupt.serialize();
     let mut fresh = started(Controller::Pd);
     let before = fresh.save_state();
-    let decoded = FmuState::deserialize(&corrupt_bytes, 4).unwrap();
+    let decoded = FmuState::deserialize(&corrupt_bytes, 4, 1).unwrap();
     assert!(fresh.restore_state(&decoded).is_err());
     assert_eq!(fresh.save_state().q, before.q);
     // A state of another model is refused.

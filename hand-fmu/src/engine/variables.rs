@@ -36,14 +36,37 @@ pub enum Variability {
 pub enum Quantity {
     /// Input joint torque τᵢ (no controller).
     Torque(usize),
-    /// Input set-point q_ref,ᵢ (PD controller).
+    /// Input set-point q_ref,ᵢ (PD and computed torque).
     Setpoint(usize),
+    /// Input reference velocity q̇_ref,ᵢ (computed torque).
+    SetpointVelocity(usize),
+    /// Input reference acceleration q̈_ref,ᵢ (computed torque).
+    SetpointAcceleration(usize),
+    /// Input external force on fingertip `finger` along world `axis` (N).
+    ExternalForce {
+        /// Finger index.
+        finger: usize,
+        /// Axis 0, 1, 2.
+        axis: usize,
+    },
+    /// Input fingertip force set-point F_d of `finger` along world `axis`
+    /// (N; PD and computed torque).
+    ForceSetpoint {
+        /// Finger index.
+        finger: usize,
+        /// Axis 0, 1, 2.
+        axis: usize,
+    },
     /// Output coordinate qᵢ.
     Position(usize),
     /// Output velocity q̇ᵢ.
     Velocity(usize),
-    /// Output torque applied to coordinate i over the next sub-step.
+    /// Output actuator torque applied to coordinate i over the next
+    /// sub-step (the controller law, fingertip force set-points included).
     AppliedTorque(usize),
+    /// Output generalised torque Σ_f (J_fᵀ F_ext,f)ᵢ of the external
+    /// fingertip forces on coordinate i over the next sub-step.
+    ExternalTorque(usize),
     /// Output world position of fingertip `finger` along `axis` (0 = x, 1 = y, 2 = z).
     Tip {
         /// Finger index.
@@ -57,9 +80,9 @@ pub enum Quantity {
     GravityZ,
     /// Parameter: viscous damping of the leader joint of coordinate i.
     Damping(usize),
-    /// Parameter: PD proportional gain.
+    /// Parameter: proportional gain of the controller.
     Kp,
-    /// Parameter: PD derivative gain.
+    /// Parameter: derivative gain of the controller.
     Kd,
     /// Parameter: initial coordinate q₀,ᵢ.
     InitialPosition(usize),
@@ -102,6 +125,10 @@ pub const UNITS: &[(&str, [i32; 4])] = &[
     ("N.m/rad", [1, 2, -2, -1]),
     ("N.m.s/rad", [1, 2, -1, -1]),
     ("s", [0, 0, 1, 0]),
+    ("rad/s2", [0, 0, -2, 1]),
+    ("N", [1, 1, -2, 0]),
+    ("1/s2", [0, 0, -2, 0]),
+    ("1/s", [0, 0, -1, 0]),
 ];
 
 /// The ordered variables of one model + settings; value reference k is
@@ -112,21 +139,27 @@ pub struct VariableTable {
 }
 
 impl VariableTable {
-    /// The table of `model` under `settings`, per coordinate c (named after
-    /// its leader joint): input `c.tau` (N.m) (or `c.q_ref` (rad) with the
-    /// PD controller), outputs `c.q` (rad), `c.qd` (rad/s), `c.tau_applied`
-    /// (N.m); per finger f outputs `f.tip_x|y|z` (m); output
-    /// `kinetic_energy` (J); parameters `gravity_z` (m/s2), `c.damping`
-    /// (N.m.s/rad), `c.q0` (rad), `step` (s) (fixed) and, with PD, `kp`
-    /// (N.m/rad), `kd` (N.m.s/rad) (tunable); last the independent `time` (s).
+    /// The table of `model` under `settings`. Inputs first: per coordinate
+    /// c (named after its leader joint) `c.tau` (N.m) without a controller,
+    /// else `c.q_ref` (rad), and with computed torque also every `c.qd_ref`
+    /// (rad/s) and `c.qdd_ref` (rad/s2); per finger f the external force
+    /// `f.f_ext_x|y|z` (N, world axes, at the fingertip) and, with a
+    /// controller, the force set-point `f.f_ref_x|y|z` (N). Then outputs
+    /// `c.q` (rad), `c.qd` (rad/s), `c.tau_applied` and `c.tau_ext` (N.m)
+    /// per coordinate, `f.tip_x|y|z` (m) per finger, `kinetic_energy` (J);
+    /// parameters `gravity_z` (m/s2), `c.damping` (N.m.s/rad), `c.q0` (rad)
+    /// (fixed), with a controller `kp`, `kd` (tunable; N.m/rad and
+    /// N.m.s/rad for PD, 1/s2 and 1/s for computed torque), `step` (s)
+    /// (fixed); last the independent `time` (s).
     pub fn new(model: &Model, settings: &Settings) -> Self {
         let mut table = Self {
             variables: Vec::new(),
         };
         let coordinates = model.coordinates();
         let neutral = model.neutral();
+        let controller = settings.controller;
         for (i, c) in coordinates.iter().enumerate() {
-            match settings.controller {
+            match controller {
                 Controller::None => table.push(
                     format!("{}.tau", c.name),
                     Causality::Input,
@@ -136,15 +169,70 @@ impl VariableTable {
                     Some(0.0),
                     Quantity::Torque(i),
                 ),
-                Controller::Pd => table.push(
+                Controller::Pd | Controller::ComputedTorque => table.push(
                     format!("{}.q_ref", c.name),
                     Causality::Input,
                     Variability::Continuous,
                     "rad",
-                    format!("PD set-point of coordinate {}", c.name),
+                    format!("set-point of coordinate {}", c.name),
                     Some(neutral[i]),
                     Quantity::Setpoint(i),
                 ),
+            }
+        }
+        if controller == Controller::ComputedTorque {
+            for (suffix, unit, what, quantity) in [
+                (
+                    "qd_ref",
+                    "rad/s",
+                    "reference velocity",
+                    Quantity::SetpointVelocity as fn(usize) -> Quantity,
+                ),
+                (
+                    "qdd_ref",
+                    "rad/s2",
+                    "reference acceleration",
+                    Quantity::SetpointAcceleration,
+                ),
+            ] {
+                for (i, c) in coordinates.iter().enumerate() {
+                    table.push(
+                        format!("{}.{suffix}", c.name),
+                        Causality::Input,
+                        Variability::Continuous,
+                        unit,
+                        format!("{what} of coordinate {}", c.name),
+                        Some(0.0),
+                        quantity(i),
+                    );
+                }
+            }
+        }
+        let mut forces: Vec<(&str, &str, fn(usize, usize) -> Quantity)> = vec![(
+            "f_ext",
+            "external force (world axes) on the",
+            |finger, axis| Quantity::ExternalForce { finger, axis },
+        )];
+        if controller != Controller::None {
+            forces.push((
+                "f_ref",
+                "force set-point (world axes, added as J^T F) of the",
+                |finger, axis| Quantity::ForceSetpoint { finger, axis },
+            ));
+        }
+        for (suffix, what, quantity) in forces {
+            for (f, finger) in model.fingers().iter().enumerate() {
+                for (axis, letter) in ["x", "y", "z"].iter().enumerate() {
+                    table.push(
+                        format!("{}.{suffix}_{letter}", finger.name),
+                        Causality::Input,
+                        Variability::Continuous,
+                        "N",
+                        format!("{letter} {what} {} fingertip", finger.name),
+                        Some(0.0),
+                        quantity(f, axis),
+                    );
+                }
             }
         }
         for (i, c) in coordinates.iter().enumerate() {
@@ -166,8 +254,15 @@ impl VariableTable {
                 &mut table,
                 "tau_applied",
                 "N.m",
-                "applied torque",
+                "applied actuator torque",
                 Quantity::AppliedTorque(i),
+            );
+            out(
+                &mut table,
+                "tau_ext",
+                "N.m",
+                "generalised torque of the external fingertip forces",
+                Quantity::ExternalTorque(i),
             );
         }
         for (f, finger) in model.fingers().iter().enumerate() {
@@ -223,13 +318,18 @@ impl VariableTable {
                 Quantity::InitialPosition(i),
             );
         }
-        if settings.controller == Controller::Pd {
+        let gains = match controller {
+            Controller::None => None,
+            Controller::Pd => Some(("N.m/rad", "N.m.s/rad", "PD")),
+            Controller::ComputedTorque => Some(("1/s2", "1/s", "computed-torque")),
+        };
+        if let Some((kp_unit, kd_unit, label)) = gains {
             table.push(
                 "kp".into(),
                 Causality::Parameter,
                 Variability::Tunable,
-                "N.m/rad",
-                "PD proportional gain".into(),
+                kp_unit,
+                format!("{label} proportional gain"),
                 Some(settings.kp),
                 Quantity::Kp,
             );
@@ -237,8 +337,8 @@ impl VariableTable {
                 "kd".into(),
                 Causality::Parameter,
                 Variability::Tunable,
-                "N.m.s/rad",
-                "PD derivative gain".into(),
+                kd_unit,
+                format!("{label} derivative gain"),
                 Some(settings.kd),
                 Quantity::Kd,
             );

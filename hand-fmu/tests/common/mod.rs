@@ -44,10 +44,7 @@ impl Unpacked {
     pub fn new(tag: &str, model: &str, controller: Controller) -> Self {
         let package = Package::new(
             hand_kinematics::builtin::by_name(model).unwrap(),
-            Settings {
-                controller,
-                ..Settings::default()
-            },
+            Settings::for_controller(controller),
         )
         .unwrap();
         let dir = std::env::temp_dir().join(format!("dexhand fmu {tag} {}", std::process::id()));
