@@ -275,10 +275,7 @@ mod tests {
     use crate::settings::Settings;
 
     fn package(controller: Controller) -> Package {
-        let settings = Settings {
-            controller,
-            ..Settings::default()
-        };
+        let settings = Settings::for_controller(controller);
         Package::new(hand_kinematics::builtin::seed_finger().unwrap(), settings).unwrap()
     }
 
@@ -315,6 +312,50 @@ mod tests {
         assert!(xml3.contains(r#"name="time" valueReference=""#));
         assert!(xml3.contains(&format!(r#"instantiationToken="{}""#, fmi3_token(&p))));
         assert_ne!(fmi3_token(&p), g);
+    }
+
+    #[test]
+    fn computed_torque_inputs_gains_and_fingertip_forces_are_declared_with_units() {
+        let p = package(Controller::ComputedTorque);
+        let xml = fmi2_model_description(&p);
+        for (name, unit) in [
+            ("j2.q_ref", "rad"),
+            ("j2.qd_ref", "rad/s"),
+            ("j2.qdd_ref", "rad/s2"),
+            ("finger.f_ext_x", "N"),
+            ("finger.f_ref_z", "N"),
+        ] {
+            let line = xml
+                .lines()
+                .find(|l| l.contains(&format!(r#"name="{name}""#)))
+                .unwrap_or_else(|| panic!("{name} missing"));
+            assert!(
+                line.contains(r#"causality="input" variability="continuous""#)
+                    && line.contains(&format!(r#"<Real unit="{unit}" start="#)),
+                "{line}"
+            );
+        }
+        let tau_ext = xml
+            .lines()
+            .find(|l| l.contains(r#"name="j1.tau_ext""#))
+            .unwrap();
+        assert!(tau_ext.contains(r#"causality="output""#) && tau_ext.contains(r#"unit="N.m""#));
+        for unit in ["1/s2", "1/s", "N", "rad/s2"] {
+            assert!(xml.contains(&format!(r#"<Unit name="{unit}">"#)), "{unit}");
+        }
+        let kp = xml.lines().find(|l| l.contains(r#"name="kp""#)).unwrap();
+        assert!(
+            kp.contains(r#"variability="tunable""#) && kp.contains(r#"unit="1/s2" start="400.0""#),
+            "{kp}"
+        );
+        assert!(xml.contains("computed-torque controller"));
+        let g = fmi2_guid(&p);
+        assert_eq!(guid(&xml.replace(&g, GUID_PLACEHOLDER)), g);
+        assert_ne!(g, fmi2_guid(&package(Controller::Pd)));
+        assert_eq!(
+            fmi3_model_description(&p).matches("<Float64 ").count(),
+            VariableTable::new(&p.model, &p.settings).len()
+        );
     }
 
     #[test]

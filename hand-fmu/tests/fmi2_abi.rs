@@ -7,11 +7,15 @@ use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
 use std::path::Path;
 use std::sync::Mutex;
 
-use hand_dynamics::{IntegratorKind, Simulator};
+use hand_dynamics::{
+    crba, gravity, rnea, rnea_with_wrenches, DynamicsData, ExternalWrench, IntegratorKind,
+    Simulator,
+};
 use hand_fmu::fmi2::Fmi2CallbackFunctions;
 use hand_fmu::model_description::fmi2_guid;
 use hand_fmu::Controller;
 use libloading::Library;
+use nalgebra::{DVector, Vector3};
 
 mod common;
 use common::{library_path, Unpacked};
@@ -501,4 +505,219 @@ fn a_tampered_model_json_gives_null_and_a_logged_reason_naming_the_problem() {
     let s = Session::try_new(&api, &fmu, &fmi2_guid(&fmu.package), 1);
     assert!(s.c.is_null());
     assert!(s.last_error().contains("model.json"), "{:?}", s.log());
+}
+
+/// Independent Jᵀ F of fingertip forces (N, world axes; one [x, y, z] per
+/// finger) at q, by RNEA with external wrenches: RNEA(q, 0, 0; F) = G − Jᵀ F.
+fn jt_f(model: &hand_kinematics::Model, q: &[f64], forces: &[[f64; 3]]) -> Vec<f64> {
+    let mut data = DynamicsData::new(model);
+    let zero = vec![0.0; model.nq()];
+    let g = gravity(model, &mut data, q).unwrap().to_vec();
+    let wrenches: Vec<ExternalWrench> = model
+        .fingers()
+        .iter()
+        .zip(forces)
+        .map(|(finger, f)| ExternalWrench {
+            frame: finger.tip_frame,
+            force: Vector3::from(*f),
+            torque: Vector3::zeros(),
+        })
+        .collect();
+    let with = rnea_with_wrenches(model, &mut data, q, &zero, &zero, &wrenches).unwrap();
+    g.iter().zip(with).map(|(g, w)| g - w).collect()
+}
+
+/// Sets q₀ (and any other parameters) in Instantiated mode, then starts.
+fn start_at(s: &Session, fmu: &Unpacked, q0: &[f64], parameters: &[(&str, f64)]) {
+    assert_eq!(s.set(&coordinate_vrs(fmu, "q0"), q0), OK, "{:?}", s.log());
+    for (name, value) in parameters {
+        assert_eq!(s.set(&[fmu.vr(name)], &[*value]), OK, "{name}");
+    }
+    s.start(None);
+}
+
+fn force_vrs(fmu: &Unpacked, group: &str) -> Vec<c_uint> {
+    let finger = &fmu.package.model.fingers()[0].name;
+    ["x", "y", "z"]
+        .iter()
+        .map(|a| fmu.vr(&format!("{finger}.{group}_{a}")))
+        .collect()
+}
+
+#[test]
+fn computed_torque_follows_the_linear_error_dynamics_where_pd_keeps_an_error() {
+    let api = Api::load();
+    // seed_finger has no passive damping: with computed torque the error
+    // e = q_ref − q obeys ë + k_d ė + k_p e = 0 exactly but for the
+    // sub-step's zero-order hold; k_p = ω², k_d = 2ω (critical): e(t) =
+    // e₀ (1 + ω t) e^(−ω t).
+    let q0 = [0.05, 0.3, 0.4, 0.3];
+    let q_ref = [-0.1, 0.8, 0.9, 0.6];
+    let run = |controller: Controller, step: f64| {
+        let fmu = Unpacked::new("tracking", "seed_finger", controller);
+        assert!(fmu
+            .package
+            .model
+            .joints()
+            .iter()
+            .all(|j| j.dynamics.damping == 0.0 && j.dynamics.friction == 0.0));
+        let s = Session::new(&api, &fmu);
+        start_at(&s, &fmu, &q0, &[("step", step)]);
+        assert_eq!(s.set(&coordinate_vrs(&fmu, "q_ref"), &q_ref), OK);
+        let q_vrs = coordinate_vrs(&fmu, "q");
+        let gains = (fmu.package.settings.kp, fmu.package.settings.kd);
+        let trajectory: Vec<Vec<f64>> = (0..500)
+            .map(|k| {
+                assert_eq!(s.step(k as f64 * 1e-3, 1e-3), OK, "{:?}", s.log());
+                s.get(&q_vrs)
+            })
+            .collect();
+        (trajectory, gains)
+    };
+    let (ct, (kp, kd)) = run(Controller::ComputedTorque, 1e-4);
+    let omega = kp.sqrt();
+    assert!(
+        (kd - 2.0 * omega).abs() < 1e-12,
+        "default gains are critical"
+    );
+    // Largest |e − closed form| over the run, per rad of |e₀| ≤ 0.5 rad.
+    let deviation = |trajectory: &[Vec<f64>]| {
+        let mut worst: f64 = 0.0;
+        for (k, q) in trajectory.iter().enumerate() {
+            let t = (k + 1) as f64 * 1e-3;
+            for i in 0..4 {
+                let e0 = q_ref[i] - q0[i];
+                let expected = e0 * (1.0 + omega * t) * (-omega * t).exp();
+                worst = worst.max(((q_ref[i] - q[i]) - expected).abs() / 0.5);
+            }
+        }
+        worst
+    };
+    let worst = deviation(&ct);
+    // ω·step = 2·10⁻³ bounds the hold's effect; it is first order in the
+    // step: a 4× finer step brings the run 4× closer to the closed form.
+    assert!(worst < 2e-3, "computed torque vs closed form: {worst:e}");
+    let fine = deviation(&run(Controller::ComputedTorque, 2.5e-5).0);
+    assert!(
+        fine < worst / 3.0,
+        "step 2.5e-5: {fine:e}, step 1e-4: {worst:e}"
+    );
+    let final_error = |q: &[f64]| (0..4).map(|i| (q_ref[i] - q[i]).abs()).fold(0.0, f64::max);
+    let ct_error = final_error(ct.last().unwrap());
+    let (pd, _) = run(Controller::Pd, 1e-4);
+    let pd_error = final_error(pd.last().unwrap());
+    // Closed form at 0.5 s: 0.5·11·e^(−10) = 2.5e-4 rad.
+    assert!(ct_error < 5e-4, "computed torque after 0.5 s: {ct_error}");
+    assert!(
+        pd_error > 10.0 * ct_error,
+        "PD keeps a gravity error: {pd_error} vs computed torque {ct_error}"
+    );
+}
+
+#[test]
+fn an_external_fingertip_force_at_rest_accelerates_as_the_forward_dynamics_says() {
+    let api = Api::load();
+    let fmu = Unpacked::new("external force", "seed_finger", Controller::None);
+    let model = &fmu.package.model;
+    let q0 = [0.1, 0.5, 0.6, 0.4];
+    let force = [0.2, -0.1, 0.3];
+    let h = 1e-6;
+    let s = Session::new(&api, &fmu);
+    start_at(&s, &fmu, &q0, &[("step", h)]);
+    assert_eq!(s.set(&force_vrs(&fmu, "f_ext"), &force), OK);
+    // τ_ext = Jᵀ F against RNEA with the external wrench.
+    let jtf = jt_f(model, &q0, &[force]);
+    let tau_ext = s.get(&coordinate_vrs(&fmu, "tau_ext"));
+    for i in 0..4 {
+        assert!(
+            (tau_ext[i] - jtf[i]).abs() < 1e-14,
+            "{i}: {tau_ext:?} vs {jtf:?}"
+        );
+    }
+    assert!(
+        jtf.iter().any(|t| t.abs() > 1e-3),
+        "the force matters: {jtf:?}"
+    );
+    assert_eq!(s.get(&coordinate_vrs(&fmu, "tau_applied")), vec![0.0; 4]);
+    // One RK4 step of h from rest: q̇(h) / h = q̈(0) + O(h), with
+    // q̈ = M⁻¹ (Jᵀ F − C q̇ − G) and q̇ = 0.
+    let mut data = DynamicsData::new(model);
+    let m = crba(model, &mut data, &q0).unwrap().clone();
+    let g = DVector::from_column_slice(gravity(model, &mut data, &q0).unwrap());
+    let qdd = m
+        .clone()
+        .cholesky()
+        .unwrap()
+        .solve(&(DVector::from_vec(jtf) - &g));
+    let gravity_only = m.cholesky().unwrap().solve(&(-g));
+    assert!((&qdd - &gravity_only).amax() > 0.1 * qdd.amax());
+    assert_eq!(s.step(0.0, h), OK);
+    let qd = s.get(&coordinate_vrs(&fmu, "qd"));
+    for i in 0..4 {
+        assert!(
+            (qd[i] / h - qdd[i]).abs() < 1e-4 * qdd.amax(),
+            "q̈{i}: FMU {} vs M⁻¹(JᵀF − G) {}",
+            qd[i] / h,
+            qdd[i]
+        );
+    }
+}
+
+#[test]
+fn force_setpoints_add_jt_fd_to_the_pd_and_computed_torque_laws() {
+    let api = Api::load();
+    let q0 = [0.1, 0.5, 0.6, 0.4];
+    let q_ref = [0.0, 0.7, 0.5, 0.5];
+    let f_ref = [0.05, 0.02, -0.03];
+    let f_ext = [-0.04, 0.01, 0.06];
+    for controller in [Controller::Pd, Controller::ComputedTorque] {
+        let fmu = Unpacked::new("force set-point", "seed_finger", controller);
+        let model = &fmu.package.model;
+        let (kp, kd) = (fmu.package.settings.kp, fmu.package.settings.kd);
+        let s = Session::new(&api, &fmu);
+        start_at(&s, &fmu, &q0, &[]);
+        assert_eq!(s.set(&coordinate_vrs(&fmu, "q_ref"), &q_ref), OK);
+        assert_eq!(s.set(&force_vrs(&fmu, "f_ref"), &f_ref), OK);
+        assert_eq!(s.set(&force_vrs(&fmu, "f_ext"), &f_ext), OK);
+        let (qd_ref, qdd_ref) = ([0.1, -0.2, 0.3, 0.0], [1.0, 0.0, -2.0, 0.5]);
+        if controller == Controller::ComputedTorque {
+            assert_eq!(s.set(&coordinate_vrs(&fmu, "qd_ref"), &qd_ref), OK);
+            assert_eq!(s.set(&coordinate_vrs(&fmu, "qdd_ref"), &qdd_ref), OK);
+        }
+        for k in 0..7 {
+            assert_eq!(s.step(k as f64 * 1e-3, 1e-3), OK, "{:?}", s.log());
+        }
+        let q = s.get(&coordinate_vrs(&fmu, "q"));
+        let qd = s.get(&coordinate_vrs(&fmu, "qd"));
+        assert!(qd.iter().any(|v| v.abs() > 1e-3), "moving: {qd:?}");
+        let law: Vec<f64> = match controller {
+            Controller::Pd => (0..4)
+                .map(|i| kp * (q_ref[i] - q[i]) - kd * qd[i])
+                .collect(),
+            _ => {
+                let qdd_des: Vec<f64> = (0..4)
+                    .map(|i| qdd_ref[i] + kp * (q_ref[i] - q[i]) + kd * (qd_ref[i] - qd[i]))
+                    .collect();
+                let mut data = DynamicsData::new(model);
+                rnea(model, &mut data, &q, &qd, &qdd_des).unwrap().to_vec()
+            }
+        };
+        let jt_fd = jt_f(model, &q, &[f_ref]);
+        let applied = s.get(&coordinate_vrs(&fmu, "tau_applied"));
+        let ext = s.get(&coordinate_vrs(&fmu, "tau_ext"));
+        let jt_fe = jt_f(model, &q, &[f_ext]);
+        for i in 0..4 {
+            let expected = law[i] + jt_fd[i];
+            assert!(
+                (applied[i] - expected).abs() < 1e-12 * (1.0 + expected.abs()),
+                "{controller:?} tau_applied {i}: {} vs law + JᵀF_d {expected}",
+                applied[i]
+            );
+            assert!(
+                (ext[i] - jt_fe[i]).abs() < 1e-14,
+                "{controller:?} tau_ext {i}"
+            );
+        }
+        assert!(jt_fd.iter().any(|t| t.abs() > 1e-4), "{jt_fd:?}");
+    }
 }
