@@ -94,6 +94,7 @@ fn builds_seed_finger_fmus_of_both_versions() {
         let controller_arg = match controller {
             Controller::None => "none",
             Controller::Pd => "pd",
+            Controller::ComputedTorque => "computed-torque",
         };
         let output = dexhand(
             &[
@@ -164,6 +165,63 @@ fn builds_seed_finger_fmus_of_both_versions() {
         );
         let json = String::from_utf8(entry(&mut zip, "resources/model.json")).unwrap();
         assert_eq!(Package::from_json(&json, "model.json").unwrap(), expected);
+    }
+}
+
+#[test]
+fn builds_computed_torque_fmus_with_their_default_or_given_gains() {
+    let lib = library();
+    let dir = scratch("computed torque");
+    for (fmi, gains, (kp, kd)) in [
+        ("2", None, (400.0, 40.0)),
+        ("3", Some(("900", "60")), (900.0, 60.0)),
+    ] {
+        let out = dir.join(format!("ct_{fmi}.fmu"));
+        let mut args = vec![
+            "fmu",
+            "build",
+            "seed_hand",
+            "--fmi",
+            fmi,
+            "--controller",
+            "computed-torque",
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        if let Some((p, d)) = gains {
+            args.extend(["--kp", p, "--kd", d]);
+        }
+        let output = dexhand(&args, Some(&lib));
+        let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        assert!(stdout.contains("controller ComputedTorque"), "{stdout}");
+        let expected = Package::new(
+            hand_kinematics::builtin::seed_hand().unwrap(),
+            Settings {
+                kp,
+                kd,
+                ..Settings::for_controller(Controller::ComputedTorque)
+            },
+        )
+        .unwrap();
+        let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).unwrap()).unwrap();
+        let json = String::from_utf8(entry(&mut zip, "resources/model.json")).unwrap();
+        assert_eq!(Package::from_json(&json, "model.json").unwrap(), expected);
+        let xml = String::from_utf8(entry(&mut zip, "modelDescription.xml")).unwrap();
+        // Per coordinate q_ref, qd_ref, qdd_ref; per finger f_ext and f_ref.
+        for name in [
+            "thumb_j1.qd_ref",
+            "index_j4.qdd_ref",
+            "thumb.f_ref_x",
+            "little.f_ext_z",
+        ] {
+            assert!(xml.contains(&format!(r#"name="{name}""#)), "{name} missing");
+        }
+        assert!(xml.contains(&format!(r#"start="{kp:?}""#)), "kp {kp}");
     }
 }
 

@@ -4,14 +4,15 @@
 //! every hand: at instantiation it reads the packaged [`Package`] (a
 //! [`Model`] and its [`Settings`]) from the FMU's `resources/model.json`.
 //! A version-neutral [`engine`] (variable table, state machine, fixed-step
-//! RK4 integration of M q̈ + C q̇ + G = τ + τ_p, FMU state) sits under two
+//! RK4 integration of M q̈ + C q̇ + G = τ + Jᵀ F_ext + τ_p, controllers,
+//! FMU state) sits under two
 //! thin C ABI layers, [`fmi2`] and [`fmi3`];
 //! [`model_description`] generates `modelDescription.xml` from the same
 //! variable table (GUID / instantiation token = a hash of the XML) and
 //! [`package::build_fmu`] writes the reproducible `.fmu` archive.
 //!
-//! `dexhand fmu build MODEL --fmi 2|3 --controller none|pd -o X.fmu` (the CLI)
-//! builds an FMU; the binary `dexhand-fmu-reference` writes the Rust
+//! `dexhand fmu build MODEL --fmi 2|3 --controller none|pd|computed-torque
+//! -o X.fmu` (the CLI) builds an FMU; the binary `dexhand-fmu-reference` writes the Rust
 //! `Simulator` trajectory an FMU must reproduce (`scripts/fmu/check_fmus.sh`
 //! compares them).
 

@@ -1,4 +1,5 @@
-//! `dexhand fmu build MODEL --fmi 2|3 -o X.fmu`: writes the FMI
+//! `dexhand fmu build MODEL --fmi 2|3 [--controller none|pd|computed-torque]
+//! -o X.fmu`: writes the FMI
 //! co-simulation FMU of a model (see `hand_fmu::package`).
 
 use std::io::Write;
@@ -32,8 +33,12 @@ pub enum FmuCommand {
 pub enum ControllerArg {
     /// Inputs are joint torques τ (N·m).
     None,
-    /// Inputs are set-points q_ref: τ = kp (q_ref − q) − kd q̇.
+    /// Inputs are set-points q_ref and fingertip force set-points F_d:
+    /// τ = kp (q_ref − q) − kd q̇ + Σ Jᵀ F_d.
     Pd,
+    /// Computed torque: inputs q_ref, q̇_ref, q̈_ref and F_d;
+    /// τ = M(q) (q̈_ref + kp (q_ref − q) + kd (q̇_ref − q̇)) + C q̇ + G + Σ Jᵀ F_d.
+    ComputedTorque,
 }
 
 /// Arguments of `dexhand fmu build`.
@@ -50,10 +55,12 @@ pub struct FmuBuildArgs {
     /// Internal RK4 step (s); default 1e-4.
     #[arg(long, allow_hyphen_values = true)]
     pub step: Option<f64>,
-    /// Default proportional gain kp (N·m/rad) of the PD controller; default 1.
+    /// Default proportional gain kp: N·m/rad for pd (default 1), 1/s² for
+    /// computed-torque (default 400).
     #[arg(long, allow_hyphen_values = true)]
     pub kp: Option<f64>,
-    /// Default derivative gain kd (N·m·s/rad) of the PD controller; default 5e-4.
+    /// Default derivative gain kd: N·m·s/rad for pd (default 5e-4), 1/s for
+    /// computed-torque (default 40).
     #[arg(long, allow_hyphen_values = true)]
     pub kd: Option<f64>,
     /// Stop time (s) of the default experiment in modelDescription.xml; default 1.
@@ -83,16 +90,15 @@ pub fn fmi_version(fmi: u32) -> CliResult<FmiVersion> {
     }
 }
 
-/// `Settings::default()` with the controller and any given step, gains and
-/// stop time, checked (step and stop time > 0, gains ≥ 0, all finite).
+/// `Settings::for_controller` (the controller's default gains) with any
+/// given step, gains and stop time, checked (step and stop time > 0, gains
+/// ≥ 0, all finite).
 pub fn settings(args: &FmuBuildArgs) -> CliResult<Settings> {
-    let mut s = Settings {
-        controller: match args.controller {
-            ControllerArg::None => Controller::None,
-            ControllerArg::Pd => Controller::Pd,
-        },
-        ..Settings::default()
-    };
+    let mut s = Settings::for_controller(match args.controller {
+        ControllerArg::None => Controller::None,
+        ControllerArg::Pd => Controller::Pd,
+        ControllerArg::ComputedTorque => Controller::ComputedTorque,
+    });
     for (given, field) in [
         (args.step, &mut s.step),
         (args.kp, &mut s.kp),
