@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Builds the seed_finger and seed_hand FMUs (controller none and pd, FMI 2.0
-# and 3.0), runs the
-# shared FMU checker (../shared/tools/check_fmu.py: layout, fmpy validate,
-# exported symbols, isolated fmpy simulation) on each, and compares fmpy's
-# trajectory of each FMU with the Rust Simulator to 1e-9, and co-simulates two
+# Builds the seed_finger and seed_hand FMUs (controller none, pd and
+# computed-torque, FMI 2.0 and 3.0), runs the shared FMU checker
+# (../shared/tools/check_fmu.py: layout, fmpy validate, exported symbols,
+# isolated fmpy simulation) on each, compares fmpy's trajectory of each FMU
+# (external fingertip forces and force set-points included, see
+# dexhand-fmu-reference) with the Rust Simulator to 1e-9, and co-simulates two
 # FMUs (a Python PD around the torque-input finger vs the finger with PD inside).
 # fmpy is installed into a virtualenv under target/ on first use.
 # Exit 0 only when every check printed SUMMARY: PASS and every comparison PASS.
@@ -44,7 +45,7 @@ mkdir -p "$out"
 failed=0
 for fmi in 2 3; do
 for model in seed_finger seed_hand; do
-    for controller in none pd; do
+    for controller in none pd computed-torque; do
         name=${model}_${controller}_fmi${fmi}
         fmu=$out/$name.fmu
         "$bin/dexhand" fmu build "$model" --fmi "$fmi" --controller "$controller" -o "$fmu" >/dev/null
