@@ -9,15 +9,16 @@
 //! pre-formatted message, a non-NULL category and the importer's
 //! `componentEnvironment`. Model-exchange-only and unsupported functions
 //! return `fmi2Error` with a logged reason. An instance is guarded by a
-//! mutex (thread-safe per instance); instances are independent.
+//! mutex (thread-safe per instance); instances are independent. The
+//! version-neutral half (component, wrapper, arrays, FMU states) is in
+//! `crate::abi`.
 
-use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::ffi::{c_char, c_int, c_uint, c_void, CString};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Mutex;
 
-use crate::engine::{FmuState, Instance};
-use crate::error::{FmuError, Result};
+use crate::abi::{self, call, text, Log, Sink};
+use crate::engine::Instance;
+use crate::error::FmuError;
 use crate::model_description::fmi2_guid;
 use crate::resources::load_package;
 
@@ -77,162 +78,6 @@ pub struct Fmi2CallbackFunctions {
     pub component_environment: *mut c_void,
 }
 
-/// The logger half of a component: what it needs to report.
-struct Log {
-    logger: Option<Fmi2Logger>,
-    environment: *mut c_void,
-    name: CString,
-    debug: AtomicBool,
-}
-
-impl Log {
-    /// Sends `message` with `"%s"` (never as a format string).
-    fn send(&self, status: Fmi2Status, category: &str, message: &str) {
-        let Some(logger) = self.logger else { return };
-        let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
-        let category = CString::new(category).unwrap_or_default();
-        // SAFETY: the importer's logger, called as fmi2CallbackLogger with
-        // valid NUL-terminated strings that outlive the call.
-        unsafe {
-            logger(
-                self.environment,
-                self.name.as_ptr(),
-                status,
-                category.as_ptr(),
-                c"%s".as_ptr(),
-                text.as_ptr(),
-            )
-        }
-    }
-
-    fn error(&self, message: &str) {
-        self.send(FMI2_ERROR, "logStatusError", message);
-    }
-}
-
-/// An `fmi2Component`: the engine instance behind a mutex, and its logger.
-struct Component {
-    log: Log,
-    engine: Mutex<Instance>,
-    /// Set after a caught panic: every later call returns fmi2Fatal.
-    fatal: AtomicBool,
-}
-
-/// Runs `body` on the component `c`, catching panics; maps errors to
-/// fmi2Error (logged) and panics to fmi2Fatal (logged).
-fn call(
-    c: *mut c_void,
-    function: &'static str,
-    body: impl FnOnce(&Log, &mut Instance) -> Result<()>,
-) -> Fmi2Status {
-    if c.is_null() {
-        return FMI2_ERROR;
-    }
-    // SAFETY: non-NULL components are the Box<Component> of fmi2Instantiate,
-    // alive until fmi2FreeInstance.
-    let component = unsafe { &*(c as *const Component) };
-    if component.fatal.load(Ordering::SeqCst) {
-        component.log.send(
-            FMI2_FATAL,
-            "logStatusFatal",
-            &format!("fmi2{function}: the instance is unusable after an earlier fatal error"),
-        );
-        return FMI2_FATAL;
-    }
-    let outcome = catch_unwind(AssertUnwindSafe(|| {
-        let mut engine = component
-            .engine
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner());
-        if component.log.debug.load(Ordering::Relaxed) {
-            component
-                .log
-                .send(FMI2_OK, "logAll", &format!("fmi2{function}"));
-        }
-        body(&component.log, &mut engine)
-    }));
-    match outcome {
-        Ok(Ok(())) => FMI2_OK,
-        Ok(Err(e)) => {
-            component.log.error(&format!("fmi2{function}: {e}"));
-            FMI2_ERROR
-        }
-        Err(panic) => {
-            component.fatal.store(true, Ordering::SeqCst);
-            component.log.send(
-                FMI2_FATAL,
-                "logStatusFatal",
-                &format!("fmi2{function}: internal panic: {}", panic_text(&panic)),
-            );
-            FMI2_FATAL
-        }
-    }
-}
-
-fn panic_text(panic: &Box<dyn std::any::Any + Send>) -> String {
-    if let Some(s) = panic.downcast_ref::<&str>() {
-        (*s).to_string()
-    } else if let Some(s) = panic.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "unknown panic payload".into()
-    }
-}
-
-/// A C array as a slice; NULL is accepted only for n = 0.
-///
-/// # Safety
-/// `ptr` must point to `n` valid elements when non-NULL.
-unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T]> {
-    if n == 0 {
-        Ok(&[])
-    } else if ptr.is_null() {
-        Err(crate::error::invalid(
-            what,
-            format!("NULL array of {n} elements"),
-        ))
-    } else {
-        Ok(std::slice::from_raw_parts(ptr, n))
-    }
-}
-
-/// A mutable C array as a slice; NULL is accepted only for n = 0.
-///
-/// # Safety
-/// `ptr` must point to `n` valid, writable elements when non-NULL.
-unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T]> {
-    if n == 0 {
-        Ok(&mut [])
-    } else if ptr.is_null() {
-        Err(crate::error::invalid(
-            what,
-            format!("NULL array of {n} elements"),
-        ))
-    } else {
-        Ok(std::slice::from_raw_parts_mut(ptr, n))
-    }
-}
-
-/// A C string (NULL → empty).
-///
-/// # Safety
-/// `ptr` must be NULL or a NUL-terminated string.
-unsafe fn text(ptr: *const c_char) -> String {
-    if ptr.is_null() {
-        String::new()
-    } else {
-        CStr::from_ptr(ptr).to_string_lossy().into_owned()
-    }
-}
-
-/// Errors for a non-empty request of a type this FMU has no variables of.
-fn no_variables_of_type(vr: &[c_uint]) -> Result<()> {
-    match vr.first() {
-        Some(&first) => Err(FmuError::UnknownValueReference(first)),
-        None => Ok(()),
-    }
-}
-
 /// `fmi2GetTypesPlatform`: `"default"`.
 #[no_mangle]
 pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
@@ -254,7 +99,7 @@ pub extern "C" fn fmi2SetDebugLogging(
     _n_categories: usize,
     _categories: *const *const c_char,
 ) -> Fmi2Status {
-    call(c, "SetDebugLogging", |log, _| {
+    call(c, "fmi2SetDebugLogging", |log, _| {
         log.debug.store(logging_on != 0, Ordering::Relaxed);
         Ok(())
     })
@@ -278,49 +123,37 @@ pub unsafe extern "C" fn fmi2Instantiate(
     _visible: c_int,
     logging_on: c_int,
 ) -> *mut c_void {
-    let outcome = catch_unwind(AssertUnwindSafe(|| {
-        let callbacks = if functions.is_null() {
-            None
-        } else {
-            Some(*functions)
-        };
-        let log = Log {
+    let callbacks = if functions.is_null() {
+        None
+    } else {
+        Some(*functions)
+    };
+    let log = Log {
+        sink: Sink::Fmi2 {
             logger: callbacks.and_then(|f| f.logger),
-            environment: callbacks.map_or(std::ptr::null_mut(), |f| f.component_environment),
             name: CString::new(text(instance_name)).unwrap_or_default(),
-            debug: AtomicBool::new(logging_on != 0),
-        };
-        let built = (|| {
-            if fmu_type != FMI2_COSIMULATION {
-                return Err(crate::error::invalid(
-                    "fmuType",
-                    format!("{fmu_type}: this FMU implements co-simulation (1) only"),
-                ));
-            }
-            let package = load_package(&text(fmu_resource_location))?;
-            let expected = fmi2_guid(&package);
-            let given = text(fmu_guid);
-            if given != expected {
-                return Err(crate::error::invalid(
-                    "fmuGUID",
-                    format!("{given} does not match the packaged model ({expected})"),
-                ));
-            }
-            Instance::new(package)
-        })();
-        match built {
-            Ok(instance) => Box::into_raw(Box::new(Component {
-                log,
-                engine: Mutex::new(instance),
-                fatal: AtomicBool::new(false),
-            })) as *mut c_void,
-            Err(e) => {
-                log.error(&format!("fmi2Instantiate: {e}"));
-                std::ptr::null_mut()
-            }
+        },
+        environment: callbacks.map_or(std::ptr::null_mut(), |f| f.component_environment),
+        debug: AtomicBool::new(logging_on != 0),
+    };
+    abi::instantiate(log, "fmi2Instantiate", || {
+        if fmu_type != FMI2_COSIMULATION {
+            return Err(crate::error::invalid(
+                "fmuType",
+                format!("{fmu_type}: this FMU implements co-simulation (1) only"),
+            ));
         }
-    }));
-    outcome.unwrap_or(std::ptr::null_mut())
+        let package = load_package(&text(fmu_resource_location))?;
+        let expected = fmi2_guid(&package);
+        let given = text(fmu_guid);
+        if given != expected {
+            return Err(crate::error::invalid(
+                "fmuGUID",
+                format!("{given} does not match the packaged model ({expected})"),
+            ));
+        }
+        Instance::new(package)
+    })
 }
 
 /// `fmi2FreeInstance`: frees the instance (NULL is ignored).
@@ -329,12 +162,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
 /// `c` must be NULL or an instance of [`fmi2Instantiate`] not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeInstance(c: *mut c_void) {
-    if c.is_null() {
-        return;
-    }
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        drop(Box::from_raw(c as *mut Component));
-    }));
+    abi::free_instance(c)
 }
 
 /// `fmi2SetupExperiment`: start time and optional stop time (the tolerance
@@ -348,7 +176,7 @@ pub extern "C" fn fmi2SetupExperiment(
     stop_time_defined: c_int,
     stop_time: f64,
 ) -> Fmi2Status {
-    call(c, "SetupExperiment", |_, fmu| {
+    call(c, "fmi2SetupExperiment", |_, fmu| {
         fmu.setup_experiment(start_time, (stop_time_defined != 0).then_some(stop_time))
     })
 }
@@ -356,7 +184,7 @@ pub extern "C" fn fmi2SetupExperiment(
 /// `fmi2EnterInitializationMode`.
 #[no_mangle]
 pub extern "C" fn fmi2EnterInitializationMode(c: *mut c_void) -> Fmi2Status {
-    call(c, "EnterInitializationMode", |_, fmu| {
+    call(c, "fmi2EnterInitializationMode", |_, fmu| {
         fmu.enter_initialization_mode()
     })
 }
@@ -364,7 +192,7 @@ pub extern "C" fn fmi2EnterInitializationMode(c: *mut c_void) -> Fmi2Status {
 /// `fmi2ExitInitializationMode`.
 #[no_mangle]
 pub extern "C" fn fmi2ExitInitializationMode(c: *mut c_void) -> Fmi2Status {
-    call(c, "ExitInitializationMode", |_, fmu| {
+    call(c, "fmi2ExitInitializationMode", |_, fmu| {
         fmu.exit_initialization_mode()
     })
 }
@@ -372,13 +200,13 @@ pub extern "C" fn fmi2ExitInitializationMode(c: *mut c_void) -> Fmi2Status {
 /// `fmi2Terminate`.
 #[no_mangle]
 pub extern "C" fn fmi2Terminate(c: *mut c_void) -> Fmi2Status {
-    call(c, "Terminate", |_, fmu| fmu.terminate())
+    call(c, "fmi2Terminate", |_, fmu| fmu.terminate())
 }
 
 /// `fmi2Reset`: back to the instantiated state with start values.
 #[no_mangle]
 pub extern "C" fn fmi2Reset(c: *mut c_void) -> Fmi2Status {
-    call(c, "Reset", |_, fmu| {
+    call(c, "fmi2Reset", |_, fmu| {
         fmu.reset();
         Ok(())
     })
@@ -395,10 +223,8 @@ pub unsafe extern "C" fn fmi2GetReal(
     nvr: usize,
     value: *mut f64,
 ) -> Fmi2Status {
-    call(c, "GetReal", |_, fmu| {
-        let vr = slice(vr, nvr, "vr")?;
-        let value = slice_mut(value, nvr, "value")?;
-        fmu.get_real(vr, value)
+    call(c, "fmi2GetReal", |_, fmu| {
+        abi::get_reals(fmu, vr, nvr, value)
     })
 }
 
@@ -413,10 +239,8 @@ pub unsafe extern "C" fn fmi2SetReal(
     nvr: usize,
     value: *const f64,
 ) -> Fmi2Status {
-    call(c, "SetReal", |_, fmu| {
-        let vr = slice(vr, nvr, "vr")?;
-        let value = slice(value, nvr, "value")?;
-        fmu.set_real(vr, value)
+    call(c, "fmi2SetReal", |_, fmu| {
+        abi::set_reals(fmu, vr, nvr, value)
     })
 }
 
@@ -434,9 +258,7 @@ macro_rules! no_variables {
             nvr: usize,
             _value: *mut $ty,
         ) -> Fmi2Status {
-            call(c, $label_get, |_, _| {
-                no_variables_of_type(slice(vr, nvr, "vr")?)
-            })
+            call(c, $label_get, |_, _| abi::no_variables_of_type(vr, nvr))
         }
 
         /// This FMU has no variables of this type: OK for nvr = 0, otherwise
@@ -451,9 +273,7 @@ macro_rules! no_variables {
             nvr: usize,
             _value: *const $ty,
         ) -> Fmi2Status {
-            call(c, $label_set, |_, _| {
-                no_variables_of_type(slice(vr, nvr, "vr")?)
-            })
+            call(c, $label_set, |_, _| abi::no_variables_of_type(vr, nvr))
         }
     };
 }
@@ -462,22 +282,22 @@ no_variables!(
     fmi2GetInteger,
     fmi2SetInteger,
     c_int,
-    "GetInteger",
-    "SetInteger"
+    "fmi2GetInteger",
+    "fmi2SetInteger"
 );
 no_variables!(
     fmi2GetBoolean,
     fmi2SetBoolean,
     c_int,
-    "GetBoolean",
-    "SetBoolean"
+    "fmi2GetBoolean",
+    "fmi2SetBoolean"
 );
 no_variables!(
     fmi2GetString,
     fmi2SetString,
     *const c_char,
-    "GetString",
-    "SetString"
+    "fmi2GetString",
+    "fmi2SetString"
 );
 
 /// `fmi2GetFMUstate`: saves the state into `*state` (reusing a state this
@@ -487,17 +307,7 @@ no_variables!(
 /// `state` must be valid; `*state` NULL or a state of this library.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: *mut c_void, state: *mut *mut c_void) -> Fmi2Status {
-    call(c, "GetFMUstate", |_, fmu| {
-        if state.is_null() {
-            return Err(crate::error::invalid("FMUstate", "NULL pointer"));
-        }
-        if (*state).is_null() {
-            *state = Box::into_raw(Box::new(fmu.save_state())) as *mut c_void;
-        } else {
-            fmu.save_state_into(&mut *(*state as *mut FmuState));
-        }
-        Ok(())
-    })
+    call(c, "fmi2GetFMUstate", |_, fmu| abi::get_state(fmu, state))
 }
 
 /// `fmi2SetFMUstate`: restores a saved state, mode and time included.
@@ -507,12 +317,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: *mut c_void, state: *mut *mut c_void
 /// [`fmi2DeSerializeFMUstate`].
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: *mut c_void, state: *mut c_void) -> Fmi2Status {
-    call(c, "SetFMUstate", |_, fmu| {
-        if state.is_null() {
-            return Err(crate::error::invalid("FMUstate", "NULL state"));
-        }
-        fmu.restore_state(&*(state as *const FmuState))
-    })
+    call(c, "fmi2SetFMUstate", |_, fmu| abi::set_state(fmu, state))
 }
 
 /// `fmi2FreeFMUstate`: frees `*state` and sets it to NULL.
@@ -521,13 +326,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: *mut c_void, state: *mut c_void) -> 
 /// `state` must be valid; `*state` NULL or a state of this library.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: *mut c_void, state: *mut *mut c_void) -> Fmi2Status {
-    call(c, "FreeFMUstate", |_, _| {
-        if !state.is_null() && !(*state).is_null() {
-            drop(Box::from_raw(*state as *mut FmuState));
-            *state = std::ptr::null_mut();
-        }
-        Ok(())
-    })
+    call(c, "fmi2FreeFMUstate", |_, _| abi::free_state(state))
 }
 
 /// `fmi2SerializedFMUstateSize`.
@@ -540,16 +339,13 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     state: *mut c_void,
     size: *mut usize,
 ) -> Fmi2Status {
-    call(c, "SerializedFMUstateSize", |_, _| {
-        if state.is_null() || size.is_null() {
-            return Err(crate::error::invalid("FMUstate / size", "NULL pointer"));
-        }
-        *size = (*(state as *const FmuState)).byte_len();
-        Ok(())
+    call(c, "fmi2SerializedFMUstateSize", |_, _| {
+        abi::serialized_size(state, size)
     })
 }
 
-/// `fmi2SerializeFMUstate`: writes the bytes of [`FmuState::serialize`].
+/// `fmi2SerializeFMUstate`: writes the bytes of
+/// [`crate::engine::FmuState::serialize`].
 ///
 /// # Safety
 /// `state` a state of this library, `bytes` `size` writable bytes.
@@ -560,20 +356,8 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     bytes: *mut c_char,
     size: usize,
 ) -> Fmi2Status {
-    call(c, "SerializeFMUstate", |_, _| {
-        if state.is_null() {
-            return Err(crate::error::invalid("FMUstate", "NULL state"));
-        }
-        let data = (*(state as *const FmuState)).serialize();
-        if size < data.len() {
-            return Err(crate::error::invalid(
-                "size",
-                format!("{size} bytes, the state needs {}", data.len()),
-            ));
-        }
-        let out = slice_mut(bytes as *mut u8, data.len(), "serializedState")?;
-        out.copy_from_slice(&data);
-        Ok(())
+    call(c, "fmi2SerializeFMUstate", |_, _| {
+        abi::serialize(state, bytes as *mut u8, size)
     })
 }
 
@@ -588,17 +372,8 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     state: *mut *mut c_void,
 ) -> Fmi2Status {
-    call(c, "DeSerializeFMUstate", |_, fmu| {
-        if state.is_null() {
-            return Err(crate::error::invalid("FMUstate", "NULL pointer"));
-        }
-        let data = slice(bytes as *const u8, size, "serializedState")?;
-        let restored = FmuState::deserialize(data, fmu.model().nq(), fmu.model().fingers().len())?;
-        if !(*state).is_null() {
-            drop(Box::from_raw(*state as *mut FmuState));
-        }
-        *state = Box::into_raw(Box::new(restored)) as *mut c_void;
-        Ok(())
+    call(c, "fmi2DeSerializeFMUstate", |_, fmu| {
+        abi::deserialize(fmu, bytes as *const u8, size, state)
     })
 }
 
@@ -614,7 +389,7 @@ pub extern "C" fn fmi2GetDirectionalDerivative(
     _dv_known: *const f64,
     _dv_unknown: *mut f64,
 ) -> Fmi2Status {
-    call(c, "GetDirectionalDerivative", |_, _| {
+    call(c, "fmi2GetDirectionalDerivative", |_, _| {
         Err(FmuError::Unsupported("fmi2GetDirectionalDerivative"))
     })
 }
@@ -628,7 +403,7 @@ pub extern "C" fn fmi2SetRealInputDerivatives(
     _order: *const c_int,
     _value: *const f64,
 ) -> Fmi2Status {
-    call(c, "SetRealInputDerivatives", |_, _| {
+    call(c, "fmi2SetRealInputDerivatives", |_, _| {
         Err(FmuError::Unsupported("fmi2SetRealInputDerivatives"))
     })
 }
@@ -642,7 +417,7 @@ pub extern "C" fn fmi2GetRealOutputDerivatives(
     _order: *const c_int,
     _value: *mut f64,
 ) -> Fmi2Status {
-    call(c, "GetRealOutputDerivatives", |_, _| {
+    call(c, "fmi2GetRealOutputDerivatives", |_, _| {
         Err(FmuError::Unsupported("fmi2GetRealOutputDerivatives"))
     })
 }
@@ -658,7 +433,7 @@ pub extern "C" fn fmi2DoStep(
     communication_step_size: f64,
     _no_set_fmu_state_prior_to_current_point: c_int,
 ) -> Fmi2Status {
-    call(c, "DoStep", |_, fmu| {
+    call(c, "fmi2DoStep", |_, fmu| {
         fmu.do_step(current_communication_point, communication_step_size)
     })
 }
@@ -666,7 +441,7 @@ pub extern "C" fn fmi2DoStep(
 /// `fmi2CancelStep`: steps are synchronous, nothing to cancel: fmi2Error.
 #[no_mangle]
 pub extern "C" fn fmi2CancelStep(c: *mut c_void) -> Fmi2Status {
-    call(c, "CancelStep", |_, _| {
+    call(c, "fmi2CancelStep", |_, _| {
         Err(FmuError::Unsupported(
             "fmi2CancelStep (steps are synchronous)",
         ))
@@ -684,7 +459,7 @@ pub unsafe extern "C" fn fmi2GetStatus(
     kind: c_int,
     value: *mut Fmi2Status,
 ) -> Fmi2Status {
-    call(c, "GetStatus", |_, fmu| match kind {
+    call(c, "fmi2GetStatus", |_, fmu| match kind {
         FMI2_DO_STEP_STATUS if !value.is_null() => {
             *value = if fmu.mode() == crate::engine::Mode::Error {
                 FMI2_ERROR
@@ -710,7 +485,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
     kind: c_int,
     value: *mut f64,
 ) -> Fmi2Status {
-    call(c, "GetRealStatus", |_, fmu| match kind {
+    call(c, "fmi2GetRealStatus", |_, fmu| match kind {
         FMI2_LAST_SUCCESSFUL_TIME if !value.is_null() => {
             *value = fmu.time();
             Ok(())
@@ -729,7 +504,7 @@ pub extern "C" fn fmi2GetIntegerStatus(
     kind: c_int,
     _value: *mut c_int,
 ) -> Fmi2Status {
-    call(c, "GetIntegerStatus", |_, _| {
+    call(c, "fmi2GetIntegerStatus", |_, _| {
         Err(crate::error::invalid(
             "fmi2GetIntegerStatus",
             format!("status kind {kind} not provided"),
@@ -748,7 +523,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     kind: c_int,
     value: *mut c_int,
 ) -> Fmi2Status {
-    call(c, "GetBooleanStatus", |_, fmu| match kind {
+    call(c, "fmi2GetBooleanStatus", |_, fmu| match kind {
         FMI2_TERMINATED if !value.is_null() => {
             use crate::engine::Mode;
             *value = c_int::from(matches!(fmu.mode(), Mode::Error | Mode::Terminated));
@@ -771,7 +546,7 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     kind: c_int,
     value: *mut *const c_char,
 ) -> Fmi2Status {
-    call(c, "GetStringStatus", |_, _| match kind {
+    call(c, "fmi2GetStringStatus", |_, _| match kind {
         FMI2_PENDING_STATUS if !value.is_null() => {
             *value = c"".as_ptr();
             Ok(())

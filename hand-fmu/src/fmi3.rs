@@ -5,23 +5,21 @@
 //! scheduled execution, clocks, events, configuration mode and derivatives
 //! return `fmi3Error` (or NULL for the other instantiations) with a logged
 //! reason. As in [`crate::fmi2`], every body runs inside
-//! [`std::panic::catch_unwind`] and an instance is guarded by a mutex.
+//! [`std::panic::catch_unwind`] and an instance is guarded by a mutex (the
+//! shared half is `crate::abi`).
 
-use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::ffi::{c_char, c_int, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Mutex;
 
-use crate::engine::{FmuState, Instance, Mode};
+use crate::abi::{self, call, text, Log, Sink, ERROR};
+use crate::engine::{Instance, Mode};
 use crate::error::{invalid, FmuError, Result};
 use crate::model_description::fmi3_token;
 use crate::resources::load_package;
 
 /// `fmi3Status` (`fmi3OK` = 0 … `fmi3Fatal` = 4).
 pub type Fmi3Status = c_int;
-const OK: Fmi3Status = 0;
-const ERROR: Fmi3Status = 3;
-const FATAL: Fmi3Status = 4;
 
 /// `fmi3LogMessageCallback`.
 pub type Fmi3LogMessage = unsafe extern "C" fn(
@@ -30,113 +28,6 @@ pub type Fmi3LogMessage = unsafe extern "C" fn(
     category: *const c_char,
     message: *const c_char,
 );
-
-struct Log {
-    logger: Option<Fmi3LogMessage>,
-    environment: *mut c_void,
-    debug: AtomicBool,
-}
-
-impl Log {
-    fn send(&self, status: Fmi3Status, category: &str, message: &str) {
-        let Some(logger) = self.logger else { return };
-        let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
-        let category = CString::new(category).unwrap_or_default();
-        // SAFETY: the importer's callback with valid NUL-terminated strings.
-        unsafe { logger(self.environment, status, category.as_ptr(), text.as_ptr()) }
-    }
-}
-
-struct Component {
-    log: Log,
-    engine: Mutex<Instance>,
-    fatal: AtomicBool,
-}
-
-/// Runs `body` on instance `c`, catching panics (fmi3Fatal) and logging
-/// errors (fmi3Error).
-fn call(
-    c: *mut c_void,
-    function: &'static str,
-    body: impl FnOnce(&Log, &mut Instance) -> Result<()>,
-) -> Fmi3Status {
-    if c.is_null() {
-        return ERROR;
-    }
-    // SAFETY: non-NULL instances are the Box<Component> of
-    // fmi3InstantiateCoSimulation, alive until fmi3FreeInstance.
-    let component = unsafe { &*(c as *const Component) };
-    if component.fatal.load(Ordering::SeqCst) {
-        component.log.send(
-            FATAL,
-            "logStatusFatal",
-            &format!("{function}: the instance is unusable after an earlier fatal error"),
-        );
-        return FATAL;
-    }
-    let outcome = catch_unwind(AssertUnwindSafe(|| {
-        let mut engine = component
-            .engine
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner());
-        if component.log.debug.load(Ordering::Relaxed) {
-            component.log.send(OK, "logAll", function);
-        }
-        body(&component.log, &mut engine)
-    }));
-    match outcome {
-        Ok(Ok(())) => OK,
-        Ok(Err(e)) => {
-            component
-                .log
-                .send(ERROR, "logStatusError", &format!("{function}: {e}"));
-            ERROR
-        }
-        Err(_) => {
-            component.fatal.store(true, Ordering::SeqCst);
-            component.log.send(
-                FATAL,
-                "logStatusFatal",
-                &format!("{function}: internal panic"),
-            );
-            FATAL
-        }
-    }
-}
-
-/// # Safety
-/// `ptr` must point to `n` elements when non-NULL.
-unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T]> {
-    if n == 0 {
-        Ok(&[])
-    } else if ptr.is_null() {
-        Err(invalid(what, format!("NULL array of {n} elements")))
-    } else {
-        Ok(std::slice::from_raw_parts(ptr, n))
-    }
-}
-
-/// # Safety
-/// `ptr` must point to `n` writable elements when non-NULL.
-unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T]> {
-    if n == 0 {
-        Ok(&mut [])
-    } else if ptr.is_null() {
-        Err(invalid(what, format!("NULL array of {n} elements")))
-    } else {
-        Ok(std::slice::from_raw_parts_mut(ptr, n))
-    }
-}
-
-/// # Safety
-/// `ptr` NULL or NUL-terminated.
-unsafe fn text(ptr: *const c_char) -> String {
-    if ptr.is_null() {
-        String::new()
-    } else {
-        CStr::from_ptr(ptr).to_string_lossy().into_owned()
-    }
-}
 
 fn check_counts(n_refs: usize, n_values: usize) -> Result<()> {
     if n_refs == n_values {
@@ -191,44 +82,28 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     log_message: Option<Fmi3LogMessage>,
     _intermediate_update: *mut c_void,
 ) -> *mut c_void {
-    let outcome = catch_unwind(AssertUnwindSafe(|| {
-        let log = Log {
+    let log = Log {
+        sink: Sink::Fmi3 {
             logger: log_message,
-            environment: instance_environment,
-            debug: AtomicBool::new(logging_on),
-        };
-        let built = (|| {
-            if event_mode_used {
-                return Err(invalid("eventModeUsed", "this FMU has no event mode"));
-            }
-            let package = load_package(&text(resource_path))?;
-            let expected = fmi3_token(&package);
-            let given = text(instantiation_token);
-            if given != expected {
-                return Err(invalid(
-                    "instantiationToken",
-                    format!("{given} does not match the packaged model ({expected})"),
-                ));
-            }
-            Instance::new(package)
-        })();
-        match built {
-            Ok(instance) => Box::into_raw(Box::new(Component {
-                log,
-                engine: Mutex::new(instance),
-                fatal: AtomicBool::new(false),
-            })) as *mut c_void,
-            Err(e) => {
-                log.send(
-                    ERROR,
-                    "logStatusError",
-                    &format!("fmi3InstantiateCoSimulation: {e}"),
-                );
-                std::ptr::null_mut()
-            }
+        },
+        environment: instance_environment,
+        debug: AtomicBool::new(logging_on),
+    };
+    abi::instantiate(log, "fmi3InstantiateCoSimulation", || {
+        if event_mode_used {
+            return Err(invalid("eventModeUsed", "this FMU has no event mode"));
         }
-    }));
-    outcome.unwrap_or(std::ptr::null_mut())
+        let package = load_package(&text(resource_path))?;
+        let expected = fmi3_token(&package);
+        let given = text(instantiation_token);
+        if given != expected {
+            return Err(invalid(
+                "instantiationToken",
+                format!("{given} does not match the packaged model ({expected})"),
+            ));
+        }
+        Instance::new(package)
+    })
 }
 
 /// Logs that an interface is not provided and returns NULL.
@@ -238,7 +113,9 @@ fn refuse_instantiation(
     what: &str,
 ) -> *mut c_void {
     let log = Log {
-        logger: log_message,
+        sink: Sink::Fmi3 {
+            logger: log_message,
+        },
         environment: env,
         debug: AtomicBool::new(false),
     };
@@ -298,11 +175,7 @@ pub extern "C" fn fmi3InstantiateScheduledExecution(
 /// `instance` NULL or a live instance of this library.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3FreeInstance(instance: *mut c_void) {
-    if !instance.is_null() {
-        let _ = catch_unwind(AssertUnwindSafe(|| {
-            drop(Box::from_raw(instance as *mut Component));
-        }));
-    }
+    abi::free_instance(instance)
 }
 
 /// `fmi3EnterInitializationMode`: start/stop time, then initialization mode.
@@ -374,10 +247,7 @@ pub unsafe extern "C" fn fmi3GetFloat64(
 ) -> Fmi3Status {
     call(instance, "fmi3GetFloat64", |_, fmu| {
         check_counts(n_value_references, n_values)?;
-        fmu.get_real(
-            slice(value_references, n_value_references, "valueReferences")?,
-            slice_mut(values, n_values, "values")?,
-        )
+        abi::get_reals(fmu, value_references, n_value_references, values)
     })
 }
 
@@ -395,10 +265,7 @@ pub unsafe extern "C" fn fmi3SetFloat64(
 ) -> Fmi3Status {
     call(instance, "fmi3SetFloat64", |_, fmu| {
         check_counts(n_value_references, n_values)?;
-        fmu.set_real(
-            slice(value_references, n_value_references, "valueReferences")?,
-            slice(values, n_values, "values")?,
-        )
+        abi::set_reals(fmu, value_references, n_value_references, values)
     })
 }
 
@@ -418,10 +285,7 @@ macro_rules! no_variables_of_type {
             _n_values: usize,
         ) -> Fmi3Status {
             call(instance, stringify!($name), |_, _| {
-                match slice(value_references, n_value_references, "valueReferences")?.first() {
-                    Some(&vr) => Err(FmuError::UnknownValueReference(vr)),
-                    None => Ok(()),
-                }
+                abi::no_variables_of_type(value_references, n_value_references)
             })
         }
     )*};
@@ -466,10 +330,7 @@ pub unsafe extern "C" fn fmi3GetBinary(
     _n_values: usize,
 ) -> Fmi3Status {
     call(instance, "fmi3GetBinary", |_, _| {
-        match slice(value_references, n_value_references, "valueReferences")?.first() {
-            Some(&vr) => Err(FmuError::UnknownValueReference(vr)),
-            None => Ok(()),
-        }
+        abi::no_variables_of_type(value_references, n_value_references)
     })
 }
 
@@ -487,10 +348,7 @@ pub unsafe extern "C" fn fmi3SetBinary(
     _n_values: usize,
 ) -> Fmi3Status {
     call(instance, "fmi3SetBinary", |_, _| {
-        match slice(value_references, n_value_references, "valueReferences")?.first() {
-            Some(&vr) => Err(FmuError::UnknownValueReference(vr)),
-            None => Ok(()),
-        }
+        abi::no_variables_of_type(value_references, n_value_references)
     })
 }
 
@@ -504,15 +362,7 @@ pub unsafe extern "C" fn fmi3GetFMUState(
     state: *mut *mut c_void,
 ) -> Fmi3Status {
     call(instance, "fmi3GetFMUState", |_, fmu| {
-        if state.is_null() {
-            return Err(invalid("FMUState", "NULL pointer"));
-        }
-        if (*state).is_null() {
-            *state = Box::into_raw(Box::new(fmu.save_state())) as *mut c_void;
-        } else {
-            fmu.save_state_into(&mut *(*state as *mut FmuState));
-        }
-        Ok(())
+        abi::get_state(fmu, state)
     })
 }
 
@@ -523,10 +373,7 @@ pub unsafe extern "C" fn fmi3GetFMUState(
 #[no_mangle]
 pub unsafe extern "C" fn fmi3SetFMUState(instance: *mut c_void, state: *mut c_void) -> Fmi3Status {
     call(instance, "fmi3SetFMUState", |_, fmu| {
-        if state.is_null() {
-            return Err(invalid("FMUState", "NULL state"));
-        }
-        fmu.restore_state(&*(state as *const FmuState))
+        abi::set_state(fmu, state)
     })
 }
 
@@ -539,13 +386,7 @@ pub unsafe extern "C" fn fmi3FreeFMUState(
     instance: *mut c_void,
     state: *mut *mut c_void,
 ) -> Fmi3Status {
-    call(instance, "fmi3FreeFMUState", |_, _| {
-        if !state.is_null() && !(*state).is_null() {
-            drop(Box::from_raw(*state as *mut FmuState));
-            *state = std::ptr::null_mut();
-        }
-        Ok(())
-    })
+    call(instance, "fmi3FreeFMUState", |_, _| abi::free_state(state))
 }
 
 /// `fmi3SerializedFMUStateSize`.
@@ -559,11 +400,7 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
     size: *mut usize,
 ) -> Fmi3Status {
     call(instance, "fmi3SerializedFMUStateSize", |_, _| {
-        if state.is_null() || size.is_null() {
-            return Err(invalid("FMUState / size", "NULL pointer"));
-        }
-        *size = (*(state as *const FmuState)).byte_len();
-        Ok(())
+        abi::serialized_size(state, size)
     })
 }
 
@@ -579,18 +416,7 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
     size: usize,
 ) -> Fmi3Status {
     call(instance, "fmi3SerializeFMUState", |_, _| {
-        if state.is_null() {
-            return Err(invalid("FMUState", "NULL state"));
-        }
-        let data = (*(state as *const FmuState)).serialize();
-        if size < data.len() {
-            return Err(invalid(
-                "size",
-                format!("{size} bytes, the state needs {}", data.len()),
-            ));
-        }
-        slice_mut(bytes, data.len(), "serializedState")?.copy_from_slice(&data);
-        Ok(())
+        abi::serialize(state, bytes, size)
     })
 }
 
@@ -606,19 +432,7 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
     state: *mut *mut c_void,
 ) -> Fmi3Status {
     call(instance, "fmi3DeserializeFMUState", |_, fmu| {
-        if state.is_null() {
-            return Err(invalid("FMUState", "NULL pointer"));
-        }
-        let restored = FmuState::deserialize(
-            slice(bytes, size, "serializedState")?,
-            fmu.model().nq(),
-            fmu.model().fingers().len(),
-        )?;
-        if !(*state).is_null() {
-            drop(Box::from_raw(*state as *mut FmuState));
-        }
-        *state = Box::into_raw(Box::new(restored)) as *mut c_void;
-        Ok(())
+        abi::deserialize(fmu, bytes, size, state)
     })
 }
 

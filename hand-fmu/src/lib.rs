@@ -5,17 +5,19 @@
 //! [`Model`] and its [`Settings`]) from the FMU's `resources/model.json`.
 //! A version-neutral [`engine`] (variable table, state machine, fixed-step
 //! RK4 integration of M q̈ + C q̇ + G = τ + Jᵀ F_ext + τ_p, controllers,
-//! FMU state) sits under two
-//! thin C ABI layers, [`fmi2`] and [`fmi3`];
-//! [`model_description`] generates `modelDescription.xml` from the same
-//! variable table (GUID / instantiation token = a hash of the XML) and
-//! [`package::build_fmu`] writes the reproducible `.fmu` archive.
+//! FMU state) sits under two thin C ABI layers, [`fmi2`] and [`fmi3`],
+//! which share their version-neutral half (instance wrapper, arrays, FMU
+//! states) in a private `abi` module; [`model_description`] generates
+//! `modelDescription.xml` from the same variable table (GUID /
+//! instantiation token = a hash of the XML) and [`package::build_fmu`]
+//! writes the reproducible `.fmu` archive.
 //!
 //! `dexhand fmu build MODEL --fmi 2|3 --controller none|pd|computed-torque
-//! -o X.fmu` (the CLI) builds an FMU; the binary `dexhand-fmu-reference` writes the Rust
-//! `Simulator` trajectory an FMU must reproduce (`scripts/fmu/check_fmus.sh`
-//! compares them).
+//! -o X.fmu` (the CLI) builds an FMU; the binary `dexhand-fmu-reference`
+//! writes the Rust `Simulator` trajectory an FMU must reproduce
+//! (`scripts/fmu/check_fmus.sh` compares them).
 
+mod abi;
 pub mod engine;
 pub mod error;
 pub mod fmi2;

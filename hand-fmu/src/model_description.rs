@@ -4,7 +4,7 @@
 
 use std::fmt::Write;
 
-use crate::engine::{Causality, Variability, VariableTable, UNITS};
+use crate::engine::{Causality, Variability, Variable, VariableTable, UNITS};
 use crate::settings::{Controller, Package};
 
 /// The model identifier: the shared library is
@@ -163,6 +163,24 @@ fn variability_name(v: Variability) -> &'static str {
     }
 }
 
+/// The attributes `name … description` of a variable's element (the same
+/// in FMI 2.0 and 3.0) and its ` start="…"` (empty without a start value).
+fn variable_attributes(v: &Variable) -> (String, String) {
+    let attributes = format!(
+        r#"name="{}" valueReference="{}" causality="{}" variability="{}" description="{}""#,
+        escape(&v.name),
+        v.value_reference,
+        causality_name(v.causality),
+        variability_name(v.variability),
+        escape(&v.description),
+    );
+    let start = v
+        .start
+        .map(|s| format!(r#" start="{s:?}""#))
+        .unwrap_or_default();
+    (attributes, start)
+}
+
 fn fmi3_text(package: &Package, token: &str) -> String {
     let table = VariableTable::new(&package.model, &package.settings);
     let mut x = String::new();
@@ -181,20 +199,8 @@ fn fmi3_text(package: &Package, token: &str) -> String {
     units_categories_experiment(&mut x, package);
     let _ = writeln!(x, "  <ModelVariables>");
     for v in table.variables() {
-        let start = v
-            .start
-            .map(|s| format!(r#" start="{s:?}""#))
-            .unwrap_or_default();
-        let _ = writeln!(
-            x,
-            r#"    <Float64 name="{}" valueReference="{}" causality="{}" variability="{}" description="{}" unit="{}"{start}/>"#,
-            escape(&v.name),
-            v.value_reference,
-            causality_name(v.causality),
-            variability_name(v.variability),
-            escape(&v.description),
-            v.unit,
-        );
+        let (attributes, start) = variable_attributes(v);
+        let _ = writeln!(x, r#"    <Float64 {attributes} unit="{}"{start}/>"#, v.unit);
     }
     let _ = writeln!(x, "  </ModelVariables>");
     let _ = writeln!(x, "  <ModelStructure>");
@@ -233,19 +239,11 @@ fn fmi2_text(package: &Package, guid: &str) -> String {
     units_categories_experiment(&mut x, package);
     let _ = writeln!(x, "  <ModelVariables>");
     for v in table.variables() {
-        let start = v
-            .start
-            .map(|s| format!(r#" start="{s:?}""#))
-            .unwrap_or_default();
+        let (attributes, start) = variable_attributes(v);
         let _ = writeln!(
             x,
-            r#"    <ScalarVariable name="{}" valueReference="{}" causality="{}" variability="{}" description="{}"><Real unit="{}"{start}/></ScalarVariable>"#,
-            escape(&v.name),
-            v.value_reference,
-            causality_name(v.causality),
-            variability_name(v.variability),
-            escape(&v.description),
-            v.unit,
+            r#"    <ScalarVariable {attributes}><Real unit="{}"{start}/></ScalarVariable>"#,
+            v.unit
         );
     }
     let _ = writeln!(x, "  </ModelVariables>");

@@ -131,6 +131,10 @@ pub const UNITS: &[(&str, [i32; 4])] = &[
     ("1/s", [0, 0, -1, 0]),
 ];
 
+/// A group of per-fingertip force inputs: name suffix, description, and
+/// the quantity of (finger, axis).
+type ForceInputs = (&'static str, &'static str, fn(usize, usize) -> Quantity);
+
 /// The ordered variables of one model + settings; value reference k is
 /// entry k.
 #[derive(Debug, Clone, PartialEq)]
@@ -208,7 +212,7 @@ impl VariableTable {
                 }
             }
         }
-        let mut forces: Vec<(&str, &str, fn(usize, usize) -> Quantity)> = vec![(
+        let mut forces: Vec<ForceInputs> = vec![(
             "f_ext",
             "external force (world axes) on the",
             |finger, axis| Quantity::ExternalForce { finger, axis },

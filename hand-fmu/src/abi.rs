@@ -1,0 +1,375 @@
+//! What the FMI 2.0 and 3.0 C ABI layers ([`crate::fmi2`], [`crate::fmi3`])
+//! share: the component behind an instance pointer (engine behind a mutex,
+//! logger, fatal flag), the `catch_unwind` + logging wrapper every exported
+//! function runs in, instantiation and freeing, C array and string access,
+//! and the FMU-state functions. The two versions differ only in their
+//! logger callback ([`Sink`]) and their signatures; the status codes are the
+//! same numbers in both (OK 0, Warning 1, Discard 2, Error 3, Fatal 4).
+
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
+
+use crate::engine::{FmuState, Instance};
+use crate::error::{invalid, FmuError, Result};
+use crate::fmi2::Fmi2Logger;
+use crate::fmi3::Fmi3LogMessage;
+
+/// `fmi2OK` / `fmi3OK`.
+pub(crate) const OK: c_int = 0;
+/// `fmi2Error` / `fmi3Error`.
+pub(crate) const ERROR: c_int = 3;
+/// `fmi2Fatal` / `fmi3Fatal`.
+pub(crate) const FATAL: c_int = 4;
+
+/// The importer's logging callback of either version.
+pub(crate) enum Sink {
+    /// `fmi2CallbackLogger` (variadic; called with `"%s"` and the message)
+    /// and the instance name it is given.
+    Fmi2 {
+        /// The callback (NULL: nothing is logged).
+        logger: Option<Fmi2Logger>,
+        /// `instanceName` of fmi2Instantiate.
+        name: CString,
+    },
+    /// `fmi3LogMessageCallback`.
+    Fmi3 {
+        /// The callback (NULL: nothing is logged).
+        logger: Option<Fmi3LogMessage>,
+    },
+}
+
+/// The logger half of a component: where messages go, the importer's
+/// environment pointer passed back with them, and the debug-trace switch.
+pub(crate) struct Log {
+    /// The callback.
+    pub sink: Sink,
+    /// `componentEnvironment` / `instanceEnvironment`.
+    pub environment: *mut c_void,
+    /// Whether every call is traced in category `logAll`.
+    pub debug: AtomicBool,
+}
+
+impl Log {
+    /// Sends `message` (NUL bytes replaced) in `category` with `status`;
+    /// FMI 2 gets the format `"%s"` and the message as its argument, never
+    /// the message as a format string.
+    pub fn send(&self, status: c_int, category: &str, message: &str) {
+        let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
+        let category = CString::new(category).unwrap_or_default();
+        match &self.sink {
+            Sink::Fmi2 {
+                logger: Some(logger),
+                name,
+            } => {
+                // SAFETY: the importer's fmi2CallbackLogger, called with
+                // valid NUL-terminated strings that outlive the call.
+                unsafe {
+                    logger(
+                        self.environment,
+                        name.as_ptr(),
+                        status,
+                        category.as_ptr(),
+                        c"%s".as_ptr(),
+                        text.as_ptr(),
+                    )
+                }
+            }
+            Sink::Fmi3 {
+                logger: Some(logger),
+            } => {
+                // SAFETY: the importer's fmi3LogMessageCallback with valid
+                // NUL-terminated strings.
+                unsafe { logger(self.environment, status, category.as_ptr(), text.as_ptr()) }
+            }
+            Sink::Fmi2 { logger: None, .. } | Sink::Fmi3 { logger: None } => {}
+        }
+    }
+
+    /// Sends `message` as an error in category `logStatusError`.
+    pub fn error(&self, message: &str) {
+        self.send(ERROR, "logStatusError", message);
+    }
+}
+
+/// What an instance pointer (`fmi2Component`, `fmi3Instance`) points to.
+struct Component {
+    log: Log,
+    engine: Mutex<Instance>,
+    /// Set after a caught panic: every later call returns Fatal.
+    fatal: AtomicBool,
+}
+
+/// Runs `body` on the component `c`, named `function` (e.g. `fmi2DoStep`)
+/// in messages: NULL → Error; after an earlier panic → Fatal (logged);
+/// `Err` → Error with `"function: reason"` logged; a panic is caught
+/// (nothing unwinds across the ABI), logged with its text and → Fatal.
+pub(crate) fn call(
+    c: *mut c_void,
+    function: &str,
+    body: impl FnOnce(&Log, &mut Instance) -> Result<()>,
+) -> c_int {
+    if c.is_null() {
+        return ERROR;
+    }
+    // SAFETY: non-NULL instance pointers are the Box<Component> of
+    // `instantiate`, alive until `free_instance`.
+    let component = unsafe { &*(c as *const Component) };
+    if component.fatal.load(Ordering::SeqCst) {
+        component.log.send(
+            FATAL,
+            "logStatusFatal",
+            &format!("{function}: the instance is unusable after an earlier fatal error"),
+        );
+        return FATAL;
+    }
+    let outcome = catch_unwind(AssertUnwindSafe(|| {
+        let mut engine = component
+            .engine
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        if component.log.debug.load(Ordering::Relaxed) {
+            component.log.send(OK, "logAll", function);
+        }
+        body(&component.log, &mut engine)
+    }));
+    match outcome {
+        Ok(Ok(())) => OK,
+        Ok(Err(e)) => {
+            component.log.error(&format!("{function}: {e}"));
+            ERROR
+        }
+        Err(panic) => {
+            component.fatal.store(true, Ordering::SeqCst);
+            component.log.send(
+                FATAL,
+                "logStatusFatal",
+                &format!("{function}: internal panic: {}", panic_text(&panic)),
+            );
+            FATAL
+        }
+    }
+}
+
+fn panic_text(panic: &Box<dyn std::any::Any + Send>) -> String {
+    if let Some(s) = panic.downcast_ref::<&str>() {
+        (*s).to_string()
+    } else if let Some(s) = panic.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "unknown panic payload".into()
+    }
+}
+
+/// An instance pointer for the engine `build` makes, or NULL with the
+/// reason logged as `"function: reason"` through `log`; panics are caught
+/// (NULL).
+pub(crate) fn instantiate(
+    log: Log,
+    function: &str,
+    build: impl FnOnce() -> Result<Instance>,
+) -> *mut c_void {
+    let outcome = catch_unwind(AssertUnwindSafe(|| match build() {
+        Ok(instance) => Box::into_raw(Box::new(Component {
+            log,
+            engine: Mutex::new(instance),
+            fatal: AtomicBool::new(false),
+        })) as *mut c_void,
+        Err(e) => {
+            log.error(&format!("{function}: {e}"));
+            std::ptr::null_mut()
+        }
+    }));
+    outcome.unwrap_or(std::ptr::null_mut())
+}
+
+/// Frees an instance of [`instantiate`] (NULL is ignored).
+///
+/// # Safety
+/// `c` must be NULL or an instance of [`instantiate`] not yet freed.
+pub(crate) unsafe fn free_instance(c: *mut c_void) {
+    if !c.is_null() {
+        let _ = catch_unwind(AssertUnwindSafe(|| {
+            drop(Box::from_raw(c as *mut Component));
+        }));
+    }
+}
+
+/// A C array as a slice; NULL is accepted only for n = 0.
+///
+/// # Safety
+/// `ptr` must point to `n` valid elements when non-NULL.
+pub(crate) unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T]> {
+    if n == 0 {
+        Ok(&[])
+    } else if ptr.is_null() {
+        Err(invalid(what, format!("NULL array of {n} elements")))
+    } else {
+        Ok(std::slice::from_raw_parts(ptr, n))
+    }
+}
+
+/// A mutable C array as a slice; NULL is accepted only for n = 0.
+///
+/// # Safety
+/// `ptr` must point to `n` valid, writable elements when non-NULL.
+pub(crate) unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T]> {
+    if n == 0 {
+        Ok(&mut [])
+    } else if ptr.is_null() {
+        Err(invalid(what, format!("NULL array of {n} elements")))
+    } else {
+        Ok(std::slice::from_raw_parts_mut(ptr, n))
+    }
+}
+
+/// A C string (NULL → empty).
+///
+/// # Safety
+/// `ptr` must be NULL or a NUL-terminated string.
+pub(crate) unsafe fn text(ptr: *const c_char) -> String {
+    if ptr.is_null() {
+        String::new()
+    } else {
+        CStr::from_ptr(ptr).to_string_lossy().into_owned()
+    }
+}
+
+/// GetReal / GetFloat64 of `n` scalars.
+///
+/// # Safety
+/// `vr` and `values` must hold `n` elements when non-NULL.
+pub(crate) unsafe fn get_reals(
+    fmu: &mut Instance,
+    vr: *const u32,
+    n: usize,
+    values: *mut f64,
+) -> Result<()> {
+    fmu.get_real(slice(vr, n, "vr")?, slice_mut(values, n, "value")?)
+}
+
+/// SetReal / SetFloat64 of `n` scalars.
+///
+/// # Safety
+/// `vr` and `values` must hold `n` elements when non-NULL.
+pub(crate) unsafe fn set_reals(
+    fmu: &mut Instance,
+    vr: *const u32,
+    n: usize,
+    values: *const f64,
+) -> Result<()> {
+    fmu.set_real(slice(vr, n, "vr")?, slice(values, n, "value")?)
+}
+
+/// Getters and setters of a type this FMU has no variables of: OK for no
+/// value references, otherwise the first is unknown.
+///
+/// # Safety
+/// `vr` must hold `n` elements when non-NULL.
+pub(crate) unsafe fn no_variables_of_type(vr: *const u32, n: usize) -> Result<()> {
+    match slice(vr, n, "vr")?.first() {
+        Some(&first) => Err(FmuError::UnknownValueReference(first)),
+        None => Ok(()),
+    }
+}
+
+/// GetFMUstate: saves into `*state`, reusing a state this library
+/// allocated or allocating one when `*state` is NULL.
+///
+/// # Safety
+/// `state` NULL or valid; `*state` NULL or a state of this library.
+pub(crate) unsafe fn get_state(fmu: &mut Instance, state: *mut *mut c_void) -> Result<()> {
+    if state.is_null() {
+        return Err(invalid("FMUstate", "NULL pointer"));
+    }
+    if (*state).is_null() {
+        *state = Box::into_raw(Box::new(fmu.save_state())) as *mut c_void;
+    } else {
+        fmu.save_state_into(&mut *(*state as *mut FmuState));
+    }
+    Ok(())
+}
+
+/// SetFMUstate: restores a saved state, mode and time included.
+///
+/// # Safety
+/// `state` NULL or a state of this library.
+pub(crate) unsafe fn set_state(fmu: &mut Instance, state: *mut c_void) -> Result<()> {
+    if state.is_null() {
+        return Err(invalid("FMUstate", "NULL state"));
+    }
+    fmu.restore_state(&*(state as *const FmuState))
+}
+
+/// FreeFMUstate: frees `*state` and sets it to NULL.
+///
+/// # Safety
+/// `state` NULL or valid; `*state` NULL or a state of this library.
+pub(crate) unsafe fn free_state(state: *mut *mut c_void) -> Result<()> {
+    if !state.is_null() && !(*state).is_null() {
+        drop(Box::from_raw(*state as *mut FmuState));
+        *state = std::ptr::null_mut();
+    }
+    Ok(())
+}
+
+/// SerializedFMUstateSize.
+///
+/// # Safety
+/// `state` NULL or a state of this library, `size` NULL or valid.
+pub(crate) unsafe fn serialized_size(state: *mut c_void, size: *mut usize) -> Result<()> {
+    if state.is_null() || size.is_null() {
+        return Err(invalid("FMUstate / size", "NULL pointer"));
+    }
+    *size = (*(state as *const FmuState)).byte_len();
+    Ok(())
+}
+
+/// SerializeFMUstate: the bytes of [`FmuState::serialize`] into `size`
+/// bytes at `bytes`.
+///
+/// # Safety
+/// `state` NULL or a state of this library, `bytes` `size` writable bytes.
+pub(crate) unsafe fn serialize(state: *mut c_void, bytes: *mut u8, size: usize) -> Result<()> {
+    if state.is_null() {
+        return Err(invalid("FMUstate", "NULL state"));
+    }
+    let data = (*(state as *const FmuState)).serialize();
+    if size < data.len() {
+        return Err(invalid(
+            "size",
+            format!("{size} bytes, the state needs {}", data.len()),
+        ));
+    }
+    slice_mut(bytes, data.len(), "serializedState")?.copy_from_slice(&data);
+    Ok(())
+}
+
+/// DeSerializeFMUstate: a new state from `size` bytes into `*state` (a
+/// state already there is freed).
+///
+/// # Safety
+/// `bytes` must hold `size` bytes, `state` NULL or valid, `*state` NULL or
+/// a state of this library.
+pub(crate) unsafe fn deserialize(
+    fmu: &Instance,
+    bytes: *const u8,
+    size: usize,
+    state: *mut *mut c_void,
+) -> Result<()> {
+    if state.is_null() {
+        return Err(invalid("FMUstate", "NULL pointer"));
+    }
+    let model = fmu.model();
+    let restored = FmuState::deserialize(
+        slice(bytes, size, "serializedState")?,
+        model.nq(),
+        model.fingers().len(),
+    )?;
+    if !(*state).is_null() {
+        drop(Box::from_raw(*state as *mut FmuState));
+    }
+    *state = Box::into_raw(Box::new(restored)) as *mut c_void;
+    Ok(())
+}
