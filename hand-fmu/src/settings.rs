@@ -89,11 +89,6 @@ impl Settings {
         }
     }
 
-    /// True for the controllers that take set-points (PD, computed torque).
-    pub fn has_controller(&self) -> bool {
-        self.controller != Controller::None
-    }
-
     /// Checks that the step and stop time are finite and > 0 and the gains
     /// finite and ≥ 0; errors name the setting.
     pub fn check(&self) -> Result<()> {
