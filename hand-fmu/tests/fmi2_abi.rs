@@ -617,49 +617,55 @@ fn computed_torque_follows_the_linear_error_dynamics_where_pd_keeps_an_error() {
 #[test]
 fn an_external_fingertip_force_at_rest_accelerates_as_the_forward_dynamics_says() {
     let api = Api::load();
-    let fmu = Unpacked::new("external force", "seed_finger", Controller::None);
-    let model = &fmu.package.model;
-    let q0 = [0.1, 0.5, 0.6, 0.4];
-    let force = [0.2, -0.1, 0.3];
-    let h = 1e-6;
-    let s = Session::new(&api, &fmu);
-    start_at(&s, &fmu, &q0, &[("step", h)]);
-    assert_eq!(s.set(&force_vrs(&fmu, "f_ext"), &force), OK);
-    // τ_ext = Jᵀ F against RNEA with the external wrench.
-    let jtf = jt_f(model, &q0, &[force]);
-    let tau_ext = s.get(&coordinate_vrs(&fmu, "tau_ext"));
-    for i in 0..4 {
+    for (name, q0) in [
+        ("seed_finger", vec![0.1, 0.5, 0.6, 0.4]),
+        ("seed_finger_coupled", vec![0.1, 0.5, 0.6]),
+    ] {
+        let fmu = Unpacked::new("external force", name, Controller::None);
+        let model = &fmu.package.model;
+        let n = model.nq();
+        assert_eq!(q0.len(), n);
+        let force = [0.2, -0.1, 0.3];
+        let h = 1e-6;
+        let s = Session::new(&api, &fmu);
+        start_at(&s, &fmu, &q0, &[("step", h)]);
+        assert_eq!(s.set(&force_vrs(&fmu, "f_ext"), &force), OK);
+        // τ_ext = Jᵀ F against RNEA with the external wrench.
+        let jtf = jt_f(model, &q0, &[force]);
+        let tau_ext = s.get(&coordinate_vrs(&fmu, "tau_ext"));
+        for i in 0..n {
+            assert!(
+                (tau_ext[i] - jtf[i]).abs() < 1e-14,
+                "{name} {i}: {tau_ext:?} vs {jtf:?}"
+            );
+        }
         assert!(
-            (tau_ext[i] - jtf[i]).abs() < 1e-14,
-            "{i}: {tau_ext:?} vs {jtf:?}"
+            jtf.iter().any(|t| t.abs() > 1e-3),
+            "the force matters: {jtf:?}"
         );
-    }
-    assert!(
-        jtf.iter().any(|t| t.abs() > 1e-3),
-        "the force matters: {jtf:?}"
-    );
-    assert_eq!(s.get(&coordinate_vrs(&fmu, "tau_applied")), vec![0.0; 4]);
-    // One RK4 step of h from rest: q̇(h) / h = q̈(0) + O(h), with
-    // q̈ = M⁻¹ (Jᵀ F − C q̇ − G) and q̇ = 0.
-    let mut data = DynamicsData::new(model);
-    let m = crba(model, &mut data, &q0).unwrap().clone();
-    let g = DVector::from_column_slice(gravity(model, &mut data, &q0).unwrap());
-    let qdd = m
-        .clone()
-        .cholesky()
-        .unwrap()
-        .solve(&(DVector::from_vec(jtf) - &g));
-    let gravity_only = m.cholesky().unwrap().solve(&(-g));
-    assert!((&qdd - &gravity_only).amax() > 0.1 * qdd.amax());
-    assert_eq!(s.step(0.0, h), OK);
-    let qd = s.get(&coordinate_vrs(&fmu, "qd"));
-    for i in 0..4 {
-        assert!(
-            (qd[i] / h - qdd[i]).abs() < 1e-4 * qdd.amax(),
-            "q̈{i}: FMU {} vs M⁻¹(JᵀF − G) {}",
-            qd[i] / h,
-            qdd[i]
-        );
+        assert_eq!(s.get(&coordinate_vrs(&fmu, "tau_applied")), vec![0.0; n]);
+        // One RK4 step of h from rest: q̇(h) / h = q̈(0) + O(h), with
+        // q̈ = M⁻¹ (Jᵀ F − C q̇ − G) and q̇ = 0.
+        let mut data = DynamicsData::new(model);
+        let m = crba(model, &mut data, &q0).unwrap().clone();
+        let g = DVector::from_column_slice(gravity(model, &mut data, &q0).unwrap());
+        let qdd = m
+            .clone()
+            .cholesky()
+            .unwrap()
+            .solve(&(DVector::from_vec(jtf) - &g));
+        let gravity_only = m.cholesky().unwrap().solve(&(-g));
+        assert!((&qdd - &gravity_only).amax() > 0.1 * qdd.amax());
+        assert_eq!(s.step(0.0, h), OK);
+        let qd = s.get(&coordinate_vrs(&fmu, "qd"));
+        for i in 0..n {
+            assert!(
+                (qd[i] / h - qdd[i]).abs() < 1e-4 * qdd.amax(),
+                "{name} q̈{i}: FMU {} vs M⁻¹(JᵀF − G) {}",
+                qd[i] / h,
+                qdd[i]
+            );
+        }
     }
 }
 
