@@ -170,24 +170,21 @@ impl Model {
                     ));
                 }
             }
-            validate_pose(&format!("placement of {what}"), &joint.placement)?;
-            check_finite(&format!("axis of {what}"), joint.axis.as_slice())?;
+            validate_joint_data(
+                &what,
+                &joint.body_name,
+                &joint.placement,
+                &joint.axis,
+                &joint.limits,
+                &joint.inertia,
+                &joint.dynamics,
+            )?;
             if (joint.axis.norm() - 1.0).abs() > 1e-9 {
                 return Err(invalid(
                     format!("axis of {what}"),
                     format!("norm {} is not 1", joint.axis.norm()),
                 ));
             }
-            validate_limits(&what, &joint.limits)?;
-            validate_inertia(
-                &format!("inertia of body `{}`", joint.body_name),
-                &joint.inertia,
-            )?;
-            let d = joint.dynamics;
-            check_finite(
-                &format!("dynamics of {what}"),
-                &[d.damping, d.friction, d.armature],
-            )?;
             let c = joint.coupling;
             if c.coordinate >= nq {
                 return Err(invalid(
@@ -722,25 +719,21 @@ impl ModelBuilder {
         let mut joints = Vec::with_capacity(self.joints.len());
         for (j, spec) in self.joints.into_iter().enumerate() {
             let what = format!("joint `{}`", spec.name);
-            validate_pose(&format!("placement of {what}"), &spec.placement)?;
-            check_finite(&format!("axis of {what}"), spec.axis.as_slice())?;
-            let axis_norm = spec.axis.norm();
-            if axis_norm < 1e-9 {
+            validate_joint_data(
+                &what,
+                &spec.body_name,
+                &spec.placement,
+                &spec.axis,
+                &spec.limits,
+                &spec.inertia,
+                &spec.dynamics,
+            )?;
+            if spec.axis.norm() < 1e-9 {
                 return Err(KinematicsError::InvalidParameter {
                     what: format!("axis of {what}"),
                     reason: "zero vector".into(),
                 });
             }
-            validate_limits(&what, &spec.limits)?;
-            validate_inertia(
-                &format!("inertia of body `{}`", spec.body_name),
-                &spec.inertia,
-            )?;
-            let d = spec.dynamics;
-            check_finite(
-                &format!("dynamics of {what}"),
-                &[d.damping, d.friction, d.armature],
-            )?;
             let (root, ratio, offset) = resolved[j];
             joints.push(Joint {
                 name: spec.name,
@@ -809,6 +802,30 @@ impl ModelBuilder {
         }
         Ok(model)
     }
+}
+
+/// The checks of one joint shared by [`ModelBuilder::build`] and
+/// [`Model::validate`]: finite placement with an orthonormal rotation,
+/// finite axis, ordered limits, finite inertia with mass ≥ 0 and finite
+/// dynamics (`what` names the joint, `body_name` its body).
+fn validate_joint_data(
+    what: &str,
+    body_name: &str,
+    placement: &Pose,
+    axis: &Vector3<f64>,
+    limits: &JointLimits,
+    inertia: &LinkInertia,
+    dynamics: &JointDynamics,
+) -> Result<()> {
+    validate_pose(&format!("placement of {what}"), placement)?;
+    check_finite(&format!("axis of {what}"), axis.as_slice())?;
+    validate_limits(what, limits)?;
+    validate_inertia(&format!("inertia of body `{body_name}`"), inertia)?;
+    let d = dynamics;
+    check_finite(
+        &format!("dynamics of {what}"),
+        &[d.damping, d.friction, d.armature],
+    )
 }
 
 fn validate_pose(what: &str, pose: &Pose) -> Result<()> {
