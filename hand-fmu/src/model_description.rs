@@ -4,7 +4,7 @@
 
 use std::fmt::Write;
 
-use crate::engine::{Causality, Variability, VariableTable, UNITS};
+use crate::engine::{Causality, Variability, Variable, VariableTable, UNITS};
 use crate::settings::{Controller, Package};
 
 /// The model identifier: the shared library is
@@ -109,6 +109,7 @@ fn model_summary(package: &Package) -> String {
     let controller = match package.settings.controller {
         Controller::None => "joint torques in",
         Controller::Pd => "PD controller, joint set-points in",
+        Controller::ComputedTorque => "computed-torque controller, joint set-points in",
     };
     format!(
         "dexhand model {} ({} coordinates, {controller}), RK4 at {} s",
@@ -162,6 +163,24 @@ fn variability_name(v: Variability) -> &'static str {
     }
 }
 
+/// The attributes `name … description` of a variable's element (the same
+/// in FMI 2.0 and 3.0) and its ` start="…"` (empty without a start value).
+fn variable_attributes(v: &Variable) -> (String, String) {
+    let attributes = format!(
+        r#"name="{}" valueReference="{}" causality="{}" variability="{}" description="{}""#,
+        escape(&v.name),
+        v.value_reference,
+        causality_name(v.causality),
+        variability_name(v.variability),
+        escape(&v.description),
+    );
+    let start = v
+        .start
+        .map(|s| format!(r#" start="{s:?}""#))
+        .unwrap_or_default();
+    (attributes, start)
+}
+
 fn fmi3_text(package: &Package, token: &str) -> String {
     let table = VariableTable::new(&package.model, &package.settings);
     let mut x = String::new();
@@ -180,20 +199,8 @@ fn fmi3_text(package: &Package, token: &str) -> String {
     units_categories_experiment(&mut x, package);
     let _ = writeln!(x, "  <ModelVariables>");
     for v in table.variables() {
-        let start = v
-            .start
-            .map(|s| format!(r#" start="{s:?}""#))
-            .unwrap_or_default();
-        let _ = writeln!(
-            x,
-            r#"    <Float64 name="{}" valueReference="{}" causality="{}" variability="{}" description="{}" unit="{}"{start}/>"#,
-            escape(&v.name),
-            v.value_reference,
-            causality_name(v.causality),
-            variability_name(v.variability),
-            escape(&v.description),
-            v.unit,
-        );
+        let (attributes, start) = variable_attributes(v);
+        let _ = writeln!(x, r#"    <Float64 {attributes} unit="{}"{start}/>"#, v.unit);
     }
     let _ = writeln!(x, "  </ModelVariables>");
     let _ = writeln!(x, "  <ModelStructure>");
@@ -232,19 +239,11 @@ fn fmi2_text(package: &Package, guid: &str) -> String {
     units_categories_experiment(&mut x, package);
     let _ = writeln!(x, "  <ModelVariables>");
     for v in table.variables() {
-        let start = v
-            .start
-            .map(|s| format!(r#" start="{s:?}""#))
-            .unwrap_or_default();
+        let (attributes, start) = variable_attributes(v);
         let _ = writeln!(
             x,
-            r#"    <ScalarVariable name="{}" valueReference="{}" causality="{}" variability="{}" description="{}"><Real unit="{}"{start}/></ScalarVariable>"#,
-            escape(&v.name),
-            v.value_reference,
-            causality_name(v.causality),
-            variability_name(v.variability),
-            escape(&v.description),
-            v.unit,
+            r#"    <ScalarVariable {attributes}><Real unit="{}"{start}/></ScalarVariable>"#,
+            v.unit
         );
     }
     let _ = writeln!(x, "  </ModelVariables>");
@@ -274,10 +273,7 @@ mod tests {
     use crate::settings::Settings;
 
     fn package(controller: Controller) -> Package {
-        let settings = Settings {
-            controller,
-            ..Settings::default()
-        };
+        let settings = Settings::for_controller(controller);
         Package::new(hand_kinematics::builtin::seed_finger().unwrap(), settings).unwrap()
     }
 
@@ -314,6 +310,50 @@ mod tests {
         assert!(xml3.contains(r#"name="time" valueReference=""#));
         assert!(xml3.contains(&format!(r#"instantiationToken="{}""#, fmi3_token(&p))));
         assert_ne!(fmi3_token(&p), g);
+    }
+
+    #[test]
+    fn computed_torque_inputs_gains_and_fingertip_forces_are_declared_with_units() {
+        let p = package(Controller::ComputedTorque);
+        let xml = fmi2_model_description(&p);
+        for (name, unit) in [
+            ("j2.q_ref", "rad"),
+            ("j2.qd_ref", "rad/s"),
+            ("j2.qdd_ref", "rad/s2"),
+            ("finger.f_ext_x", "N"),
+            ("finger.f_ref_z", "N"),
+        ] {
+            let line = xml
+                .lines()
+                .find(|l| l.contains(&format!(r#"name="{name}""#)))
+                .unwrap_or_else(|| panic!("{name} missing"));
+            assert!(
+                line.contains(r#"causality="input" variability="continuous""#)
+                    && line.contains(&format!(r#"<Real unit="{unit}" start="#)),
+                "{line}"
+            );
+        }
+        let tau_ext = xml
+            .lines()
+            .find(|l| l.contains(r#"name="j1.tau_ext""#))
+            .unwrap();
+        assert!(tau_ext.contains(r#"causality="output""#) && tau_ext.contains(r#"unit="N.m""#));
+        for unit in ["1/s2", "1/s", "N", "rad/s2"] {
+            assert!(xml.contains(&format!(r#"<Unit name="{unit}">"#)), "{unit}");
+        }
+        let kp = xml.lines().find(|l| l.contains(r#"name="kp""#)).unwrap();
+        assert!(
+            kp.contains(r#"variability="tunable""#) && kp.contains(r#"unit="1/s2" start="400.0""#),
+            "{kp}"
+        );
+        assert!(xml.contains("computed-torque controller"));
+        let g = fmi2_guid(&p);
+        assert_eq!(guid(&xml.replace(&g, GUID_PLACEHOLDER)), g);
+        assert_ne!(g, fmi2_guid(&package(Controller::Pd)));
+        assert_eq!(
+            fmi3_model_description(&p).matches("<Float64 ").count(),
+            VariableTable::new(&p.model, &p.settings).len()
+        );
     }
 
     #[test]
