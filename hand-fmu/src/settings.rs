@@ -54,16 +54,19 @@ pub struct Settings {
 
 impl Default for Settings {
     /// No controller, 0.1 ms internal steps, k_p = 1 N·m/rad,
-    /// k_d = 5·10⁻⁴ N·m·s/rad, 1 ms communication steps, 1 s. The gains
-    /// suit the seed fingers: with a 4 mm tip link of inertia I ≈ 4·10⁻⁸
-    /// kg·m², √(k_p/I)·step ≈ 0.5 and (k_d/I)·step ≈ 1.25 stay inside
-    /// RK4's stability region (|λ h| < 2.8).
+    /// k_d = 10⁻² N·m·s/rad, 1 ms communication steps, 1 s. With the torque
+    /// held over each sub-step, RK4 stays stable for steps below
+    /// h* ≈ min(2 λ_min(M) / k_d, 2 k_d / k_p) (`hand_dynamics::stable_step`):
+    /// 2 ms on the seed fingers (rotor armature 10⁻⁵ kg·m² per joint),
+    /// 1.2 ms on Allegro, 0.5 ms on LEAP, so 0.1 ms sub-steps leave a wide
+    /// margin; on the seed fingers the damping ratio k_d / (2 √(k_p J)) is
+    /// 0.9–1.6 (J the joint inertia with armature), settling in ≈ 10 ms.
     fn default() -> Self {
         Self {
             controller: Controller::None,
             step: 1e-4,
             kp: 1.0,
-            kd: 5e-4,
+            kd: 1e-2,
             communication_step: 1e-3,
             stop_time: 1.0,
         }

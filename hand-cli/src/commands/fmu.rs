@@ -59,7 +59,7 @@ pub struct FmuBuildArgs {
     /// computed-torque (default 400).
     #[arg(long, allow_hyphen_values = true)]
     pub kp: Option<f64>,
-    /// Default derivative gain kd: N·m·s/rad for pd (default 5e-4), 1/s for
+    /// Default derivative gain kd: N·m·s/rad for pd (default 1e-2), 1/s for
     /// computed-torque (default 40).
     #[arg(long, allow_hyphen_values = true)]
     pub kd: Option<f64>,

@@ -58,9 +58,10 @@ pub struct SimulateArgs {
     /// PD target posture q_ref, comma-separated (rad or m, nq values).
     #[arg(long, allow_hyphen_values = true)]
     pub target: Option<String>,
-    /// Proportional gain K_p of the PD law (N·m/rad). The built-in models
-    /// have gram-scale links: with the default gains use `--dt 1e-4`, since
-    /// an explicit step is stable only for K_d·dt / M_ii of order one or less.
+    /// Proportional gain K_p of the PD law (N·m/rad). An explicit step with
+    /// the torque held over it is stable below h* ≈ min(2 λ_min(M) / K_d,
+    /// 2 K_d / K_p) (`hand_dynamics::stable_step` computes it with gravity):
+    /// 20 ms on the seed hands with the default gains, 5.7 ms on the modular hand.
     #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
     pub kp: f64,
     /// Derivative gain K_d of the PD law (N·m·s/rad).
