@@ -1,0 +1,100 @@
+#!/usr/bin/env python3
+"""step_q_ref.py FINGER_PD.fmu [OUT_DIR]
+
+fmpy simulates the PD-controlled finger FMU (`dexhand fmu build seed_finger
+--controller pd`, FMI 2.0 or 3.0) for a step of the set-point j2.q_ref from
+0 to 0.8 rad at t = 0.1 s (the other set-points stay 0), twice: with the
+FMU's gravity and with gravity_z = 0. kd is raised from the FMU's start value
+to 0.005 N.m.s/rad (a tunable parameter) so the loop is well damped.
+
+Writes step_q_ref.png (q(t) of every coordinate, both runs) and
+step_q_ref.csv into OUT_DIR (default: beside the FMU), and checks:
+  * before the step j2 stays at 0 (it rests on its lower stop under gravity);
+  * both responses settle: over the last 0.2 s every coordinate moves less
+    than 1e-4 rad;
+  * without gravity the PD loop has no steady-state error: |q_j2 - 0.8| and
+    every other |q| end below 1e-3 rad;
+  * with gravity j2 ends within 0.05 rad of 0.8 (error = gravity torque / kp).
+Exit status 0 when every check passes.
+"""
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use('Agg')
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from fmpy import read_model_description, simulate_fmu  # noqa: E402
+
+T_STEP, Q_STEP, STOP, KD = 0.1, 0.8, 0.6, 0.005
+TAIL = 0.2  # the window (s) at the end that must be still
+
+
+def simulate(fmu, coords, gravity):
+    # Every set-point is an input: j2 steps, the others stay 0.
+    signal = np.zeros(4, dtype=[('time', np.float64)] + [(f'{c}.q_ref', np.float64) for c in coords])
+    signal['time'] = [0.0, T_STEP, T_STEP, STOP]
+    signal['j2.q_ref'] = [0.0, 0.0, Q_STEP, Q_STEP]
+    start = {'kd': KD}
+    if not gravity:
+        start['gravity_z'] = 0.0
+    return simulate_fmu(fmu, stop_time=STOP, output_interval=5e-4, input=signal,
+                        start_values=start, output=[f'{c}.q' for c in coords])
+
+
+def main(argv):
+    fmu = argv[0]
+    out_dir = argv[1] if len(argv) > 1 else os.path.dirname(os.path.abspath(fmu))
+    md = read_model_description(fmu)
+    coords = [v.name[:-6] for v in md.modelVariables if v.name.endswith('.q_ref')]
+    runs = {'gravity': simulate(fmu, coords, True), 'no gravity': simulate(fmu, coords, False)}
+
+    failures = []
+    for label, r in runs.items():
+        t = r['time']
+        j2 = r['j2.q']
+        if np.abs(j2[t < T_STEP - 1e-9]).max() > 1e-9:
+            failures.append(f'{label}: j2 moved before the step')
+        tail = t >= STOP - TAIL
+        for c in coords:
+            spread = np.ptp(r[f'{c}.q'][tail])
+            if spread > 1e-4:
+                failures.append(f'{label}: {c} still moves {spread:.2e} rad in the last {TAIL} s')
+        peak = j2.max()
+        print(f'{label:>10}: j2 peak {peak:.4f} rad ({100 * (peak / Q_STEP - 1):.1f} % overshoot), '
+              f'final {j2[-1]:.6f} rad, others final '
+              + ', '.join(f'{c} {r[c + ".q"][-1]:.2e}' for c in coords if c != 'j2'))
+    free = runs['no gravity']
+    if abs(free['j2.q'][-1] - Q_STEP) > 1e-3 or any(
+            abs(free[f'{c}.q'][-1]) > 1e-3 for c in coords if c != 'j2'):
+        failures.append('no gravity: the PD loop did not settle on the set-point')
+    if abs(runs['gravity']['j2.q'][-1] - Q_STEP) > 0.05:
+        failures.append('gravity: j2 ended more than 0.05 rad from its set-point')
+
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for label, style in (('gravity', '-'), ('no gravity', '--')):
+        r = runs[label]
+        for c in coords:
+            ax.plot(r['time'], r[f'{c}.q'], style, label=f'{c}.q ({label})')
+    ax.step([0, T_STEP, STOP], [0, Q_STEP, Q_STEP], 'k:', where='post', label='j2.q_ref')
+    ax.set_xlabel('time (s)')
+    ax.set_ylabel('q (rad)')
+    ax.set_title(f'{md.modelName} FMU (FMI {md.fmiVersion}, fmpy): step of j2.q_ref, kd = {KD}')
+    ax.legend(fontsize=7, ncol=2)
+    ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    png = os.path.join(out_dir, 'step_q_ref.png')
+    fig.savefig(png, dpi=120)
+    csv = os.path.join(out_dir, 'step_q_ref.csv')
+    header = ['time'] + [f'{c}.q {label}' for label in runs for c in coords]
+    columns = [runs['gravity']['time']] + [runs[label][f'{c}.q'] for label in runs for c in coords]
+    np.savetxt(csv, np.column_stack(columns), delimiter=',', header=','.join(header), comments='')
+    for f in failures:
+        print('FAIL', f)
+    print(f'{"PASS" if not failures else "FAIL"} step of j2.q_ref: wrote {png} and {csv}')
+    return 1 if failures else 0
+
+
+if __name__ == '__main__':
+    sys.exit(main(sys.argv[1:]))
