@@ -297,8 +297,8 @@ fn every_exported_prototype_matches_the_official_fmi_headers() {
     if let Err(diagnostics) = compile("match", &g.prototypes, &g.types) {
         panic!(
             "the Rust FMI exports do not match the official headers:\n{diagnostics}\n\
-             generated prototypes:\n{}",
-            g.prototypes
+             (generated declarations: {}/cbindgen-expand/hand_fmu.h and hand_fmu_types.h)",
+            target_dir().display()
         );
     }
 }
@@ -364,15 +364,15 @@ fn a_wrong_prototype_or_layout_fails_to_compile() {
             "fmi2DoStep",
         ),
         (
-            "fmi2-callbacks",
+            "fmi2-value-references",
             corrupt(
                 &g.prototypes,
-                "fmi2Instantiate",
-                "const fmi2CallbackFunctions *",
-                "const void *",
+                "fmi2SetReal",
+                "const unsigned int *",
+                "const int *",
             ),
             g.types.clone(),
-            "fmi2Instantiate",
+            "fmi2SetReal",
         ),
         (
             "fmi3-values",
@@ -402,7 +402,16 @@ fn a_wrong_prototype_or_layout_fails_to_compile() {
             "component_environment",
         ),
     ];
+    // The unchanged headers' diagnostics (none once they match) must not
+    // name what a corruption breaks, so each failure below is its own.
+    let baseline = compile("baseline", &g.prototypes, &g.types)
+        .err()
+        .unwrap_or_default();
     for (tag, prototypes, types, named) in cases {
+        assert!(
+            !baseline.contains(named),
+            "{tag}: the unchanged headers already fail on {named}"
+        );
         assert!(
             prototypes != g.prototypes || types != g.types,
             "{tag}: nothing corrupted"
