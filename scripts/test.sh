@@ -13,6 +13,10 @@ echo "== cargo clippy (all targets, -D warnings)"
 cargo clippy --workspace --all-targets -- -D warnings
 
 echo "== cargo test --workspace --release"
+# hand-fmu's header test compiles our exports against the official FMI
+# headers that fmpy ships (fmpy goes into target/fmu-venv if missing).
+DEXHAND_FMI_HEADERS=$(./scripts/fmu/fmi_headers.sh)
+export DEXHAND_FMI_HEADERS
 cargo test --workspace --release
 
 echo "== FMUs: build, check_fmu.py, fmpy against the Rust simulator"

@@ -163,25 +163,33 @@ fn panic_text(panic: &Box<dyn std::any::Any + Send>) -> String {
 }
 
 /// An instance pointer for the engine `build` makes, or NULL with the
-/// reason logged as `"function: reason"` through `log`; panics are caught
-/// (NULL).
+/// reason logged as `"function: reason"` through `log`; a panic is caught
+/// (nothing unwinds across the ABI), logged with its text as Fatal, and
+/// gives NULL.
 pub(crate) fn instantiate(
     log: Log,
     function: &str,
     build: impl FnOnce() -> Result<Instance>,
 ) -> *mut c_void {
-    let outcome = catch_unwind(AssertUnwindSafe(|| match build() {
-        Ok(instance) => Box::into_raw(Box::new(Component {
+    match catch_unwind(AssertUnwindSafe(build)) {
+        Ok(Ok(instance)) => Box::into_raw(Box::new(Component {
             log,
             engine: Mutex::new(instance),
             fatal: AtomicBool::new(false),
         })) as *mut c_void,
-        Err(e) => {
+        Ok(Err(e)) => {
             log.error(&format!("{function}: {e}"));
             std::ptr::null_mut()
         }
-    }));
-    outcome.unwrap_or(std::ptr::null_mut())
+        Err(panic) => {
+            log.send(
+                FATAL,
+                "logStatusFatal",
+                &format!("{function}: internal panic: {}", panic_text(&panic)),
+            );
+            std::ptr::null_mut()
+        }
+    }
 }
 
 /// Frees an instance of [`instantiate`] (NULL is ignored).

@@ -34,16 +34,20 @@ pub const FMI2_DISCARD: Fmi2Status = 2;
 pub const FMI2_ERROR: Fmi2Status = 3;
 /// `fmi2Fatal`.
 pub const FMI2_FATAL: Fmi2Status = 4;
+/// `fmi2Type` (a C enum, passed as an int).
+pub type Fmi2Type = c_int;
 /// `fmi2CoSimulation` of `fmi2Type`.
-pub const FMI2_COSIMULATION: c_int = 1;
+pub const FMI2_COSIMULATION: Fmi2Type = 1;
+/// `fmi2StatusKind` (a C enum, passed as an int).
+pub type Fmi2StatusKind = c_int;
 /// `fmi2StatusKind` values.
-pub const FMI2_DO_STEP_STATUS: c_int = 0;
+pub const FMI2_DO_STEP_STATUS: Fmi2StatusKind = 0;
 /// `fmi2PendingStatus`.
-pub const FMI2_PENDING_STATUS: c_int = 1;
+pub const FMI2_PENDING_STATUS: Fmi2StatusKind = 1;
 /// `fmi2LastSuccessfulTime`.
-pub const FMI2_LAST_SUCCESSFUL_TIME: c_int = 2;
+pub const FMI2_LAST_SUCCESSFUL_TIME: Fmi2StatusKind = 2;
 /// `fmi2Terminated`.
-pub const FMI2_TERMINATED: c_int = 3;
+pub const FMI2_TERMINATED: Fmi2StatusKind = 3;
 
 /// Log categories declared in `modelDescription.xml`.
 pub const LOG_CATEGORIES: &[(&str, &str)] = &[
@@ -116,7 +120,7 @@ pub extern "C" fn fmi2SetDebugLogging(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Instantiate(
     instance_name: *const c_char,
-    fmu_type: c_int,
+    fmu_type: Fmi2Type,
     fmu_guid: *const c_char,
     fmu_resource_location: *const c_char,
     functions: *const Fmi2CallbackFunctions,
@@ -456,7 +460,7 @@ pub extern "C" fn fmi2CancelStep(c: *mut c_void) -> Fmi2Status {
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStatus(
     c: *mut c_void,
-    kind: c_int,
+    kind: Fmi2StatusKind,
     value: *mut Fmi2Status,
 ) -> Fmi2Status {
     call(c, "fmi2GetStatus", |_, fmu| match kind {
@@ -482,7 +486,7 @@ pub unsafe extern "C" fn fmi2GetStatus(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetRealStatus(
     c: *mut c_void,
-    kind: c_int,
+    kind: Fmi2StatusKind,
     value: *mut f64,
 ) -> Fmi2Status {
     call(c, "fmi2GetRealStatus", |_, fmu| match kind {
@@ -501,7 +505,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
 #[no_mangle]
 pub extern "C" fn fmi2GetIntegerStatus(
     c: *mut c_void,
-    kind: c_int,
+    kind: Fmi2StatusKind,
     _value: *mut c_int,
 ) -> Fmi2Status {
     call(c, "fmi2GetIntegerStatus", |_, _| {
@@ -520,7 +524,7 @@ pub extern "C" fn fmi2GetIntegerStatus(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetBooleanStatus(
     c: *mut c_void,
-    kind: c_int,
+    kind: Fmi2StatusKind,
     value: *mut c_int,
 ) -> Fmi2Status {
     call(c, "fmi2GetBooleanStatus", |_, fmu| match kind {
@@ -543,7 +547,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStringStatus(
     c: *mut c_void,
-    kind: c_int,
+    kind: Fmi2StatusKind,
     value: *mut *const c_char,
 ) -> Fmi2Status {
     call(c, "fmi2GetStringStatus", |_, _| match kind {

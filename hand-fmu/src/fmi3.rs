@@ -29,6 +29,36 @@ pub type Fmi3LogMessage = unsafe extern "C" fn(
     message: *const c_char,
 );
 
+/// `fmi3DependencyKind` (a C enum, passed as an int).
+pub type Fmi3DependencyKind = c_int;
+
+/// `fmi3IntervalQualifier` (a C enum, passed as an int).
+pub type Fmi3IntervalQualifier = c_int;
+
+/// `fmi3IntermediateUpdateCallback` (not called: intermediate updates are
+/// not used).
+pub type Fmi3IntermediateUpdateCallback = Option<
+    unsafe extern "C" fn(
+        instance_environment: *mut c_void,
+        intermediate_update_time: f64,
+        intermediate_variable_set_requested: bool,
+        intermediate_variable_get_allowed: bool,
+        intermediate_step_finished: bool,
+        can_return_early: bool,
+        early_return_requested: *mut bool,
+        early_return_time: *mut f64,
+    ),
+>;
+
+/// `fmi3ClockUpdateCallback` (scheduled execution only: not provided).
+pub type Fmi3ClockUpdateCallback = Option<unsafe extern "C" fn(instance_environment: *mut c_void)>;
+
+/// `fmi3LockPreemptionCallback` (scheduled execution only: not provided).
+pub type Fmi3LockPreemptionCallback = Option<unsafe extern "C" fn()>;
+
+/// `fmi3UnlockPreemptionCallback` (scheduled execution only: not provided).
+pub type Fmi3UnlockPreemptionCallback = Option<unsafe extern "C" fn()>;
+
 fn check_counts(n_refs: usize, n_values: usize) -> Result<()> {
     if n_refs == n_values {
         Ok(())
@@ -80,7 +110,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     _n_required_intermediate_variables: usize,
     instance_environment: *mut c_void,
     log_message: Option<Fmi3LogMessage>,
-    _intermediate_update: *mut c_void,
+    _intermediate_update: Fmi3IntermediateUpdateCallback,
 ) -> *mut c_void {
     let log = Log {
         sink: Sink::Fmi3 {
@@ -158,9 +188,9 @@ pub extern "C" fn fmi3InstantiateScheduledExecution(
     _logging_on: bool,
     instance_environment: *mut c_void,
     log_message: Option<Fmi3LogMessage>,
-    _clock_update: *mut c_void,
-    _lock_preemption: *mut c_void,
-    _unlock_preemption: *mut c_void,
+    _clock_update: Fmi3ClockUpdateCallback,
+    _lock_preemption: Fmi3LockPreemptionCallback,
+    _unlock_preemption: Fmi3UnlockPreemptionCallback,
 ) -> *mut c_void {
     refuse_instantiation(
         instance_environment,
@@ -491,13 +521,13 @@ unsupported! {
     fmi3GetClock(_vr: *const u32, _n: usize, _values: *mut bool);
     fmi3SetClock(_vr: *const u32, _n: usize, _values: *const bool);
     fmi3GetNumberOfVariableDependencies(_vr: u32, _n: *mut usize);
-    fmi3GetVariableDependencies(_dependent: u32, _element_indices_of_dependent: *mut usize, _independents: *mut u32, _element_indices_of_independents: *mut usize, _kinds: *mut c_int, _n: usize);
+    fmi3GetVariableDependencies(_dependent: u32, _element_indices_of_dependent: *mut usize, _independents: *mut u32, _element_indices_of_independents: *mut usize, _kinds: *mut Fmi3DependencyKind, _n: usize);
     fmi3GetDirectionalDerivative(_unknowns: *const u32, _n_unknowns: usize, _knowns: *const u32, _n_knowns: usize, _seed: *const f64, _n_seed: usize, _sensitivity: *mut f64, _n_sensitivity: usize);
     fmi3GetAdjointDerivative(_unknowns: *const u32, _n_unknowns: usize, _knowns: *const u32, _n_knowns: usize, _seed: *const f64, _n_seed: usize, _sensitivity: *mut f64, _n_sensitivity: usize);
     fmi3EnterConfigurationMode();
     fmi3ExitConfigurationMode();
-    fmi3GetIntervalDecimal(_vr: *const u32, _n: usize, _intervals: *mut f64, _qualifiers: *mut c_int);
-    fmi3GetIntervalFraction(_vr: *const u32, _n: usize, _counters: *mut u64, _resolutions: *mut u64, _qualifiers: *mut c_int);
+    fmi3GetIntervalDecimal(_vr: *const u32, _n: usize, _intervals: *mut f64, _qualifiers: *mut Fmi3IntervalQualifier);
+    fmi3GetIntervalFraction(_vr: *const u32, _n: usize, _counters: *mut u64, _resolutions: *mut u64, _qualifiers: *mut Fmi3IntervalQualifier);
     fmi3GetShiftDecimal(_vr: *const u32, _n: usize, _shifts: *mut f64);
     fmi3GetShiftFraction(_vr: *const u32, _n: usize, _counters: *mut u64, _resolutions: *mut u64);
     fmi3SetIntervalDecimal(_vr: *const u32, _n: usize, _intervals: *const f64);

@@ -24,6 +24,8 @@ pub mod fmi2;
 pub mod fmi3;
 pub mod model_description;
 pub mod package;
+#[cfg(test)]
+mod panic_tests;
 pub mod resources;
 pub mod settings;
 
