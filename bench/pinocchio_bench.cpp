@@ -1,6 +1,6 @@
 // Pinocchio side of the dexhand race (bench/race.sh builds and runs it).
 //
-//   pinocchio_bench <model.urdf> <states.txt> <repeats>
+//   pinocchio_bench <model.urdf> <states.txt> <repeats> [row]
 //
 // Reads the URDF with Pinocchio's own parser and the states written by
 // `cargo run --release -p hand-dynamics --example race` (coordinates and
@@ -11,7 +11,9 @@
 // where the time is the best of <repeats> loops over all states divided by
 // the number of states, and the checksum is the sum of |entries| of the
 // result over all states (invariant under the joint order, so dexhand can
-// check it computed the same thing).
+// check it computed the same thing). With a fifth argument <row> only that
+// row is timed (for instruction counts: run under `perf stat` or callgrind
+// with two repeat counts and divide the difference by 256 × their difference).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -111,7 +113,9 @@ static double best_ns(int repeats, size_t n, F &body) {
 }
 
 int main(int argc, char **argv) {
-  if (argc != 4) fail("usage: pinocchio_bench <model.urdf> <states.txt> <repeats>");
+  if (argc != 4 && argc != 5) fail("usage: pinocchio_bench <model.urdf> <states.txt> <repeats> [row]");
+  const std::string only = argc == 5 ? argv[4] : "";
+  auto timed = [&](const char *row) { return only.empty() || only == row; };
   pin::Model model;
   pin::urdf::buildModel(argv[1], model);
   pin::Data data(model);
@@ -172,13 +176,13 @@ int main(int argc, char **argv) {
   }
   jac.setZero();
 
-  std::printf("fk %.3f %.17g\n", best_ns(repeats, n, fk), c_fk);
-  std::printf("jacobian %.3f %.17g\n", best_ns(repeats, n, one_jacobian), c_j1);
-  std::printf("jacobians %.3f %.17g\n", best_ns(repeats, n, all_jacobians), c_jall);
-  std::printf("rnea %.3f %.17g\n", best_ns(repeats, n, rnea), c_rnea);
-  std::printf("crba %.3f %.17g\n", best_ns(repeats, n, crba), c_crba);
-  std::printf("aba %.3f %.17g\n", best_ns(repeats, n, aba), c_aba);
-  std::printf("coriolis %.3f %.17g\n", best_ns(repeats, n, coriolis), c_c);
-  std::printf("gravity %.3f %.17g\n", best_ns(repeats, n, gravity), c_g);
+  if (timed("fk")) std::printf("fk %.3f %.17g\n", best_ns(repeats, n, fk), c_fk);
+  if (timed("jacobian")) std::printf("jacobian %.3f %.17g\n", best_ns(repeats, n, one_jacobian), c_j1);
+  if (timed("jacobians")) std::printf("jacobians %.3f %.17g\n", best_ns(repeats, n, all_jacobians), c_jall);
+  if (timed("rnea")) std::printf("rnea %.3f %.17g\n", best_ns(repeats, n, rnea), c_rnea);
+  if (timed("crba")) std::printf("crba %.3f %.17g\n", best_ns(repeats, n, crba), c_crba);
+  if (timed("aba")) std::printf("aba %.3f %.17g\n", best_ns(repeats, n, aba), c_aba);
+  if (timed("coriolis")) std::printf("coriolis %.3f %.17g\n", best_ns(repeats, n, coriolis), c_c);
+  if (timed("gravity")) std::printf("gravity %.3f %.17g\n", best_ns(repeats, n, gravity), c_g);
   return 0;
 }

@@ -17,6 +17,10 @@
 //! over all states; the checksums must agree to 1e-9 relative, so both
 //! sides provably computed the same quantity. Prints a markdown table of
 //! the medians over the runs: Pinocchio ns/call, dexhand ns/call, ratio.
+//!
+//! `--only <row>` times that row alone (on both sides); `--no-pinocchio`
+//! times dexhand alone and prints its ns/call. `bench/count.sh` uses both to
+//! count instructions per call under callgrind.
 
 use std::collections::BTreeMap;
 use std::hint::black_box;
@@ -120,7 +124,9 @@ fn time_dexhand(
     tips: &[usize],
     s: &States,
     repeats: usize,
+    only: Option<&str>,
 ) -> Result<BTreeMap<String, (f64, f64)>> {
+    let timed = |row: usize| only.is_none_or(|o| o == ROWS[row].0);
     let mut d = DynamicsData::new(model);
     let mut jac = Matrix6xX::zeros(model.nq());
     let tip = tips[0];
@@ -144,44 +150,64 @@ fn time_dexhand(
         sums[6] += abs_sum(coriolis_matrix(model, &mut d, q, v)?.iter());
         sums[7] += abs_sum(gravity(model, &mut d, q)?);
     }
-    // The timed bodies: inputs were validated above, so `expect` cannot fire.
-    const OK: &str = "validated state";
-    let mut times = [0.0; 8];
-    times[0] = best_ns(repeats, |k| {
-        forward_kinematics(model, &mut d.kinematics, &s.q[k]).expect(OK);
-        d.kinematics.frame_poses[tip].translation.x
-    });
-    // Jacobians straight from q, as Pinocchio's computeFrameJacobian: each
-    // call computes the poses of its own chain only (for a hand's disjoint
-    // fingers, all tips together touch every joint once).
-    times[1] = best_ns(repeats, |k| {
-        compute_frame_jacobian(model, &mut d.kinematics, &s.q[k], tip, &mut jac).expect(OK);
-        jac[(0, 0)]
-    });
-    times[2] = best_ns(repeats, |k| {
-        let mut x = 0.0;
-        for &t in tips {
-            compute_frame_jacobian(model, &mut d.kinematics, &s.q[k], t, &mut jac).expect(OK);
-            x += jac[(0, 0)];
+    let mut times = [f64::NAN; 8];
+    for (i, t) in times.iter_mut().enumerate() {
+        if timed(i) {
+            *t = time_row(i, model, &mut d, &mut jac, tips, s, repeats);
         }
-        x
-    });
-    times[3] = best_ns(repeats, |k| {
-        rnea(model, &mut d, &s.q[k], &s.v[k], &s.a[k]).expect(OK)[0]
-    });
-    times[4] = best_ns(repeats, |k| crba(model, &mut d, &s.q[k]).expect(OK)[(0, 0)]);
-    times[5] = best_ns(repeats, |k| {
-        aba(model, &mut d, &s.q[k], &s.v[k], &s.tau[k]).expect(OK)[0]
-    });
-    times[6] = best_ns(repeats, |k| {
-        coriolis_matrix(model, &mut d, &s.q[k], &s.v[k]).expect(OK)[(0, 0)]
-    });
-    times[7] = best_ns(repeats, |k| gravity(model, &mut d, &s.q[k]).expect(OK)[0]);
+    }
     Ok(ROWS
         .iter()
         .enumerate()
         .map(|(i, (row, _))| (row.to_string(), (times[i], sums[i])))
         .collect())
+}
+
+/// ns per call of row `row` (an index into [`ROWS`]) for dexhand. The inputs
+/// were validated by the checksum pass, so `expect` cannot fire.
+fn time_row(
+    row: usize,
+    model: &Model,
+    d: &mut DynamicsData,
+    jac: &mut Matrix6xX<f64>,
+    tips: &[usize],
+    s: &States,
+    repeats: usize,
+) -> f64 {
+    const OK: &str = "validated state";
+    let tip = tips[0];
+    match row {
+        0 => best_ns(repeats, |k| {
+            forward_kinematics(model, &mut d.kinematics, &s.q[k]).expect(OK);
+            d.kinematics.frame_poses[tip].translation.x
+        }),
+        // Jacobians straight from q, as Pinocchio's computeFrameJacobian: each
+        // call computes the poses of its own chain only (for a hand's disjoint
+        // fingers, all tips together touch every joint once).
+        1 => best_ns(repeats, |k| {
+            compute_frame_jacobian(model, &mut d.kinematics, &s.q[k], tip, jac).expect(OK);
+            jac[(0, 0)]
+        }),
+        2 => best_ns(repeats, |k| {
+            let mut x = 0.0;
+            for &t in tips {
+                compute_frame_jacobian(model, &mut d.kinematics, &s.q[k], t, jac).expect(OK);
+                x += jac[(0, 0)];
+            }
+            x
+        }),
+        3 => best_ns(repeats, |k| {
+            rnea(model, d, &s.q[k], &s.v[k], &s.a[k]).expect(OK)[0]
+        }),
+        4 => best_ns(repeats, |k| crba(model, d, &s.q[k]).expect(OK)[(0, 0)]),
+        5 => best_ns(repeats, |k| {
+            aba(model, d, &s.q[k], &s.v[k], &s.tau[k]).expect(OK)[0]
+        }),
+        6 => best_ns(repeats, |k| {
+            coriolis_matrix(model, d, &s.q[k], &s.v[k]).expect(OK)[(0, 0)]
+        }),
+        _ => best_ns(repeats, |k| gravity(model, d, &s.q[k]).expect(OK)[0]),
+    }
 }
 
 /// (ns per call, checksum) per row from the Pinocchio binary.
@@ -190,11 +216,13 @@ fn time_pinocchio(
     urdf: &Path,
     states: &Path,
     repeats: usize,
+    only: Option<&str>,
 ) -> Result<BTreeMap<String, (f64, f64)>> {
     let output = Command::new(binary)
         .arg(urdf)
         .arg(states)
         .arg(repeats.to_string())
+        .args(only)
         .output()?;
     if !output.status.success() {
         return Err(format!(
@@ -229,6 +257,8 @@ struct Options {
     dir: PathBuf,
     runs: usize,
     repeats: usize,
+    only: Option<String>,
+    pinocchio_too: bool,
     models: Vec<(String, PathBuf)>,
 }
 
@@ -238,6 +268,8 @@ fn parse_args() -> Result<Options> {
         dir: PathBuf::from("target/race"),
         runs: 3,
         repeats: 200,
+        only: None,
+        pinocchio_too: true,
         models: Vec::new(),
     };
     let mut args = std::env::args().skip(1);
@@ -248,6 +280,14 @@ fn parse_args() -> Result<Options> {
             "--dir" => o.dir = value()?.into(),
             "--runs" => o.runs = value()?.parse()?,
             "--repeats" => o.repeats = value()?.parse()?,
+            "--only" => {
+                let row = value()?;
+                if !ROWS.iter().any(|(r, _)| *r == row) {
+                    return Err(format!("--only: no row `{row}`").into());
+                }
+                o.only = Some(row);
+            }
+            "--no-pinocchio" => o.pinocchio_too = false,
             _ => match arg.split_once('=') {
                 Some((label, path)) => o.models.push((label.to_string(), path.into())),
                 None => return Err(format!("unknown argument `{arg}` (want label=urdf)").into()),
@@ -285,16 +325,26 @@ fn main() -> Result<()> {
         write_states(&model, &tips, &states, &file)?;
         let mut pin_ns: BTreeMap<String, Vec<f64>> = BTreeMap::new();
         let mut our_ns: BTreeMap<String, Vec<f64>> = BTreeMap::new();
+        let rows: Vec<&(&str, &str)> = ROWS
+            .iter()
+            .filter(|(r, _)| o.only.as_deref().is_none_or(|only| only == *r))
+            .collect();
         for run in 0..o.runs {
-            let theirs = time_pinocchio(&o.pinocchio, urdf, &file, o.repeats)?;
-            let ours = time_dexhand(&model, &tips, &states, o.repeats)?;
-            for (row, _) in ROWS {
-                let (&(pt, ps), &(ot, os)) = (
-                    theirs
-                        .get(*row)
-                        .ok_or(format!("pinocchio printed no `{row}`"))?,
-                    ours.get(*row).ok_or(format!("no `{row}`"))?,
-                );
+            let theirs = if o.pinocchio_too {
+                time_pinocchio(&o.pinocchio, urdf, &file, o.repeats, o.only.as_deref())?
+            } else {
+                BTreeMap::new()
+            };
+            let ours = time_dexhand(&model, &tips, &states, o.repeats, o.only.as_deref())?;
+            for (row, _) in &rows {
+                let &(ot, os) = ours.get(*row).ok_or(format!("no `{row}`"))?;
+                our_ns.entry(row.to_string()).or_default().push(ot);
+                if !o.pinocchio_too {
+                    continue;
+                }
+                let &(pt, ps) = theirs
+                    .get(*row)
+                    .ok_or(format!("pinocchio printed no `{row}`"))?;
                 let mismatch = (ps - os).abs() / ps.abs().max(1e-300);
                 if mismatch > 1e-9 {
                     return Err(format!(
@@ -303,17 +353,21 @@ fn main() -> Result<()> {
                     .into());
                 }
                 pin_ns.entry(row.to_string()).or_default().push(pt);
-                our_ns.entry(row.to_string()).or_default().push(ot);
             }
             eprintln!("{label}: run {} of {} done", run + 1, o.runs);
         }
-        for (row, name) in ROWS {
-            let p = median(pin_ns[*row].clone());
+        for (row, name) in &rows {
             let d = median(our_ns[*row].clone());
+            let (p, ratio) = match pin_ns.get(*row) {
+                Some(p) => {
+                    let p = median(p.clone());
+                    (format!("{p:.0}"), format!("{:.2}", d / p))
+                }
+                None => ("–".into(), "–".into()),
+            };
             table.push_str(&format!(
-                "| {label} (nq {}) | {name} | {p:.0} | {d:.0} | {:.2} |\n",
-                model.nq(),
-                d / p
+                "| {label} (nq {}) | {name} | {p} | {d:.0} | {ratio} |\n",
+                model.nq()
             ));
         }
     }
