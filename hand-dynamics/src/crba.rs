@@ -1,43 +1,140 @@
 //! Composite rigid-body algorithm: the joint-space mass matrix.
 
-use hand_kinematics::Model;
+use hand_kinematics::{Joint, JointKind, Model};
+use nalgebra::Vector3;
 
 use crate::data::DynamicsData;
-use crate::error::Result;
-use crate::kinematic_terms::update_position_terms;
+use crate::error::{check_vector, Result};
+use crate::local_transform::LocalTransform;
+use crate::spatial::{Force, Motion, SpatialInertia};
+
+/// The motion subspace S_j of a joint in its own body frame, sorted by how
+/// cheaply it pairs with a force: a revolute joint about ±e_k (every D-H
+/// joint, most URDF joints) reads one component, S_jᵀ f = σ n_k.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum LocalSubspace {
+    /// Revolute about σ e_k: S = (σ e_k, 0).
+    Coordinate { k: usize, sign: f64 },
+    /// Any other joint: S = (a, 0) (revolute) or (0, a) (prismatic).
+    General(Motion),
+}
+
+impl LocalSubspace {
+    /// S_j of `joint` in its body frame.
+    #[inline]
+    pub(crate) fn of(joint: &Joint) -> Self {
+        let a = joint.axis.into_inner();
+        match joint.kind {
+            JointKind::Revolute => match coordinate_axis(&a) {
+                Some((k, sign)) => LocalSubspace::Coordinate { k, sign },
+                None => LocalSubspace::General(Motion {
+                    angular: a,
+                    linear: Vector3::zeros(),
+                }),
+            },
+            JointKind::Prismatic => LocalSubspace::General(Motion {
+                angular: Vector3::zeros(),
+                linear: a,
+            }),
+        }
+    }
+
+    /// The power pairing S_jᵀ f.
+    #[inline(always)]
+    pub(crate) fn dot(&self, f: &Force) -> f64 {
+        match *self {
+            LocalSubspace::Coordinate { k, sign } => sign * f.angular[k],
+            LocalSubspace::General(s) => s.dot(f),
+        }
+    }
+
+    /// (F, S_jᵀ F) with F = I S_j: for S = σ e_k, F = σ (I_O e_k, e_k × h)
+    /// and S_jᵀ F = (I_O)_kk.
+    #[inline(always)]
+    fn momentum(&self, inertia: &SpatialInertia) -> (Force, f64) {
+        match *self {
+            LocalSubspace::Coordinate { k, sign } => {
+                let h = &inertia.first_moment;
+                let e_cross_h = match k {
+                    0 => Vector3::new(0.0, -h.z, h.y),
+                    1 => Vector3::new(h.z, 0.0, -h.x),
+                    _ => Vector3::new(-h.y, h.x, 0.0),
+                };
+                let force = Force {
+                    angular: inertia.rotational.column(k) * sign,
+                    linear: e_cross_h * sign,
+                };
+                (force, inertia.rotational[(k, k)])
+            }
+            LocalSubspace::General(s) => {
+                let force = inertia.apply(&s);
+                (force, s.dot(&force))
+            }
+        }
+    }
+}
+
+/// `Some((k, σ))` when `a` = σ e_k exactly.
+#[inline(always)]
+fn coordinate_axis(a: &Vector3<f64>) -> Option<(usize, f64)> {
+    if a.x == 0.0 && a.y == 0.0 {
+        Some((2, a.z))
+    } else if a.y == 0.0 && a.z == 0.0 {
+        Some((0, a.x))
+    } else if a.x == 0.0 && a.z == 0.0 {
+        Some((1, a.y))
+    } else {
+        None
+    }
+}
 
 /// The mass matrix M(q) (nq × nq, symmetric, both triangles filled) by the
-/// composite rigid-body algorithm in world coordinates: I^c_j = I_j + Σ I^c
-/// of its children; F = I^c_j S_j; M_θ(i, j) = S_iᵀ F for j and every
-/// ancestor i of j; rotor armature on the diagonal; then M = Sᵀ M_θ S through
-/// the couplings, accumulated directly (M(c_i, c_j) += r_i r_j M_θ(i, j)).
-/// The result is in `data.mass_matrix`.
+/// composite rigid-body algorithm in body coordinates (Featherstone §6.2;
+/// Pinocchio's `crba`), which needs no world poses:
+/// ^λT_j = placement_j · motion_j(θ_j) per joint; from the leaves to the
+/// base, with I^c_j the composite inertia of the subtree of j in frame j
+/// (started at the body inertia, linear form about the body origin),
+/// F = I^c_j S_j, M_θ(j, j) = S_jᵀ F + armature_j, then for every ancestor i
+/// of j, F ← ^λX*_child F (one frame up) and M_θ(i, j) = S_iᵀ F; finally
+/// I^c_λ += ^λX*_j I^c_j ^jX_λ. For a joint about a coordinate axis σ e_k
+/// (S = (σ e_k, 0)), F is a column of I^c and S_iᵀ F one component.
+/// M = Sᵀ M_θ S through the couplings is accumulated directly
+/// (M(c_i, c_j) += r_i r_j M_θ(i, j)). The result is in `data.mass_matrix`;
+/// the body poses in `data.kinematics` are left as they were.
 pub fn crba<'a>(
     model: &Model,
     data: &'a mut DynamicsData,
     q: &[f64],
 ) -> Result<&'a nalgebra::DMatrix<f64>> {
-    update_position_terms(model, data, q)?;
-    data.composites.copy_from_slice(&data.inertias);
+    check_vector(model, "q", q)?;
+    data.check_model(model)?;
+    let joints = model.joints();
+    for (j, joint) in joints.iter().enumerate() {
+        let theta = joint.coupling.position(q[joint.coupling.coordinate]);
+        data.local_transforms[j] = LocalTransform::of(joint, theta);
+        data.local_subspaces[j] = LocalSubspace::of(joint);
+        let body = &joint.inertia;
+        data.composites[j] = SpatialInertia::from_com(body.mass, &body.com, &body.inertia);
+    }
     let m = &mut data.mass_matrix;
     m.as_mut_slice().fill(0.0);
-    let joints = model.joints();
     for j in (0..joints.len()).rev() {
         let joint = &joints[j];
         let composite = data.composites[j];
-        if let Some(p) = joint.parent {
-            data.composites[p] += composite;
-        }
-        let force = composite.apply(&data.subspaces[j]);
+        let (mut force, diagonal) = data.local_subspaces[j].momentum(&composite);
         let (cj, rj) = (joint.coupling.coordinate, joint.coupling.ratio);
-        m[(cj, cj)] += rj * rj * (data.subspaces[j].dot(&force) + joint.dynamics.armature);
-        let mut ancestor = joint.parent;
-        while let Some(i) = ancestor {
+        m[(cj, cj)] += rj * rj * (diagonal + joint.dynamics.armature);
+        let mut child = j;
+        while let Some(i) = joints[child].parent {
+            force = data.local_transforms[child].force_to_parent(&force);
             let (ci, ri) = (joints[i].coupling.coordinate, joints[i].coupling.ratio);
-            let mij = ri * rj * data.subspaces[i].dot(&force);
+            let mij = ri * rj * data.local_subspaces[i].dot(&force);
             m[(ci, cj)] += mij;
             m[(cj, ci)] += mij;
-            ancestor = joints[i].parent;
+            child = i;
+        }
+        if let Some(p) = joint.parent {
+            data.composites[p] += data.local_transforms[j].inertia_to_parent(&composite);
         }
     }
     Ok(&data.mass_matrix)

@@ -1,8 +1,11 @@
 //! Buffers of the dynamics algorithms, sized once from a model.
 
-use hand_kinematics::Model;
+use hand_kinematics::{KinematicsError, Model, Pose};
 use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
 
+use crate::crba::LocalSubspace;
+use crate::error::Result;
+use crate::local_transform::LocalTransform;
 use crate::spatial::{Force, Motion, SpatialInertia};
 
 /// Working memory of the dynamics algorithms for one [`Model`], the
@@ -23,8 +26,12 @@ pub struct DynamicsData {
     pub(crate) subspaces: Vec<Motion>,
     /// World spatial inertia of every body.
     pub(crate) inertias: Vec<SpatialInertia>,
-    /// Composite (subtree) inertias of the CRBA.
+    /// Composite (subtree) inertias of the CRBA, each in its body frame.
     pub(crate) composites: Vec<SpatialInertia>,
+    /// Body frame in the parent body frame, ^λT_j = placement · motion(θ_j) (CRBA).
+    pub(crate) local_transforms: Vec<LocalTransform>,
+    /// Motion subspace of every joint in its body frame (CRBA).
+    pub(crate) local_subspaces: Vec<LocalSubspace>,
     /// Spatial velocity of every body.
     pub(crate) velocities: Vec<Motion>,
     /// Spatial acceleration of every body.
@@ -73,6 +80,8 @@ impl DynamicsData {
             subspaces: vec![Motion::zero(); nj],
             inertias: vec![SpatialInertia::default(); nj],
             composites: vec![SpatialInertia::default(); nj],
+            local_transforms: vec![LocalTransform::General(Pose::identity()); nj],
+            local_subspaces: vec![LocalSubspace::General(Motion::zero()); nj],
             velocities: vec![Motion::zero(); nj],
             accelerations: vec![Motion::zero(); nj],
             forces: vec![Force::zero(); nj],
@@ -91,6 +100,30 @@ impl DynamicsData {
             gravity: DVector::zeros(nq),
             qdd: DVector::zeros(nq),
             torque_buffer: DVector::zeros(nq),
+        }
+    }
+
+    /// Checks that these buffers were sized for `model` (nj bodies, nq
+    /// coordinates, and the kinematic `Data` too), so that the algorithms
+    /// never index out of bounds.
+    pub(crate) fn check_model(&self, model: &Model) -> Result<()> {
+        self.kinematics.check_model(model)?;
+        let sizes = (self.local_transforms.len(), self.mass_matrix.nrows());
+        if sizes == (model.nj(), model.nq()) && self.composites.len() == model.nj() {
+            Ok(())
+        } else {
+            Err(KinematicsError::InvalidParameter {
+                what: "dynamics data".into(),
+                reason: format!(
+                    "sized for another model ({} joints, {} coordinates; model `{}` has {}, {})",
+                    sizes.0,
+                    sizes.1,
+                    model.name,
+                    model.nj(),
+                    model.nq()
+                ),
+            }
+            .into())
         }
     }
 }

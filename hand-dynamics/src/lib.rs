@@ -32,6 +32,7 @@ pub mod gravity;
 pub mod integrator;
 pub mod joint_limits;
 mod kinematic_terms;
+mod local_transform;
 pub mod operational_space;
 mod parameter_checks;
 pub mod rnea;

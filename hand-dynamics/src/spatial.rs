@@ -1,9 +1,12 @@
-//! Spatial (6-D) algebra in world coordinates at the world origin, in
-//! Featherstone's [angular; linear] order. Internal to the dynamics; the
-//! public Jacobians of `hand-kinematics` use [linear; angular].
+//! Spatial (6-D) algebra in Featherstone's [angular; linear] order, in the
+//! axes and about the origin of one frame: the world for most algorithms, the
+//! body frames in the CRBA (see [`Force::to_parent`] and
+//! [`SpatialInertia::to_parent`] for the change of frame). Internal to the
+//! dynamics; the public Jacobians of `hand-kinematics` use [linear; angular].
 
 use std::ops::{Add, AddAssign, Mul, Sub};
 
+use hand_kinematics::Pose;
 use nalgebra::{Matrix3, Vector3};
 
 /// A spatial motion (twist or acceleration): angular part ω and the linear
@@ -105,6 +108,20 @@ impl Force {
     }
 }
 
+impl Force {
+    /// The same force in the parent frame, where this frame sits at
+    /// `pose` = (R, t): X* f = (R n + t × R f, R f).
+    #[inline(always)]
+    pub fn to_parent(&self, pose: &Pose) -> Force {
+        let r = pose.rotation.matrix();
+        let linear = r * self.linear;
+        Force {
+            angular: r * self.angular + pose.translation.vector.cross(&linear),
+            linear,
+        }
+    }
+}
+
 impl Add for Force {
     type Output = Force;
     #[inline]
@@ -161,14 +178,76 @@ pub struct SpatialInertia {
 }
 
 impl SpatialInertia {
-    /// Body of mass m, world centre of mass c and world inertia I_c about c.
+    /// Body of mass m, centre of mass c and inertia I_c about c (all in the
+    /// axes of one frame): h = m c, I_O = I_c + m (‖c‖² 1 − c cᵀ), entry by
+    /// entry (I_O)_aa = (I_c)_aa + m (c_b² + c_c²), (I_O)_ab = (I_c)_ab − m c_a c_b.
     #[inline]
     pub fn from_com(mass: f64, com: &Vector3<f64>, inertia_com: &Matrix3<f64>) -> Self {
-        let parallel = (Matrix3::identity() * com.norm_squared() - com * com.transpose()) * mass;
+        let (x, y, z) = (com.x, com.y, com.z);
+        let (xx, yy, zz) = (x * x, y * y, z * z);
+        let (xy, xz, yz) = (mass * (x * y), mass * (x * z), mass * (y * z));
+        let i = inertia_com;
         Self {
             mass,
             first_moment: com * mass,
-            rotational: inertia_com + parallel,
+            rotational: Matrix3::new(
+                i.m11 + mass * (yy + zz),
+                i.m12 - xy,
+                i.m13 - xz,
+                i.m21 - xy,
+                i.m22 + mass * (xx + zz),
+                i.m23 - yz,
+                i.m31 - xz,
+                i.m32 - yz,
+                i.m33 + mass * (xx + yy),
+            ),
+        }
+    }
+
+    /// The same inertia in the parent frame, where this frame sits at
+    /// `pose` = (R, t): the inertia rotated into the parent axes (h ← R h,
+    /// I_O ← R I_O Rᵀ), then [`SpatialInertia::translated`] by t.
+    #[inline(always)]
+    pub fn to_parent(&self, pose: &Pose) -> SpatialInertia {
+        let r = pose.rotation.matrix();
+        SpatialInertia {
+            mass: self.mass,
+            first_moment: r * self.first_moment,
+            rotational: r * self.rotational * r.transpose(),
+        }
+        .translated(&pose.translation.vector)
+    }
+
+    /// The same inertia about a new origin at −t (in the same axes: the old
+    /// origin sits at t): h' = h + m t and, with u = h + (m/2) t,
+    /// I'_O = I_O − (t uᵀ + u tᵀ) + 2 (t·u) 1 (the parallel-axis shift of the
+    /// linear form, −[t×][h×] − [h×][t×] − m [t×]², written with
+    /// [a×][b×] = b aᵀ − (a·b) 1).
+    #[inline(always)]
+    pub fn translated(&self, t: &Vector3<f64>) -> SpatialInertia {
+        let m = self.mass;
+        let u = self.first_moment + t * (0.5 * m);
+        let d = 2.0 * t.dot(&u);
+        let (xy, xz, yz) = (
+            t.x * u.y + u.x * t.y,
+            t.x * u.z + u.x * t.z,
+            t.y * u.z + u.y * t.z,
+        );
+        let i = &self.rotational;
+        SpatialInertia {
+            mass: m,
+            first_moment: self.first_moment + t * m,
+            rotational: Matrix3::new(
+                i.m11 + (d - 2.0 * t.x * u.x),
+                i.m12 - xy,
+                i.m13 - xz,
+                i.m21 - xy,
+                i.m22 + (d - 2.0 * t.y * u.y),
+                i.m23 - yz,
+                i.m31 - xz,
+                i.m32 - yz,
+                i.m33 + (d - 2.0 * t.z * u.z),
+            ),
         }
     }
 
@@ -222,6 +301,43 @@ mod tests {
         let p = (twist.linear + twist.angular.cross(&c)) * m;
         assert!((h.linear - p).norm() < 1e-14);
         assert!((h.angular - c.cross(&p)).norm() < 1e-14);
+    }
+
+    #[test]
+    fn inertia_and_force_change_frame_consistently() {
+        // A body given in a child frame at pose (R, t) in its parent: its
+        // inertia moved to the parent equals the inertia built there from
+        // the moved centre of mass and rotated I_c, and X* (I v) = I' (X v)
+        // with X v = (R ω, R v + t × R ω).
+        let pose = Pose::from_parts(
+            nalgebra::Translation3::new(0.03, -0.02, 0.05),
+            nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1),
+        );
+        let (m, c) = (0.4, Vector3::new(0.01, 0.02, -0.03));
+        let i_c = Matrix3::new(3.0, 0.2, -0.1, 0.2, 2.0, 0.3, -0.1, 0.3, 1.5) * 1e-4;
+        let child = SpatialInertia::from_com(m, &c, &i_c);
+        let r = pose.rotation.matrix();
+        let direct = SpatialInertia::from_com(
+            m,
+            &(r * c + pose.translation.vector),
+            &(r * i_c * r.transpose()),
+        );
+        let moved = child.to_parent(&pose);
+        assert!((moved.first_moment - direct.first_moment).norm() < 1e-15);
+        assert!((moved.rotational - direct.rotational).norm() < 1e-15);
+        let v = Motion {
+            angular: Vector3::new(0.4, -1.0, 0.2),
+            linear: Vector3::new(0.3, 0.1, -0.5),
+        };
+        let angular = r * v.angular;
+        let v_parent = Motion {
+            angular,
+            linear: r * v.linear + pose.translation.vector.cross(&angular),
+        };
+        let f = child.apply(&v).to_parent(&pose);
+        let g = moved.apply(&v_parent);
+        assert!((f.angular - g.angular).norm() < 1e-15);
+        assert!((f.linear - g.linear).norm() < 1e-15);
     }
 
     #[test]
