@@ -39,6 +39,9 @@ if [ ! -x "$BIN" ] || [ "$SRC" -nt "$BIN" ]; then
 fi
 (cd "$ROOT" && cargo build --quiet --release -p hand-dynamics --example race)
 RACE=$ROOT/target/release/examples/race
+# The dexhand side rewrites its (identical) state files: not over the ones
+# the Pinocchio runs read.
+mkdir -p "$OUT/count"
 
 # Total instructions of a command under callgrind.
 instructions() {
@@ -60,8 +63,8 @@ for spec in "seed_finger=$ROOT/models/seed_finger.urdf" "seed_hand=$ROOT/models/
     for row in $ROWS; do
         p1=$(instructions "$BIN" "$urdf" "$states" 1 "$row")
         p3=$(instructions "$BIN" "$urdf" "$states" 3 "$row")
-        d1=$(instructions "$RACE" --no-pinocchio --runs 1 --only "$row" --repeats 1 --dir "$OUT" "$spec")
-        d3=$(instructions "$RACE" --no-pinocchio --runs 1 --only "$row" --repeats 3 --dir "$OUT" "$spec")
+        d1=$(instructions "$RACE" --no-pinocchio --runs 1 --only "$row" --repeats 1 --dir "$OUT/count" "$spec")
+        d3=$(instructions "$RACE" --no-pinocchio --runs 1 --only "$row" --repeats 3 --dir "$OUT/count" "$spec")
         awk -v l="$label" -v r="$row" -v p=$((p3 - p1)) -v d=$((d3 - d1)) \
             'BEGIN { printf "| %s | %s | %.0f | %.0f | %.2f |\n", l, r, p / 512, d / 512, d / p }'
     done
