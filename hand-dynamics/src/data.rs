@@ -4,7 +4,7 @@ use hand_kinematics::{KinematicsError, Model, Pose};
 use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
 
 use crate::crba::LocalSubspace;
-use crate::error::Result;
+use crate::error::{DynamicsError, Result};
 use crate::local_transform::LocalTransform;
 use crate::spatial::{Force, Motion, SpatialInertia};
 
@@ -105,25 +105,35 @@ impl DynamicsData {
 
     /// Checks that these buffers were sized for `model` (nj bodies, nq
     /// coordinates, and the kinematic `Data` too), so that the algorithms
-    /// never index out of bounds.
+    /// never index out of bounds. The passing test is inlined; the error is
+    /// built out of line.
+    #[inline]
     pub(crate) fn check_model(&self, model: &Model) -> Result<()> {
         self.kinematics.check_model(model)?;
-        let sizes = (self.local_transforms.len(), self.mass_matrix.nrows());
-        if sizes == (model.nj(), model.nq()) && self.composites.len() == model.nj() {
+        if self.local_transforms.len() == model.nj()
+            && self.composites.len() == model.nj()
+            && self.mass_matrix.nrows() == model.nq()
+        {
             Ok(())
         } else {
-            Err(KinematicsError::InvalidParameter {
-                what: "dynamics data".into(),
-                reason: format!(
-                    "sized for another model ({} joints, {} coordinates; model `{}` has {}, {})",
-                    sizes.0,
-                    sizes.1,
-                    model.name,
-                    model.nj(),
-                    model.nq()
-                ),
-            }
-            .into())
+            Err(self.mismatch(model))
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn mismatch(&self, model: &Model) -> DynamicsError {
+        KinematicsError::InvalidParameter {
+            what: "dynamics data".into(),
+            reason: format!(
+                "sized for another model ({} joints, {} coordinates; model `{}` has {}, {})",
+                self.local_transforms.len(),
+                self.mass_matrix.nrows(),
+                model.name,
+                model.nj(),
+                model.nq()
+            ),
+        }
+        .into()
     }
 }

@@ -21,8 +21,21 @@ pub enum DynamicsError {
 /// Shorthand for results of this crate.
 pub type Result<T> = std::result::Result<T, DynamicsError>;
 
-/// Checks that a joint-space vector has length nq and is finite.
+/// Checks that a joint-space vector has length nq and is finite. The test
+/// that passes is inlined into the caller (a length compare and one finite
+/// test per entry); only a failure calls `Model::check_configuration`, which
+/// names the offending entry.
+#[inline(always)]
 pub(crate) fn check_vector(model: &hand_kinematics::Model, what: &str, v: &[f64]) -> Result<()> {
+    if v.len() == model.nq() && v.iter().all(|x| x.is_finite()) {
+        return Ok(());
+    }
+    report_bad_vector(model, what, v)
+}
+
+#[cold]
+#[inline(never)]
+fn report_bad_vector(model: &hand_kinematics::Model, what: &str, v: &[f64]) -> Result<()> {
     model
         .check_configuration(what, v)
         .map_err(DynamicsError::from)

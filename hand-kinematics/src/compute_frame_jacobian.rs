@@ -4,6 +4,7 @@ use nalgebra::Matrix6xX;
 
 use crate::data::Data;
 use crate::error::Result;
+use crate::forward_kinematics::check_posture;
 use crate::frame_jacobian::frame_jacobian;
 use crate::model::Model;
 
@@ -20,7 +21,7 @@ pub fn compute_frame_jacobian(
     frame: usize,
     jacobian: &mut Matrix6xX<f64>,
 ) -> Result<()> {
-    model.check_configuration("q", q)?;
+    check_posture(model, q)?;
     model.check_frame(frame)?;
     data.check_model(model)?;
     let joints = model.joints();

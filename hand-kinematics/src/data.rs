@@ -48,23 +48,37 @@ impl Data {
 
     /// Checks that this `Data` was sized for `model` (same joint, frame and
     /// coordinate counts), so that algorithms never index out of bounds.
+    /// The passing test is inlined; the error is built out of line.
+    #[inline]
     pub fn check_model(&self, model: &Model) -> crate::Result<()> {
-        let sizes = (
+        if self.sizes() == (model.nj(), model.frames().len(), model.nq()) {
+            Ok(())
+        } else {
+            Err(self.mismatch(model))
+        }
+    }
+
+    /// (joints, frames, coordinates) these buffers were sized for.
+    #[inline]
+    fn sizes(&self) -> (usize, usize, usize) {
+        (
             self.body_poses.len(),
             self.frame_poses.len(),
             self.jacobian.ncols(),
-        );
+        )
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn mismatch(&self, model: &Model) -> crate::KinematicsError {
+        let sizes = self.sizes();
         let expected = (model.nj(), model.frames().len(), model.nq());
-        if sizes == expected {
-            Ok(())
-        } else {
-            Err(crate::KinematicsError::InvalidParameter {
-                what: "data".into(),
-                reason: format!(
-                    "sized for another model ({} joints, {} frames, {} coordinates; model `{}` has {}, {}, {})",
-                    sizes.0, sizes.1, sizes.2, model.name, expected.0, expected.1, expected.2
-                ),
-            })
+        crate::KinematicsError::InvalidParameter {
+            what: "data".into(),
+            reason: format!(
+                "sized for another model ({} joints, {} frames, {} coordinates; model `{}` has {}, {}, {})",
+                sizes.0, sizes.1, sizes.2, model.name, expected.0, expected.1, expected.2
+            ),
         }
     }
 

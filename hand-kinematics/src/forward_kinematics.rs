@@ -29,7 +29,7 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
 /// of every body, not the named frames (what the dynamics algorithms need).
 pub fn forward_kinematics_bodies(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
     data.check_model(model)?;
-    model.check_configuration("q", q)?;
+    check_posture(model, q)?;
     model.joint_positions_into(q, &mut data.joint_positions);
     for (j, joint) in model.joints.iter().enumerate() {
         let local = joint.local_pose(data.joint_positions[j]);
@@ -41,6 +41,23 @@ pub fn forward_kinematics_bodies(model: &Model, data: &mut Data, q: &[f64]) -> R
         data.body_poses[j] = world;
     }
     Ok(())
+}
+
+/// `Model::check_configuration("q", q)` with the passing test inlined into
+/// the caller (length and one finite test per entry); only a failure pays
+/// for the call that names the offending entry.
+#[inline(always)]
+pub(crate) fn check_posture(model: &Model, q: &[f64]) -> Result<()> {
+    if q.len() == model.nq() && q.iter().all(|x| x.is_finite()) {
+        return Ok(());
+    }
+    report_bad_posture(model, q)
+}
+
+#[cold]
+#[inline(never)]
+fn report_bad_posture(model: &Model, q: &[f64]) -> Result<()> {
+    model.check_configuration("q", q)
 }
 
 /// Recomputes the world pose of every named frame from the body poses.
