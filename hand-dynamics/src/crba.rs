@@ -111,8 +111,9 @@ pub fn crba<'a>(
     let joints = model.joints();
     for (j, joint) in joints.iter().enumerate() {
         let theta = joint.coupling.position(q[joint.coupling.coordinate]);
-        data.local_transforms[j] = LocalTransform::of(joint, theta);
-        data.local_subspaces[j] = LocalSubspace::of(joint);
+        let subspace = LocalSubspace::of(joint);
+        data.local_transforms[j] = LocalTransform::of(joint, theta, &subspace);
+        data.local_subspaces[j] = subspace;
         let body = &joint.inertia;
         data.composites[j] = SpatialInertia::from_com(body.mass, &body.com, &body.inertia);
     }
@@ -126,9 +127,17 @@ pub fn crba<'a>(
         m[(cj, cj)] += rj * rj * (diagonal + joint.dynamics.armature);
         let mut child = j;
         while let Some(i) = joints[child].parent {
-            force = data.local_transforms[child].force_to_parent(&force);
+            let transform = &data.local_transforms[child];
+            let subspace = &data.local_subspaces[i];
+            let pairing = if joints[i].parent.is_none() {
+                // The base-most joint: no further step, one component.
+                transform.project_to_parent(subspace, &force)
+            } else {
+                force = transform.force_to_parent(&force);
+                subspace.dot(&force)
+            };
             let (ci, ri) = (joints[i].coupling.coordinate, joints[i].coupling.ratio);
-            let mij = ri * rj * data.local_subspaces[i].dot(&force);
+            let mij = ri * rj * pairing;
             m[(ci, cj)] += mij;
             m[(cj, ci)] += mij;
             child = i;

@@ -2,9 +2,10 @@
 //! motion_j(θ_j), specialised for the joints hands are made of, and the
 //! change of frame of forces and inertias it carries out.
 
-use hand_kinematics::{Joint, JointKind, Pose};
+use hand_kinematics::{Joint, Pose};
 use nalgebra::{Matrix3, Vector3};
 
+use crate::crba::LocalSubspace;
 use crate::spatial::{Force, SpatialInertia};
 
 /// ^λT_j, specialised when it is a turn about a coordinate axis.
@@ -26,24 +27,14 @@ pub(crate) enum LocalTransform {
 }
 
 impl LocalTransform {
-    /// ^λT_j of `joint` at joint position θ.
+    /// ^λT_j of `joint` at joint position θ; `subspace` is its
+    /// [`LocalSubspace::of`].
     #[inline]
-    pub(crate) fn of(joint: &Joint, theta: f64) -> Self {
+    pub(crate) fn of(joint: &Joint, theta: f64, subspace: &LocalSubspace) -> Self {
         let placement = &joint.placement;
-        if joint.kind == JointKind::Revolute && placement.rotation.matrix() == &Matrix3::identity()
-        {
-            let a = joint.axis.as_ref();
-            let axis = if a.x == 0.0 && a.y == 0.0 {
-                Some((2, a.z))
-            } else if a.y == 0.0 && a.z == 0.0 {
-                Some((0, a.x))
-            } else if a.x == 0.0 && a.z == 0.0 {
-                Some((1, a.y))
-            } else {
-                None
-            };
-            if let Some((k, sign)) = axis {
-                let (s, c) = (sign * theta).sin_cos();
+        if let LocalSubspace::Coordinate { k, sign } = *subspace {
+            if placement.rotation.matrix() == &Matrix3::identity() {
+                let (s, c) = hand_kinematics::joint::sin_cos(sign * theta);
                 return LocalTransform::AxisTurn {
                     k,
                     c,
@@ -67,6 +58,44 @@ impl LocalTransform {
                 }
             }
             LocalTransform::General(ref pose) => f.to_parent(pose),
+        }
+    }
+
+    /// S_λᵀ (X* f): the pairing of a force of frame j, moved to the parent,
+    /// with the parent's motion subspace, for the last step of a chain. For
+    /// S_λ = σ e_k only component k is formed, for a general (R, t)
+    /// σ (R_k · n + t_a (R_b · f) − t_b (R_a · f)) with R_k the k-th row of R
+    /// and (a, b) the axes after k.
+    #[inline(always)]
+    pub(crate) fn project_to_parent(&self, subspace: &LocalSubspace, f: &Force) -> f64 {
+        match (self, *subspace) {
+            (LocalTransform::General(pose), LocalSubspace::Coordinate { k, sign }) => {
+                let r = pose.rotation.matrix();
+                let t = &pose.translation.vector;
+                let (a, b) = match k {
+                    0 => (1, 2),
+                    1 => (2, 0),
+                    _ => (0, 1),
+                };
+                let row = |i: usize, v: &Vector3<f64>| {
+                    r[(i, 0)] * v.x + r[(i, 1)] * v.y + r[(i, 2)] * v.z
+                };
+                sign * (row(k, &f.angular) + t[a] * row(b, &f.linear) - t[b] * row(a, &f.linear))
+            }
+            (
+                &LocalTransform::AxisTurn { k: axis, c, s, t },
+                LocalSubspace::Coordinate { k, sign },
+            ) => {
+                let n = turn(axis, c, s, &f.angular);
+                let g = turn(axis, c, s, &f.linear);
+                let (a, b) = match k {
+                    0 => (1, 2),
+                    1 => (2, 0),
+                    _ => (0, 1),
+                };
+                sign * (n[k] + t[a] * g[b] - t[b] * g[a])
+            }
+            _ => subspace.dot(&self.force_to_parent(f)),
         }
     }
 
@@ -174,7 +203,7 @@ mod tests {
             let model = builder.build().unwrap();
             let joint = &model.joints()[0];
             let theta = 0.7;
-            let special = LocalTransform::of(joint, theta);
+            let special = LocalTransform::of(joint, theta, &LocalSubspace::of(joint));
             assert!(matches!(special, LocalTransform::AxisTurn { .. }), "{axis}");
             let general = LocalTransform::General(joint.local_pose(theta));
             let (a, b) = (special.force_to_parent(&f), general.force_to_parent(&f));
