@@ -1,7 +1,7 @@
 //! Buffers of the dynamics algorithms, sized once from a model.
 
 use hand_kinematics::{KinematicsError, Model, Pose};
-use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
 
 use crate::crba::LocalSubspace;
 use crate::error::{DynamicsError, Result};
@@ -30,6 +30,8 @@ pub struct DynamicsData {
     pub(crate) composites: Vec<SpatialInertia>,
     /// Body frame in the parent body frame, ^λT_j = placement · motion(θ_j) (CRBA).
     pub(crate) local_transforms: Vec<LocalTransform>,
+    /// Mass and world first moment (m, Σ m c) of every subtree (gravity).
+    pub(crate) mass_moments: Vec<(f64, Vector3<f64>)>,
     /// Motion subspace of every joint in its body frame (CRBA).
     pub(crate) local_subspaces: Vec<LocalSubspace>,
     /// Spatial velocity of every body.
@@ -81,6 +83,7 @@ impl DynamicsData {
             inertias: vec![SpatialInertia::default(); nj],
             composites: vec![SpatialInertia::default(); nj],
             local_transforms: vec![LocalTransform::General(Pose::identity()); nj],
+            mass_moments: vec![(0.0, Vector3::zeros()); nj],
             local_subspaces: vec![LocalSubspace::General(Motion::zero()); nj],
             velocities: vec![Motion::zero(); nj],
             accelerations: vec![Motion::zero(); nj],
@@ -112,6 +115,7 @@ impl DynamicsData {
         self.kinematics.check_model(model)?;
         if self.local_transforms.len() == model.nj()
             && self.composites.len() == model.nj()
+            && self.mass_moments.len() == model.nj()
             && self.mass_matrix.nrows() == model.nq()
         {
             Ok(())
