@@ -15,8 +15,9 @@ use crate::spatial::{Force, Motion, SpatialInertia};
 #[derive(Debug, Clone)]
 pub struct DynamicsData {
     /// Body poses, axes and Jacobian buffer of the kinematics. The dynamics
-    /// algorithms update the bodies only, not the named frames: call
-    /// `hand_kinematics::forward_kinematics` on it for frame poses.
+    /// algorithms update the bodies only, not the named frames (call
+    /// `hand_kinematics::forward_kinematics` on it for frame poses), and
+    /// [`crate::crba()`], which works in body frames, not even the bodies.
     pub kinematics: hand_kinematics::Data,
     /// θ̇ = S q̇ per joint.
     pub joint_velocities: Vec<f64>,

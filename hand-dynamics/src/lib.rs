@@ -5,7 +5,8 @@
 //! [`gravity()`], [`nonlinear_effects`], [`aba()`], [`forward_dynamics()`],
 //! [`kinetic_energy()`], [`potential_energy()`], and the
 //! fingertip terms of [`operational_space()`]. They work in world coordinates
-//! at the world origin (the base of a hand is fixed), take the independent
+//! at the world origin (the base of a hand is fixed), except [`crba()`],
+//! which works in body frames and needs no world poses, take the independent
 //! coordinates q of the model and reduce through its couplings
 //! (M_r = Sᵀ M S, and so on).
 //!
