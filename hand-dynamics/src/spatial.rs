@@ -210,16 +210,10 @@ impl SpatialInertia {
     #[inline(always)]
     pub fn to_parent(&self, pose: &Pose) -> SpatialInertia {
         let r = pose.rotation.matrix();
-        // R I Rᵀ is symmetric: A = R I, then the six (A Rᵀ)_ab, a ≤ b.
-        let a = r * self.rotational;
-        let e = |i: usize, j: usize| {
-            a[(i, 0)] * r[(j, 0)] + a[(i, 1)] * r[(j, 1)] + a[(i, 2)] * r[(j, 2)]
-        };
-        let (xx, yy, zz, xy, xz, yz) = (e(0, 0), e(1, 1), e(2, 2), e(0, 1), e(0, 2), e(1, 2));
         SpatialInertia {
             mass: self.mass,
             first_moment: r * self.first_moment,
-            rotational: Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz),
+            rotational: r * self.rotational * r.transpose(),
         }
         .translated(&pose.translation.vector)
     }
