@@ -91,7 +91,8 @@ fn coordinate_axis(a: &Vector3<f64>) -> Option<(usize, f64)> {
 /// The mass matrix M(q) (nq × nq, symmetric, both triangles filled) by the
 /// composite rigid-body algorithm in body coordinates (Featherstone §6.2;
 /// Pinocchio's `crba`), which needs no world poses:
-/// ^λT_j = placement_j · motion_j(θ_j) per joint; from the leaves to the
+/// ^λT_j = placement_j · motion_j(θ_j) per joint with a parent (the M
+/// entries of a joint on the base do not depend on its own θ); from the leaves to the
 /// base, with I^c_j the composite inertia of the subtree of j in frame j
 /// (started at the body inertia, linear form about the body origin),
 /// F = I^c_j S_j, M_θ(j, j) = S_jᵀ F + armature_j, then for every ancestor i
@@ -110,9 +111,13 @@ pub fn crba<'a>(
     data.check_model(model)?;
     let joints = model.joints();
     for (j, joint) in joints.iter().enumerate() {
-        let theta = joint.coupling.position(q[joint.coupling.coordinate]);
         let subspace = LocalSubspace::of(joint);
-        data.local_transforms[j] = LocalTransform::of(joint, theta, &subspace);
+        // A base-most joint's own transform is never used (forces and
+        // inertias only move from a child to its parent): not even its sine.
+        if joint.parent.is_some() {
+            let theta = joint.coupling.position(q[joint.coupling.coordinate]);
+            data.local_transforms[j] = LocalTransform::of(joint, theta, &subspace);
+        }
         data.local_subspaces[j] = subspace;
         let body = &joint.inertia;
         data.composites[j] = SpatialInertia::from_com(body.mass, &body.com, &body.inertia);
