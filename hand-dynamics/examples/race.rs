@@ -9,9 +9,10 @@
 //! For each `label=urdf`: loads the URDF, draws 256 seeded random states
 //! (q uniform within the limits, q̇ and q̈ uniform in [−2, 2], τ uniform in
 //! [−0.5, 0.5]), writes them to `<dir>/states_<label>.txt` with the
-//! coordinate and fingertip names, then `runs` times runs the Pinocchio
-//! binary on the same URDF and file and times the same rows here, in
-//! alternation. Both sides time a row as the best of `repeats` loops over
+//! coordinate and fingertip names. Then `runs` times, model after model,
+//! it runs the Pinocchio binary on the URDF and its file and times the same
+//! rows here (runs outermost, so that a passing disturbance of the shared
+//! machine touches one run of each model rather than all runs of one). Both sides time a row as the best of `repeats` loops over
 //! the 256 states, divided by 256 (std::chrono::steady_clock there,
 //! std::time::Instant here), and report the sum of |entries| of the results
 //! over all states; the checksums must agree to 1e-9 relative, so both
@@ -300,14 +301,23 @@ fn parse_args() -> Result<Options> {
     Ok(o)
 }
 
+/// One model of the race, its states and the times collected so far.
+struct Entry {
+    label: String,
+    urdf: PathBuf,
+    model: Model,
+    tips: Vec<usize>,
+    states: States,
+    file: PathBuf,
+    pin_ns: BTreeMap<String, Vec<f64>>,
+    our_ns: BTreeMap<String, Vec<f64>>,
+}
+
 fn main() -> Result<()> {
     let o = parse_args()?;
     std::fs::create_dir_all(&o.dir)?;
     let mut notes = String::new();
-    let mut table = String::from(
-        "| model | row | Pinocchio ns/call | dexhand ns/call | dexhand/Pinocchio |\n\
-         | --- | --- | ---: | ---: | ---: |\n",
-    );
+    let mut entries = Vec::new();
     for (label, urdf) in &o.models {
         let model = Model::from_urdf_file(urdf)?;
         let tips: Vec<usize> = model.fingertip_frames().collect();
@@ -323,22 +333,34 @@ fn main() -> Result<()> {
         let states = draw_states(&model, 2026);
         let file = o.dir.join(format!("states_{label}.txt"));
         write_states(&model, &tips, &states, &file)?;
-        let mut pin_ns: BTreeMap<String, Vec<f64>> = BTreeMap::new();
-        let mut our_ns: BTreeMap<String, Vec<f64>> = BTreeMap::new();
-        let rows: Vec<&(&str, &str)> = ROWS
-            .iter()
-            .filter(|(r, _)| o.only.as_deref().is_none_or(|only| only == *r))
-            .collect();
-        for run in 0..o.runs {
+        entries.push(Entry {
+            label: label.clone(),
+            urdf: urdf.clone(),
+            model,
+            tips,
+            states,
+            file,
+            pin_ns: BTreeMap::new(),
+            our_ns: BTreeMap::new(),
+        });
+    }
+    let rows: Vec<&(&str, &str)> = ROWS
+        .iter()
+        .filter(|(r, _)| o.only.as_deref().is_none_or(|only| only == *r))
+        .collect();
+    // Runs outermost: a disturbance of a few seconds on the shared machine
+    // then touches one run of every model, not every run of one model.
+    for run in 0..o.runs {
+        for e in &mut entries {
             let theirs = if o.pinocchio_too {
-                time_pinocchio(&o.pinocchio, urdf, &file, o.repeats, o.only.as_deref())?
+                time_pinocchio(&o.pinocchio, &e.urdf, &e.file, o.repeats, o.only.as_deref())?
             } else {
                 BTreeMap::new()
             };
-            let ours = time_dexhand(&model, &tips, &states, o.repeats, o.only.as_deref())?;
+            let ours = time_dexhand(&e.model, &e.tips, &e.states, o.repeats, o.only.as_deref())?;
             for (row, _) in &rows {
                 let &(ot, os) = ours.get(*row).ok_or(format!("no `{row}`"))?;
-                our_ns.entry(row.to_string()).or_default().push(ot);
+                e.our_ns.entry(row.to_string()).or_default().push(ot);
                 if !o.pinocchio_too {
                     continue;
                 }
@@ -348,17 +370,24 @@ fn main() -> Result<()> {
                 let mismatch = (ps - os).abs() / ps.abs().max(1e-300);
                 if mismatch > 1e-9 {
                     return Err(format!(
-                        "{label}/{row}: checksums differ (pinocchio {ps:e}, dexhand {os:e})"
+                        "{}/{row}: checksums differ (pinocchio {ps:e}, dexhand {os:e})",
+                        e.label
                     )
                     .into());
                 }
-                pin_ns.entry(row.to_string()).or_default().push(pt);
+                e.pin_ns.entry(row.to_string()).or_default().push(pt);
             }
-            eprintln!("{label}: run {} of {} done", run + 1, o.runs);
+            eprintln!("{}: run {} of {} done", e.label, run + 1, o.runs);
         }
+    }
+    let mut table = String::from(
+        "| model | row | Pinocchio ns/call | dexhand ns/call | dexhand/Pinocchio |\n\
+         | --- | --- | ---: | ---: | ---: |\n",
+    );
+    for e in &entries {
         for (row, name) in &rows {
-            let d = median(our_ns[*row].clone());
-            let (p, ratio) = match pin_ns.get(*row) {
+            let d = median(e.our_ns[*row].clone());
+            let (p, ratio) = match e.pin_ns.get(*row) {
                 Some(p) => {
                     let p = median(p.clone());
                     (format!("{p:.0}"), format!("{:.2}", d / p))
@@ -366,8 +395,9 @@ fn main() -> Result<()> {
                 None => ("–".into(), "–".into()),
             };
             table.push_str(&format!(
-                "| {label} (nq {}) | {name} | {p} | {d:.0} | {ratio} |\n",
-                model.nq()
+                "| {} (nq {}) | {name} | {p} | {d:.0} | {ratio} |\n",
+                e.label,
+                e.model.nq()
             ));
         }
     }
