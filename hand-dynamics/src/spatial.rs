@@ -10,19 +10,21 @@ use hand_kinematics::Pose;
 use nalgebra::{Matrix3, Vector3};
 
 /// A spatial motion (twist or acceleration): angular part ω and the linear
-/// velocity v_O of the body point at the world origin.
+/// velocity v_O of the body point at the origin O of the frame of
+/// expression (the world origin except in the CRBA).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Motion {
     /// Angular part.
     pub angular: Vector3<f64>,
-    /// Linear part at the world origin.
+    /// Linear part at the origin O.
     pub linear: Vector3<f64>,
 }
 
-/// A spatial force (wrench): moment n_O about the world origin and force f.
+/// A spatial force (wrench): moment n_O about the origin O of the frame of
+/// expression and force f.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Force {
-    /// Moment about the world origin.
+    /// Moment about the origin O.
     pub angular: Vector3<f64>,
     /// Force.
     pub linear: Vector3<f64>,
@@ -163,7 +165,8 @@ impl Mul<f64> for Force {
     }
 }
 
-/// A rigid-body spatial inertia about the world origin in the linear form
+/// A rigid-body spatial inertia about the origin O of the frame of
+/// expression (the world, or a body frame in the CRBA) in the linear form
 /// (m, h = m c, I_O = I_c + m(‖c‖² 1 − c cᵀ)), so that inertias of rigidly
 /// joined bodies simply add. Applied to a motion (ω, v_O):
 /// I·(ω, v_O) = (I_O ω + h × v_O, m v_O − h × ω).
@@ -171,9 +174,9 @@ impl Mul<f64> for Force {
 pub struct SpatialInertia {
     /// Mass m.
     pub mass: f64,
-    /// First moment h = m c (c the centre of mass, world).
+    /// First moment h = m c (c the centre of mass).
     pub first_moment: Vector3<f64>,
-    /// Rotational inertia about the world origin, world axes.
+    /// Rotational inertia about O, in the frame's axes.
     pub rotational: Matrix3<f64>,
 }
 
