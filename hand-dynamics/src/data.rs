@@ -1,8 +1,11 @@
 //! Buffers of the dynamics algorithms, sized once from a model.
 
-use hand_kinematics::Model;
-use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
+use hand_kinematics::{KinematicsError, Model, Pose};
+use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
 
+use crate::crba::LocalSubspace;
+use crate::error::{DynamicsError, Result};
+use crate::local_transform::LocalTransform;
 use crate::spatial::{Force, Motion, SpatialInertia};
 
 /// Working memory of the dynamics algorithms for one [`Model`], the
@@ -12,8 +15,9 @@ use crate::spatial::{Force, Motion, SpatialInertia};
 #[derive(Debug, Clone)]
 pub struct DynamicsData {
     /// Body poses, axes and Jacobian buffer of the kinematics. The dynamics
-    /// algorithms update the bodies only, not the named frames: call
-    /// `hand_kinematics::forward_kinematics` on it for frame poses.
+    /// algorithms update the bodies only, not the named frames (call
+    /// `hand_kinematics::forward_kinematics` on it for frame poses), and
+    /// [`crate::crba()`], which works in body frames, not even the bodies.
     pub kinematics: hand_kinematics::Data,
     /// θ̇ = S q̇ per joint.
     pub joint_velocities: Vec<f64>,
@@ -23,8 +27,14 @@ pub struct DynamicsData {
     pub(crate) subspaces: Vec<Motion>,
     /// World spatial inertia of every body.
     pub(crate) inertias: Vec<SpatialInertia>,
-    /// Composite (subtree) inertias of the CRBA.
+    /// Composite (subtree) inertias of the CRBA, each in its body frame.
     pub(crate) composites: Vec<SpatialInertia>,
+    /// Body frame in the parent body frame, ^λT_j = placement · motion(θ_j) (CRBA).
+    pub(crate) local_transforms: Vec<LocalTransform>,
+    /// Mass and world first moment (m, Σ m c) of every subtree (gravity).
+    pub(crate) mass_moments: Vec<(f64, Vector3<f64>)>,
+    /// Motion subspace of every joint in its body frame (CRBA).
+    pub(crate) local_subspaces: Vec<LocalSubspace>,
     /// Spatial velocity of every body.
     pub(crate) velocities: Vec<Motion>,
     /// Spatial acceleration of every body.
@@ -73,6 +83,9 @@ impl DynamicsData {
             subspaces: vec![Motion::zero(); nj],
             inertias: vec![SpatialInertia::default(); nj],
             composites: vec![SpatialInertia::default(); nj],
+            local_transforms: vec![LocalTransform::General(Pose::identity()); nj],
+            mass_moments: vec![(0.0, Vector3::zeros()); nj],
+            local_subspaces: vec![LocalSubspace::General(Motion::zero()); nj],
             velocities: vec![Motion::zero(); nj],
             accelerations: vec![Motion::zero(); nj],
             forces: vec![Force::zero(); nj],
@@ -92,5 +105,40 @@ impl DynamicsData {
             qdd: DVector::zeros(nq),
             torque_buffer: DVector::zeros(nq),
         }
+    }
+
+    /// Checks that these buffers were sized for `model` (nj bodies, nq
+    /// coordinates, and the kinematic `Data` too), so that the algorithms
+    /// never index out of bounds. The passing test is inlined; the error is
+    /// built out of line.
+    #[inline]
+    pub(crate) fn check_model(&self, model: &Model) -> Result<()> {
+        self.kinematics.check_model(model)?;
+        if self.local_transforms.len() == model.nj()
+            && self.composites.len() == model.nj()
+            && self.mass_moments.len() == model.nj()
+            && self.mass_matrix.nrows() == model.nq()
+        {
+            Ok(())
+        } else {
+            Err(self.mismatch(model))
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn mismatch(&self, model: &Model) -> DynamicsError {
+        KinematicsError::InvalidParameter {
+            what: "dynamics data".into(),
+            reason: format!(
+                "sized for another model ({} joints, {} coordinates; model `{}` has {}, {})",
+                self.local_transforms.len(),
+                self.mass_matrix.nrows(),
+                model.name,
+                model.nj(),
+                model.nq()
+            ),
+        }
+        .into()
     }
 }
