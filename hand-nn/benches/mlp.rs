@@ -1,5 +1,7 @@
 //! MLP benchmarks: one prediction (8-10-1), one BFGS epoch and full
-//! training runs on a synthetic 8-channel, 2000-sample regression problem.
+//! training runs on a synthetic 8-channel, 2000-sample regression problem;
+//! one cost + gradient evaluation at the size of the cross-session EMG
+//! problems (12 600 × 32).
 //!
 //! `bfgs_one_epoch` includes the cost/gradient evaluation at the starting
 //! point (one `bfgs` call with `max_epochs = 1`). `train_default` uses the
@@ -67,6 +69,19 @@ fn benches(c: &mut Criterion) {
     };
     c.bench_function("bfgs_one_epoch_2000x8_10_1", |b| {
         b.iter(|| bfgs(&mut objective, black_box(&w0), &one_epoch, None).expect("bfgs"))
+    });
+
+    // One cost + gradient evaluation at the size of the cross-session EMG
+    // problems: 12 600 rows × 32 features, 10 sigmoid hidden, 1 output.
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let xe = DMatrix::from_fn(12_600, 32, |_, _| rng.random_range(0.0..1.0f64));
+    let te = DMatrix::from_fn(12_600, 1, |i, _| xe.row(i).sum() / 32.0);
+    let arch_e = Architecture::paper_default(32, 1).expect("architecture");
+    let mut objective_e = MseObjective::new(arch_e.clone(), &xe, &te).expect("objective");
+    let we = nguyen_widrow(&arch_e, (0.0, 1.0), 1).expect("initial weights");
+    let mut ge = nalgebra::DVector::zeros(arch_e.n_params());
+    c.bench_function("mse_cost_gradient_12600x32_10_1", |b| {
+        b.iter(|| black_box(objective_e.cost_gradient(black_box(&we), &mut ge)))
     });
 
     let mut group = c.benchmark_group("training");

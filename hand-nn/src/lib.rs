@@ -19,6 +19,7 @@ pub mod line_search;
 pub mod metrics;
 pub mod mlp;
 pub mod model_io;
+pub mod mse_objective;
 pub mod optimiser;
 pub mod trained_mlp;
 pub mod training;
