@@ -92,6 +92,9 @@ pub struct LineSearchOutcome {
 /// 2. If Armijo holds at that first λ but the slope is still steep,
 ///    φ′(λ) < β φ′(0), λ is doubled (up to the bound) while Armijo keeps
 ///    holding and the slope stays steep; the last Armijo point is accepted.
+///    The doubled trials are evaluated into `x_trial`/`g_trial` and swapped
+///    in when accepted, so returning to the last Armijo point after a failed
+///    doubling costs no evaluation (it used to be re-evaluated).
 /// 3. Otherwise λ is reduced: first by the minimiser of the quadratic through
 ///    φ(0), φ′(0), φ(λ), λ_q = −φ′(0) λ² / (2 (φ(λ) − φ(0) − φ′(0) λ)); then by
 ///    the minimiser of the cubic through φ(0), φ′(0) and the last two trials
@@ -103,7 +106,9 @@ pub struct LineSearchOutcome {
 ///
 /// Returns `None` when backtracking goes below `min_step` (‖λ d‖ <
 /// min_step) or the evaluation budget is spent without an Armijo point;
-/// `x_new`/`g_new` then hold the last trial.
+/// `x_new`/`g_new` then hold the last trial. `x_trial`/`g_trial` are
+/// scratch buffers of the same length (their contents on return are
+/// unspecified).
 #[allow(clippy::too_many_arguments)]
 pub fn backtracking<O: Objective + ?Sized>(
     objective: &mut O,
@@ -114,6 +119,8 @@ pub fn backtracking<O: Objective + ?Sized>(
     options: &LineSearchOptions,
     x_new: &mut DVector<f64>,
     g_new: &mut DVector<f64>,
+    x_trial: &mut DVector<f64>,
+    g_trial: &mut DVector<f64>,
 ) -> Option<LineSearchOutcome> {
     let d_norm = d.norm();
     if slope >= 0.0 || slope.is_nan() || d_norm <= 0.0 || !d_norm.is_finite() {
@@ -133,30 +140,23 @@ pub fn backtracking<O: Objective + ?Sized>(
     evaluations += 1;
 
     if armijo(lambda, f) {
-        // Extension phase: the step may be too short.
+        // Extension phase: the step may be too short. The accepted point
+        // stays in x_new/g_new; trials go to x_trial/g_trial.
         let mut accepted = (lambda, f);
-        let mut extended = false;
         while g_new.dot(d) < options.beta * slope
             && lambda < lambda_max
             && evaluations < options.max_evaluations
         {
             let trial = (2.0 * lambda).min(lambda_max);
-            let ft = eval(trial, x_new, g_new);
+            let ft = eval(trial, x_trial, g_trial);
             evaluations += 1;
-            if armijo(trial, ft) {
-                lambda = trial;
-                accepted = (trial, ft);
-                extended = false;
-            } else {
-                extended = true;
+            if !armijo(trial, ft) {
                 break;
             }
-        }
-        if extended {
-            // The last trial failed Armijo: go back to the last good point.
-            let f_back = eval(accepted.0, x_new, g_new);
-            evaluations += 1;
-            accepted.1 = f_back;
+            lambda = trial;
+            accepted = (trial, ft);
+            std::mem::swap(x_new, x_trial);
+            std::mem::swap(g_new, g_trial);
         }
         return Some(LineSearchOutcome {
             step: accepted.0,
@@ -249,6 +249,7 @@ mod tests {
         let x = DVector::from_vec(vec![0.0]);
         let d = DVector::from_vec(vec![1.0]);
         let (mut xn, mut gn) = (DVector::zeros(1), DVector::zeros(1));
+        let (mut xt, mut gt) = (DVector::zeros(1), DVector::zeros(1));
         let out = backtracking(
             &mut obj,
             &x,
@@ -258,6 +259,8 @@ mod tests {
             &LineSearchOptions::default(),
             &mut xn,
             &mut gn,
+            &mut xt,
+            &mut gt,
         )
         .unwrap();
         assert!((out.step - 0.3).abs() < 1e-14, "{out:?}");
@@ -277,8 +280,12 @@ mod tests {
         let x = DVector::from_vec(vec![0.0]);
         let d = DVector::from_vec(vec![1.0]);
         let (mut xn, mut gn) = (DVector::zeros(1), DVector::zeros(1));
+        let (mut xt, mut gt) = (DVector::zeros(1), DVector::zeros(1));
         let opts = LineSearchOptions::default();
-        let out = backtracking(&mut obj, &x, 100.0, &d, -20.0, &opts, &mut xn, &mut gn).unwrap();
+        let out = backtracking(
+            &mut obj, &x, 100.0, &d, -20.0, &opts, &mut xn, &mut gn, &mut xt, &mut gt,
+        )
+        .unwrap();
         assert_eq!(out.step, 16.0);
         assert_eq!(xn[0], 16.0);
         assert_eq!(gn[0], 12.0);
@@ -287,7 +294,10 @@ mod tests {
             max_step: 3.0,
             ..opts
         };
-        let out = backtracking(&mut obj, &x, 100.0, &d, -20.0, &capped, &mut xn, &mut gn).unwrap();
+        let out = backtracking(
+            &mut obj, &x, 100.0, &d, -20.0, &capped, &mut xn, &mut gn, &mut xt, &mut gt,
+        )
+        .unwrap();
         // λ_max = 3: 1 → 2 → min(4, 3) = 3, and the extension stops at the bound.
         assert_eq!(out.step, 3.0);
     }
@@ -301,9 +311,16 @@ mod tests {
         let x = DVector::from_vec(vec![0.0]);
         let d = DVector::from_vec(vec![1.0]);
         let (mut xn, mut gn) = (DVector::zeros(1), DVector::zeros(1));
+        let (mut xt, mut gt) = (DVector::zeros(1), DVector::zeros(1));
         let opts = LineSearchOptions::default();
-        assert!(backtracking(&mut obj, &x, 0.0, &d, 1.0, &opts, &mut xn, &mut gn).is_none());
+        assert!(backtracking(
+            &mut obj, &x, 0.0, &d, 1.0, &opts, &mut xn, &mut gn, &mut xt, &mut gt
+        )
+        .is_none());
         // A wrong (too negative) slope: no step ever satisfies Armijo.
-        assert!(backtracking(&mut obj, &x, 0.0, &d, -1.0, &opts, &mut xn, &mut gn).is_none());
+        assert!(backtracking(
+            &mut obj, &x, 0.0, &d, -1.0, &opts, &mut xn, &mut gn, &mut xt, &mut gt
+        )
+        .is_none());
     }
 }

@@ -254,6 +254,8 @@ pub(crate) fn minimise<O: Objective + ?Sized, Q: QuasiNewton>(
     let mut d = DVector::zeros(n);
     let mut x_new = DVector::zeros(n);
     let mut g_new = DVector::zeros(n);
+    let mut x_trial = DVector::zeros(n);
+    let mut g_trial = DVector::zeros(n);
     let mut s = DVector::zeros(n);
     let mut y = DVector::zeros(n);
     let mut epoch = 0;
@@ -295,6 +297,8 @@ pub(crate) fn minimise<O: Objective + ?Sized, Q: QuasiNewton>(
                 &options.line_search,
                 &mut x_new,
                 &mut g_new,
+                &mut x_trial,
+                &mut g_trial,
             );
             if let Some(o) = found {
                 outcome = Some(o);
