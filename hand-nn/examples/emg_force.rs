@@ -4,11 +4,14 @@
 //! ```text
 //! cargo run --release -p hand-nn --example emg_force -- report [DATA_DIR]
 //! cargo run --release -p hand-nn --example emg_force -- export OUT_DIR [DATA_DIR]
+//! cargo run --release -p hand-nn --example emg_force -- profile [DATA_DIR]
 //! ```
 //!
 //! `report` runs protocol (a) (per-session calibration, with and without a
 //! lag search), protocol (b) (leave-one-subject-out, 3 consecutive files per
 //! subject, with and without the remedies) and the hidden-size sweep 5/10/15/20.
+//! `profile` trains every protocol (b) fold with each trainer variant of
+//! `export` and prints epochs, evaluations per epoch and time per evaluation.
 //! `export` writes the exact matrices of protocol (a) (every recording) and
 //! protocol (b) (every fold, per-session normalisation) with our test MAE,
 //! training time, epochs and evaluations for three trainer variants, for `scripts/emg/sklearn_compare.py`.
@@ -20,10 +23,12 @@ use hand_nn::emg::{load_recordings, LoadOptions, Recording};
 use hand_nn::experiments::{
     cross_session, cross_session_split, cross_session_table, export_splits, fit_and_score,
     hidden_size_sweep, leave_one_subject_out, per_fold_table, per_session, per_session_split,
-    per_session_table, summary_table, sweep_table, ExportEntry, OursResult, ProtocolConfig,
-    RecordingResult, Remedies, Split,
+    per_session_table, summary_table, sweep_table, thread_cpu_seconds, ExportEntry, OursResult,
+    ProtocolConfig, RecordingResult, Remedies, Split,
 };
-use hand_nn::{Optimiser, TrainerConfig, ValidationSplit};
+use hand_nn::{train, Optimiser, TrainerConfig, ValidationSplit};
+use nalgebra::DMatrix;
+use std::time::Instant;
 
 /// Candidate EMG → force delays, rows (0–400 ms at 200 Hz).
 const LAGS: [usize; 6] = [0, 10, 20, 40, 60, 80];
@@ -184,10 +189,60 @@ fn export(out: &String, data: Option<&String>) -> hand_nn::Result<()> {
     Ok(())
 }
 
+/// Per fold of protocol (b) (the exported splits) and trainer variant:
+/// epochs, evaluations, how many epochs took 1, 2, 3 or more evaluations,
+/// seconds, time per evaluation and test MAE, to see where the training
+/// time goes.
+fn profile(data: Option<&String>) -> hand_nn::Result<()> {
+    let recordings = load(data)?;
+    let config = ProtocolConfig::default();
+    let remedies = Remedies {
+        per_session_normalisation: true,
+        ..Remedies::default()
+    };
+    println!(
+        "| split | train rows | variant | epochs | evaluations | epochs with 1/2/3/≥4 evaluations | wall s | CPU s | CPU ms/evaluation | test MAE |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    for (k, fold) in leave_one_subject_out(&recordings, 3)?.iter().enumerate() {
+        let split = cross_session_split(&recordings, fold, &remedies, &config)?;
+        for (label, trainer) in trainer_variants(&config) {
+            let t = DMatrix::from_column_slice(split.y_train.len(), 1, split.y_train.as_slice());
+            let cpu_start = thread_cpu_seconds();
+            let start = Instant::now();
+            let (model, record) = train(&trainer, &split.x_train, &t)?;
+            let seconds = start.elapsed().as_secs_f64();
+            let cpu = cpu_start
+                .zip(thread_cpu_seconds())
+                .map_or(f64::NAN, |(a, b)| b - a);
+            let pred = model.predict_batch(&split.x_test)?;
+            let mae = hand_nn::mae(split.y_test.as_slice(), pred.as_slice())?;
+            let mut hist = [0usize; 4];
+            for &e in &record.epoch_evaluations[1..] {
+                hist[e.clamp(1, 4) - 1] += 1;
+            }
+            println!(
+                "| b_fold{} | {} | {label} | {} | {} | {}/{}/{}/{} | {seconds:.3} | {cpu:.3} | {:.3} | {mae:.4} |",
+                k + 1,
+                split.x_train.nrows(),
+                record.epochs,
+                record.evaluations,
+                hist[0],
+                hist[1],
+                hist[2],
+                hist[3],
+                1e3 * cpu / record.evaluations.max(1) as f64,
+            );
+        }
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         None | Some("report") => report(args.get(1)),
+        Some("profile") => profile(args.get(1)),
         Some("export") => match args.get(1) {
             Some(out) => export(out, args.get(2)),
             None => {

@@ -101,6 +101,8 @@ pub struct TrainingRecord {
     pub grad_norm: Vec<f64>,
     /// Total cost/gradient evaluations.
     pub evaluations: usize,
+    /// Cost/gradient evaluations per epoch (index 0: the starting point).
+    pub epoch_evaluations: Vec<usize>,
     /// Row indices of the training samples.
     pub train_indices: Vec<usize>,
     /// Row indices of the validation samples.
@@ -242,6 +244,7 @@ pub fn train(
             .collect(),
         grad_norm: result.history.iter().map(|h| h.grad_norm).collect(),
         evaluations: result.evaluations,
+        epoch_evaluations: result.history.iter().map(|h| h.evaluations).collect(),
         train_indices: train_idx,
         validation_indices: val_idx,
     };

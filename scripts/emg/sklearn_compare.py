@@ -22,6 +22,12 @@ fitted on the training rows only) and is trained as specified:
 MLPRegressor(hidden_layer_sizes=(10,), activation="logistic", solver="lbfgs")
 with its defaults otherwise (max_iter=200, alpha=1e-4) and random_state=0.
 BLAS is limited to one thread, as our trainer is single-threaded.
+
+Both sides report wall-clock seconds and CPU seconds of the training call
+(ours: the training thread's CPU time from /proc/thread-self/schedstat;
+scikit-learn: time.process_time()); on a machine shared with other work the
+CPU time is the fairer figure. scikit-learn's cost/gradient evaluations are
+counted by wrapping MLPRegressor._loss_grad_lbfgs (ours are in splits.json).
 """
 
 import json
@@ -79,17 +85,31 @@ def main():
         span = np.where(hi > lo, hi - lo, 1.0)
         return lo, span
 
+    class CountingMLPRegressor(MLPRegressor):
+        """MLPRegressor that counts the cost/gradient evaluations of lbfgs."""
+
+        evaluations = 0
+
+        def _loss_grad_lbfgs(self, *args, **kwargs):
+            CountingMLPRegressor.evaluations += 1
+            return super()._loss_grad_lbfgs(*args, **kwargs)
+
+    def cpu_of(o):
+        v = o.get("train_cpu_seconds")
+        return float("nan") if v is None else v
+
     print(f"scikit-learn {sklearn.__version__}, numpy {np.__version__}")
     print()
     variants = [o["label"] for o in manifest[0]["ours"]]
     for k, v in enumerate(variants):
         print(f"ours[{k}] = {v}")
     print()
-    head = "| split | train rows | test rows | sklearn MAE | sklearn s | sklearn iters |"
-    rule = "|---|---|---|---|---|---|"
+    head = ("| split | train rows | test rows | sklearn MAE | sklearn s | sklearn CPU s "
+            "| sklearn iters | sklearn evals |")
+    rule = "|---|---|---|---|---|---|---|---|"
     for k in range(len(variants)):
-        head += f" ours[{k}] MAE | ours[{k}] s | ours[{k}] epochs |"
-        rule += "---|---|---|"
+        head += f" ours[{k}] MAE | ours[{k}] s | ours[{k}] CPU s | ours[{k}] epochs | ours[{k}] evals |"
+        rule += "---|---|---|---|---|"
     print(head)
     print(rule)
     rows = []
@@ -98,34 +118,52 @@ def main():
         x_test, y_test = load(s["test_csv"])
         lo, span = minmax(x_train)
         ylo, yspan = minmax(y_train[:, None])
-        model = MLPRegressor(hidden_layer_sizes=(10,), activation="logistic", solver="lbfgs",
-                             random_state=0)
+        model = CountingMLPRegressor(hidden_layer_sizes=(10,), activation="logistic",
+                                     solver="lbfgs", random_state=0)
+        CountingMLPRegressor.evaluations = 0
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", ConvergenceWarning)
-            start = time.perf_counter()
+            start, cpu_start = time.perf_counter(), time.process_time()
             model.fit((x_train - lo) / span, (y_train - ylo[0]) / yspan[0])
             seconds = time.perf_counter() - start
+            cpu = time.process_time() - cpu_start
         pred = model.predict((x_test - lo) / span) * yspan[0] + ylo[0]
         mae = float(np.mean(np.abs(pred - y_test)))
-        rows.append((s, mae, seconds))
+        rows.append((s, mae, seconds, cpu))
         line = (f"| {s['tag']} | {s['n_train']} | {s['n_test']} | {mae:.4f} | {seconds:.3f} "
-                f"| {model.n_iter_} |")
+                f"| {cpu:.3f} | {model.n_iter_} | {CountingMLPRegressor.evaluations} |")
         for o in s["ours"]:
-            line += f" {o['test_mae']:.4f} | {o['train_seconds']:.3f} | {o['epochs']} |"
+            line += (f" {o['test_mae']:.4f} | {o['train_seconds']:.3f} | {cpu_of(o):.3f} "
+                     f"| {o['epochs']} | {o['evaluations']} |")
         print(line)
     print()
-    print("| protocol | splits | trainer | mean test MAE | MAE ≤ sklearn on | total train s |")
-    print("|---|---|---|---|---|---|")
-    for protocol in sorted({s["protocol"] for s, _, _ in rows}):
-        sel = [(s, m, t) for s, m, t in rows if s["protocol"] == protocol]
+    print("| protocol | splits | trainer | mean test MAE ± sd | MAE ≤ sklearn on "
+          "| total train s | total train CPU s |")
+    print("|---|---|---|---|---|---|---|")
+    for protocol in sorted({r[0]["protocol"] for r in rows}):
+        sel = [r for r in rows if r[0]["protocol"] == protocol]
         n = len(sel)
+        maes = [m for _, m, _, _ in sel]
         print(f"| {protocol} | {n} | sklearn MLPRegressor lbfgs | "
-              f"{np.mean([m for _, m, _ in sel]):.4f} | | {sum(t for _, _, t in sel):.2f} |")
+              f"{np.mean(maes):.4f} ± {np.std(maes, ddof=1):.4f} | "
+              f"| {sum(t for _, _, t, _ in sel):.2f} | {sum(c for _, _, _, c in sel):.2f} |")
         for k, v in enumerate(variants):
-            ours = np.mean([s["ours"][k]["test_mae"] for s, _, _ in sel])
-            better = sum(s["ours"][k]["test_mae"] <= m for s, m, _ in sel)
-            total = sum(s["ours"][k]["train_seconds"] for s, _, _ in sel)
-            print(f"| {protocol} | {n} | ours: {v} | {ours:.4f} | {better}/{n} | {total:.2f} |")
+            ours = [s["ours"][k]["test_mae"] for s, _, _, _ in sel]
+            better = sum(s["ours"][k]["test_mae"] <= m for s, m, _, _ in sel)
+            total = sum(s["ours"][k]["train_seconds"] for s, _, _, _ in sel)
+            total_cpu = sum(cpu_of(s["ours"][k]) for s, _, _, _ in sel)
+            print(f"| {protocol} | {n} | ours: {v} | {np.mean(ours):.4f} ± "
+                  f"{np.std(ours, ddof=1):.4f} | {better}/{n} | {total:.2f} | {total_cpu:.2f} |")
+    # Paired differences (ours − sklearn) per split: mean and its standard error.
+    print()
+    print("| protocol | trainer | mean MAE difference ours − sklearn ± standard error |")
+    print("|---|---|---|")
+    for protocol in sorted({r[0]["protocol"] for r in rows}):
+        sel = [r for r in rows if r[0]["protocol"] == protocol]
+        for k, v in enumerate(variants):
+            diff = np.array([s["ours"][k]["test_mae"] - m for s, m, _, _ in sel])
+            se = np.std(diff, ddof=1) / np.sqrt(len(diff))
+            print(f"| {protocol} | ours: {v} | {diff.mean():+.4f} ± {se:.4f} |")
 
 
 if __name__ == "__main__":

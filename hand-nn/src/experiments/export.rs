@@ -28,6 +28,9 @@ pub struct OursResult {
     pub train_mae: f64,
     /// Training wall-clock time, seconds.
     pub train_seconds: f64,
+    /// Training CPU time of the training thread, seconds (NaN where
+    /// unavailable).
+    pub train_cpu_seconds: f64,
     /// Optimiser epochs.
     pub epochs: usize,
     /// Cost/gradient evaluations.
@@ -49,6 +52,7 @@ impl OursResult {
             test_mae: pooled,
             train_mae: first.map_or(f64::NAN, |r| r.train_mae),
             train_seconds: first.map_or(f64::NAN, |r| r.train_seconds),
+            train_cpu_seconds: first.and_then(|r| r.train_cpu_seconds).unwrap_or(f64::NAN),
             epochs: first.map_or(0, |r| r.epochs),
             evaluations: first.map_or(0, |r| r.evaluations),
         }

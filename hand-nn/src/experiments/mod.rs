@@ -8,6 +8,7 @@
 //! (`scripts/emg/sklearn_compare.py`).
 
 pub mod alignment;
+pub mod cpu_time;
 pub mod export;
 pub mod features;
 pub mod lag;
@@ -15,6 +16,7 @@ pub mod protocols;
 pub mod report;
 
 pub use alignment::{activation_pattern, align_to_reference, best_rotation, rotate_channels};
+pub use cpu_time::thread_cpu_seconds;
 pub use export::{export_splits, ExportEntry, ExportedSplit, OursResult};
 pub use features::{windowed_dataset, FeatureConfig, WindowedData};
 pub use lag::{search_lag, LagSearch};

@@ -30,6 +30,7 @@ use std::time::Instant;
 use nalgebra::{DMatrix, DVector};
 
 use super::alignment::{activation_pattern, align_to_reference, best_rotation, rotate_channels};
+use super::cpu_time::thread_cpu_seconds;
 use super::features::{windowed_dataset, FeatureConfig, WindowedData};
 use super::lag::search_lag;
 use super::report::MeanSd;
@@ -152,6 +153,10 @@ pub struct RecordingResult {
     pub train_mae: f64,
     /// Wall-clock seconds of the `train` call (not reproducible).
     pub train_seconds: f64,
+    /// CPU seconds of the `train` call ([`super::thread_cpu_seconds`];
+    /// `None` where unavailable). Less dependent on other load than
+    /// `train_seconds`.
+    pub train_cpu_seconds: Option<f64>,
     /// Optimiser epochs run.
     pub epochs: usize,
     /// Cost/gradient evaluations of the optimiser.
@@ -405,9 +410,11 @@ pub fn cross_session_split(
 /// Trains on `split` and scores each of its test recordings.
 pub fn fit_and_score(split: &Split, trainer: &TrainerConfig) -> Result<Vec<RecordingResult>> {
     let t_train = DMatrix::from_column_slice(split.y_train.len(), 1, split.y_train.as_slice());
+    let cpu_start = thread_cpu_seconds();
     let start = Instant::now();
     let (model, record) = train(trainer, &split.x_train, &t_train)?;
     let train_seconds = start.elapsed().as_secs_f64();
+    let train_cpu_seconds = cpu_start.zip(thread_cpu_seconds()).map(|(a, b)| b - a);
     let fit = model.predict_batch(&split.x_train)?;
     let train_mae = mae(split.y_train.as_slice(), fit.as_slice())?;
     let pred = model.predict_batch(&split.x_test)?;
@@ -425,6 +432,7 @@ pub fn fit_and_score(split: &Split, trainer: &TrainerConfig) -> Result<Vec<Recor
                 })?,
                 train_mae,
                 train_seconds,
+                train_cpu_seconds,
                 epochs: record.epochs,
                 evaluations: record.evaluations,
                 lag: split.lag,
