@@ -14,6 +14,7 @@ pub mod features;
 pub mod lag;
 pub mod protocols;
 pub mod report;
+pub mod synthetic_grasps;
 
 pub use alignment::{activation_pattern, align_to_reference, best_rotation, rotate_channels};
 pub use cpu_time::thread_cpu_seconds;
@@ -29,3 +30,4 @@ pub use protocols::{
 pub use report::{
     cross_session_table, per_fold_table, per_session_table, summary_table, sweep_table, MeanSd,
 };
+pub use synthetic_grasps::{synthetic_dataset, synthetic_grasp_split, synthetic_hidden_size_sweep};
