@@ -1,6 +1,8 @@
 //! `dexhand emg-force`: `evaluate --quick` prints every report table with
 //! finite metrics; `train` writes a model that hand-nn loads back and that
-//! reproduces the printed test metrics; a missing folder is named.
+//! reproduces the printed test metrics; a missing folder is named;
+//! `train --synthetic` prints the per-grasp table and the hidden-size sweep
+//! with sane values; `--plot` writes a decodable PNG with both curves.
 
 mod common;
 
@@ -152,4 +154,156 @@ fn missing_data_folder_and_bad_hidden_size_are_named() {
         !output.status.success() && err.contains("--hidden"),
         "{err}"
     );
+}
+
+/// Width, height and RGB pixels of the PNG at `path`, decoded.
+fn decode_png(path: &std::path::Path) -> (u32, u32, Vec<[u8; 3]>) {
+    let file = std::fs::File::open(path).expect("the PNG exists");
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .expect("a valid PNG");
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).expect("one frame");
+    assert_eq!(info.color_type, png::ColorType::Rgb, "RGB pixels");
+    assert_eq!(info.bit_depth, png::BitDepth::Eight);
+    let pixels = buf[..info.buffer_size()]
+        .chunks_exact(3)
+        .map(|p| [p[0], p[1], p[2]])
+        .collect();
+    (info.width, info.height, pixels)
+}
+
+#[test]
+fn synthetic_training_reports_every_grasp_the_sweep_and_plots_the_prediction() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let (model, plot) = (
+        dir.join("cli-emg-synth.json"),
+        dir.join("cli-emg-synth.png"),
+    );
+    let _ = std::fs::remove_file(&plot);
+    let text = ok(&[
+        "emg-force",
+        "train",
+        "--synthetic",
+        "--quick",
+        "--seed",
+        "1",
+        "--plot",
+        plot.to_str().unwrap(),
+        "-o",
+        model.to_str().unwrap(),
+    ]);
+    assert!(text.contains("| test grasp | test windows | accuracy % | MAE | RMSE | R² |"));
+    // One row per grasp of the study: test windows, accuracy > 70 %
+    // and a normalised MAE below 0.3 with seed 1 (the synthetic force is
+    // learnable; a broken pipeline or trainer gives ≈ 50–60 %).
+    for grasp in [
+        "power grasp",
+        "two-finger pinch",
+        "three-finger pinch",
+        "lateral pinch",
+    ] {
+        let rows = row_numbers(&text, &format!("| {grasp} |"));
+        assert_eq!(rows.len(), 1, "row of {grasp} in\n{text}");
+        let r = &rows[0];
+        assert_eq!(r.len(), 5, "{r:?}");
+        let (windows, accuracy, mae, rmse, r2) = (r[0], r[1], r[2], r[3], r[4]);
+        assert!(windows >= 100.0, "{grasp}: {r:?}");
+        assert!(accuracy > 70.0 && accuracy <= 100.0, "{grasp}: {r:?}");
+        assert!(
+            (0.0..0.3).contains(&mae) && mae <= rmse + 1e-3,
+            "{grasp}: {r:?}"
+        );
+        // Accuracy is 100 (1 − MAE / range) with range 1 (normalised force).
+        assert!(
+            (accuracy - 100.0 * (1.0 - mae)).abs() < 0.1,
+            "{grasp}: {r:?}"
+        );
+        assert!(r2 > 0.3, "{grasp}: {r:?}");
+    }
+    // The sweep: sizes 5/10/15/20, train and test MAE and accuracy as mean ± sd.
+    assert!(text.contains("| hidden neurons | train MAE | test MAE | test accuracy % |"));
+    for h in [5, 10, 15, 20] {
+        let r = row_numbers(&text, &format!("| {h} |"));
+        assert_eq!(r.len(), 1, "sweep row {h} in\n{text}");
+        let r = &r[0];
+        assert_eq!(r.len(), 6, "{r:?}");
+        let (train_mae, test_mae, accuracy) = (r[0], r[2], r[4]);
+        assert!((0.0..0.3).contains(&train_mae) && (0.0..0.3).contains(&test_mae));
+        assert!(accuracy > 70.0, "{r:?}");
+    }
+    let loaded = hand_nn::load_json(&model).expect("the saved model loads");
+    assert_eq!((loaded.inputs(), loaded.outputs()), (32, 1));
+
+    // The PNG: the documented size, a white background, and the black
+    // (measured) and red (predicted) curves drawn.
+    assert!(text.contains(&format!("wrote plot {}", plot.display())));
+    let (w, h, pixels) = decode_png(&plot);
+    assert_eq!((w, h), (1600, 900));
+    let count = |c: [u8; 3]| pixels.iter().filter(|p| **p == c).count();
+    let white = count([255, 255, 255]);
+    assert!(white > pixels.len() / 2, "{white} white pixels");
+    assert!(count([214, 39, 40]) > 2_000, "predicted curves");
+    assert!(count([0, 0, 0]) > 2_000, "measured curves and text");
+    let mut colours: Vec<[u8; 3]> = pixels.clone();
+    colours.sort_unstable();
+    colours.dedup();
+    assert!(colours.len() > 50, "{} distinct colours", colours.len());
+}
+
+#[test]
+fn recording_training_plots_measured_and_predicted_force() {
+    let dir = data_dir();
+    let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let plot = tmp.join("cli-emg-real.png");
+    let _ = std::fs::remove_file(&plot);
+    ok(&[
+        "emg-force",
+        "train",
+        "--quick",
+        "--data",
+        dir.to_str().unwrap(),
+        "--plot",
+        plot.to_str().unwrap(),
+        "-o",
+        tmp.join("cli-emg-real.json").to_str().unwrap(),
+    ]);
+    let (w, h, pixels) = decode_png(&plot);
+    assert_eq!((w, h), (1600, 900));
+    assert!(pixels.iter().filter(|p| **p == [214, 39, 40]).count() > 2_000);
+}
+
+#[test]
+fn bad_synthetic_settings_and_unwritable_plot_are_named() {
+    let output = dexhand(&[
+        "emg-force",
+        "train",
+        "--synthetic",
+        "--duration",
+        "0",
+        "--quick",
+    ]);
+    let err = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        !output.status.success() && err.contains("--duration"),
+        "{err}"
+    );
+    let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let nowhere = tmp.join("no_such_dir").join("p.png");
+    let output = dexhand(&[
+        "emg-force",
+        "train",
+        "--synthetic",
+        "--quick",
+        "--plot",
+        nowhere.to_str().unwrap(),
+        "-o",
+        tmp.join("cli-emg-unwritable.json").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        !output.status.success() && err.contains(nowhere.to_str().unwrap()),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
 }

@@ -17,8 +17,21 @@
 //!   and scores the held-out subject's recordings. The saved network maps
 //!   those scaled features to normalised force.
 //!
+//! `train --synthetic` uses no recordings: it generates one session per
+//! grasp of the source study (power grasp, two-finger pinch, three-finger
+//! pinch, lateral pinch) with seed `--seed` for training and one with seed
+//! `--seed + 1` for testing (`hand_nn::emg::synthetic`), trains one network
+//! on the four training sessions, prints accuracy % and MAE per grasp and
+//! the hidden-size sweep 5/10/15/20 (train and test MAE), and saves the
+//! network.
+//!
+//! `train --plot FILE.png` draws the measured and predicted force of the
+//! test windows (up to four test recordings or grasps as time series, all
+//! of them as a scatter).
+//!
 //! `--quick` keeps tests fast: the first 3 recordings, one recording per
-//! "subject" in (b), at most 25 training epochs.
+//! "subject" in (b), at most 25 training epochs (with `--synthetic`:
+//! sessions of [`QUICK_SYNTHETIC_S`] s).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -28,12 +41,15 @@ use hand_nn::emg::{load_recordings, LoadOptions, Recording};
 use hand_nn::experiments::{
     cross_session, cross_session_split, cross_session_table, hidden_size_sweep,
     leave_one_subject_out, per_fold_table, per_session, per_session_split, per_session_table,
-    summary_table, sweep_table, Metrics, ProtocolConfig, RecordingResult, Remedies, Split,
+    summary_table, sweep_table, synthetic_grasp_split, synthetic_hidden_size_sweep, Metrics,
+    ProtocolConfig, RecordingResult, Remedies, Split,
 };
+use hand_nn::SyntheticConfig;
 use hand_nn::{train, NnError};
 use nalgebra::{DMatrix, DVector};
 
 use crate::error::{CliError, CliResult};
+use crate::plot::{plot_force_prediction, ForceSeries};
 
 /// The shared recordings, relative to a folder beside the checkout.
 pub const SHARED_DATA: &str = "shared/data/emg_grip_force/raw";
@@ -46,6 +62,9 @@ pub const QUICK_RECORDINGS: usize = 3;
 
 /// Maximum training epochs with `--quick`.
 pub const QUICK_EPOCHS: usize = 25;
+
+/// Session length of `train --synthetic --quick`, s.
+pub const QUICK_SYNTHETIC_S: f64 = 12.0;
 
 /// Hidden-layer sizes of the sweep.
 pub const SWEEP_SIZES: [usize; 4] = [5, 10, 15, 20];
@@ -104,6 +123,19 @@ pub struct TrainArgs {
     /// Output model file (JSON).
     #[arg(short, long, default_value = "emg_force_model.json")]
     pub out: PathBuf,
+    /// Also draw measured vs predicted test force into this PNG.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Train on generated sessions of the four grasps instead of recordings
+    /// (`--data` and `--protocol` are then ignored).
+    #[arg(long)]
+    pub synthetic: bool,
+    /// Seed of the synthetic training sessions (the test sessions use seed + 1).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Length of each synthetic session, s.
+    #[arg(long, default_value_t = 37.0)]
+    pub duration: f64,
 }
 
 /// Arguments of `dexhand emg-force evaluate`.
@@ -346,41 +378,95 @@ pub fn training_split(
     }
 }
 
-/// Trains one network on [`training_split`], prints its test metrics per
-/// recording and saves it to `--out`.
+/// Trains one network on [`training_split`] (or, with `--synthetic`, on
+/// [`synthetic_grasp_split`]), prints its test metrics per recording or
+/// grasp (and with `--synthetic` the hidden-size sweep), saves it to
+/// `--out` and, with `--plot`, draws its test predictions.
 pub fn run_train(args: &TrainArgs, out: &mut dyn Write) -> CliResult<()> {
-    let (dir, recordings, config, per_subject) = prepare(&args.data)?;
-    let err = failed(&dir);
-    let split = training_split(&recordings, &config, args.protocol, per_subject).map_err(&err)?;
+    let (split, config, err_dir) = if args.synthetic {
+        if !(args.duration.is_finite() && args.duration > 0.0) {
+            return Err(CliError::argument(
+                "--duration",
+                format!("{} s is not a positive length", args.duration),
+            ));
+        }
+        if args.data.hidden == 0 {
+            return Err(CliError::argument("--hidden", "0 neurons"));
+        }
+        let mut config = ProtocolConfig::default().with_hidden(args.data.hidden);
+        let duration_s = if args.data.quick {
+            config.trainer.options.stop.max_epochs = QUICK_EPOCHS;
+            QUICK_SYNTHETIC_S.min(args.duration)
+        } else {
+            args.duration
+        };
+        let synthetic = SyntheticConfig {
+            duration_s,
+            ..SyntheticConfig::default()
+        };
+        let split = synthetic_grasp_split(&synthetic, args.seed, args.seed.wrapping_add(1))
+            .map_err(|e| CliError::argument("--synthetic", e.to_string()))?;
+        (split, config, None)
+    } else {
+        let (dir, recordings, config, per_subject) = prepare(&args.data)?;
+        let split = training_split(&recordings, &config, args.protocol, per_subject)
+            .map_err(failed(&dir))?;
+        (split, config, Some(dir))
+    };
+    let err = |e: NnError| match &err_dir {
+        Some(dir) => failed(dir)(e),
+        None => CliError::argument("--synthetic", e.to_string()),
+    };
     let targets = DMatrix::from_column_slice(split.y_train.len(), 1, split.y_train.as_slice());
-    let (model, record) = train(&config.trainer, &split.x_train, &targets).map_err(&err)?;
-    let predicted = model.predict_batch(&split.x_test).map_err(&err)?;
+    let (model, record) = train(&config.trainer, &split.x_train, &targets).map_err(err)?;
+    let predicted = model.predict_batch(&split.x_test).map_err(err)?;
+    let fit = model.predict_batch(&split.x_train).map_err(err)?;
+    let train_mae = hand_nn::mae(split.y_train.as_slice(), fit.as_slice()).map_err(err)?;
     writeln!(
         out,
-        "trained {} → {} sigmoid → 1 on {} windows ({}), {} epochs ({:?})\n",
+        "trained {} → {} sigmoid → 1 on {} windows ({}), {} epochs ({:?}), train MAE {:.3}\n",
         split.x_train.ncols(),
         args.data.hidden,
         split.x_train.nrows(),
         split.name,
         record.epochs,
-        record.stop_reason
+        record.stop_reason,
+        train_mae
     )?;
+    let what = if args.synthetic {
+        "test grasp"
+    } else {
+        "test recording"
+    };
     writeln!(
         out,
-        "| test recording | test windows | accuracy % | MAE | RMSE | R² |"
+        "| {what} | test windows | accuracy % | MAE | RMSE | R² |"
     )?;
     writeln!(out, "|---|---|---|---|---|---|")?;
+    let mut series = Vec::new();
     for (name, rows, _, _) in &split.tests {
-        let m = Metrics::compute(
-            &split.y_test.as_slice()[rows.clone()],
-            &predicted.as_slice()[rows.clone()],
-        )
-        .map_err(&err)?;
+        let measured = &split.y_test.as_slice()[rows.clone()];
+        let p = &predicted.as_slice()[rows.clone()];
+        let m = Metrics::compute(measured, p).map_err(err)?;
         writeln!(
             out,
             "| {name} | {} | {:.1} | {:.3} | {:.3} | {:.3} |",
             m.n_test, m.accuracy_percent, m.mae, m.rmse, m.r_squared
         )?;
+        series.push(ForceSeries {
+            name: name.clone(),
+            measured: measured.to_vec(),
+            predicted: p.to_vec(),
+        });
+    }
+    if args.synthetic {
+        writeln!(
+            out,
+            "\n## Hidden-size sweep (one network per size, test MAE and accuracy over the 4 grasps)\n"
+        )?;
+        let sweep =
+            synthetic_hidden_size_sweep(&split, &SWEEP_SIZES, &config.trainer).map_err(err)?;
+        write!(out, "{}", sweep_table(&sweep))?;
     }
     hand_nn::save_json(&model, &args.out).map_err(|e| CliError::Write {
         what: "EMG force model".into(),
@@ -388,5 +474,13 @@ pub fn run_train(args: &TrainArgs, out: &mut dyn Write) -> CliResult<()> {
         message: e.to_string(),
     })?;
     writeln!(out, "\nsaved model to {}", args.out.display())?;
+    if let Some(path) = &args.plot {
+        let title = format!(
+            "EMG → grip force: {} ({} hidden)",
+            split.name, args.data.hidden
+        );
+        plot_force_prediction(path, &title, &series)?;
+        writeln!(out, "wrote plot {}", path.display())?;
+    }
     Ok(())
 }
