@@ -6,7 +6,10 @@
 //! * `evaluate` prints the reports of the `emg_force` example of hand-nn:
 //!   protocol (a) per-session calibration (first 70 % of each recording's
 //!   windows train, last 30 % test) with lag 0 and with a searched lag,
-//!   protocol (b) leave-one-subject-out with and without the remedies, a
+//!   protocol (b) leave-one-subject-out (subjects taken as consecutive
+//!   triples of files, 01–03, 04–06, …: an assumption, the data set states
+//!   three recordings per subject but not which) with and without the
+//!   remedies, a
 //!   summary, and the hidden-size sweep 5/10/15/20 (protocol (a)).
 //! * `train` fits ONE network and saves it (JSON with its scalers,
 //!   `hand_nn::save_json`). With `--protocol per-session` (default) it

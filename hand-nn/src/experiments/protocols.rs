@@ -279,8 +279,15 @@ pub struct Fold {
 }
 
 /// Leave-one-subject-out folds for recordings stored in subject order,
-/// `per_subject` consecutive recordings per subject (the shared data set:
-/// 24 files, 3 per subject, assumed to be subjects 1–8 in file order).
+/// `per_subject` consecutive recordings per subject.
+///
+/// For the shared data set (24 files) this is an **assumption**: its
+/// README (`shared/data/README.md`) states three recordings per subject but
+/// not which files belong to which subject, and the files carry no subject
+/// field; the folds take 01–03 as subject 1, 04–06 as subject 2, … 22–24 as
+/// subject 8. If the true grouping differs, a held-out "subject" may share
+/// a person with the training recordings and the cross-subject errors are
+/// optimistic.
 pub fn leave_one_subject_out(recordings: &[Recording], per_subject: usize) -> Result<Vec<Fold>> {
     let n = recordings.len();
     if per_subject == 0 || n < 2 * per_subject || !n.is_multiple_of(per_subject) {
