@@ -9,7 +9,8 @@
 //!
 //! `report` runs protocol (a) (per-session calibration, with and without a
 //! lag search), protocol (b) (leave-one-subject-out, 3 consecutive files per
-//! subject, with and without the remedies) and the hidden-size sweep 5/10/15/20.
+//! subject — an assumption, the data set does not say which files belong to
+//! which subject — with and without the remedies) and the hidden-size sweep 5/10/15/20.
 //! `profile` trains every protocol (b) fold with each trainer variant of
 //! `export` and prints epochs, evaluations per epoch and time per evaluation.
 //! `export` writes the exact matrices of protocol (a) (every recording) and
@@ -77,12 +78,13 @@ fn report(data: Option<&String>) -> hand_nn::Result<()> {
     println!("# EMG → grip force on {} recordings\n", recordings.len());
     println!(
         "Features: {} rows window, {} rows hop, ≥ {:.0} % measured force per window. \
-         Network: 10 sigmoid hidden, BFGS ≤ {} epochs, validation split {:?}, max_fail {}. \
+         Network: 10 sigmoid hidden, BFGS ≤ {} epochs, line search β {}, validation split {:?}, max_fail {}. \
          Errors on force normalised per recording.\n",
         config.features.emg.window,
         config.features.emg.hop,
         100.0 * config.features.min_measured_fraction,
         config.trainer.options.stop.max_epochs,
+        config.trainer.options.line_search.beta,
         config.trainer.split,
         config.trainer.options.stop.max_fail,
     );
@@ -125,24 +127,44 @@ fn report(data: Option<&String>) -> hand_nn::Result<()> {
     Ok(())
 }
 
-/// The trainer variants compared with scikit-learn: our default (early
-/// stopping), and the budget of scikit-learn's lbfgs (no validation split,
-/// at most 200 iterations) with dense BFGS and with L-BFGS(10).
+/// The trainer variants compared with scikit-learn: MATLAB's
+/// `trainbfg`/`srchbac` settings (line search β = 0.1, early stopping,
+/// ≤ 500 epochs, max_fail 20); the protocols' default (β = 0.9, early
+/// stopping, ≤ 200 epochs: [`ProtocolConfig::default`]); and scikit-learn's
+/// budget without a validation split (all rows train, ≤ 200 epochs) with
+/// dense BFGS at β 0.1 and 0.9 and with L-BFGS(10) at β 0.1.
 fn trainer_variants(config: &ProtocolConfig) -> Vec<(String, TrainerConfig)> {
-    let mut parity = config.trainer.clone();
-    parity.split = ValidationSplit::None;
-    parity.options.stop.max_epochs = 200;
+    let with = |beta: f64, epochs: usize, split: Option<ValidationSplit>| {
+        let mut t = config.trainer.clone();
+        t.options.line_search.beta = beta;
+        t.options.stop.max_epochs = epochs;
+        if let Some(s) = split {
+            t.split = s;
+        }
+        t
+    };
     let lbfgs = TrainerConfig {
         optimiser: Optimiser::Lbfgs { memory: 10 },
-        ..parity.clone()
+        ..with(0.1, 200, Some(ValidationSplit::None))
     };
     vec![
         (
-            "bfgs, early stop, ≤ 500 epochs".into(),
+            "bfgs β 0.1 (srchbac), early stop, ≤ 500 epochs".into(),
+            with(0.1, 500, None),
+        ),
+        (
+            "bfgs β 0.9, early stop, ≤ 200 epochs (default)".into(),
             config.trainer.clone(),
         ),
-        ("bfgs, all rows, ≤ 200 epochs".into(), parity),
-        ("lbfgs(10), all rows, ≤ 200 epochs".into(), lbfgs),
+        (
+            "bfgs β 0.1, all rows, ≤ 200 epochs".into(),
+            with(0.1, 200, Some(ValidationSplit::None)),
+        ),
+        (
+            "bfgs β 0.9, all rows, ≤ 200 epochs".into(),
+            with(0.9, 200, Some(ValidationSplit::None)),
+        ),
+        ("lbfgs(10) β 0.1, all rows, ≤ 200 epochs".into(), lbfgs),
     ]
 }
 

@@ -264,8 +264,11 @@ pub fn run_evaluate(args: &EvaluateArgs, out: &mut dyn Write) -> CliResult<()> {
     )?;
     writeln!(
         out,
-        "Network: {} sigmoid hidden, BFGS ≤ {} epochs, max_fail {}. Errors on force normalised per recording.\n",
-        args.data.hidden, config.trainer.options.stop.max_epochs, config.trainer.options.stop.max_fail
+        "Network: {} sigmoid hidden, BFGS ≤ {} epochs, line search β {}, max_fail {}. Errors on force normalised per recording.\n",
+        args.data.hidden,
+        config.trainer.options.stop.max_epochs,
+        config.trainer.options.line_search.beta,
+        config.trainer.options.stop.max_fail
     )?;
     let mut summary: Vec<(String, Vec<RecordingResult>)> = Vec::new();
     if args.protocol != Some(Protocol::CrossSession) {

@@ -54,16 +54,29 @@ pub struct ProtocolConfig {
 }
 
 impl Default for ProtocolConfig {
-    /// [`FeatureConfig::default`]; the study's network and MATLAB's
-    /// defaults as [`TrainerConfig::default`] (10 sigmoid hidden neurons,
-    /// linear output, BFGS, at most 500 epochs, early stopping on 15 % of
-    /// the training windows drawn at random) except max_fail = 20 instead of
-    /// 6: with a few hundred windows per session the first BFGS epochs make
-    /// the validation cost volatile and 6 failures stop training long before
-    /// the fit is good (see [`train`]); 70 % training share.
+    /// [`FeatureConfig::default`]; the study's network as
+    /// [`TrainerConfig::default`] (10 sigmoid hidden neurons, linear output,
+    /// BFGS with the `srchbac` line search, early stopping on 15 % of the
+    /// training windows drawn at random); 70 % training share. Three
+    /// settings differ from MATLAB's defaults:
+    ///
+    /// * max_fail = 20 instead of 6: with a few hundred windows per session
+    ///   the first BFGS epochs make the validation cost volatile and 6
+    ///   failures stop training long before the fit is good (see [`train`]);
+    /// * at most 200 epochs instead of 500 (scikit-learn's `max_iter`);
+    /// * line search β = 0.9 instead of `srchbac`'s 0.1 (the curvature
+    ///   constant of the scipy L-BFGS-B line search that scikit-learn uses):
+    ///   with 0.1 the slope after a unit BFGS step is nearly always "still
+    ///   steep", the step is doubled and later epochs backtrack, 2.4
+    ///   evaluations per epoch on the cross-session problems; with 0.9 about
+    ///   1.03, and the test errors are the same within their spread
+    ///   (BENCHMARKS.md, comparison with scikit-learn). The line search
+    ///   algorithm itself is unchanged.
     fn default() -> Self {
         let mut trainer = TrainerConfig::default();
         trainer.options.stop.max_fail = 20;
+        trainer.options.stop.max_epochs = 200;
+        trainer.options.line_search.beta = 0.9;
         Self {
             features: FeatureConfig::default(),
             trainer,
