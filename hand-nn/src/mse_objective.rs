@@ -481,6 +481,23 @@ mod tests {
     }
 
     #[test]
+    fn simd_build_gives_the_same_bits_as_the_portable_one() {
+        let arch = Architecture::paper_default(7, 2).unwrap();
+        let n = BLOCK_ROWS + 61;
+        let x = DMatrix::from_fn(n, 7, |i, k| ((i * 5 + k * 11) % 23) as f64 / 7.0 - 1.5);
+        let t = DMatrix::from_fn(n, 2, |i, k| ((i * 3 + k) % 7) as f64 / 6.0);
+        let p: Vec<f64> = (0..arch.n_params())
+            .map(|i| ((i * 29) % 17) as f64 / 8.0 - 1.0)
+            .collect();
+        let mut obj = MseObjective::new(arch.clone(), &x, &t).unwrap();
+        let (mut g1, mut g2) = (vec![0.0; p.len()], vec![0.0; p.len()]);
+        let c1 = dispatch(&mut obj, &p, Some(&mut g1));
+        let c2 = evaluate_blocks(&mut obj, &p, Some(&mut g2));
+        assert_eq!(c1.to_bits(), c2.to_bits());
+        assert!(g1.iter().zip(&g2).all(|(a, b)| a.to_bits() == b.to_bits()));
+    }
+
+    #[test]
     fn dot_products_sum_every_entry() {
         let a: Vec<f64> = (0..21).map(|i| i as f64).collect();
         let b: Vec<f64> = (0..21).map(|i| (i % 3) as f64).collect();

@@ -1,5 +1,7 @@
 //! The analytic back-propagation gradient of the MSE agrees with central
-//! finite differences for random architectures, weights and data.
+//! finite differences for random architectures, weights and data, for
+//! sample counts that exercise the scalar tail, the register tiles and
+//! several row blocks of the batched evaluation.
 
 use hand_nn::{Activation, Architecture, LayerSpec, MseObjective};
 use nalgebra::{DMatrix, DVector};
@@ -24,7 +26,9 @@ proptest! {
         hidden in prop::collection::vec((1usize..7, activation()), 0..4),
         outputs in 1usize..4,
         output_activation in activation(),
-        samples in 1usize..6,
+        // Fewer rows than one register tile (8), several tiles, and more
+        // than one block of 256 rows with a partial last block.
+        samples in prop_oneof![1usize..8, 8usize..40, 250usize..600],
         seed in any::<u64>(),
     ) {
         let hidden: Vec<LayerSpec> = hidden.iter().map(|&(n, a)| LayerSpec::new(n, a)).collect();
