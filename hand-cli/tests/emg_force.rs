@@ -33,13 +33,20 @@ fn row_numbers(text: &str, label: &str) -> Vec<Vec<f64>> {
 #[test]
 fn quick_evaluation_prints_every_report_with_finite_metrics() {
     let dir = data_dir();
+    let plot = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli-emg-evaluate.png");
+    let _ = std::fs::remove_file(&plot);
     let text = ok(&[
         "emg-force",
         "evaluate",
         "--quick",
         "--data",
         dir.to_str().unwrap(),
+        "--plot",
+        plot.to_str().unwrap(),
     ]);
+    let (w, h, pixels) = decode_png(&plot);
+    assert_eq!((w, h), (1600, 900));
+    assert!(pixels.iter().filter(|p| **p == [214, 39, 40]).count() > 2_000);
     for heading in [
         "# EMG → grip force on 3 recordings",
         "## (a) per-session calibration (first 70 % → last 30 %), lag 0",

@@ -30,7 +30,8 @@
 //!
 //! `train --plot FILE.png` draws the measured and predicted force of the
 //! test windows (up to four test recordings or grasps as time series, all
-//! of them as a scatter).
+//! of them as a scatter); `evaluate --plot FILE.png` the same for the
+//! protocol (a) networks of the first four recordings.
 //!
 //! `--quick` keeps tests fast: the first 3 recordings, one recording per
 //! "subject" in (b), at most 25 training epochs (with `--synthetic`:
@@ -151,6 +152,10 @@ pub struct EvaluateArgs {
     /// belongs to per-session).
     #[arg(long, value_enum)]
     pub protocol: Option<Protocol>,
+    /// Also draw measured vs predicted test force of protocol (a) for the
+    /// first four recordings into this PNG.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
 }
 
 /// Runs `dexhand emg-force …`.
@@ -318,6 +323,28 @@ pub fn run_evaluate(args: &EvaluateArgs, out: &mut dyn Write) -> CliResult<()> {
         writeln!(out, "## Hidden-size sweep, protocol (a), lag 0\n")?;
         let sweep = hidden_size_sweep(&recordings, &SWEEP_SIZES, &config).map_err(&err)?;
         writeln!(out, "{}", sweep_table(&sweep))?;
+    }
+    if let Some(path) = &args.plot {
+        // The protocol (a) networks of the first four recordings, trained
+        // again (training is deterministic: the same as in the table).
+        let mut series = Vec::new();
+        for r in recordings.iter().take(4) {
+            let split = per_session_split(r, &config, None).map_err(&err)?;
+            let t = DMatrix::from_column_slice(split.y_train.len(), 1, split.y_train.as_slice());
+            let (model, _) = train(&config.trainer, &split.x_train, &t).map_err(&err)?;
+            let predicted = model.predict_batch(&split.x_test).map_err(&err)?;
+            series.push(ForceSeries {
+                name: r.name.clone(),
+                measured: split.y_test.as_slice().to_vec(),
+                predicted: predicted.as_slice().to_vec(),
+            });
+        }
+        let title = format!(
+            "EMG → grip force, (a) per-session calibration, last 30 % of each recording ({} hidden)",
+            args.data.hidden
+        );
+        plot_force_prediction(path, &title, &series)?;
+        writeln!(out, "wrote plot {}", path.display())?;
     }
     Ok(())
 }
