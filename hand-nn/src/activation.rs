@@ -85,7 +85,7 @@ const EXP_MIN: f64 = -745.133_219_101_941_1;
 /// its Taylor polynomial to degree 13 (truncation < 5e−18 relative) in
 /// Horner form; 2^k applied as two exact powers of two
 /// 2^⌊k/2⌋ · 2^(k − ⌊k/2⌋) so that results down to the subnormal range are
-/// right. e^x = +∞ above [`EXP_MAX`], 0 below [`EXP_MIN`], NaN for NaN.
+/// right. e^x = +∞ above 709.78 (overflow), 0 below −745.13, NaN for NaN.
 /// Within 2 ulp of the correctly rounded e^x (checked against `f64::exp`
 /// in the tests).
 #[inline(always)]
