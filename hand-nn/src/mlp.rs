@@ -18,6 +18,8 @@
 //! ∇C = 2/(N·m) · Σ_s Σ_k (y_k − t_{sk}) ∂y_k/∂w, computed by
 //! back-propagation: δ⁽ᴸ⁾ = 2/(N·m) (y − t) ⊙ f_L′, δ⁽ˡ⁻¹⁾ = (W⁽ˡ⁾ᵀ δ⁽ˡ⁾) ⊙
 //! f_{l−1}′, ∂C/∂W⁽ˡ⁾ = Σ_s δ⁽ˡ⁾ a⁽ˡ⁻¹⁾ᵀ, ∂C/∂b⁽ˡ⁾ = Σ_s δ⁽ˡ⁾.
+//! [`MseObjective`] (in [`crate::mse_objective`]) evaluates both over a
+//! whole data set, block by block of rows.
 
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
