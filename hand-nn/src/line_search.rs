@@ -16,7 +16,10 @@ pub struct LineSearchOptions {
     pub alpha: f64,
     /// Curvature constant β (α < β < 1): a full first step that already
     /// satisfies Armijo is extended (doubled) while φ′(λ) < β φ′(0).
-    /// Default 0.1.
+    /// Default 0.1 (`srchbac`). With quasi-Newton directions 0.1 extends
+    /// most unit steps; the EMG protocols use 0.9, the curvature constant
+    /// of scipy's L-BFGS-B line search
+    /// ([`crate::experiments::ProtocolConfig`]).
     pub beta: f64,
     /// Lower bound on the backtracking factor: λ_new ≥ low_lim · λ. Default 0.1.
     pub low_lim: f64,
