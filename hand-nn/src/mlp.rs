@@ -18,13 +18,15 @@
 //! ∇C = 2/(N·m) · Σ_s Σ_k (y_k − t_{sk}) ∂y_k/∂w, computed by
 //! back-propagation: δ⁽ᴸ⁾ = 2/(N·m) (y − t) ⊙ f_L′, δ⁽ˡ⁻¹⁾ = (W⁽ˡ⁾ᵀ δ⁽ˡ⁾) ⊙
 //! f_{l−1}′, ∂C/∂W⁽ˡ⁾ = Σ_s δ⁽ˡ⁾ a⁽ˡ⁻¹⁾ᵀ, ∂C/∂b⁽ˡ⁾ = Σ_s δ⁽ˡ⁾.
+//! [`MseObjective`] (in [`crate::mse_objective`]) evaluates both over a
+//! whole data set, block by block of rows.
 
-use nalgebra::{DMatrix, DMatrixView, DMatrixViewMut, DVector};
+use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use crate::activation::Activation;
 use crate::error::{check_finite, check_len, NnError, Result};
-use crate::optimiser::Objective;
+pub use crate::mse_objective::MseObjective;
 
 /// One layer: its number of neurons and their transfer function.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -319,190 +321,6 @@ impl Mlp {
             }
         }
         Ok(out)
-    }
-}
-
-/// The mean-squared-error objective of an MLP on a fixed data set, as a
-/// function of the flat parameter vector: C(w) and ∇C(w) as defined in the
-/// [module docs](self) (mean over samples and outputs, no ½).
-///
-/// Evaluates all N samples at once with matrix products: the layer outputs
-/// are kept as N × n_l matrices A⁽ˡ⁾ = f_l(A⁽ˡ⁻¹⁾ W⁽ˡ⁾ᵀ + 1 b⁽ˡ⁾ᵀ), and
-/// back-propagation computes Δ⁽ᴸ⁾ = 2/(N·m) (A⁽ᴸ⁾ − T) ⊙ f_L′,
-/// ∂C/∂W⁽ˡ⁾ = Δ⁽ˡ⁾ᵀ A⁽ˡ⁻¹⁾, ∂C/∂b⁽ˡ⁾ = Δ⁽ˡ⁾ᵀ 1,
-/// Δ⁽ˡ⁻¹⁾ = (Δ⁽ˡ⁾ W⁽ˡ⁾) ⊙ f_{l−1}′. All buffers are allocated by
-/// [`MseObjective::new`]; evaluations allocate nothing. Cost of one
-/// evaluation O(N·P) time, O(N·Σ n_l) memory.
-#[derive(Debug, Clone)]
-pub struct MseObjective {
-    architecture: Architecture,
-    /// N × n_0.
-    inputs: DMatrix<f64>,
-    /// N × m.
-    targets: DMatrix<f64>,
-    /// A⁽ˡ⁾, N × n_l, per layer.
-    activations: Vec<DMatrix<f64>>,
-    /// Δ⁽ˡ⁾, N × n_l, per layer.
-    deltas: Vec<DMatrix<f64>>,
-    /// W⁽ˡ⁾ (n_l × n_{l−1}, column-major copy of the row-major block), per layer.
-    weights: Vec<DMatrix<f64>>,
-}
-
-impl MseObjective {
-    /// The objective of `architecture` on `inputs` (N × n_0) and `targets`
-    /// (N × m). Errors name empty data, mismatched rows or columns and
-    /// non-finite entries.
-    pub fn new(
-        architecture: Architecture,
-        inputs: &DMatrix<f64>,
-        targets: &DMatrix<f64>,
-    ) -> Result<Self> {
-        architecture.validate()?;
-        if inputs.nrows() == 0 {
-            return Err(NnError::InsufficientData {
-                what: "MSE objective".into(),
-                reason: "the input matrix has no rows".into(),
-            });
-        }
-        check_len(
-            "input matrix",
-            "columns",
-            architecture.inputs(),
-            inputs.ncols(),
-        )?;
-        check_len(
-            "target matrix",
-            "columns",
-            architecture.outputs(),
-            targets.ncols(),
-        )?;
-        check_len("target matrix", "rows", inputs.nrows(), targets.nrows())?;
-        check_finite("input matrix", inputs.as_slice())?;
-        check_finite("target matrix", targets.as_slice())?;
-        let n = inputs.nrows();
-        let layers = architecture.layers();
-        let activations = layers
-            .iter()
-            .map(|l| DMatrix::zeros(n, l.neurons))
-            .collect();
-        let deltas = layers
-            .iter()
-            .map(|l| DMatrix::zeros(n, l.neurons))
-            .collect();
-        let weights = (0..layers.len())
-            .map(|l| DMatrix::zeros(layers[l].neurons, architecture.layer_inputs(l)))
-            .collect();
-        Ok(Self {
-            architecture,
-            inputs: inputs.clone(),
-            targets: targets.clone(),
-            activations,
-            deltas,
-            weights,
-        })
-    }
-
-    /// The architecture.
-    pub fn architecture(&self) -> &Architecture {
-        &self.architecture
-    }
-
-    /// Number of samples N.
-    pub fn samples(&self) -> usize {
-        self.inputs.nrows()
-    }
-
-    /// Forward pass of all samples: fills `activations` and `weights`.
-    fn forward_all(&mut self, params: &[f64]) {
-        for l in 0..self.architecture.layers.len() {
-            let spec = self.architecture.layers[l];
-            let (n_in, n_out) = (self.architecture.layer_inputs(l), spec.neurons);
-            let offset = self.architecture.layer_offset(l);
-            // The row-major block of W⁽ˡ⁾ is the column-major W⁽ˡ⁾ᵀ (n_in × n_out).
-            let wt = DMatrixView::from_slice(&params[offset..offset + n_in * n_out], n_in, n_out);
-            let biases = &params[offset + n_in * n_out..offset + n_out * (n_in + 1)];
-            self.weights[l].tr_copy_from(&wt);
-            let (before, rest) = self.activations.split_at_mut(l);
-            let a = &mut rest[0];
-            let input = if l == 0 { &self.inputs } else { &before[l - 1] };
-            // Column j of A⁽ˡ⁾ is f(A⁽ˡ⁻¹⁾ w_j + b_j) (gemv: no packing buffers).
-            for (j, mut col) in a.column_iter_mut().enumerate() {
-                let b = biases[j];
-                col.fill(b);
-                col.gemv(1.0, input, &wt.column(j), 1.0);
-                col.apply(|z| *z = spec.activation.apply(*z));
-            }
-        }
-    }
-
-    /// C(w) only (forward pass, no back-propagation).
-    pub fn cost(&mut self, params: &DVector<f64>) -> f64 {
-        debug_assert_eq!(params.len(), self.architecture.n_params());
-        self.forward_all(params.as_slice());
-        let out = &self.activations[self.activations.len() - 1];
-        let sum: f64 = out
-            .iter()
-            .zip(self.targets.iter())
-            .map(|(y, t)| (y - t) * (y - t))
-            .sum();
-        sum / out.len() as f64
-    }
-
-    /// C(w), writing ∇C(w) into `grad` (length P).
-    pub fn cost_gradient(&mut self, params: &DVector<f64>, grad: &mut DVector<f64>) -> f64 {
-        debug_assert_eq!(params.len(), self.architecture.n_params());
-        debug_assert_eq!(grad.len(), self.architecture.n_params());
-        self.forward_all(params.as_slice());
-        let last = self.architecture.layers.len() - 1;
-        let scale = 2.0 / self.activations[last].len() as f64;
-        let mut sum = 0.0;
-        for ((d, y), t) in self.deltas[last]
-            .iter_mut()
-            .zip(self.activations[last].iter())
-            .zip(self.targets.iter())
-        {
-            let e = y - t;
-            sum += e * e;
-            *d = scale * e;
-        }
-        let g = grad.as_mut_slice();
-        for l in (0..=last).rev() {
-            let spec = self.architecture.layers[l];
-            let (n_in, n_out) = (self.architecture.layer_inputs(l), spec.neurons);
-            let offset = self.architecture.layer_offset(l);
-            // Δ⁽ˡ⁾ ← Δ⁽ˡ⁾ ⊙ f_l′(A⁽ˡ⁾)
-            let delta = &mut self.deltas[l];
-            for (d, a) in delta.iter_mut().zip(self.activations[l].iter()) {
-                *d *= spec.activation.derivative_from_output(*a);
-            }
-            let delta = &self.deltas[l];
-            let input = if l == 0 {
-                &self.inputs
-            } else {
-                &self.activations[l - 1]
-            };
-            let (gw, gb) = g[offset..offset + n_out * (n_in + 1)].split_at_mut(n_out * n_in);
-            // (∂C/∂W⁽ˡ⁾)ᵀ = A⁽ˡ⁻¹⁾ᵀ Δ⁽ˡ⁾, stored row-major = column-major transpose.
-            let mut gwt = DMatrixViewMut::from_slice(gw, n_in, n_out);
-            gwt.gemm_tr(1.0, input, delta, 0.0);
-            for (b, col) in gb.iter_mut().zip(delta.column_iter()) {
-                *b = col.sum();
-            }
-            if l > 0 {
-                // Column i of Δ⁽ˡ⁻¹⁾ (before f′) is Δ⁽ˡ⁾ W⁽ˡ⁾[:, i].
-                let (lower, upper) = self.deltas.split_at_mut(l);
-                for (i, mut col) in lower[l - 1].column_iter_mut().enumerate() {
-                    col.gemv(1.0, &upper[0], &self.weights[l].column(i), 0.0);
-                }
-            }
-        }
-        sum / self.activations[last].len() as f64
-    }
-}
-
-impl Objective for MseObjective {
-    fn evaluate(&mut self, x: &DVector<f64>, grad: &mut DVector<f64>) -> f64 {
-        self.cost_gradient(x, grad)
     }
 }
 

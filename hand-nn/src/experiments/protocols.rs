@@ -30,6 +30,7 @@ use std::time::Instant;
 use nalgebra::{DMatrix, DVector};
 
 use super::alignment::{activation_pattern, align_to_reference, best_rotation, rotate_channels};
+use super::cpu_time::thread_cpu_seconds;
 use super::features::{windowed_dataset, FeatureConfig, WindowedData};
 use super::lag::search_lag;
 use super::report::MeanSd;
@@ -53,16 +54,29 @@ pub struct ProtocolConfig {
 }
 
 impl Default for ProtocolConfig {
-    /// [`FeatureConfig::default`]; the study's network and MATLAB's
-    /// defaults as [`TrainerConfig::default`] (10 sigmoid hidden neurons,
-    /// linear output, BFGS, at most 500 epochs, early stopping on 15 % of
-    /// the training windows drawn at random) except max_fail = 20 instead of
-    /// 6: with a few hundred windows per session the first BFGS epochs make
-    /// the validation cost volatile and 6 failures stop training long before
-    /// the fit is good (see [`train`]); 70 % training share.
+    /// [`FeatureConfig::default`]; the study's network as
+    /// [`TrainerConfig::default`] (10 sigmoid hidden neurons, linear output,
+    /// BFGS with the `srchbac` line search, early stopping on 15 % of the
+    /// training windows drawn at random); 70 % training share. Three
+    /// settings differ from MATLAB's defaults:
+    ///
+    /// * max_fail = 20 instead of 6: with a few hundred windows per session
+    ///   the first BFGS epochs make the validation cost volatile and 6
+    ///   failures stop training long before the fit is good (see [`train`]);
+    /// * at most 200 epochs instead of 500 (scikit-learn's `max_iter`);
+    /// * line search β = 0.9 instead of `srchbac`'s 0.1 (the curvature
+    ///   constant of the scipy L-BFGS-B line search that scikit-learn uses):
+    ///   with 0.1 the slope after a unit BFGS step is nearly always "still
+    ///   steep", the step is doubled and later epochs backtrack, 2.4
+    ///   evaluations per epoch on the cross-session problems; with 0.9 about
+    ///   1.03, and the test errors are the same within their spread
+    ///   (BENCHMARKS.md, comparison with scikit-learn). The line search
+    ///   algorithm itself is unchanged.
     fn default() -> Self {
         let mut trainer = TrainerConfig::default();
         trainer.options.stop.max_fail = 20;
+        trainer.options.stop.max_epochs = 200;
+        trainer.options.line_search.beta = 0.9;
         Self {
             features: FeatureConfig::default(),
             trainer,
@@ -152,6 +166,10 @@ pub struct RecordingResult {
     pub train_mae: f64,
     /// Wall-clock seconds of the `train` call (not reproducible).
     pub train_seconds: f64,
+    /// CPU seconds of the `train` call ([`super::thread_cpu_seconds`];
+    /// `None` where unavailable). Less dependent on other load than
+    /// `train_seconds`.
+    pub train_cpu_seconds: Option<f64>,
     /// Optimiser epochs run.
     pub epochs: usize,
     /// Cost/gradient evaluations of the optimiser.
@@ -274,8 +292,15 @@ pub struct Fold {
 }
 
 /// Leave-one-subject-out folds for recordings stored in subject order,
-/// `per_subject` consecutive recordings per subject (the shared data set:
-/// 24 files, 3 per subject, assumed to be subjects 1–8 in file order).
+/// `per_subject` consecutive recordings per subject.
+///
+/// For the shared data set (24 files) this is an **assumption**: its
+/// README (`shared/data/README.md`) states three recordings per subject but
+/// not which files belong to which subject, and the files carry no subject
+/// field; the folds take 01–03 as subject 1, 04–06 as subject 2, … 22–24 as
+/// subject 8. If the true grouping differs, a held-out "subject" may share
+/// a person with the training recordings and the cross-subject errors are
+/// optimistic.
 pub fn leave_one_subject_out(recordings: &[Recording], per_subject: usize) -> Result<Vec<Fold>> {
     let n = recordings.len();
     if per_subject == 0 || n < 2 * per_subject || !n.is_multiple_of(per_subject) {
@@ -405,9 +430,11 @@ pub fn cross_session_split(
 /// Trains on `split` and scores each of its test recordings.
 pub fn fit_and_score(split: &Split, trainer: &TrainerConfig) -> Result<Vec<RecordingResult>> {
     let t_train = DMatrix::from_column_slice(split.y_train.len(), 1, split.y_train.as_slice());
+    let cpu_start = thread_cpu_seconds();
     let start = Instant::now();
     let (model, record) = train(trainer, &split.x_train, &t_train)?;
     let train_seconds = start.elapsed().as_secs_f64();
+    let train_cpu_seconds = cpu_start.zip(thread_cpu_seconds()).map(|(a, b)| b - a);
     let fit = model.predict_batch(&split.x_train)?;
     let train_mae = mae(split.y_train.as_slice(), fit.as_slice())?;
     let pred = model.predict_batch(&split.x_test)?;
@@ -425,6 +452,7 @@ pub fn fit_and_score(split: &Split, trainer: &TrainerConfig) -> Result<Vec<Recor
                 })?,
                 train_mae,
                 train_seconds,
+                train_cpu_seconds,
                 epochs: record.epochs,
                 evaluations: record.evaluations,
                 lag: split.lag,
