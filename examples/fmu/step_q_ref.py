@@ -4,8 +4,9 @@
 fmpy simulates the PD-controlled finger FMU (`dexhand fmu build seed_finger
 --controller pd`, FMI 2.0 or 3.0) for a step of the set-point j2.q_ref from
 0 to 0.8 rad at t = 0.1 s (the other set-points stay 0), twice: with the
-FMU's gravity and with gravity_z = 0. kd is raised from the FMU's start value
-to 0.005 N.m.s/rad (a tunable parameter) so the loop is well damped.
+FMU's gravity and with gravity_z = 0, at the FMU's default gains (kp = 1
+N.m/rad, kd = 0.01 N.m.s/rad; both are tunable parameters). Every other input
+(fingertip forces and force set-points) is given as 0.
 
 Writes step_q_ref.png (q(t) of every coordinate, both runs) and
 step_q_ref.csv into OUT_DIR (default: beside the FMU), and checks:
@@ -27,16 +28,16 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from fmpy import read_model_description, simulate_fmu  # noqa: E402
 
-T_STEP, Q_STEP, STOP, KD = 0.1, 0.8, 0.6, 0.005
+T_STEP, Q_STEP, STOP = 0.1, 0.8, 0.6
 TAIL = 0.2  # the window (s) at the end that must be still
 
 
-def simulate(fmu, coords, gravity):
-    # Every set-point is an input: j2 steps, the others stay 0.
-    signal = np.zeros(4, dtype=[('time', np.float64)] + [(f'{c}.q_ref', np.float64) for c in coords])
+def simulate(fmu, inputs, coords, gravity):
+    # Every input is given: j2.q_ref steps, the others stay 0.
+    signal = np.zeros(4, dtype=[('time', np.float64)] + [(name, np.float64) for name in inputs])
     signal['time'] = [0.0, T_STEP, T_STEP, STOP]
     signal['j2.q_ref'] = [0.0, 0.0, Q_STEP, Q_STEP]
-    start = {'kd': KD}
+    start = {}
     if not gravity:
         start['gravity_z'] = 0.0
     return simulate_fmu(fmu, stop_time=STOP, output_interval=5e-4, input=signal,
@@ -48,7 +49,9 @@ def main(argv):
     out_dir = argv[1] if len(argv) > 1 else os.path.dirname(os.path.abspath(fmu))
     md = read_model_description(fmu)
     coords = [v.name[:-6] for v in md.modelVariables if v.name.endswith('.q_ref')]
-    runs = {'gravity': simulate(fmu, coords, True), 'no gravity': simulate(fmu, coords, False)}
+    inputs = [v.name for v in md.modelVariables if v.causality == 'input']
+    runs = {'gravity': simulate(fmu, inputs, coords, True),
+            'no gravity': simulate(fmu, inputs, coords, False)}
 
     failures = []
     for label, r in runs.items():
@@ -80,7 +83,7 @@ def main(argv):
     ax.step([0, T_STEP, STOP], [0, Q_STEP, Q_STEP], 'k:', where='post', label='j2.q_ref')
     ax.set_xlabel('time (s)')
     ax.set_ylabel('q (rad)')
-    ax.set_title(f'{md.modelName} FMU (FMI {md.fmiVersion}, fmpy): step of j2.q_ref, kd = {KD}')
+    ax.set_title(f'{md.modelName} FMU (FMI {md.fmiVersion}, fmpy): step of j2.q_ref at the default gains')
     ax.legend(fontsize=7, ncol=2)
     ax.grid(True, alpha=0.3)
     fig.tight_layout()

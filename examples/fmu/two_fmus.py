@@ -13,8 +13,10 @@ leader-follower (teleoperation) setup with a master loop written here:
 
 Both FMUs advance by the communication step h = 1 ms (10 internal RK4 steps
 each); the exchanged values are held constant over a step, which bounds
-the coupling gains: kd = 0.002 N.m.s/rad tracks, kd = 0.005 (the leader's own
-gain, stable inside the FMU where it acts every 0.1 ms) diverges. Writes
+the coupling gains: a PD torque held over h is stable for
+h < min(2 lambda_min(M) / kd, 2 kd / kp) (hand_dynamics::stable_step), 2 ms for
+the finger (rotor armature 1e-5 kg.m2 per joint) with kp = 1 N.m/rad and
+kd = 0.01 N.m.s/rad, the gains used here and the leader's own defaults. Writes
 two_fmus.png (j2 of leader and follower, the leader's set-point) and
 two_fmus.csv into OUT_DIR (default: beside the leader FMU), and checks that
 the follower tracks: it starts on the leader, lags it during the transient,
@@ -35,7 +37,7 @@ from fmpy import extract, read_model_description  # noqa: E402
 from fmpy.fmi2 import FMU2Slave  # noqa: E402
 
 H, STOP, T_STEP, Q_STEP = 1e-3, 0.6, 0.05, 0.8
-KP, KD = 1.0, 0.002  # follower coupling gains (N.m/rad, N.m.s/rad); kd = 0.005 diverges at h = 1 ms
+KP, KD = 1.0, 0.01  # follower coupling gains (N.m/rad, N.m.s/rad); kd = 0.002 is underdamped at h = 1 ms
 
 
 def open_slave(path, name):
@@ -60,7 +62,6 @@ def main(argv):
     ql, qdl = [vl[f'{c}.q'] for c in coords], [vl[f'{c}.qd'] for c in coords]
     qf, qdf = [vf[f'{c}.q'] for c in coords], [vf[f'{c}.qd'] for c in coords]
     tau = [vf[f'{c}.tau'] for c in coords]
-    leader.setReal([vl['kd']], [0.005])
 
     rows = []
     n_steps = round(STOP / H)
