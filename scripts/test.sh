@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs every check of the project: formatting, clippy (warnings are errors),
-# the whole test suite in release mode, and the FMU checks with fmpy (which
-# scripts/fmu/check_fmus.sh installs into a virtualenv under target/).
+# the whole test suite in release mode, the FMU checks with fmpy (which
+# scripts/fmu/check_fmus.sh installs into a virtualenv under target/) and
+# the fmpy examples of examples/fmu/ (matplotlib into the same venv).
 # Installs nothing system-wide.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,3 +22,6 @@ cargo test --workspace --release
 
 echo "== FMUs: build, check_fmu.py, fmpy against the Rust simulator"
 ./scripts/fmu/check_fmus.sh
+
+echo "== FMU examples: a q_ref step in fmpy (PNG), two FMUs co-simulated"
+./examples/fmu/run.sh

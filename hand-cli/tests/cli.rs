@@ -548,6 +548,14 @@ fn demo_runs_and_writes_its_workspace_png() {
         "400",
     ]);
     assert_eq!(png_size(&dir.join("seed_hand_workspace.png")), (1800, 720));
+    for fmu in ["seed_finger_pd.fmu", "seed_hand_pd.fmu"] {
+        let bytes = std::fs::read(dir.join(fmu)).unwrap();
+        assert_eq!(&bytes[..4], b"PK\x03\x04", "{fmu} is not a zip archive");
+        assert!(
+            text.contains(&format!("{fmu}\n")),
+            "demo output lacks {fmu}"
+        );
+    }
     for needle in [
         "dexhand demo: seed_hand",
         "thumb_j1",
@@ -559,6 +567,7 @@ fn demo_runs_and_writes_its_workspace_png() {
         "== workspace",
         "result: no collision",
         "result: COLLISION",
+        "FMI 2.0 co-simulation, controller Pd",
     ] {
         assert!(text.contains(needle), "demo output lacks `{needle}`");
     }

@@ -3,7 +3,10 @@
 //! half-closed, and an IK pinch of thumb and index); a sampled workspace
 //! summary and `<out-dir>/seed_hand_workspace.png`; a collision report at
 //! those postures (clear ones and one with the tips in contact) and at a
-//! colliding one (index and middle crossed).
+//! colliding one (index and middle crossed); then the two FMUs of the seed
+//! finger and the seed hand with their PD controller
+//! (`<out-dir>/seed_finger_pd.fmu`, `<out-dir>/seed_hand_pd.fmu`, FMI 2.0),
+//! as `dexhand fmu build MODEL --controller pd` writes them.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -17,6 +20,7 @@ use nalgebra::Vector3;
 
 use crate::commands::collide::{check_collisions, write_summary, Scene};
 use crate::commands::fk::{fk_report, write_pose_table};
+use crate::commands::fmu::{run_build, ControllerArg, FmuBuildArgs};
 use crate::commands::info::{total_mass, write_joints};
 use crate::commands::workspace::{palm_outline, sample_clouds, write_workspace_summary};
 use crate::error::{CliError, CliResult};
@@ -304,6 +308,24 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
     for (name, q) in checks {
         writeln!(out, "-- {name}:")?;
         write_summary(&check_collisions(&model, q, &scene, 3)?, out)?;
+    }
+
+    section(
+        out,
+        "FMUs (FMI 2.0 co-simulation, PD on q_ref; see examples/fmu/)",
+    )?;
+    for name in ["seed_finger", "seed_hand"] {
+        let fmu = FmuBuildArgs {
+            model: name.into(),
+            fmi: 2,
+            controller: ControllerArg::Pd,
+            step: None,
+            kp: None,
+            kd: None,
+            stop_time: None,
+            out: args.out_dir.join(format!("{name}_pd.fmu")),
+        };
+        run_build(&fmu, out)?;
     }
     writeln!(out)?;
     writeln!(out, "wrote {}", png.display())?;
