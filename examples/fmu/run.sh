@@ -17,7 +17,7 @@ if ! "$venv/bin/python" -c "" 2>/dev/null; then
 fi
 py=$venv/bin/python
 if ! "$py" -c "import fmpy, matplotlib" 2>/dev/null; then
-    "$py" -m pip install --quiet fmpy matplotlib
+    "$py" -m pip install --quiet "fmpy==0.3.32" "matplotlib==3.11.2"
 fi
 
 (cd "$repo" && cargo build --release --quiet -p hand-cli -p hand-fmu)

@@ -16,7 +16,7 @@ the per-recording normalised force) and, in splits.json, our test MAE and
 training wall-clock time on that split.
 
 The script creates its own virtual environment under <repo>/target/sklearn-venv
-(pip install scikit-learn numpy) and re-runs itself there. scikit-learn gets
+(pip install scikit-learn==1.9.1 numpy==2.4.6) and re-runs itself there. scikit-learn gets
 the same preprocessing as our trainer (min-max scaling of inputs and target
 fitted on the training rows only) and is trained as specified:
 MLPRegressor(hidden_layer_sizes=(10,), activation="logistic", solver="lbfgs")
@@ -48,7 +48,7 @@ def ensure_venv():
         print(f"creating {VENV}", file=sys.stderr)
         subprocess.run([sys.executable, "-m", "venv", str(VENV)], check=True)
         subprocess.run(
-            [str(python), "-m", "pip", "install", "--quiet", "scikit-learn", "numpy"],
+            [str(python), "-m", "pip", "install", "--quiet", "scikit-learn==1.9.1", "numpy==2.4.6"],
             check=True,
         )
     env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1", MKL_NUM_THREADS="1")

@@ -33,7 +33,7 @@ if [ ! -x "$venv/bin/python" ]; then
     python3 -m venv "$venv"
 fi
 if ! "$venv/bin/python" -c "import fmpy" 2>/dev/null; then
-    "$venv/bin/pip" install --quiet fmpy
+    "$venv/bin/pip" install --quiet "fmpy==0.3.32"
 fi
 py=$venv/bin/python
 

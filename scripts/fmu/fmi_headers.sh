@@ -19,7 +19,7 @@ if ! "$venv/bin/python" -c "" 2>/dev/null; then
     python3 -m venv "$venv" >&2
 fi
 if ! "$venv/bin/python" -c "import fmpy" 2>/dev/null; then
-    "$venv/bin/python" -m pip install --quiet fmpy >&2
+    "$venv/bin/python" -m pip install --quiet "fmpy==0.3.32" >&2
 fi
 dir=$("$venv/bin/python" -c "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))")
 for h in fmi2Functions.h fmi2FunctionTypes.h fmi2TypesPlatform.h \
