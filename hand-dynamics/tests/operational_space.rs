@@ -15,6 +15,9 @@ use hand_kinematics::{builtin, forward_kinematics, frame_jacobian, Model};
 use nalgebra::{DMatrix, DVector, Matrix6xX};
 use rand::{Rng, SeedableRng};
 
+mod common;
+use common::{block, pick, rel};
+
 const FINGER: &str = "thumb";
 
 fn hand() -> Model {
@@ -72,18 +75,6 @@ fn thumb_jacobian(model: &Model, q: &[f64], coords: &[usize]) -> DMatrix<f64> {
     let mut j = Matrix6xX::zeros(model.nq());
     frame_jacobian(model, &data, tip, &mut j).unwrap();
     DMatrix::from_fn(3, 3, |r, c| j[(r, coords[c])])
-}
-
-fn block(m: &DMatrix<f64>, coords: &[usize]) -> DMatrix<f64> {
-    DMatrix::from_fn(coords.len(), coords.len(), |r, c| m[(coords[r], coords[c])])
-}
-
-fn pick(v: &[f64], coords: &[usize]) -> DVector<f64> {
-    DVector::from_iterator(coords.len(), coords.iter().map(|&c| v[c]))
-}
-
-fn rel(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
-    (a - b).abs().max() / a.abs().max().max(b.abs().max()).max(1e-300)
 }
 
 fn exact(model: &Model, data: &mut DynamicsData, s: &State) -> OperationalSpace {

@@ -21,6 +21,23 @@ use nalgebra::{DMatrix, DVector, Matrix6xX};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+mod common;
+use common::{block, pick, rel};
+
+/// max |Λ ẍ + μ + p − F| of the task-space equation of motion at the task
+/// acceleration ẍ, and the largest of the four terms (the scale).
+fn task_equation_residual(task: &TaskDynamics, xdd: &DVector<f64>) -> (f64, f64) {
+    let terms = [
+        task.mass() * xdd,
+        task.bias().clone(),
+        task.gravity().clone(),
+        task.force().clone(),
+    ];
+    let residual = &terms[0] + &terms[1] + &terms[2] - &terms[3];
+    let scale = terms.iter().map(|t| t.amax()).fold(0.0, f64::max);
+    (residual.amax(), scale)
+}
+
 fn allegro() -> Model {
     let path = dexhand_tests::shared_path("models/allegro_hand/allegro_hand_right.urdf")
         .unwrap_or_else(|e| panic!("{e}"));
@@ -82,18 +99,6 @@ fn regular_state(model: &Model, finger: &str, rng: &mut ChaCha8Rng) -> State {
             return State { q, qd, tau };
         }
     }
-}
-
-fn block(m: &DMatrix<f64>, coords: &[usize]) -> DMatrix<f64> {
-    DMatrix::from_fn(coords.len(), coords.len(), |r, c| m[(coords[r], coords[c])])
-}
-
-fn pick(v: &[f64], coords: &[usize]) -> DVector<f64> {
-    DVector::from_iterator(coords.len(), coords.iter().map(|&c| v[c]))
-}
-
-fn rel(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
-    (a - b).abs().max() / a.abs().max().max(b.abs().max()).max(1e-300)
 }
 
 fn col(v: &DVector<f64>) -> DMatrix<f64> {
@@ -178,19 +183,11 @@ fn operational_equation_reproduces_tip_acceleration() {
                 .unwrap();
             let (qd_f, qdd_f) = (pick(&s.qd, &coords), pick(&qdd, &coords));
             let xdd = task.jacobian() * &qdd_f + task.jacobian_dot() * &qd_f;
-            let terms = [
-                task.mass() * &xdd,
-                task.bias().clone(),
-                task.gravity().clone(),
-                task.force().clone(),
-            ];
-            let residual = &terms[0] + &terms[1] + &terms[2] - &terms[3];
-            let scale = terms.iter().map(|t| t.amax()).fold(0.0, f64::max);
+            let (residual, scale) = task_equation_residual(&task, &xdd);
             assert!(
-                residual.amax() <= 1e-9 * scale,
-                "{} {finger} #{case}: residual {} of scale {scale}",
+                residual <= 1e-9 * scale,
+                "{} {finger} #{case}: residual {residual} of scale {scale}",
                 model.name,
-                residual.amax()
             );
         }
     }
@@ -455,15 +452,8 @@ fn full_task_on_a_redundant_spatial_chain() {
             .to_vec();
         let (qd_v, qdd_v) = (DVector::from_vec(qd.clone()), DVector::from_vec(qdd));
         let xdd = &j * qdd_v + task.jacobian_dot() * &qd_v;
-        let terms = [
-            task.mass() * &xdd,
-            task.bias().clone(),
-            task.gravity().clone(),
-            task.force().clone(),
-        ];
-        let residual = &terms[0] + &terms[1] + &terms[2] - &terms[3];
-        let scale = terms.iter().map(|t| t.amax()).fold(0.0, f64::max);
-        assert!(residual.amax() <= 1e-9 * scale, "{}", residual.amax());
+        let (residual, scale) = task_equation_residual(&task, &xdd);
+        assert!(residual <= 1e-9 * scale, "{residual}");
         checked += 1;
     }
 

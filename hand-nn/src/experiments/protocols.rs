@@ -321,9 +321,12 @@ pub fn leave_one_subject_out(recordings: &[Recording], per_subject: usize) -> Re
         .collect())
 }
 
-fn stack(parts: &[(DMatrix<f64>, DVector<f64>)]) -> (DMatrix<f64>, DVector<f64>) {
-    let n: usize = parts.iter().map(|p| p.0.nrows()).sum();
-    let k = parts.first().map_or(0, |p| p.0.ncols());
+/// The (features, targets) parts one under the other, in order.
+pub(crate) fn stack<'a>(
+    parts: impl Iterator<Item = &'a (DMatrix<f64>, DVector<f64>)> + Clone,
+) -> (DMatrix<f64>, DVector<f64>) {
+    let n: usize = parts.clone().map(|p| p.0.nrows()).sum();
+    let k = parts.clone().next().map_or(0, |p| p.0.ncols());
     let mut x = DMatrix::zeros(n, k);
     let mut y = DVector::zeros(n);
     let mut at = 0;
@@ -403,8 +406,8 @@ pub fn cross_session_split(
         })
         .collect::<Result<_>>()?;
     let n_train = train_idx.len();
-    let (x_train, y_train) = stack(&prepared[..n_train]);
-    let (x_test, y_test) = stack(&prepared[n_train..]);
+    let (x_train, y_train) = stack(prepared[..n_train].iter());
+    let (x_test, y_test) = stack(prepared[n_train..].iter());
     let mut tests = Vec::new();
     let mut at = 0;
     for (j, d) in data[n_train..].iter().enumerate() {

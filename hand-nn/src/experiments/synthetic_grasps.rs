@@ -14,7 +14,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::protocols::{fit_and_score, normalise_force, Split, SweepRow};
+use super::protocols::{fit_and_score, normalise_force, stack, Split, SweepRow};
 use super::report::MeanSd;
 use crate::activation::Activation;
 use crate::emg::process_batch;
@@ -57,21 +57,8 @@ pub fn synthetic_grasp_split(
             synthetic_dataset(&generate(config, grasp, test_seed)?)?,
         ));
     }
-    let stack = |parts: &[&(DMatrix<f64>, DVector<f64>)]| {
-        let rows: usize = parts.iter().map(|p| p.0.nrows()).sum();
-        let cols = parts.first().map_or(0, |p| p.0.ncols());
-        let mut x = DMatrix::zeros(rows, cols);
-        let mut y = DVector::zeros(rows);
-        let mut at = 0;
-        for (px, py) in parts {
-            x.rows_mut(at, px.nrows()).copy_from(px);
-            y.rows_mut(at, py.len()).copy_from(py);
-            at += px.nrows();
-        }
-        (x, y)
-    };
-    let (x_train, y_train) = stack(&train.iter().collect::<Vec<_>>());
-    let (x_test, y_test) = stack(&test.iter().map(|(_, d)| d).collect::<Vec<_>>());
+    let (x_train, y_train) = stack(train.iter());
+    let (x_test, y_test) = stack(test.iter().map(|(_, d)| d));
     let mut tests = Vec::new();
     let mut at = 0;
     for (grasp, (_, y)) in &test {
