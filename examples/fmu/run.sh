@@ -10,15 +10,7 @@ set -euo pipefail
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 target=${CARGO_TARGET_DIR:-$repo/target}
-venv=$target/fmu-venv
-if ! "$venv/bin/python" -c "" 2>/dev/null; then
-    rm -rf "$venv"
-    python3 -m venv "$venv"
-fi
-py=$venv/bin/python
-if ! "$py" -c "import fmpy, matplotlib" 2>/dev/null; then
-    "$py" -m pip install --quiet "fmpy==0.3.32" "matplotlib==3.11.2"
-fi
+py=$("$repo/scripts/fmu/venv.sh" "fmpy=fmpy==0.3.32" "matplotlib=matplotlib==3.11.2")
 
 (cd "$repo" && cargo build --release --quiet -p hand-cli -p hand-fmu)
 out=$target/fmu-examples

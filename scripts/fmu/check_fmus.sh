@@ -28,14 +28,7 @@ if [ -z "$checker" ]; then
     exit 1
 fi
 
-venv=$target/fmu-venv
-if [ ! -x "$venv/bin/python" ]; then
-    python3 -m venv "$venv"
-fi
-if ! "$venv/bin/python" -c "import fmpy" 2>/dev/null; then
-    "$venv/bin/pip" install --quiet "fmpy==0.3.32"
-fi
-py=$venv/bin/python
+py=$("$repo/scripts/fmu/venv.sh" "fmpy=fmpy==0.3.32")
 
 (cd "$repo" && cargo build -p hand-fmu -p hand-cli --release --quiet)
 bin=$target/release

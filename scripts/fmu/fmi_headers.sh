@@ -9,19 +9,8 @@
 set -euo pipefail
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-target=${CARGO_TARGET_DIR:-$repo/target}
-venv=$target/fmu-venv
-
-# A venv copied from another checkout keeps that checkout's paths in its
-# scripts; `python -m pip` works regardless, a venv whose python fails is rebuilt.
-if ! "$venv/bin/python" -c "" 2>/dev/null; then
-    rm -rf "$venv"
-    python3 -m venv "$venv" >&2
-fi
-if ! "$venv/bin/python" -c "import fmpy" 2>/dev/null; then
-    "$venv/bin/python" -m pip install --quiet "fmpy==0.3.32" >&2
-fi
-dir=$("$venv/bin/python" -c "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))")
+py=$("$repo/scripts/fmu/venv.sh" "fmpy=fmpy==0.3.32")
+dir=$("$py" -c "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))")
 for h in fmi2Functions.h fmi2FunctionTypes.h fmi2TypesPlatform.h \
     fmi3Functions.h fmi3FunctionTypes.h fmi3PlatformTypes.h; do
     if [ ! -f "$dir/$h" ]; then
