@@ -12,6 +12,13 @@
 //! clamped on its stop would still drag its proximal joint by the reaction
 //! of an acceleration that never happens.
 //!
+//! M is block diagonal over the independent kinematic trees of a fixed-base
+//! model (M(i, j) ≠ 0 only when a joint of i and a joint of j lie on one
+//! root-to-leaf path): on a hand, one block per finger. The held set is
+//! solved per block, and only in the blocks where a stop pushes, so a
+//! 20-joint hand with every finger on its stops factors five 4 × 4 blocks
+//! instead of one 20 × 20 matrix per pass.
+//!
 //! After every step the state is made admissible by an inelastic impact:
 //! q ← clamp(q, lower, upper) and an outward velocity on a stop is zeroed
 //! ([`JointLimitStop::enforce`]).
@@ -31,6 +38,9 @@ use crate::gravity::nonlinear_effects;
 pub struct JointLimitStop {
     lower: Vec<f64>,
     upper: Vec<f64>,
+    /// Coordinates of block b: `members[starts[b]..starts[b + 1]]`.
+    members: Vec<usize>,
+    starts: Vec<usize>,
     held: Vec<bool>,
     free: Vec<usize>,
     rhs: Vec<f64>,
@@ -42,9 +52,12 @@ impl JointLimitStop {
     /// The stops of `model`'s coordinates (±∞ limits never engage).
     pub fn new(model: &Model) -> Self {
         let n = model.nq();
+        let (members, starts) = coordinate_blocks(model);
         Self {
             lower: model.lower_limits().as_slice().to_vec(),
             upper: model.upper_limits().as_slice().to_vec(),
+            members,
+            starts,
             held: vec![false; n],
             free: Vec::with_capacity(n),
             rhs: vec![0.0; n],
@@ -108,25 +121,52 @@ impl JointLimitStop {
             *r -= b;
         }
         crba(model, data, q)?;
-        // Each pass solves for the current held set, then flips the most
-        // violated coordinate; the answer is the last solve.
-        for pass in 0..(2 * n + 2) {
-            self.solve_free(model, data)?;
-            if pass == 2 * n + 1 {
+        for block in 0..self.starts.len() - 1 {
+            let (start, end) = (self.starts[block], self.starts[block + 1]);
+            if self.members[start..end].iter().any(|&i| self.held[i]) {
+                self.solve_block(model, data, q, qd, start, end)?;
+                for &i in &self.members[start..end] {
+                    out[i] = self.solution[i];
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The active-set iteration on the block `members[start..end]`: each
+    /// pass solves for the current held set, then flips the most violated
+    /// coordinate; the answer (in `solution`) is the last solve.
+    fn solve_block(
+        &mut self,
+        model: &Model,
+        data: &DynamicsData,
+        q: &[f64],
+        qd: &[f64],
+        start: usize,
+        end: usize,
+    ) -> Result<()> {
+        let size = end - start;
+        for pass in 0..(2 * size + 2) {
+            self.solve_free(model, data, start, end)?;
+            if pass == 2 * size + 1 {
                 break;
             }
             // The most violated condition: a held stop that pulls, or a free
             // coordinate on a stop accelerating outward.
             let m = &data.mass_matrix;
+            let block = &self.members[start..end];
             let mut worst: Option<(usize, f64)> = None;
-            for i in 0..n {
+            for &i in block {
                 let s = self.side(i, q[i]);
                 if s == 0.0 {
                     continue;
                 }
                 let violation = if self.held[i] {
-                    let lambda: f64 =
-                        (0..n).map(|j| m[(i, j)] * self.solution[j]).sum::<f64>() - self.rhs[i];
+                    let lambda: f64 = block
+                        .iter()
+                        .map(|&j| m[(i, j)] * self.solution[j])
+                        .sum::<f64>()
+                        - self.rhs[i];
                     s * lambda
                 } else if s * qd[i] >= 0.0 {
                     s * self.solution[i]
@@ -142,14 +182,26 @@ impl JointLimitStop {
                 None => break,
             }
         }
-        out.copy_from_slice(&self.solution);
         Ok(())
     }
 
-    /// q̈_F = M_FF⁻¹ rhs_F by Cholesky on the free block, q̈ = 0 when held.
-    fn solve_free(&mut self, model: &Model, data: &DynamicsData) -> Result<()> {
+    /// q̈_F = M_FF⁻¹ rhs_F by Cholesky on the free coordinates F of the
+    /// block `members[start..end]`, q̈ = 0 on its held ones.
+    fn solve_free(
+        &mut self,
+        model: &Model,
+        data: &DynamicsData,
+        start: usize,
+        end: usize,
+    ) -> Result<()> {
         self.free.clear();
-        self.free.extend((0..self.len()).filter(|&i| !self.held[i]));
+        let held = &self.held;
+        self.free.extend(
+            self.members[start..end]
+                .iter()
+                .copied()
+                .filter(|&i| !held[i]),
+        );
         let f = self.free.len();
         let m = &data.mass_matrix;
         let l = &mut self.factor;
@@ -173,7 +225,9 @@ impl JointLimitStop {
                 }
             }
         }
-        self.solution.iter_mut().for_each(|x| *x = 0.0);
+        for &i in &self.members[start..end] {
+            self.solution[i] = 0.0;
+        }
         // L y = rhs_F, then Lᵀ x = y, written through `solution[free]`.
         for a in 0..f {
             let mut s = self.rhs[self.free[a]];
@@ -209,5 +263,68 @@ impl JointLimitStop {
                 }
             }
         }
+    }
+}
+
+/// The coordinates grouped into the diagonal blocks of M: coordinates are
+/// joined when a joint of one is the parent of a joint of the other (or one
+/// coordinate drives both), so each block is one independent kinematic
+/// tree of the fixed base. Returns the members block by block (ascending
+/// within a block) and the start of each block (plus the end).
+fn coordinate_blocks(model: &Model) -> (Vec<usize>, Vec<usize>) {
+    let n = model.nq();
+    let mut root: Vec<usize> = (0..n).collect();
+    fn find(root: &mut [usize], mut i: usize) -> usize {
+        while root[i] != i {
+            root[i] = root[root[i]];
+            i = root[i];
+        }
+        i
+    }
+    let joints = model.joints();
+    for joint in joints {
+        if let Some(p) = joint.parent {
+            let (a, b) = (
+                find(&mut root, joint.coupling.coordinate),
+                find(&mut root, joints[p].coupling.coordinate),
+            );
+            root[a.max(b)] = a.min(b);
+        }
+    }
+    let labels: Vec<usize> = (0..n).map(|i| find(&mut root, i)).collect();
+    let mut members = Vec::with_capacity(n);
+    let mut starts = Vec::new();
+    for label in 0..n {
+        if labels[label] == label {
+            starts.push(members.len());
+            members.extend((0..n).filter(|&i| labels[i] == label));
+        }
+    }
+    starts.push(members.len());
+    (members, starts)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::coordinate_blocks;
+    use hand_kinematics::builtin;
+
+    #[test]
+    fn a_hand_has_one_block_per_finger_and_a_finger_one_block() {
+        let hand = builtin::seed_hand().unwrap();
+        let (members, starts) = coordinate_blocks(&hand);
+        assert_eq!(starts.len() - 1, hand.fingers().len());
+        for finger in hand.fingers() {
+            let mut coords = finger.coordinates.clone();
+            coords.sort_unstable();
+            let first = members.iter().position(|&i| i == coords[0]).unwrap();
+            let block = starts.iter().rposition(|&s| s <= first).unwrap();
+            assert_eq!(
+                &members[starts[block]..starts[block + 1]],
+                coords.as_slice()
+            );
+        }
+        let finger = builtin::seed_finger_coupled().unwrap();
+        assert_eq!(coordinate_blocks(&finger), (vec![0, 1, 2], vec![0, 3]));
     }
 }

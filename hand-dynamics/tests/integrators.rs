@@ -246,7 +246,15 @@ fn bad_integrator_input_is_named() {
 /// free coordinate on a stop accelerates outward.
 #[test]
 fn held_coordinates_satisfy_the_stop_conditions() {
-    for name in ["seed_finger", "seed_finger_coupled", "seed_hand"] {
+    // The hands have one block of M per finger, solved separately; the
+    // biomimetic hand's couplings join joints within a finger.
+    for name in [
+        "seed_finger",
+        "seed_finger_coupled",
+        "seed_hand",
+        "biomimetic_hand",
+        "modular_hand",
+    ] {
         let model = builtin::by_name(name).unwrap();
         let n = model.nq();
         let (lo, up) = (model.lower_limits(), model.upper_limits());
