@@ -4,6 +4,8 @@
 
 use std::fmt::Write;
 
+use quick_xml::escape::escape;
+
 use crate::engine::{Causality, Variability, Variable, VariableTable, UNITS};
 use crate::settings::{Controller, Package};
 
@@ -86,22 +88,6 @@ pub fn guid(text: &str) -> String {
         b >> 48,
         b & 0xffff_ffff_ffff
     )
-}
-
-/// XML-escapes `&`, `<`, `>`, `"` and `'`.
-pub fn escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            c => out.push(c),
-        }
-    }
-    out
 }
 
 /// The text of the `description` attribute.
@@ -189,7 +175,7 @@ fn fmi3_text(package: &Package, token: &str) -> String {
         x,
         r#"<fmiModelDescription fmiVersion="3.0" modelName="{}" instantiationToken="{token}" description="{}" generationTool="dexhand hand-fmu {}" variableNamingConvention="flat">"#,
         escape(&package.model.name),
-        escape(&model_summary(package)),
+        escape(model_summary(package)),
         env!("CARGO_PKG_VERSION"),
     );
     let _ = writeln!(
@@ -229,7 +215,7 @@ fn fmi2_text(package: &Package, guid: &str) -> String {
         x,
         r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{guid}" description="{}" generationTool="dexhand hand-fmu {}" variableNamingConvention="flat" numberOfEventIndicators="0">"#,
         escape(&package.model.name),
-        escape(&model_summary(package)),
+        escape(model_summary(package)),
         env!("CARGO_PKG_VERSION"),
     );
     let _ = writeln!(

@@ -13,9 +13,10 @@ use zip::{CompressionMethod, DateTime, ZipWriter};
 
 use crate::engine::{Causality, VariableTable};
 use crate::error::{FmuError, Result};
-use crate::model_description::{escape, FmiVersion, MODEL_IDENTIFIER};
+use crate::model_description::{FmiVersion, MODEL_IDENTIFIER};
 use crate::resources::MODEL_FILE;
 use crate::settings::{Package, Settings};
+use quick_xml::escape::escape;
 
 /// File name of the built cdylib (`cargo build -p hand-fmu`).
 pub const LIBRARY_FILE: &str = "libhand_fmu.so";

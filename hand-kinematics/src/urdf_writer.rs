@@ -28,6 +28,7 @@
 //! rotation ↔ rpy conversion (≈ 1e-16).
 
 use crate::Pose;
+use quick_xml::escape::escape;
 use std::collections::HashSet;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -374,21 +375,6 @@ fn num(v: f64) -> String {
 
 fn vec3(v: &Vector3<f64>) -> String {
     format!("{} {} {}", num(v.x), num(v.y), num(v.z))
-}
-
-fn escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            c => out.push(c),
-        }
-    }
-    out
 }
 
 #[cfg(test)]
