@@ -129,9 +129,12 @@ of {nq} coordinates, integrated by RK4 with joint stops at an internal step of {
 }
 
 /// The shared library to package: `$DEXHAND_FMU_LIBRARY` if set, else
-/// `libhand_fmu.so` in the directory of the running executable or one of
-/// its two parents (covers `target/<profile>/`, `…/deps/` and
-/// `…/examples/`). Errors list the places searched.
+/// `libhand_fmu.so` in `deps/` beside the running executable (cargo builds
+/// it there with any binary that depends on hand-fmu, so it matches that
+/// binary; `target/<profile>/libhand_fmu.so` is only refreshed by `cargo
+/// build -p hand-fmu`), else in the executable's directory or one of its
+/// two parents (covers `target/<profile>/`, `…/deps/` and `…/examples/`).
+/// Errors list the places searched.
 pub fn locate_library() -> Result<PathBuf> {
     if let Some(path) = std::env::var_os(LIBRARY_ENV) {
         let path = PathBuf::from(path);
@@ -146,7 +149,12 @@ pub fn locate_library() -> Result<PathBuf> {
     }
     let exe = std::env::current_exe().map_err(|e| io(Path::new("current executable"), e))?;
     let mut searched = Vec::new();
-    for dir in exe.ancestors().skip(1).take(3) {
+    let beside = exe.parent().map(|dir| dir.join("deps"));
+    for dir in beside
+        .iter()
+        .map(PathBuf::as_path)
+        .chain(exe.ancestors().skip(1).take(3))
+    {
         let candidate = dir.join(LIBRARY_FILE);
         if candidate.is_file() {
             return Ok(candidate);

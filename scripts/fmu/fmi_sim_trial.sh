@@ -21,8 +21,7 @@ if [ ! -x "$sim" ]; then
     echo "fmi_sim_trial.sh: $sim missing (cargo install fmi-sim --version 0.7.0 --root target/fmi-sim)" >&2
     exit 1
 fi
-"$repo/scripts/fmu/fmi_headers.sh" >/dev/null  # ensures the fmpy venv
-py=$target/fmu-venv/bin/python
+py=$("$repo/scripts/fmu/venv.sh" "fmpy=fmpy==0.3.32")
 (cd "$repo" && cargo build --release --quiet -p hand-cli -p hand-fmu)
 out=$target/fmu-importers
 mkdir -p "$out"

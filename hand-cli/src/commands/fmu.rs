@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, Subcommand, ValueEnum};
 use hand_fmu::model_description::{fmi2_guid, fmi3_token};
-use hand_fmu::package::{build_fmu_with, locate_library, LIBRARY_ENV, LIBRARY_FILE};
+use hand_fmu::package::{build_fmu_with, locate_library, LIBRARY_FILE};
 use hand_fmu::{Controller, FmiVersion, Package, Settings, VariableTable};
 
 use crate::commands::load_model;
@@ -114,21 +114,10 @@ pub fn settings(args: &FmuBuildArgs) -> CliResult<Settings> {
     Ok(s)
 }
 
-/// The shared library to package: `deps/libhand_fmu.so` beside the
-/// executable when `$DEXHAND_FMU_LIBRARY` is unset and that file exists
-/// (cargo builds it together with `dexhand`, so it matches this binary's
-/// hand-fmu; `target/<profile>/libhand_fmu.so` is only refreshed by `cargo
-/// build -p hand-fmu`), else [`locate_library`], whose error names the
-/// paths searched and says to run `cargo build --release -p hand-fmu`.
+/// The shared library to package ([`locate_library`]: `$DEXHAND_FMU_LIBRARY`,
+/// else the one cargo built with this binary); the error names the paths
+/// searched and says to run `cargo build --release -p hand-fmu`.
 pub fn library() -> CliResult<PathBuf> {
-    if std::env::var_os(LIBRARY_ENV).is_none() {
-        let fresh = std::env::current_exe()
-            .ok()
-            .and_then(|exe| exe.parent().map(|d| d.join("deps").join(LIBRARY_FILE)));
-        if let Some(fresh) = fresh.filter(|p| p.is_file()) {
-            return Ok(fresh);
-        }
-    }
     locate_library().map_err(|e| CliError::Read {
         what: "FMU shared library".into(),
         path: LIBRARY_FILE.into(),
