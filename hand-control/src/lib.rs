@@ -1,7 +1,7 @@
-//! Controllers for dexterous hands (PID, hybrid posture/force, impedance, RBF
-//! adaptive control, current-feedback grasping).
-//!
-//! This crate is filled by the control issue; today it only re-exports the
-//! kinematic model it will build on.
+//! Controllers for dexterous hands: joint PID, computed torque, joint and
+//! fingertip impedance, operational-space control, hybrid posture/force,
+//! trajectories and grasp analysis, on any `hand_kinematics::Model`.
 
-pub use hand_kinematics::{Data, Model};
+mod error;
+
+pub use error::{ControlError, Result};
