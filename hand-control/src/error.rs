@@ -85,6 +85,7 @@ pub(crate) fn check_non_negative(what: &str, value: f64) -> Result<()> {
 }
 
 /// `value` must be finite and > 0.
+#[allow(dead_code)]
 pub(crate) fn check_positive(what: &str, value: f64) -> Result<()> {
     if value.is_finite() && value > 0.0 {
         Ok(())

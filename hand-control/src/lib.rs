@@ -1,7 +1,45 @@
 //! Controllers for dexterous hands: joint PID, computed torque, joint and
 //! fingertip impedance, operational-space control, hybrid posture/force,
 //! trajectories and grasp analysis, on any `hand_kinematics::Model`.
+//!
+//! Every law implements [`Controller`]: it maps (model, t, q, q̇,
+//! [`Reference`]) to the joint torques in a caller's buffer and allocates
+//! nothing per call; gains are checked when the controller is built. The
+//! FMU, `dexhand simulate` and the grasp simulation call these laws.
+//!
+//! ```
+//! use hand_control::{ComputedTorque, Controller, Reference, State};
+//! use hand_dynamics::{DynamicsData, IntegratorKind, Simulator};
+//! let model = hand_kinematics::builtin::seed_finger().unwrap();
+//! let mut data = DynamicsData::new(&model);
+//! let mut control = ComputedTorque::critically_damped(&model, 20.0).unwrap();
+//! let reference = Reference::hold(&model, &[0.1, 0.5, 0.4, 0.3]).unwrap();
+//! let mut sim = Simulator::new(model.clone(), IntegratorKind::Rk4, 1e-3).unwrap();
+//! sim.try_run(1.0, |t, q, qd, tau| {
+//!     control.torque(&model, &mut data, &State::new(t, q, qd), &reference, tau)
+//! })
+//! .unwrap();
+//! assert!((sim.q()[1] - 0.5).abs() < 1e-4);
+//! ```
 
+mod cartesian_impedance;
+mod computed_torque;
+mod controller;
 mod error;
+mod hybrid;
+mod operational_space_control;
+mod pid;
+mod reference;
+mod tip_forces;
 
+pub use cartesian_impedance::{
+    CartesianImpedance, CartesianImpedanceConfig, NULL_SPACE_REGULARISATION,
+};
+pub use computed_torque::ComputedTorque;
+pub use controller::{Controller, State};
 pub use error::{ControlError, Result};
+pub use hybrid::HybridPostureForce;
+pub use operational_space_control::{OperationalSpaceConfig, OperationalSpaceControl};
+pub use pid::{Pid, PidConfig};
+pub use reference::{Reference, TipReference};
+pub use tip_forces::{add_transpose_force, TipForceMap};

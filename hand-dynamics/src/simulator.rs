@@ -117,6 +117,24 @@ impl Simulator {
     where
         F: FnMut(f64, &[f64], &[f64], &mut [f64]),
     {
+        self.try_run(duration, |t, q, qd, tau| {
+            controller(t, q, qd, tau);
+            Ok::<(), DynamicsError>(())
+        })
+    }
+
+    /// [`Simulator::run`] with a controller that can fail: its first error
+    /// ends the run and is returned (a controller error type `E` takes the
+    /// simulator's own errors through `From<DynamicsError>`).
+    pub fn try_run<F, E>(
+        &mut self,
+        duration: f64,
+        mut controller: F,
+    ) -> std::result::Result<Trajectory, E>
+    where
+        F: FnMut(f64, &[f64], &[f64], &mut [f64]) -> std::result::Result<(), E>,
+        E: From<DynamicsError>,
+    {
         check_positive("simulation duration", duration)?;
         let steps = (duration / self.dt).round();
         if steps < 1.0 {
@@ -126,13 +144,14 @@ impl Simulator {
                     "{duration} s is shorter than half a step (dt = {} s)",
                     self.dt
                 ),
-            ));
+            )
+            .into());
         }
         let steps = steps as usize;
         let mut trajectory = Trajectory::with_capacity(&self.model, steps + 1);
         for k in 0..=steps {
             self.tau.iter_mut().for_each(|t| *t = 0.0);
-            controller(self.time, &self.q, &self.qd, &mut self.tau);
+            controller(self.time, &self.q, &self.qd, &mut self.tau)?;
             self.record(&mut trajectory)?;
             if k < steps {
                 let tau = std::mem::take(&mut self.tau);

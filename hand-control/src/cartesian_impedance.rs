@@ -1,0 +1,184 @@
+//! Fingertip (Cartesian) impedance with gravity compensation and a
+//! null-space posture term for redundant fingers.
+
+use hand_dynamics::{gravity, DynamicsData};
+use hand_kinematics::{forward_kinematics, Model};
+use nalgebra::{Matrix3, Vector3};
+
+use crate::controller::{check_call, Controller, State};
+use crate::error::{check_gains, check_len, invalid, Result};
+use crate::reference::Reference;
+use crate::tip_forces::{add_transpose_force, TipForceMap};
+
+/// Regularisation λ² (m²) of (J Jᵀ + λ² 1)⁻¹ in the null-space projector:
+/// 10⁻¹⁰ m² (λ = 10 µm) is negligible beside J Jᵀ of a finger away from a
+/// singularity (≈ (5 cm)² = 2.5·10⁻³ m²) and keeps the projector finite at
+/// one.
+pub const NULL_SPACE_REGULARISATION: f64 = 1e-10;
+
+/// Gains of a [`CartesianImpedance`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct CartesianImpedanceConfig {
+    /// Diagonal translational stiffness K_x per finger (N/m), finite ≥ 0.
+    pub stiffness: Vec<Vector3<f64>>,
+    /// Diagonal translational damping D_x per finger (N·s/m), finite ≥ 0.
+    pub damping: Vec<Vector3<f64>>,
+    /// Null-space posture stiffness K_n per coordinate (N·m/rad), finite ≥ 0.
+    pub null_stiffness: Vec<f64>,
+    /// Null-space posture damping D_n per coordinate (N·m·s/rad), finite ≥ 0.
+    pub null_damping: Vec<f64>,
+}
+
+impl CartesianImpedanceConfig {
+    /// The same isotropic stiffness k (N/m) and damping d (N·s/m) on every
+    /// fingertip, no null-space posture term.
+    pub fn uniform(model: &Model, k: f64, d: f64) -> Self {
+        let fingers = model.fingers().len();
+        Self {
+            stiffness: vec![Vector3::repeat(k); fingers],
+            damping: vec![Vector3::repeat(d); fingers],
+            null_stiffness: vec![0.0; model.nq()],
+            null_damping: vec![0.0; model.nq()],
+        }
+    }
+}
+
+/// Fingertip impedance on every finger f:
+///
+/// F_f = K_x,f (x_d,f − x_f) + D_x,f (ẋ_d,f − ẋ_f) + F_d,f,
+/// τ = G(q) + Σ_f J_fᵀ F_f + τ_n,
+///
+/// with x_f the fingertip position, ẋ_f = J_f q̇ (J_f the linear rows of the
+/// fingertip Jacobian) and the posture torque τ₀ = K_n (q_d − q) +
+/// D_n (q̇_d − q̇) projected, finger by finger, into the null space of the
+/// fingertip task: τ_n = Π_f (1 − J_fᵀ (J_f J_fᵀ + λ² 1)⁻¹ J_f) τ₀, so
+/// that J_f⁺ᵀ τ_n = 0 (the posture term exerts no static fingertip force;
+/// λ² = [`NULL_SPACE_REGULARISATION`]).
+///
+/// Without the posture term the closed loop is passive: the stored energy
+/// ½ q̇ᵀ M q̇ + Σ_f ½ e_fᵀ K_x,f e_f (fixed x_d) changes at the rate
+/// q̇ᵀ τ_ext − Σ_f ẋ_fᵀ D_x,f ẋ_f ≤ q̇ᵀ τ_ext. Cost: forward kinematics,
+/// G(q), and per finger one Jacobian and O(nq) products (no matrix of the
+/// projector is formed).
+#[derive(Debug, Clone)]
+pub struct CartesianImpedance {
+    config: CartesianImpedanceConfig,
+    nq: usize,
+    tip_forces: TipForceMap,
+    posture: Vec<f64>,
+}
+
+impl CartesianImpedance {
+    /// Errors name a gain of the wrong length (one per finger, one per
+    /// coordinate), NaN, infinite or negative.
+    pub fn new(model: &Model, config: CartesianImpedanceConfig) -> Result<Self> {
+        let (n, fingers) = (model.nq(), model.fingers());
+        check_len(
+            "impedance stiffness (per finger)",
+            fingers.len(),
+            config.stiffness.len(),
+        )?;
+        check_len(
+            "impedance damping (per finger)",
+            fingers.len(),
+            config.damping.len(),
+        )?;
+        for (what, gains) in [
+            ("stiffness", &config.stiffness),
+            ("damping", &config.damping),
+        ] {
+            for (finger, gain) in fingers.iter().zip(gains) {
+                check_gains(
+                    &format!("impedance {what} of finger `{}`", finger.name),
+                    3,
+                    gain.as_slice(),
+                )?;
+            }
+        }
+        check_gains("impedance null_stiffness", n, &config.null_stiffness)?;
+        check_gains("impedance null_damping", n, &config.null_damping)?;
+        if fingers.is_empty() {
+            return Err(invalid(
+                format!("model `{}` of the impedance controller", model.name),
+                "it has no fingers",
+            ));
+        }
+        Ok(Self {
+            config,
+            nq: n,
+            tip_forces: TipForceMap::new(model),
+            posture: vec![0.0; n],
+        })
+    }
+
+    fn has_posture_term(&self) -> bool {
+        self.config.null_stiffness.iter().any(|&k| k != 0.0)
+            || self.config.null_damping.iter().any(|&d| d != 0.0)
+    }
+}
+
+impl Controller for CartesianImpedance {
+    fn torque(
+        &mut self,
+        model: &Model,
+        data: &mut DynamicsData,
+        state: &State<'_>,
+        reference: &Reference,
+        tau: &mut [f64],
+    ) -> Result<()> {
+        check_call("impedance", self.nq, model, state, reference, tau)?;
+        tau.copy_from_slice(gravity(model, data, state.q)?);
+        forward_kinematics(model, &mut data.kinematics, state.q)?;
+        let posture = self.has_posture_term();
+        if posture {
+            let c = &self.config;
+            for i in 0..self.nq {
+                self.posture[i] = c.null_stiffness[i] * (reference.q[i] - state.q[i])
+                    + c.null_damping[i] * (reference.qd[i] - state.qd[i]);
+            }
+        }
+        for (f, tip) in reference.tips.iter().enumerate() {
+            let frame = model.fingers()[f].tip_frame;
+            let x = data.kinematics.frame_poses[frame].translation.vector;
+            let jacobian = self.tip_forces.jacobian(model, &data.kinematics, f)?;
+            let mut xd = Vector3::zeros();
+            for (column, &v) in jacobian.column_iter().zip(state.qd) {
+                xd += Vector3::new(column[0], column[1], column[2]) * v;
+            }
+            let force = self.config.stiffness[f].component_mul(&(tip.position - x))
+                + self.config.damping[f].component_mul(&(tip.velocity - xd))
+                + tip.force;
+            add_transpose_force(jacobian, &force, tau);
+            if posture {
+                project_out_task(jacobian, &mut self.posture);
+            }
+        }
+        if posture {
+            for (t, p) in tau.iter_mut().zip(&self.posture) {
+                *t += p;
+            }
+        }
+        Ok(())
+    }
+
+    fn name(&self) -> &'static str {
+        "impedance"
+    }
+}
+
+/// τ ← (1 − Jᵀ (J Jᵀ + λ² 1)⁻¹ J) τ over the linear rows J of `jacobian`.
+fn project_out_task(jacobian: &nalgebra::Matrix6xX<f64>, tau: &mut [f64]) {
+    let mut jjt = Matrix3::identity() * NULL_SPACE_REGULARISATION;
+    let mut j_tau = Vector3::zeros();
+    for (column, &t) in jacobian.column_iter().zip(tau.iter()) {
+        let c = Vector3::new(column[0], column[1], column[2]);
+        jjt += c * c.transpose();
+        j_tau += c * t;
+    }
+    // J Jᵀ + λ² 1 is symmetric positive definite.
+    let Some(cholesky) = jjt.cholesky() else {
+        return;
+    };
+    let y = -cholesky.solve(&j_tau);
+    add_transpose_force(jacobian, &y, tau);
+}

@@ -1,0 +1,97 @@
+//! Computed torque (feedback linearisation through the inverse dynamics).
+
+use hand_dynamics::{rnea, DynamicsData};
+use hand_kinematics::{forward_kinematics, Model};
+
+use crate::controller::{check_call, Controller, State};
+use crate::error::{check_gains, Result};
+use crate::reference::Reference;
+use crate::tip_forces::TipForceMap;
+
+/// Computed torque:
+///
+/// τ = M(q) (q̈_d + K_d (q̇_d − q̇) + K_p (q_d − q)) + C(q, q̇) q̇ + G(q)
+///     + Σ_f J_fᵀ F_d,f,
+///
+/// evaluated as one RNEA at q̈_des = q̈_d + K_d ė + K_p e (no M formed) plus
+/// the fingertip force set-points of the reference (skipped when zero).
+/// On the exact model without passive torques, contact and joint stops the
+/// error obeys ë + K_d ė + K_p e = 0 for every reference (K_p in 1/s², K_d
+/// in 1/s: critically damped at ω when K_p = ω², K_d = 2ω). Passive joint
+/// damping and friction are not compensated. Cost: one RNEA, plus forward
+/// kinematics and one fingertip Jacobian per finger with a force.
+#[derive(Debug, Clone)]
+pub struct ComputedTorque {
+    kp: Vec<f64>,
+    kd: Vec<f64>,
+    qdd_des: Vec<f64>,
+    tip_forces: TipForceMap,
+}
+
+impl ComputedTorque {
+    /// Per-coordinate gains K_p (1/s²) and K_d (1/s), finite ≥ 0; errors
+    /// name a gain of the wrong length, NaN, infinite or negative.
+    pub fn new(model: &Model, kp: &[f64], kd: &[f64]) -> Result<Self> {
+        let n = model.nq();
+        check_gains("computed-torque gain kp", n, kp)?;
+        check_gains("computed-torque gain kd", n, kd)?;
+        Ok(Self {
+            kp: kp.to_vec(),
+            kd: kd.to_vec(),
+            qdd_des: vec![0.0; n],
+            tip_forces: TipForceMap::new(model),
+        })
+    }
+
+    /// Critically damped error dynamics at the natural frequency ω (rad/s)
+    /// on every coordinate: K_p = ω², K_d = 2ω.
+    pub fn critically_damped(model: &Model, omega: f64) -> Result<Self> {
+        let n = model.nq();
+        Self::new(model, &vec![omega * omega; n], &vec![2.0 * omega; n])
+    }
+
+    /// The commanded acceleration q̈_des of the last call.
+    pub fn commanded_acceleration(&self) -> &[f64] {
+        &self.qdd_des
+    }
+}
+
+impl Controller for ComputedTorque {
+    fn torque(
+        &mut self,
+        model: &Model,
+        data: &mut DynamicsData,
+        state: &State<'_>,
+        reference: &Reference,
+        tau: &mut [f64],
+    ) -> Result<()> {
+        check_call(
+            "computed-torque",
+            self.kp.len(),
+            model,
+            state,
+            reference,
+            tau,
+        )?;
+        for i in 0..self.qdd_des.len() {
+            self.qdd_des[i] = reference.qdd[i]
+                + self.kd[i] * (reference.qd[i] - state.qd[i])
+                + self.kp[i] * (reference.q[i] - state.q[i]);
+        }
+        tau.copy_from_slice(rnea(model, data, state.q, state.qd, &self.qdd_des)?);
+        if reference
+            .tips
+            .iter()
+            .any(|t| t.force != nalgebra::Vector3::zeros())
+        {
+            forward_kinematics(model, &mut data.kinematics, state.q)?;
+            self.tip_forces
+                .add_reference_forces(model, &data.kinematics, &reference.tips, tau)?;
+        }
+        Ok(())
+    }
+
+    fn name(&self) -> &'static str {
+        "computed-torque"
+    }
+}
