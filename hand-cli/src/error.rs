@@ -3,6 +3,7 @@
 //! Every variant names the offending item (file, argument, state index), so
 //! that `main` can print `error: <message>` and exit non-zero without a panic.
 
+use hand_control::ControlError;
 use hand_dynamics::DynamicsError;
 use hand_kinematics::KinematicsError;
 use thiserror::Error;
@@ -28,6 +29,14 @@ pub enum CliError {
         item: String,
         /// What went wrong with it.
         source: DynamicsError,
+    },
+    /// A controller error about one item (a gain, a simulation).
+    #[error("{item}: {source}")]
+    Control {
+        /// The item, such as `--kp` or `simulation`.
+        item: String,
+        /// What went wrong with it.
+        source: ControlError,
     },
     /// A command-line argument that cannot be used.
     #[error("argument {argument}: {reason}")]
@@ -94,6 +103,14 @@ impl CliError {
     /// A dynamics error about `item`.
     pub fn dynamics(item: impl Into<String>, source: DynamicsError) -> Self {
         Self::Dynamics {
+            item: item.into(),
+            source,
+        }
+    }
+
+    /// A controller error about `item`.
+    pub fn control(item: impl Into<String>, source: ControlError) -> Self {
+        Self::Control {
             item: item.into(),
             source,
         }

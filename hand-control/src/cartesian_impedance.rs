@@ -10,11 +10,13 @@ use crate::error::{check_gains, check_len, invalid, Result};
 use crate::reference::Reference;
 use crate::tip_forces::{add_transpose_force, TipForceMap};
 
-/// Regularisation λ² (m²) of (J Jᵀ + λ² 1)⁻¹ in the null-space projector:
-/// 10⁻¹⁰ m² (λ = 10 µm) is negligible beside J Jᵀ of a finger away from a
-/// singularity (≈ (5 cm)² = 2.5·10⁻³ m²) and keeps the projector finite at
-/// one.
-pub const NULL_SPACE_REGULARISATION: f64 = 1e-10;
+/// Regularisation λ² (m²) of (J Jᵀ + λ² 1)⁻¹ in the null-space projector
+/// 1 − Jᵀ (J Jᵀ + λ² 1)⁻¹ J, whose eigenvalues λ² / (σ² + λ²) over the
+/// singular values σ of J lie in [0, 1] at every posture, singular ones
+/// included. 10⁻¹⁴ m² (λ = 0.1 µm) leaves a static fingertip force of
+/// relative size λ² / σ² ≤ 10⁻⁸ for σ ≥ 1 mm/rad and lies far above the
+/// rounding of J Jᵀ (≈ 10⁻¹⁹ m² for a 5 cm finger).
+pub const NULL_SPACE_REGULARISATION: f64 = 1e-14;
 
 /// Gains of a [`CartesianImpedance`].
 #[derive(Debug, Clone, PartialEq)]

@@ -50,6 +50,17 @@ impl ComputedTorque {
         Self::new(model, &vec![omega * omega; n], &vec![2.0 * omega; n])
     }
 
+    /// Replaces K_p and K_d (same checks as [`ComputedTorque::new`])
+    /// without allocating.
+    pub fn set_gains(&mut self, kp: &[f64], kd: &[f64]) -> Result<()> {
+        let n = self.kp.len();
+        check_gains("computed-torque gain kp", n, kp)?;
+        check_gains("computed-torque gain kd", n, kd)?;
+        self.kp.copy_from_slice(kp);
+        self.kd.copy_from_slice(kd);
+        Ok(())
+    }
+
     /// The commanded acceleration q̈_des of the last call.
     pub fn commanded_acceleration(&self) -> &[f64] {
         &self.qdd_des

@@ -45,6 +45,13 @@ impl HybridPostureForce {
     }
 }
 
+impl HybridPostureForce {
+    /// Replaces the posture gains K_p, K_d ([`Pid::set_pd_gains`]).
+    pub fn set_posture_gains(&mut self, kp: &[f64], kd: &[f64]) -> Result<()> {
+        self.posture.set_pd_gains(kp, kd)
+    }
+}
+
 impl Controller for HybridPostureForce {
     fn torque(
         &mut self,

@@ -140,6 +140,17 @@ impl Pid {
         }
     }
 
+    /// Replaces K_p and K_d (same checks as [`Pid::new`]) without
+    /// allocating; the integral and filter states are kept.
+    pub fn set_pd_gains(&mut self, kp: &[f64], kd: &[f64]) -> Result<()> {
+        let n = self.integral.len();
+        check_gains("PID gain kp", n, kp)?;
+        check_gains("PID gain kd", n, kd)?;
+        self.config.kp.copy_from_slice(kp);
+        self.config.kd.copy_from_slice(kd);
+        Ok(())
+    }
+
     /// The gains and limits.
     pub fn config(&self) -> &PidConfig {
         &self.config

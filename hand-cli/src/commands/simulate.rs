@@ -3,14 +3,15 @@
 //! and a PNG plot, with a short summary on standard output.
 //!
 //! The torque at time t is τ = τ_const + K_p (q_ref − q) − K_d q̇ (+ G(q)
-//! with `--gravity-compensation`), held over each step of
-//! [`hand_dynamics::Simulator`].
+//! with `--gravity-compensation`), the PD part `hand_control::Pid`, held over
+//! each step of [`hand_dynamics::Simulator`].
 
 use std::io::Write;
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
-use hand_dynamics::{gravity, DynamicsData, IntegratorKind, Simulator, Trajectory};
+use hand_control::{ControlError, Controller, Pid, Reference, State};
+use hand_dynamics::{DynamicsData, IntegratorKind, Simulator, Trajectory};
 use hand_kinematics::{JointKind, Model};
 
 use crate::commands::simulate_plot::plot_trajectory;
@@ -81,30 +82,30 @@ pub struct SimulateArgs {
     pub png: Option<PathBuf>,
 }
 
-/// The checked control law τ = τ_const + K_p (q_ref − q) − K_d q̇ (+ G(q)).
-struct Controller {
+/// The checked control law τ = τ_const + K_p (q_ref − q) − K_d q̇ (+ G(q)),
+/// the PD part `hand_control::Pid`.
+struct Control {
     constant: Vec<f64>,
-    pd: Option<(Vec<f64>, f64, f64)>,
-    gravity: Option<DynamicsData>,
+    pd: Option<(Pid, Reference)>,
+    data: DynamicsData,
 }
 
-impl Controller {
-    fn torque(&mut self, model: &Model, q: &[f64], qd: &[f64], tau: &mut [f64]) {
-        tau.copy_from_slice(&self.constant);
-        if let Some((target, kp, kd)) = &self.pd {
-            for i in 0..tau.len() {
-                tau[i] += kp * (target[i] - q[i]) - kd * qd[i];
-            }
+impl Control {
+    fn torque(
+        &mut self,
+        model: &Model,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        tau: &mut [f64],
+    ) -> Result<(), ControlError> {
+        if let Some((pid, reference)) = &mut self.pd {
+            pid.torque(model, &mut self.data, &State::new(t, q, qd), reference, tau)?;
         }
-        if let Some(data) = &mut self.gravity {
-            // q comes from the simulator and has the right length and finite
-            // values, so G(q) cannot fail; a failure would leave τ unchanged.
-            if let Ok(g) = gravity(model, data, q) {
-                for (t, g) in tau.iter_mut().zip(g) {
-                    *t += g;
-                }
-            }
+        for (t, c) in tau.iter_mut().zip(&self.constant) {
+            *t += c;
         }
+        Ok(())
     }
 }
 
@@ -188,14 +189,33 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> CliResult<()> {
         Some(text) => parse_torques(&model, text)?,
         None => vec![0.0; model.nq()],
     };
+    let n = model.nq();
+    let (kp, kd) = (vec![args.kp; n], vec![args.kd; n]);
     let pd = match &args.target {
-        Some(text) => Some((parse_posture(&model, "--target", text)?, args.kp, args.kd)),
+        Some(text) => {
+            let target = parse_posture(&model, "--target", text)?;
+            let pid = if args.gravity_compensation {
+                Pid::pd_gravity(&model, &kp, &kd)
+            } else {
+                Pid::pd(&model, &kp, &kd)
+            }
+            .map_err(|e| CliError::control("PD gains", e))?;
+            let mut reference = Reference::new(&model);
+            reference.q.copy_from_slice(&target);
+            Some((pid, reference))
+        }
+        None if args.gravity_compensation => {
+            // G(q) alone: the PD law with zero gains.
+            let pid = Pid::pd_gravity(&model, &vec![0.0; n], &vec![0.0; n])
+                .map_err(|e| CliError::control("--gravity-compensation", e))?;
+            Some((pid, Reference::new(&model)))
+        }
         None => None,
     };
-    let mut controller = Controller {
+    let mut controller = Control {
         constant,
         pd,
-        gravity: args.gravity_compensation.then(|| DynamicsData::new(&model)),
+        data: DynamicsData::new(&model),
     };
     let mut sim = Simulator::new(model.clone(), args.integrator.into(), args.dt)
         .map_err(|e| CliError::dynamics("--dt", e))?;
@@ -205,10 +225,10 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> CliResult<()> {
             .map_err(|e| CliError::dynamics("--q0", e))?;
     }
     let trajectory = sim
-        .run(args.duration, |_t, q, qd, tau| {
-            controller.torque(&model, q, qd, tau)
+        .try_run(args.duration, |t, q, qd, tau| {
+            controller.torque(&model, t, q, qd, tau)
         })
-        .map_err(|e| CliError::dynamics("simulation", e))?;
+        .map_err(|e| CliError::control("simulation", e))?;
     if let Some(path) = &args.csv {
         let mut bytes = Vec::new();
         trajectory

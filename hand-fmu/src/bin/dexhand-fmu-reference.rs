@@ -1,6 +1,8 @@
 //! `dexhand-fmu-reference MODEL none|pd|computed-torque DURATION OUT.csv
-//! OUT_INPUTS.json`: the Rust [`Simulator`] run an FMU of the same model and
-//! settings must reproduce. Constant inputs: with a controller, q_ref,ᵢ =
+//! OUT_INPUTS.json`: the Rust [`Simulator`] run, with the same
+//! `hand-control` law, that an FMU of the same model and settings must
+//! reproduce (plumbing: it checks the FMU's sub-stepping, variables and
+//! ABI, not the law). Constant inputs: with a controller, q_ref,ᵢ =
 //! lowerᵢ + (0.3 + 0.1·(i mod 4))·(upperᵢ − lowerᵢ) and per finger k the
 //! force set-point F_d = (0, 0.02, −0.01) N; with `none`, τᵢ = 0.002·(1 + i
 //! mod 3) N·m; always the external fingertip force F_ext = (0.03, −0.02,
@@ -12,8 +14,9 @@
 
 use std::process::ExitCode;
 
+use hand_control::{ComputedTorque, ControlError, HybridPostureForce, Reference, State};
 use hand_dynamics::{
-    gravity, rnea, rnea_with_wrenches, DynamicsData, ExternalWrench, IntegratorKind, Simulator,
+    gravity, rnea_with_wrenches, DynamicsData, ExternalWrench, IntegratorKind, Simulator,
 };
 use hand_fmu::{Controller, Package, Settings};
 use nalgebra::Vector3;
@@ -100,46 +103,42 @@ fn run(args: &[String]) -> Result<String, String> {
         });
     }
     let s = &package.settings;
-    let (kp, kd) = (s.kp, s.kd);
     let n = model.nq();
+    let (kp, kd) = (vec![s.kp; n], vec![s.kd; n]);
+    // The laws of hand-control with no fingertip set-points: every
+    // fingertip force enters below through RNEA with external wrenches.
+    let mut law: Option<Box<dyn hand_control::Controller>> = match controller {
+        Controller::Pd => Some(Box::new(
+            HybridPostureForce::new(model, &kp, &kd, false).map_err(|e| e.to_string())?,
+        )),
+        Controller::ComputedTorque => Some(Box::new(
+            ComputedTorque::new(model, &kp, &kd).map_err(|e| e.to_string())?,
+        )),
+        Controller::None => None,
+    };
+    let mut reference = Reference::new(model);
+    reference.q.copy_from_slice(&values);
     let mut data = DynamicsData::new(model);
-    let (zero, mut qdd_des, mut forces) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let (zero, mut forces) = (vec![0.0; n], vec![0.0; n]);
     let mut sim =
         Simulator::new(model.clone(), IntegratorKind::Rk4, s.step).map_err(|e| e.to_string())?;
-    let mut failure = None;
     let trajectory = sim
-        .run(duration, |_t, q, qd, tau| {
-            let result = (|| -> hand_dynamics::Result<()> {
-                match controller {
-                    Controller::Pd => {
-                        for i in 0..n {
-                            tau[i] = kp * (values[i] - q[i]) - kd * qd[i];
-                        }
-                    }
-                    Controller::ComputedTorque => {
-                        for i in 0..n {
-                            qdd_des[i] = kp * (values[i] - q[i]) - kd * qd[i];
-                        }
-                        tau.copy_from_slice(rnea(model, &mut data, q, qd, &qdd_des)?);
-                    }
-                    Controller::None => tau.copy_from_slice(&values),
+        .try_run(duration, |t, q, qd, tau| -> Result<(), ControlError> {
+            match &mut law {
+                Some(law) => {
+                    law.torque(model, &mut data, &State::new(t, q, qd), &reference, tau)?
                 }
-                // Jᵀ F = G − RNEA(q, 0, 0; F).
-                forces.copy_from_slice(gravity(model, &mut data, q)?);
-                let with = rnea_with_wrenches(model, &mut data, q, &zero, &zero, &wrenches)?;
-                for i in 0..n {
-                    tau[i] += forces[i] - with[i];
-                }
-                Ok(())
-            })();
-            if let Err(e) = result {
-                failure.get_or_insert(e.to_string());
+                None => tau.copy_from_slice(&values),
             }
+            // Jᵀ F = G − RNEA(q, 0, 0; F).
+            forces.copy_from_slice(gravity(model, &mut data, q)?);
+            let with = rnea_with_wrenches(model, &mut data, q, &zero, &zero, &wrenches)?;
+            for i in 0..n {
+                tau[i] += forces[i] - with[i];
+            }
+            Ok(())
         })
         .map_err(|e| e.to_string())?;
-    if let Some(e) = failure {
-        return Err(e);
-    }
     let file = std::fs::File::create(csv).map_err(|e| format!("{csv}: {e}"))?;
     trajectory
         .to_csv(std::io::BufWriter::new(file))

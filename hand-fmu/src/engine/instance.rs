@@ -2,10 +2,10 @@
 //! ABI layers (variable access with checks, the state machine, fixed-step
 //! integration, FMU state save/restore and reset).
 
-use hand_dynamics::{kinetic_energy, rnea, DynamicsData, Integrator, IntegratorKind};
-use hand_kinematics::{forward_kinematics, frame_jacobian, Model};
-use nalgebra::Matrix6xX;
+use hand_dynamics::{kinetic_energy, DynamicsData, Integrator, IntegratorKind};
+use hand_kinematics::Model;
 
+use crate::engine::actuation::Actuation;
 use crate::engine::{Causality, FmuState, Mode, Quantity, Variability, VariableTable};
 use crate::error::{invalid, FmuError, Result};
 use crate::settings::{Controller, Package};
@@ -23,9 +23,10 @@ const TIME_TOLERANCE: f64 = 1e-9;
 ///   linear rows of the fingertip Jacobians (world axes, force at the
 ///   fingertip frame origin: the `−Jᵀ F` term of an RNEA external wrench);
 /// - the actuator torque τ (output `tau_applied`) of the controller
-///   ([`Controller`]): the input (none), k_p (q_ref − q) − k_d q̇ + Σ_f J_fᵀ
-///   F_d,f (PD), or RNEA(q, q̇, q̈_ref + k_p (q_ref − q) + k_d (q̇_ref − q̇))
-///   + Σ_f J_fᵀ F_d,f = M q̈_des + C q̇ + G + Σ_f J_fᵀ F_d,f (computed torque).
+///   ([`Controller`]), the laws of `hand-control`: the input (none),
+///   `HybridPostureForce` k_p (q_ref − q) − k_d q̇ + Σ_f J_fᵀ F_d,f (PD), or
+///   `ComputedTorque` M q̈_des + C q̇ + G + Σ_f J_fᵀ F_d,f with
+///   q̈_des = q̈_ref + k_p (q_ref − q) + k_d (q̇_ref − q̇) (computed torque).
 ///
 /// [`Instance::do_step`] allocates nothing.
 ///
@@ -63,10 +64,8 @@ pub struct Instance {
     tau_ext: Vec<f64>,
     /// τ + τ_ext, what the integrator holds over the sub-step.
     total: Vec<f64>,
-    /// q̈_des of the computed-torque law.
-    qdd_des: Vec<f64>,
-    /// Fingertip Jacobian buffer (6 × nq).
-    jacobian: Matrix6xX<f64>,
+    /// The controller law and the external-force map.
+    actuation: Actuation,
     /// Fingertip positions, recomputed with the outputs.
     tips: Vec<[f64; 3]>,
     kinetic: f64,
@@ -89,8 +88,12 @@ impl Instance {
             tau: vec![0.0; n],
             tau_ext: vec![0.0; n],
             total: vec![0.0; n],
-            qdd_des: vec![0.0; n],
-            jacobian: Matrix6xX::zeros(n),
+            actuation: Actuation::new(
+                &model,
+                package.settings.controller,
+                package.settings.kp,
+                package.settings.kd,
+            )?,
             tips: vec![[0.0; 3]; model.fingers().len()],
             kinetic: 0.0,
             outputs_current: false,
@@ -276,6 +279,7 @@ impl Instance {
         }
         self.tau.iter_mut().for_each(|v| *v = 0.0);
         self.tau_ext.iter_mut().for_each(|v| *v = 0.0);
+        self.actuation.reset();
         self.outputs_current = false;
     }
 
@@ -342,50 +346,13 @@ impl Instance {
     /// The actuator torque τ (the controller law), the external-force
     /// torque τ_ext and their sum at the current state; see [`Instance`].
     fn compute_torque(&mut self) -> Result<()> {
-        let s = &self.state;
-        match self.package.settings.controller {
-            Controller::None => self.tau.copy_from_slice(&s.inputs),
-            Controller::Pd => {
-                for i in 0..self.tau.len() {
-                    self.tau[i] = s.kp * (s.inputs[i] - s.q[i]) - s.kd * s.qd[i];
-                }
-            }
-            Controller::ComputedTorque => {
-                for i in 0..self.qdd_des.len() {
-                    self.qdd_des[i] = s.qdd_ref[i]
-                        + s.kp * (s.inputs[i] - s.q[i])
-                        + s.kd * (s.qd_ref[i] - s.qd[i]);
-                }
-                let tau = rnea(&self.model, &mut self.data, &s.q, &s.qd, &self.qdd_des)?;
-                self.tau.copy_from_slice(tau);
-            }
-        }
-        self.tau_ext.iter_mut().for_each(|v| *v = 0.0);
-        if s.f_ext.iter().chain(&s.f_ref).any(|f| *f != 0.0) {
-            forward_kinematics(&self.model, &mut self.data.kinematics, &s.q)?;
-            for (k, finger) in self.model.fingers().iter().enumerate() {
-                let external = &s.f_ext[3 * k..3 * k + 3];
-                let setpoint = &s.f_ref[3 * k..3 * k + 3];
-                if external.iter().chain(setpoint).all(|f| *f == 0.0) {
-                    continue;
-                }
-                frame_jacobian(
-                    &self.model,
-                    &self.data.kinematics,
-                    finger.tip_frame,
-                    &mut self.jacobian,
-                )?;
-                // (Jᵀ F)ᵢ over the linear rows of column i.
-                let j = &self.jacobian;
-                let jt = |force: &[f64], i: usize| {
-                    j[(0, i)] * force[0] + j[(1, i)] * force[1] + j[(2, i)] * force[2]
-                };
-                for i in 0..self.tau.len() {
-                    self.tau_ext[i] += jt(external, i);
-                    self.tau[i] += jt(setpoint, i);
-                }
-            }
-        }
+        self.actuation.compute(
+            &self.model,
+            &mut self.data,
+            &self.state,
+            &mut self.tau,
+            &mut self.tau_ext,
+        )?;
         for ((total, tau), ext) in self.total.iter_mut().zip(&self.tau).zip(&self.tau_ext) {
             *total = tau + ext;
         }
@@ -654,6 +621,7 @@ impl Instance {
             ));
         }
         self.state = saved.clone();
+        self.actuation.reset();
         if matches!(saved.mode, Mode::StepMode | Mode::Terminated) {
             self.apply_parameters()?;
         }

@@ -2,6 +2,7 @@
 //! and FMU state, without any FMI type. The ABI layers ([`crate::fmi2`])
 //! translate C calls into these.
 
+mod actuation;
 pub mod instance;
 pub mod mode;
 pub mod state;

@@ -1,0 +1,157 @@
+//! The joint torques an FMU instance applies: the `hand-control` law its
+//! settings name, fed from the FMU inputs, and the external fingertip
+//! forces.
+
+use hand_control::{
+    add_transpose_force, ComputedTorque, Controller, HybridPostureForce, Reference, State,
+    TipForceMap,
+};
+use hand_dynamics::DynamicsData;
+use hand_kinematics::{forward_kinematics, Model};
+use nalgebra::Vector3;
+
+use crate::engine::FmuState;
+use crate::error::{invalid, FmuError, Result};
+use crate::settings::Controller as ControllerKind;
+
+/// The law behind each [`ControllerKind`].
+#[derive(Debug, Clone)]
+enum Law {
+    /// The inputs are the torques.
+    Torque,
+    /// [`HybridPostureForce`] without gravity compensation:
+    /// τ = k_p (q_ref − q) − k_d q̇ + Σ_f J_fᵀ F_d,f.
+    Hybrid(HybridPostureForce),
+    /// [`ComputedTorque`] with the fingertip set-points.
+    ComputedTorque(ComputedTorque),
+}
+
+/// The controller of an instance, its [`Reference`] (filled from the
+/// inputs at every evaluation), the map of the external fingertip forces
+/// and the uniform gains it was last given. [`Actuation::compute`]
+/// allocates nothing.
+#[derive(Debug, Clone)]
+pub struct Actuation {
+    law: Law,
+    reference: Reference,
+    external: TipForceMap,
+    gains: (f64, f64),
+    kp: Vec<f64>,
+    kd: Vec<f64>,
+}
+
+impl Actuation {
+    /// The law of `kind` on `model` with the uniform gains (k_p, k_d).
+    pub fn new(model: &Model, kind: ControllerKind, kp: f64, kd: f64) -> Result<Self> {
+        let n = model.nq();
+        let (kp_all, kd_all) = (vec![kp; n], vec![kd; n]);
+        let law = match kind {
+            ControllerKind::None => Law::Torque,
+            ControllerKind::Pd => Law::Hybrid(
+                HybridPostureForce::new(model, &kp_all, &kd_all, false).map_err(control)?,
+            ),
+            ControllerKind::ComputedTorque => {
+                Law::ComputedTorque(ComputedTorque::new(model, &kp_all, &kd_all).map_err(control)?)
+            }
+        };
+        Ok(Self {
+            law,
+            reference: Reference::new(model),
+            external: TipForceMap::new(model),
+            gains: (kp, kd),
+            kp: kp_all,
+            kd: kd_all,
+        })
+    }
+
+    /// The actuator torque τ of the law (the inputs without a controller)
+    /// and τ_ext = Σ_f J_f(q)ᵀ F_ext,f of the external fingertip forces at
+    /// the state `s`.
+    pub fn compute(
+        &mut self,
+        model: &Model,
+        data: &mut DynamicsData,
+        s: &FmuState,
+        tau: &mut [f64],
+        tau_ext: &mut [f64],
+    ) -> Result<()> {
+        if self.gains != (s.kp, s.kd) {
+            self.kp.fill(s.kp);
+            self.kd.fill(s.kd);
+            match &mut self.law {
+                Law::Torque => {}
+                Law::Hybrid(law) => law.set_posture_gains(&self.kp, &self.kd).map_err(control)?,
+                Law::ComputedTorque(law) => law.set_gains(&self.kp, &self.kd).map_err(control)?,
+            }
+            self.gains = (s.kp, s.kd);
+        }
+        let state = State::new(s.time, &s.q, &s.qd);
+        let r = &mut self.reference;
+        let law: &mut dyn Controller = match &mut self.law {
+            Law::Torque => {
+                tau.copy_from_slice(&s.inputs);
+                tau_ext.fill(0.0);
+                return self.add_external(model, data, s, tau_ext);
+            }
+            Law::Hybrid(law) => law,
+            Law::ComputedTorque(law) => law,
+        };
+        r.q.copy_from_slice(&s.inputs);
+        r.qd.copy_from_slice(&s.qd_ref);
+        r.qdd.copy_from_slice(&s.qdd_ref);
+        for (tip, force) in r.tips.iter_mut().zip(s.f_ref.chunks_exact(3)) {
+            tip.force = Vector3::new(force[0], force[1], force[2]);
+        }
+        law.torque(model, data, &state, r, tau).map_err(control)?;
+        tau_ext.fill(0.0);
+        self.add_external(model, data, s, tau_ext)
+    }
+
+    /// Forgets the law's internal time and state (a restored FMU state or
+    /// a reset may move the clock back).
+    pub fn reset(&mut self) {
+        match &mut self.law {
+            Law::Torque => {}
+            Law::Hybrid(law) => law.reset(),
+            Law::ComputedTorque(law) => law.reset(),
+        }
+    }
+
+    /// τ_ext += Σ_f J_fᵀ F_ext,f, skipping fingers without a force.
+    fn add_external(
+        &mut self,
+        model: &Model,
+        data: &mut DynamicsData,
+        s: &FmuState,
+        tau_ext: &mut [f64],
+    ) -> Result<()> {
+        if s.f_ext.iter().all(|f| *f == 0.0) {
+            return Ok(());
+        }
+        forward_kinematics(model, &mut data.kinematics, &s.q)?;
+        for (finger, force) in s.f_ext.chunks_exact(3).enumerate() {
+            if force.iter().all(|f| *f == 0.0) {
+                continue;
+            }
+            let jacobian = self
+                .external
+                .jacobian(model, &data.kinematics, finger)
+                .map_err(control)?;
+            add_transpose_force(
+                jacobian,
+                &Vector3::new(force[0], force[1], force[2]),
+                tau_ext,
+            );
+        }
+        Ok(())
+    }
+}
+
+/// A control error as an FMU error, naming the controller's item.
+fn control(e: hand_control::ControlError) -> FmuError {
+    match e {
+        hand_control::ControlError::Dynamics(e) => FmuError::Dynamics(e),
+        hand_control::ControlError::Kinematics(e) => e.into(),
+        other => invalid("controller", other.to_string()),
+    }
+}
