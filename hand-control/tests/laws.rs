@@ -8,8 +8,7 @@ mod common;
 use common::{load, posture_inside, without_passive_torques};
 use hand_control::{
     CartesianImpedance, CartesianImpedanceConfig, ComputedTorque, ControlError, Controller,
-    HybridPostureForce, OperationalSpaceConfig, OperationalSpaceControl, Pid, PidConfig, Reference,
-    State,
+    HybridPostureForce, OperationalSpaceConfig, OperationalSpaceControl, Reference, State,
 };
 use hand_dynamics::{
     coriolis_matrix, crba, forward_dynamics, gravity, rnea_with_wrenches, DynamicsData,
