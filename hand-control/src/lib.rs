@@ -3,6 +3,7 @@
 //! trajectories and grasp analysis, on any `hand_kinematics::Model`.
 
 mod error;
+pub mod glove;
+pub mod trajectory;
 
 pub use error::{ControlError, Result};
-pub mod trajectory;

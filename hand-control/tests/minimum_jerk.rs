@@ -70,7 +70,7 @@ fn spline_1d(times: &[f64], points: &[f64]) -> MinimumJerk {
 #[test]
 fn rest_to_rest_matches_the_closed_form_and_its_peaks() {
     let (x0, x1, t0, duration) = (0.2, -0.7, 1.5, 0.8);
-    let distance = (x1 - x0) as f64;
+    let distance: f64 = x1 - x0;
     let traj = MinimumJerk::rest_to_rest(&[x0], &[x1], t0, duration).unwrap();
     assert_eq!(traj.dimension(), 1);
     assert_relative_eq!(traj.duration(), duration, epsilon = 1e-15);

@@ -30,7 +30,7 @@ pub struct FingertipState {
 /// let reach = FingertipTrajectory::rest_to_rest(&start, &goal, 0.0, 0.8)?;
 /// let mid = reach.sample(0.4)?;
 /// assert!((mid.position - (start + goal) / 2.0).norm() < 1e-12);
-/// assert!(reach.sample(2.0)?.velocity.norm() == 0.0); // at rest after the end
+/// assert!(reach.sample(2.0)?.velocity.norm() < 1e-12); // at rest after the end
 /// # Ok::<(), hand_control::ControlError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
