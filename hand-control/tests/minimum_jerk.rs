@@ -483,3 +483,31 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn long_uneven_splines_stay_accurate() {
+    // 60 segments from 2 ms to 1.5 s long (ratios up to 750 between
+    // neighbours).
+    let mut rng = ChaCha8Rng::seed_from_u64(21);
+    let mut times = vec![0.0];
+    for k in 0..60 {
+        let h = if k % 7 == 3 {
+            0.002
+        } else {
+            rng.random_range(0.05..1.5)
+        };
+        times.push(times[k] + h);
+    }
+    let points: Vec<f64> = (0..times.len())
+        .map(|_| rng.random_range(-1.0..1.0))
+        .collect();
+    let traj = spline_1d(&times, &points);
+    let mut worst = 0.0f64;
+    for (&t, &p) in times.iter().zip(&points) {
+        worst = worst.max((sample1(&traj, t, 0).0 - p).abs());
+    }
+    println!("60 uneven segments: worst waypoint error {worst:.1e}");
+    assert!(worst < 1e-9, "{worst}");
+    let (_, v_end, a_end) = sample1(&traj, *times.last().unwrap(), 0);
+    assert!(v_end.abs() < 1e-6 && a_end.abs() < 1e-4, "{v_end} {a_end}");
+}

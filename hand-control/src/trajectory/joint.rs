@@ -50,8 +50,9 @@ impl JointTrajectory {
         t0: f64,
         duration: f64,
     ) -> Result<Self> {
-        let new = Self::checked(model, &[start, goal])?;
-        new(MinimumJerk::rest_to_rest(start, goal, t0, duration)?)
+        check_postures(model, &[start, goal])?;
+        let trajectory = MinimumJerk::rest_to_rest(start, goal, t0, duration)?;
+        Ok(Self::wrap(model, trajectory))
     }
 
     /// Through `postures[k]` (each of length nq, within the model's joint
@@ -62,45 +63,25 @@ impl JointTrajectory {
         postures: &[P],
     ) -> Result<Self> {
         let refs: Vec<&[f64]> = postures.iter().map(AsRef::as_ref).collect();
-        let new = Self::checked(model, &refs)?;
-        new(MinimumJerk::through_waypoints(times, &refs)?)
+        check_postures(model, &refs)?;
+        let trajectory = MinimumJerk::through_waypoints(times, &refs)?;
+        Ok(Self::wrap(model, trajectory))
     }
 
-    /// Checks the postures against the model, then wraps a trajectory.
-    fn checked(
-        model: &Model,
-        postures: &[&[f64]],
-    ) -> Result<impl FnOnce(MinimumJerk) -> Result<Self>> {
+    /// The trajectory with the model's coordinate names and limits.
+    fn wrap(model: &Model, trajectory: MinimumJerk) -> Self {
         let coordinates = model.coordinates();
-        for (k, posture) in postures.iter().enumerate() {
-            check_len(&format!("posture {k}"), coordinates.len(), posture.len())?;
-            for (i, (c, &q)) in coordinates.iter().zip(posture.iter()).enumerate() {
-                let (lo, hi) = (c.limits.lower, c.limits.upper);
-                if !(lo..=hi).contains(&q) {
-                    return Err(invalid(
-                        format!("posture {k} coordinate q{i} ({})", c.name),
-                        format!("{q} is outside its limits [{lo}, {hi}]"),
-                    ));
-                }
-            }
+        Self {
+            trajectory,
+            names: coordinates
+                .iter()
+                .enumerate()
+                .map(|(i, c)| format!("coordinate q{i} ({})", c.name))
+                .collect(),
+            lower: coordinates.iter().map(|c| c.limits.lower).collect(),
+            upper: coordinates.iter().map(|c| c.limits.upper).collect(),
+            velocity_limits: coordinates.iter().map(|c| c.limits.velocity).collect(),
         }
-        let names = coordinates
-            .iter()
-            .enumerate()
-            .map(|(i, c)| format!("coordinate q{i} ({})", c.name))
-            .collect();
-        let lower = coordinates.iter().map(|c| c.limits.lower).collect();
-        let upper = coordinates.iter().map(|c| c.limits.upper).collect();
-        let velocity_limits = coordinates.iter().map(|c| c.limits.velocity).collect();
-        Ok(move |trajectory| {
-            Ok(Self {
-                trajectory,
-                names,
-                lower,
-                upper,
-                velocity_limits,
-            })
-        })
     }
 
     /// Refuses the trajectory when a coordinate's speed exceeds the model's
@@ -133,4 +114,23 @@ impl JointTrajectory {
     pub fn trajectory(&self) -> &MinimumJerk {
         &self.trajectory
     }
+}
+
+/// Every posture has nq entries within the model's joint limits; errors
+/// name `posture k coordinate q{i} ({name})`.
+fn check_postures(model: &Model, postures: &[&[f64]]) -> Result<()> {
+    let coordinates = model.coordinates();
+    for (k, posture) in postures.iter().enumerate() {
+        check_len(&format!("posture {k}"), coordinates.len(), posture.len())?;
+        for (i, (c, &q)) in coordinates.iter().zip(posture.iter()).enumerate() {
+            let (lo, hi) = (c.limits.lower, c.limits.upper);
+            if !(lo..=hi).contains(&q) {
+                return Err(invalid(
+                    format!("posture {k} coordinate q{i} ({})", c.name),
+                    format!("{q} is outside its limits [{lo}, {hi}]"),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
