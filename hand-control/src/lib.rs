@@ -26,11 +26,13 @@ mod cartesian_impedance;
 mod computed_torque;
 mod controller;
 mod error;
+pub mod glove;
 mod hybrid;
 mod operational_space_control;
 mod pid;
 mod reference;
 mod tip_forces;
+pub mod trajectory;
 
 pub use cartesian_impedance::{
     CartesianImpedance, CartesianImpedanceConfig, NULL_SPACE_REGULARISATION,
