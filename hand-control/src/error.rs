@@ -64,6 +64,7 @@ pub(crate) fn check_len(what: &str, expected: usize, got: usize) -> Result<()> {
 
 /// `values` must have length `expected` and be finite; errors name the
 /// first bad entry.
+#[allow(dead_code)] // for the controllers
 pub(crate) fn check_vector(what: &str, expected: usize, values: &[f64]) -> Result<()> {
     check_len(what, expected, values.len())?;
     match values.iter().position(|v| !v.is_finite()) {
@@ -95,6 +96,7 @@ pub(crate) fn check_positive(what: &str, value: f64) -> Result<()> {
 
 /// Every entry of `values` must be finite and ≥ 0; errors name
 /// `what[i]`.
+#[allow(dead_code)] // for the controllers
 pub(crate) fn check_gains(what: &str, expected: usize, values: &[f64]) -> Result<()> {
     check_len(what, expected, values.len())?;
     for (i, &v) in values.iter().enumerate() {

@@ -5,3 +5,4 @@
 mod error;
 
 pub use error::{ControlError, Result};
+pub mod grasp;

@@ -1,0 +1,16 @@
+//! Grasp analysis: contacts, friction cones, the grasp matrix and hand
+//! Jacobian, force closure and the Ferrari–Canny quality, and the
+//! contact-force distribution that balances an object wrench.
+
+pub mod contact;
+pub mod friction_cone;
+pub mod grasp_matrix;
+pub mod hull;
+pub mod wrench_space;
+
+pub use contact::{tangent_basis, Contact, ContactModel};
+pub use friction_cone::FrictionCone;
+pub use grasp_matrix::{contact_wrench, grasp_matrix, hand_jacobian};
+pub use wrench_space::{
+    grasp_quality, is_force_closure, primitive_wrenches, GraspQuality, GraspQualityOptions,
+};
