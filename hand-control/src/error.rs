@@ -64,7 +64,6 @@ pub(crate) fn check_len(what: &str, expected: usize, got: usize) -> Result<()> {
 
 /// `values` must have length `expected` and be finite; errors name the
 /// first bad entry.
-#[allow(dead_code)] // for the controllers
 pub(crate) fn check_vector(what: &str, expected: usize, values: &[f64]) -> Result<()> {
     check_len(what, expected, values.len())?;
     match values.iter().position(|v| !v.is_finite()) {

@@ -6,3 +6,4 @@ mod error;
 
 pub use error::{ControlError, Result};
 pub mod grasp;
+pub use grasp::{distribute_forces, grasp_quality, Contact, GraspQuality, GraspQualityOptions};

@@ -129,7 +129,7 @@ fn oriented_plane(
     }
     let length = normal.norm();
     let edge_product: f64 = edges.iter().map(|e| e.norm()).product();
-    if !(length > 1e-13 * edge_product) || !length.is_finite() {
+    if !length.is_finite() || length <= 1e-13 * edge_product {
         return None;
     }
     normal /= length;
@@ -168,7 +168,7 @@ fn initial_simplex(points: &[Vector6<f64>], tolerance: f64) -> Option<[usize; 7]
     let base = points[widest.1];
     let mut basis: Vec<Vector6<f64>> = Vec::with_capacity(6);
     let first = points[widest.2] - base;
-    if !(first.norm() > tolerance) {
+    if first.norm().is_nan() || first.norm() <= tolerance {
         return None;
     }
     basis.push(first.normalize());
@@ -184,7 +184,7 @@ fn initial_simplex(points: &[Vector6<f64>], tolerance: f64) -> Option<[usize; 7]
                 best = (i, distance);
             }
         }
-        if !(best.1 > tolerance) {
+        if best.1 <= tolerance {
             return None;
         }
         let mut d = points[best.0] - base;

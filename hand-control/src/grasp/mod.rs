@@ -3,12 +3,14 @@
 //! contact-force distribution that balances an object wrench.
 
 pub mod contact;
+pub mod force_distribution;
 pub mod friction_cone;
 pub mod grasp_matrix;
 pub mod hull;
 pub mod wrench_space;
 
 pub use contact::{tangent_basis, Contact, ContactModel};
+pub use force_distribution::{distribute_forces, DistributionObjective, ForceDistribution};
 pub use friction_cone::FrictionCone;
 pub use grasp_matrix::{contact_wrench, grasp_matrix, hand_jacobian};
 pub use wrench_space::{

@@ -257,7 +257,7 @@ pub fn affine_rank(points: &[Vector6<f64>]) -> usize {
     });
     let singular = centred.singular_values();
     let largest = singular.iter().cloned().fold(0.0, f64::max);
-    if !(largest > 0.0) || !largest.is_finite() {
+    if !largest.is_finite() || largest <= 0.0 {
         return 0;
     }
     singular
