@@ -17,6 +17,8 @@
 //! - `dexhand demo`: a tour of the built-in `seed_hand`.
 //! - `dexhand fmu build MODEL --fmi 2|3 -o X.fmu`: a co-simulation FMU.
 //! - `dexhand emg-force train|evaluate`: EMG → grip-force networks.
+//! - `dexhand grasp-quality --contacts c.json`: force closure, Ferrari–Canny
+//!   ε and wrench-space volume of a contact set.
 //!
 //! Every bad input prints `error: <message naming the item>` to standard
 //! error and exits with status 1.
@@ -38,7 +40,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use crate::commands::{collide, demo, emg_force, eval, fk, fmu, info, simulate, workspace};
+use crate::commands::{
+    collide, demo, emg_force, eval, fk, fmu, grasp_quality, info, simulate, workspace,
+};
 use crate::error::CliResult;
 
 #[derive(Parser)]
@@ -72,6 +76,8 @@ enum Command {
     Fmu(fmu::FmuArgs),
     /// EMG → grip-force networks: train one, or print the evaluation reports.
     EmgForce(emg_force::EmgForceArgs),
+    /// Force closure, Ferrari–Canny ε and wrench-space volume of a contact set.
+    GraspQuality(grasp_quality::GraspQualityArgs),
 }
 
 fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
@@ -85,6 +91,7 @@ fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
         Command::Simulate(args) => simulate::run(&args, out),
         Command::Fmu(args) => fmu::run(&args, out),
         Command::EmgForce(args) => emg_force::run(&args, out),
+        Command::GraspQuality(args) => grasp_quality::run(&args, out),
     }
 }
 

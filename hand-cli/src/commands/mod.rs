@@ -7,6 +7,7 @@ pub mod emg_force;
 pub mod eval;
 pub mod fk;
 pub mod fmu;
+pub mod grasp_quality;
 pub mod info;
 pub mod simulate;
 pub mod simulate_plot;
