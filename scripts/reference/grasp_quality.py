@@ -149,6 +149,9 @@ def cases():
             contacts.append(point(r * d, -d + tilt))
         mu = float(rng.uniform(0.2, 0.9))
         yield f"random_{k}_contacts_{m}_edges", contacts, mu, m, None
+    directions = rng.normal(size=(6, 3))
+    contacts = [soft(0.04 * d / np.linalg.norm(d), -d, 0.01) for d in directions]
+    yield "random_6_soft_fingers_16_edges", contacts, 0.5, 16, None
 
 
 def main():
