@@ -27,6 +27,7 @@ mod computed_torque;
 mod controller;
 mod error;
 pub mod glove;
+pub mod grasp;
 mod hybrid;
 mod operational_space_control;
 mod pid;
@@ -40,6 +41,7 @@ pub use cartesian_impedance::{
 pub use computed_torque::ComputedTorque;
 pub use controller::{Controller, State};
 pub use error::{ControlError, Result};
+pub use grasp::{distribute_forces, grasp_quality, Contact, GraspQuality, GraspQualityOptions};
 pub use hybrid::HybridPostureForce;
 pub use operational_space_control::{OperationalSpaceConfig, OperationalSpaceControl};
 pub use pid::{Pid, PidConfig};
