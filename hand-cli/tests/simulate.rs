@@ -155,6 +155,99 @@ fn pd_with_gravity_compensation_converges_to_the_target_on_seed_finger() {
     }
 }
 
+/// Every `--controller` brings seed_finger from a bent start (the straight
+/// neutral finger is singular for a fingertip task) to the target:
+/// the joint laws in q, the fingertip laws at the target's fingertip (the
+/// finger is redundant for a 3-D tip task, so q itself may differ there).
+#[test]
+fn every_controller_reaches_the_target_on_seed_finger() {
+    let dir = scratch("controllers");
+    let model = builtin::load("seed_finger").unwrap();
+    let target = [0.05, 0.5, 0.4, 0.2];
+    let tip_of = |q: &[f64]| {
+        let mut data = hand_kinematics::Data::new(&model);
+        hand_kinematics::forward_kinematics(&model, &mut data, q).unwrap();
+        data.frame_poses[model.fingers()[0].tip_frame]
+            .translation
+            .vector
+    };
+    for (law, extra, joint_space) in [
+        (
+            "pid",
+            &[
+                "--kp",
+                "0.05",
+                "--ki",
+                "0.2",
+                "--kd",
+                "0.001",
+                "--derivative-filter",
+                "1e-3",
+            ][..],
+            true,
+        ),
+        ("computed-torque", &["--omega", "30"][..], true),
+        (
+            "impedance",
+            &[
+                "--stiffness",
+                "300",
+                "--tip-damping",
+                "3",
+                "--null-kd",
+                "0.002",
+            ][..],
+            false,
+        ),
+        (
+            "operational-space",
+            &["--omega", "30", "--null-kd", "0.002"][..],
+            false,
+        ),
+    ] {
+        let csv = dir.join(format!("{law}.csv"));
+        let mut args = vec![
+            "simulate",
+            "seed_finger",
+            "--duration",
+            "1.5",
+            "--dt",
+            "1e-4",
+            "--q0",
+            "-0.05,0.15,0.1,0.1",
+            "--target",
+            "0.05,0.5,0.4,0.2",
+            "--controller",
+            law,
+            "--csv",
+            csv.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        ok(&args);
+        let rows = rows(&std::fs::read_to_string(&csv).unwrap());
+        let last = &rows.last().unwrap()[1..5];
+        if joint_space {
+            for i in 0..4 {
+                assert!(
+                    (last[i] - target[i]).abs() < 2e-3,
+                    "{law}: q[{i}] = {}",
+                    last[i]
+                );
+            }
+        } else {
+            let miss = (tip_of(last) - tip_of(&target)).norm();
+            assert!(
+                miss < 5e-4,
+                "{law}: the fingertip is {miss:e} m from the target's"
+            );
+        }
+        assert!(
+            (tip_of(&rows[0][1..5]) - tip_of(&target)).norm() > 0.02,
+            "{law}: started there"
+        );
+    }
+}
+
 #[test]
 fn png_is_a_valid_image_of_the_documented_size() {
     let dir = scratch("png");
@@ -207,6 +300,25 @@ fn bad_input_fails_naming_the_item() {
     fails(&sim(&["--target", "0,0.5"]), &["--target"]);
     fails(&sim(&["--kp", "-1", "--target", "0,0,0,0"]), &["--kp"]);
     fails(&sim(&["--integrator", "leapfrog"]), &["leapfrog"]);
+    let target = ["--target", "0,0.5,0.4,0.2"];
+    let with_target = |extra: &[&'static str]| {
+        let mut args = sim(&target);
+        args.extend_from_slice(extra);
+        args
+    };
+    fails(
+        &with_target(&["--controller", "pid", "--ki", "-1"]),
+        &["PID gain ki[0]"],
+    );
+    fails(
+        &with_target(&["--controller", "impedance", "--stiffness", "nan"]),
+        &["impedance stiffness"],
+    );
+    fails(
+        &with_target(&["--controller", "computed-torque", "--omega", "-5"]),
+        &["--omega"],
+    );
+    fails(&with_target(&["--controller", "bogus"]), &["bogus"]);
     fails(&["simulate", "no_such_hand"], &["no_such_hand"]);
     fails(
         &sim(&["--csv", "/nonexistent-dir/x.csv"]),

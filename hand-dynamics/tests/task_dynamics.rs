@@ -471,3 +471,48 @@ fn full_task_on_a_redundant_spatial_chain() {
     assert!(rel(&col(task.force()), &col(&os.force)) < 1e-9);
     assert!(task.null_space_projector().amax() < 1e-9);
 }
+
+/// Λ̇ − 2 C_x is skew-symmetric in task space too. With
+/// Λ̇ = J̄ᵀ Ḋ J̄ − Λ J̇ J̄ − (Λ J̇ J̄)ᵀ and 2 C_x = 2 J̄ᵀ C J̄ − 2 Λ J̇ J̄, the
+/// difference is J̄ᵀ (Ḋ − 2C) J̄ plus Λ J̇ J̄ − (Λ J̇ J̄)ᵀ, a sum of skew
+/// matrices. Λ̇ comes from central differences of Λ along (q̇, q̈) with
+/// h = 10⁻⁶ s, on the redundant fingers (3 task rows, 4 coordinates) and
+/// on the square modular-hand thumb (D_x of the paper).
+#[test]
+fn task_inertia_derivative_minus_twice_coriolis_is_skew() {
+    let mut cases = redundant_cases();
+    cases.push((builtin::by_name("modular_hand").unwrap(), "thumb".into()));
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    for (model, finger) in cases {
+        let mut data = DynamicsData::new(&model);
+        let mut task = TaskDynamics::new(&model, &finger, TaskSpace::Translation).unwrap();
+        for _ in 0..4 {
+            let s = regular_state(&model, &finger, &mut rng);
+            let qdd: Vec<f64> = (0..model.nq())
+                .map(|_| rng.random_range(-1.0..1.0))
+                .collect();
+            let h = 1e-6;
+            let at = |task: &mut TaskDynamics, data: &mut DynamicsData, dt: f64| {
+                let q: Vec<f64> = (0..model.nq())
+                    .map(|i| s.q[i] + dt * s.qd[i] + 0.5 * dt * dt * qdd[i])
+                    .collect();
+                let qd: Vec<f64> = (0..model.nq()).map(|i| s.qd[i] + dt * qdd[i]).collect();
+                task.compute(&model, data, &q, &qd, &s.tau).unwrap();
+                (task.mass().clone(), task.coriolis().clone())
+            };
+            let (plus, _) = at(&mut task, &mut data, h);
+            let (minus, _) = at(&mut task, &mut data, -h);
+            let (_, coriolis) = at(&mut task, &mut data, 0.0);
+            let lambda_dot = (plus - minus) / (2.0 * h);
+            let n = &lambda_dot - 2.0 * &coriolis;
+            let asymmetry = (&n + n.transpose()).amax();
+            assert!(
+                asymmetry < 1e-6 * n.amax().max(lambda_dot.amax()),
+                "{} {finger}: Λ̇ − 2 C_x + (Λ̇ − 2 C_x)ᵀ has entries up to {asymmetry:e} \
+                 (|Λ̇ − 2C_x| up to {:e})",
+                model.name,
+                n.amax()
+            );
+        }
+    }
+}

@@ -2,15 +2,19 @@
 //! constant joint torques and/or a joint-space PD law, written as CSV, JSON
 //! and a PNG plot, with a short summary on standard output.
 //!
-//! The torque at time t is τ = τ_const + K_p (q_ref − q) − K_d q̇ (+ G(q)
-//! with `--gravity-compensation`), the PD part `hand_control::Pid`, held over
-//! each step of [`hand_dynamics::Simulator`].
+//! The torque at time t is τ = τ_const + the `hand_control` law of
+//! `--controller` tracking `--target` (PD by default: K_p (q_ref − q) −
+//! K_d q̇, + G(q) with `--gravity-compensation`), held over each step of
+//! [`hand_dynamics::Simulator`].
 
 use std::io::Write;
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
-use hand_control::{ControlError, Controller, Pid, Reference, State};
+use hand_control::{
+    CartesianImpedance, CartesianImpedanceConfig, ComputedTorque, ControlError, Controller,
+    OperationalSpaceConfig, OperationalSpaceControl, Pid, PidConfig, Reference, State,
+};
 use hand_dynamics::{DynamicsData, IntegratorKind, Simulator, Trajectory};
 use hand_kinematics::{JointKind, Model};
 
@@ -34,6 +38,21 @@ impl From<IntegratorChoice> for IntegratorKind {
             IntegratorChoice::Euler => IntegratorKind::SemiImplicitEuler,
         }
     }
+}
+
+/// The control law chosen on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LawChoice {
+    /// τ = K_p e − K_d q̇ (+ G).
+    Pd,
+    /// PID with clamped integral and filtered derivative (+ G).
+    Pid,
+    /// τ = M (K_p e + K_d ė) + C q̇ + G.
+    ComputedTorque,
+    /// Fingertip impedance at the target's fingertips (+ G).
+    Impedance,
+    /// Khatib operational-space control of the fingertip positions.
+    OperationalSpace,
 }
 
 /// Arguments of `dexhand simulate`.
@@ -68,9 +87,41 @@ pub struct SimulateArgs {
     /// Derivative gain K_d of the PD law (N·m·s/rad).
     #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
     pub kd: f64,
-    /// Add the gravity torque G(q) to the PD law (exact set-point regulation).
+    /// Add the gravity torque G(q) to the PD or PID law (exact set-point
+    /// regulation; the other laws compensate gravity themselves).
     #[arg(long)]
     pub gravity_compensation: bool,
+    /// The law that tracks `--target` (`hand_control`): pd and pid use
+    /// --kp/--kd/--ki; computed-torque and operational-space --omega;
+    /// impedance --stiffness/--tip-damping at the target's fingertips;
+    /// impedance and operational-space add --null-kp/--null-kd posture.
+    #[arg(long, value_enum, default_value_t = LawChoice::Pd)]
+    pub controller: LawChoice,
+    /// Integral gain K_i of the PID (N·m/(rad·s)).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub ki: f64,
+    /// Bound of the PID's integral state (rad·s; default none).
+    #[arg(long, allow_hyphen_values = true)]
+    pub integral_limit: Option<f64>,
+    /// Time constant of the PID's derivative filter (s; 0: none).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub derivative_filter: f64,
+    /// Natural frequency ω (rad/s) of the computed-torque and
+    /// operational-space error dynamics (K_p = ω², K_d = 2ω).
+    #[arg(long, default_value_t = 20.0, allow_hyphen_values = true)]
+    pub omega: f64,
+    /// Fingertip stiffness of the impedance law (N/m).
+    #[arg(long, default_value_t = 200.0, allow_hyphen_values = true)]
+    pub stiffness: f64,
+    /// Fingertip damping of the impedance law (N·s/m).
+    #[arg(long, default_value_t = 2.0, allow_hyphen_values = true)]
+    pub tip_damping: f64,
+    /// Null-space posture stiffness (N·m/rad) of impedance / operational space.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub null_kp: f64,
+    /// Null-space posture damping (N·m·s/rad) of impedance / operational space.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub null_kd: f64,
     /// Write the trajectory as CSV here.
     #[arg(long)]
     pub csv: Option<PathBuf>,
@@ -82,11 +133,11 @@ pub struct SimulateArgs {
     pub png: Option<PathBuf>,
 }
 
-/// The checked control law τ = τ_const + K_p (q_ref − q) − K_d q̇ (+ G(q)),
-/// the PD part `hand_control::Pid`.
+/// The checked control law: τ = τ_const + the `hand_control` law tracking
+/// the target (if any).
 struct Control {
     constant: Vec<f64>,
-    pd: Option<(Pid, Reference)>,
+    law: Option<(Box<dyn Controller>, Reference)>,
     data: DynamicsData,
 }
 
@@ -99,14 +150,61 @@ impl Control {
         qd: &[f64],
         tau: &mut [f64],
     ) -> Result<(), ControlError> {
-        if let Some((pid, reference)) = &mut self.pd {
-            pid.torque(model, &mut self.data, &State::new(t, q, qd), reference, tau)?;
+        if let Some((law, reference)) = &mut self.law {
+            law.torque(model, &mut self.data, &State::new(t, q, qd), reference, tau)?;
         }
         for (t, c) in tau.iter_mut().zip(&self.constant) {
             *t += c;
         }
         Ok(())
     }
+}
+
+/// The law of `--controller` with its gains (checked by `hand_control`,
+/// errors name the gain).
+fn build_law(args: &SimulateArgs, model: &Model) -> CliResult<Box<dyn Controller>> {
+    let n = model.nq();
+    let gains = |what: &str, e| CliError::control(what, e);
+    Ok(match args.controller {
+        LawChoice::Pd | LawChoice::Pid => {
+            let mut config = PidConfig::uniform(model, args.kp, 0.0, args.kd);
+            config.gravity_compensation = args.gravity_compensation;
+            if args.controller == LawChoice::Pid {
+                config.ki.fill(args.ki);
+                config
+                    .integral_limit
+                    .fill(args.integral_limit.unwrap_or(f64::INFINITY));
+                config.derivative_time_constant = args.derivative_filter;
+            }
+            Box::new(Pid::new(model, config).map_err(|e| gains("--kp/--ki/--kd", e))?)
+        }
+        LawChoice::ComputedTorque => {
+            check_number("--omega", args.omega, false)?;
+            Box::new(
+                ComputedTorque::critically_damped(model, args.omega)
+                    .map_err(|e| gains("--omega", e))?,
+            )
+        }
+        LawChoice::Impedance => {
+            let mut config =
+                CartesianImpedanceConfig::uniform(model, args.stiffness, args.tip_damping);
+            config.null_stiffness = vec![args.null_kp; n];
+            config.null_damping = vec![args.null_kd; n];
+            Box::new(
+                CartesianImpedance::new(model, config)
+                    .map_err(|e| gains("--stiffness/--tip-damping/--null-kp/--null-kd", e))?,
+            )
+        }
+        LawChoice::OperationalSpace => {
+            check_number("--omega", args.omega, false)?;
+            let config =
+                OperationalSpaceConfig::for_model(model, args.omega, args.null_kp, args.null_kd);
+            Box::new(
+                OperationalSpaceControl::new(model, config)
+                    .map_err(|e| gains("--controller operational-space", e))?,
+            )
+        }
+    })
 }
 
 /// Parses `name=value,…` into a torque per coordinate (zero elsewhere),
@@ -189,32 +287,25 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> CliResult<()> {
         Some(text) => parse_torques(&model, text)?,
         None => vec![0.0; model.nq()],
     };
-    let n = model.nq();
-    let (kp, kd) = (vec![args.kp; n], vec![args.kd; n]);
-    let pd = match &args.target {
+    let law = match &args.target {
         Some(text) => {
             let target = parse_posture(&model, "--target", text)?;
-            let pid = if args.gravity_compensation {
-                Pid::pd_gravity(&model, &kp, &kd)
-            } else {
-                Pid::pd(&model, &kp, &kd)
-            }
-            .map_err(|e| CliError::control("PD gains", e))?;
-            let mut reference = Reference::new(&model);
-            reference.q.copy_from_slice(&target);
-            Some((pid, reference))
+            let reference =
+                Reference::hold(&model, &target).map_err(|e| CliError::control("--target", e))?;
+            Some((build_law(args, &model)?, reference))
         }
         None if args.gravity_compensation => {
-            // G(q) alone: the PD law with zero gains.
+            // G(q) alone: the PD + gravity law with zero gains.
+            let n = model.nq();
             let pid = Pid::pd_gravity(&model, &vec![0.0; n], &vec![0.0; n])
                 .map_err(|e| CliError::control("--gravity-compensation", e))?;
-            Some((pid, Reference::new(&model)))
+            Some((Box::new(pid) as Box<dyn Controller>, Reference::new(&model)))
         }
         None => None,
     };
     let mut controller = Control {
         constant,
-        pd,
+        law,
         data: DynamicsData::new(&model),
     };
     let mut sim = Simulator::new(model.clone(), args.integrator.into(), args.dt)

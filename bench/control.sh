@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# One torque evaluation of each hand-control law on the 20-joint seed hand
+# as a ratio to one RNEA measured in the same criterion run
+# (hand-control/benches/controllers.rs). Extra arguments go to criterion
+# (default: 1 s warm-up, 3 s measurement per row). Prints the load average
+# before and after, since the machine is shared.
+set -euo pipefail
+
+repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+target=${CARGO_TARGET_DIR:-$repo/target}
+args=("$@")
+[ ${#args[@]} -eq 0 ] && args=(--warm-up-time 1 --measurement-time 3)
+rm -rf "$target/criterion/seed_hand"
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+(cd "$repo" && cargo bench --quiet -p hand-control --bench controllers -- "${args[@]}" >/dev/null)
+echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
+python3 - "$target/criterion/seed_hand" <<'PY'
+import json, pathlib, sys
+root = pathlib.Path(sys.argv[1])
+rows = {}
+for estimates in root.glob("*/new/estimates.json"):
+    data = json.loads(estimates.read_text())
+    rows[estimates.parent.parent.name] = data["median"]["point_estimate"]
+rnea = rows.pop("rnea")
+print(f"| law (seed hand, 20 joints) | median ns | / RNEA |")
+print(f"| --- | ---: | ---: |")
+print(f"| rnea | {rnea:.0f} | 1.00 |")
+for name, ns in sorted(rows.items(), key=lambda kv: kv[1]):
+    print(f"| {name} | {ns:.0f} | {ns / rnea:.2f} |")
+PY
