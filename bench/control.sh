@@ -10,17 +10,18 @@ repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 target=${CARGO_TARGET_DIR:-$repo/target}
 args=("$@")
 [ ${#args[@]} -eq 0 ] && args=(--warm-up-time 1 --measurement-time 3)
-rm -rf "$target/criterion/seed_hand"
+rm -rf "$target"/criterion/control_seed_hand_*
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
-(cd "$repo" && cargo bench --quiet -p hand-control --bench controllers -- "${args[@]}" >/dev/null)
+(cd "$repo" && cargo bench --quiet -p hand-control --bench controllers -- "${args[@]}" >/dev/null 2>&1)
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
-python3 - "$target/criterion/seed_hand" <<'PY'
+python3 - "$target/criterion" <<'PY'
 import json, pathlib, sys
 root = pathlib.Path(sys.argv[1])
 rows = {}
-for estimates in root.glob("*/new/estimates.json"):
+for estimates in root.glob("control_seed_hand_*/new/estimates.json"):
     data = json.loads(estimates.read_text())
-    rows[estimates.parent.parent.name] = data["median"]["point_estimate"]
+    name = estimates.parent.parent.name.removeprefix("control_seed_hand_")
+    rows[name] = data["median"]["point_estimate"]
 rnea = rows.pop("rnea")
 print(f"| law (seed hand, 20 joints) | median ns | / RNEA |")
 print(f"| --- | ---: | ---: |")

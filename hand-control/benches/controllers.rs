@@ -68,7 +68,7 @@ fn bench_law(
     let mut data = DynamicsData::new(model);
     let mut tau = vec![0.0; model.nq()];
     let mut k = 0usize;
-    c.bench_function(&format!("seed_hand/{name}"), |b| {
+    c.bench_function(&format!("control/seed_hand/{name}"), |b| {
         b.iter(|| {
             k += 1;
             let i = k % s.q.len();
@@ -87,7 +87,7 @@ fn controllers(c: &mut Criterion) {
     let reference = reference(&model);
     let mut data = DynamicsData::new(&model);
     let mut k = 0usize;
-    c.bench_function("seed_hand/rnea", |b| {
+    c.bench_function("control/seed_hand/rnea", |b| {
         b.iter(|| {
             k += 1;
             let i = k % s.q.len();
