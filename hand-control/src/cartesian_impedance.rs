@@ -7,6 +7,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use crate::controller::{check_call, Controller, State};
 use crate::error::{check_gains, check_len, invalid, Result};
+use crate::pid::Pid;
 use crate::reference::Reference;
 use crate::tip_forces::{add_transpose_force, TipForceMap};
 
@@ -67,6 +68,8 @@ pub struct CartesianImpedance {
     config: CartesianImpedanceConfig,
     nq: usize,
     tip_forces: TipForceMap,
+    /// τ₀ = K_n (q_d − q) + D_n (q̇_d − q̇), the PD law, when K_n or D_n ≠ 0.
+    posture_law: Option<Pid>,
     posture: Vec<f64>,
 }
 
@@ -105,17 +108,24 @@ impl CartesianImpedance {
                 "it has no fingers",
             ));
         }
+        let active = config.null_stiffness.iter().any(|&k| k != 0.0)
+            || config.null_damping.iter().any(|&d| d != 0.0);
+        let posture_law = if active {
+            Some(Pid::pd(
+                model,
+                &config.null_stiffness,
+                &config.null_damping,
+            )?)
+        } else {
+            None
+        };
         Ok(Self {
             config,
             nq: n,
             tip_forces: TipForceMap::new(model),
+            posture_law,
             posture: vec![0.0; n],
         })
-    }
-
-    fn has_posture_term(&self) -> bool {
-        self.config.null_stiffness.iter().any(|&k| k != 0.0)
-            || self.config.null_damping.iter().any(|&d| d != 0.0)
     }
 }
 
@@ -131,14 +141,13 @@ impl Controller for CartesianImpedance {
         check_call("impedance", self.nq, model, state, reference, tau)?;
         tau.copy_from_slice(gravity(model, data, state.q)?);
         forward_kinematics(model, &mut data.kinematics, state.q)?;
-        let posture = self.has_posture_term();
-        if posture {
-            let c = &self.config;
-            for i in 0..self.nq {
-                self.posture[i] = c.null_stiffness[i] * (reference.q[i] - state.q[i])
-                    + c.null_damping[i] * (reference.qd[i] - state.qd[i]);
+        let posture = match &mut self.posture_law {
+            Some(law) => {
+                law.torque(model, data, state, reference, &mut self.posture)?;
+                true
             }
-        }
+            None => false,
+        };
         for (f, tip) in reference.tips.iter().enumerate() {
             let frame = model.fingers()[f].tip_frame;
             let x = data.kinematics.frame_poses[frame].translation.vector;
@@ -161,6 +170,12 @@ impl Controller for CartesianImpedance {
             }
         }
         Ok(())
+    }
+
+    fn reset(&mut self) {
+        if let Some(law) = &mut self.posture_law {
+            law.reset();
+        }
     }
 
     fn name(&self) -> &'static str {

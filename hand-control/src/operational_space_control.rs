@@ -7,6 +7,7 @@ use nalgebra::Vector3;
 
 use crate::controller::{check_call, Controller, State};
 use crate::error::{check_gains, invalid, Result};
+use crate::pid::Pid;
 use crate::reference::Reference;
 
 /// Gains of an [`OperationalSpaceControl`].
@@ -63,8 +64,8 @@ impl OperationalSpaceConfig {
 pub struct OperationalSpaceControl {
     kp: f64,
     kd: f64,
-    null_stiffness: Vec<f64>,
-    null_damping: Vec<f64>,
+    /// τ₀ = K_n (q_d − q) + D_n (q̇_d − q̇), the PD law.
+    posture_law: Pid,
     tasks: Vec<(usize, TaskDynamics)>,
     posture: Vec<f64>,
     zeros: Vec<f64>,
@@ -77,6 +78,12 @@ impl OperationalSpaceControl {
         let n = model.nq();
         check_gains("operational-space gain kp", 1, &[config.kp])?;
         check_gains("operational-space gain kd", 1, &[config.kd])?;
+        check_gains(
+            "operational-space null_stiffness",
+            n,
+            &config.null_stiffness,
+        )?;
+        check_gains("operational-space null_damping", n, &config.null_damping)?;
         check_gains(
             "operational-space null_stiffness",
             n,
@@ -99,8 +106,7 @@ impl OperationalSpaceControl {
         Ok(Self {
             kp: config.kp,
             kd: config.kd,
-            null_stiffness: config.null_stiffness,
-            null_damping: config.null_damping,
+            posture_law: Pid::pd(model, &config.null_stiffness, &config.null_damping)?,
             tasks,
             posture: vec![0.0; n],
             zeros: vec![0.0; n],
@@ -119,10 +125,8 @@ impl Controller for OperationalSpaceControl {
     ) -> Result<()> {
         let n = self.posture.len();
         check_call("operational-space", n, model, state, reference, tau)?;
-        for i in 0..n {
-            self.posture[i] = self.null_stiffness[i] * (reference.q[i] - state.q[i])
-                + self.null_damping[i] * (reference.qd[i] - state.qd[i]);
-        }
+        self.posture_law
+            .torque(model, data, state, reference, &mut self.posture)?;
         tau.copy_from_slice(gravity(model, data, state.q)?);
         for (t, p) in tau.iter_mut().zip(&self.posture) {
             *t += p;
@@ -162,6 +166,10 @@ impl Controller for OperationalSpaceControl {
             }
         }
         Ok(())
+    }
+
+    fn reset(&mut self) {
+        self.posture_law.reset();
     }
 
     fn name(&self) -> &'static str {
