@@ -1,6 +1,7 @@
 //! Controllers for dexterous hands: joint PID, computed torque, joint and
 //! fingertip impedance, operational-space control, hybrid posture/force,
-//! trajectories and grasp analysis, on any `hand_kinematics::Model`.
+//! trajectories and grasp analysis, on any `hand_kinematics::Model`; and the
+//! current-feedback grasp loop of one finger motor ([`current_feedback`]).
 //!
 //! Every law implements [`Controller`]: it maps (model, t, q, q̇,
 //! [`Reference`]) to the joint torques in a caller's buffer and allocates
@@ -25,12 +26,14 @@
 mod cartesian_impedance;
 mod computed_torque;
 mod controller;
+pub mod current_feedback;
 mod error;
 pub mod glove;
 pub mod grasp;
 mod hybrid;
 mod operational_space_control;
 mod pid;
+mod pid_core;
 mod reference;
 mod tip_forces;
 pub mod trajectory;

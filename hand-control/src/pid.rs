@@ -7,6 +7,7 @@ use hand_kinematics::Model;
 
 use crate::controller::{check_call, Controller, State};
 use crate::error::{check_gains, check_len, invalid, Result};
+use crate::pid_core::{derivative_blend, pid_step, ScalarPidGains, ScalarPidState};
 use crate::reference::Reference;
 
 /// Gains and limits of a [`Pid`], one entry per coordinate.
@@ -67,6 +68,9 @@ impl PidConfig {
 /// V = ½ q̇ᵀ M q̇ + ½ eᵀ K_p e is a Lyapunov function for a fixed q_d
 /// ([`Pid::pd_gravity`]), which is also the joint impedance with stiffness
 /// K_p and damping K_d.
+///
+/// Each coordinate is one step of the scalar law shared with the motor
+/// current loop (`pid_core::pid_step`).
 ///
 /// The derivative acts on the measured velocity (no numerical
 /// differentiation); the filter rejects its noise. Cost per call: 3 nq
@@ -187,12 +191,7 @@ impl Controller for Pid {
             }
         };
         let first = self.last_time.is_none();
-        let tf = self.config.derivative_time_constant;
-        let blend = if first || tf == 0.0 {
-            1.0
-        } else {
-            -(-dt / tf).exp_m1()
-        };
+        let blend = derivative_blend(first, dt, self.config.derivative_time_constant);
         if self.config.gravity_compensation {
             tau.copy_from_slice(gravity(model, data, state.q)?);
         } else {
@@ -200,20 +199,22 @@ impl Controller for Pid {
         }
         let c = &self.config;
         for (i, t) in tau.iter_mut().enumerate() {
+            let gains = ScalarPidGains {
+                kp: c.kp[i],
+                ki: c.ki[i],
+                kd: c.kd[i],
+                integral_limit: c.integral_limit[i],
+                output_limit: c.torque_limit[i],
+            };
+            let mut channel = ScalarPidState {
+                integral: self.integral[i],
+                filtered_rate: self.filtered_rate[i],
+            };
             let e = reference.q[i] - state.q[i];
             let rate = reference.qd[i] - state.qd[i];
-            self.filtered_rate[i] += blend * (rate - self.filtered_rate[i]);
-            let limit = c.integral_limit[i];
-            let integral = (self.integral[i] + dt * e).clamp(-limit, limit);
-            let unsaturated = *t + c.kp[i] * e + c.kd[i] * self.filtered_rate[i];
-            let with_integral = unsaturated + c.ki[i] * integral;
-            let max = c.torque_limit[i];
-            let pushes_further =
-                (with_integral > max && e > 0.0) || (with_integral < -max && e < 0.0);
-            if !pushes_further {
-                self.integral[i] = integral;
-            }
-            *t = (unsaturated + c.ki[i] * self.integral[i]).clamp(-max, max);
+            *t = pid_step(&gains, &mut channel, *t, e, rate, dt, blend);
+            self.integral[i] = channel.integral;
+            self.filtered_rate[i] = channel.filtered_rate;
         }
         self.last_time = Some(state.time);
         Ok(())
