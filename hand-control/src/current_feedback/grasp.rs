@@ -82,8 +82,8 @@ impl CurrentFeedbackConfig {
     /// Defaults for the modular hand's finger motors at 1 kHz sampling
     /// (the experiment's plant, [`super::MotorFingerPlant::modular_hand_motor`]):
     /// 12 V supply, 9 V closing (the paper's Table 2 row closest to its
-    /// mid-range speed), 6 V for 0.3 s to release, K_p = 20 V/A,
-    /// K_i = 2000 V/(A·s), T_c = 2 ms, ΔC_hold = 10 mA, T_r = 0.2 s,
+    /// mid-range speed), 6 V for 0.3 s to release, K_p = 10 V/A,
+    /// K_i = 2000 V/(A·s), T_c = 5 ms, ΔC_hold = 10 mA, T_r = 0.2 s,
     /// ΔI = 40 mA, λ = 0.02, 30 warm-up and 3 confirming samples.
     pub fn modular_hand(target_force: f64) -> Self {
         Self {
@@ -92,9 +92,9 @@ impl CurrentFeedbackConfig {
             release_voltage: 6.0,
             release_duration: 0.3,
             target_force,
-            kp: 20.0,
+            kp: 10.0,
             ki: 2000.0,
-            current_filter_time_constant: 2e-3,
+            current_filter_time_constant: 5e-3,
             holding_band: 0.010,
             force_ramp_time: 0.2,
             jump_threshold: 0.040,
@@ -179,7 +179,7 @@ impl CurrentFeedbackConfig {
 /// for k in 0..100 {
 ///     assert_eq!(grasp.update(k as f64 * 1e-3, 0.242).unwrap(), 9.0);
 /// }
-/// // θ̂ = ω(242 mA) · T_d (first step: no elapsed time; T_c = 2 ms filter).
+/// // θ̂ = ω(242 mA) · T_d (first step: no elapsed time; the filter starts at the first sample).
 /// let omega = 57.2f64.to_radians(); // ω(242 mA) of the printed law, °/s → rad/s
 /// assert!((grasp.estimated_angle() - omega * 0.099).abs() < 2e-3);
 /// for k in 100..104 {
@@ -260,12 +260,12 @@ impl CurrentFeedbackGrasp {
         Ok(())
     }
 
-    /// Starts the release: −V_r for the release duration from the next
-    /// update on, then 0 V.
+    /// Starts the release: −V_r for the release duration from the time of
+    /// the next update on, then 0 V.
     pub fn release(&mut self) {
         self.phase = GraspPhase::Releasing;
-        // Before the first update the release starts at its time.
-        self.release_start = self.last_time.unwrap_or(f64::NEG_INFINITY);
+        // Marks "starts at the next update".
+        self.release_start = f64::NEG_INFINITY;
     }
 
     /// Back to the start of a closing motion (detector, filter, estimate,
@@ -289,7 +289,10 @@ impl CurrentFeedbackGrasp {
     /// the drive voltage (V) to hold until the next sample.
     pub fn update(&mut self, time: f64, current: f64) -> Result<f64> {
         if !time.is_finite() {
-            return Err(invalid("current loop time", format!("{time} is not finite")));
+            return Err(invalid(
+                "current loop time",
+                format!("{time} is not finite"),
+            ));
         }
         if !current.is_finite() {
             return Err(invalid(
@@ -304,9 +307,7 @@ impl CurrentFeedbackGrasp {
             Some(last) => {
                 return Err(invalid(
                     "current loop time",
-                    format!(
-                        "{time} is earlier than the previous call at {last}; reset the loop"
-                    ),
+                    format!("{time} is earlier than the previous call at {last}; reset the loop"),
                 ))
             }
         };
@@ -314,9 +315,9 @@ impl CurrentFeedbackGrasp {
         if first {
             self.start_time = Some(time);
             self.filtered_current = current;
-            if self.release_start == f64::NEG_INFINITY {
-                self.release_start = time;
-            }
+        }
+        if self.phase == GraspPhase::Releasing && self.release_start == f64::NEG_INFINITY {
+            self.release_start = time;
         }
         // Angle estimate over (t_{k-1}, t_k]: the speed of the previous
         // filtered current held over the interval.
@@ -325,11 +326,7 @@ impl CurrentFeedbackGrasp {
         }
         let tc = self.config.current_filter_time_constant;
         if !first {
-            let blend = if tc == 0.0 {
-                1.0
-            } else {
-                -(-dt / tc).exp_m1()
-            };
+            let blend = if tc == 0.0 { 1.0 } else { -(-dt / tc).exp_m1() };
             self.filtered_current += blend * (current - self.filtered_current);
         }
         let voltage = match self.phase {

@@ -44,7 +44,7 @@ pub struct FingerPlantConfig {
 impl FingerPlantConfig {
     /// The index finger of `modular_hand` closing θ_c = 30° onto a foam
     /// block of k = 2·10³ N/m, c = 20 N·s/m; the other joints held by
-    /// k = 2 N·m/rad, d = 0.02 N·m·s/rad; stick band ε = 2 mrad/s;
+    /// k = 2 N·m/rad, d = 0.02 N·m·s/rad; stick band ε = 10 mrad/s;
     /// dt = 0.1 ms.
     pub fn modular_hand() -> Self {
         Self {
@@ -54,7 +54,7 @@ impl FingerPlantConfig {
             object_damping: 20.0,
             hold_stiffness: 2.0,
             hold_damping: 0.02,
-            stick_speed: 2e-3,
+            stick_speed: 1e-2,
             dt: 1e-4,
         }
     }
@@ -159,7 +159,10 @@ impl MotorFingerPlant {
                 )
             })?;
         let drive = *model.fingers()[finger].coordinates.first().ok_or_else(|| {
-            invalid(format!("finger `{}`", config.finger), "it has no coordinates")
+            invalid(
+                format!("finger `{}`", config.finger),
+                "it has no coordinates",
+            )
         })?;
         let tip = model.fingers()[finger].tip_frame;
         // The rotor's inertia reflected through the gears.
