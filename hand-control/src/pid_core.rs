@@ -90,9 +90,12 @@ mod tests {
         // 1 + 10 · 0.05 = 1.5 < 2: integrates.
         let u = pid_step(&gains, &mut s, 0.0, 1.0, 0.0, 0.05, 1.0);
         assert!((u - 1.5).abs() < 1e-15 && (s.integral - 0.05).abs() < 1e-15);
-        // 1 + 10 · 0.15 = 2.5 > 2 with e > 0: holds I, output clamped.
+        // 1 + 10 · 0.15 = 2.5 > 2 with e > 0: I held at 0.05, u = 1.5.
         let u = pid_step(&gains, &mut s, 0.0, 1.0, 0.0, 0.1, 1.0);
-        assert_eq!(u, 2.0);
+        assert!((u - 1.5).abs() < 1e-15);
+        // A bias beyond the limit clamps the output.
+        let mut t = ScalarPidState::default();
+        assert_eq!(pid_step(&gains, &mut t, 5.0, 0.0, 0.0, 0.01, 1.0), 2.0);
         assert!((s.integral - 0.05).abs() < 1e-15);
         // A negative error unwinds at once.
         pid_step(&gains, &mut s, 0.0, -1.0, 0.0, 0.01, 1.0);

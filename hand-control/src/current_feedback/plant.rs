@@ -196,7 +196,7 @@ impl MotorFingerPlant {
             .fixed_view::<3, 1>(0, drive)
             .into();
         let lever_arm = column.norm();
-        if !(lever_arm > 1e-9) {
+        if lever_arm.is_nan() || lever_arm <= 1e-9 {
             return Err(invalid(
                 format!("finger `{}`", config.finger),
                 "its fingertip does not move with the driven joint",
