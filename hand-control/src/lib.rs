@@ -1,6 +1,7 @@
 //! Controllers for dexterous hands: joint PID, computed torque, joint and
 //! fingertip impedance, operational-space control, hybrid posture/force,
-//! trajectories and grasp analysis, on any `hand_kinematics::Model`.
+//! trajectories and grasp analysis, on any `hand_kinematics::Model`; the
+//! glove + EMG pipeline of paper 000 ([`HybridPipeline`]).
 //!
 //! Every law implements [`Controller`]: it maps (model, t, q, q̇,
 //! [`Reference`]) to the joint torques in a caller's buffer and allocates
@@ -25,14 +26,18 @@
 mod cartesian_impedance;
 mod computed_torque;
 mod controller;
+mod emg_force;
 mod error;
 pub mod glove;
 pub mod grasp;
+mod grasp_directions;
 mod hybrid;
+mod hybrid_pipeline;
 mod operational_space_control;
 mod pid;
 mod reference;
 mod tip_forces;
+mod tip_walls;
 pub mod trajectory;
 
 pub use cartesian_impedance::{
@@ -40,10 +45,14 @@ pub use cartesian_impedance::{
 };
 pub use computed_torque::ComputedTorque;
 pub use controller::{Controller, State};
+pub use emg_force::{EmgForceEstimator, ForceCalibration};
 pub use error::{ControlError, Result};
 pub use grasp::{distribute_forces, grasp_quality, Contact, GraspQuality, GraspQualityOptions};
+pub use grasp_directions::GraspDirections;
 pub use hybrid::HybridPostureForce;
+pub use hybrid_pipeline::HybridPipeline;
 pub use operational_space_control::{OperationalSpaceConfig, OperationalSpaceControl};
 pub use pid::{Pid, PidConfig};
 pub use reference::{Reference, TipReference};
 pub use tip_forces::{add_transpose_force, TipForceMap};
+pub use tip_walls::{TipWall, TipWalls};

@@ -1,0 +1,171 @@
+//! How one EMG force estimate becomes a force vector at every fingertip.
+
+use hand_kinematics::{forward_kinematics, Data, Model};
+use nalgebra::Vector3;
+
+use crate::error::{check_len, check_non_negative, check_vector, invalid, Result};
+
+/// Per finger f a unit direction n_f and a share s_f of the estimated grip
+/// force F: the force set-point of the finger is
+///
+/// F_d,f = s_f · F · n_f.
+///
+/// Paper 000 predicts one force, the thumb's fingertip force, from the
+/// flexor pollicis longus EMG. [`GraspDirections::towards_centroid`] makes
+/// every fingertip push towards the centroid c = (1/n) Σ_f p_f of the n
+/// fingertip positions p_f at the grasp posture,
+///
+/// n_f = (c − p_f)/‖c − p_f‖,
+///
+/// which for an opposition grasp is the thumb pad's inward normal towards
+/// the object and, for the fingers, their pads facing the thumb. Shares:
+/// [`GraspDirections::thumb_opposed`] gives the thumb s = 1 (it presses with
+/// the estimated force) and each of the other n − 1 fingers s = 1/(n − 1),
+/// so the fingers together oppose the thumb with the same magnitude (the
+/// forces of a held object balance when the fingers are roughly opposite
+/// the thumb). The thumb is the finger whose name contains `thumb`, else
+/// the first finger.
+///
+/// ```
+/// use hand_control::GraspDirections;
+/// let model = hand_kinematics::builtin::seed_hand().unwrap();
+/// let q = hand_control::glove::seed_hand_fist_posture();
+/// let d = GraspDirections::thumb_opposed(&model, &q).unwrap();
+/// assert_eq!(d.thumb(), 0);
+/// assert_eq!(d.shares()[0], 1.0);
+/// assert_eq!(d.shares()[1], 0.25);
+/// assert!((d.force(0, 4.0).norm() - 4.0).abs() < 1e-12);
+/// assert!((d.force(2, 4.0).norm() - 1.0).abs() < 1e-12);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct GraspDirections {
+    directions: Vec<Vector3<f64>>,
+    shares: Vec<f64>,
+    thumb: usize,
+}
+
+/// A fingertip closer to the centroid than this (m) has no direction.
+const MIN_DISTANCE: f64 = 1e-6;
+
+impl GraspDirections {
+    /// Given unit `directions` (one per finger of `model`, normalised here;
+    /// the error names a zero or non-finite one) and `shares` (each ≥ 0).
+    pub fn new(model: &Model, directions: &[Vector3<f64>], shares: &[f64]) -> Result<Self> {
+        let n = model.fingers().len();
+        check_len("grasp force directions", n, directions.len())?;
+        check_len("grasp force shares", n, shares.len())?;
+        let mut unit = Vec::with_capacity(n);
+        for (d, finger) in directions.iter().zip(model.fingers()) {
+            let norm = d.norm();
+            if !(norm.is_finite() && norm > 0.0) {
+                return Err(invalid(
+                    format!("grasp force direction of finger `{}`", finger.name),
+                    format!("{d:?} is not a finite non-zero vector"),
+                ));
+            }
+            unit.push(d / norm);
+        }
+        for (s, finger) in shares.iter().zip(model.fingers()) {
+            check_non_negative(&format!("grasp force share of finger `{}`", finger.name), *s)?;
+        }
+        Ok(Self {
+            directions: unit,
+            shares: shares.to_vec(),
+            thumb: thumb_index(model),
+        })
+    }
+
+    /// Every fingertip towards the centroid of the fingertips at the grasp
+    /// posture `q_grasp`, with `shares`. Errors for fewer than two fingers
+    /// or a fingertip at the centroid, naming the finger.
+    pub fn towards_centroid(model: &Model, q_grasp: &[f64], shares: &[f64]) -> Result<Self> {
+        check_vector("grasp posture", model.nq(), q_grasp)?;
+        let fingers = model.fingers();
+        if fingers.len() < 2 {
+            return Err(invalid(
+                format!("grasp force directions of model `{}`", model.name),
+                format!(
+                    "it has {} finger(s); pushing towards the fingertips' centroid needs at least 2",
+                    fingers.len()
+                ),
+            ));
+        }
+        let tips = fingertips(model, q_grasp)?;
+        let centroid = tips.iter().sum::<Vector3<f64>>() / tips.len() as f64;
+        let mut directions = Vec::with_capacity(tips.len());
+        for (p, finger) in tips.iter().zip(fingers) {
+            let d = centroid - p;
+            if d.norm() < MIN_DISTANCE {
+                return Err(invalid(
+                    format!("grasp force direction of finger `{}`", finger.name),
+                    "its fingertip is at the centroid of the fingertips",
+                ));
+            }
+            directions.push(d);
+        }
+        Self::new(model, &directions, shares)
+    }
+
+    /// [`GraspDirections::towards_centroid`] with the thumb's share 1 and
+    /// 1/(n − 1) for each other finger.
+    pub fn thumb_opposed(model: &Model, q_grasp: &[f64]) -> Result<Self> {
+        let n = model.fingers().len();
+        let thumb = thumb_index(model);
+        let other = if n > 1 { 1.0 / (n - 1) as f64 } else { 1.0 };
+        let shares: Vec<f64> = (0..n)
+            .map(|f| if f == thumb { 1.0 } else { other })
+            .collect();
+        Self::towards_centroid(model, q_grasp, &shares)
+    }
+
+    /// F_d,f = s_f · F · n_f for finger `f` and grip force `force` (N).
+    #[inline]
+    pub fn force(&self, f: usize, force: f64) -> Vector3<f64> {
+        self.shares[f] * force * self.directions[f]
+    }
+
+    /// The unit directions n_f.
+    pub fn directions(&self) -> &[Vector3<f64>] {
+        &self.directions
+    }
+
+    /// The shares s_f.
+    pub fn shares(&self) -> &[f64] {
+        &self.shares
+    }
+
+    /// Index of the thumb.
+    pub fn thumb(&self) -> usize {
+        self.thumb
+    }
+
+    /// Number of fingers.
+    pub fn len(&self) -> usize {
+        self.directions.len()
+    }
+
+    /// Whether there are no fingers.
+    pub fn is_empty(&self) -> bool {
+        self.directions.is_empty()
+    }
+}
+
+/// The finger whose name contains `thumb` (any case), else 0.
+fn thumb_index(model: &Model) -> usize {
+    model
+        .fingers()
+        .iter()
+        .position(|f| f.name.to_lowercase().contains("thumb"))
+        .unwrap_or(0)
+}
+
+/// World positions of the fingertips at `q`.
+pub(crate) fn fingertips(model: &Model, q: &[f64]) -> Result<Vec<Vector3<f64>>> {
+    let mut data = Data::new(model);
+    forward_kinematics(model, &mut data, q)?;
+    Ok(model
+        .fingers()
+        .iter()
+        .map(|f| data.frame_poses[f.tip_frame].translation.vector)
+        .collect())
+}

@@ -1,0 +1,156 @@
+//! Compliant walls in front of the fingertips: a stand-in contact model
+//! for force-control experiments until grasped objects are simulated.
+
+use hand_kinematics::{forward_kinematics, Data, Model};
+use nalgebra::{DVector, Vector3};
+
+use crate::error::{check_len, check_non_negative, check_positive, check_vector, invalid, Result};
+use crate::tip_forces::{add_transpose_force, TipForceMap};
+
+/// One wall: a plane through `point` with unit `normal` pointing into the
+/// wall (the direction the fingertip pushes), spring-damper contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TipWall {
+    /// Plane point x_w (m, world).
+    pub point: Vector3<f64>,
+    /// Unit normal n into the wall.
+    pub normal: Vector3<f64>,
+    /// Stiffness k (N/m).
+    pub stiffness: f64,
+    /// Damping c (N·s/m).
+    pub damping: f64,
+}
+
+/// One [`TipWall`] per finger. With the penetration δ = n · (x − x_w) of
+/// fingertip x and its rate δ̇ = n · ẋ (ẋ = J_lin q̇), the wall pushes back
+/// with
+///
+/// F_c = max(0, k δ + c δ̇) for δ > 0, else 0,
+///
+/// along −n: the joint torques gain τ_ext = J_linᵀ (−F_c n). F_c is the force
+/// the fingertip applies to the wall, to compare with |F_d|. The max(0, ·)
+/// keeps the wall from pulling while the fingertip leaves it. Calls
+/// allocate nothing.
+///
+/// ```
+/// use hand_control::TipWalls;
+/// use nalgebra::Vector3;
+/// let model = hand_kinematics::builtin::seed_finger().unwrap();
+/// let q = [0.0, 0.5, 0.4, 0.3];
+/// let mut walls = TipWalls::at_posture(&model, &q, &[Vector3::x()], 1e4, 10.0).unwrap();
+/// let mut tau = [0.0; 4];
+/// walls.add_contact_torques(&model, &q, &[0.0; 4], &mut tau).unwrap();
+/// assert_eq!(walls.forces()[0], 0.0); // touching, not pressing
+/// ```
+#[derive(Debug, Clone)]
+pub struct TipWalls {
+    walls: Vec<TipWall>,
+    kinematics: Data,
+    map: TipForceMap,
+    qd: DVector<f64>,
+    forces: Vec<f64>,
+}
+
+impl TipWalls {
+    /// The walls of `model`'s fingers (one per finger, in order). Errors
+    /// name the wall: a non-finite point, a zero normal, k ≤ 0, c < 0.
+    pub fn new(model: &Model, walls: &[TipWall]) -> Result<Self> {
+        check_len("tip walls", model.fingers().len(), walls.len())?;
+        let mut checked = Vec::with_capacity(walls.len());
+        for (w, finger) in walls.iter().zip(model.fingers()) {
+            let what = |item: &str| format!("tip wall of finger `{}` {item}", finger.name);
+            check_vector(&what("point"), 3, w.point.as_slice())?;
+            let norm = w.normal.norm();
+            if !(norm.is_finite() && norm > 0.0) {
+                return Err(invalid(
+                    what("normal"),
+                    format!("{:?} is not a finite non-zero vector", w.normal),
+                ));
+            }
+            check_positive(&what("stiffness"), w.stiffness)?;
+            check_non_negative(&what("damping"), w.damping)?;
+            checked.push(TipWall {
+                normal: w.normal / norm,
+                ..*w
+            });
+        }
+        Ok(Self {
+            walls: checked,
+            kinematics: Data::new(model),
+            map: TipForceMap::new(model),
+            qd: DVector::zeros(model.nq()),
+            forces: vec![0.0; model.fingers().len()],
+        })
+    }
+
+    /// Walls touching the fingertips at the posture `q_contact`, with the
+    /// given `normals` (one per finger) and one stiffness and damping.
+    pub fn at_posture(
+        model: &Model,
+        q_contact: &[f64],
+        normals: &[Vector3<f64>],
+        stiffness: f64,
+        damping: f64,
+    ) -> Result<Self> {
+        check_vector("wall contact posture", model.nq(), q_contact)?;
+        check_len("tip wall normals", model.fingers().len(), normals.len())?;
+        let tips = crate::grasp_directions::fingertips(model, q_contact)?;
+        let walls: Vec<TipWall> = tips
+            .iter()
+            .zip(normals)
+            .map(|(p, n)| TipWall {
+                point: *p,
+                normal: *n,
+                stiffness,
+                damping,
+            })
+            .collect();
+        Self::new(model, &walls)
+    }
+
+    /// Computes the contact forces at (q, q̇) and adds their joint torques
+    /// J_linᵀ (−F_c n) to `tau`. Errors name a wrong length or NaN.
+    pub fn add_contact_torques(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        qd: &[f64],
+        tau: &mut [f64],
+    ) -> Result<()> {
+        let n = self.qd.len();
+        check_vector("wall state qd", n, qd)?;
+        check_len("wall torque buffer tau", n, tau.len())?;
+        forward_kinematics(model, &mut self.kinematics, q)?;
+        self.qd.copy_from_slice(qd);
+        for (f, wall) in self.walls.iter().enumerate() {
+            let tip = model.fingers()[f].tip_frame;
+            let x = self.kinematics.frame_poses[tip].translation.vector;
+            let depth = wall.normal.dot(&(x - wall.point));
+            if depth <= 0.0 {
+                self.forces[f] = 0.0;
+                continue;
+            }
+            let jacobian = self.map.jacobian(model, &self.kinematics, f)?;
+            let mut rate = 0.0;
+            for (column, v) in jacobian.column_iter().zip(self.qd.iter()) {
+                rate += wall.normal.x * column[0] * v
+                    + wall.normal.y * column[1] * v
+                    + wall.normal.z * column[2] * v;
+            }
+            let force = (wall.stiffness * depth + wall.damping * rate).max(0.0);
+            self.forces[f] = force;
+            add_transpose_force(jacobian, &(-force * wall.normal), tau);
+        }
+        Ok(())
+    }
+
+    /// The contact force F_c of each wall at the last call (N).
+    pub fn forces(&self) -> &[f64] {
+        &self.forces
+    }
+
+    /// The walls (normals unit length).
+    pub fn walls(&self) -> &[TipWall] {
+        &self.walls
+    }
+}
