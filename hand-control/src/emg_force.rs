@@ -194,12 +194,8 @@ impl EmgForceEstimator {
         calibration: ForceCalibration,
     ) -> Result<Self> {
         let path = path.as_ref();
-        let network = hand_nn::load_json(path).map_err(|e| {
-            nn_error(
-                &format!("EMG force model file `{}`", path.display()),
-                e,
-            )
-        })?;
+        let network = hand_nn::load_json(path)
+            .map_err(|e| nn_error(&format!("EMG force model file `{}`", path.display()), e))?;
         Self::new(network, emg, channels, feature_scaler, calibration)
     }
 

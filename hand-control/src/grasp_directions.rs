@@ -66,7 +66,10 @@ impl GraspDirections {
             unit.push(d / norm);
         }
         for (s, finger) in shares.iter().zip(model.fingers()) {
-            check_non_negative(&format!("grasp force share of finger `{}`", finger.name), *s)?;
+            check_non_negative(
+                &format!("grasp force share of finger `{}`", finger.name),
+                *s,
+            )?;
         }
         Ok(Self {
             directions: unit,

@@ -130,7 +130,11 @@ impl HybridPipeline {
     /// velocities and accelerations as they are. An error before the first
     /// glove sample.
     pub fn fill_reference(&self, t: f64, reference: &mut Reference) -> Result<()> {
-        check_len("reference tips", self.directions.len(), reference.tips.len())?;
+        check_len(
+            "reference tips",
+            self.directions.len(),
+            reference.tips.len(),
+        )?;
         check_len(
             "reference qdd",
             self.glove.map().coordinate_count(),

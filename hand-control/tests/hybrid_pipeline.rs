@@ -1,0 +1,590 @@
+//! The glove + EMG hybrid pipeline of paper 000: the streamed EMG force
+//! estimator against hand-nn's batch path, the glove reference's
+//! continuity and debounce bound, the steady force on stiff walls under a
+//! constant EMG level, allocation-free hot calls and named errors.
+
+mod common;
+
+use dexhand_tests::{allocation_count, CountingAllocator};
+use hand_control::glove::{GloveMap, GloveSensorModel, GloveStream, GraspTrace};
+use hand_control::{
+    Controller, EmgForceEstimator, ForceCalibration, GraspDirections, HybridPipeline,
+    HybridPostureForce, Reference, State, TipWalls,
+};
+use hand_dynamics::{DynamicsData, IntegratorKind, Simulator};
+use hand_kinematics::{builtin, Model};
+use hand_nn::emg::{process_batch, EmgConfig};
+use hand_nn::{
+    generate_synthetic_emg, Architecture, Grasp, MinMaxScaler, Mlp, ModelMetadata, StopReason,
+    SyntheticConfig, TrainedMlp,
+};
+use nalgebra::{DMatrix, DVector};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+#[global_allocator]
+static ALLOCATOR: CountingAllocator = CountingAllocator;
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+/// Posture stiffness k_p (N·m/rad) and wall stiffness k (N/m) of the wall test.
+const KP: f64 = 0.5;
+const STIFFNESS: f64 = 2e4;
+
+fn metadata() -> ModelMetadata {
+    ModelMetadata {
+        crate_version: "test".into(),
+        optimiser: "none".into(),
+        seed: 0,
+        train_samples: 0,
+        validation_samples: 0,
+        epochs: 0,
+        best_epoch: 0,
+        stop_reason: StopReason::MaxEpochs,
+        train_cost: 0.0,
+        validation_cost: None,
+    }
+}
+
+/// The paper's network shape (`inputs` → 10 sigmoid → 1) with random
+/// weights, its input scaler fitted on `features` and a target scaler to
+/// [0, 1]: the plumbing tests need a network whose output varies with every
+/// feature, not a trained one.
+fn random_network(inputs: usize, features: &DMatrix<f64>, seed: u64) -> TrainedMlp {
+    let arch = Architecture::paper_default(inputs, 1).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let params = DVector::from_fn(arch.n_params(), |_, _| rng.random_range(-1.5..1.5));
+    let target = MinMaxScaler::fit(&DMatrix::from_column_slice(2, 1, &[0.0, 1.0])).unwrap();
+    TrainedMlp::new(
+        Mlp::new(arch, params).unwrap(),
+        MinMaxScaler::fit(features).unwrap(),
+        target,
+        metadata(),
+    )
+    .unwrap()
+}
+
+/// A short synthetic power-grasp session at 1 kHz (8 channels).
+fn synthetic_session(seconds: f64, seed: u64) -> hand_nn::SyntheticRecording {
+    let config = SyntheticConfig {
+        duration_s: seconds,
+        ..SyntheticConfig::default()
+    };
+    generate_synthetic_emg(&config, Grasp::PowerGrasp, seed).unwrap()
+}
+
+fn row(m: &DMatrix<f64>, t: usize) -> Vec<f64> {
+    m.row(t).iter().copied().collect()
+}
+
+/// Plumbing plus causality: the estimator is hand-nn's stream + the same
+/// `TrainedMlp`, so at every window end its estimate must equal the batch
+/// prediction on `process_batch`'s features (with and without a
+/// per-session feature scaler), and it must not see the future.
+#[test]
+fn estimator_reproduces_the_batch_prediction_sample_by_sample() {
+    let recording = synthetic_session(2.0, 3);
+    let config = recording.emg_config();
+    let batch = process_batch(&config, &recording.emg, None).unwrap();
+    let scaler = MinMaxScaler::fit(&batch.features).unwrap();
+    for feature_scaler in [None, Some(scaler.clone())] {
+        let scaled = match &feature_scaler {
+            Some(s) => s.transform(&batch.features).unwrap(),
+            None => batch.features.clone(),
+        };
+        let network = random_network(32, &scaled, 11);
+        let expected = network.predict_batch(&scaled).unwrap();
+        let spread = expected.max() - expected.min();
+        assert!(spread > 0.05, "the network output barely varies: {spread}");
+        let mut estimator = EmgForceEstimator::new(
+            network,
+            &config,
+            8,
+            feature_scaler.clone(),
+            ForceCalibration::paper(),
+        )
+        .unwrap();
+        let mut window = 0;
+        for t in 0..recording.n_samples() {
+            let ready = estimator.push(&row(&recording.emg, t)).unwrap();
+            assert_eq!(ready, batch.window_ends.get(window) == Some(&t), "t = {t}");
+            if window == 0 && !ready {
+                assert_eq!(estimator.normalised(), 0.0, "an estimate before any window");
+            }
+            if ready {
+                let y = expected[(window, 0)];
+                assert!(
+                    (estimator.normalised() - y).abs() <= 1e-9 * (1.0 + y.abs()),
+                    "window {window}: {} vs batch {y}",
+                    estimator.normalised()
+                );
+                assert_eq!(estimator.force(), 10.0 * y.clamp(0.0, 1.0));
+                window += 1;
+            }
+        }
+        assert_eq!(window, batch.window_ends.len());
+        assert_eq!(estimator.estimates(), window);
+    }
+
+    // Causality: changing the samples after t_cut leaves every estimate up
+    // to t_cut unchanged, bit for bit.
+    let network = random_network(32, &batch.features, 5);
+    let mut a =
+        EmgForceEstimator::new(network.clone(), &config, 8, None, ForceCalibration::paper())
+            .unwrap();
+    let mut b = a.clone();
+    let cut = 1234;
+    let mut changed_after = false;
+    for t in 0..recording.n_samples() {
+        let x = row(&recording.emg, t);
+        let y: Vec<f64> = if t > cut {
+            x.iter().map(|v| 5.0 * v + 1e-3).collect()
+        } else {
+            x.clone()
+        };
+        a.push(&x).unwrap();
+        b.push(&y).unwrap();
+        if t <= cut {
+            assert_eq!(
+                a.normalised().to_bits(),
+                b.normalised().to_bits(),
+                "t = {t}"
+            );
+        } else if a.normalised() != b.normalised() {
+            changed_after = true;
+        }
+    }
+    assert!(
+        changed_after,
+        "the altered future never reached the estimate"
+    );
+}
+
+/// The pipeline of the seed hand with a random network.
+fn seed_hand_pipeline(model: &Model) -> (HybridPipeline, hand_nn::SyntheticRecording) {
+    let recording = synthetic_session(1.0, 7);
+    let config = recording.emg_config();
+    let batch = process_batch(&config, &recording.emg, None).unwrap();
+    let network = random_network(32, &batch.features, 2);
+    let estimator =
+        EmgForceEstimator::new(network, &config, 8, None, ForceCalibration::paper()).unwrap();
+    let glove =
+        GloveStream::new(GloveMap::seed_hand_glove22(model).unwrap(), 5.0 * DEG, 30.0).unwrap();
+    let directions =
+        GraspDirections::thumb_opposed(model, &hand_control::glove::seed_hand_fist_posture())
+            .unwrap();
+    (
+        HybridPipeline::new(model, glove, estimator, directions).unwrap(),
+        recording,
+    )
+}
+
+/// The reference q_d is continuous at 1 kHz (it moves at most one glove
+/// step per glove period per control step) and, once a glove period has
+/// passed, sits within the 5° debounce threshold of the glove's own mapped
+/// reading; the debounce lets through far fewer updates than the raw
+/// stream (the tremor of 0.75° never passes).
+#[test]
+fn reference_is_continuous_and_follows_the_glove_within_the_debounce() {
+    let model = builtin::seed_hand().unwrap();
+    let (mut pipeline, _) = seed_hand_pipeline(&model);
+    let trace = GraspTrace::default();
+    let glove = GloveSensorModel::generic22();
+    let recording = trace.record(&glove).unwrap();
+    let map = GloveMap::seed_hand_glove22(&model).unwrap();
+    let n = model.nq();
+    let mut mapped = vec![0.0; n];
+    let mut reference = Reference::new(&model);
+    let mut previous: Option<Vec<f64>> = None;
+    let dt = 1e-3;
+    let steps = (trace.duration() / dt).round() as usize;
+    let mut next = 0;
+    let mut last_mapped = vec![0.0; n];
+    let mut worst_lag_error: f64 = 0.0;
+    let mut worst_jump: f64 = 0.0;
+    // Largest per-joint change between consecutive mapped glove samples.
+    let mut max_sample_step: f64 = 0.0;
+    for k in 0..=steps {
+        let t = k as f64 * dt;
+        while next < recording.times.len() && recording.times[next] <= t + 1e-12 {
+            pipeline
+                .glove_sample(recording.times[next], &recording.readings[next])
+                .unwrap();
+            map.map(&recording.readings[next], &mut mapped).unwrap();
+            if next > 0 {
+                for (a, b) in mapped.iter().zip(&last_mapped) {
+                    max_sample_step = max_sample_step.max((a - b).abs());
+                }
+            }
+            last_mapped.copy_from_slice(&mapped);
+            next += 1;
+        }
+        pipeline.fill_reference(t, &mut reference).unwrap();
+        if let Some(p) = &previous {
+            for (a, b) in reference.q.iter().zip(p) {
+                worst_jump = worst_jump.max((a - b).abs());
+            }
+        }
+        previous = Some(reference.q.clone());
+        // A full glove period after the last sample: q_d is at its target.
+        let since = t - recording.times[next - 1];
+        if since >= pipeline.glove().period() - 1e-9 {
+            for (a, b) in reference.q.iter().zip(&last_mapped) {
+                worst_lag_error = worst_lag_error.max((a - b).abs());
+            }
+        }
+    }
+    // The target jumps by at most (one sample's change + the threshold)
+    // and the reference spreads that over P = 1/30 s: per 1 ms step at most
+    // (max step + 5°) · dt · 30.
+    let bound = (max_sample_step + 5.0 * DEG) * dt * 30.0 + 1e-12;
+    assert!(
+        worst_jump <= bound,
+        "q_d jumps {worst_jump} rad in 1 ms (bound {bound})"
+    );
+    assert!(worst_jump < 1.0 * DEG, "q_d jumps {} deg", worst_jump / DEG);
+    assert!(
+        worst_lag_error <= 5.0 * DEG + 1e-12,
+        "q_d is {} deg from the glove after a period",
+        worst_lag_error / DEG
+    );
+    // The debounce swallows the tremor: a hold of 1.5 s at 30 Hz gives 45
+    // samples per joint with no accepted change.
+    let raw = pipeline.glove_samples();
+    assert_eq!(raw, recording.times.len());
+    assert!(pipeline.changed_joints() > 0);
+    assert!(
+        pipeline.changed_joints() < (raw - 1) * n / 4,
+        "{} of {} joint updates passed",
+        pipeline.changed_joints(),
+        (raw - 1) * n
+    );
+}
+
+/// The reading of the glove at closure c without tremor or noise.
+fn closure_reading(glove: &GloveSensorModel, c: f64) -> Vec<f64> {
+    let angles: Vec<f64> = (0..glove.sensor_count())
+        .map(|s| glove.open_angles[s] + c * (glove.fist_angles[s] - glove.open_angles[s]))
+        .collect();
+    let mut reading = vec![0.0; glove.sensor_count()];
+    glove.reading_into(&angles, &mut reading).unwrap();
+    reading
+}
+
+/// A constant EMG level (a 120 Hz sine of constant amplitude on every
+/// channel, so every feature window is the same after the filters settle)
+/// gives a constant F_d; the glove holds the grasp posture and each
+/// fingertip presses on a stiff wall (k = 2·10⁴ N/m) placed at its tip at
+/// that posture along its grasp direction. In steady state the wall force
+/// equals |F_d,f| = s_f F up to the posture spring's share (closed form
+/// below, checked per finger to 0.5 % of F_d; within 2 % for the thumb),
+/// and F_d itself equals an independent evaluation of the network on the
+/// batch features.
+#[test]
+fn constant_emg_gives_the_calibrated_force_on_stiff_walls() {
+    let model = common::without_passive_torques(&builtin::seed_hand().unwrap());
+    let n = model.nq();
+    let channels = 8;
+    let config = EmgConfig {
+        sample_rate_hz: 1000.0,
+        band_hz: Some((20.0, 450.0)),
+        notch_hz: None,
+        envelope_cutoff_hz: 5.0,
+        window: 200,
+        hop: 50,
+        zc_threshold: 0.01,
+        notch_q: 10.0,
+    };
+    let emg_at = |t: usize, c: usize| {
+        (1.0 + 0.1 * c as f64)
+            * (2.0 * std::f64::consts::PI * 120.0 * t as f64 / 1000.0 + c as f64).sin()
+    };
+    // The network: random weights, input scaler fitted on features of
+    // levels 0.5–1.5 of the signal, so the constant level lands inside.
+    let seconds = 1.5;
+    let samples = (seconds * 1000.0) as usize;
+    let levels = DMatrix::from_fn(3 * 400, channels, |t, c| {
+        (0.5 + (t / 400) as f64 * 0.5) * emg_at(t, c)
+    });
+    let fit = process_batch(&config, &levels, None).unwrap();
+    let raw = random_network(4 * channels, &fit.features, 21);
+    let constant = DMatrix::from_fn(samples, channels, emg_at);
+    let batch = process_batch(&config, &constant, None).unwrap();
+    let last = batch.window_ends.len() - 1;
+    // Shift the target scaler so the constant level predicts y = 0.6.
+    let y_raw = raw.predict_batch(&batch.features).unwrap()[(last, 0)];
+    let target = MinMaxScaler::fit(&DMatrix::from_column_slice(
+        2,
+        1,
+        &[0.6 - y_raw, 1.6 - y_raw],
+    ))
+    .unwrap();
+    let network = TrainedMlp::new(
+        raw.mlp().clone(),
+        raw.input_scaler().clone(),
+        target,
+        metadata(),
+    )
+    .unwrap();
+    let y_last = network.predict_batch(&batch.features).unwrap()[(last, 0)];
+    assert!((y_last - 0.6).abs() < 1e-9);
+    let calibration = ForceCalibration::new(8.0).unwrap();
+    let estimator = EmgForceEstimator::new(network, &config, channels, None, calibration).unwrap();
+
+    let glove_model = GloveSensorModel::generic22();
+    let map = GloveMap::seed_hand_glove22(&model).unwrap();
+    let reading = closure_reading(&glove_model, 0.6);
+    let mut q_grasp = vec![0.0; n];
+    map.map(&reading, &mut q_grasp).unwrap();
+    let glove = GloveStream::new(map, 5.0 * DEG, 30.0).unwrap();
+    let directions = GraspDirections::thumb_opposed(&model, &q_grasp).unwrap();
+    let mut walls =
+        TipWalls::at_posture(&model, &q_grasp, directions.directions(), STIFFNESS, 30.0).unwrap();
+    let mut pipeline = HybridPipeline::new(&model, glove, estimator, directions).unwrap();
+    let mut control = HybridPostureForce::new(&model, &vec![KP; n], &vec![0.02; n], true).unwrap();
+    let mut data = DynamicsData::new(&model);
+    let mut reference = Reference::new(&model);
+    let mut tau_control = vec![0.0; n];
+    let mut sim = Simulator::new(model.clone(), IntegratorKind::Rk4, 1e-4).unwrap();
+    sim.set_state(&q_grasp, &vec![0.0; n]).unwrap();
+    let mut emg_index = 0;
+    let mut next_glove = 0.0;
+    let mut wall_forces = vec![0.0; 5];
+    sim.try_run(seconds - 1e-3, |t, q, qd, tau| {
+        // 1 kHz control: one EMG sample, the glove at 30 Hz, a new torque.
+        if t >= emg_index as f64 * 1e-3 - 1e-9 {
+            let sample: [f64; 8] = std::array::from_fn(|c| constant[(emg_index, c)]);
+            pipeline.emg_sample(&sample)?;
+            if t >= next_glove - 1e-9 {
+                pipeline.glove_sample(t, &reading)?;
+                next_glove += 1.0 / 30.0;
+            }
+            pipeline.fill_reference(t, &mut reference)?;
+            tau_control.fill(0.0);
+            control.torque(
+                &model,
+                &mut data,
+                &State::new(t, q, qd),
+                &reference,
+                &mut tau_control,
+            )?;
+            emg_index += 1;
+        }
+        tau.copy_from_slice(&tau_control);
+        walls.add_contact_torques(&model, q, qd, tau)?;
+        wall_forces.copy_from_slice(walls.forces());
+        Ok::<(), hand_control::ControlError>(())
+    })
+    .unwrap();
+    let force = pipeline.force();
+    assert!(
+        (force - 8.0 * y_last.clamp(0.0, 1.0)).abs() < 1e-9,
+        "F_d {force} vs batch {}",
+        8.0 * y_last
+    );
+    assert!(force > 0.5, "the test needs a real push: F = {force} N");
+    // Steady state, linearised at q_g (K_p = k_p I, gravity compensated,
+    // wall at x(q_g)): J_fᵀ n (F_d − F_c) = k_p Δq and n·J_f Δq = F_c/k give
+    // F_c = F_d a/(a + k_p/k) with a = |J_fᵀ n|² (m²): the posture spring's
+    // share k_p/(k a) of the push is lost, small where the finger has
+    // leverage along n.
+    let mut kin = hand_kinematics::Data::new(&model);
+    hand_kinematics::forward_kinematics(&model, &mut kin, &q_grasp).unwrap();
+    let mut map = hand_control::TipForceMap::new(&model);
+    for (f, finger) in model.fingers().iter().enumerate() {
+        let target = pipeline.directions().shares()[f] * force;
+        let j = map
+            .jacobian(&model, &kin, f)
+            .unwrap()
+            .fixed_rows::<3>(0)
+            .into_owned();
+        let a = (j.transpose() * pipeline.directions().directions()[f]).norm_squared();
+        let closed = target * a / (a + KP / STIFFNESS);
+        assert!(
+            (wall_forces[f] - closed).abs() < 5e-3 * target,
+            "{}: wall {} N, closed form {closed} N (F_d {target} N)",
+            finger.name,
+            wall_forces[f]
+        );
+    }
+    // The thumb, the finger whose force the paper predicts, has the
+    // leverage: within 2 % of F_d.
+    let thumb = pipeline.directions().thumb();
+    let error = (wall_forces[thumb] - force).abs() / force;
+    assert!(
+        error < 0.02,
+        "thumb: wall {} N for F_d {force} N",
+        wall_forces[thumb]
+    );
+}
+
+/// Every hot call of the pipeline, the law and the walls allocates nothing.
+#[test]
+fn the_control_step_allocates_nothing() {
+    let model = builtin::seed_hand().unwrap();
+    let n = model.nq();
+    let (mut pipeline, recording) = seed_hand_pipeline(&model);
+    let glove = GloveSensorModel::generic22();
+    let reading = closure_reading(&glove, 0.5);
+    let q = hand_control::glove::seed_hand_fist_posture();
+    let directions = pipeline.directions().directions().to_vec();
+    let mut walls = TipWalls::at_posture(&model, &q, &directions, 1e4, 10.0).unwrap();
+    let mut control = HybridPostureForce::new(&model, &vec![0.5; n], &vec![0.02; n], true).unwrap();
+    let mut data = DynamicsData::new(&model);
+    let mut reference = Reference::new(&model);
+    let mut tau = vec![0.0; n];
+    let qd = vec![0.01; n];
+    let samples: Vec<Vec<f64>> = (0..recording.n_samples())
+        .map(|t| row(&recording.emg, t))
+        .collect();
+    pipeline.glove_sample(0.0, &reading).unwrap();
+    let before = allocation_count();
+    let mut windows = 0;
+    for (k, sample) in samples.iter().enumerate() {
+        let t = k as f64 * 1e-3;
+        if k % 33 == 32 {
+            pipeline.glove_sample(t, &reading).unwrap();
+        }
+        windows += pipeline.emg_sample(sample).unwrap() as usize;
+        pipeline.fill_reference(t, &mut reference).unwrap();
+        tau.fill(0.0);
+        control
+            .torque(
+                &model,
+                &mut data,
+                &State::new(t, &q, &qd),
+                &reference,
+                &mut tau,
+            )
+            .unwrap();
+        walls
+            .add_contact_torques(&model, &q, &qd, &mut tau)
+            .unwrap();
+    }
+    let allocations = allocation_count() - before;
+    assert!(windows > 10, "only {windows} network evaluations");
+    assert!(reference.tips[0].force.norm() > 0.0);
+    assert_eq!(
+        allocations, 0,
+        "{allocations} allocations in the control loop"
+    );
+}
+
+fn error_text<T>(result: hand_control::Result<T>) -> String {
+    match result {
+        Ok(_) => panic!("expected an error"),
+        Err(e) => e.to_string(),
+    }
+}
+
+/// Bad inputs are errors that name the item.
+#[test]
+fn bad_inputs_are_errors_naming_the_item() {
+    let model = builtin::seed_hand().unwrap();
+    let (mut pipeline, recording) = seed_hand_pipeline(&model);
+    // A glove reading of the wrong length.
+    let e = error_text(pipeline.glove_sample(0.0, &[0.0; 21]));
+    assert!(e.contains("glove reading") && e.contains("21"), "{e}");
+    // NaN EMG.
+    let mut sample = row(&recording.emg, 0);
+    sample[3] = f64::NAN;
+    let e = error_text(pipeline.emg_sample(&sample));
+    assert!(e.contains("EMG sample[3]"), "{e}");
+    let e = error_text(pipeline.emg_sample(&[0.0; 7]));
+    assert!(e.contains("EMG sample") && e.contains('7'), "{e}");
+    // Before any glove sample there is no reference.
+    let mut reference = Reference::new(&model);
+    let e = error_text(pipeline.fill_reference(0.0, &mut reference));
+    assert!(e.contains("glove reference"), "{e}");
+    // A network of the wrong input size (16 inputs for 8 channels).
+    let config = recording.emg_config();
+    let small = random_network(16, &DMatrix::from_fn(3, 16, |i, j| (i + j) as f64), 1);
+    let e = error_text(EmgForceEstimator::new(
+        small.clone(),
+        &config,
+        8,
+        None,
+        ForceCalibration::paper(),
+    ));
+    assert!(
+        e.contains("EMG force network inputs") && e.contains("16") && e.contains("32"),
+        "{e}"
+    );
+    // A feature scaler of the wrong size.
+    let e = error_text(EmgForceEstimator::new(
+        small.clone(),
+        &config,
+        4,
+        Some(MinMaxScaler::fit(&DMatrix::from_fn(3, 8, |i, j| (i * j) as f64)).unwrap()),
+        ForceCalibration::paper(),
+    ));
+    assert!(e.contains("EMG feature scaler"), "{e}");
+    // A bad calibration.
+    let e = error_text(ForceCalibration::new(f64::NAN));
+    assert!(e.contains("F_max"), "{e}");
+    // Unreadable and malformed model files.
+    let dir = std::env::temp_dir().join(format!("hybrid_pipeline_test_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let missing = dir.join("missing.json");
+    let e = error_text(EmgForceEstimator::from_file(
+        &missing,
+        &config,
+        8,
+        None,
+        ForceCalibration::paper(),
+    ));
+    assert!(
+        e.contains("EMG force model file") && e.contains("missing.json"),
+        "{e}"
+    );
+    let garbage = dir.join("garbage.json");
+    std::fs::write(&garbage, "{\"format\": \"dexhand-mlp\", \"version\": 1").unwrap();
+    let e = error_text(EmgForceEstimator::from_file(
+        &garbage,
+        &config,
+        8,
+        None,
+        ForceCalibration::paper(),
+    ));
+    assert!(e.contains("garbage.json"), "{e}");
+    // A saved model round-trips through the file and still checks its size.
+    let saved = dir.join("small.json");
+    hand_nn::save_json(&small, &saved).unwrap();
+    let e = error_text(EmgForceEstimator::from_file(
+        &saved,
+        &config,
+        8,
+        None,
+        ForceCalibration::paper(),
+    ));
+    assert!(e.contains("EMG force network inputs"), "{e}");
+    assert!(
+        EmgForceEstimator::from_file(&saved, &config, 4, None, ForceCalibration::paper()).is_ok()
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    // A one-finger model has no centroid to push towards.
+    let finger = builtin::seed_finger().unwrap();
+    let e = error_text(GraspDirections::thumb_opposed(
+        &finger,
+        &[0.0, 0.5, 0.4, 0.3],
+    ));
+    assert!(e.contains("seed_finger") && e.contains("finger"), "{e}");
+    // A glove map for another model.
+    let glove = GloveStream::new(GloveMap::seed_hand_glove22(&model).unwrap(), 0.1, 30.0).unwrap();
+    let estimator = pipeline.estimator().clone();
+    let directions = GraspDirections::new(&finger, &[nalgebra::Vector3::x()], &[1.0]).unwrap();
+    let e = error_text(HybridPipeline::new(&finger, glove, estimator, directions));
+    assert!(e.contains("glove map") && e.contains("seed_finger"), "{e}");
+    // Walls with a bad stiffness.
+    let e = error_text(TipWalls::at_posture(
+        &finger,
+        &[0.0, 0.5, 0.4, 0.3],
+        &[nalgebra::Vector3::x()],
+        -1.0,
+        0.0,
+    ));
+    assert!(
+        e.contains("tip wall of finger") && e.contains("stiffness"),
+        "{e}"
+    );
+}
