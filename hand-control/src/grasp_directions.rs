@@ -1,9 +1,10 @@
 //! How one EMG force estimate becomes a force vector at every fingertip.
 
 use hand_kinematics::{forward_kinematics, Data, Model};
-use nalgebra::Vector3;
+use nalgebra::{SymmetricEigen, Vector3};
 
 use crate::error::{check_len, check_non_negative, check_vector, invalid, Result};
+use crate::tip_forces::TipForceMap;
 
 /// Per finger f a unit direction n_f and a share s_f of the estimated grip
 /// force F: the force set-point of the finger is
@@ -11,20 +12,26 @@ use crate::error::{check_len, check_non_negative, check_vector, invalid, Result}
 /// F_d,f = s_f · F · n_f.
 ///
 /// Paper 000 predicts one force, the thumb's fingertip force, from the
-/// flexor pollicis longus EMG. [`GraspDirections::towards_centroid`] makes
-/// every fingertip push towards the centroid c = (1/n) Σ_f p_f of the n
-/// fingertip positions p_f at the grasp posture,
+/// flexor pollicis longus EMG. With p_f the fingertip positions at the
+/// grasp posture and c = (1/n) Σ_f p_f their centroid:
 ///
-/// n_f = (c − p_f)/‖c − p_f‖,
+/// - [`GraspDirections::towards_centroid`]: every fingertip pushes towards
+///   the centroid, n_f = (c − p_f)/‖c − p_f‖; for an opposition grasp the
+///   thumb pad's inward normal towards the object.
+/// - [`GraspDirections::thumb_opposed`] (used by `dexhand control
+///   hybrid`): the thumb towards the centroid with share 1 (it presses
+///   with the estimated force); each other finger with share 1/(n − 1)
+///   (together they oppose the thumb with the same magnitude) along its
+///   direction of greatest leverage, the unit eigenvector of the largest
+///   eigenvalue of J_f,lin J_f,linᵀ (the n maximising |J_f,linᵀ n|, the
+///   torque per newton), signed to point towards the centroid. A finger's
+///   direction towards the centroid can lie almost along its links, where
+///   the joints have little leverage and the posture gains eat the push
+///   (the wall force is F_d a/(a + k_p/k) with a = |Jᵀ n|²); the
+///   greatest-leverage direction is the pad normal of the curled finger.
 ///
-/// which for an opposition grasp is the thumb pad's inward normal towards
-/// the object and, for the fingers, their pads facing the thumb. Shares:
-/// [`GraspDirections::thumb_opposed`] gives the thumb s = 1 (it presses with
-/// the estimated force) and each of the other n − 1 fingers s = 1/(n − 1),
-/// so the fingers together oppose the thumb with the same magnitude (the
-/// forces of a held object balance when the fingers are roughly opposite
-/// the thumb). The thumb is the finger whose name contains `thumb`, else
-/// the first finger.
+/// The thumb is the finger whose name contains `thumb`, else the first
+/// finger.
 ///
 /// ```
 /// use hand_control::GraspDirections;
@@ -109,8 +116,10 @@ impl GraspDirections {
         Self::new(model, &directions, shares)
     }
 
-    /// [`GraspDirections::towards_centroid`] with the thumb's share 1 and
-    /// 1/(n − 1) for each other finger.
+    /// The thumb towards the centroid with share 1, every other finger
+    /// along its greatest-leverage direction (towards the centroid) with
+    /// share 1/(n − 1) (see the type's documentation). Errors as
+    /// [`GraspDirections::towards_centroid`].
     pub fn thumb_opposed(model: &Model, q_grasp: &[f64]) -> Result<Self> {
         let n = model.fingers().len();
         let thumb = thumb_index(model);
@@ -118,7 +127,28 @@ impl GraspDirections {
         let shares: Vec<f64> = (0..n)
             .map(|f| if f == thumb { 1.0 } else { other })
             .collect();
-        Self::towards_centroid(model, q_grasp, &shares)
+        let centroid_directions = Self::towards_centroid(model, q_grasp, &shares)?;
+        let mut data = Data::new(model);
+        forward_kinematics(model, &mut data, q_grasp)?;
+        let mut map = TipForceMap::new(model);
+        let mut directions = centroid_directions.directions.clone();
+        for (f, d) in directions.iter_mut().enumerate() {
+            if f == thumb {
+                continue;
+            }
+            let j = map
+                .jacobian(model, &data, f)?
+                .fixed_rows::<3>(0)
+                .into_owned();
+            let eigen = SymmetricEigen::new(&j * j.transpose());
+            let k = eigen.eigenvalues.imax();
+            let mut leverage: Vector3<f64> = eigen.eigenvectors.column(k).into_owned();
+            if leverage.dot(d) < 0.0 {
+                leverage = -leverage;
+            }
+            *d = leverage;
+        }
+        Self::new(model, &directions, &shares)
     }
 
     /// F_d,f = s_f · F · n_f for finger `f` and grip force `force` (N).

@@ -277,7 +277,7 @@ fn closure_reading(glove: &GloveSensorModel, c: f64) -> Vec<f64> {
 /// fingertip presses on a stiff wall (k = 2·10⁴ N/m) placed at its tip at
 /// that posture along its grasp direction. In steady state the wall force
 /// equals |F_d,f| = s_f F up to the posture spring's share (closed form
-/// below, checked per finger to 0.5 % of F_d; within 2 % for the thumb),
+/// below, checked per finger to 0.5 % of F_d; within 2 % of F_d),
 /// and F_d itself equals an independent evaluation of the network on the
 /// batch features.
 #[test]
@@ -402,20 +402,24 @@ fn constant_emg_gives_the_calibrated_force_on_stiff_walls() {
         let closed = target * a / (a + KP / STIFFNESS);
         assert!(
             (wall_forces[f] - closed).abs() < 5e-3 * target,
-            "{}: wall {} N, closed form {closed} N (F_d {target} N)",
+            "{}: wall {} N, closed form {closed} N (F_d {target} N, a {a})",
             finger.name,
             wall_forces[f]
         );
     }
-    // The thumb, the finger whose force the paper predicts, has the
-    // leverage: within 2 % of F_d.
-    let thumb = pipeline.directions().thumb();
-    let error = (wall_forces[thumb] - force).abs() / force;
-    assert!(
-        error < 0.02,
-        "thumb: wall {} N for F_d {force} N",
-        wall_forces[thumb]
-    );
+    // With every finger pushing along its greatest-leverage direction (the
+    // thumb towards the centroid) the lost share is small: within 2 % of
+    // F_d for all five.
+    for (f, finger) in model.fingers().iter().enumerate() {
+        let target = pipeline.directions().shares()[f] * force;
+        let error = (wall_forces[f] - target).abs() / target;
+        assert!(
+            error < 0.02,
+            "{}: wall {} N for F_d {target} N",
+            finger.name,
+            wall_forces[f]
+        );
+    }
 }
 
 /// Every hot call of the pipeline, the law and the walls allocates nothing.
