@@ -19,6 +19,8 @@
 //! - `dexhand emg-force train|evaluate`: EMG → grip-force networks.
 //! - `dexhand grasp-quality --contacts c.json`: force closure, Ferrari–Canny
 //!   ε and wrench-space volume of a contact set.
+//! - `dexhand control hybrid [MODEL]`: the glove + EMG hybrid posture/force
+//!   pipeline of paper 000 on compliant fingertip walls.
 //!
 //! Every bad input prints `error: <message naming the item>` to standard
 //! error and exits with status 1.
@@ -41,7 +43,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 use crate::commands::{
-    collide, demo, emg_force, eval, fk, fmu, grasp_quality, info, simulate, workspace,
+    collide, control, demo, emg_force, eval, fk, fmu, grasp_quality, info, simulate, workspace,
 };
 use crate::error::CliResult;
 
@@ -78,6 +80,8 @@ enum Command {
     EmgForce(emg_force::EmgForceArgs),
     /// Force closure, Ferrari–Canny ε and wrench-space volume of a contact set.
     GraspQuality(grasp_quality::GraspQualityArgs),
+    /// Controller experiments of the papers (hybrid glove + EMG, …).
+    Control(control::ControlArgs),
 }
 
 fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
@@ -92,6 +96,7 @@ fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
         Command::Fmu(args) => fmu::run(&args, out),
         Command::EmgForce(args) => emg_force::run(&args, out),
         Command::GraspQuality(args) => grasp_quality::run(&args, out),
+        Command::Control(args) => control::run(&args, out),
     }
 }
 

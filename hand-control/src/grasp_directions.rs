@@ -24,7 +24,9 @@ use crate::tip_forces::TipForceMap;
 ///   (together they oppose the thumb with the same magnitude) along its
 ///   direction of greatest leverage, the unit eigenvector of the largest
 ///   eigenvalue of J_f,lin J_f,linᵀ (the n maximising |J_f,linᵀ n|, the
-///   torque per newton), signed to point towards the centroid. A finger's
+///   torque per newton), signed along the finger's curl (the tip motion
+///   J_f,lin 1 for a unit rate of each of its coordinates: pushing means
+///   flexing; towards the centroid when the curl is orthogonal). A finger's
 ///   direction towards the centroid can lie almost along its links, where
 ///   the joints have little leverage and the posture gains eat the push
 ///   (the wall force is F_d a/(a + k_p/k) with a = |Jᵀ n|²); the
@@ -117,7 +119,7 @@ impl GraspDirections {
     }
 
     /// The thumb towards the centroid with share 1, every other finger
-    /// along its greatest-leverage direction (towards the centroid) with
+    /// along its greatest-leverage direction (signed along its curl) with
     /// share 1/(n − 1) (see the type's documentation). Errors as
     /// [`GraspDirections::towards_centroid`].
     pub fn thumb_opposed(model: &Model, q_grasp: &[f64]) -> Result<Self> {
@@ -143,7 +145,21 @@ impl GraspDirections {
             let eigen = SymmetricEigen::new(&j * j.transpose());
             let k = eigen.eigenvalues.imax();
             let mut leverage: Vector3<f64> = eigen.eigenvectors.column(k).into_owned();
-            if leverage.dot(d) < 0.0 {
+            // Sign: along the curl, the tip motion for a unit rate of every
+            // coordinate of the finger (towards the centroid if the curl is
+            // orthogonal to it).
+            let curl: Vector3<f64> = model.fingers()[f]
+                .coordinates
+                .iter()
+                .map(|&i| Vector3::new(j[(0, i)], j[(1, i)], j[(2, i)]))
+                .sum();
+            let along = leverage.dot(&curl);
+            let sign_ref = if along.abs() > 1e-9 {
+                along
+            } else {
+                leverage.dot(d)
+            };
+            if sign_ref < 0.0 {
                 leverage = -leverage;
             }
             *d = leverage;

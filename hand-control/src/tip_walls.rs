@@ -7,8 +7,12 @@ use nalgebra::{DVector, Vector3};
 use crate::error::{check_len, check_non_negative, check_positive, check_vector, invalid, Result};
 use crate::tip_forces::{add_transpose_force, TipForceMap};
 
-/// One wall: a plane through `point` with unit `normal` pointing into the
-/// wall (the direction the fingertip pushes), spring-damper contact.
+/// One wall: a plate whose face passes through `point` with unit `normal`
+/// pointing into the plate (the direction the fingertip pushes), of radius
+/// `radius` about `point` and thickness `thickness`, with spring-damper
+/// contact. The finite plate keeps a fingertip that passes beside or
+/// behind it (an infinite plane would catch a fingertip that starts on its
+/// far side) from touching it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TipWall {
     /// Plane point x_w (m, world).
@@ -19,13 +23,24 @@ pub struct TipWall {
     pub stiffness: f64,
     /// Damping c (N·s/m).
     pub damping: f64,
+    /// Plate radius r about `point` in the face plane (m).
+    pub radius: f64,
+    /// Plate thickness h along the normal (m).
+    pub thickness: f64,
+}
+
+impl TipWall {
+    /// Radius of the plates of [`TipWalls::at_posture`] (m).
+    pub const DEFAULT_RADIUS: f64 = 0.015;
+    /// Thickness of the plates of [`TipWalls::at_posture`] (m).
+    pub const DEFAULT_THICKNESS: f64 = 0.01;
 }
 
 /// One [`TipWall`] per finger. With the penetration δ = n · (x − x_w) of
-/// fingertip x and its rate δ̇ = n · ẋ (ẋ = J_lin q̇), the wall pushes back
-/// with
+/// fingertip x, its rate δ̇ = n · ẋ (ẋ = J_lin q̇) and its distance
+/// ρ = ‖(x − x_w) − δ n‖ from the plate's axis, the wall pushes back with
 ///
-/// F_c = max(0, k δ + c δ̇) for δ > 0, else 0,
+/// F_c = max(0, k δ + c δ̇) for 0 < δ < h and ρ < r, else 0,
 ///
 /// along −n: the joint torques gain τ_ext = J_linᵀ (−F_c n). F_c is the force
 /// the fingertip applies to the wall, to compare with |F_d|. The max(0, ·)
@@ -69,6 +84,8 @@ impl TipWalls {
             }
             check_positive(&what("stiffness"), w.stiffness)?;
             check_non_negative(&what("damping"), w.damping)?;
+            check_positive(&what("radius"), w.radius)?;
+            check_positive(&what("thickness"), w.thickness)?;
             checked.push(TipWall {
                 normal: w.normal / norm,
                 ..*w
@@ -84,7 +101,9 @@ impl TipWalls {
     }
 
     /// Walls touching the fingertips at the posture `q_contact`, with the
-    /// given `normals` (one per finger) and one stiffness and damping.
+    /// given `normals` (one per finger), one stiffness and damping, and
+    /// plates of [`TipWall::DEFAULT_RADIUS`] and
+    /// [`TipWall::DEFAULT_THICKNESS`].
     pub fn at_posture(
         model: &Model,
         q_contact: &[f64],
@@ -103,6 +122,8 @@ impl TipWalls {
                 normal: *n,
                 stiffness,
                 damping,
+                radius: TipWall::DEFAULT_RADIUS,
+                thickness: TipWall::DEFAULT_THICKNESS,
             })
             .collect();
         Self::new(model, &walls)
@@ -125,8 +146,10 @@ impl TipWalls {
         for (f, wall) in self.walls.iter().enumerate() {
             let tip = model.fingers()[f].tip_frame;
             let x = self.kinematics.frame_poses[tip].translation.vector;
-            let depth = wall.normal.dot(&(x - wall.point));
-            if depth <= 0.0 {
+            let offset = x - wall.point;
+            let depth = wall.normal.dot(&offset);
+            let lateral = (offset - depth * wall.normal).norm();
+            if depth <= 0.0 || depth >= wall.thickness || lateral >= wall.radius {
                 self.forces[f] = 0.0;
                 continue;
             }

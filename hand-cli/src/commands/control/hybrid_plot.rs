@@ -1,0 +1,241 @@
+//! The time series of `dexhand control hybrid` and its PNG: q_d (dashed)
+//! vs q (solid) of four joints in the upper panel, |F_d| (dashed) vs the
+//! wall contact force (solid) of every finger in the lower one, the hold
+//! phase shaded.
+
+use std::path::Path;
+
+use hand_control::Reference;
+use hand_kinematics::Model;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+
+use crate::error::{CliError, CliResult};
+use crate::plot::{register_fonts, COLOURS, FONT};
+
+/// Per control step: time, q, q_d, |F_d,f| and the contact force F_c,f.
+#[derive(Debug, Clone, Default)]
+pub struct HybridSeries {
+    /// t (s).
+    pub time: Vec<f64>,
+    /// q (rad).
+    pub q: Vec<Vec<f64>>,
+    /// q_d (rad).
+    pub q_desired: Vec<Vec<f64>>,
+    /// |F_d,f| (N).
+    pub desired: Vec<Vec<f64>>,
+    /// F_c,f (N).
+    pub contact: Vec<Vec<f64>>,
+}
+
+impl HybridSeries {
+    /// Room for `samples` steps.
+    pub fn with_capacity(samples: usize, _nq: usize, _fingers: usize) -> Self {
+        Self {
+            time: Vec::with_capacity(samples),
+            q: Vec::with_capacity(samples),
+            q_desired: Vec::with_capacity(samples),
+            desired: Vec::with_capacity(samples),
+            contact: Vec::with_capacity(samples),
+        }
+    }
+
+    /// Appends one step.
+    pub fn push(&mut self, t: f64, q: &[f64], reference: &Reference, contact: &[f64]) {
+        self.time.push(t);
+        self.q.push(q.to_vec());
+        self.q_desired.push(reference.q.clone());
+        self.desired
+            .push(reference.tips.iter().map(|tip| tip.force.norm()).collect());
+        self.contact.push(contact.to_vec());
+    }
+
+    /// Number of steps.
+    pub fn len(&self) -> usize {
+        self.time.len()
+    }
+}
+
+/// The joints drawn: thumb_j2, index_j2, middle_j3, little_j2 (by name;
+/// the first four coordinates when the names are missing).
+fn shown_joints(model: &Model) -> Vec<usize> {
+    let names = ["thumb_j2", "index_j2", "middle_j3", "little_j2"];
+    let found: Vec<usize> = names
+        .iter()
+        .filter_map(|n| model.coordinates().iter().position(|c| c.name == *n))
+        .collect();
+    if found.is_empty() {
+        (0..model.nq().min(4)).collect()
+    } else {
+        found
+    }
+}
+
+fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    });
+    if !(lo.is_finite() && hi.is_finite()) || hi <= lo {
+        return (lo.min(0.0) - 1.0, hi.max(0.0) + 1.0);
+    }
+    let pad = 0.05 * (hi - lo);
+    (lo - pad, hi + pad)
+}
+
+/// Writes a 1400 × 1000 PNG at `path`.
+pub fn plot_hybrid(
+    path: &Path,
+    title: &str,
+    model: &Model,
+    series: &HybridSeries,
+    hold: [f64; 2],
+) -> CliResult<()> {
+    register_fonts()?;
+    let err = |e: DrawingAreaErrorKind<_>| CliError::Write {
+        what: "hybrid plot".into(),
+        path: path.display().to_string(),
+        message: e.to_string(),
+    };
+    let deg = 180.0 / std::f64::consts::PI;
+    let t_end = series.time.last().copied().unwrap_or(1.0).max(1e-3);
+    let joints = shown_joints(model);
+    let root = BitMapBackend::new(path, (1400, 1000)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let (header, body) = root.split_vertically(60);
+    let title_style = TextStyle::from((FONT, 26).into_font().style(FontStyle::Bold)).color(&BLACK);
+    header
+        .draw_text(title, &title_style, (30, 15))
+        .map_err(err)?;
+    let (upper, lower) = body.split_vertically(470);
+    let shade = RGBColor(235, 235, 250);
+
+    let (lo, hi) = range(joints.iter().flat_map(|&i| {
+        series
+            .q
+            .iter()
+            .chain(&series.q_desired)
+            .map(move |q| deg * q[i])
+    }));
+    let mut chart = ChartBuilder::on(&upper)
+        .caption("q_d (dashed) and q (solid)", (FONT, 20))
+        .margin(12)
+        .x_label_area_size(35)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..t_end, lo..hi)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("t (s)")
+        .y_desc("joint angle (deg)")
+        .label_style((FONT, 14))
+        .axis_desc_style((FONT, 16))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(err)?;
+    chart
+        .draw_series(std::iter::once(Rectangle::new(
+            [(hold[0], lo), (hold[1], hi)],
+            shade.filled(),
+        )))
+        .map_err(err)?;
+    for (k, &i) in joints.iter().enumerate() {
+        let colour = COLOURS[k % COLOURS.len()];
+        let points = |v: &Vec<Vec<f64>>| -> Vec<(f64, f64)> {
+            series
+                .time
+                .iter()
+                .zip(v)
+                .map(|(t, q)| (*t, deg * q[i]))
+                .collect()
+        };
+        chart
+            .draw_series(LineSeries::new(points(&series.q), colour.stroke_width(2)))
+            .map_err(err)?
+            .label(model.coordinates()[i].name.clone())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+            });
+        chart
+            .draw_series(DashedLineSeries::new(
+                points(&series.q_desired),
+                6,
+                4,
+                colour.stroke_width(1),
+            ))
+            .map_err(err)?;
+    }
+    chart
+        .configure_series_labels()
+        .label_font((FONT, 14))
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(err)?;
+
+    let fingers = model.fingers();
+    let (_, f_hi) = range(
+        series
+            .desired
+            .iter()
+            .chain(&series.contact)
+            .flat_map(|v| v.iter().copied()),
+    );
+    let f_hi = f_hi.max(0.1);
+    let mut chart = ChartBuilder::on(&lower)
+        .caption("|F_d| (dashed) and wall contact force (solid)", (FONT, 20))
+        .margin(12)
+        .x_label_area_size(35)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..t_end, 0.0..f_hi)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("t (s)")
+        .y_desc("fingertip force (N)")
+        .label_style((FONT, 14))
+        .axis_desc_style((FONT, 16))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(err)?;
+    chart
+        .draw_series(std::iter::once(Rectangle::new(
+            [(hold[0], 0.0), (hold[1], f_hi)],
+            shade.filled(),
+        )))
+        .map_err(err)?;
+    for (f, finger) in fingers.iter().enumerate() {
+        let colour = COLOURS[f % COLOURS.len()];
+        let points = |v: &Vec<Vec<f64>>| -> Vec<(f64, f64)> {
+            series.time.iter().zip(v).map(|(t, x)| (*t, x[f])).collect()
+        };
+        chart
+            .draw_series(LineSeries::new(
+                points(&series.contact),
+                colour.stroke_width(2),
+            ))
+            .map_err(err)?
+            .label(finger.name.clone())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+            });
+        chart
+            .draw_series(DashedLineSeries::new(
+                points(&series.desired),
+                6,
+                4,
+                colour.stroke_width(1),
+            ))
+            .map_err(err)?;
+    }
+    chart
+        .configure_series_labels()
+        .label_font((FONT, 14))
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)?;
+    Ok(())
+}

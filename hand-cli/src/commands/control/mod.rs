@@ -1,0 +1,36 @@
+//! `dexhand control <experiment>`: the controller experiments of the papers,
+//! each printing the paper's figures beside ours (`--json` for JSON,
+//! `--png FILE` for a plot).
+
+pub mod hybrid;
+pub mod hybrid_plot;
+
+use std::io::Write;
+
+use clap::{Args, Subcommand};
+
+use crate::error::CliResult;
+
+/// Arguments of `dexhand control`.
+#[derive(Debug, Args)]
+pub struct ControlArgs {
+    /// The experiment.
+    #[command(subcommand)]
+    pub command: ControlCommand,
+}
+
+/// The experiments of `dexhand control`.
+#[derive(Debug, Subcommand)]
+pub enum ControlCommand {
+    /// Paper 000: data glove (30 Hz, 5° debounce) → posture, EMG (1 kHz) →
+    /// fingertip force, hybrid law τ = Σ Jᵀ F_d + K_p e + K_d ė + G on
+    /// compliant walls.
+    Hybrid(hybrid::HybridArgs),
+}
+
+/// Runs `dexhand control …`.
+pub fn run(args: &ControlArgs, out: &mut dyn Write) -> CliResult<()> {
+    match &args.command {
+        ControlCommand::Hybrid(a) => hybrid::run(a, out),
+    }
+}
