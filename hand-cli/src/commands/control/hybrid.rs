@@ -460,6 +460,7 @@ fn synthetic_emg(args: &HybridArgs, trace: &GraspTrace) -> CliResult<EmgPlayback
         }
     };
     let emg_config = session.emg_config();
+    check_network(&network, &emg_config, None)?;
     let (features, truth) = synthetic_dataset(&session).map_err(&err)?;
     let metrics = score(&network, &features, truth.as_slice(), "--network")?;
     Ok(EmgPlayback {
@@ -477,6 +478,24 @@ fn synthetic_emg(args: &HybridArgs, trace: &GraspTrace) -> CliResult<EmgPlayback
         ),
         metrics,
     })
+}
+
+/// The estimator's size checks (4 features × 8 channels inputs, 1 output)
+/// before the network is scored.
+fn check_network(
+    network: &TrainedMlp,
+    config: &EmgConfig,
+    scaler: Option<MinMaxScaler>,
+) -> CliResult<()> {
+    EmgForceEstimator::new(
+        network.clone(),
+        config,
+        EMG_CHANNELS,
+        scaler,
+        ForceCalibration::paper(),
+    )
+    .map(drop)
+    .map_err(|e| CliError::control("--network", e))
 }
 
 /// Accuracy and MAE of the network on `features` against `truth`.
