@@ -349,7 +349,7 @@ fn constant_emg_gives_the_calibrated_force_on_stiff_walls() {
     sim.set_state(&q_grasp, &vec![0.0; n]).unwrap();
     let mut emg_index = 0;
     let mut next_glove = 0.0;
-    let mut wall_forces = vec![0.0; 5];
+    let mut wall_forces = [0.0; 5];
     sim.try_run(seconds - 1e-3, |t, q, qd, tau| {
         // 1 kHz control: one EMG sample, the glove at 30 Hz, a new torque.
         if t >= emg_index as f64 * 1e-3 - 1e-9 {

@@ -639,7 +639,7 @@ fn simulate(
     sim.try_run(
         control_steps as f64 * CONTROL_DT - 0.5 * SIM_DT,
         |t, q, qd, tau| {
-            if step % steps_per_control == 0 {
+            if step.is_multiple_of(steps_per_control) {
                 while glove_index < glove.times.len() && glove.times[glove_index] <= t + eps {
                     pipeline
                         .glove_sample(glove.times[glove_index], &glove.readings[glove_index])?;
