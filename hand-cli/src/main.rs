@@ -20,7 +20,8 @@
 //! - `dexhand grasp-quality --contacts c.json`: force closure, Ferrari–Canny
 //!   ε and wrench-space volume of a contact set.
 //! - `dexhand control <experiment>`: the papers' control experiments
-//!   (`current-grasp`: paper 003's current-feedback grasp).
+//!   (`current-grasp`: paper 003's current-feedback grasp; `hybrid`: paper
+//!   000's glove + EMG hybrid posture/force pipeline on compliant walls).
 //!
 //! Every bad input prints `error: <message naming the item>` to standard
 //! error and exits with status 1.
@@ -80,7 +81,7 @@ enum Command {
     EmgForce(emg_force::EmgForceArgs),
     /// Force closure, Ferrari–Canny ε and wrench-space volume of a contact set.
     GraspQuality(grasp_quality::GraspQualityArgs),
-    /// The papers' control experiments.
+    /// The papers' control experiments (current-feedback grasp, hybrid glove + EMG).
     Control(control::ControlArgs),
 }
 

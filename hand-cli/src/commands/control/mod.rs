@@ -1,8 +1,11 @@
 //! `dexhand control <experiment>`: the control experiments of the papers,
-//! one file per experiment.
+//! one file per experiment, each printing the paper's figures beside ours
+//! (`--json` for JSON, `--png FILE` for a plot).
 
 pub mod current_grasp;
 pub mod current_grasp_plot;
+pub mod hybrid;
+pub mod hybrid_plot;
 
 use std::io::Write;
 
@@ -18,16 +21,21 @@ pub struct ControlArgs {
     pub command: ControlCommand,
 }
 
-/// The experiments.
+/// The experiments of `dexhand control`.
 #[derive(Debug, Subcommand)]
 pub enum ControlCommand {
     /// Paper 003: current-feedback grasp of a DC-motor finger on a compliant object.
     CurrentGrasp(current_grasp::CurrentGraspArgs),
+    /// Paper 000: data glove (30 Hz, 5° debounce) → posture, EMG (1 kHz) →
+    /// fingertip force, hybrid law τ = Σ Jᵀ F_d + K_p e + K_d ė + G on
+    /// compliant walls.
+    Hybrid(hybrid::HybridArgs),
 }
 
-/// Runs the chosen experiment.
+/// Runs `dexhand control …`.
 pub fn run(args: &ControlArgs, out: &mut dyn Write) -> CliResult<()> {
     match &args.command {
         ControlCommand::CurrentGrasp(a) => current_grasp::run(a, out),
+        ControlCommand::Hybrid(a) => hybrid::run(a, out),
     }
 }
