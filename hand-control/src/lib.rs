@@ -29,8 +29,10 @@ mod error;
 pub mod glove;
 pub mod grasp;
 mod hybrid;
+pub mod model_variants;
 mod operational_space_control;
 mod pid;
+mod rbf_adaptive;
 mod reference;
 mod tip_forces;
 pub mod trajectory;
@@ -45,5 +47,8 @@ pub use grasp::{distribute_forces, grasp_quality, Contact, GraspQuality, GraspQu
 pub use hybrid::HybridPostureForce;
 pub use operational_space_control::{OperationalSpaceConfig, OperationalSpaceControl};
 pub use pid::{Pid, PidConfig};
+pub use rbf_adaptive::{
+    RbfAdaptive, RbfAdaptiveConfig, RbfBasisConfig, RbfFingerGains, RobustTerm,
+};
 pub use reference::{Reference, TipReference};
 pub use tip_forces::{add_transpose_force, TipForceMap};
