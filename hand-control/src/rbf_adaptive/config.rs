@@ -87,8 +87,8 @@ pub struct RbfAdaptiveConfig {
     /// σ of the σ-modification Ŵ̇ = Γ (Φ − σ Ŵ), ≥ 0: each network leaks
     /// at the rate σ Γ (1/s).
     pub sigma: f64,
-    /// Projection radius of each network as a multiple of its nominal fit's
-    /// Frobenius norm (> 0, +∞: no projection).
+    /// Projection radius of each network as a multiple of the nominal
+    /// term's size Y_max √(outputs × units) (> 0, +∞: no projection).
     pub weight_bound: f64,
     /// Online adaptation on (true) or the weights frozen.
     pub adapt: bool,
@@ -117,7 +117,7 @@ impl RbfAdaptiveConfig {
     /// - Γ_G = ω² D̄ / 2 (the G network acts like an integral term of
     ///   bandwidth ≈ ω/4), Γ_C = Γ_G / v², Γ_D = Γ_G / a² with v = 10 ℓ/s and
     ///   a = 100 ℓ/s² (the scales of ẋ_r and ẍ_r in a finger move);
-    /// - σ = 10⁻³, weight bound 20 × the nominal fit, sgn robust term, zero
+    /// - σ = 10⁻³, weight bound 100 (a plant up to ≈ 100 × the nominal terms: a 150 g payload on a 10 g distal link), sgn robust term, zero
     ///   initial weights, adaptation on;
     /// - posture gains K_n,i = (ω/2)² M_ii, D_n,i = ω M_ii at the neutral
     ///   posture.
@@ -158,7 +158,7 @@ impl RbfAdaptiveConfig {
             fingers,
             robust: RobustTerm::Sign,
             sigma: 1e-3,
-            weight_bound: 20.0,
+            weight_bound: 100.0,
             adapt: true,
             initial_fit: false,
             null_stiffness: diag.iter().map(|m| 0.25 * omega * omega * m).collect(),
@@ -178,7 +178,8 @@ impl RbfAdaptiveConfig {
                 ));
             }
         }
-        self.fingers.retain(|g| fingers.contains(&g.finger.as_str()));
+        self.fingers
+            .retain(|g| fingers.contains(&g.finger.as_str()));
         Ok(self)
     }
 
@@ -200,7 +201,10 @@ impl RbfAdaptiveConfig {
         if self.weight_bound.is_nan() || self.weight_bound <= 0.0 {
             return Err(invalid(
                 "RBF weight_bound",
-                format!("{} is not > 0 (use +∞ for no projection)", self.weight_bound),
+                format!(
+                    "{} is not > 0 (use +∞ for no projection)",
+                    self.weight_bound
+                ),
             ));
         }
         check_posture_gains(model, &self.null_stiffness, &self.null_damping)?;

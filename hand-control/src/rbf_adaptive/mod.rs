@@ -50,10 +50,11 @@
 //!   Lyapunov argument while giving a hard bound that holds whatever σ,
 //!   Γ or the excitation do (σ alone bounds the weights only asymptotically,
 //!   through a bound that depends on the disturbance). R is
-//!   [`RbfAdaptiveConfig::weight_bound`] times the Frobenius norm of the
-//!   nominal model's least-squares fit of that network (or a floor scaled
-//!   from the D network when a term is absent, e.g. no gravity in a
-//!   horizontal task).
+//!   [`RbfAdaptiveConfig::weight_bound`] × Y_max √(outputs × units), Y_max
+//!   the largest entry of the nominal model's D_x, C_x or G_x over the
+//!   sampled postures (a floor scaled from D_x when a term is absent, e.g.
+//!   no gravity in a horizontal task): room for a plant that many times
+//!   the nominal.
 //!
 //! The weights are integrated over the time Δt elapsed since the previous
 //! call, with the regressors and r of the current call held over Δt,
@@ -217,10 +218,9 @@ impl RbfAdaptive {
                 config.basis.seed.wrapping_add(index as u64),
             )
             .map_err(|e| match e {
-                crate::ControlError::InvalidParameter { what, reason } => invalid(
-                    format!("RBF finger `{}`: {what}", gains.finger),
-                    reason,
-                ),
+                crate::ControlError::InvalidParameter { what, reason } => {
+                    invalid(format!("RBF finger `{}`: {what}", gains.finger), reason)
+                }
                 other => other,
             })?;
             let radius = fit.radii(config.weight_bound, config.basis.velocity_range);
@@ -368,7 +368,9 @@ impl Controller for RbfAdaptive {
             let (mut x_d, mut xd_d, mut xdd_d) = ([0.0; 3], [0.0; 3], [0.0; 3]);
             let mut f_d = [0.0; 3];
             if law.tip {
-                let p = data.kinematics.frame_poses[law.tip_frame].translation.vector;
+                let p = data.kinematics.frame_poses[law.tip_frame]
+                    .translation
+                    .vector;
                 let jacobian = self
                     .tip_forces
                     .jacobian(model, &data.kinematics, law.finger)?;

@@ -94,7 +94,11 @@ impl Task {
                 }
             }
         }
-        if d.iter().chain(c.iter()).chain(g.iter()).all(|v| v.is_finite()) {
+        if d.iter()
+            .chain(c.iter())
+            .chain(g.iter())
+            .all(|v| v.is_finite())
+        {
             Ok(())
         } else {
             Err(invalid("nominal task dynamics", "not finite"))
