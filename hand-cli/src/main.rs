@@ -19,6 +19,9 @@
 //! - `dexhand emg-force train|evaluate`: EMG → grip-force networks.
 //! - `dexhand grasp-quality --contacts c.json`: force closure, Ferrari–Canny
 //!   ε and wrench-space volume of a contact set.
+//! - `dexhand control track [MODEL]`: paper 002's finger tests (10 000-pulse
+//!   move under payloads, speed steps, constant speeds) with the RBF
+//!   adaptive law, PD and computed torque.
 //!
 //! Every bad input prints `error: <message naming the item>` to standard
 //! error and exits with status 1.
@@ -41,7 +44,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 use crate::commands::{
-    collide, demo, emg_force, eval, fk, fmu, grasp_quality, info, simulate, workspace,
+    collide, control, demo, emg_force, eval, fk, fmu, grasp_quality, info, simulate, workspace,
 };
 use crate::error::CliResult;
 
@@ -78,6 +81,8 @@ enum Command {
     EmgForce(emg_force::EmgForceArgs),
     /// Force closure, Ferrari–Canny ε and wrench-space volume of a contact set.
     GraspQuality(grasp_quality::GraspQualityArgs),
+    /// Controller experiments of the papers.
+    Control(control::ControlArgs),
 }
 
 fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
@@ -92,6 +97,7 @@ fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
         Command::Fmu(args) => fmu::run(&args, out),
         Command::EmgForce(args) => emg_force::run(&args, out),
         Command::GraspQuality(args) => grasp_quality::run(&args, out),
+        Command::Control(args) => control::run(&args, out),
     }
 }
 

@@ -1,6 +1,7 @@
 //! One file per `dexhand` subcommand, plus the argument parsing they share.
 
 pub mod collide;
+pub mod control;
 pub mod demo;
 pub mod dynamics_output;
 pub mod emg_force;
