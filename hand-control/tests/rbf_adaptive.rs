@@ -5,6 +5,8 @@
 //! `hand_dynamics`' RK4 on the modified model; the controller sees only the
 //! nominal model (for kinematics and its initial scales).
 
+#![allow(clippy::needless_range_loop)] // per-finger index loops
+
 mod common;
 
 use common::{posture_inside, random_hand};
@@ -107,6 +109,7 @@ struct Run {
     torque_variation: f64,
 }
 
+#[allow(clippy::too_many_arguments)]
 fn track(
     plant: &Model,
     nominal: &Model,
@@ -469,7 +472,8 @@ fn weights_advance_with_elapsed_time_only() {
 fn bad_gains_are_named() {
     let model = builtin::seed_finger_coupled().unwrap();
     let base = RbfAdaptiveConfig::for_model(&model, 30.0).unwrap();
-    let cases: Vec<(Box<dyn Fn(&mut RbfAdaptiveConfig)>, &str)> = vec![
+    type Edit = Box<dyn Fn(&mut RbfAdaptiveConfig)>;
+    let cases: Vec<(Edit, &str)> = vec![
         (Box::new(|c| c.fingers[0].lambda = f64::NAN), "lambda"),
         (
             Box::new(|c| c.fingers[0].k = -1.0),

@@ -128,6 +128,7 @@ impl GaussianBasis {
 }
 
 #[cfg(test)]
+#[allow(clippy::needless_range_loop)]
 mod tests {
     use super::*;
 
@@ -145,7 +146,7 @@ mod tests {
         let mut basis =
             GaussianBasis::fit("test", &samples, &[0.0, -10.0], &[2.0, 10.0], 6, 3.0, 1).unwrap();
         let k = basis.len();
-        assert!(k >= 1 && k <= 6);
+        assert!((1..=6).contains(&k));
         let mut h = vec![0.0; k];
         basis.evaluate(&[0.5], &[4.0], &mut h);
         let s = [(0.5 - 1.0) / 1.0, 4.0 / 10.0];

@@ -456,6 +456,8 @@ impl Controller for RbfAdaptive {
     }
 }
 
+// Index loops over i, j = 0…m mirror the formulas (D̂_ij, r_i, ẍ_r,j).
+#[allow(clippy::needless_range_loop)]
 impl FingerLaw {
     /// One step of the adaptation laws over Δt (module documentation).
     fn adapt(&mut self, dt: f64, sigma: f64, xr_d: &[f64; 3], xr_dd: &[f64; 3]) {

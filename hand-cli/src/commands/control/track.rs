@@ -258,7 +258,7 @@ fn setup(args: &TrackArgs) -> CliResult<Setup> {
     }
     let limits = model.coordinates()[coordinate].limits;
     let travel = 26_000.0 / COUNTS_PER_RAD;
-    if !(limits.upper - limits.lower > travel + 0.1) {
+    if limits.upper - limits.lower <= travel + 0.1 {
         return Err(CliError::argument(
             "--finger",
             format!(
