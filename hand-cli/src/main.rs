@@ -20,8 +20,9 @@
 //! - `dexhand grasp-quality --contacts c.json`: force closure, Ferrari–Canny
 //!   ε and wrench-space volume of a contact set.
 //! - `dexhand control <experiment>`: the papers' control experiments
-//!   (`current-grasp`: paper 003's current-feedback grasp; `hybrid`: paper
-//!   000's glove + EMG hybrid posture/force pipeline on compliant walls).
+//!   (`track`: paper 002's finger tests with the RBF adaptive law, PD and
+//!   computed torque; `current-grasp`: paper 003's current-feedback grasp;
+//!   `hybrid`: paper 000's glove + EMG hybrid posture/force pipeline).
 //!
 //! Every bad input prints `error: <message naming the item>` to standard
 //! error and exits with status 1.
@@ -81,7 +82,7 @@ enum Command {
     EmgForce(emg_force::EmgForceArgs),
     /// Force closure, Ferrari–Canny ε and wrench-space volume of a contact set.
     GraspQuality(grasp_quality::GraspQualityArgs),
-    /// The papers' control experiments (current-feedback grasp, hybrid glove + EMG).
+    /// The papers' control experiments (RBF tracking, current-feedback grasp, hybrid glove + EMG).
     Control(control::ControlArgs),
 }
 

@@ -35,9 +35,11 @@ pub mod grasp;
 mod grasp_directions;
 mod hybrid;
 mod hybrid_pipeline;
+pub mod model_variants;
 mod operational_space_control;
 mod pid;
 mod pid_core;
+mod rbf_adaptive;
 mod reference;
 mod tip_forces;
 mod tip_walls;
@@ -56,6 +58,9 @@ pub use hybrid::HybridPostureForce;
 pub use hybrid_pipeline::HybridPipeline;
 pub use operational_space_control::{OperationalSpaceConfig, OperationalSpaceControl};
 pub use pid::{Pid, PidConfig};
+pub use rbf_adaptive::{
+    RbfAdaptive, RbfAdaptiveConfig, RbfBasisConfig, RbfFingerGains, RobustTerm,
+};
 pub use reference::{Reference, TipReference};
 pub use tip_forces::{add_transpose_force, TipForceMap};
 pub use tip_walls::{TipWall, TipWalls};

@@ -6,6 +6,7 @@ pub mod current_grasp;
 pub mod current_grasp_plot;
 pub mod hybrid;
 pub mod hybrid_plot;
+pub mod track;
 
 use std::io::Write;
 
@@ -24,6 +25,9 @@ pub struct ControlArgs {
 /// The experiments of `dexhand control`.
 #[derive(Debug, Subcommand)]
 pub enum ControlCommand {
+    /// Paper 002 finger tests: 10 000-pulse move under payloads, speed steps
+    /// and constant speeds, with the RBF adaptive law, PD and computed torque.
+    Track(track::TrackArgs),
     /// Paper 003: current-feedback grasp of a DC-motor finger on a compliant object.
     CurrentGrasp(current_grasp::CurrentGraspArgs),
     /// Paper 000: data glove (30 Hz, 5° debounce) → posture, EMG (1 kHz) →
@@ -35,6 +39,7 @@ pub enum ControlCommand {
 /// Runs `dexhand control …`.
 pub fn run(args: &ControlArgs, out: &mut dyn Write) -> CliResult<()> {
     match &args.command {
+        ControlCommand::Track(a) => track::run(a, out),
         ControlCommand::CurrentGrasp(a) => current_grasp::run(a, out),
         ControlCommand::Hybrid(a) => hybrid::run(a, out),
     }
