@@ -62,7 +62,7 @@ fn check_pd_gravity_lyapunov(model: &Model, seed: u64) {
     let dt = 0.02 / omega;
     let mut sim = Simulator::new(model.clone(), IntegratorKind::Rk4, dt).unwrap();
     sim.set_state(&start, &vec![0.0; model.nq()]).unwrap();
-    let duration = 12.0 / (zeta.min(1.0) * omega);
+    let duration = 25.0 / (zeta.min(1.0) * omega);
     let run = sim
         .try_run(duration, |t, q, qd, tau| {
             control.torque(&model, &mut data, &State::new(t, q, qd), &reference, tau)
