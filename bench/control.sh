@@ -28,4 +28,6 @@ print(f"| --- | ---: | ---: |")
 print(f"| rnea | {rnea:.0f} | 1.00 |")
 for name, ns in sorted(rows.items(), key=lambda kv: kv[1]):
     print(f"| {name} | {ns:.0f} | {ns / rnea:.2f} |")
+    if name.startswith("rbf_adaptive"):
+        print(f"| rbf_adaptive per finger | {ns / 5:.0f} | {ns / 5 / rnea:.2f} |")
 PY

@@ -1,5 +1,7 @@
 //! One torque evaluation of each controller on the 20-joint seed hand,
 //! beside one RNEA on the same states (the unit of the targets).
+//! The RBF adaptive law runs on all five fingers with its weights adapting
+//! (the table divides by five for the per-finger figure).
 //!
 //! `cargo bench -p hand-control --bench controllers`; `bench/control.sh`
 //! prints the ratios to RNEA of one run.
@@ -9,7 +11,8 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion};
 use hand_control::{
     CartesianImpedance, CartesianImpedanceConfig, ComputedTorque, Controller, HybridPostureForce,
-    OperationalSpaceConfig, OperationalSpaceControl, Pid, PidConfig, Reference, State,
+    OperationalSpaceConfig, OperationalSpaceControl, Pid, PidConfig, RbfAdaptive,
+    RbfAdaptiveConfig, Reference, State,
 };
 use hand_dynamics::{rnea, DynamicsData};
 use hand_kinematics::{builtin, Model};
@@ -142,6 +145,13 @@ fn controllers(c: &mut Criterion) {
         (
             "impedance_5_tips_null_space",
             Box::new(CartesianImpedance::new(&model, impedance_null).unwrap()),
+        ),
+        (
+            "rbf_adaptive_5_tips",
+            Box::new(
+                RbfAdaptive::new(&model, RbfAdaptiveConfig::for_model(&model, 30.0).unwrap())
+                    .unwrap(),
+            ),
         ),
         (
             "operational_space_5_tips",
