@@ -1,15 +1,13 @@
 //! Plant variants for robustness experiments: a point-mass payload at a
 //! fingertip and a model with every link's mass scaled (model error).
 //!
-//! `hand_kinematics::Model` is immutable except for gravity and joint
-//! dynamics; these build a modified copy through its serde form (the model
-//! is `Serialize + Deserialize`) and re-check it with `Model::validate`,
-//! so the result is a model like any other.
+//! Both edit a copy through `Model::set_link_inertia`, which checks each
+//! inertia as the model builder does.
 
 use hand_kinematics::{LinkInertia, Model};
 use nalgebra::Matrix3;
 
-use crate::error::{check_non_negative, invalid, ControlError, Result};
+use crate::error::{check_non_negative, invalid, Result};
 
 /// `model` with a point mass `mass` (kg, finite ≥ 0) rigidly attached at the
 /// fingertip frame of finger `finger`: the distal body's inertia becomes the
@@ -78,23 +76,11 @@ pub fn with_scaled_masses(model: &Model, factor: f64) -> Result<Model> {
 }
 
 fn edit_inertias(model: &Model, mut edit: impl FnMut(usize, &mut LinkInertia)) -> Result<Model> {
-    let serde_error = |e: serde_json::Error| {
-        ControlError::Infeasible(format!(
-            "model `{}` could not be copied for editing: {e}",
-            model.name
-        ))
-    };
-    let mut value = serde_json::to_value(model).map_err(serde_error)?;
-    let joints = value
-        .get_mut("joints")
-        .and_then(|j| j.as_array_mut())
-        .ok_or_else(|| ControlError::Infeasible("model serde form has no joints".into()))?;
-    for (j, joint) in joints.iter_mut().enumerate() {
+    let mut edited = model.clone();
+    for j in 0..model.nj() {
         let mut inertia = model.joints()[j].inertia;
         edit(j, &mut inertia);
-        joint["inertia"] = serde_json::to_value(inertia).map_err(serde_error)?;
+        edited.set_link_inertia(j, inertia)?;
     }
-    let edited: Model = serde_json::from_value(value).map_err(serde_error)?;
-    edited.validate()?;
     Ok(edited)
 }

@@ -129,6 +129,21 @@ impl Model {
         Ok(())
     }
 
+    /// Sets the inertia of the body moved by joint `joint` (mass ≥ 0, centre
+    /// of mass and rotational inertia finite, as [`ModelBuilder`] requires):
+    /// for payloads and parameter studies on a built model.
+    pub fn set_link_inertia(&mut self, joint: usize, inertia: LinkInertia) -> Result<()> {
+        let Some(j) = self.joints.get(joint) else {
+            return Err(KinematicsError::InvalidParameter {
+                what: "joint index".into(),
+                reason: format!("{joint} ≥ {} joints", self.joints.len()),
+            });
+        };
+        validate_inertia(&format!("inertia of body `{}`", j.body_name), &inertia)?;
+        self.joints[joint].inertia = inertia;
+        Ok(())
+    }
+
     /// Re-checks what [`ModelBuilder::build`] guarantees, for a model that
     /// did not come out of it (deserialized from JSON, say): joints in
     /// topological order (parent index < own index), unique joint and body

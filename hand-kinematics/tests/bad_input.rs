@@ -242,4 +242,15 @@ fn model_setters_check_their_values() {
     dynamics.damping = 0.02;
     model.set_joint_dynamics(1, dynamics).unwrap();
     assert_eq!(model.joints()[1].dynamics.damping, 0.02);
+    let mut inertia = model.joints()[2].inertia;
+    inertia.mass = f64::NAN;
+    let err = model.set_link_inertia(2, inertia).unwrap_err().to_string();
+    assert!(err.contains("inertia of body"), "{err}");
+    inertia.mass = -0.1;
+    assert!(model.set_link_inertia(2, inertia).is_err());
+    assert!(model.set_link_inertia(9, inertia).is_err());
+    inertia.mass = 0.25;
+    model.set_link_inertia(2, inertia).unwrap();
+    assert_eq!(model.joints()[2].inertia.mass, 0.25);
+    model.validate().unwrap();
 }
