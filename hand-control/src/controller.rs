@@ -78,6 +78,20 @@ pub trait Controller {
     fn name(&self) -> &'static str;
 }
 
+/// The time a stateful law advances by at `time`: 0 on the first call
+/// (`last` = None), t − t_last after it; an error naming `what` when the
+/// time went back (the caller must reset the law first).
+pub(crate) fn elapsed(what: &str, last: Option<f64>, time: f64) -> Result<f64> {
+    match last {
+        None => Ok(0.0),
+        Some(last) if time >= last => Ok(time - last),
+        Some(last) => Err(invalid(
+            format!("{what} time"),
+            format!("{time} is earlier than the previous call at {last}; reset it first"),
+        )),
+    }
+}
+
 /// Checks the common inputs of [`Controller::torque`]: the controller was
 /// built for `nq` coordinates, the model has `nq`, q and q̇ are finite of
 /// length nq, `tau` has length nq and the reference is finite and sized for

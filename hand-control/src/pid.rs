@@ -5,7 +5,7 @@
 use hand_dynamics::{gravity, DynamicsData};
 use hand_kinematics::Model;
 
-use crate::controller::{check_call, Controller, State};
+use crate::controller::{check_call, elapsed, Controller, State};
 use crate::error::{check_gains, check_len, invalid, Result};
 use crate::pid_core::{derivative_blend, pid_step, ScalarPidGains, ScalarPidState};
 use crate::reference::Reference;
@@ -177,19 +177,7 @@ impl Controller for Pid {
     ) -> Result<()> {
         let n = self.integral.len();
         check_call("PID", n, model, state, reference, tau)?;
-        let dt = match self.last_time {
-            None => 0.0,
-            Some(last) if state.time >= last => state.time - last,
-            Some(last) => {
-                return Err(invalid(
-                    "PID state time",
-                    format!(
-                        "{} is earlier than the previous call at {last}; reset the controller",
-                        state.time
-                    ),
-                ))
-            }
-        };
+        let dt = elapsed("PID state", self.last_time, state.time)?;
         let first = self.last_time.is_none();
         let blend = derivative_blend(first, dt, self.config.derivative_time_constant);
         if self.config.gravity_compensation {

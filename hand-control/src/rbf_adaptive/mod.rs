@@ -100,7 +100,7 @@ use hand_dynamics::DynamicsData;
 use hand_kinematics::{forward_kinematics, Model};
 use nalgebra::{Matrix3, Vector3};
 
-use crate::controller::{check_call, Controller, State};
+use crate::controller::{check_call, elapsed, Controller, State};
 use crate::error::{check_gains, check_non_negative, check_positive, invalid, Result};
 use crate::reference::Reference;
 use crate::tip_forces::TipForceMap;
@@ -335,19 +335,7 @@ impl Controller for RbfAdaptive {
         tau: &mut [f64],
     ) -> Result<()> {
         check_call("RBF adaptive", self.nq, model, state, reference, tau)?;
-        let dt = match self.last_time {
-            None => 0.0,
-            Some(last) if state.time >= last => state.time - last,
-            Some(last) => {
-                return Err(invalid(
-                    "RBF adaptive state time",
-                    format!(
-                        "{} is earlier than the previous call at {last}; reset the controller",
-                        state.time
-                    ),
-                ))
-            }
-        };
+        let dt = elapsed("RBF adaptive state", self.last_time, state.time)?;
         if self.any_tip {
             forward_kinematics(model, &mut data.kinematics, state.q)?;
         }
