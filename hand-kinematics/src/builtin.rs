@@ -5,6 +5,7 @@ use std::path::Path;
 use crate::error::{KinematicsError, Result};
 use crate::hand_file::HandFile;
 use crate::model::Model;
+use crate::urdf::{UrdfLoad, UrdfOptions};
 
 /// Built-in model names and their hand files (embedded at compile time).
 pub const BUILTIN_MODELS: &[(&str, &str)] = &[
@@ -75,6 +76,21 @@ pub fn load(name_or_path: &str) -> Result<Model> {
         Some("urdf") => Model::from_urdf_file(path),
         _ => Err(unknown(name_or_path)),
     }
+}
+
+/// [`load`] with URDF options, returning the loader's warnings (meshes left
+/// out; always empty for built-in names and hand files).
+pub fn load_with(name_or_path: &str, options: &UrdfOptions) -> Result<UrdfLoad> {
+    let path = Path::new(name_or_path);
+    if !BUILTIN_MODELS.iter().any(|(n, _)| *n == name_or_path)
+        && path.extension().and_then(|e| e.to_str()) == Some("urdf")
+    {
+        return Model::from_urdf_file_with(path, options);
+    }
+    Ok(UrdfLoad {
+        model: load(name_or_path)?,
+        warnings: Vec::new(),
+    })
 }
 
 fn unknown(name: &str) -> KinematicsError {

@@ -28,6 +28,9 @@ pub struct Frame {
 }
 
 /// One finger: the chain of joints from the palm to a fingertip frame.
+///
+/// What counts as a finger in a URDF, and where its tip is put, is the rule
+/// of [`crate::fingertip`]; [`crate::Model::set_fingertip`] moves a tip.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Finger {
     /// Finger name (`thumb`, `index`, …).
@@ -38,4 +41,10 @@ pub struct Finger {
     pub joints: Vec<usize>,
     /// Independent coordinates that move the tip, ascending.
     pub coordinates: Vec<usize>,
+    /// True when the tip was estimated from the distal link's geometry
+    /// because the description gives no tip link (see [`crate::fingertip`]);
+    /// false for a tip the description or [`crate::Model::set_fingertip`]
+    /// names.
+    #[serde(default)]
+    pub tip_estimated: bool,
 }

@@ -27,6 +27,7 @@ pub mod data;
 pub mod dexterity;
 pub mod dh;
 pub mod error;
+pub mod fingertip;
 pub mod forward_kinematics;
 pub mod frame;
 pub mod frame_jacobian;
@@ -55,6 +56,7 @@ pub use hand_file::HandFile;
 pub use inertia::LinkInertia;
 pub use joint::{Coupling, Joint, JointDynamics, JointKind, JointLimits};
 pub use model::{Coordinate, JointSpec, Model, ModelBuilder};
+pub use urdf::{UrdfLoad, UrdfOptions};
 
 // Re-exports of the URDF loader.
 // (urdf)

@@ -1,4 +1,4 @@
-//! Vertices of Wavefront OBJ collision meshes (read and write).
+//! Vertices of Wavefront OBJ (read and write) and STL (read) collision meshes.
 //!
 //! Collision meshes become [`crate::Shape::ConvexHull`]s, so only the vertex
 //! positions matter: the reader keeps the `v x y z` lines (ignoring an
@@ -59,6 +59,38 @@ pub fn read_obj_vertices(
             source_name: source_name.to_string(),
             message: "the mesh has no vertices".into(),
         });
+    }
+    Ok(vertices)
+}
+
+/// The vertex positions pᵢ = scale ⊙ (xᵢ, yᵢ, zᵢ) of an STL file, binary or
+/// ASCII (read by `stl_io`; the f32 coordinates are widened exactly, then
+/// scaled), each distinct vertex once in first-use order. `source_name`
+/// names the file in errors.
+///
+/// Errors: a file `stl_io` cannot read, a non-finite coordinate, or a mesh
+/// without any vertex ([`KinematicsError::Parse`]).
+pub fn read_stl_vertices(
+    bytes: &[u8],
+    scale: Vector3<f64>,
+    source_name: &str,
+) -> Result<Vec<Point3<f64>>> {
+    let bad = |message: String| KinematicsError::Parse {
+        source_name: source_name.to_string(),
+        message,
+    };
+    let mesh = stl_io::read_stl(&mut std::io::Cursor::new(bytes))
+        .map_err(|e| bad(format!("not a readable STL file: {e}")))?;
+    let mut vertices = Vec::with_capacity(mesh.vertices.len());
+    for (k, v) in mesh.vertices.iter().enumerate() {
+        let [x, y, z] = v.0.map(f64::from);
+        if !(x.is_finite() && y.is_finite() && z.is_finite()) {
+            return Err(bad(format!("vertex {k} is not finite ({x}, {y}, {z})")));
+        }
+        vertices.push(Point3::new(x * scale.x, y * scale.y, z * scale.z));
+    }
+    if vertices.is_empty() {
+        return Err(bad("the mesh has no vertices".into()));
     }
     Ok(vertices)
 }

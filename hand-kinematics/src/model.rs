@@ -483,7 +483,7 @@ pub struct ModelBuilder {
     base_inertia: LinkInertia,
     joints: Vec<JointSpec>,
     frames: Vec<Frame>,
-    fingers: Vec<(String, usize)>,
+    fingers: Vec<(String, usize, bool)>,
     geometries: Vec<Geometry>,
     mimics: Vec<MimicSpec>,
     gravity: Vector3<f64>,
@@ -591,8 +591,32 @@ impl ModelBuilder {
         Ok(self.frames.len() - 1)
     }
 
+    /// Changes the kind of frame `frame` (an index from
+    /// [`ModelBuilder::add_frame`]; out-of-range indices are ignored).
+    pub fn set_frame_kind(&mut self, frame: usize, kind: FrameKind) {
+        if let Some(f) = self.frames.get_mut(frame) {
+            f.kind = kind;
+        }
+    }
+
+    /// The name of frame `frame` added so far (empty when out of range).
+    pub fn frame_name(&self, frame: usize) -> &str {
+        self.frames.get(frame).map_or("", |f| f.name.as_str())
+    }
+
     /// Declares a finger ending at frame `tip_frame`.
     pub fn add_finger(&mut self, name: impl Into<String>, tip_frame: usize) -> Result<()> {
+        self.add_finger_with_tip(name, tip_frame, false)
+    }
+
+    /// Declares a finger ending at frame `tip_frame`, whose tip is flagged
+    /// as estimated when `estimated` ([`Finger::tip_estimated`]).
+    pub fn add_finger_with_tip(
+        &mut self,
+        name: impl Into<String>,
+        tip_frame: usize,
+        estimated: bool,
+    ) -> Result<()> {
         let name = name.into();
         if tip_frame >= self.frames.len() {
             return Err(KinematicsError::FrameIndexOutOfRange {
@@ -600,13 +624,13 @@ impl ModelBuilder {
                 count: self.frames.len(),
             });
         }
-        if self.fingers.iter().any(|(n, _)| *n == name) {
+        if self.fingers.iter().any(|(n, _, _)| *n == name) {
             return Err(KinematicsError::DuplicateName {
                 kind: "finger",
                 name,
             });
         }
-        self.fingers.push((name, tip_frame));
+        self.fingers.push((name, tip_frame, estimated));
         Ok(())
     }
 
@@ -785,7 +809,7 @@ impl ModelBuilder {
             geometries: self.geometries,
             gravity: self.gravity,
         };
-        for (name, tip_frame) in self.fingers {
+        for (name, tip_frame, tip_estimated) in self.fingers {
             let joints = model.chain_to(model.frames[tip_frame].parent);
             let mut coordinates: Vec<usize> = joints
                 .iter()
@@ -798,6 +822,7 @@ impl ModelBuilder {
                 tip_frame,
                 joints,
                 coordinates,
+                tip_estimated,
             });
         }
         Ok(model)

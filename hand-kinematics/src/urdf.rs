@@ -16,13 +16,22 @@
 //! - `floating`, `planar` and `spherical` joints are rejected.
 //! - `<inertial>`: com = origin xyz, I = R(rpy) I_urdf R(rpy)ᵀ in the link frame.
 //! - `<collision>`: box, cylinder (along local z), sphere, capsule, and
-//!   meshes as the (scaled) vertices of their Wavefront OBJ file, as a
-//!   [`Shape::ConvexHull`]. Named `<collision name=…>` when the name is given
-//!   and unused, else `<link>/collision<k>`.
+//!   meshes as the (scaled) vertices of their Wavefront OBJ or STL (binary or
+//!   ASCII) file, as a [`Shape::ConvexHull`]. Named `<collision name=…>` when
+//!   the name is given and unused, else `<link>/collision<k>`.
+//! - A mesh that cannot be used (file missing or unreadable, malformed, of
+//!   another format) does not stop the loading: that collision element is
+//!   left out and a warning naming the file and the link is returned
+//!   ([`UrdfLoad::warnings`]); with [`UrdfOptions::strict_meshes`] it is an
+//!   error naming them.
 //! - `<mimic joint multiplier offset>`: θ = multiplier · θ_leader + offset.
 //! - Frames: every link gets a frame named after it, at its (composed)
-//!   placement in its body. A leaf link (no child joint) moved by at least
-//!   one joint is a fingertip ([`FrameKind::Fingertip`]) and ends a finger;
+//!   placement in its body. Fingers and their tips follow the rule of
+//!   [`crate::fingertip`]: one finger per leaf body (a body carrying no
+//!   movable joint); its tip link is a fixed leaf link past the last movable
+//!   joint ([`FrameKind::Fingertip`]), or, without one, an estimated tip at
+//!   the far end of the distal geometry. Other leaf links on fixed joints
+//!   (palm sensors, an `ee_link`) are [`FrameKind::Operational`] frames;
 //!   every other link frame is a [`FrameKind::Body`] frame. The finger is
 //!   named after its tip link, without a trailing `_tip_head` or `_tip`
 //!   (LEAP's `index_tip_head` gives finger `index`, Allegro's `link_3.0_tip`
@@ -37,12 +46,32 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Matrix3, Rotation3, Translation3, Vector3};
 
 use crate::error::{check_finite, KinematicsError, Result};
+use crate::fingertip::estimate_tip;
 use crate::frame::FrameKind;
 use crate::geometry::{Geometry, Shape};
 use crate::inertia::LinkInertia;
 use crate::joint::{JointDynamics, JointKind, JointLimits};
-use crate::mesh::read_obj_vertices;
+use crate::mesh::{read_obj_vertices, read_stl_vertices};
 use crate::model::{JointSpec, Model, ModelBuilder};
+
+/// How [`Model::from_urdf_file_with`] treats meshes.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct UrdfOptions {
+    /// When true, a collision mesh that cannot be used (missing, unreadable,
+    /// malformed or of an unsupported format) is an error naming the file and
+    /// the link; when false (the default) it is a warning and the link gets
+    /// no collision shape for that element.
+    pub strict_meshes: bool,
+}
+
+/// A loaded URDF and what the loader had to leave out.
+#[derive(Debug, Clone)]
+pub struct UrdfLoad {
+    /// The model.
+    pub model: Model,
+    /// One line per collision mesh left out, naming the file and the link.
+    pub warnings: Vec<String>,
+}
 
 impl Model {
     /// Loads a model from a URDF file; relative mesh file names are resolved
@@ -53,7 +82,24 @@ impl Model {
     /// let hand = Model::from_urdf_file("allegro_hand_right.urdf".as_ref()).unwrap();
     /// println!("{} joints, {} fingers", hand.nj(), hand.fingers().len());
     /// ```
+    ///
+    /// A mesh that cannot be used is left out with a warning, which this
+    /// function drops; [`Model::from_urdf_file_with`] returns the warnings
+    /// and can make them errors.
     pub fn from_urdf_file(path: &Path) -> Result<Model> {
+        Ok(Model::from_urdf_file_with(path, &UrdfOptions::default())?.model)
+    }
+
+    /// [`Model::from_urdf_file`] with options, returning the warnings.
+    ///
+    /// ```no_run
+    /// use hand_kinematics::{Model, UrdfOptions};
+    /// let load = Model::from_urdf_file_with("hand.urdf".as_ref(), &UrdfOptions::default()).unwrap();
+    /// for w in &load.warnings {
+    ///     eprintln!("warning: {w}");
+    /// }
+    /// ```
+    pub fn from_urdf_file_with(path: &Path, options: &UrdfOptions) -> Result<UrdfLoad> {
         let xml = std::fs::read_to_string(path).map_err(|e| KinematicsError::Io {
             path: path.display().to_string(),
             message: e.to_string(),
@@ -62,7 +108,7 @@ impl Model {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
-        Model::from_urdf_str(&xml, Some(&dir), &path.display().to_string())
+        Model::from_urdf_str_with(&xml, Some(&dir), &path.display().to_string(), options)
     }
 
     /// Builds a model from URDF text (see the module documentation for the
@@ -73,8 +119,8 @@ impl Model {
     /// Errors name the offending item: malformed XML
     /// ([`KinematicsError::Parse`]), unknown parent or child link, a link with
     /// two parents, several or no root links, a cycle, a non-finite number,
-    /// an unsupported joint type, a mimic of a missing joint, a missing or
-    /// unreadable mesh file.
+    /// an unsupported joint type, a mimic of a missing joint. A mesh that
+    /// cannot be used is left out (see [`Model::from_urdf_str_with`]).
     ///
     /// ```
     /// use hand_kinematics::Model;
@@ -88,6 +134,18 @@ impl Model {
     /// assert_eq!((model.nj(), model.fingers()[0].name.as_str()), (1, "tip"));
     /// ```
     pub fn from_urdf_str(xml: &str, mesh_dir: Option<&Path>, source_name: &str) -> Result<Model> {
+        Ok(Model::from_urdf_str_with(xml, mesh_dir, source_name, &UrdfOptions::default())?.model)
+    }
+
+    /// [`Model::from_urdf_str`] with options, returning the warnings (one
+    /// per collision mesh left out, naming the file and the link); with
+    /// [`UrdfOptions::strict_meshes`] such a mesh is an error instead.
+    pub fn from_urdf_str_with(
+        xml: &str,
+        mesh_dir: Option<&Path>,
+        source_name: &str,
+        options: &UrdfOptions,
+    ) -> Result<UrdfLoad> {
         let robot = urdf_rs::read_from_string(xml).map_err(|e| KinematicsError::Parse {
             source_name: source_name.to_string(),
             message: e.to_string(),
@@ -97,11 +155,17 @@ impl Model {
         } else {
             robot.name.clone()
         };
-        Loader {
+        let mut loader = Loader {
             robot: &robot,
             mesh_dir,
-        }
-        .build(name)
+            strict: options.strict_meshes,
+            warnings: Vec::new(),
+        };
+        let model = loader.build(name)?;
+        Ok(UrdfLoad {
+            model,
+            warnings: loader.warnings,
+        })
     }
 }
 
@@ -116,6 +180,8 @@ struct Placed {
 struct Loader<'a> {
     robot: &'a urdf_rs::Robot,
     mesh_dir: Option<&'a Path>,
+    strict: bool,
+    warnings: Vec<String>,
 }
 
 /// The kinematic tree of a URDF: the root link and the joints in depth-first
@@ -129,7 +195,7 @@ struct Tree {
 }
 
 impl Loader<'_> {
-    fn build(&self, name: String) -> Result<Model> {
+    fn build(&mut self, name: String) -> Result<Model> {
         let tree = self.tree()?;
         let links = &self.robot.links;
         let joints = &self.robot.joints;
@@ -142,6 +208,9 @@ impl Loader<'_> {
             pose: Pose::identity(),
         });
         let mut link_order = vec![tree.root];
+        // Per body (joint index): its own link and its joint placement.
+        let mut body_link: Vec<usize> = Vec::new();
+        let mut body_placement: Vec<Pose> = Vec::new();
         for &j in &tree.order {
             let joint = &joints[j];
             let parent = placed[tree.parent_link[j]].ok_or_else(|| {
@@ -181,6 +250,8 @@ impl Loader<'_> {
                         inertia,
                         dynamics: dynamics(joint)?,
                     })?;
+                    body_link.push(tree.child_link[j]);
+                    body_placement.push(placement);
                     Placed {
                         body: Some(index),
                         pose: Pose::identity(),
@@ -199,43 +270,150 @@ impl Loader<'_> {
             placed[tree.child_link[j]] = Some(here);
             link_order.push(tree.child_link[j]);
         }
+        let nb = body_link.len();
+        let mut carries_joint = vec![false; nb];
+        for &j in &tree.order {
+            if let (Some(Placed { body: Some(b), .. }), true) = (
+                placed[tree.parent_link[j]],
+                joints[j].joint_type != urdf_rs::JointType::Fixed,
+            ) {
+                carries_joint[b] = true;
+            }
+        }
+        // The tip link of each leaf body (see `crate::fingertip`).
+        let mut tip_link: Vec<Option<usize>> = vec![None; nb];
+        for (b, tip) in tip_link.iter_mut().enumerate() {
+            if carries_joint[b] {
+                continue;
+            }
+            let candidates: Vec<usize> = link_order
+                .iter()
+                .copied()
+                .filter(|&l| {
+                    l != body_link[b]
+                        && tree.children[l].is_empty()
+                        && matches!(placed[l], Some(Placed { body: Some(x), .. }) if x == b)
+                })
+                .collect();
+            *tip = candidates
+                .iter()
+                .copied()
+                .find(|&l| links[l].name.to_ascii_lowercase().contains("tip"))
+                .or_else(|| {
+                    candidates
+                        .iter()
+                        .copied()
+                        .fold(None, |best: Option<usize>, l| {
+                            let r = |l: usize| {
+                                placed[l].map_or(0.0, |p| p.pose.translation.vector.norm())
+                            };
+                            match best {
+                                Some(b) if r(b) >= r(l) => Some(b),
+                                _ => Some(l),
+                            }
+                        })
+                });
+        }
         let mut geometry_names: HashSet<String> = HashSet::new();
-        let mut finger_names: HashSet<String> = HashSet::new();
+        let mut body_shapes: Vec<Vec<(Pose, Shape)>> = vec![Vec::new(); nb];
+        let mut link_frame = vec![usize::MAX; links.len()];
         for &l in &link_order {
             let link = &links[l];
             let Some(at) = placed[l] else { continue };
-            let is_tip = tree.children[l].is_empty() && at.body.is_some();
-            let kind = if is_tip {
+            let kind = if tip_link.contains(&Some(l)) {
                 FrameKind::Fingertip
+            } else if l != tree.root
+                && at.body.is_none_or(|b| body_link[b] != l)
+                && tree.children[l].is_empty()
+            {
+                FrameKind::Operational
             } else {
                 FrameKind::Body
             };
-            let frame = builder.add_frame(link.name.clone(), at.body, at.pose, kind)?;
-            if is_tip {
-                let short = finger_name(&link.name);
-                let name = if finger_names.contains(&short) {
-                    link.name.clone()
-                } else {
-                    short
-                };
-                finger_names.insert(name.clone());
-                builder.add_finger(name, frame)?;
-            }
+            link_frame[l] = builder.add_frame(link.name.clone(), at.body, at.pose, kind)?;
             for (k, collision) in link.collision.iter().enumerate() {
                 let name = match &collision.name {
                     Some(n) if !n.is_empty() && !geometry_names.contains(n) => n.clone(),
                     _ => format!("{}/collision{k}", link.name),
                 };
-                geometry_names.insert(name.clone());
                 let what = format!("collision {k} of link `{}`", link.name);
                 let origin = pose(&format!("origin of {what}"), &collision.origin)?;
+                let shape = match self.shape(&what, &collision.geometry)? {
+                    Ok(shape) => shape,
+                    Err(e) if self.strict => return Err(e),
+                    Err(e) => {
+                        self.warnings.push(format!(
+                            "{e}; link `{}` gets no collision shape for it",
+                            link.name
+                        ));
+                        continue;
+                    }
+                };
+                geometry_names.insert(name.clone());
+                let placement = at.pose * origin;
+                if let Some(b) = at.body {
+                    body_shapes[b].push((placement, shape.clone()));
+                }
                 builder.add_geometry(Geometry {
                     name,
                     parent: at.body,
-                    placement: at.pose * origin,
-                    shape: self.shape(&what, &link.name, &collision.geometry)?,
+                    placement,
+                    shape,
                 })?;
             }
+        }
+        // Fingers, in the file order of their tip (or distal) link.
+        let mut fingers: Vec<(usize, usize, bool)> = Vec::new();
+        for b in (0..nb).filter(|&b| !carries_joint[b]) {
+            let distal = body_link[b];
+            let (frame, estimated, at_link) = match tip_link[b] {
+                Some(l) => (link_frame[l], false, l),
+                None => {
+                    if body_shapes[b].is_empty() {
+                        body_shapes[b] = self.visual_shapes(b, &placed, &link_order)?;
+                    }
+                    let shapes: Vec<(Pose, &Shape)> =
+                        body_shapes[b].iter().map(|(p, s)| (*p, s)).collect();
+                    let p = body_placement[b];
+                    let fallback = p.rotation.inverse() * p.translation.vector;
+                    let frame = match estimate_tip(&shapes, fallback) {
+                        Some(tip) => {
+                            let stem = &links[distal].name;
+                            let taken = |n: &str| links.iter().any(|l| l.name == n);
+                            let name = [format!("{stem}_tip"), format!("{stem}_estimated_tip")]
+                                .into_iter()
+                                .find(|n| !taken(n))
+                                .unwrap_or_else(|| format!("{stem}_estimated_tip_{b}"));
+                            builder.add_frame(
+                                name,
+                                Some(b),
+                                Pose::translation(tip.x, tip.y, tip.z),
+                                FrameKind::Fingertip,
+                            )?
+                        }
+                        None => {
+                            builder.set_frame_kind(link_frame[distal], FrameKind::Fingertip);
+                            link_frame[distal]
+                        }
+                    };
+                    (frame, true, distal)
+                }
+            };
+            let position = link_order.iter().position(|&l| l == at_link).unwrap_or(0);
+            fingers.push((position, frame, estimated));
+        }
+        fingers.sort_by_key(|f| f.0);
+        let mut finger_names: HashSet<String> = HashSet::new();
+        for (_, frame, estimated) in fingers {
+            let tip_name = builder.frame_name(frame).to_string();
+            let short = finger_name(&tip_name);
+            let name = if finger_names.contains(&short) {
+                tip_name
+            } else {
+                short
+            };
+            finger_names.insert(name.clone());
+            builder.add_finger_with_tip(name, frame, estimated)?;
         }
         for joint in joints {
             let Some(mimic) = &joint.mimic else { continue };
@@ -345,7 +523,40 @@ impl Loader<'_> {
         })
     }
 
-    fn shape(&self, what: &str, link: &str, geometry: &urdf_rs::Geometry) -> Result<Shape> {
+    /// The shapes of the `<visual>` elements of the links of body `b` (in the
+    /// body frame), for a distal body without collision geometry; visuals
+    /// that cannot be used are skipped (they are not collision geometry).
+    fn visual_shapes(
+        &self,
+        b: usize,
+        placed: &[Option<Placed>],
+        link_order: &[usize],
+    ) -> Result<Vec<(Pose, Shape)>> {
+        let mut shapes = Vec::new();
+        for &l in link_order {
+            let Some(at) = placed[l] else { continue };
+            if at.body != Some(b) {
+                continue;
+            }
+            let link = &self.robot.links[l];
+            for (k, visual) in link.visual.iter().enumerate() {
+                let what = format!("visual {k} of link `{}`", link.name);
+                let origin = pose(&format!("origin of {what}"), &visual.origin)?;
+                if let Ok(Ok(shape)) = self.shape(&what, &visual.geometry) {
+                    shapes.push((at.pose * origin, shape));
+                }
+            }
+        }
+        Ok(shapes)
+    }
+
+    /// The shape of a `<geometry>`: `Err` for a bad primitive, `Ok(Err(e))`
+    /// for a mesh that cannot be used (the caller warns or fails).
+    fn shape(
+        &self,
+        what: &str,
+        geometry: &urdf_rs::Geometry,
+    ) -> Result<std::result::Result<Shape, KinematicsError>> {
         let positive = |name: &str, values: &[f64]| -> Result<()> {
             check_finite(&format!("{name} of {what}"), values)?;
             if values.iter().any(|&v| v <= 0.0) {
@@ -356,7 +567,7 @@ impl Loader<'_> {
             }
             Ok(())
         };
-        Ok(match geometry {
+        Ok(Ok(match geometry {
             urdf_rs::Geometry::Box { size } => {
                 positive("box size", &size.0)?;
                 Shape::Cuboid {
@@ -391,36 +602,44 @@ impl Loader<'_> {
             urdf_rs::Geometry::Mesh { filename, scale } => {
                 let scale = scale.map_or(Vector3::repeat(1.0), |s| Vector3::from(s.0));
                 check_finite(&format!("mesh scale of {what}"), scale.as_slice())?;
-                let path = self.resolve_mesh(link, filename)?;
-                let is_obj = path
-                    .extension()
-                    .and_then(|e| e.to_str())
-                    .is_some_and(|e| e.eq_ignore_ascii_case("obj"));
-                if !is_obj {
-                    return Err(KinematicsError::Unsupported(format!(
-                        "collision mesh `{filename}` of link `{link}`: only Wavefront OBJ meshes \
-                         are read"
-                    )));
-                }
-                let text = std::fs::read_to_string(&path).map_err(|e| KinematicsError::Io {
-                    path: path.display().to_string(),
-                    message: format!("collision mesh `{filename}` of link `{link}`: {e}"),
-                })?;
-                Shape::ConvexHull {
-                    vertices: read_obj_vertices(&text, scale, &path.display().to_string())?,
-                }
+                return Ok(self.mesh(what, filename, scale));
             }
-        })
+        }))
+    }
+
+    /// The convex hull of a mesh file (OBJ or STL, by extension), scaled.
+    /// Errors name the file and `what` (the element and its link).
+    fn mesh(&self, what: &str, filename: &str, scale: Vector3<f64>) -> Result<Shape> {
+        let path = self.resolve_mesh(what, filename)?;
+        let extension = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        let source = path.display().to_string();
+        let bytes = std::fs::read(&path).map_err(|e| KinematicsError::Io {
+            path: source.clone(),
+            message: format!("mesh `{filename}` of {what}: {e}"),
+        })?;
+        let vertices = match extension.as_deref() {
+            Some("obj") => read_obj_vertices(&String::from_utf8_lossy(&bytes), scale, &source)?,
+            Some("stl") => read_stl_vertices(&bytes, scale, &source)?,
+            _ => {
+                return Err(KinematicsError::Unsupported(format!(
+                    "mesh `{filename}` of {what}: only Wavefront OBJ and STL meshes are read"
+                )))
+            }
+        };
+        Ok(Shape::ConvexHull { vertices })
     }
 
     /// The file a mesh name refers to: `file://` and absolute paths as they
     /// are; relative paths under `mesh_dir`; `package://<pkg>/<rest>` as the
     /// first existing of `mesh_dir/<rest>`, `mesh_dir/<pkg>/<rest>` and
     /// `A/<rest>` for the ancestors `A` of `mesh_dir` named `<pkg>`.
-    fn resolve_mesh(&self, link: &str, filename: &str) -> Result<PathBuf> {
+    fn resolve_mesh(&self, what: &str, filename: &str) -> Result<PathBuf> {
         let missing = |message: String| KinematicsError::Io {
             path: filename.to_string(),
-            message: format!("collision mesh of link `{link}`: {message}"),
+            message: format!("mesh of {what}: {message}"),
         };
         if let Some(path) = filename.strip_prefix("file://") {
             return Ok(PathBuf::from(path));
