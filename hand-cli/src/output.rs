@@ -118,6 +118,19 @@ pub struct DexterityRecord {
     pub manipulability: f64,
 }
 
+/// One finger of a `dexhand eval` document: its name and the frame its
+/// fingertip results are keyed by.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct EvalFinger {
+    /// Finger name.
+    pub name: String,
+    /// Name of its tip frame (the key of `fingertip_jacobians` and
+    /// `dexterity` in every state).
+    pub tip_frame: String,
+    /// True when the tip was estimated from the distal geometry.
+    pub tip_estimated: bool,
+}
+
 /// One output state of `dexhand eval`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct StateOutput {
@@ -125,9 +138,9 @@ pub struct StateOutput {
     pub q: Vec<f64>,
     /// Frame name → 4×4 row-major world pose matrix (metres).
     pub frames: BTreeMap<String, [[f64; 4]; 4]>,
-    /// Finger name → 6 × nq row-major fingertip Jacobian.
+    /// Tip frame name → 6 × nq row-major Jacobian of that frame.
     pub fingertip_jacobians: BTreeMap<String, Vec<Vec<f64>>>,
-    /// Finger name → dexterity of its fingertip.
+    /// Tip frame name → dexterity of its finger.
     pub dexterity: BTreeMap<String, DexterityRecord>,
     /// Rigid-body dynamics at the state (fields inline in the state object).
     #[serde(flatten, default)]

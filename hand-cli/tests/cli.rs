@@ -216,7 +216,18 @@ fn eval_writes_frames_jacobians_and_dexterity_per_state_equal_to_the_library() {
         out_path.to_str().unwrap(),
     ]);
     let out: Value = serde_json::from_str(&std::fs::read_to_string(&out_path).unwrap()).unwrap();
-    let out = out.as_array().unwrap();
+    // Each finger once, with the tip frame its results are keyed by.
+    let fingers = out["fingers"].as_array().unwrap();
+    assert_eq!(fingers.len(), model.fingers().len());
+    for (listed, finger) in fingers.iter().zip(model.fingers()) {
+        assert_eq!(listed["name"], finger.name.as_str());
+        assert_eq!(
+            listed["tip_frame"],
+            model.frames()[finger.tip_frame].name.as_str()
+        );
+        assert_eq!(listed["tip_estimated"], false);
+    }
+    let out = out["states"].as_array().unwrap();
     assert_eq!(out.len(), 2);
     let mut data = Data::new(&model);
     let mut jacobian = Matrix6xX::zeros(nq);
@@ -238,7 +249,8 @@ fn eval_writes_frames_jacobians_and_dexterity_per_state_equal_to_the_library() {
         assert_eq!(jacobians.len(), model.fingers().len());
         for finger in model.fingers() {
             frame_jacobian(&model, &data, finger.tip_frame, &mut jacobian).unwrap();
-            let m = rows(&jacobians[&finger.name]);
+            let tip = &model.frames()[finger.tip_frame].name;
+            let m = rows(&jacobians[tip]);
             assert_eq!(m.len(), 6);
             for (i, row) in m.iter().enumerate() {
                 assert_eq!(row.len(), nq);
@@ -250,7 +262,8 @@ fn eval_writes_frames_jacobians_and_dexterity_per_state_equal_to_the_library() {
         let dexterity = state["dexterity"].as_object().unwrap();
         assert_eq!(dexterity.len(), model.fingers().len());
         for (f, finger) in model.fingers().iter().enumerate() {
-            let got = &dexterity[&finger.name];
+            let tip = &model.frames()[finger.tip_frame].name;
+            let got = &dexterity[tip];
             let eta = got["inverse_condition"].as_f64().unwrap();
             let w = got["manipulability"].as_f64().unwrap();
             // The library's measure...
@@ -259,7 +272,7 @@ fn eval_writes_frames_jacobians_and_dexterity_per_state_equal_to_the_library() {
             assert_relative_eq!(w, expected.manipulability, epsilon = 1e-15);
             // ...and the singular values of the printed Jacobian's linear
             // rows on the finger's own columns.
-            let m = rows(&jacobians[&finger.name]);
+            let m = rows(&jacobians[tip]);
             let j = DMatrix::from_fn(3, finger.coordinates.len(), |r, c| {
                 m[r][finger.coordinates[c]]
             });
@@ -276,7 +289,7 @@ fn eval_writes_frames_jacobians_and_dexterity_per_state_equal_to_the_library() {
         states_path.to_str().unwrap(),
     ]))
     .unwrap();
-    assert_eq!(printed.as_array().unwrap().len(), 2);
+    assert_eq!(printed["states"].as_array().unwrap().len(), 2);
 }
 
 #[test]

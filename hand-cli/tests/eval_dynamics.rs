@@ -14,7 +14,8 @@ use hand_dynamics::{
 use hand_kinematics::{builtin, Model};
 use serde_json::{json, Value};
 
-/// Runs `dexhand eval MODEL --states <states>` and returns the parsed list.
+/// Runs `dexhand eval MODEL --states <states>` and returns the parsed list
+/// of states.
 fn eval(model: &str, states: &Value, dir: &str) -> Vec<Value> {
     let path = scratch(dir).join("states.json");
     std::fs::write(&path, states.to_string()).unwrap();
@@ -24,8 +25,7 @@ fn eval(model: &str, states: &Value, dir: &str) -> Vec<Value> {
         "eval failed: {}",
         String::from_utf8_lossy(&output.stderr)
     );
-    serde_json::from_slice::<Value>(&output.stdout)
-        .unwrap()
+    serde_json::from_slice::<Value>(&output.stdout).unwrap()["states"]
         .as_array()
         .unwrap()
         .clone()

@@ -1,6 +1,11 @@
 //! `dexhand eval MODEL --states states.json [-o out.json]`: per-state frame
 //! poses, fingertip Jacobians and finger dexterity, as JSON, plus the
 //! dynamics of each state (see [`crate::output::DynamicsRecord`]).
+//!
+//! The document is `{"fingers": [{"name", "tip_frame", "tip_estimated"}, …],
+//! "states": [state, …]}` with one state object per line; each state keys its
+//! `fingertip_jacobians` and `dexterity` by the tip frame's name, the frame
+//! the Jacobian is taken at (the `fingers` list maps names to frames once).
 
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -14,15 +19,20 @@ use hand_kinematics::{
 use nalgebra::Matrix6xX;
 
 use crate::commands::dynamics_output::evaluate_dynamics;
-use crate::commands::{load_model, read_text, write_text};
+use crate::commands::{load_model_with, read_text, write_text, ModelOptions};
 use crate::error::{CliError, CliResult};
-use crate::output::{matrix_rows, pose_matrix, DexterityRecord, StateInput, StateOutput};
+use crate::output::{
+    matrix_rows, pose_matrix, DexterityRecord, EvalFinger, StateInput, StateOutput,
+};
 
 /// Arguments of `dexhand eval`.
 #[derive(Debug, Args)]
 pub struct EvalArgs {
     /// Built-in model name, D-H hand file (.toml/.json) or .urdf.
     pub model: String,
+    /// Fingertip overrides and mesh strictness.
+    #[command(flatten)]
+    pub model_options: ModelOptions,
     /// JSON file with a list of states `[{"q": [...], "qd": [...], ...}, ...]`.
     #[arg(long)]
     pub states: PathBuf,
@@ -33,7 +43,7 @@ pub struct EvalArgs {
 
 /// Reads the states, evaluates each, writes the JSON list of results.
 pub fn run(args: &EvalArgs, out: &mut dyn Write) -> CliResult<()> {
-    let model = load_model(&args.model)?;
+    let model = load_model_with(&args.model, &args.model_options)?;
     let text = read_text("states file", &args.states)?;
     let states: Vec<StateInput> = serde_json::from_str(&text).map_err(|e| CliError::Parse {
         what: "states file".into(),
@@ -41,20 +51,38 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> CliResult<()> {
         message: e.to_string(),
     })?;
     let results = evaluate_states(&model, &states)?;
-    let json = one_state_per_line(&results)?;
+    let json = eval_document(&model, &results)?;
     match &args.out {
         Some(path) => write_text("output file", path, &json),
         None => Ok(write!(out, "{json}")?),
     }
 }
 
-/// A JSON list with one compact state object per line.
-fn one_state_per_line(results: &[StateOutput]) -> CliResult<String> {
-    let lines = results
+/// The `eval` document: the finger list (one finger per line), then the
+/// states, one compact state object per line.
+fn eval_document(model: &Model, results: &[StateOutput]) -> CliResult<String> {
+    let fingers = model
+        .fingers()
         .iter()
-        .map(|r| serde_json::to_string(r).map_err(std::io::Error::other))
+        .map(|f| {
+            compact(&EvalFinger {
+                name: f.name.clone(),
+                tip_frame: model.frames()[f.tip_frame].name.clone(),
+                tip_estimated: f.tip_estimated,
+            })
+        })
         .collect::<Result<Vec<_>, _>>()?;
-    Ok(format!("[\n{}\n]\n", lines.join(",\n")))
+    let states = results.iter().map(compact).collect::<Result<Vec<_>, _>>()?;
+    Ok(format!(
+        "{{\"fingers\": [\n{}\n],\n\"states\": [\n{}\n]}}\n",
+        fingers.join(",\n"),
+        states.join(",\n")
+    ))
+}
+
+/// Compact one-line JSON of a value.
+fn compact<T: serde::Serialize>(value: &T) -> CliResult<String> {
+    Ok(serde_json::to_string(value).map_err(std::io::Error::other)?)
 }
 
 /// Checks an optional state vector: length nq, finite entries.
@@ -117,11 +145,12 @@ pub fn evaluate_state(
     let mut fingertip_jacobians = BTreeMap::new();
     let mut dexterity = BTreeMap::new();
     for (f, finger) in model.fingers().iter().enumerate() {
+        let tip = &model.frames()[finger.tip_frame].name;
         frame_jacobian(model, data, finger.tip_frame, jacobian)?;
-        fingertip_jacobians.insert(finger.name.clone(), matrix_rows(jacobian));
+        fingertip_jacobians.insert(tip.clone(), matrix_rows(jacobian));
         let d = finger_dexterity(model, data, f, JacobianPart::Translational)?;
         dexterity.insert(
-            finger.name.clone(),
+            tip.clone(),
             DexterityRecord {
                 inverse_condition: d.inverse_condition,
                 manipulability: d.manipulability,

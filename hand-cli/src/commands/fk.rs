@@ -5,7 +5,7 @@ use std::io::Write;
 use clap::Args;
 use hand_kinematics::{forward_kinematics, Data, Model};
 
-use crate::commands::{load_model, parse_configuration};
+use crate::commands::{load_model_with, parse_configuration, ModelOptions};
 use crate::error::CliResult;
 use crate::output::{FkReport, PoseRecord};
 
@@ -14,6 +14,9 @@ use crate::output::{FkReport, PoseRecord};
 pub struct FkArgs {
     /// Built-in model name, D-H hand file (.toml/.json) or .urdf.
     pub model: String,
+    /// Fingertip overrides and mesh strictness.
+    #[command(flatten)]
+    pub model_options: ModelOptions,
     /// Posture: nq comma-separated values (rad / m), neutral posture if absent.
     #[arg(long, allow_hyphen_values = true)]
     pub q: Option<String>,
@@ -30,7 +33,7 @@ pub struct FkArgs {
 
 /// Runs forward kinematics and prints the fingertip (and frame) poses.
 pub fn run(args: &FkArgs, out: &mut dyn Write) -> CliResult<()> {
-    let model = load_model(&args.model)?;
+    let model = load_model_with(&args.model, &args.model_options)?;
     let q = parse_configuration(&model, args.q.as_deref(), args.deg)?;
     let report = fk_report(&model, &q, args.all_frames)?;
     if args.json {

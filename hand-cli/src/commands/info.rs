@@ -5,7 +5,7 @@ use std::io::Write;
 use clap::Args;
 use hand_kinematics::{FrameKind, JointKind, JointLimits, Model, Shape};
 
-use crate::commands::load_model;
+use crate::commands::{load_model_with, ModelOptions};
 use crate::error::CliResult;
 
 /// Arguments of `dexhand info`.
@@ -13,11 +13,14 @@ use crate::error::CliResult;
 pub struct InfoArgs {
     /// Built-in model name, D-H hand file (.toml/.json) or .urdf.
     pub model: String,
+    /// Fingertip overrides and mesh strictness.
+    #[command(flatten)]
+    pub model_options: ModelOptions,
 }
 
 /// Prints the model summary.
 pub fn run(args: &InfoArgs, out: &mut dyn Write) -> CliResult<()> {
-    let model = load_model(&args.model)?;
+    let model = load_model_with(&args.model, &args.model_options)?;
     write_info(&model, out)
 }
 
@@ -133,7 +136,10 @@ pub fn write_info(model: &Model, out: &mut dyn Write) -> CliResult<()> {
             p.z
         )?;
     }
-    writeln!(out, "fingers:")?;
+    writeln!(
+        out,
+        "fingers (a tip marked estimated is the far end of the distal link's geometry):"
+    )?;
     for finger in model.fingers() {
         let joints: Vec<&str> = finger
             .joints
@@ -141,11 +147,17 @@ pub fn write_info(model: &Model, out: &mut dyn Write) -> CliResult<()> {
             .map(|&j| model.joints()[j].name.as_str())
             .collect();
         let coords: Vec<String> = finger.coordinates.iter().map(|c| format!("q{c}")).collect();
+        let tip = &model.frames()[finger.tip_frame].name;
+        let tip = if finger.tip_estimated {
+            format!("{tip} (estimated)")
+        } else {
+            tip.clone()
+        };
         writeln!(
             out,
             "  {:<10} tip {:<16} joints {} | coordinates {}",
             finger.name,
-            model.frames()[finger.tip_frame].name,
+            tip,
             joints.join(", "),
             coords.join(", ")
         )?;

@@ -16,13 +16,59 @@ pub mod workspace;
 
 use std::path::Path;
 
-use hand_kinematics::{builtin, JointKind, Model};
+use clap::Args;
+use hand_kinematics::{builtin, JointKind, Model, UrdfOptions};
+use nalgebra::Vector3;
 
 use crate::error::{CliError, CliResult};
 
-/// Loads MODEL: a built-in name, a D-H hand file (`.toml`/`.json`) or a `.urdf`.
+/// Loads MODEL: a built-in name, a D-H hand file (`.toml`/`.json`) or a
+/// `.urdf`. Meshes the URDF loader had to leave out are reported on standard
+/// error, one `warning:` line each.
 pub fn load_model(name: &str) -> CliResult<Model> {
-    Ok(builtin::load(name)?)
+    load_model_with(name, &ModelOptions::default())
+}
+
+/// How the commands that take a MODEL load it: fingertip overrides and
+/// strict meshes (flattened into their arguments).
+#[derive(Debug, Clone, Default, Args)]
+pub struct ModelOptions {
+    /// Put the tip of finger FINGER (its name or its tip frame's name) at
+    /// frame or link FRAME (repeatable), overriding the URDF rule.
+    #[arg(long = "tip", value_name = "FINGER=FRAME")]
+    pub tips: Vec<String>,
+    /// Fail on a collision mesh that cannot be used instead of warning.
+    #[arg(long)]
+    pub strict_meshes: bool,
+}
+
+/// Loads MODEL as [`load_model`] does, then applies `--tip FINGER=FRAME`
+/// with [`Model::set_fingertip`] (zero offset: the tip is FRAME itself).
+pub fn load_model_with(name: &str, options: &ModelOptions) -> CliResult<Model> {
+    let tips = options
+        .tips
+        .iter()
+        .map(|tip| {
+            tip.split_once('=')
+                .map(|(f, t)| (f.trim(), t.trim()))
+                .filter(|(f, t)| !f.is_empty() && !t.is_empty())
+                .ok_or_else(|| CliError::argument("--tip", format!("`{tip}` is not FINGER=FRAME")))
+        })
+        .collect::<CliResult<Vec<_>>>()?;
+    let urdf = UrdfOptions {
+        strict_meshes: options.strict_meshes,
+    };
+    let load = builtin::load_with(name, &urdf)?;
+    for warning in &load.warnings {
+        eprintln!("warning: {warning}");
+    }
+    let mut model = load.model;
+    for (finger, frame) in tips {
+        model
+            .set_fingertip(finger, frame, Vector3::zeros())
+            .map_err(|e| CliError::argument("--tip", e.to_string()))?;
+    }
+    Ok(model)
 }
 
 /// Parses a comma-separated list of numbers given to `argument`

@@ -19,7 +19,7 @@ use hand_dynamics::{DynamicsData, IntegratorKind, Simulator, Trajectory};
 use hand_kinematics::{JointKind, Model};
 
 use crate::commands::simulate_plot::plot_trajectory;
-use crate::commands::{load_model, parse_list, write_text};
+use crate::commands::{parse_list, write_text};
 use crate::error::{CliError, CliResult};
 
 /// The integrator chosen on the command line.
@@ -60,6 +60,9 @@ pub enum LawChoice {
 pub struct SimulateArgs {
     /// Built-in model name, D-H hand file (.toml/.json) or .urdf.
     pub model: String,
+    /// Fingertip overrides and mesh strictness.
+    #[command(flatten)]
+    pub model_options: crate::commands::ModelOptions,
     /// Simulated time (s).
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub duration: f64,
@@ -282,7 +285,7 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> CliResult<()> {
     check_number("--duration", args.duration, true)?;
     check_number("--kp", args.kp, false)?;
     check_number("--kd", args.kd, false)?;
-    let model = load_model(&args.model)?;
+    let model = crate::commands::load_model_with(&args.model, &args.model_options)?;
     let constant = match &args.torque {
         Some(text) => parse_torques(&model, text)?,
         None => vec![0.0; model.nq()],
