@@ -13,12 +13,13 @@
 //!   **frames, not fingers** ([`FrameKind::Operational`]).
 //! - **Tip link**: the leaf links merged into the leaf body through fixed
 //!   joints (a fixed child link past the last movable joint) are the
-//!   candidates. The first (in file order) whose name contains `tip` is the
+//!   candidates. The first (depth-first, children in file order) whose name
+//!   contains `tip` (any case) is the
 //!   tip; failing that, the one farthest from the body origin. The finger is
 //!   named after the tip link without a trailing `_tip_head` or `_tip`.
 //! - **Estimated tip** (no such link): the tip is put at the far end of the
 //!   distal body's geometry along the finger, flagged
-//!   [`Finger::tip_estimated`], in a new frame `<distal link>_tip` (or
+//!   [`crate::Finger::tip_estimated`], in a new frame `<distal link>_tip` (or
 //!   `<distal link>_estimated_tip` when that name is taken) on the distal body,
 //!   with the body's orientation; see [`estimate_tip`] for the exact point.
 //!   The geometry is the body's collision geometry, or, when it has none,
