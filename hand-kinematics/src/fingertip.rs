@@ -14,9 +14,9 @@
 //! - **Tip link**: the leaf links merged into the leaf body through fixed
 //!   joints (a fixed child link past the last movable joint) are the
 //!   candidates. The first (depth-first, children in file order) whose name
-//!   contains `tip` (any case) is the
-//!   tip; failing that, the one farthest from the body origin. The finger is
-//!   named after the tip link without a trailing `_tip_head` or `_tip`.
+//!   contains `tip` (any case) is the tip; failing that, the one farthest
+//!   from the body origin. The finger is named after the tip link without a
+//!   trailing `_tip_head` or `_tip`.
 //! - **Estimated tip** (no such link): the tip is put at the far end of the
 //!   distal body's geometry along the finger, flagged
 //!   [`crate::Finger::tip_estimated`], in a new frame `<distal link>_tip` (or
