@@ -33,7 +33,13 @@ pub struct Coordinate {
 /// ([`crate::HandFile`]), from a URDF ([`Model::from_urdf_file`]) or take a
 /// built-in one ([`crate::builtin`]). A model is immutable and cheap to share
 /// (`Clone + Send + Sync`); per-call buffers live in [`crate::Data`].
+///
+/// Deserializing validates: a `Model` read by serde (a `model.json`, say)
+/// goes through [`Model::validate`] (`#[serde(try_from = …)]`), so a
+/// tampered file is an error naming the offending item, never a model that
+/// panics on an out-of-range index later.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "UncheckedModel")]
 pub struct Model {
     /// Model name.
     pub name: String,
@@ -45,6 +51,43 @@ pub struct Model {
     pub(crate) fingers: Vec<Finger>,
     pub(crate) geometries: Vec<Geometry>,
     pub(crate) gravity: Vector3<f64>,
+}
+
+/// The fields of a [`Model`] as serde reads them, before
+/// [`Model::validate`]; only [`TryFrom`] turns one into a `Model`.
+#[derive(Deserialize)]
+struct UncheckedModel {
+    name: String,
+    base_name: String,
+    base_inertia: LinkInertia,
+    joints: Vec<Joint>,
+    coordinates: Vec<Coordinate>,
+    frames: Vec<Frame>,
+    fingers: Vec<Finger>,
+    geometries: Vec<Geometry>,
+    gravity: Vector3<f64>,
+}
+
+impl TryFrom<UncheckedModel> for Model {
+    type Error = KinematicsError;
+
+    /// The model of the deserialized fields if [`Model::validate`] accepts
+    /// it, else its error.
+    fn try_from(m: UncheckedModel) -> Result<Self> {
+        let model = Model {
+            name: m.name,
+            base_name: m.base_name,
+            base_inertia: m.base_inertia,
+            joints: m.joints,
+            coordinates: m.coordinates,
+            frames: m.frames,
+            fingers: m.fingers,
+            geometries: m.geometries,
+            gravity: m.gravity,
+        };
+        model.validate()?;
+        Ok(model)
+    }
 }
 
 impl Model {
@@ -884,6 +927,52 @@ fn validate_inertia(what: &str, inertia: &LinkInertia) -> Result<()> {
 mod validate_tests {
     use super::*;
 
+    /// A model read by serde is validated: a tampered `model.json` (an
+    /// out-of-range index in each of joints, coordinates, frames and
+    /// fingers) is an error naming the item, where the unvalidated model
+    /// would panic on an index later; the untouched text reads back equal.
+    #[test]
+    fn deserializing_a_tampered_model_is_an_error_naming_the_item() {
+        let good = crate::builtin::seed_finger().unwrap();
+        let text = serde_json::to_string(&good).unwrap();
+        assert_eq!(serde_json::from_str::<Model>(&text).unwrap(), good);
+        type Tamper = (&'static str, fn(&mut serde_json::Value));
+        let cases: [Tamper; 5] = [
+            ("parent of joint `j3`", |m| {
+                m["joints"][2]["parent"] = 9.into()
+            }),
+            ("coupling of joint `j4`", |m| {
+                m["joints"][3]["coupling"]["coordinate"] = 7.into()
+            }),
+            ("coordinate `j1`", |m| {
+                m["coordinates"][0]["joint"] = 10_000.into()
+            }),
+            ("frame `finger_tip`", |m| {
+                let frames = m["frames"].as_array_mut().unwrap();
+                let tip = frames
+                    .iter_mut()
+                    .find(|f| f["name"] == "finger_tip")
+                    .unwrap();
+                tip["parent"] = 10_000.into();
+            }),
+            ("finger `finger`", |m| {
+                m["fingers"][0]["tip_frame"] = 50.into()
+            }),
+        ];
+        for (what, tamper) in cases {
+            let mut value: serde_json::Value = serde_json::from_str(&text).unwrap();
+            tamper(&mut value);
+            let err = serde_json::from_value::<Model>(value.clone())
+                .expect_err(what)
+                .to_string();
+            assert!(err.contains(what), "{what}: {err}");
+            let err = serde_json::from_str::<Model>(&value.to_string())
+                .expect_err(what)
+                .to_string();
+            assert!(err.contains(what), "{what} (from text): {err}");
+        }
+    }
+
     /// `validate` accepts every built-in model and refuses one corruption
     /// of each kind, naming the item.
     #[test]
@@ -945,6 +1034,18 @@ mod validate_tests {
             assert!(
                 err.contains(what),
                 "corruption {k}: `{err}` should name {what}"
+            );
+            // The same corruption in JSON is refused by serde, naming the
+            // item too (NaN and ∞ do not survive JSON: serde_json writes
+            // null, which fails as a type error instead).
+            let text = serde_json::to_string(&model).unwrap();
+            let err = serde_json::from_str::<Model>(&text)
+                .expect_err(what)
+                .to_string();
+            let non_finite = [2, 5, 7].contains(&k);
+            assert!(
+                non_finite || err.contains(what),
+                "corruption {k} through JSON: `{err}` should name {what}"
             );
         }
         let mut model = good.clone();
