@@ -8,13 +8,14 @@
 
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 use std::sync::Mutex;
 
 use crate::engine::{FmuState, Instance};
 use crate::error::{invalid, FmuError, Result};
 use crate::fmi2::Fmi2Logger;
 use crate::fmi3::Fmi3LogMessage;
+use crate::log_categories::{self, Category};
 
 /// `fmi2OK` / `fmi3OK`.
 pub(crate) const OK: c_int = 0;
@@ -41,23 +42,39 @@ pub(crate) enum Sink {
 }
 
 /// The logger half of a component: where messages go, the importer's
-/// environment pointer passed back with them, and the debug-trace switch.
+/// environment pointer passed back with them, and the categories that are
+/// on ([`crate::log_categories`]).
 pub(crate) struct Log {
     /// The callback.
     pub sink: Sink,
     /// `componentEnvironment` / `instanceEnvironment`.
     pub environment: *mut c_void,
-    /// Whether every call is traced in category `logAll`.
-    pub debug: AtomicBool,
+    /// The [`Selection`] of categories sent to the logger.
+    pub categories: AtomicU32,
 }
 
 impl Log {
-    /// Sends `message` (NUL bytes replaced) in `category` with `status`;
-    /// FMI 2 gets the format `"%s"` and the message as its argument, never
-    /// the message as a format string.
-    pub fn send(&self, status: c_int, category: &str, message: &str) {
+    /// A logger sending the [`log_categories::DEFAULT`] categories.
+    pub fn new(sink: Sink, environment: *mut c_void) -> Self {
+        Self {
+            sink,
+            environment,
+            categories: AtomicU32::new(log_categories::DEFAULT),
+        }
+    }
+
+    /// Sends `message` (NUL bytes replaced) in `category` with `status`
+    /// when that category is on; FMI 2 gets the format `"%s"` and the
+    /// message as its argument, never the message as a format string.
+    ///
+    /// Never called while the instance's engine lock is held ([`call`]):
+    /// the importer's logger may call back into the same instance.
+    pub fn send(&self, status: c_int, category: Category, message: &str) {
+        if self.categories.load(Ordering::Relaxed) & category.bit() == 0 {
+            return;
+        }
         let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
-        let category = CString::new(category).unwrap_or_default();
+        let category = CString::new(category.name()).unwrap_or_default();
         match &self.sink {
             Sink::Fmi2 {
                 logger: Some(logger),
@@ -89,7 +106,12 @@ impl Log {
 
     /// Sends `message` as an error in category `logStatusError`.
     pub fn error(&self, message: &str) {
-        self.send(ERROR, "logStatusError", message);
+        self.send(ERROR, Category::StatusError, message);
+    }
+
+    /// Sends `message` as fatal in category `logStatusFatal`.
+    pub fn fatal(&self, message: &str) {
+        self.send(FATAL, Category::StatusFatal, message);
     }
 }
 
@@ -101,54 +123,150 @@ struct Component {
     fatal: AtomicBool,
 }
 
-/// Runs `body` on the component `c`, named `function` (e.g. `fmi2DoStep`)
-/// in messages: NULL → Error; after an earlier panic → Fatal (logged);
-/// `Err` → Error with `"function: reason"` logged; a panic is caught
-/// (nothing unwinds across the ABI), logged with its text and → Fatal.
-pub(crate) fn call(
+#[cfg(test)]
+thread_local! {
+    /// Test hook: when set, the next [`call`] on this thread panics inside
+    /// its engine lock, as an index out of bounds in the engine would
+    /// (validated models leave no real way to panic; `crate::panic_tests`).
+    pub(crate) static PANIC_IN_NEXT_CALL: std::cell::Cell<bool> =
+        const { std::cell::Cell::new(false) };
+}
+
+/// Runs `body` on the component `c`, named `function` (e.g.
+/// `fmi2SetDebugLogging`) in messages, without taking the engine lock:
+/// NULL → Error; after an earlier panic → Fatal (logged); `Err` → Error
+/// with `"function: reason"` logged; a panic is caught (nothing unwinds
+/// across the ABI), logged with its text and → Fatal. The trace line
+/// (category `logCalls`) is sent before `body` runs.
+///
+/// # Safety
+/// `c` must be NULL or an instance of [`instantiate`] not yet freed.
+unsafe fn with_component(
     c: *mut c_void,
     function: &str,
-    body: impl FnOnce(&Log, &mut Instance) -> Result<()>,
+    body: impl FnOnce(&Component) -> Result<()>,
 ) -> c_int {
     if c.is_null() {
         return ERROR;
     }
     // SAFETY: non-NULL instance pointers are the Box<Component> of
-    // `instantiate`, alive until `free_instance`.
+    // `instantiate`, alive until `free_instance` (the caller's contract).
     let component = unsafe { &*(c as *const Component) };
     if component.fatal.load(Ordering::SeqCst) {
-        component.log.send(
-            FATAL,
-            "logStatusFatal",
-            &format!("{function}: the instance is unusable after an earlier fatal error"),
-        );
+        let _ = catch_unwind(AssertUnwindSafe(|| {
+            component.log.fatal(&format!(
+                "{function}: the instance is unusable after an earlier fatal error"
+            ))
+        }));
         return FATAL;
     }
     let outcome = catch_unwind(AssertUnwindSafe(|| {
-        let mut engine = component
-            .engine
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner());
-        if component.log.debug.load(Ordering::Relaxed) {
-            component.log.send(OK, "logAll", function);
-        }
-        body(&component.log, &mut engine)
+        component.log.send(OK, Category::Calls, function);
+        body(component)
     }));
+    // Messages about the outcome: each inside its own catch_unwind.
     match outcome {
         Ok(Ok(())) => OK,
         Ok(Err(e)) => {
-            component.log.error(&format!("{function}: {e}"));
+            let _ = catch_unwind(AssertUnwindSafe(|| {
+                component.log.error(&format!("{function}: {e}"))
+            }));
             ERROR
         }
         Err(panic) => {
             component.fatal.store(true, Ordering::SeqCst);
-            component.log.send(
-                FATAL,
-                "logStatusFatal",
-                &format!("{function}: internal panic: {}", panic_text(&panic)),
-            );
+            let _ = catch_unwind(AssertUnwindSafe(|| {
+                component.log.fatal(&format!(
+                    "{function}: internal panic: {}",
+                    panic_text(&panic)
+                ))
+            }));
             FATAL
         }
+    }
+}
+
+/// Runs `body` on the engine of component `c` under its lock, named
+/// `function` (e.g. `fmi2DoStep`) in messages; statuses and messages as
+/// [`with_component`]. The importer's logger is never called while the
+/// lock is held: the trace goes out before the lock is taken and the
+/// outcome after it is released, so a logger that calls back into the
+/// instance (fmi2GetReal from inside the callback, say) cannot deadlock.
+///
+/// # Safety
+/// `c` must be NULL or an instance of [`instantiate`] not yet freed.
+pub(crate) unsafe fn call(
+    c: *mut c_void,
+    function: &str,
+    body: impl FnOnce(&mut Instance) -> Result<()>,
+) -> c_int {
+    with_component(c, function, |component| {
+        let mut engine = component
+            .engine
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        #[cfg(test)]
+        if PANIC_IN_NEXT_CALL.with(|p| p.replace(false)) {
+            let empty: &[f64] = &[];
+            let k = engine.model().nq() + 10_000;
+            let _ = empty[k];
+        }
+        body(&mut engine)
+        // The guard drops here, before `with_component` logs.
+    })
+}
+
+/// SetDebugLogging: the categories of `names` ([`log_categories::select`])
+/// become the instance's selection; an unknown name is an error and leaves
+/// the selection unchanged. Does not take the engine lock.
+///
+/// # Safety
+/// `c` must be NULL or an instance of [`instantiate`] not yet freed;
+/// `categories` NULL or `n` valid NUL-terminated strings.
+pub(crate) unsafe fn set_debug_logging(
+    c: *mut c_void,
+    function: &str,
+    logging_on: bool,
+    n: usize,
+    categories: *const *const c_char,
+) -> c_int {
+    with_component(c, function, |component| {
+        let names = if logging_on {
+            slice(categories, n, "categories")?
+                .iter()
+                .map(|&p| {
+                    if p.is_null() {
+                        Err(invalid("categories", "a NULL category name"))
+                    } else {
+                        Ok(text(p))
+                    }
+                })
+                .collect::<Result<Vec<String>>>()?
+        } else {
+            Vec::new()
+        };
+        let selection = log_categories::select(logging_on, names.iter().map(String::as_str))
+            .map_err(|reason| invalid("categories", reason))?;
+        component.log.categories.store(selection, Ordering::Relaxed);
+        Ok(())
+    })
+}
+
+/// FreeFMUstate: frees `*state` and sets it to NULL, in every mode and
+/// after a fatal error too (the state is the importer's memory to give
+/// back; it needs no instance). OK unless `c` is NULL; a panic is caught.
+///
+/// # Safety
+/// `state` NULL or valid; `*state` NULL or a state of this library not
+/// yet freed.
+pub(crate) unsafe fn free_state_of(c: *mut c_void, state: *mut *mut c_void) -> c_int {
+    if c.is_null() {
+        return ERROR;
+    }
+    match catch_unwind(AssertUnwindSafe(|| free_state(state))) {
+        Ok(Ok(())) => OK,
+        Ok(Err(_)) => ERROR,
+        Err(_) => FATAL,
     }
 }
 
@@ -182,11 +300,10 @@ pub(crate) fn instantiate(
             std::ptr::null_mut()
         }
         Err(panic) => {
-            log.send(
-                FATAL,
-                "logStatusFatal",
-                &format!("{function}: internal panic: {}", panic_text(&panic)),
-            );
+            log.fatal(&format!(
+                "{function}: internal panic: {}",
+                panic_text(&panic)
+            ));
             std::ptr::null_mut()
         }
     }

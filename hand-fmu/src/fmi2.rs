@@ -1,20 +1,23 @@
 //! The FMI 2.0 co-simulation C ABI over the [`crate::engine`].
 //!
 //! Every function of `fmi2Functions.h` that co-simulation needs is
-//! exported `#[no_mangle] extern "C"` with the exact signature of the
-//! official header (fmpy's `c-code/fmi2FunctionTypes.h`). Each body runs
+//! exported `#[no_mangle] unsafe extern "C"` (each with a `# Safety`
+//! section: the pointers are the importer's, nothing Rust can check) with
+//! the exact signature of the official header (fmpy's `c-code/fmi2FunctionTypes.h`). Each body runs
 //! inside [`std::panic::catch_unwind`]: nothing unwinds across the ABI, a
 //! caught panic is logged and returns `fmi2Fatal`. Errors are logged
 //! through the importer's logger with the format `"%s"` and the
 //! pre-formatted message, a non-NULL category and the importer's
 //! `componentEnvironment`. Model-exchange-only and unsupported functions
 //! return `fmi2Error` with a logged reason. An instance is guarded by a
-//! mutex (thread-safe per instance); instances are independent. The
+//! mutex (thread-safe per instance), the importer's logger is never called
+//! while that lock is held (it may call back into the instance), and
+//! instances are independent (canBeInstantiatedOnlyOncePerProcess is
+//! false). The
 //! version-neutral half (component, wrapper, arrays, FMU states) is in
 //! `crate::abi`.
 
 use std::ffi::{c_char, c_int, c_uint, c_void, CString};
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::abi::{self, call, text, Log, Sink};
 use crate::engine::Instance;
@@ -49,13 +52,6 @@ pub const FMI2_LAST_SUCCESSFUL_TIME: Fmi2StatusKind = 2;
 /// `fmi2Terminated`.
 pub const FMI2_TERMINATED: Fmi2StatusKind = 3;
 
-/// Log categories declared in `modelDescription.xml`.
-pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    ("logStatusError", "rejected calls and failed steps"),
-    ("logStatusFatal", "caught panics"),
-    ("logAll", "calls (with debug logging on)"),
-];
-
 /// `fmi2CallbackLogger`: variadic, called here with `"%s"` and one string.
 pub type Fmi2Logger = unsafe extern "C" fn(
     component_environment: *mut c_void,
@@ -83,30 +79,47 @@ pub struct Fmi2CallbackFunctions {
 }
 
 /// `fmi2GetTypesPlatform`: `"default"`.
+///
+/// # Safety
+/// None: it reads no argument and returns a static string; `unsafe`
+/// only so that every FMI entry point has the same contract.
 #[no_mangle]
-pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+pub unsafe extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
     c"default".as_ptr()
 }
 
 /// `fmi2GetVersion`: `"2.0"`.
+///
+/// # Safety
+/// None: it reads no argument and returns a static string; `unsafe`
+/// only so that every FMI entry point has the same contract.
 #[no_mangle]
-pub extern "C" fn fmi2GetVersion() -> *const c_char {
+pub unsafe extern "C" fn fmi2GetVersion() -> *const c_char {
     c"2.0".as_ptr()
 }
 
-/// `fmi2SetDebugLogging`: turns the `logAll` call trace on or off
-/// (categories are not filtered).
+/// `fmi2SetDebugLogging`: selects the log categories sent to the logger
+/// (the rule of `crate::log_categories`: with logging on, exactly the
+/// named ones, or all but the `logCalls` trace when none is named).
+///
+/// # Safety
+/// `c` must be NULL or a live instance of [`fmi2Instantiate`] (not yet
+/// freed, and not freed while this call runs); `categories` NULL or
+/// `nCategories` valid NUL-terminated strings when logging is turned on.
 #[no_mangle]
-pub extern "C" fn fmi2SetDebugLogging(
+pub unsafe extern "C" fn fmi2SetDebugLogging(
     c: *mut c_void,
     logging_on: c_int,
-    _n_categories: usize,
-    _categories: *const *const c_char,
+    n_categories: usize,
+    categories: *const *const c_char,
 ) -> Fmi2Status {
-    call(c, "fmi2SetDebugLogging", |log, _| {
-        log.debug.store(logging_on != 0, Ordering::Relaxed);
-        Ok(())
-    })
+    abi::set_debug_logging(
+        c,
+        "fmi2SetDebugLogging",
+        logging_on != 0,
+        n_categories,
+        categories,
+    )
 }
 
 /// `fmi2Instantiate`: co-simulation only; reads `resources/model.json`
@@ -125,21 +138,22 @@ pub unsafe extern "C" fn fmi2Instantiate(
     fmu_resource_location: *const c_char,
     functions: *const Fmi2CallbackFunctions,
     _visible: c_int,
-    logging_on: c_int,
+    // Debug categories are off at instantiation either way (the `logCalls`
+    // trace must be named in fmi2SetDebugLogging): nothing to switch.
+    _logging_on: c_int,
 ) -> *mut c_void {
     let callbacks = if functions.is_null() {
         None
     } else {
         Some(*functions)
     };
-    let log = Log {
-        sink: Sink::Fmi2 {
+    let log = Log::new(
+        Sink::Fmi2 {
             logger: callbacks.and_then(|f| f.logger),
             name: CString::new(text(instance_name)).unwrap_or_default(),
         },
-        environment: callbacks.map_or(std::ptr::null_mut(), |f| f.component_environment),
-        debug: AtomicBool::new(logging_on != 0),
-    };
+        callbacks.map_or(std::ptr::null_mut(), |f| f.component_environment),
+    );
     abi::instantiate(log, "fmi2Instantiate", || {
         if fmu_type != FMI2_COSIMULATION {
             return Err(crate::error::invalid(
@@ -171,8 +185,12 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: *mut c_void) {
 
 /// `fmi2SetupExperiment`: start time and optional stop time (the tolerance
 /// is ignored: fixed-step integration).
+///
+/// # Safety
+/// `c` must be NULL or a live instance of [`fmi2Instantiate`] (not yet
+/// freed, and not freed while this call runs).
 #[no_mangle]
-pub extern "C" fn fmi2SetupExperiment(
+pub unsafe extern "C" fn fmi2SetupExperiment(
     c: *mut c_void,
     _tolerance_defined: c_int,
     _tolerance: f64,
@@ -180,37 +198,53 @@ pub extern "C" fn fmi2SetupExperiment(
     stop_time_defined: c_int,
     stop_time: f64,
 ) -> Fmi2Status {
-    call(c, "fmi2SetupExperiment", |_, fmu| {
+    call(c, "fmi2SetupExperiment", |fmu| {
         fmu.setup_experiment(start_time, (stop_time_defined != 0).then_some(stop_time))
     })
 }
 
 /// `fmi2EnterInitializationMode`.
+///
+/// # Safety
+/// `c` must be NULL or a live instance of [`fmi2Instantiate`] (not yet
+/// freed, and not freed while this call runs).
 #[no_mangle]
-pub extern "C" fn fmi2EnterInitializationMode(c: *mut c_void) -> Fmi2Status {
-    call(c, "fmi2EnterInitializationMode", |_, fmu| {
+pub unsafe extern "C" fn fmi2EnterInitializationMode(c: *mut c_void) -> Fmi2Status {
+    call(c, "fmi2EnterInitializationMode", |fmu| {
         fmu.enter_initialization_mode()
     })
 }
 
 /// `fmi2ExitInitializationMode`.
+///
+/// # Safety
+/// `c` must be NULL or a live instance of [`fmi2Instantiate`] (not yet
+/// freed, and not freed while this call runs).
 #[no_mangle]
-pub extern "C" fn fmi2ExitInitializationMode(c: *mut c_void) -> Fmi2Status {
-    call(c, "fmi2ExitInitializationMode", |_, fmu| {
+pub unsafe extern "C" fn fmi2ExitInitializationMode(c: *mut c_void) -> Fmi2Status {
+    call(c, "fmi2ExitInitializationMode", |fmu| {
         fmu.exit_initialization_mode()
     })
 }
 
 /// `fmi2Terminate`.
+///
+/// # Safety
+/// `c` must be NULL or a live instance of [`fmi2Instantiate`] (not yet
+/// freed, and not freed while this call runs).
 #[no_mangle]
-pub extern "C" fn fmi2Terminate(c: *mut c_void) -> Fmi2Status {
-    call(c, "fmi2Terminate", |_, fmu| fmu.terminate())
+pub unsafe extern "C" fn fmi2Terminate(c: *mut c_void) -> Fmi2Status {
+    call(c, "fmi2Terminate", |fmu| fmu.terminate())
 }
 
 /// `fmi2Reset`: back to the instantiated state with start values.
+///
+/// # Safety
+/// `c` must be NULL or a live instance of [`fmi2Instantiate`] (not yet
+/// freed, and not freed while this call runs).
 #[no_mangle]
-pub extern "C" fn fmi2Reset(c: *mut c_void) -> Fmi2Status {
-    call(c, "fmi2Reset", |_, fmu| {
+pub unsafe extern "C" fn fmi2Reset(c: *mut c_void) -> Fmi2Status {
+    call(c, "fmi2Reset", |fmu| {
         fmu.reset();
         Ok(())
     })
@@ -227,9 +261,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     nvr: usize,
     value: *mut f64,
 ) -> Fmi2Status {
-    call(c, "fmi2GetReal", |_, fmu| {
-        abi::get_reals(fmu, vr, nvr, value)
-    })
+    call(c, "fmi2GetReal", |fmu| abi::get_reals(fmu, vr, nvr, value))
 }
 
 /// `fmi2SetReal`: NaN/∞ and out-of-range values are rejected.
@@ -243,9 +275,7 @@ pub unsafe extern "C" fn fmi2SetReal(
     nvr: usize,
     value: *const f64,
 ) -> Fmi2Status {
-    call(c, "fmi2SetReal", |_, fmu| {
-        abi::set_reals(fmu, vr, nvr, value)
-    })
+    call(c, "fmi2SetReal", |fmu| abi::set_reals(fmu, vr, nvr, value))
 }
 
 macro_rules! no_variables {
@@ -262,7 +292,7 @@ macro_rules! no_variables {
             nvr: usize,
             _value: *mut $ty,
         ) -> Fmi2Status {
-            call(c, $label_get, |_, _| abi::no_variables_of_type(vr, nvr))
+            call(c, $label_get, |_| abi::no_variables_of_type(vr, nvr))
         }
 
         /// This FMU has no variables of this type: OK for nvr = 0, otherwise
@@ -277,7 +307,7 @@ macro_rules! no_variables {
             nvr: usize,
             _value: *const $ty,
         ) -> Fmi2Status {
-            call(c, $label_set, |_, _| abi::no_variables_of_type(vr, nvr))
+            call(c, $label_set, |_| abi::no_variables_of_type(vr, nvr))
         }
     };
 }
@@ -311,7 +341,7 @@ no_variables!(
 /// `state` must be valid; `*state` NULL or a state of this library.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: *mut c_void, state: *mut *mut c_void) -> Fmi2Status {
-    call(c, "fmi2GetFMUstate", |_, fmu| abi::get_state(fmu, state))
+    call(c, "fmi2GetFMUstate", |fmu| abi::get_state(fmu, state))
 }
 
 /// `fmi2SetFMUstate`: restores a saved state, mode and time included.
@@ -321,16 +351,17 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: *mut c_void, state: *mut *mut c_void
 /// [`fmi2DeSerializeFMUstate`].
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: *mut c_void, state: *mut c_void) -> Fmi2Status {
-    call(c, "fmi2SetFMUstate", |_, fmu| abi::set_state(fmu, state))
+    call(c, "fmi2SetFMUstate", |fmu| abi::set_state(fmu, state))
 }
 
-/// `fmi2FreeFMUstate`: frees `*state` and sets it to NULL.
+/// `fmi2FreeFMUstate`: frees `*state` and sets it to NULL; in every mode,
+/// after an error or a fatal error too (`crate::abi::free_state_of`).
 ///
 /// # Safety
 /// `state` must be valid; `*state` NULL or a state of this library.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: *mut c_void, state: *mut *mut c_void) -> Fmi2Status {
-    call(c, "fmi2FreeFMUstate", |_, _| abi::free_state(state))
+    abi::free_state_of(c, state)
 }
 
 /// `fmi2SerializedFMUstateSize`.
@@ -343,7 +374,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     state: *mut c_void,
     size: *mut usize,
 ) -> Fmi2Status {
-    call(c, "fmi2SerializedFMUstateSize", |_, _| {
+    call(c, "fmi2SerializedFMUstateSize", |_| {
         abi::serialized_size(state, size)
     })
 }
@@ -360,7 +391,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     bytes: *mut c_char,
     size: usize,
 ) -> Fmi2Status {
-    call(c, "fmi2SerializeFMUstate", |_, _| {
+    call(c, "fmi2SerializeFMUstate", |_| {
         abi::serialize(state, bytes as *mut u8, size)
     })
 }
@@ -376,15 +407,19 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     state: *mut *mut c_void,
 ) -> Fmi2Status {
-    call(c, "fmi2DeSerializeFMUstate", |_, fmu| {
+    call(c, "fmi2DeSerializeFMUstate", |fmu| {
         abi::deserialize(fmu, bytes as *const u8, size, state)
     })
 }
 
 /// `fmi2GetDirectionalDerivative`: not provided
 /// (providesDirectionalDerivative is false).
+///
+/// # Safety
+/// `c` must be NULL or a live instance of [`fmi2Instantiate`] (not yet
+/// freed, and not freed while this call runs); the other pointers are not read.
 #[no_mangle]
-pub extern "C" fn fmi2GetDirectionalDerivative(
+pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: *mut c_void,
     _unknown: *const c_uint,
     _n_unknown: usize,
@@ -393,35 +428,43 @@ pub extern "C" fn fmi2GetDirectionalDerivative(
     _dv_known: *const f64,
     _dv_unknown: *mut f64,
 ) -> Fmi2Status {
-    call(c, "fmi2GetDirectionalDerivative", |_, _| {
+    call(c, "fmi2GetDirectionalDerivative", |_| {
         Err(FmuError::Unsupported("fmi2GetDirectionalDerivative"))
     })
 }
 
 /// `fmi2SetRealInputDerivatives`: not provided (canInterpolateInputs is false).
+///
+/// # Safety
+/// `c` must be NULL or a live instance of [`fmi2Instantiate`] (not yet
+/// freed, and not freed while this call runs); the other pointers are not read.
 #[no_mangle]
-pub extern "C" fn fmi2SetRealInputDerivatives(
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     c: *mut c_void,
     _vr: *const c_uint,
     _nvr: usize,
     _order: *const c_int,
     _value: *const f64,
 ) -> Fmi2Status {
-    call(c, "fmi2SetRealInputDerivatives", |_, _| {
+    call(c, "fmi2SetRealInputDerivatives", |_| {
         Err(FmuError::Unsupported("fmi2SetRealInputDerivatives"))
     })
 }
 
 /// `fmi2GetRealOutputDerivatives`: not provided (maxOutputDerivativeOrder = 0).
+///
+/// # Safety
+/// `c` must be NULL or a live instance of [`fmi2Instantiate`] (not yet
+/// freed, and not freed while this call runs); the other pointers are not read.
 #[no_mangle]
-pub extern "C" fn fmi2GetRealOutputDerivatives(
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     c: *mut c_void,
     _vr: *const c_uint,
     _nvr: usize,
     _order: *const c_int,
     _value: *mut f64,
 ) -> Fmi2Status {
-    call(c, "fmi2GetRealOutputDerivatives", |_, _| {
+    call(c, "fmi2GetRealOutputDerivatives", |_| {
         Err(FmuError::Unsupported("fmi2GetRealOutputDerivatives"))
     })
 }
@@ -430,22 +473,30 @@ pub extern "C" fn fmi2GetRealOutputDerivatives(
 /// [`Instance::do_step`]). A rejected step returns fmi2Error, logs why and
 /// leaves the instance in error (fmi2GetBooleanStatus(fmi2Terminated) is
 /// then true).
+///
+/// # Safety
+/// `c` must be NULL or a live instance of [`fmi2Instantiate`] (not yet
+/// freed, and not freed while this call runs).
 #[no_mangle]
-pub extern "C" fn fmi2DoStep(
+pub unsafe extern "C" fn fmi2DoStep(
     c: *mut c_void,
     current_communication_point: f64,
     communication_step_size: f64,
     _no_set_fmu_state_prior_to_current_point: c_int,
 ) -> Fmi2Status {
-    call(c, "fmi2DoStep", |_, fmu| {
+    call(c, "fmi2DoStep", |fmu| {
         fmu.do_step(current_communication_point, communication_step_size)
     })
 }
 
 /// `fmi2CancelStep`: steps are synchronous, nothing to cancel: fmi2Error.
+///
+/// # Safety
+/// `c` must be NULL or a live instance of [`fmi2Instantiate`] (not yet
+/// freed, and not freed while this call runs).
 #[no_mangle]
-pub extern "C" fn fmi2CancelStep(c: *mut c_void) -> Fmi2Status {
-    call(c, "fmi2CancelStep", |_, _| {
+pub unsafe extern "C" fn fmi2CancelStep(c: *mut c_void) -> Fmi2Status {
+    call(c, "fmi2CancelStep", |_| {
         Err(FmuError::Unsupported(
             "fmi2CancelStep (steps are synchronous)",
         ))
@@ -463,7 +514,7 @@ pub unsafe extern "C" fn fmi2GetStatus(
     kind: Fmi2StatusKind,
     value: *mut Fmi2Status,
 ) -> Fmi2Status {
-    call(c, "fmi2GetStatus", |_, fmu| match kind {
+    call(c, "fmi2GetStatus", |fmu| match kind {
         FMI2_DO_STEP_STATUS if !value.is_null() => {
             *value = if fmu.mode() == crate::engine::Mode::Error {
                 FMI2_ERROR
@@ -489,7 +540,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
     kind: Fmi2StatusKind,
     value: *mut f64,
 ) -> Fmi2Status {
-    call(c, "fmi2GetRealStatus", |_, fmu| match kind {
+    call(c, "fmi2GetRealStatus", |fmu| match kind {
         FMI2_LAST_SUCCESSFUL_TIME if !value.is_null() => {
             *value = fmu.time();
             Ok(())
@@ -502,13 +553,17 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
 }
 
 /// `fmi2GetIntegerStatus`: no integer status exists: fmi2Error.
+///
+/// # Safety
+/// `c` must be NULL or a live instance of [`fmi2Instantiate`] (not yet
+/// freed, and not freed while this call runs); the other pointers are not read.
 #[no_mangle]
-pub extern "C" fn fmi2GetIntegerStatus(
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
     c: *mut c_void,
     kind: Fmi2StatusKind,
     _value: *mut c_int,
 ) -> Fmi2Status {
-    call(c, "fmi2GetIntegerStatus", |_, _| {
+    call(c, "fmi2GetIntegerStatus", |_| {
         Err(crate::error::invalid(
             "fmi2GetIntegerStatus",
             format!("status kind {kind} not provided"),
@@ -527,7 +582,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     kind: Fmi2StatusKind,
     value: *mut c_int,
 ) -> Fmi2Status {
-    call(c, "fmi2GetBooleanStatus", |_, fmu| match kind {
+    call(c, "fmi2GetBooleanStatus", |fmu| match kind {
         FMI2_TERMINATED if !value.is_null() => {
             use crate::engine::Mode;
             *value = c_int::from(matches!(fmu.mode(), Mode::Error | Mode::Terminated));
@@ -550,7 +605,7 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     kind: Fmi2StatusKind,
     value: *mut *const c_char,
 ) -> Fmi2Status {
-    call(c, "fmi2GetStringStatus", |_, _| match kind {
+    call(c, "fmi2GetStringStatus", |_| match kind {
         FMI2_PENDING_STATUS if !value.is_null() => {
             *value = c"".as_ptr();
             Ok(())

@@ -1,6 +1,7 @@
 //! The FMI 3.0 co-simulation C ABI over the [`crate::engine`]: every
 //! function of `fmi3Functions.h` is exported (fmpy and FMI 3.0.1 require
-//! them all) with the exact signature of the official header (fmpy's
+//! them all) as `#[no_mangle] unsafe extern "C"` (each with a `# Safety`
+//! section) with the exact signature of the official header (fmpy's
 //! `c-code/fmi3FunctionTypes.h`). Co-simulation runs; model exchange,
 //! scheduled execution, clocks, events, configuration mode and derivatives
 //! return `fmi3Error` (or NULL for the other instantiations) with a logged
@@ -10,9 +11,8 @@
 
 use std::ffi::{c_char, c_int, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicBool, Ordering};
 
-use crate::abi::{self, call, text, Log, Sink, ERROR};
+use crate::abi::{self, call, text, Log, Sink};
 use crate::engine::{Instance, Mode};
 use crate::error::{invalid, FmuError, Result};
 use crate::model_description::fmi3_token;
@@ -71,23 +71,39 @@ fn check_counts(n_refs: usize, n_values: usize) -> Result<()> {
 }
 
 /// `fmi3GetVersion`: `"3.0"`.
+///
+/// # Safety
+/// None: it reads no argument and returns a static string; `unsafe`
+/// only so that every FMI entry point has the same contract.
 #[no_mangle]
-pub extern "C" fn fmi3GetVersion() -> *const c_char {
+pub unsafe extern "C" fn fmi3GetVersion() -> *const c_char {
     c"3.0".as_ptr()
 }
 
-/// `fmi3SetDebugLogging`: turns the `logAll` call trace on or off.
+/// `fmi3SetDebugLogging`: selects the log categories sent to the logger
+/// (the rule of `crate::log_categories`: with logging on, exactly the
+/// named ones, or all but the `logCalls` trace when none is named).
+///
+/// # Safety
+/// `instance` must be NULL or a live instance of
+/// [`fmi3InstantiateCoSimulation`] (not yet freed, and not freed while this
+/// call runs);
+/// `categories` NULL or `nCategories` valid NUL-terminated strings when
+/// logging is turned on.
 #[no_mangle]
-pub extern "C" fn fmi3SetDebugLogging(
+pub unsafe extern "C" fn fmi3SetDebugLogging(
     instance: *mut c_void,
     logging_on: bool,
-    _n_categories: usize,
-    _categories: *const *const c_char,
+    n_categories: usize,
+    categories: *const *const c_char,
 ) -> Fmi3Status {
-    call(instance, "fmi3SetDebugLogging", |log, _| {
-        log.debug.store(logging_on, Ordering::Relaxed);
-        Ok(())
-    })
+    abi::set_debug_logging(
+        instance,
+        "fmi3SetDebugLogging",
+        logging_on,
+        n_categories,
+        categories,
+    )
 }
 
 /// `fmi3InstantiateCoSimulation`: reads `model.json` under `resourcePath`
@@ -103,7 +119,9 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     instantiation_token: *const c_char,
     resource_path: *const c_char,
     _visible: bool,
-    logging_on: bool,
+    // Debug categories are off at instantiation either way (the `logCalls`
+    // trace must be named in fmi3SetDebugLogging): nothing to switch.
+    _logging_on: bool,
     event_mode_used: bool,
     _early_return_allowed: bool,
     _required_intermediate_variables: *const u32,
@@ -112,13 +130,12 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     log_message: Option<Fmi3LogMessage>,
     _intermediate_update: Fmi3IntermediateUpdateCallback,
 ) -> *mut c_void {
-    let log = Log {
-        sink: Sink::Fmi3 {
+    let log = Log::new(
+        Sink::Fmi3 {
             logger: log_message,
         },
-        environment: instance_environment,
-        debug: AtomicBool::new(logging_on),
-    };
+        instance_environment,
+    );
     abi::instantiate(log, "fmi3InstantiateCoSimulation", || {
         if event_mode_used {
             return Err(invalid("eventModeUsed", "this FMU has no event mode"));
@@ -142,26 +159,25 @@ fn refuse_instantiation(
     log_message: Option<Fmi3LogMessage>,
     what: &str,
 ) -> *mut c_void {
-    let log = Log {
-        sink: Sink::Fmi3 {
+    let log = Log::new(
+        Sink::Fmi3 {
             logger: log_message,
         },
-        environment: env,
-        debug: AtomicBool::new(false),
-    };
+        env,
+    );
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        log.send(
-            ERROR,
-            "logStatusError",
-            &format!("{what}: this FMU provides co-simulation only"),
-        )
+        log.error(&format!("{what}: this FMU provides co-simulation only"))
     }));
     std::ptr::null_mut()
 }
 
 /// `fmi3InstantiateModelExchange`: not provided, NULL.
+///
+/// # Safety
+/// `log_message` NULL or a valid `fmi3LogMessageCallback`, called with
+/// `instance_environment`; the other pointers are not read.
 #[no_mangle]
-pub extern "C" fn fmi3InstantiateModelExchange(
+pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     _instance_name: *const c_char,
     _instantiation_token: *const c_char,
     _resource_path: *const c_char,
@@ -178,9 +194,13 @@ pub extern "C" fn fmi3InstantiateModelExchange(
 }
 
 /// `fmi3InstantiateScheduledExecution`: not provided, NULL.
+///
+/// # Safety
+/// `log_message` NULL or a valid `fmi3LogMessageCallback`, called with
+/// `instance_environment`; the other pointers are not read.
 #[no_mangle]
 #[allow(clippy::too_many_arguments)]
-pub extern "C" fn fmi3InstantiateScheduledExecution(
+pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     _instance_name: *const c_char,
     _instantiation_token: *const c_char,
     _resource_path: *const c_char,
@@ -209,8 +229,13 @@ pub unsafe extern "C" fn fmi3FreeInstance(instance: *mut c_void) {
 }
 
 /// `fmi3EnterInitializationMode`: start/stop time, then initialization mode.
+///
+/// # Safety
+/// `instance` must be NULL or a live instance of
+/// [`fmi3InstantiateCoSimulation`] (not yet freed, and not freed while this
+/// call runs).
 #[no_mangle]
-pub extern "C" fn fmi3EnterInitializationMode(
+pub unsafe extern "C" fn fmi3EnterInitializationMode(
     instance: *mut c_void,
     _tolerance_defined: bool,
     _tolerance: f64,
@@ -218,25 +243,35 @@ pub extern "C" fn fmi3EnterInitializationMode(
     stop_time_defined: bool,
     stop_time: f64,
 ) -> Fmi3Status {
-    call(instance, "fmi3EnterInitializationMode", |_, fmu| {
+    call(instance, "fmi3EnterInitializationMode", |fmu| {
         fmu.setup_experiment(start_time, stop_time_defined.then_some(stop_time))?;
         fmu.enter_initialization_mode()
     })
 }
 
 /// `fmi3ExitInitializationMode`: enters step mode (no event mode).
+///
+/// # Safety
+/// `instance` must be NULL or a live instance of
+/// [`fmi3InstantiateCoSimulation`] (not yet freed, and not freed while this
+/// call runs).
 #[no_mangle]
-pub extern "C" fn fmi3ExitInitializationMode(instance: *mut c_void) -> Fmi3Status {
-    call(instance, "fmi3ExitInitializationMode", |_, fmu| {
+pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: *mut c_void) -> Fmi3Status {
+    call(instance, "fmi3ExitInitializationMode", |fmu| {
         fmu.exit_initialization_mode()
     })
 }
 
 /// `fmi3EnterStepMode`: OK in step mode (the FMU never leaves it for
 /// event mode), an error elsewhere.
+///
+/// # Safety
+/// `instance` must be NULL or a live instance of
+/// [`fmi3InstantiateCoSimulation`] (not yet freed, and not freed while this
+/// call runs).
 #[no_mangle]
-pub extern "C" fn fmi3EnterStepMode(instance: *mut c_void) -> Fmi3Status {
-    call(instance, "fmi3EnterStepMode", |_, fmu| {
+pub unsafe extern "C" fn fmi3EnterStepMode(instance: *mut c_void) -> Fmi3Status {
+    call(instance, "fmi3EnterStepMode", |fmu| {
         if fmu.mode() == Mode::StepMode {
             Ok(())
         } else {
@@ -249,15 +284,25 @@ pub extern "C" fn fmi3EnterStepMode(instance: *mut c_void) -> Fmi3Status {
 }
 
 /// `fmi3Terminate`.
+///
+/// # Safety
+/// `instance` must be NULL or a live instance of
+/// [`fmi3InstantiateCoSimulation`] (not yet freed, and not freed while this
+/// call runs).
 #[no_mangle]
-pub extern "C" fn fmi3Terminate(instance: *mut c_void) -> Fmi3Status {
-    call(instance, "fmi3Terminate", |_, fmu| fmu.terminate())
+pub unsafe extern "C" fn fmi3Terminate(instance: *mut c_void) -> Fmi3Status {
+    call(instance, "fmi3Terminate", |fmu| fmu.terminate())
 }
 
 /// `fmi3Reset`.
+///
+/// # Safety
+/// `instance` must be NULL or a live instance of
+/// [`fmi3InstantiateCoSimulation`] (not yet freed, and not freed while this
+/// call runs).
 #[no_mangle]
-pub extern "C" fn fmi3Reset(instance: *mut c_void) -> Fmi3Status {
-    call(instance, "fmi3Reset", |_, fmu| {
+pub unsafe extern "C" fn fmi3Reset(instance: *mut c_void) -> Fmi3Status {
+    call(instance, "fmi3Reset", |fmu| {
         fmu.reset();
         Ok(())
     })
@@ -275,7 +320,7 @@ pub unsafe extern "C" fn fmi3GetFloat64(
     values: *mut f64,
     n_values: usize,
 ) -> Fmi3Status {
-    call(instance, "fmi3GetFloat64", |_, fmu| {
+    call(instance, "fmi3GetFloat64", |fmu| {
         check_counts(n_value_references, n_values)?;
         abi::get_reals(fmu, value_references, n_value_references, values)
     })
@@ -293,7 +338,7 @@ pub unsafe extern "C" fn fmi3SetFloat64(
     values: *const f64,
     n_values: usize,
 ) -> Fmi3Status {
-    call(instance, "fmi3SetFloat64", |_, fmu| {
+    call(instance, "fmi3SetFloat64", |fmu| {
         check_counts(n_value_references, n_values)?;
         abi::set_reals(fmu, value_references, n_value_references, values)
     })
@@ -314,7 +359,7 @@ macro_rules! no_variables_of_type {
             _values: $value,
             _n_values: usize,
         ) -> Fmi3Status {
-            call(instance, stringify!($name), |_, _| {
+            call(instance, stringify!($name), |_| {
                 abi::no_variables_of_type(value_references, n_value_references)
             })
         }
@@ -359,7 +404,7 @@ pub unsafe extern "C" fn fmi3GetBinary(
     _values: *mut *const u8,
     _n_values: usize,
 ) -> Fmi3Status {
-    call(instance, "fmi3GetBinary", |_, _| {
+    call(instance, "fmi3GetBinary", |_| {
         abi::no_variables_of_type(value_references, n_value_references)
     })
 }
@@ -377,7 +422,7 @@ pub unsafe extern "C" fn fmi3SetBinary(
     _values: *const *const u8,
     _n_values: usize,
 ) -> Fmi3Status {
-    call(instance, "fmi3SetBinary", |_, _| {
+    call(instance, "fmi3SetBinary", |_| {
         abi::no_variables_of_type(value_references, n_value_references)
     })
 }
@@ -391,7 +436,7 @@ pub unsafe extern "C" fn fmi3GetFMUState(
     instance: *mut c_void,
     state: *mut *mut c_void,
 ) -> Fmi3Status {
-    call(instance, "fmi3GetFMUState", |_, fmu| {
+    call(instance, "fmi3GetFMUState", |fmu| {
         abi::get_state(fmu, state)
     })
 }
@@ -402,12 +447,13 @@ pub unsafe extern "C" fn fmi3GetFMUState(
 /// `state` a state of this library.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3SetFMUState(instance: *mut c_void, state: *mut c_void) -> Fmi3Status {
-    call(instance, "fmi3SetFMUState", |_, fmu| {
+    call(instance, "fmi3SetFMUState", |fmu| {
         abi::set_state(fmu, state)
     })
 }
 
-/// `fmi3FreeFMUState`: frees `*state`, sets it NULL.
+/// `fmi3FreeFMUState`: frees `*state`, sets it NULL; in every mode, after
+/// an error or a fatal error too (`crate::abi::free_state_of`).
 ///
 /// # Safety
 /// `state` valid; `*state` NULL or a state of this library.
@@ -416,7 +462,7 @@ pub unsafe extern "C" fn fmi3FreeFMUState(
     instance: *mut c_void,
     state: *mut *mut c_void,
 ) -> Fmi3Status {
-    call(instance, "fmi3FreeFMUState", |_, _| abi::free_state(state))
+    abi::free_state_of(instance, state)
 }
 
 /// `fmi3SerializedFMUStateSize`.
@@ -429,7 +475,7 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
     state: *mut c_void,
     size: *mut usize,
 ) -> Fmi3Status {
-    call(instance, "fmi3SerializedFMUStateSize", |_, _| {
+    call(instance, "fmi3SerializedFMUStateSize", |_| {
         abi::serialized_size(state, size)
     })
 }
@@ -445,7 +491,7 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
     bytes: *mut u8,
     size: usize,
 ) -> Fmi3Status {
-    call(instance, "fmi3SerializeFMUState", |_, _| {
+    call(instance, "fmi3SerializeFMUState", |_| {
         abi::serialize(state, bytes, size)
     })
 }
@@ -461,7 +507,7 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
     size: usize,
     state: *mut *mut c_void,
 ) -> Fmi3Status {
-    call(instance, "fmi3DeserializeFMUState", |_, fmu| {
+    call(instance, "fmi3DeserializeFMUState", |fmu| {
         abi::deserialize(fmu, bytes, size, state)
     })
 }
@@ -484,7 +530,7 @@ pub unsafe extern "C" fn fmi3DoStep(
     early_return: *mut bool,
     last_successful_time: *mut f64,
 ) -> Fmi3Status {
-    call(instance, "fmi3DoStep", |_, fmu| {
+    call(instance, "fmi3DoStep", |fmu| {
         let result = fmu.do_step(current_communication_point, communication_step_size);
         let flags = [
             (event_handling_needed, false),
@@ -507,9 +553,14 @@ macro_rules! unsupported {
     ($($name:ident($($arg:ident: $ty:ty),*);)*) => {$(
         /// Not provided by this co-simulation FMU: fmi3Error with a
         /// logged reason.
+        ///
+        /// # Safety
+        /// `instance` must be NULL or a live instance of
+        /// [`fmi3InstantiateCoSimulation`] (not yet freed, and not freed
+        /// while this call runs); the other pointers are not read.
         #[no_mangle]
-        pub extern "C" fn $name(instance: *mut c_void, $($arg: $ty),*) -> Fmi3Status {
-            call(instance, stringify!($name), |_, _| {
+        pub unsafe extern "C" fn $name(instance: *mut c_void, $($arg: $ty),*) -> Fmi3Status {
+            call(instance, stringify!($name), |_| {
                 Err(FmuError::Unsupported(stringify!($name)))
             })
         }

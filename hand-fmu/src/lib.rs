@@ -22,6 +22,7 @@ pub mod engine;
 pub mod error;
 pub mod fmi2;
 pub mod fmi3;
+pub mod log_categories;
 pub mod model_description;
 pub mod package;
 #[cfg(test)]

@@ -6,7 +6,7 @@ use std::fmt::Write;
 
 use quick_xml::escape::escape;
 
-use crate::engine::{Causality, Variability, Variable, VariableTable, UNITS};
+use crate::engine::{direct_dependencies, Causality, Variability, Variable, VariableTable, UNITS};
 use crate::settings::{Controller, Package};
 
 /// The model identifier: the shared library is
@@ -121,8 +121,13 @@ fn units_categories_experiment(x: &mut String, package: &Package) {
     }
     let _ = writeln!(x, "  </UnitDefinitions>");
     let _ = writeln!(x, "  <LogCategories>");
-    for (name, what) in crate::fmi2::LOG_CATEGORIES {
-        let _ = writeln!(x, r#"    <Category name="{name}" description="{what}"/>"#);
+    for category in crate::log_categories::ALL {
+        let _ = writeln!(
+            x,
+            r#"    <Category name="{}" description="{}"/>"#,
+            category.name(),
+            escape(category.description())
+        );
     }
     let _ = writeln!(x, "  </LogCategories>");
     let _ = writeln!(
@@ -167,6 +172,37 @@ fn variable_attributes(v: &Variable) -> (String, String) {
     (attributes, start)
 }
 
+/// The outputs of `table`, in value-reference order.
+fn outputs(table: &VariableTable) -> impl Iterator<Item = &Variable> {
+    table
+        .variables()
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+}
+
+/// The `dependencies` attribute of output `v`: the inputs it depends on
+/// directly ([`direct_dependencies`]), each written as `id(vr)` (an FMI 2.0
+/// index or an FMI 3.0 value reference), space-separated; empty (no direct
+/// feedthrough) for the state outputs. `InitialUnknowns` keep no
+/// dependencies (every known may matter at initialization).
+fn dependency_list(
+    package: &Package,
+    table: &VariableTable,
+    v: &Variable,
+    id: impl Fn(u32) -> u32,
+) -> String {
+    let ids: Vec<String> = direct_dependencies(
+        &package.model,
+        table,
+        package.settings.controller,
+        v.value_reference,
+    )
+    .into_iter()
+    .map(|vr| id(vr).to_string())
+    .collect();
+    ids.join(" ")
+}
+
 fn fmi3_text(package: &Package, token: &str) -> String {
     let table = VariableTable::new(&package.model, &package.settings);
     let mut x = String::new();
@@ -180,7 +216,7 @@ fn fmi3_text(package: &Package, token: &str) -> String {
     );
     let _ = writeln!(
         x,
-        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>"#
+        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>"#
     );
     units_categories_experiment(&mut x, package);
     let _ = writeln!(x, "  <ModelVariables>");
@@ -190,16 +226,20 @@ fn fmi3_text(package: &Package, token: &str) -> String {
     }
     let _ = writeln!(x, "  </ModelVariables>");
     let _ = writeln!(x, "  <ModelStructure>");
-    for element in ["Output", "InitialUnknown"] {
-        for v in table.variables() {
-            if v.causality == Causality::Output {
-                let _ = writeln!(
-                    x,
-                    r#"    <{element} valueReference="{}"/>"#,
-                    v.value_reference
-                );
-            }
-        }
+    for v in outputs(&table) {
+        let dependencies = dependency_list(package, &table, v, |vr| vr);
+        let _ = writeln!(
+            x,
+            r#"    <Output valueReference="{}" dependencies="{dependencies}"/>"#,
+            v.value_reference
+        );
+    }
+    for v in outputs(&table) {
+        let _ = writeln!(
+            x,
+            r#"    <InitialUnknown valueReference="{}"/>"#,
+            v.value_reference
+        );
     }
     let _ = writeln!(x, "  </ModelStructure>");
     let _ = writeln!(x, "</fmiModelDescription>");
@@ -220,7 +260,7 @@ fn fmi2_text(package: &Package, guid: &str) -> String {
     );
     let _ = writeln!(
         x,
-        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>"#
+        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>"#
     );
     units_categories_experiment(&mut x, package);
     let _ = writeln!(x, "  <ModelVariables>");
@@ -234,20 +274,22 @@ fn fmi2_text(package: &Package, guid: &str) -> String {
     }
     let _ = writeln!(x, "  </ModelVariables>");
     let _ = writeln!(x, "  <ModelStructure>");
-    let outputs: Vec<usize> = table
-        .variables()
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(k, _)| k + 1)
-        .collect();
-    for section in ["Outputs", "InitialUnknowns"] {
-        let _ = writeln!(x, "    <{section}>");
-        for index in &outputs {
-            let _ = writeln!(x, r#"      <Unknown index="{index}"/>"#);
-        }
-        let _ = writeln!(x, "    </{section}>");
+    // ScalarVariable indices are 1-based: index = value reference + 1.
+    let _ = writeln!(x, "    <Outputs>");
+    for v in outputs(&table) {
+        let dependencies = dependency_list(package, &table, v, |vr| vr + 1);
+        let _ = writeln!(
+            x,
+            r#"      <Unknown index="{}" dependencies="{dependencies}"/>"#,
+            v.value_reference + 1
+        );
     }
+    let _ = writeln!(x, "    </Outputs>");
+    let _ = writeln!(x, "    <InitialUnknowns>");
+    for v in outputs(&table) {
+        let _ = writeln!(x, r#"      <Unknown index="{}"/>"#, v.value_reference + 1);
+    }
+    let _ = writeln!(x, "    </InitialUnknowns>");
     let _ = writeln!(x, "  </ModelStructure>");
     let _ = writeln!(x, "</fmiModelDescription>");
     x
@@ -340,6 +382,63 @@ mod tests {
             fmi3_model_description(&p).matches("<Float64 ").count(),
             VariableTable::new(&p.model, &p.settings).len()
         );
+    }
+
+    /// `<ModelStructure>` declares the direct feedthrough: none for the
+    /// state outputs, the own set-point (and force set-points) for
+    /// `tau_applied`, the external forces for `tau_ext`; FMI 2.0 by
+    /// 1-based index, FMI 3.0 by value reference.
+    #[test]
+    fn outputs_declare_their_dependencies() {
+        let p = package(Controller::Pd);
+        let table = VariableTable::new(&p.model, &p.settings);
+        let vr = |name: &str| table.by_name(name).unwrap().value_reference;
+        let xml2 = fmi2_model_description(&p);
+        let xml3 = fmi3_model_description(&p);
+        let line2 = |name: &str| {
+            let index = vr(name) + 1;
+            xml2.lines()
+                .find(|l| l.contains(&format!(r#"<Unknown index="{index}" dependencies="#)))
+                .unwrap_or_else(|| panic!("{name}"))
+                .to_string()
+        };
+        let line3 = |name: &str| {
+            xml3.lines()
+                .find(|l| l.contains(&format!(r#"<Output valueReference="{}" "#, vr(name))))
+                .unwrap_or_else(|| panic!("{name}"))
+                .to_string()
+        };
+        for name in ["j1.q", "j3.qd", "finger.tip_x", "kinetic_energy"] {
+            assert!(line2(name).contains(r#"dependencies="""#), "{name}");
+            assert!(line3(name).contains(r#"dependencies="""#), "{name}");
+        }
+        // PD: τ₂ = k_p (q_ref,₂ − q₂) − k_d q̇₂ + (Jᵀ F_d)₂.
+        let f_ref: Vec<u32> = ["x", "y", "z"]
+            .iter()
+            .map(|a| vr(&format!("finger.f_ref_{a}")))
+            .collect();
+        let mut want = vec![vr("j2.q_ref")];
+        want.extend(&f_ref);
+        want.sort();
+        let list = |ids: &[u32], shift: u32| {
+            ids.iter()
+                .map(|v| (v + shift).to_string())
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        assert!(line2("j2.tau_applied").contains(&format!(r#"dependencies="{}""#, list(&want, 1))));
+        assert!(line3("j2.tau_applied").contains(&format!(r#"dependencies="{}""#, list(&want, 0))));
+        let f_ext: Vec<u32> = ["x", "y", "z"]
+            .iter()
+            .map(|a| vr(&format!("finger.f_ext_{a}")))
+            .collect();
+        assert!(line2("j4.tau_ext").contains(&format!(r#"dependencies="{}""#, list(&f_ext, 1))));
+        // Initial unknowns keep no dependency list.
+        assert_eq!(
+            xml2.matches("dependencies=").count(),
+            xml3.matches("dependencies=").count()
+        );
+        assert!(xml3.contains(r#"canBeInstantiatedOnlyOncePerProcess="false""#));
     }
 
     #[test]

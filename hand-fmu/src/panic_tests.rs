@@ -4,26 +4,27 @@
 //! fmi3Fatal (NULL from an instantiation), leave the instance unusable but
 //! freeable, and leave other instances working.
 //!
-//! A packaged FMU cannot be driven into a panic any more: `Package::from_json`
-//! validates the model (`Model::validate`), so a corrupted `model.json` is
-//! refused with a named reason (tests/fmi2_abi.rs). These tests therefore
-//! build the instance in-crate from a package deserialized *without* that
-//! validation (a fingertip frame hung from body 10 000; a coordinate naming
-//! joint 10 000), through the same `abi::instantiate` the exported
-//! instantiation functions use, and then call the real exported functions,
-//! which index out of bounds inside.
+//! A packaged FMU cannot be driven into a panic any more: a `Model` read
+//! by serde is validated (`Model::validate`), so a corrupted `model.json`
+//! is refused with a named reason (tests/fmi2_abi.rs). These tests
+//! therefore arm the test hook `abi::PANIC_IN_NEXT_CALL`, which makes the
+//! next exported call on this thread index out of bounds inside its engine
+//! lock, exactly where an engine bug would, and then call the real
+//! exported functions.
 
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
-use std::sync::atomic::AtomicBool;
 use std::sync::Mutex;
 
 use hand_kinematics::builtin;
 
 use crate::abi::{self, Log, Sink};
 use crate::engine::{Instance, VariableTable};
-use crate::fmi2::{fmi2DoStep, fmi2FreeInstance, fmi2GetReal, Fmi2Logger};
+use crate::fmi2::{
+    fmi2DoStep, fmi2FreeFMUstate, fmi2FreeInstance, fmi2GetFMUstate, fmi2GetReal, Fmi2Logger,
+};
 use crate::fmi3::{
-    fmi3EnterInitializationMode, fmi3ExitInitializationMode, fmi3FreeInstance, fmi3GetFloat64,
+    fmi3EnterInitializationMode, fmi3ExitInitializationMode, fmi3FreeFMUState, fmi3FreeInstance,
+    fmi3GetFMUState, fmi3GetFloat64,
 };
 use crate::model_description::fmi2_guid;
 use crate::settings::{Controller, Package, Settings};
@@ -77,48 +78,35 @@ fn fmi2_log(messages: &Messages) -> Log {
     // SAFETY: record2 has the register-level signature of the variadic
     // logger for the calls the FMU makes (format "%s" + one string).
     let logger = unsafe { std::mem::transmute::<*const (), Fmi2Logger>(record2 as *const ()) };
-    Log {
-        sink: Sink::Fmi2 {
+    Log::new(
+        Sink::Fmi2 {
             logger: Some(logger),
             name: CString::new("finger").unwrap(),
         },
-        environment: messages as *const Messages as *mut c_void,
-        debug: AtomicBool::new(false),
-    }
+        messages as *const Messages as *mut c_void,
+    )
 }
 
 fn fmi3_log(messages: &Messages) -> Log {
-    Log {
-        sink: Sink::Fmi3 {
+    Log::new(
+        Sink::Fmi3 {
             logger: Some(record3),
         },
-        environment: messages as *const Messages as *mut c_void,
-        debug: AtomicBool::new(false),
+        messages as *const Messages as *mut c_void,
+    )
+}
+
+/// The PD seed finger's package.
+fn package() -> Package {
+    Package {
+        model: builtin::seed_finger().unwrap(),
+        settings: Settings::for_controller(Controller::Pd),
     }
 }
 
-/// The PD seed finger's package, edited as JSON by `corrupt` and read back
-/// without validation.
-fn package(corrupt: impl FnOnce(&mut serde_json::Value)) -> Package {
-    let package = Package {
-        model: builtin::seed_finger().unwrap(),
-        settings: Settings::for_controller(Controller::Pd),
-    };
-    let mut json = serde_json::to_value(&package).unwrap();
-    corrupt(&mut json);
-    serde_json::from_value(json).unwrap()
-}
-
-/// A package whose fingertip frame hangs from body 10 000 (the finger has 4).
-fn bad_fingertip() -> Package {
-    package(|json| {
-        let frames = json["model"]["frames"].as_array_mut().unwrap();
-        let tip = frames
-            .iter_mut()
-            .find(|f| f["kind"] == "Fingertip")
-            .unwrap();
-        tip["parent"] = 10_000.into();
-    })
+/// Makes the next exported call on this thread panic inside its lock.
+fn arm_panic() {
+    abi::PANIC_IN_NEXT_CALL.with(|p| p.set(true));
 }
 
 fn vr(package: &Package, name: &str) -> c_uint {
@@ -149,16 +137,17 @@ fn last(messages: &Messages) -> (c_int, String, String) {
 fn a_panic_in_an_fmi2_entry_point_is_caught_logged_and_fatal() {
     let bad_log = Messages::default();
     let good_log = Messages::default();
-    let bad = bad_fingertip();
+    let bad = package();
     let vr = [vr(&bad, "j1.q")];
     let c = instance(fmi2_log(&bad_log), "fmi2Instantiate", bad);
-    let good = package(|_| {});
-    let other = instance(fmi2_log(&good_log), "fmi2Instantiate", good);
+    let other = instance(fmi2_log(&good_log), "fmi2Instantiate", package());
     let mut value = [f64::NAN];
     // SAFETY: instance pointers of abi::instantiate, valid arrays.
     unsafe {
-        // The panic (the fingertip outputs index body 10 000): caught,
+        // The panic (an index out of bounds in the engine): caught,
         // logged with its message, fmi2Fatal.
+        assert_eq!(fmi2GetReal(c, vr.as_ptr(), 1, value.as_mut_ptr()), OK);
+        arm_panic();
         assert_eq!(fmi2GetReal(c, vr.as_ptr(), 1, value.as_mut_ptr()), FATAL);
         let (status, category, message) = last(&bad_log);
         assert_eq!((status, category.as_str()), (FATAL, "logStatusFatal"));
@@ -191,7 +180,7 @@ fn a_panic_in_an_fmi2_entry_point_is_caught_logged_and_fatal() {
 #[test]
 fn a_panic_in_an_fmi3_entry_point_is_caught_logged_and_fatal() {
     let log = Messages::default();
-    let bad = bad_fingertip();
+    let bad = package();
     let vr = [vr(&bad, "j1.q")];
     let instance = abi::instantiate(fmi3_log(&log), "fmi3InstantiateCoSimulation", || {
         Instance::new(bad)
@@ -204,6 +193,7 @@ fn a_panic_in_an_fmi3_entry_point_is_caught_logged_and_fatal() {
             fmi3EnterInitializationMode(instance, false, 0.0, 0.0, false, 0.0),
             OK
         );
+        arm_panic();
         assert_eq!(
             fmi3GetFloat64(instance, vr.as_ptr(), 1, value.as_mut_ptr(), 1),
             FATAL
@@ -221,9 +211,6 @@ fn a_panic_in_an_fmi3_entry_point_is_caught_logged_and_fatal() {
 
 #[test]
 fn a_panic_during_instantiation_returns_null_and_is_logged() {
-    // A coordinate naming joint 10 000: the variable table, hence the GUID
-    // fmi2Instantiate computes, indexes out of bounds.
-    let corrupt = || package(|json| json["model"]["coordinates"][0]["joint"] = 10_000.into());
     let logs: [(&str, MakeLog); 2] = [
         ("fmi2Instantiate", fmi2_log),
         ("fmi3InstantiateCoSimulation", fmi3_log),
@@ -231,10 +218,13 @@ fn a_panic_during_instantiation_returns_null_and_is_logged() {
     for (name, log) in logs {
         let messages = Messages::default();
         let sink = log(&messages);
-        let package = corrupt();
+        let package = package();
         let c = abi::instantiate(sink, name, || {
             let _guid = fmi2_guid(&package);
-            Instance::new(package)
+            // An index out of bounds while building, as a bug would.
+            let coordinates = package.model.coordinates();
+            let _ = &coordinates[coordinates.len() + 10_000];
+            Instance::new(package.clone())
         });
         assert!(c.is_null());
         let (status, category, message) = last(&messages);
@@ -243,5 +233,42 @@ fn a_panic_during_instantiation_returns_null_and_is_logged() {
             message.starts_with(&format!("{name}: internal panic")),
             "{name}: {message}"
         );
+    }
+}
+
+/// FMU states taken before a fatal error are still freed afterwards (the
+/// instance refuses everything else), in both versions.
+#[test]
+fn fmu_states_are_freed_after_a_fatal_error() {
+    let messages = Messages::default();
+    let p = package();
+    let vr = [vr(&p, "j1.q")];
+    let mut value = [f64::NAN];
+    // SAFETY: instance pointers of abi::instantiate, states of this library.
+    unsafe {
+        let c = instance(fmi2_log(&messages), "fmi2Instantiate", p.clone());
+        let mut state: *mut c_void = std::ptr::null_mut();
+        assert_eq!(fmi2GetFMUstate(c, &mut state), OK);
+        assert!(!state.is_null());
+        arm_panic();
+        assert_eq!(fmi2GetReal(c, vr.as_ptr(), 1, value.as_mut_ptr()), FATAL);
+        assert_eq!(fmi2GetFMUstate(c, &mut state), FATAL, "fatal: refused");
+        assert_eq!(fmi2FreeFMUstate(c, &mut state), OK);
+        assert!(state.is_null(), "freed and cleared");
+        fmi2FreeInstance(c);
+
+        let c = abi::instantiate(fmi3_log(&messages), "fmi3InstantiateCoSimulation", || {
+            Instance::new(p)
+        });
+        let mut state: *mut c_void = std::ptr::null_mut();
+        assert_eq!(fmi3GetFMUState(c, &mut state), OK);
+        arm_panic();
+        assert_eq!(
+            fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
+            FATAL
+        );
+        assert_eq!(fmi3FreeFMUState(c, &mut state), OK);
+        assert!(state.is_null());
+        fmi3FreeInstance(c);
     }
 }

@@ -64,6 +64,7 @@ struct Api {
         *mut f64,
     ) -> c_int,
     version: unsafe extern "C" fn() -> *const c_char,
+    debug_logging: unsafe extern "C" fn(Component, c_int, usize, *const *const c_char) -> c_int,
 }
 
 impl Api {
@@ -97,6 +98,7 @@ impl Api {
                 real_status: sym!("fmi2GetRealStatus"),
                 directional: sym!("fmi2GetDirectionalDerivative"),
                 version: sym!("fmi2GetVersion"),
+                debug_logging: sym!("fmi2SetDebugLogging"),
                 _lib: lib,
             }
         }
@@ -218,6 +220,27 @@ impl<'a> Session<'a> {
         message
     }
 
+    /// fmi2SetDebugLogging(c, on, categories).
+    fn debug_logging(&self, on: bool, categories: &[&str]) -> c_int {
+        let names: Vec<CString> = categories
+            .iter()
+            .map(|c| CString::new(*c).unwrap())
+            .collect();
+        let pointers: Vec<*const c_char> = names.iter().map(|c| c.as_ptr()).collect();
+        unsafe {
+            (self.api.debug_logging)(
+                self.c,
+                c_int::from(on),
+                pointers.len(),
+                if pointers.is_empty() {
+                    std::ptr::null()
+                } else {
+                    pointers.as_ptr()
+                },
+            )
+        }
+    }
+
     fn terminated(&self) -> bool {
         let mut v = 0;
         assert_eq!(unsafe { (self.api.boolean_status)(self.c, 3, &mut v) }, OK);
@@ -260,6 +283,8 @@ fn a_pd_run_through_the_c_api_equals_the_rust_simulator() {
         settings.step,
     )
     .unwrap();
+    let q0 = hand_fmu::engine::start_posture(&fmu.package.model);
+    sim.set_state(&q0, &vec![0.0; q0.len()]).unwrap();
     let traj = sim
         .run(0.1, |_t, q, qd, tau| {
             for i in 0..q.len() {
@@ -490,9 +515,8 @@ fn a_tampered_model_json_gives_null_and_a_logged_reason_naming_the_problem() {
         assert!(s.c.is_null(), "{what}: instantiated a tampered model");
         let message = s.last_error();
         assert!(
-            message.contains("model.json")
-                && message.contains("invalid model")
-                && message.contains(what),
+            // Refused while reading (serde validates a Model), naming it.
+            message.contains("model.json") && message.contains(what),
             "{what}: {message}"
         );
     }
@@ -726,4 +750,248 @@ fn force_setpoints_add_jt_fd_to_the_pd_and_computed_torque_laws() {
         }
         assert!(jt_fd.iter().any(|t| t.abs() > 1e-4), "{jt_fd:?}");
     }
+}
+
+/// Runs `body` on another thread and fails (instead of hanging) when it
+/// has not finished after a generous 120 s: a deadlock guard, not a timing
+/// assertion (the body takes milliseconds).
+fn deadlock_guard<T: Send + 'static>(what: &str, body: impl FnOnce() -> T + Send + 'static) -> T {
+    let (done, result) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = done.send(body());
+    });
+    result
+        .recv_timeout(std::time::Duration::from_secs(120))
+        .unwrap_or_else(|_| panic!("{what}: no answer after 120 s (deadlock?)"))
+}
+
+/// What the calling-back logger needs: the API, the instance, the value
+/// reference it reads and what it saw.
+struct CallBack {
+    get_real: unsafe extern "C" fn(Component, *const c_uint, usize, *mut f64) -> c_int,
+    c: std::sync::atomic::AtomicPtr<c_void>,
+    vr: c_uint,
+    /// (category, status of the nested fmi2GetReal, value read)
+    seen: Mutex<Vec<(String, c_int, f64)>>,
+}
+
+thread_local! {
+    /// Set while the calling-back logger runs (its nested GetReal logs a
+    /// trace line too, which must not recurse).
+    static IN_LOGGER: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// A logger that calls fmi2GetReal on the instance that is logging.
+unsafe extern "C" fn call_back(
+    env: *mut c_void,
+    _name: *const c_char,
+    _status: c_int,
+    category: *const c_char,
+    _format: *const c_char,
+    _message: *const c_char,
+) {
+    let cb = &*(env as *const CallBack);
+    let category = CStr::from_ptr(category).to_string_lossy().into_owned();
+    if IN_LOGGER.with(|f| f.replace(true)) {
+        return;
+    }
+    let c = cb.c.load(std::sync::atomic::Ordering::SeqCst);
+    let mut value = f64::NAN;
+    let status = (cb.get_real)(c, &cb.vr, 1, &mut value);
+    cb.seen.lock().unwrap().push((category, status, value));
+    IN_LOGGER.with(|f| f.set(false));
+}
+
+/// A logger that calls back into the FMU (fmi2GetReal from inside the
+/// callback) neither deadlocks nor is refused: the FMU never calls its
+/// logger while the instance lock is held. Exercised on the trace line
+/// of every call and on an error message.
+#[test]
+fn a_logger_that_calls_back_into_the_fmu_does_not_deadlock() {
+    let seen = deadlock_guard("logger calling fmi2GetReal", || {
+        let api = Api::load();
+        let fmu = Unpacked::new("callback", "seed_finger", Controller::None);
+        let vr = fmu.vr("j2.q");
+        let cb = Box::new(CallBack {
+            get_real: api.get_real,
+            c: std::sync::atomic::AtomicPtr::new(std::ptr::null_mut()),
+            vr,
+            seen: Mutex::new(Vec::new()),
+        });
+        let callbacks = Box::new(Fmi2CallbackFunctions {
+            logger: Some(unsafe {
+                std::mem::transmute::<*const (), hand_fmu::fmi2::Fmi2Logger>(call_back as *const ())
+            }),
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: &*cb as *const CallBack as *mut c_void,
+        });
+        let name = CString::new("callback").unwrap();
+        let guid = CString::new(fmi2_guid(&fmu.package)).unwrap();
+        let uri = fmu.uri();
+        unsafe {
+            let c = (api.instantiate)(
+                name.as_ptr(),
+                1,
+                guid.as_ptr(),
+                uri.as_ptr(),
+                &*callbacks,
+                0,
+                1,
+            );
+            assert!(!c.is_null());
+            cb.c.store(c, std::sync::atomic::Ordering::SeqCst);
+            assert_eq!((api.setup)(c, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!((api.enter)(c), OK);
+            assert_eq!((api.exit)(c), OK);
+            // Traced from here on (a read before initialization would be
+            // refused, and would put the instance in error).
+            let on = [c"logCalls".as_ptr(), c"logStatusError".as_ptr()];
+            assert_eq!((api.debug_logging)(c, 1, 2, on.as_ptr()), OK);
+            for k in 0..5 {
+                assert_eq!((api.do_step)(c, k as f64 * 1e-3, 1e-3, 1), OK);
+            }
+            // An error: its message goes out after the lock is released.
+            assert_eq!((api.do_step)(c, 9.0, 1e-3, 1), ERROR);
+            (api.free)(c);
+        }
+        let seen = cb.seen.lock().unwrap().clone();
+        seen
+    });
+    // 6 steps: a trace line each, plus the error of the last.
+    assert_eq!(
+        seen.iter().filter(|s| s.0 == "logCalls").count(),
+        6,
+        "{seen:?}"
+    );
+    assert_eq!(seen.iter().filter(|s| s.0 == "logStatusError").count(), 1);
+    // Every nested GetReal was answered (no deadlock, no refusal).
+    assert!(
+        seen.iter().all(|s| s.1 == OK && s.2.is_finite()),
+        "{seen:?}"
+    );
+}
+
+/// Logger calls counted: none over a successful run by default or with
+/// logging on and no category named (the per-call trace `logCalls` is a
+/// category of its own, off unless named); exactly one per call with
+/// `logCalls` selected; only the selected categories go out.
+#[test]
+fn only_the_selected_log_categories_reach_the_logger() {
+    let api = Api::load();
+    let fmu = Unpacked::new("categories", "seed_finger", Controller::None);
+    let q = coordinate_vrs(&fmu, "q");
+    let s = Session::new(&api, &fmu);
+    s.start(None);
+    let mut t = 0.0;
+    let run = |t: &mut f64, steps: usize| {
+        for _ in 0..steps {
+            assert_eq!(s.step(*t, 1e-3), OK);
+            *t += 1e-3;
+            s.get(&q);
+        }
+    };
+    run(&mut t, 100);
+    assert_eq!(s.log().len(), 0, "default: silent on success");
+    assert_eq!(s.debug_logging(true, &[]), OK);
+    run(&mut t, 100);
+    assert_eq!(s.log().len(), 0, "logging on, no category named: no trace");
+    assert_eq!(s.debug_logging(true, &["logCalls"]), OK);
+    run(&mut t, 100);
+    let log = s.log();
+    assert_eq!(
+        log.len(),
+        200,
+        "one line per call: 100 DoStep + 100 GetReal"
+    );
+    assert!(log.iter().all(|m| m.1 == "logCalls" && m.0 == OK));
+    assert_eq!(log.iter().filter(|m| m.3 == "fmi2DoStep").count(), 100);
+    assert_eq!(log.iter().filter(|m| m.3 == "fmi2GetReal").count(), 100);
+    // logStatusError not selected: a failing call leaves only its trace.
+    assert_eq!(s.step(99.0, 1e-3), ERROR);
+    let log = s.log();
+    assert_eq!(log.len(), 201);
+    assert_eq!(log[200].3, "fmi2DoStep");
+    // An unknown category is an error (logged: the error category is on
+    // again after logging off) and keeps the selection.
+    assert_eq!(s.debug_logging(false, &[]), OK);
+    assert_eq!(s.debug_logging(true, &["logNothing"]), ERROR);
+    assert!(s.last_error().contains("logNothing"));
+    let before = s.log().len();
+    assert_eq!(unsafe { (api.reset)(s.c) }, OK);
+    assert_eq!(
+        s.log().len(),
+        before,
+        "still the default selection: no trace"
+    );
+    // Logging off: errors still reported, nothing else.
+    assert_eq!(s.step(0.0, 1e-3), ERROR);
+    assert_eq!(s.log().len(), before + 1);
+    assert_eq!(s.log()[before].1, "logStatusError");
+}
+
+/// fmi2FreeFMUstate frees a state after the instance has failed (Error
+/// mode), and sets the pointer to NULL.
+#[test]
+fn fmu_states_are_freed_in_error_mode() {
+    let api = Api::load();
+    let fmu = Unpacked::new("free in error", "seed_finger", Controller::None);
+    let s = Session::new(&api, &fmu);
+    s.start(None);
+    unsafe {
+        let mut state: *mut c_void = std::ptr::null_mut();
+        assert_eq!((api.get_state)(s.c, &mut state), OK);
+        assert!(!state.is_null());
+        assert_eq!(s.step(5.0, 1e-3), ERROR);
+        assert!(s.terminated(), "in Error mode");
+        assert_eq!((api.free_state)(s.c, &mut state), OK);
+        assert!(state.is_null());
+        let mut none: *mut c_void = std::ptr::null_mut();
+        assert_eq!(
+            (api.free_state)(s.c, &mut none),
+            OK,
+            "NULL state: nothing to do"
+        );
+    }
+}
+
+/// Two instances stepped at the same time on two threads give, bit for
+/// bit, what each gives alone (instances share nothing; the model
+/// description says canBeInstantiatedOnlyOncePerProcess="false").
+#[test]
+fn two_instances_on_two_threads_equal_sequential_runs() {
+    let api = Api::load();
+    let fmu = Unpacked::new("threads", "seed_hand", Controller::Pd);
+    let description = hand_fmu::model_description::fmi2_model_description(&fmu.package);
+    assert!(description.contains(r#"canBeInstantiatedOnlyOncePerProcess="false""#));
+    let all: Vec<c_uint> =
+        (0..hand_fmu::VariableTable::new(&fmu.package.model, &fmu.package.settings).len()
+            as c_uint)
+            .collect();
+    let q_ref = coordinate_vrs(&fmu, "q_ref");
+    let run = |offset: f64, barrier: Option<&std::sync::Barrier>| {
+        let s = Session::new(&api, &fmu);
+        s.start(None);
+        let refs: Vec<f64> = (0..q_ref.len()).map(|i| offset + 0.01 * i as f64).collect();
+        assert_eq!(s.set(&q_ref, &refs), OK);
+        if let Some(b) = barrier {
+            b.wait();
+        }
+        let mut trace = Vec::new();
+        for k in 0..200 {
+            assert_eq!(s.step(k as f64 * 1e-3, 1e-3), OK);
+            trace.extend(s.get(&all).into_iter().map(f64::to_bits));
+        }
+        trace
+    };
+    let alone = (run(0.2, None), run(0.5, None));
+    assert_ne!(alone.0, alone.1);
+    let barrier = std::sync::Barrier::new(2);
+    let together = std::thread::scope(|scope| {
+        let a = scope.spawn(|| run(0.2, Some(&barrier)));
+        let b = scope.spawn(|| run(0.5, Some(&barrier)));
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    assert!(together.0 == alone.0 && together.1 == alone.1);
 }

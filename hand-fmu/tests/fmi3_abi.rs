@@ -176,6 +176,8 @@ fn fmi3_co_simulation_through_the_c_api() {
     }
     let s = &fmu.package.settings;
     let mut sim = Simulator::new(fmu.package.model.clone(), IntegratorKind::Rk4, s.step).unwrap();
+    let q0 = hand_fmu::engine::start_posture(&fmu.package.model);
+    sim.set_state(&q0, &vec![0.0; q0.len()]).unwrap();
     let traj = sim
         .run(0.02, |_t, _q, _qd, t| t.copy_from_slice(&tau))
         .unwrap();

@@ -10,7 +10,8 @@
 //! independently of the FMU's Jacobian path, by RNEA with external wrenches:
 //! Jᵀ F = G(q) − RNEA(q, 0, 0; F). Writes the trajectory CSV
 //! ([`hand_dynamics::Trajectory::to_csv`], one row per internal step) and
-//! the inputs as `{"<fmu variable>": value}`.
+//! the inputs as `{"<fmu variable>": value}`. The run starts where the
+//! FMU does: q₀ = `hand_fmu::engine::start_posture`, at rest.
 
 use std::process::ExitCode;
 
@@ -122,6 +123,9 @@ fn run(args: &[String]) -> Result<String, String> {
     let (zero, mut forces) = (vec![0.0; n], vec![0.0; n]);
     let mut sim =
         Simulator::new(model.clone(), IntegratorKind::Rk4, s.step).map_err(|e| e.to_string())?;
+    // The FMU's default start: q₀ away from the stops, at rest.
+    sim.set_state(&hand_fmu::engine::start_posture(model), &zero)
+        .map_err(|e| e.to_string())?;
     let trajectory = sim
         .try_run(duration, |t, q, qd, tau| -> Result<(), ControlError> {
             match &mut law {

@@ -103,11 +103,12 @@ impl Instance {
         })
     }
 
-    /// The state right after instantiation: t = 0, q = q₀ = neutral, q̇ = 0,
-    /// inputs and parameters at their start values.
+    /// The state right after instantiation: t = 0, q = q₀ =
+    /// [`crate::engine::start_posture`] (inside the joint limits, away from
+    /// the stops), q̇ = 0, inputs and parameters at their start values.
     fn start_state(package: &Package) -> FmuState {
         let model = &package.model;
-        let neutral = model.neutral().as_slice().to_vec();
+        let neutral = crate::engine::start_posture(model);
         let inputs = match package.settings.controller {
             Controller::None => vec![0.0; model.nq()],
             Controller::Pd | Controller::ComputedTorque => neutral.clone(),

@@ -3,13 +3,17 @@
 //! translate C calls into these.
 
 mod actuation;
+pub mod dependencies;
 pub mod instance;
 pub mod mode;
+pub mod start_posture;
 pub mod state;
 pub mod variables;
 
+pub use dependencies::direct_dependencies;
 pub use instance::Instance;
 pub use mode::Mode;
+pub use start_posture::start_posture;
 pub use state::FmuState;
 pub use variables::{Causality, Quantity, Variability, Variable, VariableTable, UNITS};
 

@@ -238,6 +238,8 @@ fn pd_steps_equal_the_rust_simulator_bit_for_bit() {
     fmu.set_real(&vrs, &refs).unwrap();
     let (kp, kd) = (Settings::default().kp, Settings::default().kd);
     let mut sim = Simulator::new(model.clone(), IntegratorKind::Rk4, 1e-4).unwrap();
+    let q0 = crate::engine::start_posture(&model);
+    sim.set_state(&q0, &vec![0.0; q0.len()]).unwrap();
     let traj = sim
         .run(0.005, |_t, q, qd, tau| {
             for i in 0..q.len() {

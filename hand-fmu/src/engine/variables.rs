@@ -152,7 +152,8 @@ impl VariableTable {
     /// `c.q` (rad), `c.qd` (rad/s), `c.tau_applied` and `c.tau_ext` (N.m)
     /// per coordinate, `f.tip_x|y|z` (m) per finger, `kinetic_energy` (J);
     /// parameters `gravity_z` (m/s2), `c.damping` (N.m.s/rad), `c.q0` (rad)
-    /// (fixed), with a controller `kp`, `kd` (tunable; N.m/rad and
+    /// (fixed; start value [`crate::engine::start_posture`], also the start
+    /// of `c.q_ref`), with a controller `kp`, `kd` (tunable; N.m/rad and
     /// N.m.s/rad for PD, 1/s2 and 1/s for computed torque), `step` (s)
     /// (fixed); last the independent `time` (s).
     pub fn new(model: &Model, settings: &Settings) -> Self {
@@ -160,7 +161,7 @@ impl VariableTable {
             variables: Vec::new(),
         };
         let coordinates = model.coordinates();
-        let neutral = model.neutral();
+        let neutral = crate::engine::start_posture(model);
         let controller = settings.controller;
         for (i, c) in coordinates.iter().enumerate() {
             match controller {
