@@ -425,3 +425,29 @@ fn a_wrong_prototype_or_layout_fails_to_compile() {
         }
     }
 }
+
+/// Every exported FMI function is `unsafe extern "C"`: each takes the
+/// importer's raw pointers, which no safe Rust signature may dereference
+/// (the macro-expanded source, so macro-generated exports count too).
+#[test]
+fn every_exported_fmi_function_is_unsafe() {
+    let g = generated();
+    let source =
+        std::fs::read_to_string(target_dir().join("cbindgen-expand/hand_fmu_expanded.rs")).unwrap();
+    let mut checked = 0;
+    for prefix in ["fmi2", "fmi3"] {
+        for name in declared_functions(&g.prototypes, prefix) {
+            let at = source
+                .find(&format!("fn {name}("))
+                .unwrap_or_else(|| panic!("{name} not in the expanded source"));
+            let line_start = source[..at].rfind('\n').map_or(0, |k| k + 1);
+            let signature = &source[line_start..at];
+            assert!(
+                signature.contains("unsafe extern \"C\""),
+                "{name} is not unsafe: `{signature}`"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 100, "{checked} functions");
+}

@@ -5,8 +5,8 @@ Co-simulation across FMUs with fmpy's low-level API: the finger plant FMU
 built with `--controller none` is wrapped in a PD controller written here in
 Python (tau = kp (q_ref - q) - kd qd, exchanged every communication step
 h = the FMU's internal step), and compared with the FMU built with the PD
-controller inside, driven by the same set-point step (j2: 0 -> 0.8 rad at
-t = 10 ms). With h equal to the internal step both evaluate the law at the
+controller inside, driven by the same set-point step (j2: q0 -> 0.8 rad at
+t = 10 ms, q0 the FMUs' start posture). With h equal to the internal step both evaluate the law at the
 same instants, so q(t) must agree to TOL (default 1e-12). Writes
 cosim_two_fmus.csv (time, q of both) next to PLANT_NONE.fmu.
 """
@@ -42,11 +42,14 @@ def main(argv):
     tau_vr = [vp[f'{c}.tau'].valueReference for c in coords]
     q_vr_c = [vc[f'{c}.q'].valueReference for c in coords]
     ref_vr = [vc[f'{c}.q_ref'].valueReference for c in coords]
+    # Before the step the set-point is the FMU's start posture q0 (the
+    # start value of every q_ref: inside the limits, off the stops).
+    q_start = [float(vc[f'{c}.q_ref'].start) for c in coords]
     n_steps = 1000
     rows, worst = [], 0.0
     for k in range(n_steps):
         t = k * h
-        q_ref = [0.0] * len(coords)
+        q_ref = list(q_start)
         if t >= 0.01 - 1e-12:
             q_ref[1] = 0.8
         # Controller in Python around the torque-input plant.
@@ -68,12 +71,13 @@ def main(argv):
         w = csv.writer(f)
         w.writerow(['time'] + [f'plant_{c}.q' for c in coords] + [f'pd_{c}.q' for c in coords])
         w.writerows(rows)
-    # j2 rests on its lower stop before the set-point step, then the
-    # (lightly damped) PD loop carries it past 0.8 rad.
+    # j2 is held near q0 (off its stops, below 0.4 rad) before the
+    # set-point step, then the (lightly damped) PD loop carries it past
+    # 0.8 rad.
     j2 = [r[2] for r in rows]
     before = max(j2[:int(0.01 / h) - 1])
     peak = max(j2)
-    ok = worst <= tol and before < 1e-9 and peak > 0.8
+    ok = worst <= tol and 0.0 < min(j2[:int(0.01 / h) - 1]) and before < 0.4 and peak > 0.8
     print(f'{"PASS" if ok else "FAIL"} two-FMU co-simulation: {n_steps} steps of {h} s, '
           f'max |q_python_pd - q_fmu_pd| = {worst:.3e} (tol {tol:g}), j2 before the step {before:.3g}, '
           f'peak {peak:.4f} rad; wrote {out}')
