@@ -232,7 +232,9 @@ fn fmi3_co_simulation_through_the_c_api() {
         }
         assert_eq!(get(c, q_vr.as_ptr(), 4, q.as_mut_ptr(), 4), OK);
         assert_eq!(q.map(f64::to_bits), end.map(f64::to_bits));
-        assert_eq!(free_state(c, &mut saved), OK);
+        // Keep a state across the failure below: it is freed in Error mode.
+        assert_eq!(get_state(c, &mut saved), OK);
+        assert!(!saved.is_null());
         // A wrong communication point: error, terminateSimulation, a reason.
         assert_eq!(
             do_step(c, 0.5, 1e-3, false, &mut event, &mut stop, &mut early, &mut last),
@@ -255,6 +257,8 @@ fn fmi3_co_simulation_through_the_c_api() {
             ERROR,
             "terminate from the error state is refused"
         );
+        assert_eq!(free_state(c, &mut saved), OK, "freed in Error mode");
+        assert!(saved.is_null());
         free(c);
     }
 }
