@@ -176,6 +176,8 @@ fn fmi3_co_simulation_through_the_c_api() {
     }
     let s = &fmu.package.settings;
     let mut sim = Simulator::new(fmu.package.model.clone(), IntegratorKind::Rk4, s.step).unwrap();
+    let q0 = hand_fmu::engine::start_posture(&fmu.package.model);
+    sim.set_state(&q0, &vec![0.0; q0.len()]).unwrap();
     let traj = sim
         .run(0.02, |_t, _q, _qd, t| t.copy_from_slice(&tau))
         .unwrap();
@@ -230,7 +232,9 @@ fn fmi3_co_simulation_through_the_c_api() {
         }
         assert_eq!(get(c, q_vr.as_ptr(), 4, q.as_mut_ptr(), 4), OK);
         assert_eq!(q.map(f64::to_bits), end.map(f64::to_bits));
-        assert_eq!(free_state(c, &mut saved), OK);
+        // Keep a state across the failure below: it is freed in Error mode.
+        assert_eq!(get_state(c, &mut saved), OK);
+        assert!(!saved.is_null());
         // A wrong communication point: error, terminateSimulation, a reason.
         assert_eq!(
             do_step(c, 0.5, 1e-3, false, &mut event, &mut stop, &mut early, &mut last),
@@ -253,6 +257,8 @@ fn fmi3_co_simulation_through_the_c_api() {
             ERROR,
             "terminate from the error state is refused"
         );
+        assert_eq!(free_state(c, &mut saved), OK, "freed in Error mode");
+        assert!(saved.is_null());
         free(c);
     }
 }
