@@ -2,6 +2,7 @@
 //! torques, and the Cholesky factorisation of M.
 
 use hand_kinematics::Model;
+use nalgebra::DMatrix;
 
 use crate::aba::aba;
 use crate::crba::crba;
@@ -13,9 +14,26 @@ use crate::gravity::nonlinear_effects;
 /// `data.mass_matrix_factor` (lower triangle; call [`crba()`] first). Errors
 /// when M is not positive definite (a massless chain, say).
 pub fn cholesky_factor(model: &Model, data: &mut DynamicsData) -> Result<()> {
-    let n = model.nq();
-    let l = &mut data.mass_matrix_factor;
-    l.copy_from(&data.mass_matrix);
+    factor_spd(
+        model,
+        "mass matrix",
+        &data.mass_matrix,
+        &mut data.mass_matrix_factor,
+    )
+}
+
+/// A = L Lᵀ for any symmetric positive definite nq × nq matrix `a` of
+/// `model` (Cholesky–Banachiewicz, column by column), into the lower
+/// triangle of `l` (the upper one zeroed). Errors name `what`, the pivot and
+/// its coordinate when A is not positive definite.
+pub(crate) fn factor_spd(
+    model: &Model,
+    what: &str,
+    a: &DMatrix<f64>,
+    l: &mut DMatrix<f64>,
+) -> Result<()> {
+    let n = a.nrows();
+    l.copy_from(a);
     for j in 0..n {
         let mut d = l[(j, j)];
         for k in 0..j {
@@ -23,7 +41,7 @@ pub fn cholesky_factor(model: &Model, data: &mut DynamicsData) -> Result<()> {
         }
         if !(d.is_finite() && d > 0.0) {
             return Err(DynamicsError::Singular(format!(
-                "mass matrix of `{}` (pivot {j}, coordinate `{}` = {d:e})",
+                "{what} of `{}` (pivot {j}, coordinate `{}` = {d:e})",
                 model.name,
                 model.coordinates()[j].name
             )));
@@ -47,7 +65,13 @@ pub fn cholesky_factor(model: &Model, data: &mut DynamicsData) -> Result<()> {
 /// Solves M x = b in place with the factor of [`cholesky_factor`]:
 /// L y = b, then Lᵀ x = y. No inverse is formed.
 pub fn solve_with_factor(data: &DynamicsData, b: &mut [f64]) {
-    let l = &data.mass_matrix_factor;
+    solve_factored(&data.mass_matrix_factor, b);
+}
+
+/// Solves L Lᵀ x = b in place for a lower-triangular factor `l` of
+/// [`factor_spd`]: forward substitution L y = b, then back substitution
+/// Lᵀ x = y.
+pub(crate) fn solve_factored(l: &DMatrix<f64>, b: &mut [f64]) {
     let n = l.nrows();
     for i in 0..n {
         let mut s = b[i];

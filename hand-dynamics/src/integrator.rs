@@ -1,19 +1,42 @@
 //! Fixed-step integrators of M(q) q̈ + C(q, q̇) q̇ + G(q) = τ + τ_p over the
 //! state (q, q̇), with the joint limits enforced after every step.
 //!
-//! The accelerations come from [`crate::forward_dynamics()`] (ABA, or CRBA +
-//! Cholesky for coupled models, passive damping and friction included),
-//! with the coordinates pushed against a joint stop held
-//! ([`JointLimitStop::acceleration`]). The torque τ is held constant over
-//! the step (zero-order hold).
+//! The explicit schemes take their accelerations from
+//! [`crate::forward_dynamics()`] (ABA, or CRBA + Cholesky for coupled
+//! models, passive damping and friction included), with the coordinates
+//! pushed against a joint stop held ([`JointLimitStop::acceleration`]). The
+//! torque τ is held constant over the step (zero-order hold).
+//!
+//! [`IntegratorKind::ImplicitVelocity`] is implicit in the velocity for the
+//! linear velocity and position feedback of the step, in the manner of
+//! MuJoCo's `implicitfast`: with D = Sᵀ diag(b) S the viscous joint damping
+//! (diagonal in the coordinates, a joint drives one coordinate) plus the
+//! derivative gains K_d of a [linear feedback](Integrator::set_linear_feedback),
+//! and K its proportional gains K_p, one step of size h solves
+//!
+//! (M + h D + h² K) Δq̇ = h (τ + τ_p(q̇ₙ) − C(qₙ, q̇ₙ) q̇ₙ − G(qₙ) − h K q̇ₙ),
+//!
+//! M = M(qₙ) (armature included, [`crate::crba()`]) and τ_p(q̇ₙ) the passive
+//! torques at the start (their damping part is linearised by h D Δq̇), then
+//! q̇ₙ₊₁ = q̇ₙ + Δq̇ and qₙ₊₁ = qₙ + h q̇ₙ₊₁. On the linear terms this is the
+//! backward Euler step of M q̈ = −D q̇ − K q (the feedback
+//! τ = τₙ − K_p (q − qₙ) − K_d (q̇ − q̇ₙ) evaluated at the end of the step),
+//! unconditionally stable and dissipative whatever b / M, K_d / M or K_p / M;
+//! Coriolis, gravity and friction stay explicit. The scheme is first order
+//! in h. One CRBA, one RNEA and one Cholesky factorisation per step.
 
 use hand_kinematics::Model;
 use serde::{Deserialize, Serialize};
 
+use nalgebra::DMatrix;
+
+use crate::crba::crba;
 use crate::data::DynamicsData;
 use crate::error::Result;
+use crate::forward_dynamics::{add_passive_torques, factor_spd, solve_factored};
+use crate::gravity::nonlinear_effects;
 use crate::joint_limits::JointLimitStop;
-use crate::parameter_checks::{check_positive, check_slice};
+use crate::parameter_checks::{check_positive, check_slice, invalid};
 
 /// Which fixed-step scheme [`Integrator::step`] uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -24,6 +47,12 @@ pub enum IntegratorKind {
     /// Classical Runge–Kutta, fourth order, four dynamics calls:
     /// xₙ₊₁ = xₙ + h/6 (k₁ + 2k₂ + 2k₃ + k₄) on x = (q, q̇).
     Rk4,
+    /// Implicit in the velocity for the joint damping and the linear
+    /// feedback (see the [module documentation](self)), first order, one
+    /// CRBA + Cholesky per step:
+    /// (M + h D + h² K) Δq̇ = h (τ + τ_p − C q̇ − G − h K q̇),
+    /// q̇ₙ₊₁ = q̇ₙ + Δq̇, qₙ₊₁ = qₙ + h q̇ₙ₊₁.
+    ImplicitVelocity,
 }
 
 /// A fixed-step integrator with its stage buffers preallocated for one
@@ -33,7 +62,10 @@ pub enum IntegratorKind {
 /// acceleration evaluation holds the coordinates pushed against a stop
 /// (q̈ᵢ = 0 while the stop pushes back), and after the step q is clamped
 /// into [lower, upper] with an outward velocity on a stop set to zero (an
-/// inelastic impact). RK4's stage states are not clamped.
+/// inelastic impact). RK4's stage states are not clamped. The implicit
+/// step holds a coordinate on its stop the same way, with the step matrix
+/// M + h D + h² K in place of M (Δq̇ᵢ = 0 while the stop impulse pushes
+/// back).
 ///
 /// ```
 /// use hand_dynamics::{DynamicsData, Integrator, IntegratorKind};
@@ -52,8 +84,17 @@ pub struct Integrator {
     q_stage: Vec<f64>,
     /// Stage velocities v₂, v₃, v₄ of RK4.
     v_stages: [Vec<f64>; 3],
-    /// Stage accelerations a₁ … a₄ (a₁ only for semi-implicit Euler).
+    /// Stage accelerations a₁ … a₄ (a₁ only for semi-implicit Euler; Δq̇
+    /// and the right-hand side in a₁, a₂ for the implicit step).
     a_stages: [Vec<f64>; 4],
+    /// Viscous damping per coordinate, Dᵢᵢ = Σ_{joints j on i} r_j² b_j.
+    damping: Vec<f64>,
+    /// Linear feedback K_p, K_d per coordinate (zero without feedback).
+    feedback_kp: Vec<f64>,
+    feedback_kd: Vec<f64>,
+    /// M + h D + h² K and its Cholesky factor (implicit step).
+    step_matrix: DMatrix<f64>,
+    step_factor: DMatrix<f64>,
 }
 
 impl Integrator {
@@ -66,7 +107,48 @@ impl Integrator {
             q_stage: vec![0.0; n],
             v_stages: std::array::from_fn(|_| vec![0.0; n]),
             a_stages: std::array::from_fn(|_| vec![0.0; n]),
+            damping: coordinate_damping(model),
+            feedback_kp: vec![0.0; n],
+            feedback_kd: vec![0.0; n],
+            step_matrix: DMatrix::zeros(n, n),
+            step_factor: DMatrix::zeros(n, n),
         }
+    }
+
+    /// Declares that the torque passed to [`Integrator::step`] comes from a
+    /// joint-space PD law τ = … + K_p (q_ref − q) − K_d q̇ with the diagonal
+    /// gains `kp` (N·m/rad) and `kd` (N·m·s/rad) per coordinate, evaluated
+    /// at the start of the step. [`IntegratorKind::ImplicitVelocity`] then
+    /// treats that feedback implicitly (K = K_p, D += K_d); the explicit
+    /// schemes ignore it (their torque stays held). Errors name the
+    /// coordinate of a gain that is negative or not finite, or a wrong
+    /// length (the feedback is then unchanged).
+    pub fn set_linear_feedback(&mut self, kp: &[f64], kd: &[f64]) -> Result<()> {
+        let n = self.stops.len();
+        hand_kinematics::error::check_len("linear feedback k_p", n, kp.len())?;
+        hand_kinematics::error::check_len("linear feedback k_d", n, kd.len())?;
+        for (what, gains) in [("k_p", kp), ("k_d", kd)] {
+            if let Some(i) = gains.iter().position(|g| !(g.is_finite() && *g >= 0.0)) {
+                return Err(invalid(
+                    format!("linear feedback {what} of coordinate {i}"),
+                    format!("{} is not a finite value ≥ 0", gains[i]),
+                ));
+            }
+        }
+        self.feedback_kp.copy_from_slice(kp);
+        self.feedback_kd.copy_from_slice(kd);
+        Ok(())
+    }
+
+    /// Removes the linear feedback (K_p = K_d = 0).
+    pub fn clear_linear_feedback(&mut self) {
+        self.feedback_kp.fill(0.0);
+        self.feedback_kd.fill(0.0);
+    }
+
+    /// The linear feedback (K_p, K_d) per coordinate.
+    pub fn linear_feedback(&self) -> (&[f64], &[f64]) {
+        (&self.feedback_kp, &self.feedback_kd)
     }
 
     /// The scheme.
@@ -103,6 +185,9 @@ impl Integrator {
                 }
             }
             IntegratorKind::Rk4 => self.rk4(model, data, q, qd, tau, dt)?,
+            IntegratorKind::ImplicitVelocity => {
+                self.implicit_velocity(model, data, q, qd, tau, dt)?
+            }
         }
         self.enforce_limits(q, qd);
         Ok(())
@@ -151,9 +236,64 @@ impl Integrator {
         Ok(())
     }
 
+    /// One implicit-in-velocity step (see the [module documentation](self));
+    /// q and q̇ are written only once the solve succeeded.
+    fn implicit_velocity(
+        &mut self,
+        model: &Model,
+        data: &mut DynamicsData,
+        q: &mut [f64],
+        qd: &mut [f64],
+        tau: &[f64],
+        dt: f64,
+    ) -> Result<()> {
+        let n = q.len();
+        let [dv, rhs, _, _] = &mut self.a_stages;
+        let (kp, kd) = (&self.feedback_kp, &self.feedback_kd);
+        // rhs = h (τ + τ_p − C q̇ − G − h K_p q̇).
+        rhs.copy_from_slice(tau);
+        add_passive_torques(model, qd, rhs);
+        let bias = nonlinear_effects(model, data, q, qd)?;
+        for i in 0..n {
+            rhs[i] = dt * (rhs[i] - bias[i] - dt * kp[i] * qd[i]);
+        }
+        // A = M + h (D + K_d) + h² K_p, factorised once.
+        crba(model, data, q)?;
+        let a = &mut self.step_matrix;
+        a.copy_from(&data.mass_matrix);
+        for i in 0..n {
+            a[(i, i)] += dt * (self.damping[i] + kd[i]) + dt * dt * kp[i];
+        }
+        factor_spd(
+            model,
+            "implicit step matrix M + h D + h² K",
+            a,
+            &mut self.step_factor,
+        )?;
+        dv.copy_from_slice(rhs);
+        solve_factored(&self.step_factor, dv);
+        self.stops.constrain_solution(model, a, rhs, q, qd, dv)?;
+        for i in 0..n {
+            qd[i] += dv[i];
+            q[i] += dt * qd[i];
+        }
+        Ok(())
+    }
+
     /// The inelastic stop after a step ([`JointLimitStop::enforce`]):
     /// q ← clamp(q, lower, upper), outward velocity on a stop ← 0.
     pub fn enforce_limits(&self, q: &mut [f64], qd: &mut [f64]) {
         self.stops.enforce(q, qd);
     }
+}
+
+/// The viscous joint damping in coordinates, D = Sᵀ diag(b) S: diagonal,
+/// Dᵢᵢ = Σ r_j² b_j over the joints j driven by coordinate i with ratio r_j.
+fn coordinate_damping(model: &Model) -> Vec<f64> {
+    let mut d = vec![0.0; model.nq()];
+    for joint in model.joints() {
+        let r = joint.coupling.ratio;
+        d[joint.coupling.coordinate] += r * r * joint.dynamics.damping;
+    }
+    d
 }

@@ -121,10 +121,52 @@ impl JointLimitStop {
             *r -= b;
         }
         crba(model, data, q)?;
+        self.solve_held_blocks(model, &data.mass_matrix, q, qd, out)
+    }
+
+    /// The held-set solve of [`JointLimitStop::acceleration`] for a step of
+    /// the implicit integrator: `out` holds the unconstrained solution x of
+    /// A x = rhs (A = M + h D + h² K, which has the block structure of M
+    /// because D and K are diagonal); a coordinate on a stop is held
+    /// (xᵢ = 0) when sᵢ q̇ᵢ ≥ 0 and sᵢ xᵢ > 0, and the blocks with a held
+    /// coordinate are re-solved by the same active-set iteration with A in
+    /// place of M (the stop impulse must point inward).
+    pub(crate) fn constrain_solution(
+        &mut self,
+        model: &Model,
+        a: &DMatrix<f64>,
+        rhs: &[f64],
+        q: &[f64],
+        qd: &[f64],
+        out: &mut [f64],
+    ) -> Result<()> {
+        let mut any = false;
+        for i in 0..self.len() {
+            let s = self.side(i, q[i]);
+            self.held[i] = s != 0.0 && s * qd[i] >= 0.0 && s * out[i] > 0.0;
+            any |= self.held[i];
+        }
+        if !any {
+            return Ok(());
+        }
+        self.rhs.copy_from_slice(rhs);
+        self.solve_held_blocks(model, a, q, qd, out)
+    }
+
+    /// Re-solves every block with a held coordinate ([`Self::solve_block`]
+    /// on the matrix `m` and `self.rhs`) and writes its solution to `out`.
+    fn solve_held_blocks(
+        &mut self,
+        model: &Model,
+        m: &DMatrix<f64>,
+        q: &[f64],
+        qd: &[f64],
+        out: &mut [f64],
+    ) -> Result<()> {
         for block in 0..self.starts.len() - 1 {
             let (start, end) = (self.starts[block], self.starts[block + 1]);
             if self.members[start..end].iter().any(|&i| self.held[i]) {
-                self.solve_block(model, data, q, qd, start, end)?;
+                self.solve_block(model, m, q, qd, start, end)?;
                 for &i in &self.members[start..end] {
                     out[i] = self.solution[i];
                 }
@@ -139,7 +181,7 @@ impl JointLimitStop {
     fn solve_block(
         &mut self,
         model: &Model,
-        data: &DynamicsData,
+        m: &DMatrix<f64>,
         q: &[f64],
         qd: &[f64],
         start: usize,
@@ -147,13 +189,12 @@ impl JointLimitStop {
     ) -> Result<()> {
         let size = end - start;
         for pass in 0..(2 * size + 2) {
-            self.solve_free(model, data, start, end)?;
+            self.solve_free(model, m, start, end)?;
             if pass == 2 * size + 1 {
                 break;
             }
             // The most violated condition: a held stop that pulls, or a free
             // coordinate on a stop accelerating outward.
-            let m = &data.mass_matrix;
             let block = &self.members[start..end];
             let mut worst: Option<(usize, f64)> = None;
             for &i in block {
@@ -190,7 +231,7 @@ impl JointLimitStop {
     fn solve_free(
         &mut self,
         model: &Model,
-        data: &DynamicsData,
+        m: &DMatrix<f64>,
         start: usize,
         end: usize,
     ) -> Result<()> {
@@ -203,7 +244,6 @@ impl JointLimitStop {
                 .filter(|&i| !held[i]),
         );
         let f = self.free.len();
-        let m = &data.mass_matrix;
         let l = &mut self.factor;
         for (a, &i) in self.free.iter().enumerate() {
             for (b, &j) in self.free.iter().enumerate().take(a + 1) {

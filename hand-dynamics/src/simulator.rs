@@ -84,6 +84,13 @@ impl Simulator {
         Ok(())
     }
 
+    /// Passes a PD law's gains to the integrator as its linear feedback
+    /// ([`Integrator::set_linear_feedback`]): the implicit step then treats
+    /// τ = … − K_p q − K_d q̇ implicitly. Errors name a bad gain.
+    pub fn set_linear_feedback(&mut self, kp: &[f64], kd: &[f64]) -> Result<()> {
+        self.integrator.set_linear_feedback(kp, kd)
+    }
+
     /// Sets the clock (s); errors when not finite.
     pub fn set_time(&mut self, time: f64) -> Result<()> {
         crate::parameter_checks::check_finite_value("simulator time", time)?;

@@ -22,6 +22,13 @@
 //!   S(Z) = 1 + Z/2 + Z²/6 + Z³/24 (RK4 on ẋ = A x + E u with u constant);
 //! - semi-implicit Euler, with P = M⁻¹(K_g + k_p 1), Q = M⁻¹(B + k_d 1):
 //!   Φ = [[1 − h² P, h (1 − h Q)], [−h P, 1 − h Q]].
+//! - [`IntegratorKind::ImplicitVelocity`], with the gains passed to the
+//!   integrator as its linear feedback ([`crate::Integrator::set_linear_feedback`];
+//!   B, k_d and k_p implicit, K_g explicit): W = (1 + h Q + h² M⁻¹ k_p)⁻¹,
+//!   X = −h W P, Y = −h W (Q + h M⁻¹ k_p),
+//!   Φ = [[1 + h X, h (1 + Y)], [X, 1 + Y]] (backward Euler on the linear
+//!   loop: stable at every step when K_g = 0, so [`PdStepStability::stable_step`]
+//!   is then ∞).
 //!
 //! The step is stable when the spectral radius ρ(Φ(h)) ≤ exp(ε r h), a
 //! growth rate ln ρ / h of at most ε = 10⁻⁶ ([`GROWTH_TOLERANCE`]) times the
@@ -172,6 +179,23 @@ impl PdStepStability {
         let p = &self.m_inv_kg + &self.m_inv * self.kp;
         let q = &self.m_inv_b + &self.m_inv * self.kd;
         match self.kind {
+            IntegratorKind::ImplicitVelocity => {
+                // With the gains passed as the integrator's linear feedback:
+                // W = (1 + h Q + h² M⁻¹ k_p)⁻¹, X = −h W P,
+                // Y = −h W (Q + h M⁻¹ k_p); q̇' = X q + (1 + Y) q̇, q' = q + h q̇'.
+                let mkp = &self.m_inv * self.kp;
+                let w = (&eye + &q * h + &mkp * (h * h))
+                    .try_inverse()
+                    .unwrap_or_else(|| DMatrix::from_element(n, n, f64::NAN));
+                let x = &w * &p * -h;
+                let y = &w * (&q + &mkp * h) * -h;
+                let mut phi = DMatrix::zeros(2 * n, 2 * n);
+                phi.view_mut((0, 0), (n, n)).copy_from(&(&eye + &x * h));
+                phi.view_mut((0, n), (n, n)).copy_from(&((&eye + &y) * h));
+                phi.view_mut((n, 0), (n, n)).copy_from(&x);
+                phi.view_mut((n, n), (n, n)).copy_from(&(&eye + &y));
+                phi
+            }
             IntegratorKind::SemiImplicitEuler => {
                 let mut phi = DMatrix::zeros(2 * n, 2 * n);
                 let damped = &eye - &q * h;

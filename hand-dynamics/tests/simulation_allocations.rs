@@ -9,12 +9,20 @@ static GLOBAL: dexhand_tests::CountingAllocator = dexhand_tests::CountingAllocat
 #[test]
 fn steps_do_not_allocate() {
     for name in ["seed_hand", "seed_finger_coupled", "biomimetic_hand"] {
-        for kind in [IntegratorKind::Rk4, IntegratorKind::SemiImplicitEuler] {
+        for kind in [
+            IntegratorKind::Rk4,
+            IntegratorKind::SemiImplicitEuler,
+            IntegratorKind::ImplicitVelocity,
+        ] {
             let model = builtin::by_name(name).unwrap();
             let nq = model.nq();
             let tau: Vec<f64> = (0..nq).map(|i| 0.01 * (i as f64 - 3.0)).collect();
             let mut data = DynamicsData::new(&model);
             let mut integrator = Integrator::new(&model, kind);
+            // A linear feedback (used by the implicit step only).
+            integrator
+                .set_linear_feedback(&vec![2.0; nq], &vec![0.05; nq])
+                .unwrap();
             let mut q = model.neutral().as_slice().to_vec();
             let mut v: Vec<f64> = (0..nq).map(|i| 0.3 - 0.05 * i as f64).collect();
             let mut sim = Simulator::new(model.clone(), kind, 1e-3).unwrap();
