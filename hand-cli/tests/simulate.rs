@@ -325,3 +325,52 @@ fn bad_input_fails_naming_the_item() {
         &["trajectory CSV", "/nonexistent-dir/x.csv"],
     );
 }
+
+const STIFF_HAND: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../models/stiff_light_hand.urdf"
+);
+
+/// The last CSV row of `dexhand simulate STIFF_HAND … --csv` and the summary.
+fn stiff_run(extra: &[&str], name: &str) -> (Vec<f64>, String) {
+    let csv = scratch(name).join("t.csv");
+    let mut args = vec![
+        "simulate",
+        STIFF_HAND,
+        "--duration",
+        "0.02",
+        "--q0",
+        "0.1,0.6,0.4,0.1,0.6,0.4,0.1,0.6,0.4",
+        "--csv",
+        csv.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let out = ok(&args);
+    let rows = rows(&std::fs::read_to_string(&csv).unwrap());
+    assert_eq!(rows.len(), 21, "one row per --dt");
+    (rows.last().unwrap().clone(), out)
+}
+
+#[test]
+fn the_stiff_light_hand_runs_implicit_by_default_and_rk4_sub_stepped() {
+    // Distal links of ~1e-7 kg·m² with damping 0.1: RK4 at 1 ms diverges,
+    // so `simulate` sub-steps it (and says so); the default implicit step
+    // needs no sub-steps and agrees with the sub-stepped RK4 (its first-order
+    // error on this creeping hand is ~1e-9 rad, hand-dynamics/tests/implicit_integrator.rs).
+    let (implicit, out) = stiff_run(&[], "stiff_implicit");
+    assert!(
+        out.contains("ImplicitVelocity") && !out.contains("sub-steps"),
+        "{out}"
+    );
+    let (rk4, out) = stiff_run(&["--integrator", "rk4"], "stiff_rk4");
+    assert!(out.contains("sub-steps") && out.contains("Rk4"), "{out}");
+    assert!(implicit.iter().chain(&rk4).all(|v| v.is_finite()));
+    for i in 1..10 {
+        assert!(
+            (implicit[i] - rk4[i]).abs() < 1e-6,
+            "q column {i}: {} vs {}",
+            implicit[i],
+            rk4[i]
+        );
+    }
+}

@@ -1,5 +1,6 @@
 //! One integrator step of seed_hand at dt = 1 ms: RK4 (four forward
-//! dynamics) and semi-implicit Euler (one).
+//! dynamics), semi-implicit Euler (one) and the implicit-in-velocity step
+//! (one RNEA, one CRBA, one Cholesky of M + h D + h² K).
 //!
 //! `cargo bench -p hand-dynamics --bench simulation`
 
@@ -25,6 +26,10 @@ fn simulation(c: &mut Criterion) {
         (
             "seed_hand/semi_implicit_euler_step_1ms",
             IntegratorKind::SemiImplicitEuler,
+        ),
+        (
+            "seed_hand/implicit_velocity_step_1ms",
+            IntegratorKind::ImplicitVelocity,
         ),
     ] {
         let mut data = DynamicsData::new(&model);

@@ -24,6 +24,21 @@
 //! unconditionally stable and dissipative whatever b / M, K_d / M or K_p / M;
 //! Coriolis, gravity and friction stay explicit. The scheme is first order
 //! in h. One CRBA, one RNEA and one Cholesky factorisation per step.
+//!
+//! Accuracy (`hand-dynamics/tests/implicit_integrator.rs`; BENCHMARKS.md):
+//! max over the coordinates and over samples every 1 ms of |q − q_ref|
+//! against RK4 at a tiny step, the error halves with h (first order):
+//!
+//! | run | reference | h = 1 ms | 0.5 ms | 0.25 ms |
+//! | --- | --- | ---: | ---: | ---: |
+//! | seed_hand free under gravity, 0.05 s | RK4 10⁻⁵ s | 5.4e-3 rad | 2.7e-3 | 1.3e-3 |
+//! | seed_hand PD (k_p = 1, k_d = 0.01) + G, 0.2 s | RK4 2·10⁻⁶ s | 1.2e-2 rad | 6.2e-3 | 3.2e-3 |
+//! | stiff_light_hand free under gravity, 0.2 s | RK4 5·10⁻⁷ s | 6.8e-9 rad | 3.4e-9 | 1.7e-9 |
+//! | stiff_light_hand PD (k_p = 0.5, k_d = 0.01), 0.2 s | RK4 5·10⁻⁷ s | 1.7e-4 rad | 8.3e-5 | 4.2e-5 |
+//!
+//! RK4 is not stable at 1 ms on the stiff light hand (its bound is a few
+//! µs); the implicit step is, and it dissipates energy at every step of
+//! the passive hand.
 
 use hand_kinematics::Model;
 use serde::{Deserialize, Serialize};

@@ -38,6 +38,8 @@ pub struct Simulator {
     data: DynamicsData,
     integrator: Integrator,
     dt: f64,
+    /// Integrator steps per step of `dt` (≥ 1).
+    substeps: usize,
     q: Vec<f64>,
     qd: Vec<f64>,
     time: f64,
@@ -54,6 +56,7 @@ impl Simulator {
             data: DynamicsData::new(&model),
             integrator: Integrator::new(&model, kind),
             dt,
+            substeps: 1,
             q: model.neutral().as_slice().to_vec(),
             qd: vec![0.0; n],
             time: 0.0,
@@ -91,6 +94,24 @@ impl Simulator {
         self.integrator.set_linear_feedback(kp, kd)
     }
 
+    /// Splits every step of `dt` into `substeps` integrator steps of
+    /// dt / substeps (for an explicit scheme above its stable step, see
+    /// [`crate::stable_step`]): [`Simulator::step`] holds its torque over
+    /// them, [`Simulator::run`] evaluates the controller at every sub-step
+    /// and records once per `dt`. Errors for `substeps` = 0.
+    pub fn set_substeps(&mut self, substeps: usize) -> Result<()> {
+        if substeps == 0 {
+            return Err(invalid("simulator sub-steps", "0: at least one is needed"));
+        }
+        self.substeps = substeps;
+        Ok(())
+    }
+
+    /// Integrator steps per step of `dt`.
+    pub fn substeps(&self) -> usize {
+        self.substeps
+    }
+
     /// Sets the clock (s); errors when not finite.
     pub fn set_time(&mut self, time: f64) -> Result<()> {
         crate::parameter_checks::check_finite_value("simulator time", time)?;
@@ -100,22 +121,33 @@ impl Simulator {
 
     /// One step of `dt` under the torque `tau` (length nq), held over the
     /// step. Errors (state unchanged) name a wrong length or NaN in `tau`.
+    /// With sub-steps ([`Simulator::set_substeps`]) τ is held over all of
+    /// them; an error in a later sub-step leaves the state of the earlier ones.
     pub fn step(&mut self, tau: &[f64]) -> Result<()> {
+        for _ in 0..self.substeps {
+            self.substep(tau)?;
+        }
+        Ok(())
+    }
+
+    /// One integrator step of dt / substeps.
+    fn substep(&mut self, tau: &[f64]) -> Result<()> {
+        let h = self.dt / self.substeps as f64;
         self.integrator.step(
             &self.model,
             &mut self.data,
             &mut self.q,
             &mut self.qd,
             tau,
-            self.dt,
+            h,
         )?;
-        self.time += self.dt;
+        self.time += h;
         Ok(())
     }
 
     /// Runs for `duration` (rounded to a whole number n ≥ 1 of steps) with
     /// τₖ = controller(tₖ, qₖ, q̇ₖ) (the torque slice starts at zero on
-    /// every call), and records the n + 1 samples k = 0 … n: time, q, q̇,
+    /// every call; with sub-steps it is called at every sub-step), and records the n + 1 samples k = 0 … n: time, q, q̇,
     /// τ, kinetic and potential energy. The last sample's τ is the
     /// controller's answer at the final state (not applied). Errors for a
     /// duration ≤ 0, not finite, or shorter than dt / 2, and for a torque
@@ -161,10 +193,17 @@ impl Simulator {
             controller(self.time, &self.q, &self.qd, &mut self.tau)?;
             self.record(&mut trajectory)?;
             if k < steps {
-                let tau = std::mem::take(&mut self.tau);
-                let result = self.step(&tau);
-                self.tau = tau;
-                result?;
+                for sub in 0..self.substeps {
+                    if sub > 0 {
+                        self.tau.iter_mut().for_each(|t| *t = 0.0);
+                        controller(self.time, &self.q, &self.qd, &mut self.tau)?;
+                        check_slice("controller torque tau", self.model.nq(), &self.tau)?;
+                    }
+                    let tau = std::mem::take(&mut self.tau);
+                    let result = self.substep(&tau);
+                    self.tau = tau;
+                    result?;
+                }
             }
         }
         Ok(trajectory)

@@ -245,3 +245,26 @@ fn applied_work_and_grasp_energy_match_the_change_of_mechanical_energy() {
         );
     }
 }
+
+#[test]
+fn substeps_equal_a_finer_step_sampled_every_dt() {
+    // Four sub-steps of 0.25 ms with the controller at each of them are the
+    // run at 0.25 ms, recorded every fourth sample.
+    let model = builtin::seed_finger().unwrap();
+    let pd = |_t: f64, q: &[f64], qd: &[f64], tau: &mut [f64]| {
+        for i in 0..q.len() {
+            tau[i] = 0.5 * (0.4 - q[i]) - 0.01 * qd[i];
+        }
+    };
+    let mut coarse = Simulator::new(model.clone(), IntegratorKind::Rk4, 1e-3).unwrap();
+    coarse.set_substeps(4).unwrap();
+    assert!(coarse.set_substeps(0).is_err());
+    assert_eq!(coarse.substeps(), 4);
+    let a = coarse.run(0.05, pd).unwrap();
+    let mut fine = Simulator::new(model, IntegratorKind::Rk4, 2.5e-4).unwrap();
+    let b = fine.run(0.05, pd).unwrap();
+    assert_eq!(a.len(), 51);
+    for (j, q) in a.q.iter().enumerate() {
+        assert_eq!(q, &b.q[4 * j], "sample {j}");
+    }
+}

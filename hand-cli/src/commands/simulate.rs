@@ -6,6 +6,16 @@
 //! `--controller` tracking `--target` (PD by default: K_p (q_ref − q) −
 //! K_d q̇, + G(q) with `--gravity-compensation`), held over each step of
 //! [`hand_dynamics::Simulator`].
+//!
+//! The default integrator is implicit in the velocity
+//! ([`IntegratorKind::ImplicitVelocity`]): joint damping, and the PD gains of
+//! `--controller pd|pid` passed to it as its linear feedback, are integrated
+//! implicitly, so light links with URDF damping (b / M ~ 10⁶ s⁻¹) and stiff
+//! gains stay stable at 1 ms. With `rk4` or `euler` the step is checked
+//! against [`hand_dynamics::stable_step`] at the initial posture (with the PD
+//! gains for pd/pid, passive otherwise); a `--dt` above that bound is split
+//! into sub-steps below it (the controller runs at every sub-step, the
+//! trajectory is recorded every `--dt`), and the summary says so.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -15,7 +25,7 @@ use hand_control::{
     CartesianImpedance, CartesianImpedanceConfig, ComputedTorque, ControlError, Controller,
     OperationalSpaceConfig, OperationalSpaceControl, Pid, PidConfig, Reference, State,
 };
-use hand_dynamics::{DynamicsData, IntegratorKind, Simulator, Trajectory};
+use hand_dynamics::{stable_step, DynamicsData, IntegratorKind, Simulator, Trajectory};
 use hand_kinematics::{JointKind, Model};
 
 use crate::commands::simulate_plot::plot_trajectory;
@@ -25,6 +35,9 @@ use crate::error::{CliError, CliResult};
 /// The integrator chosen on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum IntegratorChoice {
+    /// Implicit in the velocity for damping and PD feedback (first order,
+    /// stable for stiff light hands).
+    Implicit,
     /// Classical fourth-order Runge–Kutta.
     Rk4,
     /// Semi-implicit (symplectic) Euler.
@@ -34,6 +47,7 @@ pub enum IntegratorChoice {
 impl From<IntegratorChoice> for IntegratorKind {
     fn from(choice: IntegratorChoice) -> Self {
         match choice {
+            IntegratorChoice::Implicit => IntegratorKind::ImplicitVelocity,
             IntegratorChoice::Rk4 => IntegratorKind::Rk4,
             IntegratorChoice::Euler => IntegratorKind::SemiImplicitEuler,
         }
@@ -66,8 +80,10 @@ pub struct SimulateArgs {
     /// Time step (s).
     #[arg(long, default_value_t = 0.001, allow_hyphen_values = true)]
     pub dt: f64,
-    /// Integration scheme.
-    #[arg(long, value_enum, default_value_t = IntegratorChoice::Rk4)]
+    /// Integration scheme: implicit (default; damping and PD gains
+    /// implicit), rk4 or euler (sub-stepped below `stable_step` when --dt
+    /// is above it).
+    #[arg(long, value_enum, default_value_t = IntegratorChoice::Implicit)]
     pub integrator: IntegratorChoice,
     /// Initial posture, comma-separated (rad or m, nq values; neutral if absent).
     #[arg(long, allow_hyphen_values = true)]
@@ -315,6 +331,14 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> CliResult<()> {
         sim.set_state(&q0, &vec![0.0; model.nq()])
             .map_err(|e| CliError::dynamics("--q0", e))?;
     }
+    let (kp, kd) = feedback_gains(args);
+    if args.integrator == IntegratorChoice::Implicit {
+        let n = model.nq();
+        sim.set_linear_feedback(&vec![kp; n], &vec![kd; n])
+            .map_err(|e| CliError::dynamics("--kp/--kd", e))?;
+    } else {
+        choose_substeps(args, &model, &mut sim, kp, kd, out)?;
+    }
     let trajectory = sim
         .try_run(args.duration, |t, q, qd, tau| {
             controller.torque(&model, t, q, qd, tau)
@@ -344,6 +368,68 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> CliResult<()> {
         plot_trajectory(path, &title, &model, &trajectory)?;
     }
     print_summary(&model, &sim, &trajectory, out)
+}
+
+/// The PD gains (K_p, K_d) the integrator may treat as its linear
+/// feedback: those of `--controller pd|pid` with a target (K_d only without
+/// a derivative filter, which delays the derivative term), else (0, 0).
+fn feedback_gains(args: &SimulateArgs) -> (f64, f64) {
+    match (args.controller, &args.target) {
+        (LawChoice::Pd, Some(_)) => (args.kp, args.kd),
+        (LawChoice::Pid, Some(_)) if args.derivative_filter == 0.0 => (args.kp, args.kd),
+        (LawChoice::Pid, Some(_)) => (args.kp, 0.0),
+        _ => (0.0, 0.0),
+    }
+}
+
+/// For an explicit scheme: the stable step h* of `stable_step` at the
+/// initial posture with the gains (K_p, K_d); when --dt > h*, k = ⌈dt / h*⌉
+/// sub-steps of dt / k, said on `out`. A loop unstable at every step (or a
+/// failing analysis) is reported and the run goes ahead at --dt.
+fn choose_substeps(
+    args: &SimulateArgs,
+    model: &Model,
+    sim: &mut Simulator,
+    kp: f64,
+    kd: f64,
+    out: &mut dyn Write,
+) -> CliResult<()> {
+    let kind = sim.integrator_kind();
+    let q0 = sim.q().to_vec();
+    let mut data = DynamicsData::new(model);
+    match stable_step(model, &mut data, &q0, kp, kd, kind) {
+        Ok(bound) if args.dt > bound => {
+            let substeps = (args.dt / bound).ceil();
+            if substeps > 1e7 {
+                return Err(CliError::argument(
+                    "--dt",
+                    format!(
+                        "{} s is {substeps:e} times the stable step {bound:e} s of {kind:?}; \
+                         use --integrator implicit",
+                        args.dt
+                    ),
+                ));
+            }
+            let substeps = substeps as usize;
+            sim.set_substeps(substeps)
+                .map_err(|e| CliError::dynamics("--dt", e))?;
+            writeln!(
+                out,
+                "note: --dt {} s is above the stable step {bound:.3e} s of {kind:?} \
+                 (k_p = {kp}, k_d = {kd}); integrating with {substeps} sub-steps of {:.3e} s \
+                 (trajectory recorded every {} s; --integrator implicit needs none)",
+                args.dt,
+                args.dt / substeps as f64,
+                args.dt
+            )?;
+        }
+        Ok(_) => {}
+        Err(e) => writeln!(
+            out,
+            "warning: no stable step for {kind:?} at the initial posture ({e}); running at --dt"
+        )?,
+    }
+    Ok(())
 }
 
 /// Final posture, energies, grasp energy and applied work.
