@@ -419,3 +419,74 @@ fn stiff_pd_passed_as_feedback_converges_where_explicit_steps_diverge() {
     }
     assert!(blew_up, "held stiff PD without feedback stayed bounded");
 }
+
+#[test]
+fn step_map_of_the_implicit_step_is_its_linearisation() {
+    // About a PD equilibrium q* (q_ref = q* + G(q*) / k_p, so the step maps
+    // (q*, 0) to itself), one implicit step with the gains as feedback, by
+    // central differences, equals PdStepStability::step_map (gravity
+    // stiffness explicit, damping and gains implicit). The semi-implicit
+    // Euler map differs from it by ~2e3 on this hand.
+    let model = stiff_hand();
+    let n = model.nq();
+    let (kp, kd, h) = (0.5, 0.01, 1e-3);
+    let q_star = stiff_start(&model);
+    let mut data = DynamicsData::new(&model);
+    let g = gravity(&model, &mut data, &q_star).unwrap().to_vec();
+    let target: Vec<f64> = (0..n).map(|i| q_star[i] + g[i] / kp).collect();
+    let pd = Pd {
+        kp,
+        kd,
+        target: &target,
+        gravity_compensation: false,
+    };
+    let map = hand_dynamics::PdStepStability::new(
+        &model,
+        &mut data,
+        &q_star,
+        kp,
+        kd,
+        IntegratorKind::ImplicitVelocity,
+    )
+    .unwrap()
+    .step_map(h);
+    let mut integrator = Integrator::new(&model, IntegratorKind::ImplicitVelocity);
+    integrator
+        .set_linear_feedback(&vec![kp; n], &vec![kd; n])
+        .unwrap();
+    let mut gdata = DynamicsData::new(&model);
+    let eps = 1e-6;
+    let mut worst: f64 = 0.0;
+    for j in 0..2 * n {
+        let mut after = [vec![0.0; 2 * n], vec![0.0; 2 * n]];
+        for (side, sign) in [1.0, -1.0].into_iter().enumerate() {
+            let (mut q, mut qd) = (q_star.clone(), vec![0.0; n]);
+            if j < n {
+                q[j] += sign * eps;
+            } else {
+                qd[j - n] += sign * eps;
+            }
+            step(
+                &model,
+                &mut integrator,
+                &mut data,
+                &mut gdata,
+                &mut q,
+                &mut qd,
+                h,
+                Some(pd),
+            )
+            .unwrap();
+            after[side][..n].copy_from_slice(&q);
+            after[side][n..].copy_from_slice(&qd);
+        }
+        for i in 0..2 * n {
+            let column = (after[0][i] - after[1][i]) / (2.0 * eps);
+            // T Φ T⁻¹ with T = diag(1, h): both blocks of order one.
+            let row_scale = if i < n { 1.0 } else { h };
+            let column_scale = if j < n { 1.0 } else { 1.0 / h };
+            worst = worst.max((column - map[(i, j)]).abs() * row_scale * column_scale);
+        }
+    }
+    assert!(worst < 1e-6, "largest difference {worst:e}");
+}
