@@ -19,9 +19,10 @@ the finger (rotor armature 1e-5 kg.m2 per joint) with kp = 1 N.m/rad and
 kd = 0.01 N.m.s/rad, the gains used here and the leader's own defaults. Writes
 two_fmus.png (j2 of leader and follower, the leader's set-point) and
 two_fmus.csv into OUT_DIR (default: beside the leader FMU), and checks that
-the follower tracks: it starts on the leader, lags it during the transient,
-and ends within 0.02 rad of it (the steady-state gravity error of the
-coupling) with both at rest. Exit status 0 when the
+the follower tracks: both start at rest at q0 (off the joint stops), the
+follower stays within 0.02 rad of the leader before the step (it sags by
+the gravity error of the coupling), lags it during the transient, and ends
+within 0.02 rad of it with both at rest. Exit status 0 when the
 checks pass. (scripts/fmu/cosim_two_fmus.py checks the exact counterpart:
 a Python PD around the plant equals the FMU with the PD inside.)
 """
@@ -62,12 +63,16 @@ def main(argv):
     ql, qdl = [vl[f'{c}.q'] for c in coords], [vl[f'{c}.qd'] for c in coords]
     qf, qdf = [vf[f'{c}.q'] for c in coords], [vf[f'{c}.qd'] for c in coords]
     tau = [vf[f'{c}.tau'] for c in coords]
+    # Before the step the set-point is the FMUs' start posture q0 (the start
+    # value of every q_ref: inside the limits, off the stops).
+    q_start = [float(v.start) for v in read_model_description(leader_path).modelVariables
+               if v.name.endswith('.q_ref')]
 
     rows = []
     n_steps = round(STOP / H)
     for k in range(n_steps):
         t = k * H
-        set_point = [0.0] * len(coords)
+        set_point = list(q_start)
         if t >= T_STEP - 1e-12:
             set_point[j2] = Q_STEP
         leader.setReal(ref, set_point)
@@ -106,7 +111,7 @@ def main(argv):
     final = max(abs(x - y) for x, y in zip(a, b))
     at_rest = max(abs(v) for v in ad + bd)
     start = max(abs(r[2] - r[3]) for r in rows if r[0] < T_STEP)
-    ok = start < 1e-9 and final < 0.02 and at_rest < 1e-3 and lag > final
+    ok = start < 0.02 and final < 0.02 and at_rest < 1e-3 and lag > final
     print(f'{"PASS" if ok else "FAIL"} leader-follower co-simulation of two FMUs: {n_steps} steps of '
           f'{H} s; before the step |q_l - q_f| = {start:.1e}, largest lag {lag:.3f} rad, '
           f'final max |q_l - q_f| = {final:.2e} rad, final max |qd| = {at_rest:.1e} rad/s; wrote {png}')
