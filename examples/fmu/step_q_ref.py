@@ -3,18 +3,21 @@
 
 fmpy simulates the PD-controlled finger FMU (`dexhand fmu build seed_finger
 --controller pd`, FMI 2.0 or 3.0) for a step of the set-point j2.q_ref from
-0 to 0.8 rad at t = 0.1 s (the other set-points stay 0), twice: with the
+the start posture q0 (the start value of every q_ref, inside the limits and
+off the stops) to 0.8 rad at t = 0.1 s (the other set-points stay at q0),
+twice: with the
 FMU's gravity and with gravity_z = 0, at the FMU's default gains (kp = 1
 N.m/rad, kd = 0.01 N.m.s/rad; both are tunable parameters). Every other input
 (fingertip forces and force set-points) is given as 0.
 
 Writes step_q_ref.png (q(t) of every coordinate, both runs) and
 step_q_ref.csv into OUT_DIR (default: beside the FMU), and checks:
-  * before the step j2 stays at 0 (it rests on its lower stop under gravity);
+  * before the step j2 stays at q0 without gravity (1e-9 rad) and within
+    the PD's gravity error (0.05 rad) with gravity;
   * both responses settle: over the last 0.2 s every coordinate moves less
     than 1e-4 rad;
   * without gravity the PD loop has no steady-state error: |q_j2 - 0.8| and
-    every other |q| end below 1e-3 rad;
+    every other |q - q0| end below 1e-3 rad;
   * with gravity j2 ends within 0.05 rad of 0.8 (error = gravity torque / kp).
 Exit status 0 when every check passes.
 """
@@ -32,11 +35,15 @@ T_STEP, Q_STEP, STOP = 0.1, 0.8, 0.6
 TAIL = 0.2  # the window (s) at the end that must be still
 
 
-def simulate(fmu, inputs, coords, gravity):
-    # Every input is given: j2.q_ref steps, the others stay 0.
+def simulate(fmu, inputs, start_values, gravity):
+    # Every input is given: j2.q_ref steps, the others stay at their start values.
     signal = np.zeros(4, dtype=[('time', np.float64)] + [(name, np.float64) for name in inputs])
     signal['time'] = [0.0, T_STEP, T_STEP, STOP]
-    signal['j2.q_ref'] = [0.0, 0.0, Q_STEP, Q_STEP]
+    for name in inputs:
+        signal[name] = start_values[name]
+    q0 = start_values['j2.q_ref']
+    signal['j2.q_ref'] = [q0, q0, Q_STEP, Q_STEP]
+    coords = [name[:-6] for name in inputs if name.endswith('.q_ref')]
     start = {}
     if not gravity:
         start['gravity_z'] = 0.0
@@ -50,15 +57,18 @@ def main(argv):
     md = read_model_description(fmu)
     coords = [v.name[:-6] for v in md.modelVariables if v.name.endswith('.q_ref')]
     inputs = [v.name for v in md.modelVariables if v.causality == 'input']
-    runs = {'gravity': simulate(fmu, inputs, coords, True),
-            'no gravity': simulate(fmu, inputs, coords, False)}
+    start_values = {v.name: float(v.start) for v in md.modelVariables if v.causality == 'input'}
+    q0 = {c: start_values[f'{c}.q_ref'] for c in coords}
+    runs = {'gravity': simulate(fmu, inputs, start_values, True),
+            'no gravity': simulate(fmu, inputs, start_values, False)}
 
     failures = []
     for label, r in runs.items():
         t = r['time']
         j2 = r['j2.q']
-        if np.abs(j2[t < T_STEP - 1e-9]).max() > 1e-9:
-            failures.append(f'{label}: j2 moved before the step')
+        allowed = 0.05 if label == 'gravity' else 1e-9
+        if np.abs(j2[t < T_STEP - 1e-9] - q0['j2']).max() > allowed:
+            failures.append(f'{label}: j2 left q0 by more than {allowed} rad before the step')
         tail = t >= STOP - TAIL
         for c in coords:
             spread = np.ptp(r[f'{c}.q'][tail])
@@ -70,7 +80,7 @@ def main(argv):
               + ', '.join(f'{c} {r[c + ".q"][-1]:.2e}' for c in coords if c != 'j2'))
     free = runs['no gravity']
     if abs(free['j2.q'][-1] - Q_STEP) > 1e-3 or any(
-            abs(free[f'{c}.q'][-1]) > 1e-3 for c in coords if c != 'j2'):
+            abs(free[f'{c}.q'][-1] - q0[c]) > 1e-3 for c in coords if c != 'j2'):
         failures.append('no gravity: the PD loop did not settle on the set-point')
     if abs(runs['gravity']['j2.q'][-1] - Q_STEP) > 0.05:
         failures.append('gravity: j2 ended more than 0.05 rad from its set-point')
@@ -80,7 +90,7 @@ def main(argv):
         r = runs[label]
         for c in coords:
             ax.plot(r['time'], r[f'{c}.q'], style, label=f'{c}.q ({label})')
-    ax.step([0, T_STEP, STOP], [0, Q_STEP, Q_STEP], 'k:', where='post', label='j2.q_ref')
+    ax.step([0, T_STEP, STOP], [q0['j2'], Q_STEP, Q_STEP], 'k:', where='post', label='j2.q_ref')
     ax.set_xlabel('time (s)')
     ax.set_ylabel('q (rad)')
     ax.set_title(f'{md.modelName} FMU (FMI {md.fmiVersion}, fmpy): step of j2.q_ref at the default gains')
