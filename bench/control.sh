@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # One torque evaluation of each hand-control law on the 20-joint seed hand
 # as a ratio to one RNEA measured in the same criterion run
-# (hand-control/benches/controllers.rs). Extra arguments go to criterion
+# (hand-control/benches/controllers.rs; RNEA is measured first and last and
+# the ratios use the mean of the two). Extra arguments go to criterion
 # (default: 1 s warm-up, 3 s measurement per row). Prints the load average
 # before and after, since the machine is shared.
 set -euo pipefail
@@ -22,10 +23,11 @@ for estimates in root.glob("control_seed_hand_*/new/estimates.json"):
     data = json.loads(estimates.read_text())
     name = estimates.parent.parent.name.removeprefix("control_seed_hand_")
     rows[name] = data["median"]["point_estimate"]
-rnea = rows.pop("rnea")
+first, last = rows.pop("rnea"), rows.pop("rnea_last")
+rnea = 0.5 * (first + last)
 print(f"| law (seed hand, 20 joints) | median ns | / RNEA |")
 print(f"| --- | ---: | ---: |")
-print(f"| rnea | {rnea:.0f} | 1.00 |")
+print(f"| rnea (first row {first:.0f}, last row {last:.0f}) | {rnea:.0f} | 1.00 |")
 for name, ns in sorted(rows.items(), key=lambda kv: kv[1]):
     print(f"| {name} | {ns:.0f} | {ns / rnea:.2f} |")
     if name.startswith("rbf_adaptive"):

@@ -178,6 +178,15 @@ fn controllers(c: &mut Criterion) {
         };
         bench_law(c, name, &model, &s, r, law.as_mut());
     }
+    // RNEA again at the end: on a shared machine the two rows bracket the
+    // run, and the table divides by their mean.
+    c.bench_function("control/seed_hand/rnea_last", |b| {
+        b.iter(|| {
+            k += 1;
+            let i = k % s.q.len();
+            black_box(rnea(&model, &mut data, &s.q[i], &s.v[i], &s.a[i]).unwrap()[0])
+        })
+    });
 }
 
 criterion_group!(benches, controllers);
