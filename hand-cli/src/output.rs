@@ -1,6 +1,5 @@
 //! The JSON documents `dexhand` reads and writes, and the pose conversions
-//! they use. All JSON structs live here so that later work (dynamics output
-//! of `eval`) extends them in one place.
+//! they use. Every JSON struct of the command lives here, in one place.
 //!
 //! Conventions: a pose matrix is the 4×4 homogeneous transform ⁰T_f =
 //! [R p; 0 1] written row-major as four rows of four numbers, p in metres;

@@ -3,21 +3,14 @@
 
 use hand_dynamics::{gravity, DynamicsData};
 use hand_kinematics::{forward_kinematics, Model};
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 use crate::controller::{check_call, Controller, State};
 use crate::error::{check_gains, check_len, invalid, Result};
+use crate::null_space::project_out_task;
 use crate::pid::Pid;
 use crate::reference::Reference;
 use crate::tip_forces::{add_transpose_force, TipForceMap};
-
-/// Regularisation λ² (m²) of (J Jᵀ + λ² 1)⁻¹ in the null-space projector
-/// 1 − Jᵀ (J Jᵀ + λ² 1)⁻¹ J, whose eigenvalues λ² / (σ² + λ²) over the
-/// singular values σ of J lie in [0, 1] at every posture, singular ones
-/// included. 10⁻¹⁴ m² (λ = 0.1 µm) leaves a static fingertip force of
-/// relative size λ² / σ² ≤ 10⁻⁸ for σ ≥ 1 mm/rad and lies far above the
-/// rounding of J Jᵀ (≈ 10⁻¹⁹ m² for a 5 cm finger).
-pub const NULL_SPACE_REGULARISATION: f64 = 1e-14;
 
 /// Gains of a [`CartesianImpedance`].
 #[derive(Debug, Clone, PartialEq)]
@@ -56,7 +49,7 @@ impl CartesianImpedanceConfig {
 /// D_n (q̇_d − q̇) projected, finger by finger, into the null space of the
 /// fingertip task: τ_n = Π_f (1 − J_fᵀ (J_f J_fᵀ + λ² 1)⁻¹ J_f) τ₀, so
 /// that J_f⁺ᵀ τ_n = 0 (the posture term exerts no static fingertip force;
-/// λ² = [`NULL_SPACE_REGULARISATION`]).
+/// λ² = [`crate::NULL_SPACE_REGULARISATION`]).
 ///
 /// Without the posture term the closed loop is passive: the stored energy
 /// ½ q̇ᵀ M q̇ + Σ_f ½ e_fᵀ K_x,f e_f (fixed x_d) changes at the rate
@@ -181,21 +174,4 @@ impl Controller for CartesianImpedance {
     fn name(&self) -> &'static str {
         "impedance"
     }
-}
-
-/// τ ← (1 − Jᵀ (J Jᵀ + λ² 1)⁻¹ J) τ over the linear rows J of `jacobian`.
-fn project_out_task(jacobian: &nalgebra::Matrix6xX<f64>, tau: &mut [f64]) {
-    let mut jjt = Matrix3::identity() * NULL_SPACE_REGULARISATION;
-    let mut j_tau = Vector3::zeros();
-    for (column, &t) in jacobian.column_iter().zip(tau.iter()) {
-        let c = Vector3::new(column[0], column[1], column[2]);
-        jjt += c * c.transpose();
-        j_tau += c * t;
-    }
-    // J Jᵀ + λ² 1 is symmetric positive definite.
-    let Some(cholesky) = jjt.cholesky() else {
-        return;
-    };
-    let y = -cholesky.solve(&j_tau);
-    add_transpose_force(jacobian, &y, tau);
 }

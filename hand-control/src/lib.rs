@@ -36,6 +36,7 @@ mod grasp_directions;
 mod hybrid;
 mod hybrid_pipeline;
 pub mod model_variants;
+mod null_space;
 mod operational_space_control;
 mod pid;
 mod pid_core;
@@ -45,9 +46,7 @@ mod tip_forces;
 mod tip_walls;
 pub mod trajectory;
 
-pub use cartesian_impedance::{
-    CartesianImpedance, CartesianImpedanceConfig, NULL_SPACE_REGULARISATION,
-};
+pub use cartesian_impedance::{CartesianImpedance, CartesianImpedanceConfig};
 pub use computed_torque::ComputedTorque;
 pub use controller::{Controller, State};
 pub use emg_force::{EmgForceEstimator, ForceCalibration};
@@ -56,6 +55,7 @@ pub use grasp::{distribute_forces, grasp_quality, Contact, GraspQuality, GraspQu
 pub use grasp_directions::GraspDirections;
 pub use hybrid::HybridPostureForce;
 pub use hybrid_pipeline::HybridPipeline;
+pub use null_space::NULL_SPACE_REGULARISATION;
 pub use operational_space_control::{OperationalSpaceConfig, OperationalSpaceControl};
 pub use pid::{Pid, PidConfig};
 pub use rbf_adaptive::{

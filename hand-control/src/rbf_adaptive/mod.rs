@@ -98,13 +98,13 @@ mod task;
 
 use hand_dynamics::DynamicsData;
 use hand_kinematics::{forward_kinematics, Model};
-use nalgebra::{Matrix3, Vector3};
 
 use crate::controller::{check_call, elapsed, Controller, State};
 use crate::error::{check_gains, check_non_negative, check_positive, invalid, Result};
+use crate::null_space::project_out_task;
+use crate::pid::Pid;
 use crate::reference::Reference;
 use crate::tip_forces::TipForceMap;
-use crate::NULL_SPACE_REGULARISATION;
 
 pub use config::{RbfAdaptiveConfig, RbfBasisConfig, RbfFingerGains, RobustTerm};
 
@@ -134,7 +134,6 @@ struct FingerLaw {
     initial: [Vec<f64>; 3],
     qf: Vec<f64>,
     qdf: Vec<f64>,
-    posture: Vec<f64>,
     error: [f64; 3],
     filtered: [f64; 3],
     force: [f64; 3],
@@ -168,8 +167,12 @@ pub struct RbfAdaptive {
     robust: RobustTerm,
     sigma: f64,
     adapt: bool,
-    null_stiffness: Vec<f64>,
-    null_damping: Vec<f64>,
+    /// τ₀ = K_n (q_d − q) + D_n (q̇_d − q̇), the PD law, and its value
+    /// (nq) at the current call.
+    posture_law: Pid,
+    posture: Vec<f64>,
+    /// τ₀ projected into one finger's task null space (nq).
+    projected: Vec<f64>,
     laws: Vec<FingerLaw>,
     free: Vec<usize>,
     any_tip: bool,
@@ -249,7 +252,6 @@ impl RbfAdaptive {
                 initial,
                 qf: vec![0.0; k],
                 qdf: vec![0.0; k],
-                posture: vec![0.0; k],
                 error: [0.0; 3],
                 filtered: [0.0; 3],
                 force: [0.0; 3],
@@ -260,8 +262,9 @@ impl RbfAdaptive {
             robust: config.robust,
             sigma: config.sigma,
             adapt: config.adapt,
-            null_stiffness: config.null_stiffness,
-            null_damping: config.null_damping,
+            posture_law: Pid::pd(model, &config.null_stiffness, &config.null_damping)?,
+            posture: vec![0.0; model.nq()],
+            projected: vec![0.0; model.nq()],
             free: (0..n).filter(|&c| !controlled[c]).collect(),
             any_tip: laws.iter().any(|l| l.tip),
             laws,
@@ -339,10 +342,11 @@ impl Controller for RbfAdaptive {
         if self.any_tip {
             forward_kinematics(model, &mut data.kinematics, state.q)?;
         }
+        self.posture_law
+            .torque(model, data, state, reference, &mut self.posture)?;
         tau.fill(0.0);
         for &c in &self.free {
-            tau[c] = self.null_stiffness[c] * (reference.q[c] - state.q[c])
-                + self.null_damping[c] * (reference.qd[c] - state.qd[c]);
+            tau[c] = self.posture[c];
         }
         let update = self.adapt && dt > 0.0;
         for law in &mut self.laws {
@@ -408,13 +412,12 @@ impl Controller for RbfAdaptive {
                     tau[c] += (0..3).map(|r| jacobian[(r, c)] * law.force[r]).sum::<f64>();
                 }
                 if law.coords.len() > 3 {
-                    for (a, &c) in law.coords.iter().enumerate() {
-                        law.posture[a] = self.null_stiffness[c] * (reference.q[c] - state.q[c])
-                            + self.null_damping[c] * (reference.qd[c] - state.qd[c]);
-                    }
-                    project_out_task(jacobian, &law.coords, &mut law.posture);
-                    for (a, &c) in law.coords.iter().enumerate() {
-                        tau[c] += law.posture[a];
+                    // The Jacobian's columns off the finger are zero, so the
+                    // projection changes only the finger's coordinates.
+                    self.projected.copy_from_slice(&self.posture);
+                    project_out_task(jacobian, &mut self.projected);
+                    for &c in &law.coords {
+                        tau[c] += self.projected[c];
                     }
                 }
             } else {
@@ -436,6 +439,7 @@ impl Controller for RbfAdaptive {
             law.filtered = [0.0; 3];
             law.force = [0.0; 3];
         }
+        self.posture_law.reset();
         self.last_time = None;
     }
 
@@ -530,25 +534,6 @@ impl FingerLaw {
             };
             self.force[i] = f + self.gains.k * r + self.gains.ks * s + f_d[i];
         }
-    }
-}
-
-/// τ ← (1 − Jᵀ (J Jᵀ + λ² 1)⁻¹ J) τ over the linear rows J of `jacobian`
-/// and the columns `coords` (τ indexed like `coords`).
-fn project_out_task(jacobian: &nalgebra::Matrix6xX<f64>, coords: &[usize], tau: &mut [f64]) {
-    let mut jjt = Matrix3::identity() * NULL_SPACE_REGULARISATION;
-    let mut j_tau = Vector3::zeros();
-    for (&c, &t) in coords.iter().zip(tau.iter()) {
-        let column = Vector3::new(jacobian[(0, c)], jacobian[(1, c)], jacobian[(2, c)]);
-        jjt += column * column.transpose();
-        j_tau += column * t;
-    }
-    let Some(cholesky) = jjt.cholesky() else {
-        return;
-    };
-    let y = cholesky.solve(&j_tau);
-    for (&c, t) in coords.iter().zip(tau.iter_mut()) {
-        *t -= jacobian[(0, c)] * y.x + jacobian[(1, c)] * y.y + jacobian[(2, c)] * y.z;
     }
 }
 
