@@ -82,6 +82,76 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// One curve of a panel: the measured series (solid, in the legend) and its
+/// set-point (dashed, same colour).
+struct Curve {
+    label: String,
+    measured: Vec<(f64, f64)>,
+    desired: Vec<(f64, f64)>,
+}
+
+/// Axes of a panel over time, with the hold phase shaded.
+struct Panel<'a> {
+    caption: &'a str,
+    y_desc: &'a str,
+    t_end: f64,
+    y_range: (f64, f64),
+    hold: [f64; 2],
+}
+
+/// Draws `curves` on `area`: each measured series solid and labelled, its
+/// set-point dashed in the same colour, the hold phase shaded.
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    panel: &Panel<'_>,
+    curves: &[Curve],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let (lo, hi) = panel.y_range;
+    let mut chart = ChartBuilder::on(area)
+        .caption(panel.caption, (FONT, 20))
+        .margin(12)
+        .x_label_area_size(35)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..panel.t_end, lo..hi)?;
+    chart
+        .configure_mesh()
+        .x_desc("t (s)")
+        .y_desc(panel.y_desc)
+        .label_style((FONT, 14))
+        .axis_desc_style((FONT, 16))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    chart.draw_series(std::iter::once(Rectangle::new(
+        [(panel.hold[0], lo), (panel.hold[1], hi)],
+        RGBColor(235, 235, 250).filled(),
+    )))?;
+    for (k, curve) in curves.iter().enumerate() {
+        let colour = COLOURS[k % COLOURS.len()];
+        chart
+            .draw_series(LineSeries::new(
+                curve.measured.iter().copied(),
+                colour.stroke_width(2),
+            ))?
+            .label(curve.label.clone())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+            });
+        chart.draw_series(DashedLineSeries::new(
+            curve.desired.iter().copied(),
+            6,
+            4,
+            colour.stroke_width(1),
+        ))?;
+    }
+    chart
+        .configure_series_labels()
+        .label_font((FONT, 14))
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+}
+
 /// Writes a 1400 × 1000 PNG at `path`.
 pub fn plot_hybrid(
     path: &Path,
@@ -107,8 +177,6 @@ pub fn plot_hybrid(
         .draw_text(title, &title_style, (30, 15))
         .map_err(err)?;
     let (upper, lower) = body.split_vertically(470);
-    let shade = RGBColor(235, 235, 250);
-
     let (lo, hi) = range(joints.iter().flat_map(|&i| {
         series
             .q
@@ -116,64 +184,31 @@ pub fn plot_hybrid(
             .chain(&series.q_desired)
             .map(move |q| deg * q[i])
     }));
-    let mut chart = ChartBuilder::on(&upper)
-        .caption("q_d (dashed) and q (solid)", (FONT, 20))
-        .margin(12)
-        .x_label_area_size(35)
-        .y_label_area_size(60)
-        .build_cartesian_2d(0.0..t_end, lo..hi)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc("t (s)")
-        .y_desc("joint angle (deg)")
-        .label_style((FONT, 14))
-        .axis_desc_style((FONT, 16))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(err)?;
-    chart
-        .draw_series(std::iter::once(Rectangle::new(
-            [(hold[0], lo), (hold[1], hi)],
-            shade.filled(),
-        )))
-        .map_err(err)?;
-    for (k, &i) in joints.iter().enumerate() {
-        let colour = COLOURS[k % COLOURS.len()];
-        let points = |v: &Vec<Vec<f64>>| -> Vec<(f64, f64)> {
-            series
-                .time
-                .iter()
-                .zip(v)
-                .map(|(t, q)| (*t, deg * q[i]))
-                .collect()
-        };
-        chart
-            .draw_series(LineSeries::new(points(&series.q), colour.stroke_width(2)))
-            .map_err(err)?
-            .label(model.coordinates()[i].name.clone())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-            });
-        chart
-            .draw_series(DashedLineSeries::new(
-                points(&series.q_desired),
-                6,
-                4,
-                colour.stroke_width(1),
-            ))
-            .map_err(err)?;
-    }
-    chart
-        .configure_series_labels()
-        .label_font((FONT, 14))
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(err)?;
+    let column = |rows: &[Vec<f64>], i: usize, scale: f64| -> Vec<(f64, f64)> {
+        series
+            .time
+            .iter()
+            .zip(rows)
+            .map(|(t, row)| (*t, scale * row[i]))
+            .collect()
+    };
+    let joint_curves: Vec<Curve> = joints
+        .iter()
+        .map(|&i| Curve {
+            label: model.coordinates()[i].name.clone(),
+            measured: column(&series.q, i, deg),
+            desired: column(&series.q_desired, i, deg),
+        })
+        .collect();
+    let panel = Panel {
+        caption: "q_d (dashed) and q (solid)",
+        y_desc: "joint angle (deg)",
+        t_end,
+        y_range: (lo, hi),
+        hold,
+    };
+    draw_panel(&upper, &panel, &joint_curves).map_err(err)?;
 
-    let fingers = model.fingers();
     let (_, f_hi) = range(
         series
             .desired
@@ -181,61 +216,24 @@ pub fn plot_hybrid(
             .chain(&series.contact)
             .flat_map(|v| v.iter().copied()),
     );
-    let f_hi = f_hi.max(0.1);
-    let mut chart = ChartBuilder::on(&lower)
-        .caption("|F_d| (dashed) and wall contact force (solid)", (FONT, 20))
-        .margin(12)
-        .x_label_area_size(35)
-        .y_label_area_size(60)
-        .build_cartesian_2d(0.0..t_end, 0.0..f_hi)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc("t (s)")
-        .y_desc("fingertip force (N)")
-        .label_style((FONT, 14))
-        .axis_desc_style((FONT, 16))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(err)?;
-    chart
-        .draw_series(std::iter::once(Rectangle::new(
-            [(hold[0], 0.0), (hold[1], f_hi)],
-            shade.filled(),
-        )))
-        .map_err(err)?;
-    for (f, finger) in fingers.iter().enumerate() {
-        let colour = COLOURS[f % COLOURS.len()];
-        let points = |v: &Vec<Vec<f64>>| -> Vec<(f64, f64)> {
-            series.time.iter().zip(v).map(|(t, x)| (*t, x[f])).collect()
-        };
-        chart
-            .draw_series(LineSeries::new(
-                points(&series.contact),
-                colour.stroke_width(2),
-            ))
-            .map_err(err)?
-            .label(finger.name.clone())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-            });
-        chart
-            .draw_series(DashedLineSeries::new(
-                points(&series.desired),
-                6,
-                4,
-                colour.stroke_width(1),
-            ))
-            .map_err(err)?;
-    }
-    chart
-        .configure_series_labels()
-        .label_font((FONT, 14))
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(err)?;
+    let force_curves: Vec<Curve> = model
+        .fingers()
+        .iter()
+        .enumerate()
+        .map(|(f, finger)| Curve {
+            label: finger.name.clone(),
+            measured: column(&series.contact, f, 1.0),
+            desired: column(&series.desired, f, 1.0),
+        })
+        .collect();
+    let panel = Panel {
+        caption: "|F_d| (dashed) and wall contact force (solid)",
+        y_desc: "fingertip force (N)",
+        t_end,
+        y_range: (0.0, f_hi.max(0.1)),
+        hold,
+    };
+    draw_panel(&lower, &panel, &force_curves).map_err(err)?;
     root.present().map_err(err)?;
     Ok(())
 }
