@@ -11,8 +11,8 @@ leader-follower (teleoperation) setup with a master loop written here:
     coupling controller in Python, tau = kp (q_leader - q) + kd (qd_leader - qd),
     computed from both FMUs' outputs at every communication point.
 
-Both FMUs advance by the communication step h = 1 ms (10 internal RK4 steps
-each); the exchanged values are held constant over a step, which bounds
+Both FMUs advance by the communication step h = 1 ms (one internal implicit
+step each); the exchanged values are held constant over a step, which bounds
 the coupling gains: a PD torque held over h is stable for
 h < min(2 lambda_min(M) / kd, 2 kd / kp) (hand_dynamics::stable_step), 2 ms for
 the finger (rotor armature 1e-5 kg.m2 per joint) with kp = 1 N.m/rad and

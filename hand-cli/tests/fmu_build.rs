@@ -225,6 +225,83 @@ fn builds_computed_torque_fmus_with_their_default_or_given_gains() {
     }
 }
 
+/// The packaged settings of an FMU file.
+fn packaged(fmu: &Path) -> Package {
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(fmu).unwrap()).unwrap();
+    let json = String::from_utf8(entry(&mut zip, "resources/model.json")).unwrap();
+    Package::from_json(&json, "model.json").unwrap()
+}
+
+#[test]
+fn the_implicit_step_is_the_default_and_an_explicit_one_is_kept_below_its_stable_step() {
+    let lib = library();
+    let dir = scratch("integrators");
+    let stiff = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../models/stiff_light_hand.urdf"
+    );
+    let implicit = dir.join("implicit.fmu");
+    let output = dexhand(
+        &["fmu", "build", stiff, "-o", implicit.to_str().unwrap()],
+        Some(&lib),
+    );
+    assert!(output.status.success(), "{output:?}");
+    let settings = packaged(&implicit).settings;
+    assert_eq!(
+        settings.integrator,
+        hand_dynamics::IntegratorKind::ImplicitVelocity
+    );
+    assert_eq!(settings.step, 1e-3);
+    assert!(!String::from_utf8_lossy(&output.stdout).contains("note:"));
+
+    // RK4 on the light damped links: the 0.1 ms default is divided down
+    // below the stable step of hand_dynamics::stable_step, and it says so.
+    let rk4 = dir.join("rk4.fmu");
+    let output = dexhand(
+        &[
+            "fmu",
+            "build",
+            stiff,
+            "--integrator",
+            "rk4",
+            "--controller",
+            "pd",
+            "-o",
+            rk4.to_str().unwrap(),
+        ],
+        Some(&lib),
+    );
+    let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
+    assert!(output.status.success(), "{output:?}");
+    assert!(stdout.contains("above the stable step"), "{stdout}");
+    let package = packaged(&rk4);
+    assert_eq!(
+        package.settings.integrator,
+        hand_dynamics::IntegratorKind::Rk4
+    );
+    let model = &package.model;
+    let mut data = hand_dynamics::DynamicsData::new(model);
+    let q0 = hand_fmu::engine::start_posture(model);
+    let bound = hand_dynamics::stable_step(
+        model,
+        &mut data,
+        &q0,
+        package.settings.kp,
+        package.settings.kd,
+        hand_dynamics::IntegratorKind::Rk4,
+    )
+    .unwrap();
+    assert!(bound < 1e-5, "{bound:e}");
+    assert!(
+        package.settings.step <= bound && package.settings.step > 0.9 * bound,
+        "step {:e}, bound {bound:e}",
+        package.settings.step
+    );
+    // 1e-4 s is an integer number of packaged steps.
+    let per = 1e-4 / package.settings.step;
+    assert!((per - per.round()).abs() < 1e-9, "{per}");
+}
+
 #[test]
 fn finds_the_library_built_beside_the_executable() {
     library();

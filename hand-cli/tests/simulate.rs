@@ -374,3 +374,62 @@ fn the_stiff_light_hand_runs_implicit_by_default_and_rk4_sub_stepped() {
         );
     }
 }
+
+/// Every hand the project knows, as `dexhand` arguments: the built-in ones,
+/// Allegro and LEAP from `../shared/models`, and the stiff light hand.
+fn every_hand() -> Vec<String> {
+    let mut hands: Vec<String> = builtin::BUILTIN_MODELS
+        .iter()
+        .map(|(name, _)| (*name).to_string())
+        .collect();
+    for urdf in [
+        "models/allegro_hand/allegro_hand_right.urdf",
+        "models/leap_hand/leap_hand_right.urdf",
+    ] {
+        let path = dexhand_tests::shared_path(urdf).unwrap_or_else(|e| panic!("{e}"));
+        hands.push(path.to_str().unwrap().to_string());
+    }
+    hands.push(STIFF_HAND.to_string());
+    hands
+}
+
+#[test]
+fn every_hand_simulates_one_second_at_one_millisecond_passive_and_under_pd() {
+    for (k, hand) in every_hand().iter().enumerate() {
+        let model = hand_kinematics::builtin::load(hand).unwrap();
+        // PD towards 30 % of each range, from the neutral posture.
+        let target: Vec<String> = model
+            .coordinates()
+            .iter()
+            .map(|c| {
+                let l = c.limits;
+                let (lo, hi) = if l.lower.is_finite() && l.upper.is_finite() {
+                    (l.lower, l.upper)
+                } else {
+                    (-0.5, 0.5)
+                };
+                format!("{}", lo + 0.3 * (hi - lo))
+            })
+            .collect();
+        let target = target.join(",");
+        for (label, extra) in [("passive", vec![]), ("pd", vec!["--target", &target])] {
+            let csv = scratch(&format!("every_hand_{k}_{label}")).join("t.csv");
+            let mut args = vec![
+                "simulate",
+                hand,
+                "--duration",
+                "1",
+                "--csv",
+                csv.to_str().unwrap(),
+            ];
+            args.extend_from_slice(&extra);
+            ok(&args);
+            let rows = rows(&std::fs::read_to_string(&csv).unwrap());
+            assert_eq!(rows.len(), 1001, "{hand} {label}: one row per ms");
+            assert!(
+                rows.iter().flatten().all(|v| v.is_finite()),
+                "{hand} {label}: a value is not finite"
+            );
+        }
+    }
+}

@@ -70,6 +70,18 @@ pub enum IntegratorKind {
     ImplicitVelocity,
 }
 
+impl IntegratorKind {
+    /// A short name for messages and documents: "implicit-in-velocity
+    /// Euler", "RK4" or "semi-implicit Euler".
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::SemiImplicitEuler => "semi-implicit Euler",
+            Self::Rk4 => "RK4",
+            Self::ImplicitVelocity => "implicit-in-velocity Euler",
+        }
+    }
+}
+
 /// A fixed-step integrator with its stage buffers preallocated for one
 /// model: [`Integrator::step`] allocates nothing.
 ///
@@ -102,7 +114,9 @@ pub struct Integrator {
     /// Stage accelerations a₁ … a₄ (a₁ only for semi-implicit Euler; Δq̇
     /// and the right-hand side in a₁, a₂ for the implicit step).
     a_stages: [Vec<f64>; 4],
-    /// Viscous damping per coordinate, Dᵢᵢ = Σ_{joints j on i} r_j² b_j.
+    /// Viscous damping per coordinate, Dᵢᵢ = Σ_{joints j on i} r_j² b_j,
+    /// read from the model at every implicit step (an FMU may change the
+    /// damping between steps).
     damping: Vec<f64>,
     /// Linear feedback K_p, K_d per coordinate (zero without feedback).
     feedback_kp: Vec<f64>,
@@ -122,7 +136,7 @@ impl Integrator {
             q_stage: vec![0.0; n],
             v_stages: std::array::from_fn(|_| vec![0.0; n]),
             a_stages: std::array::from_fn(|_| vec![0.0; n]),
-            damping: coordinate_damping(model),
+            damping: vec![0.0; n],
             feedback_kp: vec![0.0; n],
             feedback_kd: vec![0.0; n],
             step_matrix: DMatrix::zeros(n, n),
@@ -274,6 +288,7 @@ impl Integrator {
         }
         // A = M + h (D + K_d) + h² K_p, factorised once.
         crba(model, data, q)?;
+        coordinate_damping(model, &mut self.damping);
         let a = &mut self.step_matrix;
         a.copy_from(&data.mass_matrix);
         for i in 0..n {
@@ -303,12 +318,12 @@ impl Integrator {
 }
 
 /// The viscous joint damping in coordinates, D = Sᵀ diag(b) S: diagonal,
-/// Dᵢᵢ = Σ r_j² b_j over the joints j driven by coordinate i with ratio r_j.
-fn coordinate_damping(model: &Model) -> Vec<f64> {
-    let mut d = vec![0.0; model.nq()];
+/// Dᵢᵢ = Σ r_j² b_j over the joints j driven by coordinate i with ratio r_j,
+/// written into `d` (length nq).
+fn coordinate_damping(model: &Model, d: &mut [f64]) {
+    d.fill(0.0);
     for joint in model.joints() {
         let r = joint.coupling.ratio;
         d[joint.coupling.coordinate] += r * r * joint.dynamics.damping;
     }
-    d
 }

@@ -4,7 +4,8 @@
 //! every hand: at instantiation it reads the packaged [`Package`] (a
 //! [`Model`] and its [`Settings`]) from the FMU's `resources/model.json`.
 //! A version-neutral [`engine`] (variable table, state machine, fixed-step
-//! RK4 integration of M q̈ + C q̇ + G = τ + Jᵀ F_ext + τ_p, controllers,
+//! integration of M q̈ + C q̇ + G = τ + Jᵀ F_ext + τ_p (implicit in the
+//! velocity by default, RK4 or semi-implicit Euler on request), controllers,
 //! FMU state) sits under two thin C ABI layers, [`fmi2`] and [`fmi3`],
 //! which share their version-neutral half (instance wrapper, arrays, FMU
 //! states) in a private `abi` module; [`model_description`] generates

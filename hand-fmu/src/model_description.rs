@@ -98,9 +98,10 @@ fn model_summary(package: &Package) -> String {
         Controller::ComputedTorque => "computed-torque controller, joint set-points in",
     };
     format!(
-        "dexhand model {} ({} coordinates, {controller}), RK4 at {} s",
+        "dexhand model {} ({} coordinates, {controller}), {} at {} s",
         package.model.name,
         package.model.nq(),
+        package.settings.integrator.label(),
         package.settings.step
     )
 }

@@ -116,7 +116,7 @@ pub fn documentation(package: &Package) -> String {
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{name}</title></head><body>\n\
 <h1>{name}: dexhand FMU</h1>\n\
 <p>FMI co-simulation of the rigid-body dynamics M(q) q&#776; + C(q, q&#775;) q&#775; + G(q) = &tau; + &tau;<sub>passive</sub> \
-of {nq} coordinates, integrated by RK4 with joint stops at an internal step of {step:?} s \
+of {nq} coordinates, integrated by {integrator} with joint stops at an internal step of {step:?} s \
 (a communication step h runs &lceil;h / step&rceil; sub-steps). Controller: {controller:?} \
 (pd: &tau; = kp (q_ref &minus; q) &minus; kd q&#775;, evaluated each sub-step).</p>\n\
 <table border=\"1\"><tr><th>vr</th><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>\n{rows}</table>\n\
@@ -124,6 +124,7 @@ of {nq} coordinates, integrated by RK4 with joint stops at an internal step of {
         name = escape(&package.model.name),
         nq = package.model.nq(),
         step = s.step,
+        integrator = s.integrator.label(),
         controller = s.controller,
     )
 }

@@ -1,6 +1,7 @@
 //! What an FMU packages besides its binary: the model and the simulation
 //! settings, serialized together into `resources/model.json`.
 
+use hand_dynamics::IntegratorKind;
 use hand_kinematics::Model;
 use serde::{Deserialize, Serialize};
 
@@ -32,14 +33,23 @@ pub enum Controller {
     ComputedTorque,
 }
 
-/// Simulation settings of an FMU: controller, internal step, default gains
-/// and the default experiment written into `modelDescription.xml`.
+/// Simulation settings of an FMU: controller, integrator, internal step,
+/// default gains and the default experiment written into
+/// `modelDescription.xml`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Settings {
     /// Controller around the plant.
     pub controller: Controller,
-    /// Internal fixed step of the RK4 integrator (s); a communication step
-    /// h is split into ⌈h / step⌉ equal sub-steps.
+    /// Integration scheme of the plant. With [`Controller::Pd`] and
+    /// [`IntegratorKind::ImplicitVelocity`] the PD gains are the
+    /// integrator's linear feedback (integrated implicitly, see
+    /// `hand_dynamics::Integrator::set_linear_feedback`); the joint damping
+    /// is implicit with every controller. Packages written before this
+    /// setting existed ran RK4 and read back as RK4.
+    #[serde(default = "explicit_rk4")]
+    pub integrator: IntegratorKind,
+    /// Internal fixed step of the integrator (s); a communication step h
+    /// is split into ⌈h / step⌉ equal sub-steps.
     pub step: f64,
     /// Default proportional gain k_p: N·m/rad (PD) or 1/s² (computed
     /// torque).
@@ -52,19 +62,30 @@ pub struct Settings {
     pub stop_time: f64,
 }
 
+/// The integrator of packages that do not name one.
+fn explicit_rk4() -> IntegratorKind {
+    IntegratorKind::Rk4
+}
+
 impl Default for Settings {
-    /// No controller, 0.1 ms internal steps, k_p = 1 N·m/rad,
-    /// k_d = 10⁻² N·m·s/rad, 1 ms communication steps, 1 s. With the torque
-    /// held over each sub-step, RK4 stays stable for steps below
+    /// No controller, the implicit-in-velocity integrator at 1 ms internal
+    /// steps (one step per 1 ms communication step), k_p = 1 N·m/rad,
+    /// k_d = 10⁻² N·m·s/rad, 1 ms communication steps, 1 s. The implicit
+    /// step is stable at any step for the joint damping and the PD gains
+    /// (light links with URDF damping included); it is first order
+    /// (accuracy: `hand_dynamics::integrator`). An explicit scheme with the
+    /// torque held over each sub-step is stable only below
     /// h* ≈ min(2 λ_min(M) / k_d, 2 k_d / k_p) (`hand_dynamics::stable_step`):
     /// 2 ms on the seed fingers (rotor armature 10⁻⁵ kg·m² per joint),
-    /// 1.2 ms on Allegro, 0.5 ms on LEAP, so 0.1 ms sub-steps leave a wide
-    /// margin; on the seed fingers the damping ratio k_d / (2 √(k_p J)) is
-    /// 0.9–1.6 (J the joint inertia with armature), settling in ≈ 10 ms.
+    /// 1.2 ms on Allegro, 0.5 ms on LEAP, about 1 µs on a light hand with
+    /// URDF damping. On the seed fingers the damping ratio
+    /// k_d / (2 √(k_p J)) is 0.9–1.6 (J the joint inertia with armature),
+    /// settling in ≈ 10 ms.
     fn default() -> Self {
         Self {
             controller: Controller::None,
-            step: 1e-4,
+            integrator: IntegratorKind::ImplicitVelocity,
+            step: 1e-3,
             kp: 1.0,
             kd: 1e-2,
             communication_step: 1e-3,
@@ -77,7 +98,7 @@ impl Settings {
     /// [`Settings::default`] with `controller` and its default gains: those
     /// of the default for [`Controller::None`] and [`Controller::Pd`];
     /// k_p = 400 s⁻², k_d = 40 s⁻¹ for [`Controller::ComputedTorque`]
-    /// (error dynamics critically damped at ω = 20 rad/s, ω·step = 2·10⁻³).
+    /// (error dynamics critically damped at ω = 20 rad/s, ω·step = 0.02).
     pub fn for_controller(controller: Controller) -> Self {
         let defaults = Self::default();
         let (kp, kd) = match controller {
@@ -201,5 +222,25 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("x.json"));
+    }
+
+    #[test]
+    fn a_package_without_an_integrator_setting_reads_back_as_rk4() {
+        let model = hand_kinematics::builtin::seed_finger().unwrap();
+        let package = Package::new(model, Settings::default()).unwrap();
+        assert_eq!(
+            package.settings.integrator,
+            IntegratorKind::ImplicitVelocity
+        );
+        let mut value: serde_json::Value =
+            serde_json::from_str(&package.to_json().unwrap()).unwrap();
+        value["settings"]
+            .as_object_mut()
+            .unwrap()
+            .remove("integrator")
+            .unwrap();
+        let old = Package::from_json(&value.to_string(), "old.json").unwrap();
+        assert_eq!(old.settings.integrator, IntegratorKind::Rk4);
+        assert_eq!(old.settings.step, package.settings.step);
     }
 }

@@ -279,10 +279,14 @@ fn a_pd_run_through_the_c_api_equals_the_rust_simulator() {
     let (kp, kd) = (settings.kp, settings.kd);
     let mut sim = Simulator::new(
         fmu.package.model.clone(),
-        IntegratorKind::Rk4,
+        settings.integrator,
         settings.step,
     )
     .unwrap();
+    assert_eq!(settings.integrator, IntegratorKind::ImplicitVelocity);
+    // The FMU gives the PD gains to the implicit step as its linear feedback.
+    let n = fmu.package.model.nq();
+    sim.set_linear_feedback(&vec![kp; n], &vec![kd; n]).unwrap();
     let q0 = hand_fmu::engine::start_posture(&fmu.package.model);
     sim.set_state(&q0, &vec![0.0; q0.len()]).unwrap();
     let traj = sim
@@ -294,10 +298,11 @@ fn a_pd_run_through_the_c_api_equals_the_rust_simulator() {
         .unwrap();
     let q_vrs = coordinate_vrs(&fmu, "q");
     let h = 1e-3;
+    let substeps = (h / settings.step).round() as usize;
     for k in 0..100 {
         assert_eq!(s.step(k as f64 * h, h), OK, "{:?}", s.log());
         let q = s.get(&q_vrs);
-        let expected = &traj.q[(k + 1) * 10];
+        let expected = &traj.q[(k + 1) * substeps];
         for i in 0..4 {
             assert!(
                 (q[i] - expected[i]).abs() < 1e-12,

@@ -6,7 +6,7 @@
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::sync::Mutex;
 
-use hand_dynamics::{IntegratorKind, Simulator};
+use hand_dynamics::Simulator;
 use hand_fmu::model_description::fmi3_token;
 use hand_fmu::Controller;
 use libloading::Library;
@@ -175,7 +175,7 @@ fn fmi3_co_simulation_through_the_c_api() {
         assert_eq!(enter_step(c), OK);
     }
     let s = &fmu.package.settings;
-    let mut sim = Simulator::new(fmu.package.model.clone(), IntegratorKind::Rk4, s.step).unwrap();
+    let mut sim = Simulator::new(fmu.package.model.clone(), s.integrator, s.step).unwrap();
     let q0 = hand_fmu::engine::start_posture(&fmu.package.model);
     sim.set_state(&q0, &vec![0.0; q0.len()]).unwrap();
     let traj = sim
@@ -204,7 +204,8 @@ fn fmi3_co_simulation_through_the_c_api() {
         assert!(!event && !stop && !early);
         assert!((last - (k + 1) as f64 * 1e-3).abs() < 1e-15);
         assert_eq!(unsafe { get(c, q_vr.as_ptr(), 4, q.as_mut_ptr(), 4) }, OK);
-        for (i, (a, b)) in q.iter().zip(&traj.q[(k + 1) * 10]).enumerate() {
+        let substeps = (1e-3 / s.step).round() as usize;
+        for (i, (a, b)) in q.iter().zip(&traj.q[(k + 1) * substeps]).enumerate() {
             assert!((a - b).abs() < 1e-12, "step {k} q{i}: {a} vs {b}");
         }
     }

@@ -1,11 +1,16 @@
 #!/usr/bin/env bash
 # Builds the seed_finger and seed_hand FMUs (controller none, pd and
-# computed-torque, FMI 2.0 and 3.0), runs the shared FMU checker
+# computed-torque, FMI 2.0 and 3.0, the default implicit integrator; RK4 for
+# the seed_hand FMI 2.0 ones too), runs the shared FMU checker
 # (../shared/tools/check_fmu.py: layout, fmpy validate, exported symbols,
 # isolated fmpy simulation) on each, compares fmpy's trajectory of each FMU
 # (external fingertip forces and force set-points included, see
 # dexhand-fmu-reference) with the Rust Simulator to 1e-9, and co-simulates two
 # FMUs (a Python PD around the torque-input finger vs the finger with PD inside).
+# Then the public hands (Allegro and LEAP from ../shared/models, and the stiff
+# light hand of models/: light distal links with URDF damping): FMI 2.0 and
+# 3.0 FMUs with controller none and pd, each simulated 1 s at 1 ms by
+# check_fmu.py (every recorded value finite).
 # fmpy is installed into a virtualenv under target/ on first use.
 # Exit 0 only when every check printed SUMMARY: PASS and every comparison PASS.
 set -euo pipefail
@@ -16,9 +21,11 @@ target=${CARGO_TARGET_DIR:-$repo/target}
 # shared/ lives beside (or above) the repository: walk up from the repo root.
 dir=$repo
 checker=
+shared=
 while [ "$dir" != "/" ]; do
     if [ -f "$dir/shared/tools/check_fmu.py" ]; then
-        checker=$dir/shared/tools/check_fmu.py
+        shared=$dir/shared
+        checker=$shared/tools/check_fmu.py
         break
     fi
     dir=$(dirname "$dir")
@@ -36,31 +43,65 @@ out=$target/fmu
 mkdir -p "$out"
 
 failed=0
+# check NAME FMU [check_fmu.py options]: the shared checker, its last line shown.
+check() {
+    local name=$1 fmu=$2
+    shift 2
+    "$py" "$checker" "$fmu" "$@" >"$out/$name.check.txt" || failed=1
+    echo "$name: $(tail -n 1 "$out/$name.check.txt")"
+    grep -q '^SUMMARY: PASS' "$out/$name.check.txt" || failed=1
+}
+
+# compare MODEL CONTROLLER FMI INTEGRATOR STEP: build, check, fmpy vs Rust.
+compare() {
+    local model=$1 controller=$2 fmi=$3 integrator=$4 step=$5
+    local name=${model}_${controller}_fmi${fmi}_${integrator}
+    local fmu=$out/$name.fmu
+    "$bin/dexhand" fmu build "$model" --fmi "$fmi" --controller "$controller" \
+        --integrator "$integrator" --step "$step" -o "$fmu" >/dev/null
+    check "$name" "$fmu"
+    "$bin/dexhand-fmu-reference" "$model" "$controller" 0.2 \
+        "$out/$name.reference.csv" "$out/$name.inputs.json" "$integrator" "$step" >/dev/null
+    if ! "$py" "$repo/scripts/fmu/compare_trajectory.py" "$fmu" \
+        "$out/$name.reference.csv" "$out/$name.inputs.json" 0.2 0.001 1e-9; then
+        failed=1
+    fi
+}
+
 for fmi in 2 3; do
-for model in seed_finger seed_hand; do
-    for controller in none pd computed-torque; do
-        name=${model}_${controller}_fmi${fmi}
-        fmu=$out/$name.fmu
-        "$bin/dexhand" fmu build "$model" --fmi "$fmi" --controller "$controller" -o "$fmu" >/dev/null
-        "$py" "$checker" "$fmu" >"$out/$name.check.txt" || failed=1
-        tail -n 1 "$out/$name.check.txt"
-        grep -q '^SUMMARY: PASS' "$out/$name.check.txt" || failed=1
-        "$bin/dexhand-fmu-reference" "$model" "$controller" 0.2 \
-            "$out/$name.reference.csv" "$out/$name.inputs.json" >/dev/null
-        if ! "$py" "$repo/scripts/fmu/compare_trajectory.py" "$fmu" \
-            "$out/$name.reference.csv" "$out/$name.inputs.json" 0.2 0.001 1e-9; then
-            failed=1
-        fi
+    for model in seed_finger seed_hand; do
+        for controller in none pd computed-torque; do
+            compare "$model" "$controller" "$fmi" implicit 1e-3
+        done
     done
 done
+for controller in none pd computed-torque; do
+    compare seed_hand "$controller" 2 rk4 1e-4
+done
+
+# The public hands, 1 s at 1 ms with the default (implicit) integrator.
+for urdf in "$shared/models/allegro_hand/allegro_hand_right.urdf" \
+    "$shared/models/leap_hand/leap_hand_right.urdf" "$repo/models/stiff_light_hand.urdf"; do
+    hand=$(basename "$urdf" .urdf)
+    for fmi in 2 3; do
+        for controller in none pd; do
+            name=${hand}_${controller}_fmi${fmi}
+            "$bin/dexhand" fmu build "$urdf" --fmi "$fmi" --controller "$controller" \
+                -o "$out/$name.fmu" >/dev/null
+            check "$name" "$out/$name.fmu" --stop-time 1 --step 1e-3
+        done
+    done
 done
 
 # Co-simulation across two FMUs: a Python PD around the torque-input finger
-# equals the finger FMU with the PD inside.
-for fmi in 2; do
-    "$py" "$repo/scripts/fmu/cosim_two_fmus.py" "$out/seed_finger_none_fmi$fmi.fmu" \
-        "$out/seed_finger_pd_fmi$fmi.fmu" 1e-12 || failed=1
+# equals the finger FMU with the PD inside, both RK4 (the implicit step
+# treats an inner PD implicitly, which a PD outside the FMU cannot be).
+for controller in none pd; do
+    "$bin/dexhand" fmu build seed_finger --fmi 2 --controller "$controller" \
+        --integrator rk4 --step 1e-4 -o "$out/cosim_seed_finger_$controller.fmu" >/dev/null
 done
+"$py" "$repo/scripts/fmu/cosim_two_fmus.py" "$out/cosim_seed_finger_none.fmu" \
+    "$out/cosim_seed_finger_pd.fmu" 1e-12 || failed=1
 
 if [ "$failed" -ne 0 ]; then
     echo "check_fmus.sh: FAIL" >&2

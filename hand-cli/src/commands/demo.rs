@@ -22,6 +22,7 @@ use crate::commands::collide::{check_collisions, write_summary, Scene};
 use crate::commands::fk::{fk_report, write_pose_table};
 use crate::commands::fmu::{run_build, ControllerArg, FmuBuildArgs};
 use crate::commands::info::{total_mass, write_joints};
+use crate::commands::integrator_choice::IntegratorChoice;
 use crate::commands::workspace::{palm_outline, sample_clouds, write_workspace_summary};
 use crate::error::{CliError, CliResult};
 use crate::plot::plot_workspace;
@@ -319,6 +320,7 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
             model: name.into(),
             fmi: 2,
             controller: ControllerArg::Pd,
+            integrator: IntegratorChoice::Implicit,
             step: None,
             kp: None,
             kd: None,

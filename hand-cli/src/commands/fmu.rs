@@ -1,15 +1,25 @@
 //! `dexhand fmu build MODEL --fmi 2|3 [--controller none|pd|computed-torque]
-//! -o X.fmu`: writes the FMI
+//! [--integrator implicit|rk4|euler] -o X.fmu`: writes the FMI
 //! co-simulation FMU of a model (see `hand_fmu::package`).
+//!
+//! The default integrator is implicit in the velocity at 1 ms (one step
+//! per 1 ms communication step; joint damping and the PD gains implicit).
+//! With `rk4` or `euler` the internal step (default 0.1 ms) is checked
+//! against [`hand_dynamics::stable_step`] at the FMU's start posture (with
+//! the PD gains for `pd`, passive otherwise) and divided down below it when
+//! it is above, which the command says.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Subcommand, ValueEnum};
+use hand_dynamics::IntegratorKind;
 use hand_fmu::model_description::{fmi2_guid, fmi3_token};
 use hand_fmu::package::{build_fmu_with, locate_library, LIBRARY_FILE};
 use hand_fmu::{Controller, FmiVersion, Package, Settings, VariableTable};
+use hand_kinematics::Model;
 
+use crate::commands::integrator_choice::{check_explicit_step, IntegratorChoice, StepCheck};
 use crate::commands::load_model;
 use crate::error::{CliError, CliResult};
 
@@ -52,7 +62,12 @@ pub struct FmuBuildArgs {
     /// Controller around the plant.
     #[arg(long, value_enum, default_value_t = ControllerArg::None)]
     pub controller: ControllerArg,
-    /// Internal RK4 step (s); default 1e-4.
+    /// Integration scheme: implicit (default; damping and PD gains
+    /// implicit), rk4 or euler (the step divided down below `stable_step`
+    /// when it is above).
+    #[arg(long, value_enum, default_value_t = IntegratorChoice::Implicit)]
+    pub integrator: IntegratorChoice,
+    /// Internal step (s); default 1e-3 for implicit, 1e-4 for rk4 and euler.
     #[arg(long, allow_hyphen_values = true)]
     pub step: Option<f64>,
     /// Default proportional gain kp: N·m/rad for pd (default 1), 1/s² for
@@ -90,15 +105,22 @@ pub fn fmi_version(fmi: u32) -> CliResult<FmiVersion> {
     }
 }
 
-/// `Settings::for_controller` (the controller's default gains) with any
-/// given step, gains and stop time, checked (step and stop time > 0, gains
-/// ≥ 0, all finite).
+/// Internal step of the explicit schemes when `--step` is not given (s).
+const EXPLICIT_DEFAULT_STEP: f64 = 1e-4;
+
+/// `Settings::for_controller` (the controller's default gains) with the
+/// integrator, any given step, gains and stop time, checked (step and stop
+/// time > 0, gains ≥ 0, all finite).
 pub fn settings(args: &FmuBuildArgs) -> CliResult<Settings> {
     let mut s = Settings::for_controller(match args.controller {
         ControllerArg::None => Controller::None,
         ControllerArg::Pd => Controller::Pd,
         ControllerArg::ComputedTorque => Controller::ComputedTorque,
     });
+    s.integrator = args.integrator.into();
+    if args.integrator != IntegratorChoice::Implicit {
+        s.step = EXPLICIT_DEFAULT_STEP;
+    }
     for (given, field) in [
         (args.step, &mut s.step),
         (args.kp, &mut s.kp),
@@ -125,11 +147,50 @@ pub fn library() -> CliResult<PathBuf> {
     })
 }
 
+/// For an explicit scheme: the internal step divided by k = ⌈step / h*⌉
+/// when it is above the stable step h* at the FMU's start posture (with
+/// the PD gains of a PD controller), said on `out`; a failing analysis is
+/// reported and the step kept.
+fn fit_explicit_step(model: &Model, s: &mut Settings, out: &mut dyn Write) -> CliResult<()> {
+    if s.integrator == IntegratorKind::ImplicitVelocity {
+        return Ok(());
+    }
+    let gains = match s.controller {
+        Controller::Pd => (s.kp, s.kd),
+        Controller::None | Controller::ComputedTorque => (0.0, 0.0),
+    };
+    let q0 = hand_fmu::engine::start_posture(model);
+    match check_explicit_step(model, &q0, gains, s.integrator, s.step, "--step")? {
+        StepCheck::Split { bound, substeps } => {
+            let step = s.step / substeps as f64;
+            writeln!(
+                out,
+                "note: step {} s is above the stable step {bound:.3e} s of {} at the start \
+                 posture; the FMU steps at {step:.3e} s ({substeps} per {} s; \
+                 --integrator implicit needs none)",
+                s.step,
+                s.integrator.label(),
+                s.step
+            )?;
+            s.step = step;
+        }
+        StepCheck::Stable => {}
+        StepCheck::Unknown(reason) => writeln!(
+            out,
+            "warning: no stable step for {} at the start posture ({reason}); keeping {} s",
+            s.integrator.label(),
+            s.step
+        )?,
+    }
+    Ok(())
+}
+
 /// Builds the FMU and prints its file, FMI version, variable count and GUID.
 pub fn run_build(args: &FmuBuildArgs, out: &mut dyn Write) -> CliResult<()> {
     let version = fmi_version(args.fmi)?;
-    let settings = settings(args)?;
+    let mut settings = settings(args)?;
     let model = load_model(&args.model)?;
+    fit_explicit_step(&model, &mut settings, out)?;
     let library = library()?;
     let package =
         Package::new(model, settings).map_err(|e| CliError::argument("MODEL", e.to_string()))?;
@@ -156,8 +217,12 @@ pub fn run_build(args: &FmuBuildArgs, out: &mut dyn Write) -> CliResult<()> {
     )?;
     writeln!(
         out,
-        "  step {:?} s, kp {:?}, kd {:?}, stop time {:?} s",
-        package.settings.step, package.settings.kp, package.settings.kd, package.settings.stop_time
+        "  {} step {:?} s, kp {:?}, kd {:?}, stop time {:?} s",
+        package.settings.integrator.label(),
+        package.settings.step,
+        package.settings.kp,
+        package.settings.kd,
+        package.settings.stop_time
     )?;
     writeln!(out, "  {variables} variables, guid {guid}")?;
     writeln!(out, "  library {}", library.display())?;

@@ -10,6 +10,7 @@ pub mod fk;
 pub mod fmu;
 pub mod grasp_quality;
 pub mod info;
+pub mod integrator_choice;
 pub mod simulate;
 pub mod simulate_plot;
 pub mod workspace;

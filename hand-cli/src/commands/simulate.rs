@@ -25,34 +25,13 @@ use hand_control::{
     CartesianImpedance, CartesianImpedanceConfig, ComputedTorque, ControlError, Controller,
     OperationalSpaceConfig, OperationalSpaceControl, Pid, PidConfig, Reference, State,
 };
-use hand_dynamics::{stable_step, DynamicsData, IntegratorKind, Simulator, Trajectory};
+use hand_dynamics::{DynamicsData, Simulator, Trajectory};
 use hand_kinematics::{JointKind, Model};
 
+use crate::commands::integrator_choice::{check_explicit_step, IntegratorChoice, StepCheck};
 use crate::commands::simulate_plot::plot_trajectory;
 use crate::commands::{parse_list, write_text};
 use crate::error::{CliError, CliResult};
-
-/// The integrator chosen on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum IntegratorChoice {
-    /// Implicit in the velocity for damping and PD feedback (first order,
-    /// stable for stiff light hands).
-    Implicit,
-    /// Classical fourth-order Runge–Kutta.
-    Rk4,
-    /// Semi-implicit (symplectic) Euler.
-    Euler,
-}
-
-impl From<IntegratorChoice> for IntegratorKind {
-    fn from(choice: IntegratorChoice) -> Self {
-        match choice {
-            IntegratorChoice::Implicit => IntegratorKind::ImplicitVelocity,
-            IntegratorChoice::Rk4 => IntegratorKind::Rk4,
-            IntegratorChoice::Euler => IntegratorKind::SemiImplicitEuler,
-        }
-    }
-}
 
 /// The control law chosen on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -399,37 +378,26 @@ fn choose_substeps(
 ) -> CliResult<()> {
     let kind = sim.integrator_kind();
     let q0 = sim.q().to_vec();
-    let mut data = DynamicsData::new(model);
-    match stable_step(model, &mut data, &q0, kp, kd, kind) {
-        Ok(bound) if args.dt > bound => {
-            let substeps = (args.dt / bound).ceil();
-            if substeps > 1e7 {
-                return Err(CliError::argument(
-                    "--dt",
-                    format!(
-                        "{} s is {substeps:e} times the stable step {bound:e} s of {kind:?}; \
-                         use --integrator implicit",
-                        args.dt
-                    ),
-                ));
-            }
-            let substeps = substeps as usize;
+    match check_explicit_step(model, &q0, (kp, kd), kind, args.dt, "--dt")? {
+        StepCheck::Split { bound, substeps } => {
             sim.set_substeps(substeps)
                 .map_err(|e| CliError::dynamics("--dt", e))?;
             writeln!(
                 out,
-                "note: --dt {} s is above the stable step {bound:.3e} s of {kind:?} \
+                "note: --dt {} s is above the stable step {bound:.3e} s of {} \
                  (k_p = {kp}, k_d = {kd}); integrating with {substeps} sub-steps of {:.3e} s \
                  (trajectory recorded every {} s; --integrator implicit needs none)",
                 args.dt,
+                kind.label(),
                 args.dt / substeps as f64,
                 args.dt
             )?;
         }
-        Ok(_) => {}
-        Err(e) => writeln!(
+        StepCheck::Stable => {}
+        StepCheck::Unknown(reason) => writeln!(
             out,
-            "warning: no stable step for {kind:?} at the initial posture ({e}); running at --dt"
+            "warning: no stable step for {} at the initial posture ({reason}); running at --dt",
+            kind.label()
         )?,
     }
     Ok(())

@@ -1,6 +1,8 @@
 //! `dexhand-fmu-reference MODEL none|pd|computed-torque DURATION OUT.csv
-//! OUT_INPUTS.json`: the Rust [`Simulator`] run, with the same
-//! `hand-control` law, that an FMU of the same model and settings must
+//! OUT_INPUTS.json [implicit|rk4|euler [STEP]]`: the Rust [`Simulator`]
+//! run, with the same `hand-control` law and integrator (default the
+//! FMU's: implicit in the velocity at 1 ms, the PD gains as its linear
+//! feedback), that an FMU of the same model and settings must
 //! reproduce (plumbing: it checks the FMU's sub-stepping, variables and
 //! ABI, not the law). Constant inputs: with a controller, q_ref,ᵢ =
 //! lowerᵢ + (0.3 + 0.1·(i mod 4))·(upperᵢ − lowerᵢ) and per finger k the
@@ -32,12 +34,23 @@ fn external_force(k: usize) -> [f64; 3] {
 const FORCE_SETPOINT: [f64; 3] = [0.0, 0.02, -0.01];
 
 fn run(args: &[String]) -> Result<String, String> {
-    let [model, controller, duration, csv, inputs] = args else {
-        return Err(
-            "usage: dexhand-fmu-reference MODEL none|pd|computed-torque DURATION \
-             OUT.csv OUT_INPUTS.json"
-                .into(),
-        );
+    let (model, controller, duration, csv, inputs, integrator, step) = match args {
+        [model, controller, duration, csv, inputs, rest @ ..] if rest.len() <= 2 => (
+            model,
+            controller,
+            duration,
+            csv,
+            inputs,
+            rest.first(),
+            rest.get(1),
+        ),
+        _ => {
+            return Err(
+                "usage: dexhand-fmu-reference MODEL none|pd|computed-torque DURATION \
+                 OUT.csv OUT_INPUTS.json [implicit|rk4|euler [STEP]]"
+                    .into(),
+            )
+        }
     };
     let controller = match controller.as_str() {
         "none" => Controller::None,
@@ -52,10 +65,25 @@ fn run(args: &[String]) -> Result<String, String> {
     let duration: f64 = duration
         .parse()
         .map_err(|e| format!("duration `{duration}`: {e}"))?;
+    let mut settings = Settings::for_controller(controller);
+    if let Some(name) = integrator {
+        settings.integrator = match name.as_str() {
+            "implicit" => IntegratorKind::ImplicitVelocity,
+            "rk4" => IntegratorKind::Rk4,
+            "euler" => IntegratorKind::SemiImplicitEuler,
+            other => {
+                return Err(format!(
+                    "integrator `{other}`: expected implicit, rk4 or euler"
+                ))
+            }
+        };
+    }
+    if let Some(step) = step {
+        settings.step = step.parse().map_err(|e| format!("step `{step}`: {e}"))?;
+    }
     let model = hand_kinematics::builtin::load(model).map_err(|e| e.to_string())?;
     // The model exactly as the FMU reads it from model.json.
-    let package =
-        Package::new(model, Settings::for_controller(controller)).map_err(|e| e.to_string())?;
+    let package = Package::new(model, settings).map_err(|e| e.to_string())?;
     let model = &package.model;
     let coordinates = model.coordinates();
     let (name, values): (&str, Vec<f64>) = match controller {
@@ -121,8 +149,12 @@ fn run(args: &[String]) -> Result<String, String> {
     reference.q.copy_from_slice(&values);
     let mut data = DynamicsData::new(model);
     let (zero, mut forces) = (vec![0.0; n], vec![0.0; n]);
-    let mut sim =
-        Simulator::new(model.clone(), IntegratorKind::Rk4, s.step).map_err(|e| e.to_string())?;
+    let mut sim = Simulator::new(model.clone(), s.integrator, s.step).map_err(|e| e.to_string())?;
+    // The FMU hands the PD gains to the implicit step as its linear feedback.
+    if controller == Controller::Pd && s.integrator == IntegratorKind::ImplicitVelocity {
+        sim.set_linear_feedback(&kp, &kd)
+            .map_err(|e| e.to_string())?;
+    }
     // The FMU's default start: q₀ away from the stops, at rest.
     sim.set_state(&hand_fmu::engine::start_posture(model), &zero)
         .map_err(|e| e.to_string())?;

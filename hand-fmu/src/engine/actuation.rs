@@ -107,6 +107,17 @@ impl Actuation {
         self.add_external(model, data, s, tau_ext)
     }
 
+    /// The per-coordinate gains (K_p, K_d) of a joint-space PD law,
+    /// τ = … + K_p (q_ref − q) − K_d q̇, as of the last [`Actuation::compute`]:
+    /// the PD controller's; `None` for the others (computed torque's
+    /// feedback goes through M(q), not a diagonal gain).
+    pub fn linear_feedback(&self) -> Option<(&[f64], &[f64])> {
+        match self.law {
+            Law::Hybrid(_) => Some((&self.kp, &self.kd)),
+            Law::Torque | Law::ComputedTorque(_) => None,
+        }
+    }
+
     /// Forgets the law's internal time and state (a restored FMU state or
     /// a reset may move the clock back).
     pub fn reset(&mut self) {

@@ -16,7 +16,9 @@ const TIME_TOLERANCE: f64 = 1e-9;
 /// An FMU instance of one packaged model.
 ///
 /// The plant is M(q) q̈ + C q̇ + G = τ + τ_ext + τ_p (passive joint
-/// damping included) integrated by RK4 ([`Integrator`]) with joint stops;
+/// damping included) integrated by the scheme of the settings
+/// ([`Integrator`]; by default implicit in the velocity for the joint
+/// damping and the PD gains) with joint stops;
 /// a communication step h is split into n = ⌈h / step⌉ sub-steps of h / n,
 /// the torques held over each sub-step and evaluated at its start:
 /// - τ_ext = Σ_f J_f(q)ᵀ F_ext,f, the external fingertip forces through the
@@ -39,7 +41,7 @@ const TIME_TOLERANCE: f64 = 1e-9;
 /// fmu.exit_initialization_mode()?;
 /// let tau = fmu.table().by_name("j2.tau").ok_or("no j2.tau")?.value_reference;
 /// fmu.set_real(&[tau], &[0.05])?;
-/// fmu.do_step(0.0, 0.01)?; // 100 RK4 sub-steps of 0.1 ms
+/// fmu.do_step(0.0, 0.01)?; // 10 implicit steps of 1 ms
 /// let q = fmu.table().by_name("j2.q").ok_or("no j2.q")?.value_reference;
 /// let mut value = [0.0];
 /// fmu.get_real(&[q], &mut value)?;
@@ -84,7 +86,7 @@ impl Instance {
         Ok(Self {
             table,
             data: DynamicsData::new(&model),
-            integrator: Integrator::new(&model, IntegratorKind::Rk4),
+            integrator: Integrator::new(&model, package.settings.integrator),
             tau: vec![0.0; n],
             tau_ext: vec![0.0; n],
             total: vec![0.0; n],
@@ -357,6 +359,15 @@ impl Instance {
         for ((total, tau), ext) in self.total.iter_mut().zip(&self.tau).zip(&self.tau_ext) {
             *total = tau + ext;
         }
+        if self.integrator.kind() == IntegratorKind::ImplicitVelocity {
+            if let Some((kp, kd)) = self.actuation.linear_feedback() {
+                if self.integrator.linear_feedback() != (kp, kd) {
+                    self.integrator
+                        .set_linear_feedback(kp, kd)
+                        .map_err(|e| invalid("kp/kd", e.to_string()))?;
+                }
+            }
+        }
         Ok(())
     }
 
@@ -472,7 +483,7 @@ impl Instance {
 
     /// FMI DoStep (StepMode only): integrates from `current_time` (must
     /// equal the FMU time within 1e-9·max(1, |t|)) over `h` (finite, > 0,
-    /// not past a defined stop time) in ⌈h / step⌉ RK4 sub-steps, then
+    /// not past a defined stop time) in ⌈h / step⌉ sub-steps, then
     /// t ← current_time + h. On error the instance is in [`Mode::Error`].
     pub fn do_step(&mut self, current_time: f64, h: f64) -> Result<()> {
         let result = self.do_step_checked(current_time, h);

@@ -225,64 +225,93 @@ fn do_step_rejects_wrong_time_bad_step_and_passing_the_stop_time() {
     assert!(err.to_string().contains("stop time"), "{err}");
 }
 
+/// A started seed-finger instance with `controller`, `integrator` and the
+/// internal `step`.
+fn started_with(controller: Controller, integrator: IntegratorKind, step: f64) -> Instance {
+    let model = builtin::seed_finger().unwrap();
+    let settings = Settings {
+        integrator,
+        step,
+        ..Settings::for_controller(controller)
+    };
+    let mut fmu = Instance::new(Package::new(model, settings).unwrap()).unwrap();
+    fmu.enter_initialization_mode().unwrap();
+    fmu.exit_initialization_mode().unwrap();
+    fmu
+}
+
+/// Plumbing: the FMU's sub-steps are the Rust `Simulator`'s steps with the
+/// same law, bit for bit, for RK4 and for the implicit step (which is given
+/// the PD gains as its linear feedback in both).
 #[test]
 fn pd_steps_equal_the_rust_simulator_bit_for_bit() {
-    let mut fmu = started(Controller::Pd);
-    let model = fmu.model().clone();
-    let refs = [0.2, 0.5, 0.4, 0.3];
-    let vrs: Vec<u32> = model
-        .coordinates()
-        .iter()
-        .map(|c| vr(&fmu, &format!("{}.q_ref", c.name)))
-        .collect();
-    fmu.set_real(&vrs, &refs).unwrap();
-    let (kp, kd) = (Settings::default().kp, Settings::default().kd);
-    let mut sim = Simulator::new(model.clone(), IntegratorKind::Rk4, 1e-4).unwrap();
-    let q0 = crate::engine::start_posture(&model);
-    sim.set_state(&q0, &vec![0.0; q0.len()]).unwrap();
-    let traj = sim
-        .run(0.005, |_t, q, qd, tau| {
-            for i in 0..q.len() {
-                tau[i] = kp * (refs[i] - q[i]) - kd * qd[i];
-            }
-        })
-        .unwrap();
-    for k in 1..traj.len() {
-        fmu.do_step((k - 1) as f64 * 1e-4, 1e-4).unwrap();
-        let state = fmu.save_state();
-        assert_eq!(state.q, traj.q[k], "sample {k}");
-        assert_eq!(state.qd, traj.qd[k], "sample {k}");
+    for (integrator, step) in [
+        (IntegratorKind::Rk4, 1e-4),
+        (IntegratorKind::ImplicitVelocity, 1e-3),
+    ] {
+        let mut fmu = started_with(Controller::Pd, integrator, step);
+        let model = fmu.model().clone();
+        let refs = [0.2, 0.5, 0.4, 0.3];
+        let vrs: Vec<u32> = model
+            .coordinates()
+            .iter()
+            .map(|c| vr(&fmu, &format!("{}.q_ref", c.name)))
+            .collect();
+        fmu.set_real(&vrs, &refs).unwrap();
+        let (kp, kd) = (Settings::default().kp, Settings::default().kd);
+        let mut sim = Simulator::new(model.clone(), integrator, step).unwrap();
+        let n = model.nq();
+        if integrator == IntegratorKind::ImplicitVelocity {
+            sim.set_linear_feedback(&vec![kp; n], &vec![kd; n]).unwrap();
+        }
+        let q0 = crate::engine::start_posture(&model);
+        sim.set_state(&q0, &vec![0.0; n]).unwrap();
+        let traj = sim
+            .run(50.0 * step, |_t, q, qd, tau| {
+                for i in 0..q.len() {
+                    tau[i] = kp * (refs[i] - q[i]) - kd * qd[i];
+                }
+            })
+            .unwrap();
+        for k in 1..traj.len() {
+            fmu.do_step((k - 1) as f64 * step, step).unwrap();
+            let state = fmu.save_state();
+            assert_eq!(state.q, traj.q[k], "{integrator:?} sample {k}");
+            assert_eq!(state.qd, traj.qd[k], "{integrator:?} sample {k}");
+        }
+        // Outputs at the final state.
+        let kinetic = get(&mut fmu, "kinetic_energy");
+        assert_eq!(kinetic, *traj.kinetic.last().unwrap());
+        let applied = get(&mut fmu, "j3.tau_applied");
+        assert_eq!(applied, traj.tau.last().unwrap()[2]);
     }
-    // Outputs at the final state.
-    let kinetic = get(&mut fmu, "kinetic_energy");
-    assert_eq!(kinetic, *traj.kinetic.last().unwrap());
-    let applied = get(&mut fmu, "j3.tau_applied");
-    assert_eq!(applied, traj.tau.last().unwrap()[2]);
 }
 
 #[test]
 fn a_long_step_equals_its_sub_steps() {
-    let mut one = started(Controller::None);
-    let mut many = started(Controller::None);
-    let tau = vr(&one, "j1.tau");
-    one.set_real(&[tau], &[0.01]).unwrap();
-    many.set_real(&[tau], &[0.01]).unwrap();
-    one.do_step(0.0, 1e-3).unwrap();
-    for k in 0..10 {
-        many.do_step(k as f64 * 1e-4, 1e-4).unwrap();
+    for integrator in [IntegratorKind::Rk4, IntegratorKind::ImplicitVelocity] {
+        let mut one = started_with(Controller::None, integrator, 1e-4);
+        let mut many = started_with(Controller::None, integrator, 1e-4);
+        let tau = vr(&one, "j1.tau");
+        one.set_real(&[tau], &[0.01]).unwrap();
+        many.set_real(&[tau], &[0.01]).unwrap();
+        one.do_step(0.0, 1e-3).unwrap();
+        for k in 0..10 {
+            many.do_step(k as f64 * 1e-4, 1e-4).unwrap();
+        }
+        let (a, b) = (one.save_state(), many.save_state());
+        for i in 0..4 {
+            assert!(
+                (a.q[i] - b.q[i]).abs() < 1e-12,
+                "{integrator:?} {i}: {} vs {}",
+                a.q[i],
+                b.q[i]
+            );
+            assert!((a.qd[i] - b.qd[i]).abs() < 1e-10);
+        }
+        assert!((one.time() - 1e-3).abs() < 1e-15);
+        assert!(a.q != Instance::new(one.package().clone()).unwrap().save_state().q);
     }
-    let (a, b) = (one.save_state(), many.save_state());
-    for i in 0..4 {
-        assert!(
-            (a.q[i] - b.q[i]).abs() < 1e-12,
-            "{i}: {} vs {}",
-            a.q[i],
-            b.q[i]
-        );
-        assert!((a.qd[i] - b.qd[i]).abs() < 1e-10);
-    }
-    assert!((one.time() - 1e-3).abs() < 1e-15);
-    assert!(a.q != Instance::new(one.package().clone()).unwrap().save_state().q);
 }
 
 #[test]
@@ -403,4 +432,48 @@ fn reset_returns_to_the_start_values() {
     assert_eq!(fmu.save_state(), fresh);
     assert_eq!(fmu.model(), &fmu.package().model);
     assert_eq!(fmu.table().variables()[0].quantity, Quantity::Torque(0));
+}
+
+/// The damping parameters reach the implicit step: with b = 0.5 N·m·s/rad
+/// on every joint set before initialisation, the FMU steps as the Rust
+/// `Simulator` on the model with that damping, bit for bit (the damping is
+/// read from the model at every step, not frozen when the instance is
+/// built).
+#[test]
+fn damping_parameters_reach_the_implicit_step() {
+    let model = builtin::seed_finger().unwrap();
+    let mut fmu = Instance::new(Package::new(model.clone(), Settings::default()).unwrap()).unwrap();
+    let names: Vec<String> = model
+        .coordinates()
+        .iter()
+        .map(|c| format!("{}.damping", c.name))
+        .collect();
+    let vrs: Vec<u32> = names.iter().map(|n| vr(&fmu, n)).collect();
+    fmu.set_real(&vrs, &vec![0.5; vrs.len()]).unwrap();
+    fmu.enter_initialization_mode().unwrap();
+    fmu.exit_initialization_mode().unwrap();
+    let mut damped = model.clone();
+    for c in model.coordinates() {
+        let mut dynamics = damped.joints()[c.joint].dynamics;
+        dynamics.damping = 0.5;
+        damped.set_joint_dynamics(c.joint, dynamics).unwrap();
+    }
+    let mut sim = Simulator::new(damped, IntegratorKind::ImplicitVelocity, 1e-3).unwrap();
+    let q0 = crate::engine::start_posture(&model);
+    sim.set_state(&q0, &vec![0.0; q0.len()]).unwrap();
+    let traj = sim.run(0.02, |_t, _q, _qd, tau| tau.fill(0.0)).unwrap();
+    let undamped = {
+        let mut free = started(Controller::None);
+        for k in 0..20 {
+            free.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+        }
+        free.save_state().qd
+    };
+    for k in 0..20 {
+        fmu.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+    }
+    let state = fmu.save_state();
+    assert_eq!(state.q, *traj.q.last().unwrap());
+    assert_eq!(state.qd, *traj.qd.last().unwrap());
+    assert_ne!(state.qd, undamped, "the damping changed the motion");
 }

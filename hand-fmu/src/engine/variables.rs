@@ -353,7 +353,10 @@ impl VariableTable {
             Causality::Parameter,
             Variability::Fixed,
             "s",
-            "internal fixed step of the RK4 integrator".into(),
+            format!(
+                "internal fixed step of the {} integrator",
+                settings.integrator.label()
+            ),
             Some(settings.step),
             Quantity::Step,
         );
