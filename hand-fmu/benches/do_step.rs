@@ -1,7 +1,8 @@
 //! Communication steps per second through the C ABI: `fmi2DoStep` of the
-//! 20-joint seed hand (PD controller) at h = 1 ms (10 RK4 sub-steps of
-//! 0.1 ms), called through libloading as an importer would; and the same
-//! step on the engine directly (the ABI overhead is the difference).
+//! 20-joint seed hand (PD controller) at h = 1 ms (one step of the default
+//! implicit integrator), called through libloading as an importer would;
+//! and the same step on the engine directly (the ABI overhead is the
+//! difference).
 
 use std::ffi::{c_char, c_int, c_void, CString};
 
@@ -69,7 +70,7 @@ fn bench(c: &mut Criterion) {
         assert_eq!(enter(fmu), 0);
         assert_eq!(exit(fmu), 0);
         let mut t = 0.0;
-        c.bench_function("fmi2DoStep seed_hand pd h=1ms (10 RK4 sub-steps)", |b| {
+        c.bench_function("fmi2DoStep seed_hand pd h=1ms (one implicit step)", |b| {
             b.iter(|| {
                 assert_eq!(do_step(fmu, t, 1e-3, 1), 0);
                 t += 1e-3;
