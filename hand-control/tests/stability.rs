@@ -198,7 +198,8 @@ fn computed_torque_deviation(model: &Model, seed: u64, dt: f64) -> f64 {
 
 /// Fingertip impedance under random external fingertip forces: the stored
 /// energy E = ½ q̇ᵀ M q̇ + Σ_f ½ e_fᵀ K_f e_f never exceeds E₀ plus the work
-/// the external forces did, W = Σ_k τ_ext,k · (q_{k+1} − q_k).
+/// the external forces did, W = Σ_k τ_ext,k · (q_{k+1} − q_k), joint-stop
+/// contacts included (the stops' inelastic impacts only dissipate).
 fn check_impedance_passivity(model: &Model, seed: u64) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let start = posture_inside(model, &mut rng, 0.3);
@@ -257,20 +258,9 @@ fn check_impedance_passivity(model: &Model, seed: u64) {
         }
         energy.push(stored);
     }
-    // The check ends where a coordinate first reaches a joint stop: the
-    // integrator's stop impact zeroes that coordinate's velocity alone,
-    // which with a coupled M(q) can add kinetic energy (see the session
-    // note), so it is not part of the law's passivity.
-    let at_stop =
-        |q: &[f64]| {
-            model.coordinates().iter().zip(q).any(|(c, &v)| {
-                (v - c.limits.lower).abs() < 1e-12 || (v - c.limits.upper).abs() < 1e-12
-            })
-        };
-    let free_samples = run.q.iter().position(|q| at_stop(q)).unwrap_or(run.len());
     let mut work = 0.0;
     let scale = energy[0] + 1e-6;
-    for k in 1..free_samples {
+    for k in 1..run.len() {
         let dq = run.q[k].iter().zip(&run.q[k - 1]).map(|(b, a)| b - a);
         work += external_torques[k - 1]
             .iter()

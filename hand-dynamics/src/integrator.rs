@@ -48,7 +48,7 @@ use nalgebra::DMatrix;
 use crate::crba::crba;
 use crate::data::DynamicsData;
 use crate::error::Result;
-use crate::forward_dynamics::{add_passive_torques, factor_spd, solve_factored};
+use crate::forward_dynamics::{add_passive_torques, factor_spd, forward_dynamics, solve_factored};
 use crate::gravity::nonlinear_effects;
 use crate::joint_limits::JointLimitStop;
 use crate::parameter_checks::{check_positive, check_slice, invalid};
@@ -85,14 +85,17 @@ impl IntegratorKind {
 /// A fixed-step integrator with its stage buffers preallocated for one
 /// model: [`Integrator::step`] allocates nothing.
 ///
-/// Joint limits are unilateral stops ([`JointLimitStop`]): every
-/// acceleration evaluation holds the coordinates pushed against a stop
-/// (q̈ᵢ = 0 while the stop pushes back), and after the step q is clamped
-/// into [lower, upper] with an outward velocity on a stop set to zero (an
-/// inelastic impact). RK4's stage states are not clamped. The implicit
-/// step holds a coordinate on its stop the same way, with the step matrix
-/// M + h D + h² K in place of M (Δq̇ᵢ = 0 while the stop impulse pushes
-/// back).
+/// Joint limits are unilateral stops ([`JointLimitStop`]). RK4 holds the
+/// coordinates pushed against a stop in every acceleration evaluation
+/// (q̈ᵢ = 0 while the stop pushes back; its stage states are not clamped).
+/// Semi-implicit Euler and the implicit step are velocity-level: their
+/// velocity change Δq̇ is projected so that no coordinate on a stop ends
+/// the step moving outward, with the stop impulses acting in the same step
+/// as the torques (the metric M, or M + h D + h² K for the implicit step;
+/// a coordinate pressed on its stop rests there). After every step q is
+/// clamped into [lower, upper] and the outward velocities on the stops are
+/// removed by the stop impulses (an inelastic impact that never adds
+/// kinetic energy, [`Integrator::apply_stops`]).
 ///
 /// ```
 /// use hand_dynamics::{DynamicsData, Integrator, IntegratorKind};
@@ -206,19 +209,42 @@ impl Integrator {
         check_slice("tau", n, tau)?;
         match self.kind {
             IntegratorKind::SemiImplicitEuler => {
-                let a = &mut self.a_stages[0];
-                self.stops.acceleration(model, data, q, qd, tau, a)?;
-                for i in 0..n {
-                    qd[i] += dt * a[i];
-                    q[i] += dt * qd[i];
-                }
+                self.semi_implicit_euler(model, data, q, qd, tau, dt)?
             }
             IntegratorKind::Rk4 => self.rk4(model, data, q, qd, tau, dt)?,
             IntegratorKind::ImplicitVelocity => {
                 self.implicit_velocity(model, data, q, qd, tau, dt)?
             }
         }
-        self.enforce_limits(q, qd);
+        self.stops.impact(model, data, q, qd)
+    }
+
+    /// One semi-implicit Euler step, velocity-level at the stops: Δq̇ =
+    /// h q̈(qₙ, q̇ₙ) of the free dynamics, constrained by
+    /// [`JointLimitStop::constrain_velocity`] with A = M where a coordinate
+    /// on a stop would end the step moving outward; q and q̇ are written
+    /// only once the solves succeeded.
+    fn semi_implicit_euler(
+        &mut self,
+        model: &Model,
+        data: &mut DynamicsData,
+        q: &mut [f64],
+        qd: &mut [f64],
+        tau: &[f64],
+        dt: f64,
+    ) -> Result<()> {
+        let dv = &mut self.a_stages[0];
+        dv.copy_from_slice(forward_dynamics(model, data, q, qd, tau)?);
+        dv.iter_mut().for_each(|a| *a *= dt);
+        if self.stops.velocity_violated(q, qd, dv) {
+            crba(model, data, q)?;
+            self.stops
+                .constrain_velocity(model, &data.mass_matrix, q, qd, dv)?;
+        }
+        for i in 0..q.len() {
+            qd[i] += dv[i];
+            q[i] += dt * qd[i];
+        }
         Ok(())
     }
 
@@ -302,7 +328,9 @@ impl Integrator {
         )?;
         dv.copy_from_slice(rhs);
         solve_factored(&self.step_factor, dv);
-        self.stops.constrain_solution(model, a, rhs, q, qd, dv)?;
+        if self.stops.velocity_violated(q, qd, dv) {
+            self.stops.constrain_velocity(model, a, q, qd, dv)?;
+        }
         for i in 0..n {
             qd[i] += dv[i];
             q[i] += dt * qd[i];
@@ -310,10 +338,18 @@ impl Integrator {
         Ok(())
     }
 
-    /// The inelastic stop after a step ([`JointLimitStop::enforce`]):
-    /// q ← clamp(q, lower, upper), outward velocity on a stop ← 0.
-    pub fn enforce_limits(&self, q: &mut [f64], qd: &mut [f64]) {
-        self.stops.enforce(q, qd);
+    /// The inelastic impact of the joint stops after a step
+    /// ([`JointLimitStop::impact`]): q ← clamp(q, lower, upper), and the
+    /// outward velocities on the stops removed by the stop impulses (the
+    /// kinetic-energy projection, which never adds energy).
+    pub fn apply_stops(
+        &mut self,
+        model: &Model,
+        data: &mut DynamicsData,
+        q: &mut [f64],
+        qd: &mut [f64],
+    ) -> Result<()> {
+        self.stops.impact(model, data, q, qd)
     }
 }
 

@@ -1,7 +1,7 @@
 //! Joint limits as unilateral stops for the integrators.
 //!
 //! A coordinate i sits on a stop when qᵢ ≥ upperᵢ (side sᵢ = +1) or
-//! qᵢ ≤ lowerᵢ (sᵢ = −1). During a step it is *held* (q̈ᵢ = 0) when its
+//! qᵢ ≤ lowerᵢ (sᵢ = −1). In an acceleration evaluation (RK4) it is *held* (q̈ᵢ = 0) when its
 //! velocity does not point back into the range (sᵢ q̇ᵢ ≥ 0) and the stop has
 //! to push to hold it: the stop torque λ in M q̈ + C q̇ + G = τ + τ_p + λ
 //! must point inward, sᵢ λᵢ ≤ 0. The held set is found by an active-set
@@ -19,9 +19,22 @@
 //! 20-joint hand with every finger on its stops factors five 4 × 4 blocks
 //! instead of one 20 × 20 matrix per pass.
 //!
-//! After every step the state is made admissible by an inelastic impact:
-//! q ← clamp(q, lower, upper) and an outward velocity on a stop is zeroed
-//! ([`JointLimitStop::enforce`]).
+//! The velocity-level schemes (semi-implicit Euler, the implicit step) hold
+//! at the velocity instead (`JointLimitStop::constrain_velocity`): the
+//! end-of-step velocity v⁺ = argmin ½ (v − v_free)ᵀ A (v − v_free) subject to
+//! sᵢ vᵢ ≤ 0 on the stops, by the same active-set iteration on
+//! A v = A v_free + λ (held vᵢ = 0, λ inward).
+//!
+//! After every step the state is made admissible by an inelastic impact
+//! ([`JointLimitStop::impact`]): q ← clamp(q, lower, upper), and where a
+//! coordinate on a stop moves outward the stop impulses take the velocity to
+//! the kinetic-energy projection onto the admissible cone,
+//! q̇⁺ = argmin ½ (v − q̇)ᵀ M (v − q̇) subject to sᵢ vᵢ ≤ 0 on the stops, by
+//! the same active-set iteration (held coordinates stop, vᵢ = 0; the others
+//! of their block move with v_F = q̇_F + M_FF⁻¹ M_FH q̇_H). Zeroing the
+//! outward velocity alone would drag the rest of a finger through the
+//! coupling of M and can add kinetic energy; the projection onto a cone
+//! through 0 never does: q̇⁺ᵀ M q̇⁺ ≤ q̇ᵀ M q̇.
 
 use hand_kinematics::Model;
 use nalgebra::DMatrix;
@@ -45,6 +58,8 @@ pub struct JointLimitStop {
     free: Vec<usize>,
     rhs: Vec<f64>,
     solution: Vec<f64>,
+    /// v_free of a velocity-level step.
+    velocity: Vec<f64>,
     factor: DMatrix<f64>,
 }
 
@@ -62,6 +77,7 @@ impl JointLimitStop {
             free: Vec::with_capacity(n),
             rhs: vec![0.0; n],
             solution: vec![0.0; n],
+            velocity: vec![0.0; n],
             factor: DMatrix::zeros(n, n),
         }
     }
@@ -124,33 +140,77 @@ impl JointLimitStop {
         self.solve_held_blocks(model, &data.mass_matrix, q, qd, out)
     }
 
-    /// The held-set solve of [`JointLimitStop::acceleration`] for a step of
-    /// the implicit integrator: `out` holds the unconstrained solution x of
-    /// A x = rhs (A = M + h D + h² K, which has the block structure of M
-    /// because D and K are diagonal); a coordinate on a stop is held
-    /// (xᵢ = 0) when sᵢ q̇ᵢ ≥ 0 and sᵢ xᵢ > 0, and the blocks with a held
-    /// coordinate are re-solved by the same active-set iteration with A in
-    /// place of M (the stop impulse must point inward).
-    pub(crate) fn constrain_solution(
-        &mut self,
-        model: &Model,
-        a: &DMatrix<f64>,
-        rhs: &[f64],
-        q: &[f64],
-        qd: &[f64],
-        out: &mut [f64],
-    ) -> Result<()> {
+    /// True when a coordinate on a stop would end a velocity-level step
+    /// moving outward: sᵢ (q̇ᵢ + Δq̇ᵢ) > 0 with Δq̇ = `dv`, the unconstrained
+    /// velocity change of the step (then [`Self::constrain_velocity`] has
+    /// work to do; marks those coordinates held).
+    pub(crate) fn velocity_violated(&mut self, q: &[f64], qd: &[f64], dv: &[f64]) -> bool {
         let mut any = false;
         for i in 0..self.len() {
             let s = self.side(i, q[i]);
-            self.held[i] = s != 0.0 && s * qd[i] >= 0.0 && s * out[i] > 0.0;
+            self.held[i] = s != 0.0 && s * (qd[i] + dv[i]) > 0.0;
             any |= self.held[i];
         }
-        if !any {
-            return Ok(());
+        any
+    }
+
+    /// The velocity-level stop of a step of the velocity-level schemes
+    /// (semi-implicit Euler, the implicit step), after
+    /// [`Self::velocity_violated`] returned true: `dv` holds the
+    /// unconstrained Δq̇ of A Δq̇ = rhs (A = M for Euler, M + h D + h² K for
+    /// the implicit step; both have the block structure of M), so
+    /// v_free = q̇ + Δq̇. On return q̇ + Δq̇ = v⁺ = argmin ½ (v − v_free)ᵀ A
+    /// (v − v_free) subject to sᵢ vᵢ ≤ 0 for the coordinates on a stop: the
+    /// stop impulses λ = A (v⁺ − v_free) act in the same step as the
+    /// torques, inward (sᵢ λᵢ ≤ 0) and only on coordinates that stop
+    /// (vᵢ = 0), so a coordinate pressed on its stop rests there.
+    pub(crate) fn constrain_velocity(
+        &mut self,
+        model: &Model,
+        a: &DMatrix<f64>,
+        q: &[f64],
+        qd: &[f64],
+        dv: &mut [f64],
+    ) -> Result<()> {
+        let mut v = std::mem::take(&mut self.velocity);
+        for ((v, qd), dv) in v.iter_mut().zip(qd).zip(dv.iter()) {
+            *v = qd + dv;
         }
-        self.rhs.copy_from_slice(rhs);
-        self.solve_held_blocks(model, a, q, qd, out)
+        let result = self.project_velocity(model, a, q, &mut v);
+        for ((dv, v), qd) in dv.iter_mut().zip(&v).zip(qd) {
+            *dv = v - qd;
+        }
+        self.velocity = v;
+        result
+    }
+
+    /// v ← argmin ½ (w − v)ᵀ A (w − v) over w with sᵢ wᵢ ≤ 0 on the stops, in
+    /// every block with a held coordinate (the active-set iteration of
+    /// [`Self::solve_block`] on A w = A v + λ, held wᵢ = 0).
+    fn project_velocity(
+        &mut self,
+        model: &Model,
+        a: &DMatrix<f64>,
+        q: &[f64],
+        v: &mut [f64],
+    ) -> Result<()> {
+        for block in 0..self.starts.len() - 1 {
+            let (start, end) = (self.starts[block], self.starts[block + 1]);
+            if !self.members[start..end].iter().any(|&i| self.held[i]) {
+                continue;
+            }
+            for &i in &self.members[start..end] {
+                self.rhs[i] = self.members[start..end]
+                    .iter()
+                    .map(|&j| a[(i, j)] * v[j])
+                    .sum();
+            }
+            self.solve_block(model, a, q, None, start, end)?;
+            for &i in &self.members[start..end] {
+                v[i] = self.solution[i];
+            }
+        }
+        Ok(())
     }
 
     /// Re-solves every block with a held coordinate ([`Self::solve_block`]
@@ -166,7 +226,7 @@ impl JointLimitStop {
         for block in 0..self.starts.len() - 1 {
             let (start, end) = (self.starts[block], self.starts[block + 1]);
             if self.members[start..end].iter().any(|&i| self.held[i]) {
-                self.solve_block(model, m, q, qd, start, end)?;
+                self.solve_block(model, m, q, Some(qd), start, end)?;
                 for &i in &self.members[start..end] {
                     out[i] = self.solution[i];
                 }
@@ -177,13 +237,15 @@ impl JointLimitStop {
 
     /// The active-set iteration on the block `members[start..end]`: each
     /// pass solves for the current held set, then flips the most violated
-    /// coordinate; the answer (in `solution`) is the last solve.
+    /// coordinate; the answer (in `solution`) is the last solve. A free
+    /// coordinate on a stop may be held when its velocity in `qd` does not
+    /// point back into the range (every one with `None`).
     fn solve_block(
         &mut self,
         model: &Model,
         m: &DMatrix<f64>,
         q: &[f64],
-        qd: &[f64],
+        qd: Option<&[f64]>,
         start: usize,
         end: usize,
     ) -> Result<()> {
@@ -209,7 +271,7 @@ impl JointLimitStop {
                         .sum::<f64>()
                         - self.rhs[i];
                     s * lambda
-                } else if s * qd[i] >= 0.0 {
+                } else if qd.is_none_or(|v| s * v[i] >= 0.0) {
                     s * self.solution[i]
                 } else {
                     0.0
@@ -286,23 +348,35 @@ impl JointLimitStop {
         Ok(())
     }
 
-    /// The inelastic stop: q ← clamp(q, lower, upper); q̇ᵢ ← 0 where qᵢ sits
-    /// on a bound and q̇ᵢ points out of the range.
-    pub fn enforce(&self, q: &mut [f64], qd: &mut [f64]) {
-        for (i, (qi, vi)) in q.iter_mut().zip(qd.iter_mut()).enumerate() {
-            let (lo, hi) = (self.lower[i], self.upper[i]);
-            if *qi >= hi {
-                *qi = hi;
-                if *vi > 0.0 {
-                    *vi = 0.0;
-                }
-            } else if *qi <= lo {
-                *qi = lo;
-                if *vi < 0.0 {
-                    *vi = 0.0;
-                }
-            }
+    /// The inelastic impact (see the module documentation): q ← clamp(q,
+    /// lower, upper); where a coordinate on a stop moves outward, q̇ ← the
+    /// projection argmin ½ (v − q̇)ᵀ M(q) (v − q̇) subject to sᵢ vᵢ ≤ 0 on the
+    /// stops, block by block (one CRBA at the clamped q when a block needs
+    /// it). Errors name a model other than the one the stops were built for,
+    /// or a singular mass matrix.
+    pub fn impact(
+        &mut self,
+        model: &Model,
+        data: &mut DynamicsData,
+        q: &mut [f64],
+        qd: &mut [f64],
+    ) -> Result<()> {
+        let n = self.len();
+        hand_kinematics::error::check_len("model coordinates of the joint stops", n, model.nq())?;
+        hand_kinematics::error::check_len("q of the joint-stop impact", n, q.len())?;
+        hand_kinematics::error::check_len("qd of the joint-stop impact", n, qd.len())?;
+        let mut any = false;
+        for i in 0..n {
+            q[i] = q[i].clamp(self.lower[i], self.upper[i]);
+            let s = self.side(i, q[i]);
+            self.held[i] = s != 0.0 && s * qd[i] > 0.0;
+            any |= self.held[i];
         }
+        if !any {
+            return Ok(());
+        }
+        crba(model, data, q)?;
+        self.project_velocity(model, &data.mass_matrix, q, qd)
     }
 }
 

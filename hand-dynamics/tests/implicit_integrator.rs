@@ -339,7 +339,7 @@ fn passive_energy_never_increases() {
 }
 
 #[test]
-fn stiff_pd_passed_as_feedback_converges_where_explicit_steps_diverge() {
+fn stiff_pd_passed_as_feedback_converges_where_explicit_steps_fail() {
     let model = builtin::seed_hand().unwrap();
     let n = model.nq();
     let q0 = seed_start(&model);
@@ -359,12 +359,16 @@ fn stiff_pd_passed_as_feedback_converges_where_explicit_steps_diverge() {
     for kind in [IntegratorKind::Rk4, IntegratorKind::SemiImplicitEuler] {
         let bound = stable_step(&model, &mut data, &target, kp, kd, kind).unwrap();
         assert!(bound < 1e-4, "{kind:?} bound {bound:e}");
+        // The unstable loop either blows up or is thrown onto the joint
+        // stops (whose inelastic impacts bound it): it never regulates.
         let result = simulate(&model, kind, 1e-3, 0.05, &q0, Some(pd));
-        let diverged = match &result {
+        let failed = match &result {
             Err(_) => true,
-            Ok((_, qd)) => qd.iter().any(|v| !v.is_finite() || v.abs() > 1e3),
+            Ok((q, qd)) => {
+                qd.iter().any(|v| !v.is_finite() || v.abs() > 1e3) || max_abs_diff(q, &target) > 0.1
+            }
         };
-        assert!(diverged, "{kind:?} at 1 ms stayed bounded: {result:?}");
+        assert!(failed, "{kind:?} at 1 ms regulated: {result:?}");
     }
     // The implicit step's linearised map with the gains as feedback is
     // stable at 1 ms (and beyond).

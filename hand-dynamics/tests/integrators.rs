@@ -183,16 +183,119 @@ fn joint_limits_stop_a_finger_driven_by_a_large_torque() {
 }
 
 #[test]
-fn the_stop_only_removes_outward_velocity() {
+fn the_stop_impact_clamps_and_leaves_inward_velocities_of_uncoupled_coordinates() {
+    // seed_finger's abduction j1 is its own block of M only when the chain
+    // decouples; check the clamp and the held coordinates, and that a
+    // coordinate moving inward keeps moving inward.
     let model = builtin::seed_finger().unwrap();
-    let integrator = Integrator::new(&model, IntegratorKind::Rk4);
+    let mut data = DynamicsData::new(&model);
+    let mut integrator = Integrator::new(&model, IntegratorKind::Rk4);
     let up = model.upper_limits();
     let lo = model.lower_limits();
     let mut q = [up[0] + 0.1, up[1], lo[2] - 0.2, 0.5];
     let mut v = [1.0, -1.0, -2.0, 3.0];
-    integrator.enforce_limits(&mut q, &mut v);
+    integrator
+        .apply_stops(&model, &mut data, &mut q, &mut v)
+        .unwrap();
     assert_eq!(q, [up[0], up[1], lo[2], 0.5]);
-    assert_eq!(v, [0.0, -1.0, 0.0, 3.0]);
+    assert!(
+        v[0] <= 0.0 && v[2] >= 0.0,
+        "no outward velocity on a stop: {v:?}"
+    );
+    // Without an outward velocity the impact changes nothing.
+    let mut w = [-1.0, -1.0, 2.0, 3.0];
+    integrator
+        .apply_stops(&model, &mut data, &mut q, &mut w)
+        .unwrap();
+    assert_eq!(w, [-1.0, -1.0, 2.0, 3.0]);
+}
+
+/// The impact solves the complementarity problem of an inelastic stop, and
+/// never adds kinetic energy, on random states of hands with coupled M:
+/// for each coordinate i on a stop (side sᵢ) the velocity after is not
+/// outward (sᵢ vᵢ ≤ 0), the impulse λ = M (v − q̇) is inward (sᵢ λᵢ ≤ 0) and
+/// zero unless vᵢ = 0; off the stops λᵢ = 0; ½ vᵀ M v ≤ ½ q̇ᵀ M q̇.
+#[test]
+fn the_stop_impact_is_an_inelastic_projection_that_never_adds_energy() {
+    let allegro = dexhand_tests::shared_path("models/allegro_hand/allegro_hand_right.urdf")
+        .map(|p| Model::from_urdf_file(&p).unwrap())
+        .unwrap_or_else(|e| panic!("{e}"));
+    for model in [builtin::seed_hand().unwrap(), allegro] {
+        let n = model.nq();
+        let mut data = DynamicsData::new(&model);
+        let mut integrator = Integrator::new(&model, IntegratorKind::ImplicitVelocity);
+        let (lo, up) = (model.lower_limits(), model.upper_limits());
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut uniform = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut coupled_cases = 0;
+        for case in 0..200 {
+            // Every coordinate on a stop or inside, random velocities.
+            let mut q: Vec<f64> = (0..n)
+                .map(|i| match (uniform() * 3.0) as u32 {
+                    0 => lo[i] - 0.01,
+                    1 => up[i] + 0.01,
+                    _ => lo[i] + uniform() * (up[i] - lo[i]),
+                })
+                .collect();
+            let before: Vec<f64> = (0..n).map(|_| 4.0 * uniform() - 2.0).collect();
+            let mut v = before.clone();
+            integrator
+                .apply_stops(&model, &mut data, &mut q, &mut v)
+                .unwrap();
+            let m = hand_dynamics::crba(&model, &mut data, &q).unwrap().clone();
+            let (vb, va) = (
+                nalgebra::DVector::from_column_slice(&before),
+                nalgebra::DVector::from_column_slice(&v),
+            );
+            let lambda = &m * (&va - &vb);
+            let scale = lambda.amax().max(1e-12);
+            for i in 0..n {
+                let s = if q[i] >= up[i] {
+                    1.0
+                } else if q[i] <= lo[i] {
+                    -1.0
+                } else {
+                    0.0
+                };
+                assert!(
+                    q[i] >= lo[i] && q[i] <= up[i],
+                    "case {case}: q[{i}] outside"
+                );
+                if s == 0.0 {
+                    assert!(
+                        lambda[i].abs() < 1e-9 * scale,
+                        "case {case}: impulse off a stop at {i}"
+                    );
+                } else {
+                    assert!(s * v[i] <= 1e-12, "case {case}: outward v[{i}] = {}", v[i]);
+                    assert!(
+                        s * lambda[i] <= 1e-9 * scale,
+                        "case {case}: pulling impulse at {i}"
+                    );
+                    assert!(
+                        v[i] == 0.0 || lambda[i].abs() < 1e-9 * scale,
+                        "case {case}: impulse on a moving coordinate {i}"
+                    );
+                }
+            }
+            let (e0, e1) = (vb.dot(&(&m * &vb)), va.dot(&(&m * &va)));
+            assert!(e1 <= e0 * (1.0 + 1e-12), "case {case}: energy {e0} -> {e1}");
+            // Cases where the projection moved a coordinate that was not zeroed.
+            if (0..n).any(|i| v[i] != 0.0 && v[i] != before[i]) {
+                coupled_cases += 1;
+            }
+        }
+        assert!(
+            coupled_cases > 20,
+            "{}: {coupled_cases} coupled cases",
+            model.name
+        );
+    }
 }
 
 #[test]
