@@ -127,3 +127,30 @@ fn eval_and_fk_follow_the_tip_override() {
         assert!((p[k].as_f64().unwrap() - expected[k]).abs() < 1e-9, "{fk}");
     }
 }
+
+/// `fmu build --tip` packages the overridden tip: the FMU's fingertip
+/// outputs are those of the new tip frame.
+#[test]
+fn fmu_build_packages_the_tip_override() {
+    let path = write_hand("cli_tips_fmu");
+    let fmu = path.parent().unwrap().join("tip.fmu");
+    ok(&[
+        "fmu",
+        "build",
+        path.to_str().unwrap(),
+        "--tip",
+        "distal=p1",
+        "-o",
+        fmu.to_str().unwrap(),
+    ]);
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap()).unwrap();
+    let mut json = String::new();
+    std::io::Read::read_to_string(&mut zip.by_name("resources/model.json").unwrap(), &mut json)
+        .unwrap();
+    let package = hand_fmu::Package::from_json(&json, "model.json").unwrap();
+    let model = &package.model;
+    assert_eq!(
+        model.fingers()[0].tip_frame,
+        model.frame_index("p1").unwrap()
+    );
+}

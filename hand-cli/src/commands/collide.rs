@@ -8,7 +8,7 @@ use hand_kinematics::collision::{CollisionModel, CollisionOptions, CollisionRepo
 use hand_kinematics::{forward_kinematics, Data, Model, Shape};
 use nalgebra::{Point3, Vector3};
 
-use crate::commands::{load_model, parse_configuration, parse_list};
+use crate::commands::{load_model_with, parse_configuration, parse_list};
 use crate::error::{CliError, CliResult};
 use crate::output::{CollisionSummary, PairRecord};
 
@@ -17,6 +17,9 @@ use crate::output::{CollisionSummary, PairRecord};
 pub struct CollideArgs {
     /// Built-in model name, D-H hand file (.toml/.json) or .urdf.
     pub model: String,
+    /// Fingertip overrides and mesh strictness.
+    #[command(flatten)]
+    pub model_options: crate::commands::ModelOptions,
     /// Posture: nq comma-separated values (rad / m), neutral posture if absent.
     #[arg(long, allow_hyphen_values = true)]
     pub q: Option<String>,
@@ -129,7 +132,7 @@ pub struct Scene {
 
 /// Runs the check and prints the report.
 pub fn run(args: &CollideArgs, out: &mut dyn Write) -> CliResult<()> {
-    let model = load_model(&args.model)?;
+    let model = load_model_with(&args.model, &args.model_options)?;
     let q = parse_configuration(&model, args.q.as_deref(), args.deg)?;
     if !(args.tolerance_mm.is_finite() && args.tolerance_mm >= 0.0) {
         return Err(CliError::argument(

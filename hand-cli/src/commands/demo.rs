@@ -318,6 +318,7 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
     for name in ["seed_finger", "seed_hand"] {
         let fmu = FmuBuildArgs {
             model: name.into(),
+            model_options: Default::default(),
             fmi: 2,
             controller: ControllerArg::Pd,
             integrator: IntegratorChoice::Implicit,

@@ -20,7 +20,7 @@ use hand_fmu::{Controller, FmiVersion, Package, Settings, VariableTable};
 use hand_kinematics::Model;
 
 use crate::commands::integrator_choice::{check_explicit_step, IntegratorChoice, StepCheck};
-use crate::commands::load_model;
+use crate::commands::load_model_with;
 use crate::error::{CliError, CliResult};
 
 /// Arguments of `dexhand fmu`.
@@ -56,6 +56,9 @@ pub enum ControllerArg {
 pub struct FmuBuildArgs {
     /// Built-in model name, D-H hand file (.toml/.json) or .urdf.
     pub model: String,
+    /// Fingertip overrides and mesh strictness.
+    #[command(flatten)]
+    pub model_options: crate::commands::ModelOptions,
     /// FMI version: 2 (FMI 2.0) or 3 (FMI 3.0).
     #[arg(long, default_value_t = 2)]
     pub fmi: u32,
@@ -189,7 +192,7 @@ fn fit_explicit_step(model: &Model, s: &mut Settings, out: &mut dyn Write) -> Cl
 pub fn run_build(args: &FmuBuildArgs, out: &mut dyn Write) -> CliResult<()> {
     let version = fmi_version(args.fmi)?;
     let mut settings = settings(args)?;
-    let model = load_model(&args.model)?;
+    let model = load_model_with(&args.model, &args.model_options)?;
     fit_explicit_step(&model, &mut settings, out)?;
     let library = library()?;
     let package =

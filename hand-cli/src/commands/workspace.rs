@@ -7,7 +7,7 @@ use clap::Args;
 use hand_kinematics::{sample_workspace, Data, FingerWorkspace, Model, Shape, WorkspaceOptions};
 use nalgebra::{Point3, Vector3};
 
-use crate::commands::load_model;
+use crate::commands::load_model_with;
 use crate::error::{CliError, CliResult};
 use crate::plot::{plot_workspace, Outline};
 
@@ -16,6 +16,9 @@ use crate::plot::{plot_workspace, Outline};
 pub struct WorkspaceArgs {
     /// Built-in model name, D-H hand file (.toml/.json) or .urdf.
     pub model: String,
+    /// Fingertip overrides and mesh strictness.
+    #[command(flatten)]
+    pub model_options: crate::commands::ModelOptions,
     /// PNG file to write.
     #[arg(long)]
     pub out: PathBuf,
@@ -29,7 +32,7 @@ pub struct WorkspaceArgs {
 
 /// Samples, prints the summary, writes the PNG.
 pub fn run(args: &WorkspaceArgs, out: &mut dyn Write) -> CliResult<()> {
-    let model = load_model(&args.model)?;
+    let model = load_model_with(&args.model, &args.model_options)?;
     let clouds = sample_clouds(&model, args.samples, args.seed)?;
     write_workspace_summary(&clouds, out)?;
     plot_workspace(
