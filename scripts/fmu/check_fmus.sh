@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the seed_finger and seed_hand FMUs (controller none, pd and
 # computed-torque, FMI 2.0 and 3.0, the default implicit integrator; RK4 for
-# the seed_hand FMI 2.0 ones too), runs the shared FMU checker
+# the seed_hand FMI 2.0 ones too, and semi-implicit Euler with PD), runs the shared FMU checker
 # (../shared/tools/check_fmu.py: layout, fmpy validate, exported symbols,
 # isolated fmpy simulation) on each, compares fmpy's trajectory of each FMU
 # (external fingertip forces and force set-points included, see
@@ -78,6 +78,7 @@ done
 for controller in none pd computed-torque; do
     compare seed_hand "$controller" 2 rk4 1e-4
 done
+compare seed_hand pd 2 euler 1e-4
 
 # The public hands, 1 s at 1 ms with the default (implicit) integrator.
 for urdf in "$shared/models/allegro_hand/allegro_hand_right.urdf" \
