@@ -55,7 +55,7 @@ instructions() {
 ROWS=${*:-fk jacobian jacobians rnea crba aba coriolis gravity}
 echo "| model | row | Pinocchio instr/call | dexhand instr/call | dexhand/Pinocchio |"
 echo "| --- | --- | ---: | ---: | ---: |"
-for spec in "seed_finger=$ROOT/models/seed_finger.urdf" "seed_hand=$ROOT/models/seed_hand.urdf" "allegro=$ALLEGRO"; do
+for spec in "seed_finger=$ROOT/hand-kinematics/models/seed_finger.urdf" "seed_hand=$ROOT/hand-kinematics/models/seed_hand.urdf" "allegro=$ALLEGRO"; do
     label=${spec%%=*}
     urdf=${spec#*=}
     states=$OUT/states_$label.txt

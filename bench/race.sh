@@ -76,7 +76,7 @@ echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //
 echo "compilers: $("$CXX" --version | head -n1); $(rustc --version)"
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 "$ROOT/target/release/examples/race" --pinocchio "$BIN" --dir "$OUT" --runs "$RUNS" \
-    "seed_finger=$ROOT/models/seed_finger.urdf" \
-    "seed_hand=$ROOT/models/seed_hand.urdf" \
+    "seed_finger=$ROOT/hand-kinematics/models/seed_finger.urdf" \
+    "seed_hand=$ROOT/hand-kinematics/models/seed_hand.urdf" \
     "allegro=$ALLEGRO"
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"

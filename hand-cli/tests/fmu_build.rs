@@ -238,7 +238,7 @@ fn the_implicit_step_is_the_default_and_an_explicit_one_is_kept_below_its_stable
     let dir = scratch("integrators");
     let stiff = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../models/stiff_light_hand.urdf"
+        "/../hand-kinematics/models/stiff_light_hand.urdf"
     );
     let implicit = dir.join("implicit.fmu");
     let output = dexhand(

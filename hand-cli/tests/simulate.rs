@@ -328,7 +328,7 @@ fn bad_input_fails_naming_the_item() {
 
 const STIFF_HAND: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../models/stiff_light_hand.urdf"
+    "/../hand-kinematics/models/stiff_light_hand.urdf"
 );
 
 /// The last CSV row of `dexhand simulate STIFF_HAND … --csv` and the summary.

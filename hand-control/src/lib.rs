@@ -64,3 +64,8 @@ pub use rbf_adaptive::{
 pub use reference::{Reference, TipReference};
 pub use tip_forces::{add_transpose_force, TipForceMap};
 pub use tip_walls::{TipWall, TipWalls};
+
+/// The examples of the crate's README, compiled and run as doctests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

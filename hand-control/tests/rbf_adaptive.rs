@@ -219,7 +219,7 @@ fn case(index: usize, seed: u64) -> (Model, Vec<String>) {
 
 /// The biomimetic hand has no rotor data; its motors get the seed models'
 /// reflected rotor inertia 10⁻⁵ kg·m² on every driven (leader) joint, as a
-/// geared DC motor has (models/README.md).
+/// geared DC motor has (hand-kinematics/models/README.md).
 fn with_rotor_armature(mut model: Model) -> Model {
     for c in 0..model.nq() {
         let joint = model.coordinates()[c].joint;

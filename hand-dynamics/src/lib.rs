@@ -63,3 +63,8 @@ pub use simulator::{Simulator, Trajectory};
 pub use step_stability::{stable_step, PdStepStability};
 pub use task_dynamics::TaskDynamics;
 pub use validation::check_mass_matrix;
+
+/// The examples of the crate's README, compiled and run as doctests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

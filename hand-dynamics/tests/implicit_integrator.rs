@@ -1,5 +1,5 @@
 //! `IntegratorKind::ImplicitVelocity` against a tiny-step RK4 reference on
-//! the seed hand and on the stiff light hand of `models/stiff_light_hand.urdf`
+//! the seed hand and on the stiff light hand of `hand-kinematics/models/stiff_light_hand.urdf`
 //! (distal links of 3 g, ~1e-7 kg·m², damping 0.1 N·m·s/rad on every joint):
 //! stability where RK4 diverges, first-order convergence, energy
 //! dissipation, and a stiff PD passed to the integrator as linear feedback.
@@ -15,7 +15,7 @@ use hand_kinematics::{builtin, Model};
 fn stiff_hand() -> Model {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../models/stiff_light_hand.urdf"
+        "/../hand-kinematics/models/stiff_light_hand.urdf"
     );
     Model::from_urdf_file(Path::new(path)).unwrap()
 }

@@ -1,7 +1,7 @@
 //! The dynamics against Pinocchio 4.1 (fixtures written by
 //! `scripts/reference/dynamics_references.py`): on the real Allegro and LEAP
-//! URDFs and our `models/seed_hand.urdf` (also with the rotor armature of
-//! `models/seed_hand.toml` set in Pinocchio's `model.armature`, against the
+//! URDFs and our `hand-kinematics/models/seed_hand.urdf` (also with the rotor armature of
+//! `hand-kinematics/models/seed_hand.toml` set in Pinocchio's `model.armature`, against the
 //! built-in seed_hand), at 8 seeded states each, the mass
 //! matrix, RNEA, nonlinear effects, gravity, Coriolis matrix, ABA and the
 //! kinetic and potential energies, each to 1e-9 relative
@@ -218,7 +218,7 @@ fn leap_matches_pinocchio() {
 
 #[test]
 fn seed_hand_urdf_and_dh_model_match_pinocchio() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/seed_hand.urdf");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../hand-kinematics/models/seed_hand.urdf");
     check(&Model::from_urdf_file(&path).unwrap(), "seed_hand");
     // The built-in D-H hand that the URDF was written from has the same
     // rigid-body dynamics, and with its rotor armature matches Pinocchio

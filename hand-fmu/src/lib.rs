@@ -36,3 +36,8 @@ pub use error::{FmuError, Result};
 pub use hand_kinematics::Model;
 pub use model_description::FmiVersion;
 pub use settings::{Controller, Package, Settings};
+
+/// The examples of the crate's README, compiled and run as doctests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

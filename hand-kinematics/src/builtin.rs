@@ -1,4 +1,4 @@
-//! The built-in hands, written from the source papers (`models/*.toml`).
+//! The built-in hands, written from the source papers (`hand-kinematics/models/*.toml`).
 
 use std::path::Path;
 
@@ -9,19 +9,19 @@ use crate::urdf::{UrdfLoad, UrdfOptions};
 
 /// Built-in model names and their hand files (embedded at compile time).
 pub const BUILTIN_MODELS: &[(&str, &str)] = &[
-    ("seed_finger", include_str!("../../models/seed_finger.toml")),
+    ("seed_finger", include_str!("../models/seed_finger.toml")),
     (
         "seed_finger_coupled",
-        include_str!("../../models/seed_finger_coupled.toml"),
+        include_str!("../models/seed_finger_coupled.toml"),
     ),
-    ("seed_hand", include_str!("../../models/seed_hand.toml")),
+    ("seed_hand", include_str!("../models/seed_hand.toml")),
     (
         "biomimetic_hand",
-        include_str!("../../models/biomimetic_hand.toml"),
+        include_str!("../models/biomimetic_hand.toml"),
     ),
     (
         "modular_hand",
-        include_str!("../../models/modular_hand.toml"),
+        include_str!("../models/modular_hand.toml"),
     ),
 ];
 

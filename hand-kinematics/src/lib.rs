@@ -75,3 +75,8 @@ pub use collision::{
     default_pairs, shape_distance, ColliderId, ColliderLabel, CollisionModel, CollisionOptions,
     CollisionReport, PairDistance, Separation, TrajectoryContact, TrajectoryReport,
 };
+
+/// The examples of the crate's README, compiled and run as doctests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -92,7 +92,7 @@ fn seed_hand_at_neutral() -> (CollisionModel, CollisionReport) {
 
 #[test]
 fn seed_hand_is_clear_at_neutral_with_closed_form_gaps() {
-    // models/seed_hand.toml at q = 0: straight parallel fingers 18 mm apart
+    // hand-kinematics/models/seed_hand.toml at q = 0: straight parallel fingers 18 mm apart
     // with 7 mm capsules. The tip row of papers/001 (d₄ = 5 mm along the last
     // joint axis, the palm's −y) points each 4 mm tip capsule 5 mm sideways
     // towards the next finger: 18 − 5 − 4 − 7 = 2 mm to the neighbour's distal

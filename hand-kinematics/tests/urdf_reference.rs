@@ -2,7 +2,7 @@
 //! `scripts/reference/urdf_references.py`): joint names, tree, limits, link
 //! poses at seeded random postures and merged body inertias of the real
 //! Allegro and LEAP hands; the seed hand's D-H fingertips (textbook product
-//! of the hand file's rows) against Pinocchio reading `models/seed_hand.urdf`;
+//! of the hand file's rows) against Pinocchio reading `hand-kinematics/models/seed_hand.urdf`;
 //! the coupled seed finger against Pinocchio applying the `<mimic>` itself.
 
 use hand_kinematics::Pose;
@@ -215,7 +215,7 @@ fn seed_hand_dh_fingertips_match_pinocchio_on_the_written_urdf() {
 fn seed_finger_coupled_urdf_matches_pinocchio_mimic() {
     let reference = fixture("seed_finger_coupled");
     assert_eq!(reference["coordinates"].as_array().unwrap().len(), 3);
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/seed_finger_coupled.urdf");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("models/seed_finger_coupled.urdf");
     let model = Model::from_urdf_file(&path).unwrap();
     assert_eq!(model.nq(), 3);
     let err = compare_poses(&model, &reference, &[]);

@@ -1,4 +1,4 @@
-//! The committed `models/seed_*.urdf` files are exactly what the URDF writer
+//! The committed `hand-kinematics/models/seed_*.urdf` files are exactly what the URDF writer
 //! produces from the built-in D-H models now, and they load back with their
 //! mimic coupling.
 //!
@@ -14,7 +14,7 @@ use rand_chacha::ChaCha8Rng;
 
 fn model_file(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../models")
+        .join("models")
         .join(format!("{name}.urdf"))
 }
 

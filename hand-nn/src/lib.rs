@@ -55,3 +55,8 @@ pub use rbf::RbfNetwork;
 pub use rls::Rls;
 pub use rols::Rols;
 pub use rpcl::{rpcl, RpclConfig, RpclResult};
+
+/// The examples of the crate's README, compiled and run as doctests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -8,7 +8,7 @@
 # dexhand-fmu-reference) with the Rust Simulator to 1e-9, and co-simulates two
 # FMUs (a Python PD around the torque-input finger vs the finger with PD inside).
 # Then the public hands (Allegro and LEAP from ../shared/models, and the stiff
-# light hand of models/: light distal links with URDF damping): FMI 2.0 and
+# light hand of hand-kinematics/models/: light distal links with URDF damping): FMI 2.0 and
 # 3.0 FMUs with controller none and pd, each simulated 1 s at 1 ms by
 # check_fmu.py (every recorded value finite).
 # fmpy is installed into a virtualenv under target/ on first use.
@@ -82,7 +82,7 @@ compare seed_hand pd 2 euler 1e-4
 
 # The public hands, 1 s at 1 ms with the default (implicit) integrator.
 for urdf in "$shared/models/allegro_hand/allegro_hand_right.urdf" \
-    "$shared/models/leap_hand/leap_hand_right.urdf" "$repo/models/stiff_light_hand.urdf"; do
+    "$shared/models/leap_hand/leap_hand_right.urdf" "$repo/hand-kinematics/models/stiff_light_hand.urdf"; do
     hand=$(basename "$urdf" .urdf)
     for fmi in 2 3; do
         for controller in none pd; do

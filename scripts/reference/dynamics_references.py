@@ -11,7 +11,7 @@ seed_hand_armature}_dynamics.json. For each URDF, Pinocchio's own parser
 builds the model (fixed links merged, gravity (0, 0, -9.81), armature 0).
 URDF has no rotor armature, so for `seed_hand_armature` the armature of
 every joint is then set in Pinocchio's model.armature from the `armature`
-entries of models/seed_hand.toml (the D-H file the URDF was written from;
+entries of hand-kinematics/models/seed_hand.toml (the D-H file the URDF was written from;
 kg m^2, 0 where absent). At 8 seeded states (numpy
 default_rng; q uniform within the limits, v and a uniform in [-2, 2],
 tau uniform in [-0.5, 0.5]) it records
@@ -41,8 +41,8 @@ SHARED = os.path.abspath(os.path.join(ROOT, "..", "shared", "models"))
 OUT = os.path.join(ROOT, "hand-dynamics", "tests", "fixtures")
 STATES = 8
 
-SEED_HAND = os.path.join(ROOT, "models", "seed_hand.urdf")
-SEED_HAND_TOML = os.path.join(ROOT, "models", "seed_hand.toml")
+SEED_HAND = os.path.join(ROOT, "hand-kinematics", "models", "seed_hand.urdf")
+SEED_HAND_TOML = os.path.join(ROOT, "hand-kinematics", "models", "seed_hand.toml")
 
 CASES = [
     # (fixture name, URDF path, seed, D-H file giving the armature or None)

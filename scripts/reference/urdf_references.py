@@ -12,7 +12,7 @@ frame at seeded random postures (uniform within the limits, numpy
 default_rng), and for the real hands the inertia of every joint's body after
 Pinocchio merged the fixed links into it (mass, centre of mass and rotational
 inertia about the centre of mass, in the body frame). The seed files are the
-URDFs our own writer produced (models/seed_*.urdf); seed_finger_coupled is
+URDFs our own writer produced (hand-kinematics/models/seed_*.urdf); seed_finger_coupled is
 loaded with mimic=True so Pinocchio applies the <mimic> coupling itself.
 """
 
@@ -31,8 +31,8 @@ CASES = [
     # (fixture name, URDF path, number of postures, seed, mimic)
     ("allegro", os.path.join(SHARED, "allegro_hand", "allegro_hand_right.urdf"), 8, 2026, False),
     ("leap", os.path.join(SHARED, "leap_hand", "leap_hand_right.urdf"), 8, 2027, False),
-    ("seed_hand", os.path.join(ROOT, "models", "seed_hand.urdf"), 6, 2028, False),
-    ("seed_finger_coupled", os.path.join(ROOT, "models", "seed_finger_coupled.urdf"), 6, 2029, True),
+    ("seed_hand", os.path.join(ROOT, "hand-kinematics", "models", "seed_hand.urdf"), 6, 2028, False),
+    ("seed_finger_coupled", os.path.join(ROOT, "hand-kinematics", "models", "seed_finger_coupled.urdf"), 6, 2029, True),
 ]
 
 

@@ -10,7 +10,7 @@
 //!   DIP, a one-coordinate finger). `seed_finger_coupled` has three
 //!   coordinates (abduction and two flexions), not one motor.
 //! - Motor: the model has no rotor data; a driven joint with zero armature
-//!   gets 10⁻⁵ kg·m² (the seed models' geared DC motor, models/README.md),
+//!   gets 10⁻⁵ kg·m² (the seed models' geared DC motor, hand-kinematics/models/README.md),
 //!   on the plant and the controllers' nominal model alike.
 //! - Encoder: motor-side, 512 lines × 4 (quadrature) = 2048 counts per
 //!   motor revolution behind a 64:1 gear, 131 072 counts per joint

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# The library crates as a downstream project sees them: `cargo package` of
+# hand-kinematics, hand-dynamics, hand-nn, hand-control and hand-fmu (their
+# .crate files hold everything they build from, the built-in hand files
+# included), unpacked into target/downstream/crates/, then a scratch crate
+# outside the workspace (scripts/downstream/) that depends on them by
+# version, patched to the unpacked packages, built with the workspace's
+# Cargo.lock (the same dependency versions, offline) and run: FK, RNEA = G,
+# a PD torque, an FMU build and an MLP prediction, each checked.
+set -euo pipefail
+
+repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+target=${CARGO_TARGET_DIR:-$repo/target}
+out=$target/downstream
+crates=(hand-kinematics hand-dynamics hand-nn hand-control hand-fmu)
+
+packages=()
+for crate in "${crates[@]}"; do packages+=(-p "$crate"); done
+(cd "$repo" && cargo package --quiet --no-verify --allow-dirty --offline "${packages[@]}")
+
+rm -rf "$out/crates" "$out/app"
+mkdir -p "$out/crates" "$out/app/src" "$out/fmu"
+version=$(sed -n 's/^version = "\(.*\)"/\1/p' "$repo/Cargo.toml" | head -n 1)
+patch="[patch.crates-io]"
+for crate in "${crates[@]}"; do
+    tar -xzf "$target/package/$crate-$version.crate" -C "$out/crates"
+    patch+=$'\n'"$crate = { path = \"$out/crates/$crate-$version\" }"
+done
+{ cat "$repo/scripts/downstream/Cargo.toml.in"; echo; echo "$patch"; } >"$out/app/Cargo.toml"
+cp "$repo/scripts/downstream/src/main.rs" "$out/app/src/main.rs"
+cp "$repo/Cargo.lock" "$out/app/Cargo.lock"
+(cd "$out/app" && CARGO_TARGET_DIR="$out/target" cargo run --quiet --release --offline -- "$out/fmu")

@@ -1,0 +1,92 @@
+//! A downstream user of the packaged dexhand crates: forward kinematics,
+//! RNEA against gravity, a PD torque, an FMU build and an MLP prediction,
+//! each checked; exits non-zero on the first failure.
+
+use std::error::Error;
+use std::path::Path;
+
+use hand_control::{Controller, Pid, Reference, State};
+use hand_dynamics::{gravity, rnea, DynamicsData};
+use hand_fmu::package::{build_fmu_with, locate_library};
+use hand_fmu::{FmiVersion, Settings};
+use hand_kinematics::{builtin, forward_kinematics, Data};
+use hand_nn::{Activation, Architecture, LayerSpec, Mlp, MlpWorkspace};
+
+fn main() -> Result<(), Box<dyn Error>> {
+    let out_dir = std::env::args()
+        .nth(1)
+        .ok_or("usage: dexhand-downstream OUT_DIR")?;
+    let model = builtin::seed_hand()?;
+    let n = model.nq();
+    let q = model.neutral();
+
+    let mut data = Data::new(&model);
+    forward_kinematics(&model, &mut data, q.as_slice())?;
+    let tip = data.frame_poses[model.fingers()[1].tip_frame]
+        .translation
+        .vector;
+    if !(tip.norm() > 0.05 && tip.norm() < 0.3) {
+        return Err(format!("index tip at {tip}: not on a hand-sized hand").into());
+    }
+
+    let mut dynamics = DynamicsData::new(&model);
+    let zero = vec![0.0; n];
+    let tau = rnea(&model, &mut dynamics, q.as_slice(), &zero, &zero)?.to_vec();
+    let g = gravity(&model, &mut dynamics, q.as_slice())?.to_vec();
+    if tau != g || tau.iter().all(|t| *t == 0.0) {
+        return Err("RNEA(q, 0, 0) differs from G(q)".into());
+    }
+
+    let mut pd = Pid::pd(&model, &vec![2.0; n], &vec![0.01; n])?;
+    let target = vec![0.1; n];
+    let reference = Reference::hold(&model, &target)?;
+    let mut torque = vec![0.0; n];
+    pd.torque(
+        &model,
+        &mut dynamics,
+        &State::new(0.0, q.as_slice(), &zero),
+        &reference,
+        &mut torque,
+    )?;
+    if (0..n).any(|i| (torque[i] - 2.0 * (target[i] - q[i])).abs() > 1e-12) {
+        return Err(format!("PD torque {torque:?}").into());
+    }
+
+    let library = locate_library()?;
+    let fmu = Path::new(&out_dir).join("seed_hand.fmu");
+    build_fmu_with(
+        &model,
+        Settings::default(),
+        FmiVersion::Fmi2,
+        &library,
+        &fmu,
+    )?;
+    let bytes = std::fs::read(&fmu)?;
+    if !bytes.starts_with(b"PK") {
+        return Err(format!("{} is not a zip archive", fmu.display()).into());
+    }
+
+    let arch = Architecture::new(
+        8,
+        &[LayerSpec::new(10, Activation::Sigmoid)],
+        LayerSpec::new(1, Activation::Linear),
+    )?;
+    let mlp = Mlp::new(
+        arch.clone(),
+        nalgebra::DVector::from_element(arch.n_params(), 0.1),
+    )?;
+    let mut workspace = MlpWorkspace::new(&arch);
+    // Every hidden neuron sees 0.1 (1 + 8·0.2) = 0.26; the output is
+    // 0.1 (1 + 10 σ(0.26)).
+    let expected = 0.1 * (1.0 + 10.0 / (1.0 + (-0.26f64).exp()));
+    let force = mlp.forward(&[0.2; 8], &mut workspace)?[0];
+    if (force - expected).abs() > 1e-12 {
+        return Err(format!("MLP prediction {force} vs {expected}").into());
+    }
+
+    println!(
+        "downstream: FK, RNEA = G, PD, FMU ({} bytes) and MLP ({force:.6}) through the packaged crates: OK",
+        bytes.len()
+    );
+    Ok(())
+}
