@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs every check of the project: formatting, clippy (warnings are errors),
-# the whole test suite in release mode, the FMU checks with fmpy (which
+# the whole test suite in release mode, the packaged library crates under a
+# downstream crate (scripts/downstream/check.sh), the FMU checks with fmpy (which
 # scripts/fmu/check_fmus.sh installs into a virtualenv under target/) and
 # the fmpy examples of examples/fmu/ (matplotlib into the same venv).
 # Installs nothing system-wide.
@@ -19,6 +20,9 @@ echo "== cargo test --workspace --release"
 DEXHAND_FMI_HEADERS=$(./scripts/fmu/fmi_headers.sh)
 export DEXHAND_FMI_HEADERS
 cargo test --workspace --release
+
+echo "== the library crates packaged, and a crate outside the workspace built on them"
+./scripts/downstream/check.sh
 
 echo "== FMUs: build, check_fmu.py, fmpy against the Rust simulator"
 ./scripts/fmu/check_fmus.sh

@@ -33,8 +33,14 @@ fn main() -> Result<(), Box<dyn Error>> {
     let zero = vec![0.0; n];
     let tau = rnea(&model, &mut dynamics, q.as_slice(), &zero, &zero)?.to_vec();
     let g = gravity(&model, &mut dynamics, q.as_slice())?.to_vec();
-    if tau != g || tau.iter().all(|t| *t == 0.0) {
-        return Err("RNEA(q, 0, 0) differs from G(q)".into());
+    let largest = g.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if largest == 0.0
+        || tau
+            .iter()
+            .zip(&g)
+            .any(|(a, b)| (a - b).abs() > 1e-12 * largest)
+    {
+        return Err(format!("RNEA(q, 0, 0) = {tau:?} differs from G(q) = {g:?}").into());
     }
 
     let mut pd = Pid::pd(&model, &vec![2.0; n], &vec![0.01; n])?;
