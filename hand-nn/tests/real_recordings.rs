@@ -56,7 +56,7 @@ fn recording_01_matches_the_hand_inspection() {
     assert_eq!(r.dropped_for(DropReason::Truncated), 347);
     assert_eq!(r.dropped_for(DropReason::Glued), 259);
     assert_eq!(r.dropped_for(DropReason::OutOfRange), 0);
-    assert_eq!(r.dropped_for(DropReason::NotANumber), 0);
+    assert_eq!(r.dropped_for(DropReason::Missing), 0);
     assert_eq!(r.n_dropped(), 2617);
     // EMG: int8 counts, held over several rows.
     assert!(r.emg.iter().all(|v| (-128.0..=127.0).contains(v)));

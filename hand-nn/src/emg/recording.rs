@@ -11,7 +11,9 @@
 //! row holds a piece of the byte stream instead. Each `Fz` token is
 //! classified, in this order:
 //!
-//! 1. [`DropReason::NotANumber`]: empty or not only digits;
+//! 1. [`DropReason::Missing`]: empty (not measured). A cell that is not
+//!    digits only is a malformed file, an error naming its line: the
+//!    recording script strips every non-digit from the sensor's reply;
 //! 2. [`DropReason::Fragment`]: does not start with the status `0`, or is
 //!    the lone status `0` — it starts or ends inside a reply (`6`, `16530`);
 //! 3. [`DropReason::Glued`]: longer than a status plus four digits, i.e.
@@ -85,8 +87,8 @@ impl Default for LoadOptions {
 /// Why a force sample was dropped (see the module documentation).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum DropReason {
-    /// Not a non-negative integer.
-    NotANumber,
+    /// An empty cell: not measured.
+    Missing,
     /// A piece of a reply (no leading status `0`, or the status alone).
     Fragment,
     /// Several replies glued together.
@@ -118,7 +120,9 @@ pub struct Recording {
     /// EMG, N rows × 8 channels, int8 counts.
     pub emg: DMatrix<f64>,
     /// Grip force |Fz| in sensor counts, length N; at dropped rows linearly
-    /// interpolated between the nearest kept readings (held at the ends).
+    /// interpolated between the nearest kept readings (held at the ends);
+    /// all 0 when no reading was kept (an EMG-only recording, see
+    /// [`Recording::has_force`]).
     pub force: DVector<f64>,
     /// Whether `force[t]` is a kept measurement (false: interpolated).
     pub force_valid: Vec<bool>,
@@ -132,6 +136,12 @@ impl Recording {
     /// Number of rows N.
     pub fn n_samples(&self) -> usize {
         self.force.len()
+    }
+
+    /// Whether at least one force reading was kept (an EMG-only file has
+    /// an empty `Fz` column).
+    pub fn has_force(&self) -> bool {
+        self.force_valid.contains(&true)
     }
 
     /// Number of dropped force samples.
@@ -171,8 +181,8 @@ fn classify(
     after: Option<&str>,
     max: f64,
 ) -> std::result::Result<f64, DropReason> {
-    if token.is_empty() || !token.bytes().all(|b| b.is_ascii_digit()) {
-        return Err(DropReason::NotANumber);
+    if token.is_empty() {
+        return Err(DropReason::Missing);
     }
     if !token.starts_with('0') || token.len() < 2 {
         return Err(DropReason::Fragment);
@@ -186,9 +196,9 @@ fn classify(
     if next.is_some_and(is_tail) || lone_zero_tail {
         return Err(DropReason::Truncated);
     }
-    let value: f64 = token[1..]
-        .parse::<u32>()
-        .map_err(|_| DropReason::NotANumber)? as f64;
+    let value = token[1..]
+        .bytes()
+        .fold(0.0, |v, b| 10.0 * v + f64::from(b - b'0'));
     if value > max {
         return Err(DropReason::OutOfRange);
     }
@@ -250,6 +260,12 @@ pub fn parse_recording(name: &str, text: &str, options: &LoadOptions) -> Result<
             }
             *v = x as f64;
         }
+        if !fields[0].bytes().all(|b| b.is_ascii_digit()) {
+            return Err(parse_err(
+                i + 1,
+                format!("Fz = {:?} is not digits only", fields[0]),
+            ));
+        }
         tokens.push(fields[0].to_string());
         emg_rows.push(emg);
     }
@@ -278,10 +294,9 @@ pub fn parse_recording(name: &str, text: &str, options: &LoadOptions) -> Result<
             }),
         }
     }
-    interpolate_gaps(&mut force, &valid).ok_or_else(|| NnError::InsufficientData {
-        what: format!("recording {name}"),
-        reason: "no valid force sample".into(),
-    })?;
+    if interpolate_gaps(&mut force, &valid).is_none() {
+        force.fill(0.0);
+    }
     let emg_updates = 1 + emg_rows.windows(2).filter(|w| w[0] != w[1]).count();
     let emg = DMatrix::from_fn(n, EMG_CHANNELS, |t, c| emg_rows[t][c]);
     Ok(Recording {
@@ -368,7 +383,7 @@ mod tests {
 10600,2,2,2,2,2,2,2,2
 01070,3,3,3,3,3,3,3,3
 08000,3,3,3,3,3,3,3,3
-x12,3,3,3,3,3,3,3,3
+,3,3,3,3,3,3,3,3
 01100,-128,127,0,0,0,0,0,0
 ";
 
@@ -385,7 +400,7 @@ x12,3,3,3,3,3,3,3,3
                 (6, DropReason::Glued),
                 (7, DropReason::Fragment),
                 (9, DropReason::OutOfRange),
-                (10, DropReason::NotANumber),
+                (10, DropReason::Missing),
             ]
         );
         assert_eq!(r.dropped[0].raw, "0102");
@@ -420,11 +435,14 @@ x12,3,3,3,3,3,3,3,3
         let bad = "Fz,emg0,emg1,emg2,emg3,emg4,emg5,emg6,emg7\n01000,1,2,3,4,5,6,7,300\n";
         let err = parse_recording("f", bad, &opts).unwrap_err();
         assert!(err.to_string().contains("emg7 = 300"), "{err}");
-        let bad = "Fz,emg0,emg1,emg2,emg3,emg4,emg5,emg6,emg7\n5,1,2,3,4,5,6,7,8\n";
-        assert!(matches!(
-            parse_recording("f", bad, &opts),
-            Err(NnError::InsufficientData { .. })
-        ));
+        let bad = "Fz,emg0,emg1,emg2,emg3,emg4,emg5,emg6,emg7\n01000,1,2,3,4,5,6,7,8\nx12,1,2,3,4,5,6,7,8\n";
+        let err = parse_recording("f", bad, &opts).unwrap_err();
+        assert!(err.to_string().contains("f line 3: Fz = \"x12\""), "{err}");
+        let emg_only =
+            "Fz,emg0,emg1,emg2,emg3,emg4,emg5,emg6,emg7\n,1,2,3,4,5,6,7,8\n5,1,2,3,4,5,6,7,8\n";
+        let r = parse_recording("f", emg_only, &opts).unwrap();
+        assert!(!r.has_force());
+        assert_eq!(r.force.as_slice(), &[0.0, 0.0]);
         let err = load_recording("/nonexistent/07.csv", &opts).unwrap_err();
         assert!(err.to_string().contains("/nonexistent/07.csv"), "{err}");
     }
