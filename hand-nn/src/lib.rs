@@ -40,6 +40,7 @@ pub use training::{train, Optimiser, TrainerConfig, TrainingRecord, ValidationSp
 // Modules and re-exports of the RBF / RPCL / ROLS and EMG work.
 // (rbf)
 pub mod emg;
+pub mod emg_force;
 pub mod experiments;
 pub mod least_squares;
 pub mod rbf;
@@ -50,6 +51,7 @@ pub use emg::synthetic::{
     generate as generate_synthetic_emg, generate_open_loop as generate_synthetic_emg_open_loop,
     Grasp, SyntheticConfig, SyntheticRecording,
 };
+pub use emg_force::{EmgForceModel, PipelineSettings};
 pub use least_squares::{least_squares, weighted_least_squares};
 pub use rbf::RbfNetwork;
 pub use rls::Rls;

@@ -24,60 +24,97 @@ struct ModelFile<M> {
     model: M,
 }
 
-/// The model as a pretty-printed JSON string.
-pub fn to_json(model: &TrainedMlp) -> Result<String> {
+/// `{"format": format, "version": version, "model": model}` as
+/// pretty-printed JSON; `what` names the model in errors.
+pub(crate) fn to_tagged_json<M: Serialize>(
+    format: &str,
+    version: u32,
+    model: &M,
+    what: &str,
+) -> Result<String> {
     let file = ModelFile {
-        format: MODEL_FORMAT.to_string(),
-        version: MODEL_FORMAT_VERSION,
+        format: format.to_string(),
+        version,
         model,
     };
     serde_json::to_string_pretty(&file).map_err(|e| NnError::Parse {
-        source_name: "MLP model (serialising)".into(),
+        source_name: format!("{what} (serialising)"),
         message: e.to_string(),
     })
+}
+
+/// Parses what [`to_tagged_json`] wrote; rejects another format tag or
+/// version, naming both. `source_name` names the text in errors.
+pub(crate) fn from_tagged_json<M: serde::de::DeserializeOwned>(
+    text: &str,
+    source_name: &str,
+    format: &str,
+    version: u32,
+) -> Result<M> {
+    let parse = |message: String| NnError::Parse {
+        source_name: source_name.to_string(),
+        message,
+    };
+    #[derive(Deserialize)]
+    struct Tag {
+        format: String,
+        version: u32,
+    }
+    let tag: Tag = serde_json::from_str(text).map_err(|e| parse(e.to_string()))?;
+    if tag.format != format {
+        return Err(parse(format!(
+            "format is \"{}\", expected \"{format}\"",
+            tag.format
+        )));
+    }
+    if tag.version != version {
+        return Err(parse(format!(
+            "version {} is not supported (expected {version}); train the model again with this dexhand",
+            tag.version
+        )));
+    }
+    let file: ModelFile<M> = serde_json::from_str(text).map_err(|e| parse(e.to_string()))?;
+    Ok(file.model)
+}
+
+/// Writes `text` to `path`.
+pub(crate) fn write_text(path: &Path, text: &str) -> Result<()> {
+    std::fs::write(path, text).map_err(|e| NnError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })
+}
+
+/// Reads `path` as text.
+pub(crate) fn read_text(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|e| NnError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })
+}
+
+/// The model as a pretty-printed JSON string.
+pub fn to_json(model: &TrainedMlp) -> Result<String> {
+    to_tagged_json(MODEL_FORMAT, MODEL_FORMAT_VERSION, model, "MLP model")
 }
 
 /// Parses a model from JSON text; `source_name` names the text in errors.
 /// Rejects another format tag or version and an inconsistent model
 /// ([`TrainedMlp::validate`]).
 pub fn from_json(text: &str, source_name: &str) -> Result<TrainedMlp> {
-    let parse = |message: String| NnError::Parse {
-        source_name: source_name.to_string(),
-        message,
-    };
-    let file: ModelFile<TrainedMlp> =
-        serde_json::from_str(text).map_err(|e| parse(e.to_string()))?;
-    if file.format != MODEL_FORMAT {
-        return Err(parse(format!(
-            "format is \"{}\", expected \"{MODEL_FORMAT}\"",
-            file.format
-        )));
-    }
-    if file.version != MODEL_FORMAT_VERSION {
-        return Err(parse(format!(
-            "version {} is not supported (expected {MODEL_FORMAT_VERSION})",
-            file.version
-        )));
-    }
-    file.model.validate()?;
-    Ok(file.model)
+    let model: TrainedMlp =
+        from_tagged_json(text, source_name, MODEL_FORMAT, MODEL_FORMAT_VERSION)?;
+    model.validate()?;
+    Ok(model)
 }
 
 /// Writes the model to `path` as JSON.
 pub fn save_json(model: &TrainedMlp, path: impl AsRef<Path>) -> Result<()> {
-    let path = path.as_ref();
-    std::fs::write(path, to_json(model)?).map_err(|e| NnError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    })
+    write_text(path.as_ref(), &to_json(model)?)
 }
 
 /// Reads a model written by [`save_json`].
 pub fn load_json(path: impl AsRef<Path>) -> Result<TrainedMlp> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|e| NnError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    })?;
-    from_json(&text, &path.display().to_string())
+    from_json(&read_text(path)?, &path.display().to_string())
 }

@@ -12,7 +12,7 @@ use crate::scaling::MinMaxScaler;
 
 /// Parameters of the EMG chain. Frequencies in Hz, window and hop in samples,
 /// the zero-crossing threshold in the signal's units.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EmgConfig {
     /// Sample rate fs.
     pub sample_rate_hz: f64,

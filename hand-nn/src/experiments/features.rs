@@ -28,7 +28,7 @@ use crate::emg::{process_batch, EmgConfig, Recording, EMG_CHANNELS};
 use crate::error::{NnError, Result};
 
 /// Settings of [`windowed_dataset`].
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FeatureConfig {
     /// The EMG chain (its `window` and `hop` are the feature window w and hop).
     pub emg: EmgConfig,
@@ -120,59 +120,101 @@ impl WindowedData {
     }
 }
 
+/// Checks the settings and that the EMG `emg` of recording `name` has the
+/// 8 Myo channels and the chain's sample rate; the error names the recording.
+pub fn check_emg(
+    name: &str,
+    emg: &DMatrix<f64>,
+    sample_rate_hz: f64,
+    config: &FeatureConfig,
+) -> Result<()> {
+    config.validate()?;
+    if emg.ncols() != EMG_CHANNELS {
+        return Err(NnError::DimensionMismatch {
+            what: format!("EMG of recording {name}"),
+            unit: "channels",
+            expected: EMG_CHANNELS,
+            got: emg.ncols(),
+        });
+    }
+    if (sample_rate_hz - config.emg.sample_rate_hz).abs() > 1e-9 {
+        return Err(NnError::InvalidParameter {
+            what: format!("sample rate of recording {name}"),
+            reason: format!(
+                "{sample_rate_hz} Hz, the EMG chain is set for {} Hz",
+                config.emg.sample_rate_hz
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// ⌈ρ·w⌉ (at least 1): the measured samples a force window needs.
+fn measured_needed(config: &FeatureConfig) -> usize {
+    ((config.min_measured_fraction * config.emg.window as f64).ceil() as usize).max(1)
+}
+
+/// The force target F_j of the EMG window starting at each row of `starts`
+/// (see the module documentation): the mean measured force of the rows
+/// [s + L, s + L + w), `None` when fewer than ⌈ρ·w⌉ of them are measured
+/// or the force window runs past the end. Reads only the force.
+pub fn window_force(
+    recording: &Recording,
+    starts: &[usize],
+    config: &FeatureConfig,
+) -> Vec<Option<f64>> {
+    let w = config.emg.window;
+    let n = recording.n_samples();
+    let needed = measured_needed(config);
+    starts
+        .iter()
+        .map(|&s| {
+            let (a, b) = (s + config.lag, s + config.lag + w);
+            if b > n {
+                return None;
+            }
+            let (sum, count) = (a..b)
+                .filter(|&t| recording.force_valid[t])
+                .fold((0.0, 0usize), |(sum, c), t| {
+                    (sum + recording.force[t], c + 1)
+                });
+            (count >= needed).then(|| sum / count as f64)
+        })
+        .collect()
+}
+
 /// Windowed features and mean measured force of `recording` (see the module
 /// documentation for the formula and the drop rule). Errors name the
 /// recording when its sample rate differs from the chain's or no window
 /// survives.
 pub fn windowed_dataset(recording: &Recording, config: &FeatureConfig) -> Result<WindowedData> {
-    config.validate()?;
-    if recording.emg.ncols() != EMG_CHANNELS {
-        return Err(NnError::DimensionMismatch {
-            what: format!("EMG of recording {}", recording.name),
-            unit: "channels",
-            expected: EMG_CHANNELS,
-            got: recording.emg.ncols(),
-        });
-    }
-    if (recording.sample_rate_hz - config.emg.sample_rate_hz).abs() > 1e-9 {
-        return Err(NnError::InvalidParameter {
-            what: format!("sample rate of recording {}", recording.name),
-            reason: format!(
-                "{} Hz, the EMG chain is set for {} Hz",
-                recording.sample_rate_hz, config.emg.sample_rate_hz
-            ),
-        });
-    }
+    check_emg(
+        &recording.name,
+        &recording.emg,
+        recording.sample_rate_hz,
+        config,
+    )?;
     let batch = process_batch(&config.emg, &recording.emg, None)?;
     let w = config.emg.window;
-    let n = recording.n_samples();
-    let needed = ((config.min_measured_fraction * w as f64).ceil() as usize).max(1);
+    let starts_all: Vec<usize> = batch.window_ends.iter().map(|&e| e + 1 - w).collect();
+    let targets = window_force(recording, &starts_all, config);
     let mut rows = Vec::new();
     let mut force = Vec::new();
     let mut starts = Vec::new();
-    for (j, &end) in batch.window_ends.iter().enumerate() {
-        let s = end + 1 - w;
-        let (a, b) = (s + config.lag, s + config.lag + w);
-        if b > n {
-            continue;
-        }
-        let (sum, count) = (a..b)
-            .filter(|&t| recording.force_valid[t])
-            .fold((0.0, 0usize), |(sum, c), t| {
-                (sum + recording.force[t], c + 1)
-            });
-        if count >= needed {
+    for (j, target) in targets.iter().enumerate() {
+        if let Some(f) = target {
             rows.push(j);
-            force.push(sum / count as f64);
-            starts.push(s);
+            force.push(*f);
+            starts.push(starts_all[j]);
         }
     }
     if rows.is_empty() {
         return Err(NnError::InsufficientData {
             what: format!("windowed data of recording {}", recording.name),
             reason: format!(
-                "none of {} windows has {needed} measured force samples",
-                batch.window_ends.len()
+                "none of {} windows has {} measured force samples",
+                batch.window_ends.len(),
+                measured_needed(config)
             ),
         });
     }

@@ -19,7 +19,7 @@ pub mod synthetic_grasps;
 pub use alignment::{activation_pattern, align_to_reference, best_rotation, rotate_channels};
 pub use cpu_time::thread_cpu_seconds;
 pub use export::{export_splits, ExportEntry, ExportedSplit, OursResult};
-pub use features::{windowed_dataset, FeatureConfig, WindowedData};
+pub use features::{check_emg, window_force, windowed_dataset, FeatureConfig, WindowedData};
 pub use lag::{search_lag, LagSearch};
 pub use protocols::{
     cross_session, cross_session_split, fit_and_score, hidden_size_sweep, leave_one_subject_out,

@@ -1,0 +1,73 @@
+//! From one recording's EMG to its network inputs, reading no force.
+
+use nalgebra::DMatrix;
+
+use super::settings::PipelineSettings;
+use crate::emg::{process_batch, Features, EMG_CHANNELS};
+use crate::error::{NnError, Result};
+use crate::experiments::{activation_pattern, check_emg, rotate_channels};
+
+/// The EMG feature windows of one recording before rotation and selection.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FeatureBlocks {
+    /// W × 32, channel-major [MAV, RMS, WL, ZC].
+    pub blocks: DMatrix<f64>,
+    /// First EMG row of each window.
+    pub window_starts: Vec<usize>,
+    /// [`activation_pattern`] of the blocks.
+    pub pattern: [f64; EMG_CHANNELS],
+}
+
+/// Runs the EMG chain of `settings` over `emg` (N × 8) of recording `name`
+/// sampled at `sample_rate_hz`; errors name the recording.
+pub fn feature_blocks(
+    settings: &PipelineSettings,
+    name: &str,
+    emg: &DMatrix<f64>,
+    sample_rate_hz: f64,
+) -> Result<FeatureBlocks> {
+    settings.validate()?;
+    check_emg(name, emg, sample_rate_hz, &settings.features)?;
+    let batch = process_batch(&settings.features.emg, emg, None)?;
+    let w = settings.features.emg.window;
+    if batch.features.nrows() == 0 {
+        return Err(NnError::InsufficientData {
+            what: format!("EMG of recording {name}"),
+            reason: format!("{} rows, a window needs {w}", emg.nrows()),
+        });
+    }
+    let pattern = activation_pattern(&batch.features)?;
+    Ok(FeatureBlocks {
+        window_starts: batch.window_ends.iter().map(|&e| e + 1 - w).collect(),
+        blocks: batch.features,
+        pattern,
+    })
+}
+
+/// The activity a_j = Σ_c RMS_{j,c} of each window of `blocks`.
+pub fn window_activity(blocks: &DMatrix<f64>) -> Vec<f64> {
+    blocks
+        .row_iter()
+        .map(|r| (0..EMG_CHANNELS).map(|c| r[Features::COUNT * c + 1]).sum())
+        .collect()
+}
+
+/// The network inputs of a recording: its blocks rotated by `rotation`
+/// channels, the features of `settings.feature_set`, normalised with
+/// `settings.normalisation` fitted on the recording's own windows.
+pub fn model_inputs(
+    settings: &PipelineSettings,
+    blocks: &FeatureBlocks,
+    rotation: usize,
+) -> Result<DMatrix<f64>> {
+    let rotated = rotate_channels(&blocks.blocks, rotation)?;
+    let x = settings.feature_set.select(&rotated)?;
+    settings
+        .normalisation
+        .fit(
+            &x,
+            settings.feature_set.per_channel(),
+            &window_activity(&rotated),
+        )?
+        .apply(&x)
+}
