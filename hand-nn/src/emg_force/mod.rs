@@ -29,5 +29,5 @@ pub use scoring::{
     leave_one_subject_out_scores, pooled, score_prediction, train_and_score, RecordingScore,
     TrainTestReport, TrainedAndScored, TrainingSummary,
 };
-pub use settings::PipelineSettings;
-pub use steps::{improvement_steps, LAG_CANDIDATES};
+pub use settings::{PipelineSettings, LAG_CANDIDATES};
+pub use steps::improvement_steps;

@@ -7,6 +7,9 @@ use super::normalisation::Normalisation;
 use crate::error::{NnError, Result};
 use crate::experiments::FeatureConfig;
 
+/// Candidate EMG → force delays in rows (0–400 ms at 200 Hz).
+pub const LAG_CANDIDATES: [usize; 6] = [0, 10, 20, 40, 60, 80];
+
 /// The input pipeline of an [`super::EmgForceModel`]: the EMG chain and
 /// windows (with the EMG → force delay L), the features, their
 /// per-recording normalisation and the channel-rotation alignment.
@@ -29,14 +32,15 @@ pub struct PipelineSettings {
 impl Default for PipelineSettings {
     /// The recommended pipeline for unseen people: 400 ms windows (80 rows)
     /// every 100 ms, RMS, WL, ZC and log-variance per channel, the rest/MVC
-    /// calibration of each recording, no rotation, L = 0.
+    /// calibration of each recording, no rotation, the delay L searched
+    /// among [`LAG_CANDIDATES`] on the training recordings.
     fn default() -> Self {
         Self {
             features: FeatureConfig::default(),
             feature_set: FeatureSet::HUDGINS_LOG_VARIANCE,
             normalisation: Normalisation::REST_MVC,
             channel_alignment: false,
-            lag_candidates: None,
+            lag_candidates: Some(LAG_CANDIDATES.to_vec()),
         }
     }
 }

@@ -3,13 +3,12 @@
 
 use super::feature_set::FeatureSet;
 use super::normalisation::Normalisation;
-use super::settings::PipelineSettings;
-
-/// Candidate delays (rows, 0–400 ms at 200 Hz) of the lag step.
-pub const LAG_CANDIDATES: [usize; 6] = [0, 10, 20, 40, 60, 80];
+use super::settings::{PipelineSettings, LAG_CANDIDATES};
 
 /// (label, settings) of each step; every step adds one change to the one
-/// before, and the last but two is [`PipelineSettings::default`]:
+/// before, except 6, which adds the delay search to 4 (alignment, step 5,
+/// does not help on the shared recordings); 6 is
+/// [`PipelineSettings::default`]:
 ///
 /// 1. plain: min–max, RMS, 200 ms windows;
 /// 2. 400 ms windows (≈24 distinct Myo samples instead of ≈12);
@@ -47,4 +46,22 @@ pub fn improvement_steps() -> Vec<(String, PipelineSettings)> {
         ("5 + rotation alignment".into(), aligned),
         ("6 (4) + lag searched".into(), lag),
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_last_step_is_the_default_and_every_step_validates() {
+        let steps = improvement_steps();
+        assert_eq!(steps[0].1, PipelineSettings::plain());
+        assert_eq!(
+            steps.last().map(|s| &s.1),
+            Some(&PipelineSettings::default())
+        );
+        for (label, s) in &steps {
+            assert!(s.validate().is_ok(), "{label}");
+        }
+    }
 }

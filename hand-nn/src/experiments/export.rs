@@ -24,6 +24,8 @@ pub struct OursResult {
     /// Pooled test MAE over the split's test rows:
     /// Σᵢ MAEᵢ nᵢ / Σᵢ nᵢ over its test recordings.
     pub test_mae: f64,
+    /// R² over the split's pooled test rows, where known.
+    pub test_r_squared: Option<f64>,
     /// Training MAE.
     pub train_mae: f64,
     /// Training wall-clock time, seconds.
@@ -50,6 +52,7 @@ impl OursResult {
         Self {
             label: label.to_string(),
             test_mae: pooled,
+            test_r_squared: None,
             train_mae: first.map_or(f64::NAN, |r| r.train_mae),
             train_seconds: first.map_or(f64::NAN, |r| r.train_seconds),
             train_cpu_seconds: first.and_then(|r| r.train_cpu_seconds).unwrap_or(f64::NAN),
