@@ -2,7 +2,13 @@
 //! finite metrics; `train` writes a model that hand-nn loads back and that
 //! reproduces the printed test metrics; a missing folder is named;
 //! `train --synthetic` prints the per-grasp table and the hidden-size sweep
-//! with sane values; `--plot` writes a decodable PNG with both curves.
+//! with sane values; `--plot` writes a decodable PNG with both curves;
+//! `fit` saves a model that `predict` applies to a new recording (the
+//! printed scores recomputed from the written CSV); `predict` refuses
+//! malformed recordings and other model versions naming the line or file;
+//! `score` gives the same model and predictions when the test force is
+//! shuffled; `score --loso` prints its fold tables and one row per
+//! improvement step.
 
 mod common;
 
@@ -313,4 +319,269 @@ fn bad_synthetic_settings_and_unwritable_plot_are_named() {
         "{err}"
     );
     assert!(!err.contains("panicked"), "{err}");
+}
+
+/// The shared recording `NN.csv`.
+fn shared_csv(name: &str) -> PathBuf {
+    data_dir().join(format!("{name}.csv"))
+}
+
+/// Fits a quick model on recording 01 into `dir/m.json`.
+fn quick_model(dir: &std::path::Path) -> PathBuf {
+    let model = dir.join("m.json");
+    let text = ok(&[
+        "emg-force",
+        "fit",
+        "--quick",
+        "--data",
+        shared_csv("01").to_str().unwrap(),
+        "-o",
+        model.to_str().unwrap(),
+    ]);
+    assert!(text.contains("fitted on 1 recordings"), "{text}");
+    model
+}
+
+/// The `force_predicted` column of a prediction CSV.
+fn predicted_column(path: &std::path::Path) -> Vec<String> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(3).unwrap().to_string())
+        .collect()
+}
+
+#[test]
+fn fitted_model_predicts_new_recordings_window_by_window_and_scores_them() {
+    let dir = common::scratch("fit_predict");
+    let model = quick_model(&dir);
+    let (pred, plot) = (dir.join("pred.csv"), dir.join("pred.png"));
+    let data = shared_csv("02");
+    let text = ok(&[
+        "emg-force",
+        "predict",
+        "--model",
+        model.to_str().unwrap(),
+        "--data",
+        data.to_str().unwrap(),
+        "--out",
+        pred.to_str().unwrap(),
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    // One row per window: (N − 80)/20 + 1 windows of the N data rows.
+    let rows = std::fs::read_to_string(&data).unwrap().lines().count() - 1;
+    let windows = (rows - 80) / 20 + 1;
+    let csv = std::fs::read_to_string(&pred).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("recording,window,t_s,force_predicted,force_measured")
+    );
+    let cells: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(cells.len(), windows);
+    assert!(text.contains(&format!("predicted {windows} windows of 1 recordings")));
+    let t: Vec<f64> = cells.iter().map(|c| c[2].parse().unwrap()).collect();
+    assert!(
+        t.windows(2).all(|w| (w[1] - w[0] - 0.1).abs() < 1e-9),
+        "hop 100 ms"
+    );
+    // The printed MAE and R² of recording 02, recomputed from the CSV.
+    let scored: Vec<(f64, f64)> = cells
+        .iter()
+        .filter(|c| !c[4].is_empty())
+        .map(|c| (c[3].parse().unwrap(), c[4].parse().unwrap()))
+        .collect();
+    assert!(scored.len() > windows / 2, "{} of {windows}", scored.len());
+    let n = scored.len() as f64;
+    let mae = scored.iter().map(|(p, m)| (p - m).abs()).sum::<f64>() / n;
+    let mean = scored.iter().map(|(_, m)| m).sum::<f64>() / n;
+    let ss_res: f64 = scored.iter().map(|(p, m)| (p - m).powi(2)).sum();
+    let ss_tot: f64 = scored.iter().map(|(_, m)| (m - mean).powi(2)).sum();
+    let row = &row_numbers(&text, &format!("| {} | 02 |", data.display()))[0];
+    // recording 02, windows, rotation, accuracy %, MAE, RMSE, R²
+    assert_eq!(row[1] as usize, scored.len());
+    assert!((row[4] - mae).abs() < 6e-4, "{row:?} vs MAE {mae}");
+    assert!((row[6] - (1.0 - ss_res / ss_tot)).abs() < 6e-4, "{row:?}");
+    assert!(text.contains("| **pooled** |"), "{text}");
+    let (w, h, pixels) = decode_png(&plot);
+    assert_eq!((w, h), (1600, 900));
+    assert!(pixels.iter().filter(|p| **p == [214, 39, 40]).count() > 2_000);
+}
+
+#[test]
+fn predict_refuses_malformed_recordings_and_other_model_versions_naming_them() {
+    let dir = common::scratch("predict_bad");
+    let model = quick_model(&dir);
+    let good = "Fz,emg0,emg1,emg2,emg3,emg4,emg5,emg6,emg7\n01000,1,2,3,4,5,6,7,8\n";
+    for (name, text, names) in [
+        (
+            "seven.csv",
+            "Fz,emg0,emg1,emg2,emg3,emg4,emg5,emg6\n01000,1,2,3,4,5,6,7\n".to_string(),
+            vec!["seven.csv", "line 1", "header"],
+        ),
+        (
+            "short.csv",
+            format!("{good}01000,1,2,3,4,5,6,7\n"),
+            vec!["short.csv", "line 3", "8 fields, expected 9"],
+        ),
+        (
+            "text.csv",
+            format!("{good}01000,1,2,3,4,5,6,7,8\n01000,1,2,x,4,5,6,7,8\n"),
+            vec!["text.csv", "line 4", "emg2 = \"x\""],
+        ),
+        (
+            "force.csv",
+            "Fz,emg0,emg1,emg2,emg3,emg4,emg5,emg6,emg7\n1.5e3,1,2,3,4,5,6,7,8\n".to_string(),
+            vec!["force.csv", "line 2", "Fz = \"1.5e3\""],
+        ),
+    ] {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        let args = [
+            "emg-force",
+            "predict",
+            "--model",
+            model.to_str().unwrap(),
+            "--data",
+            path.to_str().unwrap(),
+        ];
+        common::fails(&args, &names);
+    }
+    let newer = dir.join("v2.json");
+    let text = std::fs::read_to_string(&model).unwrap();
+    std::fs::write(&newer, text.replacen("\"version\": 1", "\"version\": 2", 1)).unwrap();
+    common::fails(
+        &[
+            "emg-force",
+            "predict",
+            "--model",
+            newer.to_str().unwrap(),
+            "--data",
+            shared_csv("02").to_str().unwrap(),
+        ],
+        &["v2.json", "version 2 is not supported"],
+    );
+}
+
+#[test]
+fn score_reads_the_test_force_only_to_score() {
+    let dir = common::scratch("score_shuffled");
+    // B = recording 04; B' = 04 with its Fz column permuted (row t takes
+    // the Fz of row (7919 t + 13) mod N), EMG untouched.
+    let text = std::fs::read_to_string(shared_csv("04")).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    let rows: Vec<&str> = lines.collect();
+    let n = rows.len();
+    let mut shuffled = format!("{header}\n");
+    for (t, row) in rows.iter().enumerate() {
+        let fz = rows[(7919 * t + 13) % n].split(',').next().unwrap();
+        let emg = row.split_once(',').unwrap().1;
+        shuffled.push_str(&format!("{fz},{emg}\n"));
+    }
+    let (b, b_shuffled) = (dir.join("B"), dir.join("B_shuffled"));
+    for d in [&b, &b_shuffled] {
+        std::fs::create_dir_all(d).unwrap();
+    }
+    std::fs::copy(shared_csv("04"), b.join("04.csv")).unwrap();
+    std::fs::write(b_shuffled.join("04.csv"), shuffled).unwrap();
+    let train = shared_csv("01");
+    let score = |test: &PathBuf, model: &PathBuf| -> serde_json::Value {
+        let text = ok(&[
+            "emg-force",
+            "score",
+            "--quick",
+            "--json",
+            "--train",
+            train.to_str().unwrap(),
+            "--test",
+            test.to_str().unwrap(),
+            "--save",
+            model.to_str().unwrap(),
+        ]);
+        serde_json::from_str(&text).unwrap()
+    };
+    let (m, m_shuffled) = (dir.join("m.json"), dir.join("m_shuffled.json"));
+    let (honest, scrambled) = (score(&b, &m), score(&b_shuffled, &m_shuffled));
+    assert_eq!(
+        std::fs::read(&m).unwrap(),
+        std::fs::read(&m_shuffled).unwrap(),
+        "the trained model depends on B's force"
+    );
+    let training = |v: &serde_json::Value| {
+        let mut t = v[0]["test_sets"][0]["training"].clone();
+        t["seconds"] = serde_json::Value::Null;
+        t["cpu_seconds"] = serde_json::Value::Null;
+        t
+    };
+    assert_eq!(training(&honest), training(&scrambled));
+    let r2 = |v: &serde_json::Value| {
+        v[0]["test_sets"][0]["pooled"]["r_squared"]
+            .as_f64()
+            .unwrap()
+    };
+    assert!(
+        r2(&honest) > 0.2 && r2(&scrambled) < 0.1,
+        "{} {}",
+        r2(&honest),
+        r2(&scrambled)
+    );
+    // The predictions of B and B' are the same, window by window.
+    let predict = |data: &PathBuf, out: &str| {
+        let out = dir.join(out);
+        ok(&[
+            "emg-force",
+            "predict",
+            "--model",
+            m.to_str().unwrap(),
+            "--data",
+            data.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        predicted_column(&out)
+    };
+    assert_eq!(predict(&b, "b.csv"), predict(&b_shuffled, "b_shuffled.csv"));
+}
+
+#[test]
+fn leave_one_subject_out_prints_folds_and_every_improvement_step() {
+    let dir = data_dir();
+    let data = dir.to_str().unwrap();
+    let text = ok(&["emg-force", "score", "--loso", "--quick", "--data", data]);
+    assert!(text.contains("leave one subject out over 3 recordings (1 per subject)"));
+    for fold in ["subject 1 (01)", "subject 2 (02)", "subject 3 (03)"] {
+        let pooled = row_numbers(&text, &format!("| {fold} | **pooled** |"));
+        assert_eq!(pooled.len(), 1, "{fold}\n{text}");
+        let fold_row = &row_numbers(&text, &format!("| {fold} | 1 |"))[0];
+        // recordings, windows, lag, train windows, epochs, CPU s, 4 metrics
+        assert_eq!(fold_row.len(), 10, "{fold_row:?}");
+        assert!(fold_row[4] <= 25.0, "quick: ≤ 25 epochs");
+        assert_eq!(fold_row[9], pooled[0][4], "same R² in both tables");
+    }
+    assert!(text.contains("| **all** | 3 |"), "{text}");
+    let steps = ok(&[
+        "emg-force",
+        "score",
+        "--loso",
+        "--quick",
+        "--steps",
+        "--data",
+        data,
+    ]);
+    for k in 1..=6 {
+        let row = row_numbers(&steps, &format!("| {k} "));
+        assert_eq!(row.len(), 1, "step {k}\n{steps}");
+    }
+    assert!(steps.contains("| min R² | max MAE | all R² | all MAE | train CPU s |"));
+    common::fails(
+        &["emg-force", "score", "--quick"],
+        &["--train/--test/--loso"],
+    );
+    common::fails(
+        &["emg-force", "score", "--loso", "--features", "rms,foo"],
+        &["--features", "foo"],
+    );
 }

@@ -13,7 +13,12 @@ the Rust side writes it first:
 
 which stores, per split, <tag>_train.csv / <tag>_test.csv (32 features and
 the per-recording normalised force) and, in splits.json, our test MAE and
-training wall-clock time on that split.
+training wall-clock time on that split. The unseen-recording evaluation
+writes the same layout, one protocol per improvement step, one split per
+left-out subject (with our pooled test R² as well):
+
+    dexhand emg-force score --loso --steps --export DIR
+    python3 scripts/emg/sklearn_compare.py DIR
 
 The script creates its own virtual environment under <repo>/target/sklearn-venv
 (pip install scikit-learn==1.9.1 numpy==2.4.6) and re-runs itself there. scikit-learn gets
@@ -63,6 +68,7 @@ def main():
     import numpy as np
     import sklearn
     from sklearn.exceptions import ConvergenceWarning
+    from sklearn.metrics import r2_score
     from sklearn.neural_network import MLPRegressor
 
     out = Path(sys.argv[1]) if len(sys.argv) > 1 else REPO / "target" / "emg_export"
@@ -94,6 +100,10 @@ def main():
             CountingMLPRegressor.evaluations += 1
             return super()._loss_grad_lbfgs(*args, **kwargs)
 
+    def r2_of(o):
+        v = o.get("test_r_squared")
+        return float("nan") if v is None else v
+
     def cpu_of(o):
         v = o.get("train_cpu_seconds")
         return float("nan") if v is None else v
@@ -104,12 +114,13 @@ def main():
     for k, v in enumerate(variants):
         print(f"ours[{k}] = {v}")
     print()
-    head = ("| split | train rows | test rows | sklearn MAE | sklearn s | sklearn CPU s "
+    head = ("| split | train rows | test rows | sklearn MAE | sklearn R² | sklearn s | sklearn CPU s "
             "| sklearn iters | sklearn evals |")
-    rule = "|---|---|---|---|---|---|---|---|"
+    rule = "|---|---|---|---|---|---|---|---|---|"
     for k in range(len(variants)):
-        head += f" ours[{k}] MAE | ours[{k}] s | ours[{k}] CPU s | ours[{k}] epochs | ours[{k}] evals |"
-        rule += "---|---|---|---|---|"
+        head += (f" ours[{k}] MAE | ours[{k}] R² | ours[{k}] s | ours[{k}] CPU s "
+                 f"| ours[{k}] epochs | ours[{k}] evals |")
+        rule += "---|---|---|---|---|---|"
     print(head)
     print(rule)
     rows = []
@@ -129,31 +140,35 @@ def main():
             cpu = time.process_time() - cpu_start
         pred = model.predict((x_test - lo) / span) * yspan[0] + ylo[0]
         mae = float(np.mean(np.abs(pred - y_test)))
-        rows.append((s, mae, seconds, cpu))
-        line = (f"| {s['tag']} | {s['n_train']} | {s['n_test']} | {mae:.4f} | {seconds:.3f} "
+        r2 = float(r2_score(y_test, pred))
+        rows.append((s, mae, seconds, cpu, r2))
+        line = (f"| {s['tag']} | {s['n_train']} | {s['n_test']} | {mae:.4f} | {r2:.3f} | {seconds:.3f} "
                 f"| {cpu:.3f} | {model.n_iter_} | {CountingMLPRegressor.evaluations} |")
         for o in s["ours"]:
-            line += (f" {o['test_mae']:.4f} | {o['train_seconds']:.3f} | {cpu_of(o):.3f} "
+            line += (f" {o['test_mae']:.4f} | {r2_of(o):.3f} | {o['train_seconds']:.3f} | {cpu_of(o):.3f} "
                      f"| {o['epochs']} | {o['evaluations']} |")
         print(line)
     print()
-    print("| protocol | splits | trainer | mean test MAE ± sd | MAE ≤ sklearn on "
+    print("| protocol | splits | trainer | mean test MAE ± sd | max MAE | min R² | MAE ≤ sklearn on "
           "| total train s | total train CPU s |")
-    print("|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|")
     for protocol in sorted({r[0]["protocol"] for r in rows}):
         sel = [r for r in rows if r[0]["protocol"] == protocol]
         n = len(sel)
-        maes = [m for _, m, _, _ in sel]
+        maes = [r[1] for r in sel]
         print(f"| {protocol} | {n} | sklearn MLPRegressor lbfgs | "
-              f"{np.mean(maes):.4f} ± {np.std(maes, ddof=1):.4f} | "
-              f"| {sum(t for _, _, t, _ in sel):.2f} | {sum(c for _, _, _, c in sel):.2f} |")
+              f"{np.mean(maes):.4f} ± {np.std(maes, ddof=1):.4f} | {max(maes):.4f} | "
+              f"{min(r[4] for r in sel):.3f} | "
+              f"| {sum(r[2] for r in sel):.2f} | {sum(r[3] for r in sel):.2f} |")
         for k, v in enumerate(variants):
-            ours = [s["ours"][k]["test_mae"] for s, _, _, _ in sel]
-            better = sum(s["ours"][k]["test_mae"] <= m for s, m, _, _ in sel)
-            total = sum(s["ours"][k]["train_seconds"] for s, _, _, _ in sel)
-            total_cpu = sum(cpu_of(s["ours"][k]) for s, _, _, _ in sel)
+            ours = [r[0]["ours"][k]["test_mae"] for r in sel]
+            better = sum(r[0]["ours"][k]["test_mae"] <= r[1] for r in sel)
+            total = sum(r[0]["ours"][k]["train_seconds"] for r in sel)
+            total_cpu = sum(cpu_of(r[0]["ours"][k]) for r in sel)
+            min_r2 = min(r2_of(r[0]["ours"][k]) for r in sel)
             print(f"| {protocol} | {n} | ours: {v} | {np.mean(ours):.4f} ± "
-                  f"{np.std(ours, ddof=1):.4f} | {better}/{n} | {total:.2f} | {total_cpu:.2f} |")
+                  f"{np.std(ours, ddof=1):.4f} | {max(ours):.4f} | {min_r2:.3f} | {better}/{n} "
+                  f"| {total:.2f} | {total_cpu:.2f} |")
     # Paired differences (ours − sklearn) per split: mean and its standard error.
     print()
     print("| protocol | trainer | mean MAE difference ours − sklearn ± standard error |")
@@ -161,7 +176,7 @@ def main():
     for protocol in sorted({r[0]["protocol"] for r in rows}):
         sel = [r for r in rows if r[0]["protocol"] == protocol]
         for k, v in enumerate(variants):
-            diff = np.array([s["ours"][k]["test_mae"] - m for s, m, _, _ in sel])
+            diff = np.array([r[0]["ours"][k]["test_mae"] - r[1] for r in sel])
             se = np.std(diff, ddof=1) / np.sqrt(len(diff))
             print(f"| {protocol} | ours: {v} | {diff.mean():+.4f} ± {se:.4f} |")
 
