@@ -29,7 +29,8 @@ pub struct TrainingSet {
     pub x: DMatrix<f64>,
     /// Force normalised per recording, F* = (F − min F)/(max F − min F).
     pub y: DVector<f64>,
-    /// The settings with the chosen delay in `features.lag`.
+    /// The settings with the chosen delay in `features.lag` (and no
+    /// candidates left).
     pub settings: PipelineSettings,
     /// The reference activation pattern (with alignment).
     pub reference: Option<[f64; EMG_CHANNELS]>,
@@ -53,8 +54,8 @@ pub fn training_set(recordings: &[&Recording], settings: &PipelineSettings) -> R
         });
     }
     let mut settings = settings.clone();
-    if let Some(c) = &settings.lag_candidates {
-        settings.features.lag = search_lag(recordings, c, &settings.features)?.lag;
+    if let Some(c) = settings.lag_candidates.take() {
+        settings.features.lag = search_lag(recordings, &c, &settings.features)?.lag;
     }
     let blocks: Vec<FeatureBlocks> = recordings
         .iter()

@@ -70,6 +70,7 @@ enum Evaluation {
     TrainTest {
         train: Vec<Recording>,
         test: Vec<Recording>,
+        test_name: String,
     },
     LeaveOneSubjectOut {
         recordings: Vec<Recording>,
@@ -83,6 +84,7 @@ impl Evaluation {
             (Some(a), Some(b)) => Ok(Self::TrainTest {
                 train: load_data("--train", a)?,
                 test: load_data("--test", b)?,
+                test_name: b.display().to_string(),
             }),
             _ if args.loso => {
                 let dir = match &args.data {
@@ -109,7 +111,7 @@ impl Evaluation {
 
     fn title(&self) -> String {
         match self {
-            Self::TrainTest { train, test } => format!(
+            Self::TrainTest { train, test, .. } => format!(
                 "trained on {} recordings, scored on {} others",
                 train.len(),
                 test.len()
@@ -130,11 +132,15 @@ impl Evaluation {
         trainer: &TrainerConfig,
     ) -> hand_nn::Result<Vec<TrainedAndScored>> {
         match self {
-            Self::TrainTest { train, test } => {
+            Self::TrainTest {
+                train,
+                test,
+                test_name,
+            } => {
                 let train: Vec<&Recording> = train.iter().collect();
                 let test: Vec<&Recording> = test.iter().collect();
                 Ok(vec![train_and_score(
-                    "B", &train, &test, settings, trainer,
+                    test_name, &train, &test, settings, trainer,
                 )?])
             }
             Self::LeaveOneSubjectOut {
