@@ -55,6 +55,7 @@ fn saved_and_loaded_model_predicts_bit_for_bit_and_refuses_other_versions() {
         .as_ref()
         .unwrap()
         .contains(&model.settings().features.lag));
+    assert_eq!(model.settings().lag_candidates, None, "the chosen delay is kept");
     let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("emg_force_model.json");
     model.save(&path).unwrap();
     let loaded = EmgForceModel::load(&path).unwrap();
