@@ -408,6 +408,21 @@ fn fitted_model_predicts_new_recordings_window_by_window_and_scores_them() {
     let (w, h, pixels) = decode_png(&plot);
     assert_eq!((w, h), (1600, 900));
     assert!(pixels.iter().filter(|p| **p == [214, 39, 40]).count() > 2_000);
+    // The recording itself as calibration recording is the default normalisation.
+    let calibrated = dir.join("calibrated.csv");
+    ok(&[
+        "emg-force",
+        "predict",
+        "--model",
+        model.to_str().unwrap(),
+        "--data",
+        data.to_str().unwrap(),
+        "--calibration",
+        data.to_str().unwrap(),
+        "--out",
+        calibrated.to_str().unwrap(),
+    ]);
+    assert_eq!(predicted_column(&calibrated), predicted_column(&pred));
 }
 
 #[test]

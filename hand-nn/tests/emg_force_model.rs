@@ -11,7 +11,7 @@ use std::path::PathBuf;
 use hand_nn::emg::{load_recording, LoadOptions, Recording};
 use hand_nn::emg_force::{
     leave_one_subject_out_scores, score_prediction, train_and_score, EmgForceModel,
-    PipelineSettings,
+    PipelineSettings, TestCalibration,
 };
 use hand_nn::experiments::ProtocolConfig;
 use hand_nn::TrainerConfig;
@@ -55,18 +55,46 @@ fn saved_and_loaded_model_predicts_bit_for_bit_and_refuses_other_versions() {
         .as_ref()
         .unwrap()
         .contains(&model.settings().features.lag));
-    assert_eq!(model.settings().lag_candidates, None, "the chosen delay is kept");
+    assert_eq!(
+        model.settings().lag_candidates,
+        None,
+        "the chosen delay is kept"
+    );
     let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("emg_force_model.json");
     model.save(&path).unwrap();
     let loaded = EmgForceModel::load(&path).unwrap();
     assert_eq!(loaded, model);
-    let p = model.predict(&c.name, &c.emg, c.sample_rate_hz).unwrap();
-    let q = loaded.predict(&c.name, &c.emg, c.sample_rate_hz).unwrap();
+    let p = model
+        .predict(&c.name, &c.emg, c.sample_rate_hz, None)
+        .unwrap();
+    let q = loaded
+        .predict(&c.name, &c.emg, c.sample_rate_hz, None)
+        .unwrap();
     assert!(p.force.len() > 400);
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&p.force), bits(&q.force));
     assert_eq!(bits(&p.times_s), bits(&q.times_s));
     assert_eq!(p.rotation, q.rotation);
+    // A calibration recording sets the normalisation: the recording's own
+    // EMG as calibration is the default, its first 20 s are not.
+    let own = model
+        .predict(&c.name, &c.emg, c.sample_rate_hz, Some(&c.emg))
+        .unwrap();
+    assert_eq!(bits(&own.force), bits(&p.force));
+    let first = TestCalibration::FirstSeconds(20.0)
+        .segment(&c)
+        .unwrap()
+        .unwrap();
+    assert_eq!(first.nrows(), 4000);
+    let short = model
+        .predict(&c.name, &c.emg, c.sample_rate_hz, Some(&first))
+        .unwrap();
+    assert_ne!(bits(&short.force), bits(&p.force));
+    let tiny = c.emg.rows(0, 10).into_owned();
+    let err = model
+        .predict(&c.name, &c.emg, c.sample_rate_hz, Some(&tiny))
+        .unwrap_err();
+    assert!(err.to_string().contains("05 (calibration)"), "{err}");
 
     let text = std::fs::read_to_string(&path).unwrap();
     let newer = text.replacen("\"version\": 1", "\"version\": 2", 1);
@@ -95,8 +123,17 @@ fn the_test_force_is_read_only_to_score() {
     let (a, b, test) = (recording("01"), recording("04"), recording("10"));
     let shuffled = shuffled_force(&test);
     let settings = PipelineSettings::default();
-    let run =
-        |t: &Recording| train_and_score("B", &[&a, &b], &[t], &settings, &quick_trainer()).unwrap();
+    let run = |t: &Recording| {
+        train_and_score(
+            "B",
+            &[&a, &b],
+            &[t],
+            &settings,
+            &quick_trainer(),
+            TestCalibration::WholeRecording,
+        )
+        .unwrap()
+    };
     let (honest, scrambled) = (run(&test), run(&shuffled));
     assert_eq!(
         honest.model.to_json().unwrap(),
@@ -110,7 +147,7 @@ fn the_test_force_is_read_only_to_score() {
     let predict = |r: &Recording| {
         honest
             .model
-            .predict(&r.name, &r.emg, r.sample_rate_hz)
+            .predict(&r.name, &r.emg, r.sample_rate_hz, None)
             .unwrap()
     };
     assert_eq!(predict(&test), predict(&shuffled));
@@ -144,6 +181,7 @@ fn recommended_pipeline_scores_a_left_out_subject() {
         3,
         &PipelineSettings::default(),
         &ProtocolConfig::default().trainer,
+        TestCalibration::WholeRecording,
     )
     .unwrap();
     assert_eq!(folds.len(), 2);

@@ -54,20 +54,30 @@ pub fn window_activity(blocks: &DMatrix<f64>) -> Vec<f64> {
 
 /// The network inputs of a recording: its blocks rotated by `rotation`
 /// channels, the features of `settings.feature_set`, normalised with
-/// `settings.normalisation` fitted on the recording's own windows.
+/// `settings.normalisation` fitted on the windows of `calibration` (a
+/// separate rest / maximal-contraction recording of the same person, its
+/// channels rotated alike) or, when `None`, on the recording's own windows.
 pub fn model_inputs(
     settings: &PipelineSettings,
     blocks: &FeatureBlocks,
     rotation: usize,
+    calibration: Option<&FeatureBlocks>,
 ) -> Result<DMatrix<f64>> {
-    let rotated = rotate_channels(&blocks.blocks, rotation)?;
-    let x = settings.feature_set.select(&rotated)?;
-    settings
-        .normalisation
-        .fit(
-            &x,
-            settings.feature_set.per_channel(),
-            &window_activity(&rotated),
-        )?
-        .apply(&x)
+    let features = |b: &FeatureBlocks| -> Result<(DMatrix<f64>, Vec<f64>)> {
+        let rotated = rotate_channels(&b.blocks, rotation)?;
+        Ok((
+            settings.feature_set.select(&rotated)?,
+            window_activity(&rotated),
+        ))
+    };
+    let (x, activity) = features(blocks)?;
+    let per_channel = settings.feature_set.per_channel();
+    let map = match calibration {
+        Some(c) => {
+            let (xc, ac) = features(c)?;
+            settings.normalisation.fit(&xc, per_channel, &ac)?
+        }
+        None => settings.normalisation.fit(&x, per_channel, &activity)?,
+    };
+    map.apply(&x)
 }

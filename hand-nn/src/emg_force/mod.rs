@@ -27,7 +27,7 @@ pub use model::{
 pub use normalisation::{ColumnAffine, Normalisation};
 pub use scoring::{
     leave_one_subject_out_scores, pooled, score_prediction, train_and_score, RecordingScore,
-    TrainTestReport, TrainedAndScored, TrainingSummary,
+    TestCalibration, TrainTestReport, TrainedAndScored, TrainingSummary,
 };
 pub use settings::{PipelineSettings, LAG_CANDIDATES};
 pub use steps::improvement_steps;

@@ -71,7 +71,7 @@ pub fn training_set(recordings: &[&Recording], settings: &PipelineSettings) -> R
     let mut parts = Vec::with_capacity(recordings.len());
     let mut summary = Vec::with_capacity(recordings.len());
     for ((r, b), &k) in recordings.iter().zip(&blocks).zip(&rotations) {
-        let x = model_inputs(&settings, b, k)?;
+        let x = model_inputs(&settings, b, k, None)?;
         let targets = window_force(r, &b.window_starts, &settings.features);
         let kept: Vec<usize> = (0..targets.len())
             .filter(|&j| targets[j].is_some())
@@ -181,33 +181,49 @@ impl EmgForceModel {
         self.reference.as_ref()
     }
 
-    /// The network inputs of a recording's EMG and the rotation used.
+    /// The network inputs of a recording's EMG (its feature windows and
+    /// the rotation used), normalised on the EMG `calibration` (a short
+    /// rest / maximal-contraction recording, same sample rate) when given,
+    /// else on the recording's own windows ([`model_inputs`]).
     pub fn inputs(
         &self,
         name: &str,
         emg: &DMatrix<f64>,
         sample_rate_hz: f64,
+        calibration: Option<&DMatrix<f64>>,
     ) -> Result<(DMatrix<f64>, FeatureBlocks, usize)> {
         let blocks = feature_blocks(&self.settings, name, emg, sample_rate_hz)?;
+        let calibration = calibration
+            .map(|c| {
+                feature_blocks(
+                    &self.settings,
+                    &format!("{name} (calibration)"),
+                    c,
+                    sample_rate_hz,
+                )
+            })
+            .transpose()?;
         let rotation = self
             .reference
             .map_or(0, |r| best_rotation(&blocks.pattern, &r));
         Ok((
-            model_inputs(&self.settings, &blocks, rotation)?,
+            model_inputs(&self.settings, &blocks, rotation, calibration.as_ref())?,
             blocks,
             rotation,
         ))
     }
 
     /// Estimates the force of every window of `emg` (N × 8, recording
-    /// `name`, sampled at `sample_rate_hz`) from the EMG alone.
+    /// `name`, sampled at `sample_rate_hz`) from the EMG alone, normalised
+    /// on the EMG `calibration` when given ([`EmgForceModel::inputs`]).
     pub fn predict(
         &self,
         name: &str,
         emg: &DMatrix<f64>,
         sample_rate_hz: f64,
+        calibration: Option<&DMatrix<f64>>,
     ) -> Result<ForcePrediction> {
-        let (x, blocks, rotation) = self.inputs(name, emg, sample_rate_hz)?;
+        let (x, blocks, rotation) = self.inputs(name, emg, sample_rate_hz, calibration)?;
         self.predict_inputs(&x, &blocks.window_starts, rotation, sample_rate_hz)
     }
 

@@ -135,15 +135,46 @@ pub struct TrainedAndScored {
     pub split: Split,
 }
 
+/// Which EMG of a test recording sets its input normalisation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub enum TestCalibration {
+    /// All of its windows.
+    WholeRecording,
+    /// Only its first T seconds: a short calibration at the start of a
+    /// session.
+    FirstSeconds(f64),
+}
+
+impl TestCalibration {
+    /// The calibration EMG of `recording`: `None` for the whole recording,
+    /// else its first ⌊T·fs⌋ rows (all of them if shorter).
+    pub fn segment(&self, recording: &Recording) -> Result<Option<DMatrix<f64>>> {
+        match *self {
+            Self::WholeRecording => Ok(None),
+            Self::FirstSeconds(t) => {
+                if !(t.is_finite() && t > 0.0) {
+                    return Err(NnError::InvalidParameter {
+                        what: "calibration length".into(),
+                        reason: format!("{t} s is not a positive time"),
+                    });
+                }
+                let rows = ((t * recording.sample_rate_hz) as usize).min(recording.emg.nrows());
+                Ok(Some(recording.emg.rows(0, rows).into_owned()))
+            }
+        }
+    }
+}
+
 /// Trains on every recording of `train`, predicts every recording of
-/// `test` from its EMG, then scores the predictions (see the module
-/// documentation). `name` labels the report.
+/// `test` from its EMG (normalised as `calibration` says), then scores the
+/// predictions (see the module documentation). `name` labels the report.
 pub fn train_and_score(
     name: &str,
     train: &[&Recording],
     test: &[&Recording],
     settings: &PipelineSettings,
     trainer: &TrainerConfig,
+    calibration: TestCalibration,
 ) -> Result<TrainedAndScored> {
     let set = training_set(train, settings)?;
     let cpu_start = thread_cpu_seconds();
@@ -154,7 +185,9 @@ pub fn train_and_score(
     let predictions: Vec<(ForcePrediction, DMatrix<f64>)> = test
         .iter()
         .map(|r| {
-            let (x, blocks, k) = model.inputs(&r.name, &r.emg, r.sample_rate_hz)?;
+            let segment = calibration.segment(r)?;
+            let (x, blocks, k) =
+                model.inputs(&r.name, &r.emg, r.sample_rate_hz, segment.as_ref())?;
             let p = model.predict_inputs(&x, &blocks.window_starts, k, r.sample_rate_hz)?;
             Ok((p, x))
         })
@@ -224,6 +257,7 @@ pub fn leave_one_subject_out_scores(
     per_subject: usize,
     settings: &PipelineSettings,
     trainer: &TrainerConfig,
+    calibration: TestCalibration,
 ) -> Result<Vec<TrainedAndScored>> {
     leave_one_subject_out(recordings, per_subject)?
         .iter()
@@ -237,7 +271,7 @@ pub fn leave_one_subject_out_scores(
                     .collect()
             };
             let (train, test) = (pick(false), pick(true));
-            train_and_score(&fold.name, &train, &test, settings, trainer)
+            train_and_score(&fold.name, &train, &test, settings, trainer, calibration)
         })
         .collect()
 }

@@ -1,7 +1,9 @@
 //! `dexhand emg-force predict`: applies a model saved by `fit` (or
 //! `score --save`) to new recordings (a CSV file or a folder, the format of
 //! the shared recordings; an empty `Fz` column means no force was
-//! measured). Each recording's inputs come from its own EMG. `--out`
+//! measured). Each recording's inputs come from its own EMG, normalised on
+//! it or, with `--calibration FILE.csv`, on a short rest / maximal-grip
+//! recording of the same person. `--out`
 //! writes one row per window, `recording,window,t_s,force_predicted,force_measured`
 //! (t the centre of the force window the estimate is for; force in the
 //! normalised unit, 0 = the recording's lowest and 1 = its highest grip;
@@ -38,6 +40,11 @@ pub struct PredictArgs {
     /// Draw measured and predicted force of the recordings with force into this PNG.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// A short calibration recording (rest, then maximal grip; EMG only)
+    /// that sets the normalisation of every recording of `--data` instead
+    /// of each recording's own EMG.
+    #[arg(long)]
+    pub calibration: Option<PathBuf>,
 }
 
 /// The CSV rows of one recording's prediction (scored windows carry the
@@ -69,6 +76,23 @@ pub fn run_predict(args: &PredictArgs, out: &mut dyn Write) -> CliResult<()> {
         message: e.to_string(),
     })?;
     let recordings = load_data("--data", &args.data)?;
+    let calibration = match &args.calibration {
+        Some(path) => {
+            let mut c = load_data("--calibration", path)?;
+            if c.len() != 1 {
+                return Err(CliError::argument(
+                    "--calibration",
+                    format!(
+                        "{} holds {} recordings, expected one",
+                        path.display(),
+                        c.len()
+                    ),
+                ));
+            }
+            c.pop()
+        }
+        None => None,
+    };
     let fail =
         |e: hand_nn::NnError| CliError::argument("--data", format!("{}: {e}", args.data.display()));
     let mut csv = String::from("recording,window,t_s,force_predicted,force_measured\n");
@@ -76,7 +100,12 @@ pub fn run_predict(args: &PredictArgs, out: &mut dyn Write) -> CliResult<()> {
     let mut windows = 0;
     for r in &recordings {
         let p = model
-            .predict(&r.name, &r.emg, r.sample_rate_hz)
+            .predict(
+                &r.name,
+                &r.emg,
+                r.sample_rate_hz,
+                calibration.as_ref().map(|c| &c.emg),
+            )
             .map_err(fail)?;
         let score = score_prediction(r, &p, model.settings()).map_err(fail)?;
         csv_rows(&mut csv, &r.name, &p, score.as_ref());

@@ -17,7 +17,7 @@ use clap::Args;
 use hand_nn::emg::Recording;
 use hand_nn::emg_force::{
     improvement_steps, leave_one_subject_out_scores, train_and_score, PipelineSettings,
-    TrainTestReport, TrainedAndScored,
+    TestCalibration, TrainTestReport, TrainedAndScored,
 };
 use hand_nn::experiments::{export_splits, ExportEntry, OursResult};
 use hand_nn::TrainerConfig;
@@ -51,6 +51,10 @@ pub struct ScoreArgs {
     /// Score every improvement step (ignores the pipeline options but `--hidden`).
     #[arg(long)]
     pub steps: bool,
+    /// Normalise each test recording on its first T seconds only (a short
+    /// calibration at the start of the session) instead of all of it.
+    #[arg(long, value_name = "T")]
+    pub calibration_s: Option<f64>,
     /// Print JSON instead of markdown.
     #[arg(long)]
     pub json: bool,
@@ -130,6 +134,7 @@ impl Evaluation {
         &self,
         settings: &PipelineSettings,
         trainer: &TrainerConfig,
+        calibration: TestCalibration,
     ) -> hand_nn::Result<Vec<TrainedAndScored>> {
         match self {
             Self::TrainTest {
@@ -140,13 +145,24 @@ impl Evaluation {
                 let train: Vec<&Recording> = train.iter().collect();
                 let test: Vec<&Recording> = test.iter().collect();
                 Ok(vec![train_and_score(
-                    test_name, &train, &test, settings, trainer,
+                    test_name,
+                    &train,
+                    &test,
+                    settings,
+                    trainer,
+                    calibration,
                 )?])
             }
             Self::LeaveOneSubjectOut {
                 recordings,
                 per_subject,
-            } => leave_one_subject_out_scores(recordings, *per_subject, settings, trainer),
+            } => leave_one_subject_out_scores(
+                recordings,
+                *per_subject,
+                settings,
+                trainer,
+                calibration,
+            ),
         }
     }
 }
@@ -171,6 +187,16 @@ pub fn run_score(args: &ScoreArgs, out: &mut dyn Write) -> CliResult<()> {
     let settings = args.pipeline.settings()?;
     let trainer = trainer(args.pipeline.hidden, args.quick);
     let evaluation = Evaluation::from_args(args)?;
+    let calibration = match args.calibration_s {
+        Some(t) if !(t.is_finite() && t > 0.0) => {
+            return Err(CliError::argument(
+                "--calibration-s",
+                format!("{t} s is not a positive time"),
+            ))
+        }
+        Some(t) => TestCalibration::FirstSeconds(t),
+        None => TestCalibration::WholeRecording,
+    };
     let pipelines: Vec<(String, PipelineSettings)> = if args.steps {
         improvement_steps()
     } else {
@@ -179,7 +205,7 @@ pub fn run_score(args: &ScoreArgs, out: &mut dyn Write) -> CliResult<()> {
     let failed = |e: hand_nn::NnError| CliError::argument("--train/--test/--data", e.to_string());
     let mut runs: Vec<(String, PipelineSettings, Vec<TrainedAndScored>)> = Vec::new();
     for (label, s) in pipelines {
-        let scored = evaluation.run(&s, &trainer).map_err(failed)?;
+        let scored = evaluation.run(&s, &trainer, calibration).map_err(failed)?;
         runs.push((label, s, scored));
     }
     if let Some(dir) = &args.export {
@@ -239,6 +265,12 @@ pub fn run_score(args: &ScoreArgs, out: &mut dyn Write) -> CliResult<()> {
         )?;
     } else {
         writeln!(out, "# EMG → grip force, {}\n", evaluation.title())?;
+        if let TestCalibration::FirstSeconds(t) = calibration {
+            writeln!(
+                out,
+                "Test inputs normalised on the first {t} s of each test recording.\n"
+            )?;
+        }
         let tables =
             |e: hand_nn::NnError| CliError::argument("--train/--test/--data", e.to_string());
         if args.steps {
