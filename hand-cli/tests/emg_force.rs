@@ -13,7 +13,7 @@
 mod common;
 
 use common::{dexhand, ok};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use hand_nn::emg::{load_recordings, LoadOptions};
 use hand_nn::experiments::{per_session_split, Metrics, ProtocolConfig};
@@ -170,7 +170,7 @@ fn missing_data_folder_and_bad_hidden_size_are_named() {
 }
 
 /// Width, height and RGB pixels of the PNG at `path`, decoded.
-fn decode_png(path: &std::path::Path) -> (u32, u32, Vec<[u8; 3]>) {
+fn decode_png(path: &Path) -> (u32, u32, Vec<[u8; 3]>) {
     let file = std::fs::File::open(path).expect("the PNG exists");
     let mut reader = png::Decoder::new(std::io::BufReader::new(file))
         .read_info()
@@ -327,7 +327,7 @@ fn shared_csv(name: &str) -> PathBuf {
 }
 
 /// Fits a quick model on recording 01 into `dir/m.json`.
-fn quick_model(dir: &std::path::Path) -> PathBuf {
+fn quick_model(dir: &Path) -> PathBuf {
     let model = dir.join("m.json");
     let text = ok(&[
         "emg-force",
@@ -342,8 +342,24 @@ fn quick_model(dir: &std::path::Path) -> PathBuf {
     model
 }
 
+/// Runs `predict --model MODEL --data DATA --out OUT EXTRA…`; returns its output.
+fn predict(model: &Path, data: &Path, out: &Path, extra: &[&str]) -> String {
+    let mut args = vec![
+        "emg-force",
+        "predict",
+        "--model",
+        model.to_str().unwrap(),
+        "--data",
+        data.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    ok(&args)
+}
+
 /// The `force_predicted` column of a prediction CSV.
-fn predicted_column(path: &std::path::Path) -> Vec<String> {
+fn predicted_column(path: &Path) -> Vec<String> {
     std::fs::read_to_string(path)
         .unwrap()
         .lines()
@@ -358,18 +374,7 @@ fn fitted_model_predicts_new_recordings_window_by_window_and_scores_them() {
     let model = quick_model(&dir);
     let (pred, plot) = (dir.join("pred.csv"), dir.join("pred.png"));
     let data = shared_csv("02");
-    let text = ok(&[
-        "emg-force",
-        "predict",
-        "--model",
-        model.to_str().unwrap(),
-        "--data",
-        data.to_str().unwrap(),
-        "--out",
-        pred.to_str().unwrap(),
-        "--plot",
-        plot.to_str().unwrap(),
-    ]);
+    let text = predict(&model, &data, &pred, &["--plot", plot.to_str().unwrap()]);
     // One row per window: (N − 80)/20 + 1 windows of the N data rows.
     let rows = std::fs::read_to_string(&data).unwrap().lines().count() - 1;
     let windows = (rows - 80) / 20 + 1;
@@ -410,18 +415,12 @@ fn fitted_model_predicts_new_recordings_window_by_window_and_scores_them() {
     assert!(pixels.iter().filter(|p| **p == [214, 39, 40]).count() > 2_000);
     // The recording itself as calibration recording is the default normalisation.
     let calibrated = dir.join("calibrated.csv");
-    ok(&[
-        "emg-force",
-        "predict",
-        "--model",
-        model.to_str().unwrap(),
-        "--data",
-        data.to_str().unwrap(),
-        "--calibration",
-        data.to_str().unwrap(),
-        "--out",
-        calibrated.to_str().unwrap(),
-    ]);
+    predict(
+        &model,
+        &data,
+        &calibrated,
+        &["--calibration", data.to_str().unwrap()],
+    );
     assert_eq!(predicted_column(&calibrated), predicted_column(&pred));
 }
 
@@ -544,21 +543,15 @@ fn score_reads_the_test_force_only_to_score() {
         r2(&scrambled)
     );
     // The predictions of B and B' are the same, window by window.
-    let predict = |data: &PathBuf, out: &str| {
+    let predicted = |data: &PathBuf, out: &str| {
         let out = dir.join(out);
-        ok(&[
-            "emg-force",
-            "predict",
-            "--model",
-            m.to_str().unwrap(),
-            "--data",
-            data.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]);
+        predict(&m, data, &out, &[]);
         predicted_column(&out)
     };
-    assert_eq!(predict(&b, "b.csv"), predict(&b_shuffled, "b_shuffled.csv"));
+    assert_eq!(
+        predicted(&b, "b.csv"),
+        predicted(&b_shuffled, "b_shuffled.csv")
+    );
 }
 
 #[test]
