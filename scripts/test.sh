@@ -14,6 +14,9 @@ cargo fmt --all -- --check
 echo "== cargo clippy (all targets, -D warnings)"
 cargo clippy --workspace --all-targets -- -D warnings
 
+echo "== cargo doc (warnings are errors)"
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
+
 echo "== cargo test --workspace --release"
 # hand-fmu's header test compiles our exports against the official FMI
 # headers that fmpy ships (fmpy goes into target/fmu-venv if missing).

@@ -595,7 +595,8 @@ fn shared_models() -> PathBuf {
 fn urdf_models_load_from_a_path_and_match_the_library() {
     // The repository's URDF of the seed hand puts the tips where the D-H
     // hand file does.
-    let urdf = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../hand-kinematics/models/seed_hand.urdf");
+    let urdf =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../hand-kinematics/models/seed_hand.urdf");
     let urdf = urdf.to_str().unwrap();
     assert!(ok(&["info", urdf]).contains("20 joints"));
     let model = builtin::seed_hand().unwrap();

@@ -74,7 +74,7 @@ impl PidConfig {
 ///
 /// The derivative acts on the measured velocity (no numerical
 /// differentiation); the filter rejects its noise. Cost per call: 3 nq
-/// multiply-adds, plus one [`hand_dynamics::gravity`] with compensation.
+/// multiply-adds, plus one [`hand_dynamics::gravity()`] with compensation.
 #[derive(Debug, Clone)]
 pub struct Pid {
     config: PidConfig,

@@ -224,8 +224,8 @@ impl SpatialInertia {
     /// The same inertia about a new origin at −t (in the same axes: the old
     /// origin sits at t): h' = h + m t and, with u = h + (m/2) t,
     /// I'_O = I_O − (t uᵀ + u tᵀ) + 2 (t·u) 1 (the parallel-axis shift of the
-    /// linear form, −[t×][h×] − [h×][t×] − m [t×]², written with
-    /// [a×][b×] = b aᵀ − (a·b) 1).
+    /// linear form, −(t×)(h×) − (h×)(t×) − m (t×)², written with
+    /// (a×)(b×) = b aᵀ − (a·b) 1, a× the cross-product matrix of a).
     #[inline(always)]
     pub fn translated(&self, t: &Vector3<f64>) -> SpatialInertia {
         let m = self.mass;

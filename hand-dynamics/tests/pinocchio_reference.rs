@@ -218,7 +218,8 @@ fn leap_matches_pinocchio() {
 
 #[test]
 fn seed_hand_urdf_and_dh_model_match_pinocchio() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../hand-kinematics/models/seed_hand.urdf");
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../hand-kinematics/models/seed_hand.urdf");
     check(&Model::from_urdf_file(&path).unwrap(), "seed_hand");
     // The built-in D-H hand that the URDF was written from has the same
     // rigid-body dynamics, and with its rotor armature matches Pinocchio

@@ -19,10 +19,7 @@ pub const BUILTIN_MODELS: &[(&str, &str)] = &[
         "biomimetic_hand",
         include_str!("../models/biomimetic_hand.toml"),
     ),
-    (
-        "modular_hand",
-        include_str!("../models/modular_hand.toml"),
-    ),
+    ("modular_hand", include_str!("../models/modular_hand.toml")),
 ];
 
 /// The hand file of a built-in model.

@@ -8,7 +8,7 @@
 //! [`hand_dynamics::Simulator`].
 //!
 //! The default integrator is implicit in the velocity
-//! ([`IntegratorKind::ImplicitVelocity`]): joint damping, and the PD gains of
+//! ([`hand_dynamics::IntegratorKind::ImplicitVelocity`]): joint damping, and the PD gains of
 //! `--controller pd|pid` passed to it as its linear feedback, are integrated
 //! implicitly, so light links with URDF damping (b / M ~ 10⁶ s⁻¹) and stiff
 //! gains stay stable at 1 ms. With `rk4` or `euler` the step is checked

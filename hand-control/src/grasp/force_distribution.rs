@@ -27,7 +27,7 @@ pub enum DistributionObjective {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ForceDistribution {
     /// Contact-frame components c, contact by contact: (f_n, f_t1, f_t2) or
-    /// (f_n, f_t1, f_t2, m_n) as in [`crate::grasp::grasp_matrix`].
+    /// (f_n, f_t1, f_t2, m_n) as in [`crate::grasp::grasp_matrix()`].
     pub components: DVector<f64>,
     /// Each contact's force f_i = R_i (f_n, f_t1, f_t2) in the object frame (N).
     pub forces: Vec<Vector3<f64>>,

@@ -43,7 +43,7 @@ pub fn contact_wrench(contact: &Contact, components: &[f64]) -> Result<Vector6<f
 /// finger), in the object frame at the origin, so that G c = w with w =
 /// [force; torque] the net wrench the contact forces c apply to the object:
 ///
-/// G_i = [R_i 0; [p_i]× R_i n_i], R_i = [n_i t1_i t2_i] (last column only for
+/// G_i = [R_i 0; \[p_i\]× R_i n_i], R_i = [n_i t1_i t2_i] (last column only for
 /// a soft finger).
 ///
 /// Errors name the first bad contact; an empty list is refused.
@@ -69,7 +69,7 @@ pub fn grasp_matrix(contacts: &[Contact]) -> Result<DMatrix<f64>> {
 /// finger i of `model` (at the posture of the last forward-kinematics call
 /// on `data`): rows R_iᵀ J_v,i for the force components and, for a soft
 /// finger, n_iᵀ J_ω,i for the moment, where [J_v,i; J_ω,i] is the
-/// world-aligned [`frame_jacobian`] of the tip. Then J_h q̇ are the
+/// world-aligned [`frame_jacobian()`] of the tip. Then J_h q̇ are the
 /// fingertip velocities in the contact frames and J_hᵀ c = τ the joint
 /// torques that apply contact forces c. The contact normals must be given in
 /// world-aligned axes (the object frame is world-aligned).

@@ -140,7 +140,7 @@ struct FingerLaw {
 }
 
 /// The adaptive RBF workspace controller of paper 002; see the
-/// [module documentation](self) for the law, the adaptation and the
+/// `hand_control::rbf_adaptive` module documentation for the law, the adaptation and the
 /// choices.
 ///
 /// ```

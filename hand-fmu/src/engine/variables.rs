@@ -152,7 +152,7 @@ impl VariableTable {
     /// `c.q` (rad), `c.qd` (rad/s), `c.tau_applied` and `c.tau_ext` (N.m)
     /// per coordinate, `f.tip_x|y|z` (m) per finger, `kinetic_energy` (J);
     /// parameters `gravity_z` (m/s2), `c.damping` (N.m.s/rad), `c.q0` (rad)
-    /// (fixed; start value [`crate::engine::start_posture`], also the start
+    /// (fixed; start value [`crate::engine::start_posture()`], also the start
     /// of `c.q_ref`), with a controller `kp`, `kd` (tunable; N.m/rad and
     /// N.m.s/rad for PD, 1/s2 and 1/s for computed torque), `step` (s)
     /// (fixed); last the independent `time` (s).
