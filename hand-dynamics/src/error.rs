@@ -6,6 +6,7 @@ use thiserror::Error;
 /// Everything that can go wrong in the dynamics; each variant names the
 /// offending item.
 #[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum DynamicsError {
     /// Bad kinematic input (q length, NaN, frame index, …).
     #[error(transparent)]
@@ -16,6 +17,10 @@ pub enum DynamicsError {
     /// The algorithm does not apply to this model.
     #[error("{0}")]
     Unsupported(String),
+    /// An iteration stopped at its pass limit before its conditions held
+    /// (what it was solving, and where).
+    #[error("{0} did not converge")]
+    NotConverged(String),
 }
 
 /// Shorthand for results of this crate.

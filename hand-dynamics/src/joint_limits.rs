@@ -237,7 +237,10 @@ impl JointLimitStop {
 
     /// The active-set iteration on the block `members[start..end]`: each
     /// pass solves for the current held set, then flips the most violated
-    /// coordinate; the answer (in `solution`) is the last solve. A free
+    /// coordinate, until no condition is violated (the answer, in
+    /// `solution`, is the last solve). After 2·size + 2 passes with a
+    /// condition still violated it errors, naming the block's first
+    /// coordinate ([`DynamicsError::NotConverged`]). A free
     /// coordinate on a stop may be held when its velocity in `qd` does not
     /// point back into the range (every one with `None`).
     fn solve_block(
@@ -252,9 +255,6 @@ impl JointLimitStop {
         let size = end - start;
         for pass in 0..(2 * size + 2) {
             self.solve_free(model, m, start, end)?;
-            if pass == 2 * size + 1 {
-                break;
-            }
             // The most violated condition: a held stop that pulls, or a free
             // coordinate on a stop accelerating outward.
             let block = &self.members[start..end];
@@ -281,11 +281,17 @@ impl JointLimitStop {
                 }
             }
             match worst {
+                Some(_) if pass == 2 * size + 1 => break,
                 Some((i, _)) => self.held[i] = !self.held[i],
-                None => break,
+                None => return Ok(()),
             }
         }
-        Ok(())
+        Err(DynamicsError::NotConverged(format!(
+            "the joint-stop active set of `{}` (the block of coordinate `{}`, {size} coordinates, {} passes)",
+            model.name,
+            model.coordinates()[self.members[start]].name,
+            2 * size + 2
+        )))
     }
 
     /// q̈_F = M_FF⁻¹ rhs_F by Cholesky on the free coordinates F of the

@@ -10,6 +10,7 @@ use crate::engine::Mode;
 /// every variant names the offending item. The ABI layers log the message
 /// and return an error status.
 #[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum FmuError {
     /// A function called in a mode the FMI state machine does not allow.
     #[error("{function} is not allowed in mode {mode:?}")]

@@ -5,6 +5,7 @@ use thiserror::Error;
 /// Everything that can go wrong when building a hand model or running a
 /// kinematic algorithm on user input. Every variant names the offending item.
 #[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum KinematicsError {
     /// A vector or matrix argument has the wrong size.
     #[error("{what} has length {got}, expected {expected}")]

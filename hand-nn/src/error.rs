@@ -5,6 +5,7 @@ use thiserror::Error;
 /// Everything that can go wrong in the estimators; each variant names the
 /// offending item.
 #[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum NnError {
     /// A vector or matrix argument has the wrong size.
     #[error("{what} has {got} {unit}, expected {expected}")]
