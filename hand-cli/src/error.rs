@@ -6,6 +6,7 @@
 use hand_control::ControlError;
 use hand_dynamics::DynamicsError;
 use hand_kinematics::KinematicsError;
+use hand_view::ViewError;
 use thiserror::Error;
 
 /// Everything a `dexhand` subcommand can fail with.
@@ -14,6 +15,9 @@ pub enum CliError {
     /// A model or algorithm error from `hand-kinematics` (already names its item).
     #[error(transparent)]
     Kinematics(#[from] KinematicsError),
+    /// A view that cannot be built (`hand-view`; names its item).
+    #[error(transparent)]
+    View(#[from] ViewError),
     /// A kinematics error about one entry of a list (a state, a posture).
     #[error("{item}: {source}")]
     Item {

@@ -14,6 +14,8 @@
 //! - `dexhand collide MODEL --q …`: self-collision and object report.
 //! - `dexhand simulate MODEL`: dynamics under constant torques or a PD law,
 //!   as CSV, JSON and a PNG plot.
+//! - `dexhand view MODEL -o view.html`: a 3D view of the model (sliders per
+//!   coordinate) or of a simulated run (`--run`), objects coloured by contact.
 //! - `dexhand demo`: a tour of the built-in `seed_hand`.
 //! - `dexhand fmu build MODEL --fmi 2|3 -o X.fmu`: a co-simulation FMU.
 //! - `dexhand emg-force train|evaluate`: EMG → grip-force networks.
@@ -45,7 +47,8 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 use crate::commands::{
-    collide, control, demo, emg_force, eval, fk, fmu, grasp_quality, info, simulate, workspace,
+    collide, control, demo, emg_force, eval, fk, fmu, grasp_quality, info, simulate, view,
+    workspace,
 };
 use crate::error::CliResult;
 
@@ -84,6 +87,8 @@ enum Command {
     GraspQuality(grasp_quality::GraspQualityArgs),
     /// The papers' control experiments (RBF tracking, current-feedback grasp, hybrid glove + EMG).
     Control(control::ControlArgs),
+    /// A 3D view of a model or a simulated run in one HTML page (three.js).
+    View(view::ViewArgs),
 }
 
 fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
@@ -99,6 +104,7 @@ fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
         Command::EmgForce(args) => emg_force::run(&args, out),
         Command::GraspQuality(args) => grasp_quality::run(&args, out),
         Command::Control(args) => control::run(&args, out),
+        Command::View(args) => view::run(&args, out),
     }
 }
 

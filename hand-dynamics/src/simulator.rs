@@ -356,6 +356,84 @@ impl Trajectory {
         writer.flush().map_err(io)
     }
 
+    /// A trajectory read back from [`Trajectory::to_csv`]'s output, checked
+    /// with [`Trajectory::check`]. `source_name` names the file in errors,
+    /// which also give the line (and column) at fault: a header that is not
+    /// `time`, then `q_`, `qd_`, `tau_` columns of the same names, then
+    /// `kinetic,potential`; a row of another width; a value that is not a
+    /// number.
+    pub fn from_csv(text: &str, source_name: &str) -> Result<Self> {
+        let bad = |line: usize, message: String| {
+            DynamicsError::Kinematics(KinematicsError::Parse {
+                source_name: source_name.to_string(),
+                message: format!("line {line}: {message}"),
+            })
+        };
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty());
+        let (_, header) = lines.next().ok_or_else(|| bad(1, "no header".into()))?;
+        let columns: Vec<&str> = header.split(',').map(str::trim).collect();
+        let n = columns.len().saturating_sub(3) / 3;
+        let names: Vec<String> = columns
+            .get(1..=n)
+            .unwrap_or_default()
+            .iter()
+            .map(|c| c.strip_prefix("q_").unwrap_or(c).to_string())
+            .collect();
+        let mut expected = vec!["time".to_string()];
+        for prefix in ["q", "qd", "tau"] {
+            expected.extend(names.iter().map(|name| format!("{prefix}_{name}")));
+        }
+        expected.extend(["kinetic".to_string(), "potential".to_string()]);
+        if columns != expected {
+            return Err(bad(
+                1,
+                format!(
+                    "header `{header}` is not `time,q_<name>…,qd_<name>…,tau_<name>…,kinetic,potential`"
+                ),
+            ));
+        }
+        let mut trajectory = Self {
+            coordinates: names,
+            time: Vec::new(),
+            q: Vec::new(),
+            qd: Vec::new(),
+            tau: Vec::new(),
+            kinetic: Vec::new(),
+            potential: Vec::new(),
+        };
+        for (index, line) in lines {
+            let values = line
+                .split(',')
+                .enumerate()
+                .map(|(column, v)| {
+                    v.trim().parse::<f64>().map_err(|_| {
+                        bad(
+                            index + 1,
+                            format!("column {} `{}` is not a number", column + 1, v.trim()),
+                        )
+                    })
+                })
+                .collect::<Result<Vec<f64>>>()?;
+            if values.len() != expected.len() {
+                return Err(bad(
+                    index + 1,
+                    format!("{} values, the header has {}", values.len(), expected.len()),
+                ));
+            }
+            trajectory.time.push(values[0]);
+            trajectory.q.push(values[1..=n].to_vec());
+            trajectory.qd.push(values[n + 1..=2 * n].to_vec());
+            trajectory.tau.push(values[2 * n + 1..=3 * n].to_vec());
+            trajectory.kinetic.push(values[3 * n + 1]);
+            trajectory.potential.push(values[3 * n + 2]);
+        }
+        trajectory.check()?;
+        Ok(trajectory)
+    }
+
     /// The trajectory as JSON (the fields of [`Trajectory`]).
     pub fn to_json(&self) -> Result<String> {
         serde_json::to_string(self).map_err(|e| {

@@ -156,6 +156,31 @@ fn json_round_trip() {
 }
 
 #[test]
+fn csv_round_trip_is_exact_and_bad_lines_are_named() {
+    let model = builtin::seed_finger_coupled().unwrap();
+    let mut sim = Simulator::new(model, IntegratorKind::Rk4, 1e-3).unwrap();
+    let traj = sim.run(0.03, |t, _, _, tau| tau[0] = 0.1 * t).unwrap();
+    let mut bytes = Vec::new();
+    traj.to_csv(&mut bytes).unwrap();
+    let text = String::from_utf8(bytes).unwrap();
+    assert_eq!(Trajectory::from_csv(&text, "run.csv").unwrap(), traj);
+    let mut lines: Vec<&str> = text.lines().collect();
+    lines[4] = "0.003,1,2";
+    let err = Trajectory::from_csv(&lines.join("\n"), "run.csv")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("run.csv") && err.contains("line 5"), "{err}");
+    let err = Trajectory::from_csv("time,q_a,qd_b,tau_a,kinetic,potential\n", "run.csv")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("line 1"), "{err}");
+    let err = Trajectory::from_csv(&text.replacen("0.001,", "x,", 1), "run.csv")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("column 1 `x`"), "{err}");
+}
+
+#[test]
 fn bad_simulator_input_is_named() {
     let model = builtin::seed_finger().unwrap();
     let msg = |e: hand_dynamics::DynamicsError| e.to_string();

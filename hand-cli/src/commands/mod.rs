@@ -12,6 +12,7 @@ pub mod grasp_quality;
 pub mod info;
 pub mod simulate;
 pub mod simulate_plot;
+pub mod view;
 pub mod workspace;
 
 use std::path::Path;

@@ -1,0 +1,192 @@
+//! `dexhand view MODEL [--run run.json|run.csv] [--object …] -o view.html`:
+//! a 3D view of the model in one HTML page (`hand_view`), with a slider per
+//! coordinate, or the run of `dexhand simulate` played back with fingertip
+//! trails, plots and the objects coloured by contact.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use hand_dynamics::Trajectory;
+use hand_kinematics::Model;
+use hand_view::{page_html, Motion, MotionOptions, Scene, SceneObject, ThreeSource};
+
+use crate::commands::collide::parse_object;
+use crate::commands::{load_model_with, parse_configuration, read_text, write_text, ModelOptions};
+use crate::error::{CliError, CliResult};
+
+/// Where the page gets three.js (shared by `view` and `collide --view`).
+#[derive(Debug, Clone, Default, Args)]
+pub struct PageArgs {
+    /// Inline three.js into the page (works offline) from the npm package
+    /// that `npm ci` in hand-view/web installs, instead of loading it from
+    /// its CDN with integrity hashes.
+    #[arg(long)]
+    pub inline_js: bool,
+    /// The `three` package directory to inline from (default:
+    /// hand-view/web/node_modules/three of this build's sources).
+    #[arg(long, requires = "inline_js")]
+    pub three_dir: Option<PathBuf>,
+}
+
+impl PageArgs {
+    /// The three.js source these arguments choose.
+    pub fn three_source(&self) -> ThreeSource {
+        match (&self.three_dir, self.inline_js) {
+            (Some(dir), _) => ThreeSource::Inline(dir.clone()),
+            (None, true) => ThreeSource::installed(),
+            (None, false) => ThreeSource::Cdn,
+        }
+    }
+}
+
+/// Arguments of `dexhand view`.
+#[derive(Debug, Args)]
+pub struct ViewArgs {
+    /// Built-in model name, D-H hand file (.toml/.json) or .urdf.
+    pub model: String,
+    /// Fingertip overrides and mesh strictness.
+    #[command(flatten)]
+    pub model_options: ModelOptions,
+    /// Posture the sliders start at: nq comma-separated values (neutral if absent).
+    #[arg(long, allow_hyphen_values = true)]
+    pub q: Option<String>,
+    /// Read revolute coordinates of --q in degrees.
+    #[arg(long)]
+    pub deg: bool,
+    /// A run of `dexhand simulate` to play: its --json or --csv file.
+    #[arg(long)]
+    pub run: Option<PathBuf>,
+    /// Coordinates plotted under the view, by name, comma-separated
+    /// (default: the four that move the most).
+    #[arg(long)]
+    pub plot: Option<String>,
+    /// Most run samples embedded (evenly spaced, first and last kept).
+    #[arg(long, default_value_t = 600)]
+    pub max_samples: usize,
+    /// An object, in mm: `sphere:x,y,z,r` or `box:x,y,z,hx,hy,hz`; coloured
+    /// by the fingers within --tolerance-mm of it (repeatable).
+    #[arg(long = "object", allow_hyphen_values = true)]
+    pub objects: Vec<String>,
+    /// Contact tolerance (mm): a finger touches an object closer than this.
+    #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
+    pub tolerance_mm: f64,
+    /// Where three.js comes from.
+    #[command(flatten)]
+    pub page: PageArgs,
+    /// The HTML file to write.
+    #[arg(short, long)]
+    pub out: PathBuf,
+}
+
+/// Reads a run of `dexhand simulate` (JSON, or CSV for a `.csv` path) and
+/// checks that its coordinates are the model's.
+pub fn read_run(model: &Model, path: &Path) -> CliResult<Trajectory> {
+    let text = read_text("run", path)?;
+    let name = path.display().to_string();
+    let parsed = if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("csv"))
+    {
+        Trajectory::from_csv(&text, &name)
+    } else {
+        Trajectory::from_json(&text)
+    };
+    let run = parsed.map_err(|e| CliError::Parse {
+        what: "run".into(),
+        path: name.clone(),
+        message: e.to_string(),
+    })?;
+    let expected: Vec<&str> = model
+        .coordinates()
+        .iter()
+        .map(|c| c.name.as_str())
+        .collect();
+    if run.coordinates != expected {
+        return Err(CliError::Parse {
+            what: "run".into(),
+            path: name,
+            message: format!(
+                "its coordinates [{}] are not those of model {} [{}]",
+                run.coordinates.join(", "),
+                model.name,
+                expected.join(", ")
+            ),
+        });
+    }
+    Ok(run)
+}
+
+/// Indices of the coordinates named in `--plot`.
+fn plotted(model: &Model, text: &str) -> CliResult<Vec<usize>> {
+    text.split(',')
+        .map(str::trim)
+        .filter(|n| !n.is_empty())
+        .map(|name| {
+            model
+                .coordinates()
+                .iter()
+                .position(|c| c.name == name)
+                .ok_or_else(|| CliError::argument("--plot", format!("unknown coordinate `{name}`")))
+        })
+        .collect()
+}
+
+/// The objects of `--object`.
+pub fn parse_objects(specs: &[String]) -> CliResult<Vec<SceneObject>> {
+    specs
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let o = parse_object(i, s)?;
+            Ok(SceneObject {
+                name: o.name,
+                shape: o.shape,
+                pose: o.pose,
+            })
+        })
+        .collect()
+}
+
+/// Writes the page of `scene` to `path`.
+pub fn write_page(scene: &Scene, page: &PageArgs, path: &Path) -> CliResult<()> {
+    write_text("view page", path, &page_html(scene, &page.three_source())?)
+}
+
+/// Builds the scene and writes the page.
+pub fn run(args: &ViewArgs, out: &mut dyn Write) -> CliResult<()> {
+    let model = load_model_with(&args.model, &args.model_options)?;
+    if !(args.tolerance_mm.is_finite() && args.tolerance_mm >= 0.0) {
+        return Err(CliError::argument(
+            "--tolerance-mm",
+            format!("must be finite and ≥ 0, got {}", args.tolerance_mm),
+        ));
+    }
+    let mut scene = Scene::new(&model)?;
+    if args.q.is_some() {
+        scene.set_posture(
+            &model,
+            &parse_configuration(&model, args.q.as_deref(), args.deg)?,
+        )?;
+    }
+    if let Some(path) = &args.run {
+        let run = read_run(&model, path)?;
+        let options = MotionOptions {
+            max_samples: args.max_samples,
+            plotted: args
+                .plot
+                .as_deref()
+                .map(|p| plotted(&model, p))
+                .transpose()?,
+        };
+        scene.set_motion(Motion::new(&model, &run.time, &run.q, &options)?);
+    }
+    scene.add_objects(
+        &model,
+        &parse_objects(&args.objects)?,
+        1e-3 * args.tolerance_mm,
+    )?;
+    write_page(&scene, &args.page, &args.out)?;
+    writeln!(out, "wrote {}", args.out.display())?;
+    Ok(())
+}

@@ -1,0 +1,104 @@
+//! Objects in the view and their contact with the hand over a run: at each
+//! sample, which fingers touch an object (a geometry of theirs closer than
+//! the tolerance, the `hand_kinematics` collision check) and where (the
+//! witness points on the object). The page colours an object white with no
+//! finger in contact, yellow with one, green with several.
+
+use hand_kinematics::collision::{ColliderId, CollisionModel, CollisionOptions};
+use hand_kinematics::{forward_kinematics, Data, Model, Pose, Shape};
+use serde::Serialize;
+
+use crate::error::Result;
+
+/// An object of the scene: a convex shape at a fixed world pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneObject {
+    /// Name shown in the page and used in errors.
+    pub name: String,
+    /// The shape (SI units).
+    pub shape: Shape,
+    /// World pose of its frame.
+    pub pose: Pose,
+}
+
+/// Contact of one object at one sample.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct ContactState {
+    /// The fingers in contact, each once, in the order found; a body on no
+    /// finger (the palm) is named by its body.
+    pub fingers: Vec<String>,
+    /// A witness point on the object (world, m) per geometry in contact.
+    pub points: Vec<[f64; 3]>,
+}
+
+/// Per object (outer) and per posture of `postures` (inner): the fingers
+/// within `tolerance` (m) of the object and the witness points. Errors name
+/// the object (a degenerate shape, a non-finite pose) or the posture.
+pub fn contact_states(
+    model: &Model,
+    objects: &[SceneObject],
+    postures: &[Vec<f64>],
+    tolerance: f64,
+) -> Result<Vec<Vec<ContactState>>> {
+    let mut collision = CollisionModel::new(model)?;
+    for o in objects {
+        collision.add_object(o.name.clone(), o.shape.clone(), o.pose)?;
+    }
+    let options = CollisionOptions::with_tolerance(tolerance);
+    let mut data = Data::new(model);
+    let mut report = collision.new_report();
+    let mut states = vec![Vec::with_capacity(postures.len()); objects.len()];
+    for q in postures {
+        forward_kinematics(model, &mut data, q)?;
+        collision.self_collision_into(model, &data, &options, &mut report)?;
+        let mut sample = vec![ContactState::default(); objects.len()];
+        for pair in report.object_pairs().iter().filter(|p| p.colliding) {
+            let ColliderId::Object(k) = pair.second else {
+                continue;
+            };
+            let label = collision.label(pair.first)?;
+            let finger = label.finger.unwrap_or(label.body).to_string();
+            let state = &mut sample[k];
+            if !state.fingers.contains(&finger) {
+                state.fingers.push(finger);
+            }
+            state
+                .points
+                .push(pair.separation.point_second.coords.into());
+        }
+        for (track, state) in states.iter_mut().zip(sample) {
+            track.push(state);
+        }
+    }
+    Ok(states)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hand_kinematics::builtin;
+
+    #[test]
+    fn a_ball_on_one_fingertip_touches_that_finger_alone() {
+        let model = builtin::seed_hand().unwrap();
+        let q = model.neutral().as_slice().to_vec();
+        let mut data = Data::new(&model);
+        forward_kinematics(&model, &mut data, &q).unwrap();
+        let index = &model.fingers()[1];
+        let tip = data.frame_poses[index.tip_frame].translation.vector;
+        let ball = SceneObject {
+            name: "ball".into(),
+            shape: Shape::Sphere { radius: 0.004 },
+            pose: Pose::translation(tip.x, tip.y, tip.z),
+        };
+        let far = SceneObject {
+            name: "far".into(),
+            shape: Shape::Sphere { radius: 0.004 },
+            pose: Pose::translation(1.0, 1.0, 1.0),
+        };
+        let states = contact_states(&model, &[ball, far], &[q], 5e-4).unwrap();
+        assert_eq!(states[0][0].fingers, vec![index.name.clone()]);
+        assert!(!states[0][0].points.is_empty());
+        assert_eq!(states[1][0], ContactState::default());
+    }
+}

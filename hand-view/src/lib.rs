@@ -1,0 +1,39 @@
+//! A 3D view of a hand as one HTML page: the model's geometry, frames and
+//! fingertips, a slider per coordinate, a recorded run played back with
+//! fingertip trails and plots, objects coloured by contact (white none,
+//! yellow one finger, green several), and the witness points of a
+//! collision report.
+//!
+//! Every pose in the page comes from [`hand_kinematics`]: a run's body poses
+//! are computed here and embedded; the coordinate sliders drive a small FK
+//! kernel (`web/src/kinematics.js`) over the exported kinematic tree
+//! ([`KinematicTree`]), whose poses equal [`hand_kinematics::forward_kinematics`]
+//! to rounding (the browser tests check 1e-9). The page loads three.js
+//! ([`three_js::THREE_VERSION`]) from its package CDN with subresource
+//! integrity, or inlines it from the npm package of `web/` for offline use.
+//!
+//! ```no_run
+//! use hand_view::{page_html, Scene, ThreeSource};
+//! let model = hand_kinematics::builtin::seed_hand()?;
+//! let scene = Scene::new(&model)?;
+//! std::fs::write("view.html", page_html(&scene, &ThreeSource::Cdn)?)?;
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+pub mod contacts;
+pub mod error;
+pub mod kinematic_tree;
+pub mod motion;
+pub mod page;
+pub mod scene;
+pub mod shapes;
+pub mod three_js;
+
+pub use contacts::{contact_states, ContactState, SceneObject};
+pub use error::{Result, ViewError};
+pub use kinematic_tree::KinematicTree;
+pub use motion::{Motion, MotionOptions};
+pub use page::page_html;
+pub use scene::{Scene, WitnessPair};
+pub use shapes::ViewShape;
+pub use three_js::ThreeSource;

@@ -1,0 +1,203 @@
+//! A recorded run as the page plays it: sample times, postures, the world
+//! pose of every body and the fingertip positions, all from
+//! [`hand_kinematics::forward_kinematics`].
+
+use hand_kinematics::{forward_kinematics, Data, Model};
+use serde::Serialize;
+
+use crate::error::{Result, ViewError};
+use crate::kinematic_tree::pose_rows;
+
+/// How a run is turned into a [`Motion`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct MotionOptions {
+    /// Most samples kept: evenly spaced over the run, the first and the last
+    /// always among them (at least 2).
+    pub max_samples: usize,
+    /// Coordinates (indices into q) plotted under the 3D view; `None`: the
+    /// (up to) four that move the most over the run.
+    pub plotted: Option<Vec<usize>>,
+}
+
+impl Default for MotionOptions {
+    /// 600 samples, the four coordinates that move the most.
+    fn default() -> Self {
+        Self {
+            max_samples: 600,
+            plotted: None,
+        }
+    }
+}
+
+/// The run of the page.
+#[derive(Debug, Clone, Serialize)]
+pub struct Motion {
+    /// Sample times (s), non-decreasing.
+    pub time: Vec<f64>,
+    /// Posture q per sample.
+    pub q: Vec<Vec<f64>>,
+    /// Per sample, the world pose of every body (base first), [R p] rows.
+    pub body_poses: Vec<Vec<[f64; 12]>>,
+    /// Per sample, the world position of every fingertip (finger order).
+    pub tips: Vec<Vec<[f64; 3]>>,
+    /// Coordinates plotted under the view.
+    pub plotted: Vec<usize>,
+}
+
+/// The indices of at most `max` samples of `n`, evenly spaced, 0 and n − 1
+/// included.
+pub fn sample_indices(n: usize, max: usize) -> Vec<usize> {
+    if n <= max {
+        return (0..n).collect();
+    }
+    (0..max)
+        .map(|k| ((k * (n - 1)) as f64 / (max - 1) as f64).round() as usize)
+        .collect()
+}
+
+impl Motion {
+    /// The motion of `model` through the samples (`time[k]`, `q[k]`),
+    /// thinned to `options.max_samples`. Errors name the sample: a length
+    /// other than nq, a non-finite value, a time before its predecessor; an
+    /// empty run and a plotted index past nq are errors too.
+    pub fn new(
+        model: &Model,
+        time: &[f64],
+        q: &[Vec<f64>],
+        options: &MotionOptions,
+    ) -> Result<Self> {
+        if time.is_empty() || time.len() != q.len() {
+            return Err(ViewError::invalid(
+                "run",
+                format!(
+                    "{} times and {} postures (need as many, at least one)",
+                    time.len(),
+                    q.len()
+                ),
+            ));
+        }
+        if options.max_samples < 2 {
+            return Err(ViewError::invalid("most samples", "must be at least 2"));
+        }
+        for (k, (t, row)) in time.iter().zip(q).enumerate() {
+            let what = format!("run sample {k}");
+            model.check_configuration(&what, row)?;
+            if !t.is_finite() || (k > 0 && *t < time[k - 1]) {
+                return Err(ViewError::invalid(
+                    what,
+                    format!("time {t} is not finite or comes before the previous sample"),
+                ));
+            }
+        }
+        let plotted = match &options.plotted {
+            Some(list) => {
+                if let Some(&bad) = list.iter().find(|&&i| i >= model.nq()) {
+                    return Err(ViewError::invalid(
+                        "plotted coordinates",
+                        format!("index {bad} is past the model's {} coordinates", model.nq()),
+                    ));
+                }
+                list.clone()
+            }
+            None => most_moving(q, 4),
+        };
+        let mut data = Data::new(model);
+        let mut motion = Motion {
+            time: Vec::new(),
+            q: Vec::new(),
+            body_poses: Vec::new(),
+            tips: Vec::new(),
+            plotted,
+        };
+        for k in sample_indices(time.len(), options.max_samples) {
+            forward_kinematics(model, &mut data, &q[k])?;
+            motion.time.push(time[k]);
+            motion.q.push(q[k].clone());
+            motion.body_poses.push(
+                std::iter::once([1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0])
+                    .chain(data.body_poses.iter().map(pose_rows))
+                    .collect(),
+            );
+            motion.tips.push(
+                model
+                    .fingers()
+                    .iter()
+                    .map(|f| data.frame_poses[f.tip_frame].translation.vector.into())
+                    .collect(),
+            );
+        }
+        Ok(motion)
+    }
+}
+
+/// The (up to) `count` coordinates with the largest range max − min over
+/// `q`, in ascending index order; ties keep the lower index.
+fn most_moving(q: &[Vec<f64>], count: usize) -> Vec<usize> {
+    let n = q[0].len();
+    let range = |i: usize| {
+        let (lo, hi) = q
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), row| {
+                (lo.min(row[i]), hi.max(row[i]))
+            });
+        hi - lo
+    };
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| range(b).total_cmp(&range(a)).then(a.cmp(&b)));
+    order.truncate(count);
+    order.sort_unstable();
+    order
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hand_kinematics::builtin;
+
+    #[test]
+    fn thinning_keeps_the_ends_and_spaces_evenly() {
+        assert_eq!(sample_indices(3, 5), vec![0, 1, 2]);
+        assert_eq!(sample_indices(11, 3), vec![0, 5, 10]);
+        let k = sample_indices(1001, 600);
+        assert_eq!((k.len(), k[0], k[599]), (600, 0, 1000));
+        assert!(k.windows(2).all(|w| w[1] > w[0]));
+    }
+
+    #[test]
+    fn the_last_sample_holds_the_forward_kinematics_of_the_last_posture() {
+        let model = builtin::seed_hand().unwrap();
+        let n = model.nq();
+        let time: Vec<f64> = (0..50).map(|k| k as f64 * 0.01).collect();
+        let q: Vec<Vec<f64>> = (0..50).map(|k| vec![0.01 * k as f64; n]).collect();
+        let options = MotionOptions {
+            max_samples: 7,
+            plotted: None,
+        };
+        let motion = Motion::new(&model, &time, &q, &options).unwrap();
+        assert_eq!(motion.time.len(), 7);
+        assert_eq!(motion.time[6], 0.49);
+        let mut data = Data::new(&model);
+        forward_kinematics(&model, &mut data, &q[49]).unwrap();
+        let index = &model.fingers()[1];
+        let tip = data.frame_poses[index.tip_frame].translation.vector;
+        assert_eq!(motion.tips[6][1], [tip.x, tip.y, tip.z]);
+        assert_eq!(motion.body_poses[6][n], pose_rows(&data.body_poses[n - 1]));
+    }
+
+    #[test]
+    fn bad_samples_are_named() {
+        let model = builtin::seed_finger().unwrap();
+        let options = MotionOptions::default();
+        let e =
+            Motion::new(&model, &[0.0, 0.1], &[vec![0.0; 4], vec![0.0; 3]], &options).unwrap_err();
+        assert!(e.to_string().contains("run sample 1"), "{e}");
+        let e =
+            Motion::new(&model, &[0.1, 0.0], &[vec![0.0; 4], vec![0.0; 4]], &options).unwrap_err();
+        assert!(e.to_string().contains("run sample 1"), "{e}");
+        let plotted = MotionOptions {
+            plotted: Some(vec![4]),
+            ..MotionOptions::default()
+        };
+        assert!(Motion::new(&model, &[0.0], &[vec![0.0; 4]], &plotted).is_err());
+    }
+}

@@ -1,0 +1,176 @@
+//! [`Scene`]: everything the page shows, serialised into it as JSON.
+
+use hand_kinematics::Model;
+use serde::Serialize;
+
+use crate::contacts::{ContactState, SceneObject};
+use crate::error::{Result, ViewError};
+use crate::kinematic_tree::{body_of, pose_rows, KinematicTree};
+use crate::motion::Motion;
+use crate::shapes::ViewShape;
+
+/// One collision geometry on its body.
+#[derive(Debug, Clone, Serialize)]
+pub struct ViewGeometry {
+    /// Geometry name.
+    pub name: String,
+    /// Body carrying it (0: the base).
+    pub body: usize,
+    /// Shape frame in the body frame.
+    pub placement: [f64; 12],
+    /// The shape.
+    pub shape: ViewShape,
+}
+
+/// One finger and its tip frame.
+#[derive(Debug, Clone, Serialize)]
+pub struct ViewFinger {
+    /// Finger name (the fingertip's label).
+    pub name: String,
+    /// Index of its tip frame in [`KinematicTree::frames`].
+    pub tip_frame: usize,
+}
+
+/// One object with its contact state per motion sample.
+#[derive(Debug, Clone, Serialize)]
+pub struct ViewObject {
+    /// Object name.
+    pub name: String,
+    /// World pose.
+    pub pose: [f64; 12],
+    /// The shape.
+    pub shape: ViewShape,
+    /// Contact per sample of the motion (empty without one).
+    pub contacts: Vec<ContactState>,
+}
+
+/// A pair of a collision report: its witness points and distance.
+#[derive(Debug, Clone, Serialize)]
+pub struct WitnessPair {
+    /// The two colliders, as the report names them.
+    pub label: String,
+    /// Signed distance (mm).
+    pub distance_mm: f64,
+    /// Witness point on the first collider (world, m).
+    pub first: [f64; 3],
+    /// Witness point on the second collider (world, m).
+    pub second: [f64; 3],
+    /// Closer than the tolerance.
+    pub colliding: bool,
+}
+
+/// The page's data: the model's tree and geometry, the posture the sliders
+/// start at, and optionally a run, objects and a collision report.
+#[derive(Debug, Clone, Serialize)]
+pub struct Scene {
+    model: String,
+    tree: KinematicTree,
+    geometries: Vec<ViewGeometry>,
+    fingers: Vec<ViewFinger>,
+    posture: Vec<f64>,
+    motion: Option<Motion>,
+    objects: Vec<ViewObject>,
+    witness_pairs: Vec<WitnessPair>,
+}
+
+impl Scene {
+    /// The view of `model` at its neutral posture, with no run.
+    pub fn new(model: &Model) -> Result<Self> {
+        let geometries = model
+            .geometries()
+            .iter()
+            .map(|g| {
+                Ok(ViewGeometry {
+                    name: g.name.clone(),
+                    body: body_of(g.parent),
+                    placement: pose_rows(&g.placement),
+                    shape: ViewShape::new(&g.name, &g.shape)?,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let fingers = model
+            .fingers()
+            .iter()
+            .map(|f| ViewFinger {
+                name: f.name.clone(),
+                tip_frame: f.tip_frame,
+            })
+            .collect();
+        Ok(Self {
+            model: model.name.clone(),
+            tree: KinematicTree::new(model),
+            geometries,
+            fingers,
+            posture: model.neutral().as_slice().to_vec(),
+            motion: None,
+            objects: Vec::new(),
+            witness_pairs: Vec::new(),
+        })
+    }
+
+    /// Starts the sliders at posture `q` (checked against `model`).
+    pub fn set_posture(&mut self, model: &Model, q: &[f64]) -> Result<()> {
+        model.check_configuration("posture", q)?;
+        self.posture = q.to_vec();
+        Ok(())
+    }
+
+    /// Plays `motion`; the sliders start at its first posture.
+    pub fn set_motion(&mut self, motion: Motion) {
+        self.posture = motion.q[0].clone();
+        self.motion = Some(motion);
+    }
+
+    /// Adds `objects`, coloured by their contact with `model`'s geometry
+    /// (closer than `tolerance`, m) at every sample of the motion (set the
+    /// motion first), or at the starting posture without one.
+    pub fn add_objects(
+        &mut self,
+        model: &Model,
+        objects: &[SceneObject],
+        tolerance: f64,
+    ) -> Result<()> {
+        let postures = match &self.motion {
+            Some(m) => m.q.clone(),
+            None => vec![self.posture.clone()],
+        };
+        let states = crate::contacts::contact_states(model, objects, &postures, tolerance)?;
+        for (o, contacts) in objects.iter().zip(states) {
+            self.objects.push(ViewObject {
+                name: o.name.clone(),
+                pose: pose_rows(&o.pose),
+                shape: ViewShape::new(&o.name, &o.shape)?,
+                contacts,
+            });
+        }
+        Ok(())
+    }
+
+    /// Shows the witness points of collision-report pairs at the starting
+    /// posture; a non-finite point is an `Err` naming the pair.
+    pub fn add_witness_pairs(&mut self, pairs: Vec<WitnessPair>) -> Result<()> {
+        for p in &pairs {
+            if !p.first.iter().chain(&p.second).all(|v| v.is_finite()) {
+                return Err(ViewError::invalid(
+                    format!("witness points of `{}`", p.label),
+                    "not finite",
+                ));
+            }
+        }
+        self.witness_pairs.extend(pairs);
+        Ok(())
+    }
+
+    /// The model's name.
+    pub fn model_name(&self) -> &str {
+        &self.model
+    }
+
+    /// The scene as JSON that can sit inside a `<script>` element (`</` is
+    /// written `<\/`).
+    pub fn to_embedded_json(&self) -> Result<String> {
+        let json = serde_json::to_string(self)
+            .map_err(|e| ViewError::invalid("scene JSON", e.to_string()))?;
+        Ok(json.replace("</", "<\\/"))
+    }
+}

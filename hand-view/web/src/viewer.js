@@ -1,0 +1,477 @@
+// The page of `dexhand view`: the scene JSON of hand_view::Scene drawn with
+// three.js. Body poses come from the embedded run (computed by dexhand) or,
+// for the coordinate sliders, from the exported tree through #kinematics.
+// window.dexhandView exposes the state for the browser tests.
+
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { CSS2DObject, CSS2DRenderer } from 'three/addons/renderers/CSS2DRenderer.js';
+import { bodyPoses, chainTo, framePoses } from '#kinematics';
+import { contactAt, contactColour } from '#contacts';
+import { drawPlots } from '#plots';
+
+const scene = JSON.parse(document.getElementById('dexhand-scene').textContent);
+const { tree, motion } = scene;
+
+THREE.Object3D.DEFAULT_UP.set(0, 0, 1);
+const FINGER_COLOURS = [0xc0504d, 0x4f81bd, 0x9bbb59, 0x8064a2, 0xf79646, 0x4bacc6];
+const PALM_COLOUR = 0x9a9a9a;
+
+/** Sets a three.js object's local matrix from a 12-number pose. */
+function setPose(object, p) {
+  object.matrix.set(p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], 0, 0, 0, 1);
+  object.matrixWorldNeedsUpdate = true;
+}
+
+/** A group positioned by its own matrix only. */
+function fixedGroup(pose) {
+  const group = new THREE.Group();
+  group.matrixAutoUpdate = false;
+  if (pose) {
+    setPose(group, pose);
+  }
+  return group;
+}
+
+/** The three.js geometry of a hand_view::ViewShape. */
+function shapeGeometry(shape) {
+  switch (shape.kind) {
+    case 'capsule':
+      return new THREE.CapsuleGeometry(shape.radius, 2 * shape.half_length, 8, 24).rotateX(Math.PI / 2);
+    case 'cylinder':
+      return new THREE.CylinderGeometry(shape.radius, shape.radius, 2 * shape.half_length, 32).rotateX(Math.PI / 2);
+    case 'box': {
+      const [x, y, z] = shape.half_extents;
+      return new THREE.BoxGeometry(2 * x, 2 * y, 2 * z);
+    }
+    case 'sphere':
+      return new THREE.SphereGeometry(shape.radius, 32, 16);
+    case 'mesh': {
+      const geometry = new THREE.BufferGeometry();
+      geometry.setAttribute('position', new THREE.Float32BufferAttribute(shape.vertices, 3));
+      geometry.setIndex(shape.triangles);
+      const flat = geometry.toNonIndexed();
+      flat.computeVertexNormals();
+      return flat;
+    }
+    default:
+      throw new Error(`unknown shape kind ${shape.kind}`);
+  }
+}
+
+// Which finger each body belongs to (-1: the palm and bodies on no finger).
+const bodyFinger = tree.bodies.map(() => -1);
+scene.fingers.forEach((finger, f) => {
+  for (const body of chainTo(tree, tree.frames[finger.tip_frame].body)) {
+    if (body > 0 && bodyFinger[body] < 0) {
+      bodyFinger[body] = f;
+    }
+  }
+});
+
+// Renderer, camera, controls.
+const container = document.getElementById('view');
+const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+renderer.setPixelRatio(window.devicePixelRatio);
+container.appendChild(renderer.domElement);
+const labels = new CSS2DRenderer();
+labels.domElement.style.position = 'absolute';
+labels.domElement.style.top = '0';
+labels.domElement.style.pointerEvents = 'none';
+container.appendChild(labels.domElement);
+const world = new THREE.Scene();
+world.background = new THREE.Color(0xf4f4f4);
+world.add(new THREE.HemisphereLight(0xffffff, 0x8d8d8d, 2.0));
+const sun = new THREE.DirectionalLight(0xffffff, 2.0);
+sun.position.set(1, -1, 2);
+world.add(sun);
+const camera = new THREE.PerspectiveCamera(35, 1, 1e-3, 100);
+const controls = new OrbitControls(camera, renderer.domElement);
+
+// Bodies and their geometry.
+const bodies = tree.bodies.map(() => fixedGroup(null));
+const hand = new THREE.Group();
+bodies.forEach((body) => hand.add(body));
+world.add(hand);
+const meshes = [];
+for (const g of scene.geometries) {
+  const finger = bodyFinger[g.body];
+  const colour = finger < 0 ? PALM_COLOUR : FINGER_COLOURS[finger % FINGER_COLOURS.length];
+  const mesh = new THREE.Mesh(
+    shapeGeometry(g.shape),
+    new THREE.MeshStandardMaterial({ color: colour, roughness: 0.6, metalness: 0.05, flatShading: g.shape.kind === 'mesh' }),
+  );
+  mesh.matrixAutoUpdate = false;
+  setPose(mesh, g.placement);
+  mesh.userData.id = g.body + 1;
+  meshes.push(mesh);
+  bodies[g.body].add(mesh);
+}
+
+// Frames: every frame's axes on demand, the palm frame and labelled fingertips always.
+const frameAxes = [];
+const tipMarkers = [];
+const tipLabels = [];
+tree.frames.forEach((frame, index) => {
+  const group = fixedGroup(frame.placement);
+  bodies[frame.body].add(group);
+  const axes = new THREE.AxesHelper(0.012);
+  group.add(axes);
+  frameAxes.push(axes);
+  const finger = scene.fingers.findIndex((f) => f.tip_frame === index);
+  if (finger >= 0) {
+    const element = document.createElement('div');
+    element.className = 'tip-label';
+    element.textContent = scene.fingers[finger].name;
+    const label = new CSS2DObject(element);
+    label.center.set(-0.1, 1.2);
+    group.add(label);
+    tipLabels.push(label);
+    const marker = new THREE.Mesh(new THREE.SphereGeometry(0.0015, 12, 8), new THREE.MeshBasicMaterial({ color: 0x000000 }));
+    group.add(marker);
+    tipMarkers.push(marker);
+  }
+});
+const palmFrame = new THREE.AxesHelper(0.03);
+bodies[0].add(palmFrame);
+const palmElement = document.createElement('div');
+palmElement.className = 'tip-label';
+palmElement.textContent = `palm (${tree.bodies[0]})`;
+const palmLabel = new CSS2DObject(palmElement);
+palmFrame.add(palmLabel);
+tipLabels.push(palmLabel);
+
+// Joint axes: an arrow along each joint's axis at its joint frame.
+const jointAxes = [];
+tree.joints.forEach((joint) => {
+  const group = fixedGroup(joint.placement);
+  const arrow = new THREE.ArrowHelper(new THREE.Vector3(...joint.axis), new THREE.Vector3(), 0.02, 0xff00ff, 0.005, 0.003);
+  group.add(arrow);
+  bodies[joint.parent].add(group);
+  jointAxes.push(arrow);
+});
+
+// Objects coloured by contact, with their contact points.
+const objects = scene.objects.map((object) => {
+  const mesh = new THREE.Mesh(
+    shapeGeometry(object.shape),
+    new THREE.MeshStandardMaterial({ color: 0xffffff, roughness: 0.8, emissive: 0xffffff, emissiveIntensity: 0.25, transparent: true, opacity: 0.85 }),
+  );
+  mesh.matrixAutoUpdate = false;
+  setPose(mesh, object.pose);
+  world.add(mesh);
+  const points = new THREE.Group();
+  world.add(points);
+  return { object, mesh, points };
+});
+const contactPointGeometry = new THREE.SphereGeometry(0.0012, 10, 6);
+const contactPointMaterial = new THREE.MeshBasicMaterial({ color: 0xd00000 });
+
+// Witness points of a collision report.
+const witness = new THREE.Group();
+for (const pair of scene.witness_pairs) {
+  const colour = pair.colliding ? 0xe00000 : 0xff8c00;
+  const line = new THREE.Line(
+    new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(...pair.first), new THREE.Vector3(...pair.second)]),
+    new THREE.LineBasicMaterial({ color: colour }),
+  );
+  witness.add(line);
+  for (const p of [pair.first, pair.second]) {
+    const dot = new THREE.Mesh(contactPointGeometry, new THREE.MeshBasicMaterial({ color: colour }));
+    dot.position.set(...p);
+    witness.add(dot);
+  }
+}
+world.add(witness);
+
+// Fingertip trails of the run.
+const trails = new THREE.Group();
+const trailLines = motion
+  ? scene.fingers.map((finger, f) => {
+      const line = new THREE.Line(
+        new THREE.BufferGeometry().setFromPoints(motion.tips.map((tips) => new THREE.Vector3(...tips[f]))),
+        new THREE.LineBasicMaterial({ color: FINGER_COLOURS[f % FINGER_COLOURS.length] }),
+      );
+      line.frustumCulled = false;
+      trails.add(line);
+      return line;
+    })
+  : [];
+world.add(trails);
+
+/** Moves every body to the given world poses. */
+function showBodyPoses(poses) {
+  poses.forEach((pose, b) => setPose(bodies[b], pose));
+  world.updateMatrixWorld(true);
+}
+
+// Grid and world axes sized to the hand.
+const box = new THREE.Box3();
+function handBounds() {
+  world.updateMatrixWorld(true);
+  box.makeEmpty();
+  meshes.forEach((mesh) => box.expandByObject(mesh));
+  for (const { mesh } of objects) {
+    box.expandByObject(mesh);
+  }
+  if (box.isEmpty()) {
+    box.setFromCenterAndSize(new THREE.Vector3(), new THREE.Vector3(0.1, 0.1, 0.1));
+  }
+  return box.getBoundingSphere(new THREE.Sphere());
+}
+const state = { posture: scene.posture.slice(), sample: 0, playing: false, speed: 1, errors: [] };
+showBodyPoses(motion ? motion.body_poses[0] : bodyPoses(tree, state.posture));
+const bounds = handBounds();
+const gridSize = Math.max(0.05, Math.ceil((4 * bounds.radius) / 0.05) * 0.05);
+const grid = new THREE.GridHelper(gridSize, Math.round(gridSize / 0.01), 0xb0b0b0, 0xd8d8d8);
+grid.rotation.x = Math.PI / 2;
+grid.position.z = bounds.center.z - bounds.radius;
+const worldAxes = new THREE.AxesHelper(bounds.radius);
+world.add(grid, worldAxes);
+const viewDirection = new THREE.Vector3(1.0, -1.6, 0.9).normalize();
+const distance = bounds.radius / Math.sin(THREE.MathUtils.degToRad(camera.fov / 2)) * 1.05;
+camera.position.copy(bounds.center).addScaledVector(viewDirection, distance);
+controls.target.copy(bounds.center);
+controls.update();
+
+function render() {
+  controls.update();
+  renderer.render(world, camera);
+  labels.render(world, camera);
+}
+
+function resize() {
+  const { clientWidth: width, clientHeight: height } = container;
+  renderer.setSize(width, height);
+  labels.setSize(width, height);
+  camera.aspect = width / height;
+  camera.updateProjectionMatrix();
+  render();
+}
+window.addEventListener('resize', resize);
+
+// Display toggles.
+function toggle(id, objectsToShow) {
+  const input = document.getElementById(id);
+  const apply = () => {
+    objectsToShow.forEach((o) => {
+      o.visible = input.checked;
+    });
+    render();
+  };
+  input.addEventListener('change', apply);
+  apply();
+}
+toggle('show-frames', frameAxes);
+toggle('show-axes', jointAxes);
+toggle('show-trails', [trails]);
+toggle('show-grid', [grid, worldAxes]);
+const labelInput = document.getElementById('show-labels');
+labelInput.addEventListener('change', () => {
+  tipLabels.forEach((label) => {
+    label.element.hidden = !labelInput.checked;
+  });
+  render();
+});
+
+// Coordinate sliders (model view): the exported tree's FK at the slider values.
+const sliders = tree.coordinates.map((coordinate, i) => {
+  const row = document.createElement('label');
+  row.className = 'slider';
+  const name = document.createElement('span');
+  name.textContent = coordinate.name;
+  const input = document.createElement('input');
+  Object.assign(input, { type: 'range', min: coordinate.lower, max: coordinate.upper, step: 'any' });
+  input.value = state.posture[i];
+  input.dataset.coordinate = coordinate.name;
+  const value = document.createElement('output');
+  row.append(name, input, value);
+  document.getElementById('sliders').append(row);
+  const show = () => {
+    const v = Number(input.value);
+    value.textContent = coordinate.revolute ? `${THREE.MathUtils.radToDeg(v).toFixed(1)}°` : `${(1000 * v).toFixed(1)} mm`;
+  };
+  input.addEventListener('input', () => {
+    state.posture[i] = Number(input.value);
+    show();
+    showBodyPoses(bodyPoses(tree, state.posture));
+    render();
+  });
+  show();
+  return input;
+});
+if (motion) {
+  document.getElementById('coordinates').hidden = true;
+}
+
+// The objects panel and the contact colours at a sample.
+const objectList = document.getElementById('object-list');
+document.getElementById('objects').hidden = objects.length === 0;
+const objectItems = objects.map(({ object }) => {
+  const item = document.createElement('li');
+  objectList.append(item);
+  item.dataset.object = object.name;
+  return item;
+});
+function showContacts(sample) {
+  objects.forEach(({ object, mesh, points }, k) => {
+    const contact = contactAt(object, sample);
+    const colour = contactColour(contact.fingers.length);
+    mesh.material.color.setHex(colour);
+    mesh.material.emissive.setHex(colour);
+    points.clear();
+    for (const p of contact.points) {
+      const dot = new THREE.Mesh(contactPointGeometry, contactPointMaterial);
+      dot.position.set(...p);
+      points.add(dot);
+    }
+    const touching = contact.fingers.length ? contact.fingers.join(', ') : 'no contact';
+    objectItems[k].textContent = `${object.name}: ${touching}`;
+  });
+}
+
+// The witness list.
+const witnessList = document.getElementById('witness-list');
+document.getElementById('witness').hidden = scene.witness_pairs.length === 0;
+for (const pair of scene.witness_pairs) {
+  const item = document.createElement('li');
+  item.textContent = `${pair.label}: ${pair.distance_mm.toFixed(3)} mm${pair.colliding ? ' (colliding)' : ''}`;
+  witnessList.append(item);
+}
+
+// The run player: time slider, play/pause, speed, trails and plots.
+const timeInput = document.getElementById('time');
+const plots = document.getElementById('plots');
+function showSample(sample) {
+  state.sample = sample;
+  showBodyPoses(motion.body_poses[sample]);
+  trailLines.forEach((line) => line.geometry.setDrawRange(0, sample + 1));
+  timeInput.value = sample;
+  document.getElementById('time-label').textContent = `t = ${motion.time[sample].toFixed(3)} s`;
+  showContacts(sample);
+  drawPlots(plots, motion, tree.coordinates, sample);
+  render();
+}
+if (motion) {
+  document.getElementById('player').hidden = false;
+  plots.hidden = false;
+  plots.width = plots.clientWidth;
+  plots.height = plots.clientHeight;
+  timeInput.max = motion.time.length - 1;
+  timeInput.addEventListener('input', () => {
+    state.playing = false;
+    showSample(Number(timeInput.value));
+  });
+  const playButton = document.getElementById('play');
+  document.getElementById('speed').addEventListener('change', (event) => {
+    state.speed = Number(event.target.value);
+  });
+  let clock = null;
+  const step = (now) => {
+    if (!state.playing) {
+      playButton.textContent = 'play';
+      return;
+    }
+    const elapsed = clock === null ? 0 : ((now - clock) / 1000) * state.speed;
+    clock = now;
+    const t = motion.time[state.sample] + elapsed;
+    let sample = state.sample;
+    while (sample + 1 < motion.time.length && motion.time[sample + 1] <= t) {
+      sample += 1;
+    }
+    showSample(sample);
+    if (sample + 1 >= motion.time.length) {
+      state.playing = false;
+    }
+    requestAnimationFrame(step);
+  };
+  playButton.addEventListener('click', () => {
+    state.playing = !state.playing;
+    if (state.playing) {
+      if (state.sample + 1 >= motion.time.length) {
+        state.sample = 0;
+      }
+      clock = null;
+      playButton.textContent = 'pause';
+      requestAnimationFrame(step);
+    }
+  });
+}
+
+/** The id of each pixel (body index + 1, 0 for the background) of a render with the helpers hidden. */
+function idBuffer() {
+  const size = renderer.getDrawingBufferSize(new THREE.Vector2());
+  const target = new THREE.WebGLRenderTarget(size.x, size.y);
+  const materials = meshes.map((mesh) => mesh.material);
+  meshes.forEach((mesh) => {
+    const id = mesh.userData.id;
+    mesh.material = new THREE.MeshBasicMaterial({ color: new THREE.Color().setRGB((id % 256) / 255, Math.floor(id / 256) / 255, 0, THREE.LinearSRGBColorSpace) });
+  });
+  const hidden = [grid, worldAxes, ...frameAxes, ...jointAxes, ...tipMarkers, trails, witness, palmFrame, ...objects.flatMap((o) => [o.mesh, o.points])];
+  const visible = hidden.map((o) => o.visible);
+  hidden.forEach((o) => {
+    o.visible = false;
+  });
+  const background = world.background;
+  world.background = new THREE.Color(0x000000);
+  renderer.setRenderTarget(target);
+  renderer.render(world, camera);
+  const pixels = new Uint8Array(4 * size.x * size.y);
+  renderer.readRenderTargetPixels(target, 0, 0, size.x, size.y, pixels);
+  renderer.setRenderTarget(null);
+  world.background = background;
+  hidden.forEach((o, k) => {
+    o.visible = visible[k];
+  });
+  meshes.forEach((mesh, k) => {
+    mesh.material.dispose();
+    mesh.material = materials[k];
+  });
+  target.dispose();
+  render();
+  const ids = new Uint16Array(size.x * size.y);
+  for (let row = 0; row < size.y; row++) {
+    for (let x = 0; x < size.x; x++) {
+      const source = 4 * ((size.y - 1 - row) * size.x + x);
+      ids[row * size.x + x] = pixels[source] + 256 * pixels[source + 1];
+    }
+  }
+  return { width: size.x, height: size.y, ids: Array.from(ids) };
+}
+
+/** Pixel coordinates (drawing-buffer pixels, top-left origin) of world points. */
+function project(points) {
+  const size = renderer.getDrawingBufferSize(new THREE.Vector2());
+  return points.map((p) => {
+    const v = new THREE.Vector3(...p).project(camera);
+    return [((v.x + 1) / 2) * size.x, ((1 - v.y) / 2) * size.y];
+  });
+}
+
+/** The world pose (12 numbers) of every named frame as shown. */
+function shownFramePoses() {
+  const poses = bodies.map((body) => {
+    const e = body.matrix.elements;
+    return [e[0], e[4], e[8], e[12], e[1], e[5], e[9], e[13], e[2], e[6], e[10], e[14]];
+  });
+  return framePoses(tree, poses);
+}
+
+window.addEventListener('error', (event) => state.errors.push(String(event.message)));
+resize();
+if (motion) {
+  showSample(0);
+} else {
+  showContacts(0);
+}
+window.dexhandView = {
+  ready: true,
+  state,
+  sliders,
+  render,
+  idBuffer,
+  project,
+  framePoses: shownFramePoses,
+  objectColours: () => objects.map(({ mesh }) => mesh.material.color.getHex()),
+  contactFingers: () => objects.map(({ object }) => contactAt(object, state.sample).fingers),
+};
