@@ -561,6 +561,11 @@ fn demo_runs_and_writes_its_workspace_png() {
         "400",
     ]);
     assert_eq!(png_size(&dir.join("seed_hand_workspace.png")), (1800, 720));
+    let view = std::fs::read_to_string(dir.join("seed_hand_view.html")).unwrap();
+    assert!(
+        view.contains("https://cdn.jsdelivr.net/npm/three@"),
+        "the demo's view loads three.js from its CDN"
+    );
     for fmu in ["seed_finger_pd.fmu", "seed_hand_pd.fmu"] {
         let bytes = std::fs::read(dir.join(fmu)).unwrap();
         assert_eq!(&bytes[..4], b"PK\x03\x04", "{fmu} is not a zip archive");

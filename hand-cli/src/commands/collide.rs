@@ -2,15 +2,18 @@
 
 use hand_kinematics::Pose;
 use std::io::Write;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 use hand_kinematics::collision::{CollisionModel, CollisionOptions, CollisionReport, PairDistance};
 use hand_kinematics::{forward_kinematics, Data, Model, Shape};
 use nalgebra::{Point3, Vector3};
 
+use crate::commands::view::{write_page, PageArgs};
 use crate::commands::{load_model, parse_configuration, parse_list};
 use crate::error::{CliError, CliResult};
 use crate::output::{CollisionSummary, PairRecord};
+use hand_view::SceneObject;
 
 /// Arguments of `dexhand collide`.
 #[derive(Debug, Args)]
@@ -40,22 +43,18 @@ pub struct CollideArgs {
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
-}
-
-/// An obstacle parsed from `--object`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ObjectSpec {
-    /// Name used in the report (`sphere1`, `box2`, …: kind and 1-based position).
-    pub name: String,
-    /// The shape, SI units.
-    pub shape: Shape,
-    /// World pose of its centre.
-    pub pose: Pose,
+    /// Also write a 3D view of the posture, the objects and the --top
+    /// closest pairs with their witness points to this HTML file.
+    #[arg(long)]
+    pub view: Option<PathBuf>,
+    /// Where the view's three.js comes from.
+    #[command(flatten)]
+    pub page: PageArgs,
 }
 
 /// Parses the `index`-th (0-based) `--object` value: `sphere:x,y,z,r` or
 /// `box:x,y,z,hx,hy,hz`, all in millimetres.
-pub fn parse_object(index: usize, spec: &str) -> CliResult<ObjectSpec> {
+pub fn parse_object(index: usize, spec: &str) -> CliResult<SceneObject> {
     let argument = format!("--object `{spec}`");
     let (kind, numbers) = spec.split_once(':').ok_or_else(|| {
         CliError::argument(
@@ -96,7 +95,7 @@ pub fn parse_object(index: usize, spec: &str) -> CliResult<ObjectSpec> {
             half_extents: Vector3::new(mm(v[3]), mm(v[4]), mm(v[5])),
         },
     };
-    Ok(ObjectSpec {
+    Ok(SceneObject {
         name: format!("{kind}{}", index + 1),
         shape,
         pose: Pose::translation(mm(v[0]), mm(v[1]), mm(v[2])),
@@ -122,7 +121,7 @@ pub struct Scene {
     /// Collision tolerance ε (mm).
     pub tolerance_mm: f64,
     /// Obstacles.
-    pub objects: Vec<ObjectSpec>,
+    pub objects: Vec<SceneObject>,
     /// Geometry pairs (by name) removed from the default pairs.
     pub ignored: Vec<(String, String)>,
 }
@@ -154,6 +153,9 @@ pub fn run(args: &CollideArgs, out: &mut dyn Write) -> CliResult<()> {
         ignored,
     };
     let summary = check_collisions(&model, &q, &scene, args.top)?;
+    if let Some(path) = &args.view {
+        write_view(&model, &scene, &summary, &args.page, path)?;
+    }
     if args.json {
         let text = serde_json::to_string_pretty(&summary).map_err(std::io::Error::other)?;
         writeln!(out, "{text}")?;
@@ -161,6 +163,39 @@ pub fn run(args: &CollideArgs, out: &mut dyn Write) -> CliResult<()> {
         write_summary(&summary, out)?;
     }
     Ok(())
+}
+
+/// The 3D view of a collision report: the posture, the objects coloured by
+/// contact and the closest pairs' witness points.
+fn write_view(
+    model: &Model,
+    scene: &Scene,
+    summary: &CollisionSummary,
+    page: &PageArgs,
+    path: &Path,
+) -> CliResult<()> {
+    let mut view = hand_view::Scene::new(model)?;
+    view.set_posture(model, &summary.q)?;
+    view.add_objects(model, &scene.objects, 1e-3 * scene.tolerance_mm)?;
+    let metres = |p: &[f64; 3]| p.map(|v| 1e-3 * v);
+    view.add_witness_pairs(
+        summary
+            .closest
+            .iter()
+            .map(|p| hand_view::WitnessPair {
+                label: format!(
+                    "{} – {}",
+                    side(&p.first, &p.first_finger),
+                    side(&p.second, &p.second_finger)
+                ),
+                distance_mm: p.distance_mm,
+                first: metres(&p.witness_first_mm),
+                second: metres(&p.witness_second_mm),
+                colliding: p.colliding,
+            })
+            .collect(),
+    )?;
+    write_page(&view, page, path)
 }
 
 fn record(collision: &CollisionModel, pair: &PairDistance) -> CliResult<PairRecord> {

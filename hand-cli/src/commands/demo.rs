@@ -6,7 +6,9 @@
 //! colliding one (index and middle crossed); then the two FMUs of the seed
 //! finger and the seed hand with their PD controller
 //! (`<out-dir>/seed_finger_pd.fmu`, `<out-dir>/seed_hand_pd.fmu`, FMI 2.0),
-//! as `dexhand fmu build MODEL --controller pd` writes them.
+//! as `dexhand fmu build MODEL --controller pd` writes them; and
+//! `<out-dir>/seed_hand_view.html`, the 3D view of the hand at the
+//! half-closed posture (three.js from its CDN).
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -22,6 +24,7 @@ use crate::commands::collide::{check_collisions, write_summary, Scene};
 use crate::commands::fk::{fk_report, write_pose_table};
 use crate::commands::fmu::{run_build, ControllerArg, FmuBuildArgs};
 use crate::commands::info::{total_mass, write_joints};
+use crate::commands::view::{write_page, PageArgs};
 use crate::commands::workspace::{palm_outline, sample_clouds, write_workspace_summary};
 use crate::error::{CliError, CliResult};
 use crate::plot::plot_workspace;
@@ -327,6 +330,17 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
         };
         run_build(&fmu, out)?;
     }
+
+    section(out, "3D view")?;
+    let view = args.out_dir.join("seed_hand_view.html");
+    let mut scene = hand_view::Scene::new(&model)?;
+    scene.set_posture(&model, &postures[1].1)?;
+    write_page(&scene, &PageArgs::default(), &view)?;
+    writeln!(
+        out,
+        "wrote {} (half-closed posture; three.js from its CDN, `dexhand view --inline-js` for an offline page)",
+        view.display()
+    )?;
     writeln!(out)?;
     writeln!(out, "wrote {}", png.display())?;
     Ok(())

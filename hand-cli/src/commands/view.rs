@@ -137,14 +137,7 @@ pub fn parse_objects(specs: &[String]) -> CliResult<Vec<SceneObject>> {
     specs
         .iter()
         .enumerate()
-        .map(|(i, s)| {
-            let o = parse_object(i, s)?;
-            Ok(SceneObject {
-                name: o.name,
-                shape: o.shape,
-                pose: o.pose,
-            })
-        })
+        .map(|(i, s)| parse_object(i, s))
         .collect()
 }
 

@@ -1,0 +1,230 @@
+//! `dexhand view` and `collide --view`: the page of every test model, the
+//! run of `dexhand simulate` from its JSON and its CSV, clean failures on
+//! bad input. (The pages themselves are rendered by the browser tests of
+//! hand-view/web.)
+
+mod common;
+
+use common::{fails, ok, scratch};
+use serde_json::Value;
+
+/// The scene JSON embedded in a page.
+fn scene_of(page: &str) -> Value {
+    let start = page
+        .find(r#"<script type="application/json" id="dexhand-scene">"#)
+        .unwrap();
+    let body = &page[start..];
+    let body = &body[body.find('>').unwrap() + 1..body.find("</script>").unwrap()];
+    serde_json::from_str(&body.replace("<\\/", "</")).unwrap()
+}
+
+fn view(args: &[&str], dir: &std::path::Path, name: &str) -> Value {
+    let path = dir.join(name);
+    let mut all = vec!["view"];
+    all.extend_from_slice(args);
+    all.extend(["-o", path.to_str().unwrap()]);
+    ok(&all);
+    scene_of(&std::fs::read_to_string(path).unwrap())
+}
+
+#[test]
+fn every_test_model_gets_a_page_with_its_tree_and_geometry() {
+    let dir = scratch("models");
+    for entry in dexhand_tests::TEST_MODELS {
+        let source = dexhand_tests::model_source(entry).unwrap();
+        let model = hand_kinematics::builtin::load(&source).unwrap();
+        let scene = view(&[&source], &dir, "page.html");
+        let tree = &scene["tree"];
+        assert_eq!(
+            tree["bodies"].as_array().unwrap().len(),
+            model.nj() + 1,
+            "{entry}"
+        );
+        assert_eq!(
+            tree["coordinates"].as_array().unwrap().len(),
+            model.nq(),
+            "{entry}"
+        );
+        assert_eq!(
+            tree["frames"].as_array().unwrap().len(),
+            model.frames().len(),
+            "{entry}"
+        );
+        assert_eq!(
+            scene["geometries"].as_array().unwrap().len(),
+            model.geometries().len(),
+            "{entry}"
+        );
+        assert_eq!(
+            scene["fingers"].as_array().unwrap().len(),
+            model.fingers().len(),
+            "{entry}"
+        );
+        assert!(scene["motion"].is_null(), "{entry}");
+    }
+}
+
+#[test]
+fn a_run_reads_the_same_from_json_and_csv_and_ends_at_its_last_posture() {
+    let dir = scratch("run");
+    let (json, csv) = (dir.join("run.json"), dir.join("run.csv"));
+    ok(&[
+        "simulate",
+        "seed_hand",
+        "--duration",
+        "0.2",
+        "--target",
+        "0,0.6,0.4,0.3,0,0.8,0.6,0.4,0,0.8,0.6,0.4,0,0.8,0.6,0.4,0,0.8,0.6,0.4",
+        "--kp",
+        "0.5",
+        "--kd",
+        "0.01",
+        "--json",
+        json.to_str().unwrap(),
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    let from_json = view(
+        &[
+            "seed_hand",
+            "--run",
+            json.to_str().unwrap(),
+            "--max-samples",
+            "50",
+        ],
+        &dir,
+        "j.html",
+    );
+    let from_csv = view(
+        &[
+            "seed_hand",
+            "--run",
+            csv.to_str().unwrap(),
+            "--max-samples",
+            "50",
+        ],
+        &dir,
+        "c.html",
+    );
+    assert_eq!(from_json, from_csv);
+    let run =
+        hand_dynamics::Trajectory::from_json(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let motion = &from_json["motion"];
+    let last: Vec<f64> = serde_json::from_value(motion["q"][49].clone()).unwrap();
+    assert_eq!(last, run.q[run.len() - 1]);
+    assert_eq!(
+        motion["time"][49].as_f64().unwrap(),
+        run.time[run.len() - 1]
+    );
+    let plotted = view(
+        &[
+            "seed_hand",
+            "--run",
+            json.to_str().unwrap(),
+            "--plot",
+            "index_j2,thumb_j1",
+        ],
+        &dir,
+        "p.html",
+    );
+    assert_eq!(plotted["motion"]["plotted"], serde_json::json!([5, 0]));
+}
+
+#[test]
+fn collide_view_shows_the_closest_pairs_and_colours_a_touched_object() {
+    let dir = scratch("collide");
+    let page = dir.join("v.html");
+    // The index tip of seed_hand at neutral is at (x, y, z) mm; a ball on it.
+    let fk: Value = serde_json::from_str(&ok(&["fk", "seed_hand", "--json"])).unwrap();
+    let tip = &fk["fingertips"][1]["position_mm"];
+    let ball = format!("sphere:{},{},{},4", tip[0], tip[1], tip[2]);
+    ok(&[
+        "collide",
+        "seed_hand",
+        "--top",
+        "4",
+        "--object",
+        &ball,
+        "--view",
+        page.to_str().unwrap(),
+    ]);
+    let scene = scene_of(&std::fs::read_to_string(page).unwrap());
+    assert_eq!(scene["witness_pairs"].as_array().unwrap().len(), 4);
+    assert_eq!(
+        scene["objects"][0]["contacts"][0]["fingers"],
+        serde_json::json!(["index"])
+    );
+}
+
+#[test]
+fn bad_view_input_fails_naming_the_item() {
+    let dir = scratch("bad");
+    let out = dir.join("v.html");
+    let out = out.to_str().unwrap();
+    let other = dir.join("finger.json");
+    ok(&[
+        "simulate",
+        "seed_finger",
+        "--duration",
+        "0.01",
+        "--json",
+        other.to_str().unwrap(),
+    ]);
+    fails(
+        &[
+            "view",
+            "seed_hand",
+            "--run",
+            other.to_str().unwrap(),
+            "-o",
+            out,
+        ],
+        &["finger.json", "coordinates"],
+    );
+    fails(
+        &["view", "seed_hand", "--run", "no_such_run.csv", "-o", out],
+        &["no_such_run.csv"],
+    );
+    let broken = dir.join("broken.csv");
+    std::fs::write(&broken, "time,q_a\n0,1\n").unwrap();
+    fails(
+        &[
+            "view",
+            "seed_finger",
+            "--run",
+            broken.to_str().unwrap(),
+            "-o",
+            out,
+        ],
+        &["broken.csv", "line 1"],
+    );
+    fails(
+        &[
+            "view",
+            "seed_finger",
+            "--run",
+            other.to_str().unwrap(),
+            "--plot",
+            "nope",
+            "-o",
+            out,
+        ],
+        &["--plot", "nope"],
+    );
+    fails(
+        &[
+            "view",
+            "seed_finger",
+            "--inline-js",
+            "--three-dir",
+            "no_such_dir",
+            "-o",
+            out,
+        ],
+        &["no_such_dir", "npm ci"],
+    );
+    fails(
+        &["view", "seed_finger", "--object", "cone:0,0,0,1", "-o", out],
+        &["--object", "cone"],
+    );
+}
