@@ -2,8 +2,11 @@
 # Runs every check of the project: formatting, clippy (warnings are errors),
 # the whole test suite in release mode, the FMU checks with fmpy (which
 # scripts/fmu/check_fmus.sh installs into a virtualenv under target/) and
-# the fmpy examples of examples/fmu/ (matplotlib into the same venv).
-# Installs nothing system-wide.
+# the fmpy examples of examples/fmu/ (matplotlib into the same venv), and
+# the 3D view's lint and browser tests (scripts/view/browser_tests.sh, which
+# installs Debian's chromium with apt-get when it is missing and the npm
+# packages of hand-view/web with `npm ci`). Nothing else is installed
+# system-wide.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -25,3 +28,6 @@ echo "== FMUs: build, check_fmu.py, fmpy against the Rust simulator"
 
 echo "== FMU examples: a q_ref step in fmpy (PNG), two FMUs co-simulated"
 ./examples/fmu/run.sh
+
+echo "== 3D view: eslint, unit tests, pages rendered in headless Chromium"
+./scripts/view/browser_tests.sh

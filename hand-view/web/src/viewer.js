@@ -398,16 +398,28 @@ if (motion) {
   });
 }
 
-/** The id of each pixel (body index + 1, 0 for the background) of a render with the helpers hidden. */
-function idBuffer() {
+/** Id of object k in the id buffer (body ids are body index + 1). */
+const OBJECT_ID = 0xf000;
+
+/**
+ * The id of each pixel of a flat render with the helpers hidden: body index
+ * + 1 for the hand, OBJECT_ID + k for object k when `withObjects` (else the
+ * objects are hidden), 0 for the background. Rows top to bottom.
+ */
+function idBuffer({ withObjects = false } = {}) {
   const size = renderer.getDrawingBufferSize(new THREE.Vector2());
   const target = new THREE.WebGLRenderTarget(size.x, size.y);
-  const materials = meshes.map((mesh) => mesh.material);
-  meshes.forEach((mesh) => {
-    const id = mesh.userData.id;
-    mesh.material = new THREE.MeshBasicMaterial({ color: new THREE.Color().setRGB((id % 256) / 255, Math.floor(id / 256) / 255, 0, THREE.LinearSRGBColorSpace) });
+  const flat = (id) => new THREE.MeshBasicMaterial({ color: new THREE.Color().setRGB((id % 256) / 255, Math.floor(id / 256) / 255, 0, THREE.LinearSRGBColorSpace) });
+  const coloured = [...meshes.map((mesh) => [mesh, mesh.userData.id]), ...objects.map((o, k) => [o.mesh, OBJECT_ID + k])];
+  const materials = coloured.map(([mesh, id]) => {
+    const material = mesh.material;
+    mesh.material = flat(id);
+    return material;
   });
-  const hidden = [grid, worldAxes, ...frameAxes, ...jointAxes, ...tipMarkers, trails, witness, palmFrame, ...objects.flatMap((o) => [o.mesh, o.points])];
+  const hidden = [grid, worldAxes, ...frameAxes, ...jointAxes, ...tipMarkers, trails, witness, palmFrame, ...objects.map((o) => o.points)];
+  if (!withObjects) {
+    hidden.push(...objects.map((o) => o.mesh));
+  }
   const visible = hidden.map((o) => o.visible);
   hidden.forEach((o) => {
     o.visible = false;
@@ -423,20 +435,20 @@ function idBuffer() {
   hidden.forEach((o, k) => {
     o.visible = visible[k];
   });
-  meshes.forEach((mesh, k) => {
+  coloured.forEach(([mesh], k) => {
     mesh.material.dispose();
     mesh.material = materials[k];
   });
   target.dispose();
   render();
-  const ids = new Uint16Array(size.x * size.y);
+  const ids = new Array(size.x * size.y);
   for (let row = 0; row < size.y; row++) {
     for (let x = 0; x < size.x; x++) {
       const source = 4 * ((size.y - 1 - row) * size.x + x);
       ids[row * size.x + x] = pixels[source] + 256 * pixels[source + 1];
     }
   }
-  return { width: size.x, height: size.y, ids: Array.from(ids) };
+  return { width: size.x, height: size.y, ids, objectId: OBJECT_ID };
 }
 
 /** Pixel coordinates (drawing-buffer pixels, top-left origin) of world points. */

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Usage: scripts/view/browser_tests.sh
+# The checks of the 3D view's front end (hand-view/web): its lint (eslint)
+# and its tests (node --test): unit tests of the page's modules, and browser
+# tests that render the pages of the built `dexhand` (target/release, or
+# $DEXHAND_BIN) in headless Chromium with software WebGL (the flags are
+# documented in hand-view/web/test/harness.js). Screenshots and pages are
+# kept in target/view-tests/.
+#
+# Installs what is missing first: Debian's chromium and Node.js (apt-get;
+# playwright-core drives /usr/bin/chromium and never downloads a browser),
+# then the pinned npm packages of hand-view/web/package-lock.json (`npm ci`
+# into hand-view/web/node_modules).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+
+missing=()
+command -v "${CHROMIUM:-chromium}" >/dev/null || missing+=(chromium)
+command -v npm >/dev/null || missing+=(nodejs npm)
+if ((${#missing[@]})); then
+    echo "installing ${missing[*]} (apt-get)"
+    apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null
+fi
+
+cd hand-view/web
+npm ci --no-audit --no-fund --loglevel=error
+npm run --silent lint
+npm test
