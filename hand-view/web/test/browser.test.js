@@ -109,6 +109,7 @@ test('the rendered hand covers the pixels where dexhand fk projects each fingert
       distal: nearestPixel(buffer, pixels[f][0], pixels[f][1], links(finger).slice(-1), 12),
     }));
     await screenshot(page, `tips-${nameOf(model)}`);
+    await page.screenshot({ path: path.join(ARTEFACTS, `tips-${nameOf(model)}-page.png`) });
     const named = fingers.map((finger, f) => `${finger.name} ${offsets[f].finger.toFixed(1)} (${offsets[f].distal.toFixed(1)})`);
     t.diagnostic(`${nameOf(model)}: px from each projected tip to its finger (to its distal link): ${named.join(', ')}`);
     offsets.forEach((offset, f) => assert.ok(offset.finger <= 1, `${nameOf(model)} ${fingers[f].name}: its finger is ${offset.finger} px from the projected tip`));
@@ -172,6 +173,7 @@ test('the end of the time slider shows the run\'s final pose and its contact col
   assert.deepEqual(shown.fingers[0], ['index']);
   assert.deepEqual([...shown.fingers[1]].sort(), ['middle', 'ring']);
   const end = await screenshot(page, 'run-end');
+  await page.screenshot({ path: path.join(ARTEFACTS, 'run-end-page.png') });
   const endIds = await idBuffer(page, true);
   const [one, several] = [0, 1].map((k) => medianColour(end, endIds, endIds.objectId + k));
   assert.ok(isYellow(one), `one finger on ball 1: yellow, got ${one}`);
