@@ -1,4 +1,5 @@
-//! The error type of `hand-view`.
+//! The error type of `hand-view` (a file that cannot be read is a
+//! [`KinematicsError::Io`]).
 
 use hand_kinematics::KinematicsError;
 use thiserror::Error;
@@ -16,16 +17,6 @@ pub enum ViewError {
         what: String,
         /// Why it is rejected.
         reason: String,
-    },
-    /// A file the page needs could not be read.
-    #[error("cannot read {what} `{path}`: {message}")]
-    Read {
-        /// What the file is for.
-        what: String,
-        /// Its path.
-        path: String,
-        /// The operating system's message, or what to do about it.
-        message: String,
     },
 }
 

@@ -11,6 +11,8 @@ use std::path::PathBuf;
 use base64::Engine;
 use sha2::{Digest, Sha384};
 
+use hand_kinematics::KinematicsError;
+
 use crate::error::{Result, ViewError};
 
 /// The three.js release the page is written for.
@@ -91,10 +93,11 @@ pub fn integrity_of(bytes: &[u8]) -> String {
 /// pinned release's (its hash differs).
 pub fn read_installed(package_dir: &std::path::Path, file: &ThreeFile) -> Result<String> {
     let path = package_dir.join(file.path);
-    let read_error = |message: String| ViewError::Read {
-        what: format!("three.js {THREE_VERSION} file"),
-        path: path.display().to_string(),
-        message,
+    let read_error = |message: String| {
+        ViewError::Kinematics(KinematicsError::Io {
+            path: path.display().to_string(),
+            message: format!("three.js {THREE_VERSION} file: {message}"),
+        })
     };
     let bytes = std::fs::read(&path).map_err(|e| {
         read_error(format!(

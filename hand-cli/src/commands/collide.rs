@@ -10,7 +10,7 @@ use hand_kinematics::{forward_kinematics, Data, Model, Shape};
 use nalgebra::{Point3, Vector3};
 
 use crate::commands::view::{write_page, PageArgs};
-use crate::commands::{load_model, parse_configuration, parse_list};
+use crate::commands::{load_model, parse_list, PostureArgs};
 use crate::error::{CliError, CliResult};
 use crate::output::{CollisionSummary, PairRecord};
 use hand_view::SceneObject;
@@ -20,12 +20,9 @@ use hand_view::SceneObject;
 pub struct CollideArgs {
     /// Built-in model name, D-H hand file (.toml/.json) or .urdf.
     pub model: String,
-    /// Posture: nq comma-separated values (rad / m), neutral posture if absent.
-    #[arg(long, allow_hyphen_values = true)]
-    pub q: Option<String>,
-    /// Read revolute coordinates of --q in degrees.
-    #[arg(long)]
-    pub deg: bool,
+    /// The posture (--q, --deg).
+    #[command(flatten)]
+    pub posture: PostureArgs,
     /// Collision tolerance ε in mm: a pair collides when its distance d < ε.
     #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
     pub tolerance_mm: f64,
@@ -129,7 +126,7 @@ pub struct Scene {
 /// Runs the check and prints the report.
 pub fn run(args: &CollideArgs, out: &mut dyn Write) -> CliResult<()> {
     let model = load_model(&args.model)?;
-    let q = parse_configuration(&model, args.q.as_deref(), args.deg)?;
+    let q = args.posture.posture(&model)?;
     if !(args.tolerance_mm.is_finite() && args.tolerance_mm >= 0.0) {
         return Err(CliError::argument(
             "--tolerance-mm",

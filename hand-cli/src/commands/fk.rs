@@ -5,7 +5,7 @@ use std::io::Write;
 use clap::Args;
 use hand_kinematics::{forward_kinematics, Data, Model};
 
-use crate::commands::{load_model_with, parse_configuration, ModelOptions};
+use crate::commands::{load_model_with, ModelOptions, PostureArgs};
 use crate::error::CliResult;
 use crate::output::{FkReport, PoseRecord};
 
@@ -17,12 +17,9 @@ pub struct FkArgs {
     /// Fingertip overrides and mesh strictness.
     #[command(flatten)]
     pub model_options: ModelOptions,
-    /// Posture: nq comma-separated values (rad / m), neutral posture if absent.
-    #[arg(long, allow_hyphen_values = true)]
-    pub q: Option<String>,
-    /// Read revolute coordinates of --q in degrees.
-    #[arg(long)]
-    pub deg: bool,
+    /// The posture (--q, --deg).
+    #[command(flatten)]
+    pub posture: PostureArgs,
     /// Also print every named frame, not only the fingertips.
     #[arg(long)]
     pub all_frames: bool,
@@ -34,7 +31,7 @@ pub struct FkArgs {
 /// Runs forward kinematics and prints the fingertip (and frame) poses.
 pub fn run(args: &FkArgs, out: &mut dyn Write) -> CliResult<()> {
     let model = load_model_with(&args.model, &args.model_options)?;
-    let q = parse_configuration(&model, args.q.as_deref(), args.deg)?;
+    let q = args.posture.posture(&model)?;
     let report = fk_report(&model, &q, args.all_frames)?;
     if args.json {
         writeln!(

@@ -72,6 +72,24 @@ pub fn load_model_with(name: &str, options: &ModelOptions) -> CliResult<Model> {
     Ok(model)
 }
 
+/// The posture a command works at: `--q` (neutral when absent) and `--deg`.
+#[derive(Debug, Clone, Default, Args)]
+pub struct PostureArgs {
+    /// Posture: nq comma-separated values (rad / m), neutral posture if absent.
+    #[arg(long, allow_hyphen_values = true)]
+    pub q: Option<String>,
+    /// Read revolute coordinates of --q in degrees.
+    #[arg(long)]
+    pub deg: bool,
+}
+
+impl PostureArgs {
+    /// The posture of `model` these arguments give ([`parse_configuration`]).
+    pub fn posture(&self, model: &Model) -> CliResult<Vec<f64>> {
+        parse_configuration(model, self.q.as_deref(), self.deg)
+    }
+}
+
 /// Parses a comma-separated list of numbers given to `argument`
 /// (`"0.1, -0.2,0"` → `[0.1, −0.2, 0]`); `nan`/`inf` parse and are rejected
 /// later by the model's finiteness check.

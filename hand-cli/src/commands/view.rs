@@ -12,7 +12,7 @@ use hand_kinematics::Model;
 use hand_view::{page_html, Motion, MotionOptions, Scene, SceneObject, ThreeSource};
 
 use crate::commands::collide::parse_object;
-use crate::commands::{load_model_with, parse_configuration, read_text, write_text, ModelOptions};
+use crate::commands::{load_model_with, read_text, write_text, ModelOptions, PostureArgs};
 use crate::error::{CliError, CliResult};
 
 /// Where the page gets three.js (shared by `view` and `collide --view`).
@@ -48,14 +48,11 @@ pub struct ViewArgs {
     /// Fingertip overrides and mesh strictness.
     #[command(flatten)]
     pub model_options: ModelOptions,
-    /// Posture the sliders start at: nq comma-separated values (neutral if absent).
-    #[arg(long, allow_hyphen_values = true)]
-    pub q: Option<String>,
-    /// Read revolute coordinates of --q in degrees.
-    #[arg(long)]
-    pub deg: bool,
+    /// The posture (--q, --deg).
+    #[command(flatten)]
+    pub posture: PostureArgs,
     /// A run of `dexhand simulate` to play: its --json or --csv file.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "q")]
     pub run: Option<PathBuf>,
     /// Coordinates plotted under the view, by name, comma-separated
     /// (default: the four that move the most).
@@ -156,12 +153,7 @@ pub fn run(args: &ViewArgs, out: &mut dyn Write) -> CliResult<()> {
         ));
     }
     let mut scene = Scene::new(&model)?;
-    if args.q.is_some() {
-        scene.set_posture(
-            &model,
-            &parse_configuration(&model, args.q.as_deref(), args.deg)?,
-        )?;
-    }
+    scene.set_posture(&model, &args.posture.posture(&model)?)?;
     if let Some(path) = &args.run {
         let run = read_run(&model, path)?;
         let options = MotionOptions {
