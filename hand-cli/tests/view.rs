@@ -64,6 +64,63 @@ fn every_test_model_gets_a_page_with_its_tree_and_geometry() {
     }
 }
 
+/// A one-joint URDF in `dir` whose palm has a box visual 50 mm along x and
+/// a sphere collision at the origin, and whose tip has an OBJ visual.
+fn urdf_with_visuals(dir: &std::path::Path) -> std::path::PathBuf {
+    std::fs::write(
+        dir.join("tip.obj"),
+        "v 0 0 0\nv 0.01 0 0\nv 0 0.01 0\nv 0 0 0.01\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n",
+    )
+    .unwrap();
+    let urdf = dir.join("visual_hand.urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="visual_hand">
+          <link name="palm">
+            <visual><origin xyz="0.05 0 0"/><geometry><box size="0.03 0.03 0.03"/></geometry></visual>
+            <collision><geometry><sphere radius="0.01"/></geometry></collision>
+          </link>
+          <link name="tip"><visual><origin xyz="0 0 0.02"/><geometry><mesh filename="tip.obj"/></geometry></visual></link>
+          <joint name="j" type="revolute"><parent link="palm"/><child link="tip"/><origin xyz="0 0 0.02"/>
+            <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+        </robot>"#,
+    )
+    .unwrap();
+    urdf
+}
+
+#[test]
+fn a_urdf_s_visuals_are_drawn_and_missing_ones_leave_the_collision_geometry() {
+    let dir = scratch("visuals");
+    let urdf = urdf_with_visuals(&dir);
+    let scene = view(&[urdf.to_str().unwrap()], &dir, "v.html");
+    let visuals = scene["visuals"].as_array().unwrap();
+    assert_eq!(visuals.len(), 2);
+    assert_eq!(
+        (
+            visuals[0]["body"].as_u64(),
+            visuals[0]["placement"][3].as_f64()
+        ),
+        (Some(0), Some(0.05))
+    );
+    assert_eq!(visuals[1]["body"].as_u64(), Some(1));
+    assert_eq!(
+        visuals[1]["shape"]["triangles"].as_array().unwrap().len(),
+        12
+    );
+    let allegro = dexhand_tests::model_source("allegro_hand/allegro_hand_right.urdf").unwrap();
+    let page = dir.join("a.html");
+    let output = common::dexhand(&["view", &allegro, "-o", page.to_str().unwrap()]);
+    assert!(output.status.success());
+    let warning = common::stderr(&output);
+    assert!(
+        warning.contains("21 of the 21 visuals") && warning.contains("base_link.obj"),
+        "{warning}"
+    );
+    let scene = scene_of(&std::fs::read_to_string(page).unwrap());
+    assert!(scene["visuals"].as_array().unwrap().is_empty());
+}
+
 #[test]
 fn a_run_reads_the_same_from_json_and_csv_and_ends_at_its_last_posture() {
     let dir = scratch("run");

@@ -48,6 +48,8 @@ use nalgebra::{Matrix3, Rotation3, Translation3, Vector3};
 use crate::error::{check_finite, KinematicsError, Result};
 use crate::fingertip::estimate_tip;
 use crate::frame::FrameKind;
+
+pub mod visual;
 use crate::geometry::{Geometry, Shape};
 use crate::inertia::LinkInertia;
 use crate::joint::{JointDynamics, JointKind, JointLimits};
@@ -100,14 +102,7 @@ impl Model {
     /// }
     /// ```
     pub fn from_urdf_file_with(path: &Path, options: &UrdfOptions) -> Result<UrdfLoad> {
-        let xml = std::fs::read_to_string(path).map_err(|e| KinematicsError::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
-        let dir = match path.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
+        let (xml, dir) = read_urdf_file(path)?;
         Model::from_urdf_str_with(&xml, Some(&dir), &path.display().to_string(), options)
     }
 
@@ -167,6 +162,27 @@ impl Model {
             warnings: loader.warnings,
         })
     }
+}
+
+/// The text of the URDF file at `path` and the directory its mesh names
+/// are resolved against (the file's own).
+fn read_urdf_file(path: &Path) -> Result<(String, PathBuf)> {
+    let xml = std::fs::read_to_string(path).map_err(|e| KinematicsError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    Ok((xml, dir))
+}
+
+/// The mesh file formats read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum MeshFormat {
+    Obj,
+    Stl,
 }
 
 /// Where a link sits: the body that carries it (`None`: the base) and its
@@ -610,26 +626,38 @@ impl Loader<'_> {
     /// The convex hull of a mesh file (OBJ or STL, by extension), scaled.
     /// Errors name the file and `what` (the element and its link).
     fn mesh(&self, what: &str, filename: &str, scale: Vector3<f64>) -> Result<Shape> {
+        let (source, format, bytes) = self.mesh_file(what, filename)?;
+        let vertices = match format {
+            MeshFormat::Obj => read_obj_vertices(&String::from_utf8_lossy(&bytes), scale, &source)?,
+            MeshFormat::Stl => read_stl_vertices(&bytes, scale, &source)?,
+        };
+        Ok(Shape::ConvexHull { vertices })
+    }
+
+    /// The path, format and bytes of the mesh file `filename` of `what`;
+    /// errors name both: a file that cannot be found or read, a format other
+    /// than OBJ and STL.
+    fn mesh_file(&self, what: &str, filename: &str) -> Result<(String, MeshFormat, Vec<u8>)> {
         let path = self.resolve_mesh(what, filename)?;
         let extension = path
             .extension()
             .and_then(|e| e.to_str())
             .map(str::to_ascii_lowercase);
-        let source = path.display().to_string();
-        let bytes = std::fs::read(&path).map_err(|e| KinematicsError::Io {
-            path: source.clone(),
-            message: format!("mesh `{filename}` of {what}: {e}"),
-        })?;
-        let vertices = match extension.as_deref() {
-            Some("obj") => read_obj_vertices(&String::from_utf8_lossy(&bytes), scale, &source)?,
-            Some("stl") => read_stl_vertices(&bytes, scale, &source)?,
+        let format = match extension.as_deref() {
+            Some("obj") => MeshFormat::Obj,
+            Some("stl") => MeshFormat::Stl,
             _ => {
                 return Err(KinematicsError::Unsupported(format!(
                     "mesh `{filename}` of {what}: only Wavefront OBJ and STL meshes are read"
                 )))
             }
         };
-        Ok(Shape::ConvexHull { vertices })
+        let source = path.display().to_string();
+        let bytes = std::fs::read(&path).map_err(|e| KinematicsError::Io {
+            path: source.clone(),
+            message: format!("mesh `{filename}` of {what}: {e}"),
+        })?;
+        Ok((source, format, bytes))
     }
 
     /// The file a mesh name refers to: `file://` and absolute paths as they

@@ -1,5 +1,6 @@
 //! [`Scene`]: everything the page shows, serialised into it as JSON.
 
+use hand_kinematics::urdf::visual::{Visual, VisualShape};
 use hand_kinematics::Model;
 use serde::Serialize;
 
@@ -59,13 +60,14 @@ pub struct WitnessPair {
     pub colliding: bool,
 }
 
-/// The page's data: the model's tree and geometry, the posture the sliders
+/// The page's data: the model's tree, collision geometry and visuals, the posture the sliders
 /// start at, and optionally a run, objects and a collision report.
 #[derive(Debug, Clone, Serialize)]
 pub struct Scene {
     model: String,
     tree: KinematicTree,
     geometries: Vec<ViewGeometry>,
+    visuals: Vec<ViewGeometry>,
     fingers: Vec<ViewFinger>,
     posture: Vec<f64>,
     motion: Option<Motion>,
@@ -100,12 +102,39 @@ impl Scene {
             model: model.name.clone(),
             tree: KinematicTree::new(model),
             geometries,
+            visuals: Vec::new(),
             fingers,
             posture: model.neutral().as_slice().to_vec(),
             motion: None,
             objects: Vec::new(),
             witness_pairs: Vec::new(),
         })
+    }
+
+    /// Draws `visuals` (of `model`'s URDF) instead of the collision
+    /// geometry, which the page then shows on demand; each sits on the body
+    /// of the model's frame named after its link (an `Err` naming a link the
+    /// model has no frame for).
+    pub fn set_visuals(&mut self, model: &Model, visuals: &[Visual]) -> Result<()> {
+        self.visuals = visuals
+            .iter()
+            .enumerate()
+            .map(|(k, v)| {
+                let frame = &model.frames()[model.frame_index(&v.link)?];
+                let name = format!("{}/visual{k}", v.link);
+                let shape = match &v.shape {
+                    VisualShape::Primitive(shape) => ViewShape::new(&name, shape)?,
+                    VisualShape::Mesh(mesh) => ViewShape::from_mesh(mesh),
+                };
+                Ok(ViewGeometry {
+                    name,
+                    body: body_of(frame.parent),
+                    placement: pose_rows(&(frame.placement * v.origin)),
+                    shape,
+                })
+            })
+            .collect::<Result<_>>()?;
+        Ok(())
     }
 
     /// Starts the sliders at posture `q` (checked against `model`).

@@ -1,6 +1,7 @@
 //! Collision shapes in the form the page draws them: the primitives as they
 //! are, convex hulls as triangle meshes.
 
+use hand_kinematics::mesh::TriangleMesh;
 use hand_kinematics::Shape;
 use parry3d_f64::math::Vector;
 use parry3d_f64::transformation::try_convex_hull;
@@ -30,6 +31,14 @@ pub enum ViewShape {
 }
 
 impl ViewShape {
+    /// The view of a triangle mesh.
+    pub fn from_mesh(mesh: &TriangleMesh) -> Self {
+        Self::Mesh {
+            vertices: mesh.vertices.iter().flat_map(|v| [v.x, v.y, v.z]).collect(),
+            triangles: mesh.triangles.iter().flatten().copied().collect(),
+        }
+    }
+
     /// The view of `shape`, called `name` in errors; a convex hull becomes
     /// the triangles of the hull of its vertices (parry), an `Err` naming
     /// the shape when the vertices span no volume.

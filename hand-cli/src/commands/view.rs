@@ -1,13 +1,15 @@
 //! `dexhand view MODEL [--run run.json|run.csv] [--object …] -o view.html`:
-//! a 3D view of the model in one HTML page (`hand_view`), with a slider per
-//! coordinate, or the run of `dexhand simulate` played back with fingertip
-//! trails, plots and the objects coloured by contact.
+//! a 3D view of the model in one HTML page (`hand_view`): a URDF's visuals
+//! (or the collision geometry), a slider per coordinate, or the run of
+//! `dexhand simulate` played back with fingertip trails, plots and the
+//! objects coloured by contact.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
 use hand_dynamics::Trajectory;
+use hand_kinematics::urdf::visual::read_visuals;
 use hand_kinematics::Model;
 use hand_view::{page_html, Motion, MotionOptions, Scene, SceneObject, ThreeSource};
 
@@ -138,6 +140,23 @@ pub fn parse_objects(specs: &[String]) -> CliResult<Vec<SceneObject>> {
         .collect()
 }
 
+/// Draws the URDF's visuals when every one of them can be used; otherwise
+/// the page draws the collision geometry, and a warning on standard error
+/// says how many visuals were left out and why the first was.
+fn add_visuals(model: &Model, urdf: &Path, scene: &mut Scene) -> CliResult<()> {
+    let load = read_visuals(urdf)?;
+    match load.warnings.first() {
+        None => scene.set_visuals(model, &load.visuals)?,
+        Some(first) => eprintln!(
+            "warning: {} of the {} visuals of {} cannot be used, the view draws the collision geometry ({first})",
+            load.warnings.len(),
+            load.warnings.len() + load.visuals.len(),
+            urdf.display()
+        ),
+    }
+    Ok(())
+}
+
 /// Writes the page of `scene` to `path`.
 pub fn write_page(scene: &Scene, page: &PageArgs, path: &Path) -> CliResult<()> {
     write_text("view page", path, &page_html(scene, &page.three_source())?)
@@ -154,6 +173,13 @@ pub fn run(args: &ViewArgs, out: &mut dyn Write) -> CliResult<()> {
     }
     let mut scene = Scene::new(&model)?;
     scene.set_posture(&model, &args.posture.posture(&model)?)?;
+    let path = Path::new(&args.model);
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
+    {
+        add_visuals(&model, path, &mut scene)?;
+    }
     if let Some(path) = &args.run {
         let run = read_run(&model, path)?;
         let options = MotionOptions {

@@ -93,20 +93,25 @@ const bodies = tree.bodies.map(() => fixedGroup(null));
 const hand = new THREE.Group();
 bodies.forEach((body) => hand.add(body));
 world.add(hand);
-const meshes = [];
-for (const g of scene.geometries) {
-  const finger = bodyFinger[g.body];
-  const colour = finger < 0 ? PALM_COLOUR : FINGER_COLOURS[finger % FINGER_COLOURS.length];
-  const mesh = new THREE.Mesh(
-    shapeGeometry(g.shape),
-    new THREE.MeshStandardMaterial({ color: colour, roughness: 0.6, metalness: 0.05, flatShading: g.shape.kind === 'mesh' }),
-  );
-  mesh.matrixAutoUpdate = false;
-  setPose(mesh, g.placement);
-  mesh.userData.id = g.body + 1;
-  meshes.push(mesh);
-  bodies[g.body].add(mesh);
+/** Meshes of the geometries `list` on their bodies, coloured by finger. */
+function bodyMeshes(list) {
+  return list.map((g) => {
+    const finger = bodyFinger[g.body];
+    const colour = finger < 0 ? PALM_COLOUR : FINGER_COLOURS[finger % FINGER_COLOURS.length];
+    const mesh = new THREE.Mesh(
+      shapeGeometry(g.shape),
+      new THREE.MeshStandardMaterial({ color: colour, roughness: 0.6, metalness: 0.05, flatShading: g.shape.kind === 'mesh' }),
+    );
+    mesh.matrixAutoUpdate = false;
+    setPose(mesh, g.placement);
+    mesh.userData.id = g.body + 1;
+    bodies[g.body].add(mesh);
+    return mesh;
+  });
 }
+const collisionMeshes = bodyMeshes(scene.geometries);
+const visualMeshes = bodyMeshes(scene.visuals);
+const meshes = [...collisionMeshes, ...visualMeshes];
 
 // Frames: every frame's axes on demand, the palm frame and labelled fingertips always.
 const frameAxes = [];
@@ -262,6 +267,11 @@ function toggle(id, objectsToShow) {
   input.addEventListener('change', apply);
   apply();
 }
+document.getElementById('show-visual').checked = visualMeshes.length > 0;
+document.getElementById('show-visual').disabled = visualMeshes.length === 0;
+document.getElementById('show-collision').checked = visualMeshes.length === 0;
+toggle('show-visual', visualMeshes);
+toggle('show-collision', collisionMeshes);
 toggle('show-frames', frameAxes);
 toggle('show-axes', jointAxes);
 toggle('show-trails', [trails]);

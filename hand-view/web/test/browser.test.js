@@ -6,7 +6,7 @@
 
 import assert from 'node:assert/strict';
 import { createHash } from 'node:crypto';
-import { readFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { after, before, test } from 'node:test';
 import { chainTo } from '#kinematics';
@@ -191,6 +191,33 @@ test('the collision view lists the closest pairs and loads offline without error
   assert.equal(items.length, 5);
   assert.ok(items[0].includes('(colliding)'), items[0]);
   await screenshot(page, 'collide');
+  assert.deepEqual(problems, []);
+  await close();
+});
+
+test('a URDF\'s visuals are drawn on their links, its collision geometry on demand', async () => {
+  writeFileSync(path.join(ARTEFACTS, 'wedge.obj'), 'v 0 0 0\nv 0.01 0 0\nv 0 0.01 0\nv 0 0 0.01\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n');
+  const urdf = path.join(ARTEFACTS, 'visual_palm.urdf');
+  writeFileSync(urdf, `<robot name="visual_palm">
+    <link name="palm">
+      <visual><origin xyz="0.05 0 0"/><geometry><box size="0.03 0.03 0.03"/></geometry></visual>
+      <collision><geometry><sphere radius="0.01"/></geometry></collision>
+    </link>
+    <link name="finger"><visual><origin xyz="0 0 0.03"/><geometry><mesh filename="wedge.obj"/></geometry></visual></link>
+    <joint name="j" type="revolute"><parent link="palm"/><child link="finger"/><origin xyz="0 0 0.02"/>
+      <axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  </robot>`);
+  const file = path.join(ARTEFACTS, 'visual_palm.html');
+  dexhand(['view', urdf, '--inline-js', '-o', file]);
+  const { page, problems, close } = await openPage(browser, file);
+  const [box, sphere, wedge] = await page.evaluate((points) => window.dexhandView.project(points), [[0.05, 0, 0], [0, 0, 0], [0.002, 0.002, 0.052]]);
+  const idAt = (buffer, [x, y]) => buffer.ids[Math.floor(y) * buffer.width + Math.floor(x)];
+  const visual = await idBuffer(page, false);
+  assert.deepEqual([idAt(visual, box), idAt(visual, sphere), idAt(visual, wedge)], [1, 0, 2], 'palm box, no sphere, finger mesh');
+  await page.click('#show-collision');
+  const both = await idBuffer(page, false);
+  assert.equal(idAt(both, sphere), 1, 'the collision sphere is drawn on demand');
+  await screenshot(page, 'visual_palm');
   assert.deepEqual(problems, []);
   await close();
 });
