@@ -210,7 +210,7 @@ function showBodyPoses(poses) {
   world.updateMatrixWorld(true);
 }
 
-// Grid and world axes sized to the hand.
+// Grid, world axes and camera sized to the hand, its objects and its fingertip trails.
 const box = new THREE.Box3();
 function handBounds() {
   world.updateMatrixWorld(true);
@@ -219,6 +219,7 @@ function handBounds() {
   for (const { mesh } of objects) {
     box.expandByObject(mesh);
   }
+  box.expandByObject(trails);
   if (box.isEmpty()) {
     box.setFromCenterAndSize(new THREE.Vector3(), new THREE.Vector3(0.1, 0.1, 0.1));
   }
