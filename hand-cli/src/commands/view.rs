@@ -64,7 +64,8 @@ pub struct ViewArgs {
     #[arg(long, default_value_t = 600)]
     pub max_samples: usize,
     /// An object, in mm: `sphere:x,y,z,r` or `box:x,y,z,hx,hy,hz`; coloured
-    /// by the fingers within --tolerance-mm of it (repeatable).
+    /// by the fingers within --tolerance-mm of it at each run sample (without
+    /// --run: at the starting posture); repeatable.
     #[arg(long = "object", allow_hyphen_values = true)]
     pub objects: Vec<String>,
     /// Contact tolerance (mm): a finger touches an object closer than this.
