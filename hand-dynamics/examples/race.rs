@@ -3,7 +3,7 @@
 //! ```text
 //! cargo run --release -p hand-dynamics --example race -- \
 //!     --pinocchio target/race/pinocchio_bench --dir target/race --runs 3 --repeats 200 \
-//!     seed_finger=models/seed_finger.urdf seed_hand=models/seed_hand.urdf allegro=<allegro.urdf>
+//!     seed_finger=hand-kinematics/models/seed_finger.urdf seed_hand=hand-kinematics/models/seed_hand.urdf allegro=<allegro.urdf>
 //! ```
 //!
 //! For each `label=urdf`: loads the URDF, draws 256 seeded random states

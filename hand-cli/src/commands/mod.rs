@@ -13,6 +13,7 @@ pub mod info;
 pub mod integrator_choice;
 pub mod simulate;
 pub mod simulate_plot;
+pub mod view;
 pub mod workspace;
 
 use std::path::Path;
@@ -70,6 +71,24 @@ pub fn load_model_with(name: &str, options: &ModelOptions) -> CliResult<Model> {
             .map_err(|e| CliError::argument("--tip", e.to_string()))?;
     }
     Ok(model)
+}
+
+/// The posture a command works at: `--q` (neutral when absent) and `--deg`.
+#[derive(Debug, Clone, Default, Args)]
+pub struct PostureArgs {
+    /// Posture: nq comma-separated values (rad / m), neutral posture if absent.
+    #[arg(long, allow_hyphen_values = true)]
+    pub q: Option<String>,
+    /// Read revolute coordinates of --q in degrees.
+    #[arg(long)]
+    pub deg: bool,
+}
+
+impl PostureArgs {
+    /// The posture of `model` these arguments give ([`parse_configuration`]).
+    pub fn posture(&self, model: &Model) -> CliResult<Vec<f64>> {
+        parse_configuration(model, self.q.as_deref(), self.deg)
+    }
 }
 
 /// Parses a comma-separated list of numbers given to `argument`
