@@ -146,7 +146,7 @@ fn check_model(name: &str) {
         // τ for the round trip: RNEA minus the passive torques that the
         // forward dynamics adds back.
         let mut passive = vec![0.0; n];
-        add_passive_torques(&model, qd, &mut passive);
+        add_passive_torques(&model, qd, &mut passive).unwrap();
         let actuation: Vec<f64> = tau_out.iter().zip(&passive).map(|(a, p)| a - p).collect();
         round_trip.push(json!({"q": q, "qd": qd, "tau": actuation}));
     }

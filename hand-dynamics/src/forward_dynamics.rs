@@ -63,9 +63,13 @@ pub(crate) fn factor_spd(
 }
 
 /// Solves M x = b in place with the factor of [`cholesky_factor`]:
-/// L y = b, then Lᵀ x = y. No inverse is formed.
-pub fn solve_with_factor(data: &DynamicsData, b: &mut [f64]) {
+/// L y = b, then Lᵀ x = y. No inverse is formed. Errors when b does not
+/// have the factor's size nq.
+pub fn solve_with_factor(data: &DynamicsData, b: &mut [f64]) -> Result<()> {
+    let n = data.mass_matrix_factor.nrows();
+    hand_kinematics::error::check_len("right-hand side b of solve_with_factor", n, b.len())?;
     solve_factored(&data.mass_matrix_factor, b);
+    Ok(())
 }
 
 /// Solves L Lᵀ x = b in place for a lower-triangular factor `l` of
@@ -90,8 +94,17 @@ pub(crate) fn solve_factored(l: &DMatrix<f64>, b: &mut [f64]) {
 }
 
 /// Passive joint torques from URDF `<dynamics>`: τ_p = −Sᵀ (b θ̇ + τ_f sgn θ̇)
-/// with θ̇ = S q̇, accumulated into `out` (length nq).
-pub fn add_passive_torques(model: &Model, qd: &[f64], out: &mut [f64]) {
+/// with θ̇ = S q̇, accumulated into `out` (length nq). Errors name a q̇ or
+/// `out` of the wrong length or a q̇ that is not finite.
+pub fn add_passive_torques(model: &Model, qd: &[f64], out: &mut [f64]) -> Result<()> {
+    check_vector(model, "qd", qd)?;
+    hand_kinematics::error::check_len("passive torques out", model.nq(), out.len())?;
+    accumulate_passive_torques(model, qd, out);
+    Ok(())
+}
+
+/// [`add_passive_torques`] for callers that checked the lengths.
+pub(crate) fn accumulate_passive_torques(model: &Model, qd: &[f64], out: &mut [f64]) {
     for joint in model.joints() {
         let rate = joint.coupling.ratio * qd[joint.coupling.coordinate];
         let friction = if rate > 0.0 {
@@ -122,7 +135,7 @@ pub fn forward_dynamics<'a>(
     // τ + τ_p, in a buffer taken out of `data` while the algorithms borrow it.
     let mut total = std::mem::take(&mut data.torque_buffer);
     total.as_mut_slice().copy_from_slice(tau);
-    add_passive_torques(model, qd, total.as_mut_slice());
+    accumulate_passive_torques(model, qd, total.as_mut_slice());
     let result = if model.has_couplings() {
         reduced_forward_dynamics(model, data, q, qd, total.as_mut_slice())
     } else {
@@ -147,7 +160,7 @@ fn reduced_forward_dynamics(
     }
     crba(model, data, q)?;
     cholesky_factor(model, data)?;
-    solve_with_factor(data, tau);
+    solve_factored(&data.mass_matrix_factor, tau);
     data.qdd.as_mut_slice().copy_from_slice(tau);
     Ok(())
 }

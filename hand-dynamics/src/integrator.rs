@@ -48,7 +48,7 @@ use nalgebra::DMatrix;
 use crate::crba::crba;
 use crate::data::DynamicsData;
 use crate::error::Result;
-use crate::forward_dynamics::{add_passive_torques, factor_spd, forward_dynamics, solve_factored};
+use crate::forward_dynamics::{accumulate_passive_torques, factor_spd, forward_dynamics, solve_factored};
 use crate::gravity::nonlinear_effects;
 use crate::joint_limits::JointLimitStop;
 use crate::parameter_checks::{check_positive, check_slice, invalid};
@@ -307,7 +307,7 @@ impl Integrator {
         let (kp, kd) = (&self.feedback_kp, &self.feedback_kd);
         // rhs = h (τ + τ_p − C q̇ − G − h K_p q̇).
         rhs.copy_from_slice(tau);
-        add_passive_torques(model, qd, rhs);
+        accumulate_passive_torques(model, qd, rhs);
         let bias = nonlinear_effects(model, data, q, qd)?;
         for i in 0..n {
             rhs[i] = dt * (rhs[i] - bias[i] - dt * kp[i] * qd[i]);

@@ -42,7 +42,7 @@ use nalgebra::DMatrix;
 use crate::crba::crba;
 use crate::data::DynamicsData;
 use crate::error::{DynamicsError, Result};
-use crate::forward_dynamics::{add_passive_torques, forward_dynamics};
+use crate::forward_dynamics::{accumulate_passive_torques, forward_dynamics};
 use crate::gravity::nonlinear_effects;
 
 /// Limits of one model and the buffers of the held-set solve (no
@@ -131,7 +131,7 @@ impl JointLimitStop {
         }
         // rhs = τ + τ_p − C q̇ − G and M, for the held-set solves.
         self.rhs.copy_from_slice(tau);
-        add_passive_torques(model, qd, &mut self.rhs);
+        accumulate_passive_torques(model, qd, &mut self.rhs);
         let bias = nonlinear_effects(model, data, q, qd)?;
         for (r, b) in self.rhs.iter_mut().zip(bias) {
             *r -= b;

@@ -198,7 +198,7 @@ fn operational_equation_reproduces_task_acceleration() {
             .to_vec();
         // forward_dynamics adds the passive joint torques: F_x sees them too.
         let mut total = s.tau.clone();
-        add_passive_torques(&model, &s.qd, &mut total);
+        add_passive_torques(&model, &s.qd, &mut total).unwrap();
         let state = State { tau: total, ..s };
         let os = exact(&model, &mut data, &state);
         let (qd_f, qdd_f) = (pick(&state.qd, &coords), pick(&qdd, &coords));

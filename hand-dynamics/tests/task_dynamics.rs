@@ -178,7 +178,7 @@ fn operational_equation_reproduces_tip_acceleration() {
                 .to_vec();
             // forward_dynamics adds the passive joint torques: F sees them too.
             let mut total = s.tau.clone();
-            add_passive_torques(&model, &s.qd, &mut total);
+            add_passive_torques(&model, &s.qd, &mut total).unwrap();
             task.compute(&model, &mut data, &s.q, &s.qd, &total)
                 .unwrap();
             let (qd_f, qdd_f) = (pick(&s.qd, &coords), pick(&qdd, &coords));
