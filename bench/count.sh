@@ -16,9 +16,8 @@ set -euo pipefail
 CXX=${CXX:-g++}
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 OUT=$ROOT/target/race
-SHARED=$ROOT
-while [ "$SHARED" != / ] && [ ! -d "$SHARED/shared/models" ]; do SHARED=$(dirname "$SHARED"); done
-ALLEGRO=$SHARED/shared/models/allegro_hand/allegro_hand_right.urdf
+SHARED=$("$ROOT/scripts/shared_dir.sh")
+ALLEGRO=$SHARED/models/allegro_hand/allegro_hand_right.urdf
 PREFIX=$("$OUT/venv/bin/python" -c "import sysconfig; print(sysconfig.get_paths()['purelib'])")/cmeel.prefix
 BIN=$OUT/pinocchio_bench_v3
 SRC=$ROOT/bench/pinocchio_bench.cpp

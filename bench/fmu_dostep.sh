@@ -25,11 +25,7 @@ py=$("$repo/scripts/fmu/venv.sh" "fmpy=fmpy==0.3.32" "mujoco=mujoco==4.1.0")
 mujoco_dir=$("$py" -c "import mujoco, os; print(os.path.dirname(mujoco.__file__))")
 mujoco_lib=$(ls "$mujoco_dir"/libmujoco.so.*)
 
-# shared/ beside (or above) the repository.
-dir=$repo
-while [ "$dir" != "/" ] && [ ! -d "$dir/shared/models" ]; do dir=$(dirname "$dir"); done
-models=$dir/shared/models
-[ -d "$models" ] || { echo "fmu_dostep.sh: shared/models not found above $repo" >&2; exit 1; }
+models=$("$repo/scripts/shared_dir.sh")/models
 allegro_urdf=$models/allegro_hand/allegro_hand_right.urdf
 allegro_mjcf=$models/allegro_hand/right_hand.mjcf.xml
 

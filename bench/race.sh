@@ -22,10 +22,9 @@ ROOT=$(cd "$(dirname "$0")/.." && pwd)
 OUT=$ROOT/target/race
 mkdir -p "$OUT"
 
-# shared/models: the first ancestor of the checkout that holds it.
-SHARED=$ROOT
-while [ "$SHARED" != / ] && [ ! -d "$SHARED/shared/models" ]; do SHARED=$(dirname "$SHARED"); done
-ALLEGRO=$SHARED/shared/models/allegro_hand/allegro_hand_right.urdf
+# The third-party data folder (scripts/shared_dir.sh: $DEXHAND_SHARED or ../shared).
+SHARED=$("$ROOT/scripts/shared_dir.sh")
+ALLEGRO=$SHARED/models/allegro_hand/allegro_hand_right.urdf
 [ -f "$ALLEGRO" ] || { echo "race.sh: no shared/models/allegro_hand above $ROOT" >&2; exit 1; }
 
 VENV=$OUT/venv

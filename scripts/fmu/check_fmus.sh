@@ -18,22 +18,8 @@ set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 target=${CARGO_TARGET_DIR:-$repo/target}
 
-# shared/ lives beside (or above) the repository: walk up from the repo root.
-dir=$repo
-checker=
-shared=
-while [ "$dir" != "/" ]; do
-    if [ -f "$dir/shared/tools/check_fmu.py" ]; then
-        shared=$dir/shared
-        checker=$shared/tools/check_fmu.py
-        break
-    fi
-    dir=$(dirname "$dir")
-done
-if [ -z "$checker" ]; then
-    echo "check_fmus.sh: shared/tools/check_fmu.py not found above $repo" >&2
-    exit 1
-fi
+shared=$("$repo/scripts/shared_dir.sh")
+checker=$shared/tools/check_fmu.py
 
 py=$("$repo/scripts/fmu/venv.sh" "fmpy=fmpy==0.3.32")
 

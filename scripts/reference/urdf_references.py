@@ -24,7 +24,7 @@ import numpy as np
 import pinocchio as pin
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-SHARED = os.path.abspath(os.path.join(ROOT, "..", "shared", "models"))
+SHARED = os.path.join(os.environ.get("DEXHAND_SHARED") or os.path.abspath(os.path.join(ROOT, "..", "shared")), "models")
 OUT = os.path.join(ROOT, "hand-kinematics", "tests", "fixtures")
 
 CASES = [

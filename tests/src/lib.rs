@@ -55,15 +55,30 @@ pub fn allocation_count() -> usize {
     ALLOCATIONS.try_with(|c| c.get()).unwrap_or(0)
 }
 
-/// `relative` under the `shared/` folder that sits beside the checkout (the
-/// first ancestor of this crate holding `shared/<relative>`), or an error
-/// message saying where it was looked for.
+/// `relative` under the folder of third-party data: `$DEXHAND_SHARED` when
+/// set, else the `shared/` folder that sits beside the checkout (the first
+/// ancestor of this crate holding `shared/<relative>`; the rule of
+/// `scripts/shared_dir.sh`), or an error message saying where it was looked
+/// for.
 pub fn shared_path(relative: &str) -> Result<PathBuf, String> {
+    if let Some(root) = std::env::var_os("DEXHAND_SHARED") {
+        let path = PathBuf::from(root).join(relative);
+        return if path.exists() {
+            Ok(path)
+        } else {
+            Err(format!("{} (from DEXHAND_SHARED) not found", path.display()))
+        };
+    }
     let here = Path::new(env!("CARGO_MANIFEST_DIR"));
     here.ancestors()
         .map(|a| a.join("shared").join(relative))
         .find(|p| p.exists())
-        .ok_or_else(|| format!("shared/{relative} not found beside {}", here.display()))
+        .ok_or_else(|| {
+            format!(
+                "shared/{relative} not found beside {}; set DEXHAND_SHARED",
+                here.display()
+            )
+        })
 }
 
 /// The models the algorithm property tests run on: every built-in model and

@@ -31,15 +31,26 @@ export function dexhand(args) {
   return execFileSync(DEXHAND, args, { encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe'] });
 }
 
-/** `shared/models/<entry>` beside the checkout (the first ancestor that has it). */
+/**
+ * `models/<entry>` of the third-party data folder: `$DEXHAND_SHARED` when
+ * set, else the first `shared/` beside an ancestor of the checkout (the rule
+ * of scripts/shared_dir.sh).
+ */
 export function sharedModel(entry) {
+  if (process.env.DEXHAND_SHARED) {
+    const candidate = path.join(process.env.DEXHAND_SHARED, 'models', entry);
+    if (existsSync(candidate)) {
+      return candidate;
+    }
+    throw new Error(`${candidate} (from DEXHAND_SHARED) not found`);
+  }
   for (let dir = REPO; dir !== path.dirname(dir); dir = path.dirname(dir)) {
     const candidate = path.join(dir, 'shared', 'models', entry);
     if (existsSync(candidate)) {
       return candidate;
     }
   }
-  throw new Error(`shared/models/${entry} not found beside ${REPO}`);
+  throw new Error(`shared/models/${entry} not found beside ${REPO}; set DEXHAND_SHARED`);
 }
 
 /** Every built-in hand and the real Allegro and LEAP hands. */
