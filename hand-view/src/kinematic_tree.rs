@@ -1,7 +1,7 @@
 //! The kinematic tree of a model in the form the page's FK kernel
 //! (`web/src/kinematics.js`) evaluates: ⁰T_body = ⁰T_parent · placement ·
 //! motion(ratio · q_c + offset), ⁰T_frame = ⁰T_body · placement, the same
-//! formulas as [`hand_kinematics::forward_kinematics`].
+//! formulas as [`hand_kinematics::forward_kinematics()`].
 //!
 //! Bodies are numbered 0 for the base (palm) and j + 1 for the body of
 //! joint j. Poses are 3 × 4 row-major [R p] arrays, metres.

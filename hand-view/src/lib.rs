@@ -7,7 +7,7 @@
 //! Every pose in the page comes from [`hand_kinematics`]: a run's body poses
 //! are computed here and embedded; the coordinate sliders drive a small FK
 //! kernel (`web/src/kinematics.js`) over the exported kinematic tree
-//! ([`KinematicTree`]), whose poses equal [`hand_kinematics::forward_kinematics`]
+//! ([`KinematicTree`]), whose poses equal [`hand_kinematics::forward_kinematics()`]
 //! to rounding (the browser tests check 1e-9). The page loads three.js
 //! ([`three_js::THREE_VERSION`]) from its package CDN with subresource
 //! integrity, or inlines it from the npm package of `web/` for offline use.

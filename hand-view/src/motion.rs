@@ -1,6 +1,6 @@
 //! A recorded run as the page plays it: sample times, postures, the world
 //! pose of every body and the fingertip positions, all from
-//! [`hand_kinematics::forward_kinematics`].
+//! [`hand_kinematics::forward_kinematics()`].
 
 use hand_kinematics::{forward_kinematics, Data, Model};
 use serde::Serialize;
