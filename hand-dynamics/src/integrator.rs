@@ -48,7 +48,9 @@ use nalgebra::DMatrix;
 use crate::crba::crba;
 use crate::data::DynamicsData;
 use crate::error::Result;
-use crate::forward_dynamics::{accumulate_passive_torques, factor_spd, forward_dynamics, solve_factored};
+use crate::forward_dynamics::{
+    accumulate_passive_torques, factor_spd, forward_dynamics, solve_factored,
+};
 use crate::gravity::nonlinear_effects;
 use crate::joint_limits::JointLimitStop;
 use crate::parameter_checks::{check_positive, check_slice, invalid};

@@ -66,7 +66,10 @@ pub fn shared_path(relative: &str) -> Result<PathBuf, String> {
         return if path.exists() {
             Ok(path)
         } else {
-            Err(format!("{} (from DEXHAND_SHARED) not found", path.display()))
+            Err(format!(
+                "{} (from DEXHAND_SHARED) not found",
+                path.display()
+            ))
         };
     }
     let here = Path::new(env!("CARGO_MANIFEST_DIR"));
