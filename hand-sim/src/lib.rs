@@ -1,0 +1,31 @@
+//! Grasp simulation of dexterous hands.
+//!
+//! This part of the crate holds the objects a hand grasps: convex
+//! primitives (sphere, cylinder, box, capsule) and compounds of them (a
+//! cup, an irregular block), each with mass, friction and restitution, and
+//! their mass properties (centre of mass, inertia about it) at uniform
+//! density, by parry. [`SimObject`] parses from text
+//! (`cylinder:r=20mm,h=60mm,m=50g`, [`object_spec`]) or a built-in name
+//! ([`builtin_objects`]: paper 003's Table 3, paper 000's card and cup).
+//!
+//! ```
+//! use hand_sim::SimObject;
+//! let ball: SimObject = "rubber-ball".parse()?;
+//! let props = ball.mass_properties();
+//! assert!((props.mass - 0.1).abs() < 1e-12);
+//! # Ok::<(), hand_sim::SimError>(())
+//! ```
+
+pub mod builtin_objects;
+pub mod error;
+pub mod object;
+pub mod object_spec;
+mod parry_conversion;
+
+pub use error::{Result, SimError};
+pub use object::{MassProperties, Part, Primitive, SimObject};
+
+/// The examples of the crate's README, compiled and run as doctests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
