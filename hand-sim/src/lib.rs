@@ -7,6 +7,9 @@
 //! density, by parry. [`SimObject`] parses from text
 //! (`cylinder:r=20mm,h=60mm,m=50g`, [`object_spec`]) or a built-in name
 //! ([`builtin_objects`]: paper 003's Table 3, paper 000's card and cup).
+//! [`TableWorld`] steps objects on a table under gravity with rapier (one
+//! compound collider per object at its density; the contact force of the
+//! table and the object's pose and velocity per step).
 //!
 //! ```
 //! use hand_sim::SimObject;
@@ -21,9 +24,11 @@ pub mod error;
 pub mod object;
 pub mod object_spec;
 mod parry_conversion;
+pub mod world;
 
 pub use error::{Result, SimError};
 pub use object::{MassProperties, Part, Primitive, SimObject};
+pub use world::{ObjectHandle, TableWorld};
 
 /// The examples of the crate's README, compiled and run as doctests.
 #[doc = include_str!("../README.md")]

@@ -269,7 +269,7 @@ impl SimObject {
     }
 
     /// The parts as parry shapes at their parry poses.
-    fn parry_parts(&self) -> Vec<(parry3d_f64::math::Pose, SharedShape)> {
+    pub(crate) fn parry_parts(&self) -> Vec<(parry3d_f64::math::Pose, SharedShape)> {
         self.parts
             .iter()
             .map(|p| (pose_to_parry(&p.parry_pose()), p.primitive.parry_shape()))

@@ -24,6 +24,15 @@ pub(crate) fn pose_to_parry(pose: &Isometry3<f64>) -> DPose3 {
     )
 }
 
+/// parry pose → nalgebra isometry.
+pub(crate) fn pose_from_parry(pose: &DPose3) -> Isometry3<f64> {
+    let q = pose.rotation;
+    Isometry3::from_parts(
+        nalgebra::Translation3::from(vector_from_parry(pose.translation)),
+        nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q.w, q.x, q.y, q.z)),
+    )
+}
+
 /// parry 3 × 3 matrix (column-major) → nalgebra matrix.
 pub(crate) fn matrix_from_parry(m: DMat3) -> Matrix3<f64> {
     Matrix3::from_columns(&[
