@@ -6,13 +6,15 @@
 //! incline). Each [`SimObject`] becomes a dynamic rigid body with one
 //! compound collider of its convex parts at the uniform density m / V, so
 //! rapier's mass properties are the object's ([`SimObject::mass_properties`]),
-//! with the object's friction and restitution (rapier combines two
-//! coefficients by their mean unless told otherwise: the table takes the
-//! object's own).
+//! with the object's friction and restitution. The table's coefficients are
+//! 0 and every object combines with the larger of the two, so at each
+//! object's table contact its own μ and e hold, however many objects lie
+//! there.
 
 use nalgebra::{Isometry3, Vector3};
 use rapier3d_f64::prelude::{
-    ColliderBuilder, ColliderHandle, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle,
+    CoefficientCombineRule, ColliderBuilder, ColliderHandle, PhysicsWorld, RigidBodyBuilder,
+    RigidBodyHandle,
 };
 
 use crate::error::{Result, SimError};
@@ -55,14 +57,17 @@ impl TableWorld {
         let [hx, hy, hz] = TABLE_HALF_EXTENTS;
         let table = world.insert_collider(
             ColliderBuilder::cuboid(hx, hy, hz)
-                .translation(vector_to_parry(&Vector3::new(0.0, 0.0, -hz))),
+                .translation(vector_to_parry(&Vector3::new(0.0, 0.0, -hz)))
+                .friction(0.0)
+                .restitution(0.0),
             None,
         );
         Ok(Self { world, table, dt })
     }
 
-    /// Adds `object` at `pose` (its frame in the world), at rest; the table
-    /// takes the object's friction and restitution at their contact.
+    /// Adds `object` at `pose` (its frame in the world), at rest; its
+    /// friction and restitution hold at its table contact (the larger of
+    /// its coefficient and the table's 0).
     pub fn add_object(
         &mut self,
         object: &SimObject,
@@ -83,12 +88,10 @@ impl TableWorld {
         let collider = ColliderBuilder::compound(shapes)
             .density(density)
             .friction(object.friction)
-            .restitution(object.restitution);
+            .friction_combine_rule(CoefficientCombineRule::Max)
+            .restitution(object.restitution)
+            .restitution_combine_rule(CoefficientCombineRule::Max);
         let (body, collider) = self.world.insert(body, collider);
-        if let Some(table) = self.world.colliders.get_mut(self.table) {
-            table.set_friction(object.friction);
-            table.set_restitution(object.restitution);
-        }
         Ok(ObjectHandle { body, collider })
     }
 
