@@ -25,6 +25,34 @@ pub enum SimError {
         /// Why it is refused.
         reason: String,
     },
+    /// A hand model that cannot be simulated (which part, and why).
+    #[error("hand `{hand}`: {what} {reason}")]
+    InvalidHand {
+        /// The model's name.
+        hand: String,
+        /// The part of the model.
+        what: String,
+        /// Why it is refused.
+        reason: String,
+    },
+    /// A grasp trial that cannot run (which setting, and why).
+    #[error("grasp: {what} {reason}")]
+    InvalidGrasp {
+        /// The setting.
+        what: String,
+        /// Why it is refused.
+        reason: String,
+    },
+    /// The simulation blew up: a body's state turned non-finite or too fast.
+    #[error("the simulation blew up at t = {time:.4} s: {body}: {reason}")]
+    BlewUp {
+        /// Simulated time (s).
+        time: f64,
+        /// The body.
+        body: String,
+        /// What was out of bounds.
+        reason: String,
+    },
 }
 
 /// Shorthand for results of this crate.

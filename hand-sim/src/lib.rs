@@ -20,15 +20,23 @@
 //! ```
 
 pub mod builtin_objects;
-pub mod error;
+mod contacts;
+mod error;
+pub mod grasp;
+pub mod grasp_bench;
+mod hand_body;
 pub mod object;
 pub mod object_spec;
 mod parry_conversion;
-pub mod world;
+mod probe_hand;
+mod world;
 
+pub use contacts::{ContactStatus, LinkContact, ObjectContacts, TOUCH_FORCE};
 pub use error::{Result, SimError};
+pub use hand_body::{HandBody, HandPart};
 pub use object::{MassProperties, Part, Primitive, SimObject};
-pub use world::{ObjectHandle, TableWorld};
+pub use probe_hand::{probe_hand, Probe};
+pub use world::{HandHandle, ObjectHandle, SimWorld, BLOW_UP_SPEED};
 
 /// The examples of the crate's README, compiled and run as doctests.
 #[doc = include_str!("../README.md")]

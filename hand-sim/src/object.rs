@@ -269,6 +269,29 @@ impl SimObject {
     }
 
     /// The parts as parry shapes at their parry poses.
+    /// The edges of the object's bounding box in its own frame (m).
+    pub fn local_extent(&self) -> Vector3<f64> {
+        let aabb = self.local_aabb();
+        vector_from_parry(aabb.maxs - aabb.mins)
+    }
+
+    /// The centre of the object's bounding box in its own frame (m).
+    pub fn local_centre(&self) -> Vector3<f64> {
+        let aabb = self.local_aabb();
+        vector_from_parry(aabb.center())
+    }
+
+    fn local_aabb(&self) -> parry3d_f64::bounding_volume::Aabb {
+        use parry3d_f64::bounding_volume::BoundingVolume;
+        let mut parts = self.parry_parts().into_iter();
+        let (pose, shape) = parts.next().expect("an object has at least one part");
+        let mut aabb = shape.compute_aabb(&pose);
+        for (pose, shape) in parts {
+            aabb.merge(&shape.compute_aabb(&pose));
+        }
+        aabb
+    }
+
     pub(crate) fn parry_parts(&self) -> Vec<(parry3d_f64::math::Pose, SharedShape)> {
         self.parts
             .iter()

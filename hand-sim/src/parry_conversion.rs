@@ -41,3 +41,12 @@ pub(crate) fn matrix_from_parry(m: DMat3) -> Matrix3<f64> {
         vector_from_parry(m.z_axis),
     ])
 }
+
+/// nalgebra 3 × 3 matrix → parry matrix (column-major).
+pub(crate) fn matrix_to_parry(m: &Matrix3<f64>) -> DMat3 {
+    DMat3::from_cols(
+        vector_to_parry(&m.column(0).into_owned()),
+        vector_to_parry(&m.column(1).into_owned()),
+        vector_to_parry(&m.column(2).into_owned()),
+    )
+}

@@ -1,46 +1,104 @@
-//! Objects under gravity on a table, in rapier: the contact dynamics the
-//! grasp simulation builds on.
+//! The simulated world: hands, objects and an optional table under gravity,
+//! stepped by rapier at a fixed step.
 //!
 //! The table is a fixed box whose top face is the plane z = 0 of the world
 //! frame; gravity g is any vector (tilting it turns the table into an
 //! incline). Each [`SimObject`] becomes a dynamic rigid body with one
 //! compound collider of its convex parts at the uniform density m / V, so
 //! rapier's mass properties are the object's ([`SimObject::mass_properties`]),
-//! with the object's friction and restitution. The table's coefficients are
-//! 0 and every object combines with the larger of the two, so at each
-//! object's table contact its own μ and e hold, however many objects lie
-//! there.
+//! with the object's friction and restitution. Each hand is a multibody in
+//! reduced coordinates ([`crate::hand_body`]). The table's and the hand's
+//! coefficients are 0 and every object combines with the larger of the two,
+//! so at each of an object's contacts its own μ and e hold.
 
+use hand_kinematics::Model;
 use nalgebra::{Isometry3, Vector3};
 use rapier3d_f64::prelude::{
     CoefficientCombineRule, ColliderBuilder, ColliderHandle, PhysicsWorld, RigidBodyBuilder,
     RigidBodyHandle,
 };
 
+use crate::contacts::{LinkContact, ObjectContacts};
 use crate::error::{Result, SimError};
+use crate::hand_body::{HandBody, HandPart};
 use crate::object::SimObject;
 use crate::parry_conversion::{pose_from_parry, pose_to_parry, vector_from_parry, vector_to_parry};
 
 /// Half extents of the table box (m): a 10 m square, 0.1 m thick.
 const TABLE_HALF_EXTENTS: [f64; 3] = [5.0, 5.0, 0.05];
 
-/// An object in a [`TableWorld`].
+/// Penetration (m) of a hand link into an object that the start check
+/// tolerates.
+const START_OVERLAP: f64 = 1e-4;
+
+/// Speed (m/s) beyond which a body is said to have blown up: no grasp
+/// moves anything at 100 m/s.
+pub const BLOW_UP_SPEED: f64 = 100.0;
+
+/// An object in a [`SimWorld`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ObjectHandle {
     body: RigidBodyHandle,
     collider: ColliderHandle,
 }
 
-/// A table and objects under gravity, stepped by rapier at a fixed step.
-pub struct TableWorld {
-    world: PhysicsWorld,
-    table: ColliderHandle,
-    dt: f64,
+/// A hand in a [`SimWorld`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct HandHandle(usize);
+
+/// What a collider stands for, kept in its user data.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum ColliderRole {
+    Table,
+    Object(usize),
+    Hand(HandPart),
 }
 
-impl TableWorld {
-    /// A world with gravity `gravity` (m/s², world axes) and time step `dt`
-    /// (s, finite and > 0); the table top is z = 0.
+impl ColliderRole {
+    /// The role packed into a collider's 128-bit user data: a tag in the
+    /// top byte, then the hand, joint + 1 and finger + 1 in 32-bit fields.
+    pub(crate) fn encode(self) -> u128 {
+        match self {
+            Self::Table => 1 << 120,
+            Self::Object(i) => (2 << 120) | i as u128,
+            Self::Hand(part) => {
+                let field = |v: Option<usize>| v.map_or(0, |v| v as u128 + 1);
+                (3 << 120)
+                    | ((part.hand as u128) << 64)
+                    | (field(part.joint) << 32)
+                    | field(part.finger)
+            }
+        }
+    }
+
+    fn decode(data: u128) -> Option<Self> {
+        let field = |v: u128| (v as u32 as usize).checked_sub(1);
+        match data >> 120 {
+            1 => Some(Self::Table),
+            2 => Some(Self::Object(data as u32 as usize)),
+            3 => Some(Self::Hand(HandPart {
+                hand: (data >> 64) as u32 as usize,
+                joint: field(data >> 32),
+                finger: field(data),
+            })),
+            _ => None,
+        }
+    }
+}
+
+/// Hands, objects and an optional table under gravity.
+pub struct SimWorld {
+    world: PhysicsWorld,
+    table: Option<ColliderHandle>,
+    objects: Vec<(String, ObjectHandle)>,
+    hands: Vec<HandBody>,
+    dt: f64,
+    time: f64,
+}
+
+impl SimWorld {
+    /// An empty world with gravity `gravity` (m/s², world axes) and time
+    /// step `dt` (s, finite and > 0).
     pub fn new(gravity: Vector3<f64>, dt: f64) -> Result<Self> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(invalid(
@@ -54,20 +112,47 @@ impl TableWorld {
         let mut world = PhysicsWorld::new();
         world.gravity = vector_to_parry(&gravity);
         world.integration_parameters.dt = dt;
+        Ok(Self {
+            world,
+            table: None,
+            objects: Vec::new(),
+            hands: Vec::new(),
+            dt,
+            time: 0.0,
+        })
+    }
+
+    /// A world with a table whose top is z = 0 ([`SimWorld::new`] and
+    /// [`SimWorld::add_table`]).
+    pub fn with_table(gravity: Vector3<f64>, dt: f64) -> Result<Self> {
+        let mut world = Self::new(gravity, dt)?;
+        world.add_table();
+        Ok(world)
+    }
+
+    /// Adds the table (a fixed box with its top face at z = 0, friction
+    /// and restitution 0 so that each object's own hold at its contact);
+    /// a second call does nothing.
+    pub fn add_table(&mut self) {
+        if self.table.is_some() {
+            return;
+        }
         let [hx, hy, hz] = TABLE_HALF_EXTENTS;
-        let table = world.insert_collider(
-            ColliderBuilder::cuboid(hx, hy, hz)
-                .translation(vector_to_parry(&Vector3::new(0.0, 0.0, -hz)))
-                .friction(0.0)
-                .restitution(0.0),
-            None,
+        self.table = Some(
+            self.world.insert_collider(
+                ColliderBuilder::cuboid(hx, hy, hz)
+                    .translation(vector_to_parry(&Vector3::new(0.0, 0.0, -hz)))
+                    .friction(0.0)
+                    .restitution(0.0)
+                    .user_data(ColliderRole::Table.encode()),
+                None,
+            ),
         );
-        Ok(Self { world, table, dt })
     }
 
     /// Adds `object` at `pose` (its frame in the world), at rest; its
-    /// friction and restitution hold at its table contact (the larger of
-    /// its coefficient and the table's 0).
+    /// friction and restitution hold at its contacts (the larger of its
+    /// coefficient and the table's or hand's 0).
     pub fn add_object(
         &mut self,
         object: &SimObject,
@@ -79,6 +164,7 @@ impl TableWorld {
                 format!("`{}` is placed at a non-finite position", object.name),
             ));
         }
+        let index = self.objects.len();
         let shapes = object.parry_parts();
         let density = object.mass / object.volume();
         // Never put to sleep: a slow slide must not stop by deactivation.
@@ -90,19 +176,132 @@ impl TableWorld {
             .friction(object.friction)
             .friction_combine_rule(CoefficientCombineRule::Max)
             .restitution(object.restitution)
-            .restitution_combine_rule(CoefficientCombineRule::Max);
+            .restitution_combine_rule(CoefficientCombineRule::Max)
+            .user_data(ColliderRole::Object(index).encode());
         let (body, collider) = self.world.insert(body, collider);
-        Ok(ObjectHandle { body, collider })
+        let handle = ObjectHandle { body, collider };
+        self.objects.push((object.name.clone(), handle));
+        Ok(handle)
     }
 
-    /// Advances the world by one step.
-    pub fn step(&mut self) {
+    /// Adds the hand `model` with its palm at `base_pose` and its
+    /// coordinates at `q` (length nq, within limits), at rest.
+    pub fn add_hand(
+        &mut self,
+        model: &Model,
+        base_pose: &Isometry3<f64>,
+        q: &[f64],
+    ) -> Result<HandHandle> {
+        let index = self.hands.len();
+        let hand = HandBody::build(self, index, model, base_pose, q)?;
+        self.hands.push(hand);
+        Ok(HandHandle(index))
+    }
+
+    /// The hand's body: its model and links.
+    pub fn hand(&self, hand: HandHandle) -> &HandBody {
+        &self.hands[hand.0]
+    }
+
+    /// Writes the hand's coordinates q and velocities q̇ (length nq each).
+    pub fn hand_state(&self, hand: HandHandle, q: &mut [f64], qd: &mut [f64]) -> Result<()> {
+        let body = &self.hands[hand.0];
+        let nq = body.model().nq();
+        if q.len() != nq || qd.len() != nq {
+            return Err(invalid(
+                "hand state buffers",
+                format!(
+                    "have lengths {} and {}, the hand `{}` has nq = {nq}",
+                    q.len(),
+                    qd.len(),
+                    body.model().name
+                ),
+            ));
+        }
+        body.read_state(&self.world, q, qd);
+        Ok(())
+    }
+
+    /// Sets the hand's coordinate torques τ (length nq, finite; N·m or N)
+    /// for the next steps.
+    pub fn set_hand_torques(&mut self, hand: HandHandle, tau: &[f64]) -> Result<()> {
+        let body = &self.hands[hand.0];
+        let nq = body.model().nq();
+        if tau.len() != nq || !tau.iter().all(|t| t.is_finite()) {
+            return Err(invalid(
+                "hand torques",
+                format!(
+                    "{tau:?} is not {nq} finite values for the hand `{}`",
+                    body.model().name
+                ),
+            ));
+        }
+        self.hands[hand.0].apply_torques(&mut self.world, tau);
+        Ok(())
+    }
+
+    /// The world pose of the hand's palm.
+    pub fn hand_base_pose(&self, hand: HandHandle) -> Isometry3<f64> {
+        self.hands[hand.0].base_pose(&self.world)
+    }
+
+    /// The world pose of the body of the hand's model joint `joint`.
+    pub fn hand_link_pose(&self, hand: HandHandle, joint: usize) -> Result<Isometry3<f64>> {
+        let body = &self.hands[hand.0];
+        if joint >= body.model().nj() {
+            return Err(invalid(
+                "hand joint",
+                format!("{joint} is not below nj = {}", body.model().nj()),
+            ));
+        }
+        Ok(body.link_pose(&self.world, joint))
+    }
+
+    /// Advances the world by one step. A body whose state turns
+    /// non-finite or faster than [`BLOW_UP_SPEED`] stops the simulation
+    /// with an error naming the time and the body.
+    pub fn step(&mut self) -> Result<()> {
         self.world.step();
+        self.time += self.dt;
+        for (name, object) in &self.objects {
+            let rb = &self.world.bodies[object.body];
+            let speed = vector_from_parry(rb.linvel()).norm();
+            let position_finite = vector_from_parry(rb.translation())
+                .iter()
+                .all(|v| v.is_finite());
+            if !(position_finite && speed <= BLOW_UP_SPEED) {
+                return Err(self.blew_up(format!("object `{name}`"), speed));
+            }
+        }
+        for hand in &self.hands {
+            let (speed, joint) = hand.fastest_link(&self.world);
+            if speed > BLOW_UP_SPEED {
+                let link = &hand.model().joints()[joint].body_name;
+                return Err(self.blew_up(
+                    format!("link `{link}` of hand `{}`", hand.model().name),
+                    speed,
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn blew_up(&self, body: String, speed: f64) -> SimError {
+        SimError::BlewUp {
+            time: self.time,
+            body,
+            reason: format!("speed {speed:.3e} m/s (bound {BLOW_UP_SPEED} m/s, or not finite)"),
+        }
     }
 
     /// The time step (s).
     pub fn dt(&self) -> f64 {
         self.dt
+    }
+
+    /// The simulated time (s): the number of steps times dt.
+    pub fn time(&self) -> f64 {
+        self.time
     }
 
     /// The object's frame in the world.
@@ -115,18 +314,37 @@ impl TableWorld {
         vector_from_parry(self.world.bodies[object.body].linvel())
     }
 
+    /// Applies the force `force` (N) at the object's centre of mass and
+    /// the torque `torque` (N·m), world axes, over the next steps,
+    /// replacing any earlier ones.
+    pub fn push_object(&mut self, object: ObjectHandle, force: &Vector3<f64>, torque: &Vector3<f64>) {
+        let rb = &mut self.world.bodies[object.body];
+        rb.reset_forces(false);
+        rb.reset_torques(false);
+        rb.add_force(vector_to_parry(force), false);
+        rb.add_torque(vector_to_parry(torque), false);
+    }
+
+    /// The object's angular velocity (rad/s, world axes).
+    pub fn angular_velocity(&self, object: ObjectHandle) -> Vector3<f64> {
+        vector_from_parry(self.world.bodies[object.body].angvel())
+    }
+
     /// The force the table exerts on the object over the last step (N,
     /// world axes): the contact impulses of the step divided by dt; zero
-    /// without contact.
+    /// without contact or without a table.
     pub fn table_force(&self, object: ObjectHandle) -> Vector3<f64> {
+        let Some(table) = self.table else {
+            return Vector3::zeros();
+        };
         self.world
             .narrow_phase
-            .contact_pair(self.table, object.collider)
+            .contact_pair(table, object.collider)
             .map(|pair| {
-                // The pair's impulse acts on its first collider's partner
-                // along the normal from collider 1 to collider 2.
+                // The pair's impulse pushes its second collider along the
+                // normal from collider 1 to collider 2.
                 let impulse = vector_from_parry(pair.total_impulse()) / self.dt;
-                if pair.collider1 == self.table {
+                if pair.collider1 == table {
                     impulse
                 } else {
                     -impulse
@@ -134,11 +352,102 @@ impl TableWorld {
             })
             .unwrap_or_else(Vector3::zeros)
     }
+
+    /// The contacts of the hands' links with `object` over the last step,
+    /// one entry per touching link, written into `out` (cleared first; its
+    /// capacity is reused, so a caller that keeps `out` allocates nothing
+    /// once it has grown).
+    pub fn object_contacts(&self, object: ObjectHandle, out: &mut ObjectContacts) {
+        out.clear();
+        for pair in self.world.narrow_phase.contact_pairs_with(object.collider) {
+            let (other, object_is_second) = if pair.collider2 == object.collider {
+                (pair.collider1, true)
+            } else {
+                (pair.collider2, false)
+            };
+            let Some(ColliderRole::Hand(part)) = self
+                .world
+                .colliders
+                .get(other)
+                .and_then(|c| ColliderRole::decode(c.user_data))
+            else {
+                continue;
+            };
+            let collider1 = &self.world.colliders[pair.collider1];
+            let pose1 = pose_from_parry(collider1.position());
+            let sign = if object_is_second { 1.0 } else { -1.0 };
+            let mut contact = LinkContact::new(part);
+            let mut weighted_point = Vector3::zeros();
+            let mut weight = 0.0;
+            for manifold in pair.manifolds() {
+                let normal = vector_from_parry(manifold.data.normal);
+                for point in &manifold.points {
+                    contact.penetration = contact.penetration.max(-point.dist);
+                    let normal_impulse = point.data.impulse;
+                    let friction_impulse = vector_from_parry(point.data.warmstart_tangent_world);
+                    contact.force += sign * (normal * normal_impulse + friction_impulse) / self.dt;
+                    contact.normal_force += normal_impulse / self.dt;
+                    contact.friction_force += friction_impulse.norm() / self.dt;
+                    let world_point = pose1 * nalgebra::Point3::from(vector_from_parry(point.local_p1));
+                    let w = normal_impulse.max(0.0) + 1e-12;
+                    weighted_point += world_point.coords * w;
+                    weight += w;
+                }
+            }
+            if weight > 0.0 {
+                contact.point = weighted_point / weight;
+            }
+            out.push(contact);
+        }
+    }
+
+    /// Checks that no hand link penetrates `object` (named `name`) by more
+    /// than 0.1 mm at the current poses: an error names the link.
+    pub fn check_start_overlap(&self, object: ObjectHandle, name: &str) -> Result<()> {
+        let object_collider = &self.world.colliders[object.collider];
+        for hand in &self.hands {
+            for &handle in hand.colliders() {
+                let collider = &self.world.colliders[handle];
+                let contact = parry3d_f64::query::contact(
+                    collider.position(),
+                    collider.shape(),
+                    object_collider.position(),
+                    object_collider.shape(),
+                    0.0,
+                )
+                .ok()
+                .flatten();
+                if let Some(contact) = contact.filter(|c| c.dist < -START_OVERLAP) {
+                    let part = match ColliderRole::decode(collider.user_data) {
+                        Some(ColliderRole::Hand(part)) => part,
+                        _ => continue,
+                    };
+                    let link = part
+                        .joint
+                        .map_or("palm", |j| hand.model().joints()[j].body_name.as_str());
+                    return Err(SimError::InvalidGrasp {
+                        what: format!("start pose of `{name}`"),
+                        reason: format!(
+                            "interpenetrates link `{link}` of hand `{}` by {:.2} mm",
+                            hand.model().name,
+                            -contact.dist * 1e3
+                        ),
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The rapier world, mutably, for this crate's hand bodies.
+    pub(crate) fn physics_mut(&mut self) -> &mut PhysicsWorld {
+        &mut self.world
+    }
 }
 
 fn invalid(what: &str, reason: String) -> SimError {
     SimError::InvalidObject {
-        object: "table world".into(),
+        object: "simulated world".into(),
         what: what.into(),
         reason,
     }

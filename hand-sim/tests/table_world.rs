@@ -4,7 +4,7 @@
 //! sticks below atan μ and slides above it with a = g (sin θ − μ cos θ).
 
 use hand_sim::builtin_objects;
-use hand_sim::{SimObject, TableWorld};
+use hand_sim::{SimObject, SimWorld};
 use nalgebra::{Isometry3, Vector3};
 
 const G: f64 = 9.81;
@@ -25,11 +25,11 @@ fn an_object_resting_on_the_table_carries_its_weight() {
         ("cup", 0.095),
     ] {
         let object = builtin_objects::by_name(name).unwrap();
-        let mut world = TableWorld::new(Vector3::new(0.0, 0.0, -G), DT).unwrap();
+        let mut world = SimWorld::with_table(Vector3::new(0.0, 0.0, -G), DT).unwrap();
         let handle = world.add_object(&object, &on_table(height)).unwrap();
         let mut force = Vector3::zeros();
         for _ in 0..1000 {
-            world.step();
+            world.step().unwrap();
             force = world.table_force(handle);
         }
         let weight = object.mass * G;
@@ -46,10 +46,10 @@ fn an_object_resting_on_the_table_carries_its_weight() {
 /// tilted by θ about y), from rest 0.1 mm above the table.
 fn slide_speed(object: &SimObject, theta: f64) -> f64 {
     let gravity = Vector3::new(G * theta.sin(), 0.0, -G * theta.cos());
-    let mut world = TableWorld::new(gravity, DT).unwrap();
+    let mut world = SimWorld::with_table(gravity, DT).unwrap();
     let handle = world.add_object(object, &on_table(0.03)).unwrap();
     for _ in 0..1000 {
-        world.step();
+        world.step().unwrap();
     }
     world.velocity(handle).x
 }
@@ -90,17 +90,17 @@ fn a_block_sticks_below_the_friction_angle_and_slides_above_it() {
 
 #[test]
 fn bad_worlds_and_poses_are_errors() {
-    assert!(TableWorld::new(Vector3::new(0.0, 0.0, -G), 0.0)
+    assert!(SimWorld::with_table(Vector3::new(0.0, 0.0, -G), 0.0)
         .err()
         .unwrap()
         .to_string()
         .contains("time step"));
-    assert!(TableWorld::new(Vector3::new(f64::NAN, 0.0, -G), DT)
+    assert!(SimWorld::with_table(Vector3::new(f64::NAN, 0.0, -G), DT)
         .err()
         .unwrap()
         .to_string()
         .contains("gravity"));
-    let mut world = TableWorld::new(Vector3::new(0.0, 0.0, -G), DT).unwrap();
+    let mut world = SimWorld::with_table(Vector3::new(0.0, 0.0, -G), DT).unwrap();
     let ball = builtin_objects::by_name("rubber-ball").unwrap();
     let err = world
         .add_object(&ball, &Isometry3::translation(f64::INFINITY, 0.0, 0.0))

@@ -1,0 +1,125 @@
+//! What touches an object: the contact force of each hand link on it, and
+//! the object's contact status (paper 000's colours).
+
+use nalgebra::Vector3;
+use serde::Serialize;
+
+use crate::hand_body::HandPart;
+
+/// Normal force (N) above which a link counts as touching.
+pub const TOUCH_FORCE: f64 = 1e-3;
+
+/// The contact of one hand link (or the palm) with an object over one step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinkContact {
+    /// The hand part.
+    pub part: HandPart,
+    /// Sum of the normal forces of the link's contact points (N).
+    pub normal_force: f64,
+    /// Sum of the friction force magnitudes of the contact points (N).
+    pub friction_force: f64,
+    /// Total force of the link on the object (N, world axes).
+    pub force: Vector3<f64>,
+    /// The normal-force weighted centre of the contact points (world, m).
+    pub point: Vector3<f64>,
+    /// Deepest penetration of the link into the object (m, ≥ 0 touching).
+    pub penetration: f64,
+}
+
+impl LinkContact {
+    pub(crate) fn new(part: HandPart) -> Self {
+        Self {
+            part,
+            normal_force: 0.0,
+            friction_force: 0.0,
+            force: Vector3::zeros(),
+            point: Vector3::zeros(),
+            penetration: f64::NEG_INFINITY,
+        }
+    }
+
+    /// True when the link presses on the object (normal force above
+    /// [`TOUCH_FORCE`]).
+    pub fn touching(&self) -> bool {
+        self.normal_force > TOUCH_FORCE
+    }
+}
+
+/// An object's contact status: paper 000's white (none), yellow (one
+/// finger) and green (several fingers). The palm is not a finger.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ContactStatus {
+    /// No finger touches the object.
+    None,
+    /// Exactly one finger touches it.
+    OneFinger,
+    /// Two or more fingers touch it.
+    SeveralFingers,
+}
+
+/// The hand contacts of one object over one step, one entry per link
+/// that has contact points.
+#[derive(Debug, Clone, Default)]
+pub struct ObjectContacts {
+    links: Vec<LinkContact>,
+}
+
+impl ObjectContacts {
+    /// An empty report.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    pub(crate) fn clear(&mut self) {
+        self.links.clear();
+    }
+
+    pub(crate) fn push(&mut self, contact: LinkContact) {
+        self.links.push(contact);
+    }
+
+    /// The links with contact points.
+    pub fn links(&self) -> &[LinkContact] {
+        &self.links
+    }
+
+    /// The number of distinct fingers that touch the object.
+    pub fn fingers_touching(&self) -> usize {
+        let mut seen = 0u64;
+        let mut count = 0;
+        for link in self.links.iter().filter(|l| l.touching()) {
+            if let Some(f) = link.part.finger {
+                let bit = 1u64 << (f % 64);
+                if seen & bit == 0 {
+                    seen |= bit;
+                    count += 1;
+                }
+            }
+        }
+        count
+    }
+
+    /// none / one finger / several fingers.
+    pub fn status(&self) -> ContactStatus {
+        match self.fingers_touching() {
+            0 => ContactStatus::None,
+            1 => ContactStatus::OneFinger,
+            _ => ContactStatus::SeveralFingers,
+        }
+    }
+
+    /// The deepest penetration of any link into the object (m; 0 without
+    /// contact).
+    pub fn max_penetration(&self) -> f64 {
+        self.links
+            .iter()
+            .map(|l| l.penetration)
+            .fold(0.0, f64::max)
+    }
+
+    /// The total force of the hand on the object (N, world axes).
+    pub fn total_force(&self) -> Vector3<f64> {
+        self.links.iter().map(|l| l.force).sum()
+    }
+}

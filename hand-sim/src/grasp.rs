@@ -1,0 +1,535 @@
+//! The grasp protocol: close a hand on an object with a controller, hold it
+//! under gravity, then push it with a force of magnitude `push_factor · m`
+//! (N) along ±x, ±y, ±z of the world, `push_duration` each. The grasp holds
+//! when the object moves less than 5 cm and turns less than 15° from its
+//! pose at the end of the hold, and no link ever penetrates it by 1 cm.
+//!
+//! The palm faces up (its normal against gravity) and the object starts at
+//! rest just above the palm, in the hollow the closing fingers enclose
+//! ([`GraspPlacement`]); the controller drives the coordinates towards the
+//! closed posture (fingers' flexion joints at their upper limits,
+//! abduction joints, whose limits straddle 0, at 0) and keeps squeezing.
+
+use std::str::FromStr;
+
+use hand_control::{Controller, Pid, Reference, State};
+use hand_dynamics::DynamicsData;
+use hand_kinematics::{forward_kinematics, Data, Model};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use serde::Serialize;
+
+use crate::contacts::{ContactStatus, ObjectContacts};
+use crate::error::{Result, SimError};
+use crate::object::SimObject;
+use crate::world::SimWorld;
+
+/// Largest displacement (m) of a held object during the pushes.
+pub const MAX_DISPLACEMENT: f64 = 0.05;
+/// Largest rotation (degrees) of a held object during the pushes.
+pub const MAX_ROTATION_DEG: f64 = 15.0;
+/// Largest penetration (m) of a link into the object at any time.
+pub const MAX_PENETRATION: f64 = 0.01;
+
+/// The law that closes the hand.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GraspController {
+    /// Joint PD with gravity compensation towards the closed posture.
+    Pd,
+}
+
+impl FromStr for GraspController {
+    type Err = SimError;
+
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "pd" => Ok(Self::Pd),
+            other => Err(SimError::InvalidGrasp {
+                what: "controller".into(),
+                reason: format!("`{other}` is not one of: pd"),
+            }),
+        }
+    }
+}
+
+/// The settings of one grasp trial.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GraspConfig {
+    /// The closing law.
+    pub controller: GraspController,
+    /// Joint stiffness K_p of the PD law (N·m/rad), every coordinate.
+    pub stiffness: f64,
+    /// Joint damping K_d of the PD law (N·m·s/rad), every coordinate.
+    pub damping: f64,
+    /// Simulation step (s).
+    pub dt: f64,
+    /// Time to close the hand (s).
+    pub close_duration: f64,
+    /// Time to hold under gravity before the pushes (s).
+    pub hold_duration: f64,
+    /// Duration of each of the six pushes (s).
+    pub push_duration: f64,
+    /// Push magnitude per kilogram of object (N/kg).
+    pub push_factor: f64,
+    /// Gravity (m/s², world axes).
+    pub gravity: Vector3<f64>,
+    /// Record every n-th step in the outcome's samples (≥ 1).
+    pub record_every: usize,
+}
+
+impl Default for GraspConfig {
+    /// PD with K_p = 1 N·m/rad, K_d = 0.02 N·m·s/rad at 1 ms; 0.5 s close,
+    /// 0.5 s hold, six 2 s pushes of 10 N/kg; g = 9.81 m/s² along −z;
+    /// a sample every 10 ms.
+    fn default() -> Self {
+        Self {
+            controller: GraspController::Pd,
+            stiffness: 1.0,
+            damping: 0.02,
+            dt: 1e-3,
+            close_duration: 0.5,
+            hold_duration: 0.5,
+            push_duration: 2.0,
+            push_factor: 10.0,
+            gravity: Vector3::new(0.0, 0.0, -9.81),
+            record_every: 10,
+        }
+    }
+}
+
+/// The phase of the protocol a sample belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GraspPhase {
+    /// Closing the hand.
+    Close,
+    /// Holding under gravity.
+    Hold,
+    /// Pushing along +x, −x, +y, −y, +z, −z.
+    Push,
+}
+
+/// One link's contact with the object in a sample.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ContactSample {
+    /// The link's body name (`palm` for the base).
+    pub link: String,
+    /// The finger's name, if the link belongs to one.
+    pub finger: Option<String>,
+    /// Contact point (world, m).
+    pub point: [f64; 3],
+    /// Force of the link on the object (world, N).
+    pub force: [f64; 3],
+    /// Normal force (N).
+    pub normal_force: f64,
+    /// Friction force magnitude (N).
+    pub friction_force: f64,
+}
+
+/// The state of a trial at one recorded step.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GraspSample {
+    /// Time (s).
+    pub time: f64,
+    /// Protocol phase.
+    pub phase: GraspPhase,
+    /// Hand coordinates q.
+    pub q: Vec<f64>,
+    /// Hand velocities q̇.
+    pub qd: Vec<f64>,
+    /// Object position (world, m).
+    pub object_position: [f64; 3],
+    /// Object orientation as a unit quaternion (w, x, y, z).
+    pub object_orientation: [f64; 4],
+    /// Contact status of the object.
+    pub status: ContactStatus,
+    /// Normal force of each finger on the object (N), in the model's
+    /// finger order.
+    pub finger_forces: Vec<f64>,
+    /// Normal force of the palm on the object (N).
+    pub palm_force: f64,
+    /// The links in contact.
+    pub contacts: Vec<ContactSample>,
+}
+
+/// The result of one grasp trial.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GraspOutcome {
+    /// The hand model's name.
+    pub model: String,
+    /// The object's name.
+    pub object: String,
+    /// The closing law.
+    pub controller: GraspController,
+    /// True when the object stayed within [`MAX_DISPLACEMENT`] and
+    /// [`MAX_ROTATION_DEG`] through the pushes and no penetration
+    /// exceeded [`MAX_PENETRATION`].
+    pub held: bool,
+    /// Largest displacement from the pose at the end of the hold (m).
+    pub displacement: f64,
+    /// Largest rotation from the pose at the end of the hold (degrees).
+    pub rotation_deg: f64,
+    /// Deepest penetration of a link into the object (m).
+    pub max_penetration: f64,
+    /// The first push the object did not withstand (`+x`, …), if any.
+    pub failed_push: Option<String>,
+    /// Names of the fingers, in the order of the samples' forces.
+    pub fingers: Vec<String>,
+    /// Recorded steps.
+    pub samples: Vec<GraspSample>,
+}
+
+/// Where the object starts: its pose in the palm frame, above the palm
+/// surface, proximal to the finger bases, its longest extent across the
+/// palm, its shortest along the palm normal.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GraspPlacement {
+    /// The palm normal n (palm frame): the way the fingertips close.
+    pub normal: Vector3<f64>,
+    /// The distal direction d (palm frame): from the palm to the
+    /// fingertips of the open hand, ⟂ n.
+    pub distal: Vector3<f64>,
+    /// The open posture (the model's neutral configuration).
+    pub open: Vec<f64>,
+    /// The closed posture the controller drives towards.
+    pub closed: Vec<f64>,
+    /// The object's frame in the palm frame.
+    pub object_pose: Isometry3<f64>,
+}
+
+impl GraspPlacement {
+    /// The placement of `object` in the hand `model` (see the type).
+    pub fn new(model: &Model, object: &SimObject) -> Result<Self> {
+        let open: Vec<f64> = model.neutral().iter().copied().collect();
+        let closed: Vec<f64> = model
+            .coordinates()
+            .iter()
+            .map(|c| {
+                let (lo, hi) = (c.limits.lower, c.limits.upper);
+                if lo < 0.0 && hi > 0.0 || !hi.is_finite() {
+                    0.0_f64.clamp(lo, hi)
+                } else {
+                    hi
+                }
+            })
+            .collect();
+        let mut data = Data::new(model);
+        let tips = |data: &mut Data, q: &[f64]| -> Result<Vec<Vector3<f64>>> {
+            forward_kinematics(model, data, q).map_err(|e| kinematics(model, e))?;
+            Ok(model
+                .fingers()
+                .iter()
+                .map(|f| data.frame_poses[f.tip_frame].translation.vector)
+                .collect())
+        };
+        let open_tips = tips(&mut data, &open)?;
+        let closed_tips = tips(&mut data, &closed)?;
+        let finger_bases: Vec<Vector3<f64>> = model
+            .fingers()
+            .iter()
+            .map(|f| {
+                let first = &model.joints()[f.joints[0]];
+                (data.body_pose(first.parent) * first.placement).translation.vector
+            })
+            .collect();
+        if model.fingers().is_empty() {
+            return Err(SimError::InvalidGrasp {
+                what: format!("hand `{}`", model.name),
+                reason: "has no fingers".into(),
+            });
+        }
+        let mean = |v: &[Vector3<f64>]| v.iter().sum::<Vector3<f64>>() / v.len() as f64;
+        let distal = mean(&open_tips).try_normalize(1e-9).ok_or_else(|| {
+            SimError::InvalidGrasp {
+                what: format!("hand `{}`", model.name),
+                reason: "its open fingertips are centred on the palm origin".into(),
+            }
+        })?;
+        let closing = mean(&closed_tips) - mean(&open_tips);
+        let normal = (closing - distal * closing.dot(&distal))
+            .try_normalize(1e-9)
+            .ok_or_else(|| SimError::InvalidGrasp {
+                what: format!("hand `{}`", model.name),
+                reason: "its fingertips do not move off the distal axis when closing".into(),
+            })?;
+        let lateral = normal.cross(&distal);
+        // Object axes sorted by extent: longest across, middle distal,
+        // shortest along the normal.
+        let extent = object.local_extent();
+        let mut order = [0usize, 1, 2];
+        order.sort_by(|&a, &b| extent[b].total_cmp(&extent[a]));
+        let mut axes = nalgebra::Matrix3::zeros();
+        axes.set_column(order[0], &lateral);
+        axes.set_column(order[1], &distal);
+        axes.set_column(order[2], &normal);
+        if axes.determinant() < 0.0 {
+            axes.set_column(order[0], &-lateral);
+        }
+        let rotation = UnitQuaternion::from_matrix(&axes);
+        let (half_distal, half_normal) = (0.5 * extent[order[1]], 0.5 * extent[order[2]]);
+        let palm_top = palm_height(model, &normal)?;
+        let base_along = finger_bases
+            .iter()
+            .map(|b| b.dot(&distal))
+            .fold(f64::INFINITY, f64::min);
+        let across = mean(&finger_bases).dot(&lateral);
+        let centre = distal * (base_along - half_distal - 0.002)
+            + lateral * across
+            + normal * (palm_top + half_normal + 0.001);
+        let object_pose = Isometry3::from_parts(
+            Translation3::from(centre - rotation * object.local_centre()),
+            rotation,
+        );
+        Ok(Self {
+            normal,
+            distal,
+            open,
+            closed,
+            object_pose,
+        })
+    }
+
+    /// The palm's world pose that turns the palm normal against `gravity`
+    /// with the palm origin at the world origin.
+    pub fn palm_pose(&self, gravity: &Vector3<f64>) -> Isometry3<f64> {
+        let up = -gravity.try_normalize(1e-12).unwrap_or_else(Vector3::z);
+        let rotation = UnitQuaternion::rotation_between(&self.normal, &up)
+            .unwrap_or_else(|| UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI));
+        Isometry3::from_parts(Translation3::identity(), rotation)
+    }
+}
+
+/// Height of the palm's collision geometry along `normal` (palm frame):
+/// max over the base shapes of their support along n; 0 without any.
+fn palm_height(model: &Model, normal: &Vector3<f64>) -> Result<f64> {
+    let mut top = f64::NEG_INFINITY;
+    for geometry in model.geometries().iter().filter(|g| g.parent.is_none()) {
+        top = top.max(crate::hand_body::support_along(model, geometry, normal)?);
+    }
+    Ok(if top.is_finite() { top } else { 0.0 })
+}
+
+fn kinematics(model: &Model, e: hand_kinematics::KinematicsError) -> SimError {
+    SimError::InvalidHand {
+        hand: model.name.clone(),
+        what: "kinematics".into(),
+        reason: e.to_string(),
+    }
+}
+
+/// The six push directions and their names.
+const PUSHES: [(&str, [f64; 3]); 6] = [
+    ("+x", [1.0, 0.0, 0.0]),
+    ("-x", [-1.0, 0.0, 0.0]),
+    ("+y", [0.0, 1.0, 0.0]),
+    ("-y", [0.0, -1.0, 0.0]),
+    ("+z", [0.0, 0.0, 1.0]),
+    ("-z", [0.0, 0.0, -1.0]),
+];
+
+/// Runs one grasp trial of `object` in `model` with `config` (the object
+/// at `placement.object_pose` in the palm frame, perturbed by the caller
+/// for randomised trials).
+pub fn run_grasp(
+    model: &Model,
+    object: &SimObject,
+    placement: &GraspPlacement,
+    config: &GraspConfig,
+) -> Result<GraspOutcome> {
+    check_config(config)?;
+    let palm = placement.palm_pose(&config.gravity);
+    let mut world = SimWorld::new(config.gravity, config.dt)?;
+    let object_handle = world.add_object(object, &(palm * placement.object_pose))?;
+    let hand = world.add_hand(model, &palm, &placement.open)?;
+    world.check_start_overlap(object_handle, &object.name)?;
+
+    // The controller's model sees gravity in the palm frame.
+    let mut control_model = model.clone();
+    control_model
+        .set_gravity(palm.rotation.inverse() * config.gravity)
+        .map_err(|e| kinematics(model, e))?;
+    let nq = model.nq();
+    let mut controller: Box<dyn Controller> = match config.controller {
+        GraspController::Pd => Box::new(
+            Pid::pd_gravity(
+                &control_model,
+                &vec![config.stiffness; nq],
+                &vec![config.damping; nq],
+            )
+            .map_err(control)?,
+        ),
+    };
+    let reference = Reference::hold(&control_model, &placement.closed).map_err(control)?;
+    let mut data = DynamicsData::new(&control_model);
+    let (mut q, mut qd, mut tau) = (vec![0.0; nq], vec![0.0; nq], vec![0.0; nq]);
+    let effort: Vec<f64> = model.coordinates().iter().map(|c| c.limits.effort).collect();
+    let mut contacts = ObjectContacts::new();
+    let fingers: Vec<String> = model.fingers().iter().map(|f| f.name.clone()).collect();
+
+    let close_steps = steps(config.close_duration, config.dt);
+    let hold_steps = steps(config.hold_duration, config.dt);
+    let push_steps = steps(config.push_duration, config.dt);
+    let total = close_steps + hold_steps + 6 * push_steps;
+    let mut samples = Vec::with_capacity(total / config.record_every + 1);
+    let mut held_pose = world.pose(object_handle);
+    let (mut displacement, mut rotation, mut penetration) = (0.0_f64, 0.0_f64, 0.0_f64);
+    let mut failed_push = None;
+    for k in 0..total {
+        let (phase, push) = if k < close_steps {
+            (GraspPhase::Close, None)
+        } else if k < close_steps + hold_steps {
+            (GraspPhase::Hold, None)
+        } else {
+            let i = (k - close_steps - hold_steps) / push_steps;
+            (GraspPhase::Push, Some(i))
+        };
+        if k == close_steps + hold_steps {
+            held_pose = world.pose(object_handle);
+        }
+        let force = push.map_or(Vector3::zeros(), |i| {
+            Vector3::from(PUSHES[i].1) * (config.push_factor * object.mass)
+        });
+        world.push_object(object_handle, &force, &Vector3::zeros());
+        world.hand_state(hand, &mut q, &mut qd)?;
+        controller
+            .torque(
+                &control_model,
+                &mut data,
+                &State::new(world.time(), &q, &qd),
+                &reference,
+                &mut tau,
+            )
+            .map_err(control)?;
+        for (t, limit) in tau.iter_mut().zip(&effort) {
+            if limit.is_finite() {
+                *t = t.clamp(-limit, *limit);
+            }
+        }
+        world.set_hand_torques(hand, &tau)?;
+        world.step()?;
+        world.object_contacts(object_handle, &mut contacts);
+        penetration = penetration.max(contacts.max_penetration());
+        if let Some(i) = push {
+            let pose = world.pose(object_handle);
+            let moved = (pose.translation.vector - held_pose.translation.vector).norm();
+            let turned = (held_pose.rotation.inverse() * pose.rotation).angle().to_degrees();
+            displacement = displacement.max(moved);
+            rotation = rotation.max(turned);
+            if failed_push.is_none() && (moved >= MAX_DISPLACEMENT || turned >= MAX_ROTATION_DEG)
+            {
+                failed_push = Some(PUSHES[i].0.to_string());
+            }
+        }
+        if k % config.record_every == 0 || k + 1 == total {
+            samples.push(sample(
+                &world, model, object_handle, phase, &q, &qd, &contacts,
+            ));
+        }
+    }
+    let held = failed_push.is_none() && penetration < MAX_PENETRATION;
+    Ok(GraspOutcome {
+        model: model.name.clone(),
+        object: object.name.clone(),
+        controller: config.controller,
+        held,
+        displacement,
+        rotation_deg: rotation,
+        max_penetration: penetration,
+        failed_push,
+        fingers,
+        samples,
+    })
+}
+
+fn sample(
+    world: &SimWorld,
+    model: &Model,
+    object: crate::world::ObjectHandle,
+    phase: GraspPhase,
+    q: &[f64],
+    qd: &[f64],
+    contacts: &ObjectContacts,
+) -> GraspSample {
+    let pose = world.pose(object);
+    let quaternion = pose.rotation.quaternion();
+    let mut finger_forces = vec![0.0; model.fingers().len()];
+    let mut palm_force = 0.0;
+    let mut links = Vec::new();
+    for link in contacts.links() {
+        match link.part.finger {
+            Some(f) => finger_forces[f] += link.normal_force,
+            None if link.part.joint.is_none() => palm_force += link.normal_force,
+            None => {}
+        }
+        links.push(ContactSample {
+            link: link
+                .part
+                .joint
+                .map_or_else(|| "palm".to_string(), |j| model.joints()[j].body_name.clone()),
+            finger: link.part.finger.map(|f| model.fingers()[f].name.clone()),
+            point: link.point.into(),
+            force: link.force.into(),
+            normal_force: link.normal_force,
+            friction_force: link.friction_force,
+        });
+    }
+    GraspSample {
+        time: world.time(),
+        phase,
+        q: q.to_vec(),
+        qd: qd.to_vec(),
+        object_position: pose.translation.vector.into(),
+        object_orientation: [quaternion.w, quaternion.i, quaternion.j, quaternion.k],
+        status: contacts.status(),
+        finger_forces,
+        palm_force,
+        contacts: links,
+    }
+}
+
+fn steps(duration: f64, dt: f64) -> usize {
+    (duration / dt).round() as usize
+}
+
+fn check_config(config: &GraspConfig) -> Result<()> {
+    let bad = |what: &str, value: f64| SimError::InvalidGrasp {
+        what: what.into(),
+        reason: format!("{value} is not a finite value > 0"),
+    };
+    for (what, value) in [
+        ("time step", config.dt),
+        ("close duration", config.close_duration),
+        ("push duration", config.push_duration),
+        ("stiffness", config.stiffness),
+    ] {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(bad(what, value));
+        }
+    }
+    for (what, value) in [
+        ("hold duration", config.hold_duration),
+        ("damping", config.damping),
+        ("push factor", config.push_factor),
+    ] {
+        if !(value.is_finite() && value >= 0.0) {
+            return Err(SimError::InvalidGrasp {
+                what: what.into(),
+                reason: format!("{value} is not a finite value ≥ 0"),
+            });
+        }
+    }
+    if config.record_every == 0 {
+        return Err(SimError::InvalidGrasp {
+            what: "record_every".into(),
+            reason: "must be ≥ 1".into(),
+        });
+    }
+    Ok(())
+}
+
+fn control(e: hand_control::ControlError) -> SimError {
+    SimError::InvalidGrasp {
+        what: "controller".into(),
+        reason: e.to_string(),
+    }
+}

@@ -1,0 +1,127 @@
+//! Randomised grasp trials: the protocol of [`crate::grasp`] repeated with
+//! the object's start pose, mass and friction perturbed, giving a success
+//! rate per object (paper 003's Table 3 reports one per object).
+//!
+//! Each trial shifts the object by up to ±3 mm along the palm's distal and
+//! lateral axes and turns it by up to ±10° about the palm normal, and
+//! scales its mass and friction by independent uniform factors in
+//! [0.8, 1.2]; trials are seeded, so a bench is reproducible.
+
+use hand_kinematics::Model;
+use nalgebra::{Translation3, UnitQuaternion, Unit};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+
+use crate::error::Result;
+use crate::grasp::{run_grasp, GraspConfig, GraspOutcome, GraspPlacement};
+use crate::object::SimObject;
+
+/// Largest start shift along the palm (m).
+pub const POSITION_JITTER: f64 = 0.003;
+/// Largest start turn about the palm normal (degrees).
+pub const YAW_JITTER_DEG: f64 = 10.0;
+/// Largest relative change of mass and friction.
+pub const PARAMETER_JITTER: f64 = 0.2;
+
+/// The success of one object over its trials.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ObjectSuccess {
+    /// The object's name.
+    pub object: String,
+    /// Trials run.
+    pub trials: usize,
+    /// Trials in which the grasp held.
+    pub held: usize,
+    /// held / trials.
+    pub rate: f64,
+    /// The rate paper 003 reports for the object, if it is one of Table 3's.
+    pub paper_rate: Option<f64>,
+    /// Mean largest displacement during the pushes (m).
+    pub mean_displacement: f64,
+    /// The first failing push of each failed trial (`+x`, …, or
+    /// `penetration`).
+    pub failures: Vec<String>,
+}
+
+/// One randomised trial `index` of `object` in `model` (seeded by `seed`
+/// and the index); samples are not recorded beyond the last step.
+pub fn randomised_trial(
+    model: &Model,
+    object: &SimObject,
+    config: &GraspConfig,
+    seed: u64,
+    index: usize,
+) -> Result<GraspOutcome> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    let mut jittered = object.clone();
+    let factor = |rng: &mut ChaCha8Rng| 1.0 + rng.random_range(-PARAMETER_JITTER..=PARAMETER_JITTER);
+    jittered.mass *= factor(&mut rng);
+    jittered.friction *= factor(&mut rng);
+    let mut placement = GraspPlacement::new(model, &jittered)?;
+    let lateral = placement.normal.cross(&placement.distal);
+    let shift = placement.distal * rng.random_range(-POSITION_JITTER..=POSITION_JITTER)
+        + lateral * rng.random_range(-POSITION_JITTER..=POSITION_JITTER);
+    let yaw = UnitQuaternion::from_axis_angle(
+        &Unit::new_normalize(placement.normal),
+        rng.random_range(-YAW_JITTER_DEG..=YAW_JITTER_DEG).to_radians(),
+    );
+    let centre = placement.object_pose.translation.vector;
+    placement.object_pose = Translation3::from(centre + shift)
+        * yaw
+        * Translation3::from(-centre)
+        * placement.object_pose;
+    run_grasp(model, &jittered, &placement, config)
+}
+
+/// Runs `trials` randomised trials of each object, calling `progress`
+/// after each trial with (trials done, trials in all).
+pub fn grasp_bench(
+    model: &Model,
+    objects: &[SimObject],
+    trials: usize,
+    config: &GraspConfig,
+    seed: u64,
+    mut progress: impl FnMut(usize, usize),
+) -> Result<Vec<ObjectSuccess>> {
+    let total = trials * objects.len();
+    let mut done = 0;
+    let mut results = Vec::with_capacity(objects.len());
+    let config = GraspConfig {
+        record_every: usize::MAX,
+        ..config.clone()
+    };
+    for object in objects {
+        let mut held = 0;
+        let mut displacement = 0.0;
+        let mut failures = Vec::new();
+        for index in 0..trials {
+            let outcome = randomised_trial(model, object, &config, seed, index)?;
+            held += outcome.held as usize;
+            displacement += outcome.displacement;
+            if !outcome.held {
+                failures.push(
+                    outcome
+                        .failed_push
+                        .clone()
+                        .unwrap_or_else(|| "penetration".into()),
+                );
+            }
+            done += 1;
+            progress(done, total);
+        }
+        results.push(ObjectSuccess {
+            object: object.name.clone(),
+            trials,
+            held,
+            rate: held as f64 / trials.max(1) as f64,
+            paper_rate: crate::builtin_objects::TABLE3
+                .iter()
+                .find(|(name, _)| *name == object.name)
+                .map(|(_, rate)| *rate),
+            mean_displacement: displacement / trials.max(1) as f64,
+            failures,
+        });
+    }
+    Ok(results)
+}
