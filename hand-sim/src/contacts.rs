@@ -22,7 +22,8 @@ pub struct LinkContact {
     pub force: Vector3<f64>,
     /// The normal-force weighted centre of the contact points (world, m).
     pub point: Vector3<f64>,
-    /// Deepest penetration of the link into the object (m, ≥ 0 touching).
+    /// Penetration depth of the link into the object at the step's end
+    /// (m, 0 when apart).
     pub penetration: f64,
 }
 
@@ -34,7 +35,7 @@ impl LinkContact {
             friction_force: 0.0,
             force: Vector3::zeros(),
             point: Vector3::zeros(),
-            penetration: f64::NEG_INFINITY,
+            penetration: 0.0,
         }
     }
 

@@ -6,14 +6,17 @@
 //!
 //! The palm faces up (its normal against gravity) and the object starts at
 //! rest just above the palm, in the hollow the closing fingers enclose
-//! ([`GraspPlacement`]); the controller drives the coordinates towards the
-//! closed posture (fingers' flexion joints at their upper limits,
-//! abduction joints, whose limits straddle 0, at 0) and keeps squeezing.
+//! ([`GraspPlacement`]); the controller tracks a minimum-jerk path from
+//! the open to the closed posture (fingers' flexion joints at their upper
+//! limits, abduction joints, whose limits straddle 0, at 0) over the close
+//! phase and then holds the closed posture, squeezing where the object
+//! stops the fingers.
 
 use std::str::FromStr;
 
+use hand_control::trajectory::JointTrajectory;
 use hand_control::{Controller, Pid, Reference, State};
-use hand_dynamics::DynamicsData;
+use hand_dynamics::{DynamicsData, IntegratorKind};
 use hand_kinematics::{forward_kinematics, Data, Model};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use serde::Serialize;
@@ -78,14 +81,14 @@ pub struct GraspConfig {
 }
 
 impl Default for GraspConfig {
-    /// PD with K_p = 1 N·m/rad, K_d = 0.02 N·m·s/rad at 1 ms; 0.5 s close,
+    /// PD with K_p = 1 N·m/rad, K_d = 0.01 N·m·s/rad at 1 ms; 0.5 s close,
     /// 0.5 s hold, six 2 s pushes of 10 N/kg; g = 9.81 m/s² along −z;
     /// a sample every 10 ms.
     fn default() -> Self {
         Self {
             controller: GraspController::Pd,
             stiffness: 1.0,
-            damping: 0.02,
+            damping: 0.01,
             dt: 1e-3,
             close_duration: 0.5,
             hold_duration: 0.5,
@@ -161,6 +164,11 @@ pub struct GraspOutcome {
     pub object: String,
     /// The closing law.
     pub controller: GraspController,
+    /// The joint stiffness K_p used (N·m/rad): the configured one, halved
+    /// with K_d until the step is stable for the hand.
+    pub stiffness: f64,
+    /// The joint damping K_d used (N·m·s/rad).
+    pub damping: f64,
     /// True when the object stayed within [`MAX_DISPLACEMENT`] and
     /// [`MAX_ROTATION_DEG`] through the pushes and no penetration
     /// exceeded [`MAX_PENETRATION`].
@@ -195,24 +203,22 @@ pub struct GraspPlacement {
     pub closed: Vec<f64>,
     /// The object's frame in the palm frame.
     pub object_pose: Isometry3<f64>,
+    /// The unit lateral direction away from the opposing fingers (zero
+    /// without any), along which [`run_grasp`] shifts an object that
+    /// would start inside the open hand.
+    pub clear_side: Vector3<f64>,
 }
 
 impl GraspPlacement {
     /// The placement of `object` in the hand `model` (see the type).
     pub fn new(model: &Model, object: &SimObject) -> Result<Self> {
+        if model.fingers().is_empty() {
+            return Err(SimError::InvalidGrasp {
+                what: format!("hand `{}`", model.name),
+                reason: "has no fingers".into(),
+            });
+        }
         let open: Vec<f64> = model.neutral().iter().copied().collect();
-        let closed: Vec<f64> = model
-            .coordinates()
-            .iter()
-            .map(|c| {
-                let (lo, hi) = (c.limits.lower, c.limits.upper);
-                if lo < 0.0 && hi > 0.0 || !hi.is_finite() {
-                    0.0_f64.clamp(lo, hi)
-                } else {
-                    hi
-                }
-            })
-            .collect();
         let mut data = Data::new(model);
         let tips = |data: &mut Data, q: &[f64]| -> Result<Vec<Vector3<f64>>> {
             forward_kinematics(model, data, q).map_err(|e| kinematics(model, e))?;
@@ -223,7 +229,6 @@ impl GraspPlacement {
                 .collect())
         };
         let open_tips = tips(&mut data, &open)?;
-        let closed_tips = tips(&mut data, &closed)?;
         let finger_bases: Vec<Vector3<f64>> = model
             .fingers()
             .iter()
@@ -232,26 +237,65 @@ impl GraspPlacement {
                 (data.body_pose(first.parent) * first.placement).translation.vector
             })
             .collect();
-        if model.fingers().is_empty() {
-            return Err(SimError::InvalidGrasp {
-                what: format!("hand `{}`", model.name),
-                reason: "has no fingers".into(),
-            });
-        }
         let mean = |v: &[Vector3<f64>]| v.iter().sum::<Vector3<f64>>() / v.len() as f64;
-        let distal = mean(&open_tips).try_normalize(1e-9).ok_or_else(|| {
-            SimError::InvalidGrasp {
-                what: format!("hand `{}`", model.name),
-                reason: "its open fingertips are centred on the palm origin".into(),
+        // The palm normal: the palm's thinnest axis, towards the side the
+        // fingers are mounted on.
+        let mut thinnest = (f64::INFINITY, 0, 0.0);
+        for k in 0..3 {
+            let axis = Vector3::ith(k, 1.0);
+            let (hi, lo) = (palm_height(model, &axis)?, -palm_height(model, &-axis)?);
+            if hi - lo < thinnest.0 {
+                thinnest = (hi - lo, k, 0.5 * (hi + lo));
             }
+        }
+        let (_, k, centre) = thinnest;
+        let side = mean(&finger_bases)[k] - centre;
+        let normal = Vector3::ith(k, if side < 0.0 { -1.0 } else { 1.0 });
+        // Each coordinate closes towards the limit that moves the
+        // fingertips along the normal; one that does not move them along
+        // it (abduction) goes to 0.
+        let mut closed = open.clone();
+        for (i, c) in model.coordinates().iter().enumerate() {
+            let step = 1e-3 * if open[i] + 1e-3 <= c.limits.upper { 1.0 } else { -1.0 };
+            let mut probe = open.clone();
+            probe[i] += step;
+            let moved = tips(&mut data, &probe)?;
+            let along: f64 = moved
+                .iter()
+                .zip(&open_tips)
+                .map(|(m, o)| (m - o).dot(&normal))
+                .sum::<f64>()
+                / step;
+            let bound = |v: f64| if v.is_finite() { v } else { v.signum() * std::f64::consts::FRAC_PI_2 };
+            closed[i] = if along.abs() < 1e-4 {
+                0.0_f64.clamp(c.limits.lower, c.limits.upper)
+            } else if along > 0.0 {
+                bound(c.limits.upper)
+            } else {
+                bound(c.limits.lower)
+            };
+        }
+        let rough_distal = mean(&open_tips) - normal * mean(&open_tips).dot(&normal);
+        let rough_distal = rough_distal.try_normalize(1e-9).ok_or_else(|| SimError::InvalidGrasp {
+            what: format!("hand `{}`", model.name),
+            reason: "its open fingertips lie on the palm normal".into(),
         })?;
-        let closing = mean(&closed_tips) - mean(&open_tips);
-        let normal = (closing - distal * closing.dot(&distal))
+        // The fingers whose bases lie at the median distal position or
+        // beyond (not an opposing thumb near the wrist) set the object's
+        // place.
+        let mut along: Vec<f64> = finger_bases.iter().map(|b| b.dot(&rough_distal)).collect();
+        along.sort_by(f64::total_cmp);
+        let median = along[along.len() / 2];
+        let distal_fingers: Vec<usize> = (0..finger_bases.len())
+            .filter(|&f| finger_bases[f].dot(&rough_distal) >= median - 0.01)
+            .collect();
+        let pick = |v: &[Vector3<f64>]| -> Vec<Vector3<f64>> {
+            distal_fingers.iter().map(|&f| v[f]).collect()
+        };
+        let base_centre = mean(&pick(&finger_bases));
+        let distal = (base_centre - normal * base_centre.dot(&normal))
             .try_normalize(1e-9)
-            .ok_or_else(|| SimError::InvalidGrasp {
-                what: format!("hand `{}`", model.name),
-                reason: "its fingertips do not move off the distal axis when closing".into(),
-            })?;
+            .unwrap_or(rough_distal);
         let lateral = normal.cross(&distal);
         // Object axes sorted by extent: longest across, middle distal,
         // shortest along the normal.
@@ -268,11 +312,8 @@ impl GraspPlacement {
         let rotation = UnitQuaternion::from_matrix(&axes);
         let (half_distal, half_normal) = (0.5 * extent[order[1]], 0.5 * extent[order[2]]);
         let palm_top = palm_height(model, &normal)?;
-        let base_along = finger_bases
-            .iter()
-            .map(|b| b.dot(&distal))
-            .fold(f64::INFINITY, f64::min);
-        let across = mean(&finger_bases).dot(&lateral);
+        let base_along = mean(&pick(&finger_bases)).dot(&distal);
+        let across = mean(&pick(&finger_bases)).dot(&lateral);
         let centre = distal * (base_along - half_distal - 0.002)
             + lateral * across
             + normal * (palm_top + half_normal + 0.001);
@@ -280,9 +321,21 @@ impl GraspPlacement {
             Translation3::from(centre - rotation * object.local_centre()),
             rotation,
         );
+        // The side away from the other (opposing) fingers, where a wide
+        // object has room.
+        let others: Vec<Vector3<f64>> = (0..finger_bases.len())
+            .filter(|f| !distal_fingers.contains(f))
+            .map(|f| finger_bases[f])
+            .collect();
+        let clear_side = if others.is_empty() {
+            Vector3::zeros()
+        } else {
+            -lateral * (mean(&others).dot(&lateral) - across).signum()
+        };
         Ok(Self {
             normal,
             distal,
+            clear_side,
             open,
             closed,
             object_pose,
@@ -297,6 +350,51 @@ impl GraspPlacement {
             .unwrap_or_else(|| UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI));
         Isometry3::from_parts(Translation3::identity(), rotation)
     }
+}
+
+/// Largest sideways shift (m) that [`clear_start`] tries.
+const MAX_CLEARING_SHIFT: f64 = 0.03;
+/// Largest proximal shift (m) that [`clear_start`] tries.
+const MAX_PROXIMAL_SHIFT: f64 = 0.012;
+/// Step of the clearing shifts (m).
+const CLEARING_STEP: f64 = 0.002;
+
+/// The world with the hand open and the object at its placement, shifted
+/// proximally (up to [`MAX_PROXIMAL_SHIFT`]) and towards
+/// `placement.clear_side` (up to [`MAX_CLEARING_SHIFT`]) in 2 mm steps,
+/// least shift first, until no link penetrates it; the overlap of the
+/// unshifted placement is the error otherwise.
+fn clear_start(
+    model: &Model,
+    object: &SimObject,
+    placement: &GraspPlacement,
+    config: &GraspConfig,
+    palm: &Isometry3<f64>,
+) -> Result<(SimWorld, crate::world::ObjectHandle, crate::world::HandHandle)> {
+    let sideways = (MAX_CLEARING_SHIFT / CLEARING_STEP).round() as usize;
+    let proximal = (MAX_PROXIMAL_SHIFT / CLEARING_STEP).round() as usize;
+    let mut first_error = None;
+    for k in 0..=sideways {
+        for m in 0..=proximal {
+            if k > 0 && placement.clear_side.norm() == 0.0 {
+                break;
+            }
+            let shift = Translation3::from(
+                (placement.clear_side * k as f64 - placement.distal * m as f64) * CLEARING_STEP,
+            );
+            let mut world = SimWorld::new(config.gravity, config.dt)?;
+            let object_handle =
+                world.add_object(object, &(palm * shift * placement.object_pose))?;
+            let hand = world.add_hand(model, palm, &placement.open)?;
+            match world.check_start_overlap(object_handle, &object.name) {
+                Ok(()) => return Ok((world, object_handle, hand)),
+                Err(e) => {
+                    first_error.get_or_insert(e);
+                }
+            }
+        }
+    }
+    Err(first_error.expect("at least one try"))
 }
 
 /// Height of the palm's collision geometry along `normal` (palm frame):
@@ -316,6 +414,10 @@ fn kinematics(model: &Model, e: hand_kinematics::KinematicsError) -> SimError {
         reason: e.to_string(),
     }
 }
+
+/// Time (s) a trial goes on after the object has been lost, so that a
+/// recorded run shows it go.
+const LOST_TAIL: f64 = 0.3;
 
 /// The six push directions and their names.
 const PUSHES: [(&str, [f64; 3]); 6] = [
@@ -338,10 +440,7 @@ pub fn run_grasp(
 ) -> Result<GraspOutcome> {
     check_config(config)?;
     let palm = placement.palm_pose(&config.gravity);
-    let mut world = SimWorld::new(config.gravity, config.dt)?;
-    let object_handle = world.add_object(object, &(palm * placement.object_pose))?;
-    let hand = world.add_hand(model, &palm, &placement.open)?;
-    world.check_start_overlap(object_handle, &object.name)?;
+    let (mut world, object_handle, hand) = clear_start(model, object, placement, config, &palm)?;
 
     // The controller's model sees gravity in the palm frame.
     let mut control_model = model.clone();
@@ -349,17 +448,22 @@ pub fn run_grasp(
         .set_gravity(palm.rotation.inverse() * config.gravity)
         .map_err(|e| kinematics(model, e))?;
     let nq = model.nq();
+    let (stiffness, damping) = stable_gains(&control_model, &placement.open, config)?;
     let mut controller: Box<dyn Controller> = match config.controller {
         GraspController::Pd => Box::new(
-            Pid::pd_gravity(
-                &control_model,
-                &vec![config.stiffness; nq],
-                &vec![config.damping; nq],
-            )
-            .map_err(control)?,
+            Pid::pd_gravity(&control_model, &vec![stiffness; nq], &vec![damping; nq])
+                .map_err(control)?,
         ),
     };
-    let reference = Reference::hold(&control_model, &placement.closed).map_err(control)?;
+    let mut reference = Reference::hold(&control_model, &placement.open).map_err(control)?;
+    let closing = JointTrajectory::rest_to_rest(
+        &control_model,
+        &placement.open,
+        &placement.closed,
+        0.0,
+        config.close_duration,
+    )
+    .map_err(control)?;
     let mut data = DynamicsData::new(&control_model);
     let (mut q, mut qd, mut tau) = (vec![0.0; nq], vec![0.0; nq], vec![0.0; nq]);
     let effort: Vec<f64> = model.coordinates().iter().map(|c| c.limits.effort).collect();
@@ -374,6 +478,7 @@ pub fn run_grasp(
     let mut held_pose = world.pose(object_handle);
     let (mut displacement, mut rotation, mut penetration) = (0.0_f64, 0.0_f64, 0.0_f64);
     let mut failed_push = None;
+    let mut stop_at = total - 1;
     for k in 0..total {
         let (phase, push) = if k < close_steps {
             (GraspPhase::Close, None)
@@ -391,6 +496,15 @@ pub fn run_grasp(
         });
         world.push_object(object_handle, &force, &Vector3::zeros());
         world.hand_state(hand, &mut q, &mut qd)?;
+        closing
+            .trajectory()
+            .sample(
+                world.time(),
+                &mut reference.q,
+                &mut reference.qd,
+                &mut reference.qdd,
+            )
+            .map_err(control)?;
         controller
             .torque(
                 &control_model,
@@ -418,12 +532,16 @@ pub fn run_grasp(
             if failed_push.is_none() && (moved >= MAX_DISPLACEMENT || turned >= MAX_ROTATION_DEG)
             {
                 failed_push = Some(PUSHES[i].0.to_string());
+                stop_at = (k + steps(LOST_TAIL, config.dt)).min(total - 1);
             }
         }
-        if k % config.record_every == 0 || k + 1 == total {
+        if k % config.record_every == 0 || k == stop_at {
             samples.push(sample(
                 &world, model, object_handle, phase, &q, &qd, &contacts,
             ));
+        }
+        if k == stop_at {
+            break;
         }
     }
     let held = failed_push.is_none() && penetration < MAX_PENETRATION;
@@ -431,6 +549,8 @@ pub fn run_grasp(
         model: model.name.clone(),
         object: object.name.clone(),
         controller: config.controller,
+        stiffness,
+        damping,
         held,
         displacement,
         rotation_deg: rotation,
@@ -485,6 +605,33 @@ fn sample(
         palm_force,
         contacts: links,
     }
+}
+
+/// Margin between the stable step of the PD loop and the step used.
+const STEP_MARGIN: f64 = 1.5;
+
+/// The configured PD gains, both halved until rapier's semi-implicit step
+/// (hand-dynamics' `stable_step` for semi-implicit Euler at the open
+/// posture) is at least [`STEP_MARGIN`] times the time step.
+fn stable_gains(model: &Model, open: &[f64], config: &GraspConfig) -> Result<(f64, f64)> {
+    let mut data = DynamicsData::new(model);
+    let (mut kp, mut kd) = (config.stiffness, config.damping);
+    for _ in 0..40 {
+        let bound = hand_dynamics::stable_step(model, &mut data, open, kp, kd, IntegratorKind::SemiImplicitEuler)
+            .unwrap_or(0.0);
+        if bound >= STEP_MARGIN * config.dt {
+            return Ok((kp, kd));
+        }
+        kp *= 0.5;
+        kd *= 0.5;
+    }
+    Err(SimError::InvalidGrasp {
+        what: "PD gains".into(),
+        reason: format!(
+            "K_p = {}, K_d = {} stay unstable at dt = {} s for hand `{}` after halving 40 times",
+            config.stiffness, config.damping, config.dt, model.name
+        ),
+    })
 }
 
 fn steps(duration: f64, dt: f64) -> usize {

@@ -1,8 +1,9 @@
 //! A hand [`Model`] as a rapier multibody in reduced coordinates.
 //!
-//! The palm (the model's base) is the multibody's root, a fixed body at
-//! the hand's base pose (rapier 0.36 integrates a multibody twice per step
-//! when its root is kinematic, so the palm does not move); every model joint becomes a one-degree-of-freedom
+//! The palm (the model's base) is a fixed body at the hand's base pose
+//! (rapier 0.36 integrates a multibody twice per step when its root is
+//! kinematic, so the palm does not move), and each branch off the palm (a
+//! finger) is a multibody rooted on it ([`branch_anchors`]); every model joint becomes a one-degree-of-freedom
 //! multibody joint whose child body frame is the model's body frame:
 //! `frame₁ = placement · R_x→axis`, `frame₂ = R_x→axis`, so rapier's free
 //! axis (its local x) is the model's joint axis and the joint coordinate is
@@ -17,7 +18,8 @@
 use hand_kinematics::{JointKind, Model, Shape};
 use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::{
-    ColliderBuilder, ColliderHandle, CoefficientCombineRule, GenericJointBuilder, JointAxesMask,
+    ColliderBuilder, ColliderHandle, CoefficientCombineRule, GenericJointBuilder, Group,
+    InteractionGroups, InteractionTestMode, JointAxesMask,
     JointAxis, MassProperties, MultibodyDofCoupling, MultibodyJointHandle, RigidBodyBuilder,
     PhysicsWorld, RigidBodyHandle, SharedShape,
 };
@@ -27,6 +29,12 @@ use crate::parry_conversion::{
     matrix_to_parry, pose_from_parry, pose_to_parry, vector_from_parry, vector_to_parry,
 };
 use crate::world::{ColliderRole, SimWorld};
+
+/// The hand's colliders touch everything but hands: the links of one
+/// hand do not collide with each other or the palm (self-collision is
+/// hand-kinematics' distance check, not a contact).
+const HAND_GROUPS: InteractionGroups =
+    InteractionGroups::new(Group::GROUP_1, Group::GROUP_1.complement(), InteractionTestMode::And);
 
 /// Index of the angular x axis in rapier's spatial coordinates.
 const ANGULAR_X: usize = 3;
@@ -83,6 +91,17 @@ impl HandBody {
                 .pose(pose_to_parry(base_pose))
                 .can_sleep(false),
         );
+        let anchors = branch_anchors(model);
+        let mut anchor_bodies = vec![base; model.nj()];
+        for (j, &anchor) in anchors.iter().enumerate() {
+            if anchor == j && j != anchors[0] {
+                anchor_bodies[j] = physics.bodies.insert(
+                    RigidBodyBuilder::fixed()
+                        .pose(pose_to_parry(base_pose))
+                        .can_sleep(false),
+                );
+            }
+        }
         let mut links: Vec<RigidBodyHandle> = Vec::with_capacity(model.nj());
         let mut joints = Vec::with_capacity(model.nj());
         for joint in model.joints() {
@@ -123,7 +142,8 @@ impl HandBody {
             if limits.lower.is_finite() || limits.upper.is_finite() {
                 builder = builder.limits(free_axis, [limits.lower, limits.upper]);
             }
-            let parent_body = joint.parent.map_or(base, |p| links[p]);
+            let j = links.len();
+            let parent_body = joint.parent.map_or(anchor_bodies[anchors[j]], |p| links[p]);
             let handle = physics
                 .multibody_joints
                 .insert(parent_body, body, builder.build(), true)
@@ -153,6 +173,7 @@ impl HandBody {
                 .friction_combine_rule(CoefficientCombineRule::Max)
                 .restitution(0.0)
                 .restitution_combine_rule(CoefficientCombineRule::Max)
+                .collision_groups(HAND_GROUPS)
                 .user_data(role.encode());
             let physics = world.physics_mut();
             colliders.push(physics.colliders.insert_with_parent(
@@ -178,51 +199,62 @@ impl HandBody {
     fn configure_multibody(&mut self, world: &mut SimWorld, q: &[f64]) -> Result<()> {
         let model = &self.model;
         let physics = world.physics_mut();
-        let (multibody, _) = physics
-            .multibody_joints
-            .get_mut(self.joints[0])
-            .ok_or_else(|| invalid(model, "multibody", "was not created".into()))?;
-        multibody.set_self_contacts_enabled(false);
-        multibody.forward_kinematics(&physics.bodies, true);
-        let mut assembly = Vec::with_capacity(model.nj());
-        let mut link_ids = Vec::with_capacity(model.nj());
-        for handle in &self.joints {
-            let (mb, link) = physics.multibody_joints.get(*handle).expect("inserted above");
-            let link = mb.link(link).expect("a link of its multibody");
-            assembly.push(link.assembly_id());
-            link_ids.push(link.link_id());
-        }
-        let (multibody, _) = physics
-            .multibody_joints
-            .get_mut(self.joints[0])
-            .expect("checked above");
         let mut theta = vec![0.0; model.nj()];
         model.joint_positions_into(q, &mut theta);
-        let mut displacement = vec![0.0; multibody.ndofs()];
-        for (j, joint) in model.joints().iter().enumerate() {
-            let dof = assembly[j];
-            multibody.damping_mut()[dof] = joint.dynamics.damping;
-            multibody.armature_mut()[dof] = joint.dynamics.armature;
-            multibody.frictions_mut()[dof] = joint.dynamics.friction;
-            displacement[dof] = theta[j];
-            let coupling = joint.coupling;
-            let leader = model.coordinates()[coupling.coordinate].joint;
-            if leader != j {
-                multibody.add_dof_coupling(MultibodyDofCoupling {
-                    link1: link_ids[leader],
-                    dof1: 0,
-                    axis1: spatial_axis(model.joints()[leader].kind),
-                    link2: link_ids[j],
-                    dof2: 0,
-                    axis2: spatial_axis(joint.kind),
-                    coeff: coupling.ratio,
-                    offset: coupling.offset,
-                });
-            }
+        // The multibody, link id and dof of each joint.
+        let mut place = Vec::with_capacity(model.nj());
+        for handle in &self.joints {
+            let (mb, link) = physics
+                .multibody_joints
+                .get_mut(*handle)
+                .ok_or_else(|| invalid(model, "multibody", "was not created".into()))?;
+            mb.set_self_contacts_enabled(false);
+            mb.forward_kinematics(&physics.bodies, true);
+            let link = mb.link(link).expect("a link of its multibody");
+            let (body, link_id, dof) = (link.rigid_body_handle(), link.link_id(), link.assembly_id());
+            let index = physics
+                .multibody_joints
+                .rigid_body_link(body)
+                .expect("a multibody link")
+                .multibody;
+            place.push((index, link_id, dof));
         }
-        multibody.apply_displacements(&displacement);
-        multibody.forward_kinematics(&physics.bodies, true);
-        multibody.update_rigid_bodies(&mut physics.bodies, true);
+        let mut indices: Vec<_> = place.iter().map(|p| p.0).collect();
+        indices.dedup();
+        for index in indices {
+            let multibody = physics
+                .multibody_joints
+                .get_multibody_mut(index)
+                .expect("a multibody of this hand");
+            let mut displacement = vec![0.0; multibody.ndofs()];
+            for (j, joint) in model.joints().iter().enumerate() {
+                let (mb, link, dof) = place[j];
+                if mb != index {
+                    continue;
+                }
+                multibody.damping_mut()[dof] = joint.dynamics.damping;
+                multibody.armature_mut()[dof] = joint.dynamics.armature;
+                multibody.frictions_mut()[dof] = joint.dynamics.friction;
+                displacement[dof] = theta[j];
+                let coupling = joint.coupling;
+                let leader = model.coordinates()[coupling.coordinate].joint;
+                if leader != j {
+                    multibody.add_dof_coupling(MultibodyDofCoupling {
+                        link1: place[leader].1,
+                        dof1: 0,
+                        axis1: spatial_axis(model.joints()[leader].kind),
+                        link2: link,
+                        dof2: 0,
+                        axis2: spatial_axis(joint.kind),
+                        coeff: coupling.ratio,
+                        offset: coupling.offset,
+                    });
+                }
+            }
+            multibody.apply_displacements(&displacement);
+            multibody.forward_kinematics(&physics.bodies, true);
+            multibody.update_rigid_bodies(&mut physics.bodies, true);
+        }
         Ok(())
     }
 
@@ -316,6 +348,36 @@ impl HandBody {
             })
             .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a })
     }
+}
+
+/// The branch anchor of each joint: the top ancestor of its branch off
+/// the palm, with branches joined when a mimic coupling spans two of them
+/// (rapier couples dofs within one multibody only). Each anchor becomes
+/// one multibody on its own fixed copy of the palm: the palm is fixed, so
+/// the branches' dynamics are independent and rapier factorises small
+/// mass matrices instead of one of size nj.
+fn branch_anchors(model: &Model) -> Vec<usize> {
+    let joints = model.joints();
+    let mut anchor: Vec<usize> = (0..joints.len()).collect();
+    for (j, joint) in joints.iter().enumerate() {
+        if let Some(p) = joint.parent {
+            anchor[j] = anchor[p];
+        }
+    }
+    let find = |anchor: &[usize], mut j: usize| {
+        while anchor[j] != j {
+            j = anchor[j];
+        }
+        j
+    };
+    for (j, joint) in joints.iter().enumerate() {
+        let leader = model.coordinates()[joint.coupling.coordinate].joint;
+        let (a, b) = (find(&anchor, j), find(&anchor, leader));
+        if a != b {
+            anchor[a.max(b)] = a.min(b);
+        }
+    }
+    (0..joints.len()).map(|j| find(&anchor, j)).collect()
 }
 
 /// The support of `geometry` along the unit `direction` of its body

@@ -294,6 +294,16 @@ impl SimWorld {
         }
     }
 
+    /// Sets the number of rapier solver iterations (sub-steps) per step
+    /// (≥ 1; rapier's default is 4).
+    pub fn set_solver_iterations(&mut self, iterations: usize) -> Result<()> {
+        if iterations == 0 {
+            return Err(invalid("solver iterations", "must be ≥ 1".into()));
+        }
+        self.world.integration_parameters.num_solver_iterations = iterations;
+        Ok(())
+    }
+
     /// The time step (s).
     pub fn dt(&self) -> f64 {
         self.dt
@@ -379,16 +389,16 @@ impl SimWorld {
             let mut contact = LinkContact::new(part);
             let mut weighted_point = Vector3::zeros();
             let mut weight = 0.0;
-            for manifold in pair.manifolds() {
+            for manifold in pair.solver_manifolds() {
                 let normal = vector_from_parry(manifold.data.normal);
                 for point in &manifold.points {
-                    contact.penetration = contact.penetration.max(-point.dist);
                     let normal_impulse = point.data.impulse;
                     let friction_impulse = vector_from_parry(point.data.warmstart_tangent_world);
                     contact.force += sign * (normal * normal_impulse + friction_impulse) / self.dt;
                     contact.normal_force += normal_impulse / self.dt;
                     contact.friction_force += friction_impulse.norm() / self.dt;
-                    let world_point = pose1 * nalgebra::Point3::from(vector_from_parry(point.local_p1));
+                    let world_point =
+                        pose1 * nalgebra::Point3::from(vector_from_parry(point.local_p1));
                     let w = normal_impulse.max(0.0) + 1e-12;
                     weighted_point += world_point.coords * w;
                     weight += w;
@@ -397,6 +407,19 @@ impl SimWorld {
             if weight > 0.0 {
                 contact.point = weighted_point / weight;
             }
+            // The depth from the current poses (a pair's recycled manifold
+            // keeps the distances of its last full update).
+            let (link, object_collider) = (&self.world.colliders[other], &self.world.colliders[object.collider]);
+            contact.penetration = parry3d_f64::query::contact(
+                link.position(),
+                link.shape(),
+                object_collider.position(),
+                object_collider.shape(),
+                0.0,
+            )
+            .ok()
+            .flatten()
+            .map_or(0.0, |c| (-c.dist).max(0.0));
             out.push(contact);
         }
     }
