@@ -15,6 +15,9 @@ pub enum CliError {
     /// A model or algorithm error from `hand-kinematics` (already names its item).
     #[error(transparent)]
     Kinematics(#[from] KinematicsError),
+    /// A simulation that cannot be built or run (`hand-sim`; names its item).
+    #[error(transparent)]
+    Sim(#[from] hand_sim::SimError),
     /// A view that cannot be built (`hand-view`; names its item).
     #[error(transparent)]
     View(#[from] ViewError),

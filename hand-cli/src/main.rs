@@ -47,8 +47,8 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 use crate::commands::{
-    collide, control, demo, emg_force, eval, fk, fmu, grasp_quality, info, simulate, view,
-    workspace,
+    collide, control, demo, emg_force, eval, fk, fmu, grasp, grasp_bench, grasp_quality, info,
+    simulate, view, workspace,
 };
 use crate::error::CliResult;
 
@@ -89,6 +89,10 @@ enum Command {
     Control(control::ControlArgs),
     /// A 3D view of a model or a simulated run in one HTML page (three.js).
     View(view::ViewArgs),
+    /// Grasp an object in simulation: close, hold under gravity, six pushes.
+    Grasp(grasp::GraspArgs),
+    /// Randomised grasp trials of the papers' objects: success rate per object.
+    GraspBench(grasp_bench::GraspBenchArgs),
 }
 
 fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
@@ -105,6 +109,8 @@ fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
         Command::GraspQuality(args) => grasp_quality::run(&args, out),
         Command::Control(args) => control::run(&args, out),
         Command::View(args) => view::run(&args, out),
+        Command::Grasp(args) => grasp::run(&args, out),
+        Command::GraspBench(args) => grasp_bench::run(&args, out),
     }
 }
 

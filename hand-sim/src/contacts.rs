@@ -113,10 +113,7 @@ impl ObjectContacts {
     /// The deepest penetration of any link into the object (m; 0 without
     /// contact).
     pub fn max_penetration(&self) -> f64 {
-        self.links
-            .iter()
-            .map(|l| l.penetration)
-            .fold(0.0, f64::max)
+        self.links.iter().map(|l| l.penetration).fold(0.0, f64::max)
     }
 
     /// The total force of the hand on the object (N, world axes).

@@ -41,6 +41,15 @@ pub enum GraspController {
     Pd,
 }
 
+impl GraspController {
+    /// The law's name on the command line (`pd`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Pd => "pd",
+        }
+    }
+}
+
 impl FromStr for GraspController {
     type Err = SimError;
 
@@ -234,7 +243,9 @@ impl GraspPlacement {
             .iter()
             .map(|f| {
                 let first = &model.joints()[f.joints[0]];
-                (data.body_pose(first.parent) * first.placement).translation.vector
+                (data.body_pose(first.parent) * first.placement)
+                    .translation
+                    .vector
             })
             .collect();
         let mean = |v: &[Vector3<f64>]| v.iter().sum::<Vector3<f64>>() / v.len() as f64;
@@ -256,7 +267,12 @@ impl GraspPlacement {
         // it (abduction) goes to 0.
         let mut closed = open.clone();
         for (i, c) in model.coordinates().iter().enumerate() {
-            let step = 1e-3 * if open[i] + 1e-3 <= c.limits.upper { 1.0 } else { -1.0 };
+            let step = 1e-3
+                * if open[i] + 1e-3 <= c.limits.upper {
+                    1.0
+                } else {
+                    -1.0
+                };
             let mut probe = open.clone();
             probe[i] += step;
             let moved = tips(&mut data, &probe)?;
@@ -266,7 +282,13 @@ impl GraspPlacement {
                 .map(|(m, o)| (m - o).dot(&normal))
                 .sum::<f64>()
                 / step;
-            let bound = |v: f64| if v.is_finite() { v } else { v.signum() * std::f64::consts::FRAC_PI_2 };
+            let bound = |v: f64| {
+                if v.is_finite() {
+                    v
+                } else {
+                    v.signum() * std::f64::consts::FRAC_PI_2
+                }
+            };
             closed[i] = if along.abs() < 1e-4 {
                 0.0_f64.clamp(c.limits.lower, c.limits.upper)
             } else if along > 0.0 {
@@ -276,10 +298,13 @@ impl GraspPlacement {
             };
         }
         let rough_distal = mean(&open_tips) - normal * mean(&open_tips).dot(&normal);
-        let rough_distal = rough_distal.try_normalize(1e-9).ok_or_else(|| SimError::InvalidGrasp {
-            what: format!("hand `{}`", model.name),
-            reason: "its open fingertips lie on the palm normal".into(),
-        })?;
+        let rough_distal =
+            rough_distal
+                .try_normalize(1e-9)
+                .ok_or_else(|| SimError::InvalidGrasp {
+                    what: format!("hand `{}`", model.name),
+                    reason: "its open fingertips lie on the palm normal".into(),
+                })?;
         // The fingers whose bases lie at the median distal position or
         // beyond (not an opposing thumb near the wrist) set the object's
         // place.
@@ -346,8 +371,9 @@ impl GraspPlacement {
     /// with the palm origin at the world origin.
     pub fn palm_pose(&self, gravity: &Vector3<f64>) -> Isometry3<f64> {
         let up = -gravity.try_normalize(1e-12).unwrap_or_else(Vector3::z);
-        let rotation = UnitQuaternion::rotation_between(&self.normal, &up)
-            .unwrap_or_else(|| UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI));
+        let rotation = UnitQuaternion::rotation_between(&self.normal, &up).unwrap_or_else(|| {
+            UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
+        });
         Isometry3::from_parts(Translation3::identity(), rotation)
     }
 }
@@ -370,7 +396,11 @@ fn clear_start(
     placement: &GraspPlacement,
     config: &GraspConfig,
     palm: &Isometry3<f64>,
-) -> Result<(SimWorld, crate::world::ObjectHandle, crate::world::HandHandle)> {
+) -> Result<(
+    SimWorld,
+    crate::world::ObjectHandle,
+    crate::world::HandHandle,
+)> {
     let sideways = (MAX_CLEARING_SHIFT / CLEARING_STEP).round() as usize;
     let proximal = (MAX_PROXIMAL_SHIFT / CLEARING_STEP).round() as usize;
     let mut first_error = None;
@@ -466,7 +496,11 @@ pub fn run_grasp(
     .map_err(control)?;
     let mut data = DynamicsData::new(&control_model);
     let (mut q, mut qd, mut tau) = (vec![0.0; nq], vec![0.0; nq], vec![0.0; nq]);
-    let effort: Vec<f64> = model.coordinates().iter().map(|c| c.limits.effort).collect();
+    let effort: Vec<f64> = model
+        .coordinates()
+        .iter()
+        .map(|c| c.limits.effort)
+        .collect();
     let mut contacts = ObjectContacts::new();
     let fingers: Vec<String> = model.fingers().iter().map(|f| f.name.clone()).collect();
 
@@ -526,18 +560,25 @@ pub fn run_grasp(
         if let Some(i) = push {
             let pose = world.pose(object_handle);
             let moved = (pose.translation.vector - held_pose.translation.vector).norm();
-            let turned = (held_pose.rotation.inverse() * pose.rotation).angle().to_degrees();
+            let turned = (held_pose.rotation.inverse() * pose.rotation)
+                .angle()
+                .to_degrees();
             displacement = displacement.max(moved);
             rotation = rotation.max(turned);
-            if failed_push.is_none() && (moved >= MAX_DISPLACEMENT || turned >= MAX_ROTATION_DEG)
-            {
+            if failed_push.is_none() && (moved >= MAX_DISPLACEMENT || turned >= MAX_ROTATION_DEG) {
                 failed_push = Some(PUSHES[i].0.to_string());
                 stop_at = (k + steps(LOST_TAIL, config.dt)).min(total - 1);
             }
         }
         if k % config.record_every == 0 || k == stop_at {
             samples.push(sample(
-                &world, model, object_handle, phase, &q, &qd, &contacts,
+                &world,
+                model,
+                object_handle,
+                phase,
+                &q,
+                &qd,
+                &contacts,
             ));
         }
         if k == stop_at {
@@ -582,10 +623,10 @@ fn sample(
             None => {}
         }
         links.push(ContactSample {
-            link: link
-                .part
-                .joint
-                .map_or_else(|| "palm".to_string(), |j| model.joints()[j].body_name.clone()),
+            link: link.part.joint.map_or_else(
+                || "palm".to_string(),
+                |j| model.joints()[j].body_name.clone(),
+            ),
             finger: link.part.finger.map(|f| model.fingers()[f].name.clone()),
             point: link.point.into(),
             force: link.force.into(),
@@ -617,8 +658,15 @@ fn stable_gains(model: &Model, open: &[f64], config: &GraspConfig) -> Result<(f6
     let mut data = DynamicsData::new(model);
     let (mut kp, mut kd) = (config.stiffness, config.damping);
     for _ in 0..40 {
-        let bound = hand_dynamics::stable_step(model, &mut data, open, kp, kd, IntegratorKind::SemiImplicitEuler)
-            .unwrap_or(0.0);
+        let bound = hand_dynamics::stable_step(
+            model,
+            &mut data,
+            open,
+            kp,
+            kd,
+            IntegratorKind::SemiImplicitEuler,
+        )
+        .unwrap_or(0.0);
         if bound >= STEP_MARGIN * config.dt {
             return Ok((kp, kd));
         }

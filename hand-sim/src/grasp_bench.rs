@@ -8,7 +8,7 @@
 //! [0.8, 1.2]; trials are seeded, so a bench is reproducible.
 
 use hand_kinematics::Model;
-use nalgebra::{Translation3, UnitQuaternion, Unit};
+use nalgebra::{Translation3, Unit, UnitQuaternion};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
@@ -53,9 +53,11 @@ pub fn randomised_trial(
     seed: u64,
     index: usize,
 ) -> Result<GraspOutcome> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    let mut rng =
+        ChaCha8Rng::seed_from_u64(seed ^ (index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
     let mut jittered = object.clone();
-    let factor = |rng: &mut ChaCha8Rng| 1.0 + rng.random_range(-PARAMETER_JITTER..=PARAMETER_JITTER);
+    let factor =
+        |rng: &mut ChaCha8Rng| 1.0 + rng.random_range(-PARAMETER_JITTER..=PARAMETER_JITTER);
     jittered.mass *= factor(&mut rng);
     jittered.friction *= factor(&mut rng);
     let mut placement = GraspPlacement::new(model, &jittered)?;
@@ -64,7 +66,8 @@ pub fn randomised_trial(
         + lateral * rng.random_range(-POSITION_JITTER..=POSITION_JITTER);
     let yaw = UnitQuaternion::from_axis_angle(
         &Unit::new_normalize(placement.normal),
-        rng.random_range(-YAW_JITTER_DEG..=YAW_JITTER_DEG).to_radians(),
+        rng.random_range(-YAW_JITTER_DEG..=YAW_JITTER_DEG)
+            .to_radians(),
     );
     let centre = placement.object_pose.translation.vector;
     placement.object_pose = Translation3::from(centre + shift)

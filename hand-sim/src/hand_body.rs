@@ -18,10 +18,10 @@
 use hand_kinematics::{JointKind, Model, Shape};
 use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::{
-    ColliderBuilder, ColliderHandle, CoefficientCombineRule, GenericJointBuilder, Group,
-    InteractionGroups, InteractionTestMode, JointAxesMask,
-    JointAxis, MassProperties, MultibodyDofCoupling, MultibodyJointHandle, RigidBodyBuilder,
-    PhysicsWorld, RigidBodyHandle, SharedShape,
+    CoefficientCombineRule, ColliderBuilder, ColliderHandle, GenericJointBuilder, Group,
+    InteractionGroups, InteractionTestMode, JointAxesMask, JointAxis, MassProperties,
+    MultibodyDofCoupling, MultibodyJointHandle, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle,
+    SharedShape,
 };
 
 use crate::error::{Result, SimError};
@@ -33,8 +33,11 @@ use crate::world::{ColliderRole, SimWorld};
 /// The hand's colliders touch everything but hands: the links of one
 /// hand do not collide with each other or the palm (self-collision is
 /// hand-kinematics' distance check, not a contact).
-const HAND_GROUPS: InteractionGroups =
-    InteractionGroups::new(Group::GROUP_1, Group::GROUP_1.complement(), InteractionTestMode::And);
+const HAND_GROUPS: InteractionGroups = InteractionGroups::new(
+    Group::GROUP_1,
+    Group::GROUP_1.complement(),
+    InteractionTestMode::And,
+);
 
 /// Index of the angular x axis in rapier's spatial coordinates.
 const ANGULAR_X: usize = 3;
@@ -211,7 +214,8 @@ impl HandBody {
             mb.set_self_contacts_enabled(false);
             mb.forward_kinematics(&physics.bodies, true);
             let link = mb.link(link).expect("a link of its multibody");
-            let (body, link_id, dof) = (link.rigid_body_handle(), link.link_id(), link.assembly_id());
+            let (body, link_id, dof) =
+                (link.rigid_body_handle(), link.link_id(), link.assembly_id());
             let index = physics
                 .multibody_joints
                 .rigid_body_link(body)
@@ -344,7 +348,14 @@ impl HandBody {
                 let speed = vector_from_parry(rb.linvel())
                     .norm()
                     .max(vector_from_parry(rb.angvel()).norm() * 0.1);
-                (if speed.is_finite() { speed } else { f64::INFINITY }, j)
+                (
+                    if speed.is_finite() {
+                        speed
+                    } else {
+                        f64::INFINITY
+                    },
+                    j,
+                )
             })
             .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a })
     }
@@ -394,7 +405,9 @@ pub(crate) fn support_along(
         .as_support_map()
         .map(|s| vector_from_parry(s.local_support_point(vector_to_parry(&local))))
         .unwrap_or_else(Vector3::zeros);
-    Ok((pose * nalgebra::Point3::from(support)).coords.dot(direction))
+    Ok((pose * nalgebra::Point3::from(support))
+        .coords
+        .dot(direction))
 }
 
 /// The model's pose type as an isometry.

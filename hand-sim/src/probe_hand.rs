@@ -39,7 +39,10 @@ pub fn probe_hand(
         reason,
     };
     if !(travel.is_finite() && travel >= 0.0) {
-        return Err(bad("travel".into(), format!("{travel} m is not finite and ≥ 0")));
+        return Err(bad(
+            "travel".into(),
+            format!("{travel} m is not finite and ≥ 0"),
+        ));
     }
     if !(tip_radius.is_finite() && tip_radius > 0.0 && tip_mass.is_finite() && tip_mass > 0.0) {
         return Err(bad(

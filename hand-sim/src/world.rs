@@ -327,7 +327,12 @@ impl SimWorld {
     /// Applies the force `force` (N) at the object's centre of mass and
     /// the torque `torque` (N·m), world axes, over the next steps,
     /// replacing any earlier ones.
-    pub fn push_object(&mut self, object: ObjectHandle, force: &Vector3<f64>, torque: &Vector3<f64>) {
+    pub fn push_object(
+        &mut self,
+        object: ObjectHandle,
+        force: &Vector3<f64>,
+        torque: &Vector3<f64>,
+    ) {
         let rb = &mut self.world.bodies[object.body];
         rb.reset_forces(false);
         rb.reset_torques(false);
@@ -409,7 +414,10 @@ impl SimWorld {
             }
             // The depth from the current poses (a pair's recycled manifold
             // keeps the distances of its last full update).
-            let (link, object_collider) = (&self.world.colliders[other], &self.world.colliders[object.collider]);
+            let (link, object_collider) = (
+                &self.world.colliders[other],
+                &self.world.colliders[object.collider],
+            );
             contact.penetration = parry3d_f64::query::contact(
                 link.position(),
                 link.shape(),

@@ -60,11 +60,15 @@ fn squeeze_forces(contacts: &[Contact]) -> Vec<f64> {
     let mut wrench = Vector6::zeros();
     for c in contacts {
         let torque = c.position.cross(&c.normal);
-        wrench += Vector6::new(c.normal.x, c.normal.y, c.normal.z, torque.x, torque.y, torque.z);
+        wrench += Vector6::new(
+            c.normal.x, c.normal.y, c.normal.z, torque.x, torque.y, torque.z,
+        );
     }
     match distribute_forces(contacts, MU, &wrench, DistributionObjective::MinimumNorm) {
         Ok(d) if d.residual < 1e-6 => {
-            let normals: Vec<f64> = (0..contacts.len()).map(|i| 1.0 + d.components[3 * i]).collect();
+            let normals: Vec<f64> = (0..contacts.len())
+                .map(|i| 1.0 + d.components[3 * i])
+                .collect();
             let largest = normals.iter().cloned().fold(0.0, f64::max);
             normals.iter().map(|f| SQUEEZE * f / largest).collect()
         }
@@ -115,8 +119,14 @@ fn holds(contacts: &[(Vector3<f64>, Vector3<f64>)], squeeze: &[f64]) -> bool {
         world.push_object(object, &force, &moment);
         for _ in 0..300 {
             world.hand_state(fingers, &mut q, &mut qd).unwrap();
-            pd.torque(&hand, &mut data, &State::new(world.time(), &q, &qd), &reference, &mut tau)
-                .unwrap();
+            pd.torque(
+                &hand,
+                &mut data,
+                &State::new(world.time(), &q, &qd),
+                &reference,
+                &mut tau,
+            )
+            .unwrap();
             world.set_hand_torques(fingers, &tau).unwrap();
             if world.step().is_err() {
                 return false;
@@ -151,7 +161,10 @@ fn force_closure_predicts_the_simulated_hold_of_random_fingertip_grasps() {
             .collect();
         let quality = grasp_quality(&analysed, &options).unwrap();
         let held = holds(&contacts, &squeeze_forces(&analysed));
-        eprintln!("trial {trial}: {fingers} fingers, force closure {}, held {held}", quality.force_closure);
+        eprintln!(
+            "trial {trial}: {fingers} fingers, force closure {}, held {held}",
+            quality.force_closure
+        );
         closures += quality.force_closure as usize;
         holds_count += held as usize;
         agree += (quality.force_closure == held) as usize;
@@ -162,7 +175,10 @@ fn force_closure_predicts_the_simulated_hold_of_random_fingertip_grasps() {
         "{trials} random grasps: {closures} force closure, {holds_count} held in simulation, agreement {:.1} %",
         100.0 * rate
     );
-    assert!(closures > 5 && closures < trials - 5, "the sample has both kinds of grasp");
+    assert!(
+        closures > 5 && closures < trials - 5,
+        "the sample has both kinds of grasp"
+    );
     assert_eq!(false_holds, 0, "a grasp without force closure held");
     assert!(holds_count > 0, "some force-closure grasp holds");
     assert!(rate >= 0.75, "agreement {rate}");

@@ -35,8 +35,15 @@ fn a_box_resting_on_the_palm_carries_its_weight() {
         .sum();
     let weight = object.mass * G;
     eprintln!("palm force {palm_force:?} N, m g = {weight} N");
-    assert!((palm_force.z - weight).abs() < 0.01 * weight, "{palm_force:?}");
-    assert_eq!(contacts.status(), ContactStatus::None, "no finger touches it");
+    assert!(
+        (palm_force.z - weight).abs() < 0.01 * weight,
+        "{palm_force:?}"
+    );
+    assert_eq!(
+        contacts.status(),
+        ContactStatus::None,
+        "no finger touches it"
+    );
 }
 
 #[test]
@@ -92,19 +99,30 @@ fn bad_grasps_are_errors_naming_the_item() {
     placement.object_pose = Isometry3::translation(0.0, 0.0, 0.0);
     let err = run_grasp(&model, &object, &placement, &GraspConfig::default()).unwrap_err();
     assert!(
-        matches!(err, SimError::InvalidGrasp { .. }) && err.to_string().contains("interpenetrates link `palm`"),
+        matches!(err, SimError::InvalidGrasp { .. })
+            && err.to_string().contains("interpenetrates link `palm`"),
         "{err}"
     );
     let placement = GraspPlacement::new(&model, &object).unwrap();
     for config in [
-        GraspConfig { dt: 0.0, ..GraspConfig::default() },
-        GraspConfig { push_duration: f64::NAN, ..GraspConfig::default() },
-        GraspConfig { record_every: 0, ..GraspConfig::default() },
+        GraspConfig {
+            dt: 0.0,
+            ..GraspConfig::default()
+        },
+        GraspConfig {
+            push_duration: f64::NAN,
+            ..GraspConfig::default()
+        },
+        GraspConfig {
+            record_every: 0,
+            ..GraspConfig::default()
+        },
     ] {
         let err = run_grasp(&model, &object, &placement, &config).unwrap_err();
         assert!(err.to_string().starts_with("grasp: "), "{err}");
     }
-    assert!("squeeze".parse::<hand_sim::grasp::GraspController>()
+    assert!("squeeze"
+        .parse::<hand_sim::grasp::GraspController>()
         .unwrap_err()
         .to_string()
         .contains("`squeeze`"));
@@ -122,5 +140,8 @@ fn a_blow_up_stops_with_the_time_and_the_body() {
     };
     let text = err.to_string();
     assert!(matches!(err, SimError::BlewUp { .. }), "{text}");
-    assert!(text.contains("object `rubber-ball`") && text.contains("t = 0.00"), "{text}");
+    assert!(
+        text.contains("object `rubber-ball`") && text.contains("t = 0.00"),
+        "{text}"
+    );
 }

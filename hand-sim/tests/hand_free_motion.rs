@@ -59,7 +59,10 @@ fn rapier(model: &Model, q0: &[f64], duration: f64, amplitude: f64, dt: f64) -> 
 }
 
 fn max_error(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 fn check_first_order(model: &Model, amplitude: f64) {
@@ -81,7 +84,12 @@ fn check_first_order(model: &Model, amplitude: f64) {
         errors[1] / errors[2]
     );
     assert!(moved > 0.02, "the test motion is not trivial ({moved} rad)");
-    assert!(errors[0] < 0.05 * moved, "{}: error {:.3e} at 1 ms", model.name, errors[0]);
+    assert!(
+        errors[0] < 0.05 * moved,
+        "{}: error {:.3e} at 1 ms",
+        model.name,
+        errors[0]
+    );
     for pair in errors.windows(2) {
         let ratio = pair[0] / pair[1];
         assert!(

@@ -43,7 +43,9 @@ fn pinch(mass: f64, mu: f64, squeeze: f64) -> Pinch {
     let mut normal_sum = 0.0;
     let mut samples = 0;
     for k in 0..500 {
-        world.set_hand_torques(fingers, &[squeeze, squeeze]).unwrap();
+        world
+            .set_hand_torques(fingers, &[squeeze, squeeze])
+            .unwrap();
         world.step().unwrap();
         if k >= 400 {
             world.object_contacts(box_handle, &mut contacts);
@@ -76,6 +78,10 @@ fn a_pinch_holds_a_box_only_above_m_g_over_two_mu() {
             held.normal_force,
             1.1 * threshold
         );
-        assert!(slipped.drop > 2e-2, "slips at 0.9 N*: dropped only {} m", slipped.drop);
+        assert!(
+            slipped.drop > 2e-2,
+            "slips at 0.9 N*: dropped only {} m",
+            slipped.drop
+        );
     }
 }

@@ -1,0 +1,144 @@
+//! `dexhand grasp MODEL --object SPEC`: one trial of the grasp protocol of
+//! [`hand_sim::grasp`] (close with a hand-control law, hold under gravity,
+//! push the object by 10 m N along ±x, ±y, ±z), with a summary on standard
+//! output, or the outcome as JSON (held, displacement, rotation, contact
+//! status and per-finger forces over time); `--png` plots contact status
+//! and forces over time, `--out` writes the trajectory at every step (joint
+//! states, object poses, contacts) for the viewer.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use clap::Args;
+use hand_sim::grasp::{run_grasp, GraspConfig, GraspController, GraspOutcome, GraspPlacement};
+use hand_sim::SimObject;
+
+use crate::commands::grasp_plot::plot_grasp;
+use crate::commands::{load_model_with, write_text};
+use crate::error::{CliError, CliResult};
+
+/// Arguments of `dexhand grasp`.
+#[derive(Debug, Args)]
+pub struct GraspArgs {
+    /// Built-in model name, D-H hand file (.toml/.json) or .urdf.
+    pub model: String,
+    /// Fingertip overrides and mesh strictness.
+    #[command(flatten)]
+    pub model_options: crate::commands::ModelOptions,
+    /// The object: SHAPE:key=value,… (`cylinder:r=20mm,h=60mm,m=50g`) or a
+    /// built-in name (plastic-cylinder, rubber-ball, metal-tool,
+    /// fragile-box, irregular-object, card, cup).
+    #[arg(long)]
+    pub object: String,
+    /// The closing law.
+    #[arg(long, default_value = "pd")]
+    pub controller: String,
+    /// Duration of each of the six pushes (s).
+    #[arg(long, default_value_t = 2.0, allow_hyphen_values = true)]
+    pub duration: f64,
+    /// Time step (s).
+    #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
+    pub dt: f64,
+    /// PD stiffness K_p (N·m/rad), halved with K_d until stable for the hand.
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    pub kp: f64,
+    /// PD damping K_d (N·m·s/rad).
+    #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
+    pub kd: f64,
+    /// Print the outcome as JSON (samples every 10 ms) instead of a summary.
+    #[arg(long)]
+    pub json: bool,
+    /// Plot contact status and finger forces over time to this PNG.
+    #[arg(long)]
+    pub png: Option<PathBuf>,
+    /// Write the outcome with a sample at every step (for `dexhand view`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Runs `dexhand grasp`.
+pub fn run(args: &GraspArgs, out: &mut dyn Write) -> CliResult<()> {
+    let model = load_model_with(&args.model, &args.model_options)?;
+    let object: SimObject = args.object.parse()?;
+    let controller: GraspController = args.controller.parse()?;
+    let config = GraspConfig {
+        controller,
+        stiffness: args.kp,
+        damping: args.kd,
+        dt: args.dt,
+        push_duration: args.duration,
+        record_every: if args.out.is_some() {
+            1
+        } else {
+            GraspConfig::default().record_every
+        },
+        ..GraspConfig::default()
+    };
+    let placement = GraspPlacement::new(&model, &object)?;
+    let outcome = run_grasp(&model, &object, &placement, &config)?;
+    if let Some(path) = &args.out {
+        write_text("grasp trajectory", path, &to_json(&outcome)?)?;
+    }
+    if let Some(path) = &args.png {
+        plot_grasp(path, &outcome)?;
+    }
+    if args.json {
+        // One sample per default recording interval, and the last one.
+        let every = (GraspConfig::default().record_every / config.record_every).max(1);
+        let last = outcome.samples.len().saturating_sub(1);
+        let thinned = GraspOutcome {
+            samples: outcome
+                .samples
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| k % every == 0 || *k == last)
+                .map(|(_, s)| s.clone())
+                .collect(),
+            ..outcome.clone()
+        };
+        writeln!(out, "{}", to_json(&thinned)?)?;
+    } else {
+        write_summary(out, &outcome)?;
+    }
+    Ok(())
+}
+
+fn to_json(outcome: &GraspOutcome) -> CliResult<String> {
+    serde_json::to_string(outcome).map_err(|e| CliError::Write {
+        what: "grasp JSON".into(),
+        path: "-".into(),
+        message: e.to_string(),
+    })
+}
+
+fn write_summary(out: &mut dyn Write, o: &GraspOutcome) -> CliResult<()> {
+    writeln!(
+        out,
+        "{} grasping {} ({}, K_p = {:.3e}, K_d = {:.3e}): {}",
+        o.model,
+        o.object,
+        o.controller.name(),
+        o.stiffness,
+        o.damping,
+        if o.held { "held" } else { "not held" }
+    )?;
+    writeln!(
+        out,
+        "  largest displacement {:.2} mm, rotation {:.2}°, penetration {:.2} mm{}",
+        o.displacement * 1e3,
+        o.rotation_deg,
+        o.max_penetration * 1e3,
+        o.failed_push
+            .as_ref()
+            .map(|p| format!("; lost at the {p} push"))
+            .unwrap_or_default()
+    )?;
+    if let Some(last) = o.samples.last() {
+        writeln!(out, "  at t = {:.3} s: {:?}", last.time, last.status)?;
+        for (finger, force) in o.fingers.iter().zip(&last.finger_forces) {
+            writeln!(out, "    {finger:<10} {force:8.3} N")?;
+        }
+        writeln!(out, "    {:<10} {:8.3} N", "palm", last.palm_force)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,141 @@
+//! `dexhand grasp-bench MODEL [--trials N]`: the objects of paper 003's
+//! Table 3 plus paper 000's card and cup, N randomised trials each
+//! ([`hand_sim::grasp_bench`]: start pose, mass and friction perturbed),
+//! the success rate of each beside the paper's, with a progress bar on
+//! standard error.
+
+use std::io::Write;
+
+use clap::Args;
+use hand_sim::grasp::GraspConfig;
+use hand_sim::grasp_bench::{grasp_bench, ObjectSuccess};
+use hand_sim::{builtin_objects, SimObject};
+
+use crate::commands::load_model_with;
+use crate::error::{CliError, CliResult};
+
+/// Arguments of `dexhand grasp-bench`.
+#[derive(Debug, Args)]
+pub struct GraspBenchArgs {
+    /// Built-in model name, D-H hand file (.toml/.json) or .urdf.
+    pub model: String,
+    /// Fingertip overrides and mesh strictness.
+    #[command(flatten)]
+    pub model_options: crate::commands::ModelOptions,
+    /// Randomised trials per object.
+    #[arg(long, default_value_t = 10)]
+    pub trials: usize,
+    /// Seed of the randomised trials.
+    #[arg(long, default_value_t = 2026)]
+    pub seed: u64,
+    /// Objects, comma-separated specs or names (default: the built-in seven).
+    #[arg(long)]
+    pub objects: Option<String>,
+    /// Duration of each of the six pushes (s).
+    #[arg(long, default_value_t = 2.0, allow_hyphen_values = true)]
+    pub duration: f64,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `dexhand grasp-bench`.
+pub fn run(args: &GraspBenchArgs, out: &mut dyn Write) -> CliResult<()> {
+    let model = load_model_with(&args.model, &args.model_options)?;
+    if args.trials == 0 {
+        return Err(CliError::argument("--trials", "must be ≥ 1"));
+    }
+    let objects: Vec<SimObject> = match &args.objects {
+        Some(list) => list
+            .split(';')
+            .flat_map(|s| split_specs(s))
+            .map(|s| s.parse())
+            .collect::<Result<_, _>>()?,
+        None => builtin_objects::NAMES
+            .iter()
+            .map(|n| builtin_objects::by_name(n).expect("a built-in object"))
+            .collect(),
+    };
+    let config = GraspConfig {
+        push_duration: args.duration,
+        ..GraspConfig::default()
+    };
+    let mut stderr = std::io::stderr();
+    let results = grasp_bench(
+        &model,
+        &objects,
+        args.trials,
+        &config,
+        args.seed,
+        |done, total| {
+            let width = 30;
+            let filled = width * done / total.max(1);
+            let _ = write!(
+                stderr,
+                "\r[{}{}] {done}/{total} trials",
+                "#".repeat(filled),
+                ".".repeat(width - filled)
+            );
+            if done == total {
+                let _ = writeln!(stderr);
+            }
+        },
+    )?;
+    if args.json {
+        let text = serde_json::to_string_pretty(&results).map_err(|e| CliError::Write {
+            what: "grasp-bench JSON".into(),
+            path: "-".into(),
+            message: e.to_string(),
+        })?;
+        writeln!(out, "{text}")?;
+    } else {
+        write_table(out, &model.name, args.trials, &results)?;
+    }
+    Ok(())
+}
+
+/// Splits a comma-separated list of object specs where a comma also
+/// separates a spec's keys: a new spec starts at an item with `:` or
+/// without `=`.
+fn split_specs(list: &str) -> Vec<String> {
+    let mut specs: Vec<String> = Vec::new();
+    for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let starts = item.contains(':') || !item.contains('=');
+        match specs.last_mut() {
+            Some(last) if !starts => {
+                last.push(',');
+                last.push_str(item);
+            }
+            _ => specs.push(item.to_string()),
+        }
+    }
+    specs
+}
+
+fn write_table(
+    out: &mut dyn Write,
+    model: &str,
+    trials: usize,
+    results: &[ObjectSuccess],
+) -> CliResult<()> {
+    writeln!(out, "{model}: {trials} randomised trials per object")?;
+    writeln!(
+        out,
+        "  {:<18} {:>6} {:>8} {:>9}  failed pushes",
+        "object", "held", "rate", "paper 003"
+    )?;
+    for r in results {
+        writeln!(
+            out,
+            "  {:<18} {:>6} {:>7.0}% {:>9}  {}",
+            r.object,
+            format!("{}/{}", r.held, r.trials),
+            100.0 * r.rate,
+            r.paper_rate
+                .map(|p| format!("{:.0}%", 100.0 * p))
+                .unwrap_or_else(|| "–".into()),
+            r.failures.join(" ")
+        )?;
+    }
+    Ok(())
+}

@@ -1,0 +1,134 @@
+//! `dexhand grasp` and `dexhand grasp-bench`: the JSON, PNG and trajectory
+//! they write, and errors naming the item.
+
+mod common;
+
+use common::{fails, ok, scratch};
+use serde_json::Value;
+
+#[test]
+fn a_grasp_writes_its_outcome_plot_and_trajectory() {
+    let dir = scratch("grasp");
+    let (png, run) = (dir.join("grasp.png"), dir.join("run.json"));
+    let text = ok(&[
+        "grasp",
+        "modular_hand",
+        "--object",
+        "cylinder:r=20mm,h=60mm,m=50g,mu=0.5",
+        "--duration",
+        "0.5",
+        "--json",
+        "--png",
+        png.to_str().unwrap(),
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    let outcome: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(
+        outcome["held"],
+        Value::Bool(true),
+        "{}",
+        outcome["failed_push"]
+    );
+    assert_eq!(outcome["fingers"].as_array().unwrap().len(), 5);
+    let samples = outcome["samples"].as_array().unwrap();
+    // Samples every 10 ms over 0.5 s close + 0.5 s hold + 6 × 0.5 s pushes.
+    assert_eq!(samples.len(), 401);
+    assert_eq!(samples[0]["status"], "none");
+    assert_eq!(samples[400]["status"], "several-fingers");
+    let forces = samples[400]["finger_forces"].as_array().unwrap();
+    assert!(forces.iter().filter(|f| f.as_f64().unwrap() > 0.1).count() >= 3);
+
+    let full: Value = serde_json::from_str(&std::fs::read_to_string(&run).unwrap()).unwrap();
+    let every_step = full["samples"].as_array().unwrap();
+    assert_eq!(every_step.len(), 4000);
+    assert_eq!(every_step[1]["q"].as_array().unwrap().len(), 11);
+    assert!(every_step.iter().all(|s| s["object_position"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|v| v.is_f64())));
+
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    let width = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
+    let height = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
+    assert_eq!((width, height), (1400, 900));
+}
+
+#[test]
+fn the_summary_names_the_fingers_and_the_outcome() {
+    let text = ok(&[
+        "grasp",
+        "modular_hand",
+        "--object",
+        "rubber-ball",
+        "--duration",
+        "0.2",
+    ]);
+    assert!(text.contains("modular_hand grasping rubber-ball"), "{text}");
+    assert!(text.contains("thumb") && text.contains("palm"), "{text}");
+}
+
+#[test]
+fn grasp_bench_reports_a_rate_beside_the_papers() {
+    let text = ok(&[
+        "grasp-bench",
+        "modular_hand",
+        "--trials",
+        "2",
+        "--objects",
+        "rubber-ball,box:x=40mm,y=40mm,z=40mm,m=0.1",
+        "--duration",
+        "0.2",
+        "--json",
+    ]);
+    let rows: Value = serde_json::from_str(&text).unwrap();
+    let rows = rows.as_array().unwrap();
+    assert_eq!(rows.len(), 2);
+    assert_eq!(rows[0]["object"], "rubber-ball");
+    assert_eq!(rows[0]["paper_rate"].as_f64(), Some(0.95));
+    assert_eq!(rows[1]["paper_rate"], Value::Null);
+    for row in rows {
+        let (held, trials) = (
+            row["held"].as_u64().unwrap(),
+            row["trials"].as_u64().unwrap(),
+        );
+        assert_eq!(trials, 2);
+        assert_eq!(row["rate"].as_f64().unwrap(), held as f64 / 2.0);
+    }
+}
+
+#[test]
+fn bad_grasps_fail_naming_the_item() {
+    let grasp = |object: &'static str| ["grasp", "modular_hand", "--object", object];
+    fails(&grasp("sphere:r=0,m=10g"), &["radius"]);
+    fails(&grasp("sphere:r=20mm,m=-1"), &["mass"]);
+    fails(&grasp("pyramid:h=20mm"), &["pyramid"]);
+    fails(
+        &[
+            "grasp",
+            "modular_hand",
+            "--object",
+            "rubber-ball",
+            "--controller",
+            "squeeze",
+        ],
+        &["`squeeze`"],
+    );
+    fails(
+        &[
+            "grasp",
+            "modular_hand",
+            "--object",
+            "rubber-ball",
+            "--dt",
+            "0",
+        ],
+        &["time step"],
+    );
+    fails(
+        &["grasp-bench", "modular_hand", "--trials", "0"],
+        &["--trials"],
+    );
+}
