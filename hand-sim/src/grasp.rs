@@ -14,14 +14,13 @@
 
 use std::str::FromStr;
 
-use hand_control::trajectory::JointTrajectory;
-use hand_control::{Controller, Pid, Reference, State};
 use hand_dynamics::{DynamicsData, IntegratorKind};
 use hand_kinematics::{forward_kinematics, Data, Model};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use serde::Serialize;
 
-use crate::contacts::{ContactStatus, ObjectContacts};
+use crate::contacts::ContactStatus;
+use crate::grasp_trial::GraspTrial;
 use crate::error::{Result, SimError};
 use crate::object::SimObject;
 use crate::world::SimWorld;
@@ -390,7 +389,7 @@ const CLEARING_STEP: f64 = 0.002;
 /// `placement.clear_side` (up to [`MAX_CLEARING_SHIFT`]) in 2 mm steps,
 /// least shift first, until no link penetrates it; the overlap of the
 /// unshifted placement is the error otherwise.
-fn clear_start(
+pub(crate) fn clear_start(
     model: &Model,
     object: &SimObject,
     placement: &GraspPlacement,
@@ -437,7 +436,7 @@ fn palm_height(model: &Model, normal: &Vector3<f64>) -> Result<f64> {
     Ok(if top.is_finite() { top } else { 0.0 })
 }
 
-fn kinematics(model: &Model, e: hand_kinematics::KinematicsError) -> SimError {
+pub(crate) fn kinematics(model: &Model, e: hand_kinematics::KinematicsError) -> SimError {
     SimError::InvalidHand {
         hand: model.name.clone(),
         what: "kinematics".into(),
@@ -468,48 +467,14 @@ pub fn run_grasp(
     placement: &GraspPlacement,
     config: &GraspConfig,
 ) -> Result<GraspOutcome> {
-    check_config(config)?;
-    let palm = placement.palm_pose(&config.gravity);
-    let (mut world, object_handle, hand) = clear_start(model, object, placement, config, &palm)?;
-
-    // The controller's model sees gravity in the palm frame.
-    let mut control_model = model.clone();
-    control_model
-        .set_gravity(palm.rotation.inverse() * config.gravity)
-        .map_err(|e| kinematics(model, e))?;
-    let nq = model.nq();
-    let (stiffness, damping) = stable_gains(&control_model, &placement.open, config)?;
-    let mut controller: Box<dyn Controller> = match config.controller {
-        GraspController::Pd => Box::new(
-            Pid::pd_gravity(&control_model, &vec![stiffness; nq], &vec![damping; nq])
-                .map_err(control)?,
-        ),
-    };
-    let mut reference = Reference::hold(&control_model, &placement.open).map_err(control)?;
-    let closing = JointTrajectory::rest_to_rest(
-        &control_model,
-        &placement.open,
-        &placement.closed,
-        0.0,
-        config.close_duration,
-    )
-    .map_err(control)?;
-    let mut data = DynamicsData::new(&control_model);
-    let (mut q, mut qd, mut tau) = (vec![0.0; nq], vec![0.0; nq], vec![0.0; nq]);
-    let effort: Vec<f64> = model
-        .coordinates()
-        .iter()
-        .map(|c| c.limits.effort)
-        .collect();
-    let mut contacts = ObjectContacts::new();
+    let mut trial = GraspTrial::new(model, object, placement, config)?;
     let fingers: Vec<String> = model.fingers().iter().map(|f| f.name.clone()).collect();
-
     let close_steps = steps(config.close_duration, config.dt);
     let hold_steps = steps(config.hold_duration, config.dt);
     let push_steps = steps(config.push_duration, config.dt);
     let total = close_steps + hold_steps + 6 * push_steps;
     let mut samples = Vec::with_capacity(total / config.record_every + 1);
-    let mut held_pose = world.pose(object_handle);
+    let mut held_pose = trial.object_pose();
     let (mut displacement, mut rotation, mut penetration) = (0.0_f64, 0.0_f64, 0.0_f64);
     let mut failed_push = None;
     let mut stop_at = total - 1;
@@ -523,42 +488,15 @@ pub fn run_grasp(
             (GraspPhase::Push, Some(i))
         };
         if k == close_steps + hold_steps {
-            held_pose = world.pose(object_handle);
+            held_pose = trial.object_pose();
         }
         let force = push.map_or(Vector3::zeros(), |i| {
             Vector3::from(PUSHES[i].1) * (config.push_factor * object.mass)
         });
-        world.push_object(object_handle, &force, &Vector3::zeros());
-        world.hand_state(hand, &mut q, &mut qd)?;
-        closing
-            .trajectory()
-            .sample(
-                world.time(),
-                &mut reference.q,
-                &mut reference.qd,
-                &mut reference.qdd,
-            )
-            .map_err(control)?;
-        controller
-            .torque(
-                &control_model,
-                &mut data,
-                &State::new(world.time(), &q, &qd),
-                &reference,
-                &mut tau,
-            )
-            .map_err(control)?;
-        for (t, limit) in tau.iter_mut().zip(&effort) {
-            if limit.is_finite() {
-                *t = t.clamp(-limit, *limit);
-            }
-        }
-        world.set_hand_torques(hand, &tau)?;
-        world.step()?;
-        world.object_contacts(object_handle, &mut contacts);
-        penetration = penetration.max(contacts.max_penetration());
+        trial.step(&force)?;
+        penetration = penetration.max(trial.contacts().max_penetration());
         if let Some(i) = push {
-            let pose = world.pose(object_handle);
+            let pose = trial.object_pose();
             let moved = (pose.translation.vector - held_pose.translation.vector).norm();
             let turned = (held_pose.rotation.inverse() * pose.rotation)
                 .angle()
@@ -571,21 +509,14 @@ pub fn run_grasp(
             }
         }
         if k % config.record_every == 0 || k == stop_at {
-            samples.push(sample(
-                &world,
-                model,
-                object_handle,
-                phase,
-                &q,
-                &qd,
-                &contacts,
-            ));
+            samples.push(trial.sample(phase));
         }
         if k == stop_at {
             break;
         }
     }
     let held = failed_push.is_none() && penetration < MAX_PENETRATION;
+    let (stiffness, damping) = trial.gains();
     Ok(GraspOutcome {
         model: model.name.clone(),
         object: object.name.clone(),
@@ -602,59 +533,13 @@ pub fn run_grasp(
     })
 }
 
-fn sample(
-    world: &SimWorld,
-    model: &Model,
-    object: crate::world::ObjectHandle,
-    phase: GraspPhase,
-    q: &[f64],
-    qd: &[f64],
-    contacts: &ObjectContacts,
-) -> GraspSample {
-    let pose = world.pose(object);
-    let quaternion = pose.rotation.quaternion();
-    let mut finger_forces = vec![0.0; model.fingers().len()];
-    let mut palm_force = 0.0;
-    let mut links = Vec::new();
-    for link in contacts.links() {
-        match link.part.finger {
-            Some(f) => finger_forces[f] += link.normal_force,
-            None if link.part.joint.is_none() => palm_force += link.normal_force,
-            None => {}
-        }
-        links.push(ContactSample {
-            link: link.part.joint.map_or_else(
-                || "palm".to_string(),
-                |j| model.joints()[j].body_name.clone(),
-            ),
-            finger: link.part.finger.map(|f| model.fingers()[f].name.clone()),
-            point: link.point.into(),
-            force: link.force.into(),
-            normal_force: link.normal_force,
-            friction_force: link.friction_force,
-        });
-    }
-    GraspSample {
-        time: world.time(),
-        phase,
-        q: q.to_vec(),
-        qd: qd.to_vec(),
-        object_position: pose.translation.vector.into(),
-        object_orientation: [quaternion.w, quaternion.i, quaternion.j, quaternion.k],
-        status: contacts.status(),
-        finger_forces,
-        palm_force,
-        contacts: links,
-    }
-}
-
 /// Margin between the stable step of the PD loop and the step used.
 const STEP_MARGIN: f64 = 1.5;
 
 /// The configured PD gains, both halved until rapier's semi-implicit step
 /// (hand-dynamics' `stable_step` for semi-implicit Euler at the open
 /// posture) is at least [`STEP_MARGIN`] times the time step.
-fn stable_gains(model: &Model, open: &[f64], config: &GraspConfig) -> Result<(f64, f64)> {
+pub(crate) fn stable_gains(model: &Model, open: &[f64], config: &GraspConfig) -> Result<(f64, f64)> {
     let mut data = DynamicsData::new(model);
     let (mut kp, mut kd) = (config.stiffness, config.damping);
     for _ in 0..40 {
@@ -686,7 +571,7 @@ fn steps(duration: f64, dt: f64) -> usize {
     (duration / dt).round() as usize
 }
 
-fn check_config(config: &GraspConfig) -> Result<()> {
+pub(crate) fn check_config(config: &GraspConfig) -> Result<()> {
     let bad = |what: &str, value: f64| SimError::InvalidGrasp {
         what: what.into(),
         reason: format!("{value} is not a finite value > 0"),
@@ -722,7 +607,7 @@ fn check_config(config: &GraspConfig) -> Result<()> {
     Ok(())
 }
 
-fn control(e: hand_control::ControlError) -> SimError {
+pub(crate) fn control(e: hand_control::ControlError) -> SimError {
     SimError::InvalidGrasp {
         what: "controller".into(),
         reason: e.to_string(),

@@ -24,6 +24,7 @@ mod contacts;
 mod error;
 pub mod grasp;
 pub mod grasp_bench;
+mod grasp_trial;
 mod hand_body;
 pub mod object;
 pub mod object_spec;
@@ -31,6 +32,7 @@ mod parry_conversion;
 mod probe_hand;
 mod world;
 
+pub use grasp_trial::GraspTrial;
 pub use contacts::{ContactStatus, LinkContact, ObjectContacts, TOUCH_FORCE};
 pub use error::{Result, SimError};
 pub use hand_body::{HandBody, HandPart};

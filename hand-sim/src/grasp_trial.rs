@@ -1,0 +1,191 @@
+//! One grasp in progress: the world with the hand and the object, and the
+//! closed loop that drives the hand (a hand-control law tracking the
+//! minimum-jerk close of [`crate::grasp`], torques clamped to the joints'
+//! effort limits), stepped one time step at a time. [`crate::grasp::run_grasp`]
+//! drives it through the protocol; a bench steps it directly.
+
+use hand_control::trajectory::JointTrajectory;
+use hand_control::{Controller, Pid, Reference, State};
+use hand_dynamics::DynamicsData;
+use hand_kinematics::Model;
+use nalgebra::{Isometry3, Vector3};
+
+use crate::contacts::ObjectContacts;
+use crate::error::Result;
+use crate::grasp::{
+    check_config, clear_start, control, kinematics, stable_gains, ContactSample, GraspConfig,
+    GraspController, GraspPhase, GraspPlacement, GraspSample,
+};
+use crate::object::SimObject;
+use crate::world::{HandHandle, ObjectHandle, SimWorld};
+
+/// A grasp in progress (see the module).
+pub struct GraspTrial {
+    world: SimWorld,
+    object: ObjectHandle,
+    hand: HandHandle,
+    /// The hand's model with gravity in the palm frame, as the law sees it.
+    control_model: Model,
+    controller: Box<dyn Controller>,
+    reference: Reference,
+    closing: JointTrajectory,
+    data: DynamicsData,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    tau: Vec<f64>,
+    effort: Vec<f64>,
+    contacts: ObjectContacts,
+    gains: (f64, f64),
+}
+
+impl GraspTrial {
+    /// The hand `model` open at `placement` with `object` in it, at rest
+    /// (errors for a bad configuration, a start pose that interpenetrates
+    /// the hand, or gains that cannot be made stable).
+    pub fn new(
+        model: &Model,
+        object: &SimObject,
+        placement: &GraspPlacement,
+        config: &GraspConfig,
+    ) -> Result<Self> {
+        check_config(config)?;
+        let palm = placement.palm_pose(&config.gravity);
+        let (world, object_handle, hand) = clear_start(model, object, placement, config, &palm)?;
+        let mut control_model = model.clone();
+        control_model
+            .set_gravity(palm.rotation.inverse() * config.gravity)
+            .map_err(|e| kinematics(model, e))?;
+        let nq = model.nq();
+        let (stiffness, damping) = stable_gains(&control_model, &placement.open, config)?;
+        let controller: Box<dyn Controller> = match config.controller {
+            GraspController::Pd => Box::new(
+                Pid::pd_gravity(&control_model, &vec![stiffness; nq], &vec![damping; nq])
+                    .map_err(control)?,
+            ),
+        };
+        let reference = Reference::hold(&control_model, &placement.open).map_err(control)?;
+        let closing = JointTrajectory::rest_to_rest(
+            &control_model,
+            &placement.open,
+            &placement.closed,
+            0.0,
+            config.close_duration,
+        )
+        .map_err(control)?;
+        let data = DynamicsData::new(&control_model);
+        let effort = model.coordinates().iter().map(|c| c.limits.effort).collect();
+        Ok(Self {
+            world,
+            object: object_handle,
+            hand,
+            control_model,
+            controller,
+            reference,
+            closing,
+            data,
+            q: vec![0.0; nq],
+            qd: vec![0.0; nq],
+            tau: vec![0.0; nq],
+            effort,
+            contacts: ObjectContacts::new(),
+            gains: (stiffness, damping),
+        })
+    }
+
+    /// One time step with the push `push` (N, world axes) on the object:
+    /// the law's torques at the current state, the world step, then the
+    /// object's contacts.
+    pub fn step(&mut self, push: &Vector3<f64>) -> Result<()> {
+        let world = &mut self.world;
+        world.push_object(self.object, push, &Vector3::zeros());
+        world.hand_state(self.hand, &mut self.q, &mut self.qd)?;
+        let reference = &mut self.reference;
+        self.closing
+            .trajectory()
+            .sample(
+                world.time(),
+                &mut reference.q,
+                &mut reference.qd,
+                &mut reference.qdd,
+            )
+            .map_err(control)?;
+        self.controller
+            .torque(
+                &self.control_model,
+                &mut self.data,
+                &State::new(world.time(), &self.q, &self.qd),
+                reference,
+                &mut self.tau,
+            )
+            .map_err(control)?;
+        for (t, limit) in self.tau.iter_mut().zip(&self.effort) {
+            if limit.is_finite() {
+                *t = t.clamp(-limit, *limit);
+            }
+        }
+        world.set_hand_torques(self.hand, &self.tau)?;
+        world.step()?;
+        world.object_contacts(self.object, &mut self.contacts);
+        Ok(())
+    }
+
+    /// The object's contacts over the last step.
+    pub fn contacts(&self) -> &ObjectContacts {
+        &self.contacts
+    }
+
+    /// The object's pose in the world.
+    pub fn object_pose(&self) -> Isometry3<f64> {
+        self.world.pose(self.object)
+    }
+
+    /// The simulated world.
+    pub fn world(&self) -> &SimWorld {
+        &self.world
+    }
+
+    /// The PD gains (K_p, K_d) in use.
+    pub fn gains(&self) -> (f64, f64) {
+        self.gains
+    }
+
+    /// The trial's state now, as a recorded sample.
+    pub fn sample(&self, phase: GraspPhase) -> GraspSample {
+        let model = self.world.hand(self.hand).model();
+        let pose = self.object_pose();
+        let quaternion = pose.rotation.quaternion();
+        let mut finger_forces = vec![0.0; model.fingers().len()];
+        let mut palm_force = 0.0;
+        let mut links = Vec::with_capacity(self.contacts.links().len());
+        for link in self.contacts.links() {
+            match link.part.finger {
+                Some(f) => finger_forces[f] += link.normal_force,
+                None if link.part.joint.is_none() => palm_force += link.normal_force,
+                None => {}
+            }
+            links.push(ContactSample {
+                link: link
+                    .part
+                    .joint
+                    .map_or_else(|| "palm".to_string(), |j| model.joints()[j].body_name.clone()),
+                finger: link.part.finger.map(|f| model.fingers()[f].name.clone()),
+                point: link.point.into(),
+                force: link.force.into(),
+                normal_force: link.normal_force,
+                friction_force: link.friction_force,
+            });
+        }
+        GraspSample {
+            time: self.world.time(),
+            phase,
+            q: self.q.clone(),
+            qd: self.qd.clone(),
+            object_position: pose.translation.vector.into(),
+            object_orientation: [quaternion.w, quaternion.i, quaternion.j, quaternion.k],
+            status: self.contacts.status(),
+            finger_forces,
+            palm_force,
+            contacts: links,
+        }
+    }
+}
