@@ -1,0 +1,68 @@
+"""dexhand: kinematics and dynamics of dexterous robot hands, from Rust.
+
+Models come from URDF files, D-H hand files or the built-in hands; the
+algorithms take and return numpy float64 arrays and keep Pinocchio's names
+(``rnea``, ``crba``, ``aba``, ``compute_frame_jacobian``, …). Every call goes
+to the Rust crates hand-kinematics and hand-dynamics; ``dexhand.batch`` runs
+them over many states at once.
+"""
+
+from . import batch
+from ._errors import (
+    DtypeError,
+    Error,
+    InputError,
+    ModelError,
+    NonFiniteError,
+    NotConvergedError,
+    ShapeError,
+    SingularError,
+    UnknownNameError,
+    UnsupportedError,
+)
+from ._native import (
+    Model,
+    aba,
+    builtin,
+    compute_frame_jacobian,
+    coriolis_matrix,
+    crba,
+    forward_dynamics,
+    forward_kinematics,
+    frame_jacobian_time_variation,
+    frame_placement,
+    gravity,
+    kinetic_energy,
+    nonlinear_effects,
+    potential_energy,
+    rnea,
+)
+
+__all__ = [
+    "DtypeError",
+    "Error",
+    "InputError",
+    "Model",
+    "ModelError",
+    "NonFiniteError",
+    "NotConvergedError",
+    "ShapeError",
+    "SingularError",
+    "UnknownNameError",
+    "UnsupportedError",
+    "aba",
+    "batch",
+    "builtin",
+    "compute_frame_jacobian",
+    "coriolis_matrix",
+    "crba",
+    "forward_dynamics",
+    "forward_kinematics",
+    "frame_jacobian_time_variation",
+    "frame_placement",
+    "gravity",
+    "kinetic_energy",
+    "nonlinear_effects",
+    "potential_energy",
+    "rnea",
+]

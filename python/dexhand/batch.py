@@ -1,0 +1,18 @@
+"""Batched evaluation: one call for N states, (N, nq) arrays in and out.
+
+Each function evaluates the per-state algorithm of the same name on every
+row, spread over rayon's threads with the GIL released (``RAYON_NUM_THREADS``
+sets their number); each thread reuses one working buffer. Row ``i`` of the
+result equals the per-state call on row ``i`` bit for bit.
+"""
+
+from ._native import (
+    batch_aba as aba,
+    batch_crba as crba,
+    batch_forward_dynamics as forward_dynamics,
+    batch_gravity as gravity,
+    batch_nonlinear_effects as nonlinear_effects,
+    batch_rnea as rnea,
+)
+
+__all__ = ["aba", "crba", "forward_dynamics", "gravity", "nonlinear_effects", "rnea"]

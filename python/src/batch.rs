@@ -1,0 +1,296 @@
+//! Batched evaluation (`dexhand.batch`): the per-state algorithms over the
+//! rows of (N, nq) arrays, on rayon's threads with the GIL released.
+
+use std::time::Instant;
+
+use hand_dynamics::{DynamicsData, DynamicsError};
+use hand_kinematics::Model;
+use numpy::PyArrayDyn;
+use pyo3::prelude::*;
+use rayon::prelude::*;
+
+use crate::arrays::{checked, shaped, write_row_major, Input};
+use crate::errors::{error, from_dynamics, Kind};
+use crate::model::PyModel;
+
+/// Fewest states per rayon task: one task allocates one `DynamicsData`.
+const MIN_STATES_PER_TASK: usize = 64;
+
+/// A checked (N, nq) argument; `rows` fixes N (the first argument's).
+fn states<'py>(
+    handle: &PyModel,
+    arg: &Bound<'py, PyAny>,
+    what: &str,
+    rows: Option<usize>,
+) -> PyResult<Input<'py>> {
+    checked(arg, what, &[rows, Some(handle.model.nq())])
+}
+
+/// The number of rows of a checked (N, nq) argument.
+fn row_count(input: &Input<'_>, nq: usize) -> usize {
+    input.values().len() / nq.max(1)
+}
+
+/// Fills `out` (N rows of `row_len`) by `per_state(model, data, i, row)` on
+/// rayon's threads, each task with its own `DynamicsData`. On failure, the
+/// failing state's index and error.
+fn run_rows(
+    model: &Model,
+    out: &mut [f64],
+    row_len: usize,
+    per_state: impl Fn(&Model, &mut DynamicsData, usize, &mut [f64]) -> Result<(), DynamicsError>
+        + Sync,
+) -> Result<(), (usize, DynamicsError)> {
+    if row_len == 0 {
+        return Ok(());
+    }
+    out.par_chunks_mut(row_len)
+        .with_min_len(MIN_STATES_PER_TASK)
+        .enumerate()
+        .try_for_each_init(
+            || DynamicsData::new(model),
+            |data, (i, row)| per_state(model, data, i, row).map_err(|e| (i, e)),
+        )
+}
+
+/// The error of state `i` as a Python exception naming the state.
+fn state_error((i, e): (usize, DynamicsError)) -> PyErr {
+    let named = from_dynamics(e);
+    Python::attach(|py| {
+        let message = format!("state {i}: {}", named.value(py));
+        PyErr::from_type(named.get_type(py), message)
+    })
+}
+
+/// Evaluates a vector algorithm `f(model, data, q_i, a_i, b_i)` on every row
+/// and returns the (N, nq) result. `a` and `b` are absent for algorithms of
+/// q alone (their rows are then empty).
+fn vector_batch<'py>(
+    py: Python<'py>,
+    handle: &PyModel,
+    inputs: &[Input<'py>],
+    f: impl Fn(&Model, &mut DynamicsData, &[&[f64]]) -> Result<(), DynamicsError> + Sync,
+    row_len: usize,
+    result: impl Fn(&DynamicsData, &mut [f64]) + Sync,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let nq = handle.model.nq();
+    let n = row_count(&inputs[0], nq);
+    let columns: Vec<_> = inputs.iter().map(|input| input.values()).collect();
+    let columns: Vec<&[f64]> = columns.iter().map(|c| c.as_ref()).collect();
+    let model = &handle.model;
+    let mut out = vec![0.0; n * row_len];
+    py.detach(|| {
+        run_rows(model, &mut out, row_len, |model, data, i, row| {
+            let rows: Vec<&[f64]> = columns.iter().map(|c| &c[i * nq..(i + 1) * nq]).collect();
+            f(model, data, &rows)?;
+            result(data, row);
+            Ok(())
+        })
+    })
+    .map_err(state_error)?;
+    let shape: Vec<usize> = if row_len == nq {
+        vec![n, nq]
+    } else {
+        vec![n, nq, nq]
+    };
+    shaped(py, out, &shape)
+}
+
+/// The checked (N, nq) arguments named `names`, all with the first's N.
+fn checked_states<'py>(
+    handle: &PyModel,
+    args: &[(&Bound<'py, PyAny>, &str)],
+) -> PyResult<Vec<Input<'py>>> {
+    let mut inputs: Vec<Input<'py>> = Vec::with_capacity(args.len());
+    for (arg, what) in args {
+        let rows = inputs
+            .first()
+            .map(|first| row_count(first, handle.model.nq()));
+        inputs.push(states(handle, arg, what, rows)?);
+    }
+    Ok(inputs)
+}
+
+/// `dexhand.rnea` on every row: τ_i = RNEA(Q_i, QD_i, QDD_i), shape (N, nq).
+#[pyfunction]
+pub fn batch_rnea<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyModel>,
+    q: &Bound<'py, PyAny>,
+    qd: &Bound<'py, PyAny>,
+    qdd: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let handle = model.get();
+    let inputs = checked_states(handle, &[(q, "Q"), (qd, "QD"), (qdd, "QDD")])?;
+    vector_batch(
+        py,
+        handle,
+        &inputs,
+        |m, d, x| hand_dynamics::rnea(m, d, x[0], x[1], x[2]).map(|_| ()),
+        handle.model.nq(),
+        |d, row| row.copy_from_slice(d.tau.as_slice()),
+    )
+}
+
+/// `dexhand.crba` on every row: M(Q_i), shape (N, nq, nq).
+#[pyfunction]
+pub fn batch_crba<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyModel>,
+    q: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let handle = model.get();
+    let inputs = checked_states(handle, &[(q, "Q")])?;
+    let nq = handle.model.nq();
+    vector_batch(
+        py,
+        handle,
+        &inputs,
+        |m, d, x| hand_dynamics::crba(m, d, x[0]).map(|_| ()),
+        nq * nq,
+        |d, row| write_row_major(&d.mass_matrix, row),
+    )
+}
+
+/// `dexhand.aba` on every row: q̈_i = ABA(Q_i, QD_i, TAU_i), shape (N, nq).
+#[pyfunction]
+pub fn batch_aba<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyModel>,
+    q: &Bound<'py, PyAny>,
+    qd: &Bound<'py, PyAny>,
+    tau: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let handle = model.get();
+    let inputs = checked_states(handle, &[(q, "Q"), (qd, "QD"), (tau, "TAU")])?;
+    vector_batch(
+        py,
+        handle,
+        &inputs,
+        |m, d, x| hand_dynamics::aba(m, d, x[0], x[1], x[2]).map(|_| ()),
+        handle.model.nq(),
+        |d, row| row.copy_from_slice(d.qdd.as_slice()),
+    )
+}
+
+/// `dexhand.forward_dynamics` on every row (passive torques included, any
+/// model), shape (N, nq).
+#[pyfunction]
+pub fn batch_forward_dynamics<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyModel>,
+    q: &Bound<'py, PyAny>,
+    qd: &Bound<'py, PyAny>,
+    tau: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let handle = model.get();
+    let inputs = checked_states(handle, &[(q, "Q"), (qd, "QD"), (tau, "TAU")])?;
+    vector_batch(
+        py,
+        handle,
+        &inputs,
+        |m, d, x| hand_dynamics::forward_dynamics(m, d, x[0], x[1], x[2]).map(|_| ()),
+        handle.model.nq(),
+        |d, row| row.copy_from_slice(d.qdd.as_slice()),
+    )
+}
+
+/// `dexhand.gravity` on every row: G(Q_i), shape (N, nq).
+#[pyfunction]
+pub fn batch_gravity<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyModel>,
+    q: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let handle = model.get();
+    let inputs = checked_states(handle, &[(q, "Q")])?;
+    vector_batch(
+        py,
+        handle,
+        &inputs,
+        |m, d, x| hand_dynamics::gravity(m, d, x[0]).map(|_| ()),
+        handle.model.nq(),
+        |d, row| row.copy_from_slice(d.gravity.as_slice()),
+    )
+}
+
+/// `dexhand.nonlinear_effects` on every row: C(Q_i, QD_i) QD_i + G(Q_i),
+/// shape (N, nq).
+#[pyfunction]
+pub fn batch_nonlinear_effects<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyModel>,
+    q: &Bound<'py, PyAny>,
+    qd: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let handle = model.get();
+    let inputs = checked_states(handle, &[(q, "Q"), (qd, "QD")])?;
+    vector_batch(
+        py,
+        handle,
+        &inputs,
+        |m, d, x| hand_dynamics::nonlinear_effects(m, d, x[0], x[1]).map(|_| ()),
+        handle.model.nq(),
+        |d, row| row.copy_from_slice(d.tau.as_slice()),
+    )
+}
+
+/// One timed state of `_rust_seconds_per_state`: (model, data, q, q̇, x) →
+/// one entry of the result, kept so the loop is not optimised away.
+type StateStep = fn(&Model, &mut DynamicsData, &[f64], &[f64], &[f64]) -> f64;
+
+/// For bench/python_bench.py: the best over `repeats` of the time of one
+/// single-threaded Rust loop of `algorithm` ("rnea", "crba" or "aba") over
+/// the rows (one `DynamicsData`, the GIL released), divided by N, in
+/// seconds; the Rust side of the per-call overhead comparison.
+#[pyfunction]
+pub fn _rust_seconds_per_state<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyModel>,
+    algorithm: &str,
+    q: &Bound<'py, PyAny>,
+    qd: &Bound<'py, PyAny>,
+    x: &Bound<'py, PyAny>,
+    repeats: usize,
+) -> PyResult<f64> {
+    let handle = model.get();
+    let inputs = checked_states(handle, &[(q, "Q"), (qd, "QD"), (x, "X")])?;
+    let nq = handle.model.nq();
+    let n = row_count(&inputs[0], nq);
+    let columns: Vec<_> = inputs.iter().map(|input| input.values()).collect();
+    let (q, qd, x) = (&columns[0][..], &columns[1][..], &columns[2][..]);
+    let model = &handle.model;
+    let step: StateStep = match algorithm {
+        "rnea" => |m, d, q, qd, x| hand_dynamics::rnea(m, d, q, qd, x).map_or(f64::NAN, |t| t[0]),
+        "crba" => |m, d, q, _, _| hand_dynamics::crba(m, d, q).map_or(f64::NAN, |t| t[(0, 0)]),
+        "aba" => |m, d, q, qd, x| hand_dynamics::aba(m, d, q, qd, x).map_or(f64::NAN, |t| t[0]),
+        other => {
+            return Err(error(
+                Kind::Input,
+                format!("algorithm must be rnea, crba or aba, got {other:?}"),
+            ))
+        }
+    };
+    let best = py.detach(|| {
+        let mut data = DynamicsData::new(model);
+        let mut best = f64::INFINITY;
+        let mut sink = 0.0;
+        for _ in 0..repeats.max(1) {
+            let start = Instant::now();
+            for i in 0..n {
+                let row = i * nq..(i + 1) * nq;
+                sink += step(
+                    model,
+                    &mut data,
+                    &q[row.clone()],
+                    &qd[row.clone()],
+                    &x[row],
+                );
+            }
+            best = best.min(start.elapsed().as_secs_f64());
+        }
+        std::hint::black_box(sink);
+        best
+    });
+    Ok(best / n.max(1) as f64)
+}

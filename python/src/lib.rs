@@ -1,0 +1,42 @@
+//! The native module `dexhand._native` of the Python package `dexhand`:
+//! thin PyO3 bindings over hand-kinematics and hand-dynamics. Every
+//! algorithm is the Rust crates' own; this crate checks the numpy
+//! arguments, calls it and hands back numpy arrays.
+
+mod algorithms;
+mod arrays;
+mod batch;
+mod errors;
+mod model;
+
+use pyo3::prelude::*;
+
+#[pymodule]
+fn _native(module: &Bound<'_, PyModule>) -> PyResult<()> {
+    module.add_class::<model::PyModel>()?;
+    module.add_function(wrap_pyfunction!(model::builtin, module)?)?;
+    module.add_function(wrap_pyfunction!(algorithms::forward_kinematics, module)?)?;
+    module.add_function(wrap_pyfunction!(algorithms::frame_placement, module)?)?;
+    module.add_function(wrap_pyfunction!(algorithms::compute_frame_jacobian, module)?)?;
+    module.add_function(wrap_pyfunction!(
+        algorithms::frame_jacobian_time_variation,
+        module
+    )?)?;
+    module.add_function(wrap_pyfunction!(algorithms::rnea, module)?)?;
+    module.add_function(wrap_pyfunction!(algorithms::crba, module)?)?;
+    module.add_function(wrap_pyfunction!(algorithms::aba, module)?)?;
+    module.add_function(wrap_pyfunction!(algorithms::forward_dynamics, module)?)?;
+    module.add_function(wrap_pyfunction!(algorithms::coriolis_matrix, module)?)?;
+    module.add_function(wrap_pyfunction!(algorithms::gravity, module)?)?;
+    module.add_function(wrap_pyfunction!(algorithms::nonlinear_effects, module)?)?;
+    module.add_function(wrap_pyfunction!(algorithms::kinetic_energy, module)?)?;
+    module.add_function(wrap_pyfunction!(algorithms::potential_energy, module)?)?;
+    module.add_function(wrap_pyfunction!(batch::batch_rnea, module)?)?;
+    module.add_function(wrap_pyfunction!(batch::batch_crba, module)?)?;
+    module.add_function(wrap_pyfunction!(batch::batch_aba, module)?)?;
+    module.add_function(wrap_pyfunction!(batch::batch_forward_dynamics, module)?)?;
+    module.add_function(wrap_pyfunction!(batch::batch_gravity, module)?)?;
+    module.add_function(wrap_pyfunction!(batch::batch_nonlinear_effects, module)?)?;
+    module.add_function(wrap_pyfunction!(batch::_rust_seconds_per_state, module)?)?;
+    Ok(())
+}
