@@ -4,7 +4,9 @@
 # downstream crate (scripts/downstream/check.sh), the FMU checks with fmpy (which
 # scripts/fmu/check_fmus.sh installs into a virtualenv under target/) and
 # the fmpy examples of examples/fmu/ (matplotlib into the same venv), and
-# the 3D view's lint and browser tests (scripts/view/browser_tests.sh, which
+# the Python package's checks and pytest suite (scripts/python/test.sh,
+# which pip-installs maturin, pytest, mypy and pin into a virtualenv under
+# target/), the 3D view's lint and browser tests (scripts/view/browser_tests.sh, which
 # installs Debian's chromium with apt-get when it is missing and the npm
 # packages of hand-view/web with `npm ci`). Nothing else is installed
 # system-wide.
@@ -29,6 +31,9 @@ cargo test --workspace --release
 
 echo "== the library crates packaged, and a crate outside the workspace built on them"
 ./scripts/downstream/check.sh
+
+echo "== Python package: pip install ./python, pytest (against Pinocchio, batch = per-state), stubtest"
+./scripts/python/test.sh
 
 echo "== FMUs: build, check_fmu.py, fmpy against the Rust simulator"
 ./scripts/fmu/check_fmus.sh

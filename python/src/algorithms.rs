@@ -63,7 +63,10 @@ pub fn frame_placement<'py>(
     let mut data = handle.data();
     hand_kinematics::forward_kinematics(&handle.model, &mut data.kinematics, &q.values())
         .map_err(from_kinematics)?;
-    Ok(matrix(py, &data.kinematics.frame_poses[frame].to_homogeneous()))
+    Ok(matrix(
+        py,
+        &data.kinematics.frame_poses[frame].to_homogeneous(),
+    ))
 }
 
 /// The 6 × nq Jacobian of a frame (name or index) at q, rows

@@ -51,7 +51,11 @@ pub fn checked<'py>(
             Kind::Dtype,
             format!(
                 "{what} must have dtype float64, got {}",
-                untyped.dtype().str().map(|s| s.to_string()).unwrap_or_default()
+                untyped
+                    .dtype()
+                    .str()
+                    .map(|s| s.to_string())
+                    .unwrap_or_default()
             ),
         ));
     }

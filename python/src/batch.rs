@@ -38,8 +38,7 @@ fn run_rows(
     model: &Model,
     out: &mut [f64],
     row_len: usize,
-    per_state: impl Fn(&Model, &mut DynamicsData, usize, &mut [f64]) -> Result<(), DynamicsError>
-        + Sync,
+    per_state: impl Fn(&Model, &mut DynamicsData, usize, &mut [f64]) -> Result<(), DynamicsError> + Sync,
 ) -> Result<(), (usize, DynamicsError)> {
     if row_len == 0 {
         return Ok(());
@@ -279,13 +278,7 @@ pub fn _rust_seconds_per_state<'py>(
             let start = Instant::now();
             for i in 0..n {
                 let row = i * nq..(i + 1) * nq;
-                sink += step(
-                    model,
-                    &mut data,
-                    &q[row.clone()],
-                    &qd[row.clone()],
-                    &x[row],
-                );
+                sink += step(model, &mut data, &q[row.clone()], &qd[row.clone()], &x[row]);
             }
             best = best.min(start.elapsed().as_secs_f64());
         }

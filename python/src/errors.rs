@@ -46,9 +46,8 @@ static ERRORS_MODULE: PyOnceLock<Py<PyModule>> = PyOnceLock::new();
 pub fn error(kind: Kind, message: impl Into<String>) -> PyErr {
     let message = message.into();
     Python::attach(|py| {
-        let module = ERRORS_MODULE.get_or_try_init(py, || {
-            py.import("dexhand._errors").map(|m| m.unbind())
-        });
+        let module =
+            ERRORS_MODULE.get_or_try_init(py, || py.import("dexhand._errors").map(|m| m.unbind()));
         let class = module.and_then(|m| {
             m.bind(py)
                 .getattr(kind.class_name())

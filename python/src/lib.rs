@@ -17,7 +17,10 @@ fn _native(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(model::builtin, module)?)?;
     module.add_function(wrap_pyfunction!(algorithms::forward_kinematics, module)?)?;
     module.add_function(wrap_pyfunction!(algorithms::frame_placement, module)?)?;
-    module.add_function(wrap_pyfunction!(algorithms::compute_frame_jacobian, module)?)?;
+    module.add_function(wrap_pyfunction!(
+        algorithms::compute_frame_jacobian,
+        module
+    )?)?;
     module.add_function(wrap_pyfunction!(
         algorithms::frame_jacobian_time_variation,
         module

@@ -35,7 +35,9 @@ impl PyModel {
     /// The working buffer of the single-state calls (a panic inside an
     /// earlier call leaves it usable: every algorithm overwrites it).
     pub fn data(&self) -> MutexGuard<'_, DynamicsData> {
-        self.data.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+        self.data
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
     }
 
     /// The index of a frame given by name (str) or index (int).
@@ -163,7 +165,11 @@ impl PyModel {
     /// Names of the fingers.
     #[getter]
     fn fingers(&self) -> Vec<String> {
-        self.model.fingers().iter().map(|f| f.name.clone()).collect()
+        self.model
+            .fingers()
+            .iter()
+            .map(|f| f.name.clone())
+            .collect()
     }
 
     /// Name of each finger's tip frame (same order as `fingers`).

@@ -1,0 +1,94 @@
+"""dexhand.batch: every row equals the per-state call bit for bit."""
+
+import numpy as np
+import pytest
+
+import dexhand
+
+from conftest import random_states, urdf_path
+
+MODELS = ["seed_hand", "seed_finger_coupled", "allegro", "leap"]
+
+
+def load(name: str) -> dexhand.Model:
+    if name in ("allegro", "leap"):
+        return dexhand.Model.from_urdf(str(urdf_path(name)))
+    return dexhand.builtin(name)
+
+
+@pytest.fixture(scope="module", params=MODELS)
+def model(request) -> dexhand.Model:
+    return load(request.param)
+
+
+# More states than rayon's smallest task (64), so that several threads and
+# several working buffers take part.
+N = 300
+
+
+def test_batched_rnea_crba_gravity_nle_equal_the_per_state_calls_bit_for_bit(model):
+    q, qd, qdd = random_states(model, N, seed=3)
+    tau = dexhand.batch.rnea(model, q, qd, qdd)
+    mass = dexhand.batch.crba(model, q)
+    grav = dexhand.batch.gravity(model, q)
+    nle = dexhand.batch.nonlinear_effects(model, q, qd)
+    assert tau.shape == (N, model.nq) and tau.dtype == np.float64
+    assert mass.shape == (N, model.nq, model.nq)
+    for i in range(N):
+        np.testing.assert_array_equal(tau[i], dexhand.rnea(model, q[i], qd[i], qdd[i]))
+        np.testing.assert_array_equal(mass[i], dexhand.crba(model, q[i]))
+        np.testing.assert_array_equal(grav[i], dexhand.gravity(model, q[i]))
+        np.testing.assert_array_equal(nle[i], dexhand.nonlinear_effects(model, q[i], qd[i]))
+    # Different states give different rows (the rows are not one state repeated).
+    assert not np.array_equal(tau[0], tau[1])
+
+
+def test_batched_forward_dynamics_and_aba_equal_the_per_state_calls_bit_for_bit(model):
+    q, qd, tau = random_states(model, N, seed=4)
+    fd = dexhand.batch.forward_dynamics(model, q, qd, tau)
+    for i in range(N):
+        np.testing.assert_array_equal(fd[i], dexhand.forward_dynamics(model, q[i], qd[i], tau[i]))
+    if model.nq == model.nj:
+        qdd = dexhand.batch.aba(model, q, qd, tau)
+        for i in range(N):
+            np.testing.assert_array_equal(qdd[i], dexhand.aba(model, q[i], qd[i], tau[i]))
+    else:
+        with pytest.raises(dexhand.UnsupportedError, match="state .*coupled"):
+            dexhand.batch.aba(model, q, qd, tau)
+
+
+def test_non_contiguous_inputs_give_the_same_rows():
+    model = dexhand.builtin("seed_hand")
+    q, qd, qdd = random_states(model, 40, seed=5)
+    wide = np.zeros((40, 2 * model.nq))
+    wide[:, ::2] = q
+    strided = wide[:, ::2]
+    assert not strided.flags.c_contiguous
+    np.testing.assert_array_equal(
+        dexhand.batch.rnea(model, strided, qd, qdd), dexhand.batch.rnea(model, q, qd, qdd)
+    )
+    np.testing.assert_array_equal(
+        dexhand.rnea(model, strided[7], qd[7], qdd[7]), dexhand.rnea(model, q[7], qd[7], qdd[7])
+    )
+
+
+def test_an_empty_batch_gives_empty_results():
+    model = dexhand.builtin("seed_finger")
+    empty = np.zeros((0, model.nq))
+    assert dexhand.batch.rnea(model, empty, empty, empty).shape == (0, model.nq)
+    assert dexhand.batch.crba(model, empty).shape == (0, model.nq, model.nq)
+
+
+def test_batched_calls_check_every_argument():
+    model = dexhand.builtin("seed_hand")
+    q, qd, qdd = random_states(model, 10, seed=6)
+    with pytest.raises(dexhand.ShapeError, match=r"QD has shape \(9, 20\), expected \(10, 20\)"):
+        dexhand.batch.rnea(model, q, qd[:9], qdd)
+    with pytest.raises(dexhand.ShapeError, match=r"Q has shape \(20,\), expected \(N, 20\)"):
+        dexhand.batch.crba(model, q[0])
+    bad = qdd.copy()
+    bad[4, 17] = np.inf
+    with pytest.raises(dexhand.NonFiniteError, match=r"QDD\[4, 17\] is inf"):
+        dexhand.batch.rnea(model, q, qd, bad)
+    with pytest.raises(dexhand.DtypeError, match="Q must have dtype float64, got float32"):
+        dexhand.batch.gravity(model, q.astype(np.float32))

@@ -1,0 +1,33 @@
+"""The wheel ships type stubs that match the module (mypy's stubtest), and
+the docstrings carry the formulas of the Rust docs."""
+
+import pathlib
+import subprocess
+import sys
+
+import dexhand
+
+
+def test_the_installed_package_ships_its_stubs_and_py_typed():
+    package = pathlib.Path(dexhand.__file__).parent
+    assert (package / "_native.pyi").is_file()
+    assert (package / "py.typed").is_file()
+
+
+def test_stubtest_finds_the_stubs_equal_to_the_runtime():
+    result = subprocess.run(
+        [sys.executable, "-m", "mypy.stubtest", "dexhand"],
+        capture_output=True,
+        text=True,
+        cwd=pathlib.Path(__file__).parent,
+    )
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "Success: no issues found" in result.stdout
+
+
+def test_docstrings_carry_the_formulas():
+    assert "τ = M(q) q̈ + C(q, q̇) q̇ + G(q)" in dexhand.rnea.__doc__
+    assert "Featherstone §7.3" in dexhand.aba.__doc__
+    assert "LOCAL_WORLD_ALIGNED" in dexhand.compute_frame_jacobian.__doc__
+    assert "½ q̇ᵀ M(q) q̇" in dexhand.kinetic_energy.__doc__
+    assert dexhand.rnea.__text_signature__ == "(model, q, qd, qdd)"
