@@ -1,7 +1,7 @@
 # Type stubs of the native module dexhand._native (python/src/*.rs).
 # mypy's stubtest checks them against the built module in the tests.
 import os
-from typing import Union, final
+from typing import Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -20,14 +20,18 @@ __all__ = [
     "batch_nonlinear_effects",
     "batch_rnea",
     "builtin",
+    "collision_distances",
     "compute_frame_jacobian",
     "coriolis_matrix",
     "crba",
+    "dexterity",
+    "finger_jacobian",
     "forward_dynamics",
     "forward_kinematics",
     "frame_jacobian_time_variation",
     "frame_placement",
     "gravity",
+    "inverse_kinematics",
     "kinetic_energy",
     "nonlinear_effects",
     "potential_energy",
@@ -87,6 +91,23 @@ def gravity(model: Model, q: _Array) -> _Array: ...
 def nonlinear_effects(model: Model, q: _Array, qd: _Array) -> _Array: ...
 def kinetic_energy(model: Model, q: _Array, qd: _Array) -> float: ...
 def potential_energy(model: Model, q: _Array) -> float: ...
+def inverse_kinematics(
+    model: Model,
+    q0: _Array,
+    targets: Sequence[Tuple[_Frame, _Array]],
+    weights: Optional[_Array] = None,
+    max_iterations: int = 100,
+    position_tolerance: float = 1e-9,
+    orientation_tolerance: float = 1e-8,
+    orientation_weight: float = 0.05,
+) -> Tuple[_Array, dict[str, Union[bool, int, float]]]: ...
+def finger_jacobian(model: Model, q: _Array, finger: Union[str, int], full: bool = False) -> _Array: ...
+def dexterity(
+    model: Model, q: _Array, finger: Union[str, int], full: bool = False
+) -> dict[str, Union[_Array, float]]: ...
+def collision_distances(
+    model: Model, q: _Array, tolerance: float = 5e-4
+) -> dict[str, Union[list[str], npt.NDArray[np.float64], npt.NDArray[np.bool_]]]: ...
 def batch_rnea(model: Model, q: _Array, qd: _Array, qdd: _Array) -> _Array: ...
 def batch_crba(model: Model, q: _Array) -> _Array: ...
 def batch_aba(model: Model, q: _Array, qd: _Array, tau: _Array) -> _Array: ...

@@ -8,13 +8,13 @@ use nalgebra::Matrix6xX;
 use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods};
 use pyo3::prelude::*;
 
-use crate::arrays::{checked, matrix, vector, write_row_major, Input};
+use crate::arrays::{checked, matrix, vector, write_row_major, Access, Input};
 use crate::errors::{from_dynamics, from_kinematics};
 use crate::model::PyModel;
 
 /// A checked (nq,) float64 argument.
 pub fn state<'py>(model: &PyModel, arg: &Bound<'py, PyAny>, what: &str) -> PyResult<Input<'py>> {
-    checked(arg, what, &[Some(model.model.nq())])
+    checked(arg, what, &[Some(model.model.nq())], Access::GilHeld)
 }
 
 /// A pose as a 4×4 homogeneous matrix in row-major order.

@@ -11,28 +11,55 @@ use pyo3::prelude::*;
 
 use crate::errors::{error, Kind};
 
-/// A checked float64 array argument, borrowed read-only from numpy.
-pub struct Input<'py> {
-    array: PyReadonlyArrayDyn<'py, f64>,
+/// How a checked argument's buffer is read.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Access {
+    /// Through rust-numpy's borrow tracking: for the batched calls, which
+    /// release the GIL while they read (another thread could then try to
+    /// write the array; the tracking refuses a writer while we read).
+    Tracked,
+    /// Directly, for calls that hold the GIL from the check to the end and
+    /// run no Python code in between (the single-state calls): no other
+    /// thread can touch the array meanwhile. This saves the tracking's cost
+    /// on every call.
+    GilHeld,
+}
+
+/// A checked float64 array argument.
+pub enum Input<'py> {
+    Tracked(PyReadonlyArrayDyn<'py, f64>),
+    GilHeld(Bound<'py, PyArrayDyn<f64>>),
 }
 
 impl Input<'_> {
     /// The entries in C order: borrowed when the array is C-contiguous,
     /// else copied.
     pub fn values(&self) -> Cow<'_, [f64]> {
-        match self.array.as_slice() {
-            Ok(slice) => Cow::Borrowed(slice),
-            Err(_) => Cow::Owned(self.array.as_array().iter().copied().collect()),
+        match self {
+            Input::Tracked(array) => match array.as_slice() {
+                Ok(slice) => Cow::Borrowed(slice),
+                Err(_) => Cow::Owned(array.as_array().iter().copied().collect()),
+            },
+            // SAFETY: `Access::GilHeld` inputs are read only by calls that
+            // hold the GIL throughout and run no Python code, so nothing
+            // writes the array while this borrow lives. (The abi3 module
+            // cannot load into a free-threaded interpreter.)
+            Input::GilHeld(array) => match unsafe { array.as_slice() } {
+                Ok(slice) => Cow::Borrowed(slice),
+                Err(_) => Cow::Owned(unsafe { array.as_array() }.iter().copied().collect()),
+            },
         }
     }
 }
 
 /// Checks that `arg` is a numpy float64 array of `shape` (`None` = any
 /// length on that axis) holding only finite numbers; the errors name `what`.
+/// `access` says how the caller will read it.
 pub fn checked<'py>(
     arg: &Bound<'py, PyAny>,
     what: &str,
     shape: &[Option<usize>],
+    access: Access,
 ) -> PyResult<Input<'py>> {
     let untyped = arg.cast::<PyUntypedArray>().map_err(|_| {
         let type_name = arg
@@ -75,12 +102,15 @@ pub fn checked<'py>(
             ),
         ));
     }
-    let array = arg
-        .cast::<PyArrayDyn<f64>>()
-        .map_err(PyErr::from)?
-        .try_readonly()
-        .map_err(|e| error(Kind::Input, format!("{what}: {e}")))?;
-    let input = Input { array };
+    let array = arg.cast::<PyArrayDyn<f64>>().map_err(PyErr::from)?;
+    let input = match access {
+        Access::Tracked => Input::Tracked(
+            array
+                .try_readonly()
+                .map_err(|e| error(Kind::Input, format!("{what}: {e}")))?,
+        ),
+        Access::GilHeld => Input::GilHeld(array.clone()),
+    };
     if let Some(index) = input.values().iter().position(|x| !x.is_finite()) {
         let value = input.values()[index];
         let position = unravel(index, actual);
@@ -147,8 +177,10 @@ pub fn write_row_major<R: nalgebra::Dim, C: nalgebra::Dim, S>(
     S: nalgebra::RawStorage<f64, R, C>,
 {
     let cols = m.ncols();
-    for (index, slot) in out.iter_mut().enumerate() {
-        *slot = m[(index / cols, index % cols)];
+    for (r, row) in out.chunks_exact_mut(cols.max(1)).enumerate() {
+        for (c, slot) in row.iter_mut().enumerate() {
+            *slot = m[(r, c)];
+        }
     }
 }
 

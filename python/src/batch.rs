@@ -9,7 +9,7 @@ use numpy::PyArrayDyn;
 use pyo3::prelude::*;
 use rayon::prelude::*;
 
-use crate::arrays::{checked, shaped, write_row_major, Input};
+use crate::arrays::{checked, shaped, write_row_major, Access, Input};
 use crate::errors::{error, from_dynamics, Kind};
 use crate::model::PyModel;
 
@@ -23,7 +23,7 @@ fn states<'py>(
     what: &str,
     rows: Option<usize>,
 ) -> PyResult<Input<'py>> {
-    checked(arg, what, &[rows, Some(handle.model.nq())])
+    checked(arg, what, &[rows, Some(handle.model.nq())], Access::Tracked)
 }
 
 /// The number of rows of a checked (N, nq) argument.
@@ -61,38 +61,27 @@ fn state_error((i, e): (usize, DynamicsError)) -> PyErr {
     })
 }
 
-/// Evaluates a vector algorithm `f(model, data, q_i, a_i, b_i)` on every row
-/// and returns the (N, nq) result. `a` and `b` are absent for algorithms of
-/// q alone (their rows are then empty).
-fn vector_batch<'py>(
+/// Evaluates `per_state(model, data, i, row)` for every state i (with
+/// `inputs` checked, the GIL released) and returns the results as an array
+/// of `shape` (N rows of `row_len` in C order).
+fn run_batch<'py>(
     py: Python<'py>,
     handle: &PyModel,
-    inputs: &[Input<'py>],
-    f: impl Fn(&Model, &mut DynamicsData, &[&[f64]]) -> Result<(), DynamicsError> + Sync,
+    n: usize,
     row_len: usize,
-    result: impl Fn(&DynamicsData, &mut [f64]) + Sync,
+    shape: &[usize],
+    per_state: impl Fn(&Model, &mut DynamicsData, usize, &mut [f64]) -> Result<(), DynamicsError> + Sync,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let nq = handle.model.nq();
-    let n = row_count(&inputs[0], nq);
-    let columns: Vec<_> = inputs.iter().map(|input| input.values()).collect();
-    let columns: Vec<&[f64]> = columns.iter().map(|c| c.as_ref()).collect();
     let model = &handle.model;
     let mut out = vec![0.0; n * row_len];
-    py.detach(|| {
-        run_rows(model, &mut out, row_len, |model, data, i, row| {
-            let rows: Vec<&[f64]> = columns.iter().map(|c| &c[i * nq..(i + 1) * nq]).collect();
-            f(model, data, &rows)?;
-            result(data, row);
-            Ok(())
-        })
-    })
-    .map_err(state_error)?;
-    let shape: Vec<usize> = if row_len == nq {
-        vec![n, nq]
-    } else {
-        vec![n, nq, nq]
-    };
-    shaped(py, out, &shape)
+    py.detach(|| run_rows(model, &mut out, row_len, &per_state))
+        .map_err(state_error)?;
+    shaped(py, out, shape)
+}
+
+/// Row `i` of a (N, nq) array's C-order entries.
+fn row(values: &[f64], i: usize, nq: usize) -> &[f64] {
+    &values[i * nq..(i + 1) * nq]
 }
 
 /// The checked (N, nq) arguments named `names`, all with the first's N.
@@ -121,14 +110,14 @@ pub fn batch_rnea<'py>(
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let handle = model.get();
     let inputs = checked_states(handle, &[(q, "Q"), (qd, "QD"), (qdd, "QDD")])?;
-    vector_batch(
-        py,
-        handle,
-        &inputs,
-        |m, d, x| hand_dynamics::rnea(m, d, x[0], x[1], x[2]).map(|_| ()),
-        handle.model.nq(),
-        |d, row| row.copy_from_slice(d.tau.as_slice()),
-    )
+    let nq = handle.model.nq();
+    let n = row_count(&inputs[0], nq);
+    let (q, qd, qdd) = (inputs[0].values(), inputs[1].values(), inputs[2].values());
+    run_batch(py, handle, n, nq, &[n, nq], |m, d, i, out| {
+        let tau = hand_dynamics::rnea(m, d, row(&q, i, nq), row(&qd, i, nq), row(&qdd, i, nq))?;
+        out.copy_from_slice(tau);
+        Ok(())
+    })
 }
 
 /// `dexhand.crba` on every row: M(Q_i), shape (N, nq, nq).
@@ -141,14 +130,12 @@ pub fn batch_crba<'py>(
     let handle = model.get();
     let inputs = checked_states(handle, &[(q, "Q")])?;
     let nq = handle.model.nq();
-    vector_batch(
-        py,
-        handle,
-        &inputs,
-        |m, d, x| hand_dynamics::crba(m, d, x[0]).map(|_| ()),
-        nq * nq,
-        |d, row| write_row_major(&d.mass_matrix, row),
-    )
+    let n = row_count(&inputs[0], nq);
+    let q = inputs[0].values();
+    run_batch(py, handle, n, nq * nq, &[n, nq, nq], |m, d, i, out| {
+        write_row_major(hand_dynamics::crba(m, d, row(&q, i, nq))?, out);
+        Ok(())
+    })
 }
 
 /// `dexhand.aba` on every row: q̈_i = ABA(Q_i, QD_i, TAU_i), shape (N, nq).
@@ -162,14 +149,14 @@ pub fn batch_aba<'py>(
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let handle = model.get();
     let inputs = checked_states(handle, &[(q, "Q"), (qd, "QD"), (tau, "TAU")])?;
-    vector_batch(
-        py,
-        handle,
-        &inputs,
-        |m, d, x| hand_dynamics::aba(m, d, x[0], x[1], x[2]).map(|_| ()),
-        handle.model.nq(),
-        |d, row| row.copy_from_slice(d.qdd.as_slice()),
-    )
+    let nq = handle.model.nq();
+    let n = row_count(&inputs[0], nq);
+    let (q, qd, tau) = (inputs[0].values(), inputs[1].values(), inputs[2].values());
+    run_batch(py, handle, n, nq, &[n, nq], |m, d, i, out| {
+        let qdd = hand_dynamics::aba(m, d, row(&q, i, nq), row(&qd, i, nq), row(&tau, i, nq))?;
+        out.copy_from_slice(qdd);
+        Ok(())
+    })
 }
 
 /// `dexhand.forward_dynamics` on every row (passive torques included, any
@@ -184,14 +171,20 @@ pub fn batch_forward_dynamics<'py>(
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let handle = model.get();
     let inputs = checked_states(handle, &[(q, "Q"), (qd, "QD"), (tau, "TAU")])?;
-    vector_batch(
-        py,
-        handle,
-        &inputs,
-        |m, d, x| hand_dynamics::forward_dynamics(m, d, x[0], x[1], x[2]).map(|_| ()),
-        handle.model.nq(),
-        |d, row| row.copy_from_slice(d.qdd.as_slice()),
-    )
+    let nq = handle.model.nq();
+    let n = row_count(&inputs[0], nq);
+    let (q, qd, tau) = (inputs[0].values(), inputs[1].values(), inputs[2].values());
+    run_batch(py, handle, n, nq, &[n, nq], |m, d, i, out| {
+        let qdd = hand_dynamics::forward_dynamics(
+            m,
+            d,
+            row(&q, i, nq),
+            row(&qd, i, nq),
+            row(&tau, i, nq),
+        )?;
+        out.copy_from_slice(qdd);
+        Ok(())
+    })
 }
 
 /// `dexhand.gravity` on every row: G(Q_i), shape (N, nq).
@@ -203,14 +196,13 @@ pub fn batch_gravity<'py>(
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let handle = model.get();
     let inputs = checked_states(handle, &[(q, "Q")])?;
-    vector_batch(
-        py,
-        handle,
-        &inputs,
-        |m, d, x| hand_dynamics::gravity(m, d, x[0]).map(|_| ()),
-        handle.model.nq(),
-        |d, row| row.copy_from_slice(d.gravity.as_slice()),
-    )
+    let nq = handle.model.nq();
+    let n = row_count(&inputs[0], nq);
+    let q = inputs[0].values();
+    run_batch(py, handle, n, nq, &[n, nq], |m, d, i, out| {
+        out.copy_from_slice(hand_dynamics::gravity(m, d, row(&q, i, nq))?);
+        Ok(())
+    })
 }
 
 /// `dexhand.nonlinear_effects` on every row: C(Q_i, QD_i) QD_i + G(Q_i),
@@ -224,14 +216,18 @@ pub fn batch_nonlinear_effects<'py>(
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let handle = model.get();
     let inputs = checked_states(handle, &[(q, "Q"), (qd, "QD")])?;
-    vector_batch(
-        py,
-        handle,
-        &inputs,
-        |m, d, x| hand_dynamics::nonlinear_effects(m, d, x[0], x[1]).map(|_| ()),
-        handle.model.nq(),
-        |d, row| row.copy_from_slice(d.tau.as_slice()),
-    )
+    let nq = handle.model.nq();
+    let n = row_count(&inputs[0], nq);
+    let (q, qd) = (inputs[0].values(), inputs[1].values());
+    run_batch(py, handle, n, nq, &[n, nq], |m, d, i, out| {
+        out.copy_from_slice(hand_dynamics::nonlinear_effects(
+            m,
+            d,
+            row(&q, i, nq),
+            row(&qd, i, nq),
+        )?);
+        Ok(())
+    })
 }
 
 /// One timed state of `_rust_seconds_per_state`: (model, data, q, q̇, x) →

@@ -6,7 +6,9 @@
 mod algorithms;
 mod arrays;
 mod batch;
+mod collision;
 mod errors;
+mod kinematics_tools;
 mod model;
 
 use pyo3::prelude::*;
@@ -34,6 +36,16 @@ fn _native(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(algorithms::nonlinear_effects, module)?)?;
     module.add_function(wrap_pyfunction!(algorithms::kinetic_energy, module)?)?;
     module.add_function(wrap_pyfunction!(algorithms::potential_energy, module)?)?;
+    module.add_function(wrap_pyfunction!(
+        kinematics_tools::inverse_kinematics,
+        module
+    )?)?;
+    module.add_function(wrap_pyfunction!(
+        kinematics_tools::finger_jacobian_at,
+        module
+    )?)?;
+    module.add_function(wrap_pyfunction!(kinematics_tools::dexterity, module)?)?;
+    module.add_function(wrap_pyfunction!(collision::collision_distances, module)?)?;
     module.add_function(wrap_pyfunction!(batch::batch_rnea, module)?)?;
     module.add_function(wrap_pyfunction!(batch::batch_crba, module)?)?;
     module.add_function(wrap_pyfunction!(batch::batch_aba, module)?)?;

@@ -5,7 +5,7 @@ use std::path::Path;
 use std::sync::{Mutex, MutexGuard};
 
 use hand_dynamics::DynamicsData;
-use hand_kinematics::{HandFile, Model};
+use hand_kinematics::{CollisionModel, HandFile, Model};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use rand::SeedableRng;
@@ -24,18 +24,32 @@ use crate::errors::{error, from_kinematics, Kind};
 pub struct PyModel {
     pub model: Model,
     data: Mutex<DynamicsData>,
+    /// The parry shapes and pair list of `collision_distances`, built on
+    /// its first call.
+    collision: Mutex<Option<CollisionModel>>,
 }
 
 impl PyModel {
     pub fn new(model: Model) -> Self {
         let data = Mutex::new(DynamicsData::new(&model));
-        Self { model, data }
+        Self {
+            model,
+            data,
+            collision: Mutex::new(None),
+        }
     }
 
     /// The working buffer of the single-state calls (a panic inside an
     /// earlier call leaves it usable: every algorithm overwrites it).
     pub fn data(&self) -> MutexGuard<'_, DynamicsData> {
         self.data
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
+    /// The collision model of `collision_distances` (None until its first call).
+    pub fn collision(&self) -> MutexGuard<'_, Option<CollisionModel>> {
+        self.collision
             .lock()
             .unwrap_or_else(|poisoned| poisoned.into_inner())
     }
