@@ -141,10 +141,21 @@ def main():
         "aba": lambda: [pin.aba(pmodel, pdata, a, b, t) for a, b, _, t in pin_rows],
     }
     print(f"{n} states         dexhand.batch   Python loop over pin   speed-up   Rust 1-thread loop   batch / Rust loop")
+    xs = {"rnea": qdd, "crba": qdd, "aba": tau}
     for name in batched:
-        times = interleaved_best(rounds, {"batch": batched[name], "pin": pin_loop[name]})
-        batch, pin_time = times["batch"], times["pin"]
-        rust_loop = rust_per_state[name] * n
+        times = interleaved_best(
+            rounds,
+            {
+                "batch": batched[name],
+                "pin": pin_loop[name],
+                # The single-thread Rust loop over the same N states (one
+                # call; its argument checks are negligible next to N states).
+                "rust": lambda: dexhand._native._rust_seconds_per_state(
+                    model, name, q, qd, xs[name], 1
+                ),
+            },
+        )
+        batch, pin_time, rust_loop = times["batch"], times["pin"], times["rust"]
         print(
             f"{name:<18}  {batch * 1e3:9.2f} ms   {pin_time * 1e3:15.2f} ms   {pin_time / batch:7.1f}×"
             f"   {rust_loop * 1e3:13.2f} ms   {batch / rust_loop:12.2f}×"
