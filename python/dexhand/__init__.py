@@ -40,6 +40,7 @@ from ._native import (
     nonlinear_effects,
     potential_energy,
     rnea,
+    simulate,
 )
 
 __all__ = [
@@ -73,4 +74,5 @@ __all__ = [
     "nonlinear_effects",
     "potential_energy",
     "rnea",
+    "simulate",
 ]

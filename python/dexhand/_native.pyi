@@ -36,6 +36,7 @@ __all__ = [
     "nonlinear_effects",
     "potential_energy",
     "rnea",
+    "simulate",
 ]
 
 @final
@@ -108,6 +109,20 @@ def dexterity(
 def collision_distances(
     model: Model, q: _Array, tolerance: float = 5e-4
 ) -> dict[str, Union[list[str], npt.NDArray[np.float64], npt.NDArray[np.bool_]]]: ...
+def simulate(
+    model: Model,
+    duration: float,
+    dt: float = 1e-3,
+    q0: Optional[_Array] = None,
+    target: Optional[_Array] = None,
+    controller: str = "pd",
+    kp: float = 0.05,
+    kd: float = 1e-3,
+    ki: float = 0.0,
+    omega: float = 20.0,
+    gravity_compensation: bool = False,
+    integrator: str = "implicit",
+) -> dict[str, _Array]: ...
 def batch_rnea(model: Model, q: _Array, qd: _Array, qdd: _Array) -> _Array: ...
 def batch_crba(model: Model, q: _Array) -> _Array: ...
 def batch_aba(model: Model, q: _Array, qd: _Array, tau: _Array) -> _Array: ...

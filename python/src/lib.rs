@@ -10,6 +10,7 @@ mod collision;
 mod errors;
 mod kinematics_tools;
 mod model;
+mod simulate;
 
 use pyo3::prelude::*;
 
@@ -46,6 +47,7 @@ fn _native(module: &Bound<'_, PyModule>) -> PyResult<()> {
     )?)?;
     module.add_function(wrap_pyfunction!(kinematics_tools::dexterity, module)?)?;
     module.add_function(wrap_pyfunction!(collision::collision_distances, module)?)?;
+    module.add_function(wrap_pyfunction!(simulate::simulate, module)?)?;
     module.add_function(wrap_pyfunction!(batch::batch_rnea, module)?)?;
     module.add_function(wrap_pyfunction!(batch::batch_crba, module)?)?;
     module.add_function(wrap_pyfunction!(batch::batch_aba, module)?)?;
