@@ -21,6 +21,7 @@ from ._errors import (
     UnsupportedError,
 )
 from ._native import (
+    EmgForceModel,
     Model,
     aba,
     builtin,
@@ -45,6 +46,7 @@ from ._native import (
 
 __all__ = [
     "DtypeError",
+    "EmgForceModel",
     "Error",
     "InputError",
     "Model",

@@ -7,6 +7,7 @@ mod algorithms;
 mod arrays;
 mod batch;
 mod collision;
+mod emg;
 mod errors;
 mod kinematics_tools;
 mod model;
@@ -17,6 +18,7 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _native(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<model::PyModel>()?;
+    module.add_class::<emg::PyEmgForceModel>()?;
     module.add_function(wrap_pyfunction!(model::builtin, module)?)?;
     module.add_function(wrap_pyfunction!(algorithms::forward_kinematics, module)?)?;
     module.add_function(wrap_pyfunction!(algorithms::frame_placement, module)?)?;
