@@ -142,6 +142,27 @@ fn vector_call<'py>(
     Ok(vector(py, result))
 }
 
+/// A per-state algorithm of (q, q̇, x) with a vector result in its buffer
+/// (RNEA with x = q̈, ABA and forward dynamics with x = τ).
+pub type StateAlgorithm =
+    for<'d> fn(&Model, &'d mut DynamicsData, &[f64], &[f64], &[f64]) -> DynamicsResult<&'d [f64]>;
+
+/// Checks the three (nq,) arguments `args` (value, name) and runs
+/// `algorithm` on them with the Model's buffer.
+fn state_algorithm_call<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyModel>,
+    args: [(&Bound<'py, PyAny>, &str); 3],
+    algorithm: StateAlgorithm,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let handle = model.get();
+    let [a, b, c] = args.map(|(arg, what)| state(handle, arg, what));
+    let (a, b, c) = (a?, b?, c?);
+    vector_call(py, handle, |m, d| {
+        algorithm(m, d, &a.values(), &b.values(), &c.values())
+    })
+}
+
 /// Inverse dynamics τ = M(q) q̈ + C(q, q̇) q̇ + G(q) by the recursive
 /// Newton–Euler algorithm (Featherstone §5.3): forward,
 /// v_j = v_λ + S_j θ̇_j, a_j = a_λ + S_j θ̈_j + v_j × S_j θ̇_j with
@@ -155,15 +176,12 @@ pub fn rnea<'py>(
     qd: &Bound<'py, PyAny>,
     qdd: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let handle = model.get();
-    let (q, qd, qdd) = (
-        state(handle, q, "q")?,
-        state(handle, qd, "qd")?,
-        state(handle, qdd, "qdd")?,
-    );
-    vector_call(py, handle, |m, d| {
-        hand_dynamics::rnea(m, d, &q.values(), &qd.values(), &qdd.values())
-    })
+    state_algorithm_call(
+        py,
+        model,
+        [(q, "q"), (qd, "qd"), (qdd, "qdd")],
+        hand_dynamics::rnea,
+    )
 }
 
 /// The joint-space mass matrix M(q) by the composite-rigid-body algorithm
@@ -195,15 +213,12 @@ pub fn aba<'py>(
     qd: &Bound<'py, PyAny>,
     tau: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let handle = model.get();
-    let (q, qd, tau) = (
-        state(handle, q, "q")?,
-        state(handle, qd, "qd")?,
-        state(handle, tau, "tau")?,
-    );
-    vector_call(py, handle, |m, d| {
-        hand_dynamics::aba(m, d, &q.values(), &qd.values(), &tau.values())
-    })
+    state_algorithm_call(
+        py,
+        model,
+        [(q, "q"), (qd, "qd"), (tau, "tau")],
+        hand_dynamics::aba,
+    )
 }
 
 /// q̈ for the actuation τ plus the passive joint torques τ_p (damping,
@@ -217,15 +232,12 @@ pub fn forward_dynamics<'py>(
     qd: &Bound<'py, PyAny>,
     tau: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let handle = model.get();
-    let (q, qd, tau) = (
-        state(handle, q, "q")?,
-        state(handle, qd, "qd")?,
-        state(handle, tau, "tau")?,
-    );
-    vector_call(py, handle, |m, d| {
-        hand_dynamics::forward_dynamics(m, d, &q.values(), &qd.values(), &tau.values())
-    })
+    state_algorithm_call(
+        py,
+        model,
+        [(q, "q"), (qd, "qd"), (tau, "tau")],
+        hand_dynamics::forward_dynamics,
+    )
 }
 
 /// The Coriolis matrix C(q, q̇) with C q̇ = RNEA(q, q̇, 0) − G(q) and

@@ -9,6 +9,7 @@ use numpy::PyArrayDyn;
 use pyo3::prelude::*;
 use rayon::prelude::*;
 
+use crate::algorithms::StateAlgorithm;
 use crate::arrays::{checked, shaped, write_row_major, Access, Input};
 use crate::errors::{error, from_dynamics, Kind};
 use crate::model::PyModel;
@@ -84,6 +85,31 @@ fn row(values: &[f64], i: usize, nq: usize) -> &[f64] {
     &values[i * nq..(i + 1) * nq]
 }
 
+/// Checks the three (N, nq) arguments `args` (value, name) and runs the
+/// per-state `algorithm` on every row; (N, nq) result.
+fn batch_state_algorithm<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyModel>,
+    args: [(&Bound<'py, PyAny>, &str); 3],
+    algorithm: StateAlgorithm,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let handle = model.get();
+    let inputs = checked_states(handle, &args)?;
+    let nq = handle.model.nq();
+    let n = row_count(&inputs[0], nq);
+    let (a, b, c) = (inputs[0].values(), inputs[1].values(), inputs[2].values());
+    run_batch(py, handle, n, nq, &[n, nq], |m, d, i, out| {
+        out.copy_from_slice(algorithm(
+            m,
+            d,
+            row(&a, i, nq),
+            row(&b, i, nq),
+            row(&c, i, nq),
+        )?);
+        Ok(())
+    })
+}
+
 /// The checked (N, nq) arguments named `names`, all with the first's N.
 fn checked_states<'py>(
     handle: &PyModel,
@@ -108,16 +134,12 @@ pub fn batch_rnea<'py>(
     qd: &Bound<'py, PyAny>,
     qdd: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let handle = model.get();
-    let inputs = checked_states(handle, &[(q, "Q"), (qd, "QD"), (qdd, "QDD")])?;
-    let nq = handle.model.nq();
-    let n = row_count(&inputs[0], nq);
-    let (q, qd, qdd) = (inputs[0].values(), inputs[1].values(), inputs[2].values());
-    run_batch(py, handle, n, nq, &[n, nq], |m, d, i, out| {
-        let tau = hand_dynamics::rnea(m, d, row(&q, i, nq), row(&qd, i, nq), row(&qdd, i, nq))?;
-        out.copy_from_slice(tau);
-        Ok(())
-    })
+    batch_state_algorithm(
+        py,
+        model,
+        [(q, "Q"), (qd, "QD"), (qdd, "QDD")],
+        hand_dynamics::rnea,
+    )
 }
 
 /// `dexhand.crba` on every row: M(Q_i), shape (N, nq, nq).
@@ -147,16 +169,12 @@ pub fn batch_aba<'py>(
     qd: &Bound<'py, PyAny>,
     tau: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let handle = model.get();
-    let inputs = checked_states(handle, &[(q, "Q"), (qd, "QD"), (tau, "TAU")])?;
-    let nq = handle.model.nq();
-    let n = row_count(&inputs[0], nq);
-    let (q, qd, tau) = (inputs[0].values(), inputs[1].values(), inputs[2].values());
-    run_batch(py, handle, n, nq, &[n, nq], |m, d, i, out| {
-        let qdd = hand_dynamics::aba(m, d, row(&q, i, nq), row(&qd, i, nq), row(&tau, i, nq))?;
-        out.copy_from_slice(qdd);
-        Ok(())
-    })
+    batch_state_algorithm(
+        py,
+        model,
+        [(q, "Q"), (qd, "QD"), (tau, "TAU")],
+        hand_dynamics::aba,
+    )
 }
 
 /// `dexhand.forward_dynamics` on every row (passive torques included, any
@@ -169,22 +187,12 @@ pub fn batch_forward_dynamics<'py>(
     qd: &Bound<'py, PyAny>,
     tau: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let handle = model.get();
-    let inputs = checked_states(handle, &[(q, "Q"), (qd, "QD"), (tau, "TAU")])?;
-    let nq = handle.model.nq();
-    let n = row_count(&inputs[0], nq);
-    let (q, qd, tau) = (inputs[0].values(), inputs[1].values(), inputs[2].values());
-    run_batch(py, handle, n, nq, &[n, nq], |m, d, i, out| {
-        let qdd = hand_dynamics::forward_dynamics(
-            m,
-            d,
-            row(&q, i, nq),
-            row(&qd, i, nq),
-            row(&tau, i, nq),
-        )?;
-        out.copy_from_slice(qdd);
-        Ok(())
-    })
+    batch_state_algorithm(
+        py,
+        model,
+        [(q, "Q"), (qd, "QD"), (tau, "TAU")],
+        hand_dynamics::forward_dynamics,
+    )
 }
 
 /// `dexhand.gravity` on every row: G(Q_i), shape (N, nq).

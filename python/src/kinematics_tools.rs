@@ -2,7 +2,8 @@
 //! `dexhand.finger_jacobian`, `dexhand.dexterity`.
 
 use hand_kinematics::{
-    finger_dexterity, finger_jacobian, IkOptions, IkSolver, IkTarget, JacobianPart, Pose,
+    finger_dexterity, finger_jacobian, Data, IkOptions, IkSolver, IkTarget, JacobianPart, Model,
+    Pose, Result as KinematicsResult,
 };
 use nalgebra::{Matrix3, Matrix4, Rotation3, Translation3, Vector3};
 use numpy::{PyArray1, PyArray2};
@@ -170,6 +171,23 @@ fn finger_index(handle: &PyModel, finger: &Bound<'_, PyAny>) -> PyResult<usize> 
     ))
 }
 
+/// Checks q and the finger, runs forward kinematics on the Model's buffer
+/// and then `measure(model, data, finger)`.
+fn at_posture<T>(
+    handle: &PyModel,
+    q: &Bound<'_, PyAny>,
+    finger: &Bound<'_, PyAny>,
+    measure: impl FnOnce(&Model, &Data, usize) -> KinematicsResult<T>,
+) -> PyResult<T> {
+    let q = state(handle, q, "q")?;
+    let finger = finger_index(handle, finger)?;
+    let mut data = handle.data();
+    hand_kinematics::forward_kinematics(&handle.model, &mut data.kinematics, &q.values())
+        .and_then(|()| measure(&handle.model, &data.kinematics, finger))
+        .map_err(from_kinematics)
+}
+
+/// The Jacobian rows of `full` (all six) or of the translation (three).
 fn part(full: bool) -> JacobianPart {
     if full {
         JacobianPart::Full
@@ -191,14 +209,9 @@ pub fn finger_jacobian_at<'py>(
     finger: &Bound<'py, PyAny>,
     full: bool,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let handle = model.get();
-    let q = state(handle, q, "q")?;
-    let finger = finger_index(handle, finger)?;
-    let mut data = handle.data();
-    hand_kinematics::forward_kinematics(&handle.model, &mut data.kinematics, &q.values())
-        .map_err(from_kinematics)?;
-    let jacobian = finger_jacobian(&handle.model, &data.kinematics, finger, part(full))
-        .map_err(from_kinematics)?;
+    let jacobian = at_posture(model.get(), q, finger, |m, data, finger| {
+        finger_jacobian(m, data, finger, part(full))
+    })?;
     Ok(matrix(py, &jacobian))
 }
 
@@ -217,14 +230,9 @@ pub fn dexterity<'py>(
     finger: &Bound<'py, PyAny>,
     full: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let handle = model.get();
-    let q = state(handle, q, "q")?;
-    let finger = finger_index(handle, finger)?;
-    let mut data = handle.data();
-    hand_kinematics::forward_kinematics(&handle.model, &mut data.kinematics, &q.values())
-        .map_err(from_kinematics)?;
-    let measures = finger_dexterity(&handle.model, &data.kinematics, finger, part(full))
-        .map_err(from_kinematics)?;
+    let measures = at_posture(model.get(), q, finger, |m, data, finger| {
+        finger_dexterity(m, data, finger, part(full))
+    })?;
     let out = PyDict::new(py);
     out.set_item("singular_values", vector(py, &measures.singular_values))?;
     out.set_item("inverse_condition", measures.inverse_condition)?;

@@ -5,7 +5,7 @@ use std::path::Path;
 use std::sync::{Mutex, MutexGuard};
 
 use hand_dynamics::DynamicsData;
-use hand_kinematics::{CollisionModel, HandFile, Model};
+use hand_kinematics::{CollisionModel, HandFile, JointLimits, Model};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use rand::SeedableRng;
@@ -52,6 +52,21 @@ impl PyModel {
         self.collision
             .lock()
             .unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
+    /// One value of each coordinate's limits, shape (nq,).
+    fn per_coordinate<'py>(
+        &self,
+        py: Python<'py>,
+        value: impl Fn(&JointLimits) -> f64,
+    ) -> Bound<'py, PyArray1<f64>> {
+        let values: Vec<f64> = self
+            .model
+            .coordinates()
+            .iter()
+            .map(|c| value(&c.limits))
+            .collect();
+        vector(py, &values)
     }
 
     /// The index of a frame given by name (str) or index (int).
@@ -149,25 +164,13 @@ impl PyModel {
     /// Velocity limits of q̇, shape (nq,).
     #[getter]
     fn velocity_limits<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let limits: Vec<f64> = self
-            .model
-            .coordinates()
-            .iter()
-            .map(|c| c.limits.velocity)
-            .collect();
-        vector(py, &limits)
+        self.per_coordinate(py, |limits| limits.velocity)
     }
 
     /// Effort (torque) limits of the coordinates, shape (nq,).
     #[getter]
     fn effort_limits<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let limits: Vec<f64> = self
-            .model
-            .coordinates()
-            .iter()
-            .map(|c| c.limits.effort)
-            .collect();
-        vector(py, &limits)
+        self.per_coordinate(py, |limits| limits.effort)
     }
 
     /// Names of the named frames (the order of `forward_kinematics`' poses).
