@@ -7,7 +7,7 @@ to the Rust crates hand-kinematics and hand-dynamics; ``dexhand.batch`` runs
 them over many states at once.
 """
 
-from . import batch
+from . import batch, sweep
 from ._errors import (
     DtypeError,
     Error,
@@ -59,6 +59,7 @@ __all__ = [
     "UnsupportedError",
     "aba",
     "batch",
+    "sweep",
     "builtin",
     "collision_distances",
     "compute_frame_jacobian",

@@ -1,0 +1,262 @@
+"""Parameter sweeps of a dexhand FMU: a grid or a random sample of FMU
+parameters and constant inputs, run serially or on dask.distributed.
+
+The runs are cut into chunks; each chunk instantiates the FMU once (fmpy's
+FMU2Slave) and resets it between its runs (fmpy's parameter-variation
+pattern), so a chunk pays the FMU's loading once. ``run`` returns one
+pandas DataFrame, a row per run in the order of ``runs``: the run's values
+and the metrics of the watched output (settling time, overshoot, final
+error, max torque, diverged, error). A run that diverges or fails is
+reported in its row and does not stop the sweep.
+
+``scheduler`` says where the chunks run: ``None`` serially in this process
+(no Dask imported); an int n a dask.distributed LocalCluster of n worker
+processes made and closed by the call; a scheduler address (str, e.g.
+``"tcp://host:8786"``); or any cluster object with a ``scheduler_address``
+(a LocalCluster, a dask-jobqueue ``SLURMCluster``, …) or a Client. The
+results do not depend on it. Needs fmpy, pandas (and dask[distributed]
+with a scheduler, pyarrow for Parquet).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import shutil
+import tempfile
+from typing import Any, Dict, List, Mapping, Optional, Sequence
+
+import numpy as np
+
+#: The keys of a run that are not FMU variables: the co-simulation
+#: communication step (s) and the simulated time (s).
+RUN_SETTINGS = ("communication_step", "stop_time")
+
+
+def grid(**values: Sequence[float]) -> List[Dict[str, float]]:
+    """Every combination of the given values, one dict per run, the last
+    name varying fastest: ``grid(kp=[1, 2], kd=[0.1, 0.2])``."""
+    names = list(values)
+    return [dict(zip(names, combo)) for combo in itertools.product(*values.values())]
+
+
+def random_sample(count: int, seed: int, **ranges: Sequence[float]) -> List[Dict[str, float]]:
+    """``count`` runs with each value drawn uniformly from its (low, high)
+    range (numpy's default_rng(seed))."""
+    if count < 0:
+        raise ValueError(f"count must be ≥ 0, got {count}")
+    rng = np.random.default_rng(seed)
+    draws = {name: rng.uniform(lo, hi, size=count) for name, (lo, hi) in ranges.items()}
+    return [{name: float(draws[name][i]) for name in ranges} for i in range(count)]
+
+
+def metrics(
+    time: np.ndarray,
+    y: np.ndarray,
+    reference: float,
+    torques: np.ndarray,
+    band: float = 0.02,
+) -> Dict[str, float]:
+    """Step-response metrics of output ``y(t)`` towards ``reference`` from
+    y(0): final error |y(T) − r|; overshoot max(0, max_t s (y − r)) / |r − y(0)|
+    with s the sign of r − y(0) (0 for a zero step); settling time, the first
+    t after which |y − r| ≤ band · |r − y(0)| holds to the end (NaN if it
+    never settles); max torque max |τ| over all samples and joints."""
+    step = reference - y[0]
+    error = np.abs(y - reference)
+    final_error = float(error[-1])
+    if step == 0.0:
+        overshoot = 0.0
+        settled = error <= 0.0
+    else:
+        overshoot = float(max(0.0, np.max(np.sign(step) * (y - reference))) / abs(step))
+        settled = error <= band * abs(step)
+    # The last sample outside the band; settled from the next one on.
+    outside = np.flatnonzero(~settled)
+    if len(outside) == 0:
+        settling_time = float(time[0])
+    elif outside[-1] == len(time) - 1:
+        settling_time = math.nan
+    else:
+        settling_time = float(time[outside[-1] + 1])
+    return {
+        "settling_time": settling_time,
+        "overshoot": overshoot,
+        "final_error": final_error,
+        "max_torque": float(np.max(np.abs(torques))) if torques.size else 0.0,
+    }
+
+
+def _run_chunk(
+    fmu_path: str,
+    chunk: List[Dict[str, float]],
+    output: str,
+    reference: str,
+    defaults: Dict[str, float],
+    divergence_bound: float,
+) -> List[Dict[str, Any]]:
+    """Runs ``chunk`` on one FMU instance, reset between runs; one result
+    row per run (the run's values first, then the metrics)."""
+    from fmpy import extract, read_model_description  # type: ignore[import-untyped]
+    from fmpy.fmi2 import FMU2Slave  # type: ignore[import-untyped]
+
+    description = read_model_description(fmu_path)
+    variables = {v.name: v for v in description.modelVariables}
+    for name in (output, reference):
+        if name not in variables:
+            raise KeyError(f"the FMU has no variable `{name}`")
+    torque_refs = [v.valueReference for v in description.modelVariables
+                   if v.name.endswith(".tau_applied")]
+    output_refs = [v.valueReference for v in description.modelVariables
+                   if v.causality == "output" and v.type == "Real"]
+    unzipped = extract(fmu_path, unzipdir=tempfile.mkdtemp(prefix="dexhand-sweep-"))
+    fmu = FMU2Slave(
+        guid=description.guid,
+        unzipDirectory=unzipped,
+        modelIdentifier=description.coSimulation.modelIdentifier,
+        instanceName="sweep",
+    )
+    rows = []
+    try:
+        fmu.instantiate()
+        for values in chunk:
+            settings = {**defaults, **values}
+            row: Dict[str, Any] = dict(values)
+            try:
+                row.update(_one_run(fmu, variables, settings, output, reference, torque_refs,
+                                    output_refs, divergence_bound))
+            except Exception as failure:  # the FMU refused a value or a step
+                row.update(settling_time=math.nan, overshoot=math.nan, final_error=math.nan,
+                           max_torque=math.nan, diverged=True, error=str(failure))
+            rows.append(row)
+            try:
+                fmu.reset()
+            except Exception:
+                # An FMU in its error state may refuse reset: start afresh.
+                fmu.freeInstance()
+                fmu = FMU2Slave(guid=description.guid, unzipDirectory=unzipped,
+                                modelIdentifier=description.coSimulation.modelIdentifier,
+                                instanceName="sweep")
+                fmu.instantiate()
+    finally:
+        # Every run ends with a reset, which leaves the instance
+        # instantiated: free it (terminate applies only to a running one).
+        try:
+            fmu.freeInstance()
+        except Exception:
+            pass
+        shutil.rmtree(unzipped, ignore_errors=True)
+    return rows
+
+
+def _one_run(fmu, variables, settings, output, reference, torque_refs, output_refs,
+             divergence_bound):
+    """One run from t = 0: parameters and inputs set in initialisation,
+    inputs held constant, fixed communication steps to stop_time; stopped
+    as diverged at the first step after which an output of the FMU is not
+    finite or beyond ±divergence_bound."""
+    h = float(settings["communication_step"])
+    steps = int(round(float(settings["stop_time"]) / h))
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    for name, value in settings.items():
+        if name in RUN_SETTINGS:
+            continue
+        if name not in variables:
+            raise KeyError(f"the FMU has no variable `{name}`")
+        fmu.setReal([variables[name].valueReference], [float(value)])
+    fmu.exitInitializationMode()
+    out_ref = variables[output].valueReference
+    r = fmu.getReal([variables[reference].valueReference])[0]
+    time = np.empty(steps + 1)
+    y = np.empty(steps + 1)
+    torques = np.zeros((steps + 1, len(torque_refs)))
+    time[0], y[0] = 0.0, fmu.getReal([out_ref])[0]
+    torques[0] = fmu.getReal(torque_refs) if torque_refs else []
+    for k in range(steps):
+        fmu.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
+        time[k + 1] = (k + 1) * h
+        y[k + 1] = fmu.getReal([out_ref])[0]
+        if torque_refs:
+            torques[k + 1] = fmu.getReal(torque_refs)
+        outputs = np.asarray(fmu.getReal(output_refs))
+        bad = np.flatnonzero(~(np.abs(outputs) <= divergence_bound))
+        if len(bad):
+            name = next(n for n, v in variables.items() if v.valueReference == output_refs[bad[0]])
+            result = metrics(time[: k + 2], y[: k + 2], r, torques[: k + 2])
+            return {**result, "diverged": True,
+                    "error": f"{name} = {outputs[bad[0]]:.3g} at t = {time[k + 1]:.4g} s"}
+    return {**metrics(time, y, r, torques), "diverged": False, "error": ""}
+
+
+def run(
+    fmu: str,
+    runs: Sequence[Mapping[str, float]],
+    *,
+    output: str,
+    reference: str,
+    stop_time: float = 1.0,
+    communication_step: float = 1e-3,
+    chunk_size: int = 16,
+    scheduler: Any = None,
+    parquet: Optional[str] = None,
+    divergence_bound: float = 1e6,
+):
+    """Runs every entry of ``runs`` (FMU parameter and input values by
+    name, plus optionally ``communication_step`` and ``stop_time``) on the
+    FMU file ``fmu`` and returns a pandas DataFrame, a row per run in
+    order: the run's values, then settling_time (s), overshoot (fraction of
+    the step), final_error, max_torque (over the ``*.tau_applied``
+    outputs), diverged (a failed step, or an FMU output not finite or
+    beyond ±``divergence_bound``) and error (what failed, else ""). ``output`` is
+    the watched variable, ``reference`` the variable holding its target
+    (e.g. ``"j2.q"`` and ``"j2.q_ref"``). Written to ``parquet`` when given.
+    See the module docstring for ``scheduler``."""
+    import pandas as pd  # type: ignore[import-untyped]
+
+    if chunk_size < 1:
+        raise ValueError(f"chunk_size must be ≥ 1, got {chunk_size}")
+    run_list: List[Dict[str, float]] = [dict(r) for r in runs]
+    chunks = [run_list[i : i + chunk_size] for i in range(0, len(run_list), chunk_size)]
+    defaults = {"communication_step": communication_step, "stop_time": stop_time}
+    arguments = (output, reference, defaults, divergence_bound)
+    if scheduler is None:
+        rows = [row for chunk in chunks for row in _run_chunk(str(fmu), chunk, *arguments)]
+    else:
+        rows = _run_distributed(str(fmu), chunks, arguments, scheduler)
+    frame = pd.DataFrame(rows)
+    if parquet is not None:
+        frame.to_parquet(parquet, index=False)
+    return frame
+
+
+def _run_distributed(fmu, chunks, arguments, scheduler):
+    """The chunks on dask.distributed, results in chunk order. A cluster
+    made here is closed on the way out, also when interrupted (its
+    futures cancelled first), so no worker process outlives the call."""
+    from dask.distributed import Client, LocalCluster
+
+    own_cluster = None
+    if isinstance(scheduler, Client):
+        client, own_client = scheduler, False
+    else:
+        if isinstance(scheduler, int) and not isinstance(scheduler, bool):
+            own_cluster = LocalCluster(n_workers=scheduler, threads_per_worker=1,
+                                       processes=True, dashboard_address=None)
+            target = own_cluster
+        else:
+            target = scheduler
+        client, own_client = Client(target), True
+    futures = []
+    try:
+        futures = client.map(_run_chunk, [fmu] * len(chunks), chunks,
+                             *[[a] * len(chunks) for a in arguments], pure=False)
+        return [row for chunk_rows in client.gather(futures) for row in chunk_rows]
+    except BaseException:
+        client.cancel(futures)
+        raise
+    finally:
+        if own_client:
+            client.close()
+        if own_cluster is not None:
+            own_cluster.close()
