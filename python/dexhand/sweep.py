@@ -107,8 +107,11 @@ def _run_chunk(
             raise KeyError(f"the FMU has no variable `{name}`")
     torque_refs = [v.valueReference for v in description.modelVariables
                    if v.name.endswith(".tau_applied")]
+    # The joint states watched for divergence (torques may be large by
+    # choice: a big gain times the step is no instability).
     output_refs = [v.valueReference for v in description.modelVariables
-                   if v.causality == "output" and v.type == "Real"]
+                   if v.causality == "output" and v.type == "Real"
+                   and v.name.endswith((".q", ".qd"))]
     unzipped = extract(fmu_path, unzipdir=tempfile.mkdtemp(prefix="dexhand-sweep-"))
     fmu = FMU2Slave(
         guid=description.guid,
@@ -153,8 +156,8 @@ def _one_run(fmu, variables, settings, output, reference, torque_refs, output_re
              divergence_bound):
     """One run from t = 0: parameters and inputs set in initialisation,
     inputs held constant, fixed communication steps to stop_time; stopped
-    as diverged at the first step after which an output of the FMU is not
-    finite or beyond ±divergence_bound."""
+    as diverged at the first step after which a joint state output of the
+    FMU (``*.q``, ``*.qd``) is not finite or beyond ±divergence_bound."""
     h = float(settings["communication_step"])
     steps = int(round(float(settings["stop_time"]) / h))
     fmu.setupExperiment(startTime=0.0)
@@ -200,15 +203,16 @@ def run(
     chunk_size: int = 16,
     scheduler: Any = None,
     parquet: Optional[str] = None,
-    divergence_bound: float = 1e6,
+    divergence_bound: float = 1e3,
 ):
     """Runs every entry of ``runs`` (FMU parameter and input values by
     name, plus optionally ``communication_step`` and ``stop_time``) on the
     FMU file ``fmu`` and returns a pandas DataFrame, a row per run in
     order: the run's values, then settling_time (s), overshoot (fraction of
     the step), final_error, max_torque (over the ``*.tau_applied``
-    outputs), diverged (a failed step, or an FMU output not finite or
-    beyond ±``divergence_bound``) and error (what failed, else ""). ``output`` is
+    outputs), diverged (a failed step, or a joint state output ``*.q`` /
+    ``*.qd`` not finite or beyond ±``divergence_bound``, rad or m and per s)
+    and error (what failed, else ""). ``output`` is
     the watched variable, ``reference`` the variable holding its target
     (e.g. ``"j2.q"`` and ``"j2.q_ref"``). Written to ``parquet`` when given.
     See the module docstring for ``scheduler``."""

@@ -34,8 +34,9 @@ def fmu(tmp_path_factory) -> str:
 
 def runs():
     grid = sweep.grid(kp=[0.5, 5.0], kd=[0.001, 0.01], **{"j2.q_ref": [0.3, 0.6]})
-    # One run blows up (the torque of a huge gain), one is refused by the FMU.
-    return grid[:3] + [{"kp": 1e7, "kd": 0.01, "j2.q_ref": 0.5},
+    # One run blows up (explicit Euler with a damping gain far above its
+    # stable bound), one is refused by the FMU (a negative gain).
+    return grid[:3] + [{"kp": 0.1, "kd": 1.0, "j2.q_ref": 0.5},
                        {"kp": 1.0, "kd": -1.0, "j2.q_ref": 0.5}] + grid[3:]
 
 
@@ -62,7 +63,7 @@ def test_a_diverging_and_a_refused_run_are_reported_and_the_sweep_goes_on(fmu):
     frame = sweep.run(fmu, runs(), chunk_size=3, **SWEEP)
     assert len(frame) == 10
     blown = frame.iloc[3]
-    assert blown["diverged"] and "tau_applied" in blown["error"]
+    assert blown["diverged"] and ".qd = " in blown["error"]
     refused = frame.iloc[4]
     assert refused["diverged"] and "fmi2SetReal" in refused["error"]
     healthy = frame.drop(index=[3, 4])

@@ -4,10 +4,13 @@
 # `cargo clippy --workspace` do not see it); then scripts/python/venv.sh
 # builds and installs the wheel (`pip install ./python`) into
 # target/python-venv with the pinned test requirements (maturin, pytest,
-# mypy, numpy, pin), and pytest runs python/tests: values against Pinocchio
+# mypy, numpy, pin; fmpy, pandas, dask, pyarrow for dexhand.sweep), and
+# pytest runs python/tests: values against Pinocchio
 # and against the CLI's `dexhand eval` (built here, release),
 # exceptions for bad input, batched calls bit for bit equal to the
-# per-state calls, and mypy's stubtest on the shipped .pyi.
+# per-state calls, mypy's stubtest on the shipped .pyi, and FMU sweeps
+# (serial = a 2-process LocalCluster, divergence reported, no orphan
+# process after SIGINT).
 # Installs nothing system-wide.
 set -euo pipefail
 

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Usage: scripts/python/venv.sh
 # Makes sure the virtualenv target/python-venv exists with
-# python/requirements-test.txt installed (maturin, pytest, mypy, numpy, pin;
-# pinned), builds and installs the dexhand wheel from python/ into it with
+# python/requirements-test.txt installed (maturin, pytest, mypy, numpy, pin,
+# fmpy, pandas, dask, pyarrow; pinned), builds and installs the dexhand wheel from python/ into it with
 # `pip install ./python` (the venv's maturin, release profile, abi3), and
 # prints the venv's python. A venv whose python fails (e.g. copied from
 # another checkout) is rebuilt. Installs nothing system-wide. Shared by
