@@ -1,0 +1,293 @@
+//! Batched evaluation (`dexhand.batch`): the per-state algorithms over the
+//! rows of (N, nq) arrays, on rayon's threads with the GIL released.
+
+use std::time::Instant;
+
+use hand_dynamics::{DynamicsData, DynamicsError};
+use hand_kinematics::Model;
+use numpy::PyArrayDyn;
+use pyo3::prelude::*;
+use rayon::prelude::*;
+
+use crate::algorithms::StateAlgorithm;
+use crate::arrays::{checked, shaped, write_row_major, Access, Input};
+use crate::errors::{error, from_dynamics, Kind};
+use crate::model::PyModel;
+
+/// Fewest states per rayon task: one task allocates one `DynamicsData`.
+const MIN_STATES_PER_TASK: usize = 64;
+
+/// A checked (N, nq) argument; `rows` fixes N (the first argument's).
+fn states<'py>(
+    handle: &PyModel,
+    arg: &Bound<'py, PyAny>,
+    what: &str,
+    rows: Option<usize>,
+) -> PyResult<Input<'py>> {
+    checked(arg, what, &[rows, Some(handle.model.nq())], Access::Tracked)
+}
+
+/// The number of rows of a checked (N, nq) argument.
+fn row_count(input: &Input<'_>, nq: usize) -> usize {
+    input.values().len() / nq.max(1)
+}
+
+/// Fills `out` (N rows of `row_len`) by `per_state(model, data, i, row)` on
+/// rayon's threads, each task with its own `DynamicsData`. On failure, the
+/// failing state's index and error.
+fn run_rows(
+    model: &Model,
+    out: &mut [f64],
+    row_len: usize,
+    per_state: impl Fn(&Model, &mut DynamicsData, usize, &mut [f64]) -> Result<(), DynamicsError> + Sync,
+) -> Result<(), (usize, DynamicsError)> {
+    if row_len == 0 {
+        return Ok(());
+    }
+    out.par_chunks_mut(row_len)
+        .with_min_len(MIN_STATES_PER_TASK)
+        .enumerate()
+        .try_for_each_init(
+            || DynamicsData::new(model),
+            |data, (i, row)| per_state(model, data, i, row).map_err(|e| (i, e)),
+        )
+}
+
+/// The error of state `i` as a Python exception naming the state.
+fn state_error((i, e): (usize, DynamicsError)) -> PyErr {
+    let named = from_dynamics(e);
+    Python::attach(|py| {
+        let message = format!("state {i}: {}", named.value(py));
+        PyErr::from_type(named.get_type(py), message)
+    })
+}
+
+/// Evaluates `per_state(model, data, i, row)` for every state i (with
+/// `inputs` checked, the GIL released) and returns the results as an array
+/// of `shape` (N rows of `row_len` in C order).
+fn run_batch<'py>(
+    py: Python<'py>,
+    handle: &PyModel,
+    n: usize,
+    row_len: usize,
+    shape: &[usize],
+    per_state: impl Fn(&Model, &mut DynamicsData, usize, &mut [f64]) -> Result<(), DynamicsError> + Sync,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let model = &handle.model;
+    let mut out = vec![0.0; n * row_len];
+    py.detach(|| run_rows(model, &mut out, row_len, &per_state))
+        .map_err(state_error)?;
+    shaped(py, out, shape)
+}
+
+/// Row `i` of a (N, nq) array's C-order entries.
+fn row(values: &[f64], i: usize, nq: usize) -> &[f64] {
+    &values[i * nq..(i + 1) * nq]
+}
+
+/// Checks the three (N, nq) arguments `args` (value, name) and runs the
+/// per-state `algorithm` on every row; (N, nq) result.
+fn batch_state_algorithm<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyModel>,
+    args: [(&Bound<'py, PyAny>, &str); 3],
+    algorithm: StateAlgorithm,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let handle = model.get();
+    let inputs = checked_states(handle, &args)?;
+    let nq = handle.model.nq();
+    let n = row_count(&inputs[0], nq);
+    let (a, b, c) = (inputs[0].values(), inputs[1].values(), inputs[2].values());
+    run_batch(py, handle, n, nq, &[n, nq], |m, d, i, out| {
+        out.copy_from_slice(algorithm(
+            m,
+            d,
+            row(&a, i, nq),
+            row(&b, i, nq),
+            row(&c, i, nq),
+        )?);
+        Ok(())
+    })
+}
+
+/// The checked (N, nq) arguments named `names`, all with the first's N.
+fn checked_states<'py>(
+    handle: &PyModel,
+    args: &[(&Bound<'py, PyAny>, &str)],
+) -> PyResult<Vec<Input<'py>>> {
+    let mut inputs: Vec<Input<'py>> = Vec::with_capacity(args.len());
+    for (arg, what) in args {
+        let rows = inputs
+            .first()
+            .map(|first| row_count(first, handle.model.nq()));
+        inputs.push(states(handle, arg, what, rows)?);
+    }
+    Ok(inputs)
+}
+
+/// `dexhand.rnea` on every row: τ_i = RNEA(Q_i, QD_i, QDD_i), shape (N, nq).
+#[pyfunction]
+pub fn batch_rnea<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyModel>,
+    q: &Bound<'py, PyAny>,
+    qd: &Bound<'py, PyAny>,
+    qdd: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    batch_state_algorithm(
+        py,
+        model,
+        [(q, "Q"), (qd, "QD"), (qdd, "QDD")],
+        hand_dynamics::rnea,
+    )
+}
+
+/// `dexhand.crba` on every row: M(Q_i), shape (N, nq, nq).
+#[pyfunction]
+pub fn batch_crba<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyModel>,
+    q: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let handle = model.get();
+    let inputs = checked_states(handle, &[(q, "Q")])?;
+    let nq = handle.model.nq();
+    let n = row_count(&inputs[0], nq);
+    let q = inputs[0].values();
+    run_batch(py, handle, n, nq * nq, &[n, nq, nq], |m, d, i, out| {
+        write_row_major(hand_dynamics::crba(m, d, row(&q, i, nq))?, out);
+        Ok(())
+    })
+}
+
+/// `dexhand.aba` on every row: q̈_i = ABA(Q_i, QD_i, TAU_i), shape (N, nq).
+#[pyfunction]
+pub fn batch_aba<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyModel>,
+    q: &Bound<'py, PyAny>,
+    qd: &Bound<'py, PyAny>,
+    tau: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    batch_state_algorithm(
+        py,
+        model,
+        [(q, "Q"), (qd, "QD"), (tau, "TAU")],
+        hand_dynamics::aba,
+    )
+}
+
+/// `dexhand.forward_dynamics` on every row (passive torques included, any
+/// model), shape (N, nq).
+#[pyfunction]
+pub fn batch_forward_dynamics<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyModel>,
+    q: &Bound<'py, PyAny>,
+    qd: &Bound<'py, PyAny>,
+    tau: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    batch_state_algorithm(
+        py,
+        model,
+        [(q, "Q"), (qd, "QD"), (tau, "TAU")],
+        hand_dynamics::forward_dynamics,
+    )
+}
+
+/// `dexhand.gravity` on every row: G(Q_i), shape (N, nq).
+#[pyfunction]
+pub fn batch_gravity<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyModel>,
+    q: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let handle = model.get();
+    let inputs = checked_states(handle, &[(q, "Q")])?;
+    let nq = handle.model.nq();
+    let n = row_count(&inputs[0], nq);
+    let q = inputs[0].values();
+    run_batch(py, handle, n, nq, &[n, nq], |m, d, i, out| {
+        out.copy_from_slice(hand_dynamics::gravity(m, d, row(&q, i, nq))?);
+        Ok(())
+    })
+}
+
+/// `dexhand.nonlinear_effects` on every row: C(Q_i, QD_i) QD_i + G(Q_i),
+/// shape (N, nq).
+#[pyfunction]
+pub fn batch_nonlinear_effects<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyModel>,
+    q: &Bound<'py, PyAny>,
+    qd: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let handle = model.get();
+    let inputs = checked_states(handle, &[(q, "Q"), (qd, "QD")])?;
+    let nq = handle.model.nq();
+    let n = row_count(&inputs[0], nq);
+    let (q, qd) = (inputs[0].values(), inputs[1].values());
+    run_batch(py, handle, n, nq, &[n, nq], |m, d, i, out| {
+        out.copy_from_slice(hand_dynamics::nonlinear_effects(
+            m,
+            d,
+            row(&q, i, nq),
+            row(&qd, i, nq),
+        )?);
+        Ok(())
+    })
+}
+
+/// One timed state of `_rust_seconds_per_state`: (model, data, q, q̇, x) →
+/// one entry of the result, kept so the loop is not optimised away.
+type StateStep = fn(&Model, &mut DynamicsData, &[f64], &[f64], &[f64]) -> f64;
+
+/// For bench/python_bench.py: the best over `repeats` of the time of one
+/// single-threaded Rust loop of `algorithm` ("rnea", "crba" or "aba") over
+/// the rows (one `DynamicsData`, the GIL released), divided by N, in
+/// seconds; the Rust side of the per-call overhead comparison.
+#[pyfunction]
+pub fn _rust_seconds_per_state<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyModel>,
+    algorithm: &str,
+    q: &Bound<'py, PyAny>,
+    qd: &Bound<'py, PyAny>,
+    x: &Bound<'py, PyAny>,
+    repeats: usize,
+) -> PyResult<f64> {
+    let handle = model.get();
+    let inputs = checked_states(handle, &[(q, "Q"), (qd, "QD"), (x, "X")])?;
+    let nq = handle.model.nq();
+    let n = row_count(&inputs[0], nq);
+    let columns: Vec<_> = inputs.iter().map(|input| input.values()).collect();
+    let (q, qd, x) = (&columns[0][..], &columns[1][..], &columns[2][..]);
+    let model = &handle.model;
+    let step: StateStep = match algorithm {
+        "rnea" => |m, d, q, qd, x| hand_dynamics::rnea(m, d, q, qd, x).map_or(f64::NAN, |t| t[0]),
+        "crba" => |m, d, q, _, _| hand_dynamics::crba(m, d, q).map_or(f64::NAN, |t| t[(0, 0)]),
+        "aba" => |m, d, q, qd, x| hand_dynamics::aba(m, d, q, qd, x).map_or(f64::NAN, |t| t[0]),
+        other => {
+            return Err(error(
+                Kind::Input,
+                format!("algorithm must be rnea, crba or aba, got {other:?}"),
+            ))
+        }
+    };
+    let best = py.detach(|| {
+        let mut data = DynamicsData::new(model);
+        let mut best = f64::INFINITY;
+        let mut sink = 0.0;
+        for _ in 0..repeats.max(1) {
+            let start = Instant::now();
+            for i in 0..n {
+                let row = i * nq..(i + 1) * nq;
+                sink += step(model, &mut data, &q[row.clone()], &qd[row.clone()], &x[row]);
+            }
+            best = best.min(start.elapsed().as_secs_f64());
+        }
+        std::hint::black_box(sink);
+        best
+    });
+    Ok(best / n.max(1) as f64)
+}

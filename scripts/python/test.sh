@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The checks of the Python package (python/): rustfmt and clippy -D warnings
+# on its crate (outside the Rust workspace, so `cargo fmt --all` and
+# `cargo clippy --workspace` do not see it); then scripts/python/venv.sh
+# builds and installs the wheel (`pip install ./python`) into
+# target/python-venv with the pinned test requirements (maturin, pytest,
+# mypy, numpy, pin; fmpy, pandas, dask, pyarrow for dexhand.sweep), and
+# pytest runs python/tests: values against Pinocchio
+# and against the CLI's `dexhand eval` (built here, release),
+# exceptions for bad input, batched calls bit for bit equal to the
+# per-state calls, mypy's stubtest on the shipped .pyi, and FMU sweeps
+# (serial = a 2-process LocalCluster, divergence reported, no orphan
+# process after SIGINT).
+# Installs nothing system-wide.
+set -euo pipefail
+
+repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+target=${CARGO_TARGET_DIR:-$repo/target}
+export CARGO_TARGET_DIR=$target
+
+echo "-- python crate: rustfmt, clippy -D warnings"
+(cd "$repo/python" && cargo fmt --check && cargo clippy --release --quiet --all-targets -- -D warnings)
+
+echo "-- pip install ./python (maturin, release, abi3 wheel) into target/python-venv"
+py=$("$repo/scripts/python/venv.sh")
+
+echo "-- the dexhand CLI (release) for the tests against \`dexhand eval\`"
+(cd "$repo" && cargo build --release --quiet -p hand-cli)
+export DEXHAND_CLI=$target/release/dexhand
+
+echo "-- pytest python/tests"
+# Run from python/tests so that the source folder python/dexhand (without
+# the native module) never shadows the installed package.
+cd "$repo/python/tests"
+MYPY_CACHE_DIR=$target/python-mypy-cache "$py" -m pytest -q -p no:cacheprovider .
