@@ -17,7 +17,10 @@ fn holding(model: &hand_kinematics::Model, object: &str) -> GraspTrial {
     for _ in 0..1000 {
         trial.step(&Vector3::zeros()).expect("a stable step");
     }
-    assert!(trial.contacts().fingers_touching() >= 2, "the hand holds it");
+    assert!(
+        trial.contacts().fingers_touching() >= 2,
+        "the hand holds it"
+    );
     trial
 }
 
@@ -28,8 +31,8 @@ fn bench(c: &mut Criterion) {
         b.iter(|| trial.step(&Vector3::zeros()).expect("a stable step"))
     });
     if let Ok(path) = dexhand_tests::shared_path("models/allegro_hand/allegro_hand_right.urdf") {
-        let allegro = hand_kinematics::builtin::load(path.to_str().expect("a UTF-8 path"))
-            .expect("Allegro");
+        let allegro =
+            hand_kinematics::builtin::load(path.to_str().expect("a UTF-8 path")).expect("Allegro");
         let mut trial = holding(&allegro, "plastic-cylinder");
         c.bench_function("grasp_step/allegro+plastic-cylinder", |b| {
             b.iter(|| trial.step(&Vector3::zeros()).expect("a stable step"))

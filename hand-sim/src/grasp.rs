@@ -20,8 +20,8 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use serde::Serialize;
 
 use crate::contacts::ContactStatus;
-use crate::grasp_trial::GraspTrial;
 use crate::error::{Result, SimError};
+use crate::grasp_trial::GraspTrial;
 use crate::object::SimObject;
 use crate::world::SimWorld;
 
@@ -539,7 +539,11 @@ const STEP_MARGIN: f64 = 1.5;
 /// The configured PD gains, both halved until rapier's semi-implicit step
 /// (hand-dynamics' `stable_step` for semi-implicit Euler at the open
 /// posture) is at least [`STEP_MARGIN`] times the time step.
-pub(crate) fn stable_gains(model: &Model, open: &[f64], config: &GraspConfig) -> Result<(f64, f64)> {
+pub(crate) fn stable_gains(
+    model: &Model,
+    open: &[f64],
+    config: &GraspConfig,
+) -> Result<(f64, f64)> {
     let mut data = DynamicsData::new(model);
     let (mut kp, mut kd) = (config.stiffness, config.damping);
     for _ in 0..40 {

@@ -73,7 +73,11 @@ impl GraspTrial {
         )
         .map_err(control)?;
         let data = DynamicsData::new(&control_model);
-        let effort = model.coordinates().iter().map(|c| c.limits.effort).collect();
+        let effort = model
+            .coordinates()
+            .iter()
+            .map(|c| c.limits.effort)
+            .collect();
         Ok(Self {
             world,
             object: object_handle,
@@ -164,10 +168,10 @@ impl GraspTrial {
                 None => {}
             }
             links.push(ContactSample {
-                link: link
-                    .part
-                    .joint
-                    .map_or_else(|| "palm".to_string(), |j| model.joints()[j].body_name.clone()),
+                link: link.part.joint.map_or_else(
+                    || "palm".to_string(),
+                    |j| model.joints()[j].body_name.clone(),
+                ),
                 finger: link.part.finger.map(|f| model.fingers()[f].name.clone()),
                 point: link.point.into(),
                 force: link.force.into(),

@@ -1,15 +1,18 @@
-//! Grasp simulation of dexterous hands.
+//! Grasp simulation of dexterous hands on rapier.
 //!
-//! This part of the crate holds the objects a hand grasps: convex
-//! primitives (sphere, cylinder, box, capsule) and compounds of them (a
-//! cup, an irregular block), each with mass, friction and restitution, and
-//! their mass properties (centre of mass, inertia about it) at uniform
-//! density, by parry. [`SimObject`] parses from text
-//! (`cylinder:r=20mm,h=60mm,m=50g`, [`object_spec`]) or a built-in name
-//! ([`builtin_objects`]: paper 003's Table 3, paper 000's card and cup).
-//! [`TableWorld`] steps objects on a table under gravity with rapier (one
-//! compound collider per object at its density; the contact force of the
-//! table and the object's pose and velocity per step).
+//! - [`SimWorld`]: a table, objects and hands under gravity at a fixed
+//!   step; each hand a multibody in reduced coordinates built from a
+//!   `hand_kinematics::Model` ([`HandBody`]), driven by coordinate torques;
+//!   per step the joint state, the object poses, each link's contact force
+//!   ([`ObjectContacts`]) and the object's [`ContactStatus`].
+//! - [`SimObject`]: convex primitives and compounds with mass, friction and
+//!   restitution, from text ([`object_spec`]) or by name
+//!   ([`builtin_objects`]: paper 003's Table 3, paper 000's card and cup).
+//! - [`grasp`]: the grasp protocol (close with a `hand-control` law, hold,
+//!   six pushes) on a [`GraspTrial`]; [`grasp_bench`]: randomised trials
+//!   and the success rate per object.
+//! - [`probe_hand`]: straight prismatic fingertips for pinch and
+//!   fingertip-grasp experiments.
 //!
 //! ```
 //! use hand_sim::SimObject;
@@ -18,6 +21,8 @@
 //! assert!((props.mass - 0.1).abs() < 1e-12);
 //! # Ok::<(), hand_sim::SimError>(())
 //! ```
+
+#![warn(missing_docs)]
 
 pub mod builtin_objects;
 mod contacts;
@@ -32,9 +37,9 @@ mod parry_conversion;
 mod probe_hand;
 mod world;
 
-pub use grasp_trial::GraspTrial;
 pub use contacts::{ContactStatus, LinkContact, ObjectContacts, TOUCH_FORCE};
 pub use error::{Result, SimError};
+pub use grasp_trial::GraspTrial;
 pub use hand_body::{HandBody, HandPart};
 pub use object::{MassProperties, Part, Primitive, SimObject};
 pub use probe_hand::{probe_hand, Probe};

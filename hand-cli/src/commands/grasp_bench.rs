@@ -46,9 +46,8 @@ pub fn run(args: &GraspBenchArgs, out: &mut dyn Write) -> CliResult<()> {
         return Err(CliError::argument("--trials", "must be ≥ 1"));
     }
     let objects: Vec<SimObject> = match &args.objects {
-        Some(list) => list
-            .split(';')
-            .flat_map(|s| split_specs(s))
+        Some(list) => split_specs(list)
+            .iter()
             .map(|s| s.parse())
             .collect::<Result<_, _>>()?,
         None => builtin_objects::NAMES
