@@ -1,18 +1,19 @@
 #!/usr/bin/env bash
 # The library crates as a downstream project sees them: `cargo package` of
-# hand-kinematics, hand-dynamics, hand-nn, hand-control and hand-fmu (their
-# .crate files hold everything they build from, the built-in hand files
-# included), unpacked into target/downstream/crates/, then a scratch crate
+# hand-kinematics, hand-dynamics, hand-nn, hand-control, hand-fmu and
+# hand-view (their .crate files hold everything they build from, the built-in
+# hand files and the view's page and scripts included), unpacked into target/downstream/crates/, then a scratch crate
 # outside the workspace (scripts/downstream/) that depends on them by
 # version, patched to the unpacked packages, built with the workspace's
 # Cargo.lock (the same dependency versions, offline) and run: FK, RNEA = G,
-# a PD torque, an FMU build and an MLP prediction, each checked.
+# a PD torque, an FMU build, an MLP prediction and a 3D view page, each
+# checked.
 set -euo pipefail
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 target=${CARGO_TARGET_DIR:-$repo/target}
 out=$target/downstream
-crates=(hand-kinematics hand-dynamics hand-nn hand-control hand-fmu)
+crates=(hand-kinematics hand-dynamics hand-nn hand-control hand-fmu hand-view)
 
 packages=()
 for crate in "${crates[@]}"; do packages+=(-p "$crate"); done

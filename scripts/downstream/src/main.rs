@@ -1,6 +1,6 @@
 //! A downstream user of the packaged dexhand crates: forward kinematics,
-//! RNEA against gravity, a PD torque, an FMU build and an MLP prediction,
-//! each checked; exits non-zero on the first failure.
+//! RNEA against gravity, a PD torque, an FMU build, an MLP prediction and a
+//! 3D view page, each checked; exits non-zero on the first failure.
 
 use std::error::Error;
 use std::path::Path;
@@ -11,6 +11,7 @@ use hand_fmu::package::{build_fmu_with, locate_library};
 use hand_fmu::{FmiVersion, Settings};
 use hand_kinematics::{builtin, forward_kinematics, Data};
 use hand_nn::{Activation, Architecture, LayerSpec, Mlp, MlpWorkspace};
+use hand_view::{page_html, Scene, ThreeSource};
 
 fn main() -> Result<(), Box<dyn Error>> {
     let out_dir = std::env::args()
@@ -90,9 +91,15 @@ fn main() -> Result<(), Box<dyn Error>> {
         return Err(format!("MLP prediction {force} vs {expected}").into());
     }
 
+    let page = page_html(&Scene::new(&model)?, &ThreeSource::Cdn)?;
+    if !(page.contains("<html") && page.contains("seed_hand")) {
+        return Err("the view page lacks its HTML or the model's name".into());
+    }
+
     println!(
-        "downstream: FK, RNEA = G, PD, FMU ({} bytes) and MLP ({force:.6}) through the packaged crates: OK",
-        bytes.len()
+        "downstream: FK, RNEA = G, PD, FMU ({} bytes), MLP ({force:.6}) and a view page ({} bytes) through the packaged crates: OK",
+        bytes.len(),
+        page.len()
     );
     Ok(())
 }
