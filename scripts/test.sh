@@ -17,6 +17,12 @@ cargo fmt --all -- --check
 echo "== cargo clippy (all targets, -D warnings)"
 cargo clippy --workspace --all-targets -- -D warnings
 
+echo "== the library crates on hand-kinematics without its default features"
+# hand-kinematics' collision, urdf and hand-files are default features;
+# hand-dynamics and hand-control need none of them.
+cargo clippy --quiet -p hand-kinematics -p hand-dynamics -p hand-control --no-default-features \
+    -- -D warnings
+
 echo "== cargo doc (warnings are errors)"
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
 

@@ -5,8 +5,8 @@
 //! `cargo run --release -p dexhand-examples --example pinch_and_hold`
 
 use hand_dynamics::{gravity, rnea_with_wrenches, DynamicsData, ExternalWrench};
-use hand_kinematics::collision::{CollisionModel, CollisionOptions};
 use hand_kinematics::{builtin, forward_kinematics, Data, IkOptions, IkSolver, IkTarget};
+use hand_kinematics::{CollisionModel, CollisionOptions};
 use nalgebra::Vector3;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

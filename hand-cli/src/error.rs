@@ -51,34 +51,37 @@ pub enum CliError {
         reason: String,
     },
     /// A file could not be read.
-    #[error("cannot read {what} `{path}`: {message}")]
+    #[error("cannot read {what} `{path}`: {source}")]
     Read {
         /// What the file is for (`states file`).
         what: String,
         /// Its path.
         path: String,
-        /// The operating system's message.
-        message: String,
+        /// The operating system's or the reading library's error.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
     },
     /// A file could not be written.
-    #[error("cannot write {what} `{path}`: {message}")]
+    #[error("cannot write {what} `{path}`: {source}")]
     Write {
         /// What the file is for (`workspace plot`).
         what: String,
         /// Its path.
         path: String,
-        /// The operating system's or encoder's message.
-        message: String,
+        /// The operating system's or encoder's error.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
     },
     /// A file was read but its content is malformed.
-    #[error("cannot parse {what} `{path}`: {message}")]
+    #[error("cannot parse {what} `{path}`: {source}")]
     Parse {
         /// What the file is for.
         what: String,
         /// Its path.
         path: String,
-        /// The parser's message (with line and column).
-        message: String,
+        /// The parser's error (with line and column).
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
     },
     /// Standard output went away (a closed pipe) or failed.
     #[error("cannot write to standard output: {0}")]

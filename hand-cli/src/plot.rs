@@ -55,7 +55,7 @@ pub fn register_fonts() -> CliResult<()> {
         Err(CliError::Write {
             what: "plot".into(),
             path: "(font)".into(),
-            message: "the embedded DejaVu Sans font could not be loaded".into(),
+            source: "the embedded DejaVu Sans font could not be loaded".into(),
         })
     }
 }
@@ -112,11 +112,11 @@ fn view_ranges(
     (range(0), range(1))
 }
 
-fn draw_error(path: &Path, e: impl std::fmt::Display) -> CliError {
+fn draw_error(path: &Path, e: impl std::error::Error + Send + Sync + 'static) -> CliError {
     CliError::Write {
         what: "workspace plot".into(),
         path: path.display().to_string(),
-        message: e.to_string(),
+        source: e.into(),
     }
 }
 
@@ -244,7 +244,7 @@ pub fn plot_force_prediction(path: &Path, title: &str, series: &[ForceSeries]) -
     let err = |e: DrawingAreaErrorKind<_>| CliError::Write {
         what: "force plot".into(),
         path: path.display().to_string(),
-        message: e.to_string(),
+        source: e.into(),
     };
     let root = BitMapBackend::new(path, (1600, 900)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;

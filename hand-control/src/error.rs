@@ -6,7 +6,7 @@ use thiserror::Error;
 
 /// Everything that can go wrong when building or running a controller, a
 /// trajectory or a grasp analysis; each variant names the offending item.
-#[derive(Debug, Error, Clone, PartialEq)]
+#[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum ControlError {
     /// Bad kinematic input (q length, NaN, frame index, …).

@@ -24,6 +24,8 @@
 //! assert!((sim.q()[1] - 0.5).abs() < 1e-4);
 //! ```
 
+#![warn(missing_docs)]
+
 mod cartesian_impedance;
 mod computed_torque;
 mod controller;

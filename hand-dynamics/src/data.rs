@@ -3,9 +3,8 @@
 use hand_kinematics::{KinematicsError, Model, Pose};
 use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
 
-use crate::crba::LocalSubspace;
 use crate::error::{DynamicsError, Result};
-use crate::local_transform::LocalTransform;
+use crate::local_transform::{LocalSubspace, LocalTransform};
 use crate::spatial::{Force, Motion, SpatialInertia};
 
 /// Working memory of the dynamics algorithms for one [`Model`], the

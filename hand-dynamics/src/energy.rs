@@ -66,7 +66,7 @@ pub fn trajectory_energy(
             },
         ));
     }
-    hand_kinematics::error::check_finite("times", times)?;
+    crate::parameter_checks::check_finite("times", times)?;
     let mut energy = 0.0;
     let mut previous: Option<(f64, f64)> = None;
     for (k, &t) in times.iter().enumerate() {

@@ -5,7 +5,7 @@ use thiserror::Error;
 
 /// Everything that can go wrong in the dynamics; each variant names the
 /// offending item.
-#[derive(Debug, Error, Clone, PartialEq)]
+#[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum DynamicsError {
     /// Bad kinematic input (q length, NaN, frame index, …).

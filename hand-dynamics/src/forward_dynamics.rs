@@ -1,7 +1,7 @@
 //! Forward dynamics for any model (couplings included), passive joint
 //! torques, and the Cholesky factorisation of M.
 
-use hand_kinematics::Model;
+use hand_kinematics::{cholesky_in_place, cholesky_solve_in_place, Model};
 use nalgebra::DMatrix;
 
 use crate::aba::aba;
@@ -23,43 +23,25 @@ pub fn cholesky_factor(model: &Model, data: &mut DynamicsData) -> Result<()> {
 }
 
 /// A = L Lᵀ for any symmetric positive definite nq × nq matrix `a` of
-/// `model` (Cholesky–Banachiewicz, column by column), into the lower
-/// triangle of `l` (the upper one zeroed). Errors name `what`, the pivot and
-/// its coordinate when A is not positive definite.
+/// `model` ([`hand_kinematics::cholesky_in_place`]), into the lower triangle
+/// of `l` (the upper one zeroed). Errors name `what`, the pivot and its
+/// coordinate when A is not positive definite.
 pub(crate) fn factor_spd(
     model: &Model,
     what: &str,
     a: &DMatrix<f64>,
     l: &mut DMatrix<f64>,
 ) -> Result<()> {
-    let n = a.nrows();
     l.copy_from(a);
-    for j in 0..n {
-        let mut d = l[(j, j)];
-        for k in 0..j {
-            d -= l[(j, k)] * l[(j, k)];
-        }
-        if !(d.is_finite() && d > 0.0) {
-            return Err(DynamicsError::Singular(format!(
-                "{what} of `{}` (pivot {j}, coordinate `{}` = {d:e})",
-                model.name,
-                model.coordinates()[j].name
-            )));
-        }
-        let d = d.sqrt();
-        l[(j, j)] = d;
-        for i in (j + 1)..n {
-            let mut s = l[(i, j)];
-            for k in 0..j {
-                s -= l[(i, k)] * l[(j, k)];
-            }
-            l[(i, j)] = s / d;
-        }
-        for i in 0..j {
-            l[(i, j)] = 0.0;
-        }
-    }
-    Ok(())
+    cholesky_in_place(l.as_mut_slice(), a.nrows(), 0.0).map_err(|pivot| {
+        DynamicsError::Singular(format!(
+            "{what} of `{}` (pivot {}, coordinate `{}` = {:e})",
+            model.name,
+            pivot.index,
+            model.coordinates()[pivot.index].name,
+            pivot.value
+        ))
+    })
 }
 
 /// Solves M x = b in place with the factor of [`cholesky_factor`]:
@@ -67,30 +49,14 @@ pub(crate) fn factor_spd(
 /// have the factor's size nq.
 pub fn solve_with_factor(data: &DynamicsData, b: &mut [f64]) -> Result<()> {
     let n = data.mass_matrix_factor.nrows();
-    hand_kinematics::error::check_len("right-hand side b of solve_with_factor", n, b.len())?;
+    crate::parameter_checks::check_len("right-hand side b of solve_with_factor", n, b.len())?;
     solve_factored(&data.mass_matrix_factor, b);
     Ok(())
 }
 
-/// Solves L Lᵀ x = b in place for a lower-triangular factor `l` of
-/// [`factor_spd`]: forward substitution L y = b, then back substitution
-/// Lᵀ x = y.
+/// Solves L Lᵀ x = b in place for a factor `l` of [`factor_spd`].
 pub(crate) fn solve_factored(l: &DMatrix<f64>, b: &mut [f64]) {
-    let n = l.nrows();
-    for i in 0..n {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= l[(i, k)] * b[k];
-        }
-        b[i] = s / l[(i, i)];
-    }
-    for i in (0..n).rev() {
-        let mut s = b[i];
-        for k in (i + 1)..n {
-            s -= l[(k, i)] * b[k];
-        }
-        b[i] = s / l[(i, i)];
-    }
+    cholesky_solve_in_place(l.as_slice(), l.nrows(), b);
 }
 
 /// Passive joint torques from URDF `<dynamics>`: τ_p = −Sᵀ (b θ̇ + τ_f sgn θ̇)
@@ -98,7 +64,7 @@ pub(crate) fn solve_factored(l: &DMatrix<f64>, b: &mut [f64]) {
 /// `out` of the wrong length or a q̇ that is not finite.
 pub fn add_passive_torques(model: &Model, qd: &[f64], out: &mut [f64]) -> Result<()> {
     check_vector(model, "qd", qd)?;
-    hand_kinematics::error::check_len("passive torques out", model.nq(), out.len())?;
+    crate::parameter_checks::check_len("passive torques out", model.nq(), out.len())?;
     accumulate_passive_torques(model, qd, out);
     Ok(())
 }

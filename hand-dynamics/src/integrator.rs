@@ -1,44 +1,5 @@
 //! Fixed-step integrators of M(q) q̈ + C(q, q̇) q̇ + G(q) = τ + τ_p over the
 //! state (q, q̇), with the joint limits enforced after every step.
-//!
-//! The explicit schemes take their accelerations from
-//! [`crate::forward_dynamics()`] (ABA, or CRBA + Cholesky for coupled
-//! models, passive damping and friction included), with the coordinates
-//! pushed against a joint stop held ([`JointLimitStop::acceleration`]). The
-//! torque τ is held constant over the step (zero-order hold).
-//!
-//! [`IntegratorKind::ImplicitVelocity`] is implicit in the velocity for the
-//! linear velocity and position feedback of the step, in the manner of
-//! MuJoCo's `implicitfast`: with D = Sᵀ diag(b) S the viscous joint damping
-//! (diagonal in the coordinates, a joint drives one coordinate) plus the
-//! derivative gains K_d of a [linear feedback](Integrator::set_linear_feedback),
-//! and K its proportional gains K_p, one step of size h solves
-//!
-//! (M + h D + h² K) Δq̇ = h (τ + τ_p(q̇ₙ) − C(qₙ, q̇ₙ) q̇ₙ − G(qₙ) − h K q̇ₙ),
-//!
-//! M = M(qₙ) (armature included, [`crate::crba()`]) and τ_p(q̇ₙ) the passive
-//! torques at the start (their damping part is linearised by h D Δq̇), then
-//! q̇ₙ₊₁ = q̇ₙ + Δq̇ and qₙ₊₁ = qₙ + h q̇ₙ₊₁. On the linear terms this is the
-//! backward Euler step of M q̈ = −D q̇ − K q (the feedback
-//! τ = τₙ − K_p (q − qₙ) − K_d (q̇ − q̇ₙ) evaluated at the end of the step),
-//! unconditionally stable and dissipative whatever b / M, K_d / M or K_p / M;
-//! Coriolis, gravity and friction stay explicit. The scheme is first order
-//! in h. One CRBA, one RNEA and one Cholesky factorisation per step.
-//!
-//! Accuracy (`hand-dynamics/tests/implicit_integrator.rs`; BENCHMARKS.md):
-//! max over the coordinates and over samples every 1 ms of |q − q_ref|
-//! against RK4 at a tiny step, the error halves with h (first order):
-//!
-//! | run | reference | h = 1 ms | 0.5 ms | 0.25 ms |
-//! | --- | --- | ---: | ---: | ---: |
-//! | seed_hand free under gravity, 0.05 s | RK4 10⁻⁵ s | 5.4e-3 rad | 2.7e-3 | 1.3e-3 |
-//! | seed_hand PD (k_p = 1, k_d = 0.01) + G, 0.2 s | RK4 2·10⁻⁶ s | 1.2e-2 rad | 6.2e-3 | 3.2e-3 |
-//! | stiff_light_hand free under gravity, 0.2 s | RK4 5·10⁻⁷ s | 6.8e-9 rad | 3.4e-9 | 1.7e-9 |
-//! | stiff_light_hand PD (k_p = 0.5, k_d = 0.01), 0.2 s | RK4 5·10⁻⁷ s | 1.7e-4 rad | 8.3e-5 | 4.2e-5 |
-//!
-//! RK4 is not stable at 1 ms on the stiff light hand (its bound is a few
-//! µs); the implicit step is, and it dissipates energy at every step of
-//! the passive hand.
 
 use hand_kinematics::Model;
 use serde::{Deserialize, Serialize};
@@ -65,7 +26,7 @@ pub enum IntegratorKind {
     /// xₙ₊₁ = xₙ + h/6 (k₁ + 2k₂ + 2k₃ + k₄) on x = (q, q̇).
     Rk4,
     /// Implicit in the velocity for the joint damping and the linear
-    /// feedback (see the [module documentation](self)), first order, one
+    /// feedback (see [`Integrator`]), first order, one
     /// CRBA + Cholesky per step:
     /// (M + h D + h² K) Δq̇ = h (τ + τ_p − C q̇ − G − h K q̇),
     /// q̇ₙ₊₁ = q̇ₙ + Δq̇, qₙ₊₁ = qₙ + h q̇ₙ₊₁.
@@ -108,6 +69,45 @@ impl IntegratorKind {
 /// rk4.step(&model, &mut data, &mut q, &mut qd, &[0.0; 4], 1e-3).unwrap();
 /// assert!(qd.iter().any(|v| *v != 0.0)); // gravity moved the finger
 /// ```
+///
+/// The explicit schemes take their accelerations from
+/// [`crate::forward_dynamics()`] (ABA, or CRBA + Cholesky for coupled
+/// models, passive damping and friction included), with the coordinates
+/// pushed against a joint stop held ([`JointLimitStop::acceleration`]). The
+/// torque τ is held constant over the step (zero-order hold).
+///
+/// [`IntegratorKind::ImplicitVelocity`] is implicit in the velocity for the
+/// linear velocity and position feedback of the step, in the manner of
+/// MuJoCo's `implicitfast`: with D = Sᵀ diag(b) S the viscous joint damping
+/// (diagonal in the coordinates, a joint drives one coordinate) plus the
+/// derivative gains K_d of a [linear feedback](Integrator::set_linear_feedback),
+/// and K its proportional gains K_p, one step of size h solves
+///
+/// (M + h D + h² K) Δq̇ = h (τ + τ_p(q̇ₙ) − C(qₙ, q̇ₙ) q̇ₙ − G(qₙ) − h K q̇ₙ),
+///
+/// M = M(qₙ) (armature included, [`crate::crba()`]) and τ_p(q̇ₙ) the passive
+/// torques at the start (their damping part is linearised by h D Δq̇), then
+/// q̇ₙ₊₁ = q̇ₙ + Δq̇ and qₙ₊₁ = qₙ + h q̇ₙ₊₁. On the linear terms this is the
+/// backward Euler step of M q̈ = −D q̇ − K q (the feedback
+/// τ = τₙ − K_p (q − qₙ) − K_d (q̇ − q̇ₙ) evaluated at the end of the step),
+/// unconditionally stable and dissipative whatever b / M, K_d / M or K_p / M;
+/// Coriolis, gravity and friction stay explicit. The scheme is first order
+/// in h. One CRBA, one RNEA and one Cholesky factorisation per step.
+///
+/// Accuracy (`hand-dynamics/tests/implicit_integrator.rs`; BENCHMARKS.md):
+/// max over the coordinates and over samples every 1 ms of |q − q_ref|
+/// against RK4 at a tiny step, the error halves with h (first order):
+///
+/// | run | reference | h = 1 ms | 0.5 ms | 0.25 ms |
+/// | --- | --- | ---: | ---: | ---: |
+/// | seed_hand free under gravity, 0.05 s | RK4 10⁻⁵ s | 5.4e-3 rad | 2.7e-3 | 1.3e-3 |
+/// | seed_hand PD (k_p = 1, k_d = 0.01) + G, 0.2 s | RK4 2·10⁻⁶ s | 1.2e-2 rad | 6.2e-3 | 3.2e-3 |
+/// | stiff_light_hand free under gravity, 0.2 s | RK4 5·10⁻⁷ s | 6.8e-9 rad | 3.4e-9 | 1.7e-9 |
+/// | stiff_light_hand PD (k_p = 0.5, k_d = 0.01), 0.2 s | RK4 5·10⁻⁷ s | 1.7e-4 rad | 8.3e-5 | 4.2e-5 |
+///
+/// RK4 is not stable at 1 ms on the stiff light hand (its bound is a few
+/// µs); the implicit step is, and it dissipates energy at every step of
+/// the passive hand.
 #[derive(Debug, Clone)]
 pub struct Integrator {
     kind: IntegratorKind,
@@ -159,8 +159,8 @@ impl Integrator {
     /// length (the feedback is then unchanged).
     pub fn set_linear_feedback(&mut self, kp: &[f64], kd: &[f64]) -> Result<()> {
         let n = self.stops.len();
-        hand_kinematics::error::check_len("linear feedback k_p", n, kp.len())?;
-        hand_kinematics::error::check_len("linear feedback k_d", n, kd.len())?;
+        crate::parameter_checks::check_len("linear feedback k_p", n, kp.len())?;
+        crate::parameter_checks::check_len("linear feedback k_d", n, kd.len())?;
         for (what, gains) in [("k_p", kp), ("k_d", kd)] {
             if let Some(i) = gains.iter().position(|g| !(g.is_finite() && *g >= 0.0)) {
                 return Err(invalid(
@@ -205,7 +205,7 @@ impl Integrator {
     ) -> Result<()> {
         check_positive("integrator time step dt", dt)?;
         let n = self.stops.len();
-        hand_kinematics::error::check_len("model coordinates of the integrator", n, model.nq())?;
+        crate::parameter_checks::check_len("model coordinates of the integrator", n, model.nq())?;
         check_slice("q", n, q)?;
         check_slice("qd", n, qd)?;
         check_slice("tau", n, tau)?;
@@ -293,7 +293,7 @@ impl Integrator {
         Ok(())
     }
 
-    /// One implicit-in-velocity step (see the [module documentation](self));
+    /// One implicit-in-velocity step (see [`Integrator`]);
     /// q and q̇ are written only once the solve succeeded.
     fn implicit_velocity(
         &mut self,

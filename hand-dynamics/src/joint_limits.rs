@@ -1,42 +1,6 @@
 //! Joint limits as unilateral stops for the integrators.
-//!
-//! A coordinate i sits on a stop when qᵢ ≥ upperᵢ (side sᵢ = +1) or
-//! qᵢ ≤ lowerᵢ (sᵢ = −1). In an acceleration evaluation (RK4) it is *held* (q̈ᵢ = 0) when its
-//! velocity does not point back into the range (sᵢ q̇ᵢ ≥ 0) and the stop has
-//! to push to hold it: the stop torque λ in M q̈ + C q̇ + G = τ + τ_p + λ
-//! must point inward, sᵢ λᵢ ≤ 0. The held set is found by an active-set
-//! iteration (hold every coordinate pushing outward, release the one whose
-//! stop would have to pull most, hold the free one accelerating outward
-//! most, repeat); the free coordinates F then move with
-//! q̈_F = M_FF⁻¹ (τ + τ_p − C q̇ − G)_F. Without this, a distal joint
-//! clamped on its stop would still drag its proximal joint by the reaction
-//! of an acceleration that never happens.
-//!
-//! M is block diagonal over the independent kinematic trees of a fixed-base
-//! model (M(i, j) ≠ 0 only when a joint of i and a joint of j lie on one
-//! root-to-leaf path): on a hand, one block per finger. The held set is
-//! solved per block, and only in the blocks where a stop pushes, so a
-//! 20-joint hand with every finger on its stops factors five 4 × 4 blocks
-//! instead of one 20 × 20 matrix per pass.
-//!
-//! The velocity-level schemes (semi-implicit Euler, the implicit step) hold
-//! at the velocity instead (`JointLimitStop::constrain_velocity`): the
-//! end-of-step velocity v⁺ = argmin ½ (v − v_free)ᵀ A (v − v_free) subject to
-//! sᵢ vᵢ ≤ 0 on the stops, by the same active-set iteration on
-//! A v = A v_free + λ (held vᵢ = 0, λ inward).
-//!
-//! After every step the state is made admissible by an inelastic impact
-//! ([`JointLimitStop::impact`]): q ← clamp(q, lower, upper), and where a
-//! coordinate on a stop moves outward the stop impulses take the velocity to
-//! the kinetic-energy projection onto the admissible cone,
-//! q̇⁺ = argmin ½ (v − q̇)ᵀ M (v − q̇) subject to sᵢ vᵢ ≤ 0 on the stops, by
-//! the same active-set iteration (held coordinates stop, vᵢ = 0; the others
-//! of their block move with v_F = q̇_F + M_FF⁻¹ M_FH q̇_H). Zeroing the
-//! outward velocity alone would drag the rest of a finger through the
-//! coupling of M and can add kinetic energy; the projection onto a cone
-//! through 0 never does: q̇⁺ᵀ M q̇⁺ ≤ q̇ᵀ M q̇.
 
-use hand_kinematics::Model;
+use hand_kinematics::{cholesky_in_place, cholesky_solve_in_place, Model};
 use nalgebra::DMatrix;
 
 use crate::crba::crba;
@@ -47,6 +11,42 @@ use crate::gravity::nonlinear_effects;
 
 /// Limits of one model and the buffers of the held-set solve (no
 /// allocation after [`JointLimitStop::new`]).
+///
+/// A coordinate i sits on a stop when qᵢ ≥ upperᵢ (side sᵢ = +1) or
+/// qᵢ ≤ lowerᵢ (sᵢ = −1). In an acceleration evaluation (RK4) it is *held* (q̈ᵢ = 0) when its
+/// velocity does not point back into the range (sᵢ q̇ᵢ ≥ 0) and the stop has
+/// to push to hold it: the stop torque λ in M q̈ + C q̇ + G = τ + τ_p + λ
+/// must point inward, sᵢ λᵢ ≤ 0. The held set is found by an active-set
+/// iteration (hold every coordinate pushing outward, release the one whose
+/// stop would have to pull most, hold the free one accelerating outward
+/// most, repeat); the free coordinates F then move with
+/// q̈_F = M_FF⁻¹ (τ + τ_p − C q̇ − G)_F. Without this, a distal joint
+/// clamped on its stop would still drag its proximal joint by the reaction
+/// of an acceleration that never happens.
+///
+/// M is block diagonal over the independent kinematic trees of a fixed-base
+/// model (M(i, j) ≠ 0 only when a joint of i and a joint of j lie on one
+/// root-to-leaf path): on a hand, one block per finger. The held set is
+/// solved per block, and only in the blocks where a stop pushes, so a
+/// 20-joint hand with every finger on its stops factors five 4 × 4 blocks
+/// instead of one 20 × 20 matrix per pass.
+///
+/// The velocity-level schemes (semi-implicit Euler, the implicit step) hold
+/// at the velocity instead (`JointLimitStop::constrain_velocity`): the
+/// end-of-step velocity v⁺ = argmin ½ (v − v_free)ᵀ A (v − v_free) subject to
+/// sᵢ vᵢ ≤ 0 on the stops, by the same active-set iteration on
+/// A v = A v_free + λ (held vᵢ = 0, λ inward).
+///
+/// After every step the state is made admissible by an inelastic impact
+/// ([`JointLimitStop::impact`]): q ← clamp(q, lower, upper), and where a
+/// coordinate on a stop moves outward the stop impulses take the velocity to
+/// the kinetic-energy projection onto the admissible cone,
+/// q̇⁺ = argmin ½ (v − q̇)ᵀ M (v − q̇) subject to sᵢ vᵢ ≤ 0 on the stops, by
+/// the same active-set iteration (held coordinates stop, vᵢ = 0; the others
+/// of their block move with v_F = q̇_F + M_FF⁻¹ M_FH q̇_H). Zeroing the
+/// outward velocity alone would drag the rest of a finger through the
+/// coupling of M and can add kinetic energy; the projection onto a cone
+/// through 0 never does: q̇⁺ᵀ M q̇⁺ ≤ q̇ᵀ M q̇.
 #[derive(Debug, Clone)]
 pub struct JointLimitStop {
     lower: Vec<f64>,
@@ -57,6 +57,7 @@ pub struct JointLimitStop {
     held: Vec<bool>,
     free: Vec<usize>,
     rhs: Vec<f64>,
+    free_rhs: Vec<f64>,
     solution: Vec<f64>,
     /// v_free of a velocity-level step.
     velocity: Vec<f64>,
@@ -76,6 +77,7 @@ impl JointLimitStop {
             held: vec![false; n],
             free: Vec::with_capacity(n),
             rhs: vec![0.0; n],
+            free_rhs: Vec::with_capacity(n),
             solution: vec![0.0; n],
             velocity: vec![0.0; n],
             factor: DMatrix::zeros(n, n),
@@ -103,7 +105,7 @@ impl JointLimitStop {
         }
     }
 
-    /// q̈ with the stops (see the module documentation) into `out`. Equal
+    /// q̈ with the stops (see [`JointLimitStop`]) into `out`. Equal
     /// to [`forward_dynamics()`] when no coordinate is pushed against a stop.
     /// Errors name a model other than the one the stops were built for, an
     /// `out` of the wrong length, or bad q, q̇, τ.
@@ -117,8 +119,8 @@ impl JointLimitStop {
         out: &mut [f64],
     ) -> Result<()> {
         let n = self.len();
-        hand_kinematics::error::check_len("model coordinates of the joint stops", n, model.nq())?;
-        hand_kinematics::error::check_len("joint-stop accelerations out", n, out.len())?;
+        crate::parameter_checks::check_len("model coordinates of the joint stops", n, model.nq())?;
+        crate::parameter_checks::check_len("joint-stop accelerations out", n, out.len())?;
         out.copy_from_slice(forward_dynamics(model, data, q, qd, tau)?);
         let mut any = false;
         for i in 0..n {
@@ -312,49 +314,33 @@ impl JointLimitStop {
                 .filter(|&i| !held[i]),
         );
         let f = self.free.len();
-        let l = &mut self.factor;
-        for (a, &i) in self.free.iter().enumerate() {
-            for (b, &j) in self.free.iter().enumerate().take(a + 1) {
-                let mut s = m[(i, j)];
-                for k in 0..b {
-                    s -= l[(a, k)] * l[(b, k)];
-                }
-                if a == b {
-                    if !(s.is_finite() && s > 0.0) {
-                        return Err(DynamicsError::Singular(format!(
-                            "mass matrix of the coordinates of `{}` free of their stops (coordinate `{}`)",
-                            model.name,
-                            model.coordinates()[i].name
-                        )));
-                    }
-                    l[(a, a)] = s.sqrt();
-                } else {
-                    l[(a, b)] = s / l[(b, b)];
-                }
+        // M_FF column by column into the leading f² entries of the buffer.
+        let factor = &mut self.factor.as_mut_slice()[..f * f];
+        for (b, &j) in self.free.iter().enumerate() {
+            for (a, &i) in self.free.iter().enumerate() {
+                factor[a + b * f] = m[(i, j)];
             }
         }
+        if let Err(pivot) = cholesky_in_place(factor, f, 0.0) {
+            return Err(DynamicsError::Singular(format!(
+                "mass matrix of the coordinates of `{}` free of their stops (coordinate `{}`)",
+                model.name,
+                model.coordinates()[self.free[pivot.index]].name
+            )));
+        }
+        self.free_rhs.clear();
+        self.free_rhs.extend(self.free.iter().map(|&i| self.rhs[i]));
+        cholesky_solve_in_place(factor, f, &mut self.free_rhs);
         for &i in &self.members[start..end] {
             self.solution[i] = 0.0;
         }
-        // L y = rhs_F, then Lᵀ x = y, written through `solution[free]`.
-        for a in 0..f {
-            let mut s = self.rhs[self.free[a]];
-            for k in 0..a {
-                s -= l[(a, k)] * self.solution[self.free[k]];
-            }
-            self.solution[self.free[a]] = s / l[(a, a)];
-        }
-        for a in (0..f).rev() {
-            let mut s = self.solution[self.free[a]];
-            for k in (a + 1)..f {
-                s -= l[(k, a)] * self.solution[self.free[k]];
-            }
-            self.solution[self.free[a]] = s / l[(a, a)];
+        for (&i, &x) in self.free.iter().zip(&self.free_rhs) {
+            self.solution[i] = x;
         }
         Ok(())
     }
 
-    /// The inelastic impact (see the module documentation): q ← clamp(q,
+    /// The inelastic impact (see [`JointLimitStop`]): q ← clamp(q,
     /// lower, upper); where a coordinate on a stop moves outward, q̇ ← the
     /// projection argmin ½ (v − q̇)ᵀ M(q) (v − q̇) subject to sᵢ vᵢ ≤ 0 on the
     /// stops, block by block (one CRBA at the clamped q when a block needs
@@ -368,9 +354,9 @@ impl JointLimitStop {
         qd: &mut [f64],
     ) -> Result<()> {
         let n = self.len();
-        hand_kinematics::error::check_len("model coordinates of the joint stops", n, model.nq())?;
-        hand_kinematics::error::check_len("q of the joint-stop impact", n, q.len())?;
-        hand_kinematics::error::check_len("qd of the joint-stop impact", n, qd.len())?;
+        crate::parameter_checks::check_len("model coordinates of the joint stops", n, model.nq())?;
+        crate::parameter_checks::check_len("q of the joint-stop impact", n, q.len())?;
+        crate::parameter_checks::check_len("qd of the joint-stop impact", n, qd.len())?;
         let mut any = false;
         for i in 0..n {
             q[i] = q[i].clamp(self.lower[i], self.upper[i]);

@@ -21,27 +21,29 @@
 //! assert!((tau[0] - g[0] - m[(0, 0)]).abs() < 1e-12);
 //! ```
 
-pub mod aba;
+#![warn(missing_docs)]
+
+mod aba;
 pub mod actuator;
-pub mod coriolis_matrix;
-pub mod crba;
-pub mod data;
-pub mod energy;
-pub mod error;
-pub mod forward_dynamics;
-pub mod gravity;
-pub mod integrator;
-pub mod joint_limits;
+mod coriolis_matrix;
+mod crba;
+mod data;
+mod energy;
+mod error;
+mod forward_dynamics;
+mod gravity;
+mod integrator;
+mod joint_limits;
 mod kinematic_terms;
 mod local_transform;
-pub mod operational_space;
+mod operational_space;
 mod parameter_checks;
-pub mod rnea;
-pub mod simulator;
+mod rnea;
+mod simulator;
 pub mod spatial;
-pub mod step_stability;
-pub mod task_dynamics;
-pub mod validation;
+mod step_stability;
+mod task_dynamics;
+mod validation;
 
 pub use aba::aba;
 pub use coriolis_matrix::coriolis_matrix;

@@ -1,12 +1,92 @@
 //! The pose of a body frame in its parent body frame, ^λT_j = placement_j ·
 //! motion_j(θ_j), specialised for the joints hands are made of, and the
-//! change of frame of forces and inertias it carries out.
+//! change of frame of forces and inertias it carries out, and the joint's
+//! motion subspace in its own body frame.
 
-use hand_kinematics::{Joint, Pose};
+use hand_kinematics::{Joint, JointKind, Pose};
 use nalgebra::{Matrix3, Vector3};
 
-use crate::crba::LocalSubspace;
-use crate::spatial::{Force, SpatialInertia};
+use crate::spatial::{Force, Motion, SpatialInertia};
+
+/// The motion subspace S_j of a joint in its own body frame, sorted by how
+/// cheaply it pairs with a force: a revolute joint about ±e_k (every D-H
+/// joint, most URDF joints) reads one component, S_jᵀ f = σ n_k.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum LocalSubspace {
+    /// Revolute about σ e_k: S = (σ e_k, 0).
+    Coordinate { k: usize, sign: f64 },
+    /// Any other joint: S = (a, 0) (revolute) or (0, a) (prismatic).
+    General(Motion),
+}
+
+impl LocalSubspace {
+    /// S_j of `joint` in its body frame.
+    #[inline]
+    pub(crate) fn of(joint: &Joint) -> Self {
+        let a = joint.axis.into_inner();
+        match joint.kind {
+            JointKind::Revolute => match coordinate_axis(&a) {
+                Some((k, sign)) => LocalSubspace::Coordinate { k, sign },
+                None => LocalSubspace::General(Motion {
+                    angular: a,
+                    linear: Vector3::zeros(),
+                }),
+            },
+            JointKind::Prismatic => LocalSubspace::General(Motion {
+                angular: Vector3::zeros(),
+                linear: a,
+            }),
+        }
+    }
+
+    /// The power pairing S_jᵀ f.
+    #[inline(always)]
+    pub(crate) fn dot(&self, f: &Force) -> f64 {
+        match *self {
+            LocalSubspace::Coordinate { k, sign } => sign * f.angular[k],
+            LocalSubspace::General(s) => s.dot(f),
+        }
+    }
+
+    /// (F, S_jᵀ F) with F = I S_j: for S = σ e_k, F = σ (I_O e_k, e_k × h)
+    /// and S_jᵀ F = (I_O)_kk.
+    #[inline(always)]
+    pub(crate) fn momentum(&self, inertia: &SpatialInertia) -> (Force, f64) {
+        match *self {
+            LocalSubspace::Coordinate { k, sign } => {
+                let h = &inertia.first_moment;
+                let e_cross_h = match k {
+                    0 => Vector3::new(0.0, -h.z, h.y),
+                    1 => Vector3::new(h.z, 0.0, -h.x),
+                    _ => Vector3::new(-h.y, h.x, 0.0),
+                };
+                let force = Force {
+                    angular: inertia.rotational.column(k) * sign,
+                    linear: e_cross_h * sign,
+                };
+                (force, inertia.rotational[(k, k)])
+            }
+            LocalSubspace::General(s) => {
+                let force = inertia.apply(&s);
+                (force, s.dot(&force))
+            }
+        }
+    }
+}
+
+/// `Some((k, σ))` when `a` = σ e_k exactly.
+#[inline(always)]
+fn coordinate_axis(a: &Vector3<f64>) -> Option<(usize, f64)> {
+    if a.x == 0.0 && a.y == 0.0 {
+        Some((2, a.z))
+    } else if a.y == 0.0 && a.z == 0.0 {
+        Some((0, a.x))
+    } else if a.x == 0.0 && a.z == 0.0 {
+        Some((1, a.y))
+    } else {
+        None
+    }
+}
 
 /// ^λT_j, specialised when it is a turn about a coordinate axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,7 +114,7 @@ impl LocalTransform {
         let placement = &joint.placement;
         if let LocalSubspace::Coordinate { k, sign } = *subspace {
             if placement.rotation.matrix() == &Matrix3::identity() {
-                let (s, c) = hand_kinematics::joint::sin_cos(sign * theta);
+                let (s, c) = (sign * theta).sin_cos();
                 return LocalTransform::AxisTurn {
                     k,
                     c,

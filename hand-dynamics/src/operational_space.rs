@@ -1,28 +1,5 @@
 //! Operational-space (task-space) dynamics of one fingertip, for the
 //! workspace controller.
-//!
-//! For a finger with k coordinates q_f and a square k × k tip Jacobian J
-//! (translational, 3 rows, or full, 6 rows; restricted to q_f), the joint-space
-//! dynamics D q̈_f + C q̇_f + G = τ_f become, with ẋ = J q̇_f and
-//! ẍ = J q̈_f + J̇ q̇_f,
-//!
-//! D_x ẍ + C_x ẋ + G_x = F_x,
-//!
-//! D_x = J⁻ᵀ D J⁻¹, C_x = J⁻ᵀ (C − D J⁻¹ J̇) J⁻¹, G_x = J⁻ᵀ G, F_x = J⁻ᵀ τ_f.
-//!
-//! D, C and G are the rows and columns of the finger's coordinates in M
-//! ([`crate::crba()`]), C ([`crate::coriolis_matrix()`]) and G ([`crate::gravity()`]).
-//! They are the finger's whole dynamics when the finger is its own branch of
-//! a fixed palm (M and C have no entries between the finger's coordinates and
-//! the others), as on every built-in hand; otherwise they describe the finger
-//! with the other coordinates' accelerations and velocities ignored.
-//!
-//! Not a hot path: every call allocates a few small k × k matrices and one
-//! 6 × nq Jacobian pair.
-//!
-//! Tasks of fewer rows than the finger has coordinates (a 3-D position task
-//! on a 4-joint finger) are handled by [`crate::TaskDynamics`], Khatib's
-//! dynamically consistent form, which equals this one when J is square.
 
 use hand_kinematics::{
     forward_kinematics_velocity, frame_jacobian, frame_jacobian_time_variation, Finger,
@@ -35,7 +12,7 @@ use crate::{coriolis_matrix, crba, gravity, DynamicsData};
 
 /// Relative singularity tolerance of the exact form: J counts as singular
 /// when σ_min(J) ≤ `SINGULAR_TOLERANCE` · σ_max(J) (or J = 0).
-pub const SINGULAR_TOLERANCE: f64 = 1e-9;
+pub(crate) const SINGULAR_TOLERANCE: f64 = 1e-9;
 
 /// Which rows of the fingertip Jacobian form the task.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -67,7 +44,7 @@ impl TaskSpace {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Inversion {
     /// J⁻¹ itself, through LU solves of J and Jᵀ (no inverse is formed);
-    /// `Err(Singular)` when σ_min(J) ≤ [`SINGULAR_TOLERANCE`] · σ_max(J).
+    /// `Err(Singular)` when σ_min(J) ≤ 10⁻⁹ · σ_max(J).
     Exact,
     /// J⁻¹ replaced by the damped least-squares inverse
     /// J_λ⁺ = Jᵀ (J Jᵀ + λ² 1)⁻¹ (Cholesky solve), which maps each singular
@@ -141,7 +118,30 @@ pub struct OperationalSpace {
 /// the finger's coordinate count), naming the finger and both sizes; q, q̇,
 /// τ of wrong length or not finite; λ not finite and positive; and, for the
 /// exact form, `Singular` naming the finger when σ_min(J) ≤
-/// [`SINGULAR_TOLERANCE`] · σ_max(J).
+/// 10⁻⁹ · σ_max(J).
+///
+/// For a finger with k coordinates q_f and a square k × k tip Jacobian J
+/// (translational, 3 rows, or full, 6 rows; restricted to q_f), the joint-space
+/// dynamics D q̈_f + C q̇_f + G = τ_f become, with ẋ = J q̇_f and
+/// ẍ = J q̈_f + J̇ q̇_f,
+///
+/// D_x ẍ + C_x ẋ + G_x = F_x,
+///
+/// D_x = J⁻ᵀ D J⁻¹, C_x = J⁻ᵀ (C − D J⁻¹ J̇) J⁻¹, G_x = J⁻ᵀ G, F_x = J⁻ᵀ τ_f.
+///
+/// D, C and G are the rows and columns of the finger's coordinates in M
+/// ([`crate::crba()`]), C ([`crate::coriolis_matrix()`]) and G ([`crate::gravity()`]).
+/// They are the finger's whole dynamics when the finger is its own branch of
+/// a fixed palm (M and C have no entries between the finger's coordinates and
+/// the others), as on every built-in hand; otherwise they describe the finger
+/// with the other coordinates' accelerations and velocities ignored.
+///
+/// Not a hot path: every call allocates a few small k × k matrices and one
+/// 6 × nq Jacobian pair.
+///
+/// Tasks of fewer rows than the finger has coordinates (a 3-D position task
+/// on a 4-joint finger) are handled by [`crate::TaskDynamics`], Khatib's
+/// dynamically consistent form, which equals this one when J is square.
 pub fn operational_space(
     model: &Model,
     data: &mut DynamicsData,

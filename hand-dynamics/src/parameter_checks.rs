@@ -40,9 +40,35 @@ pub(crate) fn check_finite_value(what: &str, value: f64) -> Result<()> {
     }
 }
 
+/// `got` must equal `expected` for an argument called `what`.
+pub(crate) fn check_len(what: &str, expected: usize, got: usize) -> Result<()> {
+    if expected == got {
+        Ok(())
+    } else {
+        Err(DynamicsError::Kinematics(
+            KinematicsError::DimensionMismatch {
+                what: what.to_string(),
+                expected,
+                got,
+            },
+        ))
+    }
+}
+
+/// Every entry of `values` must be finite.
+pub(crate) fn check_finite(what: &str, values: &[f64]) -> Result<()> {
+    match values.iter().position(|v| !v.is_finite()) {
+        Some(index) => Err(DynamicsError::Kinematics(KinematicsError::NonFinite {
+            what: what.to_string(),
+            index,
+            value: values[index],
+        })),
+        None => Ok(()),
+    }
+}
+
 /// `values` must have length `expected` and be finite.
 pub(crate) fn check_slice(what: &str, expected: usize, values: &[f64]) -> Result<()> {
-    hand_kinematics::error::check_len(what, expected, values.len())?;
-    hand_kinematics::error::check_finite(what, values)?;
-    Ok(())
+    check_len(what, expected, values.len())?;
+    check_finite(what, values)
 }

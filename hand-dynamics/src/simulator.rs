@@ -309,7 +309,7 @@ impl Trajectory {
     /// value per coordinate; errors name the series and sample.
     pub fn check(&self) -> Result<()> {
         let n = self.time.len();
-        let check = hand_kinematics::error::check_len;
+        let check = crate::parameter_checks::check_len;
         check("trajectory q samples", n, self.q.len())?;
         check("trajectory qd samples", n, self.qd.len())?;
         check("trajectory tau samples", n, self.tau.len())?;
@@ -329,10 +329,11 @@ impl Trajectory {
     /// precision).
     pub fn to_csv<W: Write>(&self, mut writer: W) -> Result<()> {
         self.check()?;
-        let io = |e: std::io::Error| {
+        let io = |source: std::io::Error| {
             DynamicsError::Kinematics(KinematicsError::Io {
-                path: "trajectory CSV writer".into(),
-                message: e.to_string(),
+                what: "trajectory CSV".into(),
+                path: "writer".into(),
+                source,
             })
         };
         let mut header = String::from("time");
@@ -437,9 +438,9 @@ impl Trajectory {
     /// The trajectory as JSON (the fields of [`Trajectory`]).
     pub fn to_json(&self) -> Result<String> {
         serde_json::to_string(self).map_err(|e| {
-            DynamicsError::Kinematics(KinematicsError::Parse {
+            DynamicsError::Kinematics(KinematicsError::Syntax {
                 source_name: "trajectory (to JSON)".into(),
-                message: e.to_string(),
+                source: Box::new(e),
             })
         })
     }
@@ -448,9 +449,9 @@ impl Trajectory {
     /// checked with [`Trajectory::check`].
     pub fn from_json(text: &str) -> Result<Self> {
         let trajectory: Self = serde_json::from_str(text).map_err(|e| {
-            DynamicsError::Kinematics(KinematicsError::Parse {
+            DynamicsError::Kinematics(KinematicsError::Syntax {
                 source_name: "trajectory JSON".into(),
-                message: e.to_string(),
+                source: Box::new(e),
             })
         })?;
         trajectory.check()?;

@@ -1,54 +1,5 @@
 //! The largest fixed step at which a PD-controlled hand stays stable, from
 //! the linearised one-step map of the integrator.
-//!
-//! The controller is the one of [`crate::Simulator::run`] and the FMUs:
-//! τₙ = k_p (q_ref − qₙ) − k_d q̇ₙ (+ a constant), evaluated once per step
-//! and held over it (zero-order hold), with [`crate::Integrator::step`]
-//! integrating the plant. (A gravity compensation G(qₙ), held as well, moves
-//! K_g below from the plant into the held input; for gains well above
-//! ‖K_g‖ the bound barely changes.) About a rest posture q (q̇ = 0) the plant is
-//!
-//! M δq̈ = −K_g δq − B δq̇ + δτ,
-//!
-//! M = M(q) the reduced mass matrix (armature included), K_g = ∂G/∂q the
-//! gravity stiffness (central differences of [`crate::gravity()`], step
-//! 10⁻⁶), B = Sᵀ diag(b) S the passive viscous damping; Coriolis terms vanish
-//! at rest and Coulomb friction and the joint stops are left out (the
-//! analysis holds away from the limits). With x = (δq, δq̇),
-//! A = [[0, 1], [−M⁻¹K_g, −M⁻¹B]], E = [0; M⁻¹] and the held input
-//! δτ = −K xₙ, K = [k_p 1, k_d 1], one step of size h is xₙ₊₁ = Φ(h) xₙ:
-//!
-//! - RK4 with τ held: Φ = R(hA) − h S(hA) E K, R(Z) = 1 + Z + Z²/2 + Z³/6 + Z⁴/24,
-//!   S(Z) = 1 + Z/2 + Z²/6 + Z³/24 (RK4 on ẋ = A x + E u with u constant);
-//! - semi-implicit Euler, with P = M⁻¹(K_g + k_p 1), Q = M⁻¹(B + k_d 1):
-//!   Φ = [[1 − h² P, h (1 − h Q)], [−h P, 1 − h Q]].
-//! - [`IntegratorKind::ImplicitVelocity`], with the gains passed to the
-//!   integrator as its linear feedback ([`crate::Integrator::set_linear_feedback`];
-//!   B, k_d and k_p implicit, K_g explicit): W = (1 + h Q + h² M⁻¹ k_p)⁻¹,
-//!   X = −h W P, Y = −h W (Q + h M⁻¹ k_p),
-//!   Φ = [[1 + h X, h (1 + Y)], [X, 1 + Y]] (backward Euler on the linear
-//!   loop: stable at every step when K_g = 0, so [`PdStepStability::stable_step`]
-//!   is then ∞).
-//!
-//! The step is stable when the spectral radius ρ(Φ(h)) ≤ exp(ε r h), a
-//! growth rate ln ρ / h of at most ε = 10⁻⁶ ([`GROWTH_TOLERANCE`]) times the
-//! closed loop's fastest rate r (see [`PdStepStability::rate`]); the
-//! slack absorbs the eigensolver's rounding on eigenvalues of modulus 1
-//! (k_p = 0 leaves one per coordinate). The eigenvalues are those of
-//! T Φ T⁻¹ with T = diag(1, h 1), which has the same spectrum and entries of
-//! order one.
-//!
-//! Closed form without gravity and damping: M⁻¹ k_p and M⁻¹ k_d share
-//! eigenvectors, and a mode of μ = 1/λ(M) has a = k_p μ, b = k_d μ. RK4
-//! integrates the double integrator exactly, so the Jury conditions of the
-//! sampled PD give h < 2 / (k_d μ_max) and h < 2 k_d / k_p: RK4 with the torque
-//! held is stable for h < min(2 λ_min(M) / k_d, 2 k_d / k_p): the derivative
-//! action must not over-correct the lightest mode within one step (rotor
-//! armature raises λ_min(M)), and the step must stay below twice the PD's own
-//! time constant k_d / k_p whatever the inertia. For semi-implicit Euler,
-//! h b < 2 and a h² + 2 b h < 4 at μ_max. Both bounds
-//! concern the held torque; the familiar |λ h| < 2.8 of RK4 applies to a
-//! controller evaluated at every stage, which the library does not do.
 
 use hand_kinematics::Model;
 use nalgebra::{Complex, DMatrix, Schur};
@@ -59,13 +10,13 @@ use crate::{crba, gravity, DynamicsData, IntegratorKind};
 
 /// Slack of the stability test: a step h is stable when
 /// ρ(Φ(h)) ≤ exp(`GROWTH_TOLERANCE` · r h), r the fastest closed-loop rate.
-pub const GROWTH_TOLERANCE: f64 = 1e-6;
+pub(crate) const GROWTH_TOLERANCE: f64 = 1e-6;
 
 /// Finite-difference step (rad or m) of K_g = ∂G/∂q.
 const GRAVITY_STEP: f64 = 1e-6;
 
 /// The linearised PD-controlled plant at one rest posture, and its one-step
-/// map Φ(h) for an integrator; see the [module documentation](self).
+/// map Φ(h) for an integrator; its one-step maps and the stability test are below.
 ///
 /// Not a hot path: [`PdStepStability::new`] and every
 /// [`PdStepStability::spectral_radius`] allocate 2nq × 2nq matrices and
@@ -81,6 +32,55 @@ const GRAVITY_STEP: f64 = 1e-6;
 /// assert!(pd.spectral_radius(0.9 * h).unwrap() < 1.0);
 /// assert!(pd.spectral_radius(1.1 * h).unwrap() > 1.0);
 /// ```
+///
+/// The controller is the one of [`crate::Simulator::run`] and the FMUs:
+/// τₙ = k_p (q_ref − qₙ) − k_d q̇ₙ (+ a constant), evaluated once per step
+/// and held over it (zero-order hold), with [`crate::Integrator::step`]
+/// integrating the plant. (A gravity compensation G(qₙ), held as well, moves
+/// K_g below from the plant into the held input; for gains well above
+/// ‖K_g‖ the bound barely changes.) About a rest posture q (q̇ = 0) the plant is
+///
+/// M δq̈ = −K_g δq − B δq̇ + δτ,
+///
+/// M = M(q) the reduced mass matrix (armature included), K_g = ∂G/∂q the
+/// gravity stiffness (central differences of [`crate::gravity()`], step
+/// 10⁻⁶), B = Sᵀ diag(b) S the passive viscous damping; Coriolis terms vanish
+/// at rest and Coulomb friction and the joint stops are left out (the
+/// analysis holds away from the limits). With x = (δq, δq̇),
+/// A = [[0, 1], [−M⁻¹K_g, −M⁻¹B]], E = [0; M⁻¹] and the held input
+/// δτ = −K xₙ, K = [k_p 1, k_d 1], one step of size h is xₙ₊₁ = Φ(h) xₙ:
+///
+/// - RK4 with τ held: Φ = R(hA) − h S(hA) E K, R(Z) = 1 + Z + Z²/2 + Z³/6 + Z⁴/24,
+///   S(Z) = 1 + Z/2 + Z²/6 + Z³/24 (RK4 on ẋ = A x + E u with u constant);
+/// - semi-implicit Euler, with P = M⁻¹(K_g + k_p 1), Q = M⁻¹(B + k_d 1):
+///   Φ = [[1 − h² P, h (1 − h Q)], [−h P, 1 − h Q]].
+/// - [`IntegratorKind::ImplicitVelocity`], with the gains passed to the
+///   integrator as its linear feedback ([`crate::Integrator::set_linear_feedback`];
+///   B, k_d and k_p implicit, K_g explicit): W = (1 + h Q + h² M⁻¹ k_p)⁻¹,
+///   X = −h W P, Y = −h W (Q + h M⁻¹ k_p),
+///   Φ = [[1 + h X, h (1 + Y)], [X, 1 + Y]] (backward Euler on the linear
+///   loop: stable at every step when K_g = 0, so [`PdStepStability::stable_step`]
+///   is then ∞).
+///
+/// The step is stable when the spectral radius ρ(Φ(h)) ≤ exp(ε r h), a
+/// growth rate ln ρ / h of at most ε = 10⁻⁶ times the
+/// closed loop's fastest rate r (see [`PdStepStability::rate`]); the
+/// slack absorbs the eigensolver's rounding on eigenvalues of modulus 1
+/// (k_p = 0 leaves one per coordinate). The eigenvalues are those of
+/// T Φ T⁻¹ with T = diag(1, h 1), which has the same spectrum and entries of
+/// order one.
+///
+/// Closed form without gravity and damping: M⁻¹ k_p and M⁻¹ k_d share
+/// eigenvectors, and a mode of μ = 1/λ(M) has a = k_p μ, b = k_d μ. RK4
+/// integrates the double integrator exactly, so the Jury conditions of the
+/// sampled PD give h < 2 / (k_d μ_max) and h < 2 k_d / k_p: RK4 with the torque
+/// held is stable for h < min(2 λ_min(M) / k_d, 2 k_d / k_p): the derivative
+/// action must not over-correct the lightest mode within one step (rotor
+/// armature raises λ_min(M)), and the step must stay below twice the PD's own
+/// time constant k_d / k_p whatever the inertia. For semi-implicit Euler,
+/// h b < 2 and a h² + 2 b h < 4 at μ_max. Both bounds
+/// concern the held torque; the familiar |λ h| < 2.8 of RK4 applies to a
+/// controller evaluated at every stage, which the library does not do.
 #[derive(Debug, Clone)]
 pub struct PdStepStability {
     kind: IntegratorKind,
@@ -172,7 +172,7 @@ impl PdStepStability {
             .fold(f64::NEG_INFINITY, f64::max))
     }
 
-    /// The one-step map Φ(h) (2nq × 2nq) of the module documentation.
+    /// The one-step map Φ(h) (2nq × 2nq) of the type documentation.
     pub fn step_map(&self, h: f64) -> DMatrix<f64> {
         let n = self.m_inv.nrows();
         let eye = DMatrix::<f64>::identity(n, n);
@@ -247,7 +247,7 @@ impl PdStepStability {
     }
 
     /// The largest step h* such that every h ∈ (0, h*] is stable
-    /// (ρ(Φ(h)) ≤ exp([`GROWTH_TOLERANCE`] · r h)), to a relative 10⁻⁶.
+    /// (ρ(Φ(h)) ≤ exp(10⁻⁶ · r h)), to a relative 10⁻⁶.
     ///
     /// Search: with the rate r of [`PdStepStability::rate`], h grows by 2 % from 10⁻³/r until the first unstable step (an
     /// unstable window narrower than 2 % could be missed), then bisection.

@@ -2,52 +2,10 @@
 //! fingertip, for any task of m ≤ k rows on a finger of k coordinates
 //! (a 3-D position task on a 4-joint finger, say), with the null-space
 //! projector of the redundant coordinates.
-//!
-//! With the finger's blocks D, C, G of M ([`crate::crba()`]), C
-//! ([`crate::coriolis_matrix()`]) and G ([`crate::gravity()`]), the task
-//! Jacobian J (m × k: the task rows of the tip Jacobian, the finger's
-//! columns) and its time derivative J̇, ẋ = J q̇_f and ẍ = J q̈_f + J̇ q̇_f,
-//! the joint-space dynamics D q̈_f + C q̇_f + G = τ_f become
-//!
-//! Λ ẍ + μ + p = F,
-//!
-//! - Λ = (J D⁻¹ Jᵀ)⁻¹, the task-space inertia (m × m, symmetric positive
-//!   definite when J has full row rank m);
-//! - J̄ = D⁻¹ Jᵀ Λ, the dynamically consistent generalised inverse of J
-//!   (k × m, J J̄ = 1);
-//! - μ = J̄ᵀ C q̇_f − Λ J̇ q̇_f, the Coriolis and centrifugal force (length m);
-//! - p = J̄ᵀ G, the gravity force (length m);
-//! - F = J̄ᵀ τ_f, the task force of the joint torques (length m);
-//! - N = 1 − J̄ J, the null-space projector (k × k): J N = 0 and N J̄ = 0,
-//!   and joint torques Nᵀ τ₀ give no task acceleration (J D⁻¹ Nᵀ = 0).
-//!
-//! The equation follows by multiplying ẍ = J D⁻¹ (τ_f − C q̇_f − G) + J̇ q̇_f
-//! by Λ and using Λ J D⁻¹ = J̄ᵀ; it holds for every τ_f and every q̇_f,
-//! including velocities in the null space.
-//!
-//! Besides the vector μ, [`TaskDynamics::coriolis`] gives the matrix
-//! C_x = J̄ᵀ C J̄ − Λ J̇ J̄ (m × m). C_x ẋ = μ when q̇_f = J̄ ẋ (no null-space
-//! velocity), and always when m = k; for m < k the null-space part of q̇_f
-//! only enters μ. When m = k, J̄ = J⁻¹, N = 0 and the terms are those of
-//! [`crate::operational_space()`]: Λ = D_x, C_x, p = G_x, F = F_x.
-//!
-//! As there, D, C and G are the finger's whole dynamics when the finger is
-//! its own branch of a fixed palm (every built-in hand); otherwise they
-//! describe the finger with the other coordinates held.
-//!
-//! Tasks with more rows than the finger has coordinates (m > k: a 6-D task
-//! on a 4-joint finger) have no Λ (J D⁻¹ Jᵀ has rank ≤ k < m) and are refused
-//! by [`TaskDynamics::new`].
-//!
-//! Cost: [`TaskDynamics::new`] allocates every buffer (dynamic nalgebra
-//! matrices sized m × k, k × k, m × m and a 6 × nq Jacobian pair, since k and
-//! m are known only at run time); [`TaskDynamics::compute`] allocates
-//! nothing (Cholesky factorisations and solves in place, no inverse of J
-//! formed, no SVD).
 
 use hand_kinematics::{
-    forward_kinematics_velocity, frame_jacobian, frame_jacobian_time_variation, KinematicsError,
-    Model,
+    cholesky_in_place, cholesky_solve_in_place, forward_kinematics_velocity, frame_jacobian,
+    frame_jacobian_time_variation, KinematicsError, Model,
 };
 use nalgebra::{DMatrix, DVector, Matrix6xX};
 
@@ -61,10 +19,10 @@ use crate::{coriolis_matrix, crba, gravity, DynamicsData};
 /// between the extreme eigenvalues of Λ⁻¹, which scale as the squared
 /// singular values of J, so this is roughly σ_min / σ_max ≤ 10⁻⁶ of the
 /// D-weighted J.
-pub const RANK_TOLERANCE: f64 = 1e-12;
+pub(crate) const RANK_TOLERANCE: f64 = 1e-12;
 
 /// Buffers and results of the dynamically consistent task-space dynamics of
-/// one fingertip; see the [module documentation](self) for the formulas.
+/// one fingertip; the formulas are below.
 ///
 /// ```
 /// use hand_dynamics::{DynamicsData, TaskDynamics, TaskSpace};
@@ -79,6 +37,48 @@ pub const RANK_TOLERANCE: f64 = 1e-12;
 /// let lambda = task.mass();
 /// assert!(lambda.clone().cholesky().is_some()); // Λ ≻ 0
 /// ```
+///
+/// With the finger's blocks D, C, G of M ([`crate::crba()`]), C
+/// ([`crate::coriolis_matrix()`]) and G ([`crate::gravity()`]), the task
+/// Jacobian J (m × k: the task rows of the tip Jacobian, the finger's
+/// columns) and its time derivative J̇, ẋ = J q̇_f and ẍ = J q̈_f + J̇ q̇_f,
+/// the joint-space dynamics D q̈_f + C q̇_f + G = τ_f become
+///
+/// Λ ẍ + μ + p = F,
+///
+/// - Λ = (J D⁻¹ Jᵀ)⁻¹, the task-space inertia (m × m, symmetric positive
+///   definite when J has full row rank m);
+/// - J̄ = D⁻¹ Jᵀ Λ, the dynamically consistent generalised inverse of J
+///   (k × m, J J̄ = 1);
+/// - μ = J̄ᵀ C q̇_f − Λ J̇ q̇_f, the Coriolis and centrifugal force (length m);
+/// - p = J̄ᵀ G, the gravity force (length m);
+/// - F = J̄ᵀ τ_f, the task force of the joint torques (length m);
+/// - N = 1 − J̄ J, the null-space projector (k × k): J N = 0 and N J̄ = 0,
+///   and joint torques Nᵀ τ₀ give no task acceleration (J D⁻¹ Nᵀ = 0).
+///
+/// The equation follows by multiplying ẍ = J D⁻¹ (τ_f − C q̇_f − G) + J̇ q̇_f
+/// by Λ and using Λ J D⁻¹ = J̄ᵀ; it holds for every τ_f and every q̇_f,
+/// including velocities in the null space.
+///
+/// Besides the vector μ, [`TaskDynamics::coriolis`] gives the matrix
+/// C_x = J̄ᵀ C J̄ − Λ J̇ J̄ (m × m). C_x ẋ = μ when q̇_f = J̄ ẋ (no null-space
+/// velocity), and always when m = k; for m < k the null-space part of q̇_f
+/// only enters μ. When m = k, J̄ = J⁻¹, N = 0 and the terms are those of
+/// [`crate::operational_space()`]: Λ = D_x, C_x, p = G_x, F = F_x.
+///
+/// As there, D, C and G are the finger's whole dynamics when the finger is
+/// its own branch of a fixed palm (every built-in hand); otherwise they
+/// describe the finger with the other coordinates held.
+///
+/// Tasks with more rows than the finger has coordinates (m > k: a 6-D task
+/// on a 4-joint finger) have no Λ (J D⁻¹ Jᵀ has rank ≤ k < m) and are refused
+/// by [`TaskDynamics::new`].
+///
+/// Cost: [`TaskDynamics::new`] allocates every buffer (dynamic nalgebra
+/// matrices sized m × k, k × k, m × m and a 6 × nq Jacobian pair, since k and
+/// m are known only at run time); [`TaskDynamics::compute`] allocates
+/// nothing (Cholesky factorisations and solves in place, no inverse of J
+/// formed, no SVD).
 #[derive(Debug, Clone)]
 pub struct TaskDynamics {
     finger: String,
@@ -166,8 +166,8 @@ impl TaskDynamics {
     /// Errors: q, q̇, τ of wrong length or not finite; a model other than the
     /// one of [`TaskDynamics::new`] (coordinate count); D not positive definite
     /// (`Singular`, naming the finger); J rank-deficient (`Singular`, naming
-    /// the finger and the task, see [`RANK_TOLERANCE`]). On error the results
-    /// are unspecified.
+    /// the finger and the task: a pivot of Λ⁻¹ ≤ 10⁻¹² of its largest
+    /// diagonal entry). On error the results are unspecified.
     pub fn compute(
         &mut self,
         model: &Model,
@@ -221,7 +221,7 @@ impl TaskDynamics {
         }
 
         // D = L Lᵀ, W = D⁻¹ Jᵀ.
-        if cholesky_in_place(&mut self.d_factor, 0.0).is_err() {
+        if cholesky_relative(&mut self.d_factor, 0.0).is_err() {
             return Err(DynamicsError::Singular(format!(
                 "the mass matrix block D of finger `{}`",
                 self.finger
@@ -232,13 +232,13 @@ impl TaskDynamics {
                 self.d_inv_jt[(r, c)] = self.jacobian[(c, r)];
             }
         }
-        cholesky_solve_in_place(&self.d_factor, &mut self.d_inv_jt);
+        cholesky_solve_columns(&self.d_factor, &mut self.d_inv_jt);
 
         // Λ⁻¹ = J W, factorised; Λ = (Λ⁻¹)⁻¹ by solves against 1.
         self.lambda_factor
             .gemm(1.0, &self.jacobian, &self.d_inv_jt, 0.0);
         symmetrise(&mut self.lambda_factor);
-        if let Err(pivot) = cholesky_in_place(&mut self.lambda_factor, RANK_TOLERANCE) {
+        if let Err(pivot) = cholesky_relative(&mut self.lambda_factor, RANK_TOLERANCE) {
             return Err(DynamicsError::Singular(format!(
                 "the {} task Jacobian of finger `{}` is rank-deficient: J D⁻¹ Jᵀ has the \
                  Cholesky pivot {pivot:e} relative to its largest diagonal entry (≤ {:e})",
@@ -248,7 +248,7 @@ impl TaskDynamics {
             )));
         }
         self.mass.fill_with_identity();
-        cholesky_solve_in_place(&self.lambda_factor, &mut self.mass);
+        cholesky_solve_columns(&self.lambda_factor, &mut self.mass);
         symmetrise(&mut self.mass);
 
         // J̄ = W Λ.
@@ -352,51 +352,23 @@ impl TaskDynamics {
 /// A = L Lᵀ in place (lower triangle L, upper triangle zeroed). Fails with
 /// the relative pivot d / max diag(A) when a pivot d ≤ `tolerance` ·
 /// max diag(A) (or d is not finite).
-fn cholesky_in_place(a: &mut DMatrix<f64>, tolerance: f64) -> std::result::Result<(), f64> {
+fn cholesky_relative(a: &mut DMatrix<f64>, tolerance: f64) -> std::result::Result<(), f64> {
     let n = a.nrows();
     let scale = (0..n).map(|i| a[(i, i)]).fold(0.0, f64::max);
-    for j in 0..n {
-        let mut d = a[(j, j)];
-        for p in 0..j {
-            d -= a[(j, p)] * a[(j, p)];
+    cholesky_in_place(a.as_mut_slice(), n, tolerance * scale).map_err(|pivot| {
+        if scale > 0.0 {
+            pivot.value / scale
+        } else {
+            pivot.value
         }
-        if !(d.is_finite() && d > tolerance * scale && d > 0.0) {
-            return Err(if scale > 0.0 { d / scale } else { d });
-        }
-        let d = d.sqrt();
-        a[(j, j)] = d;
-        for i in (j + 1)..n {
-            let mut s = a[(i, j)];
-            for p in 0..j {
-                s -= a[(i, p)] * a[(j, p)];
-            }
-            a[(i, j)] = s / d;
-        }
-        for i in 0..j {
-            a[(i, j)] = 0.0;
-        }
-    }
-    Ok(())
+    })
 }
 
-/// X ← A⁻¹ X for A = L Lᵀ (L from [`cholesky_in_place`]), column by column.
-fn cholesky_solve_in_place(l: &DMatrix<f64>, x: &mut DMatrix<f64>) {
+/// X ← A⁻¹ X for A = L Lᵀ (L from [`cholesky_relative`]), column by column.
+fn cholesky_solve_columns(l: &DMatrix<f64>, x: &mut DMatrix<f64>) {
     let n = l.nrows();
-    for mut col in x.column_iter_mut() {
-        for i in 0..n {
-            let mut s = col[i];
-            for p in 0..i {
-                s -= l[(i, p)] * col[p];
-            }
-            col[i] = s / l[(i, i)];
-        }
-        for i in (0..n).rev() {
-            let mut s = col[i];
-            for p in (i + 1)..n {
-                s -= l[(p, i)] * col[p];
-            }
-            col[i] = s / l[(i, i)];
-        }
+    for column in x.as_mut_slice().chunks_exact_mut(n) {
+        cholesky_solve_in_place(l.as_slice(), n, column);
     }
 }
 

@@ -18,7 +18,8 @@ use hand_kinematics::{builtin, Model};
 use nalgebra::{DMatrix, DVector, Vector3};
 use serde_json::Value;
 
-/// The brief's tolerance; the agreement measured is printed by each test.
+/// Largest difference allowed from Pinocchio's values; the agreement
+/// measured is printed by each test.
 const TOL: f64 = 1e-9;
 
 /// `shared/models` beside the repository: the first ancestor of this crate
@@ -221,7 +222,7 @@ fn seed_hand_urdf_and_dh_model_match_pinocchio() {
     let path =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../hand-kinematics/models/seed_hand.urdf");
     check(&Model::from_urdf_file(&path).unwrap(), "seed_hand");
-    // The built-in D-H hand that the URDF was written from has the same
+    // The built-in D-H hand that the URDF describes has the same
     // rigid-body dynamics, and with its rotor armature matches Pinocchio
     // given the same armature.
     let hand = builtin::seed_hand().unwrap();

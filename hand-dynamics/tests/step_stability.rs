@@ -201,7 +201,7 @@ fn bound_predicts_stability_below_and_divergence_above() {
     }
 }
 
-/// The brief's case: seed_hand, PD k_p = 1 N·m/rad, k_d = 0.01 N·m·s/rad
+/// seed_hand under PD k_p = 1 N·m/rad, k_d = 0.01 N·m·s/rad
 /// with gravity compensation, RK4 at dt = 1 ms, reaches the set-point; the
 /// same hand without the armature diverges at that step.
 #[test]

@@ -3,7 +3,8 @@
 //! logger, fatal flag), the `catch_unwind` + logging wrapper every exported
 //! function runs in, instantiation and freeing, C array and string access,
 //! and the FMU-state functions. The two versions differ only in their
-//! logger callback ([`Sink`]) and their signatures; the status codes are the
+//! logger callback (a [`Sink`] each layer implements) and their signatures;
+//! the status codes are the
 //! same numbers in both (OK 0, Warning 1, Discard 2, Error 3, Fatal 4).
 
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
@@ -13,8 +14,6 @@ use std::sync::Mutex;
 
 use crate::engine::{FmuState, Instance};
 use crate::error::{invalid, FmuError, Result};
-use crate::fmi2::Fmi2Logger;
-use crate::fmi3::Fmi3LogMessage;
 use crate::log_categories::{self, Category};
 
 /// `fmi2OK` / `fmi3OK`.
@@ -24,21 +23,11 @@ pub(crate) const ERROR: c_int = 3;
 /// `fmi2Fatal` / `fmi3Fatal`.
 pub(crate) const FATAL: c_int = 4;
 
-/// The importer's logging callback of either version.
-pub(crate) enum Sink {
-    /// `fmi2CallbackLogger` (variadic; called with `"%s"` and the message)
-    /// and the instance name it is given.
-    Fmi2 {
-        /// The callback (NULL: nothing is logged).
-        logger: Option<Fmi2Logger>,
-        /// `instanceName` of fmi2Instantiate.
-        name: CString,
-    },
-    /// `fmi3LogMessageCallback`.
-    Fmi3 {
-        /// The callback (NULL: nothing is logged).
-        logger: Option<Fmi3LogMessage>,
-    },
+/// The importer's logging callback of one FMI version.
+pub(crate) trait Sink {
+    /// Passes `message` in `category` with `status` and the importer's
+    /// `environment` pointer to the callback (nothing when it is NULL).
+    fn log(&self, environment: *mut c_void, status: c_int, category: &CStr, message: &CStr);
 }
 
 /// The logger half of a component: where messages go, the importer's
@@ -46,7 +35,7 @@ pub(crate) enum Sink {
 /// on ([`crate::log_categories`]).
 pub(crate) struct Log {
     /// The callback.
-    pub sink: Sink,
+    pub sink: Box<dyn Sink>,
     /// `componentEnvironment` / `instanceEnvironment`.
     pub environment: *mut c_void,
     /// The [`Selection`] of categories sent to the logger.
@@ -55,62 +44,35 @@ pub(crate) struct Log {
 
 impl Log {
     /// A logger sending the [`log_categories::DEFAULT`] categories.
-    pub fn new(sink: Sink, environment: *mut c_void) -> Self {
+    pub(crate) fn new(sink: impl Sink + 'static, environment: *mut c_void) -> Self {
         Self {
-            sink,
+            sink: Box::new(sink),
             environment,
             categories: AtomicU32::new(log_categories::DEFAULT),
         }
     }
 
     /// Sends `message` (NUL bytes replaced) in `category` with `status`
-    /// when that category is on; FMI 2 gets the format `"%s"` and the
-    /// message as its argument, never the message as a format string.
+    /// when that category is on.
     ///
     /// Never called while the instance's engine lock is held ([`call`]):
     /// the importer's logger may call back into the same instance.
-    pub fn send(&self, status: c_int, category: Category, message: &str) {
+    pub(crate) fn send(&self, status: c_int, category: Category, message: &str) {
         if self.categories.load(Ordering::Relaxed) & category.bit() == 0 {
             return;
         }
         let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
         let category = CString::new(category.name()).unwrap_or_default();
-        match &self.sink {
-            Sink::Fmi2 {
-                logger: Some(logger),
-                name,
-            } => {
-                // SAFETY: the importer's fmi2CallbackLogger, called with
-                // valid NUL-terminated strings that outlive the call.
-                unsafe {
-                    logger(
-                        self.environment,
-                        name.as_ptr(),
-                        status,
-                        category.as_ptr(),
-                        c"%s".as_ptr(),
-                        text.as_ptr(),
-                    )
-                }
-            }
-            Sink::Fmi3 {
-                logger: Some(logger),
-            } => {
-                // SAFETY: the importer's fmi3LogMessageCallback with valid
-                // NUL-terminated strings.
-                unsafe { logger(self.environment, status, category.as_ptr(), text.as_ptr()) }
-            }
-            Sink::Fmi2 { logger: None, .. } | Sink::Fmi3 { logger: None } => {}
-        }
+        self.sink.log(self.environment, status, &category, &text);
     }
 
     /// Sends `message` as an error in category `logStatusError`.
-    pub fn error(&self, message: &str) {
+    pub(crate) fn error(&self, message: &str) {
         self.send(ERROR, Category::StatusError, message);
     }
 
     /// Sends `message` as fatal in category `logStatusFatal`.
-    pub fn fatal(&self, message: &str) {
+    pub(crate) fn fatal(&self, message: &str) {
         self.send(FATAL, Category::StatusFatal, message);
     }
 }

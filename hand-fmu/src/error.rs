@@ -9,7 +9,7 @@ use crate::engine::Mode;
 /// Everything that can go wrong in an FMU instance or while packaging one;
 /// every variant names the offending item. The ABI layers log the message
 /// and return an error status.
-#[derive(Debug, Error, Clone, PartialEq)]
+#[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum FmuError {
     /// A function called in a mode the FMI state machine does not allow.
@@ -31,13 +31,24 @@ pub enum FmuError {
         /// Why it is rejected.
         reason: String,
     },
-    /// The packaged model or its resources could not be read.
+    /// The packaged model or its resources cannot be used (a bad URI, a
+    /// library that is not found, an invalid packaged model).
     #[error("resource `{path}`: {message}")]
     Resource {
         /// File or URI.
         path: String,
         /// What failed.
         message: String,
+    },
+    /// A file of the FMU or of its resources could not be read, written,
+    /// archived or parsed.
+    #[error("resource `{path}`: {source}")]
+    ResourceAccess {
+        /// The file (or `fmu archive`, `model.json`).
+        path: String,
+        /// The I/O, zip or JSON error.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
     },
     /// A function this FMU does not implement.
     #[error("{0} is not supported by this FMU")]

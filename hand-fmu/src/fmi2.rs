@@ -17,7 +17,7 @@
 //! version-neutral half (component, wrapper, arrays, FMU states) is in
 //! `crate::abi`.
 
-use std::ffi::{c_char, c_int, c_uint, c_void, CString};
+use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
 
 use crate::abi::{self, call, text, Log, Sink};
 use crate::engine::Instance;
@@ -61,6 +61,35 @@ pub type Fmi2Logger = unsafe extern "C" fn(
     message: *const c_char,
     ...
 );
+
+/// `fmi2CallbackLogger` (variadic; called with `"%s"` and the message as
+/// its argument, never the message as a format string) and the instance
+/// name it is given.
+pub(crate) struct Fmi2Sink {
+    /// The callback (NULL: nothing is logged).
+    pub(crate) logger: Option<Fmi2Logger>,
+    /// `instanceName` of fmi2Instantiate.
+    pub(crate) name: CString,
+}
+
+impl Sink for Fmi2Sink {
+    fn log(&self, environment: *mut c_void, status: c_int, category: &CStr, message: &CStr) {
+        if let Some(logger) = self.logger {
+            // SAFETY: the importer's fmi2CallbackLogger, called with valid
+            // NUL-terminated strings that outlive the call.
+            unsafe {
+                logger(
+                    environment,
+                    self.name.as_ptr(),
+                    status,
+                    category.as_ptr(),
+                    c"%s".as_ptr(),
+                    message.as_ptr(),
+                )
+            }
+        }
+    }
+}
 
 /// `fmi2CallbackFunctions`.
 #[repr(C)]
@@ -148,7 +177,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         Some(*functions)
     };
     let log = Log::new(
-        Sink::Fmi2 {
+        Fmi2Sink {
             logger: callbacks.and_then(|f| f.logger),
             name: CString::new(text(instance_name)).unwrap_or_default(),
         },

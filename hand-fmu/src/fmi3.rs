@@ -9,7 +9,7 @@
 //! [`std::panic::catch_unwind`] and an instance is guarded by a mutex (the
 //! shared half is `crate::abi`).
 
-use std::ffi::{c_char, c_int, c_void};
+use std::ffi::{c_char, c_int, c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use crate::abi::{self, call, text, Log, Sink};
@@ -28,6 +28,22 @@ pub type Fmi3LogMessage = unsafe extern "C" fn(
     category: *const c_char,
     message: *const c_char,
 );
+
+/// `fmi3LogMessageCallback`.
+pub(crate) struct Fmi3Sink {
+    /// The callback (NULL: nothing is logged).
+    pub(crate) logger: Option<Fmi3LogMessage>,
+}
+
+impl Sink for Fmi3Sink {
+    fn log(&self, environment: *mut c_void, status: c_int, category: &CStr, message: &CStr) {
+        if let Some(logger) = self.logger {
+            // SAFETY: the importer's fmi3LogMessageCallback with valid
+            // NUL-terminated strings.
+            unsafe { logger(environment, status, category.as_ptr(), message.as_ptr()) }
+        }
+    }
+}
 
 /// `fmi3DependencyKind` (a C enum, passed as an int).
 pub type Fmi3DependencyKind = c_int;
@@ -131,7 +147,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     _intermediate_update: Fmi3IntermediateUpdateCallback,
 ) -> *mut c_void {
     let log = Log::new(
-        Sink::Fmi3 {
+        Fmi3Sink {
             logger: log_message,
         },
         instance_environment,
@@ -160,7 +176,7 @@ fn refuse_instantiation(
     what: &str,
 ) -> *mut c_void {
     let log = Log::new(
-        Sink::Fmi3 {
+        Fmi3Sink {
             logger: log_message,
         },
         env,

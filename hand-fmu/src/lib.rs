@@ -17,10 +17,29 @@
 //! -o X.fmu` (the CLI) builds an FMU; the binary `dexhand-fmu-reference`
 //! writes the Rust `Simulator` trajectory an FMU must reproduce
 //! (`scripts/fmu/check_fmus.sh` compares them).
+//!
+//! The engine runs without the C ABI, as an importer would drive it:
+//!
+//! ```
+//! use hand_fmu::{Controller, Instance, Package, Settings};
+//! let model = hand_kinematics::builtin::seed_finger()?;
+//! let package = Package::new(model, Settings::for_controller(Controller::None))?;
+//! let mut fmu = Instance::new(package)?;
+//! fmu.enter_initialization_mode()?;
+//! fmu.exit_initialization_mode()?;
+//! fmu.do_step(0.0, 0.01)?;
+//! let time = fmu.table().by_name("time").map(|v| v.value_reference);
+//! let mut t = [0.0];
+//! fmu.get_real(&[time.unwrap()], &mut t)?;
+//! assert!((t[0] - 0.01).abs() < 1e-12);
+//! # Ok::<(), hand_fmu::FmuError>(())
+//! ```
+
+#![warn(missing_docs)]
 
 mod abi;
 pub mod engine;
-pub mod error;
+mod error;
 pub mod fmi2;
 pub mod fmi3;
 pub mod log_categories;
@@ -29,7 +48,7 @@ pub mod package;
 #[cfg(test)]
 mod panic_tests;
 pub mod resources;
-pub mod settings;
+mod settings;
 
 pub use engine::{FmuState, Instance, Mode, VariableTable};
 pub use error::{FmuError, Result};

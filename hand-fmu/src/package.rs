@@ -72,20 +72,20 @@ pub fn fmu_bytes(package: &Package, binary: &[u8], version: FmiVersion) -> Resul
         ),
     ];
     let mut zip = ZipWriter::new(std::io::Cursor::new(Vec::new()));
-    let failed = |e: String| FmuError::Resource {
+    let failed = |e: zip::result::ZipError| FmuError::ResourceAccess {
         path: "fmu archive".into(),
-        message: e,
+        source: Box::new(e),
     };
     for (name, data, mode) in entries {
         let options = SimpleFileOptions::default()
             .compression_method(CompressionMethod::Deflated)
             .last_modified_time(DateTime::default())
             .unix_permissions(mode);
-        zip.start_file(name, options)
-            .map_err(|e| failed(e.to_string()))?;
-        zip.write_all(&data).map_err(|e| failed(e.to_string()))?;
+        zip.start_file(name, options).map_err(failed)?;
+        zip.write_all(&data)
+            .map_err(|e| failed(zip::result::ZipError::Io(e)))?;
     }
-    let cursor = zip.finish().map_err(|e| failed(e.to_string()))?;
+    let cursor = zip.finish().map_err(failed)?;
     Ok(cursor.into_inner())
 }
 
@@ -172,9 +172,9 @@ pub fn locate_library() -> Result<PathBuf> {
 }
 
 fn io(path: &Path, e: std::io::Error) -> FmuError {
-    FmuError::Resource {
+    FmuError::ResourceAccess {
         path: path.display().to_string(),
-        message: e.to_string(),
+        source: Box::new(e),
     }
 }
 

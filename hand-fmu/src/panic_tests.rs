@@ -17,14 +17,15 @@ use std::sync::Mutex;
 
 use hand_kinematics::builtin;
 
-use crate::abi::{self, Log, Sink};
+use crate::abi::{self, Log};
 use crate::engine::{Instance, VariableTable};
 use crate::fmi2::{
     fmi2DoStep, fmi2FreeFMUstate, fmi2FreeInstance, fmi2GetFMUstate, fmi2GetReal, Fmi2Logger,
+    Fmi2Sink,
 };
 use crate::fmi3::{
     fmi3EnterInitializationMode, fmi3ExitInitializationMode, fmi3FreeFMUState, fmi3FreeInstance,
-    fmi3GetFMUState, fmi3GetFloat64,
+    fmi3GetFMUState, fmi3GetFloat64, Fmi3Sink,
 };
 use crate::model_description::fmi2_guid;
 use crate::settings::{Controller, Package, Settings};
@@ -79,7 +80,7 @@ fn fmi2_log(messages: &Messages) -> Log {
     // logger for the calls the FMU makes (format "%s" + one string).
     let logger = unsafe { std::mem::transmute::<*const (), Fmi2Logger>(record2 as *const ()) };
     Log::new(
-        Sink::Fmi2 {
+        Fmi2Sink {
             logger: Some(logger),
             name: CString::new("finger").unwrap(),
         },
@@ -89,7 +90,7 @@ fn fmi2_log(messages: &Messages) -> Log {
 
 fn fmi3_log(messages: &Messages) -> Log {
     Log::new(
-        Sink::Fmi3 {
+        Fmi3Sink {
             logger: Some(record3),
         },
         messages as *const Messages as *mut c_void,

@@ -58,9 +58,9 @@ pub fn resource_directory(location: &str) -> Result<PathBuf> {
 pub fn load_package(location: &str) -> Result<Package> {
     let file = resource_directory(location)?.join(MODEL_FILE);
     let name = file.display().to_string();
-    let text = std::fs::read_to_string(&file).map_err(|e| FmuError::Resource {
+    let text = std::fs::read_to_string(&file).map_err(|e| FmuError::ResourceAccess {
         path: name.clone(),
-        message: e.to_string(),
+        source: Box::new(e),
     })?;
     Package::from_json(&text, &name)
 }

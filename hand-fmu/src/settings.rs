@@ -166,31 +166,29 @@ impl Package {
     /// or out-of-range indices) and the settings checked; `source` names
     /// the file in errors.
     pub fn from_json(text: &str, source: &str) -> Result<Self> {
-        let resource_error = |message: String| FmuError::Resource {
+        let package: Self = serde_json::from_str(text).map_err(|e| FmuError::ResourceAccess {
             path: source.into(),
-            message,
-        };
-        let package: Self =
-            serde_json::from_str(text).map_err(|e| resource_error(e.to_string()))?;
-        package
-            .model
-            .validate()
-            .map_err(|e| resource_error(format!("invalid model: {e}")))?;
+            source: Box::new(e),
+        })?;
+        package.model.validate().map_err(|e| FmuError::Resource {
+            path: source.into(),
+            message: format!("invalid model: {e}"),
+        })?;
         package.settings.check()?;
         Ok(package)
     }
 }
 
 fn json_error(e: serde_json::Error) -> FmuError {
-    FmuError::Resource {
+    FmuError::ResourceAccess {
         path: "model.json".into(),
-        message: e.to_string(),
+        source: Box::new(e),
     }
 }
 
 /// The model as a JSON value that reads back into the same model (infinite
 /// joint bounds are `null`, see `hand_kinematics::JointLimits`).
-pub fn model_to_json_value(model: &Model) -> Result<serde_json::Value> {
+pub(crate) fn model_to_json_value(model: &Model) -> Result<serde_json::Value> {
     serde_json::to_value(model).map_err(json_error)
 }
 

@@ -6,9 +6,9 @@
 //! prints why it is skipped.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use hand_kinematics::collision::{CollisionModel, CollisionOptions};
 use hand_kinematics::Pose;
 use hand_kinematics::{builtin, forward_kinematics, Data, Model, Shape};
+use hand_kinematics::{CollisionModel, CollisionOptions};
 use nalgebra::Vector3;
 use rand::SeedableRng;
 

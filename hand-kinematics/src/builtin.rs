@@ -5,6 +5,7 @@ use std::path::Path;
 use crate::error::{KinematicsError, Result};
 use crate::hand_file::HandFile;
 use crate::model::Model;
+#[cfg(feature = "urdf")]
 use crate::urdf::{UrdfLoad, UrdfOptions};
 
 /// Built-in model names and their hand files (embedded at compile time).
@@ -70,6 +71,7 @@ pub fn load(name_or_path: &str) -> Result<Model> {
     let path = Path::new(name_or_path);
     match path.extension().and_then(|e| e.to_str()) {
         Some("toml") | Some("json") => HandFile::from_path(path)?.to_model(),
+        #[cfg(feature = "urdf")]
         Some("urdf") => Model::from_urdf_file(path),
         _ => Err(unknown(name_or_path)),
     }
@@ -77,6 +79,7 @@ pub fn load(name_or_path: &str) -> Result<Model> {
 
 /// [`load`] with URDF options, returning the loader's warnings (meshes left
 /// out; always empty for built-in names and hand files).
+#[cfg(feature = "urdf")]
 pub fn load_with(name_or_path: &str, options: &UrdfOptions) -> Result<UrdfLoad> {
     let path = Path::new(name_or_path);
     if !BUILTIN_MODELS.iter().any(|(n, _)| *n == name_or_path)

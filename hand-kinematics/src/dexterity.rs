@@ -1,12 +1,4 @@
 //! Dexterity measures of a finger: η = 1/κ(J) and Yoshikawa manipulability.
-//!
-//! Both come from the singular values σ₁ ≥ … ≥ σ_r (r = min(m, n)) of the
-//! finger's m × n Jacobian, J restricted to the rows of a [`JacobianPart`]
-//! and to the finger's own coordinates (papers/001: "the dexterity measure η
-//! can be defined based on the condition number of the Jacobian").
-//!
-//! The singular value decomposition is nalgebra's and allocates: these are
-//! analysis functions (workspace maps, design studies), not hot-path calls.
 
 use nalgebra::{DMatrix, Matrix6xX};
 
@@ -28,6 +20,14 @@ pub enum JacobianPart {
 }
 
 /// Dexterity of a finger at one posture.
+///
+/// Both come from the singular values σ₁ ≥ … ≥ σ_r (r = min(m, n)) of the
+/// finger's m × n Jacobian, J restricted to the rows of a [`JacobianPart`]
+/// and to the finger's own coordinates (papers/001: "the dexterity measure η
+/// can be defined based on the condition number of the Jacobian").
+///
+/// The singular value decomposition is nalgebra's and allocates: these are
+/// analysis functions (workspace maps, design studies), not hot-path calls.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Dexterity {
     /// σ₁ ≥ … ≥ σ_r, the r = min(m, n) singular values of the m × n Jacobian.

@@ -4,26 +4,37 @@ use thiserror::Error;
 
 /// Everything that can go wrong when building a hand model or running a
 /// kinematic algorithm on user input. Every variant names the offending item.
-#[derive(Debug, Error, Clone, PartialEq)]
+#[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum KinematicsError {
     /// A vector or matrix argument has the wrong size.
     #[error("{what} has length {got}, expected {expected}")]
     DimensionMismatch {
+        /// The argument.
         what: String,
+        /// The length it must have.
         expected: usize,
+        /// The length it has.
         got: usize,
     },
     /// An input contains NaN or an infinity.
     #[error("{what} is not finite (entry {index} = {value})")]
     NonFinite {
+        /// The argument.
         what: String,
+        /// The first entry that is not finite.
         index: usize,
+        /// Its value.
         value: f64,
     },
     /// A numeric parameter is outside its admissible range.
     #[error("{what} is invalid: {reason}")]
-    InvalidParameter { what: String, reason: String },
+    InvalidParameter {
+        /// The parameter.
+        what: String,
+        /// Why it is refused.
+        reason: String,
+    },
     /// A joint name that the model does not have.
     #[error("unknown joint `{0}`")]
     UnknownJoint(String),
@@ -32,16 +43,36 @@ pub enum KinematicsError {
     UnknownFrame(String),
     /// A frame index past the end of the model's frames.
     #[error("frame index {index} out of range (the model has {count} frames)")]
-    FrameIndexOutOfRange { index: usize, count: usize },
+    FrameIndexOutOfRange {
+        /// The index asked for.
+        index: usize,
+        /// The number of frames of the model.
+        count: usize,
+    },
     /// Two items share a name that must be unique.
     #[error("duplicate {kind} name `{name}`")]
-    DuplicateName { kind: &'static str, name: String },
+    DuplicateName {
+        /// What is named (`joint`, `frame`, …).
+        kind: &'static str,
+        /// The name.
+        name: String,
+    },
     /// A URDF joint names a parent link that does not exist.
     #[error("joint `{joint}` names unknown parent link `{link}`")]
-    UnknownParentLink { joint: String, link: String },
+    UnknownParentLink {
+        /// The joint.
+        joint: String,
+        /// The link it names.
+        link: String,
+    },
     /// A URDF joint names a child link that does not exist.
     #[error("joint `{joint}` names unknown child link `{link}`")]
-    UnknownChildLink { joint: String, link: String },
+    UnknownChildLink {
+        /// The joint.
+        joint: String,
+        /// The link it names.
+        link: String,
+    },
     /// The links of a URDF do not form a tree.
     #[error("the kinematic graph is not a tree: {0}")]
     NotATree(String),
@@ -50,32 +81,67 @@ pub enum KinematicsError {
     Cycle(String),
     /// A coupling (mimic) names a leader joint that does not exist.
     #[error("joint `{joint}` mimics missing joint `{leader}`")]
-    MimicOfMissingJoint { joint: String, leader: String },
+    MimicOfMissingJoint {
+        /// The coupled joint.
+        joint: String,
+        /// The leader it names.
+        leader: String,
+    },
     /// A coupling chain refers back to itself.
     #[error("joint `{0}` is part of a circular mimic chain")]
     CircularMimic(String),
     /// A D-H table or hand file names a unit we do not know.
     #[error("{item}: unknown {quantity} unit `{unit}` (expected one of {expected})")]
     BadUnit {
+        /// The entry carrying the unit.
         item: String,
+        /// The quantity (`length`, `angle`).
         quantity: &'static str,
+        /// The unit written.
         unit: String,
+        /// The units accepted.
         expected: &'static str,
     },
-    /// A file could not be parsed.
+    /// Text that our own readers (OBJ and STL meshes, hand-file
+    /// quantities, trajectories) reject.
     #[error("cannot parse {source_name}: {message}")]
     Parse {
+        /// The file or entry parsed.
         source_name: String,
+        /// What is wrong with it (with the line where there is one).
         message: String,
     },
-    /// A file could not be read.
-    #[error("cannot read {path}: {message}")]
-    Io { path: String, message: String },
+    /// Text that a third-party parser rejects: TOML or JSON of a hand file,
+    /// URDF XML, JSON of a trajectory.
+    #[error("cannot parse {source_name}: {source}")]
+    Syntax {
+        /// The file or text parsed.
+        source_name: String,
+        /// The parser's error (with line and column where it gives them).
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
+    /// A file could not be read or written.
+    #[error("cannot access {what} `{path}`: {source}")]
+    Io {
+        /// What the file is (`URDF file`, `mesh of link `a``).
+        what: String,
+        /// Its path (or name, for a mesh that is not found).
+        path: String,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
     /// A model name that is neither built in nor a readable file.
     #[error(
         "unknown model `{name}`: not a built-in model ({builtins}) nor a .urdf/.toml/.json file"
     )]
-    UnknownModel { name: String, builtins: String },
+    UnknownModel {
+        /// The name asked for.
+        name: String,
+        /// The built-in models, comma-separated.
+        builtins: String,
+    },
     /// A collision or kinematics query about something the model lacks.
     #[error("{0}")]
     Unsupported(String),
@@ -85,7 +151,7 @@ pub enum KinematicsError {
 pub type Result<T> = std::result::Result<T, KinematicsError>;
 
 /// Checks that every entry of `values` is finite.
-pub fn check_finite(what: &str, values: &[f64]) -> Result<()> {
+pub(crate) fn check_finite(what: &str, values: &[f64]) -> Result<()> {
     match values.iter().position(|v| !v.is_finite()) {
         Some(index) => Err(KinematicsError::NonFinite {
             what: what.to_string(),
@@ -97,7 +163,7 @@ pub fn check_finite(what: &str, values: &[f64]) -> Result<()> {
 }
 
 /// Checks that `got == expected` for an argument called `what`.
-pub fn check_len(what: &str, expected: usize, got: usize) -> Result<()> {
+pub(crate) fn check_len(what: &str, expected: usize, got: usize) -> Result<()> {
     if expected == got {
         Ok(())
     } else {

@@ -1,37 +1,12 @@
 //! What a finger is, where its tip goes, and how to move a tip.
-//!
-//! **The rule** (applied by the URDF loader, [`crate::Model::from_urdf_str`]):
-//!
-//! - After fixed joints are merged, every *body* is the child link of a
-//!   movable joint plus the links hung on it by fixed joints. A **finger** is
-//!   the chain from the base to a *leaf body*: a body that carries no other
-//!   movable joint. So a finger always contains a movable joint, and a
-//!   wrist's bodies (which carry the palm and its fingers) end no finger.
-//! - Links hung on the base by fixed joints only (an `ee_link`, an `imu`
-//!   sensor frame on the palm), and leaf links on fixed joints of a body that
-//!   goes on into further movable joints (a sensor on a middle phalanx), are
-//!   **frames, not fingers** ([`FrameKind::Operational`]).
-//! - **Tip link**: the leaf links merged into the leaf body through fixed
-//!   joints (a fixed child link past the last movable joint) are the
-//!   candidates. The first (depth-first, children in file order) whose name
-//!   contains `tip` (any case) is the tip; failing that, the one farthest
-//!   from the body origin. The finger is named after the tip link without a
-//!   trailing `_tip_head` or `_tip`.
-//! - **Estimated tip** (no such link): the tip is put at the far end of the
-//!   distal body's geometry along the finger, flagged
-//!   [`crate::Finger::tip_estimated`], in a new frame `<distal link>_tip` (or
-//!   `<distal link>_estimated_tip` when that name is taken) on the distal body,
-//!   with the body's orientation; see [`estimate_tip`] for the exact point.
-//!   The geometry is the body's collision geometry, or, when it has none,
-//!   its `<visual>` geometry. With no geometry at all the tip is the distal
-//!   link's own frame (the last joint's axis), still flagged as estimated.
-//!
-//! [`Model::set_fingertip`] overrides either choice.
 
-use nalgebra::{Point3, Vector3};
+#[cfg(feature = "urdf")]
+use nalgebra::Point3;
+use nalgebra::Vector3;
 
 use crate::error::{check_finite, KinematicsError, Result};
 use crate::frame::{Frame, FrameKind};
+#[cfg(feature = "urdf")]
 use crate::geometry::Shape;
 use crate::model::Model;
 use crate::Pose;
@@ -53,7 +28,11 @@ use crate::Pose;
 ///
 /// `None` when there is no shape or no direction (both vectors shorter than
 /// 1e-9).
-pub fn estimate_tip(shapes: &[(Pose, &Shape)], fallback: Vector3<f64>) -> Option<Vector3<f64>> {
+#[cfg(feature = "urdf")]
+pub(crate) fn estimate_tip(
+    shapes: &[(Pose, &Shape)],
+    fallback: Vector3<f64>,
+) -> Option<Vector3<f64>> {
     if shapes.is_empty() {
         return None;
     }
@@ -83,6 +62,7 @@ pub fn estimate_tip(shapes: &[(Pose, &Shape)], fallback: Vector3<f64>) -> Option
 
 /// The centre of a shape in its own frame: the origin for primitives, the
 /// mean of the vertices for a hull.
+#[cfg(feature = "urdf")]
 fn shape_centre(shape: &Shape) -> Point3<f64> {
     match shape {
         Shape::ConvexHull { vertices } if !vertices.is_empty() => Point3::from(
@@ -93,6 +73,7 @@ fn shape_centre(shape: &Shape) -> Point3<f64> {
 }
 
 /// sign(x) with sign(0) = 0.
+#[cfg(feature = "urdf")]
 fn sign(x: f64) -> f64 {
     if x > 0.0 {
         1.0
@@ -104,6 +85,7 @@ fn sign(x: f64) -> f64 {
 }
 
 /// The point of `shape` (own frame) that maximises u·x, for a unit `u`.
+#[cfg(feature = "urdf")]
 fn support_point(shape: &Shape, u: &Vector3<f64>) -> Point3<f64> {
     match shape {
         Shape::Cuboid { half_extents } => Point3::new(

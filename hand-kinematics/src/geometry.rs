@@ -10,15 +10,34 @@ use serde::{Deserialize, Serialize};
 pub enum Shape {
     /// Capsule: the points within `radius` of the segment from
     /// (0, 0, −half_length) to (0, 0, +half_length).
-    Capsule { half_length: f64, radius: f64 },
+    Capsule {
+        /// Half the length of the axis segment (m).
+        half_length: f64,
+        /// Distance of the surface from the segment (m).
+        radius: f64,
+    },
     /// Box with half edge lengths `half_extents`, centred at the origin.
-    Cuboid { half_extents: Vector3<f64> },
+    Cuboid {
+        /// Half the edge lengths along x, y, z (m).
+        half_extents: Vector3<f64>,
+    },
     /// Sphere centred at the origin.
-    Sphere { radius: f64 },
+    Sphere {
+        /// Radius (m).
+        radius: f64,
+    },
     /// Cylinder along local z from −half_length to +half_length.
-    Cylinder { half_length: f64, radius: f64 },
+    Cylinder {
+        /// Half the length along z (m).
+        half_length: f64,
+        /// Radius (m).
+        radius: f64,
+    },
     /// Convex hull of the given vertices (meshes are loaded as their hull).
-    ConvexHull { vertices: Vec<Point3<f64>> },
+    ConvexHull {
+        /// The points whose hull is the shape, in the shape frame (m).
+        vertices: Vec<Point3<f64>>,
+    },
 }
 
 /// One collision shape rigidly attached to a body.
@@ -36,7 +55,8 @@ pub struct Geometry {
 
 /// A capsule of `radius` around the segment from body point `a` to `b`, as a
 /// shape and its placement. A zero-length segment gives a sphere.
-pub fn capsule_between(a: Vector3<f64>, b: Vector3<f64>, radius: f64) -> (Pose, Shape) {
+#[cfg(feature = "hand-files")]
+pub(crate) fn capsule_between(a: Vector3<f64>, b: Vector3<f64>, radius: f64) -> (Pose, Shape) {
     let seg = b - a;
     let length = seg.norm();
     let center = (a + b) * 0.5;

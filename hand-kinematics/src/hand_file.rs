@@ -300,25 +300,26 @@ impl Units {
 impl HandFile {
     /// Parses a hand file from TOML text.
     pub fn from_toml_str(text: &str, source_name: &str) -> Result<Self> {
-        toml::from_str(text).map_err(|e| KinematicsError::Parse {
+        toml::from_str(text).map_err(|e| KinematicsError::Syntax {
             source_name: source_name.to_string(),
-            message: e.to_string(),
+            source: Box::new(e),
         })
     }
 
     /// Parses a hand file from JSON text.
     pub fn from_json_str(text: &str, source_name: &str) -> Result<Self> {
-        serde_json::from_str(text).map_err(|e| KinematicsError::Parse {
+        serde_json::from_str(text).map_err(|e| KinematicsError::Syntax {
             source_name: source_name.to_string(),
-            message: e.to_string(),
+            source: Box::new(e),
         })
     }
 
     /// Reads a `.toml` or `.json` hand file.
     pub fn from_path(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| KinematicsError::Io {
+        let text = std::fs::read_to_string(path).map_err(|source| KinematicsError::Io {
+            what: "hand file".into(),
             path: path.display().to_string(),
-            message: e.to_string(),
+            source,
         })?;
         let name = path.display().to_string();
         match path.extension().and_then(|e| e.to_str()) {

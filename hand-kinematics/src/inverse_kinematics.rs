@@ -1,25 +1,6 @@
 //! Inverse kinematics: damped least squares (Levenberg–Marquardt) with joint
 //! limits and several weighted targets at once.
-//!
-//! For targets t with weights w_t, position errors e_p = p*_t − p_t(q) and
-//! (full-pose targets) orientation errors e_o = log(R*_t R_t(q)ᵀ) (a world
-//! rotation vector), the solver minimises
-//!
-//! C(q) = ½ Σ_t w_t (‖e_p‖² + s² ‖e_o‖²),  q ∈ [lower, upper],
-//!
-//! with the orientation scale s = [`IkOptions::orientation_weight`] (m/rad).
-//! Each iteration forms the normal matrix and gradient from the frame
-//! Jacobians (6 × nq, world-aligned, couplings included),
-//!
-//! A = Σ_t w_t (J_vᵀ J_v + s² J_ωᵀ J_ω),  g = Σ_t w_t (J_vᵀ e_p + s² J_ωᵀ e_o),
-//!
-//! freezes the coordinates that sit on a limit with g pushing outwards, solves
-//! (A + μ I) Δq = g on the free ones (in-place Cholesky), limits ‖Δq‖ to
-//! [`IkOptions::max_step`], and projects q + Δq onto the limit box. The step
-//! is accepted when the cost falls; μ follows the gain ratio
-//! ρ = (C(q) − C(q + Δq)) / (Δqᵀ g − ½ Δqᵀ A Δq) (Madsen–Nielsen).
 
-mod cholesky;
 mod options;
 mod target;
 
@@ -28,6 +9,7 @@ use nalgebra::{DVector, Matrix6xX, Vector3};
 pub use options::{IkOptions, IkReport};
 pub use target::IkTarget;
 
+use crate::cholesky::{cholesky_in_place, cholesky_solve_in_place};
 use crate::data::Data;
 use crate::error::{check_len, KinematicsError, Result};
 use crate::forward_kinematics::forward_kinematics;
@@ -56,6 +38,24 @@ use crate::model::Model;
 ///     .unwrap();
 /// assert!(report.converged && report.max_position_error < 1e-9);
 /// ```
+///
+/// For targets t with weights w_t, position errors e_p = p*_t − p_t(q) and
+/// (full-pose targets) orientation errors e_o = log(R*_t R_t(q)ᵀ) (a world
+/// rotation vector), the solver minimises
+///
+/// C(q) = ½ Σ_t w_t (‖e_p‖² + s² ‖e_o‖²),  q ∈ [lower, upper],
+///
+/// with the orientation scale s = [`IkOptions::orientation_weight`] (m/rad).
+/// Each iteration forms the normal matrix and gradient from the frame
+/// Jacobians (6 × nq, world-aligned, couplings included),
+///
+/// A = Σ_t w_t (J_vᵀ J_v + s² J_ωᵀ J_ω),  g = Σ_t w_t (J_vᵀ e_p + s² J_ωᵀ e_o),
+///
+/// freezes the coordinates that sit on a limit with g pushing outwards, solves
+/// (A + μ I) Δq = g on the free ones (in-place Cholesky), limits ‖Δq‖ to
+/// [`IkOptions::max_step`], and projects q + Δq onto the limit box. The step
+/// is accepted when the cost falls; μ follows the gain ratio
+/// ρ = (C(q) − C(q + Δq)) / (Δqᵀ g − ½ Δqᵀ A Δq) (Madsen–Nielsen).
 #[derive(Debug, Clone)]
 pub struct IkSolver {
     nq: usize,
@@ -64,7 +64,7 @@ pub struct IkSolver {
     columns: Vec<usize>,
     /// A, n × n row by row.
     normal: Vec<f64>,
-    /// The Cholesky factor of the damped free block, n × n row by row.
+    /// The Cholesky factor of the damped free block, n × n column by column.
     factor: Vec<f64>,
     gradient: DVector<f64>,
     step: DVector<f64>,
@@ -106,7 +106,7 @@ impl IkSolver {
     }
 
     /// Moves `q` (warm start in, result out, length nq) to minimise the
-    /// weighted target cost inside the joint limits; see the module docs for
+    /// weighted target cost inside the joint limits; see [`IkSolver`] for
     /// the iteration. The start is first clamped into the limits, and the
     /// result never leaves them. Descent steps are only taken when they lower
     /// the cost and restarts are kept only when they end lower, so the result
@@ -375,26 +375,28 @@ impl IkSolver {
     fn damped_step(&mut self, mu: f64) -> bool {
         let n = self.nq;
         for i in 0..n {
-            let row = &mut self.factor[i * n..i * n + i + 1];
+            // Column i of the lower triangle (rows i..n); A is symmetric, so
+            // it is row i of the normal matrix from its diagonal on.
+            let column = &mut self.factor[i * n + i..(i + 1) * n];
             if self.free[i] {
-                row.copy_from_slice(&self.normal[i * n..i * n + i + 1]);
-                for (entry, free) in row.iter_mut().zip(&self.free) {
+                column.copy_from_slice(&self.normal[i * n + i..(i + 1) * n]);
+                for (entry, free) in column.iter_mut().zip(&self.free[i..]) {
                     if !free {
                         *entry = 0.0;
                     }
                 }
-                row[i] += mu;
+                column[0] += mu;
                 self.step[i] = self.gradient[i];
             } else {
-                row.fill(0.0);
-                row[i] = 1.0;
+                column.fill(0.0);
+                column[0] = 1.0;
                 self.step[i] = 0.0;
             }
         }
-        if !cholesky::factor_in_place(&mut self.factor, n) {
+        if cholesky_in_place(&mut self.factor, n, 0.0).is_err() {
             return false;
         }
-        cholesky::solve_in_place(&self.factor, n, self.step.as_mut_slice());
+        cholesky_solve_in_place(&self.factor, n, self.step.as_mut_slice());
         self.step.iter().all(|v| v.is_finite())
     }
 

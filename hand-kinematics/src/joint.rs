@@ -215,7 +215,7 @@ fn turned(r: &Rotation3<f64>, axis: &Unit<Vector3<f64>>, theta: f64) -> Rotation
 /// |r| ≤ π/4, sin r = r + r³ (S₁ + r² P(r²)), cos r = 1 − r²/2 + r⁴ Q(r²),
 /// and (sin x, cos x) = (s, c), (c, −s), (−s, −c), (−c, s) for n mod 4 = 0…3.
 #[inline]
-pub fn sin_cos(x: f64) -> (f64, f64) {
+pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     const TO_INT: f64 = 6_755_399_441_055_744.0; // 1.5 · 2⁵²
     const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
     const PIO2_1: f64 = f64::from_bits(0x3ff921fb54400000); // 1.57079632673412561417

@@ -16,34 +16,53 @@
 //! frame_jacobian(&model, &data, model.fingers()[1].tip_frame, &mut j).unwrap();
 //! ```
 
+#![warn(missing_docs)]
+
 /// A rigid transform: rotation matrix and translation (nalgebra's
 /// `IsometryMatrix3`), the pose type of every placement and world pose.
 pub type Pose = nalgebra::IsometryMatrix3<f64>;
 
+#[cfg(feature = "hand-files")]
 pub mod builtin;
-pub mod collision;
-pub mod compute_frame_jacobian;
-pub mod data;
-pub mod dexterity;
-pub mod dh;
-pub mod error;
-pub mod fingertip;
-pub mod forward_kinematics;
-pub mod frame;
-pub mod frame_jacobian;
-pub mod frame_jacobian_time_variation;
-pub mod geometry;
+mod cholesky;
+#[cfg(feature = "collision")]
+mod collision;
+mod compute_frame_jacobian;
+mod data;
+mod dexterity;
+mod dh;
+mod error;
+mod fingertip;
+mod forward_kinematics;
+mod frame;
+mod frame_jacobian;
+mod frame_jacobian_time_variation;
+mod geometry;
+#[cfg(feature = "hand-files")]
 pub mod hand_file;
-pub mod inertia;
-pub mod inverse_kinematics;
-pub mod joint;
-pub mod model;
+mod inertia;
+mod inverse_kinematics;
+mod joint;
+#[cfg(feature = "urdf")]
+pub mod mesh;
+mod model;
+#[cfg(feature = "urdf")]
 pub mod urdf;
-pub mod workspace;
+#[cfg(feature = "urdf")]
+mod urdf_writer;
+#[cfg(feature = "collision")]
+mod workspace;
 
+pub use cholesky::{cholesky_in_place, cholesky_solve_in_place, NonPositivePivot};
+#[cfg(feature = "collision")]
+pub use collision::{
+    default_pairs, shape_distance, ColliderId, ColliderLabel, CollisionModel, CollisionOptions,
+    CollisionReport, GeometryKey, PairDistance, Separation, TrajectoryContact, TrajectoryReport,
+};
 pub use compute_frame_jacobian::compute_frame_jacobian;
 pub use data::Data;
-pub use dh::{DhConvention, DhRow};
+pub use dexterity::{finger_dexterity, finger_jacobian, Dexterity, JacobianPart};
+pub use dh::{dh_chain_transform, DhConvention, DhRow};
 pub use error::{KinematicsError, Result};
 pub use forward_kinematics::{
     forward_kinematics, forward_kinematics_bodies, forward_kinematics_velocity, update_frame_poses,
@@ -52,29 +71,16 @@ pub use frame::{Finger, Frame, FrameKind};
 pub use frame_jacobian::frame_jacobian;
 pub use frame_jacobian_time_variation::frame_jacobian_time_variation;
 pub use geometry::{Geometry, Shape};
+#[cfg(feature = "hand-files")]
 pub use hand_file::HandFile;
 pub use inertia::LinkInertia;
+pub use inverse_kinematics::{IkOptions, IkReport, IkSolver, IkTarget};
 pub use joint::{Coupling, Joint, JointDynamics, JointKind, JointLimits};
 pub use model::{Coordinate, JointSpec, Model, ModelBuilder};
+#[cfg(feature = "urdf")]
 pub use urdf::{UrdfLoad, UrdfOptions};
-
-// Re-exports of the URDF loader.
-// (urdf)
-pub mod mesh;
-pub mod urdf_writer;
-
-// Re-exports of inverse kinematics, dexterity and workspace sampling.
-// (ik)
-pub use dexterity::{finger_dexterity, finger_jacobian, Dexterity, JacobianPart};
-pub use inverse_kinematics::{IkOptions, IkReport, IkSolver, IkTarget};
+#[cfg(feature = "collision")]
 pub use workspace::{sample_workspace, FingerWorkspace, WorkspaceOptions};
-
-// Re-exports of the collision queries.
-// (collision)
-pub use collision::{
-    default_pairs, shape_distance, ColliderId, ColliderLabel, CollisionModel, CollisionOptions,
-    CollisionReport, PairDistance, Separation, TrajectoryContact, TrajectoryReport,
-};
 
 /// The examples of the crate's README, compiled and run as doctests.
 #[doc = include_str!("../README.md")]

@@ -27,7 +27,7 @@
 //! - `<mimic joint multiplier offset>`: θ = multiplier · θ_leader + offset.
 //! - Frames: every link gets a frame named after it, at its (composed)
 //!   placement in its body. Fingers and their tips follow the rule of
-//!   [`crate::fingertip`]: one finger per leaf body (a body carrying no
+//!   [`crate::Finger`]: one finger per leaf body (a body carrying no
 //!   movable joint); its tip link is a fixed leaf link past the last movable
 //!   joint ([`FrameKind::Fingertip`]), or, without one, an estimated tip at
 //!   the far end of the distal geometry. Other leaf links on fixed joints
@@ -106,7 +106,7 @@ impl Model {
         Model::from_urdf_str_with(&xml, Some(&dir), &path.display().to_string(), options)
     }
 
-    /// Builds a model from URDF text (see the module documentation for the
+    /// Builds a model from URDF text (see [`crate::urdf`] for the
     /// mapping). `mesh_dir` is the directory that relative mesh file names
     /// (and the path part of `package://<pkg>/<path>`) are resolved against;
     /// `source_name` names the text in parse errors.
@@ -141,9 +141,9 @@ impl Model {
         source_name: &str,
         options: &UrdfOptions,
     ) -> Result<UrdfLoad> {
-        let robot = urdf_rs::read_from_string(xml).map_err(|e| KinematicsError::Parse {
+        let robot = urdf_rs::read_from_string(xml).map_err(|e| KinematicsError::Syntax {
             source_name: source_name.to_string(),
-            message: e.to_string(),
+            source: Box::new(e),
         })?;
         let name = if robot.name.is_empty() {
             source_name.to_string()
@@ -167,9 +167,10 @@ impl Model {
 /// The text of the URDF file at `path` and the directory its mesh names
 /// are resolved against (the file's own).
 fn read_urdf_file(path: &Path) -> Result<(String, PathBuf)> {
-    let xml = std::fs::read_to_string(path).map_err(|e| KinematicsError::Io {
+    let xml = std::fs::read_to_string(path).map_err(|source| KinematicsError::Io {
+        what: "URDF file".into(),
         path: path.display().to_string(),
-        message: e.to_string(),
+        source,
     })?;
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
@@ -296,7 +297,7 @@ impl Loader<'_> {
                 carries_joint[b] = true;
             }
         }
-        // The tip link of each leaf body (see `crate::fingertip`).
+        // The tip link of each leaf body (the rule of `Finger`).
         let mut tip_link: Vec<Option<usize>> = vec![None; nb];
         for (b, tip) in tip_link.iter_mut().enumerate() {
             if carries_joint[b] {
@@ -654,8 +655,9 @@ impl Loader<'_> {
         };
         let source = path.display().to_string();
         let bytes = std::fs::read(&path).map_err(|e| KinematicsError::Io {
+            what: format!("mesh `{filename}` of {what}"),
             path: source.clone(),
-            message: format!("mesh `{filename}` of {what}: {e}"),
+            source: e,
         })?;
         Ok((source, format, bytes))
     }
@@ -666,8 +668,9 @@ impl Loader<'_> {
     /// `A/<rest>` for the ancestors `A` of `mesh_dir` named `<pkg>`.
     fn resolve_mesh(&self, what: &str, filename: &str) -> Result<PathBuf> {
         let missing = |message: String| KinematicsError::Io {
+            what: format!("mesh of {what}"),
             path: filename.to_string(),
-            message: format!("mesh of {what}: {message}"),
+            source: std::io::Error::new(std::io::ErrorKind::NotFound, message),
         };
         if let Some(path) = filename.strip_prefix("file://") {
             return Ok(PathBuf::from(path));

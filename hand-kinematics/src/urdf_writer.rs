@@ -1,31 +1,5 @@
 //! URDF writing: any [`Model`] as a URDF 1.0 `<robot>` that
 //! [`Model::from_urdf_str`] (and Pinocchio, MuJoCo) read back.
-//!
-//! - One link per body (named `body_name`) plus the base link; each joint
-//!   with its `origin` (the placement, rpy by R = Rz(yaw) Ry(pitch) Rx(roll)),
-//!   `axis`, `limit` (velocity and effort included), `dynamics` (damping,
-//!   friction; URDF has no armature, which is dropped).
-//! - Revolute joints with both position limits infinite are `continuous`;
-//!   other infinite bounds are written as ±`f64::MAX`, which the loader
-//!   reads back as ±∞ (URDF 1.0 has no way to say "unbounded").
-//! - Couplings as `<mimic>`: with θ_f = r_f q + o_f and the coordinate's
-//!   leader θ_l = r_l q + o_l, θ_f = (r_f / r_l) θ_l + (o_f − (r_f / r_l) o_l).
-//! - Inertials at the centre of mass with rpy = 0 (the tensor is written in
-//!   body axes).
-//! - Collision shapes: box, cylinder, sphere, `<capsule>` (urdf-rs reads it;
-//!   urdfdom-based tools such as Pinocchio 4.1 skip such collisions with an
-//!   error message but load the kinematics and inertias), and convex hulls
-//!   as meshes `meshes/<k>_<name>.obj` whose files
-//!   [`Model::urdf_mesh_files`] gives and [`Model::write_urdf`] writes.
-//! - Frames other than a body's own frame (fingertips, operational frames,
-//!   merged links) as massless links on fixed joints `<frame>_joint`. The
-//!   loader gives them back as fingertip frames when they are leaves of a
-//!   moving body and as body frames otherwise (an operational frame's kind
-//!   is not kept).
-//!
-//! Numbers are written in the shortest decimal form that reads back to the
-//! same `f64`, so a model survives the round trip up to the rounding of the
-//! rotation ↔ rpy conversion (≈ 1e-16).
 
 use crate::Pose;
 use quick_xml::escape::escape;
@@ -43,9 +17,8 @@ use crate::mesh::obj_from_vertices;
 use crate::model::Model;
 
 impl Model {
-    /// This model as URDF 1.0 text (see the module documentation for the
-    /// mapping). Errors: a frame whose link or joint name is already taken by
-    /// a body or joint ([`KinematicsError::DuplicateName`]), a coupling whose
+    /// This model as URDF 1.0 text (the mapping is below). Errors: a frame
+    /// whose link or joint name is already taken by a body or joint ([`KinematicsError::DuplicateName`]), a coupling whose
     /// leader has ratio 0 ([`KinematicsError::InvalidParameter`]).
     ///
     /// ```
@@ -55,6 +28,32 @@ impl Model {
     /// let back = Model::from_urdf_str(&urdf, None, "seed").unwrap();
     /// assert_eq!((back.nj(), back.nq()), (4, 3));
     /// ```
+    ///
+    /// - One link per body (named `body_name`) plus the base link; each joint
+    ///   with its `origin` (the placement, rpy by R = Rz(yaw) Ry(pitch) Rx(roll)),
+    ///   `axis`, `limit` (velocity and effort included), `dynamics` (damping,
+    ///   friction; URDF has no armature, which is dropped).
+    /// - Revolute joints with both position limits infinite are `continuous`;
+    ///   other infinite bounds are written as ±`f64::MAX`, which the loader
+    ///   reads back as ±∞ (URDF 1.0 has no way to say "unbounded").
+    /// - Couplings as `<mimic>`: with θ_f = r_f q + o_f and the coordinate's
+    ///   leader θ_l = r_l q + o_l, θ_f = (r_f / r_l) θ_l + (o_f − (r_f / r_l) o_l).
+    /// - Inertials at the centre of mass with rpy = 0 (the tensor is written in
+    ///   body axes).
+    /// - Collision shapes: box, cylinder, sphere, `<capsule>` (urdf-rs reads it;
+    ///   urdfdom-based tools such as Pinocchio 4.1 skip such collisions with an
+    ///   error message but load the kinematics and inertias), and convex hulls
+    ///   as meshes `meshes/<k>_<name>.obj` whose files
+    ///   [`Model::urdf_mesh_files`] gives and [`Model::write_urdf`] writes.
+    /// - Frames other than a body's own frame (fingertips, operational frames,
+    ///   merged links) as massless links on fixed joints `<frame>_joint`. The
+    ///   loader gives them back as fingertip frames when they are leaves of a
+    ///   moving body and as body frames otherwise (an operational frame's kind
+    ///   is not kept).
+    ///
+    /// Numbers are written in the shortest decimal form that reads back to the
+    /// same `f64`, so a model survives the round trip up to the rounding of the
+    /// rotation ↔ rpy conversion (≈ 1e-16).
     pub fn to_urdf_string(&self) -> Result<String> {
         self.check_urdf_names()?;
         let mut out = String::new();
@@ -173,9 +172,10 @@ impl Model {
     /// Writes [`Model::to_urdf_string`] to `path` and the
     /// [`Model::urdf_mesh_files`] beside it (creating `meshes/` if needed).
     pub fn write_urdf(&self, path: &Path) -> Result<()> {
-        let io = |p: &Path, e: std::io::Error| KinematicsError::Io {
+        let io = |p: &Path, source: std::io::Error| KinematicsError::Io {
+            what: "URDF output".into(),
             path: p.display().to_string(),
-            message: e.to_string(),
+            source,
         };
         let text = self.to_urdf_string()?;
         let dir = path.parent().unwrap_or(Path::new("."));
@@ -343,7 +343,7 @@ fn origin(pose: &Pose) -> String {
 /// product reproduces R to rounding even near pitch = ±π/2: pitch =
 /// atan2(−r₃₁, ‖(r₁₁, r₂₁)‖), yaw = atan2(r₂₁, r₁₁), and roll from the
 /// remainder M = Ry(pitch)ᵀ Rz(yaw)ᵀ R = Rx(roll).
-pub fn rpy(r: &Rotation3<f64>) -> Vector3<f64> {
+pub(crate) fn rpy(r: &Rotation3<f64>) -> Vector3<f64> {
     let m = r.matrix();
     let pitch = (-m[(2, 0)]).atan2(m[(0, 0)].hypot(m[(1, 0)]));
     let yaw = m[(1, 0)].atan2(m[(0, 0)]);

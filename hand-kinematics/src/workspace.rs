@@ -1,9 +1,4 @@
 //! Workspace sampling of each fingertip.
-//!
-//! Monte Carlo: postures q drawn uniformly in the joint limits (continuous
-//! coordinates within ±π, [`Model::random_configuration`]) from a seeded
-//! ChaCha8 generator, one forward kinematics pass per posture, and for every
-//! finger its tip position and its translational dexterity η.
 
 mod hull_volume;
 
@@ -78,6 +73,11 @@ pub struct FingerWorkspace {
 /// assert_eq!(ws[0].points.len(), 200);
 /// assert!(ws[0].hull_volume > 0.0);
 /// ```
+///
+/// Monte Carlo: postures q drawn uniformly in the joint limits (continuous
+/// coordinates within ±π, [`Model::random_configuration`]) from a seeded
+/// ChaCha8 generator, one forward kinematics pass per posture, and for every
+/// finger its tip position and its translational dexterity η.
 pub fn sample_workspace(
     model: &Model,
     data: &mut Data,

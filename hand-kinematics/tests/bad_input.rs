@@ -19,13 +19,9 @@ fn wrong_q_length_is_named() {
     let model = builtin::seed_hand().unwrap();
     let mut data = Data::new(&model);
     let err = forward_kinematics(&model, &mut data, &[0.0; 3]).unwrap_err();
-    assert_eq!(
-        err,
-        KinematicsError::DimensionMismatch {
-            what: "q".into(),
-            expected: 20,
-            got: 3
-        }
+    assert!(
+        matches!(&err, KinematicsError::DimensionMismatch { what, expected: 20, got: 3 } if what == "q"),
+        "{err}"
     );
     assert_eq!(err.to_string(), "q has length 3, expected 20");
 }
@@ -111,11 +107,13 @@ fn explicit_units_override_the_file_units() {
 }
 
 #[test]
-fn malformed_files_are_parse_errors() {
-    assert!(matches!(
-        HandFile::from_toml_str("name = [", "broken.toml"),
-        Err(KinematicsError::Parse { .. })
-    ));
+fn malformed_files_are_syntax_errors_caused_by_the_parser() {
+    let err = HandFile::from_toml_str("name = [", "broken.toml").unwrap_err();
+    assert!(
+        matches!(&err, KinematicsError::Syntax { source_name, .. } if source_name == "broken.toml")
+    );
+    let cause = std::error::Error::source(&err).expect("the TOML error as the source");
+    assert!(cause.downcast_ref::<toml::de::Error>().is_some(), "{cause}");
     let err = HandFile::from_toml_str(
         &seed_file().replacen("  d = 10", "  dd = 10", 1),
         "typo.toml",
@@ -125,10 +123,13 @@ fn malformed_files_are_parse_errors() {
         err.to_string().contains("typo.toml") && err.to_string().contains("dd"),
         "{err}"
     );
-    assert!(matches!(
-        HandFile::from_json_str("{\"name\": 3}", "x.json"),
-        Err(KinematicsError::Parse { .. })
-    ));
+    let err = HandFile::from_json_str("{\"name\": 3}", "x.json").unwrap_err();
+    assert!(matches!(err, KinematicsError::Syntax { .. }), "{err}");
+    let cause = std::error::Error::source(&err).expect("the JSON error as the source");
+    assert!(
+        cause.downcast_ref::<serde_json::Error>().is_some(),
+        "{cause}"
+    );
 }
 
 #[test]
@@ -155,12 +156,9 @@ fn couplings_to_missing_joints_and_circular_couplings_are_named() {
         .unwrap()
         .to_model()
         .unwrap_err();
-    assert_eq!(
-        err,
-        KinematicsError::MimicOfMissingJoint {
-            joint: "j1".into(),
-            leader: "ghost".into()
-        }
+    assert!(
+        matches!(&err, KinematicsError::MimicOfMissingJoint { joint, leader } if joint == "j1" && leader == "ghost"),
+        "{err}"
     );
     let text = seed_file()
         .replacen(
@@ -205,6 +203,12 @@ fn unknown_models_list_the_builtins() {
     assert!(err.to_string().contains("seed_hand"), "{err}");
     let err = builtin::load("/nonexistent/hand.toml").unwrap_err();
     assert!(matches!(err, KinematicsError::Io { .. }), "{err}");
+    let cause = std::error::Error::source(&err).expect("the I/O error as the source");
+    let io = cause
+        .downcast_ref::<std::io::Error>()
+        .expect("an io::Error");
+    assert_eq!(io.kind(), std::io::ErrorKind::NotFound);
+    assert!(err.to_string().contains("/nonexistent/hand.toml"), "{err}");
 }
 
 #[test]

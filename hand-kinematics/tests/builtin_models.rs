@@ -1,7 +1,7 @@
 //! The built-in models have the geometry their source papers state.
 
 use approx::assert_relative_eq;
-use hand_kinematics::dh::dh_chain_transform;
+use hand_kinematics::dh_chain_transform;
 use hand_kinematics::{builtin, forward_kinematics, Data, Model};
 use nalgebra::Vector3;
 

@@ -4,8 +4,8 @@
 
 use hand_kinematics::Pose;
 
-use hand_kinematics::collision::{CollisionModel, CollisionOptions};
 use hand_kinematics::{builtin, forward_kinematics, Data, Shape};
+use hand_kinematics::{CollisionModel, CollisionOptions};
 use nalgebra::{Point3, Vector3};
 use rand::SeedableRng;
 

@@ -3,7 +3,7 @@
 //! bounding-sphere gap, witnesses inside their shapes and d = ‖w_B − w_A‖.
 
 use approx::assert_relative_eq;
-use hand_kinematics::collision::shape_distance;
+use hand_kinematics::shape_distance;
 use hand_kinematics::Pose;
 use hand_kinematics::Shape;
 use nalgebra::{Point3, Rotation3, Translation3, Vector3};

@@ -6,11 +6,11 @@ use hand_kinematics::Pose;
 use std::collections::HashSet;
 
 use approx::assert_relative_eq;
-use hand_kinematics::collision::{
-    default_pairs, ColliderId, CollisionModel, CollisionOptions, CollisionReport,
-};
 use hand_kinematics::{
     builtin, forward_kinematics, Data, FrameKind, Geometry, JointSpec, Model, ModelBuilder, Shape,
+};
+use hand_kinematics::{
+    default_pairs, ColliderId, CollisionModel, CollisionOptions, CollisionReport,
 };
 use nalgebra::{DVector, Point3, Rotation3, Translation3, Vector3};
 use proptest::prelude::*;

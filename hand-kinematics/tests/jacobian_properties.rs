@@ -1,7 +1,7 @@
 //! Frame Jacobians and their time derivative against central finite
 //! differences of forward kinematics, on every built-in model and every frame.
 
-use hand_kinematics::dh::dh_chain_transform;
+use hand_kinematics::dh_chain_transform;
 use hand_kinematics::{
     builtin, forward_kinematics, forward_kinematics_velocity, frame_jacobian,
     frame_jacobian_time_variation, Data, Model,

@@ -30,11 +30,12 @@ fn unknown_parent_and_child_links() {
     ))
     .unwrap_err();
     assert_eq!(
-        err,
+        err.to_string(),
         KinematicsError::UnknownParentLink {
             joint: "j".into(),
             link: "ghost".into()
         }
+        .to_string()
     );
     let err = load(&format!(
         "<link name=\"a\"/>{}",
@@ -42,11 +43,12 @@ fn unknown_parent_and_child_links() {
     ))
     .unwrap_err();
     assert_eq!(
-        err,
+        err.to_string(),
         KinematicsError::UnknownChildLink {
             joint: "j".into(),
             link: "ghost".into()
         }
+        .to_string()
     );
 }
 
@@ -90,11 +92,12 @@ fn two_parents_several_roots_and_cycles() {
     assert!(matches!(&err, KinematicsError::Cycle(_)), "{err}");
     let err = load("<link name=\"a\"/><link name=\"a\"/>").unwrap_err();
     assert_eq!(
-        err,
+        err.to_string(),
         KinematicsError::DuplicateName {
             kind: "link",
             name: "a".into()
         }
+        .to_string()
     );
 }
 
@@ -139,11 +142,12 @@ fn mimic_of_a_missing_joint() {
     ))
     .unwrap_err();
     assert_eq!(
-        err,
+        err.to_string(),
         KinematicsError::MimicOfMissingJoint {
             joint: "j".into(),
             leader: "nobody".into()
         }
+        .to_string()
     );
 }
 
@@ -163,12 +167,17 @@ fn unsupported_joint_types_are_named() {
 }
 
 #[test]
-fn malformed_xml_is_a_parse_error() {
+fn malformed_xml_is_a_syntax_error_caused_by_the_urdf_parser() {
     let err = Model::from_urdf_str("<robot name=\"t\"><link name=\"a\">", None, "broken.urdf")
         .unwrap_err();
     assert!(
-        matches!(&err, KinematicsError::Parse { source_name, .. } if source_name == "broken.urdf"),
+        matches!(&err, KinematicsError::Syntax { source_name, .. } if source_name == "broken.urdf"),
         "{err}"
+    );
+    let cause = std::error::Error::source(&err).expect("the URDF parser's error as the source");
+    assert!(
+        cause.downcast_ref::<urdf_rs::UrdfError>().is_some(),
+        "{cause}"
     );
 }
 

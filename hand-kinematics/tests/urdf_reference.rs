@@ -8,13 +8,13 @@
 use hand_kinematics::Pose;
 use std::path::{Path, PathBuf};
 
-use hand_kinematics::dh::dh_chain_transform;
+use hand_kinematics::dh_chain_transform;
 use hand_kinematics::{builtin, forward_kinematics, Data, FrameKind, Model};
 use nalgebra::{Matrix3, Vector3};
 use serde_json::Value;
 
 /// Pose tolerance against the fixtures (m and rotation-matrix entries); the
-/// brief asks for 1e-9, the agreement measured is ≈ 2e-15.
+/// agreement measured is ≈ 2e-15.
 const POSE_TOL: f64 = 1e-12;
 
 /// `shared/models` beside the repository: the first ancestor of this crate

@@ -81,7 +81,13 @@ fn benches(c: &mut Criterion) {
     let we = nguyen_widrow(&arch_e, (0.0, 1.0), 1).expect("initial weights");
     let mut ge = nalgebra::DVector::zeros(arch_e.n_params());
     c.bench_function("mse_cost_gradient_12600x32_10_1", |b| {
-        b.iter(|| black_box(objective_e.cost_gradient(black_box(&we), &mut ge)))
+        b.iter(|| {
+            black_box(
+                objective_e
+                    .cost_gradient(black_box(&we), &mut ge)
+                    .expect("cost"),
+            )
+        })
     });
 
     let mut group = c.benchmark_group("training");

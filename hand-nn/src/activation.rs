@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 ///
 /// The source study uses `Sigmoid` in its hidden layer and a linear output.
 ///
-/// The sigmoid's e^(−n) is [`exp`] (branch-free, so batches of it compile
+/// The sigmoid's e^(−n) is a branch-free exponential (batches of it compile
 /// to SIMD code), within 2 ulp of the correctly rounded value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Activation {
@@ -89,7 +89,7 @@ const EXP_MIN: f64 = -745.133_219_101_941_1;
 /// Within 2 ulp of the correctly rounded e^x (checked against `f64::exp`
 /// in the tests).
 #[inline(always)]
-pub fn exp(x: f64) -> f64 {
+pub(crate) fn exp(x: f64) -> f64 {
     const LOG2_E: f64 = std::f64::consts::LOG2_E;
     // fdlibm's split of ln 2: 6.93147180369123816490e-1 and 1.90821492927058770002e-10.
     const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);

@@ -4,8 +4,9 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::error::Result;
+use crate::objective::Objective;
 use crate::optimiser::{
-    curvature_ok, minimise, Objective, OptimOptions, OptimResult, QuasiNewton, Validation,
+    curvature_ok, minimise, OptimOptions, OptimResult, QuasiNewton, Validation,
 };
 
 /// Dense inverse-Hessian approximation H ≈ ∇²C⁻¹ (n × n, O(n²) memory and

@@ -7,7 +7,7 @@ use rand_chacha::ChaCha8Rng;
 use crate::error::{NnError, Result};
 use crate::mlp::Architecture;
 
-/// Initial parameters (layout of [`crate::mlp`]) for `architecture` by the
+/// Initial parameters (layout of [`crate::Mlp`]) for `architecture` by the
 /// Nguyen–Widrow rule as MATLAB's `initnw` applies it, drawn from a
 /// `ChaCha8Rng` seeded with `seed`: the same seed gives the same vector bit
 /// for bit on every platform.

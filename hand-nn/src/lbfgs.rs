@@ -4,8 +4,9 @@
 use nalgebra::DVector;
 
 use crate::error::{NnError, Result};
+use crate::objective::Objective;
 use crate::optimiser::{
-    curvature_ok, minimise, Objective, OptimOptions, OptimResult, QuasiNewton, Validation,
+    curvature_ok, minimise, OptimOptions, OptimResult, QuasiNewton, Validation,
 };
 
 /// The last m pairs (sᵢ, yᵢ) in a ring buffer, preallocated.

@@ -6,14 +6,14 @@ use crate::error::{check_finite, check_len, NnError, Result};
 
 /// Relative threshold on |R_jj| / max |R_ii| below which Φ is declared rank
 /// deficient.
-pub const RANK_TOLERANCE: f64 = 1e-12;
+pub(crate) const RANK_TOLERANCE: f64 = 1e-12;
 
 /// Solves W = argmin ‖Y − Φ W‖_F for Φ (N×k, N ≥ k, full column rank) and
 /// Y (N×m) through the thin QR factorisation Φ = Q R: R W = Qᵀ Y, solved by
 /// back substitution. Never forms ΦᵀΦ, so the conditioning is κ(Φ), not κ(Φ)².
 ///
 /// Errors: size mismatch, non-finite entries, N < k, or a rank-deficient Φ
-/// (|R_jj| ≤ [`RANK_TOLERANCE`]·max|R_ii|).
+/// (|R_jj| ≤ 10⁻¹² max|R_ii|).
 pub fn least_squares(phi: &DMatrix<f64>, y: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     let (n_samples, k) = phi.shape();
     check_len("least-squares targets", "rows", n_samples, y.nrows())?;

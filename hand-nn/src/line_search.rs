@@ -6,7 +6,7 @@ use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{NnError, Result};
-use crate::optimiser::Objective;
+use crate::objective::Objective;
 
 /// Parameters of [`backtracking`]; the defaults are `srchbac`'s.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -97,7 +97,7 @@ pub struct LineSearchOutcome {
 ///    holding and the slope stays steep; the last Armijo point is accepted.
 ///    The doubled trials are evaluated into `x_trial`/`g_trial` and swapped
 ///    in when accepted, so returning to the last Armijo point after a failed
-///    doubling costs no evaluation (it used to be re-evaluated).
+///    doubling costs no evaluation.
 /// 3. Otherwise λ is reduced: first by the minimiser of the quadratic through
 ///    φ(0), φ′(0), φ(λ), λ_q = −φ′(0) λ² / (2 (φ(λ) − φ(0) − φ′(0) λ)); then by
 ///    the minimiser of the cubic through φ(0), φ′(0) and the last two trials
@@ -107,7 +107,7 @@ pub struct LineSearchOutcome {
 ///    Each new λ is clamped to [low_lim·λ, up_lim·λ]; a non-finite trial
 ///    cost or interpolant gives λ ← up_lim·λ.
 ///
-/// Returns `None` when backtracking goes below `min_step` (‖λ d‖ <
+/// Returns `Ok(None)` when backtracking goes below `min_step` (‖λ d‖ <
 /// min_step) or the evaluation budget is spent without an Armijo point;
 /// `x_new`/`g_new` then hold the last trial. `x_trial`/`g_trial` are
 /// scratch buffers of the same length (their contents on return are
@@ -124,10 +124,10 @@ pub fn backtracking<O: Objective + ?Sized>(
     g_new: &mut DVector<f64>,
     x_trial: &mut DVector<f64>,
     g_trial: &mut DVector<f64>,
-) -> Option<LineSearchOutcome> {
+) -> Result<Option<LineSearchOutcome>> {
     let d_norm = d.norm();
     if slope >= 0.0 || slope.is_nan() || d_norm <= 0.0 || !d_norm.is_finite() {
-        return None;
+        return Ok(None);
     }
     let lambda_max = options.max_step / d_norm;
     let mut evaluations = 0;
@@ -139,7 +139,7 @@ pub fn backtracking<O: Objective + ?Sized>(
     let armijo = |lambda: f64, f: f64| f.is_finite() && f <= f0 + options.alpha * lambda * slope;
 
     let mut lambda = lambda_max.min(1.0);
-    let mut f = eval(lambda, x_new, g_new);
+    let mut f = eval(lambda, x_new, g_new)?;
     evaluations += 1;
 
     if armijo(lambda, f) {
@@ -151,7 +151,7 @@ pub fn backtracking<O: Objective + ?Sized>(
             && evaluations < options.max_evaluations
         {
             let trial = (2.0 * lambda).min(lambda_max);
-            let ft = eval(trial, x_trial, g_trial);
+            let ft = eval(trial, x_trial, g_trial)?;
             evaluations += 1;
             if !armijo(trial, ft) {
                 break;
@@ -161,18 +161,18 @@ pub fn backtracking<O: Objective + ?Sized>(
             std::mem::swap(x_new, x_trial);
             std::mem::swap(g_new, g_trial);
         }
-        return Some(LineSearchOutcome {
+        return Ok(Some(LineSearchOutcome {
             step: accepted.0,
             cost: accepted.1,
             evaluations,
-        });
+        }));
     }
 
     // Backtracking phase.
     let mut prev: Option<(f64, f64)> = None;
     loop {
         if evaluations >= options.max_evaluations {
-            return None;
+            return Ok(None);
         }
         let candidate = match prev {
             _ if !f.is_finite() => f64::NAN,
@@ -185,18 +185,18 @@ pub fn backtracking<O: Objective + ?Sized>(
             options.up_lim * lambda
         };
         if next * d_norm < options.min_step {
-            return None;
+            return Ok(None);
         }
         prev = Some((lambda, f));
         lambda = next;
-        f = eval(lambda, x_new, g_new);
+        f = eval(lambda, x_new, g_new)?;
         evaluations += 1;
         if armijo(lambda, f) {
-            return Some(LineSearchOutcome {
+            return Ok(Some(LineSearchOutcome {
                 step: lambda,
                 cost: f,
                 evaluations,
-            });
+            }));
         }
     }
 }
@@ -265,6 +265,7 @@ mod tests {
             &mut xt,
             &mut gt,
         )
+        .unwrap()
         .unwrap();
         assert!((out.step - 0.3).abs() < 1e-14, "{out:?}");
         assert_eq!(out.evaluations, 2);
@@ -288,6 +289,7 @@ mod tests {
         let out = backtracking(
             &mut obj, &x, 100.0, &d, -20.0, &opts, &mut xn, &mut gn, &mut xt, &mut gt,
         )
+        .unwrap()
         .unwrap();
         assert_eq!(out.step, 16.0);
         assert_eq!(xn[0], 16.0);
@@ -300,6 +302,7 @@ mod tests {
         let out = backtracking(
             &mut obj, &x, 100.0, &d, -20.0, &capped, &mut xn, &mut gn, &mut xt, &mut gt,
         )
+        .unwrap()
         .unwrap();
         // λ_max = 3: 1 → 2 → min(4, 3) = 3, and the extension stops at the bound.
         assert_eq!(out.step, 3.0);
@@ -319,11 +322,13 @@ mod tests {
         assert!(backtracking(
             &mut obj, &x, 0.0, &d, 1.0, &opts, &mut xn, &mut gn, &mut xt, &mut gt
         )
+        .unwrap()
         .is_none());
         // A wrong (too negative) slope: no step ever satisfies Armijo.
         assert!(backtracking(
             &mut obj, &x, 0.0, &d, -1.0, &opts, &mut xn, &mut gn, &mut xt, &mut gt
         )
+        .unwrap()
         .is_none());
     }
 }

@@ -1,32 +1,11 @@
 //! Feed-forward multilayer perceptron: architecture, forward pass and the
 //! analytic (back-propagation) gradient of the mean squared error.
-//!
-//! # Parameter layout
-//!
-//! All weights and biases live in one flat vector w ∈ ℝᴾ so that the
-//! optimisers only see a function `w ↦ (C(w), ∇C(w))`. Layer l (l = 1 … L,
-//! the last one being the output layer) maps a⁽ˡ⁻¹⁾ ∈ ℝ^{n_{l−1}} to
-//! a⁽ˡ⁾ = f_l(W⁽ˡ⁾ a⁽ˡ⁻¹⁾ + b⁽ˡ⁾) ∈ ℝ^{n_l}, with a⁽⁰⁾ = x. Its block in w is
-//! `W⁽ˡ⁾` row by row (the n_{l−1} incoming weights of neuron 1, then of
-//! neuron 2, …) followed by `b⁽ˡ⁾`, so P = Σ_l n_l (n_{l−1} + 1).
-//!
-//! # Cost
-//!
-//! C(w) = 1/(N·m) · Σ_{s=1}^{N} Σ_{k=1}^{m} (y_k(x_s; w) − t_{sk})², the plain
-//! mean of the squared errors over all N samples and m outputs, **without**
-//! a factor ½ (MATLAB's `mse` performance). Its gradient is
-//! ∇C = 2/(N·m) · Σ_s Σ_k (y_k − t_{sk}) ∂y_k/∂w, computed by
-//! back-propagation: δ⁽ᴸ⁾ = 2/(N·m) (y − t) ⊙ f_L′, δ⁽ˡ⁻¹⁾ = (W⁽ˡ⁾ᵀ δ⁽ˡ⁾) ⊙
-//! f_{l−1}′, ∂C/∂W⁽ˡ⁾ = Σ_s δ⁽ˡ⁾ a⁽ˡ⁻¹⁾ᵀ, ∂C/∂b⁽ˡ⁾ = Σ_s δ⁽ˡ⁾.
-//! [`MseObjective`] (in [`crate::mse_objective`]) evaluates both over a
-//! whole data set, block by block of rows.
 
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use crate::activation::Activation;
 use crate::error::{check_finite, check_len, NnError, Result};
-pub use crate::mse_objective::MseObjective;
 
 /// One layer: its number of neurons and their transfer function.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -234,8 +213,28 @@ fn forward_unchecked(
 }
 
 /// A multilayer perceptron: an [`Architecture`] and its flat parameter vector
-/// (layout in the [module docs](self)). It works in whatever units its inputs
+/// (layout below). It works in whatever units its inputs
 /// and targets have; [`crate::TrainedMlp`] wraps it with the min–max scalers.
+///
+/// # Parameter layout
+///
+/// All weights and biases live in one flat vector w ∈ ℝᴾ so that the
+/// optimisers only see a function `w ↦ (C(w), ∇C(w))`. Layer l (l = 1 … L,
+/// the last one being the output layer) maps a⁽ˡ⁻¹⁾ ∈ ℝ^{n_{l−1}} to
+/// a⁽ˡ⁾ = f_l(W⁽ˡ⁾ a⁽ˡ⁻¹⁾ + b⁽ˡ⁾) ∈ ℝ^{n_l}, with a⁽⁰⁾ = x. Its block in w is
+/// `W⁽ˡ⁾` row by row (the n_{l−1} incoming weights of neuron 1, then of
+/// neuron 2, …) followed by `b⁽ˡ⁾`, so P = Σ_l n_l (n_{l−1} + 1).
+///
+/// # Cost
+///
+/// C(w) = 1/(N·m) · Σ_{s=1}^{N} Σ_{k=1}^{m} (y_k(x_s; w) − t_{sk})², the plain
+/// mean of the squared errors over all N samples and m outputs, **without**
+/// a factor ½ (MATLAB's `mse` performance). Its gradient is
+/// ∇C = 2/(N·m) · Σ_s Σ_k (y_k − t_{sk}) ∂y_k/∂w, computed by
+/// back-propagation: δ⁽ᴸ⁾ = 2/(N·m) (y − t) ⊙ f_L′, δ⁽ˡ⁻¹⁾ = (W⁽ˡ⁾ᵀ δ⁽ˡ⁾) ⊙
+/// f_{l−1}′, ∂C/∂W⁽ˡ⁾ = Σ_s δ⁽ˡ⁾ a⁽ˡ⁻¹⁾ᵀ, ∂C/∂b⁽ˡ⁾ = Σ_s δ⁽ˡ⁾.
+/// [`crate::MseObjective`] evaluates both over a
+/// whole data set, block by block of rows.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Mlp {
     architecture: Architecture,
@@ -327,6 +326,7 @@ impl Mlp {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mse_objective::MseObjective;
 
     fn tiny() -> Mlp {
         let arch = Architecture::new(
@@ -362,9 +362,9 @@ mod tests {
         let targets = DMatrix::from_row_slice(2, 1, &[0.1, -0.4]);
         let mut obj = MseObjective::new(net.architecture().clone(), &inputs, &targets).unwrap();
         let expected = ((outs[0] - 0.1).powi(2) + (outs[1] + 0.4).powi(2)) / 2.0;
-        assert!((obj.cost(net.params()) - expected).abs() < 1e-15);
+        assert!((obj.cost(net.params()).unwrap() - expected).abs() < 1e-15);
         let mut g = DVector::zeros(9);
-        assert!((obj.cost_gradient(net.params(), &mut g) - expected).abs() < 1e-15);
+        assert!((obj.cost_gradient(net.params(), &mut g).unwrap() - expected).abs() < 1e-15);
     }
 
     #[test]

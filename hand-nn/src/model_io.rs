@@ -37,9 +37,9 @@ pub(crate) fn to_tagged_json<M: Serialize>(
         version,
         model,
     };
-    serde_json::to_string_pretty(&file).map_err(|e| NnError::Parse {
+    serde_json::to_string_pretty(&file).map_err(|source| NnError::Syntax {
         source_name: format!("{what} (serialising)"),
-        message: e.to_string(),
+        source,
     })
 }
 
@@ -60,7 +60,11 @@ pub(crate) fn from_tagged_json<M: serde::de::DeserializeOwned>(
         format: String,
         version: u32,
     }
-    let tag: Tag = serde_json::from_str(text).map_err(|e| parse(e.to_string()))?;
+    let syntax = |source| NnError::Syntax {
+        source_name: source_name.to_string(),
+        source,
+    };
+    let tag: Tag = serde_json::from_str(text).map_err(syntax)?;
     if tag.format != format {
         return Err(parse(format!(
             "format is \"{}\", expected \"{format}\"",
@@ -73,7 +77,7 @@ pub(crate) fn from_tagged_json<M: serde::de::DeserializeOwned>(
             tag.version
         )));
     }
-    let file: ModelFile<M> = serde_json::from_str(text).map_err(|e| parse(e.to_string()))?;
+    let file: ModelFile<M> = serde_json::from_str(text).map_err(syntax)?;
     Ok(file.model)
 }
 
@@ -81,7 +85,7 @@ pub(crate) fn from_tagged_json<M: serde::de::DeserializeOwned>(
 pub(crate) fn write_text(path: &Path, text: &str) -> Result<()> {
     std::fs::write(path, text).map_err(|e| NnError::Io {
         path: path.display().to_string(),
-        message: e.to_string(),
+        source: e,
     })
 }
 
@@ -89,7 +93,7 @@ pub(crate) fn write_text(path: &Path, text: &str) -> Result<()> {
 pub(crate) fn read_text(path: &Path) -> Result<String> {
     std::fs::read_to_string(path).map_err(|e| NnError::Io {
         path: path.display().to_string(),
-        message: e.to_string(),
+        source: e,
     })
 }
 

@@ -1,51 +1,51 @@
 //! The training objective of an MLP: the mean squared error over a fixed
 //! data set and its back-propagation gradient, evaluated block by block of
 //! rows so that every intermediate stays in the CPU caches.
-//!
-//! # Cost and gradient
-//!
-//! C(w) = 1/(N·m) · Σ_s Σ_k (y_k(x_s; w) − t_{sk})² (mean over the N samples
-//! and m outputs, no ½: MATLAB's `mse`). With the layer outputs of a block
-//! of samples as matrices A⁽ˡ⁾ (rows = samples) the forward pass is
-//! A⁽ˡ⁾ = f_l(A⁽ˡ⁻¹⁾ W⁽ˡ⁾ᵀ + 1 b⁽ˡ⁾ᵀ), A⁽⁰⁾ = X, and back-propagation
-//! Δ⁽ᴸ⁾ = 2/(N·m) (A⁽ᴸ⁾ − T) ⊙ f_L′, Δ⁽ˡ⁻¹⁾ = (Δ⁽ˡ⁾ W⁽ˡ⁾) ⊙ f_{l−1}′,
-//! ∂C/∂W⁽ˡ⁾ = Σ_blocks Δ⁽ˡ⁾ᵀ A⁽ˡ⁻¹⁾, ∂C/∂b⁽ˡ⁾ = Σ_blocks Δ⁽ˡ⁾ᵀ 1
-//! (f′ written through the outputs, [`Activation::derivative_from_output`]).
-//!
-//! # Evaluation order
-//!
-//! The N samples are processed in blocks of [`BLOCK_ROWS`] rows; each block
-//! goes forward through all layers and straight back, adding its share to
-//! the gradient, so the training matrix is read once per evaluation and the
-//! block buffers (B × n_l per layer) stay in L1/L2. Within a block the
-//! products are column operations over the B rows (y ← y + w x) and dot
-//! products with [`LANES`] independent partial sums, which the compiler
-//! turns into SIMD code; on x86-64 CPUs with AVX2 the same code is compiled
-//! a second time for AVX2 and chosen at run time. No fused multiply–add is
-//! used and the order of every sum is fixed, so both versions give the same
-//! bits.
 
 use nalgebra::{DMatrix, DVector};
 
 use crate::activation::Activation;
 use crate::error::{check_finite, check_len, NnError, Result};
 use crate::mlp::Architecture;
-use crate::optimiser::Objective;
+use crate::objective::Objective;
 
 /// Rows per block: the block of a 32-input layer is 64 KiB.
-pub const BLOCK_ROWS: usize = 256;
+pub(crate) const BLOCK_ROWS: usize = 256;
 
 /// Independent partial sums of the dot products (fixed, so the result does
 /// not depend on the SIMD width).
-pub const LANES: usize = 8;
+pub(crate) const LANES: usize = 8;
 
 /// The mean-squared-error objective of an MLP on a fixed data set, as a
-/// function of the flat parameter vector w (layout in [`crate::mlp`]):
-/// C(w) and ∇C(w) as in the [module docs](self).
+/// function of the flat parameter vector w (layout in [`crate::Mlp`]):
+/// C(w) and ∇C(w) as below.
 ///
 /// All buffers are allocated by [`MseObjective::new`]; evaluations allocate
 /// nothing. One evaluation costs O(N·P) time (2 N·P multiply–adds for cost
 /// and gradient) and O(B·Σ n_l) working memory besides the data.
+///
+/// # Cost and gradient
+///
+/// C(w) = 1/(N·m) · Σ_s Σ_k (y_k(x_s; w) − t_{sk})² (mean over the N samples
+/// and m outputs, no ½: MATLAB's `mse`). With the layer outputs of a block
+/// of samples as matrices A⁽ˡ⁾ (rows = samples) the forward pass is
+/// A⁽ˡ⁾ = f_l(A⁽ˡ⁻¹⁾ W⁽ˡ⁾ᵀ + 1 b⁽ˡ⁾ᵀ), A⁽⁰⁾ = X, and back-propagation
+/// Δ⁽ᴸ⁾ = 2/(N·m) (A⁽ᴸ⁾ − T) ⊙ f_L′, Δ⁽ˡ⁻¹⁾ = (Δ⁽ˡ⁾ W⁽ˡ⁾) ⊙ f_{l−1}′,
+/// ∂C/∂W⁽ˡ⁾ = Σ_blocks Δ⁽ˡ⁾ᵀ A⁽ˡ⁻¹⁾, ∂C/∂b⁽ˡ⁾ = Σ_blocks Δ⁽ˡ⁾ᵀ 1
+/// (f′ written through the outputs, [`Activation::derivative_from_output`]).
+///
+/// # Evaluation order
+///
+/// The N samples are processed in blocks of 256 rows; each block
+/// goes forward through all layers and straight back, adding its share to
+/// the gradient, so the training matrix is read once per evaluation and the
+/// block buffers (B × n_l per layer) stay in L1/L2. Within a block the
+/// products are column operations over the B rows (y ← y + w x) and dot
+/// products with 8 independent partial sums, which the compiler
+/// turns into SIMD code; on x86-64 CPUs with AVX2 the same code is compiled
+/// a second time for AVX2 and chosen at run time. No fused multiply–add is
+/// used and the order of every sum is fixed, so both versions give the same
+/// bits.
 #[derive(Debug, Clone)]
 pub struct MseObjective {
     architecture: Architecture,
@@ -117,21 +117,25 @@ impl MseObjective {
     }
 
     /// C(w) only (forward pass, no back-propagation).
-    pub fn cost(&mut self, params: &DVector<f64>) -> f64 {
-        debug_assert_eq!(params.len(), self.architecture.n_params());
-        dispatch(self, params.as_slice(), None)
+    /// Errors when `params` does not have the architecture's P entries.
+    pub fn cost(&mut self, params: &DVector<f64>) -> Result<f64> {
+        let p = self.architecture.n_params();
+        check_len("MSE parameter vector", "entries", p, params.len())?;
+        Ok(dispatch(self, params.as_slice(), None))
     }
 
-    /// C(w), writing ∇C(w) into `grad` (length P).
-    pub fn cost_gradient(&mut self, params: &DVector<f64>, grad: &mut DVector<f64>) -> f64 {
-        debug_assert_eq!(params.len(), self.architecture.n_params());
-        debug_assert_eq!(grad.len(), self.architecture.n_params());
-        dispatch(self, params.as_slice(), Some(grad.as_mut_slice()))
+    /// C(w), writing ∇C(w) into `grad`. Errors when `params` or `grad` does
+    /// not have the architecture's P entries.
+    pub fn cost_gradient(&mut self, params: &DVector<f64>, grad: &mut DVector<f64>) -> Result<f64> {
+        let p = self.architecture.n_params();
+        check_len("MSE parameter vector", "entries", p, params.len())?;
+        check_len("MSE gradient buffer", "entries", p, grad.len())?;
+        Ok(dispatch(self, params.as_slice(), Some(grad.as_mut_slice())))
     }
 }
 
 impl Objective for MseObjective {
-    fn evaluate(&mut self, x: &DVector<f64>, grad: &mut DVector<f64>) -> f64 {
+    fn evaluate(&mut self, x: &DVector<f64>, grad: &mut DVector<f64>) -> Result<f64> {
         self.cost_gradient(x, grad)
     }
 }
@@ -468,16 +472,38 @@ mod tests {
         let expected = (&y - &t).map(|e| e * e).sum() / (2 * n) as f64;
         let mut obj = MseObjective::new(arch, &x, &t).unwrap();
         let mut g = DVector::zeros(p.len());
-        let c = obj.cost(&p);
+        let c = obj.cost(&p).unwrap();
         assert!(
             (c - expected).abs() <= 1e-13 * expected,
             "{c} vs {expected}"
         );
-        assert_eq!(obj.cost_gradient(&p, &mut g).to_bits(), c.to_bits());
+        assert_eq!(
+            obj.cost_gradient(&p, &mut g).unwrap().to_bits(),
+            c.to_bits()
+        );
         // A second evaluation starts from a clean gradient.
         let g1 = g.clone();
-        obj.cost_gradient(&p, &mut g);
+        obj.cost_gradient(&p, &mut g).unwrap();
         assert_eq!(g, g1);
+    }
+
+    #[test]
+    fn parameter_and_gradient_lengths_are_checked() {
+        let arch = Architecture::paper_default(2, 1).unwrap();
+        let x = DMatrix::from_element(3, 2, 0.5);
+        let t = DMatrix::from_element(3, 1, 0.25);
+        let mut obj = MseObjective::new(arch.clone(), &x, &t).unwrap();
+        let p = arch.n_params();
+        let short = DVector::zeros(p - 1);
+        let err = obj.cost(&short).unwrap_err().to_string();
+        assert!(err.contains("MSE parameter vector"), "{err}");
+        let mut g = DVector::zeros(p + 1);
+        let err = obj
+            .cost_gradient(&DVector::zeros(p), &mut g)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("MSE gradient buffer"), "{err}");
+        assert!(obj.evaluate(&short, &mut DVector::zeros(p)).is_err());
     }
 
     #[test]

@@ -8,29 +8,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{check_finite, NnError, Result};
 use crate::line_search::{backtracking, LineSearchOptions};
+use crate::objective::Objective;
 
-/// A differentiable objective C: ℝⁿ → ℝ. `evaluate(x, grad)` returns C(x)
-/// and writes ∇C(x) into `grad` (length n), i.e. the map
-/// `x ↦ (cost, gradient)` with the gradient returned through a preallocated
-/// buffer. Implemented for every closure
-/// `FnMut(&DVector<f64>, &mut DVector<f64>) -> f64` and for
-/// [`crate::MseObjective`].
-pub trait Objective {
-    /// C(x), with ∇C(x) written into `grad`.
-    fn evaluate(&mut self, x: &DVector<f64>, grad: &mut DVector<f64>) -> f64;
-}
-
-impl<F> Objective for F
-where
-    F: FnMut(&DVector<f64>, &mut DVector<f64>) -> f64,
-{
-    fn evaluate(&mut self, x: &DVector<f64>, grad: &mut DVector<f64>) -> f64 {
-        self(x, grad)
-    }
-}
-
-/// A held-out cost V(x) evaluated once per epoch for early stopping.
-pub type Validation<'a> = &'a mut dyn FnMut(&DVector<f64>) -> f64;
+/// A held-out cost V(x) evaluated once per epoch for early stopping; an
+/// `Err` stops the optimiser with that error.
+pub type Validation<'a> = &'a mut dyn FnMut(&DVector<f64>) -> Result<f64>;
 
 /// When to stop, checked after every epoch in this order (as `trainbfg`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -209,7 +191,7 @@ pub(crate) fn minimise<O: Objective + ?Sized, Q: QuasiNewton>(
 
     let mut x = x0.clone();
     let mut g = DVector::zeros(n);
-    let mut f = objective.evaluate(&x, &mut g);
+    let mut f = objective.evaluate(&x, &mut g)?;
     if !f.is_finite() {
         return Err(NnError::NonFinite {
             what: "objective at the starting point".into(),
@@ -220,7 +202,7 @@ pub(crate) fn minimise<O: Objective + ?Sized, Q: QuasiNewton>(
     check_finite("gradient at the starting point", g.as_slice())?;
     let mut v = match validation.as_mut() {
         Some(val) => {
-            let v = val(&x);
+            let v = val(&x)?;
             if !v.is_finite() {
                 return Err(NnError::NonFinite {
                     what: "validation cost at the starting point".into(),
@@ -299,7 +281,7 @@ pub(crate) fn minimise<O: Objective + ?Sized, Q: QuasiNewton>(
                 &mut g_new,
                 &mut x_trial,
                 &mut g_trial,
-            );
+            )?;
             if let Some(o) = found {
                 outcome = Some(o);
                 break;
@@ -321,7 +303,7 @@ pub(crate) fn minimise<O: Objective + ?Sized, Q: QuasiNewton>(
         f = outcome.cost;
         g_norm = g.norm();
 
-        v = validation.as_mut().map(|val| val(&x));
+        v = validation.as_mut().map(|val| val(&x)).transpose()?;
         match v {
             Some(vc) => {
                 if vc < best.validation {

@@ -1,24 +1,5 @@
 //! Rival-Penalized Competitive Learning (RPCL) of RBF centres and widths,
 //! with frequency-sensitive distances and pruning of driven-away units.
-//!
-//! # Reading of the learning rates
-//!
-//! The source paper states 0 < α_c ≤ α_r < 1 (rival rate at least the winner
-//! rate). Taken literally, every sample pushes the runner-up away at least as
-//! hard as it pulls the winner, so the units of a genuinely occupied cluster
-//! repel each other out of it and the centres oscillate or leave the data.
-//! Xu, Krzyżak & Oja (1993), who introduced RPCL, use a de-learning rate much
-//! smaller than the learning rate (α_r ≪ α_c, typically α_r ≈ α_c/10 or less):
-//! the winner converges to its cluster while the rival is nudged away only
-//! slightly per sample, so only units *without* a cluster of their own are
-//! eventually driven out. We implement that standard reading and require
-//! 0 < α_r ≤ α_c < 1 ([`RpclConfig::validate`] rejects the other order).
-//!
-//! The defaults α_c = 0.05, α_r = 0.01 (α_r = α_c/5) were chosen on seeded
-//! mixtures of 3 and 5 clusters started with 8 and 10 units (40 seeds, all
-//! correct): with α_r = α_c/10 the conscience kept two or three units
-//! sharing one cluster in a stable split for hundreds of epochs, and with
-//! α_r = 2α_c/5 a unit that owned a cluster was sometimes expelled.
 
 use nalgebra::{DMatrix, DVector};
 use rand::seq::SliceRandom;
@@ -220,6 +201,25 @@ struct Unit {
 /// let found = rpcl(&data, &config).unwrap();
 /// assert_eq!(found.n_units(), 2);
 /// ```
+///
+/// # Reading of the learning rates
+///
+/// The source paper states 0 < α_c ≤ α_r < 1 (rival rate at least the winner
+/// rate). Taken literally, every sample pushes the runner-up away at least as
+/// hard as it pulls the winner, so the units of a genuinely occupied cluster
+/// repel each other out of it and the centres oscillate or leave the data.
+/// Xu, Krzyżak & Oja (1993), who introduced RPCL, use a de-learning rate much
+/// smaller than the learning rate (α_r ≪ α_c, typically α_r ≈ α_c/10 or less):
+/// the winner converges to its cluster while the rival is nudged away only
+/// slightly per sample, so only units *without* a cluster of their own are
+/// eventually driven out. We implement that standard reading and require
+/// 0 < α_r ≤ α_c < 1 ([`RpclConfig::validate`] rejects the other order).
+///
+/// The defaults α_c = 0.05, α_r = 0.01 (α_r = α_c/5) were chosen on seeded
+/// mixtures of 3 and 5 clusters started with 8 and 10 units (40 seeds, all
+/// correct): with α_r = α_c/10 the conscience kept two or three units
+/// sharing one cluster in a stable split for hundreds of epochs, and with
+/// α_r = 2α_c/5 a unit that owned a cluster was sometimes expelled.
 pub fn rpcl(data: &DMatrix<f64>, config: &RpclConfig) -> Result<RpclResult> {
     config.validate()?;
     let (n_samples, dim) = data.shape();

@@ -13,7 +13,8 @@ use crate::bfgs::bfgs;
 use crate::error::{check_finite, check_len, NnError, Result};
 use crate::initialisation::nguyen_widrow;
 use crate::lbfgs::lbfgs;
-use crate::mlp::{Architecture, LayerSpec, Mlp, MseObjective};
+use crate::mlp::{Architecture, LayerSpec, Mlp};
+use crate::mse_objective::MseObjective;
 use crate::optimiser::{OptimOptions, OptimResult, StopReason};
 use crate::scaling::MinMaxScaler;
 use crate::trained_mlp::{ModelMetadata, TrainedMlp};
@@ -223,7 +224,7 @@ pub fn train(
         .map(|obj| move |w: &nalgebra::DVector<f64>| obj.cost(w));
     let validation = val_fn
         .as_mut()
-        .map(|f| f as &mut dyn FnMut(&nalgebra::DVector<f64>) -> f64);
+        .map(|f| f as &mut dyn FnMut(&nalgebra::DVector<f64>) -> Result<f64>);
     let result: OptimResult = match config.optimiser {
         Optimiser::Bfgs => bfgs(&mut train_obj, &w0, &config.options, validation)?,
         Optimiser::Lbfgs { memory } => {

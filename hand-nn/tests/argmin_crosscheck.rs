@@ -24,7 +24,7 @@ impl<O: Objective> CostFunction for Problem<O> {
         Ok(self
             .0
             .borrow_mut()
-            .evaluate(&DVector::from_column_slice(p), &mut g))
+            .evaluate(&DVector::from_column_slice(p), &mut g)?)
     }
 }
 
@@ -35,7 +35,7 @@ impl<O: Objective> Gradient for Problem<O> {
         let mut g = DVector::zeros(p.len());
         self.0
             .borrow_mut()
-            .evaluate(&DVector::from_column_slice(p), &mut g);
+            .evaluate(&DVector::from_column_slice(p), &mut g)?;
         Ok(g.as_slice().to_vec())
     }
 }

@@ -39,14 +39,14 @@ proptest! {
         let w = DVector::from_fn(arch.n_params(), |_, _| rng.random_range(-2.0..2.0));
         let mut obj = MseObjective::new(arch.clone(), &x, &t).unwrap();
         let mut g = DVector::zeros(arch.n_params());
-        let c = obj.cost_gradient(&w, &mut g);
-        prop_assert!((c - obj.cost(&w)).abs() <= 1e-14 * c.max(1.0));
+        let c = obj.cost_gradient(&w, &mut g).unwrap();
+        prop_assert!((c - obj.cost(&w).unwrap()).abs() <= 1e-14 * c.max(1.0));
         for i in 0..w.len() {
             let h = 1e-6 * w[i].abs().max(1.0);
             let (mut wp, mut wm) = (w.clone(), w.clone());
             wp[i] += h;
             wm[i] -= h;
-            let fd = (obj.cost(&wp) - obj.cost(&wm)) / (2.0 * h);
+            let fd = (obj.cost(&wp).unwrap() - obj.cost(&wm).unwrap()) / (2.0 * h);
             prop_assert!(
                 (g[i] - fd).abs() <= 1e-7 + 1e-6 * fd.abs(),
                 "parameter {} of {}: analytic {} vs central difference {}", i, w.len(), g[i], fd

@@ -60,7 +60,7 @@ fn hot_paths_allocate_nothing() {
     let w = nguyen_widrow(&arch, (0.0, 1.0), 3).unwrap();
     let mut g = DVector::zeros(arch.n_params());
     let n = allocations_during(|| {
-        sum += obj.cost_gradient(&w, &mut g) + obj.cost(&w);
+        sum += obj.cost_gradient(&w, &mut g).unwrap() + obj.cost(&w).unwrap();
     });
     assert_eq!(n, 0, "MseObjective evaluation allocated {n} times");
     assert!(sum.is_finite());

@@ -101,7 +101,7 @@ fn validation_failures_stop_and_return_the_best_validation_iterate() {
         g.copy_from(&(2.0 * &e));
         e.norm_squared() * (1.0 + 0.1 * x[0].sin().powi(2))
     };
-    let mut validation = |x: &DVector<f64>| (x - &b).norm_squared();
+    let mut validation = |x: &DVector<f64>| Ok((x - &b).norm_squared());
     let options = OptimOptions {
         stop: StopCriteria {
             max_fail: 2,
@@ -126,7 +126,7 @@ fn validation_failures_stop_and_return_the_best_validation_iterate() {
         .min_by(|x, y| x.1.total_cmp(y.1))
         .unwrap();
     assert_eq!(r.best_epoch, best);
-    assert_eq!(validation(&r.x), *best_v);
+    assert_eq!(validation(&r.x).unwrap(), *best_v);
     assert_eq!(r.epochs, best + 2);
     assert!(r.epochs < r.history.len());
 }

@@ -4,8 +4,8 @@
 //! witness points on the object). The page colours an object white with no
 //! finger in contact, yellow with one, green with several.
 
-use hand_kinematics::collision::{ColliderId, CollisionModel, CollisionOptions};
 use hand_kinematics::{forward_kinematics, Data, Model, Pose, Shape};
+use hand_kinematics::{ColliderId, CollisionModel, CollisionOptions};
 use serde::Serialize;
 
 use crate::error::Result;

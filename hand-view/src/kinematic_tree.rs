@@ -10,7 +10,7 @@ use hand_kinematics::{FrameKind, JointKind, Model, Pose};
 use serde::Serialize;
 
 /// A pose as the 12 numbers of [R p], row-major.
-pub fn pose_rows(pose: &Pose) -> [f64; 12] {
+pub(crate) fn pose_rows(pose: &Pose) -> [f64; 12] {
     let r = pose.rotation.matrix();
     let p = pose.translation.vector;
     std::array::from_fn(|k| {
@@ -24,7 +24,7 @@ pub fn pose_rows(pose: &Pose) -> [f64; 12] {
 }
 
 /// The body index of a joint's parent (`None`: the base, body 0).
-pub fn body_of(parent: Option<usize>) -> usize {
+pub(crate) fn body_of(parent: Option<usize>) -> usize {
     parent.map_or(0, |j| j + 1)
 }
 

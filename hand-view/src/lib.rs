@@ -20,18 +20,20 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-pub mod contacts;
-pub mod error;
-pub mod kinematic_tree;
-pub mod motion;
-pub mod page;
-pub mod scene;
-pub mod shapes;
+#![warn(missing_docs)]
+
+mod contacts;
+mod error;
+mod kinematic_tree;
+mod motion;
+mod page;
+mod scene;
+mod shapes;
 pub mod three_js;
 
 pub use contacts::{contact_states, ContactState, SceneObject};
 pub use error::{Result, ViewError};
-pub use kinematic_tree::KinematicTree;
+pub use kinematic_tree::{CoordinateRange, FrameRecord, JointRecord, KinematicTree};
 pub use motion::{Motion, MotionOptions};
 pub use page::page_html;
 pub use scene::{Scene, WitnessPair};

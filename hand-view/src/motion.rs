@@ -46,7 +46,7 @@ pub struct Motion {
 
 /// The indices of at most `max` samples of `n`, evenly spaced, 0 and n − 1
 /// included.
-pub fn sample_indices(n: usize, max: usize) -> Vec<usize> {
+pub(crate) fn sample_indices(n: usize, max: usize) -> Vec<usize> {
     if n <= max {
         return (0..n).collect();
     }

@@ -12,7 +12,7 @@ use crate::shapes::ViewShape;
 
 /// One collision geometry on its body.
 #[derive(Debug, Clone, Serialize)]
-pub struct ViewGeometry {
+pub(crate) struct ViewGeometry {
     /// Geometry name.
     pub name: String,
     /// Body carrying it (0: the base).
@@ -25,7 +25,7 @@ pub struct ViewGeometry {
 
 /// One finger and its tip frame.
 #[derive(Debug, Clone, Serialize)]
-pub struct ViewFinger {
+pub(crate) struct ViewFinger {
     /// Finger name (the fingertip's label).
     pub name: String,
     /// Index of its tip frame in [`KinematicTree::frames`].
@@ -34,7 +34,7 @@ pub struct ViewFinger {
 
 /// One object with its contact state per motion sample.
 #[derive(Debug, Clone, Serialize)]
-pub struct ViewObject {
+pub(crate) struct ViewObject {
     /// Object name.
     pub name: String,
     /// World pose.

@@ -15,17 +15,34 @@ use crate::error::{Result, ViewError};
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum ViewShape {
     /// Points within `radius` of the segment z ∈ [−half_length, half_length].
-    Capsule { half_length: f64, radius: f64 },
+    Capsule {
+        /// Half the length of the axis segment.
+        half_length: f64,
+        /// Distance of the surface from the segment.
+        radius: f64,
+    },
     /// Box of half edge lengths `half_extents`.
-    Box { half_extents: [f64; 3] },
+    Box {
+        /// Half the edge lengths along x, y, z.
+        half_extents: [f64; 3],
+    },
     /// Sphere at the origin.
-    Sphere { radius: f64 },
+    Sphere {
+        /// Radius.
+        radius: f64,
+    },
     /// Cylinder along z from −half_length to half_length.
-    Cylinder { half_length: f64, radius: f64 },
-    /// Triangle mesh: `vertices` as x, y, z triples, `triangles` as index
-    /// triples (counter-clockwise seen from outside).
+    Cylinder {
+        /// Half the length along z.
+        half_length: f64,
+        /// Radius.
+        radius: f64,
+    },
+    /// Triangle mesh (counter-clockwise triangles seen from outside).
     Mesh {
+        /// Vertex coordinates as x, y, z triples.
         vertices: Vec<f64>,
+        /// Vertex indices, three per triangle.
         triangles: Vec<u32>,
     },
 }

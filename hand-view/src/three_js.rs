@@ -93,25 +93,26 @@ pub fn integrity_of(bytes: &[u8]) -> String {
 /// pinned release's (its hash differs).
 pub fn read_installed(package_dir: &std::path::Path, file: &ThreeFile) -> Result<String> {
     let path = package_dir.join(file.path);
-    let read_error = |message: String| {
+    let what = format!("three.js {THREE_VERSION} file");
+    let bytes = std::fs::read(&path).map_err(|source| {
         ViewError::Kinematics(KinematicsError::Io {
+            what: format!(
+                "{what} (run `npm ci` in hand-view/web, or give the directory of the three package)"
+            ),
             path: path.display().to_string(),
-            message: format!("three.js {THREE_VERSION} file: {message}"),
+            source,
         })
-    };
-    let bytes = std::fs::read(&path).map_err(|e| {
-        read_error(format!(
-            "{e} (run `npm ci` in hand-view/web, or give the directory of the three package)"
-        ))
     })?;
+    let unusable =
+        |reason: String| ViewError::invalid(format!("{what} `{}`", path.display()), reason);
     let found = integrity_of(&bytes);
     if found != file.integrity {
-        return Err(read_error(format!(
+        return Err(unusable(format!(
             "its hash {found} is not {} of three {THREE_VERSION}",
             file.integrity
         )));
     }
-    String::from_utf8(bytes).map_err(|e| read_error(e.to_string()))
+    String::from_utf8(bytes).map_err(|e| unusable(e.to_string()))
 }
 
 #[cfg(test)]

@@ -5,8 +5,8 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use hand_kinematics::collision::{CollisionModel, CollisionOptions, CollisionReport, PairDistance};
 use hand_kinematics::{forward_kinematics, Data, Model, Shape};
+use hand_kinematics::{CollisionModel, CollisionOptions, CollisionReport, PairDistance};
 use nalgebra::{Point3, Vector3};
 
 use crate::commands::view::{write_page, PageArgs};

@@ -282,7 +282,7 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
     std::fs::create_dir_all(&args.out_dir).map_err(|e| CliError::Write {
         what: "output directory".into(),
         path: args.out_dir.display().to_string(),
-        message: e.to_string(),
+        source: e.into(),
     })?;
     let png = args.out_dir.join("seed_hand_workspace.png");
     plot_workspace(

@@ -48,7 +48,7 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> CliResult<()> {
     let states: Vec<StateInput> = serde_json::from_str(&text).map_err(|e| CliError::Parse {
         what: "states file".into(),
         path: args.states.display().to_string(),
-        message: e.to_string(),
+        source: e.into(),
     })?;
     let results = evaluate_states(&model, &states)?;
     let json = eval_document(&model, &results)?;

@@ -146,7 +146,7 @@ pub fn library() -> CliResult<PathBuf> {
     locate_library().map_err(|e| CliError::Read {
         what: "FMU shared library".into(),
         path: LIBRARY_FILE.into(),
-        message: e.to_string(),
+        source: e.into(),
     })
 }
 
@@ -236,6 +236,6 @@ fn write_error(path: &Path, e: hand_fmu::FmuError) -> CliError {
     CliError::Write {
         what: "FMU".into(),
         path: path.display().to_string(),
-        message: e.to_string(),
+        source: e.into(),
     }
 }

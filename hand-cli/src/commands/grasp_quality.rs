@@ -97,7 +97,7 @@ fn read_contacts(args: &GraspQualityArgs) -> CliResult<Vec<Contact>> {
     let inputs: Vec<ContactInput> = serde_json::from_str(&text).map_err(|e| CliError::Parse {
         what: "contacts file".into(),
         path: args.contacts.display().to_string(),
-        message: e.to_string(),
+        source: e.into(),
     })?;
     Ok(inputs
         .iter()
@@ -125,7 +125,7 @@ pub fn run(args: &GraspQualityArgs, out: &mut dyn Write) -> CliResult<()> {
     let quality = grasp_quality(&contacts, &options).map_err(|e| CliError::Parse {
         what: "contacts file".into(),
         path: args.contacts.display().to_string(),
-        message: e.to_string(),
+        source: e.into(),
     })?;
     let report = report(args, contacts.len(), &quality);
     if args.json {

@@ -136,7 +136,7 @@ pub fn read_text(what: &str, path: &Path) -> CliResult<String> {
     std::fs::read_to_string(path).map_err(|e| CliError::Read {
         what: what.to_string(),
         path: path.display().to_string(),
-        message: e.to_string(),
+        source: e.into(),
     })
 }
 
@@ -145,7 +145,7 @@ pub fn write_text(what: &str, path: &Path, text: &str) -> CliResult<()> {
     std::fs::write(path, text).map_err(|e| CliError::Write {
         what: what.to_string(),
         path: path.display().to_string(),
-        message: e.to_string(),
+        source: e.into(),
     })
 }
 

@@ -91,11 +91,11 @@ fn value_range(curves: &[Curve]) -> std::ops::Range<f64> {
     (lo - pad)..(hi + pad)
 }
 
-fn draw_error(path: &Path, e: impl std::fmt::Display) -> CliError {
+fn draw_error(path: &Path, e: impl std::error::Error + Send + Sync + 'static) -> CliError {
     CliError::Write {
         what: "simulation plot".into(),
         path: path.display().to_string(),
-        message: e.to_string(),
+        source: e.into(),
     }
 }
 

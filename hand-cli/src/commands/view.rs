@@ -95,7 +95,7 @@ pub fn read_run(model: &Model, path: &Path) -> CliResult<Trajectory> {
     let run = parsed.map_err(|e| CliError::Parse {
         what: "run".into(),
         path: name.clone(),
-        message: e.to_string(),
+        source: e.into(),
     })?;
     let expected: Vec<&str> = model
         .coordinates()
@@ -106,12 +106,13 @@ pub fn read_run(model: &Model, path: &Path) -> CliResult<Trajectory> {
         return Err(CliError::Parse {
             what: "run".into(),
             path: name,
-            message: format!(
+            source: format!(
                 "its coordinates [{}] are not those of model {} [{}]",
                 run.coordinates.join(", "),
                 model.name,
                 expected.join(", ")
-            ),
+            )
+            .into(),
         });
     }
     Ok(run)

@@ -36,7 +36,7 @@ impl Polynomial {
                 "at least one coefficient is needed",
             ));
         }
-        hand_kinematics::error::check_finite("polynomial coefficients", &coefficients)?;
+        crate::parameter_checks::check_finite("polynomial coefficients", &coefficients)?;
         Ok(Self { coefficients })
     }
 
@@ -149,9 +149,9 @@ pub struct PolynomialFit {
 /// assert!(fit.residual_sum_of_squares < 1e-20);
 /// ```
 pub fn fit_polynomial(x: &[f64], y: &[f64], degree: usize) -> Result<PolynomialFit> {
-    hand_kinematics::error::check_len("fit ordinates y", x.len(), y.len())?;
-    hand_kinematics::error::check_finite("fit abscissae x", x)?;
-    hand_kinematics::error::check_finite("fit ordinates y", y)?;
+    crate::parameter_checks::check_len("fit ordinates y", x.len(), y.len())?;
+    crate::parameter_checks::check_finite("fit abscissae x", x)?;
+    crate::parameter_checks::check_finite("fit ordinates y", y)?;
     let n = x.len();
     let columns = degree + 1;
     if n < columns {

@@ -31,7 +31,7 @@ enum Law {
 /// and the uniform gains it was last given. [`Actuation::compute`]
 /// allocates nothing.
 #[derive(Debug, Clone)]
-pub struct Actuation {
+pub(crate) struct Actuation {
     law: Law,
     reference: Reference,
     external: TipForceMap,
@@ -42,7 +42,7 @@ pub struct Actuation {
 
 impl Actuation {
     /// The law of `kind` on `model` with the uniform gains (k_p, k_d).
-    pub fn new(model: &Model, kind: ControllerKind, kp: f64, kd: f64) -> Result<Self> {
+    pub(crate) fn new(model: &Model, kind: ControllerKind, kp: f64, kd: f64) -> Result<Self> {
         let n = model.nq();
         let (kp_all, kd_all) = (vec![kp; n], vec![kd; n]);
         let law = match kind {
@@ -67,7 +67,7 @@ impl Actuation {
     /// The actuator torque τ of the law (the inputs without a controller)
     /// and τ_ext = Σ_f J_f(q)ᵀ F_ext,f of the external fingertip forces at
     /// the state `s`.
-    pub fn compute(
+    pub(crate) fn compute(
         &mut self,
         model: &Model,
         data: &mut DynamicsData,
@@ -111,7 +111,7 @@ impl Actuation {
     /// τ = … + K_p (q_ref − q) − K_d q̇, as of the last [`Actuation::compute`]:
     /// the PD controller's; `None` for the others (computed torque's
     /// feedback goes through M(q), not a diagonal gain).
-    pub fn linear_feedback(&self) -> Option<(&[f64], &[f64])> {
+    pub(crate) fn linear_feedback(&self) -> Option<(&[f64], &[f64])> {
         match self.law {
             Law::Hybrid(_) => Some((&self.kp, &self.kd)),
             Law::Torque | Law::ComputedTorque(_) => None,
@@ -120,7 +120,7 @@ impl Actuation {
 
     /// Forgets the law's internal time and state (a restored FMU state or
     /// a reset may move the clock back).
-    pub fn reset(&mut self) {
+    pub(crate) fn reset(&mut self) {
         match &mut self.law {
             Law::Torque => {}
             Law::Hybrid(law) => law.reset(),

@@ -50,7 +50,7 @@ pub struct ColliderLabel<'a> {
 /// allocates nothing.
 ///
 /// ```
-/// use hand_kinematics::collision::{CollisionModel, CollisionOptions};
+/// use hand_kinematics::{CollisionModel, CollisionOptions};
 /// use hand_kinematics::{builtin, forward_kinematics, Data};
 /// let model = builtin::seed_hand().unwrap();
 /// let mut data = Data::new(&model);
@@ -59,6 +59,20 @@ pub struct ColliderLabel<'a> {
 /// let report = collision.self_collision(&model, &data, &CollisionOptions::default()).unwrap();
 /// println!("closest pair at {:.2} mm", report.min_distance() * 1e3);
 /// ```
+///
+/// papers/001 flags a collision when the minimum distance between two parts,
+/// d = min_{p_A ∈ A, p_B ∈ B} ‖p_A − p_B‖, falls below a tolerance ε = 0.5 mm.
+/// A [`CollisionModel`] built once from a [`crate::Model`] turns each
+/// geometry into a parry shape and picks the pairs to check
+/// ([`default_pairs`]); after [`crate::forward_kinematics()`],
+/// [`CollisionModel::self_collision`] gives every pair's signed distance,
+/// witness points and colliding flag without allocating.
+/// [`CollisionModel::add_object`] adds static obstacles, and
+/// [`CollisionModel::check_trajectory`] checks a whole joint-space path by
+/// conservative advancement, so that a fast motion cannot tunnel through a
+/// thin obstacle.
+///
+/// All nalgebra ↔ parry (glam) conversions live in `parry_conversion.rs`.
 #[derive(Debug, Clone)]
 pub struct CollisionModel {
     pub(crate) model_name: String,

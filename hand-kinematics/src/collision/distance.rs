@@ -1,22 +1,6 @@
 //! Signed distance and witness points between two convex shapes:
 //! d = min ‖p_A − p_B‖ over p_A ∈ A, p_B ∈ B when they are apart (papers/001),
 //! and minus the penetration depth when they overlap.
-//!
-//! Method: closest points between the shapes' *cores* (sphere → centre,
-//! capsule → axis segment, other shapes → themselves) — in closed form
-//! (Ericson's segment–segment) when both are spheres or capsules, by GJK
-//! (parry's `gjk::closest_points`) otherwise — then
-//! d = d_core − r_A − r_B with the witnesses moved out by the radii along the
-//! core normal. This is exact for spheres and capsules, penetrating or not.
-//! Only when the cores themselves touch or overlap (a capsule axis inside a
-//! box, two boxes overlapping) does the query fall back to EPA on the full
-//! shapes for the penetration depth; EPA's buffers live in an
-//! [`EpaWorkspace`] that is reused, so after its first use it allocates only
-//! if a deeper polytope than ever before is needed.
-//!
-//! Cost: GJK needs a handful of support-point evaluations, O(1) for the
-//! primitives and O(n) for a hull of n vertices; EPA (overlapping cores only)
-//! a few dozen.
 
 use nalgebra::{Point3, Vector3};
 use parry3d_f64::math::{Pose as ParryPose, Vector};
@@ -98,7 +82,7 @@ impl EpaWorkspace {
 }
 
 /// Signed distance between `s1` at `pose1` and `s2` at `pose2` (parry
-/// frames, world), in parry types. See the module documentation.
+/// frames, world), in parry types, by the method of [`shape_distance`].
 pub(crate) fn signed_distance(
     pose1: &ParryPose,
     s1: &ConvexShape,
@@ -232,13 +216,29 @@ impl RawSeparation {
 /// and allocates; for repeated queries use a [`super::CollisionModel`].
 ///
 /// ```
-/// use hand_kinematics::collision::shape_distance;
+/// use hand_kinematics::shape_distance;
 /// use hand_kinematics::Shape;
 /// use hand_kinematics::Pose;
 /// let ball = Shape::Sphere { radius: 0.01 };
 /// let s = shape_distance(&ball, &Pose::identity(), &ball, &Pose::translation(0.05, 0.0, 0.0)).unwrap();
 /// assert!((s.distance - 0.03).abs() < 1e-12);
 /// ```
+///
+/// Method: closest points between the shapes' *cores* (sphere → centre,
+/// capsule → axis segment, other shapes → themselves) — in closed form
+/// (Ericson's segment–segment) when both are spheres or capsules, by GJK
+/// (parry's `gjk::closest_points`) otherwise — then
+/// d = d_core − r_A − r_B with the witnesses moved out by the radii along the
+/// core normal. This is exact for spheres and capsules, penetrating or not.
+/// Only when the cores themselves touch or overlap (a capsule axis inside a
+/// box, two boxes overlapping) does the query fall back to EPA on the full
+/// shapes for the penetration depth; EPA's buffers live in an
+/// EPA workspace that is reused, so after its first use it allocates only
+/// if a deeper polytope than ever before is needed.
+///
+/// Cost: GJK needs a handful of support-point evaluations, O(1) for the
+/// primitives and O(n) for a hull of n vertices; EPA (overlapping cores only)
+/// a few dozen.
 pub fn shape_distance(
     a: &Shape,
     pose_a: &crate::Pose,

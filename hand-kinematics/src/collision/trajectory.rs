@@ -121,7 +121,7 @@ impl CollisionModel {
     /// Allocates its O(P + nj) scratch buffers once per call.
     ///
     /// ```
-    /// use hand_kinematics::collision::{CollisionModel, CollisionOptions};
+    /// use hand_kinematics::{CollisionModel, CollisionOptions};
     /// use hand_kinematics::{builtin, Data, Pose, Shape};
     /// use nalgebra::{DVector, Vector3};
     /// let model = builtin::seed_finger().unwrap();

@@ -48,9 +48,9 @@ pub struct VisualLoad {
 /// [`crate::Model::from_urdf_file`]).
 pub fn read_visuals(path: &Path) -> Result<VisualLoad> {
     let (xml, dir) = read_urdf_file(path)?;
-    let robot = urdf_rs::read_from_string(&xml).map_err(|e| KinematicsError::Parse {
+    let robot = urdf_rs::read_from_string(&xml).map_err(|e| KinematicsError::Syntax {
         source_name: path.display().to_string(),
-        message: e.to_string(),
+        source: Box::new(e),
     })?;
     let loader = Loader {
         robot: &robot,

@@ -337,7 +337,7 @@ pub fn load_recording(path: impl AsRef<Path>, options: &LoadOptions) -> Result<R
     let path = path.as_ref();
     let text = std::fs::read_to_string(path).map_err(|e| NnError::Io {
         path: path.display().to_string(),
-        message: e.to_string(),
+        source: e,
     })?;
     let name = path
         .file_stem()
@@ -351,7 +351,7 @@ pub fn load_recordings(dir: impl AsRef<Path>, options: &LoadOptions) -> Result<V
     let dir = dir.as_ref();
     let io = |e: std::io::Error| NnError::Io {
         path: dir.display().to_string(),
-        message: e.to_string(),
+        source: e,
     };
     let mut paths: Vec<_> = std::fs::read_dir(dir)
         .map_err(io)?

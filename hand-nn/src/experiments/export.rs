@@ -112,7 +112,7 @@ fn csv(x: &DMatrix<f64>, y: &DVector<f64>) -> String {
 fn write(path: &Path, text: &str) -> Result<()> {
     std::fs::write(path, text).map_err(|e| NnError::Io {
         path: path.display().to_string(),
-        message: e.to_string(),
+        source: e,
     })
 }
 
@@ -122,7 +122,7 @@ pub fn export_splits(dir: impl AsRef<Path>, entries: &[ExportEntry]) -> Result<V
     let dir = dir.as_ref();
     std::fs::create_dir_all(dir).map_err(|e| NnError::Io {
         path: dir.display().to_string(),
-        message: e.to_string(),
+        source: e,
     })?;
     let mut manifest = Vec::with_capacity(entries.len());
     for e in entries {
@@ -146,9 +146,9 @@ pub fn export_splits(dir: impl AsRef<Path>, entries: &[ExportEntry]) -> Result<V
             ours: e.ours.clone(),
         });
     }
-    let json = serde_json::to_string_pretty(&manifest).map_err(|e| NnError::Parse {
+    let json = serde_json::to_string_pretty(&manifest).map_err(|source| NnError::Syntax {
         source_name: "split manifest (serialising)".into(),
-        message: e.to_string(),
+        source,
     })?;
     write(&dir.join("splits.json"), &json)?;
     Ok(manifest)

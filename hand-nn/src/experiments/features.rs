@@ -22,10 +22,13 @@
 //! 20 rows (≈100 ms). The grip force varies below ≈1 Hz (the data set's own
 //! low-pass), so a 400 ms window does not blur it.
 
+use std::ops::Range;
+
 use nalgebra::{DMatrix, DVector};
 
 use crate::emg::{process_batch, EmgConfig, Recording, EMG_CHANNELS};
 use crate::error::{NnError, Result};
+use crate::scaling::MinMaxScaler;
 
 /// Settings of [`windowed_dataset`].
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -225,4 +228,22 @@ pub fn windowed_dataset(recording: &Recording, config: &FeatureConfig) -> Result
         window_starts: starts,
         windows_total: batch.window_ends.len(),
     })
+}
+
+/// F* = (F − min F)/(max F − min F); errors on a constant force.
+pub fn normalise_force(force: &DVector<f64>) -> Result<DVector<f64>> {
+    let (lo, hi) = (force.min(), force.max());
+    if hi <= lo {
+        return Err(NnError::InsufficientData {
+            what: "force normalisation".into(),
+            reason: "the force is constant".into(),
+        });
+    }
+    Ok(force.map(|f| (f - lo) / (hi - lo)))
+}
+
+/// Min–max scales every row of `features` with the range of the rows `fit`.
+pub fn scale_per_session(features: &DMatrix<f64>, fit: Range<usize>) -> Result<DMatrix<f64>> {
+    let rows: Vec<usize> = fit.collect();
+    MinMaxScaler::fit(&features.select_rows(&rows))?.transform(features)
 }

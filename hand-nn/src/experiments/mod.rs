@@ -19,13 +19,15 @@ pub mod synthetic_grasps;
 pub use alignment::{activation_pattern, align_to_reference, best_rotation, rotate_channels};
 pub use cpu_time::thread_cpu_seconds;
 pub use export::{export_splits, ExportEntry, ExportedSplit, OursResult};
-pub use features::{check_emg, window_force, windowed_dataset, FeatureConfig, WindowedData};
+pub use features::{
+    check_emg, normalise_force, scale_per_session, window_force, windowed_dataset, FeatureConfig,
+    WindowedData,
+};
 pub use lag::{search_lag, LagSearch};
 pub use protocols::{
     cross_session, cross_session_split, fit_and_score, hidden_size_sweep, leave_one_subject_out,
-    normalise_force, per_session, per_session_split, scale_per_session, CrossSessionReport, Fold,
-    FoldResult, Metrics, PerSessionReport, ProtocolConfig, RecordingResult, Remedies, Split,
-    SweepRow,
+    per_session, per_session_split, CrossSessionReport, Fold, FoldResult, Metrics,
+    PerSessionReport, ProtocolConfig, RecordingResult, Remedies, Split, SweepRow,
 };
 pub use report::{
     cross_session_table, per_fold_table, per_session_table, summary_table, sweep_table, MeanSd,

@@ -31,7 +31,9 @@ use nalgebra::{DMatrix, DVector};
 
 use super::alignment::{activation_pattern, align_to_reference, best_rotation, rotate_channels};
 use super::cpu_time::thread_cpu_seconds;
-use super::features::{windowed_dataset, FeatureConfig, WindowedData};
+use super::features::{
+    normalise_force, scale_per_session, windowed_dataset, FeatureConfig, WindowedData,
+};
 use super::lag::search_lag;
 use super::report::MeanSd;
 use crate::activation::Activation;
@@ -39,7 +41,6 @@ use crate::emg::Recording;
 use crate::error::{NnError, Result};
 use crate::metrics::{mae, prediction_accuracy_percent, r_squared, rmse};
 use crate::mlp::LayerSpec;
-use crate::scaling::MinMaxScaler;
 use crate::training::{train, TrainerConfig};
 
 /// Settings shared by both protocols.
@@ -199,24 +200,6 @@ pub struct Split {
     pub tests: Vec<(String, Range<usize>, usize, usize)>,
     /// EMG → force delay used, rows.
     pub lag: usize,
-}
-
-/// F* = (F − min F)/(max F − min F); errors on a constant force.
-pub fn normalise_force(force: &DVector<f64>) -> Result<DVector<f64>> {
-    let (lo, hi) = (force.min(), force.max());
-    if hi <= lo {
-        return Err(NnError::InsufficientData {
-            what: "force normalisation".into(),
-            reason: "the force is constant".into(),
-        });
-    }
-    Ok(force.map(|f| (f - lo) / (hi - lo)))
-}
-
-/// Min–max scales every row of `features` with the range of the rows `fit`.
-pub fn scale_per_session(features: &DMatrix<f64>, fit: Range<usize>) -> Result<DMatrix<f64>> {
-    let rows: Vec<usize> = fit.collect();
-    MinMaxScaler::fit(&features.select_rows(&rows))?.transform(features)
 }
 
 /// The first `rows` rows of a recording (its dropped list cut to match).

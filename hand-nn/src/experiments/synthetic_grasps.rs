@@ -14,7 +14,8 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::protocols::{fit_and_score, normalise_force, stack, Split, SweepRow};
+use super::features::normalise_force;
+use super::protocols::{fit_and_score, stack, Split, SweepRow};
 use super::report::MeanSd;
 use crate::activation::Activation;
 use crate::emg::process_batch;

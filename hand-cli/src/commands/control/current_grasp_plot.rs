@@ -139,7 +139,7 @@ pub fn plot_run(
     draw().map_err(|e| CliError::Write {
         what: "current-grasp plot".into(),
         path: path.display().to_string(),
-        message: e.to_string(),
+        source: e.into(),
     })
 }
 

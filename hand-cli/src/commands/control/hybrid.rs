@@ -337,7 +337,7 @@ pub fn run(args: &HybridArgs, out: &mut dyn Write) -> CliResult<()> {
         let text = serde_json::to_string_pretty(&report).map_err(|e| CliError::Write {
             what: "JSON report".into(),
             path: "stdout".into(),
-            message: e.to_string(),
+            source: e.into(),
         })?;
         writeln!(out, "{text}")?;
     } else {
@@ -397,7 +397,7 @@ fn load_network(path: &Path) -> CliResult<TrainedMlp> {
     hand_nn::load_json(path).map_err(|e| CliError::Read {
         what: "EMG force network (--network)".into(),
         path: path.display().to_string(),
-        message: e.to_string(),
+        source: e.into(),
     })
 }
 
@@ -522,7 +522,7 @@ fn recorded_emg(args: &HybridArgs) -> CliResult<EmgPlayback> {
     let recording = load_recording(&path, &LoadOptions::default()).map_err(|e| CliError::Read {
         what: "EMG recording (--recording)".into(),
         path: path.display().to_string(),
-        message: e.to_string(),
+        source: e.into(),
     })?;
     let err = |e: hand_nn::NnError| {
         CliError::argument("--recording", format!("`{}`: {e}", path.display()))

@@ -164,7 +164,7 @@ pub fn plot_hybrid(
     let err = |e: DrawingAreaErrorKind<_>| CliError::Write {
         what: "hybrid plot".into(),
         path: path.display().to_string(),
-        message: e.to_string(),
+        source: e.into(),
     };
     let deg = 180.0 / std::f64::consts::PI;
     let t_end = series.time.last().copied().unwrap_or(1.0).max(1e-3);

@@ -630,7 +630,7 @@ fn plot(path: &std::path::Path, r: &Report) -> CliResult<()> {
     let err = |e: String| CliError::Write {
         what: "track plot".into(),
         path: path.display().to_string(),
-        message: e,
+        source: e.into(),
     };
     let root = BitMapBackend::new(path, (1200, 700)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(e.to_string()))?;

@@ -54,7 +54,7 @@ pub fn run_fit(args: &FitArgs, out: &mut dyn Write) -> CliResult<()> {
     model.save(&args.out).map_err(|e| CliError::Write {
         what: "EMG force model".into(),
         path: args.out.display().to_string(),
-        message: e.to_string(),
+        source: e.into(),
     })?;
     writeln!(out, "saved model to {}", args.out.display())?;
     Ok(())

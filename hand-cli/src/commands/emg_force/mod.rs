@@ -157,7 +157,7 @@ pub fn prepare(args: &DataArgs) -> CliResult<(PathBuf, Vec<Recording>, ProtocolC
         load_recordings(&dir, &LoadOptions::default()).map_err(|e| CliError::Read {
             what: "EMG recordings folder".into(),
             path: dir.display().to_string(),
-            message: e.to_string(),
+            source: e.into(),
         })?;
     let mut config = ProtocolConfig::default().with_hidden(args.hidden);
     let per_subject = if args.quick {
@@ -183,7 +183,7 @@ pub fn load_data(argument: &str, path: &Path) -> CliResult<Vec<Recording>> {
     loaded.map_err(|e| CliError::Read {
         what: format!("EMG recordings ({argument})"),
         path: path.display().to_string(),
-        message: e.to_string(),
+        source: e.into(),
     })
 }
 

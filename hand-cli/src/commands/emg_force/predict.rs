@@ -73,7 +73,7 @@ pub fn run_predict(args: &PredictArgs, out: &mut dyn Write) -> CliResult<()> {
     let model = EmgForceModel::load(&args.model).map_err(|e| CliError::Read {
         what: "EMG force model (--model)".into(),
         path: args.model.display().to_string(),
-        message: e.to_string(),
+        source: e.into(),
     })?;
     let recordings = load_data("--data", &args.data)?;
     let calibration = match &args.calibration {
@@ -130,7 +130,7 @@ pub fn run_predict(args: &PredictArgs, out: &mut dyn Write) -> CliResult<()> {
         std::fs::write(path, csv).map_err(|e| CliError::Write {
             what: "force predictions".into(),
             path: path.display().to_string(),
-            message: e.to_string(),
+            source: e.into(),
         })?;
         writeln!(out, "\nwrote predictions to {}", path.display())?;
     }

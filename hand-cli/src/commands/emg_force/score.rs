@@ -224,7 +224,7 @@ pub fn run_score(args: &ScoreArgs, out: &mut dyn Write) -> CliResult<()> {
         export_splits(dir, &entries).map_err(|e| CliError::Write {
             what: "scikit-learn comparison export".into(),
             path: dir.display().to_string(),
-            message: e.to_string(),
+            source: e.into(),
         })?;
     }
     if let Some(path) = &args.save {
@@ -232,7 +232,7 @@ pub fn run_score(args: &ScoreArgs, out: &mut dyn Write) -> CliResult<()> {
             t.model.save(path).map_err(|e| CliError::Write {
                 what: "EMG force model".into(),
                 path: path.display().to_string(),
-                message: e.to_string(),
+                source: e.into(),
             })?;
         }
     }

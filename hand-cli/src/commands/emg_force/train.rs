@@ -217,7 +217,7 @@ pub fn run_train(args: &TrainArgs, out: &mut dyn Write) -> CliResult<()> {
     hand_nn::save_json(&model, &args.out).map_err(|e| CliError::Write {
         what: "EMG force model".into(),
         path: args.out.display().to_string(),
-        message: e.to_string(),
+        source: e.into(),
     })?;
     writeln!(out, "\nsaved model to {}", args.out.display())?;
     if let Some(path) = &args.plot {
