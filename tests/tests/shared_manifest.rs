@@ -21,6 +21,15 @@ fn verify(dir: &Path) -> (bool, String) {
     (out.status.success(), text)
 }
 
+/// The shared folder the tests read.
+fn shared_root() -> PathBuf {
+    dexhand_tests::shared_path("models")
+        .unwrap_or_else(|e| panic!("{e}"))
+        .parent()
+        .expect("models/ has a parent")
+        .to_path_buf()
+}
+
 /// The manifest's paths (under the shared folder).
 fn manifest_paths() -> Vec<String> {
     let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scripts/shared_manifest.tsv");
@@ -34,11 +43,7 @@ fn manifest_paths() -> Vec<String> {
 
 #[test]
 fn the_shared_folder_matches_the_manifest() {
-    let shared = dexhand_tests::shared_path("models")
-        .unwrap_or_else(|e| panic!("{e}"))
-        .parent()
-        .expect("models/ has a parent")
-        .to_path_buf();
+    let shared = shared_root();
     let (ok, text) = verify(&shared);
     assert!(ok, "{text}");
     let paths = manifest_paths();
@@ -62,11 +67,7 @@ fn the_shared_folder_matches_the_manifest() {
 
 #[test]
 fn a_changed_or_missing_file_is_named() {
-    let shared = dexhand_tests::shared_path("models")
-        .unwrap_or_else(|e| panic!("{e}"))
-        .parent()
-        .expect("models/ has a parent")
-        .to_path_buf();
+    let shared = shared_root();
     let copy = std::env::temp_dir().join(format!("dexhand_shared_copy_{}", std::process::id()));
     let paths = manifest_paths();
     for p in &paths {
