@@ -15,6 +15,19 @@
 //! let mut j = Matrix6xX::zeros(model.nq());
 //! frame_jacobian(&model, &data, model.fingers()[1].tip_frame, &mut j).unwrap();
 //! ```
+//!
+//! # Features
+//!
+//! All on by default; without them the crate is the model, its builder and
+//! the algorithms above (FK, Jacobians, IK, dexterity).
+//!
+//! - `collision`: [`CollisionModel`] and the distance queries, and
+//!   [`sample_workspace`] (hull volumes), on parry3d-f64.
+//! - `urdf`: [`Model::from_urdf_file`], [`Model::to_urdf_string`], the
+//!   [`mesh`] readers (OBJ, STL) and the URDF [`urdf::visual`]s, on urdf-rs,
+//!   quick-xml and stl_io.
+//! - `hand-files`: D-H hand files ([`HandFile`], TOML or JSON) and the
+//!   [`builtin`] hands written in them, on toml.
 
 #![warn(missing_docs)]
 
