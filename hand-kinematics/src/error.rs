@@ -124,7 +124,7 @@ pub enum KinematicsError {
     /// A file could not be read or written.
     #[error("cannot access {what} `{path}`: {source}")]
     Io {
-        /// What the file is (`URDF file`, `mesh of link `a``).
+        /// What the file is (a URDF file, the mesh of a link, …).
         what: String,
         /// Its path (or name, for a mesh that is not found).
         path: String,
