@@ -107,7 +107,7 @@ fn to_json(outcome: &GraspOutcome) -> CliResult<String> {
     serde_json::to_string(outcome).map_err(|e| CliError::Write {
         what: "grasp JSON".into(),
         path: "-".into(),
-        message: e.to_string(),
+        source: e.into(),
     })
 }
 

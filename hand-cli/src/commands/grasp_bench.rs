@@ -84,7 +84,7 @@ pub fn run(args: &GraspBenchArgs, out: &mut dyn Write) -> CliResult<()> {
         let text = serde_json::to_string_pretty(&results).map_err(|e| CliError::Write {
             what: "grasp-bench JSON".into(),
             path: "-".into(),
-            message: e.to_string(),
+            source: e.into(),
         })?;
         writeln!(out, "{text}")?;
     } else {

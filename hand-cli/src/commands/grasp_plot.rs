@@ -21,7 +21,7 @@ pub fn plot_grasp(path: &Path, outcome: &GraspOutcome) -> CliResult<()> {
     let err = |e: DrawingAreaErrorKind<_>| CliError::Write {
         what: "grasp plot".into(),
         path: path.display().to_string(),
-        message: e.to_string(),
+        source: e.into(),
     };
     let root = BitMapBackend::new(path, (1400, 900)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
