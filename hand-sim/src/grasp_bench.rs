@@ -13,7 +13,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use crate::error::Result;
+use crate::error::{Result, SimError};
 use crate::grasp::{run_grasp, GraspConfig, GraspOutcome, GraspPlacement};
 use crate::object::SimObject;
 
@@ -37,11 +37,17 @@ pub struct ObjectSuccess {
     pub rate: f64,
     /// The rate paper 003 reports for the object, if it is one of Table 3's.
     pub paper_rate: Option<f64>,
-    /// Mean largest displacement during the pushes (m).
+    /// Mean largest displacement during the pushes over the trials that
+    /// ran to the end (m).
     pub mean_displacement: f64,
-    /// The first failing push of each failed trial (`+x`, …, or
-    /// `penetration`).
+    /// The first failing push of each failed trial (`+x`, …,
+    /// `penetration`, or `error`).
     pub failures: Vec<String>,
+    /// Trials that could not run to the end: a start pose overlapping the
+    /// hand, or a simulation that blew up (counted as not held).
+    pub errors: usize,
+    /// The first such error's message.
+    pub first_error: Option<String>,
 }
 
 /// One randomised trial `index` of `object` in `model` (seeded by `seed`
@@ -98,17 +104,30 @@ pub fn grasp_bench(
         let mut held = 0;
         let mut displacement = 0.0;
         let mut failures = Vec::new();
+        let mut first_error = None;
+        let mut errors = 0;
         for index in 0..trials {
-            let outcome = randomised_trial(model, object, &config, seed, index)?;
-            held += outcome.held as usize;
-            displacement += outcome.displacement;
-            if !outcome.held {
-                failures.push(
-                    outcome
-                        .failed_push
-                        .clone()
-                        .unwrap_or_else(|| "penetration".into()),
-                );
+            match randomised_trial(model, object, &config, seed, index) {
+                Ok(outcome) => {
+                    held += outcome.held as usize;
+                    displacement += outcome.displacement;
+                    if !outcome.held {
+                        failures.push(
+                            outcome
+                                .failed_push
+                                .clone()
+                                .unwrap_or_else(|| "penetration".into()),
+                        );
+                    }
+                }
+                // A trial whose start overlaps the hand or whose simulation
+                // blows up is a failed trial; the first such error is kept.
+                Err(e @ (SimError::InvalidGrasp { .. } | SimError::BlewUp { .. })) => {
+                    errors += 1;
+                    failures.push("error".into());
+                    first_error.get_or_insert_with(|| e.to_string());
+                }
+                Err(e) => return Err(e),
             }
             done += 1;
             progress(done, total);
@@ -122,8 +141,10 @@ pub fn grasp_bench(
                 .iter()
                 .find(|(name, _)| *name == object.name)
                 .map(|(_, rate)| *rate),
-            mean_displacement: displacement / trials.max(1) as f64,
+            mean_displacement: displacement / (trials - errors).max(1) as f64,
             failures,
+            errors,
+            first_error,
         });
     }
     Ok(results)

@@ -135,6 +135,13 @@ fn write_table(
                 .unwrap_or_else(|| "–".into()),
             r.failures.join(" ")
         )?;
+        if let Some(e) = &r.first_error {
+            writeln!(
+                out,
+                "    {} trial(s) stopped with an error, the first: {e}",
+                r.errors
+            )?;
+        }
     }
     Ok(())
 }
