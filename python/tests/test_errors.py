@@ -63,7 +63,7 @@ def test_unknown_frames_and_models(hand):
 
 
 def test_unreadable_and_malformed_files(tmp_path):
-    with pytest.raises(dexhand.ModelError, match="cannot read"):
+    with pytest.raises(dexhand.ModelError, match="cannot access URDF file"):
         dexhand.Model.from_urdf(str(tmp_path / "missing.urdf"))
     broken = tmp_path / "broken.urdf"
     broken.write_text("<robot name='x'><link name='a'></robot>")

@@ -118,7 +118,7 @@ def test_cancelling_a_distributed_sweep_leaves_no_process_behind(fmu, tmp_path):
             runs = sweep.grid(kp=[float(k) for k in range(1, 200)], kd=[0.01])
             print("started", flush=True)
             sweep.run({fmu!r}, runs, output="j2.q", reference="j2.q_ref",
-                      stop_time=5.0, chunk_size=1, scheduler=2)
+                      stop_time=50.0, chunk_size=1, scheduler=2)
     """))
     proc = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True)
     assert proc.stdout.readline().strip() == "started"
