@@ -113,8 +113,12 @@ def alive(pid: int) -> bool:
 def test_cancelling_a_distributed_sweep_leaves_no_process_behind(fmu, tmp_path):
     script = tmp_path / "long_sweep.py"
     script.write_text(textwrap.dedent(f"""
+        import signal
         from dexhand import sweep
         if __name__ == "__main__":
+            # Ctrl-C raises KeyboardInterrupt even when the test command
+            # runs in the background (where SIGINT is inherited ignored).
+            signal.signal(signal.SIGINT, signal.default_int_handler)
             runs = sweep.grid(kp=[float(k) for k in range(1, 200)], kd=[0.01])
             print("started", flush=True)
             sweep.run({fmu!r}, runs, output="j2.q", reference="j2.q_ref",
