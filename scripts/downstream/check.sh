@@ -1,19 +1,19 @@
 #!/usr/bin/env bash
 # The library crates as a downstream project sees them: `cargo package` of
-# hand-kinematics, hand-dynamics, hand-nn, hand-control, hand-fmu and
-# hand-view (their .crate files hold everything they build from, the built-in
+# hand-kinematics, hand-dynamics, hand-nn, hand-control, hand-fmu,
+# hand-view and hand-sim (their .crate files hold everything they build from, the built-in
 # hand files and the view's page and scripts included), unpacked into target/downstream/crates/, then a scratch crate
 # outside the workspace (scripts/downstream/) that depends on them by
 # version, patched to the unpacked packages, built with the workspace's
 # Cargo.lock (the same dependency versions, offline) and run: FK, RNEA = G,
-# a PD torque, an FMU build, an MLP prediction and a 3D view page, each
-# checked.
+# a PD torque, an FMU build, an MLP prediction, a 3D view page and a box
+# on a simulated table carrying m g, each checked.
 set -euo pipefail
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 target=${CARGO_TARGET_DIR:-$repo/target}
 out=$target/downstream
-crates=(hand-kinematics hand-dynamics hand-nn hand-control hand-fmu hand-view)
+crates=(hand-kinematics hand-dynamics hand-nn hand-control hand-fmu hand-view hand-sim)
 
 packages=()
 for crate in "${crates[@]}"; do packages+=(-p "$crate"); done

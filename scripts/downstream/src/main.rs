@@ -11,6 +11,7 @@ use hand_fmu::package::{build_fmu_with, locate_library};
 use hand_fmu::{FmiVersion, Settings};
 use hand_kinematics::{builtin, forward_kinematics, Data};
 use hand_nn::{Activation, Architecture, LayerSpec, Mlp, MlpWorkspace};
+use hand_sim::{SimObject, SimWorld};
 use hand_view::{page_html, Scene, ThreeSource};
 
 fn main() -> Result<(), Box<dyn Error>> {
@@ -96,8 +97,20 @@ fn main() -> Result<(), Box<dyn Error>> {
         return Err("the view page lacks its HTML or the model's name".into());
     }
 
+    // A 200 g box resting on the table carries m g.
+    let mut world = SimWorld::with_table(nalgebra::Vector3::new(0.0, 0.0, -9.81), 1e-3)?;
+    let block: SimObject = "box:x=40mm,y=40mm,z=20mm,m=200g".parse()?;
+    let handle = world.add_object(&block, &nalgebra::Isometry3::translation(0.0, 0.0, 0.0101))?;
+    for _ in 0..500 {
+        world.step()?;
+    }
+    let weight = world.table_force(handle).z;
+    if (weight - 0.2 * 9.81).abs() > 0.01 * 0.2 * 9.81 {
+        return Err(format!("table force {weight} N vs m g = {} N", 0.2 * 9.81).into());
+    }
+
     println!(
-        "downstream: FK, RNEA = G, PD, FMU ({} bytes), MLP ({force:.6}) and a view page ({} bytes) through the packaged crates: OK",
+        "downstream: FK, RNEA = G, PD, FMU ({} bytes), MLP ({force:.6}), a view page ({} bytes) and a box on a table ({weight:.4} N) through the packaged crates: OK",
         bytes.len(),
         page.len()
     );
