@@ -402,6 +402,10 @@ pub(crate) fn clear_start(
 )> {
     let sideways = (MAX_CLEARING_SHIFT / CLEARING_STEP).round() as usize;
     let proximal = (MAX_PROXIMAL_SHIFT / CLEARING_STEP).round() as usize;
+    // Candidates are checked against the open hand alone; the trial's world
+    // then adds the object before the hand, as rapier's solver order has it.
+    let mut probe = SimWorld::new(config.gravity, config.dt)?;
+    probe.add_hand(model, palm, &placement.open)?;
     let mut first_error = None;
     for k in 0..=sideways {
         for m in 0..=proximal {
@@ -411,12 +415,14 @@ pub(crate) fn clear_start(
             let shift = Translation3::from(
                 (placement.clear_side * k as f64 - placement.distal * m as f64) * CLEARING_STEP,
             );
-            let mut world = SimWorld::new(config.gravity, config.dt)?;
-            let object_handle =
-                world.add_object(object, &(palm * shift * placement.object_pose))?;
-            let hand = world.add_hand(model, palm, &placement.open)?;
-            match world.check_start_overlap(object_handle, &object.name) {
-                Ok(()) => return Ok((world, object_handle, hand)),
+            let pose = palm * shift * placement.object_pose;
+            match probe.check_overlap_at(object, &pose) {
+                Ok(()) => {
+                    let mut world = SimWorld::new(config.gravity, config.dt)?;
+                    let object_handle = world.add_object(object, &pose)?;
+                    let hand = world.add_hand(model, palm, &placement.open)?;
+                    return Ok((world, object_handle, hand));
+                }
                 Err(e) => {
                     first_error.get_or_insert(e);
                 }

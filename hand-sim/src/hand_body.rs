@@ -26,7 +26,8 @@ use rapier3d_f64::prelude::{
 
 use crate::error::{Result, SimError};
 use crate::parry_conversion::{
-    matrix_to_parry, pose_from_parry, pose_to_parry, vector_from_parry, vector_to_parry,
+    cylinder_z_to_parry, matrix_to_parry, pose_from_parry, pose_to_parry, vector_from_parry,
+    vector_to_parry,
 };
 use crate::world::{ColliderRole, SimWorld};
 
@@ -211,8 +212,12 @@ impl HandBody {
                 .multibody_joints
                 .get_mut(*handle)
                 .ok_or_else(|| invalid(model, "multibody", "was not created".into()))?;
-            mb.set_self_contacts_enabled(false);
-            mb.forward_kinematics(&physics.bodies, true);
+            if link == 1 {
+                // A multibody's first link: settle its fixed root (its dofs
+                // leave the assembly) once, before reading assembly ids.
+                mb.set_self_contacts_enabled(false);
+                mb.forward_kinematics(&physics.bodies, true);
+            }
             let link = mb.link(link).expect("a link of its multibody");
             let (body, link_id, dof) =
                 (link.rigid_body_handle(), link.link_id(), link.assembly_id());
@@ -479,7 +484,7 @@ fn shape_of(
                 positive("half length", *half_length)?,
                 positive("radius", *radius)?,
             ),
-            UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
+            cylinder_z_to_parry(),
         ),
         Shape::ConvexHull { vertices } => {
             let points: Vec<_> = vertices

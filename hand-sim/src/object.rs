@@ -10,7 +10,9 @@ use parry3d_f64::mass_properties::MassProperties as ParryMass;
 use parry3d_f64::shape::SharedShape;
 
 use crate::error::{Result, SimError};
-use crate::parry_conversion::{matrix_from_parry, pose_to_parry, vector_from_parry};
+use crate::parry_conversion::{
+    cylinder_z_to_parry, matrix_from_parry, pose_to_parry, vector_from_parry,
+};
 
 /// A convex piece of an object, in the object frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -89,13 +91,7 @@ impl Part {
     /// turned onto z.
     fn parry_pose(&self) -> Isometry3<f64> {
         match self.primitive {
-            Primitive::Cylinder { .. } => {
-                self.pose
-                    * UnitQuaternion::from_axis_angle(
-                        &Vector3::x_axis(),
-                        std::f64::consts::FRAC_PI_2,
-                    )
-            }
+            Primitive::Cylinder { .. } => self.pose * cylinder_z_to_parry(),
             _ => self.pose,
         }
     }

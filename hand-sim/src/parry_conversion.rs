@@ -1,7 +1,7 @@
 //! The one place where this crate's nalgebra types meet parry's glam-based
 //! ones (`DVec3`, `DQuat`, `DPose3`, `DMat3`); O(1) copies, no allocation.
 
-use nalgebra::{Isometry3, Matrix3, Vector3};
+use nalgebra::{Isometry3, Matrix3, UnitQuaternion, Vector3};
 use parry3d_f64::glamx::{DPose3, DQuat, DVec3};
 use parry3d_f64::math::Matrix as DMat3;
 
@@ -49,4 +49,10 @@ pub(crate) fn matrix_to_parry(m: &Matrix3<f64>) -> DMat3 {
         vector_to_parry(&m.column(1).into_owned()),
         vector_to_parry(&m.column(2).into_owned()),
     )
+}
+
+/// The turn from a z-axis cylinder's frame (ours) to parry's, whose
+/// cylinders lie along y: a quarter turn about x.
+pub(crate) fn cylinder_z_to_parry() -> UnitQuaternion<f64> {
+    UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2)
 }

@@ -435,15 +435,31 @@ impl SimWorld {
     /// Checks that no hand link penetrates `object` (named `name`) by more
     /// than 0.1 mm at the current poses: an error names the link.
     pub fn check_start_overlap(&self, object: ObjectHandle, name: &str) -> Result<()> {
-        let object_collider = &self.world.colliders[object.collider];
+        let collider = &self.world.colliders[object.collider];
+        self.check_shape_overlap(collider.shape(), collider.position(), name)
+    }
+
+    /// [`SimWorld::check_start_overlap`] for `object` at `pose` before it
+    /// is added.
+    pub(crate) fn check_overlap_at(&self, object: &SimObject, pose: &Isometry3<f64>) -> Result<()> {
+        let shape = rapier3d_f64::prelude::SharedShape::compound(object.parry_parts());
+        self.check_shape_overlap(shape.as_ref(), &pose_to_parry(pose), &object.name)
+    }
+
+    fn check_shape_overlap(
+        &self,
+        shape: &dyn parry3d_f64::shape::Shape,
+        pose: &parry3d_f64::math::Pose,
+        name: &str,
+    ) -> Result<()> {
         for hand in &self.hands {
             for &handle in hand.colliders() {
                 let collider = &self.world.colliders[handle];
                 let contact = parry3d_f64::query::contact(
                     collider.position(),
                     collider.shape(),
-                    object_collider.position(),
-                    object_collider.shape(),
+                    pose,
+                    shape,
                     0.0,
                 )
                 .ok()
