@@ -1,6 +1,7 @@
 //! Collision geometry attached to the bodies of a model (description only;
 //! the `collision` module turns it into parry shapes).
 
+use crate::error::{KinematicsError, Result};
 use crate::Pose;
 use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -38,6 +39,69 @@ pub enum Shape {
         /// The points whose hull is the shape, in the shape frame (m).
         vertices: Vec<Point3<f64>>,
     },
+}
+
+impl Shape {
+    /// Checks the dimensions: radii, half extents and a cylinder's half
+    /// length finite and > 0, a capsule's half length finite and ≥ 0, a
+    /// hull's vertices finite; the `Err` names the dimension and the shape
+    /// `name`. (Whether a hull spans a volume is checked where it is built.)
+    pub fn check_dimensions(&self, name: &str) -> Result<()> {
+        match self {
+            Self::Sphere { radius } => positive_dimension("radius", name, *radius, false).map(drop),
+            Self::Capsule {
+                half_length,
+                radius,
+            } => {
+                positive_dimension("half_length", name, *half_length, true)?;
+                positive_dimension("radius", name, *radius, false).map(drop)
+            }
+            Self::Cylinder {
+                half_length,
+                radius,
+            } => {
+                positive_dimension("half_length", name, *half_length, false)?;
+                positive_dimension("radius", name, *radius, false).map(drop)
+            }
+            Self::Cuboid { half_extents } => {
+                for (k, value) in half_extents.iter().enumerate() {
+                    positive_dimension(&format!("half_extents[{k}]"), name, *value, false)?;
+                }
+                Ok(())
+            }
+            Self::ConvexHull { vertices } => {
+                for (k, v) in vertices.iter().enumerate() {
+                    crate::error::check_finite(
+                        &format!("vertex {k} of convex hull `{name}`"),
+                        v.coords.as_slice(),
+                    )?;
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+/// `value` when it is finite and > 0 (or = 0 with `allow_zero`), else an
+/// `Err` naming the dimension `what` of shape `name`.
+pub(crate) fn positive_dimension(
+    what: &str,
+    name: &str,
+    value: f64,
+    allow_zero: bool,
+) -> Result<f64> {
+    let ok = value.is_finite() && (value > 0.0 || (allow_zero && value == 0.0));
+    if ok {
+        Ok(value)
+    } else {
+        Err(KinematicsError::InvalidParameter {
+            what: format!("{what} of shape `{name}`"),
+            reason: format!(
+                "must be finite and {} (got {value})",
+                if allow_zero { "≥ 0" } else { "> 0" }
+            ),
+        })
+    }
 }
 
 /// One collision shape rigidly attached to a body.

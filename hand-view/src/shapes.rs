@@ -57,9 +57,11 @@ impl ViewShape {
     }
 
     /// The view of `shape`, called `name` in errors; a convex hull becomes
-    /// the triangles of the hull of its vertices (parry), an `Err` naming
-    /// the shape when the vertices span no volume.
+    /// the triangles of the hull of its vertices (parry). A dimension that
+    /// is not finite and positive, and vertices that span no volume, are an
+    /// `Err` naming the shape.
     pub fn new(name: &str, shape: &Shape) -> Result<Self> {
+        shape.check_dimensions(name)?;
         Ok(match shape {
             Shape::Capsule {
                 half_length,

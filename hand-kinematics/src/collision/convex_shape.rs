@@ -14,7 +14,7 @@ use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder, Segm
 
 use super::parry_conversion::point_to_parry;
 use crate::error::{KinematicsError, Result};
-use crate::geometry::Shape;
+use crate::geometry::{positive_dimension, Shape};
 
 /// The parry form of one convex shape.
 #[derive(Debug, Clone)]
@@ -44,21 +44,6 @@ pub(crate) struct PreparedShape {
     pub(crate) bounding_radius: f64,
 }
 
-fn positive(what: &str, name: &str, value: f64, allow_zero: bool) -> Result<f64> {
-    let ok = value.is_finite() && (value > 0.0 || (allow_zero && value == 0.0));
-    if ok {
-        Ok(value)
-    } else {
-        Err(KinematicsError::InvalidParameter {
-            what: format!("{what} of shape `{name}`"),
-            reason: format!(
-                "must be finite and {} (got {value})",
-                if allow_zero { "≥ 0" } else { "> 0" }
-            ),
-        })
-    }
-}
-
 impl PreparedShape {
     /// Converts `shape` (called `name` in messages). Costs O(1) for the
     /// primitives and O(n log n) for a convex hull of n vertices (the hull is
@@ -68,7 +53,7 @@ impl PreparedShape {
         let identity = Pose::identity();
         Ok(match shape {
             Shape::Sphere { radius } => {
-                let r = positive("radius", name, *radius, false)?;
+                let r = positive_dimension("radius", name, *radius, false)?;
                 PreparedShape {
                     shape: ConvexShape::Sphere {
                         full: Ball::new(r),
@@ -83,8 +68,8 @@ impl PreparedShape {
                 half_length,
                 radius,
             } => {
-                let h = positive("half_length", name, *half_length, true)?;
-                let r = positive("radius", name, *radius, false)?;
+                let h = positive_dimension("half_length", name, *half_length, true)?;
+                let r = positive_dimension("radius", name, *radius, false)?;
                 PreparedShape {
                     shape: ConvexShape::Capsule {
                         full: Capsule::new_z(h, r),
@@ -97,7 +82,7 @@ impl PreparedShape {
             Shape::Cuboid { half_extents } => {
                 let mut he = [0.0; 3];
                 for (k, (slot, value)) in he.iter_mut().zip(half_extents.iter()).enumerate() {
-                    *slot = positive(&format!("half_extents[{k}]"), name, *value, false)?;
+                    *slot = positive_dimension(&format!("half_extents[{k}]"), name, *value, false)?;
                 }
                 PreparedShape {
                     shape: ConvexShape::Cuboid(Cuboid::new(Vector::new(he[0], he[1], he[2]))),
@@ -110,8 +95,8 @@ impl PreparedShape {
                 half_length,
                 radius,
             } => {
-                let h = positive("half_length", name, *half_length, false)?;
-                let r = positive("radius", name, *radius, false)?;
+                let h = positive_dimension("half_length", name, *half_length, false)?;
+                let r = positive_dimension("radius", name, *radius, false)?;
                 // parry's cylinder axis is y; a quarter turn about x maps y onto z.
                 let correction = Pose::from_parts(
                     nalgebra::Translation3::identity(),
@@ -125,12 +110,7 @@ impl PreparedShape {
                 }
             }
             Shape::ConvexHull { vertices } => {
-                for (k, v) in vertices.iter().enumerate() {
-                    crate::error::check_finite(
-                        &format!("vertex {k} of convex hull `{name}`"),
-                        v.coords.as_slice(),
-                    )?;
-                }
+                shape.check_dimensions(name)?;
                 let points: Vec<Vector> = vertices.iter().map(point_to_parry).collect();
                 let hull = if spans_volume(vertices) {
                     ConvexPolyhedron::from_convex_hull(&points)
