@@ -2,7 +2,7 @@
 //! the object's contact status (paper 000's colours).
 
 use nalgebra::Vector3;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::hand_body::HandPart;
 
@@ -48,7 +48,7 @@ impl LinkContact {
 
 /// An object's contact status: paper 000's white (none), yellow (one
 /// finger) and green (several fingers). The palm is not a finger.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ContactStatus {
     /// No finger touches the object.

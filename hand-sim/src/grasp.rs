@@ -17,12 +17,12 @@ use std::str::FromStr;
 use hand_dynamics::{DynamicsData, IntegratorKind};
 use hand_kinematics::{forward_kinematics, Data, Model};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::contacts::ContactStatus;
 use crate::error::{Result, SimError};
 use crate::grasp_trial::GraspTrial;
-use crate::object::SimObject;
+use crate::object::{Part, Primitive, SimObject};
 use crate::world::SimWorld;
 
 /// Largest displacement (m) of a held object during the pushes.
@@ -33,7 +33,7 @@ pub const MAX_ROTATION_DEG: f64 = 15.0;
 pub const MAX_PENETRATION: f64 = 0.01;
 
 /// The law that closes the hand.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum GraspController {
     /// Joint PD with gravity compensation towards the closed posture.
@@ -109,7 +109,7 @@ impl Default for GraspConfig {
 }
 
 /// The phase of the protocol a sample belongs to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum GraspPhase {
     /// Closing the hand.
@@ -121,7 +121,7 @@ pub enum GraspPhase {
 }
 
 /// One link's contact with the object in a sample.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ContactSample {
     /// The link's body name (`palm` for the base).
     pub link: String,
@@ -135,10 +135,13 @@ pub struct ContactSample {
     pub normal_force: f64,
     /// Friction force magnitude (N).
     pub friction_force: f64,
+    /// True when the link presses on the object (normal force above
+    /// [`crate::TOUCH_FORCE`]): the links the sample's status counts.
+    pub touching: bool,
 }
 
 /// The state of a trial at one recorded step.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GraspSample {
     /// Time (s).
     pub time: f64,
@@ -164,7 +167,7 @@ pub struct GraspSample {
 }
 
 /// The result of one grasp trial.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GraspOutcome {
     /// The hand model's name.
     pub model: String,
@@ -191,8 +194,43 @@ pub struct GraspOutcome {
     pub failed_push: Option<String>,
     /// Names of the fingers, in the order of the samples' forces.
     pub fingers: Vec<String>,
+    /// The palm's world position (m); the hand's coordinates q place its
+    /// links relative to the palm.
+    pub palm_position: [f64; 3],
+    /// The palm's world orientation as a unit quaternion (w, x, y, z).
+    pub palm_orientation: [f64; 4],
+    /// Gravity (m/s², world axes).
+    pub gravity: [f64; 3],
+    /// The object's convex parts in its own frame.
+    pub object_parts: Vec<PartRecord>,
     /// Recorded steps.
     pub samples: Vec<GraspSample>,
+}
+
+/// One convex part of the object as an outcome records it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PartRecord {
+    /// The primitive.
+    pub primitive: Primitive,
+    /// Its centre in the object frame (m).
+    pub position: [f64; 3],
+    /// Its orientation in the object frame as a unit quaternion (w, x, y, z).
+    pub orientation: [f64; 4],
+}
+
+impl From<&Part> for PartRecord {
+    fn from(part: &Part) -> Self {
+        Self {
+            primitive: part.primitive.clone(),
+            position: part.pose.translation.vector.into(),
+            orientation: quaternion_wxyz(&part.pose.rotation),
+        }
+    }
+}
+
+/// The coefficients (w, x, y, z) of a unit quaternion.
+pub(crate) fn quaternion_wxyz(q: &UnitQuaternion<f64>) -> [f64; 4] {
+    [q.w, q.i, q.j, q.k]
 }
 
 /// Where the object starts: its pose in the palm frame, above the palm
@@ -523,6 +561,7 @@ pub fn run_grasp(
     }
     let held = failed_push.is_none() && penetration < MAX_PENETRATION;
     let (stiffness, damping) = trial.gains();
+    let palm = trial.palm_pose();
     Ok(GraspOutcome {
         model: model.name.clone(),
         object: object.name.clone(),
@@ -535,6 +574,10 @@ pub fn run_grasp(
         max_penetration: penetration,
         failed_push,
         fingers,
+        palm_position: palm.translation.vector.into(),
+        palm_orientation: quaternion_wxyz(&palm.rotation),
+        gravity: config.gravity.into(),
+        object_parts: object.parts.iter().map(PartRecord::from).collect(),
         samples,
     })
 }

@@ -13,8 +13,8 @@ use nalgebra::{Isometry3, Vector3};
 use crate::contacts::ObjectContacts;
 use crate::error::Result;
 use crate::grasp::{
-    check_config, clear_start, control, kinematics, stable_gains, ContactSample, GraspConfig,
-    GraspController, GraspPhase, GraspPlacement, GraspSample,
+    check_config, clear_start, control, kinematics, quaternion_wxyz, stable_gains, ContactSample,
+    GraspConfig, GraspController, GraspPhase, GraspPlacement, GraspSample,
 };
 use crate::object::SimObject;
 use crate::world::{HandHandle, ObjectHandle, SimWorld};
@@ -143,6 +143,11 @@ impl GraspTrial {
         self.world.pose(self.object)
     }
 
+    /// The palm's pose in the world.
+    pub fn palm_pose(&self) -> Isometry3<f64> {
+        self.world.hand_base_pose(self.hand)
+    }
+
     /// The simulated world.
     pub fn world(&self) -> &SimWorld {
         &self.world
@@ -157,7 +162,7 @@ impl GraspTrial {
     pub fn sample(&self, phase: GraspPhase) -> GraspSample {
         let model = self.world.hand(self.hand).model();
         let pose = self.object_pose();
-        let quaternion = pose.rotation.quaternion();
+
         let mut finger_forces = vec![0.0; model.fingers().len()];
         let mut palm_force = 0.0;
         let mut links = Vec::with_capacity(self.contacts.links().len());
@@ -177,6 +182,7 @@ impl GraspTrial {
                 force: link.force.into(),
                 normal_force: link.normal_force,
                 friction_force: link.friction_force,
+                touching: link.touching(),
             });
         }
         GraspSample {
@@ -185,7 +191,7 @@ impl GraspTrial {
             q: self.q.clone(),
             qd: self.qd.clone(),
             object_position: pose.translation.vector.into(),
-            object_orientation: [quaternion.w, quaternion.i, quaternion.j, quaternion.k],
+            object_orientation: quaternion_wxyz(&pose.rotation),
             status: self.contacts.status(),
             finger_forces,
             palm_force,

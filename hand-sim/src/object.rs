@@ -8,14 +8,17 @@
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use parry3d_f64::mass_properties::MassProperties as ParryMass;
 use parry3d_f64::shape::SharedShape;
+use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, SimError};
 use crate::parry_conversion::{
     cylinder_z_to_parry, matrix_from_parry, pose_to_parry, vector_from_parry,
 };
 
-/// A convex piece of an object, in the object frame.
-#[derive(Debug, Clone, PartialEq)]
+/// A convex piece of an object, in the object frame (serialised with its
+/// kind as `shape`: `{"shape": "cylinder", "radius": …, "height": …}`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "shape", rename_all = "kebab-case")]
 pub enum Primitive {
     /// A ball of radius r (m).
     Sphere {

@@ -51,9 +51,13 @@ pub struct GraspArgs {
     /// Plot contact status and finger forces over time to this PNG.
     #[arg(long)]
     pub png: Option<PathBuf>,
-    /// Write the outcome with a sample at every step (for `dexhand view`).
+    /// Write the outcome with a sample every --record-every steps (for
+    /// `dexhand view --grasp`).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Steps between the samples of --out (1: every step).
+    #[arg(long, default_value_t = 1, requires = "out")]
+    pub record_every: usize,
 }
 
 /// Runs `dexhand grasp`.
@@ -68,7 +72,7 @@ pub fn run(args: &GraspArgs, out: &mut dyn Write) -> CliResult<()> {
         dt: args.dt,
         push_duration: args.duration,
         record_every: if args.out.is_some() {
-            1
+            args.record_every
         } else {
             GraspConfig::default().record_every
         },
@@ -83,8 +87,8 @@ pub fn run(args: &GraspArgs, out: &mut dyn Write) -> CliResult<()> {
         plot_grasp(path, &outcome)?;
     }
     if args.json {
-        // One sample per default recording interval, and the last one.
-        let every = (GraspConfig::default().record_every / config.record_every).max(1);
+        // About one sample per default recording interval, and the last one.
+        let every = (GraspConfig::default().record_every / config.record_every.max(1)).max(1);
         let last = outcome.samples.len().saturating_sub(1);
         let thinned = GraspOutcome {
             samples: outcome
