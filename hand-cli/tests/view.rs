@@ -285,3 +285,197 @@ fn bad_view_input_fails_naming_the_item() {
         &["--object", "cone"],
     );
 }
+
+/// The 3 × 4 [R p] rows of a position and a unit quaternion (w, x, y, z).
+fn pose_rows(position: &Value, wxyz: &Value) -> [f64; 12] {
+    let p: [f64; 3] = serde_json::from_value(position.clone()).unwrap();
+    let [w, x, y, z]: [f64; 4] = serde_json::from_value(wxyz.clone()).unwrap();
+    let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z));
+    let r = q.to_rotation_matrix();
+    std::array::from_fn(|k| {
+        let (i, j) = (k / 4, k % 4);
+        if j == 3 {
+            p[i]
+        } else {
+            r[(i, j)]
+        }
+    })
+}
+
+fn close(a: &Value, b: &[f64; 12], tolerance: f64) -> bool {
+    let a: Vec<f64> = serde_json::from_value(a.clone()).unwrap();
+    a.iter().zip(b).all(|(x, y)| (x - y).abs() < tolerance)
+}
+
+#[test]
+fn a_grasp_plays_at_the_palm_pose_with_the_recorded_object_and_contacts() {
+    let dir = scratch("grasp_view");
+    let run = dir.join("grasp.json");
+    let allegro = dexhand_tests::model_source("allegro_hand/allegro_hand_right.urdf").unwrap();
+    ok(&[
+        "grasp",
+        &allegro,
+        "--object",
+        "cup",
+        "--duration",
+        "0.05",
+        "--out",
+        run.to_str().unwrap(),
+        "--record-every",
+        "4",
+    ]);
+    let outcome: Value = serde_json::from_str(&std::fs::read_to_string(&run).unwrap()).unwrap();
+    let samples = outcome["samples"].as_array().unwrap();
+    // 0.5 s close + 0.5 s hold + 6 × 0.05 s pushes at 1 ms: every 4th of
+    // the 1300 steps and the last.
+    assert_eq!(samples.len(), 326);
+    let scene = view(
+        &[
+            &allegro,
+            "--grasp",
+            run.to_str().unwrap(),
+            "--max-samples",
+            "100",
+        ],
+        &dir,
+        "grasp.html",
+    );
+    let motion = &scene["motion"];
+    assert_eq!(motion["time"].as_array().unwrap().len(), 100);
+    let palm = pose_rows(&outcome["palm_position"], &outcome["palm_orientation"]);
+    assert!((palm[0] - 1.0).abs() > 0.1, "the Allegro palm is turned");
+    let object = &scene["objects"][0];
+    // The cup: a base cylinder and its staves, each part placed as recorded.
+    let parts = object["parts"].as_array().unwrap();
+    assert_eq!(
+        parts.len(),
+        outcome["object_parts"].as_array().unwrap().len()
+    );
+    assert_eq!(parts[0]["shape"]["kind"], "cylinder");
+    assert_eq!(parts[1]["shape"]["kind"], "box");
+    let staves = &outcome["object_parts"][3];
+    assert!(close(
+        &parts[3]["placement"],
+        &pose_rows(&staves["position"], &staves["orientation"]),
+        1e-15
+    ));
+    for k in 0..100 {
+        let time = motion["time"][k].as_f64().unwrap();
+        let sample = samples
+            .iter()
+            .find(|s| s["time"].as_f64().unwrap() == time)
+            .unwrap();
+        assert!(
+            close(&motion["body_poses"][k][0], &palm, 1e-15),
+            "sample {k}"
+        );
+        assert_eq!(motion["q"][k], sample["q"]);
+        let recorded = pose_rows(&sample["object_position"], &sample["object_orientation"]);
+        assert!(close(&object["poses"][k], &recorded, 1e-15), "sample {k}");
+        let contacts = sample["contacts"].as_array().unwrap();
+        let shown = &object["contacts"][k];
+        assert_eq!(shown["points"].as_array().unwrap().len(), contacts.len());
+        for (force, contact) in shown["forces"].as_array().unwrap().iter().zip(contacts) {
+            assert_eq!(force, &contact["force"]);
+        }
+        let fingers = shown["fingers"].as_array().unwrap().len();
+        let status = ["none", "one-finger", "several-fingers"][fingers.min(2)];
+        assert_eq!(sample["status"], status, "sample {k}");
+    }
+    assert_eq!(scene["gravity"], outcome["gravity"]);
+    assert_eq!(
+        object["contacts"][99]["fingers"].as_array().unwrap().len() >= 2,
+        samples[325]["status"] == "several-fingers"
+    );
+}
+
+#[test]
+fn a_bad_grasp_file_fails_naming_the_item() {
+    let dir = scratch("grasp_view_bad");
+    let run = dir.join("grasp.json");
+    ok(&[
+        "grasp",
+        "modular_hand",
+        "--object",
+        "plastic-cylinder",
+        "--duration",
+        "0.02",
+        "--out",
+        run.to_str().unwrap(),
+        "--record-every",
+        "20",
+    ]);
+    let out = dir.join("v.html");
+    let (run, out) = (run.to_str().unwrap(), out.to_str().unwrap());
+    fails(
+        &["view", "seed_hand", "--grasp", run, "-o", out],
+        &["grasp.json", "modular_hand", "seed_hand"],
+    );
+    fails(
+        &[
+            "view",
+            "modular_hand",
+            "--grasp",
+            run,
+            "--q",
+            "0",
+            "-o",
+            out,
+        ],
+        &["--q"],
+    );
+    let mut outcome: Value = serde_json::from_str(&std::fs::read_to_string(run).unwrap()).unwrap();
+    let last = outcome["samples"].as_array().unwrap().len() - 1;
+    outcome["samples"][last]["status"] = "none".into();
+    let tampered = dir.join("tampered.json");
+    std::fs::write(&tampered, outcome.to_string()).unwrap();
+    fails(
+        &[
+            "view",
+            "modular_hand",
+            "--grasp",
+            tampered.to_str().unwrap(),
+            "-o",
+            out,
+        ],
+        &["--grasp", &format!("sample {last}"), "status"],
+    );
+    outcome["samples"][last]["object_orientation"] = serde_json::json!([2.0, 0.0, 0.0, 0.0]);
+    std::fs::write(&tampered, outcome.to_string()).unwrap();
+    fails(
+        &[
+            "view",
+            "modular_hand",
+            "--grasp",
+            tampered.to_str().unwrap(),
+            "-o",
+            out,
+        ],
+        &["unit length"],
+    );
+    std::fs::write(&tampered, "{\"model\": \"modular_hand\"}").unwrap();
+    fails(
+        &[
+            "view",
+            "modular_hand",
+            "--grasp",
+            tampered.to_str().unwrap(),
+            "-o",
+            out,
+        ],
+        &["tampered.json", "missing field"],
+    );
+    fails(
+        &[
+            "grasp",
+            "modular_hand",
+            "--object",
+            "plastic-cylinder",
+            "--out",
+            out,
+            "--record-every",
+            "0",
+        ],
+        &["record_every"],
+    );
+}

@@ -29,6 +29,9 @@ pub struct ContactState {
     pub fingers: Vec<String>,
     /// A witness point on the object (world, m) per geometry in contact.
     pub points: Vec<[f64; 3]>,
+    /// The force on the object at each point (world, N), when the contacts
+    /// come from a simulation; empty for contacts found by distance.
+    pub forces: Vec<[f64; 3]>,
 }
 
 /// Per object (outer) and per posture of `postures` (inner): the fingers

@@ -1,7 +1,8 @@
 //! A 3D view of a hand as one HTML page: the model's geometry, frames and
 //! fingertips, a slider per coordinate, a recorded run played back with
 //! fingertip trails and plots, objects coloured by contact (white none,
-//! yellow one finger, green several), and the witness points of a
+//! yellow one finger, green several), a simulated grasp (the object moving
+//! with its contact points and force arrows), and the witness points of a
 //! collision report.
 //!
 //! Every pose in the page comes from [`hand_kinematics`]: a run's body poses
@@ -27,6 +28,7 @@ mod error;
 mod kinematic_tree;
 mod motion;
 mod page;
+mod recorded_object;
 mod scene;
 mod shapes;
 pub mod three_js;
@@ -36,6 +38,7 @@ pub use error::{Result, ViewError};
 pub use kinematic_tree::{CoordinateRange, FrameRecord, JointRecord, KinematicTree};
 pub use motion::{Motion, MotionOptions};
 pub use page::page_html;
+pub use recorded_object::RecordedObject;
 pub use scene::{Scene, WitnessPair};
 pub use shapes::ViewShape;
 pub use three_js::ThreeSource;

@@ -1,8 +1,9 @@
 //! A recorded run as the page plays it: sample times, postures, the world
 //! pose of every body and the fingertip positions, all from
-//! [`hand_kinematics::forward_kinematics()`].
+//! [`hand_kinematics::forward_kinematics()`] composed with the pose of the
+//! hand's base in the world (the identity unless a grasp placed the palm).
 
-use hand_kinematics::{forward_kinematics, Data, Model};
+use hand_kinematics::{forward_kinematics, Data, Model, Pose};
 use serde::Serialize;
 
 use crate::error::{Result, ViewError};
@@ -17,14 +18,18 @@ pub struct MotionOptions {
     /// Coordinates (indices into q) plotted under the 3D view; `None`: the
     /// (up to) four that move the most over the run.
     pub plotted: Option<Vec<usize>>,
+    /// World pose of the hand's base: every body pose is `base_pose · ⁰T_b(q)`.
+    pub base_pose: Pose,
 }
 
 impl Default for MotionOptions {
-    /// 600 samples, the four coordinates that move the most.
+    /// 600 samples, the four coordinates that move the most, the base at
+    /// the world origin.
     fn default() -> Self {
         Self {
             max_samples: 600,
             plotted: None,
+            base_pose: Pose::identity(),
         }
     }
 }
@@ -42,6 +47,12 @@ pub struct Motion {
     pub tips: Vec<Vec<[f64; 3]>>,
     /// Coordinates plotted under the view.
     pub plotted: Vec<usize>,
+    /// The index in the run of each kept sample.
+    #[serde(skip)]
+    pub run_samples: Vec<usize>,
+    /// The number of samples of the run before thinning.
+    #[serde(skip)]
+    pub run_length: usize,
 }
 
 /// The indices of at most `max` samples of `n`, evenly spaced, 0 and n − 1
@@ -79,6 +90,10 @@ impl Motion {
         if options.max_samples < 2 {
             return Err(ViewError::invalid("most samples", "must be at least 2"));
         }
+        let base = &options.base_pose;
+        if !base.to_homogeneous().iter().all(|v| v.is_finite()) {
+            return Err(ViewError::invalid("base pose", "is not finite"));
+        }
         for (k, (t, row)) in time.iter().zip(q).enumerate() {
             let what = format!("run sample {k}");
             model.check_configuration(&what, row)?;
@@ -108,21 +123,28 @@ impl Motion {
             body_poses: Vec::new(),
             tips: Vec::new(),
             plotted,
+            run_samples: sample_indices(time.len(), options.max_samples),
+            run_length: time.len(),
         };
-        for k in sample_indices(time.len(), options.max_samples) {
+        for &k in &motion.run_samples {
             forward_kinematics(model, &mut data, &q[k])?;
             motion.time.push(time[k]);
             motion.q.push(q[k].clone());
             motion.body_poses.push(
-                std::iter::once([1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0])
-                    .chain(data.body_poses.iter().map(pose_rows))
+                std::iter::once(pose_rows(base))
+                    .chain(data.body_poses.iter().map(|b| pose_rows(&(base * b))))
                     .collect(),
             );
             motion.tips.push(
                 model
                     .fingers()
                     .iter()
-                    .map(|f| data.frame_poses[f.tip_frame].translation.vector.into())
+                    .map(|f| {
+                        (base * data.frame_poses[f.tip_frame])
+                            .translation
+                            .vector
+                            .into()
+                    })
                     .collect(),
             );
         }
@@ -171,7 +193,7 @@ mod tests {
         let q: Vec<Vec<f64>> = (0..50).map(|k| vec![0.01 * k as f64; n]).collect();
         let options = MotionOptions {
             max_samples: 7,
-            plotted: None,
+            ..MotionOptions::default()
         };
         let motion = Motion::new(&model, &time, &q, &options).unwrap();
         assert_eq!(motion.time.len(), 7);
@@ -182,6 +204,38 @@ mod tests {
         let tip = data.frame_poses[index.tip_frame].translation.vector;
         assert_eq!(motion.tips[6][1], [tip.x, tip.y, tip.z]);
         assert_eq!(motion.body_poses[6][n], pose_rows(&data.body_poses[n - 1]));
+        assert_eq!(motion.run_samples.len(), 7);
+        assert_eq!((motion.run_samples[6], motion.run_length), (49, 50));
+    }
+
+    #[test]
+    fn a_base_pose_moves_every_body_and_tip_rigidly() {
+        let model = builtin::seed_hand().unwrap();
+        let q = vec![vec![0.2; model.nq()]];
+        let base = Pose::from_parts(
+            nalgebra::Translation3::new(0.1, -0.2, 0.3),
+            nalgebra::Rotation3::from_euler_angles(0.3, -1.1, 2.0),
+        );
+        let placed = MotionOptions {
+            base_pose: base,
+            ..MotionOptions::default()
+        };
+        let at_origin = Motion::new(&model, &[0.0], &q, &MotionOptions::default()).unwrap();
+        let moved = Motion::new(&model, &[0.0], &q, &placed).unwrap();
+        let mut data = Data::new(&model);
+        forward_kinematics(&model, &mut data, &q[0]).unwrap();
+        assert_eq!(moved.body_poses[0][0], pose_rows(&base));
+        for (b, body) in data.body_poses.iter().enumerate() {
+            let expected = base.to_homogeneous() * body.to_homogeneous();
+            let shown = moved.body_poses[0][b + 1];
+            for k in 0..12 {
+                assert!((shown[k] - expected[(k / 4, k % 4)]).abs() < 1e-15);
+            }
+        }
+        for (tip, origin) in moved.tips[0].iter().zip(&at_origin.tips[0]) {
+            let expected = base * nalgebra::Point3::from(*origin);
+            assert!((nalgebra::Point3::from(*tip) - expected).norm() < 1e-15);
+        }
     }
 
     #[test]

@@ -8,6 +8,7 @@ use crate::contacts::{ContactState, SceneObject};
 use crate::error::{Result, ViewError};
 use crate::kinematic_tree::{body_of, pose_rows, KinematicTree};
 use crate::motion::Motion;
+use crate::recorded_object::RecordedObject;
 use crate::shapes::ViewShape;
 
 /// One collision geometry on its body.
@@ -32,15 +33,26 @@ pub(crate) struct ViewFinger {
     pub tip_frame: usize,
 }
 
-/// One object with its contact state per motion sample.
+/// One convex part of an object, in the object frame.
+#[derive(Debug, Clone, Serialize)]
+pub(crate) struct ViewPart {
+    /// Part frame in the object frame.
+    pub placement: [f64; 12],
+    /// The shape.
+    pub shape: ViewShape,
+}
+
+/// One object with its pose and contact state per motion sample.
 #[derive(Debug, Clone, Serialize)]
 pub(crate) struct ViewObject {
     /// Object name.
     pub name: String,
-    /// World pose.
+    /// Its parts.
+    pub parts: Vec<ViewPart>,
+    /// World pose of the object frame (at the first sample of a moving one).
     pub pose: [f64; 12],
-    /// The shape.
-    pub shape: ViewShape,
+    /// World pose per sample of the motion (empty: fixed at `pose`).
+    pub poses: Vec<[f64; 12]>,
     /// Contact per sample of the motion (empty without one).
     pub contacts: Vec<ContactState>,
 }
@@ -73,6 +85,7 @@ pub struct Scene {
     motion: Option<Motion>,
     objects: Vec<ViewObject>,
     witness_pairs: Vec<WitnessPair>,
+    gravity: Option<[f64; 3]>,
 }
 
 impl Scene {
@@ -108,6 +121,7 @@ impl Scene {
             motion: None,
             objects: Vec::new(),
             witness_pairs: Vec::new(),
+            gravity: None,
         })
     }
 
@@ -167,11 +181,67 @@ impl Scene {
         for (o, contacts) in objects.iter().zip(states) {
             self.objects.push(ViewObject {
                 name: o.name.clone(),
+                parts: vec![ViewPart {
+                    placement: pose_rows(&hand_kinematics::Pose::identity()),
+                    shape: ViewShape::new(&o.name, &o.shape)?,
+                }],
                 pose: pose_rows(&o.pose),
-                shape: ViewShape::new(&o.name, &o.shape)?,
+                poses: Vec::new(),
                 contacts,
             });
         }
+        Ok(())
+    }
+
+    /// Adds an object of the motion's run (set the motion first) that moves
+    /// and is coloured by its recorded contacts, at the motion's samples;
+    /// errors name the object (no motion, lengths other than the run's,
+    /// non-finite values, degenerate parts).
+    pub fn add_recorded_object(&mut self, object: &RecordedObject) -> Result<()> {
+        let motion = self.motion.as_ref().ok_or_else(|| {
+            ViewError::invalid(
+                format!("object `{}`", object.name),
+                "a recorded object needs the run it was recorded in",
+            )
+        })?;
+        object.check(motion.run_length)?;
+        let parts = object
+            .parts
+            .iter()
+            .enumerate()
+            .map(|(k, (shape, pose))| {
+                Ok(ViewPart {
+                    placement: pose_rows(pose),
+                    shape: ViewShape::new(&format!("{} part {k}", object.name), shape)?,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let poses: Vec<[f64; 12]> = motion
+            .run_samples
+            .iter()
+            .map(|&k| pose_rows(&object.poses[k]))
+            .collect();
+        self.objects.push(ViewObject {
+            name: object.name.clone(),
+            parts,
+            pose: poses[0],
+            poses,
+            contacts: motion
+                .run_samples
+                .iter()
+                .map(|&k| object.contacts[k].clone())
+                .collect(),
+        });
+        Ok(())
+    }
+
+    /// Draws the direction of `gravity` (m/s², world axes) beside the hand;
+    /// an `Err` if it is not finite.
+    pub fn set_gravity(&mut self, gravity: [f64; 3]) -> Result<()> {
+        if !gravity.iter().all(|v| v.is_finite()) {
+            return Err(ViewError::invalid("gravity", "is not finite"));
+        }
+        self.gravity = Some(gravity);
         Ok(())
     }
 

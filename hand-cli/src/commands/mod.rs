@@ -17,6 +17,7 @@ pub mod integrator_choice;
 pub mod simulate;
 pub mod simulate_plot;
 pub mod view;
+pub mod view_grasp;
 pub mod workspace;
 
 use std::path::Path;

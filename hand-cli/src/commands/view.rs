@@ -1,8 +1,9 @@
-//! `dexhand view MODEL [--run run.json|run.csv] [--object …] -o view.html`:
-//! a 3D view of the model in one HTML page (`hand_view`): a URDF's visuals
-//! (or the collision geometry), a slider per coordinate, or the run of
-//! `dexhand simulate` played back with fingertip trails, plots and the
-//! objects coloured by contact.
+//! `dexhand view MODEL [--run run.json|run.csv | --grasp grasp.json]
+//! [--object …] -o view.html`: a 3D view of the model in one HTML page
+//! (`hand_view`): a URDF's visuals (or the collision geometry), a slider per
+//! coordinate, the run of `dexhand simulate` played back with fingertip
+//! trails, plots and the objects coloured by contact, or a grasp of
+//! `dexhand grasp --out` with its object, contact points and forces.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -14,6 +15,7 @@ use hand_kinematics::Model;
 use hand_view::{page_html, Motion, MotionOptions, Scene, SceneObject, ThreeSource};
 
 use crate::commands::collide::parse_object;
+use crate::commands::view_grasp::{add_grasp, read_grasp};
 use crate::commands::{load_model_with, read_text, write_text, ModelOptions, PostureArgs};
 use crate::error::{CliError, CliResult};
 
@@ -56,6 +58,11 @@ pub struct ViewArgs {
     /// A run of `dexhand simulate` to play: its --json or --csv file.
     #[arg(long, conflicts_with = "q")]
     pub run: Option<PathBuf>,
+    /// A grasp of `dexhand grasp --out` to play: the hand at the palm's
+    /// pose, the object coloured by the recorded contact status, with its
+    /// contact points and force arrows.
+    #[arg(long, conflicts_with_all = ["q", "run"])]
+    pub grasp: Option<PathBuf>,
     /// Coordinates plotted under the view, by name, comma-separated
     /// (default: the four that move the most).
     #[arg(long)]
@@ -182,17 +189,21 @@ pub fn run(args: &ViewArgs, out: &mut dyn Write) -> CliResult<()> {
     {
         add_visuals(&model, path, &mut scene)?;
     }
+    let options = MotionOptions {
+        max_samples: args.max_samples,
+        plotted: args
+            .plot
+            .as_deref()
+            .map(|p| plotted(&model, p))
+            .transpose()?,
+        ..MotionOptions::default()
+    };
     if let Some(path) = &args.run {
         let run = read_run(&model, path)?;
-        let options = MotionOptions {
-            max_samples: args.max_samples,
-            plotted: args
-                .plot
-                .as_deref()
-                .map(|p| plotted(&model, p))
-                .transpose()?,
-        };
         scene.set_motion(Motion::new(&model, &run.time, &run.q, &options)?);
+    }
+    if let Some(path) = &args.grasp {
+        add_grasp(&model, &read_grasp(&model, path)?, options, &mut scene)?;
     }
     scene.add_objects(
         &model,

@@ -18,5 +18,5 @@ export function contactColour(fingerCount) {
 
 /** An object's contact at motion sample `sample` (none when not recorded). */
 export function contactAt(object, sample) {
-  return object.contacts[sample] ?? { fingers: [], points: [] };
+  return object.contacts[sample] ?? { fingers: [], points: [], forces: [] };
 }

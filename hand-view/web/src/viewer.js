@@ -156,21 +156,27 @@ tree.joints.forEach((joint) => {
   jointAxes.push(arrow);
 });
 
-// Objects coloured by contact, with their contact points.
+// Objects coloured by contact (their parts share one material), with their
+// contact points and the force arrows of a simulated grasp.
 const objects = scene.objects.map((object) => {
-  const mesh = new THREE.Mesh(
-    shapeGeometry(object.shape),
-    new THREE.MeshStandardMaterial({ color: 0xffffff, roughness: 0.8, emissive: 0xffffff, emissiveIntensity: 0.25, transparent: true, opacity: 0.85 }),
-  );
-  mesh.matrixAutoUpdate = false;
-  setPose(mesh, object.pose);
-  world.add(mesh);
+  const material = new THREE.MeshStandardMaterial({ color: 0xffffff, roughness: 0.8, emissive: 0xffffff, emissiveIntensity: 0.25, transparent: true, opacity: 0.85 });
+  const group = fixedGroup(object.pose);
+  const parts = object.parts.map((part) => {
+    const mesh = new THREE.Mesh(shapeGeometry(part.shape), material);
+    mesh.matrixAutoUpdate = false;
+    setPose(mesh, part.placement);
+    group.add(mesh);
+    return mesh;
+  });
+  world.add(group);
   const points = new THREE.Group();
-  world.add(points);
-  return { object, mesh, points };
+  const arrows = new THREE.Group();
+  world.add(points, arrows);
+  return { object, group, parts, material, points, arrows };
 });
 const contactPointGeometry = new THREE.SphereGeometry(0.0012, 10, 6);
 const contactPointMaterial = new THREE.MeshBasicMaterial({ color: 0xd00000 });
+const largestForce = Math.max(0, ...objects.flatMap(({ object }) => object.contacts.flatMap((c) => c.forces.map((f) => Math.hypot(...f)))));
 
 // Witness points of a collision report.
 const witness = new THREE.Group();
@@ -216,8 +222,8 @@ function handBounds() {
   world.updateMatrixWorld(true);
   box.makeEmpty();
   meshes.forEach((mesh) => box.expandByObject(mesh));
-  for (const { mesh } of objects) {
-    box.expandByObject(mesh);
+  for (const { group } of objects) {
+    box.expandByObject(group);
   }
   box.expandByObject(trails);
   if (box.isEmpty()) {
@@ -239,6 +245,26 @@ const distance = bounds.radius / Math.sin(THREE.MathUtils.degToRad(camera.fov / 
 camera.position.copy(bounds.center).addScaledVector(viewDirection, distance);
 controls.target.copy(bounds.center);
 controls.update();
+
+// Force arrows: the largest force of the run is drawn 0.6 × the scene's radius long.
+const forceScale = largestForce > 0 ? (0.6 * bounds.radius) / largestForce : 0;
+const forceArrowColour = 0xb000b0;
+
+// Gravity: an arrow beside the scene.
+const gravityArrow = new THREE.Group();
+if (scene.gravity && Math.hypot(...scene.gravity) > 0) {
+  const direction = new THREE.Vector3(...scene.gravity).normalize();
+  const origin = bounds.center.clone().addScaledVector(new THREE.Vector3(1, 1, 0).normalize(), 1.1 * bounds.radius).addScaledVector(direction, -0.25 * bounds.radius);
+  gravityArrow.add(new THREE.ArrowHelper(direction, origin, 0.5 * bounds.radius, 0x303030, 0.08 * bounds.radius, 0.04 * bounds.radius));
+  const element = document.createElement('div');
+  element.className = 'tip-label';
+  element.textContent = `g = ${Math.hypot(...scene.gravity).toFixed(2)} m/s²`;
+  const label = new CSS2DObject(element);
+  label.position.copy(origin);
+  gravityArrow.add(label);
+  tipLabels.push(label);
+}
+world.add(gravityArrow);
 
 function render() {
   controls.update();
@@ -276,7 +302,8 @@ toggle('show-collision', collisionMeshes);
 toggle('show-frames', frameAxes);
 toggle('show-axes', jointAxes);
 toggle('show-trails', [trails]);
-toggle('show-grid', [grid, worldAxes]);
+toggle('show-grid', [grid, worldAxes, gravityArrow]);
+toggle('show-forces', objects.map((o) => o.arrows));
 const labelInput = document.getElementById('show-labels');
 labelInput.addEventListener('change', () => {
   tipLabels.forEach((label) => {
@@ -325,20 +352,47 @@ const objectItems = objects.map(({ object }) => {
   return item;
 });
 function showContacts(sample) {
-  objects.forEach(({ object, mesh, points }, k) => {
+  objects.forEach(({ object, group, material, points, arrows }, k) => {
+    if (object.poses.length) {
+      setPose(group, object.poses[Math.min(sample, object.poses.length - 1)]);
+    }
     const contact = contactAt(object, sample);
     const colour = contactColour(contact.fingers.length);
-    mesh.material.color.setHex(colour);
-    mesh.material.emissive.setHex(colour);
+    material.color.setHex(colour);
+    material.emissive.setHex(colour);
     points.clear();
-    for (const p of contact.points) {
+    arrows.children.forEach((arrow) => arrow.dispose());
+    arrows.clear();
+    contact.points.forEach((p, i) => {
       const dot = new THREE.Mesh(contactPointGeometry, contactPointMaterial);
       dot.position.set(...p);
       points.add(dot);
-    }
+      const force = contact.forces[i];
+      const length = force ? forceScale * Math.hypot(...force) : 0;
+      if (length > 1e-4) {
+        // From the contact point along the force on the object, drawn over the geometry.
+        const head = Math.min(0.3 * length, 0.006);
+        const arrow = new THREE.ArrowHelper(new THREE.Vector3(...force).normalize(), new THREE.Vector3(...p), length, forceArrowColour, head, 0.5 * head);
+        arrow.traverse((part) => {
+          if (part.material) {
+            part.material.depthTest = false;
+          }
+          part.renderOrder = 10;
+        });
+        arrows.add(arrow);
+      }
+    });
     const touching = contact.fingers.length ? contact.fingers.join(', ') : 'no contact';
-    objectItems[k].textContent = `${object.name}: ${touching}`;
+    const pushing = contact.forces.filter((f) => Math.hypot(...f) > 0);
+    const forces = pushing.length ? `; ${pushing.reduce((sum, f) => sum + Math.hypot(...f), 0).toFixed(2)} N from ${pushing.length} links` : '';
+    objectItems[k].textContent = `${object.name}: ${touching}${forces}`;
   });
+  world.updateMatrixWorld(true);
+}
+if (largestForce > 0) {
+  const legend = document.getElementById('force-legend');
+  legend.hidden = false;
+  legend.textContent = `force arrows: 1 N = ${(1000 * forceScale).toFixed(1)} mm`;
 }
 
 // The witness list.
@@ -414,22 +468,26 @@ const OBJECT_ID = 0xf000;
 
 /**
  * The id of each pixel of a flat render with the helpers hidden: body index
- * + 1 for the hand, OBJECT_ID + k for object k when `withObjects` (else the
- * objects are hidden), 0 for the background. Rows top to bottom.
+ * + 1 for the hand (hidden unless `withHand`), OBJECT_ID + k for object k
+ * when `withObjects` (else the objects are hidden), 0 for the background.
+ * Rows top to bottom.
  */
-function idBuffer({ withObjects = false } = {}) {
+function idBuffer({ withObjects = false, withHand = true } = {}) {
   const size = renderer.getDrawingBufferSize(new THREE.Vector2());
   const target = new THREE.WebGLRenderTarget(size.x, size.y);
   const flat = (id) => new THREE.MeshBasicMaterial({ color: new THREE.Color().setRGB((id % 256) / 255, Math.floor(id / 256) / 255, 0, THREE.LinearSRGBColorSpace) });
-  const coloured = [...meshes.map((mesh) => [mesh, mesh.userData.id]), ...objects.map((o, k) => [o.mesh, OBJECT_ID + k])];
+  const coloured = [...meshes.map((mesh) => [mesh, mesh.userData.id]), ...objects.flatMap((o, k) => o.parts.map((part) => [part, OBJECT_ID + k]))];
   const materials = coloured.map(([mesh, id]) => {
     const material = mesh.material;
     mesh.material = flat(id);
     return material;
   });
-  const hidden = [grid, worldAxes, ...frameAxes, ...jointAxes, ...tipMarkers, trails, witness, palmFrame, ...objects.map((o) => o.points)];
+  const hidden = [grid, worldAxes, gravityArrow, ...frameAxes, ...jointAxes, ...tipMarkers, trails, witness, palmFrame, ...objects.flatMap((o) => [o.points, o.arrows])];
   if (!withObjects) {
-    hidden.push(...objects.map((o) => o.mesh));
+    hidden.push(...objects.map((o) => o.group));
+  }
+  if (!withHand) {
+    hidden.push(hand);
   }
   const visible = hidden.map((o) => o.visible);
   hidden.forEach((o) => {
@@ -495,6 +553,8 @@ window.dexhandView = {
   idBuffer,
   project,
   framePoses: shownFramePoses,
-  objectColours: () => objects.map(({ mesh }) => mesh.material.color.getHex()),
+  objectColours: () => objects.map(({ material }) => material.color.getHex()),
+  forceArrows: () => objects.map(({ arrows }) => arrows.children.length),
+  objectOrigins: () => objects.map(({ group }) => new THREE.Vector3().setFromMatrixPosition(group.matrixWorld).toArray()),
   contactFingers: () => objects.map(({ object }) => contactAt(object, state.sample).fingers),
 };

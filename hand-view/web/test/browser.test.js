@@ -221,3 +221,60 @@ test('a URDF\'s visuals are drawn on their links, its collision geometry on dema
   assert.deepEqual(problems, []);
   await close();
 });
+
+test('a grasp of dexhand grasp plays with the hand at the palm pose, the moving object, its contact colours and forces', async (t) => {
+  const model = sharedModel('allegro_hand/allegro_hand_right.urdf');
+  const file = path.join(ARTEFACTS, 'grasp.json');
+  dexhand(['grasp', model, '--object', 'plastic-cylinder', '--duration', '0.1', '--out', file, '--record-every', '10']);
+  const outcome = JSON.parse(readFileSync(file, 'utf8'));
+  const html = path.join(ARTEFACTS, 'grasp.html');
+  dexhand(['view', model, '--grasp', file, '--inline-js', '-o', html]);
+  const { page, problems, close } = await openPage(browser, html);
+  const { tree, motion } = await sceneOf(page);
+  assert.equal(motion.time.length, outcome.samples.length, 'no thinning below 600 samples');
+  const [w, x, y, z] = outcome.palm_orientation;
+  const rotation = [
+    [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+    [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+    [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+  ];
+  const palm = rotation.flatMap((row, i) => [...row, outcome.palm_position[i]]);
+  assert.ok(Math.abs(rotation[0][0] - 1) > 0.1, 'the Allegro palm is turned: the test sees the base pose');
+  const colourName = { none: 'white', 'one-finger': 'yellow', 'several-fingers': 'green' };
+  const isColour = { white: isWhite, yellow: isYellow, green: isGreen };
+  const firstOne = outcome.samples.findIndex((s) => s.status === 'one-finger');
+  const last = outcome.samples.length - 1;
+  assert.ok(firstOne > 0 && outcome.samples[last].status === 'several-fingers', 'the grasp touches with one finger, then holds with several');
+  const shown = [];
+  for (const [name, sample] of [['start', 0], ['one-finger', firstOne], ['end', last]]) {
+    await setRange(page, '#time', sample);
+    const recorded = outcome.samples[sample];
+    const state = await page.evaluate(() => ({
+      poses: window.dexhandView.framePoses(),
+      fingers: window.dexhandView.contactFingers()[0],
+      arrows: window.dexhandView.forceArrows()[0],
+      origin: window.dexhandView.objectOrigins()[0],
+    }));
+    const error = fkError(model, recorded.q, state.poses, tree.frames, palm);
+    assert.ok(error < 1e-9, `${name}: the hand differs from the palm pose · dexhand fk by ${error}`);
+    const touching = [...new Set(recorded.contacts.filter((c) => c.touching && c.finger).map((c) => c.finger))];
+    assert.deepEqual(state.fingers, touching, `${name}: the fingers shown are the recorded touching fingers`);
+    const origin = Math.hypot(...state.origin.map((v, i) => v - recorded.object_position[i]));
+    assert.ok(origin < 1e-12, `${name}: the object is ${origin} m from its recorded position`);
+    const pushing = recorded.contacts.filter((c) => Math.hypot(...c.force) > 0).length;
+    assert.ok(state.arrows <= pushing && (pushing === 0 || state.arrows > 0), `${name}: ${state.arrows} force arrows for ${pushing} links pushing`);
+    const png = await screenshot(page, `grasp-${name}`);
+    const ids = await idBuffer(page, true);
+    const colour = medianColour(png, ids, ids.objectId);
+    const expected = colourName[recorded.status];
+    assert.ok(isColour[expected](colour), `${name} (${recorded.status}): ${expected}, got ${colour}`);
+    const [[px, py]] = await page.evaluate((p) => window.dexhandView.project(p), [recorded.object_position]);
+    const objectOnly = await idBuffer(page, true, false);
+    assert.ok(nearestPixel(objectOnly, px, py, [ids.objectId], 1) === 0, `${name}: the object is drawn where its recorded centre projects`);
+    shown.push(`${name} t = ${recorded.time.toFixed(2)} s ${recorded.status} ${JSON.stringify(colour)} ${state.arrows} arrows, fk ${error.toExponential(1)}`);
+  }
+  await page.screenshot({ path: path.join(ARTEFACTS, 'grasp-end-page.png') });
+  assert.deepEqual(problems, []);
+  t.diagnostic(shown.join('; '));
+  await close();
+});

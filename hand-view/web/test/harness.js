@@ -112,9 +112,9 @@ export async function screenshot(page, name) {
   return PNG.sync.read(readFileSync(file));
 }
 
-/** The id buffer of the view: body index + 1 per pixel, 0 for the background. */
-export async function idBuffer(page, withObjects) {
-  return page.evaluate((objects) => window.dexhandView.idBuffer({ withObjects: objects }), withObjects);
+/** The id buffer of the view: body index + 1 per pixel, 0 for the background (the hand left out unless `withHand`). */
+export async function idBuffer(page, withObjects, withHand = true) {
+  return page.evaluate(([objects, hand]) => window.dexhandView.idBuffer({ withObjects: objects, withHand: hand }), [withObjects, withHand]);
 }
 
 /** Distance (px) from (x, y) to the nearest pixel whose id is in `ids`, within `radius`. */
@@ -135,12 +135,22 @@ export function nearestPixel(buffer, x, y, ids, radius) {
   return best;
 }
 
+/** The product of two poses of 12 numbers ([R p] rows). */
+function composePoses(a, b) {
+  return Array.from({ length: 12 }, (_, k) => {
+    const [i, j] = [Math.floor(k / 4), k % 4];
+    const sum = [0, 1, 2].reduce((acc, m) => acc + a[4 * i + m] * b[4 * m + j], 0);
+    return j === 3 ? sum + a[4 * i + 3] : sum;
+  });
+}
+
 /**
  * Largest difference between the page's frame poses (12 numbers each, m)
  * and dexhand's: the positions of `dexhand fk MODEL --q Q --all-frames --json`
- * (mm) and the 4 × 4 frame matrices of `dexhand eval` at the same q.
+ * (mm) and the 4 × 4 frame matrices of `dexhand eval` at the same q, both
+ * placed at `base` (the hand base's world pose, 12 numbers) when given.
  */
-export function fkError(model, q, pagePoses, frames) {
+export function fkError(model, q, pagePoses, frames, base = null) {
   const argument = q.map(String).join(',');
   const report = JSON.parse(dexhand(['fk', model, '--q', argument, '--all-frames', '--json']));
   const states = path.join(ARTEFACTS, 'fk-state.json');
@@ -152,13 +162,17 @@ export function fkError(model, q, pagePoses, frames) {
       throw new Error(`frame ${k} is ${record.frame} in dexhand fk, ${frames[k].name} in the page`);
     }
     const pose = pagePoses[k];
+    const matrix = evaluated[record.frame].slice(0, 3).flat();
+    const position = [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0];
     record.position_mm.forEach((mm, i) => {
-      worst = Math.max(worst, Math.abs(pose[4 * i + 3] - mm / 1000));
+      position[4 * i + 3] = mm / 1000;
     });
-    evaluated[record.frame].slice(0, 3).forEach((row, i) => {
-      row.forEach((v, j) => {
-        worst = Math.max(worst, Math.abs(pose[4 * i + j] - v));
-      });
+    const [expected, expectedPosition] = base ? [composePoses(base, matrix), composePoses(base, position)] : [matrix, position];
+    [3, 7, 11].forEach((e) => {
+      worst = Math.max(worst, Math.abs(pose[e] - expectedPosition[e]));
+    });
+    expected.forEach((v, e) => {
+      worst = Math.max(worst, Math.abs(pose[e] - v));
     });
   });
   return worst;
