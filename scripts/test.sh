@@ -24,6 +24,8 @@ echo "== the library crates on hand-kinematics without its default features"
 # hand-dynamics and hand-control need none of them.
 cargo clippy --quiet -p hand-kinematics -p hand-dynamics -p hand-control --no-default-features \
     -- -D warnings
+# The CLI without its PNG plots (`plot`, a default feature: plotters, DejaVu).
+cargo clippy --quiet -p hand-cli --no-default-features -- -D warnings
 
 echo "== cargo doc (warnings are errors)"
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet

@@ -36,9 +36,12 @@
 //! Bitstream Vera / DejaVu licence), so the command needs no fontconfig and no
 //! system fonts (see [`plot::register_fonts`]).
 
+#[macro_use]
+mod plot_data;
 mod commands;
 mod error;
 mod output;
+#[cfg(feature = "plot")]
 mod plot;
 
 use std::io::Write;

@@ -9,12 +9,12 @@ use std::path::Path;
 use std::sync::OnceLock;
 
 use hand_kinematics::FingerWorkspace;
-use nalgebra::Point3;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::{register_font, FontStyle};
 
 use crate::error::{CliError, CliResult};
+use crate::plot_data::{ForceSeries, Outline};
 
 /// The font family name under which the embedded DejaVu Sans is registered.
 pub(crate) const FONT: &str = "sans-serif";
@@ -32,15 +32,6 @@ pub(crate) const COLOURS: [RGBColor; 10] = [
     RGBColor(188, 189, 34),
     RGBColor(23, 190, 207),
 ];
-
-/// An axis-aligned box drawn under the clouds (the palm), world frame, metres.
-#[derive(Debug, Clone, Copy)]
-pub struct Outline {
-    /// Lowest corner.
-    pub min: Point3<f64>,
-    /// Highest corner.
-    pub max: Point3<f64>,
-}
 
 /// Registers the embedded DejaVu Sans (regular and bold) with plotters once.
 pub fn register_fonts() -> CliResult<()> {
@@ -217,18 +208,6 @@ fn draw_view(
         )?;
     }
     Ok(())
-}
-
-/// Measured and predicted force of one test recording, one value per
-/// feature window.
-#[derive(Debug, Clone)]
-pub struct ForceSeries {
-    /// Recording or grasp name.
-    pub name: String,
-    /// Measured (normalised) force.
-    pub measured: Vec<f64>,
-    /// Predicted (normalised) force.
-    pub predicted: Vec<f64>,
 }
 
 const MEASURED: RGBColor = RGBColor(0, 0, 0);

@@ -28,7 +28,6 @@ use crate::commands::integrator_choice::IntegratorChoice;
 use crate::commands::view::{write_page, PageArgs};
 use crate::commands::workspace::{palm_outline, sample_clouds, write_workspace_summary};
 use crate::error::{CliError, CliResult};
-use crate::plot::plot_workspace;
 
 /// Arguments of `dexhand demo`.
 #[derive(Debug, Args)]
@@ -285,12 +284,14 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
         source: e.into(),
     })?;
     let png = args.out_dir.join("seed_hand_workspace.png");
-    plot_workspace(
+    // Without the `plot` feature the tour goes on without its picture.
+    let drawn = draw_png!(
         &png,
+        crate::plot::plot_workspace,
         &format!("{}: fingertip workspaces in the palm frame", model.name),
         &clouds,
-        palm_outline(&model).as_ref(),
-    )?;
+        palm_outline(&model).as_ref()
+    );
 
     section(out, "collisions")?;
     let scene = Scene {
@@ -345,6 +346,9 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
         view.display()
     )?;
     writeln!(out)?;
-    writeln!(out, "wrote {}", png.display())?;
+    match drawn {
+        Ok(()) => writeln!(out, "wrote {}", png.display())?,
+        Err(e) => writeln!(out, "no workspace picture: {e}")?,
+    }
     Ok(())
 }

@@ -13,7 +13,6 @@ use clap::Args;
 use hand_sim::grasp::{run_grasp, GraspConfig, GraspController, GraspOutcome, GraspPlacement};
 use hand_sim::SimObject;
 
-use crate::commands::grasp_plot::plot_grasp;
 use crate::commands::{load_model_with, write_text};
 use crate::error::{CliError, CliResult};
 
@@ -84,7 +83,7 @@ pub fn run(args: &GraspArgs, out: &mut dyn Write) -> CliResult<()> {
         write_text("grasp trajectory", path, &to_json(&outcome)?)?;
     }
     if let Some(path) = &args.png {
-        plot_grasp(path, &outcome)?;
+        draw_png!(path, crate::commands::grasp_plot::plot_grasp, &outcome)?;
     }
     if args.json {
         // About one sample per default recording interval, and the last one.

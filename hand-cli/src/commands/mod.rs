@@ -10,11 +10,13 @@ pub mod fk;
 pub mod fmu;
 pub mod grasp;
 pub mod grasp_bench;
+#[cfg(feature = "plot")]
 pub mod grasp_plot;
 pub mod grasp_quality;
 pub mod info;
 pub mod integrator_choice;
 pub mod simulate;
+#[cfg(feature = "plot")]
 pub mod simulate_plot;
 pub mod view;
 pub mod view_grasp;

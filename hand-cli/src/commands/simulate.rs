@@ -29,7 +29,6 @@ use hand_dynamics::{DynamicsData, Simulator, Trajectory};
 use hand_kinematics::{JointKind, Model};
 
 use crate::commands::integrator_choice::{check_explicit_step, IntegratorChoice, StepCheck};
-use crate::commands::simulate_plot::plot_trajectory;
 use crate::commands::{parse_list, write_text};
 use crate::error::{CliError, CliResult};
 
@@ -347,7 +346,13 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> CliResult<()> {
             args.dt,
             sim.integrator_kind()
         );
-        plot_trajectory(path, &title, &model, &trajectory)?;
+        draw_png!(
+            path,
+            crate::commands::simulate_plot::plot_trajectory,
+            &title,
+            &model,
+            &trajectory
+        )?;
     }
     print_summary(&model, &sim, &trajectory, out)
 }

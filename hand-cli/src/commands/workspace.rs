@@ -9,7 +9,7 @@ use nalgebra::{Point3, Vector3};
 
 use crate::commands::load_model_with;
 use crate::error::{CliError, CliResult};
-use crate::plot::{plot_workspace, Outline};
+use crate::plot_data::Outline;
 
 /// Arguments of `dexhand workspace`.
 #[derive(Debug, Args)]
@@ -35,11 +35,12 @@ pub fn run(args: &WorkspaceArgs, out: &mut dyn Write) -> CliResult<()> {
     let model = load_model_with(&args.model, &args.model_options)?;
     let clouds = sample_clouds(&model, args.samples, args.seed)?;
     write_workspace_summary(&clouds, out)?;
-    plot_workspace(
+    draw_png!(
         &args.out,
+        crate::plot::plot_workspace,
         &format!("{}: fingertip workspaces in the palm frame", model.name),
         &clouds,
-        palm_outline(&model).as_ref(),
+        palm_outline(&model).as_ref()
     )?;
     writeln!(out, "wrote {}", args.out.display())?;
     Ok(())

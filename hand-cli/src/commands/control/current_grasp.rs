@@ -19,7 +19,6 @@ use hand_dynamics::actuator::{
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use crate::commands::control::current_grasp_plot::plot_run;
 use crate::commands::load_model;
 use crate::error::{CliError, CliResult};
 
@@ -250,7 +249,13 @@ pub fn run(args: &CurrentGraspArgs, out: &mut dyn Write) -> CliResult<()> {
         .map_err(control("simulation"))?;
     let report = report(args, &plant, &grasp, &fit.calibration, &grasp_run);
     if let Some(path) = &args.png {
-        plot_run(path, &report_title(&report), &grasp_run, &report)?;
+        draw_png!(
+            path,
+            super::current_grasp_plot::plot_run,
+            &report_title(&report),
+            &grasp_run,
+            &report
+        )?;
     }
     if args.json {
         writeln!(

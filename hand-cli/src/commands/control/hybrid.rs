@@ -44,7 +44,7 @@ use hand_nn::{generate_synthetic_emg, train, Grasp, MinMaxScaler, SyntheticConfi
 use nalgebra::DMatrix;
 use serde::Serialize;
 
-use super::hybrid_plot::{plot_hybrid, HybridSeries};
+use super::hybrid_series::HybridSeries;
 use crate::commands::emg_force::default_data_dir;
 use crate::commands::load_model;
 use crate::error::{CliError, CliResult};
@@ -352,7 +352,14 @@ pub fn run(args: &HybridArgs, out: &mut dyn Write) -> CliResult<()> {
                 EmgSource::Recorded => "recorded",
             }
         );
-        plot_hybrid(path, &title, &model, &run.series, hold)?;
+        draw_png!(
+            path,
+            super::hybrid_plot::plot_hybrid,
+            &title,
+            &model,
+            &run.series,
+            hold
+        )?;
         if !args.json {
             writeln!(out, "\nwrote plot {}", path.display())?;
         }

@@ -3,9 +3,12 @@
 //! (`--json` for JSON, `--png FILE` for a plot).
 
 pub mod current_grasp;
+#[cfg(feature = "plot")]
 pub mod current_grasp_plot;
 pub mod hybrid;
+#[cfg(feature = "plot")]
 pub mod hybrid_plot;
+pub mod hybrid_series;
 pub mod track;
 
 use std::io::Write;

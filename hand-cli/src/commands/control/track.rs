@@ -113,6 +113,7 @@ struct MoveRow {
     settling_increase_ms: Option<f64>,
     speed_deviation_percent: f64,
     #[serde(skip)]
+    #[cfg_attr(not(feature = "plot"), allow(dead_code, reason = "drawn by the PNG only"))]
     error_trace: Vec<f64>,
 }
 
@@ -530,7 +531,7 @@ pub fn run(args: &TrackArgs, out: &mut dyn Write) -> CliResult<()> {
         }
     }
     if let Some(path) = &args.png {
-        plot(path, &report)?;
+        draw_png!(path, plot, &report)?;
     }
     if args.json {
         let text = serde_json::to_string_pretty(&report)
@@ -624,6 +625,7 @@ fn print_tables(r: &Report, out: &mut dyn Write) -> CliResult<()> {
     Ok(())
 }
 
+#[cfg(feature = "plot")]
 fn plot(path: &std::path::Path, r: &Report) -> CliResult<()> {
     use plotters::prelude::*;
     crate::plot::register_fonts()?;

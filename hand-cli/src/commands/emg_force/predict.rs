@@ -23,7 +23,7 @@ use hand_nn::EmgForceModel;
 use super::load_data;
 use super::score_tables::recordings_table;
 use crate::error::{CliError, CliResult};
-use crate::plot::{plot_force_prediction, ForceSeries};
+use crate::plot_data::ForceSeries;
 
 /// Arguments of `dexhand emg-force predict`.
 #[derive(Debug, Args)]
@@ -153,7 +153,7 @@ pub fn run_predict(args: &PredictArgs, out: &mut dyn Write) -> CliResult<()> {
             "EMG → grip force, {} applied to new recordings",
             args.model.display()
         );
-        plot_force_prediction(path, &title, &series)?;
+        draw_png!(path, crate::plot::plot_force_prediction, &title, &series)?;
         writeln!(out, "wrote plot {}", path.display())?;
     }
     Ok(())

@@ -33,7 +33,7 @@ use nalgebra::{DMatrix, DVector};
 
 use super::{failed, prepare, DataArgs, Protocol, QUICK_EPOCHS, QUICK_SYNTHETIC_S, SWEEP_SIZES};
 use crate::error::{CliError, CliResult};
-use crate::plot::{plot_force_prediction, ForceSeries};
+use crate::plot_data::ForceSeries;
 
 /// Arguments of `dexhand emg-force train`.
 #[derive(Debug, Args)]
@@ -225,7 +225,7 @@ pub fn run_train(args: &TrainArgs, out: &mut dyn Write) -> CliResult<()> {
             "EMG → grip force: {} ({} hidden)",
             split.name, args.data.hidden
         );
-        plot_force_prediction(path, &title, &series)?;
+        draw_png!(path, crate::plot::plot_force_prediction, &title, &series)?;
         writeln!(out, "wrote plot {}", path.display())?;
     }
     Ok(())
