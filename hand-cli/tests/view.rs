@@ -424,45 +424,24 @@ fn a_bad_grasp_file_fails_naming_the_item() {
         ],
         &["--q"],
     );
+    let tampered = dir.join("tampered.json");
+    let view_fails = |text: &str, expected: &[&str]| {
+        std::fs::write(&tampered, text).unwrap();
+        let path = tampered.to_str().unwrap();
+        fails(
+            &["view", "modular_hand", "--grasp", path, "-o", out],
+            expected,
+        );
+    };
     let mut outcome: Value = serde_json::from_str(&std::fs::read_to_string(run).unwrap()).unwrap();
     let last = outcome["samples"].as_array().unwrap().len() - 1;
     outcome["samples"][last]["status"] = "none".into();
-    let tampered = dir.join("tampered.json");
-    std::fs::write(&tampered, outcome.to_string()).unwrap();
-    fails(
-        &[
-            "view",
-            "modular_hand",
-            "--grasp",
-            tampered.to_str().unwrap(),
-            "-o",
-            out,
-        ],
-        &["--grasp", &format!("sample {last}"), "status"],
-    );
+    let sample = format!("sample {last}");
+    view_fails(&outcome.to_string(), &["--grasp", &sample, "status"]);
     outcome["samples"][last]["object_orientation"] = serde_json::json!([2.0, 0.0, 0.0, 0.0]);
-    std::fs::write(&tampered, outcome.to_string()).unwrap();
-    fails(
-        &[
-            "view",
-            "modular_hand",
-            "--grasp",
-            tampered.to_str().unwrap(),
-            "-o",
-            out,
-        ],
-        &["unit length"],
-    );
-    std::fs::write(&tampered, "{\"model\": \"modular_hand\"}").unwrap();
-    fails(
-        &[
-            "view",
-            "modular_hand",
-            "--grasp",
-            tampered.to_str().unwrap(),
-            "-o",
-            out,
-        ],
+    view_fails(&outcome.to_string(), &["unit length"]);
+    view_fails(
+        "{\"model\": \"modular_hand\"}",
         &["tampered.json", "missing field"],
     );
     fails(

@@ -113,7 +113,10 @@ struct MoveRow {
     settling_increase_ms: Option<f64>,
     speed_deviation_percent: f64,
     #[serde(skip)]
-    #[cfg_attr(not(feature = "plot"), allow(dead_code, reason = "drawn by the PNG only"))]
+    #[cfg_attr(
+        not(feature = "plot"),
+        allow(dead_code, reason = "drawn by the PNG only")
+    )]
     error_trace: Vec<f64>,
 }
 
