@@ -551,7 +551,7 @@ fn workspace_writes_a_png_and_summarises_every_finger() {
 }
 
 #[test]
-fn demo_runs_and_writes_its_workspace_png() {
+fn demo_runs_and_writes_its_workspace_png_fmus_and_views() {
     let dir = scratch("demo").join("out");
     let text = ok(&[
         "demo",
@@ -586,9 +586,18 @@ fn demo_runs_and_writes_its_workspace_png() {
         "result: no collision",
         "result: COLLISION",
         "FMI 2.0 co-simulation, controller Pd",
+        "modular_hand grasping plastic-cylinder (pd",
     ] {
         assert!(text.contains(needle), "demo output lacks `{needle}`");
     }
+    // The grasp holds through the pushes, and its view embeds the recording.
+    let grasp: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("modular_hand_grasp.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(grasp["held"], true);
+    let page = std::fs::read_to_string(dir.join("modular_hand_grasp_view.html")).unwrap();
+    assert!(page.contains("\"name\":\"plastic-cylinder\""));
 }
 
 /// `shared/models` beside the repository (the first ancestor that has it).

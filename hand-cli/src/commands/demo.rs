@@ -8,7 +8,11 @@
 //! (`<out-dir>/seed_finger_pd.fmu`, `<out-dir>/seed_hand_pd.fmu`, FMI 2.0),
 //! as `dexhand fmu build MODEL --controller pd` writes them; and
 //! `<out-dir>/seed_hand_view.html`, the 3D view of the hand at the
-//! half-closed posture (three.js from its CDN).
+//! half-closed posture (three.js from its CDN); last, a simulated grasp
+//! (paper 003's modular hand holding its plastic cylinder through the
+//! pushes, `dexhand grasp`) and its 3D view,
+//! `<out-dir>/modular_hand_grasp.json` and
+//! `<out-dir>/modular_hand_grasp_view.html`.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -23,10 +27,12 @@ use nalgebra::Vector3;
 use crate::commands::collide::{check_collisions, write_summary, Scene};
 use crate::commands::fk::{fk_report, write_pose_table};
 use crate::commands::fmu::{run_build, ControllerArg, FmuBuildArgs};
+use crate::commands::grasp::GraspArgs;
 use crate::commands::info::{total_mass, write_joints};
 use crate::commands::integrator_choice::IntegratorChoice;
-use crate::commands::view::{write_page, PageArgs};
+use crate::commands::view::{write_page, PageArgs, ViewArgs};
 use crate::commands::workspace::{palm_outline, sample_clouds, write_workspace_summary};
+use crate::commands::{grasp, view};
 use crate::error::{CliError, CliResult};
 
 /// Arguments of `dexhand demo`.
@@ -345,10 +351,52 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
         "wrote {} (half-closed posture; three.js from its CDN, `dexhand view --inline-js` for an offline page)",
         view.display()
     )?;
+
+    section(
+        out,
+        "grasp (paper 003's modular hand and its cylinder in rapier; 0.5 s pushes)",
+    )?;
+    let recording = args.out_dir.join("modular_hand_grasp.json");
+    let page = args.out_dir.join("modular_hand_grasp_view.html");
+    let (recording, page) = (path_text(&recording)?, path_text(&page)?);
+    let grasp_argv = [
+        "grasp",
+        "modular_hand",
+        "--object",
+        "plastic-cylinder",
+        "--duration",
+        "0.5",
+        "--out",
+        recording,
+        "--record-every",
+        "10",
+    ];
+    writeln!(out, "$ dexhand {}", grasp_argv.join(" "))?;
+    grasp::run(&parse_args::<GraspArgs>(&grasp_argv)?, out)?;
+    let view_argv = ["view", "modular_hand", "--grasp", recording, "-o", page];
+    writeln!(out, "$ dexhand {}", view_argv.join(" "))?;
+    view::run(&parse_args::<ViewArgs>(&view_argv)?, out)?;
+
     writeln!(out)?;
     match drawn {
         Ok(()) => writeln!(out, "wrote {}", png.display())?,
         Err(e) => writeln!(out, "no workspace picture: {e}")?,
     }
     Ok(())
+}
+
+/// The arguments `A` of a subcommand from its command line (`argv[0]` is
+/// the subcommand's name), with the same defaults as typed by a user.
+fn parse_args<A: clap::Args + clap::FromArgMatches>(argv: &[&str]) -> CliResult<A> {
+    let bad = |e: clap::Error| CliError::argument(argv[0], e.to_string());
+    let matches = A::augment_args(clap::Command::new("dexhand"))
+        .try_get_matches_from(argv)
+        .map_err(bad)?;
+    A::from_arg_matches(&matches).map_err(bad)
+}
+
+/// `path` as UTF-8 text for a command line.
+fn path_text(path: &std::path::Path) -> CliResult<&str> {
+    path.to_str()
+        .ok_or_else(|| CliError::argument("--out-dir", format!("{} is not UTF-8", path.display())))
 }
