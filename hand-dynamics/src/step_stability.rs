@@ -316,6 +316,62 @@ pub fn stable_step(
     PdStepStability::new(model, data, q, kp, kd, kind)?.stable_step()
 }
 
+/// What the stable-step bound says of an explicit step (see
+/// [`check_explicit_step`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum StepCheck {
+    /// The step is at or below the bound.
+    Stable,
+    /// The step `dt` must be split into `substeps` ≥ 2 equal sub-steps to
+    /// get below the bound `bound` (s).
+    Split {
+        /// The stable-step bound h* (s).
+        bound: f64,
+        /// k = ⌈dt / h*⌉.
+        substeps: usize,
+    },
+    /// No bound could be computed (the reason).
+    Unknown(String),
+}
+
+/// The most sub-steps [`check_explicit_step`] splits a step into.
+pub const MAX_SUBSTEPS: f64 = 1e7;
+
+/// The stable-step check of an explicit `kind` at step `dt`: the bound h*
+/// of [`stable_step`] at the posture `q0` with the PD gains (k_p, k_d)
+/// (0, 0 for a passive plant), and k = ⌈dt / h*⌉ sub-steps when dt > h*.
+/// A failing analysis is [`StepCheck::Unknown`], not an error. Errors
+/// (`Unsupported`, saying to use the implicit integrator) when more than
+/// [`MAX_SUBSTEPS`] sub-steps would be needed. The CLI's `simulate` and
+/// `fmu build` and hand-fmu's `Settings::fit_explicit_step` share it.
+pub fn check_explicit_step(
+    model: &Model,
+    q0: &[f64],
+    (kp, kd): (f64, f64),
+    kind: IntegratorKind,
+    dt: f64,
+) -> Result<StepCheck> {
+    let mut data = DynamicsData::new(model);
+    match stable_step(model, &mut data, q0, kp, kd, kind) {
+        Ok(bound) if dt > bound => {
+            let substeps = (dt / bound).ceil();
+            if substeps > MAX_SUBSTEPS {
+                return Err(DynamicsError::Unsupported(format!(
+                    "{dt} s is {substeps:e} times the stable step {bound:e} s of {}; \
+                     use the implicit integrator",
+                    kind.label()
+                )));
+            }
+            Ok(StepCheck::Split {
+                bound,
+                substeps: substeps as usize,
+            })
+        }
+        Ok(_) => Ok(StepCheck::Stable),
+        Err(e) => Ok(StepCheck::Unknown(e.to_string())),
+    }
+}
+
 /// Largest eigenvalue modulus of `m`, by a real Schur decomposition after
 /// Parlett–Reinsch balancing (a diagonal similarity by powers of 2 that
 /// evens out row and column norms; the spectrum is unchanged). nalgebra's

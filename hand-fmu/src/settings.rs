@@ -1,7 +1,7 @@
 //! What an FMU packages besides its binary: the model and the simulation
 //! settings, serialized together into `resources/model.json`.
 
-use hand_dynamics::IntegratorKind;
+use hand_dynamics::{check_explicit_step, IntegratorKind, StepCheck};
 use hand_kinematics::Model;
 use serde::{Deserialize, Serialize};
 
@@ -94,7 +94,50 @@ impl Default for Settings {
     }
 }
 
+/// Internal step of the explicit schemes (RK4, semi-implicit Euler) when
+/// none is given (s): [`Settings::with_integrator`].
+pub const EXPLICIT_DEFAULT_STEP: f64 = 1e-4;
+
 impl Settings {
+    /// [`Settings::for_controller`] with `integrator`, at the internal step
+    /// [`EXPLICIT_DEFAULT_STEP`] for an explicit one (1 ms, the default,
+    /// for the implicit one): the defaults of `dexhand fmu build` and
+    /// `dexhand.fmu.build`.
+    pub fn with_integrator(controller: Controller, integrator: IntegratorKind) -> Self {
+        let mut s = Self::for_controller(controller);
+        s.integrator = integrator;
+        if integrator != IntegratorKind::ImplicitVelocity {
+            s.step = EXPLICIT_DEFAULT_STEP;
+        }
+        s
+    }
+
+    /// For an explicit integrator: checks the internal step against the
+    /// stable step h* of `model` at the FMU's start posture
+    /// ([`crate::engine::start_posture`]) with the PD gains for
+    /// [`Controller::Pd`] (a passive plant otherwise), by
+    /// [`hand_dynamics::check_explicit_step`], and divides it by
+    /// k = ⌈step / h*⌉ when it is above ([`StepCheck::Split`]; `self.step`
+    /// is then the divided step). The implicit integrator needs no check
+    /// ([`StepCheck::Stable`]). Errors when more than
+    /// [`hand_dynamics::MAX_SUBSTEPS`] sub-steps would be needed.
+    pub fn fit_explicit_step(&mut self, model: &Model) -> Result<StepCheck> {
+        if self.integrator == IntegratorKind::ImplicitVelocity {
+            return Ok(StepCheck::Stable);
+        }
+        let gains = match self.controller {
+            Controller::Pd => (self.kp, self.kd),
+            Controller::None | Controller::ComputedTorque => (0.0, 0.0),
+        };
+        let q0 = crate::engine::start_posture(model);
+        let check = check_explicit_step(model, &q0, gains, self.integrator, self.step)
+            .map_err(|e| invalid("settings.step", e.to_string()))?;
+        if let StepCheck::Split { substeps, .. } = check {
+            self.step /= substeps as f64;
+        }
+        Ok(check)
+    }
+
     /// [`Settings::default`] with `controller` and its default gains: those
     /// of the default for [`Controller::None`] and [`Controller::Pd`];
     /// k_p = 400 s⁻², k_d = 40 s⁻¹ for [`Controller::ComputedTorque`]

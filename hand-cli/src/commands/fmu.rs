@@ -13,13 +13,13 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Subcommand, ValueEnum};
-use hand_dynamics::IntegratorKind;
+use hand_dynamics::StepCheck;
 use hand_fmu::model_description::{fmi2_guid, fmi3_token};
 use hand_fmu::package::{build_fmu_with, locate_library, LIBRARY_FILE};
 use hand_fmu::{Controller, FmiVersion, Package, Settings, VariableTable};
 use hand_kinematics::Model;
 
-use crate::commands::integrator_choice::{check_explicit_step, IntegratorChoice, StepCheck};
+use crate::commands::integrator_choice::IntegratorChoice;
 use crate::commands::load_model_with;
 use crate::error::{CliError, CliResult};
 
@@ -108,22 +108,16 @@ pub fn fmi_version(fmi: u32) -> CliResult<FmiVersion> {
     }
 }
 
-/// Internal step of the explicit schemes when `--step` is not given (s).
-const EXPLICIT_DEFAULT_STEP: f64 = 1e-4;
-
-/// `Settings::for_controller` (the controller's default gains) with the
-/// integrator, any given step, gains and stop time, checked (step and stop
-/// time > 0, gains ≥ 0, all finite).
+/// `Settings::with_integrator` (the controller's default gains, the
+/// integrator's default step) with any given step, gains and stop time,
+/// checked (step and stop time > 0, gains ≥ 0, all finite).
 pub fn settings(args: &FmuBuildArgs) -> CliResult<Settings> {
-    let mut s = Settings::for_controller(match args.controller {
+    let controller = match args.controller {
         ControllerArg::None => Controller::None,
         ControllerArg::Pd => Controller::Pd,
         ControllerArg::ComputedTorque => Controller::ComputedTorque,
-    });
-    s.integrator = args.integrator.into();
-    if args.integrator != IntegratorChoice::Implicit {
-        s.step = EXPLICIT_DEFAULT_STEP;
-    }
+    };
+    let mut s = Settings::with_integrator(controller, args.integrator.into());
     for (given, field) in [
         (args.step, &mut s.step),
         (args.kp, &mut s.kp),
@@ -151,32 +145,23 @@ pub fn library() -> CliResult<PathBuf> {
 }
 
 /// For an explicit scheme: the internal step divided by k = ⌈step / h*⌉
-/// when it is above the stable step h* at the FMU's start posture (with
-/// the PD gains of a PD controller), said on `out`; a failing analysis is
+/// when it is above the stable step h* at the FMU's start posture
+/// ([`Settings::fit_explicit_step`]), said on `out`; a failing analysis is
 /// reported and the step kept.
 fn fit_explicit_step(model: &Model, s: &mut Settings, out: &mut dyn Write) -> CliResult<()> {
-    if s.integrator == IntegratorKind::ImplicitVelocity {
-        return Ok(());
-    }
-    let gains = match s.controller {
-        Controller::Pd => (s.kp, s.kd),
-        Controller::None | Controller::ComputedTorque => (0.0, 0.0),
-    };
-    let q0 = hand_fmu::engine::start_posture(model);
-    match check_explicit_step(model, &q0, gains, s.integrator, s.step, "--step")? {
-        StepCheck::Split { bound, substeps } => {
-            let step = s.step / substeps as f64;
-            writeln!(
-                out,
-                "note: step {} s is above the stable step {bound:.3e} s of {} at the start \
-                 posture; the FMU steps at {step:.3e} s ({substeps} per {} s; \
-                 --integrator implicit needs none)",
-                s.step,
-                s.integrator.label(),
-                s.step
-            )?;
-            s.step = step;
-        }
+    let given = s.step;
+    match s
+        .fit_explicit_step(model)
+        .map_err(|e| CliError::argument("--step", format!("{e} (--integrator implicit)")))?
+    {
+        StepCheck::Split { bound, substeps } => writeln!(
+            out,
+            "note: step {given} s is above the stable step {bound:.3e} s of {} at the start \
+             posture; the FMU steps at {:.3e} s ({substeps} per {given} s; \
+             --integrator implicit needs none)",
+            s.integrator.label(),
+            s.step,
+        )?,
         StepCheck::Stable => {}
         StepCheck::Unknown(reason) => writeln!(
             out,
