@@ -7,6 +7,8 @@
 //!   reports and the hidden-size sweep;
 //! * `train` ([`train`]): one network of a protocol (or on synthetic
 //!   sessions), scored and saved;
+//! * `train-features` ([`train_features`]): one network on a CSV table of
+//!   features and targets, saved;
 //! * `fit` ([`fit`]): calibrate once — train an EMG → force model on every
 //!   recording of a folder and save it with its whole input pipeline;
 //! * `predict` ([`predict`]): apply a saved model to new recordings;
@@ -35,6 +37,7 @@ pub mod predict;
 pub mod score;
 pub mod score_tables;
 pub mod train;
+pub mod train_features;
 
 /// The shared recordings, relative to a folder beside the checkout.
 pub const SHARED_DATA: &str = "shared/data/emg_grip_force/raw";
@@ -64,6 +67,8 @@ pub struct EmgForceArgs {
 pub enum EmgForceCommand {
     /// Train one network (protocol (a) or (b)), score it and save it as JSON.
     Train(train::TrainArgs),
+    /// Train one network on a CSV table of features and targets and save it as JSON.
+    TrainFeatures(train_features::TrainFeaturesArgs),
     /// Print the protocol (a) and (b) reports and the hidden-size sweep.
     Evaluate(evaluate::EvaluateArgs),
     /// Train an EMG → force model on every recording of a folder and save it.
@@ -103,6 +108,7 @@ pub struct DataArgs {
 pub fn run(args: &EmgForceArgs, out: &mut dyn Write) -> CliResult<()> {
     match &args.command {
         EmgForceCommand::Train(a) => train::run_train(a, out),
+        EmgForceCommand::TrainFeatures(a) => train_features::run_train_features(a, out),
         EmgForceCommand::Evaluate(a) => evaluate::run_evaluate(a, out),
         EmgForceCommand::Fit(a) => fit::run_fit(a, out),
         EmgForceCommand::Predict(a) => predict::run_predict(a, out),
