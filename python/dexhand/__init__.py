@@ -4,10 +4,12 @@ Models come from URDF files, D-H hand files or the built-in hands; the
 algorithms take and return numpy float64 arrays and keep Pinocchio's names
 (``rnea``, ``crba``, ``aba``, ``compute_frame_jacobian``, …). Every call goes
 to the Rust crates hand-kinematics and hand-dynamics; ``dexhand.batch`` runs
-them over many states at once.
+them over many states at once; ``dexhand.fmu.build`` writes the FMI
+co-simulation FMU of a model (hand-fmu), and ``dexhand.sweep``
+runs FMU parameter sweeps.
 """
 
-from . import batch, sweep
+from . import batch, fmu, sweep
 from ._errors import (
     DtypeError,
     Error,
@@ -59,6 +61,7 @@ __all__ = [
     "UnsupportedError",
     "aba",
     "batch",
+    "fmu",
     "sweep",
     "builtin",
     "collision_distances",

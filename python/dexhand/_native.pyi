@@ -1,7 +1,7 @@
 # Type stubs of the native module dexhand._native (python/src/*.rs).
 # mypy's stubtest checks them against the built module in the tests.
 import os
-from typing import Optional, Sequence, Tuple, Union, final
+from typing import Any, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -20,6 +20,7 @@ __all__ = [
     "batch_gravity",
     "batch_nonlinear_effects",
     "batch_rnea",
+    "build_fmu",
     "builtin",
     "collision_distances",
     "compute_frame_jacobian",
@@ -124,6 +125,19 @@ def dexterity(
 def collision_distances(
     model: Model, q: _Array, tolerance: float = 5e-4
 ) -> dict[str, Union[list[str], npt.NDArray[np.float64], npt.NDArray[np.bool_]]]: ...
+def build_fmu(
+    model: Model,
+    path: Union[str, os.PathLike[str]],
+    *,
+    fmi_version: int = 2,
+    controller: str = "none",
+    integrator: str = "implicit",
+    step: Optional[float] = None,
+    kp: Optional[float] = None,
+    kd: Optional[float] = None,
+    stop_time: Optional[float] = None,
+    library: Union[str, os.PathLike[str], None] = None,
+) -> dict[str, Any]: ...
 def simulate(
     model: Model,
     duration: float,

@@ -1,5 +1,6 @@
 //! The native module `dexhand._native` of the Python package `dexhand`:
-//! thin PyO3 bindings over hand-kinematics and hand-dynamics. Every
+//! thin PyO3 bindings over hand-kinematics, hand-dynamics, hand-control,
+//! hand-fmu and hand-nn. Every
 //! algorithm is the Rust crates' own; this crate checks the numpy
 //! arguments, calls it and hands back numpy arrays.
 
@@ -9,6 +10,7 @@ mod batch;
 mod collision;
 mod emg;
 mod errors;
+mod fmu;
 mod kinematics_tools;
 mod model;
 mod simulate;
@@ -19,6 +21,7 @@ use pyo3::prelude::*;
 fn _native(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<model::PyModel>()?;
     module.add_class::<emg::PyEmgForceModel>()?;
+    module.add_function(wrap_pyfunction!(fmu::build_fmu, module)?)?;
     module.add_function(wrap_pyfunction!(model::builtin, module)?)?;
     module.add_function(wrap_pyfunction!(algorithms::forward_kinematics, module)?)?;
     module.add_function(wrap_pyfunction!(algorithms::frame_placement, module)?)?;

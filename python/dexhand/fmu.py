@@ -1,0 +1,7 @@
+"""FMI co-simulation export: ``dexhand.fmu.build(model, path, ...)`` writes
+the .fmu of a model with hand-fmu's packager, byte for byte the archive of
+``dexhand fmu build`` with the same options (see ``build.__doc__``)."""
+
+from ._native import build_fmu as build
+
+__all__ = ["build"]

@@ -1,0 +1,208 @@
+//! `dexhand.fmu.build`: the FMI co-simulation FMU of a model, written by
+//! hand-fmu's packager exactly as `dexhand fmu build` writes it.
+
+use std::path::PathBuf;
+
+use hand_dynamics::{IntegratorKind, StepCheck};
+use hand_fmu::model_description::{fmi2_guid, fmi3_token};
+use hand_fmu::package::{build_fmu_with, locate_library, LIBRARY_ENV};
+use hand_fmu::{Controller, FmiVersion, FmuError, Package, Settings, VariableTable};
+use pyo3::exceptions::PyUserWarning;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::errors::{error, Kind};
+use crate::model::PyModel;
+
+/// A hand-fmu error as a `dexhand.Error` subclass; a bad setting names
+/// the Python option (`step`, `kp`, `kd`, `stop_time`).
+fn from_fmu(e: FmuError) -> PyErr {
+    match &e {
+        FmuError::Invalid { what, reason } => {
+            let option = what.strip_prefix("settings.").unwrap_or(what);
+            error(Kind::Input, format!("{option}: {reason}"))
+        }
+        _ => error(Kind::Base, e.to_string()),
+    }
+}
+
+/// The controller named `name`.
+fn controller(name: &str) -> PyResult<Controller> {
+    match name {
+        "none" => Ok(Controller::None),
+        "pd" => Ok(Controller::Pd),
+        "computed_torque" => Ok(Controller::ComputedTorque),
+        other => Err(error(
+            Kind::Input,
+            format!("controller must be none, pd or computed_torque, got {other:?}"),
+        )),
+    }
+}
+
+/// The integrator named `name`.
+fn integrator(name: &str) -> PyResult<IntegratorKind> {
+    match name {
+        "implicit" => Ok(IntegratorKind::ImplicitVelocity),
+        "rk4" => Ok(IntegratorKind::Rk4),
+        "euler" => Ok(IntegratorKind::SemiImplicitEuler),
+        other => Err(error(
+            Kind::Input,
+            format!("integrator must be implicit, rk4 or euler, got {other:?}"),
+        )),
+    }
+}
+
+/// The FMI version `version`.
+fn fmi_version(version: i64) -> PyResult<FmiVersion> {
+    match version {
+        2 => Ok(FmiVersion::Fmi2),
+        3 => Ok(FmiVersion::Fmi3),
+        other => Err(error(
+            Kind::Input,
+            format!("fmi_version must be 2 or 3, got {other}"),
+        )),
+    }
+}
+
+/// The FMU's shared library: `library` when given (it must be a file),
+/// else hand-fmu's search (`$DEXHAND_FMU_LIBRARY`, then beside the
+/// running executable).
+fn shared_library(library: Option<PathBuf>) -> PyResult<PathBuf> {
+    match library {
+        Some(path) if path.is_file() => Ok(path),
+        Some(path) => Err(error(
+            Kind::Input,
+            format!("library: `{}` is not a file", path.display()),
+        )),
+        None => locate_library().map_err(|e| {
+            error(
+                Kind::Base,
+                format!(
+                    "library: the FMU shared library libhand_fmu.so was not found ({e}); \
+                     build it with `cargo build --release -p hand-fmu` and pass \
+                     library=… or set {LIBRARY_ENV}"
+                ),
+            )
+        }),
+    }
+}
+
+/// Writes the FMI co-simulation FMU of `model` to `path` (an .fmu zip:
+/// modelDescription.xml, the shared library, resources/model.json,
+/// documentation/index.html; byte for byte the archive of `dexhand fmu
+/// build` with the same options). The FMU integrates
+/// M(q) q̈ + C(q, q̇) q̇ + G(q) = τ + τ_passive at the internal `step`
+/// under `controller`: "none" (inputs τ), "pd" (inputs q_ref and fingertip
+/// force set-points F_d: τ = kp (q_ref − q) − kd q̇ + Σ Jᵀ F_d; kp N·m/rad,
+/// default 1, kd N·m·s/rad, default 1e-2) or "computed_torque"
+/// (τ = M(q) (q̈_ref + kp (q_ref − q) + kd (q̇_ref − q̇)) + C q̇ + G + Σ Jᵀ F_d;
+/// kp 1/s², default 400, kd 1/s, default 40). `integrator` "implicit"
+/// (default: implicit in the velocity for damping and the PD gains, step
+/// default 1e-3 s), "rk4" or "euler" (step default 1e-4 s, divided by
+/// k = ⌈step / h*⌉ when above the stable step h* at the start posture, with a
+/// UserWarning). `stop_time` (s, default 1) is the default experiment's.
+/// `library` is libhand_fmu.so (default `$DEXHAND_FMU_LIBRARY`). Returns a
+/// dict of path, fmi_version, guid (FMI 2 GUID or FMI 3 instantiation
+/// token), variables, controller, integrator, step, substeps, kp, kd,
+/// stop_time and library.
+#[pyfunction]
+#[pyo3(signature = (model, path, *, fmi_version=2, controller="none", integrator="implicit", step=None, kp=None, kd=None, stop_time=None, library=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn build_fmu<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyModel>,
+    path: PathBuf,
+    fmi_version: i64,
+    controller: &str,
+    integrator: &str,
+    step: Option<f64>,
+    kp: Option<f64>,
+    kd: Option<f64>,
+    stop_time: Option<f64>,
+    library: Option<PathBuf>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let version = self::fmi_version(fmi_version)?;
+    let controller_name = controller;
+    let integrator_name = integrator;
+    let mut settings =
+        Settings::with_integrator(self::controller(controller)?, self::integrator(integrator)?);
+    for (given, field) in [
+        (step, &mut settings.step),
+        (kp, &mut settings.kp),
+        (kd, &mut settings.kd),
+        (stop_time, &mut settings.stop_time),
+    ] {
+        if let Some(value) = given {
+            *field = value;
+        }
+    }
+    settings.check().map_err(from_fmu)?;
+    let model = model.get().model.clone();
+    let given_step = settings.step;
+    let check = settings.fit_explicit_step(&model).map_err(from_fmu)?;
+    let substeps = match &check {
+        StepCheck::Split { bound, substeps } => {
+            let message = format!(
+                "step {given_step} s is above the stable step {bound:.3e} s of {} at the start \
+                 posture; the FMU steps at {:.3e} s ({substeps} per {given_step} s; \
+                 integrator=\"implicit\" needs none)",
+                settings.integrator.label(),
+                settings.step
+            );
+            PyErr::warn(
+                py,
+                &py.get_type::<PyUserWarning>(),
+                &std::ffi::CString::new(message)?,
+                1,
+            )?;
+            *substeps
+        }
+        StepCheck::Unknown(reason) => {
+            let message = format!(
+                "no stable step for {} at the start posture ({reason}); keeping {} s",
+                settings.integrator.label(),
+                settings.step
+            );
+            PyErr::warn(
+                py,
+                &py.get_type::<PyUserWarning>(),
+                &std::ffi::CString::new(message)?,
+                1,
+            )?;
+            1
+        }
+        StepCheck::Stable => 1,
+    };
+    let library = shared_library(library)?;
+    let package = Package::new(model, settings).map_err(from_fmu)?;
+    py.detach(|| {
+        build_fmu_with(
+            &package.model,
+            package.settings.clone(),
+            version,
+            &library,
+            &path,
+        )
+    })
+    .map_err(from_fmu)?;
+    let variables = VariableTable::new(&package.model, &package.settings).len();
+    let guid = match version {
+        FmiVersion::Fmi2 => fmi2_guid(&package),
+        FmiVersion::Fmi3 => fmi3_token(&package),
+    };
+    let s = &package.settings;
+    let out = PyDict::new(py);
+    out.set_item("path", path)?;
+    out.set_item("fmi_version", fmi_version)?;
+    out.set_item("guid", guid)?;
+    out.set_item("variables", variables)?;
+    out.set_item("controller", controller_name)?;
+    out.set_item("integrator", integrator_name)?;
+    out.set_item("step", s.step)?;
+    out.set_item("substeps", substeps)?;
+    out.set_item("kp", s.kp)?;
+    out.set_item("kd", s.kd)?;
+    out.set_item("stop_time", s.stop_time)?;
+    out.set_item("library", library)?;
+    Ok(out)
+}
