@@ -5,8 +5,9 @@ algorithms take and return numpy float64 arrays and keep Pinocchio's names
 (``rnea``, ``crba``, ``aba``, ``compute_frame_jacobian``, …). Every call goes
 to the Rust crates hand-kinematics and hand-dynamics; ``dexhand.batch`` runs
 them over many states at once; ``dexhand.fmu.build`` writes the FMI
-co-simulation FMU of a model (hand-fmu), and ``dexhand.sweep``
-runs FMU parameter sweeps.
+co-simulation FMU of a model (hand-fmu), ``dexhand.EmgNetwork.train`` fits
+hand-nn's BFGS-trained network to features and targets, and
+``dexhand.sweep`` runs FMU parameter sweeps.
 """
 
 from . import batch, fmu, sweep
@@ -24,6 +25,7 @@ from ._errors import (
 )
 from ._native import (
     EmgForceModel,
+    EmgNetwork,
     Model,
     aba,
     builtin,
@@ -49,6 +51,7 @@ from ._native import (
 __all__ = [
     "DtypeError",
     "EmgForceModel",
+    "EmgNetwork",
     "Error",
     "InputError",
     "Model",

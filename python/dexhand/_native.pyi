@@ -11,6 +11,7 @@ _Frame = Union[str, int]
 
 __all__ = [
     "EmgForceModel",
+    "EmgNetwork",
     "Model",
     "_rust_seconds_per_state",
     "aba",
@@ -125,6 +126,40 @@ def dexterity(
 def collision_distances(
     model: Model, q: _Array, tolerance: float = 5e-4
 ) -> dict[str, Union[list[str], npt.NDArray[np.float64], npt.NDArray[np.bool_]]]: ...
+@final
+class EmgNetwork:
+    """A feed-forward network on min–max scaled features (hand_nn::TrainedMlp)."""
+
+    @staticmethod
+    def train(
+        features: _Array,
+        targets: _Array,
+        *,
+        hidden: Union[int, Sequence[int], None] = None,
+        activation: Optional[str] = None,
+        output_activation: Optional[str] = None,
+        seed: Optional[int] = None,
+        max_epochs: Optional[int] = None,
+        goal: Optional[float] = None,
+        min_grad: Optional[float] = None,
+        max_fail: Optional[int] = None,
+        validation: Optional[str] = None,
+        validation_fraction: Optional[float] = None,
+        optimiser: Optional[str] = None,
+        memory: Optional[int] = None,
+    ) -> Tuple[EmgNetwork, dict[str, Any]]: ...
+    @staticmethod
+    def load(path: Union[str, os.PathLike[str]]) -> EmgNetwork: ...
+    @staticmethod
+    def from_json(text: str) -> EmgNetwork: ...
+    def save(self, path: Union[str, os.PathLike[str]]) -> None: ...
+    def to_json(self) -> str: ...
+    def predict(self, features: _Array) -> _Array: ...
+    @property
+    def inputs(self) -> int: ...
+    @property
+    def outputs(self) -> int: ...
+
 def build_fmu(
     model: Model,
     path: Union[str, os.PathLike[str]],

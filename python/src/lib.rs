@@ -21,6 +21,7 @@ use pyo3::prelude::*;
 fn _native(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<model::PyModel>()?;
     module.add_class::<emg::PyEmgForceModel>()?;
+    module.add_class::<emg::PyEmgNetwork>()?;
     module.add_function(wrap_pyfunction!(fmu::build_fmu, module)?)?;
     module.add_function(wrap_pyfunction!(model::builtin, module)?)?;
     module.add_function(wrap_pyfunction!(algorithms::forward_kinematics, module)?)?;
