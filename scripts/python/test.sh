@@ -19,7 +19,9 @@ target=${CARGO_TARGET_DIR:-$repo/target}
 export CARGO_TARGET_DIR=$target
 
 echo "-- python crate: rustfmt, clippy -D warnings"
-(cd "$repo/python" && cargo fmt --check && cargo clippy --release --quiet --all-targets -- -D warnings)
+# In the python crate's own target directory (see scripts/python/venv.sh).
+(cd "$repo/python" && cargo fmt --check &&
+    CARGO_TARGET_DIR=$target/python-build cargo clippy --release --quiet --all-targets -- -D warnings)
 
 echo "-- pip install ./python (maturin, release, abi3 wheel) into target/python-venv"
 py=$("$repo/scripts/python/venv.sh")
