@@ -31,3 +31,7 @@ def test_docstrings_carry_the_formulas():
     assert "LOCAL_WORLD_ALIGNED" in dexhand.compute_frame_jacobian.__doc__
     assert "½ q̇ᵀ M(q) q̇" in dexhand.kinetic_energy.__doc__
     assert dexhand.rnea.__text_signature__ == "(model, q, qd, qdd)"
+    assert "M(q) q̈ + C(q, q̇) q̇ + G(q) = τ + τ_passive" in dexhand.fmu.build.__doc__
+    assert "τ = kp (q_ref − q) − kd q̇ + Σ Jᵀ F_d" in dexhand.fmu.build.__doc__
+    assert "C(w) = (1 / (N_train m)) Σᵢ ‖y*(x*ᵢ; w) − t*ᵢ‖²" in dexhand.EmgNetwork.train.__doc__
+    assert "x* = (x − min)/(max − min)" in dexhand.EmgNetwork.__doc__
