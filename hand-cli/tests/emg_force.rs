@@ -593,3 +593,73 @@ fn leave_one_subject_out_prints_folds_and_every_improvement_step() {
         &["--features", "foo"],
     );
 }
+
+#[test]
+fn train_features_fits_a_table_and_saves_the_seeded_trainers_network() {
+    use common::{fails, scratch};
+    let dir = scratch("train-features");
+    // y = 2 x0 − x1 + 0.5 on a 12 × 12 grid; a header line, then the rows.
+    let mut table = String::from("x0,x1,y\n");
+    let mut rows = Vec::new();
+    for i in 0..12 {
+        for j in 0..12 {
+            let (a, b) = (i as f64 / 11.0, j as f64 / 11.0);
+            rows.push((a, b));
+            table.push_str(&format!("{a:?},{b:?},{:?}\n", 2.0 * a - b + 0.5));
+        }
+    }
+    let csv = dir.join("features.csv");
+    std::fs::write(&csv, table).unwrap();
+    let out = dir.join("net.json");
+    let text = ok(&[
+        "emg-force",
+        "train-features",
+        csv.to_str().unwrap(),
+        "--seed",
+        "4",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        text.contains("trained 2 → 10 sigmoid → 1 on 122 samples (22 validation), seed 4"),
+        "{text}"
+    );
+    let network = hand_nn::load_json(&out).unwrap();
+    assert_eq!(network.metadata().seed, 4);
+    // Early stopping (max_fail 20 on 22 validation rows) ends it after ~90
+    // epochs: a coarse fit of the range-3 map (mean error 0.064 measured).
+    let mean = rows
+        .iter()
+        .map(|&(a, b)| (network.predict(&[a, b]).unwrap()[0] - (2.0 * a - b + 0.5)).abs())
+        .sum::<f64>()
+        / rows.len() as f64;
+    assert!(mean < 0.15, "{mean}");
+    // The same trainer, seed and rows in hand-nn give the same network.
+    let config = hand_nn::TrainerConfig {
+        seed: 4,
+        ..ProtocolConfig::default().trainer
+    };
+    let x = nalgebra::DMatrix::from_fn(rows.len(), 2, |i, j| [rows[i].0, rows[i].1][j]);
+    let y = nalgebra::DMatrix::from_fn(rows.len(), 1, |i, _| 2.0 * rows[i].0 - rows[i].1 + 0.5);
+    let (expected, _) = hand_nn::train(&config, &x, &y).unwrap();
+    assert_eq!(network, expected);
+    fails(
+        &[
+            "emg-force",
+            "train-features",
+            csv.to_str().unwrap(),
+            "--targets",
+            "3",
+        ],
+        &["--targets", "3 target columns"],
+    );
+    std::fs::write(dir.join("bad.csv"), "x,y\n1,2\n3\n").unwrap();
+    fails(
+        &[
+            "emg-force",
+            "train-features",
+            dir.join("bad.csv").to_str().unwrap(),
+        ],
+        &["features table", "line 3: 1 columns, the first row has 2"],
+    );
+}
