@@ -97,9 +97,10 @@ def test_fmpy_follows_dexhand_simulate_with_the_same_pd(integrator, step, tmp_pa
     """The same Rust integrator and PD law behind both (plumbing): the FMU's
     PD inside, its start posture and a constant q_ref equal simulate's q0,
     target and gains; the FMU runs ⌈h / step⌉ sub-steps per communication
-    step h = 1 ms, simulate one sample per step. Agreement to 1e-9 rad
-    (round-off of the same operations; a wrong gain, unit or sign is off
-    by ≥ 1e-4)."""
+    step h = 1 ms, simulate one sample per step. Agreement to 1e-12 rad
+    (1.7e-16 measured: round-off of the same operations in another order;
+    a wrong gain, unit, sign or sub-step count is off by ≥ 1e-4 on this
+    0.3 rad step)."""
     model = dexhand.builtin("seed_finger")
     kp, kd = 0.5, 2e-2
     fmu = tmp_path / "finger.fmu"
@@ -122,7 +123,7 @@ def test_fmpy_follows_dexhand_simulate_with_the_same_pd(integrator, step, tmp_pa
     sim_q = sim["q"][::every]
     assert fmu_q.shape == sim_q.shape
     assert np.max(np.abs(target - sim_q[-1])) < 0.5 * np.max(np.abs(target - q0))  # it moves
-    np.testing.assert_allclose(fmu_q, sim_q, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(fmu_q, sim_q, rtol=0, atol=1e-12)
 
 
 @pytest.mark.parametrize("options, match", [
