@@ -8,7 +8,10 @@
 # pytest runs python/tests: values against Pinocchio
 # and against the CLI's `dexhand eval` (built here, release),
 # exceptions for bad input, batched calls bit for bit equal to the
-# per-state calls, mypy's stubtest on the shipped .pyi, and FMU sweeps
+# per-state calls, mypy's stubtest on the shipped .pyi, dexhand.fmu.build
+# against `dexhand fmu build` (byte for byte, check_fmu.py, fmpy against
+# dexhand.simulate), EmgNetwork.train against `dexhand emg-force
+# train-features` (bit for bit), and FMU sweeps
 # (serial = a 2-process LocalCluster, divergence reported, no orphan
 # process after SIGINT).
 # Installs nothing system-wide.
