@@ -1,6 +1,6 @@
 //! What the PNG plots draw, built whether or not dexhand is built with the
 //! `plot` feature (the JSON and text outputs use it too), and
-//! [`draw_png!`], which draws a PNG only with that feature.
+//! `draw_png!`, which draws a PNG only with that feature.
 
 use nalgebra::Point3;
 
