@@ -114,7 +114,7 @@ impl Settings {
 
     /// For an explicit integrator: checks the internal step against the
     /// stable step h* of `model` at the FMU's start posture
-    /// ([`crate::engine::start_posture`]) with the PD gains for
+    /// ([`crate::engine::start_posture()`]) with the PD gains for
     /// [`Controller::Pd`] (a passive plant otherwise), by
     /// [`hand_dynamics::check_explicit_step`], and divides it by
     /// k = ⌈step / h*⌉ when it is above ([`StepCheck::Split`]; `self.step`
