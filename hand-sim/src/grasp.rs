@@ -38,6 +38,10 @@ pub const MAX_PENETRATION: f64 = 0.01;
 pub enum GraspController {
     /// Joint PD with gravity compensation towards the closed posture.
     Pd,
+    /// Paper 003's current feedback: a DC motor per finger on its flexion
+    /// coordinates, driven by hand-control's `CurrentFeedbackGrasp`
+    /// ([`crate::finger_motors`]); the other coordinates as `Pd`.
+    CurrentFeedback,
 }
 
 impl GraspController {
@@ -45,6 +49,7 @@ impl GraspController {
     pub fn name(self) -> &'static str {
         match self {
             Self::Pd => "pd",
+            Self::CurrentFeedback => "current-feedback",
         }
     }
 }
@@ -55,9 +60,10 @@ impl FromStr for GraspController {
     fn from_str(s: &str) -> Result<Self> {
         match s {
             "pd" => Ok(Self::Pd),
+            "current-feedback" => Ok(Self::CurrentFeedback),
             other => Err(SimError::InvalidGrasp {
                 what: "controller".into(),
-                reason: format!("`{other}` is not one of: pd"),
+                reason: format!("`{other}` is not one of: pd, current-feedback"),
             }),
         }
     }
@@ -86,12 +92,14 @@ pub struct GraspConfig {
     pub gravity: Vector3<f64>,
     /// Record every n-th step in the outcome's samples (≥ 1).
     pub record_every: usize,
+    /// Squeeze force F_d of each finger under `CurrentFeedback` (N, > 0).
+    pub target_force: f64,
 }
 
 impl Default for GraspConfig {
     /// PD with K_p = 1 N·m/rad, K_d = 0.01 N·m·s/rad at 1 ms; 0.5 s close,
     /// 0.5 s hold, six 2 s pushes of 10 N/kg; g = 9.81 m/s² along −z;
-    /// a sample every 10 ms.
+    /// a sample every 10 ms; a 1 N squeeze under `CurrentFeedback`.
     fn default() -> Self {
         Self {
             controller: GraspController::Pd,
@@ -104,6 +112,7 @@ impl Default for GraspConfig {
             push_factor: 10.0,
             gravity: Vector3::new(0.0, 0.0, -9.81),
             record_every: 10,
+            target_force: 1.0,
         }
     }
 }
@@ -209,6 +218,10 @@ pub struct GraspPlacement {
     pub open: Vec<f64>,
     /// The closed posture the controller drives towards.
     pub closed: Vec<f64>,
+    /// Per coordinate: true for a flexion coordinate (one that moves the
+    /// fingertips along n, closed at a limit), false for one closed at 0
+    /// (abduction).
+    pub flexion: Vec<bool>,
     /// The object's frame in the palm frame.
     pub object_pose: Isometry3<f64>,
     /// The unit lateral direction away from the opposing fingers (zero
@@ -265,6 +278,7 @@ impl GraspPlacement {
         // fingertips along the normal; one that does not move them along
         // it (abduction) goes to 0.
         let mut closed = open.clone();
+        let mut flexion = vec![false; open.len()];
         for (i, c) in model.coordinates().iter().enumerate() {
             let step = 1e-3
                 * if open[i] + 1e-3 <= c.limits.upper {
@@ -288,7 +302,8 @@ impl GraspPlacement {
                     v.signum() * std::f64::consts::FRAC_PI_2
                 }
             };
-            closed[i] = if along.abs() < 1e-4 {
+            flexion[i] = along.abs() >= 1e-4;
+            closed[i] = if !flexion[i] {
                 0.0_f64.clamp(c.limits.lower, c.limits.upper)
             } else if along > 0.0 {
                 bound(c.limits.upper)
@@ -362,6 +377,7 @@ impl GraspPlacement {
             clear_side,
             open,
             closed,
+            flexion,
             object_pose,
         })
     }
@@ -591,6 +607,7 @@ pub(crate) fn check_config(config: &GraspConfig) -> Result<()> {
         ("close duration", config.close_duration),
         ("push duration", config.push_duration),
         ("stiffness", config.stiffness),
+        ("target force", config.target_force),
     ] {
         if !(value.is_finite() && value > 0.0) {
             return Err(bad(what, value));

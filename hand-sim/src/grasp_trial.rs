@@ -1,7 +1,9 @@
 //! One grasp in progress: the world with the hand and the object, and the
 //! closed loop that drives the hand (a hand-control law tracking the
 //! minimum-jerk close of [`crate::grasp`], torques clamped to the joints'
-//! effort limits), stepped one time step at a time. [`crate::grasp::run_grasp`]
+//! effort limits; under `CurrentFeedback` the finger motors of
+//! [`crate::finger_motors`] on the flexion coordinates), stepped one time
+//! step at a time. [`crate::grasp::run_grasp`]
 //! drives it through the protocol; a bench steps it directly.
 
 use hand_control::trajectory::JointTrajectory;
@@ -12,6 +14,7 @@ use nalgebra::{Isometry3, Vector3};
 
 use crate::contacts::ObjectContacts;
 use crate::error::Result;
+use crate::finger_motors::{FingerMotor, FingerMotors};
 use crate::grasp::{
     check_config, clear_start, control, kinematics, stable_gains, ContactSample, GraspConfig,
     GraspController, GraspPhase, GraspPlacement, GraspSample,
@@ -36,6 +39,7 @@ pub struct GraspTrial {
     effort: Vec<f64>,
     contacts: ObjectContacts,
     gains: (f64, f64),
+    motors: Option<FingerMotors>,
 }
 
 impl GraspTrial {
@@ -50,6 +54,14 @@ impl GraspTrial {
     ) -> Result<Self> {
         check_config(config)?;
         let palm = placement.palm_pose(&config.gravity);
+        let driven;
+        let model = match config.controller {
+            GraspController::Pd => model,
+            GraspController::CurrentFeedback => {
+                driven = FingerMotors::with_rotor_armature(model, placement)?;
+                &driven
+            }
+        };
         let (world, object_handle, hand) = clear_start(model, object, placement, config, &palm)?;
         let mut control_model = model.clone();
         control_model
@@ -57,11 +69,20 @@ impl GraspTrial {
             .map_err(|e| kinematics(model, e))?;
         let nq = model.nq();
         let (stiffness, damping) = stable_gains(&control_model, &placement.open, config)?;
-        let controller: Box<dyn Controller> = match config.controller {
-            GraspController::Pd => Box::new(
-                Pid::pd_gravity(&control_model, &vec![stiffness; nq], &vec![damping; nq])
-                    .map_err(control)?,
-            ),
+        // The PD law drives every coordinate; under `CurrentFeedback` the
+        // motors then replace its torques on the flexion coordinates.
+        let controller: Box<dyn Controller> = Box::new(
+            Pid::pd_gravity(&control_model, &vec![stiffness; nq], &vec![damping; nq])
+                .map_err(control)?,
+        );
+        let motors = match config.controller {
+            GraspController::Pd => None,
+            GraspController::CurrentFeedback => Some(FingerMotors::new(
+                &control_model,
+                placement,
+                config.target_force,
+                config.dt,
+            )?),
         };
         let reference = Reference::hold(&control_model, &placement.open).map_err(control)?;
         let closing = JointTrajectory::rest_to_rest(
@@ -93,6 +114,7 @@ impl GraspTrial {
             effort,
             contacts: ObjectContacts::new(),
             gains: (stiffness, damping),
+            motors,
         })
     }
 
@@ -122,6 +144,9 @@ impl GraspTrial {
                 &mut self.tau,
             )
             .map_err(control)?;
+        if let Some(motors) = &mut self.motors {
+            motors.step(world.time(), &self.q, &self.qd, &mut self.tau)?;
+        }
         for (t, limit) in self.tau.iter_mut().zip(&self.effort) {
             if limit.is_finite() {
                 *t = t.clamp(-limit, *limit);
@@ -131,6 +156,12 @@ impl GraspTrial {
         world.step()?;
         world.object_contacts(self.object, &mut self.contacts);
         Ok(())
+    }
+
+    /// The finger motors under `CurrentFeedback`, in the model's finger
+    /// order (empty under `Pd`).
+    pub fn finger_motors(&self) -> &[FingerMotor] {
+        self.motors.as_ref().map_or(&[], |m| m.motors())
     }
 
     /// The object's contacts over the last step.

@@ -9,7 +9,8 @@
 //!   restitution, from text ([`object_spec`]) or by name
 //!   ([`builtin_objects`]: paper 003's Table 3, paper 000's card and cup).
 //! - [`grasp`]: the grasp protocol (close with a `hand-control` law, hold,
-//!   six pushes) on a [`GraspTrial`]; [`grasp_bench`]: randomised trials
+//!   six pushes) on a [`GraspTrial`]; [`finger_motors`]: paper 003's
+//!   current feedback, a DC motor per finger; [`grasp_bench`]: randomised trials
 //!   and the success rate per object.
 //! - [`probe_hand`]: straight prismatic fingertips for pinch and
 //!   fingertip-grasp experiments.
@@ -27,6 +28,7 @@
 pub mod builtin_objects;
 mod contacts;
 mod error;
+pub mod finger_motors;
 pub mod grasp;
 pub mod grasp_bench;
 mod grasp_trial;

@@ -3,7 +3,7 @@
 //! posture, fitted by a cubic, and the no-load speed at 7 … 12 V (its
 //! Table 2), fitted by a quadratic.
 
-use hand_dynamics::actuator::{CalibrationFit, CurrentCalibration};
+use hand_dynamics::actuator::{CalibrationFit, CurrentCalibration, DcMotor};
 
 use super::plant::MotorFingerPlant;
 use crate::error::{check_positive, Result};
@@ -13,7 +13,13 @@ pub const TABLE_2_VOLTAGES: [f64; 6] = [7.0, 8.0, 9.0, 10.0, 11.0, 12.0];
 
 /// One row of our Table 2: (voltage V, no-load current A, no-load speed rad/s).
 pub fn no_load_table(plant: &MotorFingerPlant) -> [(f64, f64, f64); 6] {
-    let motor = plant.motor();
+    motor_no_load_table(plant.motor())
+}
+
+/// [`no_load_table`] of a bare motor: at each voltage V of Table 2 the
+/// no-load speed ω₀(V) ([`DcMotor::no_load_speed`]) and the current
+/// I = (V − K_e N ω₀) / R it draws there.
+pub fn motor_no_load_table(motor: &DcMotor) -> [(f64, f64, f64); 6] {
     TABLE_2_VOLTAGES.map(|v| {
         let speed = motor.no_load_speed(v);
         (v, motor.steady_state_current(v, speed), speed)
@@ -36,9 +42,28 @@ pub fn no_load_table(plant: &MotorFingerPlant) -> [(f64, f64, f64); 6] {
 /// I = (τ_f + B N ω) / K_t, so the quadratic is a line. Errors for
 /// V_s ≤ 0 or a supply too low to pass the dead zone.
 pub fn calibrate_plant(plant: &MotorFingerPlant, supply_voltage: f64) -> Result<CalibrationFit> {
+    calibrate_motor(
+        plant.motor(),
+        supply_voltage,
+        plant.gravity_at_contact().max(0.0),
+        |i| plant.static_force(i),
+    )
+}
+
+/// The procedure of [`calibrate_plant`] for any finger driven by `motor`:
+/// the dead zone I₀ is the current whose stall torque balances the load
+/// `load_torque` (≥ 0, joint side) at the contact posture, the 20 force
+/// pairs are (I_k, `static_force`(I_k)) for I_k evenly from I₀ to V_s / R,
+/// fitted by a cubic, and the speed law is the quadratic through
+/// [`motor_no_load_table`].
+pub fn calibrate_motor(
+    motor: &DcMotor,
+    supply_voltage: f64,
+    load_torque: f64,
+    static_force: impl Fn(f64) -> f64,
+) -> Result<CalibrationFit> {
     check_positive("supply voltage", supply_voltage)?;
-    let motor = plant.motor();
-    let dead_zone = motor.current_for_torque(plant.gravity_at_contact().max(0.0), 0.0);
+    let dead_zone = motor.current_for_torque(load_torque, 0.0);
     let top = motor.stall_current(supply_voltage);
     if top <= dead_zone {
         return Err(crate::error::invalid(
@@ -51,10 +76,10 @@ pub fn calibrate_plant(plant: &MotorFingerPlant, supply_voltage: f64) -> Result<
     let force_pairs: Vec<(f64, f64)> = (0..20)
         .map(|k| {
             let i = dead_zone + (top - dead_zone) * k as f64 / 19.0;
-            (i, plant.static_force(i))
+            (i, static_force(i))
         })
         .collect();
-    let speed_pairs: Vec<(f64, f64)> = no_load_table(plant)
+    let speed_pairs: Vec<(f64, f64)> = motor_no_load_table(motor)
         .iter()
         .map(|&(_, current, speed)| (current, speed))
         .collect();

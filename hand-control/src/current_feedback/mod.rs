@@ -34,7 +34,9 @@ mod grasp;
 mod plant;
 mod sensor;
 
-pub use calibration::{calibrate_plant, no_load_table, TABLE_2_VOLTAGES};
+pub use calibration::{
+    calibrate_motor, calibrate_plant, motor_no_load_table, no_load_table, TABLE_2_VOLTAGES,
+};
 pub use compliant_object::CompliantObject;
 pub use experiment::{run_grasp, GraspRun, GraspRunConfig, GraspSample};
 pub use grasp::{ContactRecord, CurrentFeedbackConfig, CurrentFeedbackGrasp, GraspPhase};
