@@ -52,6 +52,18 @@ impl GraspController {
             Self::CurrentFeedback => "current-feedback",
         }
     }
+
+    /// The close phase a trial with this law needs (s): 0.5 s for `Pd`
+    /// (its minimum-jerk close); 1.5 s for `CurrentFeedback`, whose motors
+    /// close at their no-load speed (1 rad/s at 9 V) and meet paper 003's
+    /// cylinder after about 1.6 s of travel, so that the hold starts
+    /// with the squeeze ramping.
+    pub fn close_duration(self) -> f64 {
+        match self {
+            Self::Pd => 0.5,
+            Self::CurrentFeedback => 1.5,
+        }
+    }
 }
 
 impl FromStr for GraspController {

@@ -14,7 +14,10 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use crate::error::{Result, SimError};
-use crate::grasp::{run_grasp, GraspConfig, GraspOutcome, GraspPlacement};
+use crate::finger_motors::FingerMotors;
+use crate::grasp::{
+    check_config, run_grasp, GraspConfig, GraspController, GraspOutcome, GraspPlacement,
+};
 use crate::object::SimObject;
 
 /// Largest start shift along the palm (m).
@@ -84,7 +87,9 @@ pub fn randomised_trial(
 }
 
 /// Runs `trials` randomised trials of each object, calling `progress`
-/// after each trial with (trials done, trials in all).
+/// after each trial with (trials done, trials in all). A bad configuration
+/// (or, under `CurrentFeedback`, finger motors that cannot be built for
+/// the hand) is an error before any trial, not a failed trial.
 pub fn grasp_bench(
     model: &Model,
     objects: &[SimObject],
@@ -93,6 +98,13 @@ pub fn grasp_bench(
     seed: u64,
     mut progress: impl FnMut(usize, usize),
 ) -> Result<Vec<ObjectSuccess>> {
+    check_config(config)?;
+    if config.controller == GraspController::CurrentFeedback {
+        if let Some(object) = objects.first() {
+            let placement = GraspPlacement::new(model, object)?;
+            FingerMotors::new(model, &placement, config.target_force, config.dt)?;
+        }
+    }
     let total = trials * objects.len();
     let mut done = 0;
     let mut results = Vec::with_capacity(objects.len());
