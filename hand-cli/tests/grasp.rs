@@ -100,7 +100,87 @@ fn grasp_bench_reports_a_rate_beside_the_papers() {
 }
 
 #[test]
+fn current_feedback_closes_detects_contact_and_holds_the_cylinder() {
+    let text = ok(&[
+        "grasp",
+        "modular_hand",
+        "--object",
+        "plastic-cylinder",
+        "--controller",
+        "current-feedback",
+        "--target-force",
+        "1.5",
+        "--duration",
+        "0.3",
+        "--json",
+    ]);
+    let outcome: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(outcome["controller"], "current-feedback");
+    assert_eq!(
+        outcome["held"],
+        Value::Bool(true),
+        "{}",
+        outcome["failed_push"]
+    );
+    let samples = outcome["samples"].as_array().unwrap();
+    // 1.5 s close (the motors' default) + 0.5 s hold + 6 × 0.3 s pushes.
+    assert_eq!(samples.len(), 381);
+    // The fingers are open and touch nothing at first, and squeeze the
+    // cylinder with several fingers at the end of the hold.
+    assert_eq!(samples[0]["status"], "none");
+    assert_eq!(samples[199]["status"], "several-fingers");
+    let text = ok(&[
+        "grasp-bench",
+        "modular_hand",
+        "--controller",
+        "current-feedback",
+        "--trials",
+        "1",
+        "--objects",
+        "plastic-cylinder",
+        "--duration",
+        "0.2",
+    ]);
+    assert!(text.contains("modular_hand (current-feedback)"), "{text}");
+    assert!(text.contains("plastic-cylinder"), "{text}");
+}
+
+#[test]
 fn bad_grasps_fail_naming_the_item() {
+    for force in ["0", "-2", "NaN"] {
+        fails(
+            &[
+                "grasp",
+                "modular_hand",
+                "--object",
+                "rubber-ball",
+                "--controller",
+                "current-feedback",
+                "--target-force",
+                force,
+            ],
+            &["target force"],
+        );
+    }
+    for force in ["0", "100"] {
+        fails(
+            &[
+                "grasp-bench",
+                "modular_hand",
+                "--controller",
+                "current-feedback",
+                "--target-force",
+                force,
+                "--trials",
+                "1",
+            ],
+            &[if force == "0" {
+                "target force"
+            } else {
+                "current-feedback finger `thumb`"
+            }],
+        );
+    }
     let grasp = |object: &'static str| ["grasp", "modular_hand", "--object", object];
     fails(&grasp("sphere:r=0,m=10g"), &["radius"]);
     fails(&grasp("sphere:r=20mm,m=-1"), &["mass"]);

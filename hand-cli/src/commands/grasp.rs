@@ -30,9 +30,18 @@ pub struct GraspArgs {
     /// fragile-box, irregular-object, card, cup).
     #[arg(long)]
     pub object: String,
-    /// The closing law.
+    /// The closing law: pd (joint PD + gravity compensation) or
+    /// current-feedback (paper 003: a DC motor per finger, contact from the
+    /// current jump, squeeze to --target-force).
     #[arg(long, default_value = "pd")]
     pub controller: String,
+    /// Squeeze force per finger under `--controller current-feedback` (N).
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    pub target_force: f64,
+    /// Close phase (s); default 0.5 for pd, 1.5 for current-feedback (its
+    /// motors close at their no-load speed).
+    #[arg(long, allow_hyphen_values = true)]
+    pub close_duration: Option<f64>,
     /// Duration of each of the six pushes (s).
     #[arg(long, default_value_t = 2.0, allow_hyphen_values = true)]
     pub duration: f64,
@@ -63,6 +72,10 @@ pub fn run(args: &GraspArgs, out: &mut dyn Write) -> CliResult<()> {
     let controller: GraspController = args.controller.parse()?;
     let config = GraspConfig {
         controller,
+        target_force: args.target_force,
+        close_duration: args
+            .close_duration
+            .unwrap_or_else(|| controller.close_duration()),
         stiffness: args.kp,
         damping: args.kd,
         dt: args.dt,

@@ -7,7 +7,7 @@
 use std::io::Write;
 
 use clap::Args;
-use hand_sim::grasp::GraspConfig;
+use hand_sim::grasp::{GraspConfig, GraspController};
 use hand_sim::grasp_bench::{grasp_bench, ObjectSuccess};
 use hand_sim::{builtin_objects, SimObject};
 
@@ -31,6 +31,16 @@ pub struct GraspBenchArgs {
     /// Objects, comma-separated specs or names (default: the built-in seven).
     #[arg(long)]
     pub objects: Option<String>,
+    /// The closing law: pd or current-feedback.
+    #[arg(long, default_value = "pd")]
+    pub controller: String,
+    /// Squeeze force per finger under `--controller current-feedback` (N).
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    pub target_force: f64,
+    /// Close phase (s); default 0.5 for pd, 1.5 for current-feedback (its
+    /// motors close at their no-load speed).
+    #[arg(long, allow_hyphen_values = true)]
+    pub close_duration: Option<f64>,
     /// Duration of each of the six pushes (s).
     #[arg(long, default_value_t = 2.0, allow_hyphen_values = true)]
     pub duration: f64,
@@ -55,7 +65,13 @@ pub fn run(args: &GraspBenchArgs, out: &mut dyn Write) -> CliResult<()> {
             .map(|n| builtin_objects::by_name(n).expect("a built-in object"))
             .collect(),
     };
+    let controller: GraspController = args.controller.parse()?;
     let config = GraspConfig {
+        controller,
+        target_force: args.target_force,
+        close_duration: args
+            .close_duration
+            .unwrap_or_else(|| controller.close_duration()),
         push_duration: args.duration,
         ..GraspConfig::default()
     };
@@ -88,7 +104,7 @@ pub fn run(args: &GraspBenchArgs, out: &mut dyn Write) -> CliResult<()> {
         })?;
         writeln!(out, "{text}")?;
     } else {
-        write_table(out, &model.name, args.trials, &results)?;
+        write_table(out, &model.name, controller, args.trials, &results)?;
     }
     Ok(())
 }
@@ -114,10 +130,15 @@ fn split_specs(list: &str) -> Vec<String> {
 fn write_table(
     out: &mut dyn Write,
     model: &str,
+    controller: GraspController,
     trials: usize,
     results: &[ObjectSuccess],
 ) -> CliResult<()> {
-    writeln!(out, "{model}: {trials} randomised trials per object")?;
+    writeln!(
+        out,
+        "{model} ({}): {trials} randomised trials per object",
+        controller.name()
+    )?;
     writeln!(
         out,
         "  {:<18} {:>6} {:>8} {:>9}  failed pushes",
