@@ -33,6 +33,7 @@ pub mod grasp;
 pub mod grasp_bench;
 mod grasp_trial;
 mod hand_body;
+pub mod mesh_object;
 pub mod object;
 pub mod object_spec;
 mod parry_conversion;

@@ -11,7 +11,7 @@ use parry3d_f64::shape::SharedShape;
 
 use crate::error::{Result, SimError};
 use crate::parry_conversion::{
-    cylinder_z_to_parry, matrix_from_parry, pose_to_parry, vector_from_parry,
+    cylinder_z_to_parry, matrix_from_parry, pose_to_parry, vector_from_parry, vector_to_parry,
 };
 
 /// A convex piece of an object, in the object frame.
@@ -42,6 +42,12 @@ pub enum Primitive {
         /// l, the length of the cylindrical part (m).
         length: f64,
     },
+    /// The convex hull of points (m), at least four not in one plane (a
+    /// part of a mesh's convex decomposition, [`crate::mesh_object`]).
+    ConvexHull {
+        /// The points, in the part's frame (m).
+        points: Vec<Vector3<f64>>,
+    },
 }
 
 impl Primitive {
@@ -49,6 +55,12 @@ impl Primitive {
     /// [`Part::parry_pose`]).
     fn parry_shape(&self) -> SharedShape {
         match *self {
+            // Checked to have a hull by `SimObject::new`; a hull edited
+            // into a flat one afterwards becomes a point.
+            Self::ConvexHull { ref points } => {
+                let points: Vec<_> = points.iter().map(vector_to_parry).collect();
+                SharedShape::convex_hull(&points).unwrap_or_else(|| SharedShape::ball(0.0))
+            }
             Self::Sphere { radius } => SharedShape::ball(radius),
             Self::Cylinder { radius, height } => SharedShape::cylinder(0.5 * height, radius),
             Self::Cuboid { size } => SharedShape::cuboid(0.5 * size.x, 0.5 * size.y, 0.5 * size.z),
@@ -65,6 +77,7 @@ impl Primitive {
                 vec![("size x", size.x), ("size y", size.y), ("size z", size.z)]
             }
             Self::Capsule { radius, length } => vec![("radius", radius), ("length", length)],
+            Self::ConvexHull { .. } => Vec::new(),
         }
     }
 }
@@ -108,6 +121,17 @@ pub struct MassProperties {
     pub inertia: Matrix3<f64>,
 }
 
+/// The mass properties of a closed mesh at unit density (object frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SolidMesh {
+    /// Enclosed volume V (m³).
+    pub volume: f64,
+    /// Centre of the volume (m).
+    pub center_of_mass: Vector3<f64>,
+    /// Inertia about it at ρ = 1 kg/m³ (kg·m²).
+    pub unit_inertia: Matrix3<f64>,
+}
+
 /// A graspable object.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimObject {
@@ -122,6 +146,9 @@ pub struct SimObject {
     pub friction: f64,
     /// Restitution coefficient e ∈ [0, 1].
     pub restitution: f64,
+    /// A mesh object's own solid: its volume and inertia stand for the
+    /// parts' (the convex decomposition only approximates it).
+    solid: Option<SolidMesh>,
 }
 
 /// Default friction coefficient of an object (dry plastic on rubber-like
@@ -156,6 +183,21 @@ impl SimObject {
                     return Err(bad(what, format!("{value} m is not a finite length > 0")));
                 }
             }
+            if let Primitive::ConvexHull { points } = &part.primitive {
+                let finite = points.iter().all(|p| p.iter().all(|v| v.is_finite()));
+                if !finite
+                    || part
+                        .primitive
+                        .parry_shape()
+                        .as_convex_polyhedron()
+                        .is_none()
+                {
+                    return Err(bad(
+                        "convex hull",
+                        format!("of {} points is not finite or has no volume", points.len()),
+                    ));
+                }
+            }
             if !part.pose.translation.vector.iter().all(|v| v.is_finite()) {
                 return Err(bad("part position", "is not finite".into()));
             }
@@ -181,7 +223,19 @@ impl SimObject {
             mass,
             friction,
             restitution,
+            solid: None,
         })
+    }
+
+    /// This object with the mass properties of the closed mesh `solid`.
+    pub(crate) fn with_solid(mut self, solid: SolidMesh) -> Self {
+        self.solid = Some(solid);
+        self
+    }
+
+    /// True for a mesh object, whose mass properties are its mesh's.
+    pub(crate) fn is_mesh(&self) -> bool {
+        self.solid.is_some()
     }
 
     /// A one-part object.
@@ -245,15 +299,27 @@ impl SimObject {
         Self::new(name, parts, mass, DEFAULT_FRICTION, DEFAULT_RESTITUTION)
     }
 
-    /// The total volume V of the parts (m³; overlaps counted twice).
+    /// The total volume V of the parts (m³; overlaps counted twice), or
+    /// a mesh object's enclosed volume.
     pub fn volume(&self) -> f64 {
-        ParryMass::from_compound(1.0, &self.parry_parts()).mass()
+        match &self.solid {
+            Some(solid) => solid.volume,
+            None => ParryMass::from_compound(1.0, &self.parry_parts()).mass(),
+        }
     }
 
     /// Mass, centre of mass and inertia about it at the uniform density
     /// ρ = m / V (parry's mass properties of each part, moved into the
-    /// object frame and summed).
+    /// object frame and summed; a mesh object's from its mesh, see
+    /// [`crate::mesh_object`]).
     pub fn mass_properties(&self) -> MassProperties {
+        if let Some(solid) = &self.solid {
+            return MassProperties {
+                mass: self.mass,
+                center_of_mass: solid.center_of_mass,
+                inertia: solid.unit_inertia * (self.mass / solid.volume),
+            };
+        }
         let shapes = self.parry_parts();
         let density = self.mass / ParryMass::from_compound(1.0, &shapes).mass();
         let m = ParryMass::from_compound(density, &shapes);

@@ -12,6 +12,10 @@
 //! Every shape also takes `mu` (friction, default 0.5) and `e` (restitution,
 //! default 0.1). A bare number is in SI units. The built-in names are those
 //! of [`crate::builtin_objects`].
+//!
+//! `mesh:PATH[,m=…|mass=…][,density=…][,mu=…|friction=…][,e=…]` reads a
+//! closed Wavefront OBJ mesh (metres) at PATH ([`crate::mesh_object`]):
+//! its mass m, or its density ρ in kg/m³ (default 1000, m = ρ V).
 
 use std::str::FromStr;
 
@@ -19,6 +23,7 @@ use nalgebra::Vector3;
 
 use crate::builtin_objects;
 use crate::error::{Result, SimError};
+use crate::mesh_object::{mesh_object, MeshMass};
 use crate::object::{Primitive, SimObject, DEFAULT_FRICTION, DEFAULT_RESTITUTION};
 
 /// The keys every shape takes besides its dimensions.
@@ -36,6 +41,9 @@ impl FromStr for SimObject {
             spec: spec.into(),
             reason,
         };
+        if let Some(rest) = spec.strip_prefix("mesh:") {
+            return mesh_spec(rest).map_err(fail);
+        }
         let Some((shape, args)) = spec.split_once(':') else {
             return builtin_objects::by_name(spec).ok_or_else(|| {
                 fail(format!(
@@ -135,12 +143,58 @@ impl FromStr for SimObject {
     }
 }
 
+/// The object of `mesh:` spec's text after the colon; errors are the
+/// spec's reason.
+fn mesh_spec(rest: &str) -> std::result::Result<SimObject, String> {
+    let (path, args) = rest.split_once(',').unwrap_or((rest, ""));
+    let path = path.trim();
+    if path.is_empty() {
+        return Err("mesh needs a file path: mesh:PATH[,m=…]".into());
+    }
+    let mut values: Vec<(&str, f64)> = Vec::new();
+    for item in args.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let (key, text) = item
+            .split_once('=')
+            .ok_or_else(|| format!("`{item}` is not key=value"))?;
+        let key = match key.trim() {
+            "mass" => "m",
+            "friction" => "mu",
+            other => other,
+        };
+        if !["m", "density", "mu", "e"].contains(&key) {
+            return Err(format!(
+                "`{key}` is not a key of mesh (its keys: m or mass, density, mu or friction, e)"
+            ));
+        }
+        if values.iter().any(|(k, _)| *k == key) {
+            return Err(format!("`{key}` is given twice"));
+        }
+        values.push((key, parse_quantity(key, text.trim())?));
+    }
+    let get = |key: &str| values.iter().find(|(k, _)| *k == key).map(|(_, v)| *v);
+    let mass = match (get("m"), get("density")) {
+        (Some(_), Some(_)) => return Err("give the mass or the density, not both".into()),
+        (Some(m), None) => MeshMass::Mass(m),
+        (None, density) => MeshMass::Density(density.unwrap_or(DEFAULT_DENSITY)),
+    };
+    mesh_object(
+        std::path::Path::new(path),
+        mass,
+        get("mu").unwrap_or(DEFAULT_FRICTION),
+        get("e").unwrap_or(DEFAULT_RESTITUTION),
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// Density of a mesh object given neither mass nor density (kg/m³).
+pub const DEFAULT_DENSITY: f64 = 1000.0;
+
 /// A number with an optional unit, in SI: lengths m, cm, mm; masses kg, g;
 /// `mu` and `e` bare. Errors name the key and the text.
 fn parse_quantity(key: &str, text: &str) -> std::result::Result<f64, String> {
     let units: &[(&str, f64)] = match key {
         "m" => &[("kg", 1.0), ("g", 1e-3)],
-        "mu" | "e" => &[],
+        "mu" | "e" | "density" => &[],
         _ => &[("mm", 1e-3), ("cm", 1e-2), ("m", 1.0)],
     };
     let (number, scale) = units

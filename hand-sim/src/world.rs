@@ -22,7 +22,10 @@ use crate::contacts::{LinkContact, ObjectContacts};
 use crate::error::{Result, SimError};
 use crate::hand_body::{HandBody, HandPart};
 use crate::object::SimObject;
-use crate::parry_conversion::{pose_from_parry, pose_to_parry, vector_from_parry, vector_to_parry};
+use crate::parry_conversion::{
+    matrix_to_parry, pose_from_parry, pose_to_parry, vector_from_parry, vector_to_parry,
+};
+use parry3d_f64::mass_properties::MassProperties as ParryMassProperties;
 
 /// Half extents of the table box (m): a 10 m square, 0.1 m thick.
 const TABLE_HALF_EXTENTS: [f64; 3] = [5.0, 5.0, 0.05];
@@ -171,8 +174,18 @@ impl SimWorld {
         let body = RigidBodyBuilder::dynamic()
             .pose(pose_to_parry(pose))
             .can_sleep(false);
-        let collider = ColliderBuilder::compound(shapes)
-            .density(density)
+        let collider = ColliderBuilder::compound(shapes);
+        let collider = if object.is_mesh() {
+            let m = object.mass_properties();
+            collider.mass_properties(ParryMassProperties::with_inertia_matrix(
+                vector_to_parry(&m.center_of_mass),
+                m.mass,
+                matrix_to_parry(&m.inertia),
+            ))
+        } else {
+            collider.density(density)
+        };
+        let collider = collider
             .friction(object.friction)
             .friction_combine_rule(CoefficientCombineRule::Max)
             .restitution(object.restitution)
