@@ -146,6 +146,43 @@ fn current_feedback_closes_detects_contact_and_holds_the_cylinder() {
 }
 
 #[test]
+fn a_mesh_object_from_an_obj_file_is_grasped() {
+    let dir = scratch("grasp_mesh");
+    let path = dir.join("block.obj");
+    // A 30 × 30 × 30 mm cube, faces counter-clockwise seen from outside.
+    let mut text = String::new();
+    for k in 0..8 {
+        let c = |bit: usize| 0.03 * ((k >> bit) & 1) as f64;
+        text += &format!("v {} {} {}\n", c(0), c(1), c(2));
+    }
+    text += "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+    std::fs::write(&path, text).unwrap();
+    let spec = format!("mesh:{},m=80g,mu=0.6", path.display());
+    let text = ok(&[
+        "grasp",
+        "modular_hand",
+        "--object",
+        &spec,
+        "--duration",
+        "0.2",
+        "--json",
+    ]);
+    let outcome: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(outcome["object"], Value::String(spec.clone()));
+    let last = outcome["samples"].as_array().unwrap().last().unwrap();
+    assert_eq!(
+        last["status"], "several-fingers",
+        "{}",
+        outcome["failed_push"]
+    );
+    std::fs::write(&path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    fails(
+        &["grasp", "modular_hand", "--object", &spec],
+        &["block.obj", "not closed"],
+    );
+}
+
+#[test]
 fn bad_grasps_fail_naming_the_item() {
     for force in ["0", "-2", "NaN"] {
         fails(

@@ -7,7 +7,9 @@
 //!   ([`ObjectContacts`]) and the object's [`ContactStatus`].
 //! - [`SimObject`]: convex primitives and compounds with mass, friction and
 //!   restitution, from text ([`object_spec`]) or by name
-//!   ([`builtin_objects`]: paper 003's Table 3, paper 000's card and cup).
+//!   ([`builtin_objects`]: paper 003's Table 3, paper 000's card and cup),
+//!   or from a closed OBJ mesh ([`mesh_object`]: VHACD's convex parts, the
+//!   mesh's own mass properties).
 //! - [`grasp`]: the grasp protocol (close with a `hand-control` law, hold,
 //!   six pushes) on a [`GraspTrial`]; [`finger_motors`]: paper 003's
 //!   current feedback, a DC motor per finger; [`grasp_bench`]: randomised trials

@@ -42,7 +42,12 @@ impl FromStr for SimObject {
             reason,
         };
         if let Some(rest) = spec.strip_prefix("mesh:") {
-            return mesh_spec(rest).map_err(fail);
+            return mesh_spec(rest)
+                .map(|mut object| {
+                    object.name = spec.into();
+                    object
+                })
+                .map_err(fail);
         }
         let Some((shape, args)) = spec.split_once(':') else {
             return builtin_objects::by_name(spec).ok_or_else(|| {

@@ -27,7 +27,8 @@ pub struct GraspArgs {
     pub model_options: crate::commands::ModelOptions,
     /// The object: SHAPE:key=value,… (`cylinder:r=20mm,h=60mm,m=50g`) or a
     /// built-in name (plastic-cylinder, rubber-ball, metal-tool,
-    /// fragile-box, irregular-object, card, cup).
+    /// fragile-box, irregular-object, card, cup), or a closed OBJ mesh
+    /// (`mesh:cube.obj,m=100g,mu=0.5`, metres; `density=` instead of `m`).
     #[arg(long)]
     pub object: String,
     /// The closing law: pd (joint PD + gravity compensation) or
