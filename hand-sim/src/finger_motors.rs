@@ -289,20 +289,37 @@ impl FingerMotors {
 }
 
 /// The flexion coordinates of finger `f`; an error naming it when it has
-/// none.
+/// none, or when another finger's motor drives one of them too (a shared
+/// palm joint).
 fn flexion_coordinates(model: &Model, placement: &GraspPlacement, f: usize) -> Result<Vec<usize>> {
+    let is_flexion = |c: &usize| placement.flexion.get(*c).copied().unwrap_or(false);
     let finger = &model.fingers()[f];
     let coordinates: Vec<usize> = finger
         .coordinates
         .iter()
         .copied()
-        .filter(|&c| placement.flexion.get(c).copied().unwrap_or(false))
+        .filter(is_flexion)
         .collect();
     if coordinates.is_empty() {
         return Err(SimError::InvalidGrasp {
             what: format!("finger `{}`", finger.name),
             reason: "has no flexion coordinate for a current-feedback motor to drive".into(),
         });
+    }
+    for (g, other) in model.fingers().iter().enumerate() {
+        if let Some(&c) = coordinates
+            .iter()
+            .find(|c| g != f && other.coordinates.contains(c))
+        {
+            return Err(SimError::InvalidGrasp {
+                what: format!("finger `{}`", finger.name),
+                reason: format!(
+                    "shares the flexion coordinate `{}` with finger `{}`: one motor per coordinate",
+                    model.coordinates()[c].name,
+                    other.name
+                ),
+            });
+        }
     }
     Ok(coordinates)
 }

@@ -7,7 +7,9 @@ use hand_control::current_feedback::GraspPhase;
 use hand_kinematics::{finger_jacobian, forward_kinematics, Data, JacobianPart, Model};
 use hand_sim::finger_motors::FingerMotors;
 use hand_sim::grasp::{run_grasp, GraspConfig, GraspController, GraspPlacement};
-use hand_sim::{builtin_objects, ObjectContacts, Primitive, SimError, SimObject, SimWorld};
+use hand_sim::{
+    builtin_objects, GraspTrial, ObjectContacts, Primitive, SimError, SimObject, SimWorld,
+};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 const INDEX: usize = 1;
@@ -272,9 +274,52 @@ fn the_modular_hand_holds_its_cylinder_under_current_feedback() {
     let placement = GraspPlacement::new(&model, &object).unwrap();
     let config = GraspConfig {
         controller: GraspController::CurrentFeedback,
-        close_duration: 1.5,
+        close_duration: GraspController::CurrentFeedback.close_duration(),
         ..GraspConfig::default()
     };
+    // Close and hold step by step: each finger's law declares contact only
+    // once that finger touches the cylinder in the sim, and squeezes it.
+    let mut trial = GraspTrial::new(&model, &object, &placement, &config).unwrap();
+    let fingers = model.fingers().len();
+    let mut touched = vec![None; fingers];
+    let steps = ((config.close_duration + config.hold_duration) / config.dt).round() as usize;
+    for _ in 0..steps {
+        trial.step(&Vector3::zeros()).unwrap();
+        for link in trial.contacts().links().iter().filter(|l| l.touching()) {
+            if let Some(f) = link.part.finger {
+                touched[f].get_or_insert(trial.world().time());
+            }
+        }
+        for m in trial.finger_motors() {
+            if m.law().phase() != GraspPhase::Approaching {
+                assert!(
+                    touched[m.finger()].is_some(),
+                    "finger {} declared contact at {} s before touching",
+                    m.finger(),
+                    trial.world().time()
+                );
+            }
+        }
+    }
+    let sample = trial.sample(hand_sim::grasp::GraspPhase::Hold);
+    for m in trial.finger_motors() {
+        let name = &model.fingers()[m.finger()].name;
+        eprintln!(
+            "{name}: touched {:?} s, contact detected {:?} s, {:?}, F(C_f) = {:.3} N, contact force {:.3} N",
+            touched[m.finger()],
+            m.law().contact().map(|c| c.detected_time),
+            m.law().phase(),
+            m.law().estimated_force(),
+            sample.finger_forces[m.finger()]
+        );
+    }
+    // The four fingers hold the cylinder at the target force by their
+    // currents (the thumb swings past it).
+    for m in &trial.finger_motors()[1..] {
+        assert_eq!(m.law().phase(), GraspPhase::Holding);
+        assert!((m.law().estimated_force() - config.target_force).abs() < 0.06);
+        assert!(sample.finger_forces[m.finger()] > 0.1);
+    }
     let outcome = run_grasp(&model, &object, &placement, &config).unwrap();
     let last = outcome.samples.last().unwrap();
     eprintln!(
