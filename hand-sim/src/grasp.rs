@@ -10,7 +10,11 @@
 //! the open to the closed posture (fingers' flexion joints at their upper
 //! limits, abduction joints, whose limits straddle 0, at 0) over the close
 //! phase and then holds the closed posture, squeezing where the object
-//! stops the fingers.
+//! stops the fingers. Under [`GraspController::CurrentFeedback`] the
+//! fingers' flexion coordinates are driven instead by one DC motor per
+//! finger and paper 003's current law ([`crate::finger_motors`]), which
+//! close at the motors' no-load speed and squeeze to
+//! [`GraspConfig::target_force`].
 
 use std::str::FromStr;
 
