@@ -100,7 +100,143 @@ fn grasp_bench_reports_a_rate_beside_the_papers() {
 }
 
 #[test]
+fn current_feedback_closes_detects_contact_and_holds_the_cylinder() {
+    let text = ok(&[
+        "grasp",
+        "modular_hand",
+        "--object",
+        "plastic-cylinder",
+        "--controller",
+        "current-feedback",
+        "--target-force",
+        "1.5",
+        "--duration",
+        "0.3",
+        "--json",
+    ]);
+    let outcome: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(outcome["controller"], "current-feedback");
+    assert_eq!(
+        outcome["held"],
+        Value::Bool(true),
+        "{}",
+        outcome["failed_push"]
+    );
+    let samples = outcome["samples"].as_array().unwrap();
+    // 1.5 s close (the motors' default) + 0.5 s hold + 6 × 0.3 s pushes.
+    assert_eq!(samples.len(), 381);
+    // The fingers are open and touch nothing at first, and squeeze the
+    // cylinder with several fingers at the end of the hold.
+    assert_eq!(samples[0]["status"], "none");
+    assert_eq!(samples[199]["status"], "several-fingers");
+    let text = ok(&[
+        "grasp-bench",
+        "modular_hand",
+        "--controller",
+        "current-feedback",
+        "--trials",
+        "1",
+        "--objects",
+        "plastic-cylinder",
+        "--duration",
+        "0.2",
+    ]);
+    assert!(text.contains("modular_hand (current-feedback)"), "{text}");
+    assert!(text.contains("plastic-cylinder"), "{text}");
+}
+
+#[test]
+fn a_mesh_object_from_an_obj_file_is_grasped() {
+    let dir = scratch("grasp_mesh");
+    let path = dir.join("block.obj");
+    // A 30 × 30 × 30 mm cube, faces counter-clockwise seen from outside.
+    let mut text = String::new();
+    for k in 0..8 {
+        let c = |bit: usize| 0.03 * ((k >> bit) & 1) as f64;
+        text += &format!("v {} {} {}\n", c(0), c(1), c(2));
+    }
+    text += "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+    std::fs::write(&path, text).unwrap();
+    let spec = format!("mesh:{},m=80g,mu=0.6", path.display());
+    let (run, page) = (dir.join("mesh.json"), dir.join("mesh.html"));
+    let text = ok(&[
+        "grasp",
+        "modular_hand",
+        "--object",
+        &spec,
+        "--duration",
+        "0.2",
+        "--json",
+        "--out",
+        run.to_str().unwrap(),
+        "--record-every",
+        "50",
+    ]);
+    let outcome: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(outcome["object"], Value::String(spec.clone()));
+    let last = outcome["samples"].as_array().unwrap().last().unwrap();
+    assert_eq!(
+        last["status"], "several-fingers",
+        "{}",
+        outcome["failed_push"]
+    );
+    // The 3D view draws each convex part of the decomposition as a hull.
+    ok(&[
+        "view",
+        "modular_hand",
+        "--grasp",
+        run.to_str().unwrap(),
+        "-o",
+        page.to_str().unwrap(),
+    ]);
+    let recorded: Value = serde_json::from_str(&std::fs::read_to_string(&run).unwrap()).unwrap();
+    let parts = recorded["object_parts"].as_array().unwrap().len();
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(parts >= 1);
+    assert_eq!(html.matches(r#"{"kind":"mesh""#).count(), parts);
+    std::fs::write(&path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    fails(
+        &["grasp", "modular_hand", "--object", &spec],
+        &["block.obj", "not closed"],
+    );
+}
+
+#[test]
 fn bad_grasps_fail_naming_the_item() {
+    for force in ["0", "-2", "NaN"] {
+        fails(
+            &[
+                "grasp",
+                "modular_hand",
+                "--object",
+                "rubber-ball",
+                "--controller",
+                "current-feedback",
+                "--target-force",
+                force,
+            ],
+            &["target force"],
+        );
+    }
+    for force in ["0", "100"] {
+        fails(
+            &[
+                "grasp-bench",
+                "modular_hand",
+                "--controller",
+                "current-feedback",
+                "--target-force",
+                force,
+                "--trials",
+                "1",
+            ],
+            &[if force == "0" {
+                "target force"
+            } else {
+                "current-feedback finger `thumb`"
+            }],
+        );
+    }
     let grasp = |object: &'static str| ["grasp", "modular_hand", "--object", object];
     fails(&grasp("sphere:r=0,m=10g"), &["radius"]);
     fails(&grasp("sphere:r=20mm,m=-1"), &["mass"]);

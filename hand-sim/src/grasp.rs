@@ -10,7 +10,11 @@
 //! the open to the closed posture (fingers' flexion joints at their upper
 //! limits, abduction joints, whose limits straddle 0, at 0) over the close
 //! phase and then holds the closed posture, squeezing where the object
-//! stops the fingers.
+//! stops the fingers. Under [`GraspController::CurrentFeedback`] the
+//! fingers' flexion coordinates are driven instead by one DC motor per
+//! finger and paper 003's current law ([`crate::finger_motors`]), which
+//! close at the motors' no-load speed and squeeze to
+//! [`GraspConfig::target_force`].
 
 use std::str::FromStr;
 
@@ -38,6 +42,10 @@ pub const MAX_PENETRATION: f64 = 0.01;
 pub enum GraspController {
     /// Joint PD with gravity compensation towards the closed posture.
     Pd,
+    /// Paper 003's current feedback: a DC motor per finger on its flexion
+    /// coordinates, driven by hand-control's `CurrentFeedbackGrasp`
+    /// ([`crate::finger_motors`]); the other coordinates as `Pd`.
+    CurrentFeedback,
 }
 
 impl GraspController {
@@ -45,6 +53,19 @@ impl GraspController {
     pub fn name(self) -> &'static str {
         match self {
             Self::Pd => "pd",
+            Self::CurrentFeedback => "current-feedback",
+        }
+    }
+
+    /// The close phase a trial with this law needs (s): 0.5 s for `Pd`
+    /// (its minimum-jerk close); 1.5 s for `CurrentFeedback`, whose motors
+    /// close at their no-load speed (1 rad/s at 9 V) and meet paper 003's
+    /// cylinder after about 1.6 s of travel, so that the hold starts
+    /// with the squeeze ramping.
+    pub fn close_duration(self) -> f64 {
+        match self {
+            Self::Pd => 0.5,
+            Self::CurrentFeedback => 1.5,
         }
     }
 }
@@ -55,9 +76,10 @@ impl FromStr for GraspController {
     fn from_str(s: &str) -> Result<Self> {
         match s {
             "pd" => Ok(Self::Pd),
+            "current-feedback" => Ok(Self::CurrentFeedback),
             other => Err(SimError::InvalidGrasp {
                 what: "controller".into(),
-                reason: format!("`{other}` is not one of: pd"),
+                reason: format!("`{other}` is not one of: pd, current-feedback"),
             }),
         }
     }
@@ -86,12 +108,14 @@ pub struct GraspConfig {
     pub gravity: Vector3<f64>,
     /// Record every n-th step in the outcome's samples (≥ 1).
     pub record_every: usize,
+    /// Squeeze force F_d of each finger under `CurrentFeedback` (N, > 0).
+    pub target_force: f64,
 }
 
 impl Default for GraspConfig {
     /// PD with K_p = 1 N·m/rad, K_d = 0.01 N·m·s/rad at 1 ms; 0.5 s close,
     /// 0.5 s hold, six 2 s pushes of 10 N/kg; g = 9.81 m/s² along −z;
-    /// a sample every 10 ms.
+    /// a sample every 10 ms; a 1 N squeeze under `CurrentFeedback`.
     fn default() -> Self {
         Self {
             controller: GraspController::Pd,
@@ -104,6 +128,7 @@ impl Default for GraspConfig {
             push_factor: 10.0,
             gravity: Vector3::new(0.0, 0.0, -9.81),
             record_every: 10,
+            target_force: 1.0,
         }
     }
 }
@@ -247,6 +272,10 @@ pub struct GraspPlacement {
     pub open: Vec<f64>,
     /// The closed posture the controller drives towards.
     pub closed: Vec<f64>,
+    /// Per coordinate: true for a flexion coordinate (one that moves the
+    /// fingertips along n, closed at a limit), false for one closed at 0
+    /// (abduction).
+    pub flexion: Vec<bool>,
     /// The object's frame in the palm frame.
     pub object_pose: Isometry3<f64>,
     /// The unit lateral direction away from the opposing fingers (zero
@@ -303,6 +332,7 @@ impl GraspPlacement {
         // fingertips along the normal; one that does not move them along
         // it (abduction) goes to 0.
         let mut closed = open.clone();
+        let mut flexion = vec![false; open.len()];
         for (i, c) in model.coordinates().iter().enumerate() {
             let step = 1e-3
                 * if open[i] + 1e-3 <= c.limits.upper {
@@ -326,7 +356,8 @@ impl GraspPlacement {
                     v.signum() * std::f64::consts::FRAC_PI_2
                 }
             };
-            closed[i] = if along.abs() < 1e-4 {
+            flexion[i] = along.abs() >= 1e-4;
+            closed[i] = if !flexion[i] {
                 0.0_f64.clamp(c.limits.lower, c.limits.upper)
             } else if along > 0.0 {
                 bound(c.limits.upper)
@@ -400,6 +431,7 @@ impl GraspPlacement {
             clear_side,
             open,
             closed,
+            flexion,
             object_pose,
         })
     }
@@ -634,6 +666,7 @@ pub(crate) fn check_config(config: &GraspConfig) -> Result<()> {
         ("close duration", config.close_duration),
         ("push duration", config.push_duration),
         ("stiffness", config.stiffness),
+        ("target force", config.target_force),
     ] {
         if !(value.is_finite() && value > 0.0) {
             return Err(bad(what, value));

@@ -10,7 +10,7 @@ use hand_kinematics::{Model, Pose, Shape};
 use hand_sim::grasp::{GraspOutcome, PartRecord};
 use hand_sim::{ContactStatus, Primitive};
 use hand_view::{ContactState, Motion, MotionOptions, RecordedObject, Scene};
-use nalgebra::{Quaternion, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
 use crate::commands::read_text;
 use crate::error::{CliError, CliResult};
@@ -59,7 +59,7 @@ fn pose(what: &str, position: [f64; 3], wxyz: [f64; 4]) -> CliResult<Pose> {
 }
 
 /// The kinematics shape of an object's primitive (cylinders and capsules
-/// along z in both).
+/// along z in both; a convex part of a mesh as its hull).
 fn shape(primitive: &Primitive) -> Shape {
     match *primitive {
         Primitive::Sphere { radius } => Shape::Sphere { radius },
@@ -73,6 +73,9 @@ fn shape(primitive: &Primitive) -> Shape {
         Primitive::Capsule { radius, length } => Shape::Capsule {
             half_length: 0.5 * length,
             radius,
+        },
+        Primitive::ConvexHull { ref points } => Shape::ConvexHull {
+            vertices: points.iter().map(|p| Point3::from(*p)).collect(),
         },
     }
 }
