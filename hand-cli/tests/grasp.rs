@@ -100,6 +100,49 @@ fn grasp_bench_reports_a_rate_beside_the_papers() {
 }
 
 #[test]
+fn hybrid_squeezes_harder_than_pd_and_holds_the_cylinder() {
+    let run = |controller: &str| -> Value {
+        let text = ok(&[
+            "grasp",
+            "modular_hand",
+            "--object",
+            "plastic-cylinder",
+            "--controller",
+            controller,
+            "--target-force",
+            "2",
+            "--duration",
+            "0.2",
+            "--json",
+        ]);
+        serde_json::from_str(&text).unwrap()
+    };
+    let (pd, hybrid) = (run("pd"), run("hybrid"));
+    assert_eq!(hybrid["controller"], "hybrid");
+    assert_eq!(
+        hybrid["held"],
+        Value::Bool(true),
+        "{}",
+        hybrid["failed_push"]
+    );
+    // At the end of the hold (0.5 s close + 0.5 s hold, a sample every 10 ms).
+    let squeeze = |o: &Value| -> f64 {
+        o["samples"][99]["finger_forces"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|f| f.as_f64().unwrap())
+            .sum()
+    };
+    assert!(
+        squeeze(&hybrid) > squeeze(&pd) + 2.0,
+        "hybrid {} N, pd {} N",
+        squeeze(&hybrid),
+        squeeze(&pd)
+    );
+}
+
+#[test]
 fn current_feedback_closes_detects_contact_and_holds_the_cylinder() {
     let text = ok(&[
         "grasp",
@@ -250,7 +293,7 @@ fn bad_grasps_fail_naming_the_item() {
             "--controller",
             "squeeze",
         ],
-        &["`squeeze`"],
+        &["`squeeze`", "pd, current-feedback, hybrid"],
     );
     fails(
         &[

@@ -14,7 +14,10 @@
 //! fingers' flexion coordinates are driven instead by one DC motor per
 //! finger and paper 003's current law ([`crate::finger_motors`]), which
 //! close at the motors' no-load speed and squeeze to
-//! [`GraspConfig::target_force`].
+//! [`GraspConfig::target_force`]. Under [`GraspController::Hybrid`] the
+//! posture PD is paper 000's hybrid law: each fingertip also pushes with
+//! F_d = target force towards the object's centre, τ += J_fᵀ F_d, ramped in
+//! over the close phase.
 
 use std::str::FromStr;
 
@@ -46,6 +49,10 @@ pub enum GraspController {
     /// coordinates, driven by hand-control's `CurrentFeedbackGrasp`
     /// ([`crate::finger_motors`]); the other coordinates as `Pd`.
     CurrentFeedback,
+    /// Paper 000's hybrid posture/force law (hand-control's
+    /// `HybridPostureForce`): the `Pd` posture plus J_fᵀ F_d per fingertip,
+    /// F_d of [`GraspConfig::target_force`] towards the object's centre.
+    Hybrid,
 }
 
 impl GraspController {
@@ -54,17 +61,18 @@ impl GraspController {
         match self {
             Self::Pd => "pd",
             Self::CurrentFeedback => "current-feedback",
+            Self::Hybrid => "hybrid",
         }
     }
 
-    /// The close phase a trial with this law needs (s): 0.5 s for `Pd`
-    /// (its minimum-jerk close); 1.5 s for `CurrentFeedback`, whose motors
+    /// The close phase a trial with this law needs (s): 0.5 s for `Pd` and
+    /// `Hybrid` (their minimum-jerk close); 1.5 s for `CurrentFeedback`, whose motors
     /// close at their no-load speed (1 rad/s at 9 V) and meet paper 003's
     /// cylinder after about 1.6 s of travel, so that the hold starts
     /// with the squeeze ramping.
     pub fn close_duration(self) -> f64 {
         match self {
-            Self::Pd => 0.5,
+            Self::Pd | Self::Hybrid => 0.5,
             Self::CurrentFeedback => 1.5,
         }
     }
@@ -77,9 +85,10 @@ impl FromStr for GraspController {
         match s {
             "pd" => Ok(Self::Pd),
             "current-feedback" => Ok(Self::CurrentFeedback),
+            "hybrid" => Ok(Self::Hybrid),
             other => Err(SimError::InvalidGrasp {
                 what: "controller".into(),
-                reason: format!("`{other}` is not one of: pd, current-feedback"),
+                reason: format!("`{other}` is not one of: pd, current-feedback, hybrid"),
             }),
         }
     }
@@ -108,7 +117,8 @@ pub struct GraspConfig {
     pub gravity: Vector3<f64>,
     /// Record every n-th step in the outcome's samples (≥ 1).
     pub record_every: usize,
-    /// Squeeze force F_d of each finger under `CurrentFeedback` (N, > 0).
+    /// Squeeze force F_d of each finger under `CurrentFeedback` and
+    /// `Hybrid` (N, > 0).
     pub target_force: f64,
 }
 

@@ -7,9 +7,9 @@
 //! drives it through the protocol; a bench steps it directly.
 
 use hand_control::trajectory::JointTrajectory;
-use hand_control::{Controller, Pid, Reference, State};
+use hand_control::{Controller, HybridPostureForce, Pid, Reference, State};
 use hand_dynamics::DynamicsData;
-use hand_kinematics::Model;
+use hand_kinematics::{forward_kinematics, Model};
 use nalgebra::{Isometry3, Vector3};
 
 use crate::contacts::ObjectContacts;
@@ -40,6 +40,8 @@ pub struct GraspTrial {
     contacts: ObjectContacts,
     gains: (f64, f64),
     motors: Option<FingerMotors>,
+    /// Under `Hybrid`: the fingertip force F_d (N) and the ramp time (s).
+    squeeze: Option<(f64, f64)>,
 }
 
 impl GraspTrial {
@@ -56,7 +58,7 @@ impl GraspTrial {
         let palm = placement.palm_pose(&config.gravity);
         let driven;
         let model = match config.controller {
-            GraspController::Pd => model,
+            GraspController::Pd | GraspController::Hybrid => model,
             GraspController::CurrentFeedback => {
                 driven = FingerMotors::with_rotor_armature(model, placement)?;
                 &driven
@@ -71,12 +73,17 @@ impl GraspTrial {
         let (stiffness, damping) = stable_gains(&control_model, &placement.open, config)?;
         // The PD law drives every coordinate; under `CurrentFeedback` the
         // motors then replace its torques on the flexion coordinates.
-        let controller: Box<dyn Controller> = Box::new(
-            Pid::pd_gravity(&control_model, &vec![stiffness; nq], &vec![damping; nq])
-                .map_err(control)?,
-        );
+        let (kp, kd) = (vec![stiffness; nq], vec![damping; nq]);
+        let controller: Box<dyn Controller> = match config.controller {
+            GraspController::Hybrid => {
+                Box::new(HybridPostureForce::new(&control_model, &kp, &kd, true).map_err(control)?)
+            }
+            _ => Box::new(Pid::pd_gravity(&control_model, &kp, &kd).map_err(control)?),
+        };
+        let squeeze = (config.controller == GraspController::Hybrid)
+            .then_some((config.target_force, config.close_duration));
         let motors = match config.controller {
-            GraspController::Pd => None,
+            GraspController::Pd | GraspController::Hybrid => None,
             GraspController::CurrentFeedback => Some(FingerMotors::new(
                 &control_model,
                 placement,
@@ -115,6 +122,7 @@ impl GraspTrial {
             contacts: ObjectContacts::new(),
             gains: (stiffness, damping),
             motors,
+            squeeze,
         })
     }
 
@@ -135,6 +143,12 @@ impl GraspTrial {
                 &mut reference.qdd,
             )
             .map_err(control)?;
+        if let Some((force, ramp)) = self.squeeze {
+            let time = self.world.time();
+            self.aim_fingertips(force * (time / ramp).min(1.0))?;
+        }
+        let world = &mut self.world;
+        let reference = &self.reference;
         self.controller
             .torque(
                 &self.control_model,
@@ -155,6 +169,26 @@ impl GraspTrial {
         world.set_hand_torques(self.hand, &self.tau)?;
         world.step()?;
         world.object_contacts(self.object, &mut self.contacts);
+        Ok(())
+    }
+
+    /// Sets each fingertip's force reference to `force` (N) towards the
+    /// object's centre, in the palm frame of the control model: F_d,f =
+    /// F (c − p_f) / ‖c − p_f‖ at the tip position p_f of the current q.
+    fn aim_fingertips(&mut self, force: f64) -> Result<()> {
+        let frames = &mut self.data.kinematics;
+        forward_kinematics(&self.control_model, frames, &self.q)
+            .map_err(|e| kinematics(&self.control_model, e))?;
+        let palm = self.world.hand_base_pose(self.hand);
+        let centre =
+            palm.inverse_transform_point(&self.world.pose(self.object).translation.vector.into());
+        let fingers = self.control_model.fingers();
+        for (tip, finger) in self.reference.tips.iter_mut().zip(fingers) {
+            let towards = centre.coords - frames.frame_poses[finger.tip_frame].translation.vector;
+            tip.force = towards
+                .try_normalize(1e-9)
+                .map_or(Vector3::zeros(), |u| force * u);
+        }
         Ok(())
     }
 

@@ -30,12 +30,15 @@ pub struct GraspArgs {
     /// (`mesh:cube.obj,m=100g,mu=0.5`, metres; `density=` instead of `m`).
     #[arg(long)]
     pub object: String,
-    /// The closing law: pd (joint PD + gravity compensation) or
+    /// The closing law: pd (joint PD + gravity compensation),
     /// current-feedback (paper 003: a DC motor per finger, contact from the
-    /// current jump, squeeze to --target-force).
+    /// current jump, squeeze to --target-force) or hybrid (paper 000: the PD
+    /// posture plus Jᵀ F_d, each fingertip pushing with --target-force
+    /// towards the object).
     #[arg(long, default_value = "pd")]
     pub controller: String,
-    /// Squeeze force per finger under `--controller current-feedback` (N).
+    /// Squeeze force per finger under `--controller current-feedback`, and
+    /// each fingertip's push towards the object under `hybrid` (N).
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub target_force: f64,
     /// Close phase (s); default 0.5 for pd, 1.5 for current-feedback (its

@@ -31,10 +31,11 @@ pub struct GraspBenchArgs {
     /// Objects, comma-separated specs or names (default: the built-in seven).
     #[arg(long)]
     pub objects: Option<String>,
-    /// The closing law: pd or current-feedback.
+    /// The closing law: pd, current-feedback or hybrid (see `dexhand grasp`).
     #[arg(long, default_value = "pd")]
     pub controller: String,
-    /// Squeeze force per finger under `--controller current-feedback` (N).
+    /// Squeeze force per finger under `--controller current-feedback`, and
+    /// each fingertip's push towards the object under `hybrid` (N).
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub target_force: f64,
     /// Close phase (s); default 0.5 for pd, 1.5 for current-feedback (its
