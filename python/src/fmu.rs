@@ -26,6 +26,16 @@ fn from_fmu(e: FmuError) -> PyErr {
     }
 }
 
+/// Issues a Python `UserWarning` with `message`.
+fn user_warning(py: Python<'_>, message: String) -> PyResult<()> {
+    PyErr::warn(
+        py,
+        &py.get_type::<PyUserWarning>(),
+        &std::ffi::CString::new(message)?,
+        1,
+    )
+}
+
 /// The controller named `name`.
 fn controller(name: &str) -> PyResult<Controller> {
     match name {
@@ -149,12 +159,7 @@ pub fn build_fmu<'py>(
                 settings.integrator.label(),
                 settings.step
             );
-            PyErr::warn(
-                py,
-                &py.get_type::<PyUserWarning>(),
-                &std::ffi::CString::new(message)?,
-                1,
-            )?;
+            user_warning(py, message)?;
             *substeps
         }
         StepCheck::Unknown(reason) => {
@@ -163,12 +168,7 @@ pub fn build_fmu<'py>(
                 settings.integrator.label(),
                 settings.step
             );
-            PyErr::warn(
-                py,
-                &py.get_type::<PyUserWarning>(),
-                &std::ffi::CString::new(message)?,
-                1,
-            )?;
+            user_warning(py, message)?;
             1
         }
         StepCheck::Stable => 1,

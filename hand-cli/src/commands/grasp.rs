@@ -16,20 +16,10 @@ use hand_sim::SimObject;
 use crate::commands::{load_model_with, write_text};
 use crate::error::{CliError, CliResult};
 
-/// Arguments of `dexhand grasp`.
+/// The closing law and the phases of the protocol (shared by `dexhand
+/// grasp` and `dexhand grasp-bench`).
 #[derive(Debug, Args)]
-pub struct GraspArgs {
-    /// Built-in model name, D-H hand file (.toml/.json) or .urdf.
-    pub model: String,
-    /// Fingertip overrides and mesh strictness.
-    #[command(flatten)]
-    pub model_options: crate::commands::ModelOptions,
-    /// The object: SHAPE:key=value,… (`cylinder:r=20mm,h=60mm,m=50g`) or a
-    /// built-in name (plastic-cylinder, rubber-ball, metal-tool,
-    /// fragile-box, irregular-object, card, cup), or a closed OBJ mesh
-    /// (`mesh:cube.obj,m=100g,mu=0.5`, metres; `density=` instead of `m`).
-    #[arg(long)]
-    pub object: String,
+pub struct ProtocolArgs {
     /// The closing law: pd (joint PD + gravity compensation),
     /// current-feedback (paper 003: a DC motor per finger, contact from the
     /// current jump, squeeze to --target-force) or hybrid (paper 000: the PD
@@ -48,6 +38,41 @@ pub struct GraspArgs {
     /// Duration of each of the six pushes (s).
     #[arg(long, default_value_t = 2.0, allow_hyphen_values = true)]
     pub duration: f64,
+}
+
+impl ProtocolArgs {
+    /// The protocol's configuration with these choices, the rest default.
+    pub fn config(&self) -> CliResult<GraspConfig> {
+        let controller: GraspController = self.controller.parse()?;
+        Ok(GraspConfig {
+            controller,
+            target_force: self.target_force,
+            close_duration: self
+                .close_duration
+                .unwrap_or_else(|| controller.close_duration()),
+            push_duration: self.duration,
+            ..GraspConfig::default()
+        })
+    }
+}
+
+/// Arguments of `dexhand grasp`.
+#[derive(Debug, Args)]
+pub struct GraspArgs {
+    /// Built-in model name, D-H hand file (.toml/.json) or .urdf.
+    pub model: String,
+    /// Fingertip overrides and mesh strictness.
+    #[command(flatten)]
+    pub model_options: crate::commands::ModelOptions,
+    /// The object: SHAPE:key=value,… (`cylinder:r=20mm,h=60mm,m=50g`) or a
+    /// built-in name (plastic-cylinder, rubber-ball, metal-tool,
+    /// fragile-box, irregular-object, card, cup), or a closed OBJ mesh
+    /// (`mesh:cube.obj,m=100g,mu=0.5`, metres; `density=` instead of `m`).
+    #[arg(long)]
+    pub object: String,
+    /// The closing law and the protocol's phases.
+    #[command(flatten)]
+    pub protocol: ProtocolArgs,
     /// Time step (s).
     #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
     pub dt: f64,
@@ -76,23 +101,16 @@ pub struct GraspArgs {
 pub fn run(args: &GraspArgs, out: &mut dyn Write) -> CliResult<()> {
     let model = load_model_with(&args.model, &args.model_options)?;
     let object: SimObject = args.object.parse()?;
-    let controller: GraspController = args.controller.parse()?;
     let config = GraspConfig {
-        controller,
-        target_force: args.target_force,
-        close_duration: args
-            .close_duration
-            .unwrap_or_else(|| controller.close_duration()),
         stiffness: args.kp,
         damping: args.kd,
         dt: args.dt,
-        push_duration: args.duration,
         record_every: if args.out.is_some() {
             args.record_every
         } else {
             GraspConfig::default().record_every
         },
-        ..GraspConfig::default()
+        ..args.protocol.config()?
     };
     let placement = GraspPlacement::new(&model, &object)?;
     let outcome = run_grasp(&model, &object, &placement, &config)?;

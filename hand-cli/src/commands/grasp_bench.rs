@@ -7,10 +7,11 @@
 use std::io::Write;
 
 use clap::Args;
-use hand_sim::grasp::{GraspConfig, GraspController};
+use hand_sim::grasp::GraspController;
 use hand_sim::grasp_bench::{grasp_bench, ObjectSuccess};
 use hand_sim::{builtin_objects, SimObject};
 
+use crate::commands::grasp::ProtocolArgs;
 use crate::commands::load_model_with;
 use crate::error::{CliError, CliResult};
 
@@ -31,20 +32,9 @@ pub struct GraspBenchArgs {
     /// Objects, comma-separated specs or names (default: the built-in seven).
     #[arg(long)]
     pub objects: Option<String>,
-    /// The closing law: pd, current-feedback or hybrid (see `dexhand grasp`).
-    #[arg(long, default_value = "pd")]
-    pub controller: String,
-    /// Squeeze force per finger under `--controller current-feedback`, and
-    /// each fingertip's push towards the object under `hybrid` (N).
-    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
-    pub target_force: f64,
-    /// Close phase (s); default 0.5 for pd, 1.5 for current-feedback (its
-    /// motors close at their no-load speed).
-    #[arg(long, allow_hyphen_values = true)]
-    pub close_duration: Option<f64>,
-    /// Duration of each of the six pushes (s).
-    #[arg(long, default_value_t = 2.0, allow_hyphen_values = true)]
-    pub duration: f64,
+    /// The closing law and the protocol's phases.
+    #[command(flatten)]
+    pub protocol: ProtocolArgs,
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -66,16 +56,8 @@ pub fn run(args: &GraspBenchArgs, out: &mut dyn Write) -> CliResult<()> {
             .map(|n| builtin_objects::by_name(n).expect("a built-in object"))
             .collect(),
     };
-    let controller: GraspController = args.controller.parse()?;
-    let config = GraspConfig {
-        controller,
-        target_force: args.target_force,
-        close_duration: args
-            .close_duration
-            .unwrap_or_else(|| controller.close_duration()),
-        push_duration: args.duration,
-        ..GraspConfig::default()
-    };
+    let config = args.protocol.config()?;
+    let controller = config.controller;
     let mut stderr = std::io::stderr();
     let results = grasp_bench(
         &model,
