@@ -6,6 +6,7 @@ use thiserror::Error;
 
 /// Everything building a view can fail with; every variant names its item.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum ViewError {
     /// A model or collision error from `hand-kinematics`.
     #[error(transparent)]
