@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use hand_dynamics::{IntegratorKind, StepCheck};
 use hand_fmu::model_description::{fmi2_guid, fmi3_token};
-use hand_fmu::package::{build_fmu_with, locate_library, LIBRARY_ENV};
+use hand_fmu::package::{build_fmu_with, LIBRARY_ENV};
 use hand_fmu::{Controller, FmiVersion, FmuError, Package, Settings, VariableTable};
 use pyo3::exceptions::PyUserWarning;
 use pyo3::prelude::*;
@@ -74,26 +74,32 @@ fn fmi_version(version: i64) -> PyResult<FmiVersion> {
     }
 }
 
-/// The FMU's shared library: `library` when given (it must be a file),
-/// else hand-fmu's search (`$DEXHAND_FMU_LIBRARY`, then beside the
-/// running executable).
+/// Where cargo built hand-fmu's shared library with this extension (see
+/// build.rs).
+const BUILT_LIBRARY: &str = env!("DEXHAND_BUILT_FMU_LIBRARY");
+
+/// The FMU's shared library: the file `library` when given, else the file
+/// `$DEXHAND_FMU_LIBRARY` names, else the one built with this extension;
+/// an error naming the option, the variable or the missing file.
 fn shared_library(library: Option<PathBuf>) -> PyResult<PathBuf> {
-    match library {
-        Some(path) if path.is_file() => Ok(path),
-        Some(path) => Err(error(
+    let (path, what) = match library {
+        Some(path) => (path, "library"),
+        None => match std::env::var_os(LIBRARY_ENV) {
+            Some(path) => (PathBuf::from(path), LIBRARY_ENV),
+            None => (PathBuf::from(BUILT_LIBRARY), "library"),
+        },
+    };
+    if path.is_file() {
+        Ok(path)
+    } else {
+        Err(error(
             Kind::Input,
-            format!("library: `{}` is not a file", path.display()),
-        )),
-        None => locate_library().map_err(|e| {
-            error(
-                Kind::Base,
-                format!(
-                    "library: the FMU shared library libhand_fmu.so was not found ({e}); \
-                     build it with `cargo build --release -p hand-fmu` and pass \
-                     library=… or set {LIBRARY_ENV}"
-                ),
-            )
-        }),
+            format!(
+                "{what}: `{}` is not a file (the default is the libhand_fmu.so cargo built \
+                 with this package, {BUILT_LIBRARY}; pass library=… or set {LIBRARY_ENV})",
+                path.display()
+            ),
+        ))
     }
 }
 
@@ -111,10 +117,11 @@ fn shared_library(library: Option<PathBuf>) -> PyResult<PathBuf> {
 /// default 1e-3 s), "rk4" or "euler" (step default 1e-4 s, divided by
 /// k = ⌈step / h*⌉ when above the stable step h* at the start posture, with a
 /// UserWarning). `stop_time` (s, default 1) is the default experiment's.
-/// `library` is libhand_fmu.so (default `$DEXHAND_FMU_LIBRARY`). Returns a
+/// `library` is the shared library packaged (default `$DEXHAND_FMU_LIBRARY`,
+/// else the libhand_fmu.so cargo built with this package). Returns a
 /// dict of path, fmi_version, guid (FMI 2 GUID or FMI 3 instantiation
 /// token), variables, controller, integrator, step, substeps, kp, kd,
-/// stop_time and library.
+/// stop_time and library (the path packaged).
 #[pyfunction]
 #[pyo3(signature = (model, path, *, fmi_version=2, controller="none", integrator="implicit", step=None, kp=None, kd=None, stop_time=None, library=None))]
 #[allow(clippy::too_many_arguments)]

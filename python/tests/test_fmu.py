@@ -81,10 +81,19 @@ def test_an_explicit_step_above_the_stable_step_is_split_with_a_warning(tmp_path
 
 
 @pytest.mark.parametrize("fmi_version", [2, 3])
-def test_the_fmu_passes_the_shared_checker(fmi_version, tmp_path):
+def test_the_fmu_passes_the_shared_checker(fmi_version, tmp_path, monkeypatch):
+    """With the default library (no library=, no $DEXHAND_FMU_LIBRARY): the
+    libhand_fmu.so cargo built with the package, as after a plain `pip
+    install ./python`."""
+    monkeypatch.delenv("DEXHAND_FMU_LIBRARY", raising=False)
     fmu = tmp_path / f"seed_hand_pd_fmi{fmi_version}.fmu"
-    dexhand.fmu.build(dexhand.builtin("seed_hand"), fmu, fmi_version=fmi_version,
-                      controller="pd", library=library())
+    info = dexhand.fmu.build(dexhand.builtin("seed_hand"), fmu, fmi_version=fmi_version,
+                             controller="pd")
+    assert pathlib.Path(info["library"]).name == "libhand_fmu.so"
+    with zipfile.ZipFile(fmu) as archive:
+        platform = "linux64" if fmi_version == 2 else "x86_64-linux"
+        binary = archive.read(f"binaries/{platform}/hand_fmu.so")
+    assert binary[:4] == b"\x7fELF" and len(binary) > 100_000
     checker = shared_dir() / "tools" / "check_fmu.py"
     result = subprocess.run([sys.executable, str(checker), str(fmu), "--stop-time", "0.2",
                              "--step", "1e-3"], capture_output=True, text=True)
@@ -93,19 +102,20 @@ def test_the_fmu_passes_the_shared_checker(fmi_version, tmp_path):
 
 
 @pytest.mark.parametrize("integrator, step", [("implicit", 1e-3), ("rk4", 1e-4)])
-def test_fmpy_follows_dexhand_simulate_with_the_same_pd(integrator, step, tmp_path):
+def test_fmpy_follows_dexhand_simulate_with_the_same_pd(integrator, step, tmp_path, monkeypatch):
     """The same Rust integrator and PD law behind both (plumbing): the FMU's
     PD inside, its start posture and a constant q_ref equal simulate's q0,
     target and gains; the FMU runs ⌈h / step⌉ sub-steps per communication
     step h = 1 ms, simulate one sample per step. Agreement to 1e-12 rad
     (1.7e-16 measured: round-off of the same operations in another order;
     a wrong gain, unit, sign or sub-step count is off by ≥ 1e-4 on this
-    0.3 rad step)."""
+    0.3 rad step). The FMU packages the default library."""
+    monkeypatch.delenv("DEXHAND_FMU_LIBRARY", raising=False)
     model = dexhand.builtin("seed_finger")
     kp, kd = 0.5, 2e-2
     fmu = tmp_path / "finger.fmu"
     dexhand.fmu.build(model, fmu, controller="pd", integrator=integrator, step=step,
-                      kp=kp, kd=kd, library=library())
+                      kp=kp, kd=kd)
     description = fmpy.read_model_description(str(fmu))
     start = {v.name: float(v.start) for v in description.modelVariables if v.start is not None}
     names = model.coordinate_names
