@@ -10,10 +10,11 @@
 use hand_control::{Controller, HybridPostureForce, Reference, State};
 use hand_dynamics::DynamicsData;
 use hand_sim::grasp::{run_grasp, GraspConfig, GraspController, GraspPlacement};
-use hand_sim::{builtin_objects, probe_hand, ObjectContacts, Probe, SimObject, SimWorld};
-use nalgebra::{Isometry3, Vector3};
+mod common;
 
-const TIP_RADIUS: f64 = 0.008;
+use common::{pinch_hand, TIP_RADIUS};
+use hand_sim::{builtin_objects, ObjectContacts, SimObject, SimWorld};
+use nalgebra::{Isometry3, Vector3};
 
 const STIFFNESS: f64 = 10.0;
 const TOUCH: f64 = 5e-4;
@@ -27,17 +28,7 @@ fn pinch_force(force: f64) -> (f64, f64) {
         .parse()
         .unwrap();
     let reach = 0.02 + TIP_RADIUS + TOUCH;
-    let probes = [
-        Probe {
-            start: Vector3::new(-reach, 0.0, 0.0),
-            direction: Vector3::x(),
-        },
-        Probe {
-            start: Vector3::new(reach, 0.0, 0.0),
-            direction: -Vector3::x(),
-        },
-    ];
-    let hand = probe_hand("pinch", &probes, TIP_RADIUS, 0.02, 0.1).unwrap();
+    let hand = pinch_hand(reach);
     let mut world = SimWorld::new(Vector3::zeros(), 1e-3).unwrap();
     let box_handle = world.add_object(&object, &Isometry3::identity()).unwrap();
     let fingers = world

@@ -3,11 +3,13 @@
 //! force N each; friction holds the weight m g only when 2 μ N > m g, so
 //! the box is held at N = 1.1 m g / (2 μ) and slips at 0.9 m g / (2 μ).
 
-use hand_sim::{probe_hand, ObjectContacts, Probe, SimObject, SimWorld};
+mod common;
+
+use common::{pinch_hand, TIP_RADIUS};
+use hand_sim::{ObjectContacts, SimObject, SimWorld};
 use nalgebra::{Isometry3, Vector3};
 
 const G: f64 = 9.81;
-const TIP_RADIUS: f64 = 0.008;
 
 struct Pinch {
     /// Downward travel of the box after 0.5 s (m).
@@ -23,17 +25,7 @@ fn pinch(mass: f64, mu: f64, squeeze: f64) -> Pinch {
         .unwrap();
     let gap = 5e-4;
     let reach = half + TIP_RADIUS + gap;
-    let probes = [
-        Probe {
-            start: Vector3::new(-reach, 0.0, 0.0),
-            direction: Vector3::x(),
-        },
-        Probe {
-            start: Vector3::new(reach, 0.0, 0.0),
-            direction: -Vector3::x(),
-        },
-    ];
-    let hand = probe_hand("pinch", &probes, TIP_RADIUS, 0.02, 0.1).unwrap();
+    let hand = pinch_hand(reach);
     let mut world = SimWorld::new(Vector3::new(0.0, 0.0, -G), 1e-3).unwrap();
     let box_handle = world.add_object(&object, &Isometry3::identity()).unwrap();
     let fingers = world

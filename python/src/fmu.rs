@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use hand_dynamics::{IntegratorKind, StepCheck};
+use hand_dynamics::StepCheck;
 use hand_fmu::model_description::{fmi2_guid, fmi3_token};
 use hand_fmu::package::{build_fmu_with, LIBRARY_ENV};
 use hand_fmu::{Controller, FmiVersion, FmuError, Package, Settings, VariableTable};
@@ -45,19 +45,6 @@ fn controller(name: &str) -> PyResult<Controller> {
         other => Err(error(
             Kind::Input,
             format!("controller must be none, pd or computed_torque, got {other:?}"),
-        )),
-    }
-}
-
-/// The integrator named `name`.
-fn integrator(name: &str) -> PyResult<IntegratorKind> {
-    match name {
-        "implicit" => Ok(IntegratorKind::ImplicitVelocity),
-        "rk4" => Ok(IntegratorKind::Rk4),
-        "euler" => Ok(IntegratorKind::SemiImplicitEuler),
-        other => Err(error(
-            Kind::Input,
-            format!("integrator must be implicit, rk4 or euler, got {other:?}"),
         )),
     }
 }
@@ -141,8 +128,10 @@ pub fn build_fmu<'py>(
     let version = self::fmi_version(fmi_version)?;
     let controller_name = controller;
     let integrator_name = integrator;
-    let mut settings =
-        Settings::with_integrator(self::controller(controller)?, self::integrator(integrator)?);
+    let mut settings = Settings::with_integrator(
+        self::controller(controller)?,
+        crate::simulate::integrator(integrator)?,
+    );
     for (given, field) in [
         (step, &mut settings.step),
         (kp, &mut settings.kp),

@@ -23,8 +23,8 @@ fn from_control(e: ControlError) -> PyErr {
     }
 }
 
-/// The integrator named `name`.
-fn integrator(name: &str) -> PyResult<IntegratorKind> {
+/// The integrator named `name` (for `simulate` and `fmu.build`).
+pub(crate) fn integrator(name: &str) -> PyResult<IntegratorKind> {
     match name {
         "implicit" => Ok(IntegratorKind::ImplicitVelocity),
         "rk4" => Ok(IntegratorKind::Rk4),
