@@ -59,6 +59,17 @@ pub enum ContactStatus {
     SeveralFingers,
 }
 
+impl ContactStatus {
+    /// The status of an object that `fingers` distinct fingers touch.
+    pub fn of_finger_count(fingers: usize) -> Self {
+        match fingers {
+            0 => Self::None,
+            1 => Self::OneFinger,
+            _ => Self::SeveralFingers,
+        }
+    }
+}
+
 /// The hand contacts of one object over one step, one entry per link
 /// that has contact points.
 #[derive(Debug, Clone, Default)]
@@ -103,11 +114,7 @@ impl ObjectContacts {
 
     /// none / one finger / several fingers.
     pub fn status(&self) -> ContactStatus {
-        match self.fingers_touching() {
-            0 => ContactStatus::None,
-            1 => ContactStatus::OneFinger,
-            _ => ContactStatus::SeveralFingers,
-        }
+        ContactStatus::of_finger_count(self.fingers_touching())
     }
 
     /// The deepest penetration of any link into the object (m; 0 without

@@ -265,12 +265,9 @@ impl FingerMotors {
                     what: "finger motor".into(),
                     reason: e.to_string(),
                 })?;
-            let friction_speed = if speed.abs() < self.stick_speed {
-                0.0
-            } else {
-                speed
-            };
-            m.drive_torque = m.motor.joint_torque(m.current, friction_speed);
+            m.drive_torque = m
+                .motor
+                .joint_torque_with_stiction(m.current, speed, self.stick_speed);
             for (&c, open) in m.coordinates.iter().zip(&m.open) {
                 let deviation = q[c] - open - angle;
                 let rate = qd[c] - speed;

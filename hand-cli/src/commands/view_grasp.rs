@@ -135,11 +135,7 @@ pub fn add_grasp(
             state.points.push(contact.point);
             state.forces.push(contact.force);
         }
-        let status = match state.fingers.len() {
-            0 => ContactStatus::None,
-            1 => ContactStatus::OneFinger,
-            _ => ContactStatus::SeveralFingers,
-        };
+        let status = ContactStatus::of_finger_count(state.fingers.len());
         if status != sample.status {
             return Err(CliError::argument(
                 "--grasp",

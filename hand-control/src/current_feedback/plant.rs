@@ -261,12 +261,9 @@ impl MotorFingerPlant {
             &self.reference,
             &mut self.tau,
         )?;
-        let friction_speed = if speed.abs() < self.stick_speed {
-            0.0
-        } else {
-            speed
-        };
-        self.tau[self.drive] = self.motor.joint_torque(self.current, friction_speed);
+        self.tau[self.drive] =
+            self.motor
+                .joint_torque_with_stiction(self.current, speed, self.stick_speed);
         forward_kinematics(model, &mut self.kinematics, q)?;
         let jacobian = self.map.jacobian(model, &self.kinematics, self.finger)?;
         let x = self.kinematics.frame_poses[self.tip].translation.vector;

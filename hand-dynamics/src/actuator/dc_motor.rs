@@ -201,6 +201,24 @@ impl DcMotor {
         self.p.gear_efficiency * self.p.gear_ratio * shaft
     }
 
+    /// [`DcMotor::joint_torque`] with a joint slower than `stick_speed`
+    /// (rad/s) taken as at rest, so that the static friction opposes the
+    /// drive (a stuck gear) instead of following the sign of a speed that
+    /// is numerical noise.
+    pub fn joint_torque_with_stiction(
+        &self,
+        current: f64,
+        joint_speed: f64,
+        stick_speed: f64,
+    ) -> f64 {
+        let speed = if joint_speed.abs() < stick_speed {
+            0.0
+        } else {
+            joint_speed
+        };
+        self.joint_torque(current, speed)
+    }
+
     /// The current for joint torque τ at joint speed ω, the inverse of
     /// [`DcMotor::joint_torque`] away from the stuck band at rest:
     /// I = (τ / (η N) + B ω_m + τ_f sgn ω_m) / K_t.
