@@ -43,6 +43,23 @@ pub enum SimError {
         /// Why it is refused.
         reason: String,
     },
+    /// The grasp planner found no force-closure grasp.
+    #[error(
+        "no grasp found of object `{object}` by hand `{hand}`: none of {candidates} candidates is force closure ({closed} closed onto 3 contacts or more); best ε = {best_epsilon:.3e}"
+    )]
+    NoGrasp {
+        /// The object's name.
+        object: String,
+        /// The hand model's name.
+        hand: String,
+        /// Candidates proposed.
+        candidates: usize,
+        /// Candidates that closed onto three contacts or more.
+        closed: usize,
+        /// The best Ferrari–Canny ε among the scored candidates (0 when
+        /// none is force closure).
+        best_epsilon: f64,
+    },
     /// The simulation blew up: a body's state turned non-finite or too fast.
     #[error("the simulation blew up at t = {time:.4} s: {body}: {reason}")]
     BlewUp {

@@ -314,16 +314,7 @@ impl GraspPlacement {
                 .collect())
         };
         let open_tips = tips(&mut data, &open)?;
-        let finger_bases: Vec<Vector3<f64>> = model
-            .fingers()
-            .iter()
-            .map(|f| {
-                let first = &model.joints()[f.joints[0]];
-                (data.body_pose(first.parent) * first.placement)
-                    .translation
-                    .vector
-            })
-            .collect();
+        let finger_bases = finger_bases(model, &data);
         let mean = |v: &[Vector3<f64>]| v.iter().sum::<Vector3<f64>>() / v.len() as f64;
         // The palm normal: the palm's thinnest axis, towards the side the
         // fingers are mounted on.
@@ -386,12 +377,7 @@ impl GraspPlacement {
         // The fingers whose bases lie at the median distal position or
         // beyond (not an opposing thumb near the wrist) set the object's
         // place.
-        let mut along: Vec<f64> = finger_bases.iter().map(|b| b.dot(&rough_distal)).collect();
-        along.sort_by(f64::total_cmp);
-        let median = along[along.len() / 2];
-        let distal_fingers: Vec<usize> = (0..finger_bases.len())
-            .filter(|&f| finger_bases[f].dot(&rough_distal) >= median - 0.01)
-            .collect();
+        let distal_fingers = distal_fingers(&finger_bases, &rough_distal);
         let pick = |v: &[Vector3<f64>]| -> Vec<Vector3<f64>> {
             distal_fingers.iter().map(|&f| v[f]).collect()
         };
@@ -512,9 +498,35 @@ pub(crate) fn clear_start(
     Err(first_error.expect("at least one try"))
 }
 
+/// The origin of each finger's first joint (palm frame) at the posture of
+/// `data`, in the model's finger order.
+pub(crate) fn finger_bases(model: &Model, data: &Data) -> Vec<Vector3<f64>> {
+    model
+        .fingers()
+        .iter()
+        .map(|f| {
+            let first = &model.joints()[f.joints[0]];
+            (data.body_pose(first.parent) * first.placement)
+                .translation
+                .vector
+        })
+        .collect()
+}
+
+/// The fingers whose bases lie at the median position along `distal` or
+/// beyond (within 1 cm): all but an opposing thumb near the wrist.
+pub(crate) fn distal_fingers(bases: &[Vector3<f64>], distal: &Vector3<f64>) -> Vec<usize> {
+    let mut along: Vec<f64> = bases.iter().map(|b| b.dot(distal)).collect();
+    along.sort_by(f64::total_cmp);
+    let median = along[along.len() / 2];
+    (0..bases.len())
+        .filter(|&f| bases[f].dot(distal) >= median - 0.01)
+        .collect()
+}
+
 /// Height of the palm's collision geometry along `normal` (palm frame):
 /// max over the base shapes of their support along n; 0 without any.
-fn palm_height(model: &Model, normal: &Vector3<f64>) -> Result<f64> {
+pub(crate) fn palm_height(model: &Model, normal: &Vector3<f64>) -> Result<f64> {
     let mut top = f64::NEG_INFINITY;
     for geometry in model.geometries().iter().filter(|g| g.parent.is_none()) {
         top = top.max(crate::hand_body::support_along(model, geometry, normal)?);

@@ -416,7 +416,7 @@ pub(crate) fn support_along(
 }
 
 /// The model's pose type as an isometry.
-fn isometry(pose: &hand_kinematics::Pose) -> Isometry3<f64> {
+pub(crate) fn isometry(pose: &hand_kinematics::Pose) -> Isometry3<f64> {
     Isometry3::from_parts(
         pose.translation,
         UnitQuaternion::from_rotation_matrix(&pose.rotation),
@@ -442,7 +442,7 @@ fn spatial_axis(kind: JointKind) -> usize {
 /// A model collision shape as a parry shape and the pose of parry's shape
 /// frame in the model's (a quarter turn about x for a cylinder: parry's
 /// cylinders lie along y, the model's along z).
-fn shape_of(
+pub(crate) fn shape_of(
     model: &Model,
     name: &str,
     shape: &Shape,

@@ -39,6 +39,7 @@ pub mod mesh_object;
 pub mod object;
 pub mod object_spec;
 mod parry_conversion;
+pub mod plan;
 mod probe_hand;
 mod world;
 

@@ -1,0 +1,378 @@
+//! Grasp planning for any hand and object: palm poses relative to the
+//! object and hand postures, scored by force closure and the
+//! Ferrari–Canny ε of their contacts.
+//!
+//! [`plan_grasps`] proposes candidates ([`candidates`]: power and
+//! precision pre-shapes × approach directions × palm rolls × places along
+//! the palm), puts the palm at its stand-off from the object with the hand
+//! open (raised along the approach until no link overlaps the object),
+//! closes the pre-shape's fingers onto the object surface ([`closing`]:
+//! GraspIt's auto-grasp with conservative advancement on parry distances,
+//! so no link ever overlaps the object), collects the contacts (every hand
+//! shape, palm included, within [`PlanOptions::contact_distance`] of an
+//! object part: the witness point on the object's surface and the
+//! object's inward normal there), and scores them ([`score`]:
+//! `hand_control::grasp::grasp_quality` with the object's friction μ).
+//! The K best force-closure grasps come back with their palm pose in the
+//! object frame, postures, contacts and ε; a hand that closes on nothing
+//! in force closure (an object larger than it can enclose, a card flat on
+//! a palm) is [`SimError::NoGrasp`] with the best ε seen. Sampling is
+//! deterministic for a given [`PlanOptions::seed`].
+//!
+//! [`GraspPlan::placement`] turns a plan into the grasp protocol's
+//! [`crate::grasp::GraspPlacement`].
+//!
+//! ```
+//! use hand_sim::plan::{plan_grasps, PlanOptions};
+//! let hand = hand_kinematics::builtin::modular_hand()?;
+//! let tool = hand_sim::builtin_objects::by_name("metal-tool").unwrap();
+//! let plans = plan_grasps(&hand, &tool, &PlanOptions::default())?;
+//! let best = &plans.plans[0];
+//! assert!(best.force_closure && best.epsilon > 0.0);
+//! # Ok::<(), hand_sim::SimError>(())
+//! ```
+
+mod candidates;
+mod closing;
+mod hand_frame;
+mod placement;
+mod scene;
+mod score;
+
+pub use candidates::GraspKind;
+pub use placement::DEFAULT_SQUEEZE;
+
+use hand_control::grasp::GraspQualityOptions;
+use hand_kinematics::{forward_kinematics, Data, Model};
+use nalgebra::{Isometry3, Vector3};
+
+use crate::error::{Result, SimError};
+use crate::grasp::kinematics;
+use crate::object::SimObject;
+use candidates::{approach_directions, distal_directions, distal_places, palm_pose, preshapes};
+use closing::Closer;
+use hand_frame::HandFrame;
+use scene::PlanScene;
+use score::{balance, contact_quality, quality_options};
+
+/// Penetration (m) of a hand shape into the object that a plan tolerates
+/// (parry's contact depth of shapes that touch).
+pub const PENETRATION_TOLERANCE: f64 = 1e-5;
+/// Step (m) by which the palm backs off along the approach while the open
+/// hand overlaps the object.
+const RAISE_STEP: f64 = 0.003;
+/// Largest back-off (m).
+const MAX_RAISE: f64 = 0.03;
+
+/// The planner's settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanOptions {
+    /// Plans returned, best first (K ≥ 1).
+    pub count: usize,
+    /// Approach directions drawn on the sphere besides the object's axes.
+    pub sphere_directions: usize,
+    /// Palm rolls about each approach direction (≥ 1).
+    pub rolls: usize,
+    /// Candidates whose wrench space is computed: those whose contact
+    /// normals balance best (≥ 1).
+    pub scored: usize,
+    /// Friction-cone edges of the wrench space (≥ 3).
+    pub edges: usize,
+    /// Distance (m) within which a hand shape touches the object (> 0);
+    /// closing fingers stop at half of it.
+    pub contact_distance: f64,
+    /// Seed of the sampled approach directions.
+    pub seed: u64,
+}
+
+impl Default for PlanOptions {
+    /// K = 5; 14 sphere directions, 4 rolls; 40 scored; 8 edges; 1 mm
+    /// contact distance; seed 0.
+    fn default() -> Self {
+        Self {
+            count: 5,
+            sphere_directions: 14,
+            rolls: 4,
+            scored: 40,
+            edges: 8,
+            contact_distance: 1e-3,
+            seed: 0,
+        }
+    }
+}
+
+impl PlanOptions {
+    fn check(&self) -> Result<()> {
+        let bad = |what: &str, reason: String| SimError::InvalidGrasp {
+            what: format!("plan option {what}"),
+            reason,
+        };
+        for (what, value, least) in [
+            ("count", self.count, 1),
+            ("rolls", self.rolls, 1),
+            ("scored", self.scored, 1),
+            ("edges", self.edges, 3),
+        ] {
+            if value < least {
+                return Err(bad(what, format!("{value} is below {least}")));
+            }
+        }
+        if !(self.contact_distance.is_finite() && self.contact_distance > 0.0) {
+            return Err(bad(
+                "contact distance",
+                format!("{} m is not a finite distance > 0", self.contact_distance),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// One contact of a planned grasp.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannedContact {
+    /// The hand link's body name (`palm` for the base).
+    pub link: String,
+    /// The finger the link belongs to, if any.
+    pub finger: Option<String>,
+    /// The contact point on the object's surface (object frame, m).
+    pub point: Vector3<f64>,
+    /// The object's inward unit normal there (object frame).
+    pub normal: Vector3<f64>,
+    /// The link's parry distance to the object (m, ≥ −[`PENETRATION_TOLERANCE`]).
+    pub distance: f64,
+}
+
+/// A planned grasp.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GraspPlan {
+    /// Power or precision.
+    pub kind: GraspKind,
+    /// The fingers of the pre-shape (those that closed).
+    pub fingers: Vec<String>,
+    /// The palm frame in the object frame.
+    pub palm_pose: Isometry3<f64>,
+    /// The pre-shape: the open posture at the palm pose, clear of the object.
+    pub open: Vec<f64>,
+    /// The posture with the fingers closed onto the object.
+    pub q: Vec<f64>,
+    /// The contacts at `q`.
+    pub contacts: Vec<PlannedContact>,
+    /// The fingers with a contact, in the model's order.
+    pub fingers_in_contact: Vec<String>,
+    /// Whether the contacts are force closure.
+    pub force_closure: bool,
+    /// Their Ferrari–Canny ε (0 unless force closure).
+    pub epsilon: f64,
+    /// The wrench-space options ε was computed with (μ of the object, the
+    /// edges, the torque scale λ).
+    pub quality_options: GraspQualityOptions,
+    /// The point the contact torques are taken about: the object's centre
+    /// of mass (object frame).
+    pub reference_point: Vector3<f64>,
+}
+
+/// The planner's result: the best plans and what it tried.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GraspPlans {
+    /// Up to [`PlanOptions::count`] force-closure plans, best ε first, no
+    /// two with the same pre-shape and nearly the same palm pose.
+    pub plans: Vec<GraspPlan>,
+    /// Candidates proposed.
+    pub candidates: usize,
+    /// Candidates whose fingers closed onto three contacts or more.
+    pub closed: usize,
+    /// Candidates whose wrench space was computed.
+    pub scored: usize,
+}
+
+/// A closed candidate waiting for its score.
+struct Closed {
+    preshape: usize,
+    palm: Isometry3<f64>,
+    q: Vec<f64>,
+    contacts: Vec<PlannedContact>,
+    balance: f64,
+}
+
+/// Plans grasps of `object` by the hand `model` (see the module).
+pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> Result<GraspPlans> {
+    options.check()?;
+    let hand = HandFrame::new(model, object)?;
+    let mut scene = PlanScene::new(model, object)?;
+    let mut closer = Closer::new(model, &scene);
+    let mut open_data = Data::new(model);
+    forward_kinematics(model, &mut open_data, &hand.open).map_err(|e| kinematics(model, e))?;
+    let centre = object.local_centre();
+    let touch = 0.5 * options.contact_distance;
+    let shapes = preshapes(&hand, touch);
+    let mut q = hand.open.clone();
+    let mut closed = Vec::new();
+    let mut candidates = 0;
+    for a in approach_directions(object, options.sphere_directions, options.seed) {
+        let below = scene.object_support(&-a, &centre);
+        for u in distal_directions(object, &a, options.rolls) {
+            for (k, shape) in shapes.iter().enumerate() {
+                for t in distal_places(&scene, &hand, shape, &u, &centre) {
+                    candidates += 1;
+                    let mut h = hand.palm_top + below + shape.gap;
+                    let palm = loop {
+                        let p = hand.distal * t + hand.lateral * shape.across + hand.normal * h;
+                        let palm = palm_pose(&hand, &a, &u, &centre, &p);
+                        scene.place_object(&palm.inverse());
+                        scene.update_all(&open_data);
+                        if (0..scene.links.len()).all(|s| scene.distance(s) > 0.0) {
+                            break Some(palm);
+                        }
+                        h += RAISE_STEP;
+                        if h > hand.palm_top + below + shape.gap + MAX_RAISE {
+                            break None;
+                        }
+                    };
+                    let Some(palm) = palm else { continue };
+                    q.copy_from_slice(&hand.open);
+                    closer.close(model, &mut scene, &hand, &shape.fingers, touch, &mut q)?;
+                    scene.update_all(closer.data());
+                    let Some(contacts) = collect_contacts(model, &scene, &palm, options) else {
+                        continue;
+                    };
+                    if contacts.len() < 3 {
+                        continue;
+                    }
+                    closed.push(Closed {
+                        preshape: k,
+                        balance: balance(contacts.iter().map(|c| c.normal)),
+                        palm,
+                        q: q.clone(),
+                        contacts,
+                    });
+                }
+            }
+        }
+    }
+    let closed_count = closed.len();
+    closed.sort_by(|a, b| b.balance.total_cmp(&a.balance));
+    closed.truncate(options.scored);
+    let quality = quality_options(object, options.edges);
+    let reference = object.mass_properties().center_of_mass;
+    let mut scored = Vec::with_capacity(closed.len());
+    for candidate in closed {
+        let result = contact_quality(
+            candidate.contacts.iter().map(|c| (c.point, c.normal)),
+            &reference,
+            &quality,
+        )?;
+        scored.push((candidate, result));
+    }
+    let scored_count = scored.len();
+    let best_epsilon = scored.iter().map(|(_, r)| r.epsilon).fold(0.0, f64::max);
+    scored.sort_by(|(_, a), (_, b)| b.epsilon.total_cmp(&a.epsilon));
+    let mut plans: Vec<GraspPlan> = Vec::new();
+    let mut chosen: Vec<(usize, Isometry3<f64>)> = Vec::new();
+    for (candidate, result) in scored {
+        if plans.len() == options.count || !result.force_closure {
+            break;
+        }
+        let repeated = chosen
+            .iter()
+            .any(|(k, pose)| *k == candidate.preshape && same_pose(pose, &candidate.palm));
+        if repeated {
+            continue;
+        }
+        chosen.push((candidate.preshape, candidate.palm));
+        let shape = &shapes[candidate.preshape];
+        let mut touching: Vec<usize> = Vec::new();
+        for c in &candidate.contacts {
+            if let Some(f) = model
+                .fingers()
+                .iter()
+                .position(|f| Some(&f.name) == c.finger.as_ref())
+            {
+                if !touching.contains(&f) {
+                    touching.push(f);
+                }
+            }
+        }
+        touching.sort_unstable();
+        plans.push(GraspPlan {
+            kind: shape.kind,
+            fingers: shape
+                .fingers
+                .iter()
+                .map(|&f| model.fingers()[f].name.clone())
+                .collect(),
+            palm_pose: candidate.palm,
+            open: hand.open.clone(),
+            q: candidate.q,
+            contacts: candidate.contacts,
+            fingers_in_contact: touching
+                .iter()
+                .map(|&f| model.fingers()[f].name.clone())
+                .collect(),
+            force_closure: result.force_closure,
+            epsilon: result.epsilon,
+            quality_options: quality,
+            reference_point: reference,
+        });
+    }
+    if plans.is_empty() {
+        return Err(SimError::NoGrasp {
+            object: object.name.clone(),
+            hand: model.name.clone(),
+            candidates,
+            closed: closed_count,
+            best_epsilon,
+        });
+    }
+    Ok(GraspPlans {
+        plans,
+        candidates,
+        closed: closed_count,
+        scored: scored_count,
+    })
+}
+
+/// The contacts of every hand shape within the contact distance of an
+/// object part, in the object frame (`palm` the palm frame in it); `None`
+/// when a shape overlaps the object deeper than [`PENETRATION_TOLERANCE`].
+fn collect_contacts(
+    model: &Model,
+    scene: &PlanScene,
+    palm: &Isometry3<f64>,
+    options: &PlanOptions,
+) -> Option<Vec<PlannedContact>> {
+    let mut contacts = Vec::new();
+    for (s, link) in scene.links.iter().enumerate() {
+        for part in 0..scene.part_count() {
+            let Some(contact) = scene.contact(s, part, options.contact_distance) else {
+                continue;
+            };
+            if contact.distance < -PENETRATION_TOLERANCE {
+                return None;
+            }
+            let finger = link.parent.and_then(|j| {
+                model
+                    .fingers()
+                    .iter()
+                    .find(|f| f.joints.contains(&j))
+                    .map(|f| f.name.clone())
+            });
+            contacts.push(PlannedContact {
+                link: link.parent.map_or_else(
+                    || "palm".to_string(),
+                    |j| model.joints()[j].body_name.clone(),
+                ),
+                finger,
+                point: (palm * nalgebra::Point3::from(contact.point)).coords,
+                normal: palm.rotation * contact.normal,
+                distance: contact.distance,
+            });
+        }
+    }
+    Some(contacts)
+}
+
+/// Palm poses within 5 mm and 10° of each other.
+fn same_pose(a: &Isometry3<f64>, b: &Isometry3<f64>) -> bool {
+    (a.translation.vector - b.translation.vector).norm() < 0.005
+        && (a.rotation.inverse() * b.rotation).angle() < 10f64.to_radians()
+}

@@ -1,0 +1,59 @@
+//! A plan as the grasp protocol's start: the object's pose in the palm
+//! frame is the inverse of the planned palm pose, the hand starts in the
+//! plan's pre-shape and the controller drives the pre-shape's flexion
+//! coordinates to `squeeze` beyond the planned contact posture (towards
+//! their closed limits, not past them), so that the fingers press on the
+//! object where the plan touches it; the other coordinates hold their
+//! pre-shape values.
+
+use hand_kinematics::Model;
+use nalgebra::Vector3;
+
+use crate::error::Result;
+use crate::grasp::GraspPlacement;
+use crate::object::SimObject;
+use crate::plan::hand_frame::HandFrame;
+use crate::plan::GraspPlan;
+
+/// The default overshoot (rad, or m for a prismatic coordinate) of the
+/// closed posture beyond the planned contact posture.
+pub const DEFAULT_SQUEEZE: f64 = 0.3;
+
+impl GraspPlan {
+    /// The protocol's placement of `object` in `model` from this plan (see
+    /// the module), with the closed posture `squeeze` beyond the contact
+    /// posture.
+    pub fn placement(
+        &self,
+        model: &Model,
+        object: &SimObject,
+        squeeze: f64,
+    ) -> Result<GraspPlacement> {
+        let hand = HandFrame::new(model, object)?;
+        let mut placement = hand.placement.clone();
+        placement.open = self.open.clone();
+        placement.closed = self.open.clone();
+        let fingers: Vec<usize> = self
+            .fingers
+            .iter()
+            .filter_map(|name| model.fingers().iter().position(|f| &f.name == name))
+            .collect();
+        for &f in &fingers {
+            for &c in &model.fingers()[f].coordinates {
+                let sign = hand.closing[c];
+                if sign == 0.0 {
+                    continue;
+                }
+                let pressed = self.q[c] + sign * squeeze;
+                placement.closed[c] = if sign > 0.0 {
+                    pressed.min(hand.closed[c])
+                } else {
+                    pressed.max(hand.closed[c])
+                };
+            }
+        }
+        placement.object_pose = self.palm_pose.inverse();
+        placement.clear_side = Vector3::zeros();
+        Ok(placement)
+    }
+}

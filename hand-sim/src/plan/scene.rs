@@ -1,0 +1,168 @@
+//! The planner's geometry: the hand's collision shapes (the parry shapes of
+//! the simulation's colliders, [`crate::hand_body`]) and the object's
+//! convex parts, placed in the palm frame, and their distances and
+//! contacts at a posture.
+//!
+//! Distances are parry's: d = min ‖p_link − p_object‖ over the two shapes,
+//! 0 when they touch or overlap; a contact query also gives the
+//! penetration depth (d < 0) and the witness points and normals.
+
+use hand_kinematics::{Data, Model};
+use nalgebra::{Isometry3, Point3, Vector3};
+use parry3d_f64::math::Pose as ParryPose;
+use parry3d_f64::query;
+use parry3d_f64::shape::SharedShape;
+
+use crate::error::Result;
+use crate::hand_body::{isometry, shape_of};
+use crate::object::SimObject;
+use crate::parry_conversion::{pose_from_parry, pose_to_parry, vector_from_parry};
+
+/// One collision shape of the hand.
+#[derive(Debug, Clone)]
+pub(crate) struct LinkShape {
+    /// The joint whose body carries it, `None` for the palm.
+    pub parent: Option<usize>,
+    /// The parry shape frame in the body frame.
+    local: Isometry3<f64>,
+    shape: SharedShape,
+    /// Centre (body frame) and radius of a sphere that bounds the shape.
+    pub bound_centre: Vector3<f64>,
+    pub bound_radius: f64,
+}
+
+/// A contact between one hand shape and one object part, in the palm
+/// frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct ShapeContact {
+    /// Signed distance (m): < 0 when they overlap.
+    pub distance: f64,
+    /// The witness point on the object's surface (palm frame).
+    pub point: Vector3<f64>,
+    /// The object's inward unit normal there (palm frame): from the link
+    /// into the object.
+    pub normal: Vector3<f64>,
+}
+
+/// The hand's shapes, the object's parts and their poses in the palm
+/// frame for the candidate being closed.
+#[derive(Debug, Clone)]
+pub(crate) struct PlanScene {
+    pub links: Vec<LinkShape>,
+    /// The object's parts: parry pose in the object frame and shape.
+    parts: Vec<(Isometry3<f64>, SharedShape)>,
+    /// Each part's parry pose in the palm frame.
+    placed: Vec<ParryPose>,
+    /// Each link shape's parry pose in the palm frame.
+    link_poses: Vec<ParryPose>,
+}
+
+impl PlanScene {
+    /// The shapes of `model` and `object` (the object at the palm origin
+    /// until [`PlanScene::place_object`]).
+    pub fn new(model: &Model, object: &SimObject) -> Result<Self> {
+        let mut links = Vec::with_capacity(model.geometries().len());
+        for geometry in model.geometries() {
+            let (shape, correction) = shape_of(model, &geometry.name, &geometry.shape)?;
+            let local = isometry(&geometry.placement) * correction;
+            let sphere = shape.compute_local_bounding_sphere();
+            links.push(LinkShape {
+                parent: geometry.parent,
+                local,
+                bound_centre: (local * Point3::from(vector_from_parry(sphere.center()))).coords,
+                bound_radius: sphere.radius(),
+                shape,
+            });
+        }
+        let parts: Vec<(Isometry3<f64>, SharedShape)> = object
+            .parry_parts()
+            .into_iter()
+            .map(|(pose, shape)| (pose_from_parry(&pose), shape))
+            .collect();
+        let placed = parts.iter().map(|(pose, _)| pose_to_parry(pose)).collect();
+        Ok(Self {
+            link_poses: vec![ParryPose::IDENTITY; links.len()],
+            links,
+            parts,
+            placed,
+        })
+    }
+
+    /// Places the object with its frame at `object_in_palm` (palm frame).
+    pub fn place_object(&mut self, object_in_palm: &Isometry3<f64>) {
+        for (placed, (pose, _)) in self.placed.iter_mut().zip(&self.parts) {
+            *placed = pose_to_parry(&(object_in_palm * pose));
+        }
+    }
+
+    /// Sets the palm-frame pose of link shape `link` from the body poses
+    /// in `data` (after forward kinematics).
+    pub fn update_link(&mut self, data: &Data, link: usize) {
+        let shape = &self.links[link];
+        self.link_poses[link] =
+            pose_to_parry(&(isometry(&data.body_pose(shape.parent)) * shape.local));
+    }
+
+    /// Sets the palm-frame poses of every link shape.
+    pub fn update_all(&mut self, data: &Data) {
+        for link in 0..self.links.len() {
+            self.update_link(data, link);
+        }
+    }
+
+    /// The distance d ≥ 0 of link shape `link` to the object (0 when they
+    /// touch or overlap), at the pose of the last update.
+    pub fn distance(&self, link: usize) -> f64 {
+        let (pose, shape) = (&self.link_poses[link], &self.links[link].shape);
+        self.placed
+            .iter()
+            .zip(&self.parts)
+            .map(|(part_pose, (_, part))| {
+                query::distance(pose, shape.as_ref(), part_pose, part.as_ref())
+                    .map_or(0.0, |d| d.distance)
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The contact of link shape `link` with object part `part` when their
+    /// signed distance is at most `within` (m), at the pose of the last
+    /// update.
+    pub fn contact(&self, link: usize, part: usize, within: f64) -> Option<ShapeContact> {
+        let contact = query::contact(
+            &self.link_poses[link],
+            self.links[link].shape.as_ref(),
+            &self.placed[part],
+            self.parts[part].1.as_ref(),
+            within,
+        )
+        .ok()
+        .flatten()?;
+        Some(ShapeContact {
+            distance: contact.dist,
+            point: vector_from_parry(contact.point2),
+            normal: -vector_from_parry(contact.normal2),
+        })
+    }
+
+    /// Number of object parts.
+    pub fn part_count(&self) -> usize {
+        self.parts.len()
+    }
+
+    /// The object's support along the unit `direction` of its own frame,
+    /// measured from `origin` (object frame): max over its points x of
+    /// (x − origin) · direction.
+    pub fn object_support(&self, direction: &Vector3<f64>, origin: &Vector3<f64>) -> f64 {
+        self.parts
+            .iter()
+            .filter_map(|(pose, shape)| {
+                let local = pose.rotation.inverse() * direction;
+                let support = shape
+                    .as_support_map()?
+                    .local_support_point(crate::parry_conversion::vector_to_parry(&local));
+                Some((pose * Point3::from(vector_from_parry(support))).coords)
+            })
+            .map(|p| (p - origin).dot(direction))
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+}

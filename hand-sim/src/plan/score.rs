@@ -1,0 +1,50 @@
+//! A candidate's score: force closure and the Ferrari–Canny ε of its
+//! contacts (hand-control's L1 grasp wrench space, point contacts with the
+//! object's friction μ), positions taken from the object's centre of mass
+//! and torques scaled by λ = 1 / ρ, ρ the half diagonal of the object's
+//! box, so that ε compares across the candidates of one object; and the
+//! cheaper balance used to pick which candidates get a wrench hull.
+
+use hand_control::grasp::{grasp_quality, Contact, GraspQuality, GraspQualityOptions};
+use nalgebra::Vector3;
+
+use crate::error::{Result, SimError};
+use crate::object::SimObject;
+
+/// The wrench-space options of an object's grasps: μ of the object,
+/// `edges` cone edges, λ = 1 / (half the box diagonal).
+pub(crate) fn quality_options(object: &SimObject, edges: usize) -> GraspQualityOptions {
+    GraspQualityOptions {
+        mu: object.friction,
+        edges,
+        torque_scale: Some(2.0 / object.local_extent().norm()),
+    }
+}
+
+/// Force closure and ε of the point contacts (`points`, inward `normals`,
+/// object frame) about `reference` (the object's centre of mass).
+pub(crate) fn contact_quality(
+    points: impl Iterator<Item = (Vector3<f64>, Vector3<f64>)>,
+    reference: &Vector3<f64>,
+    options: &GraspQualityOptions,
+) -> Result<GraspQuality> {
+    let contacts: Vec<Contact> = points
+        .map(|(p, n)| Contact::point(p - reference, n))
+        .collect();
+    grasp_quality(&contacts, options).map_err(|e| SimError::InvalidGrasp {
+        what: "grasp quality".into(),
+        reason: e.to_string(),
+    })
+}
+
+/// A cheap promise of force closure for contacts with inward unit
+/// `normals`: how far their mean lies inside the unit ball, 1 − ‖Σ n / k‖
+/// (1 when they balance, 0 when all push one way), plus 0.05 per contact
+/// up to ten (more contacts, more wrenches to span).
+pub(crate) fn balance(normals: impl Iterator<Item = Vector3<f64>>) -> f64 {
+    let (sum, count) = normals.fold((Vector3::zeros(), 0usize), |(s, k), n| (s + n, k + 1));
+    if count == 0 {
+        return 0.0;
+    }
+    1.0 - sum.norm() / count as f64 + 0.05 * count.min(10) as f64
+}
