@@ -18,8 +18,13 @@ pub struct LinkContact {
     pub normal_force: f64,
     /// Sum of the friction force magnitudes of the contact points (N).
     pub friction_force: f64,
-    /// Total force of the link on the object (N, world axes).
+    /// Total force of the link on the object over the step (N, world
+    /// axes): the solver's normal and friction impulses of every substep
+    /// divided by dt.
     pub force: Vector3<f64>,
+    /// Total torque of the link's contact forces on the object about its
+    /// centre of mass (N·m, world axes).
+    pub torque: Vector3<f64>,
     /// The normal-force weighted centre of the contact points (world, m).
     pub point: Vector3<f64>,
     /// Penetration depth of the link into the object at the step's end
@@ -34,6 +39,7 @@ impl LinkContact {
             normal_force: 0.0,
             friction_force: 0.0,
             force: Vector3::zeros(),
+            torque: Vector3::zeros(),
             point: Vector3::zeros(),
             penetration: 0.0,
         }
@@ -126,5 +132,11 @@ impl ObjectContacts {
     /// The total force of the hand on the object (N, world axes).
     pub fn total_force(&self) -> Vector3<f64> {
         self.links.iter().map(|l| l.force).sum()
+    }
+
+    /// The total torque of the hand on the object about its centre of mass
+    /// (N·m, world axes).
+    pub fn total_torque(&self) -> Vector3<f64> {
+        self.links.iter().map(|l| l.torque).sum()
     }
 }

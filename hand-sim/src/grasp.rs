@@ -162,13 +162,19 @@ pub struct ContactSample {
     pub link: String,
     /// The finger's name, if the link belongs to one.
     pub finger: Option<String>,
-    /// Contact point (world, m).
+    /// Contact point (world, m): the normal-force weighted centre of the
+    /// link's contact points on the object.
     pub point: [f64; 3],
-    /// Force of the link on the object (world, N).
+    /// Force of the link on the object over the step (world, N): the
+    /// solver's normal and friction impulses of all substeps over dt.
     pub force: [f64; 3],
-    /// Normal force (N).
+    /// Torque of that force about the object's centre of mass (world,
+    /// N·m).
+    #[serde(default)]
+    pub torque: [f64; 3],
+    /// Sum of the normal forces of the link's contact points (N).
     pub normal_force: f64,
-    /// Friction force magnitude (N).
+    /// Sum of the friction force magnitudes of its contact points (N).
     pub friction_force: f64,
     /// True when the link presses on the object (normal force above
     /// [`crate::TOUCH_FORCE`]): the links the sample's status counts.

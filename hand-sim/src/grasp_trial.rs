@@ -203,6 +203,11 @@ impl GraspTrial {
         &self.contacts
     }
 
+    /// The object in the trial's world.
+    pub fn object(&self) -> ObjectHandle {
+        self.object
+    }
+
     /// The object's pose in the world.
     pub fn object_pose(&self) -> Isometry3<f64> {
         self.world.pose(self.object)
@@ -245,6 +250,7 @@ impl GraspTrial {
                 finger: link.part.finger.map(|f| model.fingers()[f].name.clone()),
                 point: link.point.into(),
                 force: link.force.into(),
+                torque: link.torque.into(),
                 normal_force: link.normal_force,
                 friction_force: link.friction_force,
                 touching: link.touching(),

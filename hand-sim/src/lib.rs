@@ -40,6 +40,7 @@ pub mod object;
 pub mod object_spec;
 mod parry_conversion;
 mod probe_hand;
+mod solver_wrench;
 mod world;
 
 pub use contacts::{ContactStatus, LinkContact, ObjectContacts, TOUCH_FORCE};

@@ -25,6 +25,7 @@ use crate::object::SimObject;
 use crate::parry_conversion::{
     matrix_to_parry, pose_from_parry, pose_to_parry, vector_from_parry, vector_to_parry,
 };
+use crate::solver_wrench::pair_wrench;
 use parry3d_f64::mass_properties::MassProperties as ParryMassProperties;
 
 /// Half extents of the table box (m): a 10 m square, 0.1 m thick.
@@ -358,9 +359,11 @@ impl SimWorld {
         vector_from_parry(self.world.bodies[object.body].angvel())
     }
 
-    /// The force the table exerts on the object over the last step (N,
-    /// world axes): the contact impulses of the step divided by dt; zero
-    /// without contact or without a table.
+    /// The normal force the table exerts on the object over the last step
+    /// (N, world axes): the normal impulses of the step divided by dt;
+    /// zero without contact or without a table. The table's friction is
+    /// not included: rapier's rigid-body friction model (one constraint
+    /// per manifold with a twist term) keeps no per-step total of it.
     pub fn table_force(&self, object: ObjectHandle) -> Vector3<f64> {
         let Some(table) = self.table else {
             return Vector3::zeros();
@@ -381,17 +384,25 @@ impl SimWorld {
             .unwrap_or_else(Vector3::zeros)
     }
 
+    /// The object's centre of mass (world, m).
+    pub fn centre_of_mass(&self, object: ObjectHandle) -> Vector3<f64> {
+        vector_from_parry(self.world.bodies[object.body].center_of_mass())
+    }
+
     /// The contacts of the hands' links with `object` over the last step,
     /// one entry per touching link, written into `out` (cleared first; its
     /// capacity is reused, so a caller that keeps `out` allocates nothing
-    /// once it has grown).
+    /// once it has grown). Each link's force and torque are those the
+    /// solver applied to the object over the whole step, normal and
+    /// friction, all substeps ([`crate::solver_wrench`]).
     pub fn object_contacts(&self, object: ObjectHandle, out: &mut ObjectContacts) {
         out.clear();
+        let centre = self.centre_of_mass(object);
         for pair in self.world.narrow_phase.contact_pairs_with(object.collider) {
-            let (other, object_is_second) = if pair.collider2 == object.collider {
-                (pair.collider1, true)
+            let other = if pair.collider2 == object.collider {
+                pair.collider1
             } else {
-                (pair.collider2, false)
+                pair.collider2
             };
             let Some(ColliderRole::Hand(part)) = self
                 .world
@@ -401,30 +412,13 @@ impl SimWorld {
             else {
                 continue;
             };
-            let collider1 = &self.world.colliders[pair.collider1];
-            let pose1 = pose_from_parry(collider1.position());
-            let sign = if object_is_second { 1.0 } else { -1.0 };
+            let wrench = pair_wrench(pair, object.collider, &centre, self.dt);
             let mut contact = LinkContact::new(part);
-            let mut weighted_point = Vector3::zeros();
-            let mut weight = 0.0;
-            for manifold in pair.solver_manifolds() {
-                let normal = vector_from_parry(manifold.data.normal);
-                for point in &manifold.points {
-                    let normal_impulse = point.data.impulse;
-                    let friction_impulse = vector_from_parry(point.data.warmstart_tangent_world);
-                    contact.force += sign * (normal * normal_impulse + friction_impulse) / self.dt;
-                    contact.normal_force += normal_impulse / self.dt;
-                    contact.friction_force += friction_impulse.norm() / self.dt;
-                    let world_point =
-                        pose1 * nalgebra::Point3::from(vector_from_parry(point.local_p1));
-                    let w = normal_impulse.max(0.0) + 1e-12;
-                    weighted_point += world_point.coords * w;
-                    weight += w;
-                }
-            }
-            if weight > 0.0 {
-                contact.point = weighted_point / weight;
-            }
+            contact.force = wrench.force;
+            contact.torque = wrench.torque;
+            contact.normal_force = wrench.normal_force;
+            contact.friction_force = wrench.friction_force;
+            contact.point = wrench.point;
             // The depth from the current poses (a pair's recycled manifold
             // keeps the distances of its last full update).
             let (link, object_collider) = (
