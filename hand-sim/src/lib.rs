@@ -8,8 +8,9 @@
 //! - [`SimObject`]: convex primitives and compounds with mass, friction and
 //!   restitution, from text ([`object_spec`]) or by name
 //!   ([`builtin_objects`]: paper 003's Table 3, paper 000's card and cup),
-//!   or from a closed OBJ mesh ([`mesh_object`]: VHACD's convex parts, the
-//!   mesh's own mass properties).
+//!   or from an OBJ or STL mesh ([`mesh_object`]: VHACD's convex parts, the
+//!   mesh's own mass properties; a mesh that is not closed, its convex
+//!   hull, with a warning).
 //! - [`grasp`]: the grasp protocol (close with a `hand-control` law, hold,
 //!   six pushes) on a [`GraspTrial`]; [`finger_motors`]: paper 003's
 //!   current feedback, a DC motor per finger; [`grasp_bench`]: randomised trials
@@ -36,6 +37,7 @@ pub mod grasp_bench;
 mod grasp_trial;
 mod hand_body;
 pub mod mesh_object;
+mod mesh_surface;
 pub mod object;
 pub mod object_spec;
 mod parry_conversion;

@@ -152,6 +152,8 @@ pub struct SimObject {
     /// A mesh object's own solid: its volume and inertia stand for the
     /// parts' (the convex decomposition only approximates it).
     solid: Option<SolidMesh>,
+    /// What loading the object repaired or replaced ([`SimObject::warnings`]).
+    warnings: Vec<String>,
 }
 
 /// Default friction coefficient of an object (dry plastic on rubber-like
@@ -227,6 +229,7 @@ impl SimObject {
             friction,
             restitution,
             solid: None,
+            warnings: Vec::new(),
         })
     }
 
@@ -234,6 +237,19 @@ impl SimObject {
     pub(crate) fn with_solid(mut self, solid: SolidMesh) -> Self {
         self.solid = Some(solid);
         self
+    }
+
+    /// This object with the warnings of its loading.
+    pub(crate) fn with_warnings(mut self, warnings: Vec<String>) -> Self {
+        self.warnings = warnings;
+        self
+    }
+
+    /// What loading the object repaired or replaced, one line each, naming
+    /// the file (a mesh wound inconsistently, not closed: see
+    /// [`crate::mesh_object`]); empty for an object taken as given.
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
     }
 
     /// True for a mesh object, whose mass properties are its mesh's.

@@ -13,9 +13,14 @@
 //! default 0.1). A bare number is in SI units. The built-in names are those
 //! of [`crate::builtin_objects`].
 //!
-//! `mesh:PATH[,m=…|mass=…][,density=…][,mu=…|friction=…][,e=…]` reads a
-//! closed Wavefront OBJ mesh (metres) at PATH ([`crate::mesh_object`]):
-//! its mass m, or its density ρ in kg/m³ (default 1000, m = ρ V).
+//! `mesh:PATH[,m=…|mass=…][,density=…][,scale=…][,mu=…|friction=…][,e=…]`
+//! reads the Wavefront OBJ or (`.stl`) STL mesh at PATH
+//! ([`crate::mesh_object`]): its mass m, or its density ρ in kg/m³
+//! (default 1000, m = ρ V); the file's coordinates times `scale` are metres
+//! (default 1; `scale=0.001` for a mesh in millimetres). A mesh that is
+//! not a closed surface loads with a warning ([`SimObject::warnings`]);
+//! [`SimObject::from_spec_with`] with [`MeshOptions::strict_meshes`]
+//! refuses it instead.
 
 use std::str::FromStr;
 
@@ -23,7 +28,7 @@ use nalgebra::Vector3;
 
 use crate::builtin_objects;
 use crate::error::{Result, SimError};
-use crate::mesh_object::{mesh_object, MeshMass};
+use crate::mesh_object::{mesh_object, MeshMass, MeshOptions};
 use crate::object::{Primitive, SimObject, DEFAULT_FRICTION, DEFAULT_RESTITUTION};
 
 /// The keys every shape takes besides its dimensions.
@@ -34,15 +39,34 @@ impl FromStr for SimObject {
 
     /// Parses `SHAPE:key=value,…` or a built-in name (see the [module
     /// documentation](crate::object_spec)); errors name the spec and the
-    /// key, the unit or the value that is wrong.
+    /// key, the unit or the value that is wrong. A mesh is read with the
+    /// default [`MeshOptions`] (repaired, with warnings).
     fn from_str(spec: &str) -> Result<Self> {
+        Self::from_spec_with(spec, &MeshOptions::default())
+    }
+}
+
+impl SimObject {
+    /// Parses an object spec as [`str::parse`] does, reading a `mesh:` with
+    /// `options` (`strict_meshes`: a mesh that is not a closed surface is an
+    /// error).
+    ///
+    /// ```
+    /// use hand_sim::mesh_object::MeshOptions;
+    /// use hand_sim::SimObject;
+    /// let strict = MeshOptions { strict_meshes: true };
+    /// let ball = SimObject::from_spec_with("sphere:r=2cm,m=50g", &strict)?;
+    /// assert!(ball.warnings().is_empty());
+    /// # Ok::<(), hand_sim::SimError>(())
+    /// ```
+    pub fn from_spec_with(spec: &str, options: &MeshOptions) -> Result<Self> {
         let spec = spec.trim();
         let fail = |reason: String| SimError::ObjectSpec {
             spec: spec.into(),
             reason,
         };
         if let Some(rest) = spec.strip_prefix("mesh:") {
-            return mesh_spec(rest)
+            return mesh_spec(rest, options)
                 .map(|mut object| {
                     object.name = spec.into();
                     object
@@ -150,7 +174,7 @@ impl FromStr for SimObject {
 
 /// The object of `mesh:` spec's text after the colon; errors are the
 /// spec's reason.
-fn mesh_spec(rest: &str) -> std::result::Result<SimObject, String> {
+fn mesh_spec(rest: &str, options: &MeshOptions) -> std::result::Result<SimObject, String> {
     let (path, args) = rest.split_once(',').unwrap_or((rest, ""));
     let path = path.trim();
     if path.is_empty() {
@@ -166,9 +190,9 @@ fn mesh_spec(rest: &str) -> std::result::Result<SimObject, String> {
             "friction" => "mu",
             other => other,
         };
-        if !["m", "density", "mu", "e"].contains(&key) {
+        if !["m", "density", "scale", "mu", "e"].contains(&key) {
             return Err(format!(
-                "`{key}` is not a key of mesh (its keys: m or mass, density, mu or friction, e)"
+                "`{key}` is not a key of mesh (its keys: m or mass, density, scale, mu or friction, e)"
             ));
         }
         if values.iter().any(|(k, _)| *k == key) {
@@ -185,8 +209,10 @@ fn mesh_spec(rest: &str) -> std::result::Result<SimObject, String> {
     mesh_object(
         std::path::Path::new(path),
         mass,
+        get("scale").unwrap_or(1.0),
         get("mu").unwrap_or(DEFAULT_FRICTION),
         get("e").unwrap_or(DEFAULT_RESTITUTION),
+        options,
     )
     .map_err(|e| e.to_string())
 }

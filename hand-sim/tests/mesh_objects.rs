@@ -58,6 +58,7 @@ fn a_mesh_cube_has_the_volume_and_inertia_of_a_box() {
     let cube: SimObject = format!("mesh:{},m=0.2,friction=0.7", path.display())
         .parse()
         .unwrap();
+    assert!(cube.warnings().is_empty(), "{:?}", cube.warnings());
     assert_eq!(cube.friction, 0.7);
     let volume = EDGE.powi(3);
     assert!(
@@ -132,8 +133,25 @@ fn bad_meshes_are_errors_naming_the_file() {
     let points = write("points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
     let e = error(&points);
     assert!(e.contains("points.obj") && e.contains("no faces"), "{e}");
+    // Open: its convex hull, the whole cube, with a warning; strict: refused.
     let open = write("open.obj", &cube_obj(1));
-    let e = error(&open);
+    let hull: SimObject = format!("mesh:{},m=0.1", open.display()).parse().unwrap();
+    assert!(
+        (hull.volume() - EDGE.powi(3)).abs() < 1e-12,
+        "{}",
+        hull.volume()
+    );
+    assert!(
+        hull.warnings()[0].contains("4 boundary edges"),
+        "{:?}",
+        hull.warnings()
+    );
+    let strict = hand_sim::mesh_object::MeshOptions {
+        strict_meshes: true,
+    };
+    let e = SimObject::from_spec_with(&format!("mesh:{},m=0.1", open.display()), &strict)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("open.obj") && e.contains("not closed"), "{e}");
     let e = format!("mesh:{},m=0.1,density=3", open.display())
         .parse::<SimObject>()

@@ -11,6 +11,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use hand_sim::grasp::{run_grasp, GraspConfig, GraspController, GraspOutcome, GraspPlacement};
+use hand_sim::mesh_object::MeshOptions;
 use hand_sim::SimObject;
 
 use crate::commands::{load_model_with, write_text};
@@ -66,8 +67,11 @@ pub struct GraspArgs {
     pub model_options: crate::commands::ModelOptions,
     /// The object: SHAPE:key=value,… (`cylinder:r=20mm,h=60mm,m=50g`) or a
     /// built-in name (plastic-cylinder, rubber-ball, metal-tool,
-    /// fragile-box, irregular-object, card, cup), or a closed OBJ mesh
-    /// (`mesh:cube.obj,m=100g,mu=0.5`, metres; `density=` instead of `m`).
+    /// fragile-box, irregular-object, card, cup), or an OBJ or STL mesh
+    /// (`mesh:cube.obj,m=100g,mu=0.5`, metres; `density=` instead of `m`;
+    /// `scale=0.001` for millimetres); a mesh that is not closed is repaired
+    /// or replaced by its convex hull with a `warning:` (refused with
+    /// --strict-meshes).
     #[arg(long)]
     pub object: String,
     /// The closing law and the protocol's phases.
@@ -100,7 +104,7 @@ pub struct GraspArgs {
 /// Runs `dexhand grasp`.
 pub fn run(args: &GraspArgs, out: &mut dyn Write) -> CliResult<()> {
     let model = load_model_with(&args.model, &args.model_options)?;
-    let object: SimObject = args.object.parse()?;
+    let object = load_object(&args.object, &args.model_options)?;
     let config = GraspConfig {
         stiffness: args.kp,
         damping: args.kd,
@@ -139,6 +143,19 @@ pub fn run(args: &GraspArgs, out: &mut dyn Write) -> CliResult<()> {
         write_summary(out, &outcome)?;
     }
     Ok(())
+}
+
+/// The object of `spec`, a mesh read strictly under `--strict-meshes`; its
+/// loading's warnings on standard error, one `warning:` line each.
+pub fn load_object(spec: &str, options: &crate::commands::ModelOptions) -> CliResult<SimObject> {
+    let mesh = MeshOptions {
+        strict_meshes: options.strict_meshes,
+    };
+    let object = SimObject::from_spec_with(spec, &mesh)?;
+    for warning in object.warnings() {
+        eprintln!("warning: {warning}");
+    }
+    Ok(object)
 }
 
 fn to_json(outcome: &GraspOutcome) -> CliResult<String> {

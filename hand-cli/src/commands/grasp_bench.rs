@@ -11,7 +11,7 @@ use hand_sim::grasp::GraspController;
 use hand_sim::grasp_bench::{grasp_bench, ObjectSuccess};
 use hand_sim::{builtin_objects, SimObject};
 
-use crate::commands::grasp::ProtocolArgs;
+use crate::commands::grasp::{load_object, ProtocolArgs};
 use crate::commands::load_model_with;
 use crate::error::{CliError, CliResult};
 
@@ -49,8 +49,8 @@ pub fn run(args: &GraspBenchArgs, out: &mut dyn Write) -> CliResult<()> {
     let objects: Vec<SimObject> = match &args.objects {
         Some(list) => split_specs(list)
             .iter()
-            .map(|s| s.parse())
-            .collect::<Result<_, _>>()?,
+            .map(|s| load_object(s, &args.model_options))
+            .collect::<CliResult<_>>()?,
         None => builtin_objects::NAMES
             .iter()
             .map(|n| builtin_objects::by_name(n).expect("a built-in object"))

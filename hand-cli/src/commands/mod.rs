@@ -45,7 +45,9 @@ pub struct ModelOptions {
     /// frame or link FRAME (repeatable), overriding the URDF rule.
     #[arg(long = "tip", value_name = "FINGER=FRAME")]
     pub tips: Vec<String>,
-    /// Fail on a collision mesh that cannot be used instead of warning.
+    /// Fail on a collision mesh that cannot be used, and (grasp,
+    /// grasp-bench) on a `mesh:` object that is not a closed, consistently
+    /// wound surface, instead of warning.
     #[arg(long)]
     pub strict_meshes: bool,
 }
