@@ -24,8 +24,8 @@ fn main() {
         match plans {
             Ok(p) => {
                 let b = &p.plans[0];
-                println!("{name}: {:.3} s, cand {} closed {} scored {}; best {:?} eps {:.4} fingers {:?} contacts {}",
-                    dt, p.candidates, p.closed, p.scored, b.kind, b.epsilon, b.fingers_in_contact, b.contacts.len());
+                println!("{name}: {:.3} s, cand {} closed {} scored {} unscorable {}; best {:?} eps {:.4} fingers {:?} contacts {}",
+                    dt, p.candidates, p.closed, p.scored, p.unscorable, b.kind, b.epsilon, b.fingers_in_contact, b.contacts.len());
                 for pl in &p.plans {
                     println!(
                         "   eps {:.4} {:?} {:?} n={}",

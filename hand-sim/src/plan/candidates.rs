@@ -175,18 +175,26 @@ pub(crate) fn distal_directions(
 
 /// The distal positions t of the object's centre for `preshape` with the
 /// distal direction `u` (object frame): proximal to the finger bases, over
-/// them, and over the fingers.
+/// them, and over the fingers; for a power pre-shape also half and a
+/// whole of the object's own depth further towards the wrist (hands whose
+/// finger bases stand out beyond the palm).
 pub(crate) fn distal_places(
     scene: &PlanScene,
     hand: &HandFrame,
     preshape: &Preshape,
     u: &Vector3<f64>,
     centre: &Vector3<f64>,
-) -> [f64; 3] {
+) -> Vec<f64> {
     let half = scene.object_support(u, centre);
-    let mut places = [preshape.base_along - half - BASE_CLEARANCE; 3];
-    for (place, fraction) in places[1..].iter_mut().zip(DISTAL_PLACES) {
-        *place = preshape.base_along + fraction * hand.reach;
+    let proximal = preshape.base_along - half - BASE_CLEARANCE;
+    let mut places = vec![proximal];
+    places.extend(
+        DISTAL_PLACES
+            .iter()
+            .map(|f| preshape.base_along + f * hand.reach),
+    );
+    if preshape.kind == GraspKind::Power {
+        places.extend([proximal - 0.5 * half, proximal - half]);
     }
     places
 }

@@ -63,6 +63,8 @@ pub const PENETRATION_TOLERANCE: f64 = 1e-5;
 const RAISE_STEP: f64 = 0.003;
 /// Largest back-off (m).
 const MAX_RAISE: f64 = 0.03;
+/// Advances of a power pre-shape's palm towards the object.
+const APPROACH_STEPS: usize = 4;
 
 /// The planner's settings.
 #[derive(Debug, Clone, PartialEq)]
@@ -183,6 +185,9 @@ pub struct GraspPlans {
     pub closed: usize,
     /// Candidates whose wrench space was computed.
     pub scored: usize,
+    /// Candidates left out because hand-control's wrench hull could not be
+    /// built on their contacts.
+    pub unscorable: usize,
 }
 
 /// A closed candidate waiting for its score.
@@ -214,21 +219,11 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
             for (k, shape) in shapes.iter().enumerate() {
                 for t in distal_places(&scene, &hand, shape, &u, &centre) {
                     candidates += 1;
-                    let mut h = hand.palm_top + below + shape.gap;
-                    let palm = loop {
-                        let p = hand.distal * t + hand.lateral * shape.across + hand.normal * h;
-                        let palm = palm_pose(&hand, &a, &u, &centre, &p);
-                        scene.place_object(&palm.inverse());
-                        scene.update_all(&open_data);
-                        if (0..scene.links.len()).all(|s| scene.distance(s) > 0.0) {
-                            break Some(palm);
-                        }
-                        h += RAISE_STEP;
-                        if h > hand.palm_top + below + shape.gap + MAX_RAISE {
-                            break None;
-                        }
+                    let Some(palm) = approach(
+                        &mut scene, &hand, &open_data, shape, &a, &u, &centre, t, below, touch,
+                    ) else {
+                        continue;
                     };
-                    let Some(palm) = palm else { continue };
                     q.copy_from_slice(&hand.open);
                     closer.close(model, &mut scene, &hand, &shape.fingers, touch, &mut q)?;
                     scene.update_all(closer.data());
@@ -255,13 +250,17 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
     let quality = quality_options(object, options.edges);
     let reference = object.mass_properties().center_of_mass;
     let mut scored = Vec::with_capacity(closed.len());
+    let mut unscorable = 0;
     for candidate in closed {
         let result = contact_quality(
             candidate.contacts.iter().map(|c| (c.point, c.normal)),
             &reference,
             &quality,
         )?;
-        scored.push((candidate, result));
+        match result {
+            Some(result) => scored.push((candidate, result)),
+            None => unscorable += 1,
+        }
     }
     let scored_count = scored.len();
     let best_epsilon = scored.iter().map(|(_, r)| r.epsilon).fold(0.0, f64::max);
@@ -328,7 +327,62 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
         candidates,
         closed: closed_count,
         scored: scored_count,
+        unscorable,
     })
+}
+
+/// The palm pose of a candidate (approach `a`, distal direction `u`, the
+/// object's centre at `t` along the palm): the palm at the pre-shape's
+/// gap from the object, backed off along the approach in
+/// [`RAISE_STEP`]s while the open hand overlaps it (up to [`MAX_RAISE`]);
+/// then, for a power pre-shape, advanced towards the object by the open
+/// hand's smallest distance to it less the gap (a translation by d moves no
+/// point by more than d, so it stays clear) until some shape is within
+/// `touch`: the palm or the finger bases carry the object. `None` when no
+/// clear pose is found.
+#[allow(clippy::too_many_arguments)]
+fn approach(
+    scene: &mut PlanScene,
+    hand: &HandFrame,
+    open: &Data,
+    shape: &candidates::Preshape,
+    a: &Vector3<f64>,
+    u: &Vector3<f64>,
+    centre: &Vector3<f64>,
+    t: f64,
+    below: f64,
+    touch: f64,
+) -> Option<Isometry3<f64>> {
+    let start = hand.palm_top + below + shape.gap;
+    let place = |h: f64, scene: &mut PlanScene| {
+        let p = hand.distal * t + hand.lateral * shape.across + hand.normal * h;
+        let palm = palm_pose(hand, a, u, centre, &p);
+        scene.place_object(&palm.inverse());
+        scene.update_all(open);
+        let nearest = (0..scene.links.len())
+            .map(|s| scene.distance(s))
+            .fold(f64::INFINITY, f64::min);
+        (palm, nearest)
+    };
+    let mut h = start;
+    let (mut palm, mut nearest) = place(h, scene);
+    while nearest <= 0.0 {
+        h += RAISE_STEP;
+        if h > start + MAX_RAISE {
+            return None;
+        }
+        (palm, nearest) = place(h, scene);
+    }
+    if shape.kind == GraspKind::Power {
+        for _ in 0..APPROACH_STEPS {
+            if nearest <= touch {
+                break;
+            }
+            h -= nearest - shape.gap;
+            (palm, nearest) = place(h, scene);
+        }
+    }
+    (nearest > 0.0).then_some(palm)
 }
 
 /// The contacts of every hand shape within the contact distance of an

@@ -6,6 +6,7 @@
 //! cheaper balance used to pick which candidates get a wrench hull.
 
 use hand_control::grasp::{grasp_quality, Contact, GraspQuality, GraspQualityOptions};
+use hand_control::ControlError;
 use nalgebra::Vector3;
 
 use crate::error::{Result, SimError};
@@ -22,19 +23,26 @@ pub(crate) fn quality_options(object: &SimObject, edges: usize) -> GraspQualityO
 }
 
 /// Force closure and ε of the point contacts (`points`, inward `normals`,
-/// object frame) about `reference` (the object's centre of mass).
+/// object frame) about `reference` (the object's centre of mass); `None`
+/// when hand-control's 6-D quickhull cannot be built on their wrenches
+/// (`ControlError::Infeasible`: highly symmetric contact sets, such as
+/// rows of collinear contacts with one normal on a box's edges).
 pub(crate) fn contact_quality(
     points: impl Iterator<Item = (Vector3<f64>, Vector3<f64>)>,
     reference: &Vector3<f64>,
     options: &GraspQualityOptions,
-) -> Result<GraspQuality> {
+) -> Result<Option<GraspQuality>> {
     let contacts: Vec<Contact> = points
         .map(|(p, n)| Contact::point(p - reference, n))
         .collect();
-    grasp_quality(&contacts, options).map_err(|e| SimError::InvalidGrasp {
-        what: "grasp quality".into(),
-        reason: e.to_string(),
-    })
+    match grasp_quality(&contacts, options) {
+        Ok(quality) => Ok(Some(quality)),
+        Err(ControlError::Infeasible(_)) => Ok(None),
+        Err(e) => Err(SimError::InvalidGrasp {
+            what: "grasp quality".into(),
+            reason: e.to_string(),
+        }),
+    }
 }
 
 /// A cheap promise of force closure for contacts with inward unit
