@@ -21,6 +21,9 @@
 //! - `dexhand emg-force train|evaluate`: EMG → grip-force networks.
 //! - `dexhand grasp-quality --contacts c.json`: force closure, Ferrari–Canny
 //!   ε and wrench-space volume of a contact set.
+//! - `dexhand grasp-plan MODEL --object SPEC [--n K] [--json]`: the K best
+//!   planned grasps (palm pose, posture, contacts, force closure, ε);
+//!   `grasp --plan` and `grasp-bench --plan` start the protocol from the best.
 //! - `dexhand control <experiment>`: the papers' control experiments
 //!   (`track`: paper 002's finger tests with the RBF adaptive law, PD and
 //!   computed torque; `current-grasp`: paper 003's current-feedback grasp;
@@ -50,8 +53,8 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 use crate::commands::{
-    collide, control, demo, emg_force, eval, fk, fmu, grasp, grasp_bench, grasp_quality, info,
-    simulate, view, workspace,
+    collide, control, demo, emg_force, eval, fk, fmu, grasp, grasp_bench, grasp_plan,
+    grasp_quality, info, simulate, view, workspace,
 };
 use crate::error::CliResult;
 
@@ -96,6 +99,8 @@ enum Command {
     Grasp(grasp::GraspArgs),
     /// Randomised grasp trials of the papers' objects: success rate per object.
     GraspBench(grasp_bench::GraspBenchArgs),
+    /// Plan grasps of an object: palm poses, postures, contacts and ε, K best.
+    GraspPlan(grasp_plan::GraspPlanArgs),
 }
 
 fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
@@ -114,6 +119,7 @@ fn run(command: Command, out: &mut dyn Write) -> CliResult<()> {
         Command::View(args) => view::run(&args, out),
         Command::Grasp(args) => grasp::run(&args, out),
         Command::GraspBench(args) => grasp_bench::run(&args, out),
+        Command::GraspPlan(args) => grasp_plan::run(&args, out),
     }
 }
 

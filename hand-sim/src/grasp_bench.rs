@@ -62,6 +62,21 @@ pub fn randomised_trial(
     seed: u64,
     index: usize,
 ) -> Result<GraspOutcome> {
+    let placement = GraspPlacement::new(model, object)?;
+    randomised_trial_from(model, object, &placement, config, seed, index)
+}
+
+/// One randomised trial `index` of `object` from `placement` (the object's
+/// nominal start in the palm frame), jittered as [`randomised_trial`]
+/// jitters the default placement.
+pub fn randomised_trial_from(
+    model: &Model,
+    object: &SimObject,
+    placement: &GraspPlacement,
+    config: &GraspConfig,
+    seed: u64,
+    index: usize,
+) -> Result<GraspOutcome> {
     let mut rng =
         ChaCha8Rng::seed_from_u64(seed ^ (index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
     let mut jittered = object.clone();
@@ -69,7 +84,18 @@ pub fn randomised_trial(
         |rng: &mut ChaCha8Rng| 1.0 + rng.random_range(-PARAMETER_JITTER..=PARAMETER_JITTER);
     jittered.mass *= factor(&mut rng);
     jittered.friction *= factor(&mut rng);
-    let mut placement = GraspPlacement::new(model, &jittered)?;
+    jittered_trial(model, &jittered, placement.clone(), config, &mut rng)
+}
+
+/// The start pose of `placement` shifted and turned by `rng`, then the
+/// protocol.
+fn jittered_trial(
+    model: &Model,
+    jittered: &SimObject,
+    mut placement: GraspPlacement,
+    config: &GraspConfig,
+    rng: &mut ChaCha8Rng,
+) -> Result<GraspOutcome> {
     let lateral = placement.normal.cross(&placement.distal);
     let shift = placement.distal * rng.random_range(-POSITION_JITTER..=POSITION_JITTER)
         + lateral * rng.random_range(-POSITION_JITTER..=POSITION_JITTER);
@@ -83,7 +109,7 @@ pub fn randomised_trial(
         * yaw
         * Translation3::from(-centre)
         * placement.object_pose;
-    run_grasp(model, &jittered, &placement, config)
+    run_grasp(model, jittered, &placement, config)
 }
 
 /// Runs `trials` randomised trials of each object, calling `progress`
@@ -96,6 +122,27 @@ pub fn grasp_bench(
     trials: usize,
     config: &GraspConfig,
     seed: u64,
+    progress: impl FnMut(usize, usize),
+) -> Result<Vec<ObjectSuccess>> {
+    grasp_bench_with(model, objects, trials, config, seed, None, progress)
+}
+
+/// Where a bench's trials start: per object, the nominal placement (a
+/// planned one) or the error that stops every trial of that object (such
+/// as [`SimError::NoGrasp`]).
+pub type StartPlacement<'a> = &'a dyn Fn(&SimObject) -> Result<GraspPlacement>;
+
+/// [`grasp_bench`] with the trials of each object starting, jittered, from
+/// `start(object)` ([`randomised_trial_from`]) instead of the default
+/// placement when `start` is given; an error of `start` fails every trial
+/// of that object with its message.
+pub fn grasp_bench_with(
+    model: &Model,
+    objects: &[SimObject],
+    trials: usize,
+    config: &GraspConfig,
+    seed: u64,
+    start: Option<StartPlacement>,
     mut progress: impl FnMut(usize, usize),
 ) -> Result<Vec<ObjectSuccess>> {
     check_config(config)?;
@@ -118,8 +165,19 @@ pub fn grasp_bench(
         let mut failures = Vec::new();
         let mut first_error = None;
         let mut errors = 0;
+        let placement = start.map(|start| start(object));
         for index in 0..trials {
-            match randomised_trial(model, object, &config, seed, index) {
+            let trial = match &placement {
+                None => randomised_trial(model, object, &config, seed, index),
+                Some(Ok(placement)) => {
+                    randomised_trial_from(model, object, placement, &config, seed, index)
+                }
+                Some(Err(e)) => Err(SimError::InvalidGrasp {
+                    what: format!("the planned start of `{}`", object.name),
+                    reason: e.to_string(),
+                }),
+            };
+            match trial {
                 Ok(outcome) => {
                     held += outcome.held as usize;
                     displacement += outcome.displacement;

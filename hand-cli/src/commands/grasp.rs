@@ -4,7 +4,8 @@
 //! output, or the outcome as JSON (held, displacement, rotation, contact
 //! status and per-finger forces over time); `--png` plots contact status
 //! and forces over time, `--out` writes the trajectory at every step (joint
-//! states, object poses, contacts) for the viewer.
+//! states, object poses, contacts) for the viewer; `--plan` starts from the
+//! best plan of [`hand_sim::plan`] instead of the default placement.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -12,6 +13,7 @@ use std::path::PathBuf;
 use clap::Args;
 use hand_sim::grasp::{run_grasp, GraspConfig, GraspController, GraspOutcome, GraspPlacement};
 use hand_sim::mesh_object::MeshOptions;
+use hand_sim::plan::{planned_placement, PlanOptions};
 use hand_sim::SimObject;
 
 use crate::commands::{load_model_with, write_text};
@@ -86,6 +88,11 @@ pub struct GraspArgs {
     /// PD damping K_d (N·m·s/rad).
     #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
     pub kd: f64,
+    /// Start from the best grasp of `dexhand grasp-plan` (palm at the
+    /// planned pose relative to the object, fingers just open of the planned
+    /// posture) instead of the object dropped into the palm's hollow.
+    #[arg(long)]
+    pub plan: bool,
     /// Print the outcome as JSON (samples every 10 ms) instead of a summary.
     #[arg(long)]
     pub json: bool,
@@ -116,7 +123,21 @@ pub fn run(args: &GraspArgs, out: &mut dyn Write) -> CliResult<()> {
         },
         ..args.protocol.config()?
     };
-    let placement = GraspPlacement::new(&model, &object)?;
+    let placement = if args.plan {
+        let (placement, plan) = planned_placement(&model, &object, &PlanOptions::default())?;
+        if !args.json {
+            writeln!(
+                out,
+                "planned {} grasp, ε = {:.4}, fingers {}",
+                plan.kind.name(),
+                plan.epsilon,
+                plan.fingers_in_contact.join(" ")
+            )?;
+        }
+        placement
+    } else {
+        GraspPlacement::new(&model, &object)?
+    };
     let outcome = run_grasp(&model, &object, &placement, &config)?;
     if let Some(path) = &args.out {
         write_text("grasp trajectory", path, &to_json(&outcome)?)?;

@@ -2,13 +2,15 @@
 //! Table 3 plus paper 000's card and cup, N randomised trials each
 //! ([`hand_sim::grasp_bench`]: start pose, mass and friction perturbed),
 //! the success rate of each beside the paper's, with a progress bar on
-//! standard error.
+//! standard error; `--plan` starts each object's trials from its best
+//! grasp plan.
 
 use std::io::Write;
 
 use clap::Args;
 use hand_sim::grasp::GraspController;
-use hand_sim::grasp_bench::{grasp_bench, ObjectSuccess};
+use hand_sim::grasp_bench::{grasp_bench_with, ObjectSuccess, StartPlacement};
+use hand_sim::plan::{planned_placement, PlanOptions};
 use hand_sim::{builtin_objects, SimObject};
 
 use crate::commands::grasp::{load_object, ProtocolArgs};
@@ -35,6 +37,10 @@ pub struct GraspBenchArgs {
     /// The closing law and the protocol's phases.
     #[command(flatten)]
     pub protocol: ProtocolArgs,
+    /// Start each object's trials from its best grasp plan (`dexhand
+    /// grasp-plan`), jittered as the default start is.
+    #[arg(long)]
+    pub plan: bool,
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -59,12 +65,17 @@ pub fn run(args: &GraspBenchArgs, out: &mut dyn Write) -> CliResult<()> {
     let config = args.protocol.config()?;
     let controller = config.controller;
     let mut stderr = std::io::stderr();
-    let results = grasp_bench(
+    let planned = |object: &SimObject| {
+        planned_placement(&model, object, &PlanOptions::default()).map(|(placement, _)| placement)
+    };
+    let start: Option<StartPlacement> = if args.plan { Some(&planned) } else { None };
+    let results = grasp_bench_with(
         &model,
         &objects,
         args.trials,
         &config,
         args.seed,
+        start,
         |done, total| {
             let width = 30;
             let filled = width * done / total.max(1);
@@ -87,7 +98,14 @@ pub fn run(args: &GraspBenchArgs, out: &mut dyn Write) -> CliResult<()> {
         })?;
         writeln!(out, "{text}")?;
     } else {
-        write_table(out, &model.name, controller, args.trials, &results)?;
+        write_table(
+            out,
+            &model.name,
+            controller,
+            args.plan,
+            args.trials,
+            &results,
+        )?;
     }
     Ok(())
 }
@@ -114,13 +132,15 @@ fn write_table(
     out: &mut dyn Write,
     model: &str,
     controller: GraspController,
+    planned: bool,
     trials: usize,
     results: &[ObjectSuccess],
 ) -> CliResult<()> {
     writeln!(
         out,
-        "{model} ({}): {trials} randomised trials per object",
-        controller.name()
+        "{model} ({}{}): {trials} randomised trials per object",
+        controller.name(),
+        if planned { ", planned starts" } else { "" }
     )?;
     writeln!(
         out,

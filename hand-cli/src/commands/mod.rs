@@ -10,6 +10,7 @@ pub mod fk;
 pub mod fmu;
 pub mod grasp;
 pub mod grasp_bench;
+pub mod grasp_plan;
 #[cfg(feature = "plot")]
 pub mod grasp_plot;
 pub mod grasp_quality;

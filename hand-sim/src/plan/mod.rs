@@ -40,7 +40,7 @@ mod scene;
 mod score;
 
 pub use candidates::GraspKind;
-pub use placement::DEFAULT_SQUEEZE;
+pub use placement::{planned_placement, DEFAULT_SQUEEZE, START_OPENING};
 
 use hand_control::grasp::GraspQualityOptions;
 use hand_kinematics::{forward_kinematics, Data, Model};

@@ -1,10 +1,10 @@
 //! A plan as the grasp protocol's start: the object's pose in the palm
-//! frame is the inverse of the planned palm pose, the hand starts in the
-//! plan's pre-shape and the controller drives the pre-shape's flexion
-//! coordinates to `squeeze` beyond the planned contact posture (towards
-//! their closed limits, not past them), so that the fingers press on the
-//! object where the plan touches it; the other coordinates hold their
-//! pre-shape values.
+//! frame is the inverse of the planned palm pose, the hand starts with the
+//! pre-shape's flexion coordinates [`START_OPENING`] open of the planned
+//! contact posture (not beyond the pre-shape) and the controller drives
+//! them to `squeeze` beyond it (towards their closed limits, not past
+//! them), so that the fingers press on the object where the plan touches
+//! it; the other coordinates hold their pre-shape values.
 
 use hand_kinematics::Model;
 use nalgebra::Vector3;
@@ -13,11 +13,14 @@ use crate::error::Result;
 use crate::grasp::GraspPlacement;
 use crate::object::SimObject;
 use crate::plan::hand_frame::HandFrame;
-use crate::plan::GraspPlan;
+use crate::plan::{plan_grasps, GraspPlan, PlanOptions};
 
 /// The default overshoot (rad, or m for a prismatic coordinate) of the
 /// closed posture beyond the planned contact posture.
 pub const DEFAULT_SQUEEZE: f64 = 0.3;
+/// How far (rad, or m) open of the planned contact posture the fingers
+/// start.
+pub const START_OPENING: f64 = 0.15;
 
 impl GraspPlan {
     /// The protocol's placement of `object` in `model` from this plan (see
@@ -44,6 +47,12 @@ impl GraspPlan {
                 if sign == 0.0 {
                     continue;
                 }
+                let start = self.q[c] - sign * START_OPENING;
+                placement.open[c] = if sign > 0.0 {
+                    start.max(self.open[c])
+                } else {
+                    start.min(self.open[c])
+                };
                 let pressed = self.q[c] + sign * squeeze;
                 placement.closed[c] = if sign > 0.0 {
                     pressed.min(hand.closed[c])
@@ -56,4 +65,17 @@ impl GraspPlan {
         placement.clear_side = Vector3::zeros();
         Ok(placement)
     }
+}
+
+/// The protocol's placement of `object` from the best plan of
+/// [`plan_grasps`] (squeeze [`DEFAULT_SQUEEZE`]), and that plan;
+/// [`SimError::NoGrasp`](crate::SimError::NoGrasp) when there is none.
+pub fn planned_placement(
+    model: &Model,
+    object: &SimObject,
+    options: &PlanOptions,
+) -> Result<(GraspPlacement, GraspPlan)> {
+    let mut plans = plan_grasps(model, object, options)?;
+    let best = plans.plans.swap_remove(0);
+    Ok((best.placement(model, object, DEFAULT_SQUEEZE)?, best))
 }
