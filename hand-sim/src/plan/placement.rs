@@ -4,10 +4,11 @@
 //! contact posture (not beyond the pre-shape) and the controller drives
 //! them to `squeeze` beyond it (towards their closed limits, not past
 //! them), so that the fingers press on the object where the plan touches
-//! it; the other coordinates hold their pre-shape values.
+//! it; the other coordinates hold their pre-shape values. A start that
+//! overlaps the hand is cleared along the palm normal (the protocol's
+//! clearing shift, [`GraspPlacement::clear_side`]).
 
 use hand_kinematics::Model;
-use nalgebra::Vector3;
 
 use crate::error::Result;
 use crate::grasp::GraspPlacement;
@@ -62,7 +63,9 @@ impl GraspPlan {
             }
         }
         placement.object_pose = self.palm_pose.inverse();
-        placement.clear_side = Vector3::zeros();
+        // A start that overlaps the hand (a bench's jitter turning the object
+        // into the palm) backs the object away from the palm.
+        placement.clear_side = hand.normal;
         Ok(placement)
     }
 }
