@@ -1,0 +1,110 @@
+//! `dexhand grasp-plan` and `dexhand grasp --plan`: planned grasps as JSON,
+//! the errors naming the item, and a planned start holding a flat object
+//! that the default start does not.
+
+mod common;
+
+use common::{fails, ok};
+use serde_json::Value;
+
+#[test]
+fn grasp_plan_prints_k_force_closure_plans_as_json() {
+    let text = ok(&[
+        "grasp-plan",
+        "modular_hand",
+        "--object",
+        "cylinder:r=20mm,h=60mm,m=50g",
+        "--n",
+        "2",
+        "--json",
+    ]);
+    let value: Value = serde_json::from_str(&text).unwrap();
+    let plans = value["plans"].as_array().unwrap();
+    assert!(!plans.is_empty() && plans.len() <= 2, "{text}");
+    for plan in plans {
+        assert_eq!(plan["force_closure"], Value::Bool(true));
+        assert!(plan["epsilon"].as_f64().unwrap() > 0.0);
+        assert_eq!(plan["q"].as_array().unwrap().len(), 11);
+        assert_eq!(plan["coordinates"].as_array().unwrap().len(), 11);
+        let quaternion: Vec<f64> = plan["palm_quaternion_wxyz"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        let norm: f64 = quaternion.iter().map(|v| v * v).sum::<f64>().sqrt();
+        assert!((norm - 1.0).abs() < 1e-9);
+        let contacts = plan["contacts"].as_array().unwrap();
+        assert!(contacts.len() >= 3);
+        for c in contacts {
+            // On the cylinder's surface (r = 20 mm, half height 30 mm).
+            let p: Vec<f64> = c["point"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_f64().unwrap())
+                .collect();
+            let off = f64::max(p[0].hypot(p[1]) - 0.02, p[2].abs() - 0.03);
+            assert!(off.abs() < 1e-6, "{c}");
+        }
+    }
+    let summary = ok(&[
+        "grasp-plan",
+        "modular_hand",
+        "--object",
+        "rubber-ball",
+        "--n",
+        "1",
+    ]);
+    assert!(
+        summary.contains("modular_hand grasping rubber-ball: 1 plan(s)"),
+        "{summary}"
+    );
+    assert!(summary.contains("ε = "), "{summary}");
+}
+
+#[test]
+fn grasp_plan_errors_name_the_item() {
+    let plan = |object: &'static str| ["grasp-plan", "modular_hand", "--object", object];
+    fails(
+        &plan("box:x=400mm,y=400mm,z=400mm,m=100g"),
+        &["no grasp found", "best ε"],
+    );
+    fails(&plan("box:x=40mm,y=-4mm,z=40mm,m=100g"), &["size y"]);
+    fails(
+        &[
+            "grasp-plan",
+            "modular_hand",
+            "--object",
+            "rubber-ball",
+            "--n",
+            "0",
+        ],
+        &["--n"],
+    );
+}
+
+#[test]
+fn a_planned_start_holds_the_card_that_the_default_start_does_not() {
+    let allegro = dexhand_tests::shared_path("models/allegro_hand/allegro_hand_right.urdf")
+        .unwrap_or_else(|e| panic!("{e}"));
+    let allegro = allegro.to_str().unwrap();
+    let held = |plan: bool| {
+        let mut args = vec![
+            "grasp",
+            allegro,
+            "--object",
+            "card",
+            "--duration",
+            "0.5",
+            "--json",
+        ];
+        if plan {
+            args.push("--plan");
+        }
+        let outcome: Value = serde_json::from_str(&ok(&args)).unwrap();
+        outcome["held"].as_bool().unwrap()
+    };
+    assert!(held(true), "the planned start drops the card");
+    assert!(!held(false), "the default start holds the card");
+}
