@@ -5,7 +5,11 @@
 //!
 //! Distances are parry's: d = min ‖p_link − p_object‖ over the two shapes,
 //! 0 when they touch or overlap; a contact query also gives the
-//! penetration depth (d < 0) and the witness points and normals.
+//! penetration depth (d < 0) and the witness points and normals. A pair
+//! whose bounding spheres lie more than [`FAR`] apart gets their gap
+//! ‖c_link − c_part‖ − r_link − r_part instead, a lower bound on d: the
+//! planner only compares distances with the touch distance (< [`FAR`]) and
+//! steps by them conservatively.
 
 use hand_kinematics::{Data, Model};
 use nalgebra::{Isometry3, Point3, Vector3};
@@ -17,6 +21,10 @@ use crate::error::Result;
 use crate::hand_body::{isometry, shape_of};
 use crate::object::SimObject;
 use crate::parry_conversion::{pose_from_parry, pose_to_parry, vector_from_parry};
+
+/// Gap (m) between bounding spheres beyond which a pair's distance is the
+/// gap itself, not parry's query.
+pub(crate) const FAR: f64 = 0.005;
 
 /// One collision shape of the hand.
 #[derive(Debug, Clone)]
@@ -51,6 +59,12 @@ pub(crate) struct PlanScene {
     pub links: Vec<LinkShape>,
     /// The object's parts: parry pose in the object frame and shape.
     parts: Vec<(Isometry3<f64>, SharedShape)>,
+    /// Each part's bounding sphere: centre (object frame) and radius.
+    part_bounds: Vec<(Vector3<f64>, f64)>,
+    /// Each part's bounding-sphere centre in the palm frame.
+    part_centres: Vec<Vector3<f64>>,
+    /// Each link shape's bounding-sphere centre in the palm frame.
+    link_centres: Vec<Vector3<f64>>,
     /// Each part's parry pose in the palm frame.
     placed: Vec<ParryPose>,
     /// Each link shape's parry pose in the palm frame.
@@ -80,10 +94,23 @@ impl PlanScene {
             .map(|(pose, shape)| (pose_from_parry(&pose), shape))
             .collect();
         let placed = parts.iter().map(|(pose, _)| pose_to_parry(pose)).collect();
+        let part_bounds: Vec<(Vector3<f64>, f64)> = parts
+            .iter()
+            .map(|(pose, shape)| {
+                let sphere = shape.compute_local_bounding_sphere();
+                (
+                    (pose * Point3::from(vector_from_parry(sphere.center()))).coords,
+                    sphere.radius(),
+                )
+            })
+            .collect();
         Ok(Self {
             link_poses: vec![ParryPose::IDENTITY; links.len()],
+            link_centres: vec![Vector3::zeros(); links.len()],
+            part_centres: part_bounds.iter().map(|(c, _)| *c).collect(),
             links,
             parts,
+            part_bounds,
             placed,
         })
     }
@@ -93,14 +120,18 @@ impl PlanScene {
         for (placed, (pose, _)) in self.placed.iter_mut().zip(&self.parts) {
             *placed = pose_to_parry(&(object_in_palm * pose));
         }
+        for (centre, (local, _)) in self.part_centres.iter_mut().zip(&self.part_bounds) {
+            *centre = (object_in_palm * Point3::from(*local)).coords;
+        }
     }
 
     /// Sets the palm-frame pose of link shape `link` from the body poses
     /// in `data` (after forward kinematics).
     pub fn update_link(&mut self, data: &Data, link: usize) {
         let shape = &self.links[link];
-        self.link_poses[link] =
-            pose_to_parry(&(isometry(&data.body_pose(shape.parent)) * shape.local));
+        let body = isometry(&data.body_pose(shape.parent));
+        self.link_poses[link] = pose_to_parry(&(body * shape.local));
+        self.link_centres[link] = (body * Point3::from(shape.bound_centre)).coords;
     }
 
     /// Sets the palm-frame poses of every link shape.
@@ -111,23 +142,42 @@ impl PlanScene {
     }
 
     /// The distance d ≥ 0 of link shape `link` to the object (0 when they
-    /// touch or overlap), at the pose of the last update.
+    /// touch or overlap), at the pose of the last update; beyond [`FAR`]
+    /// a lower bound (see the module).
     pub fn distance(&self, link: usize) -> f64 {
-        let (pose, shape) = (&self.link_poses[link], &self.links[link].shape);
-        self.placed
-            .iter()
-            .zip(&self.parts)
-            .map(|(part_pose, (_, part))| {
-                query::distance(pose, shape.as_ref(), part_pose, part.as_ref())
-                    .map_or(0.0, |d| d.distance)
-            })
-            .fold(f64::INFINITY, f64::min)
+        let shape = &self.links[link];
+        let (pose, centre) = (&self.link_poses[link], &self.link_centres[link]);
+        let mut nearest = f64::INFINITY;
+        for part in 0..self.parts.len() {
+            let gap = (centre - self.part_centres[part]).norm()
+                - shape.bound_radius
+                - self.part_bounds[part].1;
+            let d = if gap > FAR {
+                gap
+            } else {
+                query::distance(
+                    pose,
+                    shape.shape.as_ref(),
+                    &self.placed[part],
+                    self.parts[part].1.as_ref(),
+                )
+                .map_or(0.0, |d| d.distance)
+            };
+            nearest = nearest.min(d);
+        }
+        nearest
     }
 
     /// The contact of link shape `link` with object part `part` when their
     /// signed distance is at most `within` (m), at the pose of the last
     /// update.
     pub fn contact(&self, link: usize, part: usize, within: f64) -> Option<ShapeContact> {
+        let gap = (self.link_centres[link] - self.part_centres[part]).norm()
+            - self.links[link].bound_radius
+            - self.part_bounds[part].1;
+        if gap > within {
+            return None;
+        }
         let contact = query::contact(
             &self.link_poses[link],
             self.links[link].shape.as_ref(),
