@@ -29,7 +29,7 @@
 //! let plans = plan_grasps(&hand, &tool, &PlanOptions::default())?;
 //! let best = &plans.plans[0];
 //! assert!(best.force_closure && best.epsilon > 0.0);
-//! # Ok::<(), hand_sim::SimError>(())
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
 mod candidates;
