@@ -237,9 +237,26 @@ fn a_mesh_object_from_an_obj_file_is_grasped() {
     let html = std::fs::read_to_string(&page).unwrap();
     assert!(parts >= 1);
     assert_eq!(html.matches(r#"{"kind":"mesh""#).count(), parts);
+    // One triangle encloses nothing even as a hull; an open tetrahedron
+    // (three faces) loads as its hull, except under --strict-meshes.
     std::fs::write(&path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
     fails(
         &["grasp", "modular_hand", "--object", &spec],
+        &["block.obj", "no volume"],
+    );
+    std::fs::write(
+        &path,
+        "v 0 0 0\nv 0.03 0 0\nv 0 0.03 0\nv 0 0 0.03\nf 1 3 2\nf 1 2 4\nf 1 4 3\n",
+    )
+    .unwrap();
+    fails(
+        &[
+            "grasp",
+            "modular_hand",
+            "--object",
+            &spec,
+            "--strict-meshes",
+        ],
         &["block.obj", "not closed"],
     );
 }

@@ -28,6 +28,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::contacts::ContactStatus;
 use crate::error::{Result, SimError};
+use crate::grasp_law::GraspLaw;
 use crate::grasp_trial::GraspTrial;
 use crate::object::{Part, Primitive, SimObject};
 use crate::world::SimWorld;
@@ -214,13 +215,15 @@ pub struct GraspOutcome {
     pub model: String,
     /// The object's name.
     pub object: String,
-    /// The closing law.
-    pub controller: GraspController,
-    /// The joint stiffness K_p used (N·m/rad): the configured one, halved
-    /// with K_d until the step is stable for the hand.
-    pub stiffness: f64,
-    /// The joint damping K_d used (N·m·s/rad).
-    pub damping: f64,
+    /// The law's name (`pd`, `current-feedback`, `hybrid` or a caller's
+    /// law's).
+    pub controller: String,
+    /// The joint stiffness K_p used by a ready-made law (N·m/rad): the
+    /// configured one, halved with K_d until the step is stable for the
+    /// hand; none for a caller's law.
+    pub stiffness: Option<f64>,
+    /// The joint damping K_d used by a ready-made law (N·m·s/rad).
+    pub damping: Option<f64>,
     /// True when the object stayed within [`MAX_DISPLACEMENT`] and
     /// [`MAX_ROTATION_DEG`] through the pushes and no penetration
     /// exceeded [`MAX_PENETRATION`].
@@ -559,7 +562,30 @@ pub fn run_grasp(
     placement: &GraspPlacement,
     config: &GraspConfig,
 ) -> Result<GraspOutcome> {
-    let mut trial = GraspTrial::new(model, object, placement, config)?;
+    let trial = GraspTrial::new(model, object, placement, config)?;
+    run_protocol(trial, model, object, config)
+}
+
+/// Runs one grasp trial as [`run_grasp`] does, with the caller's `law`
+/// instead of `config.controller` (see [`GraspTrial::with_law`]).
+pub fn run_grasp_with_law(
+    model: &Model,
+    object: &SimObject,
+    placement: &GraspPlacement,
+    config: &GraspConfig,
+    law: GraspLaw,
+) -> Result<GraspOutcome> {
+    let trial = GraspTrial::with_law(model, object, placement, config, law)?;
+    run_protocol(trial, model, object, config)
+}
+
+/// Close, hold and the six pushes on `trial`.
+fn run_protocol(
+    mut trial: GraspTrial,
+    model: &Model,
+    object: &SimObject,
+    config: &GraspConfig,
+) -> Result<GraspOutcome> {
     let fingers: Vec<String> = model.fingers().iter().map(|f| f.name.clone()).collect();
     let close_steps = steps(config.close_duration, config.dt);
     let hold_steps = steps(config.hold_duration, config.dt);
@@ -608,14 +634,14 @@ pub fn run_grasp(
         }
     }
     let held = failed_push.is_none() && penetration < MAX_PENETRATION;
-    let (stiffness, damping) = trial.gains();
+    let gains = trial.gains();
     let palm = trial.palm_pose();
     Ok(GraspOutcome {
         model: model.name.clone(),
         object: object.name.clone(),
-        controller: config.controller,
-        stiffness,
-        damping,
+        controller: trial.law_name().to_string(),
+        stiffness: gains.map(|g| g.0),
+        damping: gains.map(|g| g.1),
         held,
         displacement,
         rotation_deg: rotation,

@@ -12,7 +12,9 @@
 //!   mesh's own mass properties; a mesh that is not closed, its convex
 //!   hull, with a warning).
 //! - [`grasp`]: the grasp protocol (close with a `hand-control` law, hold,
-//!   six pushes) on a [`GraspTrial`]; [`finger_motors`]: paper 003's
+//!   six pushes) on a [`GraspTrial`], with a ready-made law or any
+//!   `hand_control::Controller` and reference schedule ([`grasp_law`]);
+//!   [`finger_motors`]: paper 003's
 //!   current feedback, a DC motor per finger; [`grasp_bench`]: randomised trials
 //!   and the success rate per object.
 //! - [`probe_hand`]: straight prismatic fingertips for pinch and
@@ -34,6 +36,7 @@ mod error;
 pub mod finger_motors;
 pub mod grasp;
 pub mod grasp_bench;
+pub mod grasp_law;
 mod grasp_trial;
 mod hand_body;
 pub mod mesh_object;

@@ -331,7 +331,7 @@ fn the_modular_hand_holds_its_cylinder_under_current_feedback() {
         last.palm_force
     );
     assert!(outcome.held);
-    assert_eq!(outcome.controller.name(), "current-feedback");
+    assert_eq!(outcome.controller, "current-feedback");
 }
 
 #[test]

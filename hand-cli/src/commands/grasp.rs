@@ -167,14 +167,16 @@ fn to_json(outcome: &GraspOutcome) -> CliResult<String> {
 }
 
 fn write_summary(out: &mut dyn Write, o: &GraspOutcome) -> CliResult<()> {
+    let gains = match (o.stiffness, o.damping) {
+        (Some(kp), Some(kd)) => format!(", K_p = {kp:.3e}, K_d = {kd:.3e}"),
+        _ => String::new(),
+    };
     writeln!(
         out,
-        "{} grasping {} ({}, K_p = {:.3e}, K_d = {:.3e}): {}",
+        "{} grasping {} ({}{gains}): {}",
         o.model,
         o.object,
-        o.controller.name(),
-        o.stiffness,
-        o.damping,
+        o.controller,
         if o.held { "held" } else { "not held" }
     )?;
     writeln!(
