@@ -25,6 +25,7 @@ use rapier3d_f64::prelude::{
 };
 
 use crate::error::{Result, SimError};
+use crate::hull_reduction::{reduced_hull, HULL_TOLERANCE};
 use crate::parry_conversion::{
     cylinder_z_to_parry, matrix_to_parry, pose_from_parry, pose_to_parry, vector_from_parry,
     vector_to_parry,
@@ -439,7 +440,8 @@ fn spatial_axis(kind: JointKind) -> usize {
     }
 }
 
-/// A model collision shape as a parry shape and the pose of parry's shape
+/// A model collision shape as a parry shape (a convex hull reduced to
+/// within [`HULL_TOLERANCE`], see [`crate::hull_reduction`]) and the pose of parry's shape
 /// frame in the model's (a quarter turn about x for a cylinder: parry's
 /// cylinders lie along y, the model's along z).
 fn shape_of(
@@ -491,14 +493,14 @@ fn shape_of(
                 .iter()
                 .map(|p: &Point3<f64>| vector_to_parry(&p.coords))
                 .collect();
-            let hull = SharedShape::convex_hull(&points).ok_or_else(|| {
+            let (hull, _) = reduced_hull(&points, HULL_TOLERANCE).ok_or_else(|| {
                 invalid(
                     model,
                     name,
                     format!("the hull of its {} vertices is degenerate", vertices.len()),
                 )
             })?;
-            (hull, identity)
+            (SharedShape::new(hull), identity)
         }
     })
 }

@@ -39,6 +39,7 @@ pub mod grasp_bench;
 pub mod grasp_law;
 mod grasp_trial;
 mod hand_body;
+mod hull_reduction;
 pub mod mesh_object;
 mod mesh_surface;
 pub mod object;
