@@ -1,6 +1,6 @@
 //! Computed torque (feedback linearisation through the inverse dynamics).
 
-use hand_dynamics::{rnea, DynamicsData};
+use hand_dynamics::{add_passive_torques, rnea, DynamicsData};
 use hand_kinematics::{forward_kinematics, Model};
 
 use crate::controller::{check_call, Controller, State};
@@ -11,20 +11,24 @@ use crate::tip_forces::TipForceMap;
 /// Computed torque:
 ///
 /// τ = M(q) (q̈_d + K_d (q̇_d − q̇) + K_p (q_d − q)) + C(q, q̇) q̇ + G(q)
-///     + Σ_f J_fᵀ F_d,f,
+///     + Sᵀ (b θ̇ + τ_f sgn θ̇) + Σ_f J_fᵀ F_d,f,
 ///
-/// evaluated as one RNEA at q̈_des = q̈_d + K_d ė + K_p e (no M formed) plus
-/// the fingertip force set-points of the reference (skipped when zero).
-/// On the exact model without passive torques, contact and joint stops the
-/// error obeys ë + K_d ė + K_p e = 0 for every reference (K_p in 1/s², K_d
-/// in 1/s: critically damped at ω when K_p = ω², K_d = 2ω). Passive joint
-/// damping and friction are not compensated. Cost: one RNEA, plus forward
-/// kinematics and one fingertip Jacobian per finger with a force.
+/// evaluated as one RNEA at q̈_des = q̈_d + K_d ė + K_p e (no M formed; M
+/// includes the rotor armature), the model's passive joint torques (viscous
+/// damping b and Coulomb friction τ_f of each joint at its rate θ̇ = S q̇,
+/// as `hand_dynamics::add_passive_torques` has them) cancelled, plus the
+/// fingertip force set-points of the reference (skipped when zero). On the
+/// exact model without contact and joint stops the error obeys
+/// ë + K_d ė + K_p e = 0 for every reference (K_p in 1/s², K_d in 1/s:
+/// critically damped at ω when K_p = ω², K_d = 2ω). Cost: one RNEA and one
+/// pass over the joints, plus forward kinematics and one fingertip Jacobian
+/// per finger with a force.
 #[derive(Debug, Clone)]
 pub struct ComputedTorque {
     kp: Vec<f64>,
     kd: Vec<f64>,
     qdd_des: Vec<f64>,
+    passive: Vec<f64>,
     tip_forces: TipForceMap,
 }
 
@@ -39,6 +43,7 @@ impl ComputedTorque {
             kp: kp.to_vec(),
             kd: kd.to_vec(),
             qdd_des: vec![0.0; n],
+            passive: vec![0.0; n],
             tip_forces: TipForceMap::new(model),
         })
     }
@@ -90,6 +95,11 @@ impl Controller for ComputedTorque {
                 + self.kp[i] * (reference.q[i] - state.q[i]);
         }
         tau.copy_from_slice(rnea(model, data, state.q, state.qd, &self.qdd_des)?);
+        self.passive.fill(0.0);
+        add_passive_torques(model, state.qd, &mut self.passive)?;
+        for (t, p) in tau.iter_mut().zip(&self.passive) {
+            *t -= p;
+        }
         if reference
             .tips
             .iter()

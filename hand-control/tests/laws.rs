@@ -86,6 +86,19 @@ fn torque_of(
     DVector::from_vec(tau)
 }
 
+/// Sᵀ (b θ̇ + τ_f sgn θ̇): the torque that holds the joints' viscous damping
+/// and Coulomb friction at q̇, joint by joint (θ̇_j = r_j q̇_c).
+fn joint_friction_and_damping(model: &Model, qd: &[f64]) -> DVector<f64> {
+    let mut tau = DVector::zeros(model.nq());
+    for joint in model.joints() {
+        let (c, r) = (joint.coupling.coordinate, joint.coupling.ratio);
+        let rate = r * qd[c];
+        let d = joint.dynamics;
+        tau[c] += r * (d.damping * rate + d.friction * rate.signum() * f64::from(rate != 0.0));
+    }
+    tau
+}
+
 fn close(a: &DVector<f64>, b: &DVector<f64>, tol: f64) -> bool {
     (a - b).amax() <= tol * (1.0 + b.amax())
 }
@@ -118,6 +131,7 @@ proptest! {
         });
         let forces: Vec<Vector3<f64>> = reference.tips.iter().map(|t| t.force).collect();
         let expected = m * qdd_des + c * DVector::from_column_slice(&qd) + g
+            + joint_friction_and_damping(&model, &qd)
             + tip_force_torques(&model, &q, &forces);
         prop_assert!(close(&tau, &expected, 1e-10), "{}: {tau} vs {expected}", model.name);
     }
@@ -275,4 +289,59 @@ proptest! {
                 "{} finger {name}: ẍ {xdd} vs ẍ* {command}", model.name);
         }
     }
+}
+
+/// Computed torque on a plant with viscous joint damping, rotor armature
+/// and Coulomb friction (b_j = 5 s⁻¹ · M_jj, the light distal joints of a
+/// real hand): the law's model terms cancel them, so a set-point at 40 % of
+/// every range is reached within 1e-4 rad in 1 s with gravity on; the same
+/// law on the model without damping and friction misses it.
+#[test]
+fn computed_torque_cancels_the_plants_damping_and_friction() {
+    let undamped = without_passive_torques(&load("seed_hand"));
+    let n = undamped.nq();
+    let mut data = DynamicsData::new(&undamped);
+    let start = undamped.neutral().as_slice().to_vec();
+    let m = crba(&undamped, &mut data, &start).unwrap().clone();
+    let mut plant = undamped.clone();
+    for j in 0..plant.nj() {
+        let joint = &plant.joints()[j];
+        let c = joint.coupling.coordinate;
+        let mut dynamics = joint.dynamics;
+        dynamics.damping = 5.0 * m[(c, c)];
+        dynamics.friction = 1e-3;
+        dynamics.armature = 0.2 * m[(c, c)];
+        plant.set_joint_dynamics(j, dynamics).unwrap();
+    }
+    let target: Vec<f64> = plant
+        .coordinates()
+        .iter()
+        .map(|c| {
+            let (lo, hi) = (c.limits.lower.max(-1.5), c.limits.upper.min(1.5));
+            lo + 0.4 * (hi - lo)
+        })
+        .collect();
+    let run = |law_model: &Model| -> f64 {
+        let mut law = ComputedTorque::critically_damped(&plant, 30.0).unwrap();
+        let reference = Reference::hold(&plant, &target).unwrap();
+        let mut data = DynamicsData::new(&plant);
+        let mut sim =
+            hand_dynamics::Simulator::new(plant.clone(), hand_dynamics::IntegratorKind::Rk4, 1e-4)
+                .unwrap();
+        sim.set_state(&start, &vec![0.0; n]).unwrap();
+        let run = sim
+            .try_run(1.0, |t, q, qd, tau| {
+                law.torque(law_model, &mut data, &State::new(t, q, qd), &reference, tau)
+            })
+            .unwrap();
+        let last = run.q.last().unwrap();
+        last.iter()
+            .zip(&target)
+            .fold(0.0, |e, (q, t)| f64::max(e, (q - t).abs()))
+    };
+    let compensated = run(&plant);
+    let blind = run(&without_passive_torques(&plant));
+    eprintln!("error after 1 s: {compensated:.2e} rad compensated, {blind:.2e} rad blind");
+    assert!(compensated < 1e-4, "{compensated}");
+    assert!(blind > 10.0 * compensated.max(1e-6), "{blind}");
 }
