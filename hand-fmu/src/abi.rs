@@ -451,6 +451,7 @@ pub(crate) unsafe fn deserialize(
     let model = fmu.model();
     let restored = FmuState::deserialize(
         slice(bytes, size, "serializedState")?,
+        fmu.identity(),
         model.nq(),
         model.fingers().len(),
     )?;

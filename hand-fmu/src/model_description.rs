@@ -74,12 +74,7 @@ pub fn fmi3_token(package: &Package) -> String {
 /// complement, prime 0x100000001b3). It identifies the text; it is not
 /// cryptographic.
 pub fn guid(text: &str) -> String {
-    let fnv = |basis: u64| {
-        text.bytes().fold(basis, |h, b| {
-            (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
-        })
-    };
-    let (a, b) = (fnv(0xcbf2_9ce4_8422_2325), fnv(!0xcbf2_9ce4_8422_2325));
+    let (a, b) = (fnv1a(text, FNV_BASIS), fnv1a(text, !FNV_BASIS));
     format!(
         "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
         a >> 32,
@@ -88,6 +83,17 @@ pub fn guid(text: &str) -> String {
         b >> 48,
         b & 0xffff_ffff_ffff
     )
+}
+
+/// FNV-1a's 64-bit offset basis.
+pub(crate) const FNV_BASIS: u64 = 0xcbf2_9ce4_8422_2325;
+
+/// The 64-bit FNV-1a hash of `text` from offset basis `basis`:
+/// h ← (h ⊕ byte) · 0x100000001b3 over the bytes.
+pub(crate) fn fnv1a(text: &str, basis: u64) -> u64 {
+    text.bytes().fold(basis, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
 }
 
 /// The text of the `description` attribute.

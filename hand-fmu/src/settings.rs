@@ -24,12 +24,12 @@ pub enum Controller {
     /// 0), q̈_ref (rad/s², start 0) and the fingertip force set-points
     /// F_d,f (N); the applied torque is
     /// τ = M(q) (q̈_ref + k_p (q_ref − q) + k_d (q̇_ref − q̇)) + C(q, q̇) q̇ + G(q)
-    ///     + Σ_f J_fᵀ F_d,f,
-    /// evaluated by RNEA at q̈_des = q̈_ref + k_p e + k_d ė every internal
-    /// sub-step (k_p in 1/s², k_d in 1/s). Without passive joint torques,
+    ///     + Sᵀ (b θ̇ + τ_f sgn θ̇) + Σ_f J_fᵀ F_d,f,
+    /// hand-control's `ComputedTorque`: RNEA at q̈_des = q̈_ref + k_p e + k_d ė
+    /// (armature included) with the model's joint damping b and friction τ_f
+    /// cancelled, every internal sub-step (k_p in 1/s², k_d in 1/s). Without
     /// external forces and joint stops the error e = q_ref − q then obeys
     /// ë + k_d ė + k_p e = 0 (up to the sub-step's zero-order hold).
-    /// Passive damping and friction are not compensated.
     ComputedTorque,
 }
 
@@ -201,6 +201,14 @@ impl Package {
             "settings": serde_json::to_value(&self.settings).map_err(json_error)?,
         });
         serde_json::to_string(&value).map_err(json_error)
+    }
+
+    /// The package's identity: the FNV-1a hash of [`Package::to_json`]
+    /// (model and settings), the same for its FMI 2 and FMI 3 builds. A
+    /// saved FMU state carries it, so that another FMU refuses the state.
+    pub fn identity(&self) -> Result<u64> {
+        use crate::model_description::{fnv1a, FNV_BASIS};
+        Ok(fnv1a(&self.to_json()?, FNV_BASIS))
     }
 
     /// A package read back from [`Package::to_json`]'s text, the model

@@ -6,6 +6,7 @@ use hand_dynamics::{kinetic_energy, DynamicsData, Integrator, IntegratorKind};
 use hand_kinematics::Model;
 
 use crate::engine::actuation::Actuation;
+use crate::engine::state::another_fmu;
 use crate::engine::{Causality, FmuState, Mode, Quantity, Variability, VariableTable};
 use crate::error::{invalid, FmuError, Result};
 use crate::settings::{Controller, Package};
@@ -82,7 +83,7 @@ impl Instance {
         let table = VariableTable::new(&package.model, &package.settings);
         let model = package.model.clone();
         let n = model.nq();
-        let state = Self::start_state(&package);
+        let state = Self::start_state(&package, package.identity()?);
         Ok(Self {
             table,
             data: DynamicsData::new(&model),
@@ -107,8 +108,9 @@ impl Instance {
 
     /// The state right after instantiation: t = 0, q = q₀ =
     /// [`crate::engine::start_posture`] (inside the joint limits, away from
-    /// the stops), q̇ = 0, inputs and parameters at their start values.
-    fn start_state(package: &Package) -> FmuState {
+    /// the stops), q̇ = 0, inputs and parameters at their start values,
+    /// saved by the FMU of identity `fmu`.
+    fn start_state(package: &Package, fmu: u64) -> FmuState {
         let model = &package.model;
         let neutral = crate::engine::start_posture(model);
         let inputs = match package.settings.controller {
@@ -117,6 +119,7 @@ impl Instance {
         };
         let forces = vec![0.0; 3 * model.fingers().len()];
         FmuState {
+            fmu,
             mode: Mode::Instantiated,
             time: 0.0,
             stop_time: None,
@@ -153,6 +156,12 @@ impl Instance {
     /// The model being integrated (parameters applied).
     pub fn model(&self) -> &Model {
         &self.model
+    }
+
+    /// The identity of this FMU's package ([`Package::identity`]), which its
+    /// saved states carry.
+    pub fn identity(&self) -> u64 {
+        self.state.fmu
     }
 
     /// The state-machine mode.
@@ -276,7 +285,7 @@ impl Instance {
     /// FMI Reset (any mode): back to [`Mode::Instantiated`] with the start
     /// values, the packaged model restored.
     pub fn reset(&mut self) {
-        self.state = Self::start_state(&self.package);
+        self.state = Self::start_state(&self.package, self.state.fmu);
         if self.model != self.package.model {
             self.model = self.package.model.clone();
         }
@@ -559,6 +568,7 @@ impl Instance {
     pub fn save_state_into(&self, target: &mut FmuState) {
         let s = &self.state;
         // Field by field: a derived clone_from would reallocate the vectors.
+        target.fmu = s.fmu;
         target.mode = s.mode;
         target.time = s.time;
         target.stop_time = s.stop_time;
@@ -578,7 +588,8 @@ impl Instance {
     }
 
     /// Restores a saved state, mode included (FMI SetFMUstate); allowed in
-    /// every mode. Errors for a state of another model size or with values
+    /// every mode. Errors for a state another FMU saved (another model or
+    /// settings), of another model size or with values
     /// no `SetReal` could have produced (non-finite time or state, step ≤ 0,
     /// negative gains or damping).
     pub fn restore_state(&mut self, saved: &FmuState) -> Result<()> {
@@ -587,6 +598,9 @@ impl Instance {
     }
 
     fn restore_checked(&mut self, saved: &FmuState) -> Result<()> {
+        if saved.fmu != self.state.fmu {
+            return Err(another_fmu("FMU state", saved.fmu, self.state.fmu));
+        }
         let n = self.model.nq();
         let nf = self.model.fingers().len();
         let lengths = [

@@ -7,6 +7,8 @@ use crate::error::{invalid, Result};
 /// parameters. Restoring one reproduces the instance bit for bit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FmuState {
+    /// The identity of the FMU that saved it ([`crate::Package::identity`]).
+    pub fmu: u64,
     /// State-machine mode.
     pub mode: Mode,
     /// Current time (s).
@@ -43,10 +45,11 @@ pub struct FmuState {
 }
 
 /// Leading bytes of a serialized state.
-const MAGIC: &[u8; 8] = b"DXHFMUS2";
+const MAGIC: &[u8; 8] = b"DXHFMUS3";
 
 impl FmuState {
-    /// Bytes: magic, nq and the finger count nf (u32 LE each), mode (u8),
+    /// Bytes: magic, the FMU's identity (u64 LE), nq and the finger count
+    /// nf (u32 LE each), mode (u8),
     /// stop-time flag (u8), then the f64 LE values time, stop, gravity_z,
     /// kp, kd, step, q, q̇, inputs, q̇_ref, q̈_ref, damping, q0 (nq each),
     /// F_ext, F_d (3 nf each).
@@ -55,6 +58,7 @@ impl FmuState {
         let fingers = self.f_ext.len() / 3;
         let mut out = Vec::with_capacity(Self::serialized_len(n, fingers));
         out.extend_from_slice(MAGIC);
+        out.extend_from_slice(&self.fmu.to_le_bytes());
         out.extend_from_slice(&(n as u32).to_le_bytes());
         out.extend_from_slice(&(fingers as u32).to_le_bytes());
         out.push(self.mode.to_byte());
@@ -87,7 +91,7 @@ impl FmuState {
     /// Length of [`FmuState::serialize`]'s output for nq coordinates and
     /// nf fingers.
     pub fn serialized_len(nq: usize, fingers: usize) -> usize {
-        MAGIC.len() + 8 + 2 + 8 * (6 + 7 * nq + 6 * fingers)
+        MAGIC.len() + 8 + 8 + 2 + 8 * (6 + 7 * nq + 6 * fingers)
     }
 
     /// The serialized length of this state.
@@ -96,20 +100,27 @@ impl FmuState {
     }
 
     /// The state of [`FmuState::serialize`]'s bytes; errors for a wrong
-    /// magic, length, coordinate count (`nq` expected), finger count
+    /// magic, a state saved by another FMU (identity other than `fmu`),
+    /// a wrong length, coordinate count (`nq` expected), finger count
     /// (`fingers` expected) or mode byte.
-    pub fn deserialize(bytes: &[u8], nq: usize, fingers: usize) -> Result<Self> {
+    pub fn deserialize(bytes: &[u8], fmu: u64, nq: usize, fingers: usize) -> Result<Self> {
         let what = "serialized FMU state";
-        let header = MAGIC.len() + 10;
+        let header = MAGIC.len() + 18;
         if bytes.len() < header || &bytes[..MAGIC.len()] != MAGIC {
             return Err(invalid(what, "not a dexhand FMU state (bad magic)"));
+        }
+        let mut id = [0u8; 8];
+        id.copy_from_slice(&bytes[8..16]);
+        let saved_by = u64::from_le_bytes(id);
+        if saved_by != fmu {
+            return Err(another_fmu(what, saved_by, fmu));
         }
         let count = |at: usize| {
             let mut b = [0u8; 4];
             b.copy_from_slice(&bytes[at..at + 4]);
             u32::from_le_bytes(b) as usize
         };
-        let (n, nf) = (count(8), count(12));
+        let (n, nf) = (count(16), count(20));
         if n != nq || nf != fingers {
             return Err(invalid(
                 what,
@@ -128,9 +139,9 @@ impl FmuState {
                 ),
             ));
         }
-        let mode = Mode::from_byte(bytes[16])
-            .ok_or_else(|| invalid(what, format!("unknown mode byte {}", bytes[16])))?;
-        let has_stop = bytes[17] != 0;
+        let mode = Mode::from_byte(bytes[24])
+            .ok_or_else(|| invalid(what, format!("unknown mode byte {}", bytes[24])))?;
+        let has_stop = bytes[25] != 0;
         let mut values = bytes[header..].chunks_exact(8).map(|c| {
             let mut b = [0u8; 8];
             b.copy_from_slice(c);
@@ -154,6 +165,7 @@ impl FmuState {
         let f_ext = vector(3 * nf);
         let f_ref = vector(3 * nf);
         Ok(Self {
+            fmu,
             mode,
             time,
             stop_time: has_stop.then_some(stop),
@@ -172,4 +184,15 @@ impl FmuState {
             step,
         })
     }
+}
+
+/// The error for a state that FMU `saved_by` saved, given to FMU `this`.
+pub(crate) fn another_fmu(what: &str, saved_by: u64, this: u64) -> crate::FmuError {
+    invalid(
+        what,
+        format!(
+            "saved by another FMU (identity {saved_by:016x}; this FMU's model and settings \
+             are {this:016x}): a state restores only into the FMU that saved it"
+        ),
+    )
 }

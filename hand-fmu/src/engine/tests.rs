@@ -379,13 +379,14 @@ fn saved_states_restore_bit_for_bit_and_serialize_round_trip() {
         fmu.do_step(k as f64 * 1e-3, 1e-3).unwrap();
     }
     let saved = fmu.save_state();
+    let id = fmu.identity();
     let bytes = saved.serialize();
     assert_eq!(bytes.len(), FmuState::serialized_len(4, 1));
-    assert_eq!(FmuState::deserialize(&bytes, 4, 1).unwrap(), saved);
-    assert!(FmuState::deserialize(&bytes, 3, 1).is_err());
-    assert!(FmuState::deserialize(&bytes, 4, 2).is_err());
+    assert_eq!(FmuState::deserialize(&bytes, id, 4, 1).unwrap(), saved);
+    assert!(FmuState::deserialize(&bytes, id, 3, 1).is_err());
+    assert!(FmuState::deserialize(&bytes, id, 4, 2).is_err());
     assert_eq!((saved.f_ext[0], saved.f_ref[2]), (0.05, -0.02));
-    assert!(FmuState::deserialize(&bytes[1..], 4, 1).is_err());
+    assert!(FmuState::deserialize(&bytes[1..], id, 4, 1).is_err());
     let run = |fmu: &mut Instance| {
         for k in 5..15 {
             fmu.do_step(k as f64 * 1e-3, 1e-3).unwrap();
@@ -394,7 +395,7 @@ fn saved_states_restore_bit_for_bit_and_serialize_round_trip() {
     };
     let first = run(&mut fmu);
     fmu.terminate().unwrap();
-    let restored = FmuState::deserialize(&bytes, 4, 1).unwrap();
+    let restored = FmuState::deserialize(&bytes, id, 4, 1).unwrap();
     fmu.restore_state(&restored).unwrap();
     assert_eq!(fmu.mode(), Mode::StepMode);
     assert_eq!(fmu.time(), saved.time);
@@ -409,7 +410,7 @@ fn saved_states_restore_bit_for_bit_and_serialize_round_trip() {
     let corrupt_bytes = corrupt.serialize();
     let mut fresh = started(Controller::Pd);
     let before = fresh.save_state();
-    let decoded = FmuState::deserialize(&corrupt_bytes, 4, 1).unwrap();
+    let decoded = FmuState::deserialize(&corrupt_bytes, id, 4, 1).unwrap();
     assert!(fresh.restore_state(&decoded).is_err());
     assert_eq!(fresh.save_state().q, before.q);
     // A state of another model is refused.
@@ -417,6 +418,36 @@ fn saved_states_restore_bit_for_bit_and_serialize_round_trip() {
         Instance::new(Package::new(builtin::seed_hand().unwrap(), Settings::default()).unwrap())
             .unwrap();
     assert!(hand.restore_state(&saved).is_err());
+}
+
+/// The seed finger's PD and computed-torque FMUs have states of the same
+/// sizes; one refuses the other's, saved or serialized, naming why, and
+/// another instance of the same package takes it.
+#[test]
+fn a_state_saved_by_another_fmu_of_the_same_sizes_is_refused() {
+    let pd = started(Controller::Pd);
+    let mut ct = started(Controller::ComputedTorque);
+    assert_ne!(pd.identity(), ct.identity());
+    let saved = pd.save_state();
+    let before = ct.save_state();
+    let error = ct.restore_state(&saved).unwrap_err().to_string();
+    assert!(error.contains("another FMU"), "{error}");
+    // An error status leaves the instance in the error state, its values kept.
+    assert_eq!(ct.mode(), Mode::Error);
+    assert_eq!(
+        (ct.save_state().q, ct.save_state().kp),
+        (before.q, before.kp)
+    );
+    let bytes = saved.serialize();
+    let error = FmuState::deserialize(&bytes, ct.identity(), 4, 1)
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("saved by another FMU"), "{error}");
+    let mut twin = started(Controller::Pd);
+    assert_eq!(twin.identity(), pd.identity());
+    let decoded = FmuState::deserialize(&bytes, twin.identity(), 4, 1).unwrap();
+    twin.restore_state(&decoded).unwrap();
+    assert_eq!(twin.save_state(), pd.save_state());
 }
 
 #[test]
