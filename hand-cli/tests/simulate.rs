@@ -433,3 +433,107 @@ fn every_hand_simulates_one_second_at_one_millisecond_passive_and_under_pd() {
         }
     }
 }
+
+/// Paper 001's accuracy claim (simulated against theoretical fingertip
+/// positions, RMSE below 1 mm): the seed hand tracking a 0.5 s
+/// minimum-jerk path under computed torque and under PD + gravity. The
+/// printed RMSE is recomputed here from the JSON trajectory, the closed
+/// form q_d(t) = q₀ + (q₁ − q₀)(10s³ − 15s⁴ + 6s⁵), s = min(t/T, 1), and
+/// hand-kinematics' forward kinematics.
+#[test]
+fn min_jerk_tracking_reports_each_fingertips_rmse_below_a_millimetre() {
+    let dir = scratch("min_jerk");
+    let model = builtin::seed_hand().unwrap();
+    let n = model.nq();
+    let target = vec![0.3; n];
+    let target_text = vec!["0.3"; n].join(",");
+    let rmse = |controller: &str| -> (Vec<f64>, Vec<f64>) {
+        let json = dir.join(format!("{controller}.json"));
+        let out = ok(&[
+            "simulate",
+            "seed_hand",
+            "--controller",
+            controller,
+            "--target",
+            &target_text,
+            "--min-jerk",
+            "0.5",
+            "--duration",
+            "0.8",
+            "--gravity-compensation",
+            "--kp",
+            "0.5",
+            "--kd",
+            "0.01",
+            "--json",
+            json.to_str().unwrap(),
+        ]);
+        let printed: Vec<f64> = out
+            .split("minimum-jerk reference:")
+            .nth(1)
+            .expect("the RMSE lines")
+            .lines()
+            .filter_map(|l| l.trim().strip_suffix(" mm"))
+            .map(|l| l.split_whitespace().last().unwrap().parse().unwrap())
+            .collect();
+        let run: Trajectory =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        let start = run.q[0].clone();
+        let mut sums = vec![0.0; model.fingers().len()];
+        let (mut sim, mut des) = (
+            hand_kinematics::Data::new(&model),
+            hand_kinematics::Data::new(&model),
+        );
+        for (t, q) in run.time.iter().zip(&run.q) {
+            let s = (t / 0.5).min(1.0);
+            let shape = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+            let q_d: Vec<f64> = (0..n)
+                .map(|i| start[i] + (target[i] - start[i]) * shape)
+                .collect();
+            hand_kinematics::forward_kinematics(&model, &mut sim, q).unwrap();
+            hand_kinematics::forward_kinematics(&model, &mut des, &q_d).unwrap();
+            for (sum, finger) in sums.iter_mut().zip(model.fingers()) {
+                let f = finger.tip_frame;
+                *sum += (sim.frame_poses[f].translation.vector
+                    - des.frame_poses[f].translation.vector)
+                    .norm_squared();
+            }
+        }
+        let expected = sums
+            .iter()
+            .map(|s| 1e3 * (s / run.time.len() as f64).sqrt())
+            .collect();
+        (printed, expected)
+    };
+    let (computed_torque, ct_expected) = rmse("computed-torque");
+    let (pd, pd_expected) = rmse("pd");
+    eprintln!("RMSE (mm): computed torque {computed_torque:?}, PD + G {pd:?}");
+    for (printed, expected) in [(&computed_torque, &ct_expected), (&pd, &pd_expected)] {
+        assert_eq!(printed.len(), model.fingers().len());
+        for (p, e) in printed.iter().zip(expected.iter()) {
+            assert!(
+                (p - e).abs() < 1e-6 + 1e-6 * e,
+                "printed {p} mm, recomputed {e} mm"
+            );
+        }
+    }
+    for (ct, pd) in computed_torque.iter().zip(&pd) {
+        assert!(*ct < 1.0 && *pd < 1.0, "{ct} mm, {pd} mm");
+        assert!(ct < pd, "computed torque {ct} mm, PD {pd} mm");
+    }
+    fails(
+        &["simulate", "seed_hand", "--min-jerk", "0.5"],
+        &["--min-jerk", "--target"],
+    );
+    fails(
+        &[
+            "simulate",
+            "seed_hand",
+            "--target",
+            &target_text,
+            "--min-jerk",
+            "0",
+        ],
+        &["--min-jerk"],
+    );
+}

@@ -18,6 +18,7 @@ pub mod integrator_choice;
 pub mod simulate;
 #[cfg(feature = "plot")]
 pub mod simulate_plot;
+pub mod tip_accuracy;
 pub mod view;
 pub mod view_grasp;
 pub mod workspace;

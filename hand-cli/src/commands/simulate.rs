@@ -21,6 +21,7 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
+use hand_control::trajectory::JointTrajectory;
 use hand_control::{
     CartesianImpedance, CartesianImpedanceConfig, ComputedTorque, ControlError, Controller,
     OperationalSpaceConfig, OperationalSpaceControl, Pid, PidConfig, Reference, State,
@@ -29,6 +30,7 @@ use hand_dynamics::{DynamicsData, Simulator, Trajectory};
 use hand_kinematics::{JointKind, Model};
 
 use crate::commands::integrator_choice::{check_explicit_step, IntegratorChoice, StepCheck};
+use crate::commands::tip_accuracy::fingertip_rmse;
 use crate::commands::{parse_list, write_text};
 use crate::error::{CliError, CliResult};
 
@@ -75,6 +77,12 @@ pub struct SimulateArgs {
     /// PD target posture q_ref, comma-separated (rad or m, nq values).
     #[arg(long, allow_hyphen_values = true)]
     pub target: Option<String>,
+    /// Track a rest-to-rest minimum-jerk path from the initial posture to
+    /// --target over this time (s) instead of a step to it; the summary
+    /// then gives each fingertip's RMSE against the forward kinematics of
+    /// the path (paper 001's accuracy figure).
+    #[arg(long, allow_hyphen_values = true)]
+    pub min_jerk: Option<f64>,
     /// Proportional gain K_p of the PD law (N·m/rad). An explicit step with
     /// the torque held over it is stable below h* ≈ min(2 λ_min(M) / K_d,
     /// 2 K_d / K_p) (`hand_dynamics::stable_step` computes it with gravity):
@@ -135,6 +143,8 @@ pub struct SimulateArgs {
 struct Control {
     constant: Vec<f64>,
     law: Option<(Box<dyn Controller>, Reference)>,
+    /// The minimum-jerk path the reference follows (`--min-jerk`).
+    path: Option<JointTrajectory>,
     data: DynamicsData,
 }
 
@@ -148,6 +158,11 @@ impl Control {
         tau: &mut [f64],
     ) -> Result<(), ControlError> {
         if let Some((law, reference)) = &mut self.law {
+            if let Some(path) = &self.path {
+                let r = &mut *reference;
+                path.trajectory()
+                    .sample(t, &mut r.q, &mut r.qd, &mut r.qdd)?;
+            }
             law.torque(model, &mut self.data, &State::new(t, q, qd), reference, tau)?;
         }
         for (t, c) in tau.iter_mut().zip(&self.constant) {
@@ -300,11 +315,6 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> CliResult<()> {
         }
         None => None,
     };
-    let mut controller = Control {
-        constant,
-        law,
-        data: DynamicsData::new(&model),
-    };
     let mut sim = Simulator::new(model.clone(), args.integrator.into(), args.dt)
         .map_err(|e| CliError::dynamics("--dt", e))?;
     if let Some(text) = &args.q0 {
@@ -312,6 +322,29 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> CliResult<()> {
         sim.set_state(&q0, &vec![0.0; model.nq()])
             .map_err(|e| CliError::dynamics("--q0", e))?;
     }
+    let path = match (args.min_jerk, &args.target) {
+        (None, _) => None,
+        (Some(_), None) => {
+            return Err(CliError::argument(
+                "--min-jerk",
+                "needs --target, the end of the path",
+            ))
+        }
+        (Some(duration), Some(text)) => {
+            check_number("--min-jerk", duration, true)?;
+            let target = parse_posture(&model, "--target", text)?;
+            Some(
+                JointTrajectory::rest_to_rest(&model, sim.q(), &target, 0.0, duration)
+                    .map_err(|e| CliError::control("--min-jerk", e))?,
+            )
+        }
+    };
+    let mut controller = Control {
+        constant,
+        law,
+        path,
+        data: DynamicsData::new(&model),
+    };
     let (kp, kd) = feedback_gains(args);
     if args.integrator == IntegratorChoice::Implicit {
         let n = model.nq();
@@ -354,7 +387,18 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> CliResult<()> {
             &trajectory
         )?;
     }
-    print_summary(&model, &sim, &trajectory, out)
+    print_summary(&model, &sim, &trajectory, out)?;
+    if let Some(path) = &controller.path {
+        let rmse = fingertip_rmse(&model, &trajectory, path)?;
+        writeln!(
+            out,
+            "fingertip RMSE against the forward kinematics of the minimum-jerk reference:"
+        )?;
+        for (finger, e) in model.fingers().iter().zip(rmse) {
+            writeln!(out, "  {:<16} {:.6} mm", finger.name, 1e3 * e)?;
+        }
+    }
+    Ok(())
 }
 
 /// The PD gains (K_p, K_d) the integrator may treat as its linear
