@@ -86,13 +86,10 @@ fn grasp_plan_errors_name_the_item() {
 
 #[test]
 fn a_planned_start_holds_the_card_that_the_default_start_does_not() {
-    let allegro = dexhand_tests::shared_path("models/allegro_hand/allegro_hand_right.urdf")
-        .unwrap_or_else(|e| panic!("{e}"));
-    let allegro = allegro.to_str().unwrap();
     let held = |plan: bool| {
         let mut args = vec![
             "grasp",
-            allegro,
+            "seed_hand",
             "--object",
             "card",
             "--duration",
