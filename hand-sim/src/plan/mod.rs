@@ -5,8 +5,8 @@
 //! [`plan_grasps`] proposes candidates ([`candidates`]: power and
 //! precision pre-shapes × approach directions × palm rolls × places along
 //! the palm), puts the palm at its stand-off from the object with the hand
-//! open (raised along the approach until no link overlaps the object),
-//! closes the pre-shape's fingers onto the object surface ([`closing`]:
+//! open (raised along the approach until no link overlaps the object; a
+//! power pre-shape then advances until the hand touches it), closes the pre-shape's fingers onto the object surface ([`closing`]:
 //! GraspIt's auto-grasp with conservative advancement on parry distances,
 //! so no link ever overlaps the object), collects the contacts (every hand
 //! shape, palm included, within [`PlanOptions::contact_distance`] of an
