@@ -1,5 +1,6 @@
 """dexhand.fmu.build: the FMU written from Python is the CLI's (`dexhand fmu
-build`, same options) byte for byte, passes the shared FMU checker, and
+build`, same options) byte for byte, passes the project's FMU checker
+(scripts/fmu/check_fmu.py), and
 simulated in fmpy it follows dexhand.simulate with the same PD gains."""
 
 import os
@@ -14,7 +15,7 @@ import pytest
 
 import dexhand
 
-from conftest import shared_dir, urdf_path
+from conftest import REPO, urdf_path
 from test_against_cli import cli
 
 fmpy = pytest.importorskip("fmpy")
@@ -81,7 +82,7 @@ def test_an_explicit_step_above_the_stable_step_is_split_with_a_warning(tmp_path
 
 
 @pytest.mark.parametrize("fmi_version", [2, 3])
-def test_the_fmu_passes_the_shared_checker(fmi_version, tmp_path, monkeypatch):
+def test_the_fmu_passes_the_fmu_checker(fmi_version, tmp_path, monkeypatch):
     """With the default library (no library=, no $DEXHAND_FMU_LIBRARY): the
     libhand_fmu.so cargo built with the package, as after a plain `pip
     install ./python`."""
@@ -94,7 +95,7 @@ def test_the_fmu_passes_the_shared_checker(fmi_version, tmp_path, monkeypatch):
         platform = "linux64" if fmi_version == 2 else "x86_64-linux"
         binary = archive.read(f"binaries/{platform}/hand_fmu.so")
     assert binary[:4] == b"\x7fELF" and len(binary) > 100_000
-    checker = shared_dir() / "tools" / "check_fmu.py"
+    checker = REPO / "scripts" / "fmu" / "check_fmu.py"
     result = subprocess.run([sys.executable, str(checker), str(fmu), "--stop-time", "0.2",
                              "--step", "1e-3"], capture_output=True, text=True)
     last = result.stdout.strip().splitlines()[-1]
