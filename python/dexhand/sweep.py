@@ -16,13 +16,27 @@ processes made and closed by the call; a scheduler address (str, e.g.
 (a LocalCluster, a dask-jobqueue ``SLURMCluster``, …) or a Client. The
 results do not depend on it. Needs fmpy, pandas (and dask[distributed]
 with a scheduler, pyarrow for Parquet).
+
+Dask starts its worker processes by spawning a fresh interpreter that
+imports the calling script again, so a script that makes a LocalCluster
+(``scheduler=n``) must run its sweep under the guard::
+
+    if __name__ == "__main__":
+        frame = sweep.run("seed_finger_pd.fmu", runs, output="j2.q",
+                          reference="j2.q_ref", scheduler=2)
+
+Without it the workers re-run the sweep while they start and fail; ``run``
+then raises a ``RuntimeError`` saying so (instead of distributed's "Nanny
+failed to start").
 """
 
 from __future__ import annotations
 
 import itertools
 import math
+import os
 import shutil
+import sys
 import tempfile
 from typing import Any, Dict, List, Mapping, Optional, Sequence
 
@@ -234,19 +248,57 @@ def run(
     return frame
 
 
+def _missing_main_guard() -> RuntimeError:
+    """The error for a LocalCluster started from a script's top level."""
+    script = getattr(sys.modules.get("__main__"), "__file__", None) or "the script"
+    return RuntimeError(
+        f"sweep.run(scheduler=n) starts worker processes that import {script} again, and "
+        "its top level started the sweep again in them. Put the sweep under the guard\n\n"
+        '    if __name__ == "__main__":\n'
+        "        frame = sweep.run(...)\n\n"
+        "(see the dexhand.sweep module docstring), or pass scheduler=None to run serially."
+    )
+
+
+def _in_spawned_main() -> bool:
+    """True inside a worker process's import of the parent's script
+    (multiprocessing's spawn imports it as ``__mp_main__``)."""
+    main = sys.modules.get("__main__")
+    return getattr(main, "__name__", None) == "__mp_main__"
+
+
+def _local_cluster(workers: int):
+    """A LocalCluster of ``workers`` single-threaded processes; a start
+    that fails because the script has no ``__main__`` guard raises
+    :func:`_missing_main_guard`'s error."""
+    from dask.distributed import LocalCluster
+
+    if _in_spawned_main():
+        # A worker importing the unguarded script: stop here, the parent
+        # reports it.
+        raise _missing_main_guard()
+    try:
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                            dashboard_address=None)
+    except Exception as e:
+        script = getattr(sys.modules.get("__main__"), "__file__", None)
+        if "Nanny failed to start" in repr(e) and script and os.path.isfile(script):
+            raise _missing_main_guard() from e
+        raise
+
+
 def _run_distributed(fmu, chunks, arguments, scheduler):
     """The chunks on dask.distributed, results in chunk order. A cluster
     made here is closed on the way out, also when interrupted (its
     futures cancelled first), so no worker process outlives the call."""
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client
 
     own_cluster = None
     if isinstance(scheduler, Client):
         client, own_client = scheduler, False
     else:
         if isinstance(scheduler, int) and not isinstance(scheduler, bool):
-            own_cluster = LocalCluster(n_workers=scheduler, threads_per_worker=1,
-                                       processes=True, dashboard_address=None)
+            own_cluster = _local_cluster(scheduler)
             target = own_cluster
         else:
             target = scheduler

@@ -67,5 +67,7 @@ def main():
     print(f"{len(frame)} runs, {int(diverged.sum())} diverged; wrote {out}")
 
 
+# The guard is required: the LocalCluster's worker processes import this
+# script again, and must not start the sweep again (dexhand.sweep).
 if __name__ == "__main__":
     main()

@@ -143,3 +143,34 @@ def test_cancelling_a_distributed_sweep_leaves_no_process_behind(fmu, tmp_path):
     while time.time() < deadline and any(alive(p) for p in workers):
         time.sleep(0.5)
     assert not [p for p in workers if alive(p)], "orphan processes after cancelling"
+
+
+def test_a_script_without_the_main_guard_gets_one_clear_error(fmu, tmp_path):
+    """The README's sweep pasted into a script as is (no `if __name__ ==
+    "__main__":`): Dask's spawned workers import the script again, which
+    starts the sweep again in them; sweep.run says what to add instead of
+    distributed's "Nanny failed to start". The same lines under the guard
+    run (the control: only the guard differs)."""
+    body = textwrap.dedent(f"""
+        from dexhand import sweep
+        runs = sweep.grid(kp=[0.5, 5.0], kd=[0.01])
+        frame = sweep.run({fmu!r}, runs, output="j2.q", reference="j2.q_ref",
+                          stop_time=0.05, scheduler=2)
+        print("rows", len(frame))
+    """)
+    unguarded = tmp_path / "unguarded.py"
+    unguarded.write_text(body)
+    failed = subprocess.run([sys.executable, str(unguarded)], capture_output=True, text=True,
+                            timeout=300)
+    assert failed.returncode != 0
+    last = failed.stderr.strip().splitlines()
+    error = "\n".join(last[-8:])
+    assert f"RuntimeError: sweep.run(scheduler=n) starts worker processes that import {unguarded}" \
+        in failed.stderr, failed.stderr
+    assert 'if __name__ == "__main__":' in error, failed.stderr
+    guarded = tmp_path / "guarded.py"
+    guarded.write_text("from dexhand import sweep\n\nif __name__ == \"__main__\":\n"
+                       + textwrap.indent(body, "    "))
+    ran = subprocess.run([sys.executable, str(guarded)], capture_output=True, text=True,
+                         timeout=300)
+    assert ran.returncode == 0 and ran.stdout.split() == ["rows", "2"], ran.stderr
