@@ -1,6 +1,7 @@
 //! `dexhand fmu build`: the archive it writes holds the layout of its FMI
 //! version, the library it names, and the packaged model and settings;
-//! bad arguments and a missing library fail with errors naming them.
+//! bad arguments and a missing library fail with errors naming them; a
+//! copy of the binary alone packages the FMU runtime built into it.
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -302,21 +303,82 @@ fn the_implicit_step_is_the_default_and_an_explicit_one_is_kept_below_its_stable
     assert!((per - per.round()).abs() < 1e-9, "{per}");
 }
 
+/// The FMU runtime hand-cli's build script built and embedded:
+/// `<target>/fmu-runtime/<triple>/release/libhand_fmu.so`.
+fn embedded_runtime() -> PathBuf {
+    let exe = Path::new(env!("CARGO_BIN_EXE_dexhand"));
+    let target = exe.ancestors().nth(2).expect("<target>/<profile>/dexhand");
+    let found = std::fs::read_dir(target.join("fmu-runtime"))
+        .expect("the nested build's target directory")
+        .filter_map(|e| e.ok())
+        .map(|e| e.path().join("release").join("libhand_fmu.so"))
+        .find(|p| p.is_file());
+    found.expect("libhand_fmu.so under <target>/fmu-runtime/<triple>/release")
+}
+
 #[test]
-fn finds_the_library_built_beside_the_executable() {
-    library();
-    let out = scratch("default").join("f.fmu");
-    let output = dexhand(
-        &["fmu", "build", "seed_finger", "-o", out.to_str().unwrap()],
-        None,
-    );
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).unwrap()).unwrap();
-    assert!(!entry(&mut zip, "binaries/linux64/hand_fmu.so").is_empty());
+fn a_copy_of_the_binary_alone_writes_fmus_with_its_embedded_runtime() {
+    // dexhand copied into an empty directory, no $DEXHAND_FMU_LIBRARY: as
+    // after `cargo install --path hand-cli`.
+    let dir = scratch("alone");
+    let alone = dir.join("bin").join("dexhand");
+    std::fs::create_dir_all(alone.parent().unwrap()).unwrap();
+    std::fs::copy(env!("CARGO_BIN_EXE_dexhand"), &alone).unwrap();
+    let runtime = std::fs::read(embedded_runtime()).unwrap();
+    for (fmi, binaries, entry_point) in [
+        ("2", "binaries/linux64/hand_fmu.so", &b"fmi2DoStep\0"[..]),
+        ("3", "binaries/x86_64-linux/hand_fmu.so", &b"fmi3DoStep\0"[..]),
+    ] {
+        let out = dir.join(format!("f{fmi}.fmu"));
+        let output = Command::new(&alone)
+            .args(["fmu", "build", "seed_finger", "--fmi", fmi])
+            .arg("-o")
+            .arg(&out)
+            .current_dir(&dir)
+            .env_remove("DEXHAND_FMU_LIBRARY")
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&output.stdout);
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        assert!(stdout.contains("library built into dexhand"), "{stdout}");
+        let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).unwrap()).unwrap();
+        let packaged = entry(&mut zip, binaries);
+        assert_eq!(packaged[..4], b"\x7fELF"[..]);
+        assert!(packaged == runtime, "{binaries} is not the embedded runtime");
+        assert!(
+            packaged.windows(entry_point.len()).any(|w| w == entry_point),
+            "{binaries} does not name its entry point"
+        );
+    }
+    // --library and $DEXHAND_FMU_LIBRARY still choose another file (here
+    // the runtime with one byte more, packaged as it is).
+    let lib = dir.join("other_runtime.so");
+    let chosen = [&runtime[..], b"\0"].concat();
+    std::fs::write(&lib, &chosen).unwrap();
+    for via_flag in [true, false] {
+        let out = dir.join(format!("chosen_{via_flag}.fmu"));
+        let mut cmd = Command::new(&alone);
+        cmd.args(["fmu", "build", "seed_finger", "-o"]).arg(&out);
+        if via_flag {
+            cmd.arg("--library")
+                .arg(&lib)
+                .env("DEXHAND_FMU_LIBRARY", dir.join("not_this.so"));
+        } else {
+            cmd.env("DEXHAND_FMU_LIBRARY", &lib);
+        }
+        let output = cmd.output().unwrap();
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).unwrap()).unwrap();
+        assert!(entry(&mut zip, "binaries/linux64/hand_fmu.so") == chosen);
+    }
 }
 
 #[test]
@@ -373,18 +435,11 @@ fn bad_arguments_and_missing_library_fail_naming_them() {
         &dexhand(&["fmu", "build", "seed_finger", "-o", out], Some(&bogus)),
         &["no_lib.so", "DEXHAND_FMU_LIBRARY"],
     );
-    // A copy of the executable with no library beside it.
-    let alone = dir.join("bin").join("dexhand");
-    std::fs::create_dir_all(alone.parent().unwrap()).unwrap();
-    std::fs::copy(env!("CARGO_BIN_EXE_dexhand"), &alone).unwrap();
-    let output = Command::new(&alone)
-        .args(["fmu", "build", "seed_finger", "-o", out])
-        .env_remove("DEXHAND_FMU_LIBRARY")
-        .output()
-        .unwrap();
-    let looked = dir.join("bin").join("libhand_fmu.so");
     fails(
-        &output,
-        &["cargo build", "hand-fmu", looked.to_str().unwrap()],
+        &dexhand(
+            &["fmu", "build", "seed_finger", "--library", "no_lib.so", "-o", out],
+            None,
+        ),
+        &["no_lib.so", "--library"],
     );
 }

@@ -458,3 +458,48 @@ fn a_bad_grasp_file_fails_naming_the_item() {
         &["record_every"],
     );
 }
+
+#[test]
+fn a_copy_of_the_binary_alone_inlines_the_pinned_three_js() {
+    // dexhand copied into an empty directory, its temp folder empty too and
+    // no node_modules anywhere it could look (as after `cargo install`):
+    // `--inline-js` takes the three.js files built into it.
+    use base64::Engine;
+    let dir = scratch("alone_inline_js");
+    let alone = dir.join("dexhand");
+    std::fs::copy(env!("CARGO_BIN_EXE_dexhand"), &alone).unwrap();
+    let temp = dir.join("tmp");
+    std::fs::create_dir_all(&temp).unwrap();
+    let output = std::process::Command::new(&alone)
+        .args(["view", "seed_finger", "--inline-js", "-o", "page.html"])
+        .current_dir(&dir)
+        .env("TMPDIR", &temp)
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let page = std::fs::read_to_string(dir.join("page.html")).unwrap();
+    let start = page.find(r#"<script type="importmap">"#).unwrap() + 25;
+    let end = start + page[start..].find("</script>").unwrap();
+    let map: Value = serde_json::from_str(&page[start..end]).unwrap();
+    assert!(map.get("integrity").is_none(), "no CDN import: {map}");
+    for file in hand_view::three_js::THREE_FILES {
+        let url = map["imports"][file.specifier].as_str().unwrap();
+        let encoded = url
+            .strip_prefix("data:text/javascript;base64,")
+            .unwrap_or_else(|| panic!("{} is not inlined: {url:.80}", file.specifier));
+        let bytes = base64::engine::general_purpose::STANDARD
+            .decode(encoded)
+            .unwrap();
+        // The pinned subresource-integrity hash of three.js 0.170.0.
+        assert_eq!(
+            hand_view::three_js::integrity_of(&bytes),
+            file.integrity,
+            "{}",
+            file.path
+        );
+    }
+}

@@ -1,16 +1,18 @@
 #!/usr/bin/env bash
 # Builds the seed_finger and seed_hand FMUs (controller none, pd and
 # computed-torque, FMI 2.0 and 3.0, the default implicit integrator; RK4 for
-# the seed_hand FMI 2.0 ones too, and semi-implicit Euler with PD), runs the shared FMU checker
-# (../shared/tools/check_fmu.py: layout, fmpy validate, exported symbols,
-# isolated fmpy simulation) on each, compares fmpy's trajectory of each FMU
+# the seed_hand FMI 2.0 ones too, and semi-implicit Euler with PD), runs the
+# project's FMU checker (scripts/fmu/check_fmu.py: archive layout, fmpy's
+# schema validation, exported symbols, an fmpy run with every output finite) on each, compares fmpy's trajectory of each FMU
 # (external fingertip forces and force set-points included, see
 # dexhand-fmu-reference) with the Rust Simulator to 1e-9, and co-simulates two
 # FMUs (a Python PD around the torque-input finger vs the finger with PD inside).
-# Then the public hands (Allegro and LEAP from ../shared/models, and the stiff
+# Then the public hands (Allegro and LEAP from the shared data folder, and the stiff
 # light hand of hand-kinematics/models/: light distal links with URDF damping): FMI 2.0 and
 # 3.0 FMUs with controller none and pd, each simulated 1 s at 1 ms by
-# check_fmu.py (every recorded value finite).
+# check_fmu.py (every recorded value finite). Last, a copy of the dexhand
+# binary alone in an empty directory (as `cargo install` leaves it, no
+# $DEXHAND_FMU_LIBRARY) writes an FMU from its built-in runtime, checked too.
 # fmpy is installed into a virtualenv under target/ on first use.
 # Exit 0 only when every check printed SUMMARY: PASS and every comparison PASS.
 set -euo pipefail
@@ -19,7 +21,7 @@ repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 target=${CARGO_TARGET_DIR:-$repo/target}
 
 shared=$("$repo/scripts/shared_dir.sh")
-checker=$shared/tools/check_fmu.py
+checker=$repo/scripts/fmu/check_fmu.py
 
 py=$("$repo/scripts/fmu/venv.sh" "fmpy=fmpy==0.3.32")
 
@@ -29,7 +31,7 @@ out=$target/fmu
 mkdir -p "$out"
 
 failed=0
-# check NAME FMU [check_fmu.py options]: the shared checker, its last line shown.
+# check NAME FMU [check_fmu.py options]: the checker, its last line shown.
 check() {
     local name=$1 fmu=$2
     shift 2
@@ -89,6 +91,15 @@ for controller in none pd; do
 done
 "$py" "$repo/scripts/fmu/cosim_two_fmus.py" "$out/cosim_seed_finger_none.fmu" \
     "$out/cosim_seed_finger_pd.fmu" 1e-12 || failed=1
+
+# The binary alone: its built-in FMU runtime, nothing beside it.
+alone=$(mktemp -d)
+cp "$bin/dexhand" "$alone/dexhand"
+(cd "$alone" && env -u DEXHAND_FMU_LIBRARY ./dexhand fmu build seed_finger --fmi 2 \
+    --controller pd -o alone.fmu >alone.txt) || failed=1
+grep -q "library built into dexhand" "$alone/alone.txt" || failed=1
+check dexhand_alone_seed_finger_pd "$alone/alone.fmu"
+rm -rf "$alone"
 
 if [ "$failed" -ne 0 ]; then
     echo "check_fmus.sh: FAIL" >&2

@@ -336,6 +336,7 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
             kp: None,
             kd: None,
             stop_time: None,
+            library: None,
             out: args.out_dir.join(format!("{name}_pd.fmu")),
         };
         run_build(&fmu, out)?;

@@ -8,6 +8,12 @@
 //! against [`hand_dynamics::stable_step`] at the FMU's start posture (with
 //! the PD gains for `pd`, passive otherwise) and divided down below it when
 //! it is above, which the command says.
+//!
+//! The FMU's shared library is the one given by `--library`, else the file
+//! `$DEXHAND_FMU_LIBRARY` names, else the FMU runtime built into `dexhand`
+//! (hand-cli's build script builds hand-fmu's `cdylib` from the same
+//! sources and embeds its bytes), so an installed `dexhand` needs nothing
+//! beside it.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -15,7 +21,7 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Subcommand, ValueEnum};
 use hand_dynamics::StepCheck;
 use hand_fmu::model_description::{fmi2_guid, fmi3_token};
-use hand_fmu::package::{build_fmu_with, locate_library, LIBRARY_FILE};
+use hand_fmu::package::{fmu_bytes, LIBRARY_ENV};
 use hand_fmu::{Controller, FmiVersion, Package, Settings, VariableTable};
 use hand_kinematics::Model;
 
@@ -84,6 +90,10 @@ pub struct FmuBuildArgs {
     /// Stop time (s) of the default experiment in modelDescription.xml; default 1.
     #[arg(long, allow_hyphen_values = true)]
     pub stop_time: Option<f64>,
+    /// The FMU runtime library to package instead of the one built into
+    /// dexhand (overrides $DEXHAND_FMU_LIBRARY too).
+    #[arg(long)]
+    pub library: Option<PathBuf>,
     /// Output .fmu file.
     #[arg(short, long)]
     pub out: PathBuf,
@@ -133,15 +143,43 @@ pub fn settings(args: &FmuBuildArgs) -> CliResult<Settings> {
     Ok(s)
 }
 
-/// The shared library to package ([`locate_library`]: `$DEXHAND_FMU_LIBRARY`,
-/// else the one cargo built with this binary); the error names the paths
-/// searched and says to run `cargo build --release -p hand-fmu`.
-pub fn library() -> CliResult<PathBuf> {
-    locate_library().map_err(|e| CliError::Read {
-        what: "FMU shared library".into(),
-        path: LIBRARY_FILE.into(),
-        source: e.into(),
-    })
+/// The FMU runtime built into this binary: hand-fmu's `cdylib`, built
+/// from the same sources by hand-cli's build script.
+pub const EMBEDDED_LIBRARY: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/hand_fmu.so"));
+
+/// The shared library an FMU packages and where it came from.
+pub struct Library {
+    /// The library's bytes.
+    pub bytes: std::borrow::Cow<'static, [u8]>,
+    /// `built into dexhand`, or the file read.
+    pub origin: String,
+}
+
+/// The library to package: the file `given` (`--library`), else the file
+/// `$DEXHAND_FMU_LIBRARY` names, else [`EMBEDDED_LIBRARY`]; a file that
+/// cannot be read is an error naming it and where its name came from.
+pub fn library(given: Option<&Path>) -> CliResult<Library> {
+    let named = match given {
+        Some(path) => Some((path.to_path_buf(), "--library")),
+        None => std::env::var_os(LIBRARY_ENV).map(|p| (PathBuf::from(p), LIBRARY_ENV)),
+    };
+    match named {
+        Some((path, from)) => {
+            let bytes = std::fs::read(&path).map_err(|e| CliError::Read {
+                what: format!("FMU shared library (from {from})"),
+                path: path.display().to_string(),
+                source: e.into(),
+            })?;
+            Ok(Library {
+                bytes: bytes.into(),
+                origin: path.display().to_string(),
+            })
+        }
+        None => Ok(Library {
+            bytes: EMBEDDED_LIBRARY.into(),
+            origin: "built into dexhand".into(),
+        }),
+    }
 }
 
 /// For an explicit scheme: the internal step divided by k = ⌈step / h*⌉
@@ -179,17 +217,16 @@ pub fn run_build(args: &FmuBuildArgs, out: &mut dyn Write) -> CliResult<()> {
     let mut settings = settings(args)?;
     let model = load_model_with(&args.model, &args.model_options)?;
     fit_explicit_step(&model, &mut settings, out)?;
-    let library = library()?;
+    let library = library(args.library.as_deref())?;
     let package =
         Package::new(model, settings).map_err(|e| CliError::argument("MODEL", e.to_string()))?;
-    build_fmu_with(
-        &package.model,
-        package.settings.clone(),
-        version,
-        &library,
-        &args.out,
-    )
-    .map_err(|e| write_error(&args.out, e))?;
+    let bytes =
+        fmu_bytes(&package, &library.bytes, version).map_err(|e| write_error(&args.out, e))?;
+    std::fs::write(&args.out, bytes).map_err(|e| CliError::Write {
+        what: "FMU".into(),
+        path: args.out.display().to_string(),
+        source: e.into(),
+    })?;
     let variables = VariableTable::new(&package.model, &package.settings).len();
     let (label, guid) = match version {
         FmiVersion::Fmi2 => ("FMI 2.0", fmi2_guid(&package)),
@@ -213,7 +250,7 @@ pub fn run_build(args: &FmuBuildArgs, out: &mut dyn Write) -> CliResult<()> {
         package.settings.stop_time
     )?;
     writeln!(out, "  {variables} variables, guid {guid}")?;
-    writeln!(out, "  library {}", library.display())?;
+    writeln!(out, "  library {}", library.origin)?;
     Ok(())
 }
 

@@ -5,6 +5,7 @@ pub mod control;
 pub mod demo;
 pub mod dynamics_output;
 pub mod emg_force;
+pub mod embedded_three;
 pub mod eval;
 pub mod fk;
 pub mod fmu;

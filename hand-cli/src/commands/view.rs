@@ -15,6 +15,7 @@ use hand_kinematics::Model;
 use hand_view::{page_html, Motion, MotionOptions, Scene, SceneObject, ThreeSource};
 
 use crate::commands::collide::parse_object;
+use crate::commands::embedded_three;
 use crate::commands::view_grasp::{add_grasp, read_grasp};
 use crate::commands::{load_model_with, read_text, write_text, ModelOptions, PostureArgs};
 use crate::error::{CliError, CliResult};
@@ -22,25 +23,31 @@ use crate::error::{CliError, CliResult};
 /// Where the page gets three.js (shared by `view` and `collide --view`).
 #[derive(Debug, Clone, Default, Args)]
 pub struct PageArgs {
-    /// Inline three.js into the page (works offline) from the npm package
-    /// that `npm ci` in hand-view/web installs, instead of loading it from
-    /// its CDN with integrity hashes.
+    /// Inline three.js into the page (works offline), from the pinned
+    /// files built into dexhand, instead of loading it from its CDN with
+    /// integrity hashes.
     #[arg(long)]
     pub inline_js: bool,
-    /// The `three` package directory to inline from (default:
-    /// hand-view/web/node_modules/three of this build's sources).
+    /// The `three` npm package directory to inline from instead (default:
+    /// the files built into dexhand, else hand-view/web/node_modules/three
+    /// of this build's sources).
     #[arg(long, requires = "inline_js")]
     pub three_dir: Option<PathBuf>,
 }
 
 impl PageArgs {
-    /// The three.js source these arguments choose.
-    pub fn three_source(&self) -> ThreeSource {
-        match (&self.three_dir, self.inline_js) {
+    /// The three.js source these arguments choose: the CDN, `--three-dir`,
+    /// the files built into dexhand ([`embedded_three`]), else the `npm ci`
+    /// install of hand-view/web (whose absence the page's error names).
+    pub fn three_source(&self) -> CliResult<ThreeSource> {
+        Ok(match (&self.three_dir, self.inline_js) {
             (Some(dir), _) => ThreeSource::Inline(dir.clone()),
+            (None, true) if embedded_three::available() => {
+                ThreeSource::Inline(embedded_three::package_dir()?)
+            }
             (None, true) => ThreeSource::installed(),
             (None, false) => ThreeSource::Cdn,
-        }
+        })
     }
 }
 
@@ -168,7 +175,7 @@ fn add_visuals(model: &Model, urdf: &Path, scene: &mut Scene) -> CliResult<()> {
 
 /// Writes the page of `scene` to `path`.
 pub fn write_page(scene: &Scene, page: &PageArgs, path: &Path) -> CliResult<()> {
-    write_text("view page", path, &page_html(scene, &page.three_source())?)
+    write_text("view page", path, &page_html(scene, &page.three_source()?)?)
 }
 
 /// Builds the scene and writes the page.
