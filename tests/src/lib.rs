@@ -62,13 +62,14 @@ pub fn allocation_count() -> usize {
 /// for.
 pub fn shared_path(relative: &str) -> Result<PathBuf, String> {
     if let Some(root) = std::env::var_os("DEXHAND_SHARED") {
-        let path = PathBuf::from(root).join(relative);
+        let path = PathBuf::from(&root).join(relative);
         return if path.exists() {
             Ok(path)
         } else {
             Err(format!(
-                "{} (from DEXHAND_SHARED) not found",
-                path.display()
+                "{} (from DEXHAND_SHARED) not found; `scripts/fetch_shared.sh {}` downloads it",
+                path.display(),
+                PathBuf::from(root).display()
             ))
         };
     }
@@ -78,7 +79,8 @@ pub fn shared_path(relative: &str) -> Result<PathBuf, String> {
         .find(|p| p.exists())
         .ok_or_else(|| {
             format!(
-                "shared/{relative} not found beside {}; set DEXHAND_SHARED",
+                "shared/{relative} not found beside {}: run `scripts/fetch_shared.sh` \
+                 (downloads the third-party data into ../shared) or set DEXHAND_SHARED",
                 here.display()
             )
         })

@@ -1,6 +1,8 @@
-//! scripts/fetch_shared.sh --verify against the shared folder the tests
-//! read: every file of scripts/shared_manifest.tsv is there with its
-//! SHA-256, and a changed or missing file is reported by name (no network).
+//! scripts/fetch_shared.sh against the shared folder the tests read: every
+//! file of scripts/shared_manifest.tsv is there with its SHA-256, a changed
+//! or missing file is reported by name, and the download half fetches every
+//! file from a mirror (`DEXHAND_FETCH_BASE`, here a `file://` copy of the
+//! folder) and refuses a download whose SHA-256 differs (no network).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -90,4 +92,52 @@ fn a_changed_or_missing_file_is_named() {
             && text.contains(&format!("2 of {} files", paths.len())),
         "{text}"
     );
+}
+
+#[test]
+fn every_file_is_fetched_from_a_mirror_and_a_wrong_one_is_refused() {
+    let shared = shared_root();
+    let scratch = std::env::temp_dir().join(format!("dexhand_fetch_{}", std::process::id()));
+    let mirror = scratch.join("mirror");
+    let paths = manifest_paths();
+    for p in &paths {
+        let to = mirror.join(p);
+        std::fs::create_dir_all(to.parent().unwrap()).unwrap();
+        std::fs::copy(shared.join(p), &to).unwrap();
+    }
+    let fetch = |into: &Path| {
+        let out = Command::new("bash")
+            .arg(script())
+            .arg(into)
+            .env("DEXHAND_FETCH_BASE", format!("file://{}", mirror.display()))
+            .output()
+            .expect("bash runs fetch_shared.sh");
+        let text = String::from_utf8_lossy(&out.stdout).into_owned()
+            + &String::from_utf8_lossy(&out.stderr);
+        (out.status.success(), text)
+    };
+    let (ok, text) = fetch(&scratch.join("good"));
+    assert!(ok, "{text}");
+    assert!(
+        text.contains(&format!("{} files downloaded", paths.len())),
+        "{text}"
+    );
+    assert!(verify(&scratch.join("good")).0);
+    // A mirror serving one changed file: that download is refused and not
+    // kept, the rest arrive, and the run fails naming it.
+    let changed = mirror.join("data/emg_grip_force/raw/03.csv");
+    let mut bytes = std::fs::read(&changed).unwrap();
+    bytes[0] ^= 1;
+    std::fs::write(&changed, bytes).unwrap();
+    let into = scratch.join("bad");
+    let (ok, text) = fetch(&into);
+    let kept = into.join("data/emg_grip_force/raw/03.csv").exists();
+    let others = into.join("data/emg_grip_force/raw/04.csv").exists();
+    std::fs::remove_dir_all(&scratch).unwrap();
+    assert!(!ok, "{text}");
+    assert!(
+        text.contains("raw/03.csv has SHA-256") && text.contains("not kept"),
+        "{text}"
+    );
+    assert!(!kept && others, "{text}");
 }
