@@ -2,14 +2,15 @@
 # fmi2DoStep from a C importer loop beside MuJoCo's mj_step, in one run.
 #
 # Builds the FMI 2.0 FMUs (PD controller, the default implicit step of 1 ms)
-# of the 20-joint seed hand and of Allegro (../shared/models), unzips them
+# of the 20-joint seed hand and of Allegro (the shared URDF), unzips them
 # into target/fmu-bench/, compiles bench/fmu_dostep.c against the official
 # fmi2Functions.h (fmpy's copy, scripts/fmu/fmi_headers.sh) and
 # bench/mujoco_step.c against the headers and libmujoco of the `mujoco`
 # Python package (installed into target/fmu-venv), and runs ROUNDS rounds
 # (default 3) of: the seed-hand FMU, the Allegro FMU, mj_step on Allegro's
 # MJCF (1 ms, contacts off) with its own Euler integrator and with
-# implicitfast, and the same mj_step from a Python loop. Each entry is
+# implicitfast (Allegro's MJCF derived from the URDF by
+# scripts/allegro_mjcf.py), and the same mj_step from a Python loop. Each entry is
 # 5 loops of 5000 steps (bench/step_timer.h). Ends with the table of
 # medians and the ratio Allegro FMU / MuJoCo per round (time per step; < 1:
 # the FMU is faster). Prints the load average, since the machine is shared.
@@ -27,11 +28,12 @@ mujoco_lib=$(ls "$mujoco_dir"/libmujoco.so.*)
 
 models=$("$repo/scripts/shared_dir.sh")/models
 allegro_urdf=$models/allegro_hand/allegro_hand_right.urdf
-allegro_mjcf=$models/allegro_hand/right_hand.mjcf.xml
-
 (cd "$repo" && cargo build --release --quiet -p hand-cli -p hand-fmu)
 out=$target/fmu-bench
 mkdir -p "$out"
+# MuJoCo's Allegro: derived from the same URDF (scripts/allegro_mjcf.py).
+allegro_mjcf=$out/allegro_right.mjcf.xml
+"$py" "$repo/scripts/allegro_mjcf.py" "$allegro_urdf" "$allegro_mjcf" >/dev/null
 # unpack NAME MODEL: the PD FMU of MODEL unzipped into $out/NAME.
 unpack() {
     rm -rf "${out:?}/$1"

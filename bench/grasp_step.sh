@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # One 1 ms step of a hand holding an object with contacts, dexhand
 # (hand-sim on rapier: criterion bench `grasp_step`) against MuJoCo (the
-# `mujoco` Python package, Allegro's MJCF from ../shared/models) in one run:
+# `mujoco` Python package, Allegro's MJCF that scripts/allegro_mjcf.py
+# derives from the shared Allegro URDF into target/) in one run:
 # prints each figure, the ratio dexhand / MuJoCo for Allegro + the plastic
 # cylinder, and both real-time factors (1 ms of simulated time per step
 # over the time a step takes).
@@ -17,7 +18,9 @@ mkdir -p target
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)" | tee "$log"
 cargo bench -p hand-sim --bench grasp_step -- --warm-up-time 2 --measurement-time 5 2>&1 \
     | grep -E "^grasp_step|time:" | tee -a "$log"
-"$py" bench/mujoco_grasp.py "$shared/models/allegro_hand/right_hand.mjcf.xml" 5 5000 | tee -a "$log"
+mjcf="$repo/target/allegro_right.mjcf.xml"
+"$py" scripts/allegro_mjcf.py "$shared/models/allegro_hand/allegro_hand_right.urdf" "$mjcf" | tee -a "$log"
+"$py" bench/mujoco_grasp.py "$mjcf" 5 5000 | tee -a "$log"
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)" | tee -a "$log"
 "$py" - "$log" <<'PY'
 import re, sys

@@ -1,4 +1,4 @@
-"""One 1 ms mj_step of MuJoCo's Allegro (the MJCF under ../shared/models)
+"""One 1 ms mj_step of MuJoCo's Allegro (the MJCF scripts/allegro_mjcf.py derives from the URDF)
 holding a 50 g cylinder (Ø 40 × 60 mm, μ = 0.4, the plastic cylinder of
 paper 003's Table 3), the scene hand-sim's `grasp_step` bench times.
 
