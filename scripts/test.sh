@@ -9,9 +9,26 @@
 # target/), the 3D view's lint and browser tests (scripts/view/browser_tests.sh, which
 # installs Debian's chromium with apt-get when it is missing and the npm
 # packages of hand-view/web with `npm ci`). Nothing else is installed
-# system-wide.
+# system-wide. It starts by checking the third-party data the tests read (the
+# files of scripts/shared_manifest.tsv, which scripts/fetch_shared.sh
+# downloads) and the relative links and paths of the Markdown files
+# (scripts/check_links.py).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+echo "== third-party data (scripts/shared_manifest.tsv)"
+if ! shared=$(./scripts/shared_dir.sh 2>/dev/null); then
+    echo "test.sh: no third-party data folder (../shared beside the checkout, or \$DEXHAND_SHARED)." >&2
+    echo "test.sh: run \`scripts/fetch_shared.sh\` (downloads it into $(cd .. && pwd)/shared), then this again." >&2
+    exit 1
+fi
+if ! ./scripts/fetch_shared.sh --verify "$shared" >/dev/null; then
+    echo "test.sh: the data in $shared is incomplete (above); run \`scripts/fetch_shared.sh $shared\`, then this again." >&2
+    exit 1
+fi
+
+echo "== Markdown links and paths"
+python3 scripts/check_links.py
 
 echo "== cargo fmt --check"
 cargo fmt --all -- --check
