@@ -42,14 +42,21 @@ fn main() {
 /// `OUT_DIR/three/<file>` for each of [`THREE_FILES`] (empty when no
 /// source has them).
 fn three_js(out: &Path) {
-    let manifest_dir = PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").expect("cargo sets it"));
+    let manifest_dir =
+        PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").expect("cargo sets it"));
     let web = manifest_dir.join("../hand-view/web");
-    println!("cargo:rerun-if-changed={}", web.join("package.json").display());
+    println!(
+        "cargo:rerun-if-changed={}",
+        web.join("package.json").display()
+    );
     let dest = out.join("three");
     let installed = web.join("node_modules/three");
     let from = if THREE_FILES.iter().all(|f| installed.join(f).is_file()) {
         Some(installed)
-    } else if THREE_FILES.iter().all(|f| dest.join(f).metadata().is_ok_and(|m| m.len() > 0)) {
+    } else if THREE_FILES
+        .iter()
+        .all(|f| dest.join(f).metadata().is_ok_and(|m| m.len() > 0))
+    {
         return;
     } else {
         packed_three(out)
@@ -106,8 +113,11 @@ fn packed_three(out: &Path) -> Option<PathBuf> {
 
 /// `OUT_DIR/hand_fmu.so`: the FMU runtime of the nested build.
 fn fmu_runtime(out: &Path) {
-    let manifest_dir = PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").expect("cargo sets it"));
-    let workspace = manifest_dir.parent().expect("hand-cli sits in the workspace");
+    let manifest_dir =
+        PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").expect("cargo sets it"));
+    let workspace = manifest_dir
+        .parent()
+        .expect("hand-cli sits in the workspace");
     let fmu_manifest = workspace.join("hand-fmu").join("Cargo.toml");
     if !fmu_manifest.is_file() {
         panic!(
@@ -147,12 +157,17 @@ fn fmu_runtime(out: &Path) {
         _ => ("lib", ".so"),
     };
     let library = release.join(format!("{prefix}hand_fmu{suffix}"));
-    std::fs::copy(&library, out.join("hand_fmu.so")).unwrap_or_else(|e| {
-        panic!("copying the FMU runtime {}: {e}", library.display())
-    });
+    std::fs::copy(&library, out.join("hand_fmu.so"))
+        .unwrap_or_else(|e| panic!("copying the FMU runtime {}: {e}", library.display()));
 
-    println!("cargo:rerun-if-changed={}", workspace.join("Cargo.lock").display());
-    println!("cargo:rerun-if-changed={}", workspace.join("Cargo.toml").display());
+    println!(
+        "cargo:rerun-if-changed={}",
+        workspace.join("Cargo.lock").display()
+    );
+    println!(
+        "cargo:rerun-if-changed={}",
+        workspace.join("Cargo.toml").display()
+    );
     let dep_info = release.join(format!("{prefix}hand_fmu.d"));
     let text = std::fs::read_to_string(&dep_info)
         .unwrap_or_else(|e| panic!("reading {}: {e}", dep_info.display()));
@@ -162,11 +177,11 @@ fn fmu_runtime(out: &Path) {
     {
         println!("cargo:rerun-if-changed={}", source.display());
         // The manifest of the crate the source belongs to.
-        if let Some(krate) = source
-            .ancestors()
-            .find(|a| a.parent() == Some(workspace))
-        {
-            println!("cargo:rerun-if-changed={}", krate.join("Cargo.toml").display());
+        if let Some(krate) = source.ancestors().find(|a| a.parent() == Some(workspace)) {
+            println!(
+                "cargo:rerun-if-changed={}",
+                krate.join("Cargo.toml").display()
+            );
         }
     }
 }

@@ -327,7 +327,11 @@ fn a_copy_of_the_binary_alone_writes_fmus_with_its_embedded_runtime() {
     let runtime = std::fs::read(embedded_runtime()).unwrap();
     for (fmi, binaries, entry_point) in [
         ("2", "binaries/linux64/hand_fmu.so", &b"fmi2DoStep\0"[..]),
-        ("3", "binaries/x86_64-linux/hand_fmu.so", &b"fmi3DoStep\0"[..]),
+        (
+            "3",
+            "binaries/x86_64-linux/hand_fmu.so",
+            &b"fmi3DoStep\0"[..],
+        ),
     ] {
         let out = dir.join(format!("f{fmi}.fmu"));
         let output = Command::new(&alone)
@@ -348,9 +352,14 @@ fn a_copy_of_the_binary_alone_writes_fmus_with_its_embedded_runtime() {
         let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).unwrap()).unwrap();
         let packaged = entry(&mut zip, binaries);
         assert_eq!(packaged[..4], b"\x7fELF"[..]);
-        assert!(packaged == runtime, "{binaries} is not the embedded runtime");
         assert!(
-            packaged.windows(entry_point.len()).any(|w| w == entry_point),
+            packaged == runtime,
+            "{binaries} is not the embedded runtime"
+        );
+        assert!(
+            packaged
+                .windows(entry_point.len())
+                .any(|w| w == entry_point),
             "{binaries} does not name its entry point"
         );
     }
@@ -437,7 +446,15 @@ fn bad_arguments_and_missing_library_fail_naming_them() {
     );
     fails(
         &dexhand(
-            &["fmu", "build", "seed_finger", "--library", "no_lib.so", "-o", out],
+            &[
+                "fmu",
+                "build",
+                "seed_finger",
+                "--library",
+                "no_lib.so",
+                "-o",
+                out,
+            ],
             None,
         ),
         &["no_lib.so", "--library"],
