@@ -34,7 +34,9 @@ echo "== cargo fmt --check"
 cargo fmt --all -- --check
 
 echo "== cargo clippy (all targets, -D warnings)"
-cargo clippy --workspace --all-targets -- -D warnings
+# --locked: Cargo.lock must need no update (the README's `cargo install
+# --locked` builds from it).
+cargo clippy --workspace --all-targets --locked -- -D warnings
 
 echo "== the library crates on hand-kinematics without its default features"
 # hand-kinematics' collision, urdf and hand-files are default features;
