@@ -4,6 +4,7 @@ pub mod collide;
 pub mod control;
 pub mod demo;
 pub mod dynamics_output;
+pub mod embedded_three;
 pub mod emg_force;
 pub mod eval;
 pub mod fk;
