@@ -394,7 +394,7 @@ impl SimWorld {
     /// capacity is reused, so a caller that keeps `out` allocates nothing
     /// once it has grown). Each link's force and torque are those the
     /// solver applied to the object over the whole step, normal and
-    /// friction, all substeps ([`crate::solver_wrench`]).
+    /// friction, all substeps (`solver_wrench`).
     pub fn object_contacts(&self, object: ObjectHandle, out: &mut ObjectContacts) {
         out.clear();
         let centre = self.centre_of_mass(object);

@@ -2,16 +2,17 @@
 //! object and hand postures, scored by force closure and the
 //! Ferrari–Canny ε of their contacts.
 //!
-//! [`plan_grasps`] proposes candidates ([`candidates`]: power and
+//! [`plan_grasps`] proposes candidates (`candidates`: power and
 //! precision pre-shapes × approach directions × palm rolls × places along
 //! the palm), puts the palm at its stand-off from the object with the hand
 //! open (raised along the approach until no link overlaps the object; a
-//! power pre-shape then advances until the hand touches it), closes the pre-shape's fingers onto the object surface ([`closing`]:
+//! power pre-shape then advances until the hand touches it), closes the
+//! pre-shape's fingers onto the object surface (`closing`:
 //! GraspIt's auto-grasp with conservative advancement on parry distances,
 //! so no link ever overlaps the object), collects the contacts (every hand
 //! shape, palm included, within [`PlanOptions::contact_distance`] of an
 //! object part: the witness point on the object's surface and the
-//! object's inward normal there), and scores them ([`score`]:
+//! object's inward normal there), and scores them (`score`:
 //! `hand_control::grasp::grasp_quality` with the object's friction μ).
 //! The K best force-closure grasps come back with their palm pose in the
 //! object frame, postures, contacts and ε; a hand that closes on nothing
