@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Runs every check of the project: formatting, clippy (warnings are errors),
+# Runs every check of the project, after fetching the third-party data it
+# reads when missing (scripts/fetch_shared.sh): formatting, clippy (warnings are errors),
 # the whole test suite in release mode, the packaged library crates under a
 # downstream crate (scripts/downstream/check.sh), the FMU checks with fmpy (which
 # scripts/fmu/check_fmus.sh installs into a virtualenv under target/) and
@@ -17,14 +18,18 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 echo "== third-party data (scripts/shared_manifest.tsv)"
+# Missing or incomplete data is fetched (scripts/fetch_shared.sh: the
+# manifest's pinned public origins, or $DEXHAND_FETCH_BASE); when that
+# fails, the command that fetches it is named.
 if ! shared=$(./scripts/shared_dir.sh 2>/dev/null); then
-    echo "test.sh: no third-party data folder (../shared beside the checkout, or \$DEXHAND_SHARED)." >&2
-    echo "test.sh: run \`scripts/fetch_shared.sh\` (downloads it into $(cd .. && pwd)/shared), then this again." >&2
-    exit 1
+    shared="$(cd .. && pwd)/shared"
+    echo "test.sh: no third-party data folder (../shared beside the checkout, or \$DEXHAND_SHARED): fetching it into $shared"
 fi
-if ! ./scripts/fetch_shared.sh --verify "$shared" >/dev/null; then
-    echo "test.sh: the data in $shared is incomplete (above); run \`scripts/fetch_shared.sh $shared\`, then this again." >&2
-    exit 1
+if ! ./scripts/fetch_shared.sh --verify "$shared" >/dev/null 2>&1; then
+    if ! ./scripts/fetch_shared.sh "$shared"; then
+        echo "test.sh: could not fetch the data (above); run \`scripts/fetch_shared.sh $shared\` (or with DEXHAND_FETCH_BASE=URL of a mirror), then this again." >&2
+        exit 1
+    fi
 fi
 
 echo "== Markdown links and paths"
