@@ -1,6 +1,6 @@
-//! `dexhand grasp-plan` and `dexhand grasp --plan`: planned grasps as JSON,
-//! the errors naming the item, and a planned start holding a flat object
-//! that the default start does not.
+//! `dexhand grasp-plan`, `dexhand grasp --plan` and `grasp-bench --plan`:
+//! planned grasps as JSON, the errors naming the item, and planned starts
+//! holding objects that the default start does not.
 
 mod common;
 
@@ -104,4 +104,35 @@ fn a_planned_start_holds_the_card_that_the_default_start_does_not() {
     };
     assert!(held(true), "the planned start drops the card");
     assert!(!held(false), "the default start holds the card");
+}
+
+/// `grasp-bench --plan` starts every randomised trial from the best plan:
+/// the seed hand's default start buries its links more than 1 cm into the
+/// rubber ball in every trial, the planned one holds it.
+#[test]
+fn grasp_bench_from_planned_starts_holds_the_ball_the_default_start_buries() {
+    let bench = |plan: bool| -> Value {
+        let mut args = vec![
+            "grasp-bench",
+            "seed_hand",
+            "--trials",
+            "3",
+            "--objects",
+            "rubber-ball",
+            "--json",
+        ];
+        if plan {
+            args.push("--plan");
+        }
+        let rows: Value = serde_json::from_str(&ok(&args)).unwrap();
+        rows[0].clone()
+    };
+    let (default, planned) = (bench(false), bench(true));
+    eprintln!("default: {default}\nplanned: {planned}");
+    assert_eq!(default["trials"], 3);
+    assert_eq!(default["held"], 0);
+    let failures = default["failures"].as_array().unwrap();
+    assert!(failures.iter().all(|f| f == "penetration"), "{failures:?}");
+    assert_eq!(planned["errors"], 0);
+    assert!(planned["held"].as_u64().unwrap() >= 2, "{planned}");
 }
