@@ -270,16 +270,30 @@ impl PdStepStability {
         };
         let mut low = 1e-3 / rate;
         if !stable(low)? {
-            let why = if self.continuous_growth()? > GROWTH_TOLERANCE * rate {
-                "the continuous closed loop itself is unstable at q (the gravity \
-                 stiffness ∂G/∂q overcomes k_p)"
+            let passive = self.kp == 0.0 && self.kd == 0.0;
+            let why = match (self.continuous_growth()? > GROWTH_TOLERANCE * rate, passive) {
+                (true, true) => {
+                    "the hand's own dynamics are unstable at q (gravity turns it away \
+                     from q: ∂G/∂q is not positive semi-definite)"
+                }
+                (true, false) => {
+                    "the continuous closed loop itself is unstable at q (the gravity \
+                     stiffness ∂G/∂q overcomes k_p)"
+                }
+                (false, true) => "the torque held over each step destabilises the hand",
+                (false, false) => {
+                    "the torque held over each step destabilises the loop (k_d too small)"
+                }
+            };
+            let subject = if passive {
+                "the hand without feedback (its torque held over each step)".to_string()
             } else {
-                "the torque held over each step destabilises the loop (k_d too small)"
+                format!("PD with k_p = {} and k_d = {}", self.kp, self.kd)
             };
             return Err(DynamicsError::Unsupported(format!(
-                "PD with k_p = {} and k_d = {} under {:?}: unstable at every step \
+                "{subject} under {:?}: unstable at every step \
                  (ρ(Φ) > 1 already at h = {low:e} s): {why}",
-                self.kp, self.kd, self.kind
+                self.kind
             )));
         }
         let mut high = low * 1.02;

@@ -280,6 +280,28 @@ fn degenerate_gains_and_bad_input() {
         }
     });
     assert!(toppling);
+    // Without feedback the message speaks of the hand itself, not of a PD
+    // with zero gains.
+    let passive: Vec<String> = [1.0, -1.0]
+        .iter()
+        .filter_map(|sign| {
+            let mut flipped = model.clone();
+            flipped.set_gravity(model.gravity() * *sign).unwrap();
+            let mut data = DynamicsData::new(&flipped);
+            stable_step(&flipped, &mut data, &q, 0.0, 0.0, IntegratorKind::Rk4)
+                .err()
+                .map(|e| e.to_string())
+        })
+        .collect();
+    assert!(!passive.is_empty());
+    for msg in &passive {
+        assert!(
+            msg.starts_with("the hand without feedback")
+                && msg.contains("the hand's own dynamics are unstable")
+                && !msg.contains("k_p"),
+            "{msg}"
+        );
+    }
     // No gains, no gravity, no damping: no stability limit.
     let mut free = model.clone();
     free.set_gravity(Vector3::zeros()).unwrap();

@@ -130,8 +130,15 @@ impl Settings {
             Controller::None | Controller::ComputedTorque => (0.0, 0.0),
         };
         let q0 = crate::engine::start_posture(model);
-        let check = check_explicit_step(model, &q0, gains, self.integrator, self.step)
+        let mut check = check_explicit_step(model, &q0, gains, self.integrator, self.step)
             .map_err(|e| invalid("settings.step", e.to_string()))?;
+        if let (Controller::ComputedTorque, StepCheck::Unknown(reason)) = (self.controller, &check)
+        {
+            check = StepCheck::Unknown(format!(
+                "computed torque is checked as the hand under a held torque, its \
+                 feedback left out: {reason}"
+            ));
+        }
         if let StepCheck::Split { substeps, .. } = check {
             self.step /= substeps as f64;
         }
@@ -246,6 +253,36 @@ pub(crate) fn model_to_json_value(model: &Model) -> Result<serde_json::Value> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Where the hand alone cannot be stepped (gravity turns the seed
+    /// finger away from its start posture, one way or the other), the RK4
+    /// check's reason names the law built: the hand without feedback for no
+    /// controller, computed torque checked as that hand; never a PD with
+    /// zero gains.
+    #[test]
+    fn the_explicit_step_warning_names_the_law_built() {
+        let finger = hand_kinematics::builtin::seed_finger().unwrap();
+        let mut reasons = Vec::new();
+        for sign in [1.0, -1.0] {
+            let mut model = finger.clone();
+            model.set_gravity(finger.gravity() * sign).unwrap();
+            for controller in [Controller::None, Controller::ComputedTorque] {
+                let mut settings = Settings::with_integrator(controller, IntegratorKind::Rk4);
+                if let StepCheck::Unknown(reason) = settings.fit_explicit_step(&model).unwrap() {
+                    reasons.push((controller, reason));
+                }
+            }
+        }
+        assert!(!reasons.is_empty());
+        for (controller, reason) in &reasons {
+            assert!(!reason.contains("k_p"), "{reason}");
+            let start = match controller {
+                Controller::ComputedTorque => "computed torque is checked as the hand",
+                _ => "the hand without feedback",
+            };
+            assert!(reason.starts_with(start), "{controller:?}: {reason}");
+        }
+    }
 
     #[test]
     fn package_json_round_trips_models_with_infinite_limits() {
