@@ -42,6 +42,7 @@ pub mod engine;
 mod error;
 pub mod fmi2;
 pub mod fmi3;
+mod fnv;
 pub mod log_categories;
 pub mod model_description;
 pub mod package;

@@ -6,6 +6,7 @@ use hand_kinematics::Model;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{invalid, FmuError, Result};
+use crate::fnv::{fnv1a, FNV_BASIS};
 
 /// The controller the FMU runs around the plant.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -214,7 +215,6 @@ impl Package {
     /// (model and settings), the same for its FMI 2 and FMI 3 builds. A
     /// saved FMU state carries it, so that another FMU refuses the state.
     pub fn identity(&self) -> Result<u64> {
-        use crate::model_description::{fnv1a, FNV_BASIS};
         Ok(fnv1a(&self.to_json()?, FNV_BASIS))
     }
 
