@@ -37,6 +37,7 @@ pub mod grasp;
 mod grasp_directions;
 mod hybrid;
 mod hybrid_pipeline;
+mod model_gains;
 pub mod model_variants;
 mod null_space;
 mod operational_space_control;
@@ -57,6 +58,9 @@ pub use grasp::{distribute_forces, grasp_quality, Contact, GraspQuality, GraspQu
 pub use grasp_directions::GraspDirections;
 pub use hybrid::HybridPostureForce;
 pub use hybrid_pipeline::HybridPipeline;
+pub use model_gains::{
+    model_pd_gains, GainDesign, ModelGains, DEFAULT_BANDWIDTH, DEFAULT_DAMPING_RATIO,
+};
 pub use null_space::NULL_SPACE_REGULARISATION;
 pub use operational_space_control::{OperationalSpaceConfig, OperationalSpaceControl};
 pub use pid::{Pid, PidConfig};
