@@ -20,7 +20,13 @@ use crate::tip_forces::TipForceMap;
 /// fingertip force set-points of the reference (skipped when zero). On the
 /// exact model without contact and joint stops the error obeys
 /// ë + K_d ė + K_p e = 0 for every reference (K_p in 1/s², K_d in 1/s:
-/// critically damped at ω when K_p = ω², K_d = 2ω). Cost: one RNEA and one
+/// critically damped at ω when K_p = ω², K_d = 2ω). Under an integrator
+/// implicit in the joint damping D = Sᵀ diag(b) S at step h
+/// (`hand_dynamics::IntegratorKind::ImplicitVelocity`, which solves
+/// (M + h D) Δq̇ = h (τ − …)), [`ComputedTorque::set_implicit_damping_step`]
+/// adds h D q̈_des, so that the step still gives Δq̇ = h q̈_des (without it
+/// the commanded acceleration is scaled by about M / (M + h D), far below 1
+/// on light links with URDF damping). Cost: one RNEA and one
 /// pass over the joints, plus forward kinematics and one fingertip Jacobian
 /// per finger with a force.
 #[derive(Debug, Clone)]
@@ -29,6 +35,7 @@ pub struct ComputedTorque {
     kd: Vec<f64>,
     qdd_des: Vec<f64>,
     passive: Vec<f64>,
+    implicit_step: f64,
     tip_forces: TipForceMap,
 }
 
@@ -44,6 +51,7 @@ impl ComputedTorque {
             kd: kd.to_vec(),
             qdd_des: vec![0.0; n],
             passive: vec![0.0; n],
+            implicit_step: 0.0,
             tip_forces: TipForceMap::new(model),
         })
     }
@@ -63,6 +71,15 @@ impl ComputedTorque {
         check_gains("computed-torque gain kd", n, kd)?;
         self.kp.copy_from_slice(kp);
         self.kd.copy_from_slice(kd);
+        Ok(())
+    }
+
+    /// The step h (s) of an integrator implicit in the joint damping, for
+    /// the term h D q̈_des (0, the default: an explicit integrator). Errors
+    /// when h is not finite or negative.
+    pub fn set_implicit_damping_step(&mut self, h: f64) -> Result<()> {
+        crate::error::check_non_negative("computed-torque implicit damping step", h)?;
+        self.implicit_step = h;
         Ok(())
     }
 
@@ -99,6 +116,12 @@ impl Controller for ComputedTorque {
         add_passive_torques(model, state.qd, &mut self.passive)?;
         for (t, p) in tau.iter_mut().zip(&self.passive) {
             *t -= p;
+        }
+        if self.implicit_step > 0.0 {
+            for joint in model.joints() {
+                let (c, r) = (joint.coupling.coordinate, joint.coupling.ratio);
+                tau[c] += self.implicit_step * r * r * joint.dynamics.damping * self.qdd_des[c];
+            }
         }
         if reference
             .tips

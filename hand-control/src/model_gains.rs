@@ -49,6 +49,16 @@ impl GainDesign {
         check_non_negative("damping ratio ζ", self.zeta)
     }
 
+    /// The slowest decay rate σ of the design's error (1/s):
+    /// ω_n (ζ − √(ζ² − 1)) when ζ ≥ 1, else ζ ω_n.
+    pub fn slowest_rate(&self) -> f64 {
+        if self.zeta >= 1.0 {
+            self.omega * (self.zeta - (self.zeta * self.zeta - 1.0).sqrt())
+        } else {
+            self.zeta * self.omega
+        }
+    }
+
     /// The computed-torque gains (k_p, k_d) = (ω_n², 2ζω_n) (1/s², 1/s):
     /// computed torque divides by the model's M(q), so its error obeys
     /// ë + k_d ė + k_p e = 0 on every coordinate whatever the hand.
@@ -121,6 +131,12 @@ impl ModelGains {
 /// k_p,i = M_ii ω_n², k_d,i = max(2 ζ ω_n M_ii − b_i, 0),
 ///
 /// so that M_ii ë + (b_i + k_d,i) ė + k_p,i e = 0 has poles at ω_n, ζ.
+/// Where the joint's own damping exceeds the design (b_i > 2 ζ ω_n M_ii,
+/// light links with URDF damping: k_d,i = 0) that loop is overdamped and
+/// its slow pole k_p,i / b_i can be far below ω_n; k_p,i is then raised to
+/// k_p,i = max(M_ii ω_n², σ (b_i − σ M_ii)), which puts the slow pole at the
+/// design's slowest decay rate σ = ω_n (ζ − √(ζ² − 1)) (ζ ≥ 1) or ζ ω_n
+/// (ζ < 1); at b_i = 2 ζ ω_n M_ii both expressions agree.
 /// M_ii is the largest diagonal entry of the joint-space mass matrix
 /// (CRBA, rotor armature included) over five postures: every coordinate at
 /// the fraction f = 0.1, 0.5, 0.9 of its range, and f = 0.1, 0.9 on even
@@ -198,9 +214,13 @@ pub fn model_pd_gains(model: &Model, design: GainDesign) -> Result<ModelGains> {
         let range = c.limits.upper - c.limits.lower;
         let mut omega = design.omega;
         kp[i] = inertia[i] * omega * omega;
+        if damping[i] > 2.0 * design.zeta * omega * inertia[i] {
+            let sigma = design.slowest_rate();
+            kp[i] = kp[i].max(sigma * (damping[i] - sigma * inertia[i]));
+        }
         if effort > 0.0 && effort.is_finite() && range.is_finite() && kp[i] * range > effort {
             kp[i] = effort / range;
-            omega = (kp[i] / inertia[i]).sqrt();
+            omega = omega.min((kp[i] / inertia[i]).sqrt());
             effort_capped[i] = Some(effort);
         }
         kd[i] = (2.0 * design.zeta * omega * inertia[i] - damping[i]).max(0.0);
@@ -304,6 +324,29 @@ mod tests {
         let m = capped.inertia[0];
         let zeta = (capped.kd[0] + 1e-3) / (2.0 * (capped.kp[0] * m).sqrt());
         assert!((zeta - 1.0).abs() < 1e-12, "ζ = {zeta}");
+    }
+
+    /// A link so light that its damping b exceeds 2ζω_n M: k_d = 0 and the
+    /// slower root of M s² + b s + k_p sits at σ = ω_n (ζ = 1).
+    #[test]
+    fn a_damped_light_link_keeps_the_design_rate() {
+        let mut model = pendulum("100", None);
+        let d = model.joints()[0].dynamics;
+        model
+            .set_joint_dynamics(0, JointDynamics { damping: 0.1, ..d })
+            .unwrap();
+        for zeta in [1.0, 0.7, 1.5] {
+            let design = GainDesign { omega: 20.0, zeta };
+            let g = model_pd_gains(&model, design).unwrap();
+            assert_eq!(g.kd[0], 0.0);
+            let (m, b, k) = (g.inertia[0], 0.1, g.kp[0]);
+            let slow = (b - (b * b - 4.0 * m * k).sqrt()) / (2.0 * m);
+            let sigma = design.slowest_rate();
+            assert!(
+                (slow - sigma).abs() < 1e-6 * sigma,
+                "ζ {zeta}: {slow} vs {sigma}"
+            );
+        }
     }
 
     /// A mimic follower θ_f = r q adds r² (its inertia about its axis) and

@@ -63,7 +63,7 @@ pub use operational_space::{
 pub use rnea::{rnea, rnea_with_wrenches, ExternalWrench};
 pub use simulator::{Simulator, Trajectory};
 pub use step_stability::{
-    check_explicit_step, stable_step, PdStepStability, StepCheck, MAX_SUBSTEPS,
+    check_explicit_step, stable_step, HeldLaw, PdStepStability, StepCheck, MAX_SUBSTEPS,
 };
 pub use task_dynamics::TaskDynamics;
 pub use validation::check_mass_matrix;

@@ -48,7 +48,9 @@ const GRAVITY_STEP: f64 = 1e-6;
 /// at rest and Coulomb friction and the joint stops are left out (the
 /// analysis holds away from the limits). With x = (δq, δq̇),
 /// A = [[0, 1], [−M⁻¹K_g, −M⁻¹B]], E = [0; M⁻¹] and the held input
-/// δτ = −K xₙ, K = [k_p 1, k_d 1], one step of size h is xₙ₊₁ = Φ(h) xₙ:
+/// δτ = −K xₙ, K = [K_p, K_d] (diag(k_p), diag(k_d) for PD; the
+/// linearised computed torque of [`HeldLaw::ComputedTorque`]), one step of
+/// size h is xₙ₊₁ = Φ(h) xₙ (k_p 1, k_d 1 below stand for K_p, K_d):
 ///
 /// - RK4 with τ held: Φ = R(hA) − h S(hA) E K, R(Z) = 1 + Z + Z²/2 + Z³/6 + Z⁴/24,
 ///   S(Z) = 1 + Z/2 + Z²/6 + Z³/24 (RK4 on ẋ = A x + E u with u constant);
@@ -84,8 +86,13 @@ const GRAVITY_STEP: f64 = 1e-6;
 #[derive(Debug, Clone)]
 pub struct PdStepStability {
     kind: IntegratorKind,
-    kp: f64,
-    kd: f64,
+    /// The loop, named in errors.
+    subject: String,
+    /// Whether the held torque has no feedback (K = 0).
+    passive: bool,
+    /// Gain matrices K_p, K_d of the held input δτ = −K_p δq − K_d δq̇ (n × n).
+    kp: DMatrix<f64>,
+    kd: DMatrix<f64>,
     /// A = [[0, 1], [−M⁻¹K_g, −M⁻¹B]] (2n × 2n).
     a: DMatrix<f64>,
     /// M⁻¹ (n × n).
@@ -95,10 +102,38 @@ pub struct PdStepStability {
     m_inv_b: DMatrix<f64>,
 }
 
+/// The law whose held torque [`PdStepStability`] and [`check_explicit_step`]
+/// linearise, with per-coordinate gains (length nq).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum HeldLaw<'a> {
+    /// No feedback: K_p = K_d = 0.
+    Passive,
+    /// PD τ = k_p (q_ref − q) − k_d q̇: K_p = diag(k_p), K_d = diag(k_d)
+    /// (N·m/rad, N·m·s/rad).
+    Pd {
+        /// k_p per coordinate.
+        kp: &'a [f64],
+        /// k_d per coordinate.
+        kd: &'a [f64],
+    },
+    /// Computed torque τ = M (k_p e + k_d ė) + C q̇ + G + B q̇ with G and the
+    /// damping held as well: K_p = M diag(k_p) − K_g, K_d = M diag(k_d) − B
+    /// (k_p in 1/s², k_d in 1/s), so that the continuous error obeys
+    /// ë + k_d ė + k_p e = 0 and only the hold can destabilise it. For the
+    /// explicit kinds (the implicit one does not take computed torque as its
+    /// linear feedback).
+    ComputedTorque {
+        /// k_p per coordinate.
+        kp: &'a [f64],
+        /// k_d per coordinate.
+        kd: &'a [f64],
+    },
+}
+
 impl PdStepStability {
     /// Linearises `model` at the rest posture `q` under the PD gains `kp`
     /// (N·m/rad, same for every coordinate) and `kd` (N·m·s/rad) for the
-    /// integrator `kind`.
+    /// integrator `kind`: [`PdStepStability::for_law`] with [`HeldLaw::Pd`].
     ///
     /// Errors: q of wrong length or not finite; k_p or k_d negative or not
     /// finite; M not positive definite (`Singular`).
@@ -110,12 +145,39 @@ impl PdStepStability {
         kd: f64,
         kind: IntegratorKind,
     ) -> Result<Self> {
-        check_vector(model, "q", q)?;
         check_non_negative("proportional gain k_p", kp)?;
         check_non_negative("derivative gain k_d", kd)?;
         let n = model.nq();
+        let (kp, kd) = (vec![kp; n], vec![kd; n]);
+        Self::for_law(model, data, q, HeldLaw::Pd { kp: &kp, kd: &kd }, kind)
+    }
+
+    /// Linearises `model` at the rest posture `q` under the held torque of
+    /// `law` for the integrator `kind`.
+    ///
+    /// Errors: q or a gain of wrong length or not finite, a gain negative;
+    /// M not positive definite (`Singular`).
+    pub fn for_law(
+        model: &Model,
+        data: &mut DynamicsData,
+        q: &[f64],
+        law: HeldLaw<'_>,
+        kind: IntegratorKind,
+    ) -> Result<Self> {
+        check_vector(model, "q", q)?;
+        let n = model.nq();
+        for gains in match law {
+            HeldLaw::Passive => vec![],
+            HeldLaw::Pd { kp, kd } | HeldLaw::ComputedTorque { kp, kd } => vec![kp, kd],
+        } {
+            check_vector(model, "gain", gains)?;
+            for g in gains {
+                check_non_negative("gain", *g)?;
+            }
+        }
         let m = crba(model, data, q)?.clone();
         let m_inv = m
+            .clone()
             .cholesky()
             .ok_or_else(|| {
                 DynamicsError::Singular(format!("the mass matrix of `{}` at q", model.name))
@@ -138,6 +200,36 @@ impl PdStepStability {
             let c = joint.coupling.coordinate;
             b[(c, c)] += joint.coupling.ratio * joint.coupling.ratio * joint.dynamics.damping;
         }
+        let diag = |v: &[f64]| DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(v));
+        let (kp_m, kd_m, subject, passive) = match law {
+            HeldLaw::Passive => (
+                DMatrix::zeros(n, n),
+                DMatrix::zeros(n, n),
+                "the hand without feedback (its torque held over each step)".to_string(),
+                true,
+            ),
+            HeldLaw::Pd { kp, kd } => (
+                diag(kp),
+                diag(kd),
+                format!(
+                    "PD with k_p = {} and k_d = {}",
+                    gains_text(kp),
+                    gains_text(kd)
+                ),
+                kp.iter().chain(kd).all(|g| *g == 0.0),
+            ),
+            HeldLaw::ComputedTorque { kp, kd } => (
+                &m * diag(kp) - &kg,
+                &m * diag(kd) - &b,
+                format!(
+                    "computed torque with k_p = {} 1/s² and k_d = {} 1/s (its error dynamics \
+                     under the torque held over each step)",
+                    gains_text(kp),
+                    gains_text(kd)
+                ),
+                false,
+            ),
+        };
         let m_inv_kg = &m_inv * kg;
         let m_inv_b = &m_inv * b;
         let mut a = DMatrix::zeros(2 * n, 2 * n);
@@ -148,8 +240,10 @@ impl PdStepStability {
         a.view_mut((n, n), (n, n)).copy_from(&(-&m_inv_b));
         Ok(Self {
             kind,
-            kp,
-            kd,
+            subject,
+            passive,
+            kp: kp_m,
+            kd: kd_m,
             a,
             m_inv,
             m_inv_kg,
@@ -163,9 +257,9 @@ impl PdStepStability {
         let n = self.m_inv.nrows();
         let mut closed = self.a.clone();
         let mut lower_left = closed.view_mut((n, 0), (n, n));
-        lower_left -= &self.m_inv * self.kp;
+        lower_left -= &self.m_inv * &self.kp;
         let mut lower_right = closed.view_mut((n, n), (n, n));
-        lower_right -= &self.m_inv * self.kd;
+        lower_right -= &self.m_inv * &self.kd;
         Ok(eigenvalues(closed, "the closed loop A − E K")?
             .iter()
             .map(|z| z.re)
@@ -176,14 +270,14 @@ impl PdStepStability {
     pub fn step_map(&self, h: f64) -> DMatrix<f64> {
         let n = self.m_inv.nrows();
         let eye = DMatrix::<f64>::identity(n, n);
-        let p = &self.m_inv_kg + &self.m_inv * self.kp;
-        let q = &self.m_inv_b + &self.m_inv * self.kd;
+        let p = &self.m_inv_kg + &self.m_inv * &self.kp;
+        let q = &self.m_inv_b + &self.m_inv * &self.kd;
         match self.kind {
             IntegratorKind::ImplicitVelocity => {
                 // With the gains passed as the integrator's linear feedback:
                 // W = (1 + h Q + h² M⁻¹ k_p)⁻¹, X = −h W P,
                 // Y = −h W (Q + h M⁻¹ k_p); q̇' = X q + (1 + Y) q̇, q' = q + h q̇'.
-                let mkp = &self.m_inv * self.kp;
+                let mkp = &self.m_inv * &self.kp;
                 let w = (&eye + &q * h + &mkp * (h * h))
                     .try_inverse()
                     .unwrap_or_else(|| DMatrix::from_element(n, n, f64::NAN));
@@ -218,9 +312,9 @@ impl PdStepStability {
                 // E K = [0, 0; M⁻¹ k_p, M⁻¹ k_d].
                 let mut ek = DMatrix::zeros(2 * n, 2 * n);
                 ek.view_mut((n, 0), (n, n))
-                    .copy_from(&(&self.m_inv * self.kp));
+                    .copy_from(&(&self.m_inv * &self.kp));
                 ek.view_mut((n, n), (n, n))
-                    .copy_from(&(&self.m_inv * self.kd));
+                    .copy_from(&(&self.m_inv * &self.kd));
                 r - s * ek * h
             }
         }
@@ -241,8 +335,9 @@ impl PdStepStability {
     /// The fastest rate r = max(√ρ(M⁻¹(k_p + K_g)), ρ(M⁻¹(k_d + B))) of the
     /// linearised closed loop (1/s), the scale of [`PdStepStability::stable_step`].
     pub fn rate(&self) -> Result<f64> {
-        let stiffness = spectral_radius(&self.m_inv_kg + &self.m_inv * self.kp, "M⁻¹ (K_g + k_p)")?;
-        let damping = spectral_radius(&self.m_inv_b + &self.m_inv * self.kd, "M⁻¹ (B + k_d)")?;
+        let stiffness =
+            spectral_radius(&self.m_inv_kg + &self.m_inv * &self.kp, "M⁻¹ (K_g + K_p)")?;
+        let damping = spectral_radius(&self.m_inv_b + &self.m_inv * &self.kd, "M⁻¹ (B + K_d)")?;
         Ok(stiffness.sqrt().max(damping))
     }
 
@@ -270,7 +365,7 @@ impl PdStepStability {
         };
         let mut low = 1e-3 / rate;
         if !stable(low)? {
-            let passive = self.kp == 0.0 && self.kd == 0.0;
+            let passive = self.passive;
             let why = match (self.continuous_growth()? > GROWTH_TOLERANCE * rate, passive) {
                 (true, true) => {
                     "the hand's own dynamics are unstable at q (gravity turns it away \
@@ -282,13 +377,14 @@ impl PdStepStability {
                 }
                 (false, true) => "the torque held over each step destabilises the hand",
                 (false, false) => {
-                    "the torque held over each step destabilises the loop (k_d too small)"
+                    "the torque held over each step destabilises the loop (k_d too small \
+                     for the step, or the lightest mode too light for k_d)"
                 }
             };
             let subject = if passive {
-                "the hand without feedback (its torque held over each step)".to_string()
+                "the hand without feedback (its torque held over each step)"
             } else {
-                format!("PD with k_p = {} and k_d = {}", self.kp, self.kd)
+                &self.subject
             };
             return Err(DynamicsError::Unsupported(format!(
                 "{subject} under {:?}: unstable at every step \
@@ -352,8 +448,8 @@ pub enum StepCheck {
 pub const MAX_SUBSTEPS: f64 = 1e7;
 
 /// The stable-step check of an explicit `kind` at step `dt`: the bound h*
-/// of [`stable_step`] at the posture `q0` with the PD gains (k_p, k_d)
-/// (0, 0 for a passive plant), and k = ⌈dt / h*⌉ sub-steps when dt > h*.
+/// of [`PdStepStability::stable_step`] at the posture `q0` under the held
+/// torque of `law`, and k = ⌈dt / h*⌉ sub-steps when dt > h*.
 /// A failing analysis is [`StepCheck::Unknown`], not an error. Errors
 /// (`Unsupported`, saying to use the implicit integrator) when more than
 /// [`MAX_SUBSTEPS`] sub-steps would be needed. The CLI's `simulate` and
@@ -361,12 +457,14 @@ pub const MAX_SUBSTEPS: f64 = 1e7;
 pub fn check_explicit_step(
     model: &Model,
     q0: &[f64],
-    (kp, kd): (f64, f64),
+    law: HeldLaw<'_>,
     kind: IntegratorKind,
     dt: f64,
 ) -> Result<StepCheck> {
     let mut data = DynamicsData::new(model);
-    match stable_step(model, &mut data, q0, kp, kd, kind) {
+    let bound =
+        PdStepStability::for_law(model, &mut data, q0, law, kind).and_then(|map| map.stable_step());
+    match bound {
         Ok(bound) if dt > bound => {
             let substeps = (dt / bound).ceil();
             if substeps > MAX_SUBSTEPS {
@@ -383,6 +481,14 @@ pub fn check_explicit_step(
         }
         Ok(_) => Ok(StepCheck::Stable),
         Err(e) => Ok(StepCheck::Unknown(e.to_string())),
+    }
+}
+
+/// Gains as one number when all equal, else `[a, b, …]`.
+fn gains_text(g: &[f64]) -> String {
+    match g.first() {
+        Some(first) if g.iter().all(|x| x == first) => format!("{first}"),
+        _ => format!("{g:?}"),
     }
 }
 

@@ -8,7 +8,7 @@
 //! 1 ms.
 
 use hand_dynamics::{
-    crba, gravity, stable_step, DynamicsData, IntegratorKind, PdStepStability, Simulator,
+    crba, gravity, stable_step, DynamicsData, HeldLaw, IntegratorKind, PdStepStability, Simulator,
 };
 use hand_kinematics::{builtin, HandFile, JointDynamics, Model};
 use nalgebra::Vector3;
@@ -376,5 +376,64 @@ fn step_map_is_the_linearised_integrator_step() {
         }
         println!("{kind:?}: |Φ − Φ_fd| / |Φ| = {worst:e}");
         assert!(worst < 1e-6, "{kind:?}: {worst:e}");
+    }
+}
+
+/// Computed torque held over a step, without gravity and damping: M⁻¹ K_p
+/// = k_p 1 and M⁻¹ K_d = k_d 1 whatever M, so the closed form of the sampled
+/// PD on a unit mass gives RK4 h* = min(2 / k_d, 2 k_d / k_p) on every hand
+/// (0.05 s at k_p = 400 1/s², k_d = 40 1/s), far above the bound of PD with
+/// the same loop designed on the passive hand's lightest mode.
+#[test]
+fn computed_torque_is_judged_on_its_error_dynamics() {
+    for name in ["seed_finger", "seed_hand"] {
+        let mut model = builtin::by_name(name).unwrap();
+        model.set_gravity(Vector3::zeros()).unwrap();
+        for j in 0..model.nj() {
+            let d = model.joints()[j].dynamics;
+            model
+                .set_joint_dynamics(j, JointDynamics { damping: 0.0, ..d })
+                .unwrap();
+        }
+        let n = model.nq();
+        let q = mid_posture(&model);
+        let mut data = DynamicsData::new(&model);
+        for (kp, kd) in [(400.0, 40.0), (400.0, 10.0)] {
+            let (kp_all, kd_all) = (vec![kp; n], vec![kd; n]);
+            let law = HeldLaw::ComputedTorque {
+                kp: &kp_all,
+                kd: &kd_all,
+            };
+            let map =
+                PdStepStability::for_law(&model, &mut data, &q, law, IntegratorKind::Rk4).unwrap();
+            let expected: f64 = (2.0 / kd).min(2.0 * kd / kp);
+            let bound = map.stable_step().unwrap();
+            assert!(
+                (bound - expected).abs() < 1e-4 * expected,
+                "{name} k_d {kd}: {bound} vs {expected}"
+            );
+        }
+    }
+    // Without k_d no step is stable (a held P on a double integrator); the
+    // reason names the law.
+    let model = builtin::seed_finger().unwrap();
+    let (kp, kd) = (vec![1e6; 4], vec![0.0; 4]);
+    let law = HeldLaw::ComputedTorque { kp: &kp, kd: &kd };
+    let check = hand_dynamics::check_explicit_step(
+        &model,
+        &mid_posture(&model),
+        law,
+        IntegratorKind::Rk4,
+        1e-3,
+    )
+    .unwrap();
+    match check {
+        hand_dynamics::StepCheck::Unknown(reason) => {
+            assert!(
+                reason.starts_with("computed torque with k_p = 1000000"),
+                "{reason}"
+            )
+        }
+        other => panic!("{other:?}"),
     }
 }

@@ -8,7 +8,7 @@ use quick_xml::escape::escape;
 
 use crate::engine::{direct_dependencies, Causality, Variability, Variable, VariableTable, UNITS};
 use crate::fnv::{fnv1a, FNV_BASIS};
-use crate::settings::{Controller, Package};
+use crate::settings::{Controller, Gains, Package};
 
 /// The model identifier: the shared library is
 /// `binaries/<platform>/hand_fmu.so` in every dexhand FMU.
@@ -93,13 +93,32 @@ fn model_summary(package: &Package) -> String {
         Controller::Pd => "PD controller, joint set-points in",
         Controller::ComputedTorque => "computed-torque controller, joint set-points in",
     };
-    format!(
+    let mut text = format!(
         "dexhand model {} ({} coordinates, {controller}), {} at {} s",
         package.model.name,
         package.model.nq(),
         package.settings.integrator.label(),
         package.settings.step
-    )
+    );
+    if package.settings.controller != Controller::None {
+        let gains = |g: &Gains| match g {
+            Gains::Uniform(v) => format!("{v}"),
+            Gains::PerCoordinate(v) => {
+                let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+                let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                format!("{lo:.3e}–{hi:.3e} per coordinate")
+            }
+        };
+        text.push_str(&format!(
+            "; default gains k_p {}, k_d {}",
+            gains(&package.settings.kp),
+            gains(&package.settings.kd)
+        ));
+        if let Some(origin) = &package.settings.gains_origin {
+            text.push_str(&format!(": {origin}"));
+        }
+    }
+    text
 }
 
 /// `<UnitDefinitions>`, `<LogCategories>` and `<DefaultExperiment>` (the

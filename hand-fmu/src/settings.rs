@@ -1,7 +1,8 @@
 //! What an FMU packages besides its binary: the model and the simulation
 //! settings, serialized together into `resources/model.json`.
 
-use hand_dynamics::{check_explicit_step, IntegratorKind, StepCheck};
+use hand_control::{model_pd_gains, GainDesign, ModelGains};
+use hand_dynamics::{check_explicit_step, HeldLaw, IntegratorKind, StepCheck};
 use hand_kinematics::Model;
 use serde::{Deserialize, Serialize};
 
@@ -54,13 +55,47 @@ pub struct Settings {
     pub step: f64,
     /// Default proportional gain k_p: N·m/rad (PD) or 1/s² (computed
     /// torque).
-    pub kp: f64,
+    pub kp: Gains,
     /// Default derivative gain k_d: N·m·s/rad (PD) or 1/s (computed torque).
-    pub kd: f64,
+    pub kd: Gains,
+    /// How the default gains were derived (the formula and its ω_n, ζ), when
+    /// [`Settings::for_model`] derived them; said in the model description.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gains_origin: Option<String>,
     /// Default communication step of the experiment (s).
     pub communication_step: f64,
     /// Default stop time of the experiment (s).
     pub stop_time: f64,
+}
+
+/// A default gain of [`Settings`]: one value for every coordinate (the FMU
+/// variable `kp` or `kd`) or one per coordinate in `model.coordinates()`
+/// order (the variables `c.kp`, `c.kd`). In `model.json` a number or an
+/// array.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Gains {
+    /// The same gain on every coordinate.
+    Uniform(f64),
+    /// One gain per coordinate.
+    PerCoordinate(Vec<f64>),
+}
+
+impl Gains {
+    /// The gain of every coordinate of a model with `nq` coordinates.
+    pub fn per_coordinate(&self, nq: usize) -> Vec<f64> {
+        match self {
+            Gains::Uniform(g) => vec![*g; nq],
+            Gains::PerCoordinate(g) => g.clone(),
+        }
+    }
+
+    fn values(&self) -> &[f64] {
+        match self {
+            Gains::Uniform(g) => std::slice::from_ref(g),
+            Gains::PerCoordinate(g) => g,
+        }
+    }
 }
 
 /// The integrator of packages that do not name one.
@@ -70,8 +105,9 @@ fn explicit_rk4() -> IntegratorKind {
 
 impl Default for Settings {
     /// No controller, the implicit-in-velocity integrator at 1 ms internal
-    /// steps (one step per 1 ms communication step), k_p = 1 N·m/rad,
-    /// k_d = 10⁻² N·m·s/rad, 1 ms communication steps, 1 s. The implicit
+    /// steps (one step per 1 ms communication step), uniform
+    /// k_p = 1 N·m/rad, k_d = 10⁻² N·m·s/rad (not derived from a model:
+    /// [`Settings::for_model`] derives them), 1 ms communication steps, 1 s. The implicit
     /// step is stable at any step for the joint damping and the PD gains
     /// (light links with URDF damping included); it is first order
     /// (accuracy: `hand_dynamics::integrator`). An explicit scheme with the
@@ -87,8 +123,9 @@ impl Default for Settings {
             controller: Controller::None,
             integrator: IntegratorKind::ImplicitVelocity,
             step: 1e-3,
-            kp: 1.0,
-            kd: 1e-2,
+            kp: Gains::Uniform(1.0),
+            kd: Gains::Uniform(1e-2),
+            gains_origin: None,
             communication_step: 1e-3,
             stop_time: 1.0,
         }
@@ -113,48 +150,106 @@ impl Settings {
         s
     }
 
+    /// [`Settings::with_integrator`] with the default gains of `model` for
+    /// `controller` in the closed loop `design`: PD gets
+    /// `hand_control::model_pd_gains` per coordinate
+    /// (k_p,i = M_ii ω_n², k_d,i = 2ζω_n M_ii − b_i, capped by the effort
+    /// limit), computed torque (k_p, k_d) = (ω_n², 2ζω_n) on every
+    /// coordinate, no controller the gains of [`Settings::default`]
+    /// (unused). Returns the PD derivation too (its warnings name joints
+    /// with `effort="0"`).
+    pub fn for_model(
+        model: &Model,
+        controller: Controller,
+        integrator: IntegratorKind,
+        design: GainDesign,
+    ) -> Result<(Self, Option<ModelGains>)> {
+        let mut s = Self::with_integrator(controller, integrator);
+        let bad = |e: hand_control::ControlError| invalid("settings.kp", e.to_string());
+        design.check().map_err(bad)?;
+        match controller {
+            Controller::None => Ok((s, None)),
+            Controller::ComputedTorque => {
+                let (kp, kd) = design.computed_torque_gains();
+                s.kp = Gains::Uniform(kp);
+                s.kd = Gains::Uniform(kd);
+                s.gains_origin = Some(format!(
+                    "k_p = ω_n², k_d = 2 ζ ω_n (ω_n = {} rad/s, ζ = {})",
+                    design.omega, design.zeta
+                ));
+                Ok((s, None))
+            }
+            Controller::Pd => {
+                let gains = model_pd_gains(model, design).map_err(bad)?;
+                s.kp = Gains::PerCoordinate(gains.kp.clone());
+                s.kd = Gains::PerCoordinate(gains.kd.clone());
+                s.gains_origin = Some(format!(
+                    "k_p = M_ii ω_n², k_d = 2 ζ ω_n M_ii − b_i per coordinate, M_ii the largest \
+                     reflected inertia over 5 postures, k_p ≤ effort / range (ω_n = {} rad/s, \
+                     ζ = {})",
+                    design.omega, design.zeta
+                ));
+                Ok((s, Some(gains)))
+            }
+        }
+    }
+
     /// For an explicit integrator: checks the internal step against the
     /// stable step h* of `model` at the FMU's start posture
-    /// ([`crate::engine::start_posture()`]) with the PD gains for
-    /// [`Controller::Pd`] (a passive plant otherwise), by
+    /// ([`crate::engine::start_posture()`]) for the loop built
+    /// ([`hand_dynamics::HeldLaw`]: the PD gains for [`Controller::Pd`],
+    /// computed torque's error dynamics for [`Controller::ComputedTorque`],
+    /// the passive hand without a controller), by
     /// [`hand_dynamics::check_explicit_step`], and divides it by
     /// k = ⌈step / h*⌉ when it is above ([`StepCheck::Split`]; `self.step`
     /// is then the divided step). The implicit integrator needs no check
     /// ([`StepCheck::Stable`]). Errors when more than
-    /// [`hand_dynamics::MAX_SUBSTEPS`] sub-steps would be needed.
-    pub fn fit_explicit_step(&mut self, model: &Model) -> Result<StepCheck> {
+    /// [`hand_dynamics::MAX_SUBSTEPS`] sub-steps would be needed, and when no
+    /// step is stable ([`StepCheck::Unknown`], the reason named: the FMU
+    /// would fail within its first steps) unless `allow_unstable`, which
+    /// returns the [`StepCheck::Unknown`] and keeps the step.
+    pub fn fit_explicit_step(&mut self, model: &Model, allow_unstable: bool) -> Result<StepCheck> {
         if self.integrator == IntegratorKind::ImplicitVelocity {
             return Ok(StepCheck::Stable);
         }
-        let gains = match self.controller {
-            Controller::Pd => (self.kp, self.kd),
-            Controller::None | Controller::ComputedTorque => (0.0, 0.0),
+        let n = model.nq();
+        let (kp, kd) = (self.kp.per_coordinate(n), self.kd.per_coordinate(n));
+        let law = match self.controller {
+            Controller::None => HeldLaw::Passive,
+            Controller::Pd => HeldLaw::Pd { kp: &kp, kd: &kd },
+            Controller::ComputedTorque => HeldLaw::ComputedTorque { kp: &kp, kd: &kd },
         };
         let q0 = crate::engine::start_posture(model);
-        let mut check = check_explicit_step(model, &q0, gains, self.integrator, self.step)
+        let check = check_explicit_step(model, &q0, law, self.integrator, self.step)
             .map_err(|e| invalid("settings.step", e.to_string()))?;
-        if let (Controller::ComputedTorque, StepCheck::Unknown(reason)) = (self.controller, &check)
-        {
-            check = StepCheck::Unknown(format!(
-                "computed torque is checked as the hand under a held torque, its \
-                 feedback left out: {reason}"
-            ));
-        }
-        if let StepCheck::Split { substeps, .. } = check {
-            self.step /= substeps as f64;
+        match &check {
+            StepCheck::Split { substeps, .. } => self.step /= *substeps as f64,
+            StepCheck::Unknown(reason) if !allow_unstable => {
+                return Err(invalid(
+                    "settings.integrator",
+                    format!(
+                        "no stable step for {} at the start posture: {reason}; the FMU would \
+                         fail within its first steps (use the implicit integrator, or allow \
+                         an unstable step explicitly)",
+                        self.integrator.label()
+                    ),
+                ))
+            }
+            _ => {}
         }
         Ok(check)
     }
 
-    /// [`Settings::default`] with `controller` and its default gains: those
-    /// of the default for [`Controller::None`] and [`Controller::Pd`];
+    /// [`Settings::default`] with `controller` and uniform gains not derived
+    /// from a model ([`Settings::for_model`] derives them): those of the
+    /// default for [`Controller::None`] and [`Controller::Pd`];
     /// k_p = 400 s⁻², k_d = 40 s⁻¹ for [`Controller::ComputedTorque`]
     /// (error dynamics critically damped at ω = 20 rad/s, ω·step = 0.02).
     pub fn for_controller(controller: Controller) -> Self {
         let defaults = Self::default();
         let (kp, kd) = match controller {
-            Controller::None | Controller::Pd => (defaults.kp, defaults.kd),
-            Controller::ComputedTorque => (400.0, 40.0),
+            Controller::None | Controller::Pd => (defaults.kp.clone(), defaults.kd.clone()),
+            Controller::ComputedTorque => (Gains::Uniform(400.0), Gains::Uniform(40.0)),
         };
         Self {
             controller,
@@ -176,9 +271,29 @@ impl Settings {
                 return Err(invalid(what, format!("{value} is not a finite value > 0")));
             }
         }
-        for (what, value) in [("settings.kp", self.kp), ("settings.kd", self.kd)] {
-            if !(value.is_finite() && value >= 0.0) {
+        for (what, gains) in [("settings.kp", &self.kp), ("settings.kd", &self.kd)] {
+            if let Some(value) = gains
+                .values()
+                .iter()
+                .find(|v| !(v.is_finite() && **v >= 0.0))
+            {
                 return Err(invalid(what, format!("{value} is not a finite value ≥ 0")));
+            }
+        }
+        Ok(())
+    }
+
+    /// [`Settings::check`], and per-coordinate gains of length `model.nq()`.
+    pub fn check_for(&self, model: &Model) -> Result<()> {
+        self.check()?;
+        for (what, gains) in [("settings.kp", &self.kp), ("settings.kd", &self.kd)] {
+            if let Gains::PerCoordinate(g) = gains {
+                if g.len() != model.nq() {
+                    return Err(invalid(
+                        what,
+                        format!("{} gains for {} coordinates", g.len(), model.nq()),
+                    ));
+                }
             }
         }
         Ok(())
@@ -197,7 +312,7 @@ pub struct Package {
 impl Package {
     /// A package after [`Settings::check`].
     pub fn new(model: Model, settings: Settings) -> Result<Self> {
-        settings.check()?;
+        settings.check_for(&model)?;
         Ok(Self { model, settings })
     }
 
@@ -232,7 +347,7 @@ impl Package {
             path: source.into(),
             message: format!("invalid model: {e}"),
         })?;
-        package.settings.check()?;
+        package.settings.check_for(&package.model)?;
         Ok(package)
     }
 }
@@ -268,7 +383,9 @@ mod tests {
             model.set_gravity(finger.gravity() * sign).unwrap();
             for controller in [Controller::None, Controller::ComputedTorque] {
                 let mut settings = Settings::with_integrator(controller, IntegratorKind::Rk4);
-                if let StepCheck::Unknown(reason) = settings.fit_explicit_step(&model).unwrap() {
+                if let StepCheck::Unknown(reason) =
+                    settings.fit_explicit_step(&model, true).unwrap()
+                {
                     reasons.push((controller, reason));
                 }
             }

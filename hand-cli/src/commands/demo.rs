@@ -335,6 +335,7 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
             step: None,
             kp: None,
             kd: None,
+            allow_unstable_step: false,
             stop_time: None,
             library: None,
             out: args.out_dir.join(format!("{name}_pd.fmu")),

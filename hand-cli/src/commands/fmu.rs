@@ -22,7 +22,7 @@ use clap::{Args, Subcommand, ValueEnum};
 use hand_dynamics::StepCheck;
 use hand_fmu::model_description::{fmi2_guid, fmi3_token};
 use hand_fmu::package::{fmu_bytes, LIBRARY_ENV};
-use hand_fmu::{Controller, FmiVersion, Package, Settings, VariableTable};
+use hand_fmu::{Controller, FmiVersion, Gains, Package, Settings, VariableTable};
 use hand_kinematics::Model;
 
 use crate::commands::integrator_choice::IntegratorChoice;
@@ -79,14 +79,22 @@ pub struct FmuBuildArgs {
     /// Internal step (s); default 1e-3 for implicit, 1e-4 for rk4 and euler.
     #[arg(long, allow_hyphen_values = true)]
     pub step: Option<f64>,
-    /// Default proportional gain kp: N·m/rad for pd (default 1), 1/s² for
-    /// computed-torque (default 400).
+    /// Default proportional gain kp on every coordinate: N·m/rad for pd
+    /// (default per coordinate from the model, k_p,i = M_ii ω_n² with
+    /// ω_n = 20 rad/s, capped by effort / range: `hand_control::model_pd_gains`),
+    /// 1/s² for computed-torque (default ω_n² = 400).
     #[arg(long, allow_hyphen_values = true)]
     pub kp: Option<f64>,
-    /// Default derivative gain kd: N·m·s/rad for pd (default 1e-2), 1/s for
-    /// computed-torque (default 40).
+    /// Default derivative gain kd on every coordinate: N·m·s/rad for pd
+    /// (default per coordinate k_d,i = 2 ζ ω_n M_ii − b_i, ζ = 1), 1/s for
+    /// computed-torque (default 2 ζ ω_n = 40).
     #[arg(long, allow_hyphen_values = true)]
     pub kd: Option<f64>,
+    /// With an explicit integrator, write the FMU even when no internal step
+    /// is stable for the loop built (by default an error: such an FMU fails
+    /// within its first steps in every importer).
+    #[arg(long)]
+    pub allow_unstable_step: bool,
     /// Stop time (s) of the default experiment in modelDescription.xml; default 1.
     #[arg(long, allow_hyphen_values = true)]
     pub stop_time: Option<f64>,
@@ -118,25 +126,43 @@ pub fn fmi_version(fmi: u32) -> CliResult<FmiVersion> {
     }
 }
 
-/// `Settings::with_integrator` (the controller's default gains, the
-/// integrator's default step) with any given step, gains and stop time,
-/// checked (step and stop time > 0, gains ≥ 0, all finite).
-pub fn settings(args: &FmuBuildArgs) -> CliResult<Settings> {
+/// `Settings::for_model` (the controller's default gains derived from
+/// `model`, the integrator's default step) with any given step, gains and
+/// stop time, checked (step and stop time > 0, gains ≥ 0, all finite); the
+/// derivation's warnings (joints with `effort="0"`) are said on `out`.
+pub fn settings(args: &FmuBuildArgs, model: &Model, out: &mut dyn Write) -> CliResult<Settings> {
     let controller = match args.controller {
         ControllerArg::None => Controller::None,
         ControllerArg::Pd => Controller::Pd,
         ControllerArg::ComputedTorque => Controller::ComputedTorque,
     };
-    let mut s = Settings::with_integrator(controller, args.integrator.into());
-    for (given, field) in [
-        (args.step, &mut s.step),
-        (args.kp, &mut s.kp),
-        (args.kd, &mut s.kd),
-        (args.stop_time, &mut s.stop_time),
-    ] {
+    let (mut s, derived) = Settings::for_model(
+        model,
+        controller,
+        args.integrator.into(),
+        Default::default(),
+    )
+    .map_err(|e| CliError::argument("MODEL", e.to_string()))?;
+    if let Some(derived) = derived {
+        for warning in &derived.warnings {
+            writeln!(out, "warning: {warning}")?;
+        }
+    }
+    for (given, field) in [(args.step, &mut s.step), (args.stop_time, &mut s.stop_time)] {
         if let Some(value) = given {
             *field = value;
         }
+    }
+    for (given, field) in [(args.kp, &mut s.kp), (args.kd, &mut s.kd)] {
+        if let Some(value) = given {
+            *field = Gains::Uniform(value);
+        }
+    }
+    if args.kp.is_some() || args.kd.is_some() {
+        s.gains_origin = s
+            .gains_origin
+            .take()
+            .map(|origin| format!("given with --kp/--kd where set, else {origin}"));
     }
     s.check()
         .map_err(|e| CliError::argument("--step/--kp/--kd/--stop-time", e.to_string()))?;
@@ -184,14 +210,22 @@ pub fn library(given: Option<&Path>) -> CliResult<Library> {
 
 /// For an explicit scheme: the internal step divided by k = ⌈step / h*⌉
 /// when it is above the stable step h* at the FMU's start posture
-/// ([`Settings::fit_explicit_step`]), said on `out`; a failing analysis is
-/// reported and the step kept.
-fn fit_explicit_step(model: &Model, s: &mut Settings, out: &mut dyn Write) -> CliResult<()> {
+/// ([`Settings::fit_explicit_step`]), said on `out`. No stable step is an
+/// error naming the reason, unless `allow_unstable` (a warning, the step
+/// kept).
+fn fit_explicit_step(
+    model: &Model,
+    s: &mut Settings,
+    allow_unstable: bool,
+    out: &mut dyn Write,
+) -> CliResult<()> {
     let given = s.step;
-    match s
-        .fit_explicit_step(model)
-        .map_err(|e| CliError::argument("--step", format!("{e} (--integrator implicit)")))?
-    {
+    match s.fit_explicit_step(model, allow_unstable).map_err(|e| {
+        CliError::argument(
+            "--integrator",
+            format!("{e} (--integrator implicit, or --allow-unstable-step to write it anyway)"),
+        )
+    })? {
         StepCheck::Split { bound, substeps } => writeln!(
             out,
             "note: step {given} s is above the stable step {bound:.3e} s of {} at the start \
@@ -214,9 +248,9 @@ fn fit_explicit_step(model: &Model, s: &mut Settings, out: &mut dyn Write) -> Cl
 /// Builds the FMU and prints its file, FMI version, variable count and GUID.
 pub fn run_build(args: &FmuBuildArgs, out: &mut dyn Write) -> CliResult<()> {
     let version = fmi_version(args.fmi)?;
-    let mut settings = settings(args)?;
     let model = load_model_with(&args.model, &args.model_options)?;
-    fit_explicit_step(&model, &mut settings, out)?;
+    let mut settings = settings(args, &model, out)?;
+    fit_explicit_step(&model, &mut settings, args.allow_unstable_step, out)?;
     let library = library(args.library.as_deref())?;
     let package =
         Package::new(model, settings).map_err(|e| CliError::argument("MODEL", e.to_string()))?;
@@ -242,15 +276,42 @@ pub fn run_build(args: &FmuBuildArgs, out: &mut dyn Write) -> CliResult<()> {
     )?;
     writeln!(
         out,
-        "  {} step {:?} s, kp {:?}, kd {:?}, stop time {:?} s",
+        "  {} step {:?} s, stop time {:?} s",
         package.settings.integrator.label(),
         package.settings.step,
-        package.settings.kp,
-        package.settings.kd,
         package.settings.stop_time
     )?;
+    if package.settings.controller != Controller::None {
+        write_gains(&package, out)?;
+    }
     writeln!(out, "  {variables} variables, guid {guid}")?;
     writeln!(out, "  library {}", library.origin)?;
+    Ok(())
+}
+
+/// The default gains, one line per coordinate when they differ
+/// (`  gains (k_p = …): ` then `    c: kp …, kd …`).
+fn write_gains(package: &Package, out: &mut dyn Write) -> CliResult<()> {
+    let s = &package.settings;
+    let origin = s.gains_origin.as_deref().unwrap_or("given with --kp/--kd");
+    let (kp_unit, kd_unit) = match s.controller {
+        Controller::ComputedTorque => ("1/s²", "1/s"),
+        _ => ("N·m/rad", "N·m·s/rad"),
+    };
+    match (&s.kp, &s.kd) {
+        (Gains::Uniform(kp), Gains::Uniform(kd)) => writeln!(
+            out,
+            "  gains kp {kp} {kp_unit}, kd {kd} {kd_unit} ({origin})"
+        )?,
+        _ => {
+            let n = package.model.nq();
+            let (kp, kd) = (s.kp.per_coordinate(n), s.kd.per_coordinate(n));
+            writeln!(out, "  gains ({origin}), {kp_unit} and {kd_unit}:")?;
+            for (c, (p, d)) in package.model.coordinates().iter().zip(kp.iter().zip(&kd)) {
+                writeln!(out, "    {}: kp {p:.4e}, kd {d:.4e}", c.name)?;
+            }
+        }
+    }
     Ok(())
 }
 

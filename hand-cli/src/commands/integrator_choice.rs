@@ -38,11 +38,11 @@ pub use hand_dynamics::StepCheck;
 pub fn check_explicit_step(
     model: &Model,
     q0: &[f64],
-    gains: (f64, f64),
+    law: hand_dynamics::HeldLaw<'_>,
     kind: IntegratorKind,
     dt: f64,
     option: &str,
 ) -> CliResult<StepCheck> {
-    hand_dynamics::check_explicit_step(model, q0, gains, kind, dt)
+    hand_dynamics::check_explicit_step(model, q0, law, kind, dt)
         .map_err(|e| CliError::argument(option, format!("{e} (--integrator implicit)")))
 }

@@ -23,10 +23,11 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 use hand_control::trajectory::JointTrajectory;
 use hand_control::{
-    CartesianImpedance, CartesianImpedanceConfig, ComputedTorque, ControlError, Controller,
-    OperationalSpaceConfig, OperationalSpaceControl, Pid, PidConfig, Reference, State,
+    model_pd_gains, CartesianImpedance, CartesianImpedanceConfig, ComputedTorque, ControlError,
+    Controller, GainDesign, OperationalSpaceConfig, OperationalSpaceControl, Pid, PidConfig,
+    Reference, State, DEFAULT_DAMPING_RATIO,
 };
-use hand_dynamics::{DynamicsData, Simulator, Trajectory};
+use hand_dynamics::{DynamicsData, HeldLaw, Simulator, Trajectory};
 use hand_kinematics::{JointKind, Model};
 
 use crate::commands::integrator_choice::{check_explicit_step, IntegratorChoice, StepCheck};
@@ -83,15 +84,18 @@ pub struct SimulateArgs {
     /// the path (paper 001's accuracy figure).
     #[arg(long, allow_hyphen_values = true)]
     pub min_jerk: Option<f64>,
-    /// Proportional gain K_p of the PD law (N·m/rad). An explicit step with
-    /// the torque held over it is stable below h* ≈ min(2 λ_min(M) / K_d,
-    /// 2 K_d / K_p) (`hand_dynamics::stable_step` computes it with gravity):
-    /// 20 ms on the seed hands with the default gains, 5.7 ms on the modular hand.
-    #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
-    pub kp: f64,
-    /// Derivative gain K_d of the PD law (N·m·s/rad).
-    #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
-    pub kd: f64,
+    /// Proportional gain K_p of the PD law (N·m/rad), the same on every
+    /// coordinate; default from the model per coordinate,
+    /// K_p,i = M_ii ω² at ω = --omega (`hand_control::model_pd_gains`,
+    /// capped by the effort limit). An explicit step with the torque held
+    /// over it is stable below h* ≈ min(2 λ_min(M) / K_d, 2 K_d / K_p)
+    /// (`hand_dynamics::stable_step` computes it with gravity).
+    #[arg(long, allow_hyphen_values = true)]
+    pub kp: Option<f64>,
+    /// Derivative gain K_d of the PD law (N·m·s/rad), the same on every
+    /// coordinate; default from the model, K_d,i = 2 ω M_ii − b_i (ζ = 1).
+    #[arg(long, allow_hyphen_values = true)]
+    pub kd: Option<f64>,
     /// Add the gravity torque G(q) to the PD or PID law (exact set-point
     /// regulation; the other laws compensate gravity themselves).
     #[arg(long)]
@@ -174,12 +178,18 @@ impl Control {
 
 /// The law of `--controller` with its gains (checked by `hand_control`,
 /// errors name the gain).
-fn build_law(args: &SimulateArgs, model: &Model) -> CliResult<Box<dyn Controller>> {
+fn build_law(
+    args: &SimulateArgs,
+    model: &Model,
+    (kp, kd): (&[f64], &[f64]),
+) -> CliResult<Box<dyn Controller>> {
     let n = model.nq();
     let gains = |what: &str, e| CliError::control(what, e);
     Ok(match args.controller {
         LawChoice::Pd | LawChoice::Pid => {
-            let mut config = PidConfig::uniform(model, args.kp, 0.0, args.kd);
+            let mut config = PidConfig::uniform(model, 0.0, 0.0, 0.0);
+            config.kp.copy_from_slice(kp);
+            config.kd.copy_from_slice(kd);
             config.gravity_compensation = args.gravity_compensation;
             if args.controller == LawChoice::Pid {
                 config.ki.fill(args.ki);
@@ -192,10 +202,13 @@ fn build_law(args: &SimulateArgs, model: &Model) -> CliResult<Box<dyn Controller
         }
         LawChoice::ComputedTorque => {
             check_number("--omega", args.omega, false)?;
-            Box::new(
-                ComputedTorque::critically_damped(model, args.omega)
-                    .map_err(|e| gains("--omega", e))?,
-            )
+            let mut law = ComputedTorque::critically_damped(model, args.omega)
+                .map_err(|e| gains("--omega", e))?;
+            if args.integrator == IntegratorChoice::Implicit {
+                law.set_implicit_damping_step(args.dt)
+                    .map_err(|e| gains("--dt", e))?;
+            }
+            Box::new(law)
         }
         LawChoice::Impedance => {
             let mut config =
@@ -292,9 +305,13 @@ fn check_number(argument: &str, value: f64, positive: bool) -> CliResult<()> {
 pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> CliResult<()> {
     check_number("--dt", args.dt, true)?;
     check_number("--duration", args.duration, true)?;
-    check_number("--kp", args.kp, false)?;
-    check_number("--kd", args.kd, false)?;
+    for (name, value) in [("--kp", args.kp), ("--kd", args.kd)] {
+        if let Some(value) = value {
+            check_number(name, value, false)?;
+        }
+    }
     let model = crate::commands::load_model_with(&args.model, &args.model_options)?;
+    let pd = pd_gains(args, &model, out)?;
     let constant = match &args.torque {
         Some(text) => parse_torques(&model, text)?,
         None => vec![0.0; model.nq()],
@@ -304,7 +321,7 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> CliResult<()> {
             let target = parse_posture(&model, "--target", text)?;
             let reference =
                 Reference::hold(&model, &target).map_err(|e| CliError::control("--target", e))?;
-            Some((build_law(args, &model)?, reference))
+            Some((build_law(args, &model, (&pd.0, &pd.1))?, reference))
         }
         None if args.gravity_compensation => {
             // G(q) alone: the PD + gravity law with zero gains.
@@ -345,13 +362,12 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> CliResult<()> {
         path,
         data: DynamicsData::new(&model),
     };
-    let (kp, kd) = feedback_gains(args);
+    let (kp, kd) = feedback_gains(args, &pd);
     if args.integrator == IntegratorChoice::Implicit {
-        let n = model.nq();
-        sim.set_linear_feedback(&vec![kp; n], &vec![kd; n])
+        sim.set_linear_feedback(&kp, &kd)
             .map_err(|e| CliError::dynamics("--kp/--kd", e))?;
     } else {
-        choose_substeps(args, &model, &mut sim, kp, kd, out)?;
+        choose_substeps(args, &model, &mut sim, &kp, &kd, out)?;
     }
     let trajectory = sim
         .try_run(args.duration, |t, q, qd, tau| {
@@ -401,15 +417,52 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> CliResult<()> {
     Ok(())
 }
 
+/// The PD / PID gains per coordinate: --kp / --kd on every coordinate, else
+/// `hand_control::model_pd_gains` at ω_n = --omega, ζ = 1, said on `out`
+/// (with the model's warnings) when the law is pd or pid and has a target.
+fn pd_gains(
+    args: &SimulateArgs,
+    model: &Model,
+    out: &mut dyn Write,
+) -> CliResult<(Vec<f64>, Vec<f64>)> {
+    let n = model.nq();
+    let uses_pd =
+        matches!(args.controller, LawChoice::Pd | LawChoice::Pid) && args.target.is_some();
+    if let (Some(kp), Some(kd)) = (args.kp, args.kd) {
+        return Ok((vec![kp; n], vec![kd; n]));
+    }
+    check_number("--omega", args.omega, false)?;
+    let design = GainDesign {
+        omega: args.omega,
+        zeta: DEFAULT_DAMPING_RATIO,
+    };
+    let derived = model_pd_gains(model, design).map_err(|e| CliError::control("--omega", e))?;
+    if uses_pd {
+        for warning in &derived.warnings {
+            writeln!(out, "warning: {warning}")?;
+        }
+        writeln!(
+            out,
+            "note: default PD gains from the model, {}",
+            derived.summary()
+        )?;
+    }
+    Ok((
+        args.kp.map_or(derived.kp, |k| vec![k; n]),
+        args.kd.map_or(derived.kd, |k| vec![k; n]),
+    ))
+}
+
 /// The PD gains (K_p, K_d) the integrator may treat as its linear
 /// feedback: those of `--controller pd|pid` with a target (K_d only without
-/// a derivative filter, which delays the derivative term), else (0, 0).
-fn feedback_gains(args: &SimulateArgs) -> (f64, f64) {
+/// a derivative filter, which delays the derivative term), else zero.
+fn feedback_gains(args: &SimulateArgs, (kp, kd): &(Vec<f64>, Vec<f64>)) -> (Vec<f64>, Vec<f64>) {
+    let zero = vec![0.0; kp.len()];
     match (args.controller, &args.target) {
-        (LawChoice::Pd, Some(_)) => (args.kp, args.kd),
-        (LawChoice::Pid, Some(_)) if args.derivative_filter == 0.0 => (args.kp, args.kd),
-        (LawChoice::Pid, Some(_)) => (args.kp, 0.0),
-        _ => (0.0, 0.0),
+        (LawChoice::Pd, Some(_)) => (kp.clone(), kd.clone()),
+        (LawChoice::Pid, Some(_)) if args.derivative_filter == 0.0 => (kp.clone(), kd.clone()),
+        (LawChoice::Pid, Some(_)) => (kp.clone(), zero),
+        _ => (zero.clone(), zero),
     }
 }
 
@@ -421,20 +474,25 @@ fn choose_substeps(
     args: &SimulateArgs,
     model: &Model,
     sim: &mut Simulator,
-    kp: f64,
-    kd: f64,
+    kp: &[f64],
+    kd: &[f64],
     out: &mut dyn Write,
 ) -> CliResult<()> {
     let kind = sim.integrator_kind();
     let q0 = sim.q().to_vec();
-    match check_explicit_step(model, &q0, (kp, kd), kind, args.dt, "--dt")? {
+    let law = if kp.iter().chain(kd).all(|g| *g == 0.0) {
+        HeldLaw::Passive
+    } else {
+        HeldLaw::Pd { kp, kd }
+    };
+    match check_explicit_step(model, &q0, law, kind, args.dt, "--dt")? {
         StepCheck::Split { bound, substeps } => {
             sim.set_substeps(substeps)
                 .map_err(|e| CliError::dynamics("--dt", e))?;
             writeln!(
                 out,
                 "note: --dt {} s is above the stable step {bound:.3e} s of {} \
-                 (k_p = {kp}, k_d = {kd}); integrating with {substeps} sub-steps of {:.3e} s \
+                 (the PD loop); integrating with {substeps} sub-steps of {:.3e} s \
                  (trajectory recorded every {} s; --integrator implicit needs none)",
                 args.dt,
                 kind.label(),

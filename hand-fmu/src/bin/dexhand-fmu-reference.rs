@@ -65,9 +65,9 @@ fn run(args: &[String]) -> Result<String, String> {
     let duration: f64 = duration
         .parse()
         .map_err(|e| format!("duration `{duration}`: {e}"))?;
-    let mut settings = Settings::for_controller(controller);
+    let mut kind = IntegratorKind::ImplicitVelocity;
     if let Some(name) = integrator {
-        settings.integrator = match name.as_str() {
+        kind = match name.as_str() {
             "implicit" => IntegratorKind::ImplicitVelocity,
             "rk4" => IntegratorKind::Rk4,
             "euler" => IntegratorKind::SemiImplicitEuler,
@@ -78,10 +78,13 @@ fn run(args: &[String]) -> Result<String, String> {
             }
         };
     }
+    let model = hand_kinematics::builtin::load(model).map_err(|e| e.to_string())?;
+    // The default gains of `dexhand fmu build`, derived from the model.
+    let (mut settings, _) = Settings::for_model(&model, controller, kind, Default::default())
+        .map_err(|e| e.to_string())?;
     if let Some(step) = step {
         settings.step = step.parse().map_err(|e| format!("step `{step}`: {e}"))?;
     }
-    let model = hand_kinematics::builtin::load(model).map_err(|e| e.to_string())?;
     // The model exactly as the FMU reads it from model.json.
     let package = Package::new(model, settings).map_err(|e| e.to_string())?;
     let model = &package.model;
@@ -133,16 +136,22 @@ fn run(args: &[String]) -> Result<String, String> {
     }
     let s = &package.settings;
     let n = model.nq();
-    let (kp, kd) = (vec![s.kp; n], vec![s.kd; n]);
+    let (kp, kd) = (s.kp.per_coordinate(n), s.kd.per_coordinate(n));
     // The laws of hand-control with no fingertip set-points: every
     // fingertip force enters below through RNEA with external wrenches.
     let mut law: Option<Box<dyn hand_control::Controller>> = match controller {
         Controller::Pd => Some(Box::new(
             HybridPostureForce::new(model, &kp, &kd, false).map_err(|e| e.to_string())?,
         )),
-        Controller::ComputedTorque => Some(Box::new(
-            ComputedTorque::new(model, &kp, &kd).map_err(|e| e.to_string())?,
-        )),
+        Controller::ComputedTorque => {
+            let mut law = ComputedTorque::new(model, &kp, &kd).map_err(|e| e.to_string())?;
+            // The FMU's implicit step takes the damping implicitly.
+            if s.integrator == IntegratorKind::ImplicitVelocity {
+                law.set_implicit_damping_step(s.step)
+                    .map_err(|e| e.to_string())?;
+            }
+            Some(Box::new(law))
+        }
         Controller::None => None,
     };
     let mut reference = Reference::new(model);

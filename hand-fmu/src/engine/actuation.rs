@@ -28,62 +28,70 @@ enum Law {
 
 /// The controller of an instance, its [`Reference`] (filled from the
 /// inputs at every evaluation), the map of the external fingertip forces
-/// and the uniform gains it was last given. [`Actuation::compute`]
+/// and the per-coordinate gains it was last given. [`Actuation::compute`]
 /// allocates nothing.
 #[derive(Debug, Clone)]
 pub(crate) struct Actuation {
     law: Law,
     reference: Reference,
     external: TipForceMap,
-    gains: (f64, f64),
     kp: Vec<f64>,
     kd: Vec<f64>,
+    /// The implicit damping step last given to computed torque.
+    implicit_step: f64,
 }
 
 impl Actuation {
-    /// The law of `kind` on `model` with the uniform gains (k_p, k_d).
-    pub(crate) fn new(model: &Model, kind: ControllerKind, kp: f64, kd: f64) -> Result<Self> {
-        let n = model.nq();
-        let (kp_all, kd_all) = (vec![kp; n], vec![kd; n]);
+    /// The law of `kind` on `model` with the per-coordinate gains k_p, k_d.
+    pub(crate) fn new(model: &Model, kind: ControllerKind, kp: &[f64], kd: &[f64]) -> Result<Self> {
         let law = match kind {
             ControllerKind::None => Law::Torque,
-            ControllerKind::Pd => Law::Hybrid(
-                HybridPostureForce::new(model, &kp_all, &kd_all, false).map_err(control)?,
-            ),
+            ControllerKind::Pd => {
+                Law::Hybrid(HybridPostureForce::new(model, kp, kd, false).map_err(control)?)
+            }
             ControllerKind::ComputedTorque => {
-                Law::ComputedTorque(ComputedTorque::new(model, &kp_all, &kd_all).map_err(control)?)
+                Law::ComputedTorque(ComputedTorque::new(model, kp, kd).map_err(control)?)
             }
         };
         Ok(Self {
             law,
             reference: Reference::new(model),
             external: TipForceMap::new(model),
-            gains: (kp, kd),
-            kp: kp_all,
-            kd: kd_all,
+            kp: kp.to_vec(),
+            kd: kd.to_vec(),
+            implicit_step: 0.0,
         })
     }
 
     /// The actuator torque τ of the law (the inputs without a controller)
     /// and τ_ext = Σ_f J_f(q)ᵀ F_ext,f of the external fingertip forces at
-    /// the state `s`.
+    /// the state `s`, for a step `implicit_step` of an integrator implicit in
+    /// the joint damping (0 for an explicit one; computed torque then adds
+    /// h D q̈_des, see `hand_control::ComputedTorque`).
     pub(crate) fn compute(
         &mut self,
         model: &Model,
         data: &mut DynamicsData,
         s: &FmuState,
+        implicit_step: f64,
         tau: &mut [f64],
         tau_ext: &mut [f64],
     ) -> Result<()> {
-        if self.gains != (s.kp, s.kd) {
-            self.kp.fill(s.kp);
-            self.kd.fill(s.kd);
+        if let Law::ComputedTorque(law) = &mut self.law {
+            if self.implicit_step != implicit_step {
+                law.set_implicit_damping_step(implicit_step)
+                    .map_err(control)?;
+                self.implicit_step = implicit_step;
+            }
+        }
+        if self.kp != s.kp || self.kd != s.kd {
+            self.kp.copy_from_slice(&s.kp);
+            self.kd.copy_from_slice(&s.kd);
             match &mut self.law {
                 Law::Torque => {}
                 Law::Hybrid(law) => law.set_posture_gains(&self.kp, &self.kd).map_err(control)?,
                 Law::ComputedTorque(law) => law.set_gains(&self.kp, &self.kd).map_err(control)?,
             }
-            self.gains = (s.kp, s.kd);
         }
         let state = State::new(s.time, &s.q, &s.qd);
         let r = &mut self.reference;

@@ -79,7 +79,7 @@ impl Instance {
     /// A new instance in mode [`Mode::Instantiated`] with the start values
     /// of the table.
     pub fn new(package: Package) -> Result<Self> {
-        package.settings.check()?;
+        package.settings.check_for(&package.model)?;
         let table = VariableTable::new(&package.model, &package.settings);
         let model = package.model.clone();
         let n = model.nq();
@@ -91,12 +91,7 @@ impl Instance {
             tau: vec![0.0; n],
             tau_ext: vec![0.0; n],
             total: vec![0.0; n],
-            actuation: Actuation::new(
-                &model,
-                package.settings.controller,
-                package.settings.kp,
-                package.settings.kd,
-            )?,
+            actuation: Actuation::new(&model, package.settings.controller, &state.kp, &state.kd)?,
             tips: vec![[0.0; 3]; model.fingers().len()],
             kinetic: 0.0,
             outputs_current: false,
@@ -137,8 +132,8 @@ impl Instance {
                 .map(|c| model.joints()[c.joint].dynamics.damping)
                 .collect(),
             q0: neutral,
-            kp: package.settings.kp,
-            kd: package.settings.kd,
+            kp: package.settings.kp.per_coordinate(model.nq()),
+            kd: package.settings.kd.per_coordinate(model.nq()),
             step: package.settings.step,
         }
     }
@@ -347,8 +342,8 @@ impl Instance {
             Quantity::KineticEnergy => self.kinetic,
             Quantity::GravityZ => s.gravity_z,
             Quantity::Damping(i) => s.damping[i],
-            Quantity::Kp => s.kp,
-            Quantity::Kd => s.kd,
+            Quantity::Kp(i) => s.kp[i.unwrap_or(0)],
+            Quantity::Kd(i) => s.kd[i.unwrap_or(0)],
             Quantity::InitialPosition(i) => s.q0[i],
             Quantity::Step => s.step,
             Quantity::Time => s.time,
@@ -357,11 +352,17 @@ impl Instance {
 
     /// The actuator torque τ (the controller law), the external-force
     /// torque τ_ext and their sum at the current state; see [`Instance`].
-    fn compute_torque(&mut self) -> Result<()> {
+    fn compute_torque(&mut self, dt: f64) -> Result<()> {
+        let implicit_step = if self.integrator.kind() == IntegratorKind::ImplicitVelocity {
+            dt
+        } else {
+            0.0
+        };
         self.actuation.compute(
             &self.model,
             &mut self.data,
             &self.state,
+            implicit_step,
             &mut self.tau,
             &mut self.tau_ext,
         )?;
@@ -383,7 +384,7 @@ impl Instance {
     /// Applied torque, fingertip positions (forward kinematics) and kinetic
     /// energy at the current state.
     fn update_outputs(&mut self) -> Result<()> {
-        self.compute_torque()?;
+        self.compute_torque(self.state.step)?;
         self.kinetic = kinetic_energy(&self.model, &mut self.data, &self.state.q, &self.state.qd)?;
         // kinetic_energy placed the bodies at q; place the named frames too.
         hand_kinematics::update_frame_poses(&self.model, &mut self.data.kinematics);
@@ -444,7 +445,7 @@ impl Instance {
             }
             let bad = |reason: String| invalid(&v.name, format!("{value}: {reason}"));
             match v.quantity {
-                Quantity::Damping(_) | Quantity::Kp | Quantity::Kd if value < 0.0 => {
+                Quantity::Damping(_) | Quantity::Kp(_) | Quantity::Kd(_) if value < 0.0 => {
                     return Err(bad("must be ≥ 0".into()))
                 }
                 Quantity::Step if value <= 0.0 => return Err(bad("must be > 0".into())),
@@ -470,8 +471,10 @@ impl Instance {
                 Quantity::ForceSetpoint { finger, axis } => s.f_ref[3 * finger + axis] = value,
                 Quantity::GravityZ => s.gravity_z = value,
                 Quantity::Damping(i) => s.damping[i] = value,
-                Quantity::Kp => s.kp = value,
-                Quantity::Kd => s.kd = value,
+                Quantity::Kp(Some(i)) => s.kp[i] = value,
+                Quantity::Kd(Some(i)) => s.kd[i] = value,
+                Quantity::Kp(None) => s.kp.fill(value),
+                Quantity::Kd(None) => s.kd.fill(value),
                 Quantity::InitialPosition(i) => {
                     s.q0[i] = value;
                     s.q[i] = value;
@@ -534,7 +537,7 @@ impl Instance {
         let substeps = (h / self.state.step - 1e-9).ceil().max(1.0);
         let dt = h / substeps;
         for _ in 0..substeps as u64 {
-            self.compute_torque()?;
+            self.compute_torque(dt)?;
             self.integrator.step(
                 &self.model,
                 &mut self.data,
@@ -582,8 +585,8 @@ impl Instance {
         target.gravity_z = s.gravity_z;
         target.damping.clone_from(&s.damping);
         target.q0.clone_from(&s.q0);
-        target.kp = s.kp;
-        target.kd = s.kd;
+        target.kp.clone_from(&s.kp);
+        target.kd.clone_from(&s.kd);
         target.step = s.step;
     }
 
@@ -611,6 +614,8 @@ impl Instance {
             saved.qdd_ref.len(),
             saved.damping.len(),
             saved.q0.len(),
+            saved.kp.len(),
+            saved.kd.len(),
         ];
         let force_lengths = [saved.f_ext.len(), saved.f_ref.len()];
         if lengths.iter().any(|&l| l != n) || force_lengths.iter().any(|&l| l != 3 * nf) {
@@ -627,10 +632,11 @@ impl Instance {
             && saved.gravity_z.is_finite()
             && saved.step.is_finite()
             && saved.step > 0.0
-            && saved.kp.is_finite()
-            && saved.kp >= 0.0
-            && saved.kd.is_finite()
-            && saved.kd >= 0.0;
+            && saved
+                .kp
+                .iter()
+                .chain(&saved.kd)
+                .all(|g| g.is_finite() && *g >= 0.0);
         let vectors_ok = finite(&saved.q)
             && finite(&saved.qd)
             && finite(&saved.inputs)

@@ -36,22 +36,22 @@ pub struct FmuState {
     pub damping: Vec<f64>,
     /// Parameter: initial posture.
     pub q0: Vec<f64>,
-    /// Parameter: k_p.
-    pub kp: f64,
-    /// Parameter: k_d.
-    pub kd: f64,
+    /// Parameter: k_p per coordinate.
+    pub kp: Vec<f64>,
+    /// Parameter: k_d per coordinate.
+    pub kd: Vec<f64>,
     /// Parameter: internal step.
     pub step: f64,
 }
 
 /// Leading bytes of a serialized state.
-const MAGIC: &[u8; 8] = b"DXHFMUS3";
+const MAGIC: &[u8; 8] = b"DXHFMUS4";
 
 impl FmuState {
     /// Bytes: magic, the FMU's identity (u64 LE), nq and the finger count
     /// nf (u32 LE each), mode (u8),
     /// stop-time flag (u8), then the f64 LE values time, stop, gravity_z,
-    /// kp, kd, step, q, q̇, inputs, q̇_ref, q̈_ref, damping, q0 (nq each),
+    /// step, q, q̇, inputs, q̇_ref, q̈_ref, damping, q0, kp, kd (nq each),
     /// F_ext, F_d (3 nf each).
     pub fn serialize(&self) -> Vec<u8> {
         let n = self.q.len();
@@ -67,8 +67,6 @@ impl FmuState {
             self.time,
             self.stop_time.unwrap_or(0.0),
             self.gravity_z,
-            self.kp,
-            self.kd,
             self.step,
         ];
         for v in scalars
@@ -80,6 +78,8 @@ impl FmuState {
             .chain(&self.qdd_ref)
             .chain(&self.damping)
             .chain(&self.q0)
+            .chain(&self.kp)
+            .chain(&self.kd)
             .chain(&self.f_ext)
             .chain(&self.f_ref)
         {
@@ -91,7 +91,7 @@ impl FmuState {
     /// Length of [`FmuState::serialize`]'s output for nq coordinates and
     /// nf fingers.
     pub fn serialized_len(nq: usize, fingers: usize) -> usize {
-        MAGIC.len() + 8 + 8 + 2 + 8 * (6 + 7 * nq + 6 * fingers)
+        MAGIC.len() + 8 + 8 + 2 + 8 * (4 + 9 * nq + 6 * fingers)
     }
 
     /// The serialized length of this state.
@@ -151,8 +151,6 @@ impl FmuState {
         let time = next();
         let stop = next();
         let gravity_z = next();
-        let kp = next();
-        let kd = next();
         let step = next();
         let mut vector = |len: usize| (0..len).map(|_| next()).collect::<Vec<f64>>();
         let q = vector(n);
@@ -162,6 +160,8 @@ impl FmuState {
         let qdd_ref = vector(n);
         let damping = vector(n);
         let q0 = vector(n);
+        let kp = vector(n);
+        let kd = vector(n);
         let f_ext = vector(3 * nf);
         let f_ref = vector(3 * nf);
         Ok(Self {

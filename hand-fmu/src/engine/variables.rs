@@ -80,10 +80,12 @@ pub enum Quantity {
     GravityZ,
     /// Parameter: viscous damping of the leader joint of coordinate i.
     Damping(usize),
-    /// Parameter: proportional gain of the controller.
-    Kp,
-    /// Parameter: derivative gain of the controller.
-    Kd,
+    /// Parameter: proportional gain of the controller, of coordinate i or
+    /// (`None`) of every coordinate.
+    Kp(Option<usize>),
+    /// Parameter: derivative gain of the controller, of coordinate i or
+    /// (`None`) of every coordinate.
+    Kd(Option<usize>),
     /// Parameter: initial coordinate q₀,ᵢ.
     InitialPosition(usize),
     /// Parameter: internal integration step (s).
@@ -153,8 +155,10 @@ impl VariableTable {
     /// per coordinate, `f.tip_x|y|z` (m) per finger, `kinetic_energy` (J);
     /// parameters `gravity_z` (m/s2), `c.damping` (N.m.s/rad), `c.q0` (rad)
     /// (fixed; start value [`crate::engine::start_posture()`], also the start
-    /// of `c.q_ref`), with a controller `kp`, `kd` (tunable; N.m/rad and
-    /// N.m.s/rad for PD, 1/s2 and 1/s for computed torque), `step` (s)
+    /// of `c.q_ref`), with a controller the gains (tunable; N.m/rad and
+    /// N.m.s/rad for PD, 1/s2 and 1/s for computed torque): `kp` for
+    /// [`crate::Gains::Uniform`] k_p, else `c.kp` per coordinate, the same
+    /// for k_d, `step` (s)
     /// (fixed); last the independent `time` (s).
     pub fn new(model: &Model, settings: &Settings) -> Self {
         let mut table = Self {
@@ -329,24 +333,41 @@ impl VariableTable {
             Controller::ComputedTorque => Some(("1/s2", "1/s", "computed-torque")),
         };
         if let Some((kp_unit, kd_unit, label)) = gains {
-            table.push(
-                "kp".into(),
-                Causality::Parameter,
-                Variability::Tunable,
-                kp_unit,
-                format!("{label} proportional gain"),
-                Some(settings.kp),
-                Quantity::Kp,
-            );
-            table.push(
-                "kd".into(),
-                Causality::Parameter,
-                Variability::Tunable,
-                kd_unit,
-                format!("{label} derivative gain"),
-                Some(settings.kd),
-                Quantity::Kd,
-            );
+            for (gains, symbol, unit, what, quantity) in [
+                (
+                    &settings.kp,
+                    "kp",
+                    kp_unit,
+                    "proportional",
+                    Quantity::Kp as fn(Option<usize>) -> Quantity,
+                ),
+                (&settings.kd, "kd", kd_unit, "derivative", Quantity::Kd),
+            ] {
+                match gains {
+                    crate::Gains::Uniform(value) => table.push(
+                        symbol.into(),
+                        Causality::Parameter,
+                        Variability::Tunable,
+                        unit,
+                        format!("{label} {what} gain"),
+                        Some(*value),
+                        quantity(None),
+                    ),
+                    crate::Gains::PerCoordinate(values) => {
+                        for (i, c) in coordinates.iter().enumerate() {
+                            table.push(
+                                format!("{}.{symbol}", c.name),
+                                Causality::Parameter,
+                                Variability::Tunable,
+                                unit,
+                                format!("{label} {what} gain of coordinate {}", c.name),
+                                values.get(i).copied(),
+                                quantity(Some(i)),
+                            );
+                        }
+                    }
+                }
+            }
         }
         table.push(
             "step".into(),
