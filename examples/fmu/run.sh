@@ -16,8 +16,11 @@ py=$("$repo/scripts/fmu/venv.sh" "fmpy=fmpy==0.3.32" "matplotlib=matplotlib==3.1
 out=$target/fmu-examples
 mkdir -p "$out/fmi2" "$out/fmi3"
 for fmi in 2 3; do
+    # kp = 1, kd = 0.01 on every joint: stiff enough that the PD without
+    # gravity compensation sags 0.01 rad (the model-derived defaults,
+    # k_p = M_ii (20 rad/s)^2, sag about g / (l 400) = 0.5 rad on this finger).
     "$target/release/dexhand" fmu build seed_finger --fmi "$fmi" --controller pd \
-        -o "$out/fmi$fmi/seed_finger_pd.fmu" >/dev/null
+        --kp 1 --kd 0.01 -o "$out/fmi$fmi/seed_finger_pd.fmu" >/dev/null
 done
 "$target/release/dexhand" fmu build seed_finger --fmi 2 --controller none \
     -o "$out/fmi2/seed_finger_none.fmu" >/dev/null

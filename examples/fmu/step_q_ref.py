@@ -6,8 +6,9 @@ fmpy simulates the PD-controlled finger FMU (`dexhand fmu build seed_finger
 the start posture q0 (the start value of every q_ref, inside the limits and
 off the stops) to 0.8 rad at t = 0.1 s (the other set-points stay at q0),
 twice: with the
-FMU's gravity and with gravity_z = 0, at the FMU's default gains (kp = 1
-N.m/rad, kd = 0.01 N.m.s/rad; both are tunable parameters). Every other input
+FMU's gravity and with gravity_z = 0, at the FMU's default gains (run.sh
+builds it with kp = 1 N.m/rad, kd = 0.01 N.m.s/rad; both are tunable
+parameters). Every other input
 (fingertip forces and force set-points) is given as 0.
 
 Writes step_q_ref.png (q(t) of every coordinate, both runs) and

@@ -16,7 +16,7 @@ step each); the exchanged values are held constant over a step, which bounds
 the coupling gains: a PD torque held over h is stable for
 h < min(2 lambda_min(M) / kd, 2 kd / kp) (hand_dynamics::stable_step), 2 ms for
 the finger (rotor armature 1e-5 kg.m2 per joint) with kp = 1 N.m/rad and
-kd = 0.01 N.m.s/rad, the gains used here and the leader's own defaults. Writes
+kd = 0.01 N.m.s/rad, the gains used here and the leader's (given at build by run.sh). Writes
 two_fmus.png (j2 of leader and follower, the leader's set-point) and
 two_fmus.csv into OUT_DIR (default: beside the leader FMU), and checks that
 the follower tracks: both start at rest at q0 (off the joint stops), the

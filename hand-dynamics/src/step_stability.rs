@@ -90,6 +90,8 @@ pub struct PdStepStability {
     subject: String,
     /// Whether the held torque has no feedback (K = 0).
     passive: bool,
+    /// Whether the law is computed torque.
+    computed_torque: bool,
     /// Gain matrices K_p, K_d of the held input δτ = −K_p δq − K_d δq̇ (n × n).
     kp: DMatrix<f64>,
     kd: DMatrix<f64>,
@@ -242,6 +244,7 @@ impl PdStepStability {
             kind,
             subject,
             passive,
+            computed_torque: matches!(law, HeldLaw::ComputedTorque { .. }),
             kp: kp_m,
             kd: kd_m,
             a,
@@ -376,6 +379,11 @@ impl PdStepStability {
                      stiffness ∂G/∂q overcomes k_p)"
                 }
                 (false, true) => "the torque held over each step destabilises the hand",
+                (false, false) if self.computed_torque => {
+                    "the torque held over each step destabilises the loop (its cancellation \
+                     of the joint damping b q̇, held while the damping acts within the step: \
+                     b h / M too large on a light link)"
+                }
                 (false, false) => {
                     "the torque held over each step destabilises the loop (k_d too small \
                      for the step, or the lightest mode too light for k_d)"
@@ -440,7 +448,13 @@ pub enum StepCheck {
         /// k = ⌈dt / h*⌉.
         substeps: usize,
     },
-    /// No bound could be computed (the reason).
+    /// No step is stable although the continuous loop is: the torque held
+    /// over each step destabilises it (the reason). A simulation at any
+    /// step diverges numerically.
+    Unstable(String),
+    /// No bound could be computed (the reason): the continuous loop itself
+    /// is unstable at the posture (a hand that falls under gravity), or the
+    /// analysis failed.
     Unknown(String),
 }
 
@@ -450,7 +464,9 @@ pub const MAX_SUBSTEPS: f64 = 1e7;
 /// The stable-step check of an explicit `kind` at step `dt`: the bound h*
 /// of [`PdStepStability::stable_step`] at the posture `q0` under the held
 /// torque of `law`, and k = ⌈dt / h*⌉ sub-steps when dt > h*.
-/// A failing analysis is [`StepCheck::Unknown`], not an error. Errors
+/// No stable step for a stable continuous loop is [`StepCheck::Unstable`];
+/// a failing analysis or an unstable continuous loop is
+/// [`StepCheck::Unknown`]; neither is an error. Errors
 /// (`Unsupported`, saying to use the implicit integrator) when more than
 /// [`MAX_SUBSTEPS`] sub-steps would be needed. The CLI's `simulate` and
 /// `fmu build` and hand-fmu's `Settings::fit_explicit_step` share it.
@@ -462,9 +478,11 @@ pub fn check_explicit_step(
     dt: f64,
 ) -> Result<StepCheck> {
     let mut data = DynamicsData::new(model);
-    let bound =
-        PdStepStability::for_law(model, &mut data, q0, law, kind).and_then(|map| map.stable_step());
-    match bound {
+    let map = match PdStepStability::for_law(model, &mut data, q0, law, kind) {
+        Ok(map) => map,
+        Err(e) => return Ok(StepCheck::Unknown(e.to_string())),
+    };
+    match map.stable_step() {
         Ok(bound) if dt > bound => {
             let substeps = (dt / bound).ceil();
             if substeps > MAX_SUBSTEPS {
@@ -480,7 +498,15 @@ pub fn check_explicit_step(
             })
         }
         Ok(_) => Ok(StepCheck::Stable),
-        Err(e) => Ok(StepCheck::Unknown(e.to_string())),
+        Err(e) => {
+            let continuous_stable = map
+                .rate()
+                .and_then(|r| Ok(map.continuous_growth()? <= GROWTH_TOLERANCE * r));
+            match continuous_stable {
+                Ok(true) => Ok(StepCheck::Unstable(e.to_string())),
+                _ => Ok(StepCheck::Unknown(e.to_string())),
+            }
+        }
     }
 }
 

@@ -205,9 +205,11 @@ impl Settings {
     /// is then the divided step). The implicit integrator needs no check
     /// ([`StepCheck::Stable`]). Errors when more than
     /// [`hand_dynamics::MAX_SUBSTEPS`] sub-steps would be needed, and when no
-    /// step is stable ([`StepCheck::Unknown`], the reason named: the FMU
-    /// would fail within its first steps) unless `allow_unstable`, which
-    /// returns the [`StepCheck::Unknown`] and keeps the step.
+    /// step is stable for a stable continuous loop ([`StepCheck::Unstable`],
+    /// the reason named: the FMU would diverge within its first steps)
+    /// unless `allow_unstable`, which returns it and keeps the step. A loop
+    /// unstable in continuous time (a hand falling under gravity) is
+    /// [`StepCheck::Unknown`], kept.
     pub fn fit_explicit_step(&mut self, model: &Model, allow_unstable: bool) -> Result<StepCheck> {
         if self.integrator == IntegratorKind::ImplicitVelocity {
             return Ok(StepCheck::Stable);
@@ -224,12 +226,12 @@ impl Settings {
             .map_err(|e| invalid("settings.step", e.to_string()))?;
         match &check {
             StepCheck::Split { substeps, .. } => self.step /= *substeps as f64,
-            StepCheck::Unknown(reason) if !allow_unstable => {
+            StepCheck::Unstable(reason) if !allow_unstable => {
                 return Err(invalid(
                     "settings.integrator",
                     format!(
                         "no stable step for {} at the start posture: {reason}; the FMU would \
-                         fail within its first steps (use the implicit integrator, or allow \
+                         diverge within its first steps (use the implicit integrator, or allow \
                          an unstable step explicitly)",
                         self.integrator.label()
                     ),

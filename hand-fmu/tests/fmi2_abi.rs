@@ -276,7 +276,8 @@ fn a_pd_run_through_the_c_api_equals_the_rust_simulator() {
     let refs = [0.1, 0.6, 0.4, 0.2];
     assert_eq!(s.set(&coordinate_vrs(&fmu, "q_ref"), &refs), OK);
     let settings = &fmu.package.settings;
-    let (kp, kd) = (settings.kp, settings.kd);
+    let n = fmu.package.model.nq();
+    let (kp, kd) = (settings.kp.per_coordinate(n), settings.kd.per_coordinate(n));
     let mut sim = Simulator::new(
         fmu.package.model.clone(),
         settings.integrator,
@@ -285,14 +286,13 @@ fn a_pd_run_through_the_c_api_equals_the_rust_simulator() {
     .unwrap();
     assert_eq!(settings.integrator, IntegratorKind::ImplicitVelocity);
     // The FMU gives the PD gains to the implicit step as its linear feedback.
-    let n = fmu.package.model.nq();
-    sim.set_linear_feedback(&vec![kp; n], &vec![kd; n]).unwrap();
+    sim.set_linear_feedback(&kp, &kd).unwrap();
     let q0 = hand_fmu::engine::start_posture(&fmu.package.model);
     sim.set_state(&q0, &vec![0.0; q0.len()]).unwrap();
     let traj = sim
         .run(0.1, |_t, q, qd, tau| {
             for i in 0..q.len() {
-                tau[i] = kp * (refs[i] - q[i]) - kd * qd[i];
+                tau[i] = kp[i] * (refs[i] - q[i]) - kd[i] * qd[i];
             }
         })
         .unwrap();
@@ -594,7 +594,10 @@ fn computed_torque_follows_the_linear_error_dynamics_where_pd_keeps_an_error() {
         start_at(&s, &fmu, &q0, &[("step", step)]);
         assert_eq!(s.set(&coordinate_vrs(&fmu, "q_ref"), &q_ref), OK);
         let q_vrs = coordinate_vrs(&fmu, "q");
-        let gains = (fmu.package.settings.kp, fmu.package.settings.kd);
+        let gains = (
+            fmu.package.settings.kp.per_coordinate(1)[0],
+            fmu.package.settings.kd.per_coordinate(1)[0],
+        );
         let trajectory: Vec<Vec<f64>> = (0..500)
             .map(|k| {
                 assert_eq!(s.step(k as f64 * 1e-3, 1e-3), OK, "{:?}", s.log());
@@ -708,7 +711,10 @@ fn force_setpoints_add_jt_fd_to_the_pd_and_computed_torque_laws() {
     for controller in [Controller::Pd, Controller::ComputedTorque] {
         let fmu = Unpacked::new("force set-point", "seed_finger", controller);
         let model = &fmu.package.model;
-        let (kp, kd) = (fmu.package.settings.kp, fmu.package.settings.kd);
+        let (kp, kd) = (
+            fmu.package.settings.kp.per_coordinate(1)[0],
+            fmu.package.settings.kd.per_coordinate(1)[0],
+        );
         let s = Session::new(&api, &fmu);
         start_at(&s, &fmu, &q0, &[]);
         assert_eq!(s.set(&coordinate_vrs(&fmu, "q_ref"), &q_ref), OK);

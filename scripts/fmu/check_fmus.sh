@@ -13,6 +13,7 @@
 # check_fmu.py (every recorded value finite). Last, a copy of the dexhand
 # binary alone in an empty directory (as `cargo install` leaves it, no
 # $DEXHAND_FMU_LIBRARY) writes an FMU from its built-in runtime, checked too.
+# Between them, the default gains on hands of the public kinds (below).
 # fmpy is installed into a virtualenv under target/ on first use.
 # Exit 0 only when every check printed SUMMARY: PASS and every comparison PASS.
 set -euo pipefail
@@ -81,6 +82,24 @@ for urdf in "$shared/models/allegro_hand/allegro_hand_right.urdf" \
         done
     done
 done
+
+# Default gains on hands of the public kinds (tests/fixtures/hands: joint
+# damping, mimic joints, effort="0", 3 g distal links, a Barrett-like
+# three-finger gripper with a shared spread; Allegro and LEAP; the seed finger
+# with rotor armature): a set-point at 40 % of every range, after 1 s in
+# fmpy, within 1e-3 rad for PD with gravity off and 1e-4 rad for computed
+# torque with gravity on (scripts/fmu/setpoint_hands.py).
+pd_fmus=() ct_fmus=()
+for urdf in "$repo"/tests/fixtures/hands/*.urdf "$shared/models/allegro_hand/allegro_hand_right.urdf" \
+    "$shared/models/leap_hand/leap_hand_right.urdf" seed_finger; do
+    hand=$(basename "$urdf" .urdf)
+    "$bin/dexhand" fmu build "$urdf" --controller pd -o "$out/gains_${hand}_pd.fmu" >/dev/null
+    "$bin/dexhand" fmu build "$urdf" --controller computed-torque -o "$out/gains_${hand}_ct.fmu" >/dev/null
+    pd_fmus+=("$out/gains_${hand}_pd.fmu")
+    ct_fmus+=("$out/gains_${hand}_ct.fmu")
+done
+"$py" "$repo/scripts/fmu/setpoint_hands.py" 1e-3 --gravity-off "${pd_fmus[@]}" || failed=1
+"$py" "$repo/scripts/fmu/setpoint_hands.py" 1e-4 "${ct_fmus[@]}" || failed=1
 
 # Co-simulation across two FMUs: a Python PD around the torque-input finger
 # equals the finger FMU with the PD inside, both RK4 (the implicit step

@@ -35,7 +35,9 @@ def main(argv):
     md_p, plant, vp = open_slave(plant_path, 'plant')
     md_c, closed, vc = open_slave(pd_path, 'pd')
     coords = [n[:-4] for n in vp if n.endswith('.tau') and not n.endswith('_applied')]
-    kp, kd = float(vc['kp'].start), float(vc['kd'].start)
+    # The PD FMU's gains: one `kp`/`kd` or one `c.kp`/`c.kd` per coordinate.
+    kp = [float(vc[f'{c}.kp' if f'{c}.kp' in vc else 'kp'].start) for c in coords]
+    kd = [float(vc[f'{c}.kd' if f'{c}.kd' in vc else 'kd'].start) for c in coords]
     h = float(vc['step'].start)
     q_vr_p = [vp[f'{c}.q'].valueReference for c in coords]
     qd_vr_p = [vp[f'{c}.qd'].valueReference for c in coords]
@@ -55,7 +57,7 @@ def main(argv):
         # Controller in Python around the torque-input plant.
         q = plant.getReal(q_vr_p)
         qd = plant.getReal(qd_vr_p)
-        plant.setReal(tau_vr, [kp * (r - a) - kd * b for r, a, b in zip(q_ref, q, qd)])
+        plant.setReal(tau_vr, [p * (r - a) - d * b for p, d, r, a, b in zip(kp, kd, q_ref, q, qd)])
         plant.doStep(currentCommunicationPoint=t, communicationStepSize=h)
         # The FMU with the controller inside.
         closed.setReal(ref_vr, q_ref)

@@ -158,12 +158,12 @@ pub fn settings(args: &FmuBuildArgs, model: &Model, out: &mut dyn Write) -> CliR
             *field = Gains::Uniform(value);
         }
     }
-    if args.kp.is_some() || args.kd.is_some() {
-        s.gains_origin = s
-            .gains_origin
-            .take()
-            .map(|origin| format!("given with --kp/--kd where set, else {origin}"));
-    }
+    s.gains_origin = match (args.kp.is_some(), args.kd.is_some(), s.gains_origin.take()) {
+        (false, false, origin) => origin,
+        (true, true, _) | (_, _, None) => None,
+        (true, false, Some(origin)) => Some(format!("k_p given, k_d from {origin}")),
+        (false, true, Some(origin)) => Some(format!("k_d given, k_p from {origin}")),
+    };
     s.check()
         .map_err(|e| CliError::argument("--step/--kp/--kd/--stop-time", e.to_string()))?;
     Ok(s)
@@ -235,7 +235,7 @@ fn fit_explicit_step(
             s.step,
         )?,
         StepCheck::Stable => {}
-        StepCheck::Unknown(reason) => writeln!(
+        StepCheck::Unknown(reason) | StepCheck::Unstable(reason) => writeln!(
             out,
             "warning: no stable step for {} at the start posture ({reason}); keeping {} s",
             s.integrator.label(),

@@ -501,7 +501,7 @@ fn choose_substeps(
             )?;
         }
         StepCheck::Stable => {}
-        StepCheck::Unknown(reason) => writeln!(
+        StepCheck::Unknown(reason) | StepCheck::Unstable(reason) => writeln!(
             out,
             "warning: no stable step for {} at the initial posture ({reason}); running at --dt",
             kind.label()

@@ -258,18 +258,21 @@ fn pd_steps_equal_the_rust_simulator_bit_for_bit() {
             .map(|c| vr(&fmu, &format!("{}.q_ref", c.name)))
             .collect();
         fmu.set_real(&vrs, &refs).unwrap();
-        let (kp, kd) = (Settings::default().kp, Settings::default().kd);
-        let mut sim = Simulator::new(model.clone(), integrator, step).unwrap();
         let n = model.nq();
+        let (kp, kd) = (
+            Settings::default().kp.per_coordinate(n),
+            Settings::default().kd.per_coordinate(n),
+        );
+        let mut sim = Simulator::new(model.clone(), integrator, step).unwrap();
         if integrator == IntegratorKind::ImplicitVelocity {
-            sim.set_linear_feedback(&vec![kp; n], &vec![kd; n]).unwrap();
+            sim.set_linear_feedback(&kp, &kd).unwrap();
         }
         let q0 = crate::engine::start_posture(&model);
         sim.set_state(&q0, &vec![0.0; n]).unwrap();
         let traj = sim
             .run(50.0 * step, |_t, q, qd, tau| {
                 for i in 0..q.len() {
-                    tau[i] = kp * (refs[i] - q[i]) - kd * qd[i];
+                    tau[i] = kp[i] * (refs[i] - q[i]) - kd[i] * qd[i];
                 }
             })
             .unwrap();
@@ -507,4 +510,44 @@ fn damping_parameters_reach_the_implicit_step() {
     assert_eq!(state.q, *traj.q.last().unwrap());
     assert_eq!(state.qd, *traj.qd.last().unwrap());
     assert_ne!(state.qd, undamped, "the damping changed the motion");
+}
+
+/// The model-derived PD gains are one tunable `c.kp` and `c.kd` per
+/// coordinate, started at `hand_control::model_pd_gains`; setting one moves
+/// that coordinate's gain only and survives a saved state; a package whose
+/// per-coordinate gains have the wrong length is refused naming the gain.
+#[test]
+fn per_coordinate_gains_are_one_parameter_each() {
+    let model = builtin::seed_finger().unwrap();
+    let design = hand_control::GainDesign::default();
+    let (settings, derived) = Settings::for_model(
+        &model,
+        Controller::Pd,
+        IntegratorKind::ImplicitVelocity,
+        design,
+    )
+    .unwrap();
+    let derived = derived.unwrap();
+    let mut fmu = Instance::new(Package::new(model.clone(), settings.clone()).unwrap()).unwrap();
+    fmu.enter_initialization_mode().unwrap();
+    assert!(fmu.table().by_name("kp").is_none());
+    for (i, c) in model.coordinates().iter().enumerate() {
+        let v = fmu.table().by_name(&format!("{}.kp", c.name)).unwrap();
+        assert_eq!(v.variability, Variability::Tunable);
+        assert_eq!(v.start, Some(derived.kp[i]));
+        assert_eq!(get(&mut fmu, &format!("{}.kd", c.name)), derived.kd[i]);
+    }
+    let j2 = vr(&fmu, "j2.kp");
+    fmu.set_real(&[j2], &[0.5]).unwrap();
+    let saved = fmu.save_state();
+    assert_eq!(saved.kp[1], 0.5);
+    assert_eq!(saved.kp[0], derived.kp[0]);
+    let bytes = saved.serialize();
+    let back = FmuState::deserialize(&bytes, saved.fmu, 4, 1).unwrap();
+    assert_eq!(back.kp, saved.kp);
+    assert_eq!(back.kd, saved.kd);
+    let mut short = settings;
+    short.kp = crate::Gains::PerCoordinate(vec![1.0; 3]);
+    let err = Package::new(model, short).unwrap_err().to_string();
+    assert!(err.contains("settings.kp"), "{err}");
 }
