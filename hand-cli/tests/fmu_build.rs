@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use hand_fmu::model_description::{fmi2_guid, fmi3_token};
-use hand_fmu::{Controller, Package, Settings, VariableTable};
+use hand_fmu::{Controller, Gains, Package, Settings, VariableTable};
 
 /// The `libhand_fmu.so` cargo built together with this `dexhand`
 /// (`deps/` beside it), else built here by `cargo build -p hand-fmu`.
@@ -132,8 +132,8 @@ fn builds_seed_finger_fmus_of_both_versions() {
             Settings {
                 controller,
                 step: 2e-4,
-                kp: 2.5,
-                kd: 1e-3,
+                kp: Gains::Uniform(2.5),
+                kd: Gains::Uniform(1e-3),
                 stop_time: 0.25,
                 ..Settings::default()
             },
@@ -200,15 +200,20 @@ fn builds_computed_torque_fmus_with_their_default_or_given_gains() {
             String::from_utf8_lossy(&output.stderr)
         );
         assert!(stdout.contains("controller ComputedTorque"), "{stdout}");
-        let expected = Package::new(
-            hand_kinematics::builtin::seed_hand().unwrap(),
-            Settings {
-                kp,
-                kd,
-                ..Settings::for_controller(Controller::ComputedTorque)
-            },
+        let model = hand_kinematics::builtin::seed_hand().unwrap();
+        let (mut settings, _) = Settings::for_model(
+            &model,
+            Controller::ComputedTorque,
+            hand_dynamics::IntegratorKind::ImplicitVelocity,
+            Default::default(),
         )
         .unwrap();
+        if gains.is_some() {
+            settings.gains_origin = None;
+        }
+        settings.kp = Gains::Uniform(kp);
+        settings.kd = Gains::Uniform(kd);
+        let expected = Package::new(model, settings).unwrap();
         let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).unwrap()).unwrap();
         let json = String::from_utf8(entry(&mut zip, "resources/model.json")).unwrap();
         assert_eq!(Package::from_json(&json, "model.json").unwrap(), expected);
@@ -283,14 +288,19 @@ fn the_implicit_step_is_the_default_and_an_explicit_one_is_kept_below_its_stable
     let model = &package.model;
     let mut data = hand_dynamics::DynamicsData::new(model);
     let q0 = hand_fmu::engine::start_posture(model);
-    let bound = hand_dynamics::stable_step(
+    let n = model.nq();
+    let (kp, kd) = (
+        package.settings.kp.per_coordinate(n),
+        package.settings.kd.per_coordinate(n),
+    );
+    let bound = hand_dynamics::PdStepStability::for_law(
         model,
         &mut data,
         &q0,
-        package.settings.kp,
-        package.settings.kd,
+        hand_dynamics::HeldLaw::Pd { kp: &kp, kd: &kd },
         hand_dynamics::IntegratorKind::Rk4,
     )
+    .and_then(|map| map.stable_step())
     .unwrap();
     assert!(bound < 1e-5, "{bound:e}");
     assert!(
@@ -459,4 +469,122 @@ fn bad_arguments_and_missing_library_fail_naming_them() {
         ),
         &["no_lib.so", "--library"],
     );
+}
+
+/// `fmu build` derives the PD gains from the model (one `c.kp`, `c.kd` per
+/// coordinate, printed and in the model description), warns naming a joint
+/// with `effort="0"`, and `--kp` gives one `kp` for every coordinate.
+#[test]
+fn pd_gains_are_derived_from_the_model_and_said() {
+    let lib = library();
+    let dir = scratch("model gains");
+    let ability = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/fixtures/hands/ability_like.urdf"
+    );
+    let out = dir.join("pd.fmu");
+    let output = dexhand(
+        &[
+            "fmu",
+            "build",
+            ability,
+            "--controller",
+            "pd",
+            "-o",
+            out.to_str().unwrap(),
+        ],
+        Some(&lib),
+    );
+    assert!(output.status.success(), "{output:?}");
+    let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
+    assert!(
+        stdout.contains("warning: joint `f1_q1` has effort=\"0\""),
+        "{stdout}"
+    );
+    let package = packaged(&out);
+    let derived =
+        hand_control::model_pd_gains(&package.model, hand_control::GainDesign::default()).unwrap();
+    assert_eq!(
+        package.settings.kp,
+        Gains::PerCoordinate(derived.kp.clone())
+    );
+    assert_eq!(
+        package.settings.kd,
+        Gains::PerCoordinate(derived.kd.clone())
+    );
+    assert!(
+        stdout.contains(&format!("f1_q1: kp {:.4e}", derived.kp[0])),
+        "{stdout}"
+    );
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).unwrap()).unwrap();
+    let xml = String::from_utf8(entry(&mut zip, "modelDescription.xml")).unwrap();
+    assert!(xml.contains(r#"name="f1_q1.kp""#), "per-coordinate kp");
+    assert!(
+        xml.contains("k_p = M_ii ω_n²"),
+        "the formula in the description"
+    );
+
+    let given = dir.join("given.fmu");
+    let output = dexhand(
+        &[
+            "fmu",
+            "build",
+            ability,
+            "--controller",
+            "pd",
+            "--kp",
+            "3",
+            "-o",
+            given.to_str().unwrap(),
+        ],
+        Some(&lib),
+    );
+    assert!(output.status.success(), "{output:?}");
+    let settings = packaged(&given).settings;
+    assert_eq!(settings.kp, Gains::Uniform(3.0));
+    assert_eq!(settings.kd, Gains::PerCoordinate(derived.kd));
+}
+
+/// An explicit FMU whose loop no step keeps stable (computed torque on 3 g
+/// links with URDF damping: its held cancellation of the damping) is an
+/// error naming the reason; `--allow-unstable-step` writes it with a
+/// warning.
+#[test]
+fn an_unrunnable_explicit_fmu_is_refused_unless_allowed() {
+    let lib = library();
+    let dir = scratch("unstable step");
+    let shadow = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/fixtures/hands/shadow_like.urdf"
+    );
+    let out = dir.join("ct_rk4.fmu");
+    let args = [
+        "fmu",
+        "build",
+        shadow,
+        "--controller",
+        "computed-torque",
+        "--integrator",
+        "rk4",
+        "-o",
+        out.to_str().unwrap(),
+    ];
+    let refused = dexhand(&args, Some(&lib));
+    assert!(!refused.status.success());
+    let stderr = String::from_utf8_lossy(&refused.stderr).into_owned();
+    for part in [
+        "no stable step for RK4",
+        "computed torque with k_p = 400",
+        "cancellation of the joint damping",
+        "--allow-unstable-step",
+    ] {
+        assert!(stderr.contains(part), "{part}: {stderr}");
+    }
+    assert!(!out.exists());
+    let mut allowed = args.to_vec();
+    allowed.push("--allow-unstable-step");
+    let output = dexhand(&allowed, Some(&lib));
+    assert!(output.status.success(), "{output:?}");
+    assert!(String::from_utf8_lossy(&output.stdout).contains("warning: no stable step"));
+    assert_eq!(packaged(&out).settings.step, 1e-4);
 }
