@@ -136,6 +136,10 @@ fn pd_with_gravity_compensation_converges_to_the_target_on_seed_finger() {
         "1e-4",
         "--target",
         target_text,
+        "--kp",
+        "0.05",
+        "--kd",
+        "0.001",
         "--csv",
         csv2.to_str().unwrap(),
     ]);
@@ -536,4 +540,53 @@ fn min_jerk_tracking_reports_each_fingertips_rmse_below_a_millimetre() {
         ],
         &["--min-jerk"],
     );
+}
+
+/// Without --kp/--kd the PD gains are the model's
+/// (`hand_control::model_pd_gains` at ω_n = --omega), said in the output;
+/// with gravity compensated the seed finger reaches a set-point at 40 % of
+/// every range within 1e-3 rad in 1 s.
+#[test]
+fn pd_default_gains_come_from_the_model() {
+    let model = builtin::load("seed_finger").unwrap();
+    let target: Vec<String> = model
+        .coordinates()
+        .iter()
+        .map(|c| {
+            format!(
+                "{}",
+                c.limits.lower + 0.4 * (c.limits.upper - c.limits.lower)
+            )
+        })
+        .collect();
+    let dir = scratch("simulate_model_gains");
+    let csv = dir.join("pd.csv");
+    let out = ok(&[
+        "simulate",
+        "seed_finger",
+        "--duration",
+        "1",
+        "--dt",
+        "1e-3",
+        "--target",
+        &target.join(","),
+        "--gravity-compensation",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(
+        out.contains("default PD gains from the model, k_p = M_ii ω_n²"),
+        "{out}"
+    );
+    let rows = rows(&std::fs::read_to_string(&csv).unwrap());
+    let last = rows.last().unwrap();
+    for (i, c) in model.coordinates().iter().enumerate() {
+        let goal = c.limits.lower + 0.4 * (c.limits.upper - c.limits.lower);
+        assert!(
+            (last[1 + i] - goal).abs() < 1e-3,
+            "{}: {} vs {goal}",
+            c.name,
+            last[1 + i]
+        );
+    }
 }
