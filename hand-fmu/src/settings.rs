@@ -185,8 +185,9 @@ impl Settings {
                 s.kd = Gains::PerCoordinate(gains.kd.clone());
                 s.gains_origin = Some(format!(
                     "k_p = M_ii ω_n², k_d = 2 ζ ω_n M_ii − b_i per coordinate, M_ii the largest \
-                     reflected inertia over 5 postures, k_p ≤ effort / range (ω_n = {} rad/s, \
-                     ζ = {})",
+                     reflected inertia over 5 postures, k_p raised where the damping b_i alone \
+                     overdamps, k_p ≤ effort / range (ω_n = {} rad/s, ζ = {}; \
+                     hand_control::model_pd_gains)",
                     design.omega, design.zeta
                 ));
                 Ok((s, Some(gains)))

@@ -6,7 +6,10 @@
 FMU is the seed finger with its PD controller and the explicit
 semi-implicit Euler integrator:
 
-    dexhand fmu build seed_finger --fmi 2 --controller pd --integrator euler -o seed_finger_pd.fmu
+    dexhand fmu build seed_finger --fmi 2 --controller pd --integrator euler --kp 1 --kd 0.01 -o seed_finger_pd.fmu
+
+(uniform --kp/--kd give the FMU one tunable `kp` and `kd`, which the sweep
+sets; the model-derived defaults are one `c.kp`, `c.kd` per coordinate)
 
 The sweep (dexhand.sweep on a 2-process LocalCluster, or serially with
 --workers 0) steps j2's reference to 0.5 rad for 1 s on a log grid of

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use hand_dynamics::StepCheck;
 use hand_fmu::model_description::{fmi2_guid, fmi3_token};
 use hand_fmu::package::{build_fmu_with, LIBRARY_ENV};
-use hand_fmu::{Controller, FmiVersion, FmuError, Package, Settings, VariableTable};
+use hand_fmu::{Controller, FmiVersion, FmuError, Gains, Package, Settings, VariableTable};
 use pyo3::exceptions::PyUserWarning;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -97,20 +97,24 @@ fn shared_library(library: Option<PathBuf>) -> PyResult<PathBuf> {
 /// M(q) q̈ + C(q, q̇) q̇ + G(q) = τ + τ_passive at the internal `step`
 /// under `controller`: "none" (inputs τ), "pd" (inputs q_ref and fingertip
 /// force set-points F_d: τ = kp (q_ref − q) − kd q̇ + Σ Jᵀ F_d; kp N·m/rad,
-/// default 1, kd N·m·s/rad, default 1e-2) or "computed_torque"
+/// kd N·m·s/rad, default per coordinate from the model,
+/// `hand_control::model_pd_gains`: kp_i = M_ii ω_n², kd_i = 2 ζ ω_n M_ii − b_i
+/// at ω_n = 20 rad/s, ζ = 1, kp capped by effort / range; a given kp or kd is
+/// the same on every coordinate) or "computed_torque"
 /// (τ = M(q) (q̈_ref + kp (q_ref − q) + kd (q̇_ref − q̇)) + C q̇ + G + Σ Jᵀ F_d;
 /// kp 1/s², default 400, kd 1/s, default 40). `integrator` "implicit"
 /// (default: implicit in the velocity for damping and the PD gains, step
 /// default 1e-3 s), "rk4" or "euler" (step default 1e-4 s, divided by
 /// k = ⌈step / h*⌉ when above the stable step h* at the start posture, with a
-/// UserWarning). `stop_time` (s, default 1) is the default experiment's.
+/// UserWarning; an error when no step is stable for the loop built, unless
+/// `allow_unstable_step`). `stop_time` (s, default 1) is the default experiment's.
 /// `library` is the shared library packaged (default `$DEXHAND_FMU_LIBRARY`,
 /// else the libhand_fmu.so cargo built with this package). Returns a
 /// dict of path, fmi_version, guid (FMI 2 GUID or FMI 3 instantiation
 /// token), variables, controller, integrator, step, substeps, kp, kd,
 /// stop_time and library (the path packaged).
 #[pyfunction]
-#[pyo3(signature = (model, path, *, fmi_version=2, controller="none", integrator="implicit", step=None, kp=None, kd=None, stop_time=None, library=None))]
+#[pyo3(signature = (model, path, *, fmi_version=2, controller="none", integrator="implicit", step=None, kp=None, kd=None, stop_time=None, library=None, allow_unstable_step=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn build_fmu<'py>(
     py: Python<'py>,
@@ -124,28 +128,43 @@ pub fn build_fmu<'py>(
     kd: Option<f64>,
     stop_time: Option<f64>,
     library: Option<PathBuf>,
+    allow_unstable_step: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let version = self::fmi_version(fmi_version)?;
     let controller_name = controller;
     let integrator_name = integrator;
-    let mut settings = Settings::with_integrator(
+    let model = model.get().model.clone();
+    let (mut settings, derived) = Settings::for_model(
+        &model,
         self::controller(controller)?,
         crate::simulate::integrator(integrator)?,
-    );
-    for (given, field) in [
-        (step, &mut settings.step),
-        (kp, &mut settings.kp),
-        (kd, &mut settings.kd),
-        (stop_time, &mut settings.stop_time),
-    ] {
+        Default::default(),
+    )
+    .map_err(from_fmu)?;
+    for warning in derived.iter().flat_map(|d| &d.warnings) {
+        user_warning(py, warning.clone())?;
+    }
+    for (given, field) in [(step, &mut settings.step), (stop_time, &mut settings.stop_time)] {
         if let Some(value) = given {
             *field = value;
         }
     }
+    for (given, field) in [(kp, &mut settings.kp), (kd, &mut settings.kd)] {
+        if let Some(value) = given {
+            *field = Gains::Uniform(value);
+        }
+    }
+    settings.gains_origin = match (kp.is_some(), kd.is_some(), settings.gains_origin.take()) {
+        (false, false, origin) => origin,
+        (true, true, _) | (_, _, None) => None,
+        (true, false, Some(origin)) => Some(format!("k_p given, k_d from {origin}")),
+        (false, true, Some(origin)) => Some(format!("k_d given, k_p from {origin}")),
+    };
     settings.check().map_err(from_fmu)?;
-    let model = model.get().model.clone();
     let given_step = settings.step;
-    let check = settings.fit_explicit_step(&model).map_err(from_fmu)?;
+    let check = settings
+        .fit_explicit_step(&model, allow_unstable_step)
+        .map_err(from_fmu)?;
     let substeps = match &check {
         StepCheck::Split { bound, substeps } => {
             let message = format!(
@@ -158,7 +177,7 @@ pub fn build_fmu<'py>(
             user_warning(py, message)?;
             *substeps
         }
-        StepCheck::Unknown(reason) => {
+        StepCheck::Unknown(reason) | StepCheck::Unstable(reason) => {
             let message = format!(
                 "no stable step for {} at the start posture ({reason}); keeping {} s",
                 settings.integrator.label(),
@@ -196,8 +215,13 @@ pub fn build_fmu<'py>(
     out.set_item("integrator", integrator_name)?;
     out.set_item("step", s.step)?;
     out.set_item("substeps", substeps)?;
-    out.set_item("kp", s.kp)?;
-    out.set_item("kd", s.kd)?;
+    let n = package.model.nq();
+    for (name, gains) in [("kp", &s.kp), ("kd", &s.kd)] {
+        match gains {
+            Gains::Uniform(g) => out.set_item(name, *g)?,
+            Gains::PerCoordinate(_) => out.set_item(name, gains.per_coordinate(n))?,
+        }
+    }
     out.set_item("stop_time", s.stop_time)?;
     out.set_item("library", library)?;
     Ok(out)

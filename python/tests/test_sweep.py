@@ -26,7 +26,7 @@ def fmu(tmp_path_factory) -> str:
     path = tmp_path_factory.mktemp("fmu") / "seed_finger_pd_euler.fmu"
     subprocess.run(
         [str(cli()), "fmu", "build", "seed_finger", "--fmi", "2", "--controller", "pd",
-         "--integrator", "euler", "-o", str(path)],
+         "--integrator", "euler", "--kp", "1", "--kd", "0.01", "-o", str(path)],
         check=True, capture_output=True,
     )
     return str(path)

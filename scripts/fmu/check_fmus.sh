@@ -104,9 +104,11 @@ done
 # Co-simulation across two FMUs: a Python PD around the torque-input finger
 # equals the finger FMU with the PD inside, both RK4 (the implicit step
 # treats an inner PD implicitly, which a PD outside the FMU cannot be).
+# The PD at kp = 1, kd = 0.01 (lightly damped: j2 overshoots 0.8 rad within
+# the 0.1 s run, which the check asks for).
 for controller in none pd; do
     "$bin/dexhand" fmu build seed_finger --fmi 2 --controller "$controller" \
-        --integrator rk4 --step 1e-4 -o "$out/cosim_seed_finger_$controller.fmu" >/dev/null
+        --integrator rk4 --step 1e-4 --kp 1 --kd 0.01 -o "$out/cosim_seed_finger_$controller.fmu" >/dev/null
 done
 "$py" "$repo/scripts/fmu/cosim_two_fmus.py" "$out/cosim_seed_finger_none.fmu" \
     "$out/cosim_seed_finger_pd.fmu" 1e-12 || failed=1
