@@ -380,9 +380,9 @@ impl PdStepStability {
                 }
                 (false, true) => "the torque held over each step destabilises the hand",
                 (false, false) if self.computed_torque => {
-                    "the torque held over each step destabilises the loop (its cancellation \
-                     of the joint damping b q̇, held while the damping acts within the step: \
-                     b h / M too large on a light link)"
+                    "the torque held over each step destabilises the loop (k_d too small for \
+                     the step, or its cancellation of the joint damping b q̇, held while the \
+                     damping acts within the step: b h / M too large on a light link)"
                 }
                 (false, false) => {
                     "the torque held over each step destabilises the loop (k_d too small \

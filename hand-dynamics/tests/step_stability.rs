@@ -414,8 +414,8 @@ fn computed_torque_is_judged_on_its_error_dynamics() {
             );
         }
     }
-    // Without k_d no step is stable (a held P on a double integrator); the
-    // reason names the law.
+    // Without k_d no step is stable (a held P on a double integrator) while
+    // the continuous loop is: `Unstable`, the reason naming the law.
     let model = builtin::seed_finger().unwrap();
     let (kp, kd) = (vec![1e6; 4], vec![0.0; 4]);
     let law = HeldLaw::ComputedTorque { kp: &kp, kd: &kd };
@@ -428,7 +428,7 @@ fn computed_torque_is_judged_on_its_error_dynamics() {
     )
     .unwrap();
     match check {
-        hand_dynamics::StepCheck::Unknown(reason) => {
+        hand_dynamics::StepCheck::Unstable(reason) => {
             assert!(
                 reason.starts_with("computed torque with k_p = 1000000"),
                 "{reason}"
