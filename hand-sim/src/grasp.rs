@@ -148,12 +148,30 @@ impl Default for GraspConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum GraspPhase {
+    /// The pick protocol's pre-grasp and approach: the object settles on
+    /// the table and the open hand moves to the planned palm pose.
+    Approach,
     /// Closing the hand.
     Close,
+    /// The pick protocol's lift of the palm.
+    Lift,
     /// Holding under gravity.
     Hold,
     /// Pushing along +x, −x, +y, −y, +z, −z.
     Push,
+}
+
+impl GraspPhase {
+    /// The phase's name (`close`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Approach => "approach",
+            Self::Close => "close",
+            Self::Lift => "lift",
+            Self::Hold => "hold",
+            Self::Push => "push",
+        }
+    }
 }
 
 /// One link's contact with the object in a sample.
@@ -197,6 +215,12 @@ pub struct GraspSample {
     pub object_position: [f64; 3],
     /// Object orientation as a unit quaternion (w, x, y, z).
     pub object_orientation: [f64; 4],
+    /// The palm's translation from the outcome's palm pose (world, m):
+    /// zero under the palm-up protocol; under the pick protocol the
+    /// sample's positions (object, contacts) are in the frame that moves
+    /// with the palm, and a world position is the recorded one plus this.
+    #[serde(default)]
+    pub palm_offset: [f64; 3],
     /// Contact status of the object.
     pub status: ContactStatus,
     /// Normal force of each finger on the object (N), in the model's
@@ -228,13 +252,16 @@ pub struct GraspOutcome {
     /// [`MAX_ROTATION_DEG`] through the pushes and no penetration
     /// exceeded [`MAX_PENETRATION`].
     pub held: bool,
-    /// Largest displacement from the pose at the end of the hold (m).
+    /// Largest displacement from the pose at the end of the hold (m); under
+    /// the pick protocol, from the pose at the end of the close, relative
+    /// to the palm.
     pub displacement: f64,
-    /// Largest rotation from the pose at the end of the hold (degrees).
+    /// Largest rotation from that pose (degrees).
     pub rotation_deg: f64,
     /// Deepest penetration of a link into the object (m).
     pub max_penetration: f64,
-    /// The first push the object did not withstand (`+x`, …), if any.
+    /// The first push the object did not withstand (`+x`, …), or under the
+    /// pick protocol the phase it was lost in (`lift`, `hold`), if any.
     pub failed_push: Option<String>,
     /// Names of the fingers, in the order of the samples' forces.
     pub fingers: Vec<String>,
@@ -591,58 +618,114 @@ pub fn run_grasp_with_law(
     run_protocol(trial, model, object, config)
 }
 
+/// One stage of a protocol: its phase, its length in steps, the push it
+/// applies (an index into the six pushes) and whether the object's pose is
+/// checked through it, against its pose at the start of the first checked
+/// stage.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Stage {
+    pub phase: GraspPhase,
+    pub steps: usize,
+    pub push: Option<usize>,
+    pub checked: bool,
+}
+
+impl Stage {
+    pub(crate) fn new(phase: GraspPhase, duration: f64, dt: f64, checked: bool) -> Self {
+        Self {
+            phase,
+            steps: steps(duration, dt),
+            push: None,
+            checked,
+        }
+    }
+
+    /// The six pushes of `config`, each checked.
+    pub(crate) fn pushes(config: &GraspConfig) -> impl Iterator<Item = Self> {
+        let steps = steps(config.push_duration, config.dt);
+        (0..PUSHES.len()).map(move |i| Self {
+            phase: GraspPhase::Push,
+            steps,
+            push: Some(i),
+            checked: true,
+        })
+    }
+
+    /// The name of a failure in this stage: the push's (`+x`, …) or the
+    /// phase's (`lift`, …).
+    fn failure(&self) -> &'static str {
+        self.push.map_or(self.phase.name(), |i| PUSHES[i].0)
+    }
+}
+
 /// Close, hold and the six pushes on `trial`.
 fn run_protocol(
-    mut trial: GraspTrial,
+    trial: GraspTrial,
     model: &Model,
     object: &SimObject,
     config: &GraspConfig,
 ) -> Result<GraspOutcome> {
+    let stages: Vec<Stage> = [
+        Stage::new(GraspPhase::Close, config.close_duration, config.dt, false),
+        Stage::new(GraspPhase::Hold, config.hold_duration, config.dt, false),
+    ]
+    .into_iter()
+    .chain(Stage::pushes(config))
+    .collect();
+    run_stages(trial, model, object, config, &stages)
+}
+
+/// Runs `trial` through `stages`: the grasp holds when, through every
+/// checked stage, the object stays within [`MAX_DISPLACEMENT`] and
+/// [`MAX_ROTATION_DEG`] of its pose at the start of the first, and no link
+/// ever penetrates it by [`MAX_PENETRATION`].
+pub(crate) fn run_stages(
+    mut trial: GraspTrial,
+    model: &Model,
+    object: &SimObject,
+    config: &GraspConfig,
+    stages: &[Stage],
+) -> Result<GraspOutcome> {
     let fingers: Vec<String> = model.fingers().iter().map(|f| f.name.clone()).collect();
-    let close_steps = steps(config.close_duration, config.dt);
-    let hold_steps = steps(config.hold_duration, config.dt);
-    let push_steps = steps(config.push_duration, config.dt);
-    let total = close_steps + hold_steps + 6 * push_steps;
+    let total: usize = stages.iter().map(|s| s.steps).sum();
     let mut samples = Vec::with_capacity(total / config.record_every + 1);
-    let mut held_pose = trial.object_pose();
+    let mut reference_pose = None;
     let (mut displacement, mut rotation, mut penetration) = (0.0_f64, 0.0_f64, 0.0_f64);
     let mut failed_push = None;
-    let mut stop_at = total - 1;
-    for k in 0..total {
-        let (phase, push) = if k < close_steps {
-            (GraspPhase::Close, None)
-        } else if k < close_steps + hold_steps {
-            (GraspPhase::Hold, None)
-        } else {
-            let i = (k - close_steps - hold_steps) / push_steps;
-            (GraspPhase::Push, Some(i))
-        };
-        if k == close_steps + hold_steps {
-            held_pose = trial.object_pose();
+    let mut stop_at = total.saturating_sub(1);
+    let mut k = 0;
+    'stages: for stage in stages {
+        if stage.checked && reference_pose.is_none() {
+            reference_pose = Some(trial.object_pose());
         }
-        let force = push.map_or(Vector3::zeros(), |i| {
-            Vector3::from(PUSHES[i].1) * (config.push_factor * object.mass)
-        });
-        trial.step(&force)?;
-        penetration = penetration.max(trial.contacts().max_penetration());
-        if let Some(i) = push {
-            let pose = trial.object_pose();
-            let moved = (pose.translation.vector - held_pose.translation.vector).norm();
-            let turned = (held_pose.rotation.inverse() * pose.rotation)
-                .angle()
-                .to_degrees();
-            displacement = displacement.max(moved);
-            rotation = rotation.max(turned);
-            if failed_push.is_none() && (moved >= MAX_DISPLACEMENT || turned >= MAX_ROTATION_DEG) {
-                failed_push = Some(PUSHES[i].0.to_string());
-                stop_at = (k + steps(LOST_TAIL, config.dt)).min(total - 1);
+        for _ in 0..stage.steps {
+            let force = stage.push.map_or(Vector3::zeros(), |i| {
+                Vector3::from(PUSHES[i].1) * (config.push_factor * object.mass)
+            });
+            trial.step(&force)?;
+            penetration = penetration.max(trial.contacts().max_penetration());
+            if let Some(held_pose) = reference_pose.filter(|_| stage.checked) {
+                let pose = trial.object_pose();
+                let moved = (pose.translation.vector - held_pose.translation.vector).norm();
+                let turned = (held_pose.rotation.inverse() * pose.rotation)
+                    .angle()
+                    .to_degrees();
+                displacement = displacement.max(moved);
+                rotation = rotation.max(turned);
+                if failed_push.is_none()
+                    && (moved >= MAX_DISPLACEMENT || turned >= MAX_ROTATION_DEG)
+                {
+                    failed_push = Some(stage.failure().to_string());
+                    stop_at = (k + steps(LOST_TAIL, config.dt)).min(total - 1);
+                }
             }
-        }
-        if k % config.record_every == 0 || k == stop_at {
-            samples.push(trial.sample(phase));
-        }
-        if k == stop_at {
-            break;
+            if k % config.record_every == 0 || k == stop_at {
+                samples.push(trial.sample(stage.phase));
+            }
+            if k == stop_at {
+                break 'stages;
+            }
+            k += 1;
         }
     }
     let held = failed_push.is_none() && penetration < MAX_PENETRATION;

@@ -19,6 +19,8 @@ use crate::grasp::{
     check_config, run_grasp, GraspConfig, GraspController, GraspOutcome, GraspPlacement,
 };
 use crate::object::SimObject;
+use crate::pick::{jittered, plan_pick, run_pick, PickProtocol};
+use crate::plan::PlanOptions;
 
 /// Largest start shift along the palm (m).
 pub const POSITION_JITTER: f64 = 0.003;
@@ -77,14 +79,24 @@ pub fn randomised_trial_from(
     seed: u64,
     index: usize,
 ) -> Result<GraspOutcome> {
-    let mut rng =
-        ChaCha8Rng::seed_from_u64(seed ^ (index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
-    let mut jittered = object.clone();
-    let factor =
-        |rng: &mut ChaCha8Rng| 1.0 + rng.random_range(-PARAMETER_JITTER..=PARAMETER_JITTER);
-    jittered.mass *= factor(&mut rng);
-    jittered.friction *= factor(&mut rng);
+    let mut rng = trial_rng(seed, index);
+    let jittered = jittered_parameters(object, &mut rng);
     jittered_trial(model, &jittered, placement.clone(), config, &mut rng)
+}
+
+/// The random numbers of trial `index` of a bench seeded by `seed`.
+fn trial_rng(seed: u64, index: usize) -> ChaCha8Rng {
+    ChaCha8Rng::seed_from_u64(seed ^ (index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15))
+}
+
+/// `object` with its mass and friction scaled by independent factors in
+/// [1 − PARAMETER_JITTER, 1 + PARAMETER_JITTER].
+fn jittered_parameters(object: &SimObject, rng: &mut ChaCha8Rng) -> SimObject {
+    let mut jittered = object.clone();
+    let mut factor = || 1.0 + rng.random_range(-PARAMETER_JITTER..=PARAMETER_JITTER);
+    jittered.mass *= factor();
+    jittered.friction *= factor();
+    jittered
 }
 
 /// The start pose of `placement` shifted and turned by `rng`, then the
@@ -143,7 +155,7 @@ pub fn grasp_bench_with(
     config: &GraspConfig,
     seed: u64,
     start: Option<StartPlacement>,
-    mut progress: impl FnMut(usize, usize),
+    progress: impl FnMut(usize, usize),
 ) -> Result<Vec<ObjectSuccess>> {
     check_config(config)?;
     if config.controller == GraspController::CurrentFeedback {
@@ -152,32 +164,99 @@ pub fn grasp_bench_with(
             FingerMotors::new(model, &placement, config.target_force, config.dt)?;
         }
     }
-    let total = trials * objects.len();
-    let mut done = 0;
-    let mut results = Vec::with_capacity(objects.len());
     let config = GraspConfig {
         record_every: usize::MAX,
         ..config.clone()
     };
+    let mut placement = None;
+    bench_objects(objects, trials, progress, |object, index| {
+        if index == 0 {
+            placement = start.map(|start| start(object));
+        }
+        match &placement {
+            None => randomised_trial(model, object, &config, seed, index),
+            Some(Ok(placement)) => {
+                randomised_trial_from(model, object, placement, &config, seed, index)
+            }
+            Some(Err(e)) => Err(SimError::InvalidGrasp {
+                what: format!("the planned start of `{}`", object.name),
+                reason: e.to_string(),
+            }),
+        }
+    })
+}
+
+/// [`grasp_bench`] under the pick protocol ([`crate::pick`]): each object
+/// planned once on the table ([`plan_pick`] with `options`), then
+/// `trials` trials with its mass and friction scaled as in
+/// [`randomised_trial`] and its rest pose shifted by up to ±3 mm along x and
+/// y and turned by up to ±10° about the vertical; an object without a plan
+/// fails every trial with the planner's message.
+#[allow(clippy::too_many_arguments)]
+pub fn pick_bench(
+    model: &Model,
+    objects: &[SimObject],
+    trials: usize,
+    config: &GraspConfig,
+    protocol: &PickProtocol,
+    options: &PlanOptions,
+    seed: u64,
+    progress: impl FnMut(usize, usize),
+) -> Result<Vec<ObjectSuccess>> {
+    check_config(config)?;
+    let config = GraspConfig {
+        record_every: usize::MAX,
+        ..config.clone()
+    };
+    let mut pick = None;
+    bench_objects(objects, trials, progress, |object, index| {
+        if index == 0 {
+            pick = None;
+        }
+        let planned =
+            pick.get_or_insert_with(|| plan_pick(model, object, options, protocol, &config));
+        let nominal = match planned {
+            Ok(pick) => pick,
+            Err(e) => {
+                return Err(SimError::InvalidGrasp {
+                    what: format!("the planned pick of `{}`", object.name),
+                    reason: e.to_string(),
+                })
+            }
+        };
+        let mut rng = trial_rng(seed, index);
+        let jittered_object = jittered_parameters(object, &mut rng);
+        let mut shift = || rng.random_range(-POSITION_JITTER..=POSITION_JITTER);
+        let offset = nalgebra::Vector3::new(shift(), shift(), 0.0);
+        let yaw = rng
+            .random_range(-YAW_JITTER_DEG..=YAW_JITTER_DEG)
+            .to_radians();
+        let start = jittered(nominal, &offset, yaw);
+        run_pick(model, &jittered_object, &start, &config, protocol)
+    })
+}
+
+/// `trials` trials of each object by `trial(object, index)`, counted into
+/// their success rates; a trial whose start overlaps the hand or whose
+/// simulation blows up is a failed trial (the first such error kept),
+/// any other error stops the bench.
+fn bench_objects(
+    objects: &[SimObject],
+    trials: usize,
+    mut progress: impl FnMut(usize, usize),
+    mut trial: impl FnMut(&SimObject, usize) -> Result<GraspOutcome>,
+) -> Result<Vec<ObjectSuccess>> {
+    let total = trials * objects.len();
+    let mut done = 0;
+    let mut results = Vec::with_capacity(objects.len());
     for object in objects {
         let mut held = 0;
         let mut displacement = 0.0;
         let mut failures = Vec::new();
         let mut first_error = None;
         let mut errors = 0;
-        let placement = start.map(|start| start(object));
         for index in 0..trials {
-            let trial = match &placement {
-                None => randomised_trial(model, object, &config, seed, index),
-                Some(Ok(placement)) => {
-                    randomised_trial_from(model, object, placement, &config, seed, index)
-                }
-                Some(Err(e)) => Err(SimError::InvalidGrasp {
-                    what: format!("the planned start of `{}`", object.name),
-                    reason: e.to_string(),
-                }),
-            };
-            match trial {
+            match trial(object, index) {
                 Ok(outcome) => {
                     held += outcome.held as usize;
                     displacement += outcome.displacement;
@@ -190,8 +269,6 @@ pub fn grasp_bench_with(
                         );
                     }
                 }
-                // A trial whose start overlaps the hand or whose simulation
-                // blows up is a failed trial; the first such error is kept.
                 Err(e @ (SimError::InvalidGrasp { .. } | SimError::BlewUp { .. })) => {
                     errors += 1;
                     failures.push("error".into());

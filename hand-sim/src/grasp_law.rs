@@ -35,7 +35,8 @@ use crate::grasp::{control, kinematics, GraspConfig, GraspController, GraspPlace
 /// What a [`ReferenceSchedule`] sees before a step.
 #[derive(Debug, Clone, Copy)]
 pub struct ScheduleView<'a> {
-    /// Simulated time t (s) at the start of the step.
+    /// The law's time t (s) at the start of the step: the simulated time
+    /// since the close began (0 before it, under the pick protocol).
     pub time: f64,
     /// Hand coordinates q.
     pub q: &'a [f64],
@@ -232,10 +233,22 @@ pub fn control_model(
     placement: &GraspPlacement,
     config: &GraspConfig,
 ) -> Result<Model> {
-    let palm = placement.palm_pose(&config.gravity);
+    gravity_in_palm(
+        model,
+        &placement.palm_pose(&config.gravity),
+        &config.gravity,
+    )
+}
+
+/// `model` with the world's `gravity` in the frame of the palm at `palm`.
+pub(crate) fn gravity_in_palm(
+    model: &Model,
+    palm: &Isometry3<f64>,
+    gravity: &Vector3<f64>,
+) -> Result<Model> {
     let mut control_model = model.clone();
     control_model
-        .set_gravity(palm.rotation.inverse() * config.gravity)
+        .set_gravity(palm.rotation.inverse() * gravity)
         .map_err(|e| kinematics(model, e))?;
     Ok(control_model)
 }

@@ -4,7 +4,10 @@
 //! limits; under `CurrentFeedback` the finger motors of
 //! [`crate::finger_motors`] on the flexion coordinates), stepped one time
 //! step at a time. [`crate::grasp::run_grasp`] drives it through the
-//! protocol; a bench steps it directly.
+//! palm-up protocol and [`crate::pick::run_pick`] through the pick
+//! protocol, whose palm moves along a [`PalmPath`] (simulated in the
+//! frame that moves with the palm, see [`crate::palm_path`]) and whose law
+//! starts when the close does; a bench steps it directly.
 
 use hand_control::{Reference, State};
 use hand_dynamics::DynamicsData;
@@ -18,9 +21,30 @@ use crate::grasp::{
     check_config, clear_start, control, quaternion_wxyz, stable_gains, ContactSample, GraspConfig,
     GraspController, GraspPhase, GraspPlacement, GraspSample,
 };
-use crate::grasp_law::{control_model, GraspLaw, ScheduleView};
+use crate::grasp_law::{gravity_in_palm, GraspLaw, ScheduleView};
 use crate::object::SimObject;
+use crate::palm_path::PalmPath;
+use crate::pick_scene::PickScene;
 use crate::world::{HandHandle, ObjectHandle, SimWorld};
+
+/// How a trial's world starts.
+#[derive(Clone, Copy)]
+enum Start<'a> {
+    /// The palm facing up at the world origin, the object at the
+    /// placement's pose in it, cleared of the open hand (no table).
+    PalmUp,
+    /// The pick scene: the object on the table, the palm at its pre-grasp.
+    Pick(&'a PickScene),
+}
+
+impl Start<'_> {
+    fn palm(&self, placement: &GraspPlacement, gravity: &Vector3<f64>) -> Isometry3<f64> {
+        match self {
+            Self::PalmUp => placement.palm_pose(gravity),
+            Self::Pick(scene) => scene.palm,
+        }
+    }
+}
 
 /// A grasp in progress (see the module).
 pub struct GraspTrial {
@@ -38,6 +62,14 @@ pub struct GraspTrial {
     tau: Vec<f64>,
     effort: Vec<f64>,
     contacts: ObjectContacts,
+    /// Gravity in the world (m/s²).
+    gravity: Vector3<f64>,
+    /// The palm's path under the pick protocol.
+    path: Option<PalmPath>,
+    /// World time (s) at which the law's clock starts (the close).
+    law_start: f64,
+    /// The palm's translation d(t) now.
+    offset: Vector3<f64>,
 }
 
 impl GraspTrial {
@@ -51,6 +83,60 @@ impl GraspTrial {
         placement: &GraspPlacement,
         config: &GraspConfig,
     ) -> Result<Self> {
+        Self::ready_made(model, object, placement, config, Start::PalmUp)
+    }
+
+    /// The pick protocol's trial: `scene`'s object on the table and the
+    /// hand open at `placement.open` at the pre-grasp, driven by the
+    /// ready-made law `config.controller`, whose close starts at
+    /// `close_start` (s); before it the law holds the open posture and the
+    /// finger motors are off.
+    pub fn picking(
+        model: &Model,
+        object: &SimObject,
+        placement: &GraspPlacement,
+        scene: &PickScene,
+        config: &GraspConfig,
+        close_start: f64,
+    ) -> Result<Self> {
+        let mut trial = Self::ready_made(model, object, placement, config, Start::Pick(scene))?;
+        trial.law_start = close_start;
+        Ok(trial)
+    }
+
+    /// [`GraspTrial::picking`] driven by `law` (see [`GraspTrial::with_law`]);
+    /// its schedule sees the time since the close started.
+    pub fn picking_with_law(
+        model: &Model,
+        object: &SimObject,
+        placement: &GraspPlacement,
+        scene: &PickScene,
+        config: &GraspConfig,
+        close_start: f64,
+        law: GraspLaw,
+    ) -> Result<Self> {
+        check_config(config)?;
+        let control_model = gravity_in_palm(model, &scene.palm, &config.gravity)?;
+        let mut trial = Self::build(
+            model,
+            control_model,
+            object,
+            placement,
+            config,
+            law,
+            Start::Pick(scene),
+        )?;
+        trial.law_start = close_start;
+        Ok(trial)
+    }
+
+    fn ready_made(
+        model: &Model,
+        object: &SimObject,
+        placement: &GraspPlacement,
+        config: &GraspConfig,
+        start: Start<'_>,
+    ) -> Result<Self> {
         check_config(config)?;
         let driven;
         let model = match config.controller {
@@ -60,11 +146,12 @@ impl GraspTrial {
                 &driven
             }
         };
-        let control_model = control_model(model, placement, config)?;
+        let palm = start.palm(placement, &config.gravity);
+        let control_model = gravity_in_palm(model, &palm, &config.gravity)?;
         let gains = stable_gains(&control_model, &placement.open, config)?;
         let law =
             GraspLaw::ready_made(config.controller, &control_model, placement, config, gains)?;
-        Self::build(model, control_model, object, placement, config, law)
+        Self::build(model, control_model, object, placement, config, law, start)
     }
 
     /// The hand `model` open at `placement` with `object` in it, at rest,
@@ -79,8 +166,17 @@ impl GraspTrial {
         law: GraspLaw,
     ) -> Result<Self> {
         check_config(config)?;
-        let control_model = control_model(model, placement, config)?;
-        Self::build(model, control_model, object, placement, config, law)
+        let palm = placement.palm_pose(&config.gravity);
+        let control_model = gravity_in_palm(model, &palm, &config.gravity)?;
+        Self::build(
+            model,
+            control_model,
+            object,
+            placement,
+            config,
+            law,
+            Start::PalmUp,
+        )
     }
 
     fn build(
@@ -90,9 +186,25 @@ impl GraspTrial {
         placement: &GraspPlacement,
         config: &GraspConfig,
         law: GraspLaw,
+        start: Start<'_>,
     ) -> Result<Self> {
-        let palm = placement.palm_pose(&config.gravity);
-        let (world, object_handle, hand) = clear_start(model, object, placement, config, &palm)?;
+        let (world, object_handle, hand, path) = match start {
+            Start::PalmUp => {
+                let palm = placement.palm_pose(&config.gravity);
+                let (world, object, hand) = clear_start(model, object, placement, config, &palm)?;
+                (world, object, hand, None)
+            }
+            Start::Pick(scene) => {
+                let [retreat, _, _] = scene.path.sample(0.0)?;
+                let mut world = SimWorld::with_table(config.gravity, config.dt)?;
+                world.place_table(&-retreat)?;
+                let pose = nalgebra::Translation3::from(-retreat) * scene.object;
+                let object_handle = world.add_object(object, &pose)?;
+                let hand = world.add_hand(model, &scene.palm, &placement.open)?;
+                world.check_start_overlap(object_handle, &object.name)?;
+                (world, object_handle, hand, Some(scene.path.clone()))
+            }
+        };
         let nq = model.nq();
         let reference = Reference::hold(&control_model, &placement.open).map_err(control)?;
         let data = DynamicsData::new(&control_model);
@@ -115,6 +227,13 @@ impl GraspTrial {
             tau: vec![0.0; nq],
             effort,
             contacts: ObjectContacts::new(),
+            gravity: config.gravity,
+            offset: match &path {
+                Some(path) => path.sample(0.0)?[0],
+                None => Vector3::zeros(),
+            },
+            path,
+            law_start: 0.0,
         })
     }
 
@@ -125,7 +244,16 @@ impl GraspTrial {
         let world = &mut self.world;
         world.push_object(self.object, push, &Vector3::zeros());
         world.hand_state(self.hand, &mut self.q, &mut self.qd)?;
-        let time = world.time();
+        if let Some(path) = &self.path {
+            let (now, dt) = (world.time(), world.dt());
+            let [next, _, _] = path.sample(now + dt)?;
+            let [_, _, acceleration] = path.sample(now + 0.5 * dt)?;
+            world.move_table(&-next)?;
+            world.set_gravity(&(self.gravity - acceleration))?;
+            self.offset = next;
+        }
+        let started = world.time() >= self.law_start;
+        let time = (world.time() - self.law_start).max(0.0);
         let palm = world.hand_base_pose(self.hand);
         let view = ScheduleView {
             time,
@@ -146,7 +274,7 @@ impl GraspTrial {
                 &mut self.tau,
             )
             .map_err(control)?;
-        if let Some(motors) = &mut self.law.motors {
+        if let Some(motors) = self.law.motors.as_mut().filter(|_| started) {
             motors.step(time, &self.q, &self.qd, &mut self.tau)?;
         }
         for (t, limit) in self.tau.iter_mut().zip(&self.effort) {
@@ -182,14 +310,23 @@ impl GraspTrial {
         self.object
     }
 
-    /// The object's pose in the world.
+    /// The object's pose in the simulated world: the world's, less the
+    /// palm's translation [`GraspTrial::palm_offset`] under the pick
+    /// protocol (so relative to the palm).
     pub fn object_pose(&self) -> Isometry3<f64> {
         self.world.pose(self.object)
     }
 
-    /// The palm's pose in the world.
+    /// The palm's pose in the simulated world (at the grasp, under the
+    /// pick protocol).
     pub fn palm_pose(&self) -> Isometry3<f64> {
         self.world.hand_base_pose(self.hand)
+    }
+
+    /// The palm's translation d(t) from its pose at the grasp now (zero
+    /// under the palm-up protocol).
+    pub fn palm_offset(&self) -> Vector3<f64> {
+        self.offset
     }
 
     /// The simulated world.
@@ -238,6 +375,7 @@ impl GraspTrial {
             qd: self.qd.clone(),
             object_position: pose.translation.vector.into(),
             object_orientation: quaternion_wxyz(&pose.rotation),
+            palm_offset: self.offset.into(),
             status: self.contacts.status(),
             finger_forces,
             palm_force,

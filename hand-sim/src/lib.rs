@@ -17,6 +17,8 @@
 //!   [`finger_motors`]: paper 003's
 //!   current feedback, a DC motor per finger; [`grasp_bench`]: randomised trials
 //!   and the success rate per object.
+//! - [`pick`]: the pick protocol: the object on the table, a planned
+//!   approach, close and 10 cm lift of the palm, hold and the six pushes.
 //! - [`probe_hand`]: straight prismatic fingertips for pinch and
 //!   fingertip-grasp experiments.
 //!
@@ -44,7 +46,10 @@ pub mod mesh_object;
 mod mesh_surface;
 pub mod object;
 pub mod object_spec;
+pub mod palm_path;
 mod parry_conversion;
+pub mod pick;
+pub mod pick_scene;
 pub mod plan;
 mod probe_hand;
 mod solver_wrench;

@@ -1,9 +1,10 @@
 //! The simulated world: hands, objects and an optional table under gravity,
 //! stepped by rapier at a fixed step.
 //!
-//! The table is a fixed box whose top face is the plane z = 0 of the world
-//! frame; gravity g is any vector (tilting it turns the table into an
-//! incline). Each [`SimObject`] becomes a dynamic rigid body with one
+//! The table is a box whose top face is the plane z = 0 of the world
+//! frame, on a kinematic body that [`SimWorld::move_table`] can translate;
+//! gravity g is any vector (tilting it turns the table into an incline)
+//! and may change from step to step ([`SimWorld::set_gravity`]). Each [`SimObject`] becomes a dynamic rigid body with one
 //! compound collider of its convex parts at the uniform density m / V, so
 //! rapier's mass properties are the object's ([`SimObject::mass_properties`]),
 //! with the object's friction and restitution. Each hand is a multibody in
@@ -93,7 +94,7 @@ impl ColliderRole {
 /// Hands, objects and an optional table under gravity.
 pub struct SimWorld {
     world: PhysicsWorld,
-    table: Option<ColliderHandle>,
+    table: Option<(RigidBodyHandle, ColliderHandle)>,
     objects: Vec<(String, ObjectHandle)>,
     hands: Vec<HandBody>,
     dt: f64,
@@ -134,24 +135,74 @@ impl SimWorld {
         Ok(world)
     }
 
-    /// Adds the table (a fixed box with its top face at z = 0, friction
-    /// and restitution 0 so that each object's own hold at its contact);
-    /// a second call does nothing.
+    /// Adds the table (a box with its top face at z = 0 on a kinematic
+    /// body at rest, friction and restitution 0 so that each object's own
+    /// hold at its contact); a second call does nothing.
     pub fn add_table(&mut self) {
         if self.table.is_some() {
             return;
         }
         let [hx, hy, hz] = TABLE_HALF_EXTENTS;
-        self.table = Some(
-            self.world.insert_collider(
-                ColliderBuilder::cuboid(hx, hy, hz)
-                    .translation(vector_to_parry(&Vector3::new(0.0, 0.0, -hz)))
-                    .friction(0.0)
-                    .restitution(0.0)
-                    .user_data(ColliderRole::Table.encode()),
-                None,
-            ),
+        let body = self
+            .world
+            .bodies
+            .insert(RigidBodyBuilder::kinematic_position_based().can_sleep(false));
+        let collider = self.world.colliders.insert_with_parent(
+            ColliderBuilder::cuboid(hx, hy, hz)
+                .translation(vector_to_parry(&Vector3::new(0.0, 0.0, -hz)))
+                .friction(0.0)
+                .restitution(0.0)
+                .user_data(ColliderRole::Table.encode()),
+            body,
+            &mut self.world.bodies,
         );
+        self.table = Some((body, collider));
+    }
+
+    /// Moves the table to `offset` from its home (top at z = 0) by the end
+    /// of the next step: rapier moves
+    /// the kinematic body there over the step, at velocity
+    /// (offset − offset_now) / dt, which its contacts carry.
+    pub fn move_table(&mut self, offset: &Vector3<f64>) -> Result<()> {
+        let Some((body, _)) = self.table else {
+            return Err(invalid("table", "the world has no table to move".into()));
+        };
+        if !offset.iter().all(|v| v.is_finite()) {
+            return Err(invalid("table offset", format!("{offset:?} is not finite")));
+        }
+        self.world.bodies[body].set_next_kinematic_translation(vector_to_parry(offset));
+        Ok(())
+    }
+
+    /// Puts the table at `offset` from its home now, at rest.
+    pub fn place_table(&mut self, offset: &Vector3<f64>) -> Result<()> {
+        let Some((body, _)) = self.table else {
+            return Err(invalid("table", "the world has no table to place".into()));
+        };
+        if !offset.iter().all(|v| v.is_finite()) {
+            return Err(invalid("table offset", format!("{offset:?} is not finite")));
+        }
+        let body = &mut self.world.bodies[body];
+        body.set_translation(vector_to_parry(offset), true);
+        body.set_next_kinematic_translation(vector_to_parry(offset));
+        Ok(())
+    }
+
+    /// The table's translation from its home, where its top is z = 0
+    /// (zero without a table).
+    pub fn table_offset(&self) -> Vector3<f64> {
+        self.table.map_or_else(Vector3::zeros, |(body, _)| {
+            vector_from_parry(self.world.bodies[body].translation())
+        })
+    }
+
+    /// Sets gravity (m/s², world axes, finite) for the next steps.
+    pub fn set_gravity(&mut self, gravity: &Vector3<f64>) -> Result<()> {
+        if !gravity.iter().all(|g| g.is_finite()) {
+            return Err(invalid("gravity", format!("{gravity:?} is not finite")));
+        }
+        self.world.gravity = vector_to_parry(gravity);
+        Ok(())
     }
 
     /// Adds `object` at `pose` (its frame in the world), at rest; its
@@ -365,7 +416,7 @@ impl SimWorld {
     /// not included: rapier's rigid-body friction model (one constraint
     /// per manifold with a twist term) keeps no per-step total of it.
     pub fn table_force(&self, object: ObjectHandle) -> Vector3<f64> {
-        let Some(table) = self.table else {
+        let Some((_, table)) = self.table else {
             return Vector3::zeros();
         };
         self.world

@@ -5,7 +5,8 @@
 //! status and per-finger forces over time); `--png` plots contact status
 //! and forces over time, `--out` writes the trajectory at every step (joint
 //! states, object poses, contacts) for the viewer; `--plan` starts from the
-//! best plan of [`hand_sim::plan`] instead of the default placement.
+//! best plan of [`hand_sim::plan`] instead of the default placement;
+//! `--protocol pick` runs the pick protocol of [`hand_sim::pick`] instead.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -13,7 +14,8 @@ use std::path::PathBuf;
 use clap::Args;
 use hand_sim::grasp::{run_grasp, GraspConfig, GraspController, GraspOutcome, GraspPlacement};
 use hand_sim::mesh_object::MeshOptions;
-use hand_sim::plan::{planned_placement, PlanOptions};
+use hand_sim::pick::{plan_pick, run_pick, PickProtocol};
+use hand_sim::plan::{planned_placement, GraspPlan, PlanOptions};
 use hand_sim::SimObject;
 
 use crate::commands::{load_model_with, write_text};
@@ -41,6 +43,20 @@ pub struct ProtocolArgs {
     /// Duration of each of the six pushes (s).
     #[arg(long, default_value_t = 2.0, allow_hyphen_values = true)]
     pub duration: f64,
+    /// The protocol: palm-up (the object starts in the upturned palm) or
+    /// pick (the object on a table, the planned approach, close, a 10 cm
+    /// lift in 1 s and a 1 s hold before the pushes; always planned).
+    #[arg(long, value_enum, default_value = "palm-up")]
+    pub protocol: Protocol,
+}
+
+/// The grasp protocols.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Protocol {
+    /// The object dropped into the upturned palm ([`hand_sim::grasp`]).
+    PalmUp,
+    /// The object picked from a table ([`hand_sim::pick`]).
+    Pick,
 }
 
 impl ProtocolArgs {
@@ -123,22 +139,25 @@ pub fn run(args: &GraspArgs, out: &mut dyn Write) -> CliResult<()> {
         },
         ..args.protocol.config()?
     };
-    let placement = if args.plan {
-        let (placement, plan) = planned_placement(&model, &object, &PlanOptions::default())?;
+    let outcome = if args.protocol.protocol == Protocol::Pick {
+        let protocol = PickProtocol::default();
+        let pick = plan_pick(&model, &object, &PlanOptions::default(), &protocol, &config)?;
         if !args.json {
-            writeln!(
-                out,
-                "planned {} grasp, ε = {:.4}, fingers {}",
-                plan.kind.name(),
-                plan.epsilon,
-                plan.fingers_in_contact.join(" ")
-            )?;
+            write_plan(out, &pick.plan)?;
         }
-        placement
+        run_pick(&model, &object, &pick, &config, &protocol)?
     } else {
-        GraspPlacement::new(&model, &object)?
+        let placement = if args.plan {
+            let (placement, plan) = planned_placement(&model, &object, &PlanOptions::default())?;
+            if !args.json {
+                write_plan(out, &plan)?;
+            }
+            placement
+        } else {
+            GraspPlacement::new(&model, &object)?
+        };
+        run_grasp(&model, &object, &placement, &config)?
     };
-    let outcome = run_grasp(&model, &object, &placement, &config)?;
     if let Some(path) = &args.out {
         write_text("grasp trajectory", path, &to_json(&outcome)?)?;
     }
@@ -163,6 +182,21 @@ pub fn run(args: &GraspArgs, out: &mut dyn Write) -> CliResult<()> {
     } else {
         write_summary(out, &outcome)?;
     }
+    Ok(())
+}
+
+fn write_plan(out: &mut dyn Write, plan: &GraspPlan) -> CliResult<()> {
+    let load = plan
+        .load_resistance
+        .map(|s| format!(", resists its weight at s = {s:.4} per N of grip"))
+        .unwrap_or_default();
+    writeln!(
+        out,
+        "planned {} grasp, ε = {:.4}{load}, fingers {}",
+        plan.kind.name(),
+        plan.epsilon,
+        plan.fingers_in_contact.join(" ")
+    )?;
     Ok(())
 }
 
@@ -208,7 +242,11 @@ fn write_summary(out: &mut dyn Write, o: &GraspOutcome) -> CliResult<()> {
         o.max_penetration * 1e3,
         o.failed_push
             .as_ref()
-            .map(|p| format!("; lost at the {p} push"))
+            .map(|p| if p == "lift" || p == "hold" {
+                format!("; lost in the {p}")
+            } else {
+                format!("; lost at the {p} push")
+            })
             .unwrap_or_default()
     )?;
     if let Some(last) = o.samples.last() {

@@ -3,17 +3,19 @@
 //! ([`hand_sim::grasp_bench`]: start pose, mass and friction perturbed),
 //! the success rate of each beside the paper's, with a progress bar on
 //! standard error; `--plan` starts each object's trials from its best
-//! grasp plan.
+//! grasp plan; `--protocol pick` picks each object from the table
+//! ([`hand_sim::grasp_bench::pick_bench`]).
 
 use std::io::Write;
 
 use clap::Args;
 use hand_sim::grasp::GraspController;
-use hand_sim::grasp_bench::{grasp_bench_with, ObjectSuccess, StartPlacement};
+use hand_sim::grasp_bench::{grasp_bench_with, pick_bench, ObjectSuccess, StartPlacement};
+use hand_sim::pick::PickProtocol;
 use hand_sim::plan::{planned_placement, PlanOptions};
 use hand_sim::{builtin_objects, SimObject};
 
-use crate::commands::grasp::{load_object, ProtocolArgs};
+use crate::commands::grasp::{load_object, Protocol, ProtocolArgs};
 use crate::commands::load_model_with;
 use crate::error::{CliError, CliResult};
 
@@ -69,27 +71,42 @@ pub fn run(args: &GraspBenchArgs, out: &mut dyn Write) -> CliResult<()> {
         planned_placement(&model, object, &PlanOptions::default()).map(|(placement, _)| placement)
     };
     let start: Option<StartPlacement> = if args.plan { Some(&planned) } else { None };
-    let results = grasp_bench_with(
-        &model,
-        &objects,
-        args.trials,
-        &config,
-        args.seed,
-        start,
-        |done, total| {
-            let width = 30;
-            let filled = width * done / total.max(1);
-            let _ = write!(
-                stderr,
-                "\r[{}{}] {done}/{total} trials",
-                "#".repeat(filled),
-                ".".repeat(width - filled)
-            );
-            if done == total {
-                let _ = writeln!(stderr);
-            }
-        },
-    )?;
+    let progress = |done: usize, total: usize| {
+        let width = 30;
+        let filled = width * done / total.max(1);
+        let _ = write!(
+            stderr,
+            "\r[{}{}] {done}/{total} trials",
+            "#".repeat(filled),
+            ".".repeat(width - filled)
+        );
+        if done == total {
+            let _ = writeln!(stderr);
+        }
+    };
+    let pick = args.protocol.protocol == Protocol::Pick;
+    let results = if pick {
+        pick_bench(
+            &model,
+            &objects,
+            args.trials,
+            &config,
+            &PickProtocol::default(),
+            &PlanOptions::default(),
+            args.seed,
+            progress,
+        )?
+    } else {
+        grasp_bench_with(
+            &model,
+            &objects,
+            args.trials,
+            &config,
+            args.seed,
+            start,
+            progress,
+        )?
+    };
     if args.json {
         let text = serde_json::to_string_pretty(&results).map_err(|e| CliError::Write {
             what: "grasp-bench JSON".into(),
@@ -102,7 +119,13 @@ pub fn run(args: &GraspBenchArgs, out: &mut dyn Write) -> CliResult<()> {
             out,
             &model.name,
             controller,
-            args.plan,
+            if pick {
+                ", picked from the table"
+            } else if args.plan {
+                ", planned starts"
+            } else {
+                ""
+            },
             args.trials,
             &results,
         )?;
@@ -132,7 +155,7 @@ fn write_table(
     out: &mut dyn Write,
     model: &str,
     controller: GraspController,
-    planned: bool,
+    start: &str,
     trials: usize,
     results: &[ObjectSuccess],
 ) -> CliResult<()> {
@@ -140,7 +163,7 @@ fn write_table(
         out,
         "{model} ({}{}): {trials} randomised trials per object",
         controller.name(),
-        if planned { ", planned starts" } else { "" }
+        start
     )?;
     writeln!(
         out,

@@ -3,11 +3,11 @@
 
 use nalgebra::{DMatrix, Matrix6, Vector3, Vector6};
 
-use crate::error::{check_positive, ControlError, Result};
+use crate::error::{check_positive, invalid, ControlError, Result};
 use crate::grasp::contact::{Contact, ContactModel};
 use crate::grasp::friction_cone::{check_edge_count, FrictionCone};
 use crate::grasp::grasp_matrix::check_contacts;
-use crate::grasp::hull::{convex_hull_6d, HullFailure};
+use crate::grasp::hull::{convex_hull_6d, HullFacet, HullFailure};
 
 /// Relative tolerance of the rank test: singular values below
 /// `RANK_TOLERANCE · σ_max` of the centred wrench set count as zero.
@@ -212,13 +212,20 @@ impl WrenchHull {
 /// a set of fewer than 7 or of affine rank < 6 is degenerate (all zero).
 /// Errors only if the hull stays inconsistent on a full-rank set.
 pub fn wrench_hull(wrenches: &[Vector6<f64>]) -> Result<WrenchHull> {
+    Ok(hull_and_facets(wrenches)?.0)
+}
+
+/// [`wrench_hull`] and the hull's facets (none for a degenerate set).
+fn hull_and_facets(wrenches: &[Vector6<f64>]) -> Result<(WrenchHull, Vec<HullFacet>)> {
     let rank = affine_rank(wrenches);
     if wrenches.len() < 7 || rank < 6 {
-        return Ok(WrenchHull::degenerate(rank));
+        return Ok((WrenchHull::degenerate(rank), Vec::new()));
     }
     let facets = match convex_hull_6d(wrenches) {
         Ok(facets) => facets,
-        Err(HullFailure::LowerDimensional) => return Ok(WrenchHull::degenerate(rank)),
+        Err(HullFailure::LowerDimensional) => {
+            return Ok((WrenchHull::degenerate(rank), Vec::new()))
+        }
         Err(HullFailure::Inconsistent) => {
             return Err(ControlError::Infeasible(
                 "convex hull of the grasp wrenches: the quickhull stayed inconsistent".into(),
@@ -236,12 +243,83 @@ pub fn wrench_hull(wrenches: &[Vector6<f64>]) -> Result<WrenchHull> {
         volume += simplex.determinant().abs() / 720.0;
     }
     let force_closure = nearest > INTERIOR_TOLERANCE * scale;
-    Ok(WrenchHull {
+    let hull = WrenchHull {
         force_closure,
         epsilon: if force_closure { nearest } else { 0.0 },
         volume,
         rank,
-    })
+    };
+    Ok((hull, facets))
+}
+
+/// [`grasp_quality`] and the load the grasp resists: for a load wrench
+/// (force f, torque τ about the contacts' origin) scaled to
+/// ŵ = [f; λ τ] / ‖[f; λ τ]‖ as the primitives are, the largest s with
+/// −s ŵ ∈ W, s = min over the facets {a·w = b} with a·(−ŵ) > 0 of
+/// b / (a·(−ŵ)): contact forces of unit total normal force balance a load
+/// of up to s along ŵ (so holding a load of magnitude L takes a normal
+/// force of L / s). s ≥ ε, and s = 0 unless force closure.
+///
+/// ```
+/// use hand_control::grasp::{grasp_quality_under_load, Contact, GraspQualityOptions};
+/// use nalgebra::{Vector3, Vector6};
+///
+/// // Two pinches across a unit sphere: a load along +x is held by the
+/// // contact at +x pressing along −x with all of the unit normal force
+/// // (the others' friction gives at most μ = 0.5 per unit), so s = 1.
+/// let contacts = [
+///     Contact::point(Vector3::x(), -Vector3::x()),
+///     Contact::point(-Vector3::x(), Vector3::x()),
+///     Contact::point(Vector3::y(), -Vector3::y()),
+///     Contact::point(-Vector3::y(), Vector3::y()),
+/// ];
+/// let options = GraspQualityOptions { mu: 0.5, edges: 8, torque_scale: Some(1.0) };
+/// let load = Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+/// let (quality, s) = grasp_quality_under_load(&contacts, &options, &load)?;
+/// assert!(quality.force_closure && s >= quality.epsilon);
+/// assert!((s - 1.0).abs() < 1e-9);
+/// # Ok::<(), hand_control::ControlError>(())
+/// ```
+pub fn grasp_quality_under_load(
+    contacts: &[Contact],
+    options: &GraspQualityOptions,
+    load: &Vector6<f64>,
+) -> Result<(GraspQuality, f64)> {
+    let primitives = primitive_wrenches(contacts, options)?;
+    let scale = primitives.torque_scale;
+    let scaled = Vector6::new(
+        load[0],
+        load[1],
+        load[2],
+        scale * load[3],
+        scale * load[4],
+        scale * load[5],
+    );
+    let direction = scaled
+        .try_normalize(0.0)
+        .filter(|d| d.iter().all(|v| v.is_finite()))
+        .ok_or_else(|| invalid("load wrench", format!("{load:?} is zero or not finite")))?;
+    let (hull, facets) = hull_and_facets(&primitives.wrenches)?;
+    let resistance = if hull.force_closure {
+        facets
+            .iter()
+            .filter_map(|facet| {
+                let along = -facet.normal.dot(&direction);
+                (along > 0.0).then(|| facet.offset / along)
+            })
+            .fold(f64::INFINITY, f64::min)
+    } else {
+        0.0
+    };
+    let quality = GraspQuality {
+        force_closure: hull.force_closure,
+        epsilon: hull.epsilon,
+        volume: hull.volume,
+        rank: hull.rank,
+        wrench_count: primitives.wrenches.len(),
+        torque_scale: scale,
+    };
+    Ok((quality, resistance))
 }
 
 /// Affine rank of a point set: the number of singular values of the centred

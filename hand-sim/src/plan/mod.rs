@@ -59,6 +59,9 @@ use score::{balance, contact_quality, quality_options};
 /// Penetration (m) of a hand shape into the object that a plan tolerates
 /// (parry's contact depth of shapes that touch).
 pub const PENETRATION_TOLERANCE: f64 = 1e-5;
+/// How far (m) within its clearance of the table a planned hand may
+/// reach: the closing fingers stop within the touch distance of it.
+const TABLE_TOLERANCE: f64 = 1e-5;
 /// Step (m) by which the palm backs off along the approach while the open
 /// hand overlaps the object.
 const RAISE_STEP: f64 = 0.003;
@@ -86,11 +89,59 @@ pub struct PlanOptions {
     pub contact_distance: f64,
     /// Seed of the sampled approach directions.
     pub seed: u64,
+    /// The table the object rests on, if any: candidates whose hand
+    /// reaches below it are left out.
+    pub support: Option<SupportPlane>,
+    /// A load on the object (a force through its centre of mass, object
+    /// frame: its weight in the protocol), if any: force-closure plans are
+    /// then ranked by the load they resist along it
+    /// ([`GraspPlan::load_resistance`]) instead of by ε.
+    pub load: Option<Vector3<f64>>,
+}
+
+/// A table under the object (object frame) that a planned hand keeps
+/// above: every hand shape, open at the planned palm pose, open at the
+/// pre-grasp `approach` back along the approach direction, and closed,
+/// lies at least `clearance` above the plane {x : up · x = height}.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SupportPlane {
+    /// The plane's unit normal, out of the table (object frame).
+    pub up: Vector3<f64>,
+    /// The plane's offset along `up` (m, object frame).
+    pub height: f64,
+    /// Least height (m) of the hand above the plane (≥ 0).
+    pub clearance: f64,
+    /// Distance (m, ≥ 0) of the pre-grasp from the planned palm pose, back
+    /// along the approach (the palm normal).
+    pub approach: f64,
+}
+
+impl SupportPlane {
+    /// Whether the hand shapes of `scene` (palm frame, at their last
+    /// update) lie at least the clearance above the plane with the palm at
+    /// `palm` (object frame), and also after backing off the approach
+    /// distance along −`normal` (palm frame) when `with_pre_grasp`.
+    fn clears(
+        &self,
+        scene: &PlanScene,
+        palm: &Isometry3<f64>,
+        normal: &Vector3<f64>,
+        with_pre_grasp: bool,
+    ) -> bool {
+        let lowest = scene.hand_lowest(&(palm.rotation.inverse() * self.up))
+            + self.up.dot(&palm.translation.vector);
+        let backed_off = if with_pre_grasp {
+            -self.approach * self.up.dot(&(palm.rotation * normal))
+        } else {
+            0.0
+        };
+        lowest + backed_off.min(0.0) >= self.height + self.clearance - TABLE_TOLERANCE
+    }
 }
 
 impl Default for PlanOptions {
     /// K = 5; 14 sphere directions, 4 rolls; 40 scored; 8 edges; 1 mm
-    /// contact distance; seed 0.
+    /// contact distance; seed 0; no table, no load.
     fn default() -> Self {
         Self {
             count: 5,
@@ -100,6 +151,8 @@ impl Default for PlanOptions {
             edges: 8,
             contact_distance: 1e-3,
             seed: 0,
+            support: None,
+            load: None,
         }
     }
 }
@@ -125,6 +178,41 @@ impl PlanOptions {
                 "contact distance",
                 format!("{} m is not a finite distance > 0", self.contact_distance),
             ));
+        }
+        if let Some(plane) = &self.support {
+            let unit =
+                plane.up.iter().all(|v| v.is_finite()) && (plane.up.norm() - 1.0).abs() < 1e-9;
+            if !unit {
+                return Err(bad(
+                    "support normal",
+                    format!("{:?} is not a unit vector", plane.up),
+                ));
+            }
+            for (what, value) in [
+                ("support height", plane.height),
+                ("support clearance", plane.clearance),
+                ("approach distance", plane.approach),
+            ] {
+                let least = if what == "support height" {
+                    f64::NEG_INFINITY
+                } else {
+                    0.0
+                };
+                if !(value.is_finite() && value >= least) {
+                    return Err(bad(
+                        what,
+                        format!("{value} m is not finite or below {least}"),
+                    ));
+                }
+            }
+        }
+        if let Some(load) = &self.load {
+            if !(load.iter().all(|v| v.is_finite()) && load.norm() > 0.0) {
+                return Err(bad(
+                    "load",
+                    format!("{load:?} is not a finite, non-zero force"),
+                ));
+            }
         }
         Ok(())
     }
@@ -166,6 +254,10 @@ pub struct GraspPlan {
     pub force_closure: bool,
     /// Their Ferrari–Canny ε (0 unless force closure).
     pub epsilon: f64,
+    /// Under a [`PlanOptions::load`]: the load s ≥ ε the contacts resist
+    /// along it per unit of total normal force (hand-control's
+    /// `grasp_quality_under_load`).
+    pub load_resistance: Option<f64>,
     /// The wrench-space options ε was computed with (μ of the object, the
     /// edges, the torque scale λ).
     pub quality_options: GraspQualityOptions,
@@ -205,6 +297,7 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
     options.check()?;
     let hand = HandFrame::new(model, object)?;
     let mut scene = PlanScene::new(model, object)?;
+    scene.set_support(options.support);
     let mut closer = Closer::new(model, &scene);
     let mut open_data = Data::new(model);
     forward_kinematics(model, &mut open_data, &hand.open).map_err(|e| kinematics(model, e))?;
@@ -225,9 +318,20 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
                     ) else {
                         continue;
                     };
+                    let clears = |scene: &PlanScene, pre_grasp: bool| {
+                        options
+                            .support
+                            .is_none_or(|s| s.clears(scene, &palm, &hand.normal, pre_grasp))
+                    };
+                    if !clears(&scene, true) {
+                        continue;
+                    }
                     q.copy_from_slice(&hand.open);
                     closer.close(model, &mut scene, &hand, &shape.fingers, touch, &mut q)?;
                     scene.update_all(closer.data());
+                    if !clears(&scene, false) {
+                        continue;
+                    }
                     let Some(contacts) = collect_contacts(model, &scene, &palm, options) else {
                         continue;
                     };
@@ -257,6 +361,7 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
             candidate.contacts.iter().map(|c| (c.point, c.normal)),
             &reference,
             &quality,
+            options.load.as_ref(),
         )?;
         match result {
             Some(result) => scored.push((candidate, result)),
@@ -264,11 +369,15 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
         }
     }
     let scored_count = scored.len();
-    let best_epsilon = scored.iter().map(|(_, r)| r.epsilon).fold(0.0, f64::max);
-    scored.sort_by(|(_, a), (_, b)| b.epsilon.total_cmp(&a.epsilon));
+    let best_epsilon = scored
+        .iter()
+        .map(|(_, (r, _))| r.epsilon)
+        .fold(0.0, f64::max);
+    let rank = |(r, s): &(hand_control::grasp::GraspQuality, Option<f64>)| s.unwrap_or(r.epsilon);
+    scored.sort_by(|(_, a), (_, b)| rank(b).total_cmp(&rank(a)));
     let mut plans: Vec<GraspPlan> = Vec::new();
     let mut chosen: Vec<(usize, Isometry3<f64>)> = Vec::new();
-    for (candidate, result) in scored {
+    for (candidate, (result, resistance)) in scored {
         if plans.len() == options.count || !result.force_closure {
             break;
         }
@@ -310,6 +419,7 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
                 .collect(),
             force_closure: result.force_closure,
             epsilon: result.epsilon,
+            load_resistance: resistance,
             quality_options: quality,
             reference_point: reference,
         });

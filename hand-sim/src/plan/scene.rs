@@ -20,7 +20,8 @@ use parry3d_f64::shape::SharedShape;
 use crate::error::Result;
 use crate::hand_body::{isometry, shape_of};
 use crate::object::SimObject;
-use crate::parry_conversion::{pose_from_parry, pose_to_parry, vector_from_parry};
+use crate::parry_conversion::{pose_from_parry, pose_to_parry, vector_from_parry, vector_to_parry};
+use crate::plan::SupportPlane;
 
 /// Gap (m) between bounding spheres beyond which a pair's distance is the
 /// gap itself, not parry's query.
@@ -69,6 +70,11 @@ pub(crate) struct PlanScene {
     placed: Vec<ParryPose>,
     /// Each link shape's parry pose in the palm frame.
     link_poses: Vec<ParryPose>,
+    /// The table under the object (object frame), if any.
+    support: Option<SupportPlane>,
+    /// The table's unit normal and the height its clearance reaches along
+    /// it, in the palm frame.
+    table: Option<(Vector3<f64>, f64)>,
 }
 
 impl PlanScene {
@@ -112,7 +118,17 @@ impl PlanScene {
             parts,
             part_bounds,
             placed,
+            support: None,
+            table: None,
         })
+    }
+
+    /// Adds the table `support` under the object (none removes it): from
+    /// then on [`PlanScene::distance`] is also a shape's height above the
+    /// table's clearance.
+    pub fn set_support(&mut self, support: Option<SupportPlane>) {
+        self.support = support;
+        self.table = None;
     }
 
     /// Places the object with its frame at `object_in_palm` (palm frame).
@@ -123,6 +139,14 @@ impl PlanScene {
         for (centre, (local, _)) in self.part_centres.iter_mut().zip(&self.part_bounds) {
             *centre = (object_in_palm * Point3::from(*local)).coords;
         }
+        // A plane {up · x = h} of the object frame is
+        // {R up · x = h + R up · t} in the palm frame.
+        self.table = self.support.map(|plane| {
+            let up = object_in_palm.rotation * plane.up;
+            let offset =
+                plane.height + plane.clearance + up.dot(&object_in_palm.translation.vector);
+            (up, offset)
+        });
     }
 
     /// Sets the palm-frame pose of link shape `link` from the body poses
@@ -143,11 +167,14 @@ impl PlanScene {
 
     /// The distance d ≥ 0 of link shape `link` to the object (0 when they
     /// touch or overlap), at the pose of the last update; beyond [`FAR`]
-    /// a lower bound (see the module).
+    /// a lower bound (see the module). With a table, the smaller of that
+    /// and the shape's height above the table's clearance (≥ 0).
     pub fn distance(&self, link: usize) -> f64 {
         let shape = &self.links[link];
         let (pose, centre) = (&self.link_poses[link], &self.link_centres[link]);
-        let mut nearest = f64::INFINITY;
+        let mut nearest = self.table.map_or(f64::INFINITY, |(up, offset)| {
+            (self.shape_lowest(link, &up) - offset).max(0.0)
+        });
         for part in 0..self.parts.len() {
             let gap = (centre - self.part_centres[part]).norm()
                 - shape.bound_radius
@@ -194,6 +221,40 @@ impl PlanScene {
         })
     }
 
+    /// The lowest point of the hand's shapes along the unit `up` (palm
+    /// frame) at the pose of the last update: min over their points x of
+    /// x · up (a shape without a support map by the corners of its
+    /// bounding box, which lie no higher).
+    pub fn hand_lowest(&self, up: &Vector3<f64>) -> f64 {
+        (0..self.links.len())
+            .map(|link| self.shape_lowest(link, up))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The lowest point of link shape `link` along the unit `up` (palm
+    /// frame), as [`PlanScene::hand_lowest`].
+    fn shape_lowest(&self, link: usize, up: &Vector3<f64>) -> f64 {
+        let (shape, pose) = (&self.links[link].shape, &self.link_poses[link]);
+        match shape.as_support_map() {
+            Some(support) => {
+                let pose = pose_from_parry(pose);
+                let local = pose.rotation.inverse() * -up;
+                let point = vector_from_parry(support.local_support_point(vector_to_parry(&local)));
+                (pose * Point3::from(point)).coords.dot(up)
+            }
+            None => {
+                let aabb = shape.compute_aabb(pose);
+                let (lo, hi) = (vector_from_parry(aabb.mins), vector_from_parry(aabb.maxs));
+                let corner = Vector3::new(
+                    if up.x >= 0.0 { lo.x } else { hi.x },
+                    if up.y >= 0.0 { lo.y } else { hi.y },
+                    if up.z >= 0.0 { lo.z } else { hi.z },
+                );
+                corner.dot(up)
+            }
+        }
+    }
+
     /// Number of object parts.
     pub fn part_count(&self) -> usize {
         self.parts.len()
@@ -209,7 +270,7 @@ impl PlanScene {
                 let local = pose.rotation.inverse() * direction;
                 let support = shape
                     .as_support_map()?
-                    .local_support_point(crate::parry_conversion::vector_to_parry(&local));
+                    .local_support_point(vector_to_parry(&local));
                 Some((pose * Point3::from(vector_from_parry(support))).coords)
             })
             .map(|p| (p - origin).dot(direction))

@@ -5,9 +5,11 @@
 //! box, so that ε compares across the candidates of one object; and the
 //! cheaper balance used to pick which candidates get a wrench hull.
 
-use hand_control::grasp::{grasp_quality, Contact, GraspQuality, GraspQualityOptions};
+use hand_control::grasp::{
+    grasp_quality, grasp_quality_under_load, Contact, GraspQuality, GraspQualityOptions,
+};
 use hand_control::ControlError;
-use nalgebra::Vector3;
+use nalgebra::{Vector3, Vector6};
 
 use crate::error::{Result, SimError};
 use crate::object::SimObject;
@@ -27,15 +29,26 @@ pub(crate) fn quality_options(object: &SimObject, edges: usize) -> GraspQualityO
 /// when hand-control's 6-D quickhull cannot be built on their wrenches
 /// (`ControlError::Infeasible`: highly symmetric contact sets, such as
 /// rows of collinear contacts with one normal on a box's edges).
+/// With a `load` (a force through `reference`, object frame), also the
+/// load the contacts resist along it (hand-control's
+/// `grasp_quality_under_load`).
 pub(crate) fn contact_quality(
     points: impl Iterator<Item = (Vector3<f64>, Vector3<f64>)>,
     reference: &Vector3<f64>,
     options: &GraspQualityOptions,
-) -> Result<Option<GraspQuality>> {
+    load: Option<&Vector3<f64>>,
+) -> Result<Option<(GraspQuality, Option<f64>)>> {
     let contacts: Vec<Contact> = points
         .map(|(p, n)| Contact::point(p - reference, n))
         .collect();
-    match grasp_quality(&contacts, options) {
+    let result = match load {
+        None => grasp_quality(&contacts, options).map(|q| (q, None)),
+        Some(f) => {
+            let wrench = Vector6::new(f.x, f.y, f.z, 0.0, 0.0, 0.0);
+            grasp_quality_under_load(&contacts, options, &wrench).map(|(q, s)| (q, Some(s)))
+        }
+    };
+    match result {
         Ok(quality) => Ok(Some(quality)),
         Err(ControlError::Infeasible(_)) => Ok(None),
         Err(e) => Err(SimError::InvalidGrasp {
