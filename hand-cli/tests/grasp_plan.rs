@@ -136,3 +136,66 @@ fn grasp_bench_from_planned_starts_holds_the_ball_the_default_start_buries() {
     assert_eq!(planned["errors"], 0);
     assert!(planned["held"].as_u64().unwrap() >= 2, "{planned}");
 }
+
+#[test]
+fn the_pick_protocol_lifts_the_ball_off_the_table() {
+    let text = ok(&[
+        "grasp",
+        "seed_hand",
+        "--object",
+        "rubber-ball",
+        "--protocol",
+        "pick",
+        "--json",
+    ]);
+    let outcome: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(
+        outcome["held"],
+        Value::Bool(true),
+        "{}",
+        outcome["failed_push"]
+    );
+    let samples = outcome["samples"].as_array().unwrap();
+    let phases: Vec<&str> = samples
+        .iter()
+        .map(|s| s["phase"].as_str().unwrap())
+        .collect();
+    for phase in ["approach", "close", "lift", "hold", "push"] {
+        assert!(phases.contains(&phase), "no {phase} sample");
+    }
+    // The palm ends 10 cm up, with the ball in it: its world height (the
+    // recorded one, relative to the palm, plus the palm's offset) rose too.
+    let z = |s: &Value| {
+        s["object_position"][2].as_f64().unwrap() + s["palm_offset"][2].as_f64().unwrap()
+    };
+    let last = samples.last().unwrap();
+    assert!((last["palm_offset"][2].as_f64().unwrap() - 0.1).abs() < 1e-9);
+    assert!(
+        z(last) - z(&samples[0]) > 0.05,
+        "{} → {}",
+        z(&samples[0]),
+        z(last)
+    );
+    let summary = ok(&[
+        "grasp",
+        "seed_hand",
+        "--object",
+        "rubber-ball",
+        "--protocol",
+        "pick",
+    ]);
+    assert!(summary.contains("resists its weight at s = "), "{summary}");
+    assert!(summary.contains(": held"), "{summary}");
+    // A flat card on the table: the seed hand finds no pick.
+    fails(
+        &[
+            "grasp",
+            "seed_hand",
+            "--object",
+            "card",
+            "--protocol",
+            "pick",
+        ],
+        &["no grasp found", "card", "best ε"],
+    );
+}
