@@ -75,7 +75,9 @@ const APPROACH_STEPS: usize = 4;
 pub struct PlanOptions {
     /// Plans returned, best first (K ≥ 1).
     pub count: usize,
-    /// Approach directions drawn on the sphere besides the object's axes.
+    /// Approach directions drawn on the sphere besides the object's axes
+    /// (with a [`PlanOptions::support`], twice as many drawn, those from
+    /// below the table left out).
     pub sphere_directions: usize,
     /// Palm rolls about each approach direction (≥ 1).
     pub rolls: usize,
@@ -307,7 +309,16 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
     let mut q = hand.open.clone();
     let mut closed = Vec::new();
     let mut candidates = 0;
-    for a in approach_directions(object, options.sphere_directions, options.seed) {
+    // With a table, the sphere is drawn twice as densely and the approaches
+    // from below it (the palm under the object) are left out.
+    let (sphere, up) = match &options.support {
+        Some(plane) => (2 * options.sphere_directions, Some(plane.up)),
+        None => (options.sphere_directions, None),
+    };
+    let directions = approach_directions(object, sphere, options.seed)
+        .into_iter()
+        .filter(|a| up.is_none_or(|up| a.dot(&up) <= 1e-9));
+    for a in directions {
         let below = scene.object_support(&-a, &centre);
         for u in distal_directions(object, &a, options.rolls) {
             for (k, shape) in shapes.iter().enumerate() {
