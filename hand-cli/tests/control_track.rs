@@ -73,6 +73,10 @@ fn bad_input_is_named() {
             "--payload-g",
         ),
         (vec!["control", "track", "--payload-g", "x"], "--payload-g"),
+        (
+            vec!["control", "track", "--rotor-inertia", "-1e-8"],
+            "--rotor-inertia",
+        ),
         (vec!["control", "track", "--finger", "pinky"], "pinky"),
         (
             vec![
@@ -87,4 +91,44 @@ fn bad_input_is_named() {
     ] {
         fails(&args, &[needle]);
     }
+}
+
+/// The payload rows hang on the motor's rotor inertia, reflected through
+/// the 64:1 gear (J_m N²), which paper 002 does not state: with the default
+/// J_m N² = 1e-5 kg·m² a 150 g fingertip payload (m l² ≈ 1e-3 kg·m²) is
+/// about fifty times the finger's own inertia and the adaptive law ends
+/// 57 pulses off; with a 1.2 g·cm² rotor (J_m N² = 4.9e-4 kg·m²) it ends
+/// within the paper's 20 pulses and its speed deviation within its 3.5 %.
+#[test]
+fn the_payload_rows_hang_on_the_reflected_rotor_inertia() {
+    let row = |rotor: &str| {
+        let text = ok(&[
+            "control",
+            "track",
+            "--json",
+            "--controller",
+            "rbf-adaptive",
+            "--payload-g",
+            "150",
+            "--rotor-inertia",
+            rotor,
+        ]);
+        let report: Value = serde_json::from_str(&text).expect("JSON");
+        let armature = report["assumptions"]["reflected_armature_kg_m2"]
+            .as_f64()
+            .unwrap();
+        let r = &report["point_to_point"][0];
+        (
+            armature,
+            r["position_error_pulses"].as_f64().unwrap(),
+            r["speed_deviation_percent"].as_f64().unwrap(),
+        )
+    };
+    let (light_armature, light_error, _) = row("2.44140625e-9");
+    let (heavy_armature, heavy_error, heavy_speed) = row("1.2e-7");
+    assert!((light_armature - 1e-5).abs() < 1e-12);
+    assert!((heavy_armature - 1.2e-7 * 4096.0).abs() < 1e-12);
+    assert!(light_error > 20.0, "default rotor: {light_error} pulses");
+    assert!(heavy_error < 20.0, "1.2 g·cm² rotor: {heavy_error} pulses");
+    assert!(heavy_speed < 3.5, "1.2 g·cm² rotor: {heavy_speed} %");
 }

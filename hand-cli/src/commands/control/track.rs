@@ -10,8 +10,10 @@
 //!   DIP, a one-coordinate finger). `seed_finger_coupled` has three
 //!   coordinates (abduction and two flexions), not one motor.
 //! - Motor: the model has no rotor data; a driven joint with zero armature
-//!   gets 10⁻⁵ kg·m² (the seed models' geared DC motor, hand-kinematics/models/README.md),
-//!   on the plant and the controllers' nominal model alike.
+//!   gets J_m N² with N = 64 and J_m from `--rotor-inertia` (default
+//!   2.44·10⁻⁹ kg·m², so J_m N² = 10⁻⁵ kg·m², the seed models' geared DC
+//!   motor, hand-kinematics/models/README.md), on the plant and the
+//!   controllers' nominal model alike.
 //! - Encoder: motor-side, 512 lines × 4 (quadrature) = 2048 counts per
 //!   motor revolution behind a 64:1 gear, 131 072 counts per joint
 //!   revolution (20 861 per rad): 10 000 pulses = 27.5° of MCP flexion,
@@ -60,7 +62,11 @@ const STROKE: f64 = 10_000.0;
 const CRUISE: f64 = 100.0; // pulses/ms
 const RAMP: f64 = 0.02; // s
 const SETTLE_BAND: f64 = 50.0; // pulses
-const ARMATURE: f64 = 1e-5;
+/// Gear ratio N of paper 002's finger motor.
+pub const GEAR_RATIO: f64 = 64.0;
+/// Default rotor inertia J_m (kg·m², motor side): J_m N² = 10⁻⁵ kg·m² at
+/// the joint, the seed models' geared DC motor.
+const ROTOR_INERTIA: f64 = 1e-5 / (GEAR_RATIO * GEAR_RATIO);
 
 /// Arguments of `dexhand control track`.
 #[derive(Args, Debug)]
@@ -83,6 +89,13 @@ pub struct TrackArgs {
     /// Write a PNG of the move's position error (pulses) against time.
     #[arg(long)]
     pub png: Option<PathBuf>,
+    /// Rotor inertia J_m of the finger motor (kg·m², motor side), reflected
+    /// through the 64:1 gear as the armature J_m N² of every joint the
+    /// model gives none (plant and nominal model alike); default
+    /// 2.44e-9 (J_m N² = 1e-5 kg·m²). A 13 mm coreless DC motor has about
+    /// 6e-8.
+    #[arg(long, default_value_t = ROTOR_INERTIA, allow_hyphen_values = true)]
+    pub rotor_inertia: f64,
 }
 
 const CONTROLLERS: [&str; 3] = ["rbf-adaptive", "pd", "computed-torque"];
@@ -151,6 +164,8 @@ struct Report {
 #[derive(Serialize)]
 struct Assumptions {
     counts_per_rad: f64,
+    rotor_inertia_kg_m2: f64,
+    reflected_armature_kg_m2: f64,
     encoder: &'static str,
     control_period_s: f64,
     bandwidth_rad_s: f64,
@@ -256,7 +271,7 @@ fn setup(args: &TrackArgs) -> CliResult<Setup> {
         let joint = model.coordinates()[c].joint;
         let mut dynamics = model.joints()[joint].dynamics;
         if dynamics.armature == 0.0 {
-            dynamics.armature = ARMATURE;
+            dynamics.armature = args.rotor_inertia * GEAR_RATIO * GEAR_RATIO;
             model.set_joint_dynamics(joint, dynamics)?;
         }
     }
@@ -478,6 +493,12 @@ pub fn run(args: &TrackArgs, out: &mut dyn Write) -> CliResult<()> {
             ))
         }
     };
+    if !(args.rotor_inertia.is_finite() && args.rotor_inertia > 0.0) {
+        return Err(CliError::argument(
+            "--rotor-inertia",
+            format!("{} is not a finite inertia > 0 kg·m²", args.rotor_inertia),
+        ));
+    }
     let payloads = parse_list("--payload-g", &args.payload_g)?;
     if payloads.is_empty() {
         return Err(CliError::argument("--payload-g", "no payload given"));
@@ -496,6 +517,8 @@ pub fn run(args: &TrackArgs, out: &mut dyn Write) -> CliResult<()> {
         finger: s.finger.clone(),
         assumptions: Assumptions {
             counts_per_rad: COUNTS_PER_RAD,
+            rotor_inertia_kg_m2: args.rotor_inertia,
+            reflected_armature_kg_m2: args.rotor_inertia * GEAR_RATIO * GEAR_RATIO,
             encoder: "motor-side 512 lines x4 quadrature = 2048 counts/motor rev, 64:1 gear",
             control_period_s: DT,
             bandwidth_rad_s: OMEGA,
@@ -552,8 +575,15 @@ fn fmt_ms(v: Option<f64>) -> String {
 fn print_tables(r: &Report, out: &mut dyn Write) -> CliResult<()> {
     writeln!(
         out,
-        "paper 002 finger tests on `{}` finger `{}` (encoder {:.0} counts/rad: {}; control {} kHz, ω = {} rad/s)",
-        r.model, r.finger, COUNTS_PER_RAD, r.assumptions.encoder, 1e-3 / DT, OMEGA
+        "paper 002 finger tests on `{}` finger `{}` (encoder {:.0} counts/rad: {}; control {} kHz, ω = {} rad/s; rotor J_m = {:.3e} kg·m², J_m N² = {:.3e} kg·m²)",
+        r.model,
+        r.finger,
+        COUNTS_PER_RAD,
+        r.assumptions.encoder,
+        1e-3 / DT,
+        OMEGA,
+        r.assumptions.rotor_inertia_kg_m2,
+        r.assumptions.reflected_armature_kg_m2
     )?;
     writeln!(
         out,
