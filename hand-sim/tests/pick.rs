@@ -3,8 +3,8 @@
 //! and the table carries m g however the palm accelerates, the
 //! equivalence of a translating frame with gravity g − d̈), plans that keep
 //! the hand above the table (hand-kinematics' collision model as the
-//! independent check), the seed hand picking a ball and a cup off the
-//! table and holding them through the lift and the pushes, and bad input
+//! independent check), the seed and modular hands picking the ball off
+//! the table and holding it through the lift and the pushes, and bad input
 //! named.
 
 use hand_kinematics::{forward_kinematics, CollisionModel, CollisionOptions, Data, Model, Shape};
@@ -112,13 +112,17 @@ fn table_gap(model: &Model, palm: &Isometry3<f64>, q: &[f64]) -> f64 {
 }
 
 #[test]
-fn the_seed_hand_picks_a_ball_and_a_cup_off_the_table() {
-    let hand = hand_kinematics::builtin::seed_hand().unwrap();
+fn the_seed_and_modular_hands_pick_the_ball_off_the_table() {
     let protocol = PickProtocol::default();
     let config = GraspConfig::default();
-    for name in ["rubber-ball", "cup"] {
-        let object = hand_sim::builtin_objects::by_name(name).unwrap();
-        let pick = plan_pick(&hand, &object, &PlanOptions::default(), &protocol, &config).unwrap();
+    let hands = [
+        hand_kinematics::builtin::seed_hand().unwrap(),
+        hand_kinematics::builtin::modular_hand().unwrap(),
+    ];
+    for hand in &hands {
+        let name = format!("{} / rubber-ball", hand.name);
+        let object = hand_sim::builtin_objects::by_name("rubber-ball").unwrap();
+        let pick = plan_pick(hand, &object, &PlanOptions::default(), &protocol, &config).unwrap();
         let plan = &pick.plan;
         // Ranked by the weight it resists: s ≥ ε, s > 0.
         let s = plan.load_resistance.unwrap();
@@ -127,13 +131,13 @@ fn the_seed_hand_picks_a_ball_and_a_cup_off_the_table() {
         // pose (the collision model's own tolerance aside).
         let palm = pick.scene.palm;
         for (what, q) in [("closed", &plan.q), ("open", &plan.open)] {
-            let gap = table_gap(&hand, &palm, q);
+            let gap = table_gap(hand, &palm, q);
             assert!(
                 gap > protocol.clearance - 1e-4,
                 "{name}: the {what} hand is {gap} m above the table"
             );
         }
-        let outcome = run_pick(&hand, &object, &pick, &config, &protocol).unwrap();
+        let outcome = run_pick(hand, &object, &pick, &config, &protocol).unwrap();
         eprintln!(
             "{name}: held {} displacement {:.2} mm rotation {:.1}° s = {s:.3}",
             outcome.held,

@@ -20,6 +20,13 @@
 //! a palm) is [`SimError::NoGrasp`] with the best ε seen. Sampling is
 //! deterministic for a given [`PlanOptions::seed`].
 //!
+//! With a table under the object ([`PlanOptions::support`]), the hand
+//! keeps above it (open at the pre-grasp and at the planned pose, and
+//! closed; closing fingers stop at it), approaches from below it are left
+//! out, and fingertip pinches across the object from above join the
+//! candidates (`pinch`); with a [`PlanOptions::load`] the plans are ranked
+//! by the load they resist.
+//!
 //! [`GraspPlan::placement`] turns a plan into the grasp protocol's
 //! [`crate::grasp::GraspPlacement`].
 //!
@@ -36,6 +43,7 @@
 mod candidates;
 mod closing;
 mod hand_frame;
+mod pinch;
 mod placement;
 mod scene;
 mod score;
@@ -289,6 +297,8 @@ pub struct GraspPlans {
 struct Closed {
     preshape: usize,
     palm: Isometry3<f64>,
+    /// The posture it closed from, clear of the object.
+    open: Vec<f64>,
     q: Vec<f64>,
     contacts: Vec<PlannedContact>,
     balance: f64,
@@ -329,33 +339,67 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
                     ) else {
                         continue;
                     };
-                    let clears = |scene: &PlanScene, pre_grasp: bool| {
-                        options
-                            .support
-                            .is_none_or(|s| s.clears(scene, &palm, &hand.normal, pre_grasp))
-                    };
-                    if !clears(&scene, true) {
-                        continue;
-                    }
                     q.copy_from_slice(&hand.open);
-                    closer.close(model, &mut scene, &hand, &shape.fingers, touch, &mut q)?;
-                    scene.update_all(closer.data());
-                    if !clears(&scene, false) {
+                    let start = Start { preshape: k, palm };
+                    if let Some(c) = close_candidate(
+                        model,
+                        &mut scene,
+                        &mut closer,
+                        &hand,
+                        &shapes,
+                        start,
+                        options,
+                        &mut q,
+                    )? {
+                        closed.push(c);
+                    }
+                }
+            }
+        }
+    }
+    // With a table, fingertip pinches across the object from above too.
+    if let Some(up) = up {
+        let mut pinch_data = Data::new(model);
+        for axis in pinch_axes(object, &up) {
+            let width =
+                scene.object_support(&axis, &centre) + scene.object_support(&-axis, &centre);
+            for (k, shape) in shapes.iter().enumerate() {
+                if shape.kind != GraspKind::Precision {
+                    continue;
+                }
+                for clearance in pinch::PINCH_CLEARANCES {
+                    candidates += 1;
+                    let found = pinch::pinch(
+                        model,
+                        &hand,
+                        shape,
+                        &mut pinch_data,
+                        &axis,
+                        width + 2.0 * clearance,
+                        &centre,
+                        &up,
+                        &mut q,
+                    )?;
+                    let Some(palm) = found else { continue };
+                    scene.place_object(&palm.inverse());
+                    scene.update_all(&pinch_data);
+                    let clear = (0..scene.links.len()).all(|l| scene.distance(l) > 0.0);
+                    if !clear {
                         continue;
                     }
-                    let Some(contacts) = collect_contacts(model, &scene, &palm, options) else {
-                        continue;
-                    };
-                    if contacts.len() < 3 {
-                        continue;
+                    let start = Start { preshape: k, palm };
+                    if let Some(c) = close_candidate(
+                        model,
+                        &mut scene,
+                        &mut closer,
+                        &hand,
+                        &shapes,
+                        start,
+                        options,
+                        &mut q,
+                    )? {
+                        closed.push(c);
                     }
-                    closed.push(Closed {
-                        preshape: k,
-                        balance: balance(contacts.iter().map(|c| c.normal)),
-                        palm,
-                        q: q.clone(),
-                        contacts,
-                    });
                 }
             }
         }
@@ -421,7 +465,7 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
                 .map(|&f| model.fingers()[f].name.clone())
                 .collect(),
             palm_pose: candidate.palm,
-            open: hand.open.clone(),
+            open: candidate.open,
             q: candidate.q,
             contacts: candidate.contacts,
             fingers_in_contact: touching
@@ -451,6 +495,77 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
         scored: scored_count,
         unscorable,
     })
+}
+
+/// A candidate's pre-shape and palm pose (object frame), its hand at the
+/// posture it closes from placed in the scene.
+#[derive(Clone, Copy)]
+struct Start {
+    preshape: usize,
+    palm: Isometry3<f64>,
+}
+
+/// Closes the pre-shape's fingers of `start` from `q` (in: the posture
+/// the scene holds, clear of the object; out: closed) and collects its
+/// contacts; `None` when the hand reaches below the table, overlaps the
+/// object or touches it at fewer than three places.
+#[allow(clippy::too_many_arguments)]
+fn close_candidate(
+    model: &Model,
+    scene: &mut PlanScene,
+    closer: &mut Closer,
+    hand: &HandFrame,
+    shapes: &[candidates::Preshape],
+    start: Start,
+    options: &PlanOptions,
+    q: &mut [f64],
+) -> Result<Option<Closed>> {
+    let palm = start.palm;
+    let clears = |scene: &PlanScene, pre_grasp: bool| {
+        options
+            .support
+            .is_none_or(|s| s.clears(scene, &palm, &hand.normal, pre_grasp))
+    };
+    if !clears(scene, true) {
+        return Ok(None);
+    }
+    let open = q.to_vec();
+    let touch = 0.5 * options.contact_distance;
+    closer.close(
+        model,
+        scene,
+        hand,
+        &shapes[start.preshape].fingers,
+        touch,
+        q,
+    )?;
+    scene.update_all(closer.data());
+    if !clears(scene, false) {
+        return Ok(None);
+    }
+    let Some(contacts) = collect_contacts(model, scene, &palm, options) else {
+        return Ok(None);
+    };
+    if contacts.len() < 3 {
+        return Ok(None);
+    }
+    Ok(Some(Closed {
+        preshape: start.preshape,
+        balance: balance(contacts.iter().map(|c| c.normal)),
+        palm,
+        open,
+        q: q.to_vec(),
+        contacts,
+    }))
+}
+
+/// The object's box and principal axes across `up` (both ways, within
+/// 6° of horizontal): the axes a pinch from above can span.
+fn pinch_axes(object: &SimObject, up: &Vector3<f64>) -> Vec<Vector3<f64>> {
+    approach_directions(object, 0, 0)
+        .into_iter()
+        .filter(|a| a.dot(up).abs() < 0.1)
+        .collect()
 }
 
 /// The palm pose of a candidate (approach `a`, distal direction `u`, the
