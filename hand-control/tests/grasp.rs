@@ -7,8 +7,8 @@ use std::f64::consts::PI;
 use hand_control::grasp::hull::convex_hull_6d;
 use hand_control::grasp::wrench_space::wrench_hull;
 use hand_control::grasp::{
-    distribute_forces, grasp_matrix, grasp_quality, primitive_wrenches, Contact,
-    DistributionObjective, FrictionCone, GraspQualityOptions,
+    distribute_forces, grasp_matrix, grasp_quality, grasp_quality_under_load, primitive_wrenches,
+    Contact, DistributionObjective, FrictionCone, GraspQualityOptions,
 };
 use hand_control::ControlError;
 use nalgebra::{DVector, Matrix6, Rotation3, Vector3, Vector6};
@@ -111,6 +111,30 @@ fn epsilon_and_volume_agree_with_scipy_convex_hull() {
     eprintln!("largest relative difference from scipy: {worst:.2e}");
     // The fixture mixes closure and non-closure sets.
     assert!(closures >= 4 && closures < cases.len(), "{closures}");
+}
+
+/// The load a grasp resists against a unit weight along −z through the
+/// origin, against scipy's linprog on the same wrenches (an LP over the
+/// hull's weights, no hull), and s ≥ ε.
+#[test]
+fn load_resistance_agrees_with_scipy_linprog() {
+    let fixture = fixture();
+    let mut compared = 0;
+    for case in fixture["cases"].as_array().expect("cases") {
+        let name = case["name"].as_str().expect("name");
+        let down = Vector6::new(0.0, 0.0, -1.0, 0.0, 0.0, 0.0);
+        let (quality, s) =
+            grasp_quality_under_load(&fixture_contacts(case), &fixture_options(case), &down)
+                .unwrap();
+        let reference = case["load_resistance_down"].as_f64().unwrap();
+        assert!(
+            (s - reference).abs() <= 1e-9 * reference.max(1.0),
+            "{name}: s = {s} vs linprog {reference}"
+        );
+        assert!(s >= quality.epsilon - 1e-12, "{name}: s = {s} < ε");
+        compared += usize::from(reference > 0.0);
+    }
+    assert!(compared >= 5, "{compared} cases with a load held");
 }
 
 /// Contacts at radius r along the unit directions, normals pointing inward.

@@ -25,7 +25,11 @@ closure, epsilon = 0, volume = 0. Otherwise ConvexHull (options Qx Qt, the
 scipy default in 6-D) gives the facets a.x + c = 0 (|a| = 1, outward);
 epsilon = min(-c) when it exceeds 1e-10 max_j |w_j| (force closure), else 0;
 volume = hull.volume. min_vertex_norm is the smallest |w| over the hull's
-vertices, an upper bound on epsilon.
+vertices, an upper bound on epsilon. load_resistance_down is the largest s
+with -s w_hat in the hull for the unit load w_hat = [0, 0, -1, 0, 0, 0] (a
+weight along -z through the origin), by scipy.optimize.linprog: maximise s
+subject to sum_j a_j w_j + s w_hat = 0, sum_j a_j = 1, a >= 0 (0 unless
+force closure).
 """
 
 import json
@@ -33,6 +37,7 @@ import os
 
 import numpy as np
 import scipy
+from scipy.optimize import linprog
 from scipy.spatial import ConvexHull
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
@@ -94,6 +99,23 @@ def quality(wrenches):
         facets=int(len(hull.simplices)),
         min_vertex_norm=float(np.min(np.linalg.norm(wrenches[hull.vertices], axis=1))),
     )
+
+
+def load_resistance(wrenches, load):
+    """max s with -s load in conv(wrenches) (an LP over the weights a)."""
+    n = len(wrenches)
+    cost = np.zeros(n + 1)
+    cost[-1] = -1.0
+    equality = np.zeros((7, n + 1))
+    equality[:6, :n] = wrenches.T
+    equality[:6, -1] = load
+    equality[6, :n] = 1.0
+    rhs = np.zeros(7)
+    rhs[6] = 1.0
+    result = linprog(cost, A_eq=equality, b_eq=rhs, bounds=[(0, None)] * (n + 1),
+                     method="highs")
+    assert result.status == 0, result.message
+    return float(result.x[-1])
 
 
 def point(p, n):
@@ -162,6 +184,9 @@ def main():
                       torque_scale_given=torque_scale, torque_scale=lam,
                       wrench_count=int(len(wrenches)))
         record.update(quality(wrenches))
+        down = np.array([0.0, 0.0, -1.0, 0.0, 0.0, 0.0])
+        record["load_resistance_down"] = (
+            load_resistance(wrenches, down) if record["force_closure"] else 0.0)
         records.append(record)
         print(f"{name:42s} closure={record['force_closure']!s:5s} "
               f"eps={record['epsilon']:.6e} vol={record['volume']:.6e} rank={record['rank']}")
