@@ -11,6 +11,11 @@ use hand_nn::{Architecture, MinMaxScaler, Mlp, ModelMetadata, StopReason, Traine
 use nalgebra::{DMatrix, DVector};
 use serde_json::Value;
 
+/// The recording streamed by the saved-model test (subject 5) and another
+/// recording of the same subject as its calibration.
+const UNSEEN: &str = "13";
+const UNSEEN_CALIBRATION: &str = "14";
+
 fn json(args: &[&str]) -> Value {
     let text = ok(args);
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}: {text}"))
@@ -240,6 +245,164 @@ fn recorded_emg_runs_on_the_shared_recordings() {
     let all = &r["force_tracking"][5];
     let (d, c) = (f(&all["mean_desired_n"]), f(&all["mean_contact_n"]));
     assert!(d > 0.05 && (c - d).abs() < 0.1 * d, "{all}");
+}
+
+/// A folder of symbolic links to the shared recordings `names` (the data
+/// stay in `shared/`).
+fn recordings_folder(name: &str, names: &[&str]) -> Option<std::path::PathBuf> {
+    let raw = dexhand_tests::shared_path("data/emg_grip_force/raw").ok()?;
+    let dir = scratch(name);
+    for n in names {
+        let file = format!("{n}.csv");
+        std::os::unix::fs::symlink(raw.join(&file), dir.join(&file)).unwrap();
+    }
+    Some(dir)
+}
+
+#[test]
+fn a_saved_model_streams_a_person_it_never_saw() {
+    // Fitted on subjects 1–3 (recordings 01–09), streamed on subject 5.
+    let train: Vec<String> = (1..=9).map(|k| format!("{k:02}")).collect();
+    let names: Vec<&str> = train.iter().map(String::as_str).collect();
+    let Some(dir) = recordings_folder("stream_train", &names) else {
+        eprintln!("shared recordings not found: skipped");
+        return;
+    };
+    let model = dir.join("model.json");
+    ok(&[
+        "emg-force",
+        "fit",
+        "--data",
+        dir.to_str().unwrap(),
+        "-o",
+        model.to_str().unwrap(),
+    ]);
+    let raw = dexhand_tests::shared_path("data/emg_grip_force/raw").unwrap();
+    let test = raw.join(format!("{UNSEEN}.csv"));
+    let r = json(&[
+        "control",
+        "hybrid",
+        "--emg",
+        "recorded",
+        "--model",
+        model.to_str().unwrap(),
+        "--recording",
+        test.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(f(&r["emg_rate_hz"]), 200.0);
+    let st = &r["streaming"];
+    // 20 s calibrate: 4000 rows, 197 windows of 80 rows every 20.
+    assert_eq!(st["calibration_rows"], 4000);
+    // Every window after them is estimated (≈ 40 s of the recording).
+    let estimated = f(&st["estimated_windows"]);
+    assert!(estimated > 350.0, "{estimated} windows");
+    assert!(f(&st["scored_windows"]) <= estimated);
+    // The target on a person the model never saw.
+    let mae = f(&st["mae"]);
+    assert!(mae <= 0.15, "streamed MAE {mae} on recording {UNSEEN}");
+    assert_eq!(f(&r["network"]["mae"]), mae);
+    // The stream is the batch predict on the same calibration EMG.
+    let d = f(&st["max_stream_batch_difference"]);
+    assert!(d <= 1e-12, "stream − batch {d:e}");
+    // Latency: window centre 39.5 rows at 200 Hz.
+    assert!((f(&st["latency"]["window_ms"]) - 197.5).abs() < 1e-9);
+    // The walls still answer F_d during the hold within a few %.
+    let all = &r["force_tracking"][5];
+    let (d, c) = (f(&all["mean_desired_n"]), f(&all["mean_contact_n"]));
+    assert!((c - d).abs() < 0.1 * d.max(0.5), "{all}");
+
+    // A separate calibration recording of the same person.
+    let cal = raw.join(format!("{UNSEEN_CALIBRATION}.csv"));
+    let r = json(&[
+        "control",
+        "hybrid",
+        "--emg",
+        "recorded",
+        "--model",
+        model.to_str().unwrap(),
+        "--recording",
+        test.to_str().unwrap(),
+        "--calibration",
+        cal.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(r["streaming"]["calibration_rows"], 0);
+    assert!(f(&r["streaming"]["max_stream_batch_difference"]) <= 1e-12);
+
+    // Bad input is named.
+    fails(
+        &["control", "hybrid", "--model", model.to_str().unwrap()],
+        &["--model", "--emg recorded"],
+    );
+    let m = model.to_str().unwrap();
+    let t = test.to_str().unwrap();
+    let base = [
+        "control",
+        "hybrid",
+        "--emg",
+        "recorded",
+        "--model",
+        m,
+        "--recording",
+        t,
+    ];
+    fails(
+        &[&base[..], &["--calibration-s", "0.1"]].concat(),
+        &["--calibration-s", "windows"],
+    );
+    fails(
+        &[&base[..], &["--calibration-s", "nan"]].concat(),
+        &["--calibration-s"],
+    );
+    fails(
+        &[&base[..], &["--duration", "60"]].concat(),
+        &["--duration"],
+    );
+    fails(
+        &[
+            "control",
+            "hybrid",
+            "--emg",
+            "recorded",
+            "--model",
+            "/nonexistent/m.json",
+        ],
+        &["--model", "/nonexistent/m.json"],
+    );
+    let header_only = dir.join("bad.csv");
+    std::fs::write(&header_only, "Fz,emg0,emg1,emg2,emg3\n1,2,3,4,5\n").unwrap();
+    let h = header_only.to_str().unwrap();
+    fails(
+        &[
+            "control",
+            "hybrid",
+            "--emg",
+            "recorded",
+            "--model",
+            m,
+            "--recording",
+            h,
+        ],
+        &["--recording", "bad.csv", "header"],
+    );
+    fails(
+        &[&base[..], &["--calibration", h]].concat(),
+        &["--calibration", "bad.csv", "header"],
+    );
+    fails(
+        &[
+            "control",
+            "hybrid",
+            "--emg",
+            "recorded",
+            "--model",
+            m,
+            "--network",
+            m,
+        ],
+        &["--network"],
+    );
 }
 
 #[test]

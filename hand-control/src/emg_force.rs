@@ -5,7 +5,8 @@
 
 use std::path::Path;
 
-use hand_nn::emg::{EmgConfig, EmgStream, Features};
+use hand_nn::emg::{EmgConfig, EmgStream, Features, EMG_CHANNELS};
+use hand_nn::emg_force::EmgForceStream;
 use hand_nn::{MinMaxScaler, PredictionWorkspace, TrainedMlp};
 
 use crate::error::{check_positive, check_vector, invalid, Result};
@@ -112,15 +113,30 @@ impl ForceCalibration {
 /// assert!((estimator.normalised() - 0.3).abs() < 1e-12); // MAV of ±0.3
 /// assert!((estimator.force() - 3.0).abs() < 1e-12); // 10 N · 0.3
 /// ```
+///
+/// [`EmgForceEstimator::from_model`] runs a saved `hand_nn::EmgForceModel`
+/// instead (its own EMG chain, features, delay and rest/MVC normalisation,
+/// [`hand_nn::emg_force::EmgForceStream`]).
 #[derive(Debug, Clone)]
 pub struct EmgForceEstimator {
-    network: TrainedMlp,
-    stream: EmgStream,
-    workspace: PredictionWorkspace,
-    output: [f64; 1],
+    source: Source,
     calibration: ForceCalibration,
     normalised: f64,
     estimates: usize,
+}
+
+/// What turns the EMG samples into the normalised force y.
+#[derive(Debug, Clone)]
+enum Source {
+    /// A bare network on the [MAV, RMS, WL, ZC] features of an [`EmgStream`].
+    Network {
+        network: TrainedMlp,
+        stream: EmgStream,
+        workspace: PredictionWorkspace,
+        output: [f64; 1],
+    },
+    /// A saved model with its whole input pipeline.
+    Model(Box<EmgForceStream>),
 }
 
 /// A `hand-nn` error about `what` as a [`crate::ControlError`].
@@ -172,10 +188,25 @@ impl EmgForceEstimator {
         }
         let workspace = network.workspace();
         Ok(Self {
-            network,
-            stream,
-            workspace,
-            output: [0.0],
+            source: Source::Network {
+                network,
+                stream,
+                workspace,
+                output: [0.0],
+            },
+            calibration,
+            normalised: 0.0,
+            estimates: 0,
+        })
+    }
+
+    /// The estimator of a saved EMG → force model run by `stream` (8
+    /// channels at the model's rate, normalised as the stream's
+    /// calibration says); y = 0 until the first estimate.
+    pub fn from_model(stream: EmgForceStream, calibration: ForceCalibration) -> Result<Self> {
+        check_positive("EMG force calibration F_max", calibration.max_force_n)?;
+        Ok(Self {
+            source: Source::Model(Box::new(stream)),
             calibration,
             normalised: 0.0,
             estimates: 0,
@@ -204,23 +235,32 @@ impl EmgForceEstimator {
     /// updated. Errors name the sample entry (`EMG sample[3]` for a NaN).
     /// Allocates nothing.
     pub fn push(&mut self, sample: &[f64]) -> Result<bool> {
-        check_vector("EMG sample", self.stream.n_channels(), sample)?;
-        let ready = self
-            .stream
-            .push(sample)
-            .map_err(|e| nn_error("EMG sample", e))?;
-        if ready {
-            self.network
-                .predict_into(
-                    self.stream.features(),
-                    &mut self.workspace,
-                    &mut self.output,
-                )
-                .map_err(|e| nn_error("EMG force network prediction", e))?;
-            self.normalised = self.output[0];
+        check_vector("EMG sample", self.channels(), sample)?;
+        let updated = match &mut self.source {
+            Source::Network {
+                network,
+                stream,
+                workspace,
+                output,
+            } => {
+                let ready = stream.push(sample).map_err(|e| nn_error("EMG sample", e))?;
+                if ready {
+                    network
+                        .predict_into(stream.features(), workspace, output)
+                        .map_err(|e| nn_error("EMG force network prediction", e))?;
+                }
+                ready.then_some(output[0])
+            }
+            Source::Model(stream) => stream
+                .push(sample)
+                .map_err(|e| nn_error("EMG sample", e))?
+                .map(|e| e.force),
+        };
+        if let Some(y) = updated {
+            self.normalised = y;
             self.estimates += 1;
         }
-        Ok(ready)
+        Ok(updated.is_some())
     }
 
     /// The last network output y (normalised force, not clamped; 0 before
@@ -234,9 +274,13 @@ impl EmgForceEstimator {
         self.calibration.newtons(self.normalised)
     }
 
-    /// The last feature vector the network saw (after the feature scaler).
+    /// The last input vector the network saw (the features after the
+    /// feature scaler, or the saved model's normalised inputs).
     pub fn features(&self) -> &[f64] {
-        self.stream.features()
+        match &self.source {
+            Source::Network { stream, .. } => stream.features(),
+            Source::Model(stream) => stream.inputs(),
+        }
     }
 
     /// How many estimates (feature windows) so far.
@@ -246,7 +290,10 @@ impl EmgForceEstimator {
 
     /// Number of EMG channels.
     pub fn channels(&self) -> usize {
-        self.stream.n_channels()
+        match &self.source {
+            Source::Network { stream, .. } => stream.n_channels(),
+            Source::Model(_) => EMG_CHANNELS,
+        }
     }
 
     /// The calibration to newtons.
@@ -256,12 +303,26 @@ impl EmgForceEstimator {
 
     /// The network.
     pub fn network(&self) -> &TrainedMlp {
-        &self.network
+        match &self.source {
+            Source::Network { network, .. } => network,
+            Source::Model(stream) => stream.model().network(),
+        }
+    }
+
+    /// The saved model's stream (`None` for a bare network).
+    pub fn model_stream(&self) -> Option<&EmgForceStream> {
+        match &self.source {
+            Source::Network { .. } => None,
+            Source::Model(stream) => Some(stream),
+        }
     }
 
     /// Clears the filters and windows; the estimate returns to 0.
     pub fn reset(&mut self) {
-        self.stream.reset();
+        match &mut self.source {
+            Source::Network { stream, .. } => stream.reset(),
+            Source::Model(stream) => stream.reset(),
+        }
         self.normalised = 0.0;
         self.estimates = 0;
     }

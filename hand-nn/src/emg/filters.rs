@@ -142,17 +142,39 @@ impl Biquad {
     }
 
     /// Filters a whole signal from zero state into `out` (same length):
-    /// the batch form of [`Biquad::process`]. Does not touch `self`'s state.
+    /// [`Biquad::process`] sample by sample on a fresh copy of the section,
+    /// so batch and stream share one recursion. Does not touch `self`'s state.
     pub fn filter_into(&self, input: &[f64], out: &mut [f64]) -> Result<()> {
         crate::error::check_len("filter output buffer", "samples", input.len(), out.len())?;
-        let (mut s1, mut s2) = (0.0, 0.0);
+        let mut section = Self {
+            state: [0.0; 2],
+            ..*self
+        };
         for (x, y) in input.iter().zip(out.iter_mut()) {
-            let v = self.b[0] * x + s1;
-            s1 = self.b[1] * x - self.a[0] * v + s2;
-            s2 = self.b[2] * x - self.a[1] * v;
-            *y = v;
+            *y = section.process(*x);
         }
         Ok(())
+    }
+
+    /// Group delay τ(f) = −dφ/dω in samples at frequency f for sample rate
+    /// fs: with z⁻ⁿ = e^{−jωn}, τ = Re(Σ n b_n z⁻ⁿ / Σ b_n z⁻ⁿ) −
+    /// Re(Σ n a_n z⁻ⁿ / Σ a_n z⁻ⁿ) (a₀ = 1); undefined (NaN) at a zero of
+    /// the numerator on the unit circle, such as a notch's f0.
+    pub fn group_delay(&self, f: f64, fs: f64) -> f64 {
+        let w = 2.0 * std::f64::consts::PI * f / fs;
+        // Re(Σ n c_n e^{−jωn} / Σ c_n e^{−jωn}) for c = [c₀, c₁, c₂].
+        let delay = |c: [f64; 3]| {
+            let (mut pr, mut pi, mut dr, mut di) = (0.0, 0.0, 0.0, 0.0);
+            for (n, cn) in c.iter().enumerate() {
+                let (s, co) = (w * n as f64).sin_cos();
+                pr += cn * co;
+                pi -= cn * s;
+                dr += n as f64 * cn * co;
+                di -= n as f64 * cn * s;
+            }
+            (dr * pr + di * pi) / (pr * pr + pi * pi)
+        };
+        delay(self.b) - delay([1.0, self.a[0], self.a[1]])
     }
 
     /// Gain |H(e^{jω})| at frequency f for sample rate fs, ω = 2π f / fs,
@@ -212,6 +234,11 @@ impl BandPass {
     /// Gain |H(e^{jω})| at f for sample rate fs.
     pub fn gain(&self, f: f64, fs: f64) -> f64 {
         self.highpass.gain(f, fs) * self.lowpass.gain(f, fs)
+    }
+
+    /// Group delay (samples) of the cascade at f: the sum of its sections'.
+    pub fn group_delay(&self, f: f64, fs: f64) -> f64 {
+        self.highpass.group_delay(f, fs) + self.lowpass.group_delay(f, fs)
     }
 }
 
@@ -297,6 +324,49 @@ mod tests {
             b = hp.process(3.0);
         }
         assert!((a - 3.0).abs() < 1e-12 && b.abs() < 1e-12, "{a} {b}");
+    }
+
+    /// Unwrapped phase of the section at f, from its coefficients.
+    fn phase(filter: &Biquad, f: f64, fs: f64) -> f64 {
+        let w = 2.0 * PI * f / fs;
+        let eval = |c: [f64; 3]| {
+            let re: f64 = (0..3).map(|n| c[n] * (w * n as f64).cos()).sum();
+            let im: f64 = (0..3).map(|n| -c[n] * (w * n as f64).sin()).sum();
+            im.atan2(re)
+        };
+        let [a1, a2] = filter.denominator();
+        eval(filter.numerator()) - eval([1.0, a1, a2])
+    }
+
+    #[test]
+    fn group_delay_is_minus_the_phase_slope() {
+        let fs = 200.0;
+        let sections = [
+            Biquad::butterworth_lowpass(fs, 90.0).unwrap(),
+            Biquad::butterworth_highpass(fs, 10.0).unwrap(),
+            Biquad::butterworth_lowpass(fs, 2.0).unwrap(),
+            Biquad::notch(fs, 50.0, 10.0).unwrap(),
+        ];
+        for s in &sections {
+            for f in [0.5, 5.0, 20.0, 30.0, 45.0, 70.0] {
+                let h = 1e-4;
+                let dw = 2.0 * PI * 2.0 * h / fs;
+                let mut dphi = phase(s, f + h, fs) - phase(s, f - h, fs);
+                // unwrap a jump of 2π between the two points
+                dphi -= (2.0 * PI) * (dphi / (2.0 * PI)).round();
+                let fd = -dphi / dw;
+                let tau = s.group_delay(f, fs);
+                assert!(
+                    (tau - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                    "f = {f}: {tau} vs {fd}"
+                );
+            }
+        }
+        // A 2nd-order Butterworth low-pass delays DC by √2 / (2π fc/fs)
+        // samples when fc ≪ fs (the analogue √2/ω_c).
+        let lp = Biquad::butterworth_lowpass(1e5, 10.0).unwrap();
+        let analogue = SQRT_2 / (2.0 * PI * 10.0 / 1e5);
+        assert!((lp.group_delay(0.0, 1e5) / analogue - 1.0).abs() < 1e-6);
     }
 
     #[test]

@@ -105,30 +105,55 @@ impl FeatureSet {
         Ok(())
     }
 
-    /// The chosen columns of `blocks` (W × 32, channel-major [MAV, RMS,
-    /// WL, ZC]), channel-major (W × [`FeatureSet::inputs`]).
-    pub fn select(&self, blocks: &DMatrix<f64>) -> Result<DMatrix<f64>> {
+    /// The chosen features of one block row `block` (32 entries,
+    /// channel-major [MAV, RMS, WL, ZC]) into `out`
+    /// ([`FeatureSet::inputs`] entries, channel-major). Allocates nothing.
+    pub fn select_into(&self, block: &[f64], out: &mut [f64]) -> Result<()> {
         let f = Features::COUNT;
+        check_len(
+            "EMG feature block",
+            "entries",
+            f * EMG_CHANNELS,
+            block.len(),
+        )?;
+        check_len("selected EMG features", "entries", self.inputs(), out.len())?;
+        self.validate()?;
+        let flags = self.flags();
+        let mut j = 0;
+        for c in 0..EMG_CHANNELS {
+            for (q, _) in flags.iter().enumerate().filter(|(_, on)| **on) {
+                out[j] = match q {
+                    4 => (block[f * c + 1].powi(2) + 1.0).ln(),
+                    _ => block[f * c + q],
+                };
+                j += 1;
+            }
+        }
+        Ok(())
+    }
+
+    /// The chosen columns of `blocks` (W × 32, channel-major [MAV, RMS,
+    /// WL, ZC]), channel-major (W × [`FeatureSet::inputs`]): row by row
+    /// [`FeatureSet::select_into`].
+    pub fn select(&self, blocks: &DMatrix<f64>) -> Result<DMatrix<f64>> {
         check_len(
             "EMG feature blocks",
             "columns",
-            f * EMG_CHANNELS,
+            Features::COUNT * EMG_CHANNELS,
             blocks.ncols(),
         )?;
-        self.validate()?;
-        let chosen: Vec<usize> = (0..NAMES.len()).filter(|&k| self.flags()[k]).collect();
-        let k = chosen.len();
-        Ok(DMatrix::from_fn(
-            blocks.nrows(),
-            k * EMG_CHANNELS,
-            |i, j| {
-                let (c, q) = (j / k, chosen[j % k]);
-                match q {
-                    4 => (blocks[(i, f * c + 1)].powi(2) + 1.0).ln(),
-                    _ => blocks[(i, f * c + q)],
-                }
-            },
-        ))
+        let mut x = DMatrix::zeros(blocks.nrows(), self.inputs());
+        let mut block = vec![0.0; blocks.ncols()];
+        let mut row = vec![0.0; self.inputs()];
+        for i in 0..blocks.nrows() {
+            block
+                .iter_mut()
+                .zip(blocks.row(i).iter())
+                .for_each(|(b, v)| *b = *v);
+            self.select_into(&block, &mut row)?;
+            x.row_mut(i).iter_mut().zip(&row).for_each(|(x, v)| *x = *v);
+        }
+        Ok(x)
     }
 }
 

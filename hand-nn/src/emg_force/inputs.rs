@@ -2,6 +2,7 @@
 
 use nalgebra::DMatrix;
 
+use super::normalisation::ColumnAffine;
 use super::settings::PipelineSettings;
 use crate::emg::{process_batch, Features, EMG_CHANNELS};
 use crate::error::{NnError, Result};
@@ -52,32 +53,46 @@ pub fn window_activity(blocks: &DMatrix<f64>) -> Vec<f64> {
         .collect()
 }
 
+/// The chosen features of `blocks` rotated by `rotation` channels and
+/// their window activity (of the rotated blocks).
+fn rotated_features(
+    settings: &PipelineSettings,
+    blocks: &FeatureBlocks,
+    rotation: usize,
+) -> Result<(DMatrix<f64>, Vec<f64>)> {
+    let rotated = rotate_channels(&blocks.blocks, rotation)?;
+    Ok((
+        settings.feature_set.select(&rotated)?,
+        window_activity(&rotated),
+    ))
+}
+
+/// The input normalisation `settings.normalisation` fitted on the windows
+/// of `blocks` rotated by `rotation` channels, features of
+/// `settings.feature_set`.
+pub fn fit_normalisation(
+    settings: &PipelineSettings,
+    blocks: &FeatureBlocks,
+    rotation: usize,
+) -> Result<ColumnAffine> {
+    let (x, activity) = rotated_features(settings, blocks, rotation)?;
+    settings
+        .normalisation
+        .fit(&x, settings.feature_set.per_channel(), &activity)
+}
+
 /// The network inputs of a recording: its blocks rotated by `rotation`
 /// channels, the features of `settings.feature_set`, normalised with
-/// `settings.normalisation` fitted on the windows of `calibration` (a
-/// separate rest / maximal-contraction recording of the same person, its
-/// channels rotated alike) or, when `None`, on the recording's own windows.
+/// `settings.normalisation` fitted ([`fit_normalisation`]) on the windows
+/// of `calibration` (a separate rest / maximal-contraction recording of
+/// the same person, its channels rotated alike) or, when `None`, on the
+/// recording's own windows.
 pub fn model_inputs(
     settings: &PipelineSettings,
     blocks: &FeatureBlocks,
     rotation: usize,
     calibration: Option<&FeatureBlocks>,
 ) -> Result<DMatrix<f64>> {
-    let features = |b: &FeatureBlocks| -> Result<(DMatrix<f64>, Vec<f64>)> {
-        let rotated = rotate_channels(&b.blocks, rotation)?;
-        Ok((
-            settings.feature_set.select(&rotated)?,
-            window_activity(&rotated),
-        ))
-    };
-    let (x, activity) = features(blocks)?;
-    let per_channel = settings.feature_set.per_channel();
-    let map = match calibration {
-        Some(c) => {
-            let (xc, ac) = features(c)?;
-            settings.normalisation.fit(&xc, per_channel, &ac)?
-        }
-        None => settings.normalisation.fit(&x, per_channel, &activity)?,
-    };
-    map.apply(&x)
+    let (x, _) = rotated_features(settings, blocks, rotation)?;
+    fit_normalisation(settings, calibration.unwrap_or(blocks), rotation)?.apply(&x)
 }

@@ -17,9 +17,10 @@ pub mod normalisation;
 pub mod scoring;
 pub mod settings;
 pub mod steps;
+pub mod streaming;
 
 pub use feature_set::FeatureSet;
-pub use inputs::{feature_blocks, model_inputs, window_activity, FeatureBlocks};
+pub use inputs::{feature_blocks, fit_normalisation, model_inputs, window_activity, FeatureBlocks};
 pub use model::{
     training_set, EmgForceModel, ForcePrediction, TrainingSet, EMG_FORCE_FORMAT,
     EMG_FORCE_FORMAT_VERSION,
@@ -31,3 +32,4 @@ pub use scoring::{
 };
 pub use settings::{PipelineSettings, LAG_CANDIDATES};
 pub use steps::improvement_steps;
+pub use streaming::{EmgForceStream, StreamCalibration, StreamEstimate, StreamLatency};

@@ -184,7 +184,10 @@ impl EmgForceModel {
     /// The network inputs of a recording's EMG (its feature windows and
     /// the rotation used), normalised on the EMG `calibration` (a short
     /// rest / maximal-contraction recording, same sample rate) when given,
-    /// else on the recording's own windows ([`model_inputs`]).
+    /// else on the recording's own windows ([`model_inputs`]). With
+    /// alignment, the rotation is found on the same EMG as the
+    /// normalisation (the calibration when given), so that a calibrated
+    /// prediction reads nothing of the recording ahead of each window.
     pub fn inputs(
         &self,
         name: &str,
@@ -203,9 +206,8 @@ impl EmgForceModel {
                 )
             })
             .transpose()?;
-        let rotation = self
-            .reference
-            .map_or(0, |r| best_rotation(&blocks.pattern, &r));
+        let pattern = calibration.as_ref().map_or(&blocks.pattern, |c| &c.pattern);
+        let rotation = self.reference.map_or(0, |r| best_rotation(pattern, &r));
         Ok((
             model_inputs(&self.settings, &blocks, rotation, calibration.as_ref())?,
             blocks,
@@ -238,17 +240,22 @@ impl EmgForceModel {
     ) -> Result<ForcePrediction> {
         check_len("window starts", "windows", x.nrows(), window_starts.len())?;
         let force = self.network.predict_batch(x)?.as_slice().to_vec();
-        let f = &self.settings.features;
-        let delay = f.lag as f64 + (f.emg.window as f64 - 1.0) / 2.0;
         Ok(ForcePrediction {
             times_s: window_starts
                 .iter()
-                .map(|&s| (s as f64 + delay) / sample_rate_hz)
+                .map(|&s| self.force_time_s(s, sample_rate_hz))
                 .collect(),
             window_starts: window_starts.to_vec(),
             force,
             rotation,
         })
+    }
+
+    /// Time of the force the window starting at row s estimates: the
+    /// centre of its force window, t = (s + L + (w − 1)/2)/fs (s).
+    pub fn force_time_s(&self, window_start: usize, sample_rate_hz: f64) -> f64 {
+        let f = &self.settings.features;
+        (window_start as f64 + f.lag as f64 + (f.emg.window as f64 - 1.0) / 2.0) / sample_rate_hz
     }
 
     /// The model as JSON, `{"format": "dexhand-emg-force", "version": 1, "model": …}`.

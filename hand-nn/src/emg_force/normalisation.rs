@@ -44,12 +44,23 @@ pub struct ColumnAffine {
 }
 
 impl ColumnAffine {
-    /// Applies the map to every row of `x`.
+    /// Applies the map to one row `x` in place. Allocates nothing.
+    pub fn apply_in_place(&self, x: &mut [f64]) -> Result<()> {
+        check_len("normalised inputs", "columns", self.offset.len(), x.len())?;
+        for ((v, o), s) in x.iter_mut().zip(&self.offset).zip(&self.span) {
+            *v = (*v - o) / s;
+        }
+        Ok(())
+    }
+
+    /// Applies the map to every row of `x` ([`ColumnAffine::apply_in_place`]).
     pub fn apply(&self, x: &DMatrix<f64>) -> Result<DMatrix<f64>> {
         check_len("normalised inputs", "columns", self.offset.len(), x.ncols())?;
-        Ok(DMatrix::from_fn(x.nrows(), x.ncols(), |i, k| {
-            (x[(i, k)] - self.offset[k]) / self.span[k]
-        }))
+        let mut y = x.transpose();
+        for mut row in y.column_iter_mut() {
+            self.apply_in_place(row.as_mut_slice())?;
+        }
+        Ok(y.transpose())
     }
 }
 

@@ -87,24 +87,44 @@ pub fn best_rotation(pattern: &[f64; EMG_CHANNELS], reference: &[f64; EMG_CHANNE
     best.0
 }
 
-/// The features with channel c taken from channel (c + k) mod 8: every
-/// 4-column block moves as a whole.
-pub fn rotate_channels(features: &DMatrix<f64>, k: usize) -> Result<DMatrix<f64>> {
+/// One feature row `row` (32 entries) with channel c taken from channel
+/// (c + k) mod 8, into `out`: every 4-entry block moves as a whole.
+/// Allocates nothing.
+pub fn rotate_channels_into(row: &[f64], k: usize, out: &mut [f64]) -> Result<()> {
     let f = Features::COUNT;
+    check_len("EMG feature row", "entries", f * EMG_CHANNELS, row.len())?;
+    check_len("rotated EMG feature row", "entries", row.len(), out.len())?;
+    for c in 0..EMG_CHANNELS {
+        let from = f * ((c + k) % EMG_CHANNELS);
+        out[f * c..f * (c + 1)].copy_from_slice(&row[from..from + f]);
+    }
+    Ok(())
+}
+
+/// The features with channel c taken from channel (c + k) mod 8, row by
+/// row [`rotate_channels_into`].
+pub fn rotate_channels(features: &DMatrix<f64>, k: usize) -> Result<DMatrix<f64>> {
     check_len(
         "EMG feature matrix",
         "columns",
-        f * EMG_CHANNELS,
+        Features::COUNT * EMG_CHANNELS,
         features.ncols(),
     )?;
-    Ok(DMatrix::from_fn(
-        features.nrows(),
-        features.ncols(),
-        |i, j| {
-            let (c, q) = (j / f, j % f);
-            features[(i, f * ((c + k) % EMG_CHANNELS) + q)]
-        },
-    ))
+    let mut rotated = DMatrix::zeros(features.nrows(), features.ncols());
+    let mut row = vec![0.0; features.ncols()];
+    let mut out = vec![0.0; features.ncols()];
+    for i in 0..features.nrows() {
+        row.iter_mut()
+            .zip(features.row(i).iter())
+            .for_each(|(r, v)| *r = *v);
+        rotate_channels_into(&row, k, &mut out)?;
+        rotated
+            .row_mut(i)
+            .iter_mut()
+            .zip(&out)
+            .for_each(|(r, v)| *r = *v);
+    }
+    Ok(rotated)
 }
 
 /// Aligns a set of recordings among themselves and returns (rotations,

@@ -16,7 +16,9 @@ pub mod protocols;
 pub mod report;
 pub mod synthetic_grasps;
 
-pub use alignment::{activation_pattern, align_to_reference, best_rotation, rotate_channels};
+pub use alignment::{
+    activation_pattern, align_to_reference, best_rotation, rotate_channels, rotate_channels_into,
+};
 pub use cpu_time::thread_cpu_seconds;
 pub use export::{export_splits, ExportEntry, ExportedSplit, OursResult};
 pub use features::{

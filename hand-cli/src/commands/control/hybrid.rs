@@ -16,7 +16,17 @@
 //! F = k δ + c δ̇ along n_f) placed where the fingertip is at the hold
 //! posture, the debounced glove target in the middle of the hold.
 //!
-//! Without `--network` a small network (the paper's 10 sigmoid neurons,
+//! With `--model m.json` (a saved `hand_nn::EmgForceModel`, `dexhand
+//! emg-force fit`) and `--emg recorded --recording REC.csv` — typically a
+//! person the model never saw — the recording streams sample by sample
+//! through `hand_nn::emg_force::EmgForceStream` (the model's own EMG chain,
+//! features, delay, rest/MVC normalisation fitted on `--calibration CAL.csv`
+//! or on the first `--calibration-s` seconds): the whole recording once, to
+//! score the estimates against its measured force (normalised MAE, and the
+//! largest difference from the batch `predict`), then the `--duration`
+//! rows after the calibration drive the loop.
+//!
+//! Without `--network` or `--model` a small network (the paper's 10 sigmoid neurons,
 //! BFGS, at most [`TRAIN_EPOCHS`] epochs, seed 0) is trained first: on four
 //! synthetic sessions (one per grasp, [`TRAIN_SESSION_S`] s, seed 1), or on
 //! the first 70 % of the recording (protocol (a) of `hand_nn::experiments`,
@@ -36,7 +46,11 @@ use hand_control::{
 use hand_dynamics::{DynamicsData, IntegratorKind, Simulator};
 use hand_kinematics::Model;
 use hand_nn::emg::synthetic::TaskProfile;
-use hand_nn::emg::{load_recording, EmgConfig, LoadOptions, EMG_CHANNELS};
+use hand_nn::emg::{load_recording, EmgConfig, LoadOptions, Recording, EMG_CHANNELS};
+use hand_nn::emg_force::{
+    score_prediction, EmgForceModel, EmgForceStream, ForcePrediction, StreamCalibration,
+    StreamEstimate, StreamLatency,
+};
 use hand_nn::experiments::{
     per_session_split, synthetic_dataset, windowed_dataset, Metrics, ProtocolConfig,
 };
@@ -67,6 +81,12 @@ pub const TRAIN_EPOCHS: usize = 40;
 pub const TRAIN_SESSION_S: f64 = 8.0;
 /// Duration of the default grasp trace (s).
 pub const DEFAULT_DURATION_S: f64 = 4.5;
+/// Seconds at the start of a recording that calibrate a saved model's
+/// normalisation (`--calibration-s`): 20 s hold a full grip on every
+/// recording (BENCHMARKS.md, "A short calibration").
+pub const DEFAULT_CALIBRATION_S: f64 = 20.0;
+/// The force MAE (normalised) issue 23 asks for on a person the model never saw.
+pub const UNSEEN_MAE_TARGET: f64 = 0.15;
 
 /// Paper 000's figures.
 pub mod paper {
@@ -110,6 +130,22 @@ pub struct HybridArgs {
     /// default a small network is trained first.
     #[arg(long)]
     pub network: Option<PathBuf>,
+    /// A saved EMG → force model (`dexhand emg-force fit -o m.json`) for
+    /// `--emg recorded`: the recording streams through it sample by sample
+    /// (its own EMG chain, features, delay and rest/MVC normalisation), the
+    /// normalisation fitted on `--calibration` or on the first
+    /// `--calibration-s` of the recording.
+    #[arg(long = "model", value_name = "FILE", conflicts_with = "network")]
+    pub emg_model: Option<PathBuf>,
+    /// With `--model`: a calibration recording of the same person (EMG
+    /// only) that sets the normalisation; by default the first
+    /// `--calibration-s` seconds of the recording do.
+    #[arg(long, requires = "emg_model")]
+    pub calibration: Option<PathBuf>,
+    /// With `--model` and no `--calibration`: seconds at the start of the
+    /// recording that calibrate the normalisation (no estimate meanwhile).
+    #[arg(long, default_value_t = DEFAULT_CALIBRATION_S)]
+    pub calibration_s: f64,
     /// The recording of `--emg recorded`; default
     /// `shared/data/emg_grip_force/raw/01.csv` above the current directory.
     #[arg(long)]
@@ -193,6 +229,39 @@ pub struct NetworkInfo {
     pub windows: usize,
 }
 
+/// A saved model streamed over a whole recording (`--model`): its force
+/// estimates scored against the recording's measured force.
+#[derive(Debug, Clone, Serialize)]
+pub struct StreamingInfo {
+    /// The model's input pipeline.
+    pub pipeline: String,
+    /// What set the normalisation.
+    pub calibration: String,
+    /// Rows of the recording used to calibrate (0 for a calibration file).
+    pub calibration_rows: usize,
+    /// Windows estimated (those after the calibration).
+    pub estimated_windows: usize,
+    /// Estimated windows with measured force, scored.
+    pub scored_windows: usize,
+    /// MAE of the estimates against the measured force, both normalised
+    /// (the measured force by the recording's own min–max over the scored
+    /// windows).
+    pub mae: f64,
+    /// R² of the same.
+    pub r_squared: f64,
+    /// Accuracy (%) of the same, 100 (1 − MAE).
+    pub accuracy_percent: f64,
+    /// The target of issue 23 for a person the model never saw.
+    pub mae_target: f64,
+    /// max |streamed − batch `predict`| over the estimated windows, the
+    /// batch path normalised on the same calibration EMG.
+    pub max_stream_batch_difference: f64,
+    /// Channel rotation used.
+    pub rotation: usize,
+    /// Delays of the stream.
+    pub latency: StreamLatency,
+}
+
 /// The paper's figures beside ours.
 #[derive(Debug, Clone, Serialize)]
 pub struct PaperRow {
@@ -231,6 +300,8 @@ pub struct HybridReport {
     pub wall_damping: f64,
     /// The network.
     pub network: NetworkInfo,
+    /// The saved model streamed over the whole recording (`--model`).
+    pub streaming: Option<StreamingInfo>,
     /// Joint tracking per finger, then `all`.
     pub joint_tracking: Vec<JointTracking>,
     /// Force tracking during the hold per finger, then `all`.
@@ -241,16 +312,15 @@ pub struct HybridReport {
     pub paper: Vec<PaperRow>,
 }
 
-/// The EMG to play and the estimator's inputs.
+/// The EMG to play and the estimator it feeds.
 struct EmgPlayback {
     samples: DMatrix<f64>,
     rate_hz: f64,
-    config: EmgConfig,
-    scaler: Option<MinMaxScaler>,
-    network: TrainedMlp,
+    estimator: EmgForceEstimator,
     origin: String,
     description: String,
     metrics: Metrics,
+    streaming: Option<StreamingInfo>,
 }
 
 /// The grasp trace of `duration` s: the default phases (0.5 s open, 1 s
@@ -293,18 +363,18 @@ pub fn run(args: &HybridArgs, out: &mut dyn Write) -> CliResult<()> {
     let glove_recording = trace
         .record(&GloveSensorModel::generic22())
         .map_err(|e| CliError::control("glove trace", e))?;
-    let emg = match args.emg {
-        EmgSource::Synthetic => synthetic_emg(args, &trace)?,
-        EmgSource::Recorded => recorded_emg(args)?,
+    let emg = match (args.emg, &args.emg_model) {
+        (EmgSource::Synthetic, Some(_)) => {
+            return Err(CliError::argument(
+                "--model",
+                "a saved EMG → force model runs on a Myo recording: add --emg recorded",
+            ))
+        }
+        (EmgSource::Synthetic, None) => synthetic_emg(args, &trace, calibration)?,
+        (EmgSource::Recorded, None) => recorded_emg(args, calibration)?,
+        (EmgSource::Recorded, Some(path)) => streamed_emg(args, path, calibration)?,
     };
-    let estimator = EmgForceEstimator::new(
-        emg.network.clone(),
-        &emg.config,
-        EMG_CHANNELS,
-        emg.scaler.clone(),
-        calibration,
-    )
-    .map_err(|e| CliError::control("--network", e))?;
+    let estimator = emg.estimator.clone();
     let hold = [
         trace.open_time + trace.close_time,
         trace.open_time + trace.close_time + trace.hold_time,
@@ -425,7 +495,11 @@ fn stack(parts: &[(DMatrix<f64>, nalgebra::DVector<f64>)]) -> (DMatrix<f64>, DMa
 /// The synthetic power-grasp session played through the pipeline: its
 /// force rises over 0.25 s (scaled) when the hand has closed, holds, and
 /// falls before the release.
-fn synthetic_emg(args: &HybridArgs, trace: &GraspTrace) -> CliResult<EmgPlayback> {
+fn synthetic_emg(
+    args: &HybridArgs,
+    trace: &GraspTrace,
+    calibration: ForceCalibration,
+) -> CliResult<EmgPlayback> {
     let scale = args.duration / DEFAULT_DURATION_S;
     let ramp = 0.25 * scale;
     let config = SyntheticConfig {
@@ -466,16 +540,13 @@ fn synthetic_emg(args: &HybridArgs, trace: &GraspTrace) -> CliResult<EmgPlayback
             )
         }
     };
-    let emg_config = session.emg_config();
-    check_network(&network, &emg_config, None)?;
+    let estimator = bare_estimator(&network, &session.emg_config(), None, calibration)?;
     let (features, truth) = synthetic_dataset(&session).map_err(&err)?;
     let metrics = score(&network, &features, truth.as_slice(), "--network")?;
     Ok(EmgPlayback {
         rate_hz: session.sample_rate_hz,
         samples: session.emg.clone(),
-        config: emg_config,
-        scaler: None,
-        network,
+        estimator,
         origin,
         description: format!(
             "synthetic power grasp (hand-nn motor-unit generator, seed {}), 8 channels at {} Hz, plateau {:.1} N of the generator",
@@ -484,25 +555,20 @@ fn synthetic_emg(args: &HybridArgs, trace: &GraspTrace) -> CliResult<EmgPlayback
             Grasp::PowerGrasp.plateau_fraction_mvc() * config.mvc_force_n
         ),
         metrics,
+        streaming: None,
     })
 }
 
-/// The estimator's size checks (4 features × 8 channels inputs, 1 output)
-/// before the network is scored.
-fn check_network(
+/// The estimator of a bare network (its size checked: 4 features × 8
+/// channels inputs, 1 output) before the network is scored.
+fn bare_estimator(
     network: &TrainedMlp,
     config: &EmgConfig,
     scaler: Option<MinMaxScaler>,
-) -> CliResult<()> {
-    EmgForceEstimator::new(
-        network.clone(),
-        config,
-        EMG_CHANNELS,
-        scaler,
-        ForceCalibration::paper(),
-    )
-    .map(drop)
-    .map_err(|e| CliError::control("--network", e))
+    calibration: ForceCalibration,
+) -> CliResult<EmgForceEstimator> {
+    EmgForceEstimator::new(network.clone(), config, EMG_CHANNELS, scaler, calibration)
+        .map_err(|e| CliError::control("--network", e))
 }
 
 /// Accuracy and MAE of the network on `features` against `truth`.
@@ -519,18 +585,8 @@ fn score(
 
 /// The last 30 % of a real recording (after protocol (a)'s gap), at its
 /// 200 Hz, with the feature scaler of its first 70 %.
-fn recorded_emg(args: &HybridArgs) -> CliResult<EmgPlayback> {
-    let path = match &args.recording {
-        Some(p) => p.clone(),
-        None => default_data_dir()
-            .map_err(|e| CliError::argument("--recording", e.to_string()))?
-            .join("01.csv"),
-    };
-    let recording = load_recording(&path, &LoadOptions::default()).map_err(|e| CliError::Read {
-        what: "EMG recording (--recording)".into(),
-        path: path.display().to_string(),
-        source: e.into(),
-    })?;
+fn recorded_emg(args: &HybridArgs, calibration: ForceCalibration) -> CliResult<EmgPlayback> {
+    let (path, recording) = load_played_recording(args)?;
     let err = |e: hand_nn::NnError| {
         CliError::argument("--recording", format!("`{}`: {e}", path.display()))
     };
@@ -582,12 +638,11 @@ fn recorded_emg(args: &HybridArgs) -> CliResult<EmgPlayback> {
         split.y_test.as_slice(),
         "--network",
     )?;
+    let estimator = bare_estimator(&network, emg, Some(scaler), calibration)?;
     Ok(EmgPlayback {
         samples: recording.emg.rows(start, rows).into_owned(),
         rate_hz: rate,
-        config: emg.clone(),
-        scaler: Some(scaler),
-        network,
+        estimator,
         origin,
         description: format!(
             "recording {} ({}), rows {start}.. (its held-out last 30 %), 8 Myo channels at {rate} Hz",
@@ -595,6 +650,186 @@ fn recorded_emg(args: &HybridArgs) -> CliResult<EmgPlayback> {
             path.display()
         ),
         metrics,
+        streaming: None,
+    })
+}
+
+/// `--recording` (or the shared 01.csv), loaded; errors name the file.
+fn load_played_recording(args: &HybridArgs) -> CliResult<(PathBuf, Recording)> {
+    let path = match &args.recording {
+        Some(p) => p.clone(),
+        None => default_data_dir()
+            .map_err(|e| CliError::argument("--recording", e.to_string()))?
+            .join("01.csv"),
+    };
+    let recording = load_recording(&path, &LoadOptions::default()).map_err(|e| CliError::Read {
+        what: "EMG recording (--recording)".into(),
+        path: path.display().to_string(),
+        source: e.into(),
+    })?;
+    Ok((path, recording))
+}
+
+/// The rows of `emg` pushed one by one into `stream`; the estimates made.
+fn push_rows(
+    stream: &mut EmgForceStream,
+    emg: &DMatrix<f64>,
+    rows: std::ops::Range<usize>,
+) -> hand_nn::Result<Vec<StreamEstimate>> {
+    let mut sample = [0.0; EMG_CHANNELS];
+    let mut estimates = Vec::new();
+    for t in rows {
+        for (c, v) in sample.iter_mut().enumerate() {
+            *v = emg[(t, c)];
+        }
+        estimates.extend(stream.push(&sample)?);
+    }
+    Ok(estimates)
+}
+
+/// `--model`: the recording streamed through the saved model. The whole
+/// recording is streamed once to score the estimates against its measured
+/// force (and against the batch `predict` on the same calibration EMG);
+/// the closed loop then plays the `--duration` rows after the calibration
+/// through a stream primed with the rows before them.
+fn streamed_emg(
+    args: &HybridArgs,
+    model_path: &Path,
+    force: ForceCalibration,
+) -> CliResult<EmgPlayback> {
+    let model = EmgForceModel::load(model_path).map_err(|e| CliError::Read {
+        what: "EMG → force model (--model)".into(),
+        path: model_path.display().to_string(),
+        source: e.into(),
+    })?;
+    let (path, recording) = load_played_recording(args)?;
+    let rate = recording.sample_rate_hz;
+    let (calibration, calibration_emg, calibration_label) = match &args.calibration {
+        Some(cal) => {
+            let c = load_recording(cal, &LoadOptions::default()).map_err(|e| CliError::Read {
+                what: "calibration recording (--calibration)".into(),
+                path: cal.display().to_string(),
+                source: e.into(),
+            })?;
+            (
+                StreamCalibration::Recording(c.emg.clone()),
+                c.emg,
+                format!("calibration recording {} ({})", c.name, cal.display()),
+            )
+        }
+        None => {
+            let t = args.calibration_s;
+            if !(t.is_finite() && t > 0.0) {
+                return Err(CliError::argument(
+                    "--calibration-s",
+                    format!("{t} s is not a positive time"),
+                ));
+            }
+            let rows = ((t * rate) as usize).min(recording.n_samples());
+            (
+                StreamCalibration::FirstSeconds(t),
+                recording.emg.rows(0, rows).into_owned(),
+                format!("the first {t} s of the recording ({rows} rows)"),
+            )
+        }
+    };
+    let named = |item: &'static str| {
+        let path = path.clone();
+        move |e: hand_nn::NnError| CliError::argument(item, format!("`{}`: {e}", path.display()))
+    };
+    let mut stream = EmgForceStream::new(&model, rate, &calibration).map_err(named(
+        if args.calibration.is_some() {
+            "--calibration"
+        } else {
+            "--calibration-s"
+        },
+    ))?;
+    let start = stream.calibration_rows();
+    let mut whole = stream.clone();
+    let estimates = push_rows(&mut whole, &recording.emg, 0..recording.n_samples())
+        .map_err(named("--recording"))?;
+    if estimates.is_empty() {
+        return Err(CliError::argument(
+            "--recording",
+            format!(
+                "`{}` ends before the first window after the calibration ({} rows)",
+                path.display(),
+                recording.n_samples()
+            ),
+        ));
+    }
+    let rotation = whole.rotation().unwrap_or(0);
+    let prediction = ForcePrediction {
+        window_starts: estimates.iter().map(|e| e.window_start).collect(),
+        times_s: estimates.iter().map(|e| e.time_s).collect(),
+        force: estimates.iter().map(|e| e.force).collect(),
+        rotation,
+    };
+    let scored = score_prediction(&recording, &prediction, model.settings())
+        .map_err(named("--recording"))?
+        .ok_or_else(|| {
+            CliError::argument(
+                "--recording",
+                format!(
+                    "`{}` has no measured force to score against",
+                    path.display()
+                ),
+            )
+        })?;
+    let batch = model
+        .predict(
+            &recording.name,
+            &recording.emg,
+            rate,
+            Some(&calibration_emg),
+        )
+        .map_err(named("--recording"))?;
+    let difference = estimates
+        .iter()
+        .map(|e| (e.force - batch.force[e.window]).abs())
+        .fold(0.0, f64::max);
+    let rows = (args.duration * rate).ceil() as usize + 1;
+    if start + rows > recording.n_samples() {
+        return Err(CliError::argument(
+            "--duration",
+            format!(
+                "{} s needs {rows} rows of recording {} after the calibration's {start}; it has {}",
+                args.duration,
+                recording.name,
+                recording.n_samples()
+            ),
+        ));
+    }
+    push_rows(&mut stream, &recording.emg, 0..start).map_err(named("--recording"))?;
+    let estimator = EmgForceEstimator::from_model(stream, force)
+        .map_err(|e| CliError::control("--model", e))?;
+    let m = &scored.metrics;
+    let streaming = StreamingInfo {
+        pipeline: model.settings().label(),
+        calibration: calibration_label,
+        calibration_rows: start,
+        estimated_windows: estimates.len(),
+        scored_windows: scored.windows.len(),
+        mae: m.mae,
+        r_squared: m.r_squared,
+        accuracy_percent: m.accuracy_percent,
+        mae_target: UNSEEN_MAE_TARGET,
+        max_stream_batch_difference: difference,
+        rotation,
+        latency: whole.latency(),
+    };
+    Ok(EmgPlayback {
+        samples: recording.emg.rows(start, rows).into_owned(),
+        rate_hz: rate,
+        estimator,
+        origin: format!("file {} (saved EMG → force model)", model_path.display()),
+        description: format!(
+            "recording {} ({}), streamed through the saved model; rows {start}.. (after the calibration) drive the loop, 8 Myo channels at {rate} Hz",
+            recording.name,
+            path.display()
+        ),
+        metrics: m.clone(),
+        streaming: Some(streaming),
     })
 }
 
@@ -776,8 +1011,8 @@ fn report(
         samples_with_change: run.changed_samples,
         threshold_deg: Debounce::DEFAULT_THRESHOLD * deg,
     };
-    let hidden: Vec<usize> = emg
-        .network
+    let network = emg.estimator.network();
+    let hidden: Vec<usize> = network
         .mlp()
         .architecture()
         .layers()
@@ -786,9 +1021,9 @@ fn report(
         .unwrap_or_default();
     let network = NetworkInfo {
         origin: emg.origin.clone(),
-        inputs: emg.network.inputs(),
+        inputs: network.inputs(),
         hidden: hidden.clone(),
-        epochs: emg.network.metadata().epochs,
+        epochs: network.metadata().epochs,
         accuracy_percent: emg.metrics.accuracy_percent,
         mae: emg.metrics.mae,
         windows: emg.metrics.n_test,
@@ -799,7 +1034,7 @@ fn report(
         ours: o,
     };
     let all_force = force_tracking.last().expect("the `all` row");
-    let paper_rows = vec![
+    let mut paper_rows = vec![
         row(
             "EMG force prediction accuracy (%)",
             format!("{} (mean of 4 grasps, 87.8–89.8)", paper::ACCURACY_PERCENT),
@@ -856,6 +1091,33 @@ fn report(
             },
         ),
     ];
+    if let Some(st) = &emg.streaming {
+        paper_rows.insert(
+            2,
+            row(
+                "EMG force MAE, a person the model never saw (streamed)",
+                format!("target ≤ {} (issue 23)", st.mae_target),
+                format!(
+                    "{:.3} (R² {:.2}, {} windows after {})",
+                    st.mae, st.r_squared, st.scored_windows, st.calibration
+                ),
+            ),
+        );
+        paper_rows.insert(
+            3,
+            row(
+                "EMG force latency: filters + window centre",
+                "not reported".into(),
+                format!(
+                    "{:.1} ms + {:.1} ms = {:.1} ms, an estimate every {:.0} ms",
+                    st.latency.filters_ms,
+                    st.latency.window_ms,
+                    st.latency.total_ms,
+                    st.latency.hop_ms
+                ),
+            ),
+        );
+    }
     HybridReport {
         model: model.name.clone(),
         emg: args.emg,
@@ -869,6 +1131,7 @@ fn report(
         wall_stiffness: WALL_STIFFNESS,
         wall_damping: WALL_DAMPING,
         network,
+        streaming: emg.streaming.clone(),
         joint_tracking,
         force_tracking,
         debounce,
@@ -900,6 +1163,31 @@ fn print_report(r: &HybridReport, out: &mut dyn Write) -> CliResult<()> {
         "walls: k {} N/m, c {} N·s/m, at the fingertips of the hold posture; hold {:.2}–{:.2} s; F_d = share · {} N · clamp(y, 0, 1) (thumb share 1, fingers 1/4)\n",
         r.wall_stiffness, r.wall_damping, r.hold_s[0], r.hold_s[1], r.max_force_n
     )?;
+    if let Some(st) = &r.streaming {
+        writeln!(out, "## Saved model streamed over the whole recording\n")?;
+        writeln!(out, "pipeline: {}", st.pipeline)?;
+        writeln!(
+            out,
+            "normalisation fitted on {}; channel rotation {}",
+            st.calibration, st.rotation
+        )?;
+        writeln!(
+            out,
+            "force MAE {:.3} (normalised; target ≤ {}), R² {:.3}, accuracy {:.1} % on {} scored of {} estimated windows",
+            st.mae, st.mae_target, st.r_squared, st.accuracy_percent, st.scored_windows, st.estimated_windows
+        )?;
+        writeln!(
+            out,
+            "stream vs batch predict: max |difference| {:.1e}",
+            st.max_stream_batch_difference
+        )?;
+        let l = &st.latency;
+        writeln!(
+            out,
+            "latency: filters {:.1} ms (group delay at {:.0} Hz) + window centre {:.1} ms = {:.1} ms; an estimate every {:.0} ms, {:.1} ms behind the force it estimates\n",
+            l.filters_ms, l.at_hz, l.window_ms, l.total_ms, l.hop_ms, l.behind_force_ms
+        )?;
+    }
     writeln!(out, "## Joint tracking q_d − q (whole run)\n")?;
     writeln!(out, "| finger | RMS (deg) | max (deg) |")?;
     writeln!(out, "|---|---|---|")?;
