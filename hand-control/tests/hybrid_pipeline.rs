@@ -592,3 +592,68 @@ fn bad_inputs_are_errors_naming_the_item() {
         "{e}"
     );
 }
+
+#[test]
+fn a_saved_model_drives_the_force_set_points_through_its_stream() {
+    use hand_nn::emg::{load_recording, LoadOptions};
+    use hand_nn::emg_force::{EmgForceModel, EmgForceStream, PipelineSettings, StreamCalibration};
+    let Ok(dir) = dexhand_tests::shared_path("data/emg_grip_force/raw") else {
+        eprintln!("shared recordings not found: skipped");
+        return;
+    };
+    let train = load_recording(dir.join("01.csv"), &LoadOptions::default()).unwrap();
+    let test = load_recording(dir.join("13.csv"), &LoadOptions::default()).unwrap();
+    let mut trainer = hand_nn::experiments::ProtocolConfig::default().trainer;
+    trainer.options.stop.max_epochs = 10;
+    let (saved, _) = EmgForceModel::fit(&[&train], &PipelineSettings::default(), &trainer).unwrap();
+    let stream = EmgForceStream::new(&saved, 200.0, &StreamCalibration::FirstSeconds(5.0)).unwrap();
+    let mut reference_stream = stream.clone();
+    let calibration = ForceCalibration::new(8.0).unwrap();
+    let estimator = EmgForceEstimator::from_model(stream, calibration).unwrap();
+    assert_eq!(estimator.channels(), 8);
+    assert_eq!(estimator.network(), saved.network());
+    let model = builtin::seed_hand().unwrap();
+    let glove = GloveStream::new(
+        GloveMap::seed_hand_glove22(&model).unwrap(),
+        5.0 * DEG,
+        30.0,
+    )
+    .unwrap();
+    let q_grasp = hand_control::glove::seed_hand_fist_posture();
+    let directions = GraspDirections::thumb_opposed(&model, &q_grasp).unwrap();
+    let mut pipeline = HybridPipeline::new(&model, glove, estimator, directions).unwrap();
+    pipeline
+        .glove_sample(0.0, &GloveSensorModel::generic22().fist_reading())
+        .unwrap();
+    let mut reference = Reference::new(&model);
+    let mut updates = 0;
+    let mut allocations = 0;
+    for t in 0..3000 {
+        let sample = row(&test.emg, t);
+        let expected = reference_stream.push(&sample).unwrap();
+        let before = allocation_count();
+        let updated = pipeline.emg_sample(&sample).unwrap();
+        pipeline.fill_reference(0.0, &mut reference).unwrap();
+        if t >= 1000 {
+            allocations += allocation_count() - before;
+        }
+        assert_eq!(updated, expected.is_some(), "sample {t}");
+        // No estimate while the first 5 s (1000 rows) calibrate.
+        assert!(!(updated && t < 1000), "sample {t}");
+        if let Some(e) = expected {
+            updates += 1;
+            // The thumb pushes F = F_max clamp(y, 0, 1) along its direction.
+            let f = reference.tips[0].force.norm();
+            assert!(
+                (f - calibration.newtons(e.force)).abs() < 1e-12,
+                "{f} vs {e:?}"
+            );
+            assert_eq!(pipeline.estimator().normalised(), e.force);
+        }
+    }
+    assert_eq!(updates, (3000 - 1000) / 20);
+    assert_eq!(
+        allocations, 0,
+        "after the calibration the EMG step allocates nothing"
+    );
+}
