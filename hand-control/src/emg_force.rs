@@ -129,14 +129,18 @@ pub struct EmgForceEstimator {
 #[derive(Debug, Clone)]
 enum Source {
     /// A bare network on the [MAV, RMS, WL, ZC] features of an [`EmgStream`].
-    Network {
-        network: TrainedMlp,
-        stream: EmgStream,
-        workspace: PredictionWorkspace,
-        output: [f64; 1],
-    },
+    Network(Box<BareNetwork>),
     /// A saved model with its whole input pipeline.
     Model(Box<EmgForceStream>),
+}
+
+/// A bare network, its feature stream and prediction buffers.
+#[derive(Debug, Clone)]
+struct BareNetwork {
+    network: TrainedMlp,
+    stream: EmgStream,
+    workspace: PredictionWorkspace,
+    output: [f64; 1],
 }
 
 /// A `hand-nn` error about `what` as a [`crate::ControlError`].
@@ -188,12 +192,12 @@ impl EmgForceEstimator {
         }
         let workspace = network.workspace();
         Ok(Self {
-            source: Source::Network {
+            source: Source::Network(Box::new(BareNetwork {
                 network,
                 stream,
                 workspace,
                 output: [0.0],
-            },
+            })),
             calibration,
             normalised: 0.0,
             estimates: 0,
@@ -237,12 +241,13 @@ impl EmgForceEstimator {
     pub fn push(&mut self, sample: &[f64]) -> Result<bool> {
         check_vector("EMG sample", self.channels(), sample)?;
         let updated = match &mut self.source {
-            Source::Network {
-                network,
-                stream,
-                workspace,
-                output,
-            } => {
+            Source::Network(bare) => {
+                let BareNetwork {
+                    network,
+                    stream,
+                    workspace,
+                    output,
+                } = bare.as_mut();
                 let ready = stream.push(sample).map_err(|e| nn_error("EMG sample", e))?;
                 if ready {
                     network
@@ -278,7 +283,7 @@ impl EmgForceEstimator {
     /// feature scaler, or the saved model's normalised inputs).
     pub fn features(&self) -> &[f64] {
         match &self.source {
-            Source::Network { stream, .. } => stream.features(),
+            Source::Network(bare) => bare.stream.features(),
             Source::Model(stream) => stream.inputs(),
         }
     }
@@ -291,7 +296,7 @@ impl EmgForceEstimator {
     /// Number of EMG channels.
     pub fn channels(&self) -> usize {
         match &self.source {
-            Source::Network { stream, .. } => stream.n_channels(),
+            Source::Network(bare) => bare.stream.n_channels(),
             Source::Model(_) => EMG_CHANNELS,
         }
     }
@@ -304,7 +309,7 @@ impl EmgForceEstimator {
     /// The network.
     pub fn network(&self) -> &TrainedMlp {
         match &self.source {
-            Source::Network { network, .. } => network,
+            Source::Network(bare) => &bare.network,
             Source::Model(stream) => stream.model().network(),
         }
     }
@@ -312,7 +317,7 @@ impl EmgForceEstimator {
     /// The saved model's stream (`None` for a bare network).
     pub fn model_stream(&self) -> Option<&EmgForceStream> {
         match &self.source {
-            Source::Network { .. } => None,
+            Source::Network(_) => None,
             Source::Model(stream) => Some(stream),
         }
     }
@@ -320,7 +325,7 @@ impl EmgForceEstimator {
     /// Clears the filters and windows; the estimate returns to 0.
     pub fn reset(&mut self) {
         match &mut self.source {
-            Source::Network { stream, .. } => stream.reset(),
+            Source::Network(bare) => bare.stream.reset(),
             Source::Model(stream) => stream.reset(),
         }
         self.normalised = 0.0;

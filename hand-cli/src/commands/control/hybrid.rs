@@ -221,7 +221,8 @@ pub struct NetworkInfo {
     /// Epochs (from the model's metadata).
     pub epochs: usize,
     /// Test accuracy (%) on the played EMG (batch path; the streamed
-    /// estimator reproduces it, `hand-control/tests/hybrid_pipeline.rs`).
+    /// estimator reproduces it, `hand-control/tests/hybrid_pipeline.rs`);
+    /// with `--model`, of the streamed estimates over the whole recording.
     pub accuracy_percent: f64,
     /// Test MAE on the played EMG (normalised force).
     pub mae: f64,
@@ -828,7 +829,7 @@ fn streamed_emg(
             recording.name,
             path.display()
         ),
-        metrics: m.clone(),
+        metrics: *m,
         streaming: Some(streaming),
     })
 }
