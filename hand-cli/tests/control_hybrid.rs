@@ -292,11 +292,11 @@ fn a_saved_model_streams_a_person_it_never_saw() {
     ]);
     assert_eq!(f(&r["emg_rate_hz"]), 200.0);
     let st = &r["streaming"];
-    // 20 s calibrate: 4000 rows, 197 windows of 80 rows every 20.
-    assert_eq!(st["calibration_rows"], 4000);
-    // Every window after them is estimated (≈ 40 s of the recording).
+    // 30 s calibrate: 6000 rows, 297 windows of 80 rows every 20.
+    assert_eq!(st["calibration_rows"], 6000);
+    // Every window after them is estimated (≈ 30 s of the recording).
     let estimated = f(&st["estimated_windows"]);
-    assert!(estimated > 350.0, "{estimated} windows");
+    assert!(estimated > 280.0, "{estimated} windows");
     assert!(f(&st["scored_windows"]) <= estimated);
     // The target on a person the model never saw.
     let mae = f(&st["mae"]);

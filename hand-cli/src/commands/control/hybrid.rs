@@ -82,9 +82,11 @@ pub const TRAIN_SESSION_S: f64 = 8.0;
 /// Duration of the default grasp trace (s).
 pub const DEFAULT_DURATION_S: f64 = 4.5;
 /// Seconds at the start of a recording that calibrate a saved model's
-/// normalisation (`--calibration-s`): 20 s hold a full grip on every
-/// recording (BENCHMARKS.md, "A short calibration").
-pub const DEFAULT_CALIBRATION_S: f64 = 20.0;
+/// normalisation (`--calibration-s`): after 30 s the streamed force MAE is
+/// within 0.15 on every recording of subjects 4–8 for a model fitted on
+/// subjects 1–3 (after 20 s, on 13 of 15; BENCHMARKS.md, "EMG → force
+/// streamed").
+pub const DEFAULT_CALIBRATION_S: f64 = 30.0;
 /// The force MAE (normalised) issue 23 asks for on a person the model never saw.
 pub const UNSEEN_MAE_TARGET: f64 = 0.15;
 
