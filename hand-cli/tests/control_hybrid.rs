@@ -365,6 +365,17 @@ fn a_saved_model_streams_a_person_it_never_saw() {
             "hybrid",
             "--emg",
             "recorded",
+            "--calibration-s",
+            "30",
+        ],
+        &["--model"],
+    );
+    fails(
+        &[
+            "control",
+            "hybrid",
+            "--emg",
+            "recorded",
             "--model",
             "/nonexistent/m.json",
         ],

@@ -145,9 +145,10 @@ pub struct HybridArgs {
     #[arg(long, requires = "emg_model")]
     pub calibration: Option<PathBuf>,
     /// With `--model` and no `--calibration`: seconds at the start of the
-    /// recording that calibrate the normalisation (no estimate meanwhile).
-    #[arg(long, default_value_t = DEFAULT_CALIBRATION_S)]
-    pub calibration_s: f64,
+    /// recording that calibrate the normalisation (no estimate meanwhile);
+    /// default [`DEFAULT_CALIBRATION_S`].
+    #[arg(long, requires = "emg_model", conflicts_with = "calibration")]
+    pub calibration_s: Option<f64>,
     /// The recording of `--emg recorded`; default
     /// `shared/data/emg_grip_force/raw/01.csv` above the current directory.
     #[arg(long)]
@@ -721,7 +722,7 @@ fn streamed_emg(
             )
         }
         None => {
-            let t = args.calibration_s;
+            let t = args.calibration_s.unwrap_or(DEFAULT_CALIBRATION_S);
             if !(t.is_finite() && t > 0.0) {
                 return Err(CliError::argument(
                     "--calibration-s",
