@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 use hand_control::grasp::hull::convex_hull_6d;
 use hand_control::grasp::wrench_space::wrench_hull;
 use hand_control::grasp::{
-    distribute_forces, grasp_matrix, grasp_quality, grasp_quality_under_load, primitive_wrenches,
+    distribute_forces, grasp_matrix, grasp_quality, grasp_quality_under_loads, primitive_wrenches,
     Contact, DistributionObjective, FrictionCone, GraspQualityOptions,
 };
 use hand_control::ControlError;
@@ -124,8 +124,9 @@ fn load_resistance_agrees_with_scipy_linprog() {
         let name = case["name"].as_str().expect("name");
         let down = Vector6::new(0.0, 0.0, -1.0, 0.0, 0.0, 0.0);
         let (quality, s) =
-            grasp_quality_under_load(&fixture_contacts(case), &fixture_options(case), &down)
+            grasp_quality_under_loads(&fixture_contacts(case), &fixture_options(case), &[down])
                 .unwrap();
+        let s = s[0];
         let reference = case["load_resistance_down"].as_f64().unwrap();
         assert!(
             (s - reference).abs() <= 1e-9 * reference.max(1.0),

@@ -39,7 +39,9 @@ use crate::grasp_trial::GraspTrial;
 use crate::object::SimObject;
 use crate::palm_path::PalmPath;
 use crate::pick_scene::PickScene;
-use crate::plan::{plan_grasps, GraspPlan, PlanOptions, SupportPlane, DEFAULT_SQUEEZE};
+use crate::plan::{
+    plan_grasps, GraspPlan, PlanOptions, ProtocolLoads, SupportPlane, WorldFrame, DEFAULT_SQUEEZE,
+};
 
 /// Gap (m) between the resting object's bounding box and the table at the
 /// start.
@@ -150,8 +152,9 @@ pub fn table_plane(object: &SimObject, protocol: &PickProtocol) -> SupportPlane 
 }
 
 /// Plans a pick of `object` by `model` ([`plan_grasps`] with `options`,
-/// the table of [`table_plane`] and, unless `options` has one, the
-/// object's weight m g as the load the plans are ranked by) and sets up
+/// the table of [`table_plane`] and, unless `options` has them, the
+/// protocol's loads to rank the plans by: the weight m g and m g plus
+/// each push of `config`) and sets up
 /// its trial from the best plan; [`SimError::NoGrasp`] when no plan keeps
 /// clear of the table.
 pub fn plan_pick(
@@ -162,10 +165,14 @@ pub fn plan_pick(
     config: &GraspConfig,
 ) -> Result<PickPlan> {
     protocol.check()?;
-    let weight = config.gravity * object.mass;
+    let loads = ProtocolLoads {
+        weight: config.gravity * object.mass,
+        push: config.push_factor * object.mass,
+        world: WorldFrame::Object,
+    };
     let options = PlanOptions {
         support: Some(table_plane(object, protocol)),
-        load: options.load.or(Some(weight)),
+        loads: options.loads.or(Some(loads)),
         ..options.clone()
     };
     let mut plans = plan_grasps(model, object, &options)?;

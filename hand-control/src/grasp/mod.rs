@@ -14,6 +14,6 @@ pub use force_distribution::{distribute_forces, DistributionObjective, ForceDist
 pub use friction_cone::FrictionCone;
 pub use grasp_matrix::{contact_wrench, grasp_matrix, hand_jacobian};
 pub use wrench_space::{
-    grasp_quality, grasp_quality_under_load, is_force_closure, primitive_wrenches, GraspQuality,
+    grasp_quality, grasp_quality_under_loads, is_force_closure, primitive_wrenches, GraspQuality,
     GraspQualityOptions,
 };

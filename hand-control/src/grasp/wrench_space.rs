@@ -252,16 +252,17 @@ fn hull_and_facets(wrenches: &[Vector6<f64>]) -> Result<(WrenchHull, Vec<HullFac
     Ok((hull, facets))
 }
 
-/// [`grasp_quality`] and the load the grasp resists: for a load wrench
+/// [`grasp_quality`] and the loads the grasp resists: for each load wrench
 /// (force f, torque τ about the contacts' origin) scaled to
 /// ŵ = [f; λ τ] / ‖[f; λ τ]‖ as the primitives are, the largest s with
 /// −s ŵ ∈ W, s = min over the facets {a·w = b} with a·(−ŵ) > 0 of
 /// b / (a·(−ŵ)): contact forces of unit total normal force balance a load
 /// of up to s along ŵ (so holding a load of magnitude L takes a normal
-/// force of L / s). s ≥ ε, and s = 0 unless force closure.
+/// force of L / s). Each s ≥ ε, and s = 0 unless force closure. One hull
+/// for all the loads.
 ///
 /// ```
-/// use hand_control::grasp::{grasp_quality_under_load, Contact, GraspQualityOptions};
+/// use hand_control::grasp::{grasp_quality_under_loads, Contact, GraspQualityOptions};
 /// use nalgebra::{Vector3, Vector6};
 ///
 /// // Two pinches across a unit sphere: a load along +x is held by the
@@ -274,43 +275,56 @@ fn hull_and_facets(wrenches: &[Vector6<f64>]) -> Result<(WrenchHull, Vec<HullFac
 ///     Contact::point(-Vector3::y(), Vector3::y()),
 /// ];
 /// let options = GraspQualityOptions { mu: 0.5, edges: 8, torque_scale: Some(1.0) };
-/// let load = Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-/// let (quality, s) = grasp_quality_under_load(&contacts, &options, &load)?;
-/// assert!(quality.force_closure && s >= quality.epsilon);
-/// assert!((s - 1.0).abs() < 1e-9);
+/// let along_x = Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+/// let (quality, s) = grasp_quality_under_loads(&contacts, &options, &[along_x])?;
+/// assert!(quality.force_closure && s[0] >= quality.epsilon);
+/// assert!((s[0] - 1.0).abs() < 1e-9);
 /// # Ok::<(), hand_control::ControlError>(())
 /// ```
-pub fn grasp_quality_under_load(
+pub fn grasp_quality_under_loads(
     contacts: &[Contact],
     options: &GraspQualityOptions,
-    load: &Vector6<f64>,
-) -> Result<(GraspQuality, f64)> {
+    loads: &[Vector6<f64>],
+) -> Result<(GraspQuality, Vec<f64>)> {
     let primitives = primitive_wrenches(contacts, options)?;
     let scale = primitives.torque_scale;
-    let scaled = Vector6::new(
-        load[0],
-        load[1],
-        load[2],
-        scale * load[3],
-        scale * load[4],
-        scale * load[5],
-    );
-    let direction = scaled
-        .try_normalize(0.0)
-        .filter(|d| d.iter().all(|v| v.is_finite()))
-        .ok_or_else(|| invalid("load wrench", format!("{load:?} is zero or not finite")))?;
+    let mut directions = Vec::with_capacity(loads.len());
+    for (i, load) in loads.iter().enumerate() {
+        let scaled = Vector6::new(
+            load[0],
+            load[1],
+            load[2],
+            scale * load[3],
+            scale * load[4],
+            scale * load[5],
+        );
+        let direction = scaled
+            .try_normalize(0.0)
+            .filter(|d| d.iter().all(|v| v.is_finite()))
+            .ok_or_else(|| {
+                invalid(
+                    format!("load wrench {i}"),
+                    format!("{load:?} is zero or not finite"),
+                )
+            })?;
+        directions.push(direction);
+    }
     let (hull, facets) = hull_and_facets(&primitives.wrenches)?;
-    let resistance = if hull.force_closure {
-        facets
-            .iter()
-            .filter_map(|facet| {
-                let along = -facet.normal.dot(&direction);
-                (along > 0.0).then(|| facet.offset / along)
-            })
-            .fold(f64::INFINITY, f64::min)
-    } else {
-        0.0
-    };
+    let resistances = directions
+        .iter()
+        .map(|direction| {
+            if !hull.force_closure {
+                return 0.0;
+            }
+            facets
+                .iter()
+                .filter_map(|facet| {
+                    let along = -facet.normal.dot(direction);
+                    (along > 0.0).then(|| facet.offset / along)
+                })
+                .fold(f64::INFINITY, f64::min)
+        })
+        .collect();
     let quality = GraspQuality {
         force_closure: hull.force_closure,
         epsilon: hull.epsilon,
@@ -319,7 +333,7 @@ pub fn grasp_quality_under_load(
         wrench_count: primitives.wrenches.len(),
         torque_scale: scale,
     };
-    Ok((quality, resistance))
+    Ok((quality, resistances))
 }
 
 /// Affine rank of a point set: the number of singular values of the centred

@@ -24,8 +24,8 @@
 //! keeps above it (open at the pre-grasp and at the planned pose, and
 //! closed; closing fingers stop at it), approaches from below it are left
 //! out, and fingertip pinches across the object from above join the
-//! candidates (`pinch`); with a [`PlanOptions::load`] the plans are ranked
-//! by the load they resist.
+//! candidates (`pinch`); with [`PlanOptions::loads`] the plans are ranked
+//! by the least of the protocol's loads they resist ([`ProtocolLoads`]).
 //!
 //! [`GraspPlan::placement`] turns a plan into the grasp protocol's
 //! [`crate::grasp::GraspPlacement`].
@@ -43,17 +43,19 @@
 mod candidates;
 mod closing;
 mod hand_frame;
+mod loads;
 mod pinch;
 mod placement;
 mod scene;
 mod score;
 
 pub use candidates::GraspKind;
+pub use loads::{ProtocolLoads, WorldFrame};
 pub use placement::{planned_placement, DEFAULT_SQUEEZE, START_OPENING};
 
 use hand_control::grasp::GraspQualityOptions;
 use hand_kinematics::{forward_kinematics, Data, Model};
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
 use crate::error::{Result, SimError};
 use crate::grasp::kinematics;
@@ -102,11 +104,10 @@ pub struct PlanOptions {
     /// The table the object rests on, if any: candidates whose hand
     /// reaches below it are left out.
     pub support: Option<SupportPlane>,
-    /// A load on the object (a force through its centre of mass, object
-    /// frame: its weight in the protocol), if any: force-closure plans are
-    /// then ranked by the load they resist along it
-    /// ([`GraspPlan::load_resistance`]) instead of by ε.
-    pub load: Option<Vector3<f64>>,
+    /// The protocol's loads on the object (forces through its centre of
+    /// mass), if any: force-closure plans are then ranked by the least
+    /// load they resist ([`GraspPlan::load_resistance`]) instead of by ε.
+    pub loads: Option<ProtocolLoads>,
 }
 
 /// A table under the object (object frame) that a planned hand keeps
@@ -162,7 +163,7 @@ impl Default for PlanOptions {
             contact_distance: 1e-3,
             seed: 0,
             support: None,
-            load: None,
+            loads: None,
         }
     }
 }
@@ -216,11 +217,18 @@ impl PlanOptions {
                 }
             }
         }
-        if let Some(load) = &self.load {
-            if !(load.iter().all(|v| v.is_finite()) && load.norm() > 0.0) {
+        if let Some(loads) = &self.loads {
+            let weight = loads.weight;
+            if !(weight.iter().all(|v| v.is_finite()) && weight.norm() > 0.0) {
                 return Err(bad(
-                    "load",
-                    format!("{load:?} is not a finite, non-zero force"),
+                    "load weight",
+                    format!("{weight:?} is not a finite, non-zero force"),
+                ));
+            }
+            if !(loads.push.is_finite() && loads.push >= 0.0) {
+                return Err(bad(
+                    "load push",
+                    format!("{} N is not a finite force ≥ 0", loads.push),
                 ));
             }
         }
@@ -264,9 +272,9 @@ pub struct GraspPlan {
     pub force_closure: bool,
     /// Their Ferrari–Canny ε (0 unless force closure).
     pub epsilon: f64,
-    /// Under a [`PlanOptions::load`]: the load s ≥ ε the contacts resist
-    /// along it per unit of total normal force (hand-control's
-    /// `grasp_quality_under_load`).
+    /// Under [`PlanOptions::loads`]: the least over the loads of the load
+    /// s ≥ ε the contacts resist along it per unit of total normal force
+    /// (hand-control's `grasp_quality_under_loads`).
     pub load_resistance: Option<f64>,
     /// The wrench-space options ε was computed with (μ of the object, the
     /// edges, the torque scale λ).
@@ -408,6 +416,10 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
     closed.sort_by(|a, b| b.balance.total_cmp(&a.balance));
     closed.truncate(options.scored);
     let quality = quality_options(object, options.edges);
+    // The palm's world rotation under the palm-up protocol.
+    let palm_up = options.loads.map_or_else(UnitQuaternion::identity, |l| {
+        hand.placement.palm_pose(&l.weight).rotation
+    });
     let reference = object.mass_properties().center_of_mass;
     let mut scored = Vec::with_capacity(closed.len());
     let mut unscorable = 0;
@@ -416,7 +428,10 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
             candidate.contacts.iter().map(|c| (c.point, c.normal)),
             &reference,
             &quality,
-            options.load.as_ref(),
+            options
+                .loads
+                .map(|l| l.in_object_frame(&candidate.palm, &palm_up))
+                .as_deref(),
         )?;
         match result {
             Some(result) => scored.push((candidate, result)),

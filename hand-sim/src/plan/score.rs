@@ -6,7 +6,7 @@
 //! cheaper balance used to pick which candidates get a wrench hull.
 
 use hand_control::grasp::{
-    grasp_quality, grasp_quality_under_load, Contact, GraspQuality, GraspQualityOptions,
+    grasp_quality, grasp_quality_under_loads, Contact, GraspQuality, GraspQualityOptions,
 };
 use hand_control::ControlError;
 use nalgebra::{Vector3, Vector6};
@@ -29,23 +29,27 @@ pub(crate) fn quality_options(object: &SimObject, edges: usize) -> GraspQualityO
 /// when hand-control's 6-D quickhull cannot be built on their wrenches
 /// (`ControlError::Infeasible`: highly symmetric contact sets, such as
 /// rows of collinear contacts with one normal on a box's edges).
-/// With a `load` (a force through `reference`, object frame), also the
-/// load the contacts resist along it (hand-control's
-/// `grasp_quality_under_load`).
+/// With `loads` (forces through `reference`, object frame), also the least
+/// load the contacts resist along them (hand-control's
+/// `grasp_quality_under_loads`).
 pub(crate) fn contact_quality(
     points: impl Iterator<Item = (Vector3<f64>, Vector3<f64>)>,
     reference: &Vector3<f64>,
     options: &GraspQualityOptions,
-    load: Option<&Vector3<f64>>,
+    loads: Option<&[Vector3<f64>]>,
 ) -> Result<Option<(GraspQuality, Option<f64>)>> {
     let contacts: Vec<Contact> = points
         .map(|(p, n)| Contact::point(p - reference, n))
         .collect();
-    let result = match load {
+    let result = match loads {
         None => grasp_quality(&contacts, options).map(|q| (q, None)),
-        Some(f) => {
-            let wrench = Vector6::new(f.x, f.y, f.z, 0.0, 0.0, 0.0);
-            grasp_quality_under_load(&contacts, options, &wrench).map(|(q, s)| (q, Some(s)))
+        Some(forces) => {
+            let wrenches: Vec<Vector6<f64>> = forces
+                .iter()
+                .map(|f| Vector6::new(f.x, f.y, f.z, 0.0, 0.0, 0.0))
+                .collect();
+            grasp_quality_under_loads(&contacts, options, &wrenches)
+                .map(|(q, s)| (q, Some(s.into_iter().fold(f64::INFINITY, f64::min))))
         }
     };
     match result {
