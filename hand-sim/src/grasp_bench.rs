@@ -19,7 +19,7 @@ use crate::grasp::{
     check_config, run_grasp, GraspConfig, GraspController, GraspOutcome, GraspPlacement,
 };
 use crate::object::SimObject;
-use crate::pick::{jittered, plan_pick, run_pick, PickProtocol};
+use crate::pick::{jittered, plan_pick, run_pick, PickPlan, PickProtocol};
 use crate::plan::PlanOptions;
 
 /// Largest start shift along the palm (m).
@@ -224,16 +224,32 @@ pub fn pick_bench(
                 })
             }
         };
-        let mut rng = trial_rng(seed, index);
-        let jittered_object = jittered_parameters(object, &mut rng);
-        let mut shift = || rng.random_range(-POSITION_JITTER..=POSITION_JITTER);
-        let offset = nalgebra::Vector3::new(shift(), shift(), 0.0);
-        let yaw = rng
-            .random_range(-YAW_JITTER_DEG..=YAW_JITTER_DEG)
-            .to_radians();
-        let start = jittered(nominal, &offset, yaw);
-        run_pick(model, &jittered_object, &start, &config, protocol)
+        randomised_pick(model, object, nominal, &config, protocol, seed, index)
     })
+}
+
+/// One randomised pick trial `index` (seeded by `seed` and the index) of
+/// `object` from the planned `pick`: its mass and friction scaled as in
+/// [`randomised_trial`], its rest pose shifted by up to ±3 mm along x and y
+/// and turned by up to ±10° about the vertical, as [`pick_bench`] runs it.
+pub fn randomised_pick(
+    model: &Model,
+    object: &SimObject,
+    pick: &PickPlan,
+    config: &GraspConfig,
+    protocol: &PickProtocol,
+    seed: u64,
+    index: usize,
+) -> Result<GraspOutcome> {
+    let mut rng = trial_rng(seed, index);
+    let jittered_object = jittered_parameters(object, &mut rng);
+    let mut shift = || rng.random_range(-POSITION_JITTER..=POSITION_JITTER);
+    let offset = nalgebra::Vector3::new(shift(), shift(), 0.0);
+    let yaw = rng
+        .random_range(-YAW_JITTER_DEG..=YAW_JITTER_DEG)
+        .to_radians();
+    let start = jittered(pick, &offset, yaw);
+    run_pick(model, &jittered_object, &start, config, protocol)
 }
 
 /// `trials` trials of each object by `trial(object, index)`, counted into
