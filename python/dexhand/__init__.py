@@ -6,16 +6,20 @@ algorithms take and return numpy float64 arrays and keep Pinocchio's names
 to the Rust crates hand-kinematics and hand-dynamics; ``dexhand.batch`` runs
 them over many states at once; ``dexhand.fmu.build`` writes the FMI
 co-simulation FMU of a model (hand-fmu), ``dexhand.EmgNetwork.train`` fits
-hand-nn's BFGS-trained network to features and targets, and
-``dexhand.sweep`` runs FMU parameter sweeps.
+hand-nn's BFGS-trained network to features and targets,
+``dexhand.grasp`` and ``dexhand.grasp_plan`` run hand-sim's grasp protocols
+and planner, and ``dexhand.sweep`` runs FMU parameter sweeps and grasp
+trials.
 """
 
 from . import batch, fmu, sweep
 from ._errors import (
+    BlewUpError,
     DtypeError,
     Error,
     InputError,
     ModelError,
+    NoGraspError,
     NonFiniteError,
     NotConvergedError,
     ShapeError,
@@ -39,6 +43,8 @@ from ._native import (
     forward_kinematics,
     frame_jacobian_time_variation,
     frame_placement,
+    grasp,
+    grasp_plan,
     gravity,
     inverse_kinematics,
     kinetic_energy,
@@ -49,6 +55,7 @@ from ._native import (
 )
 
 __all__ = [
+    "BlewUpError",
     "DtypeError",
     "EmgForceModel",
     "EmgNetwork",
@@ -56,6 +63,7 @@ __all__ = [
     "InputError",
     "Model",
     "ModelError",
+    "NoGraspError",
     "NonFiniteError",
     "NotConvergedError",
     "ShapeError",
@@ -77,6 +85,8 @@ __all__ = [
     "forward_kinematics",
     "frame_jacobian_time_variation",
     "frame_placement",
+    "grasp",
+    "grasp_plan",
     "gravity",
     "inverse_kinematics",
     "kinetic_energy",

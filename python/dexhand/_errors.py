@@ -47,6 +47,14 @@ class NotConvergedError(Error):
     """An iteration stopped at its pass limit before converging."""
 
 
+class NoGraspError(Error):
+    """The grasp planner found no force-closure grasp of the object."""
+
+
+class BlewUpError(Error):
+    """A grasp simulation blew up (a body's state not finite or too fast)."""
+
+
 __all__ = [
     "Error",
     "InputError",
@@ -58,4 +66,6 @@ __all__ = [
     "UnsupportedError",
     "SingularError",
     "NotConvergedError",
+    "NoGraspError",
+    "BlewUpError",
 ]

@@ -13,6 +13,7 @@ __all__ = [
     "EmgForceModel",
     "EmgNetwork",
     "Model",
+    "_grasp_trials",
     "_rust_seconds_per_state",
     "aba",
     "batch_aba",
@@ -33,6 +34,8 @@ __all__ = [
     "forward_kinematics",
     "frame_jacobian_time_variation",
     "frame_placement",
+    "grasp",
+    "grasp_plan",
     "gravity",
     "inverse_kinematics",
     "kinetic_energy",
@@ -196,3 +199,46 @@ def batch_nonlinear_effects(model: Model, q: _Array, qd: _Array) -> _Array: ...
 def _rust_seconds_per_state(
     model: Model, algorithm: str, q: _Array, qd: _Array, x: _Array, repeats: int
 ) -> float: ...
+def grasp(
+    model: Union[Model, str, os.PathLike[str]],
+    object: str,
+    *,
+    controller: str = "pd",
+    protocol: str = "palm-up",
+    plan: bool = False,
+    kp: float = 1.0,
+    kd: float = 0.01,
+    dt: float = 1e-3,
+    target_force: float = 1.0,
+    close_duration: Optional[float] = None,
+    push_duration: float = 2.0,
+    record_every: int = 10,
+    trial: Optional[int] = None,
+    seed: int = 0,
+    strict_meshes: bool = False,
+) -> dict[str, Any]: ...
+def grasp_plan(
+    model: Union[Model, str, os.PathLike[str]],
+    object: str,
+    n: int = 5,
+    *,
+    seed: int = 0,
+    strict_meshes: bool = False,
+) -> dict[str, Any]: ...
+def _grasp_trials(
+    model: Union[Model, str, os.PathLike[str]],
+    object: str,
+    trials: Sequence[int],
+    *,
+    controller: str = "pd",
+    protocol: str = "palm-up",
+    plan: bool = False,
+    kp: float = 1.0,
+    kd: float = 0.01,
+    dt: float = 1e-3,
+    target_force: float = 1.0,
+    close_duration: Optional[float] = None,
+    push_duration: float = 2.0,
+    seed: int = 0,
+    strict_meshes: bool = False,
+) -> list[dict[str, Any]]: ...

@@ -1,5 +1,7 @@
-"""Parameter sweeps of a dexhand FMU: a grid or a random sample of FMU
-parameters and constant inputs, run serially or on dask.distributed.
+"""Parameter sweeps of a dexhand FMU (a grid or a random sample of FMU
+parameters and constant inputs, :func:`run`) and grasp trials of hand-sim
+(models × objects × controllers × protocols × randomised trials,
+:func:`grasps`), run serially or on dask.distributed.
 
 The runs are cut into chunks; each chunk instantiates the FMU once (fmpy's
 FMU2Slave) and resets it between its runs (fmpy's parameter-variation
@@ -7,7 +9,12 @@ pattern), so a chunk pays the FMU's loading once. ``run`` returns one
 pandas DataFrame, a row per run in the order of ``runs``: the run's values
 and the metrics of the watched output (settling time, overshoot, final
 error, max torque, diverged, error). A run that diverges or fails is
-reported in its row and does not stop the sweep.
+reported in its row and does not stop the sweep. ``grasps`` cuts its
+trials into chunks of one model, object, controller and protocol, each
+planned once (hand-sim's planner for ``plan=True`` and the pick protocol),
+and returns a row per trial (held, displacement, rotation, penetration,
+the failed push); a trial that cannot run is reported in its row, bad
+settings raise.
 
 ``scheduler`` says where the chunks run: ``None`` serially in this process
 (no Dask imported); an int n a dask.distributed LocalCluster of n worker
@@ -38,7 +45,7 @@ import os
 import shutil
 import sys
 import tempfile
-from typing import Any, Dict, List, Mapping, Optional, Sequence
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
@@ -241,8 +248,104 @@ def run(
     if scheduler is None:
         rows = [row for chunk in chunks for row in _run_chunk(str(fmu), chunk, *arguments)]
     else:
-        rows = _run_distributed(str(fmu), chunks, arguments, scheduler)
+        rows = _run_distributed(_run_chunk, [(str(fmu), chunk, *arguments) for chunk in chunks],
+                                scheduler)
     frame = pd.DataFrame(rows)
+    if parquet is not None:
+        frame.to_parquet(parquet, index=False)
+    return frame
+
+
+#: The columns of a grasp sweep's rows, in order.
+GRASP_COLUMNS = ("model", "object", "controller", "protocol", "seed", "trial", "held",
+                 "displacement", "rotation_deg", "max_penetration", "failed_push",
+                 "stiffness", "damping", "error")
+
+
+def _grasp_chunk(
+    model: str,
+    object: str,
+    controller: str,
+    protocol: str,
+    trials: List[int],
+    settings: Dict[str, Any],
+) -> List[Dict[str, Any]]:
+    """The randomised grasp trials ``trials`` of one model, object,
+    controller and protocol, planned once (dexhand's ``_grasp_trials``);
+    one row per trial in GRASP_COLUMNS order."""
+    from . import _native
+
+    rows = _native._grasp_trials(model, object, trials, controller=controller,
+                                 protocol=protocol, **settings)
+    out = []
+    for row in rows:
+        row.update(model=model, object=object, controller=controller, protocol=protocol,
+                   seed=settings["seed"])
+        row.setdefault("stiffness", None)
+        row.setdefault("damping", None)
+        out.append({key: row[key] for key in GRASP_COLUMNS})
+    return out
+
+
+def grasps(
+    models: Union[str, Sequence[str]],
+    objects: Sequence[str],
+    *,
+    trials: Union[int, Sequence[int]] = 1,
+    seed: int = 0,
+    controllers: Sequence[str] = ("pd",),
+    protocols: Sequence[str] = ("palm-up",),
+    plan: bool = False,
+    kp: float = 1.0,
+    kd: float = 0.01,
+    dt: float = 1e-3,
+    target_force: float = 1.0,
+    close_duration: Optional[float] = None,
+    push_duration: float = 2.0,
+    chunk_size: int = 4,
+    scheduler: Any = None,
+    parquet: Optional[str] = None,
+):
+    """Randomised grasp trials of hand-sim (``dexhand.grasp(model, object,
+    trial=i, seed=seed, …)``, the trials of ``dexhand grasp-bench``) for
+    every model (a built-in name or a hand file / URDF path) × object (an
+    object spec, built-in name or ``mesh:`` file) × controller × protocol
+    ("palm-up", "pick") × trial index (``range(trials)`` for an int), and
+    returns a pandas DataFrame, a row per trial in that order (the trial
+    index varying fastest): model, object, controller, protocol, seed,
+    trial, held, displacement (m), rotation_deg, max_penetration (m),
+    failed_push (the first push lost, ``lift``/``hold`` under pick,
+    ``error`` for a trial that could not run), stiffness and damping (the
+    PD gains used) and error (why a trial could not run — a start
+    overlapping the hand, a simulation that blew up, no plan — else "").
+    The other settings are ``dexhand.grasp``'s. Trials of one model,
+    object, controller and protocol run in chunks of up to ``chunk_size``,
+    each planned once; ``scheduler`` as for :func:`run` (the results do not
+    depend on it). Bad settings (an unknown object or controller, a
+    negative dt) raise dexhand's error. Written to ``parquet`` when given."""
+    import pandas as pd  # type: ignore[import-untyped]
+
+    if chunk_size < 1:
+        raise ValueError(f"chunk_size must be ≥ 1, got {chunk_size}")
+    model_list = [models] if isinstance(models, (str, os.PathLike)) else list(models)
+    model_list = [os.fspath(m) for m in model_list]
+    indices = list(range(trials)) if isinstance(trials, int) else [int(t) for t in trials]
+    settings: Dict[str, Any] = dict(plan=plan, kp=kp, kd=kd, dt=dt, target_force=target_force,
+                                    close_duration=close_duration, push_duration=push_duration,
+                                    seed=seed)
+    chunks = [
+        (model, object, controller, protocol, indices[i : i + chunk_size], settings)
+        for model in model_list
+        for object in objects
+        for controller in controllers
+        for protocol in protocols
+        for i in range(0, len(indices), chunk_size)
+    ]
+    if scheduler is None:
+        rows = [row for chunk in chunks for row in _grasp_chunk(*chunk)]
+    else:
+        rows = _run_distributed(_grasp_chunk, chunks, scheduler)
+    frame = pd.DataFrame(rows, columns=list(GRASP_COLUMNS))
     if parquet is not None:
         frame.to_parquet(parquet, index=False)
     return frame
@@ -287,9 +390,10 @@ def _local_cluster(workers: int):
         raise
 
 
-def _run_distributed(fmu, chunks, arguments, scheduler):
-    """The chunks on dask.distributed, results in chunk order. A cluster
-    made here is closed on the way out, also when interrupted (its
+def _run_distributed(function, argument_lists, scheduler):
+    """``function(*arguments)`` for each entry of ``argument_lists`` on
+    dask.distributed, each returning a list of rows; the rows in order. A
+    cluster made here is closed on the way out, also when interrupted (its
     futures cancelled first), so no worker process outlives the call."""
     from dask.distributed import Client
 
@@ -305,8 +409,7 @@ def _run_distributed(fmu, chunks, arguments, scheduler):
         client, own_client = Client(target), True
     futures = []
     try:
-        futures = client.map(_run_chunk, [fmu] * len(chunks), chunks,
-                             *[[a] * len(chunks) for a in arguments], pure=False)
+        futures = client.map(function, *zip(*argument_lists), pure=False) if argument_lists else []
         return [row for chunk_rows in client.gather(futures) for row in chunk_rows]
     except BaseException:
         client.cancel(futures)

@@ -20,6 +20,8 @@ pub enum Kind {
     Unsupported,
     Singular,
     NotConverged,
+    NoGrasp,
+    BlewUp,
 }
 
 impl Kind {
@@ -35,6 +37,8 @@ impl Kind {
             Kind::Unsupported => "UnsupportedError",
             Kind::Singular => "SingularError",
             Kind::NotConverged => "NotConvergedError",
+            Kind::NoGrasp => "NoGraspError",
+            Kind::BlewUp => "BlewUpError",
         }
     }
 }

@@ -1,6 +1,6 @@
 //! The native module `dexhand._native` of the Python package `dexhand`:
 //! thin PyO3 bindings over hand-kinematics, hand-dynamics, hand-control,
-//! hand-fmu and hand-nn. Every
+//! hand-fmu, hand-nn and hand-sim. Every
 //! algorithm is the Rust crates' own; this crate checks the numpy
 //! arguments, calls it and hands back numpy arrays.
 
@@ -11,6 +11,7 @@ mod collision;
 mod emg;
 mod errors;
 mod fmu;
+mod grasp;
 mod kinematics_tools;
 mod model;
 mod simulate;
@@ -54,6 +55,9 @@ fn _native(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(kinematics_tools::dexterity, module)?)?;
     module.add_function(wrap_pyfunction!(collision::collision_distances, module)?)?;
     module.add_function(wrap_pyfunction!(simulate::simulate, module)?)?;
+    module.add_function(wrap_pyfunction!(grasp::grasp, module)?)?;
+    module.add_function(wrap_pyfunction!(grasp::grasp_plan, module)?)?;
+    module.add_function(wrap_pyfunction!(grasp::_grasp_trials, module)?)?;
     module.add_function(wrap_pyfunction!(batch::batch_rnea, module)?)?;
     module.add_function(wrap_pyfunction!(batch::batch_crba, module)?)?;
     module.add_function(wrap_pyfunction!(batch::batch_aba, module)?)?;

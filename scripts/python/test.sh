@@ -11,9 +11,10 @@
 # per-state calls, mypy's stubtest on the shipped .pyi, dexhand.fmu.build
 # against `dexhand fmu build` (byte for byte, check_fmu.py, fmpy against
 # dexhand.simulate), EmgNetwork.train against `dexhand emg-force
-# train-features` (bit for bit), and FMU sweeps
+# train-features` (bit for bit), FMU sweeps
 # (serial = a 2-process LocalCluster, divergence reported, no orphan
-# process after SIGINT).
+# process after SIGINT), and grasp trials and plans against `dexhand grasp
+# --json` and `dexhand grasp-plan --json`, swept on a LocalCluster.
 # Installs nothing system-wide.
 set -euo pipefail
 
