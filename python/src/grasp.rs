@@ -138,9 +138,11 @@ fn settings(
 
 /// Where the trials of one object start: the palm-up placement (default
 /// or planned) or the planned pick, with the plan if there is one.
+// One per call, made once and borrowed: its size does not matter.
+#[allow(clippy::large_enum_variant)]
 enum Start {
     PalmUp(GraspPlacement, Option<GraspPlan>),
-    Pick(Box<PickPlan>, PickProtocol),
+    Pick(PickPlan, PickProtocol),
 }
 
 impl Start {
@@ -151,7 +153,7 @@ impl Start {
             (Protocol::Pick, _) => {
                 let protocol = PickProtocol::default();
                 let pick = plan_pick(model, object, &options, &protocol, &settings.config)?;
-                Ok(Self::Pick(Box::new(pick), protocol))
+                Ok(Self::Pick(pick, protocol))
             }
             (Protocol::PalmUp, true) => {
                 let (placement, plan) = planned_placement(model, object, &options)?;

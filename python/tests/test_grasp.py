@@ -138,6 +138,32 @@ def test_a_two_process_sweep_gives_the_rows_of_the_direct_calls():
         assert row.max_penetration == direct["max_penetration"]
     # The jitter moves the start: the two trials of an object differ.
     assert frame.displacement.iloc[0] != frame.displacement.iloc[1]
+    # The trials of `dexhand grasp-bench` with that seed.
+    assert_bench_rows(frame, run_cli("grasp-bench", MODEL, "--objects", ",".join(objects),
+                                     "--trials", "2", "--seed", "7", "--duration", str(PUSH),
+                                     "--json"))
+
+
+def assert_bench_rows(frame, bench):
+    """The rows of each object summed as `dexhand grasp-bench --json` sums them."""
+    for result in bench:
+        rows = frame[frame.object == result["object"]]
+        assert len(rows) == result["trials"]
+        assert int(rows.held.sum()) == result["held"]
+        ran = rows[rows.error == ""]
+        assert len(rows) - len(ran) == result["errors"]
+        assert ran.displacement.mean() == pytest.approx(result["mean_displacement"], rel=1e-12)
+        failed = rows[~rows.held]
+        assert list(failed.failed_push.fillna("penetration")) == result["failures"]
+
+
+def test_a_pick_sweep_gives_the_trials_of_the_pick_bench():
+    frame = sweep.grasps("seed_hand", ["rubber-ball"], trials=2, seed=3, protocols=["pick"],
+                         push_duration=PUSH)
+    assert list(frame.protocol) == ["pick", "pick"] and (frame.error == "").all()
+    assert_bench_rows(frame, run_cli("grasp-bench", "seed_hand", "--objects", "rubber-ball",
+                                     "--trials", "2", "--seed", "3", "--protocol", "pick",
+                                     "--duration", str(PUSH), "--json"))
 
 
 def test_the_gil_is_released_while_a_trial_runs():
