@@ -287,6 +287,25 @@ def _grasp_chunk(
     return out
 
 
+def _check_grasp_settings(models, objects, controllers, protocols, settings):
+    """Raises dexhand's error for an unknown model, object, controller or
+    protocol, or a bad setting, before any trial runs (no cluster is
+    started for a sweep that would fail), by ``_grasp_trials`` with no
+    trials: each model with the first object, each object with the first
+    model, and each controller and protocol with the first model and a
+    built-in object (so that each object file is read once)."""
+    from . import _native
+
+    if not (models and objects and controllers and protocols):
+        return
+    checks = ([(m, objects[0], controllers[0], protocols[0]) for m in models]
+              + [(models[0], o, controllers[0], protocols[0]) for o in objects[1:]]
+              + [(models[0], "rubber-ball", c, p) for c in controllers for p in protocols])
+    for model, object, controller, protocol in checks:
+        _native._grasp_trials(model, object, [], controller=controller, protocol=protocol,
+                              **settings)
+
+
 def grasps(
     models: Union[str, Sequence[str]],
     objects: Sequence[str],
@@ -341,6 +360,8 @@ def grasps(
         for protocol in protocols
         for i in range(0, len(indices), chunk_size)
     ]
+    _check_grasp_settings(model_list, list(objects), list(controllers), list(protocols),
+                          settings)
     if scheduler is None:
         rows = [row for chunk in chunks for row in _grasp_chunk(*chunk)]
     else:

@@ -479,7 +479,8 @@ pub fn grasp<'py>(
 /// keys of `grasp`'s summary and error, "" unless the trial could not run:
 /// a start overlapping the hand, a simulation that blew up, or no plan,
 /// which the benches count as failed trials). Bad settings raise before
-/// any trial.
+/// any trial; with no trials, only the settings, model and object are
+/// checked (nothing is planned).
 #[pyfunction]
 #[pyo3(signature = (model, object, trials, *, controller="pd", protocol="palm-up", plan=false, kp=1.0, kd=0.01, dt=1e-3, target_force=1.0, close_duration=None, push_duration=2.0, seed=0, strict_meshes=false))]
 #[allow(clippy::too_many_arguments)]
@@ -521,6 +522,9 @@ pub fn _grasp_trials<'py>(
     let model = hand(model)?;
     let object = self::object(py, object, strict_meshes)?;
     check(&model, &settings)?;
+    if trials.is_empty() {
+        return Ok(PyList::empty(py));
+    }
     let results = py.detach(|| {
         let start = Start::new(&model, &object, &settings);
         trials

@@ -199,7 +199,18 @@ def test_bad_input_raises_naming_the_item(kwargs, error, match):
         dexhand.grasp(args.pop("model"), args.pop("object"), **args)
 
 
-def test_bad_plan_and_sweep_input_raises():
+def test_bad_plan_and_sweep_input_raises(monkeypatch):
+    # A sweep that would fail starts no cluster.
+    def no_cluster(workers):
+        raise AssertionError("a cluster was started")
+
+    monkeypatch.setattr(sweep, "_local_cluster", no_cluster)
+    with pytest.raises(dexhand.InputError, match="rubber-balll"):
+        sweep.grasps(MODEL, ["rubber-ball", "rubber-balll"], scheduler=2)
+    with pytest.raises(dexhand.UnknownNameError, match="no_such_hand"):
+        sweep.grasps([MODEL, "no_such_hand"], ["rubber-ball"], scheduler=2)
+    with pytest.raises(dexhand.InputError, match="protocol"):
+        sweep.grasps(MODEL, ["rubber-ball"], protocols=["palm-up", "drop"], scheduler=2)
     with pytest.raises(dexhand.InputError, match="n must be ≥ 1, got 0"):
         dexhand.grasp_plan(MODEL, "rubber-ball", n=0)
     with pytest.raises(dexhand.NoGraspError, match="no grasp found of object `card`"):
