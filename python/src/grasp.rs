@@ -95,6 +95,9 @@ struct Settings {
     plan: bool,
 }
 
+/// The trial's settings from `grasp`'s options, as `dexhand grasp` makes
+/// them (the close duration the law's default when None; the pick
+/// protocol always planned).
 #[allow(clippy::too_many_arguments)]
 fn settings(
     controller: &str,
@@ -240,11 +243,13 @@ fn check_config(model: &Model, settings: &Settings) -> Result<(), SimError> {
     .map(|_| ())
 }
 
+/// A trial index argument (≥ 0).
 fn trial_index(trial: i64) -> PyResult<usize> {
     usize::try_from(trial)
         .map_err(|_| error(Kind::Input, format!("trial must be ≥ 0, got {trial}")))
 }
 
+/// The status's name in `dexhand grasp --json`.
 fn status_name(status: ContactStatus) -> &'static str {
     match status {
         ContactStatus::None => "none",
@@ -277,7 +282,10 @@ fn per_sample<'py>(
     n: usize,
     row: impl Fn(&hand_sim::grasp::GraspSample) -> &[f64],
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let values: Vec<f64> = o.samples.iter().flat_map(|s| row(s).to_vec()).collect();
+    let mut values = Vec::with_capacity(o.samples.len() * n);
+    for sample in &o.samples {
+        values.extend_from_slice(row(sample));
+    }
     shaped(py, values, &[o.samples.len(), n])
 }
 
@@ -341,7 +349,7 @@ fn outcome<'py>(py: Python<'py>, o: &GraspOutcome, nq: usize) -> PyResult<Bound<
     Ok(out)
 }
 
-/// `n` (k, 3) points of `vectors` as an array.
+/// The k vectors of `vectors` as a (k, 3) array.
 fn points<'py>(
     py: Python<'py>,
     vectors: impl Iterator<Item = nalgebra::Vector3<f64>>,
