@@ -311,7 +311,7 @@ def grasps(
     objects: Sequence[str],
     *,
     trials: Union[int, Sequence[int]] = 1,
-    seed: int = 0,
+    seed: Union[int, Sequence[int]] = 0,
     controllers: Sequence[str] = ("pd",),
     protocols: Sequence[str] = ("palm-up",),
     plan: bool = False,
@@ -329,16 +329,16 @@ def grasps(
     trial=i, seed=seed, …)``, the trials of ``dexhand grasp-bench``) for
     every model (a built-in name or a hand file / URDF path) × object (an
     object spec, built-in name or ``mesh:`` file) × controller × protocol
-    ("palm-up", "pick") × trial index (``range(trials)`` for an int), and
-    returns a pandas DataFrame, a row per trial in that order (the trial
-    index varying fastest): model, object, controller, protocol, seed,
+    ("palm-up", "pick") × seed (an int or several) × trial index
+    (``range(trials)`` for an int), and returns a pandas DataFrame, a row
+    per trial in that order (the trial index varying fastest): model, object, controller, protocol, seed,
     trial, held, displacement (m), rotation_deg, max_penetration (m),
     failed_push (the first push lost, ``lift``/``hold`` under pick,
     ``error`` for a trial that could not run), stiffness and damping (the
     PD gains used) and error (why a trial could not run — a start
     overlapping the hand, a simulation that blew up, no plan — else "").
     The other settings are ``dexhand.grasp``'s. Trials of one model,
-    object, controller and protocol run in chunks of up to ``chunk_size``,
+    object, controller, protocol and seed run in chunks of up to ``chunk_size``,
     each planned once; ``scheduler`` as for :func:`run` (the results do not
     depend on it). Bad settings (an unknown object or controller, a
     negative dt) raise dexhand's error. Written to ``parquet`` when given."""
@@ -349,19 +349,21 @@ def grasps(
     model_list = [models] if isinstance(models, (str, os.PathLike)) else list(models)
     model_list = [os.fspath(m) for m in model_list]
     indices = list(range(trials)) if isinstance(trials, int) else [int(t) for t in trials]
+    seeds = [seed] if isinstance(seed, int) else [int(s) for s in seed]
     settings: Dict[str, Any] = dict(plan=plan, kp=kp, kd=kd, dt=dt, target_force=target_force,
-                                    close_duration=close_duration, push_duration=push_duration,
-                                    seed=seed)
+                                    close_duration=close_duration, push_duration=push_duration)
     chunks = [
-        (model, object, controller, protocol, indices[i : i + chunk_size], settings)
+        (model, object, controller, protocol, indices[i : i + chunk_size], {**settings, "seed": s})
         for model in model_list
         for object in objects
         for controller in controllers
         for protocol in protocols
+        for s in seeds
         for i in range(0, len(indices), chunk_size)
     ]
-    _check_grasp_settings(model_list, list(objects), list(controllers), list(protocols),
-                          settings)
+    for s in seeds:
+        _check_grasp_settings(model_list, list(objects), list(controllers), list(protocols),
+                              {**settings, "seed": s})
     if scheduler is None:
         rows = [row for chunk in chunks for row in _grasp_chunk(*chunk)]
     else:

@@ -243,6 +243,11 @@ fn check_config(model: &Model, settings: &Settings) -> Result<(), SimError> {
     .map(|_| ())
 }
 
+/// A seed argument (≥ 0).
+fn seed_value(seed: i64) -> PyResult<u64> {
+    u64::try_from(seed).map_err(|_| error(Kind::Input, format!("seed must be ≥ 0, got {seed}")))
+}
+
 /// A trial index argument (≥ 0).
 fn trial_index(trial: i64) -> PyResult<usize> {
     usize::try_from(trial)
@@ -450,7 +455,7 @@ pub fn grasp<'py>(
     push_duration: f64,
     record_every: i64,
     trial: Option<i64>,
-    seed: u64,
+    seed: i64,
     strict_meshes: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let settings = settings(
@@ -466,6 +471,7 @@ pub fn grasp<'py>(
         record_every,
     )?;
     let trial = trial.map(trial_index).transpose()?;
+    let seed = seed_value(seed)?;
     let model = hand(model)?;
     let object = self::object(py, object, strict_meshes)?;
     check(&model, &settings)?;
@@ -506,7 +512,7 @@ pub fn _grasp_trials<'py>(
     target_force: f64,
     close_duration: Option<f64>,
     push_duration: f64,
-    seed: u64,
+    seed: i64,
     strict_meshes: bool,
 ) -> PyResult<Bound<'py, PyList>> {
     let mut settings = settings(
@@ -523,6 +529,7 @@ pub fn _grasp_trials<'py>(
     )?;
     // Only the outcome's summary is kept: no sample but the last.
     settings.config.record_every = usize::MAX;
+    let seed = seed_value(seed)?;
     let trials: Vec<usize> = trials
         .into_iter()
         .map(trial_index)
@@ -594,13 +601,14 @@ pub fn grasp_plan<'py>(
     model: &Bound<'py, PyAny>,
     object: &str,
     n: i64,
-    seed: u64,
+    seed: i64,
     strict_meshes: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let count = usize::try_from(n)
         .ok()
         .filter(|&n| n >= 1)
         .ok_or_else(|| error(Kind::Input, format!("n must be ≥ 1, got {n}")))?;
+    let seed = seed_value(seed)?;
     let model = hand(model)?;
     let object = self::object(py, object, strict_meshes)?;
     let options = PlanOptions {

@@ -138,6 +138,11 @@ def test_a_two_process_sweep_gives_the_rows_of_the_direct_calls():
         assert row.max_penetration == direct["max_penetration"]
     # The jitter moves the start: the two trials of an object differ.
     assert frame.displacement.iloc[0] != frame.displacement.iloc[1]
+    # Several seeds: seed 7's trial 1 is the row above, seed 8's another.
+    seeds = sweep.grasps(MODEL, objects[:1], trials=[1], seed=[7, 8], push_duration=PUSH)
+    assert list(seeds.seed) == [7, 8] and list(seeds.trial) == [1, 1]
+    assert seeds.displacement.iloc[0] == frame.displacement.iloc[1]
+    assert seeds.displacement.iloc[1] != seeds.displacement.iloc[0]
     # The trials of `dexhand grasp-bench` with that seed.
     assert_bench_rows(frame, run_cli("grasp-bench", MODEL, "--objects", ",".join(objects),
                                      "--trials", "2", "--seed", "7", "--duration", str(PUSH),
@@ -188,7 +193,8 @@ def test_the_gil_is_released_while_a_trial_runs():
     (dict(kd=-1.0), dexhand.InputError, "kd: .*damping"),
     (dict(push_duration=float("nan")), dexhand.InputError, "push_duration"),
     (dict(record_every=0), dexhand.InputError, "record_every"),
-    (dict(trial=-1), dexhand.InputError, "trial"),
+    (dict(trial=-1), dexhand.InputError, "trial must be ≥ 0"),
+    (dict(seed=-1), dexhand.InputError, "seed must be ≥ 0"),
     (dict(model="no_such_hand"), dexhand.UnknownNameError, "no_such_hand"),
     (dict(model=3.5), dexhand.DtypeError, "model must be"),
 ])
