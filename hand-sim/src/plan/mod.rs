@@ -327,6 +327,12 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
     let mut q = hand.open.clone();
     let mut closed = Vec::new();
     let mut candidates = 0;
+    let closing = Closing {
+        model,
+        hand: &hand,
+        shapes: &shapes,
+        options,
+    };
     // With a table, the sphere is drawn twice as densely and the approaches
     // from below it (the palm under the object) are left out.
     let (sphere, up) = match &options.support {
@@ -349,18 +355,7 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
                     };
                     q.copy_from_slice(&hand.open);
                     let start = Start { preshape: k, palm };
-                    if let Some(c) = close_candidate(
-                        model,
-                        &mut scene,
-                        &mut closer,
-                        &hand,
-                        &shapes,
-                        start,
-                        options,
-                        &mut q,
-                    )? {
-                        closed.push(c);
-                    }
+                    closing.close(&mut scene, &mut closer, start, &mut q, &mut closed)?;
                 }
             }
         }
@@ -396,18 +391,7 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
                         continue;
                     }
                     let start = Start { preshape: k, palm };
-                    if let Some(c) = close_candidate(
-                        model,
-                        &mut scene,
-                        &mut closer,
-                        &hand,
-                        &shapes,
-                        start,
-                        options,
-                        &mut q,
-                    )? {
-                        closed.push(c);
-                    }
+                    closing.close(&mut scene, &mut closer, start, &mut q, &mut closed)?;
                 }
             }
         }
@@ -520,58 +504,61 @@ struct Start {
     palm: Isometry3<f64>,
 }
 
-/// Closes the pre-shape's fingers of `start` from `q` (in: the posture
-/// the scene holds, clear of the object; out: closed) and collects its
-/// contacts; `None` when the hand reaches below the table, overlaps the
-/// object or touches it at fewer than three places.
-#[allow(clippy::too_many_arguments)]
-fn close_candidate(
-    model: &Model,
-    scene: &mut PlanScene,
-    closer: &mut Closer,
-    hand: &HandFrame,
-    shapes: &[candidates::Preshape],
-    start: Start,
-    options: &PlanOptions,
-    q: &mut [f64],
-) -> Result<Option<Closed>> {
-    let palm = start.palm;
-    let clears = |scene: &PlanScene, pre_grasp: bool| {
-        options
-            .support
-            .is_none_or(|s| s.clears(scene, &palm, &hand.normal, pre_grasp))
-    };
-    if !clears(scene, true) {
-        return Ok(None);
+/// What closing a candidate needs besides the scene: the hand, its
+/// pre-shapes and the planner's options.
+struct Closing<'a> {
+    model: &'a Model,
+    hand: &'a HandFrame,
+    shapes: &'a [candidates::Preshape],
+    options: &'a PlanOptions,
+}
+
+impl Closing<'_> {
+    /// Closes the pre-shape's fingers of `start` from `q` (in: the posture
+    /// the scene holds, clear of the object; out: closed) and pushes the
+    /// candidate with its contacts onto `closed`, unless the hand reaches
+    /// below the table, overlaps the object or touches it at fewer than
+    /// three places.
+    fn close(
+        &self,
+        scene: &mut PlanScene,
+        closer: &mut Closer,
+        start: Start,
+        q: &mut [f64],
+        closed: &mut Vec<Closed>,
+    ) -> Result<()> {
+        let (hand, options, palm) = (self.hand, self.options, start.palm);
+        let clears = |scene: &PlanScene, pre_grasp: bool| {
+            options
+                .support
+                .is_none_or(|s| s.clears(scene, &palm, &hand.normal, pre_grasp))
+        };
+        if !clears(scene, true) {
+            return Ok(());
+        }
+        let open = q.to_vec();
+        let touch = 0.5 * options.contact_distance;
+        let fingers = &self.shapes[start.preshape].fingers;
+        closer.close(self.model, scene, hand, fingers, touch, q)?;
+        scene.update_all(closer.data());
+        if !clears(scene, false) {
+            return Ok(());
+        }
+        let Some(contacts) = collect_contacts(self.model, scene, &palm, options) else {
+            return Ok(());
+        };
+        if contacts.len() >= 3 {
+            closed.push(Closed {
+                preshape: start.preshape,
+                balance: balance(contacts.iter().map(|c| c.normal)),
+                palm,
+                open,
+                q: q.to_vec(),
+                contacts,
+            });
+        }
+        Ok(())
     }
-    let open = q.to_vec();
-    let touch = 0.5 * options.contact_distance;
-    closer.close(
-        model,
-        scene,
-        hand,
-        &shapes[start.preshape].fingers,
-        touch,
-        q,
-    )?;
-    scene.update_all(closer.data());
-    if !clears(scene, false) {
-        return Ok(None);
-    }
-    let Some(contacts) = collect_contacts(model, scene, &palm, options) else {
-        return Ok(None);
-    };
-    if contacts.len() < 3 {
-        return Ok(None);
-    }
-    Ok(Some(Closed {
-        preshape: start.preshape,
-        balance: balance(contacts.iter().map(|c| c.normal)),
-        palm,
-        open,
-        q: q.to_vec(),
-        contacts,
-    }))
 }
 
 /// The object's box and principal axes across `up` (both ways, within
