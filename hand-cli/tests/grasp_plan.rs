@@ -184,7 +184,10 @@ fn the_pick_protocol_lifts_the_ball_off_the_table() {
         "--protocol",
         "pick",
     ]);
-    assert!(summary.contains("resists its weight at s = "), "{summary}");
+    assert!(
+        summary.contains("resists its weight and the pushes at s ≥ "),
+        "{summary}"
+    );
     assert!(summary.contains(": held"), "{summary}");
     // A flat card on the table: the seed hand finds no pick.
     fails(

@@ -188,7 +188,7 @@ pub fn run(args: &GraspArgs, out: &mut dyn Write) -> CliResult<()> {
 fn write_plan(out: &mut dyn Write, plan: &GraspPlan) -> CliResult<()> {
     let load = plan
         .load_resistance
-        .map(|s| format!(", resists its weight at s = {s:.4} per N of grip"))
+        .map(|s| format!(", resists its weight and the pushes at s ≥ {s:.4} N per N of grip"))
         .unwrap_or_default();
     writeln!(
         out,
