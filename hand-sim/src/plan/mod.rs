@@ -20,6 +20,13 @@
 //! a palm) is [`SimError::NoGrasp`] with the best ε seen. Sampling is
 //! deterministic for a given [`PlanOptions::seed`].
 //!
+//! With a table under the object ([`PlanOptions::support`]), the hand
+//! keeps above it (open at the pre-grasp and at the planned pose, and
+//! closed; closing fingers stop at it), approaches from below it are left
+//! out, and fingertip pinches across the object from above join the
+//! candidates (`pinch`); with [`PlanOptions::loads`] the plans are ranked
+//! by the least of the protocol's loads they resist ([`ProtocolLoads`]).
+//!
 //! [`GraspPlan::placement`] turns a plan into the grasp protocol's
 //! [`crate::grasp::GraspPlacement`].
 //!
@@ -36,16 +43,19 @@
 mod candidates;
 mod closing;
 mod hand_frame;
+mod loads;
+mod pinch;
 mod placement;
 mod scene;
 mod score;
 
 pub use candidates::GraspKind;
+pub use loads::{ProtocolLoads, WorldFrame};
 pub use placement::{planned_placement, DEFAULT_SQUEEZE, START_OPENING};
 
 use hand_control::grasp::GraspQualityOptions;
 use hand_kinematics::{forward_kinematics, Data, Model};
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
 use crate::error::{Result, SimError};
 use crate::grasp::kinematics;
@@ -59,6 +69,9 @@ use score::{balance, contact_quality, quality_options};
 /// Penetration (m) of a hand shape into the object that a plan tolerates
 /// (parry's contact depth of shapes that touch).
 pub const PENETRATION_TOLERANCE: f64 = 1e-5;
+/// How far (m) within its clearance of the table a planned hand may
+/// reach: the closing fingers stop within the touch distance of it.
+const TABLE_TOLERANCE: f64 = 1e-5;
 /// Step (m) by which the palm backs off along the approach while the open
 /// hand overlaps the object.
 const RAISE_STEP: f64 = 0.003;
@@ -72,7 +85,9 @@ const APPROACH_STEPS: usize = 4;
 pub struct PlanOptions {
     /// Plans returned, best first (K ≥ 1).
     pub count: usize,
-    /// Approach directions drawn on the sphere besides the object's axes.
+    /// Approach directions drawn on the sphere besides the object's axes
+    /// (with a [`PlanOptions::support`], twice as many drawn, those from
+    /// below the table left out).
     pub sphere_directions: usize,
     /// Palm rolls about each approach direction (≥ 1).
     pub rolls: usize,
@@ -86,11 +101,58 @@ pub struct PlanOptions {
     pub contact_distance: f64,
     /// Seed of the sampled approach directions.
     pub seed: u64,
+    /// The table the object rests on, if any: candidates whose hand
+    /// reaches below it are left out.
+    pub support: Option<SupportPlane>,
+    /// The protocol's loads on the object (forces through its centre of
+    /// mass), if any: force-closure plans are then ranked by the least
+    /// load they resist ([`GraspPlan::load_resistance`]) instead of by ε.
+    pub loads: Option<ProtocolLoads>,
+}
+
+/// A table under the object (object frame) that a planned hand keeps
+/// above: every hand shape, open at the planned palm pose, open at the
+/// pre-grasp `approach` back along the approach direction, and closed,
+/// lies at least `clearance` above the plane {x : up · x = height}.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SupportPlane {
+    /// The plane's unit normal, out of the table (object frame).
+    pub up: Vector3<f64>,
+    /// The plane's offset along `up` (m, object frame).
+    pub height: f64,
+    /// Least height (m) of the hand above the plane (≥ 0).
+    pub clearance: f64,
+    /// Distance (m, ≥ 0) of the pre-grasp from the planned palm pose, back
+    /// along the approach (the palm normal).
+    pub approach: f64,
+}
+
+impl SupportPlane {
+    /// Whether the hand shapes of `scene` (palm frame, at their last
+    /// update) lie at least the clearance above the plane with the palm at
+    /// `palm` (object frame), and also after backing off the approach
+    /// distance along −`normal` (palm frame) when `with_pre_grasp`.
+    fn clears(
+        &self,
+        scene: &PlanScene,
+        palm: &Isometry3<f64>,
+        normal: &Vector3<f64>,
+        with_pre_grasp: bool,
+    ) -> bool {
+        let lowest = scene.hand_lowest(&(palm.rotation.inverse() * self.up))
+            + self.up.dot(&palm.translation.vector);
+        let backed_off = if with_pre_grasp {
+            -self.approach * self.up.dot(&(palm.rotation * normal))
+        } else {
+            0.0
+        };
+        lowest + backed_off.min(0.0) >= self.height + self.clearance - TABLE_TOLERANCE
+    }
 }
 
 impl Default for PlanOptions {
     /// K = 5; 14 sphere directions, 4 rolls; 40 scored; 8 edges; 1 mm
-    /// contact distance; seed 0.
+    /// contact distance; seed 0; no table, no load.
     fn default() -> Self {
         Self {
             count: 5,
@@ -100,6 +162,8 @@ impl Default for PlanOptions {
             edges: 8,
             contact_distance: 1e-3,
             seed: 0,
+            support: None,
+            loads: None,
         }
     }
 }
@@ -125,6 +189,48 @@ impl PlanOptions {
                 "contact distance",
                 format!("{} m is not a finite distance > 0", self.contact_distance),
             ));
+        }
+        if let Some(plane) = &self.support {
+            let unit =
+                plane.up.iter().all(|v| v.is_finite()) && (plane.up.norm() - 1.0).abs() < 1e-9;
+            if !unit {
+                return Err(bad(
+                    "support normal",
+                    format!("{:?} is not a unit vector", plane.up),
+                ));
+            }
+            for (what, value) in [
+                ("support height", plane.height),
+                ("support clearance", plane.clearance),
+                ("approach distance", plane.approach),
+            ] {
+                let least = if what == "support height" {
+                    f64::NEG_INFINITY
+                } else {
+                    0.0
+                };
+                if !(value.is_finite() && value >= least) {
+                    return Err(bad(
+                        what,
+                        format!("{value} m is not finite or below {least}"),
+                    ));
+                }
+            }
+        }
+        if let Some(loads) = &self.loads {
+            let weight = loads.weight;
+            if !(weight.iter().all(|v| v.is_finite()) && weight.norm() > 0.0) {
+                return Err(bad(
+                    "load weight",
+                    format!("{weight:?} is not a finite, non-zero force"),
+                ));
+            }
+            if !(loads.push.is_finite() && loads.push >= 0.0) {
+                return Err(bad(
+                    "load push",
+                    format!("{} N is not a finite force ≥ 0", loads.push),
+                ));
+            }
         }
         Ok(())
     }
@@ -166,6 +272,10 @@ pub struct GraspPlan {
     pub force_closure: bool,
     /// Their Ferrari–Canny ε (0 unless force closure).
     pub epsilon: f64,
+    /// Under [`PlanOptions::loads`]: the least over the loads of the load
+    /// s ≥ ε the contacts resist along it per unit of total normal force
+    /// (hand-control's `grasp_quality_under_loads`).
+    pub load_resistance: Option<f64>,
     /// The wrench-space options ε was computed with (μ of the object, the
     /// edges, the torque scale λ).
     pub quality_options: GraspQualityOptions,
@@ -195,6 +305,8 @@ pub struct GraspPlans {
 struct Closed {
     preshape: usize,
     palm: Isometry3<f64>,
+    /// The posture it closed from, clear of the object.
+    open: Vec<f64>,
     q: Vec<f64>,
     contacts: Vec<PlannedContact>,
     balance: f64,
@@ -205,6 +317,7 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
     options.check()?;
     let hand = HandFrame::new(model, object)?;
     let mut scene = PlanScene::new(model, object)?;
+    scene.set_support(options.support);
     let mut closer = Closer::new(model, &scene);
     let mut open_data = Data::new(model);
     forward_kinematics(model, &mut open_data, &hand.open).map_err(|e| kinematics(model, e))?;
@@ -214,7 +327,22 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
     let mut q = hand.open.clone();
     let mut closed = Vec::new();
     let mut candidates = 0;
-    for a in approach_directions(object, options.sphere_directions, options.seed) {
+    let closing = Closing {
+        model,
+        hand: &hand,
+        shapes: &shapes,
+        options,
+    };
+    // With a table, the sphere is drawn twice as densely and the approaches
+    // from below it (the palm under the object) are left out.
+    let (sphere, up) = match &options.support {
+        Some(plane) => (2 * options.sphere_directions, Some(plane.up)),
+        None => (options.sphere_directions, None),
+    };
+    let directions = approach_directions(object, sphere, options.seed)
+        .into_iter()
+        .filter(|a| up.is_none_or(|up| a.dot(&up) <= 1e-9));
+    for a in directions {
         let below = scene.object_support(&-a, &centre);
         for u in distal_directions(object, &a, options.rolls) {
             for (k, shape) in shapes.iter().enumerate() {
@@ -226,21 +354,44 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
                         continue;
                     };
                     q.copy_from_slice(&hand.open);
-                    closer.close(model, &mut scene, &hand, &shape.fingers, touch, &mut q)?;
-                    scene.update_all(closer.data());
-                    let Some(contacts) = collect_contacts(model, &scene, &palm, options) else {
-                        continue;
-                    };
-                    if contacts.len() < 3 {
+                    let start = Start { preshape: k, palm };
+                    closing.close(&mut scene, &mut closer, start, &mut q, &mut closed)?;
+                }
+            }
+        }
+    }
+    // With a table, fingertip pinches across the object from above too.
+    if let Some(up) = up {
+        let mut pinch_data = Data::new(model);
+        for axis in pinch_axes(object, &up) {
+            let width =
+                scene.object_support(&axis, &centre) + scene.object_support(&-axis, &centre);
+            for (k, shape) in shapes.iter().enumerate() {
+                if shape.kind != GraspKind::Precision {
+                    continue;
+                }
+                for clearance in pinch::PINCH_CLEARANCES {
+                    candidates += 1;
+                    let found = pinch::pinch(
+                        model,
+                        &hand,
+                        shape,
+                        &mut pinch_data,
+                        &axis,
+                        width + 2.0 * clearance,
+                        &centre,
+                        &up,
+                        &mut q,
+                    )?;
+                    let Some(palm) = found else { continue };
+                    scene.place_object(&palm.inverse());
+                    scene.update_all(&pinch_data);
+                    let clear = (0..scene.links.len()).all(|l| scene.distance(l) > 0.0);
+                    if !clear {
                         continue;
                     }
-                    closed.push(Closed {
-                        preshape: k,
-                        balance: balance(contacts.iter().map(|c| c.normal)),
-                        palm,
-                        q: q.clone(),
-                        contacts,
-                    });
+                    let start = Start { preshape: k, palm };
+                    closing.close(&mut scene, &mut closer, start, &mut q, &mut closed)?;
                 }
             }
         }
@@ -249,6 +400,10 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
     closed.sort_by(|a, b| b.balance.total_cmp(&a.balance));
     closed.truncate(options.scored);
     let quality = quality_options(object, options.edges);
+    // The palm's world rotation under the palm-up protocol.
+    let palm_up = options.loads.map_or_else(UnitQuaternion::identity, |l| {
+        hand.placement.palm_pose(&l.weight).rotation
+    });
     let reference = object.mass_properties().center_of_mass;
     let mut scored = Vec::with_capacity(closed.len());
     let mut unscorable = 0;
@@ -257,6 +412,10 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
             candidate.contacts.iter().map(|c| (c.point, c.normal)),
             &reference,
             &quality,
+            options
+                .loads
+                .map(|l| l.in_object_frame(&candidate.palm, &palm_up))
+                .as_deref(),
         )?;
         match result {
             Some(result) => scored.push((candidate, result)),
@@ -264,11 +423,15 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
         }
     }
     let scored_count = scored.len();
-    let best_epsilon = scored.iter().map(|(_, r)| r.epsilon).fold(0.0, f64::max);
-    scored.sort_by(|(_, a), (_, b)| b.epsilon.total_cmp(&a.epsilon));
+    let best_epsilon = scored
+        .iter()
+        .map(|(_, (r, _))| r.epsilon)
+        .fold(0.0, f64::max);
+    let rank = |(r, s): &(hand_control::grasp::GraspQuality, Option<f64>)| s.unwrap_or(r.epsilon);
+    scored.sort_by(|(_, a), (_, b)| rank(b).total_cmp(&rank(a)));
     let mut plans: Vec<GraspPlan> = Vec::new();
     let mut chosen: Vec<(usize, Isometry3<f64>)> = Vec::new();
-    for (candidate, result) in scored {
+    for (candidate, (result, resistance)) in scored {
         if plans.len() == options.count || !result.force_closure {
             break;
         }
@@ -301,7 +464,7 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
                 .map(|&f| model.fingers()[f].name.clone())
                 .collect(),
             palm_pose: candidate.palm,
-            open: hand.open.clone(),
+            open: candidate.open,
             q: candidate.q,
             contacts: candidate.contacts,
             fingers_in_contact: touching
@@ -310,6 +473,7 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
                 .collect(),
             force_closure: result.force_closure,
             epsilon: result.epsilon,
+            load_resistance: resistance,
             quality_options: quality,
             reference_point: reference,
         });
@@ -330,6 +494,80 @@ pub fn plan_grasps(model: &Model, object: &SimObject, options: &PlanOptions) -> 
         scored: scored_count,
         unscorable,
     })
+}
+
+/// A candidate's pre-shape and palm pose (object frame), its hand at the
+/// posture it closes from placed in the scene.
+#[derive(Clone, Copy)]
+struct Start {
+    preshape: usize,
+    palm: Isometry3<f64>,
+}
+
+/// What closing a candidate needs besides the scene: the hand, its
+/// pre-shapes and the planner's options.
+struct Closing<'a> {
+    model: &'a Model,
+    hand: &'a HandFrame,
+    shapes: &'a [candidates::Preshape],
+    options: &'a PlanOptions,
+}
+
+impl Closing<'_> {
+    /// Closes the pre-shape's fingers of `start` from `q` (in: the posture
+    /// the scene holds, clear of the object; out: closed) and pushes the
+    /// candidate with its contacts onto `closed`, unless the hand reaches
+    /// below the table, overlaps the object or touches it at fewer than
+    /// three places.
+    fn close(
+        &self,
+        scene: &mut PlanScene,
+        closer: &mut Closer,
+        start: Start,
+        q: &mut [f64],
+        closed: &mut Vec<Closed>,
+    ) -> Result<()> {
+        let (hand, options, palm) = (self.hand, self.options, start.palm);
+        let clears = |scene: &PlanScene, pre_grasp: bool| {
+            options
+                .support
+                .is_none_or(|s| s.clears(scene, &palm, &hand.normal, pre_grasp))
+        };
+        if !clears(scene, true) {
+            return Ok(());
+        }
+        let open = q.to_vec();
+        let touch = 0.5 * options.contact_distance;
+        let fingers = &self.shapes[start.preshape].fingers;
+        closer.close(self.model, scene, hand, fingers, touch, q)?;
+        scene.update_all(closer.data());
+        if !clears(scene, false) {
+            return Ok(());
+        }
+        let Some(contacts) = collect_contacts(self.model, scene, &palm, options) else {
+            return Ok(());
+        };
+        if contacts.len() >= 3 {
+            closed.push(Closed {
+                preshape: start.preshape,
+                balance: balance(contacts.iter().map(|c| c.normal)),
+                palm,
+                open,
+                q: q.to_vec(),
+                contacts,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The object's box and principal axes across `up` (both ways, within
+/// 6° of horizontal): the axes a pinch from above can span.
+fn pinch_axes(object: &SimObject, up: &Vector3<f64>) -> Vec<Vector3<f64>> {
+    approach_directions(object, 0, 0)
+        .into_iter()
+        .filter(|a| a.dot(up).abs() < 0.1)
+        .collect()
 }
 
 /// The palm pose of a candidate (approach `a`, distal direction `u`, the

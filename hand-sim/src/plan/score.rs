@@ -5,9 +5,11 @@
 //! box, so that ε compares across the candidates of one object; and the
 //! cheaper balance used to pick which candidates get a wrench hull.
 
-use hand_control::grasp::{grasp_quality, Contact, GraspQuality, GraspQualityOptions};
+use hand_control::grasp::{
+    grasp_quality, grasp_quality_under_loads, Contact, GraspQuality, GraspQualityOptions,
+};
 use hand_control::ControlError;
-use nalgebra::Vector3;
+use nalgebra::{Vector3, Vector6};
 
 use crate::error::{Result, SimError};
 use crate::object::SimObject;
@@ -27,15 +29,30 @@ pub(crate) fn quality_options(object: &SimObject, edges: usize) -> GraspQualityO
 /// when hand-control's 6-D quickhull cannot be built on their wrenches
 /// (`ControlError::Infeasible`: highly symmetric contact sets, such as
 /// rows of collinear contacts with one normal on a box's edges).
+/// With `loads` (forces through `reference`, object frame), also the least
+/// load the contacts resist along them (hand-control's
+/// `grasp_quality_under_loads`).
 pub(crate) fn contact_quality(
     points: impl Iterator<Item = (Vector3<f64>, Vector3<f64>)>,
     reference: &Vector3<f64>,
     options: &GraspQualityOptions,
-) -> Result<Option<GraspQuality>> {
+    loads: Option<&[Vector3<f64>]>,
+) -> Result<Option<(GraspQuality, Option<f64>)>> {
     let contacts: Vec<Contact> = points
         .map(|(p, n)| Contact::point(p - reference, n))
         .collect();
-    match grasp_quality(&contacts, options) {
+    let result = match loads {
+        None => grasp_quality(&contacts, options).map(|q| (q, None)),
+        Some(forces) => {
+            let wrenches: Vec<Vector6<f64>> = forces
+                .iter()
+                .map(|f| Vector6::new(f.x, f.y, f.z, 0.0, 0.0, 0.0))
+                .collect();
+            grasp_quality_under_loads(&contacts, options, &wrenches)
+                .map(|(q, s)| (q, Some(s.into_iter().fold(f64::INFINITY, f64::min))))
+        }
+    };
+    match result {
         Ok(quality) => Ok(Some(quality)),
         Err(ControlError::Infeasible(_)) => Ok(None),
         Err(e) => Err(SimError::InvalidGrasp {
