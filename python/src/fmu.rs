@@ -144,7 +144,10 @@ pub fn build_fmu<'py>(
     for warning in derived.iter().flat_map(|d| &d.warnings) {
         user_warning(py, warning.clone())?;
     }
-    for (given, field) in [(step, &mut settings.step), (stop_time, &mut settings.stop_time)] {
+    for (given, field) in [
+        (step, &mut settings.step),
+        (stop_time, &mut settings.stop_time),
+    ] {
         if let Some(value) = given {
             *field = value;
         }
