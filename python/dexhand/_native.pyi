@@ -175,6 +175,7 @@ def build_fmu(
     kd: Optional[float] = None,
     stop_time: Optional[float] = None,
     library: Union[str, os.PathLike[str], None] = None,
+    allow_unstable_step: bool = False,
 ) -> dict[str, Any]: ...
 def simulate(
     model: Model,
@@ -183,8 +184,8 @@ def simulate(
     q0: Optional[_Array] = None,
     target: Optional[_Array] = None,
     controller: str = "pd",
-    kp: float = 0.05,
-    kd: float = 1e-3,
+    kp: Optional[float] = None,
+    kd: Optional[float] = None,
     ki: float = 0.0,
     omega: float = 20.0,
     gravity_compensation: bool = False,

@@ -1,8 +1,12 @@
 //! `dexhand.simulate`: the Rust `Simulator` of hand-dynamics under a
 //! hand-control law tracking a target posture, as `dexhand simulate` runs it.
 
-use hand_control::{ComputedTorque, ControlError, Controller, Pid, PidConfig, Reference, State};
+use hand_control::{
+    model_pd_gains, ComputedTorque, ControlError, Controller, GainDesign, Pid, PidConfig,
+    Reference, State, DEFAULT_DAMPING_RATIO,
+};
 use hand_dynamics::{DynamicsData, IntegratorKind, Simulator};
+use hand_kinematics::Model;
 use numpy::PyArrayDyn;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -36,6 +40,30 @@ pub(crate) fn integrator(name: &str) -> PyResult<IntegratorKind> {
     }
 }
 
+/// The PD gains per coordinate: `kp` / `kd` on every coordinate where
+/// given, else `hand_control::model_pd_gains` at ω_n = `omega`, ζ = 1 (as
+/// `dexhand simulate` derives them).
+fn pd_gains(
+    model: &Model,
+    kp: Option<f64>,
+    kd: Option<f64>,
+    omega: f64,
+) -> PyResult<(Vec<f64>, Vec<f64>)> {
+    let n = model.nq();
+    if let (Some(kp), Some(kd)) = (kp, kd) {
+        return Ok((vec![kp; n], vec![kd; n]));
+    }
+    let design = GainDesign {
+        omega,
+        zeta: DEFAULT_DAMPING_RATIO,
+    };
+    let derived = model_pd_gains(model, design).map_err(from_control)?;
+    Ok((
+        kp.map_or(derived.kp, |k| vec![k; n]),
+        kd.map_or(derived.kd, |k| vec![k; n]),
+    ))
+}
+
 /// (T, nq) rows as one array.
 fn rows<'py>(
     py: Python<'py>,
@@ -51,13 +79,15 @@ fn rows<'py>(
 /// the PD gains, (M + h D + h² K) Δq̇ = h (τ + τ_p − C q̇ − G − h K q̇)),
 /// "rk4" or "euler" (semi-implicit), at `dt` as given. With `target` (shape
 /// (nq,)) the `controller` tracks it: "pd" τ = K_p (q* − q) − K_d q̇ (+ G
-/// with `gravity_compensation`), "pid" the same plus K_i ∫(q* − q), or
+/// with `gravity_compensation`; K_p, K_d `kp`, `kd` on every coordinate,
+/// else per coordinate from the model at ω_n = `omega`, as `dexhand
+/// simulate`), "pid" the same plus K_i ∫(q* − q), or
 /// "computed_torque" τ = M (ω² e − 2ω q̇) + C q̇ + G; without a target the
 /// hand moves under gravity and its passive torques (plus G(q) with
 /// `gravity_compensation`). Returns a dict of time (T,), q, qd, tau (T, nq),
 /// kinetic and potential (T,) with T = round(duration / dt) + 1 samples.
 #[pyfunction]
-#[pyo3(signature = (model, duration, dt=1e-3, q0=None, target=None, controller="pd", kp=0.05, kd=1e-3, ki=0.0, omega=20.0, gravity_compensation=false, integrator="implicit"))]
+#[pyo3(signature = (model, duration, dt=1e-3, q0=None, target=None, controller="pd", kp=None, kd=None, ki=0.0, omega=20.0, gravity_compensation=false, integrator="implicit"))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
     py: Python<'py>,
@@ -67,8 +97,8 @@ pub fn simulate<'py>(
     q0: Option<&Bound<'py, PyAny>>,
     target: Option<&Bound<'py, PyAny>>,
     controller: &str,
-    kp: f64,
-    kd: f64,
+    kp: Option<f64>,
+    kd: Option<f64>,
     ki: f64,
     omega: f64,
     gravity_compensation: bool,
@@ -85,13 +115,16 @@ pub fn simulate<'py>(
     let (mut law, reference, feedback): (
         Option<Box<dyn Controller + Send>>,
         Reference,
-        (f64, f64),
+        (Vec<f64>, Vec<f64>),
     ) = match &target {
         Some(target) => {
             let reference = Reference::hold(model, &target.values()).map_err(from_control)?;
             match controller {
                 "pd" | "pid" => {
-                    let mut config = PidConfig::uniform(model, kp, 0.0, kd);
+                    let (kp, kd) = pd_gains(model, kp, kd, omega)?;
+                    let mut config = PidConfig::uniform(model, 0.0, 0.0, 0.0);
+                    config.kp.copy_from_slice(&kp);
+                    config.kd.copy_from_slice(&kd);
                     config.gravity_compensation = gravity_compensation;
                     if controller == "pid" {
                         config.ki.fill(ki);
@@ -100,9 +133,12 @@ pub fn simulate<'py>(
                     (Some(Box::new(pid)), reference, (kp, kd))
                 }
                 "computed_torque" => {
-                    let law =
+                    let mut law =
                         ComputedTorque::critically_damped(model, omega).map_err(from_control)?;
-                    (Some(Box::new(law)), reference, (0.0, 0.0))
+                    if kind == IntegratorKind::ImplicitVelocity {
+                        law.set_implicit_damping_step(dt).map_err(from_control)?;
+                    }
+                    (Some(Box::new(law)), reference, (vec![0.0; n], vec![0.0; n]))
                 }
                 other => {
                     return Err(error(
@@ -114,9 +150,13 @@ pub fn simulate<'py>(
         }
         None if gravity_compensation => {
             let pid = Pid::pd_gravity(model, &vec![0.0; n], &vec![0.0; n]).map_err(from_control)?;
-            (Some(Box::new(pid)), Reference::new(model), (0.0, 0.0))
+            (
+                Some(Box::new(pid)),
+                Reference::new(model),
+                (vec![0.0; n], vec![0.0; n]),
+            )
         }
-        None => (None, Reference::new(model), (0.0, 0.0)),
+        None => (None, Reference::new(model), (vec![0.0; n], vec![0.0; n])),
     };
     let mut sim = Simulator::new(model.clone(), kind, dt).map_err(from_dynamics)?;
     if let Some(q0) = &q0 {
@@ -124,7 +164,7 @@ pub fn simulate<'py>(
             .map_err(from_dynamics)?;
     }
     if kind == IntegratorKind::ImplicitVelocity {
-        sim.set_linear_feedback(&vec![feedback.0; n], &vec![feedback.1; n])
+        sim.set_linear_feedback(&feedback.0, &feedback.1)
             .map_err(from_dynamics)?;
     }
     let mut law_data = DynamicsData::new(model);

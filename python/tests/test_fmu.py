@@ -74,9 +74,10 @@ def test_the_python_fmu_is_the_clis_byte_for_byte(spec, options, cli_options, tm
 
 def test_an_explicit_step_above_the_stable_step_is_split_with_a_warning(tmp_path):
     with pytest.warns(UserWarning, match="above the stable step"):
+        # Stiff gains (the model's own are soft enough for 5 ms).
         info = dexhand.fmu.build(dexhand.builtin("seed_finger"), tmp_path / "x.fmu",
                                  controller="pd", integrator="euler", step=5e-3,
-                                 library=library())
+                                 kp=1.0, kd=0.01, library=library())
     assert info["substeps"] >= 2
     assert info["step"] == pytest.approx(5e-3 / info["substeps"], rel=1e-15)
 
