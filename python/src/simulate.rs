@@ -40,6 +40,14 @@ pub(crate) fn integrator(name: &str) -> PyResult<IntegratorKind> {
     }
 }
 
+/// A law, its reference and the gains (K_p, K_d) the implicit scheme
+/// takes as its linear feedback.
+type LawAndFeedback = (
+    Option<Box<dyn Controller + Send>>,
+    Reference,
+    (Vec<f64>, Vec<f64>),
+);
+
 /// The PD gains per coordinate: `kp` / `kd` on every coordinate where
 /// given, else `hand_control::model_pd_gains` at ω_n = `omega`, ζ = 1 (as
 /// `dexhand simulate` derives them).
@@ -112,11 +120,7 @@ pub fn simulate<'py>(
     let target = target.map(|q| state(handle, q, "target")).transpose()?;
     // The law and its reference, and the gains the implicit scheme takes
     // as its linear feedback (those of a PD or PID tracking a target).
-    let (mut law, reference, feedback): (
-        Option<Box<dyn Controller + Send>>,
-        Reference,
-        (Vec<f64>, Vec<f64>),
-    ) = match &target {
+    let (mut law, reference, feedback): LawAndFeedback = match &target {
         Some(target) => {
             let reference = Reference::hold(model, &target.values()).map_err(from_control)?;
             match controller {
