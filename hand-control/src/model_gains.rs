@@ -93,6 +93,18 @@ pub struct ModelGains {
 }
 
 impl ModelGains {
+    /// These gains with k_p = `kp` and k_d = `kd` on every coordinate where
+    /// given (a caller's override of the derived ones).
+    pub fn with_uniform(mut self, kp: Option<f64>, kd: Option<f64>) -> Self {
+        if let Some(kp) = kp {
+            self.kp.fill(kp);
+        }
+        if let Some(kd) = kd {
+            self.kd.fill(kd);
+        }
+        self
+    }
+
     /// One line: the design and the ranges of k_p and k_d, e.g.
     /// `k_p = M_ii ω_n², k_d = 2 ζ ω_n M_ii − b_i (ω_n = 20 rad/s, ζ = 1):
     /// k_p 0.0312–0.81, k_d 0.0031–0.081`.

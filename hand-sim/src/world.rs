@@ -164,24 +164,25 @@ impl SimWorld {
     /// the kinematic body there over the step, at velocity
     /// (offset − offset_now) / dt, which its contacts carry.
     pub fn move_table(&mut self, offset: &Vector3<f64>) -> Result<()> {
+        let body = self.table_body(offset)?;
+        self.world.bodies[body].set_next_kinematic_translation(vector_to_parry(offset));
+        Ok(())
+    }
+
+    /// The table's body, for a move to the finite `offset`.
+    fn table_body(&self, offset: &Vector3<f64>) -> Result<RigidBodyHandle> {
         let Some((body, _)) = self.table else {
             return Err(invalid("table", "the world has no table to move".into()));
         };
         if !offset.iter().all(|v| v.is_finite()) {
             return Err(invalid("table offset", format!("{offset:?} is not finite")));
         }
-        self.world.bodies[body].set_next_kinematic_translation(vector_to_parry(offset));
-        Ok(())
+        Ok(body)
     }
 
     /// Puts the table at `offset` from its home now, at rest.
     pub fn place_table(&mut self, offset: &Vector3<f64>) -> Result<()> {
-        let Some((body, _)) = self.table else {
-            return Err(invalid("table", "the world has no table to place".into()));
-        };
-        if !offset.iter().all(|v| v.is_finite()) {
-            return Err(invalid("table offset", format!("{offset:?} is not finite")));
-        }
+        let body = self.table_body(offset)?;
         let body = &mut self.world.bodies[body];
         body.set_translation(vector_to_parry(offset), true);
         body.set_next_kinematic_translation(vector_to_parry(offset));

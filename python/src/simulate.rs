@@ -65,11 +65,10 @@ fn pd_gains(
         omega,
         zeta: DEFAULT_DAMPING_RATIO,
     };
-    let derived = model_pd_gains(model, design).map_err(from_control)?;
-    Ok((
-        kp.map_or(derived.kp, |k| vec![k; n]),
-        kd.map_or(derived.kd, |k| vec![k; n]),
-    ))
+    let derived = model_pd_gains(model, design)
+        .map_err(from_control)?
+        .with_uniform(kp, kd);
+    Ok((derived.kp, derived.kd))
 }
 
 /// (T, nq) rows as one array.

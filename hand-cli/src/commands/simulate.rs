@@ -436,7 +436,9 @@ fn pd_gains(
         omega: args.omega,
         zeta: DEFAULT_DAMPING_RATIO,
     };
-    let derived = model_pd_gains(model, design).map_err(|e| CliError::control("--omega", e))?;
+    let derived = model_pd_gains(model, design)
+        .map_err(|e| CliError::control("--omega", e))?
+        .with_uniform(args.kp, args.kd);
     if uses_pd {
         for warning in &derived.warnings {
             writeln!(out, "warning: {warning}")?;
@@ -447,10 +449,7 @@ fn pd_gains(
             derived.summary()
         )?;
     }
-    Ok((
-        args.kp.map_or(derived.kp, |k| vec![k; n]),
-        args.kd.map_or(derived.kd, |k| vec![k; n]),
-    ))
+    Ok((derived.kp, derived.kd))
 }
 
 /// The PD gains (K_p, K_d) the integrator may treat as its linear

@@ -163,16 +163,7 @@ pub struct GraspQuality {
 /// # Ok::<(), hand_control::ControlError>(())
 /// ```
 pub fn grasp_quality(contacts: &[Contact], options: &GraspQualityOptions) -> Result<GraspQuality> {
-    let primitives = primitive_wrenches(contacts, options)?;
-    let hull = wrench_hull(&primitives.wrenches)?;
-    Ok(GraspQuality {
-        force_closure: hull.force_closure,
-        epsilon: hull.epsilon,
-        volume: hull.volume,
-        rank: hull.rank,
-        wrench_count: primitives.wrenches.len(),
-        torque_scale: primitives.torque_scale,
-    })
+    Ok(grasp_quality_under_loads(contacts, options, &[])?.0)
 }
 
 /// Whether the grasp is force closure ([`grasp_quality`]`.force_closure`).

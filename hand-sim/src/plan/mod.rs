@@ -199,16 +199,11 @@ impl PlanOptions {
                     format!("{:?} is not a unit vector", plane.up),
                 ));
             }
-            for (what, value) in [
-                ("support height", plane.height),
-                ("support clearance", plane.clearance),
-                ("approach distance", plane.approach),
+            for (what, value, least) in [
+                ("support height", plane.height, f64::NEG_INFINITY),
+                ("support clearance", plane.clearance, 0.0),
+                ("approach distance", plane.approach, 0.0),
             ] {
-                let least = if what == "support height" {
-                    f64::NEG_INFINITY
-                } else {
-                    0.0
-                };
                 if !(value.is_finite() && value >= least) {
                     return Err(bad(
                         what,
