@@ -12,7 +12,7 @@ repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 target=${CARGO_TARGET_DIR:-$repo/target}
 py=$("$repo/scripts/fmu/venv.sh" "fmpy=fmpy==0.3.32" "matplotlib=matplotlib==3.11.2")
 
-(cd "$repo" && cargo build --release --quiet -p hand-cli -p hand-fmu)
+"$repo/scripts/release_binaries.sh"
 out=$target/fmu-examples
 mkdir -p "$out/fmi2" "$out/fmi3"
 for fmi in 2 3; do

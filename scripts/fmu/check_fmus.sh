@@ -26,7 +26,7 @@ checker=$repo/scripts/fmu/check_fmu.py
 
 py=$("$repo/scripts/fmu/venv.sh" "fmpy=fmpy==0.3.32")
 
-(cd "$repo" && cargo build -p hand-fmu -p hand-cli --release --quiet)
+"$repo/scripts/release_binaries.sh"
 bin=$target/release
 out=$target/fmu
 mkdir -p "$out"

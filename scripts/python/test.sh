@@ -31,7 +31,7 @@ echo "-- pip install ./python (maturin, release, abi3 wheel) into target/python-
 py=$("$repo/scripts/python/venv.sh")
 
 echo "-- the dexhand CLI (release) for the tests against \`dexhand eval\`"
-(cd "$repo" && cargo build --release --quiet -p hand-cli)
+"$repo/scripts/release_binaries.sh"
 export DEXHAND_CLI=$target/release/dexhand
 
 echo "-- pytest python/tests"
