@@ -7,7 +7,9 @@
 # version, patched to the unpacked packages, built with the workspace's
 # Cargo.lock (the same dependency versions, offline) and run: FK, RNEA = G,
 # a PD torque, an FMU build, an MLP prediction, a 3D view page and a box
-# on a simulated table carrying m g, each checked.
+# on a simulated table carrying m g, each checked. The app is a debug build
+# (Cargo.toml.in: no debug info), which compiles in a third of the CPU time
+# of a release build.
 set -euo pipefail
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
@@ -30,4 +32,4 @@ done
 { cat "$repo/scripts/downstream/Cargo.toml.in"; echo; echo "$patch"; } >"$out/app/Cargo.toml"
 cp "$repo/scripts/downstream/src/main.rs" "$out/app/src/main.rs"
 cp "$repo/Cargo.lock" "$out/app/Cargo.lock"
-(cd "$out/app" && CARGO_TARGET_DIR="$out/target" cargo run --quiet --release --offline -- "$out/fmu")
+(cd "$out/app" && CARGO_TARGET_DIR="$out/target" cargo run --quiet --offline -- "$out/fmu")
