@@ -10,7 +10,7 @@ use crate::error::{check_gains, check_len, invalid, Result};
 use crate::null_space::project_out_task;
 use crate::pid::Pid;
 use crate::reference::Reference;
-use crate::tip_forces::{add_transpose_force, TipForceMap};
+use crate::tip_forces::{add_transpose_force_unchecked, TipForceMap};
 
 /// Gains of a [`CartesianImpedance`].
 #[derive(Debug, Clone, PartialEq)]
@@ -152,7 +152,7 @@ impl Controller for CartesianImpedance {
             let force = self.config.stiffness[f].component_mul(&(tip.position - x))
                 + self.config.damping[f].component_mul(&(tip.velocity - xd))
                 + tip.force;
-            add_transpose_force(jacobian, &force, tau);
+            add_transpose_force_unchecked(jacobian, &force, tau);
             if posture {
                 project_out_task(jacobian, &mut self.posture);
             }

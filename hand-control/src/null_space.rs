@@ -3,7 +3,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::tip_forces::add_transpose_force;
+use crate::tip_forces::add_transpose_force_unchecked;
 
 /// Regularisation λ² (m²) of (J Jᵀ + λ² 1)⁻¹ in the null-space projector
 /// 1 − Jᵀ (J Jᵀ + λ² 1)⁻¹ J, whose eigenvalues λ² / (σ² + λ²) over the
@@ -27,5 +27,5 @@ pub(crate) fn project_out_task(jacobian: &nalgebra::Matrix6xX<f64>, tau: &mut [f
         return;
     };
     let y = -cholesky.solve(&j_tau);
-    add_transpose_force(jacobian, &y, tau);
+    add_transpose_force_unchecked(jacobian, &y, tau);
 }

@@ -4,7 +4,7 @@
 use hand_kinematics::{frame_jacobian, Data, Model};
 use nalgebra::{Matrix6xX, Vector3};
 
-use crate::error::Result;
+use crate::error::{check_len, Result};
 use crate::reference::TipReference;
 
 /// The joint torques of forces at the fingertips, τ = J_fᵀ F (F in world
@@ -61,16 +61,35 @@ impl TipForceMap {
                 continue;
             }
             let jacobian = self.jacobian(model, kinematics, finger)?;
-            add_transpose_force(jacobian, &tip.force, tau);
+            add_transpose_force_unchecked(jacobian, &tip.force, tau);
         }
         Ok(())
     }
 }
 
 /// τ += J_linᵀ F: (J_linᵀ F)ᵢ = J₀ᵢ F_x + J₁ᵢ F_y + J₂ᵢ F_z over the first
-/// three (linear) rows of each column of `jacobian`.
+/// three (linear) rows of each column of `jacobian`. `tau` must have one
+/// entry per column, else a [`crate::ControlError::DimensionMismatch`].
 #[inline]
-pub fn add_transpose_force(jacobian: &Matrix6xX<f64>, force: &Vector3<f64>, tau: &mut [f64]) {
+pub fn add_transpose_force(
+    jacobian: &Matrix6xX<f64>,
+    force: &Vector3<f64>,
+    tau: &mut [f64],
+) -> Result<()> {
+    check_len("tau", jacobian.ncols(), tau.len())?;
+    add_transpose_force_unchecked(jacobian, force, tau);
+    Ok(())
+}
+
+/// [`add_transpose_force`] where the caller holds `tau.len() ==
+/// jacobian.ncols()` (a Jacobian and a torque of one model).
+#[inline]
+pub(crate) fn add_transpose_force_unchecked(
+    jacobian: &Matrix6xX<f64>,
+    force: &Vector3<f64>,
+    tau: &mut [f64],
+) {
+    debug_assert_eq!(tau.len(), jacobian.ncols());
     for (t, column) in tau.iter_mut().zip(jacobian.column_iter()) {
         *t += column[0] * force.x + column[1] * force.y + column[2] * force.z;
     }

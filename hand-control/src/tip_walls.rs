@@ -5,7 +5,7 @@ use hand_kinematics::{forward_kinematics, Data, Model};
 use nalgebra::{DVector, Vector3};
 
 use crate::error::{check_len, check_non_negative, check_positive, check_vector, invalid, Result};
-use crate::tip_forces::{add_transpose_force, TipForceMap};
+use crate::tip_forces::{add_transpose_force_unchecked, TipForceMap};
 
 /// One wall: a plate whose face passes through `point` with unit `normal`
 /// pointing into the plate (the direction the fingertip pushes), of radius
@@ -162,7 +162,7 @@ impl TipWalls {
             }
             let force = (wall.stiffness * depth + wall.damping * rate).max(0.0);
             self.forces[f] = force;
-            add_transpose_force(jacobian, &(-force * wall.normal), tau);
+            add_transpose_force_unchecked(jacobian, &(-force * wall.normal), tau);
         }
         Ok(())
     }

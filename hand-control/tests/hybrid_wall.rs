@@ -53,7 +53,7 @@ fn steady_wall_force(stiffness: f64, push: f64, dt: f64) -> f64 {
         } else {
             0.0
         };
-        add_transpose_force(jacobian, &(-wall_force * normal), tau);
+        add_transpose_force(jacobian, &(-wall_force * normal), tau).unwrap();
         Ok::<(), hand_control::ControlError>(())
     })
     .unwrap();

@@ -345,3 +345,30 @@ fn computed_torque_cancels_the_plants_damping_and_friction() {
     assert!(compensated < 1e-4, "{compensated}");
     assert!(blind > 10.0 * compensated.max(1e-6), "{blind}");
 }
+
+/// τ += J_linᵀ F equals G − RNEA(q, 0, 0; F) at the seed finger's tip, and
+/// a τ of the wrong length is a dimension error instead of a truncated sum.
+#[test]
+fn the_jacobian_transpose_force_matches_rnea_and_refuses_a_short_tau() {
+    let model = load("seed_finger");
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let q = posture_inside(&model, &mut rng, 0.1);
+    let mut kinematics = hand_kinematics::Data::new(&model);
+    forward_kinematics(&model, &mut kinematics, &q).unwrap();
+    let mut jacobian = Matrix6xX::zeros(model.nq());
+    let tip = model.fingers()[0].tip_frame;
+    frame_jacobian(&model, &kinematics, tip, &mut jacobian).unwrap();
+    let force = Vector3::new(0.3, -0.7, 1.1);
+    let mut tau = vec![0.0; model.nq()];
+    hand_control::add_transpose_force(&jacobian, &force, &mut tau).unwrap();
+    let expected = tip_force_torques(&model, &q, &[force]);
+    for (a, b) in tau.iter().zip(expected.iter()) {
+        assert!((a - b).abs() < 1e-12, "{tau:?} against {expected}");
+    }
+    let mut short = vec![0.0; model.nq() - 1];
+    let err = hand_control::add_transpose_force(&jacobian, &force, &mut short).unwrap_err();
+    assert!(
+        matches!(&err, ControlError::DimensionMismatch { what, .. } if what == "tau"),
+        "{err}"
+    );
+}

@@ -236,7 +236,7 @@ fn check_impedance_passivity(model: &Model, seed: u64) {
             let mut tau_ext = vec![0.0; model.nq()];
             for (f, force) in forces[interval].iter().enumerate() {
                 let j = map.jacobian(model, &plant.kinematics, f)?;
-                hand_control::add_transpose_force(j, force, &mut tau_ext);
+                hand_control::add_transpose_force(j, force, &mut tau_ext).unwrap();
             }
             for (t, e) in tau.iter_mut().zip(&tau_ext) {
                 *t += e;

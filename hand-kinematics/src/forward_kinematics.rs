@@ -30,7 +30,7 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
 pub fn forward_kinematics_bodies(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
     data.check_model(model)?;
     check_posture(model, q)?;
-    model.joint_positions_into(q, &mut data.joint_positions);
+    model.joint_positions_into(q, &mut data.joint_positions)?;
     for (j, joint) in model.joints.iter().enumerate() {
         let local = joint.local_pose(data.joint_positions[j]);
         let world = match joint.parent {

@@ -15,6 +15,11 @@ pub struct LinkInertia {
     pub inertia: Matrix3<f64>,
 }
 
+/// The relative tolerance of [`LinkInertia::definiteness_error`] and
+/// [`LinkInertia::triangle_violation`]: a bound may be missed by this
+/// fraction of tr(I).
+const PHYSICAL_TOLERANCE: f64 = 1e-6;
+
 impl Default for LinkInertia {
     fn default() -> Self {
         Self::zero()
@@ -29,6 +34,51 @@ impl LinkInertia {
             com: Vector3::zeros(),
             inertia: Matrix3::zeros(),
         }
+    }
+
+    /// Why the dynamics cannot use this inertia, or `None` when they can:
+    /// I must be symmetric and positive semi-definite (principal moments
+    /// λ₁ ≤ λ₂ ≤ λ₃ with λ₁ ≥ 0), each to 10⁻⁶ tr(I).
+    /// The entries are assumed finite.
+    pub fn definiteness_error(&self) -> Option<String> {
+        let i = &self.inertia;
+        let tolerance = self.tolerance();
+        let asymmetry = (i - i.transpose()).amax();
+        if asymmetry > tolerance {
+            return Some(format!(
+                "the inertia matrix is not symmetric (|I − Iᵀ| = {asymmetry:e})"
+            ));
+        }
+        let [l1, l2, l3] = self.principal_moments();
+        (l1 < -tolerance).then(|| {
+            format!(
+                "the inertia matrix is not positive semi-definite (principal moments {l1:e}, {l2:e}, {l3:e})"
+            )
+        })
+    }
+
+    /// By how much this (symmetric, positive semi-definite) inertia breaks
+    /// the triangle inequality of its principal moments, λ₁ + λ₂ ≥ λ₃
+    /// (λ₃ = ∫(x² + y²) dm ≤ ∫(x² + z²) dm + ∫(y² + z²) dm in the principal
+    /// axes), as the fraction (λ₃ − λ₁ − λ₂) / tr(I); `None` when it holds
+    /// to 10⁻⁶ tr(I). The dynamics do not need the inequality, but no mass
+    /// distribution breaks it.
+    pub fn triangle_violation(&self) -> Option<f64> {
+        let [l1, l2, l3] = self.principal_moments();
+        (l1 + l2 < l3 - self.tolerance()).then(|| (l3 - l1 - l2) / self.inertia.trace())
+    }
+
+    /// The principal moments λ₁ ≤ λ₂ ≤ λ₃ of the symmetric part of I.
+    fn principal_moments(&self) -> [f64; 3] {
+        let symmetric = (self.inertia + self.inertia.transpose()) * 0.5;
+        let mut moments = symmetric.symmetric_eigenvalues();
+        moments.as_mut_slice().sort_by(f64::total_cmp);
+        [moments[0], moments[1], moments[2]]
+    }
+
+    /// The absolute tolerance of the consistency checks.
+    fn tolerance(&self) -> f64 {
+        PHYSICAL_TOLERANCE * self.inertia.trace().abs()
     }
 
     /// Solid cylinder of mass `m`, radius `r` from body point `a` to body point

@@ -373,12 +373,17 @@ impl Model {
         }
     }
 
-    /// Physical joint positions θ = S q + offset, written into `theta` (len nj).
+    /// Physical joint positions θ = S q + offset, written into `theta`.
+    /// `q` must have length nq and `theta` length nj, else a
+    /// [`KinematicsError::DimensionMismatch`] naming it.
     #[inline]
-    pub fn joint_positions_into(&self, q: &[f64], theta: &mut [f64]) {
+    pub fn joint_positions_into(&self, q: &[f64], theta: &mut [f64]) -> Result<()> {
+        check_len("q", self.nq(), q.len())?;
+        check_len("joint positions θ", self.nj(), theta.len())?;
         for (t, joint) in theta.iter_mut().zip(&self.joints) {
             *t = joint.coupling.position(q[joint.coupling.coordinate]);
         }
+        Ok(())
     }
 
     /// The coupling matrix S (nj × nq), θ̇ = S q̇: S\[j, coord(j)\] = ratio(j).
@@ -650,11 +655,19 @@ impl ModelBuilder {
     }
 
     /// Changes the kind of frame `frame` (an index from
-    /// [`ModelBuilder::add_frame`]; out-of-range indices are ignored).
-    pub fn set_frame_kind(&mut self, frame: usize, kind: FrameKind) {
-        if let Some(f) = self.frames.get_mut(frame) {
-            f.kind = kind;
-        }
+    /// [`ModelBuilder::add_frame`]; an index past the frames added so far is
+    /// a [`KinematicsError::FrameIndexOutOfRange`]).
+    pub fn set_frame_kind(&mut self, frame: usize, kind: FrameKind) -> Result<()> {
+        let count = self.frames.len();
+        let f = self
+            .frames
+            .get_mut(frame)
+            .ok_or(KinematicsError::FrameIndexOutOfRange {
+                index: frame,
+                count,
+            })?;
+        f.kind = kind;
+        Ok(())
     }
 
     /// The name of frame `frame` added so far (empty when out of range).
@@ -889,7 +902,8 @@ impl ModelBuilder {
 
 /// The checks of one joint shared by [`ModelBuilder::build`] and
 /// [`Model::validate`]: finite placement with an orthonormal rotation,
-/// finite axis, ordered limits, finite inertia with mass ≥ 0 and finite
+/// finite axis, ordered limits, a finite, symmetric, positive semi-definite
+/// inertia with mass ≥ 0 (see [`LinkInertia::definiteness_error`]) and finite
 /// dynamics (`what` names the joint, `body_name` its body).
 fn validate_joint_data(
     what: &str,
@@ -960,7 +974,13 @@ fn validate_inertia(what: &str, inertia: &LinkInertia) -> Result<()> {
             reason: format!("negative mass {}", inertia.mass),
         });
     }
-    Ok(())
+    match inertia.definiteness_error() {
+        Some(reason) => Err(KinematicsError::InvalidParameter {
+            what: what.to_string(),
+            reason,
+        }),
+        None => Ok(()),
+    }
 }
 
 #[cfg(test)]

@@ -56,7 +56,7 @@ use crate::joint::{JointDynamics, JointKind, JointLimits};
 use crate::mesh::{read_obj_vertices, read_stl_vertices};
 use crate::model::{JointSpec, Model, ModelBuilder};
 
-/// How [`Model::from_urdf_file_with`] treats meshes.
+/// How [`Model::from_urdf_file_with`] treats meshes and inertias.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct UrdfOptions {
     /// When true, a collision mesh that cannot be used (missing, unreadable,
@@ -64,6 +64,14 @@ pub struct UrdfOptions {
     /// the link; when false (the default) it is a warning and the link gets
     /// no collision shape for that element.
     pub strict_meshes: bool,
+    /// When true, a link inertia that breaks the triangle inequality
+    /// ([`LinkInertia::triangle_violation`]) is an error naming the link;
+    /// when false (the default) the inertia is kept as written, with one
+    /// warning naming the links (public URDFs such as Allegro's break it by
+    /// up to 16 % of tr(I); MuJoCo refuses them unless told to balance them).
+    /// An inertia that is not symmetric positive semi-definite is always an
+    /// error.
+    pub strict_inertias: bool,
 }
 
 /// A loaded URDF and what the loader had to leave out.
@@ -71,7 +79,8 @@ pub struct UrdfOptions {
 pub struct UrdfLoad {
     /// The model.
     pub model: Model,
-    /// One line per collision mesh left out, naming the file and the link.
+    /// One line per collision mesh left out, naming the file and the link,
+    /// and one naming the links whose inertias no rigid body has.
     pub warnings: Vec<String>,
 }
 
@@ -150,13 +159,11 @@ impl Model {
         } else {
             robot.name.clone()
         };
-        let mut loader = Loader {
-            robot: &robot,
-            mesh_dir,
-            strict: options.strict_meshes,
-            warnings: Vec::new(),
-        };
+        let mut loader = Loader::new(&robot, mesh_dir, options);
         let model = loader.build(name)?;
+        if let Some(warning) = loader.inertia_warning() {
+            loader.warnings.push(warning);
+        }
         Ok(UrdfLoad {
             model,
             warnings: loader.warnings,
@@ -198,7 +205,11 @@ struct Loader<'a> {
     robot: &'a urdf_rs::Robot,
     mesh_dir: Option<&'a Path>,
     strict: bool,
+    strict_inertias: bool,
     warnings: Vec<String>,
+    /// The links whose inertias break the triangle inequality, with the
+    /// violation as a fraction of tr(I).
+    inconsistent_inertias: Vec<(String, f64)>,
 }
 
 /// The kinematic tree of a URDF: the root link and the joints in depth-first
@@ -211,7 +222,60 @@ struct Tree {
     children: Vec<Vec<usize>>,
 }
 
-impl Loader<'_> {
+impl<'a> Loader<'a> {
+    fn new(robot: &'a urdf_rs::Robot, mesh_dir: Option<&'a Path>, options: &UrdfOptions) -> Self {
+        Loader {
+            robot,
+            mesh_dir,
+            strict: options.strict_meshes,
+            strict_inertias: options.strict_inertias,
+            warnings: Vec::new(),
+            inconsistent_inertias: Vec::new(),
+        }
+    }
+
+    /// The `<inertial>` of `link` ([`link_inertia`]); a triangle-inequality
+    /// violation is an error with `strict_inertias`, else noted for the
+    /// load's warning.
+    fn link_inertia(&mut self, link: &urdf_rs::Link) -> Result<LinkInertia> {
+        let inertia = link_inertia(link)?;
+        if let Some(excess) = inertia.triangle_violation() {
+            if self.strict_inertias {
+                return Err(KinematicsError::InvalidParameter {
+                    what: format!("inertial of link `{}`", link.name),
+                    reason: format!(
+                        "its principal moments break the triangle inequality λ₁ + λ₂ ≥ λ₃ by {:.1} % of tr(I)",
+                        100.0 * excess
+                    ),
+                });
+            }
+            self.inconsistent_inertias.push((link.name.clone(), excess));
+        }
+        Ok(inertia)
+    }
+
+    /// The one warning for the links of `inconsistent_inertias`.
+    fn inertia_warning(&self) -> Option<String> {
+        let worst = self
+            .inconsistent_inertias
+            .iter()
+            .map(|(_, excess)| *excess)
+            .fold(0.0, f64::max);
+        let names: Vec<String> = self
+            .inconsistent_inertias
+            .iter()
+            .map(|(name, _)| format!("`{name}`"))
+            .collect();
+        (!names.is_empty()).then(|| {
+            format!(
+                "the inertias of {} link(s) ({}) break the triangle inequality λ₁ + λ₂ ≥ λ₃ of their principal moments, by up to {:.1} % of tr(I): no rigid body has them; they are used as written (strict inertias refuse them)",
+                names.len(),
+                names.join(", "),
+                100.0 * worst
+            )
+        })
+    }
+
     fn build(&mut self, name: String) -> Result<Model> {
         let tree = self.tree()?;
         let links = &self.robot.links;
@@ -219,7 +283,7 @@ impl Loader<'_> {
         let mut builder = ModelBuilder::new(name);
         let mut placed: Vec<Option<Placed>> = vec![None; links.len()];
         let root = &links[tree.root];
-        builder.set_base(root.name.clone(), link_inertia(root)?);
+        builder.set_base(root.name.clone(), self.link_inertia(root)?);
         placed[tree.root] = Some(Placed {
             body: None,
             pose: Pose::identity(),
@@ -253,7 +317,7 @@ impl Loader<'_> {
                     )))
                 }
             };
-            let inertia = link_inertia(child)?;
+            let inertia = self.link_inertia(child)?;
             let here = match kind {
                 Some(kind) => {
                     let index = builder.add_joint(JointSpec {
@@ -409,7 +473,7 @@ impl Loader<'_> {
                             )?
                         }
                         None => {
-                            builder.set_frame_kind(link_frame[distal], FrameKind::Fingertip);
+                            builder.set_frame_kind(link_frame[distal], FrameKind::Fingertip)?;
                             link_frame[distal]
                         }
                     };
@@ -765,12 +829,15 @@ fn link_inertia(link: &urdf_rs::Link) -> Result<LinkInertia> {
     let tensor = Matrix3::new(
         i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
     );
-    Ok(LinkInertia {
+    let inertia = LinkInertia {
         mass: inertial.mass.value,
         com: Vector3::zeros(),
         inertia: tensor,
+    };
+    if let Some(reason) = inertia.definiteness_error() {
+        return Err(KinematicsError::InvalidParameter { what, reason });
     }
-    .transformed(&frame))
+    Ok(inertia.transformed(&frame))
 }
 
 fn axis(joint: &urdf_rs::Joint) -> Result<Vector3<f64>> {

@@ -258,3 +258,46 @@ fn model_setters_check_their_values() {
     assert_eq!(model.joints()[2].inertia.mass, 0.25);
     model.validate().unwrap();
 }
+
+/// θ = S q + offset refuses a q or θ of the wrong length, naming it,
+/// instead of indexing past q or leaving θ's tail unwritten; the coupled
+/// seed finger (nq 3, nj 4) fills all of θ.
+#[test]
+fn joint_positions_of_a_wrong_length_are_named() {
+    let model = builtin::seed_finger_coupled().unwrap();
+    let (nq, nj) = (model.nq(), model.nj());
+    assert!(nj > nq, "a coupled model");
+    let mut theta = vec![f64::NAN; nj];
+    let err = model
+        .joint_positions_into(&vec![0.1; nq - 1], &mut theta)
+        .unwrap_err();
+    assert!(
+        matches!(&err, KinematicsError::DimensionMismatch { what, .. } if what == "q"),
+        "{err}"
+    );
+    let err = model
+        .joint_positions_into(&vec![0.1; nq], &mut theta[..nj - 1])
+        .unwrap_err();
+    assert!(err.to_string().contains("joint positions θ"), "{err}");
+    model
+        .joint_positions_into(&vec![0.1; nq], &mut theta)
+        .unwrap();
+    assert!(theta.iter().all(|t| t.is_finite()), "{theta:?}");
+}
+
+/// Setting the kind of a frame that was never added is an error naming the
+/// index and the count.
+#[test]
+fn setting_the_kind_of_a_missing_frame_is_an_error() {
+    let mut builder = hand_kinematics::ModelBuilder::new("empty");
+    let err = builder
+        .set_frame_kind(3, hand_kinematics::FrameKind::Fingertip)
+        .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            KinematicsError::FrameIndexOutOfRange { index: 3, count: 0 }
+        ),
+        "{err}"
+    );
+}

@@ -189,6 +189,7 @@ fn missing_mesh_names_link_and_file() {
     // Strict mode: an error; by default a warning (see tests/urdf_tips.rs).
     let strict = hand_kinematics::UrdfOptions {
         strict_meshes: true,
+        ..Default::default()
     };
     let err = Model::from_urdf_str_with(xml, Some(&dir), "m.urdf", &strict).unwrap_err();
     let text = err.to_string();

@@ -218,6 +218,7 @@ fn a_missing_mesh_warns_naming_the_file_and_fails_in_strict_mode() {
     assert_eq!(Model::from_urdf_file(&path).unwrap(), load.model);
     let strict = UrdfOptions {
         strict_meshes: true,
+        ..Default::default()
     };
     let err = Model::from_urdf_file_with(&path, &strict)
         .unwrap_err()
@@ -298,6 +299,7 @@ fn binary_and_ascii_stl_meshes_load_as_hulls_of_the_right_volume() {
         );
         let strict = UrdfOptions {
             strict_meshes: true,
+            ..Default::default()
         };
         let load = Model::from_urdf_str_with(&xml, Some(&dir), file, &strict).unwrap();
         assert!(load.warnings.is_empty());

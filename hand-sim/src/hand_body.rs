@@ -205,7 +205,9 @@ impl HandBody {
         let model = &self.model;
         let physics = world.physics_mut();
         let mut theta = vec![0.0; model.nj()];
-        model.joint_positions_into(q, &mut theta);
+        model
+            .joint_positions_into(q, &mut theta)
+            .map_err(|e| invalid(model, "start configuration", e.to_string()))?;
         // The multibody, link id and dof of each joint.
         let mut place = Vec::with_capacity(model.nj());
         for handle in &self.joints {

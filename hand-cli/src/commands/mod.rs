@@ -34,14 +34,14 @@ use nalgebra::Vector3;
 use crate::error::{CliError, CliResult};
 
 /// Loads MODEL: a built-in name, a D-H hand file (`.toml`/`.json`) or a
-/// `.urdf`. Meshes the URDF loader had to leave out are reported on standard
-/// error, one `warning:` line each.
+/// `.urdf`. The URDF loader's warnings (meshes left out, inertias no rigid
+/// body has) are reported on standard error, one `warning:` line each.
 pub fn load_model(name: &str) -> CliResult<Model> {
     load_model_with(name, &ModelOptions::default())
 }
 
-/// How the commands that take a MODEL load it: fingertip overrides and
-/// strict meshes (flattened into their arguments).
+/// How the commands that take a MODEL load it: fingertip overrides,
+/// strict meshes and strict inertias (flattened into their arguments).
 #[derive(Debug, Clone, Default, Args)]
 pub struct ModelOptions {
     /// Put the tip of finger FINGER (its name or its tip frame's name) at
@@ -53,6 +53,10 @@ pub struct ModelOptions {
     /// wound surface, instead of warning.
     #[arg(long)]
     pub strict_meshes: bool,
+    /// Fail on a URDF link inertia that breaks the triangle inequality of
+    /// its principal moments (no rigid body has it), instead of warning.
+    #[arg(long)]
+    pub strict_inertias: bool,
 }
 
 /// Loads MODEL as [`load_model`] does, then applies `--tip FINGER=FRAME`
@@ -70,6 +74,7 @@ pub fn load_model_with(name: &str, options: &ModelOptions) -> CliResult<Model> {
         .collect::<CliResult<Vec<_>>>()?;
     let urdf = UrdfOptions {
         strict_meshes: options.strict_meshes,
+        strict_inertias: options.strict_inertias,
     };
     let load = builtin::load_with(name, &urdf)?;
     for warning in &load.warnings {

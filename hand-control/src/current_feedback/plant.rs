@@ -13,7 +13,7 @@ use crate::controller::{Controller, State};
 use crate::error::{check_non_negative, check_positive, invalid, Result};
 use crate::pid::Pid;
 use crate::reference::Reference;
-use crate::tip_forces::{add_transpose_force, TipForceMap};
+use crate::tip_forces::{add_transpose_force_unchecked, TipForceMap};
 
 /// Where the object is and how the rest of the hand is held.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -278,7 +278,7 @@ impl MotorFingerPlant {
             self.first_contact = Some((self.sim.time(), q[self.drive] - self.start_angle));
         }
         if force > 0.0 {
-            add_transpose_force(jacobian, &(-force * self.object.normal), &mut self.tau);
+            add_transpose_force_unchecked(jacobian, &(-force * self.object.normal), &mut self.tau);
         }
         self.sim.step(&self.tau)?;
         Ok(())

@@ -160,7 +160,8 @@ impl Actuation {
                 jacobian,
                 &Vector3::new(force[0], force[1], force[2]),
                 tau_ext,
-            );
+            )
+            .map_err(control)?;
         }
         Ok(())
     }

@@ -105,8 +105,8 @@ impl CollisionModel {
         }
         let mut theta_a = vec![0.0; model.nj()];
         let mut theta_b = vec![0.0; model.nj()];
-        model.joint_positions_into(q0, &mut theta_a);
-        model.joint_positions_into(q1, &mut theta_b);
+        model.joint_positions_into(q0, &mut theta_a)?;
+        model.joint_positions_into(q1, &mut theta_b)?;
         Ok(self.motion.rate(geometry, &theta_a, &theta_b))
     }
 
@@ -188,8 +188,8 @@ impl CollisionModel {
             } else {
                 (&waypoints[i], &waypoints[i + 1])
             };
-            model.joint_positions_into(qa.as_slice(), &mut scratch.theta_a);
-            model.joint_positions_into(qb.as_slice(), &mut scratch.theta_b);
+            model.joint_positions_into(qa.as_slice(), &mut scratch.theta_a)?;
+            model.joint_positions_into(qb.as_slice(), &mut scratch.theta_b)?;
             for (g, rate) in scratch.rates.iter_mut().enumerate() {
                 *rate = self.motion.rate(g, &scratch.theta_a, &scratch.theta_b);
             }

@@ -10,7 +10,7 @@ use std::path::Path;
 
 use nalgebra::Vector3;
 
-use super::{pose, read_urdf_file, Loader, MeshFormat};
+use super::{pose, read_urdf_file, Loader, MeshFormat, UrdfOptions};
 use crate::error::{check_finite, KinematicsError, Result};
 use crate::mesh::{read_obj_mesh, read_stl_mesh, TriangleMesh};
 use crate::{Pose, Shape};
@@ -52,12 +52,7 @@ pub fn read_visuals(path: &Path) -> Result<VisualLoad> {
         source_name: path.display().to_string(),
         source: Box::new(e),
     })?;
-    let loader = Loader {
-        robot: &robot,
-        mesh_dir: Some(&dir),
-        strict: false,
-        warnings: Vec::new(),
-    };
+    let loader = Loader::new(&robot, Some(&dir), &UrdfOptions::default());
     let mut load = VisualLoad {
         visuals: Vec::new(),
         warnings: Vec::new(),
