@@ -96,3 +96,20 @@ pub fn from_dynamics(e: DynamicsError) -> PyErr {
     };
     error(kind, e.to_string())
 }
+
+/// Each loader warning (a mesh left out or repaired, an inertia no rigid
+/// body has) as a Python `UserWarning`.
+pub fn warn_user<'a>(
+    py: Python<'_>,
+    warnings: impl IntoIterator<Item = &'a String>,
+) -> PyResult<()> {
+    for warning in warnings {
+        PyErr::warn(
+            py,
+            &py.get_type::<pyo3::exceptions::PyUserWarning>(),
+            &std::ffi::CString::new(warning.as_str())?,
+            1,
+        )?;
+    }
+    Ok(())
+}

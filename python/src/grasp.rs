@@ -10,12 +10,11 @@ use hand_sim::pick::{plan_pick, run_pick, PickPlan, PickProtocol};
 use hand_sim::plan::{plan_grasps, planned_placement, GraspPlan, PlanOptions};
 use hand_sim::{ContactStatus, SimError, SimObject};
 use numpy::{PyArray1, PyArrayDyn};
-use pyo3::exceptions::PyUserWarning;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::arrays::{shaped, vector};
-use crate::errors::{error, from_kinematics, Kind};
+use crate::errors::{error, from_kinematics, warn_user, Kind};
 use crate::model::PyModel;
 
 /// A hand-sim error as a `dexhand.Error` subclass.
@@ -32,8 +31,8 @@ pub fn from_sim(e: SimError) -> PyErr {
 }
 
 /// The hand of a `model` argument: a `dexhand.Model`, or a built-in name
-/// or a hand file or URDF path (hand-kinematics' `builtin::load`, as the
-/// CLI reads MODEL).
+/// or a hand file or URDF path (hand-kinematics' `builtin::load_with`, as
+/// the CLI reads MODEL; its warnings as Python `UserWarning`s).
 fn hand(model: &Bound<'_, PyAny>) -> PyResult<Model> {
     if let Ok(model) = model.cast::<PyModel>() {
         return Ok(model.get().model.clone());
@@ -47,7 +46,10 @@ fn hand(model: &Bound<'_, PyAny>) -> PyResult<Model> {
             ),
         ));
     };
-    hand_kinematics::builtin::load(&path.to_string_lossy()).map_err(from_kinematics)
+    let load = hand_kinematics::builtin::load_with(&path.to_string_lossy(), &Default::default())
+        .map_err(from_kinematics)?;
+    warn_user(model.py(), &load.warnings)?;
+    Ok(load.model)
 }
 
 /// The object of `spec` (hand-sim's spec, built-in name or `mesh:` file),
@@ -57,14 +59,7 @@ fn object(py: Python<'_>, spec: &str, strict_meshes: bool) -> PyResult<SimObject
     let object = py
         .detach(|| SimObject::from_spec_with(spec, &options))
         .map_err(from_sim)?;
-    for warning in object.warnings() {
-        PyErr::warn(
-            py,
-            &py.get_type::<PyUserWarning>(),
-            &std::ffi::CString::new(warning.as_str())?,
-            1,
-        )?;
-    }
+    warn_user(py, object.warnings())?;
     Ok(object)
 }
 

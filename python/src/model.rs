@@ -12,7 +12,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::arrays::vector;
-use crate::errors::{error, from_kinematics, Kind};
+use crate::errors::{error, from_kinematics, warn_user, Kind};
 
 /// A hand model: joints in topological order, nq independent coordinates
 /// q (θ = ratio·q + offset through the couplings), named frames and fingers.
@@ -98,11 +98,14 @@ impl PyModel {
     /// A model from a URDF file (`<mimic>` joints become couplings, fixed
     /// links are merged into their parent body, meshes are read as convex
     /// hulls).
+    /// The loader's warnings (a collision mesh left out, inertias no rigid
+    /// body has) are Python `UserWarning`s.
     #[staticmethod]
-    fn from_urdf(path: std::path::PathBuf) -> PyResult<Self> {
-        Model::from_urdf_file(&path)
-            .map(Self::new)
-            .map_err(from_kinematics)
+    fn from_urdf(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
+        let load =
+            Model::from_urdf_file_with(&path, &Default::default()).map_err(from_kinematics)?;
+        warn_user(py, &load.warnings)?;
+        Ok(Self::new(load.model))
     }
 
     /// A model from a D-H hand file (`.toml` or `.json`, standard or

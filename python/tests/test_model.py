@@ -1,10 +1,13 @@
 """Model constructors and properties as Python values."""
 
+import warnings
+
 import numpy as np
+import pytest
 
 import dexhand
 
-from conftest import REPO
+from conftest import REPO, urdf_path
 
 
 def test_seed_hand_properties():
@@ -59,3 +62,15 @@ def test_random_configuration_is_reproducible_from_a_seed_or_a_generator():
     a = hand.random_configuration(np.random.default_rng(5))
     b = hand.random_configuration(np.random.default_rng(5))
     np.testing.assert_array_equal(a, b)
+
+
+def test_the_urdf_loaders_warnings_are_user_warnings():
+    """Allegro's URDF has 13 link inertias that break the triangle
+    inequality: it loads, with one UserWarning naming them; the seed hand's
+    URDF loads without one."""
+    with pytest.warns(UserWarning, match=r"13 link\(s\).*triangle inequality"):
+        model = dexhand.Model.from_urdf(urdf_path("allegro"))
+    assert model.nq == 16
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        dexhand.Model.from_urdf(REPO / "hand-kinematics" / "models" / "seed_hand.urdf")
