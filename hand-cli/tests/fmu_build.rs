@@ -127,18 +127,14 @@ fn builds_seed_finger_fmus_of_both_versions() {
         );
 
         // What the archive must hold: this model and these settings.
-        let expected = Package::new(
-            hand_kinematics::builtin::seed_finger().unwrap(),
-            Settings {
-                controller,
-                step: 2e-4,
-                kp: Gains::Uniform(2.5),
-                kd: Gains::Uniform(1e-3),
-                stop_time: 0.25,
-                ..Settings::default()
-            },
-        )
-        .unwrap();
+        let mut settings = Settings::default();
+        settings.controller = controller;
+        settings.step = 2e-4;
+        settings.kp = Gains::Uniform(2.5);
+        settings.kd = Gains::Uniform(1e-3);
+        settings.stop_time = 0.25;
+        let expected =
+            Package::new(hand_kinematics::builtin::seed_finger().unwrap(), settings).unwrap();
         let guid = if fmi == "2" {
             fmi2_guid(&expected)
         } else {

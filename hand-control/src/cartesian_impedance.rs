@@ -14,6 +14,7 @@ use crate::tip_forces::{add_transpose_force_unchecked, TipForceMap};
 
 /// Gains of a [`CartesianImpedance`].
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct CartesianImpedanceConfig {
     /// Diagonal translational stiffness K_x per finger (N/m), finite ≥ 0.
     pub stiffness: Vec<Vector3<f64>>,

@@ -12,6 +12,7 @@ use crate::reference::Reference;
 
 /// Gains of an [`OperationalSpaceControl`].
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct OperationalSpaceConfig {
     /// Fingers under task control (names); the other coordinates follow
     /// the posture term alone.

@@ -12,6 +12,7 @@ use crate::reference::Reference;
 
 /// Gains and limits of a [`Pid`], one entry per coordinate.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct PidConfig {
     /// Proportional gains K_p (N·m/rad), finite ≥ 0.
     pub kp: Vec<f64>,

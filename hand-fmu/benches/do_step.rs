@@ -12,10 +12,8 @@ use hand_fmu::model_description::fmi2_guid;
 use hand_fmu::{Controller, Instance, Package, Settings};
 
 fn package() -> Package {
-    let settings = Settings {
-        controller: Controller::Pd,
-        ..Settings::default()
-    };
+    let mut settings = Settings::default();
+    settings.controller = Controller::Pd;
     Package::new(hand_kinematics::builtin::seed_hand().unwrap(), settings).unwrap()
 }
 

@@ -39,6 +39,7 @@ pub enum Controller {
 /// default gains and the default experiment written into
 /// `modelDescription.xml`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct Settings {
     /// Controller around the plant.
     pub controller: Controller,

@@ -58,6 +58,7 @@ use crate::model::{JointSpec, Model, ModelBuilder};
 
 /// How [`Model::from_urdf_file_with`] treats meshes and inertias.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[non_exhaustive]
 pub struct UrdfOptions {
     /// When true, a collision mesh that cannot be used (missing, unreadable,
     /// malformed or of an unsupported format) is an error naming the file and

@@ -14,11 +14,19 @@ use crate::model::Model;
 
 /// Settings of [`sample_workspace`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub struct WorkspaceOptions {
     /// Number of postures drawn (≥ 1).
     pub samples: usize,
     /// Seed of the ChaCha8 generator: the same seed gives the same clouds.
     pub seed: u64,
+}
+
+impl WorkspaceOptions {
+    /// `samples` postures drawn with the generator seeded by `seed`.
+    pub fn new(samples: usize, seed: u64) -> Self {
+        Self { samples, seed }
+    }
 }
 
 impl Default for WorkspaceOptions {

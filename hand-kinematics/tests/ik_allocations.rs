@@ -84,10 +84,8 @@ fn solve_allocates_nothing_after_construction() {
     assert!(escaped.converged, "{escaped:?}");
     // The saddle case did need the escape: without it the solve stalls.
     q.copy_from_slice(&saddle_start);
-    let no_escape = IkOptions {
-        limit_escapes: 0,
-        ..options
-    };
+    let mut no_escape = options;
+    no_escape.limit_escapes = 0;
     let stalled = solver
         .solve(&model, &mut data, &saddle, &mut q, &no_escape)
         .unwrap();

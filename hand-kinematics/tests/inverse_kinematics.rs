@@ -195,10 +195,8 @@ fn an_unreachable_target_straight_ahead_stretches_the_finger() {
     let mut solver = IkSolver::new(&model, 1);
     let mut data = Data::new(&model);
     let mut q = [0.2, 0.8, 0.9, 0.3];
-    let options = IkOptions {
-        max_iterations: 500,
-        ..IkOptions::default()
-    };
+    let mut options = IkOptions::default();
+    options.max_iterations = 500;
     let report = solver
         .solve(&model, &mut data, &[target], &mut q, &options)
         .unwrap();
@@ -246,10 +244,8 @@ fn the_singular_straight_finger_is_a_usable_start_and_target() {
     let mut solver = IkSolver::new(&model, 1);
     let mut data = Data::new(&model);
     let mut q = [0.05, 0.2, 0.2, 0.2];
-    let options = IkOptions {
-        max_iterations: 1000,
-        ..IkOptions::default()
-    };
+    let mut options = IkOptions::default();
+    options.max_iterations = 1000;
     let report = solver
         .solve(&model, &mut data, &targets, &mut q, &options)
         .unwrap();
@@ -389,15 +385,11 @@ fn bad_input_is_an_error_naming_it() {
         2.0, 0.0, 0.0, 0.0,
     )));
     assert!(solve(&[bad_rotation], &mut q, &options).contains("orientation of IK target 0"));
-    let bad_options = IkOptions {
-        initial_damping: 0.0,
-        ..options
-    };
+    let mut bad_options = options;
+    bad_options.initial_damping = 0.0;
     assert!(solve(&[good], &mut q, &bad_options).contains("initial_damping"));
-    let bad_options = IkOptions {
-        position_tolerance: f64::NAN,
-        ..options
-    };
+    let mut bad_options = options;
+    bad_options.position_tolerance = f64::NAN;
     assert!(solve(&[good], &mut q, &bad_options).contains("position_tolerance"));
     assert_eq!(q, [0.0; 4], "a rejected call leaves q alone");
 

@@ -29,10 +29,9 @@ fn load(xml: &str, options: &UrdfOptions) -> hand_kinematics::Result<hand_kinema
 }
 
 fn strict() -> UrdfOptions {
-    UrdfOptions {
-        strict_inertias: true,
-        ..Default::default()
-    }
+    let mut options = UrdfOptions::default();
+    options.strict_inertias = true;
+    options
 }
 
 /// Solid boxes and cylinders, in any orientation, are consistent; a thin

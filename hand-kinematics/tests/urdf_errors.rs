@@ -187,10 +187,8 @@ fn missing_mesh_names_link_and_file() {
     let xml = "<robot name=\"t\"><link name=\"a\"><collision><geometry>\
                <mesh filename=\"package://hand/meshes/none.obj\"/></geometry></collision></link></robot>";
     // Strict mode: an error; by default a warning (see tests/urdf_tips.rs).
-    let strict = hand_kinematics::UrdfOptions {
-        strict_meshes: true,
-        ..Default::default()
-    };
+    let mut strict = hand_kinematics::UrdfOptions::default();
+    strict.strict_meshes = true;
     let err = Model::from_urdf_str_with(xml, Some(&dir), "m.urdf", &strict).unwrap_err();
     let text = err.to_string();
     assert!(

@@ -216,10 +216,8 @@ fn a_missing_mesh_warns_naming_the_file_and_fails_in_strict_mode() {
     assert!(matches!(model.geometries()[0].shape, Shape::Sphere { .. }));
     // The plain loader loads too.
     assert_eq!(Model::from_urdf_file(&path).unwrap(), load.model);
-    let strict = UrdfOptions {
-        strict_meshes: true,
-        ..Default::default()
-    };
+    let mut strict = UrdfOptions::default();
+    strict.strict_meshes = true;
     let err = Model::from_urdf_file_with(&path, &strict)
         .unwrap_err()
         .to_string();
@@ -297,10 +295,8 @@ fn binary_and_ascii_stl_meshes_load_as_hulls_of_the_right_volume() {
              {}</robot>",
             revolute("j", "palm", "distal", "0 0 0.05", "0 1 0"),
         );
-        let strict = UrdfOptions {
-            strict_meshes: true,
-            ..Default::default()
-        };
+        let mut strict = UrdfOptions::default();
+        strict.strict_meshes = true;
         let load = Model::from_urdf_str_with(&xml, Some(&dir), file, &strict).unwrap();
         assert!(load.warnings.is_empty());
         let Shape::ConvexHull { vertices } = &load.model.geometries()[0].shape else {
@@ -337,7 +333,15 @@ fn real_hands_keep_their_tip_links() {
         ("leap_hand/leap_hand_right.urdf", "index_tip_head"),
     ] {
         let load = Model::from_urdf_file_with(&shared.join(file), &UrdfOptions::default()).unwrap();
-        assert!(load.warnings.is_empty(), "{file}: {:?}", load.warnings);
+        // Every mesh loads; Allegro's only warning is about its inertias
+        // (tests/physical_inertias.rs).
+        assert!(
+            load.warnings
+                .iter()
+                .all(|w| w.contains("triangle inequality")),
+            "{file}: {:?}",
+            load.warnings
+        );
         let model = load.model;
         assert_eq!(model.fingers().len(), 4, "{file}");
         assert!(model.fingers().iter().all(|f| !f.tip_estimated), "{file}");

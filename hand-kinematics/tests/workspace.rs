@@ -9,7 +9,7 @@ use nalgebra::{Point3, Vector3};
 
 fn sample(model: &Model, samples: usize, seed: u64) -> Vec<hand_kinematics::FingerWorkspace> {
     let mut data = Data::new(model);
-    sample_workspace(model, &mut data, &WorkspaceOptions { samples, seed }).unwrap()
+    sample_workspace(model, &mut data, &WorkspaceOptions::new(samples, seed)).unwrap()
 }
 
 #[test]
@@ -163,15 +163,7 @@ fn same_seed_same_cloud_other_seed_other_cloud() {
 fn zero_samples_or_foreign_data_are_errors() {
     let model = builtin::seed_finger().unwrap();
     let mut data = Data::new(&model);
-    let err = sample_workspace(
-        &model,
-        &mut data,
-        &WorkspaceOptions {
-            samples: 0,
-            seed: 0,
-        },
-    )
-    .unwrap_err();
+    let err = sample_workspace(&model, &mut data, &WorkspaceOptions::new(0, 0)).unwrap_err();
     assert!(err.to_string().contains("workspace samples"), "{err}");
     let hand = builtin::seed_hand().unwrap();
     assert!(sample_workspace(&hand, &mut data, &WorkspaceOptions::default()).is_err());

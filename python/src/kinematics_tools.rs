@@ -106,13 +106,11 @@ pub fn inverse_kinematics<'py>(
             target.weight = w;
         }
     }
-    let options = IkOptions {
-        max_iterations,
-        position_tolerance,
-        orientation_tolerance,
-        orientation_weight,
-        ..IkOptions::default()
-    };
+    let mut options = IkOptions::default();
+    options.max_iterations = max_iterations;
+    options.position_tolerance = position_tolerance;
+    options.orientation_tolerance = orientation_tolerance;
+    options.orientation_weight = orientation_weight;
     let mut solver = IkSolver::new(&handle.model, targets.len());
     let report = {
         let mut data = handle.data();

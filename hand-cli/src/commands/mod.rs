@@ -72,10 +72,9 @@ pub fn load_model_with(name: &str, options: &ModelOptions) -> CliResult<Model> {
                 .ok_or_else(|| CliError::argument("--tip", format!("`{tip}` is not FINGER=FRAME")))
         })
         .collect::<CliResult<Vec<_>>>()?;
-    let urdf = UrdfOptions {
-        strict_meshes: options.strict_meshes,
-        strict_inertias: options.strict_inertias,
-    };
+    let mut urdf = UrdfOptions::default();
+    urdf.strict_meshes = options.strict_meshes;
+    urdf.strict_inertias = options.strict_inertias;
     let load = builtin::load_with(name, &urdf)?;
     for warning in &load.warnings {
         eprintln!("warning: {warning}");

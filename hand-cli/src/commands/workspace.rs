@@ -129,6 +129,6 @@ pub fn sample_clouds(model: &Model, samples: usize, seed: u64) -> CliResult<Vec<
     Ok(sample_workspace(
         model,
         &mut data,
-        &WorkspaceOptions { samples, seed },
+        &WorkspaceOptions::new(samples, seed),
     )?)
 }

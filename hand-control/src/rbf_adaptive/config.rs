@@ -43,6 +43,7 @@ pub struct RbfFingerGains {
 
 /// How the bases are built (RPCL on samples of the finger).
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct RbfBasisConfig {
     /// Postures sampled uniformly inside the finger's limits (≥ 2 × units).
     pub posture_samples: usize,
@@ -79,6 +80,7 @@ impl Default for RbfBasisConfig {
 
 /// Settings of an [`RbfAdaptive`](super::RbfAdaptive).
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct RbfAdaptiveConfig {
     /// The controlled fingers and their gains.
     pub fingers: Vec<RbfFingerGains>,

@@ -7,6 +7,7 @@ use crate::error::{KinematicsError, Result};
 
 /// Options of the collision queries.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct CollisionOptions {
     /// Collision tolerance ε (m): a pair collides when its signed distance
     /// d < ε (papers/001: ε = 0.5 mm). Must be finite and ≥ 0.

@@ -4,6 +4,7 @@ use crate::error::{KinematicsError, Result};
 
 /// Settings of [`crate::IkSolver::solve`] (Levenberg–Marquardt with joint limits).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct IkOptions {
     /// Largest number of trial steps (each one forward-kinematics evaluation;
     /// rejected steps count too). 0 only evaluates the start.

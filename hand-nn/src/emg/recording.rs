@@ -66,6 +66,7 @@ pub const HEADER: [&str; 9] = [
 
 /// Options of the loader.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct LoadOptions {
     /// Sample rate assigned to the rows (the files have no time column).
     pub sample_rate_hz: f64,
