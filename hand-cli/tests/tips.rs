@@ -154,3 +154,26 @@ fn fmu_build_packages_the_tip_override() {
         model.frame_index("p1").unwrap()
     );
 }
+
+/// Allegro's URDF loads with one `warning:` naming the links whose
+/// inertias break the triangle inequality; `--strict-inertias` refuses it
+/// naming a link.
+#[test]
+fn inertias_no_rigid_body_has_warn_and_strict_inertias_refuse_them() {
+    let allegro = dexhand_tests::shared_path("models/allegro_hand/allegro_hand_right.urdf")
+        .unwrap_or_else(|e| panic!("{e}"));
+    let allegro = allegro.to_str().unwrap();
+    let output = dexhand(&["info", allegro]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let err = stderr(&output);
+    assert!(
+        err.lines().filter(|l| l.starts_with("warning:")).count() == 1
+            && err.contains("triangle inequality")
+            && err.contains("`link_1.0`"),
+        "{err}"
+    );
+    fails(
+        &["info", allegro, "--strict-inertias"],
+        &["triangle inequality", "link `link_1.0`"],
+    );
+}

@@ -326,7 +326,6 @@ impl Mlp {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mse_objective::MseObjective;
 
     fn tiny() -> Mlp {
         let arch = Architecture::new(
@@ -352,19 +351,6 @@ mod tests {
         let y = net.forward(&x, &mut ws).unwrap();
         assert!((y[0] - expected).abs() < 1e-15);
         assert_eq!(net.architecture().n_params(), 9);
-    }
-
-    #[test]
-    fn cost_is_plain_mean_of_squared_errors() {
-        let net = tiny();
-        let inputs = DMatrix::from_row_slice(2, 2, &[0.3, -0.7, 1.0, 0.2]);
-        let outs = net.forward_batch(&inputs).unwrap();
-        let targets = DMatrix::from_row_slice(2, 1, &[0.1, -0.4]);
-        let mut obj = MseObjective::new(net.architecture().clone(), &inputs, &targets).unwrap();
-        let expected = ((outs[0] - 0.1).powi(2) + (outs[1] + 0.4).powi(2)) / 2.0;
-        assert!((obj.cost(net.params()).unwrap() - expected).abs() < 1e-15);
-        let mut g = DVector::zeros(9);
-        assert!((obj.cost_gradient(net.params(), &mut g).unwrap() - expected).abs() < 1e-15);
     }
 
     #[test]

@@ -1,16 +1,16 @@
 //! `dexhand collide MODEL --q …`: self-collision and object report.
 
-use hand_kinematics::Pose;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use hand_kinematics::{forward_kinematics, Data, Model, Shape};
+use hand_kinematics::{forward_kinematics, Data, Model};
 use hand_kinematics::{CollisionModel, CollisionOptions, CollisionReport, PairDistance};
-use nalgebra::{Point3, Vector3};
+use nalgebra::Point3;
 
+use crate::commands::scene_objects::parse_objects;
 use crate::commands::view::{write_page, PageArgs};
-use crate::commands::{load_model_with, parse_list, PostureArgs};
+use crate::commands::{load_model_with, PostureArgs};
 use crate::error::{CliError, CliResult};
 use crate::output::{CollisionSummary, PairRecord};
 use hand_view::SceneObject;
@@ -52,56 +52,6 @@ pub struct CollideArgs {
     pub page: PageArgs,
 }
 
-/// Parses the `index`-th (0-based) `--object` value: `sphere:x,y,z,r` or
-/// `box:x,y,z,hx,hy,hz`, all in millimetres.
-pub fn parse_object(index: usize, spec: &str) -> CliResult<SceneObject> {
-    let argument = format!("--object `{spec}`");
-    let (kind, numbers) = spec.split_once(':').ok_or_else(|| {
-        CliError::argument(
-            &argument,
-            "expected `sphere:x,y,z,r` or `box:x,y,z,hx,hy,hz`",
-        )
-    })?;
-    let v = parse_list(&argument, numbers)?;
-    if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-        return Err(CliError::argument(
-            &argument,
-            format!("entry {i} is not finite"),
-        ));
-    }
-    let expected = match kind {
-        "sphere" => 4,
-        "box" => 6,
-        _ => {
-            return Err(CliError::argument(
-                &argument,
-                format!("unknown object kind `{kind}` (expected sphere or box)"),
-            ))
-        }
-    };
-    if v.len() != expected {
-        return Err(CliError::argument(
-            &argument,
-            format!("a {kind} takes {expected} numbers, got {}", v.len()),
-        ));
-    }
-    let mm = |x: f64| x * 1e-3;
-    if v[3..].iter().any(|&x| x <= 0.0) {
-        return Err(CliError::argument(&argument, "sizes must be positive"));
-    }
-    let shape = match kind {
-        "sphere" => Shape::Sphere { radius: mm(v[3]) },
-        _ => Shape::Cuboid {
-            half_extents: Vector3::new(mm(v[3]), mm(v[4]), mm(v[5])),
-        },
-    };
-    Ok(SceneObject {
-        name: format!("{kind}{}", index + 1),
-        shape,
-        pose: Pose::translation(mm(v[0]), mm(v[1]), mm(v[2])),
-    })
-}
-
 /// Parses `--ignore-pair NAME_A,NAME_B`.
 pub fn parse_pair(spec: &str) -> CliResult<(String, String)> {
     match spec.split_once(',') {
@@ -136,12 +86,7 @@ pub fn run(args: &CollideArgs, out: &mut dyn Write) -> CliResult<()> {
             format!("must be finite and ≥ 0, got {}", args.tolerance_mm),
         ));
     }
-    let objects = args
-        .objects
-        .iter()
-        .enumerate()
-        .map(|(i, s)| parse_object(i, s))
-        .collect::<CliResult<Vec<_>>>()?;
+    let objects = parse_objects(&args.objects)?;
     let ignored = args
         .ignore_pairs
         .iter()
@@ -328,27 +273,6 @@ pub fn write_summary(s: &CollisionSummary, out: &mut dyn Write) -> CliResult<()>
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn objects_are_given_in_millimetres_and_named_by_kind_and_position() {
-        let sphere = parse_object(0, "sphere:10, 20,-30,5").unwrap();
-        assert_eq!(sphere.name, "sphere1");
-        assert_eq!(sphere.shape, Shape::Sphere { radius: 0.005 });
-        assert_eq!(
-            sphere.pose.translation.vector,
-            Vector3::new(0.01, 0.02, -0.03)
-        );
-        let cuboid = parse_object(1, "box:0,0,0,1,2,3").unwrap();
-        assert_eq!(cuboid.name, "box2");
-        assert_eq!(
-            cuboid.shape,
-            Shape::Cuboid {
-                half_extents: Vector3::new(0.001, 0.002, 0.003)
-            }
-        );
-        assert!(parse_object(0, "sphere:0,0,0,inf").is_err());
-        assert!(parse_object(0, "sphere 0,0,0,1").is_err());
-    }
 
     #[test]
     fn ignored_pairs_need_two_names() {

@@ -17,6 +17,7 @@ pub mod grasp_plot;
 pub mod grasp_quality;
 pub mod info;
 pub mod integrator_choice;
+pub mod scene_objects;
 pub mod simulate;
 #[cfg(feature = "plot")]
 pub mod simulate_plot;

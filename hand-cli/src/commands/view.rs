@@ -12,10 +12,10 @@ use clap::Args;
 use hand_dynamics::Trajectory;
 use hand_kinematics::urdf::visual::read_visuals;
 use hand_kinematics::Model;
-use hand_view::{page_html, Motion, MotionOptions, Scene, SceneObject, ThreeSource};
+use hand_view::{page_html, Motion, MotionOptions, Scene, ThreeSource};
 
-use crate::commands::collide::parse_object;
 use crate::commands::embedded_three;
+use crate::commands::scene_objects::parse_objects;
 use crate::commands::view_grasp::{add_grasp, read_grasp};
 use crate::commands::{load_model_with, read_text, write_text, ModelOptions, PostureArgs};
 use crate::error::{CliError, CliResult};
@@ -144,15 +144,6 @@ fn plotted(model: &Model, text: &str) -> CliResult<Vec<usize>> {
                 .position(|c| c.name == name)
                 .ok_or_else(|| CliError::argument("--plot", format!("unknown coordinate `{name}`")))
         })
-        .collect()
-}
-
-/// The objects of `--object`.
-pub fn parse_objects(specs: &[String]) -> CliResult<Vec<SceneObject>> {
-    specs
-        .iter()
-        .enumerate()
-        .map(|(i, s)| parse_object(i, s))
         .collect()
 }
 

@@ -1,31 +1,17 @@
 //! [`CollisionModel`]: the parry shapes of a model's geometry, the pairs to
 //! check, the objects in the scene and the preallocated query buffers.
 
-use crate::Pose;
-use nalgebra::{Point3, Vector3};
+use nalgebra::Point3;
 
+use super::collision_geometry::CollisionGeometry;
+use super::collision_object::CollisionObject;
 use super::convex_shape::PreparedShape;
+use super::default_pairs::default_pairs;
 use super::motion_bound::MotionBounds;
-use super::objects::CollisionObject;
-use super::pairs::default_pairs;
 use super::report::{ColliderId, CollisionReport, PairDistance};
 use crate::data::Data;
 use crate::error::{KinematicsError, Result};
 use crate::model::Model;
-
-/// One model geometry in parry form.
-#[derive(Debug, Clone)]
-pub(crate) struct CollisionGeometry {
-    pub(crate) name: String,
-    pub(crate) parent: Option<usize>,
-    pub(crate) body: String,
-    pub(crate) finger: Option<String>,
-    /// parry shape frame in the body frame (geometry placement · correction).
-    pub(crate) placement: Pose,
-    /// Bounding sphere centre in the body frame.
-    pub(crate) bounding_center: Vector3<f64>,
-    pub(crate) shape: PreparedShape,
-}
 
 /// Names of one collider: its own, its body's and its finger's.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

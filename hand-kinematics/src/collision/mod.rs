@@ -1,7 +1,10 @@
 //! Collision checks with parry3d-f64: self-collision, objects, trajectories.
 
+mod collision_geometry;
 mod collision_model;
+mod collision_object;
 mod convex_shape;
+mod default_pairs;
 mod distance;
 mod motion_bound;
 mod objects;
@@ -12,7 +15,8 @@ mod self_collision;
 mod trajectory;
 
 pub use collision_model::{ColliderLabel, CollisionModel};
+pub use default_pairs::default_pairs;
 pub use distance::{shape_distance, Separation};
-pub use pairs::{default_pairs, GeometryKey};
+pub use pairs::GeometryKey;
 pub use report::{ColliderId, CollisionOptions, CollisionReport, PairDistance};
 pub use trajectory::{TrajectoryContact, TrajectoryReport};

@@ -15,7 +15,7 @@
 //! sphere in its body frame and max|θ_k| = max(|θ_k(a)|, |θ_k(b)|). The static
 //! part is computed once per model; couplings enter through θ (|ratio|).
 
-use super::collision_model::CollisionGeometry;
+use super::collision_geometry::CollisionGeometry;
 use crate::joint::JointKind;
 use crate::model::Model;
 

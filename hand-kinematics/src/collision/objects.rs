@@ -2,26 +2,12 @@
 //! world pose, checked against every model geometry.
 
 use super::collision_model::CollisionModel;
+use super::collision_object::CollisionObject;
 use super::convex_shape::PreparedShape;
 use super::distance::check_pose;
 use crate::error::{KinematicsError, Result};
 use crate::geometry::Shape;
 use crate::Pose;
-
-/// An object: a convex shape at a world pose.
-#[derive(Debug, Clone)]
-pub(crate) struct CollisionObject {
-    pub(crate) name: String,
-    pub(crate) pose: Pose,
-    pub(crate) shape: PreparedShape,
-}
-
-impl CollisionObject {
-    /// World pose of parry's shape frame.
-    pub(crate) fn parry_frame(&self) -> Pose {
-        self.pose * self.shape.correction
-    }
-}
 
 impl CollisionModel {
     /// Adds an object (box = `Shape::Cuboid`, sphere, cylinder, capsule or

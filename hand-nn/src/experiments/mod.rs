@@ -12,6 +12,7 @@ pub mod cpu_time;
 pub mod export;
 pub mod features;
 pub mod lag;
+pub mod mean_sd;
 pub mod protocols;
 pub mod report;
 pub mod synthetic_grasps;
@@ -26,12 +27,13 @@ pub use features::{
     WindowedData,
 };
 pub use lag::{search_lag, LagSearch};
+pub use mean_sd::MeanSd;
 pub use protocols::{
     cross_session, cross_session_split, fit_and_score, hidden_size_sweep, leave_one_subject_out,
     per_session, per_session_split, CrossSessionReport, Fold, FoldResult, Metrics,
     PerSessionReport, ProtocolConfig, RecordingResult, Remedies, Split, SweepRow,
 };
 pub use report::{
-    cross_session_table, per_fold_table, per_session_table, summary_table, sweep_table, MeanSd,
+    cross_session_table, per_fold_table, per_session_table, summary_table, sweep_table,
 };
 pub use synthetic_grasps::{synthetic_dataset, synthetic_grasp_split, synthetic_hidden_size_sweep};

@@ -35,7 +35,7 @@ use super::features::{
     normalise_force, scale_per_session, windowed_dataset, FeatureConfig, WindowedData,
 };
 use super::lag::search_lag;
-use super::report::MeanSd;
+use super::mean_sd::MeanSd;
 use crate::activation::Activation;
 use crate::emg::Recording;
 use crate::error::{NnError, Result};

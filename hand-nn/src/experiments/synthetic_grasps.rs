@@ -16,7 +16,7 @@ use nalgebra::{DMatrix, DVector};
 
 use super::features::normalise_force;
 use super::protocols::{fit_and_score, stack, Split, SweepRow};
-use super::report::MeanSd;
+use super::mean_sd::MeanSd;
 use crate::activation::Activation;
 use crate::emg::process_batch;
 use crate::emg::synthetic::{generate, Grasp, SyntheticConfig, SyntheticRecording};
