@@ -10,7 +10,8 @@ use crate::spatial::{Force, Motion, SpatialInertia};
 /// Working memory of the dynamics algorithms for one [`Model`], the
 /// kinematic [`hand_kinematics::Data`] included. Algorithms take
 /// `(&Model, &mut DynamicsData, …)`, allocate nothing, and leave their
-/// results here (`tau`, `mass_matrix`, `coriolis_matrix`, `gravity`, `qdd`).
+/// results here (`tau`, `mass_matrix`, `coriolis_matrix`, `gravity`, `qdd`,
+/// and the derivatives `dtau_dq`, `dtau_dqd`, `dqdd_dq`, `dqdd_dqd`, `dqdd_dtau`).
 #[derive(Debug, Clone)]
 pub struct DynamicsData {
     /// Body poses, axes and Jacobian buffer of the kinematics. The dynamics
@@ -53,6 +54,25 @@ pub struct DynamicsData {
     pub(crate) aba_small_u: Vec<f64>,
     /// Velocity-product accelerations c = v × S θ̇ of the ABA.
     pub(crate) aba_c: Vec<Motion>,
+    /// World composite inertias I^c_j = Σ_{i ⪰ j} I_i of the derivatives.
+    pub(crate) world_composites: Vec<SpatialInertia>,
+    /// Their rates İ^c_j = Σ_{i ⪰ j} (v_i ×* I_i − I_i v_i×) (mass 0).
+    pub(crate) composite_rates: Vec<SpatialInertia>,
+    /// Subtree momenta H^c_j = Σ_{i ⪰ j} I_i v_i.
+    pub(crate) composite_momenta: Vec<Force>,
+    /// Per joint k, w_k = S_k × v_λ(k) and α_k = S_k × a_λ(k) − w_k × v_λ(k).
+    pub(crate) derivative_w: Vec<Motion>,
+    pub(crate) derivative_alpha: Vec<Motion>,
+    /// ∂τ/∂q of [`crate::rnea_derivatives`] (nq × nq).
+    pub dtau_dq: DMatrix<f64>,
+    /// ∂τ/∂q̇ of [`crate::rnea_derivatives`] (nq × nq).
+    pub dtau_dqd: DMatrix<f64>,
+    /// ∂q̈/∂q of [`crate::forward_dynamics_derivatives`] (nq × nq).
+    pub dqdd_dq: DMatrix<f64>,
+    /// ∂q̈/∂q̇ of [`crate::forward_dynamics_derivatives`] (nq × nq).
+    pub dqdd_dqd: DMatrix<f64>,
+    /// ∂q̈/∂τ = M⁻¹ of [`crate::forward_dynamics_derivatives`] (nq × nq, both triangles).
+    pub dqdd_dtau: DMatrix<f64>,
     /// Joint torques τ = RNEA(q, q̇, q̈) (length nq).
     pub tau: DVector<f64>,
     /// Joint-space mass matrix M(q) (nq × nq, both triangles).
@@ -95,6 +115,16 @@ impl DynamicsData {
             aba_d: vec![0.0; nj],
             aba_small_u: vec![0.0; nj],
             aba_c: vec![Motion::zero(); nj],
+            world_composites: vec![SpatialInertia::default(); nj],
+            composite_rates: vec![SpatialInertia::default(); nj],
+            composite_momenta: vec![Force::zero(); nj],
+            derivative_w: vec![Motion::zero(); nj],
+            derivative_alpha: vec![Motion::zero(); nj],
+            dtau_dq: DMatrix::zeros(nq, nq),
+            dtau_dqd: DMatrix::zeros(nq, nq),
+            dqdd_dq: DMatrix::zeros(nq, nq),
+            dqdd_dqd: DMatrix::zeros(nq, nq),
+            dqdd_dtau: DMatrix::zeros(nq, nq),
             tau: DVector::zeros(nq),
             mass_matrix: DMatrix::zeros(nq, nq),
             mass_matrix_factor: DMatrix::zeros(nq, nq),

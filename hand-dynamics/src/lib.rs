@@ -3,7 +3,8 @@
 //! Free functions on `(&Model, &mut DynamicsData, …)` in the manner of
 //! Pinocchio, one algorithm per file: [`rnea()`], [`crba()`], [`coriolis_matrix()`],
 //! [`gravity()`], [`nonlinear_effects`], [`aba()`], [`forward_dynamics()`],
-//! [`kinetic_energy()`], [`potential_energy()`], and the
+//! [`kinetic_energy()`], [`potential_energy()`], the derivatives
+//! [`rnea_derivatives()`] and [`forward_dynamics_derivatives()`], and the
 //! fingertip terms of [`operational_space()`]. They work in world coordinates
 //! at the world origin (the base of a hand is fixed), except [`crba()`],
 //! which works in body frames and needs no world poses, take the independent
@@ -31,6 +32,7 @@ mod data;
 mod energy;
 mod error;
 mod forward_dynamics;
+mod forward_dynamics_derivatives;
 mod gravity;
 mod integrator;
 mod joint_limits;
@@ -39,6 +41,7 @@ mod local_transform;
 mod operational_space;
 mod parameter_checks;
 mod rnea;
+mod rnea_derivatives;
 mod simulator;
 pub mod spatial;
 mod step_stability;
@@ -54,6 +57,7 @@ pub use error::{DynamicsError, Result};
 pub use forward_dynamics::{
     add_passive_torques, cholesky_factor, forward_dynamics, solve_with_factor,
 };
+pub use forward_dynamics_derivatives::forward_dynamics_derivatives;
 pub use gravity::{gravity, nonlinear_effects};
 pub use integrator::{Integrator, IntegratorKind};
 pub use joint_limits::JointLimitStop;
@@ -61,6 +65,7 @@ pub use operational_space::{
     operational_space, Inversion, OperationalSpace, OperationalTask, TaskSpace,
 };
 pub use rnea::{rnea, rnea_with_wrenches, ExternalWrench};
+pub use rnea_derivatives::rnea_derivatives;
 pub use simulator::{Simulator, Trajectory};
 pub use step_stability::{
     check_explicit_step, stable_step, HeldLaw, PdStepStability, StepCheck, MAX_SUBSTEPS,

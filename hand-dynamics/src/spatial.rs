@@ -254,6 +254,25 @@ impl SpatialInertia {
         }
     }
 
+    /// The rate İ = v ×* I − I v× of this (world) inertia on a body moving
+    /// with twist v = (ω, v_O): ṁ = 0, ḣ = m v_O + ω × h and
+    /// İ_O = ω× I_O − I_O ω× + 2 (h·v_O) 1 − v_O hᵀ − h v_Oᵀ, returned as an
+    /// inertia of mass 0 so that rates of rigidly joined bodies add and
+    /// [`SpatialInertia::apply`] gives İ m.
+    #[inline]
+    pub fn rate(&self, v: &Motion) -> SpatialInertia {
+        let (w, u, h) = (&v.angular, &v.linear, &self.first_moment);
+        let wx = w.cross_matrix();
+        let spin = wx * self.rotational;
+        let hu = h * u.transpose();
+        let shift = Matrix3::identity() * (2.0 * h.dot(u));
+        SpatialInertia {
+            mass: 0.0,
+            first_moment: u * self.mass + w.cross(h),
+            rotational: spin + spin.transpose() + shift - hu - hu.transpose(),
+        }
+    }
+
     /// I·m: the momentum of a motion.
     #[inline]
     pub fn apply(&self, m: &Motion) -> Force {
@@ -341,6 +360,28 @@ mod tests {
         let g = moved.apply(&v_parent);
         assert!((f.angular - g.angular).norm() < 1e-15);
         assert!((f.linear - g.linear).norm() < 1e-15);
+    }
+
+    #[test]
+    fn inertia_rate_is_v_cross_star_i_minus_i_v_cross() {
+        let inertia = SpatialInertia::from_com(
+            0.7,
+            &Vector3::new(0.02, -0.05, 0.11),
+            &Matrix3::new(3.0, 0.2, -0.1, 0.2, 2.0, 0.3, -0.1, 0.3, 1.5),
+        );
+        let v = Motion {
+            angular: Vector3::new(0.4, -1.3, 0.6),
+            linear: Vector3::new(-0.2, 0.9, 0.35),
+        };
+        let m = Motion {
+            angular: Vector3::new(1.1, 0.2, -0.7),
+            linear: Vector3::new(0.3, -0.4, 0.8),
+        };
+        let rate = inertia.rate(&v);
+        let expected = v.cross_force(&inertia.apply(&m)) - inertia.apply(&v.cross(&m));
+        let got = rate.apply(&m);
+        assert!((got.angular - expected.angular).norm() < 1e-14);
+        assert!((got.linear - expected.linear).norm() < 1e-14);
     }
 
     #[test]

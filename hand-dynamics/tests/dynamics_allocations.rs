@@ -1,8 +1,8 @@
 //! The dynamics algorithms allocate nothing once `DynamicsData` exists.
 
 use hand_dynamics::{
-    aba, coriolis_matrix, crba, forward_dynamics, gravity, kinetic_energy, nonlinear_effects,
-    potential_energy, rnea, DynamicsData,
+    aba, coriolis_matrix, crba, forward_dynamics, forward_dynamics_derivatives, gravity,
+    kinetic_energy, nonlinear_effects, potential_energy, rnea, rnea_derivatives, DynamicsData,
 };
 use hand_kinematics::builtin;
 
@@ -30,6 +30,8 @@ fn dynamics_hot_calls_do_not_allocate() {
             }
             kinetic_energy(&model, &mut data, &q, &v).unwrap();
             potential_energy(&model, &mut data, &q).unwrap();
+            rnea_derivatives(&model, &mut data, &q, &v, &a).unwrap();
+            forward_dynamics_derivatives(&model, &mut data, &q, &v, &a).unwrap();
         }
         let count = dexhand_tests::allocation_count() - before;
         assert_eq!(count, 0, "{name}: {count} allocations");
