@@ -63,6 +63,12 @@ pub struct DynamicsData {
     /// Per joint k, w_k = S_k × v_λ(k) and α_k = S_k × a_λ(k) − w_k × v_λ(k).
     pub(crate) derivative_w: Vec<Motion>,
     pub(crate) derivative_alpha: Vec<Motion>,
+    /// Per column j of the Cholesky factor L one past its last non-zero row,
+    /// then the first non-zero row of column j of M⁻¹; and one past the last
+    /// non-zero row of column j of L⁻¹ and of M⁻¹ (the derivatives of the
+    /// forward dynamics).
+    pub(crate) factor_extents: Vec<usize>,
+    pub(crate) inverse_extents: Vec<usize>,
     /// ∂τ/∂q of [`crate::rnea_derivatives`] (nq × nq).
     pub dtau_dq: DMatrix<f64>,
     /// ∂τ/∂q̇ of [`crate::rnea_derivatives`] (nq × nq).
@@ -120,6 +126,8 @@ impl DynamicsData {
             composite_momenta: vec![Force::zero(); nj],
             derivative_w: vec![Motion::zero(); nj],
             derivative_alpha: vec![Motion::zero(); nj],
+            factor_extents: vec![0; nq],
+            inverse_extents: vec![0; nq],
             dtau_dq: DMatrix::zeros(nq, nq),
             dtau_dqd: DMatrix::zeros(nq, nq),
             dqdd_dq: DMatrix::zeros(nq, nq),

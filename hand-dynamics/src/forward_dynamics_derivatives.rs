@@ -3,21 +3,27 @@
 use hand_kinematics::Model;
 use nalgebra::DMatrix;
 
-use crate::crba::crba;
 use crate::data::DynamicsData;
-use crate::error::Result;
-use crate::forward_dynamics::{cholesky_factor, forward_dynamics, solve_factored};
-use crate::rnea_derivatives::rnea_derivatives;
+use crate::error::{check_vector, Result};
+use crate::forward_dynamics::{accumulate_passive_torques, cholesky_factor, solve_factored};
+use crate::rnea::{newton_euler_passes, rnea_core};
+use crate::rnea_derivatives::{derivative_pass, mass_matrix_from_composites, subtree_composites};
 
-/// ∂q̈/∂q, ∂q̈/∂q̇ and ∂q̈/∂τ of [`forward_dynamics()`], q̈ = M⁻¹ (τ + τ_p − C q̇ − G)
+/// ∂q̈/∂q, ∂q̈/∂q̇ and ∂q̈/∂τ of [`crate::forward_dynamics()`], q̈ = M⁻¹ (τ + τ_p − C q̇ − G)
 /// with the passive torques τ_p = −Sᵀ (b θ̇ + τ_f sgn θ̇) and armature in M (on a
 /// model without couplings or passive torques, the derivatives of [`crate::aba()`]).
-/// Differentiating M q̈ = τ + τ_p − C q̇ − G at the q̈ it returns:
+/// Differentiating M q̈ = τ + τ_p − C q̇ − G at q̈:
 /// ∂q̈/∂q = −M⁻¹ ∂τ/∂q, ∂q̈/∂q̇ = −M⁻¹ (∂τ/∂q̇ + Sᵀ B S), ∂q̈/∂τ = M⁻¹, with
 /// ∂τ/∂q, ∂τ/∂q̇ those of [`crate::rnea_derivatives`] at (q, q̇, q̈), B = diag(b)
 /// the joint damping, and the friction's derivative 0 (it is constant for
-/// θ̇ ≠ 0). M⁻¹ comes from the Cholesky factor of [`crba()`]'s M. The results are
-/// `data.dqdd_dq`, `data.dqdd_dqd`, `data.dqdd_dtau`; `data.qdd` holds q̈ and
+/// θ̇ ≠ 0). One set of position terms serves everything: an RNEA at q̈ = 0
+/// gives C q̇ + G, the subtree composites I^c_j give M (M_θ(i, j) = S_i·I^c_j S_j,
+/// the CRBA in world coordinates) and its Cholesky factor L, q̈ solves
+/// L Lᵀ q̈ = τ + τ_p − C q̇ − G (the q̈ of [`crate::forward_dynamics()`] up to rounding),
+/// the RNEA's passes run again at q̈, then the derivative pass; M⁻¹ = L⁻ᵀ L⁻¹
+/// follows the factor's block structure (one block per finger).
+/// The results are `data.dqdd_dq`, `data.dqdd_dqd`, `data.dqdd_dtau`; `data.qdd`
+/// holds q̈, `data.mass_matrix` M, `data.tau` RNEA(q, q̇, q̈) and
 /// `data.dtau_dq`, `data.dtau_dqd` the RNEA derivatives. Errors name a q, q̇
 /// or τ of the wrong length or not finite, or a singular M.
 pub fn forward_dynamics_derivatives<'a>(
@@ -28,24 +34,46 @@ pub fn forward_dynamics_derivatives<'a>(
     tau: &[f64],
 ) -> Result<(&'a DMatrix<f64>, &'a DMatrix<f64>, &'a DMatrix<f64>)> {
     data.check_model(model)?;
-    forward_dynamics(model, data, q, qd, tau)?;
-    // q̈ taken out of `data` while the RNEA derivatives borrow it.
+    check_vector(model, "tau", tau)?;
+    rnea_core(model, data, q, qd, None, &[])?;
+    subtree_composites(model, data);
+    mass_matrix_from_composites(model, data);
+    cholesky_factor(model, data)?;
+    let qdd = data.qdd.as_mut_slice();
+    qdd.copy_from_slice(tau);
+    accumulate_passive_torques(model, qd, qdd);
+    for (x, bias) in qdd.iter_mut().zip(data.tau.iter()) {
+        *x -= bias;
+    }
+    solve_factored(&data.mass_matrix_factor, qdd);
+    // q̈ taken out of `data` while the passes borrow it.
     let qdd = std::mem::take(&mut data.qdd);
-    let result = rnea_derivatives(model, data, q, qd, qdd.as_slice()).map(|_| ());
+    newton_euler_passes(model, data, Some(qdd.as_slice()), &[]);
     data.qdd = qdd;
-    result?;
-    if !model.has_couplings() {
-        // With couplings, forward_dynamics has factorised M already.
-        crba(model, data, q)?;
-        cholesky_factor(model, data)?;
-    }
-    let minv = &mut data.dqdd_dtau;
-    minv.fill_with_identity();
-    for mut column in minv.column_iter_mut() {
-        solve_factored(&data.mass_matrix_factor, column.as_mut_slice());
-    }
-    negated_product(&data.dqdd_dtau, &data.dtau_dq, &mut data.dqdd_dq);
-    negated_product(&data.dqdd_dtau, &data.dtau_dqd, &mut data.dqdd_dqd);
+    derivative_pass(model, data);
+    // L⁻¹ goes through dqdd_dq, which the product below overwrites.
+    inverse_from_factor(
+        &data.mass_matrix_factor,
+        &mut data.dqdd_dq,
+        &mut data.dqdd_dtau,
+        &mut data.factor_extents,
+        &mut data.inverse_extents,
+    );
+    let (starts, ends) = (&data.factor_extents, &data.inverse_extents);
+    negated_product(
+        &data.dqdd_dtau,
+        &data.dtau_dq,
+        &mut data.dqdd_dq,
+        starts,
+        ends,
+    );
+    negated_product(
+        &data.dqdd_dtau,
+        &data.dtau_dqd,
+        &mut data.dqdd_dqd,
+        starts,
+        ends,
+    );
     for joint in model.joints() {
         let (c, r, b) = (
             joint.coupling.coordinate,
@@ -63,15 +91,98 @@ pub fn forward_dynamics_derivatives<'a>(
     Ok((&data.dqdd_dq, &data.dqdd_dqd, &data.dqdd_dtau))
 }
 
-/// out = −A B, column by column (out_c = −Σ_k A_k B_kc), skipping the zero
-/// entries of B: the derivatives of a hand couple only the joints of one
-/// branch. Allocates nothing (nalgebra's `gemm` packs through a buffer).
-fn negated_product(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
-    out.as_mut_slice().fill(0.0);
-    for (b_column, mut out_column) in b.column_iter().zip(out.column_iter_mut()) {
+/// M⁻¹ = L⁻ᵀ L⁻¹ (both triangles) into `inverse` from the Cholesky factor L
+/// of M = L Lᵀ, with W = L⁻¹ in `w`. Column c of W solves L w = e_c forwards
+/// from row c and stops at the last row the factor's columns reach
+/// (`factor_extents`: one past each column's last non-zero); then
+/// M⁻¹_ij = Σ_{k ≥ max(i, j)} W_ki W_kj over the rows both columns reach
+/// (`inverse_extents`: one past the last non-zero row of column j of L⁻¹ and
+/// of M⁻¹). Then `factor_extents` becomes the first non-zero row of each
+/// column of M⁻¹. The fingers of a hand on a fixed base couple through
+/// no joint, so L, W and M⁻¹ are block diagonal by finger and the cost is
+/// that of the blocks, not O(nq³).
+fn inverse_from_factor(
+    l: &DMatrix<f64>,
+    w: &mut DMatrix<f64>,
+    inverse: &mut DMatrix<f64>,
+    factor_extents: &mut [usize],
+    inverse_extents: &mut [usize],
+) {
+    let n = l.nrows();
+    let l = l.as_slice();
+    for (j, extent) in factor_extents.iter_mut().enumerate() {
+        let last = l[j * n..(j + 1) * n].iter().rposition(|&x| x != 0.0);
+        *extent = last.map_or(j + 1, |i| (i + 1).max(j + 1));
+    }
+    let w = w.as_mut_slice();
+    w.fill(0.0);
+    for (c, (x, reach)) in w
+        .chunks_exact_mut(n.max(1))
+        .zip(inverse_extents.iter_mut())
+        .enumerate()
+    {
+        x[c] = 1.0;
+        let mut end = c + 1;
+        let mut j = c;
+        while j < end {
+            let column = &l[j * n..(j + 1) * n];
+            let y = x[j] / column[j];
+            x[j] = y;
+            if y != 0.0 {
+                let e = factor_extents[j];
+                for (x_i, l_ij) in x[j + 1..e].iter_mut().zip(&column[j + 1..e]) {
+                    *x_i -= l_ij * y;
+                }
+                end = end.max(e);
+            }
+            j += 1;
+        }
+        *reach = end;
+    }
+    let out = inverse.as_mut_slice();
+    out.fill(0.0);
+    for j in 0..n {
+        let w_j = &w[j * n..(j + 1) * n];
+        for i in j..inverse_extents[j] {
+            let stop = inverse_extents[i].min(inverse_extents[j]);
+            let w_i = &w[i * n..(i + 1) * n];
+            let entry: f64 = w_i[i..stop]
+                .iter()
+                .zip(&w_j[i..stop])
+                .map(|(a, b)| a * b)
+                .sum();
+            out[j * n + i] = entry;
+            out[i * n + j] = entry;
+        }
+    }
+    // Column k of M⁻¹ is zero above the first column i ≤ k that reaches row k.
+    for (k, start) in factor_extents.iter_mut().enumerate() {
+        *start = (0..=k).find(|&i| inverse_extents[i] > k).unwrap_or(k);
+    }
+}
+
+/// out = −A B for the symmetric M⁻¹ = A of [`inverse_from_factor`], column by
+/// column (out_c = −Σ_k A_k B_kc), skipping the zero entries of B (the
+/// derivatives of a hand couple only the joints of one branch) and the rows
+/// of A_k outside rows `column_starts[k]..column_ends[k]`, where it is zero.
+fn negated_product(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    out: &mut DMatrix<f64>,
+    column_starts: &[usize],
+    column_ends: &[usize],
+) {
+    let n = a.nrows();
+    let (a, b, out) = (a.as_slice(), b.as_slice(), out.as_mut_slice());
+    out.fill(0.0);
+    for (b_column, out_column) in b.chunks_exact(n.max(1)).zip(out.chunks_exact_mut(n.max(1))) {
         for (k, &b_kc) in b_column.iter().enumerate() {
             if b_kc != 0.0 {
-                out_column.axpy(-b_kc, &a.column(k), 1.0);
+                let (start, end) = (column_starts[k], column_ends[k]);
+                let a_column = &a[k * n + start..k * n + end];
+                for (o, a_ik) in out_column[start..end].iter_mut().zip(a_column) {
+                    *o -= a_ik * b_kc;
+                }
             }
         }
     }

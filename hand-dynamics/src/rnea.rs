@@ -67,6 +67,19 @@ pub(crate) fn rnea_core<'a>(
     }
     update_position_terms(model, data, q)?;
     joint_rates(model, qd, &mut data.joint_velocities);
+    newton_euler_passes(model, data, qdd, wrenches);
+    Ok(data.tau.as_slice())
+}
+
+/// The forward and backward passes of [`rnea()`] on the position terms and
+/// joint rates θ̇ already in `data`, with θ̈ = r q̈ (0 when `qdd` is `None`);
+/// τ into `data.tau`.
+pub(crate) fn newton_euler_passes(
+    model: &Model,
+    data: &mut DynamicsData,
+    qdd: Option<&[f64]>,
+    wrenches: &[ExternalWrench],
+) {
     match qdd {
         Some(qdd) => joint_rates(model, qdd, &mut data.joint_accelerations),
         None => data.joint_accelerations.fill(0.0),
@@ -110,5 +123,4 @@ pub(crate) fn rnea_core<'a>(
             data.forces[p] += f;
         }
     }
-    Ok(data.tau.as_slice())
 }

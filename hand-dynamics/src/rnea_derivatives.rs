@@ -31,12 +31,16 @@ pub fn rnea_derivatives<'a>(
 ) -> Result<(&'a DMatrix<f64>, &'a DMatrix<f64>)> {
     data.check_model(model)?;
     rnea(model, data, q, qd, qdd)?;
+    subtree_composites(model, data);
     derivative_pass(model, data);
     Ok((&data.dtau_dq, &data.dtau_dqd))
 }
 
-/// The derivative pass on the world quantities of a finished RNEA.
-fn derivative_pass(model: &Model, data: &mut DynamicsData) {
+/// Per joint j the world composite inertia I^c_j = Σ_{i ⪰ j} I_i, its rate
+/// İ^c_j = Σ_{i ⪰ j} (v_i ×* I_i − I_i v_i×) and the subtree momentum
+/// H^c_j = Σ_{i ⪰ j} I_i v_i, from the world inertias and velocities of an
+/// RNEA (they depend on q and q̇ only).
+pub(crate) fn subtree_composites(model: &Model, data: &mut DynamicsData) {
     let joints = model.joints();
     for j in 0..joints.len() {
         let inertia = data.inertias[j];
@@ -57,6 +61,35 @@ fn derivative_pass(model: &Model, data: &mut DynamicsData) {
             data.composite_momenta[p] += momentum;
         }
     }
+}
+
+/// The mass matrix from the world composites of [`subtree_composites`]
+/// (the CRBA in world coordinates): M_θ(i, j) = S_i·(I^c_j S_j) for i ⪯ j,
+/// plus the armature on the diagonal, reduced through the couplings,
+/// M(c_i, c_j) += r_i r_j M_θ(i, j) (both triangles), into `data.mass_matrix`.
+pub(crate) fn mass_matrix_from_composites(model: &Model, data: &mut DynamicsData) {
+    let joints = model.joints();
+    let m = &mut data.mass_matrix;
+    m.as_mut_slice().fill(0.0);
+    for (j, joint) in joints.iter().enumerate() {
+        let momentum = data.world_composites[j].apply(&data.subspaces[j]);
+        let (cj, rj) = (joint.coupling.coordinate, joint.coupling.ratio);
+        m[(cj, cj)] += rj * rj * (data.subspaces[j].dot(&momentum) + joint.dynamics.armature);
+        let mut cursor = joint.parent;
+        while let Some(i) = cursor {
+            let (ci, ri) = (joints[i].coupling.coordinate, joints[i].coupling.ratio);
+            let mij = ri * rj * data.subspaces[i].dot(&momentum);
+            m[(ci, cj)] += mij;
+            m[(cj, ci)] += mij;
+            cursor = joints[i].parent;
+        }
+    }
+}
+
+/// The derivative pass on the world quantities of a finished RNEA and of
+/// [`subtree_composites`]; results into `data.dtau_dq`, `data.dtau_dqd`.
+pub(crate) fn derivative_pass(model: &Model, data: &mut DynamicsData) {
+    let joints = model.joints();
     let base_acceleration = Motion {
         angular: Vector3::zeros(),
         linear: -model.gravity(),

@@ -105,8 +105,18 @@ fn check_forward_dynamics_derivatives(model: &Model, s: &State) -> std::result::
     let qdd = forward_dynamics(model, &mut d, &s.q, &s.v, &s.tau)
         .unwrap()
         .to_vec();
-    if data.qdd.as_slice() != qdd.as_slice() {
-        return Err(format!("{}: q̈ differs from forward_dynamics", model.name));
+    // The same q̈ up to rounding (there by the ABA or the body-frame CRBA).
+    let scale = qdd.iter().fold(1.0_f64, |m, x| m.max(x.abs()));
+    let gap = data
+        .qdd
+        .iter()
+        .zip(&qdd)
+        .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+    if gap > 1e-10 * scale {
+        return Err(format!(
+            "{}: q̈ differs from forward_dynamics by {gap:e}",
+            model.name
+        ));
     }
     let mut fd = |q: &[f64], v: &[f64], t: &[f64]| {
         forward_dynamics(model, &mut d, q, v, t).unwrap().to_vec()
@@ -164,8 +174,7 @@ fn random_hand(seed: u64) -> Model {
                 rng.random_range(-3.0..3.0),
                 rng.random_range(-1.5..1.5),
                 rng.random_range(-3.0..3.0),
-            )
-            .into(),
+            ),
         );
         let axis = unit(rng);
         let mut spec = JointSpec::revolute(name, parent, placement, axis, -1.0, 1.0);

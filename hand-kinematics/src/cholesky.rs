@@ -18,7 +18,9 @@ pub struct NonPositivePivot {
 /// first n² entries of `a` (`a[i + j n]` = A_ij; only the lower triangle
 /// i ≥ j is read) into A = L Lᵀ, writing L over that triangle and zeroing
 /// the strict upper one (so `a` holds L itself). Left-looking, one column at
-/// a time, each updated by contiguous axpys of the columns before it:
+/// a time, each updated by contiguous axpys of the columns before it (but
+/// those with L_jk = 0: the factor of a tree's mass matrix is block diagonal
+/// by branch, and a hand's costs the work of its fingers' blocks):
 ///
 /// d_j = A_jj − Σ_{k<j} L_jk², L_jj = √d_j,
 /// L_ij = (A_ij − Σ_{k<j} L_ik L_jk) / L_jj (i > j).
@@ -51,6 +53,10 @@ pub fn cholesky_in_place(a: &mut [f64], n: usize, min_pivot: f64) -> Result<(), 
         for k in 0..j {
             let previous = &done[k * n..(k + 1) * n];
             let l_jk = previous[j];
+            if l_jk == 0.0 {
+                // Columns of unrelated branches of a tree (another finger).
+                continue;
+            }
             for (entry, l_ik) in column[j..].iter_mut().zip(&previous[j..]) {
                 *entry -= l_ik * l_jk;
             }
@@ -73,7 +79,7 @@ pub fn cholesky_in_place(a: &mut [f64], n: usize, min_pivot: f64) -> Result<(), 
 }
 
 /// Solves A x = b in place (`b` becomes x, length n) with the factor L of
-/// [`cholesky_in_place`] in `l`: L y = b column by column, then Lᵀ x = y
+/// [`cholesky_in_place`] in `l`: L y = b column by column (skipping y_j = 0), then Lᵀ x = y
 /// by dot products with the columns of L.
 pub fn cholesky_solve_in_place(l: &[f64], n: usize, b: &mut [f64]) {
     let b = &mut b[..n];
@@ -81,6 +87,9 @@ pub fn cholesky_solve_in_place(l: &[f64], n: usize, b: &mut [f64]) {
         let column = &l[j * n..(j + 1) * n];
         let y = b[j] / column[j];
         b[j] = y;
+        if y == 0.0 {
+            continue;
+        }
         for (entry, l_ij) in b[j + 1..].iter_mut().zip(&column[j + 1..]) {
             *entry -= l_ij * y;
         }
