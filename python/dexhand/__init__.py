@@ -32,6 +32,7 @@ from ._native import (
     EmgNetwork,
     Model,
     aba,
+    aba_derivatives,
     builtin,
     collision_distances,
     compute_frame_jacobian,
@@ -51,6 +52,7 @@ from ._native import (
     nonlinear_effects,
     potential_energy,
     rnea,
+    rnea_derivatives,
     simulate,
 )
 
@@ -71,6 +73,7 @@ __all__ = [
     "UnknownNameError",
     "UnsupportedError",
     "aba",
+    "aba_derivatives",
     "batch",
     "fmu",
     "sweep",
@@ -93,5 +96,6 @@ __all__ = [
     "nonlinear_effects",
     "potential_energy",
     "rnea",
+    "rnea_derivatives",
     "simulate",
 ]

@@ -16,12 +16,15 @@ __all__ = [
     "_grasp_trials",
     "_rust_seconds_per_state",
     "aba",
+    "aba_derivatives",
     "batch_aba",
+    "batch_aba_derivatives",
     "batch_crba",
     "batch_forward_dynamics",
     "batch_gravity",
     "batch_nonlinear_effects",
     "batch_rnea",
+    "batch_rnea_derivatives",
     "build_fmu",
     "builtin",
     "collision_distances",
@@ -42,6 +45,7 @@ __all__ = [
     "nonlinear_effects",
     "potential_energy",
     "rnea",
+    "rnea_derivatives",
     "simulate",
 ]
 
@@ -110,6 +114,12 @@ def forward_dynamics(model: Model, q: _Array, qd: _Array, tau: _Array) -> _Array
 def coriolis_matrix(model: Model, q: _Array, qd: _Array) -> _Array: ...
 def gravity(model: Model, q: _Array) -> _Array: ...
 def nonlinear_effects(model: Model, q: _Array, qd: _Array) -> _Array: ...
+def rnea_derivatives(
+    model: Model, q: _Array, qd: _Array, qdd: _Array
+) -> Tuple[_Array, _Array]: ...
+def aba_derivatives(
+    model: Model, q: _Array, qd: _Array, tau: _Array
+) -> Tuple[_Array, _Array, _Array]: ...
 def kinetic_energy(model: Model, q: _Array, qd: _Array) -> float: ...
 def potential_energy(model: Model, q: _Array) -> float: ...
 def inverse_kinematics(
@@ -197,6 +207,12 @@ def batch_aba(model: Model, q: _Array, qd: _Array, tau: _Array) -> _Array: ...
 def batch_forward_dynamics(model: Model, q: _Array, qd: _Array, tau: _Array) -> _Array: ...
 def batch_gravity(model: Model, q: _Array) -> _Array: ...
 def batch_nonlinear_effects(model: Model, q: _Array, qd: _Array) -> _Array: ...
+def batch_rnea_derivatives(
+    model: Model, q: _Array, qd: _Array, qdd: _Array
+) -> Tuple[_Array, _Array]: ...
+def batch_aba_derivatives(
+    model: Model, q: _Array, qd: _Array, tau: _Array
+) -> Tuple[_Array, _Array, _Array]: ...
 def _rust_seconds_per_state(
     model: Model, algorithm: str, q: _Array, qd: _Array, x: _Array, repeats: int
 ) -> float: ...

@@ -8,11 +8,22 @@ result equals the per-state call on row ``i`` bit for bit.
 
 from ._native import (
     batch_aba as aba,
+    batch_aba_derivatives as aba_derivatives,
     batch_crba as crba,
     batch_forward_dynamics as forward_dynamics,
     batch_gravity as gravity,
     batch_nonlinear_effects as nonlinear_effects,
     batch_rnea as rnea,
+    batch_rnea_derivatives as rnea_derivatives,
 )
 
-__all__ = ["aba", "crba", "forward_dynamics", "gravity", "nonlinear_effects", "rnea"]
+__all__ = [
+    "aba",
+    "aba_derivatives",
+    "crba",
+    "forward_dynamics",
+    "gravity",
+    "nonlinear_effects",
+    "rnea",
+    "rnea_derivatives",
+]

@@ -240,6 +240,77 @@ pub fn forward_dynamics<'py>(
     )
 }
 
+/// (∂τ/∂q, ∂τ/∂q̇) of `rnea` at (q, q̇, q̈) (∂τ/∂q̈ is `crba`'s M), by the
+/// recursive derivative pass in world coordinates (Carpentier & Mansard
+/// 2018), reduced through the couplings: ∂τ_c/∂q_c' = Σ r_j r_k ∂τ_j/∂θ_k.
+/// Two arrays of shape (nq, nq).
+#[pyfunction]
+pub fn rnea_derivatives<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyModel>,
+    q: &Bound<'py, PyAny>,
+    qd: &Bound<'py, PyAny>,
+    qdd: &Bound<'py, PyAny>,
+) -> PyResult<DerivativePair<'py>> {
+    let handle = model.get();
+    let (q, qd, qdd) = (
+        state(handle, q, "q")?,
+        state(handle, qd, "qd")?,
+        state(handle, qdd, "qdd")?,
+    );
+    let mut data = handle.data();
+    let (dq, dqd) = hand_dynamics::rnea_derivatives(
+        &handle.model,
+        &mut data,
+        &q.values(),
+        &qd.values(),
+        &qdd.values(),
+    )
+    .map_err(from_dynamics)?;
+    Ok((matrix(py, dq), matrix(py, dqd)))
+}
+
+/// (∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ) of `forward_dynamics` (passive damping and
+/// friction included; on a model without couplings or passive torques,
+/// those of `aba`): ∂q̈/∂q = −M⁻¹ ∂τ/∂q, ∂q̈/∂q̇ = −M⁻¹ (∂τ/∂q̇ + Sᵀ B S),
+/// ∂q̈/∂τ = M⁻¹, with the `rnea_derivatives` at the q̈ it returns and B the
+/// joint damping. Three arrays of shape (nq, nq).
+#[pyfunction]
+pub fn aba_derivatives<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyModel>,
+    q: &Bound<'py, PyAny>,
+    qd: &Bound<'py, PyAny>,
+    tau: &Bound<'py, PyAny>,
+) -> PyResult<DerivativeTriple<'py>> {
+    let handle = model.get();
+    let (q, qd, tau) = (
+        state(handle, q, "q")?,
+        state(handle, qd, "qd")?,
+        state(handle, tau, "tau")?,
+    );
+    let mut data = handle.data();
+    let (dq, dqd, dtau) = hand_dynamics::forward_dynamics_derivatives(
+        &handle.model,
+        &mut data,
+        &q.values(),
+        &qd.values(),
+        &tau.values(),
+    )
+    .map_err(from_dynamics)?;
+    Ok((matrix(py, dq), matrix(py, dqd), matrix(py, dtau)))
+}
+
+/// Two (nq, nq) arrays: ∂τ/∂q, ∂τ/∂q̇.
+pub type DerivativePair<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>);
+
+/// Three (nq, nq) arrays: ∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ.
+pub type DerivativeTriple<'py> = (
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray2<f64>>,
+);
+
 /// The Coriolis matrix C(q, q̇) with C q̇ = RNEA(q, q̇, 0) − G(q) and
 /// Ṁ − 2C skew-symmetric (Pinocchio's `computeCoriolisMatrix`):
 /// C = Σ_k J_kᵀ (I_k J̇_k + B_k(v_k) J_k). Shape (nq, nq).

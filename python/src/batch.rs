@@ -238,6 +238,100 @@ pub fn batch_nonlinear_effects<'py>(
     })
 }
 
+/// A batched result: an array of shape (N, …).
+type Batched<'py> = Bound<'py, PyArrayDyn<f64>>;
+
+/// Runs `per_state`, which writes `COUNT` (nq, nq) matrices in C order one
+/// after the other into its row, on every state and returns them as `COUNT`
+/// arrays of shape (N, nq, nq).
+fn run_batch_matrices<'py, const COUNT: usize>(
+    py: Python<'py>,
+    handle: &PyModel,
+    n: usize,
+    per_state: impl Fn(&Model, &mut DynamicsData, usize, &mut [f64]) -> Result<(), DynamicsError> + Sync,
+) -> PyResult<[Batched<'py>; COUNT]> {
+    let nq = handle.model.nq();
+    let block = nq * nq;
+    let mut out = vec![0.0; n * COUNT * block];
+    let model = &handle.model;
+    py.detach(|| run_rows(model, &mut out, COUNT * block, &per_state))
+        .map_err(state_error)?;
+    let mut arrays = Vec::with_capacity(COUNT);
+    for m in 0..COUNT {
+        let values = if block == 0 {
+            Vec::new()
+        } else {
+            out.chunks_exact(COUNT * block)
+                .flat_map(|row| &row[m * block..(m + 1) * block])
+                .copied()
+                .collect()
+        };
+        arrays.push(shaped(py, values, &[n, nq, nq])?);
+    }
+    Ok(arrays
+        .try_into()
+        .unwrap_or_else(|_| unreachable!("COUNT arrays were pushed")))
+}
+
+/// `dexhand.rnea_derivatives` on every row: (∂τ/∂q, ∂τ/∂q̇) of state i,
+/// two arrays of shape (N, nq, nq).
+#[pyfunction]
+pub fn batch_rnea_derivatives<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyModel>,
+    q: &Bound<'py, PyAny>,
+    qd: &Bound<'py, PyAny>,
+    qdd: &Bound<'py, PyAny>,
+) -> PyResult<(Batched<'py>, Batched<'py>)> {
+    let handle = model.get();
+    let inputs = checked_states(handle, &[(q, "Q"), (qd, "QD"), (qdd, "QDD")])?;
+    let nq = handle.model.nq();
+    let n = row_count(&inputs[0], nq);
+    let (a, b, c) = (inputs[0].values(), inputs[1].values(), inputs[2].values());
+    let [dq, dqd] = run_batch_matrices(py, handle, n, |m, d, i, out| {
+        let (dq, dqd) =
+            hand_dynamics::rnea_derivatives(m, d, row(&a, i, nq), row(&b, i, nq), row(&c, i, nq))?;
+        let (first, second) = out.split_at_mut(nq * nq);
+        write_row_major(dq, first);
+        write_row_major(dqd, second);
+        Ok(())
+    })?;
+    Ok((dq, dqd))
+}
+
+/// `dexhand.aba_derivatives` on every row: (∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ) of
+/// state i, three arrays of shape (N, nq, nq).
+#[pyfunction]
+pub fn batch_aba_derivatives<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyModel>,
+    q: &Bound<'py, PyAny>,
+    qd: &Bound<'py, PyAny>,
+    tau: &Bound<'py, PyAny>,
+) -> PyResult<(Batched<'py>, Batched<'py>, Batched<'py>)> {
+    let handle = model.get();
+    let inputs = checked_states(handle, &[(q, "Q"), (qd, "QD"), (tau, "TAU")])?;
+    let nq = handle.model.nq();
+    let n = row_count(&inputs[0], nq);
+    let (a, b, c) = (inputs[0].values(), inputs[1].values(), inputs[2].values());
+    let [dq, dqd, dtau] = run_batch_matrices(py, handle, n, |m, d, i, out| {
+        let (dq, dqd, dtau) = hand_dynamics::forward_dynamics_derivatives(
+            m,
+            d,
+            row(&a, i, nq),
+            row(&b, i, nq),
+            row(&c, i, nq),
+        )?;
+        let (first, rest) = out.split_at_mut(nq * nq);
+        let (second, third) = rest.split_at_mut(nq * nq);
+        write_row_major(dq, first);
+        write_row_major(dqd, second);
+        write_row_major(dtau, third);
+        Ok(())
+    })?;
+    Ok((dq, dqd, dtau))
+}
+
 /// One timed state of `_rust_seconds_per_state`: (model, data, q, q̇, x) →
 /// one entry of the result, kept so the loop is not optimised away.
 type StateStep = fn(&Model, &mut DynamicsData, &[f64], &[f64], &[f64]) -> f64;

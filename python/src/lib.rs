@@ -40,6 +40,8 @@ fn _native(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(algorithms::aba, module)?)?;
     module.add_function(wrap_pyfunction!(algorithms::forward_dynamics, module)?)?;
     module.add_function(wrap_pyfunction!(algorithms::coriolis_matrix, module)?)?;
+    module.add_function(wrap_pyfunction!(algorithms::rnea_derivatives, module)?)?;
+    module.add_function(wrap_pyfunction!(algorithms::aba_derivatives, module)?)?;
     module.add_function(wrap_pyfunction!(algorithms::gravity, module)?)?;
     module.add_function(wrap_pyfunction!(algorithms::nonlinear_effects, module)?)?;
     module.add_function(wrap_pyfunction!(algorithms::kinetic_energy, module)?)?;
@@ -64,6 +66,8 @@ fn _native(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(batch::batch_forward_dynamics, module)?)?;
     module.add_function(wrap_pyfunction!(batch::batch_gravity, module)?)?;
     module.add_function(wrap_pyfunction!(batch::batch_nonlinear_effects, module)?)?;
+    module.add_function(wrap_pyfunction!(batch::batch_rnea_derivatives, module)?)?;
+    module.add_function(wrap_pyfunction!(batch::batch_aba_derivatives, module)?)?;
     module.add_function(wrap_pyfunction!(batch::_rust_seconds_per_state, module)?)?;
     Ok(())
 }

@@ -145,3 +145,41 @@ def test_limits_equal_pinocchio(pair):
     )
     np.testing.assert_array_equal(pair.dex.velocity_limits, pair.from_pin(pair.pin.velocityLimit))
     np.testing.assert_array_equal(pair.dex.effort_limits, pair.from_pin(pair.pin.effortLimit))
+
+
+def symmetric_from_upper(m: np.ndarray) -> np.ndarray:
+    """A symmetric matrix of which Pinocchio filled only the upper triangle."""
+    return np.triu(m) + np.triu(m, 1).T
+
+
+def assert_close_relative(actual, expected, rtol, err_msg=""):
+    """|actual − expected| ≤ rtol · max(max |expected|, 1) entrywise."""
+    scale = max(np.abs(expected).max(), 1.0)
+    np.testing.assert_allclose(actual, expected, rtol=0, atol=rtol * scale, err_msg=err_msg)
+
+
+def test_rnea_derivatives_equal_pinocchios_compute_rnea_derivatives(pair):
+    square = np.ix_(pair.pin_of, pair.pin_of)
+    for q, qd, qdd in states(pair, seed=17):
+        dq_pin, dqd_pin, _ = pin.computeRNEADerivatives(
+            pair.pin, pair.data, pair.to_pin(q), pair.to_pin(qd), pair.to_pin(qdd)
+        )
+        dq, dqd = dexhand.rnea_derivatives(pair.dex, q, qd, qdd)
+        assert dq.shape == dqd.shape == (pair.dex.nq, pair.dex.nq)
+        assert_close_relative(dq, dq_pin[square], 1e-10, "dtau/dq")
+        assert_close_relative(dqd, dqd_pin[square], 1e-10, "dtau/dqd")
+
+
+def test_aba_derivatives_equal_pinocchios_compute_aba_derivatives(pair):
+    square = np.ix_(pair.pin_of, pair.pin_of)
+    for q, qd, _ in states(pair, seed=19):
+        # A τ of the size of the gravity torques, so that q̈ is moderate.
+        tau = 0.5 * dexhand.gravity(pair.dex, q)
+        dq_pin, dqd_pin, minv_pin = pin.computeABADerivatives(
+            pair.pin, pair.data, pair.to_pin(q), pair.to_pin(qd), pair.to_pin(tau)
+        )
+        dq, dqd, dtau = dexhand.aba_derivatives(pair.dex, q, qd, tau)
+        # M⁻¹ of a light hand has entries ~1e5: relative to the largest entry.
+        assert_close_relative(dtau, symmetric_from_upper(minv_pin)[square], 1e-9, "dqdd/dtau")
+        assert_close_relative(dq, dq_pin[square], 1e-9, "dqdd/dq")
+        assert_close_relative(dqd, dqd_pin[square], 1e-9, "dqdd/dqd")

@@ -57,6 +57,24 @@ def test_batched_forward_dynamics_and_aba_equal_the_per_state_calls_bit_for_bit(
             dexhand.batch.aba(model, q, qd, tau)
 
 
+def test_batched_derivatives_equal_the_per_state_calls_bit_for_bit(model):
+    q, qd, qdd = random_states(model, N, seed=8)
+    tau = 0.1 * qdd
+    dq, dqd = dexhand.batch.rnea_derivatives(model, q, qd, qdd)
+    fq, fqd, ftau = dexhand.batch.aba_derivatives(model, q, qd, tau)
+    for m in (dq, dqd, fq, fqd, ftau):
+        assert m.shape == (N, model.nq, model.nq) and m.dtype == np.float64
+    for i in range(N):
+        rq, rqd = dexhand.rnea_derivatives(model, q[i], qd[i], qdd[i])
+        np.testing.assert_array_equal(dq[i], rq)
+        np.testing.assert_array_equal(dqd[i], rqd)
+        aq, aqd, atau = dexhand.aba_derivatives(model, q[i], qd[i], tau[i])
+        np.testing.assert_array_equal(fq[i], aq)
+        np.testing.assert_array_equal(fqd[i], aqd)
+        np.testing.assert_array_equal(ftau[i], atau)
+    assert not np.array_equal(dq[0], dq[1])
+
+
 def test_non_contiguous_inputs_give_the_same_rows():
     model = dexhand.builtin("seed_hand")
     q, qd, qdd = random_states(model, 40, seed=5)
@@ -77,6 +95,8 @@ def test_an_empty_batch_gives_empty_results():
     empty = np.zeros((0, model.nq))
     assert dexhand.batch.rnea(model, empty, empty, empty).shape == (0, model.nq)
     assert dexhand.batch.crba(model, empty).shape == (0, model.nq, model.nq)
+    for m in dexhand.batch.aba_derivatives(model, empty, empty, empty):
+        assert m.shape == (0, model.nq, model.nq)
 
 
 def test_batched_calls_check_every_argument():
@@ -92,3 +112,9 @@ def test_batched_calls_check_every_argument():
         dexhand.batch.rnea(model, q, qd, bad)
     with pytest.raises(dexhand.DtypeError, match="Q must have dtype float64, got float32"):
         dexhand.batch.gravity(model, q.astype(np.float32))
+    with pytest.raises(dexhand.ShapeError, match=r"QDD has shape \(10, 19\), expected \(10, 20\)"):
+        dexhand.batch.rnea_derivatives(model, q, qd, qdd[:, :19])
+    with pytest.raises(dexhand.ShapeError, match=r"TAU has shape \(9, 20\), expected \(10, 20\)"):
+        dexhand.batch.aba_derivatives(model, q, qd, qdd[:9])
+    with pytest.raises(dexhand.NonFiniteError, match=r"QDD\[4, 17\] is inf"):
+        dexhand.batch.rnea_derivatives(model, q, qd, bad)

@@ -38,6 +38,22 @@ def test_a_wrong_length_or_rank_names_the_argument_and_both_shapes(hand):
         dexhand.gravity(hand, hand.neutral()[None, :])
 
 
+def test_the_derivatives_name_the_argument_of_the_wrong_shape(hand):
+    q, z = hand.neutral(), np.zeros(hand.nq)
+    with pytest.raises(dexhand.ShapeError, match=r"qdd has shape \(19,\), expected \(20,\)"):
+        dexhand.rnea_derivatives(hand, q, z, np.zeros(19))
+    with pytest.raises(dexhand.ShapeError, match=r"qd has shape \(1, 20\), expected \(20,\)"):
+        dexhand.rnea_derivatives(hand, q, z[None, :], z)
+    with pytest.raises(dexhand.ShapeError, match=r"tau has shape \(21,\), expected \(20,\)"):
+        dexhand.aba_derivatives(hand, q, z, np.zeros(21))
+    with pytest.raises(dexhand.ShapeError, match=r"q has shape \(3,\), expected \(20,\)"):
+        dexhand.aba_derivatives(hand, q[:3], z, z)
+    bad = z.copy()
+    bad[2] = np.nan
+    with pytest.raises(dexhand.NonFiniteError, match=r"qd\[2\] is NaN"):
+        dexhand.aba_derivatives(hand, q, bad, z)
+
+
 def test_nan_and_inf_name_the_entry(hand):
     q = hand.neutral()
     q[5] = np.nan

@@ -30,6 +30,8 @@ def test_docstrings_carry_the_formulas():
     assert "Featherstone §7.3" in dexhand.aba.__doc__
     assert "LOCAL_WORLD_ALIGNED" in dexhand.compute_frame_jacobian.__doc__
     assert "½ q̇ᵀ M(q) q̇" in dexhand.kinetic_energy.__doc__
+    assert "∂τ_c/∂q_c' = Σ r_j r_k ∂τ_j/∂θ_k" in dexhand.rnea_derivatives.__doc__
+    assert "∂q̈/∂q = −M⁻¹ ∂τ/∂q" in dexhand.aba_derivatives.__doc__
     assert dexhand.rnea.__text_signature__ == "(model, q, qd, qdd)"
     assert "M(q) q̈ + C(q, q̇) q̇ + G(q) = τ + τ_passive" in dexhand.fmu.build.__doc__
     assert "τ = kp (q_ref − q) − kd q̇ + Σ Jᵀ F_d" in dexhand.fmu.build.__doc__
