@@ -30,7 +30,10 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
-use hand_dynamics::{aba, coriolis_matrix, crba, gravity, rnea, DynamicsData};
+use hand_dynamics::{
+    aba, coriolis_matrix, crba, forward_dynamics_derivatives, gravity, rnea, rnea_derivatives,
+    DynamicsData,
+};
 use hand_kinematics::{compute_frame_jacobian, forward_kinematics, frame_jacobian, Model};
 use nalgebra::Matrix6xX;
 use rand::{Rng, SeedableRng};
@@ -47,6 +50,8 @@ const ROWS: &[(&str, &str)] = &[
     ("aba", "ABA"),
     ("coriolis", "Coriolis matrix"),
     ("gravity", "gravity"),
+    ("rnea_derivatives", "RNEA derivatives"),
+    ("aba_derivatives", "ABA derivatives"),
 ];
 
 type Result<T> = std::result::Result<T, Box<dyn std::error::Error>>;
@@ -131,7 +136,7 @@ fn time_dexhand(
     let mut d = DynamicsData::new(model);
     let mut jac = Matrix6xX::zeros(model.nq());
     let tip = tips[0];
-    let mut sums = [0.0; 8];
+    let mut sums = [0.0; ROWS.len()];
     for k in 0..STATES {
         let (q, v, a, tau) = (&s.q[k], &s.v[k], &s.a[k], &s.tau[k]);
         forward_kinematics(model, &mut d.kinematics, q)?;
@@ -150,8 +155,12 @@ fn time_dexhand(
         sums[5] += abs_sum(aba(model, &mut d, q, v, tau)?);
         sums[6] += abs_sum(coriolis_matrix(model, &mut d, q, v)?.iter());
         sums[7] += abs_sum(gravity(model, &mut d, q)?);
+        let (dq, dv) = rnea_derivatives(model, &mut d, q, v, a)?;
+        sums[8] += abs_sum(dq.iter()) + abs_sum(dv.iter());
+        let (dq, dv, dtau) = forward_dynamics_derivatives(model, &mut d, q, v, tau)?;
+        sums[9] += abs_sum(dq.iter()) + abs_sum(dv.iter()) + abs_sum(dtau.iter());
     }
-    let mut times = [f64::NAN; 8];
+    let mut times = [f64::NAN; ROWS.len()];
     for (i, t) in times.iter_mut().enumerate() {
         if timed(i) {
             *t = time_row(i, model, &mut d, &mut jac, tips, s, repeats);
@@ -207,7 +216,17 @@ fn time_row(
         6 => best_ns(repeats, |k| {
             coriolis_matrix(model, d, &s.q[k], &s.v[k]).expect(OK)[(0, 0)]
         }),
-        _ => best_ns(repeats, |k| gravity(model, d, &s.q[k]).expect(OK)[0]),
+        7 => best_ns(repeats, |k| gravity(model, d, &s.q[k]).expect(OK)[0]),
+        8 => best_ns(repeats, |k| {
+            let (dq, dv) = rnea_derivatives(model, d, &s.q[k], &s.v[k], &s.a[k]).expect(OK);
+            dq[(0, 0)] + dv[(0, 0)]
+        }),
+        // forward_dynamics is ABA on these models (no couplings, no passive torques).
+        _ => best_ns(repeats, |k| {
+            let (dq, dv, dtau) =
+                forward_dynamics_derivatives(model, d, &s.q[k], &s.v[k], &s.tau[k]).expect(OK);
+            dq[(0, 0)] + dv[(0, 0)] + dtau[(0, 0)]
+        }),
     }
 }
 

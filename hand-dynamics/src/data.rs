@@ -69,6 +69,10 @@ pub struct DynamicsData {
     /// forward dynamics).
     pub(crate) factor_extents: Vec<usize>,
     pub(crate) inverse_extents: Vec<usize>,
+    /// Per coordinate the first and last coordinate related to it through
+    /// the tree (the non-zero rows of its columns of ∂τ/∂q, ∂τ/∂q̇).
+    pub(crate) related_first: Vec<usize>,
+    pub(crate) related_last: Vec<usize>,
     /// ∂τ/∂q of [`crate::rnea_derivatives`] (nq × nq).
     pub dtau_dq: DMatrix<f64>,
     /// ∂τ/∂q̇ of [`crate::rnea_derivatives`] (nq × nq).
@@ -128,6 +132,8 @@ impl DynamicsData {
             derivative_alpha: vec![Motion::zero(); nj],
             factor_extents: vec![0; nq],
             inverse_extents: vec![0; nq],
+            related_first: vec![0; nq],
+            related_last: vec![0; nq],
             dtau_dq: DMatrix::zeros(nq, nq),
             dtau_dqd: DMatrix::zeros(nq, nq),
             dqdd_dq: DMatrix::zeros(nq, nq),

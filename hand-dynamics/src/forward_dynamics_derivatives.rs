@@ -59,20 +59,13 @@ pub fn forward_dynamics_derivatives<'a>(
         &mut data.factor_extents,
         &mut data.inverse_extents,
     );
-    let (starts, ends) = (&data.factor_extents, &data.inverse_extents);
-    negated_product(
+    related_coordinates(model, &mut data.related_first, &mut data.related_last);
+    negated_products(
         &data.dqdd_dtau,
-        &data.dtau_dq,
-        &mut data.dqdd_dq,
-        starts,
-        ends,
-    );
-    negated_product(
-        &data.dqdd_dtau,
-        &data.dtau_dqd,
-        &mut data.dqdd_dqd,
-        starts,
-        ends,
+        (&data.dtau_dq, &data.dtau_dqd),
+        (&mut data.dqdd_dq, &mut data.dqdd_dqd),
+        (&data.related_first, &data.related_last),
+        (&data.factor_extents, &data.inverse_extents),
     );
     for joint in model.joints() {
         let (c, r, b) = (
@@ -161,28 +154,61 @@ fn inverse_from_factor(
     }
 }
 
-/// out = −A B for the symmetric M⁻¹ = A of [`inverse_from_factor`], column by
-/// column (out_c = −Σ_k A_k B_kc), skipping the zero entries of B (the
-/// derivatives of a hand couple only the joints of one branch) and the rows
-/// of A_k outside rows `column_starts[k]..column_ends[k]`, where it is zero.
-fn negated_product(
+/// Per coordinate c, the first and last coordinate of a joint that is an
+/// ancestor of, a descendant of or the same as a joint of c: the rows in
+/// which column c of ∂τ/∂q and ∂τ/∂q̇ can be non-zero (the derivative pass
+/// writes only such pairs).
+fn related_coordinates(model: &Model, first: &mut [usize], last: &mut [usize]) {
+    for (c, (f, l)) in first.iter_mut().zip(last.iter_mut()).enumerate() {
+        (*f, *l) = (c, c);
+    }
+    let joints = model.joints();
+    for joint in joints {
+        let cj = joint.coupling.coordinate;
+        let mut cursor = joint.parent;
+        while let Some(i) = cursor {
+            let ci = joints[i].coupling.coordinate;
+            (first[cj], last[cj]) = (first[cj].min(ci), last[cj].max(ci));
+            (first[ci], last[ci]) = (first[ci].min(cj), last[ci].max(cj));
+            cursor = joints[i].parent;
+        }
+    }
+}
+
+/// out_q = −A B_q and out_v = −A B_v for the symmetric M⁻¹ = A of
+/// [`inverse_from_factor`] and B_q, B_v = ∂τ/∂q, ∂τ/∂q̇, column by column
+/// (out_c = −Σ_k A_k B_kc) over the rows k of B's column c from
+/// `first[c]` to `last[c]` ([`related_coordinates`]; the derivatives of a
+/// hand couple only the joints of one finger), and over the rows of A_k
+/// from `column_starts[k]` to `column_ends[k]`, outside which it is zero.
+fn negated_products(
     a: &DMatrix<f64>,
-    b: &DMatrix<f64>,
-    out: &mut DMatrix<f64>,
-    column_starts: &[usize],
-    column_ends: &[usize],
+    (b_q, b_v): (&DMatrix<f64>, &DMatrix<f64>),
+    (out_q, out_v): (&mut DMatrix<f64>, &mut DMatrix<f64>),
+    (first, last): (&[usize], &[usize]),
+    (column_starts, column_ends): (&[usize], &[usize]),
 ) {
     let n = a.nrows();
-    let (a, b, out) = (a.as_slice(), b.as_slice(), out.as_mut_slice());
-    out.fill(0.0);
-    for (b_column, out_column) in b.chunks_exact(n.max(1)).zip(out.chunks_exact_mut(n.max(1))) {
-        for (k, &b_kc) in b_column.iter().enumerate() {
-            if b_kc != 0.0 {
-                let (start, end) = (column_starts[k], column_ends[k]);
-                let a_column = &a[k * n + start..k * n + end];
-                for (o, a_ik) in out_column[start..end].iter_mut().zip(a_column) {
-                    *o -= a_ik * b_kc;
-                }
+    let a = a.as_slice();
+    let (b_q, b_v) = (b_q.as_slice(), b_v.as_slice());
+    let (out_q, out_v) = (out_q.as_mut_slice(), out_v.as_mut_slice());
+    out_q.fill(0.0);
+    out_v.fill(0.0);
+    for c in 0..n {
+        let column = c * n..(c + 1) * n;
+        let (o_q, o_v) = (&mut out_q[column.clone()], &mut out_v[column.clone()]);
+        let (c_q, c_v) = (&b_q[column.clone()], &b_v[column]);
+        for k in first[c]..=last[c] {
+            let (b_kq, b_kv) = (c_q[k], c_v[k]);
+            let (start, end) = (column_starts[k], column_ends[k]);
+            let a_column = &a[k * n + start..k * n + end];
+            for ((x, y), a_ik) in o_q[start..end]
+                .iter_mut()
+                .zip(&mut o_v[start..end])
+                .zip(a_column)
+            {
+                *x -= a_ik * b_kq;
+                *y -= a_ik * b_kv;
             }
         }
     }
