@@ -11,7 +11,8 @@
 // where the time is the best of <repeats> loops over all states divided by
 // the number of states, and the checksum is the sum of |entries| of the
 // result over all states (invariant under the joint order, so dexhand can
-// check it computed the same thing). With a fifth argument <row> only that
+// check it computed the same thing; the derivative rows sum the
+// derivative matrices, ABA's with M⁻¹ in both triangles). With a fifth argument <row> only that
 // row is timed (for instruction counts: run under `perf stat` or callgrind
 // with two repeat counts and divide the difference by 256 × their difference).
 #include <chrono>
@@ -26,11 +27,13 @@
 
 #include "pinocchio/parsers/urdf.hpp"
 
+#include "pinocchio/algorithm/aba-derivatives.hpp"
 #include "pinocchio/algorithm/aba.hpp"
 #include "pinocchio/algorithm/crba.hpp"
 #include "pinocchio/algorithm/frames.hpp"
 #include "pinocchio/algorithm/jacobian.hpp"
 #include "pinocchio/algorithm/kinematics.hpp"
+#include "pinocchio/algorithm/rnea-derivatives.hpp"
 #include "pinocchio/algorithm/rnea.hpp"
 
 namespace pin = pinocchio;
@@ -152,9 +155,19 @@ int main(int argc, char **argv) {
   auto aba = [&](size_t k) { return pin::aba(model, data, s.q[k], s.v[k], s.tau[k])[0]; };
   auto coriolis = [&](size_t k) { return pin::computeCoriolisMatrix(model, data, s.q[k], s.v[k])(0, 0); };
   auto gravity = [&](size_t k) { return pin::computeGeneralizedGravity(model, data, s.q[k])[0]; };
+  auto rnea_derivatives = [&](size_t k) {
+    pin::computeRNEADerivatives(model, data, s.q[k], s.v[k], s.a[k]);
+    return data.dtau_dq(0, 0) + data.dtau_dv(0, 0);
+  };
+  // M⁻¹ with both triangles, as dexhand returns it.
+  auto aba_derivatives = [&](size_t k) {
+    pin::computeABADerivatives(model, data, s.q[k], s.v[k], s.tau[k]);
+    data.Minv.triangularView<Eigen::StrictlyLower>() = data.Minv.transpose().triangularView<Eigen::StrictlyLower>();
+    return data.ddq_dq(0, 0) + data.ddq_dv(0, 0) + data.Minv(0, 0);
+  };
 
   // Checksums (untimed): sum of |entries| over all states.
-  double c_fk = 0, c_j1 = 0, c_jall = 0, c_rnea = 0, c_crba = 0, c_aba = 0, c_c = 0, c_g = 0;
+  double c_fk = 0, c_j1 = 0, c_jall = 0, c_rnea = 0, c_crba = 0, c_aba = 0, c_c = 0, c_g = 0, c_drnea = 0, c_daba = 0;
   for (size_t k = 0; k < n; ++k) {
     fk(k);
     for (const auto f : s.tips) c_fk += abs_sum(data.oMf[f].translation());
@@ -173,6 +186,10 @@ int main(int argc, char **argv) {
     c_aba += abs_sum(pin::aba(model, data, s.q[k], s.v[k], s.tau[k]));
     c_c += abs_sum(pin::computeCoriolisMatrix(model, data, s.q[k], s.v[k]));
     c_g += abs_sum(pin::computeGeneralizedGravity(model, data, s.q[k]));
+    rnea_derivatives(k);
+    c_drnea += abs_sum(data.dtau_dq) + abs_sum(data.dtau_dv);
+    aba_derivatives(k);
+    c_daba += abs_sum(data.ddq_dq) + abs_sum(data.ddq_dv) + abs_sum(data.Minv);
   }
   jac.setZero();
 
@@ -184,5 +201,9 @@ int main(int argc, char **argv) {
   if (timed("aba")) std::printf("aba %.3f %.17g\n", best_ns(repeats, n, aba), c_aba);
   if (timed("coriolis")) std::printf("coriolis %.3f %.17g\n", best_ns(repeats, n, coriolis), c_c);
   if (timed("gravity")) std::printf("gravity %.3f %.17g\n", best_ns(repeats, n, gravity), c_g);
+  if (timed("rnea_derivatives"))
+    std::printf("rnea_derivatives %.3f %.17g\n", best_ns(repeats, n, rnea_derivatives), c_drnea);
+  if (timed("aba_derivatives"))
+    std::printf("aba_derivatives %.3f %.17g\n", best_ns(repeats, n, aba_derivatives), c_daba);
   return 0;
 }
