@@ -12,8 +12,9 @@
 # packages of hand-view/web with `npm ci`). Nothing else is installed
 # system-wide. It starts by checking the third-party data the tests read (the
 # files of scripts/shared_manifest.tsv, which scripts/fetch_shared.sh
-# downloads) and the relative links and paths of the Markdown files
-# (scripts/check_links.py).
+# downloads), the relative links and paths of the Markdown files
+# (scripts/check_links.py) and that no two files of a crate import each
+# other (scripts/check_import_cycles.py).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -34,6 +35,12 @@ fi
 
 echo "== Markdown links and paths"
 python3 scripts/check_links.py
+
+echo "== no import circle between the files of a crate"
+# hand-sim (world/hand_body/contacts, grasp/grasp_trial/grasp_law/
+# finger_motors) is not checked until its redesign (issue 24) lands.
+python3 scripts/check_import_cycles.py hand-kinematics hand-dynamics hand-control hand-nn \
+    hand-fmu hand-view hand-cli
 
 echo "== cargo fmt --check"
 cargo fmt --all -- --check

@@ -15,8 +15,8 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::features::normalise_force;
-use super::protocols::{fit_and_score, stack, Split, SweepRow};
 use super::mean_sd::MeanSd;
+use super::protocols::{fit_and_score, stack, Split, SweepRow};
 use crate::activation::Activation;
 use crate::emg::process_batch;
 use crate::emg::synthetic::{generate, Grasp, SyntheticConfig, SyntheticRecording};

@@ -10,7 +10,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
-use super::current_grasp::CurrentGraspReport;
+use super::current_grasp_report::CurrentGraspReport;
 use crate::error::{CliError, CliResult};
 use crate::plot::{register_fonts, COLOURS, FONT};
 

@@ -5,6 +5,7 @@
 pub mod current_grasp;
 #[cfg(feature = "plot")]
 pub mod current_grasp_plot;
+pub mod current_grasp_report;
 pub mod hybrid;
 #[cfg(feature = "plot")]
 pub mod hybrid_plot;
