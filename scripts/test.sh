@@ -4,7 +4,8 @@
 # the whole test suite in release mode, the packaged library crates under a
 # downstream crate (scripts/downstream/check.sh), the FMU checks with fmpy (which
 # scripts/fmu/check_fmus.sh installs into a virtualenv under target/) and
-# the fmpy examples of examples/fmu/ (matplotlib into the same venv), and
+# the fmpy examples of examples/fmu/ (matplotlib into the same venv), the
+# Rust examples of examples/examples/ (examples/run_examples.sh), and
 # the Python package's checks and pytest suite (scripts/python/test.sh,
 # which pip-installs maturin, pytest, mypy and pin into a virtualenv under
 # target/), the 3D view's lint and browser tests (scripts/view/browser_tests.sh, which
@@ -72,6 +73,9 @@ echo "== FMUs: build, check_fmu.py, fmpy against the Rust simulator"
 
 echo "== FMU examples: a q_ref step in fmpy (PNG), two FMUs co-simulated"
 ./examples/fmu/run.sh
+
+echo "== Rust examples (examples/examples/), the test step's binaries"
+./examples/run_examples.sh
 
 echo "== 3D view: eslint, unit tests, pages rendered in headless Chromium"
 ./scripts/view/browser_tests.sh
