@@ -35,6 +35,9 @@ fn track(
         let t = k as f64 * STEP;
         let r = &mut reference;
         move_.sample(t.min(move_.end_time()), &mut r.q, &mut r.qd, &mut r.qdd)?;
+        for (q_d, q) in r.q.iter().zip(&q) {
+            worst = worst.max((q_d - q).abs());
+        }
         law.torque(
             model,
             &mut data,
@@ -47,7 +50,6 @@ fn track(
         for i in 0..n {
             qd[i] += STEP * qdd[i];
             q[i] += STEP * qd[i];
-            worst = worst.max((reference.q[i] - q[i]).abs());
         }
     }
     let last = reference.q.iter().zip(&q).map(|(d, q)| (d - q).abs());
@@ -80,9 +82,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
 
     // Computed torque cancels the dynamics exactly; what it leaves along the
-    // move is the O(h) lag of the 1 ms Euler step, which its feedback removes.
+    // move is the lag of the 1 ms Euler step, which its feedback removes.
     let (worst, last) = results[1];
-    if worst > 1e-2 || last > 1e-5 {
+    if worst > 1e-3 || last > 1e-5 {
         return Err(format!(
             "computed torque tracks poorly: max {worst:e} rad, final {last:e} rad"
         )

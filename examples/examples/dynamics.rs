@@ -49,8 +49,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         m.diagonal().min(),
         m.diagonal().max()
     );
-    println!("max |M q̈ + C q̇ + G − RNEA| = {equation_error:.3e} N·m");
-    println!("max |ABA(RNEA(q̈)) − q̈|    = {inversion_error:.3e} rad/s²");
+    println!(
+        "max |M q̈ + C q̇ + G − RNEA| = {equation_error:.3e} N·m, \
+         max |ABA(RNEA(q̈)) − q̈| = {inversion_error:.3e} rad/s²"
+    );
 
     if equation_error > 1e-9 || inversion_error > 1e-9 {
         return Err(format!(
