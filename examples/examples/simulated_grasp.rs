@@ -1,10 +1,11 @@
 //! A grasp simulated by hand-sim: the modular hand, palm up, closes on the
 //! built-in plastic cylinder (50 g) under joint PD with gravity
 //! compensation, holds it under gravity, then resists six short pushes
-//! (±x, ±y, ±z, 0.1 s each). Prints whether the cylinder was held and each link's contact force in the hold,
-//! and checks Newton's law on the resting cylinder: the hand's contact forces
-//! carry its weight, Σ F + m g = 0 (averaged over the last 0.1 s of the
-//! hold, which smooths the solver's step-to-step ripple).
+//! (±x, ±y, ±z, 0.1 s each). Prints whether the cylinder was held and
+//! each link's contact force in the hold, and checks Newton's law on the
+//! resting cylinder: the hand's contact forces carry its weight,
+//! Σ F + m g = 0 (averaged over the last 0.1 s of the hold, which smooths
+//! the solver's step-to-step ripple).
 //!
 //! `cargo run --release -p dexhand-examples --example simulated_grasp`
 
