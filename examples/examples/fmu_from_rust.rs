@@ -11,26 +11,11 @@
 
 use std::error::Error;
 use std::io::Read;
-use std::path::{Path, PathBuf};
 
 use hand_dynamics::IntegratorKind;
 use hand_fmu::model_description::MODEL_IDENTIFIER;
-use hand_fmu::package::{fmu_bytes, locate_library, LIBRARY_FILE};
+use hand_fmu::package::{fmu_bytes, locate_library};
 use hand_fmu::{Controller, FmiVersion, Package, Settings, VariableTable};
-
-/// The FMU runtime library: where `locate_library` finds it (beside the
-/// running binary, in `deps/`), else in the `deps/` beside the directory
-/// of an example's binary (`target/release/examples/../deps/`).
-fn runtime_library() -> Result<PathBuf, Box<dyn Error>> {
-    locate_library().or_else(|not_found| {
-        let exe = std::env::current_exe()?;
-        exe.parent()
-            .and_then(Path::parent)
-            .map(|profile| profile.join("deps").join(LIBRARY_FILE))
-            .filter(|path| path.is_file())
-            .ok_or_else(|| not_found.into())
-    })
-}
 
 fn main() -> Result<(), Box<dyn Error>> {
     let model = hand_kinematics::builtin::seed_hand()?;
@@ -41,7 +26,8 @@ fn main() -> Result<(), Box<dyn Error>> {
         Default::default(),
     )?;
     let package = Package::new(model, settings)?;
-    let library_path = runtime_library()?;
+    // The runtime library cargo built beside this binary (or $DEXHAND_FMU_LIBRARY).
+    let library_path = locate_library()?;
     let library = std::fs::read(&library_path)?;
     println!(
         "{}: {} coordinates, {} variables, library {} ({} kB)",

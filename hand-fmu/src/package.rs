@@ -130,11 +130,12 @@ of {nq} coordinates, integrated by {integrator} with joint stops at an internal 
 }
 
 /// The shared library to package: `$DEXHAND_FMU_LIBRARY` if set, else
-/// `libhand_fmu.so` in `deps/` beside the running executable (cargo builds
-/// it there with any binary that depends on hand-fmu, so it matches that
-/// binary; `target/<profile>/libhand_fmu.so` is only refreshed by `cargo
-/// build -p hand-fmu`), else in the executable's directory or one of its
-/// two parents (covers `target/<profile>/`, `…/deps/` and `…/examples/`).
+/// `libhand_fmu.so` in `deps/` beside the running executable or beside its
+/// directory (cargo builds it there with any binary that depends on
+/// hand-fmu, so it matches that binary: `target/<profile>/deps/` for a
+/// binary, a test or an example in `…/examples/`;
+/// `target/<profile>/libhand_fmu.so` is only refreshed by `cargo build -p
+/// hand-fmu`), else in the executable's directory or one of its two parents.
 /// Errors list the places searched.
 pub fn locate_library() -> Result<PathBuf> {
     if let Some(path) = std::env::var_os(LIBRARY_ENV) {
@@ -150,8 +151,15 @@ pub fn locate_library() -> Result<PathBuf> {
     }
     let exe = std::env::current_exe().map_err(|e| io(Path::new("current executable"), e))?;
     let mut searched = Vec::new();
-    let beside = exe.parent().map(|dir| dir.join("deps"));
-    for dir in beside
+    // deps/ beside the executable, then beside its directory (an example in
+    // target/<profile>/examples/ links against target/<profile>/deps/).
+    let deps: Vec<PathBuf> = exe
+        .ancestors()
+        .skip(1)
+        .take(2)
+        .map(|dir| dir.join("deps"))
+        .collect();
+    for dir in deps
         .iter()
         .map(PathBuf::as_path)
         .chain(exe.ancestors().skip(1).take(3))
