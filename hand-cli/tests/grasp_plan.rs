@@ -84,6 +84,48 @@ fn grasp_plan_errors_name_the_item() {
     );
 }
 
+/// `grasp-plan --verify K` rolls the K best plans out: the rubber ball,
+/// held by every plan of the modular hand, puts one that held first.
+#[test]
+fn grasp_plan_verify_rolls_out_the_k_best_plans() {
+    let text = ok(&[
+        "grasp-plan",
+        "modular_hand",
+        "--object",
+        "rubber-ball",
+        "--n",
+        "1",
+        "--verify",
+        "2",
+        "--duration",
+        "0.5",
+        "--json",
+    ]);
+    let value: Value = serde_json::from_str(&text).unwrap();
+    let rollouts = value["rollouts"].as_array().unwrap();
+    assert_eq!(rollouts.len(), 2, "{text}");
+    assert!(
+        rollouts.iter().all(|r| r["held"] == Value::Bool(true)),
+        "{text}"
+    );
+    assert_eq!(value["plans"].as_array().unwrap().len(), 1);
+    let verify = |k: &'static str| {
+        [
+            "grasp-plan",
+            "modular_hand",
+            "--object",
+            "rubber-ball",
+            "--verify",
+            k,
+        ]
+    };
+    fails(&verify("0"), &["--verify"]);
+    fails(
+        &["grasp-bench", "modular_hand", "--verify", "2"],
+        &["--plan"],
+    );
+}
+
 #[test]
 fn a_planned_start_holds_the_card_that_the_default_start_does_not() {
     let held = |plan: bool| {

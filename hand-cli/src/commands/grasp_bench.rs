@@ -3,7 +3,8 @@
 //! ([`hand_sim::grasp_bench`]: start pose, mass and friction perturbed),
 //! the success rate of each beside the paper's, with a progress bar on
 //! standard error; `--plan` starts each object's trials from its best
-//! grasp plan; `--protocol pick` picks each object from the table
+//! grasp plan (`--verify K`: the plan of the K best that holds in a
+//! nominal rollout of the protocol); `--protocol pick` picks each object from the table
 //! ([`hand_sim::grasp_bench::pick_bench`]).
 
 use std::io::Write;
@@ -12,7 +13,7 @@ use clap::Args;
 use hand_sim::grasp::GraspController;
 use hand_sim::grasp_bench::{grasp_bench_with, pick_bench, ObjectSuccess, StartPlacement};
 use hand_sim::pick::PickProtocol;
-use hand_sim::plan::{planned_placement, PlanOptions};
+use hand_sim::plan::{planned_placement, verified_placement, PlanOptions, PlanVerification};
 use hand_sim::{builtin_objects, SimObject};
 
 use crate::commands::grasp::{load_object, Protocol, ProtocolArgs};
@@ -43,6 +44,12 @@ pub struct GraspBenchArgs {
     /// grasp-plan`), jittered as the default start is.
     #[arg(long)]
     pub plan: bool,
+    /// With `--plan`: roll the K best plans out once each through the
+    /// protocol from their nominal placements (no jitter, nominal mass and
+    /// friction) and start from the one that holds with the least
+    /// displacement (K extra protocol runs per object).
+    #[arg(long, value_name = "K", requires = "plan")]
+    pub verify: Option<usize>,
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -67,8 +74,18 @@ pub fn run(args: &GraspBenchArgs, out: &mut dyn Write) -> CliResult<()> {
     let config = args.protocol.config()?;
     let controller = config.controller;
     let mut stderr = std::io::stderr();
+    if args.verify == Some(0) {
+        return Err(CliError::argument("--verify", "must be ≥ 1"));
+    }
+    let verification = args
+        .verify
+        .map(|k| PlanVerification::new(k, config.clone()));
     let planned = |object: &SimObject| {
-        planned_placement(&model, object, &PlanOptions::default()).map(|(placement, _)| placement)
+        let options = PlanOptions::default();
+        match &verification {
+            Some(v) => verified_placement(&model, object, &options, v).map(|v| v.placement),
+            None => planned_placement(&model, object, &options).map(|(placement, _)| placement),
+        }
     };
     let start: Option<StartPlacement> = if args.plan { Some(&planned) } else { None };
     let progress = |done: usize, total: usize| {
@@ -115,17 +132,20 @@ pub fn run(args: &GraspBenchArgs, out: &mut dyn Write) -> CliResult<()> {
         })?;
         writeln!(out, "{text}")?;
     } else {
+        let start_label = if pick {
+            ", picked from the table".to_string()
+        } else if let Some(k) = args.verify {
+            format!(", planned starts verified over the {k} best")
+        } else if args.plan {
+            ", planned starts".to_string()
+        } else {
+            String::new()
+        };
         write_table(
             out,
             &model.name,
             controller,
-            if pick {
-                ", picked from the table"
-            } else if args.plan {
-                ", planned starts"
-            } else {
-                ""
-            },
+            &start_label,
             args.trials,
             &results,
         )?;

@@ -1,16 +1,21 @@
 //! `dexhand grasp-plan MODEL --object SPEC [--n K] [--json]`: the K best
 //! grasps of an object by a hand from [`hand_sim::plan`] (palm pose in the
 //! object frame, posture, contacts, force closure and Ferrari–Canny ε),
-//! as a summary or as JSON.
+//! as a summary or as JSON; `--verify K` rolls the K best out once each
+//! through the grasp protocol (`--controller`, …) from their nominal
+//! placements and puts the one that holds with the least displacement
+//! first ([`hand_sim::plan::verified_placement`]).
 
 use std::io::Write;
 use std::time::Instant;
 
 use clap::Args;
-use hand_sim::plan::{plan_grasps, GraspPlan, GraspPlans, PlanOptions};
+use hand_sim::plan::{
+    plan_grasps, verified_placement, GraspPlan, GraspPlans, PlanOptions, PlanVerification, Rollout,
+};
 use serde_json::json;
 
-use crate::commands::grasp::load_object;
+use crate::commands::grasp::{load_object, ProtocolArgs};
 use crate::commands::load_model_with;
 use crate::error::{CliError, CliResult};
 
@@ -32,6 +37,13 @@ pub struct GraspPlanArgs {
     /// Seed of the sampled approach directions.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// Roll the K best plans out through the protocol (K extra protocol
+    /// runs) and put the one that holds with the least displacement first.
+    #[arg(long, value_name = "K")]
+    pub verify: Option<usize>,
+    /// The protocol of `--verify`'s rollouts.
+    #[command(flatten)]
+    pub protocol: ProtocolArgs,
     /// Print the plans as JSON instead of a summary.
     #[arg(long)]
     pub json: bool,
@@ -50,7 +62,20 @@ pub fn run(args: &GraspPlanArgs, out: &mut dyn Write) -> CliResult<()> {
         ..PlanOptions::default()
     };
     let start = Instant::now();
-    let plans = plan_grasps(&model, &object, &options)?;
+    let mut plans = plan_grasps(&model, &object, &options)?;
+    let mut rollouts = Vec::new();
+    if let Some(k) = args.verify {
+        if k == 0 {
+            return Err(CliError::argument("--verify", "must be ≥ 1"));
+        }
+        let verification = PlanVerification::new(k, args.protocol.config()?);
+        let verified = verified_placement(&model, &object, &options, &verification)?;
+        rollouts = verified.rollouts;
+        // The verified choice first, the others in their ranked order.
+        plans.plans.retain(|p| *p != verified.plan);
+        plans.plans.insert(0, verified.plan);
+        plans.plans.truncate(args.count);
+    }
     let seconds = start.elapsed().as_secs_f64();
     if args.json {
         let value = json!({
@@ -61,10 +86,16 @@ pub fn run(args: &GraspPlanArgs, out: &mut dyn Write) -> CliResult<()> {
             "scored": plans.scored,
             "unscorable": plans.unscorable,
             "plans": plans.plans.iter().map(|p| plan_json(&model, p)).collect::<Vec<_>>(),
+            "rollouts": rollouts.iter().map(|r| json!({
+                "rank": r.rank,
+                "held": r.held,
+                "displacement": if r.displacement.is_finite() { json!(r.displacement) } else { json!(null) },
+            })).collect::<Vec<_>>(),
         });
         writeln!(out, "{value:#}")?;
     } else {
         write_summary(out, &model.name, &object.name, &plans, seconds)?;
+        write_rollouts(out, &rollouts)?;
     }
     Ok(())
 }
@@ -135,6 +166,27 @@ fn write_summary(
         )?;
         let q: Vec<String> = p.q.iter().map(|v| format!("{v:.3}")).collect();
         writeln!(out, "     q = [{}]", q.join(", "))?;
+    }
+    Ok(())
+}
+
+/// The rollouts of `--verify`, by the planner's rank.
+fn write_rollouts(out: &mut dyn Write, rollouts: &[Rollout]) -> CliResult<()> {
+    if rollouts.is_empty() {
+        return Ok(());
+    }
+    writeln!(
+        out,
+        "  rollouts (planner's rank: held, largest displacement):"
+    )?;
+    for r in rollouts {
+        writeln!(
+            out,
+            "     #{} {}, {:.1} mm",
+            r.rank,
+            if r.held { "held" } else { "lost" },
+            1e3 * r.displacement
+        )?;
     }
     Ok(())
 }

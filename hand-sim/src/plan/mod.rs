@@ -28,7 +28,10 @@
 //! by the least of the protocol's loads they resist ([`ProtocolLoads`]).
 //!
 //! [`GraspPlan::placement`] turns a plan into the grasp protocol's
-//! [`crate::grasp::GraspPlacement`].
+//! [`crate::grasp::GraspPlacement`]; [`verified_placement`] rolls the K
+//! best plans out through the protocol from their nominal placements and
+//! picks the one that holds with the least displacement
+//! ([`PlanVerification`]: K protocol rollouts on top of the planning).
 //!
 //! ```
 //! use hand_sim::plan::{plan_grasps, PlanOptions};
@@ -48,10 +51,12 @@ mod pinch;
 mod placement;
 mod scene;
 mod score;
+mod verify;
 
 pub use candidates::GraspKind;
 pub use loads::{ProtocolLoads, WorldFrame};
 pub use placement::{planned_placement, DEFAULT_SQUEEZE, START_OPENING};
+pub use verify::{verified_placement, PlanVerification, Rollout, VerifiedPlan};
 
 use hand_control::grasp::GraspQualityOptions;
 use hand_kinematics::{forward_kinematics, Data, Model};

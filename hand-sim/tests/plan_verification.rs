@@ -1,0 +1,48 @@
+//! Plan verification: the chosen plan's placement holds the object when
+//! the protocol is run again from it, its displacement is the least of the
+//! rollouts that held, and bad input is named.
+
+use hand_sim::grasp::{run_grasp, GraspConfig};
+use hand_sim::plan::{verified_placement, PlanOptions, PlanVerification};
+use hand_sim::{builtin_objects, SimError};
+
+#[test]
+fn the_verified_fragile_box_plan_of_the_modular_hand_holds_in_the_nominal_trial() {
+    let hand = hand_kinematics::builtin::modular_hand().unwrap();
+    let object = builtin_objects::by_name("fragile-box").unwrap();
+    let protocol = GraspConfig {
+        record_every: usize::MAX,
+        ..GraspConfig::default()
+    };
+    let verification = PlanVerification::new(3, protocol.clone());
+    let verified =
+        verified_placement(&hand, &object, &PlanOptions::default(), &verification).unwrap();
+    assert_eq!(verified.rollouts.len(), 3);
+    let chosen = &verified.rollouts[verified.chosen];
+    assert!(chosen.held, "{:?}", verified.rollouts);
+    let least = verified
+        .rollouts
+        .iter()
+        .filter(|r| r.held)
+        .map(|r| r.displacement)
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(chosen.displacement, least);
+    // The protocol run again from the chosen placement: the same hold.
+    let outcome = run_grasp(&hand, &object, &verified.placement, &protocol).unwrap();
+    assert!(outcome.held, "{outcome:?}");
+    assert_eq!(outcome.displacement, chosen.displacement);
+}
+
+#[test]
+fn zero_verification_candidates_are_named() {
+    let hand = hand_kinematics::builtin::modular_hand().unwrap();
+    let object = builtin_objects::by_name("rubber-ball").unwrap();
+    let verification = PlanVerification::new(0, GraspConfig::default());
+    let error =
+        verified_placement(&hand, &object, &PlanOptions::default(), &verification).unwrap_err();
+    assert!(matches!(error, SimError::InvalidGrasp { .. }));
+    assert!(
+        error.to_string().contains("verification candidates"),
+        "{error}"
+    );
+}
