@@ -38,10 +38,8 @@ echo "== Markdown links and paths"
 python3 scripts/check_links.py
 
 echo "== no import circle between the files of a crate"
-# hand-sim (world/hand_body/contacts, grasp/grasp_trial/grasp_law/
-# finger_motors) is not checked until its redesign (issue 24) lands.
 python3 scripts/check_import_cycles.py hand-kinematics hand-dynamics hand-control hand-nn \
-    hand-fmu hand-view hand-cli
+    hand-fmu hand-view hand-sim hand-cli
 
 echo "== cargo fmt --check"
 cargo fmt --all -- --check

@@ -76,7 +76,7 @@ pub struct FingerWorkspace {
 /// use hand_kinematics::{builtin, sample_workspace, Data, WorkspaceOptions};
 /// let model = builtin::seed_finger().unwrap();
 /// let mut data = Data::new(&model);
-/// let options = WorkspaceOptions { samples: 200, seed: 7 };
+/// let options = WorkspaceOptions::new(200, 7);
 /// let ws = sample_workspace(&model, &mut data, &options).unwrap();
 /// assert_eq!(ws[0].points.len(), 200);
 /// assert!(ws[0].hull_volume > 0.0);

@@ -4,7 +4,7 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use crate::hand_body::HandPart;
+use crate::collider_role::HandPart;
 
 /// Normal force (N) above which a link counts as touching.
 pub const TOUCH_FORCE: f64 = 1e-3;

@@ -1,5 +1,6 @@
 //! The error type of `hand-sim`.
 
+use hand_kinematics::Model;
 use thiserror::Error;
 
 /// Everything that can go wrong building a scene; each variant names the
@@ -74,3 +75,20 @@ pub enum SimError {
 
 /// Shorthand for results of this crate.
 pub type Result<T> = std::result::Result<T, SimError>;
+
+/// A kinematics error of `model` as the hand's error.
+pub(crate) fn kinematics(model: &Model, e: hand_kinematics::KinematicsError) -> SimError {
+    SimError::InvalidHand {
+        hand: model.name.clone(),
+        what: "kinematics".into(),
+        reason: e.to_string(),
+    }
+}
+
+/// A control error as the grasp's error.
+pub(crate) fn control(e: hand_control::ControlError) -> SimError {
+    SimError::InvalidGrasp {
+        what: "controller".into(),
+        reason: e.to_string(),
+    }
+}

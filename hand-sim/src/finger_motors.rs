@@ -53,8 +53,9 @@ use hand_dynamics::actuator::DcMotor;
 use hand_dynamics::{gravity, DynamicsData};
 use hand_kinematics::{finger_jacobian, forward_kinematics, Data, JacobianPart, Model};
 
+use crate::error::kinematics;
 use crate::error::{Result, SimError};
-use crate::grasp::{kinematics, GraspPlacement};
+use crate::grasp_placement::GraspPlacement;
 
 /// Supply voltage of the calibration and of the law (V).
 const SUPPLY_VOLTAGE: f64 = 12.0;
@@ -255,7 +256,7 @@ impl FingerMotors {
             m.voltage = m
                 .law
                 .update(time, m.current)
-                .map_err(crate::grasp::control)?;
+                .map_err(crate::error::control)?;
             let angle = m.drive_angle(q);
             let speed = m.ratio * m.coordinates.iter().map(|&c| qd[c]).sum::<f64>();
             m.current = m

@@ -15,9 +15,8 @@ use serde::Serialize;
 
 use crate::error::{Result, SimError};
 use crate::finger_motors::FingerMotors;
-use crate::grasp::{
-    check_config, run_grasp, GraspConfig, GraspController, GraspOutcome, GraspPlacement,
-};
+use crate::grasp::{run_grasp, GraspConfig, GraspController, GraspOutcome, GraspPlacement};
+use crate::grasp_config::check_config;
 use crate::object::SimObject;
 use crate::pick::{jittered, plan_pick, run_pick, PickPlan, PickProtocol};
 use crate::plan::PlanOptions;

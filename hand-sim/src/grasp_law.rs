@@ -28,9 +28,11 @@ use hand_control::{Controller, HybridPostureForce, Pid, Reference};
 use hand_kinematics::{forward_kinematics, Data, Model};
 use nalgebra::{Isometry3, Vector3};
 
+use crate::error::{control, kinematics};
 use crate::error::{Result, SimError};
 use crate::finger_motors::FingerMotors;
-use crate::grasp::{control, kinematics, GraspConfig, GraspController, GraspPlacement};
+use crate::grasp_config::{GraspConfig, GraspController};
+use crate::grasp_placement::GraspPlacement;
 
 /// What a [`ReferenceSchedule`] sees before a step.
 #[derive(Debug, Clone, Copy)]

@@ -15,13 +15,16 @@ use hand_kinematics::Model;
 use nalgebra::{Isometry3, Vector3};
 
 use crate::contacts::ObjectContacts;
+use crate::error::control;
 use crate::error::Result;
 use crate::finger_motors::{FingerMotor, FingerMotors};
-use crate::grasp::{
-    check_config, clear_start, control, quaternion_wxyz, stable_gains, ContactSample, GraspConfig,
-    GraspController, GraspPhase, GraspPlacement, GraspSample,
-};
+use crate::grasp_config::{check_config, stable_gains};
+use crate::grasp_config::{GraspConfig, GraspController};
 use crate::grasp_law::{gravity_in_palm, GraspLaw, ScheduleView};
+use crate::grasp_placement::clear_start;
+use crate::grasp_placement::GraspPlacement;
+use crate::grasp_record::quaternion_wxyz;
+use crate::grasp_record::{ContactSample, GraspPhase, GraspSample};
 use crate::object::SimObject;
 use crate::palm_path::PalmPath;
 use crate::pick_scene::PickScene;

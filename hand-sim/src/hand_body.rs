@@ -24,13 +24,13 @@ use rapier3d_f64::prelude::{
     SharedShape,
 };
 
+use crate::collider_role::{ColliderRole, HandPart};
 use crate::error::{Result, SimError};
 use crate::hull_reduction::{reduced_hull, HULL_TOLERANCE};
 use crate::parry_conversion::{
     cylinder_z_to_parry, matrix_to_parry, pose_from_parry, pose_to_parry, vector_from_parry,
     vector_to_parry,
 };
-use crate::world::{ColliderRole, SimWorld};
 
 /// The hand's colliders touch everything but hands: the links of one
 /// hand do not collide with each other or the palm (self-collision is
@@ -46,7 +46,7 @@ const ANGULAR_X: usize = 3;
 /// Index of the linear x axis in rapier's spatial coordinates.
 const LINEAR_X: usize = 0;
 
-/// One hand in a [`SimWorld`]: its model and the rapier bodies of its palm
+/// One hand in a [`crate::SimWorld`]: its model and the rapier bodies of its palm
 /// and links.
 #[derive(Debug, Clone)]
 pub struct HandBody {
@@ -62,23 +62,12 @@ pub struct HandBody {
     colliders: Vec<ColliderHandle>,
 }
 
-/// Which part of a hand a collider belongs to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct HandPart {
-    /// The hand (its index in the world).
-    pub hand: usize,
-    /// The model joint whose body it is, `None` for the palm.
-    pub joint: Option<usize>,
-    /// The finger the body belongs to, `None` for the palm.
-    pub finger: Option<usize>,
-}
-
 impl HandBody {
-    /// Builds the hand `model` in `world` with its base at `base_pose` and
+    /// Builds the hand `model` in the rapier sets `physics` with its base at `base_pose` and
     /// its coordinates at `q` (length nq, finite). `hand` is the index the
     /// world gives it.
     pub(crate) fn build(
-        world: &mut SimWorld,
+        physics: &mut PhysicsWorld,
         hand: usize,
         model: &Model,
         base_pose: &Isometry3<f64>,
@@ -90,7 +79,6 @@ impl HandBody {
         if !base_pose.translation.vector.iter().all(|v| v.is_finite()) {
             return Err(invalid(model, "base pose", "is not finite".into()));
         }
-        let physics = world.physics_mut();
         let base = physics.bodies.insert(
             RigidBodyBuilder::fixed()
                 .pose(pose_to_parry(base_pose))
@@ -180,7 +168,6 @@ impl HandBody {
                 .restitution_combine_rule(CoefficientCombineRule::Max)
                 .collision_groups(HAND_GROUPS)
                 .user_data(role.encode());
-            let physics = world.physics_mut();
             colliders.push(physics.colliders.insert_with_parent(
                 collider,
                 body,
@@ -195,15 +182,14 @@ impl HandBody {
             finger_of_joint,
             colliders,
         };
-        hand_body.configure_multibody(world, q)?;
+        hand_body.configure_multibody(physics, q)?;
         Ok(hand_body)
     }
 
     /// Sets the joint dynamics, couplings and start configuration of the
     /// multibody, and disables contacts between the hand's own links.
-    fn configure_multibody(&mut self, world: &mut SimWorld, q: &[f64]) -> Result<()> {
+    fn configure_multibody(&mut self, physics: &mut PhysicsWorld, q: &[f64]) -> Result<()> {
         let model = &self.model;
-        let physics = world.physics_mut();
         let mut theta = vec![0.0; model.nj()];
         model
             .joint_positions_into(q, &mut theta)

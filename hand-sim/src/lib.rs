@@ -33,12 +33,16 @@
 #![warn(missing_docs)]
 
 pub mod builtin_objects;
+mod collider_role;
 mod contacts;
 mod error;
 pub mod finger_motors;
 pub mod grasp;
 pub mod grasp_bench;
+mod grasp_config;
 pub mod grasp_law;
+mod grasp_placement;
+mod grasp_record;
 mod grasp_trial;
 mod hand_body;
 mod hull_reduction;
@@ -55,10 +59,11 @@ mod probe_hand;
 mod solver_wrench;
 mod world;
 
+pub use collider_role::HandPart;
 pub use contacts::{ContactStatus, LinkContact, ObjectContacts, TOUCH_FORCE};
 pub use error::{Result, SimError};
 pub use grasp_trial::GraspTrial;
-pub use hand_body::{HandBody, HandPart};
+pub use hand_body::HandBody;
 pub use object::{MassProperties, Part, Primitive, SimObject};
 pub use probe_hand::{probe_hand, Probe};
 pub use world::{HandHandle, ObjectHandle, SimWorld, BLOW_UP_SPEED};

@@ -19,9 +19,10 @@ use rapier3d_f64::prelude::{
     RigidBodyHandle,
 };
 
+use crate::collider_role::ColliderRole;
 use crate::contacts::{LinkContact, ObjectContacts};
 use crate::error::{Result, SimError};
-use crate::hand_body::{HandBody, HandPart};
+use crate::hand_body::HandBody;
 use crate::object::SimObject;
 use crate::parry_conversion::{
     matrix_to_parry, pose_from_parry, pose_to_parry, vector_from_parry, vector_to_parry,
@@ -50,46 +51,6 @@ pub struct ObjectHandle {
 /// A hand in a [`SimWorld`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct HandHandle(usize);
-
-/// What a collider stands for, kept in its user data.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum ColliderRole {
-    Table,
-    Object(usize),
-    Hand(HandPart),
-}
-
-impl ColliderRole {
-    /// The role packed into a collider's 128-bit user data: a tag in the
-    /// top byte, then the hand, joint + 1 and finger + 1 in 32-bit fields.
-    pub(crate) fn encode(self) -> u128 {
-        match self {
-            Self::Table => 1 << 120,
-            Self::Object(i) => (2 << 120) | i as u128,
-            Self::Hand(part) => {
-                let field = |v: Option<usize>| v.map_or(0, |v| v as u128 + 1);
-                (3 << 120)
-                    | ((part.hand as u128) << 64)
-                    | (field(part.joint) << 32)
-                    | field(part.finger)
-            }
-        }
-    }
-
-    fn decode(data: u128) -> Option<Self> {
-        let field = |v: u128| (v as u32 as usize).checked_sub(1);
-        match data >> 120 {
-            1 => Some(Self::Table),
-            2 => Some(Self::Object(data as u32 as usize)),
-            3 => Some(Self::Hand(HandPart {
-                hand: (data >> 64) as u32 as usize,
-                joint: field(data >> 32),
-                finger: field(data),
-            })),
-            _ => None,
-        }
-    }
-}
 
 /// Hands, objects and an optional table under gravity.
 pub struct SimWorld {
@@ -259,7 +220,7 @@ impl SimWorld {
         q: &[f64],
     ) -> Result<HandHandle> {
         let index = self.hands.len();
-        let hand = HandBody::build(self, index, model, base_pose, q)?;
+        let hand = HandBody::build(&mut self.world, index, model, base_pose, q)?;
         self.hands.push(hand);
         Ok(HandHandle(index))
     }
@@ -543,11 +504,6 @@ impl SimWorld {
             }
         }
         Ok(())
-    }
-
-    /// The rapier world, mutably, for this crate's hand bodies.
-    pub(crate) fn physics_mut(&mut self) -> &mut PhysicsWorld {
-        &mut self.world
     }
 }
 

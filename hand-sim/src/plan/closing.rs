@@ -15,8 +15,8 @@
 
 use hand_kinematics::{forward_kinematics, Data, JointKind, Model};
 
+use crate::error::kinematics;
 use crate::error::Result;
-use crate::grasp::kinematics;
 use crate::plan::hand_frame::HandFrame;
 use crate::plan::scene::PlanScene;
 

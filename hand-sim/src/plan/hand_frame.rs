@@ -8,8 +8,10 @@
 use hand_kinematics::{forward_kinematics, Data, Model};
 use nalgebra::Vector3;
 
+use crate::error::kinematics;
 use crate::error::{Result, SimError};
-use crate::grasp::{distal_fingers, finger_bases, kinematics, palm_height, GraspPlacement};
+use crate::grasp::GraspPlacement;
+use crate::grasp_placement::{distal_fingers, finger_bases, palm_height};
 use crate::object::SimObject;
 
 /// The hand's palm frame, fingers and closing directions (see the module).

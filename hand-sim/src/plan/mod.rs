@@ -62,8 +62,8 @@ use hand_control::grasp::GraspQualityOptions;
 use hand_kinematics::{forward_kinematics, Data, Model};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
+use crate::error::kinematics;
 use crate::error::{Result, SimError};
-use crate::grasp::kinematics;
 use crate::object::SimObject;
 use candidates::{approach_directions, distal_directions, distal_places, palm_pose, preshapes};
 use closing::Closer;

@@ -12,8 +12,8 @@
 use hand_kinematics::{forward_kinematics, Data, Model};
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 
+use crate::error::kinematics;
 use crate::error::Result;
-use crate::grasp::kinematics;
 use crate::plan::candidates::Preshape;
 use crate::plan::hand_frame::HandFrame;
 

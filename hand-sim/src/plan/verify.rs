@@ -14,7 +14,8 @@
 use hand_kinematics::Model;
 
 use crate::error::{Result, SimError};
-use crate::grasp::{check_config, run_grasp, GraspConfig, GraspPlacement};
+use crate::grasp::{run_grasp, GraspConfig, GraspPlacement};
+use crate::grasp_config::check_config;
 use crate::object::SimObject;
 use crate::plan::{plan_grasps, GraspPlan, PlanOptions, DEFAULT_SQUEEZE};
 
