@@ -93,6 +93,7 @@ pub fn verified_placement(
     };
     let mut plans = plan_grasps(model, object, &options)?.plans;
     let mut rollouts = Vec::new();
+    let mut placements = Vec::new();
     for (rank, plan) in plans.iter().enumerate().take(verification.candidates) {
         let placement = plan.placement(model, object, DEFAULT_SQUEEZE)?;
         let (held, displacement) = match run_grasp(model, object, &placement, &protocol) {
@@ -105,16 +106,16 @@ pub fn verified_placement(
             held,
             displacement,
         });
+        placements.push(placement);
     }
     let chosen = rollouts
         .iter()
         .filter(|r| r.held)
         .min_by(|a, b| a.displacement.total_cmp(&b.displacement))
         .map_or(0, |r| r.rank);
-    let plan = plans.swap_remove(chosen);
     Ok(VerifiedPlan {
-        placement: plan.placement(model, object, DEFAULT_SQUEEZE)?,
-        plan,
+        placement: placements.swap_remove(chosen),
+        plan: plans.swap_remove(chosen),
         rollouts,
         chosen,
     })
