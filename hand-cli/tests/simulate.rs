@@ -360,7 +360,7 @@ fn the_stiff_light_hand_runs_implicit_by_default_and_rk4_sub_stepped() {
     // Distal links of ~1e-7 kg·m² with damping 0.1: RK4 at 1 ms diverges,
     // so `simulate` sub-steps it (and says so); the default implicit step
     // needs no sub-steps and agrees with the sub-stepped RK4 (its first-order
-    // error on this creeping hand is ~1e-9 rad, hand-dynamics/tests/implicit_integrator.rs).
+    // error on this creeping hand is ~1e-9 rad, hand-dynamics/tests/suite/implicit_integrator.rs).
     let (implicit, out) = stiff_run(&[], "stiff_implicit");
     assert!(
         out.contains("ImplicitVelocity") && !out.contains("sub-steps"),

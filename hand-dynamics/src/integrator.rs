@@ -94,7 +94,7 @@ impl IntegratorKind {
 /// Coriolis, gravity and friction stay explicit. The scheme is first order
 /// in h. One CRBA, one RNEA and one Cholesky factorisation per step.
 ///
-/// Accuracy (`hand-dynamics/tests/implicit_integrator.rs`; BENCHMARKS.md):
+/// Accuracy (`hand-dynamics/tests/suite/implicit_integrator.rs`; BENCHMARKS.md):
 /// max over the coordinates and over samples every 1 ms of |q − q_ref|
 /// against RK4 at a tiny step, the error halves with h (first order):
 ///

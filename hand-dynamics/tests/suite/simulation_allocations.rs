@@ -3,9 +3,6 @@
 use hand_dynamics::{DynamicsData, Integrator, IntegratorKind, Simulator};
 use hand_kinematics::builtin;
 
-#[global_allocator]
-static GLOBAL: dexhand_tests::CountingAllocator = dexhand_tests::CountingAllocator;
-
 #[test]
 fn steps_do_not_allocate() {
     for name in ["seed_hand", "seed_finger_coupled", "biomimetic_hand"] {

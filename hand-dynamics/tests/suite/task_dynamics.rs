@@ -21,8 +21,7 @@ use nalgebra::{DMatrix, DVector, Matrix6xX};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-mod common;
-use common::{block, pick, rel};
+use crate::common::{block, pick, rel};
 
 /// max |Λ ẍ + μ + p − F| of the task-space equation of motion at the task
 /// acceleration ẍ, and the largest of the four terms (the scale).

@@ -334,7 +334,7 @@ fn real_hands_keep_their_tip_links() {
     ] {
         let load = Model::from_urdf_file_with(&shared.join(file), &UrdfOptions::default()).unwrap();
         // Every mesh loads; Allegro's only warning is about its inertias
-        // (tests/physical_inertias.rs).
+        // (physical_inertias.rs).
         assert!(
             load.warnings
                 .iter()

@@ -6,9 +6,6 @@
 use hand_kinematics::{builtin, forward_kinematics, Data, IkOptions, IkSolver, IkTarget};
 use nalgebra::Vector3;
 
-#[global_allocator]
-static GLOBAL: dexhand_tests::CountingAllocator = dexhand_tests::CountingAllocator;
-
 fn allocations() -> usize {
     dexhand_tests::allocation_count()
 }

@@ -3,9 +3,6 @@
 use hand_dynamics::{DynamicsData, TaskDynamics, TaskSpace};
 use hand_kinematics::builtin;
 
-#[global_allocator]
-static GLOBAL: dexhand_tests::CountingAllocator = dexhand_tests::CountingAllocator;
-
 #[test]
 fn task_dynamics_compute_does_not_allocate() {
     for (name, finger) in [("seed_hand", "index"), ("modular_hand", "thumb")] {

@@ -6,9 +6,6 @@ use hand_dynamics::{
 };
 use hand_kinematics::builtin;
 
-#[global_allocator]
-static GLOBAL: dexhand_tests::CountingAllocator = dexhand_tests::CountingAllocator;
-
 #[test]
 fn dynamics_hot_calls_do_not_allocate() {
     for name in ["seed_hand", "seed_finger_coupled", "biomimetic_hand"] {

@@ -9,9 +9,6 @@ use hand_kinematics::{CollisionModel, CollisionOptions};
 use nalgebra::{Point3, Vector3};
 use rand::SeedableRng;
 
-#[global_allocator]
-static GLOBAL: dexhand_tests::CountingAllocator = dexhand_tests::CountingAllocator;
-
 /// Allocations made by `f` on this thread.
 fn count<R>(f: impl FnOnce() -> R) -> (R, usize) {
     let before = dexhand_tests::allocation_count();

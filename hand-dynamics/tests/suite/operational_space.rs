@@ -15,8 +15,7 @@ use hand_kinematics::{builtin, forward_kinematics, frame_jacobian, Model};
 use nalgebra::{DMatrix, DVector, Matrix6xX};
 use rand::{Rng, SeedableRng};
 
-mod common;
-use common::{block, pick, rel};
+use crate::common::{block, pick, rel};
 
 const FINGER: &str = "thumb";
 

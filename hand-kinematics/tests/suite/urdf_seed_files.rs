@@ -3,7 +3,7 @@
 //! mimic coupling.
 //!
 //! Regenerate them after a deliberate change with
-//! `DEXHAND_WRITE_URDF=1 cargo test -p hand-kinematics --test urdf_seed_files`.
+//! `DEXHAND_WRITE_URDF=1 cargo test -p hand-kinematics --test suite urdf_seed_files`.
 
 use std::path::PathBuf;
 

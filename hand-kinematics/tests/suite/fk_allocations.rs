@@ -7,9 +7,6 @@ use hand_kinematics::{
 };
 use nalgebra::Matrix6xX;
 
-#[global_allocator]
-static GLOBAL: dexhand_tests::CountingAllocator = dexhand_tests::CountingAllocator;
-
 #[test]
 fn hot_kinematic_calls_do_not_allocate() {
     for name in ["seed_hand", "biomimetic_hand", "seed_finger_coupled"] {
