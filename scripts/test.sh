@@ -19,7 +19,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-echo "== third-party data (scripts/shared_manifest.tsv)"
+# Prints a step's title and the seconds since the start.
+step() { echo "== $1 [at ${SECONDS} s]"; }
+
+step "third-party data (scripts/shared_manifest.tsv)"
 # Missing or incomplete data is fetched (scripts/fetch_shared.sh: the
 # manifest's pinned public origins, or $DEXHAND_FETCH_BASE); when that
 # fails, the command that fetches it is named.
@@ -34,22 +37,22 @@ if ! ./scripts/fetch_shared.sh --verify "$shared" >/dev/null 2>&1; then
     fi
 fi
 
-echo "== Markdown links and paths"
+step "Markdown links and paths"
 python3 scripts/check_links.py
 
-echo "== no import circle between the files of a crate"
+step "no import circle between the files of a crate"
 python3 scripts/check_import_cycles.py hand-kinematics hand-dynamics hand-control hand-nn \
     hand-fmu hand-view hand-sim hand-cli
 
-echo "== cargo fmt --check"
+step "cargo fmt --check"
 cargo fmt --all -- --check
 
-echo "== cargo clippy (all targets, -D warnings)"
+step "cargo clippy (all targets, -D warnings)"
 # --locked: Cargo.lock must need no update (the README's `cargo install
 # --locked` builds from it).
 cargo clippy --workspace --all-targets --locked -- -D warnings
 
-echo "== the library crates on hand-kinematics without its default features"
+step "the library crates on hand-kinematics without its default features"
 # hand-kinematics' collision, urdf and hand-files are default features;
 # hand-dynamics and hand-control need none of them.
 cargo clippy --quiet -p hand-kinematics -p hand-dynamics -p hand-control --no-default-features \
@@ -57,30 +60,32 @@ cargo clippy --quiet -p hand-kinematics -p hand-dynamics -p hand-control --no-de
 # The CLI without its PNG plots (`plot`, a default feature: plotters, DejaVu).
 cargo clippy --quiet -p hand-cli --no-default-features -- -D warnings
 
-echo "== cargo doc (warnings are errors)"
+step "cargo doc (warnings are errors)"
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
 
-echo "== cargo test --workspace --release"
+step "cargo test --workspace --release"
 # hand-fmu's header test compiles our exports against the official FMI
 # headers that fmpy ships (fmpy goes into target/fmu-venv if missing).
 DEXHAND_FMI_HEADERS=$(./scripts/fmu/fmi_headers.sh)
 export DEXHAND_FMI_HEADERS
 cargo test --workspace --release
 
-echo "== the library crates packaged, and a crate outside the workspace built on them"
+step "the library crates packaged, and a crate outside the workspace built on them"
 ./scripts/downstream/check.sh
 
-echo "== Python package: pip install ./python, pytest (against Pinocchio, batch = per-state), stubtest"
+step "Python package: pip install ./python, pytest (against Pinocchio, batch = per-state), stubtest"
 ./scripts/python/test.sh
 
-echo "== FMUs: build, check_fmu.py, fmpy against the Rust simulator"
+step "FMUs: build, check_fmu.py, fmpy against the Rust simulator"
 ./scripts/fmu/check_fmus.sh
 
-echo "== FMU examples: a q_ref step in fmpy (PNG), two FMUs co-simulated"
+step "FMU examples: a q_ref step in fmpy (PNG), two FMUs co-simulated"
 ./examples/fmu/run.sh
 
-echo "== Rust examples (examples/examples/), the test step's binaries"
+step "Rust examples (examples/examples/), the test step's binaries"
 ./examples/run_examples.sh
 
-echo "== 3D view: eslint, unit tests, pages rendered in headless Chromium"
+step "3D view: eslint, unit tests, pages rendered in headless Chromium"
 ./scripts/view/browser_tests.sh
+
+echo "== all checks passed in ${SECONDS} s"

@@ -17,8 +17,7 @@ use hand_fmu::Controller;
 use libloading::Library;
 use nalgebra::{DVector, Vector3};
 
-mod common;
-use common::{library_path, Unpacked};
+use crate::common::{library_path, Unpacked};
 
 const OK: c_int = 0;
 const ERROR: c_int = 3;

@@ -11,8 +11,7 @@ use hand_fmu::model_description::fmi3_token;
 use hand_fmu::Controller;
 use libloading::Library;
 
-mod common;
-use common::{library_path, Unpacked};
+use crate::common::{library_path, Unpacked};
 
 const OK: c_int = 0;
 const ERROR: c_int = 3;

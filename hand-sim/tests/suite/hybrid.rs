@@ -10,9 +10,8 @@
 use hand_control::{Controller, HybridPostureForce, Reference, State};
 use hand_dynamics::DynamicsData;
 use hand_sim::grasp::{run_grasp, GraspConfig, GraspController, GraspPlacement};
-mod common;
 
-use common::{pinch_hand, TIP_RADIUS};
+use crate::common::{pinch_hand, TIP_RADIUS};
 use hand_sim::{builtin_objects, ObjectContacts, SimObject, SimWorld};
 use nalgebra::{Isometry3, Vector3};
 

@@ -3,9 +3,7 @@
 //! force N each; friction holds the weight m g only when 2 μ N > m g, so
 //! the box is held at N = 1.1 m g / (2 μ) and slips at 0.9 m g / (2 μ).
 
-mod common;
-
-use common::{pinch_hand, TIP_RADIUS};
+use crate::common::{pinch_hand, TIP_RADIUS};
 use hand_sim::{ObjectContacts, SimObject, SimWorld};
 use nalgebra::{Isometry3, Vector3};
 

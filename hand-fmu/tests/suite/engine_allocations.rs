@@ -2,44 +2,9 @@
 //! variable, GetFMUstate into an existing state) allocate nothing once the
 //! instance is initialised.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
+use dexhand_tests::allocation_count as allocations;
 use hand_fmu::engine::Causality;
 use hand_fmu::{Controller, Instance, Package, Settings};
-
-struct Counting;
-
-thread_local! {
-    /// Allocations made by this thread (the test harness's own threads
-    /// allocate concurrently, so a global count would be flaky).
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count() {
-    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-}
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 #[test]
 fn stepping_and_reading_allocate_nothing() {

@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
-mod common;
+use crate::common;
 
 /// The target directory of this test executable (`target/<profile>/deps/x`).
 fn target_dir() -> PathBuf {

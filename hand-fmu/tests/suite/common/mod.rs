@@ -4,6 +4,7 @@
 
 use std::ffi::CString;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use hand_fmu::{Controller, Package, Settings};
 
@@ -47,7 +48,12 @@ impl Unpacked {
             Settings::for_controller(controller),
         )
         .unwrap();
-        let dir = std::env::temp_dir().join(format!("dexhand fmu {tag} {}", std::process::id()));
+        static INSTANCE: AtomicUsize = AtomicUsize::new(0);
+        let instance = INSTANCE.fetch_add(1, Ordering::Relaxed);
+        let dir = std::env::temp_dir().join(format!(
+            "dexhand fmu {tag} {} {instance}",
+            std::process::id()
+        ));
         std::fs::create_dir_all(dir.join("resources")).unwrap();
         std::fs::write(dir.join("resources/model.json"), package.to_json().unwrap()).unwrap();
         Self { dir, package }

@@ -1,0 +1,19 @@
+//! The integration tests of this crate, one module per topic, linked into one
+//! binary (each test binary costs a link of the whole dependency tree).
+
+mod common;
+mod contact_wrenches;
+mod current_feedback;
+mod force_closure;
+mod grasp_law;
+mod grasp_plan;
+mod grasp_protocol;
+mod hand_free_motion;
+mod hybrid;
+mod mesh_objects;
+mod meshes_as_they_come;
+mod objects;
+mod pick;
+mod pinch;
+mod plan_verification;
+mod table_world;
