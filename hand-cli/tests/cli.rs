@@ -423,13 +423,13 @@ fn collide_reports_no_collision_at_neutral_and_honours_tolerance_and_objects() {
     forward_kinematics(&model, &mut data, model.neutral().as_slice()).unwrap();
     let index = model.fingers().iter().find(|f| f.name == "index").unwrap();
     let tip = data.frame_poses[index.tip_frame].translation.vector * 1e3;
-    let ball = format!("sphere:{},{},{},5", tip.x, tip.y, tip.z);
+    let ball = format!("sphere:r=5mm,px={}mm,py={}mm,pz={}mm", tip.x, tip.y, tip.z);
     let report = collide_json(&[
         "modular_hand",
         "--object",
         &ball,
         "--object",
-        "box:500,0,0,10,10,10",
+        "box:x=20mm,y=20mm,z=20mm,px=0.5",
     ]);
     assert_eq!(report["object_pairs_checked"], 2 * model.geometries().len());
     let colliding = report["colliding"].as_array().unwrap();
@@ -438,6 +438,26 @@ fn collide_reports_no_collision_at_neutral_and_honours_tolerance_and_objects() {
         assert_eq!(p["second"], "sphere1");
         assert_eq!(p["first_finger"], "index");
     }
+    // The older millimetre form gives the same report, with a warning
+    // naming the form to write instead.
+    let old_ball = format!("sphere:{},{},{},5", tip.x, tip.y, tip.z);
+    let output = common::dexhand(&[
+        "collide",
+        "modular_hand",
+        "--object",
+        &old_ball,
+        "--object",
+        "box:500,0,0,10,10,10",
+        "--json",
+    ]);
+    assert!(output.status.success());
+    let warning = common::stderr(&output);
+    assert!(
+        warning.contains("deprecated") && warning.contains("box:x=20mm,y=20mm,z=20mm,px=500mm"),
+        "{warning}"
+    );
+    let old_report: Value = serde_json::from_str(&common::stdout(&output)).unwrap();
+    assert_eq!(old_report["colliding"], report["colliding"]);
 }
 
 #[test]
@@ -445,6 +465,19 @@ fn bad_collide_arguments_fail_with_a_message_naming_the_item() {
     fails(
         &["collide", "seed_hand", "--object", "cube:1,2,3,4"],
         &["--object", "cube"],
+    );
+    fails(
+        &[
+            "collide",
+            "seed_hand",
+            "--object",
+            "sphere:r=5mm,px=2 inches",
+        ],
+        &["--object", "px=2 inches", "not a number"],
+    );
+    fails(
+        &["collide", "seed_hand", "--object", "cylinder:r=5mm"],
+        &["--object", "needs `h`"],
     );
     fails(
         &["collide", "seed_hand", "--object", "sphere:1,2,3"],

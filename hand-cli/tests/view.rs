@@ -194,7 +194,10 @@ fn collide_view_shows_the_closest_pairs_and_colours_a_touched_object() {
     // The index tip of seed_hand at neutral is at (x, y, z) mm; a ball on it.
     let fk: Value = serde_json::from_str(&ok(&["fk", "seed_hand", "--json"])).unwrap();
     let tip = &fk["fingertips"][1]["position_mm"];
-    let ball = format!("sphere:{},{},{},4", tip[0], tip[1], tip[2]);
+    let ball = format!(
+        "sphere:r=4mm,px={}mm,py={}mm,pz={}mm",
+        tip[0], tip[1], tip[2]
+    );
     ok(&[
         "collide",
         "seed_hand",

@@ -217,6 +217,22 @@ fn mesh_spec(rest: &str, options: &MeshOptions) -> std::result::Result<SimObject
     .map_err(|e| e.to_string())
 }
 
+/// The length of `key=text` in metres: a number with an optional unit m,
+/// cm or mm (a bare number is in metres), as the shapes' dimensions are
+/// written; errors name the key and the text.
+///
+/// ```
+/// use hand_sim::object_spec::parse_length;
+/// assert_eq!(parse_length("px", "25mm"), Ok(0.025));
+/// assert!(parse_length("px", "25 furlongs").is_err());
+/// ```
+pub fn parse_length(key: &str, text: &str) -> std::result::Result<f64, String> {
+    parse_quantity(LENGTH_KEY, text.trim()).map_err(|e| e.replacen(LENGTH_KEY, key, 1))
+}
+
+/// A key that [`parse_quantity`] reads as a length.
+const LENGTH_KEY: &str = "length";
+
 /// Density of a mesh object given neither mass nor density (kg/m³).
 pub const DEFAULT_DENSITY: f64 = 1000.0;
 

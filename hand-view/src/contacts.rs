@@ -24,9 +24,14 @@ pub struct SceneObject {
 /// Contact of one object at one sample.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct ContactState {
-    /// The fingers in contact, each once, in the order found; a body on no
-    /// finger (the palm) is named by its body.
+    /// The fingers in contact, each once, in the order found: the count
+    /// that colours the object (white none, yellow one, green several), the
+    /// rule of the simulation's `ContactStatus`, where the palm is not a
+    /// finger.
     pub fingers: Vec<String>,
+    /// The bodies on no finger (the palm) in contact, each once: listed
+    /// beside the fingers, not counted with them.
+    pub other_bodies: Vec<String>,
     /// A witness point on the object (world, m) per geometry in contact.
     pub points: Vec<[f64; 3]>,
     /// The force on the object at each point (world, N), when the contacts
@@ -60,10 +65,13 @@ pub fn contact_states(
                 continue;
             };
             let label = collision.label(pair.first)?;
-            let finger = label.finger.unwrap_or(label.body).to_string();
             let state = &mut sample[k];
-            if !state.fingers.contains(&finger) {
-                state.fingers.push(finger);
+            let (list, name) = match label.finger {
+                Some(finger) => (&mut state.fingers, finger),
+                None => (&mut state.other_bodies, label.body),
+            };
+            if !list.iter().any(|n| n == name) {
+                list.push(name.to_string());
             }
             state
                 .points
@@ -103,5 +111,23 @@ mod tests {
         assert_eq!(states[0][0].fingers, vec![index.name.clone()]);
         assert!(!states[0][0].points.is_empty());
         assert_eq!(states[1][0], ContactState::default());
+    }
+
+    #[test]
+    fn the_palm_is_listed_but_not_counted_as_a_finger() {
+        let model = builtin::seed_hand().unwrap();
+        let q = model.neutral().as_slice().to_vec();
+        // A large ball at the palm frame's origin touches the palm; far
+        // enough below it, no finger.
+        let palm_ball = SceneObject {
+            name: "palm ball".into(),
+            shape: Shape::Sphere { radius: 0.01 },
+            pose: Pose::identity(),
+        };
+        let states = contact_states(&model, &[palm_ball], &[q], 5e-4).unwrap();
+        let state = &states[0][0];
+        assert!(state.fingers.is_empty(), "{:?}", state.fingers);
+        assert_eq!(state.other_bodies, vec![model.base_name().to_string()]);
+        assert!(!state.points.is_empty());
     }
 }

@@ -96,6 +96,7 @@ mod tests {
                     fingers: vec![format!("finger{k}")],
                     points: vec![[k as f64, 0.0, 0.0]],
                     forces: vec![[0.0, 0.0, -(k as f64)]],
+                    ..ContactState::default()
                 })
                 .collect(),
         }

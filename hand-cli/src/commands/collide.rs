@@ -29,8 +29,10 @@ pub struct CollideArgs {
     /// Collision tolerance ε in mm: a pair collides when its distance d < ε.
     #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
     pub tolerance_mm: f64,
-    /// An obstacle, in mm: `sphere:x,y,z,r` or `box:x,y,z,hx,hy,hz`
-    /// (centre and half extents); may be repeated.
+    /// An obstacle: an object as `grasp --object` takes it, with its centre
+    /// `px`, `py`, `pz` (e.g. `sphere:r=5mm,px=10mm,py=0,pz=80mm`); the
+    /// older `sphere:x,y,z,r` / `box:x,y,z,hx,hy,hz` in mm is deprecated;
+    /// may be repeated.
     #[arg(long = "object", allow_hyphen_values = true)]
     pub objects: Vec<String>,
     /// A geometry pair not to check, `NAME_A,NAME_B` (e.g. two shapes in

@@ -77,7 +77,9 @@ pub struct ViewArgs {
     /// Most run samples embedded (evenly spaced, first and last kept).
     #[arg(long, default_value_t = 600)]
     pub max_samples: usize,
-    /// An object, in mm: `sphere:x,y,z,r` or `box:x,y,z,hx,hy,hz`; coloured
+    /// An object as `grasp --object` takes it, with its centre `px`, `py`,
+    /// `pz` (e.g. `sphere:r=5mm,px=10mm,py=0,pz=80mm`; the older
+    /// `sphere:x,y,z,r` / `box:x,y,z,hx,hy,hz` in mm is deprecated); coloured
     /// by the fingers within --tolerance-mm of it at each run sample (without
     /// --run: at the starting posture); repeatable.
     #[arg(long = "object", allow_hyphen_values = true)]

@@ -127,9 +127,13 @@ pub fn add_grasp(
         )?);
         let mut state = ContactState::default();
         for contact in &sample.contacts {
-            if let Some(finger) = contact.finger.as_ref().filter(|_| contact.touching) {
-                if !state.fingers.contains(finger) {
-                    state.fingers.push(finger.clone());
+            if contact.touching {
+                let (list, name) = match &contact.finger {
+                    Some(finger) => (&mut state.fingers, finger),
+                    None => (&mut state.other_bodies, &contact.link),
+                };
+                if !list.contains(name) {
+                    list.push(name.clone());
                 }
             }
             state.points.push(contact.point);

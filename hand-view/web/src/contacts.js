@@ -1,5 +1,6 @@
 // Contact colours of objects: white with no finger in contact, yellow with
-// one, green with several (paper 000's virtual hand).
+// one, green with several (paper 000's virtual hand); the palm is not a
+// finger (listed, not counted).
 
 /** The colour (0xRRGGBB) of each contact status. */
 export const CONTACT_COLOURS = Object.freeze({
@@ -18,5 +19,5 @@ export function contactColour(fingerCount) {
 
 /** An object's contact at motion sample `sample` (none when not recorded). */
 export function contactAt(object, sample) {
-  return object.contacts[sample] ?? { fingers: [], points: [], forces: [] };
+  return object.contacts[sample] ?? { fingers: [], other_bodies: [], points: [], forces: [] };
 }

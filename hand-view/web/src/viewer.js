@@ -382,7 +382,8 @@ function showContacts(sample) {
         arrows.add(arrow);
       }
     });
-    const touching = contact.fingers.length ? contact.fingers.join(', ') : 'no contact';
+    const bodies = [...contact.fingers, ...(contact.other_bodies ?? [])];
+    const touching = bodies.length ? bodies.join(', ') : 'no contact';
     const pushing = contact.forces.filter((f) => Math.hypot(...f) > 0);
     const forces = pushing.length ? `; ${pushing.reduce((sum, f) => sum + Math.hypot(...f), 0).toFixed(2)} N from ${pushing.length} links` : '';
     objectItems[k].textContent = `${object.name}: ${touching}${forces}`;

@@ -147,7 +147,7 @@ test('the end of the time slider shows the run\'s final pose and its contact col
   const [index, middle, ring] = [tip('index'), tip('middle'), tip('ring')];
   const between = middle.map((m, i) => (m + ring[i]) / 2);
   const gap = Math.hypot(...middle.map((m, i) => m - ring[i]));
-  const ball = (centre, radius) => `sphere:${centre.map(String).join(',')},${radius}`;
+  const ball = ([x, y, z], radius) => `sphere:r=${radius}mm,px=${x}mm,py=${y}mm,pz=${z}mm`;
   const file = path.join(ARTEFACTS, 'run.html');
   dexhand(['view', 'seed_hand', '--run', run, '--object', ball(index, 5), '--object', ball(between, gap / 2 + 1), '--inline-js', '-o', file]);
   const { page, problems, close } = await openPage(browser, file);

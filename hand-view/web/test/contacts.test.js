@@ -13,5 +13,5 @@ test('white for no finger, yellow for one, green for several', () => {
 test('an object without a record at a sample has no contact', () => {
   const touched = { contacts: [{ fingers: ['index'], points: [[0, 0, 0]] }] };
   assert.deepEqual(contactAt(touched, 0).fingers, ['index']);
-  assert.deepEqual(contactAt({ contacts: [] }, 3), { fingers: [], points: [], forces: [] });
+  assert.deepEqual(contactAt({ contacts: [] }, 3), { fingers: [], other_bodies: [], points: [], forces: [] });
 });
