@@ -21,9 +21,10 @@ pub struct SceneObject {
     pub pose: Pose,
 }
 
-/// Contact of one object at one sample.
+/// The contacts of one object at one sample (a posture of the view or a
+/// recorded simulation step).
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
-pub struct ContactState {
+pub struct SampleContacts {
     /// The fingers in contact, each once, in the order found: the count
     /// that colours the object (white none, yellow one, green several), the
     /// rule of the simulation's `ContactStatus`, where the palm is not a
@@ -42,12 +43,12 @@ pub struct ContactState {
 /// Per object (outer) and per posture of `postures` (inner): the fingers
 /// within `tolerance` (m) of the object and the witness points. Errors name
 /// the object (a degenerate shape, a non-finite pose) or the posture.
-pub fn contact_states(
+pub fn sample_contacts(
     model: &Model,
     objects: &[SceneObject],
     postures: &[Vec<f64>],
     tolerance: f64,
-) -> Result<Vec<Vec<ContactState>>> {
+) -> Result<Vec<Vec<SampleContacts>>> {
     let mut collision = CollisionModel::new(model)?;
     for o in objects {
         collision.add_object(o.name.clone(), o.shape.clone(), o.pose)?;
@@ -59,7 +60,7 @@ pub fn contact_states(
     for q in postures {
         forward_kinematics(model, &mut data, q)?;
         collision.self_collision_into(model, &data, &options, &mut report)?;
-        let mut sample = vec![ContactState::default(); objects.len()];
+        let mut sample = vec![SampleContacts::default(); objects.len()];
         for pair in report.object_pairs().iter().filter(|p| p.colliding) {
             let ColliderId::Object(k) = pair.second else {
                 continue;
@@ -107,10 +108,10 @@ mod tests {
             shape: Shape::Sphere { radius: 0.004 },
             pose: Pose::translation(1.0, 1.0, 1.0),
         };
-        let states = contact_states(&model, &[ball, far], &[q], 5e-4).unwrap();
+        let states = sample_contacts(&model, &[ball, far], &[q], 5e-4).unwrap();
         assert_eq!(states[0][0].fingers, vec![index.name.clone()]);
         assert!(!states[0][0].points.is_empty());
-        assert_eq!(states[1][0], ContactState::default());
+        assert_eq!(states[1][0], SampleContacts::default());
     }
 
     #[test]
@@ -124,7 +125,7 @@ mod tests {
             shape: Shape::Sphere { radius: 0.01 },
             pose: Pose::identity(),
         };
-        let states = contact_states(&model, &[palm_ball], &[q], 5e-4).unwrap();
+        let states = sample_contacts(&model, &[palm_ball], &[q], 5e-4).unwrap();
         let state = &states[0][0];
         assert!(state.fingers.is_empty(), "{:?}", state.fingers);
         assert_eq!(state.other_bodies, vec![model.base_name().to_string()]);

@@ -33,7 +33,7 @@ mod scene;
 mod shapes;
 pub mod three_js;
 
-pub use contacts::{contact_states, ContactState, SceneObject};
+pub use contacts::{sample_contacts, SampleContacts, SceneObject};
 pub use error::{Result, ViewError};
 pub use kinematic_tree::{CoordinateRange, FrameRecord, JointRecord, KinematicTree};
 pub use motion::{Motion, MotionOptions};

@@ -3,7 +3,7 @@
 
 use hand_kinematics::{Pose, Shape};
 
-use crate::contacts::ContactState;
+use crate::contacts::SampleContacts;
 use crate::error::{Result, ViewError};
 
 /// An object of a simulated run: convex parts in its own frame, its world
@@ -20,7 +20,7 @@ pub struct RecordedObject {
     pub poses: Vec<Pose>,
     /// Contact per run sample: the fingers that count for its colour, the
     /// contact points and the forces on the object.
-    pub contacts: Vec<ContactState>,
+    pub contacts: Vec<SampleContacts>,
 }
 
 impl RecordedObject {
@@ -92,11 +92,11 @@ mod tests {
                 .map(|k| Pose::translation(k as f64, 0.0, 0.0))
                 .collect(),
             contacts: (0..run_length)
-                .map(|k| ContactState {
+                .map(|k| SampleContacts {
                     fingers: vec![format!("finger{k}")],
                     points: vec![[k as f64, 0.0, 0.0]],
                     forces: vec![[0.0, 0.0, -(k as f64)]],
-                    ..ContactState::default()
+                    ..SampleContacts::default()
                 })
                 .collect(),
         }

@@ -4,7 +4,7 @@ use hand_kinematics::urdf::visual::{Visual, VisualShape};
 use hand_kinematics::Model;
 use serde::Serialize;
 
-use crate::contacts::{ContactState, SceneObject};
+use crate::contacts::{SampleContacts, SceneObject};
 use crate::error::{Result, ViewError};
 use crate::kinematic_tree::{body_of, pose_rows, KinematicTree};
 use crate::motion::Motion;
@@ -54,7 +54,7 @@ pub(crate) struct ViewObject {
     /// World pose per sample of the motion (empty: fixed at `pose`).
     pub poses: Vec<[f64; 12]>,
     /// Contact per sample of the motion (empty without one).
-    pub contacts: Vec<ContactState>,
+    pub contacts: Vec<SampleContacts>,
 }
 
 /// A pair of a collision report: its witness points and distance.
@@ -177,7 +177,7 @@ impl Scene {
             Some(m) => m.q.clone(),
             None => vec![self.posture.clone()],
         };
-        let states = crate::contacts::contact_states(model, objects, &postures, tolerance)?;
+        let states = crate::contacts::sample_contacts(model, objects, &postures, tolerance)?;
         for (o, contacts) in objects.iter().zip(states) {
             self.objects.push(ViewObject {
                 name: o.name.clone(),

@@ -9,7 +9,7 @@ use std::path::Path;
 use hand_kinematics::{Model, Pose, Shape};
 use hand_sim::grasp::{GraspOutcome, PartRecord};
 use hand_sim::{ContactStatus, Primitive};
-use hand_view::{ContactState, Motion, MotionOptions, RecordedObject, Scene};
+use hand_view::{Motion, MotionOptions, RecordedObject, SampleContacts, Scene};
 use nalgebra::{Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
 use crate::commands::read_text;
@@ -125,7 +125,7 @@ pub fn add_grasp(
             sample.object_position,
             sample.object_orientation,
         )?);
-        let mut state = ContactState::default();
+        let mut state = SampleContacts::default();
         for contact in &sample.contacts {
             if contact.touching {
                 let (list, name) = match &contact.finger {
