@@ -85,6 +85,16 @@ pub struct UrdfLoad {
     pub warnings: Vec<String>,
 }
 
+impl UrdfLoad {
+    /// The model, each warning sent to `log::warn!` with `source` named.
+    fn logged(self, source: &str) -> Model {
+        for warning in &self.warnings {
+            log::warn!(target: "hand_kinematics::urdf", "{source}: {warning}");
+        }
+        self.model
+    }
+}
+
 impl Model {
     /// Loads a model from a URDF file; relative mesh file names are resolved
     /// against the file's directory. See [`Model::from_urdf_str`].
@@ -95,11 +105,15 @@ impl Model {
     /// println!("{} joints, {} fingers", hand.nj(), hand.fingers().len());
     /// ```
     ///
-    /// A mesh that cannot be used is left out with a warning, which this
-    /// function drops; [`Model::from_urdf_file_with`] returns the warnings
-    /// and can make them errors.
+    /// A mesh that cannot be used is left out with a warning, and an
+    /// inertia no rigid body has is kept with one; this function sends each
+    /// warning to the [`log`] facade (`log::warn!`, target
+    /// `hand_kinematics::urdf`, the file named), where any logger the
+    /// program installs shows it. [`Model::from_urdf_file_with`] returns the
+    /// warnings instead and can make them errors.
     pub fn from_urdf_file(path: &Path) -> Result<Model> {
-        Ok(Model::from_urdf_file_with(path, &UrdfOptions::default())?.model)
+        let load = Model::from_urdf_file_with(path, &UrdfOptions::default())?;
+        Ok(load.logged(&path.display().to_string()))
     }
 
     /// [`Model::from_urdf_file`] with options, returning the warnings.
@@ -138,8 +152,12 @@ impl Model {
     /// let model = Model::from_urdf_str(xml, None, "inline").unwrap();
     /// assert_eq!((model.nj(), model.fingers()[0].name.as_str()), (1, "tip"));
     /// ```
+    ///
+    /// Its warnings go to the [`log`] facade, as those of
+    /// [`Model::from_urdf_file`] do.
     pub fn from_urdf_str(xml: &str, mesh_dir: Option<&Path>, source_name: &str) -> Result<Model> {
-        Ok(Model::from_urdf_str_with(xml, mesh_dir, source_name, &UrdfOptions::default())?.model)
+        let load = Model::from_urdf_str_with(xml, mesh_dir, source_name, &UrdfOptions::default())?;
+        Ok(load.logged(source_name))
     }
 
     /// [`Model::from_urdf_str`] with options, returning the warnings (one
@@ -899,6 +917,47 @@ fn dynamics(joint: &urdf_rs::Joint) -> Result<JointDynamics> {
 #[cfg(test)]
 mod tests {
     use super::finger_name;
+    use crate::Model;
+    use std::sync::Mutex;
+
+    /// The `log` records of this process.
+    struct Recorder(Mutex<Vec<(String, String)>>);
+
+    impl log::Log for Recorder {
+        fn enabled(&self, _: &log::Metadata) -> bool {
+            true
+        }
+        fn log(&self, record: &log::Record) {
+            let line = (record.target().to_string(), record.args().to_string());
+            self.0.lock().unwrap().push(line);
+        }
+        fn flush(&self) {}
+    }
+
+    static RECORDER: Recorder = Recorder(Mutex::new(Vec::new()));
+
+    #[test]
+    fn the_bare_loaders_send_their_warnings_to_the_log() {
+        log::set_logger(&RECORDER).unwrap();
+        log::set_max_level(log::LevelFilter::Warn);
+        let xml = r#"<robot name="r">
+          <link name="palm"/>
+          <link name="tip"><collision><geometry><mesh filename="gone.stl"/></geometry></collision></link>
+          <joint name="j" type="revolute"><parent link="palm"/><child link="tip"/>
+            <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="2" velocity="3"/></joint>
+        </robot>"#;
+        let model = Model::from_urdf_str(xml, None, "inline hand").unwrap();
+        assert_eq!(model.nj(), 1);
+        let lines = RECORDER.0.lock().unwrap().clone();
+        assert!(
+            lines
+                .iter()
+                .any(|(target, text)| target == "hand_kinematics::urdf"
+                    && text.starts_with("inline hand: ")
+                    && text.contains("gone.stl")),
+            "{lines:?}"
+        );
+    }
 
     #[test]
     fn finger_names_drop_tip_suffixes() {
