@@ -8,9 +8,20 @@
 //! R = Rz(y)·Ry(p)·Rx(r) (the URDF convention).
 
 use std::collections::BTreeMap;
+use std::io::Write;
 
 use nalgebra::{Matrix3, Matrix4, Matrix6xX, Rotation3};
 use serde::{Deserialize, Serialize};
+
+use crate::error::CliResult;
+
+/// Prints `value` as indented JSON and a line break: every command's
+/// `--json` report goes through here.
+pub fn print_json(out: &mut dyn Write, value: &impl Serialize) -> CliResult<()> {
+    let text = serde_json::to_string_pretty(value).map_err(std::io::Error::other)?;
+    writeln!(out, "{text}")?;
+    Ok(())
+}
 
 /// The 4×4 homogeneous matrix `h` (`pose.to_homogeneous()`) as rows:
 /// `m[i][j]` = T(i, j).

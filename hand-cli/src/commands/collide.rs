@@ -104,8 +104,7 @@ pub fn run(args: &CollideArgs, out: &mut dyn Write) -> CliResult<()> {
         write_view(&model, &scene, &summary, &args.page, path)?;
     }
     if args.json {
-        let text = serde_json::to_string_pretty(&summary).map_err(std::io::Error::other)?;
-        writeln!(out, "{text}")?;
+        crate::output::print_json(out, &summary)?;
     } else {
         write_summary(&summary, out)?;
     }

@@ -34,11 +34,7 @@ pub fn run(args: &FkArgs, out: &mut dyn Write) -> CliResult<()> {
     let q = args.posture.posture(&model)?;
     let report = fk_report(&model, &q, args.all_frames)?;
     if args.json {
-        writeln!(
-            out,
-            "{}",
-            serde_json::to_string_pretty(&report).map_err(std::io::Error::other)?
-        )?;
+        crate::output::print_json(out, &report)?;
     } else {
         write_pose_table(&report.fingertips, out)?;
         if let Some(frames) = &report.frames {

@@ -178,7 +178,7 @@ pub fn run(args: &GraspArgs, out: &mut dyn Write) -> CliResult<()> {
                 .collect(),
             ..outcome.clone()
         };
-        writeln!(out, "{}", to_json(&thinned)?)?;
+        crate::output::print_json(out, &thinned)?;
     } else {
         write_summary(out, &outcome)?;
     }

@@ -125,12 +125,7 @@ pub fn run(args: &GraspBenchArgs, out: &mut dyn Write) -> CliResult<()> {
         )?
     };
     if args.json {
-        let text = serde_json::to_string_pretty(&results).map_err(|e| CliError::Write {
-            what: "grasp-bench JSON".into(),
-            path: "-".into(),
-            source: e.into(),
-        })?;
-        writeln!(out, "{text}")?;
+        crate::output::print_json(out, &results)?;
     } else {
         let start_label = if pick {
             ", picked from the table".to_string()

@@ -92,7 +92,7 @@ pub fn run(args: &GraspPlanArgs, out: &mut dyn Write) -> CliResult<()> {
                 "displacement": if r.displacement.is_finite() { json!(r.displacement) } else { json!(null) },
             })).collect::<Vec<_>>(),
         });
-        writeln!(out, "{value:#}")?;
+        crate::output::print_json(out, &value)?;
     } else {
         write_summary(out, &model.name, &object.name, &plans, seconds)?;
         write_rollouts(out, &rollouts)?;

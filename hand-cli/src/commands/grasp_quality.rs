@@ -129,11 +129,7 @@ pub fn run(args: &GraspQualityArgs, out: &mut dyn Write) -> CliResult<()> {
     })?;
     let report = report(args, contacts.len(), &quality);
     if args.json {
-        writeln!(
-            out,
-            "{}",
-            serde_json::to_string_pretty(&report).map_err(std::io::Error::other)?
-        )?;
+        crate::output::print_json(out, &report)?;
     } else {
         writeln!(
             out,
