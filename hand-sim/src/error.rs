@@ -5,7 +5,7 @@ use thiserror::Error;
 
 /// Everything that can go wrong building a scene; each variant names the
 /// offending item.
-#[derive(Debug, Error, Clone, PartialEq)]
+#[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum SimError {
     /// An object specification that cannot be read (the text and why).
@@ -35,6 +35,24 @@ pub enum SimError {
         what: String,
         /// Why it is refused.
         reason: String,
+    },
+    /// The hand's kinematic model refused a call (a posture, a frame): the
+    /// hand named, the kinematics error as the source.
+    #[error("hand `{hand}`: {source}")]
+    Kinematics {
+        /// The model's name.
+        hand: String,
+        /// What hand-kinematics reported.
+        #[source]
+        source: hand_kinematics::KinematicsError,
+    },
+    /// The grasp's controller refused its configuration or a step: the
+    /// control error as the source.
+    #[error("grasp controller: {source}")]
+    Control {
+        /// What hand-control reported.
+        #[source]
+        source: hand_control::ControlError,
     },
     /// A grasp trial that cannot run (which setting, and why).
     #[error("grasp: {what} {reason}")]
@@ -76,19 +94,15 @@ pub enum SimError {
 /// Shorthand for results of this crate.
 pub type Result<T> = std::result::Result<T, SimError>;
 
-/// A kinematics error of `model` as the hand's error.
+/// A kinematics error of `model` as the hand's error, the source kept.
 pub(crate) fn kinematics(model: &Model, e: hand_kinematics::KinematicsError) -> SimError {
-    SimError::InvalidHand {
+    SimError::Kinematics {
         hand: model.name.clone(),
-        what: "kinematics".into(),
-        reason: e.to_string(),
+        source: e,
     }
 }
 
-/// A control error as the grasp's error.
+/// A control error as the grasp's error, the source kept.
 pub(crate) fn control(e: hand_control::ControlError) -> SimError {
-    SimError::InvalidGrasp {
-        what: "controller".into(),
-        reason: e.to_string(),
-    }
+    SimError::Control { source: e }
 }

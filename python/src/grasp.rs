@@ -21,8 +21,8 @@ use crate::model::PyModel;
 pub fn from_sim(e: SimError) -> PyErr {
     let kind = match &e {
         SimError::ObjectSpec { .. } | SimError::InvalidObject { .. } => Kind::Input,
-        SimError::InvalidGrasp { .. } => Kind::Input,
-        SimError::InvalidHand { .. } => Kind::Model,
+        SimError::InvalidGrasp { .. } | SimError::Control { .. } => Kind::Input,
+        SimError::InvalidHand { .. } | SimError::Kinematics { .. } => Kind::Model,
         SimError::NoGrasp { .. } => Kind::NoGrasp,
         SimError::BlewUp { .. } => Kind::BlewUp,
         _ => Kind::Base,
@@ -536,15 +536,27 @@ pub fn _grasp_trials<'py>(
         return Ok(PyList::empty(py));
     }
     let results = py.detach(|| {
-        let start = Start::new(&model, &object, &settings);
-        trials
-            .iter()
-            .map(|&index| match &start {
-                Ok(start) => start.run(&model, &object, &settings.config, seed, Some(index)),
-                Err(e) => Err(e.clone()),
-            })
-            .collect::<Vec<_>>()
+        Start::new(&model, &object, &settings).map(|start| {
+            trials
+                .iter()
+                .map(|&index| start.run(&model, &object, &settings.config, seed, Some(index)))
+                .collect::<Vec<_>>()
+        })
     });
+    // A start that fails fails every trial the same way.
+    let results: Vec<Result<GraspOutcome, String>> = match results {
+        Ok(results) => results
+            .into_iter()
+            .map(|r| match r {
+                Ok(outcome) => Ok(Ok(outcome)),
+                Err(e) => trial_error(e).map(Err),
+            })
+            .collect::<PyResult<_>>()?,
+        Err(e) => {
+            let text = trial_error(e)?;
+            trials.iter().map(|_| Err(text.clone())).collect()
+        }
+    };
     let rows = PyList::empty(py);
     for (index, result) in trials.iter().zip(results) {
         let row = match result {
@@ -553,11 +565,7 @@ pub fn _grasp_trials<'py>(
                 row.set_item("error", "")?;
                 row
             }
-            Err(
-                e @ (SimError::InvalidGrasp { .. }
-                | SimError::BlewUp { .. }
-                | SimError::NoGrasp { .. }),
-            ) => {
+            Err(e) => {
                 let row = PyDict::new(py);
                 row.set_item("model", &model.name)?;
                 row.set_item("object", &object.name)?;
@@ -567,15 +575,27 @@ pub fn _grasp_trials<'py>(
                     row.set_item(key, f64::NAN)?;
                 }
                 row.set_item("failed_push", "error")?;
-                row.set_item("error", e.to_string())?;
+                row.set_item("error", e)?;
                 row
             }
-            Err(e) => return Err(from_sim(e)),
         };
         row.set_item("trial", index)?;
         rows.append(row)?;
     }
     Ok(rows)
+}
+
+/// The message of an error that fails one trial (a grasp that cannot run,
+/// a controller that refuses, a blow-up, no grasp found), recorded in its
+/// row; any other error is raised.
+fn trial_error(e: SimError) -> PyResult<String> {
+    match e {
+        SimError::InvalidGrasp { .. }
+        | SimError::Control { .. }
+        | SimError::BlewUp { .. }
+        | SimError::NoGrasp { .. } => Ok(e.to_string()),
+        e => Err(from_sim(e)),
+    }
 }
 
 /// The planner's `n` best grasps of `object` by `model` (`dexhand

@@ -164,6 +164,60 @@ fn a_law_that_grips_holds_where_a_limp_hand_drops_the_object() {
     assert!(limp.displacement >= 0.05);
 }
 
+/// A law that refuses every state as too short.
+struct Refusing;
+
+impl Controller for Refusing {
+    fn torque(
+        &mut self,
+        _: &Model,
+        _: &mut DynamicsData,
+        _: &State<'_>,
+        _: &Reference,
+        _: &mut [f64],
+    ) -> hand_control::Result<()> {
+        Err(hand_control::ControlError::DimensionMismatch {
+            what: "q".into(),
+            expected: 99,
+            got: 11,
+        })
+    }
+
+    fn name(&self) -> &'static str {
+        "refusing"
+    }
+}
+
+#[test]
+fn a_laws_error_stops_the_trial_and_stays_its_source() {
+    let model = hand_kinematics::builtin::modular_hand().unwrap();
+    let object = builtin_objects::by_name("rubber-ball").unwrap();
+    let placement = GraspPlacement::new(&model, &object).unwrap();
+    let schedule = ClosingSchedule::new(&model, &placement, 0.5).unwrap();
+    let law = GraspLaw::new(Box::new(Refusing), Box::new(schedule));
+    let error =
+        run_grasp_with_law(&model, &object, &placement, &GraspConfig::default(), law).unwrap_err();
+    assert!(matches!(error, SimError::Control { .. }), "{error}");
+    let source = std::error::Error::source(&error)
+        .and_then(|s| s.downcast_ref::<hand_control::ControlError>())
+        .expect("the control error is the source");
+    assert!(
+        matches!(
+            source,
+            hand_control::ControlError::DimensionMismatch {
+                expected: 99,
+                got: 11,
+                ..
+            }
+        ),
+        "{source}"
+    );
+    assert!(
+        error.to_string().contains("q has length 11, expected 99"),
+        "{error}"
+    );
+}
+
 #[test]
 fn a_schedules_error_stops_the_trial_with_its_message() {
     let model = hand_kinematics::builtin::modular_hand().unwrap();
