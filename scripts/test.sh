@@ -39,7 +39,7 @@ python3 scripts/check_links.py
 
 echo "== no import circle between the files of a crate"
 python3 scripts/check_import_cycles.py hand-kinematics hand-dynamics hand-control hand-nn \
-    hand-fmu hand-view hand-sim hand-cli
+    hand-fmu hand-view hand-sim hand-experiments hand-cli
 
 echo "== cargo fmt --check"
 cargo fmt --all -- --check

@@ -1,9 +1,8 @@
 //! The glove + EMG hybrid pipeline of paper 000: the streamed EMG force
 //! estimator against hand-nn's batch path, the glove reference's
-//! continuity and debounce bound, the steady force on stiff walls under a
-//! constant EMG level, allocation-free hot calls and named errors.
-
-mod common;
+//! continuity and debounce bound, allocation-free hot calls and named
+//! errors. The closed loop on stiff walls is tested with the experiment
+//! (`hand-experiments/tests/experiments/hybrid.rs`).
 
 use dexhand_tests::{allocation_count, CountingAllocator};
 use hand_control::glove::{GloveMap, GloveSensorModel, GloveStream, GraspTrace};
@@ -11,9 +10,9 @@ use hand_control::{
     Controller, EmgForceEstimator, ForceCalibration, GraspDirections, HybridPipeline,
     HybridPostureForce, Reference, State, TipWalls,
 };
-use hand_dynamics::{DynamicsData, IntegratorKind, Simulator};
+use hand_dynamics::DynamicsData;
 use hand_kinematics::{builtin, Model};
-use hand_nn::emg::{process_batch, EmgConfig};
+use hand_nn::emg::process_batch;
 use hand_nn::{
     generate_synthetic_emg, Architecture, Grasp, MinMaxScaler, Mlp, ModelMetadata, StopReason,
     SyntheticConfig, TrainedMlp,
@@ -26,10 +25,6 @@ use rand_chacha::ChaCha8Rng;
 static ALLOCATOR: CountingAllocator = CountingAllocator;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
-
-/// Posture stiffness k_p (N·m/rad) and wall stiffness k (N/m) of the wall test.
-const KP: f64 = 0.5;
-const STIFFNESS: f64 = 2e4;
 
 fn metadata() -> ModelMetadata {
     ModelMetadata {
@@ -269,157 +264,6 @@ fn closure_reading(glove: &GloveSensorModel, c: f64) -> Vec<f64> {
     let mut reading = vec![0.0; glove.sensor_count()];
     glove.reading_into(&angles, &mut reading).unwrap();
     reading
-}
-
-/// A constant EMG level (a 120 Hz sine of constant amplitude on every
-/// channel, so every feature window is the same after the filters settle)
-/// gives a constant F_d; the glove holds the grasp posture and each
-/// fingertip presses on a stiff wall (k = 2·10⁴ N/m) placed at its tip at
-/// that posture along its grasp direction. In steady state the wall force
-/// equals |F_d,f| = s_f F up to the posture spring's share (closed form
-/// below, checked per finger to 0.5 % of F_d; within 2 % of F_d),
-/// and F_d itself equals an independent evaluation of the network on the
-/// batch features.
-#[test]
-fn constant_emg_gives_the_calibrated_force_on_stiff_walls() {
-    let model = common::without_passive_torques(&builtin::seed_hand().unwrap());
-    let n = model.nq();
-    let channels = 8;
-    let config = EmgConfig {
-        sample_rate_hz: 1000.0,
-        band_hz: Some((20.0, 450.0)),
-        notch_hz: None,
-        envelope_cutoff_hz: 5.0,
-        window: 200,
-        hop: 50,
-        zc_threshold: 0.01,
-        notch_q: 10.0,
-    };
-    let emg_at = |t: usize, c: usize| {
-        (1.0 + 0.1 * c as f64)
-            * (2.0 * std::f64::consts::PI * 120.0 * t as f64 / 1000.0 + c as f64).sin()
-    };
-    // The network: random weights, input scaler fitted on features of
-    // levels 0.5–1.5 of the signal, so the constant level lands inside.
-    let seconds = 1.5;
-    let samples = (seconds * 1000.0) as usize;
-    let levels = DMatrix::from_fn(3 * 400, channels, |t, c| {
-        (0.5 + (t / 400) as f64 * 0.5) * emg_at(t, c)
-    });
-    let fit = process_batch(&config, &levels, None).unwrap();
-    let raw = random_network(4 * channels, &fit.features, 21);
-    let constant = DMatrix::from_fn(samples, channels, emg_at);
-    let batch = process_batch(&config, &constant, None).unwrap();
-    let last = batch.window_ends.len() - 1;
-    // Shift the target scaler so the constant level predicts y = 0.6.
-    let y_raw = raw.predict_batch(&batch.features).unwrap()[(last, 0)];
-    let target = MinMaxScaler::fit(&DMatrix::from_column_slice(
-        2,
-        1,
-        &[0.6 - y_raw, 1.6 - y_raw],
-    ))
-    .unwrap();
-    let network = TrainedMlp::new(
-        raw.mlp().clone(),
-        raw.input_scaler().clone(),
-        target,
-        metadata(),
-    )
-    .unwrap();
-    let y_last = network.predict_batch(&batch.features).unwrap()[(last, 0)];
-    assert!((y_last - 0.6).abs() < 1e-9);
-    let calibration = ForceCalibration::new(8.0).unwrap();
-    let estimator = EmgForceEstimator::new(network, &config, channels, None, calibration).unwrap();
-
-    let glove_model = GloveSensorModel::generic22();
-    let map = GloveMap::seed_hand_glove22(&model).unwrap();
-    let reading = closure_reading(&glove_model, 0.6);
-    let mut q_grasp = vec![0.0; n];
-    map.map(&reading, &mut q_grasp).unwrap();
-    let glove = GloveStream::new(map, 5.0 * DEG, 30.0).unwrap();
-    let directions = GraspDirections::thumb_opposed(&model, &q_grasp).unwrap();
-    let mut walls =
-        TipWalls::at_posture(&model, &q_grasp, directions.directions(), STIFFNESS, 30.0).unwrap();
-    let mut pipeline = HybridPipeline::new(&model, glove, estimator, directions).unwrap();
-    let mut control = HybridPostureForce::new(&model, &vec![KP; n], &vec![0.02; n], true).unwrap();
-    let mut data = DynamicsData::new(&model);
-    let mut reference = Reference::new(&model);
-    let mut tau_control = vec![0.0; n];
-    let mut sim = Simulator::new(model.clone(), IntegratorKind::Rk4, 1e-4).unwrap();
-    sim.set_state(&q_grasp, &vec![0.0; n]).unwrap();
-    let mut emg_index = 0;
-    let mut next_glove = 0.0;
-    let mut wall_forces = [0.0; 5];
-    sim.try_run(seconds - 1e-3, |t, q, qd, tau| {
-        // 1 kHz control: one EMG sample, the glove at 30 Hz, a new torque.
-        if t >= emg_index as f64 * 1e-3 - 1e-9 {
-            let sample: [f64; 8] = std::array::from_fn(|c| constant[(emg_index, c)]);
-            pipeline.emg_sample(&sample)?;
-            if t >= next_glove - 1e-9 {
-                pipeline.glove_sample(t, &reading)?;
-                next_glove += 1.0 / 30.0;
-            }
-            pipeline.fill_reference(t, &mut reference)?;
-            tau_control.fill(0.0);
-            control.torque(
-                &model,
-                &mut data,
-                &State::new(t, q, qd),
-                &reference,
-                &mut tau_control,
-            )?;
-            emg_index += 1;
-        }
-        tau.copy_from_slice(&tau_control);
-        walls.add_contact_torques(&model, q, qd, tau)?;
-        wall_forces.copy_from_slice(walls.forces());
-        Ok::<(), hand_control::ControlError>(())
-    })
-    .unwrap();
-    let force = pipeline.force();
-    assert!(
-        (force - 8.0 * y_last.clamp(0.0, 1.0)).abs() < 1e-9,
-        "F_d {force} vs batch {}",
-        8.0 * y_last
-    );
-    assert!(force > 0.5, "the test needs a real push: F = {force} N");
-    // Steady state, linearised at q_g (K_p = k_p I, gravity compensated,
-    // wall at x(q_g)): J_fᵀ n (F_d − F_c) = k_p Δq and n·J_f Δq = F_c/k give
-    // F_c = F_d a/(a + k_p/k) with a = |J_fᵀ n|² (m²): the posture spring's
-    // share k_p/(k a) of the push is lost, small where the finger has
-    // leverage along n.
-    let mut kin = hand_kinematics::Data::new(&model);
-    hand_kinematics::forward_kinematics(&model, &mut kin, &q_grasp).unwrap();
-    let mut map = hand_control::TipForceMap::new(&model);
-    for (f, finger) in model.fingers().iter().enumerate() {
-        let target = pipeline.directions().shares()[f] * force;
-        let j = map
-            .jacobian(&model, &kin, f)
-            .unwrap()
-            .fixed_rows::<3>(0)
-            .into_owned();
-        let a = (j.transpose() * pipeline.directions().directions()[f]).norm_squared();
-        let closed = target * a / (a + KP / STIFFNESS);
-        assert!(
-            (wall_forces[f] - closed).abs() < 5e-3 * target,
-            "{}: wall {} N, closed form {closed} N (F_d {target} N, a {a})",
-            finger.name,
-            wall_forces[f]
-        );
-    }
-    // With every finger pushing along its greatest-leverage direction (the
-    // thumb towards the centroid) the lost share is small: within 2 % of
-    // F_d for all five.
-    for (f, finger) in model.fingers().iter().enumerate() {
-        let target = pipeline.directions().shares()[f] * force;
-        let error = (wall_forces[f] - target).abs() / target;
-        assert!(
-            error < 0.02,
-            "{}: wall {} N for F_d {target} N",
-            finger.name,
-            wall_forces[f]
-        );
-    }
 }
 
 /// Every hot call of the pipeline, the law and the walls allocates nothing.

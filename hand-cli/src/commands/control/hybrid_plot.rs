@@ -12,7 +12,7 @@ use plotters::style::FontStyle;
 use crate::error::{CliError, CliResult};
 use crate::plot::{register_fonts, COLOURS, FONT};
 
-use super::hybrid_series::HybridSeries;
+use hand_experiments::hybrid::HybridSeries;
 
 /// The joints drawn: thumb_j2, index_j2, middle_j3, little_j2 (by name;
 /// the first four coordinates when the names are missing).

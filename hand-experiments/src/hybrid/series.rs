@@ -1,4 +1,4 @@
-//! [`HybridSeries`]: the time series of `dexhand control hybrid`.
+//! [`HybridSeries`]: the time series of the hybrid experiment's closed loop.
 
 use hand_control::Reference;
 
@@ -19,7 +19,7 @@ pub struct HybridSeries {
 
 impl HybridSeries {
     /// Room for `samples` steps.
-    pub fn with_capacity(samples: usize, _nq: usize, _fingers: usize) -> Self {
+    pub fn with_capacity(samples: usize) -> Self {
         Self {
             time: Vec::with_capacity(samples),
             q: Vec::with_capacity(samples),
@@ -42,5 +42,10 @@ impl HybridSeries {
     /// Number of steps.
     pub fn len(&self) -> usize {
         self.time.len()
+    }
+
+    /// Whether no step was recorded.
+    pub fn is_empty(&self) -> bool {
+        self.time.is_empty()
     }
 }

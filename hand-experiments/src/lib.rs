@@ -1,0 +1,26 @@
+//! The experiments of the papers dexhand implements, each a library function
+//! that takes a typed configuration and returns a typed, serde-serialisable
+//! report (the `dexhand control …` commands parse their arguments, call one
+//! of them and print the report).
+//!
+//! - [`hybrid`]: paper 000's glove + EMG hybrid posture/force experiment
+//!   ([`hybrid::run_hybrid`]): a data-glove trace and an EMG network drive
+//!   τ = Σ J_fᵀ F_d,f + K_p (q_d − q) + K_d (q̇_d − q̇) + G(q) at 1 kHz on
+//!   the simulated hand (RK4, 0.1 ms), each fingertip pressing on a
+//!   compliant wall; joint and force tracking, the debounce count and the
+//!   paper's figures beside ours.
+//! - [`track`]: paper 002's finger tests ([`track::run_track`]): the
+//!   10 000-pulse move under fingertip payloads, speed steps and constant
+//!   speeds with the RBF adaptive law, PD + gravity and computed torque.
+#![warn(missing_docs)]
+
+mod error;
+pub mod hybrid;
+pub mod track;
+
+pub use error::{ExperimentError, Result};
+
+/// The examples of the crate's README, compiled as doctests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

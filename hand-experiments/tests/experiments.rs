@@ -1,0 +1,7 @@
+//! The experiments of hand-experiments, one module per experiment (one test
+//! binary for the crate).
+
+mod experiments {
+    pub mod hybrid;
+    pub mod track;
+}
