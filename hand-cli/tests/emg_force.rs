@@ -15,8 +15,9 @@ mod common;
 use common::{dexhand, ok};
 use std::path::{Path, PathBuf};
 
+use hand_experiments::emg_protocols::{per_session_split, ProtocolConfig};
 use hand_nn::emg::{load_recordings, LoadOptions};
-use hand_nn::experiments::{per_session_split, Metrics, ProtocolConfig};
+use hand_nn::Metrics;
 
 fn data_dir() -> PathBuf {
     dexhand_tests::shared_path("data/emg_grip_force/raw").expect("shared EMG recordings")

@@ -15,7 +15,8 @@ use crate::error::{check_positive, check_vector, invalid, Result};
 ///
 /// F = F_max · clamp(y, 0, 1).
 ///
-/// The networks of `hand_nn::experiments` (and `dexhand emg-force train`)
+/// The networks of paper 000's EMG protocols (`hand_experiments::emg_protocols`,
+/// `dexhand emg-force train`)
 /// learn the force normalised per recording, F* = (F − min F)/(max F − min F),
 /// so y = 1 stands for the recording's strongest grip. The grip-force data
 /// set (`shared/data/emg_grip_force`) gives its force in raw ATI Mini45
@@ -84,7 +85,7 @@ impl ForceCalibration {
 /// trained with (e.g. `SyntheticRecording::emg_config` for synthetic
 /// sessions, `FeatureConfig::default().emg` for the Myo recordings), and,
 /// for networks trained on per-session scaled features (protocol (a) of
-/// `hand_nn::experiments`), the session's feature scaler. The only check
+/// `hand_experiments::emg_protocols`), the session's feature scaler. The only check
 /// possible is the size: 4 features × channels network inputs, 1 output.
 ///
 /// ```

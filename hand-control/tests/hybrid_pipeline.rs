@@ -447,7 +447,7 @@ fn a_saved_model_drives_the_force_set_points_through_its_stream() {
     };
     let train = load_recording(dir.join("01.csv"), &LoadOptions::default()).unwrap();
     let test = load_recording(dir.join("13.csv"), &LoadOptions::default()).unwrap();
-    let mut trainer = hand_nn::experiments::ProtocolConfig::default().trainer;
+    let mut trainer = hand_nn::TrainerConfig::emg_force();
     trainer.options.stop.max_epochs = 10;
     let (saved, _) = EmgForceModel::fit(&[&train], &PipelineSettings::default(), &trainer).unwrap();
     let stream = EmgForceStream::new(&saved, 200.0, &StreamCalibration::FirstSeconds(5.0)).unwrap();

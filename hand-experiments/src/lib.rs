@@ -3,6 +3,10 @@
 //! report (the `dexhand control …` commands parse their arguments, call one
 //! of them and print the report).
 //!
+//! - [`emg_protocols`]: paper 000's EMG → grip-force protocols on
+//!   recordings (per-session calibration, cross-session generalisation with
+//!   remedies, hidden-size sweeps, synthetic grasps), their tables and the
+//!   CSV export for the scikit-learn comparison.
 //! - [`hybrid`]: paper 000's glove + EMG hybrid posture/force experiment
 //!   ([`hybrid::run_hybrid`]): a data-glove trace and an EMG network drive
 //!   τ = Σ J_fᵀ F_d,f + K_p (q_d − q) + K_d (q̇_d − q̇) + G(q) at 1 kHz on
@@ -14,6 +18,7 @@
 //!   speeds with the RBF adaptive law, PD + gravity and computed torque.
 #![warn(missing_docs)]
 
+pub mod emg_protocols;
 mod error;
 pub mod hybrid;
 pub mod track;

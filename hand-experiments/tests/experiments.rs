@@ -2,6 +2,7 @@
 //! binary for the crate).
 
 mod experiments {
+    pub mod emg_protocols;
     pub mod hybrid;
     pub mod track;
 }

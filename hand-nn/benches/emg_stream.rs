@@ -10,7 +10,7 @@
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use hand_nn::emg::{load_recording, LoadOptions};
 use hand_nn::emg_force::{EmgForceModel, EmgForceStream, PipelineSettings, StreamCalibration};
-use hand_nn::experiments::ProtocolConfig;
+use hand_nn::TrainerConfig;
 use std::hint::black_box;
 
 fn benches(c: &mut Criterion) {
@@ -20,7 +20,7 @@ fn benches(c: &mut Criterion) {
     };
     let train = load_recording(dir.join("01.csv"), &LoadOptions::default()).unwrap();
     let test = load_recording(dir.join("10.csv"), &LoadOptions::default()).unwrap();
-    let mut trainer = ProtocolConfig::default().trainer;
+    let mut trainer = TrainerConfig::emg_force();
     trainer.options.stop.max_epochs = 25;
     let (model, _) = EmgForceModel::fit(&[&train], &PipelineSettings::default(), &trainer).unwrap();
     let samples: Vec<[f64; 8]> = (0..test.n_samples())

@@ -1,15 +1,17 @@
 //! Neural estimators for dexterous hands: multilayer perceptrons trained by
 //! BFGS or L-BFGS with early stopping, RBF networks with RPCL centres and
 //! ROLS / RLS weights, EMG filters and features, and the EMG → fingertip
-//! force experiments.
+//! force model.
 //!
 //! Generic regression on nalgebra; depends on no other dexhand crate. An
 //! [`Mlp`] maps inputs through its layers (each `y = f(W x + b)` with an
 //! [`Activation`] f); [`train`] fits one to samples by minimising the mean
 //! squared error ([`MseObjective`]) and returns a [`TrainedMlp`] that scales
 //! its inputs and outputs. The EMG modules are [`emg`] (filters, features,
-//! recordings, a synthetic generator), [`emg_force`] (the EMG → force model)
-//! and [`experiments`] (the evaluation protocols).
+//! recordings, a synthetic generator, windowed data sets with force
+//! targets, channel alignment, delay search, splits) and [`emg_force`] (the
+//! EMG → force model); the evaluation protocols of paper 000 are in the
+//! `hand-experiments` crate.
 //!
 //! ```
 //! use hand_nn::{Activation, Architecture, LayerSpec, Mlp, MlpWorkspace};
@@ -28,10 +30,10 @@
 
 mod activation;
 mod bfgs;
+mod cpu_time;
 pub mod emg;
 pub mod emg_force;
 mod error;
-pub mod experiments;
 mod initialisation;
 mod lbfgs;
 mod least_squares;
@@ -52,6 +54,7 @@ mod training;
 
 pub use activation::Activation;
 pub use bfgs::bfgs;
+pub use cpu_time::thread_cpu_seconds;
 pub use emg::synthetic::{
     generate as generate_synthetic_emg, generate_open_loop as generate_synthetic_emg_open_loop,
     Grasp, SyntheticConfig, SyntheticRecording,
@@ -62,7 +65,7 @@ pub use initialisation::nguyen_widrow;
 pub use lbfgs::lbfgs;
 pub use least_squares::{least_squares, weighted_least_squares};
 pub use line_search::{backtracking, LineSearchOptions, LineSearchOutcome};
-pub use metrics::{mae, mse, prediction_accuracy_percent, r_squared, rmse};
+pub use metrics::{mae, mse, prediction_accuracy_percent, r_squared, rmse, Metrics};
 pub use mlp::{Architecture, LayerSpec, Mlp, MlpWorkspace};
 pub use model_io::{from_json, load_json, save_json, to_json, MODEL_FORMAT, MODEL_FORMAT_VERSION};
 pub use mse_objective::MseObjective;

@@ -19,7 +19,7 @@ pub struct LineSearchOptions {
     /// Default 0.1 (`srchbac`). With quasi-Newton directions 0.1 extends
     /// most unit steps; the EMG protocols use 0.9, the curvature constant
     /// of scipy's L-BFGS-B line search
-    /// ([`crate::experiments::ProtocolConfig`]).
+    /// ([`crate::TrainerConfig::emg_force`]).
     pub beta: f64,
     /// Lower bound on the backtracking factor: λ_new ≥ low_lim · λ. Default 0.1.
     pub low_lim: f64,

@@ -1,5 +1,5 @@
 //! Regression error metrics: MAE, RMSE, R² and the "prediction accuracy" of
-//! the source study.
+//! the source study, and all four together ([`Metrics`]).
 //!
 //! Every function takes the true values t and the predictions y as slices of
 //! equal, non-zero length (one output channel; apply per column for several)
@@ -103,6 +103,34 @@ pub fn prediction_accuracy_percent(truth: &[f64], predicted: &[f64]) -> Result<f
         });
     }
     Ok(100.0 * (1.0 - e / range))
+}
+
+/// Test metrics of one recording (force normalised per recording).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Metrics {
+    /// 100 (1 − MAE / range of the true test force).
+    pub accuracy_percent: f64,
+    /// Mean absolute error.
+    pub mae: f64,
+    /// Root mean squared error.
+    pub rmse: f64,
+    /// Coefficient of determination.
+    pub r_squared: f64,
+    /// Test windows.
+    pub n_test: usize,
+}
+
+impl Metrics {
+    /// All four metrics of `predicted` against `truth`.
+    pub fn compute(truth: &[f64], predicted: &[f64]) -> Result<Self> {
+        Ok(Self {
+            accuracy_percent: prediction_accuracy_percent(truth, predicted)?,
+            mae: mae(truth, predicted)?,
+            rmse: rmse(truth, predicted)?,
+            r_squared: r_squared(truth, predicted)?,
+            n_test: truth.len(),
+        })
+    }
 }
 
 #[cfg(test)]

@@ -82,6 +82,33 @@ impl Default for TrainerConfig {
     }
 }
 
+impl TrainerConfig {
+    /// The EMG → force network of the study: [`TrainerConfig::default`]
+    /// (10 sigmoid hidden neurons, linear output, BFGS with the `srchbac`
+    /// line search, early stopping on 15 % of the training windows drawn at
+    /// random) with three settings that differ from MATLAB's defaults:
+    ///
+    /// * max_fail = 20 instead of 6: with a few hundred windows per session
+    ///   the first BFGS epochs make the validation cost volatile and 6
+    ///   failures stop training long before the fit is good (see [`train`]);
+    /// * at most 200 epochs instead of 500 (scikit-learn's `max_iter`);
+    /// * line search β = 0.9 instead of `srchbac`'s 0.1 (the curvature
+    ///   constant of the scipy L-BFGS-B line search that scikit-learn uses):
+    ///   with 0.1 the slope after a unit BFGS step is nearly always "still
+    ///   steep", the step is doubled and later epochs backtrack, 2.4
+    ///   evaluations per epoch on the cross-session problems; with 0.9 about
+    ///   1.03, and the test errors are the same within their spread
+    ///   (BENCHMARKS.md, comparison with scikit-learn). The line search
+    ///   algorithm itself is unchanged.
+    pub fn emg_force() -> Self {
+        let mut trainer = Self::default();
+        trainer.options.stop.max_fail = 20;
+        trainer.options.stop.max_epochs = 200;
+        trainer.options.line_search.beta = 0.9;
+        trainer
+    }
+}
+
 /// What happened during [`train`]. Costs are the MSE (mean over samples and
 /// outputs, no ½) of the min–max *scaled* targets; index k of each vector is
 /// epoch k (0 = initial weights). No wall-clock times are recorded, so the

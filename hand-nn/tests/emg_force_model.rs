@@ -13,7 +13,6 @@ use hand_nn::emg_force::{
     leave_one_subject_out_scores, score_prediction, train_and_score, EmgForceModel,
     PipelineSettings, TestCalibration,
 };
-use hand_nn::experiments::ProtocolConfig;
 use hand_nn::TrainerConfig;
 
 fn recording(name: &str) -> Recording {
@@ -23,7 +22,7 @@ fn recording(name: &str) -> Recording {
 }
 
 fn quick_trainer() -> TrainerConfig {
-    let mut t = ProtocolConfig::default().trainer;
+    let mut t = TrainerConfig::emg_force();
     t.options.stop.max_epochs = 25;
     t
 }
@@ -180,7 +179,7 @@ fn recommended_pipeline_scores_a_left_out_subject() {
         &recordings,
         3,
         &PipelineSettings::default(),
-        &ProtocolConfig::default().trainer,
+        &TrainerConfig::emg_force(),
         TestCalibration::WholeRecording,
     )
     .unwrap();

@@ -4,7 +4,7 @@
 
 use hand_nn::emg::{load_recording, LoadOptions};
 use hand_nn::emg_force::{EmgForceModel, EmgForceStream, PipelineSettings, StreamCalibration};
-use hand_nn::experiments::ProtocolConfig;
+use hand_nn::TrainerConfig;
 
 #[global_allocator]
 static GLOBAL: dexhand_tests::CountingAllocator = dexhand_tests::CountingAllocator;
@@ -15,7 +15,7 @@ fn a_calibrated_stream_allocates_nothing_per_sample() {
         dexhand_tests::shared_path("data/emg_grip_force/raw").unwrap_or_else(|e| panic!("{e}"));
     let train = load_recording(dir.join("01.csv"), &LoadOptions::default()).unwrap();
     let test = load_recording(dir.join("10.csv"), &LoadOptions::default()).unwrap();
-    let mut trainer = ProtocolConfig::default().trainer;
+    let mut trainer = TrainerConfig::emg_force();
     trainer.options.stop.max_epochs = 5;
     let (model, _) = EmgForceModel::fit(&[&train], &PipelineSettings::default(), &trainer).unwrap();
     let samples: Vec<[f64; 8]> = (0..test.n_samples())

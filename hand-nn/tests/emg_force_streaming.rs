@@ -11,7 +11,6 @@ use hand_nn::emg_force::{
     EmgForceModel, EmgForceStream, FeatureSet, Normalisation, PipelineSettings, StreamCalibration,
     StreamEstimate,
 };
-use hand_nn::experiments::ProtocolConfig;
 use hand_nn::TrainerConfig;
 use nalgebra::DMatrix;
 
@@ -22,7 +21,7 @@ fn recording(name: &str) -> Recording {
 }
 
 fn quick_trainer() -> TrainerConfig {
-    let mut t = ProtocolConfig::default().trainer;
+    let mut t = TrainerConfig::emg_force();
     t.options.stop.max_epochs = 25;
     t
 }

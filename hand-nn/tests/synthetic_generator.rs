@@ -470,3 +470,37 @@ fn bad_parameters_are_named() {
         .to_string();
     assert!(err.contains("sample 17"), "{err}");
 }
+
+/// A generated session converts into a [`hand_nn::emg::Recording`] with every
+/// force sample measured, and the windowed data set of the recording has the
+/// force targets of the session: each window's target is the mean of its
+/// force rows.
+#[test]
+fn a_synthetic_session_is_a_recording_with_measured_force() {
+    let config = SyntheticConfig {
+        duration_s: 2.0,
+        ..SyntheticConfig::default()
+    };
+    let session = hand_nn::generate_synthetic_emg(&config, Grasp::PowerGrasp, 3).unwrap();
+    let recording = hand_nn::emg::Recording::from(session.clone());
+    assert_eq!(recording.n_samples(), session.n_samples());
+    assert_eq!(recording.emg, session.emg);
+    assert!(recording.has_force() && recording.force_valid.iter().all(|&v| v));
+    assert!(recording.dropped.is_empty());
+    assert_eq!(recording.emg_updates, session.n_samples() - 1);
+    let features = hand_nn::emg::FeatureConfig {
+        emg: session.emg_config(),
+        lag: 0,
+        ..hand_nn::emg::FeatureConfig::default()
+    };
+    let data = hand_nn::emg::windowed_dataset(&recording, &features).unwrap();
+    assert!(data.len() > 10);
+    for (j, &start) in data.window_starts.iter().enumerate() {
+        let w = features.emg.window;
+        let mean = session.force.rows(start, w).sum() / w as f64;
+        assert!(
+            (data.force[j] - mean).abs() < 1e-9 * (1.0 + mean.abs()),
+            "window {j}"
+        );
+    }
+}

@@ -5,7 +5,6 @@
 
 use std::path::PathBuf;
 
-use hand_nn::experiments::ProtocolConfig;
 use hand_nn::{
     train, Activation, EmgForceModel, LayerSpec, NnError, Optimiser, StopReason, TrainedMlp,
     TrainerConfig, ValidationSplit,
@@ -221,7 +220,7 @@ impl PyEmgNetwork {
     ) -> PyResult<Bound<'py, PyTuple>> {
         let x = samples(features, "features", None)?;
         let y = samples(targets, "targets", Some(x.nrows()))?;
-        let mut config: TrainerConfig = ProtocolConfig::default().trainer;
+        let mut config = TrainerConfig::emg_force();
         let hidden_activation = match activation {
             Some(name) => self::activation(name, "activation")?,
             None => config

@@ -9,7 +9,7 @@ Usage (from anywhere):
 EXPORT_DIR defaults to <repo>/target/emg_export. If it holds no splits.json,
 the Rust side writes it first:
 
-    cargo run --release -p hand-nn --example emg_force -- export EXPORT_DIR
+    cargo run --release -p hand-experiments --example emg_force -- export EXPORT_DIR
 
 which stores, per split, <tag>_train.csv / <tag>_test.csv (32 features and
 the per-recording normalised force) and, in splits.json, our test MAE and

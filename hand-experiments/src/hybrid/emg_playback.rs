@@ -7,21 +7,22 @@ use std::path::Path;
 use hand_control::glove::GraspTrace;
 use hand_control::{EmgForceEstimator, ForceCalibration};
 use hand_nn::emg::synthetic::TaskProfile;
+use hand_nn::emg::windowed_dataset;
 use hand_nn::emg::{load_recording, EmgConfig, LoadOptions, Recording, EMG_CHANNELS};
 use hand_nn::emg_force::{
     score_prediction, EmgForceModel, EmgForceStream, ForcePrediction, StreamCalibration,
     StreamEstimate,
 };
-use hand_nn::experiments::{
-    per_session_split, synthetic_dataset, windowed_dataset, Metrics, ProtocolConfig,
+use hand_nn::{
+    generate_synthetic_emg, train, Grasp, Metrics, MinMaxScaler, SyntheticConfig, TrainedMlp,
 };
-use hand_nn::{generate_synthetic_emg, train, Grasp, MinMaxScaler, SyntheticConfig, TrainedMlp};
 use nalgebra::DMatrix;
 
 use super::closed_loop::EmgSamples;
 use super::config::{CalibrationSource, HybridConfig};
 use super::streaming_info::StreamingInfo;
 use super::{DEFAULT_DURATION_S, TRAIN_EPOCHS, TRAIN_SESSION_S, UNSEEN_MAE_TARGET};
+use crate::emg_protocols::{per_session_split, synthetic_dataset, ProtocolConfig};
 use crate::error::{ExperimentError, Result};
 
 /// The EMG to play and the estimator it feeds.

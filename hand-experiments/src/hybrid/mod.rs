@@ -28,7 +28,7 @@
 //! Without a network file a small network (the paper's 10 sigmoid neurons,
 //! BFGS, at most [`TRAIN_EPOCHS`] epochs, seed 0) is trained first: on four
 //! synthetic sessions (one per grasp, [`TRAIN_SESSION_S`] s, seed 1), or on
-//! the first 70 % of the recording (protocol (a) of `hand_nn::experiments`,
+//! the first 70 % of the recording (protocol (a) of [`crate::emg_protocols`],
 //! features scaled on that part).
 
 mod closed_loop;

@@ -4,9 +4,10 @@ use nalgebra::DMatrix;
 
 use super::normalisation::ColumnAffine;
 use super::settings::PipelineSettings;
+use crate::emg::alignment::{activation_pattern, rotate_channels};
+use crate::emg::windowed::check_emg;
 use crate::emg::{process_batch, Features, EMG_CHANNELS};
 use crate::error::{NnError, Result};
-use crate::experiments::{activation_pattern, check_emg, rotate_channels};
 
 /// The EMG feature windows of one recording before rotation and selection.
 #[derive(Debug, Clone, PartialEq)]

@@ -8,11 +8,12 @@ use serde::{Deserialize, Serialize};
 
 use super::inputs::{feature_blocks, model_inputs, FeatureBlocks};
 use super::settings::PipelineSettings;
+use crate::emg::alignment::{align_to_reference, best_rotation};
+use crate::emg::lag::search_lag;
+use crate::emg::splits::stack;
+use crate::emg::windowed::{normalise_force, window_force};
 use crate::emg::{Recording, EMG_CHANNELS};
 use crate::error::{check_len, NnError, Result};
-use crate::experiments::{
-    align_to_reference, best_rotation, normalise_force, search_lag, window_force,
-};
 use crate::model_io::{from_tagged_json, read_text, to_tagged_json, write_text};
 use crate::trained_mlp::TrainedMlp;
 use crate::training::{train, TrainerConfig, TrainingRecord};
@@ -41,7 +42,7 @@ pub struct TrainingSet {
 /// Builds the training windows: the delay L is searched on `recordings`
 /// when `settings.lag_candidates` is set; with alignment, the recordings
 /// are rotated onto their common reference
-/// ([`crate::experiments::align_to_reference`]); inputs come from each
+/// ([`crate::emg::align_to_reference`]); inputs come from each
 /// recording's EMG ([`model_inputs`]); targets are the windows' mean
 /// measured force ([`window_force`]) normalised per recording; windows
 /// without enough measured force are left out.
@@ -90,7 +91,7 @@ pub fn training_set(recordings: &[&Recording], settings: &PipelineSettings) -> R
         summary.push((r.name.clone(), k, kept.len()));
         parts.push((x.select_rows(&kept), y));
     }
-    let (x, y) = crate::experiments::protocols::stack(parts.iter());
+    let (x, y) = stack(parts.iter());
     Ok(TrainingSet {
         x,
         y,

@@ -16,11 +16,12 @@ use serde::Serialize;
 
 use super::model::{training_set, EmgForceModel, ForcePrediction};
 use super::settings::PipelineSettings;
+use crate::cpu_time::thread_cpu_seconds;
+use crate::emg::splits::{leave_one_subject_out, stack, Split};
+use crate::emg::windowed::{normalise_force, window_force};
 use crate::emg::Recording;
 use crate::error::{NnError, Result};
-use crate::experiments::{
-    leave_one_subject_out, normalise_force, thread_cpu_seconds, window_force, Metrics, Split,
-};
+use crate::metrics::Metrics;
 use crate::training::TrainerConfig;
 
 /// The scored windows of one recording.
@@ -216,7 +217,7 @@ pub fn train_and_score(
     }
     let fit = model.network().predict_batch(&set.x)?;
     let train_mae = crate::metrics::mae(set.y.as_slice(), fit.as_slice())?;
-    let (x_test, y_test) = crate::experiments::protocols::stack(test_parts.iter());
+    let (x_test, y_test) = stack(test_parts.iter());
     let report = TrainTestReport {
         name: name.to_string(),
         pooled: pooled(&recordings)?,

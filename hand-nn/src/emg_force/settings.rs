@@ -4,8 +4,8 @@ use serde::{Deserialize, Serialize};
 
 use super::feature_set::FeatureSet;
 use super::normalisation::Normalisation;
+use crate::emg::windowed::FeatureConfig;
 use crate::error::{NnError, Result};
-use crate::experiments::FeatureConfig;
 
 /// Candidate EMG → force delays in rows (0–400 ms at 200 Hz).
 pub const LAG_CANDIDATES: [usize; 6] = [0, 10, 20, 40, 60, 80];
@@ -22,10 +22,10 @@ pub struct PipelineSettings {
     /// Per-recording normalisation of the inputs (EMG only).
     pub normalisation: Normalisation,
     /// Rotate each recording's channels onto the training reference
-    /// ([`crate::experiments::alignment`]).
+    /// ([`crate::emg::alignment`]).
     pub channel_alignment: bool,
     /// Delays (rows) to choose L from on the training recordings
-    /// ([`crate::experiments::search_lag`]); `None` keeps `features.lag`.
+    /// ([`crate::emg::search_lag`]); `None` keeps `features.lag`.
     pub lag_candidates: Option<Vec<usize>>,
 }
 

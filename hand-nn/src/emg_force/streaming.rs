@@ -41,9 +41,9 @@ use nalgebra::DMatrix;
 use super::inputs::{feature_blocks, fit_normalisation, FeatureBlocks};
 use super::model::EmgForceModel;
 use super::normalisation::ColumnAffine;
+use crate::emg::alignment::{activation_pattern, best_rotation, rotate_channels_into};
 use crate::emg::{EmgStream, Features, EMG_CHANNELS};
 use crate::error::{check_len, NnError, Result};
-use crate::experiments::{activation_pattern, best_rotation, rotate_channels_into};
 use crate::trained_mlp::PredictionWorkspace;
 
 /// Where the stream's input normalisation comes from (module docs).

@@ -12,12 +12,12 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use clap::Args;
-use hand_nn::emg_force::LAG_CANDIDATES;
-use hand_nn::experiments::{
-    cross_session, cross_session_table, hidden_size_sweep, leave_one_subject_out, per_fold_table,
-    per_session, per_session_split, per_session_table, summary_table, sweep_table, RecordingResult,
-    Remedies,
+use hand_experiments::emg_protocols::{
+    cross_session, cross_session_table, hidden_size_sweep, per_fold_table, per_session,
+    per_session_split, per_session_table, summary_table, sweep_table, RecordingResult, Remedies,
 };
+use hand_nn::emg::leave_one_subject_out;
+use hand_nn::emg_force::LAG_CANDIDATES;
 use hand_nn::train;
 use nalgebra::DMatrix;
 

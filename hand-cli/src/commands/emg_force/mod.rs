@@ -1,6 +1,6 @@
 //! `dexhand emg-force …`: EMG → grip-force estimation on folders of
 //! recordings (`NN.csv`, the layout of `shared/data/emg_grip_force/raw`),
-//! thin wrappers over `hand_nn::experiments` and `hand_nn::emg_force`, one
+//! thin wrappers over `hand_experiments::emg_protocols` and `hand_nn::emg_force`, one
 //! subcommand a file:
 //!
 //! * `evaluate` ([`evaluate`]): the per-session and cross-session protocol
@@ -24,8 +24,8 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Subcommand, ValueEnum};
+use hand_experiments::emg_protocols::ProtocolConfig;
 use hand_nn::emg::{load_recording, load_recordings, LoadOptions, Recording};
-use hand_nn::experiments::ProtocolConfig;
 use hand_nn::NnError;
 
 use crate::error::{CliError, CliResult};

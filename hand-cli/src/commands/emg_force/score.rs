@@ -14,12 +14,12 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use clap::Args;
+use hand_experiments::emg_protocols::{export_splits, ExportEntry, OursResult};
 use hand_nn::emg::Recording;
 use hand_nn::emg_force::{
     improvement_steps, leave_one_subject_out_scores, train_and_score, PipelineSettings,
     TestCalibration, TrainTestReport, TrainedAndScored,
 };
-use hand_nn::experiments::{export_splits, ExportEntry, OursResult};
 use hand_nn::TrainerConfig;
 
 use super::pipeline_args::PipelineArgs;

@@ -5,7 +5,7 @@
 use std::fmt::Write;
 
 use hand_nn::emg_force::{pooled, RecordingScore, TrainTestReport};
-use hand_nn::experiments::Metrics;
+use hand_nn::Metrics;
 
 /// `accuracy % | MAE | RMSE | R²` cells.
 fn metric_cells(m: &Metrics) -> String {

@@ -22,11 +22,13 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use clap::Args;
-use hand_nn::emg::Recording;
-use hand_nn::experiments::{
-    cross_session_split, leave_one_subject_out, per_session_split, sweep_table,
-    synthetic_grasp_split, synthetic_hidden_size_sweep, Metrics, ProtocolConfig, Remedies, Split,
+use hand_experiments::emg_protocols::{
+    cross_session_split, per_session_split, sweep_table, synthetic_grasp_split,
+    synthetic_hidden_size_sweep, ProtocolConfig, Remedies,
 };
+use hand_nn::emg::Recording;
+use hand_nn::emg::{leave_one_subject_out, Split};
+use hand_nn::Metrics;
 use hand_nn::SyntheticConfig;
 use hand_nn::{train, NnError};
 use nalgebra::{DMatrix, DVector};

@@ -45,6 +45,7 @@ use super::normal::standard_normal;
 use super::profile::TaskProfile;
 use super::twitch::TwitchFilter;
 use crate::emg::pipeline::EmgConfig;
+use crate::emg::recording::Recording;
 use crate::error::{check_finite, NnError, Result};
 
 /// Everything the generator needs besides the grasp and the seed.
@@ -227,6 +228,28 @@ pub struct SyntheticRecording {
     pub seed: u64,
     /// Standard deviation of the noise added to each EMG channel, V.
     pub emg_noise_std_v: Vec<f64>,
+}
+
+impl From<SyntheticRecording> for Recording {
+    /// The generated session as a [`Recording`] named `synthetic <grasp>
+    /// seed <seed>`: its EMG and force at its rate, every force sample
+    /// measured, none dropped; `emg_updates` counts the rows whose EMG
+    /// differs from the previous row's.
+    fn from(r: SyntheticRecording) -> Self {
+        let n = r.n_samples();
+        let emg_updates = (1..r.emg.nrows())
+            .filter(|&t| r.emg.row(t) != r.emg.row(t - 1))
+            .count();
+        Recording {
+            name: format!("synthetic {} seed {}", r.grasp.name(), r.seed),
+            sample_rate_hz: r.sample_rate_hz,
+            emg: r.emg,
+            force: r.force,
+            force_valid: vec![true; n],
+            dropped: Vec::new(),
+            emg_updates,
+        }
+    }
 }
 
 impl SyntheticRecording {

@@ -13,8 +13,10 @@ use std::path::Path;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
-use super::protocols::{RecordingResult, Split};
-use crate::error::{NnError, Result};
+use hand_nn::emg::Split;
+use hand_nn::{NnError, Result};
+
+use super::protocols::RecordingResult;
 
 /// Our result on one exported split with one trainer variant.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -15,7 +15,7 @@
 
 use nalgebra::DMatrix;
 
-use super::features::{normalise_force, scale_per_session, windowed_dataset, FeatureConfig};
+use super::windowed::{normalise_force, scale_per_session, windowed_dataset, FeatureConfig};
 use crate::emg::Recording;
 use crate::error::{NnError, Result};
 use crate::least_squares::least_squares;

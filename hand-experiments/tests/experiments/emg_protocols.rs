@@ -1,16 +1,19 @@
-//! The EMG → force experiments: feature/target alignment, the drop rule,
+//! Paper 000's EMG → force protocols and the data sets of `hand_nn::emg`
+//! they are built from: feature/target alignment, the drop rule,
 //! protocol (a) on a synthetic recording with a known linear EMG → force
 //! map against a scrambled-target control, channel-rotation alignment, the
 //! lag search, the CSV export, and short runs on real recordings.
 
 use std::path::PathBuf;
 
-use hand_nn::emg::{load_recording, LoadOptions, Recording, EMG_CHANNELS};
-use hand_nn::experiments::{
-    activation_pattern, best_rotation, cross_session, cross_session_split, export_splits,
-    fit_and_score, per_session, per_session_split, search_lag, windowed_dataset, ExportEntry,
-    FeatureConfig, Fold, OursResult, ProtocolConfig, Remedies,
+use hand_experiments::emg_protocols::{
+    cross_session, cross_session_split, export_splits, fit_and_score, per_session,
+    per_session_split, ExportEntry, OursResult, ProtocolConfig, Remedies,
 };
+use hand_nn::emg::{
+    activation_pattern, best_rotation, search_lag, windowed_dataset, FeatureConfig, Fold,
+};
+use hand_nn::emg::{load_recording, LoadOptions, Recording, EMG_CHANNELS};
 use hand_nn::ValidationSplit;
 use nalgebra::{DMatrix, DVector};
 use rand::seq::SliceRandom;

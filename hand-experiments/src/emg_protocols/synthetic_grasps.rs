@@ -1,28 +1,25 @@
 //! The per-grasp experiment on synthetic recordings
-//! ([`crate::emg::synthetic`]): one network learns the thumb fingertip force
+//! ([`hand_nn::emg::synthetic`]): one network learns the thumb fingertip force
 //! of the four grasps of the source study (power grasp, two-finger pinch,
 //! three-finger pinch, lateral pinch) from one generated session per grasp
 //! and is scored, grasp by grasp, on another session of each (different
 //! seed: other motor-unit pools, electrode noise and firing times).
 //!
-//! Features: [`crate::emg::process_batch`] with the recording's
+//! Features: [`hand_nn::emg::process_batch`] with the recording's
 //! [`SyntheticRecording::emg_config`] (windows of 200 ms every 50 ms);
 //! target: the mean force over each window, normalised per recording,
 //! F* = (F − min F)/(max F − min F) as for the real recordings
-//! ([`super::normalise_force`]); the trainer's min–max scaler is fitted on
+//! ([`hand_nn::emg::normalise_force`]); the trainer's min–max scaler is fitted on
 //! the pooled training windows. Score it with [`super::fit_and_score`].
 
 use nalgebra::{DMatrix, DVector};
 
-use super::features::normalise_force;
+use hand_nn::emg::synthetic::{generate, Grasp, SyntheticConfig, SyntheticRecording};
+use hand_nn::emg::{normalise_force, process_batch, stack, Split};
+use hand_nn::{Activation, LayerSpec, Result, TrainerConfig};
+
 use super::mean_sd::MeanSd;
-use super::protocols::{fit_and_score, stack, Split, SweepRow};
-use crate::activation::Activation;
-use crate::emg::process_batch;
-use crate::emg::synthetic::{generate, Grasp, SyntheticConfig, SyntheticRecording};
-use crate::error::Result;
-use crate::mlp::LayerSpec;
-use crate::training::TrainerConfig;
+use super::protocols::{fit_and_score, SweepRow};
 
 /// Window features of `recording` and the normalised mean force over each
 /// window.

@@ -11,37 +11,33 @@
 //!   give the same unit).
 //! * **(b) generalisation** ([`cross_session`]): train on some recordings,
 //!   test on recordings never seen, by [`Fold`]s such as
-//!   [`leave_one_subject_out`]. Targets are per-recording normalised force
+//!   [`hand_nn::emg::leave_one_subject_out`]. Targets are per-recording normalised force
 //!   as in (a). Without remedies the features are the raw windowed features
 //!   (the trainer's min–max scaler is fitted on the pooled training rows).
 //!   The [`Remedies`]: per-session min–max normalisation of the features
 //!   (each recording over its own windows, EMG only, no force needed),
-//!   channel-rotation alignment ([`super::alignment`]) and an EMG → force
-//!   delay chosen on the training recordings ([`super::lag`]).
+//!   channel-rotation alignment ([`hand_nn::emg::alignment`]) and an EMG → force
+//!   delay chosen on the training recordings ([`hand_nn::emg::lag`]).
 //!
-//! Metrics per test recording: accuracy % ([`prediction_accuracy_percent`]),
+//! Metrics per test recording: accuracy % ([`hand_nn::prediction_accuracy_percent`]),
 //! MAE, RMSE, R² (all on normalised force). Training is deterministic
 //! (seeded by [`TrainerConfig::seed`]); only the measured training times
 //! vary between runs.
 
-use std::ops::Range;
 use std::time::Instant;
 
 use nalgebra::{DMatrix, DVector};
 
-use super::alignment::{activation_pattern, align_to_reference, best_rotation, rotate_channels};
-use super::cpu_time::thread_cpu_seconds;
-use super::features::{
-    normalise_force, scale_per_session, windowed_dataset, FeatureConfig, WindowedData,
+use hand_nn::emg::{
+    activation_pattern, align_to_reference, best_rotation, normalise_force, rotate_channels,
+    scale_per_session, search_lag, stack, windowed_dataset, FeatureConfig, Fold, Recording, Split,
+    WindowedData,
 };
-use super::lag::search_lag;
+use hand_nn::{
+    mae, thread_cpu_seconds, train, Activation, LayerSpec, Metrics, NnError, Result, TrainerConfig,
+};
+
 use super::mean_sd::MeanSd;
-use crate::activation::Activation;
-use crate::emg::Recording;
-use crate::error::{NnError, Result};
-use crate::metrics::{mae, prediction_accuracy_percent, r_squared, rmse};
-use crate::mlp::LayerSpec;
-use crate::training::{train, TrainerConfig};
 
 /// Settings shared by both protocols.
 #[derive(Debug, Clone, PartialEq)]
@@ -55,32 +51,13 @@ pub struct ProtocolConfig {
 }
 
 impl Default for ProtocolConfig {
-    /// [`FeatureConfig::default`]; the study's network as
-    /// [`TrainerConfig::default`] (10 sigmoid hidden neurons, linear output,
-    /// BFGS with the `srchbac` line search, early stopping on 15 % of the
-    /// training windows drawn at random); 70 % training share. Three
-    /// settings differ from MATLAB's defaults:
-    ///
-    /// * max_fail = 20 instead of 6: with a few hundred windows per session
-    ///   the first BFGS epochs make the validation cost volatile and 6
-    ///   failures stop training long before the fit is good (see [`train`]);
-    /// * at most 200 epochs instead of 500 (scikit-learn's `max_iter`);
-    /// * line search β = 0.9 instead of `srchbac`'s 0.1 (the curvature
-    ///   constant of the scipy L-BFGS-B line search that scikit-learn uses):
-    ///   with 0.1 the slope after a unit BFGS step is nearly always "still
-    ///   steep", the step is doubled and later epochs backtrack, 2.4
-    ///   evaluations per epoch on the cross-session problems; with 0.9 about
-    ///   1.03, and the test errors are the same within their spread
-    ///   (BENCHMARKS.md, comparison with scikit-learn). The line search
-    ///   algorithm itself is unchanged.
+    /// [`FeatureConfig::default`], the study's network
+    /// ([`TrainerConfig::emg_force`]: 10 sigmoid hidden neurons, BFGS, early
+    /// stopping) and a 70 % training share.
     fn default() -> Self {
-        let mut trainer = TrainerConfig::default();
-        trainer.options.stop.max_fail = 20;
-        trainer.options.stop.max_epochs = 200;
-        trainer.options.line_search.beta = 0.9;
         Self {
             features: FeatureConfig::default(),
-            trainer,
+            trainer: TrainerConfig::emg_force(),
             train_fraction: 0.7,
         }
     }
@@ -128,34 +105,6 @@ impl Remedies {
     }
 }
 
-/// Test metrics of one recording (force normalised per recording).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct Metrics {
-    /// 100 (1 − MAE / range of the true test force).
-    pub accuracy_percent: f64,
-    /// Mean absolute error.
-    pub mae: f64,
-    /// Root mean squared error.
-    pub rmse: f64,
-    /// Coefficient of determination.
-    pub r_squared: f64,
-    /// Test windows.
-    pub n_test: usize,
-}
-
-impl Metrics {
-    /// All four metrics of `predicted` against `truth`.
-    pub fn compute(truth: &[f64], predicted: &[f64]) -> Result<Self> {
-        Ok(Self {
-            accuracy_percent: prediction_accuracy_percent(truth, predicted)?,
-            mae: mae(truth, predicted)?,
-            rmse: rmse(truth, predicted)?,
-            r_squared: r_squared(truth, predicted)?,
-            n_test: truth.len(),
-        })
-    }
-}
-
 /// The result of one test recording.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct RecordingResult {
@@ -167,7 +116,7 @@ pub struct RecordingResult {
     pub train_mae: f64,
     /// Wall-clock seconds of the `train` call (not reproducible).
     pub train_seconds: f64,
-    /// CPU seconds of the `train` call ([`super::thread_cpu_seconds`];
+    /// CPU seconds of the `train` call ([`hand_nn::thread_cpu_seconds`];
     /// `None` where unavailable). Less dependent on other load than
     /// `train_seconds`.
     pub train_cpu_seconds: Option<f64>,
@@ -181,25 +130,6 @@ pub struct RecordingResult {
     pub rotation: usize,
     /// Windows dropped for too few measured force samples.
     pub dropped_windows: usize,
-}
-
-/// A training set and one or more test recordings, as matrices.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Split {
-    /// Split label.
-    pub name: String,
-    /// Training features (rows = windows).
-    pub x_train: DMatrix<f64>,
-    /// Training targets (normalised force).
-    pub y_train: DVector<f64>,
-    /// Test features.
-    pub x_test: DMatrix<f64>,
-    /// Test targets.
-    pub y_test: DVector<f64>,
-    /// (recording name, its rows in the test matrices, rotation, dropped windows).
-    pub tests: Vec<(String, Range<usize>, usize, usize)>,
-    /// EMG → force delay used, rows.
-    pub lag: usize,
 }
 
 /// The first `rows` rows of a recording (its dropped list cut to match).
@@ -263,62 +193,6 @@ pub fn per_session_split(
         tests: vec![(recording.name.clone(), 0..test.len(), 0, data.dropped())],
         lag,
     })
-}
-
-/// A set of test recordings (indices into the recordings); all others train.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct Fold {
-    /// Label, e.g. `subject 3 (07, 08, 09)`.
-    pub name: String,
-    /// Indices of the test recordings.
-    pub test: Vec<usize>,
-}
-
-/// Leave-one-subject-out folds for recordings stored in subject order,
-/// `per_subject` consecutive recordings per subject.
-///
-/// For the shared data set (24 files) this is an **assumption**: its
-/// README (`shared/data/README.md`) states three recordings per subject but
-/// not which files belong to which subject, and the files carry no subject
-/// field; the folds take 01–03 as subject 1, 04–06 as subject 2, … 22–24 as
-/// subject 8. If the true grouping differs, a held-out "subject" may share
-/// a person with the training recordings and the cross-subject errors are
-/// optimistic.
-pub fn leave_one_subject_out(recordings: &[Recording], per_subject: usize) -> Result<Vec<Fold>> {
-    let n = recordings.len();
-    if per_subject == 0 || n < 2 * per_subject || !n.is_multiple_of(per_subject) {
-        return Err(NnError::InvalidParameter {
-            what: "recordings per subject".into(),
-            reason: format!("{per_subject} does not split {n} recordings into ≥ 2 subjects"),
-        });
-    }
-    Ok((0..n / per_subject)
-        .map(|s| {
-            let test: Vec<usize> = (s * per_subject..(s + 1) * per_subject).collect();
-            let names: Vec<&str> = test.iter().map(|&i| recordings[i].name.as_str()).collect();
-            Fold {
-                name: format!("subject {} ({})", s + 1, names.join(", ")),
-                test,
-            }
-        })
-        .collect())
-}
-
-/// The (features, targets) parts one under the other, in order.
-pub(crate) fn stack<'a>(
-    parts: impl Iterator<Item = &'a (DMatrix<f64>, DVector<f64>)> + Clone,
-) -> (DMatrix<f64>, DVector<f64>) {
-    let n: usize = parts.clone().map(|p| p.0.nrows()).sum();
-    let k = parts.clone().next().map_or(0, |p| p.0.ncols());
-    let mut x = DMatrix::zeros(n, k);
-    let mut y = DVector::zeros(n);
-    let mut at = 0;
-    for (px, py) in parts {
-        x.rows_mut(at, px.nrows()).copy_from(px);
-        y.rows_mut(at, py.len()).copy_from(py);
-        at += px.nrows();
-    }
-    (x, y)
 }
 
 /// The protocol (b) split of `fold`: training on every recording not in

@@ -2,9 +2,9 @@
 //! `shared/data/emg_grip_force/raw/NN.csv`, printing markdown tables.
 //!
 //! ```text
-//! cargo run --release -p hand-nn --example emg_force -- report [DATA_DIR]
-//! cargo run --release -p hand-nn --example emg_force -- export OUT_DIR [DATA_DIR]
-//! cargo run --release -p hand-nn --example emg_force -- profile [DATA_DIR]
+//! cargo run --release -p hand-experiments --example emg_force -- report [DATA_DIR]
+//! cargo run --release -p hand-experiments --example emg_force -- export OUT_DIR [DATA_DIR]
+//! cargo run --release -p hand-experiments --example emg_force -- profile [DATA_DIR]
 //! ```
 //!
 //! `report` runs protocol (a) (per-session calibration, with and without a
@@ -20,14 +20,13 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use hand_nn::emg::{load_recordings, LoadOptions, Recording};
-use hand_nn::experiments::{
+use hand_experiments::emg_protocols::{
     cross_session, cross_session_split, cross_session_table, export_splits, fit_and_score,
-    hidden_size_sweep, leave_one_subject_out, per_fold_table, per_session, per_session_split,
-    per_session_table, summary_table, sweep_table, thread_cpu_seconds, ExportEntry, OursResult,
-    ProtocolConfig, RecordingResult, Remedies, Split,
+    hidden_size_sweep, per_fold_table, per_session, per_session_split, per_session_table,
+    summary_table, sweep_table, ExportEntry, OursResult, ProtocolConfig, RecordingResult, Remedies,
 };
-use hand_nn::{train, Optimiser, TrainerConfig, ValidationSplit};
+use hand_nn::emg::{leave_one_subject_out, load_recordings, LoadOptions, Recording, Split};
+use hand_nn::{thread_cpu_seconds, train, Optimiser, TrainerConfig, ValidationSplit};
 use nalgebra::DMatrix;
 use std::time::Instant;
 
