@@ -153,11 +153,7 @@ pub fn run(args: &CurrentGraspArgs, out: &mut dyn Write) -> CliResult<()> {
         )?;
     }
     if args.json {
-        writeln!(
-            out,
-            "{}",
-            serde_json::to_string_pretty(&report).map_err(std::io::Error::other)?
-        )?;
+        crate::output::print_json(out, &report)?;
     } else {
         print_tables(out, &report)?;
     }

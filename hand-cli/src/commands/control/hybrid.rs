@@ -160,12 +160,7 @@ pub fn run(args: &HybridArgs, out: &mut dyn Write) -> CliResult<()> {
     let run = run_hybrid(&model, &config).map_err(cli_error)?;
     let report = &run.report;
     if args.json {
-        let text = serde_json::to_string_pretty(report).map_err(|e| CliError::Write {
-            what: "JSON report".into(),
-            path: "stdout".into(),
-            source: e.into(),
-        })?;
-        writeln!(out, "{text}")?;
+        crate::output::print_json(out, report)?;
     } else {
         print_report(report, out)?;
     }

@@ -83,9 +83,7 @@ pub fn run(args: &TrackArgs, out: &mut dyn Write) -> CliResult<()> {
         draw_png!(path, plot, &report)?;
     }
     if args.json {
-        let text = serde_json::to_string_pretty(&report)
-            .map_err(|e| CliError::argument("--json", e.to_string()))?;
-        writeln!(out, "{text}")?;
+        crate::output::print_json(out, &report)?;
         return Ok(());
     }
     print_tables(&report, out)

@@ -257,12 +257,7 @@ pub fn run_score(args: &ScoreArgs, out: &mut dyn Write) -> CliResult<()> {
                 })
             })
             .collect();
-        writeln!(
-            out,
-            "{}",
-            serde_json::to_string_pretty(&json)
-                .map_err(|e| CliError::argument("--json", e.to_string()))?
-        )?;
+        crate::output::print_json(out, &json)?;
     } else {
         writeln!(out, "# EMG → grip force, {}\n", evaluation.title())?;
         if let TestCalibration::FirstSeconds(t) = calibration {
