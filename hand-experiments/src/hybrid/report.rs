@@ -68,7 +68,7 @@ pub struct NetworkInfo {
     /// Epochs (from the model's metadata).
     pub epochs: usize,
     /// Test accuracy (%) on the played EMG (batch path; the streamed
-    /// estimator reproduces it, `hand-control/tests/hybrid_pipeline.rs`);
+    /// estimator reproduces it, `hand-control/tests/suite/hybrid_pipeline.rs`);
     /// with a saved model, of the streamed estimates over the whole recording.
     pub accuracy_percent: f64,
     /// Test MAE on the played EMG (normalised force).

@@ -17,7 +17,7 @@
 //! The batch [`EmgForceModel::predict`] is causal once its normalisation
 //! is fixed, and its network runs row by row the arithmetic of
 //! [`crate::TrainedMlp::predict_into`], so the two agree window for window
-//! bit for bit (`hand-nn/tests/emg_force_streaming.rs`).
+//! bit for bit (`hand-nn/tests/suite/emg_force_streaming.rs`).
 //!
 //! The normalisation N (and the rotation k, with alignment) is fitted once,
 //! by [`fit_normalisation`] — never on the force — from

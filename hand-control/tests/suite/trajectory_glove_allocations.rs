@@ -5,9 +5,6 @@ use hand_control::glove::{Debounce, GloveMap, GloveSensorModel, GloveStream, Gra
 use hand_control::trajectory::{FingertipTrajectory, MinimumJerk};
 use nalgebra::Vector3;
 
-#[global_allocator]
-static GLOBAL: dexhand_tests::CountingAllocator = dexhand_tests::CountingAllocator;
-
 /// Number of allocations made by `f` on this thread.
 fn allocations(f: impl FnOnce()) -> usize {
     let before = dexhand_tests::allocation_count();

@@ -1,8 +1,6 @@
 //! End-to-end tests of `dexhand control track` (paper 002 finger tests).
 
-mod common;
-
-use common::{fails, ok, scratch};
+use crate::common::{fails, ok, scratch};
 use serde_json::Value;
 
 #[test]

@@ -1,9 +1,7 @@
 //! `dexhand grasp` and `dexhand grasp-bench`: the JSON, PNG and trajectory
 //! they write, and errors naming the item.
 
-mod common;
-
-use common::{fails, ok, scratch};
+use crate::common::{fails, ok, scratch};
 use serde_json::Value;
 
 #[test]

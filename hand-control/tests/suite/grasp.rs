@@ -16,7 +16,7 @@ use proptest::prelude::*;
 use serde_json::Value;
 
 fn fixture() -> Value {
-    let text = include_str!("fixtures/grasp_quality.json");
+    let text = include_str!("../fixtures/grasp_quality.json");
     serde_json::from_str(text).expect("the fixture is JSON")
 }
 

@@ -3,9 +3,7 @@
 //! count against an independent run of the library's map and debounce,
 //! the PNG, a network from a file, and bad input.
 
-mod common;
-
-use common::{fails, ok, scratch};
+use crate::common::{fails, ok, scratch};
 use hand_control::glove::{Debounce, GloveMap, GloveSensorModel};
 use hand_nn::{Architecture, MinMaxScaler, Mlp, ModelMetadata, StopReason, TrainedMlp};
 use nalgebra::{DMatrix, DVector};

@@ -10,9 +10,9 @@
 //! shuffled; `score --loso` prints its fold tables and one row per
 //! improvement step.
 
-mod common;
+use crate::common;
 
-use common::{dexhand, ok};
+use crate::common::{dexhand, ok};
 use std::path::{Path, PathBuf};
 
 use hand_experiments::emg_protocols::{per_session_split, ProtocolConfig};

@@ -2,9 +2,7 @@
 //! planned grasps as JSON, the errors naming the item, and planned starts
 //! holding objects that the default start does not.
 
-mod common;
-
-use common::{fails, ok};
+use crate::common::{fails, ok};
 use serde_json::Value;
 
 #[test]

@@ -5,9 +5,6 @@ use hand_nn::emg::{EmgConfig, EmgStream};
 use hand_nn::{MinMaxScaler, RbfNetwork, Rls, Rols};
 use nalgebra::{DMatrix, DVector};
 
-#[global_allocator]
-static GLOBAL: dexhand_tests::CountingAllocator = dexhand_tests::CountingAllocator;
-
 /// Number of allocations made by `f` on this thread.
 fn allocations(f: impl FnOnce()) -> usize {
     let before = dexhand_tests::allocation_count();

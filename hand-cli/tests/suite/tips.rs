@@ -1,9 +1,7 @@
 //! `--tip FINGER=FRAME`, estimated tips in `info`, mesh warnings on standard
 //! error and `--strict-meshes`, across the commands that load a model.
 
-mod common;
-
-use common::{dexhand, fails, ok, scratch, stderr};
+use crate::common::{dexhand, fails, ok, scratch, stderr};
 use hand_kinematics::{forward_kinematics, frame_jacobian, Data, Model};
 use nalgebra::{Matrix6xX, Vector3};
 use serde_json::Value;

@@ -4,9 +4,6 @@
 
 use hand_nn::emg::synthetic::{generate, Grasp, SyntheticConfig};
 
-#[global_allocator]
-static GLOBAL: dexhand_tests::CountingAllocator = dexhand_tests::CountingAllocator;
-
 fn allocations(config: &SyntheticConfig) -> usize {
     let before = dexhand_tests::allocation_count();
     let rec = generate(config, Grasp::PowerGrasp, 5).unwrap();

@@ -1,9 +1,9 @@
 //! End-to-end tests of the `dexhand` binary: each runs the built command and
 //! checks its output against the `hand-kinematics` library.
 
-mod common;
+use crate::common;
 
-use common::{fails, ok, scratch};
+use crate::common::{fails, ok, scratch};
 use std::path::PathBuf;
 
 use approx::assert_relative_eq;

@@ -53,10 +53,17 @@ pub fn fails(args: &[&str], names: &[&str]) {
     }
 }
 
-/// A fresh scratch directory under `target/tmp/<test binary>/<name>`.
+/// A fresh scratch directory under `target/tmp/<test binary>/<calling
+/// test file>/<name>` (the modules of the binary run at once).
+#[track_caller]
 pub fn scratch(name: &str) -> PathBuf {
+    let caller = std::panic::Location::caller().file();
+    let module = std::path::Path::new(caller)
+        .file_stem()
+        .expect("a source file name");
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
         .join(env!("CARGO_CRATE_NAME"))
+        .join(module)
         .join(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).expect("scratch dir");

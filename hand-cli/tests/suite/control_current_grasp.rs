@@ -2,9 +2,7 @@
 //! structure and physics (contact lag, held force vs F_d, the paper's
 //! figures beside ours), the PNG, and bad input.
 
-mod common;
-
-use common::{fails, ok, scratch};
+use crate::common::{fails, ok, scratch};
 use serde_json::Value;
 
 fn report(args: &[&str]) -> Value {

@@ -7,10 +7,8 @@
 
 #![allow(clippy::needless_range_loop)] // per-finger index loops
 
-mod common;
-
-use common::{posture_inside, random_hand};
-use dexhand_tests::{allocation_count, CountingAllocator};
+use crate::common::{posture_inside, random_hand};
+use dexhand_tests::allocation_count;
 use hand_control::model_variants::{with_scaled_masses, with_tip_payload};
 use hand_control::trajectory::MinimumJerk;
 use hand_control::{Controller, RbfAdaptive, RbfAdaptiveConfig, Reference, RobustTerm, State};
@@ -19,9 +17,6 @@ use hand_kinematics::{builtin, forward_kinematics, Data, Model};
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-
-#[global_allocator]
-static ALLOCATOR: CountingAllocator = CountingAllocator;
 
 /// A joint-space minimum-jerk move q_d(t) from `start` to `goal` over
 /// `duration`, then held, with the fingertip references x_d = FK(q_d),

@@ -2,9 +2,7 @@
 //! `hand-dynamics` library's, obey M q̈ + C q̇ + G = τ, and the forward
 //! dynamics of τ = RNEA(q, q̇, q̈) gives q̈ back (coupled models included).
 
-mod common;
-
-use common::{dexhand, scratch};
+use crate::common::{dexhand, scratch};
 
 use approx::assert_relative_eq;
 use hand_dynamics::{

@@ -3,9 +3,9 @@
 //! bad input. (The pages themselves are rendered by the browser tests of
 //! hand-view/web.)
 
-mod common;
+use crate::common;
 
-use common::{fails, ok, scratch};
+use crate::common::{fails, ok, scratch};
 use serde_json::Value;
 
 /// The scene JSON embedded in a page.

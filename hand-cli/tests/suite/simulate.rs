@@ -1,9 +1,7 @@
 //! `dexhand simulate`: the CSV, JSON and PNG it writes, PD convergence on
 //! seed_finger, and clean failures on bad input.
 
-mod common;
-
-use common::{fails, ok, scratch};
+use crate::common::{fails, ok, scratch};
 
 use hand_dynamics::Trajectory;
 use hand_kinematics::builtin;

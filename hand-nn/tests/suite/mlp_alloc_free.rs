@@ -7,9 +7,6 @@ use hand_nn::{
 };
 use nalgebra::{DMatrix, DVector};
 
-#[global_allocator]
-static GLOBAL: dexhand_tests::CountingAllocator = dexhand_tests::CountingAllocator;
-
 fn allocations_during(f: impl FnOnce()) -> usize {
     let before = dexhand_tests::allocation_count();
     f();

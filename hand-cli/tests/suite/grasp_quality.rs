@@ -1,13 +1,11 @@
 //! End-to-end tests of `dexhand grasp-quality`: the command on the contact
 //! sets of the scipy reference fixture of hand-control, and its errors.
 
-mod common;
-
-use common::{fails, ok, scratch};
+use crate::common::{fails, ok, scratch};
 use serde_json::Value;
 
 fn fixture() -> Value {
-    let text = include_str!("../../hand-control/tests/fixtures/grasp_quality.json");
+    let text = include_str!("../../../hand-control/tests/fixtures/grasp_quality.json");
     serde_json::from_str(text).expect("the fixture is JSON")
 }
 

@@ -5,9 +5,7 @@
 //! dynamics, passivity), with the plant integrated by `hand_dynamics`'
 //! RK4 (an independent implementation of M q̈ + C q̇ + G = τ).
 
-mod common;
-
-use common::{load, posture_inside, random_hand, without_passive_torques, MODELS};
+use crate::common::{load, posture_inside, random_hand, without_passive_torques, MODELS};
 use hand_control::{
     CartesianImpedance, CartesianImpedanceConfig, ComputedTorque, Controller, Pid, Reference,
     State, TipForceMap,

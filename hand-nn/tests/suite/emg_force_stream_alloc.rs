@@ -6,9 +6,6 @@ use hand_nn::emg::{load_recording, LoadOptions};
 use hand_nn::emg_force::{EmgForceModel, EmgForceStream, PipelineSettings, StreamCalibration};
 use hand_nn::TrainerConfig;
 
-#[global_allocator]
-static GLOBAL: dexhand_tests::CountingAllocator = dexhand_tests::CountingAllocator;
-
 #[test]
 fn a_calibrated_stream_allocates_nothing_per_sample() {
     let dir =

@@ -1,16 +1,13 @@
 //! Every controller's torque call allocates nothing (a counting global
 //! allocator), with every term of its law active.
 
-use dexhand_tests::{allocation_count, CountingAllocator};
+use dexhand_tests::allocation_count;
 use hand_control::{
     CartesianImpedance, CartesianImpedanceConfig, ComputedTorque, Controller, HybridPostureForce,
     OperationalSpaceConfig, OperationalSpaceControl, Pid, PidConfig, Reference, State,
 };
 use hand_dynamics::DynamicsData;
 use nalgebra::Vector3;
-
-#[global_allocator]
-static ALLOCATOR: CountingAllocator = CountingAllocator;
 
 #[test]
 fn torque_calls_allocate_nothing() {

@@ -3,9 +3,9 @@
 //! fingertip forces through RNEA with external wrenches instead of the
 //! Jacobian transpose, task accelerations from forward dynamics.
 
-mod common;
+use crate::common;
 
-use common::{load, posture_inside, without_passive_torques};
+use crate::common::{load, posture_inside, without_passive_torques};
 use hand_control::{
     CartesianImpedance, CartesianImpedanceConfig, ComputedTorque, ControlError, Controller,
     HybridPostureForce, OperationalSpaceConfig, OperationalSpaceControl, Reference, State,

@@ -7,9 +7,6 @@ use hand_control::current_feedback::*;
 use hand_dynamics::actuator::CurrentCalibration;
 use nalgebra::Vector3;
 
-#[global_allocator]
-static GLOBAL: dexhand_tests::CountingAllocator = dexhand_tests::CountingAllocator;
-
 fn plant_with(config: &FingerPlantConfig, gravity: bool) -> MotorFingerPlant {
     let mut model = hand_kinematics::builtin::modular_hand().unwrap();
     if !gravity {

@@ -4,7 +4,7 @@
 //! errors. The closed loop on stiff walls is tested with the experiment
 //! (`hand-experiments/tests/experiments/hybrid.rs`).
 
-use dexhand_tests::{allocation_count, CountingAllocator};
+use dexhand_tests::allocation_count;
 use hand_control::glove::{GloveMap, GloveSensorModel, GloveStream, GraspTrace};
 use hand_control::{
     Controller, EmgForceEstimator, ForceCalibration, GraspDirections, HybridPipeline,
@@ -20,9 +20,6 @@ use hand_nn::{
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-
-#[global_allocator]
-static ALLOCATOR: CountingAllocator = CountingAllocator;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
