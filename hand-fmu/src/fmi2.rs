@@ -1,15 +1,20 @@
-//! The FMI 2.0 co-simulation C ABI over the [`crate::engine`].
+//! The FMI 2.0 co-simulation and model-exchange C ABI over the
+//! [`crate::engine`].
 //!
-//! Every function of `fmi2Functions.h` that co-simulation needs is
-//! exported `#[no_mangle] unsafe extern "C"` (each with a `# Safety`
+//! Every function of `fmi2Functions.h` that co-simulation or model
+//! exchange needs is exported `#[no_mangle] unsafe extern "C"` (each with a `# Safety`
 //! section: the pointers are the importer's, nothing Rust can check) with
 //! the exact signature of the official header (fmpy's `c-code/fmi2FunctionTypes.h`). Each body runs
 //! inside [`std::panic::catch_unwind`]: nothing unwinds across the ABI, a
 //! caught panic is logged and returns `fmi2Fatal`. Errors are logged
 //! through the importer's logger with the format `"%s"` and the
 //! pre-formatted message, a non-NULL category and the importer's
-//! `componentEnvironment`. Model-exchange-only and unsupported functions
-//! return `fmi2Error` with a logged reason. An instance is guarded by a
+//! `componentEnvironment`. A function of the other interface than the
+//! instance's (fmi2DoStep on a model-exchange instance, fmi2GetDerivatives
+//! on a co-simulation one) and unsupported functions return `fmi2Error`
+//! with a logged reason. Model exchange: continuous states x = (q, q̇),
+//! joint stops as state events, directional derivatives of ẋ
+//! ([`crate::engine::continuous`]). An instance is guarded by a
 //! mutex (thread-safe per instance), the importer's logger is never called
 //! while that lock is held (it may call back into the instance), and
 //! instances are independent (canBeInstantiatedOnlyOncePerProcess is
@@ -39,6 +44,8 @@ pub const FMI2_ERROR: Fmi2Status = 3;
 pub const FMI2_FATAL: Fmi2Status = 4;
 /// `fmi2Type` (a C enum, passed as an int).
 pub type Fmi2Type = c_int;
+/// `fmi2ModelExchange` of `fmi2Type`.
+pub const FMI2_MODEL_EXCHANGE: Fmi2Type = 0;
 /// `fmi2CoSimulation` of `fmi2Type`.
 pub const FMI2_COSIMULATION: Fmi2Type = 1;
 /// `fmi2StatusKind` (a C enum, passed as an int).
@@ -107,6 +114,25 @@ pub struct Fmi2CallbackFunctions {
     pub component_environment: *mut c_void,
 }
 
+/// `fmi2EventInfo`, the result of fmi2NewDiscreteStates (`fmi2Boolean`
+/// fields are C ints).
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct Fmi2EventInfo {
+    /// Another event iteration is needed (never: no discrete states).
+    pub new_discrete_states_needed: c_int,
+    /// The simulation must stop (never).
+    pub terminate_simulation: c_int,
+    /// The nominals changed (never: they are all 1).
+    pub nominals_of_continuous_states_changed: c_int,
+    /// The event changed x (a joint stop's impact).
+    pub values_of_continuous_states_changed: c_int,
+    /// A time event is scheduled (never).
+    pub next_event_time_defined: c_int,
+    /// The time event's time (unused).
+    pub next_event_time: f64,
+}
+
 /// `fmi2GetTypesPlatform`: `"default"`.
 ///
 /// # Safety
@@ -151,10 +177,11 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     )
 }
 
-/// `fmi2Instantiate`: co-simulation only; reads `resources/model.json`
-/// under `fmuResourceLocation`, checks `fmuGUID` against the hash of the
-/// model description of that package, and returns the instance (NULL, with
-/// the reason logged, on failure).
+/// `fmi2Instantiate`: `fmi2CoSimulation` or `fmi2ModelExchange` (the
+/// interfaces the package offers); reads `resources/model.json` under
+/// `fmuResourceLocation`, checks `fmuGUID` against the hash of the model
+/// description of that package, and returns the instance (NULL, with the
+/// reason logged, on failure).
 ///
 /// # Safety
 /// Pointers as the FMI 2.0 standard requires (strings NUL-terminated,
@@ -184,10 +211,10 @@ pub unsafe extern "C" fn fmi2Instantiate(
         callbacks.map_or(std::ptr::null_mut(), |f| f.component_environment),
     );
     abi::instantiate(log, "fmi2Instantiate", || {
-        if fmu_type != FMI2_COSIMULATION {
+        if fmu_type != FMI2_COSIMULATION && fmu_type != FMI2_MODEL_EXCHANGE {
             return Err(crate::error::invalid(
                 "fmuType",
-                format!("{fmu_type}: this FMU implements co-simulation (1) only"),
+                format!("{fmu_type} is neither model exchange (0) nor co-simulation (1)"),
             ));
         }
         let package = load_package(&text(fmu_resource_location))?;
@@ -199,7 +226,11 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 format!("{given} does not match the packaged model ({expected})"),
             ));
         }
-        Instance::new(package)
+        if fmu_type == FMI2_MODEL_EXCHANGE {
+            Instance::new_model_exchange(package)
+        } else {
+            Instance::new(package)
+        }
     })
 }
 
@@ -441,24 +472,191 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     })
 }
 
-/// `fmi2GetDirectionalDerivative`: not provided
-/// (providesDirectionalDerivative is false).
+/// `fmi2GetDirectionalDerivative` (model exchange, event and
+/// continuous-time mode): `dvUnknown` = ∂ unknowns / ∂ knowns · `dvKnown`
+/// for state derivatives `der(c.q)`, `der(c.qd)` with respect to states
+/// and inputs ([`Instance::directional_derivative`]); another value
+/// reference is an error naming it.
 ///
 /// # Safety
 /// `c` must be NULL or a live instance of [`fmi2Instantiate`] (not yet
-/// freed, and not freed while this call runs); the other pointers are not read.
+/// freed, and not freed while this call runs); `unknown` and `dv_unknown`
+/// hold `n_unknown` elements, `known` and `dv_known` `n_known`.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: *mut c_void,
-    _unknown: *const c_uint,
-    _n_unknown: usize,
-    _known: *const c_uint,
-    _n_known: usize,
-    _dv_known: *const f64,
-    _dv_unknown: *mut f64,
+    unknown: *const c_uint,
+    n_unknown: usize,
+    known: *const c_uint,
+    n_known: usize,
+    dv_known: *const f64,
+    dv_unknown: *mut f64,
 ) -> Fmi2Status {
-    call(c, "fmi2GetDirectionalDerivative", |_| {
-        Err(FmuError::Unsupported("fmi2GetDirectionalDerivative"))
+    call(c, "fmi2GetDirectionalDerivative", |fmu| {
+        fmu.directional_derivative(
+            abi::slice(unknown, n_unknown, "vUnknown_ref")?,
+            abi::slice(known, n_known, "vKnown_ref")?,
+            abi::slice(dv_known, n_known, "dvKnown")?,
+            abi::slice_mut(dv_unknown, n_unknown, "dvUnknown")?,
+        )
+    })
+}
+
+/// `fmi2EnterEventMode` (model exchange, continuous-time mode).
+///
+/// # Safety
+/// `c` must be NULL or a live instance of [`fmi2Instantiate`] (not yet
+/// freed, and not freed while this call runs).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterEventMode(c: *mut c_void) -> Fmi2Status {
+    call(c, "fmi2EnterEventMode", |fmu| fmu.enter_event_mode())
+}
+
+/// `fmi2NewDiscreteStates` (event mode): the joint stops' impact
+/// ([`Instance::update_discrete_states`]); `valuesOfContinuousStatesChanged`
+/// says whether x changed, every other flag is false.
+///
+/// # Safety
+/// `c` as for [`fmi2EnterEventMode`]; `event_info` NULL (an error) or valid.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2NewDiscreteStates(
+    c: *mut c_void,
+    event_info: *mut Fmi2EventInfo,
+) -> Fmi2Status {
+    call(c, "fmi2NewDiscreteStates", |fmu| {
+        if event_info.is_null() {
+            return Err(crate::error::invalid("fmi2EventInfo", "NULL pointer"));
+        }
+        let update = fmu.update_discrete_states()?;
+        *event_info = Fmi2EventInfo {
+            new_discrete_states_needed: 0,
+            terminate_simulation: 0,
+            nominals_of_continuous_states_changed: 0,
+            values_of_continuous_states_changed: c_int::from(
+                update.values_of_continuous_states_changed,
+            ),
+            next_event_time_defined: 0,
+            next_event_time: 0.0,
+        };
+        Ok(())
+    })
+}
+
+/// `fmi2EnterContinuousTimeMode` (event mode).
+///
+/// # Safety
+/// `c` as for [`fmi2EnterEventMode`].
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: *mut c_void) -> Fmi2Status {
+    call(c, "fmi2EnterContinuousTimeMode", |fmu| {
+        fmu.enter_continuous_time_mode()
+    })
+}
+
+/// `fmi2CompletedIntegratorStep` (continuous-time mode): never asks for an
+/// event or for termination.
+///
+/// # Safety
+/// `c` as for [`fmi2EnterEventMode`]; the flag pointers NULL or valid.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+    c: *mut c_void,
+    _no_set_fmu_state_prior_to_current_point: c_int,
+    enter_event_mode: *mut c_int,
+    terminate_simulation: *mut c_int,
+) -> Fmi2Status {
+    call(c, "fmi2CompletedIntegratorStep", |fmu| {
+        fmu.completed_integrator_step()?;
+        for flag in [enter_event_mode, terminate_simulation] {
+            if !flag.is_null() {
+                *flag = 0;
+            }
+        }
+        Ok(())
+    })
+}
+
+/// `fmi2SetTime` (event and continuous-time mode).
+///
+/// # Safety
+/// `c` as for [`fmi2EnterEventMode`].
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetTime(c: *mut c_void, time: f64) -> Fmi2Status {
+    call(c, "fmi2SetTime", |fmu| fmu.set_time(time))
+}
+
+/// `fmi2SetContinuousStates`: x = (q, q̇), `nx` = 2 nq.
+///
+/// # Safety
+/// `c` as for [`fmi2EnterEventMode`]; `x` holds `nx` values.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetContinuousStates(
+    c: *mut c_void,
+    x: *const f64,
+    nx: usize,
+) -> Fmi2Status {
+    call(c, "fmi2SetContinuousStates", |fmu| {
+        fmu.set_continuous_states(abi::slice(x, nx, "x")?)
+    })
+}
+
+/// `fmi2GetDerivatives`: ẋ = (q̇, q̈), `nx` = 2 nq.
+///
+/// # Safety
+/// `c` as for [`fmi2EnterEventMode`]; `derivatives` holds `nx` values.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetDerivatives(
+    c: *mut c_void,
+    derivatives: *mut f64,
+    nx: usize,
+) -> Fmi2Status {
+    call(c, "fmi2GetDerivatives", |fmu| {
+        fmu.derivatives(abi::slice_mut(derivatives, nx, "derivatives")?)
+    })
+}
+
+/// `fmi2GetEventIndicators`: the joint stops' q − lower and upper − q.
+///
+/// # Safety
+/// `c` as for [`fmi2EnterEventMode`]; `event_indicators` holds `ni` values.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetEventIndicators(
+    c: *mut c_void,
+    event_indicators: *mut f64,
+    ni: usize,
+) -> Fmi2Status {
+    call(c, "fmi2GetEventIndicators", |fmu| {
+        fmu.event_indicators(abi::slice_mut(event_indicators, ni, "eventIndicators")?)
+    })
+}
+
+/// `fmi2GetContinuousStates`: x = (q, q̇).
+///
+/// # Safety
+/// `c` as for [`fmi2EnterEventMode`]; `x` holds `nx` values.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetContinuousStates(
+    c: *mut c_void,
+    x: *mut f64,
+    nx: usize,
+) -> Fmi2Status {
+    call(c, "fmi2GetContinuousStates", |fmu| {
+        fmu.continuous_states(abi::slice_mut(x, nx, "x")?)
+    })
+}
+
+/// `fmi2GetNominalsOfContinuousStates`: 1 for every state.
+///
+/// # Safety
+/// `c` as for [`fmi2EnterEventMode`]; `x_nominal` holds `nx` values.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+    c: *mut c_void,
+    x_nominal: *mut f64,
+    nx: usize,
+) -> Fmi2Status {
+    call(c, "fmi2GetNominalsOfContinuousStates", |fmu| {
+        fmu.nominals_of_continuous_states(abi::slice_mut(x_nominal, nx, "x_nominal")?)
     })
 }
 

@@ -2,10 +2,13 @@
 //! function of `fmi3Functions.h` is exported (fmpy and FMI 3.0.1 require
 //! them all) as `#[no_mangle] unsafe extern "C"` (each with a `# Safety`
 //! section) with the exact signature of the official header (fmpy's
-//! `c-code/fmi3FunctionTypes.h`). Co-simulation runs; model exchange,
-//! scheduled execution, clocks, events, configuration mode and derivatives
-//! return `fmi3Error` (or NULL for the other instantiations) with a logged
-//! reason. As in [`crate::fmi2`], every body runs inside
+//! `c-code/fmi3FunctionTypes.h`). Co-simulation and model exchange run
+//! (model exchange: continuous states x = (q, q̇), joint stops as state
+//! events, directional derivatives of ẋ, [`crate::engine::continuous`]);
+//! scheduled execution, clocks, configuration mode, adjoint and output
+//! derivatives return `fmi3Error` (or NULL for the scheduled-execution
+//! instantiation) with a logged reason, as does a function of the other
+//! interface than the instance's. As in [`crate::fmi2`], every body runs inside
 //! [`std::panic::catch_unwind`] and an instance is guarded by a mutex (the
 //! shared half is `crate::abi`).
 
@@ -182,31 +185,48 @@ fn refuse_instantiation(
         env,
     );
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        log.error(&format!("{what}: this FMU provides co-simulation only"))
+        log.error(&format!(
+            "{what}: this FMU provides co-simulation and model exchange only"
+        ))
     }));
     std::ptr::null_mut()
 }
 
-/// `fmi3InstantiateModelExchange`: not provided, NULL.
+/// `fmi3InstantiateModelExchange`: reads `model.json` under
+/// `resourcePath`, checks `instantiationToken` and that the package offers
+/// model exchange; NULL with a logged reason on failure.
 ///
 /// # Safety
-/// `log_message` NULL or a valid `fmi3LogMessageCallback`, called with
-/// `instance_environment`; the other pointers are not read.
+/// Pointers as the FMI 3.0 standard requires.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     _instance_name: *const c_char,
-    _instantiation_token: *const c_char,
-    _resource_path: *const c_char,
+    instantiation_token: *const c_char,
+    resource_path: *const c_char,
     _visible: bool,
+    // As for co-simulation: debug categories start off.
     _logging_on: bool,
     instance_environment: *mut c_void,
     log_message: Option<Fmi3LogMessage>,
 ) -> *mut c_void {
-    refuse_instantiation(
+    let log = Log::new(
+        Fmi3Sink {
+            logger: log_message,
+        },
         instance_environment,
-        log_message,
-        "fmi3InstantiateModelExchange",
-    )
+    );
+    abi::instantiate(log, "fmi3InstantiateModelExchange", || {
+        let package = load_package(&text(resource_path))?;
+        let expected = fmi3_token(&package);
+        let given = text(instantiation_token);
+        if given != expected {
+            return Err(invalid(
+                "instantiationToken",
+                format!("{given} does not match the packaged model ({expected})"),
+            ));
+        }
+        Instance::new_model_exchange(package)
+    })
 }
 
 /// `fmi3InstantiateScheduledExecution`: not provided, NULL.
@@ -265,7 +285,8 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
     })
 }
 
-/// `fmi3ExitInitializationMode`: enters step mode (no event mode).
+/// `fmi3ExitInitializationMode`: enters step mode (co-simulation, no event
+/// mode) or event mode (model exchange).
 ///
 /// # Safety
 /// `instance` must be NULL or a live instance of
@@ -565,10 +586,263 @@ pub unsafe extern "C" fn fmi3DoStep(
     })
 }
 
+/// Errors unless `fmu` is a model-exchange instance.
+fn model_exchange(fmu: &Instance, function: &str) -> Result<()> {
+    if fmu.interface() == crate::Interface::ModelExchange {
+        Ok(())
+    } else {
+        Err(invalid(
+            function,
+            "a model-exchange function called on a co-simulation instance",
+        ))
+    }
+}
+
+/// `fmi3EnterEventMode` (model exchange, continuous-time mode; a
+/// co-simulation instance has no event mode).
+///
+/// # Safety
+/// `instance` must be NULL or a live instance of this library (not yet
+/// freed, and not freed while this call runs).
+#[no_mangle]
+pub unsafe extern "C" fn fmi3EnterEventMode(instance: *mut c_void) -> Fmi3Status {
+    call(instance, "fmi3EnterEventMode", |fmu| fmu.enter_event_mode())
+}
+
+/// `fmi3UpdateDiscreteStates` (event mode): the joint stops' impact
+/// ([`Instance::update_discrete_states`]); `valuesOfContinuousStatesChanged`
+/// says whether x changed, every other flag is false.
+///
+/// # Safety
+/// `instance` as for [`fmi3EnterEventMode`]; the output pointers NULL or
+/// valid.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
+    instance: *mut c_void,
+    discrete_states_need_update: *mut bool,
+    terminate_simulation: *mut bool,
+    nominals_of_continuous_states_changed: *mut bool,
+    values_of_continuous_states_changed: *mut bool,
+    next_event_time_defined: *mut bool,
+    next_event_time: *mut f64,
+) -> Fmi3Status {
+    call(instance, "fmi3UpdateDiscreteStates", |fmu| {
+        let update = fmu.update_discrete_states()?;
+        let flags = [
+            (discrete_states_need_update, false),
+            (terminate_simulation, false),
+            (nominals_of_continuous_states_changed, false),
+            (
+                values_of_continuous_states_changed,
+                update.values_of_continuous_states_changed,
+            ),
+            (next_event_time_defined, false),
+        ];
+        for (ptr, value) in flags {
+            if !ptr.is_null() {
+                *ptr = value;
+            }
+        }
+        if !next_event_time.is_null() {
+            *next_event_time = 0.0;
+        }
+        Ok(())
+    })
+}
+
+/// `fmi3EnterContinuousTimeMode` (event mode).
+///
+/// # Safety
+/// `instance` as for [`fmi3EnterEventMode`].
+#[no_mangle]
+pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: *mut c_void) -> Fmi3Status {
+    call(instance, "fmi3EnterContinuousTimeMode", |fmu| {
+        fmu.enter_continuous_time_mode()
+    })
+}
+
+/// `fmi3CompletedIntegratorStep` (continuous-time mode): never asks for an
+/// event or for termination.
+///
+/// # Safety
+/// `instance` as for [`fmi3EnterEventMode`]; the flag pointers NULL or
+/// valid.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
+    instance: *mut c_void,
+    _no_set_fmu_state_prior_to_current_point: bool,
+    enter_event_mode: *mut bool,
+    terminate_simulation: *mut bool,
+) -> Fmi3Status {
+    call(instance, "fmi3CompletedIntegratorStep", |fmu| {
+        fmu.completed_integrator_step()?;
+        for flag in [enter_event_mode, terminate_simulation] {
+            if !flag.is_null() {
+                *flag = false;
+            }
+        }
+        Ok(())
+    })
+}
+
+/// `fmi3SetTime` (event and continuous-time mode).
+///
+/// # Safety
+/// `instance` as for [`fmi3EnterEventMode`].
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetTime(instance: *mut c_void, time: f64) -> Fmi3Status {
+    call(instance, "fmi3SetTime", |fmu| fmu.set_time(time))
+}
+
+/// `fmi3SetContinuousStates`: x = (q, q̇), `nContinuousStates` = 2 nq.
+///
+/// # Safety
+/// `instance` as for [`fmi3EnterEventMode`]; `states` holds `n` values.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetContinuousStates(
+    instance: *mut c_void,
+    states: *const f64,
+    n: usize,
+) -> Fmi3Status {
+    call(instance, "fmi3SetContinuousStates", |fmu| {
+        fmu.set_continuous_states(abi::slice(states, n, "continuousStates")?)
+    })
+}
+
+/// `fmi3GetContinuousStateDerivatives`: ẋ = (q̇, q̈).
+///
+/// # Safety
+/// `instance` as for [`fmi3EnterEventMode`]; `derivatives` holds `n` values.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
+    instance: *mut c_void,
+    derivatives: *mut f64,
+    n: usize,
+) -> Fmi3Status {
+    call(instance, "fmi3GetContinuousStateDerivatives", |fmu| {
+        fmu.derivatives(abi::slice_mut(derivatives, n, "derivatives")?)
+    })
+}
+
+/// `fmi3GetEventIndicators`: the joint stops' q − lower and upper − q.
+///
+/// # Safety
+/// `instance` as for [`fmi3EnterEventMode`]; `indicators` holds `n` values.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetEventIndicators(
+    instance: *mut c_void,
+    indicators: *mut f64,
+    n: usize,
+) -> Fmi3Status {
+    call(instance, "fmi3GetEventIndicators", |fmu| {
+        fmu.event_indicators(abi::slice_mut(indicators, n, "eventIndicators")?)
+    })
+}
+
+/// `fmi3GetContinuousStates`: x = (q, q̇).
+///
+/// # Safety
+/// `instance` as for [`fmi3EnterEventMode`]; `states` holds `n` values.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetContinuousStates(
+    instance: *mut c_void,
+    states: *mut f64,
+    n: usize,
+) -> Fmi3Status {
+    call(instance, "fmi3GetContinuousStates", |fmu| {
+        fmu.continuous_states(abi::slice_mut(states, n, "continuousStates")?)
+    })
+}
+
+/// `fmi3GetNominalsOfContinuousStates`: 1 for every state.
+///
+/// # Safety
+/// `instance` as for [`fmi3EnterEventMode`]; `nominals` holds `n` values.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
+    instance: *mut c_void,
+    nominals: *mut f64,
+    n: usize,
+) -> Fmi3Status {
+    call(instance, "fmi3GetNominalsOfContinuousStates", |fmu| {
+        fmu.nominals_of_continuous_states(abi::slice_mut(nominals, n, "nominals")?)
+    })
+}
+
+/// `fmi3GetNumberOfEventIndicators` (model exchange): the finite joint
+/// stop sides.
+///
+/// # Safety
+/// `instance` as for [`fmi3EnterEventMode`]; `n` NULL (an error) or valid.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
+    instance: *mut c_void,
+    n: *mut usize,
+) -> Fmi3Status {
+    call(instance, "fmi3GetNumberOfEventIndicators", |fmu| {
+        model_exchange(fmu, "fmi3GetNumberOfEventIndicators")?;
+        if n.is_null() {
+            return Err(invalid("nEventIndicators", "NULL pointer"));
+        }
+        *n = fmu.number_of_event_indicators();
+        Ok(())
+    })
+}
+
+/// `fmi3GetNumberOfContinuousStates` (model exchange): 2 nq.
+///
+/// # Safety
+/// `instance` as for [`fmi3EnterEventMode`]; `n` NULL (an error) or valid.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
+    instance: *mut c_void,
+    n: *mut usize,
+) -> Fmi3Status {
+    call(instance, "fmi3GetNumberOfContinuousStates", |fmu| {
+        model_exchange(fmu, "fmi3GetNumberOfContinuousStates")?;
+        if n.is_null() {
+            return Err(invalid("nContinuousStates", "NULL pointer"));
+        }
+        *n = fmu.number_of_continuous_states();
+        Ok(())
+    })
+}
+
+/// `fmi3GetDirectionalDerivative` (model exchange, event and
+/// continuous-time mode): `sensitivity` = ∂ unknowns / ∂ knowns · `seed`
+/// for state derivatives with respect to states and inputs
+/// ([`Instance::directional_derivative`]); scalars only (`nSeed` =
+/// `nKnowns`, `nSensitivity` = `nUnknowns`).
+///
+/// # Safety
+/// `instance` as for [`fmi3EnterEventMode`]; the arrays of the given
+/// lengths.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
+    instance: *mut c_void,
+    unknowns: *const u32,
+    n_unknowns: usize,
+    knowns: *const u32,
+    n_knowns: usize,
+    seed: *const f64,
+    n_seed: usize,
+    sensitivity: *mut f64,
+    n_sensitivity: usize,
+) -> Fmi3Status {
+    call(instance, "fmi3GetDirectionalDerivative", |fmu| {
+        fmu.directional_derivative(
+            abi::slice(unknowns, n_unknowns, "unknowns")?,
+            abi::slice(knowns, n_knowns, "knowns")?,
+            abi::slice(seed, n_seed, "seed")?,
+            abi::slice_mut(sensitivity, n_sensitivity, "sensitivity")?,
+        )
+    })
+}
+
 macro_rules! unsupported {
     ($($name:ident($($arg:ident: $ty:ty),*);)*) => {$(
-        /// Not provided by this co-simulation FMU: fmi3Error with a
-        /// logged reason.
+        /// Not provided by this FMU: fmi3Error with a logged reason.
         ///
         /// # Safety
         /// `instance` must be NULL or a live instance of
@@ -584,12 +858,10 @@ macro_rules! unsupported {
 }
 
 unsupported! {
-    fmi3EnterEventMode();
     fmi3GetClock(_vr: *const u32, _n: usize, _values: *mut bool);
     fmi3SetClock(_vr: *const u32, _n: usize, _values: *const bool);
     fmi3GetNumberOfVariableDependencies(_vr: u32, _n: *mut usize);
     fmi3GetVariableDependencies(_dependent: u32, _element_indices_of_dependent: *mut usize, _independents: *mut u32, _element_indices_of_independents: *mut usize, _kinds: *mut Fmi3DependencyKind, _n: usize);
-    fmi3GetDirectionalDerivative(_unknowns: *const u32, _n_unknowns: usize, _knowns: *const u32, _n_knowns: usize, _seed: *const f64, _n_seed: usize, _sensitivity: *mut f64, _n_sensitivity: usize);
     fmi3GetAdjointDerivative(_unknowns: *const u32, _n_unknowns: usize, _knowns: *const u32, _n_knowns: usize, _seed: *const f64, _n_seed: usize, _sensitivity: *mut f64, _n_sensitivity: usize);
     fmi3EnterConfigurationMode();
     fmi3ExitConfigurationMode();
@@ -602,17 +874,6 @@ unsupported! {
     fmi3SetShiftDecimal(_vr: *const u32, _n: usize, _shifts: *const f64);
     fmi3SetShiftFraction(_vr: *const u32, _n: usize, _counters: *const u64, _resolutions: *const u64);
     fmi3EvaluateDiscreteStates();
-    fmi3UpdateDiscreteStates(_discrete_states_need_update: *mut bool, _terminate_simulation: *mut bool, _nominals_changed: *mut bool, _values_changed: *mut bool, _next_event_time_defined: *mut bool, _next_event_time: *mut f64);
-    fmi3EnterContinuousTimeMode();
-    fmi3CompletedIntegratorStep(_no_set_fmu_state_prior: bool, _enter_event_mode: *mut bool, _terminate_simulation: *mut bool);
-    fmi3SetTime(_time: f64);
-    fmi3SetContinuousStates(_states: *const f64, _n: usize);
-    fmi3GetContinuousStateDerivatives(_derivatives: *mut f64, _n: usize);
-    fmi3GetEventIndicators(_indicators: *mut f64, _n: usize);
-    fmi3GetContinuousStates(_states: *mut f64, _n: usize);
-    fmi3GetNominalsOfContinuousStates(_nominals: *mut f64, _n: usize);
-    fmi3GetNumberOfEventIndicators(_n: *mut usize);
-    fmi3GetNumberOfContinuousStates(_n: *mut usize);
     fmi3GetOutputDerivatives(_vr: *const u32, _n: usize, _orders: *const i32, _values: *mut f64, _n_values: usize);
     fmi3ActivateModelPartition(_clock_reference: u32, _activation_time: f64);
 }

@@ -55,7 +55,7 @@ pub use engine::{FmuState, Instance, Mode, VariableTable};
 pub use error::{FmuError, Result};
 pub use hand_kinematics::Model;
 pub use model_description::FmiVersion;
-pub use settings::{Controller, Gains, Package, Settings, EXPLICIT_DEFAULT_STEP};
+pub use settings::{Controller, Gains, Interface, Package, Settings, EXPLICIT_DEFAULT_STEP};
 
 /// The examples of the crate's README, compiled and run as doctests.
 #[doc = include_str!("../README.md")]

@@ -1,14 +1,29 @@
-//! `modelDescription.xml` (FMI 2.0 and 3.0 co-simulation) generated from
-//! the engine's [`VariableTable`], and the GUID / instantiation token: a
-//! hash of that XML.
+//! `modelDescription.xml` (FMI 2.0 and 3.0, co-simulation and/or model
+//! exchange) generated from the engine's [`VariableTable`], and the GUID /
+//! instantiation token: a hash of that XML.
+//!
+//! With model exchange ([`crate::Interface`]) the description adds the
+//! `<ModelExchange>` element (`providesDirectionalDerivative(s)="true"`,
+//! no completed-integrator-step needed), the state derivatives `der(c.q)`
+//! and `der(c.qd)` with their `derivative` attribute naming the states `c.q`
+//! and `c.qd`, `<Derivatives>` (FMI 2.0) / `<ContinuousStateDerivative>`
+//! (FMI 3.0), the derivatives among the initial unknowns, the event
+//! indicators (FMI 2.0 `numberOfEventIndicators`, FMI 3.0
+//! `<EventIndicator>` of the `c.to_lower` / `c.to_upper` variables), and
+//! the outputs' dependencies on the continuous states (the knowns of model
+//! exchange): `c.q` and `c.qd` on themselves, every other output on every
+//! state besides its inputs. `der(c.q)` depends on `c.qd`; `der(c.qd)` lists
+//! no dependencies (it depends on every known).
 
 use std::fmt::Write;
 
 use quick_xml::escape::escape;
 
-use crate::engine::{direct_dependencies, Causality, Variability, Variable, VariableTable, UNITS};
+use crate::engine::{
+    direct_dependencies, Causality, Quantity, Variability, Variable, VariableTable, UNITS,
+};
 use crate::fnv::{fnv1a, FNV_BASIS};
-use crate::settings::{Controller, Gains, Package};
+use crate::settings::{Controller, Gains, Interface, Package};
 
 /// The model identifier: the shared library is
 /// `binaries/<platform>/hand_fmu.so` in every dexhand FMU.
@@ -93,12 +108,22 @@ fn model_summary(package: &Package) -> String {
         Controller::Pd => "PD controller, joint set-points in",
         Controller::ComputedTorque => "computed-torque controller, joint set-points in",
     };
-    let mut text = format!(
-        "dexhand model {} ({} coordinates, {controller}), {} at {} s",
-        package.model.name,
-        package.model.nq(),
+    let stepping = format!(
+        "{} at {} s",
         package.settings.integrator.label(),
         package.settings.step
+    );
+    let interface = match package.settings.interface {
+        Interface::CoSimulation => stepping,
+        Interface::ModelExchange => {
+            "model exchange (states q, qd; joint stops as state events)".into()
+        }
+        Interface::Both => format!("co-simulation by {stepping}, and model exchange"),
+    };
+    let mut text = format!(
+        "dexhand model {} ({} coordinates, {controller}), {interface}",
+        package.model.name,
+        package.model.nq(),
     );
     if package.settings.controller != Controller::None {
         let gains = |g: &Gains| match g {
@@ -159,6 +184,7 @@ fn causality_name(c: Causality) -> &'static str {
         Causality::Input => "input",
         Causality::Output => "output",
         Causality::Independent => "independent",
+        Causality::Local => "local",
     }
 }
 
@@ -172,7 +198,13 @@ fn variability_name(v: Variability) -> &'static str {
 
 /// The attributes `name … description` of a variable's element (the same
 /// in FMI 2.0 and 3.0) and its ` start="…"` (empty without a start value).
-fn variable_attributes(v: &Variable) -> (String, String) {
+/// A state derivative's ` derivative="…"` follows the start: the state's
+/// `id(vr)` (an FMI 2.0 index or an FMI 3.0 value reference).
+fn variable_attributes(
+    table: &VariableTable,
+    v: &Variable,
+    id: impl Fn(u32) -> u32,
+) -> (String, String) {
     let attributes = format!(
         r#"name="{}" valueReference="{}" causality="{}" variability="{}" description="{}""#,
         escape(&v.name),
@@ -181,11 +213,47 @@ fn variable_attributes(v: &Variable) -> (String, String) {
         variability_name(v.variability),
         escape(&v.description),
     );
-    let start = v
+    let mut start = v
         .start
         .map(|s| format!(r#" start="{s:?}""#))
         .unwrap_or_default();
+    if let Some(state) = state_of(table, v) {
+        let _ = write!(start, r#" derivative="{}""#, id(state));
+    }
     (attributes, start)
+}
+
+/// The value reference of the state whose derivative `v` is.
+fn state_of(table: &VariableTable, v: &Variable) -> Option<u32> {
+    match v.quantity {
+        Quantity::PositionDerivative(i) => table.value_reference_of(Quantity::Position(i)),
+        Quantity::VelocityDerivative(i) => table.value_reference_of(Quantity::Velocity(i)),
+        _ => None,
+    }
+}
+
+/// The `dependencies="…"` attribute of state derivative `v`: `der(c.q)` on
+/// `c.qd`; none (every known) for `der(c.qd)`.
+fn derivative_dependencies(table: &VariableTable, v: &Variable, id: impl Fn(u32) -> u32) -> String {
+    match v.quantity {
+        Quantity::PositionDerivative(i) => table
+            .value_reference_of(Quantity::Velocity(i))
+            .map(|vr| format!(r#" dependencies="{}""#, id(vr)))
+            .unwrap_or_default(),
+        _ => String::new(),
+    }
+}
+
+/// The initial unknowns: the outputs and the state derivatives, in
+/// value-reference order.
+fn initial_unknowns(table: &VariableTable) -> impl Iterator<Item = &Variable> {
+    table.variables().iter().filter(|v| {
+        v.causality == Causality::Output
+            || matches!(
+                v.quantity,
+                Quantity::PositionDerivative(_) | Quantity::VelocityDerivative(_)
+            )
+    })
 }
 
 /// The outputs of `table`, in value-reference order.
@@ -207,15 +275,20 @@ fn dependency_list(
     v: &Variable,
     id: impl Fn(u32) -> u32,
 ) -> String {
-    let ids: Vec<String> = direct_dependencies(
+    let mut vrs = direct_dependencies(
         &package.model,
         table,
         package.settings.controller,
         v.value_reference,
-    )
-    .into_iter()
-    .map(|vr| id(vr).to_string())
-    .collect();
+    );
+    if package.settings.interface.model_exchange() {
+        match v.quantity {
+            Quantity::Position(_) | Quantity::Velocity(_) => vrs.push(v.value_reference),
+            _ => vrs.extend(table.states().map(|s| s.value_reference)),
+        }
+        vrs.sort_unstable();
+    }
+    let ids: Vec<String> = vrs.into_iter().map(|vr| id(vr).to_string()).collect();
     ids.join(" ")
 }
 
@@ -230,14 +303,23 @@ fn fmi3_text(package: &Package, token: &str) -> String {
         escape(model_summary(package)),
         env!("CARGO_PKG_VERSION"),
     );
-    let _ = writeln!(
-        x,
-        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>"#
-    );
+    let interface = package.settings.interface;
+    if interface.model_exchange() {
+        let _ = writeln!(
+            x,
+            r#"  <ModelExchange modelIdentifier="{MODEL_IDENTIFIER}" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" needsCompletedIntegratorStep="false"/>"#
+        );
+    }
+    if interface.co_simulation() {
+        let _ = writeln!(
+            x,
+            r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>"#
+        );
+    }
     units_categories_experiment(&mut x, package);
     let _ = writeln!(x, "  <ModelVariables>");
     for v in table.variables() {
-        let (attributes, start) = variable_attributes(v);
+        let (attributes, start) = variable_attributes(&table, v, |vr| vr);
         let _ = writeln!(x, r#"    <Float64 {attributes} unit="{}"{start}/>"#, v.unit);
     }
     let _ = writeln!(x, "  </ModelVariables>");
@@ -250,10 +332,34 @@ fn fmi3_text(package: &Package, token: &str) -> String {
             v.value_reference
         );
     }
-    for v in outputs(&table) {
+    for v in table.derivatives() {
+        let _ = writeln!(
+            x,
+            r#"    <ContinuousStateDerivative valueReference="{}"{}/>"#,
+            v.value_reference,
+            derivative_dependencies(&table, v, |vr| vr)
+        );
+    }
+    for v in initial_unknowns(&table) {
         let _ = writeln!(
             x,
             r#"    <InitialUnknown valueReference="{}"/>"#,
+            v.value_reference
+        );
+    }
+    for v in table.event_indicators() {
+        let state = match v.quantity {
+            Quantity::StopDistance { coordinate, .. } => {
+                table.value_reference_of(Quantity::Position(coordinate))
+            }
+            _ => None,
+        };
+        let dependencies = state
+            .map(|vr| format!(r#" dependencies="{vr}""#))
+            .unwrap_or_default();
+        let _ = writeln!(
+            x,
+            r#"    <EventIndicator valueReference="{}"{dependencies}/>"#,
             v.value_reference
         );
     }
@@ -269,19 +375,29 @@ fn fmi2_text(package: &Package, guid: &str) -> String {
     let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         x,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{guid}" description="{}" generationTool="dexhand hand-fmu {}" variableNamingConvention="flat" numberOfEventIndicators="0">"#,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{guid}" description="{}" generationTool="dexhand hand-fmu {}" variableNamingConvention="flat" numberOfEventIndicators="{}">"#,
         escape(&package.model.name),
         escape(model_summary(package)),
         env!("CARGO_PKG_VERSION"),
+        table.event_indicators().count(),
     );
-    let _ = writeln!(
-        x,
-        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>"#
-    );
+    let interface = package.settings.interface;
+    if interface.model_exchange() {
+        let _ = writeln!(
+            x,
+            r#"  <ModelExchange modelIdentifier="{MODEL_IDENTIFIER}" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>"#
+        );
+    }
+    if interface.co_simulation() {
+        let _ = writeln!(
+            x,
+            r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>"#
+        );
+    }
     units_categories_experiment(&mut x, package);
     let _ = writeln!(x, "  <ModelVariables>");
     for v in table.variables() {
-        let (attributes, start) = variable_attributes(v);
+        let (attributes, start) = variable_attributes(&table, v, |vr| vr + 1);
         let _ = writeln!(
             x,
             r#"    <ScalarVariable {attributes}><Real unit="{}"{start}/></ScalarVariable>"#,
@@ -301,8 +417,20 @@ fn fmi2_text(package: &Package, guid: &str) -> String {
         );
     }
     let _ = writeln!(x, "    </Outputs>");
+    if interface.model_exchange() {
+        let _ = writeln!(x, "    <Derivatives>");
+        for v in table.derivatives() {
+            let _ = writeln!(
+                x,
+                r#"      <Unknown index="{}"{}/>"#,
+                v.value_reference + 1,
+                derivative_dependencies(&table, v, |vr| vr + 1)
+            );
+        }
+        let _ = writeln!(x, "    </Derivatives>");
+    }
     let _ = writeln!(x, "    <InitialUnknowns>");
-    for v in outputs(&table) {
+    for v in initial_unknowns(&table) {
         let _ = writeln!(x, r#"      <Unknown index="{}"/>"#, v.value_reference + 1);
     }
     let _ = writeln!(x, "    </InitialUnknowns>");

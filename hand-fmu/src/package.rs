@@ -101,6 +101,7 @@ pub fn documentation(package: &Package) -> String {
             Causality::Input => "input",
             Causality::Output => "output",
             Causality::Independent => "independent",
+            Causality::Local => "local",
         };
         let start = v.start.map(|x| format!("{x:?}")).unwrap_or_default();
         rows.push_str(&format!(

@@ -35,6 +35,39 @@ pub enum Controller {
     ComputedTorque,
 }
 
+/// The FMI interfaces an FMU offers (`<CoSimulation>`, `<ModelExchange>`
+/// or both elements in `modelDescription.xml`; one shared library serves
+/// both).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Interface {
+    /// Co-simulation: the FMU integrates itself (`DoStep`).
+    #[default]
+    CoSimulation,
+    /// Model exchange: the importer integrates the continuous states
+    /// x = (q, q̇) from the derivatives the FMU returns, with the joint stops
+    /// as state events (`crate::engine::Instance::derivatives`).
+    ModelExchange,
+    /// Both interfaces in one FMU.
+    Both,
+}
+
+impl Interface {
+    /// True when the FMU offers co-simulation.
+    pub fn co_simulation(self) -> bool {
+        matches!(self, Interface::CoSimulation | Interface::Both)
+    }
+
+    /// True when the FMU offers model exchange.
+    pub fn model_exchange(self) -> bool {
+        matches!(self, Interface::ModelExchange | Interface::Both)
+    }
+
+    fn is_co_simulation_only(&self) -> bool {
+        *self == Interface::CoSimulation
+    }
+}
+
 /// Simulation settings of an FMU: controller, integrator, internal step,
 /// default gains and the default experiment written into
 /// `modelDescription.xml`.
@@ -67,6 +100,10 @@ pub struct Settings {
     pub communication_step: f64,
     /// Default stop time of the experiment (s).
     pub stop_time: f64,
+    /// The interfaces the FMU offers (co-simulation when absent from
+    /// `model.json`, so a co-simulation package reads and hashes as before).
+    #[serde(default, skip_serializing_if = "Interface::is_co_simulation_only")]
+    pub interface: Interface,
 }
 
 /// A default gain of [`Settings`]: one value for every coordinate (the FMU
@@ -129,6 +166,7 @@ impl Default for Settings {
             gains_origin: None,
             communication_step: 1e-3,
             stop_time: 1.0,
+            interface: Interface::CoSimulation,
         }
     }
 }

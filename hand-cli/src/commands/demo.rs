@@ -26,7 +26,7 @@ use nalgebra::Vector3;
 
 use crate::commands::collide::{check_collisions, write_summary, Scene};
 use crate::commands::fk::{fk_report, write_pose_table};
-use crate::commands::fmu::{run_build, ControllerArg, FmuBuildArgs};
+use crate::commands::fmu::{run_build, ControllerArg, FmuBuildArgs, InterfaceArg};
 use crate::commands::grasp::GraspArgs;
 use crate::commands::info::{total_mass, write_joints};
 use crate::commands::integrator_choice::IntegratorChoice;
@@ -331,6 +331,7 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
             model_options: Default::default(),
             fmi: 2,
             controller: ControllerArg::Pd,
+            interface: InterfaceArg::CoSimulation,
             integrator: IntegratorChoice::Implicit,
             step: None,
             kp: None,

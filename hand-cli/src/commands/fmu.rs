@@ -1,6 +1,9 @@
 //! `dexhand fmu build MODEL --fmi 2|3 [--controller none|pd|computed-torque]
-//! [--integrator implicit|rk4|euler] -o X.fmu`: writes the FMI
-//! co-simulation FMU of a model (see `hand_fmu::package`).
+//! [--integrator implicit|rk4|euler] [--interface co-simulation|model-exchange|both]
+//! -o X.fmu`: writes the FMI FMU of a model (see `hand_fmu::package`):
+//! co-simulation by default, model exchange (continuous states q, q̇, the
+//! joint stops as state events, directional derivatives) or both in one
+//! FMU.
 //!
 //! The default integrator is implicit in the velocity at 1 ms (one step
 //! per 1 ms communication step; joint damping and the PD gains implicit).
@@ -22,7 +25,7 @@ use clap::{Args, Subcommand, ValueEnum};
 use hand_dynamics::StepCheck;
 use hand_fmu::model_description::{fmi2_guid, fmi3_token};
 use hand_fmu::package::{fmu_bytes, LIBRARY_ENV};
-use hand_fmu::{Controller, FmiVersion, Gains, Package, Settings, VariableTable};
+use hand_fmu::{Controller, FmiVersion, Gains, Interface, Package, Settings, VariableTable};
 use hand_kinematics::Model;
 
 use crate::commands::integrator_choice::IntegratorChoice;
@@ -40,7 +43,7 @@ pub struct FmuArgs {
 /// Subcommands of `dexhand fmu`.
 #[derive(Debug, Subcommand)]
 pub enum FmuCommand {
-    /// Write the co-simulation FMU of a model.
+    /// Write the FMU (co-simulation, model exchange or both) of a model.
     Build(FmuBuildArgs),
 }
 
@@ -57,6 +60,28 @@ pub enum ControllerArg {
     ComputedTorque,
 }
 
+/// The FMI interfaces the FMU offers (`hand_fmu::Interface`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum InterfaceArg {
+    /// Co-simulation: the FMU integrates itself.
+    CoSimulation,
+    /// Model exchange: the importer integrates x = (q, q̇); joint stops are
+    /// state events.
+    ModelExchange,
+    /// Both interfaces in one FMU.
+    Both,
+}
+
+impl From<InterfaceArg> for Interface {
+    fn from(arg: InterfaceArg) -> Self {
+        match arg {
+            InterfaceArg::CoSimulation => Interface::CoSimulation,
+            InterfaceArg::ModelExchange => Interface::ModelExchange,
+            InterfaceArg::Both => Interface::Both,
+        }
+    }
+}
+
 /// Arguments of `dexhand fmu build`.
 #[derive(Debug, Args)]
 pub struct FmuBuildArgs {
@@ -71,6 +96,10 @@ pub struct FmuBuildArgs {
     /// Controller around the plant.
     #[arg(long, value_enum, default_value_t = ControllerArg::None)]
     pub controller: ControllerArg,
+    /// FMI interface: co-simulation (default), model-exchange, or both in
+    /// one FMU. The integrator and step apply to co-simulation only.
+    #[arg(long, value_enum, default_value_t = InterfaceArg::CoSimulation)]
+    pub interface: InterfaceArg,
     /// Integration scheme: implicit (default; damping and PD gains
     /// implicit), rk4 or euler (the step divided down below `stable_step`
     /// when it is above).
@@ -164,6 +193,7 @@ pub fn settings(args: &FmuBuildArgs, model: &Model, out: &mut dyn Write) -> CliR
         (true, false, Some(origin)) => Some(format!("k_p given, k_d from {origin}")),
         (false, true, Some(origin)) => Some(format!("k_d given, k_p from {origin}")),
     };
+    s.interface = args.interface.into();
     s.check()
         .map_err(|e| CliError::argument("--step/--kp/--kd/--stop-time", e.to_string()))?;
     Ok(s)
@@ -250,7 +280,9 @@ pub fn run_build(args: &FmuBuildArgs, out: &mut dyn Write) -> CliResult<()> {
     let version = fmi_version(args.fmi)?;
     let model = load_model_with(&args.model, &args.model_options)?;
     let mut settings = settings(args, &model, out)?;
-    fit_explicit_step(&model, &mut settings, args.allow_unstable_step, out)?;
+    if settings.interface.co_simulation() {
+        fit_explicit_step(&model, &mut settings, args.allow_unstable_step, out)?;
+    }
     let library = library(args.library.as_deref())?;
     let package =
         Package::new(model, settings).map_err(|e| CliError::argument("MODEL", e.to_string()))?;
@@ -267,20 +299,38 @@ pub fn run_build(args: &FmuBuildArgs, out: &mut dyn Write) -> CliResult<()> {
         FmiVersion::Fmi3 => ("FMI 3.0", fmi3_token(&package)),
     };
     writeln!(out, "wrote {}", args.out.display())?;
+    let interface = match package.settings.interface {
+        Interface::CoSimulation => "co-simulation",
+        Interface::ModelExchange => "model exchange",
+        Interface::Both => "co-simulation and model exchange",
+    };
     writeln!(
         out,
-        "  model {} ({} coordinates), {label} co-simulation, controller {:?}",
+        "  model {} ({} coordinates), {label} {interface}, controller {:?}",
         package.model.name,
         package.model.nq(),
         package.settings.controller
     )?;
-    writeln!(
-        out,
-        "  {} step {:?} s, stop time {:?} s",
-        package.settings.integrator.label(),
-        package.settings.step,
-        package.settings.stop_time
-    )?;
+    if package.settings.interface.co_simulation() {
+        writeln!(
+            out,
+            "  {} step {:?} s, stop time {:?} s",
+            package.settings.integrator.label(),
+            package.settings.step,
+            package.settings.stop_time
+        )?;
+    } else {
+        writeln!(out, "  stop time {:?} s", package.settings.stop_time)?;
+    }
+    if package.settings.interface.model_exchange() {
+        let table = VariableTable::new(&package.model, &package.settings);
+        writeln!(
+            out,
+            "  {} continuous states, {} event indicators (joint stops)",
+            table.states().count(),
+            table.event_indicators().count()
+        )?;
+    }
     if package.settings.controller != Controller::None {
         write_gains(&package, out)?;
     }

@@ -2,14 +2,15 @@
 //! ABI layers (variable access with checks, the state machine, fixed-step
 //! integration, FMU state save/restore and reset).
 
-use hand_dynamics::{kinetic_energy, DynamicsData, Integrator, IntegratorKind};
+use hand_dynamics::{kinetic_energy, DynamicsData, Integrator, IntegratorKind, JointLimitStop};
 use hand_kinematics::Model;
 
 use crate::engine::actuation::Actuation;
+use crate::engine::directional::DirectionalBuffers;
 use crate::engine::state::another_fmu;
 use crate::engine::{Causality, FmuState, Mode, Quantity, Variability, VariableTable};
 use crate::error::{invalid, FmuError, Result};
-use crate::settings::{Controller, Package};
+use crate::settings::{Controller, Interface, Package};
 
 /// Relative tolerance on communication points: |t − t_FMU| ≤ 1e-9 · max(1, |t_FMU|).
 const TIME_TOLERANCE: f64 = 1e-9;
@@ -33,6 +34,11 @@ const TIME_TOLERANCE: f64 = 1e-9;
 ///
 /// [`Instance::do_step`] allocates nothing.
 ///
+/// An instance of model exchange ([`Instance::new_model_exchange`]) does
+/// not step: the importer integrates x = (q, q̇) from
+/// [`Instance::derivatives`], with the joint stops as state events
+/// (`crate::engine::continuous`).
+///
 /// ```
 /// use hand_fmu::{Instance, Package, Settings};
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -52,34 +58,64 @@ const TIME_TOLERANCE: f64 = 1e-9;
 /// ```
 #[derive(Debug, Clone)]
 pub struct Instance {
-    package: Package,
-    table: VariableTable,
+    pub(crate) package: Package,
+    /// The interface this instance runs: co-simulation or model exchange.
+    pub(crate) interface: Interface,
+    pub(crate) table: VariableTable,
     /// The model the integrator runs: the packaged one with the gravity
     /// and damping parameters applied at ExitInitializationMode.
-    model: Model,
-    data: DynamicsData,
+    pub(crate) model: Model,
+    pub(crate) data: DynamicsData,
     integrator: Integrator,
-    state: FmuState,
+    pub(crate) state: FmuState,
     /// Actuator torque applied over the current sub-step (output
     /// `tau_applied`).
-    tau: Vec<f64>,
+    pub(crate) tau: Vec<f64>,
     /// Σ_f J_fᵀ F_ext,f over the current sub-step (output `tau_ext`).
-    tau_ext: Vec<f64>,
+    pub(crate) tau_ext: Vec<f64>,
     /// τ + τ_ext, what the integrator holds over the sub-step.
-    total: Vec<f64>,
+    pub(crate) total: Vec<f64>,
     /// The controller law and the external-force map.
-    actuation: Actuation,
+    pub(crate) actuation: Actuation,
     /// Fingertip positions, recomputed with the outputs.
     tips: Vec<[f64; 3]>,
     kinetic: f64,
-    outputs_current: bool,
+    pub(crate) outputs_current: bool,
+    /// The joint stops of model exchange's derivatives and event update.
+    pub(crate) stops: JointLimitStop,
+    /// q̈ of the last derivative evaluation (model exchange).
+    pub(crate) qdd: Vec<f64>,
+    /// Buffers of the directional derivatives and of the event update.
+    pub(crate) directional: DirectionalBuffers,
 }
 
 impl Instance {
-    /// A new instance in mode [`Mode::Instantiated`] with the start values
-    /// of the table.
+    /// A new co-simulation instance in mode [`Mode::Instantiated`] with the
+    /// start values of the table. Errors when the package does not offer
+    /// co-simulation.
     pub fn new(package: Package) -> Result<Self> {
+        Self::with_interface(package, Interface::CoSimulation)
+    }
+
+    /// A new model-exchange instance in mode [`Mode::Instantiated`]. Errors
+    /// when the package does not offer model exchange.
+    pub fn new_model_exchange(package: Package) -> Result<Self> {
+        Self::with_interface(package, Interface::ModelExchange)
+    }
+
+    fn with_interface(package: Package, interface: Interface) -> Result<Self> {
         package.settings.check_for(&package.model)?;
+        let offered = package.settings.interface;
+        let ok = match interface {
+            Interface::ModelExchange => offered.model_exchange(),
+            _ => offered.co_simulation(),
+        };
+        if !ok {
+            return Err(invalid(
+                "fmuType",
+                format!("this FMU was built for {offered:?}, not {interface:?}"),
+            ));
+        }
         let table = VariableTable::new(&package.model, &package.settings);
         let model = package.model.clone();
         let n = model.nq();
@@ -95,6 +131,10 @@ impl Instance {
             tips: vec![[0.0; 3]; model.fingers().len()],
             kinetic: 0.0,
             outputs_current: false,
+            stops: JointLimitStop::new(&model),
+            qdd: vec![0.0; n],
+            directional: DirectionalBuffers::new(&state),
+            interface,
             state,
             model,
             package,
@@ -159,6 +199,12 @@ impl Instance {
         self.state.fmu
     }
 
+    /// The interface this instance runs ([`Interface::CoSimulation`] or
+    /// [`Interface::ModelExchange`]).
+    pub fn interface(&self) -> Interface {
+        self.interface
+    }
+
     /// The state-machine mode.
     pub fn mode(&self) -> Mode {
         self.state.mode
@@ -170,7 +216,7 @@ impl Instance {
     }
 
     /// Moves to [`Mode::Error`] when `result` failed.
-    fn guard<T>(&mut self, result: Result<T>) -> Result<T> {
+    pub(crate) fn guard<T>(&mut self, result: Result<T>) -> Result<T> {
         if result.is_err() {
             self.state.mode = Mode::Error;
         }
@@ -178,7 +224,7 @@ impl Instance {
     }
 
     /// Errors unless the mode is one of `allowed`.
-    fn require(&self, function: &'static str, allowed: &[Mode]) -> Result<()> {
+    pub(crate) fn require(&self, function: &'static str, allowed: &[Mode]) -> Result<()> {
         if allowed.contains(&self.state.mode) {
             Ok(())
         } else {
@@ -225,7 +271,8 @@ impl Instance {
 
     /// FMI ExitInitializationMode (InitializationMode only): applies the
     /// gravity and damping parameters to the model, sets q = q₀, q̇ = 0 and
-    /// enters [`Mode::StepMode`].
+    /// enters [`Mode::StepMode`] (co-simulation) or [`Mode::EventMode`]
+    /// (model exchange).
     pub fn exit_initialization_mode(&mut self) -> Result<()> {
         let result = self
             .require("ExitInitializationMode", &[Mode::InitializationMode])
@@ -234,7 +281,10 @@ impl Instance {
         if result.is_ok() {
             self.state.q.copy_from_slice(&self.state.q0);
             self.state.qd.iter_mut().for_each(|v| *v = 0.0);
-            self.state.mode = Mode::StepMode;
+            self.state.mode = match self.interface {
+                Interface::ModelExchange => Mode::EventMode,
+                _ => Mode::StepMode,
+            };
             self.outputs_current = false;
         }
         result
@@ -267,9 +317,18 @@ impl Instance {
         Ok(())
     }
 
-    /// FMI Terminate (StepMode or InitializationMode).
+    /// FMI Terminate (StepMode, EventMode, ContinuousTimeMode or
+    /// InitializationMode).
     pub fn terminate(&mut self) -> Result<()> {
-        let result = self.require("Terminate", &[Mode::StepMode, Mode::InitializationMode]);
+        let result = self.require(
+            "Terminate",
+            &[
+                Mode::StepMode,
+                Mode::InitializationMode,
+                Mode::EventMode,
+                Mode::ContinuousTimeMode,
+            ],
+        );
         let result = self.guard(result);
         if result.is_ok() {
             self.state.mode = Mode::Terminated;
@@ -347,17 +406,27 @@ impl Instance {
             Quantity::InitialPosition(i) => s.q0[i],
             Quantity::Step => s.step,
             Quantity::Time => s.time,
+            Quantity::PositionDerivative(i) => s.qd[i],
+            Quantity::VelocityDerivative(i) => self.qdd[i],
+            Quantity::StopDistance { coordinate, upper } => {
+                let limits = &self.model.coordinates()[coordinate].limits;
+                if upper {
+                    limits.upper - s.q[coordinate]
+                } else {
+                    s.q[coordinate] - limits.lower
+                }
+            }
         }
     }
 
     /// The actuator torque τ (the controller law), the external-force
     /// torque τ_ext and their sum at the current state; see [`Instance`].
-    fn compute_torque(&mut self, dt: f64) -> Result<()> {
-        let implicit_step = if self.integrator.kind() == IntegratorKind::ImplicitVelocity {
-            dt
-        } else {
-            0.0
-        };
+    /// Model exchange evaluates the laws in continuous time: no implicit
+    /// step.
+    pub(crate) fn compute_torque(&mut self, dt: f64) -> Result<()> {
+        let implicit = self.interface != Interface::ModelExchange
+            && self.integrator.kind() == IntegratorKind::ImplicitVelocity;
+        let implicit_step = if implicit { dt } else { 0.0 };
         self.actuation.compute(
             &self.model,
             &mut self.data,
@@ -369,7 +438,7 @@ impl Instance {
         for ((total, tau), ext) in self.total.iter_mut().zip(&self.tau).zip(&self.tau_ext) {
             *total = tau + ext;
         }
-        if self.integrator.kind() == IntegratorKind::ImplicitVelocity {
+        if implicit {
             if let Some((kp, kd)) = self.actuation.linear_feedback() {
                 if self.integrator.linear_feedback() != (kp, kd) {
                     self.integrator
@@ -381,10 +450,15 @@ impl Instance {
         Ok(())
     }
 
-    /// Applied torque, fingertip positions (forward kinematics) and kinetic
-    /// energy at the current state.
+    /// Applied torque, fingertip positions (forward kinematics), kinetic
+    /// energy and, with model exchange, the accelerations at the current
+    /// state.
     fn update_outputs(&mut self) -> Result<()> {
-        self.compute_torque(self.state.step)?;
+        if self.package.settings.interface.model_exchange() {
+            self.compute_derivatives()?;
+        } else {
+            self.compute_torque(self.state.step)?;
+        }
         self.kinetic = kinetic_energy(&self.model, &mut self.data, &self.state.q, &self.state.qd)?;
         // kinetic_energy placed the bodies at q; place the named frames too.
         hand_kinematics::update_frame_poses(&self.model, &mut self.data.kinematics);
@@ -409,7 +483,11 @@ impl Instance {
     fn set_real_checked(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
         let mode = self.state.mode;
         let before_step = matches!(mode, Mode::Instantiated | Mode::InitializationMode);
-        if !before_step && mode != Mode::StepMode {
+        let running = matches!(
+            mode,
+            Mode::StepMode | Mode::EventMode | Mode::ContinuousTimeMode
+        );
+        if !before_step && !running {
             return Err(FmuError::CallOrder {
                 function: "SetReal",
                 mode,
@@ -428,8 +506,12 @@ impl Instance {
                 .ok_or(FmuError::UnknownValueReference(vr))?;
             let settable = match v.causality {
                 Causality::Input => true,
-                Causality::Parameter => before_step || v.variability == Variability::Tunable,
-                Causality::Output | Causality::Independent => false,
+                Causality::Parameter => {
+                    before_step
+                        || (v.variability == Variability::Tunable
+                            && mode != Mode::ContinuousTimeMode)
+                }
+                Causality::Output | Causality::Independent | Causality::Local => false,
             };
             if !settable {
                 return Err(invalid(
@@ -486,7 +568,10 @@ impl Instance {
                 | Quantity::AppliedTorque(_)
                 | Quantity::ExternalTorque(_)
                 | Quantity::Tip { .. }
-                | Quantity::KineticEnergy => {}
+                | Quantity::KineticEnergy
+                | Quantity::PositionDerivative(_)
+                | Quantity::VelocityDerivative(_)
+                | Quantity::StopDistance { .. } => {}
             }
         }
         self.outputs_current = false;
@@ -569,25 +654,7 @@ impl Instance {
     /// existing state); reuses its buffers, so no allocation for a state
     /// of this model.
     pub fn save_state_into(&self, target: &mut FmuState) {
-        let s = &self.state;
-        // Field by field: a derived clone_from would reallocate the vectors.
-        target.fmu = s.fmu;
-        target.mode = s.mode;
-        target.time = s.time;
-        target.stop_time = s.stop_time;
-        target.q.clone_from(&s.q);
-        target.qd.clone_from(&s.qd);
-        target.inputs.clone_from(&s.inputs);
-        target.qd_ref.clone_from(&s.qd_ref);
-        target.qdd_ref.clone_from(&s.qdd_ref);
-        target.f_ext.clone_from(&s.f_ext);
-        target.f_ref.clone_from(&s.f_ref);
-        target.gravity_z = s.gravity_z;
-        target.damping.clone_from(&s.damping);
-        target.q0.clone_from(&s.q0);
-        target.kp.clone_from(&s.kp);
-        target.kd.clone_from(&s.kd);
-        target.step = s.step;
+        self.state.copy_into(target);
     }
 
     /// Restores a saved state, mode included (FMI SetFMUstate); allowed in
@@ -652,9 +719,25 @@ impl Instance {
                 "holds a non-finite value, a step ≤ 0 or a negative gain or damping",
             ));
         }
+        let other_interface = match self.interface {
+            Interface::ModelExchange => saved.mode == Mode::StepMode,
+            _ => matches!(saved.mode, Mode::EventMode | Mode::ContinuousTimeMode),
+        };
+        if other_interface {
+            return Err(invalid(
+                "FMU state",
+                format!(
+                    "saved in mode {:?}, which a {:?} instance does not have",
+                    saved.mode, self.interface
+                ),
+            ));
+        }
         self.state = saved.clone();
         self.actuation.reset();
-        if matches!(saved.mode, Mode::StepMode | Mode::Terminated) {
+        if matches!(
+            saved.mode,
+            Mode::StepMode | Mode::Terminated | Mode::EventMode | Mode::ContinuousTimeMode
+        ) {
             self.apply_parameters()?;
         }
         self.outputs_current = false;

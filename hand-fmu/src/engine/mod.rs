@@ -3,13 +3,16 @@
 //! translate C calls into these.
 
 mod actuation;
+pub mod continuous;
 pub mod dependencies;
+mod directional;
 pub mod instance;
 pub mod mode;
 pub mod start_posture;
 pub mod state;
 pub mod variables;
 
+pub use continuous::EventUpdate;
 pub use dependencies::direct_dependencies;
 pub use instance::Instance;
 pub use mode::Mode;

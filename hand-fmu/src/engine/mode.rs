@@ -1,10 +1,13 @@
-//! The modes of the FMI co-simulation state machine.
+//! The modes of the FMI co-simulation and model-exchange state machines.
 
-/// Where an instance is in the FMI co-simulation state machine:
+/// Where an instance is in the FMI state machine. Co-simulation:
 /// Instantiated → (EnterInitializationMode) InitializationMode →
-/// (ExitInitializationMode) StepMode → (Terminate) Terminated; any failed
-/// call moves to Error, from which only getters, restoring an FMU state,
-/// Reset and FreeInstance lead on. Reset returns to Instantiated.
+/// (ExitInitializationMode) StepMode → (Terminate) Terminated. Model
+/// exchange: … InitializationMode → (ExitInitializationMode) EventMode ⇄
+/// ContinuousTimeMode (EnterContinuousTimeMode, EnterEventMode) →
+/// (Terminate) Terminated. Any failed call moves to Error, from which only
+/// getters, restoring an FMU state, Reset and FreeInstance lead on. Reset
+/// returns to Instantiated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Mode {
     /// After instantiation (or reset): parameters and inputs may be set.
@@ -17,6 +20,12 @@ pub enum Mode {
     Terminated,
     /// After a failed call.
     Error,
+    /// Model exchange: event iteration (NewDiscreteStates /
+    /// UpdateDiscreteStates), inputs and tunable parameters may be set.
+    EventMode,
+    /// Model exchange: the importer integrates the continuous states
+    /// (SetTime, SetContinuousStates, GetDerivatives, GetEventIndicators).
+    ContinuousTimeMode,
 }
 
 impl Mode {
@@ -28,6 +37,8 @@ impl Mode {
             Mode::StepMode => 2,
             Mode::Terminated => 3,
             Mode::Error => 4,
+            Mode::EventMode => 5,
+            Mode::ContinuousTimeMode => 6,
         }
     }
 
@@ -39,6 +50,8 @@ impl Mode {
             2 => Mode::StepMode,
             3 => Mode::Terminated,
             4 => Mode::Error,
+            5 => Mode::EventMode,
+            6 => Mode::ContinuousTimeMode,
             _ => return None,
         })
     }

@@ -44,6 +44,31 @@ pub struct FmuState {
     pub step: f64,
 }
 
+impl FmuState {
+    /// Writes this state into `target`, reusing its buffers: no allocation
+    /// when `target` is a state of the same model.
+    pub fn copy_into(&self, target: &mut FmuState) {
+        // Field by field: a derived clone_from would reallocate the vectors.
+        target.fmu = self.fmu;
+        target.mode = self.mode;
+        target.time = self.time;
+        target.stop_time = self.stop_time;
+        target.q.clone_from(&self.q);
+        target.qd.clone_from(&self.qd);
+        target.inputs.clone_from(&self.inputs);
+        target.qd_ref.clone_from(&self.qd_ref);
+        target.qdd_ref.clone_from(&self.qdd_ref);
+        target.f_ext.clone_from(&self.f_ext);
+        target.f_ref.clone_from(&self.f_ref);
+        target.gravity_z = self.gravity_z;
+        target.damping.clone_from(&self.damping);
+        target.q0.clone_from(&self.q0);
+        target.kp.clone_from(&self.kp);
+        target.kd.clone_from(&self.kd);
+        target.step = self.step;
+    }
+}
+
 /// Leading bytes of a serialized state.
 const MAGIC: &[u8; 8] = b"DXHFMUS4";
 

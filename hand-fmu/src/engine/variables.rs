@@ -18,6 +18,9 @@ pub enum Causality {
     Output,
     /// The independent variable (time).
     Independent,
+    /// Computed inside the FMU, exposed for model exchange (state
+    /// derivatives, event indicators).
+    Local,
 }
 
 /// FMI variability of a variable.
@@ -92,6 +95,20 @@ pub enum Quantity {
     Step,
     /// The independent variable: time (s).
     Time,
+    /// Model exchange: the state derivative d qᵢ/dt = q̇ᵢ (`der(c.q)`).
+    PositionDerivative(usize),
+    /// Model exchange: the state derivative d q̇ᵢ/dt = q̈ᵢ (`der(c.qd)`), the
+    /// forward dynamics with the joint stops.
+    VelocityDerivative(usize),
+    /// Model exchange: the event indicator of one joint stop of coordinate
+    /// `coordinate`, qᵢ − lowerᵢ (`c.to_lower`) or upperᵢ − qᵢ
+    /// (`c.to_upper`); it crosses 0 when the coordinate reaches the stop.
+    StopDistance {
+        /// Coordinate index.
+        coordinate: usize,
+        /// True for the upper stop.
+        upper: bool,
+    },
 }
 
 /// One scalar (Real) variable.
@@ -159,7 +176,12 @@ impl VariableTable {
     /// N.m.s/rad for PD, 1/s2 and 1/s for computed torque): `kp` for
     /// [`crate::Gains::Uniform`] k_p, else `c.kp` per coordinate, the same
     /// for k_d, `step` (s)
-    /// (fixed); last the independent `time` (s).
+    /// (fixed); then the independent `time` (s). An FMU that offers model
+    /// exchange ([`crate::Interface`]) appends, as locals, the state
+    /// derivatives `der(c.q)` (rad/s) and `der(c.qd)` (rad/s2) per
+    /// coordinate and the event indicators `c.to_lower` = q − lower and
+    /// `c.to_upper` = upper − q (rad) of every finite joint stop; the
+    /// continuous states are `c.q` and `c.qd`.
     pub fn new(model: &Model, settings: &Settings) -> Self {
         let mut table = Self {
             variables: Vec::new(),
@@ -390,7 +412,101 @@ impl VariableTable {
             None,
             Quantity::Time,
         );
+        if settings.interface.model_exchange() {
+            table.push_model_exchange(model);
+        }
         table
+    }
+
+    /// The state derivatives and event indicators of model exchange.
+    fn push_model_exchange(&mut self, model: &Model) {
+        let coordinates = model.coordinates();
+        for (i, c) in coordinates.iter().enumerate() {
+            self.push(
+                format!("der({}.q)", c.name),
+                Causality::Local,
+                Variability::Continuous,
+                "rad/s",
+                format!("state derivative d q/dt of coordinate {}", c.name),
+                None,
+                Quantity::PositionDerivative(i),
+            );
+        }
+        for (i, c) in coordinates.iter().enumerate() {
+            self.push(
+                format!("der({}.qd)", c.name),
+                Causality::Local,
+                Variability::Continuous,
+                "rad/s2",
+                format!(
+                    "state derivative d qd/dt of coordinate {} (forward dynamics with the joint stops)",
+                    c.name
+                ),
+                None,
+                Quantity::VelocityDerivative(i),
+            );
+        }
+        for (i, c) in coordinates.iter().enumerate() {
+            for (upper, bound, suffix, formula) in [
+                (false, c.limits.lower, "to_lower", "q - lower"),
+                (true, c.limits.upper, "to_upper", "upper - q"),
+            ] {
+                if bound.is_finite() {
+                    self.push(
+                        format!("{}.{suffix}", c.name),
+                        Causality::Local,
+                        Variability::Continuous,
+                        "rad",
+                        format!("event indicator {formula} of the joint stop {bound:?} of coordinate {}", c.name),
+                        None,
+                        Quantity::StopDistance { coordinate: i, upper },
+                    );
+                }
+            }
+        }
+    }
+
+    /// The value reference of the variable of `quantity`, if the table has one.
+    pub fn value_reference_of(&self, quantity: Quantity) -> Option<u32> {
+        self.variables
+            .iter()
+            .find(|v| v.quantity == quantity)
+            .map(|v| v.value_reference)
+    }
+
+    /// The continuous states of model exchange in their order x = (q, q̇):
+    /// the value references of `c.q` for every coordinate, then of `c.qd`.
+    pub fn states(&self) -> impl Iterator<Item = &Variable> {
+        let positions = self
+            .variables
+            .iter()
+            .filter(|v| matches!(v.quantity, Quantity::Position(_)));
+        let velocities = self
+            .variables
+            .iter()
+            .filter(|v| matches!(v.quantity, Quantity::Velocity(_)));
+        positions.chain(velocities)
+    }
+
+    /// The state derivatives ẋ = (der(q), der(q̇)) in the order of
+    /// [`VariableTable::states`] (empty without model exchange).
+    pub fn derivatives(&self) -> impl Iterator<Item = &Variable> {
+        let positions = self
+            .variables
+            .iter()
+            .filter(|v| matches!(v.quantity, Quantity::PositionDerivative(_)));
+        let velocities = self
+            .variables
+            .iter()
+            .filter(|v| matches!(v.quantity, Quantity::VelocityDerivative(_)));
+        positions.chain(velocities)
+    }
+
+    /// The event indicators, in the order of GetEventIndicators.
+    pub fn event_indicators(&self) -> impl Iterator<Item = &Variable> {
+        self.variables
+            .iter()
+            .filter(|v| matches!(v.quantity, Quantity::StopDistance { .. }))
     }
 
     #[allow(clippy::too_many_arguments)]

@@ -1,7 +1,10 @@
 //! Drives the built `libhand_fmu.so` through its FMI 2.0 C ABI with
 //! libloading, as an importer would: normal runs against the Rust
 //! Simulator, wrong call order, NaN input, bad GUID, a wrong communication
-//! point, FMU state round trips and two interleaved instances.
+//! point, FMU state round trips and two interleaved instances; model
+//! exchange's derivatives against the forward dynamics, the joint stops as
+//! state events, directional derivatives against central differences and
+//! its bad calls.
 
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
 use std::path::Path;
@@ -11,9 +14,9 @@ use hand_dynamics::{
     crba, gravity, rnea, rnea_with_wrenches, DynamicsData, ExternalWrench, IntegratorKind,
     Simulator,
 };
-use hand_fmu::fmi2::Fmi2CallbackFunctions;
+use hand_fmu::fmi2::{Fmi2CallbackFunctions, Fmi2EventInfo};
 use hand_fmu::model_description::fmi2_guid;
-use hand_fmu::Controller;
+use hand_fmu::{Controller, Interface, Settings};
 use libloading::Library;
 use nalgebra::{DVector, Vector3};
 
@@ -64,6 +67,16 @@ struct Api {
     ) -> c_int,
     version: unsafe extern "C" fn() -> *const c_char,
     debug_logging: unsafe extern "C" fn(Component, c_int, usize, *const *const c_char) -> c_int,
+    enter_event_mode: unsafe extern "C" fn(Component) -> c_int,
+    new_discrete_states: unsafe extern "C" fn(Component, *mut Fmi2EventInfo) -> c_int,
+    enter_continuous: unsafe extern "C" fn(Component) -> c_int,
+    completed_step: unsafe extern "C" fn(Component, c_int, *mut c_int, *mut c_int) -> c_int,
+    set_time: unsafe extern "C" fn(Component, f64) -> c_int,
+    set_states: unsafe extern "C" fn(Component, *const f64, usize) -> c_int,
+    get_derivatives: unsafe extern "C" fn(Component, *mut f64, usize) -> c_int,
+    get_indicators: unsafe extern "C" fn(Component, *mut f64, usize) -> c_int,
+    get_states: unsafe extern "C" fn(Component, *mut f64, usize) -> c_int,
+    get_nominals: unsafe extern "C" fn(Component, *mut f64, usize) -> c_int,
 }
 
 impl Api {
@@ -98,6 +111,16 @@ impl Api {
                 directional: sym!("fmi2GetDirectionalDerivative"),
                 version: sym!("fmi2GetVersion"),
                 debug_logging: sym!("fmi2SetDebugLogging"),
+                enter_event_mode: sym!("fmi2EnterEventMode"),
+                new_discrete_states: sym!("fmi2NewDiscreteStates"),
+                enter_continuous: sym!("fmi2EnterContinuousTimeMode"),
+                completed_step: sym!("fmi2CompletedIntegratorStep"),
+                set_time: sym!("fmi2SetTime"),
+                set_states: sym!("fmi2SetContinuousStates"),
+                get_derivatives: sym!("fmi2GetDerivatives"),
+                get_indicators: sym!("fmi2GetEventIndicators"),
+                get_states: sym!("fmi2GetContinuousStates"),
+                get_nominals: sym!("fmi2GetNominalsOfContinuousStates"),
                 _lib: lib,
             }
         }
@@ -374,7 +397,7 @@ fn wrong_call_order_nan_input_and_a_wrong_time_are_errors_with_reasons() {
             ),
             ERROR
         );
-        assert!(s.last_error().contains("not supported"));
+        assert!(s.last_error().contains("model exchange only"));
         assert_eq!((api.enter)(std::ptr::null_mut()), ERROR);
     }
 }
@@ -1004,4 +1027,363 @@ fn two_instances_on_two_threads_equal_sequential_runs() {
         (a.join().unwrap(), b.join().unwrap())
     });
     assert!(together.0 == alone.0 && together.1 == alone.1);
+}
+
+/// A model-exchange session of a package offering both interfaces,
+/// initialised and in continuous-time mode.
+fn model_exchange_session<'a>(api: &'a Api, fmu: &Unpacked, inputs: &[(&str, f64)]) -> Session<'a> {
+    let s = Session::try_new(api, fmu, &fmi2_guid(&fmu.package), 0);
+    assert!(!s.c.is_null(), "{:?}", s.log());
+    unsafe {
+        assert_eq!((api.setup)(s.c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!((api.enter)(s.c), OK);
+        for (name, value) in inputs {
+            assert_eq!(s.set(&[fmu.vr(name)], &[*value]), OK, "{name}");
+        }
+        assert_eq!((api.exit)(s.c), OK);
+        let mut info = std::mem::zeroed::<Fmi2EventInfo>();
+        assert_eq!((api.new_discrete_states)(s.c, &mut info), OK);
+        assert_eq!(info.values_of_continuous_states_changed, 0);
+        assert_eq!((api.enter_continuous)(s.c), OK);
+    }
+    s
+}
+
+fn both(tag: &str, model: &str, controller: Controller) -> Unpacked {
+    let mut settings = Settings::for_controller(controller);
+    settings.interface = Interface::Both;
+    Unpacked::with_settings(tag, model, settings)
+}
+
+impl Session<'_> {
+    fn derivatives(&self, t: f64, x: &[f64]) -> Vec<f64> {
+        let mut dx = vec![0.0; x.len()];
+        unsafe {
+            assert_eq!((self.api.set_time)(self.c, t), OK);
+            assert_eq!((self.api.set_states)(self.c, x.as_ptr(), x.len()), OK);
+            assert_eq!(
+                (self.api.get_derivatives)(self.c, dx.as_mut_ptr(), dx.len()),
+                OK,
+                "{:?}",
+                self.log()
+            );
+        }
+        dx
+    }
+
+    fn directional(&self, unknowns: &[c_uint], knowns: &[c_uint], seed: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; unknowns.len()];
+        let status = unsafe {
+            (self.api.directional)(
+                self.c,
+                unknowns.as_ptr(),
+                unknowns.len(),
+                knowns.as_ptr(),
+                knowns.len(),
+                seed.as_ptr(),
+                out.as_mut_ptr(),
+            )
+        };
+        assert_eq!(status, OK, "{:?}", self.log());
+        out
+    }
+}
+
+/// GetDerivatives is (q̇, q̈) of the forward dynamics under the PD law at
+/// the state set, the event indicators are q − lower and upper − q, and
+/// fmi2GetContinuousStates / Nominals return x and ones.
+#[test]
+fn model_exchange_derivatives_are_the_forward_dynamics_of_the_pd_law() {
+    let api = Api::load();
+    let fmu = both("me pd", "seed_finger", Controller::Pd);
+    let model = fmu.package.model.clone();
+    let n = model.nq();
+    let q_ref = [0.1, 0.4, 0.3, 0.2];
+    let inputs: Vec<(String, f64)> = model
+        .coordinates()
+        .iter()
+        .zip(q_ref)
+        .map(|(c, v)| (format!("{}.q_ref", c.name), v))
+        .collect();
+    let named: Vec<(&str, f64)> = inputs.iter().map(|(n, v)| (n.as_str(), *v)).collect();
+    let s = model_exchange_session(&api, &fmu, &named);
+    let q = [0.05, 0.2, 0.35, 0.1];
+    let qd = [0.3, -0.2, 0.5, 0.1];
+    let x: Vec<f64> = q.iter().chain(&qd).copied().collect();
+    let dx = s.derivatives(0.01, &x);
+    let kp = fmu.package.settings.kp.per_coordinate(n);
+    let kd = fmu.package.settings.kd.per_coordinate(n);
+    let tau: Vec<f64> = (0..n)
+        .map(|i| kp[i] * (q_ref[i] - q[i]) - kd[i] * qd[i])
+        .collect();
+    let mut data = DynamicsData::new(&model);
+    let qdd = hand_dynamics::forward_dynamics(&model, &mut data, &q, &qd, &tau).unwrap();
+    for i in 0..n {
+        assert_eq!(dx[i], qd[i]);
+        assert!(
+            (dx[n + i] - qdd[i]).abs() <= 1e-12 * (1.0 + qdd[i].abs()),
+            "q̈{i}: {} vs {}",
+            dx[n + i],
+            qdd[i]
+        );
+    }
+    let nz = s.log().len();
+    let _ = nz;
+    let mut z = vec![0.0; 2 * n];
+    let mut back = vec![0.0; 2 * n];
+    let mut nominal = vec![0.0; 2 * n];
+    unsafe {
+        assert_eq!((api.get_indicators)(s.c, z.as_mut_ptr(), z.len()), OK);
+        assert_eq!((api.get_states)(s.c, back.as_mut_ptr(), 2 * n), OK);
+        assert_eq!((api.get_nominals)(s.c, nominal.as_mut_ptr(), 2 * n), OK);
+    }
+    assert_eq!(back, x);
+    assert!(nominal.iter().all(|v| *v == 1.0));
+    for (i, c) in model.coordinates().iter().enumerate() {
+        assert_eq!(z[2 * i], q[i] - c.limits.lower, "{}", c.name);
+        assert_eq!(z[2 * i + 1], c.limits.upper - q[i], "{}", c.name);
+    }
+    // The derivatives are also readable as variables.
+    let der: Vec<u32> = model
+        .coordinates()
+        .iter()
+        .map(|c| fmu.vr(&format!("der({}.qd)", c.name)))
+        .collect();
+    let read = s.get(&der);
+    for i in 0..n {
+        assert!((read[i] - dx[n + i]).abs() <= 1e-12 * (1.0 + dx[n + i].abs()));
+    }
+}
+
+/// A coordinate past its upper stop and moving outward makes its
+/// indicator negative; the event update clamps it onto the stop, removes
+/// the outward velocity, reports the change and adds no kinetic energy.
+#[test]
+fn a_joint_stop_is_a_state_event_handled_by_the_event_update() {
+    let api = Api::load();
+    let fmu = both("me stop", "seed_finger", Controller::None);
+    let model = fmu.package.model.clone();
+    let n = model.nq();
+    let s = model_exchange_session(&api, &fmu, &[]);
+    let upper = model.coordinates()[1].limits.upper;
+    let mut x = vec![0.0, upper + 1e-4, 0.3, 0.2, 0.1, 0.8, -0.2, 0.1];
+    let _ = s.derivatives(0.1, &x);
+    let mut z = vec![0.0; 2 * n];
+    unsafe {
+        assert_eq!((api.get_indicators)(s.c, z.as_mut_ptr(), z.len()), OK);
+    }
+    assert!(z[3] < 0.0, "the upper indicator of j2 crossed 0: {z:?}");
+    let mut data = DynamicsData::new(&model);
+    let m = crba(&model, &mut data, &x[..n]).unwrap().clone();
+    let energy =
+        |v: &[f64]| 0.5 * DVector::from_column_slice(v).dot(&(&m * DVector::from_column_slice(v)));
+    let before = energy(&x[n..]);
+    let mut info = unsafe { std::mem::zeroed::<Fmi2EventInfo>() };
+    let (mut enter_event, mut terminate) = (1, 1);
+    unsafe {
+        assert_eq!(
+            (api.completed_step)(s.c, 1, &mut enter_event, &mut terminate),
+            OK
+        );
+        assert_eq!((enter_event, terminate), (0, 0));
+        assert_eq!((api.enter_event_mode)(s.c), OK);
+        assert_eq!((api.new_discrete_states)(s.c, &mut info), OK);
+        assert_eq!(info.values_of_continuous_states_changed, 1);
+        assert_eq!(
+            (
+                info.new_discrete_states_needed,
+                info.terminate_simulation,
+                info.next_event_time_defined
+            ),
+            (0, 0, 0)
+        );
+        assert_eq!((api.get_states)(s.c, x.as_mut_ptr(), 2 * n), OK);
+    }
+    assert_eq!(x[1], upper);
+    assert!(x[n + 1] <= 0.0, "no velocity into the stop: {}", x[n + 1]);
+    assert!(energy(&x[n..]) <= before + 1e-15);
+    // On the stop and pushed outward, it is held: q̈ = 0 there.
+    unsafe { assert_eq!((api.enter_continuous)(s.c), OK) };
+    x[n + 1] = 0.0;
+    let tau = fmu.vr("j2.tau");
+    assert_eq!(s.set(&[tau], &[0.05]), OK);
+    let dx = s.derivatives(0.1, &x);
+    assert_eq!(dx[n + 1], 0.0);
+}
+
+/// Directional derivatives of the state derivatives against central
+/// differences of fmi2GetDerivatives, for every state and input as known:
+/// PD (closed form), computed torque with an external fingertip force and
+/// no controller with force seeds (the controller's difference).
+#[test]
+fn directional_derivatives_match_central_differences_of_the_derivatives() {
+    let api = Api::load();
+    for (tag, controller, force) in [
+        ("dd pd", Controller::Pd, 0.0),
+        ("dd ct", Controller::ComputedTorque, 0.3),
+        ("dd none", Controller::None, 0.2),
+    ] {
+        let fmu = both(tag, "seed_finger", controller);
+        let table = hand_fmu::VariableTable::new(&fmu.package.model, &fmu.package.settings);
+        let n = fmu.package.model.nq();
+        let inputs: Vec<&hand_fmu::engine::Variable> = table
+            .variables()
+            .iter()
+            .filter(|v| v.causality == hand_fmu::engine::Causality::Input)
+            .collect();
+        let mut start: Vec<(&str, f64)> = inputs
+            .iter()
+            .enumerate()
+            .map(|(k, v)| (v.name.as_str(), 0.1 + 0.02 * k as f64))
+            .collect();
+        for entry in start.iter_mut() {
+            if entry.0.contains(".f_") {
+                entry.1 = if entry.0.contains("f_ext") {
+                    force
+                } else {
+                    0.0
+                };
+            }
+        }
+        let s = model_exchange_session(&api, &fmu, &start);
+        let x = vec![0.05, 0.2, 0.35, 0.1, 0.3, -0.2, 0.5, 0.1];
+        let unknowns: Vec<u32> = table.derivatives().map(|v| v.value_reference).collect();
+        let states: Vec<u32> = table.states().map(|v| v.value_reference).collect();
+        let mut worst: f64 = 0.0;
+        for (j, &known) in states
+            .iter()
+            .chain(inputs.iter().map(|v| &v.value_reference))
+            .enumerate()
+        {
+            s.derivatives(0.0, &x);
+            let dd = s.directional(&unknowns, &[known], &[1.0]);
+            let fd: Vec<f64> = if j < 2 * n {
+                let h = 1e-6 * (1.0 + x[j].abs());
+                let (mut xp, mut xm) = (x.clone(), x.clone());
+                xp[j] += h;
+                xm[j] -= h;
+                let (p, m) = (s.derivatives(0.0, &xp), s.derivatives(0.0, &xm));
+                p.iter().zip(&m).map(|(a, b)| (a - b) / (2.0 * h)).collect()
+            } else {
+                let base = start[j - 2 * n].1;
+                let h = 1e-6 * (1.0 + base.abs());
+                assert_eq!(s.set(&[known], &[base + h]), OK);
+                let p = s.derivatives(0.0, &x);
+                assert_eq!(s.set(&[known], &[base - h]), OK);
+                let m = s.derivatives(0.0, &x);
+                assert_eq!(s.set(&[known], &[base]), OK);
+                p.iter().zip(&m).map(|(a, b)| (a - b) / (2.0 * h)).collect()
+            };
+            let scale = fd.iter().fold(1.0_f64, |a, b| a.max(b.abs()));
+            for (a, b) in dd.iter().zip(&fd) {
+                worst = worst.max((a - b).abs() / scale);
+            }
+        }
+        assert!(worst < 1e-6, "{tag}: worst relative error {worst:e}");
+        // A seed on several knowns is the sum of their columns.
+        let two = s.directional(&unknowns, &[states[0], states[n]], &[1.0, 2.0]);
+        let (a, b) = (
+            s.directional(&unknowns, &[states[0]], &[1.0]),
+            s.directional(&unknowns, &[states[n]], &[2.0]),
+        );
+        for k in 0..two.len() {
+            assert!(
+                (two[k] - a[k] - b[k]).abs() <= 1e-9 * (1.0 + two[k].abs()),
+                "{tag}"
+            );
+        }
+    }
+}
+
+/// Wrong lengths, unknown value references, non-knowns and calls in the
+/// wrong mode or of the other interface: fmi2Error with a message naming
+/// the problem, and nothing crashes.
+#[test]
+fn bad_model_exchange_calls_are_errors_with_reasons() {
+    let api = Api::load();
+    let fmu = both("me bad", "seed_finger", Controller::Pd);
+    let s = model_exchange_session(&api, &fmu, &[]);
+    let mut x = [0.0; 8];
+    let der = fmu.vr("der(j1.qd)");
+    let mut out = [0.0; 1];
+    unsafe {
+        assert_eq!((api.set_states)(s.c, x.as_ptr(), 7), ERROR);
+        assert!(s
+            .last_error()
+            .contains("nx: 7 values for 8 continuous states"));
+    }
+    let s = model_exchange_session(&api, &fmu, &[]);
+    unsafe {
+        assert_eq!((api.get_derivatives)(s.c, x.as_mut_ptr(), 9), ERROR);
+        assert!(
+            s.last_error().contains("9 values for 8 state derivatives"),
+            "{:?}",
+            s.log()
+        );
+    }
+    let cases: [(&[u32], &[u32], &str); 3] = [
+        (&[9999], &[0], "unknown value reference 9999"),
+        (
+            &[der],
+            &[fmu.vr("finger.tip_x")],
+            "not a continuous state or an input",
+        ),
+        (
+            &[fmu.vr("j1.q")],
+            &[fmu.vr("j1.q")],
+            "not a state derivative",
+        ),
+    ];
+    for (unknowns, knowns, expected) in cases {
+        let s = model_exchange_session(&api, &fmu, &[]);
+        let status = unsafe {
+            (api.directional)(
+                s.c,
+                unknowns.as_ptr(),
+                1,
+                knowns.as_ptr(),
+                1,
+                [1.0].as_ptr(),
+                out.as_mut_ptr(),
+            )
+        };
+        assert_eq!(status, ERROR);
+        assert!(s.last_error().contains(expected), "{:?}", s.log());
+    }
+    let s = model_exchange_session(&api, &fmu, &[]);
+    unsafe {
+        let mut info = std::mem::zeroed::<Fmi2EventInfo>();
+        assert_eq!((api.new_discrete_states)(s.c, &mut info), ERROR);
+        assert!(s
+            .last_error()
+            .contains("not allowed in mode ContinuousTimeMode"));
+    }
+    let s = model_exchange_session(&api, &fmu, &[]);
+    assert_eq!(s.step(0.0, 1e-3), ERROR);
+    assert!(s.last_error().contains("DoStep is not allowed"));
+    // Before initialization, and on a co-simulation instance.
+    let early = Session::try_new(&api, &fmu, &fmi2_guid(&fmu.package), 0);
+    unsafe {
+        assert_eq!((api.get_derivatives)(early.c, x.as_mut_ptr(), 8), ERROR);
+        assert!(early
+            .last_error()
+            .contains("not allowed in mode Instantiated"));
+    }
+    let cs = Session::new(&api, &fmu);
+    cs.start(None);
+    unsafe {
+        assert_eq!((api.get_derivatives)(cs.c, x.as_mut_ptr(), 8), ERROR);
+        assert!(cs.last_error().contains("co-simulation instance"));
+        assert_eq!((api.set_time)(std::ptr::null_mut(), 0.0), ERROR);
+    }
+    // A co-simulation-only package refuses model exchange.
+    let cs_only = Unpacked::new("me refused", "seed_finger", Controller::Pd);
+    let refused = Session::try_new(&api, &cs_only, &fmi2_guid(&cs_only.package), 0);
+    assert!(refused.c.is_null());
+    assert!(refused
+        .log()
+        .last()
+        .unwrap()
+        .3
+        .contains("built for CoSimulation"));
 }

@@ -192,7 +192,8 @@ SAME_SIZE(int, fmi3DependencyKind);
 SAME_SIZE(int, fmi3IntervalQualifier);
 _Static_assert(FMI2_OK == fmi2OK && FMI2_WARNING == fmi2Warning && FMI2_DISCARD == fmi2Discard
                && FMI2_ERROR == fmi2Error && FMI2_FATAL == fmi2Fatal, "fmi2Status values");
-_Static_assert(FMI2_COSIMULATION == fmi2CoSimulation, "fmi2Type value");
+_Static_assert(FMI2_COSIMULATION == fmi2CoSimulation && FMI2_MODEL_EXCHANGE == fmi2ModelExchange,
+               "fmi2Type values");
 _Static_assert(FMI2_DO_STEP_STATUS == fmi2DoStepStatus && FMI2_PENDING_STATUS == fmi2PendingStatus
                && FMI2_LAST_SUCCESSFUL_TIME == fmi2LastSuccessfulTime
                && FMI2_TERMINATED == fmi2Terminated, "fmi2StatusKind values");
@@ -213,6 +214,17 @@ SAME_FIELD(Fmi2CallbackFunctions, free_memory, fmi2CallbackFunctions, freeMemory
 SAME_FIELD(Fmi2CallbackFunctions, step_finished, fmi2CallbackFunctions, stepFinished);
 SAME_FIELD(Fmi2CallbackFunctions, component_environment, fmi2CallbackFunctions,
            componentEnvironment);
+
+/* Fmi2EventInfo = fmi2EventInfo, field by field. */
+SAME_SIZE(Fmi2EventInfo, fmi2EventInfo);
+SAME_FIELD(Fmi2EventInfo, new_discrete_states_needed, fmi2EventInfo, newDiscreteStatesNeeded);
+SAME_FIELD(Fmi2EventInfo, terminate_simulation, fmi2EventInfo, terminateSimulation);
+SAME_FIELD(Fmi2EventInfo, nominals_of_continuous_states_changed, fmi2EventInfo,
+           nominalsOfContinuousStatesChanged);
+SAME_FIELD(Fmi2EventInfo, values_of_continuous_states_changed, fmi2EventInfo,
+           valuesOfContinuousStatesChanged);
+SAME_FIELD(Fmi2EventInfo, next_event_time_defined, fmi2EventInfo, nextEventTimeDefined);
+SAME_FIELD(Fmi2EventInfo, next_event_time, fmi2EventInfo, nextEventTime);
 "#;
 
 /// Compiles [`UNIT`] with the given generated headers; the compiler's

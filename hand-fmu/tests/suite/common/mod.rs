@@ -43,11 +43,12 @@ pub struct Unpacked {
 
 impl Unpacked {
     pub fn new(tag: &str, model: &str, controller: Controller) -> Self {
-        let package = Package::new(
-            hand_kinematics::builtin::by_name(model).unwrap(),
-            Settings::for_controller(controller),
-        )
-        .unwrap();
+        Self::with_settings(tag, model, Settings::for_controller(controller))
+    }
+
+    pub fn with_settings(tag: &str, model: &str, settings: Settings) -> Self {
+        let package =
+            Package::new(hand_kinematics::builtin::by_name(model).unwrap(), settings).unwrap();
         static INSTANCE: AtomicUsize = AtomicUsize::new(0);
         let instance = INSTANCE.fetch_add(1, Ordering::Relaxed);
         let dir = std::env::temp_dir().join(format!(
