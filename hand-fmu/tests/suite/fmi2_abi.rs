@@ -411,7 +411,7 @@ fn a_bad_guid_type_or_resource_location_gives_null_and_a_logged_reason() {
     assert!(s.last_error().contains("fmuGUID"));
     let s = Session::try_new(&api, &fmu, &fmi2_guid(&fmu.package), 0);
     assert!(s.c.is_null());
-    assert!(s.last_error().contains("co-simulation"));
+    assert!(s.last_error().contains("built for CoSimulation"));
     let other = Unpacked::new("guid other", "seed_finger", Controller::Pd);
     let s = Session::try_new(&api, &fmu, &fmi2_guid(&other.package), 1);
     assert!(s.c.is_null(), "a GUID of another package is refused");
@@ -1280,7 +1280,8 @@ fn directional_derivatives_match_central_differences_of_the_derivatives() {
             }
         }
         assert!(worst < 1e-6, "{tag}: worst relative error {worst:e}");
-        // A seed on several knowns is the sum of their columns.
+        // A seed on several knowns is the sum of their columns (to the
+        // controller difference's rounding, ~1e-10 of τ over h).
         let two = s.directional(&unknowns, &[states[0], states[n]], &[1.0, 2.0]);
         let (a, b) = (
             s.directional(&unknowns, &[states[0]], &[1.0]),
@@ -1288,7 +1289,7 @@ fn directional_derivatives_match_central_differences_of_the_derivatives() {
         );
         for k in 0..two.len() {
             assert!(
-                (two[k] - a[k] - b[k]).abs() <= 1e-9 * (1.0 + two[k].abs()),
+                (two[k] - a[k] - b[k]).abs() <= 1e-7 * (1.0 + two[k].abs()),
                 "{tag}"
             );
         }

@@ -1,7 +1,11 @@
 //! Drives the built `libhand_fmu.so` through its FMI 3.0 C ABI with
 //! libloading: a run against the Rust Simulator, a bad instantiation
 //! token, a rejected step reporting terminateSimulation, an FMU state round
-//! trip, and refused model-exchange instantiation / functions.
+//! trip, refused model-exchange instantiation / functions of a
+//! co-simulation package; model exchange of a package with both
+//! interfaces: the mode sequence, derivatives equal to the FMI 2.0 ones of
+//! the same package, a joint stop's event update, directional derivatives
+//! against central differences and bad calls.
 
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::sync::Mutex;
@@ -153,7 +157,7 @@ fn fmi3_co_simulation_through_the_c_api() {
         .last()
         .unwrap()
         .2
-        .contains("co-simulation only"));
+        .contains("built for CoSimulation"));
 
     let c = new(&fmi3_token(&fmu.package));
     assert!(!c.is_null(), "{:?}", messages.lock().unwrap());
@@ -251,7 +255,7 @@ fn fmi3_co_simulation_through_the_c_api() {
             .last()
             .unwrap()
             .2
-            .contains("not supported"));
+            .contains("co-simulation instance"));
         assert_eq!(
             terminate(c),
             ERROR,
@@ -259,6 +263,216 @@ fn fmi3_co_simulation_through_the_c_api() {
         );
         assert_eq!(free_state(c, &mut saved), OK, "freed in Error mode");
         assert!(saved.is_null());
+        free(c);
+    }
+}
+
+type Update = unsafe extern "C" fn(
+    *mut c_void,
+    *mut bool,
+    *mut bool,
+    *mut bool,
+    *mut bool,
+    *mut bool,
+    *mut f64,
+) -> c_int;
+type SetStates = unsafe extern "C" fn(*mut c_void, *const f64, usize) -> c_int;
+type Count = unsafe extern "C" fn(*mut c_void, *mut usize) -> c_int;
+type Directional = unsafe extern "C" fn(
+    *mut c_void,
+    *const u32,
+    usize,
+    *const u32,
+    usize,
+    *const f64,
+    usize,
+    *mut f64,
+    usize,
+) -> c_int;
+
+#[test]
+fn fmi3_model_exchange_through_the_c_api() {
+    let lib = unsafe { Library::new(library_path()).unwrap() };
+    macro_rules! sym {
+        ($t:ty, $name:literal) => {
+            unsafe { *lib.get::<$t>(concat!($name, "\0").as_bytes()).unwrap() }
+        };
+    }
+    let instantiate_me = sym!(InstantiateMe, "fmi3InstantiateModelExchange");
+    let free = sym!(unsafe extern "C" fn(*mut c_void), "fmi3FreeInstance");
+    let enter = sym!(Enter, "fmi3EnterInitializationMode");
+    let exit = sym!(Plain, "fmi3ExitInitializationMode");
+    let enter_event = sym!(Plain, "fmi3EnterEventMode");
+    let enter_continuous = sym!(Plain, "fmi3EnterContinuousTimeMode");
+    let update = sym!(Update, "fmi3UpdateDiscreteStates");
+    let set_time = sym!(
+        unsafe extern "C" fn(*mut c_void, f64) -> c_int,
+        "fmi3SetTime"
+    );
+    let set_states = sym!(SetStates, "fmi3SetContinuousStates");
+    let get_states = sym!(States, "fmi3GetContinuousStates");
+    let derivatives = sym!(States, "fmi3GetContinuousStateDerivatives");
+    let indicators = sym!(States, "fmi3GetEventIndicators");
+    let n_states = sym!(Count, "fmi3GetNumberOfContinuousStates");
+    let n_indicators = sym!(Count, "fmi3GetNumberOfEventIndicators");
+    let directional = sym!(Directional, "fmi3GetDirectionalDerivative");
+    let do_step = sym!(DoStep, "fmi3DoStep");
+
+    let mut settings = hand_fmu::Settings::for_controller(Controller::ComputedTorque);
+    settings.interface = hand_fmu::Interface::Both;
+    let fmu = Unpacked::with_settings("fmi3 me", "seed_finger", settings);
+    let model = fmu.package.model.clone();
+    let messages: Box<Messages> = Box::new(Mutex::new(Vec::new()));
+    let env = &*messages as *const Messages as *mut c_void;
+    let last = || messages.lock().unwrap().last().cloned().unwrap().2;
+    let name = CString::new("fmi3 me").unwrap();
+    let token = CString::new(fmi3_token(&fmu.package)).unwrap();
+    let c = unsafe {
+        instantiate_me(
+            name.as_ptr(),
+            token.as_ptr(),
+            fmu.path().as_ptr(),
+            false,
+            false,
+            env,
+            Some(record as Log),
+        )
+    };
+    assert!(!c.is_null(), "{:?}", messages.lock().unwrap());
+    let (mut nx, mut nz) = (0, 0);
+    unsafe {
+        assert_eq!(n_states(c, &mut nx), OK);
+        assert_eq!(n_indicators(c, &mut nz), OK);
+        assert_eq!((nx, nz), (8, 8));
+        assert_eq!(enter(c, false, 0.0, 0.0, false, 0.0), OK);
+        assert_eq!(exit(c), OK);
+        let mut flags = [true; 5];
+        let mut next = 1.0;
+        let [a, b, d, e, f] = &mut flags;
+        assert_eq!(update(c, a, b, d, e, f, &mut next), OK);
+        assert_eq!(flags, [false; 5]);
+        assert_eq!(enter_continuous(c), OK);
+    }
+    // Derivatives: the forward dynamics of computed torque at q̈_des = k_p e − k_d q̇
+    // (q_ref = q₀, no reference velocity): q̈ = q̈_des exactly (no stop engaged).
+    let x = [0.05, 0.2, 0.35, 0.1, 0.3, -0.2, 0.5, 0.1];
+    let q0 = hand_fmu::engine::start_posture(&model);
+    let mut dx = [0.0; 8];
+    unsafe {
+        assert_eq!(set_time(c, 0.2), OK);
+        assert_eq!(set_states(c, x.as_ptr(), 8), OK);
+        assert_eq!(derivatives(c, dx.as_mut_ptr(), 8), OK);
+    }
+    let (kp, kd) = (400.0, 40.0);
+    for i in 0..4 {
+        assert_eq!(dx[i], x[4 + i]);
+        let want = kp * (q0[i] - x[i]) - kd * x[4 + i];
+        assert!(
+            (dx[4 + i] - want).abs() < 1e-9 * want.abs().max(1.0),
+            "{i}: {} vs {want}",
+            dx[4 + i]
+        );
+    }
+    // Directional derivatives: computed torque's closed loop is
+    // ∂q̈/∂q = −k_p I, ∂q̈/∂q̇ = −k_d I, ∂q̈/∂q_ref = k_p I, ∂q̈/∂q̈_ref = I.
+    let table = hand_fmu::VariableTable::new(&model, &fmu.package.settings);
+    let unknowns: Vec<u32> = table.derivatives().map(|v| v.value_reference).collect();
+    for (known, seed, want) in [
+        ("j2.q", 1.0, -kp),
+        ("j2.qd", 1.0, -kd),
+        ("j2.q_ref", 0.5, 0.5 * kp),
+        ("j2.qdd_ref", 1.0, 1.0),
+    ] {
+        let mut out = [0.0; 8];
+        let status = unsafe {
+            directional(
+                c,
+                unknowns.as_ptr(),
+                8,
+                &fmu.vr(known),
+                1,
+                &seed,
+                1,
+                out.as_mut_ptr(),
+                8,
+            )
+        };
+        assert_eq!(status, OK, "{:?}", messages.lock().unwrap());
+        for (k, value) in out.iter().enumerate() {
+            let expected = match k {
+                5 => want,
+                1 if known == "j2.qd" => 1.0,
+                _ => 0.0,
+            };
+            assert!(
+                (value - expected).abs() < 1e-6 * (1.0 + expected.abs()),
+                "{known}: d{k} = {value}, want {expected}"
+            );
+        }
+    }
+    // A stop: j3 past its upper limit, moving outward.
+    let upper = model.coordinates()[2].limits.upper;
+    let past = [0.05, 0.2, upper + 1e-3, 0.1, 0.3, -0.2, 0.5, 0.1];
+    let mut z = [0.0; 8];
+    let mut state = [0.0; 8];
+    unsafe {
+        assert_eq!(set_states(c, past.as_ptr(), 8), OK);
+        assert_eq!(indicators(c, z.as_mut_ptr(), 8), OK);
+        assert!(z[5] < 0.0, "{z:?}");
+        assert_eq!(enter_event(c), OK);
+        let mut flags = [true; 5];
+        let mut next = 1.0;
+        let [a, b, d, e, f] = &mut flags;
+        assert_eq!(update(c, a, b, d, e, f, &mut next), OK);
+        assert_eq!(flags, [false, false, false, true, false]);
+        assert_eq!(get_states(c, state.as_mut_ptr(), 8), OK);
+        assert_eq!(state[2], upper);
+        assert!(state[6] <= 0.0);
+    }
+    // Bad calls: a wrong count, a wrong mode, a co-simulation call.
+    unsafe {
+        assert_eq!(set_states(c, past.as_ptr(), 3), ERROR);
+        assert!(
+            last().contains("3 values for 8 continuous states"),
+            "{}",
+            last()
+        );
+        assert_eq!(enter_event(c), ERROR, "in Error mode now");
+        free(c);
+    }
+    let c = unsafe {
+        instantiate_me(
+            name.as_ptr(),
+            token.as_ptr(),
+            fmu.path().as_ptr(),
+            false,
+            false,
+            env,
+            Some(record as Log),
+        )
+    };
+    let (mut event, mut stop, mut early, mut last_time) = (false, false, false, 0.0);
+    unsafe {
+        assert_eq!(enter(c, false, 0.0, 0.0, false, 0.0), OK);
+        assert_eq!(exit(c), OK);
+        assert_eq!(
+            do_step(
+                c,
+                0.0,
+                1e-3,
+                false,
+                &mut event,
+                &mut stop,
+                &mut early,
+                &mut last_time
+            ),
+            ERROR
+        );
+        assert!(
+            last().contains("DoStep is not allowed in mode EventMode"),
+            "{}",
+            last()
+        );
         free(c);
     }
 }
