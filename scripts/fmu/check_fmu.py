@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The project's FMU checker: is a co-simulation .fmu well formed and does it run?
+"""The project's FMU checker: is a co-simulation / model-exchange .fmu well formed and does it run?
 
 usage: check_fmu.py FMU [--stop-time T] [--step H]
 
@@ -8,19 +8,23 @@ Four checks, each printed as `NAME: PASS|FAIL detail`, then one last line
 when all pass (2 on bad usage).
 
   archive   a zip with modelDescription.xml at its root, no absolute, `..` or
-            backslash entry names, and the binary <modelIdentifier>.so of this
+            backslash entry names, and the binary <modelIdentifier>.so (of
+            <CoSimulation>, else <ModelExchange>) of this
             platform where the FMI version puts it (FMI 2.0: binaries/linux64,
             FMI 3.0: binaries/x86_64-linux), an x86-64 ELF shared object
   schema    fmpy.validation.validate_fmu: modelDescription.xml against the
             standard's XSD and fmpy's rules (value references, units, ...)
   symbols   the binary exports every function the FMI headers fmpy ships
-            declare for co-simulation (FMI 2.0: the common and co-simulation
-            groups of fmi2Functions.h; FMI 3.0: all of fmi3Functions.h), read
+            declare for its interfaces (FMI 2.0: the common group of
+            fmi2Functions.h and the co-simulation and/or model-exchange
+            groups; FMI 3.0: all of fmi3Functions.h), read
             with ctypes in a child process (a library whose loading crashes
             fails the check, not the checker)
   simulate  fmpy.simulate_fmu from 0 to T at communication step H (defaults:
             the default experiment's stop time, else 1 s; 1e-3 s), in a child
-            process: the run reaches T and every recorded value is finite
+            process, once per interface offered (model exchange with CVode,
+            output every H): the run reaches T and every recorded value is
+            finite
 
 Needs fmpy (scripts/fmu/venv.sh installs the pinned version).
 """
@@ -40,8 +44,9 @@ FMI2_GROUP = re.compile(r"Functions for FMI2 for (Model Exchange|Co-Simulation)"
 DEFINE = re.compile(r"#define\s+(fmi[23]\w+)\s+fmi[23]FullName\(")
 
 
-def required_functions(version):
-    """The exported names the standard's header requires of a co-simulation FMU."""
+def required_functions(version, groups):
+    """The exported names the standard's header requires of an FMU whose
+    interfaces are `groups` ("Co-Simulation", "Model Exchange")."""
     import fmpy
 
     header = os.path.join(os.path.dirname(fmpy.__file__), "c-code", f"fmi{version}Functions.h")
@@ -57,7 +62,7 @@ def required_functions(version):
             group = heading.group(1)
             continue
         match = DEFINE.search(line)
-        if match and group != "Model Exchange" and match.group(1) not in names:
+        if match and group in ("common", *groups) and match.group(1) not in names:
             names.append(match.group(1))
     return names
 
@@ -75,11 +80,13 @@ def check_archive(path):
             return False, "no modelDescription.xml at the archive root", None, None, None
         xml = archive.read("modelDescription.xml").decode("utf-8", errors="replace")
         version = re.search(r'fmiVersion="([23])\.', xml)
-        identifier = re.search(r'<CoSimulation[^>]*\smodelIdentifier="([^"]+)"', xml)
+        identifier = (re.search(r'<CoSimulation[^>]*\smodelIdentifier="([^"]+)"', xml)
+                      or re.search(r'<ModelExchange[^>]*\smodelIdentifier="([^"]+)"', xml))
         if not version:
             return False, "modelDescription.xml has no fmiVersion 2.x or 3.x", None, None, None
         if not identifier:
-            return False, "modelDescription.xml declares no <CoSimulation modelIdentifier>", None, None, None
+            return (False, "modelDescription.xml declares no <CoSimulation> or <ModelExchange> "
+                    "modelIdentifier", None, None, None)
         version, identifier = version.group(1), identifier.group(1)
         binary = f"{PLATFORM_DIR[version]}/{identifier}.so"
         if binary not in names:
@@ -109,8 +116,20 @@ print(" ".join(n for n in sys.argv[2:] if not hasattr(library, n)))
 """
 
 
-def check_symbols(path, version, binary):
-    names = required_functions(version)
+def interfaces(path):
+    """The fmpy interface names the FMU offers: "CoSimulation", "ModelExchange"."""
+    import fmpy
+
+    md = fmpy.read_model_description(path, validate=False)
+    return [name for name, element in (("CoSimulation", md.coSimulation),
+                                       ("ModelExchange", md.modelExchange)) if element is not None]
+
+
+GROUPS = {"CoSimulation": "Co-Simulation", "ModelExchange": "Model Exchange"}
+
+
+def check_symbols(path, version, binary, offered):
+    names = required_functions(version, [GROUPS[i] for i in offered])
     with tempfile.TemporaryDirectory() as scratch:
         with zipfile.ZipFile(path) as archive:
             library = archive.extract(binary, scratch)
@@ -121,23 +140,27 @@ def check_symbols(path, version, binary):
     missing = child.stdout.split()
     if missing:
         return False, f"{len(missing)} of {len(names)} functions not exported: {' '.join(missing)}"
-    return True, f"all {len(names)} FMI {version}.0 co-simulation functions exported"
+    return True, f"all {len(names)} FMI {version}.0 {' + '.join(offered)} functions exported"
 
 
 SIMULATE_CHILD = """
 import math, sys
 import fmpy
-path, stop, step = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
-result = fmpy.simulate_fmu(path, fmi_type="CoSimulation", stop_time=stop, step_size=step,
-                           output_interval=step, validate=False)
+path, stop, step, kind = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
+if kind == "CoSimulation":
+    result = fmpy.simulate_fmu(path, fmi_type=kind, stop_time=stop, step_size=step,
+                               output_interval=step, validate=False)
+else:
+    result = fmpy.simulate_fmu(path, fmi_type=kind, solver="CVode", stop_time=stop,
+                               output_interval=step, validate=False)
 names = [n for n in result.dtype.names if n != "time"]
 bad = [n for n in names if not all(math.isfinite(float(x)) for x in result[n])]
 print(len(result), float(result["time"][-1]), len(names), " ".join(bad))
 """
 
 
-def check_simulation(path, stop, step):
-    child = subprocess.run([sys.executable, "-c", SIMULATE_CHILD, path, repr(stop), repr(step)],
+def check_simulation(path, stop, step, kind):
+    child = subprocess.run([sys.executable, "-c", SIMULATE_CHILD, path, repr(stop), repr(step), kind],
                            capture_output=True, text=True, timeout=1800)
     if child.returncode != 0:
         tail = (child.stderr.strip().splitlines() or ["(no message)"])[-1]
@@ -150,7 +173,7 @@ def check_simulation(path, stop, step):
         return False, f"values not finite in {len(bad)} of {count} outputs: {' '.join(bad)}"
     if count == 0:
         return False, "the FMU records no outputs"
-    return True, f"{rows} rows to t = {last:g} s, {count} outputs, all finite"
+    return True, f"{kind}: {rows} rows to t = {last:g} s, {count} outputs, all finite"
 
 
 def default_stop_time(path):
@@ -183,9 +206,11 @@ def main(argv):
     report("archive", ok, detail)
     report("schema", *check_schema(args.fmu))
     if binary is not None:
-        report("symbols", *check_symbols(args.fmu, version, binary))
+        offered = interfaces(args.fmu)
+        report("symbols", *check_symbols(args.fmu, version, binary, offered))
         stop = args.stop_time if args.stop_time is not None else default_stop_time(args.fmu)
-        report("simulate", *check_simulation(args.fmu, stop, args.step))
+        for kind in offered:
+            report("simulate", *check_simulation(args.fmu, stop, args.step, kind))
     else:
         report("symbols", False, "no binary to read (see archive)")
         report("simulate", False, "no binary to run (see archive)")

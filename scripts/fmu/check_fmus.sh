@@ -13,7 +13,12 @@
 # check_fmu.py (every recorded value finite). Last, a copy of the dexhand
 # binary alone in an empty directory (as `cargo install` leaves it, no
 # $DEXHAND_FMU_LIBRARY) writes an FMU from its built-in runtime, checked too.
-# Between them, the default gains on hands of the public kinds (below).
+# Between them, the default gains on hands of the public kinds (below), and
+# model exchange: FMUs offering both interfaces (seed finger, seed hand,
+# Allegro; FMI 2.0 and 3.0) checked by check_fmu.py in both interfaces and by
+# check_model_exchange.py (ME with CVode and with RK4 against the CS FMU,
+# a joint stop as a state event, directional derivatives against central
+# differences, bad calls).
 # fmpy is installed into a virtualenv under target/ on first use.
 # Exit 0 only when every check printed SUMMARY: PASS and every comparison PASS.
 set -euo pipefail
@@ -100,6 +105,27 @@ for urdf in "$repo"/tests/fixtures/hands/*.urdf "$shared/models/allegro_hand/all
 done
 "$py" "$repo/scripts/fmu/setpoint_hands.py" 1e-3 --gravity-off "${pd_fmus[@]}" || failed=1
 "$py" "$repo/scripts/fmu/setpoint_hands.py" 1e-4 "${ct_fmus[@]}" || failed=1
+
+# Model exchange: a 1 s PD move in fmpy's ModelExchange (CVode) and an
+# explicit RK4 on the ME calls, each within 1e-4 rad of the same FMU's
+# co-simulation (RK4 at 10 µs: at 0.1 ms the co-simulation's own zero-order
+# hold of the torque is 2e-4 rad off), a move into a joint stop that triggers
+# a state event, directional derivatives and bad calls
+# (scripts/fmu/check_model_exchange.py); an ME-only FMU through our checker.
+me_fmus=()
+for fmi in 2 3; do
+    for model in seed_finger seed_hand "$shared/models/allegro_hand/allegro_hand_right.urdf"; do
+        name=me_$(basename "$model" .urdf)_fmi${fmi}
+        "$bin/dexhand" fmu build "$model" --fmi "$fmi" --controller pd --interface both \
+            --integrator rk4 --step 1e-5 -o "$out/$name.fmu" >/dev/null 2>&1
+        me_fmus+=("$out/$name.fmu")
+    done
+done
+check me_seed_hand_fmi2 "$out/me_seed_hand_fmi2.fmu"
+"$bin/dexhand" fmu build seed_finger --fmi 3 --controller computed-torque \
+    --interface model-exchange -o "$out/me_only_seed_finger_ct_fmi3.fmu" >/dev/null
+check me_only_seed_finger_ct_fmi3 "$out/me_only_seed_finger_ct_fmi3.fmu"
+"$py" "$repo/scripts/fmu/check_model_exchange.py" 1e-4 "${me_fmus[@]}" || failed=1
 
 # Co-simulation across two FMUs: a Python PD around the torque-input finger
 # equals the finger FMU with the PD inside, both RK4 (the implicit step

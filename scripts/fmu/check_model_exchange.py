@@ -7,9 +7,12 @@ Usage: check_model_exchange.py TOLERANCE FMU...
 For each FMU (FMI 2.0 or 3.0):
 1. a 1 s PD move (every set-point a third of the way from q0 to the farther
    stop) through fmpy's ModelExchange with CVode, and through an explicit
-   RK4 written here on fmpy's low-level ME calls (fixed 0.1 ms step, the
+   RK4 written here on fmpy's low-level ME calls (fixed 0.2 ms step, the
    event indicators checked after every step), each within TOLERANCE rad of
-   the co-simulation FMU (RK4 at 0.1 ms), sampled every 1 ms;
+   the co-simulation FMU (RK4 at the internal step it was built with: 10 µs
+   in check_fmus.sh, where the torque's zero-order hold over a sub-step, first
+   order in the step, is 2e-5 rad; at 0.1 ms it is 2e-4 rad), sampled every
+   1 ms;
 2. a move into a joint stop (the first coordinate's set-point 0.5 rad past
    its upper limit): a state event is recorded (CVode: the recorder's event
    rows; RK4: an indicator crossed zero), and q never passes the stop by more
@@ -38,9 +41,11 @@ from fmpy.fmi3 import FMU3Model
 from fmpy.logging import addLoggerProxy
 
 DOUBLE_P = ctypes.POINTER(ctypes.c_double)
-STEP = 1e-4
+STEP = 2e-4
 OUTPUT = 1e-3
 STOP = 1.0
+# The stop is reached within 0.2 s.
+STOP_RUN = 0.4
 
 
 def ptr(a):
@@ -139,7 +144,7 @@ class Me:
         self.fmu.freeInstance()
 
 
-def rk4(me):
+def rk4(me, stop=STOP):
     """Fixed-step RK4 on x = (q, q̇) from GetDerivatives, an event update
     whenever an indicator changes sign over a step; samples every OUTPUT.
     Returns times, states, the number of events and the largest |q̇| h."""
@@ -149,7 +154,7 @@ def rk4(me):
     times, states = [0.0], [x.copy()]
     events = 0
     per_output = int(round(OUTPUT / STEP))
-    for k in range(int(round(STOP / STEP))):
+    for k in range(int(round(stop / STEP))):
         h = STEP
         k1 = me.dx(t, x)
         k2 = me.dx(t + h / 2, x + h / 2 * k1)
@@ -283,11 +288,11 @@ def check(path, tolerance):
         stop_inputs[f"{names[0]}.q_ref"] = float(upper[0] + 0.5)
         cv = fmpy.simulate_fmu(unzipdir, model_description=md, fmi_type="ModelExchange",
                                solver="CVode", relative_tolerance=1e-9, start_values=stop_inputs,
-                               stop_time=STOP, output_interval=OUTPUT, output=outputs + [f"{names[0]}.qd"])
+                               stop_time=STOP_RUN, output_interval=OUTPUT, output=outputs)
         events_cv = int(np.sum(np.diff(cv["time"]) == 0.0))
         past_cv = (cv[f"{names[0]}.q"] - upper[0]).max()
         me = Me(path, md, unzipdir, stop_inputs)
-        t_rk, x_rk, events_rk = rk4(me)
+        t_rk, x_rk, events_rk = rk4(me, STOP_RUN)
         me.free()
         speed = np.abs(x_rk[:, n]).max()
         past_rk = (x_rk[:, 0] - upper[0]).max()
