@@ -585,6 +585,76 @@ mod tests {
         assert!(xml3.contains(r#"canBeInstantiatedOnlyOncePerProcess="false""#));
     }
 
+    /// Model exchange declares the states through the derivatives'
+    /// `derivative` attributes, one event indicator per finite stop side,
+    /// the derivatives among the initial unknowns; a co-simulation package
+    /// writes none of it (its description and GUID stay as they were).
+    #[test]
+    fn model_exchange_declares_states_derivatives_and_event_indicators() {
+        let mut p = package(Controller::Pd);
+        let cs2 = fmi2_model_description(&p);
+        let cs3 = fmi3_model_description(&p);
+        for xml in [&cs2, &cs3] {
+            assert!(!xml.contains("ModelExchange") && !xml.contains("der("));
+            assert!(!xml.contains("<EventIndicator") && !xml.contains("derivative="));
+        }
+        assert!(cs2.contains(r#"numberOfEventIndicators="0""#));
+        assert!(!p.to_json().unwrap().contains("interface"));
+        p.settings.interface = Interface::ModelExchange;
+        let table = VariableTable::new(&p.model, &p.settings);
+        let n = p.model.nq();
+        let vr = |name: &str| table.by_name(name).unwrap().value_reference;
+        let xml2 = fmi2_model_description(&p);
+        assert!(xml2.contains("<ModelExchange ") && !xml2.contains("<CoSimulation "));
+        assert!(xml2.contains(r#"providesDirectionalDerivative="true""#));
+        assert!(xml2.contains(&format!(r#"numberOfEventIndicators="{}""#, 2 * n)));
+        let line = |xml: &str, name: &str| {
+            xml.lines()
+                .find(|l| l.contains(&format!(r#"name="{name}""#)))
+                .unwrap()
+                .to_string()
+        };
+        for c in ["j1", "j4"] {
+            let der_q = line(&xml2, &format!("der({c}.q)"));
+            assert!(der_q.contains(&format!(r#"derivative="{}""#, vr(&format!("{c}.q")) + 1)));
+            assert!(der_q.contains(r#"causality="local""#));
+            let der_qd = line(&xml2, &format!("der({c}.qd)"));
+            assert!(der_qd.contains(&format!(r#"derivative="{}""#, vr(&format!("{c}.qd")) + 1)));
+        }
+        let derivatives = xml2.split("<Derivatives>").nth(1).unwrap();
+        let derivatives = derivatives.split("</Derivatives>").next().unwrap();
+        assert_eq!(derivatives.matches("<Unknown ").count(), 2 * n);
+        let outputs = table
+            .variables()
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .count();
+        let initial = xml2.split("<InitialUnknowns>").nth(1).unwrap();
+        assert_eq!(initial.matches("<Unknown ").count(), outputs + 2 * n);
+        // The state outputs depend on themselves, the others on every state.
+        let q_line = xml2
+            .lines()
+            .find(|l| {
+                l.contains(&format!(
+                    r#"<Unknown index="{}" dependencies="#,
+                    vr("j2.q") + 1
+                ))
+            })
+            .unwrap();
+        assert!(q_line.contains(&format!(r#"dependencies="{}""#, vr("j2.q") + 1)));
+        let xml3 = fmi3_model_description(&p);
+        assert!(xml3.contains(r#"providesDirectionalDerivatives="true""#));
+        assert_eq!(xml3.matches("<ContinuousStateDerivative ").count(), 2 * n);
+        assert_eq!(xml3.matches("<EventIndicator ").count(), 2 * n);
+        assert!(line(&xml3, "der(j3.qd)").contains(&format!(r#"derivative="{}""#, vr("j3.qd"))));
+        assert!(line(&xml3, "j3.to_upper").contains(r#"causality="local""#));
+        // Both: the two interface elements, and a GUID of its own.
+        p.settings.interface = Interface::Both;
+        let both = fmi2_model_description(&p);
+        assert!(both.contains("<ModelExchange ") && both.contains("<CoSimulation "));
+        assert_ne!(fmi2_guid(&p), fmi2_guid(&package(Controller::Pd)));
+    }
+
     #[test]
     fn guid_has_the_guid_shape_and_escape_covers_xml_specials() {
         let g = guid("abc");
