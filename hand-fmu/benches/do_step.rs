@@ -2,14 +2,16 @@
 //! 20-joint seed hand (PD controller) at h = 1 ms (one step of the default
 //! implicit integrator), called through libloading as an importer would;
 //! and the same step on the engine directly (the ABI overhead is the
-//! difference).
+//! difference). Model exchange on the engine: one GetDerivatives (the
+//! derivative an importer's integrator evaluates per stage) and one
+//! directional derivative of the 40 state derivatives along one state.
 
 use std::ffi::{c_char, c_int, c_void, CString};
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use hand_fmu::fmi2::Fmi2CallbackFunctions;
 use hand_fmu::model_description::fmi2_guid;
-use hand_fmu::{Controller, Instance, Package, Settings};
+use hand_fmu::{Controller, Instance, Interface, Package, Settings};
 
 fn package() -> Package {
     let mut settings = Settings::default();
@@ -86,6 +88,38 @@ fn bench(c: &mut Criterion) {
             t += 1e-3;
         })
     });
+    let mut me_package = package();
+    me_package.settings.interface = Interface::ModelExchange;
+    let mut me = Instance::new_model_exchange(me_package).unwrap();
+    me.enter_initialization_mode().unwrap();
+    me.exit_initialization_mode().unwrap();
+    me.update_discrete_states().unwrap();
+    me.enter_continuous_time_mode().unwrap();
+    let nx = me.number_of_continuous_states();
+    let mut x = vec![0.0; nx];
+    me.continuous_states(&mut x).unwrap();
+    x[nx / 2..].iter_mut().for_each(|v| *v = 0.1);
+    me.set_continuous_states(&x).unwrap();
+    let mut dx = vec![0.0; nx];
+    c.bench_function("Instance::derivatives seed_hand pd (model exchange)", |b| {
+        b.iter(|| me.derivatives(&mut dx).unwrap())
+    });
+    let unknowns: Vec<u32> = me
+        .table()
+        .derivatives()
+        .map(|v| v.value_reference)
+        .collect();
+    let known = [me.table().states().next().unwrap().value_reference];
+    let mut sensitivity = vec![0.0; unknowns.len()];
+    c.bench_function(
+        "Instance::directional_derivative seed_hand pd, 40 derivatives along one state",
+        |b| {
+            b.iter(|| {
+                me.directional_derivative(&unknowns, &known, &[1.0], &mut sensitivity)
+                    .unwrap()
+            })
+        },
+    );
     let _ = std::fs::remove_dir_all(dir);
 }
 

@@ -1,4 +1,5 @@
-//! FMI 2.0 and 3.0 co-simulation export of dexhand models.
+//! FMI 2.0 and 3.0 co-simulation and model-exchange export of dexhand
+//! models.
 //!
 //! One shared library (`libhand_fmu.so`, packaged as `hand_fmu.so`) serves
 //! every hand: at instantiation it reads the packaged [`Package`] (a
@@ -13,8 +14,16 @@
 //! instantiation token = a hash of the XML) and [`package::build_fmu`]
 //! writes the reproducible `.fmu` archive.
 //!
+//! Model exchange ([`Interface`]; [`engine::continuous`]) gives the
+//! importer the continuous states x = (q, q̇), ẋ = (q̇, q̈) from the same
+//! forward dynamics with joint stops and the same controller code as
+//! co-simulation, the joint stops as state events with an inelastic impact
+//! in the event update, and directional derivatives of ẋ (analytic
+//! dynamics, `hand_dynamics::forward_dynamics_derivatives`).
+//!
 //! `dexhand fmu build MODEL --fmi 2|3 --controller none|pd|computed-torque
-//! -o X.fmu` (the CLI) builds an FMU; the binary `dexhand-fmu-reference`
+//! [--interface co-simulation|model-exchange|both] -o X.fmu` (the CLI)
+//! builds an FMU; the binary `dexhand-fmu-reference`
 //! writes the Rust `Simulator` trajectory an FMU must reproduce
 //! (`scripts/fmu/check_fmus.sh` compares them).
 //!

@@ -119,7 +119,7 @@ pub fn documentation(package: &Package) -> String {
 <p>FMI co-simulation of the rigid-body dynamics M(q) q&#776; + C(q, q&#775;) q&#775; + G(q) = &tau; + &tau;<sub>passive</sub> \
 of {nq} coordinates, integrated by {integrator} with joint stops at an internal step of {step:?} s \
 (a communication step h runs &lceil;h / step&rceil; sub-steps). Controller: {controller:?} \
-(pd: &tau; = kp (q_ref &minus; q) &minus; kd q&#775;, evaluated each sub-step).</p>\n\
+(pd: &tau; = kp (q_ref &minus; q) &minus; kd q&#775;, evaluated each sub-step).</p>\n{model_exchange}\
 <table border=\"1\"><tr><th>vr</th><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>\n{rows}</table>\n\
 </body></html>\n",
         name = escape(&package.model.name),
@@ -127,6 +127,16 @@ of {nq} coordinates, integrated by {integrator} with joint stops at an internal 
         step = s.step,
         integrator = s.integrator.label(),
         controller = s.controller,
+        model_exchange = if s.interface.model_exchange() {
+            "<p>Model exchange: continuous states x = (q, q&#775;) (c.q, c.qd), derivatives \
+der(c.q) = q&#775; and der(c.qd) = q&#776; (the same dynamics and controller, evaluated at the \
+state, coordinates pushed against a stop held); one event indicator per finite joint stop \
+side (c.to_lower = q &minus; lower, c.to_upper = upper &minus; q), the event update clamps q \
+and removes the velocity into the stop; directional derivatives of the state derivatives \
+with respect to states and inputs.</p>\n"
+        } else {
+            ""
+        },
     )
 }
 

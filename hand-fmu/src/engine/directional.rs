@@ -226,8 +226,8 @@ impl Instance {
                 return Ok(());
             }
             Controller::Pd if forces_off && zero(&s.f_ref) && zero(&seed.f_ref) => {
-                for i in 0..dtau.len() {
-                    dtau[i] = s.kp[i] * (seed.inputs[i] - seed.q[i]) - s.kd[i] * seed.qd[i];
+                for (i, d) in dtau.iter_mut().enumerate() {
+                    *d = s.kp[i] * (seed.inputs[i] - seed.q[i]) - s.kd[i] * seed.qd[i];
                 }
                 return Ok(());
             }

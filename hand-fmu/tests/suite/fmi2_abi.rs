@@ -1127,8 +1127,6 @@ fn model_exchange_derivatives_are_the_forward_dynamics_of_the_pd_law() {
             qdd[i]
         );
     }
-    let nz = s.log().len();
-    let _ = nz;
     let mut z = vec![0.0; 2 * n];
     let mut back = vec![0.0; 2 * n];
     let mut nominal = vec![0.0; 2 * n];
