@@ -273,3 +273,56 @@ fn fmu_states_are_freed_after_a_fatal_error() {
         fmi3FreeInstance(c);
     }
 }
+
+/// The model-exchange entry points run in the same guard: a panic in
+/// fmi2GetDerivatives / fmi3GetContinuousStateDerivatives is caught,
+/// logged and Fatal.
+#[test]
+fn a_panic_in_a_model_exchange_entry_point_is_caught_logged_and_fatal() {
+    use crate::fmi2::{
+        fmi2EnterInitializationMode, fmi2ExitInitializationMode, fmi2GetDerivatives,
+    };
+    use crate::fmi3::fmi3GetContinuousStateDerivatives;
+    let mut me = package();
+    me.settings.interface = crate::Interface::ModelExchange;
+    for version in [2, 3] {
+        let log = Messages::default();
+        let sink = if version == 2 {
+            fmi2_log(&log)
+        } else {
+            fmi3_log(&log)
+        };
+        let package = me.clone();
+        let c = abi::instantiate(sink, "instantiate", || {
+            Instance::new_model_exchange(package)
+        });
+        assert!(!c.is_null());
+        let mut dx = [0.0; 8];
+        // SAFETY: an instance pointer of abi::instantiate, a valid array.
+        unsafe {
+            assert_eq!(fmi2EnterInitializationMode(c), OK);
+            assert_eq!(fmi2ExitInitializationMode(c), OK);
+            arm_panic();
+            let (status, name) = if version == 2 {
+                (
+                    fmi2GetDerivatives(c, dx.as_mut_ptr(), 8),
+                    "fmi2GetDerivatives",
+                )
+            } else {
+                (
+                    fmi3GetContinuousStateDerivatives(c, dx.as_mut_ptr(), 8),
+                    "fmi3GetContinuousStateDerivatives",
+                )
+            };
+            assert_eq!(status, FATAL);
+            let (status, category, message) = last(&log);
+            assert_eq!((status, category.as_str()), (FATAL, "logStatusFatal"));
+            assert!(
+                message.starts_with(&format!("{name}: internal panic")),
+                "{message}"
+            );
+            assert_eq!(fmi2GetDerivatives(c, dx.as_mut_ptr(), 8), FATAL);
+            fmi2FreeInstance(c);
+        }
+    }
+}

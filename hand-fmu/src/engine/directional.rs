@@ -99,7 +99,7 @@ fn zero(v: &[f64]) -> bool {
 
 impl Instance {
     /// FMI GetDirectionalDerivative (EventMode, ContinuousTimeMode, model
-    /// exchange): `out[k]` = Σ_j ∂ unknowns[k] / ∂ knowns[j] · seed[j] (see
+    /// exchange): `out[k] = Σ_j ∂ unknowns[k] / ∂ knowns[j] · seed[j]` (see
     /// the module) for unknowns among the state derivatives `der(c.q)`,
     /// `der(c.qd)` and knowns among the states `c.q`, `c.qd` and the inputs.
     /// Errors name a value reference that is neither, or mismatched
