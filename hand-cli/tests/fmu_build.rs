@@ -584,3 +584,73 @@ fn an_unrunnable_explicit_fmu_is_refused_unless_allowed() {
     assert!(String::from_utf8_lossy(&output.stdout).contains("warning: no stable step"));
     assert_eq!(packaged(&out).settings.step, 1e-4);
 }
+
+/// `--interface model-exchange` and `both`: the interface elements of the
+/// description, the packaged setting, the summary's states and event
+/// indicators; the default stays co-simulation with the package of before
+/// (no interface field, so its GUID is unchanged).
+#[test]
+fn the_interface_option_writes_model_exchange_fmus() {
+    let lib = library();
+    let dir = scratch("interface");
+    for (fmi, interface, me, cs) in [
+        ("2", "model-exchange", true, false),
+        ("3", "model-exchange", true, false),
+        ("2", "both", true, true),
+        ("3", "co-simulation", false, true),
+    ] {
+        let fmu = dir.join(format!("{interface}_{fmi}.fmu"));
+        let output = dexhand(
+            &[
+                "fmu",
+                "build",
+                "seed_finger",
+                "--fmi",
+                fmi,
+                "--controller",
+                "pd",
+                "--interface",
+                interface,
+                "-o",
+                fmu.to_str().unwrap(),
+            ],
+            Some(&lib),
+        );
+        let text = String::from_utf8_lossy(&output.stdout);
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        assert_eq!(text.contains("model exchange"), me, "{text}");
+        assert_eq!(
+            text.contains("8 continuous states, 8 event indicators"),
+            me,
+            "{text}"
+        );
+        let mut zip = zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap()).unwrap();
+        let xml = String::from_utf8(entry(&mut zip, "modelDescription.xml")).unwrap();
+        assert_eq!(xml.contains("<ModelExchange "), me, "{interface}");
+        assert_eq!(xml.contains("<CoSimulation "), cs, "{interface}");
+        let package = packaged(&fmu);
+        assert_eq!(package.settings.interface.model_exchange(), me);
+        assert_eq!(package.settings.interface.co_simulation(), cs);
+        let json = String::from_utf8(entry(&mut zip, "resources/model.json")).unwrap();
+        assert_eq!(json.contains("\"interface\""), me, "{interface}");
+    }
+    fails(
+        &dexhand(
+            &[
+                "fmu",
+                "build",
+                "seed_finger",
+                "--interface",
+                "scheduled",
+                "-o",
+                "x.fmu",
+            ],
+            Some(&lib),
+        ),
+        &["--interface"],
+    );
+}
