@@ -88,7 +88,7 @@ fn bench(c: &mut Criterion) {
             t += 1e-3;
         })
     });
-    let mut me_package = package();
+    let mut me_package = engine.package().clone();
     me_package.settings.interface = Interface::ModelExchange;
     let mut me = Instance::new_model_exchange(me_package).unwrap();
     me.enter_initialization_mode().unwrap();
