@@ -551,3 +551,52 @@ fn per_coordinate_gains_are_one_parameter_each() {
     let err = Package::new(model, short).unwrap_err().to_string();
     assert!(err.contains("settings.kp"), "{err}");
 }
+
+fn model_exchange(controller: Controller) -> Instance {
+    let mut settings = Settings::for_controller(controller);
+    settings.interface = crate::Interface::ModelExchange;
+    let model = builtin::seed_finger().unwrap();
+    let mut fmu = Instance::new_model_exchange(Package::new(model, settings).unwrap()).unwrap();
+    fmu.enter_initialization_mode().unwrap();
+    fmu.exit_initialization_mode().unwrap();
+    assert_eq!(fmu.mode(), Mode::EventMode);
+    fmu
+}
+
+/// Model exchange's modes: inputs settable in both running modes, tunable
+/// parameters only in event mode; a saved state restores x and the mode,
+/// and a co-simulation state is refused naming its mode.
+#[test]
+fn model_exchange_modes_parameters_and_fmu_states() {
+    let mut fmu = model_exchange(Controller::Pd);
+    let (q_ref, kp) = (vr(&fmu, "j2.q_ref"), vr(&fmu, "kp"));
+    fmu.set_real(&[kp], &[0.5]).unwrap();
+    fmu.enter_continuous_time_mode().unwrap();
+    fmu.set_real(&[q_ref], &[0.3]).unwrap();
+    let err = fmu.set_real(&[kp], &[0.6]).unwrap_err().to_string();
+    assert!(
+        err.contains("kp") && err.contains("ContinuousTimeMode"),
+        "{err}"
+    );
+    let mut fmu = model_exchange(Controller::Pd);
+    fmu.update_discrete_states().unwrap();
+    fmu.enter_continuous_time_mode().unwrap();
+    let x: Vec<f64> = (0..8).map(|k| 0.01 * k as f64).collect();
+    fmu.set_continuous_states(&x).unwrap();
+    let saved = fmu.save_state();
+    fmu.set_continuous_states(&[0.2; 8]).unwrap();
+    fmu.restore_state(&saved).unwrap();
+    let mut back = [0.0; 8];
+    fmu.continuous_states(&mut back).unwrap();
+    assert_eq!(back.to_vec(), x);
+    assert_eq!(fmu.mode(), Mode::ContinuousTimeMode);
+    let cs = started(Controller::Pd).save_state();
+    let mut me_state = cs.clone();
+    me_state.fmu = fmu.identity();
+    let err = fmu.restore_state(&me_state).unwrap_err().to_string();
+    assert!(err.contains("StepMode"), "{err}");
+    // A co-simulation instance has no model-exchange calls.
+    let mut cs_fmu = started(Controller::Pd);
+    let err = cs_fmu.set_time(0.1).unwrap_err().to_string();
+    assert!(err.contains("co-simulation instance"), "{err}");
+}

@@ -5,7 +5,7 @@
 
 use hand_kinematics::Model;
 
-use crate::settings::{Controller, Settings};
+use crate::settings::{Controller, Interface, Settings};
 
 /// FMI causality of a variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -396,10 +396,17 @@ impl VariableTable {
             Causality::Parameter,
             Variability::Fixed,
             "s",
-            format!(
-                "internal fixed step of the {} integrator",
-                settings.integrator.label()
-            ),
+            match settings.interface {
+                Interface::ModelExchange => format!(
+                    "internal fixed step of the {} integrator (co-simulation only: unused by \
+                     model exchange)",
+                    settings.integrator.label()
+                ),
+                _ => format!(
+                    "internal fixed step of the {} integrator",
+                    settings.integrator.label()
+                ),
+            },
             Some(settings.step),
             Quantity::Step,
         );
