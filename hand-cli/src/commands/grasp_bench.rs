@@ -13,7 +13,10 @@ use clap::Args;
 use hand_sim::grasp::GraspController;
 use hand_sim::grasp_bench::{grasp_bench_with, pick_bench, ObjectSuccess, StartPlacement};
 use hand_sim::pick::PickProtocol;
-use hand_sim::plan::{planned_placement, verified_placement, PlanOptions, PlanVerification};
+use hand_sim::plan::{
+    planned_placement, verified_placement, PlanOptions, PlanVerification, ProtocolLoads,
+    DEFAULT_VERIFICATION_SEED,
+};
 use hand_sim::{builtin_objects, SimObject};
 
 use crate::commands::grasp::{load_object, Protocol, ProtocolArgs};
@@ -50,6 +53,15 @@ pub struct GraspBenchArgs {
     /// displacement (K extra protocol runs per object).
     #[arg(long, value_name = "K", requires = "plan")]
     pub verify: Option<usize>,
+    /// With `--verify`: also roll each of the K plans out P times from
+    /// perturbed starts (the bench's jitter, drawn from the verifier's own
+    /// seed, not the trials') and start from the plan held most often.
+    #[arg(long, value_name = "P", default_value_t = 0, requires = "verify")]
+    pub perturb: usize,
+    /// With `--plan`: rank the plans by the least of the protocol's loads
+    /// (weight and pushes) they resist instead of by ε.
+    #[arg(long, requires = "plan")]
+    pub rank_by_load: bool,
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -77,11 +89,17 @@ pub fn run(args: &GraspBenchArgs, out: &mut dyn Write) -> CliResult<()> {
     if args.verify == Some(0) {
         return Err(CliError::argument("--verify", "must be ≥ 1"));
     }
-    let verification = args
-        .verify
-        .map(|k| PlanVerification::new(k, config.clone()));
+    let verification = args.verify.map(|k| {
+        PlanVerification::new(k, config.clone())
+            .with_perturbations(args.perturb, DEFAULT_VERIFICATION_SEED)
+    });
     let planned = |object: &SimObject| {
-        let options = PlanOptions::default();
+        let options = PlanOptions {
+            loads: args
+                .rank_by_load
+                .then(|| ProtocolLoads::palm_up(object, &config)),
+            ..PlanOptions::default()
+        };
         match &verification {
             Some(v) => verified_placement(&model, object, &options, v).map(|v| v.placement),
             None => planned_placement(&model, object, &options).map(|(placement, _)| placement),
@@ -135,7 +153,12 @@ pub fn run(args: &GraspBenchArgs, out: &mut dyn Write) -> CliResult<()> {
         let start_label = if pick {
             ", picked from the table".to_string()
         } else if let Some(k) = args.verify {
-            format!(", planned starts verified over the {k} best")
+            let perturbed = if args.perturb > 0 {
+                format!(" ({} perturbed rollouts each)", args.perturb)
+            } else {
+                String::new()
+            };
+            format!(", planned starts verified over the {k} best{perturbed}")
         } else if args.plan {
             ", planned starts".to_string()
         } else {

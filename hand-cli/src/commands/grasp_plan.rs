@@ -11,7 +11,8 @@ use std::time::Instant;
 
 use clap::Args;
 use hand_sim::plan::{
-    plan_grasps, verified_placement, GraspPlan, GraspPlans, PlanOptions, PlanVerification, Rollout,
+    plan_grasps, verified_placement, GraspPlan, GraspPlans, PlanOptions, PlanVerification,
+    ProtocolLoads, Rollout, DEFAULT_VERIFICATION_SEED,
 };
 use serde_json::json;
 
@@ -41,6 +42,15 @@ pub struct GraspPlanArgs {
     /// runs) and put the one that holds with the least displacement first.
     #[arg(long, value_name = "K")]
     pub verify: Option<usize>,
+    /// With `--verify`: also roll each plan out P times from perturbed
+    /// starts (a bench's jitter, the verifier's own seed) and put the plan
+    /// held most often first.
+    #[arg(long, value_name = "P", default_value_t = 0, requires = "verify")]
+    pub perturb: usize,
+    /// Rank the plans by the least of the palm-up protocol's loads (weight
+    /// and pushes, `--controller`'s settings) they resist instead of by ε.
+    #[arg(long)]
+    pub rank_by_load: bool,
     /// The protocol of `--verify`'s rollouts.
     #[command(flatten)]
     pub protocol: ProtocolArgs,
@@ -56,9 +66,13 @@ pub fn run(args: &GraspPlanArgs, out: &mut dyn Write) -> CliResult<()> {
     }
     let model = load_model_with(&args.model, &args.model_options)?;
     let object = load_object(&args.object, &args.model_options)?;
+    let protocol = args.protocol.config()?;
     let options = PlanOptions {
         count: args.count,
         seed: args.seed,
+        loads: args
+            .rank_by_load
+            .then(|| ProtocolLoads::palm_up(&object, &protocol)),
         ..PlanOptions::default()
     };
     let start = Instant::now();
@@ -68,7 +82,8 @@ pub fn run(args: &GraspPlanArgs, out: &mut dyn Write) -> CliResult<()> {
         if k == 0 {
             return Err(CliError::argument("--verify", "must be ≥ 1"));
         }
-        let verification = PlanVerification::new(k, args.protocol.config()?);
+        let verification = PlanVerification::new(k, protocol)
+            .with_perturbations(args.perturb, DEFAULT_VERIFICATION_SEED);
         let verified = verified_placement(&model, &object, &options, &verification)?;
         rollouts = verified.rollouts;
         // The verified choice first, the others in their ranked order.
@@ -90,6 +105,8 @@ pub fn run(args: &GraspPlanArgs, out: &mut dyn Write) -> CliResult<()> {
                 "rank": r.rank,
                 "held": r.held,
                 "displacement": if r.displacement.is_finite() { json!(r.displacement) } else { json!(null) },
+                "perturbed_held": r.perturbed_held,
+                "mean_displacement": if r.mean_displacement.is_finite() { json!(r.mean_displacement) } else { json!(null) },
             })).collect::<Vec<_>>(),
         });
         writeln!(out, "{value:#}")?;
@@ -177,15 +194,17 @@ fn write_rollouts(out: &mut dyn Write, rollouts: &[Rollout]) -> CliResult<()> {
     }
     writeln!(
         out,
-        "  rollouts (planner's rank: held, largest displacement):"
+        "  rollouts (planner's rank: nominal held, largest displacement; perturbed held, mean displacement):"
     )?;
     for r in rollouts {
         writeln!(
             out,
-            "     #{} {}, {:.1} mm",
+            "     #{} {}, {:.1} mm; {} perturbed held, {:.1} mm",
             r.rank,
             if r.held { "held" } else { "lost" },
-            1e3 * r.displacement
+            1e3 * r.displacement,
+            r.perturbed_held,
+            1e3 * r.mean_displacement
         )?;
     }
     Ok(())

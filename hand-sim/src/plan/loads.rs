@@ -9,6 +9,9 @@
 
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
+use crate::grasp_config::GraspConfig;
+use crate::object::SimObject;
+
 /// How the world sits relative to a candidate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum WorldFrame {
@@ -31,6 +34,16 @@ pub struct ProtocolLoads {
 }
 
 impl ProtocolLoads {
+    /// The palm-up protocol's loads on `object` under `config`: its weight
+    /// m g and the six pushes of magnitude `push_factor` · m.
+    pub fn palm_up(object: &SimObject, config: &GraspConfig) -> Self {
+        Self {
+            weight: config.gravity * object.mass,
+            push: config.push_factor * object.mass,
+            world: WorldFrame::PalmUp,
+        }
+    }
+
     /// The loads as forces in the object frame of a candidate whose palm
     /// is at `palm` (object frame), `palm_in_world` the palm's world
     /// rotation under [`WorldFrame::PalmUp`]: m g, then m g ± P e_k.

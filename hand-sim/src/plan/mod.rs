@@ -56,7 +56,9 @@ mod verify;
 pub use candidates::GraspKind;
 pub use loads::{ProtocolLoads, WorldFrame};
 pub use placement::{planned_placement, DEFAULT_SQUEEZE, START_OPENING};
-pub use verify::{verified_placement, PlanVerification, Rollout, VerifiedPlan};
+pub use verify::{
+    verified_placement, PlanVerification, Rollout, VerifiedPlan, DEFAULT_VERIFICATION_SEED,
+};
 
 use hand_control::grasp::GraspQualityOptions;
 use hand_kinematics::{forward_kinematics, Data, Model};

@@ -1,23 +1,35 @@
 //! Verification of plans by simulated rollouts: the K best plans of
-//! [`plan_grasps`] each run once through the palm-up protocol
-//! ([`run_grasp`]) from their nominal placement (the object as planned, its
-//! nominal mass and friction, no jitter), and the one that holds with the
-//! least displacement through the pushes is chosen; when none holds, the
-//! best-ranked plan is.
+//! [`plan_grasps`] each run through the palm-up protocol ([`run_grasp`])
+//! once from their nominal placement (the object as planned, its nominal
+//! mass and friction, no jitter) and [`PlanVerification::perturbations`]
+//! times more from perturbed ones (the start shifted by up to ±3 mm along
+//! the palm, turned by up to ±10° about its normal, mass and friction
+//! scaled in [0.8, 1.2], as [`randomised_trial_from`] draws them, from the
+//! verification's own [`PlanVerification::seed`]). The chosen plan is the
+//! one held in the most rollouts, ties broken by the least mean of the
+//! rollouts' largest displacements; when none holds, the best-ranked plan
+//! is.
 //!
-//! Cost: K full protocol rollouts (close, hold and six pushes, about 13 s
-//! of simulated time each at the default settings) on top of the planning,
-//! which is what the force-closure and load scores alone cannot see: how
-//! the closing law actually lands the fingers and how far the object
-//! slips under the pushes.
+//! Cost: K (1 + P) full protocol rollouts (close, hold and six pushes,
+//! about 13 s of simulated time each at the default settings) on top of
+//! the planning, which is what the force-closure and load scores alone
+//! cannot see: how the closing law actually lands the fingers, how far the
+//! object slips under the pushes, and whether a plan that holds nominally
+//! still holds a little off its nominal start.
 
 use hand_kinematics::Model;
 
 use crate::error::{Result, SimError};
-use crate::grasp::{run_grasp, GraspConfig, GraspPlacement};
+use crate::grasp::{run_grasp, GraspConfig, GraspOutcome, GraspPlacement};
+use crate::grasp_bench::randomised_trial_from;
 use crate::grasp_config::check_config;
 use crate::object::SimObject;
 use crate::plan::{plan_grasps, GraspPlan, PlanOptions, DEFAULT_SQUEEZE};
+
+/// The default seed of the perturbed rollouts (distinct from the benches'
+/// default trial seed, 2026, so that a bench's trials are not the ones its
+/// plan was chosen on).
+pub const DEFAULT_VERIFICATION_SEED: u64 = 0x5EED_0F_1A7;
 
 /// How [`verified_placement`] verifies the plans.
 #[derive(Debug, Clone, PartialEq)]
@@ -27,29 +39,57 @@ pub struct PlanVerification {
     pub candidates: usize,
     /// The protocol each rollout runs (its controller and phases).
     pub protocol: GraspConfig,
+    /// Perturbed rollouts of each plan besides its nominal one (P ≥ 0).
+    pub perturbations: usize,
+    /// Seed of the perturbations.
+    pub seed: u64,
 }
 
 impl PlanVerification {
-    /// K rollouts under `protocol`.
+    /// K nominal rollouts under `protocol`, no perturbed ones.
     pub fn new(candidates: usize, protocol: GraspConfig) -> Self {
         Self {
             candidates,
             protocol,
+            perturbations: 0,
+            seed: DEFAULT_VERIFICATION_SEED,
         }
+    }
+
+    /// The same with `perturbations` perturbed rollouts of each plan drawn
+    /// from `seed`.
+    pub fn with_perturbations(mut self, perturbations: usize, seed: u64) -> Self {
+        self.perturbations = perturbations;
+        self.seed = seed;
+        self
     }
 }
 
-/// The nominal rollout of one plan.
+/// The rollouts of one plan.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rollout {
     /// The plan's rank among the planner's plans (0 = best ε or load score).
     pub rank: usize,
-    /// Whether the object was held through the pushes; a start that
-    /// overlaps the hand or a simulation that blew up is not held.
+    /// Whether the object was held through the pushes in the nominal
+    /// rollout; a start that overlaps the hand or a simulation that blew up
+    /// is not held.
     pub held: bool,
-    /// Largest displacement through the pushes (m; infinite when the
-    /// rollout stopped with an error).
+    /// Largest displacement through the pushes in the nominal rollout (m;
+    /// infinite when the rollout stopped with an error).
     pub displacement: f64,
+    /// Perturbed rollouts in which the object was held (of
+    /// [`PlanVerification::perturbations`]).
+    pub perturbed_held: usize,
+    /// Mean of the largest displacements over every rollout of the plan,
+    /// nominal and perturbed (m; infinite when one stopped with an error).
+    pub mean_displacement: f64,
+}
+
+impl Rollout {
+    /// Rollouts held, nominal and perturbed.
+    pub fn held_count(&self) -> usize {
+        self.held as usize + self.perturbed_held
+    }
 }
 
 /// The verified choice: its placement and plan, and every rollout.
@@ -66,10 +106,20 @@ pub struct VerifiedPlan {
     pub chosen: usize,
 }
 
+/// Held and largest displacement of one rollout; an overlapping start or a
+/// blown-up simulation is not held, its displacement infinite.
+fn rollout_result(outcome: Result<GraspOutcome>) -> Result<(bool, f64)> {
+    match outcome {
+        Ok(outcome) => Ok((outcome.held, outcome.displacement)),
+        Err(SimError::InvalidGrasp { .. } | SimError::BlewUp { .. }) => Ok((false, f64::INFINITY)),
+        Err(e) => Err(e),
+    }
+}
+
 /// The plans of [`plan_grasps`] (at least `verification.candidates` asked
-/// for), the first K rolled out under `verification.protocol` from their
-/// nominal placements, and the one that holds with the least displacement
-/// (see the module); [`SimError::NoGrasp`] when there is no plan.
+/// for), the first K rolled out under `verification.protocol` (see the
+/// module), and the one held in the most rollouts with the least mean
+/// displacement; [`SimError::NoGrasp`] when there is no plan.
 pub fn verified_placement(
     model: &Model,
     object: &SimObject,
@@ -96,22 +146,39 @@ pub fn verified_placement(
     let mut placements = Vec::new();
     for (rank, plan) in plans.iter().enumerate().take(verification.candidates) {
         let placement = plan.placement(model, object, DEFAULT_SQUEEZE)?;
-        let (held, displacement) = match run_grasp(model, object, &placement, &protocol) {
-            Ok(outcome) => (outcome.held, outcome.displacement),
-            Err(SimError::InvalidGrasp { .. } | SimError::BlewUp { .. }) => (false, f64::INFINITY),
-            Err(e) => return Err(e),
-        };
+        let (held, displacement) = rollout_result(run_grasp(model, object, &placement, &protocol))?;
+        let mut perturbed_held = 0;
+        let mut total = displacement;
+        for index in 0..verification.perturbations {
+            let outcome = randomised_trial_from(
+                model,
+                object,
+                &placement,
+                &protocol,
+                verification.seed,
+                index,
+            );
+            let (held, displacement) = rollout_result(outcome)?;
+            perturbed_held += held as usize;
+            total += displacement;
+        }
         rollouts.push(Rollout {
             rank,
             held,
             displacement,
+            perturbed_held,
+            mean_displacement: total / (1 + verification.perturbations) as f64,
         });
         placements.push(placement);
     }
     let chosen = rollouts
         .iter()
-        .filter(|r| r.held)
-        .min_by(|a, b| a.displacement.total_cmp(&b.displacement))
+        .filter(|r| r.held_count() > 0)
+        .min_by(|a, b| {
+            b.held_count()
+                .cmp(&a.held_count())
+                .then(a.mean_displacement.total_cmp(&b.mean_displacement))
+        })
         .map_or(0, |r| r.rank);
     Ok(VerifiedPlan {
         placement: placements.swap_remove(chosen),
