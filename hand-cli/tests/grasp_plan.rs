@@ -84,8 +84,9 @@ fn grasp_plan_errors_name_the_item() {
     );
 }
 
-/// `grasp-plan --verify K` rolls the K best plans out: the rubber ball,
-/// held by every plan of the modular hand, puts one that held first.
+/// `grasp-plan --verify K --perturb P` rolls the K best plans out, each
+/// once nominally and P times perturbed: the rubber ball, held by every
+/// plan of the modular hand, puts one that held first.
 #[test]
 fn grasp_plan_verify_rolls_out_the_k_best_plans() {
     let text = ok(&[
@@ -97,6 +98,8 @@ fn grasp_plan_verify_rolls_out_the_k_best_plans() {
         "1",
         "--verify",
         "2",
+        "--perturb",
+        "1",
         "--duration",
         "0.5",
         "--json",
@@ -106,6 +109,13 @@ fn grasp_plan_verify_rolls_out_the_k_best_plans() {
     assert_eq!(rollouts.len(), 2, "{text}");
     assert!(
         rollouts.iter().all(|r| r["held"] == Value::Bool(true)),
+        "{text}"
+    );
+    assert!(
+        rollouts
+            .iter()
+            .all(|r| r["perturbed_held"].as_u64() <= Some(1)
+                && r["mean_displacement"].as_f64().is_some_and(|d| d >= 0.0)),
         "{text}"
     );
     assert_eq!(value["plans"].as_array().unwrap().len(), 1);
@@ -120,6 +130,17 @@ fn grasp_plan_verify_rolls_out_the_k_best_plans() {
         ]
     };
     fails(&verify("0"), &["--verify"]);
+    fails(
+        &[
+            "grasp-plan",
+            "modular_hand",
+            "--object",
+            "rubber-ball",
+            "--perturb",
+            "1",
+        ],
+        &["--verify"],
+    );
     fails(
         &["grasp-bench", "modular_hand", "--verify", "2"],
         &["--plan"],
