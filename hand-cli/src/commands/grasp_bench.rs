@@ -4,7 +4,9 @@
 //! the success rate of each beside the paper's, with a progress bar on
 //! standard error; `--plan` starts each object's trials from its best
 //! grasp plan (`--verify K`: the plan of the K best that holds in a
-//! nominal rollout of the protocol); `--protocol pick` picks each object from the table
+//! nominal rollout of the protocol, `--perturb P` also in P perturbed
+//! ones; `--rank-by-load`: plans ranked by the loads they resist);
+//! `--protocol pick` picks each object from the table
 //! ([`hand_sim::grasp_bench::pick_bench`]).
 
 use std::io::Write;

@@ -3,8 +3,10 @@
 //! object frame, posture, contacts, force closure and Ferrari–Canny ε),
 //! as a summary or as JSON; `--verify K` rolls the K best out once each
 //! through the grasp protocol (`--controller`, …) from their nominal
-//! placements and puts the one that holds with the least displacement
-//! first ([`hand_sim::plan::verified_placement`]).
+//! placements (`--perturb P`: and P times each from perturbed ones) and
+//! puts the one held most often, then with the least displacement, first
+//! ([`hand_sim::plan::verified_placement`]); `--rank-by-load` ranks the
+//! plans by the protocol's loads they resist.
 
 use std::io::Write;
 use std::time::Instant;

@@ -30,8 +30,10 @@
 //! [`GraspPlan::placement`] turns a plan into the grasp protocol's
 //! [`crate::grasp::GraspPlacement`]; [`verified_placement`] rolls the K
 //! best plans out through the protocol from their nominal placements and
-//! picks the one that holds with the least displacement
-//! ([`PlanVerification`]: K protocol rollouts on top of the planning).
+//! P times each from perturbed ones (the verifier's own seed), and picks
+//! the one held most often, then with the least mean displacement
+//! ([`PlanVerification`]: K (1 + P) protocol rollouts on top of the
+//! planning).
 //!
 //! ```
 //! use hand_sim::plan::{plan_grasps, PlanOptions};
