@@ -29,7 +29,7 @@ use crate::plan::{plan_grasps, GraspPlan, PlanOptions, DEFAULT_SQUEEZE};
 /// The default seed of the perturbed rollouts (distinct from the benches'
 /// default trial seed, 2026, so that a bench's trials are not the ones its
 /// plan was chosen on).
-pub const DEFAULT_VERIFICATION_SEED: u64 = 0x5EED_0F_1A7;
+pub const DEFAULT_VERIFICATION_SEED: u64 = 0x0005_EED0_F1A7;
 
 /// How [`verified_placement`] verifies the plans.
 #[derive(Debug, Clone, PartialEq)]
