@@ -117,12 +117,17 @@ print(" ".join(n for n in sys.argv[2:] if not hasattr(library, n)))
 
 
 def interfaces(path):
-    """The fmpy interface names the FMU offers: "CoSimulation", "ModelExchange"."""
-    import fmpy
+    """The interfaces the FMU's modelDescription.xml declares ("CoSimulation",
+    "ModelExchange"), read as plain XML so that a description the schema
+    refuses still names them; none when it is not XML at all."""
+    import xml.etree.ElementTree as ElementTree
 
-    md = fmpy.read_model_description(path, validate=False)
-    return [name for name, element in (("CoSimulation", md.coSimulation),
-                                       ("ModelExchange", md.modelExchange)) if element is not None]
+    try:
+        with zipfile.ZipFile(path) as archive:
+            root = ElementTree.fromstring(archive.read("modelDescription.xml"))
+    except (KeyError, zipfile.BadZipFile, ElementTree.ParseError):
+        return []
+    return [name for name in ("CoSimulation", "ModelExchange") if root.find(name) is not None]
 
 
 GROUPS = {"CoSimulation": "Co-Simulation", "ModelExchange": "Model Exchange"}
@@ -179,7 +184,10 @@ def check_simulation(path, stop, step, kind):
 def default_stop_time(path):
     import fmpy
 
-    experiment = fmpy.read_model_description(path, validate=False).defaultExperiment
+    try:
+        experiment = fmpy.read_model_description(path, validate=False).defaultExperiment
+    except Exception:  # an unreadable description fails the schema check already
+        return 1.0
     if experiment is not None and experiment.stopTime is not None:
         return float(experiment.stopTime)
     return 1.0
@@ -207,10 +215,14 @@ def main(argv):
     report("schema", *check_schema(args.fmu))
     if binary is not None:
         offered = interfaces(args.fmu)
-        report("symbols", *check_symbols(args.fmu, version, binary, offered))
-        stop = args.stop_time if args.stop_time is not None else default_stop_time(args.fmu)
-        for kind in offered:
-            report("simulate", *check_simulation(args.fmu, stop, args.step, kind))
+        if not offered:
+            report("symbols", False, "modelDescription.xml declares no interface (see schema)")
+            report("simulate", False, "no interface to run (see schema)")
+        else:
+            report("symbols", *check_symbols(args.fmu, version, binary, offered))
+            stop = args.stop_time if args.stop_time is not None else default_stop_time(args.fmu)
+            for kind in offered:
+                report("simulate", *check_simulation(args.fmu, stop, args.step, kind))
     else:
         report("symbols", False, "no binary to read (see archive)")
         report("simulate", False, "no binary to run (see archive)")
