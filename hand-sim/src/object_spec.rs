@@ -227,11 +227,11 @@ fn mesh_spec(rest: &str, options: &MeshOptions) -> std::result::Result<SimObject
 /// assert!(parse_length("px", "25 furlongs").is_err());
 /// ```
 pub fn parse_length(key: &str, text: &str) -> std::result::Result<f64, String> {
-    parse_quantity(LENGTH_KEY, text.trim()).map_err(|e| e.replacen(LENGTH_KEY, key, 1))
+    parse_in_units(key, text.trim(), LENGTH_UNITS)
 }
 
-/// A key that [`parse_quantity`] reads as a length.
-const LENGTH_KEY: &str = "length";
+/// The units of a length and their scale to metres.
+const LENGTH_UNITS: &[(&str, f64)] = &[("mm", 1e-3), ("cm", 1e-2), ("m", 1.0)];
 
 /// Density of a mesh object given neither mass nor density (kg/m³).
 pub const DEFAULT_DENSITY: f64 = 1000.0;
@@ -242,8 +242,17 @@ fn parse_quantity(key: &str, text: &str) -> std::result::Result<f64, String> {
     let units: &[(&str, f64)] = match key {
         "m" => &[("kg", 1.0), ("g", 1e-3)],
         "mu" | "e" | "density" => &[],
-        _ => &[("mm", 1e-3), ("cm", 1e-2), ("m", 1.0)],
+        _ => LENGTH_UNITS,
     };
+    parse_in_units(key, text, units)
+}
+
+/// `key=text` as a number with one of `units` (or none: scale 1), in SI.
+fn parse_in_units(
+    key: &str,
+    text: &str,
+    units: &[(&str, f64)],
+) -> std::result::Result<f64, String> {
     let (number, scale) = units
         .iter()
         .find_map(|(unit, scale)| text.strip_suffix(unit).map(|n| (n, *scale)))

@@ -40,6 +40,20 @@ pub struct SampleContacts {
     pub forces: Vec<[f64; 3]>,
 }
 
+impl SampleContacts {
+    /// Lists a body in contact once: under its finger when it is on one,
+    /// else under its own name in [`SampleContacts::other_bodies`].
+    pub fn add_body(&mut self, finger: Option<&str>, body: &str) {
+        let (list, name) = match finger {
+            Some(finger) => (&mut self.fingers, finger),
+            None => (&mut self.other_bodies, body),
+        };
+        if !list.iter().any(|n| n == name) {
+            list.push(name.to_string());
+        }
+    }
+}
+
 /// Per object (outer) and per posture of `postures` (inner): the fingers
 /// within `tolerance` (m) of the object and the witness points. Errors name
 /// the object (a degenerate shape, a non-finite pose) or the posture.
@@ -67,13 +81,7 @@ pub fn sample_contacts(
             };
             let label = collision.label(pair.first)?;
             let state = &mut sample[k];
-            let (list, name) = match label.finger {
-                Some(finger) => (&mut state.fingers, finger),
-                None => (&mut state.other_bodies, label.body),
-            };
-            if !list.iter().any(|n| n == name) {
-                list.push(name.to_string());
-            }
+            state.add_body(label.finger, label.body);
             state
                 .points
                 .push(pair.separation.point_second.coords.into());

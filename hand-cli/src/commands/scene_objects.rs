@@ -55,7 +55,6 @@ pub fn parse_object(index: usize, spec: &str) -> CliResult<(Vec<SceneObject>, Op
         .split_once(':')
         .map_or(object_spec.as_str(), |(kind, _)| kind)
         .trim();
-    let kind = if kind == "mesh" { "mesh" } else { kind };
     let base = format!("{kind}{}", index + 1);
     let placed = Isometry3::from_parts(Translation3::from(centre), UnitQuaternion::identity());
     let several = object.parts.len() > 1;
@@ -79,13 +78,16 @@ pub fn parse_object(index: usize, spec: &str) -> CliResult<(Vec<SceneObject>, Op
 /// The object of `spec` as `grasp` reads it; a shape given no mass gets
 /// 1 kg (the scene objects have none).
 fn object_with_mass(spec: &str) -> hand_sim::Result<SimObject> {
-    match spec.parse::<SimObject>() {
-        Err(hand_sim::SimError::ObjectSpec { reason, .. })
-            if reason.ends_with("needs `m`") && !spec.starts_with("mesh:") =>
-        {
-            format!("{spec},m=1kg").parse()
-        }
-        other => other,
+    let needs_mass = spec.split_once(':').is_some_and(|(kind, args)| {
+        kind.trim() != "mesh"
+            && !args
+                .split(',')
+                .any(|item| item.split_once('=').is_some_and(|(k, _)| k.trim() == "m"))
+    });
+    if needs_mass {
+        format!("{spec},m=1kg").parse()
+    } else {
+        spec.parse()
     }
 }
 

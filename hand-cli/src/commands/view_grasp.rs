@@ -128,13 +128,7 @@ pub fn add_grasp(
         let mut state = SampleContacts::default();
         for contact in &sample.contacts {
             if contact.touching {
-                let (list, name) = match &contact.finger {
-                    Some(finger) => (&mut state.fingers, finger),
-                    None => (&mut state.other_bodies, &contact.link),
-                };
-                if !list.contains(name) {
-                    list.push(name.clone());
-                }
+                state.add_body(contact.finger.as_deref(), &contact.link);
             }
             state.points.push(contact.point);
             state.forces.push(contact.force);

@@ -7,6 +7,7 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+use crate::common::scratch;
 use hand_fmu::model_description::{fmi2_guid, fmi3_token};
 use hand_fmu::{Controller, Gains, Package, Settings, VariableTable};
 
@@ -41,15 +42,6 @@ fn dexhand(args: &[&str], library: Option<&Path>) -> Output {
         None => cmd.env_remove("DEXHAND_FMU_LIBRARY"),
     };
     cmd.output().expect("the dexhand binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join("cli-fmu")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("scratch dir");
-    dir
 }
 
 fn entry(zip: &mut zip::ZipArchive<std::fs::File>, name: &str) -> Vec<u8> {
