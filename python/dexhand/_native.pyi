@@ -186,6 +186,7 @@ def build_fmu(
     stop_time: Optional[float] = None,
     library: Union[str, os.PathLike[str], None] = None,
     allow_unstable_step: bool = False,
+    interface: str = "co_simulation",
 ) -> dict[str, Any]: ...
 def simulate(
     model: Model,

@@ -1,5 +1,5 @@
-"""FMI co-simulation export: ``dexhand.fmu.build(model, path, ...)`` writes
-the .fmu of a model with hand-fmu's packager, byte for byte the archive of
+"""FMI export: ``dexhand.fmu.build(model, path, ..., interface=...)`` writes
+the co-simulation, model-exchange or two-interface .fmu of a model with hand-fmu's packager, byte for byte the archive of
 ``dexhand fmu build`` with the same options and library (see
 ``build.__doc__``); without ``library=`` it packages the libhand_fmu.so
 that cargo built with this package."""

@@ -1,12 +1,15 @@
-//! `dexhand.fmu.build`: the FMI co-simulation FMU of a model, written by
-//! hand-fmu's packager exactly as `dexhand fmu build` writes it.
+//! `dexhand.fmu.build`: the FMU of a model (co-simulation, model exchange
+//! or both), written by hand-fmu's packager exactly as `dexhand fmu build`
+//! writes it.
 
 use std::path::PathBuf;
 
 use hand_dynamics::StepCheck;
 use hand_fmu::model_description::{fmi2_guid, fmi3_token};
 use hand_fmu::package::{build_fmu_with, LIBRARY_ENV};
-use hand_fmu::{Controller, FmiVersion, FmuError, Gains, Package, Settings, VariableTable};
+use hand_fmu::{
+    Controller, FmiVersion, FmuError, Gains, Interface, Package, Settings, VariableTable,
+};
 use pyo3::exceptions::PyUserWarning;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -45,6 +48,19 @@ fn controller(name: &str) -> PyResult<Controller> {
         other => Err(error(
             Kind::Input,
             format!("controller must be none, pd or computed_torque, got {other:?}"),
+        )),
+    }
+}
+
+/// The FMI interfaces named `name`.
+fn interface(name: &str) -> PyResult<Interface> {
+    match name {
+        "co_simulation" => Ok(Interface::CoSimulation),
+        "model_exchange" => Ok(Interface::ModelExchange),
+        "both" => Ok(Interface::Both),
+        other => Err(error(
+            Kind::Input,
+            format!("interface must be co_simulation, model_exchange or both, got {other:?}"),
         )),
     }
 }
@@ -90,7 +106,7 @@ fn shared_library(library: Option<PathBuf>) -> PyResult<PathBuf> {
     }
 }
 
-/// Writes the FMI co-simulation FMU of `model` to `path` (an .fmu zip:
+/// Writes the FMU of `model` to `path` (an .fmu zip:
 /// modelDescription.xml, the shared library, resources/model.json,
 /// documentation/index.html; byte for byte the archive of `dexhand fmu
 /// build` with the same options). The FMU integrates
@@ -108,13 +124,18 @@ fn shared_library(library: Option<PathBuf>) -> PyResult<PathBuf> {
 /// k = ⌈step / h*⌉ when above the stable step h* at the start posture, with a
 /// UserWarning; an error when no step is stable for the loop built, unless
 /// `allow_unstable_step`). `stop_time` (s, default 1) is the default experiment's.
+/// `interface` "co_simulation" (default), "model_exchange" (the importer
+/// integrates x = (q, q̇) from the FMU's derivatives, the joint stops as
+/// state events; `integrator` and `step` then only matter for "both") or
+/// "both"; the step is fitted to the explicit scheme's stable step only
+/// when the FMU offers co-simulation.
 /// `library` is the shared library packaged (default `$DEXHAND_FMU_LIBRARY`,
 /// else the libhand_fmu.so cargo built with this package). Returns a
-/// dict of path, fmi_version, guid (FMI 2 GUID or FMI 3 instantiation
-/// token), variables, controller, integrator, step, substeps, kp, kd,
-/// stop_time and library (the path packaged).
+/// dict of path, fmi_version, interface, guid (FMI 2 GUID or FMI 3
+/// instantiation token), variables, controller, integrator, step, substeps,
+/// kp, kd, stop_time and library (the path packaged).
 #[pyfunction]
-#[pyo3(signature = (model, path, *, fmi_version=2, controller="none", integrator="implicit", step=None, kp=None, kd=None, stop_time=None, library=None, allow_unstable_step=false))]
+#[pyo3(signature = (model, path, *, fmi_version=2, controller="none", integrator="implicit", step=None, kp=None, kd=None, stop_time=None, library=None, allow_unstable_step=false, interface="co_simulation"))]
 #[allow(clippy::too_many_arguments)]
 pub fn build_fmu<'py>(
     py: Python<'py>,
@@ -129,8 +150,11 @@ pub fn build_fmu<'py>(
     stop_time: Option<f64>,
     library: Option<PathBuf>,
     allow_unstable_step: bool,
+    interface: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let version = self::fmi_version(fmi_version)?;
+    let interface_name = interface;
+    let interface = self::interface(interface)?;
     let controller_name = controller;
     let integrator_name = integrator;
     let model = model.get().model.clone();
@@ -163,11 +187,16 @@ pub fn build_fmu<'py>(
         (true, false, Some(origin)) => Some(format!("k_p given, k_d from {origin}")),
         (false, true, Some(origin)) => Some(format!("k_d given, k_p from {origin}")),
     };
+    settings.interface = interface;
     settings.check().map_err(from_fmu)?;
     let given_step = settings.step;
-    let check = settings
-        .fit_explicit_step(&model, allow_unstable_step)
-        .map_err(from_fmu)?;
+    let check = if interface.co_simulation() {
+        settings
+            .fit_explicit_step(&model, allow_unstable_step)
+            .map_err(from_fmu)?
+    } else {
+        StepCheck::Stable
+    };
     let substeps = match &check {
         StepCheck::Split { bound, substeps } => {
             let message = format!(
@@ -212,6 +241,7 @@ pub fn build_fmu<'py>(
     let out = PyDict::new(py);
     out.set_item("path", path)?;
     out.set_item("fmi_version", fmi_version)?;
+    out.set_item("interface", interface_name)?;
     out.set_item("guid", guid)?;
     out.set_item("variables", variables)?;
     out.set_item("controller", controller_name)?;

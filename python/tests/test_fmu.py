@@ -51,6 +51,13 @@ CASES = [
     ("seed_finger", {"controller": "pd", "integrator": "euler", "step": 5e-3},
      ["--controller", "pd", "--integrator", "euler", "--step", "5e-3"]),
     ("allegro", {"fmi_version": 3, "controller": "pd"}, ["--fmi", "3", "--controller", "pd"]),
+    ("seed_hand", {"controller": "pd", "interface": "model_exchange"},
+     ["--controller", "pd", "--interface", "model-exchange"]),
+    # Both interfaces: the co-simulation half's explicit step is still split.
+    ("seed_finger", {"fmi_version": 3, "controller": "pd", "integrator": "euler", "step": 5e-3,
+                     "interface": "both"},
+     ["--fmi", "3", "--controller", "pd", "--integrator", "euler", "--step", "5e-3",
+      "--interface", "both"]),
 ]
 
 
@@ -138,10 +145,46 @@ def test_fmpy_follows_dexhand_simulate_with_the_same_pd(integrator, step, tmp_pa
     np.testing.assert_allclose(fmu_q, sim_q, rtol=0, atol=1e-12)
 
 
+@pytest.mark.parametrize("fmi_version", [2, 3])
+def test_a_model_exchange_fmu_runs_in_fmpy_and_follows_the_co_simulation_fmu(fmi_version, tmp_path):
+    """Independent integrators: fmpy's CVode over the model-exchange FMU's
+    derivatives against the co-simulation FMU's own RK4 at 10 µs, the same
+    PD move of 0.3 rad from the start posture over 0.2 s. They agree to
+    1e-4 rad (3.6e-5 measured; 2.5e-3 with k_p 2 % off in one of them);
+    a wrong sign, gain or mass in the derivatives is off by far more. The
+    model-exchange description declares no co-simulation."""
+    model = dexhand.builtin("seed_finger")
+    me, cs = tmp_path / "me.fmu", tmp_path / "cs.fmu"
+    gains = dict(controller="pd", kp=0.5, kd=2e-2, library=library())
+    info = dexhand.fmu.build(model, me, fmi_version=fmi_version, interface="model_exchange",
+                             **gains)
+    assert info["interface"] == "model_exchange" and info["substeps"] == 1
+    dexhand.fmu.build(model, cs, fmi_version=fmi_version, integrator="rk4", step=1e-5, **gains)
+    description = fmpy.read_model_description(str(me))
+    assert description.modelExchange is not None and description.coSimulation is None
+    assert description.numberOfContinuousStates == 2 * model.nq
+    start = {v.name: float(v.start) for v in description.modelVariables if v.start is not None}
+    names = model.coordinate_names
+    q0 = np.array([start[f"{n}.q0"] for n in names])
+    target = np.minimum(q0 + 0.3, model.upper_limits - 1e-3)
+    inputs = {f"{n}.q_ref": float(t) for n, t in zip(names, target)}
+    outputs = [f"{n}.q" for n in names]
+    common = dict(stop_time=0.2, output_interval=1e-3, start_values=inputs, output=outputs,
+                  validate=False)
+    ours = fmpy.simulate_fmu(str(me), fmi_type="ModelExchange", solver="CVode",
+                             relative_tolerance=1e-8, **common)
+    theirs = fmpy.simulate_fmu(str(cs), fmi_type="CoSimulation", step_size=1e-3, **common)
+    me_q = np.stack([np.interp(theirs["time"], ours["time"], ours[o]) for o in outputs], axis=1)
+    cs_q = np.stack([theirs[o] for o in outputs], axis=1)
+    assert np.max(np.abs(target - cs_q[-1])) < 0.5 * np.max(np.abs(target - q0))  # it moves
+    np.testing.assert_allclose(me_q, cs_q, rtol=0, atol=1e-4)
+
+
 @pytest.mark.parametrize("options, match", [
     ({"controller": "p"}, "controller must be none, pd or computed_torque"),
     ({"integrator": "rk45"}, "integrator must be implicit, rk4 or euler"),
     ({"fmi_version": 1}, "fmi_version must be 2 or 3"),
+    ({"interface": "model-exchange"}, "interface must be co_simulation, model_exchange or both"),
     ({"step": -1e-3}, "^step: "),
     ({"kp": float("nan")}, "^kp: "),
     ({"kd": -1.0}, "^kd: "),
