@@ -5,6 +5,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::collider_role::HandPart;
+use crate::penetration_depth::DeepestPenetration;
 
 /// Normal force (N) above which a link counts as touching.
 pub const TOUCH_FORCE: f64 = 1e-3;
@@ -27,9 +28,6 @@ pub struct LinkContact {
     pub torque: Vector3<f64>,
     /// The normal-force weighted centre of the contact points (world, m).
     pub point: Vector3<f64>,
-    /// Penetration depth of the link into the object at the step's end
-    /// (m, 0 when apart).
-    pub penetration: f64,
 }
 
 impl LinkContact {
@@ -41,7 +39,6 @@ impl LinkContact {
             force: Vector3::zeros(),
             torque: Vector3::zeros(),
             point: Vector3::zeros(),
-            penetration: 0.0,
         }
     }
 
@@ -77,10 +74,13 @@ impl ContactStatus {
 }
 
 /// The hand contacts of one object over one step, one entry per link
-/// that has contact points.
+/// that has contact points, and the deepest penetration of a link into it
+/// at the step's end.
 #[derive(Debug, Clone, Default)]
 pub struct ObjectContacts {
     links: Vec<LinkContact>,
+    max_penetration: f64,
+    pub(crate) depth: DeepestPenetration,
 }
 
 impl ObjectContacts {
@@ -91,6 +91,12 @@ impl ObjectContacts {
 
     pub(crate) fn clear(&mut self) {
         self.links.clear();
+        self.max_penetration = 0.0;
+        self.depth.clear();
+    }
+
+    pub(crate) fn set_max_penetration(&mut self, depth: f64) {
+        self.max_penetration = depth;
     }
 
     pub(crate) fn push(&mut self, contact: LinkContact) {
@@ -123,10 +129,11 @@ impl ObjectContacts {
         ContactStatus::of_finger_count(self.fingers_touching())
     }
 
-    /// The deepest penetration of any link into the object (m; 0 without
-    /// contact).
+    /// The deepest penetration of any link into the object at the step's
+    /// end (m; 0 without contact): exact, parry's depth query
+    /// (`crate::penetration_depth`).
     pub fn max_penetration(&self) -> f64 {
-        self.links.iter().map(|l| l.penetration).fold(0.0, f64::max)
+        self.max_penetration
     }
 
     /// The total force of the hand on the object (N, world axes).

@@ -52,6 +52,7 @@ pub mod object;
 pub mod object_spec;
 pub mod palm_path;
 mod parry_conversion;
+mod penetration_depth;
 pub mod pick;
 pub mod pick_scene;
 pub mod plan;

@@ -407,7 +407,8 @@ impl SimWorld {
     /// capacity is reused, so a caller that keeps `out` allocates nothing
     /// once it has grown). Each link's force and torque are those the
     /// solver applied to the object over the whole step, normal and
-    /// friction, all substeps (`solver_wrench`).
+    /// friction, all substeps (`solver_wrench`); the deepest penetration
+    /// of a link into the object is exact (`penetration_depth`).
     pub fn object_contacts(&self, object: ObjectHandle, out: &mut ObjectContacts) {
         out.clear();
         let centre = self.centre_of_mass(object);
@@ -432,24 +433,37 @@ impl SimWorld {
             contact.normal_force = wrench.normal_force;
             contact.friction_force = wrench.friction_force;
             contact.point = wrench.point;
-            // The depth from the current poses (a pair's recycled manifold
-            // keeps the distances of its last full update).
-            let (link, object_collider) = (
-                &self.world.colliders[other],
-                &self.world.colliders[object.collider],
-            );
-            contact.penetration = parry3d_f64::query::contact(
-                link.position(),
-                link.shape(),
-                object_collider.position(),
-                object_collider.shape(),
-                0.0,
-            )
-            .ok()
-            .flatten()
-            .map_or(0.0, |c| (-c.dist).max(0.0));
+            out.depth
+                .add(&self.world.colliders, other, object.collider, pair);
             out.push(contact);
         }
+        let deepest = out.depth.deepest(&self.world.colliders);
+        out.set_max_penetration(deepest);
+    }
+
+    /// The deepest penetration of a hand link into `object` by parry's
+    /// `contact` query of every hand collider against the whole object:
+    /// the reference of `penetration_depth`'s query.
+    #[cfg(test)]
+    pub(crate) fn reference_max_penetration(&self, object: ObjectHandle) -> f64 {
+        let object = &self.world.colliders[object.collider];
+        self.hands
+            .iter()
+            .flat_map(|hand| hand.colliders())
+            .map(|&handle| {
+                let link = &self.world.colliders[handle];
+                parry3d_f64::query::contact(
+                    link.position(),
+                    link.shape(),
+                    object.position(),
+                    object.shape(),
+                    0.0,
+                )
+                .ok()
+                .flatten()
+                .map_or(0.0, |c| (-c.dist).max(0.0))
+            })
+            .fold(0.0, f64::max)
     }
 
     /// Checks that no hand link penetrates `object` (named `name`) by more

@@ -1,6 +1,10 @@
 //! The integration tests of this crate, one module per topic, linked into one
 //! binary (each test binary costs a link of the whole dependency tree).
 
+/// Counts each thread's allocations for the allocation-free checks.
+#[global_allocator]
+static GLOBAL: dexhand_tests::CountingAllocator = dexhand_tests::CountingAllocator;
+
 mod common;
 mod contact_wrenches;
 mod current_feedback;
@@ -16,4 +20,5 @@ mod objects;
 mod pick;
 mod pinch;
 mod plan_verification;
+mod step_allocations;
 mod table_world;
