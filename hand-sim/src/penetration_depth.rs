@@ -7,7 +7,7 @@
 //! shapes overlap. Any one direction n gives the bound
 //! u(n) = h_A(n) + h_B(−n) ≥ δ, and u(n) ≤ 0 separates the pair (δ = 0).
 //! The deepest penetration max δ over the pairs visits them by decreasing
-//! bound (each from the pair's manifold normals and the line between the
+//! bound (each along the pair's manifold normal, else the line between the
 //! centres) and stops once a bound is at most the deepest exact depth
 //! found: no later pair can exceed it. The exact depth is parry's query,
 //! with EPA's buffers kept between calls so that it does not allocate.
@@ -90,15 +90,27 @@ impl DeepestPenetration {
         let (link_collider, object_collider) = (&colliders[link], &colliders[object]);
         let link_pose = link_collider.position();
         let object_pose = object_collider.position();
-        let sign = if pair.collider1 == link { 1.0 } else { -1.0 };
+        let link_first = pair.collider1 == link;
         let mut add_part = |part: Option<usize>, pose: &Pose, shape: &dyn Shape| {
-            let centres = pose.translation - link_pose.translation;
-            let normals = pair
+            // The normal of the part's manifold (from the link towards the
+            // object), else the line between the centres.
+            let normal = pair
                 .manifolds()
                 .iter()
-                .map(|m| m.data.normal * sign)
-                .chain(std::iter::once(centres));
-            let bound = depth_bound(link_pose, link_collider.shape(), pose, shape, normals);
+                .filter(|m| {
+                    let subshape = if link_first { m.subshape2 } else { m.subshape1 };
+                    part.is_none_or(|i| subshape as usize == i)
+                })
+                .map(|m| {
+                    if link_first {
+                        m.data.normal
+                    } else {
+                        -m.data.normal
+                    }
+                })
+                .find(|n| n.length_squared() > 0.5)
+                .unwrap_or(pose.translation - link_pose.translation);
+            let bound = depth_bound(link_pose, link_collider.shape(), pose, shape, normal);
             if bound > 0.0 {
                 self.candidates.push(Candidate {
                     bound,
@@ -151,23 +163,26 @@ impl DeepestPenetration {
     }
 }
 
-/// The smallest bound u(n) = h_1(n) + h_2(−n) over the `directions` n
-/// (from shape 1 towards shape 2, any length; zero ones skipped), +∞ when
-/// a shape has no support map.
+/// The bound u(n) = h_1(n) + h_2(−n) ≥ δ along `direction` n (from shape
+/// 1 towards shape 2, any length), +∞ when it is zero or a shape has no
+/// support map.
 fn depth_bound(
     pose1: &Pose,
     shape1: &dyn Shape,
     pose2: &Pose,
     shape2: &dyn Shape,
-    directions: impl Iterator<Item = Vector>,
+    direction: Vector,
 ) -> f64 {
-    let (Some(s1), Some(s2)) = (shape1.as_support_map(), shape2.as_support_map()) else {
-        return f64::INFINITY;
-    };
-    directions
-        .filter_map(|d| d.try_normalize())
-        .map(|n| (s1.support_point(pose1, n) - s2.support_point(pose2, -n)).dot(n))
-        .fold(f64::INFINITY, f64::min)
+    match (
+        shape1.as_support_map(),
+        shape2.as_support_map(),
+        direction.try_normalize(),
+    ) {
+        (Some(s1), Some(s2), Some(n)) => {
+            (s1.support_point(pose1, n) - s2.support_point(pose2, -n)).dot(n)
+        }
+        _ => f64::INFINITY,
+    }
 }
 
 /// The penetration depth (m, ≥ 0) of shape 1 into shape 2 at `pos12`
