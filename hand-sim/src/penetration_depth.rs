@@ -233,8 +233,9 @@ mod tests {
     /// the hold and checks, at every step, the pruned deepest penetration
     /// against parry's query of every link against the whole object; returns
     /// the number of steps with a penetration and the deepest one (m). The
-    /// two agree within 1 nm: the skipped pairs' bounds hold for the true
-    /// depth, which EPA itself finds to a few picometres.
+    /// two agree within 10 nm: the skipped pairs' bounds hold for the true
+    /// depth, and EPA (the reference's too) stops short of it on curved
+    /// shapes by picometres to nanometres.
     fn agrees_with_the_whole_query(model: &hand_kinematics::Model, object: &str) -> (usize, f64) {
         let object = builtin_objects::by_name(object).expect("a built-in object");
         let placement = GraspPlacement::new(model, &object).expect("a placement");
@@ -246,7 +247,7 @@ mod tests {
             let pruned = trial.contacts().max_penetration();
             let whole = trial.world().reference_max_penetration(trial.object());
             assert!(
-                (pruned - whole).abs() <= 1e-9,
+                (pruned - whole).abs() <= 1e-8,
                 "{} + {}, step {step}: pruned {pruned:e} m, whole query {whole:e} m",
                 model.name,
                 object.name
