@@ -27,6 +27,7 @@ use rapier3d_f64::prelude::{
 use crate::collider_role::{ColliderRole, HandPart};
 use crate::error::{Result, SimError};
 use crate::hull_reduction::{reduced_hull, HULL_TOLERANCE};
+use crate::hull_support::HullGraph;
 use crate::parry_conversion::{
     cylinder_z_to_parry, matrix_to_parry, pose_from_parry, pose_to_parry, vector_from_parry,
     vector_to_parry,
@@ -60,6 +61,8 @@ pub struct HandBody {
     finger_of_joint: Vec<Option<usize>>,
     /// Colliders of the palm and links.
     colliders: Vec<ColliderHandle>,
+    /// The vertex graph of each collider that is a convex hull.
+    hull_graphs: Vec<Option<HullGraph>>,
 }
 
 impl HandBody {
@@ -151,8 +154,10 @@ impl HandBody {
             }
         }
         let mut colliders = Vec::with_capacity(model.geometries().len());
+        let mut hull_graphs = Vec::with_capacity(model.geometries().len());
         for geometry in model.geometries() {
             let (shape, correction) = shape_of(model, &geometry.name, &geometry.shape)?;
+            hull_graphs.push(shape.as_convex_polyhedron().map(HullGraph::new));
             let body = geometry.parent.map_or(base, |j| links[j]);
             let role = ColliderRole::Hand(HandPart {
                 hand,
@@ -181,6 +186,7 @@ impl HandBody {
             joints,
             finger_of_joint,
             colliders,
+            hull_graphs,
         };
         hand_body.configure_multibody(physics, q)?;
         Ok(hand_body)
@@ -264,6 +270,13 @@ impl HandBody {
     /// The colliders of the palm and links.
     pub(crate) fn colliders(&self) -> &[ColliderHandle] {
         &self.colliders
+    }
+
+    /// The vertex graph of the hand's collider `collider` when it is a
+    /// convex hull.
+    pub(crate) fn hull_graph(&self, collider: ColliderHandle) -> Option<&HullGraph> {
+        let i = self.colliders.iter().position(|&c| c == collider)?;
+        self.hull_graphs[i].as_ref()
     }
 
     /// The finger of model joint `joint`, if any.

@@ -46,6 +46,7 @@ mod grasp_record;
 mod grasp_trial;
 mod hand_body;
 mod hull_reduction;
+mod hull_support;
 pub mod mesh_object;
 mod mesh_surface;
 pub mod object;

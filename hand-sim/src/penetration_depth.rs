@@ -10,13 +10,17 @@
 //! bound (each along the pair's manifold normal, else the line between the
 //! centres) and stops once a bound is at most the deepest exact depth
 //! found: no later pair can exceed it. The exact depth is parry's query,
-//! with EPA's buffers kept between calls so that it does not allocate.
+//! with EPA's buffers kept between calls so that it does not allocate and
+//! a link hull's support points found by climbing its vertex graph
+//! ([`crate::hull_support`]).
 
 use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::query::epa::EPA;
 use parry3d_f64::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
 use parry3d_f64::shape::{Ball, Cylinder, HalfSpace, Shape, SupportMap};
 use rapier3d_f64::prelude::{ColliderHandle, ColliderSet, ContactPair};
+
+use crate::hull_support::{ClimbingHull, HullGraph};
 
 /// Link–part pairs the buffers hold before they grow.
 const CANDIDATES: usize = 64;
@@ -84,10 +88,12 @@ impl DeepestPenetration {
         &mut self,
         colliders: &ColliderSet,
         link: ColliderHandle,
+        link_graph: Option<&HullGraph>,
         object: ColliderHandle,
         pair: &ContactPair,
     ) {
         let (link_collider, object_collider) = (&colliders[link], &colliders[object]);
+        let link_support = link_support(link_collider.shape(), link_graph);
         let link_pose = link_collider.position();
         let object_pose = object_collider.position();
         let link_first = pair.collider1 == link;
@@ -110,7 +116,7 @@ impl DeepestPenetration {
                 })
                 .find(|n| n.length_squared() > 0.5)
                 .unwrap_or(pose.translation - link_pose.translation);
-            let bound = depth_bound(link_pose, link_collider.shape(), pose, shape, normal);
+            let bound = depth_bound(link_pose, link_support.as_ref(), pose, shape, normal);
             if bound > 0.0 {
                 self.candidates.push(Candidate {
                     bound,
@@ -131,8 +137,13 @@ impl DeepestPenetration {
     }
 
     /// The deepest exact penetration (m, ≥ 0) of the pairs added since the
-    /// last [`DeepestPenetration::clear`].
-    pub(crate) fn deepest(&mut self, colliders: &ColliderSet) -> f64 {
+    /// last [`DeepestPenetration::clear`]; `graph_of` gives a hand
+    /// collider's hull graph, if it has one.
+    pub(crate) fn deepest<'a>(
+        &mut self,
+        colliders: &ColliderSet,
+        graph_of: impl Fn(ColliderHandle) -> Option<&'a HullGraph>,
+    ) -> f64 {
         self.candidates
             .sort_unstable_by(|a, b| b.bound.total_cmp(&a.bound));
         let mut deepest = 0.0_f64;
@@ -156,28 +167,48 @@ impl DeepestPenetration {
                 }
                 None => (link_to_object, object.shape()),
             };
-            let depth = exact_depth(&pos12, link.shape(), shape, &mut self.epa);
+            let support = link_support(link.shape(), graph_of(candidate.link));
+            let depth = exact_depth(&pos12, link.shape(), support.as_ref(), shape, &mut self.epa);
             deepest = deepest.max(depth);
         }
         deepest
     }
 }
 
+/// A link's support map: its hull climbing over its graph when it has one
+/// ([`crate::hull_support`]), else its shape's.
+enum LinkSupport<'a> {
+    Climbing(ClimbingHull<'a>),
+    Shape(&'a dyn SupportMap),
+}
+
+impl SupportMap for LinkSupport<'_> {
+    fn local_support_point(&self, dir: Vector) -> Vector {
+        match self {
+            Self::Climbing(hull) => hull.local_support_point(dir),
+            Self::Shape(shape) => shape.local_support_point(dir),
+        }
+    }
+}
+
+fn link_support<'a>(shape: &'a dyn Shape, graph: Option<&'a HullGraph>) -> Option<LinkSupport<'a>> {
+    match (shape.as_convex_polyhedron(), graph) {
+        (Some(hull), Some(graph)) => Some(LinkSupport::Climbing(ClimbingHull::new(hull, graph))),
+        _ => shape.as_support_map().map(LinkSupport::Shape),
+    }
+}
+
 /// The bound u(n) = h_1(n) + h_2(−n) ≥ δ along `direction` n (from shape
-/// 1 towards shape 2, any length), +∞ when it is zero or a shape has no
-/// support map.
+/// 1, of support map `s1`, towards shape 2, any length), +∞ when it is
+/// zero or a shape has no support map.
 fn depth_bound(
     pose1: &Pose,
-    shape1: &dyn Shape,
+    s1: Option<&LinkSupport>,
     pose2: &Pose,
     shape2: &dyn Shape,
     direction: Vector,
 ) -> f64 {
-    match (
-        shape1.as_support_map(),
-        shape2.as_support_map(),
-        direction.try_normalize(),
-    ) {
+    match (s1, shape2.as_support_map(), direction.try_normalize()) {
         (Some(s1), Some(s2), Some(n)) => {
             (s1.support_point(pose1, n) - s2.support_point(pose2, -n)).dot(n)
         }
@@ -185,19 +216,20 @@ fn depth_bound(
     }
 }
 
-/// The penetration depth (m, ≥ 0) of shape 1 into shape 2 at `pos12`
-/// (shape 2's pose in shape 1's frame): −d of parry's `contact` query at
-/// prediction 0 (0 without contact). Pairs of support maps other than balls
-/// and half-spaces (the query's GJK + EPA path) run that path here with
-/// `epa`'s buffers.
-pub(crate) fn exact_depth(
+/// The penetration depth (m, ≥ 0) of shape 1 (of support map `s1`, if it
+/// has one) into shape 2 at `pos12` (shape 2's pose in shape 1's frame):
+/// −d of parry's `contact` query at prediction 0 (0 without contact).
+/// Pairs of support maps other than balls and half-spaces (the query's
+/// GJK + EPA path) run that path here with `epa`'s buffers.
+fn exact_depth(
     pos12: &Pose,
     shape1: &dyn Shape,
+    s1: Option<&LinkSupport>,
     shape2: &dyn Shape,
     epa: &mut EPA,
 ) -> f64 {
     let special = |s: &dyn Shape| s.as_ball().is_some() || s.as_shape::<HalfSpace>().is_some();
-    match (shape1.as_support_map(), shape2.as_support_map()) {
+    match (s1, shape2.as_support_map()) {
         (Some(g1), Some(g2)) if !special(shape1) && !special(shape2) => {
             support_map_depth(pos12, g1, g2, epa)
         }

@@ -433,11 +433,14 @@ impl SimWorld {
             contact.normal_force = wrench.normal_force;
             contact.friction_force = wrench.friction_force;
             contact.point = wrench.point;
+            let graph = self.hands[part.hand].hull_graph(other);
             out.depth
-                .add(&self.world.colliders, other, object.collider, pair);
+                .add(&self.world.colliders, other, graph, object.collider, pair);
             out.push(contact);
         }
-        let deepest = out.depth.deepest(&self.world.colliders);
+        let deepest = out
+            .depth
+            .deepest(&self.world.colliders, |link| self.hull_graph(link));
         out.set_max_penetration(deepest);
     }
 
@@ -464,6 +467,17 @@ impl SimWorld {
                 .map_or(0.0, |c| (-c.dist).max(0.0))
             })
             .fold(0.0, f64::max)
+    }
+
+    /// The vertex graph of the hand collider `collider` when it is a convex
+    /// hull.
+    fn hull_graph(&self, collider: ColliderHandle) -> Option<&crate::hull_support::HullGraph> {
+        let Some(ColliderRole::Hand(part)) =
+            ColliderRole::decode(self.world.colliders[collider].user_data)
+        else {
+            return None;
+        };
+        self.hands[part.hand].hull_graph(collider)
     }
 
     /// Checks that no hand link penetrates `object` (named `name`) by more
