@@ -16,6 +16,7 @@
 //! name = "index"
 //! origin = { xyz = [40, 27, 0], rpy = [0, 0, 0] }   # finger base in the palm frame
 //! link_radius = 7
+//! base = { size = [40, 16, 14], center = [20, 27, 0] }   # optional fixed box on the palm
 //! [[fingers.joints]]
 //! theta_offset = 0
 //! d = 10
@@ -148,8 +149,22 @@ pub struct FingerSpec {
     /// Default collision radius of the links.
     #[serde(default)]
     pub link_radius: Quantity,
+    /// A fixed finger base: a collision box on the palm body.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base: Option<BoxSpec>,
     /// D-H rows from the palm outwards.
     pub joints: Vec<JointRowSpec>,
+}
+
+/// A collision box fixed to the palm, its edges along the palm frame's axes.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoxSpec {
+    /// Full edge lengths.
+    pub size: [Quantity; 3],
+    /// Box centre in the palm frame.
+    #[serde(default)]
+    pub center: [Quantity; 3],
 }
 
 /// The palm: a box for collisions and a mass.
@@ -283,6 +298,32 @@ impl Units {
         }
     }
 
+    /// A box centre (`{item} center[k]`), SI.
+    fn box_center(&self, item: &str, center: &[Quantity; 3]) -> Result<Vector3<f64>> {
+        let mut c = Vector3::zeros();
+        for k in 0..3 {
+            c[k] = self.convert(&format!("{item} center[{k}]"), Dimension::Length, &center[k])?;
+        }
+        Ok(c)
+    }
+
+    /// A box's half edges from its full edges (`{item} size[k]`, each > 0), SI.
+    fn box_half_extents(&self, item: &str, size: &[Quantity; 3]) -> Result<Vector3<f64>> {
+        let mut half = Vector3::zeros();
+        for k in 0..3 {
+            let what = format!("{item} size[{k}]");
+            let v = self.convert(&what, Dimension::Length, &size[k])?;
+            if v <= 0.0 {
+                return Err(KinematicsError::InvalidParameter {
+                    what,
+                    reason: "must be positive".into(),
+                });
+            }
+            half[k] = 0.5 * v;
+        }
+        Ok(half)
+    }
+
     fn pose(&self, item: &str, pose: &PoseSpec) -> Result<Pose> {
         let mut xyz = [0.0; 3];
         let mut rpy = [0.0; 3];
@@ -399,25 +440,12 @@ impl HandFile {
         let units = self.units()?;
         let mut builder = ModelBuilder::new(self.name.clone());
         let palm_name = self.palm.name.clone().unwrap_or_else(|| "palm".to_string());
-        let mut center = [0.0; 3];
-        for (k, c) in self.palm.center.iter().enumerate() {
-            center[k] = units.convert(&format!("palm center[{k}]"), Dimension::Length, c)?;
-        }
-        let center = Vector3::from(center);
-        let mut size = None;
-        if let Some(s) = &self.palm.size {
-            let mut v = [0.0; 3];
-            for (k, c) in s.iter().enumerate() {
-                v[k] = units.convert(&format!("palm size[{k}]"), Dimension::Length, c)?;
-                if v[k] <= 0.0 {
-                    return Err(KinematicsError::InvalidParameter {
-                        what: format!("palm size[{k}]"),
-                        reason: "must be positive".into(),
-                    });
-                }
-            }
-            size = Some(Vector3::from(v));
-        }
+        let center = units.box_center("palm", &self.palm.center)?;
+        let half = match &self.palm.size {
+            Some(size) => Some(units.box_half_extents("palm", size)?),
+            None => None,
+        };
+        let size = half.map(|h| 2.0 * h);
         let palm_mass = match &self.palm.mass {
             Some(m) => positive_mass(units.convert("palm mass", Dimension::Mass, m)?, "palm mass")?,
             None => 0.0,
@@ -431,14 +459,12 @@ impl HandFile {
             },
         };
         builder.set_base(palm_name.clone(), palm_inertia);
-        if let Some(s) = size {
+        if let Some(half_extents) = half {
             builder.add_geometry(Geometry {
                 name: palm_name.clone(),
                 parent: None,
                 placement: Pose::translation(center.x, center.y, center.z),
-                shape: Shape::Cuboid {
-                    half_extents: s * 0.5,
-                },
+                shape: Shape::Cuboid { half_extents },
             })?;
         }
         let mut couplings = Vec::new();
@@ -448,6 +474,17 @@ impl HandFile {
                     what: format!("finger `{}`", finger.name),
                     reason: "has no joints".into(),
                 });
+            }
+            if let Some(base) = &finger.base {
+                let item = format!("finger `{}` base", finger.name);
+                let half_extents = units.box_half_extents(&item, &base.size)?;
+                let center = units.box_center(&item, &base.center)?;
+                builder.add_geometry(Geometry {
+                    name: format!("{}_base", finger.name),
+                    parent: None,
+                    placement: Pose::translation(center.x, center.y, center.z),
+                    shape: Shape::Cuboid { half_extents },
+                })?;
             }
             let rows = self.dh_rows(f)?;
             let origin = self.finger_origin(f)?;

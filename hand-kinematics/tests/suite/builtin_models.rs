@@ -200,7 +200,27 @@ fn modular_hand_follows_table_1_of_papers_003() {
             assert_relative_eq!(lim.lower, -90f64.to_radians(), epsilon = 1e-12);
             assert_relative_eq!(lim.upper, 90f64.to_radians(), epsilon = 1e-12);
         }
-        // The finger base (40 mm) is fixed to the palm's distal edge (x = 47.5 mm).
+        // The finger base (40 × 16 × 14 mm) is fixed to the palm's distal
+        // edge (x = 47.5 mm): a box on the palm body up to the first joint.
+        let base = model
+            .geometries()
+            .iter()
+            .find(|g| g.name == format!("{finger}_base"))
+            .unwrap();
+        assert!(base.parent.is_none());
+        match &base.shape {
+            hand_kinematics::Shape::Cuboid { half_extents } => assert_relative_eq!(
+                *half_extents * 2.0,
+                Vector3::new(0.040, 0.016, 0.014),
+                epsilon = 1e-15
+            ),
+            other => panic!("{finger} base shape {other:?}"),
+        }
+        assert_relative_eq!(
+            base.placement.translation.vector.x,
+            0.0475 + 0.020,
+            epsilon = 1e-12
+        );
         let mut data = Data::new(&model);
         forward_kinematics(&model, &mut data, &[0.0; 11]).unwrap();
         let first = model.fingers()[f].joints[0];
@@ -256,5 +276,22 @@ fn models_survive_a_json_round_trip_with_infinite_bounds() {
     assert_eq!(
         (back.lower, back.upper, back.velocity),
         (f64::NEG_INFINITY, f64::INFINITY, 2.0)
+    );
+}
+
+#[test]
+fn a_finger_base_without_a_positive_size_is_an_error_naming_it() {
+    let text = include_str!("../../models/modular_hand.toml").replacen(
+        "base = { size = [40, 16, 14]",
+        "base = { size = [40, 0, 14]",
+        1,
+    );
+    let err = hand_kinematics::HandFile::from_toml_str(&text, "test")
+        .unwrap()
+        .to_model()
+        .unwrap_err();
+    assert!(
+        err.to_string().contains("finger `index` base size[1]"),
+        "{err}"
     );
 }

@@ -166,6 +166,7 @@ fn random_hand(seed: u64) -> (hand_kinematics::HandFile, Model) {
                 rpy: Default::default(),
             },
             link_radius: Quantity::Number(0.005),
+            base: None,
             joints,
         });
     }

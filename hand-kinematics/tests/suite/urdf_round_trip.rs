@@ -87,6 +87,7 @@ fn random_hand(rng: &mut ChaCha8Rng) -> HandFile {
                 origin: random_pose(rng),
                 tip: random_pose(rng),
                 link_radius: n(if rng.random_bool(0.8) { 0.007 } else { 0.0 }),
+                base: None,
                 joints,
             }
         })

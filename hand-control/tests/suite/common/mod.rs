@@ -58,6 +58,7 @@ pub fn random_hand(seed: u64) -> Model {
                 },
                 tip: PoseSpec::default(),
                 link_radius: n(0.0),
+                base: None,
                 joints,
             }
         })
