@@ -302,7 +302,11 @@ impl Units {
     fn box_center(&self, item: &str, center: &[Quantity; 3]) -> Result<Vector3<f64>> {
         let mut c = Vector3::zeros();
         for k in 0..3 {
-            c[k] = self.convert(&format!("{item} center[{k}]"), Dimension::Length, &center[k])?;
+            c[k] = self.convert(
+                &format!("{item} center[{k}]"),
+                Dimension::Length,
+                &center[k],
+            )?;
         }
         Ok(c)
     }
