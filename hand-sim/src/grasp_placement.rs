@@ -16,16 +16,20 @@ use crate::world::SimWorld;
 pub struct GraspPlacement {
     /// The palm normal n (palm frame): the way the fingertips close.
     pub normal: Vector3<f64>,
-    /// The distal direction d (palm frame): from the palm to the
-    /// fingertips of the open hand, ⟂ n.
+    /// The distal direction d (palm frame): the mean direction from base
+    /// to tip of the fingers at the distal edge, open, ⟂ n.
     pub distal: Vector3<f64>,
     /// The open posture (the model's neutral configuration).
     pub open: Vec<f64>,
     /// The closed posture the controller drives towards.
     pub closed: Vec<f64>,
-    /// Per coordinate: true for a flexion coordinate (one that moves the
-    /// fingertips along n, closed at a limit), false for one closed at 0
-    /// (abduction).
+    /// Per coordinate: true for a flexion coordinate, closed at a limit,
+    /// false for one closed at 0 (abduction). At the open posture a
+    /// flexion coordinate moves the fingertips along their closing
+    /// directions: Σ_f (∂p_f/∂q_c) · c_f ≠ 0, with c_f = n for the fingers
+    /// at the distal edge and c_f = n + d for an opposing finger (a thumb
+    /// near the wrist closes towards the palm and towards the fingers it
+    /// opposes); it closes at the limit on the side of that motion.
     pub flexion: Vec<bool>,
     /// The object's frame in the palm frame.
     pub object_pose: Isometry3<f64>,
@@ -70,9 +74,46 @@ impl GraspPlacement {
         let (_, k, centre) = thinnest;
         let side = mean(&finger_bases)[k] - centre;
         let normal = Vector3::ith(k, if side < 0.0 { -1.0 } else { 1.0 });
+        let rough_distal = mean(&open_tips) - normal * mean(&open_tips).dot(&normal);
+        let rough_distal =
+            rough_distal
+                .try_normalize(1e-9)
+                .ok_or_else(|| SimError::InvalidGrasp {
+                    what: format!("hand `{}`", model.name),
+                    reason: "its open fingertips lie on the palm normal".into(),
+                })?;
+        // d: the way the fingers at the distal edge point at the open
+        // posture, across n; those fingers: the ones whose bases lie at the
+        // median position along d or beyond (not an opposing thumb near the
+        // wrist), found along the mean open fingertip direction, then
+        // along the way those fingers point.
+        let pointing = |fingers: &[usize]| -> Option<Vector3<f64>> {
+            let along: Vector3<f64> = fingers
+                .iter()
+                .map(|&f| open_tips[f] - finger_bases[f])
+                .sum();
+            (along - normal * along.dot(&normal)).try_normalize(1e-9)
+        };
+        let first = pointing(&distal_fingers(&finger_bases, &rough_distal)).unwrap_or(rough_distal);
+        let distal_fingers = distal_fingers(&finger_bases, &first);
+        let distal = pointing(&distal_fingers).unwrap_or(first);
+        let pick = |v: &[Vector3<f64>]| -> Vec<Vector3<f64>> {
+            distal_fingers.iter().map(|&f| v[f]).collect()
+        };
         // Each coordinate closes towards the limit that moves the
-        // fingertips along the normal; one that does not move them along
-        // it (abduction) goes to 0.
+        // fingertips along their closing directions: n for every finger,
+        // n + d for an opposing finger (a thumb near the wrist closes
+        // towards the palm and the fingers it opposes); one that moves
+        // them along neither (abduction) goes to 0.
+        let closing_directions: Vec<Vector3<f64>> = (0..model.fingers().len())
+            .map(|f| {
+                if distal_fingers.contains(&f) {
+                    normal
+                } else {
+                    normal + distal
+                }
+            })
+            .collect();
         let mut closed = open.clone();
         let mut flexion = vec![false; open.len()];
         for (i, c) in model.coordinates().iter().enumerate() {
@@ -88,7 +129,8 @@ impl GraspPlacement {
             let along: f64 = moved
                 .iter()
                 .zip(&open_tips)
-                .map(|(m, o)| (m - o).dot(&normal))
+                .zip(&closing_directions)
+                .map(|((m, o), direction)| (m - o).dot(direction))
                 .sum::<f64>()
                 / step;
             let bound = |v: f64| {
@@ -107,25 +149,6 @@ impl GraspPlacement {
                 bound(c.limits.lower)
             };
         }
-        let rough_distal = mean(&open_tips) - normal * mean(&open_tips).dot(&normal);
-        let rough_distal =
-            rough_distal
-                .try_normalize(1e-9)
-                .ok_or_else(|| SimError::InvalidGrasp {
-                    what: format!("hand `{}`", model.name),
-                    reason: "its open fingertips lie on the palm normal".into(),
-                })?;
-        // The fingers whose bases lie at the median distal position or
-        // beyond (not an opposing thumb near the wrist) set the object's
-        // place.
-        let distal_fingers = distal_fingers(&finger_bases, &rough_distal);
-        let pick = |v: &[Vector3<f64>]| -> Vec<Vector3<f64>> {
-            distal_fingers.iter().map(|&f| v[f]).collect()
-        };
-        let base_centre = mean(&pick(&finger_bases));
-        let distal = (base_centre - normal * base_centre.dot(&normal))
-            .try_normalize(1e-9)
-            .unwrap_or(rough_distal);
         let lateral = normal.cross(&distal);
         // Object axes sorted by extent: longest across, middle distal,
         // shortest along the normal.

@@ -3,7 +3,9 @@
 //! limits; when a link touches the object (parry distance d ≤ the touch
 //! distance), the coordinates that move that link stop, and the ones
 //! distal to it go on, until every coordinate has stopped or reached its
-//! limit.
+//! limit. An opposing finger closes in two stages: first the coordinates
+//! that turn it towards the palm, then those that curl it towards the
+//! fingers ([`HandFrame::curls`]).
 //!
 //! A step never tunnels through the object: with the shapes' distance d
 //! and a bound L_c on the speed of their points per unit of coordinate c
@@ -99,13 +101,19 @@ impl Closer {
         q: &mut [f64],
     ) -> Result<()> {
         for &f in fingers {
-            self.moving.clear();
-            for &c in &model.fingers()[f].coordinates {
-                if hand.closing[c] != 0.0 && !self.moving.contains(&c) && q[c] != hand.closed[c] {
-                    self.moving.push(c);
+            for curling in [false, true] {
+                self.moving.clear();
+                for &c in &model.fingers()[f].coordinates {
+                    if hand.closing[c] != 0.0
+                        && hand.curls[c] == curling
+                        && !self.moving.contains(&c)
+                        && q[c] != hand.closed[c]
+                    {
+                        self.moving.push(c);
+                    }
                 }
+                self.close_finger(model, scene, hand, touch, q)?;
             }
-            self.close_finger(model, scene, hand, touch, q)?;
         }
         Ok(())
     }

@@ -2,8 +2,9 @@
 //! protocol ([`GraspPlacement`]: palm normal n, distal direction d,
 //! lateral l = n × d, the flexion coordinates and the limit each closes
 //! to), the palm's top along n, where the finger bases sit, how far the
-//! fingers reach, and which finger opposes the others (the thumb: the
-//! finger whose base lies farthest towards the wrist).
+//! fingers reach, which finger opposes the others (the thumb: the
+//! finger whose base lies farthest towards the wrist), and which closing
+//! coordinates of an opposing finger curl it towards the fingers.
 
 use hand_kinematics::{forward_kinematics, Data, Model};
 use nalgebra::Vector3;
@@ -13,6 +14,10 @@ use crate::error::{Result, SimError};
 use crate::grasp::GraspPlacement;
 use crate::grasp_placement::{distal_fingers, finger_bases, palm_height};
 use crate::object::SimObject;
+
+/// Step (rad, or m) of the finite difference that tells a curling
+/// coordinate.
+const CURL_PROBE: f64 = 1e-3;
 
 /// The hand's palm frame, fingers and closing directions (see the module).
 #[derive(Debug, Clone)]
@@ -40,6 +45,11 @@ pub(crate) struct HandFrame {
     /// coordinate) and the sign of the closing motion (0 for abduction).
     pub closed: Vec<f64>,
     pub closing: Vec<f64>,
+    /// Per coordinate: true for a closing coordinate of an opposing finger
+    /// (one not at the distal edge) that moves its tip more along d than
+    /// along n at the open posture; it closes after the finger's others
+    /// (the thumb turns towards the palm, then curls towards the fingers).
+    pub curls: Vec<bool>,
     /// The protocol's placement of the object (for its frame and flexion
     /// flags).
     pub placement: GraspPlacement,
@@ -70,6 +80,33 @@ impl HandFrame {
             .map(|(f, b)| (data.frame_poses[f.tip_frame].translation.vector - b).norm())
             .sum::<f64>()
             / bases.len() as f64;
+        let distal_set = distal_fingers(&bases, &distal);
+        let tips = |data: &Data| -> Vec<Vector3<f64>> {
+            model
+                .fingers()
+                .iter()
+                .map(|f| data.frame_poses[f.tip_frame].translation.vector)
+                .collect()
+        };
+        let open_tips = tips(&data);
+        let mut curls = vec![false; model.nq()];
+        let mut probe = open.clone();
+        for (f, finger) in model.fingers().iter().enumerate() {
+            if distal_set.contains(&f) {
+                continue;
+            }
+            for &c in &finger.coordinates {
+                if closing[c] == 0.0 {
+                    continue;
+                }
+                probe.copy_from_slice(&open);
+                probe[c] += closing[c] * CURL_PROBE;
+                forward_kinematics(model, &mut data, &probe).map_err(|e| kinematics(model, e))?;
+                let v = tips(&data)[f] - open_tips[f];
+                curls[c] = v.dot(&distal).abs() > v.dot(&normal).abs();
+            }
+        }
+        forward_kinematics(model, &mut data, &open).map_err(|e| kinematics(model, e))?;
         let thumb = (0..bases.len())
             .min_by(|&a, &b| bases[a].dot(&distal).total_cmp(&bases[b].dot(&distal)))
             .ok_or_else(|| SimError::InvalidGrasp {
@@ -79,7 +116,8 @@ impl HandFrame {
         Ok(Self {
             lateral: normal.cross(&distal),
             palm_top: palm_height(model, &normal)?,
-            distal_fingers: distal_fingers(&bases, &distal),
+            distal_fingers: distal_set,
+            curls,
             normal,
             distal,
             bases,

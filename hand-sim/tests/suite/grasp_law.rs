@@ -83,7 +83,12 @@ fn computed_torque_tracks_the_minimum_jerk_close_until_contact() {
 fn a_schedule_of_ones_own_closes_only_the_finger_it_names() {
     let model = hand_kinematics::builtin::modular_hand().unwrap();
     let object = builtin_objects::by_name("rubber-ball").unwrap();
-    let placement = GraspPlacement::new(&model, &object).unwrap();
+    let mut placement = GraspPlacement::new(&model, &object).unwrap();
+    // The ball 15 mm further proximal, on the palm proper: at the protocol's
+    // place it straddles the palm's edge and the finger bases and rolls onto
+    // the open fingers, whose deflection under it would hide a finger the
+    // law closed by mistake.
+    placement.object_pose.translation.vector -= 0.015 * placement.distal;
     let config = GraspConfig {
         push_duration: 0.1,
         ..GraspConfig::default()

@@ -17,3 +17,4 @@ mod pick;
 mod pinch;
 mod plan_verification;
 mod table_world;
+mod thumb_opposition;

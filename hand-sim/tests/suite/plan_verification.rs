@@ -17,10 +17,10 @@ fn the_verified_fragile_box_plan_of_the_modular_hand_holds_in_the_nominal_trial(
         record_every: usize::MAX,
         ..GraspConfig::default()
     };
-    let verification = PlanVerification::new(3, protocol.clone());
+    let verification = PlanVerification::new(5, protocol.clone());
     let verified =
         verified_placement(&hand, &object, &PlanOptions::default(), &verification).unwrap();
-    assert_eq!(verified.rollouts.len(), 3);
+    assert_eq!(verified.rollouts.len(), 5);
     let chosen = &verified.rollouts[verified.chosen];
     assert!(chosen.held, "{:?}", verified.rollouts);
     let least = verified
