@@ -16,8 +16,9 @@ use crate::world::SimWorld;
 pub struct GraspPlacement {
     /// The palm normal n (palm frame): the way the fingertips close.
     pub normal: Vector3<f64>,
-    /// The distal direction d (palm frame): the mean direction from base
-    /// to tip of the fingers at the distal edge, open, ⟂ n.
+    /// The distal direction d (palm frame, ⟂ n): from the palm origin to
+    /// the bases of the fingers at the distal edge, or the way those
+    /// fingers point (open) when the origin lies at their bases.
     pub distal: Vector3<f64>,
     /// The open posture (the model's neutral configuration).
     pub open: Vec<f64>,
@@ -82,21 +83,32 @@ impl GraspPlacement {
                     what: format!("hand `{}`", model.name),
                     reason: "its open fingertips lie on the palm normal".into(),
                 })?;
-        // d: the way the fingers at the distal edge point at the open
-        // posture, across n; those fingers: the ones whose bases lie at the
-        // median position along d or beyond (not an opposing thumb near the
-        // wrist), found along the mean open fingertip direction, then
-        // along the way those fingers point.
-        let pointing = |fingers: &[usize]| -> Option<Vector3<f64>> {
-            let along: Vector3<f64> = fingers
+        // The fingers whose bases lie at the median distal position or
+        // beyond (not an opposing thumb near the wrist) set the object's
+        // place. d: from the palm origin to their bases, across n; where
+        // the palm origin lies at the bases (closer than a quarter of the
+        // fingers' length, as Allegro's does), the way they point, and the
+        // fingers at the distal edge found again along it.
+        let across_normal = |v: Vector3<f64>| v - normal * v.dot(&normal);
+        let first = distal_fingers(&finger_bases, &rough_distal);
+        let to_bases = across_normal(
+            first.iter().map(|&f| finger_bases[f]).sum::<Vector3<f64>>() / first.len() as f64,
+        );
+        let length = first
+            .iter()
+            .map(|&f| (open_tips[f] - finger_bases[f]).norm())
+            .sum::<f64>()
+            / first.len() as f64;
+        let (distal, distal_fingers) = if to_bases.norm() >= 0.25 * length {
+            (to_bases.normalize(), first)
+        } else {
+            let pointing: Vector3<f64> = first
                 .iter()
-                .map(|&f| open_tips[f] - finger_bases[f])
+                .map(|&f| across_normal(open_tips[f] - finger_bases[f]))
                 .sum();
-            (along - normal * along.dot(&normal)).try_normalize(1e-9)
+            let distal = pointing.try_normalize(1e-9).unwrap_or(rough_distal);
+            (distal, distal_fingers(&finger_bases, &distal))
         };
-        let first = pointing(&distal_fingers(&finger_bases, &rough_distal)).unwrap_or(rough_distal);
-        let distal_fingers = distal_fingers(&finger_bases, &first);
-        let distal = pointing(&distal_fingers).unwrap_or(first);
         let pick = |v: &[Vector3<f64>]| -> Vec<Vector3<f64>> {
             distal_fingers.iter().map(|&f| v[f]).collect()
         };
@@ -140,7 +152,7 @@ impl GraspPlacement {
                     v.signum() * std::f64::consts::FRAC_PI_2
                 }
             };
-            flexion[i] = along.abs() >= 1e-4;
+            flexion[i] = along.abs() >= MIN_CLOSING_SPEED;
             closed[i] = if !flexion[i] {
                 0.0_f64.clamp(c.limits.lower, c.limits.upper)
             } else if along > 0.0 {
@@ -206,6 +218,10 @@ impl GraspPlacement {
         Isometry3::from_parts(Translation3::identity(), rotation)
     }
 }
+
+/// Least speed (m/rad, or m/m) of the fingertips along their closing
+/// directions that makes a coordinate a flexion coordinate.
+pub(crate) const MIN_CLOSING_SPEED: f64 = 1e-4;
 
 /// Largest sideways shift (m) that [`clear_start`] tries.
 const MAX_CLEARING_SHIFT: f64 = 0.03;

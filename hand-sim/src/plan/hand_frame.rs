@@ -12,7 +12,7 @@ use nalgebra::Vector3;
 use crate::error::kinematics;
 use crate::error::{Result, SimError};
 use crate::grasp::GraspPlacement;
-use crate::grasp_placement::{distal_fingers, finger_bases, palm_height};
+use crate::grasp_placement::{distal_fingers, finger_bases, palm_height, MIN_CLOSING_SPEED};
 use crate::object::SimObject;
 
 /// Step (rad, or m) of the finite difference that tells a curling
@@ -46,9 +46,10 @@ pub(crate) struct HandFrame {
     pub closed: Vec<f64>,
     pub closing: Vec<f64>,
     /// Per coordinate: true for a closing coordinate of an opposing finger
-    /// (one not at the distal edge) that moves its tip more along d than
-    /// along n at the open posture; it closes after the finger's others
-    /// (the thumb turns towards the palm, then curls towards the fingers).
+    /// (one not at the distal edge) that does not move its tip along n at
+    /// the open posture (a flexion coordinate through d alone); it closes
+    /// after the finger's others (the thumb turns towards the palm, then
+    /// curls towards the fingers).
     pub curls: Vec<bool>,
     /// The protocol's placement of the object (for its frame and flexion
     /// flags).
@@ -103,7 +104,7 @@ impl HandFrame {
                 probe[c] += closing[c] * CURL_PROBE;
                 forward_kinematics(model, &mut data, &probe).map_err(|e| kinematics(model, e))?;
                 let v = tips(&data)[f] - open_tips[f];
-                curls[c] = v.dot(&distal).abs() > v.dot(&normal).abs();
+                curls[c] = (v.dot(&normal) / CURL_PROBE).abs() < MIN_CLOSING_SPEED;
             }
         }
         forward_kinematics(model, &mut data, &open).map_err(|e| kinematics(model, e))?;
