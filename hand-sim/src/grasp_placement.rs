@@ -16,16 +16,21 @@ use crate::world::SimWorld;
 pub struct GraspPlacement {
     /// The palm normal n (palm frame): the way the fingertips close.
     pub normal: Vector3<f64>,
-    /// The distal direction d (palm frame): from the palm to the
-    /// fingertips of the open hand, ⟂ n.
+    /// The distal direction d (palm frame, ⟂ n): from the palm origin to
+    /// the bases of the fingers at the distal edge, or the way those
+    /// fingers point (open) when the origin lies at their bases.
     pub distal: Vector3<f64>,
     /// The open posture (the model's neutral configuration).
     pub open: Vec<f64>,
     /// The closed posture the controller drives towards.
     pub closed: Vec<f64>,
-    /// Per coordinate: true for a flexion coordinate (one that moves the
-    /// fingertips along n, closed at a limit), false for one closed at 0
-    /// (abduction).
+    /// Per coordinate: true for a flexion coordinate, closed at a limit,
+    /// false for one closed at 0 (abduction). At the open posture a
+    /// flexion coordinate moves the fingertips along their closing
+    /// directions: Σ_f (∂p_f/∂q_c) · c_f ≠ 0, with c_f = n for the fingers
+    /// at the distal edge and c_f = n + d for an opposing finger (a thumb
+    /// near the wrist closes towards the palm and towards the fingers it
+    /// opposes); it closes at the limit on the side of that motion.
     pub flexion: Vec<bool>,
     /// The object's frame in the palm frame.
     pub object_pose: Isometry3<f64>,
@@ -70,9 +75,57 @@ impl GraspPlacement {
         let (_, k, centre) = thinnest;
         let side = mean(&finger_bases)[k] - centre;
         let normal = Vector3::ith(k, if side < 0.0 { -1.0 } else { 1.0 });
+        let rough_distal = mean(&open_tips) - normal * mean(&open_tips).dot(&normal);
+        let rough_distal =
+            rough_distal
+                .try_normalize(1e-9)
+                .ok_or_else(|| SimError::InvalidGrasp {
+                    what: format!("hand `{}`", model.name),
+                    reason: "its open fingertips lie on the palm normal".into(),
+                })?;
+        // The fingers whose bases lie at the median distal position or
+        // beyond (not an opposing thumb near the wrist) set the object's
+        // place. d: from the palm origin to their bases, across n; where
+        // the palm origin lies at the bases (closer than a quarter of the
+        // fingers' length, as Allegro's does), the way they point, and the
+        // fingers at the distal edge found again along it.
+        let across_normal = |v: Vector3<f64>| v - normal * v.dot(&normal);
+        let first = distal_fingers(&finger_bases, &rough_distal);
+        let to_bases = across_normal(
+            first.iter().map(|&f| finger_bases[f]).sum::<Vector3<f64>>() / first.len() as f64,
+        );
+        let length = first
+            .iter()
+            .map(|&f| (open_tips[f] - finger_bases[f]).norm())
+            .sum::<f64>()
+            / first.len() as f64;
+        let (distal, distal_fingers) = if to_bases.norm() >= 0.25 * length {
+            (to_bases.normalize(), first)
+        } else {
+            let pointing: Vector3<f64> = first
+                .iter()
+                .map(|&f| across_normal(open_tips[f] - finger_bases[f]))
+                .sum();
+            let distal = pointing.try_normalize(1e-9).unwrap_or(rough_distal);
+            (distal, distal_fingers(&finger_bases, &distal))
+        };
+        let pick = |v: &[Vector3<f64>]| -> Vec<Vector3<f64>> {
+            distal_fingers.iter().map(|&f| v[f]).collect()
+        };
         // Each coordinate closes towards the limit that moves the
-        // fingertips along the normal; one that does not move them along
-        // it (abduction) goes to 0.
+        // fingertips along their closing directions: n for every finger,
+        // n + d for an opposing finger (a thumb near the wrist closes
+        // towards the palm and the fingers it opposes); one that moves
+        // them along neither (abduction) goes to 0.
+        let closing_directions: Vec<Vector3<f64>> = (0..model.fingers().len())
+            .map(|f| {
+                if distal_fingers.contains(&f) {
+                    normal
+                } else {
+                    normal + distal
+                }
+            })
+            .collect();
         let mut closed = open.clone();
         let mut flexion = vec![false; open.len()];
         for (i, c) in model.coordinates().iter().enumerate() {
@@ -88,7 +141,8 @@ impl GraspPlacement {
             let along: f64 = moved
                 .iter()
                 .zip(&open_tips)
-                .map(|(m, o)| (m - o).dot(&normal))
+                .zip(&closing_directions)
+                .map(|((m, o), direction)| (m - o).dot(direction))
                 .sum::<f64>()
                 / step;
             let bound = |v: f64| {
@@ -98,7 +152,7 @@ impl GraspPlacement {
                     v.signum() * std::f64::consts::FRAC_PI_2
                 }
             };
-            flexion[i] = along.abs() >= 1e-4;
+            flexion[i] = along.abs() >= MIN_CLOSING_SPEED;
             closed[i] = if !flexion[i] {
                 0.0_f64.clamp(c.limits.lower, c.limits.upper)
             } else if along > 0.0 {
@@ -107,25 +161,6 @@ impl GraspPlacement {
                 bound(c.limits.lower)
             };
         }
-        let rough_distal = mean(&open_tips) - normal * mean(&open_tips).dot(&normal);
-        let rough_distal =
-            rough_distal
-                .try_normalize(1e-9)
-                .ok_or_else(|| SimError::InvalidGrasp {
-                    what: format!("hand `{}`", model.name),
-                    reason: "its open fingertips lie on the palm normal".into(),
-                })?;
-        // The fingers whose bases lie at the median distal position or
-        // beyond (not an opposing thumb near the wrist) set the object's
-        // place.
-        let distal_fingers = distal_fingers(&finger_bases, &rough_distal);
-        let pick = |v: &[Vector3<f64>]| -> Vec<Vector3<f64>> {
-            distal_fingers.iter().map(|&f| v[f]).collect()
-        };
-        let base_centre = mean(&pick(&finger_bases));
-        let distal = (base_centre - normal * base_centre.dot(&normal))
-            .try_normalize(1e-9)
-            .unwrap_or(rough_distal);
         let lateral = normal.cross(&distal);
         // Object axes sorted by extent: longest across, middle distal,
         // shortest along the normal.
@@ -183,6 +218,10 @@ impl GraspPlacement {
         Isometry3::from_parts(Translation3::identity(), rotation)
     }
 }
+
+/// Least speed (m/rad, or m/m) of the fingertips along their closing
+/// directions that makes a coordinate a flexion coordinate.
+pub(crate) const MIN_CLOSING_SPEED: f64 = 1e-4;
 
 /// Largest sideways shift (m) that [`clear_start`] tries.
 const MAX_CLEARING_SHIFT: f64 = 0.03;

@@ -22,3 +22,4 @@ mod pinch;
 mod plan_verification;
 mod step_allocations;
 mod table_world;
+mod thumb_opposition;
