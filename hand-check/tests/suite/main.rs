@@ -1,0 +1,4 @@
+//! The integration tests of `hand-check`.
+
+mod checks;
+mod source_chain;
