@@ -1,6 +1,7 @@
 //! Per-call buffers of the kinematic algorithms, sized once from a [`Model`].
 
 use crate::Pose;
+use hand_check::InputError;
 use nalgebra::{Matrix6xX, Vector3};
 
 use crate::model::Model;
@@ -73,13 +74,13 @@ impl Data {
     fn mismatch(&self, model: &Model) -> crate::KinematicsError {
         let sizes = self.sizes();
         let expected = (model.nj(), model.frames().len(), model.nq());
-        crate::KinematicsError::InvalidParameter {
+        crate::KinematicsError::Input(InputError::InvalidParameter {
             what: "data".into(),
             reason: format!(
                 "sized for another model ({} joints, {} frames, {} coordinates; model `{}` has {}, {}, {})",
                 sizes.0, sizes.1, sizes.2, model.name, expected.0, expected.1, expected.2
             ),
-        }
+        })
     }
 
     /// World pose of body `parent` (`None`: the base, at the identity).

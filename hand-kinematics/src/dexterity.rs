@@ -1,5 +1,6 @@
 //! Dexterity measures of a finger: η = 1/κ(J) and Yoshikawa manipulability.
 
+use hand_check::InputError;
 use nalgebra::{DMatrix, Matrix6xX};
 
 use crate::data::Data;
@@ -81,16 +82,15 @@ pub fn finger_jacobian(
     finger: usize,
     part: JacobianPart,
 ) -> Result<DMatrix<f64>> {
-    let f = model
-        .fingers()
-        .get(finger)
-        .ok_or_else(|| KinematicsError::InvalidParameter {
+    let f = model.fingers().get(finger).ok_or_else(|| {
+        KinematicsError::Input(InputError::InvalidParameter {
             what: "finger index".into(),
             reason: format!(
                 "{finger} is out of range (the model has {} fingers)",
                 model.fingers().len()
             ),
-        })?;
+        })
+    })?;
     let mut full = Matrix6xX::zeros(model.nq());
     frame_jacobian(model, data, f.tip_frame, &mut full)?;
     let rows = match part {

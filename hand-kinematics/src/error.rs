@@ -1,5 +1,7 @@
-//! The error type of `hand-kinematics`.
+//! The error type of `hand-kinematics` (a bad argument is a
+//! [`hand_check::InputError`]).
 
+use hand_check::InputError;
 use thiserror::Error;
 
 /// Everything that can go wrong when building a hand model or running a
@@ -7,34 +9,10 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum KinematicsError {
-    /// A vector or matrix argument has the wrong size.
-    #[error("{what} has length {got}, expected {expected}")]
-    DimensionMismatch {
-        /// The argument.
-        what: String,
-        /// The length it must have.
-        expected: usize,
-        /// The length it has.
-        got: usize,
-    },
-    /// An input contains NaN or an infinity.
-    #[error("{what} is not finite (entry {index} = {value})")]
-    NonFinite {
-        /// The argument.
-        what: String,
-        /// The first entry that is not finite.
-        index: usize,
-        /// Its value.
-        value: f64,
-    },
-    /// A numeric parameter is outside its admissible range.
-    #[error("{what} is invalid: {reason}")]
-    InvalidParameter {
-        /// The parameter.
-        what: String,
-        /// Why it is refused.
-        reason: String,
-    },
+    /// A bad argument: a length mismatch, a value that is not finite or an
+    /// invalid parameter (its `source()`).
+    #[error("{0}")]
+    Input(#[from] InputError),
     /// A joint name that the model does not have.
     #[error("unknown joint `{0}`")]
     UnknownJoint(String),
@@ -150,27 +128,4 @@ pub enum KinematicsError {
 /// Shorthand for results of this crate.
 pub type Result<T> = std::result::Result<T, KinematicsError>;
 
-/// Checks that every entry of `values` is finite.
-pub(crate) fn check_finite(what: &str, values: &[f64]) -> Result<()> {
-    match values.iter().position(|v| !v.is_finite()) {
-        Some(index) => Err(KinematicsError::NonFinite {
-            what: what.to_string(),
-            index,
-            value: values[index],
-        }),
-        None => Ok(()),
-    }
-}
-
-/// Checks that `got == expected` for an argument called `what`.
-pub(crate) fn check_len(what: &str, expected: usize, got: usize) -> Result<()> {
-    if expected == got {
-        Ok(())
-    } else {
-        Err(KinematicsError::DimensionMismatch {
-            what: what.to_string(),
-            expected,
-            got,
-        })
-    }
-}
+pub(crate) use hand_check::{check_finite, check_len};

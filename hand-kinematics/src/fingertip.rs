@@ -1,6 +1,7 @@
 //! What a finger is, where its tip goes, and how to move a tip.
 
 #[cfg(feature = "urdf")]
+use hand_check::InputError;
 use nalgebra::Point3;
 use nalgebra::Vector3;
 
@@ -161,28 +162,30 @@ impl Model {
                     .iter()
                     .position(|f| self.frames[f.tip_frame].name == finger)
             })
-            .ok_or_else(|| KinematicsError::InvalidParameter {
-                what: format!("finger `{finger}`"),
-                reason: format!(
-                    "no such finger (the fingers are {})",
-                    self.fingers
-                        .iter()
-                        .map(|f| format!("`{}`", f.name))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
+            .ok_or_else(|| {
+                KinematicsError::Input(InputError::InvalidParameter {
+                    what: format!("finger `{finger}`"),
+                    reason: format!(
+                        "no such finger (the fingers are {})",
+                        self.fingers
+                            .iter()
+                            .map(|f| format!("`{}`", f.name))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                })
             })?;
         let what = format!("tip of finger `{}`", self.fingers[f].name);
         check_finite(&format!("offset of the {what}"), offset.as_slice())?;
         let at = self.frame_index(frame)?;
         let Some(body) = self.frames[at].parent else {
-            return Err(KinematicsError::InvalidParameter {
+            return Err(KinematicsError::Input(InputError::InvalidParameter {
                 what,
                 reason: format!(
                     "frame `{frame}` is on the base `{}`, which no joint moves",
                     self.base_name
                 ),
-            });
+            }));
         };
         let tip = if offset == Vector3::zeros() {
             at

@@ -3,6 +3,7 @@
 
 use crate::error::{KinematicsError, Result};
 use crate::Pose;
+use hand_check::InputError;
 use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -94,13 +95,13 @@ pub(crate) fn positive_dimension(
     if ok {
         Ok(value)
     } else {
-        Err(KinematicsError::InvalidParameter {
+        Err(KinematicsError::Input(InputError::InvalidParameter {
             what: format!("{what} of shape `{name}`"),
             reason: format!(
                 "must be finite and {} (got {value})",
                 if allow_zero { "≥ 0" } else { "> 0" }
             ),
-        })
+        }))
     }
 }
 

@@ -37,6 +37,7 @@
 //! ratio N; it must be ≥ 0).
 
 use crate::Pose;
+use hand_check::InputError;
 use std::path::Path;
 
 use nalgebra::{Rotation3, Translation3, Vector3};
@@ -275,11 +276,11 @@ impl Units {
         if si.is_finite() {
             Ok(si)
         } else {
-            Err(KinematicsError::NonFinite {
+            Err(KinematicsError::Input(InputError::NotFinite {
                 what: item.to_string(),
                 index: 0,
                 value: si,
-            })
+            }))
         }
     }
 
@@ -348,13 +349,12 @@ impl HandFile {
     /// The D-H rows of finger `finger` in SI units.
     pub fn dh_rows(&self, finger: usize) -> Result<Vec<DhRow>> {
         let units = self.units()?;
-        let spec = self
-            .fingers
-            .get(finger)
-            .ok_or_else(|| KinematicsError::InvalidParameter {
+        let spec = self.fingers.get(finger).ok_or_else(|| {
+            KinematicsError::Input(InputError::InvalidParameter {
                 what: "finger index".into(),
                 reason: format!("{finger} ≥ {} fingers", self.fingers.len()),
-            })?;
+            })
+        })?;
         spec.joints
             .iter()
             .enumerate()
@@ -410,10 +410,10 @@ impl HandFile {
             for (k, c) in s.iter().enumerate() {
                 v[k] = units.convert(&format!("palm size[{k}]"), Dimension::Length, c)?;
                 if v[k] <= 0.0 {
-                    return Err(KinematicsError::InvalidParameter {
+                    return Err(KinematicsError::Input(InputError::InvalidParameter {
                         what: format!("palm size[{k}]"),
                         reason: "must be positive".into(),
-                    });
+                    }));
                 }
             }
             size = Some(Vector3::from(v));
@@ -444,10 +444,10 @@ impl HandFile {
         let mut couplings = Vec::new();
         for (f, finger) in self.fingers.iter().enumerate() {
             if finger.joints.is_empty() {
-                return Err(KinematicsError::InvalidParameter {
+                return Err(KinematicsError::Input(InputError::InvalidParameter {
                     what: format!("finger `{}`", finger.name),
                     reason: "has no joints".into(),
-                });
+                }));
             }
             let rows = self.dh_rows(f)?;
             let origin = self.finger_origin(f)?;
@@ -492,10 +492,10 @@ impl HandFile {
                 };
                 let armature = spec.armature.unwrap_or(0.0);
                 if !(armature.is_finite() && armature >= 0.0) {
-                    return Err(KinematicsError::InvalidParameter {
+                    return Err(KinematicsError::Input(InputError::InvalidParameter {
                         what: format!("{item} armature"),
                         reason: format!("{armature} is not a finite value ≥ 0 (kg·m² or kg)"),
-                    });
+                    }));
                 }
                 let mut limits = JointLimits::position(lower, upper);
                 limits.velocity = spec.velocity.unwrap_or(f64::INFINITY);
@@ -584,10 +584,10 @@ fn row_item(finger: &FingerSpec, k: usize, row: &JointRowSpec) -> String {
 
 fn positive_mass(mass: f64, item: &str) -> Result<f64> {
     if mass < 0.0 {
-        Err(KinematicsError::InvalidParameter {
+        Err(KinematicsError::Input(InputError::InvalidParameter {
             what: item.to_string(),
             reason: format!("negative mass {mass}"),
-        })
+        }))
     } else {
         Ok(mass)
     }

@@ -4,6 +4,7 @@
 mod options;
 mod target;
 
+use hand_check::InputError;
 use nalgebra::{DVector, Matrix6xX, Vector3};
 
 pub use options::{IkOptions, IkReport};
@@ -299,14 +300,14 @@ impl IkSolver {
         check_len("data frames", model.frames().len(), data.frame_poses.len())?;
         model.check_configuration("q", q)?;
         if targets.len() > self.max_targets {
-            return Err(KinematicsError::InvalidParameter {
+            return Err(KinematicsError::Input(InputError::InvalidParameter {
                 what: "IK targets".into(),
                 reason: format!(
                     "{} targets given, the solver was built for at most {}",
                     targets.len(),
                     self.max_targets
                 ),
-            });
+            }));
         }
         for (i, t) in targets.iter().enumerate() {
             t.validate(model, i)?;

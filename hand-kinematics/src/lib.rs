@@ -84,6 +84,7 @@ pub use frame::{Finger, Frame, FrameKind};
 pub use frame_jacobian::frame_jacobian;
 pub use frame_jacobian_time_variation::frame_jacobian_time_variation;
 pub use geometry::{Geometry, Shape};
+pub use hand_check::{InputError, InputErrorSource};
 #[cfg(feature = "hand-files")]
 pub use hand_file::HandFile;
 pub use inertia::LinkInertia;

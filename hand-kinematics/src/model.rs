@@ -1,6 +1,7 @@
 //! The immutable description of a hand: a kinematic tree in topological order.
 
 use crate::Pose;
+use hand_check::InputError;
 use std::collections::HashMap;
 
 use nalgebra::{DMatrix, DVector, Unit, Vector3};
@@ -154,19 +155,19 @@ impl Model {
         let name = match self.joints.get(joint) {
             Some(j) => j.name.clone(),
             None => {
-                return Err(KinematicsError::InvalidParameter {
+                return Err(KinematicsError::Input(InputError::InvalidParameter {
                     what: "joint index".into(),
                     reason: format!("{joint} ≥ {} joints", self.joints.len()),
-                })
+                }))
             }
         };
         let values = [dynamics.damping, dynamics.friction, dynamics.armature];
         check_finite(&format!("dynamics of joint `{name}`"), &values)?;
         if values.iter().any(|v| *v < 0.0) {
-            return Err(KinematicsError::InvalidParameter {
+            return Err(KinematicsError::Input(InputError::InvalidParameter {
                 what: format!("dynamics of joint `{name}`"),
                 reason: "damping, friction and armature must be ≥ 0".into(),
-            });
+            }));
         }
         self.joints[joint].dynamics = dynamics;
         Ok(())
@@ -177,10 +178,10 @@ impl Model {
     /// for payloads and parameter studies on a built model.
     pub fn set_link_inertia(&mut self, joint: usize, inertia: LinkInertia) -> Result<()> {
         let Some(j) = self.joints.get(joint) else {
-            return Err(KinematicsError::InvalidParameter {
+            return Err(KinematicsError::Input(InputError::InvalidParameter {
                 what: "joint index".into(),
                 reason: format!("{joint} ≥ {} joints", self.joints.len()),
-            });
+            }));
         };
         validate_inertia(&format!("inertia of body `{}`", j.body_name), &inertia)?;
         self.joints[joint].inertia = inertia;
@@ -199,8 +200,9 @@ impl Model {
     /// coordinate lists are the tip's chain, and finite gravity. The error
     /// names the offending item.
     pub fn validate(&self) -> Result<()> {
-        let invalid =
-            |what: String, reason: String| KinematicsError::InvalidParameter { what, reason };
+        let invalid = |what: String, reason: String| {
+            KinematicsError::Input(InputError::InvalidParameter { what, reason })
+        };
         let nj = self.joints.len();
         let nq = self.coordinates.len();
         let mut names: HashMap<&str, usize> = HashMap::new();
@@ -331,7 +333,7 @@ impl Model {
                 ));
             }
         }
-        check_finite("gravity", self.gravity.as_slice())
+        Ok(check_finite("gravity", self.gravity.as_slice())?)
     }
 
     /// Index of the joint called `name`.
@@ -358,7 +360,7 @@ impl Model {
     /// Checks that `q` has length nq and is finite.
     pub fn check_configuration(&self, what: &str, q: &[f64]) -> Result<()> {
         check_len(what, self.nq(), q.len())?;
-        check_finite(what, q)
+        Ok(check_finite(what, q)?)
     }
 
     /// Checks that a frame index exists.
@@ -597,13 +599,12 @@ impl ModelBuilder {
         match parent {
             None => self.base_inertia = self.base_inertia.merged(inertia),
             Some(j) => {
-                let spec =
-                    self.joints
-                        .get_mut(j)
-                        .ok_or_else(|| KinematicsError::InvalidParameter {
-                            what: "inertia parent".into(),
-                            reason: format!("joint index {j} does not exist"),
-                        })?;
+                let spec = self.joints.get_mut(j).ok_or_else(|| {
+                    KinematicsError::Input(InputError::InvalidParameter {
+                        what: "inertia parent".into(),
+                        reason: format!("joint index {j} does not exist"),
+                    })
+                })?;
                 spec.inertia = spec.inertia.merged(inertia);
             }
         }
@@ -614,10 +615,10 @@ impl ModelBuilder {
     pub fn add_joint(&mut self, spec: JointSpec) -> Result<usize> {
         if let Some(p) = spec.parent {
             if p >= self.joints.len() {
-                return Err(KinematicsError::InvalidParameter {
+                return Err(KinematicsError::Input(InputError::InvalidParameter {
                     what: format!("parent of joint `{}`", spec.name),
                     reason: format!("joint index {p} does not exist yet"),
-                });
+                }));
             }
         }
         if self.joints.iter().any(|j| j.name == spec.name) {
@@ -775,10 +776,10 @@ impl ModelBuilder {
                 return Err(KinematicsError::CircularMimic(m.follower.clone()));
             }
             if self.joints[f].kind != self.joints[l].kind {
-                return Err(KinematicsError::InvalidParameter {
+                return Err(KinematicsError::Input(InputError::InvalidParameter {
                     what: format!("coupling of joint `{}`", m.follower),
                     reason: format!("leader `{}` is of a different joint type", m.leader),
-                });
+                }));
             }
             direct[f] = Some((l, m.ratio, m.offset));
         }
@@ -824,10 +825,10 @@ impl ModelBuilder {
                 &spec.dynamics,
             )?;
             if spec.axis.norm() < 1e-9 {
-                return Err(KinematicsError::InvalidParameter {
+                return Err(KinematicsError::Input(InputError::InvalidParameter {
                     what: format!("axis of {what}"),
                     reason: "zero vector".into(),
-                });
+                }));
             }
             let (root, ratio, offset) = resolved[j];
             joints.push(Joint {
@@ -852,20 +853,20 @@ impl ModelBuilder {
             validate_pose(&format!("placement of frame `{}`", f.name), &f.placement)?;
             if let Some(p) = f.parent {
                 if p >= joints.len() {
-                    return Err(KinematicsError::InvalidParameter {
+                    return Err(KinematicsError::Input(InputError::InvalidParameter {
                         what: format!("frame `{}`", f.name),
                         reason: format!("parent joint index {p} does not exist"),
-                    });
+                    }));
                 }
             }
         }
         for g in &self.geometries {
             validate_pose(&format!("placement of geometry `{}`", g.name), &g.placement)?;
             if matches!(g.parent, Some(p) if p >= joints.len()) {
-                return Err(KinematicsError::InvalidParameter {
+                return Err(KinematicsError::Input(InputError::InvalidParameter {
                     what: format!("geometry `{}`", g.name),
                     reason: "parent joint does not exist".into(),
-                });
+                }));
             }
         }
         check_finite("gravity", self.gravity.as_slice())?;
@@ -919,10 +920,10 @@ fn validate_joint_data(
     validate_limits(what, limits)?;
     validate_inertia(&format!("inertia of body `{body_name}`"), inertia)?;
     let d = dynamics;
-    check_finite(
+    Ok(check_finite(
         &format!("dynamics of {what}"),
         &[d.damping, d.friction, d.armature],
-    )
+    )?)
 }
 
 fn validate_pose(what: &str, pose: &Pose) -> Result<()> {
@@ -931,35 +932,35 @@ fn validate_pose(what: &str, pose: &Pose) -> Result<()> {
     check_finite(what, r.as_slice())?;
     let error = (r * r.transpose() - nalgebra::Matrix3::identity()).amax();
     if error > 1e-9 || r.determinant() < 0.0 {
-        return Err(KinematicsError::InvalidParameter {
+        return Err(KinematicsError::Input(InputError::InvalidParameter {
             what: what.to_string(),
             reason: format!(
                 "rotation is not orthonormal (‖R Rᵀ − 1‖ = {error:e}) or is a reflection"
             ),
-        });
+        }));
     }
     Ok(())
 }
 
 fn validate_limits(what: &str, limits: &JointLimits) -> Result<()> {
     if limits.lower.is_nan() || limits.upper.is_nan() || limits.lower > limits.upper {
-        return Err(KinematicsError::InvalidParameter {
+        return Err(KinematicsError::Input(InputError::InvalidParameter {
             what: format!("limits of {what}"),
             reason: format!(
                 "lower {} must not exceed upper {}",
                 limits.lower, limits.upper
             ),
-        });
+        }));
     }
     if limits.velocity.is_nan()
         || limits.velocity < 0.0
         || limits.effort.is_nan()
         || limits.effort < 0.0
     {
-        return Err(KinematicsError::InvalidParameter {
+        return Err(KinematicsError::Input(InputError::InvalidParameter {
             what: format!("limits of {what}"),
             reason: "velocity and effort limits must be ≥ 0".into(),
-        });
+        }));
     }
     Ok(())
 }
@@ -969,16 +970,16 @@ fn validate_inertia(what: &str, inertia: &LinkInertia) -> Result<()> {
     check_finite(what, inertia.com.as_slice())?;
     check_finite(what, inertia.inertia.as_slice())?;
     if inertia.mass < 0.0 {
-        return Err(KinematicsError::InvalidParameter {
+        return Err(KinematicsError::Input(InputError::InvalidParameter {
             what: what.to_string(),
             reason: format!("negative mass {}", inertia.mass),
-        });
+        }));
     }
     match inertia.definiteness_error() {
-        Some(reason) => Err(KinematicsError::InvalidParameter {
+        Some(reason) => Err(KinematicsError::Input(InputError::InvalidParameter {
             what: what.to_string(),
             reason,
-        }),
+        })),
         None => Ok(()),
     }
 }

@@ -40,6 +40,7 @@
 //!   (what [`Model::to_urdf_string`] writes for ±∞) reads as ±∞.
 
 use crate::Pose;
+use hand_check::InputError;
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
@@ -260,13 +261,13 @@ impl<'a> Loader<'a> {
         let inertia = link_inertia(link)?;
         if let Some(excess) = inertia.triangle_violation() {
             if self.strict_inertias {
-                return Err(KinematicsError::InvalidParameter {
+                return Err(KinematicsError::Input(InputError::InvalidParameter {
                     what: format!("inertial of link `{}`", link.name),
                     reason: format!(
                         "its principal moments break the triangle inequality λ₁ + λ₂ ≥ λ₃ by {:.1} % of tr(I)",
                         100.0 * excess
                     ),
-                });
+                }));
             }
             self.inconsistent_inertias.push((link.name.clone(), excess));
         }
@@ -518,10 +519,10 @@ impl<'a> Loader<'a> {
         for joint in joints {
             let Some(mimic) = &joint.mimic else { continue };
             if joint.joint_type == urdf_rs::JointType::Fixed {
-                return Err(KinematicsError::InvalidParameter {
+                return Err(KinematicsError::Input(InputError::InvalidParameter {
                     what: format!("mimic of joint `{}`", joint.name),
                     reason: "a fixed joint cannot follow another joint".into(),
-                });
+                }));
             }
             let ratio = mimic.multiplier.unwrap_or(1.0);
             let offset = mimic.offset.unwrap_or(0.0);
@@ -660,10 +661,10 @@ impl<'a> Loader<'a> {
         let positive = |name: &str, values: &[f64]| -> Result<()> {
             check_finite(&format!("{name} of {what}"), values)?;
             if values.iter().any(|&v| v <= 0.0) {
-                return Err(KinematicsError::InvalidParameter {
+                return Err(KinematicsError::Input(InputError::InvalidParameter {
                     what: format!("{name} of {what}"),
                     reason: "must be positive".into(),
-                });
+                }));
             }
             Ok(())
         };
@@ -685,10 +686,10 @@ impl<'a> Loader<'a> {
                 positive("capsule radius", &[*radius])?;
                 check_finite(&format!("capsule length of {what}"), &[*length])?;
                 if *length < 0.0 {
-                    return Err(KinematicsError::InvalidParameter {
+                    return Err(KinematicsError::Input(InputError::InvalidParameter {
                         what: format!("capsule length of {what}"),
                         reason: "must not be negative".into(),
-                    });
+                    }));
                 }
                 Shape::Capsule {
                     half_length: 0.5 * length,
@@ -854,7 +855,10 @@ fn link_inertia(link: &urdf_rs::Link) -> Result<LinkInertia> {
         inertia: tensor,
     };
     if let Some(reason) = inertia.definiteness_error() {
-        return Err(KinematicsError::InvalidParameter { what, reason });
+        return Err(KinematicsError::Input(InputError::InvalidParameter {
+            what,
+            reason,
+        }));
     }
     Ok(inertia.transformed(&frame))
 }
@@ -880,11 +884,11 @@ fn limits(joint: &urdf_rs::Joint) -> Result<JointLimits> {
     let l = &joint.limit;
     let values = [l.lower, l.upper, l.velocity, l.effort];
     if let Some(index) = values.iter().position(|v| v.is_nan()) {
-        return Err(KinematicsError::NonFinite {
+        return Err(KinematicsError::Input(InputError::NotFinite {
             what: format!("limit of joint `{}`", joint.name),
             index,
             value: values[index],
-        });
+        }));
     }
     let (lower, upper) = if joint.joint_type == urdf_rs::JointType::Continuous {
         (f64::NEG_INFINITY, f64::INFINITY)

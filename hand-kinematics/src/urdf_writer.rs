@@ -2,6 +2,7 @@
 //! [`Model::from_urdf_str`] (and Pinocchio, MuJoCo) read back.
 
 use crate::Pose;
+use hand_check::InputError;
 use quick_xml::escape::escape;
 use std::collections::HashSet;
 use std::fmt::Write as _;
@@ -120,10 +121,10 @@ impl Model {
             if leader != j {
                 let lead = &self.joints[leader].coupling;
                 if lead.ratio == 0.0 {
-                    return Err(KinematicsError::InvalidParameter {
+                    return Err(KinematicsError::Input(InputError::InvalidParameter {
                         what: format!("coupling of joint `{}`", joint.name),
                         reason: format!("its leader `{}` has ratio 0", self.joints[leader].name),
-                    });
+                    }));
                 }
                 let multiplier = joint.coupling.ratio / lead.ratio;
                 let offset = joint.coupling.offset - multiplier * lead.offset;

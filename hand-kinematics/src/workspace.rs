@@ -2,6 +2,7 @@
 
 mod hull_volume;
 
+use hand_check::InputError;
 use nalgebra::Point3;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -92,10 +93,10 @@ pub fn sample_workspace(
     options: &WorkspaceOptions,
 ) -> Result<Vec<FingerWorkspace>> {
     if options.samples == 0 {
-        return Err(KinematicsError::InvalidParameter {
+        return Err(KinematicsError::Input(InputError::InvalidParameter {
             what: "workspace samples".into(),
             reason: "at least one sample is needed".into(),
-        });
+        }));
     }
     check_len("data bodies", model.nj(), data.body_poses.len())?;
     check_len("data frames", model.frames().len(), data.frame_poses.len())?;

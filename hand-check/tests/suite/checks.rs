@@ -64,7 +64,10 @@ fn scalar_checks_refuse_their_boundary_and_non_finite_values() {
     assert!(check_positive("dt", 1e-300).is_ok());
     for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
         let err = check_positive("dt", bad).unwrap_err();
-        assert_eq!(err.to_string(), format!("dt is invalid: {bad} is not a finite value > 0"));
+        assert_eq!(
+            err.to_string(),
+            format!("dt is invalid: {bad} is not a finite value > 0")
+        );
     }
     assert!(check_non_negative("damping", 0.0).is_ok());
     for bad in [-1e-300, f64::NAN, f64::NEG_INFINITY] {
@@ -75,7 +78,9 @@ fn scalar_checks_refuse_their_boundary_and_non_finite_values() {
     }
     assert!(check_finite_value("offset", -3.0).is_ok());
     assert_eq!(
-        check_finite_value("offset", f64::NAN).unwrap_err().to_string(),
+        check_finite_value("offset", f64::NAN)
+            .unwrap_err()
+            .to_string(),
         "offset is invalid: NaN is not finite"
     );
 }

@@ -1,6 +1,7 @@
 //! [`CollisionModel`]: the parry shapes of a model's geometry, the pairs to
 //! check, the objects in the scene and the preallocated query buffers.
 
+use hand_check::InputError;
 use nalgebra::Point3;
 
 use super::collision_geometry::CollisionGeometry;
@@ -118,9 +119,11 @@ impl CollisionModel {
         self.geometries
             .iter()
             .position(|g| g.name == name)
-            .ok_or_else(|| KinematicsError::InvalidParameter {
-                what: format!("geometry `{name}`"),
-                reason: format!("model `{}` has no geometry of that name", self.model_name),
+            .ok_or_else(|| {
+                KinematicsError::Input(InputError::InvalidParameter {
+                    what: format!("geometry `{name}`"),
+                    reason: format!("model `{}` has no geometry of that name", self.model_name),
+                })
             })
     }
 
@@ -128,13 +131,12 @@ impl CollisionModel {
     pub fn label(&self, id: ColliderId) -> Result<ColliderLabel<'_>> {
         match id {
             ColliderId::Geometry(g) => {
-                let geometry =
-                    self.geometries
-                        .get(g)
-                        .ok_or_else(|| KinematicsError::InvalidParameter {
-                            what: format!("geometry index {g}"),
-                            reason: format!("the model has {} geometries", self.geometries.len()),
-                        })?;
+                let geometry = self.geometries.get(g).ok_or_else(|| {
+                    KinematicsError::Input(InputError::InvalidParameter {
+                        what: format!("geometry index {g}"),
+                        reason: format!("the model has {} geometries", self.geometries.len()),
+                    })
+                })?;
                 Ok(ColliderLabel {
                     name: &geometry.name,
                     body: &geometry.body,
@@ -142,13 +144,12 @@ impl CollisionModel {
                 })
             }
             ColliderId::Object(o) => {
-                let object =
-                    self.objects
-                        .get(o)
-                        .ok_or_else(|| KinematicsError::InvalidParameter {
-                            what: format!("object index {o}"),
-                            reason: format!("there are {} objects", self.objects.len()),
-                        })?;
+                let object = self.objects.get(o).ok_or_else(|| {
+                    KinematicsError::Input(InputError::InvalidParameter {
+                        what: format!("object index {o}"),
+                        reason: format!("there are {} objects", self.objects.len()),
+                    })
+                })?;
                 Ok(ColliderLabel {
                     name: &object.name,
                     body: "world",
@@ -189,7 +190,7 @@ impl CollisionModel {
             || model.nj() != self.nj
             || model.nq() != self.nq
         {
-            return Err(KinematicsError::InvalidParameter {
+            return Err(KinematicsError::Input(InputError::InvalidParameter {
                 what: format!("model `{}`", model.name),
                 reason: format!(
                     "does not match the collision model built for `{}` ({} joints, {} geometries)",
@@ -197,14 +198,15 @@ impl CollisionModel {
                     self.nj,
                     self.geometries.len()
                 ),
-            });
+            }));
         }
         if data.body_poses.len() != self.nj {
-            return Err(KinematicsError::DimensionMismatch {
+            return Err(KinematicsError::Input(InputError::LengthMismatch {
                 what: "data.body_poses".into(),
                 expected: self.nj,
                 got: data.body_poses.len(),
-            });
+                unit: None,
+            }));
         }
         Ok(())
     }

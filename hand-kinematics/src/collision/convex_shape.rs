@@ -8,6 +8,7 @@
 //! exact for penetrating spheres and capsules too.
 
 use crate::Pose;
+use hand_check::InputError;
 use nalgebra::{Point3, Rotation3, Vector3};
 use parry3d_f64::math::Vector;
 use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder, Segment, SupportMap};
@@ -117,12 +118,14 @@ impl PreparedShape {
                 } else {
                     None
                 };
-                let hull = hull.ok_or_else(|| KinematicsError::InvalidParameter {
-                    what: format!("convex hull `{name}`"),
-                    reason: format!(
-                        "its {} vertices do not span a volume (need ≥ 4 non-coplanar points)",
-                        vertices.len()
-                    ),
+                let hull = hull.ok_or_else(|| {
+                    KinematicsError::Input(InputError::InvalidParameter {
+                        what: format!("convex hull `{name}`"),
+                        reason: format!(
+                            "its {} vertices do not span a volume (need ≥ 4 non-coplanar points)",
+                            vertices.len()
+                        ),
+                    })
                 })?;
                 let (center, radius) = bounding_sphere_of(vertices);
                 PreparedShape {

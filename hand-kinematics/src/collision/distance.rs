@@ -270,5 +270,5 @@ pub(crate) fn check_pose(what: impl FnOnce() -> String, pose: &crate::Pose) -> R
     }
     let what = what();
     check_finite(&what, t.as_slice())?;
-    check_finite(&what, r.as_slice())
+    Ok(check_finite(&what, r.as_slice())?)
 }

@@ -8,6 +8,7 @@ use super::distance::check_pose;
 use crate::error::{KinematicsError, Result};
 use crate::geometry::Shape;
 use crate::Pose;
+use hand_check::InputError;
 
 impl CollisionModel {
     /// Adds an object (box = `Shape::Cuboid`, sphere, cylinder, capsule or
@@ -56,9 +57,11 @@ impl CollisionModel {
         self.objects
             .iter()
             .position(|o| o.name == name)
-            .ok_or_else(|| KinematicsError::InvalidParameter {
-                what: format!("collision object `{name}`"),
-                reason: "no object of that name was added".into(),
+            .ok_or_else(|| {
+                KinematicsError::Input(InputError::InvalidParameter {
+                    what: format!("collision object `{name}`"),
+                    reason: "no object of that name was added".into(),
+                })
             })
     }
 

@@ -3,6 +3,7 @@
 use super::collision_model::CollisionModel;
 use super::report::ColliderId;
 use crate::error::{KinematicsError, Result};
+use hand_check::InputError;
 
 /// A way to name a geometry: its index in `Model::geometries()` or its name.
 pub trait GeometryKey {
@@ -15,10 +16,10 @@ impl GeometryKey for usize {
         if *self < collision.geometry_count() {
             Ok(*self)
         } else {
-            Err(KinematicsError::InvalidParameter {
+            Err(KinematicsError::Input(InputError::InvalidParameter {
                 what: format!("geometry index {self}"),
                 reason: format!("the model has {} geometries", collision.geometry_count()),
-            })
+            }))
         }
     }
 }
@@ -99,10 +100,10 @@ impl CollisionModel {
     fn pair_key(&self, a: impl GeometryKey, b: impl GeometryKey) -> Result<(usize, usize)> {
         let (a, b) = (a.resolve(self)?, b.resolve(self)?);
         if a == b {
-            return Err(KinematicsError::InvalidParameter {
+            return Err(KinematicsError::Input(InputError::InvalidParameter {
                 what: format!("pair of geometry `{}` with itself", self.geometries[a].name),
                 reason: "a geometry cannot collide with itself".into(),
-            });
+            }));
         }
         Ok((a.min(b), a.max(b)))
     }

@@ -1,5 +1,6 @@
 //! Query options and the preallocated report of a collision query.
 
+use hand_check::InputError;
 use parry3d_f64::math::Pose;
 
 use super::distance::{EpaWorkspace, Separation};
@@ -39,19 +40,19 @@ impl CollisionOptions {
 
     pub(crate) fn validate(&self) -> Result<()> {
         if !(self.tolerance.is_finite() && self.tolerance >= 0.0) {
-            return Err(KinematicsError::InvalidParameter {
+            return Err(KinematicsError::Input(InputError::InvalidParameter {
                 what: "collision tolerance".into(),
                 reason: format!("must be finite and ≥ 0 (got {})", self.tolerance),
-            });
+            }));
         }
         if !(self.trajectory_resolution.is_finite() && self.trajectory_resolution > 0.0) {
-            return Err(KinematicsError::InvalidParameter {
+            return Err(KinematicsError::Input(InputError::InvalidParameter {
                 what: "trajectory resolution".into(),
                 reason: format!(
                     "must be finite and > 0 (got {})",
                     self.trajectory_resolution
                 ),
-            });
+            }));
         }
         Ok(())
     }

@@ -20,6 +20,7 @@
 //! The first evaluated posture where some pair has d < ε is reported as the
 //! contact; before it, every pair was certified at ≥ ε − δ.
 
+use hand_check::InputError;
 use nalgebra::DVector;
 
 use super::collision_model::CollisionModel;
@@ -98,10 +99,10 @@ impl CollisionModel {
         model.check_configuration("q0", q0)?;
         model.check_configuration("q1", q1)?;
         if geometry >= self.geometries.len() {
-            return Err(KinematicsError::InvalidParameter {
+            return Err(KinematicsError::Input(InputError::InvalidParameter {
                 what: format!("geometry index {geometry}"),
                 reason: format!("the model has {} geometries", self.geometries.len()),
-            });
+            }));
         }
         let mut theta_a = vec![0.0; model.nj()];
         let mut theta_b = vec![0.0; model.nj()];
@@ -264,11 +265,11 @@ impl CollisionModel {
                     next = 1.0;
                 }
                 if next <= s {
-                    return Err(KinematicsError::InvalidParameter {
+                    return Err(KinematicsError::Input(InputError::InvalidParameter {
                         what: format!("trajectory segment {i}"),
                         reason: "the motion bound is too large for the step to advance in f64"
                             .into(),
-                    });
+                    }));
                 }
                 s = next;
             }
@@ -279,10 +280,10 @@ impl CollisionModel {
 
 fn check_path(model: &Model, waypoints: &[DVector<f64>], times: &[f64]) -> Result<()> {
     if waypoints.is_empty() {
-        return Err(KinematicsError::InvalidParameter {
+        return Err(KinematicsError::Input(InputError::InvalidParameter {
             what: "trajectory waypoints".into(),
             reason: "need at least one waypoint".into(),
-        });
+        }));
     }
     check_len("trajectory times", waypoints.len(), times.len())?;
     check_finite("trajectory times", times)?;
@@ -291,10 +292,10 @@ fn check_path(model: &Model, waypoints: &[DVector<f64>], times: &[f64]) -> Resul
     }
     for (k, t) in times.windows(2).enumerate() {
         if t[1] <= t[0] {
-            return Err(KinematicsError::InvalidParameter {
+            return Err(KinematicsError::Input(InputError::InvalidParameter {
                 what: format!("trajectory time {}", k + 1),
                 reason: format!("times must increase strictly ({} after {})", t[1], t[0]),
-            });
+            }));
         }
     }
     Ok(())

@@ -1,6 +1,7 @@
 //! Settings and outcome of an IK solve.
 
 use crate::error::{KinematicsError, Result};
+use hand_check::InputError;
 
 /// Settings of [`crate::IkSolver::solve`] (Levenberg–Marquardt with joint limits).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -67,10 +68,10 @@ impl IkOptions {
         ];
         for (what, v) in nonneg {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(KinematicsError::InvalidParameter {
+                return Err(KinematicsError::Input(InputError::InvalidParameter {
                     what: what.into(),
                     reason: format!("{v} must be finite and ≥ 0"),
-                });
+                }));
             }
         }
         let positive = [
@@ -79,10 +80,10 @@ impl IkOptions {
         ];
         for (what, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(KinematicsError::InvalidParameter {
+                return Err(KinematicsError::Input(InputError::InvalidParameter {
                     what: what.into(),
                     reason: format!("{v} must be finite and > 0"),
-                });
+                }));
             }
         }
         Ok(())

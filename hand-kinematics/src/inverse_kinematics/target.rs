@@ -1,6 +1,7 @@
 //! What the IK solver is asked to reach: a frame position, optionally a
 //! frame orientation, with a weight.
 
+use hand_check::InputError;
 use nalgebra::{UnitQuaternion, Vector3};
 
 use crate::Pose;
@@ -73,17 +74,17 @@ impl IkTarget {
             if !(norm - 1.0).abs().le(&1e-6) {
                 let what = format!("orientation of IK target {index}");
                 check_finite(&what, r.coords.as_slice())?;
-                return Err(KinematicsError::InvalidParameter {
+                return Err(KinematicsError::Input(InputError::InvalidParameter {
                     what,
                     reason: format!("quaternion norm {norm} is not 1"),
-                });
+                }));
             }
         }
         if !(self.weight.is_finite() && self.weight >= 0.0) {
-            return Err(KinematicsError::InvalidParameter {
+            return Err(KinematicsError::Input(InputError::InvalidParameter {
                 what: format!("weight of IK target {index}"),
                 reason: format!("{} must be finite and ≥ 0", self.weight),
-            });
+            }));
         }
         Ok(())
     }

@@ -1,5 +1,6 @@
 //! Bad input gives a clear error naming the offending item, never a panic.
 
+use hand_kinematics::InputError;
 use hand_kinematics::{
     builtin, forward_kinematics, frame_jacobian, Data, HandFile, KinematicsError,
 };
@@ -20,7 +21,7 @@ fn wrong_q_length_is_named() {
     let mut data = Data::new(&model);
     let err = forward_kinematics(&model, &mut data, &[0.0; 3]).unwrap_err();
     assert!(
-        matches!(&err, KinematicsError::DimensionMismatch { what, expected: 20, got: 3 } if what == "q"),
+        matches!(&err, KinematicsError::Input(InputError::LengthMismatch { what, expected: 20, got: 3, unit: None }) if what == "q"),
         "{err}"
     );
     assert_eq!(err.to_string(), "q has length 3, expected 20");
@@ -32,12 +33,18 @@ fn nan_and_infinite_q_are_named() {
     let mut data = Data::new(&model);
     let err = forward_kinematics(&model, &mut data, &[0.0, f64::NAN, 0.0, 0.0]).unwrap_err();
     assert!(
-        matches!(err, KinematicsError::NonFinite { index: 1, .. }),
+        matches!(
+            err,
+            KinematicsError::Input(InputError::NotFinite { index: 1, .. })
+        ),
         "{err}"
     );
     let err = forward_kinematics(&model, &mut data, &[0.0, 0.0, f64::INFINITY, 0.0]).unwrap_err();
     assert!(
-        matches!(err, KinematicsError::NonFinite { index: 2, .. }),
+        matches!(
+            err,
+            KinematicsError::Input(InputError::NotFinite { index: 2, .. })
+        ),
         "{err}"
     );
 }
@@ -55,7 +62,7 @@ fn bad_frame_index_and_jacobian_size_are_errors() {
     let mut small = Matrix6xX::zeros(2);
     assert!(matches!(
         frame_jacobian(&model, &data, 0, &mut small),
-        Err(KinematicsError::DimensionMismatch { .. })
+        Err(KinematicsError::Input(InputError::LengthMismatch { .. }))
     ));
 }
 
@@ -140,7 +147,7 @@ fn non_finite_numbers_in_files_are_named() {
         .to_model()
         .unwrap_err();
     assert!(
-        matches!(&err, KinematicsError::NonFinite { what, .. } if what.contains("row 2")),
+        matches!(&err, KinematicsError::Input(InputError::NotFinite { what, .. }) if what.contains("row 2")),
         "{err}"
     );
 }
@@ -272,7 +279,7 @@ fn joint_positions_of_a_wrong_length_are_named() {
         .joint_positions_into(&vec![0.1; nq - 1], &mut theta)
         .unwrap_err();
     assert!(
-        matches!(&err, KinematicsError::DimensionMismatch { what, .. } if what == "q"),
+        matches!(&err, KinematicsError::Input(InputError::LengthMismatch { what, .. }) if what == "q"),
         "{err}"
     );
     let err = model

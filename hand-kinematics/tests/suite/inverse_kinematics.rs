@@ -1,6 +1,7 @@
 //! Inverse kinematics: round trips FK → targets → IK on the built-in hands,
 //! robustness (unreachable, singular, zero weights) and input validation.
 
+use hand_kinematics::InputError;
 use hand_kinematics::Pose;
 use hand_kinematics::{
     builtin, forward_kinematics, Data, IkOptions, IkSolver, IkTarget, KinematicsError, Model,
@@ -400,7 +401,10 @@ fn bad_input_is_an_error_naming_it() {
         .solve(&hand, &mut hand_data, &[good], &mut [0.0; 20], &options)
         .unwrap_err();
     assert!(
-        matches!(err, KinematicsError::DimensionMismatch { .. }),
+        matches!(
+            err,
+            KinematicsError::Input(InputError::LengthMismatch { .. })
+        ),
         "{err}"
     );
 }

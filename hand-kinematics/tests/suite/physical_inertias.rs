@@ -4,6 +4,7 @@
 //! its principal moments loads with a warning (refused under
 //! `strict_inertias`). The real Allegro URDF is the case of the warning.
 
+use hand_kinematics::InputError;
 use hand_kinematics::{KinematicsError, LinkInertia, Model, Pose, UrdfOptions};
 use nalgebra::{Matrix3, Rotation3, Translation3, Vector3};
 
@@ -86,8 +87,10 @@ fn an_inertia_that_is_not_positive_semi_definite_is_refused_naming_the_link() {
             let err = load(&xml, &options).unwrap_err();
             let text = err.to_string();
             assert!(
-                matches!(err, KinematicsError::InvalidParameter { .. })
-                    && text.contains("link `tip`")
+                matches!(
+                    err,
+                    KinematicsError::Input(InputError::InvalidParameter { .. })
+                ) && text.contains("link `tip`")
                     && text.contains("not positive semi-definite"),
                 "{text}"
             );

@@ -2,6 +2,7 @@
 //! links are merged with the composed placement.
 
 use approx::assert_relative_eq;
+use hand_kinematics::InputError;
 use hand_kinematics::{forward_kinematics, Data, FrameKind, KinematicsError, Model, Shape};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
@@ -109,7 +110,7 @@ fn non_finite_numbers_are_named() {
         <limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>";
     let err = load(bad_origin).unwrap_err();
     assert!(
-        matches!(&err, KinematicsError::NonFinite { what, index: 1, .. } if what.contains("`j`")),
+        matches!(&err, KinematicsError::Input(InputError::NotFinite { what, index: 1, .. }) if what.contains("`j`")),
         "{err}"
     );
     let bad_mass = format!(
@@ -119,7 +120,7 @@ fn non_finite_numbers_are_named() {
     );
     let err = load(&bad_mass).unwrap_err();
     assert!(
-        matches!(&err, KinematicsError::NonFinite { what, .. } if what.contains("link `b`")),
+        matches!(&err, KinematicsError::Input(InputError::NotFinite { what, .. }) if what.contains("link `b`")),
         "{err}"
     );
     let bad_mimic = format!(
@@ -129,7 +130,7 @@ fn non_finite_numbers_are_named() {
     );
     let err = load(&bad_mimic).unwrap_err();
     assert!(
-        matches!(&err, KinematicsError::NonFinite { what, .. } if what.contains("`j2`")),
+        matches!(&err, KinematicsError::Input(InputError::NotFinite { what, .. }) if what.contains("`j2`")),
         "{err}"
     );
 }
