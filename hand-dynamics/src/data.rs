@@ -1,6 +1,7 @@
 //! Buffers of the dynamics algorithms, sized once from a model.
 
-use hand_kinematics::{KinematicsError, Model, Pose};
+use hand_check::InputError;
+use hand_kinematics::{Model, Pose};
 use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
 
 use crate::error::{DynamicsError, Result};
@@ -171,7 +172,7 @@ impl DynamicsData {
     #[cold]
     #[inline(never)]
     fn mismatch(&self, model: &Model) -> DynamicsError {
-        KinematicsError::InvalidParameter {
+        InputError::InvalidParameter {
             what: "dynamics data".into(),
             reason: format!(
                 "sized for another model ({} joints, {} coordinates; model `{}` has {}, {})",

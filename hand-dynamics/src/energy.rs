@@ -1,5 +1,6 @@
 //! Kinetic and potential energy, mechanical power, and grasp energy.
 
+use hand_check::InputError;
 use hand_kinematics::Model;
 
 use crate::data::DynamicsData;
@@ -58,27 +59,24 @@ pub fn trajectory_energy(
     tau: &[Vec<f64>],
 ) -> Result<f64> {
     if qd.len() != times.len() || tau.len() != times.len() {
-        return Err(DynamicsError::Kinematics(
-            hand_kinematics::KinematicsError::DimensionMismatch {
-                what: "trajectory samples (qd, tau)".into(),
-                expected: times.len(),
-                got: qd.len().min(tau.len()),
-            },
-        ));
+        return Err(DynamicsError::Input(InputError::LengthMismatch {
+            what: "trajectory samples (qd, tau)".into(),
+            expected: times.len(),
+            got: qd.len().min(tau.len()),
+            unit: None,
+        }));
     }
-    crate::parameter_checks::check_finite("times", times)?;
+    hand_check::check_finite("times", times)?;
     let mut energy = 0.0;
     let mut previous: Option<(f64, f64)> = None;
     for (k, &t) in times.iter().enumerate() {
         let power = mechanical_power(model, &qd[k], &tau[k])?;
         if let Some((t0, p0)) = previous {
             if t <= t0 {
-                return Err(DynamicsError::Kinematics(
-                    hand_kinematics::KinematicsError::InvalidParameter {
-                        what: format!("times[{k}]"),
-                        reason: format!("{t} does not follow {t0}"),
-                    },
-                ));
+                return Err(DynamicsError::Input(InputError::InvalidParameter {
+                    what: format!("times[{k}]"),
+                    reason: format!("{t} does not follow {t0}"),
+                }));
             }
             energy += 0.5 * (p0 + power) * (t - t0);
         }

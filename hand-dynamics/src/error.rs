@@ -1,16 +1,24 @@
 //! The error type of `hand-dynamics`.
 
+use hand_check::InputError;
 use hand_kinematics::KinematicsError;
 use thiserror::Error;
 
 /// Everything that can go wrong in the dynamics; each variant names the
-/// offending item.
+/// offending item. A bad argument is always [`DynamicsError::Input`], also
+/// when hand-kinematics found it.
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum DynamicsError {
-    /// Bad kinematic input (q length, NaN, frame index, …).
+    /// A bad argument: a length mismatch, a value that is not finite or an
+    /// invalid parameter (its `source()`).
+    #[error("{0}")]
+    Input(#[from] InputError),
+    /// A model error from hand-kinematics (unknown frame, unsupported
+    /// query, …); never its `Input` variant, which becomes
+    /// [`DynamicsError::Input`].
     #[error(transparent)]
-    Kinematics(#[from] KinematicsError),
+    Kinematics(KinematicsError),
     /// A matrix that must be invertible is not (M, J, D of ABA).
     #[error("{0} is singular or not positive definite")]
     Singular(String),
@@ -21,6 +29,17 @@ pub enum DynamicsError {
     /// (what it was solving, and where).
     #[error("{0} did not converge")]
     NotConverged(String),
+}
+
+impl From<KinematicsError> for DynamicsError {
+    /// A bad argument stays a [`DynamicsError::Input`]; any other error is
+    /// wrapped.
+    fn from(e: KinematicsError) -> Self {
+        match e {
+            KinematicsError::Input(input) => Self::Input(input),
+            other => Self::Kinematics(other),
+        }
+    }
 }
 
 /// Shorthand for results of this crate.

@@ -49,7 +49,7 @@ pub(crate) fn factor_spd(
 /// have the factor's size nq.
 pub fn solve_with_factor(data: &DynamicsData, b: &mut [f64]) -> Result<()> {
     let n = data.mass_matrix_factor.nrows();
-    crate::parameter_checks::check_len("right-hand side b of solve_with_factor", n, b.len())?;
+    hand_check::check_len("right-hand side b of solve_with_factor", n, b.len())?;
     solve_factored(&data.mass_matrix_factor, b);
     Ok(())
 }
@@ -64,7 +64,7 @@ pub(crate) fn solve_factored(l: &DMatrix<f64>, b: &mut [f64]) {
 /// `out` of the wrong length or a q̇ that is not finite.
 pub fn add_passive_torques(model: &Model, qd: &[f64], out: &mut [f64]) -> Result<()> {
     check_vector(model, "qd", qd)?;
-    crate::parameter_checks::check_len("passive torques out", model.nq(), out.len())?;
+    hand_check::check_len("passive torques out", model.nq(), out.len())?;
     accumulate_passive_torques(model, qd, out);
     Ok(())
 }

@@ -14,7 +14,7 @@ use crate::forward_dynamics::{
 };
 use crate::gravity::nonlinear_effects;
 use crate::joint_limits::JointLimitStop;
-use crate::parameter_checks::{check_positive, check_slice, invalid};
+use hand_check::{check_positive, check_slice, invalid};
 
 /// Which fixed-step scheme [`Integrator::step`] uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -159,14 +159,15 @@ impl Integrator {
     /// length (the feedback is then unchanged).
     pub fn set_linear_feedback(&mut self, kp: &[f64], kd: &[f64]) -> Result<()> {
         let n = self.stops.len();
-        crate::parameter_checks::check_len("linear feedback k_p", n, kp.len())?;
-        crate::parameter_checks::check_len("linear feedback k_d", n, kd.len())?;
+        hand_check::check_len("linear feedback k_p", n, kp.len())?;
+        hand_check::check_len("linear feedback k_d", n, kd.len())?;
         for (what, gains) in [("k_p", kp), ("k_d", kd)] {
             if let Some(i) = gains.iter().position(|g| !(g.is_finite() && *g >= 0.0)) {
                 return Err(invalid(
                     format!("linear feedback {what} of coordinate {i}"),
                     format!("{} is not a finite value ≥ 0", gains[i]),
-                ));
+                )
+                .into());
             }
         }
         self.feedback_kp.copy_from_slice(kp);
@@ -205,7 +206,7 @@ impl Integrator {
     ) -> Result<()> {
         check_positive("integrator time step dt", dt)?;
         let n = self.stops.len();
-        crate::parameter_checks::check_len("model coordinates of the integrator", n, model.nq())?;
+        hand_check::check_len("model coordinates of the integrator", n, model.nq())?;
         check_slice("q", n, q)?;
         check_slice("qd", n, qd)?;
         check_slice("tau", n, tau)?;

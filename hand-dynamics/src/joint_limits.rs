@@ -119,8 +119,8 @@ impl JointLimitStop {
         out: &mut [f64],
     ) -> Result<()> {
         let n = self.len();
-        crate::parameter_checks::check_len("model coordinates of the joint stops", n, model.nq())?;
-        crate::parameter_checks::check_len("joint-stop accelerations out", n, out.len())?;
+        hand_check::check_len("model coordinates of the joint stops", n, model.nq())?;
+        hand_check::check_len("joint-stop accelerations out", n, out.len())?;
         out.copy_from_slice(forward_dynamics(model, data, q, qd, tau)?);
         let mut any = false;
         for i in 0..n {
@@ -354,9 +354,9 @@ impl JointLimitStop {
         qd: &mut [f64],
     ) -> Result<()> {
         let n = self.len();
-        crate::parameter_checks::check_len("model coordinates of the joint stops", n, model.nq())?;
-        crate::parameter_checks::check_len("q of the joint-stop impact", n, q.len())?;
-        crate::parameter_checks::check_len("qd of the joint-stop impact", n, qd.len())?;
+        hand_check::check_len("model coordinates of the joint stops", n, model.nq())?;
+        hand_check::check_len("q of the joint-stop impact", n, q.len())?;
+        hand_check::check_len("qd of the joint-stop impact", n, qd.len())?;
         let mut any = false;
         for i in 0..n {
             q[i] = q[i].clamp(self.lower[i], self.upper[i]);

@@ -39,7 +39,6 @@ mod joint_limits;
 mod kinematic_terms;
 mod local_transform;
 mod operational_space;
-mod parameter_checks;
 mod rnea;
 mod rnea_derivatives;
 mod simulator;
@@ -59,6 +58,7 @@ pub use forward_dynamics::{
 };
 pub use forward_dynamics_derivatives::forward_dynamics_derivatives;
 pub use gravity::{gravity, nonlinear_effects};
+pub use hand_check::{InputError, InputErrorSource};
 pub use integrator::{Integrator, IntegratorKind};
 pub use joint_limits::JointLimitStop;
 pub use operational_space::{

@@ -1,9 +1,9 @@
 //! Operational-space (task-space) dynamics of one fingertip, for the
 //! workspace controller.
 
+use hand_check::InputError;
 use hand_kinematics::{
-    forward_kinematics_velocity, frame_jacobian, frame_jacobian_time_variation, Finger,
-    KinematicsError, Model,
+    forward_kinematics_velocity, frame_jacobian, frame_jacobian_time_variation, Finger, Model,
 };
 use nalgebra::{DMatrix, DVector, Matrix6xX};
 
@@ -164,7 +164,7 @@ pub fn operational_space(
     }
     if let Inversion::Damped { lambda } = task.inversion {
         if !(lambda.is_finite() && lambda > 0.0) {
-            return Err(KinematicsError::InvalidParameter {
+            return Err(InputError::InvalidParameter {
                 what: format!("damping λ of finger `{}`", finger.name),
                 reason: format!("{lambda} is not finite and positive"),
             }
@@ -215,7 +215,7 @@ pub(crate) fn find_finger<'m>(model: &'m Model, name: &str) -> Result<&'m Finger
         .find(|f| f.name == name)
         .ok_or_else(|| {
             let names: Vec<&str> = model.fingers().iter().map(|f| f.name.as_str()).collect();
-            KinematicsError::InvalidParameter {
+            InputError::InvalidParameter {
                 what: format!("finger `{name}`"),
                 reason: format!("the model has the fingers [{}]", names.join(", ")),
             }

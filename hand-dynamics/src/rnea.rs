@@ -62,8 +62,8 @@ pub(crate) fn rnea_core<'a>(
     check_vector(model, "qd", qd)?;
     for w in wrenches {
         model.check_frame(w.frame)?;
-        crate::parameter_checks::check_finite("external wrench force", w.force.as_slice())?;
-        crate::parameter_checks::check_finite("external wrench torque", w.torque.as_slice())?;
+        hand_check::check_finite("external wrench force", w.force.as_slice())?;
+        hand_check::check_finite("external wrench torque", w.torque.as_slice())?;
     }
     update_position_terms(model, data, q)?;
     joint_rates(model, qd, &mut data.joint_velocities);

@@ -10,7 +10,7 @@ use crate::data::DynamicsData;
 use crate::energy::{kinetic_energy, potential_energy, trajectory_energy};
 use crate::error::{DynamicsError, Result};
 use crate::integrator::{Integrator, IntegratorKind};
-use crate::parameter_checks::{check_positive, check_slice, invalid};
+use hand_check::{check_positive, check_slice, invalid};
 
 /// Steps one model with a fixed step `dt`: owns the model, its
 /// [`DynamicsData`], an [`Integrator`], the state (q, q̇) and the time.
@@ -79,7 +79,8 @@ impl Simulator {
                         "{value} is outside the limits [{}, {}]",
                         c.limits.lower, c.limits.upper
                     ),
-                ));
+                )
+                .into());
             }
         }
         self.q.copy_from_slice(q);
@@ -101,7 +102,7 @@ impl Simulator {
     /// and records once per `dt`. Errors for `substeps` = 0.
     pub fn set_substeps(&mut self, substeps: usize) -> Result<()> {
         if substeps == 0 {
-            return Err(invalid("simulator sub-steps", "0: at least one is needed"));
+            return Err(invalid("simulator sub-steps", "0: at least one is needed").into());
         }
         self.substeps = substeps;
         Ok(())
@@ -114,7 +115,7 @@ impl Simulator {
 
     /// Sets the clock (s); errors when not finite.
     pub fn set_time(&mut self, time: f64) -> Result<()> {
-        crate::parameter_checks::check_finite_value("simulator time", time)?;
+        hand_check::check_finite_value("simulator time", time)?;
         self.time = time;
         Ok(())
     }
@@ -174,16 +175,16 @@ impl Simulator {
         F: FnMut(f64, &[f64], &[f64], &mut [f64]) -> std::result::Result<(), E>,
         E: From<DynamicsError>,
     {
-        check_positive("simulation duration", duration)?;
+        check_positive("simulation duration", duration).map_err(DynamicsError::from)?;
         let steps = (duration / self.dt).round();
         if steps < 1.0 {
-            return Err(invalid(
+            return Err(DynamicsError::from(invalid(
                 "simulation duration",
                 format!(
                     "{duration} s is shorter than half a step (dt = {} s)",
                     self.dt
                 ),
-            )
+            ))
             .into());
         }
         let steps = steps as usize;
@@ -197,7 +198,8 @@ impl Simulator {
                     if sub > 0 {
                         self.tau.iter_mut().for_each(|t| *t = 0.0);
                         controller(self.time, &self.q, &self.qd, &mut self.tau)?;
-                        check_slice("controller torque tau", self.model.nq(), &self.tau)?;
+                        check_slice("controller torque tau", self.model.nq(), &self.tau)
+                            .map_err(DynamicsError::from)?;
                     }
                     let tau = std::mem::take(&mut self.tau);
                     let result = self.substep(&tau);
@@ -211,7 +213,8 @@ impl Simulator {
 
     /// Appends the current state, `self.tau` and the energies.
     fn record(&mut self, trajectory: &mut Trajectory) -> Result<()> {
-        check_slice("controller torque tau", self.model.nq(), &self.tau)?;
+        check_slice("controller torque tau", self.model.nq(), &self.tau)
+            .map_err(DynamicsError::from)?;
         let kinetic = kinetic_energy(&self.model, &mut self.data, &self.q, &self.qd)?;
         let potential = potential_energy(&self.model, &mut self.data, &self.q)?;
         trajectory.time.push(self.time);
@@ -309,7 +312,7 @@ impl Trajectory {
     /// value per coordinate; errors name the series and sample.
     pub fn check(&self) -> Result<()> {
         let n = self.time.len();
-        let check = crate::parameter_checks::check_len;
+        let check = hand_check::check_len;
         check("trajectory q samples", n, self.q.len())?;
         check("trajectory qd samples", n, self.qd.len())?;
         check("trajectory tau samples", n, self.tau.len())?;

@@ -5,8 +5,8 @@ use hand_kinematics::Model;
 use nalgebra::{Complex, DMatrix, Schur};
 
 use crate::error::{check_vector, DynamicsError, Result};
-use crate::parameter_checks::{check_non_negative, check_positive};
 use crate::{crba, gravity, DynamicsData, IntegratorKind};
+use hand_check::{check_non_negative, check_positive};
 
 /// Slack of the stability test: a step h is stable when
 /// ρ(Φ(h)) ≤ exp(`GROWTH_TOLERANCE` · r h), r the fastest closed-loop rate.

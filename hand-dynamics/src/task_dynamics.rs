@@ -3,9 +3,10 @@
 //! (a 3-D position task on a 4-joint finger, say), with the null-space
 //! projector of the redundant coordinates.
 
+use hand_check::InputError;
 use hand_kinematics::{
     cholesky_in_place, cholesky_solve_in_place, forward_kinematics_velocity, frame_jacobian,
-    frame_jacobian_time_variation, KinematicsError, Model,
+    frame_jacobian_time_variation, Model,
 };
 use nalgebra::{DMatrix, DVector, Matrix6xX};
 
@@ -177,7 +178,7 @@ impl TaskDynamics {
         tau: &[f64],
     ) -> Result<()> {
         if self.j6.ncols() != model.nq() {
-            return Err(KinematicsError::InvalidParameter {
+            return Err(InputError::InvalidParameter {
                 what: format!("model of the task dynamics of finger `{}`", self.finger),
                 reason: format!(
                     "built for {} coordinates, called with a model of {}",

@@ -1,7 +1,7 @@
 //! What a finger is, where its tip goes, and how to move a tip.
 
-#[cfg(feature = "urdf")]
 use hand_check::InputError;
+#[cfg(feature = "urdf")]
 use nalgebra::Point3;
 use nalgebra::Vector3;
 

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::actuator::polynomial_fit::{fit_polynomial, Polynomial, PolynomialFit};
 use crate::error::Result;
-use crate::parameter_checks::{check_finite_value, check_non_negative, check_positive, invalid};
+use hand_check::{check_finite_value, check_non_negative, check_positive, invalid};
 
 /// Table 2 of the paper: no-load drive current (mA) at 7 … 12 V.
 pub const PUBLISHED_SPEED_TABLE_CURRENT_MA: [f64; 6] = [154.0, 186.0, 242.0, 356.0, 473.0, 584.0];
@@ -69,7 +69,8 @@ impl CurrentCalibration {
             return Err(invalid(
                 "calibration max current",
                 format!("{max_current} A is not above the dead zone {dead_zone} A"),
-            ));
+            )
+            .into());
         }
         Ok(Self {
             force,
@@ -131,7 +132,8 @@ impl CurrentCalibration {
                 return Err(invalid(
                     format!("{what} calibration pair {k}"),
                     format!("{:?} is not finite", pairs[k]),
-                ));
+                )
+                .into());
             }
         }
         let (fx, fy): (Vec<f64>, Vec<f64>) = force_pairs
@@ -147,7 +149,7 @@ impl CurrentCalibration {
                     fx.len(),
                     force_degree + 1
                 ),
-            ));
+            ).into());
         }
         if speed_pairs.len() < speed_degree + 1 {
             return Err(invalid(
@@ -157,7 +159,8 @@ impl CurrentCalibration {
                     speed_pairs.len(),
                     speed_degree + 1
                 ),
-            ));
+            )
+            .into());
         }
         let (sx, sy): (Vec<f64>, Vec<f64>) = speed_pairs.iter().copied().unzip();
         let force_fit = fit_polynomial(&fx, &fy, force_degree)?;
@@ -256,7 +259,8 @@ impl CurrentCalibration {
             return Err(invalid(
                 "force calibration",
                 format!("the force law does not increase at the dead zone {lo} A"),
-            ));
+            )
+            .into());
         }
         let mut hi = self.monotone_branch_end();
         let f_lo = self.force.eval(lo);
@@ -270,7 +274,8 @@ impl CurrentCalibration {
                 format!(
                     "{force} N exceeds {f_hi} N, the largest force of the calibration (at {hi} A)"
                 ),
-            ));
+            )
+            .into());
         }
         let mut c = lo + (hi - lo) * (force - f_lo) / (f_hi - f_lo);
         for _ in 0..100 {
@@ -358,13 +363,14 @@ impl ContactDetector {
             return Err(invalid(
                 "contact baseline smoothing",
                 format!("{smoothing} is not in (0, 1]"),
-            ));
+            )
+            .into());
         }
         if warmup_samples == 0 {
-            return Err(invalid("contact warmup samples", "must be at least 1"));
+            return Err(invalid("contact warmup samples", "must be at least 1").into());
         }
         if confirm_samples == 0 {
-            return Err(invalid("contact confirm samples", "must be at least 1"));
+            return Err(invalid("contact confirm samples", "must be at least 1").into());
         }
         Ok(Self {
             jump_threshold,

@@ -23,7 +23,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
-use crate::parameter_checks::{check_finite_value, check_non_negative, check_positive, invalid};
+use hand_check::{check_finite_value, check_non_negative, check_positive, invalid};
 
 /// Parameters of a [`DcMotor`], all SI and all at the motor shaft unless
 /// the name says joint.
@@ -109,7 +109,8 @@ impl DcMotor {
             return Err(invalid(
                 "motor gear efficiency",
                 format!("{} is not in (0, 1]", p.gear_efficiency),
-            ));
+            )
+            .into());
         }
         Ok(Self { p })
     }
@@ -151,7 +152,8 @@ impl DcMotor {
             return Err(invalid(
                 "motor inductance",
                 "dI/dt is undefined for L = 0 (use steady_state_current)",
-            ));
+            )
+            .into());
         }
         Ok(
             (voltage - self.p.resistance * current - self.back_emf(joint_speed))

@@ -11,7 +11,7 @@ use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{DynamicsError, Result};
-use crate::parameter_checks::invalid;
+use hand_check::invalid;
 
 /// p(x) = Σ_k a_k x^k with the coefficients a_0, a_1, … in ascending powers.
 ///
@@ -34,9 +34,10 @@ impl Polynomial {
             return Err(invalid(
                 "polynomial coefficients",
                 "at least one coefficient is needed",
-            ));
+            )
+            .into());
         }
-        crate::parameter_checks::check_finite("polynomial coefficients", &coefficients)?;
+        hand_check::check_finite("polynomial coefficients", &coefficients)?;
         Ok(Self { coefficients })
     }
 
@@ -149,16 +150,16 @@ pub struct PolynomialFit {
 /// assert!(fit.residual_sum_of_squares < 1e-20);
 /// ```
 pub fn fit_polynomial(x: &[f64], y: &[f64], degree: usize) -> Result<PolynomialFit> {
-    crate::parameter_checks::check_len("fit ordinates y", x.len(), y.len())?;
-    crate::parameter_checks::check_finite("fit abscissae x", x)?;
-    crate::parameter_checks::check_finite("fit ordinates y", y)?;
+    hand_check::check_len("fit ordinates y", x.len(), y.len())?;
+    hand_check::check_finite("fit abscissae x", x)?;
+    hand_check::check_finite("fit ordinates y", y)?;
     let n = x.len();
     let columns = degree + 1;
     if n < columns {
         return Err(invalid(
             "fit samples",
             format!("{n} points cannot determine a polynomial of degree {degree} (need at least {columns})"),
-        ));
+        ).into());
     }
     let mean = x.iter().sum::<f64>() / n as f64;
     let scale = x.iter().map(|v| (v - mean).abs()).fold(0.0, f64::max);
@@ -166,7 +167,8 @@ pub fn fit_polynomial(x: &[f64], y: &[f64], degree: usize) -> Result<PolynomialF
         return Err(invalid(
             "fit abscissae x",
             format!("all {n} values equal {mean}; a degree {degree} fit needs distinct x"),
-        ));
+        )
+        .into());
     }
     let scale = if scale == 0.0 { 1.0 } else { scale };
     let vandermonde = DMatrix::from_fn(n, columns, |i, k| ((x[i] - mean) / scale).powi(k as i32));
