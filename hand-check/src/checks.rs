@@ -93,3 +93,13 @@ pub fn check_non_negative(what: &str, value: f64) -> Result {
         Err(invalid(what, format!("{value} is not a finite value ≥ 0")))
     }
 }
+
+/// `values` must have length `expected` and every entry must be finite and
+/// ≥ 0 (gains, thresholds); the error names `what[i]`.
+pub fn check_non_negative_entries(what: &str, expected: usize, values: &[f64]) -> Result {
+    check_len(what, expected, values.len())?;
+    match values.iter().position(|v| !(v.is_finite() && *v >= 0.0)) {
+        None => Ok(()),
+        Some(i) => check_non_negative(&format!("{what}[{i}]"), values[i]),
+    }
+}

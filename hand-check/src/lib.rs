@@ -25,7 +25,7 @@ pub mod checks;
 mod input_error;
 
 pub use checks::{
-    check_count, check_finite, check_finite_value, check_len, check_non_negative, check_positive,
-    check_slice, invalid,
+    check_count, check_finite, check_finite_value, check_len, check_non_negative,
+    check_non_negative_entries, check_positive, check_slice, invalid,
 };
 pub use input_error::{InputError, InputErrorSource};

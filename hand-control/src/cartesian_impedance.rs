@@ -6,7 +6,7 @@ use hand_kinematics::{forward_kinematics, Model};
 use nalgebra::Vector3;
 
 use crate::controller::{check_call, Controller, State};
-use crate::error::{check_gains, check_len, invalid, Result};
+use crate::error::{check_len, check_non_negative_entries, invalid, Result};
 use crate::null_space::project_out_task;
 use crate::pid::Pid;
 use crate::reference::Reference;
@@ -87,20 +87,21 @@ impl CartesianImpedance {
             ("damping", &config.damping),
         ] {
             for (finger, gain) in fingers.iter().zip(gains) {
-                check_gains(
+                check_non_negative_entries(
                     &format!("impedance {what} of finger `{}`", finger.name),
                     3,
                     gain.as_slice(),
                 )?;
             }
         }
-        check_gains("impedance null_stiffness", n, &config.null_stiffness)?;
-        check_gains("impedance null_damping", n, &config.null_damping)?;
+        check_non_negative_entries("impedance null_stiffness", n, &config.null_stiffness)?;
+        check_non_negative_entries("impedance null_damping", n, &config.null_damping)?;
         if fingers.is_empty() {
             return Err(invalid(
                 format!("model `{}` of the impedance controller", model.name),
                 "it has no fingers",
-            ));
+            )
+            .into());
         }
         let active = config.null_stiffness.iter().any(|&k| k != 0.0)
             || config.null_damping.iter().any(|&d| d != 0.0);

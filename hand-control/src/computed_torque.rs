@@ -4,7 +4,7 @@ use hand_dynamics::{add_passive_torques, rnea, DynamicsData};
 use hand_kinematics::{forward_kinematics, Model};
 
 use crate::controller::{check_call, Controller, State};
-use crate::error::{check_gains, Result};
+use crate::error::{check_non_negative_entries, Result};
 use crate::reference::Reference;
 use crate::tip_forces::TipForceMap;
 
@@ -44,8 +44,8 @@ impl ComputedTorque {
     /// name a gain of the wrong length, NaN, infinite or negative.
     pub fn new(model: &Model, kp: &[f64], kd: &[f64]) -> Result<Self> {
         let n = model.nq();
-        check_gains("computed-torque gain kp", n, kp)?;
-        check_gains("computed-torque gain kd", n, kd)?;
+        check_non_negative_entries("computed-torque gain kp", n, kp)?;
+        check_non_negative_entries("computed-torque gain kd", n, kd)?;
         Ok(Self {
             kp: kp.to_vec(),
             kd: kd.to_vec(),
@@ -67,8 +67,8 @@ impl ComputedTorque {
     /// without allocating.
     pub fn set_gains(&mut self, kp: &[f64], kd: &[f64]) -> Result<()> {
         let n = self.kp.len();
-        check_gains("computed-torque gain kp", n, kp)?;
-        check_gains("computed-torque gain kd", n, kd)?;
+        check_non_negative_entries("computed-torque gain kp", n, kp)?;
+        check_non_negative_entries("computed-torque gain kd", n, kd)?;
         self.kp.copy_from_slice(kp);
         self.kd.copy_from_slice(kd);
         Ok(())

@@ -4,7 +4,7 @@
 use hand_dynamics::DynamicsData;
 use hand_kinematics::Model;
 
-use crate::error::{check_len, check_vector, invalid, Result};
+use crate::error::{check_len, check_slice, invalid, Result};
 use crate::reference::Reference;
 
 /// The measured state a controller sees at one control instant: the time t
@@ -88,7 +88,8 @@ pub(crate) fn elapsed(what: &str, last: Option<f64>, time: f64) -> Result<f64> {
         Some(last) => Err(invalid(
             format!("{what} time"),
             format!("{time} is earlier than the previous call at {last}; reset it first"),
-        )),
+        )
+        .into()),
     }
 }
 
@@ -141,16 +142,14 @@ fn report_bad_call(
                 "it has {} coordinates; the controller was built for {nq}",
                 model.nq()
             ),
-        ));
+        )
+        .into());
     }
     if !state.time.is_finite() {
-        return Err(invalid(
-            "state time",
-            format!("{} is not finite", state.time),
-        ));
+        return Err(invalid("state time", format!("{} is not finite", state.time)).into());
     }
-    check_vector("state q", nq, state.q)?;
-    check_vector("state qd", nq, state.qd)?;
+    check_slice("state q", nq, state.q)?;
+    check_slice("state qd", nq, state.qd)?;
     check_len("torque buffer tau", nq, tau.len())?;
     reference.check(model)
 }

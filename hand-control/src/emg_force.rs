@@ -9,7 +9,7 @@ use hand_nn::emg::{EmgConfig, EmgStream, Features, EMG_CHANNELS};
 use hand_nn::emg_force::EmgForceStream;
 use hand_nn::{MinMaxScaler, PredictionWorkspace, TrainedMlp};
 
-use crate::error::{check_positive, check_vector, invalid, Result};
+use crate::error::{check_positive, check_slice, invalid, Result};
 
 /// Normalised network output y → force in newtons:
 ///
@@ -146,7 +146,7 @@ struct BareNetwork {
 
 /// A `hand-nn` error about `what` as a [`crate::ControlError`].
 fn nn_error(what: &str, e: hand_nn::NnError) -> crate::ControlError {
-    invalid(what, e.to_string())
+    invalid(what, e.to_string()).into()
 }
 
 impl EmgForceEstimator {
@@ -180,7 +180,7 @@ impl EmgForceEstimator {
                     network.inputs(),
                     Features::COUNT
                 ),
-            ));
+            ).into());
         }
         if network.outputs() != 1 {
             return Err(invalid(
@@ -189,7 +189,8 @@ impl EmgForceEstimator {
                     "the network has {} outputs; the estimator needs 1 (the normalised force)",
                     network.outputs()
                 ),
-            ));
+            )
+            .into());
         }
         let workspace = network.workspace();
         Ok(Self {
@@ -240,7 +241,7 @@ impl EmgForceEstimator {
     /// updated. Errors name the sample entry (`EMG sample[3]` for a NaN).
     /// Allocates nothing.
     pub fn push(&mut self, sample: &[f64]) -> Result<bool> {
-        check_vector("EMG sample", self.channels(), sample)?;
+        check_slice("EMG sample", self.channels(), sample)?;
         let updated = match &mut self.source {
             Source::Network(bare) => {
                 let BareNetwork {

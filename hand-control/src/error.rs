@@ -1,29 +1,37 @@
 //! The error type of `hand-control`.
 
+use hand_check::InputError;
 use hand_dynamics::DynamicsError;
 use hand_kinematics::KinematicsError;
 use thiserror::Error;
 
+pub(crate) use hand_check::{
+    check_len, check_non_negative, check_non_negative_entries, check_positive, check_slice, invalid,
+};
+
 /// Everything that can go wrong when building or running a controller, a
-/// trajectory or a grasp analysis; each variant names the offending item.
+/// trajectory or a grasp analysis; each variant names the offending item. A
+/// bad argument is always [`ControlError::Input`], also when hand-kinematics
+/// or hand-dynamics found it.
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum ControlError {
-    /// Bad kinematic input (q length, NaN, frame index, …).
+    /// A bad argument: a length mismatch, a value that is not finite or an
+    /// invalid parameter such as a gain (its `source()`).
+    #[error("{0}")]
+    Input(#[from] InputError),
+    /// A model error from hand-kinematics (unknown frame, …); never its
+    /// `Input` variant, which becomes [`ControlError::Input`].
     #[error(transparent)]
-    Kinematics(#[from] KinematicsError),
-    /// A dynamics algorithm failed (singular matrix, unsupported model).
+    Kinematics(KinematicsError),
+    /// A dynamics algorithm failed (singular matrix, unsupported model);
+    /// never its `Input` variant, which becomes [`ControlError::Input`].
     #[error(transparent)]
-    Dynamics(#[from] DynamicsError),
-    /// A gain, limit or other parameter is out of range.
-    #[error("{what} is invalid: {reason}")]
-    InvalidParameter {
-        /// The parameter (e.g. `PID gain kp[3]`).
-        what: String,
-        /// Why it is refused.
-        reason: String,
-    },
-    /// A vector argument has the wrong length.
+    Dynamics(DynamicsError),
+    /// A vector argument has the wrong length, as a [`crate::Controller`]
+    /// written outside this crate may still report it. hand-control itself
+    /// reports a length mismatch as [`InputError::LengthMismatch`] (in
+    /// [`ControlError::Input`]); new code should too.
     #[error("{what} has length {got}, expected {expected}")]
     DimensionMismatch {
         /// The argument.
@@ -39,67 +47,28 @@ pub enum ControlError {
     Infeasible(String),
 }
 
+impl From<KinematicsError> for ControlError {
+    /// A bad argument stays a [`ControlError::Input`]; any other error is
+    /// wrapped.
+    fn from(e: KinematicsError) -> Self {
+        match e {
+            KinematicsError::Input(input) => Self::Input(input),
+            other => Self::Kinematics(other),
+        }
+    }
+}
+
+impl From<DynamicsError> for ControlError {
+    /// A bad argument stays a [`ControlError::Input`]; a wrapped
+    /// hand-kinematics error becomes [`ControlError::Kinematics`].
+    fn from(e: DynamicsError) -> Self {
+        match e {
+            DynamicsError::Input(input) => Self::Input(input),
+            DynamicsError::Kinematics(k) => Self::from(k),
+            other => Self::Dynamics(other),
+        }
+    }
+}
+
 /// Shorthand for results of this crate.
 pub type Result<T> = std::result::Result<T, ControlError>;
-
-/// The error "`what` is invalid: `reason`".
-pub(crate) fn invalid(what: impl Into<String>, reason: impl Into<String>) -> ControlError {
-    ControlError::InvalidParameter {
-        what: what.into(),
-        reason: reason.into(),
-    }
-}
-
-/// `values` must have length `expected`.
-pub(crate) fn check_len(what: &str, expected: usize, got: usize) -> Result<()> {
-    if expected == got {
-        Ok(())
-    } else {
-        Err(ControlError::DimensionMismatch {
-            what: what.into(),
-            expected,
-            got,
-        })
-    }
-}
-
-/// `values` must have length `expected` and be finite; errors name the
-/// first bad entry.
-pub(crate) fn check_vector(what: &str, expected: usize, values: &[f64]) -> Result<()> {
-    check_len(what, expected, values.len())?;
-    match values.iter().position(|v| !v.is_finite()) {
-        None => Ok(()),
-        Some(i) => Err(invalid(
-            format!("{what}[{i}]"),
-            format!("{} is not finite", values[i]),
-        )),
-    }
-}
-
-/// `value` must be finite and ≥ 0.
-pub(crate) fn check_non_negative(what: &str, value: f64) -> Result<()> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(invalid(what, format!("{value} is not a finite value ≥ 0")))
-    }
-}
-
-/// `value` must be finite and > 0.
-pub(crate) fn check_positive(what: &str, value: f64) -> Result<()> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(invalid(what, format!("{value} is not a finite value > 0")))
-    }
-}
-
-/// Every entry of `values` must be finite and ≥ 0; errors name
-/// `what[i]`.
-pub(crate) fn check_gains(what: &str, expected: usize, values: &[f64]) -> Result<()> {
-    check_len(what, expected, values.len())?;
-    for (i, &v) in values.iter().enumerate() {
-        check_non_negative(&format!("{what}[{i}]"), v)?;
-    }
-    Ok(())
-}

@@ -3,7 +3,7 @@
 use hand_kinematics::{forward_kinematics, Data, Model};
 use nalgebra::{SymmetricEigen, Vector3};
 
-use crate::error::{check_len, check_non_negative, check_vector, invalid, Result};
+use crate::error::{check_len, check_non_negative, check_slice, invalid, Result};
 use crate::tip_forces::TipForceMap;
 
 /// Per finger f a unit direction n_f and a share s_f of the estimated grip
@@ -70,7 +70,8 @@ impl GraspDirections {
                 return Err(invalid(
                     format!("grasp force direction of finger `{}`", finger.name),
                     format!("{d:?} is not a finite non-zero vector"),
-                ));
+                )
+                .into());
             }
             unit.push(d / norm);
         }
@@ -91,7 +92,7 @@ impl GraspDirections {
     /// posture `q_grasp`, with `shares`. Errors for fewer than two fingers
     /// or a fingertip at the centroid, naming the finger.
     pub fn towards_centroid(model: &Model, q_grasp: &[f64], shares: &[f64]) -> Result<Self> {
-        check_vector("grasp posture", model.nq(), q_grasp)?;
+        check_slice("grasp posture", model.nq(), q_grasp)?;
         let fingers = model.fingers();
         if fingers.len() < 2 {
             return Err(invalid(
@@ -100,7 +101,7 @@ impl GraspDirections {
                     "it has {} finger(s); pushing towards the fingertips' centroid needs at least 2",
                     fingers.len()
                 ),
-            ));
+            ).into());
         }
         let tips = fingertips(model, q_grasp)?;
         let centroid = tips.iter().sum::<Vector3<f64>>() / tips.len() as f64;
@@ -111,7 +112,8 @@ impl GraspDirections {
                 return Err(invalid(
                     format!("grasp force direction of finger `{}`", finger.name),
                     "its fingertip is at the centroid of the fingertips",
-                ));
+                )
+                .into());
             }
             directions.push(d);
         }

@@ -88,7 +88,8 @@ impl HybridPipeline {
                     glove.map().coordinate_count(),
                     model.nq()
                 ),
-            ));
+            )
+            .into());
         }
         check_len(
             "grasp force directions",

@@ -56,6 +56,7 @@ pub use emg_force::{EmgForceEstimator, ForceCalibration};
 pub use error::{ControlError, Result};
 pub use grasp::{distribute_forces, grasp_quality, Contact, GraspQuality, GraspQualityOptions};
 pub use grasp_directions::GraspDirections;
+pub use hand_check::{InputError, InputErrorSource};
 pub use hybrid::HybridPostureForce;
 pub use hybrid_pipeline::HybridPipeline;
 pub use model_gains::{

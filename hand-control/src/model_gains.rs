@@ -44,9 +44,10 @@ impl GainDesign {
             return Err(invalid(
                 "bandwidth ω_n",
                 format!("{} is not a finite value > 0", self.omega),
-            ));
+            )
+            .into());
         }
-        check_non_negative("damping ratio ζ", self.zeta)
+        Ok(check_non_negative("damping ratio ζ", self.zeta)?)
     }
 
     /// The slowest decay rate σ of the design's error (1/s):

@@ -29,14 +29,16 @@ pub fn with_tip_payload(model: &Model, finger: &str, mass: f64) -> Result<Model>
         return Err(invalid(
             format!("payload finger `{finger}`"),
             format!("model `{}` has the fingers {names:?}", model.name),
-        ));
+        )
+        .into());
     };
     let frame = &model.frames()[f.tip_frame];
     let Some(body) = frame.parent else {
         return Err(invalid(
             format!("payload finger `{finger}`"),
             "its tip frame is on the palm",
-        ));
+        )
+        .into());
     };
     let point = LinkInertia {
         mass,
@@ -67,7 +69,8 @@ pub fn with_scaled_masses(model: &Model, factor: f64) -> Result<Model> {
         return Err(invalid(
             "mass scale factor",
             format!("{factor} is not a finite value > 0"),
-        ));
+        )
+        .into());
     }
     edit_inertias(model, |_, inertia| {
         inertia.mass *= factor;

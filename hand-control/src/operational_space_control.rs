@@ -6,7 +6,7 @@ use hand_kinematics::Model;
 use nalgebra::Vector3;
 
 use crate::controller::{check_call, Controller, State};
-use crate::error::{check_gains, invalid, Result};
+use crate::error::{check_non_negative_entries, invalid, Result};
 use crate::pid::Pid;
 use crate::reference::Reference;
 
@@ -77,27 +77,28 @@ impl OperationalSpaceControl {
     /// coordinates (no 3-D task inertia), or a bad gain.
     pub fn new(model: &Model, config: OperationalSpaceConfig) -> Result<Self> {
         let n = model.nq();
-        check_gains("operational-space gain kp", 1, &[config.kp])?;
-        check_gains("operational-space gain kd", 1, &[config.kd])?;
-        check_gains(
+        check_non_negative_entries("operational-space gain kp", 1, &[config.kp])?;
+        check_non_negative_entries("operational-space gain kd", 1, &[config.kd])?;
+        check_non_negative_entries(
             "operational-space null_stiffness",
             n,
             &config.null_stiffness,
         )?;
-        check_gains("operational-space null_damping", n, &config.null_damping)?;
-        check_gains(
+        check_non_negative_entries("operational-space null_damping", n, &config.null_damping)?;
+        check_non_negative_entries(
             "operational-space null_stiffness",
             n,
             &config.null_stiffness,
         )?;
-        check_gains("operational-space null_damping", n, &config.null_damping)?;
+        check_non_negative_entries("operational-space null_damping", n, &config.null_damping)?;
         let mut tasks = Vec::with_capacity(config.fingers.len());
         for name in &config.fingers {
             let Some(index) = model.fingers().iter().position(|f| &f.name == name) else {
                 return Err(invalid(
                     format!("operational-space finger `{name}`"),
                     format!("model `{}` has no such finger", model.name),
-                ));
+                )
+                .into());
             };
             tasks.push((
                 index,

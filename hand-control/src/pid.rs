@@ -6,7 +6,7 @@ use hand_dynamics::{gravity, DynamicsData};
 use hand_kinematics::Model;
 
 use crate::controller::{check_call, elapsed, Controller, State};
-use crate::error::{check_gains, check_len, invalid, Result};
+use crate::error::{check_len, check_non_negative_entries, invalid, Result};
 use crate::pid_core::{derivative_blend, pid_step, ScalarPidGains, ScalarPidState};
 use crate::reference::Reference;
 
@@ -89,9 +89,9 @@ impl Pid {
     /// NaN, negative or (for the gains) infinite.
     pub fn new(model: &Model, config: PidConfig) -> Result<Self> {
         let n = model.nq();
-        check_gains("PID gain kp", n, &config.kp)?;
-        check_gains("PID gain ki", n, &config.ki)?;
-        check_gains("PID gain kd", n, &config.kd)?;
+        check_non_negative_entries("PID gain kp", n, &config.kp)?;
+        check_non_negative_entries("PID gain ki", n, &config.ki)?;
+        check_non_negative_entries("PID gain kd", n, &config.kd)?;
         check_len("PID integral_limit", n, config.integral_limit.len())?;
         check_len("PID torque_limit", n, config.torque_limit.len())?;
         for (i, &v) in config.integral_limit.iter().enumerate() {
@@ -99,7 +99,8 @@ impl Pid {
                 return Err(invalid(
                     format!("PID integral_limit[{i}]"),
                     format!("{v} is not ≥ 0 (use +∞ for no limit)"),
-                ));
+                )
+                .into());
             }
         }
         for (i, &v) in config.torque_limit.iter().enumerate() {
@@ -107,7 +108,8 @@ impl Pid {
                 return Err(invalid(
                     format!("PID torque_limit[{i}]"),
                     format!("{v} is not > 0 (use +∞ for no limit)"),
-                ));
+                )
+                .into());
             }
         }
         let tf = config.derivative_time_constant;
@@ -115,7 +117,8 @@ impl Pid {
             return Err(invalid(
                 "PID derivative_time_constant",
                 format!("{tf} is not a finite value ≥ 0"),
-            ));
+            )
+            .into());
         }
         Ok(Self {
             integral: vec![0.0; n],
@@ -149,8 +152,8 @@ impl Pid {
     /// allocating; the integral and filter states are kept.
     pub fn set_pd_gains(&mut self, kp: &[f64], kd: &[f64]) -> Result<()> {
         let n = self.integral.len();
-        check_gains("PID gain kp", n, kp)?;
-        check_gains("PID gain kd", n, kd)?;
+        check_non_negative_entries("PID gain kp", n, kp)?;
+        check_non_negative_entries("PID gain kd", n, kd)?;
         self.config.kp.copy_from_slice(kp);
         self.config.kd.copy_from_slice(kd);
         Ok(())

@@ -4,7 +4,7 @@
 use hand_kinematics::Model;
 use nalgebra::Vector3;
 
-use crate::error::{check_len, check_vector, invalid, Result};
+use crate::error::{check_len, check_slice, invalid, Result};
 
 /// The reference of one fingertip (world frame, SI): desired position x_d,
 /// velocity ẋ_d, acceleration ẍ_d and force F_d that the finger applies at
@@ -61,7 +61,7 @@ impl Reference {
     /// Holding the posture `q` (length nq, finite): q_d = q, q̇_d = q̈_d = 0,
     /// fingertip positions at their forward kinematics, no force.
     pub fn hold(model: &Model, q: &[f64]) -> Result<Self> {
-        check_vector("held posture q", model.nq(), q)?;
+        check_slice("held posture q", model.nq(), q)?;
         let mut reference = Self::new(model);
         reference.q.copy_from_slice(q);
         let mut data = hand_kinematics::Data::new(model);
@@ -102,9 +102,9 @@ impl Reference {
     /// (`reference qd[3]`, `reference tip `index` force`).
     pub fn check(&self, model: &Model) -> Result<()> {
         let n = model.nq();
-        check_vector("reference q", n, &self.q)?;
-        check_vector("reference qd", n, &self.qd)?;
-        check_vector("reference qdd", n, &self.qdd)?;
+        check_slice("reference q", n, &self.q)?;
+        check_slice("reference qd", n, &self.qd)?;
+        check_slice("reference qdd", n, &self.qdd)?;
         check_len("reference tips", model.fingers().len(), self.tips.len())?;
         for (tip, finger) in self.tips.iter().zip(model.fingers()) {
             for (what, v) in [
@@ -117,7 +117,8 @@ impl Reference {
                     return Err(invalid(
                         format!("reference tip `{}` {what}", finger.name),
                         format!("{v:?} is not finite"),
-                    ));
+                    )
+                    .into());
                 }
             }
         }

@@ -40,7 +40,8 @@ impl TipForceMap {
             return Err(crate::error::invalid(
                 format!("finger index {finger}"),
                 format!("the model has {} fingers", model.fingers().len()),
-            ));
+            )
+            .into());
         };
         frame_jacobian(model, kinematics, f.tip_frame, &mut self.jacobian)?;
         Ok(&self.jacobian)
@@ -69,7 +70,7 @@ impl TipForceMap {
 
 /// τ += J_linᵀ F: (J_linᵀ F)ᵢ = J₀ᵢ F_x + J₁ᵢ F_y + J₂ᵢ F_z over the first
 /// three (linear) rows of each column of `jacobian`. `tau` must have one
-/// entry per column, else a [`crate::ControlError::DimensionMismatch`].
+/// entry per column, else an [`InputError::LengthMismatch`](crate::InputError::LengthMismatch).
 #[inline]
 pub fn add_transpose_force(
     jacobian: &Matrix6xX<f64>,

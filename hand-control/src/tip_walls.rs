@@ -4,7 +4,7 @@
 use hand_kinematics::{forward_kinematics, Data, Model};
 use nalgebra::{DVector, Vector3};
 
-use crate::error::{check_len, check_non_negative, check_positive, check_vector, invalid, Result};
+use crate::error::{check_len, check_non_negative, check_positive, check_slice, invalid, Result};
 use crate::tip_forces::{add_transpose_force_unchecked, TipForceMap};
 
 /// One wall: a plate whose face passes through `point` with unit `normal`
@@ -74,13 +74,14 @@ impl TipWalls {
         let mut checked = Vec::with_capacity(walls.len());
         for (w, finger) in walls.iter().zip(model.fingers()) {
             let what = |item: &str| format!("tip wall of finger `{}` {item}", finger.name);
-            check_vector(&what("point"), 3, w.point.as_slice())?;
+            check_slice(&what("point"), 3, w.point.as_slice())?;
             let norm = w.normal.norm();
             if !(norm.is_finite() && norm > 0.0) {
                 return Err(invalid(
                     what("normal"),
                     format!("{:?} is not a finite non-zero vector", w.normal),
-                ));
+                )
+                .into());
             }
             check_positive(&what("stiffness"), w.stiffness)?;
             check_non_negative(&what("damping"), w.damping)?;
@@ -111,7 +112,7 @@ impl TipWalls {
         stiffness: f64,
         damping: f64,
     ) -> Result<Self> {
-        check_vector("wall contact posture", model.nq(), q_contact)?;
+        check_slice("wall contact posture", model.nq(), q_contact)?;
         check_len("tip wall normals", model.fingers().len(), normals.len())?;
         let tips = crate::grasp_directions::fingertips(model, q_contact)?;
         let walls: Vec<TipWall> = tips
@@ -139,7 +140,7 @@ impl TipWalls {
         tau: &mut [f64],
     ) -> Result<()> {
         let n = self.qd.len();
-        check_vector("wall state qd", n, qd)?;
+        check_slice("wall state qd", n, qd)?;
         check_len("wall torque buffer tau", n, tau.len())?;
         forward_kinematics(model, &mut self.kinematics, q)?;
         self.qd.copy_from_slice(qd);

@@ -1,8 +1,8 @@
 //! Each check passes exactly the values it should and names the item.
 
 use hand_check::{
-    check_count, check_finite, check_finite_value, check_len, check_non_negative, check_positive,
-    check_slice, InputError,
+    check_count, check_finite, check_finite_value, check_len, check_non_negative,
+    check_non_negative_entries, check_positive, check_slice, InputError,
 };
 
 #[test]
@@ -82,5 +82,26 @@ fn scalar_checks_refuse_their_boundary_and_non_finite_values() {
             .unwrap_err()
             .to_string(),
         "offset is invalid: NaN is not finite"
+    );
+}
+
+#[test]
+fn an_entries_check_names_the_first_negative_or_non_finite_entry() {
+    assert!(check_non_negative_entries("kp", 3, &[0.0, 1.0, 2.0]).is_ok());
+    assert!(matches!(
+        check_non_negative_entries("kp", 3, &[0.0, 1.0]),
+        Err(InputError::LengthMismatch { got: 2, .. })
+    ));
+    assert_eq!(
+        check_non_negative_entries("kp", 3, &[0.0, -1.0, f64::NAN])
+            .unwrap_err()
+            .to_string(),
+        "kp[1] is invalid: -1 is not a finite value ≥ 0"
+    );
+    assert_eq!(
+        check_non_negative_entries("kp", 2, &[0.0, f64::NAN])
+            .unwrap_err()
+            .what(),
+        "kp[1]"
     );
 }

@@ -71,7 +71,8 @@ pub fn calibrate_motor(
             format!(
                 "{supply_voltage} V drives at most {top} A, not above the dead zone {dead_zone} A"
             ),
-        ));
+        )
+        .into());
     }
     let force_pairs: Vec<(f64, f64)> = (0..20)
         .map(|k| {

@@ -50,14 +50,16 @@ impl CompliantObject {
             return Err(crate::error::invalid(
                 "object surface point",
                 format!("{surface:?} is not finite"),
-            ));
+            )
+            .into());
         }
         let length = normal.norm();
         if !(length.is_finite() && length > 0.0) {
             return Err(crate::error::invalid(
                 "object normal",
                 format!("{normal:?} has no direction"),
-            ));
+            )
+            .into());
         }
         Ok(Self {
             stiffness,

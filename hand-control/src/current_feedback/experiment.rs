@@ -74,10 +74,9 @@ impl GraspRun {
             .filter(|s| s.time >= from && s.time < to)
             .fold((0.0, 0usize), |(sum, n), s| (sum + s.force, n + 1));
         if n == 0 {
-            return Err(invalid(
-                "force window",
-                format!("[{from}, {to}) s holds no sample"),
-            ));
+            return Err(
+                invalid("force window", format!("[{from}, {to}) s holds no sample")).into(),
+            );
         }
         Ok(sum / n as f64)
     }

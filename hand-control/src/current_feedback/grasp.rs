@@ -116,7 +116,8 @@ impl CurrentFeedbackConfig {
                 return Err(invalid(
                     what,
                     format!("{v} V exceeds the supply voltage {} V", self.supply_voltage),
-                ));
+                )
+                .into());
             }
         }
         check_positive("release duration", self.release_duration)?;
@@ -289,16 +290,12 @@ impl CurrentFeedbackGrasp {
     /// the drive voltage (V) to hold until the next sample.
     pub fn update(&mut self, time: f64, current: f64) -> Result<f64> {
         if !time.is_finite() {
-            return Err(invalid(
-                "current loop time",
-                format!("{time} is not finite"),
-            ));
+            return Err(invalid("current loop time", format!("{time} is not finite")).into());
         }
         if !current.is_finite() {
-            return Err(invalid(
-                "measured motor current",
-                format!("{current} is not finite"),
-            ));
+            return Err(
+                invalid("measured motor current", format!("{current} is not finite")).into(),
+            );
         }
         let dt = match self.last_time {
             None => 0.0,
@@ -308,7 +305,8 @@ impl CurrentFeedbackGrasp {
                 return Err(invalid(
                     "current loop time",
                     format!("{time} is earlier than the previous call at {last}; reset the loop"),
-                ))
+                )
+                .into())
             }
         };
         let first = self.last_time.is_none();

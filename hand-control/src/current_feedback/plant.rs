@@ -185,7 +185,8 @@ impl MotorFingerPlant {
                     model.coordinates()[drive].name,
                     limits.upper
                 ),
-            ));
+            )
+            .into());
         }
         let mut kinematics = hand_kinematics::Data::new(&model);
         let mut map = TipForceMap::new(&model);
@@ -200,7 +201,8 @@ impl MotorFingerPlant {
             return Err(invalid(
                 format!("finger `{}`", config.finger),
                 "its fingertip does not move with the driven joint",
-            ));
+            )
+            .into());
         }
         let object = CompliantObject::new(
             config.object_stiffness,
@@ -246,7 +248,7 @@ impl MotorFingerPlant {
     /// One step of dt at drive voltage `voltage` (V); allocates nothing.
     pub fn step(&mut self, voltage: f64) -> Result<()> {
         if !voltage.is_finite() {
-            return Err(invalid("drive voltage", format!("{voltage} is not finite")));
+            return Err(invalid("drive voltage", format!("{voltage} is not finite")).into());
         }
         let dt = self.sim.dt();
         let model = self.sim.model();

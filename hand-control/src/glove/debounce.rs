@@ -1,6 +1,6 @@
 //! Per-joint debouncing of glove targets against tremor jitter.
 
-use crate::error::{check_gains, check_non_negative, check_vector, Result};
+use crate::error::{check_non_negative, check_non_negative_entries, check_slice, Result};
 
 /// Per joint, a target that changes only when the mapped reading moves
 /// by more than a threshold from the last accepted value (paper 000: 5°):
@@ -43,7 +43,7 @@ impl Debounce {
     /// One threshold per joint (rad, each ≥ 0); errors name
     /// `debounce threshold[j]`.
     pub fn with_thresholds(thresholds: &[f64]) -> Result<Self> {
-        check_gains("debounce threshold", thresholds.len(), thresholds)?;
+        check_non_negative_entries("debounce threshold", thresholds.len(), thresholds)?;
         Ok(Self {
             thresholds: thresholds.to_vec(),
             accepted: vec![0.0; thresholds.len()],
@@ -54,7 +54,7 @@ impl Debounce {
     /// Feeds one mapped sample (one value per joint, finite); returns how
     /// many joints changed their accepted target. Does not allocate.
     pub fn apply(&mut self, mapped: &[f64]) -> Result<usize> {
-        check_vector("debounced targets", self.accepted.len(), mapped)?;
+        check_slice("debounced targets", self.accepted.len(), mapped)?;
         if !self.primed {
             self.accepted.copy_from_slice(mapped);
             self.primed = true;

@@ -1,7 +1,7 @@
 //! The generic 22-sensor data glove: its sensor layout, its mapping onto
 //! the built-in `seed_hand` and a nominal model of its sensors.
 
-use crate::error::{check_len, check_vector, Result};
+use crate::error::{check_len, check_slice, Result};
 
 /// Names of the 22 sensors of the generic glove, in reading order
 /// (CyberGlove-style: bend sensors over the joints, abduction sensors
@@ -175,7 +175,7 @@ impl GloveSensorModel {
     /// The raw reading x_s = offset_s + gain_s θ_s of human angles θ into
     /// `reading`, without allocating.
     pub fn reading_into(&self, angles: &[f64], reading: &mut [f64]) -> Result<()> {
-        check_vector("human joint angles", self.sensor_count(), angles)?;
+        check_slice("human joint angles", self.sensor_count(), angles)?;
         check_len("glove reading", self.sensor_count(), reading.len())?;
         for (s, x) in reading.iter_mut().enumerate() {
             *x = self.offset[s] + self.gain[s] * angles[s];

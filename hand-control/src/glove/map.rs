@@ -3,7 +3,7 @@
 use hand_kinematics::Model;
 
 use super::layout::GloveLayout;
-use crate::error::{check_len, check_vector, invalid, Result};
+use crate::error::{check_len, check_slice, invalid, Result};
 
 /// One sensor's contribution K_js (x_s − a_js) to robot coordinate j.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -85,7 +85,8 @@ impl GloveMap {
                             "sensor {} does not exist (the glove has {sensor_count})",
                             term.sensor
                         ),
-                    ));
+                    )
+                    .into());
                 }
                 if !term.gain.is_finite() || !term.offset.is_finite() {
                     return Err(invalid(
@@ -94,7 +95,8 @@ impl GloveMap {
                             "gain {} and offset {} must be finite",
                             term.gain, term.offset
                         ),
-                    ));
+                    )
+                    .into());
                 }
                 terms.push(*term);
             }
@@ -136,23 +138,24 @@ impl GloveMap {
         let sensor_count = layout.sensor_names.len();
         let nq = model.nq();
         check_len("glove layout rows", nq, layout.rows.len())?;
-        check_vector("open reading", sensor_count, open_reading)?;
-        check_vector("fist reading", sensor_count, fist_reading)?;
-        check_vector("open posture", nq, q_open)?;
-        check_vector("fist posture", nq, q_fist)?;
+        check_slice("open reading", sensor_count, open_reading)?;
+        check_slice("fist reading", sensor_count, fist_reading)?;
+        check_slice("open posture", nq, q_open)?;
+        check_slice("fist posture", nq, q_fist)?;
         let coordinates = model.coordinates();
         let mut rows = Vec::with_capacity(nq);
         for (j, layout_row) in layout.rows.iter().enumerate() {
             let name = format!("q{j} ({})", coordinates[j].name);
             if layout_row.is_empty() {
-                return Err(invalid(format!("glove layout row {name}"), "has no sensor"));
+                return Err(invalid(format!("glove layout row {name}"), "has no sensor").into());
             }
             let span = q_fist[j] - q_open[j];
             if span == 0.0 {
                 return Err(invalid(
                     format!("calibration of {name}"),
                     format!("open and fist postures are both {}", q_open[j]),
-                ));
+                )
+                .into());
             }
             let mut row = Vec::with_capacity(layout_row.len());
             for &(sensor, weight) in layout_row {
@@ -160,7 +163,8 @@ impl GloveMap {
                     return Err(invalid(
                         format!("glove layout row {name}"),
                         format!("sensor {sensor} does not exist (the glove has {sensor_count})"),
-                    ));
+                    )
+                    .into());
                 };
                 if !weight.is_finite() || weight == 0.0 {
                     return Err(invalid(
@@ -168,14 +172,16 @@ impl GloveMap {
                             "glove layout row {name} weight of sensor {sensor} ({sensor_name})"
                         ),
                         format!("{weight} is not a finite non-zero share"),
-                    ));
+                    )
+                    .into());
                 }
                 let reading_span = fist_reading[sensor] - open_reading[sensor];
                 if reading_span == 0.0 {
                     return Err(invalid(
                         format!("calibration of sensor {sensor} ({sensor_name}) for {name}"),
                         format!("open and fist readings are both {}", open_reading[sensor]),
-                    ));
+                    )
+                    .into());
                 }
                 let gain = weight * span / reading_span;
                 row.push(SensorTerm {
@@ -210,7 +216,7 @@ impl GloveMap {
     /// `q` (one per coordinate), clamped into the joint limits, without
     /// allocating. Errors name the item (`glove reading[7]` for a NaN).
     pub fn map(&self, reading: &[f64], q: &mut [f64]) -> Result<MapReport> {
-        check_vector("glove reading", self.sensor_count, reading)?;
+        check_slice("glove reading", self.sensor_count, reading)?;
         check_len("glove joint targets", self.lower.len(), q.len())?;
         let mut report = MapReport::default();
         for (j, target) in q.iter_mut().enumerate() {

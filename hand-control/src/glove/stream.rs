@@ -79,14 +79,15 @@ impl GloveStream {
     /// (s, after the previous sample). Does not allocate.
     pub fn update(&mut self, t: f64, reading: &[f64]) -> Result<SampleReport> {
         if !t.is_finite() {
-            return Err(invalid("glove sample time", format!("{t} is not finite")));
+            return Err(invalid("glove sample time", format!("{t} is not finite")).into());
         }
         if let Some(last) = self.last_time {
             if t <= last {
                 return Err(invalid(
                     "glove sample time",
                     format!("{t} is not after the previous sample at {last}"),
-                ));
+                )
+                .into());
             }
         }
         let map = self.map.map(reading, &mut self.mapped)?;
@@ -112,13 +113,10 @@ impl GloveStream {
         check_len("glove reference q_d", self.target.len(), q_d.len())?;
         check_len("glove reference qd_d", self.target.len(), qd_d.len())?;
         if t.is_nan() {
-            return Err(invalid("glove reference time", "NaN is not a time"));
+            return Err(invalid("glove reference time", "NaN is not a time").into());
         }
         let Some(last) = self.last_time else {
-            return Err(invalid(
-                "glove reference",
-                "no glove sample has arrived yet",
-            ));
+            return Err(invalid("glove reference", "no glove sample has arrived yet").into());
         };
         let alpha = self.progress(t);
         let moving = t >= last && alpha < 1.0;

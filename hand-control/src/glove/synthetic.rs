@@ -116,14 +116,16 @@ impl GraspTrace {
             return Err(invalid(
                 "grasp trace closure",
                 format!("{} is not in [0, 1]", self.closure),
-            ));
+            )
+            .into());
         }
         let (f_lo, f_hi) = self.tremor_frequency;
         if !(f_lo.is_finite() && f_hi.is_finite() && 0.0 < f_lo && f_lo <= f_hi) {
             return Err(invalid(
                 "grasp trace tremor frequency",
                 format!("({f_lo}, {f_hi}) is not a range 0 < low ≤ high"),
-            ));
+            )
+            .into());
         }
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         let frequency = if f_lo < f_hi {

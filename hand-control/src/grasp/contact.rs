@@ -76,7 +76,8 @@ impl Contact {
                 return Err(invalid(
                     format!("{what} position[{axis}]"),
                     format!("{value} is not finite"),
-                ));
+                )
+                .into());
             }
         }
         for (axis, value) in self.normal.iter().enumerate() {
@@ -84,7 +85,8 @@ impl Contact {
                 return Err(invalid(
                     format!("{what} normal[{axis}]"),
                     format!("{value} is not finite"),
-                ));
+                )
+                .into());
             }
         }
         let length = self.normal.norm();
@@ -92,7 +94,8 @@ impl Contact {
             return Err(invalid(
                 format!("{what} normal"),
                 format!("has length {length}, it must be non-zero"),
-            ));
+            )
+            .into());
         }
         if let ContactModel::SoftFinger { torsional_friction } = self.model {
             check_non_negative(&format!("{what} torsional friction γ"), torsional_friction)?;

@@ -8,7 +8,7 @@ use clarabel::solver::{
 };
 use nalgebra::{DVector, Vector3, Vector6};
 
-use crate::error::{check_non_negative, check_vector, ControlError, Result};
+use crate::error::{check_non_negative, check_slice, ControlError, Result};
 use crate::grasp::contact::{contact_rotation, Contact, ContactModel};
 use crate::grasp::grasp_matrix::{contact_force_offsets, grasp_matrix};
 
@@ -54,7 +54,7 @@ pub fn distribute_forces(
     objective: DistributionObjective,
 ) -> Result<ForceDistribution> {
     check_non_negative("friction coefficient μ", mu)?;
-    check_vector("external wrench", 6, external_wrench.as_slice())?;
+    check_slice("external wrench", 6, external_wrench.as_slice())?;
     let g = grasp_matrix(contacts)?;
     let offsets = contact_force_offsets(contacts);
     let variables = offsets[contacts.len()];

@@ -58,7 +58,8 @@ pub(crate) fn check_edge_count(edge_count: usize) -> Result<()> {
         Err(invalid(
             "friction cone edge count m",
             format!("{edge_count} < 3: a linearised cone needs at least 3 edges"),
-        ))
+        )
+        .into())
     } else {
         Ok(())
     }

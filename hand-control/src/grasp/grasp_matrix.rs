@@ -84,7 +84,8 @@ pub fn hand_jacobian(model: &Model, data: &Data, contacts: &[Contact]) -> Result
                 contacts.len(),
                 fingers.len()
             ),
-        ));
+        )
+        .into());
     }
     let offsets = contact_force_offsets(contacts);
     let mut hand = DMatrix::zeros(offsets[contacts.len()], model.nq());
@@ -107,7 +108,7 @@ pub fn hand_jacobian(model: &Model, data: &Data, contacts: &[Contact]) -> Result
 /// A contact list must be non-empty and every contact valid.
 pub(crate) fn check_contacts(contacts: &[Contact]) -> Result<()> {
     if contacts.is_empty() {
-        return Err(invalid("contacts", "the contact list is empty"));
+        return Err(invalid("contacts", "the contact list is empty").into());
     }
     for (i, contact) in contacts.iter().enumerate() {
         contact.checked_normal(&format!("contact {i}"))?;

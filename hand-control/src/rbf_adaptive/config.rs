@@ -177,7 +177,8 @@ impl RbfAdaptiveConfig {
                 return Err(invalid(
                     format!("RBF finger `{name}`"),
                     "not among the configured fingers",
-                ));
+                )
+                .into());
             }
         }
         self.fingers
@@ -190,10 +191,9 @@ impl RbfAdaptiveConfig {
         for (i, gains) in self.fingers.iter().enumerate() {
             check_gain_set(gains)?;
             if self.fingers[..i].iter().any(|g| g.finger == gains.finger) {
-                return Err(invalid(
-                    format!("RBF finger `{}`", gains.finger),
-                    "listed twice",
-                ));
+                return Err(
+                    invalid(format!("RBF finger `{}`", gains.finger), "listed twice").into(),
+                );
             }
         }
         if let RobustTerm::Saturation(phi) = self.robust {
@@ -207,7 +207,8 @@ impl RbfAdaptiveConfig {
                     "{} is not > 0 (use +∞ for no projection)",
                     self.weight_bound
                 ),
-            ));
+            )
+            .into());
         }
         check_posture_gains(model, &self.null_stiffness, &self.null_damping)?;
         let b = &self.basis;
@@ -216,22 +217,20 @@ impl RbfAdaptiveConfig {
             ("state", b.state_units, b.state_samples),
         ] {
             if units == 0 {
-                return Err(invalid(format!("RBF {what}_units"), "must be at least 1"));
+                return Err(invalid(format!("RBF {what}_units"), "must be at least 1").into());
             }
             if samples < 2 * units {
                 return Err(invalid(
                     format!("RBF {what}_samples"),
                     format!("{samples} is fewer than 2 × {units} units"),
-                ));
+                )
+                .into());
             }
         }
         check_positive("RBF velocity_range", b.velocity_range)?;
         check_positive("RBF overlap", b.overlap)?;
         if !(b.margin >= 0.0 && b.margin < 0.5) {
-            return Err(invalid(
-                "RBF margin",
-                format!("{} is not in [0, 0.5)", b.margin),
-            ));
+            return Err(invalid("RBF margin", format!("{} is not in [0, 0.5)", b.margin)).into());
         }
         Ok(())
     }

@@ -100,7 +100,9 @@ use hand_dynamics::DynamicsData;
 use hand_kinematics::{forward_kinematics, Model};
 
 use crate::controller::{check_call, elapsed, Controller, State};
-use crate::error::{check_gains, check_non_negative, check_positive, invalid, Result};
+use crate::error::{
+    check_non_negative, check_non_negative_entries, check_positive, invalid, Result,
+};
 use crate::null_space::project_out_task;
 use crate::pid::Pid;
 use crate::reference::Reference;
@@ -221,9 +223,10 @@ impl RbfAdaptive {
                 config.basis.seed.wrapping_add(index as u64),
             )
             .map_err(|e| match e {
-                crate::ControlError::InvalidParameter { what, reason } => {
-                    invalid(format!("RBF finger `{}`: {what}", gains.finger), reason)
-                }
+                crate::ControlError::Input(hand_check::InputError::InvalidParameter {
+                    what,
+                    reason,
+                }) => invalid(format!("RBF finger `{}`: {what}", gains.finger), reason).into(),
                 other => other,
             })?;
             let radius = fit.radii(config.weight_bound, config.basis.velocity_range);
@@ -550,6 +553,10 @@ fn check_gain_set(gains: &RbfFingerGains) -> Result<()> {
 }
 
 fn check_posture_gains(model: &Model, stiffness: &[f64], damping: &[f64]) -> Result<()> {
-    check_gains("RBF null_stiffness", model.nq(), stiffness)?;
-    check_gains("RBF null_damping", model.nq(), damping)
+    check_non_negative_entries("RBF null_stiffness", model.nq(), stiffness)?;
+    Ok(check_non_negative_entries(
+        "RBF null_damping",
+        model.nq(),
+        damping,
+    )?)
 }

@@ -170,7 +170,8 @@ pub(crate) fn fit(
                 attempts,
                 4 * config.state_samples
             ),
-        ));
+        )
+        .into());
     }
     let to_matrix =
         |rows: &[Vec<f64>]| DMatrix::from_fn(rows.len(), rows[0].len(), |t, j| rows[t][j]);
@@ -265,7 +266,7 @@ fn ridge(phi: &DMatrix<f64>, y: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     }
     let mut b = DMatrix::zeros(n + k, y.ncols());
     b.view_mut((0, 0), (n, y.ncols())).copy_from(y);
-    least_squares(&a, &b).map_err(|e| invalid("RBF least-squares fit", e.to_string()))
+    least_squares(&a, &b).map_err(|e| invalid("RBF least-squares fit", e.to_string()).into())
 }
 
 #[cfg(test)]

@@ -101,7 +101,7 @@ impl Task {
         {
             Ok(())
         } else {
-            Err(invalid("nominal task dynamics", "not finite"))
+            Err(invalid("nominal task dynamics", "not finite").into())
         }
     }
 }

@@ -104,7 +104,8 @@ impl JointTrajectory {
                         "it spans [{lo}, {hi}], outside its limits [{}, {}]",
                         self.lower[i], self.upper[i]
                     ),
-                ));
+                )
+                .into());
             }
         }
         Ok(())
@@ -128,7 +129,8 @@ fn check_postures(model: &Model, postures: &[&[f64]]) -> Result<()> {
                 return Err(invalid(
                     format!("posture {k} coordinate q{i} ({})", c.name),
                     format!("{q} is outside its limits [{lo}, {hi}]"),
-                ));
+                )
+                .into());
             }
         }
     }

@@ -127,6 +127,7 @@ fn check_limits_vector(what: &str, expected: usize, values: &[f64]) -> Result<()
         Some(i) => Err(invalid(
             format!("{what}[{i}]"),
             format!("{} is not a limit > 0", values[i]),
-        )),
+        )
+        .into()),
     }
 }

@@ -4,7 +4,7 @@
 use nalgebra::DMatrix;
 
 use super::polynomial::{self, Poly};
-use crate::error::{check_len, check_vector, invalid, ControlError, Result};
+use crate::error::{check_len, check_slice, invalid, ControlError, Result};
 
 /// A minimum-jerk trajectory x(t) ∈ ℝᵈ through waypoints x₀ … x_N at fixed
 /// knot times t₀ < … < t_N: the path that minimises ∫ ‖x⃛(t)‖² dt with
@@ -151,10 +151,10 @@ impl MinimumJerk {
         let points: Vec<&[f64]> = waypoints.iter().map(AsRef::as_ref).collect();
         validate(times, &points)?;
         let d = points[0].len();
-        check_vector("start velocity", d, start.velocity)?;
-        check_vector("start acceleration", d, start.acceleration)?;
-        check_vector("end velocity", d, end.velocity)?;
-        check_vector("end acceleration", d, end.acceleration)?;
+        check_slice("start velocity", d, start.velocity)?;
+        check_slice("start acceleration", d, start.acceleration)?;
+        check_slice("end velocity", d, end.velocity)?;
+        check_slice("end acceleration", d, end.acceleration)?;
 
         let n = times.len() - 1;
         let h: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
@@ -333,7 +333,7 @@ impl MinimumJerk {
     /// The segment holding t (clamped into [t₀, t_N]) and τ = t − t_k.
     fn locate(&self, t: f64) -> Result<(usize, f64)> {
         if t.is_nan() {
-            return Err(invalid("trajectory sample time", "NaN is not a time"));
+            return Err(invalid("trajectory sample time", "NaN is not a time").into());
         }
         let t = t.clamp(self.start_time(), self.end_time());
         let segment = self
@@ -352,26 +352,28 @@ fn validate(times: &[f64], waypoints: &[&[f64]]) -> Result<()> {
         return Err(invalid(
             "trajectory waypoints",
             format!("{} given, at least 2 needed", waypoints.len()),
-        ));
+        )
+        .into());
     }
     check_len("trajectory times", waypoints.len(), times.len())?;
     for (k, &t) in times.iter().enumerate() {
         if !t.is_finite() {
-            return Err(invalid(format!("time {k}"), format!("{t} is not finite")));
+            return Err(invalid(format!("time {k}"), format!("{t} is not finite")).into());
         }
         if k > 0 && t <= times[k - 1] {
             return Err(invalid(
                 format!("time {k}"),
                 format!("{t} is not after time {} = {}", k - 1, times[k - 1]),
-            ));
+            )
+            .into());
         }
     }
     let d = waypoints[0].len();
     if d == 0 {
-        return Err(invalid("waypoint 0", "has no entries (dimension 0)"));
+        return Err(invalid("waypoint 0", "has no entries (dimension 0)").into());
     }
     for (k, w) in waypoints.iter().enumerate() {
-        check_vector(&format!("waypoint {k}"), d, w)?;
+        check_slice(&format!("waypoint {k}"), d, w)?;
     }
     Ok(())
 }

@@ -8,7 +8,8 @@ use crate::common;
 use crate::common::{load, posture_inside, without_passive_torques};
 use hand_control::{
     CartesianImpedance, CartesianImpedanceConfig, ComputedTorque, ControlError, Controller,
-    HybridPostureForce, OperationalSpaceConfig, OperationalSpaceControl, Reference, State,
+    HybridPostureForce, InputError, OperationalSpaceConfig, OperationalSpaceControl, Reference,
+    State,
 };
 use hand_dynamics::{
     coriolis_matrix, crba, forward_dynamics, gravity, rnea_with_wrenches, DynamicsData,
@@ -368,7 +369,7 @@ fn the_jacobian_transpose_force_matches_rnea_and_refuses_a_short_tau() {
     let mut short = vec![0.0; model.nq() - 1];
     let err = hand_control::add_transpose_force(&jacobian, &force, &mut short).unwrap_err();
     assert!(
-        matches!(&err, ControlError::DimensionMismatch { what, .. } if what == "tau"),
+        matches!(&err, ControlError::Input(InputError::LengthMismatch { what, .. }) if what == "tau"),
         "{err}"
     );
 }
