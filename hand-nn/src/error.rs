@@ -1,5 +1,6 @@
 //! The error type of `hand-nn`.
 
+use hand_check::InputError;
 use thiserror::Error;
 
 /// Everything that can go wrong in the estimators; each variant names the
@@ -7,36 +8,10 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum NnError {
-    /// A vector or matrix argument has the wrong size.
-    #[error("{what} has {got} {unit}, expected {expected}")]
-    DimensionMismatch {
-        /// The argument.
-        what: String,
-        /// What is counted (`entries`, `rows`, `columns`, …).
-        unit: &'static str,
-        /// The count it must have.
-        expected: usize,
-        /// The count it has.
-        got: usize,
-    },
-    /// An input contains NaN or an infinity.
-    #[error("{what} is not finite (entry {index} = {value})")]
-    NonFinite {
-        /// The argument.
-        what: String,
-        /// The first entry that is not finite.
-        index: usize,
-        /// Its value.
-        value: f64,
-    },
-    /// A parameter is outside its admissible range.
-    #[error("{what} is invalid: {reason}")]
-    InvalidParameter {
-        /// The parameter.
-        what: String,
-        /// Why it is refused.
-        reason: String,
-    },
+    /// A bad argument: a count mismatch, a value that is not finite or an
+    /// invalid parameter (its `source()`).
+    #[error("{0}")]
+    Input(#[from] InputError),
     /// There is not enough data for the requested operation.
     #[error("{what}: not enough data ({reason})")]
     InsufficientData {
@@ -80,28 +55,4 @@ pub enum NnError {
 /// Shorthand for results of this crate.
 pub type Result<T> = std::result::Result<T, NnError>;
 
-/// Checks that every entry of `values` is finite.
-pub(crate) fn check_finite(what: &str, values: &[f64]) -> Result<()> {
-    match values.iter().position(|v| !v.is_finite()) {
-        Some(index) => Err(NnError::NonFinite {
-            what: what.to_string(),
-            index,
-            value: values[index],
-        }),
-        None => Ok(()),
-    }
-}
-
-/// Checks that `got == expected`.
-pub(crate) fn check_len(what: &str, unit: &'static str, expected: usize, got: usize) -> Result<()> {
-    if expected == got {
-        Ok(())
-    } else {
-        Err(NnError::DimensionMismatch {
-            what: what.to_string(),
-            unit,
-            expected,
-            got,
-        })
-    }
-}
+pub(crate) use hand_check::{check_count, check_finite};

@@ -1,5 +1,6 @@
 //! Nguyen–Widrow initial weights, seeded and reproducible.
 
+use hand_check::InputError;
 use nalgebra::DVector;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -38,10 +39,10 @@ pub fn nguyen_widrow(
     architecture.validate()?;
     let (lo, hi) = input_range;
     if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-        return Err(NnError::InvalidParameter {
+        return Err(NnError::Input(InputError::InvalidParameter {
             what: "Nguyen-Widrow input range".into(),
             reason: format!("({lo}, {hi}) is not a finite interval with lo < hi"),
-        });
+        }));
     }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut params = DVector::zeros(architecture.n_params());

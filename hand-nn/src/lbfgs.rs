@@ -1,6 +1,7 @@
 //! Limited-memory BFGS (L-BFGS) for networks too large for a dense n × n
 //! inverse Hessian.
 
+use hand_check::InputError;
 use nalgebra::DVector;
 
 use crate::error::{NnError, Result};
@@ -105,10 +106,10 @@ pub fn lbfgs<O: Objective + ?Sized>(
     validation: Option<Validation<'_>>,
 ) -> Result<OptimResult> {
     if memory == 0 {
-        return Err(NnError::InvalidParameter {
+        return Err(NnError::Input(InputError::InvalidParameter {
             what: "L-BFGS memory".into(),
             reason: "must be at least 1".into(),
-        });
+        }));
     }
     let mut mem = LbfgsMemory::new(x0.len(), memory);
     minimise(objective, x0, &mut mem, options, validation)

@@ -1,8 +1,9 @@
 //! Batch linear least squares W = argmin ‖Y − Φ W‖_F by Householder QR.
 
+use hand_check::InputError;
 use nalgebra::{DMatrix, DVector};
 
-use crate::error::{check_finite, check_len, NnError, Result};
+use crate::error::{check_count, check_finite, NnError, Result};
 
 /// Relative threshold on |R_jj| / max |R_ii| below which Φ is declared rank
 /// deficient.
@@ -16,14 +17,14 @@ pub(crate) const RANK_TOLERANCE: f64 = 1e-12;
 /// (|R_jj| ≤ 10⁻¹² max|R_ii|).
 pub fn least_squares(phi: &DMatrix<f64>, y: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     let (n_samples, k) = phi.shape();
-    check_len("least-squares targets", "rows", n_samples, y.nrows())?;
+    check_count("least-squares targets", "rows", n_samples, y.nrows())?;
     check_finite("least-squares regressors", phi.as_slice())?;
     check_finite("least-squares targets", y.as_slice())?;
     if k == 0 || y.ncols() == 0 {
-        return Err(NnError::InvalidParameter {
+        return Err(NnError::Input(InputError::InvalidParameter {
             what: "least-squares problem".into(),
             reason: format!("{} regressors and {} outputs", k, y.ncols()),
-        });
+        }));
     }
     if n_samples < k {
         return Err(NnError::InsufficientData {
@@ -53,19 +54,19 @@ pub fn weighted_least_squares(
     y: &DMatrix<f64>,
     weights: &DVector<f64>,
 ) -> Result<DMatrix<f64>> {
-    check_len(
+    check_count(
         "least-squares weights",
         "entries",
         phi.nrows(),
         weights.len(),
     )?;
     check_finite("least-squares weights", weights.as_slice())?;
-    check_len("least-squares targets", "rows", phi.nrows(), y.nrows())?;
+    check_count("least-squares targets", "rows", phi.nrows(), y.nrows())?;
     if let Some(t) = weights.iter().position(|&w| w < 0.0) {
-        return Err(NnError::InvalidParameter {
+        return Err(NnError::Input(InputError::InvalidParameter {
             what: format!("least-squares weight {t}"),
             reason: format!("must be ≥ 0, got {}", weights[t]),
-        });
+        }));
     }
     let mut sphi = phi.clone();
     let mut sy = y.clone();

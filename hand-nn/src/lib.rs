@@ -61,6 +61,7 @@ pub use emg::synthetic::{
 };
 pub use emg_force::{EmgForceModel, PipelineSettings};
 pub use error::{NnError, Result};
+pub use hand_check::{InputError, InputErrorSource};
 pub use initialisation::nguyen_widrow;
 pub use lbfgs::lbfgs;
 pub use least_squares::{least_squares, weighted_least_squares};

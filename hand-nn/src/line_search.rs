@@ -2,6 +2,7 @@
 //! manner of MATLAB's `srchbac` (Dennis & Schnabel, *Numerical Methods for
 //! Unconstrained Optimization*, 1983, algorithm A6.3.1mod).
 
+use hand_check::InputError;
 use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
@@ -54,10 +55,10 @@ impl LineSearchOptions {
     /// max_step, max_evaluations ≥ 1.
     pub fn validate(&self) -> Result<()> {
         let bad = |what: &str, reason: &str| {
-            Err(NnError::InvalidParameter {
+            Err(NnError::Input(InputError::InvalidParameter {
                 what: format!("line search {what}"),
                 reason: reason.into(),
-            })
+            }))
         };
         if !(self.alpha > 0.0 && self.alpha < self.beta && self.beta < 1.0) {
             return bad("alpha/beta", "need 0 < alpha < beta < 1");

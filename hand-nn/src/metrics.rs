@@ -5,7 +5,7 @@
 //! equal, non-zero length (one output channel; apply per column for several)
 //! and returns an error naming a length mismatch, empty or non-finite data.
 
-use crate::error::{check_finite, check_len, NnError, Result};
+use crate::error::{check_count, check_finite, NnError, Result};
 
 fn check(truth: &[f64], predicted: &[f64]) -> Result<()> {
     if truth.is_empty() {
@@ -14,9 +14,9 @@ fn check(truth: &[f64], predicted: &[f64]) -> Result<()> {
             reason: "no true values".into(),
         });
     }
-    check_len("predictions", "values", truth.len(), predicted.len())?;
+    check_count("predictions", "values", truth.len(), predicted.len())?;
     check_finite("true values", truth)?;
-    check_finite("predictions", predicted)
+    Ok(check_finite("predictions", predicted)?)
 }
 
 /// Mean absolute error MAE = (1/N) Σ |yᵢ − tᵢ|.

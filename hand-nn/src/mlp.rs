@@ -1,11 +1,12 @@
 //! Feed-forward multilayer perceptron: architecture, forward pass and the
 //! analytic (back-propagation) gradient of the mean squared error.
 
+use hand_check::InputError;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use crate::activation::Activation;
-use crate::error::{check_finite, check_len, NnError, Result};
+use crate::error::{check_count, check_finite, NnError, Result};
 
 /// One layer: its number of neurons and their transfer function.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -62,28 +63,28 @@ impl Architecture {
     /// Checks that every size is at least 1 (used after deserialisation too).
     pub fn validate(&self) -> Result<()> {
         if self.inputs == 0 {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "number of network inputs".into(),
                 reason: "must be at least 1".into(),
-            });
+            }));
         }
         let Some((output, hidden)) = self.layers.split_last() else {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "network layers".into(),
                 reason: "an output layer is required".into(),
-            });
+            }));
         };
         if let Some(i) = hidden.iter().position(|l| l.neurons == 0) {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: format!("hidden layer {}", i + 1),
                 reason: "has zero neurons".into(),
-            });
+            }));
         }
         if output.neurons == 0 {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "number of network outputs".into(),
                 reason: "must be at least 1".into(),
-            });
+            }));
         }
         Ok(())
     }
@@ -173,10 +174,10 @@ impl MlpWorkspace {
         if self.fits(arch) {
             Ok(())
         } else {
-            Err(NnError::InvalidParameter {
+            Err(NnError::Input(InputError::InvalidParameter {
                 what: "MLP workspace".into(),
                 reason: "was sized for a different architecture".into(),
-            })
+            }))
         }
     }
 }
@@ -246,7 +247,7 @@ impl Mlp {
     /// [`Architecture::n_params`] finite entries.
     pub fn new(architecture: Architecture, params: DVector<f64>) -> Result<Self> {
         architecture.validate()?;
-        check_len(
+        check_count(
             "MLP parameter vector",
             "entries",
             architecture.n_params(),
@@ -271,7 +272,7 @@ impl Mlp {
 
     /// Replaces the parameters (same length, finite).
     pub fn set_params(&mut self, params: &DVector<f64>) -> Result<()> {
-        check_len(
+        check_count(
             "MLP parameter vector",
             "entries",
             self.params.len(),
@@ -291,7 +292,7 @@ impl Mlp {
     /// sample; the returned slice (the m outputs) lives in `ws`. Allocates
     /// nothing.
     pub fn forward<'w>(&self, x: &[f64], ws: &'w mut MlpWorkspace) -> Result<&'w [f64]> {
-        check_len("MLP input", "entries", self.architecture.inputs, x.len())?;
+        check_count("MLP input", "entries", self.architecture.inputs, x.len())?;
         check_finite("MLP input", x)?;
         ws.check(&self.architecture)?;
         let range = forward_unchecked(&self.architecture, self.params.as_slice(), x, ws);
@@ -300,7 +301,7 @@ impl Mlp {
 
     /// Outputs for every row of `inputs` (samples × n_0), as samples × m.
     pub fn forward_batch(&self, inputs: &DMatrix<f64>) -> Result<DMatrix<f64>> {
-        check_len(
+        check_count(
             "MLP input matrix",
             "columns",
             self.architecture.inputs,

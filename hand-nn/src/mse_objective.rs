@@ -5,7 +5,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::activation::Activation;
-use crate::error::{check_finite, check_len, NnError, Result};
+use crate::error::{check_count, check_finite, NnError, Result};
 use crate::mlp::Architecture;
 use crate::objective::Objective;
 
@@ -75,19 +75,19 @@ impl MseObjective {
                 reason: "the input matrix has no rows".into(),
             });
         }
-        check_len(
+        check_count(
             "input matrix",
             "columns",
             architecture.inputs(),
             inputs.ncols(),
         )?;
-        check_len(
+        check_count(
             "target matrix",
             "columns",
             architecture.outputs(),
             targets.ncols(),
         )?;
-        check_len("target matrix", "rows", inputs.nrows(), targets.nrows())?;
+        check_count("target matrix", "rows", inputs.nrows(), targets.nrows())?;
         check_finite("input matrix", inputs.as_slice())?;
         check_finite("target matrix", targets.as_slice())?;
         let buffers = || -> Vec<Vec<f64>> {
@@ -120,7 +120,7 @@ impl MseObjective {
     /// Errors when `params` does not have the architecture's P entries.
     pub fn cost(&mut self, params: &DVector<f64>) -> Result<f64> {
         let p = self.architecture.n_params();
-        check_len("MSE parameter vector", "entries", p, params.len())?;
+        check_count("MSE parameter vector", "entries", p, params.len())?;
         Ok(dispatch(self, params.as_slice(), None))
     }
 
@@ -128,8 +128,8 @@ impl MseObjective {
     /// not have the architecture's P entries.
     pub fn cost_gradient(&mut self, params: &DVector<f64>, grad: &mut DVector<f64>) -> Result<f64> {
         let p = self.architecture.n_params();
-        check_len("MSE parameter vector", "entries", p, params.len())?;
-        check_len("MSE gradient buffer", "entries", p, grad.len())?;
+        check_count("MSE parameter vector", "entries", p, params.len())?;
+        check_count("MSE gradient buffer", "entries", p, grad.len())?;
         Ok(dispatch(self, params.as_slice(), Some(grad.as_mut_slice())))
     }
 }

@@ -3,6 +3,7 @@
 //! validation failures), the per-epoch record and the driver loop with early
 //! stopping on a held-out validation cost.
 
+use hand_check::InputError;
 use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
@@ -48,22 +49,22 @@ impl StopCriteria {
     /// max_fail ≥ 1.
     pub fn validate(&self) -> Result<()> {
         if self.goal.is_nan() || self.goal == f64::INFINITY {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "stop criterion goal".into(),
                 reason: format!("{} is not a number below +inf", self.goal),
-            });
+            }));
         }
         if !(self.min_grad.is_finite() && self.min_grad >= 0.0) {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "stop criterion min_grad".into(),
                 reason: format!("{} is not a finite value >= 0", self.min_grad),
-            });
+            }));
         }
         if self.max_fail == 0 {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "stop criterion max_fail".into(),
                 reason: "must be at least 1".into(),
-            });
+            }));
         }
         Ok(())
     }
@@ -193,22 +194,22 @@ pub(crate) fn minimise<O: Objective + ?Sized, Q: QuasiNewton>(
     let mut g = DVector::zeros(n);
     let mut f = objective.evaluate(&x, &mut g)?;
     if !f.is_finite() {
-        return Err(NnError::NonFinite {
+        return Err(NnError::Input(InputError::NotFinite {
             what: "objective at the starting point".into(),
             index: 0,
             value: f,
-        });
+        }));
     }
     check_finite("gradient at the starting point", g.as_slice())?;
     let mut v = match validation.as_mut() {
         Some(val) => {
             let v = val(&x)?;
             if !v.is_finite() {
-                return Err(NnError::NonFinite {
+                return Err(NnError::Input(InputError::NotFinite {
                     what: "validation cost at the starting point".into(),
                     index: 0,
                     value: v,
-                });
+                }));
             }
             Some(v)
         }

@@ -1,8 +1,9 @@
 //! Gaussian radial-basis-function network f̂(y) = Wᵀ H(y).
 
+use hand_check::InputError;
 use nalgebra::{DMatrix, DVector};
 
-use crate::error::{check_finite, check_len, NnError, Result};
+use crate::error::{check_count, check_finite, NnError, Result};
 use crate::least_squares::least_squares;
 use crate::rls::Rls;
 
@@ -41,25 +42,25 @@ impl RbfNetwork {
     pub fn new(centres: DMatrix<f64>, widths: DVector<f64>, n_outputs: usize) -> Result<Self> {
         let (n, k) = centres.shape();
         if n == 0 || k == 0 {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "RBF centres".into(),
                 reason: format!("need at least one input and one unit, got {n}×{k}"),
-            });
+            }));
         }
         if n_outputs == 0 {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "RBF number of outputs".into(),
                 reason: "must be at least 1".into(),
-            });
+            }));
         }
         check_finite("RBF centres", centres.as_slice())?;
-        check_len("RBF widths", "entries", k, widths.len())?;
+        check_count("RBF widths", "entries", k, widths.len())?;
         check_finite("RBF widths", widths.as_slice())?;
         if let Some(i) = widths.iter().position(|&b| b <= 0.0) {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: format!("RBF width b_{i}"),
                 reason: format!("must be > 0, got {}", widths[i]),
-            });
+            }));
         }
         Ok(Self {
             centres,
@@ -102,8 +103,8 @@ impl RbfNetwork {
 
     /// Replaces the output weights W (k×m).
     pub fn set_weights(&mut self, weights: &DMatrix<f64>) -> Result<()> {
-        check_len("RBF weights", "rows", self.n_hidden(), weights.nrows())?;
-        check_len("RBF weights", "columns", self.n_outputs(), weights.ncols())?;
+        check_count("RBF weights", "rows", self.n_hidden(), weights.nrows())?;
+        check_count("RBF weights", "columns", self.n_outputs(), weights.ncols())?;
         check_finite("RBF weights", weights.as_slice())?;
         self.weights.copy_from(weights);
         Ok(())
@@ -112,9 +113,9 @@ impl RbfNetwork {
     /// Writes H(y) = [h_1(y) … h_k(y)] into `hidden` (length k) without
     /// allocating; h_i(y) = exp(−‖y − c_i‖² / (2 b_i²)).
     pub fn hidden_into(&self, y: &[f64], hidden: &mut [f64]) -> Result<()> {
-        check_len("RBF input", "entries", self.n_inputs(), y.len())?;
+        check_count("RBF input", "entries", self.n_inputs(), y.len())?;
         check_finite("RBF input", y)?;
-        check_len(
+        check_count(
             "RBF hidden buffer",
             "entries",
             self.n_hidden(),
@@ -136,7 +137,7 @@ impl RbfNetwork {
     /// Evaluates f̂(y) = Wᵀ H(y) into the network's own buffer and returns it
     /// (length m). Allocation-free.
     pub fn forward(&mut self, y: &[f64]) -> Result<&[f64]> {
-        check_len("RBF input", "entries", self.n_inputs(), y.len())?;
+        check_count("RBF input", "entries", self.n_inputs(), y.len())?;
         check_finite("RBF input", y)?;
         let mut hidden = std::mem::take(&mut self.hidden);
         self.hidden_unchecked(y, hidden.as_mut_slice());
@@ -153,7 +154,7 @@ impl RbfNetwork {
     /// Design matrix Φ (N×k) with Φ_{ti} = h_i(y_t) for the rows y_t of
     /// `inputs` (N×n).
     pub fn design_matrix(&self, inputs: &DMatrix<f64>) -> Result<DMatrix<f64>> {
-        check_len("RBF inputs", "columns", self.n_inputs(), inputs.ncols())?;
+        check_count("RBF inputs", "columns", self.n_inputs(), inputs.ncols())?;
         check_finite("RBF inputs", inputs.as_slice())?;
         let (n_samples, n) = inputs.shape();
         let mut phi = DMatrix::zeros(n_samples, self.n_hidden());
@@ -179,8 +180,8 @@ impl RbfNetwork {
     /// Fits W by batch least squares, W = argmin ‖Y − Φ W‖_F, for the rows of
     /// `inputs` (N×n) and `targets` (N×m); see [`least_squares`].
     pub fn fit_weights(&mut self, inputs: &DMatrix<f64>, targets: &DMatrix<f64>) -> Result<()> {
-        check_len("RBF targets", "rows", inputs.nrows(), targets.nrows())?;
-        check_len("RBF targets", "columns", self.n_outputs(), targets.ncols())?;
+        check_count("RBF targets", "rows", inputs.nrows(), targets.nrows())?;
+        check_count("RBF targets", "columns", self.n_outputs(), targets.ncols())?;
         let phi = self.design_matrix(inputs)?;
         let w = least_squares(&phi, targets)?;
         self.weights.copy_from(&w);
@@ -191,14 +192,14 @@ impl RbfNetwork {
     /// and W ← W_rls. Allocation-free; `rls` must have k regressors and m
     /// outputs.
     pub fn update_rls(&mut self, rls: &mut Rls, input: &[f64], target: &[f64]) -> Result<()> {
-        check_len(
+        check_count(
             "RLS regressors",
             "entries",
             self.n_hidden(),
             rls.n_regressors(),
         )?;
-        check_len("RLS outputs", "entries", self.n_outputs(), rls.n_outputs())?;
-        check_len("RBF input", "entries", self.n_inputs(), input.len())?;
+        check_count("RLS outputs", "entries", self.n_outputs(), rls.n_outputs())?;
+        check_count("RBF input", "entries", self.n_inputs(), input.len())?;
         check_finite("RBF input", input)?;
         let mut hidden = std::mem::take(&mut self.hidden);
         self.hidden_unchecked(input, hidden.as_mut_slice());

@@ -1,9 +1,10 @@
 //! Recursive least squares (RLS) with exponential forgetting, the
 //! covariance form of ROLS for online use in a control loop.
 
+use hand_check::InputError;
 use nalgebra::{DMatrix, DVector};
 
-use crate::error::{check_finite, check_len, NnError, Result};
+use crate::error::{check_count, check_finite, NnError, Result};
 
 /// Recursive least squares in covariance form, for W ∈ ℝ^{k×m}:
 ///
@@ -51,22 +52,22 @@ impl Rls {
     /// λ ∈ (0, 1] and initial covariance P₀ = δ I (δ > 0; large δ = weak prior).
     pub fn new(n_regressors: usize, n_outputs: usize, lambda: f64, delta: f64) -> Result<Self> {
         if n_regressors == 0 || n_outputs == 0 {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "RLS size".into(),
                 reason: format!("{n_regressors} regressors and {n_outputs} outputs"),
-            });
+            }));
         }
         if !(lambda > 0.0 && lambda <= 1.0) {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "RLS forgetting factor λ".into(),
                 reason: format!("must be in (0, 1], got {lambda}"),
-            });
+            }));
         }
         if !(delta > 0.0 && delta.is_finite()) {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "RLS initial covariance δ".into(),
                 reason: format!("must be finite and > 0, got {delta}"),
-            });
+            }));
         }
         Ok(Self {
             weights: DMatrix::zeros(n_regressors, n_outputs),
@@ -112,8 +113,8 @@ impl Rls {
     /// Allocation-free.
     pub fn update(&mut self, phi: &[f64], y: &[f64]) -> Result<()> {
         let (k, m) = (self.n_regressors(), self.n_outputs());
-        check_len("RLS regressors", "entries", k, phi.len())?;
-        check_len("RLS target", "entries", m, y.len())?;
+        check_count("RLS regressors", "entries", k, phi.len())?;
+        check_count("RLS target", "entries", m, y.len())?;
         check_finite("RLS regressors", phi)?;
         check_finite("RLS target", y)?;
         // P φ (P is kept symmetric, so row and column products agree).

@@ -1,9 +1,10 @@
 //! Recursive orthogonal least squares (ROLS): Givens-rotation updates of the
 //! QR factorisation of the growing regression problem.
 
+use hand_check::InputError;
 use nalgebra::{DMatrix, DVector};
 
-use crate::error::{check_finite, check_len, NnError, Result};
+use crate::error::{check_count, check_finite, NnError, Result};
 use crate::least_squares::RANK_TOLERANCE;
 
 /// Recursive orthogonal least squares for the multi-output problem
@@ -50,16 +51,16 @@ impl Rols {
     /// forgetting factor λ ∈ (0, 1] (λ = 1: no forgetting).
     pub fn new(n_regressors: usize, n_outputs: usize, lambda: f64) -> Result<Self> {
         if n_regressors == 0 || n_outputs == 0 {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "ROLS size".into(),
                 reason: format!("{n_regressors} regressors and {n_outputs} outputs"),
-            });
+            }));
         }
         if !(lambda > 0.0 && lambda <= 1.0) {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "ROLS forgetting factor λ".into(),
                 reason: format!("must be in (0, 1], got {lambda}"),
-            });
+            }));
         }
         Ok(Self {
             r: DMatrix::zeros(n_regressors, n_regressors),
@@ -108,8 +109,8 @@ impl Rols {
     /// Allocation-free.
     pub fn update(&mut self, phi: &[f64], y: &[f64]) -> Result<()> {
         let (k, m) = (self.n_regressors(), self.n_outputs());
-        check_len("ROLS regressors", "entries", k, phi.len())?;
-        check_len("ROLS target", "entries", m, y.len())?;
+        check_count("ROLS regressors", "entries", k, phi.len())?;
+        check_count("ROLS target", "entries", m, y.len())?;
         check_finite("ROLS regressors", phi)?;
         check_finite("ROLS target", y)?;
         if self.lambda < 1.0 {

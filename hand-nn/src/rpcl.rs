@@ -1,6 +1,7 @@
 //! Rival-Penalized Competitive Learning (RPCL) of RBF centres and widths,
 //! with frequency-sensitive distances and pruning of driven-away units.
 
+use hand_check::InputError;
 use nalgebra::{DMatrix, DVector};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
@@ -65,10 +66,10 @@ impl RpclConfig {
     /// Checks every parameter; the error names the offending one.
     pub fn validate(&self) -> Result<()> {
         let bad = |what: &str, reason: String| {
-            Err(NnError::InvalidParameter {
+            Err(NnError::Input(InputError::InvalidParameter {
                 what: format!("RPCL {what}"),
                 reason,
-            })
+            }))
         };
         if self.initial_units == 0 {
             return bad("initial_units", "must be at least 1".into());
@@ -152,10 +153,10 @@ impl RpclResult {
     /// interpolant needs overlapping units (κ ≈ 3–4).
     pub fn to_network(&self, n_outputs: usize, overlap: f64) -> Result<RbfNetwork> {
         if !(overlap > 0.0 && overlap.is_finite()) {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "RBF width overlap factor κ".into(),
                 reason: format!("must be finite and > 0, got {overlap}"),
-            });
+            }));
         }
         RbfNetwork::new(self.centres.clone(), &self.widths * overlap, n_outputs)
     }
@@ -224,10 +225,10 @@ pub fn rpcl(data: &DMatrix<f64>, config: &RpclConfig) -> Result<RpclResult> {
     config.validate()?;
     let (n_samples, dim) = data.shape();
     if dim == 0 {
-        return Err(NnError::InvalidParameter {
+        return Err(NnError::Input(InputError::InvalidParameter {
             what: "RPCL data".into(),
             reason: "has no columns".into(),
-        });
+        }));
     }
     if n_samples < config.initial_units {
         return Err(NnError::InsufficientData {

@@ -3,7 +3,7 @@
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
-use crate::error::{check_finite, check_len, NnError, Result};
+use crate::error::{check_count, check_finite, NnError, Result};
 
 /// Per-column min–max scaler: x* = (x − min)/(max − min) maps the training
 /// range of each column onto [0, 1]. A constant column (max = min) maps to 0.
@@ -61,7 +61,7 @@ impl MinMaxScaler {
 
     /// Scales one sample in place: x*_k = (x_k − min_k)/(max_k − min_k).
     pub fn transform_in_place(&self, x: &mut [f64]) -> Result<()> {
-        check_len("sample", "features", self.dim(), x.len())?;
+        check_count("sample", "features", self.dim(), x.len())?;
         check_finite("sample", x)?;
         for (k, v) in x.iter_mut().enumerate() {
             let s = (*v - self.min[k]) / self.span(k);
@@ -72,7 +72,7 @@ impl MinMaxScaler {
 
     /// Undoes the scaling of one sample in place: x_k = min_k + x*_k (max_k − min_k).
     pub fn inverse_in_place(&self, x: &mut [f64]) -> Result<()> {
-        check_len("scaled sample", "features", self.dim(), x.len())?;
+        check_count("scaled sample", "features", self.dim(), x.len())?;
         for (k, v) in x.iter_mut().enumerate() {
             *v = self.min[k] + *v * self.span(k);
         }
@@ -81,7 +81,7 @@ impl MinMaxScaler {
 
     /// Scales every row of `data` (samples × features).
     pub fn transform(&self, data: &DMatrix<f64>) -> Result<DMatrix<f64>> {
-        check_len("data", "columns", self.dim(), data.ncols())?;
+        check_count("data", "columns", self.dim(), data.ncols())?;
         check_finite("data", data.as_slice())?;
         let mut out = data.clone();
         for (k, mut col) in out.column_iter_mut().enumerate() {
@@ -96,7 +96,7 @@ impl MinMaxScaler {
 
     /// Undoes [`MinMaxScaler::transform`].
     pub fn inverse_transform(&self, data: &DMatrix<f64>) -> Result<DMatrix<f64>> {
-        check_len("scaled data", "columns", self.dim(), data.ncols())?;
+        check_count("scaled data", "columns", self.dim(), data.ncols())?;
         let mut out = data.clone();
         for (k, mut col) in out.column_iter_mut().enumerate() {
             let (lo, span) = (self.min[k], self.span(k));

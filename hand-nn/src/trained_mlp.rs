@@ -4,7 +4,7 @@
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{check_finite, check_len, Result};
+use crate::error::{check_count, check_finite, Result};
 use crate::mlp::{Mlp, MlpWorkspace};
 use crate::optimiser::StopReason;
 use crate::scaling::MinMaxScaler;
@@ -78,7 +78,7 @@ impl TrainedMlp {
     pub fn validate(&self) -> Result<()> {
         let arch = self.mlp.architecture();
         arch.validate()?;
-        check_len(
+        check_count(
             "MLP parameter vector",
             "entries",
             arch.n_params(),
@@ -89,8 +89,8 @@ impl TrainedMlp {
             ("input scaler", &self.input_scaler, arch.inputs()),
             ("target scaler", &self.target_scaler, arch.outputs()),
         ] {
-            check_len(what, "features", n, s.min.len())?;
-            check_len(what, "features", n, s.max.len())?;
+            check_count(what, "features", n, s.min.len())?;
+            check_count(what, "features", n, s.max.len())?;
             check_finite(what, s.min.as_slice())?;
             check_finite(what, s.max.as_slice())?;
         }
@@ -146,9 +146,9 @@ impl TrainedMlp {
         ws: &mut PredictionWorkspace,
         out: &mut [f64],
     ) -> Result<()> {
-        check_len("prediction input", "entries", self.inputs(), x.len())?;
-        check_len("prediction output", "entries", self.outputs(), out.len())?;
-        check_len(
+        check_count("prediction input", "entries", self.inputs(), x.len())?;
+        check_count("prediction output", "entries", self.outputs(), out.len())?;
+        check_count(
             "prediction workspace",
             "inputs",
             self.inputs(),

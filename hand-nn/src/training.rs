@@ -2,6 +2,7 @@
 //! on the training split, Nguyen–Widrow initialisation and a quasi-Newton
 //! optimiser with early stopping, as MATLAB's `train` with `trainbfg`.
 
+use hand_check::InputError;
 use nalgebra::DMatrix;
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
@@ -10,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::activation::Activation;
 use crate::bfgs::bfgs;
-use crate::error::{check_finite, check_len, NnError, Result};
+use crate::error::{check_count, check_finite, NnError, Result};
 use crate::initialisation::nguyen_widrow;
 use crate::lbfgs::lbfgs;
 use crate::mlp::{Architecture, LayerSpec, Mlp};
@@ -144,10 +145,10 @@ fn split_indices(n: usize, split: ValidationSplit, seed: u64) -> Result<(Vec<usi
         ValidationSplit::Random { fraction } | ValidationSplit::Tail { fraction } => fraction,
     };
     if !(fraction > 0.0 && fraction < 1.0) {
-        return Err(NnError::InvalidParameter {
+        return Err(NnError::Input(InputError::InvalidParameter {
             what: "validation fraction".into(),
             reason: format!("{fraction} is not in (0, 1)"),
-        });
+        }));
     }
     let n_val = (fraction * n as f64).round() as usize;
     if n_val == 0 || n_val >= n {
@@ -215,7 +216,7 @@ pub fn train(
             reason: "no target columns".into(),
         });
     }
-    check_len("training targets", "rows", inputs.nrows(), targets.nrows())?;
+    check_count("training targets", "rows", inputs.nrows(), targets.nrows())?;
     check_finite("training inputs", inputs.as_slice())?;
     check_finite("training targets", targets.as_slice())?;
     let architecture = Architecture::new(

@@ -98,7 +98,11 @@ fn bad_readings_and_maps_are_named() {
     let mut reading = glove.open_reading();
     reading[7] = f64::NAN;
     let err = map.map(&reading, &mut q).unwrap_err();
-    assert!(err.to_string().contains("glove reading is not finite (entry 7 = NaN)"), "{err}");
+    assert!(
+        err.to_string()
+            .contains("glove reading is not finite (entry 7 = NaN)"),
+        "{err}"
+    );
     assert!(map.map(&glove.open_reading(), &mut [0.0; 19]).is_err());
 
     let mut rows: Vec<Vec<SensorTerm>> = (0..20)
@@ -149,7 +153,11 @@ fn bad_readings_and_maps_are_named() {
         &seed_hand_fist_posture(),
     )
     .unwrap_err();
-    assert!(err.to_string().contains("open reading is not finite (entry 3 = NaN)"), "{err}");
+    assert!(
+        err.to_string()
+            .contains("open reading is not finite (entry 3 = NaN)"),
+        "{err}"
+    );
 }
 
 /// The mapped postures of a synthetic grasp recording.
@@ -335,7 +343,11 @@ fn stream_refuses_bad_input_by_name() {
     let mut bad = glove.open_reading();
     bad[20] = f64::INFINITY;
     let err = stream.update(0.2, &bad).unwrap_err();
-    assert!(err.to_string().contains("glove reading is not finite (entry 20 = inf)"), "{err}");
+    assert!(
+        err.to_string()
+            .contains("glove reading is not finite (entry 20 = inf)"),
+        "{err}"
+    );
     assert!(stream.update(0.3, &bad[..5]).is_err());
     assert!(stream.reference(0.3, &mut q[..3], &mut qd).is_err());
     assert!(GloveStream::new(map.clone(), -1.0, 30.0).is_err());

@@ -339,7 +339,10 @@ fn an_unbalanceable_wrench_is_infeasible_and_named() {
     let error = distribute_forces(&contacts, 0.5, &nan, DistributionObjective::MinimumNorm)
         .unwrap_err()
         .to_string();
-    assert!(error.contains("external wrench is not finite (entry 1 = NaN)"), "{error}");
+    assert!(
+        error.contains("external wrench is not finite (entry 1 = NaN)"),
+        "{error}"
+    );
 }
 
 fn unit_vector() -> impl Strategy<Value = Vector3<f64>> {

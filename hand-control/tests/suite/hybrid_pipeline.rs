@@ -334,7 +334,10 @@ fn bad_inputs_are_errors_naming_the_item() {
     let mut sample = row(&recording.emg, 0);
     sample[3] = f64::NAN;
     let e = error_text(pipeline.emg_sample(&sample));
-    assert!(e.contains("EMG sample is not finite (entry 3 = NaN)"), "{e}");
+    assert!(
+        e.contains("EMG sample is not finite (entry 3 = NaN)"),
+        "{e}"
+    );
     let e = error_text(pipeline.emg_sample(&[0.0; 7]));
     assert!(e.contains("EMG sample") && e.contains('7'), "{e}");
     // Before any glove sample there is no reference.

@@ -285,7 +285,11 @@ fn bad_waypoints_and_times_are_named() {
     let mut bad = good;
     bad[3][1] = f64::INFINITY;
     let err = MinimumJerk::through_waypoints(&[0.0, 1.0, 2.0, 3.0], &bad).unwrap_err();
-    assert!(err.to_string().contains("waypoint 3 is not finite (entry 1 = inf)"), "{err}");
+    assert!(
+        err.to_string()
+            .contains("waypoint 3 is not finite (entry 1 = inf)"),
+        "{err}"
+    );
     let ragged: Vec<Vec<f64>> = vec![vec![0.0, 0.0], vec![1.0], vec![2.0, 2.0]];
     let err = MinimumJerk::through_waypoints(&[0.0, 1.0, 2.0], &ragged).unwrap_err();
     assert!(err.to_string().contains("waypoint 1"), "{err}");
@@ -294,7 +298,11 @@ fn bad_waypoints_and_times_are_named() {
     assert!(MinimumJerk::rest_to_rest(&[0.0], &[1.0], 0.0, 0.0).is_err());
     let err = MinimumJerk::with_end_velocities(&[0.0, 1.0], &[[0.0], [1.0]], &[f64::NAN], &[0.0])
         .unwrap_err();
-    assert!(err.to_string().contains("start velocity is not finite (entry 0 = NaN)"), "{err}");
+    assert!(
+        err.to_string()
+            .contains("start velocity is not finite (entry 0 = NaN)"),
+        "{err}"
+    );
 }
 
 #[test]

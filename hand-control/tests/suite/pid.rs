@@ -180,11 +180,15 @@ fn bad_gains_and_inputs_are_errors_naming_the_item() {
             .unwrap_err()
             .to_string()
     };
-    assert!(run(&mut pid, &[0.0, f64::NAN, 0.0, 0.0], &reference, &mut tau).contains("state q is not finite (entry 1 = NaN)"));
+    assert!(
+        run(&mut pid, &[0.0, f64::NAN, 0.0, 0.0], &reference, &mut tau)
+            .contains("state q is not finite (entry 1 = NaN)")
+    );
     assert!(run(&mut pid, &[0.0; 3], &reference, &mut tau).contains("state q"));
     assert!(run(&mut pid, &q, &reference, &mut [0.0; 5]).contains("torque buffer tau"));
     reference.qd[3] = f64::INFINITY;
-    assert!(run(&mut pid, &q, &reference, &mut tau).contains("reference qd is not finite (entry 3 = inf)"));
+    assert!(run(&mut pid, &q, &reference, &mut tau)
+        .contains("reference qd is not finite (entry 3 = inf)"));
     let other = builtin::seed_hand().unwrap();
     let err = pid
         .torque(

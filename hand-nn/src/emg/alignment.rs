@@ -14,7 +14,7 @@
 use nalgebra::DMatrix;
 
 use crate::emg::{Features, EMG_CHANNELS};
-use crate::error::{check_len, NnError, Result};
+use crate::error::{check_count, NnError, Result};
 
 /// The activation pattern of a recording: the mean MAV of each channel over
 /// its *active* windows, those whose total MAV Σ_c MAV_{j,c} is at or above
@@ -26,7 +26,7 @@ use crate::error::{check_len, NnError, Result};
 /// spatial pattern, so they are left out. `features` is W × 32,
 /// channel-major [MAV, RMS, WL, ZC].
 pub fn activation_pattern(features: &DMatrix<f64>) -> Result<[f64; EMG_CHANNELS]> {
-    check_len(
+    check_count(
         "EMG feature matrix",
         "columns",
         Features::COUNT * EMG_CHANNELS,
@@ -92,8 +92,8 @@ pub fn best_rotation(pattern: &[f64; EMG_CHANNELS], reference: &[f64; EMG_CHANNE
 /// Allocates nothing.
 pub fn rotate_channels_into(row: &[f64], k: usize, out: &mut [f64]) -> Result<()> {
     let f = Features::COUNT;
-    check_len("EMG feature row", "entries", f * EMG_CHANNELS, row.len())?;
-    check_len("rotated EMG feature row", "entries", row.len(), out.len())?;
+    check_count("EMG feature row", "entries", f * EMG_CHANNELS, row.len())?;
+    check_count("rotated EMG feature row", "entries", row.len(), out.len())?;
     for c in 0..EMG_CHANNELS {
         let from = f * ((c + k) % EMG_CHANNELS);
         out[f * c..f * (c + 1)].copy_from_slice(&row[from..from + f]);
@@ -104,7 +104,7 @@ pub fn rotate_channels_into(row: &[f64], k: usize, out: &mut [f64]) -> Result<()
 /// The features with channel c taken from channel (c + k) mod 8, row by
 /// row [`rotate_channels_into`].
 pub fn rotate_channels(features: &DMatrix<f64>, k: usize) -> Result<DMatrix<f64>> {
-    check_len(
+    check_count(
         "EMG feature matrix",
         "columns",
         Features::COUNT * EMG_CHANNELS,

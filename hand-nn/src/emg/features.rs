@@ -2,6 +2,7 @@
 //! absolute value, root mean square, waveform length, zero crossings.
 
 use crate::error::{NnError, Result};
+use hand_check::InputError;
 
 /// Mean absolute value MAV = (1/N) Σ |x_i|.
 pub fn mav(x: &[f64]) -> f64 {
@@ -73,22 +74,22 @@ impl Features {
 /// Checks a window length (≥ 2), hop (≥ 1) and threshold (finite, ≥ 0).
 pub fn check_window(window: usize, hop: usize, zc_threshold: f64) -> Result<()> {
     if window < 2 {
-        return Err(NnError::InvalidParameter {
+        return Err(NnError::Input(InputError::InvalidParameter {
             what: "feature window".into(),
             reason: format!("must span at least 2 samples, got {window}"),
-        });
+        }));
     }
     if hop == 0 {
-        return Err(NnError::InvalidParameter {
+        return Err(NnError::Input(InputError::InvalidParameter {
             what: "feature hop".into(),
             reason: "must be at least 1 sample".into(),
-        });
+        }));
     }
     if !(zc_threshold.is_finite() && zc_threshold >= 0.0) {
-        return Err(NnError::InvalidParameter {
+        return Err(NnError::Input(InputError::InvalidParameter {
             what: "zero-crossing threshold".into(),
             reason: format!("must be finite and ≥ 0, got {zc_threshold}"),
-        });
+        }));
     }
     Ok(())
 }

@@ -2,25 +2,26 @@
 //! Butterworth low- and high-pass, band-pass as their cascade, and a notch.
 
 use crate::error::{NnError, Result};
+use hand_check::InputError;
 
 /// Checks that `f` is a frequency strictly between 0 and the Nyquist
 /// frequency fs/2; the error names `what`.
 pub fn check_frequency(what: &str, f: f64, fs: f64) -> Result<()> {
     check_sample_rate(fs)?;
     if !(f.is_finite() && f > 0.0) {
-        return Err(NnError::InvalidParameter {
+        return Err(NnError::Input(InputError::InvalidParameter {
             what: what.to_string(),
             reason: format!("must be a finite frequency > 0 Hz, got {f}"),
-        });
+        }));
     }
     if f >= 0.5 * fs {
-        return Err(NnError::InvalidParameter {
+        return Err(NnError::Input(InputError::InvalidParameter {
             what: what.to_string(),
             reason: format!(
                 "{f} Hz is at or above the Nyquist frequency {} Hz of a {fs} Hz signal",
                 0.5 * fs
             ),
-        });
+        }));
     }
     Ok(())
 }
@@ -30,10 +31,10 @@ pub fn check_sample_rate(fs: f64) -> Result<()> {
     if fs.is_finite() && fs > 0.0 {
         Ok(())
     } else {
-        Err(NnError::InvalidParameter {
+        Err(NnError::Input(InputError::InvalidParameter {
             what: "sample rate".into(),
             reason: format!("must be finite and > 0 Hz, got {fs}"),
-        })
+        }))
     }
 }
 
@@ -57,10 +58,10 @@ impl Biquad {
     /// [1, a₁, a₂]; zero initial state.
     pub fn new(b: [f64; 3], a: [f64; 2]) -> Result<Self> {
         if let Some(v) = b.iter().chain(&a).find(|v| !v.is_finite()) {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "biquad coefficients".into(),
                 reason: format!("must be finite, got {v}"),
-            });
+            }));
         }
         Ok(Self {
             b,
@@ -105,10 +106,10 @@ impl Biquad {
     pub fn notch(fs: f64, f0: f64, q: f64) -> Result<Self> {
         check_frequency("notch frequency", f0, fs)?;
         if !(q.is_finite() && q > 0.0) {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "notch quality factor Q".into(),
                 reason: format!("must be finite and > 0, got {q}"),
-            });
+            }));
         }
         let w0 = 2.0 * std::f64::consts::PI * f0 / fs;
         let alpha = w0.sin() / (2.0 * q);
@@ -145,7 +146,7 @@ impl Biquad {
     /// [`Biquad::process`] sample by sample on a fresh copy of the section,
     /// so batch and stream share one recursion. Does not touch `self`'s state.
     pub fn filter_into(&self, input: &[f64], out: &mut [f64]) -> Result<()> {
-        crate::error::check_len("filter output buffer", "samples", input.len(), out.len())?;
+        crate::error::check_count("filter output buffer", "samples", input.len(), out.len())?;
         let mut section = Self {
             state: [0.0; 2],
             ..*self
@@ -208,10 +209,10 @@ impl BandPass {
         check_frequency("band-pass lower cut-off", low, fs)?;
         check_frequency("band-pass upper cut-off", high, fs)?;
         if low >= high {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "band-pass cut-offs".into(),
                 reason: format!("lower {low} Hz must be below upper {high} Hz"),
-            });
+            }));
         }
         Ok(Self {
             highpass: Biquad::butterworth_highpass(fs, low)?,

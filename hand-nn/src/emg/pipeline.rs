@@ -3,11 +3,12 @@
 //! and windowed features of the band-passed signal, optionally min–max
 //! normalised.
 
+use hand_check::InputError;
 use nalgebra::DMatrix;
 
 use super::features::{check_window, windowed_features, FeatureWindow, Features};
 use super::filters::{check_frequency, check_sample_rate, BandPass, Biquad};
-use crate::error::{check_finite, check_len, NnError, Result};
+use crate::error::{check_count, check_finite, NnError, Result};
 use crate::scaling::MinMaxScaler;
 
 /// Parameters of the EMG chain. Frequencies in Hz, window and hop in samples,
@@ -131,10 +132,10 @@ impl EmgStream {
     pub fn new(config: &EmgConfig, n_channels: usize) -> Result<Self> {
         config.validate()?;
         if n_channels == 0 {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "EMG channel count".into(),
                 reason: "must be at least 1".into(),
-            });
+            }));
         }
         let fs = config.sample_rate_hz;
         let channel = Channel {
@@ -162,7 +163,7 @@ impl EmgStream {
     /// The same stream, min–max scaling every feature vector with `scaler`
     /// (fitted on training features, 4n columns).
     pub fn with_scaler(mut self, scaler: MinMaxScaler) -> Result<Self> {
-        check_len(
+        check_count(
             "EMG feature scaler",
             "features",
             self.features.len(),
@@ -180,7 +181,7 @@ impl EmgStream {
     /// Filters one multi-channel sample; returns `true` when a new feature
     /// vector is ready in [`EmgStream::features`].
     pub fn push(&mut self, sample: &[f64]) -> Result<bool> {
-        check_len("EMG sample", "channels", self.channels.len(), sample.len())?;
+        check_count("EMG sample", "channels", self.channels.len(), sample.len())?;
         check_finite("EMG sample", sample)?;
         let mut ready = false;
         for (c, (ch, &x)) in self.channels.iter_mut().zip(sample).enumerate() {
@@ -263,14 +264,14 @@ pub fn process_batch(
     config.validate()?;
     let (n, n_channels) = data.shape();
     if n_channels == 0 {
-        return Err(NnError::InvalidParameter {
+        return Err(NnError::Input(InputError::InvalidParameter {
             what: "EMG channel count".into(),
             reason: "must be at least 1".into(),
-        });
+        }));
     }
     check_finite("EMG data", data.as_slice())?;
     if let Some(s) = scaler {
-        check_len(
+        check_count(
             "EMG feature scaler",
             "features",
             Features::COUNT * n_channels,

@@ -50,6 +50,7 @@
 //! sample-and-hold of the Myo stream at the poll rate, not one row per EMG
 //! sample.
 
+use hand_check::InputError;
 use std::path::Path;
 
 use nalgebra::{DMatrix, DVector};
@@ -209,16 +210,16 @@ fn classify(
 /// Parses the text of one recording; `name` labels errors and the result.
 pub fn parse_recording(name: &str, text: &str, options: &LoadOptions) -> Result<Recording> {
     if !(options.sample_rate_hz.is_finite() && options.sample_rate_hz > 0.0) {
-        return Err(NnError::InvalidParameter {
+        return Err(NnError::Input(InputError::InvalidParameter {
             what: "recording sample rate".into(),
             reason: format!("must be finite and > 0, got {}", options.sample_rate_hz),
-        });
+        }));
     }
     if !(options.max_force_counts.is_finite() && options.max_force_counts > 0.0) {
-        return Err(NnError::InvalidParameter {
+        return Err(NnError::Input(InputError::InvalidParameter {
             what: "maximum force".into(),
             reason: format!("must be finite and > 0, got {}", options.max_force_counts),
-        });
+        }));
     }
     let parse_err = |line: usize, message: String| NnError::Parse {
         source_name: format!("{name} line {line}"),

@@ -2,6 +2,7 @@
 //! of one train → test pair), [`Fold`]s of held-out recordings
 //! ([`leave_one_subject_out`]) and [`stack`] to pool windows.
 
+use hand_check::InputError;
 use std::ops::Range;
 
 use nalgebra::{DMatrix, DVector};
@@ -50,10 +51,10 @@ pub struct Fold {
 pub fn leave_one_subject_out(recordings: &[Recording], per_subject: usize) -> Result<Vec<Fold>> {
     let n = recordings.len();
     if per_subject == 0 || n < 2 * per_subject || !n.is_multiple_of(per_subject) {
-        return Err(NnError::InvalidParameter {
+        return Err(NnError::Input(InputError::InvalidParameter {
             what: "recordings per subject".into(),
             reason: format!("{per_subject} does not split {n} recordings into ≥ 2 subjects"),
-        });
+        }));
     }
     Ok((0..n / per_subject)
         .map(|s| {

@@ -22,6 +22,7 @@
 //! 20 rows (≈100 ms). The grip force varies below ≈1 Hz (the data set's own
 //! low-pass), so a 400 ms window does not blur it.
 
+use hand_check::InputError;
 use std::ops::Range;
 
 use nalgebra::{DMatrix, DVector};
@@ -69,10 +70,10 @@ impl FeatureConfig {
     /// Checks ρ ∈ (0, 1] and the EMG chain.
     pub fn validate(&self) -> Result<()> {
         if !(self.min_measured_fraction > 0.0 && self.min_measured_fraction <= 1.0) {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "min_measured_fraction".into(),
                 reason: format!("{} is not in (0, 1]", self.min_measured_fraction),
-            });
+            }));
         }
         self.emg.validate()
     }
@@ -133,21 +134,21 @@ pub fn check_emg(
 ) -> Result<()> {
     config.validate()?;
     if emg.ncols() != EMG_CHANNELS {
-        return Err(NnError::DimensionMismatch {
+        return Err(NnError::Input(InputError::LengthMismatch {
             what: format!("EMG of recording {name}"),
-            unit: "channels",
+            unit: Some("channels"),
             expected: EMG_CHANNELS,
             got: emg.ncols(),
-        });
+        }));
     }
     if (sample_rate_hz - config.emg.sample_rate_hz).abs() > 1e-9 {
-        return Err(NnError::InvalidParameter {
+        return Err(NnError::Input(InputError::InvalidParameter {
             what: format!("sample rate of recording {name}"),
             reason: format!(
                 "{sample_rate_hz} Hz, the EMG chain is set for {} Hz",
                 config.emg.sample_rate_hz
             ),
-        });
+        }));
     }
     Ok(())
 }

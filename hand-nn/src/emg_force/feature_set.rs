@@ -1,12 +1,13 @@
 //! Which per-channel EMG features feed the network.
 
+use hand_check::InputError;
 use std::fmt;
 
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 use crate::emg::{Features, EMG_CHANNELS};
-use crate::error::{check_len, NnError, Result};
+use crate::error::{check_count, NnError, Result};
 
 /// The per-channel features taken from the [MAV, RMS, WL, ZC] blocks of
 /// the EMG chain, in this order, channel-major; log-variance is
@@ -72,14 +73,12 @@ impl FeatureSet {
     pub fn parse(text: &str) -> Result<Self> {
         let mut flags = [false; 5];
         for name in text.split(',').map(str::trim) {
-            let k =
-                NAMES
-                    .iter()
-                    .position(|n| *n == name)
-                    .ok_or_else(|| NnError::InvalidParameter {
-                        what: "feature set".into(),
-                        reason: format!("`{name}` is not one of {}", NAMES.join(", ")),
-                    })?;
+            let k = NAMES.iter().position(|n| *n == name).ok_or_else(|| {
+                NnError::Input(InputError::InvalidParameter {
+                    what: "feature set".into(),
+                    reason: format!("`{name}` is not one of {}", NAMES.join(", ")),
+                })
+            })?;
             flags[k] = true;
         }
         let [mav, rms, waveform_length, zero_crossings, log_variance] = flags;
@@ -97,10 +96,10 @@ impl FeatureSet {
     /// Errors on an empty set.
     pub fn validate(&self) -> Result<()> {
         if self.per_channel() == 0 {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "feature set".into(),
                 reason: "no feature chosen".into(),
-            });
+            }));
         }
         Ok(())
     }
@@ -110,13 +109,13 @@ impl FeatureSet {
     /// ([`FeatureSet::inputs`] entries, channel-major). Allocates nothing.
     pub fn select_into(&self, block: &[f64], out: &mut [f64]) -> Result<()> {
         let f = Features::COUNT;
-        check_len(
+        check_count(
             "EMG feature block",
             "entries",
             f * EMG_CHANNELS,
             block.len(),
         )?;
-        check_len("selected EMG features", "entries", self.inputs(), out.len())?;
+        check_count("selected EMG features", "entries", self.inputs(), out.len())?;
         self.validate()?;
         let flags = self.flags();
         let mut j = 0;
@@ -136,7 +135,7 @@ impl FeatureSet {
     /// WL, ZC]), channel-major (W × [`FeatureSet::inputs`]): row by row
     /// [`FeatureSet::select_into`].
     pub fn select(&self, blocks: &DMatrix<f64>) -> Result<DMatrix<f64>> {
-        check_len(
+        check_count(
             "EMG feature blocks",
             "columns",
             Features::COUNT * EMG_CHANNELS,

@@ -1,6 +1,7 @@
 //! A saved EMG → force estimator: the input pipeline, the armband's
 //! reference activation pattern, the chosen delay and the network.
 
+use hand_check::InputError;
 use std::path::Path;
 
 use nalgebra::{DMatrix, DVector};
@@ -13,7 +14,7 @@ use crate::emg::lag::search_lag;
 use crate::emg::splits::stack;
 use crate::emg::windowed::{normalise_force, window_force};
 use crate::emg::{Recording, EMG_CHANNELS};
-use crate::error::{check_len, NnError, Result};
+use crate::error::{check_count, NnError, Result};
 use crate::model_io::{from_tagged_json, read_text, to_tagged_json, write_text};
 use crate::trained_mlp::TrainedMlp;
 use crate::training::{train, TrainerConfig, TrainingRecord};
@@ -151,18 +152,18 @@ impl EmgForceModel {
     pub fn validate(&self) -> Result<()> {
         self.settings.validate()?;
         self.network.validate()?;
-        check_len(
+        check_count(
             "EMG → force network",
             "inputs",
             self.settings.feature_set.inputs(),
             self.network.inputs(),
         )?;
-        check_len("EMG → force network", "outputs", 1, self.network.outputs())?;
+        check_count("EMG → force network", "outputs", 1, self.network.outputs())?;
         if self.settings.channel_alignment != self.reference.is_some() {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "EMG → force model".into(),
                 reason: "channel alignment needs exactly one reference pattern".into(),
-            });
+            }));
         }
         Ok(())
     }
@@ -239,7 +240,7 @@ impl EmgForceModel {
         rotation: usize,
         sample_rate_hz: f64,
     ) -> Result<ForcePrediction> {
-        check_len("window starts", "windows", x.nrows(), window_starts.len())?;
+        check_count("window starts", "windows", x.nrows(), window_starts.len())?;
         let force = self.network.predict_batch(x)?.as_slice().to_vec();
         Ok(ForcePrediction {
             times_s: window_starts

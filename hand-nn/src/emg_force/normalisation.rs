@@ -2,10 +2,11 @@
 //! own EMG (never its force), so that people with stronger or weaker
 //! signals, or electrodes with other contact, meet the network in one unit.
 
+use hand_check::InputError;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{check_finite, check_len, NnError, Result};
+use crate::error::{check_count, check_finite, NnError, Result};
 
 /// How a recording's input columns x_k are mapped to a common unit.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -46,7 +47,7 @@ pub struct ColumnAffine {
 impl ColumnAffine {
     /// Applies the map to one row `x` in place. Allocates nothing.
     pub fn apply_in_place(&self, x: &mut [f64]) -> Result<()> {
-        check_len("normalised inputs", "columns", self.offset.len(), x.len())?;
+        check_count("normalised inputs", "columns", self.offset.len(), x.len())?;
         for ((v, o), s) in x.iter_mut().zip(&self.offset).zip(&self.span) {
             *v = (*v - o) / s;
         }
@@ -55,7 +56,7 @@ impl ColumnAffine {
 
     /// Applies the map to every row of `x` ([`ColumnAffine::apply_in_place`]).
     pub fn apply(&self, x: &DMatrix<f64>) -> Result<DMatrix<f64>> {
-        check_len("normalised inputs", "columns", self.offset.len(), x.ncols())?;
+        check_count("normalised inputs", "columns", self.offset.len(), x.ncols())?;
         let mut y = x.transpose();
         for mut row in y.column_iter_mut() {
             self.apply_in_place(row.as_mut_slice())?;
@@ -94,12 +95,12 @@ impl Normalisation {
         {
             let ok = |f: f64| f > 0.0 && f < 1.0;
             if !(ok(rest_fraction) && ok(mvc_fraction) && rest_fraction + mvc_fraction <= 1.0) {
-                return Err(NnError::InvalidParameter {
+                return Err(NnError::Input(InputError::InvalidParameter {
                     what: "rest/MVC calibration".into(),
                     reason: format!(
                         "fractions {rest_fraction} and {mvc_fraction} must lie in (0, 1) with a sum ≤ 1"
                     ),
-                });
+                }));
             }
         }
         Ok(())
@@ -131,12 +132,12 @@ impl Normalisation {
     ) -> Result<ColumnAffine> {
         self.validate()?;
         if per_channel == 0 || !x.ncols().is_multiple_of(per_channel) {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "features per channel".into(),
                 reason: format!("{per_channel} does not divide {} columns", x.ncols()),
-            });
+            }));
         }
-        check_len("window activity", "windows", x.nrows(), activity.len())?;
+        check_count("window activity", "windows", x.nrows(), activity.len())?;
         check_finite("normalisation inputs", x.as_slice())?;
         check_finite("window activity", activity)?;
         if x.nrows() == 0 {

@@ -9,6 +9,7 @@
 //! RMSE (as in the per-session protocol). Pooled metrics are computed over
 //! the concatenated normalised windows of all test recordings.
 
+use hand_check::InputError;
 use std::time::Instant;
 
 use nalgebra::{DMatrix, DVector};
@@ -154,10 +155,10 @@ impl TestCalibration {
             Self::WholeRecording => Ok(None),
             Self::FirstSeconds(t) => {
                 if !(t.is_finite() && t > 0.0) {
-                    return Err(NnError::InvalidParameter {
+                    return Err(NnError::Input(InputError::InvalidParameter {
                         what: "calibration length".into(),
                         reason: format!("{t} s is not a positive time"),
-                    });
+                    }));
                 }
                 let rows = ((t * recording.sample_rate_hz) as usize).min(recording.emg.nrows());
                 Ok(Some(recording.emg.rows(0, rows).into_owned()))

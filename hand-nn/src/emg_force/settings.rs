@@ -1,5 +1,6 @@
 //! Everything that turns a recording's EMG into network inputs.
 
+use hand_check::InputError;
 use serde::{Deserialize, Serialize};
 
 use super::feature_set::FeatureSet;
@@ -66,10 +67,10 @@ impl PipelineSettings {
         self.feature_set.validate()?;
         self.normalisation.validate()?;
         if self.lag_candidates.as_ref().is_some_and(Vec::is_empty) {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "lag candidates".into(),
                 reason: "empty list".into(),
-            });
+            }));
         }
         Ok(())
     }

@@ -36,6 +36,7 @@
 //! After construction (and, with `FirstSeconds`, after the calibration)
 //! [`EmgForceStream::push`] allocates nothing.
 
+use hand_check::InputError;
 use nalgebra::DMatrix;
 
 use super::inputs::{feature_blocks, fit_normalisation, FeatureBlocks};
@@ -43,7 +44,7 @@ use super::model::EmgForceModel;
 use super::normalisation::ColumnAffine;
 use crate::emg::alignment::{activation_pattern, best_rotation, rotate_channels_into};
 use crate::emg::{EmgStream, Features, EMG_CHANNELS};
-use crate::error::{check_len, NnError, Result};
+use crate::error::{check_count, NnError, Result};
 use crate::trained_mlp::PredictionWorkspace;
 
 /// Where the stream's input normalisation comes from (module docs).
@@ -140,13 +141,13 @@ impl EmgForceStream {
         let settings = model.settings();
         let emg = &settings.features.emg;
         if (sample_rate_hz - emg.sample_rate_hz).abs() > 1e-9 {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "EMG stream sample rate".into(),
                 reason: format!(
                     "{sample_rate_hz} Hz, the model's EMG chain is set for {} Hz",
                     emg.sample_rate_hz
                 ),
-            });
+            }));
         }
         let (stage, calibration_rows) = match calibration {
             StreamCalibration::Recording(cal) => {
@@ -155,10 +156,10 @@ impl EmgForceStream {
             }
             StreamCalibration::FirstSeconds(t) => {
                 if !(t.is_finite() && *t > 0.0) {
-                    return Err(NnError::InvalidParameter {
+                    return Err(NnError::Input(InputError::InvalidParameter {
                         what: "stream calibration length".into(),
                         reason: format!("{t} s is not a positive time"),
-                    });
+                    }));
                 }
                 let rows = (t * sample_rate_hz) as usize;
                 let windows = windows_within(rows, emg.window, emg.hop);
@@ -215,7 +216,7 @@ impl EmgForceStream {
     /// sample (`EMG sample` for a wrong length or a NaN); a rejected
     /// sample leaves the stream unchanged.
     pub fn push(&mut self, sample: &[f64]) -> Result<Option<StreamEstimate>> {
-        check_len("EMG sample", "channels", EMG_CHANNELS, sample.len())?;
+        check_count("EMG sample", "channels", EMG_CHANNELS, sample.len())?;
         let ready = self.stream.push(sample)?;
         let row = self.samples;
         self.samples += 1;

@@ -10,6 +10,7 @@
 
 use crate::emg::filters::{check_frequency, Biquad};
 use crate::error::{NnError, Result};
+use hand_check::InputError;
 
 /// Order of the anti-alias filter of [`decimate`].
 pub const ANTI_ALIAS_ORDER: usize = 8;
@@ -21,10 +22,10 @@ pub const ANTI_ALIAS_FRACTION: f64 = 0.8;
 /// The N/2 sections of an order-N Butterworth low-pass (module formula).
 pub fn butterworth_lowpass_sections(order: usize, fs: f64, fc: f64) -> Result<Vec<Biquad>> {
     if order == 0 || !order.is_multiple_of(2) {
-        return Err(NnError::InvalidParameter {
+        return Err(NnError::Input(InputError::InvalidParameter {
             what: "Butterworth order".into(),
             reason: format!("must be even and ≥ 2, got {order}"),
-        });
+        }));
     }
     check_frequency("anti-alias cut-off", fc, fs)?;
     let k = (std::f64::consts::PI * fc / fs).tan();
@@ -48,10 +49,10 @@ pub fn butterworth_lowpass_sections(order: usize, fs: f64, fc: f64) -> Result<Ve
 /// the input unchanged.
 pub fn decimate(input: &[f64], fs: f64, factor: usize) -> Result<Vec<f64>> {
     if factor == 0 {
-        return Err(NnError::InvalidParameter {
+        return Err(NnError::Input(InputError::InvalidParameter {
             what: "decimation factor".into(),
             reason: "must be at least 1".into(),
-        });
+        }));
     }
     if factor == 1 {
         return Ok(input.to_vec());

@@ -32,6 +32,7 @@
 //! the FPL spikes (hence the force) for a given excitation do not depend on
 //! the grasp's synergy. Same seed, same bits.
 
+use hand_check::invalid;
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -46,7 +47,7 @@ use super::profile::TaskProfile;
 use super::twitch::TwitchFilter;
 use crate::emg::pipeline::EmgConfig;
 use crate::emg::recording::Recording;
-use crate::error::{check_finite, NnError, Result};
+use crate::error::{check_finite, Result};
 
 /// Everything the generator needs besides the grasp and the seed.
 #[derive(Debug, Clone, PartialEq)]
@@ -102,13 +103,6 @@ impl Default for SyntheticConfig {
     }
 }
 
-fn invalid(what: &str, reason: String) -> NnError {
-    NnError::InvalidParameter {
-        what: what.to_string(),
-        reason,
-    }
-}
-
 impl SyntheticConfig {
     /// The Myo-like setting: simulated at 1 kHz, output at 200 Hz.
     pub fn myo_200hz() -> Self {
@@ -132,7 +126,8 @@ impl SyntheticConfig {
                     "must divide the simulation rate {} Hz by a whole factor ≥ 1, got {} Hz",
                     self.simulation_rate_hz, self.output_rate_hz
                 ),
-            ));
+            )
+            .into());
         }
         Ok(factor as usize)
     }
@@ -143,14 +138,15 @@ impl SyntheticConfig {
         self.muap.validate()?;
         self.profile.validate()?;
         if self.n_channels == 0 {
-            return Err(invalid("EMG channel count", "must be at least 1".into()));
+            return Err(invalid("EMG channel count", "must be at least 1").into());
         }
         let fs = self.simulation_rate_hz;
         if !(fs.is_finite() && fs >= 200.0) {
             return Err(invalid(
                 "simulation rate",
                 format!("must be finite and ≥ 200 Hz, got {fs}"),
-            ));
+            )
+            .into());
         }
         self.decimation()?;
         if !(self.duration_s.is_finite() && self.duration_s * fs >= 1.0) {
@@ -160,20 +156,23 @@ impl SyntheticConfig {
                     "must be finite and last at least one sample, got {} s",
                     self.duration_s
                 ),
-            ));
+            )
+            .into());
         }
         if !(self.mvc_force_n.is_finite() && self.mvc_force_n > 0.0) {
             return Err(invalid(
                 "MVC force",
                 format!("must be finite and > 0 N, got {}", self.mvc_force_n),
-            ));
+            )
+            .into());
         }
         let emd = self.electromechanical_delay_s;
         if !(emd.is_finite() && emd >= 0.0 && emd < self.duration_s) {
             return Err(invalid(
                 "electromechanical delay",
                 format!("must be finite, ≥ 0 s and shorter than the duration, got {emd} s"),
-            ));
+            )
+            .into());
         }
         if !(self.feedback_gain_per_s.is_finite() && self.feedback_gain_per_s >= 0.0) {
             return Err(invalid(
@@ -182,18 +181,20 @@ impl SyntheticConfig {
                     "must be finite and ≥ 0 /s, got {}",
                     self.feedback_gain_per_s
                 ),
-            ));
+            )
+            .into());
         }
         if let Some(snr) = self.snr_db {
             if !snr.is_finite() {
-                return Err(invalid("SNR", format!("must be finite dB, got {snr}")));
+                return Err(invalid("SNR", format!("must be finite dB, got {snr}")).into());
             }
         }
         if !(self.force_noise_n.is_finite() && self.force_noise_n >= 0.0) {
             return Err(invalid(
                 "force noise",
                 format!("must be finite and ≥ 0 N, got {}", self.force_noise_n),
-            ));
+            )
+            .into());
         }
         Ok(())
     }
@@ -322,7 +323,7 @@ pub fn generate_open_loop(
     seed: u64,
 ) -> Result<SyntheticRecording> {
     config.validate()?;
-    crate::error::check_len(
+    crate::error::check_count(
         "open-loop excitation",
         "samples",
         config.n_steps(),
@@ -337,7 +338,8 @@ pub fn generate_open_loop(
         return Err(invalid(
             &format!("open-loop excitation sample {k}"),
             format!("must lie in [0, 1], got {v}"),
-        ));
+        )
+        .into());
     }
     simulate(config, grasp, seed, Drive::OpenLoop(excitation))
 }
@@ -406,7 +408,8 @@ fn simulate(
                 "must exceed the deepest motor unit ({depth} m), got {} m",
                 mp.forearm_radius_m
             ),
-        ));
+        )
+        .into());
     }
     let max_width = placement
         .iter()

@@ -19,7 +19,8 @@
 //! * force–frequency gain ([`force_frequency_gain`]) of each twitch as a
 //!   function of the normalised stimulus rate x = T_i/ISI.
 
-use crate::error::{NnError, Result};
+use crate::error::Result;
+use hand_check::invalid;
 
 /// Parameters of the pool. Defaults are the values of Fuglevand et al.
 /// (1993) listed in the field docs.
@@ -67,21 +68,11 @@ impl Default for PoolParams {
     }
 }
 
-fn invalid(what: &str, reason: String) -> NnError {
-    NnError::InvalidParameter {
-        what: what.to_string(),
-        reason,
-    }
-}
-
 fn check_above(what: &str, v: f64, lower: f64) -> Result<()> {
     if v.is_finite() && v > lower {
         Ok(())
     } else {
-        Err(invalid(
-            what,
-            format!("must be finite and > {lower}, got {v}"),
-        ))
+        Err(invalid(what, format!("must be finite and > {lower}, got {v}")).into())
     }
 }
 
@@ -92,7 +83,8 @@ impl PoolParams {
             return Err(invalid(
                 "motor-unit count n_units",
                 format!("must be at least 2, got {}", self.n_units),
-            ));
+            )
+            .into());
         }
         check_above("recruitment range RR", self.recruitment_range, 1.0)?;
         check_above("twitch force range RP", self.twitch_force_range, 1.0)?;
@@ -116,7 +108,8 @@ impl PoolParams {
                     "must be finite and ≥ 0, got {}",
                     self.peak_rate_difference_hz
                 ),
-            ));
+            )
+            .into());
         }
         if self.first_peak_rate_hz - self.peak_rate_difference_hz <= self.min_firing_rate_hz {
             return Err(invalid(
@@ -126,7 +119,8 @@ impl PoolParams {
                     self.first_peak_rate_hz - self.peak_rate_difference_hz,
                     self.min_firing_rate_hz
                 ),
-            ));
+            )
+            .into());
         }
         if !(self.isi_cv.is_finite() && (0.0..=0.3).contains(&self.isi_cv)) {
             return Err(invalid(
@@ -135,7 +129,8 @@ impl PoolParams {
                     "must lie in [0, 0.3] (intervals are truncated at ±3σ), got {}",
                     self.isi_cv
                 ),
-            ));
+            )
+            .into());
         }
         Ok(())
     }

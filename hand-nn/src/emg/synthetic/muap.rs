@@ -19,6 +19,7 @@
 //! at the spike (it is causal) and lasts 6w.
 
 use crate::error::{NnError, Result};
+use hand_check::InputError;
 
 /// Parameters of the volume conductor and of the MUAP shape.
 #[derive(Debug, Clone, PartialEq)]
@@ -70,10 +71,10 @@ impl MuapParams {
         ];
         for (what, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(NnError::InvalidParameter {
+                return Err(NnError::Input(InputError::InvalidParameter {
                     what: what.into(),
                     reason: format!("must be finite and > 0, got {v}"),
-                });
+                }));
             }
         }
         let non_negative = [
@@ -83,10 +84,10 @@ impl MuapParams {
         ];
         for (what, v) in non_negative {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(NnError::InvalidParameter {
+                return Err(NnError::Input(InputError::InvalidParameter {
                     what: what.into(),
                     reason: format!("must be finite and ≥ 0, got {v}"),
-                });
+                }));
             }
         }
         Ok(())

@@ -6,6 +6,7 @@
 //! rest of `rest_s`; L_k = levels[k mod len]·F_plateau.
 
 use crate::error::{NnError, Result};
+use hand_check::InputError;
 
 /// A repeated trapezoidal force profile.
 #[derive(Debug, Clone, PartialEq)]
@@ -56,20 +57,20 @@ impl TaskProfile {
         ];
         for (what, v, zero_ok) in checks {
             if !(v.is_finite() && (v > 0.0 || (zero_ok && v == 0.0))) {
-                return Err(NnError::InvalidParameter {
+                return Err(NnError::Input(InputError::InvalidParameter {
                     what: what.into(),
                     reason: format!(
                         "must be finite and {} 0 s, got {v}",
                         if zero_ok { "≥" } else { ">" }
                     ),
-                });
+                }));
             }
         }
         if self.levels.is_empty() {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: "profile levels".into(),
                 reason: "need at least one level".into(),
-            });
+            }));
         }
         if let Some((k, v)) = self
             .levels
@@ -77,10 +78,10 @@ impl TaskProfile {
             .enumerate()
             .find(|(_, v)| !(v.is_finite() && **v >= 0.0))
         {
-            return Err(NnError::InvalidParameter {
+            return Err(NnError::Input(InputError::InvalidParameter {
                 what: format!("profile level {k}"),
                 reason: format!("must be finite and ≥ 0, got {v}"),
-            });
+            }));
         }
         Ok(())
     }
