@@ -203,7 +203,7 @@ pub(crate) unsafe fn set_debug_logging(
                         Ok(text(p))
                     }
                 })
-                .collect::<Result<Vec<String>>>()?
+                .collect::<std::result::Result<Vec<String>, _>>()?
         } else {
             Vec::new()
         };
@@ -291,7 +291,7 @@ pub(crate) unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result
     if n == 0 {
         Ok(&[])
     } else if ptr.is_null() {
-        Err(invalid(what, format!("NULL array of {n} elements")))
+        Err(invalid(what, format!("NULL array of {n} elements")).into())
     } else {
         Ok(std::slice::from_raw_parts(ptr, n))
     }
@@ -305,7 +305,7 @@ pub(crate) unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Resu
     if n == 0 {
         Ok(&mut [])
     } else if ptr.is_null() {
-        Err(invalid(what, format!("NULL array of {n} elements")))
+        Err(invalid(what, format!("NULL array of {n} elements")).into())
     } else {
         Ok(std::slice::from_raw_parts_mut(ptr, n))
     }
@@ -368,7 +368,7 @@ pub(crate) unsafe fn no_variables_of_type(vr: *const u32, n: usize) -> Result<()
 /// `state` NULL or valid; `*state` NULL or a state of this library.
 pub(crate) unsafe fn get_state(fmu: &mut Instance, state: *mut *mut c_void) -> Result<()> {
     if state.is_null() {
-        return Err(invalid("FMUstate", "NULL pointer"));
+        return Err(invalid("FMUstate", "NULL pointer").into());
     }
     if (*state).is_null() {
         *state = Box::into_raw(Box::new(fmu.save_state())) as *mut c_void;
@@ -384,7 +384,7 @@ pub(crate) unsafe fn get_state(fmu: &mut Instance, state: *mut *mut c_void) -> R
 /// `state` NULL or a state of this library.
 pub(crate) unsafe fn set_state(fmu: &mut Instance, state: *mut c_void) -> Result<()> {
     if state.is_null() {
-        return Err(invalid("FMUstate", "NULL state"));
+        return Err(invalid("FMUstate", "NULL state").into());
     }
     fmu.restore_state(&*(state as *const FmuState))
 }
@@ -407,7 +407,7 @@ pub(crate) unsafe fn free_state(state: *mut *mut c_void) -> Result<()> {
 /// `state` NULL or a state of this library, `size` NULL or valid.
 pub(crate) unsafe fn serialized_size(state: *mut c_void, size: *mut usize) -> Result<()> {
     if state.is_null() || size.is_null() {
-        return Err(invalid("FMUstate / size", "NULL pointer"));
+        return Err(invalid("FMUstate / size", "NULL pointer").into());
     }
     *size = (*(state as *const FmuState)).byte_len();
     Ok(())
@@ -420,14 +420,15 @@ pub(crate) unsafe fn serialized_size(state: *mut c_void, size: *mut usize) -> Re
 /// `state` NULL or a state of this library, `bytes` `size` writable bytes.
 pub(crate) unsafe fn serialize(state: *mut c_void, bytes: *mut u8, size: usize) -> Result<()> {
     if state.is_null() {
-        return Err(invalid("FMUstate", "NULL state"));
+        return Err(invalid("FMUstate", "NULL state").into());
     }
     let data = (*(state as *const FmuState)).serialize();
     if size < data.len() {
         return Err(invalid(
             "size",
             format!("{size} bytes, the state needs {}", data.len()),
-        ));
+        )
+        .into());
     }
     slice_mut(bytes, data.len(), "serializedState")?.copy_from_slice(&data);
     Ok(())
@@ -446,7 +447,7 @@ pub(crate) unsafe fn deserialize(
     state: *mut *mut c_void,
 ) -> Result<()> {
     if state.is_null() {
-        return Err(invalid("FMUstate", "NULL pointer"));
+        return Err(invalid("FMUstate", "NULL pointer").into());
     }
     let model = fmu.model();
     let restored = FmuState::deserialize(

@@ -1,5 +1,7 @@
 //! The error type of `hand-fmu`.
 
+use hand_check::InputError;
+use hand_control::ControlError;
 use hand_dynamics::DynamicsError;
 use hand_kinematics::KinematicsError;
 use thiserror::Error;
@@ -8,7 +10,8 @@ use crate::engine::Mode;
 
 /// Everything that can go wrong in an FMU instance or while packaging one;
 /// every variant names the offending item. The ABI layers log the message
-/// and return an error status.
+/// and return an error status. A bad argument or value is always
+/// [`FmuError::Input`], also when the dynamics or a controller found it.
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum FmuError {
@@ -23,14 +26,10 @@ pub enum FmuError {
     /// A value reference the variable table does not hold (or of another type).
     #[error("unknown value reference {0} (of this type)")]
     UnknownValueReference(u32),
-    /// A bad value or argument.
-    #[error("{what}: {reason}")]
-    Invalid {
-        /// The offending variable or argument.
-        what: String,
-        /// Why it is rejected.
-        reason: String,
-    },
+    /// A bad value or argument: a length mismatch, a value that is not
+    /// finite or an invalid parameter (its `source()`).
+    #[error("{0}")]
+    Input(#[from] InputError),
     /// The packaged model or its resources cannot be used (a bad URI, a
     /// library that is not found, an invalid packaged model).
     #[error("resource `{path}`: {message}")]
@@ -53,24 +52,50 @@ pub enum FmuError {
     /// A function this FMU does not implement.
     #[error("{0} is not supported by this FMU")]
     Unsupported(&'static str),
-    /// The dynamics failed (singular mass matrix, bad state, …).
+    /// The dynamics failed (singular mass matrix, …); never its `Input`
+    /// variant, which becomes [`FmuError::Input`].
     #[error(transparent)]
-    Dynamics(#[from] DynamicsError),
+    Dynamics(DynamicsError),
+    /// The controller failed (an infeasible law); never its `Input`,
+    /// `Kinematics` or `Dynamics` variant, which become [`FmuError::Input`]
+    /// and [`FmuError::Dynamics`].
+    #[error("controller: {0}")]
+    Control(#[source] ControlError),
+}
+
+impl From<DynamicsError> for FmuError {
+    /// A bad argument stays a [`FmuError::Input`]; any other error is
+    /// wrapped.
+    fn from(e: DynamicsError) -> Self {
+        match e {
+            DynamicsError::Input(input) => Self::Input(input),
+            other => Self::Dynamics(other),
+        }
+    }
 }
 
 impl From<KinematicsError> for FmuError {
+    /// Through [`DynamicsError`]: a bad argument stays a
+    /// [`FmuError::Input`].
     fn from(e: KinematicsError) -> Self {
-        FmuError::Dynamics(DynamicsError::Kinematics(e))
+        Self::from(DynamicsError::from(e))
+    }
+}
+
+impl From<ControlError> for FmuError {
+    /// A bad argument stays a [`FmuError::Input`], a model or dynamics
+    /// error a [`FmuError::Dynamics`].
+    fn from(e: ControlError) -> Self {
+        match e {
+            ControlError::Input(input) => Self::Input(input),
+            ControlError::Kinematics(k) => Self::from(k),
+            ControlError::Dynamics(d) => Self::from(d),
+            other => Self::Control(other),
+        }
     }
 }
 
 /// Shorthand for results of this crate.
 pub type Result<T> = std::result::Result<T, FmuError>;
 
-/// The error "`what`: `reason`".
-pub(crate) fn invalid(what: impl Into<String>, reason: impl Into<String>) -> FmuError {
-    FmuError::Invalid {
-        what: what.into(),
-        reason: reason.into(),
-    }
-}
+pub(crate) use hand_check::invalid;

@@ -215,7 +215,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
             return Err(crate::error::invalid(
                 "fmuType",
                 format!("{fmu_type} is neither model exchange (0) nor co-simulation (1)"),
-            ));
+            )
+            .into());
         }
         let package = load_package(&text(fmu_resource_location))?;
         let expected = fmi2_guid(&package);
@@ -224,7 +225,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
             return Err(crate::error::invalid(
                 "fmuGUID",
                 format!("{given} does not match the packaged model ({expected})"),
-            ));
+            )
+            .into());
         }
         if fmu_type == FMI2_MODEL_EXCHANGE {
             Instance::new_model_exchange(package)
@@ -525,7 +527,7 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(
 ) -> Fmi2Status {
     call(c, "fmi2NewDiscreteStates", |fmu| {
         if event_info.is_null() {
-            return Err(crate::error::invalid("fmi2EventInfo", "NULL pointer"));
+            return Err(crate::error::invalid("fmi2EventInfo", "NULL pointer").into());
         }
         let update = fmu.update_discrete_states()?;
         *event_info = Fmi2EventInfo {
@@ -753,7 +755,8 @@ pub unsafe extern "C" fn fmi2GetStatus(
         _ => Err(crate::error::invalid(
             "fmi2GetStatus",
             format!("status kind {kind} not provided"),
-        )),
+        )
+        .into()),
     })
 }
 
@@ -775,7 +778,8 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
         _ => Err(crate::error::invalid(
             "fmi2GetRealStatus",
             format!("status kind {kind} not provided"),
-        )),
+        )
+        .into()),
     })
 }
 
@@ -794,7 +798,8 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
         Err(crate::error::invalid(
             "fmi2GetIntegerStatus",
             format!("status kind {kind} not provided"),
-        ))
+        )
+        .into())
     })
 }
 
@@ -818,7 +823,8 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
         _ => Err(crate::error::invalid(
             "fmi2GetBooleanStatus",
             format!("status kind {kind} not provided"),
-        )),
+        )
+        .into()),
     })
 }
 
@@ -840,6 +846,7 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
         _ => Err(crate::error::invalid(
             "fmi2GetStringStatus",
             format!("status kind {kind} not provided"),
-        )),
+        )
+        .into()),
     })
 }

@@ -85,7 +85,8 @@ fn check_counts(n_refs: usize, n_values: usize) -> Result<()> {
         Err(invalid(
             "nValues",
             format!("{n_values} values for {n_refs} scalar value references"),
-        ))
+        )
+        .into())
     }
 }
 
@@ -157,7 +158,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     );
     abi::instantiate(log, "fmi3InstantiateCoSimulation", || {
         if event_mode_used {
-            return Err(invalid("eventModeUsed", "this FMU has no event mode"));
+            return Err(invalid("eventModeUsed", "this FMU has no event mode").into());
         }
         let package = load_package(&text(resource_path))?;
         let expected = fmi3_token(&package);
@@ -166,7 +167,8 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
             return Err(invalid(
                 "instantiationToken",
                 format!("{given} does not match the packaged model ({expected})"),
-            ));
+            )
+            .into());
         }
         Instance::new(package)
     })
@@ -223,7 +225,8 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
             return Err(invalid(
                 "instantiationToken",
                 format!("{given} does not match the packaged model ({expected})"),
-            ));
+            )
+            .into());
         }
         Instance::new_model_exchange(package)
     })
@@ -594,7 +597,8 @@ fn model_exchange(fmu: &Instance, function: &str) -> Result<()> {
         Err(invalid(
             function,
             "a model-exchange function called on a co-simulation instance",
-        ))
+        )
+        .into())
     }
 }
 
@@ -782,7 +786,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
     call(instance, "fmi3GetNumberOfEventIndicators", |fmu| {
         model_exchange(fmu, "fmi3GetNumberOfEventIndicators")?;
         if n.is_null() {
-            return Err(invalid("nEventIndicators", "NULL pointer"));
+            return Err(invalid("nEventIndicators", "NULL pointer").into());
         }
         *n = fmu.number_of_event_indicators();
         Ok(())
@@ -801,7 +805,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
     call(instance, "fmi3GetNumberOfContinuousStates", |fmu| {
         model_exchange(fmu, "fmi3GetNumberOfContinuousStates")?;
         if n.is_null() {
-            return Err(invalid("nContinuousStates", "NULL pointer"));
+            return Err(invalid("nContinuousStates", "NULL pointer").into());
         }
         *n = fmu.number_of_continuous_states();
         Ok(())

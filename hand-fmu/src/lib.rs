@@ -62,6 +62,7 @@ mod settings;
 
 pub use engine::{FmuState, Instance, Mode, VariableTable};
 pub use error::{FmuError, Result};
+pub use hand_check::{InputError, InputErrorSource};
 pub use hand_kinematics::Model;
 pub use model_description::FmiVersion;
 pub use settings::{Controller, Gains, Interface, Package, Settings, EXPLICIT_DEFAULT_STEP};

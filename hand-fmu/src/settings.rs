@@ -275,7 +275,8 @@ impl Settings {
                          an unstable step explicitly)",
                         self.integrator.label()
                     ),
-                ))
+                )
+                .into())
             }
             _ => {}
         }
@@ -310,7 +311,7 @@ impl Settings {
             ("settings.stop_time", self.stop_time),
         ] {
             if !(value.is_finite() && value > 0.0) {
-                return Err(invalid(what, format!("{value} is not a finite value > 0")));
+                return Err(invalid(what, format!("{value} is not a finite value > 0")).into());
             }
         }
         for (what, gains) in [("settings.kp", &self.kp), ("settings.kd", &self.kd)] {
@@ -319,7 +320,7 @@ impl Settings {
                 .iter()
                 .find(|v| !(v.is_finite() && **v >= 0.0))
             {
-                return Err(invalid(what, format!("{value} is not a finite value ≥ 0")));
+                return Err(invalid(what, format!("{value} is not a finite value ≥ 0")).into());
             }
         }
         Ok(())
@@ -334,7 +335,8 @@ impl Settings {
                     return Err(invalid(
                         what,
                         format!("{} gains for {} coordinates", g.len(), model.nq()),
-                    ));
+                    )
+                    .into());
                 }
             }
         }

@@ -11,7 +11,7 @@ use hand_kinematics::{forward_kinematics, Model};
 use nalgebra::Vector3;
 
 use crate::engine::FmuState;
-use crate::error::{invalid, FmuError, Result};
+use crate::error::Result;
 use crate::settings::Controller as ControllerKind;
 
 /// The law behind each [`ControllerKind`].
@@ -46,11 +46,9 @@ impl Actuation {
     pub(crate) fn new(model: &Model, kind: ControllerKind, kp: &[f64], kd: &[f64]) -> Result<Self> {
         let law = match kind {
             ControllerKind::None => Law::Torque,
-            ControllerKind::Pd => {
-                Law::Hybrid(HybridPostureForce::new(model, kp, kd, false).map_err(control)?)
-            }
+            ControllerKind::Pd => Law::Hybrid(HybridPostureForce::new(model, kp, kd, false)?),
             ControllerKind::ComputedTorque => {
-                Law::ComputedTorque(ComputedTorque::new(model, kp, kd).map_err(control)?)
+                Law::ComputedTorque(ComputedTorque::new(model, kp, kd)?)
             }
         };
         Ok(Self {
@@ -79,8 +77,7 @@ impl Actuation {
     ) -> Result<()> {
         if let Law::ComputedTorque(law) = &mut self.law {
             if self.implicit_step != implicit_step {
-                law.set_implicit_damping_step(implicit_step)
-                    .map_err(control)?;
+                law.set_implicit_damping_step(implicit_step)?;
                 self.implicit_step = implicit_step;
             }
         }
@@ -89,8 +86,8 @@ impl Actuation {
             self.kd.copy_from_slice(&s.kd);
             match &mut self.law {
                 Law::Torque => {}
-                Law::Hybrid(law) => law.set_posture_gains(&self.kp, &self.kd).map_err(control)?,
-                Law::ComputedTorque(law) => law.set_gains(&self.kp, &self.kd).map_err(control)?,
+                Law::Hybrid(law) => law.set_posture_gains(&self.kp, &self.kd)?,
+                Law::ComputedTorque(law) => law.set_gains(&self.kp, &self.kd)?,
             }
         }
         let state = State::new(s.time, &s.q, &s.qd);
@@ -110,7 +107,7 @@ impl Actuation {
         for (tip, force) in r.tips.iter_mut().zip(s.f_ref.chunks_exact(3)) {
             tip.force = Vector3::new(force[0], force[1], force[2]);
         }
-        law.torque(model, data, &state, r, tau).map_err(control)?;
+        law.torque(model, data, &state, r, tau)?;
         tau_ext.fill(0.0);
         self.add_external(model, data, s, tau_ext)
     }
@@ -152,26 +149,13 @@ impl Actuation {
             if force.iter().all(|f| *f == 0.0) {
                 continue;
             }
-            let jacobian = self
-                .external
-                .jacobian(model, &data.kinematics, finger)
-                .map_err(control)?;
+            let jacobian = self.external.jacobian(model, &data.kinematics, finger)?;
             add_transpose_force(
                 jacobian,
                 &Vector3::new(force[0], force[1], force[2]),
                 tau_ext,
-            )
-            .map_err(control)?;
+            )?;
         }
         Ok(())
-    }
-}
-
-/// A control error as an FMU error, naming the controller's item.
-fn control(e: hand_control::ControlError) -> FmuError {
-    match e {
-        hand_control::ControlError::Dynamics(e) => FmuError::Dynamics(e),
-        hand_control::ControlError::Kinematics(e) => e.into(),
-        other => invalid("controller", other.to_string()),
     }
 }

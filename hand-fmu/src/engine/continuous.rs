@@ -30,8 +30,9 @@
 //!   indicator 0 until the law pulls it off.
 
 use crate::engine::{Instance, Mode, Quantity};
-use crate::error::{invalid, FmuError, Result};
+use crate::error::{invalid, Result};
 use crate::settings::Interface;
+use hand_check::check_count;
 
 /// What an event update did (FMI `fmi2EventInfo` / the outputs of
 /// `fmi3UpdateDiscreteStates`; the other flags are constant: no discrete
@@ -60,18 +61,10 @@ impl Instance {
             return Err(invalid(
                 function,
                 "a model-exchange function called on a co-simulation instance",
-            ));
+            )
+            .into());
         }
         self.require(function, allowed)
-    }
-
-    /// Errors unless `n` (named `what`) equals `expected`.
-    fn check_count(what: &str, n: usize, expected: usize, of: &str) -> Result<()> {
-        if n == expected {
-            Ok(())
-        } else {
-            Err(invalid(what, format!("{n} values for {expected} {of}")))
-        }
     }
 
     /// FMI SetTime (EventMode, ContinuousTimeMode): t finite.
@@ -80,7 +73,7 @@ impl Instance {
             .require_model_exchange("SetTime", &[Mode::EventMode, Mode::ContinuousTimeMode])
             .and_then(|_| {
                 if !time.is_finite() {
-                    return Err(invalid("time", format!("{time} is not finite")));
+                    return Err(invalid("time", format!("{time} is not finite")).into());
                 }
                 self.state.time = time;
                 self.outputs_current = false;
@@ -99,13 +92,14 @@ impl Instance {
             )
             .and_then(|_| {
                 let n = self.model.nq();
-                Self::check_count("nx", x.len(), 2 * n, "continuous states")?;
+                check_count("nx", "continuous states", 2 * n, x.len())?;
                 if let Some(k) = x.iter().position(|v| !v.is_finite()) {
                     let name = &self.table.states().nth(k).map_or("", |v| v.name.as_str());
                     return Err(invalid(
                         format!("continuous state {k} ({name})"),
                         format!("{} is not finite", x[k]),
-                    ));
+                    )
+                    .into());
                 }
                 self.state.q.copy_from_slice(&x[..n]);
                 self.state.qd.copy_from_slice(&x[n..]);
@@ -129,7 +123,7 @@ impl Instance {
             .require_model_exchange("GetContinuousStates", &Self::GETTER_MODES)
             .and_then(|_| {
                 let n = self.model.nq();
-                Self::check_count("nx", out.len(), 2 * n, "continuous states")?;
+                check_count("nx", "continuous states", 2 * n, out.len())?;
                 out[..n].copy_from_slice(&self.state.q);
                 out[n..].copy_from_slice(&self.state.qd);
                 Ok(())
@@ -142,7 +136,7 @@ impl Instance {
         let result = self
             .require_model_exchange("GetNominalsOfContinuousStates", &Self::GETTER_MODES)
             .and_then(|_| {
-                Self::check_count("nx", out.len(), 2 * self.model.nq(), "continuous states")?;
+                check_count("nx", "continuous states", 2 * self.model.nq(), out.len())?;
                 out.fill(1.0);
                 Ok(())
             });
@@ -157,7 +151,7 @@ impl Instance {
             .require_model_exchange("GetDerivatives", &Self::GETTER_MODES)
             .and_then(|_| {
                 let n = self.model.nq();
-                Self::check_count("nx", out.len(), 2 * n, "state derivatives")?;
+                check_count("nx", "state derivatives", 2 * n, out.len())?;
                 self.compute_derivatives()?;
                 out[..n].copy_from_slice(&self.state.qd);
                 out[n..].copy_from_slice(&self.qdd);
@@ -186,7 +180,8 @@ impl Instance {
             return Err(invalid(
                 &self.model.coordinates()[i].name,
                 "the acceleration is not finite",
-            ));
+            )
+            .into());
         }
         Ok(())
     }
@@ -199,7 +194,7 @@ impl Instance {
             .require_model_exchange("GetEventIndicators", &Self::GETTER_MODES)
             .and_then(|_| {
                 let expected = self.number_of_event_indicators();
-                Self::check_count("ni", out.len(), expected, "event indicators")?;
+                check_count("ni", "event indicators", expected, out.len())?;
                 let table = &self.table;
                 for (value, v) in out.iter_mut().zip(table.event_indicators()) {
                     if let Quantity::StopDistance { coordinate, upper } = v.quantity {
@@ -255,14 +250,12 @@ impl Instance {
                 let before = &mut self.directional.x_before;
                 before[..n].copy_from_slice(&self.state.q);
                 before[n..].copy_from_slice(&self.state.qd);
-                self.stops
-                    .impact(
-                        &self.model,
-                        &mut self.data,
-                        &mut self.state.q,
-                        &mut self.state.qd,
-                    )
-                    .map_err(FmuError::Dynamics)?;
+                self.stops.impact(
+                    &self.model,
+                    &mut self.data,
+                    &mut self.state.q,
+                    &mut self.state.qd,
+                )?;
                 let before = &self.directional.x_before;
                 let changed = before[..n] != self.state.q[..] || before[n..] != self.state.qd[..];
                 self.outputs_current = false;

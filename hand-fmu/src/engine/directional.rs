@@ -126,7 +126,8 @@ impl Instance {
             return Err(invalid(
                 "GetDirectionalDerivative",
                 "provided by model exchange only (this instance is co-simulation)",
-            ));
+            )
+            .into());
         }
         self.require(
             "GetDirectionalDerivative",
@@ -136,13 +137,15 @@ impl Instance {
             return Err(invalid(
                 "seed",
                 format!("{} values for {} knowns", seed.len(), knowns.len()),
-            ));
+            )
+            .into());
         }
         if unknowns.len() != out.len() {
             return Err(invalid(
                 "sensitivity",
                 format!("{} values for {} unknowns", out.len(), unknowns.len()),
-            ));
+            )
+            .into());
         }
         for &vr in unknowns {
             let v = self
@@ -156,7 +159,8 @@ impl Instance {
                 return Err(invalid(
                     format!("unknown {vr} ({})", v.name),
                     "not a state derivative der(c.q) or der(c.qd)",
-                ));
+                )
+                .into());
             }
         }
         // The seed laid out as a state.
@@ -171,7 +175,8 @@ impl Instance {
                 return Err(invalid(
                     format!("seed of {}", v.name),
                     format!("{value} is not finite"),
-                ));
+                )
+                .into());
             }
             let slot = known_slot(&mut buffers.seed, v.quantity).ok_or_else(|| {
                 invalid(

@@ -114,7 +114,8 @@ impl Instance {
             return Err(invalid(
                 "fmuType",
                 format!("this FMU was built for {offered:?}, not {interface:?}"),
-            ));
+            )
+            .into());
         }
         let table = VariableTable::new(&package.model, &package.settings);
         let model = package.model.clone();
@@ -242,14 +243,15 @@ impl Instance {
             .require("SetupExperiment", &[Mode::Instantiated])
             .and_then(|_| {
                 if !start_time.is_finite() {
-                    return Err(invalid("startTime", format!("{start_time} is not finite")));
+                    return Err(invalid("startTime", format!("{start_time} is not finite")).into());
                 }
                 if let Some(stop) = stop_time {
                     if !(stop.is_finite() && stop >= start_time) {
                         return Err(invalid(
                             "stopTime",
                             format!("{stop} is not a finite time ≥ startTime {start_time}"),
-                        ));
+                        )
+                        .into());
                     }
                 }
                 self.state.time = start_time;
@@ -367,7 +369,8 @@ impl Instance {
             return Err(invalid(
                 "GetReal",
                 format!("{} value references, {} values", vrs.len(), out.len()),
-            ));
+            )
+            .into());
         }
         for &vr in vrs {
             self.table
@@ -497,7 +500,8 @@ impl Instance {
             return Err(invalid(
                 "SetReal",
                 format!("{} value references, {} values", vrs.len(), values.len()),
-            ));
+            )
+            .into());
         }
         for (&vr, &value) in vrs.iter().zip(values) {
             let v = self
@@ -520,24 +524,26 @@ impl Instance {
                         "a {:?} {:?} variable cannot be set in mode {mode:?}",
                         v.variability, v.causality
                     ),
-                ));
+                )
+                .into());
             }
             if !value.is_finite() {
-                return Err(invalid(&v.name, format!("{value} is not finite")));
+                return Err(invalid(&v.name, format!("{value} is not finite")).into());
             }
             let bad = |reason: String| invalid(&v.name, format!("{value}: {reason}"));
             match v.quantity {
                 Quantity::Damping(_) | Quantity::Kp(_) | Quantity::Kd(_) if value < 0.0 => {
-                    return Err(bad("must be ≥ 0".into()))
+                    return Err(bad("must be ≥ 0".into()).into())
                 }
-                Quantity::Step if value <= 0.0 => return Err(bad("must be > 0".into())),
+                Quantity::Step if value <= 0.0 => return Err(bad("must be > 0".into()).into()),
                 Quantity::InitialPosition(i) => {
                     let limits = self.model.coordinates()[i].limits;
                     if value < limits.lower || value > limits.upper {
                         return Err(bad(format!(
                             "outside the joint limits [{}, {}]",
                             limits.lower, limits.upper
-                        )));
+                        ))
+                        .into());
                     }
                 }
                 _ => {}
@@ -595,27 +601,30 @@ impl Instance {
             return Err(invalid(
                 "currentCommunicationPoint",
                 format!("{current_time} differs from the FMU time {t}"),
-            ));
+            )
+            .into());
         }
         if !(h.is_finite() && h > 0.0) {
             return Err(invalid(
                 "communicationStepSize",
                 format!("{h} is not a finite value > 0"),
-            ));
+            )
+            .into());
         }
         if let Some(stop) = self.state.stop_time {
             if current_time + h > stop + TIME_TOLERANCE * stop.abs().max(1.0) {
                 return Err(invalid(
                     "communicationStepSize",
                     format!("a step of {h} from {current_time} passes the stop time {stop}"),
-                ));
+                )
+                .into());
             }
         }
         for v in self.table.variables() {
             if v.causality == Causality::Input {
                 let value = self.value(v.quantity);
                 if !value.is_finite() {
-                    return Err(invalid(&v.name, format!("input {value} is not finite")));
+                    return Err(invalid(&v.name, format!("input {value} is not finite")).into());
                 }
             }
         }
@@ -638,7 +647,8 @@ impl Instance {
             return Err(invalid(
                 &self.model.coordinates()[i].name,
                 "the state diverged (not finite)",
-            ));
+            )
+            .into());
         }
         self.state.time = current_time + h;
         self.outputs_current = false;
@@ -691,7 +701,7 @@ impl Instance {
                 format!(
                     "saved for another model (lengths {lengths:?}, {force_lengths:?}; nq = {n}, {nf} fingers)"
                 ),
-            ));
+            ).into());
         }
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
         let scalars_ok = saved.time.is_finite()
@@ -717,7 +727,8 @@ impl Instance {
             return Err(invalid(
                 "FMU state",
                 "holds a non-finite value, a step ≤ 0 or a negative gain or damping",
-            ));
+            )
+            .into());
         }
         let other_interface = match self.interface {
             Interface::ModelExchange => saved.mode == Mode::StepMode,
@@ -730,7 +741,8 @@ impl Instance {
                     "saved in mode {:?}, which a {:?} instance does not have",
                     saved.mode, self.interface
                 ),
-            ));
+            )
+            .into());
         }
         self.state = saved.clone();
         self.actuation.reset();

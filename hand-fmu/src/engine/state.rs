@@ -132,7 +132,7 @@ impl FmuState {
         let what = "serialized FMU state";
         let header = MAGIC.len() + 18;
         if bytes.len() < header || &bytes[..MAGIC.len()] != MAGIC {
-            return Err(invalid(what, "not a dexhand FMU state (bad magic)"));
+            return Err(invalid(what, "not a dexhand FMU state (bad magic)").into());
         }
         let mut id = [0u8; 8];
         id.copy_from_slice(&bytes[8..16]);
@@ -152,7 +152,8 @@ impl FmuState {
                 format!(
                     "saved for {n} coordinates and {nf} fingers, this model has {nq} and {fingers}"
                 ),
-            ));
+            )
+            .into());
         }
         if bytes.len() != Self::serialized_len(n, nf) {
             return Err(invalid(
@@ -162,7 +163,8 @@ impl FmuState {
                     bytes.len(),
                     Self::serialized_len(n, nf)
                 ),
-            ));
+            )
+            .into());
         }
         let mode = Mode::from_byte(bytes[24])
             .ok_or_else(|| invalid(what, format!("unknown mode byte {}", bytes[24])))?;
@@ -220,4 +222,5 @@ pub(crate) fn another_fmu(what: &str, saved_by: u64, this: u64) -> crate::FmuErr
              are {this:016x}): a state restores only into the FMU that saved it"
         ),
     )
+    .into()
 }

@@ -1309,13 +1309,13 @@ fn bad_model_exchange_calls_are_errors_with_reasons() {
         assert_eq!((api.set_states)(s.c, x.as_ptr(), 7), ERROR);
         assert!(s
             .last_error()
-            .contains("nx: 7 values for 8 continuous states"));
+            .contains("nx has 7 continuous states, expected 8"));
     }
     let s = model_exchange_session(&api, &fmu, &[]);
     unsafe {
         assert_eq!((api.get_derivatives)(s.c, x.as_mut_ptr(), 9), ERROR);
         assert!(
-            s.last_error().contains("9 values for 8 state derivatives"),
+            s.last_error().contains("nx has 9 state derivatives, expected 8"),
             "{:?}",
             s.log()
         );

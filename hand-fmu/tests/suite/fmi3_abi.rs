@@ -433,7 +433,7 @@ fn fmi3_model_exchange_through_the_c_api() {
     unsafe {
         assert_eq!(set_states(c, past.as_ptr(), 3), ERROR);
         assert!(
-            last().contains("3 values for 8 continuous states"),
+            last().contains("nx has 3 continuous states, expected 8"),
             "{}",
             last()
         );
