@@ -1,32 +1,42 @@
 //! The error type of `hand-view` (a file that cannot be read is a
 //! [`KinematicsError::Io`]).
 
+use hand_check::InputError;
 use hand_kinematics::KinematicsError;
 use thiserror::Error;
 
 /// Everything building a view can fail with; every variant names its item.
+/// A bad argument is always [`ViewError::Input`], also when hand-kinematics
+/// found it.
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum ViewError {
-    /// A model or collision error from `hand-kinematics`.
+    /// A bad argument (a run sample, a shape, an option): a length mismatch,
+    /// a value that is not finite or an invalid parameter (its `source()`).
+    #[error("{0}")]
+    Input(#[from] InputError),
+    /// A model or collision error from `hand-kinematics`; never its `Input`
+    /// variant, which becomes [`ViewError::Input`].
     #[error(transparent)]
-    Kinematics(#[from] KinematicsError),
-    /// An input that cannot be shown (a run sample, a shape, an option).
+    Kinematics(KinematicsError),
+    /// A file or scene the page cannot embed (a three.js file whose hash is
+    /// not the pinned one, a scene that does not serialise).
     #[error("{what}: {reason}")]
-    Invalid {
-        /// The item, such as `run sample 12`.
+    Unusable {
+        /// The item, such as the three.js file.
         what: String,
-        /// Why it is rejected.
+        /// Why it cannot be used.
         reason: String,
     },
 }
 
-impl ViewError {
-    /// An [`ViewError::Invalid`] for `what`.
-    pub fn invalid(what: impl Into<String>, reason: impl Into<String>) -> Self {
-        Self::Invalid {
-            what: what.into(),
-            reason: reason.into(),
+impl From<KinematicsError> for ViewError {
+    /// A bad argument stays a [`ViewError::Input`]; any other error is
+    /// wrapped.
+    fn from(e: KinematicsError) -> Self {
+        match e {
+            KinematicsError::Input(input) => Self::Input(input),
+            other => Self::Kinematics(other),
         }
     }
 }

@@ -35,6 +35,7 @@ pub mod three_js;
 
 pub use contacts::{sample_contacts, SampleContacts, SceneObject};
 pub use error::{Result, ViewError};
+pub use hand_check::{InputError, InputErrorSource};
 pub use kinematic_tree::{CoordinateRange, FrameRecord, JointRecord, KinematicTree};
 pub use motion::{Motion, MotionOptions};
 pub use page::page_html;

@@ -3,6 +3,7 @@
 //! [`hand_kinematics::forward_kinematics()`] composed with the pose of the
 //! hand's base in the world (the identity unless a grasp placed the palm).
 
+use hand_check::invalid;
 use hand_kinematics::{forward_kinematics, Data, Model, Pose};
 use serde::Serialize;
 
@@ -78,39 +79,42 @@ impl Motion {
         options: &MotionOptions,
     ) -> Result<Self> {
         if time.is_empty() || time.len() != q.len() {
-            return Err(ViewError::invalid(
+            return Err(ViewError::from(invalid(
                 "run",
                 format!(
                     "{} times and {} postures (need as many, at least one)",
                     time.len(),
                     q.len()
                 ),
-            ));
+            )));
         }
         if options.max_samples < 2 {
-            return Err(ViewError::invalid("most samples", "must be at least 2"));
+            return Err(ViewError::from(invalid(
+                "most samples",
+                "must be at least 2",
+            )));
         }
         let base = &options.base_pose;
         if !base.to_homogeneous().iter().all(|v| v.is_finite()) {
-            return Err(ViewError::invalid("base pose", "is not finite"));
+            return Err(ViewError::from(invalid("base pose", "not finite")));
         }
         for (k, (t, row)) in time.iter().zip(q).enumerate() {
             let what = format!("run sample {k}");
             model.check_configuration(&what, row)?;
             if !t.is_finite() || (k > 0 && *t < time[k - 1]) {
-                return Err(ViewError::invalid(
+                return Err(ViewError::from(invalid(
                     what,
                     format!("time {t} is not finite or comes before the previous sample"),
-                ));
+                )));
             }
         }
         let plotted = match &options.plotted {
             Some(list) => {
                 if let Some(&bad) = list.iter().find(|&&i| i >= model.nq()) {
-                    return Err(ViewError::invalid(
+                    return Err(ViewError::from(invalid(
                         "plotted coordinates",
                         format!("index {bad} is past the model's {} coordinates", model.nq()),
-                    ));
+                    )));
                 }
                 list.clone()
             }

@@ -1,6 +1,7 @@
 //! [`RecordedObject`]: an object that moves through a run, with the
 //! contacts a simulation recorded on it (the grasp view).
 
+use hand_check::invalid;
 use hand_kinematics::{Pose, Shape};
 
 use crate::contacts::SampleContacts;
@@ -31,24 +32,24 @@ impl RecordedObject {
     pub(crate) fn check(&self, run_length: usize) -> Result<()> {
         let what = || format!("object `{}`", self.name);
         if self.parts.is_empty() {
-            return Err(ViewError::invalid(what(), "has no parts"));
+            return Err(ViewError::from(invalid(what(), "no parts")));
         }
         if self.poses.len() != run_length || self.contacts.len() != run_length {
-            return Err(ViewError::invalid(
+            return Err(ViewError::from(invalid(
                 what(),
                 format!(
                     "{} poses and {} contact states for a run of {run_length} samples",
                     self.poses.len(),
                     self.contacts.len()
                 ),
-            ));
+            )));
         }
         let finite = |pose: &Pose| pose.to_homogeneous().iter().all(|v| v.is_finite());
         if let Some(k) = self.parts.iter().position(|(_, pose)| !finite(pose)) {
-            return Err(ViewError::invalid(
+            return Err(ViewError::from(invalid(
                 what(),
                 format!("part {k} has a non-finite pose"),
-            ));
+            )));
         }
         for (k, (pose, contact)) in self.poses.iter().zip(&self.contacts).enumerate() {
             let points_finite = contact
@@ -58,20 +59,20 @@ impl RecordedObject {
                 .flatten()
                 .all(|v| v.is_finite());
             if !finite(pose) || !points_finite {
-                return Err(ViewError::invalid(
+                return Err(ViewError::from(invalid(
                     what(),
                     format!("sample {k} has a non-finite pose, point or force"),
-                ));
+                )));
             }
             if contact.forces.len() != contact.points.len() {
-                return Err(ViewError::invalid(
+                return Err(ViewError::from(invalid(
                     what(),
                     format!(
                         "sample {k} has {} contact points and {} forces",
                         contact.points.len(),
                         contact.forces.len()
                     ),
-                ));
+                )));
             }
         }
         Ok(())

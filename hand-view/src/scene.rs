@@ -1,5 +1,7 @@
 //! [`Scene`]: everything the page shows, serialised into it as JSON.
 
+use hand_check::check_finite;
+use hand_check::invalid;
 use hand_kinematics::urdf::visual::{Visual, VisualShape};
 use hand_kinematics::Model;
 use serde::Serialize;
@@ -199,10 +201,10 @@ impl Scene {
     /// non-finite values, degenerate parts).
     pub fn add_recorded_object(&mut self, object: &RecordedObject) -> Result<()> {
         let motion = self.motion.as_ref().ok_or_else(|| {
-            ViewError::invalid(
+            ViewError::from(invalid(
                 format!("object `{}`", object.name),
                 "a recorded object needs the run it was recorded in",
-            )
+            ))
         })?;
         object.check(motion.run_length)?;
         let parts = object
@@ -238,9 +240,7 @@ impl Scene {
     /// Draws the direction of `gravity` (m/s², world axes) beside the hand;
     /// an `Err` if it is not finite.
     pub fn set_gravity(&mut self, gravity: [f64; 3]) -> Result<()> {
-        if !gravity.iter().all(|v| v.is_finite()) {
-            return Err(ViewError::invalid("gravity", "is not finite"));
-        }
+        check_finite("gravity", &gravity)?;
         self.gravity = Some(gravity);
         Ok(())
     }
@@ -250,10 +250,10 @@ impl Scene {
     pub fn add_witness_pairs(&mut self, pairs: Vec<WitnessPair>) -> Result<()> {
         for p in &pairs {
             if !p.first.iter().chain(&p.second).all(|v| v.is_finite()) {
-                return Err(ViewError::invalid(
+                return Err(ViewError::from(invalid(
                     format!("witness points of `{}`", p.label),
                     "not finite",
-                ));
+                )));
             }
         }
         self.witness_pairs.extend(pairs);
@@ -268,8 +268,10 @@ impl Scene {
     /// The scene as JSON that can sit inside a `<script>` element (`</` is
     /// written `<\/`).
     pub fn to_embedded_json(&self) -> Result<String> {
-        let json = serde_json::to_string(self)
-            .map_err(|e| ViewError::invalid("scene JSON", e.to_string()))?;
+        let json = serde_json::to_string(self).map_err(|e| ViewError::Unusable {
+            what: "scene JSON".into(),
+            reason: e.to_string(),
+        })?;
         Ok(json.replace("</", "<\\/"))
     }
 }

@@ -1,6 +1,7 @@
 //! Collision shapes in the form the page draws them: the primitives as they
 //! are, convex hulls as triangle meshes.
 
+use hand_check::invalid;
 use hand_kinematics::mesh::TriangleMesh;
 use hand_kinematics::Shape;
 use parry3d_f64::math::Vector;
@@ -87,10 +88,10 @@ impl ViewShape {
                     .map(|p| Vector::new(p.x, p.y, p.z))
                     .collect();
                 let (hull, triangles) = try_convex_hull(&points).map_err(|e| {
-                    ViewError::invalid(
+                    ViewError::from(invalid(
                         format!("convex hull of shape `{name}`"),
                         format!("{e:?} ({} vertices)", vertices.len()),
-                    )
+                    ))
                 })?;
                 Self::Mesh {
                     vertices: hull.iter().flat_map(|v| [v.x, v.y, v.z]).collect(),

@@ -103,8 +103,10 @@ pub fn read_installed(package_dir: &std::path::Path, file: &ThreeFile) -> Result
             source,
         })
     })?;
-    let unusable =
-        |reason: String| ViewError::invalid(format!("{what} `{}`", path.display()), reason);
+    let unusable = |reason: String| ViewError::Unusable {
+        what: format!("{what} `{}`", path.display()),
+        reason,
+    };
     let found = integrity_of(&bytes);
     if found != file.integrity {
         return Err(unusable(format!(

@@ -1315,7 +1315,8 @@ fn bad_model_exchange_calls_are_errors_with_reasons() {
     unsafe {
         assert_eq!((api.get_derivatives)(s.c, x.as_mut_ptr(), 9), ERROR);
         assert!(
-            s.last_error().contains("nx has 9 state derivatives, expected 8"),
+            s.last_error()
+                .contains("nx has 9 state derivatives, expected 8"),
             "{:?}",
             s.log()
         );
