@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use hand_check::InputError;
 use hand_control::ControlError;
 use hand_dynamics::DynamicsError;
 use hand_kinematics::KinematicsError;
@@ -11,17 +12,21 @@ use thiserror::Error;
 /// Everything an experiment can fail with. `input` names the field of the
 /// experiment's configuration the error is about (`duration`, `recording`,
 /// …) or, for a failure inside the run, the stage (`simulation`,
-/// `tip walls`).
+/// `tip walls`). Every variant keeps the upstream error as its `source()`,
+/// so [`input_error`](crate::InputErrorSource::input_error) finds a
+/// bad argument whichever crate refused it.
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum ExperimentError {
-    /// An input that cannot be used.
-    #[error("{input}: {reason}")]
+    /// A configuration field that cannot be used (`source` names it: an
+    /// [`InputError::InvalidParameter`] about `input`).
+    #[error("{source}")]
     Input {
         /// The configuration field.
         input: &'static str,
         /// Why it is refused.
-        reason: String,
+        #[source]
+        source: InputError,
     },
     /// A file the configuration names could not be read or parsed.
     #[error("cannot read {what} `{}`: {source}", path.display())]
@@ -90,11 +95,11 @@ impl ExperimentError {
         }
     }
 
-    /// "`input`: `reason`".
+    /// "`input` is invalid: `reason`".
     pub(crate) fn input_error(input: &'static str, reason: impl Into<String>) -> Self {
         Self::Input {
             input,
-            reason: reason.into(),
+            source: hand_check::invalid(input, reason),
         }
     }
 

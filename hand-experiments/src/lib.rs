@@ -24,6 +24,7 @@ pub mod hybrid;
 pub mod track;
 
 pub use error::{ExperimentError, Result};
+pub use hand_check::{InputError, InputErrorSource};
 
 /// The examples of the crate's README, compiled as doctests.
 #[doc = include_str!("../README.md")]

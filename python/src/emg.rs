@@ -15,7 +15,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::arrays::{checked, matrix, vector, Access};
-use crate::errors::{error, Kind};
+use crate::errors::{error, input_kind, Kind};
 
 /// The armband's channel count: EMG arrays are (N, 8).
 const EMG_CHANNELS: usize = 8;
@@ -24,6 +24,7 @@ const EMG_CHANNELS: usize = 8;
 fn from_nn(e: NnError) -> PyErr {
     let kind = match &e {
         NnError::Io { .. } => Kind::Model,
+        NnError::Input(input) => input_kind(input),
         _ => Kind::Base,
     };
     error(kind, e.to_string())

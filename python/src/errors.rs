@@ -2,7 +2,7 @@
 //! (defined in `dexhand/_errors.py`), with dexhand's message.
 
 use hand_dynamics::DynamicsError;
-use hand_kinematics::KinematicsError;
+use hand_kinematics::{InputError, KinematicsError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::PyType;
@@ -65,12 +65,19 @@ pub fn error(kind: Kind, message: impl Into<String>) -> PyErr {
     })
 }
 
+/// The exception class for a bad argument of any dexhand crate.
+pub fn input_kind(e: &InputError) -> Kind {
+    match e {
+        InputError::LengthMismatch { .. } => Kind::Shape,
+        InputError::NotFinite { .. } => Kind::NonFinite,
+        _ => Kind::Input,
+    }
+}
+
 /// The exception class for a kinematics error.
 fn kinematics_kind(e: &KinematicsError) -> Kind {
     match e {
-        KinematicsError::DimensionMismatch { .. } => Kind::Shape,
-        KinematicsError::NonFinite { .. } => Kind::NonFinite,
-        KinematicsError::InvalidParameter { .. } => Kind::Input,
+        KinematicsError::Input(input) => input_kind(input),
         KinematicsError::UnknownJoint(_)
         | KinematicsError::UnknownFrame(_)
         | KinematicsError::FrameIndexOutOfRange { .. }
@@ -88,6 +95,7 @@ pub fn from_kinematics(e: KinematicsError) -> PyErr {
 /// A dynamics error as a `dexhand.Error` subclass.
 pub fn from_dynamics(e: DynamicsError) -> PyErr {
     let kind = match &e {
+        DynamicsError::Input(input) => input_kind(input),
         DynamicsError::Kinematics(k) => kinematics_kind(k),
         DynamicsError::Singular(_) => Kind::Singular,
         DynamicsError::Unsupported(_) => Kind::Unsupported,

@@ -6,7 +6,9 @@ use std::path::PathBuf;
 use hand_dynamics::StepCheck;
 use hand_fmu::model_description::{fmi2_guid, fmi3_token};
 use hand_fmu::package::{build_fmu_with, LIBRARY_ENV};
-use hand_fmu::{Controller, FmiVersion, FmuError, Gains, Package, Settings, VariableTable};
+use hand_fmu::{
+    Controller, FmiVersion, FmuError, Gains, InputError, Package, Settings, VariableTable,
+};
 use pyo3::exceptions::PyUserWarning;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -18,7 +20,7 @@ use crate::model::PyModel;
 /// the Python option (`step`, `kp`, `kd`, `stop_time`).
 fn from_fmu(e: FmuError) -> PyErr {
     match &e {
-        FmuError::Invalid { what, reason } => {
+        FmuError::Input(InputError::InvalidParameter { what, reason }) => {
             let option = what.strip_prefix("settings.").unwrap_or(what);
             error(Kind::Input, format!("{option}: {reason}"))
         }

@@ -13,7 +13,7 @@ use pyo3::types::PyDict;
 
 use crate::algorithms::state;
 use crate::arrays::{shaped, vector};
-use crate::errors::{error, from_dynamics, from_kinematics, Kind};
+use crate::errors::{error, from_dynamics, from_kinematics, input_kind, Kind};
 use crate::model::PyModel;
 
 /// A hand-control error as a `dexhand.Error` subclass.
@@ -21,7 +21,7 @@ fn from_control(e: ControlError) -> PyErr {
     match e {
         ControlError::Kinematics(k) => from_kinematics(k),
         ControlError::Dynamics(d) => from_dynamics(d),
-        ControlError::InvalidParameter { .. } => error(Kind::Input, e.to_string()),
+        ControlError::Input(input) => error(input_kind(&input), input.to_string()),
         ControlError::DimensionMismatch { .. } => error(Kind::Shape, e.to_string()),
         other => error(Kind::Base, other.to_string()),
     }

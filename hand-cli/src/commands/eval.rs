@@ -85,25 +85,6 @@ fn compact<T: serde::Serialize>(value: &T) -> CliResult<String> {
     Ok(serde_json::to_string(value).map_err(std::io::Error::other)?)
 }
 
-/// Checks an optional state vector: length nq, finite entries.
-fn check_vector(model: &Model, what: &str, v: &[f64]) -> Result<(), KinematicsError> {
-    if v.len() != model.nq() {
-        return Err(KinematicsError::DimensionMismatch {
-            what: what.to_string(),
-            expected: model.nq(),
-            got: v.len(),
-        });
-    }
-    match v.iter().position(|x| !x.is_finite()) {
-        Some(index) => Err(KinematicsError::NonFinite {
-            what: what.to_string(),
-            index,
-            value: v[index],
-        }),
-        None => Ok(()),
-    }
-}
-
 /// Evaluates every state; an error names the state index (`state 2: …`).
 pub fn evaluate_states(model: &Model, states: &[StateInput]) -> CliResult<Vec<StateOutput>> {
     let mut data = Data::new(model);
@@ -115,7 +96,9 @@ pub fn evaluate_states(model: &Model, states: &[StateInput]) -> CliResult<Vec<St
         .map(|(i, state)| {
             let item = format!("state {i}");
             for (name, v) in state.optional_vectors() {
-                check_vector(model, name, v).map_err(|e| CliError::item(&item, e))?;
+                model
+                    .check_configuration(name, v)
+                    .map_err(|e| CliError::item(&item, e))?;
             }
             let mut output = evaluate_state(model, &mut data, &mut jacobian, &state.q)
                 .map_err(|e| CliError::item(&item, e))?;

@@ -24,6 +24,7 @@
 //! (seeded by [`TrainerConfig::seed`]); only the measured training times
 //! vary between runs.
 
+use hand_nn::InputError;
 use std::time::Instant;
 
 use nalgebra::{DMatrix, DVector};
@@ -159,10 +160,10 @@ pub fn per_session_split(
 ) -> Result<Split> {
     let f = config.train_fraction;
     if !(f > 0.0 && f < 1.0) {
-        return Err(NnError::InvalidParameter {
+        return Err(NnError::Input(InputError::InvalidParameter {
             what: "train_fraction".into(),
             reason: format!("{f} is not in (0, 1)"),
-        });
+        }));
     }
     let lag = match lag_candidates {
         Some(c) => {
@@ -204,10 +205,10 @@ pub fn cross_session_split(
     config: &ProtocolConfig,
 ) -> Result<Split> {
     if let Some(&i) = fold.test.iter().find(|&&i| i >= recordings.len()) {
-        return Err(NnError::InvalidParameter {
+        return Err(NnError::Input(InputError::InvalidParameter {
             what: format!("fold {}", fold.name),
             reason: format!("test index {i} but {} recordings", recordings.len()),
-        });
+        }));
     }
     let train_idx: Vec<usize> = (0..recordings.len())
         .filter(|i| !fold.test.contains(i))
@@ -306,9 +307,11 @@ pub fn fit_and_score(split: &Split, trainer: &TrainerConfig) -> Result<Vec<Recor
             let p = &pred.as_slice()[rows.clone()];
             Ok(RecordingResult {
                 name: name.clone(),
-                metrics: Metrics::compute(truth, p).map_err(|e| NnError::InvalidParameter {
-                    what: format!("metrics of recording {name} in split {}", split.name),
-                    reason: e.to_string(),
+                metrics: Metrics::compute(truth, p).map_err(|e| {
+                    NnError::Input(InputError::InvalidParameter {
+                        what: format!("metrics of recording {name} in split {}", split.name),
+                        reason: e.to_string(),
+                    })
                 })?,
                 train_mae,
                 train_seconds,

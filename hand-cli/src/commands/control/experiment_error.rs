@@ -1,7 +1,7 @@
 //! The errors of `hand_experiments` as the CLI reports them: each named by
 //! the argument its configuration field comes from.
 
-use hand_experiments::ExperimentError;
+use hand_experiments::{ExperimentError, InputError};
 
 use crate::error::CliError;
 
@@ -13,7 +13,13 @@ pub fn experiment_error(
 ) -> CliError {
     let name = argument(e.input());
     match e {
-        ExperimentError::Input { reason, .. } => CliError::argument(name, reason),
+        ExperimentError::Input { source, .. } => CliError::argument(
+            name,
+            match source {
+                InputError::InvalidParameter { reason, .. } => reason,
+                other => other.to_string(),
+            },
+        ),
         ExperimentError::Read {
             what, path, source, ..
         } => CliError::Read {
