@@ -4,5 +4,6 @@
 mod experiments {
     pub mod emg_protocols;
     pub mod hybrid;
+    pub mod input_errors;
     pub mod track;
 }
