@@ -1,11 +1,15 @@
 //! A downstream user of the packaged dexhand crates: forward kinematics,
-//! RNEA against gravity, a PD torque, an FMU build, an MLP prediction and a
-//! 3D view page, each checked; exits non-zero on the first failure.
+//! RNEA against gravity, a PD torque, an FMU build, an MLP prediction, a
+//! 3D view page, a box on a table, one bad argument matched the same way
+//! from three crates and an experiment's refused field, each checked;
+//! exits non-zero on the first failure.
 
 use std::error::Error;
 use std::path::Path;
 
+use hand_check::{InputError, InputErrorSource};
 use hand_control::{Controller, Pid, Reference, State};
+use hand_experiments::track::{run_track, TrackConfig};
 use hand_dynamics::{gravity, rnea, DynamicsData};
 use hand_fmu::package::{build_fmu_with, locate_library};
 use hand_fmu::{FmiVersion, Settings};
@@ -109,8 +113,42 @@ fn main() -> Result<(), Box<dyn Error>> {
         return Err(format!("table force {weight} N vs m g = {} N", 0.2 * 9.81).into());
     }
 
+    // q one entry short: the same InputError from hand-kinematics,
+    // hand-dynamics and hand-control.
+    let short = vec![0.0; n - 1];
+    let errors: [Box<dyn Error>; 3] = [
+        forward_kinematics(&model, &mut data, &short).unwrap_err().into(),
+        rnea(&model, &mut dynamics, &short, &zero, &zero).unwrap_err().into(),
+        pd.torque(
+            &model,
+            &mut dynamics,
+            &State::new(0.0, &short, &zero),
+            &reference,
+            &mut torque,
+        )
+        .unwrap_err()
+        .into(),
+    ];
+    for e in &errors {
+        let found = e.as_ref().input_error();
+        if !matches!(found, Some(InputError::LengthMismatch { expected, got, .. }) if *expected == n && *got == n - 1)
+        {
+            return Err(format!("`{e}` is not q's length mismatch ({found:?})").into());
+        }
+    }
+
+    // An experiment names the configuration field it refuses.
+    let mut config = TrackConfig::default();
+    config.finger = "sixth".into();
+    let refused = run_track(builtin::by_name("biomimetic_hand")?, &config).unwrap_err();
+    if refused.input() != "finger"
+        || !matches!(refused.input_error(), Some(InputError::InvalidParameter { .. }))
+    {
+        return Err(format!("run_track with finger `sixth`: {refused}").into());
+    }
+
     println!(
-        "downstream: FK, RNEA = G, PD, FMU ({} bytes), MLP ({force:.6}), a view page ({} bytes) and a box on a table ({weight:.4} N) through the packaged crates: OK",
+        "downstream: FK, RNEA = G, PD, FMU ({} bytes), MLP ({force:.6}), a view page ({} bytes), a box on a table ({weight:.4} N), one InputError from three crates and an experiment's refused field through the packaged crates: OK",
         bytes.len(),
         page.len()
     );
