@@ -377,7 +377,7 @@ impl Model {
 
     /// Physical joint positions θ = S q + offset, written into `theta`.
     /// `q` must have length nq and `theta` length nj, else a
-    /// [`KinematicsError::DimensionMismatch`] naming it.
+    /// [`InputError::LengthMismatch`](crate::InputError::LengthMismatch) naming it.
     #[inline]
     pub fn joint_positions_into(&self, q: &[f64], theta: &mut [f64]) -> Result<()> {
         check_len("q", self.nq(), q.len())?;

@@ -20,7 +20,7 @@ use crate::model::Model;
 impl Model {
     /// This model as URDF 1.0 text (the mapping is below). Errors: a frame
     /// whose link or joint name is already taken by a body or joint ([`KinematicsError::DuplicateName`]), a coupling whose
-    /// leader has ratio 0 ([`KinematicsError::InvalidParameter`]).
+    /// leader has ratio 0 ([`InputError::InvalidParameter`](crate::InputError::InvalidParameter)).
     ///
     /// ```
     /// use hand_kinematics::{builtin, Model};

@@ -11,6 +11,7 @@ use crate::objective::Objective;
 
 /// Parameters of [`backtracking`]; the defaults are `srchbac`'s.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct LineSearchOptions {
     /// Armijo (sufficient decrease) constant α: accept λ when
     /// φ(λ) ≤ φ(0) + α λ φ′(0). Default 0.001.

@@ -10,8 +10,10 @@ use serde::Serialize;
 use crate::error::{Result, ViewError};
 use crate::kinematic_tree::pose_rows;
 
-/// How a run is turned into a [`Motion`].
+/// How a run is turned into a [`Motion`]: start from `Default` and set the
+/// fields.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct MotionOptions {
     /// Most samples kept: evenly spaced over the run, the first and the last
     /// always among them (at least 2).

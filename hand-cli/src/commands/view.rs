@@ -189,15 +189,13 @@ pub fn run(args: &ViewArgs, out: &mut dyn Write) -> CliResult<()> {
     {
         add_visuals(&model, path, &mut scene)?;
     }
-    let options = MotionOptions {
-        max_samples: args.max_samples,
-        plotted: args
-            .plot
-            .as_deref()
-            .map(|p| plotted(&model, p))
-            .transpose()?,
-        ..MotionOptions::default()
-    };
+    let mut options = MotionOptions::default();
+    options.max_samples = args.max_samples;
+    options.plotted = args
+        .plot
+        .as_deref()
+        .map(|p| plotted(&model, p))
+        .transpose()?;
     if let Some(path) = &args.run {
         let run = read_run(&model, path)?;
         scene.set_motion(Motion::new(&model, &run.time, &run.q, &options)?);

@@ -98,15 +98,12 @@ fn part(k: usize, record: &PartRecord) -> CliResult<(Shape, Pose)> {
 pub fn add_grasp(
     model: &Model,
     outcome: &GraspOutcome,
-    options: MotionOptions,
+    mut options: MotionOptions,
     scene: &mut Scene,
 ) -> CliResult<()> {
     let time: Vec<f64> = outcome.samples.iter().map(|s| s.time).collect();
     let q: Vec<Vec<f64>> = outcome.samples.iter().map(|s| s.q.clone()).collect();
-    let options = MotionOptions {
-        base_pose: pose("palm", outcome.palm_position, outcome.palm_orientation)?,
-        ..options
-    };
+    options.base_pose = pose("palm", outcome.palm_position, outcome.palm_orientation)?;
     scene.set_motion(Motion::new(model, &time, &q, &options)?);
     let mut object = RecordedObject {
         name: outcome.object.clone(),

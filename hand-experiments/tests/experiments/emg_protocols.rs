@@ -150,10 +150,8 @@ fn windows_with_too_few_measured_force_samples_are_dropped() {
     assert!(lagged.window_starts.iter().all(|s| s + 50 + 80 <= 3000));
     // ρ = 1 with every 4th sample invalid keeps nothing: an error naming it.
     let all = synthetic(1000, 0, 3);
-    let strict = FeatureConfig {
-        min_measured_fraction: 1.0,
-        ..FeatureConfig::default()
-    };
+    let mut strict = FeatureConfig::default();
+    strict.min_measured_fraction = 1.0;
     let err = windowed_dataset(&all, &strict).unwrap_err();
     assert!(err.to_string().contains("syn3"), "{err}");
 }

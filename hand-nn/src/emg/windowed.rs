@@ -33,6 +33,7 @@ use crate::scaling::MinMaxScaler;
 
 /// Settings of [`windowed_dataset`].
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[non_exhaustive]
 pub struct FeatureConfig {
     /// The EMG chain (its `window` and `hop` are the feature window w and hop).
     pub emg: EmgConfig,

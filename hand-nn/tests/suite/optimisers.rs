@@ -102,15 +102,14 @@ fn validation_failures_stop_and_return_the_best_validation_iterate() {
         e.norm_squared() * (1.0 + 0.1 * x[0].sin().powi(2))
     };
     let mut validation = |x: &DVector<f64>| Ok((x - &b).norm_squared());
+    let mut line_search = hand_nn::LineSearchOptions::default();
+    line_search.max_step = 0.5;
     let options = OptimOptions {
         stop: StopCriteria {
             max_fail: 2,
             ..Default::default()
         },
-        line_search: hand_nn::LineSearchOptions {
-            max_step: 0.5,
-            ..Default::default()
-        },
+        line_search,
     };
     let x0 = DVector::from_vec(vec![-2.0, 0.0]);
     let r = bfgs(&mut train, &x0, &options, Some(&mut validation)).unwrap();

@@ -488,11 +488,9 @@ fn a_synthetic_session_is_a_recording_with_measured_force() {
     assert!(recording.has_force() && recording.force_valid.iter().all(|&v| v));
     assert!(recording.dropped.is_empty());
     assert_eq!(recording.emg_updates, session.n_samples() - 1);
-    let features = hand_nn::emg::FeatureConfig {
-        emg: session.emg_config(),
-        lag: 0,
-        ..hand_nn::emg::FeatureConfig::default()
-    };
+    let mut features = hand_nn::emg::FeatureConfig::default();
+    features.emg = session.emg_config();
+    features.lag = 0;
     let data = hand_nn::emg::windowed_dataset(&recording, &features).unwrap();
     assert!(data.len() > 10);
     for (j, &start) in data.window_starts.iter().enumerate() {

@@ -336,7 +336,7 @@ pub fn generate_open_loop(
         .find(|(_, v)| !(0.0..=1.0).contains(*v))
     {
         return Err(invalid(
-            &format!("open-loop excitation sample {k}"),
+            format!("open-loop excitation sample {k}"),
             format!("must lie in [0, 1], got {v}"),
         )
         .into());
