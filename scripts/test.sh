@@ -41,7 +41,7 @@ step "Markdown links and paths"
 python3 scripts/check_links.py
 
 step "no import circle between the files of a crate"
-python3 scripts/check_import_cycles.py hand-kinematics hand-dynamics hand-control hand-nn \
+python3 scripts/check_import_cycles.py hand-check hand-kinematics hand-dynamics hand-control hand-nn \
     hand-fmu hand-view hand-sim hand-experiments hand-cli
 
 step "cargo fmt --check"

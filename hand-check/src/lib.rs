@@ -21,6 +21,8 @@
 //! answers the same for a hand-kinematics, hand-dynamics, hand-control or
 //! hand-nn error.
 
+#![warn(missing_docs)]
+
 pub mod checks;
 mod input_error;
 
