@@ -40,8 +40,10 @@ use hand_nn::{
 
 use super::mean_sd::MeanSd;
 
-/// Settings shared by both protocols.
+/// Settings shared by both protocols: start from `Default` (or
+/// [`ProtocolConfig::with_hidden`]) and set the fields.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct ProtocolConfig {
     /// Features and targets.
     pub features: FeatureConfig,
