@@ -38,6 +38,7 @@
 //! ratio N; it must be ≥ 0).
 
 use crate::Pose;
+use hand_check::InputError;
 use std::path::Path;
 
 use nalgebra::{Rotation3, Translation3, Vector3};
@@ -290,11 +291,11 @@ impl Units {
         if si.is_finite() {
             Ok(si)
         } else {
-            Err(KinematicsError::NonFinite {
+            Err(KinematicsError::Input(InputError::NotFinite {
                 what: item.to_string(),
                 index: 0,
                 value: si,
-            })
+            }))
         }
     }
 
@@ -318,10 +319,10 @@ impl Units {
             let what = format!("{item} size[{k}]");
             let v = self.convert(&what, Dimension::Length, &size[k])?;
             if v <= 0.0 {
-                return Err(KinematicsError::InvalidParameter {
+                return Err(KinematicsError::Input(InputError::InvalidParameter {
                     what,
                     reason: "must be positive".into(),
-                });
+                }));
             }
             half[k] = 0.5 * v;
         }
@@ -393,13 +394,12 @@ impl HandFile {
     /// The D-H rows of finger `finger` in SI units.
     pub fn dh_rows(&self, finger: usize) -> Result<Vec<DhRow>> {
         let units = self.units()?;
-        let spec = self
-            .fingers
-            .get(finger)
-            .ok_or_else(|| KinematicsError::InvalidParameter {
+        let spec = self.fingers.get(finger).ok_or_else(|| {
+            KinematicsError::Input(InputError::InvalidParameter {
                 what: "finger index".into(),
                 reason: format!("{finger} ≥ {} fingers", self.fingers.len()),
-            })?;
+            })
+        })?;
         spec.joints
             .iter()
             .enumerate()
@@ -474,10 +474,10 @@ impl HandFile {
         let mut couplings = Vec::new();
         for (f, finger) in self.fingers.iter().enumerate() {
             if finger.joints.is_empty() {
-                return Err(KinematicsError::InvalidParameter {
+                return Err(KinematicsError::Input(InputError::InvalidParameter {
                     what: format!("finger `{}`", finger.name),
                     reason: "has no joints".into(),
-                });
+                }));
             }
             if let Some(base) = &finger.base {
                 let item = format!("finger `{}` base", finger.name);
@@ -533,10 +533,10 @@ impl HandFile {
                 };
                 let armature = spec.armature.unwrap_or(0.0);
                 if !(armature.is_finite() && armature >= 0.0) {
-                    return Err(KinematicsError::InvalidParameter {
+                    return Err(KinematicsError::Input(InputError::InvalidParameter {
                         what: format!("{item} armature"),
                         reason: format!("{armature} is not a finite value ≥ 0 (kg·m² or kg)"),
-                    });
+                    }));
                 }
                 let mut limits = JointLimits::position(lower, upper);
                 limits.velocity = spec.velocity.unwrap_or(f64::INFINITY);
@@ -625,10 +625,10 @@ fn row_item(finger: &FingerSpec, k: usize, row: &JointRowSpec) -> String {
 
 fn positive_mass(mass: f64, item: &str) -> Result<f64> {
     if mass < 0.0 {
-        Err(KinematicsError::InvalidParameter {
+        Err(KinematicsError::Input(InputError::InvalidParameter {
             what: item.to_string(),
             reason: format!("negative mass {mass}"),
-        })
+        }))
     } else {
         Ok(mass)
     }

@@ -2,6 +2,7 @@
 //! manner of MATLAB's `srchbac` (Dennis & Schnabel, *Numerical Methods for
 //! Unconstrained Optimization*, 1983, algorithm A6.3.1mod).
 
+use hand_check::InputError;
 use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
@@ -10,6 +11,7 @@ use crate::objective::Objective;
 
 /// Parameters of [`backtracking`]; the defaults are `srchbac`'s.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct LineSearchOptions {
     /// Armijo (sufficient decrease) constant α: accept λ when
     /// φ(λ) ≤ φ(0) + α λ φ′(0). Default 0.001.
@@ -54,10 +56,10 @@ impl LineSearchOptions {
     /// max_step, max_evaluations ≥ 1.
     pub fn validate(&self) -> Result<()> {
         let bad = |what: &str, reason: &str| {
-            Err(NnError::InvalidParameter {
+            Err(NnError::Input(InputError::InvalidParameter {
                 what: format!("line search {what}"),
                 reason: reason.into(),
-            })
+            }))
         };
         if !(self.alpha > 0.0 && self.alpha < self.beta && self.beta < 1.0) {
             return bad("alpha/beta", "need 0 < alpha < beta < 1");

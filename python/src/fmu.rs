@@ -8,7 +8,8 @@ use hand_dynamics::StepCheck;
 use hand_fmu::model_description::{fmi2_guid, fmi3_token};
 use hand_fmu::package::{build_fmu_with, LIBRARY_ENV};
 use hand_fmu::{
-    Controller, FmiVersion, FmuError, Gains, Interface, Package, Settings, VariableTable,
+    Controller, FmiVersion, FmuError, Gains, InputError, Interface, Package, Settings,
+    VariableTable,
 };
 use pyo3::exceptions::PyUserWarning;
 use pyo3::prelude::*;
@@ -21,7 +22,7 @@ use crate::model::PyModel;
 /// the Python option (`step`, `kp`, `kd`, `stop_time`).
 fn from_fmu(e: FmuError) -> PyErr {
     match &e {
-        FmuError::Invalid { what, reason } => {
+        FmuError::Input(InputError::InvalidParameter { what, reason }) => {
             let option = what.strip_prefix("settings.").unwrap_or(what);
             error(Kind::Input, format!("{option}: {reason}"))
         }
