@@ -268,7 +268,7 @@ def check(path, tolerance):
         # error): an error status and a logged message naming the problem.
         bad = [
             ("wrong nx", lambda me: me.fmu.setContinuousStates(ptr(np.zeros(me.nx)), me.nx - 1),
-             f"nx: {2 * n - 1} values for {2 * n} continuous states"),
+             f"nx has {2 * n - 1} continuous states, expected {2 * n}"),
             ("unknown vr", lambda me: me.directional([10**6], [knowns[0]], [1.0]),
              "unknown value reference 1000000"),
             ("wrong mode", lambda me: me.update(), "not allowed in mode ContinuousTimeMode"),
