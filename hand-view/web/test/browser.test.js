@@ -225,7 +225,7 @@ test('a URDF\'s visuals are drawn on their links, its collision geometry on dema
 test('a grasp of dexhand grasp plays with the hand at the palm pose, the moving object, its contact colours and forces', async (t) => {
   const model = sharedModel('allegro_hand/allegro_hand_right.urdf');
   const file = path.join(ARTEFACTS, 'grasp.json');
-  dexhand(['grasp', model, '--object', 'plastic-cylinder', '--duration', '0.1', '--out', file, '--record-every', '10']);
+  dexhand(['grasp', model, '--object', 'plastic-cylinder', '--duration', '0.1', '--out', file, '--record-every', '5']);
   const outcome = JSON.parse(readFileSync(file, 'utf8'));
   const html = path.join(ARTEFACTS, 'grasp.html');
   dexhand(['view', model, '--grasp', file, '--inline-js', '-o', html]);
