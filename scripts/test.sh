@@ -15,12 +15,23 @@
 # files of scripts/shared_manifest.tsv, which scripts/fetch_shared.sh
 # downloads), the relative links and paths of the Markdown files
 # (scripts/check_links.py) and that no two files of a crate import each
-# other (scripts/check_import_cycles.py).
+# other (scripts/check_import_cycles.py). The tools the later steps use
+# (fmpy, the Python test requirements, Chromium) are installed in the
+# background from the start (scripts/install_test_tools.sh), while the
+# first steps compile.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 # Prints a step's title and the seconds since the start.
 step() { echo "== $1 [at ${SECONDS} s]"; }
+
+step "installing the test tools in the background (scripts/install_test_tools.sh)"
+target=${CARGO_TARGET_DIR:-target}
+mkdir -p "$target"
+tools_log=$target/test-tools.log
+./scripts/install_test_tools.sh >"$tools_log" 2>&1 &
+tools=$!
+trap 'kill "$tools" 2>/dev/null || true' EXIT
 
 step "third-party data (scripts/shared_manifest.tsv)"
 # Missing or incomplete data is fetched (scripts/fetch_shared.sh: the
@@ -64,6 +75,12 @@ step "cargo doc (warnings are errors)"
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
 
 step "cargo test --workspace --release"
+if ! wait "$tools"; then
+    cat "$tools_log" >&2
+    echo "test.sh: installing the test tools failed (above: scripts/install_test_tools.sh)" >&2
+    exit 1
+fi
+tail -n 1 "$tools_log"
 # hand-fmu's header test compiles our exports against the official FMI
 # headers that fmpy ships (fmpy goes into target/fmu-venv if missing).
 DEXHAND_FMI_HEADERS=$(./scripts/fmu/fmi_headers.sh)

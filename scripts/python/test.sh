@@ -22,19 +22,19 @@ repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 target=${CARGO_TARGET_DIR:-$repo/target}
 export CARGO_TARGET_DIR=$target
 
-echo "-- python crate: rustfmt, clippy -D warnings"
+echo "-- python crate: rustfmt, clippy -D warnings [at ${SECONDS} s]"
 # In the python crate's own target directory (see scripts/python/venv.sh).
 (cd "$repo/python" && cargo fmt --check &&
     CARGO_TARGET_DIR=$target/python-build cargo clippy --release --quiet --all-targets -- -D warnings)
 
-echo "-- pip install ./python (maturin, release, abi3 wheel) into target/python-venv"
+echo "-- pip install ./python (maturin, release, abi3 wheel) into target/python-venv [at ${SECONDS} s]"
 py=$("$repo/scripts/python/venv.sh")
 
-echo "-- the dexhand CLI (release) for the tests against \`dexhand eval\`"
+echo "-- the dexhand CLI (release) for the tests against \`dexhand eval\` [at ${SECONDS} s]"
 "$repo/scripts/release_binaries.sh"
 export DEXHAND_CLI=$target/release/dexhand
 
-echo "-- pytest python/tests"
+echo "-- pytest python/tests [at ${SECONDS} s]"
 # Run from python/tests so that the source folder python/dexhand (without
 # the native module) never shadows the installed package.
 cd "$repo/python/tests"

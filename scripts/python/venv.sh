@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# Usage: scripts/python/venv.sh
+# Usage: scripts/python/venv.sh [--requirements-only]
 # Makes sure the virtualenv target/python-venv exists with
 # python/requirements-test.txt installed (maturin, pytest, mypy, numpy, pin,
 # fmpy, pandas, dask, pyarrow; pinned), builds and installs the dexhand wheel from python/ into it with
 # `pip install ./python` (the venv's maturin, release profile, abi3), and
 # prints the venv's python. A venv whose python fails (e.g. copied from
 # another checkout) is rebuilt. Installs nothing system-wide. Shared by
-# scripts/python/test.sh and bench/python.sh.
+# scripts/python/test.sh and bench/python.sh. With --requirements-only it
+# stops after the requirements (scripts/install_test_tools.sh installs them
+# ahead of the build).
 set -euo pipefail
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
@@ -30,6 +32,10 @@ fi
 if [ ! -f "$venv/.requirements-stamp" ] || [ "$requirements" -nt "$venv/.requirements-stamp" ]; then
     "$venv/bin/pip" install --quiet -r "$requirements" >&2
     touch "$venv/.requirements-stamp"
+fi
+if [ "${1:-}" = --requirements-only ]; then
+    echo "$venv/bin/python"
+    exit 0
 fi
 # The venv's own (pinned) maturin builds it: no build isolation.
 (cd "$repo" && PATH="$venv/bin:$PATH" "$venv/bin/pip" install --quiet --no-build-isolation \

@@ -7,21 +7,14 @@
 # documented in hand-view/web/test/harness.js). Screenshots and pages are
 # kept in target/view-tests/.
 #
-# Installs what is missing first: Debian's chromium and Node.js (apt-get;
-# playwright-core drives /usr/bin/chromium and never downloads a browser),
-# then the pinned npm packages of hand-view/web/package-lock.json (`npm ci`
-# into hand-view/web/node_modules).
+# Installs what is missing first: Debian's chromium and Node.js
+# (scripts/view/install_browser.sh, apt-get), then the pinned npm packages
+# of hand-view/web/package-lock.json (`npm ci` into
+# hand-view/web/node_modules).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
-missing=()
-command -v "${CHROMIUM:-chromium}" >/dev/null || missing+=(chromium)
-command -v npm >/dev/null || missing+=(nodejs npm)
-if ((${#missing[@]})); then
-    echo "installing ${missing[*]} (apt-get)"
-    apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null
-fi
+./scripts/view/install_browser.sh
 
 cd hand-view/web
 npm ci --no-audit --no-fund --loglevel=error
