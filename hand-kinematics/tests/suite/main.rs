@@ -16,6 +16,7 @@ mod ik_allocations;
 mod inverse_kinematics;
 mod jacobian_properties;
 mod physical_inertias;
+mod pinch;
 mod urdf_errors;
 mod urdf_reference;
 mod urdf_round_trip;
