@@ -283,6 +283,25 @@ impl Settings {
         Ok(check)
     }
 
+    /// These settings with k_p = `kp` and k_d = `kd` on every coordinate
+    /// where given (a caller's override of the default gains), and
+    /// [`Settings::gains_origin`] saying which half is still derived
+    /// (`k_p given, k_d from …`; none when both are given).
+    pub fn with_uniform_gains(mut self, kp: Option<f64>, kd: Option<f64>) -> Self {
+        for (given, field) in [(kp, &mut self.kp), (kd, &mut self.kd)] {
+            if let Some(value) = given {
+                *field = Gains::Uniform(value);
+            }
+        }
+        self.gains_origin = match (kp.is_some(), kd.is_some(), self.gains_origin.take()) {
+            (false, false, origin) => origin,
+            (true, true, _) | (_, _, None) => None,
+            (true, false, Some(origin)) => Some(format!("k_p given, k_d from {origin}")),
+            (false, true, Some(origin)) => Some(format!("k_d given, k_p from {origin}")),
+        };
+        self
+    }
+
     /// [`Settings::default`] with `controller` and uniform gains not derived
     /// from a model ([`Settings::for_model`] derives them): those of the
     /// default for [`Controller::None`] and [`Controller::Pd`];
@@ -412,6 +431,30 @@ pub(crate) fn model_to_json_value(model: &Model) -> Result<serde_json::Value> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn given_gains_replace_their_half_and_say_so() {
+        let mut s = Settings::for_controller(Controller::Pd);
+        s.kp = Gains::PerCoordinate(vec![1.0, 2.0]);
+        s.kd = Gains::PerCoordinate(vec![0.1, 0.2]);
+        s.gains_origin = Some("the model".into());
+        let kp_only = s.clone().with_uniform_gains(Some(5.0), None);
+        assert_eq!(kp_only.kp, Gains::Uniform(5.0));
+        assert_eq!(kp_only.kd, s.kd);
+        assert_eq!(
+            kp_only.gains_origin.as_deref(),
+            Some("k_p given, k_d from the model")
+        );
+        let kd_only = s.clone().with_uniform_gains(None, Some(0.5));
+        assert_eq!((&kd_only.kp, &kd_only.kd), (&s.kp, &Gains::Uniform(0.5)));
+        assert_eq!(
+            kd_only.gains_origin.as_deref(),
+            Some("k_d given, k_p from the model")
+        );
+        let both = s.clone().with_uniform_gains(Some(5.0), Some(0.5));
+        assert_eq!(both.gains_origin, None);
+        assert_eq!(s.clone().with_uniform_gains(None, None), s);
+    }
 
     /// Where the hand alone cannot be stepped (gravity turns the seed
     /// finger away from its start posture, one way or the other), the RK4
