@@ -2,8 +2,10 @@
 //! binary for the crate).
 
 mod experiments {
+    pub mod current_grasp;
     pub mod emg_protocols;
     pub mod hybrid;
     pub mod input_errors;
+    pub mod simulation;
     pub mod track;
 }

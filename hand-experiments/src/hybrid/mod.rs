@@ -38,6 +38,7 @@ mod experiment;
 mod report;
 mod series;
 mod streaming_info;
+mod tables;
 
 pub use closed_loop::{run_closed_loop, ClosedLoopRun, EmgSamples, HybridGains};
 pub use config::{grasp_trace, CalibrationSource, EmgSource, HybridConfig, HybridEmg};

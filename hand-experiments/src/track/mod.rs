@@ -40,6 +40,7 @@
 mod experiment;
 mod profile;
 mod report;
+mod tables;
 
 pub use experiment::{run_track, TrackConfig, TrackController};
 pub use profile::SpeedProfile;

@@ -7,8 +7,9 @@
 use std::path::PathBuf;
 
 use hand_experiments::emg_protocols::{
-    cross_session, cross_session_split, export_splits, fit_and_score, per_session,
-    per_session_split, ExportEntry, OursResult, ProtocolConfig, Remedies,
+    cross_session, cross_session_split, export_splits, fit_and_score, last_subject_split,
+    per_session, per_session_split, pooled_per_session_split, ExportEntry, OursResult,
+    ProtocolConfig, Remedies,
 };
 use hand_nn::emg::{
     activation_pattern, best_rotation, search_lag, windowed_dataset, FeatureConfig, Fold,
@@ -315,4 +316,38 @@ fn protocols_run_on_real_recordings_with_finite_metrics() {
         assert!(m.mae >= 0.0 && m.rmse >= m.mae && m.n_test > 100, "{r:?}");
     }
     assert_eq!(b.results().next().unwrap().name, "04");
+}
+
+#[test]
+fn pooled_split_stacks_each_recordings_split_in_order() {
+    let recordings = [synthetic(3000, 0, 7), synthetic(4000, 0, 8)];
+    let config = quick_config(10);
+    let pooled = pooled_per_session_split(&recordings, &config).unwrap();
+    let parts: Vec<_> = recordings
+        .iter()
+        .map(|r| per_session_split(r, &config, None).unwrap())
+        .collect();
+    let (mut train_row, mut test_row) = (0, 0);
+    for (part, (name, rows, _, _)) in parts.iter().zip(&pooled.tests) {
+        assert_eq!(name, &part.name);
+        assert_eq!(rows.clone(), test_row..test_row + part.y_test.len());
+        for k in 0..part.x_train.nrows() {
+            assert_eq!(pooled.x_train.row(train_row + k), part.x_train.row(k));
+            assert_eq!(pooled.y_train[train_row + k], part.y_train[k]);
+        }
+        for k in 0..part.x_test.nrows() {
+            assert_eq!(pooled.x_test.row(test_row + k), part.x_test.row(k));
+        }
+        train_row += part.x_train.nrows();
+        test_row += part.y_test.len();
+    }
+    assert_eq!(
+        (pooled.x_train.nrows(), pooled.y_test.len()),
+        (train_row, test_row)
+    );
+    // Protocol (b) of one recording per subject: trained on the first,
+    // tested on the last.
+    let held_out = last_subject_split(&recordings, &config, 1).unwrap();
+    assert_eq!(held_out.tests.len(), 1);
+    assert_eq!(held_out.tests[0].0, recordings[1].name);
 }
