@@ -42,7 +42,7 @@ python3 scripts/check_links.py
 
 step "no import circle between the files of a crate"
 python3 scripts/check_import_cycles.py hand-check hand-kinematics hand-dynamics hand-control hand-nn \
-    hand-fmu hand-view hand-sim hand-experiments hand-cli
+    hand-fmu hand-view hand-sim hand-experiments hand-plot hand-cli
 
 step "cargo fmt --check"
 cargo fmt --all -- --check

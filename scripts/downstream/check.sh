@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
 # The library crates as a downstream project sees them: `cargo package` of
 # hand-check, hand-kinematics, hand-dynamics, hand-nn, hand-control, hand-fmu,
-# hand-view, hand-sim and hand-experiments (their .crate files hold everything they build from, the built-in
+# hand-view, hand-sim, hand-experiments and hand-plot (their .crate files hold everything they build from, the built-in
 # hand files and the view's page and scripts included), unpacked into target/downstream/crates/, then a scratch crate
 # outside the workspace (scripts/downstream/) that depends on them by
 # version, patched to the unpacked packages, built with the workspace's
 # Cargo.lock (the same dependency versions, offline) and run: FK, RNEA = G,
 # a PD torque, an FMU build, an MLP prediction, a 3D view page, a box
 # on a simulated table carrying m g, one short-q mistake found as the same
-# InputError from three crates and an experiment refusing a field, each
-# checked. The app is a debug build
+# InputError from three crates, an experiment refusing a field and a PNG
+# plot, each checked. The app is a debug build
 # (Cargo.toml.in: no debug info), which compiles in a third of the CPU time
 # of a release build.
 set -euo pipefail
@@ -17,7 +17,7 @@ set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 target=${CARGO_TARGET_DIR:-$repo/target}
 out=$target/downstream
-crates=(hand-check hand-kinematics hand-dynamics hand-nn hand-control hand-fmu hand-view hand-sim hand-experiments)
+crates=(hand-check hand-kinematics hand-dynamics hand-nn hand-control hand-fmu hand-view hand-sim hand-experiments hand-plot)
 
 packages=()
 for crate in "${crates[@]}"; do packages+=(-p "$crate"); done

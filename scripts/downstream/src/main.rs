@@ -1,7 +1,8 @@
 //! A downstream user of the packaged dexhand crates: forward kinematics,
 //! RNEA against gravity, a PD torque, an FMU build, an MLP prediction, a
 //! 3D view page, a box on a table, one bad argument matched the same way
-//! from three crates and an experiment's refused field, each checked;
+//! from three crates, an experiment's refused field and a PNG plot, each
+//! checked;
 //! exits non-zero on the first failure.
 
 use std::error::Error;
@@ -15,6 +16,7 @@ use hand_fmu::package::{build_fmu_with, locate_library};
 use hand_fmu::{FmiVersion, Settings};
 use hand_kinematics::{builtin, forward_kinematics, Data};
 use hand_nn::{Activation, Architecture, LayerSpec, Mlp, MlpWorkspace};
+use hand_plot::{plot_force_prediction, ForceSeries};
 use hand_sim::{SimObject, SimWorld};
 use hand_view::{page_html, Scene, ThreeSource};
 
@@ -147,10 +149,24 @@ fn main() -> Result<(), Box<dyn Error>> {
         return Err(format!("run_track with finger `sixth`: {refused}").into());
     }
 
+    // A PNG plot with the embedded font.
+    let png = Path::new(&out_dir).join("force.png");
+    let series = ForceSeries {
+        name: "ramp".into(),
+        measured: (0..20).map(|k| 0.05 * k as f64).collect(),
+        predicted: (0..20).map(|k| 0.045 * k as f64).collect(),
+    };
+    plot_force_prediction(&png, "downstream", &[series])?;
+    let png_bytes = std::fs::read(&png)?;
+    if png_bytes.get(1..4) != Some(b"PNG".as_slice()) {
+        return Err(format!("{} is not a PNG", png.display()).into());
+    }
+
     println!(
-        "downstream: FK, RNEA = G, PD, FMU ({} bytes), MLP ({force:.6}), a view page ({} bytes), a box on a table ({weight:.4} N), one InputError from three crates and an experiment's refused field through the packaged crates: OK",
+        "downstream: FK, RNEA = G, PD, FMU ({} bytes), MLP ({force:.6}), a view page ({} bytes), a box on a table ({weight:.4} N), one InputError from three crates, an experiment's refused field and a PNG ({} bytes) through the packaged crates: OK",
         bytes.len(),
-        page.len()
+        page.len(),
+        png_bytes.len()
     );
     Ok(())
 }
