@@ -109,6 +109,17 @@ impl CliError {
     }
 }
 
+impl From<hand_plot::PlotError> for CliError {
+    /// A PNG that cannot be drawn is a file that cannot be written.
+    fn from(e: hand_plot::PlotError) -> Self {
+        Self::Write {
+            what: e.what.to_string(),
+            path: e.path.display().to_string(),
+            source: e.source,
+        }
+    }
+}
+
 impl CliError {
     /// A dynamics error about `item`.
     pub fn dynamics(item: impl Into<String>, source: DynamicsError) -> Self {

@@ -37,15 +37,13 @@
 //! Plot text is rasterised by plotters' `ab_glyph` backend from DejaVu Sans,
 //! embedded in the binary by the `dejavu` crate (font under the free
 //! Bitstream Vera / DejaVu licence), so the command needs no fontconfig and no
-//! system fonts (see [`plot::register_fonts`]).
+//! system fonts (the plots are `hand_plot`'s).
 
 #[macro_use]
-mod plot_data;
+mod draw_png;
 mod commands;
 mod error;
 mod output;
-#[cfg(feature = "plot")]
-mod plot;
 
 use std::io::Write;
 use std::process::ExitCode;

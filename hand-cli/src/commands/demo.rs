@@ -19,10 +19,8 @@ use std::path::PathBuf;
 
 use clap::Args;
 use hand_kinematics::{
-    builtin, finger_dexterity, forward_kinematics, Data, IkOptions, IkSolver, IkTarget,
-    JacobianPart, Model, Shape,
+    builtin, finger_dexterity, forward_kinematics, pinch_posture, Data, JacobianPart, Model,
 };
-use nalgebra::Vector3;
 
 use crate::commands::collide::{check_collisions, write_summary, Scene};
 use crate::commands::fk::{fk_report, write_pose_table};
@@ -31,7 +29,7 @@ use crate::commands::grasp::GraspArgs;
 use crate::commands::info::{total_mass, write_joints};
 use crate::commands::integrator_choice::IntegratorChoice;
 use crate::commands::view::{write_page, PageArgs, ViewArgs};
-use crate::commands::workspace::{palm_outline, sample_clouds, write_workspace_summary};
+use crate::commands::workspace::{sample_clouds, write_workspace_summary};
 use crate::commands::{grasp, view};
 use crate::error::{CliError, CliResult};
 
@@ -62,95 +60,8 @@ fn posture(model: &Model, angles: impl Fn(&str, usize) -> f64) -> Vec<f64> {
     q
 }
 
-/// Rounds of the pinch search.
-const PINCH_ROUNDS: usize = 30;
-
 /// Clearance between the thumb and index tip surfaces in the pinch (m).
 const PINCH_CLEARANCE: f64 = 1e-3;
-
-/// The result of [`pinch`].
-struct Pinch {
-    q: Vec<f64>,
-    rounds: usize,
-    iterations: usize,
-    /// Reached tip-to-tip distance ‖p_thumb − p_index‖ (m).
-    gap: f64,
-    /// Wanted tip-to-tip distance g (m).
-    wanted: f64,
-}
-
-/// Radius of the capsule or sphere on the body that carries frame `frame`
-/// (0 when that body has none).
-fn tip_radius(model: &Model, frame: usize) -> f64 {
-    let body = model.frames()[frame].parent;
-    model
-        .geometries()
-        .iter()
-        .filter(|g| g.parent == body)
-        .filter_map(|g| match g.shape {
-            Shape::Capsule { radius, .. } | Shape::Sphere { radius } => Some(radius),
-            _ => None,
-        })
-        .fold(0.0, f64::max)
-}
-
-/// A pinch: starting from the half-closed posture `start`, the thumb and
-/// index fingertips are brought to a distance g = r_thumb + r_index +
-/// 1 mm (their link surfaces 1 mm apart). Each round takes the midpoint
-/// m = (p_t + p_i)/2 and direction u = (p_t − p_i)/‖p_t − p_i‖ of the current
-/// tips and solves damped-least-squares IK for p_t → m + (g/2)u and
-/// p_i → m − (g/2)u (the other fingers keep their posture), keeping the
-/// best posture by |‖p_t − p_i‖ − g| until that stops improving.
-fn pinch(model: &Model, start: &[f64]) -> CliResult<Pinch> {
-    let tip = |name: &str| {
-        model
-            .fingers()
-            .iter()
-            .find(|f| f.name == name)
-            .map(|f| f.tip_frame)
-            .ok_or_else(|| CliError::argument("demo", format!("model has no `{name}` finger")))
-    };
-    let (thumb, index) = (tip("thumb")?, tip("index")?);
-    let wanted = tip_radius(model, thumb) + tip_radius(model, index) + PINCH_CLEARANCE;
-    let mut solver = IkSolver::new(model, 2);
-    let mut data = Data::new(model);
-    let tips_at = |data: &mut Data, q: &[f64]| -> CliResult<(Vector3<f64>, Vector3<f64>)> {
-        forward_kinematics(model, data, q)?;
-        Ok((
-            data.frame_poses[thumb].translation.vector,
-            data.frame_poses[index].translation.vector,
-        ))
-    };
-    let (a, b) = tips_at(&mut data, start)?;
-    let mut best = Pinch {
-        q: start.to_vec(),
-        rounds: 0,
-        iterations: 0,
-        gap: (a - b).norm(),
-        wanted,
-    };
-    let mut q = start.to_vec();
-    for round in 1..=PINCH_ROUNDS {
-        let (a, b) = tips_at(&mut data, &q)?;
-        let middle = 0.5 * (a + b);
-        let u = (a - b).try_normalize(1e-12).unwrap_or_else(Vector3::x);
-        let targets = [
-            IkTarget::position(thumb, middle + 0.5 * wanted * u),
-            IkTarget::position(index, middle - 0.5 * wanted * u),
-        ];
-        let report = solver.solve(model, &mut data, &targets, &mut q, &IkOptions::default())?;
-        let (a, b) = tips_at(&mut data, &q)?;
-        let gap = (a - b).norm();
-        best.iterations += report.iterations;
-        if (gap - wanted).abs() >= (best.gap - wanted).abs() - 1e-7 {
-            break;
-        }
-        best.q.copy_from_slice(&q);
-        best.rounds = round;
-        best.gap = gap;
-    }
-    Ok(best)
-}
 
 /// Abduction (deg) of each finger in the demo postures: the fingers fan out
 /// so that neighbouring distal links, offset 5 mm sideways by the D-H d4,
@@ -233,7 +144,7 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
         &model,
         |finger, k| if k == 0 { spread(finger) } else { 45.0 },
     );
-    let pinch = pinch(&model, &half)?;
+    let pinch = pinch_posture(&model, &half, ("thumb", "index"), PINCH_CLEARANCE)?;
     let postures = [
         ("open", open),
         ("half-closed", half),
@@ -293,10 +204,10 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
     // Without the `plot` feature the tour goes on without its picture.
     let drawn = draw_png!(
         &png,
-        crate::plot::plot_workspace,
+        hand_plot::plot_workspace,
         &format!("{}: fingertip workspaces in the palm frame", model.name),
         &clouds,
-        palm_outline(&model).as_ref()
+        hand_plot::Outline::palm(&model).as_ref()
     );
 
     section(out, "collisions")?;

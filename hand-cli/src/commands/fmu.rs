@@ -24,10 +24,11 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Subcommand, ValueEnum};
 use hand_dynamics::StepCheck;
 use hand_fmu::model_description::{fmi2_guid, fmi3_token};
-use hand_fmu::package::{fmu_bytes, LIBRARY_ENV};
+use hand_fmu::package::fmu_bytes;
 use hand_fmu::{Controller, FmiVersion, Gains, Interface, Package, Settings, VariableTable};
 use hand_kinematics::Model;
 
+use crate::commands::fmu_library::library;
 use crate::commands::integrator_choice::IntegratorChoice;
 use crate::commands::load_model_with;
 use crate::error::{CliError, CliResult};
@@ -182,60 +183,11 @@ pub fn settings(args: &FmuBuildArgs, model: &Model, out: &mut dyn Write) -> CliR
             *field = value;
         }
     }
-    for (given, field) in [(args.kp, &mut s.kp), (args.kd, &mut s.kd)] {
-        if let Some(value) = given {
-            *field = Gains::Uniform(value);
-        }
-    }
-    s.gains_origin = match (args.kp.is_some(), args.kd.is_some(), s.gains_origin.take()) {
-        (false, false, origin) => origin,
-        (true, true, _) | (_, _, None) => None,
-        (true, false, Some(origin)) => Some(format!("k_p given, k_d from {origin}")),
-        (false, true, Some(origin)) => Some(format!("k_d given, k_p from {origin}")),
-    };
+    let mut s = s.with_uniform_gains(args.kp, args.kd);
     s.interface = args.interface.into();
     s.check()
         .map_err(|e| CliError::argument("--step/--kp/--kd/--stop-time", e.to_string()))?;
     Ok(s)
-}
-
-/// The FMU runtime built into this binary: hand-fmu's `cdylib`, built
-/// from the same sources by hand-cli's build script.
-pub const EMBEDDED_LIBRARY: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/hand_fmu.so"));
-
-/// The shared library an FMU packages and where it came from.
-pub struct Library {
-    /// The library's bytes.
-    pub bytes: std::borrow::Cow<'static, [u8]>,
-    /// `built into dexhand`, or the file read.
-    pub origin: String,
-}
-
-/// The library to package: the file `given` (`--library`), else the file
-/// `$DEXHAND_FMU_LIBRARY` names, else [`EMBEDDED_LIBRARY`]; a file that
-/// cannot be read is an error naming it and where its name came from.
-pub fn library(given: Option<&Path>) -> CliResult<Library> {
-    let named = match given {
-        Some(path) => Some((path.to_path_buf(), "--library")),
-        None => std::env::var_os(LIBRARY_ENV).map(|p| (PathBuf::from(p), LIBRARY_ENV)),
-    };
-    match named {
-        Some((path, from)) => {
-            let bytes = std::fs::read(&path).map_err(|e| CliError::Read {
-                what: format!("FMU shared library (from {from})"),
-                path: path.display().to_string(),
-                source: e.into(),
-            })?;
-            Ok(Library {
-                bytes: bytes.into(),
-                origin: path.display().to_string(),
-            })
-        }
-        None => Ok(Library {
-            bytes: EMBEDDED_LIBRARY.into(),
-            origin: "built into dexhand".into(),
-        }),
-    }
 }
 
 /// For an explicit scheme: the internal step divided by k = ⌈step / h*⌉

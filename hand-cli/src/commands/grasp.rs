@@ -162,7 +162,7 @@ pub fn run(args: &GraspArgs, out: &mut dyn Write) -> CliResult<()> {
         write_text("grasp trajectory", path, &to_json(&outcome)?)?;
     }
     if let Some(path) = &args.png {
-        draw_png!(path, crate::commands::grasp_plot::plot_grasp, &outcome)?;
+        draw_png!(path, hand_plot::plot_grasp, &outcome)?;
     }
     if args.json {
         // About one sample per default recording interval, and the last one.

@@ -1,12 +1,7 @@
-//! `--integrator implicit|rk4|euler` of `simulate` and `fmu build`, and the
-//! sub-steps an explicit scheme needs to stay below
-//! [`hand_dynamics::stable_step`].
+//! `--integrator implicit|rk4|euler` of `simulate` and `fmu build`.
 
 use clap::ValueEnum;
 use hand_dynamics::IntegratorKind;
-use hand_kinematics::Model;
-
-use crate::error::{CliError, CliResult};
 
 /// The integrator chosen on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -28,21 +23,4 @@ impl From<IntegratorChoice> for IntegratorKind {
             IntegratorChoice::Euler => IntegratorKind::SemiImplicitEuler,
         }
     }
-}
-
-pub use hand_dynamics::StepCheck;
-
-/// [`hand_dynamics::check_explicit_step`] with its error (more than
-/// [`hand_dynamics::MAX_SUBSTEPS`] sub-steps needed) naming `option` and
-/// saying to use `--integrator implicit`.
-pub fn check_explicit_step(
-    model: &Model,
-    q0: &[f64],
-    law: hand_dynamics::HeldLaw<'_>,
-    kind: IntegratorKind,
-    dt: f64,
-    option: &str,
-) -> CliResult<StepCheck> {
-    hand_dynamics::check_explicit_step(model, q0, law, kind, dt)
-        .map_err(|e| CliError::argument(option, format!("{e} (--integrator implicit)")))
 }

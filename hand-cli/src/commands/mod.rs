@@ -9,19 +9,15 @@ pub mod emg_force;
 pub mod eval;
 pub mod fk;
 pub mod fmu;
+pub mod fmu_library;
 pub mod grasp;
 pub mod grasp_bench;
 pub mod grasp_plan;
-#[cfg(feature = "plot")]
-pub mod grasp_plot;
 pub mod grasp_quality;
 pub mod info;
 pub mod integrator_choice;
 pub mod scene_objects;
 pub mod simulate;
-#[cfg(feature = "plot")]
-pub mod simulate_plot;
-pub mod tip_accuracy;
 pub mod view;
 pub mod view_grasp;
 pub mod workspace;
@@ -126,6 +122,55 @@ pub fn parse_list(argument: &str, text: &str) -> CliResult<Vec<f64>> {
             })
         })
         .collect()
+}
+
+/// Parses `name=value,…` of argument `argument` into a value per
+/// coordinate of `model` (zero elsewhere), naming an unknown coordinate, a
+/// repeated one or a bad value.
+pub fn parse_coordinate_values(model: &Model, argument: &str, text: &str) -> CliResult<Vec<f64>> {
+    let mut tau = vec![0.0; model.nq()];
+    let mut seen = vec![false; model.nq()];
+    for entry in text.split(',').map(str::trim).filter(|e| !e.is_empty()) {
+        let Some((name, value)) = entry.split_once('=') else {
+            return Err(CliError::argument(
+                argument,
+                format!("entry `{entry}` is not `coordinate=value`"),
+            ));
+        };
+        let name = name.trim();
+        let Some(index) = model.coordinates().iter().position(|c| c.name == name) else {
+            let names: Vec<&str> = model
+                .coordinates()
+                .iter()
+                .map(|c| c.name.as_str())
+                .collect();
+            return Err(CliError::argument(
+                argument,
+                format!("unknown coordinate `{name}` (known: {})", names.join(", ")),
+            ));
+        };
+        let value: f64 = value.trim().parse().map_err(|_| {
+            CliError::argument(
+                argument,
+                format!("value `{}` of `{name}` is not a number", value.trim()),
+            )
+        })?;
+        if !value.is_finite() {
+            return Err(CliError::argument(
+                argument,
+                format!("value of `{name}` is {value}, not finite"),
+            ));
+        }
+        if seen[index] {
+            return Err(CliError::argument(
+                argument,
+                format!("coordinate `{name}` given twice"),
+            ));
+        }
+        seen[index] = true;
+        tau[index] = value;
+    }
+    Ok(tau)
 }
 
 /// The posture q from `--q` (neutral posture when absent). With `degrees`,

@@ -4,12 +4,11 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use clap::Args;
-use hand_kinematics::{sample_workspace, Data, FingerWorkspace, Model, Shape, WorkspaceOptions};
-use nalgebra::{Point3, Vector3};
+use hand_kinematics::{sample_workspace, Data, FingerWorkspace, Model, WorkspaceOptions};
 
 use crate::commands::load_model_with;
 use crate::error::{CliError, CliResult};
-use crate::plot_data::Outline;
+use hand_plot::Outline;
 
 /// Arguments of `dexhand workspace`.
 #[derive(Debug, Args)]
@@ -37,52 +36,13 @@ pub fn run(args: &WorkspaceArgs, out: &mut dyn Write) -> CliResult<()> {
     write_workspace_summary(&clouds, out)?;
     draw_png!(
         &args.out,
-        crate::plot::plot_workspace,
+        hand_plot::plot_workspace,
         &format!("{}: fingertip workspaces in the palm frame", model.name),
         &clouds,
-        palm_outline(&model).as_ref()
+        Outline::palm(&model).as_ref()
     )?;
     writeln!(out, "wrote {}", args.out.display())?;
     Ok(())
-}
-
-/// The world bounding box of the collision geometry fixed to the base (the
-/// palm), from the corners of its boxes and the extreme points of its other
-/// shapes; `None` when the base carries no geometry.
-pub fn palm_outline(model: &Model) -> Option<Outline> {
-    let mut min = Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
-    let mut max = -min;
-    for g in model.geometries().iter().filter(|g| g.parent.is_none()) {
-        for corner in shape_box_corners(&g.shape) {
-            let p = g.placement.transform_point(&corner);
-            min = min.inf(&p);
-            max = max.sup(&p);
-        }
-    }
-    min.x.is_finite().then_some(Outline { min, max })
-}
-
-/// Corners of the local bounding box of a shape.
-fn shape_box_corners(shape: &Shape) -> Vec<Point3<f64>> {
-    let half = match shape {
-        Shape::Cuboid { half_extents } => *half_extents,
-        Shape::Sphere { radius } => Vector3::repeat(*radius),
-        Shape::Capsule {
-            half_length,
-            radius,
-        } => Vector3::new(*radius, *radius, half_length + radius),
-        Shape::Cylinder {
-            half_length,
-            radius,
-        } => Vector3::new(*radius, *radius, *half_length),
-        Shape::ConvexHull { vertices } => return vertices.clone(),
-    };
-    (0..8)
-        .map(|k| {
-            let s = |bit: usize| if k & bit == 0 { -1.0 } else { 1.0 };
-            Point3::new(s(1) * half.x, s(2) * half.y, s(4) * half.z)
-        })
-        .collect()
 }
 
 /// Per finger: sample count, extent (bounding box) of the fingertip

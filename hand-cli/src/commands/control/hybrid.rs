@@ -18,8 +18,8 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use hand_experiments::hybrid::{
-    paper, run_hybrid, CalibrationSource, HybridConfig, HybridEmg, HybridReport,
-    DEFAULT_CALIBRATION_S, DEFAULT_DURATION_S, SIM_DT,
+    paper, run_hybrid, CalibrationSource, HybridConfig, HybridEmg, DEFAULT_CALIBRATION_S,
+    DEFAULT_DURATION_S,
 };
 use hand_experiments::ExperimentError;
 
@@ -162,7 +162,7 @@ pub fn run(args: &HybridArgs, out: &mut dyn Write) -> CliResult<()> {
     if args.json {
         crate::output::print_json(out, report)?;
     } else {
-        print_report(report, out)?;
+        write!(out, "{report}")?;
     }
     if let Some(path) = &args.png {
         let title = format!(
@@ -175,7 +175,7 @@ pub fn run(args: &HybridArgs, out: &mut dyn Write) -> CliResult<()> {
         );
         draw_png!(
             path,
-            super::hybrid_plot::plot_hybrid,
+            hand_plot::plot_hybrid,
             &title,
             &model,
             &run.series,
@@ -184,107 +184,6 @@ pub fn run(args: &HybridArgs, out: &mut dyn Write) -> CliResult<()> {
         if !args.json {
             writeln!(out, "\nwrote plot {}", path.display())?;
         }
-    }
-    Ok(())
-}
-
-fn print_report(r: &HybridReport, out: &mut dyn Write) -> CliResult<()> {
-    writeln!(
-        out,
-        "# paper 000 hybrid posture/force: {}, glove + {:?} EMG, {} s\n",
-        r.model, r.emg, r.duration_s
-    )?;
-    writeln!(out, "EMG: {}", r.emg_description)?;
-    writeln!(
-        out,
-        "network: {} ({} inputs, hidden {:?}, {} epochs)",
-        r.network.origin, r.network.inputs, r.network.hidden, r.network.epochs
-    )?;
-    writeln!(
-        out,
-        "law: tau = sum J^T F_d + Kp (q_d - q) + Kd (qd_d - qd) + G, Kp {} N·m/rad, Kd {} N·m·s/rad, 1 kHz; RK4 {} ms",
-        r.kp,
-        r.kd,
-        SIM_DT * 1e3
-    )?;
-    writeln!(
-        out,
-        "walls: k {} N/m, c {} N·s/m, at the fingertips of the hold posture; hold {:.2}–{:.2} s; F_d = share · {} N · clamp(y, 0, 1) (thumb share 1, fingers 1/4)\n",
-        r.wall_stiffness, r.wall_damping, r.hold_s[0], r.hold_s[1], r.max_force_n
-    )?;
-    if let Some(st) = &r.streaming {
-        writeln!(out, "## Saved model streamed over the whole recording\n")?;
-        writeln!(out, "pipeline: {}", st.pipeline)?;
-        writeln!(
-            out,
-            "normalisation fitted on {}; channel rotation {}",
-            st.calibration, st.rotation
-        )?;
-        writeln!(
-            out,
-            "force MAE {:.3} (normalised; target ≤ {}), R² {:.3}, accuracy {:.1} % on {} scored of {} estimated windows",
-            st.mae, st.mae_target, st.r_squared, st.accuracy_percent, st.scored_windows, st.estimated_windows
-        )?;
-        writeln!(
-            out,
-            "stream vs batch predict: max |difference| {:.1e}",
-            st.max_stream_batch_difference
-        )?;
-        let l = &st.latency;
-        writeln!(
-            out,
-            "latency: filters {:.1} ms (group delay at {:.0} Hz) + window centre {:.1} ms = {:.1} ms; an estimate every {:.0} ms, {:.1} ms behind the force it estimates\n",
-            l.filters_ms, l.at_hz, l.window_ms, l.total_ms, l.hop_ms, l.behind_force_ms
-        )?;
-    }
-    writeln!(out, "## Joint tracking q_d − q (whole run)\n")?;
-    writeln!(out, "| finger | RMS (deg) | max (deg) |")?;
-    writeln!(out, "|---|---|---|")?;
-    for j in &r.joint_tracking {
-        writeln!(
-            out,
-            "| {} | {:.3} | {:.3} |",
-            j.finger, j.rms_deg, j.max_deg
-        )?;
-    }
-    writeln!(
-        out,
-        "\n## Fingertip force during the hold (F_contact − F_d)\n"
-    )?;
-    writeln!(
-        out,
-        "| finger | mean F_d (N) | mean F_contact (N) | RMS error (N) | RMS error (%) |"
-    )?;
-    writeln!(out, "|---|---|---|---|---|")?;
-    for f in &r.force_tracking {
-        writeln!(
-            out,
-            "| {} | {:.3} | {:.3} | {:.3} | {} |",
-            f.finger,
-            f.mean_desired_n,
-            f.mean_contact_n,
-            f.rms_error_n,
-            f.rms_error_percent
-                .map_or("—".to_string(), |p| format!("{p:.1}"))
-        )?;
-    }
-    let d = &r.debounce;
-    writeln!(out, "\n## Glove debounce ({:.1}°)\n", d.threshold_deg)?;
-    writeln!(
-        out,
-        "| raw glove samples | raw joint values | debounced target changes | samples with a change |"
-    )?;
-    writeln!(out, "|---|---|---|---|")?;
-    writeln!(
-        out,
-        "| {} | {} | {} | {} |",
-        d.glove_samples, d.raw_joint_values, d.debounced_changes, d.samples_with_change
-    )?;
-    writeln!(out, "\n## Paper 000 beside ours\n")?;
-    writeln!(out, "| quantity | paper 000 | ours |")?;
-    writeln!(out, "|---|---|---|")?;
-    for p in &r.paper {
-        writeln!(out, "| {} | {} | {} |", p.quantity, p.paper, p.ours)?;
     }
     Ok(())
 }

@@ -3,13 +3,8 @@
 //! (`--json` for JSON, `--png FILE` for a plot).
 
 pub mod current_grasp;
-#[cfg(feature = "plot")]
-pub mod current_grasp_plot;
-pub mod current_grasp_report;
 pub mod experiment_error;
 pub mod hybrid;
-#[cfg(feature = "plot")]
-pub mod hybrid_plot;
 pub mod track;
 
 use std::io::Write;

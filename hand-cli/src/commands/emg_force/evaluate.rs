@@ -23,7 +23,7 @@ use nalgebra::DMatrix;
 
 use super::{failed, prepare, DataArgs, Protocol, SWEEP_SIZES};
 use crate::error::CliResult;
-use crate::plot_data::ForceSeries;
+use hand_plot::ForceSeries;
 
 /// Arguments of `dexhand emg-force evaluate`.
 #[derive(Debug, Args)]
@@ -153,7 +153,7 @@ pub fn run_evaluate(args: &EvaluateArgs, out: &mut dyn Write) -> CliResult<()> {
             "EMG → grip force, (a) per-session calibration, last 30 % of each recording ({} hidden)",
             args.data.hidden
         );
-        draw_png!(path, crate::plot::plot_force_prediction, &title, &series)?;
+        draw_png!(path, hand_plot::plot_force_prediction, &title, &series)?;
         writeln!(out, "wrote plot {}", path.display())?;
     }
     Ok(())

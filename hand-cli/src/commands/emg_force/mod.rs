@@ -35,7 +35,6 @@ pub mod fit;
 pub mod pipeline_args;
 pub mod predict;
 pub mod score;
-pub mod score_tables;
 pub mod train;
 pub mod train_features;
 

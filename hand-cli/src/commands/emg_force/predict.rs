@@ -17,13 +17,13 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use clap::Args;
+use hand_experiments::emg_protocols::recordings_table;
 use hand_nn::emg_force::{pooled, score_prediction, ForcePrediction, RecordingScore};
 use hand_nn::EmgForceModel;
 
 use super::load_data;
-use super::score_tables::recordings_table;
 use crate::error::{CliError, CliResult};
-use crate::plot_data::ForceSeries;
+use hand_plot::ForceSeries;
 
 /// Arguments of `dexhand emg-force predict`.
 #[derive(Debug, Args)]
@@ -153,7 +153,7 @@ pub fn run_predict(args: &PredictArgs, out: &mut dyn Write) -> CliResult<()> {
             "EMG → grip force, {} applied to new recordings",
             args.model.display()
         );
-        draw_png!(path, crate::plot::plot_force_prediction, &title, &series)?;
+        draw_png!(path, hand_plot::plot_force_prediction, &title, &series)?;
         writeln!(out, "wrote plot {}", path.display())?;
     }
     Ok(())

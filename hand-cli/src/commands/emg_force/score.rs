@@ -14,7 +14,9 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use clap::Args;
-use hand_experiments::emg_protocols::{export_splits, ExportEntry, OursResult};
+use hand_experiments::emg_protocols::{
+    export_splits, folds_table, report_recordings_table, steps_table, ExportEntry, OursResult,
+};
 use hand_nn::emg::Recording;
 use hand_nn::emg_force::{
     improvement_steps, leave_one_subject_out_scores, train_and_score, PipelineSettings,
@@ -23,7 +25,6 @@ use hand_nn::emg_force::{
 use hand_nn::TrainerConfig;
 
 use super::pipeline_args::PipelineArgs;
-use super::score_tables::{folds_table, report_recordings_table, steps_table};
 use super::{default_data_dir, load_data, trainer, QUICK_RECORDINGS};
 use crate::error::{CliError, CliResult};
 

@@ -23,19 +23,17 @@ use std::path::PathBuf;
 
 use clap::Args;
 use hand_experiments::emg_protocols::{
-    cross_session_split, per_session_split, sweep_table, synthetic_grasp_split,
-    synthetic_hidden_size_sweep, ProtocolConfig, Remedies,
+    last_subject_split, pooled_per_session_split, sweep_table, synthetic_grasp_split,
+    synthetic_hidden_size_sweep, ProtocolConfig,
 };
-use hand_nn::emg::Recording;
-use hand_nn::emg::{leave_one_subject_out, Split};
 use hand_nn::Metrics;
 use hand_nn::SyntheticConfig;
 use hand_nn::{train, NnError};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 
 use super::{failed, prepare, DataArgs, Protocol, QUICK_EPOCHS, QUICK_SYNTHETIC_S, SWEEP_SIZES};
 use crate::error::{CliError, CliResult};
-use crate::plot_data::ForceSeries;
+use hand_plot::ForceSeries;
 
 /// Arguments of `dexhand emg-force train`.
 #[derive(Debug, Args)]
@@ -64,69 +62,8 @@ pub struct TrainArgs {
     pub duration: f64,
 }
 
-/// Rows of `parts` stacked in order.
-fn stack_rows(parts: &[&DMatrix<f64>]) -> DMatrix<f64> {
-    let cols = parts.first().map_or(0, |m| m.ncols());
-    let rows: Vec<_> = parts.iter().flat_map(|m| m.row_iter()).collect();
-    if rows.is_empty() {
-        return DMatrix::zeros(0, cols);
-    }
-    DMatrix::from_rows(&rows)
-}
-
-/// The training set of `train`: protocol (a) pooled over every recording,
-/// or protocol (b) with the last subject held out.
-pub fn training_split(
-    recordings: &[Recording],
-    config: &ProtocolConfig,
-    protocol: Protocol,
-    per_subject: usize,
-) -> hand_nn::Result<Split> {
-    match protocol {
-        Protocol::PerSession => {
-            let splits = recordings
-                .iter()
-                .map(|r| per_session_split(r, config, None))
-                .collect::<hand_nn::Result<Vec<_>>>()?;
-            let mut tests = Vec::new();
-            let mut start = 0;
-            for s in &splits {
-                let n = s.y_test.len();
-                tests.push((s.name.clone(), start..start + n, 0, s.tests[0].3));
-                start += n;
-            }
-            let cat = |f: fn(&Split) -> &DVector<f64>| {
-                DVector::from_iterator(
-                    splits.iter().map(|s| f(s).len()).sum(),
-                    splits.iter().flat_map(|s| f(s).iter().copied()),
-                )
-            };
-            Ok(Split {
-                name: "all recordings, first 70 %".into(),
-                x_train: stack_rows(&splits.iter().map(|s| &s.x_train).collect::<Vec<_>>()),
-                y_train: cat(|s| &s.y_train),
-                x_test: stack_rows(&splits.iter().map(|s| &s.x_test).collect::<Vec<_>>()),
-                y_test: cat(|s| &s.y_test),
-                tests,
-                lag: config.features.lag,
-            })
-        }
-        Protocol::CrossSession => {
-            let folds = leave_one_subject_out(recordings, per_subject)?;
-            let remedies = Remedies {
-                per_session_normalisation: true,
-                ..Remedies::default()
-            };
-            let last = folds.last().ok_or_else(|| NnError::InsufficientData {
-                what: "leave-one-subject-out folds".into(),
-                reason: "none".into(),
-            })?;
-            cross_session_split(recordings, last, &remedies, config)
-        }
-    }
-}
-
-/// Trains one network on [`training_split`] (or, with `--synthetic`, on
+/// Trains one network on the training set of `--protocol`
+/// (`pooled_per_session_split` or `last_subject_split`; or, with `--synthetic`, on
 /// [`synthetic_grasp_split`]), prints its test metrics per recording or
 /// grasp (and with `--synthetic` the hidden-size sweep), saves it to
 /// `--out` and, with `--plot`, draws its test predictions.
@@ -157,8 +94,11 @@ pub fn run_train(args: &TrainArgs, out: &mut dyn Write) -> CliResult<()> {
         (split, config, None)
     } else {
         let (dir, recordings, config, per_subject) = prepare(&args.data)?;
-        let split = training_split(&recordings, &config, args.protocol, per_subject)
-            .map_err(failed(&dir))?;
+        let split = match args.protocol {
+            Protocol::PerSession => pooled_per_session_split(&recordings, &config),
+            Protocol::CrossSession => last_subject_split(&recordings, &config, per_subject),
+        }
+        .map_err(failed(&dir))?;
         (split, config, Some(dir))
     };
     let err = |e: NnError| match &err_dir {
@@ -227,7 +167,7 @@ pub fn run_train(args: &TrainArgs, out: &mut dyn Write) -> CliResult<()> {
             "EMG → grip force: {} ({} hidden)",
             split.name, args.data.hidden
         );
-        draw_png!(path, crate::plot::plot_force_prediction, &title, &series)?;
+        draw_png!(path, hand_plot::plot_force_prediction, &title, &series)?;
         writeln!(out, "wrote plot {}", path.display())?;
     }
     Ok(())
