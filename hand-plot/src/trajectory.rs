@@ -1,22 +1,17 @@
 //! The PNG of `dexhand simulate`: q(t) of every coordinate (degrees for
 //! revolute, millimetres for prismatic coordinates) in the upper panel, the
 //! kinetic, potential and total energy (J) in the lower one, each with a
-//! legend. Text uses the embedded DejaVu Sans of [`crate::plot`].
+//! legend. Text uses the embedded DejaVu Sans of [`crate::style`].
 
 use std::path::Path;
 
 use hand_dynamics::Trajectory;
 use hand_kinematics::{JointKind, Model};
-use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
-use crate::error::{CliError, CliResult};
-use crate::plot::{register_fonts, COLOURS, FONT};
-
-type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
-type DrawResult =
-    Result<(), DrawingAreaErrorKind<<BitMapBackend<'static> as DrawingBackend>::ErrorType>>;
+use crate::error::{PlotError, Result};
+use crate::style::{register_fonts, Area, DrawResult, COLOURS, FONT};
 
 /// Width of the legend strip right of each panel (pixels).
 const LEGEND_WIDTH: u32 = 300;
@@ -91,12 +86,8 @@ fn value_range(curves: &[Curve]) -> std::ops::Range<f64> {
     (lo - pad)..(hi + pad)
 }
 
-fn draw_error(path: &Path, e: impl std::error::Error + Send + Sync + 'static) -> CliError {
-    CliError::Write {
-        what: "simulation plot".into(),
-        path: path.display().to_string(),
-        source: e.into(),
-    }
+fn draw_error(path: &Path, e: impl std::error::Error + Send + Sync + 'static) -> PlotError {
+    PlotError::new("simulation plot", path, e)
 }
 
 /// Writes a 1400 × 1000 PNG at `path`: the title, q(t) of every coordinate
@@ -106,7 +97,7 @@ pub fn plot_trajectory(
     title: &str,
     model: &Model,
     trajectory: &Trajectory,
-) -> CliResult<()> {
+) -> Result<()> {
     register_fonts()?;
     let coordinates: Vec<Curve> = (0..model.nq())
         .map(|i| coordinate_curve(model, trajectory, i))

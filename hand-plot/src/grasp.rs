@@ -3,7 +3,7 @@
 //! green) in the upper panel, the normal force of each finger and of the
 //! palm on the object (N) in the lower one, with the phases (close, hold,
 //! the six pushes) marked. Text uses the embedded DejaVu Sans of
-//! [`crate::plot`].
+//! [`crate::style`].
 
 use std::path::Path;
 
@@ -12,17 +12,13 @@ use hand_sim::ContactStatus;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
-use crate::error::{CliError, CliResult};
-use crate::plot::{register_fonts, COLOURS, FONT};
+use crate::error::{PlotError, Result};
+use crate::style::{register_fonts, COLOURS, FONT};
 
 /// Draws `outcome` to the PNG `path`.
-pub fn plot_grasp(path: &Path, outcome: &GraspOutcome) -> CliResult<()> {
+pub fn plot_grasp(path: &Path, outcome: &GraspOutcome) -> Result<()> {
     register_fonts()?;
-    let err = |e: DrawingAreaErrorKind<_>| CliError::Write {
-        what: "grasp plot".into(),
-        path: path.display().to_string(),
-        source: e.into(),
-    };
+    let err = |e: DrawingAreaErrorKind<_>| PlotError::new("grasp plot", path, e);
     let root = BitMapBackend::new(path, (1400, 900)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let (header, body) = root.split_vertically(60);

@@ -1,6 +1,6 @@
-//! Markdown tables of `predict` and `score`: per recording with the pooled
-//! row of each test set, per test set (fold), and one row per improvement
-//! step.
+//! Markdown tables of `hand_nn::emg_force`'s train/test scores (`dexhand
+//! emg-force predict` and `score`): per recording with the pooled row of
+//! each test set, per test set (fold), and one row per improvement step.
 
 use std::fmt::Write;
 
@@ -52,7 +52,7 @@ pub fn report_recordings_table(reports: &[TrainTestReport]) -> String {
 }
 
 /// Metrics over every scored window of every report.
-pub fn pooled_over(reports: &[TrainTestReport]) -> hand_nn::Result<Metrics> {
+fn pooled_over(reports: &[TrainTestReport]) -> hand_nn::Result<Metrics> {
     let all: Vec<RecordingScore> = reports
         .iter()
         .flat_map(|r| r.recordings.iter().cloned())
@@ -62,7 +62,7 @@ pub fn pooled_over(reports: &[TrainTestReport]) -> hand_nn::Result<Metrics> {
 
 /// Training CPU seconds summed over the reports (wall seconds where the
 /// CPU time is unavailable).
-pub fn training_cpu_seconds(reports: &[TrainTestReport]) -> f64 {
+fn training_cpu_seconds(reports: &[TrainTestReport]) -> f64 {
     reports
         .iter()
         .map(|r| r.training.cpu_seconds.unwrap_or(r.training.seconds))
@@ -134,4 +134,74 @@ pub fn steps_table(steps: &[(String, Vec<TrainTestReport>)]) -> hand_nn::Result<
         );
     }
     Ok(t)
+}
+
+#[cfg(test)]
+mod tests {
+    use hand_nn::emg_force::TrainingSummary;
+
+    use super::*;
+
+    fn metrics(r_squared: f64, mae: f64, n_test: usize) -> Metrics {
+        Metrics {
+            accuracy_percent: 100.0 * (1.0 - mae),
+            mae,
+            rmse: mae,
+            r_squared,
+            n_test,
+        }
+    }
+
+    /// A test set of one recording whose prediction is the measured force
+    /// plus `offset` (MAE = |offset|).
+    fn report(name: &str, offset: f64, cpu: f64) -> TrainTestReport {
+        let measured: Vec<f64> = (0..10).map(|k| 0.1 * k as f64).collect();
+        let predicted: Vec<f64> = measured.iter().map(|m| m + offset).collect();
+        let m = metrics(0.9, offset.abs(), measured.len());
+        TrainTestReport {
+            name: name.into(),
+            recordings: vec![RecordingScore {
+                name: format!("{name}.csv"),
+                metrics: m,
+                rotation: 0,
+                windows: (0..measured.len()).collect(),
+                measured,
+                predicted,
+            }],
+            pooled: m,
+            training: TrainingSummary {
+                recordings: 2,
+                windows: 100,
+                lag: 3,
+                epochs: 20,
+                evaluations: 40,
+                seconds: 2.0 * cpu,
+                cpu_seconds: Some(cpu),
+                train_mae: 0.05,
+            },
+        }
+    }
+
+    #[test]
+    fn tables_have_a_row_per_recording_set_and_step() {
+        let reports = [report("a", 0.1, 1.0), report("b", -0.2, 2.5)];
+        let recordings = report_recordings_table(&reports);
+        // Header, separator, then a recording row and a pooled row per set.
+        assert_eq!(recordings.lines().count(), 2 + 2 * reports.len());
+        assert!(recordings.contains("| a | a.csv | 10 | 0 | 90.0 | 0.100 | 0.100 | 0.900 |"));
+        let folds = folds_table(&reports).unwrap();
+        let all = folds.lines().last().unwrap();
+        // The pooled MAE of all 20 windows is the mean |offset| = 0.15;
+        // the CPU time is the sum 3.5 s.
+        assert!(all.starts_with("| **all** | 2 | 20 |"), "{all}");
+        assert!(all.contains("| 3.50 |"), "{all}");
+        assert!(all.contains("| 0.150 |"), "{all}");
+        let steps = steps_table(&[("step 1".into(), reports.to_vec())]).unwrap();
+        let row = steps.lines().last().unwrap();
+        assert!(
+            row.starts_with("| step 1 | 0.90 / 0.100 | 0.90 / 0.200 | 0.90 | 0.200 |"),
+            "{row}"
+        );
+        assert_eq!(steps_table(&[]).unwrap(), "");
+    }
 }

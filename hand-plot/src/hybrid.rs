@@ -9,8 +9,8 @@ use hand_kinematics::Model;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
-use crate::error::{CliError, CliResult};
-use crate::plot::{register_fonts, COLOURS, FONT};
+use crate::error::{PlotError, Result};
+use crate::style::{register_fonts, COLOURS, FONT};
 
 use hand_experiments::hybrid::HybridSeries;
 
@@ -63,7 +63,7 @@ fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     panel: &Panel<'_>,
     curves: &[Curve],
-) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let (lo, hi) = panel.y_range;
     let mut chart = ChartBuilder::on(area)
         .caption(panel.caption, (FONT, 20))
@@ -117,13 +117,9 @@ pub fn plot_hybrid(
     model: &Model,
     series: &HybridSeries,
     hold: [f64; 2],
-) -> CliResult<()> {
+) -> Result<()> {
     register_fonts()?;
-    let err = |e: DrawingAreaErrorKind<_>| CliError::Write {
-        what: "hybrid plot".into(),
-        path: path.display().to_string(),
-        source: e.into(),
-    };
+    let err = |e: DrawingAreaErrorKind<_>| PlotError::new("hybrid plot", path, e);
     let deg = 180.0 / std::f64::consts::PI;
     let t_end = series.time.last().copied().unwrap_or(1.0).max(1e-3);
     let joints = shown_joints(model);

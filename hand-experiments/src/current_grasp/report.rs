@@ -1,11 +1,14 @@
-//! The report of `dexhand control current-grasp` (its `--json` form and
-//! what the tables and the PNG print).
+//! The report of [`run_current_grasp`](super::run_current_grasp) (the
+//! `--json` form of `dexhand control current-grasp`, and what its tables
+//! and PNG print) and the paper's figures it carries.
 
-use clap::ValueEnum;
+use hand_dynamics::actuator::{
+    PUBLISHED_FORCE_LAW, PUBLISHED_SPEED_TABLE_CURRENT_MA, PUBLISHED_SPEED_TABLE_SPEED_DEG_S,
+};
 use serde::Serialize;
 
 /// Which force/speed laws the loop uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum CalibrationChoice {
     /// The paper's procedure repeated on the simulated finger (20 stall
@@ -16,7 +19,7 @@ pub enum CalibrationChoice {
 }
 
 /// The paper's figures printed beside ours.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PaperFigures {
     /// F_s(C) coefficients (mA → N), highest power first.
     pub force_law_ma: [f64; 4],
@@ -33,8 +36,8 @@ pub struct PaperFigures {
 }
 
 /// Our Table 2 row.
-#[derive(Debug, Serialize)]
-pub struct SpeedRow {
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct NoLoadSpeedRow {
     /// Drive voltage (V).
     pub voltage: f64,
     /// No-load current (mA).
@@ -43,8 +46,8 @@ pub struct SpeedRow {
     pub speed_deg_s: f64,
 }
 
-/// The `--json` report.
-#[derive(Debug, Serialize)]
+/// The report of a run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CurrentGraspReport {
     /// Model name.
     pub model: String,
@@ -93,7 +96,7 @@ pub struct CurrentGraspReport {
     /// Our fitted F(C) coefficients (mA → N), highest power first.
     pub force_law_ma: [f64; 4],
     /// Our Table 2.
-    pub table_2: Vec<SpeedRow>,
+    pub table_2: Vec<NoLoadSpeedRow>,
     /// Times the loop entered Contact, Holding, Releasing (s).
     pub phase_times: PhaseTimes,
     /// The paper's figures.
@@ -101,7 +104,7 @@ pub struct CurrentGraspReport {
 }
 
 /// When each phase began (s).
-#[derive(Debug, Serialize, Default, Clone, Copy)]
+#[derive(Debug, Serialize, Default, Clone, Copy, PartialEq)]
 pub struct PhaseTimes {
     /// Contact.
     pub contact: Option<f64>,
@@ -109,4 +112,27 @@ pub struct PhaseTimes {
     pub holding: Option<f64>,
     /// Releasing.
     pub releasing: Option<f64>,
+}
+
+impl PaperFigures {
+    /// Paper 003's figures: F_s(C), the current bands of its contact
+    /// description, Table 2 (7–12 V) and its claim for the angle model.
+    pub fn paper_003() -> Self {
+        Self {
+            force_law_ma: PUBLISHED_FORCE_LAW,
+            no_contact_below_ma: 120.0,
+            initial_contact_ma: [121.0, 182.0],
+            tightening_above_ma: 431.0,
+            table_2: (0..6)
+                .map(|k| {
+                    [
+                        7.0 + k as f64,
+                        PUBLISHED_SPEED_TABLE_CURRENT_MA[k],
+                        PUBLISHED_SPEED_TABLE_SPEED_DEG_S[k],
+                    ]
+                })
+                .collect(),
+            angle_claim: "θ = ω_s(C)·T_d \"enables precise motion control\" (no accuracy figure)",
+        }
+    }
 }

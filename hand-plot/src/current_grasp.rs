@@ -1,22 +1,17 @@
 //! The PNG of `dexhand control current-grasp`: motor current (true,
 //! measured, target C*), object force (true, F_d) and drive angle (true,
 //! ω(C)·T_d estimate) against time, the phase changes marked by vertical
-//! lines. Text uses the embedded DejaVu Sans of [`crate::plot`].
+//! lines. Text uses the embedded DejaVu Sans of [`crate::style`].
 
 use std::path::Path;
 
 use hand_control::current_feedback::GraspRun;
-use plotters::coord::Shift;
+use hand_experiments::current_grasp::CurrentGraspReport;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
-use super::current_grasp_report::CurrentGraspReport;
-use crate::error::{CliError, CliResult};
-use crate::plot::{register_fonts, COLOURS, FONT};
-
-type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
-type DrawResult =
-    Result<(), DrawingAreaErrorKind<<BitMapBackend<'static> as DrawingBackend>::ErrorType>>;
+use crate::error::{PlotError, Result};
+use crate::style::{register_fonts, Area, DrawResult, COLOURS, FONT};
 
 struct Curve {
     label: &'static str,
@@ -39,12 +34,12 @@ fn range(curves: &[Curve]) -> std::ops::Range<f64> {
 }
 
 /// Writes a 1400 × 1200 PNG of the run at `path`.
-pub fn plot_run(
+pub fn plot_current_grasp(
     path: &Path,
     title: &str,
     run: &GraspRun,
     report: &CurrentGraspReport,
-) -> CliResult<()> {
+) -> Result<()> {
     register_fonts()?;
     let series = |f: &dyn Fn(&hand_control::current_feedback::GraspSample) -> f64| {
         run.samples
@@ -136,11 +131,7 @@ pub fn plot_run(
         )?;
         root.present()
     };
-    draw().map_err(|e| CliError::Write {
-        what: "current-grasp plot".into(),
-        path: path.display().to_string(),
-        source: e.into(),
-    })
+    draw().map_err(|e| PlotError::new("current-grasp plot", path, e))
 }
 
 fn draw_panel(
