@@ -49,6 +49,37 @@ impl Start<'_> {
     }
 }
 
+/// The hand a ready-made law `config.controller` runs (`model`, with the
+/// finger motors' rotor armature under `CurrentFeedback`) and its control
+/// model (gravity in the frame of the palm at `palm`).
+fn ready_made_models(
+    model: &Model,
+    placement: &GraspPlacement,
+    config: &GraspConfig,
+    palm: &Isometry3<f64>,
+) -> Result<(Model, Model)> {
+    let model = match config.controller {
+        GraspController::Pd | GraspController::Hybrid => model.clone(),
+        GraspController::CurrentFeedback => FingerMotors::with_rotor_armature(model, placement)?,
+    };
+    let control_model = gravity_in_palm(&model, palm, &config.gravity)?;
+    Ok((model, control_model))
+}
+
+/// The PD gains (K_p, K_d) the ready-made law `config.controller` runs
+/// with from `placement` under the palm-up protocol: the configured ones,
+/// halved until the 1 ms step is stable for the hand it drives.
+pub(crate) fn ready_made_gains(
+    model: &Model,
+    placement: &GraspPlacement,
+    config: &GraspConfig,
+) -> Result<(f64, f64)> {
+    check_config(config)?;
+    let palm = placement.palm_pose(&config.gravity);
+    let (_, control_model) = ready_made_models(model, placement, config, &palm)?;
+    stable_gains(&control_model, &placement.open, config)
+}
+
 /// A grasp in progress (see the module).
 pub struct GraspTrial {
     world: SimWorld,
@@ -141,20 +172,12 @@ impl GraspTrial {
         start: Start<'_>,
     ) -> Result<Self> {
         check_config(config)?;
-        let driven;
-        let model = match config.controller {
-            GraspController::Pd | GraspController::Hybrid => model,
-            GraspController::CurrentFeedback => {
-                driven = FingerMotors::with_rotor_armature(model, placement)?;
-                &driven
-            }
-        };
         let palm = start.palm(placement, &config.gravity);
-        let control_model = gravity_in_palm(model, &palm, &config.gravity)?;
+        let (model, control_model) = ready_made_models(model, placement, config, &palm)?;
         let gains = stable_gains(&control_model, &placement.open, config)?;
         let law =
             GraspLaw::ready_made(config.controller, &control_model, placement, config, gains)?;
-        Self::build(model, control_model, object, placement, config, law, start)
+        Self::build(&model, control_model, object, placement, config, law, start)
     }
 
     /// The hand `model` open at `placement` with `object` in it, at rest,

@@ -11,7 +11,8 @@
 use hand_kinematics::Model;
 
 use crate::error::Result;
-use crate::grasp::GraspPlacement;
+use crate::grasp::{GraspConfig, GraspPlacement};
+use crate::grasp_trial::ready_made_gains;
 use crate::object::SimObject;
 use crate::plan::hand_frame::HandFrame;
 use crate::plan::{plan_grasps, GraspPlan, PlanOptions};
@@ -67,6 +68,35 @@ impl GraspPlan {
         // into the palm) backs the object away from the palm.
         placement.clear_side = hand.normal;
         Ok(placement)
+    }
+
+    /// The squeeze (rad, or m) of the protocol's placement of this plan for
+    /// the ready-made law of `config`, a torque: δ = [`DEFAULT_SQUEEZE`] ·
+    /// K_p / K_p,law, where K_p is the configured stiffness and K_p,law the
+    /// one the law runs with once halved for a stable step, so that each
+    /// flexion coordinate presses with K_p,law δ = K_p · [`DEFAULT_SQUEEZE`]
+    /// (up to its closed limit) whatever the halving.
+    pub fn protocol_squeeze(
+        &self,
+        model: &Model,
+        object: &SimObject,
+        config: &GraspConfig,
+    ) -> Result<f64> {
+        let placement = self.placement(model, object, DEFAULT_SQUEEZE)?;
+        let (stiffness, _) = ready_made_gains(model, &placement, config)?;
+        Ok(DEFAULT_SQUEEZE * (config.stiffness / stiffness).max(1.0))
+    }
+
+    /// The protocol's placement of this plan for the ready-made law of
+    /// `config`, squeezing by [`GraspPlan::protocol_squeeze`].
+    pub fn protocol_placement(
+        &self,
+        model: &Model,
+        object: &SimObject,
+        config: &GraspConfig,
+    ) -> Result<GraspPlacement> {
+        let squeeze = self.protocol_squeeze(model, object, config)?;
+        self.placement(model, object, squeeze)
     }
 }
 

@@ -5,12 +5,17 @@
 //! times more from perturbed ones (the start shifted by up to ±3 mm along
 //! the palm, turned by up to ±10° about its normal, mass and friction
 //! scaled in [0.8, 1.2], as [`randomised_trial_from`] draws them, from the
-//! verification's own [`PlanVerification::seed`]). The chosen plan is the
-//! one held in the most rollouts, ties broken by the least mean of the
+//! verification's own [`PlanVerification::seed`]). A plan whose law runs
+//! with its stiffness halved for a stable step is rolled out at two
+//! squeezes: [`GraspPlan::protocol_squeeze`] (the configured stiffness's
+//! pressing torque) and [`DEFAULT_SQUEEZE`] (a firm squeeze holds a long
+//! tool by friction, and turns a ball where some fingers stop at their
+//! limits and the thumb does not). The chosen plan and squeeze are the
+//! ones held in the most rollouts, ties broken by the least mean of the
 //! rollouts' largest displacements; when none holds, the best-ranked plan
 //! is.
 //!
-//! Cost: K (1 + P) full protocol rollouts (close, hold and six pushes,
+//! Cost: K (1 + P) full protocol rollouts (twice as many with two squeezes) (close, hold and six pushes,
 //! about 13 s of simulated time each at the default settings) on top of
 //! the planning, which is what the force-closure and load scores alone
 //! cannot see: how the closing law actually lands the fingers, how far the
@@ -70,6 +75,10 @@ impl PlanVerification {
 pub struct Rollout {
     /// The plan's rank among the planner's plans (0 = best ε or load score).
     pub rank: usize,
+    /// The squeeze (rad, or m) of the placement rolled out: the plan's
+    /// [`GraspPlan::protocol_squeeze`], or [`DEFAULT_SQUEEZE`] when that is
+    /// wider (each is rolled out).
+    pub squeeze: f64,
     /// Whether the object was held through the pushes in the nominal
     /// rollout; a start that overlaps the hand or a simulation that blew up
     /// is not held.
@@ -95,14 +104,16 @@ impl Rollout {
 /// The verified choice: its placement and plan, and every rollout.
 #[derive(Debug, Clone, PartialEq)]
 pub struct VerifiedPlan {
-    /// The protocol's placement of the chosen plan (squeeze
-    /// [`DEFAULT_SQUEEZE`]).
+    /// The protocol's placement of the chosen plan, at the chosen rollout's
+    /// squeeze.
     pub placement: GraspPlacement,
     /// The chosen plan.
     pub plan: GraspPlan,
-    /// The rollouts, by rank.
+    /// The rollouts, by rank (two for a plan whose
+    /// [`GraspPlan::protocol_squeeze`] is wider than [`DEFAULT_SQUEEZE`]).
     pub rollouts: Vec<Rollout>,
-    /// The rank of the chosen plan.
+    /// The chosen rollout, an index into `rollouts` (its `rank` is the
+    /// chosen plan's).
     pub chosen: usize,
 }
 
@@ -145,45 +156,57 @@ pub fn verified_placement(
     let mut rollouts = Vec::new();
     let mut placements = Vec::new();
     for (rank, plan) in plans.iter().enumerate().take(verification.candidates) {
-        let placement = plan.placement(model, object, DEFAULT_SQUEEZE)?;
-        let (held, displacement) = rollout_result(run_grasp(model, object, &placement, &protocol))?;
-        let mut perturbed_held = 0;
-        let mut total = displacement;
-        for index in 0..verification.perturbations {
-            let outcome = randomised_trial_from(
-                model,
-                object,
-                &placement,
-                &protocol,
-                verification.seed,
-                index,
-            );
-            let (held, displacement) = rollout_result(outcome)?;
-            perturbed_held += held as usize;
-            total += displacement;
+        let pressing = plan.protocol_squeeze(model, object, &protocol)?;
+        let squeezes = if pressing > DEFAULT_SQUEEZE {
+            vec![pressing, DEFAULT_SQUEEZE]
+        } else {
+            vec![DEFAULT_SQUEEZE]
+        };
+        for squeeze in squeezes {
+            let placement = plan.placement(model, object, squeeze)?;
+            let (held, displacement) =
+                rollout_result(run_grasp(model, object, &placement, &protocol))?;
+            let mut perturbed_held = 0;
+            let mut total = displacement;
+            for index in 0..verification.perturbations {
+                let outcome = randomised_trial_from(
+                    model,
+                    object,
+                    &placement,
+                    &protocol,
+                    verification.seed,
+                    index,
+                );
+                let (held, displacement) = rollout_result(outcome)?;
+                perturbed_held += held as usize;
+                total += displacement;
+            }
+            rollouts.push(Rollout {
+                rank,
+                squeeze,
+                held,
+                displacement,
+                perturbed_held,
+                mean_displacement: total / (1 + verification.perturbations) as f64,
+            });
+            placements.push(placement);
         }
-        rollouts.push(Rollout {
-            rank,
-            held,
-            displacement,
-            perturbed_held,
-            mean_displacement: total / (1 + verification.perturbations) as f64,
-        });
-        placements.push(placement);
     }
-    let chosen = rollouts
+    let best = rollouts
         .iter()
-        .filter(|r| r.held_count() > 0)
-        .min_by(|a, b| {
+        .enumerate()
+        .filter(|(_, r)| r.held_count() > 0)
+        .min_by(|(_, a), (_, b)| {
             b.held_count()
                 .cmp(&a.held_count())
                 .then(a.mean_displacement.total_cmp(&b.mean_displacement))
         })
-        .map_or(0, |r| r.rank);
+        .map_or(0, |(i, _)| i);
+    let rank = rollouts[best].rank;
     Ok(VerifiedPlan {
-        placement: placements.swap_remove(chosen),
-        plan: plans.swap_remove(chosen),
+        placement: placements.swap_remove(best),
+        plan: plans.swap_remove(rank),
         rollouts,
-        chosen,
+        chosen: best,
     })
 }

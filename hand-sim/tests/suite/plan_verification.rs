@@ -6,7 +6,7 @@
 
 use hand_sim::grasp::{run_grasp, GraspConfig};
 use hand_sim::grasp_bench::randomised_trial_from;
-use hand_sim::plan::{verified_placement, PlanOptions, PlanVerification};
+use hand_sim::plan::{verified_placement, PlanOptions, PlanVerification, DEFAULT_SQUEEZE};
 use hand_sim::{builtin_objects, SimError};
 
 #[test]
@@ -20,7 +20,18 @@ fn the_verified_fragile_box_plan_of_the_modular_hand_holds_in_the_nominal_trial(
     let verification = PlanVerification::new(5, protocol.clone());
     let verified =
         verified_placement(&hand, &object, &PlanOptions::default(), &verification).unwrap();
-    assert_eq!(verified.rollouts.len(), 5);
+    // Each of the 5 plans once or, with the PD halved for its step, at two
+    // squeezes.
+    let ranks: Vec<usize> = verified.rollouts.iter().map(|r| r.rank).collect();
+    assert!((5..=10).contains(&ranks.len()), "{ranks:?}");
+    assert!((0..5).all(|rank| ranks.contains(&rank)), "{ranks:?}");
+    let squeezes = |wider: bool| {
+        verified
+            .rollouts
+            .iter()
+            .any(|r| (r.squeeze > DEFAULT_SQUEEZE) == wider)
+    };
+    assert!(squeezes(true) && squeezes(false), "{:?}", verified.rollouts);
     let chosen = &verified.rollouts[verified.chosen];
     assert!(chosen.held, "{:?}", verified.rollouts);
     let least = verified
@@ -48,7 +59,7 @@ fn perturbed_rollouts_are_jittered_trials_from_the_verifiers_seed_and_count_into
     let verification = PlanVerification::new(2, protocol.clone()).with_perturbations(1, seed);
     let verified =
         verified_placement(&hand, &object, &PlanOptions::default(), &verification).unwrap();
-    assert_eq!(verified.rollouts.len(), 2);
+    assert!((2..=4).contains(&verified.rollouts.len()));
     let chosen = &verified.rollouts[verified.chosen];
     // The choice: the most rollouts held, then the least mean displacement.
     for r in &verified.rollouts {
@@ -89,4 +100,82 @@ fn zero_verification_candidates_are_named() {
         error.to_string().contains("verification candidates"),
         "{error}"
     );
+}
+
+/// The flexion coordinates of the plan's pre-shape fingers whose closed
+/// posture lies short of their closing limit: (coordinate, δ = closed − q
+/// along the closing direction).
+fn unclamped_squeezes(
+    hand: &hand_kinematics::Model,
+    plan: &hand_sim::plan::GraspPlan,
+    placement: &hand_sim::grasp::GraspPlacement,
+) -> Vec<(usize, f64)> {
+    let default = hand_sim::grasp::GraspPlacement::new(
+        hand,
+        &builtin_objects::by_name("metal-tool").unwrap(),
+    )
+    .unwrap();
+    let mut squeezes = Vec::new();
+    for name in &plan.fingers {
+        let finger = hand.fingers().iter().find(|f| &f.name == name).unwrap();
+        for &c in &finger.coordinates {
+            if !default.flexion[c] {
+                continue;
+            }
+            let sign = (default.closed[c] - default.open[c]).signum();
+            let delta = sign * (placement.closed[c] - plan.q[c]);
+            if sign * (default.closed[c] - placement.closed[c]) > 1e-9 {
+                squeezes.push((c, delta));
+            }
+        }
+    }
+    squeezes
+}
+
+#[test]
+fn a_planned_squeeze_presses_with_the_configured_stiffness_whatever_the_halving_for_stability() {
+    use hand_sim::plan::plan_grasps;
+    let hand = hand_kinematics::builtin::modular_hand().unwrap();
+    let object = builtin_objects::by_name("metal-tool").unwrap();
+    let plans = plan_grasps(&hand, &object, &PlanOptions::default()).unwrap();
+    let short = GraspConfig {
+        close_duration: 0.01,
+        hold_duration: 0.0,
+        push_duration: 1e-3,
+        record_every: usize::MAX,
+        ..GraspConfig::default()
+    };
+    for controller in [
+        hand_sim::grasp::GraspController::Pd,
+        hand_sim::grasp::GraspController::CurrentFeedback,
+    ] {
+        let config = GraspConfig {
+            controller,
+            ..short.clone()
+        };
+        let mut checked = 0;
+        for plan in &plans.plans {
+            let placement = plan.protocol_placement(&hand, &object, &config).unwrap();
+            let law_stiffness = run_grasp(&hand, &object, &placement, &config)
+                .unwrap()
+                .stiffness
+                .unwrap();
+            for (c, delta) in unclamped_squeezes(&hand, plan, &placement) {
+                checked += 1;
+                // K_p,law δ = K_p · DEFAULT_SQUEEZE on every unclamped coordinate.
+                let torque = law_stiffness * delta;
+                let expected = config.stiffness * DEFAULT_SQUEEZE;
+                assert!(
+                (torque - expected).abs() < 1e-9,
+                "{controller:?} q{c}: K_p,law {law_stiffness} · δ {delta} = {torque}, expected {expected}"
+            );
+            }
+            if controller == hand_sim::grasp::GraspController::Pd {
+                // The modular hand's PD is halved for its 1 ms step: the
+                // squeeze is wider than the default one.
+                assert!(law_stiffness < config.stiffness);
+            }
+        }
+        assert!(checked > 0, "{controller:?}: every squeeze at its limit");
+    }
 }
