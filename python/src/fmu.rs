@@ -177,17 +177,7 @@ pub fn build_fmu<'py>(
             *field = value;
         }
     }
-    for (given, field) in [(kp, &mut settings.kp), (kd, &mut settings.kd)] {
-        if let Some(value) = given {
-            *field = Gains::Uniform(value);
-        }
-    }
-    settings.gains_origin = match (kp.is_some(), kd.is_some(), settings.gains_origin.take()) {
-        (false, false, origin) => origin,
-        (true, true, _) | (_, _, None) => None,
-        (true, false, Some(origin)) => Some(format!("k_p given, k_d from {origin}")),
-        (false, true, Some(origin)) => Some(format!("k_d given, k_p from {origin}")),
-    };
+    settings = settings.with_uniform_gains(kp, kd);
     settings.interface = interface;
     settings.check().map_err(from_fmu)?;
     let given_step = settings.step;
