@@ -5,7 +5,8 @@
 //! [`gravity()`], [`nonlinear_effects`], [`aba()`], [`forward_dynamics()`],
 //! [`kinetic_energy()`], [`potential_energy()`], the derivatives
 //! [`rnea_derivatives()`] and [`forward_dynamics_derivatives()`], and the
-//! fingertip terms of [`operational_space()`]. They work in world coordinates
+//! fingertip terms of [`operational_space()`]; [`batch`] evaluates RNEA,
+//! CRBA and ABA for many states at once, SIMD lanes across states. They work in world coordinates
 //! at the world origin (the base of a hand is fixed), except [`crba()`],
 //! which works in body frames and needs no world poses, take the independent
 //! coordinates q of the model and reduce through its couplings
@@ -26,6 +27,7 @@
 
 mod aba;
 pub mod actuator;
+pub mod batch;
 mod coriolis_matrix;
 mod crba;
 mod data;

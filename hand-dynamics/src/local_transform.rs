@@ -76,7 +76,7 @@ impl LocalSubspace {
 
 /// `Some((k, σ))` when `a` = σ e_k exactly.
 #[inline(always)]
-fn coordinate_axis(a: &Vector3<f64>) -> Option<(usize, f64)> {
+pub(crate) fn coordinate_axis(a: &Vector3<f64>) -> Option<(usize, f64)> {
     if a.x == 0.0 && a.y == 0.0 {
         Some((2, a.z))
     } else if a.y == 0.0 && a.z == 0.0 {

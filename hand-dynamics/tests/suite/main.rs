@@ -5,6 +5,7 @@
 #[global_allocator]
 static GLOBAL: dexhand_tests::CountingAllocator = dexhand_tests::CountingAllocator;
 
+mod batch;
 mod common;
 mod cross_checks;
 mod current_feedback;
