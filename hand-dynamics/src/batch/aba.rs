@@ -30,7 +30,11 @@ fn dot6<const N: usize>(a: &[Lanes<N>; 6], b: &[Lanes<N>; 6]) -> Lanes<N> {
 
 #[inline(always)]
 fn apply6<const N: usize>(m: &[[Lanes<N>; 6]; 6], v: &[Lanes<N>; 6]) -> [Lanes<N>; 6] {
-    std::array::from_fn(|i| dot6(&m[i], v))
+    let mut out = [Lanes::zero(); 6];
+    for (o, row) in out.iter_mut().zip(m) {
+        *o = dot6(row, v);
+    }
+    out
 }
 
 /// The 6 × 6 matrix [[I_O, h×], [−h×, m 1]] of a spatial inertia.
@@ -38,21 +42,19 @@ fn apply6<const N: usize>(m: &[[Lanes<N>; 6]; 6], v: &[Lanes<N>; 6]) -> [Lanes<N
 fn inertia_matrix<const N: usize>(i: &LaneInertia<N>) -> [[Lanes<N>; 6]; 6] {
     let h = &i.first_moment;
     let zero = Lanes::zero();
-    let hx = [[zero, -h.z, h.y], [h.z, zero, -h.x], [-h.y, h.x, zero]];
-    std::array::from_fn(|r| {
-        std::array::from_fn(|c| match (r < 3, c < 3) {
-            (true, true) => i.rotational.m[r][c],
-            (true, false) => hx[r][c - 3],
-            (false, true) => -hx[r - 3][c],
-            (false, false) => {
-                if r == c {
-                    i.mass
-                } else {
-                    zero
-                }
-            }
-        })
-    })
+    let mut m = [[zero; 6]; 6];
+    for r in 0..3 {
+        m[r][..3].copy_from_slice(&i.rotational.m[r]);
+        m[r + 3][r + 3] = i.mass;
+    }
+    // h× in the upper right block, −h× = (h×)ᵀ in the lower left.
+    (m[0][4], m[0][5], m[1][3], m[1][5], m[2][3], m[2][4]) = (-h.z, h.y, h.z, -h.x, -h.y, h.x);
+    for r in 0..3 {
+        for c in 0..3 {
+            m[c + 3][r] = m[r][c + 3];
+        }
+    }
+    m
 }
 
 /// q̈ = ABA(q, q̇, τ) of the block (q, q̇, τ in `buffers.q`, `qd`, `x`) into
@@ -60,7 +62,7 @@ fn inertia_matrix<const N: usize>(i: &LaneInertia<N>) -> [[Lanes<N>; 6]; 6] {
 /// v_j = v_λ + S_j q̇_j, c_j = v_j × S_j q̇_j, I^A_j = I_j,
 /// p^A_j = v_j ×* I_j v_j; pass 2 (leaves to root), U = I^A S,
 /// D = Sᵀ U + armature, u = τ − Sᵀ p^A, I^A_λ += I^A − U Uᵀ/D,
-/// p^A_λ += p^A + I^a c + U u/D; pass 3, a' = a_λ + c,
+/// p^A_λ += p^A + I^a c + U u/D (with I^a c = I^A c − U (Uᵀ c)/D); pass 3, a' = a_λ + c,
 /// q̈ = (u − Uᵀ a')/D, a = a' + S q̈ with a_0 = (0, −g). Returns the first
 /// joint whose D is not finite and > 0 in some lane, and that lane.
 #[inline(always)]
@@ -106,18 +108,18 @@ pub(crate) fn aba_block<const N: usize>(
         b.aba_small_u[j] = u;
         if let Some(p) = joint.parent {
             let inverse_d = Lanes::splat(1.0) / d;
-            let scaled: [Lanes<N>; 6] = std::array::from_fn(|r| u_vec[r] * inverse_d);
-            let ia: [[Lanes<N>; 6]; 6] = std::array::from_fn(|r| {
-                std::array::from_fn(|c| b.articulated[j][r][c] - scaled[r] * u_vec[c])
-            });
             let c = motion_six(&b.aba_c[j]);
-            let iac = apply6(&ia, &c);
-            let gain = u * inverse_d;
+            let iac = apply6(&b.articulated[j], &c);
+            let uc = dot6(&u_vec, &c);
+            let gain = (u - uc) * inverse_d;
+            let (before, after) = b.articulated.split_at_mut(j);
+            let (parent, own) = (&mut before[p], &after[0]);
             let bias = b.bias[j];
             for r in 0..6 {
+                let scaled = u_vec[r] * inverse_d;
                 b.bias[p][r] += bias[r] + iac[r] + u_vec[r] * gain;
                 for col in 0..6 {
-                    b.articulated[p][r][col] += ia[r][col];
+                    parent[r][col] += own[r][col] - scaled * u_vec[col];
                 }
             }
         }
@@ -138,11 +140,17 @@ pub(crate) fn aba_block<const N: usize>(
     for (j, joint) in joints.iter().enumerate() {
         let ap = joint.parent.map_or(base, |p| b.aba_accelerations[p]);
         let c = motion_six(&b.aba_c[j]);
-        let a_prime: [Lanes<N>; 6] = std::array::from_fn(|r| ap[r] + c[r]);
+        let mut a_prime = ap;
+        for (a, c) in a_prime.iter_mut().zip(&c) {
+            *a += *c;
+        }
         let qdd = (b.aba_small_u[j] - dot6(&b.aba_u[j], &a_prime)) / b.aba_d[j];
         b.out[joint.coupling.coordinate] = qdd;
         let s = motion_six(&b.subspaces[j]);
-        b.aba_accelerations[j] = std::array::from_fn(|r| a_prime[r] + s[r] * qdd);
+        for (a, s) in a_prime.iter_mut().zip(&s) {
+            *a += *s * qdd;
+        }
+        b.aba_accelerations[j] = a_prime;
     }
     Ok(())
 }

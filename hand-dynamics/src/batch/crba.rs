@@ -26,20 +26,20 @@ pub(crate) fn crba_block<const N: usize>(model: &Model, b: &mut Buffers<N>) {
         }
         let body = &joint.inertia;
         let inertia = SpatialInertia::from_com(body.mass, &body.com, &body.inertia);
-        b.composites[j] = LaneInertia {
-            mass: Lanes::splat(inertia.mass),
-            first_moment: V3::splat(&inertia.first_moment),
-            rotational: M3::splat(&inertia.rotational),
-        };
+        let composite = &mut b.composites[j];
+        composite.mass = Lanes::splat(inertia.mass);
+        composite.first_moment = V3::splat(&inertia.first_moment);
+        composite.rotational.m = M3::splat(&inertia.rotational).m;
     }
     let nq = model.nq();
     let m = &mut b.out;
     m.fill(Lanes::zero());
     for j in (0..joints.len()).rev() {
         let joint = &joints[j];
-        let composite = b.composites[j];
+        let (ancestors, own) = b.composites.split_at_mut(j);
+        let composite = &own[0];
         let subspace_j = LocalSubspace::of(joint);
-        let (mut force, diagonal) = momentum(&subspace_j, &composite);
+        let (mut force, diagonal) = momentum(&subspace_j, composite);
         let (cj, rj) = (joint.coupling.coordinate, joint.coupling.ratio);
         m[cj * nq + cj] += (diagonal + Lanes::splat(joint.dynamics.armature)) * (rj * rj);
         let mut child = j;
@@ -59,8 +59,8 @@ pub(crate) fn crba_block<const N: usize>(model: &Model, b: &mut Buffers<N>) {
             child = i;
         }
         if let Some(p) = joint.parent {
-            let moved = inertia_to_parent(&b.local_transforms[j], &composite);
-            let parent = &mut b.composites[p];
+            let moved = inertia_to_parent(&b.local_transforms[j], composite);
+            let parent = &mut ancestors[p];
             parent.mass += moved.mass;
             parent.first_moment += moved.first_moment;
             parent.rotational = parent.rotational + moved.rotational;

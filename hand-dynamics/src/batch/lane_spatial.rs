@@ -129,9 +129,13 @@ impl<const N: usize> M3<N> {
     /// `a` in every lane.
     #[inline(always)]
     pub(crate) fn splat(a: &Matrix3<f64>) -> Self {
-        Self {
-            m: std::array::from_fn(|i| std::array::from_fn(|j| Lanes::splat(a[(i, j)]))),
+        let mut m = [[Lanes::zero(); 3]; 3];
+        for (i, row) in m.iter_mut().enumerate() {
+            for (j, x) in row.iter_mut().enumerate() {
+                *x = Lanes::splat(a[(i, j)]);
+            }
         }
+        Self { m }
     }
 
     #[inline(always)]
@@ -141,13 +145,6 @@ impl<const N: usize> M3<N> {
             y: self.m[1][j],
             z: self.m[2][j],
         }
-    }
-
-    #[inline(always)]
-    pub(crate) fn set_column(&mut self, j: usize, v: &V3<N>) {
-        self.m[0][j] = v.x;
-        self.m[1][j] = v.y;
-        self.m[2][j] = v.z;
     }
 
     #[inline(always)]
@@ -168,25 +165,33 @@ impl<const N: usize> M3<N> {
     /// A B.
     #[inline(always)]
     pub(crate) fn mul(&self, b: &Self) -> Self {
-        Self {
-            m: std::array::from_fn(|i| {
-                std::array::from_fn(|j| {
-                    self.m[i][0] * b.m[0][j] + self.m[i][1] * b.m[1][j] + self.m[i][2] * b.m[2][j]
-                })
-            }),
+        let mut out = Self {
+            m: [[Lanes::zero(); 3]; 3],
+        };
+        self.mul_into(b, &mut out);
+        out
+    }
+
+    /// A B into `out`.
+    #[inline(always)]
+    pub(crate) fn mul_into(&self, b: &Self, out: &mut Self) {
+        for (i, row) in out.m.iter_mut().enumerate() {
+            for (j, x) in row.iter_mut().enumerate() {
+                *x = self.m[i][0] * b.m[0][j] + self.m[i][1] * b.m[1][j] + self.m[i][2] * b.m[2][j];
+            }
         }
     }
 
     /// A B for a B that is the same in every lane.
     #[inline(always)]
     pub(crate) fn mul_constant(&self, b: &Matrix3<f64>) -> Self {
-        Self {
-            m: std::array::from_fn(|i| {
-                std::array::from_fn(|j| {
-                    self.m[i][0] * b[(0, j)] + self.m[i][1] * b[(1, j)] + self.m[i][2] * b[(2, j)]
-                })
-            }),
+        let mut m = [[Lanes::zero(); 3]; 3];
+        for (i, row) in m.iter_mut().enumerate() {
+            for (j, x) in row.iter_mut().enumerate() {
+                *x = self.m[i][0] * b[(0, j)] + self.m[i][1] * b[(1, j)] + self.m[i][2] * b[(2, j)];
+            }
         }
+        Self { m }
     }
 
     /// R S Rᵀ for a symmetric S the same in every lane, only the upper
@@ -212,9 +217,13 @@ impl<const N: usize> Add for M3<N> {
     type Output = Self;
     #[inline(always)]
     fn add(self, b: Self) -> Self {
-        Self {
-            m: std::array::from_fn(|i| std::array::from_fn(|j| self.m[i][j] + b.m[i][j])),
+        let mut m = self.m;
+        for (row, other) in m.iter_mut().zip(&b.m) {
+            for (x, y) in row.iter_mut().zip(other) {
+                *x += *y;
+            }
         }
+        Self { m }
     }
 }
 
@@ -334,26 +343,21 @@ pub(crate) struct LaneInertia<const N: usize> {
 }
 
 impl<const N: usize> LaneInertia<N> {
-    /// [`crate::spatial::SpatialInertia::from_com`] per lane, for a mass the
-    /// same in every lane: h = m c, I_O = I_c + m (‖c‖² 1 − c cᵀ).
+    /// [`crate::spatial::SpatialInertia::from_com`] per lane into `out`, for
+    /// a mass the same in every lane: h = m c, I_O = I_c + m (‖c‖² 1 − c cᵀ).
     #[inline(always)]
-    pub(crate) fn from_com(mass: f64, com: &V3<N>, inertia_com: &M3<N>) -> Self {
+    pub(crate) fn from_com_into(mass: f64, com: &V3<N>, inertia_com: &M3<N>, out: &mut Self) {
         let (x, y, z) = (com.x, com.y, com.z);
         let (xx, yy, zz) = (x * x, y * y, z * z);
         let (xy, xz, yz) = ((x * y) * mass, (x * z) * mass, (y * z) * mass);
         let i = &inertia_com.m;
         let m = Lanes::splat(mass);
-        Self {
-            mass: m,
-            first_moment: com.scale(m),
-            rotational: M3 {
-                m: [
-                    [i[0][0] + (yy + zz) * mass, i[0][1] - xy, i[0][2] - xz],
-                    [i[1][0] - xy, i[1][1] + (xx + zz) * mass, i[1][2] - yz],
-                    [i[2][0] - xz, i[2][1] - yz, i[2][2] + (xx + yy) * mass],
-                ],
-            },
-        }
+        out.mass = m;
+        out.first_moment = com.scale(m);
+        let r = &mut out.rotational.m;
+        (r[0][0], r[0][1], r[0][2]) = (i[0][0] + (yy + zz) * mass, i[0][1] - xy, i[0][2] - xz);
+        (r[1][0], r[1][1], r[1][2]) = (i[1][0] - xy, i[1][1] + (xx + zz) * mass, i[1][2] - yz);
+        (r[2][0], r[2][1], r[2][2]) = (i[2][0] - xz, i[2][1] - yz, i[2][2] + (xx + yy) * mass);
     }
 
     /// I·m = (I_O ω + h × v_O, m v_O − h × ω).

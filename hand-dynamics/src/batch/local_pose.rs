@@ -9,39 +9,58 @@ use super::lane_spatial::{M3, V3};
 use super::lanes::Lanes;
 use crate::local_transform::coordinate_axis;
 
-/// R · R(a, θ) per lane for the rotation R of a frame (`r`): for a
-/// coordinate axis a = σ e_k, with (i, j) the axes after k, columns i and j
-/// mix, c_i' = c_i cos σθ + c_j sin σθ, c_j' = c_j cos σθ − c_i sin σθ;
-/// otherwise R (cos θ 1 + sin θ [a]× + (1 − cos θ) a aᵀ).
+/// R · R(a, θ) per lane for the rotation R of a frame (`r`) into `out`:
+/// for a coordinate axis a = σ e_k, with (i, j) the axes after k, columns i
+/// and j mix, c_i' = c_i cos σθ + c_j sin σθ, c_j' = c_j cos σθ − c_i sin σθ;
+/// otherwise R (cos θ 1 + sin θ [a]× + (1 − cos θ) a aᵀ). Written entry by
+/// entry into its place, as a 3 × 3 matrix of lanes is too large to move
+/// without a call to `memcpy`.
 #[inline(always)]
-pub(crate) fn turned<const N: usize>(r: &M3<N>, joint: &Joint, theta: Lanes<N>) -> M3<N> {
+pub(crate) fn turned_into<const N: usize>(
+    r: &M3<N>,
+    joint: &Joint,
+    theta: Lanes<N>,
+    out: &mut M3<N>,
+) {
     let a = joint.axis.into_inner();
     match coordinate_axis(&a) {
         Some((k, sign)) => {
             let (s, c) = sin_cos(theta * sign);
             let (i, j) = ((k + 1) % 3, (k + 2) % 3);
-            let (ci, cj) = (r.column(i), r.column(j));
-            let mut out = *r;
-            out.set_column(i, &(ci.scale(c) + cj.scale(s)));
-            out.set_column(j, &(cj.scale(c) - ci.scale(s)));
-            out
+            for (row, o) in r.m.iter().zip(&mut out.m) {
+                let (ri, rj) = (row[i], row[j]);
+                o[i] = ri * c + rj * s;
+                o[j] = rj * c - ri * s;
+                o[k] = row[k];
+            }
         }
         None => {
             let (s, c) = sin_cos(theta);
             let one_minus = Lanes::splat(1.0) - c;
             let outer = a * a.transpose();
             let cross = a.cross_matrix();
-            let rotation = M3 {
-                m: std::array::from_fn(|i| {
-                    std::array::from_fn(|j| {
-                        let identity = if i == j { c } else { Lanes::zero() };
-                        identity + s * cross[(i, j)] + one_minus * outer[(i, j)]
-                    })
-                }),
+            let mut rotation = M3 {
+                m: [[Lanes::zero(); 3]; 3],
             };
-            r.mul(&rotation)
+            for (i, row) in rotation.m.iter_mut().enumerate() {
+                for (j, x) in row.iter_mut().enumerate() {
+                    let identity = if i == j { c } else { Lanes::zero() };
+                    *x = identity + s * cross[(i, j)] + one_minus * outer[(i, j)];
+                }
+            }
+            r.mul_into(&rotation, out);
         }
     }
+}
+
+/// [`turned_into`] as a value.
+#[inline(always)]
+pub(crate) fn turned<const N: usize>(r: &M3<N>, joint: &Joint, theta: Lanes<N>) -> M3<N> {
+    let mut out = M3 {
+        m: [[Lanes::zero(); 3]; 3],
+    };
+    turned_into(r, joint, theta, &mut out);
+    out
 }
 
 /// ^λT_j as (R, t) per lane: a revolute joint turns the placement's

@@ -7,7 +7,7 @@ use hand_kinematics::{JointKind, Model};
 use super::buffers::Buffers;
 use super::lane_spatial::{LaneInertia, LaneMotion, V3};
 use super::lanes::Lanes;
-use super::local_pose::{local_pose, placement_is_translation, turned};
+use super::local_pose::{local_pose, placement_is_translation, turned_into};
 use crate::local_transform::coordinate_axis;
 
 /// Per joint, with θ_j = r_j q[c_j] + θ₀_j from `q` (one lane per
@@ -26,27 +26,38 @@ pub(crate) fn update_position_terms<const N: usize>(
         let coupling = &joint.coupling;
         let theta = q[coupling.coordinate] * coupling.ratio + Lanes::splat(coupling.offset);
         buffers.joint_velocities[j] = qd[coupling.coordinate] * coupling.ratio;
-        let (rotation, translation) = match joint.parent {
-            None => local_pose(joint, theta),
+        let (done, rest) = buffers.rotations.split_at_mut(j);
+        let rotation = &mut rest[0];
+        let translation = match joint.parent {
+            None => {
+                let (r, t) = local_pose(joint, theta);
+                rotation.m = r.m;
+                t
+            }
             Some(p) => {
-                let (parent_rotation, parent_translation) =
-                    (buffers.rotations[p], buffers.translations[p]);
-                let origin = parent_translation
+                let parent_rotation = &done[p];
+                let origin = buffers.translations[p]
                     + parent_rotation.apply(&V3::splat(&joint.placement.translation.vector));
+                let rotated;
                 let placed = if placement_is_translation(joint) {
                     parent_rotation
                 } else {
-                    parent_rotation.mul_constant(joint.placement.rotation.matrix())
+                    rotated = parent_rotation.mul_constant(joint.placement.rotation.matrix());
+                    &rotated
                 };
                 match joint.kind {
-                    JointKind::Revolute => (turned(&placed, joint, theta), origin),
+                    JointKind::Revolute => {
+                        turned_into(placed, joint, theta, rotation);
+                        origin
+                    }
                     JointKind::Prismatic => {
-                        let axis = placed.apply(&V3::splat(&joint.axis.into_inner()));
-                        (placed, origin + axis.scale(theta))
+                        rotation.m = placed.m;
+                        origin + placed.apply(&V3::splat(&joint.axis.into_inner())).scale(theta)
                     }
                 }
             }
         };
+        let rotation = &buffers.rotations[j];
         let axis = joint.axis.into_inner();
         let z = match coordinate_axis(&axis) {
             Some((k, sign)) => rotation.column(k).scale(Lanes::splat(sign)),
@@ -64,9 +75,8 @@ pub(crate) fn update_position_terms<const N: usize>(
         };
         let body = &joint.inertia;
         let com = translation + rotation.apply(&V3::splat(&body.com));
-        buffers.inertias[j] =
-            LaneInertia::from_com(body.mass, &com, &rotation.congruence(&body.inertia));
-        buffers.rotations[j] = rotation;
+        let world_inertia = rotation.congruence(&body.inertia);
+        LaneInertia::from_com_into(body.mass, &com, &world_inertia, &mut buffers.inertias[j]);
         buffers.translations[j] = translation;
     }
 }

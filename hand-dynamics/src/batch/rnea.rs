@@ -28,14 +28,13 @@ pub(crate) fn rnea_block<const N: usize>(model: &Model, b: &mut Buffers<N>) {
         let coupling = &joint.coupling;
         let theta_ddot = qdd[coupling.coordinate] * coupling.ratio;
         b.joint_accelerations[j] = theta_ddot;
-        let s = b.subspaces[j];
+        let s = &b.subspaces[j];
         let sv = s.scale(b.joint_velocities[j]);
-        let (vp, ap) = match joint.parent {
-            Some(p) => (b.velocities[p], b.accelerations[p]),
-            None => (LaneMotion::zero(), base_acceleration),
+        let (v, ap) = match joint.parent {
+            Some(p) => (b.velocities[p] + sv, &b.accelerations[p]),
+            None => (sv, &base_acceleration),
         };
-        let v = vp + sv;
-        let a = ap + s.scale(theta_ddot) + v.cross(&sv);
+        let a = *ap + s.scale(theta_ddot) + v.cross(&sv);
         let inertia = &b.inertias[j];
         b.forces[j] = inertia.apply(&a) + v.cross_force(&inertia.apply(&v));
         b.velocities[j] = v;
