@@ -9,8 +9,13 @@ use super::position_terms::update_position_terms;
 
 /// (ω, v) or (n, f) as six lanes in [angular; linear] order.
 #[inline(always)]
-fn six<const N: usize>(angular: &super::lane_spatial::V3<N>, linear: &super::lane_spatial::V3<N>) -> [Lanes<N>; 6] {
-    [angular.x, angular.y, angular.z, linear.x, linear.y, linear.z]
+fn six<const N: usize>(
+    angular: &super::lane_spatial::V3<N>,
+    linear: &super::lane_spatial::V3<N>,
+) -> [Lanes<N>; 6] {
+    [
+        angular.x, angular.y, angular.z, linear.x, linear.y, linear.z,
+    ]
 }
 
 #[inline(always)]
@@ -43,17 +48,13 @@ fn inertia_matrix<const N: usize>(i: &LaneInertia<N>) -> [[Lanes<N>; 6]; 6] {
     let h = &i.first_moment;
     let zero = Lanes::zero();
     let mut m = [[zero; 6]; 6];
-    for r in 0..3 {
-        m[r][..3].copy_from_slice(&i.rotational.m[r]);
+    for (r, row) in i.rotational.m.iter().enumerate() {
+        m[r][..3].copy_from_slice(row);
         m[r + 3][r + 3] = i.mass;
     }
     // h× in the upper right block, −h× = (h×)ᵀ in the lower left.
     (m[0][4], m[0][5], m[1][3], m[1][5], m[2][3], m[2][4]) = (-h.z, h.y, h.z, -h.x, -h.y, h.x);
-    for r in 0..3 {
-        for c in 0..3 {
-            m[c + 3][r] = m[r][c + 3];
-        }
-    }
+    (m[4][0], m[5][0], m[3][1], m[5][1], m[3][2], m[4][2]) = (-h.z, h.y, h.z, -h.x, -h.y, h.x);
     m
 }
 

@@ -153,10 +153,7 @@ fn momentum<const N: usize>(
 
 /// X* f = (R n + t × R f, R f).
 #[inline(always)]
-fn force_to_parent<const N: usize>(
-    transform: &LaneTransform<N>,
-    f: &LaneForce<N>,
-) -> LaneForce<N> {
+fn force_to_parent<const N: usize>(transform: &LaneTransform<N>, f: &LaneForce<N>) -> LaneForce<N> {
     match transform {
         LaneTransform::AxisTurn { k, c, s, t } => {
             let linear = f.linear.turned(*k, *c, *s);

@@ -38,9 +38,8 @@ pub(crate) fn sin_cos<const N: usize>(x: Lanes<N>) -> (Lanes<N>, Lanes<N>) {
     let y = (hi - r) - lo;
     let z = r * r;
     let w = z * z;
-    let p = Lanes::splat(S2)
-        + z * (Lanes::splat(S3) + z * S4)
-        + z * w * (Lanes::splat(S5) + z * S6);
+    let p =
+        Lanes::splat(S2) + z * (Lanes::splat(S3) + z * S4) + z * w * (Lanes::splat(S5) + z * S6);
     let v = z * r;
     let sin = r - ((z * (y * 0.5 - v * p) - y) - v * S1);
     let q = z * (Lanes::splat(C1) + z * (Lanes::splat(C2) + z * C3))
@@ -62,11 +61,11 @@ pub(crate) fn sin_cos<const N: usize>(x: Lanes<N>) -> (Lanes<N>, Lanes<N>) {
     }
     let mut large = false;
     for i in 0..N {
-        large |= !(x.0[i].abs() < 1e5);
+        large |= x.0[i].abs() >= 1e5 || x.0[i].is_nan();
     }
     if large {
         for i in 0..N {
-            if !(x.0[i].abs() < 1e5) {
+            if x.0[i].abs() >= 1e5 || x.0[i].is_nan() {
                 (out_sin[i], out_cos[i]) = x.0[i].sin_cos();
             }
         }

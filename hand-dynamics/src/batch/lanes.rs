@@ -28,8 +28,8 @@ impl<const N: usize> Lanes<N> {
     #[inline(always)]
     fn zip(self, b: Self, f: impl Fn(f64, f64) -> f64) -> Self {
         let mut out = [0.0; N];
-        for i in 0..N {
-            out[i] = f(self.0[i], b.0[i]);
+        for ((o, x), y) in out.iter_mut().zip(&self.0).zip(&b.0) {
+            *o = f(*x, *y);
         }
         Self(out)
     }

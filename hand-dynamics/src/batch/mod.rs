@@ -157,12 +157,16 @@ pub fn rnea(
 /// M(q_i) ([`crate::crba()`]) of every state i: `q` is N rows of nq,
 /// `mass_matrices` N blocks of nq × nq (symmetric, both triangles; row-major
 /// and column-major alike). Errors as [`rnea()`].
-pub fn crba(model: &Model, data: &mut BatchData, q: &[f64], mass_matrices: &mut [f64]) -> Result<()> {
+pub fn crba(
+    model: &Model,
+    data: &mut BatchData,
+    q: &[f64],
+    mass_matrices: &mut [f64],
+) -> Result<()> {
     let n = checked_states(model, data, [("q", q)])?;
     let nq = model.nq();
     hand_check::check_len("mass_matrices (output)", n * nq * nq, mass_matrices.len())?;
-    run(model, data, Algorithm::Crba, [q, &[], &[]], mass_matrices)
-        .map_err(|e| e.into_error(model))
+    run(model, data, Algorithm::Crba, [q, &[], &[]], mass_matrices).map_err(|e| e.into_error(model))
 }
 
 /// q̈_i = ABA(q_i, q̇_i, τ_i) ([`crate::aba()`]: actuation only, armature

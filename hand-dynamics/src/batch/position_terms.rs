@@ -52,7 +52,10 @@ pub(crate) fn update_position_terms<const N: usize>(
                     }
                     JointKind::Prismatic => {
                         rotation.m = placed.m;
-                        origin + placed.apply(&V3::splat(&joint.axis.into_inner())).scale(theta)
+                        origin
+                            + placed
+                                .apply(&V3::splat(&joint.axis.into_inner()))
+                                .scale(theta)
                     }
                 }
             }

@@ -36,7 +36,9 @@ fn states(model: &Model, n: usize, seed: u64) -> States {
         q.extend_from_slice(model.random_configuration(&mut rng).as_slice());
     }
     let mut uniform = |range: f64| -> Vec<f64> {
-        (0..n * nq).map(|_| rng.random_range(-range..range)).collect()
+        (0..n * nq)
+            .map(|_| rng.random_range(-range..range))
+            .collect()
     };
     let (qd, qdd, tau) = (uniform(2.0), uniform(2.0), uniform(0.5));
     States { q, qd, qdd, tau }
@@ -81,12 +83,29 @@ fn check_model(model: &Model, n: usize, seed: u64, set: InstructionSet) -> (f64,
     let mut worst = (0.0f64, 0.0f64, 0.0f64);
     for i in 0..n {
         let row = i * nq..(i + 1) * nq;
-        let expected = rnea(model, &mut one, &s.q[row.clone()], &s.qd[row.clone()], &s.qdd[row.clone()]).unwrap();
+        let expected = rnea(
+            model,
+            &mut one,
+            &s.q[row.clone()],
+            &s.qd[row.clone()],
+            &s.qdd[row.clone()],
+        )
+        .unwrap();
         worst.0 = worst.0.max(deviation(&tau[row.clone()], expected));
         let expected = crba(model, &mut one, &s.q[row.clone()]).unwrap();
-        worst.1 = worst.1.max(deviation(&m[i * nq * nq..(i + 1) * nq * nq], expected.as_slice()));
+        worst.1 = worst.1.max(deviation(
+            &m[i * nq * nq..(i + 1) * nq * nq],
+            expected.as_slice(),
+        ));
         if !coupled {
-            let expected = aba(model, &mut one, &s.q[row.clone()], &s.qd[row.clone()], &s.tau[row.clone()]).unwrap();
+            let expected = aba(
+                model,
+                &mut one,
+                &s.q[row.clone()],
+                &s.qd[row.clone()],
+                &s.tau[row.clone()],
+            )
+            .unwrap();
             worst.2 = worst.2.max(deviation(&qdd[row], expected));
         }
     }
@@ -94,9 +113,18 @@ fn check_model(model: &Model, n: usize, seed: u64, set: InstructionSet) -> (f64,
 }
 
 fn assert_close(label: &str, (rnea, crba, aba): (f64, f64, f64)) {
-    assert!(rnea <= TORQUE_TOLERANCE, "{label}: RNEA deviates by {rnea:e}");
-    assert!(crba <= TORQUE_TOLERANCE, "{label}: CRBA deviates by {crba:e}");
-    assert!(aba <= ACCELERATION_TOLERANCE, "{label}: ABA deviates by {aba:e}");
+    assert!(
+        rnea <= TORQUE_TOLERANCE,
+        "{label}: RNEA deviates by {rnea:e}"
+    );
+    assert!(
+        crba <= TORQUE_TOLERANCE,
+        "{label}: CRBA deviates by {crba:e}"
+    );
+    assert!(
+        aba <= ACCELERATION_TOLERANCE,
+        "{label}: ABA deviates by {aba:e}"
+    );
 }
 
 fn load(name: &str) -> Model {
@@ -109,7 +137,10 @@ fn batch_equals_the_per_state_calls_on_every_test_model() {
     for name in TEST_MODELS {
         let model = load(name);
         for set in instruction_sets() {
-            for (seed, n) in [1, LANES - 1, LANES, 2 * LANES + 1, 37].into_iter().enumerate() {
+            for (seed, n) in [1, LANES - 1, LANES, 2 * LANES + 1, 37]
+                .into_iter()
+                .enumerate()
+            {
                 let worst = check_model(&model, n, seed as u64, set);
                 assert_close(&format!("{name}, {n} states, {set:?}"), worst);
             }
@@ -148,7 +179,11 @@ fn every_instruction_set_gives_the_same_bits() {
                 batch::rnea(&model, &mut data, &s.q, &s.qd, &s.qdd, &mut tau).unwrap();
                 batch::crba(&model, &mut data, &s.q, &mut m).unwrap();
                 batch::aba(&model, &mut data, &s.q, &s.qd, &s.tau, &mut qdd).unwrap();
-                tau.iter().chain(&m).chain(&qdd).map(|x| x.to_bits()).collect()
+                tau.iter()
+                    .chain(&m)
+                    .chain(&qdd)
+                    .map(|x| x.to_bits())
+                    .collect()
             })
             .collect();
         for r in &results[1..] {

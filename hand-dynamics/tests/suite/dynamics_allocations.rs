@@ -1,10 +1,10 @@
 //! The dynamics algorithms allocate nothing once `DynamicsData` exists.
 
+use hand_dynamics::batch::{self, BatchData};
 use hand_dynamics::{
     aba, coriolis_matrix, crba, forward_dynamics, forward_dynamics_derivatives, gravity,
     kinetic_energy, nonlinear_effects, potential_energy, rnea, rnea_derivatives, DynamicsData,
 };
-use hand_dynamics::batch::{self, BatchData};
 use hand_kinematics::builtin;
 
 #[test]
