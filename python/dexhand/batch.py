@@ -2,8 +2,11 @@
 
 Each function evaluates the per-state algorithm of the same name on every
 row, spread over rayon's threads with the GIL released (``RAYON_NUM_THREADS``
-sets their number); each thread reuses one working buffer. Row ``i`` of the
-result equals the per-state call on row ``i`` bit for bit.
+sets their number); each thread reuses one working buffer. ``rnea``, ``crba``
+and ``aba`` evaluate four states at once in SIMD lanes
+(``hand_dynamics::batch``, AVX2 where the processor has it) and equal the
+per-state calls to rounding (1e-12 of the row's largest entry for τ and M,
+1e-9 for q̈); the other functions equal them bit for bit.
 """
 
 from ._native import (

@@ -1,8 +1,10 @@
 //! Batched evaluation (`dexhand.batch`): the per-state algorithms over the
-//! rows of (N, nq) arrays, on rayon's threads with the GIL released.
+//! rows of (N, nq) arrays, on rayon's threads with the GIL released; RNEA,
+//! CRBA and ABA by `hand_dynamics::batch` (SIMD lanes across states).
 
 use std::time::Instant;
 
+use hand_dynamics::batch::{self, BatchData};
 use hand_dynamics::{DynamicsData, DynamicsError};
 use hand_kinematics::Model;
 use numpy::PyArrayDyn;
@@ -16,6 +18,80 @@ use crate::model::PyModel;
 
 /// Fewest states per rayon task: one task allocates one `DynamicsData`.
 const MIN_STATES_PER_TASK: usize = 64;
+
+/// States per rayon task of the SIMD batch (a multiple of `batch::LANES`):
+/// one task allocates one `BatchData`.
+const SIMD_STATES_PER_TASK: usize = 256;
+
+/// One task of a SIMD batch: the rows of its states of up to three (N, nq)
+/// inputs (unused ones empty) → its rows of the result.
+type BatchKernel = fn(&Model, &mut BatchData, [&[f64]; 3], &mut [f64]) -> Result<(), DynamicsError>;
+
+/// A per-state call with the same inputs, which names the failing state of
+/// a task whose batch call failed.
+type StateCall = fn(&Model, &mut DynamicsData, [&[f64]; 3]) -> Result<(), DynamicsError>;
+
+/// Evaluates `kernel` on tasks of [`SIMD_STATES_PER_TASK`] states (with
+/// `inputs` checked, the GIL released) and returns the results as an array
+/// of `shape` (N rows of `row_len` in C order). A task that fails is run
+/// again state by state with `state_call` to name its failing state.
+#[allow(clippy::too_many_arguments)]
+fn run_simd_batch<'py>(
+    py: Python<'py>,
+    handle: &PyModel,
+    n: usize,
+    row_len: usize,
+    shape: &[usize],
+    inputs: [&[f64]; 3],
+    kernel: BatchKernel,
+    state_call: StateCall,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let model = &handle.model;
+    let nq = model.nq();
+    let mut out = vec![0.0; n * row_len];
+    if row_len > 0 {
+        py.detach(|| {
+            out.par_chunks_mut(SIMD_STATES_PER_TASK * row_len)
+                .enumerate()
+                .try_for_each_init(
+                    || BatchData::new(model),
+                    |data, (task, rows)| {
+                        let first = task * SIMD_STATES_PER_TASK;
+                        let states = first..first + rows.len() / row_len;
+                        let slices = inputs.map(|values| {
+                            values
+                                .get(states.start * nq..states.end * nq)
+                                .unwrap_or(&[])
+                        });
+                        kernel(model, data, slices, rows)
+                            .map_err(|e| failing_state(model, states, inputs, state_call, e))
+                    },
+                )
+        })
+        .map_err(state_error)?;
+    }
+    shaped(py, out, shape)
+}
+
+/// The first state of `states` whose per-state call fails, and its error
+/// (the first state and `batch_error` if none does).
+fn failing_state(
+    model: &Model,
+    states: std::ops::Range<usize>,
+    inputs: [&[f64]; 3],
+    state_call: StateCall,
+    batch_error: DynamicsError,
+) -> (usize, DynamicsError) {
+    let nq = model.nq();
+    let mut data = DynamicsData::new(model);
+    for i in states.clone() {
+        let rows = inputs.map(|values| values.get(i * nq..(i + 1) * nq).unwrap_or(&[]));
+        if let Err(e) = state_call(model, &mut data, rows) {
+            return (i, e);
+        }
+    }
+    (states.start, batch_error)
+}
 
 /// A checked (N, nq) argument; `rows` fixes N (the first argument's).
 fn states<'py>(
@@ -125,7 +201,18 @@ fn checked_states<'py>(
     Ok(inputs)
 }
 
-/// `dexhand.rnea` on every row: τ_i = RNEA(Q_i, QD_i, QDD_i), shape (N, nq).
+/// The checked (N, nq) arguments `args` and N.
+fn checked_rows<'py>(
+    handle: &PyModel,
+    args: &[(&Bound<'py, PyAny>, &str)],
+) -> PyResult<(Vec<Input<'py>>, usize)> {
+    let inputs = checked_states(handle, args)?;
+    let n = row_count(&inputs[0], handle.model.nq());
+    Ok((inputs, n))
+}
+
+/// `dexhand.rnea` on every row: τ_i = RNEA(Q_i, QD_i, QDD_i), shape (N, nq),
+/// by `hand_dynamics::batch::rnea`.
 #[pyfunction]
 pub fn batch_rnea<'py>(
     py: Python<'py>,
@@ -134,15 +221,24 @@ pub fn batch_rnea<'py>(
     qd: &Bound<'py, PyAny>,
     qdd: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    batch_state_algorithm(
+    let handle = model.get();
+    let (inputs, n) = checked_rows(handle, &[(q, "Q"), (qd, "QD"), (qdd, "QDD")])?;
+    let nq = handle.model.nq();
+    let (a, b, c) = (inputs[0].values(), inputs[1].values(), inputs[2].values());
+    run_simd_batch(
         py,
-        model,
-        [(q, "Q"), (qd, "QD"), (qdd, "QDD")],
-        hand_dynamics::rnea,
+        handle,
+        n,
+        nq,
+        &[n, nq],
+        [&*a, &*b, &*c],
+        |m, d, [q, qd, qdd], out| batch::rnea(m, d, q, qd, qdd, out),
+        |m, d, [q, qd, qdd]| hand_dynamics::rnea(m, d, q, qd, qdd).map(|_| ()),
     )
 }
 
-/// `dexhand.crba` on every row: M(Q_i), shape (N, nq, nq).
+/// `dexhand.crba` on every row: M(Q_i), shape (N, nq, nq), by
+/// `hand_dynamics::batch::crba`.
 #[pyfunction]
 pub fn batch_crba<'py>(
     py: Python<'py>,
@@ -150,17 +246,23 @@ pub fn batch_crba<'py>(
     q: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let handle = model.get();
-    let inputs = checked_states(handle, &[(q, "Q")])?;
+    let (inputs, n) = checked_rows(handle, &[(q, "Q")])?;
     let nq = handle.model.nq();
-    let n = row_count(&inputs[0], nq);
     let q = inputs[0].values();
-    run_batch(py, handle, n, nq * nq, &[n, nq, nq], |m, d, i, out| {
-        write_row_major(hand_dynamics::crba(m, d, row(&q, i, nq))?, out);
-        Ok(())
-    })
+    run_simd_batch(
+        py,
+        handle,
+        n,
+        nq * nq,
+        &[n, nq, nq],
+        [&*q, &[], &[]],
+        |m, d, [q, _, _], out| batch::crba(m, d, q, out),
+        |m, d, [q, _, _]| hand_dynamics::crba(m, d, q).map(|_| ()),
+    )
 }
 
-/// `dexhand.aba` on every row: q̈_i = ABA(Q_i, QD_i, TAU_i), shape (N, nq).
+/// `dexhand.aba` on every row: q̈_i = ABA(Q_i, QD_i, TAU_i), shape (N, nq),
+/// by `hand_dynamics::batch::aba`.
 #[pyfunction]
 pub fn batch_aba<'py>(
     py: Python<'py>,
@@ -169,11 +271,19 @@ pub fn batch_aba<'py>(
     qd: &Bound<'py, PyAny>,
     tau: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    batch_state_algorithm(
+    let handle = model.get();
+    let (inputs, n) = checked_rows(handle, &[(q, "Q"), (qd, "QD"), (tau, "TAU")])?;
+    let nq = handle.model.nq();
+    let (a, b, c) = (inputs[0].values(), inputs[1].values(), inputs[2].values());
+    run_simd_batch(
         py,
-        model,
-        [(q, "Q"), (qd, "QD"), (tau, "TAU")],
-        hand_dynamics::aba,
+        handle,
+        n,
+        nq,
+        &[n, nq],
+        [&*a, &*b, &*c],
+        |m, d, [q, qd, tau], out| batch::aba(m, d, q, qd, tau, out),
+        |m, d, [q, qd, tau]| hand_dynamics::aba(m, d, q, qd, tau).map(|_| ()),
     )
 }
 

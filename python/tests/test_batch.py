@@ -1,4 +1,13 @@
-"""dexhand.batch: every row equals the per-state call bit for bit."""
+"""dexhand.batch: every row equals the per-state call.
+
+RNEA, CRBA and ABA run on hand_dynamics::batch (SIMD lanes across states,
+the same formulas with the world rotations composed in another order and
+ABA dividing through 1/D), so they equal the per-state calls to rounding:
+|batch − per state| ≤ 1e-12 · max(1, max |per-state row|) for τ and M,
+1e-9 for q̈ (which carries M⁻¹), the tolerances of the Rust batch tests
+(hand-dynamics/tests/suite/batch.rs). Every other batched function is a
+loop over the per-state call and equals it bit for bit.
+"""
 
 import numpy as np
 import pytest
@@ -21,12 +30,19 @@ def model(request) -> dexhand.Model:
     return load(request.param)
 
 
-# More states than rayon's smallest task (64), so that several threads and
-# several working buffers take part.
-N = 300
+# More states than rayon's smallest task (64) and than a SIMD task (256), and
+# not a multiple of the lane count, so that several threads, several working
+# buffers and a short last block take part.
+N = 301
 
 
-def test_batched_rnea_crba_gravity_nle_equal_the_per_state_calls_bit_for_bit(model):
+def assert_rounding_equal(batch_row, state_row, tolerance):
+    """|batch − per state| ≤ tolerance · max(1, max |per state|)."""
+    scale = max(1.0, float(np.max(np.abs(state_row))))
+    np.testing.assert_allclose(batch_row, state_row, rtol=0, atol=tolerance * scale)
+
+
+def test_batched_rnea_crba_gravity_nle_equal_the_per_state_calls(model):
     q, qd, qdd = random_states(model, N, seed=3)
     tau = dexhand.batch.rnea(model, q, qd, qdd)
     mass = dexhand.batch.crba(model, q)
@@ -35,15 +51,15 @@ def test_batched_rnea_crba_gravity_nle_equal_the_per_state_calls_bit_for_bit(mod
     assert tau.shape == (N, model.nq) and tau.dtype == np.float64
     assert mass.shape == (N, model.nq, model.nq)
     for i in range(N):
-        np.testing.assert_array_equal(tau[i], dexhand.rnea(model, q[i], qd[i], qdd[i]))
-        np.testing.assert_array_equal(mass[i], dexhand.crba(model, q[i]))
+        assert_rounding_equal(tau[i], dexhand.rnea(model, q[i], qd[i], qdd[i]), 1e-12)
+        assert_rounding_equal(mass[i], dexhand.crba(model, q[i]), 1e-12)
         np.testing.assert_array_equal(grav[i], dexhand.gravity(model, q[i]))
         np.testing.assert_array_equal(nle[i], dexhand.nonlinear_effects(model, q[i], qd[i]))
     # Different states give different rows (the rows are not one state repeated).
     assert not np.array_equal(tau[0], tau[1])
 
 
-def test_batched_forward_dynamics_and_aba_equal_the_per_state_calls_bit_for_bit(model):
+def test_batched_forward_dynamics_and_aba_equal_the_per_state_calls(model):
     q, qd, tau = random_states(model, N, seed=4)
     fd = dexhand.batch.forward_dynamics(model, q, qd, tau)
     for i in range(N):
@@ -51,7 +67,7 @@ def test_batched_forward_dynamics_and_aba_equal_the_per_state_calls_bit_for_bit(
     if model.nq == model.nj:
         qdd = dexhand.batch.aba(model, q, qd, tau)
         for i in range(N):
-            np.testing.assert_array_equal(qdd[i], dexhand.aba(model, q[i], qd[i], tau[i]))
+            assert_rounding_equal(qdd[i], dexhand.aba(model, q[i], qd[i], tau[i]), 1e-9)
     else:
         with pytest.raises(dexhand.UnsupportedError, match="state .*coupled"):
             dexhand.batch.aba(model, q, qd, tau)
