@@ -151,7 +151,7 @@ pub fn rnea(
 ) -> Result<()> {
     let n = checked_states(model, data, [("q", q), ("qd", qd), ("qdd", qdd)])?;
     hand_check::check_len("tau (output)", n * model.nq(), tau.len())?;
-    run(model, data, Algorithm::Rnea, [q, qd, qdd], tau).map_err(|e| e.into_error(model))
+    run::<RneaKernel>(model, data, [q, qd, qdd], tau).map_err(|e| e.into_error(model))
 }
 
 /// M(q_i) ([`crate::crba()`]) of every state i: `q` is N rows of nq,
@@ -166,7 +166,7 @@ pub fn crba(
     let n = checked_states(model, data, [("q", q)])?;
     let nq = model.nq();
     hand_check::check_len("mass_matrices (output)", n * nq * nq, mass_matrices.len())?;
-    run(model, data, Algorithm::Crba, [q, &[], &[]], mass_matrices).map_err(|e| e.into_error(model))
+    run::<CrbaKernel>(model, data, [q, &[], &[]], mass_matrices).map_err(|e| e.into_error(model))
 }
 
 /// q̈_i = ABA(q_i, q̇_i, τ_i) ([`crate::aba()`]: actuation only, armature
@@ -189,7 +189,7 @@ pub fn aba(
     }
     let n = checked_states(model, data, [("q", q), ("qd", qd), ("tau", tau)])?;
     hand_check::check_len("qdd (output)", n * model.nq(), qdd.len())?;
-    run(model, data, Algorithm::Aba, [q, qd, tau], qdd).map_err(|e| e.into_error(model))
+    run::<AbaKernel>(model, data, [q, qd, tau], qdd).map_err(|e| e.into_error(model))
 }
 
 /// The number of states N of the first argument (its length a multiple of
@@ -234,11 +234,67 @@ fn checked_states<const K: usize>(
     Ok(n)
 }
 
-#[derive(Debug, Clone, Copy)]
-enum Algorithm {
-    Rnea,
-    Crba,
-    Aba,
+/// One algorithm's kernel on a block of lanes, and the length of its result
+/// row. Each kernel is compiled on its own (one function per kernel and
+/// instruction set): one function holding all three kernels, everything
+/// inlined, took the optimiser several times as long to compile.
+trait Kernel {
+    /// The result entries per state.
+    fn row(nq: usize) -> usize;
+    /// The kernel on one block: `b.out` from `b.q`, `b.qd`, `b.x`; a
+    /// singular articulated inertia as (joint, lane, D).
+    fn block<const N: usize>(
+        model: &Model,
+        b: &mut Buffers<N>,
+    ) -> std::result::Result<(), (usize, usize, f64)>;
+}
+
+/// τ of the RNEA.
+struct RneaKernel;
+/// M of the CRBA (nq × nq, row-major).
+struct CrbaKernel;
+/// q̈ of the ABA.
+struct AbaKernel;
+
+impl Kernel for RneaKernel {
+    fn row(nq: usize) -> usize {
+        nq
+    }
+    #[inline(always)]
+    fn block<const N: usize>(
+        model: &Model,
+        b: &mut Buffers<N>,
+    ) -> std::result::Result<(), (usize, usize, f64)> {
+        rnea::rnea_block(model, b);
+        Ok(())
+    }
+}
+
+impl Kernel for CrbaKernel {
+    fn row(nq: usize) -> usize {
+        nq * nq
+    }
+    #[inline(always)]
+    fn block<const N: usize>(
+        model: &Model,
+        b: &mut Buffers<N>,
+    ) -> std::result::Result<(), (usize, usize, f64)> {
+        crba::crba_block(model, b);
+        Ok(())
+    }
+}
+
+impl Kernel for AbaKernel {
+    fn row(nq: usize) -> usize {
+        nq
+    }
+    #[inline(always)]
+    fn block<const N: usize>(
+        model: &Model,
+        b: &mut Buffers<N>,
+    ) -> std::result::Result<(), (usize, usize, f64)> {
+        aba::aba_block(model, b)
+    }
 }
 
 /// A state whose ABA found a singular articulated inertia: (state, joint, D).
@@ -255,11 +311,10 @@ impl SingularState {
     }
 }
 
-/// Runs `algorithm` on every block with the data's instruction set.
-fn run(
+/// Runs kernel `K` on every block with the data's instruction set.
+fn run<K: Kernel>(
     model: &Model,
     data: &mut BatchData,
-    algorithm: Algorithm,
     inputs: [&[f64]; 3],
     out: &mut [f64],
 ) -> std::result::Result<(), SingularState> {
@@ -268,52 +323,46 @@ fn run(
         // SAFETY: `BatchData` holds `Avx2Fma` only where the processor has
         // AVX2 and FMA (`InstructionSet::detect`).
         InstructionSet::Avx2Fma => unsafe {
-            run_avx2_fma(model, &mut data.buffers, algorithm, inputs, out)
+            run_avx2_fma::<K>(model, &mut data.buffers, inputs, out)
         },
-        _ => run_baseline(model, &mut data.buffers, algorithm, inputs, out),
+        _ => run_baseline::<K>(model, &mut data.buffers, inputs, out),
     }
 }
 
 #[inline(never)]
-fn run_baseline(
+fn run_baseline<K: Kernel>(
     model: &Model,
     buffers: &mut Buffers<LANES>,
-    algorithm: Algorithm,
     inputs: [&[f64]; 3],
     out: &mut [f64],
 ) -> std::result::Result<(), SingularState> {
-    run_blocks(model, buffers, algorithm, inputs, out)
+    run_blocks::<LANES, K>(model, buffers, inputs, out)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn run_avx2_fma(
+fn run_avx2_fma<K: Kernel>(
     model: &Model,
     buffers: &mut Buffers<LANES>,
-    algorithm: Algorithm,
     inputs: [&[f64]; 3],
     out: &mut [f64],
 ) -> std::result::Result<(), SingularState> {
-    run_blocks(model, buffers, algorithm, inputs, out)
+    run_blocks::<LANES, K>(model, buffers, inputs, out)
 }
 
 /// Every block of [`LANES`] states: its rows into lanes (the last state
 /// repeated in a short block's spare lanes), the kernel, its lanes back
 /// into the rows of `out`.
 #[inline(always)]
-fn run_blocks<const N: usize>(
+fn run_blocks<const N: usize, K: Kernel>(
     model: &Model,
     b: &mut Buffers<N>,
-    algorithm: Algorithm,
     inputs: [&[f64]; 3],
     out: &mut [f64],
 ) -> std::result::Result<(), SingularState> {
     let nq = model.nq();
     let n = inputs[0].len() / nq;
-    let row = match algorithm {
-        Algorithm::Crba => nq * nq,
-        Algorithm::Rnea | Algorithm::Aba => nq,
-    };
+    let row = K::row(nq);
     for first in (0..n).step_by(N) {
         let count = N.min(n - first);
         for (lanes, values) in [&mut b.q, &mut b.qd, &mut b.x].into_iter().zip(inputs) {
@@ -321,12 +370,7 @@ fn run_blocks<const N: usize>(
                 load(lanes, values, first, count, nq);
             }
         }
-        match algorithm {
-            Algorithm::Rnea => rnea::rnea_block(model, b),
-            Algorithm::Crba => crba::crba_block(model, b),
-            Algorithm::Aba => aba::aba_block(model, b)
-                .map_err(|(joint, lane, d)| SingularState(first + lane, joint, d))?,
-        }
+        K::block(model, b).map_err(|(joint, lane, d)| SingularState(first + lane, joint, d))?;
         for lane in 0..count {
             let state = &mut out[(first + lane) * row..(first + lane + 1) * row];
             for (o, v) in state.iter_mut().zip(&b.out) {
