@@ -28,19 +28,6 @@ pub enum ControlError {
     /// never its `Input` variant, which becomes [`ControlError::Input`].
     #[error(transparent)]
     Dynamics(DynamicsError),
-    /// A vector argument has the wrong length, as a [`crate::Controller`]
-    /// written outside this crate may still report it. hand-control itself
-    /// reports a length mismatch as [`InputError::LengthMismatch`] (in
-    /// [`ControlError::Input`]); new code should too.
-    #[error("{what} has length {got}, expected {expected}")]
-    DimensionMismatch {
-        /// The argument.
-        what: String,
-        /// The length it must have.
-        expected: usize,
-        /// The length it has.
-        got: usize,
-    },
     /// A numerical problem has no solution (singular matrix, infeasible
     /// program).
     #[error("{0}")]

@@ -22,7 +22,6 @@ fn from_control(e: ControlError) -> PyErr {
         ControlError::Kinematics(k) => from_kinematics(k),
         ControlError::Dynamics(d) => from_dynamics(d),
         ControlError::Input(input) => error(input_kind(&input), input.to_string()),
-        ControlError::DimensionMismatch { .. } => error(Kind::Shape, e.to_string()),
         other => error(Kind::Base, other.to_string()),
     }
 }

@@ -181,11 +181,13 @@ impl Controller for Refusing {
         _: &Reference,
         _: &mut [f64],
     ) -> hand_control::Result<()> {
-        Err(hand_control::ControlError::DimensionMismatch {
+        Err(hand_control::InputError::LengthMismatch {
             what: "q".into(),
+            unit: None,
             expected: 99,
             got: 11,
-        })
+        }
+        .into())
     }
 
     fn name(&self) -> &'static str {
@@ -209,11 +211,11 @@ fn a_laws_error_stops_the_trial_and_stays_its_source() {
     assert!(
         matches!(
             source,
-            hand_control::ControlError::DimensionMismatch {
+            hand_control::ControlError::Input(hand_control::InputError::LengthMismatch {
                 expected: 99,
                 got: 11,
                 ..
-            }
+            })
         ),
         "{source}"
     );
