@@ -105,6 +105,7 @@ pub fn run(args: &GraspPlanArgs, out: &mut dyn Write) -> CliResult<()> {
             "plans": plans.plans.iter().map(|p| plan_json(&model, p)).collect::<Vec<_>>(),
             "rollouts": rollouts.iter().map(|r| json!({
                 "rank": r.rank,
+                "squeeze": r.squeeze,
                 "held": r.held,
                 "displacement": if r.displacement.is_finite() { json!(r.displacement) } else { json!(null) },
                 "perturbed_held": r.perturbed_held,
@@ -196,13 +197,14 @@ fn write_rollouts(out: &mut dyn Write, rollouts: &[Rollout]) -> CliResult<()> {
     }
     writeln!(
         out,
-        "  rollouts (planner's rank: nominal held, largest displacement; perturbed held, mean displacement):"
+        "  rollouts (planner's rank, squeeze: nominal held, largest displacement; perturbed held, mean displacement):"
     )?;
     for r in rollouts {
         writeln!(
             out,
-            "     #{} {}, {:.1} mm; {} perturbed held, {:.1} mm",
+            "     #{} {:.2}: {}, {:.1} mm; {} perturbed held, {:.1} mm",
             r.rank,
+            r.squeeze,
             if r.held { "held" } else { "lost" },
             1e3 * r.displacement,
             r.perturbed_held,

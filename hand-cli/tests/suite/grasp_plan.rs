@@ -104,7 +104,25 @@ fn grasp_plan_verify_rolls_out_the_k_best_plans() {
     ]);
     let value: Value = serde_json::from_str(&text).unwrap();
     let rollouts = value["rollouts"].as_array().unwrap();
-    assert_eq!(rollouts.len(), 2, "{text}");
+    // Each of the 2 best plans at two squeezes: the modular hand's PD runs
+    // at a halved K_p (for the 1 ms step), so the verifier rolls each plan
+    // out at the stiffness-matched squeeze and at the default one.
+    assert_eq!(rollouts.len(), 4, "{text}");
+    for rank in 0..2 {
+        let squeezes: Vec<f64> = rollouts
+            .iter()
+            .filter(|r| r["rank"] == rank)
+            .map(|r| r["squeeze"].as_f64().unwrap())
+            .collect();
+        assert_eq!(squeezes.len(), 2, "{text}");
+        assert!((squeezes[0] - squeezes[1]).abs() > 1e-6, "{text}");
+    }
+    assert!(
+        rollouts
+            .iter()
+            .all(|r| r["squeeze"].as_f64().is_some_and(|s| s > 0.0)),
+        "{text}"
+    );
     assert!(
         rollouts.iter().all(|r| r["held"] == Value::Bool(true)),
         "{text}"
