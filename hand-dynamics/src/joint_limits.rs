@@ -7,7 +7,9 @@ use crate::crba::crba;
 use crate::data::DynamicsData;
 use crate::error::{DynamicsError, Result};
 use crate::forward_dynamics::{accumulate_passive_torques, forward_dynamics};
+use crate::forward_dynamics_derivatives::forward_dynamics_derivatives;
 use crate::gravity::nonlinear_effects;
+use crate::rnea_derivatives::rnea_derivatives;
 
 /// Limits of one model and the buffers of the held-set solve (no
 /// allocation after [`JointLimitStop::new`]).
@@ -61,6 +63,8 @@ pub struct JointLimitStop {
     solution: Vec<f64>,
     /// v_free of a velocity-level step.
     velocity: Vec<f64>,
+    /// q̈ of [`Self::acceleration_derivatives`].
+    held_acceleration: Vec<f64>,
     factor: DMatrix<f64>,
 }
 
@@ -80,6 +84,7 @@ impl JointLimitStop {
             free_rhs: Vec::with_capacity(n),
             solution: vec![0.0; n],
             velocity: vec![0.0; n],
+            held_acceleration: vec![0.0; n],
             factor: DMatrix::zeros(n, n),
         }
     }
@@ -140,6 +145,83 @@ impl JointLimitStop {
         }
         crba(model, data, q)?;
         self.solve_held_blocks(model, &data.mass_matrix, q, qd, out)
+    }
+
+    /// ∂q̈/∂q, ∂q̈/∂q̇ and ∂q̈/∂τ of [`Self::acceleration`] at (q, q̇, τ) with
+    /// its held set H fixed. Differentiating M q̈ = τ + τ_p − C q̇ − G + λ
+    /// with q̈_H = 0 (the stop torques λ on H only) gives, with P = M_FF⁻¹ on
+    /// the free coordinates F and 0 in the rows and columns of H:
+    /// ∂q̈/∂q = −P ∂τ/∂q, ∂q̈/∂q̇ = −P (∂τ/∂q̇ + Sᵀ B S), ∂q̈/∂τ = P, with
+    /// ∂τ/∂q, ∂τ/∂q̇ those of [`crate::rnea_derivatives`] at the held q̈ and
+    /// B = diag(b) the joint damping (the friction's derivative 0). With
+    /// nothing held these are [`crate::forward_dynamics_derivatives`]. Where
+    /// a change of q or q̇ would take a held coordinate off its stop the set
+    /// changes: these are the derivatives on the side that keeps it. The
+    /// results are `data.dqdd_dq`, `data.dqdd_dqd`, `data.dqdd_dtau`. Errors
+    /// as [`Self::acceleration`], or a singular M_FF. Allocates nothing.
+    pub fn acceleration_derivatives<'a>(
+        &mut self,
+        model: &Model,
+        data: &'a mut DynamicsData,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+    ) -> Result<(&'a DMatrix<f64>, &'a DMatrix<f64>, &'a DMatrix<f64>)> {
+        let mut qdd = std::mem::take(&mut self.held_acceleration);
+        let outcome = self.acceleration(model, data, q, qd, tau, &mut qdd);
+        self.held_acceleration = qdd;
+        outcome?;
+        if !self.held.contains(&true) {
+            return forward_dynamics_derivatives(model, data, q, qd, tau);
+        }
+        rnea_derivatives(model, data, q, qd, &self.held_acceleration)?;
+        crba(model, data, q)?;
+        let n = self.len();
+        self.free.clear();
+        self.free.extend((0..n).filter(|&i| !self.held[i]));
+        self.factor_free(model, &data.mass_matrix)?;
+        // P column by column: P e_j = M_FF⁻¹ e_j on F.
+        let f = self.free.len();
+        let factor = &self.factor.as_slice()[..f * f];
+        let p = &mut data.dqdd_dtau;
+        p.fill(0.0);
+        for (b, &j) in self.free.iter().enumerate() {
+            self.free_rhs.clear();
+            self.free_rhs
+                .extend((0..f).map(|a| if a == b { 1.0 } else { 0.0 }));
+            cholesky_solve_in_place(factor, f, &mut self.free_rhs);
+            for (&i, &x) in self.free.iter().zip(&self.free_rhs) {
+                p[(i, j)] = x;
+            }
+        }
+        let (dtau_dq, dtau_dqd) = (&data.dtau_dq, &data.dtau_dqd);
+        data.dqdd_dq.fill(0.0);
+        data.dqdd_dqd.fill(0.0);
+        for c in 0..n {
+            for &i in &self.free {
+                let (mut along_q, mut along_qd) = (0.0, 0.0);
+                for &k in &self.free {
+                    along_q += p[(i, k)] * dtau_dq[(k, c)];
+                    along_qd += p[(i, k)] * dtau_dqd[(k, c)];
+                }
+                data.dqdd_dq[(i, c)] = -along_q;
+                data.dqdd_dqd[(i, c)] = -along_qd;
+            }
+        }
+        for joint in model.joints() {
+            let (c, r, b) = (
+                joint.coupling.coordinate,
+                joint.coupling.ratio,
+                joint.dynamics.damping,
+            );
+            if b != 0.0 {
+                // −P Sᵀ B S: column c of P times r² b.
+                for i in 0..n {
+                    data.dqdd_dqd[(i, c)] -= r * r * b * p[(i, c)];
+                }
+            }
+        }
+        Ok((&data.dqdd_dq, &data.dqdd_dqd, &data.dqdd_dtau))
     }
 
     /// True when a coordinate on a stop would end a velocity-level step
@@ -313,24 +395,11 @@ impl JointLimitStop {
                 .copied()
                 .filter(|&i| !held[i]),
         );
+        self.factor_free(model, m)?;
         let f = self.free.len();
-        // M_FF column by column into the leading f² entries of the buffer.
-        let factor = &mut self.factor.as_mut_slice()[..f * f];
-        for (b, &j) in self.free.iter().enumerate() {
-            for (a, &i) in self.free.iter().enumerate() {
-                factor[a + b * f] = m[(i, j)];
-            }
-        }
-        if let Err(pivot) = cholesky_in_place(factor, f, 0.0) {
-            return Err(DynamicsError::Singular(format!(
-                "mass matrix of the coordinates of `{}` free of their stops (coordinate `{}`)",
-                model.name,
-                model.coordinates()[self.free[pivot.index]].name
-            )));
-        }
         self.free_rhs.clear();
         self.free_rhs.extend(self.free.iter().map(|&i| self.rhs[i]));
-        cholesky_solve_in_place(factor, f, &mut self.free_rhs);
+        cholesky_solve_in_place(&self.factor.as_slice()[..f * f], f, &mut self.free_rhs);
         for &i in &self.members[start..end] {
             self.solution[i] = 0.0;
         }
@@ -338,6 +407,26 @@ impl JointLimitStop {
             self.solution[i] = x;
         }
         Ok(())
+    }
+
+    /// The Cholesky factor of M_FF, F = `self.free`, in the leading f²
+    /// entries of `self.factor` (column by column). Errors name the first
+    /// coordinate whose pivot is not positive.
+    fn factor_free(&mut self, model: &Model, m: &DMatrix<f64>) -> Result<()> {
+        let f = self.free.len();
+        let factor = &mut self.factor.as_mut_slice()[..f * f];
+        for (b, &j) in self.free.iter().enumerate() {
+            for (a, &i) in self.free.iter().enumerate() {
+                factor[a + b * f] = m[(i, j)];
+            }
+        }
+        cholesky_in_place(factor, f, 0.0).map_err(|pivot| {
+            DynamicsError::Singular(format!(
+                "mass matrix of the coordinates of `{}` free of their stops (coordinate `{}`)",
+                model.name,
+                model.coordinates()[self.free[pivot.index]].name
+            ))
+        })
     }
 
     /// The inelastic impact (see [`JointLimitStop`]): q ← clamp(q,

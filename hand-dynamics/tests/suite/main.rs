@@ -11,6 +11,7 @@ mod cross_checks;
 mod current_feedback;
 mod derivatives;
 mod dynamics_allocations;
+mod held_derivatives;
 mod implicit_integrator;
 mod integrators;
 mod motor_driven_joint;

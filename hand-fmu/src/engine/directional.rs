@@ -19,12 +19,12 @@
 //!   h = 10⁻⁶ (1 + ‖k‖∞) / ‖s‖∞; the law is smooth in the knowns, so the
 //!   error is O(h²) relative plus rounding ≈ 10⁻¹⁰ relative.
 //!
-//! The derivative is that of the free dynamics: while a joint stop holds a
-//! coordinate (q̈ᵢ = 0 in GetDerivatives) the matrices ignore the hold,
-//! an approximation of the Jacobian an implicit integrator may use (the
-//! stop itself is met through the event indicators).
-
-use hand_dynamics::forward_dynamics_derivatives;
+//! While a joint stop holds a coordinate (q̈ᵢ = 0 in GetDerivatives), the
+//! three matrices are those of the held dynamics
+//! ([`hand_dynamics::JointLimitStop::acceleration_derivatives`]): its row
+//! of δ(der q̇) is 0 and the free coordinates move with M_FF⁻¹; where a
+//! seed would take a held coordinate off its stop they are the derivative
+//! on the side that keeps it (the release itself is an event).
 
 use crate::engine::{FmuState, Instance, Mode, Quantity};
 use crate::error::{invalid, FmuError, Result};
@@ -190,7 +190,7 @@ impl Instance {
         // The torque at the state itself, then the dynamics' derivatives.
         self.actuation.reset();
         self.compute_torque(0.0)?;
-        let (dq, dqd, dtau_matrix) = forward_dynamics_derivatives(
+        let (dq, dqd, dtau_matrix) = self.stops.acceleration_derivatives(
             &self.model,
             &mut self.data,
             &self.state.q,

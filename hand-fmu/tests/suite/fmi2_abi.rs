@@ -1294,6 +1294,58 @@ fn directional_derivatives_match_central_differences_of_the_derivatives() {
     }
 }
 
+/// With a coordinate held on its stop (j2 on its upper stop, moving and
+/// pushed outward), the directional derivatives are those of the held
+/// dynamics: its row of der(c.qd) is 0 and the others match central
+/// differences of fmi2GetDerivatives for every known that keeps it held
+/// (all but q₂ itself: lowering it frees the joint).
+#[test]
+fn directional_derivatives_hold_a_coordinate_on_its_stop() {
+    let api = Api::load();
+    let fmu = both("dd held", "seed_finger", Controller::None);
+    let table = hand_fmu::VariableTable::new(&fmu.package.model, &fmu.package.settings);
+    let n = fmu.package.model.nq();
+    let upper = fmu.package.model.coordinates()[1].limits.upper;
+    let torques: Vec<u32> = (1..=n).map(|j| fmu.vr(&format!("j{j}.tau"))).collect();
+    let tau = [0.02, 0.5, -0.01, 0.03];
+    let s = model_exchange_session(&api, &fmu, &[]);
+    assert_eq!(s.set(&torques, &tau), OK);
+    let x = vec![0.05, upper, 0.35, 0.1, 0.3, 0.5, -0.2, 0.1];
+    assert_eq!(s.derivatives(0.0, &x)[n + 1], 0.0, "j2 is held");
+    let unknowns: Vec<u32> = table.derivatives().map(|v| v.value_reference).collect();
+    let states: Vec<u32> = table.states().map(|v| v.value_reference).collect();
+    let mut worst: f64 = 0.0;
+    for (j, &known) in states.iter().chain(&torques).enumerate() {
+        if j == 1 {
+            continue;
+        }
+        s.derivatives(0.0, &x);
+        let dd = s.directional(&unknowns, &[known], &[1.0]);
+        assert_eq!(dd[n + 1], 0.0, "known {j} moves the held joint");
+        let h = 1e-6;
+        let (p, m) = if j < 2 * n {
+            let (mut xp, mut xm) = (x.clone(), x.clone());
+            xp[j] += h;
+            xm[j] -= h;
+            (s.derivatives(0.0, &xp), s.derivatives(0.0, &xm))
+        } else {
+            let base = tau[j - 2 * n];
+            assert_eq!(s.set(&[known], &[base + h]), OK);
+            let p = s.derivatives(0.0, &x);
+            assert_eq!(s.set(&[known], &[base - h]), OK);
+            let m = s.derivatives(0.0, &x);
+            assert_eq!(s.set(&[known], &[base]), OK);
+            (p, m)
+        };
+        let fd: Vec<f64> = p.iter().zip(&m).map(|(a, b)| (a - b) / (2.0 * h)).collect();
+        let scale = fd.iter().fold(1.0_f64, |a, b| a.max(b.abs()));
+        for (a, b) in dd.iter().zip(&fd) {
+            worst = worst.max((a - b).abs() / scale);
+        }
+    }
+    assert!(worst < 1e-6, "worst relative error {worst:e}");
+}
+
 /// Wrong lengths, unknown value references, non-knowns and calls in the
 /// wrong mode or of the other interface: fmi2Error with a message naming
 /// the problem, and nothing crashes.
