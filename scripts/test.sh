@@ -53,14 +53,15 @@ python3 scripts/check_links.py
 
 step "no import circle between the files of a crate"
 python3 scripts/check_import_cycles.py hand-check hand-kinematics hand-dynamics hand-control hand-nn \
-    hand-fmu hand-view hand-sim hand-experiments hand-plot hand-cli
+    hand-fmu hand-view hand-sim hand-experiments hand-plot hand-cli python
 
 step "cargo fmt --check"
 cargo fmt --all -- --check
 
 step "cargo clippy (all targets, -D warnings)"
 # --locked: Cargo.lock must need no update (the README's `cargo install
-# --locked` builds from it).
+# --locked` builds from it). The workspace includes the Python package's
+# crate (python/): it is linted here, with the rest.
 cargo clippy --workspace --all-targets --locked -- -D warnings
 
 step "the library crates on hand-kinematics without its default features"
@@ -85,7 +86,9 @@ tail -n 1 "$tools_log"
 # headers that fmpy ships (fmpy goes into target/fmu-venv if missing).
 DEXHAND_FMI_HEADERS=$(./scripts/fmu/fmi_headers.sh)
 export DEXHAND_FMI_HEADERS
-cargo test --workspace --release
+# The Python package's crate is an extension module: scripts/python/test.sh
+# builds it with maturin and runs its tests.
+cargo test --workspace --release --exclude dexhand-python
 
 step "the library crates packaged, and a crate outside the workspace built on them"
 ./scripts/downstream/check.sh

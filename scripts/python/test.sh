@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The checks of the Python package (python/): rustfmt and clippy -D warnings
-# on its crate (outside the Rust workspace, so `cargo fmt --all` and
-# `cargo clippy --workspace` do not see it); then scripts/python/venv.sh
+# The checks of the Python package (python/; its crate is a member of the
+# Rust workspace, so scripts/test.sh's `cargo fmt --all` and `cargo clippy
+# --workspace` lint it): scripts/python/venv.sh
 # builds and installs the wheel (`pip install ./python`) into
 # target/python-venv with the pinned test requirements (maturin, pytest,
 # mypy, numpy, pin; fmpy, pandas, dask, pyarrow for dexhand.sweep), and
@@ -21,11 +21,6 @@ set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 target=${CARGO_TARGET_DIR:-$repo/target}
 export CARGO_TARGET_DIR=$target
-
-echo "-- python crate: rustfmt, clippy -D warnings [at ${SECONDS} s]"
-# In the python crate's own target directory (see scripts/python/venv.sh).
-(cd "$repo/python" && cargo fmt --check &&
-    CARGO_TARGET_DIR=$target/python-build cargo clippy --release --quiet --all-targets -- -D warnings)
 
 echo "-- pip install ./python (maturin, release, abi3 wheel) into target/python-venv [at ${SECONDS} s]"
 py=$("$repo/scripts/python/venv.sh")

@@ -13,13 +13,12 @@ set -euo pipefail
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 target=${CARGO_TARGET_DIR:-$repo/target}
-# The python crate is its own workspace: it builds in its own target
-# directory, target/python-build. Sharing the workspace's would break it:
-# hand-fmu is a cdylib too, so its outputs carry no hash
-# (deps/libhand_fmu.rlib, deps/libhand_fmu.so) and the python build,
-# with its own lock file and feature set, would overwrite the workspace's
-# copies under cargo's feet (hand-cli then fails to build, "multiple
-# different versions of crate hand_dynamics").
+# The python crate builds in its own target directory, target/python-build.
+# Sharing the workspace's would break it: hand-fmu is a cdylib too, so its
+# outputs carry no hash (deps/libhand_fmu.rlib, deps/libhand_fmu.so) and
+# maturin's build of this one crate, with its own feature set, would
+# overwrite the workspace's copies under cargo's feet (hand-cli then fails
+# to build, "multiple different versions of crate hand_dynamics").
 export CARGO_TARGET_DIR=$target/python-build
 venv=$target/python-venv
 requirements=$repo/python/requirements-test.txt
