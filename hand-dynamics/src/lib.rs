@@ -48,7 +48,6 @@ pub mod spatial;
 mod step_stability;
 mod task_dynamics;
 mod validation;
-mod vector3;
 
 pub use aba::aba;
 pub use coriolis_matrix::coriolis_matrix;

@@ -3,125 +3,105 @@
 //! body frames in the CRBA (see [`Force::to_parent`] and
 //! [`SpatialInertia::to_parent`] for the change of frame). Internal to the
 //! dynamics; the public Jacobians of `hand-kinematics` use [linear; angular].
-//! The entries are any [`Real`]: `f64` for one state (the default), or the
-//! lanes of several states in [`crate::batch`], through the same formulas.
 
 use std::ops::{Add, AddAssign, Mul, Sub};
 
-use hand_kinematics::{Pose, Real};
+use hand_kinematics::Pose;
 use nalgebra::{Matrix3, Vector3};
-
-use crate::vector3::{add, cross, dot, mat_add, mat_vec, scale, sub};
 
 /// A spatial motion (twist or acceleration): angular part ω and the linear
 /// velocity v_O of the body point at the origin O of the frame of
 /// expression (the world origin except in the CRBA).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Motion<T: Real = f64> {
+pub struct Motion {
     /// Angular part.
-    pub angular: Vector3<T>,
+    pub angular: Vector3<f64>,
     /// Linear part at the origin O.
-    pub linear: Vector3<T>,
+    pub linear: Vector3<f64>,
 }
 
 /// A spatial force (wrench): moment n_O about the origin O of the frame of
 /// expression and force f.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Force<T: Real = f64> {
+pub struct Force {
     /// Moment about the origin O.
-    pub angular: Vector3<T>,
+    pub angular: Vector3<f64>,
     /// Force.
-    pub linear: Vector3<T>,
+    pub linear: Vector3<f64>,
 }
 
-impl<T: Real> Motion<T> {
+impl Motion {
     /// The zero motion.
-    #[inline(always)]
     pub fn zero() -> Self {
-        Self {
-            angular: Vector3::zeros(),
-            linear: Vector3::zeros(),
-        }
+        Self::default()
     }
 
     /// Motion cross product a × b = (ω_a × ω_b, ω_a × v_b + v_a × ω_b).
-    #[inline(always)]
-    pub fn cross(&self, b: &Self) -> Self {
+    #[inline]
+    pub fn cross(&self, b: &Motion) -> Motion {
         Motion {
-            angular: cross(&self.angular, &b.angular),
-            linear: add(
-                &cross(&self.angular, &b.linear),
-                &cross(&self.linear, &b.angular),
-            ),
+            angular: self.angular.cross(&b.angular),
+            linear: self.angular.cross(&b.linear) + self.linear.cross(&b.angular),
         }
     }
 
     /// Force cross product v ×* f = (ω × n + v × f, ω × f).
-    #[inline(always)]
-    pub fn cross_force(&self, f: &Force<T>) -> Force<T> {
+    #[inline]
+    pub fn cross_force(&self, f: &Force) -> Force {
         Force {
-            angular: add(
-                &cross(&self.angular, &f.angular),
-                &cross(&self.linear, &f.linear),
-            ),
-            linear: cross(&self.angular, &f.linear),
+            angular: self.angular.cross(&f.angular) + self.linear.cross(&f.linear),
+            linear: self.angular.cross(&f.linear),
         }
     }
 
     /// Power pairing m · f = ω·n + v·f.
-    #[inline(always)]
-    pub fn dot(&self, f: &Force<T>) -> T {
-        dot(&self.angular, &f.angular) + dot(&self.linear, &f.linear)
+    #[inline]
+    pub fn dot(&self, f: &Force) -> f64 {
+        self.angular.dot(&f.angular) + self.linear.dot(&f.linear)
     }
 }
 
-impl<T: Real> Add for Motion<T> {
-    type Output = Self;
-    #[inline(always)]
-    fn add(self, b: Self) -> Self {
+impl Add for Motion {
+    type Output = Motion;
+    #[inline]
+    fn add(self, b: Motion) -> Motion {
         Motion {
-            angular: add(&self.angular, &b.angular),
-            linear: add(&self.linear, &b.linear),
+            angular: self.angular + b.angular,
+            linear: self.linear + b.linear,
         }
     }
 }
 
-impl<T: Real> Sub for Motion<T> {
-    type Output = Self;
-    #[inline(always)]
-    fn sub(self, b: Self) -> Self {
+impl Sub for Motion {
+    type Output = Motion;
+    #[inline]
+    fn sub(self, b: Motion) -> Motion {
         Motion {
-            angular: sub(&self.angular, &b.angular),
-            linear: sub(&self.linear, &b.linear),
+            angular: self.angular - b.angular,
+            linear: self.linear - b.linear,
         }
     }
 }
 
-impl<T: Real> Mul<T> for Motion<T> {
-    type Output = Self;
-    #[inline(always)]
-    fn mul(self, s: T) -> Self {
+impl Mul<f64> for Motion {
+    type Output = Motion;
+    #[inline]
+    fn mul(self, s: f64) -> Motion {
         Motion {
-            angular: scale(&self.angular, s),
-            linear: scale(&self.linear, s),
-        }
-    }
-}
-
-impl<T: Real> Force<T> {
-    /// The zero force.
-    #[inline(always)]
-    pub fn zero() -> Self {
-        Self {
-            angular: Vector3::zeros(),
-            linear: Vector3::zeros(),
+            angular: self.angular * s,
+            linear: self.linear * s,
         }
     }
 }
 
 impl Force {
+    /// The zero force.
+    pub fn zero() -> Self {
+        Self::default()
+    }
+
     /// A pure force `f` applied at world point `p`: (p × f, f).
-    #[inline(always)]
+    #[inline]
     pub fn at_point(p: &Vector3<f64>, force: &Vector3<f64>, torque: &Vector3<f64>) -> Force {
         Force {
             angular: torque + p.cross(force),
@@ -144,43 +124,43 @@ impl Force {
     }
 }
 
-impl<T: Real> Add for Force<T> {
-    type Output = Self;
-    #[inline(always)]
-    fn add(self, b: Self) -> Self {
+impl Add for Force {
+    type Output = Force;
+    #[inline]
+    fn add(self, b: Force) -> Force {
         Force {
-            angular: add(&self.angular, &b.angular),
-            linear: add(&self.linear, &b.linear),
+            angular: self.angular + b.angular,
+            linear: self.linear + b.linear,
         }
     }
 }
 
-impl<T: Real> AddAssign for Force<T> {
-    #[inline(always)]
-    fn add_assign(&mut self, b: Self) {
-        self.angular = add(&self.angular, &b.angular);
-        self.linear = add(&self.linear, &b.linear);
+impl AddAssign for Force {
+    #[inline]
+    fn add_assign(&mut self, b: Force) {
+        self.angular += b.angular;
+        self.linear += b.linear;
     }
 }
 
-impl<T: Real> Sub for Force<T> {
-    type Output = Self;
-    #[inline(always)]
-    fn sub(self, b: Self) -> Self {
+impl Sub for Force {
+    type Output = Force;
+    #[inline]
+    fn sub(self, b: Force) -> Force {
         Force {
-            angular: sub(&self.angular, &b.angular),
-            linear: sub(&self.linear, &b.linear),
+            angular: self.angular - b.angular,
+            linear: self.linear - b.linear,
         }
     }
 }
 
-impl<T: Real> Mul<T> for Force<T> {
-    type Output = Self;
-    #[inline(always)]
-    fn mul(self, s: T) -> Self {
+impl Mul<f64> for Force {
+    type Output = Force;
+    #[inline]
+    fn mul(self, s: f64) -> Force {
         Force {
-            angular: scale(&self.angular, s),
-            linear: scale(&self.linear, s),
+            angular: self.angular * s,
+            linear: self.linear * s,
         }
     }
 }
@@ -191,28 +171,28 @@ impl<T: Real> Mul<T> for Force<T> {
 /// joined bodies simply add. Applied to a motion (ω, v_O):
 /// I·(ω, v_O) = (I_O ω + h × v_O, m v_O − h × ω).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct SpatialInertia<T: Real = f64> {
+pub struct SpatialInertia {
     /// Mass m.
-    pub mass: T,
+    pub mass: f64,
     /// First moment h = m c (c the centre of mass).
-    pub first_moment: Vector3<T>,
+    pub first_moment: Vector3<f64>,
     /// Rotational inertia about O, in the frame's axes.
-    pub rotational: Matrix3<T>,
+    pub rotational: Matrix3<f64>,
 }
 
-impl<T: Real> SpatialInertia<T> {
+impl SpatialInertia {
     /// Body of mass m, centre of mass c and inertia I_c about c (all in the
     /// axes of one frame): h = m c, I_O = I_c + m (‖c‖² 1 − c cᵀ), entry by
     /// entry (I_O)_aa = (I_c)_aa + m (c_b² + c_c²), (I_O)_ab = (I_c)_ab − m c_a c_b.
-    #[inline(always)]
-    pub fn from_com(mass: T, com: &Vector3<T>, inertia_com: &Matrix3<T>) -> Self {
+    #[inline]
+    pub fn from_com(mass: f64, com: &Vector3<f64>, inertia_com: &Matrix3<f64>) -> Self {
         let (x, y, z) = (com.x, com.y, com.z);
         let (xx, yy, zz) = (x * x, y * y, z * z);
         let (xy, xz, yz) = (mass * (x * y), mass * (x * z), mass * (y * z));
         let i = inertia_com;
         Self {
             mass,
-            first_moment: scale(com, mass),
+            first_moment: com * mass,
             rotational: Matrix3::new(
                 i.m11 + mass * (yy + zz),
                 i.m12 - xy,
@@ -227,56 +207,6 @@ impl<T: Real> SpatialInertia<T> {
         }
     }
 
-    /// The same inertia about a new origin at −t (in the same axes: the old
-    /// origin sits at t): h' = h + m t and, with u = h + (m/2) t,
-    /// I'_O = I_O − (t uᵀ + u tᵀ) + 2 (t·u) 1 (the parallel-axis shift of the
-    /// linear form, −(t×)(h×) − (h×)(t×) − m (t×)², written with
-    /// (a×)(b×) = b aᵀ − (a·b) 1, a× the cross-product matrix of a).
-    #[inline(always)]
-    pub fn translated(&self, t: &Vector3<T>) -> Self {
-        let m = self.mass;
-        let u = add(&self.first_moment, &scale(t, m * T::splat(0.5)));
-        let d = dot(t, &u) * T::splat(2.0);
-        let (xy, xz, yz) = (
-            t.x * u.y + u.x * t.y,
-            t.x * u.z + u.x * t.z,
-            t.y * u.z + u.y * t.z,
-        );
-        let i = &self.rotational;
-        Self {
-            mass: m,
-            first_moment: add(&self.first_moment, &scale(t, m)),
-            rotational: Matrix3::new(
-                i.m11 + (d - t.x * u.x * T::splat(2.0)),
-                i.m12 - xy,
-                i.m13 - xz,
-                i.m21 - xy,
-                i.m22 + (d - t.y * u.y * T::splat(2.0)),
-                i.m23 - yz,
-                i.m31 - xz,
-                i.m32 - yz,
-                i.m33 + (d - t.z * u.z * T::splat(2.0)),
-            ),
-        }
-    }
-
-    /// I·m: the momentum of a motion.
-    #[inline(always)]
-    pub fn apply(&self, m: &Motion<T>) -> Force<T> {
-        Force {
-            angular: add(
-                &mat_vec(&self.rotational, &m.angular),
-                &cross(&self.first_moment, &m.linear),
-            ),
-            linear: sub(
-                &scale(&m.linear, self.mass),
-                &cross(&self.first_moment, &m.angular),
-            ),
-        }
-    }
-}
-
-impl SpatialInertia {
     /// The same inertia in the parent frame, where this frame sits at
     /// `pose` = (R, t): the inertia rotated into the parent axes (h ← R h,
     /// I_O ← R I_O Rᵀ), then [`SpatialInertia::translated`] by t.
@@ -291,12 +221,45 @@ impl SpatialInertia {
         .translated(&pose.translation.vector)
     }
 
+    /// The same inertia about a new origin at −t (in the same axes: the old
+    /// origin sits at t): h' = h + m t and, with u = h + (m/2) t,
+    /// I'_O = I_O − (t uᵀ + u tᵀ) + 2 (t·u) 1 (the parallel-axis shift of the
+    /// linear form, −(t×)(h×) − (h×)(t×) − m (t×)², written with
+    /// (a×)(b×) = b aᵀ − (a·b) 1, a× the cross-product matrix of a).
+    #[inline(always)]
+    pub fn translated(&self, t: &Vector3<f64>) -> SpatialInertia {
+        let m = self.mass;
+        let u = self.first_moment + t * (0.5 * m);
+        let d = 2.0 * t.dot(&u);
+        let (xy, xz, yz) = (
+            t.x * u.y + u.x * t.y,
+            t.x * u.z + u.x * t.z,
+            t.y * u.z + u.y * t.z,
+        );
+        let i = &self.rotational;
+        SpatialInertia {
+            mass: m,
+            first_moment: self.first_moment + t * m,
+            rotational: Matrix3::new(
+                i.m11 + (d - 2.0 * t.x * u.x),
+                i.m12 - xy,
+                i.m13 - xz,
+                i.m21 - xy,
+                i.m22 + (d - 2.0 * t.y * u.y),
+                i.m23 - yz,
+                i.m31 - xz,
+                i.m32 - yz,
+                i.m33 + (d - 2.0 * t.z * u.z),
+            ),
+        }
+    }
+
     /// The rate İ = v ×* I − I v× of this (world) inertia on a body moving
     /// with twist v = (ω, v_O): ṁ = 0, ḣ = m v_O + ω × h and
     /// İ_O = ω× I_O − I_O ω× + 2 (h·v_O) 1 − v_O hᵀ − h v_Oᵀ, returned as an
     /// inertia of mass 0 so that rates of rigidly joined bodies add and
     /// [`SpatialInertia::apply`] gives İ m.
-    #[inline(always)]
+    #[inline]
     pub fn rate(&self, v: &Motion) -> SpatialInertia {
         let (w, u, h) = (&v.angular, &v.linear, &self.first_moment);
         let wx = w.cross_matrix();
@@ -309,26 +272,35 @@ impl SpatialInertia {
             rotational: spin + spin.transpose() + shift - hu - hu.transpose(),
         }
     }
-}
 
-impl<T: Real> Add for SpatialInertia<T> {
-    type Output = Self;
-    #[inline(always)]
-    fn add(self, b: Self) -> Self {
-        SpatialInertia {
-            mass: self.mass + b.mass,
-            first_moment: add(&self.first_moment, &b.first_moment),
-            rotational: mat_add(&self.rotational, &b.rotational),
+    /// I·m: the momentum of a motion.
+    #[inline]
+    pub fn apply(&self, m: &Motion) -> Force {
+        Force {
+            angular: self.rotational * m.angular + self.first_moment.cross(&m.linear),
+            linear: m.linear * self.mass - self.first_moment.cross(&m.angular),
         }
     }
 }
 
-impl<T: Real> AddAssign for SpatialInertia<T> {
-    #[inline(always)]
-    fn add_assign(&mut self, b: Self) {
+impl Add for SpatialInertia {
+    type Output = SpatialInertia;
+    #[inline]
+    fn add(self, b: SpatialInertia) -> SpatialInertia {
+        SpatialInertia {
+            mass: self.mass + b.mass,
+            first_moment: self.first_moment + b.first_moment,
+            rotational: self.rotational + b.rotational,
+        }
+    }
+}
+
+impl AddAssign for SpatialInertia {
+    #[inline]
+    fn add_assign(&mut self, b: SpatialInertia) {
         self.mass += b.mass;
-        self.first_moment = add(&self.first_moment, &b.first_moment);
-        self.rotational = mat_add(&self.rotational, &b.rotational);
+        self.first_moment += b.first_moment;
+        self.rotational += b.rotational;
     }
 }
 

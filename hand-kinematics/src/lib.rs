@@ -60,8 +60,6 @@ mod joint;
 pub mod mesh;
 mod model;
 mod pinch;
-mod real;
-mod sin_cos;
 #[cfg(feature = "urdf")]
 pub mod urdf;
 #[cfg(feature = "urdf")]
@@ -95,8 +93,6 @@ pub use inverse_kinematics::{IkOptions, IkReport, IkSolver, IkTarget};
 pub use joint::{Coupling, Joint, JointDynamics, JointKind, JointLimits};
 pub use model::{Coordinate, JointSpec, Model, ModelBuilder};
 pub use pinch::{pinch_posture, Pinch, PINCH_ROUNDS};
-pub use real::Real;
-pub use sin_cos::sin_cos;
 #[cfg(feature = "urdf")]
 pub use urdf::{UrdfLoad, UrdfOptions};
 #[cfg(feature = "collision")]

@@ -1,15 +1,18 @@
 //! ABA for a block of states: the passes of `crate::aba` in lanes.
 
-use hand_kinematics::{Model, Real};
+use hand_kinematics::Model;
 
 use super::buffers::Buffers;
-use super::lane_spatial::{LaneForce, LaneInertia, LaneMotion, V3};
+use super::lane_spatial::{LaneForce, LaneInertia, LaneMotion};
 use super::lanes::Lanes;
 use super::position_terms::update_position_terms;
 
 /// (ω, v) or (n, f) as six lanes in [angular; linear] order.
 #[inline(always)]
-fn six<const N: usize>(angular: &V3<N>, linear: &V3<N>) -> [Lanes<N>; 6] {
+fn six<const N: usize>(
+    angular: &super::lane_spatial::V3<N>,
+    linear: &super::lane_spatial::V3<N>,
+) -> [Lanes<N>; 6] {
     [
         angular.x, angular.y, angular.z, linear.x, linear.y, linear.z,
     ]
@@ -32,7 +35,7 @@ fn dot6<const N: usize>(a: &[Lanes<N>; 6], b: &[Lanes<N>; 6]) -> Lanes<N> {
 
 #[inline(always)]
 fn apply6<const N: usize>(m: &[[Lanes<N>; 6]; 6], v: &[Lanes<N>; 6]) -> [Lanes<N>; 6] {
-    let mut out = [Lanes::splat(0.0); 6];
+    let mut out = [Lanes::zero(); 6];
     for (o, row) in out.iter_mut().zip(m) {
         *o = dot6(row, v);
     }
@@ -43,15 +46,11 @@ fn apply6<const N: usize>(m: &[[Lanes<N>; 6]; 6], v: &[Lanes<N>; 6]) -> [Lanes<N
 #[inline(always)]
 fn inertia_matrix<const N: usize>(i: &LaneInertia<N>) -> [[Lanes<N>; 6]; 6] {
     let h = &i.first_moment;
-    let zero = Lanes::splat(0.0);
+    let zero = Lanes::zero();
     let mut m = [[zero; 6]; 6];
-    for (r, row) in m.iter_mut().take(3).enumerate() {
-        for (c, x) in row.iter_mut().take(3).enumerate() {
-            *x = i.rotational[(r, c)];
-        }
-    }
-    for (r, row) in m.iter_mut().enumerate().skip(3) {
-        row[r] = i.mass;
+    for (r, row) in i.rotational.m.iter().enumerate() {
+        m[r][..3].copy_from_slice(row);
+        m[r + 3][r + 3] = i.mass;
     }
     // h× in the upper right block, −h× = (h×)ᵀ in the lower left.
     (m[0][4], m[0][5], m[1][3], m[1][5], m[2][3], m[2][4]) = (-h.z, h.y, h.z, -h.x, -h.y, h.x);
@@ -82,7 +81,7 @@ pub(crate) fn aba_block<const N: usize>(
     let joints = model.joints();
     for (j, joint) in joints.iter().enumerate() {
         let s = b.subspaces[j];
-        let sv = s * b.joint_velocities[j];
+        let sv = s.scale(b.joint_velocities[j]);
         let v = match joint.parent {
             Some(p) => b.velocities[p] + sv,
             None => sv,
@@ -132,9 +131,9 @@ pub(crate) fn aba_block<const N: usize>(
     }
     let g = model.gravity();
     let base = [
-        Lanes::splat(0.0),
-        Lanes::splat(0.0),
-        Lanes::splat(0.0),
+        Lanes::zero(),
+        Lanes::zero(),
+        Lanes::zero(),
         Lanes::splat(-g.x),
         Lanes::splat(-g.y),
         Lanes::splat(-g.z),

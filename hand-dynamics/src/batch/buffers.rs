@@ -1,8 +1,8 @@
 //! The working memory of one block of N states, sized once from a model.
 
-use hand_kinematics::{Model, Real};
+use hand_kinematics::Model;
 
-use super::lane_spatial::{splat_matrix, LaneForce, LaneInertia, LaneMotion, M3, V3};
+use super::lane_spatial::{LaneForce, LaneInertia, LaneMotion, M3, V3};
 use super::lanes::Lanes;
 
 /// A body frame in its parent frame, per lane: a turn about σ e_k of a
@@ -61,11 +61,11 @@ pub(crate) struct Buffers<const N: usize> {
 impl<const N: usize> Buffers<N> {
     pub(crate) fn new(model: &Model) -> Self {
         let (nj, nq) = (model.nj(), model.nq());
-        let zero = Lanes::splat(0.0);
-        let identity = splat_matrix(&nalgebra::Matrix3::identity());
+        let zero = Lanes::zero();
+        let identity = M3::splat(&nalgebra::Matrix3::identity());
         let inertia = LaneInertia {
             mass: zero,
-            first_moment: V3::zeros(),
+            first_moment: V3::zero(),
             rotational: identity,
         };
         Self {
@@ -76,7 +76,7 @@ impl<const N: usize> Buffers<N> {
             joint_velocities: vec![zero; nj],
             joint_accelerations: vec![zero; nj],
             rotations: vec![identity; nj],
-            translations: vec![V3::zeros(); nj],
+            translations: vec![V3::zero(); nj],
             subspaces: vec![LaneMotion::zero(); nj],
             inertias: vec![inertia; nj],
             velocities: vec![LaneMotion::zero(); nj],
@@ -85,7 +85,7 @@ impl<const N: usize> Buffers<N> {
             local_transforms: vec![
                 LaneTransform::General {
                     r: identity,
-                    t: V3::zeros()
+                    t: V3::zero()
                 };
                 nj
             ],

@@ -1,17 +1,14 @@
 //! CRBA for a block of states: `crate::crba` in body frames, in lanes.
 
-use hand_kinematics::{sin_cos, Model, Real};
+use hand_kinematics::Model;
 
 use super::buffers::{Buffers, LaneTransform};
-use super::lane_spatial::{
-    splat_matrix, splat_vector, symmetric_product, turned, LaneForce, LaneInertia, LaneMotion, M3,
-    V3,
-};
+use super::lane_sin_cos::sin_cos;
+use super::lane_spatial::{LaneForce, LaneInertia, M3, V3};
 use super::lanes::Lanes;
 use super::local_pose::{local_pose, placement_is_translation};
 use crate::local_transform::LocalSubspace;
 use crate::spatial::SpatialInertia;
-use crate::vector3::{add, column, cross, mat_mul, mat_vec, scale};
 
 /// M(q) of the block (q in `buffers.q`) into `buffers.out` (nq × nq, both
 /// triangles), by the composite rigid-body algorithm of [`crate::crba()`]:
@@ -31,12 +28,12 @@ pub(crate) fn crba_block<const N: usize>(model: &Model, b: &mut Buffers<N>) {
         let inertia = SpatialInertia::from_com(body.mass, &body.com, &body.inertia);
         let composite = &mut b.composites[j];
         composite.mass = Lanes::splat(inertia.mass);
-        composite.first_moment = splat_vector(&inertia.first_moment);
-        composite.rotational = splat_matrix(&inertia.rotational);
+        composite.first_moment = V3::splat(&inertia.first_moment);
+        composite.rotational.m = M3::splat(&inertia.rotational).m;
     }
     let nq = model.nq();
     let m = &mut b.out;
-    m.fill(Lanes::splat(0.0));
+    m.fill(Lanes::zero());
     for j in (0..joints.len()).rev() {
         let joint = &joints[j];
         let (ancestors, own) = b.composites.split_at_mut(j);
@@ -63,7 +60,10 @@ pub(crate) fn crba_block<const N: usize>(model: &Model, b: &mut Buffers<N>) {
         }
         if let Some(p) = joint.parent {
             let moved = inertia_to_parent(&b.local_transforms[j], composite);
-            ancestors[p] += moved;
+            let parent = &mut ancestors[p];
+            parent.mass += moved.mass;
+            parent.first_moment += moved.first_moment;
+            parent.rotational = parent.rotational + moved.rotational;
         }
     }
 }
@@ -82,7 +82,7 @@ fn transform_of<const N: usize>(
                 k,
                 c,
                 s,
-                t: splat_vector(&joint.placement.translation.vector),
+                t: V3::splat(&joint.placement.translation.vector),
             };
         }
     }
@@ -94,7 +94,7 @@ fn transform_of<const N: usize>(
 #[inline(always)]
 fn dot<const N: usize>(subspace: &LocalSubspace, f: &LaneForce<N>) -> Lanes<N> {
     match *subspace {
-        LocalSubspace::Coordinate { k, sign } => f.angular[k] * sign,
+        LocalSubspace::Coordinate { k, sign } => f.angular.get(k) * sign,
         LocalSubspace::General(s) => {
             f.angular.x * s.angular.x
                 + f.angular.y * s.angular.y
@@ -114,23 +114,35 @@ fn momentum<const N: usize>(
     match *subspace {
         LocalSubspace::Coordinate { k, sign } => {
             let h = &inertia.first_moment;
-            let zero = Lanes::splat(0.0);
+            let zero = Lanes::zero();
             let e_cross_h = match k {
-                0 => V3::new(zero, -h.z, h.y),
-                1 => V3::new(h.z, zero, -h.x),
-                _ => V3::new(-h.y, h.x, zero),
+                0 => V3 {
+                    x: zero,
+                    y: -h.z,
+                    z: h.y,
+                },
+                1 => V3 {
+                    x: h.z,
+                    y: zero,
+                    z: -h.x,
+                },
+                _ => V3 {
+                    x: -h.y,
+                    y: h.x,
+                    z: zero,
+                },
             };
             let sign = Lanes::splat(sign);
             let force = LaneForce {
-                angular: scale(&column(&inertia.rotational, k), sign),
-                linear: scale(&e_cross_h, sign),
+                angular: inertia.rotational.column(k).scale(sign),
+                linear: e_cross_h.scale(sign),
             };
-            (force, inertia.rotational[(k, k)])
+            (force, inertia.rotational.m[k][k])
         }
         LocalSubspace::General(s) => {
-            let motion = LaneMotion {
-                angular: splat_vector(&s.angular),
-                linear: splat_vector(&s.linear),
+            let motion = super::lane_spatial::LaneMotion {
+                angular: V3::splat(&s.angular),
+                linear: V3::splat(&s.linear),
             };
             let force = inertia.apply(&motion);
             let pairing = dot(subspace, &force);
@@ -144,16 +156,16 @@ fn momentum<const N: usize>(
 fn force_to_parent<const N: usize>(transform: &LaneTransform<N>, f: &LaneForce<N>) -> LaneForce<N> {
     match transform {
         LaneTransform::AxisTurn { k, c, s, t } => {
-            let linear = turned(&f.linear, *k, *c, *s);
+            let linear = f.linear.turned(*k, *c, *s);
             LaneForce {
-                angular: add(&turned(&f.angular, *k, *c, *s), &cross(t, &linear)),
+                angular: f.angular.turned(*k, *c, *s) + t.cross(&linear),
                 linear,
             }
         }
         LaneTransform::General { r, t } => {
-            let linear = mat_vec(r, &f.linear);
+            let linear = r.apply(&f.linear);
             LaneForce {
-                angular: add(&mat_vec(r, &f.angular), &cross(t, &linear)),
+                angular: r.apply(&f.angular) + t.cross(&linear),
                 linear,
             }
         }
@@ -173,15 +185,13 @@ fn project_to_parent<const N: usize>(
             let (a, b) = ((k + 1) % 3, (k + 2) % 3);
             let (n, g, t) = match transform {
                 LaneTransform::AxisTurn { k: axis, c, s, t } => (
-                    turned(&f.angular, *axis, *c, *s),
-                    turned(&f.linear, *axis, *c, *s),
+                    f.angular.turned(*axis, *c, *s),
+                    f.linear.turned(*axis, *c, *s),
                     t,
                 ),
-                LaneTransform::General { r, t } => {
-                    (mat_vec(r, &f.angular), mat_vec(r, &f.linear), t)
-                }
+                LaneTransform::General { r, t } => (r.apply(&f.angular), r.apply(&f.linear), t),
             };
-            (n[k] + t[a] * g[b] - t[b] * g[a]) * sign
+            (n.get(k) + t.get(a) * g.get(b) - t.get(b) * g.get(a)) * sign
         }
         LocalSubspace::General(_) => dot(subspace, &force_to_parent(transform, f)),
     }
@@ -198,21 +208,61 @@ fn inertia_to_parent<const N: usize>(
         LaneTransform::AxisTurn { k, c, s, t } => (
             LaneInertia {
                 mass: inertia.mass,
-                first_moment: turned(&inertia.first_moment, *k, *c, *s),
+                first_moment: inertia.first_moment.turned(*k, *c, *s),
                 rotational: turn_symmetric(*k, *c, *s, &inertia.rotational),
             },
             t,
         ),
-        LaneTransform::General { r, t } => (
-            LaneInertia {
-                mass: inertia.mass,
-                first_moment: mat_vec(r, &inertia.first_moment),
-                rotational: symmetric_product(&mat_mul(r, &inertia.rotational), r),
-            },
-            t,
-        ),
+        LaneTransform::General { r, t } => {
+            let ri = r.mul(&inertia.rotational);
+            let entry = |i: usize, j: usize| {
+                ri.m[i][0] * r.m[j][0] + ri.m[i][1] * r.m[j][1] + ri.m[i][2] * r.m[j][2]
+            };
+            let (xy, xz, yz) = (entry(0, 1), entry(0, 2), entry(1, 2));
+            (
+                LaneInertia {
+                    mass: inertia.mass,
+                    first_moment: r.apply(&inertia.first_moment),
+                    rotational: M3 {
+                        m: [
+                            [entry(0, 0), xy, xz],
+                            [xy, entry(1, 1), yz],
+                            [xz, yz, entry(2, 2)],
+                        ],
+                    },
+                },
+                t,
+            )
+        }
     };
-    rotated.translated(t)
+    translated(&rotated, t)
+}
+
+/// The inertia about a new origin at −t: h' = h + m t and, with
+/// u = h + (m/2) t, I'_O = I_O − (t uᵀ + u tᵀ) + 2 (t·u) 1
+/// ([`SpatialInertia::translated`]).
+#[inline(always)]
+fn translated<const N: usize>(inertia: &LaneInertia<N>, t: &V3<N>) -> LaneInertia<N> {
+    let m = inertia.mass;
+    let u = inertia.first_moment + t.scale(m * 0.5);
+    let d = t.dot(&u) * 2.0;
+    let (xy, xz, yz) = (
+        t.x * u.y + u.x * t.y,
+        t.x * u.z + u.x * t.z,
+        t.y * u.z + u.y * t.z,
+    );
+    let i = &inertia.rotational.m;
+    LaneInertia {
+        mass: m,
+        first_moment: inertia.first_moment + t.scale(m),
+        rotational: M3 {
+            m: [
+                [i[0][0] + (d - t.x * u.x * 2.0), i[0][1] - xy, i[0][2] - xz],
+                [i[1][0] - xy, i[1][1] + (d - t.y * u.y * 2.0), i[1][2] - yz],
+                [i[2][0] - xz, i[2][1] - yz, i[2][2] + (d - t.z * u.z * 2.0)],
+            ],
+        },
+    }
 }
 
 /// R(e_k, φ) S R(e_k, φ)ᵀ for a symmetric S, (i, j) the axes after k:
@@ -222,21 +272,21 @@ fn inertia_to_parent<const N: usize>(
 #[inline(always)]
 fn turn_symmetric<const N: usize>(k: usize, c: Lanes<N>, s: Lanes<N>, m: &M3<N>) -> M3<N> {
     let (i, j) = ((k + 1) % 3, (k + 2) % 3);
-    let (sii, sjj, sij) = (m[(i, i)], m[(j, j)], m[(i, j)]);
-    let (sik, sjk) = (m[(i, k)], m[(j, k)]);
+    let (sii, sjj, sij) = (m.m[i][i], m.m[j][j], m.m[i][j]);
+    let (sik, sjk) = (m.m[i][k], m.m[j][k]);
     let (cc, ss, cs) = (c * c, s * s, c * s);
     let cs2 = cs * sij * 2.0;
     let mut out = *m;
-    out[(i, i)] = cc * sii - cs2 + ss * sjj;
-    out[(j, j)] = ss * sii + cs2 + cc * sjj;
+    out.m[i][i] = cc * sii - cs2 + ss * sjj;
+    out.m[j][j] = ss * sii + cs2 + cc * sjj;
     let ij = cs * (sii - sjj) + (cc - ss) * sij;
-    out[(i, j)] = ij;
-    out[(j, i)] = ij;
+    out.m[i][j] = ij;
+    out.m[j][i] = ij;
     let ik = c * sik - s * sjk;
     let jk = s * sik + c * sjk;
-    out[(i, k)] = ik;
-    out[(k, i)] = ik;
-    out[(j, k)] = jk;
-    out[(k, j)] = jk;
+    out.m[i][k] = ik;
+    out.m[k][i] = ik;
+    out.m[j][k] = jk;
+    out.m[k][j] = jk;
     out
 }

@@ -1,13 +1,13 @@
 //! ^λT_j = placement_j · motion_j(θ_j) of one joint for a lane of angles:
 //! the lane form of `Joint::local_pose`.
 
-use hand_kinematics::{sin_cos, Joint, JointKind, Real};
+use hand_kinematics::{Joint, JointKind};
 use nalgebra::Matrix3;
 
-use super::lane_spatial::{splat_matrix, splat_vector, M3, V3};
+use super::lane_sin_cos::sin_cos;
+use super::lane_spatial::{M3, V3};
 use super::lanes::Lanes;
 use crate::local_transform::coordinate_axis;
-use crate::vector3::{add, mat_mul, scale};
 
 /// R · R(a, θ) per lane for the rotation R of a frame (`r`) into `out`:
 /// for a coordinate axis a = σ e_k, with (i, j) the axes after k, columns i
@@ -27,11 +27,11 @@ pub(crate) fn turned_into<const N: usize>(
         Some((k, sign)) => {
             let (s, c) = sin_cos(theta * sign);
             let (i, j) = ((k + 1) % 3, (k + 2) % 3);
-            for row in 0..3 {
-                let (ri, rj) = (r[(row, i)], r[(row, j)]);
-                out[(row, i)] = ri * c + rj * s;
-                out[(row, j)] = rj * c - ri * s;
-                out[(row, k)] = r[(row, k)];
+            for (row, o) in r.m.iter().zip(&mut out.m) {
+                let (ri, rj) = (row[i], row[j]);
+                o[i] = ri * c + rj * s;
+                o[j] = rj * c - ri * s;
+                o[k] = row[k];
             }
         }
         None => {
@@ -39,14 +39,16 @@ pub(crate) fn turned_into<const N: usize>(
             let one_minus = Lanes::splat(1.0) - c;
             let outer = a * a.transpose();
             let cross = a.cross_matrix();
-            let mut rotation = M3::zeros();
-            for i in 0..3 {
-                for j in 0..3 {
-                    let identity = if i == j { c } else { Lanes::splat(0.0) };
-                    rotation[(i, j)] = identity + s * cross[(i, j)] + one_minus * outer[(i, j)];
+            let mut rotation = M3 {
+                m: [[Lanes::zero(); 3]; 3],
+            };
+            for (i, row) in rotation.m.iter_mut().enumerate() {
+                for (j, x) in row.iter_mut().enumerate() {
+                    let identity = if i == j { c } else { Lanes::zero() };
+                    *x = identity + s * cross[(i, j)] + one_minus * outer[(i, j)];
                 }
             }
-            *out = mat_mul(r, &rotation);
+            r.mul_into(&rotation, out);
         }
     }
 }
@@ -54,7 +56,9 @@ pub(crate) fn turned_into<const N: usize>(
 /// [`turned_into`] as a value.
 #[inline(always)]
 pub(crate) fn turned<const N: usize>(r: &M3<N>, joint: &Joint, theta: Lanes<N>) -> M3<N> {
-    let mut out = M3::zeros();
+    let mut out = M3 {
+        m: [[Lanes::zero(); 3]; 3],
+    };
     turned_into(r, joint, theta, &mut out);
     out
 }
@@ -65,13 +69,13 @@ pub(crate) fn turned<const N: usize>(r: &M3<N>, joint: &Joint, theta: Lanes<N>) 
 #[inline(always)]
 pub(crate) fn local_pose<const N: usize>(joint: &Joint, theta: Lanes<N>) -> (M3<N>, V3<N>) {
     let p = &joint.placement;
-    let rotation = splat_matrix(p.rotation.matrix());
-    let origin = splat_vector(&p.translation.vector);
+    let rotation = M3::splat(p.rotation.matrix());
+    let origin = V3::splat(&p.translation.vector);
     match joint.kind {
         JointKind::Revolute => (turned(&rotation, joint, theta), origin),
         JointKind::Prismatic => {
-            let step: V3<N> = splat_vector(&(p.rotation * joint.axis.into_inner()));
-            (rotation, add(&origin, &scale(&step, theta)))
+            let step = V3::splat(&(p.rotation * joint.axis.into_inner()));
+            (rotation, origin + step.scale(theta))
         }
     }
 }

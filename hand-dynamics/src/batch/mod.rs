@@ -33,6 +33,7 @@
 mod aba;
 mod buffers;
 mod crba;
+mod lane_sin_cos;
 mod lane_spatial;
 mod lanes;
 mod local_pose;

@@ -2,14 +2,13 @@
 //! from, for a block of states: the lane form of
 //! `kinematic_terms::update_position_terms`.
 
-use hand_kinematics::{JointKind, Model, Real};
+use hand_kinematics::{JointKind, Model};
 
 use super::buffers::Buffers;
-use super::lane_spatial::{congruence, mul_constant, splat_vector, LaneInertia, LaneMotion, V3};
+use super::lane_spatial::{LaneInertia, LaneMotion, V3};
 use super::lanes::Lanes;
 use super::local_pose::{local_pose, placement_is_translation, turned_into};
 use crate::local_transform::coordinate_axis;
-use crate::vector3::{add, column, cross, mat_vec, scale};
 
 /// Per joint, with θ_j = r_j q[c_j] + θ₀_j from `q` (one lane per
 /// coordinate): the world pose ⁰T_j = ⁰T_λ · placement_j · motion_j(θ_j),
@@ -32,23 +31,18 @@ pub(crate) fn update_position_terms<const N: usize>(
         let translation = match joint.parent {
             None => {
                 let (r, t) = local_pose(joint, theta);
-                *rotation = r;
+                rotation.m = r.m;
                 t
             }
             Some(p) => {
                 let parent_rotation = &done[p];
-                let origin = add(
-                    &buffers.translations[p],
-                    &mat_vec(
-                        parent_rotation,
-                        &splat_vector(&joint.placement.translation.vector),
-                    ),
-                );
+                let origin = buffers.translations[p]
+                    + parent_rotation.apply(&V3::splat(&joint.placement.translation.vector));
                 let rotated;
                 let placed = if placement_is_translation(joint) {
                     parent_rotation
                 } else {
-                    rotated = mul_constant(parent_rotation, joint.placement.rotation.matrix());
+                    rotated = parent_rotation.mul_constant(joint.placement.rotation.matrix());
                     &rotated
                 };
                 match joint.kind {
@@ -57,9 +51,11 @@ pub(crate) fn update_position_terms<const N: usize>(
                         origin
                     }
                     JointKind::Prismatic => {
-                        *rotation = *placed;
-                        let axis = mat_vec(placed, &splat_vector(&joint.axis.into_inner()));
-                        add(&origin, &scale(&axis, theta))
+                        rotation.m = placed.m;
+                        origin
+                            + placed
+                                .apply(&V3::splat(&joint.axis.into_inner()))
+                                .scale(theta)
                     }
                 }
             }
@@ -67,23 +63,23 @@ pub(crate) fn update_position_terms<const N: usize>(
         let rotation = &buffers.rotations[j];
         let axis = joint.axis.into_inner();
         let z = match coordinate_axis(&axis) {
-            Some((k, sign)) => scale(&column(rotation, k), Lanes::splat(sign)),
-            None => mat_vec(rotation, &splat_vector(&axis)),
+            Some((k, sign)) => rotation.column(k).scale(Lanes::splat(sign)),
+            None => rotation.apply(&V3::splat(&axis)),
         };
         buffers.subspaces[j] = match joint.kind {
             JointKind::Revolute => LaneMotion {
                 angular: z,
-                linear: cross(&translation, &z),
+                linear: translation.cross(&z),
             },
             JointKind::Prismatic => LaneMotion {
-                angular: V3::zeros(),
+                angular: V3::zero(),
                 linear: z,
             },
         };
         let body = &joint.inertia;
-        let com = add(&translation, &mat_vec(rotation, &splat_vector(&body.com)));
-        let world_inertia = congruence(rotation, &body.inertia);
-        buffers.inertias[j] = LaneInertia::from_com(Lanes::splat(body.mass), &com, &world_inertia);
+        let com = translation + rotation.apply(&V3::splat(&body.com));
+        let world_inertia = rotation.congruence(&body.inertia);
+        LaneInertia::from_com_into(body.mass, &com, &world_inertia, &mut buffers.inertias[j]);
         buffers.translations[j] = translation;
     }
 }

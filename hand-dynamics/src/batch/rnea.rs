@@ -1,9 +1,9 @@
 //! RNEA for a block of states: the passes of `crate::rnea` in lanes.
 
-use hand_kinematics::{Model, Real};
+use hand_kinematics::Model;
 
 use super::buffers::Buffers;
-use super::lane_spatial::{splat_vector, LaneMotion, V3};
+use super::lane_spatial::{LaneMotion, V3};
 use super::lanes::Lanes;
 use super::position_terms::update_position_terms;
 
@@ -21,33 +21,32 @@ pub(crate) fn rnea_block<const N: usize>(model: &Model, b: &mut Buffers<N>) {
     );
     update_position_terms(model, b, &q, &qd);
     let base_acceleration = LaneMotion {
-        angular: V3::zeros(),
-        linear: splat_vector(&-model.gravity()),
+        angular: V3::zero(),
+        linear: V3::splat(&-model.gravity()),
     };
     for (j, joint) in model.joints().iter().enumerate() {
         let coupling = &joint.coupling;
         let theta_ddot = qdd[coupling.coordinate] * coupling.ratio;
         b.joint_accelerations[j] = theta_ddot;
         let s = &b.subspaces[j];
-        let sv = *s * b.joint_velocities[j];
+        let sv = s.scale(b.joint_velocities[j]);
         let (v, ap) = match joint.parent {
             Some(p) => (b.velocities[p] + sv, &b.accelerations[p]),
             None => (sv, &base_acceleration),
         };
-        let a = *ap + *s * theta_ddot + v.cross(&sv);
+        let a = *ap + s.scale(theta_ddot) + v.cross(&sv);
         let inertia = &b.inertias[j];
         b.forces[j] = inertia.apply(&a) + v.cross_force(&inertia.apply(&v));
         b.velocities[j] = v;
         b.accelerations[j] = a;
     }
     let nq = model.nq();
-    b.out[..nq].fill(Lanes::splat(0.0));
+    b.out[..nq].fill(Lanes::zero());
     for (j, joint) in model.joints().iter().enumerate().rev() {
         let f = b.forces[j];
-        let torque = b.subspaces[j].dot(&f)
-            + b.joint_accelerations[j] * Lanes::splat(joint.dynamics.armature);
+        let torque = b.subspaces[j].dot(&f) + b.joint_accelerations[j] * joint.dynamics.armature;
         let coupling = &joint.coupling;
-        b.out[coupling.coordinate] += torque * Lanes::splat(coupling.ratio);
+        b.out[coupling.coordinate] += torque * coupling.ratio;
         if let Some(p) = joint.parent {
             b.forces[p] += f;
         }
