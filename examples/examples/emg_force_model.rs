@@ -32,10 +32,8 @@ fn session(config: &SyntheticConfig, grasp: Grasp, seed: u64) -> hand_nn::Result
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let config = SyntheticConfig {
-        duration_s: 20.0,
-        ..SyntheticConfig::myo_200hz()
-    };
+    let mut config = SyntheticConfig::myo_200hz();
+    config.duration_s = 20.0;
     let grasp = Grasp::TwoFingerPinch;
     let training = [
         session(&config, grasp, 1)?,

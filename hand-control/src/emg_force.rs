@@ -104,7 +104,11 @@ impl ForceCalibration {
 ///     train_cost: 0.0, validation_cost: None,
 /// };
 /// let network = TrainedMlp::new(mlp, unit(4), unit(1), meta).unwrap();
-/// let config = EmgConfig { band_hz: None, notch_hz: None, window: 10, hop: 5, ..EmgConfig::surface_1khz() };
+/// let mut config = EmgConfig::surface_1khz();
+/// config.band_hz = None;
+/// config.notch_hz = None;
+/// config.window = 10;
+/// config.hop = 5;
 /// let mut estimator =
 ///     EmgForceEstimator::new(network, &config, 1, None, ForceCalibration::paper()).unwrap();
 /// for t in 0..10 {

@@ -44,8 +44,11 @@ use crate::reference::Reference;
 /// #     stop_reason: StopReason::MaxEpochs, train_cost: 0.0, validation_cost: None };
 /// # let network = TrainedMlp::new(mlp, unit(4), unit(1), meta)?;
 /// // `network`: a TrainedMlp on the 4 features of 1 channel, y = MAV.
-/// let config = hand_nn::emg::EmgConfig { band_hz: None, notch_hz: None, window: 10, hop: 5,
-///     ..hand_nn::emg::EmgConfig::surface_1khz() };
+/// let mut config = hand_nn::emg::EmgConfig::surface_1khz();
+/// config.band_hz = None;
+/// config.notch_hz = None;
+/// config.window = 10;
+/// config.hop = 5;
 /// let estimator = EmgForceEstimator::new(network, &config, 1, None, ForceCalibration::paper())?;
 /// let q_grasp = hand_control::glove::seed_hand_fist_posture();
 /// let directions = GraspDirections::thumb_opposed(&model, &q_grasp)?;

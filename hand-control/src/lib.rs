@@ -2,7 +2,9 @@
 //! fingertip impedance, operational-space control, hybrid posture/force,
 //! trajectories and grasp analysis, on any `hand_kinematics::Model`; the
 //! current-feedback grasp loop of one finger motor ([`current_feedback`]) and
-//! the glove + EMG pipeline of paper 000 ([`HybridPipeline`]).
+//! the glove + EMG pipeline of paper 000 ([`HybridPipeline`]). The papers'
+//! experiments that run these laws on their plants are in
+//! `hand-experiments`.
 //!
 //! Every law implements [`Controller`]: it maps (model, t, q, q̇,
 //! [`Reference`]) to the joint torques in a caller's buffer and allocates
@@ -46,7 +48,6 @@ mod pid_core;
 mod rbf_adaptive;
 mod reference;
 mod tip_forces;
-mod tip_walls;
 pub mod trajectory;
 
 pub use cartesian_impedance::{CartesianImpedance, CartesianImpedanceConfig};
@@ -70,7 +71,6 @@ pub use rbf_adaptive::{
 };
 pub use reference::{Reference, TipReference};
 pub use tip_forces::{add_transpose_force, TipForceMap};
-pub use tip_walls::{TipWall, TipWalls};
 
 /// The examples of the crate's README, compiled and run as doctests.
 #[doc = include_str!("../README.md")]

@@ -142,10 +142,8 @@ fn trainer_variants(config: &ProtocolConfig) -> Vec<(String, TrainerConfig)> {
         }
         t
     };
-    let lbfgs = TrainerConfig {
-        optimiser: Optimiser::Lbfgs { memory: 10 },
-        ..with(0.1, 200, Some(ValidationSplit::None))
-    };
+    let mut lbfgs = with(0.1, 200, Some(ValidationSplit::None));
+    lbfgs.optimiser = Optimiser::Lbfgs { memory: 10 };
     vec![
         (
             "bfgs β 0.1 (srchbac), early stop, ≤ 500 epochs".into(),

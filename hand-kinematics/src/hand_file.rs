@@ -135,9 +135,11 @@ pub struct JointRowSpec {
     pub coupling: Option<CouplingSpec>,
 }
 
-/// One finger: base pose in the palm frame and its D-H rows.
+/// One finger: base pose in the palm frame and its D-H rows. Start from
+/// `Default` and set the fields.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub struct FingerSpec {
     /// Finger name.
     pub name: String,

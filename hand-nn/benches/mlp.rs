@@ -34,15 +34,14 @@ fn synthetic(n: usize) -> (DMatrix<f64>, DMatrix<f64>) {
 
 fn benches(c: &mut Criterion) {
     let (x, t) = synthetic(2000);
-    let quick = TrainerConfig {
-        options: OptimOptions {
-            stop: StopCriteria {
-                max_epochs: 50,
-                ..Default::default()
-            },
+    let mut quick = TrainerConfig::default();
+    quick.options = {
+        let mut options = OptimOptions::default();
+        options.stop = StopCriteria {
+            max_epochs: 50,
             ..Default::default()
-        },
-        ..Default::default()
+        };
+        options
     };
     let (model, _) = train(&quick, &x, &t).expect("training the benchmark model");
     let mut ws = model.workspace();
@@ -60,11 +59,9 @@ fn benches(c: &mut Criterion) {
     let arch = Architecture::paper_default(8, 1).expect("architecture");
     let mut objective = MseObjective::new(arch.clone(), &x, &t).expect("objective");
     let w0 = nguyen_widrow(&arch, (0.0, 1.0), 1).expect("initial weights");
-    let one_epoch = OptimOptions {
-        stop: StopCriteria {
-            max_epochs: 1,
-            ..Default::default()
-        },
+    let mut one_epoch = OptimOptions::default();
+    one_epoch.stop = StopCriteria {
+        max_epochs: 1,
         ..Default::default()
     };
     c.bench_function("bfgs_one_epoch_2000x8_10_1", |b| {
@@ -95,17 +92,16 @@ fn benches(c: &mut Criterion) {
     group.bench_function("train_default_2000x8", |b| {
         b.iter(|| train(&TrainerConfig::default(), black_box(&x), black_box(&t)).expect("train"))
     });
-    let no_validation = TrainerConfig {
-        split: hand_nn::ValidationSplit::None,
-        options: OptimOptions {
-            stop: StopCriteria {
-                max_epochs: 500,
-                min_grad: 0.0,
-                ..Default::default()
-            },
+    let mut no_validation = TrainerConfig::default();
+    no_validation.split = hand_nn::ValidationSplit::None;
+    no_validation.options = {
+        let mut options = OptimOptions::default();
+        options.stop = StopCriteria {
+            max_epochs: 500,
+            min_grad: 0.0,
             ..Default::default()
-        },
-        ..Default::default()
+        };
+        options
     };
     group.bench_function("train_500_epochs_no_validation_2000x8", |b| {
         b.iter(|| train(&no_validation, black_box(&x), black_box(&t)).expect("train"))

@@ -70,8 +70,10 @@ impl StopCriteria {
     }
 }
 
-/// Options shared by [`crate::bfgs()`] and [`crate::lbfgs()`].
+/// Options shared by [`crate::bfgs()`] and [`crate::lbfgs()`]: start from
+/// `Default` and set the fields.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct OptimOptions {
     /// Stopping criteria.
     pub stop: StopCriteria,

@@ -10,8 +10,10 @@ use rand_chacha::ChaCha8Rng;
 use crate::error::{check_finite, NnError, Result};
 use crate::rbf::RbfNetwork;
 
-/// Parameters of [`rpcl`]. Lengths are in the units of the data.
+/// Parameters of [`rpcl`]. Lengths are in the units of the data. Start from
+/// `Default` and set the fields.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct RpclConfig {
     /// Number of units to start with (more than the expected clusters).
     pub initial_units: usize,
@@ -198,7 +200,9 @@ struct Unit {
 ///     let jitter = ((t * 7919) % 101) as f64 / 1000.0;
 ///     if t % 2 == 0 { jitter } else { 1.0 + jitter }
 /// });
-/// let config = RpclConfig { initial_units: 6, seed: 1, ..RpclConfig::default() };
+/// let mut config = RpclConfig::default();
+/// config.initial_units = 6;
+/// config.seed = 1;
 /// let found = rpcl(&data, &config).unwrap();
 /// assert_eq!(found.n_units(), 2);
 /// ```

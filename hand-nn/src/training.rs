@@ -52,8 +52,10 @@ pub enum ValidationSplit {
     },
 }
 
-/// Everything [`train`] needs besides the data.
+/// Everything [`train`] needs besides the data: start from `Default` (or
+/// [`TrainerConfig::emg_force`]) and set the fields.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct TrainerConfig {
     /// Hidden layers. Default: one layer of 10 sigmoid neurons (the study).
     pub hidden: Vec<LayerSpec>,

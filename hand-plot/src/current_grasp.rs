@@ -5,8 +5,7 @@
 
 use std::path::Path;
 
-use hand_control::current_feedback::GraspRun;
-use hand_experiments::current_grasp::CurrentGraspReport;
+use hand_experiments::current_grasp::{CurrentGraspReport, CurrentGraspSample, CurrentGraspTrace};
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
@@ -37,11 +36,11 @@ fn range(curves: &[Curve]) -> std::ops::Range<f64> {
 pub fn plot_current_grasp(
     path: &Path,
     title: &str,
-    run: &GraspRun,
+    run: &CurrentGraspTrace,
     report: &CurrentGraspReport,
 ) -> Result<()> {
     register_fonts()?;
-    let series = |f: &dyn Fn(&hand_control::current_feedback::GraspSample) -> f64| {
+    let series = |f: &dyn Fn(&CurrentGraspSample) -> f64| {
         run.samples
             .iter()
             .map(|s| (s.time, f(s)))

@@ -24,7 +24,7 @@
 //! of L dI/dt = V − R I − K_e N ω with ω of the sim held
 //! ([`DcMotor::step_current`]); the joint torques r τ_d(I_{k+1}, ω) go to
 //! the rapier step. Speeds below the stick band ε = 10 mrad/s count as rest
-//! (Karnopp), as in hand-control's `MotorFingerPlant`.
+//! (Karnopp), as in hand-experiments' `MotorFingerPlant`.
 //!
 //! Calibration (the paper's, repeated on the model, [`calibrate_motor`]):
 //! the finger stalled against a rigid fingertip sensor at the half-closed
@@ -46,8 +46,8 @@
 //! stopped declares contact at the limit's current jump.
 
 use hand_control::current_feedback::{
-    calibrate_motor, CurrentFeedbackConfig, CurrentFeedbackGrasp, FingerPlantConfig,
-    MotorFingerPlant,
+    calibrate_motor, modular_hand_motor, CurrentFeedbackConfig, CurrentFeedbackGrasp,
+    MODULAR_HAND_STICK_SPEED,
 };
 use hand_dynamics::actuator::DcMotor;
 use hand_dynamics::{gravity, DynamicsData};
@@ -158,7 +158,7 @@ impl FingerMotors {
     /// share of its finger's rotor inertia. Errors name a finger with
     /// no flexion coordinate.
     pub fn with_rotor_armature(model: &Model, placement: &GraspPlacement) -> Result<Model> {
-        let motor = MotorFingerPlant::modular_hand_motor();
+        let motor = modular_hand_motor();
         let p = *motor.parameters();
         let mut out = model.clone();
         for f in 0..model.fingers().len() {
@@ -176,7 +176,7 @@ impl FingerMotors {
     }
 
     /// One motor per finger of `model` (the built-in modular-hand motor,
-    /// `MotorFingerPlant::modular_hand_motor`), each calibrated at its
+    /// [`modular_hand_motor`]), each calibrated at its
     /// half-closed posture and squeezing to `target_force` (N) with
     /// `CurrentFeedbackConfig::modular_hand`; step `dt` (s). Errors name
     /// a finger without flexion coordinates or whose calibration or law
@@ -187,7 +187,7 @@ impl FingerMotors {
         target_force: f64,
         dt: f64,
     ) -> Result<Self> {
-        let motor = MotorFingerPlant::modular_hand_motor();
+        let motor = modular_hand_motor();
         let mut data = Data::new(model);
         let mut dynamics = DynamicsData::new(model);
         let mut motors = Vec::with_capacity(model.fingers().len());
@@ -242,7 +242,7 @@ impl FingerMotors {
         }
         Ok(Self {
             motors,
-            stick_speed: FingerPlantConfig::modular_hand().stick_speed,
+            stick_speed: MODULAR_HAND_STICK_SPEED,
             dt,
         })
     }

@@ -7,6 +7,12 @@
 //!   [`allocation_count`] before and after the call).
 //! - [`shared_path`]: files of `../shared/` (real hand models, EMG
 //!   recordings), found beside the checkout wherever it is cloned.
+//! - `nn_fixtures` (feature `nn`): a random network of the paper's shape
+//!   and the metadata of an untrained one, for the tests of the EMG force
+//!   paths in hand-control and hand-experiments.
+
+#[cfg(feature = "nn")]
+pub mod nn_fixtures;
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

@@ -116,11 +116,10 @@ fn read_contacts(args: &GraspQualityArgs) -> CliResult<Vec<Contact>> {
 pub fn run(args: &GraspQualityArgs, out: &mut dyn Write) -> CliResult<()> {
     check_arguments(args)?;
     let contacts = read_contacts(args)?;
-    let options = GraspQualityOptions {
-        mu: args.mu,
-        edges: args.edges,
-        torque_scale: args.torque_scale,
-    };
+    let mut options = GraspQualityOptions::default();
+    options.mu = args.mu;
+    options.edges = args.edges;
+    options.torque_scale = args.torque_scale;
     // The numbers are checked above, so what is left names a contact.
     let quality = grasp_quality(&contacts, &options).map_err(|e| CliError::Parse {
         what: "contacts file".into(),

@@ -636,10 +636,8 @@ fn train_features_fits_a_table_and_saves_the_seeded_trainers_network() {
         / rows.len() as f64;
     assert!(mean < 0.15, "{mean}");
     // The same trainer, seed and rows in hand-nn give the same network.
-    let config = hand_nn::TrainerConfig {
-        seed: 4,
-        ..ProtocolConfig::default().trainer
-    };
+    let mut config = ProtocolConfig::default().trainer;
+    config.seed = 4;
     let x = nalgebra::DMatrix::from_fn(rows.len(), 2, |i, j| [rows[i].0, rows[i].1][j]);
     let y = nalgebra::DMatrix::from_fn(rows.len(), 1, |i, _| 2.0 * rows[i].0 - rows[i].1 + 0.5);
     let (expected, _) = hand_nn::train(&config, &x, &y).unwrap();

@@ -3,9 +3,10 @@
 //! contact from the current jump, then regulate the grasp force through the
 //! force law F(C) by a PI loop on the current; release on command.
 
-use hand_dynamics::actuator::{ContactDetector, ContactState, CurrentCalibration};
+use hand_dynamics::actuator::CurrentCalibration;
 use serde::{Deserialize, Serialize};
 
+use super::contact_detector::{ContactDetector, DetectorState};
 use crate::error::{check_non_negative, check_positive, invalid, Result};
 use crate::pid_core::{pid_step, ScalarPidGains, ScalarPidState};
 
@@ -39,8 +40,10 @@ pub struct ContactRecord {
     pub drive_time: f64,
 }
 
-/// Parameters of a [`CurrentFeedbackGrasp`] (SI: V, A, N, s).
+/// Parameters of a [`CurrentFeedbackGrasp`] (SI: V, A, N, s): start from
+/// [`CurrentFeedbackConfig::modular_hand`] and set the fields.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct CurrentFeedbackConfig {
     /// Supply voltage V_s (> 0): every output is clamped to ±V_s.
     pub supply_voltage: f64,
@@ -80,7 +83,7 @@ pub struct CurrentFeedbackConfig {
 
 impl CurrentFeedbackConfig {
     /// Defaults for the modular hand's finger motors at 1 kHz sampling
-    /// (the experiment's plant, [`super::MotorFingerPlant::modular_hand_motor`]):
+    /// ([`super::modular_hand_motor`]):
     /// 12 V supply, 9 V closing (the paper's Table 2 row closest to its
     /// mid-range speed), 6 V for 0.3 s to release, K_p = 10 V/A,
     /// K_i = 2000 V/(A·s), T_c = 5 ms, ΔC_hold = 10 mA, T_r = 0.2 s,
@@ -173,16 +176,18 @@ impl CurrentFeedbackConfig {
 ///
 /// ```
 /// use hand_control::current_feedback::{CurrentFeedbackConfig, CurrentFeedbackGrasp, GraspPhase};
-/// use hand_dynamics::actuator::CurrentCalibration;
-/// let cal = CurrentCalibration::published_modular_hand();
+/// use hand_dynamics::actuator::{CurrentCalibration, Polynomial};
+/// // F(I) = 10 (I − 0.15) N above a 150 mA dead zone, ω(I) = 4 I rad/s, up to 0.6 A.
+/// let force = Polynomial::new(vec![-1.5, 10.0]).unwrap();
+/// let speed = Polynomial::new(vec![0.0, 4.0]).unwrap();
+/// let cal = CurrentCalibration::new(force, 0.15, speed, 0.6).unwrap();
 /// let mut grasp = CurrentFeedbackGrasp::new(CurrentFeedbackConfig::modular_hand(1.0), cal).unwrap();
 /// // Free closing at a steady 242 mA (the paper's 9 V row), then a jump.
 /// for k in 0..100 {
 ///     assert_eq!(grasp.update(k as f64 * 1e-3, 0.242).unwrap(), 9.0);
 /// }
 /// // θ̂ = ω(242 mA) · T_d (first step: no elapsed time; the filter starts at the first sample).
-/// let omega = 57.2f64.to_radians(); // ω(242 mA) of the printed law, °/s → rad/s
-/// assert!((grasp.estimated_angle() - omega * 0.099).abs() < 2e-3);
+/// assert!((grasp.estimated_angle() - 4.0 * 0.242 * 0.099).abs() < 1e-9);
 /// for k in 100..104 {
 ///     grasp.update(k as f64 * 1e-3, 0.400).unwrap();
 /// }
@@ -330,7 +335,7 @@ impl CurrentFeedbackGrasp {
         let voltage = match self.phase {
             GraspPhase::Approaching => {
                 self.push_ring(time);
-                if self.detector.update(current)? == ContactState::Contact {
+                if self.detector.update(current)? == DetectorState::Contact {
                     self.declare_contact(time);
                     self.phase = GraspPhase::Contact;
                     self.contact_time = time;

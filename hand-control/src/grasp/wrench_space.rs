@@ -17,8 +17,10 @@ pub const RANK_TOLERANCE: f64 = 1e-9;
 /// hull when every facet is farther than `INTERIOR_TOLERANCE · max_j ‖w_j‖`.
 pub const INTERIOR_TOLERANCE: f64 = 1e-10;
 
-/// The friction model shared by every contact of a wrench-space analysis.
+/// The friction model shared by every contact of a wrench-space analysis:
+/// start from `Default` and set the fields.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct GraspQualityOptions {
     /// Friction coefficient μ ≥ 0.
     pub mu: f64,
@@ -156,7 +158,7 @@ pub struct GraspQuality {
 ///     })
 ///     .collect();
 /// contacts.push(Contact::point(Vector3::z(), -Vector3::z()));
-/// let options = GraspQualityOptions { mu: 0.5, edges: 8, torque_scale: None };
+/// let options = GraspQualityOptions::default(); // μ = 0.5, 8 edges, λ = 1 / max‖p_i‖
 /// let quality = grasp_quality(&contacts, &options)?;
 /// assert!(quality.force_closure && quality.epsilon > 0.0);
 /// assert_eq!(quality.wrench_count, 32);
@@ -265,7 +267,8 @@ fn hull_and_facets(wrenches: &[Vector6<f64>]) -> Result<(WrenchHull, Vec<HullFac
 ///     Contact::point(Vector3::y(), -Vector3::y()),
 ///     Contact::point(-Vector3::y(), Vector3::y()),
 /// ];
-/// let options = GraspQualityOptions { mu: 0.5, edges: 8, torque_scale: Some(1.0) };
+/// let mut options = GraspQualityOptions::default(); // μ = 0.5, 8 edges
+/// options.torque_scale = Some(1.0);
 /// let along_x = Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
 /// let (quality, s) = grasp_quality_under_loads(&contacts, &options, &[along_x])?;
 /// assert!(quality.force_closure && s[0] >= quality.epsilon);

@@ -61,15 +61,13 @@ impl GaussianBasis {
         let normalised = DMatrix::from_fn(samples.nrows(), n, |t, j| {
             (samples[(t, j)] - offset[j]) * inverse_scale[j]
         });
-        let config = RpclConfig {
-            initial_units: units,
-            max_epochs: 200,
-            settle_epochs: 20,
-            refine_epochs: 20,
-            min_win_fraction: 0.01,
-            seed,
-            ..RpclConfig::default()
-        };
+        let mut config = RpclConfig::default();
+        config.initial_units = units;
+        config.max_epochs = 200;
+        config.settle_epochs = 20;
+        config.refine_epochs = 20;
+        config.min_win_fraction = 0.01;
+        config.seed = seed;
         let found = rpcl(&normalised, &config)
             .map_err(|e| invalid(format!("RBF basis {what}"), format!("RPCL failed: {e}")))?;
         let k = found.n_units();

@@ -1,261 +1,31 @@
-//! The current-feedback grasp of paper 003 on the DC-motor finger plant of
-//! `modular_hand` closing on a compliant object: contact timing, the
-//! ω(C)·T_d angle estimate, the held force against F_d, free closing
-//! without false contacts, parameter errors and allocation-free updates.
+//! The current-feedback grasp law of paper 003 on its own: its time
+//! semantics, its refusal of bad parameters, and the contact detector it
+//! runs on the current samples. The law closing on a simulated finger is
+//! tested with the experiment
+//! (`hand-experiments/tests/experiments/current_feedback_loop.rs`).
 
-use hand_control::current_feedback::*;
+use hand_control::current_feedback::{
+    calibrate_motor, modular_hand_motor, ContactDetector, CurrentFeedbackConfig,
+    CurrentFeedbackGrasp, DetectorState,
+};
 use hand_dynamics::actuator::CurrentCalibration;
-use nalgebra::Vector3;
 
-fn plant_with(config: &FingerPlantConfig, gravity: bool) -> MotorFingerPlant {
-    let mut model = hand_kinematics::builtin::modular_hand().unwrap();
-    if !gravity {
-        model.set_gravity(Vector3::zeros()).unwrap();
-    }
-    MotorFingerPlant::new(model, MotorFingerPlant::modular_hand_motor(), config).unwrap()
-}
-
-fn object(stiffness: f64, angle_deg: f64) -> FingerPlantConfig {
-    FingerPlantConfig {
-        object_stiffness: stiffness,
-        contact_angle: angle_deg.to_radians(),
-        ..FingerPlantConfig::modular_hand()
-    }
-}
-
-/// Calibrates the plant the paper's way, closes with target `force`.
-fn grasp_run(
-    config: &FingerPlantConfig,
-    gravity: bool,
-    force: f64,
-    seed: u64,
-    duration: f64,
-) -> (MotorFingerPlant, CurrentFeedbackGrasp, GraspRun) {
-    let mut plant = plant_with(config, gravity);
-    let fit = calibrate_plant(&plant, 12.0).unwrap();
-    let mut grasp =
-        CurrentFeedbackGrasp::new(CurrentFeedbackConfig::modular_hand(force), fit.calibration)
-            .unwrap();
-    let run = run_grasp(
-        &mut plant,
-        &mut grasp,
-        &mut CurrentSensor::wcs2801_like(seed),
-        &GraspRunConfig {
-            duration,
-            control_period: 1e-3,
-            release_time: None,
-        },
-    )
-    .unwrap();
-    (plant, grasp, run)
-}
-
-/// The fitted cubic reproduces the plant's stall law at currents between
-/// the 20 calibration points (an independent evaluation of
-/// η N (K_t I − τ_f) − G over r).
-#[test]
-fn calibration_of_the_plant_reproduces_its_stall_law() {
-    let plant = plant_with(&FingerPlantConfig::modular_hand(), true);
-    let fit = calibrate_plant(&plant, 12.0).unwrap();
-    let p = *plant.motor().parameters();
-    let g = plant.gravity_at_contact();
-    assert!(g > 0.0, "the index flexes against gravity: G = {g}");
-    for k in 0..50 {
-        let i = 0.1 + 0.6 * k as f64 / 49.0;
-        let by_hand =
-            ((p.gear_efficiency * p.gear_ratio * (p.torque_constant * i - p.static_friction) - g)
-                / plant.lever_arm())
-            .max(0.0);
-        let fitted = fit.calibration.force(i);
-        assert!(
-            (fitted - by_hand).abs() < 1e-9,
-            "{i} A: {fitted} vs {by_hand}"
-        );
-    }
-    // Our Table 2 at 9 V: the paper's row is 242 mA, 57 °/s.
-    let (_, current, speed) = no_load_table(&plant)[2];
-    assert!((current - 0.240).abs() < 1e-3 && (speed.to_degrees() - 57.3).abs() < 0.1);
-}
-
-/// The onset the loop reports (first sample of the confirming jump run)
-/// lags the true first penetration by less than 5 ms, the confirmation by
-/// less than 8 ms, and never precedes it, for k ≥ 2·10³ N/m (we get 4.2 and
-/// 6.2 ms at 2·10³, 2.2 and 4.2 ms at 2·10⁴). A softer object loads the
-/// motor more slowly (the current rises as k r² ω / (η K)), so the 40 mA
-/// jump comes later: < 10 and < 12 ms at 500 N/m (we get 6.2 and 8.2 ms).
-#[test]
-fn contact_is_detected_within_8_ms_of_the_true_contact() {
-    for (stiffness, seed, onset_max, detect_max) in [
-        (2e3, 1, 0.005, 0.008),
-        (2e4, 2, 0.005, 0.008),
-        (5e2, 3, 0.010, 0.012),
-    ] {
-        let (_, _, run) = grasp_run(&object(stiffness, 30.0), true, 1.0, seed, 0.8);
-        let (t_true, _) = run.true_contact.expect("the finger reaches the object");
-        let contact = run.contact.expect("contact detected");
-        let onset_lag = contact.onset_time - t_true;
-        let detect_lag = contact.detected_time - t_true;
-        println!("k = {stiffness}: onset lag {onset_lag:.4} s, detection lag {detect_lag:.4} s");
-        assert!(
-            (0.0..onset_max).contains(&onset_lag),
-            "k = {stiffness}: onset lag {onset_lag} s"
-        );
-        assert!(
-            (0.0..detect_max).contains(&detect_lag),
-            "k = {stiffness}: detection lag {detect_lag} s"
-        );
-    }
-}
-
-/// θ̂ = Σ ω(C) Δt at the onset against the true travel at first
-/// penetration. Without gravity the finger runs at the calibration's
-/// no-load condition and θ̂ is within 1.5 % (the start-up transient and the
-/// onset lag). With the model's gravity the index flexes against a
-/// 0.017 N·m load: the free current is 26 mA above the no-load current of
-/// the same speed, and ω(C) — the paper's law assumes no load — reads a
-/// speed that is too high: θ̂ is 10–20 % too large (we get +14.6 %). The
-/// paper gives no figure for its angle model's accuracy.
-#[test]
-fn estimated_contact_angle_against_the_true_angle() {
-    for (gravity, low, high) in [(false, -0.015, 0.015), (true, 0.10, 0.20)] {
-        for angle in [20.0, 30.0, 45.0] {
-            let (_, _, run) = grasp_run(&object(2e3, angle), gravity, 1.0, 5, 1.2);
-            let (_, true_angle) = run.true_contact.unwrap();
-            assert!((true_angle - f64::to_radians(angle)).abs() < 2e-3);
-            let estimate = run.contact.unwrap().estimated_angle;
-            let error = estimate / true_angle - 1.0;
-            println!("gravity {gravity}, {angle}°: θ̂ error {error:+.4}");
-            assert!(
-                (low..high).contains(&error),
-                "gravity {gravity}, {angle}°: θ̂ {estimate} vs {true_angle} ({error:+.4})"
-            );
-        }
-    }
-}
-
-/// The held force (mean over the last 0.3 s of 1.5 s, sensor noise and
-/// quantisation on) is within 1 % of F_d for several targets and object
-/// stiffnesses; the force the loop reads from its current, F(C_f), agrees
-/// too. Worst case 0.8 % (500 N/m, 3 N: the 6 mm indentation turns the
-/// finger 4.5° past the calibration posture, where the lever arm and the
-/// gravity torque differ); ≤ 0.3 % at 2·10³ and 2·10⁴ N/m.
-#[test]
-fn steady_force_is_within_one_percent_of_the_target() {
-    for stiffness in [5e2, 2e3, 2e4] {
-        for target in [0.5, 1.0, 2.0, 3.0] {
-            let (_, grasp, run) = grasp_run(&object(stiffness, 30.0), true, target, 11, 1.5);
-            assert_eq!(grasp.phase(), GraspPhase::Holding);
-            let held = run.mean_force(1.2, 1.5).unwrap();
-            println!("k = {stiffness}, F_d = {target}: held {held:.4} N");
-            assert!(
-                (held - target).abs() < 0.01 * target,
-                "k = {stiffness}, F_d = {target}: {held} N"
-            );
-            assert!((grasp.estimated_force() - target).abs() < 0.05 * target);
-        }
-    }
-}
-
-/// The paper's own F(C) on our motor: the loop holds C* = F⁻¹(F_d) of the
-/// published cubic, and the force is what the plant's static law gives at
-/// that current (not F_d: the published law describes another motor).
-#[test]
-fn published_force_law_holds_the_plants_force_at_its_current() {
-    let mut plant = plant_with(&FingerPlantConfig::modular_hand(), true);
-    let published = CurrentCalibration::published_modular_hand();
-    let mut grasp =
-        CurrentFeedbackGrasp::new(CurrentFeedbackConfig::modular_hand(1.5), published).unwrap();
-    let run = run_grasp(
-        &mut plant,
-        &mut grasp,
-        &mut CurrentSensor::wcs2801_like(4),
-        &GraspRunConfig {
-            duration: 1.5,
-            control_period: 1e-3,
-            release_time: None,
-        },
-    )
-    .unwrap();
-    let c_star = grasp.target_current();
-    assert!((CurrentCalibration::published_modular_hand().force(c_star) - 1.5).abs() < 1e-9);
-    let expected = plant.static_force(c_star);
-    let held = run.mean_force(1.2, 1.5).unwrap();
-    assert!(
-        (held - expected).abs() < 0.01 * expected,
-        "{held} vs {expected}"
-    );
-    assert!((held - 1.5).abs() > 0.1, "the laws differ: {held}");
-}
-
-/// Free closing towards an object out of reach (80°, the finger stops short
-/// at 60° of travel after 1.1 s) never declares contact, with the WCS2801
-/// noise and three times that noise, for several seeds.
-#[test]
-fn free_closing_gives_no_false_contact() {
-    for (noise, seed) in [(0.003, 1), (0.003, 2), (0.009, 3), (0.009, 4)] {
-        let mut plant = plant_with(&object(2e3, 80.0), true);
-        let fit = calibrate_plant(&plant, 12.0).unwrap();
-        let mut grasp =
-            CurrentFeedbackGrasp::new(CurrentFeedbackConfig::modular_hand(1.0), fit.calibration)
-                .unwrap();
-        let mut sensor = CurrentSensor::new(noise, 5.0 / 1024.0, seed).unwrap();
-        let run = run_grasp(
-            &mut plant,
-            &mut grasp,
-            &mut sensor,
-            &GraspRunConfig {
-                duration: 1.1,
-                control_period: 1e-3,
-                release_time: None,
-            },
-        )
-        .unwrap();
-        assert!(run.true_contact.is_none());
-        assert!(
-            run.contact.is_none(),
-            "σ = {noise}, seed {seed}: {:?}",
-            run.contact
-        );
-        assert!(run
-            .samples
-            .iter()
-            .all(|s| s.phase == GraspPhase::Approaching));
-        assert!(plant.drive_angle() > 50f64.to_radians());
-    }
-}
-
-/// Release on command: −V_r for the release duration, then 0 V; the
-/// fingertip leaves the object.
-#[test]
-fn release_opens_the_finger_and_stops() {
-    let mut plant = plant_with(&FingerPlantConfig::modular_hand(), true);
-    let fit = calibrate_plant(&plant, 12.0).unwrap();
-    let config = CurrentFeedbackConfig::modular_hand(1.0);
-    let mut grasp = CurrentFeedbackGrasp::new(config, fit.calibration).unwrap();
-    let run = run_grasp(
-        &mut plant,
-        &mut grasp,
-        &mut CurrentSensor::wcs2801_like(9),
-        &GraspRunConfig::default(),
-    )
-    .unwrap();
-    for s in &run.samples {
-        if s.time >= 2.5 && s.time < 2.5 + config.release_duration - 1e-9 {
-            assert_eq!(s.voltage, -config.release_voltage, "at {}", s.time);
-            assert_eq!(s.phase, GraspPhase::Releasing);
-        } else if s.time >= 2.5 + config.release_duration + 1e-9 {
-            assert_eq!(s.voltage, 0.0);
-        }
-    }
-    assert_eq!(plant.force(), 0.0);
-    assert!(plant.penetration() < -0.005);
+/// The paper's procedure on the modular hand's motor stalled at a 76 mm
+/// lever arm without load: F(I) = η N (K_t I − τ_f) / r, up to 6.6 N.
+fn calibration() -> CurrentCalibration {
+    let motor = modular_hand_motor();
+    calibrate_motor(&motor, 12.0, 0.0, |i| {
+        (motor.joint_torque(i, 0.0) / 0.076).max(0.0)
+    })
+    .unwrap()
+    .calibration
 }
 
 /// Same time: same voltage, state unchanged; earlier time: an error until
 /// reset.
 #[test]
 fn time_semantics_follow_the_controller_contract() {
-    let cal = CurrentCalibration::published_modular_hand();
+    let cal = calibration();
     let mut g = CurrentFeedbackGrasp::new(CurrentFeedbackConfig::modular_hand(1.0), cal).unwrap();
     for k in 0..40 {
         g.update(k as f64 * 1e-3, 0.25).unwrap();
@@ -275,215 +45,83 @@ fn time_semantics_follow_the_controller_contract() {
     assert_eq!(g.estimated_angle(), 0.0);
 }
 
+/// Every parameter of the law and of its detector is checked by name.
 #[test]
 fn bad_parameters_are_named() {
-    let cal = CurrentCalibration::published_modular_hand();
-    let base = CurrentFeedbackConfig::modular_hand(1.0);
-    let err = |c: CurrentFeedbackConfig| {
+    let cal = calibration();
+    let err = |edit: &dyn Fn(&mut CurrentFeedbackConfig)| {
+        let mut c = CurrentFeedbackConfig::modular_hand(1.0);
+        edit(&mut c);
         CurrentFeedbackGrasp::new(c, cal.clone())
             .unwrap_err()
             .to_string()
     };
-    let cases: Vec<(CurrentFeedbackConfig, &str)> = vec![
+    let cases: [(&dyn Fn(&mut CurrentFeedbackConfig), &str); 15] = [
+        (&|c| c.supply_voltage = 0.0, "supply voltage"),
+        (&|c| c.closing_voltage = 15.0, "closing voltage"),
+        (&|c| c.release_voltage = f64::NAN, "release voltage"),
+        (&|c| c.release_duration = -1.0, "release duration"),
+        (&|c| c.target_force = -1.0, "target force"),
+        (&|c| c.target_force = 50.0, "desired fingertip force"),
+        (&|c| c.kp = -1.0, "current loop gain kp"),
+        (&|c| c.ki = 0.0, "current loop gain ki"),
+        (&|c| c.holding_band = 0.0, "holding band"),
+        (&|c| c.force_ramp_time = -0.1, "force ramp time"),
+        (&|c| c.jump_threshold = 0.0, "contact jump threshold"),
         (
-            CurrentFeedbackConfig {
-                supply_voltage: 0.0,
-                ..base
-            },
-            "supply voltage",
-        ),
-        (
-            CurrentFeedbackConfig {
-                closing_voltage: 15.0,
-                ..base
-            },
-            "closing voltage",
-        ),
-        (
-            CurrentFeedbackConfig {
-                release_voltage: f64::NAN,
-                ..base
-            },
-            "release voltage",
-        ),
-        (
-            CurrentFeedbackConfig {
-                release_duration: -1.0,
-                ..base
-            },
-            "release duration",
-        ),
-        (
-            CurrentFeedbackConfig {
-                target_force: -1.0,
-                ..base
-            },
-            "target force",
-        ),
-        (
-            CurrentFeedbackConfig {
-                target_force: 50.0,
-                ..base
-            },
-            "desired fingertip force",
-        ),
-        (
-            CurrentFeedbackConfig { kp: -1.0, ..base },
-            "current loop gain kp",
-        ),
-        (
-            CurrentFeedbackConfig { ki: 0.0, ..base },
-            "current loop gain ki",
-        ),
-        (
-            CurrentFeedbackConfig {
-                holding_band: 0.0,
-                ..base
-            },
-            "holding band",
-        ),
-        (
-            CurrentFeedbackConfig {
-                force_ramp_time: -0.1,
-                ..base
-            },
-            "force ramp time",
-        ),
-        (
-            CurrentFeedbackConfig {
-                jump_threshold: 0.0,
-                ..base
-            },
-            "contact jump threshold",
-        ),
-        (
-            CurrentFeedbackConfig {
-                baseline_smoothing: 2.0,
-                ..base
-            },
+            &|c| c.baseline_smoothing = 2.0,
             "contact baseline smoothing",
         ),
+        (&|c| c.warmup_samples = 0, "contact warmup samples"),
+        (&|c| c.confirm_samples = 0, "contact confirm samples"),
         (
-            CurrentFeedbackConfig {
-                warmup_samples: 0,
-                ..base
-            },
-            "contact warmup samples",
-        ),
-        (
-            CurrentFeedbackConfig {
-                confirm_samples: 0,
-                ..base
-            },
-            "contact confirm samples",
-        ),
-        (
-            CurrentFeedbackConfig {
-                current_filter_time_constant: f64::INFINITY,
-                ..base
-            },
+            &|c| c.current_filter_time_constant = f64::INFINITY,
             "current filter time constant",
         ),
     ];
-    for (config, item) in cases {
-        let e = err(config);
+    for (edit, item) in cases {
+        let e = err(edit);
         assert!(e.contains(item), "{item}: {e}");
     }
-    let model = hand_kinematics::builtin::modular_hand;
-    let plant_err = |c: FingerPlantConfig| {
-        MotorFingerPlant::new(model().unwrap(), MotorFingerPlant::modular_hand_motor(), &c)
-            .unwrap_err()
-            .to_string()
-    };
-    let base = FingerPlantConfig::modular_hand();
-    for (config, item) in [
-        (
-            FingerPlantConfig {
-                finger: "pinky".into(),
-                ..base.clone()
-            },
-            "finger `pinky`",
-        ),
-        (
-            FingerPlantConfig {
-                contact_angle: 2.0,
-                ..base.clone()
-            },
-            "object distance",
-        ),
-        (
-            FingerPlantConfig {
-                contact_angle: 0.0,
-                ..base.clone()
-            },
-            "object distance",
-        ),
-        (
-            FingerPlantConfig {
-                object_stiffness: 0.0,
-                ..base.clone()
-            },
-            "object stiffness",
-        ),
-        (
-            FingerPlantConfig {
-                object_damping: -1.0,
-                ..base.clone()
-            },
-            "object damping",
-        ),
-        (
-            FingerPlantConfig {
-                dt: 0.0,
-                ..base.clone()
-            },
-            "simulation step dt",
-        ),
-    ] {
-        let e = plant_err(config);
-        assert!(e.contains(item), "{item}: {e}");
-    }
-    assert!(CurrentSensor::new(-1.0, 0.0, 0)
-        .unwrap_err()
-        .to_string()
-        .contains("noise"));
-    let mut plant = plant_with(&base, true);
-    assert!(plant
-        .step(f64::NAN)
-        .unwrap_err()
-        .to_string()
-        .contains("drive voltage"));
 }
 
-/// The loop's update and the plant's step allocate nothing (over a whole
-/// approach, contact, hold and release).
+/// A closing finger: start-up spike, free motion at ~160 mA with ±4 mA
+/// ripple, a slow drift to ~180 mA, one noise spike, then contact and a
+/// current ramp.
 #[test]
-fn update_and_plant_step_do_not_allocate() {
-    let mut plant = plant_with(&FingerPlantConfig::modular_hand(), true);
-    let fit = calibrate_plant(&plant, 12.0).unwrap();
-    let mut grasp =
-        CurrentFeedbackGrasp::new(CurrentFeedbackConfig::modular_hand(1.0), fit.calibration)
-            .unwrap();
-    let mut sensor = CurrentSensor::wcs2801_like(1);
-    let before = dexhand_tests::allocation_count();
-    let mut voltage = 0.0;
-    for k in 0..12_000 {
-        if k % 10 == 0 {
-            if k == 10_000 {
-                grasp.release();
-            }
-            voltage = grasp
-                .update(plant.time(), sensor.read(plant.current()))
-                .unwrap();
-        }
-        plant.step(voltage).unwrap();
-    }
-    let count = dexhand_tests::allocation_count() - before;
-    assert_eq!(grasp.phase(), GraspPhase::Releasing);
-    assert!(grasp.contact().is_some());
-    assert_eq!(count, 0);
-    // The counter works.
-    let before = dexhand_tests::allocation_count();
-    drop(std::hint::black_box(vec![1u8; 8]));
-    assert_eq!(dexhand_tests::allocation_count() - before, 1);
+fn contact_detector_finds_the_current_jump() {
+    let ripple = |k: usize| 0.004 * ((k as f64) * 1.7).sin();
+    let mut stream = vec![0.40, 0.35];
+    stream.extend((0..300).map(|k| 0.160 + 0.02 * k as f64 / 300.0 + ripple(k)));
+    stream[150] += 0.05; // a single spike: not contact
+    let contact_at = stream.len();
+    stream.extend((0..50).map(|k| 0.185 + 0.004 * k as f64));
+    let mut detector = ContactDetector::new(0.02, 0.05, 5, 3).unwrap();
+    let states: Vec<DetectorState> = stream
+        .iter()
+        .map(|&i| detector.update(i).unwrap())
+        .collect();
+    assert!(states[..5].iter().all(|s| *s == DetectorState::Warmup));
+    let first = states
+        .iter()
+        .position(|s| *s == DetectorState::Contact)
+        .unwrap();
+    // The ramp exceeds the baseline by 20 mA after a few samples; 3 confirm.
+    assert!(
+        first > contact_at && first < contact_at + 12,
+        "first {first}, contact {contact_at}"
+    );
+    assert!(states[first..].iter().all(|s| *s == DetectorState::Contact));
+    // The baseline followed the drift (it was ~0.18 A when contact came).
+    assert!(
+        (detector.baseline() - 0.18).abs() < 0.01,
+        "{}",
+        detector.baseline()
+    );
+    detector.reset();
+    assert!(!detector.in_contact());
+    assert_eq!(detector.update(0.2).unwrap(), DetectorState::Warmup);
+    assert!(detector.update(f64::NAN).is_err());
+    assert!(ContactDetector::new(0.0, 0.1, 1, 1).is_err());
+    assert!(ContactDetector::new(0.01, 1.5, 1, 1).is_err());
 }

@@ -42,10 +42,12 @@ fn fixture_contacts(case: &Value) -> Vec<Contact> {
 }
 
 fn fixture_options(case: &Value) -> GraspQualityOptions {
-    GraspQualityOptions {
-        mu: case["mu"].as_f64().expect("mu"),
-        edges: case["edges"].as_u64().expect("edges") as usize,
-        torque_scale: case["torque_scale_given"].as_f64(),
+    {
+        let mut config = GraspQualityOptions::default();
+        config.mu = case["mu"].as_f64().expect("mu");
+        config.edges = case["edges"].as_u64().expect("edges") as usize;
+        config.torque_scale = case["torque_scale_given"].as_f64();
+        config
     }
 }
 
@@ -150,10 +152,12 @@ fn on_sphere(radius: f64, directions: &[Vector3<f64>]) -> Vec<Contact> {
 }
 
 fn options(mu: f64, edges: usize) -> GraspQualityOptions {
-    GraspQualityOptions {
-        mu,
-        edges,
-        torque_scale: None,
+    {
+        let mut config = GraspQualityOptions::default();
+        config.mu = mu;
+        config.edges = edges;
+        config.torque_scale = None;
+        config
     }
 }
 
@@ -242,10 +246,8 @@ fn bad_inputs_are_refused_by_name() {
     assert!(message(grasp_quality(&bad, &options(0.5, 8))).contains("contact 2 normal"));
     bad[2].normal = Vector3::new(0.0, f64::INFINITY, 0.0);
     assert!(message(grasp_quality(&bad, &options(0.5, 8))).contains("contact 2 normal[1]"));
-    let scaled = GraspQualityOptions {
-        torque_scale: Some(0.0),
-        ..options(0.5, 8)
-    };
+    let mut scaled = options(0.5, 8);
+    scaled.torque_scale = Some(0.0);
     assert!(message(grasp_quality(&good, &scaled)).contains("torque scale"));
 }
 
@@ -378,7 +380,10 @@ proptest! {
         angle in 0.0..2.0 * PI,
         mu in 0.2f64..1.0,
     ) {
-        let opts = GraspQualityOptions { mu, edges: 6, torque_scale: Some(20.0) };
+        let mut opts = GraspQualityOptions::default();
+        opts.mu = mu;
+        opts.edges = 6;
+        opts.torque_scale = Some(20.0);
         let wrenches = primitive_wrenches(&contacts, &opts).unwrap().wrenches;
         let rotation = Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle);
         let mut block = Matrix6::zeros();
@@ -404,7 +409,10 @@ proptest! {
         directions in prop::collection::vec((unit_vector(), unit_vector()), 16),
         mu in 0.3f64..1.2,
     ) {
-        let opts = GraspQualityOptions { mu, edges: 6, torque_scale: None };
+        let mut opts = GraspQualityOptions::default();
+        opts.mu = mu;
+        opts.edges = 6;
+        opts.torque_scale = None;
         let quality = grasp_quality(&contacts, &opts).unwrap();
         let wrenches = primitive_wrenches(&contacts, &opts).unwrap().wrenches;
         for (a, b) in &directions {

@@ -5,63 +5,24 @@
 //! (`hand-experiments/tests/experiments/hybrid.rs`).
 
 use dexhand_tests::allocation_count;
+use dexhand_tests::nn_fixtures::random_network;
 use hand_control::glove::{GloveMap, GloveSensorModel, GloveStream, GraspTrace};
 use hand_control::{
     Controller, EmgForceEstimator, ForceCalibration, GraspDirections, HybridPipeline,
-    HybridPostureForce, Reference, State, TipWalls,
+    HybridPostureForce, Reference, State,
 };
 use hand_dynamics::DynamicsData;
 use hand_kinematics::{builtin, Model};
 use hand_nn::emg::process_batch;
-use hand_nn::{
-    generate_synthetic_emg, Architecture, Grasp, MinMaxScaler, Mlp, ModelMetadata, StopReason,
-    SyntheticConfig, TrainedMlp,
-};
-use nalgebra::{DMatrix, DVector};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use hand_nn::{generate_synthetic_emg, Grasp, MinMaxScaler, SyntheticConfig};
+use nalgebra::DMatrix;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
-fn metadata() -> ModelMetadata {
-    ModelMetadata {
-        crate_version: "test".into(),
-        optimiser: "none".into(),
-        seed: 0,
-        train_samples: 0,
-        validation_samples: 0,
-        epochs: 0,
-        best_epoch: 0,
-        stop_reason: StopReason::MaxEpochs,
-        train_cost: 0.0,
-        validation_cost: None,
-    }
-}
-
-/// The paper's network shape (`inputs` → 10 sigmoid → 1) with random
-/// weights, its input scaler fitted on `features` and a target scaler to
-/// [0, 1]: the plumbing tests need a network whose output varies with every
-/// feature, not a trained one.
-fn random_network(inputs: usize, features: &DMatrix<f64>, seed: u64) -> TrainedMlp {
-    let arch = Architecture::paper_default(inputs, 1).unwrap();
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let params = DVector::from_fn(arch.n_params(), |_, _| rng.random_range(-1.5..1.5));
-    let target = MinMaxScaler::fit(&DMatrix::from_column_slice(2, 1, &[0.0, 1.0])).unwrap();
-    TrainedMlp::new(
-        Mlp::new(arch, params).unwrap(),
-        MinMaxScaler::fit(features).unwrap(),
-        target,
-        metadata(),
-    )
-    .unwrap()
-}
-
 /// A short synthetic power-grasp session at 1 kHz (8 channels).
 fn synthetic_session(seconds: f64, seed: u64) -> hand_nn::SyntheticRecording {
-    let config = SyntheticConfig {
-        duration_s: seconds,
-        ..SyntheticConfig::default()
-    };
+    let mut config = SyntheticConfig::default();
+    config.duration_s = seconds;
     generate_synthetic_emg(&config, Grasp::PowerGrasp, seed).unwrap()
 }
 
@@ -263,7 +224,7 @@ fn closure_reading(glove: &GloveSensorModel, c: f64) -> Vec<f64> {
     reading
 }
 
-/// Every hot call of the pipeline, the law and the walls allocates nothing.
+/// Every hot call of the pipeline and the law allocates nothing.
 #[test]
 fn the_control_step_allocates_nothing() {
     let model = builtin::seed_hand().unwrap();
@@ -272,8 +233,6 @@ fn the_control_step_allocates_nothing() {
     let glove = GloveSensorModel::generic22();
     let reading = closure_reading(&glove, 0.5);
     let q = hand_control::glove::seed_hand_fist_posture();
-    let directions = pipeline.directions().directions().to_vec();
-    let mut walls = TipWalls::at_posture(&model, &q, &directions, 1e4, 10.0).unwrap();
     let mut control = HybridPostureForce::new(&model, &vec![0.5; n], &vec![0.02; n], true).unwrap();
     let mut data = DynamicsData::new(&model);
     let mut reference = Reference::new(&model);
@@ -301,9 +260,6 @@ fn the_control_step_allocates_nothing() {
                 &reference,
                 &mut tau,
             )
-            .unwrap();
-        walls
-            .add_contact_torques(&model, &q, &qd, &mut tau)
             .unwrap();
     }
     let allocations = allocation_count() - before;
@@ -423,18 +379,6 @@ fn bad_inputs_are_errors_naming_the_item() {
     let directions = GraspDirections::new(&finger, &[nalgebra::Vector3::x()], &[1.0]).unwrap();
     let e = error_text(HybridPipeline::new(&finger, glove, estimator, directions));
     assert!(e.contains("glove map") && e.contains("seed_finger"), "{e}");
-    // Walls with a bad stiffness.
-    let e = error_text(TipWalls::at_posture(
-        &finger,
-        &[0.0, 0.5, 0.4, 0.3],
-        &[nalgebra::Vector3::x()],
-        -1.0,
-        0.0,
-    ));
-    assert!(
-        e.contains("tip wall of finger") && e.contains("stiffness"),
-        "{e}"
-    );
 }
 
 #[test]

@@ -1,29 +1,15 @@
 //! Current-feedback calibration of a finger: fingertip force and free joint
-//! speed as polynomials of the motor drive current, the force dead zone, the
-//! inverse (current for a wanted force), and contact detection from the jump
-//! of the current when the finger meets an object.
-//!
-//! The source is the modular direct-drive hand paper (`shared/papers/003`):
-//! F_s = 4.455·10⁻⁸ C³ − 3.825·10⁻⁵ C² + 0.015 C − 1.186 (N, C in mA; no
-//! contact, F = 0, below 120 mA; fitted to 20 points), and the no-load speed
-//! ω_s = −4.47·10⁻⁴ C² + 0.503 C − 38.27 (°/s, C in mA) fitted to its Table 2.
-//! Everything here is SI: currents in A, forces in N, speeds in rad/s.
+//! speed as polynomials of the motor drive current, the force dead zone and
+//! the inverse (current for a wanted force), fitted to measured pairs as
+//! paper 003 calibrated its finger (a cubic force law over 20 stall points,
+//! a quadratic no-load speed law). Everything here is SI: currents in A,
+//! forces in N, speeds in rad/s.
 
 use serde::{Deserialize, Serialize};
 
 use crate::actuator::polynomial_fit::{fit_polynomial, Polynomial, PolynomialFit};
 use crate::error::Result;
-use hand_check::{check_finite_value, check_non_negative, check_positive, invalid};
-
-/// Table 2 of the paper: no-load drive current (mA) at 7 … 12 V.
-pub const PUBLISHED_SPEED_TABLE_CURRENT_MA: [f64; 6] = [154.0, 186.0, 242.0, 356.0, 473.0, 584.0];
-/// Table 2 of the paper: the matching joint speed (°/s).
-pub const PUBLISHED_SPEED_TABLE_SPEED_DEG_S: [f64; 6] = [29.0, 38.0, 57.0, 86.0, 96.0, 103.0];
-
-/// The paper's force law F_s(C_d) (N, C_d in mA), highest power first.
-pub const PUBLISHED_FORCE_LAW: [f64; 4] = [4.455e-8, -3.825e-5, 0.015, -1.186];
-/// The paper's speed law ω_s(C_d) (°/s, C_d in mA), highest power first.
-pub const PUBLISHED_SPEED_LAW: [f64; 3] = [-4.47e-4, 0.503, -38.27];
+use hand_check::{check_non_negative, check_positive, invalid};
 
 /// Force and speed laws of one finger as functions of the drive current I:
 ///
@@ -78,36 +64,6 @@ impl CurrentCalibration {
             speed,
             max_current,
         })
-    }
-
-    /// The laws of the modular hand paper, converted to SI: the published
-    /// cubic force law in mA → N with its 120 mA dead zone, and the published
-    /// quadratic speed law in mA → °/s, rescaled to A → rad/s. The paper gives
-    /// no current range for its 20 force points; the highest current it
-    /// reports anywhere, 584 mA (Table 2, 12 V), is taken as `max_current`.
-    ///
-    /// Note that the cubic is 0.140 N, not 0, at 120 mA (its root is near
-    /// 102 mA): F jumps from 0 to 0.14 N at the dead-zone edge, as the
-    /// published law is written.
-    ///
-    /// ```
-    /// use hand_dynamics::actuator::CurrentCalibration;
-    /// let cal = CurrentCalibration::published_modular_hand();
-    /// assert_eq!(cal.force(0.100), 0.0);
-    /// let c: f64 = 300.0; // mA
-    /// let f = 4.455e-8 * c.powi(3) - 3.825e-5 * c * c + 0.015 * c - 1.186;
-    /// assert!((cal.force(0.300) - f).abs() < 1e-12);
-    /// ```
-    pub fn published_modular_hand() -> Self {
-        // Published in mA → N and mA → °/s; C = 1000 I.
-        let per_milliamp = 1000.0;
-        let degree = std::f64::consts::PI / 180.0;
-        Self {
-            force: Polynomial::builtin(&PUBLISHED_FORCE_LAW, per_milliamp, 1.0),
-            dead_zone: 0.120,
-            speed: Polynomial::builtin(&PUBLISHED_SPEED_LAW, per_milliamp, degree),
-            max_current: 0.584,
-        }
     }
 
     /// Fits the laws to measured pairs: `force_pairs` (current A, fingertip
@@ -299,136 +255,5 @@ impl CurrentCalibration {
             }
         }
         Ok(c)
-    }
-}
-
-/// What [`ContactDetector::update`] concluded from a current sample.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum ContactState {
-    /// Still learning the free-motion current from the first samples.
-    Warmup,
-    /// Moving freely: no jump above the free-motion current.
-    FreeMotion,
-    /// Contact: the current jumped above the free-motion current (latched).
-    Contact,
-}
-
-/// Contact detection from the drive current, as the paper's grasp loop
-/// does: while the finger closes freely the current sits at its no-load
-/// level Ī; touching an object loads the motor and the current jumps.
-///
-/// - The first `warmup_samples` samples are skipped (the inrush current of
-///   the motor start; state [`ContactState::Warmup`]); the next one sets Ī.
-/// - Afterwards a sample I_k is a jump when I_k − Ī > ΔI (`jump_threshold`,
-///   A). Samples that are not jumps update the free-motion estimate
-///   Ī ← Ī + λ (I_k − Ī) with `smoothing` λ ∈ (0, 1], so a slow drift of the
-///   no-load current (voltage, temperature) is followed; jumps do not.
-/// - Contact is declared after `confirm_samples` consecutive jumps (a
-///   debounce against single noisy samples) and stays latched until
-///   [`ContactDetector::reset`].
-///
-/// ```
-/// use hand_dynamics::actuator::{ContactDetector, ContactState};
-/// let mut d = ContactDetector::new(0.05, 0.1, 3, 2).unwrap();
-/// let stream = [0.30, 0.16, 0.16, 0.16, 0.17, 0.26, 0.27];
-/// let states: Vec<_> = stream.iter().map(|&i| d.update(i).unwrap()).collect();
-/// assert_eq!(states[4], ContactState::FreeMotion);
-/// assert_eq!(states[5], ContactState::FreeMotion); // first jump, not confirmed
-/// assert_eq!(states[6], ContactState::Contact);
-/// ```
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ContactDetector {
-    jump_threshold: f64,
-    smoothing: f64,
-    warmup_samples: usize,
-    confirm_samples: usize,
-    baseline: f64,
-    initialised: bool,
-    seen: usize,
-    consecutive_jumps: usize,
-    contact: bool,
-}
-
-impl ContactDetector {
-    /// A detector with jump threshold ΔI (A, > 0), smoothing λ ∈ (0, 1],
-    /// `warmup_samples` ≥ 1 and `confirm_samples` ≥ 1.
-    pub fn new(
-        jump_threshold: f64,
-        smoothing: f64,
-        warmup_samples: usize,
-        confirm_samples: usize,
-    ) -> Result<Self> {
-        check_positive("contact jump threshold", jump_threshold)?;
-        if !(smoothing > 0.0 && smoothing <= 1.0) {
-            return Err(invalid(
-                "contact baseline smoothing",
-                format!("{smoothing} is not in (0, 1]"),
-            )
-            .into());
-        }
-        if warmup_samples == 0 {
-            return Err(invalid("contact warmup samples", "must be at least 1").into());
-        }
-        if confirm_samples == 0 {
-            return Err(invalid("contact confirm samples", "must be at least 1").into());
-        }
-        Ok(Self {
-            jump_threshold,
-            smoothing,
-            warmup_samples,
-            confirm_samples,
-            baseline: 0.0,
-            initialised: false,
-            seen: 0,
-            consecutive_jumps: 0,
-            contact: false,
-        })
-    }
-
-    /// Feeds one current sample (A); errors on NaN/∞.
-    pub fn update(&mut self, current: f64) -> Result<ContactState> {
-        check_finite_value("drive current sample", current)?;
-        if self.contact {
-            return Ok(ContactState::Contact);
-        }
-        if self.seen < self.warmup_samples {
-            self.seen += 1;
-            return Ok(ContactState::Warmup);
-        }
-        if !self.initialised {
-            self.initialised = true;
-            self.baseline = current;
-            return Ok(ContactState::FreeMotion);
-        }
-        if current - self.baseline > self.jump_threshold {
-            self.consecutive_jumps += 1;
-            if self.consecutive_jumps >= self.confirm_samples {
-                self.contact = true;
-                return Ok(ContactState::Contact);
-            }
-        } else {
-            self.consecutive_jumps = 0;
-            self.baseline += self.smoothing * (current - self.baseline);
-        }
-        Ok(ContactState::FreeMotion)
-    }
-
-    /// The free-motion current estimate Ī (A; 0 until set after the warm-up).
-    pub fn baseline(&self) -> f64 {
-        self.baseline
-    }
-
-    /// True once contact has been declared.
-    pub fn in_contact(&self) -> bool {
-        self.contact
-    }
-
-    /// Forgets the baseline and the contact (start of a new closing motion).
-    pub fn reset(&mut self) {
-        self.baseline = 0.0;
-        self.initialised = false;
-        self.seen = 0;
-        self.consecutive_jumps = 0;
-        self.contact = false;
     }
 }

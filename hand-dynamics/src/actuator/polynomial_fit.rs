@@ -79,32 +79,17 @@ impl Polynomial {
     /// b_k = `output_scale` · a_k · `input_scale`^k. Converts a law fitted in
     /// one pair of units into another, e.g. mA → A with `input_scale` = 1000.
     pub fn rescaled(&self, input_scale: f64, output_scale: f64) -> Result<Self> {
-        Self::new(self.rescaled_coefficients(input_scale, output_scale))
-    }
-
-    /// b_k = `output_scale` · a_k · `input_scale`^k.
-    fn rescaled_coefficients(&self, input_scale: f64, output_scale: f64) -> Vec<f64> {
         let mut power = 1.0;
-        self.coefficients
-            .iter()
-            .map(|a| {
-                let b = output_scale * a * power;
-                power *= input_scale;
-                b
-            })
-            .collect()
-    }
-
-    /// [`Polynomial::rescaled`] of built-in coefficients known to be finite
-    /// and non-empty (the published laws).
-    pub(crate) fn builtin(descending: &[f64], input_scale: f64, output_scale: f64) -> Self {
-        debug_assert!(!descending.is_empty() && descending.iter().all(|a| a.is_finite()));
-        let raw = Self {
-            coefficients: descending.iter().rev().copied().collect(),
-        };
-        Self {
-            coefficients: raw.rescaled_coefficients(input_scale, output_scale),
-        }
+        Self::new(
+            self.coefficients
+                .iter()
+                .map(|a| {
+                    let b = output_scale * a * power;
+                    power *= input_scale;
+                    b
+                })
+                .collect(),
+        )
     }
 }
 

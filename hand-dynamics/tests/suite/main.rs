@@ -8,7 +8,7 @@ static GLOBAL: dexhand_tests::CountingAllocator = dexhand_tests::CountingAllocat
 mod batch;
 mod common;
 mod cross_checks;
-mod current_feedback;
+mod current_calibration;
 mod derivatives;
 mod dynamics_allocations;
 mod implicit_integrator;

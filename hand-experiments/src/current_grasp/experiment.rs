@@ -2,14 +2,18 @@
 //! sensor from the configuration, the run, and its report.
 
 use hand_control::current_feedback::{
-    calibrate_plant, no_load_table, run_grasp, CurrentFeedbackConfig, CurrentFeedbackGrasp,
-    CurrentSensor, FingerPlantConfig, GraspPhase, GraspRun, GraspRunConfig, MotorFingerPlant,
+    modular_hand_motor, CurrentFeedbackConfig, CurrentFeedbackGrasp, GraspPhase,
 };
 use hand_dynamics::actuator::CurrentCalibration;
 use hand_kinematics::Model;
 use nalgebra::Vector3;
 use serde::Serialize;
 
+use super::closed_loop::{run_current_feedback_grasp, CurrentGraspTiming, CurrentGraspTrace};
+use super::plant::{FingerPlantConfig, MotorFingerPlant};
+use super::plant_calibration::{calibrate_plant, no_load_table};
+use super::published::published_calibration;
+use super::sensor::CurrentSensor;
 use super::{
     CalibrationChoice, CurrentGraspConfig, CurrentGraspReport, NoLoadSpeedRow, PaperFigures,
     PhaseTimes,
@@ -29,7 +33,7 @@ pub struct CurrentGraspRun {
     /// The report.
     pub report: CurrentGraspReport,
     /// The closed loop's samples and contact records.
-    pub run: GraspRun,
+    pub run: CurrentGraspTrace,
 }
 
 /// A finite `value` of field `input`, > 0 when `positive`, else ≥ 0.
@@ -67,7 +71,7 @@ pub fn run_current_grasp(model: &Model, config: &CurrentGraspConfig) -> Result<C
                 source,
             })?;
     }
-    let motor = MotorFingerPlant::modular_hand_motor();
+    let motor = modular_hand_motor();
     // The lever arm r (independent of the drive angle with the other
     // joints held) turns the arc length s into the drive travel s / r.
     let probe_config = FingerPlantConfig {
@@ -89,7 +93,7 @@ pub fn run_current_grasp(model: &Model, config: &CurrentGraspConfig) -> Result<C
     let fit = calibrate_plant(&plant, 12.0).map_err(ExperimentError::control("calibration"))?;
     let calibration = match config.calibration {
         CalibrationChoice::Plant => fit.calibration.clone(),
-        CalibrationChoice::Published => CurrentCalibration::published_modular_hand(),
+        CalibrationChoice::Published => published_calibration(),
     };
     let mut grasp = CurrentFeedbackGrasp::new(
         CurrentFeedbackConfig::modular_hand(config.force),
@@ -98,19 +102,19 @@ pub fn run_current_grasp(model: &Model, config: &CurrentGraspConfig) -> Result<C
     .map_err(ExperimentError::control("force"))?;
     let mut sensor = CurrentSensor::new(1e-3 * config.noise_ma, 5.0 / 1024.0, config.seed)
         .map_err(ExperimentError::control("noise"))?;
-    let run_config = GraspRunConfig {
+    let run_config = CurrentGraspTiming {
         duration: config.duration,
         control_period: 1e-3,
         release_time: Some(config.release_at),
     };
-    let run = run_grasp(&mut plant, &mut grasp, &mut sensor, &run_config)
+    let run = run_current_feedback_grasp(&mut plant, &mut grasp, &mut sensor, &run_config)
         .map_err(ExperimentError::control("simulation"))?;
     let report = report(config, &plant, &grasp, &fit.calibration, &run);
     Ok(CurrentGraspRun { report, run })
 }
 
 /// When the loop first entered Contact, Holding and Releasing.
-fn phase_times(run: &GraspRun) -> PhaseTimes {
+fn phase_times(run: &CurrentGraspTrace) -> PhaseTimes {
     let first = |phase: GraspPhase| {
         run.samples
             .iter()
@@ -140,7 +144,7 @@ fn report(
     plant: &MotorFingerPlant,
     grasp: &CurrentFeedbackGrasp,
     ours: &CurrentCalibration,
-    run: &GraspRun,
+    run: &CurrentGraspTrace,
 ) -> CurrentGraspReport {
     let phases = phase_times(run);
     let release = phases.releasing.unwrap_or(config.duration);

@@ -2,10 +2,11 @@
 //! `--json` form of `dexhand control current-grasp`, and what its tables
 //! and PNG print) and the paper's figures it carries.
 
-use hand_dynamics::actuator::{
+use serde::Serialize;
+
+use super::published::{
     PUBLISHED_FORCE_LAW, PUBLISHED_SPEED_TABLE_CURRENT_MA, PUBLISHED_SPEED_TABLE_SPEED_DEG_S,
 };
-use serde::Serialize;
 
 /// Which force/speed laws the loop uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

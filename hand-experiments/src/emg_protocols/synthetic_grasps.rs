@@ -85,10 +85,8 @@ pub fn synthetic_hidden_size_sweep(
     sizes
         .iter()
         .map(|&h| {
-            let config = TrainerConfig {
-                hidden: vec![LayerSpec::new(h, Activation::Sigmoid)],
-                ..trainer.clone()
-            };
+            let mut config = trainer.clone();
+            config.hidden = vec![LayerSpec::new(h, Activation::Sigmoid)];
             let r = fit_and_score(split, &config)?;
             Ok(SweepRow {
                 hidden: h,
@@ -106,10 +104,8 @@ mod tests {
 
     #[test]
     fn split_has_one_test_entry_per_grasp_covering_the_test_rows() {
-        let config = SyntheticConfig {
-            duration_s: 3.0,
-            ..SyntheticConfig::myo_200hz()
-        };
+        let mut config = SyntheticConfig::myo_200hz();
+        config.duration_s = 3.0;
         let split = synthetic_grasp_split(&config, 1, 2).unwrap();
         let names: Vec<&str> = split.tests.iter().map(|t| t.0.as_str()).collect();
         assert_eq!(

@@ -4,7 +4,7 @@
 
 use hand_control::glove::GloveRecording;
 use hand_control::{
-    ControlError, Controller, HybridPipeline, HybridPostureForce, Reference, State, TipWalls,
+    ControlError, Controller, HybridPipeline, HybridPostureForce, Reference, State,
 };
 use hand_dynamics::{DynamicsData, IntegratorKind, Simulator};
 use hand_kinematics::Model;
@@ -12,6 +12,7 @@ use hand_nn::emg::EMG_CHANNELS;
 use nalgebra::DMatrix;
 
 use super::series::HybridSeries;
+use super::tip_walls::TipWalls;
 use super::{CONTROL_DT, KD, KP, SIM_DT};
 use crate::error::{ExperimentError, Result};
 

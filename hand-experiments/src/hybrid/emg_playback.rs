@@ -94,15 +94,13 @@ pub(crate) fn synthetic_emg(
 ) -> Result<EmgPlayback> {
     let scale = config.duration_s / DEFAULT_DURATION_S;
     let ramp = 0.25 * scale;
-    let generator = SyntheticConfig {
-        duration_s: config.duration_s,
-        profile: TaskProfile {
-            rest_s: trace.open_time + trace.close_time,
-            ramp_s: ramp,
-            hold_s: trace.hold_time - 2.0 * ramp,
-            levels: vec![1.0],
-        },
-        ..SyntheticConfig::default()
+    let mut generator = SyntheticConfig::default();
+    generator.duration_s = config.duration_s;
+    generator.profile = TaskProfile {
+        rest_s: trace.open_time + trace.close_time,
+        ramp_s: ramp,
+        hold_s: trace.hold_time - 2.0 * ramp,
+        levels: vec![1.0],
     };
     let err = ExperimentError::nn("synthetic EMG");
     let session =
@@ -110,10 +108,8 @@ pub(crate) fn synthetic_emg(
     let (network, origin) = match network_file {
         Some(path) => (load_network(path)?, format!("file {}", path.display())),
         None => {
-            let train_config = SyntheticConfig {
-                duration_s: TRAIN_SESSION_S,
-                ..SyntheticConfig::default()
-            };
+            let mut train_config = SyntheticConfig::default();
+            train_config.duration_s = TRAIN_SESSION_S;
             let parts = Grasp::ALL
                 .iter()
                 .map(|&g| synthetic_dataset(&generate_synthetic_emg(&train_config, g, 1)?))

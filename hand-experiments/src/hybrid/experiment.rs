@@ -4,7 +4,7 @@
 use hand_control::glove::{
     Debounce, GloveMap, GloveRecording, GloveSensorModel, GloveStream, GraspTrace,
 };
-use hand_control::{GraspDirections, HybridPipeline, TipWalls};
+use hand_control::{GraspDirections, HybridPipeline};
 use hand_kinematics::Model;
 
 use super::closed_loop::{run_closed_loop, HybridGains};
@@ -12,6 +12,7 @@ use super::config::{grasp_trace, HybridConfig, HybridEmg};
 use super::emg_playback::{recorded_emg, streamed_emg, synthetic_emg};
 use super::report::{report, HybridReport};
 use super::series::HybridSeries;
+use super::tip_walls::TipWalls;
 use super::{WALL_DAMPING, WALL_STIFFNESS};
 use crate::error::{ExperimentError, Result};
 

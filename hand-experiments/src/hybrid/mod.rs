@@ -11,7 +11,7 @@
 //! (`hand_control::GraspDirections::thumb_opposed`). The hybrid law
 //! τ = Σ J_fᵀ F_d,f + K_p (q_d − q) + K_d (q̇_d − q̇) + G(q) runs at 1 kHz
 //! (zero-order hold) on `hand_dynamics::Simulator` (RK4, 0.1 ms), and each
-//! fingertip meets a compliant wall (`hand_control::TipWalls`,
+//! fingertip meets a compliant wall ([`TipWalls`],
 //! F = k δ + c δ̇ along n_f) placed where the fingertip is at the hold
 //! posture, the debounced glove target in the middle of the hold
 //! ([`run_hybrid`], its closed loop [`run_closed_loop`]).
@@ -39,6 +39,7 @@ mod report;
 mod series;
 mod streaming_info;
 mod tables;
+mod tip_walls;
 
 pub use closed_loop::{run_closed_loop, ClosedLoopRun, EmgSamples, HybridGains};
 pub use config::{grasp_trace, CalibrationSource, EmgSource, HybridConfig, HybridEmg};
@@ -48,6 +49,7 @@ pub use report::{
 };
 pub use series::HybridSeries;
 pub use streaming_info::StreamingInfo;
+pub use tip_walls::{TipWall, TipWalls};
 
 /// Posture gain K_p (N·m/rad), every coordinate.
 pub const KP: f64 = 0.5;

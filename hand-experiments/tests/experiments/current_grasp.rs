@@ -6,7 +6,7 @@
 //! our Table 2 at the paper's voltages, and errors naming the field.
 
 use hand_control::current_feedback::{GraspPhase, TABLE_2_VOLTAGES};
-use hand_dynamics::actuator::PUBLISHED_FORCE_LAW;
+use hand_experiments::current_grasp::published::PUBLISHED_FORCE_LAW;
 use hand_experiments::current_grasp::{run_current_grasp, CalibrationChoice, CurrentGraspConfig};
 use hand_kinematics::builtin;
 

@@ -2,17 +2,14 @@
 //! level on stiff walls gives the calibrated force, against the closed form
 //! of the steady state and an independent evaluation of the network.
 
+use dexhand_tests::nn_fixtures::{random_network, untrained_metadata};
 use hand_control::glove::{GloveMap, GloveRecording, GloveSensorModel, GloveStream};
-use hand_control::{
-    EmgForceEstimator, ForceCalibration, GraspDirections, HybridPipeline, TipWalls,
-};
-use hand_experiments::hybrid::{run_closed_loop, EmgSamples, HybridGains};
+use hand_control::{EmgForceEstimator, ForceCalibration, GraspDirections, HybridPipeline};
+use hand_experiments::hybrid::{run_closed_loop, EmgSamples, HybridGains, TipWalls};
 use hand_kinematics::{builtin, Model};
 use hand_nn::emg::{process_batch, EmgConfig};
-use hand_nn::{Architecture, MinMaxScaler, Mlp, ModelMetadata, StopReason, TrainedMlp};
-use nalgebra::{DMatrix, DVector};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use hand_nn::{MinMaxScaler, TrainedMlp};
+use nalgebra::DMatrix;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
@@ -31,39 +28,6 @@ fn without_passive_torques(model: &Model) -> Model {
         model.set_joint_dynamics(j, dynamics).unwrap();
     }
     model
-}
-
-fn metadata() -> ModelMetadata {
-    ModelMetadata {
-        crate_version: "test".into(),
-        optimiser: "none".into(),
-        seed: 0,
-        train_samples: 0,
-        validation_samples: 0,
-        epochs: 0,
-        best_epoch: 0,
-        stop_reason: StopReason::MaxEpochs,
-        train_cost: 0.0,
-        validation_cost: None,
-    }
-}
-
-/// The paper's network shape (`inputs` → 10 sigmoid → 1) with random
-/// weights, its input scaler fitted on `features` and a target scaler to
-/// [0, 1]: the plumbing tests need a network whose output varies with every
-/// feature, not a trained one.
-fn random_network(inputs: usize, features: &DMatrix<f64>, seed: u64) -> TrainedMlp {
-    let arch = Architecture::paper_default(inputs, 1).unwrap();
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let params = DVector::from_fn(arch.n_params(), |_, _| rng.random_range(-1.5..1.5));
-    let target = MinMaxScaler::fit(&DMatrix::from_column_slice(2, 1, &[0.0, 1.0])).unwrap();
-    TrainedMlp::new(
-        Mlp::new(arch, params).unwrap(),
-        MinMaxScaler::fit(features).unwrap(),
-        target,
-        metadata(),
-    )
-    .unwrap()
 }
 
 /// The reading of the glove at closure c without tremor or noise.
@@ -90,16 +54,15 @@ fn constant_emg_gives_the_calibrated_force_on_stiff_walls() {
     let model = without_passive_torques(&builtin::seed_hand().unwrap());
     let n = model.nq();
     let channels = 8;
-    let config = EmgConfig {
-        sample_rate_hz: 1000.0,
-        band_hz: Some((20.0, 450.0)),
-        notch_hz: None,
-        envelope_cutoff_hz: 5.0,
-        window: 200,
-        hop: 50,
-        zc_threshold: 0.01,
-        notch_q: 10.0,
-    };
+    let mut config = EmgConfig::surface_1khz();
+    config.sample_rate_hz = 1000.0;
+    config.band_hz = Some((20.0, 450.0));
+    config.notch_hz = None;
+    config.envelope_cutoff_hz = 5.0;
+    config.window = 200;
+    config.hop = 50;
+    config.zc_threshold = 0.01;
+    config.notch_q = 10.0;
     let emg_at = |t: usize, c: usize| {
         (1.0 + 0.1 * c as f64)
             * (2.0 * std::f64::consts::PI * 120.0 * t as f64 / 1000.0 + c as f64).sin()
@@ -128,7 +91,7 @@ fn constant_emg_gives_the_calibrated_force_on_stiff_walls() {
         raw.mlp().clone(),
         raw.input_scaler().clone(),
         target,
-        metadata(),
+        untrained_metadata(),
     )
     .unwrap();
     let y_last = network.predict_batch(&batch.features).unwrap()[(last, 0)];
@@ -215,4 +178,44 @@ fn constant_emg_gives_the_calibrated_force_on_stiff_walls() {
             wall_forces[f]
         );
     }
+}
+
+/// A wall placed at the fingertip at q pushes back with k δ at a posture
+/// q' that moved the fingertip a depth δ = |x(q') − x(q)| into it along its
+/// normal (q̇ = 0; x by forward kinematics), the call allocates nothing,
+/// and a bad stiffness is refused by name.
+#[test]
+fn tip_walls_push_back_by_their_stiffness_without_allocating() {
+    let model = builtin::seed_finger().unwrap();
+    let q = [0.05, 0.5, 0.4, 0.3];
+    let pressed = [0.05, 0.51, 0.4, 0.3];
+    let tip = |posture: &[f64]| {
+        let mut kin = hand_kinematics::Data::new(&model);
+        hand_kinematics::forward_kinematics(&model, &mut kin, posture).unwrap();
+        kin.frame_poses[model.fingers()[0].tip_frame]
+            .translation
+            .vector
+    };
+    let travel = tip(&pressed) - tip(&q);
+    let depth = travel.norm();
+    let mut walls = TipWalls::at_posture(&model, &q, &[travel / depth], STIFFNESS, 30.0).unwrap();
+    let mut tau = [0.0; 4];
+    let before = dexhand_tests::allocation_count();
+    walls
+        .add_contact_torques(&model, &pressed, &[0.0; 4], &mut tau)
+        .unwrap();
+    assert_eq!(dexhand_tests::allocation_count() - before, 0);
+    let expected = STIFFNESS * depth;
+    assert!(
+        (walls.forces()[0] - expected).abs() < 1e-9 * expected,
+        "{} N vs k δ = {expected} N",
+        walls.forces()[0]
+    );
+    let e = TipWalls::at_posture(&model, &q, &[nalgebra::Vector3::x()], -1.0, 0.0)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("tip wall of finger") && e.contains("stiffness"),
+        "{e}"
+    );
 }

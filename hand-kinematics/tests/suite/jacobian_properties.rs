@@ -155,19 +155,21 @@ fn random_hand(seed: u64) -> (hand_kinematics::HandFile, Model) {
                 ..Default::default()
             });
         }
-        fingers.push(FingerSpec {
-            name: format!("finger{f}"),
-            origin: PoseSpec {
+        fingers.push({
+            let mut finger = FingerSpec::default();
+            finger.name = format!("finger{f}");
+            finger.origin = PoseSpec {
                 xyz: [n(-0.05, 0.05), n(-0.05, 0.05), n(-0.05, 0.05)],
                 rpy: [n(-3.0, 3.0), n(-1.5, 1.5), n(-3.0, 3.0)],
-            },
-            tip: PoseSpec {
+            };
+            finger.tip = PoseSpec {
                 xyz: [n(-0.01, 0.01), n(-0.01, 0.01), n(-0.01, 0.01)],
                 rpy: Default::default(),
-            },
-            link_radius: Quantity::Number(0.005),
-            base: None,
-            joints,
+            };
+            finger.link_radius = Quantity::Number(0.005);
+            finger.base = None;
+            finger.joints = joints;
+            finger
         });
     }
     let file = HandFile {

@@ -82,13 +82,15 @@ fn random_hand(rng: &mut ChaCha8Rng) -> HandFile {
                     ..JointRowSpec::default()
                 });
             }
-            FingerSpec {
-                name: format!("finger{f}"),
-                origin: random_pose(rng),
-                tip: random_pose(rng),
-                link_radius: n(if rng.random_bool(0.8) { 0.007 } else { 0.0 }),
-                base: None,
-                joints,
+            {
+                let mut finger = FingerSpec::default();
+                finger.name = format!("finger{f}");
+                finger.origin = random_pose(rng);
+                finger.tip = random_pose(rng);
+                finger.link_radius = n(if rng.random_bool(0.8) { 0.007 } else { 0.0 });
+                finger.base = None;
+                finger.joints = joints;
+                finger
             }
         })
         .collect();

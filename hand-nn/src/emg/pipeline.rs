@@ -12,8 +12,11 @@ use crate::error::{check_count, check_finite, NnError, Result};
 use crate::scaling::MinMaxScaler;
 
 /// Parameters of the EMG chain. Frequencies in Hz, window and hop in samples,
-/// the zero-crossing threshold in the signal's units.
+/// the zero-crossing threshold in the signal's units. Start from
+/// [`EmgConfig::surface_1khz`] or [`EmgConfig::myo_200hz`] and set the
+/// fields.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[non_exhaustive]
 pub struct EmgConfig {
     /// Sample rate fs.
     pub sample_rate_hz: f64,

@@ -13,8 +13,10 @@ pub const LAG_CANDIDATES: [usize; 6] = [0, 10, 20, 40, 60, 80];
 
 /// The input pipeline of an [`super::EmgForceModel`]: the EMG chain and
 /// windows (with the EMG → force delay L), the features, their
-/// per-recording normalisation and the channel-rotation alignment.
+/// per-recording normalisation and the channel-rotation alignment. Start
+/// from `Default` (or [`PipelineSettings::plain`]) and set the fields.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct PipelineSettings {
     /// EMG chain, window w, hop, ρ and the delay L (rows).
     pub features: FeatureConfig,

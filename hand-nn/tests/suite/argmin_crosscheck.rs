@@ -68,13 +68,14 @@ fn argmin_bfgs<O: Objective>(objective: O, x0: &DVector<f64>) -> (f64, DVector<f
 }
 
 fn tight(max_epochs: usize) -> OptimOptions {
-    OptimOptions {
-        stop: StopCriteria {
+    {
+        let mut options = OptimOptions::default();
+        options.stop = StopCriteria {
             max_epochs,
             min_grad: 1e-10,
             ..Default::default()
-        },
-        ..Default::default()
+        };
+        options
     }
 }
 

@@ -43,10 +43,8 @@ fn shuffled_force(r: &Recording) -> Recording {
 #[test]
 fn saved_and_loaded_model_predicts_bit_for_bit_and_refuses_other_versions() {
     let (a, b, c) = (recording("01"), recording("02"), recording("05"));
-    let settings = PipelineSettings {
-        channel_alignment: true,
-        ..PipelineSettings::default()
-    };
+    let mut settings = PipelineSettings::default();
+    settings.channel_alignment = true;
     let (model, _) = EmgForceModel::fit(&[&a, &b], &settings, &quick_trainer()).unwrap();
     assert!(model.reference().is_some());
     assert!(settings

@@ -77,12 +77,10 @@ fn streaming_equals_batch_predict_on_an_unseen_subject() {
     let (a, b) = (recording("01"), recording("02"));
     let (test, other) = (recording("10"), recording("11"));
     let default = PipelineSettings::default();
-    let rotated = PipelineSettings {
-        channel_alignment: true,
-        normalisation: Normalisation::MinMax,
-        feature_set: FeatureSet::parse("mav,rms,wl,zc,logvar").unwrap(),
-        ..PipelineSettings::default()
-    };
+    let mut rotated = PipelineSettings::default();
+    rotated.channel_alignment = true;
+    rotated.normalisation = Normalisation::MinMax;
+    rotated.feature_set = FeatureSet::parse("mav,rms,wl,zc,logvar").unwrap();
     for settings in [default, rotated] {
         let (model, _) = EmgForceModel::fit(&[&a, &b], &settings, &quick_trainer()).unwrap();
         // The first 20 s of the stream: 4000 rows, whose 197 windows of

@@ -53,11 +53,9 @@ fn stream_equals_batch_at_1khz_and_200hz() {
     compare(&EmgConfig::surface_1khz(), &data, None);
     let myo = synthetic_emg(2000, 8, 200.0, 2);
     compare(&EmgConfig::myo_200hz(), &myo, None);
-    let no_filters = EmgConfig {
-        band_hz: None,
-        notch_hz: None,
-        ..EmgConfig::myo_200hz()
-    };
+    let mut no_filters = EmgConfig::myo_200hz();
+    no_filters.band_hz = None;
+    no_filters.notch_hz = None;
     compare(&no_filters, &myo, None);
 }
 

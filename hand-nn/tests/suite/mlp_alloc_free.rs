@@ -18,15 +18,14 @@ fn hot_paths_allocate_nothing() {
     // 8 inputs, 10 sigmoid hidden, 1 output, as in the benchmarks.
     let x = DMatrix::from_fn(100, 8, |i, k| ((i * 7 + k * 3) % 11) as f64 / 10.0);
     let t = DMatrix::from_fn(100, 1, |i, _| (x[(i, 0)] - x[(i, 3)] * x[(i, 5)]).sin());
-    let config = TrainerConfig {
-        options: OptimOptions {
-            stop: StopCriteria {
-                max_epochs: 20,
-                ..Default::default()
-            },
+    let mut config = TrainerConfig::default();
+    config.options = {
+        let mut options = OptimOptions::default();
+        options.stop = StopCriteria {
+            max_epochs: 20,
             ..Default::default()
-        },
-        ..Default::default()
+        };
+        options
     };
     let (model, _) = train(&config, &x, &t).unwrap();
     let mut ws = model.workspace();

@@ -20,13 +20,14 @@ fn rosenbrock(x: &DVector<f64>, g: &mut DVector<f64>) -> f64 {
 }
 
 fn tight() -> OptimOptions {
-    OptimOptions {
-        stop: StopCriteria {
+    {
+        let mut options = OptimOptions::default();
+        options.stop = StopCriteria {
             max_epochs: 10_000,
             min_grad: 1e-10,
             ..Default::default()
-        },
-        ..Default::default()
+        };
+        options
     }
 }
 
@@ -69,11 +70,9 @@ fn lbfgs_minimises_rosenbrock_to_1e_8() {
 
 #[test]
 fn history_is_monotone_and_stops_on_epoch_limit() {
-    let options = OptimOptions {
-        stop: StopCriteria {
-            max_epochs: 7,
-            ..Default::default()
-        },
+    let mut options = OptimOptions::default();
+    options.stop = StopCriteria {
+        max_epochs: 7,
         ..Default::default()
     };
     let x0 = DVector::from_vec(vec![-1.2, 1.0]);
@@ -104,13 +103,12 @@ fn validation_failures_stop_and_return_the_best_validation_iterate() {
     let mut validation = |x: &DVector<f64>| Ok((x - &b).norm_squared());
     let mut line_search = hand_nn::LineSearchOptions::default();
     line_search.max_step = 0.5;
-    let options = OptimOptions {
-        stop: StopCriteria {
-            max_fail: 2,
-            ..Default::default()
-        },
-        line_search,
+    let mut options = OptimOptions::default();
+    options.stop = StopCriteria {
+        max_fail: 2,
+        ..Default::default()
     };
+    options.line_search = line_search;
     let x0 = DVector::from_vec(vec![-2.0, 0.0]);
     let r = bfgs(&mut train, &x0, &options, Some(&mut validation)).unwrap();
     assert_eq!(r.stop_reason, StopReason::ValidationFailures, "{r:?}");

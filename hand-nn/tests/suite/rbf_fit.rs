@@ -33,14 +33,12 @@ fn grid_rmse(net: &mut RbfNetwork) -> f64 {
 
 fn trained_network() -> (RbfNetwork, DMatrix<f64>, DMatrix<f64>) {
     let (inputs, targets) = training_set(800, 1);
-    let centres = rpcl(
-        &inputs,
-        &RpclConfig {
-            initial_units: 30,
-            seed: 3,
-            ..RpclConfig::default()
-        },
-    )
+    let centres = rpcl(&inputs, &{
+        let mut config = RpclConfig::default();
+        config.initial_units = 30;
+        config.seed = 3;
+        config
+    })
     .unwrap();
     println!(
         "{} units after RPCL, widths {:?}",

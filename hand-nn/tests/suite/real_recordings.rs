@@ -136,10 +136,8 @@ fn the_myo_pipeline_runs_on_a_real_recording() {
         );
     }
     // 1.5 kHz EMG settings are rejected for 200 Hz data.
-    let wrong = EmgConfig {
-        sample_rate_hz: r.sample_rate_hz,
-        ..EmgConfig::surface_1khz()
-    };
+    let mut wrong = EmgConfig::surface_1khz();
+    wrong.sample_rate_hz = r.sample_rate_hz;
     let err = process_batch(&wrong, &r.emg, None).unwrap_err();
     assert!(err.to_string().contains("upper cut-off"), "{err}");
 }

@@ -49,11 +49,9 @@ fn assert_matches(centres: &DMatrix<f64>, means: &[[f64; 2]], tol: f64) {
 fn run(means: &[[f64; 2]], units: usize, seed: u64) -> hand_nn::RpclResult {
     let sigma = 0.05;
     let data = mixture(means, sigma, 150, seed);
-    let config = RpclConfig {
-        initial_units: units,
-        seed,
-        ..RpclConfig::default()
-    };
+    let mut config = RpclConfig::default();
+    config.initial_units = units;
+    config.seed = seed;
     let result = rpcl(&data, &config).unwrap();
     println!(
         "k = {} after {} epochs (pruned {}, converged {}), wins {:?}\n{}\nwidths {}",
@@ -113,17 +111,13 @@ fn seeded_runs_are_reproducible() {
 #[test]
 fn bad_parameters_are_named() {
     let data = mixture(&THREE, 0.05, 10, 0);
-    let paper_order = RpclConfig {
-        winner_rate: 0.01,
-        rival_rate: 0.05,
-        ..RpclConfig::default()
-    };
+    let mut paper_order = RpclConfig::default();
+    paper_order.winner_rate = 0.01;
+    paper_order.rival_rate = 0.05;
     let err = rpcl(&data, &paper_order).unwrap_err();
     assert!(err.to_string().contains("rival_rate"), "{err}");
-    let too_many = RpclConfig {
-        initial_units: 100,
-        ..RpclConfig::default()
-    };
+    let mut too_many = RpclConfig::default();
+    too_many.initial_units = 100;
     assert!(matches!(
         rpcl(&data, &too_many),
         Err(NnError::InsufficientData { .. })

@@ -15,13 +15,15 @@ fn allocations(config: &SyntheticConfig) -> usize {
 #[test]
 fn allocation_count_is_independent_of_duration() {
     for base in [SyntheticConfig::default(), SyntheticConfig::myo_200hz()] {
-        let short = allocations(&SyntheticConfig {
-            duration_s: 3.0,
-            ..base.clone()
+        let short = allocations(&{
+            let mut config = base.clone();
+            config.duration_s = 3.0;
+            config
         });
-        let long = allocations(&SyntheticConfig {
-            duration_s: 12.0,
-            ..base.clone()
+        let long = allocations(&{
+            let mut config = base.clone();
+            config.duration_s = 12.0;
+            config
         });
         assert_eq!(short, long, "{short} allocations for 3 s, {long} for 12 s");
         assert!(short < 100, "{short}");

@@ -9,11 +9,12 @@ use hand_nn::emg::synthetic::{
 };
 
 fn noiseless(duration_s: f64) -> SyntheticConfig {
-    SyntheticConfig {
-        duration_s,
-        snr_db: None,
-        force_noise_n: 0.0,
-        ..SyntheticConfig::default()
+    {
+        let mut config = SyntheticConfig::default();
+        config.duration_s = duration_s;
+        config.snr_db = None;
+        config.force_noise_n = 0.0;
+        config
     }
 }
 
@@ -124,10 +125,8 @@ fn electromechanical_delay_is_the_lag_of_the_emg_force_cross_correlation() {
         .map(|k| base.profile.target(k as f64 / 1000.0, 0.35))
         .collect();
     let lag_at = |d: f64| {
-        let config = SyntheticConfig {
-            electromechanical_delay_s: d,
-            ..base.clone()
-        };
+        let mut config = base.clone();
+        config.electromechanical_delay_s = d;
         emg_to_force_lag(&generate_open_loop(&config, Grasp::ThreeFingerPinch, &e, 4).unwrap())
     };
     let lag0 = lag_at(0.0);
@@ -142,14 +141,10 @@ fn electromechanical_delay_is_the_lag_of_the_emg_force_cross_correlation() {
     // changes and the shift is not exact: 33–38 ms measured for 40 ms over
     // seeds 1–12), with noise, at the default 40 ms, mean of three seeds;
     // six whole cycles.
-    let closed = SyntheticConfig {
-        duration_s: 37.0,
-        ..SyntheticConfig::default()
-    };
-    let no_delay = SyntheticConfig {
-        electromechanical_delay_s: 0.0,
-        ..closed.clone()
-    };
+    let mut closed = SyntheticConfig::default();
+    closed.duration_s = 37.0;
+    let mut no_delay = closed.clone();
+    no_delay.electromechanical_delay_s = 0.0;
     let shifts: Vec<f64> = (1..=3)
         .map(|seed| {
             emg_to_force_lag(&generate(&closed, Grasp::PowerGrasp, seed).unwrap())
@@ -165,10 +160,8 @@ fn electromechanical_delay_is_the_lag_of_the_emg_force_cross_correlation() {
 
 #[test]
 fn grasp_profiles_reach_their_documented_plateaus() {
-    let config = SyntheticConfig {
-        duration_s: 20.0,
-        ..SyntheticConfig::default()
-    };
+    let mut config = SyntheticConfig::default();
+    config.duration_s = 20.0;
     for grasp in Grasp::ALL {
         let rec = generate(&config, grasp, 11).unwrap();
         let plateau = grasp.plateau_fraction_mvc() * config.mvc_force_n;
@@ -200,10 +193,8 @@ fn grasp_profiles_reach_their_documented_plateaus() {
 
 #[test]
 fn grasps_weight_the_channels_differently() {
-    let config = SyntheticConfig {
-        duration_s: 8.0,
-        ..noiseless(8.0)
-    };
+    let mut config = noiseless(8.0);
+    config.duration_s = 8.0;
     // the same FPL excitation, so only the synergy differs
     let n = 8000;
     let e = vec![0.3; n];
@@ -247,10 +238,8 @@ fn grasps_weight_the_channels_differently() {
 
 #[test]
 fn same_seed_same_bits_different_seed_different_output() {
-    let config = SyntheticConfig {
-        duration_s: 6.0,
-        ..SyntheticConfig::default()
-    };
+    let mut config = SyntheticConfig::default();
+    config.duration_s = 6.0;
     let a = generate(&config, Grasp::TwoFingerPinch, 42).unwrap();
     let b = generate(&config, Grasp::TwoFingerPinch, 42).unwrap();
     assert_eq!(a, b);
@@ -268,9 +257,10 @@ fn noise_is_added_at_the_requested_snr_without_changing_the_spikes() {
     let clean = generate(&clean_config, Grasp::PowerGrasp, 8).unwrap();
     for snr in [10.0, 20.0] {
         let noisy = generate(
-            &SyntheticConfig {
-                snr_db: Some(snr),
-                ..clean_config.clone()
+            &{
+                let mut config = clean_config.clone();
+                config.snr_db = Some(snr);
+                config
             },
             Grasp::PowerGrasp,
             8,
@@ -316,10 +306,8 @@ fn median_frequency(x: &[f64], fs: f64) -> f64 {
 #[test]
 fn the_200hz_output_is_the_anti_aliased_1khz_simulation() {
     let fast = noiseless(10.0);
-    let slow = SyntheticConfig {
-        output_rate_hz: 200.0,
-        ..fast.clone()
-    };
+    let mut slow = fast.clone();
+    slow.output_rate_hz = 200.0;
     let a = generate(&fast, Grasp::LateralPinch, 9).unwrap();
     let b = generate(&slow, Grasp::LateralPinch, 9).unwrap();
     assert_eq!(b.sample_rate_hz, 200.0);
@@ -354,72 +342,82 @@ fn bad_parameters_are_named() {
     let d = SyntheticConfig::default();
     let cases: Vec<(SyntheticConfig, &str)> = vec![
         (
-            SyntheticConfig {
-                n_channels: 0,
-                ..d.clone()
+            {
+                let mut config = d.clone();
+                config.n_channels = 0;
+                config
             },
             "channel count",
         ),
         (
-            SyntheticConfig {
-                simulation_rate_hz: 100.0,
-                ..d.clone()
+            {
+                let mut config = d.clone();
+                config.simulation_rate_hz = 100.0;
+                config
             },
             "simulation rate",
         ),
         (
-            SyntheticConfig {
-                output_rate_hz: 300.0,
-                ..d.clone()
+            {
+                let mut config = d.clone();
+                config.output_rate_hz = 300.0;
+                config
             },
             "output rate",
         ),
         (
-            SyntheticConfig {
-                output_rate_hz: 2000.0,
-                ..d.clone()
+            {
+                let mut config = d.clone();
+                config.output_rate_hz = 2000.0;
+                config
             },
             "output rate",
         ),
         (
-            SyntheticConfig {
-                duration_s: 0.0,
-                ..d.clone()
+            {
+                let mut config = d.clone();
+                config.duration_s = 0.0;
+                config
             },
             "duration",
         ),
         (
-            SyntheticConfig {
-                mvc_force_n: -1.0,
-                ..d.clone()
+            {
+                let mut config = d.clone();
+                config.mvc_force_n = -1.0;
+                config
             },
             "MVC force",
         ),
         (
-            SyntheticConfig {
-                electromechanical_delay_s: -0.01,
-                ..d.clone()
+            {
+                let mut config = d.clone();
+                config.electromechanical_delay_s = -0.01;
+                config
             },
             "electromechanical delay",
         ),
         (
-            SyntheticConfig {
-                feedback_gain_per_s: f64::NAN,
-                ..d.clone()
+            {
+                let mut config = d.clone();
+                config.feedback_gain_per_s = f64::NAN;
+                config
             },
             "feedback gain",
         ),
         (
-            SyntheticConfig {
-                snr_db: Some(f64::INFINITY),
-                ..d.clone()
+            {
+                let mut config = d.clone();
+                config.snr_db = Some(f64::INFINITY);
+                config
             },
             "SNR",
         ),
         (
-            SyntheticConfig {
-                force_noise_n: -0.1,
-                ..d.clone()
+            {
+                let mut config = d.clone();
+                config.force_noise_n = -0.1;
+                config
             },
             "force noise",
         ),
@@ -455,10 +453,8 @@ fn bad_parameters_are_named() {
         .to_string();
     assert!(err.contains("profile levels"), "{err}");
     // open-loop excitation: length and range
-    let short = SyntheticConfig {
-        duration_s: 1.0,
-        ..d.clone()
-    };
+    let mut short = d.clone();
+    short.duration_s = 1.0;
     let err = generate_open_loop(&short, Grasp::PowerGrasp, &[0.1; 10], 0)
         .unwrap_err()
         .to_string();
@@ -477,10 +473,8 @@ fn bad_parameters_are_named() {
 /// force rows.
 #[test]
 fn a_synthetic_session_is_a_recording_with_measured_force() {
-    let config = SyntheticConfig {
-        duration_s: 2.0,
-        ..SyntheticConfig::default()
-    };
+    let mut config = SyntheticConfig::default();
+    config.duration_s = 2.0;
     let session = hand_nn::generate_synthetic_emg(&config, Grasp::PowerGrasp, 3).unwrap();
     let recording = hand_nn::emg::Recording::from(session.clone());
     assert_eq!(recording.n_samples(), session.n_samples());

@@ -21,10 +21,8 @@ fn dataset(rec: &SyntheticRecording) -> (DMatrix<f64>, DMatrix<f64>) {
 
 #[test]
 fn stream_and_batch_agree_on_a_synthetic_recording() {
-    let config = SyntheticConfig {
-        duration_s: 4.0,
-        ..SyntheticConfig::myo_200hz()
-    };
+    let mut config = SyntheticConfig::myo_200hz();
+    config.duration_s = 4.0;
     let rec = generate(&config, Grasp::ThreeFingerPinch, 3).unwrap();
     let emg_config = rec.emg_config();
     let batch = process_batch(&emg_config, &rec.emg, None).unwrap();
@@ -47,14 +45,10 @@ fn stream_and_batch_agree_on_a_synthetic_recording() {
 
 #[test]
 fn the_study_mlp_learns_thumb_force_from_synthetic_emg_for_every_grasp() {
-    let config = SyntheticConfig {
-        duration_s: 37.0,
-        ..SyntheticConfig::default()
-    };
-    let trainer = TrainerConfig {
-        split: ValidationSplit::Tail { fraction: 0.15 },
-        ..TrainerConfig::default()
-    };
+    let mut config = SyntheticConfig::default();
+    config.duration_s = 37.0;
+    let mut trainer = TrainerConfig::default();
+    trainer.split = ValidationSplit::Tail { fraction: 0.15 };
     for grasp in Grasp::ALL {
         // train on one subject-session (seed), test on another
         let (x, t) = dataset(&generate(&config, grasp, 100).unwrap());

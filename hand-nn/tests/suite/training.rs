@@ -34,17 +34,16 @@ fn learns_a_sine_with_bfgs_and_lbfgs() {
         // No validation split: this checks what the optimiser can reach;
         // early stopping is checked on its own below.
         // L-BFGS needs more (cheaper) epochs than BFGS.
-        let config = TrainerConfig {
-            optimiser,
-            split: ValidationSplit::None,
-            options: OptimOptions {
-                stop: StopCriteria {
-                    max_epochs: 5000,
-                    ..Default::default()
-                },
+        let mut config = TrainerConfig::default();
+        config.optimiser = optimiser;
+        config.split = ValidationSplit::None;
+        config.options = {
+            let mut options = OptimOptions::default();
+            options.stop = StopCriteria {
+                max_epochs: 5000,
                 ..Default::default()
-            },
-            ..Default::default()
+            };
+            options
         };
         let (model, record) = train(&config, &x, &t).unwrap();
         let e = test_mse(&model);
@@ -70,10 +69,8 @@ fn learns_two_outputs_at_once() {
             10.0 * x[(i, 0)].cos()
         }
     });
-    let config = TrainerConfig {
-        split: ValidationSplit::None,
-        ..Default::default()
-    };
+    let mut config = TrainerConfig::default();
+    config.split = ValidationSplit::None;
     let (model, _) = train(&config, &x, &t).unwrap();
     let y = model.predict(&[1.0]).unwrap();
     assert!((y[0] - 1f64.sin()).abs() < 1e-2, "{y:?}");
@@ -87,19 +84,18 @@ fn early_stopping_on_an_overparameterised_noisy_problem() {
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let (x, clean) = sine(40);
     let t = clean.map(|v| v + 0.5 * rng.random_range(-1.0..1.0));
-    let config = TrainerConfig {
-        hidden: vec![LayerSpec::new(40, Activation::Sigmoid)],
-        split: ValidationSplit::Random { fraction: 0.3 },
-        options: OptimOptions {
-            stop: StopCriteria {
-                max_epochs: 2000,
-                ..Default::default()
-            },
+    let mut config = TrainerConfig::default();
+    config.hidden = vec![LayerSpec::new(40, Activation::Sigmoid)];
+    config.split = ValidationSplit::Random { fraction: 0.3 };
+    config.options = {
+        let mut options = OptimOptions::default();
+        options.stop = StopCriteria {
+            max_epochs: 2000,
             ..Default::default()
-        },
-        seed: 2,
-        ..Default::default()
+        };
+        options
     };
+    config.seed = 2;
     let (model, record) = train(&config, &x, &t).unwrap();
     assert_eq!(
         record.stop_reason,
@@ -135,10 +131,8 @@ fn early_stopping_on_an_overparameterised_noisy_problem() {
 #[test]
 fn same_seed_same_weights_bit_for_bit() {
     let (x, t) = sine(80);
-    let config = TrainerConfig {
-        seed: 9,
-        ..Default::default()
-    };
+    let mut config = TrainerConfig::default();
+    config.seed = 9;
     let (a, ra) = train(&config, &x, &t).unwrap();
     let (b, rb) = train(&config, &x, &t).unwrap();
     let bits = |m: &hand_nn::TrainedMlp| -> Vec<u64> {
@@ -146,7 +140,16 @@ fn same_seed_same_weights_bit_for_bit() {
     };
     assert_eq!(bits(&a), bits(&b));
     assert_eq!(ra, rb);
-    let (c, _) = train(&TrainerConfig { seed: 10, ..config }, &x, &t).unwrap();
+    let (c, _) = train(
+        &{
+            let mut config_ = config;
+            config_.seed = 10;
+            config_
+        },
+        &x,
+        &t,
+    )
+    .unwrap();
     assert_ne!(bits(&a), bits(&c));
 }
 
@@ -166,17 +169,13 @@ fn bad_input_is_an_error_naming_it() {
     assert!(msg(train(&config, &x, &tn)).contains("training targets"));
     let e = msg(train(&config, &x, &t.rows(0, 29).into_owned()));
     assert!(e.contains("training targets") && e.contains("rows"), "{e}");
-    let zero_hidden = TrainerConfig {
-        hidden: vec![LayerSpec::new(0, Activation::Sigmoid)],
-        ..Default::default()
-    };
+    let mut zero_hidden = TrainerConfig::default();
+    zero_hidden.hidden = vec![LayerSpec::new(0, Activation::Sigmoid)];
     assert!(msg(train(&zero_hidden, &x, &t)).contains("hidden layer 1"));
     let empty = DMatrix::<f64>::zeros(0, 1);
     assert!(msg(train(&config, &empty, &empty)).contains("training inputs"));
-    let too_few = TrainerConfig {
-        split: ValidationSplit::Random { fraction: 0.01 },
-        ..Default::default()
-    };
+    let mut too_few = TrainerConfig::default();
+    too_few.split = ValidationSplit::Random { fraction: 0.01 };
     assert!(msg(train(&too_few, &x, &t)).contains("validation split"));
 }
 

@@ -17,10 +17,12 @@ use crate::object::SimObject;
 /// The wrench-space options of an object's grasps: μ of the object,
 /// `edges` cone edges, λ = 1 / (half the box diagonal).
 pub(crate) fn quality_options(object: &SimObject, edges: usize) -> GraspQualityOptions {
-    GraspQualityOptions {
-        mu: object.friction,
-        edges,
-        torque_scale: Some(2.0 / object.local_extent().norm()),
+    {
+        let mut config = GraspQualityOptions::default();
+        config.mu = object.friction;
+        config.edges = edges;
+        config.torque_scale = Some(2.0 / object.local_extent().norm());
+        config
     }
 }
 

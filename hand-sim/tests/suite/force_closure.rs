@@ -146,10 +146,8 @@ fn holds(contacts: &[(Vector3<f64>, Vector3<f64>)], squeeze: &[f64]) -> bool {
 #[test]
 fn force_closure_predicts_the_simulated_hold_of_random_fingertip_grasps() {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
-    let options = GraspQualityOptions {
-        mu: MU,
-        ..GraspQualityOptions::default()
-    };
+    let mut options = GraspQualityOptions::default();
+    options.mu = MU;
     let trials = 60;
     let (mut agree, mut closures, mut holds_count, mut false_holds) = (0, 0, 0, 0);
     for trial in 0..trials {

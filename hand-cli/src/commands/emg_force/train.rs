@@ -85,10 +85,8 @@ pub fn run_train(args: &TrainArgs, out: &mut dyn Write) -> CliResult<()> {
         } else {
             args.duration
         };
-        let synthetic = SyntheticConfig {
-            duration_s,
-            ..SyntheticConfig::default()
-        };
+        let mut synthetic = SyntheticConfig::default();
+        synthetic.duration_s = duration_s;
         let split = synthetic_grasp_split(&synthetic, args.seed, args.seed.wrapping_add(1))
             .map_err(|e| CliError::argument("--synthetic", e.to_string()))?;
         (split, config, None)

@@ -50,16 +50,18 @@ pub fn random_hand(seed: u64) -> Model {
                     }
                 })
                 .collect();
-            FingerSpec {
-                name: format!("finger{f}"),
-                origin: PoseSpec {
+            {
+                let mut finger = FingerSpec::default();
+                finger.name = format!("finger{f}");
+                finger.origin = PoseSpec {
                     xyz: [(); 3].map(|_| n(rng.random_range(-0.05..0.05))),
                     rpy: [(); 3].map(|_| n(rng.random_range(-3.0..3.0))),
-                },
-                tip: PoseSpec::default(),
-                link_radius: n(0.0),
-                base: None,
-                joints,
+                };
+                finger.tip = PoseSpec::default();
+                finger.link_radius = n(0.0);
+                finger.base = None;
+                finger.joints = joints;
+                finger
             }
         })
         .collect();

@@ -49,8 +49,10 @@ use crate::emg::pipeline::EmgConfig;
 use crate::emg::recording::Recording;
 use crate::error::{check_finite, Result};
 
-/// Everything the generator needs besides the grasp and the seed.
+/// Everything the generator needs besides the grasp and the seed: start
+/// from `Default` and set the fields.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct SyntheticConfig {
     /// Motor-unit pool of each muscle (all four share it).
     pub pool: PoolParams,
@@ -303,7 +305,8 @@ enum Drive<'a> {
 ///
 /// ```
 /// use hand_nn::emg::synthetic::{generate, Grasp, SyntheticConfig};
-/// let config = SyntheticConfig { duration_s: 2.0, ..SyntheticConfig::default() };
+/// let mut config = SyntheticConfig::default();
+/// config.duration_s = 2.0;
 /// let rec = generate(&config, Grasp::LateralPinch, 1).unwrap();
 /// assert_eq!(rec.emg.shape(), (2000, 8));
 /// assert_eq!(rec.force.len(), 2000);

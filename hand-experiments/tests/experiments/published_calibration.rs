@@ -1,12 +1,15 @@
-//! The current-feedback calibration against the modular hand paper
-//! (`shared/papers/003`): its Table 2 speed fit, its force law with the
-//! 120 mA dead zone, the force → current inverse, and contact detection.
+//! Paper 003's printed calibration ([`published_calibration`] and the
+//! constants of `hand_experiments::current_grasp::published`): its Table 2
+//! speed fit, its force law with the 120 mA dead zone, the force → current
+//! inverse, and the same fit in SI through
+//! `CurrentCalibration::from_measurements`.
 
-use hand_dynamics::actuator::{
-    fit_polynomial, ContactDetector, ContactState, CurrentCalibration, Polynomial,
+use hand_dynamics::actuator::{fit_polynomial, CurrentCalibration, Polynomial};
+use hand_experiments::current_grasp::published::{
     PUBLISHED_FORCE_LAW, PUBLISHED_SPEED_LAW, PUBLISHED_SPEED_TABLE_CURRENT_MA,
     PUBLISHED_SPEED_TABLE_SPEED_DEG_S,
 };
+use hand_experiments::current_grasp::published_calibration;
 
 /// `value` agrees with `published` to the digits the paper prints: within
 /// half a unit of the last printed decimal place.
@@ -111,7 +114,7 @@ fn calibration_fit_in_si_units_matches_the_milliamp_fit() {
 
 #[test]
 fn builtin_force_law_has_its_dead_zone_and_increases() {
-    let cal = CurrentCalibration::published_modular_hand();
+    let cal = published_calibration();
     assert_eq!(cal.dead_zone(), 0.120);
     for k in 0..1200 {
         let i = k as f64 * 1e-4; // 0 … 119.9 mA
@@ -143,7 +146,7 @@ fn builtin_force_law_has_its_dead_zone_and_increases() {
 
 #[test]
 fn builtin_speed_law_is_the_printed_one_in_si() {
-    let cal = CurrentCalibration::published_modular_hand();
+    let cal = published_calibration();
     let printed = Polynomial::from_descending(&PUBLISHED_SPEED_LAW).unwrap();
     for ma in [154.0, 300.0, 584.0] {
         let want = printed.eval(ma).to_radians();
@@ -154,7 +157,7 @@ fn builtin_speed_law_is_the_printed_one_in_si() {
 
 #[test]
 fn force_to_current_round_trips() {
-    let cal = CurrentCalibration::published_modular_hand();
+    let cal = published_calibration();
     for k in 0..=100 {
         let force = 0.15 + (3.40 - 0.15) * k as f64 / 100.0;
         let i = cal.current_for_force(force).unwrap();
@@ -168,85 +171,4 @@ fn force_to_current_round_trips() {
     assert!(too_big.contains("desired fingertip force"), "{too_big}");
     assert!(cal.current_for_force(-1.0).is_err());
     assert!(cal.current_for_force(f64::NAN).is_err());
-}
-
-#[test]
-fn inverse_stops_at_the_top_of_a_non_monotone_law() {
-    // p(I) = 4 − (I − 2)² rises on [0, 2] and falls after: the branch ends at 2 A.
-    let p = Polynomial::new(vec![0.0, 4.0, -1.0]).unwrap();
-    let speed = Polynomial::new(vec![0.0, 1.0]).unwrap();
-    let cal = CurrentCalibration::new(p, 0.5, speed, 3.0).unwrap();
-    let i = cal.current_for_force(3.99).unwrap();
-    assert!((i - (2.0 - 0.01f64.sqrt())).abs() < 1e-9, "{i}");
-    assert!(cal.current_for_force(4.01).is_err());
-}
-
-#[test]
-fn too_few_calibration_points_are_named() {
-    let speed = [(0.1, 1.0), (0.2, 1.5), (0.3, 1.8)];
-    let force = [(0.05, 0.0), (0.15, 0.3), (0.25, 0.9), (0.35, 1.2)];
-    // Three contact pairs cannot make a cubic.
-    let err = CurrentCalibration::from_measurements(&force, 3, 0.12, &speed, 2)
-        .unwrap_err()
-        .to_string();
-    assert!(err.contains("force calibration pairs"), "{err}");
-    let err = CurrentCalibration::from_measurements(&force, 2, 0.12, &speed, 3)
-        .unwrap_err()
-        .to_string();
-    assert!(err.contains("speed calibration pairs"), "{err}");
-    let bad = [(0.15, 0.3), (f64::NAN, 0.9), (0.25, 0.9), (0.35, 1.2)];
-    let err = CurrentCalibration::from_measurements(&bad, 2, 0.12, &speed, 2)
-        .unwrap_err()
-        .to_string();
-    assert!(err.contains("force calibration pair 1"), "{err}");
-    let err = CurrentCalibration::new(
-        Polynomial::new(vec![1.0]).unwrap(),
-        0.2,
-        Polynomial::new(vec![1.0]).unwrap(),
-        0.1,
-    )
-    .unwrap_err()
-    .to_string();
-    assert!(err.contains("max current"), "{err}");
-}
-
-/// A closing finger: start-up spike, free motion at ~160 mA with ±4 mA
-/// ripple, a slow drift to ~180 mA, one noise spike, then contact and a
-/// current ramp.
-#[test]
-fn contact_detector_finds_the_current_jump() {
-    let ripple = |k: usize| 0.004 * ((k as f64) * 1.7).sin();
-    let mut stream = vec![0.40, 0.35];
-    stream.extend((0..300).map(|k| 0.160 + 0.02 * k as f64 / 300.0 + ripple(k)));
-    stream[150] += 0.05; // a single spike: not contact
-    let contact_at = stream.len();
-    stream.extend((0..50).map(|k| 0.185 + 0.004 * k as f64));
-    let mut detector = ContactDetector::new(0.02, 0.05, 5, 3).unwrap();
-    let states: Vec<ContactState> = stream
-        .iter()
-        .map(|&i| detector.update(i).unwrap())
-        .collect();
-    assert!(states[..5].iter().all(|s| *s == ContactState::Warmup));
-    let first = states
-        .iter()
-        .position(|s| *s == ContactState::Contact)
-        .unwrap();
-    // The ramp exceeds the baseline by 20 mA after a few samples; 3 confirm.
-    assert!(
-        first > contact_at && first < contact_at + 12,
-        "first {first}, contact {contact_at}"
-    );
-    assert!(states[first..].iter().all(|s| *s == ContactState::Contact));
-    // The baseline followed the drift (it was ~0.18 A when contact came).
-    assert!(
-        (detector.baseline() - 0.18).abs() < 0.01,
-        "{}",
-        detector.baseline()
-    );
-    detector.reset();
-    assert!(!detector.in_contact());
-    assert_eq!(detector.update(0.2).unwrap(), ContactState::Warmup);
-    assert!(detector.update(f64::NAN).is_err());
-    assert!(ContactDetector::new(0.0, 0.1, 1, 1).is_err());
-    assert!(ContactDetector::new(0.01, 1.5, 1, 1).is_err());
 }

@@ -2,16 +2,19 @@
 //! the grasp loop answers with a voltage held over the control period, the
 //! plant steps; one sample is recorded per control period.
 
+use hand_check::{check_positive, invalid};
+use hand_control::current_feedback::{ContactRecord, CurrentFeedbackGrasp, GraspPhase};
+use hand_control::Result;
 use serde::{Deserialize, Serialize};
 
-use super::grasp::{ContactRecord, CurrentFeedbackGrasp, GraspPhase};
 use super::plant::MotorFingerPlant;
 use super::sensor::CurrentSensor;
-use crate::error::{check_positive, invalid, Result};
 
-/// Timing of a run.
+/// Timing of a run of [`run_current_feedback_grasp`]: start from
+/// `Default` and set the fields.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct GraspRunConfig {
+#[non_exhaustive]
+pub struct CurrentGraspTiming {
     /// Length of the run (s, > 0).
     pub duration: f64,
     /// Control (sampling) period (s, ≥ the plant step; rounded to a whole
@@ -21,7 +24,7 @@ pub struct GraspRunConfig {
     pub release_time: Option<f64>,
 }
 
-impl Default for GraspRunConfig {
+impl Default for CurrentGraspTiming {
     /// 3 s at 1 kHz, release at 2.5 s.
     fn default() -> Self {
         Self {
@@ -34,7 +37,7 @@ impl Default for GraspRunConfig {
 
 /// One control instant.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct GraspSample {
+pub struct CurrentGraspSample {
     /// Time (s).
     pub time: f64,
     /// True armature current (A).
@@ -53,18 +56,18 @@ pub struct GraspSample {
     pub phase: GraspPhase,
 }
 
-/// A recorded run.
+/// A recorded run of [`run_current_feedback_grasp`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct GraspRun {
+pub struct CurrentGraspTrace {
     /// One sample per control period.
-    pub samples: Vec<GraspSample>,
+    pub samples: Vec<CurrentGraspSample>,
     /// (time, drive travel) when the fingertip first entered the object.
     pub true_contact: Option<(f64, f64)>,
     /// What the loop recorded at contact.
     pub contact: Option<ContactRecord>,
 }
 
-impl GraspRun {
+impl CurrentGraspTrace {
     /// Mean true force over the samples with t ∈ [t₀, t₁) (N); errors when
     /// the window holds no sample.
     pub fn mean_force(&self, from: f64, to: f64) -> Result<f64> {
@@ -82,13 +85,16 @@ impl GraspRun {
     }
 }
 
-/// Runs the loop on the plant from its present state.
-pub fn run_grasp(
+/// Runs the current-feedback loop `control` on `plant` from its present
+/// state: every control period the sensor reads the plant's current, the
+/// loop answers a voltage held until the next sample, and the plant steps.
+/// Errors name a bad duration or period, or the plant's or loop's refusal.
+pub fn run_current_feedback_grasp(
     plant: &mut MotorFingerPlant,
     control: &mut CurrentFeedbackGrasp,
     sensor: &mut CurrentSensor,
-    config: &GraspRunConfig,
-) -> Result<GraspRun> {
+    config: &CurrentGraspTiming,
+) -> Result<CurrentGraspTrace> {
     check_positive("run duration", config.duration)?;
     check_positive("control period", config.control_period)?;
     let dt = plant.dt();
@@ -107,7 +113,7 @@ pub fn run_grasp(
             }
             let measured = sensor.read(plant.current());
             voltage = control.update(t, measured)?;
-            samples.push(GraspSample {
+            samples.push(CurrentGraspSample {
                 time: t,
                 current: plant.current(),
                 measured_current: measured,
@@ -120,7 +126,7 @@ pub fn run_grasp(
         }
         plant.step(voltage)?;
     }
-    Ok(GraspRun {
+    Ok(CurrentGraspTrace {
         samples,
         true_contact: plant.first_contact(),
         contact: control.contact().copied(),

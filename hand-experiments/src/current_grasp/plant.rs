@@ -2,21 +2,21 @@
 //! model whose first joint is driven by a [`DcMotor`] at a commanded
 //! voltage, closing on a [`CompliantObject`] at its fingertip.
 
-use hand_dynamics::actuator::{DcMotor, DcMotorParameters};
+use hand_check::{check_non_negative, check_positive, invalid};
+use hand_control::current_feedback::MODULAR_HAND_STICK_SPEED;
+use hand_control::{add_transpose_force, Controller, Pid, Reference, Result, State, TipForceMap};
+use hand_dynamics::actuator::DcMotor;
 use hand_dynamics::{gravity, DynamicsData, IntegratorKind, Simulator};
 use hand_kinematics::{forward_kinematics, Model};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use super::compliant_object::CompliantObject;
-use crate::controller::{Controller, State};
-use crate::error::{check_non_negative, check_positive, invalid, Result};
-use crate::pid::Pid;
-use crate::reference::Reference;
-use crate::tip_forces::{add_transpose_force_unchecked, TipForceMap};
 
-/// Where the object is and how the rest of the hand is held.
+/// Where the object is and how the rest of the hand is held: start from
+/// [`FingerPlantConfig::modular_hand`] and set the fields.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct FingerPlantConfig {
     /// The finger whose first joint the motor drives (a `Model::fingers` name).
     pub finger: String,
@@ -44,8 +44,8 @@ pub struct FingerPlantConfig {
 impl FingerPlantConfig {
     /// The index finger of `modular_hand` closing θ_c = 30° onto a foam
     /// block of k = 2·10³ N/m, c = 20 N·s/m; the other joints held by
-    /// k = 2 N·m/rad, d = 0.02 N·m·s/rad; stick band ε = 10 mrad/s;
-    /// dt = 0.1 ms.
+    /// k = 2 N·m/rad, d = 0.02 N·m·s/rad; the drive's stick band
+    /// ε = 10 mrad/s ([`MODULAR_HAND_STICK_SPEED`]); dt = 0.1 ms.
     pub fn modular_hand() -> Self {
         Self {
             finger: "index".into(),
@@ -54,7 +54,7 @@ impl FingerPlantConfig {
             object_damping: 20.0,
             hold_stiffness: 2.0,
             hold_damping: 0.02,
-            stick_speed: 1e-2,
+            stick_speed: MODULAR_HAND_STICK_SPEED,
             dt: 1e-4,
         }
     }
@@ -115,29 +115,6 @@ pub struct MotorFingerPlant {
 }
 
 impl MotorFingerPlant {
-    /// A micro gear motor for the modular hand's joints (our choice; the
-    /// paper gives no motor data): K_t = K_e = 0.018 N·m/A, R = 15 Ω,
-    /// L = 5 mH, J_m = 2·10⁻⁹ kg·m², B = 1.26·10⁻⁵ N·m·s/rad,
-    /// τ_f = 5.4·10⁻⁴ N·m (30 mA), N = 300, η = 0.12 (a lossy 3D-printed
-    /// compound gear). At 9 V it runs free at 1.00 rad/s (57.3 °/s) drawing
-    /// 240 mA, the paper's 9 V row of Table 2 (57 °/s, 242 mA); its stall
-    /// current at 9 V is 600 mA and the stall force at the 76 mm fingertip
-    /// ≈ 4.6 N, the scale of the paper's force law (3.4 N at 584 mA).
-    pub fn modular_hand_motor() -> DcMotor {
-        DcMotor::new(DcMotorParameters {
-            torque_constant: 0.018,
-            back_emf_constant: 0.018,
-            resistance: 15.0,
-            inductance: 5e-3,
-            rotor_inertia: 2e-9,
-            viscous_friction: 1.26e-5,
-            static_friction: 5.4e-4,
-            gear_ratio: 300.0,
-            gear_efficiency: 0.12,
-        })
-        .expect("the built-in motor parameters are valid")
-    }
-
     /// The plant of `model` (at its neutral posture, at rest, I = 0).
     /// Errors name the bad item: an unknown finger, a contact posture
     /// outside the joint limits, a bad stiffness, damping or step.
@@ -280,7 +257,7 @@ impl MotorFingerPlant {
             self.first_contact = Some((self.sim.time(), q[self.drive] - self.start_angle));
         }
         if force > 0.0 {
-            add_transpose_force_unchecked(jacobian, &(-force * self.object.normal), &mut self.tau);
+            add_transpose_force(jacobian, &(-force * self.object.normal), &mut self.tau)?;
         }
         self.sim.step(&self.tau)?;
         Ok(())

@@ -4,8 +4,8 @@
 use hand_kinematics::{forward_kinematics, Data, Model};
 use nalgebra::{DVector, Vector3};
 
-use crate::error::{check_len, check_non_negative, check_positive, check_slice, invalid, Result};
-use crate::tip_forces::{add_transpose_force_unchecked, TipForceMap};
+use hand_check::{check_len, check_non_negative, check_positive, check_slice, invalid};
+use hand_control::{add_transpose_force, Result, TipForceMap};
 
 /// One wall: a plate whose face passes through `point` with unit `normal`
 /// pointing into the plate (the direction the fingertip pushes), of radius
@@ -48,7 +48,7 @@ impl TipWall {
 /// allocate nothing.
 ///
 /// ```
-/// use hand_control::TipWalls;
+/// use hand_experiments::hybrid::TipWalls;
 /// use nalgebra::Vector3;
 /// let model = hand_kinematics::builtin::seed_finger().unwrap();
 /// let q = [0.0, 0.5, 0.4, 0.3];
@@ -114,12 +114,14 @@ impl TipWalls {
     ) -> Result<Self> {
         check_slice("wall contact posture", model.nq(), q_contact)?;
         check_len("tip wall normals", model.fingers().len(), normals.len())?;
-        let tips = crate::grasp_directions::fingertips(model, q_contact)?;
-        let walls: Vec<TipWall> = tips
+        let mut kinematics = Data::new(model);
+        forward_kinematics(model, &mut kinematics, q_contact)?;
+        let walls: Vec<TipWall> = model
+            .fingers()
             .iter()
             .zip(normals)
-            .map(|(p, n)| TipWall {
-                point: *p,
+            .map(|(finger, n)| TipWall {
+                point: kinematics.frame_poses[finger.tip_frame].translation.vector,
                 normal: *n,
                 stiffness,
                 damping,
@@ -163,7 +165,7 @@ impl TipWalls {
             }
             let force = (wall.stiffness * depth + wall.damping * rate).max(0.0);
             self.forces[f] = force;
-            add_transpose_force_unchecked(jacobian, &(-force * wall.normal), tau);
+            add_transpose_force(jacobian, &(-force * wall.normal), tau)?;
         }
         Ok(())
     }

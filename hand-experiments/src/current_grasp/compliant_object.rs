@@ -3,7 +3,8 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{check_non_negative, check_positive, Result};
+use hand_check::{check_non_negative, check_positive, invalid};
+use hand_control::Result;
 
 /// A foam-like object whose surface is the plane through `surface` with
 /// outward normal −n (n points into the object): penetration
@@ -15,7 +16,7 @@ use crate::error::{check_non_negative, check_positive, Result};
 /// clamp keeps the damper from pulling the finger back: no adhesion).
 ///
 /// ```
-/// use hand_control::current_feedback::CompliantObject;
+/// use hand_experiments::current_grasp::CompliantObject;
 /// use nalgebra::Vector3;
 /// let foam = CompliantObject::new(2e3, 10.0, Vector3::zeros(), Vector3::x()).unwrap();
 /// let (depth, force) = foam.force(&Vector3::new(1e-3, 0.0, 0.0), &Vector3::new(0.01, 0.0, 0.0));
@@ -47,19 +48,13 @@ impl CompliantObject {
         check_positive("object stiffness", stiffness)?;
         check_non_negative("object damping", damping)?;
         if !surface.iter().all(|v| v.is_finite()) {
-            return Err(crate::error::invalid(
-                "object surface point",
-                format!("{surface:?} is not finite"),
-            )
-            .into());
+            return Err(
+                invalid("object surface point", format!("{surface:?} is not finite")).into(),
+            );
         }
         let length = normal.norm();
         if !(length.is_finite() && length > 0.0) {
-            return Err(crate::error::invalid(
-                "object normal",
-                format!("{normal:?} has no direction"),
-            )
-            .into());
+            return Err(invalid("object normal", format!("{normal:?} has no direction")).into());
         }
         Ok(Self {
             stiffness,

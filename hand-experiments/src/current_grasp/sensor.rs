@@ -4,7 +4,8 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::error::{check_non_negative, Result};
+use hand_check::check_non_negative;
+use hand_control::Result;
 
 /// Reading C_m = q · round((C + σ n) / q) of the true current C with
 /// n ~ N(0, 1) (Box–Muller from a seeded ChaCha8 stream), noise σ (A) and
@@ -15,7 +16,7 @@ use crate::error::{check_non_negative, Result};
 /// the 10-bit ADC over 5 V, q = 5/1024 A ≈ 4.9 mA, and σ = 3 mA.
 ///
 /// ```
-/// use hand_control::current_feedback::CurrentSensor;
+/// use hand_experiments::current_grasp::CurrentSensor;
 /// let mut exact = CurrentSensor::new(0.0, 0.005, 1).unwrap();
 /// assert!((exact.read(0.2437) - 0.245).abs() < 1e-12);
 /// let mut noisy = CurrentSensor::wcs2801_like(7);
