@@ -45,6 +45,9 @@ fn time_semantics_follow_the_controller_contract() {
     assert_eq!(g.estimated_angle(), 0.0);
 }
 
+/// An edit of a valid configuration that makes one item bad.
+type ConfigEdit = &'static dyn Fn(&mut CurrentFeedbackConfig);
+
 /// Every parameter of the law and of its detector is checked by name.
 #[test]
 fn bad_parameters_are_named() {
@@ -56,7 +59,7 @@ fn bad_parameters_are_named() {
             .unwrap_err()
             .to_string()
     };
-    let cases: [(&dyn Fn(&mut CurrentFeedbackConfig), &str); 15] = [
+    let cases: [(ConfigEdit, &str); 15] = [
         (&|c| c.supply_voltage = 0.0, "supply voltage"),
         (&|c| c.closing_voltage = 15.0, "closing voltage"),
         (&|c| c.release_voltage = f64::NAN, "release voltage"),

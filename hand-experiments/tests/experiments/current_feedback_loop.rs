@@ -248,6 +248,9 @@ fn release_opens_the_finger_and_stops() {
     assert!(plant.penetration() < -0.005);
 }
 
+/// An edit of a valid configuration that makes one item bad.
+type PlantEdit = &'static dyn Fn(&mut FingerPlantConfig);
+
 /// A plant, its sensor and its configuration refuse bad input by name.
 #[test]
 fn bad_plant_parameters_are_named() {
@@ -259,7 +262,7 @@ fn bad_plant_parameters_are_named() {
             .unwrap_err()
             .to_string()
     };
-    let cases: [(&dyn Fn(&mut FingerPlantConfig), &str); 6] = [
+    let cases: [(PlantEdit, &str); 6] = [
         (&|c| c.finger = "pinky".into(), "finger `pinky`"),
         (&|c| c.contact_angle = 2.0, "object distance"),
         (&|c| c.contact_angle = 0.0, "object distance"),
