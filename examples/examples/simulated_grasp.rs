@@ -10,7 +10,7 @@
 //! `cargo run --release -p dexhand-examples --example simulated_grasp`
 
 use hand_sim::builtin_objects;
-use hand_sim::grasp::{run_grasp, GraspConfig, GraspPhase, GraspPlacement};
+use hand_sim::grasp::{run_grasp_trial, GraspConfig, GraspPlacement, TrialPhase};
 use nalgebra::Vector3;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -19,19 +19,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         builtin_objects::by_name("plastic-cylinder").ok_or("no built-in plastic-cylinder")?;
     // The nominal placement: the object in the palm's hollow.
     let placement = GraspPlacement::new(&model, &object)?;
-    let config = GraspConfig {
-        hold_duration: 0.6,
-        push_duration: 0.1,
-        record_every: 1,
-        ..GraspConfig::default()
+    let config = {
+        let mut c = GraspConfig::default();
+        c.hold_duration = 0.6;
+        c.push_duration = 0.1;
+        c.record_every = 1;
+        c
     };
-    let outcome = run_grasp(&model, &object, &placement, &config)?;
+    let outcome = run_grasp_trial(&model, &object, &placement, &config)?;
     println!(
         "{} holding {} ({:.0} g): held {}, displacement {:.2} mm, rotation {:.2}°, \
          deepest penetration {:.2} mm",
         outcome.model,
         outcome.object,
-        object.mass * 1e3,
+        object.mass() * 1e3,
         outcome.held,
         outcome.displacement * 1e3,
         outcome.rotation_deg,
@@ -41,7 +42,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let hold: Vec<_> = outcome
         .samples
         .iter()
-        .filter(|s| s.phase == GraspPhase::Hold)
+        .filter(|s| s.phase == TrialPhase::Hold)
         .collect();
     let window = &hold[hold.len().saturating_sub(100)..];
     let last = window.last().ok_or("no hold samples")?;
@@ -63,7 +64,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .map(|c| Vector3::from(c.force))
         .sum::<Vector3<f64>>()
         / window.len() as f64;
-    let weight = object.mass * config.gravity;
+    let weight = object.mass() * config.gravity;
     let imbalance = (total + weight).norm() / weight.norm();
     println!(
         "Σ F = ({:.4}, {:.4}, {:.4}) N against m g = {:.4} N: |Σ F + m g| / m g = {imbalance:.1e}",

@@ -71,6 +71,15 @@ pub enum ExperimentError {
         #[source]
         source: KinematicsError,
     },
+    /// A grasp simulation that cannot be built or run.
+    #[error("{source}")]
+    Sim {
+        /// The configuration field or stage.
+        input: &'static str,
+        /// hand-sim's error.
+        #[source]
+        source: hand_sim::SimError,
+    },
     /// A simulator error.
     #[error("{input}: {source}")]
     Dynamics {
@@ -91,6 +100,7 @@ impl ExperimentError {
             | Self::Nn { input, .. }
             | Self::Control { input, .. }
             | Self::Kinematics { input, .. }
+            | Self::Sim { input, .. }
             | Self::Dynamics { input, .. } => input,
         }
     }

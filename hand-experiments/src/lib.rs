@@ -29,6 +29,7 @@
 pub mod current_grasp;
 pub mod emg_protocols;
 mod error;
+pub mod grasp_bench;
 pub mod hybrid;
 pub mod simulation;
 pub mod track;

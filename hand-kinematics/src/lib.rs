@@ -70,8 +70,9 @@ mod workspace;
 pub use cholesky::{cholesky_in_place, cholesky_solve_in_place, NonPositivePivot};
 #[cfg(feature = "collision")]
 pub use collision::{
-    default_pairs, shape_distance, ColliderId, ColliderLabel, CollisionModel, CollisionOptions,
-    CollisionReport, GeometryKey, PairDistance, Separation, TrajectoryContact, TrajectoryReport,
+    check_collisions, default_pairs, shape_distance, ColliderId, ColliderLabel, CollisionModel,
+    CollisionOptions, CollisionReport, CollisionScene, CollisionSummary, GeometryKey, PairDistance,
+    PairRecord, SceneObject, Separation, TrajectoryContact, TrajectoryReport,
 };
 pub use compute_frame_jacobian::compute_frame_jacobian;
 pub use data::Data;

@@ -215,17 +215,27 @@ impl FingerMotors {
                     "its fingertip does not move with its flexion coordinates".into(),
                 ));
             }
-            let load = gravity(model, &mut dynamics, &posture).map_err(|e| bad(e.to_string()))?;
+            let what = format!("current-feedback finger `{}`", finger.name);
+            // The finger named with the upstream error as the source, also
+            // for a bad argument (a force the motor cannot reach).
+            let load =
+                gravity(model, &mut dynamics, &posture).map_err(|source| SimError::Dynamics {
+                    what: what.clone(),
+                    source,
+                })?;
             let gravity_load: f64 = coordinates.iter().map(|&c| load[c]).sum();
             let fit = calibrate_motor(&motor, SUPPLY_VOLTAGE, gravity_load.max(0.0), |i| {
                 ((motor.joint_torque(i, 0.0) - gravity_load) / lever_arm).max(0.0)
             })
-            .map_err(|e| bad(e.to_string()))?;
+            .map_err(|source| SimError::Control {
+                what: what.clone(),
+                source,
+            })?;
             let law = CurrentFeedbackGrasp::new(
                 CurrentFeedbackConfig::modular_hand(target_force),
                 fit.calibration,
             )
-            .map_err(|e| bad(e.to_string()))?;
+            .map_err(|source| SimError::Control { what, source })?;
             motors.push(FingerMotor {
                 finger: f,
                 open: coordinates.iter().map(|&c| placement.open[c]).collect(),
@@ -262,9 +272,9 @@ impl FingerMotors {
             m.current = m
                 .motor
                 .step_current(m.voltage, m.current, speed, self.dt)
-                .map_err(|e| SimError::InvalidGrasp {
+                .map_err(|e| SimError::Dynamics {
                     what: "finger motor".into(),
-                    reason: e.to_string(),
+                    source: e,
                 })?;
             m.drive_torque = m
                 .motor

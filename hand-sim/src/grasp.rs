@@ -28,7 +28,7 @@ pub use crate::grasp_config::{GraspConfig, GraspController};
 use crate::grasp_law::GraspLaw;
 pub use crate::grasp_placement::GraspPlacement;
 use crate::grasp_record::quaternion_wxyz;
-pub use crate::grasp_record::{ContactSample, GraspPhase, GraspSample};
+pub use crate::grasp_record::{ContactSample, TrialPhase, TrialSample};
 use crate::grasp_trial::GraspTrial;
 use crate::object::{Part, Primitive, SimObject};
 
@@ -82,7 +82,26 @@ pub struct GraspOutcome {
     /// The object's convex parts in its own frame.
     pub object_parts: Vec<PartRecord>,
     /// Recorded steps.
-    pub samples: Vec<GraspSample>,
+    pub samples: Vec<TrialSample>,
+}
+
+impl GraspOutcome {
+    /// The outcome with every `every`-th sample (0 counts as 1) and the
+    /// last one.
+    pub fn thinned(&self, every: usize) -> Self {
+        let every = every.max(1);
+        let last = self.samples.len().saturating_sub(1);
+        Self {
+            samples: self
+                .samples
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| k % every == 0 || *k == last)
+                .map(|(_, s)| s.clone())
+                .collect(),
+            ..self.clone()
+        }
+    }
 }
 
 /// One convex part of the object as an outcome records it.
@@ -123,7 +142,7 @@ const PUSHES: [(&str, [f64; 3]); 6] = [
 /// Runs one grasp trial of `object` in `model` with `config` (the object
 /// at `placement.object_pose` in the palm frame, perturbed by the caller
 /// for randomised trials).
-pub fn run_grasp(
+pub fn run_grasp_trial(
     model: &Model,
     object: &SimObject,
     placement: &GraspPlacement,
@@ -133,9 +152,9 @@ pub fn run_grasp(
     run_protocol(trial, model, object, config)
 }
 
-/// Runs one grasp trial as [`run_grasp`] does, with the caller's `law`
+/// Runs one grasp trial as [`run_grasp_trial`] does, with the caller's `law`
 /// instead of `config.controller` (see [`GraspTrial::with_law`]).
-pub fn run_grasp_with_law(
+pub fn run_grasp_trial_with_law(
     model: &Model,
     object: &SimObject,
     placement: &GraspPlacement,
@@ -152,14 +171,14 @@ pub fn run_grasp_with_law(
 /// stage.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Stage {
-    pub phase: GraspPhase,
+    pub phase: TrialPhase,
     pub steps: usize,
     pub push: Option<usize>,
     pub checked: bool,
 }
 
 impl Stage {
-    pub(crate) fn new(phase: GraspPhase, duration: f64, dt: f64, checked: bool) -> Self {
+    pub(crate) fn new(phase: TrialPhase, duration: f64, dt: f64, checked: bool) -> Self {
         Self {
             phase,
             steps: steps(duration, dt),
@@ -172,7 +191,7 @@ impl Stage {
     pub(crate) fn pushes(config: &GraspConfig) -> impl Iterator<Item = Self> {
         let steps = steps(config.push_duration, config.dt);
         (0..PUSHES.len()).map(move |i| Self {
-            phase: GraspPhase::Push,
+            phase: TrialPhase::Push,
             steps,
             push: Some(i),
             checked: true,
@@ -194,8 +213,8 @@ fn run_protocol(
     config: &GraspConfig,
 ) -> Result<GraspOutcome> {
     let stages: Vec<Stage> = [
-        Stage::new(GraspPhase::Close, config.close_duration, config.dt, false),
-        Stage::new(GraspPhase::Hold, config.hold_duration, config.dt, false),
+        Stage::new(TrialPhase::Close, config.close_duration, config.dt, false),
+        Stage::new(TrialPhase::Hold, config.hold_duration, config.dt, false),
     ]
     .into_iter()
     .chain(Stage::pushes(config))

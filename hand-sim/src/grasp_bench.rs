@@ -15,7 +15,7 @@ use serde::Serialize;
 
 use crate::error::{Result, SimError};
 use crate::finger_motors::FingerMotors;
-use crate::grasp::{run_grasp, GraspConfig, GraspController, GraspOutcome, GraspPlacement};
+use crate::grasp::{run_grasp_trial, GraspConfig, GraspController, GraspOutcome, GraspPlacement};
 use crate::grasp_config::check_config;
 use crate::object::SimObject;
 use crate::pick::{jittered, plan_pick, run_pick, PickPlan, PickProtocol};
@@ -120,7 +120,7 @@ fn jittered_trial(
         * yaw
         * Translation3::from(-centre)
         * placement.object_pose;
-    run_grasp(model, jittered, &placement, config)
+    run_grasp_trial(model, jittered, &placement, config)
 }
 
 /// Runs `trials` randomised trials of each object, calling `progress`

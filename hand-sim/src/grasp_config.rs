@@ -65,8 +65,10 @@ impl FromStr for GraspController {
     }
 }
 
-/// The settings of one grasp trial.
+/// The settings of one grasp trial: start from [`GraspConfig::default`]
+/// and set fields.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct GraspConfig {
     /// The closing law.
     pub controller: GraspController,

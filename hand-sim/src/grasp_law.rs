@@ -8,7 +8,7 @@
 //!
 //! ```
 //! use hand_control::{ComputedTorque, Controller};
-//! use hand_sim::grasp::{run_grasp_with_law, GraspConfig, GraspPlacement};
+//! use hand_sim::grasp::{run_grasp_trial_with_law, GraspConfig, GraspPlacement};
 //! use hand_sim::grasp_law::{ClosingSchedule, GraspLaw};
 //! let model = hand_kinematics::builtin::seed_hand()?;
 //! let ball: hand_sim::SimObject = "sphere:r=15mm,m=20g".parse()?;
@@ -18,18 +18,19 @@
 //! let law = ComputedTorque::new(&model, &vec![400.0; n], &vec![40.0; n]).unwrap();
 //! let schedule = ClosingSchedule::new(&model, &placement, config.close_duration)?;
 //! let law = GraspLaw::new(Box::new(law), Box::new(schedule));
-//! let outcome = run_grasp_with_law(&model, &ball, &placement, &config, law)?;
+//! let outcome = run_grasp_trial_with_law(&model, &ball, &placement, &config, law)?;
 //! assert_eq!(outcome.controller, "computed-torque");
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+use hand_check::{check_non_negative, check_positive};
 use hand_control::trajectory::JointTrajectory;
 use hand_control::{Controller, HybridPostureForce, Pid, Reference};
 use hand_kinematics::{forward_kinematics, Data, Model};
 use nalgebra::{Isometry3, Vector3};
 
+use crate::error::Result;
 use crate::error::{control, kinematics};
-use crate::error::{Result, SimError};
 use crate::finger_motors::FingerMotors;
 use crate::grasp_config::{GraspConfig, GraspController};
 use crate::grasp_placement::GraspPlacement;
@@ -97,21 +98,10 @@ impl ClosingSchedule {
     /// Adds the fingertip squeeze of `force` (N, finite ≥ 0) ramped in over
     /// `ramp` (s, > 0).
     pub fn with_squeeze(mut self, force: f64, ramp: f64) -> Result<Self> {
-        if !(force.is_finite() && force >= 0.0) {
-            return Err(invalid("squeeze force", force, "≥ 0"));
-        }
-        if !(ramp.is_finite() && ramp > 0.0) {
-            return Err(invalid("squeeze ramp", ramp, "> 0"));
-        }
+        check_non_negative("squeeze force", force)?;
+        check_positive("squeeze ramp", ramp)?;
         self.squeeze = Some((force, ramp));
         Ok(self)
-    }
-}
-
-fn invalid(what: &str, value: f64, bound: &str) -> SimError {
-    SimError::InvalidGrasp {
-        what: what.into(),
-        reason: format!("{value} is not a finite value {bound}"),
     }
 }
 

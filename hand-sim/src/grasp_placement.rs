@@ -35,7 +35,7 @@ pub struct GraspPlacement {
     /// The object's frame in the palm frame.
     pub object_pose: Isometry3<f64>,
     /// The unit lateral direction away from the opposing fingers (zero
-    /// without any), along which [`crate::grasp::run_grasp`] shifts an object that
+    /// without any), along which [`crate::grasp::run_grasp_trial`] shifts an object that
     /// would start inside the open hand.
     pub clear_side: Vector3<f64>,
 }

@@ -8,7 +8,7 @@ use crate::contacts::ContactStatus;
 /// The phase of the protocol a sample belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
-pub enum GraspPhase {
+pub enum TrialPhase {
     /// The pick protocol's pre-grasp and approach: the object settles on
     /// the table and the open hand moves to the planned palm pose.
     Approach,
@@ -22,7 +22,7 @@ pub enum GraspPhase {
     Push,
 }
 
-impl GraspPhase {
+impl TrialPhase {
     /// The phase's name (`close`, …).
     pub fn name(self) -> &'static str {
         match self {
@@ -63,11 +63,11 @@ pub struct ContactSample {
 
 /// The state of a trial at one recorded step.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct GraspSample {
+pub struct TrialSample {
     /// Time (s).
     pub time: f64,
     /// Protocol phase.
-    pub phase: GraspPhase,
+    pub phase: TrialPhase,
     /// Hand coordinates q.
     pub q: Vec<f64>,
     /// Hand velocities q̇.

@@ -3,7 +3,7 @@
 //! tracking its reference schedule, torques clamped to the joints' effort
 //! limits; under `CurrentFeedback` the finger motors of
 //! [`crate::finger_motors`] on the flexion coordinates), stepped one time
-//! step at a time. [`crate::grasp::run_grasp`] drives it through the
+//! step at a time. [`crate::grasp::run_grasp_trial`] drives it through the
 //! palm-up protocol and [`crate::pick::run_pick`] through the pick
 //! protocol, whose palm moves along a [`PalmPath`] (simulated in the
 //! frame that moves with the palm, see [`crate::palm_path`]) and whose law
@@ -24,7 +24,7 @@ use crate::grasp_law::{gravity_in_palm, GraspLaw, ScheduleView};
 use crate::grasp_placement::clear_start;
 use crate::grasp_placement::GraspPlacement;
 use crate::grasp_record::quaternion_wxyz;
-use crate::grasp_record::{ContactSample, GraspPhase, GraspSample};
+use crate::grasp_record::{ContactSample, TrialPhase, TrialSample};
 use crate::object::SimObject;
 use crate::palm_path::PalmPath;
 use crate::pick_scene::PickScene;
@@ -367,7 +367,7 @@ impl GraspTrial {
     }
 
     /// The trial's state now, as a recorded sample.
-    pub fn sample(&self, phase: GraspPhase) -> GraspSample {
+    pub fn sample(&self, phase: TrialPhase) -> TrialSample {
         let model = self.world.hand(self.hand).model();
         let pose = self.object_pose();
 
@@ -394,7 +394,7 @@ impl GraspTrial {
                 touching: link.touching(),
             });
         }
-        GraspSample {
+        TrialSample {
             time: self.world.time(),
             phase,
             q: self.q.clone(),

@@ -15,6 +15,7 @@
 //! and parent bodies (a force pair through one point for a prismatic
 //! joint), which is the generalised force τᵢ on qᵢ and nothing else.
 
+use hand_check::check_finite;
 use hand_kinematics::{JointKind, Model, Shape};
 use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::{
@@ -25,7 +26,7 @@ use rapier3d_f64::prelude::{
 };
 
 use crate::collider_role::{ColliderRole, HandPart};
-use crate::error::{Result, SimError};
+use crate::error::{invalid_hand, kinematics, Result};
 use crate::hull_reduction::{reduced_hull, HULL_TOLERANCE};
 use crate::hull_support::HullGraph;
 use crate::parry_conversion::{
@@ -78,10 +79,11 @@ impl HandBody {
     ) -> Result<Self> {
         model
             .check_configuration("hand start configuration", q)
-            .map_err(|e| invalid(model, "start configuration", e.to_string()))?;
-        if !base_pose.translation.vector.iter().all(|v| v.is_finite()) {
-            return Err(invalid(model, "base pose", "is not finite".into()));
-        }
+            .map_err(|e| kinematics(model, e))?;
+        check_finite(
+            "hand base position",
+            base_pose.translation.vector.as_slice(),
+        )?;
         let base = physics.bodies.insert(
             RigidBodyBuilder::fixed()
                 .pose(pose_to_parry(base_pose))
@@ -143,7 +145,9 @@ impl HandBody {
             let handle = physics
                 .multibody_joints
                 .insert(parent_body, body, builder.build(), true)
-                .ok_or_else(|| invalid(model, &joint.name, "closes a kinematic loop".into()))?;
+                .ok_or_else(|| {
+                    invalid_hand(model, &joint.name, "closes a kinematic loop".into())
+                })?;
             links.push(body);
             joints.push(handle);
         }
@@ -199,14 +203,14 @@ impl HandBody {
         let mut theta = vec![0.0; model.nj()];
         model
             .joint_positions_into(q, &mut theta)
-            .map_err(|e| invalid(model, "start configuration", e.to_string()))?;
+            .map_err(|e| kinematics(model, e))?;
         // The multibody, link id and dof of each joint.
         let mut place = Vec::with_capacity(model.nj());
         for handle in &self.joints {
             let (mb, link) = physics
                 .multibody_joints
                 .get_mut(*handle)
-                .ok_or_else(|| invalid(model, "multibody", "was not created".into()))?;
+                .ok_or_else(|| invalid_hand(model, "multibody", "was not created".into()))?;
             if link == 1 {
                 // A multibody's first link: settle its fixed root (its dofs
                 // leave the assembly) once, before reading assembly ids.
@@ -455,7 +459,7 @@ pub(crate) fn shape_of(
         if v.is_finite() && v > 0.0 {
             Ok(v)
         } else {
-            Err(invalid(
+            Err(invalid_hand(
                 model,
                 name,
                 format!("{what} {v} is not a finite length > 0"),
@@ -495,7 +499,7 @@ pub(crate) fn shape_of(
                 .map(|p: &Point3<f64>| vector_to_parry(&p.coords))
                 .collect();
             let (hull, _) = reduced_hull(&points, HULL_TOLERANCE).ok_or_else(|| {
-                invalid(
+                invalid_hand(
                     model,
                     name,
                     format!("the hull of its {} vertices is degenerate", vertices.len()),
@@ -504,12 +508,4 @@ pub(crate) fn shape_of(
             (SharedShape::new(hull), identity)
         }
     })
-}
-
-fn invalid(model: &Model, what: &str, reason: String) -> SimError {
-    SimError::InvalidHand {
-        hand: model.name.clone(),
-        what: what.into(),
-        reason,
-    }
 }

@@ -51,6 +51,7 @@ pub mod mesh_object;
 mod mesh_surface;
 pub mod object;
 pub mod object_spec;
+mod outcome_text;
 pub mod palm_path;
 mod parry_conversion;
 mod penetration_depth;
@@ -58,6 +59,7 @@ pub mod pick;
 pub mod pick_scene;
 pub mod plan;
 mod probe_hand;
+pub mod scene_objects;
 mod solver_wrench;
 mod world;
 

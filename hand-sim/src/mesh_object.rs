@@ -45,11 +45,19 @@ pub enum MeshMass {
 /// How [`mesh_object`] treats a mesh that is not a closed, consistently
 /// oriented surface.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[non_exhaustive]
 pub struct MeshOptions {
     /// When true, such a mesh is an error naming the file and the edge;
     /// when false (the default) it is repaired or replaced by its convex
     /// hull, with a warning.
     pub strict_meshes: bool,
+}
+
+impl MeshOptions {
+    /// Meshes that are not closed refused (`true`) or repaired (`false`).
+    pub fn with_strict_meshes(strict_meshes: bool) -> Self {
+        Self { strict_meshes }
+    }
 }
 
 /// The object of the mesh in the file `path` (`.stl`: STL, binary or

@@ -135,20 +135,22 @@ pub(crate) struct SolidMesh {
     pub unit_inertia: Matrix3<f64>,
 }
 
-/// A graspable object.
+/// A graspable object, built by [`SimObject::new`] (or read from a spec,
+/// a name or a mesh), whose checks its accessors keep: at least one part,
+/// a finite mass > 0, friction ≥ 0, restitution in [0, 1].
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimObject {
     /// Name (for errors and reports).
-    pub name: String,
+    pub(crate) name: String,
     /// Its convex parts (one for a primitive, several for a cup or an
     /// irregular object).
-    pub parts: Vec<Part>,
+    pub(crate) parts: Vec<Part>,
     /// Mass m (kg), spread at uniform density over the parts.
-    pub mass: f64,
+    pub(crate) mass: f64,
     /// Coulomb friction coefficient μ against the fingers.
-    pub friction: f64,
+    pub(crate) friction: f64,
     /// Restitution coefficient e ∈ [0, 1].
-    pub restitution: f64,
+    pub(crate) restitution: f64,
     /// A mesh object's own solid: its volume and inertia stand for the
     /// parts' (the convex decomposition only approximates it).
     solid: Option<SolidMesh>,
@@ -163,6 +165,32 @@ pub const DEFAULT_FRICTION: f64 = 0.5;
 pub const DEFAULT_RESTITUTION: f64 = 0.1;
 
 impl SimObject {
+    /// The name (for errors and reports).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The convex parts (at least one; several for a cup or an irregular
+    /// object).
+    pub fn parts(&self) -> &[Part] {
+        &self.parts
+    }
+
+    /// The mass m (kg), spread at uniform density over the parts.
+    pub fn mass(&self) -> f64 {
+        self.mass
+    }
+
+    /// The Coulomb friction coefficient μ against the fingers.
+    pub fn friction(&self) -> f64 {
+        self.friction
+    }
+
+    /// The restitution coefficient e ∈ [0, 1].
+    pub fn restitution(&self) -> f64 {
+        self.restitution
+    }
+
     /// An object after the range checks: at least one part, every dimension
     /// finite and > 0, mass finite and > 0, friction finite and ≥ 0,
     /// restitution in [0, 1]; errors name the object and the parameter.

@@ -217,6 +217,29 @@ fn mesh_spec(rest: &str, options: &MeshOptions) -> std::result::Result<SimObject
     .map_err(|e| e.to_string())
 }
 
+/// The specs of a comma-separated list, where a comma also separates a
+/// spec's keys: a new spec starts at an item with `:` or without `=`.
+///
+/// ```
+/// use hand_sim::object_spec::split_specs;
+/// let specs = split_specs("card, sphere:r=2cm,m=50g, mesh:a.obj,scale=0.001");
+/// assert_eq!(specs, ["card", "sphere:r=2cm,m=50g", "mesh:a.obj,scale=0.001"]);
+/// ```
+pub fn split_specs(list: &str) -> Vec<String> {
+    let mut specs: Vec<String> = Vec::new();
+    for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let starts = item.contains(':') || !item.contains('=');
+        match specs.last_mut() {
+            Some(last) if !starts => {
+                last.push(',');
+                last.push_str(item);
+            }
+            _ => specs.push(item.to_string()),
+        }
+    }
+    specs
+}
+
 /// The length of `key=text` in metres: a number with an optional unit m,
 /// cm or mm (a bare number is in metres), as the shapes' dimensions are
 /// written; errors name the key and the text.

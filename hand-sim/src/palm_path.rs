@@ -14,7 +14,7 @@
 use hand_control::trajectory::MinimumJerk;
 use nalgebra::Vector3;
 
-use crate::error::{Result, SimError};
+use crate::error::{control_in, Result, SimError};
 
 /// The palm's translation d(t) from its pose at the grasp (see the module).
 #[derive(Debug, Clone, PartialEq)]
@@ -46,12 +46,8 @@ impl PalmPath {
             });
         }
         let quintic = |from: &Vector3<f64>, to: &Vector3<f64>, t0: f64, duration: f64| {
-            MinimumJerk::rest_to_rest(from.as_slice(), to.as_slice(), t0, duration).map_err(|e| {
-                SimError::InvalidGrasp {
-                    what: "palm path".into(),
-                    reason: e.to_string(),
-                }
-            })
+            MinimumJerk::rest_to_rest(from.as_slice(), to.as_slice(), t0, duration)
+                .map_err(control_in("palm path"))
         };
         Ok(Self {
             approach: quintic(
@@ -71,10 +67,7 @@ impl PalmPath {
         for path in [&self.approach, &self.lift] {
             let (mut x, mut v, mut a) = ([0.0; 3], [0.0; 3], [0.0; 3]);
             path.sample(t, &mut x, &mut v, &mut a)
-                .map_err(|e| SimError::InvalidGrasp {
-                    what: "palm path".into(),
-                    reason: e.to_string(),
-                })?;
+                .map_err(control_in("palm path"))?;
             out[0] += Vector3::from(x);
             out[1] += Vector3::from(v);
             out[2] += Vector3::from(a);

@@ -33,7 +33,7 @@ use hand_kinematics::Model;
 use nalgebra::{Isometry3, Translation3, Vector3};
 
 use crate::error::{Result, SimError};
-use crate::grasp::{run_stages, GraspConfig, GraspOutcome, GraspPhase, GraspPlacement, Stage};
+use crate::grasp::{run_stages, GraspConfig, GraspOutcome, GraspPlacement, Stage, TrialPhase};
 use crate::grasp_law::GraspLaw;
 use crate::grasp_trial::GraspTrial;
 use crate::object::SimObject;
@@ -280,10 +280,10 @@ pub fn run_pick_with_law(
 fn stages(config: &GraspConfig, protocol: &PickProtocol) -> Vec<Stage> {
     let dt = config.dt;
     [
-        Stage::new(GraspPhase::Approach, protocol.close_start(), dt, false),
-        Stage::new(GraspPhase::Close, config.close_duration, dt, false),
-        Stage::new(GraspPhase::Lift, protocol.lift_duration, dt, true),
-        Stage::new(GraspPhase::Hold, protocol.hold_duration, dt, true),
+        Stage::new(TrialPhase::Approach, protocol.close_start(), dt, false),
+        Stage::new(TrialPhase::Close, config.close_duration, dt, false),
+        Stage::new(TrialPhase::Lift, protocol.lift_duration, dt, true),
+        Stage::new(TrialPhase::Hold, protocol.hold_duration, dt, true),
     ]
     .into_iter()
     .chain(Stage::pushes(config))

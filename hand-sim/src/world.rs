@@ -12,6 +12,7 @@
 //! coefficients are 0 and every object combines with the larger of the two,
 //! so at each of an object's contacts its own μ and e hold.
 
+use hand_check::{check_finite, check_len, check_positive, check_slice, invalid};
 use hand_kinematics::Model;
 use nalgebra::{Isometry3, Vector3};
 use rapier3d_f64::prelude::{
@@ -66,15 +67,8 @@ impl SimWorld {
     /// An empty world with gravity `gravity` (m/s², world axes) and time
     /// step `dt` (s, finite and > 0).
     pub fn new(gravity: Vector3<f64>, dt: f64) -> Result<Self> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(invalid(
-                "time step",
-                format!("{dt} s is not a finite step > 0"),
-            ));
-        }
-        if !gravity.iter().all(|g| g.is_finite()) {
-            return Err(invalid("gravity", format!("{gravity:?} is not finite")));
-        }
+        check_positive("time step", dt)?;
+        check_finite("gravity", gravity.as_slice())?;
         let mut world = PhysicsWorld::new();
         world.gravity = vector_to_parry(&gravity);
         world.integration_parameters.dt = dt;
@@ -133,11 +127,9 @@ impl SimWorld {
     /// The table's body, for a move to the finite `offset`.
     fn table_body(&self, offset: &Vector3<f64>) -> Result<RigidBodyHandle> {
         let Some((body, _)) = self.table else {
-            return Err(invalid("table", "the world has no table to move".into()));
+            return Err(invalid("table", "the world has no table to move").into());
         };
-        if !offset.iter().all(|v| v.is_finite()) {
-            return Err(invalid("table offset", format!("{offset:?} is not finite")));
-        }
+        check_finite("table offset", offset.as_slice())?;
         Ok(body)
     }
 
@@ -160,9 +152,7 @@ impl SimWorld {
 
     /// Sets gravity (m/s², world axes, finite) for the next steps.
     pub fn set_gravity(&mut self, gravity: &Vector3<f64>) -> Result<()> {
-        if !gravity.iter().all(|g| g.is_finite()) {
-            return Err(invalid("gravity", format!("{gravity:?} is not finite")));
-        }
+        check_finite("gravity", gravity.as_slice())?;
         self.world.gravity = vector_to_parry(gravity);
         Ok(())
     }
@@ -175,12 +165,10 @@ impl SimWorld {
         object: &SimObject,
         pose: &Isometry3<f64>,
     ) -> Result<ObjectHandle> {
-        if !pose.translation.vector.iter().all(|v| v.is_finite()) {
-            return Err(invalid(
-                "object pose",
-                format!("`{}` is placed at a non-finite position", object.name),
-            ));
-        }
+        check_finite(
+            &format!("the position of object `{}`", object.name),
+            pose.translation.vector.as_slice(),
+        )?;
         let index = self.objects.len();
         let shapes = object.parry_parts();
         let density = object.mass / object.volume();
@@ -234,17 +222,8 @@ impl SimWorld {
     pub fn hand_state(&self, hand: HandHandle, q: &mut [f64], qd: &mut [f64]) -> Result<()> {
         let body = &self.hands[hand.0];
         let nq = body.model().nq();
-        if q.len() != nq || qd.len() != nq {
-            return Err(invalid(
-                "hand state buffers",
-                format!(
-                    "have lengths {} and {}, the hand `{}` has nq = {nq}",
-                    q.len(),
-                    qd.len(),
-                    body.model().name
-                ),
-            ));
-        }
+        check_len("hand state q", nq, q.len())?;
+        check_len("hand state q̇", nq, qd.len())?;
         body.read_state(&self.world, q, qd);
         Ok(())
     }
@@ -254,15 +233,7 @@ impl SimWorld {
     pub fn set_hand_torques(&mut self, hand: HandHandle, tau: &[f64]) -> Result<()> {
         let body = &self.hands[hand.0];
         let nq = body.model().nq();
-        if tau.len() != nq || !tau.iter().all(|t| t.is_finite()) {
-            return Err(invalid(
-                "hand torques",
-                format!(
-                    "{tau:?} is not {nq} finite values for the hand `{}`",
-                    body.model().name
-                ),
-            ));
-        }
+        check_slice("hand torques", nq, tau)?;
         self.hands[hand.0].apply_torques(&mut self.world, tau);
         Ok(())
     }
@@ -279,7 +250,8 @@ impl SimWorld {
             return Err(invalid(
                 "hand joint",
                 format!("{joint} is not below nj = {}", body.model().nj()),
-            ));
+            )
+            .into());
         }
         Ok(body.link_pose(&self.world, joint))
     }
@@ -325,7 +297,7 @@ impl SimWorld {
     /// (≥ 1; rapier's default is 4).
     pub fn set_solver_iterations(&mut self, iterations: usize) -> Result<()> {
         if iterations == 0 {
-            return Err(invalid("solver iterations", "must be ≥ 1".into()));
+            return Err(invalid("solver iterations", "must be ≥ 1").into());
         }
         self.world.integration_parameters.num_solver_iterations = iterations;
         Ok(())
@@ -532,13 +504,5 @@ impl SimWorld {
             }
         }
         Ok(())
-    }
-}
-
-fn invalid(what: &str, reason: String) -> SimError {
-    SimError::InvalidObject {
-        object: "simulated world".into(),
-        what: what.into(),
-        reason,
     }
 }

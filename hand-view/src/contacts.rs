@@ -4,22 +4,11 @@
 //! witness points on the object). The page colours an object white with no
 //! finger in contact, yellow with one, green with several.
 
-use hand_kinematics::{forward_kinematics, Data, Model, Pose, Shape};
-use hand_kinematics::{ColliderId, CollisionModel, CollisionOptions};
+use hand_kinematics::{forward_kinematics, Data, Model};
+use hand_kinematics::{ColliderId, CollisionModel, CollisionOptions, SceneObject};
 use serde::Serialize;
 
 use crate::error::Result;
-
-/// An object of the scene: a convex shape at a fixed world pose.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SceneObject {
-    /// Name shown in the page and used in errors.
-    pub name: String,
-    /// The shape (SI units).
-    pub shape: Shape,
-    /// World pose of its frame.
-    pub pose: Pose,
-}
 
 /// The contacts of one object at one sample (a posture of the view or a
 /// recorded simulation step).
@@ -96,7 +85,7 @@ pub fn sample_contacts(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use hand_kinematics::builtin;
+    use hand_kinematics::{builtin, Pose, Shape};
 
     #[test]
     fn a_ball_on_one_fingertip_touches_that_finger_alone() {

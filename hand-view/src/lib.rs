@@ -33,9 +33,10 @@ mod scene;
 mod shapes;
 pub mod three_js;
 
-pub use contacts::{sample_contacts, SampleContacts, SceneObject};
+pub use contacts::{sample_contacts, SampleContacts};
 pub use error::{Result, ViewError};
 pub use hand_check::{InputError, InputErrorSource};
+pub use hand_kinematics::SceneObject;
 pub use kinematic_tree::{CoordinateRange, FrameRecord, JointRecord, KinematicTree};
 pub use motion::{Motion, MotionOptions};
 pub use page::page_html;

@@ -6,12 +6,13 @@ use hand_kinematics::urdf::visual::{Visual, VisualShape};
 use hand_kinematics::Model;
 use serde::Serialize;
 
-use crate::contacts::{SampleContacts, SceneObject};
+use crate::contacts::SampleContacts;
 use crate::error::{Result, ViewError};
 use crate::kinematic_tree::{body_of, pose_rows, KinematicTree};
 use crate::motion::Motion;
 use crate::recorded_object::RecordedObject;
 use crate::shapes::ViewShape;
+use hand_kinematics::SceneObject;
 
 /// One collision geometry on its body.
 #[derive(Debug, Clone, Serialize)]

@@ -3,7 +3,9 @@
 //! `dexhand grasp` and `dexhand grasp-plan` run them.
 
 use hand_kinematics::Model;
-use hand_sim::grasp::{run_grasp, GraspConfig, GraspController, GraspOutcome, GraspPlacement};
+use hand_sim::grasp::{
+    run_grasp_trial, GraspConfig, GraspController, GraspOutcome, GraspPlacement,
+};
 use hand_sim::grasp_bench::{grasp_bench, pick_bench, randomised_pick, randomised_trial_from};
 use hand_sim::mesh_object::MeshOptions;
 use hand_sim::pick::{plan_pick, run_pick, PickPlan, PickProtocol};
@@ -14,7 +16,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::arrays::{shaped, vector};
-use crate::errors::{error, from_kinematics, warn_user, Kind};
+use crate::errors::{error, from_kinematics, input_kind, warn_user, Kind};
 use crate::model::PyModel;
 
 /// A hand-sim error as a `dexhand.Error` subclass.
@@ -25,6 +27,8 @@ pub fn from_sim(e: SimError) -> PyErr {
         SimError::InvalidHand { .. } | SimError::Kinematics { .. } => Kind::Model,
         SimError::NoGrasp { .. } => Kind::NoGrasp,
         SimError::BlewUp { .. } => Kind::BlewUp,
+        SimError::Input(input) => input_kind(input),
+        SimError::Dynamics { .. } => Kind::Model,
         _ => Kind::Base,
     };
     error(kind, e.to_string())
@@ -55,7 +59,7 @@ fn hand(model: &Bound<'_, PyAny>) -> PyResult<Model> {
 /// The object of `spec` (hand-sim's spec, built-in name or `mesh:` file),
 /// its loading warnings as Python `UserWarning`s.
 fn object(py: Python<'_>, spec: &str, strict_meshes: bool) -> PyResult<SimObject> {
-    let options = MeshOptions { strict_meshes };
+    let options = MeshOptions::with_strict_meshes(strict_meshes);
     let object = py
         .detach(|| SimObject::from_spec_with(spec, &options))
         .map_err(from_sim)?;
@@ -118,16 +122,17 @@ fn settings(
             )
         })?;
     Ok(Settings {
-        config: GraspConfig {
-            controller,
-            stiffness: kp,
-            damping: kd,
-            dt,
-            target_force,
-            close_duration: close_duration.unwrap_or_else(|| controller.close_duration()),
-            push_duration,
-            record_every,
-            ..GraspConfig::default()
+        config: {
+            let mut c = GraspConfig::default();
+            c.controller = controller;
+            c.stiffness = kp;
+            c.damping = kd;
+            c.dt = dt;
+            c.target_force = target_force;
+            c.close_duration = close_duration.unwrap_or_else(|| controller.close_duration());
+            c.push_duration = push_duration;
+            c.record_every = record_every;
+            c
         },
         protocol,
         plan: plan || protocol == Protocol::Pick,
@@ -174,7 +179,7 @@ impl Start {
         trial: Option<usize>,
     ) -> Result<GraspOutcome, SimError> {
         match (self, trial) {
-            (Self::PalmUp(placement, _), None) => run_grasp(model, object, placement, config),
+            (Self::PalmUp(placement, _), None) => run_grasp_trial(model, object, placement, config),
             (Self::PalmUp(placement, _), Some(index)) => {
                 randomised_trial_from(model, object, placement, config, seed, index)
             }
@@ -280,7 +285,7 @@ fn per_sample<'py>(
     py: Python<'py>,
     o: &GraspOutcome,
     n: usize,
-    row: impl Fn(&hand_sim::grasp::GraspSample) -> &[f64],
+    row: impl Fn(&hand_sim::grasp::TrialSample) -> &[f64],
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let mut values = Vec::with_capacity(o.samples.len() * n);
     for sample in &o.samples {
@@ -568,7 +573,7 @@ pub fn _grasp_trials<'py>(
             Err(e) => {
                 let row = PyDict::new(py);
                 row.set_item("model", &model.name)?;
-                row.set_item("object", &object.name)?;
+                row.set_item("object", object.name())?;
                 row.set_item("controller", settings.config.controller.name())?;
                 row.set_item("held", false)?;
                 for key in ["displacement", "rotation_deg", "max_penetration"] {
@@ -626,17 +631,18 @@ pub fn grasp_plan<'py>(
     let seed = seed_value(seed)?;
     let model = hand(model)?;
     let object = self::object(py, object, strict_meshes)?;
-    let options = PlanOptions {
-        count,
-        seed,
-        ..PlanOptions::default()
+    let options = {
+        let mut c = PlanOptions::default();
+        c.count = count;
+        c.seed = seed;
+        c
     };
     let plans = py
         .detach(|| plan_grasps(&model, &object, &options))
         .map_err(from_sim)?;
     let out = PyDict::new(py);
     out.set_item("model", &model.name)?;
-    out.set_item("object", &object.name)?;
+    out.set_item("object", object.name())?;
     out.set_item("candidates", plans.candidates)?;
     out.set_item("closed", plans.closed)?;
     out.set_item("scored", plans.scored)?;

@@ -4,16 +4,13 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use hand_kinematics::{forward_kinematics, Data, Model};
-use hand_kinematics::{CollisionModel, CollisionOptions, CollisionReport, PairDistance};
-use nalgebra::Point3;
+use hand_kinematics::{check_collisions, CollisionScene, CollisionSummary, InputError};
+use hand_kinematics::{KinematicsError, Model};
 
 use crate::commands::scene_objects::parse_objects;
 use crate::commands::view::{write_page, PageArgs};
 use crate::commands::{load_model_with, PostureArgs};
 use crate::error::{CliError, CliResult};
-use crate::output::{CollisionSummary, PairRecord};
-use hand_view::SceneObject;
 
 /// Arguments of `dexhand collide`.
 #[derive(Debug, Args)]
@@ -67,17 +64,6 @@ pub fn parse_pair(spec: &str) -> CliResult<(String, String)> {
     }
 }
 
-/// What to check besides the model: tolerance, obstacles, pairs to skip.
-#[derive(Debug, Clone, Default)]
-pub struct Scene {
-    /// Collision tolerance ε (mm).
-    pub tolerance_mm: f64,
-    /// Obstacles.
-    pub objects: Vec<SceneObject>,
-    /// Geometry pairs (by name) removed from the default pairs.
-    pub ignored: Vec<(String, String)>,
-}
-
 /// Runs the check and prints the report.
 pub fn run(args: &CollideArgs, out: &mut dyn Write) -> CliResult<()> {
     let model = load_model_with(&args.model, &args.model_options)?;
@@ -94,28 +80,41 @@ pub fn run(args: &CollideArgs, out: &mut dyn Write) -> CliResult<()> {
         .iter()
         .map(|s| parse_pair(s))
         .collect::<CliResult<Vec<_>>>()?;
-    let scene = Scene {
+    let scene = CollisionScene {
         tolerance_mm: args.tolerance_mm,
         objects,
         ignored,
     };
-    let summary = check_collisions(&model, &q, &scene, args.top)?;
+    let summary = check_collisions(&model, &q, &scene, args.top).map_err(ignored_pair_argument)?;
     if let Some(path) = &args.view {
         write_view(&model, &scene, &summary, &args.page, path)?;
     }
     if args.json {
         crate::output::print_json(out, &summary)?;
     } else {
-        write_summary(&summary, out)?;
+        write!(out, "{summary}")?;
     }
     Ok(())
+}
+
+/// An ignored pair that is not checked as the `--ignore-pair` argument's
+/// error; any other error as it is.
+fn ignored_pair_argument(e: KinematicsError) -> CliError {
+    match e {
+        KinematicsError::Input(InputError::InvalidParameter { what, reason })
+            if what.starts_with("ignored pair") =>
+        {
+            CliError::argument(&what.replacen("ignored pair", "--ignore-pair", 1), reason)
+        }
+        other => other.into(),
+    }
 }
 
 /// The 3D view of a collision report: the posture, the objects coloured by
 /// contact and the closest pairs' witness points.
 fn write_view(
     model: &Model,
-    scene: &Scene,
+    scene: &CollisionScene,
     summary: &CollisionSummary,
     page: &PageArgs,
     path: &Path,
@@ -129,11 +128,7 @@ fn write_view(
             .closest
             .iter()
             .map(|p| hand_view::WitnessPair {
-                label: format!(
-                    "{} – {}",
-                    side(&p.first, &p.first_finger),
-                    side(&p.second, &p.second_finger)
-                ),
+                label: p.label(),
                 distance_mm: p.distance_mm,
                 first: metres(&p.witness_first_mm),
                 second: metres(&p.witness_second_mm),
@@ -142,133 +137,6 @@ fn write_view(
             .collect(),
     )?;
     write_page(&view, page, path)
-}
-
-fn record(collision: &CollisionModel, pair: &PairDistance) -> CliResult<PairRecord> {
-    let a = collision.label(pair.first)?;
-    let b = collision.label(pair.second)?;
-    let s = &pair.separation;
-    let mm = |p: &Point3<f64>| [1e3 * p.x, 1e3 * p.y, 1e3 * p.z];
-    Ok(PairRecord {
-        first: a.name.to_string(),
-        second: b.name.to_string(),
-        first_finger: a.finger.map(str::to_string),
-        second_finger: b.finger.map(str::to_string),
-        distance_mm: 1e3 * s.distance,
-        witness_first_mm: mm(&s.point_first),
-        witness_second_mm: mm(&s.point_second),
-        colliding: pair.colliding,
-    })
-}
-
-/// Self-collision (and object) check of `model` at posture `q` with
-/// tolerance ε = `scene.tolerance_mm`: the signed distance of every default
-/// pair (less the ignored ones) and every geometry–object pair, the
-/// colliding ones (d < ε) and the `top` closest, closest first.
-pub fn check_collisions(
-    model: &Model,
-    q: &[f64],
-    scene: &Scene,
-    top: usize,
-) -> CliResult<CollisionSummary> {
-    let tolerance_mm = scene.tolerance_mm;
-    let mut data = Data::new(model);
-    forward_kinematics(model, &mut data, q)?;
-    let mut collision = CollisionModel::new(model)?;
-    for (a, b) in &scene.ignored {
-        if !collision.remove_pair(a, b)? {
-            return Err(CliError::argument(
-                &format!("--ignore-pair `{a},{b}`"),
-                "this pair is not among the checked pairs",
-            ));
-        }
-    }
-    for o in &scene.objects {
-        collision.add_object(o.name.clone(), o.shape.clone(), o.pose)?;
-    }
-    let options = CollisionOptions::with_tolerance(tolerance_mm * 1e-3);
-    let report: CollisionReport = collision.self_collision(model, &data, &options)?.clone();
-    let mut sorted: Vec<&PairDistance> = report.pairs().iter().collect();
-    sorted.sort_by(|a, b| a.distance().total_cmp(&b.distance()));
-    let colliding = sorted
-        .iter()
-        .filter(|p| p.colliding)
-        .map(|p| record(&collision, p))
-        .collect::<CliResult<Vec<_>>>()?;
-    let closest = sorted
-        .iter()
-        .take(top)
-        .map(|p| record(&collision, p))
-        .collect::<CliResult<Vec<_>>>()?;
-    Ok(CollisionSummary {
-        model: model.name.clone(),
-        q: q.to_vec(),
-        tolerance_mm,
-        self_pairs_checked: report.self_pairs().len(),
-        object_pairs_checked: report.object_pairs().len(),
-        min_distance_mm: report.closest().map(|p| 1e3 * p.distance()),
-        collision: report.has_collision(),
-        colliding,
-        closest,
-    })
-}
-
-fn side(name: &str, finger: &Option<String>) -> String {
-    match finger {
-        Some(f) => format!("{name} ({f})"),
-        None => name.to_string(),
-    }
-}
-
-fn point(p: &[f64; 3]) -> String {
-    format!("({:.2}, {:.2}, {:.2})", p[0], p[1], p[2])
-}
-
-/// The text report: pair counts, closest pairs, colliding pairs with witness
-/// points, and a verdict line.
-pub fn write_summary(s: &CollisionSummary, out: &mut dyn Write) -> CliResult<()> {
-    writeln!(
-        out,
-        "{}: {} self pairs and {} object pairs checked, tolerance {:.2} mm",
-        s.model, s.self_pairs_checked, s.object_pairs_checked, s.tolerance_mm
-    )?;
-    writeln!(out, "closest pairs:")?;
-    for p in &s.closest {
-        writeln!(
-            out,
-            "  {:>9.3} mm  {} – {}{}",
-            p.distance_mm,
-            side(&p.first, &p.first_finger),
-            side(&p.second, &p.second_finger),
-            if p.colliding { "  COLLIDING" } else { "" }
-        )?;
-    }
-    if s.collision {
-        writeln!(out, "colliding pairs ({}):", s.colliding.len())?;
-        for p in &s.colliding {
-            writeln!(
-                out,
-                "  {} – {}: d = {:.3} mm, witness points {} and {} mm",
-                side(&p.first, &p.first_finger),
-                side(&p.second, &p.second_finger),
-                p.distance_mm,
-                point(&p.witness_first_mm),
-                point(&p.witness_second_mm)
-            )?;
-        }
-        writeln!(
-            out,
-            "result: COLLISION ({} pairs closer than {:.2} mm)",
-            s.colliding.len(),
-            s.tolerance_mm
-        )?;
-    } else {
-        match s.min_distance_mm {
-            Some(d) => writeln!(out, "result: no collision (minimum distance {d:.3} mm)")?,
-            None => writeln!(out, "result: no collision (no pair to check)")?,
-        }
-    }
-    Ok(())
 }
 
 #[cfg(test)]

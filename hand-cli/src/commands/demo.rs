@@ -22,7 +22,6 @@ use hand_kinematics::{
     builtin, finger_dexterity, forward_kinematics, pinch_posture, Data, JacobianPart, Model,
 };
 
-use crate::commands::collide::{check_collisions, write_summary, Scene};
 use crate::commands::fk::{fk_report, write_pose_table};
 use crate::commands::fmu::{run_build, ControllerArg, FmuBuildArgs, InterfaceArg};
 use crate::commands::grasp::GraspArgs;
@@ -211,7 +210,7 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
     );
 
     section(out, "collisions")?;
-    let scene = Scene {
+    let scene = hand_kinematics::CollisionScene {
         tolerance_mm: 0.5,
         objects: Vec::new(),
         ignored: Vec::new(),
@@ -229,7 +228,11 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
     ];
     for (name, q) in checks {
         writeln!(out, "-- {name}:")?;
-        write_summary(&check_collisions(&model, q, &scene, 3)?, out)?;
+        write!(
+            out,
+            "{}",
+            hand_kinematics::check_collisions(&model, q, &scene, 3)?
+        )?;
     }
 
     section(

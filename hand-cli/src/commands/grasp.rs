@@ -12,10 +12,12 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use clap::Args;
-use hand_sim::grasp::{run_grasp, GraspConfig, GraspController, GraspOutcome, GraspPlacement};
+use hand_sim::grasp::{
+    run_grasp_trial, GraspConfig, GraspController, GraspOutcome, GraspPlacement,
+};
 use hand_sim::mesh_object::MeshOptions;
 use hand_sim::pick::{plan_pick, run_pick, PickProtocol};
-use hand_sim::plan::{planned_placement, GraspPlan, PlanOptions};
+use hand_sim::plan::{planned_placement, PlanOptions};
 use hand_sim::SimObject;
 
 use crate::commands::{load_model_with, write_text};
@@ -63,14 +65,15 @@ impl ProtocolArgs {
     /// The protocol's configuration with these choices, the rest default.
     pub fn config(&self) -> CliResult<GraspConfig> {
         let controller: GraspController = self.controller.parse()?;
-        Ok(GraspConfig {
-            controller,
-            target_force: self.target_force,
-            close_duration: self
+        Ok({
+            let mut c = GraspConfig::default();
+            c.controller = controller;
+            c.target_force = self.target_force;
+            c.close_duration = self
                 .close_duration
-                .unwrap_or_else(|| controller.close_duration()),
-            push_duration: self.duration,
-            ..GraspConfig::default()
+                .unwrap_or_else(|| controller.close_duration());
+            c.push_duration = self.duration;
+            c
         })
     }
 }
@@ -128,35 +131,36 @@ pub struct GraspArgs {
 pub fn run(args: &GraspArgs, out: &mut dyn Write) -> CliResult<()> {
     let model = load_model_with(&args.model, &args.model_options)?;
     let object = load_object(&args.object, &args.model_options)?;
-    let config = GraspConfig {
-        stiffness: args.kp,
-        damping: args.kd,
-        dt: args.dt,
-        record_every: if args.out.is_some() {
+    let config = {
+        let mut c = args.protocol.config()?;
+        c.stiffness = args.kp;
+        c.damping = args.kd;
+        c.dt = args.dt;
+        c.record_every = if args.out.is_some() {
             args.record_every
         } else {
             GraspConfig::default().record_every
-        },
-        ..args.protocol.config()?
+        };
+        c
     };
     let outcome = if args.protocol.protocol == Protocol::Pick {
         let protocol = PickProtocol::default();
         let pick = plan_pick(&model, &object, &PlanOptions::default(), &protocol, &config)?;
         if !args.json {
-            write_plan(out, &pick.plan)?;
+            writeln!(out, "{}", pick.plan)?;
         }
         run_pick(&model, &object, &pick, &config, &protocol)?
     } else {
         let placement = if args.plan {
             let (placement, plan) = planned_placement(&model, &object, &PlanOptions::default())?;
             if !args.json {
-                write_plan(out, &plan)?;
+                writeln!(out, "{plan}")?;
             }
             placement
         } else {
             GraspPlacement::new(&model, &object)?
         };
-        run_grasp(&model, &object, &placement, &config)?
+        run_grasp_trial(&model, &object, &placement, &config)?
     };
     if let Some(path) = &args.out {
         write_text("grasp trajectory", path, &to_json(&outcome)?)?;
@@ -166,46 +170,18 @@ pub fn run(args: &GraspArgs, out: &mut dyn Write) -> CliResult<()> {
     }
     if args.json {
         // About one sample per default recording interval, and the last one.
-        let every = (GraspConfig::default().record_every / config.record_every.max(1)).max(1);
-        let last = outcome.samples.len().saturating_sub(1);
-        let thinned = GraspOutcome {
-            samples: outcome
-                .samples
-                .iter()
-                .enumerate()
-                .filter(|(k, _)| k % every == 0 || *k == last)
-                .map(|(_, s)| s.clone())
-                .collect(),
-            ..outcome.clone()
-        };
-        crate::output::print_json(out, &thinned)?;
+        let every = GraspConfig::default().record_every / config.record_every.max(1);
+        crate::output::print_json(out, &outcome.thinned(every))?;
     } else {
-        write_summary(out, &outcome)?;
+        write!(out, "{outcome}")?;
     }
-    Ok(())
-}
-
-fn write_plan(out: &mut dyn Write, plan: &GraspPlan) -> CliResult<()> {
-    let load = plan
-        .load_resistance
-        .map(|s| format!(", resists its weight and the pushes at s ≥ {s:.4} N per N of grip"))
-        .unwrap_or_default();
-    writeln!(
-        out,
-        "planned {} grasp, ε = {:.4}{load}, fingers {}",
-        plan.kind.name(),
-        plan.epsilon,
-        plan.fingers_in_contact.join(" ")
-    )?;
     Ok(())
 }
 
 /// The object of `spec`, a mesh read strictly under `--strict-meshes`; its
 /// loading's warnings on standard error, one `warning:` line each.
 pub fn load_object(spec: &str, options: &crate::commands::ModelOptions) -> CliResult<SimObject> {
-    let mesh = MeshOptions {
-        strict_meshes: options.strict_meshes,
-    };
+    let mesh = MeshOptions::with_strict_meshes(options.strict_meshes);
     let object = SimObject::from_spec_with(spec, &mesh)?;
     for warning in object.warnings() {
         eprintln!("warning: {warning}");
@@ -219,42 +195,4 @@ fn to_json(outcome: &GraspOutcome) -> CliResult<String> {
         path: "-".into(),
         source: e.into(),
     })
-}
-
-fn write_summary(out: &mut dyn Write, o: &GraspOutcome) -> CliResult<()> {
-    let gains = match (o.stiffness, o.damping) {
-        (Some(kp), Some(kd)) => format!(", K_p = {kp:.3e}, K_d = {kd:.3e}"),
-        _ => String::new(),
-    };
-    writeln!(
-        out,
-        "{} grasping {} ({}{gains}): {}",
-        o.model,
-        o.object,
-        o.controller,
-        if o.held { "held" } else { "not held" }
-    )?;
-    writeln!(
-        out,
-        "  largest displacement {:.2} mm, rotation {:.2}°, penetration {:.2} mm{}",
-        o.displacement * 1e3,
-        o.rotation_deg,
-        o.max_penetration * 1e3,
-        o.failed_push
-            .as_ref()
-            .map(|p| if p == "lift" || p == "hold" {
-                format!("; lost in the {p}")
-            } else {
-                format!("; lost at the {p} push")
-            })
-            .unwrap_or_default()
-    )?;
-    if let Some(last) = o.samples.last() {
-        writeln!(out, "  at t = {:.3} s: {:?}", last.time, last.status)?;
-        for (finger, force) in o.fingers.iter().zip(&last.finger_forces) {
-            writeln!(out, "    {finger:<10} {force:8.3} N")?;
-        }
-        writeln!(out, "    {:<10} {:8.3} N", "palm", last.palm_force)?;
-    }
-    Ok(())
 }

@@ -1,6 +1,6 @@
 //! `dexhand grasp-bench MODEL [--trials N]`: the objects of paper 003's
 //! Table 3 plus paper 000's card and cup, N randomised trials each
-//! ([`hand_sim::grasp_bench`]: start pose, mass and friction perturbed),
+//! ([`hand_experiments::grasp_bench`]: start pose, mass and friction perturbed),
 //! the success rate of each beside the paper's, with a progress bar on
 //! standard error; `--plan` starts each object's trials from its best
 //! grasp plan (`--verify K`: the plan of the K best that holds in a
@@ -12,15 +12,14 @@
 use std::io::Write;
 
 use clap::Args;
-use hand_sim::grasp::GraspController;
-use hand_sim::grasp_bench::{grasp_bench_with, pick_bench, ObjectSuccess, StartPlacement};
-use hand_sim::pick::PickProtocol;
-use hand_sim::plan::{
-    planned_placement, verified_placement, PlanOptions, PlanVerification, ProtocolLoads,
-    DEFAULT_VERIFICATION_SEED,
+use hand_experiments::grasp_bench::{
+    run_grasp_bench, table3_objects, BenchStart, GraspBenchConfig,
 };
-use hand_sim::{builtin_objects, SimObject};
+use hand_experiments::ExperimentError;
+use hand_sim::object_spec::split_specs;
+use hand_sim::SimObject;
 
+use crate::commands::control::experiment_error::experiment_error;
 use crate::commands::grasp::{load_object, Protocol, ProtocolArgs};
 use crate::commands::load_model_with;
 use crate::error::{CliError, CliResult};
@@ -72,42 +71,28 @@ pub struct GraspBenchArgs {
 /// Runs `dexhand grasp-bench`.
 pub fn run(args: &GraspBenchArgs, out: &mut dyn Write) -> CliResult<()> {
     let model = load_model_with(&args.model, &args.model_options)?;
-    if args.trials == 0 {
-        return Err(CliError::argument("--trials", "must be ≥ 1"));
-    }
     let objects: Vec<SimObject> = match &args.objects {
         Some(list) => split_specs(list)
             .iter()
             .map(|s| load_object(s, &args.model_options))
             .collect::<CliResult<_>>()?,
-        None => builtin_objects::NAMES
-            .iter()
-            .map(|n| builtin_objects::by_name(n).expect("a built-in object"))
-            .collect(),
+        None => table3_objects(),
     };
-    let config = args.protocol.config()?;
-    let controller = config.controller;
+    let start = match (args.protocol.protocol, args.plan) {
+        (Protocol::Pick, _) => BenchStart::Pick,
+        (Protocol::PalmUp, true) => BenchStart::Planned {
+            verify: args.verify,
+            perturb: args.perturb,
+            rank_by_load: args.rank_by_load,
+        },
+        (Protocol::PalmUp, false) => BenchStart::PalmUp,
+    };
+    let mut config = GraspBenchConfig::default();
+    config.trials = args.trials;
+    config.seed = args.seed;
+    config.grasp = args.protocol.config()?;
+    config.start = start;
     let mut stderr = std::io::stderr();
-    if args.verify == Some(0) {
-        return Err(CliError::argument("--verify", "must be ≥ 1"));
-    }
-    let verification = args.verify.map(|k| {
-        PlanVerification::new(k, config.clone())
-            .with_perturbations(args.perturb, DEFAULT_VERIFICATION_SEED)
-    });
-    let planned = |object: &SimObject| {
-        let options = PlanOptions {
-            loads: args
-                .rank_by_load
-                .then(|| ProtocolLoads::palm_up(object, &config)),
-            ..PlanOptions::default()
-        };
-        match &verification {
-            Some(v) => verified_placement(&model, object, &options, v).map(|v| v.placement),
-            None => planned_placement(&model, object, &options).map(|(placement, _)| placement),
-        }
-    };
-    let start: Option<StartPlacement> = if args.plan { Some(&planned) } else { None };
     let progress = |done: usize, total: usize| {
         let width = 30;
         let filled = width * done / total.max(1);
@@ -121,114 +106,18 @@ pub fn run(args: &GraspBenchArgs, out: &mut dyn Write) -> CliResult<()> {
             let _ = writeln!(stderr);
         }
     };
-    let pick = args.protocol.protocol == Protocol::Pick;
-    let results = if pick {
-        pick_bench(
-            &model,
-            &objects,
-            args.trials,
-            &config,
-            &PickProtocol::default(),
-            &PlanOptions::default(),
-            args.seed,
-            progress,
-        )?
-    } else {
-        grasp_bench_with(
-            &model,
-            &objects,
-            args.trials,
-            &config,
-            args.seed,
-            start,
-            progress,
-        )?
-    };
+    let report = run_grasp_bench(&model, &objects, &config, progress).map_err(|e| match e {
+        ExperimentError::Sim { source, .. } => CliError::Sim(source),
+        other => experiment_error(other, |field| match field {
+            "trials" => "--trials",
+            "verify" => "--verify",
+            other => other,
+        }),
+    })?;
     if args.json {
-        crate::output::print_json(out, &results)?;
+        crate::output::print_json(out, &report.objects)?;
     } else {
-        let start_label = if pick {
-            ", picked from the table".to_string()
-        } else if let Some(k) = args.verify {
-            let perturbed = if args.perturb > 0 {
-                format!(" ({} perturbed rollouts each)", args.perturb)
-            } else {
-                String::new()
-            };
-            format!(", planned starts verified over the {k} best{perturbed}")
-        } else if args.plan {
-            ", planned starts".to_string()
-        } else {
-            String::new()
-        };
-        write_table(
-            out,
-            &model.name,
-            controller,
-            &start_label,
-            args.trials,
-            &results,
-        )?;
-    }
-    Ok(())
-}
-
-/// Splits a comma-separated list of object specs where a comma also
-/// separates a spec's keys: a new spec starts at an item with `:` or
-/// without `=`.
-fn split_specs(list: &str) -> Vec<String> {
-    let mut specs: Vec<String> = Vec::new();
-    for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        let starts = item.contains(':') || !item.contains('=');
-        match specs.last_mut() {
-            Some(last) if !starts => {
-                last.push(',');
-                last.push_str(item);
-            }
-            _ => specs.push(item.to_string()),
-        }
-    }
-    specs
-}
-
-fn write_table(
-    out: &mut dyn Write,
-    model: &str,
-    controller: GraspController,
-    start: &str,
-    trials: usize,
-    results: &[ObjectSuccess],
-) -> CliResult<()> {
-    writeln!(
-        out,
-        "{model} ({}{}): {trials} randomised trials per object",
-        controller.name(),
-        start
-    )?;
-    writeln!(
-        out,
-        "  {:<18} {:>6} {:>8} {:>9}  failed pushes",
-        "object", "held", "rate", "paper 003"
-    )?;
-    for r in results {
-        writeln!(
-            out,
-            "  {:<18} {:>6} {:>7.0}% {:>9}  {}",
-            r.object,
-            format!("{}/{}", r.held, r.trials),
-            100.0 * r.rate,
-            r.paper_rate
-                .map(|p| format!("{:.0}%", 100.0 * p))
-                .unwrap_or_else(|| "–".into()),
-            r.failures.join(" ")
-        )?;
-        if let Some(e) = &r.first_error {
-            writeln!(
-                out,
-                "    {} trial(s) stopped with an error, the first: {e}",
-                r.errors
-            )?;
-        }
+        write!(out, "{report}")?;
     }
     Ok(())
 }

@@ -51,6 +51,7 @@ mod hand_frame;
 mod loads;
 mod pinch;
 mod placement;
+mod report;
 mod scene;
 mod score;
 mod verify;
@@ -58,6 +59,7 @@ mod verify;
 pub use candidates::GraspKind;
 pub use loads::{ProtocolLoads, WorldFrame};
 pub use placement::{planned_placement, DEFAULT_SQUEEZE, START_OPENING};
+pub use report::{plan_report, PlanRecord, PlanReport, PlannedContactRecord, RolloutRecord};
 pub use verify::{
     verified_placement, PlanVerification, Rollout, VerifiedPlan, DEFAULT_VERIFICATION_SEED,
 };
@@ -89,8 +91,10 @@ const MAX_RAISE: f64 = 0.03;
 /// Advances of a power pre-shape's palm towards the object.
 const APPROACH_STEPS: usize = 4;
 
-/// The planner's settings.
+/// The planner's settings: start from [`PlanOptions::default`] and set
+/// fields.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct PlanOptions {
     /// Plans returned, best first (K ≥ 1).
     pub count: usize,

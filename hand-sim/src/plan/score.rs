@@ -11,7 +11,7 @@ use hand_control::grasp::{
 use hand_control::ControlError;
 use nalgebra::{Vector3, Vector6};
 
-use crate::error::{Result, SimError};
+use crate::error::{control_in, Result};
 use crate::object::SimObject;
 
 /// The wrench-space options of an object's grasps: μ of the object,
@@ -55,10 +55,7 @@ pub(crate) fn contact_quality(
     match result {
         Ok(quality) => Ok(Some(quality)),
         Err(ControlError::Infeasible(_)) => Ok(None),
-        Err(e) => Err(SimError::InvalidGrasp {
-            what: "grasp quality".into(),
-            reason: e.to_string(),
-        }),
+        Err(e) => Err(control_in("grasp quality")(e)),
     }
 }
 

@@ -1,5 +1,5 @@
 //! Verification of plans by simulated rollouts: the K best plans of
-//! [`plan_grasps`] each run through the palm-up protocol ([`run_grasp`])
+//! [`plan_grasps`] each run through the palm-up protocol ([`run_grasp_trial`])
 //! once from their nominal placement (the object as planned, its nominal
 //! mass and friction, no jitter) and [`PlanVerification::perturbations`]
 //! times more from perturbed ones (the start shifted by up to ±3 mm along
@@ -25,7 +25,7 @@
 use hand_kinematics::Model;
 
 use crate::error::{Result, SimError};
-use crate::grasp::{run_grasp, GraspConfig, GraspOutcome, GraspPlacement};
+use crate::grasp::{run_grasp_trial, GraspConfig, GraspOutcome, GraspPlacement};
 use crate::grasp_bench::randomised_trial_from;
 use crate::grasp_config::check_config;
 use crate::object::SimObject;
@@ -165,7 +165,7 @@ pub fn verified_placement(
         for squeeze in squeezes {
             let placement = plan.placement(model, object, squeeze)?;
             let (held, displacement) =
-                rollout_result(run_grasp(model, object, &placement, &protocol))?;
+                rollout_result(run_grasp_trial(model, object, &placement, &protocol))?;
             let mut perturbed_held = 0;
             let mut total = displacement;
             for index in 0..verification.perturbations {

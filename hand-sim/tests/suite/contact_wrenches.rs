@@ -23,16 +23,17 @@ fn settle(trial: &mut GraspTrial, config: &GraspConfig) {
 /// its weight; single steps carry the solver's step-to-step ripple) and
 /// the object's speed at the end.
 fn static_balance(model: &Model, object: &SimObject, controller: GraspController) -> (f64, f64) {
-    let config = GraspConfig {
-        controller,
-        close_duration: controller.close_duration(),
-        hold_duration: 1.0,
-        ..GraspConfig::default()
+    let config = {
+        let mut c = GraspConfig::default();
+        c.controller = controller;
+        c.close_duration = controller.close_duration();
+        c.hold_duration = 1.0;
+        c
     };
     let placement = GraspPlacement::new(model, object).unwrap();
     let mut trial = GraspTrial::new(model, object, &placement, &config).unwrap();
     settle(&mut trial, &config);
-    let weight = object.mass * config.gravity;
+    let weight = object.mass() * config.gravity;
     let window = 100;
     let mut sum = Vector3::zeros();
     for _ in 0..window {
@@ -44,7 +45,7 @@ fn static_balance(model: &Model, object: &SimObject, controller: GraspController
     eprintln!(
         "{} / {} / {}: Σ F = {mean:.4?} N, m g = {weight:.4?} N, speed {speed:.2e} m/s",
         model.name,
-        object.name,
+        object.name(),
         controller.name()
     );
     ((mean + weight).norm() / weight.norm(), speed)
@@ -158,7 +159,7 @@ fn under_the_pushes_the_contact_wrench_obeys_newton_and_euler() {
     let placement = GraspPlacement::new(&model, &object).unwrap();
     let mut trial = GraspTrial::new(&model, &object, &placement, &config).unwrap();
     settle(&mut trial, &config);
-    let m = object.mass;
+    let m = object.mass();
     let weight = m * config.gravity;
     let (mut worst_force, mut worst_torque) = (0.0_f64, 0.0_f64);
     let (mut peak_force, mut peak_torque) = (0.0_f64, 0.0_f64);

@@ -6,7 +6,7 @@
 use hand_control::current_feedback::GraspPhase;
 use hand_kinematics::{finger_jacobian, forward_kinematics, Data, JacobianPart, Model};
 use hand_sim::finger_motors::FingerMotors;
-use hand_sim::grasp::{run_grasp, GraspConfig, GraspController, GraspPlacement};
+use hand_sim::grasp::{run_grasp_trial, GraspConfig, GraspController, GraspPlacement};
 use hand_sim::{
     builtin_objects, GraspTrial, ObjectContacts, Primitive, SimError, SimObject, SimWorld,
 };
@@ -272,10 +272,11 @@ fn the_modular_hand_holds_its_cylinder_under_current_feedback() {
     let model = hand_kinematics::builtin::modular_hand().unwrap();
     let object = builtin_objects::by_name("plastic-cylinder").unwrap();
     let placement = GraspPlacement::new(&model, &object).unwrap();
-    let config = GraspConfig {
-        controller: GraspController::CurrentFeedback,
-        close_duration: GraspController::CurrentFeedback.close_duration(),
-        ..GraspConfig::default()
+    let config = {
+        let mut c = GraspConfig::default();
+        c.controller = GraspController::CurrentFeedback;
+        c.close_duration = GraspController::CurrentFeedback.close_duration();
+        c
     };
     // Close and hold step by step: each finger's law declares contact only
     // once that finger touches the cylinder in the sim, and squeezes it; the
@@ -301,7 +302,7 @@ fn the_modular_hand_holds_its_cylinder_under_current_feedback() {
         if declared_untouched.is_empty() {
             continue;
         }
-        let q = trial.sample(hand_sim::grasp::GraspPhase::Close).q;
+        let q = trial.sample(hand_sim::grasp::TrialPhase::Close).q;
         for (finger, coordinates) in declared_untouched {
             let at_limit = coordinates.iter().any(|&c| {
                 let limits = model.coordinates()[c].limits;
@@ -314,7 +315,7 @@ fn the_modular_hand_holds_its_cylinder_under_current_feedback() {
             );
         }
     }
-    let sample = trial.sample(hand_sim::grasp::GraspPhase::Hold);
+    let sample = trial.sample(hand_sim::grasp::TrialPhase::Hold);
     for m in trial.finger_motors() {
         let name = &model.fingers()[m.finger()].name;
         eprintln!(
@@ -333,7 +334,7 @@ fn the_modular_hand_holds_its_cylinder_under_current_feedback() {
         assert!((m.law().estimated_force() - config.target_force).abs() < 0.06);
         assert!(sample.finger_forces[m.finger()] > 0.1);
     }
-    let outcome = run_grasp(&model, &object, &placement, &config).unwrap();
+    let outcome = run_grasp_trial(&model, &object, &placement, &config).unwrap();
     let last = outcome.samples.last().unwrap();
     eprintln!(
         "held {} displacement {:.2} mm rotation {:.2}° finger forces {:?} N palm {:.3} N",
@@ -353,22 +354,24 @@ fn bad_current_feedback_input_is_an_error_naming_it() {
     let object = builtin_objects::by_name("plastic-cylinder").unwrap();
     let placement = GraspPlacement::new(&model, &object).unwrap();
     for target in [0.0, -1.0, f64::NAN] {
-        let config = GraspConfig {
-            controller: GraspController::CurrentFeedback,
-            target_force: target,
-            ..GraspConfig::default()
+        let config = {
+            let mut c = GraspConfig::default();
+            c.controller = GraspController::CurrentFeedback;
+            c.target_force = target;
+            c
         };
-        let e = run_grasp(&model, &object, &placement, &config).unwrap_err();
+        let e = run_grasp_trial(&model, &object, &placement, &config).unwrap_err();
         assert!(matches!(e, SimError::InvalidGrasp { .. }), "{e}");
         assert!(e.to_string().contains("target force"), "{e}");
     }
     // Beyond the stall force of the motor at 12 V.
-    let config = GraspConfig {
-        controller: GraspController::CurrentFeedback,
-        target_force: 100.0,
-        ..GraspConfig::default()
+    let config = {
+        let mut c = GraspConfig::default();
+        c.controller = GraspController::CurrentFeedback;
+        c.target_force = 100.0;
+        c
     };
-    let e = run_grasp(&model, &object, &placement, &config).unwrap_err();
+    let e = run_grasp_trial(&model, &object, &placement, &config).unwrap_err();
     assert!(
         e.to_string().contains("current-feedback finger `thumb`"),
         "{e}"

@@ -9,7 +9,7 @@
 use hand_control::{ComputedTorque, Controller, Reference, State};
 use hand_dynamics::DynamicsData;
 use hand_kinematics::Model;
-use hand_sim::grasp::{run_grasp_with_law, GraspConfig, GraspPhase, GraspPlacement};
+use hand_sim::grasp::{run_grasp_trial_with_law, GraspConfig, GraspPlacement, TrialPhase};
 use hand_sim::grasp_law::{ClosingSchedule, GraspLaw, ScheduleView};
 use hand_sim::{builtin_objects, GraspTrial, SimError};
 use nalgebra::Vector3;
@@ -63,7 +63,7 @@ fn computed_torque_tracks_the_minimum_jerk_close_until_contact() {
             break;
         }
         free_steps += 1;
-        let sample = trial.sample(GraspPhase::Close);
+        let sample = trial.sample(TrialPhase::Close);
         let s = (sample.time / duration).min(1.0);
         let shape = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
         for i in 0..model.nq() {
@@ -89,9 +89,10 @@ fn a_schedule_of_ones_own_closes_only_the_finger_it_names() {
     // the open fingers, whose deflection under it would hide a finger the
     // law closed by mistake.
     placement.object_pose.translation.vector -= 0.015 * placement.distal;
-    let config = GraspConfig {
-        push_duration: 0.1,
-        ..GraspConfig::default()
+    let config = {
+        let mut c = GraspConfig::default();
+        c.push_duration = 0.1;
+        c
     };
     let index = model
         .fingers()
@@ -117,13 +118,13 @@ fn a_schedule_of_ones_own_closes_only_the_finger_it_names() {
     };
     let law =
         GraspLaw::new(Box::new(computed_torque(&model)), Box::new(schedule)).named("index-only");
-    let outcome = run_grasp_with_law(&model, &object, &placement, &config, law).unwrap();
+    let outcome = run_grasp_trial_with_law(&model, &object, &placement, &config, law).unwrap();
     assert_eq!(outcome.controller, "index-only");
     assert_eq!(outcome.stiffness, None);
     let hold = outcome
         .samples
         .iter()
-        .rfind(|s| s.phase == GraspPhase::Hold)
+        .rfind(|s| s.phase == TrialPhase::Hold)
         .unwrap();
     // The index reaches its target; the others stay open but for the
     // ball's weight on them.
@@ -145,14 +146,15 @@ fn a_law_that_grips_holds_where_a_limp_hand_drops_the_object() {
     let model = hand_kinematics::builtin::modular_hand().unwrap();
     let object = builtin_objects::by_name("rubber-ball").unwrap();
     let placement = GraspPlacement::new(&model, &object).unwrap();
-    let config = GraspConfig {
-        push_duration: 0.5,
-        ..GraspConfig::default()
+    let config = {
+        let mut c = GraspConfig::default();
+        c.push_duration = 0.5;
+        c
     };
     let run = |controller: Box<dyn Controller + Send>| {
         let schedule = ClosingSchedule::new(&model, &placement, config.close_duration).unwrap();
         let law = GraspLaw::new(controller, Box::new(schedule));
-        run_grasp_with_law(&model, &object, &placement, &config, law).unwrap()
+        run_grasp_trial_with_law(&model, &object, &placement, &config, law).unwrap()
     };
     let gripping = run(Box::new(computed_torque(&model)));
     let limp = run(Box::new(Limp));
@@ -196,29 +198,34 @@ impl Controller for Refusing {
 }
 
 #[test]
-fn a_laws_error_stops_the_trial_and_stays_its_source() {
+fn a_laws_length_mismatch_stops_the_trial_as_an_input_error() {
     let model = hand_kinematics::builtin::modular_hand().unwrap();
     let object = builtin_objects::by_name("rubber-ball").unwrap();
     let placement = GraspPlacement::new(&model, &object).unwrap();
     let schedule = ClosingSchedule::new(&model, &placement, 0.5).unwrap();
     let law = GraspLaw::new(Box::new(Refusing), Box::new(schedule));
-    let error =
-        run_grasp_with_law(&model, &object, &placement, &GraspConfig::default(), law).unwrap_err();
-    assert!(matches!(error, SimError::Control { .. }), "{error}");
-    let source = std::error::Error::source(&error)
-        .and_then(|s| s.downcast_ref::<hand_control::ControlError>())
-        .expect("the control error is the source");
+    let error = run_grasp_trial_with_law(&model, &object, &placement, &GraspConfig::default(), law)
+        .unwrap_err();
+    // A length mismatch is matched as in hand-control, whichever law found
+    // it, and is the error's source.
     assert!(
         matches!(
-            source,
-            hand_control::ControlError::Input(hand_control::InputError::LengthMismatch {
+            error,
+            SimError::Input(hand_control::InputError::LengthMismatch {
                 expected: 99,
                 got: 11,
                 ..
             })
         ),
-        "{source}"
+        "{error}"
     );
+    let source = std::error::Error::source(&error)
+        .and_then(|s| s.downcast_ref::<hand_control::InputError>())
+        .expect("the input error is the source");
+    assert!(matches!(
+        source,
+        hand_control::InputError::LengthMismatch { .. }
+    ));
     assert!(
         error.to_string().contains("q has length 11, expected 99"),
         "{error}"
@@ -240,7 +247,7 @@ fn a_schedules_error_stops_the_trial_with_its_message() {
         Ok(())
     };
     let law = GraspLaw::new(Box::new(computed_torque(&model)), Box::new(failing));
-    let error = run_grasp_with_law(&model, &object, &placement, &GraspConfig::default(), law)
+    let error = run_grasp_trial_with_law(&model, &object, &placement, &GraspConfig::default(), law)
         .unwrap_err()
         .to_string();
     assert!(error.contains("glove stream"), "{error}");

@@ -191,23 +191,26 @@ fn bad_plan_input_is_named() {
     let object: SimObject = "rubber-ball".parse().unwrap();
     for (options, item) in [
         (
-            PlanOptions {
-                count: 0,
-                ..PlanOptions::default()
+            {
+                let mut c = PlanOptions::default();
+                c.count = 0;
+                c
             },
             "count",
         ),
         (
-            PlanOptions {
-                contact_distance: f64::NAN,
-                ..PlanOptions::default()
+            {
+                let mut c = PlanOptions::default();
+                c.contact_distance = f64::NAN;
+                c
             },
             "contact distance",
         ),
         (
-            PlanOptions {
-                edges: 2,
-                ..PlanOptions::default()
+            {
+                let mut c = PlanOptions::default();
+                c.edges = 2;
+                c
             },
             "edges",
         ),

@@ -3,7 +3,7 @@
 //! no squeeze leaves the palm), the hold of paper 003's modular hand on its
 //! cylinder, and errors that name the item.
 
-use hand_sim::grasp::{run_grasp, GraspConfig, GraspPlacement};
+use hand_sim::grasp::{run_grasp_trial, GraspConfig, GraspPlacement};
 use hand_sim::{builtin_objects, ContactStatus, ObjectContacts, SimError, SimObject, SimWorld};
 use nalgebra::{Isometry3, Vector3};
 
@@ -33,7 +33,7 @@ fn a_box_resting_on_the_palm_carries_its_weight() {
         .filter(|l| l.part.joint.is_none())
         .map(|l| l.force)
         .sum();
-    let weight = object.mass * G;
+    let weight = object.mass() * G;
     eprintln!("palm force {palm_force:?} N, m g = {weight} N");
     assert!(
         (palm_force.z - weight).abs() < 0.01 * weight,
@@ -51,7 +51,7 @@ fn the_modular_hand_holds_its_cylinder_with_several_fingers() {
     let model = hand_kinematics::builtin::modular_hand().unwrap();
     let object = builtin_objects::by_name("plastic-cylinder").unwrap();
     let placement = GraspPlacement::new(&model, &object).unwrap();
-    let outcome = run_grasp(&model, &object, &placement, &GraspConfig::default()).unwrap();
+    let outcome = run_grasp_trial(&model, &object, &placement, &GraspConfig::default()).unwrap();
     let last = outcome.samples.last().unwrap();
     eprintln!(
         "held {} displacement {:.2} mm rotation {:.2}° penetration {:.2} mm finger forces {:?} N",
@@ -78,12 +78,13 @@ fn without_squeeze_an_upward_push_of_ten_m_g_lifts_the_object_off() {
     let model = hand_kinematics::builtin::modular_hand().unwrap();
     let object = builtin_objects::by_name("rubber-ball").unwrap();
     let placement = GraspPlacement::new(&model, &object).unwrap();
-    let config = GraspConfig {
-        stiffness: 1e-9,
-        damping: 1e-9,
-        ..GraspConfig::default()
+    let config = {
+        let mut c = GraspConfig::default();
+        c.stiffness = 1e-9;
+        c.damping = 1e-9;
+        c
     };
-    let outcome = run_grasp(&model, &object, &placement, &config).unwrap();
+    let outcome = run_grasp_trial(&model, &object, &placement, &config).unwrap();
     assert!(!outcome.held);
     // The ±x, ±y pushes roll it away first, or the +z push lifts it.
     assert!(outcome.failed_push.is_some());
@@ -97,7 +98,7 @@ fn bad_grasps_are_errors_naming_the_item() {
     let mut placement = GraspPlacement::new(&model, &object).unwrap();
     // Into the palm: no shift clears it.
     placement.object_pose = Isometry3::translation(0.0, 0.0, 0.0);
-    let err = run_grasp(&model, &object, &placement, &GraspConfig::default()).unwrap_err();
+    let err = run_grasp_trial(&model, &object, &placement, &GraspConfig::default()).unwrap_err();
     assert!(
         matches!(err, SimError::InvalidGrasp { .. })
             && err.to_string().contains("interpenetrates link `palm`"),
@@ -105,20 +106,23 @@ fn bad_grasps_are_errors_naming_the_item() {
     );
     let placement = GraspPlacement::new(&model, &object).unwrap();
     for config in [
-        GraspConfig {
-            dt: 0.0,
-            ..GraspConfig::default()
+        {
+            let mut c = GraspConfig::default();
+            c.dt = 0.0;
+            c
         },
-        GraspConfig {
-            push_duration: f64::NAN,
-            ..GraspConfig::default()
+        {
+            let mut c = GraspConfig::default();
+            c.push_duration = f64::NAN;
+            c
         },
-        GraspConfig {
-            record_every: 0,
-            ..GraspConfig::default()
+        {
+            let mut c = GraspConfig::default();
+            c.record_every = 0;
+            c
         },
     ] {
-        let err = run_grasp(&model, &object, &placement, &config).unwrap_err();
+        let err = run_grasp_trial(&model, &object, &placement, &config).unwrap_err();
         assert!(err.to_string().starts_with("grasp: "), "{err}");
     }
     assert!("squeeze"

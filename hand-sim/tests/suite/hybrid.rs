@@ -9,7 +9,7 @@
 
 use hand_control::{Controller, HybridPostureForce, Reference, State};
 use hand_dynamics::DynamicsData;
-use hand_sim::grasp::{run_grasp, GraspConfig, GraspController, GraspPlacement};
+use hand_sim::grasp::{run_grasp_trial, GraspConfig, GraspController, GraspPlacement};
 
 use crate::common::{pinch_hand, TIP_RADIUS};
 use hand_sim::{builtin_objects, ObjectContacts, SimObject, SimWorld};
@@ -80,13 +80,14 @@ fn squeeze_after_hold(controller: GraspController, target_force: f64) -> (f64, u
     let model = hand_kinematics::builtin::modular_hand().unwrap();
     let object = builtin_objects::by_name("plastic-cylinder").unwrap();
     let placement = GraspPlacement::new(&model, &object).unwrap();
-    let config = GraspConfig {
-        controller,
-        target_force,
-        push_duration: 0.3,
-        ..GraspConfig::default()
+    let config = {
+        let mut c = GraspConfig::default();
+        c.controller = controller;
+        c.target_force = target_force;
+        c.push_duration = 0.3;
+        c
     };
-    let outcome = run_grasp(&model, &object, &placement, &config).unwrap();
+    let outcome = run_grasp_trial(&model, &object, &placement, &config).unwrap();
     let end_of_hold = config.close_duration + config.hold_duration;
     let sample = outcome
         .samples

@@ -59,7 +59,7 @@ fn a_mesh_cube_has_the_volume_and_inertia_of_a_box() {
         .parse()
         .unwrap();
     assert!(cube.warnings().is_empty(), "{:?}", cube.warnings());
-    assert_eq!(cube.friction, 0.7);
+    assert_eq!(cube.friction(), 0.7);
     let volume = EDGE.powi(3);
     assert!(
         (cube.volume() - volume).abs() < 1e-12 * volume,
@@ -83,10 +83,10 @@ fn a_mesh_cube_has_the_volume_and_inertia_of_a_box() {
     assert!((props.inertia - expected).norm() < 1e-9 * expected[(0, 0)]);
     assert!((cube.local_extent() - Vector3::repeat(EDGE)).norm() < 1e-6);
     // The contact shape: VHACD's convex parts cover the cube.
-    let hulls = SimObject::new("hulls", cube.parts.clone(), 0.2, 0.5, 0.1).unwrap();
+    let hulls = SimObject::new("hulls", cube.parts().to_vec(), 0.2, 0.5, 0.1).unwrap();
     eprintln!(
         "{} convex parts, volume {:.6e} m³ vs a³ = {volume:.6e} m³",
-        cube.parts.len(),
+        cube.parts().len(),
         hulls.volume()
     );
     assert!((hulls.volume() - volume).abs() < 0.02 * volume);
@@ -94,7 +94,7 @@ fn a_mesh_cube_has_the_volume_and_inertia_of_a_box() {
     let light: SimObject = format!("mesh:{},density=500", path.display())
         .parse()
         .unwrap();
-    assert!((light.mass - 500.0 * volume).abs() < 1e-12);
+    assert!((light.mass() - 500.0 * volume).abs() < 1e-12);
 }
 
 #[test]
@@ -146,9 +146,7 @@ fn bad_meshes_are_errors_naming_the_file() {
         "{:?}",
         hull.warnings()
     );
-    let strict = hand_sim::mesh_object::MeshOptions {
-        strict_meshes: true,
-    };
+    let strict = hand_sim::mesh_object::MeshOptions::with_strict_meshes(true);
     let e = SimObject::from_spec_with(&format!("mesh:{},m=0.1", open.display()), &strict)
         .unwrap_err()
         .to_string();

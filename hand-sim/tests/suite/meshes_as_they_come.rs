@@ -247,14 +247,9 @@ fn load(path: &Path, keys: &str) -> SimObject {
 
 fn strict_error(path: &Path) -> String {
     let spec = format!("mesh:{},m=0.1", path.display());
-    SimObject::from_spec_with(
-        &spec,
-        &MeshOptions {
-            strict_meshes: true,
-        },
-    )
-    .unwrap_err()
-    .to_string()
+    SimObject::from_spec_with(&spec, &MeshOptions::with_strict_meshes(true))
+        .unwrap_err()
+        .to_string()
 }
 
 /// The one warning of `object`, checked to name the file and hold every
@@ -334,7 +329,7 @@ fn a_bottle_with_faces_wound_the_wrong_way_is_turned_round() {
         "{volume} vs {smooth}"
     );
     // VHACD's parts for the contacts.
-    assert!(object.parts.len() > 1, "{} parts", object.parts.len());
+    assert!(object.parts().len() > 1, "{} parts", object.parts().len());
     // The same bottle in millimetres, scale=0.001.
     let mm = write(
         "bottle_mm.obj",
@@ -350,7 +345,7 @@ fn a_bottle_with_faces_wound_the_wrong_way_is_turned_round() {
     );
     // A density gives m = ρ V of the repaired surface.
     let light = load(&path, ",density=800");
-    assert!((light.mass - 800.0 * volume).abs() < 1e-9 * light.mass);
+    assert!((light.mass() - 800.0 * volume).abs() < 1e-9 * light.mass());
     let e = strict_error(&path);
     assert!(
         e.contains("bottle.obj") && e.contains("runs the same way in two faces"),
@@ -371,7 +366,7 @@ fn an_open_can_is_its_convex_hull() {
             "contacts and mass properties from its convex hull",
         ],
     );
-    assert_eq!(object.parts.len(), 1);
+    assert_eq!(object.parts().len(), 1);
     // The hull is the closed can: the N-gon prism exactly …
     let (volume, expected) = revolution_closed_form(&CLOSED_CAN, 0.35);
     assert!((object.volume() - volume).abs() < 1e-9 * volume);
@@ -500,9 +495,7 @@ fn a_repeated_face_and_an_inside_out_cube_are_fixed() {
     // and inertia negated back.
     let strict = SimObject::from_spec_with(
         &format!("mesh:{},m=0.1", path.display()),
-        &MeshOptions {
-            strict_meshes: true,
-        },
+        &MeshOptions::with_strict_meshes(true),
     )
     .unwrap();
     assert!(strict.warnings().is_empty());

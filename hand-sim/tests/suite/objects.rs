@@ -67,7 +67,7 @@ fn primitives_have_their_textbook_inertias() {
 #[test]
 fn a_cup_is_a_base_and_a_wall_of_convex_staves() {
     let cup = builtin_objects::by_name("cup").unwrap();
-    assert_eq!(cup.parts.len(), 1 + hand_sim::object::STAVES);
+    assert_eq!(cup.parts().len(), 1 + hand_sim::object::STAVES);
     let props = cup.mass_properties();
     assert_relative_eq!(props.mass, 0.12, max_relative = 1e-12);
     // Closed form of the cup it approximates: a disc base (r, b) and a
@@ -114,23 +114,23 @@ fn the_irregular_object_has_the_centre_of_mass_of_its_two_boxes() {
 fn specifications_read_units_and_defaults() {
     let a = parse("cylinder:r=20mm,h=6cm,m=50g");
     let b = parse("cylinder: r = 0.02 , h=0.06m, m=0.05kg");
-    assert_eq!(a.parts, b.parts);
-    assert_eq!(a.mass, 0.05);
-    assert_eq!((a.friction, a.restitution), (0.5, 0.1));
+    assert_eq!(a.parts(), b.parts());
+    assert_eq!(a.mass(), 0.05);
+    assert_eq!((a.friction(), a.restitution()), (0.5, 0.1));
     let c = parse("box:x=80mm,y=30mm,z=2cm,m=300g,mu=0.3,e=0");
-    assert_eq!((c.friction, c.restitution), (0.3, 0.0));
+    assert_eq!((c.friction(), c.restitution()), (0.3, 0.0));
     assert_eq!(
-        c.parts[0].primitive,
+        c.parts()[0].primitive,
         Primitive::Cuboid {
             size: Vector3::new(0.08, 0.03, 0.02)
         }
     );
     let card = parse("card");
-    assert_eq!(card.mass, builtin_objects::CARD_MASS);
+    assert_eq!(card.mass(), builtin_objects::CARD_MASS);
     let thicker = parse("card:z=2mm");
-    assert_eq!(thicker.mass, builtin_objects::CARD_MASS);
+    assert_eq!(thicker.mass(), builtin_objects::CARD_MASS);
     assert_eq!(
-        thicker.parts[0].primitive,
+        thicker.parts()[0].primitive,
         Primitive::Cuboid {
             size: Vector3::new(0.0856, 0.054, 0.002)
         }
@@ -175,16 +175,16 @@ fn the_built_in_objects_are_the_papers_objects() {
             "{name}"
         );
     }
-    let masses: Vec<f64> = TABLE3.iter().map(|(n, _)| parse(n).mass).collect();
+    let masses: Vec<f64> = TABLE3.iter().map(|(n, _)| parse(n).mass()).collect();
     assert_eq!(masses, [0.05, 0.1, 0.3, 0.2, 0.5]);
     let rates: Vec<f64> = TABLE3.iter().map(|(_, r)| *r).collect();
     assert_eq!(rates, [1.0, 0.95, 0.9, 0.98, 0.85]);
     assert_eq!(
-        parse("plastic-cylinder").parts,
-        parse("cylinder:r=20mm,h=60mm,m=50g").parts
+        parse("plastic-cylinder").parts(),
+        parse("cylinder:r=20mm,h=60mm,m=50g").parts()
     );
     assert_eq!(
-        parse("rubber-ball").parts,
-        parse("sphere:r=30mm,m=100g").parts
+        parse("rubber-ball").parts(),
+        parse("sphere:r=30mm,m=100g").parts()
     );
 }

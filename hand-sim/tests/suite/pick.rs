@@ -8,7 +8,7 @@
 //! named.
 
 use hand_kinematics::{forward_kinematics, CollisionModel, CollisionOptions, Data, Model, Shape};
-use hand_sim::grasp::{GraspConfig, GraspPhase};
+use hand_sim::grasp::{GraspConfig, TrialPhase};
 use hand_sim::palm_path::PalmPath;
 use hand_sim::pick::{jittered, plan_pick, rest_pose, run_pick, PickProtocol};
 use hand_sim::pick_scene::PickScene;
@@ -57,7 +57,7 @@ fn an_object_on_the_table_stays_put_in_the_world_while_the_palm_moves() {
         / config.dt)
         .round() as usize;
     let (mut drift, mut force_error) = (0.0_f64, 0.0_f64);
-    let weight = object.mass * G;
+    let weight = object.mass() * G;
     for k in 0..steps {
         trial.step(&Vector3::zeros()).unwrap();
         // World position, from the pose it has settled into on the table
@@ -151,7 +151,7 @@ fn the_seed_and_modular_hands_pick_the_ball_off_the_table() {
         let held = outcome
             .samples
             .iter()
-            .rfind(|s| s.phase == GraspPhase::Hold)
+            .rfind(|s| s.phase == TrialPhase::Hold)
             .unwrap();
         let rise = held.object_position[2] + held.palm_offset[2]
             - start.object_position[2]

@@ -4,7 +4,7 @@
 //! drawn from the verifier's seed and count into the choice, and bad input
 //! is named.
 
-use hand_sim::grasp::{run_grasp, GraspConfig};
+use hand_sim::grasp::{run_grasp_trial, GraspConfig};
 use hand_sim::grasp_bench::randomised_trial_from;
 use hand_sim::plan::{verified_placement, PlanOptions, PlanVerification, DEFAULT_SQUEEZE};
 use hand_sim::{builtin_objects, SimError};
@@ -13,9 +13,10 @@ use hand_sim::{builtin_objects, SimError};
 fn the_verified_fragile_box_plan_of_the_modular_hand_holds_in_the_nominal_trial() {
     let hand = hand_kinematics::builtin::modular_hand().unwrap();
     let object = builtin_objects::by_name("fragile-box").unwrap();
-    let protocol = GraspConfig {
-        record_every: usize::MAX,
-        ..GraspConfig::default()
+    let protocol = {
+        let mut c = GraspConfig::default();
+        c.record_every = usize::MAX;
+        c
     };
     let verification = PlanVerification::new(5, protocol.clone());
     let verified =
@@ -42,7 +43,7 @@ fn the_verified_fragile_box_plan_of_the_modular_hand_holds_in_the_nominal_trial(
         .fold(f64::INFINITY, f64::min);
     assert_eq!(chosen.displacement, least);
     // The protocol run again from the chosen placement: the same hold.
-    let outcome = run_grasp(&hand, &object, &verified.placement, &protocol).unwrap();
+    let outcome = run_grasp_trial(&hand, &object, &verified.placement, &protocol).unwrap();
     assert!(outcome.held, "{outcome:?}");
     assert_eq!(outcome.displacement, chosen.displacement);
 }
@@ -51,9 +52,10 @@ fn the_verified_fragile_box_plan_of_the_modular_hand_holds_in_the_nominal_trial(
 fn perturbed_rollouts_are_jittered_trials_from_the_verifiers_seed_and_count_into_the_choice() {
     let hand = hand_kinematics::builtin::modular_hand().unwrap();
     let object = builtin_objects::by_name("rubber-ball").unwrap();
-    let protocol = GraspConfig {
-        record_every: usize::MAX,
-        ..GraspConfig::default()
+    let protocol = {
+        let mut c = GraspConfig::default();
+        c.record_every = usize::MAX;
+        c
     };
     let seed = 11;
     let verification = PlanVerification::new(2, protocol.clone()).with_perturbations(1, seed);
@@ -74,7 +76,7 @@ fn perturbed_rollouts_are_jittered_trials_from_the_verifiers_seed_and_count_into
     }
     // The chosen plan's perturbed rollout is the bench's jittered trial 0 of
     // its placement under the verifier's seed.
-    let nominal = run_grasp(&hand, &object, &verified.placement, &protocol).unwrap();
+    let nominal = run_grasp_trial(&hand, &object, &verified.placement, &protocol).unwrap();
     let perturbed =
         randomised_trial_from(&hand, &object, &verified.placement, &protocol, seed, 0).unwrap();
     assert_eq!(chosen.perturbed_held, perturbed.held as usize);
@@ -138,25 +140,27 @@ fn a_planned_squeeze_presses_with_the_configured_stiffness_whatever_the_halving_
     let hand = hand_kinematics::builtin::modular_hand().unwrap();
     let object = builtin_objects::by_name("metal-tool").unwrap();
     let plans = plan_grasps(&hand, &object, &PlanOptions::default()).unwrap();
-    let short = GraspConfig {
-        close_duration: 0.01,
-        hold_duration: 0.0,
-        push_duration: 1e-3,
-        record_every: usize::MAX,
-        ..GraspConfig::default()
+    let short = {
+        let mut c = GraspConfig::default();
+        c.close_duration = 0.01;
+        c.hold_duration = 0.0;
+        c.push_duration = 1e-3;
+        c.record_every = usize::MAX;
+        c
     };
     for controller in [
         hand_sim::grasp::GraspController::Pd,
         hand_sim::grasp::GraspController::CurrentFeedback,
     ] {
-        let config = GraspConfig {
-            controller,
-            ..short.clone()
+        let config = {
+            let mut c = short.clone();
+            c.controller = controller;
+            c
         };
         let mut checked = 0;
         for plan in &plans.plans {
             let placement = plan.protocol_placement(&hand, &object, &config).unwrap();
-            let law_stiffness = run_grasp(&hand, &object, &placement, &config)
+            let law_stiffness = run_grasp_trial(&hand, &object, &placement, &config)
                 .unwrap()
                 .stiffness
                 .unwrap();

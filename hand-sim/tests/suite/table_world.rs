@@ -32,7 +32,7 @@ fn an_object_resting_on_the_table_carries_its_weight() {
             world.step().unwrap();
             force = world.table_force(handle);
         }
-        let weight = object.mass * G;
+        let weight = object.mass() * G;
         eprintln!("{name}: table force {:.6} N, m g = {weight:.6} N", force.z);
         assert!(
             (force.z - weight).abs() < 0.01 * weight && force.xy().norm() < 1e-6 * weight,
