@@ -76,9 +76,9 @@ pub enum ExperimentError {
     Sim {
         /// The configuration field or stage.
         input: &'static str,
-        /// hand-sim's error.
+        /// hand-sim's error (boxed: it is large beside the others).
         #[source]
-        source: hand_sim::SimError,
+        source: Box<hand_sim::SimError>,
     },
     /// A simulator error.
     #[error("{input}: {source}")]

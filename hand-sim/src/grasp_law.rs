@@ -13,7 +13,8 @@
 //! let model = hand_kinematics::builtin::seed_hand()?;
 //! let ball: hand_sim::SimObject = "sphere:r=15mm,m=20g".parse()?;
 //! let placement = GraspPlacement::new(&model, &ball)?;
-//! let config = GraspConfig { push_duration: 0.05, ..GraspConfig::default() };
+//! let mut config = GraspConfig::default();
+//! config.push_duration = 0.05;
 //! let n = model.nq();
 //! let law = ComputedTorque::new(&model, &vec![400.0; n], &vec![40.0; n]).unwrap();
 //! let schedule = ClosingSchedule::new(&model, &placement, config.close_duration)?;

@@ -54,7 +54,7 @@ impl SimObject {
     /// ```
     /// use hand_sim::mesh_object::MeshOptions;
     /// use hand_sim::SimObject;
-    /// let strict = MeshOptions { strict_meshes: true };
+    /// let strict = MeshOptions::with_strict_meshes(true);
     /// let ball = SimObject::from_spec_with("sphere:r=2cm,m=50g", &strict)?;
     /// assert!(ball.warnings().is_empty());
     /// # Ok::<(), hand_sim::SimError>(())

@@ -12,7 +12,7 @@ use crate::kinematic_tree::{body_of, pose_rows, KinematicTree};
 use crate::motion::Motion;
 use crate::recorded_object::RecordedObject;
 use crate::shapes::ViewShape;
-use hand_kinematics::SceneObject;
+use hand_kinematics::{PairRecord, SceneObject};
 
 /// One collision geometry on its body.
 #[derive(Debug, Clone, Serialize)]
@@ -73,6 +73,20 @@ pub struct WitnessPair {
     pub second: [f64; 3],
     /// Closer than the tolerance.
     pub colliding: bool,
+}
+
+impl From<&PairRecord> for WitnessPair {
+    /// The pair of a collision summary, its witness points in metres.
+    fn from(p: &PairRecord) -> Self {
+        let metres = |p: &[f64; 3]| p.map(|v| 1e-3 * v);
+        Self {
+            label: p.label(),
+            distance_mm: p.distance_mm,
+            first: metres(&p.witness_first_mm),
+            second: metres(&p.witness_second_mm),
+            colliding: p.colliding,
+        }
+    }
 }
 
 /// The page's data: the model's tree, collision geometry and visuals, the posture the sliders

@@ -122,20 +122,7 @@ fn write_view(
     let mut view = hand_view::Scene::new(model)?;
     view.set_posture(model, &summary.q)?;
     view.add_objects(model, &scene.objects, 1e-3 * scene.tolerance_mm)?;
-    let metres = |p: &[f64; 3]| p.map(|v| 1e-3 * v);
-    view.add_witness_pairs(
-        summary
-            .closest
-            .iter()
-            .map(|p| hand_view::WitnessPair {
-                label: p.label(),
-                distance_mm: p.distance_mm,
-                first: metres(&p.witness_first_mm),
-                second: metres(&p.witness_second_mm),
-                colliding: p.colliding,
-            })
-            .collect(),
-    )?;
+    view.add_witness_pairs(summary.closest.iter().map(Into::into).collect())?;
     write_page(&view, page, path)
 }
 

@@ -23,10 +23,9 @@ use hand_kinematics::{
 };
 
 use crate::commands::fk::{fk_report, write_pose_table};
-use crate::commands::fmu::{run_build, ControllerArg, FmuBuildArgs, InterfaceArg};
+use crate::commands::fmu::{run_build, FmuBuildArgs};
 use crate::commands::grasp::GraspArgs;
 use crate::commands::info::{total_mass, write_joints};
-use crate::commands::integrator_choice::IntegratorChoice;
 use crate::commands::view::{write_page, PageArgs, ViewArgs};
 use crate::commands::workspace::{sample_clouds, write_workspace_summary};
 use crate::commands::{grasp, view};
@@ -240,22 +239,9 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
         "FMUs (FMI 2.0 co-simulation, PD on q_ref; see examples/fmu/)",
     )?;
     for name in ["seed_finger", "seed_hand"] {
-        let fmu = FmuBuildArgs {
-            model: name.into(),
-            model_options: Default::default(),
-            fmi: 2,
-            controller: ControllerArg::Pd,
-            interface: InterfaceArg::CoSimulation,
-            integrator: IntegratorChoice::Implicit,
-            step: None,
-            kp: None,
-            kd: None,
-            allow_unstable_step: false,
-            stop_time: None,
-            library: None,
-            out: args.out_dir.join(format!("{name}_pd.fmu")),
-        };
-        run_build(&fmu, out)?;
+        let fmu = args.out_dir.join(format!("{name}_pd.fmu"));
+        let argv = ["build", name, "--controller", "pd", "-o", path_text(&fmu)?];
+        run_build(&parse_args::<FmuBuildArgs>(&argv)?, out)?;
     }
 
     section(out, "3D view")?;

@@ -21,13 +21,14 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use clap::{Args, Subcommand, ValueEnum};
+use clap::{Args, Subcommand};
 use hand_dynamics::StepCheck;
 use hand_fmu::model_description::{fmi2_guid, fmi3_token};
 use hand_fmu::package::fmu_bytes;
 use hand_fmu::{Controller, FmiVersion, Gains, Interface, Package, Settings, VariableTable};
 use hand_kinematics::Model;
 
+pub use crate::commands::fmu_choices::{ControllerArg, InterfaceArg};
 use crate::commands::fmu_library::library;
 use crate::commands::integrator_choice::IntegratorChoice;
 use crate::commands::load_model_with;
@@ -46,41 +47,6 @@ pub struct FmuArgs {
 pub enum FmuCommand {
     /// Write the FMU (co-simulation, model exchange or both) of a model.
     Build(FmuBuildArgs),
-}
-
-/// The controller the FMU runs around the plant (`hand_fmu::Controller`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ControllerArg {
-    /// Inputs are joint torques τ (N·m).
-    None,
-    /// Inputs are set-points q_ref and fingertip force set-points F_d:
-    /// τ = kp (q_ref − q) − kd q̇ + Σ Jᵀ F_d.
-    Pd,
-    /// Computed torque: inputs q_ref, q̇_ref, q̈_ref and F_d;
-    /// τ = M(q) (q̈_ref + kp (q_ref − q) + kd (q̇_ref − q̇)) + C q̇ + G + Σ Jᵀ F_d.
-    ComputedTorque,
-}
-
-/// The FMI interfaces the FMU offers (`hand_fmu::Interface`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum InterfaceArg {
-    /// Co-simulation: the FMU integrates itself.
-    CoSimulation,
-    /// Model exchange: the importer integrates x = (q, q̇); joint stops are
-    /// state events.
-    ModelExchange,
-    /// Both interfaces in one FMU.
-    Both,
-}
-
-impl From<InterfaceArg> for Interface {
-    fn from(arg: InterfaceArg) -> Self {
-        match arg {
-            InterfaceArg::CoSimulation => Interface::CoSimulation,
-            InterfaceArg::ModelExchange => Interface::ModelExchange,
-            InterfaceArg::Both => Interface::Both,
-        }
-    }
 }
 
 /// Arguments of `dexhand fmu build`.
@@ -161,14 +127,9 @@ pub fn fmi_version(fmi: u32) -> CliResult<FmiVersion> {
 /// stop time, checked (step and stop time > 0, gains ≥ 0, all finite); the
 /// derivation's warnings (joints with `effort="0"`) are said on `out`.
 pub fn settings(args: &FmuBuildArgs, model: &Model, out: &mut dyn Write) -> CliResult<Settings> {
-    let controller = match args.controller {
-        ControllerArg::None => Controller::None,
-        ControllerArg::Pd => Controller::Pd,
-        ControllerArg::ComputedTorque => Controller::ComputedTorque,
-    };
     let (mut s, derived) = Settings::for_model(
         model,
-        controller,
+        args.controller.into(),
         args.integrator.into(),
         Default::default(),
     )

@@ -107,7 +107,7 @@ pub fn run(args: &GraspBenchArgs, out: &mut dyn Write) -> CliResult<()> {
         }
     };
     let report = run_grasp_bench(&model, &objects, &config, progress).map_err(|e| match e {
-        ExperimentError::Sim { source, .. } => CliError::Sim(source),
+        ExperimentError::Sim { source, .. } => CliError::Sim(*source),
         other => experiment_error(other, |field| match field {
             "trials" => "--trials",
             "verify" => "--verify",

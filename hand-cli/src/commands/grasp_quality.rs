@@ -5,9 +5,9 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use clap::Args;
-use hand_control::grasp::{grasp_quality, Contact, GraspQuality, GraspQualityOptions};
+use hand_control::grasp::{grasp_quality, Contact, GraspQualityOptions, GraspQualityReport};
 use nalgebra::Vector3;
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 
 use crate::commands::read_text;
 use crate::error::{CliError, CliResult};
@@ -63,34 +63,6 @@ struct ContactInput {
     normal: [f64; 3],
 }
 
-/// The `--json` report.
-#[derive(Debug, Serialize)]
-pub struct GraspQualityReport {
-    /// Number of contacts.
-    pub contacts: usize,
-    /// Contact model: `point` or `soft_finger`.
-    pub model: &'static str,
-    /// Friction coefficient μ.
-    pub mu: f64,
-    /// Edges per friction cone.
-    pub edges: usize,
-    /// Torsional friction γ of the soft fingers (absent for point contacts).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub torsional_friction: Option<f64>,
-    /// Torque scale λ used (1/m).
-    pub torque_scale: f64,
-    /// Number of primitive wrenches.
-    pub wrench_count: usize,
-    /// Affine rank of the wrench set.
-    pub rank: usize,
-    /// Origin strictly inside the hull.
-    pub force_closure: bool,
-    /// Ferrari–Canny ε.
-    pub epsilon: f64,
-    /// 6-D hull volume.
-    pub volume: f64,
-}
-
 /// Reads the contacts file: a JSON list of position/normal pairs.
 fn read_contacts(args: &GraspQualityArgs) -> CliResult<Vec<Contact>> {
     let text = read_text("contacts file", &args.contacts)?;
@@ -127,35 +99,11 @@ pub fn run(args: &GraspQualityArgs, out: &mut dyn Write) -> CliResult<()> {
         path: args.contacts.display().to_string(),
         source: e.into(),
     })?;
-    let report = report(args, contacts.len(), &quality);
+    let report = GraspQualityReport::new(contacts.len(), &options, args.soft_finger, &quality);
     if args.json {
         crate::output::print_json(out, &report)?;
     } else {
-        writeln!(
-            out,
-            "grasp of {} {} contacts, μ = {}, {} cone edges",
-            report.contacts, report.model, report.mu, report.edges
-        )?;
-        if let Some(gamma) = report.torsional_friction {
-            writeln!(out, "  torsional friction γ  {gamma} m")?;
-        }
-        writeln!(
-            out,
-            "  torque scale λ        {:.6} 1/m",
-            report.torque_scale
-        )?;
-        writeln!(
-            out,
-            "  primitive wrenches    {} (rank {})",
-            report.wrench_count, report.rank
-        )?;
-        writeln!(
-            out,
-            "  force closure         {}",
-            if report.force_closure { "yes" } else { "no" }
-        )?;
-        writeln!(out, "  epsilon (ε)           {:.6e}", report.epsilon)?;
-        writeln!(out, "  volume                {:.6e}", report.volume)?;
+        write!(out, "{report}")?;
     }
     Ok(())
 }
@@ -192,24 +140,4 @@ fn check_arguments(args: &GraspQualityArgs) -> CliResult<()> {
         }
     }
     Ok(())
-}
-
-fn report(args: &GraspQualityArgs, contacts: usize, quality: &GraspQuality) -> GraspQualityReport {
-    GraspQualityReport {
-        contacts,
-        model: if args.soft_finger.is_some() {
-            "soft_finger"
-        } else {
-            "point"
-        },
-        mu: args.mu,
-        edges: args.edges,
-        torsional_friction: args.soft_finger,
-        torque_scale: quality.torque_scale,
-        wrench_count: quality.wrench_count,
-        rank: quality.rank,
-        force_closure: quality.force_closure,
-        epsilon: quality.epsilon,
-        volume: quality.volume,
-    }
 }

@@ -9,6 +9,7 @@ pub mod emg_force;
 pub mod eval;
 pub mod fk;
 pub mod fmu;
+pub mod fmu_choices;
 pub mod fmu_library;
 pub mod grasp;
 pub mod grasp_bench;

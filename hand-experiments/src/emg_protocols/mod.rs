@@ -16,6 +16,7 @@ pub mod mean_sd;
 mod pooled_splits;
 pub mod protocols;
 pub mod report;
+mod score_evaluation;
 mod score_tables;
 pub mod synthetic_grasps;
 
@@ -30,5 +31,6 @@ pub use protocols::{
 pub use report::{
     cross_session_table, per_fold_table, per_session_table, summary_table, sweep_table,
 };
+pub use score_evaluation::ScoreEvaluation;
 pub use score_tables::{folds_table, recordings_table, report_recordings_table, steps_table};
 pub use synthetic_grasps::{synthetic_dataset, synthetic_grasp_split, synthetic_hidden_size_sweep};

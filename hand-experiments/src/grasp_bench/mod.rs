@@ -106,7 +106,7 @@ pub fn run_grasp_bench(
     }
     let sim = |source: SimError| ExperimentError::Sim {
         input: "grasp",
-        source,
+        source: Box::new(source),
     };
     let grasp = &config.grasp;
     let objects_held = match config.start {
@@ -192,8 +192,10 @@ mod tests {
     #[test]
     fn no_trials_and_no_verified_plans_are_errors_naming_the_field() {
         let hand = hand_kinematics::builtin::seed_hand().unwrap();
-        let mut config = GraspBenchConfig::default();
-        config.trials = 0;
+        let mut config = GraspBenchConfig {
+            trials: 0,
+            ..GraspBenchConfig::default()
+        };
         let e = run_grasp_bench(&hand, &table3_objects(), &config, |_, _| {}).unwrap_err();
         assert_eq!(e.input(), "trials");
         config.trials = 1;

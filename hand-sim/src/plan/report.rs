@@ -309,8 +309,10 @@ mod tests {
     fn a_plan_record_keeps_the_palm_pose_and_the_postures() {
         let hand = hand_kinematics::builtin::modular_hand().unwrap();
         let tool = crate::builtin_objects::by_name("metal-tool").unwrap();
-        let mut options = PlanOptions::default();
-        options.count = 1;
+        let options = PlanOptions {
+            count: 1,
+            ..PlanOptions::default()
+        };
         let report = plan_report(&hand, &tool, &options, None).unwrap();
         let plans = plan_grasps(&hand, &tool, &options).unwrap();
         let (record, plan) = (&report.plans[0], &plans.plans[0]);

@@ -111,3 +111,38 @@ fn bad_worlds_and_poses_are_errors() {
         "{err}"
     );
 }
+
+/// A wrong length is `SimError::Input(InputError::LengthMismatch)` whether
+/// the world found it or hand-kinematics did (a short start posture).
+#[test]
+fn a_wrong_length_is_the_same_input_error_from_any_check() {
+    use hand_kinematics::InputError;
+    use hand_sim::SimError;
+    let model = hand_kinematics::builtin::seed_hand().unwrap();
+    let nq = model.nq();
+    let mut world = SimWorld::new(Vector3::new(0.0, 0.0, -G), DT).unwrap();
+    let short = world
+        .add_hand(&model, &Isometry3::identity(), &vec![0.0; nq - 1])
+        .unwrap_err();
+    assert!(
+        matches!(&short, SimError::Input(InputError::LengthMismatch { expected, got, .. })
+            if *expected == nq && *got == nq - 1),
+        "{short}"
+    );
+    let hand = world
+        .add_hand(&model, &Isometry3::identity(), &vec![0.0; nq])
+        .unwrap();
+    let torques = world
+        .set_hand_torques(hand, &vec![0.0; nq + 2])
+        .unwrap_err();
+    assert!(
+        matches!(&torques, SimError::Input(InputError::LengthMismatch { got, .. }) if *got == nq + 2),
+        "{torques}"
+    );
+    let (mut q, mut qd) = (vec![0.0; nq], vec![0.0; 1]);
+    let state = world.hand_state(hand, &mut q, &mut qd).unwrap_err();
+    assert!(
+        matches!(state, SimError::Input(InputError::LengthMismatch { .. })),
+        "{state}"
+    );
+}

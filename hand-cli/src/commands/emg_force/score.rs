@@ -16,13 +16,11 @@ use std::path::PathBuf;
 use clap::Args;
 use hand_experiments::emg_protocols::{
     export_splits, folds_table, report_recordings_table, steps_table, ExportEntry, OursResult,
+    ScoreEvaluation,
 };
-use hand_nn::emg::Recording;
 use hand_nn::emg_force::{
-    improvement_steps, leave_one_subject_out_scores, train_and_score, PipelineSettings,
-    TestCalibration, TrainTestReport, TrainedAndScored,
+    improvement_steps, PipelineSettings, TestCalibration, TrainTestReport, TrainedAndScored,
 };
-use hand_nn::TrainerConfig;
 
 use super::pipeline_args::PipelineArgs;
 use super::{default_data_dir, load_data, trainer, QUICK_RECORDINGS};
@@ -70,101 +68,35 @@ pub struct ScoreArgs {
     pub quick: bool,
 }
 
-/// The recordings to evaluate and how.
-enum Evaluation {
-    TrainTest {
-        train: Vec<Recording>,
-        test: Vec<Recording>,
-        test_name: String,
-    },
-    LeaveOneSubjectOut {
-        recordings: Vec<Recording>,
-        per_subject: usize,
-    },
-}
-
-impl Evaluation {
-    fn from_args(args: &ScoreArgs) -> CliResult<Self> {
-        match (&args.train, &args.test) {
-            (Some(a), Some(b)) => Ok(Self::TrainTest {
-                train: load_data("--train", a)?,
-                test: load_data("--test", b)?,
-                test_name: b.display().to_string(),
-            }),
-            _ if args.loso => {
-                let dir = match &args.data {
-                    Some(d) => d.clone(),
-                    None => default_data_dir()?,
-                };
-                let mut recordings = load_data("--data", &dir)?;
-                let mut per_subject = args.per_subject;
-                if args.quick {
-                    recordings.truncate(QUICK_RECORDINGS);
-                    per_subject = 1;
-                }
-                Ok(Self::LeaveOneSubjectOut {
-                    recordings,
-                    per_subject,
-                })
+/// The evaluation of the arguments: `--train`/`--test`, or `--loso` over
+/// `--data` (the first recordings, one per subject, with `--quick`).
+fn evaluation(args: &ScoreArgs) -> CliResult<ScoreEvaluation> {
+    match (&args.train, &args.test) {
+        (Some(a), Some(b)) => Ok(ScoreEvaluation::TrainTest {
+            train: load_data("--train", a)?,
+            test: load_data("--test", b)?,
+            test_name: b.display().to_string(),
+        }),
+        _ if args.loso => {
+            let dir = match &args.data {
+                Some(d) => d.clone(),
+                None => default_data_dir()?,
+            };
+            let mut recordings = load_data("--data", &dir)?;
+            let mut per_subject = args.per_subject;
+            if args.quick {
+                recordings.truncate(QUICK_RECORDINGS);
+                per_subject = 1;
             }
-            _ => Err(CliError::argument(
-                "--train/--test/--loso",
-                "give --train A --test B, or --loso",
-            )),
-        }
-    }
-
-    fn title(&self) -> String {
-        match self {
-            Self::TrainTest { train, test, .. } => format!(
-                "trained on {} recordings, scored on {} others",
-                train.len(),
-                test.len()
-            ),
-            Self::LeaveOneSubjectOut {
+            Ok(ScoreEvaluation::LeaveOneSubjectOut {
                 recordings,
                 per_subject,
-            } => format!(
-                "leave one subject out over {} recordings ({per_subject} per subject)",
-                recordings.len()
-            ),
+            })
         }
-    }
-
-    fn run(
-        &self,
-        settings: &PipelineSettings,
-        trainer: &TrainerConfig,
-        calibration: TestCalibration,
-    ) -> hand_nn::Result<Vec<TrainedAndScored>> {
-        match self {
-            Self::TrainTest {
-                train,
-                test,
-                test_name,
-            } => {
-                let train: Vec<&Recording> = train.iter().collect();
-                let test: Vec<&Recording> = test.iter().collect();
-                Ok(vec![train_and_score(
-                    test_name,
-                    &train,
-                    &test,
-                    settings,
-                    trainer,
-                    calibration,
-                )?])
-            }
-            Self::LeaveOneSubjectOut {
-                recordings,
-                per_subject,
-            } => leave_one_subject_out_scores(
-                recordings,
-                *per_subject,
-                settings,
-                trainer,
-                calibration,
-            ),
-        }
+        _ => Err(CliError::argument(
+            "--train/--test/--loso",
+            "give --train A --test B, or --loso",
+        )),
     }
 }
 
@@ -187,7 +119,7 @@ fn ours(label: &str, r: &TrainTestReport) -> OursResult {
 pub fn run_score(args: &ScoreArgs, out: &mut dyn Write) -> CliResult<()> {
     let settings = args.pipeline.settings()?;
     let trainer = trainer(args.pipeline.hidden, args.quick);
-    let evaluation = Evaluation::from_args(args)?;
+    let evaluation = evaluation(args)?;
     let calibration = match args.calibration_s {
         Some(t) if !(t.is_finite() && t > 0.0) => {
             return Err(CliError::argument(
