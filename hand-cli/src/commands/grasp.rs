@@ -65,16 +65,14 @@ impl ProtocolArgs {
     /// The protocol's configuration with these choices, the rest default.
     pub fn config(&self) -> CliResult<GraspConfig> {
         let controller: GraspController = self.controller.parse()?;
-        Ok({
-            let mut c = GraspConfig::default();
-            c.controller = controller;
-            c.target_force = self.target_force;
-            c.close_duration = self
-                .close_duration
-                .unwrap_or_else(|| controller.close_duration());
-            c.push_duration = self.duration;
-            c
-        })
+        let mut config = GraspConfig::default();
+        config.controller = controller;
+        config.target_force = self.target_force;
+        config.close_duration = self
+            .close_duration
+            .unwrap_or_else(|| controller.close_duration());
+        config.push_duration = self.duration;
+        Ok(config)
     }
 }
 
@@ -131,18 +129,13 @@ pub struct GraspArgs {
 pub fn run(args: &GraspArgs, out: &mut dyn Write) -> CliResult<()> {
     let model = load_model_with(&args.model, &args.model_options)?;
     let object = load_object(&args.object, &args.model_options)?;
-    let config = {
-        let mut c = args.protocol.config()?;
-        c.stiffness = args.kp;
-        c.damping = args.kd;
-        c.dt = args.dt;
-        c.record_every = if args.out.is_some() {
-            args.record_every
-        } else {
-            GraspConfig::default().record_every
-        };
-        c
-    };
+    let mut config = args.protocol.config()?;
+    config.stiffness = args.kp;
+    config.damping = args.kd;
+    config.dt = args.dt;
+    if args.out.is_some() {
+        config.record_every = args.record_every;
+    }
     let outcome = if args.protocol.protocol == Protocol::Pick {
         let protocol = PickProtocol::default();
         let pick = plan_pick(&model, &object, &PlanOptions::default(), &protocol, &config)?;

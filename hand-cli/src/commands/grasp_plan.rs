@@ -66,15 +66,12 @@ pub fn run(args: &GraspPlanArgs, out: &mut dyn Write) -> CliResult<()> {
     let model = load_model_with(&args.model, &args.model_options)?;
     let object = load_object(&args.object, &args.model_options)?;
     let protocol = args.protocol.config()?;
-    let options = {
-        let mut c = PlanOptions::default();
-        c.count = args.count;
-        c.seed = args.seed;
-        c.loads = args
-            .rank_by_load
-            .then(|| ProtocolLoads::palm_up(&object, &protocol));
-        c
-    };
+    let mut options = PlanOptions::default();
+    options.count = args.count;
+    options.seed = args.seed;
+    options.loads = args
+        .rank_by_load
+        .then(|| ProtocolLoads::palm_up(&object, &protocol));
     if args.verify == Some(0) {
         return Err(CliError::argument("--verify", "must be ≥ 1"));
     }
