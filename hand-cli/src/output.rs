@@ -1,5 +1,7 @@
-//! The JSON documents `dexhand` reads and writes, and the pose conversions
-//! they use. Every JSON struct of the command lives here, in one place.
+//! The JSON documents `dexhand` reads and writes that no library report
+//! is (the libraries' reports, such as hand-kinematics' `CollisionSummary`
+//! or hand-sim's `PlanReport`, are printed as they are), and the pose
+//! conversions they use.
 //!
 //! Conventions: a pose matrix is the 4×4 homogeneous transform ⁰T_f =
 //! [R p; 0 1] written row-major as four rows of four numbers, p in metres;
