@@ -54,7 +54,7 @@ impl SimObject {
     /// ```
     /// use hand_sim::mesh_object::MeshOptions;
     /// use hand_sim::SimObject;
-    /// let strict = MeshOptions { strict_meshes: true };
+    /// let strict = MeshOptions::with_strict_meshes(true);
     /// let ball = SimObject::from_spec_with("sphere:r=2cm,m=50g", &strict)?;
     /// assert!(ball.warnings().is_empty());
     /// # Ok::<(), hand_sim::SimError>(())
@@ -215,6 +215,29 @@ fn mesh_spec(rest: &str, options: &MeshOptions) -> std::result::Result<SimObject
         options,
     )
     .map_err(|e| e.to_string())
+}
+
+/// The specs of a comma-separated list, where a comma also separates a
+/// spec's keys: a new spec starts at an item with `:` or without `=`.
+///
+/// ```
+/// use hand_sim::object_spec::split_specs;
+/// let specs = split_specs("card, sphere:r=2cm,m=50g, mesh:a.obj,scale=0.001");
+/// assert_eq!(specs, ["card", "sphere:r=2cm,m=50g", "mesh:a.obj,scale=0.001"]);
+/// ```
+pub fn split_specs(list: &str) -> Vec<String> {
+    let mut specs: Vec<String> = Vec::new();
+    for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let starts = item.contains(':') || !item.contains('=');
+        match specs.last_mut() {
+            Some(last) if !starts => {
+                last.push(',');
+                last.push_str(item);
+            }
+            _ => specs.push(item.to_string()),
+        }
+    }
+    specs
 }
 
 /// The length of `key=text` in metres: a number with an optional unit m,

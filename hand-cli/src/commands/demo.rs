@@ -22,12 +22,10 @@ use hand_kinematics::{
     builtin, finger_dexterity, forward_kinematics, pinch_posture, Data, JacobianPart, Model,
 };
 
-use crate::commands::collide::{check_collisions, write_summary, Scene};
 use crate::commands::fk::{fk_report, write_pose_table};
-use crate::commands::fmu::{run_build, ControllerArg, FmuBuildArgs, InterfaceArg};
+use crate::commands::fmu::{run_build, FmuBuildArgs};
 use crate::commands::grasp::GraspArgs;
 use crate::commands::info::{total_mass, write_joints};
-use crate::commands::integrator_choice::IntegratorChoice;
 use crate::commands::view::{write_page, PageArgs, ViewArgs};
 use crate::commands::workspace::{sample_clouds, write_workspace_summary};
 use crate::commands::{grasp, view};
@@ -211,7 +209,7 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
     );
 
     section(out, "collisions")?;
-    let scene = Scene {
+    let scene = hand_kinematics::CollisionScene {
         tolerance_mm: 0.5,
         objects: Vec::new(),
         ignored: Vec::new(),
@@ -229,7 +227,11 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
     ];
     for (name, q) in checks {
         writeln!(out, "-- {name}:")?;
-        write_summary(&check_collisions(&model, q, &scene, 3)?, out)?;
+        write!(
+            out,
+            "{}",
+            hand_kinematics::check_collisions(&model, q, &scene, 3)?
+        )?;
     }
 
     section(
@@ -237,22 +239,9 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
         "FMUs (FMI 2.0 co-simulation, PD on q_ref; see examples/fmu/)",
     )?;
     for name in ["seed_finger", "seed_hand"] {
-        let fmu = FmuBuildArgs {
-            model: name.into(),
-            model_options: Default::default(),
-            fmi: 2,
-            controller: ControllerArg::Pd,
-            interface: InterfaceArg::CoSimulation,
-            integrator: IntegratorChoice::Implicit,
-            step: None,
-            kp: None,
-            kd: None,
-            allow_unstable_step: false,
-            stop_time: None,
-            library: None,
-            out: args.out_dir.join(format!("{name}_pd.fmu")),
-        };
-        run_build(&fmu, out)?;
+        let fmu = args.out_dir.join(format!("{name}_pd.fmu"));
+        let argv = ["build", name, "--controller", "pd", "-o", path_text(&fmu)?];
+        run_build(&parse_args::<FmuBuildArgs>(&argv)?, out)?;
     }
 
     section(out, "3D view")?;
