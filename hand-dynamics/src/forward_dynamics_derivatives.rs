@@ -67,6 +67,14 @@ pub fn forward_dynamics_derivatives<'a>(
         (&data.related_first, &data.related_last),
         (&data.factor_extents, &data.inverse_extents),
     );
+    subtract_damping(model, &data.dqdd_dtau, &mut data.dqdd_dqd);
+    Ok((&data.dqdd_dq, &data.dqdd_dqd, &data.dqdd_dtau))
+}
+
+/// dqdd_dqd −= P Sᵀ B S for ∂q̈/∂τ = P (M⁻¹, or M_FF⁻¹ with a joint stop's
+/// held set): the joint damping τ_p = −Sᵀ B S q̇ adds column c of P times
+/// r² b for each joint of coordinate c with ratio r and damping b.
+pub(crate) fn subtract_damping(model: &Model, p: &DMatrix<f64>, dqdd_dqd: &mut DMatrix<f64>) {
     for joint in model.joints() {
         let (c, r, b) = (
             joint.coupling.coordinate,
@@ -74,14 +82,11 @@ pub fn forward_dynamics_derivatives<'a>(
             joint.dynamics.damping,
         );
         if b != 0.0 {
-            // −M⁻¹ Sᵀ B S: column c of M⁻¹ times r² b.
-            let scale = -r * r * b;
             for i in 0..model.nq() {
-                data.dqdd_dqd[(i, c)] += scale * data.dqdd_dtau[(i, c)];
+                dqdd_dqd[(i, c)] -= r * r * b * p[(i, c)];
             }
         }
     }
-    Ok((&data.dqdd_dq, &data.dqdd_dqd, &data.dqdd_dtau))
 }
 
 /// M⁻¹ = L⁻ᵀ L⁻¹ (both triangles) into `inverse` from the Cholesky factor L

@@ -7,7 +7,7 @@ use crate::crba::crba;
 use crate::data::DynamicsData;
 use crate::error::{DynamicsError, Result};
 use crate::forward_dynamics::{accumulate_passive_torques, forward_dynamics};
-use crate::forward_dynamics_derivatives::forward_dynamics_derivatives;
+use crate::forward_dynamics_derivatives::{forward_dynamics_derivatives, subtract_damping};
 use crate::gravity::nonlinear_effects;
 use crate::rnea_derivatives::rnea_derivatives;
 
@@ -208,19 +208,7 @@ impl JointLimitStop {
                 data.dqdd_dqd[(i, c)] = -along_qd;
             }
         }
-        for joint in model.joints() {
-            let (c, r, b) = (
-                joint.coupling.coordinate,
-                joint.coupling.ratio,
-                joint.dynamics.damping,
-            );
-            if b != 0.0 {
-                // −P Sᵀ B S: column c of P times r² b.
-                for i in 0..n {
-                    data.dqdd_dqd[(i, c)] -= r * r * b * p[(i, c)];
-                }
-            }
-        }
+        subtract_damping(model, p, &mut data.dqdd_dqd);
         Ok((&data.dqdd_dq, &data.dqdd_dqd, &data.dqdd_dtau))
     }
 

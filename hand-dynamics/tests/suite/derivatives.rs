@@ -3,10 +3,7 @@
 //! built-in model, the real Allegro and LEAP hands and random hands with
 //! mimic joints, damping, friction and armature.
 //!
-//! Central differences with step h = 1e-5 (truncation ~h², rounding
-//! ~1e-16/h of the function's size; on the light seed finger rounding
-//! dominates below h = 1e-5); an entry passes when
-//! |analytic − FD| ≤ 1e-6 · max(max |analytic|, 1e-3).
+//! Central differences and tolerance: `common::differences`.
 
 use hand_dynamics::{
     crba, forward_dynamics, forward_dynamics_derivatives, rnea, rnea_derivatives, DynamicsData,
@@ -16,11 +13,9 @@ use nalgebra::DMatrix;
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 
+use crate::common::differences::{central_differences, error, load, TOLERANCE};
 use crate::common::random_hand;
 use dexhand_tests::TEST_MODELS;
-
-const H: f64 = 1e-5;
-const TOLERANCE: f64 = 1e-6;
 
 struct State {
     q: Vec<f64>,
@@ -44,29 +39,6 @@ fn random_state(model: &Model, seed: u64) -> State {
     let a = (0..nq).map(|_| rng.random_range(-2.0..2.0)).collect();
     let tau = (0..nq).map(|_| rng.random_range(-0.5..0.5)).collect();
     State { q, v, a, tau }
-}
-
-/// Column-by-column central differences of `f` at `x`.
-fn central_differences(x: &[f64], mut f: impl FnMut(&[f64]) -> Vec<f64>) -> DMatrix<f64> {
-    let n = x.len();
-    let mut out = DMatrix::zeros(f(x).len(), n);
-    let mut xp = x.to_vec();
-    for c in 0..n {
-        xp[c] = x[c] + H;
-        let plus = f(&xp);
-        xp[c] = x[c] - H;
-        let minus = f(&xp);
-        xp[c] = x[c];
-        for r in 0..plus.len() {
-            out[(r, c)] = (plus[r] - minus[r]) / (2.0 * H);
-        }
-    }
-    out
-}
-
-/// max |a − b| / max(max |a|, 1e-3).
-fn error(analytic: &DMatrix<f64>, fd: &DMatrix<f64>) -> f64 {
-    (analytic - fd).abs().max() / analytic.abs().max().max(1e-3)
 }
 
 fn check_rnea_derivatives(model: &Model, s: &State) -> std::result::Result<(), String> {
@@ -139,11 +111,6 @@ fn check_forward_dynamics_derivatives(model: &Model, s: &State) -> std::result::
         return Err(format!("{}: |M M⁻¹ − 1| = {residual:e}", model.name));
     }
     Ok(())
-}
-
-fn load(name: &str) -> Model {
-    let source = dexhand_tests::model_source(name).unwrap_or_else(|e| panic!("{e}"));
-    builtin::load(&source).unwrap()
 }
 
 #[test]

@@ -7,20 +7,17 @@
 //! Each held coordinate sits on its upper stop moving outward (q̇ = 0.5) and
 //! pushed outward (τ = 1), so a change of q̇ or τ of the size of the step
 //! keeps the held set; its q is not differenced (lowering it frees the
-//! coordinate: the derivative there is one-sided). Step h = 1e-5, tolerance
-//! |analytic − FD| ≤ 1e-6 · max(max |analytic|, 1e-3), as in `derivatives`.
+//! coordinate: the derivative there is one-sided). Step and tolerance:
+//! `common::differences`.
 
 use hand_dynamics::{forward_dynamics_derivatives, DynamicsData, JointLimitStop};
 use hand_kinematics::{builtin, Model};
-use nalgebra::DMatrix;
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 
+use crate::common::differences::{central_differences_in, error_in, load, TOLERANCE};
 use crate::common::random_hand;
 use dexhand_tests::TEST_MODELS;
-
-const H: f64 = 1e-5;
-const TOLERANCE: f64 = 1e-6;
 
 struct State {
     q: Vec<f64>,
@@ -57,36 +54,6 @@ fn state_on_stops(model: &Model, seed: u64) -> State {
     State { q, v, tau, on_stop }
 }
 
-/// Central differences of `f` at `x` in the columns `columns`; 0 elsewhere.
-fn central_differences(
-    x: &[f64],
-    columns: &[usize],
-    mut f: impl FnMut(&[f64]) -> Vec<f64>,
-) -> DMatrix<f64> {
-    let mut out = DMatrix::zeros(f(x).len(), x.len());
-    let mut xp = x.to_vec();
-    for &c in columns {
-        xp[c] = x[c] + H;
-        let plus = f(&xp);
-        xp[c] = x[c] - H;
-        let minus = f(&xp);
-        xp[c] = x[c];
-        for r in 0..plus.len() {
-            out[(r, c)] = (plus[r] - minus[r]) / (2.0 * H);
-        }
-    }
-    out
-}
-
-/// max over `columns` of |a − b|, over max(max |a|, 1e-3).
-fn error(analytic: &DMatrix<f64>, fd: &DMatrix<f64>, columns: &[usize]) -> f64 {
-    let gap = columns
-        .iter()
-        .map(|&c| (analytic.column(c) - fd.column(c)).abs().max())
-        .fold(0.0, f64::max);
-    gap / analytic.abs().max().max(1e-3)
-}
-
 /// Checks the derivatives at `s`; returns how many coordinates were held.
 fn check(model: &Model, s: &State) -> Result<usize, String> {
     let n = model.nq();
@@ -116,13 +83,13 @@ fn check(model: &Model, s: &State) -> Result<usize, String> {
     }
     let free_q: Vec<usize> = (0..n).filter(|&i| !held[i]).collect();
     let all: Vec<usize> = (0..n).collect();
-    let fd_q = central_differences(&s.q, &free_q, |q| acceleration(q, &s.v, &s.tau));
-    let fd_v = central_differences(&s.v, &all, |v| acceleration(&s.q, v, &s.tau));
-    let fd_tau = central_differences(&s.tau, &all, |t| acceleration(&s.q, &s.v, t));
+    let fd_q = central_differences_in(&s.q, &free_q, |q| acceleration(q, &s.v, &s.tau));
+    let fd_v = central_differences_in(&s.v, &all, |v| acceleration(&s.q, v, &s.tau));
+    let fd_tau = central_differences_in(&s.tau, &all, |t| acceleration(&s.q, &s.v, t));
     let (eq, ev, et) = (
-        error(&dq, &fd_q, &free_q),
-        error(&dv, &fd_v, &all),
-        error(&dtau, &fd_tau, &all),
+        error_in(&dq, &fd_q, &free_q),
+        error_in(&dv, &fd_v, &all),
+        error_in(&dtau, &fd_tau, &all),
     );
     if eq > TOLERANCE || ev > TOLERANCE || et > TOLERANCE {
         return Err(format!(
@@ -131,11 +98,6 @@ fn check(model: &Model, s: &State) -> Result<usize, String> {
         ));
     }
     Ok(held.iter().filter(|h| **h).count())
-}
-
-fn load(name: &str) -> Model {
-    let source = dexhand_tests::model_source(name).unwrap_or_else(|e| panic!("{e}"));
-    builtin::load(&source).unwrap()
 }
 
 #[test]

@@ -1,6 +1,8 @@
 //! Matrix helpers shared by the operational-space and task-dynamics tests,
 //! and the random hands of the derivative and batch tests.
 
+pub mod differences;
+
 use hand_kinematics::{
     FrameKind, JointDynamics, JointKind, JointSpec, LinkInertia, Model, ModelBuilder, Pose,
 };
