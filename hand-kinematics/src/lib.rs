@@ -59,6 +59,7 @@ mod joint;
 #[cfg(feature = "urdf")]
 pub mod mesh;
 mod model;
+mod model_summary;
 mod pinch;
 #[cfg(feature = "urdf")]
 pub mod urdf;
@@ -93,6 +94,7 @@ pub use inertia::LinkInertia;
 pub use inverse_kinematics::{IkOptions, IkReport, IkSolver, IkTarget};
 pub use joint::{Coupling, Joint, JointDynamics, JointKind, JointLimits};
 pub use model::{Coordinate, JointSpec, Model, ModelBuilder};
+pub use model_summary::{format_limits, total_mass, JointTable, ModelSummary};
 pub use pinch::{pinch_posture, Pinch, PINCH_ROUNDS};
 #[cfg(feature = "urdf")]
 pub use urdf::{UrdfLoad, UrdfOptions};

@@ -19,13 +19,13 @@ use std::path::PathBuf;
 
 use clap::Args;
 use hand_kinematics::{
-    builtin, finger_dexterity, forward_kinematics, pinch_posture, Data, JacobianPart, Model,
+    builtin, finger_dexterity, forward_kinematics, pinch_posture, total_mass, Data, JacobianPart,
+    JointTable, Model,
 };
 
 use crate::commands::fk::{fk_report, write_pose_table};
 use crate::commands::fmu::{run_build, FmuBuildArgs};
 use crate::commands::grasp::GraspArgs;
-use crate::commands::info::{total_mass, write_joints};
 use crate::commands::view::{write_page, PageArgs, ViewArgs};
 use crate::commands::workspace::{sample_clouds, write_workspace_summary};
 use crate::commands::{grasp, view};
@@ -132,7 +132,7 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> CliResult<()> {
         total_mass(&model)
     )?;
     section(out, "joints")?;
-    write_joints(&model, out)?;
+    write!(out, "{}", JointTable(&model))?;
 
     let open = posture(
         &model,

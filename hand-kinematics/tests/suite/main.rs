@@ -15,6 +15,7 @@ mod fk_allocations;
 mod ik_allocations;
 mod inverse_kinematics;
 mod jacobian_properties;
+mod model_summary;
 mod physical_inertias;
 mod pinch;
 mod urdf_errors;
