@@ -5,7 +5,7 @@
 
 use crate::common::{fails, ok, scratch};
 use hand_control::glove::{Debounce, GloveMap, GloveSensorModel};
-use hand_nn::{Architecture, MinMaxScaler, Mlp, ModelMetadata, StopReason, TrainedMlp};
+use hand_nn::{Architecture, MinMaxScaler, Mlp, ModelMetadata, TrainedMlp};
 use nalgebra::{DMatrix, DVector};
 use serde_json::Value;
 
@@ -142,18 +142,11 @@ fn text_report_and_png() {
     assert!(bytes.len() > 50_000, "PNG of {} bytes", bytes.len());
 }
 
+/// An untrained network's metadata, seven epochs.
 fn metadata() -> ModelMetadata {
     ModelMetadata {
-        crate_version: "test".into(),
-        optimiser: "none".into(),
-        seed: 0,
-        train_samples: 0,
-        validation_samples: 0,
         epochs: 7,
-        best_epoch: 0,
-        stop_reason: StopReason::MaxEpochs,
-        train_cost: 0.0,
-        validation_cost: None,
+        ..dexhand_tests::nn_fixtures::untrained_metadata()
     }
 }
 
