@@ -167,6 +167,13 @@ impl JointLimitStop {
         qd: &[f64],
         tau: &[f64],
     ) -> Result<(&'a DMatrix<f64>, &'a DMatrix<f64>, &'a DMatrix<f64>)> {
+        let n = self.len();
+        hand_check::check_len("model coordinates of the joint stops", n, model.nq())?;
+        // Off every stop nothing can be held: no acceleration solve needed.
+        let on_a_stop = q.len() == n && (0..n).any(|i| self.side(i, q[i]) != 0.0);
+        if !on_a_stop {
+            return forward_dynamics_derivatives(model, data, q, qd, tau);
+        }
         let mut qdd = std::mem::take(&mut self.held_acceleration);
         let outcome = self.acceleration(model, data, q, qd, tau, &mut qdd);
         self.held_acceleration = qdd;
@@ -174,9 +181,9 @@ impl JointLimitStop {
         if !self.held.contains(&true) {
             return forward_dynamics_derivatives(model, data, q, qd, tau);
         }
+        // `data.mass_matrix` is M(q) from the held solve's CRBA; the RNEA
+        // derivatives leave it as it is.
         rnea_derivatives(model, data, q, qd, &self.held_acceleration)?;
-        crba(model, data, q)?;
-        let n = self.len();
         self.free.clear();
         self.free.extend((0..n).filter(|&i| !self.held[i]));
         self.factor_free(model, &data.mass_matrix)?;
